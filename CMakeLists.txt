@@ -1,0 +1,41 @@
+# VVRT — Virtual Volume Raycaster.
+# Top level: options, dependencies, and the modules. Dependencies point one way:
+#   raycast (no GL, no windowing, no XR) <- engine (GL, scene, views) <- xr, ui <- app (main).
+cmake_minimum_required(VERSION 3.25)
+project(vvrt VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(VVRT_BUILD_TESTS "Build the tests" ON)
+option(VVRT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(VVRT_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(VVRT_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+  set(CMAKE_C_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(VvrtDependencies)
+include(VvrtWarnings)
+
+if(VVRT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+add_subdirectory(raycast)
+add_subdirectory(engine)
+
+if(VVRT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,60 @@
+# Every dependency comes from Debian's packages; nothing is downloaded at build time.
+# A missing one stops configuration with the name of the package to install
+# (scripts/setup.sh installs all of them).
+
+function(vvrt_require_package name debian_package)
+  find_package(${name} ${ARGN} QUIET)
+  if(NOT ${name}_FOUND)
+    message(FATAL_ERROR
+      "VVRT needs ${name}, which was not found.\n"
+      "Install it with:  sudo apt-get install ${debian_package}\n"
+      "(or run scripts/setup.sh, which installs everything VVRT needs)")
+  endif()
+endfunction()
+
+function(vvrt_require_header header debian_package out_dir)
+  find_path(_dir NAMES ${header} PATH_SUFFIXES ${ARGN})
+  if(NOT _dir)
+    message(FATAL_ERROR
+      "VVRT needs the header ${header}, which was not found.\n"
+      "Install it with:  sudo apt-get install ${debian_package}\n"
+      "(or run scripts/setup.sh)")
+  endif()
+  set(${out_dir} "${_dir}" PARENT_SCOPE)
+  unset(_dir CACHE)
+endfunction()
+
+find_package(Threads REQUIRED)
+vvrt_require_package(ZLIB zlib1g-dev)
+vvrt_require_package(glm libglm-dev)
+vvrt_require_package(nlohmann_json nlohmann-json3-dev)
+vvrt_require_package(CLI11 libcli11-dev)
+# Debian's NIFTIConfig.cmake points at /usr/lib/libznz.so.3.0.0, which the package installs
+# under the multiarch folder instead, so find the libraries directly.
+vvrt_require_header(nifti1_io.h libnifti2-dev NIFTI_INCLUDE_DIR nifti)
+find_library(NIFTI_IO_LIBRARY niftiio)
+find_library(NIFTI_ZNZ_LIBRARY znz)
+if(NOT NIFTI_IO_LIBRARY OR NOT NIFTI_ZNZ_LIBRARY)
+  message(FATAL_ERROR "VVRT needs niftilib (libniftiio, libznz), which was not found.\n"
+                      "Install it with:  sudo apt-get install libnifti2-dev")
+endif()
+add_library(vvrt_nifti INTERFACE)
+target_include_directories(vvrt_nifti SYSTEM INTERFACE "${NIFTI_INCLUDE_DIR}")
+target_link_libraries(vvrt_nifti INTERFACE "${NIFTI_IO_LIBRARY}" "${NIFTI_ZNZ_LIBRARY}" ZLIB::ZLIB m)
+
+vvrt_require_header(stb_image_write.h libstb-dev STB_INCLUDE_DIR stb)
+add_library(vvrt_stb INTERFACE)
+target_include_directories(vvrt_stb SYSTEM INTERFACE "${STB_INCLUDE_DIR}")
+
+find_program(GLSLANG_VALIDATOR glslangValidator)
+if(NOT GLSLANG_VALIDATOR)
+  message(FATAL_ERROR "VVRT needs glslangValidator to check the shared GLSL source.\n"
+                      "Install it with:  sudo apt-get install glslang-tools")
+endif()
+
+if(VVRT_BUILD_TESTS)
+  vvrt_require_package(GTest libgtest-dev)
+endif()
+if(VVRT_BUILD_BENCHMARKS)
+  vvrt_require_package(benchmark libbenchmark-dev)
+endif()

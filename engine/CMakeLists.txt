@@ -1,0 +1,3 @@
+# engine: GL, scene and views come with the engine issue. For now it holds the app: the command
+# line (a library the tests link) and the thin main.
+add_subdirectory(app)

@@ -1,0 +1,45 @@
+// Reading volumes from files: headerless raw (layout given, read from the file name, or from a
+// JSON sidecar NAME.raw.json), NRRD (raw and gzip encodings, attached and detached headers) and
+// NIfTI-1 (.nii / .nii.gz, through niftilib). Every failure throws VolumeError whose message
+// names the file and what is wrong; nothing here crashes or hangs on bad input.
+#pragma once
+
+#include <atomic>
+#include <cstddef>
+#include <functional>
+#include <optional>
+#include <string>
+
+#include <glm/glm.hpp>
+
+#include "vvrt/raycast/volume.h"
+
+namespace vvrt {
+
+// What the user said about a file's layout (CLI flags or scene fields). Anything given here
+// overrides what the file name, the sidecar or the header says.
+struct VolumeLayoutHints {
+  std::optional<glm::ivec3> dims;
+  std::optional<DType> dtype;
+  std::optional<bool> bigEndian;
+  std::optional<glm::vec3> spacing;
+  std::optional<glm::vec2> valueRange;  // for int16 / float32 normalisation
+};
+
+struct VolumeLoadOptions {
+  VolumeLayoutHints hints;
+  // Called with a fraction in [0,1] as the load proceeds (per z-slice or per chunk).
+  std::function<void(float)> progress;
+  // When set and it becomes true, the load stops with VolumeError("... cancelled").
+  const std::atomic<bool>* cancel = nullptr;
+};
+
+// Loads any supported file, chosen by its extension (.raw / .nrrd / .nhdr / .nii / .nii.gz).
+// The result has its value range, histogram and sanitised-voxel count computed.
+Volume loadVolume(const std::string& path, const VolumeLoadOptions& options = {});
+
+// Layout from a file name such as "engine_256x256x128_uint8.raw" or "bucky32x32x32.raw"
+// (no type: uint8). Returns false when the name holds no dimensions.
+bool layoutFromFileName(const std::string& path, glm::ivec3& dims, std::optional<DType>& dtype);
+
+}  // namespace vvrt

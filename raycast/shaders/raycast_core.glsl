@@ -1,0 +1,338 @@
+// raycast_core.glsl — the one source of the raycasting math (RENDERING.md §2–§7).
+//
+// Compiled twice: as GLSL by the live raycaster (after raycast_prelude.glsl), and as C++ as the
+// body of the class template vvrt::RaycastKernel<Real, ...> (raycast_kernel.h), for float and for
+// double. Owns: ray–box intersection, sample placement, trilinear reconstruction, the TF lookup,
+// opacity correction, gradients and shading, the four compositing methods and the final pixel.
+// Does not own: where rays come from (camera or fragment), how a voxel or a TF entry is fetched
+// (the hooks below), or what is done with per-sample records.
+//
+// Rules that keep it valid in both languages: pure value functions returning structs (no out
+// parameters), no swizzles, no recursion, float literals with `f`, and any literal that meets a
+// vector wrapped as real(...) (glm will not mix float and double in one vector expression).
+//
+// Hooks each side supplies:
+//   real voxelDensity(ivec3 i)   density of voxel i, i already clamped to the grid (§1)
+//   vec4 tfEntry(int j)          entry j of the 1024-entry TF table (§5)
+//   void recordSample(int k, SampleRecord s)   per-sample record (no-op unless RECORD_SAMPLES)
+//   bool RECORD_SAMPLES          constant: are records wanted?
+
+// Compositing methods (RENDERING.md §6).
+#define VVRT_ACCUMULATE 0
+#define VVRT_AVERAGE 1
+#define VVRT_MAXIMUM 2
+#define VVRT_FIRST 3
+// Entries in the TF lookup table (§5).
+#define VVRT_TF_SIZE 1024
+// A finite stand-in for infinity: GLSL has no portable infinity literal, and finite values keep
+// 0·∞ from ever appearing in the slab test.
+#define VVRT_BIG 1e30f
+
+// Everything the march needs, in box space (the volume's own frame: box = [boxMin, boxMax] =
+// [−e/2, +e/2]). Ray parameters t are world distances along the world ray: the box-space ray
+// direction is M⁻¹·D, not normalised, so box-space point = origin + t·dir.
+struct MarchParams {
+  vec3 boxMin;
+  vec3 boxMax;
+  ivec3 dims;          // n
+  real dt;             // Δ = step·δ, world units
+  real dt0;            // Δ0 = δ, the thickness the TF alpha is given for (world units)
+  int method;          // VVRT_ACCUMULATE ... VVRT_FIRST
+  bool earlyTermination;
+  real cutoff;         // stop after the first sample with A ≥ cutoff (Accumulate)
+  real isoValue;       // density matching value v (First)
+  bool lighting;
+  bool opacityCorrection;
+  int maxSegments;     // per-ray cap on N (§4)
+  real ka;
+  real kd;
+  real ks;
+  real shininess;
+  bool pointLight;     // false: headlight (L = V = −D)
+  vec3 lightPosition;  // box space, when pointLight
+};
+
+// One sample as the teaching view shows it (§4–§6): where, how long, what it contributed, and the
+// composited state after it.
+struct SampleRecord {
+  real t;              // world distance of the segment midpoint from the ray origin
+  vec3 position;       // box space
+  real segmentLength;  // ℓ_k, world units
+  real density;        // d_k
+  vec4 tfColor;        // TF(d_k): c_k (rgb, unshaded) and a
+  vec3 shadedColor;    // c_k after lighting (= rgb when lighting is off)
+  real alpha;          // α_k after opacity correction
+  vec3 C;              // composited colour after this sample (premultiplied)
+  real A;              // composited opacity after this sample
+};
+
+struct RayResult {
+  vec3 C;              // premultiplied colour
+  real A;              // opacity
+  bool hitBox;         // the ray met the box (before any geometry cut)
+  real t0;             // entry distance (≥ 0)
+  real t1;             // exit distance, after the geometry cut
+  int segments;        // N
+  int samplesTaken;    // samples composited (< N when terminated early)
+  int terminatedAt;    // sample after which the ray stopped (Accumulate: A ≥ cutoff; First: the
+                       // hit), −1 when it ran through all N samples
+  bool capped;         // N was limited by maxSegments (the step was widened for this ray)
+  bool surfaceHit;     // First: a crossing was found
+  real tHit;           // First: refined hit distance
+};
+
+#ifdef VVRT_GLSL
+real voxelDensity(ivec3 i);
+vec4 tfEntry(int j);
+void recordSample(int k, SampleRecord s);
+#endif
+
+// ---------------------------------------------------------------------------------------------
+// §3 Camera: the direction of pixel (px, py) of a W×H pinhole image (py = 0 the top row).
+vec3 pinholeDirection(real px, real py, real width, real height, real tanHalfFov, vec3 right,
+                      vec3 up, vec3 forward) {
+  real x = (real(2.0f) * (px + real(0.5f)) / width - real(1.0f)) * tanHalfFov * width / height;
+  real y = (real(1.0f) - real(2.0f) * (py + real(0.5f)) / height) * tanHalfFov;
+  return normalize(right * x + up * y + forward);
+}
+
+// §3 Ray–box slab test. Returns (t0, t1) with t0 = max(t_near, 0); no hit when t1 ≤ t0.
+// A zero direction component is an infinite slab when the origin lies within it (on a plane
+// counts as within) and a miss otherwise — never 0·∞.
+vec2 intersectBox(vec3 origin, vec3 dir, vec3 boxMin, vec3 boxMax) {
+  real tNear = -VVRT_BIG;
+  real tFar = VVRT_BIG;
+  for (int i = 0; i < 3; ++i) {
+    if (dir[i] == real(0.0f)) {
+      if (origin[i] < boxMin[i] || origin[i] > boxMax[i]) return vec2(real(0.0f), real(-1.0f));
+    } else {
+      real ta = (boxMin[i] - origin[i]) / dir[i];
+      real tb = (boxMax[i] - origin[i]) / dir[i];
+      tNear = max(tNear, min(ta, tb));
+      tFar = min(tFar, max(ta, tb));
+    }
+  }
+  return vec2(max(tNear, real(0.0f)), tFar);
+}
+
+// ---------------------------------------------------------------------------------------------
+// §2 Reconstruction: box-space point → continuous voxel coordinate g (cell-centred).
+vec3 voxelCoordinate(vec3 p, MarchParams P) {
+  vec3 u = (p - P.boxMin) / (P.boxMax - P.boxMin);
+  return u * vec3(P.dims) - vec3(real(0.5f));
+}
+
+// Trilinear interpolation at voxel coordinate g, indices clamped to [0, n−1] (GL_LINEAR +
+// GL_CLAMP_TO_EDGE). The 8 fetches and float weights are the "exact path" of §8.
+real trilinear(vec3 g, ivec3 n) {
+  vec3 base = floor(g);
+  vec3 w = g - base;
+  ivec3 i0 = ivec3(base);
+  ivec3 lo = clamp(i0, ivec3(0), n - ivec3(1));
+  ivec3 hi = clamp(i0 + ivec3(1), ivec3(0), n - ivec3(1));
+  real c000 = voxelDensity(ivec3(lo.x, lo.y, lo.z));
+  real c100 = voxelDensity(ivec3(hi.x, lo.y, lo.z));
+  real c010 = voxelDensity(ivec3(lo.x, hi.y, lo.z));
+  real c110 = voxelDensity(ivec3(hi.x, hi.y, lo.z));
+  real c001 = voxelDensity(ivec3(lo.x, lo.y, hi.z));
+  real c101 = voxelDensity(ivec3(hi.x, lo.y, hi.z));
+  real c011 = voxelDensity(ivec3(lo.x, hi.y, hi.z));
+  real c111 = voxelDensity(ivec3(hi.x, hi.y, hi.z));
+  real c00 = mix(c000, c100, w.x);
+  real c10 = mix(c010, c110, w.x);
+  real c01 = mix(c001, c101, w.x);
+  real c11 = mix(c011, c111, w.x);
+  return mix(mix(c00, c10, w.y), mix(c01, c11, w.y), w.z);
+}
+
+real sampleVolume(vec3 p, MarchParams P) {
+  return trilinear(voxelCoordinate(p, P), P.dims);
+}
+
+// ---------------------------------------------------------------------------------------------
+// §5 Transfer function: the 1024-entry table read with linear interpolation at d·1023.
+vec4 transferFunction(real d) {
+  real x = clamp(d, real(0.0f), real(1.0f)) * real(VVRT_TF_SIZE - 1);
+  real base = floor(x);
+  int j0 = int(base);
+  int j1 = min(j0 + 1, VVRT_TF_SIZE - 1);
+  return mix(tfEntry(j0), tfEntry(j1), x - base);
+}
+
+// §5 Opacity correction: α = 1 − (1 − a)^(ℓ/Δ0). A zero-length segment absorbs nothing; the
+// branches also keep pow() away from 0^0 (undefined in GLSL).
+real correctedAlpha(real a, real segmentLength, MarchParams P) {
+  if (!P.opacityCorrection) return a;
+  if (a <= real(0.0f) || segmentLength <= real(0.0f)) return real(0.0f);
+  if (a >= real(1.0f)) return real(1.0f);
+  return real(1.0f) - pow(real(1.0f) - a, segmentLength / P.dt0);
+}
+
+// ---------------------------------------------------------------------------------------------
+// §7 Gradient by central differences of the reconstructed field, one voxel either side, halved,
+// in density per voxel (the 1e−6 threshold is applied to this).
+vec3 gradientPerVoxel(vec3 p, MarchParams P) {
+  vec3 g = voxelCoordinate(p, P);
+  real gx = trilinear(g + vec3(real(1.0f), real(0.0f), real(0.0f)), P.dims) -
+            trilinear(g - vec3(real(1.0f), real(0.0f), real(0.0f)), P.dims);
+  real gy = trilinear(g + vec3(real(0.0f), real(1.0f), real(0.0f)), P.dims) -
+            trilinear(g - vec3(real(0.0f), real(1.0f), real(0.0f)), P.dims);
+  real gz = trilinear(g + vec3(real(0.0f), real(0.0f), real(1.0f)), P.dims) -
+            trilinear(g - vec3(real(0.0f), real(0.0f), real(1.0f)), P.dims);
+  return vec3(gx, gy, gz) * real(0.5f);
+}
+
+// §7 Two-sided Blinn–Phong with a white light; c' is not clamped.
+vec3 shade(vec3 c, vec3 p, vec3 viewDir, MarchParams P) {
+  vec3 gv = gradientPerVoxel(p, P);
+  if (length(gv) < real(1e-6f)) return c;
+  // Per voxel → per world unit: divide by the voxel's size along each axis (box units; a uniform
+  // model scale changes only the length, which normalisation removes).
+  vec3 voxelExtent = (P.boxMax - P.boxMin) / vec3(P.dims);
+  vec3 N = -normalize(gv / voxelExtent);
+  vec3 V = -viewDir;
+  vec3 L = V;
+  if (P.pointLight) L = normalize(P.lightPosition - p);
+  vec3 H = normalize(L + V);
+  real diffuse = abs(dot(N, L));
+  real specular = pow(abs(dot(N, H)), P.shininess);
+  return c * (P.ka + P.kd * diffuse) + vec3(P.ks * specular);
+}
+
+// ---------------------------------------------------------------------------------------------
+// §4 + §6: march one ray through the box. origin and dir are in box space (dir = M⁻¹·D, so t is
+// a world distance); viewDir is the normalised box-space direction (for shading); tGeometry
+// cuts the ray at opaque geometry (VVRT_BIG when there is none).
+RayResult marchRay(vec3 origin, vec3 dir, vec3 viewDir, real tGeometry, MarchParams P) {
+  RayResult R;
+  R.C = vec3(real(0.0f));
+  R.A = real(0.0f);
+  R.segments = 0;
+  R.samplesTaken = 0;
+  R.terminatedAt = -1;
+  R.capped = false;
+  R.surfaceHit = false;
+  R.tHit = real(0.0f);
+
+  vec2 span = intersectBox(origin, dir, P.boxMin, P.boxMax);
+  R.hitBox = span.y > span.x;
+  R.t0 = span.x;
+  R.t1 = min(span.y, tGeometry);
+  if (!(R.t1 > R.t0)) return R;
+
+  // §4 Segments: N = ceil((t1 − t0)/Δ), capped; a capped ray keeps covering the whole chord with
+  // a wider step (reported through R.capped). Positions are taken from the entry point so a far
+  // camera loses no precision along the ray.
+  real len = R.t1 - R.t0;
+  real dt = P.dt;
+  real segmentsF = ceil(len / dt);
+  if (segmentsF > real(P.maxSegments)) {
+    segmentsF = real(P.maxSegments);
+    dt = len / segmentsF;
+    R.capped = true;
+  }
+  int N = max(int(segmentsF), 1);
+  R.segments = N;
+  vec3 entry = origin + dir * R.t0;
+
+  real densitySum = real(0.0f);
+  real densityMax = real(0.0f);
+  real previousDensity = real(0.0f);
+  real previousMid = real(0.0f);
+
+  for (int k = 0; k < N; ++k) {
+    real start = real(k) * dt;
+    real end = min(real(k + 1) * dt, len);
+    real segmentLength = max(end - start, real(0.0f));
+    real mid = real(0.5f) * (start + end);
+    vec3 p = entry + dir * mid;
+    real d = sampleVolume(p, P);
+    R.samplesTaken = k + 1;
+
+    SampleRecord S;
+    S.t = R.t0 + mid;
+    S.position = p;
+    S.segmentLength = segmentLength;
+    S.density = d;
+    S.tfColor = vec4(real(0.0f));
+    S.alpha = real(0.0f);
+
+    bool stop = false;
+    if (P.method == VVRT_ACCUMULATE) {
+      vec4 tf = transferFunction(d);
+      real alpha = correctedAlpha(tf.w, segmentLength, P);
+      vec3 c = vec3(tf.x, tf.y, tf.z);
+      // No gradient work unless lighting is on and the sample contributes.
+      if (P.lighting && alpha > real(0.0f)) c = shade(c, p, viewDir, P);
+      R.C = R.C + c * ((real(1.0f) - R.A) * alpha);
+      R.A = R.A + (real(1.0f) - R.A) * alpha;
+      S.tfColor = tf;
+      S.shadedColor = c;
+      S.alpha = alpha;
+      stop = P.earlyTermination && R.A >= P.cutoff;
+    } else if (P.method == VVRT_AVERAGE || P.method == VVRT_MAXIMUM) {
+      densitySum = densitySum + d;
+      densityMax = max(densityMax, d);
+      if (RECORD_SAMPLES) {
+        // The running result, as the teaching table shows it after each sample.
+        real dRunning = P.method == VVRT_AVERAGE ? densitySum / real(k + 1) : densityMax;
+        vec4 tfRunning = transferFunction(dRunning);
+        S.tfColor = transferFunction(d);
+        S.shadedColor = vec3(S.tfColor.x, S.tfColor.y, S.tfColor.z);
+        S.alpha = S.tfColor.w;
+        R.C = vec3(tfRunning.x, tfRunning.y, tfRunning.z) * tfRunning.w;
+        R.A = tfRunning.w;
+      }
+    } else {
+      // First: density matching with linear refinement between sample midpoints (§6).
+      if (RECORD_SAMPLES) {
+        S.tfColor = transferFunction(d);
+        S.shadedColor = vec3(S.tfColor.x, S.tfColor.y, S.tfColor.z);
+        S.alpha = S.tfColor.w;
+      }
+      bool crossed = (k == 0) ? (d >= P.isoValue) : (previousDensity < P.isoValue && P.isoValue <= d);
+      if (crossed) {
+        real tLocal = mid;
+        if (k > 0) {
+          real f = (P.isoValue - previousDensity) / (d - previousDensity);
+          tLocal = previousMid + f * (mid - previousMid);
+        }
+        vec3 hitPoint = entry + dir * tLocal;
+        vec4 tfIso = transferFunction(P.isoValue);
+        vec3 c = vec3(tfIso.x, tfIso.y, tfIso.z);
+        if (P.lighting) c = shade(c, hitPoint, viewDir, P);
+        R.C = c;
+        R.A = real(1.0f);
+        R.surfaceHit = true;
+        R.tHit = R.t0 + tLocal;
+        stop = true;
+      }
+      previousDensity = d;
+      previousMid = mid;
+    }
+
+    if (RECORD_SAMPLES) {
+      S.C = R.C;
+      S.A = R.A;
+      recordSample(k, S);
+    }
+    if (stop) {
+      R.terminatedAt = k;
+      break;
+    }
+  }
+
+  // Average and Maximum are decided by all N samples (§6).
+  if (P.method == VVRT_AVERAGE || P.method == VVRT_MAXIMUM) {
+    real dFinal = P.method == VVRT_AVERAGE ? densitySum / real(N) : densityMax;
+    vec4 tf = transferFunction(dFinal);
+    R.C = vec3(tf.x, tf.y, tf.z) * tf.w;
+    R.A = tf.w;
+  }
+  return R;
+}
+
+// §7 The final pixel: P = C + (1 − A)·B, B the background or the geometry colour behind.
+vec3 finalPixel(RayResult R, vec3 behind) {
+  return R.C + behind * (real(1.0f) - R.A);
+}

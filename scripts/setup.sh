@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Installs the Debian packages VVRT needs, and nothing when they are all there (silent then).
+# Idempotent; safe to run before every build.
+set -euo pipefail
+
+packages=(
+  build-essential cmake ninja-build ccache pkg-config
+  libglm-dev libglfw3-dev libopenxr-dev libopenxr-loader1 libtinygltf-dev libembree-dev
+  libosmesa6-dev libgl-dev libimgui-dev libstb-dev nlohmann-json3-dev libcli11-dev
+  libnifti2-dev zlib1g-dev libgtest-dev libgmock-dev libbenchmark-dev glslang-tools
+  python3 python3-numpy python3-matplotlib
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  # dpkg-query prints "install ok installed" only for a fully installed package.
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+
+echo "setup: installing ${missing[*]}"
+sudo=""
+[ "$(id -u)" -ne 0 ] && sudo="sudo"
+export DEBIAN_FRONTEND=noninteractive
+# Update the package lists once, only when a package cannot be found in the current ones.
+if ! apt-cache show "${missing[@]}" >/dev/null 2>&1; then
+  $sudo apt-get update -qq
+fi
+$sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+echo "setup: done"
