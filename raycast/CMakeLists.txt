@@ -13,3 +13,9 @@ target_link_libraries(vvrt_raycast
 target_compile_definitions(vvrt_raycast PUBLIC GLM_FORCE_XYZW_ONLY
   VVRT_SHADER_DIR="${CMAKE_CURRENT_SOURCE_DIR}/shaders")
 vvrt_target_warnings(vvrt_raycast)
+
+# The tracer's inner loop: glm's small functions must inline (GLM_FORCE_INLINE), floor() must be
+# an instruction (SSE4.1 is in x86-64-v2), and errno-free math lets sqrt inline. None of these
+# changes a result: no fast-math, no reassociation.
+set_source_files_properties(src/tracer.cpp PROPERTIES COMPILE_DEFINITIONS "GLM_FORCE_INLINE"
+  COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math;$<$<STREQUAL:${CMAKE_SYSTEM_PROCESSOR},x86_64>:-march=x86-64-v2>")

@@ -1,14 +1,48 @@
+// `vvrt`: the subcommands, and the one place where a user error becomes a message and an exit
+// code (2 for bad flags, 1 for bad input files or values).
 #include "commands/cli.h"
 
 #include <iostream>
 
+#include <CLI/CLI.hpp>
+
+#include "commands/commands.h"
+#include "vvrt/raycast/error.h"
+
 namespace vvrt::cli {
 
-int run(int, char**) {
-  std::cerr << "vvrt: not built yet\n";
-  return 1;
+int run(int argc, char** argv) {
+  CLI::App app{"VVRT — Virtual Volume Raycaster: how volume raycasting turns a voxel grid into an image"};
+  app.require_subcommand(1);
+  Action action;
+  addRenderCommand(app, action);
+  addTraceCommand(app, action);
+  addBenchCommand(app, action);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    return action ? action() : 2;
+  } catch (const InputError& e) {
+    std::cerr << "vvrt: " << e.what() << "\n";
+    return 1;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "vvrt: out of memory\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "vvrt: " << e.what() << "\n";
+    return 1;
+  }
 }
 
-int run(const std::vector<std::string>&) { return 1; }
+int run(const std::vector<std::string>& args) {
+  std::vector<std::string> words{"vvrt"};
+  words.insert(words.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& w : words) argv.push_back(w.data());
+  return run(int(argv.size()), argv.data());
+}
 
 }  // namespace vvrt::cli

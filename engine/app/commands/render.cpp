@@ -1,0 +1,82 @@
+// `vvrt render`: the image from the scene's camera (CPU tracer), as PNG, with optional stats.
+#include <chrono>
+#include <iostream>
+
+#include <nlohmann/json.hpp>
+
+#include "commands/commands.h"
+#include "commands/scene_flags.h"
+#include "vvrt/raycast/error.h"
+#include "vvrt/raycast/image.h"
+#include "vvrt/raycast/tracer.h"
+
+namespace vvrt::cli {
+
+namespace {
+struct RenderFlags {
+  SceneFlags scene;
+  std::string backend = "cpu";
+  std::string out = "vvrt.png";
+  std::string stats;
+  std::string saveScene;
+  int threads = 0;
+};
+}  // namespace
+
+void addRenderCommand(CLI::App& app, Action& action) {
+  auto flags = std::make_shared<RenderFlags>();
+  CLI::App* c = app.add_subcommand("render", "render the scene's camera view to a PNG");
+  addSceneFlags(*c, flags->scene, "camera");
+  c->add_option("--backend", flags->backend, "cpu (the reference tracer); gl comes with the engine");
+  c->add_option("--threads", flags->threads, "worker threads (0: all cores)");
+  c->add_option("--out", flags->out, "output PNG");
+  c->add_option("--stats", flags->stats, "write timing and counts as JSON");
+  c->add_option("--save-scene", flags->saveScene, "also write the effective scene as JSON");
+  c->callback([flags, &action] {
+    action = [flags]() -> int {
+      const RenderFlags& f = *flags;
+      if (f.backend != "cpu") throw InputError("--backend: '" + f.backend + "' is not available in this build (cpu)");
+      if (f.threads < 0) throw InputError("--threads: must be 0 (all cores) or more");
+      const Scene scene = buildScene(f.scene);
+      const auto loadStart = std::chrono::steady_clock::now();
+      const Volume volume = loadSceneVolume(scene.volume);
+      const double loadMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - loadStart).count();
+      if (volume.sanitizedVoxels > 0) {
+        std::cerr << "vvrt: " << volume.name << ": " << volume.sanitizedVoxels << " NaN/Inf voxels set to density 0\n";
+      }
+      const Tracer tracer(volume, scene.transferFunction, scene.render, scene.model);
+      ImageRenderOptions options;
+      options.threads = f.threads;
+      RenderStats stats;
+      const Image image = tracer.render(scene.camera, scene.imageSize.x, scene.imageSize.y, options, &stats);
+      writePng(f.out, image);
+      if (!f.saveScene.empty()) saveScene(f.saveScene, scene);
+      if (stats.cappedRays > 0) {
+        std::cerr << "vvrt: " << stats.cappedRays << " rays hit the cap of " << scene.render.maxSegments
+                  << " samples; their step was widened to cover the volume\n";
+      }
+      if (!f.stats.empty()) {
+        nlohmann::json j{{"render_ms", stats.renderMs},
+                         {"load_ms", loadMs},
+                         {"rays", stats.rays},
+                         {"samples", stats.samples},
+                         {"samples_per_second", stats.renderMs > 0 ? double(stats.samples) / (stats.renderMs / 1000.0) : 0.0},
+                         {"capped_rays", stats.cappedRays},
+                         {"threads", stats.threads},
+                         {"bytes", stats.bytes},
+                         {"volume", {{"name", volume.name},
+                                     {"dims", {volume.dims().x, volume.dims().y, volume.dims().z}},
+                                     {"dtype", toString(volume.dtype())},
+                                     {"bytes", volume.bytes()},
+                                     {"sanitized_voxels", volume.sanitizedVoxels}}},
+                         {"image", {{"width", image.width}, {"height", image.height}, {"path", f.out}}}};
+        writeFileAtomic(f.stats, j.dump(2) + "\n");
+      }
+      std::cout << "vvrt: wrote " << f.out << " (" << image.width << "x" << image.height << ", "
+                << volume.name << ", " << stats.renderMs << " ms)\n";
+      return 0;
+    };
+  });
+}
+
+}  // namespace vvrt::cli

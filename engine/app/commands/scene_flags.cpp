@@ -1,0 +1,164 @@
+#include "commands/scene_flags.h"
+
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+#include <vector>
+
+#include "vvrt/raycast/error.h"
+
+namespace vvrt::cli {
+
+namespace {
+std::vector<std::string> split(const std::string& text, char sep) {
+  std::vector<std::string> parts;
+  std::stringstream ss(text);
+  std::string part;
+  while (std::getline(ss, part, sep)) parts.push_back(part);
+  if (!text.empty() && text.back() == sep) parts.push_back("");
+  return parts;
+}
+
+float parseFloat(const std::string& s, const std::string& flag, const std::string& text) {
+  std::size_t used = 0;
+  float v = 0;
+  try {
+    v = std::stof(s, &used);
+  } catch (...) {
+    used = 0;
+  }
+  if (used == 0 || used != s.size() || !std::isfinite(v)) throw InputError(flag + ": '" + text + "' is not a list of numbers");
+  return v;
+}
+
+int parseInt(const std::string& s, const std::string& flag, const std::string& text) {
+  std::size_t used = 0;
+  long v = 0;
+  try {
+    v = std::stol(s, &used);
+  } catch (...) {
+    used = 0;
+  }
+  if (used == 0 || used != s.size() || v < -2147483647L || v > 2147483647L) {
+    throw InputError(flag + ": '" + text + "' is not a list of integers");
+  }
+  return int(v);
+}
+}  // namespace
+
+glm::vec3 parseVec3(const std::string& text, const std::string& flag) {
+  const auto parts = split(text, ',');
+  if (parts.size() != 3) throw InputError(flag + ": expected X,Y,Z, got '" + text + "'");
+  return {parseFloat(parts[0], flag, text), parseFloat(parts[1], flag, text), parseFloat(parts[2], flag, text)};
+}
+
+glm::ivec3 parseIVec3(const std::string& text, const std::string& flag) {
+  auto parts = split(text, ',');
+  if (parts.size() != 3) parts = split(text, 'x');
+  if (parts.size() != 3) throw InputError(flag + ": expected X,Y,Z, got '" + text + "'");
+  return {parseInt(parts[0], flag, text), parseInt(parts[1], flag, text), parseInt(parts[2], flag, text)};
+}
+
+glm::ivec2 parseSize(const std::string& text, const std::string& flag) {
+  const auto parts = split(text, 'x');
+  if (parts.size() != 2) throw InputError(flag + ": expected WxH, got '" + text + "'");
+  const glm::ivec2 s(parseInt(parts[0], flag, text), parseInt(parts[1], flag, text));
+  if (s.x < 1 || s.y < 1) throw InputError(flag + ": sizes must be positive, got '" + text + "'");
+  return s;
+}
+
+bool parseOnOff(const std::string& text, const std::string& flag) {
+  if (text == "on" || text == "true" || text == "1") return true;
+  if (text == "off" || text == "false" || text == "0") return false;
+  throw InputError(flag + ": expected on or off, got '" + text + "'");
+}
+
+Scene defaultScene() {
+  Scene s;
+  s.volume.source = "builtin:buckyball";
+  s.transferFunction = TransferFunction::preset("bucky");
+  s.render.stepVoxels = 1.0f;
+  return s;
+}
+
+void addSceneFlags(CLI::App& c, SceneFlags& f, const std::string& cameraHelp) {
+  c.add_option("--scene", f.scene, "scene file (JSON, docs/scene-format.md); the flags below override it");
+  c.add_option("--volume", f.volume, "volume file (.raw, .nrrd, .nhdr, .nii, .nii.gz) or builtin:NAME");
+  c.add_option("--dims", f.dims, "raw volume dimensions X,Y,Z (or the size of a builtin)");
+  c.add_option("--dtype", f.dtype, "raw voxel type: uint8, uint16, int16, float32");
+  c.add_option("--endian", f.endian, "raw byte order: little or big");
+  c.add_option("--spacing", f.spacing, "voxel spacing SX,SY,SZ");
+  c.add_option("--tf", f.tf, "transfer function: FILE.json ({\"points\": [[d,r,g,b,a],...]}) or preset:NAME");
+  c.add_option("--compositing", f.compositing, "accumulate, average, maximum or first");
+  c.add_option("--step", f.step, "distance between samples, in voxels");
+  c.add_option("--ert", f.ert, "early ray termination: on or off");
+  c.add_option("--cutoff", f.cutoff, "opacity cutoff for early termination, in [0,1]");
+  c.add_option("--iso", f.iso, "density matching value for first-hit, in [0,1]");
+  c.add_option("--lighting", f.lighting, "Blinn-Phong headlight: on or off");
+  c.add_option("--opacity-correction", f.opacityCorrection, "on, or off for the per-sample teaching mode");
+  c.add_option("--eye", f.eye, cameraHelp + " position X,Y,Z");
+  c.add_option("--target", f.target, cameraHelp + " target X,Y,Z");
+  c.add_option("--up", f.up, cameraHelp + " up hint X,Y,Z");
+  c.add_option("--fov", f.fov, cameraHelp + " vertical field of view, degrees");
+  c.add_option("--size", f.size, "image size WxH");
+  c.add_option("--background", f.background, "background colour R,G,B in [0,1]");
+}
+
+Scene buildScene(const SceneFlags& f, bool flagsMoveVirtualCamera) {
+  Scene s = f.scene.empty() ? defaultScene() : loadScene(f.scene);
+  if (!f.volume.empty()) {
+    VolumeSource fresh;
+    fresh.source = f.volume;
+    if (f.volume.rfind("builtin:", 0) != 0) {
+      // A file given on the command line is relative to the working directory.
+      fresh.source = std::filesystem::path(f.volume).lexically_normal().string();
+    }
+    s.volume = fresh;
+  }
+  const bool builtin = s.volume.source.rfind("builtin:", 0) == 0;
+  if (!f.dims.empty()) {
+    const glm::ivec3 d = parseIVec3(f.dims, "--dims");
+    if (d.x < 1 || d.y < 1 || d.z < 1) throw InputError("--dims: each dimension must be at least 1, got '" + f.dims + "'");
+    if (builtin) s.volume.builtinDims = d;
+    else s.volume.hints.dims = d;
+  }
+  if (!f.dtype.empty()) {
+    DType t;
+    if (!parseDType(f.dtype, t)) throw InputError("--dtype: expected uint8, uint16, int16 or float32, got '" + f.dtype + "'");
+    s.volume.hints.dtype = t;
+  }
+  if (!f.endian.empty()) {
+    if (f.endian != "little" && f.endian != "big") throw InputError("--endian: expected little or big, got '" + f.endian + "'");
+    s.volume.hints.bigEndian = f.endian == "big";
+  }
+  if (!f.spacing.empty()) {
+    const glm::vec3 sp = parseVec3(f.spacing, "--spacing");
+    if (!(sp.x > 0 && sp.y > 0 && sp.z > 0)) throw InputError("--spacing: must be positive, got '" + f.spacing + "'");
+    s.volume.hints.spacing = sp;
+  }
+  if (!f.tf.empty()) {
+    s.transferFunction = f.tf.rfind("preset:", 0) == 0 ? TransferFunction::preset(f.tf.substr(7))
+                                                       : TransferFunction::fromFile(f.tf);
+  }
+  RenderSettings& r = s.render;
+  if (!f.compositing.empty() && !parseCompositing(f.compositing, r.compositing)) {
+    throw InputError("--compositing: expected accumulate, average, maximum or first, got '" + f.compositing + "'");
+  }
+  if (f.step) r.stepVoxels = *f.step;
+  if (!f.ert.empty()) r.earlyTermination = parseOnOff(f.ert, "--ert");
+  if (f.cutoff) r.opacityCutoff = *f.cutoff;
+  if (f.iso) r.isoValue = *f.iso;
+  if (!f.lighting.empty()) r.lighting = parseOnOff(f.lighting, "--lighting");
+  if (!f.opacityCorrection.empty()) r.opacityCorrection = parseOnOff(f.opacityCorrection, "--opacity-correction");
+  if (!f.background.empty()) r.background = parseVec3(f.background, "--background");
+  Camera& cam = flagsMoveVirtualCamera ? s.virtualScreen.camera : s.camera;
+  if (!f.eye.empty()) cam.eye = parseVec3(f.eye, "--eye");
+  if (!f.target.empty()) cam.target = parseVec3(f.target, "--target");
+  if (!f.up.empty()) cam.up = parseVec3(f.up, "--up");
+  if (f.fov) cam.fovDegrees = *f.fov;
+  if (!f.size.empty()) s.imageSize = parseSize(f.size, "--size");
+  s.validate();
+  return s;
+}
+
+}  // namespace vvrt::cli

@@ -1,0 +1,35 @@
+// The scene flags every command shares (`--scene` and the flags that override it), parsed into a
+// Scene. Values are checked here so a bad flag is reported by its name.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "vvrt/raycast/scene.h"
+
+namespace vvrt::cli {
+
+struct SceneFlags {
+  std::string scene;
+  std::string volume, dims, dtype, endian, spacing, tf, compositing, ert, lighting, opacityCorrection;
+  std::string eye, target, up, size, background;
+  std::optional<float> step, cutoff, iso, fov;
+};
+
+// Adds the flags to `command`. `cameraHelp` says which camera --eye/--target/--up/--fov move.
+void addSceneFlags(CLI::App& command, SceneFlags& flags, const std::string& cameraHelp);
+// The scene file (or the default scene) with the flags applied; throws InputError naming the flag.
+Scene buildScene(const SceneFlags& flags, bool flagsMoveVirtualCamera = false);
+
+// Parsers for "X,Y,Z" and "WxH"; throw InputError naming `flag`.
+glm::vec3 parseVec3(const std::string& text, const std::string& flag);
+glm::ivec3 parseIVec3(const std::string& text, const std::string& flag);
+glm::ivec2 parseSize(const std::string& text, const std::string& flag);
+bool parseOnOff(const std::string& text, const std::string& flag);
+
+// The default scene: what `vvrt render` shows with no flags (a bundled volume, no data files).
+Scene defaultScene();
+
+}  // namespace vvrt::cli

@@ -1,0 +1,54 @@
+// A scene: which volume, its transfer function, the settings model, the camera, the image size,
+// the model transform and the virtual screen. Saved and loaded as JSON (docs/scene-format.md);
+// loading rejects unknown fields and wrong types with a message naming the field.
+#pragma once
+
+#include <string>
+
+#include <glm/glm.hpp>
+
+#include "vvrt/raycast/render_settings.h"
+#include "vvrt/raycast/transfer_function.h"
+#include "vvrt/raycast/volume.h"
+#include "vvrt/raycast/volume_io.h"
+
+namespace vvrt {
+
+// "builtin:NAME" or a file path (relative paths are relative to the scene file's folder).
+struct VolumeSource {
+  std::string source = "builtin:buckyball";
+  VolumeLayoutHints hints;
+  glm::ivec3 builtinDims{0};  // 0: the builtin's default
+};
+
+// The virtual camera and its small screen: one ray per pixel (the teaching view).
+struct VirtualScreen {
+  int width = 3;
+  int height = 3;
+  Camera camera{glm::vec3(0.0f, 0.25f, 2.2f), glm::vec3(0.0f), glm::vec3(0.0f, 1.0f, 0.0f), 45.0f};
+  float screenDistance = 1.0f;  // where the screen quads are drawn, in front of the camera
+  void validate() const;
+};
+
+struct Scene {
+  VolumeSource volume;
+  TransferFunction transferFunction = TransferFunction::preset("bucky");
+  RenderSettings render;
+  Camera camera;
+  ModelTransform model;
+  glm::ivec2 imageSize{512, 512};
+  VirtualScreen virtualScreen;
+
+  void validate() const;  // every part; throws SceneError naming the field
+};
+
+// `where` names the source in messages (a path); `baseDir` resolves relative paths.
+Scene sceneFromJson(const std::string& text, const std::string& where, const std::string& baseDir = "");
+Scene loadScene(const std::string& path);
+std::string sceneToJson(const Scene& scene);
+void saveScene(const std::string& path, const Scene& scene);  // atomic
+
+// Loads the scene's volume: a builtin, or a file through loadVolume().
+Volume loadSceneVolume(const VolumeSource& source, const VolumeLoadOptions& options = {});
+
+}  // namespace vvrt

@@ -1,0 +1,132 @@
+// The CPU reference tracer (RENDERING.md): per-ray records for the virtual screen, and image
+// renders on all cores. All of the math is in raycast_core.glsl; this file sets rays up from a
+// camera, picks the voxel fetch for the stored type, and collects results.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "vvrt/raycast/image.h"
+#include "vvrt/raycast/render_settings.h"
+#include "vvrt/raycast/transfer_function.h"
+#include "vvrt/raycast/volume.h"
+
+namespace vvrt {
+
+// One sample of a traced ray, in world space (RENDERING.md §4–§6).
+struct SampleRecord {
+  float t = 0;               // world distance of the segment midpoint from the ray origin
+  glm::vec3 position{0};     // world
+  glm::vec3 voxelCoord{0};   // continuous voxel coordinate g (cell-centred, §2)
+  float segmentLength = 0;   // ℓ_k, world
+  float density = 0;         // d_k
+  glm::vec4 tfColor{0};      // TF(d_k)
+  glm::vec3 shadedColor{0};  // c_k after lighting
+  float alpha = 0;           // α_k (opacity-corrected when on)
+  glm::vec3 C{0};            // composited colour after this sample (premultiplied)
+  float A = 0;               // composited opacity after this sample
+};
+
+// A whole ray of the virtual screen: where it enters and leaves, every sample, the end result.
+struct RayRecord {
+  glm::vec3 origin{0}, direction{0};  // world, direction normalised
+  bool hitBox = false;
+  float t0 = 0, t1 = 0;               // entry / exit distance (exit after any geometry cut)
+  glm::vec3 entry{0}, exit{0};        // world points at t0, t1
+  int segments = 0;
+  int terminatedAt = -1;              // sample after which the ray stopped, −1: ran to the end
+  bool capped = false;
+  bool surfaceHit = false;
+  float tHit = 0;
+  glm::vec3 C{0};
+  float A = 0;
+  glm::vec3 pixel{0};                 // final pixel P (unclamped)
+  std::vector<SampleRecord> samples;
+};
+
+// Result of one ray without records, in the precision it was computed in.
+template <class Real>
+struct RayValue {
+  glm::vec<3, Real> C{0};
+  Real A = 0;
+  glm::vec<3, Real> pixel{0};
+  int segments = 0;
+  int samplesTaken = 0;
+  bool capped = false;
+  bool hitBox = false;
+};
+
+struct RenderStats {
+  double renderMs = 0;
+  std::uint64_t rays = 0;
+  std::uint64_t samples = 0;
+  std::uint64_t cappedRays = 0;
+  int threads = 0;
+  std::size_t bytes = 0;  // volume + TF table + image, the memory this render touched
+};
+
+// Optional per-pixel opaque geometry (hybrid scenes, §4): distance along each pixel's ray in
+// world units (+inf: none) and the colour that stands behind the volume there.
+struct GeometryLayer {
+  const float* distance = nullptr;     // W·H entries
+  const glm::vec3* color = nullptr;    // W·H entries
+};
+
+struct ImageRenderOptions {
+  int threads = 0;                     // 0: all cores
+  int tileSize = 16;
+  GeometryLayer geometry;
+  const std::atomic<bool>* cancel = nullptr;   // stops between tiles
+  std::function<void(float)> progress;         // fraction of tiles done (called from workers)
+};
+
+class Tracer {
+ public:
+  // Keeps references to volume; copies the TF table and settings. settings.validate() first.
+  Tracer(const Volume& volume, const TransferFunction& tf, const RenderSettings& settings,
+         const ModelTransform& model = {});
+
+  // World-space ray through the volume, with every sample recorded.
+  RayRecord trace(glm::vec3 origin, glm::vec3 direction,
+                  float tGeometry = std::numeric_limits<float>::infinity(),
+                  glm::vec3 behind = glm::vec3(-1.0f)) const;
+  // The same ray without records, in float (the tracer) or double (the precision reference).
+  RayValue<float> cast(glm::vec3 origin, glm::vec3 direction,
+                       float tGeometry = std::numeric_limits<float>::infinity()) const;
+  RayValue<double> castDouble(glm::dvec3 origin, glm::dvec3 direction,
+                              double tGeometry = std::numeric_limits<double>::infinity()) const;
+
+  // Records for every pixel of a W×H virtual screen seen from `camera` (rows top to bottom).
+  std::vector<RayRecord> traceScreen(const Camera& camera, int width, int height) const;
+  RayRecord tracePixel(const Camera& camera, int width, int height, int px, int py) const;
+
+  // The image from `camera`, on all cores in tiles. No per-sample records.
+  Image render(const Camera& camera, int width, int height, const ImageRenderOptions& options = {},
+               RenderStats* stats = nullptr) const;
+
+  // The world ray of pixel (px, py) (§3).
+  static void pixelRay(const Camera& camera, int width, int height, int px, int py,
+                       glm::vec3& origin, glm::vec3& direction);
+
+  const RenderSettings& settings() const { return settings_; }
+  const TransferFunction::Table& table() const { return table_; }
+
+ private:
+  template <class Real, class Sink>
+  auto march(const glm::vec<3, Real>& origin, const glm::vec<3, Real>& direction, Real tGeometry,
+             Sink* sink) const;
+
+  const Volume& volume_;
+  TransferFunction::Table table_;
+  RenderSettings settings_;
+  glm::mat4 model_{1.0f};
+  glm::mat4 inverseModel_{1.0f};
+  float modelScale_ = 1.0f;
+};
+
+}  // namespace vvrt

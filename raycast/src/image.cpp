@@ -1,0 +1,142 @@
+// PNG in and out (stb), atomic file writes, and image error statistics.
+#include "vvrt/raycast/image.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <random>
+
+#include <unistd.h>
+
+#define STB_IMAGE_WRITE_IMPLEMENTATION
+#define STB_IMAGE_IMPLEMENTATION
+#define STBI_ONLY_PNG
+#if defined(__GNUC__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wconversion"
+#pragma GCC diagnostic ignored "-Wsign-conversion"
+#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
+#pragma GCC diagnostic ignored "-Wunused-function"
+#endif
+#include <stb_image.h>
+#include <stb_image_write.h>
+#if defined(__GNUC__)
+#pragma GCC diagnostic pop
+#endif
+
+#include "vvrt/raycast/error.h"
+
+namespace vvrt {
+
+std::uint8_t toByte(float v) {
+  if (!(v > 0.0f)) return 0;  // also NaN
+  if (v >= 1.0f) return 255;
+  return static_cast<std::uint8_t>(std::floor(v * 255.0f + 0.5f));
+}
+
+std::vector<std::uint8_t> toRgb8(const Image& image) {
+  std::vector<std::uint8_t> rgb(image.pixels.size() * 3);
+  for (std::size_t i = 0; i < image.pixels.size(); ++i) {
+    for (int c = 0; c < 3; ++c) rgb[3 * i + std::size_t(c)] = toByte(image.pixels[i][c]);
+  }
+  return rgb;
+}
+
+namespace {
+// A temporary name beside `path`, so the final rename stays on one file system.
+std::string temporaryBeside(const std::string& path) {
+  static thread_local std::mt19937_64 rng{std::random_device{}()};
+  return path + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(rng() % 1000000000ull);
+}
+
+void renameOver(const std::string& tmp, const std::string& path) {
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    throw InputError(path + ": cannot write (" + ec.message() + ")");
+  }
+}
+
+void writeToFile(void* context, void* data, int size) {
+  auto* out = static_cast<std::ofstream*>(context);
+  out->write(static_cast<const char*>(data), size);
+}
+}  // namespace
+
+void writeFileAtomic(const std::string& path, const std::string& contents) {
+  const std::string tmp = temporaryBeside(path);
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw InputError(path + ": cannot write (cannot create a file in that folder)");
+    out.write(contents.data(), std::streamsize(contents.size()));
+    out.flush();
+    if (!out) {
+      out.close();
+      std::error_code ec;
+      std::filesystem::remove(tmp, ec);
+      throw InputError(path + ": cannot write (disk full or I/O error)");
+    }
+  }
+  renameOver(tmp, path);
+}
+
+void writePngRgb8(const std::string& path, int width, int height, const std::vector<std::uint8_t>& rgb) {
+  const std::string tmp = temporaryBeside(path);
+  bool ok = false;
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw InputError(path + ": cannot write (cannot create a file in that folder)");
+    ok = stbi_write_png_to_func(writeToFile, &out, width, height, 3, rgb.data(), width * 3) != 0;
+    out.flush();
+    ok = ok && bool(out);
+  }
+  if (!ok) {
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    throw InputError(path + ": cannot write the PNG");
+  }
+  renameOver(tmp, path);
+}
+
+void writePng(const std::string& path, const Image& image) {
+  writePngRgb8(path, image.width, image.height, toRgb8(image));
+}
+
+std::vector<std::uint8_t> readPngRgb8(const std::string& path, int& width, int& height) {
+  int channels = 0;
+  unsigned char* data = stbi_load(path.c_str(), &width, &height, &channels, 3);
+  if (!data) throw InputError(path + ": cannot read the PNG (" + stbi_failure_reason() + ")");
+  std::vector<std::uint8_t> rgb(data, data + std::size_t(width) * std::size_t(height) * 3);
+  stbi_image_free(data);
+  return rgb;
+}
+
+ImageError compareImages(const Image& test, const Image& reference) {
+  VVRT_CHECK(test.width == reference.width && test.height == reference.height,
+             "image sizes differ: " << test.width << "x" << test.height << " vs " << reference.width << "x"
+                                    << reference.height);
+  ImageError e;
+  e.pixels = test.pixels.size();
+  double sq = 0;
+  for (std::size_t i = 0; i < test.pixels.size(); ++i) {
+    bool over = false;
+    for (int c = 0; c < 3; ++c) {
+      const double a = std::clamp(double(test.pixels[i][c]), 0.0, 1.0);
+      const double b = std::clamp(double(reference.pixels[i][c]), 0.0, 1.0);
+      const double d = std::abs(a - b);
+      sq += d * d;
+      e.maxAbs = std::max(e.maxAbs, d);
+      over = over || std::abs(int(toByte(test.pixels[i][c])) - int(toByte(reference.pixels[i][c]))) > 1;
+    }
+    if (over) ++e.pixelsOver1;
+  }
+  e.rmse = e.pixels ? std::sqrt(sq / double(3 * e.pixels)) : 0.0;
+  e.psnr = e.rmse > 0 ? 20.0 * std::log10(1.0 / e.rmse) : std::numeric_limits<double>::infinity();
+  return e;
+}
+
+}  // namespace vvrt

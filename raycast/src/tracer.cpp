@@ -1,0 +1,341 @@
+// The CPU reference tracer: ray set-up from cameras, the voxel fetch per stored type, and the
+// tile loop. The per-sample math is raycast_core.glsl (through RaycastKernel).
+#include "vvrt/raycast/tracer.h"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <thread>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "vvrt/raycast/error.h"
+#include "vvrt/raycast/raycast_kernel.h"
+
+namespace vvrt {
+
+namespace {
+
+// Voxel fetches, one per stored type (RENDERING.md §1). Indices are in range (the core clamps).
+struct VoxelsU8 {
+  const std::uint8_t* data;
+  std::size_t nx, nxy;
+  const float* lut;  // v/255 for each of the 256 values: exact, and one load instead of a divide
+  float density(int x, int y, int z) const {
+    return lut[data[std::size_t(x) + nx * std::size_t(y) + nxy * std::size_t(z)]];
+  }
+};
+
+struct VoxelsU16 {
+  const std::uint16_t* data;
+  std::size_t nx, nxy;
+  float density(int x, int y, int z) const {
+    return float(data[std::size_t(x) + nx * std::size_t(y) + nxy * std::size_t(z)]) * (1.0f / 65535.0f);
+  }
+};
+
+// int16 and float32 map through the value range and may fall outside [0,1] when a narrower
+// range was given: clamp.
+template <class T>
+struct VoxelsRanged {
+  const T* data;
+  std::size_t nx, nxy;
+  float scale, offset;
+  float density(int x, int y, int z) const {
+    const float v = float(data[std::size_t(x) + nx * std::size_t(y) + nxy * std::size_t(z)]) * scale + offset;
+    return std::clamp(v, 0.0f, 1.0f);
+  }
+};
+
+const float* u8Table() {
+  static const std::array<float, 256> table = [] {
+    std::array<float, 256> t{};
+    for (int i = 0; i < 256; ++i) t[std::size_t(i)] = float(i) / 255.0f;
+    return t;
+  }();
+  return table.data();
+}
+
+// Collects the core's per-sample records, converted to world space.
+struct RecordSink {
+  std::vector<SampleRecord>* out;
+  glm::mat4 model;
+  glm::vec3 boxMin, boxSize;
+  glm::vec3 dims;
+  template <class S>
+  void push(int, const S& s) {
+    SampleRecord r;
+    r.t = float(s.t);
+    const glm::vec3 p(s.position);
+    r.position = glm::vec3(model * glm::vec4(p, 1.0f));
+    r.voxelCoord = (p - boxMin) / boxSize * dims - glm::vec3(0.5f);
+    r.segmentLength = float(s.segmentLength);
+    r.density = float(s.density);
+    r.tfColor = glm::vec4(s.tfColor);
+    r.shadedColor = glm::vec3(s.shadedColor);
+    r.alpha = float(s.alpha);
+    r.C = glm::vec3(s.C);
+    r.A = float(s.A);
+    out->push_back(r);
+  }
+};
+
+// The march's result, independent of which kernel instantiation produced it.
+template <class Real>
+struct MarchOutput {
+  glm::vec<3, Real> C;
+  Real A;
+  bool hitBox, capped, surfaceHit;
+  Real t0, t1, tHit;
+  int segments, samplesTaken, terminatedAt;
+};
+
+struct NoSource {
+  float density(int, int, int) const { return 0.0f; }
+};
+
+template <class Real>
+Real finiteDistance(Real t) {
+  return std::isfinite(t) ? std::min(t, Real(1e30)) : Real(1e30);
+}
+
+}  // namespace
+
+const char* toString(Compositing c) {
+  switch (c) {
+    case Compositing::Accumulate: return "accumulate";
+    case Compositing::Average: return "average";
+    case Compositing::Maximum: return "maximum";
+    case Compositing::First: return "first";
+  }
+  return "?";
+}
+
+bool parseCompositing(const std::string& text, Compositing& out) {
+  if (text == "accumulate") out = Compositing::Accumulate;
+  else if (text == "average") out = Compositing::Average;
+  else if (text == "maximum") out = Compositing::Maximum;
+  else if (text == "first") out = Compositing::First;
+  else return false;
+  return true;
+}
+
+Tracer::Tracer(const Volume& volume, const TransferFunction& tf, const RenderSettings& settings,
+               const ModelTransform& model)
+    : volume_(volume), table_(tf.table()), settings_(settings) {
+  settings.validate();
+  model.validate();
+  VVRT_CHECK(volume.voxelCount() > 0, "tracer needs a volume with voxels");
+  model_ = model.matrix();
+  inverseModel_ = glm::inverse(model_);
+  modelScale_ = model.scale;
+}
+
+template <class Real, class Sink>
+auto Tracer::march(const glm::vec<3, Real>& origin, const glm::vec<3, Real>& direction, Real tGeometry,
+                   Sink* sink) const {
+  using vec3 = glm::vec<3, Real>;
+  using mat4 = glm::mat<4, 4, Real>;
+  const mat4 inv(inverseModel_);
+  const vec3 boxOrigin = vec3(inv * glm::vec<4, Real>(origin, Real(1)));
+  const vec3 boxDir = glm::mat<3, 3, Real>(inv) * direction;
+  const vec3 viewDir = glm::normalize(boxDir);
+  const glm::vec3 e = volume_.worldExtent();
+  const Real delta = Real(volume_.voxelSize()) * Real(modelScale_);
+  const RenderSettings& s = settings_;
+  const Real tGeom = finiteDistance(tGeometry);
+
+  auto run = [&](const auto& source) {
+    using Kernel = RaycastKernel<Real, std::decay_t<decltype(source)>, Sink>;
+    Kernel kernel(source, table_.data(), sink);
+    typename Kernel::MarchParams P;
+    P.boxMin = vec3(-e * 0.5f);
+    P.boxMax = vec3(e * 0.5f);
+    P.dims = volume_.dims();
+    P.dt = Real(s.stepVoxels) * delta;
+    P.dt0 = delta;
+    P.method = int(s.compositing);
+    P.earlyTermination = s.earlyTermination;
+    P.cutoff = Real(s.opacityCutoff);
+    P.isoValue = Real(s.isoValue);
+    P.lighting = s.lighting;
+    P.opacityCorrection = s.opacityCorrection;
+    P.maxSegments = s.maxSegments;
+    P.ka = Real(s.ambient);
+    P.kd = Real(s.diffuse);
+    P.ks = Real(s.specular);
+    P.shininess = Real(s.shininess);
+    P.pointLight = s.pointLight.has_value();
+    P.lightPosition = P.pointLight ? vec3(inv * glm::vec<4, Real>(vec3(*s.pointLight), Real(1))) : vec3(0);
+    const auto R = kernel.marchRay(boxOrigin, boxDir, viewDir, tGeom, P);
+    return MarchOutput<Real>{R.C, R.A, R.hitBox, R.capped, R.surfaceHit, R.t0, R.t1, R.tHit,
+                             R.segments, R.samplesTaken, R.terminatedAt};
+  };
+
+  const glm::ivec3 n = volume_.dims();
+  const std::size_t nx = std::size_t(n.x), nxy = std::size_t(n.x) * std::size_t(n.y);
+  switch (volume_.dtype()) {
+    case DType::UInt8: return run(VoxelsU8{volume_.as<std::uint8_t>(), nx, nxy, u8Table()});
+    case DType::UInt16: return run(VoxelsU16{volume_.as<std::uint16_t>(), nx, nxy});
+    case DType::Int16:
+      return run(VoxelsRanged<std::int16_t>{volume_.as<std::int16_t>(), nx, nxy, volume_.densityScale(),
+                                            volume_.densityOffset()});
+    case DType::Float32:
+      break;
+  }
+  return run(VoxelsRanged<float>{volume_.as<float>(), nx, nxy, volume_.densityScale(), volume_.densityOffset()});
+}
+
+RayRecord Tracer::trace(glm::vec3 origin, glm::vec3 direction, float tGeometry, glm::vec3 behind) const {
+  RayRecord rec;
+  rec.origin = origin;
+  rec.direction = glm::normalize(direction);
+  const glm::vec3 e = volume_.worldExtent();
+  RecordSink sink{&rec.samples, model_, -e * 0.5f, e, glm::vec3(volume_.dims())};
+  const auto R = march<float, RecordSink>(origin, rec.direction, tGeometry, &sink);
+  rec.hitBox = R.hitBox;
+  rec.t0 = R.t0;
+  rec.t1 = R.t1;
+  rec.entry = origin + rec.direction * R.t0;
+  rec.exit = origin + rec.direction * R.t1;
+  rec.segments = R.segments;
+  rec.terminatedAt = R.terminatedAt;
+  rec.capped = R.capped;
+  rec.surfaceHit = R.surfaceHit;
+  rec.tHit = R.tHit;
+  rec.C = R.C;
+  rec.A = R.A;
+  const glm::vec3 B = behind.x >= 0.0f ? behind : settings_.background;
+  rec.pixel = R.C + B * (1.0f - R.A);
+  return rec;
+}
+
+RayValue<float> Tracer::cast(glm::vec3 origin, glm::vec3 direction, float tGeometry) const {
+  const auto R = march<float, void>(origin, glm::normalize(direction), tGeometry, nullptr);
+  RayValue<float> v;
+  v.C = R.C;
+  v.A = R.A;
+  v.pixel = R.C + settings_.background * (1.0f - R.A);
+  v.segments = R.segments;
+  v.samplesTaken = R.samplesTaken;
+  v.capped = R.capped;
+  v.hitBox = R.hitBox;
+  return v;
+}
+
+RayValue<double> Tracer::castDouble(glm::dvec3 origin, glm::dvec3 direction, double tGeometry) const {
+  const auto R = march<double, void>(origin, glm::normalize(direction), tGeometry, nullptr);
+  RayValue<double> v;
+  v.C = R.C;
+  v.A = R.A;
+  v.pixel = R.C + glm::dvec3(settings_.background) * (1.0 - R.A);
+  v.segments = R.segments;
+  v.samplesTaken = R.samplesTaken;
+  v.capped = R.capped;
+  v.hitBox = R.hitBox;
+  return v;
+}
+
+void Tracer::pixelRay(const Camera& camera, int width, int height, int px, int py, glm::vec3& origin,
+                      glm::vec3& direction) {
+  const glm::vec3 F = glm::normalize(camera.target - camera.eye);
+  const glm::vec3 R = glm::normalize(glm::cross(F, camera.up));
+  const glm::vec3 U = glm::cross(R, F);
+  const float tanHalf = std::tan(glm::radians(camera.fovDegrees) * 0.5f);
+  NoSource none;
+  RaycastKernel<float, NoSource, void> kernel(none, nullptr);
+  origin = camera.eye;
+  direction = kernel.pinholeDirection(float(px), float(py), float(width), float(height), tanHalf, R, U, F);
+}
+
+RayRecord Tracer::tracePixel(const Camera& camera, int width, int height, int px, int py) const {
+  glm::vec3 o, d;
+  pixelRay(camera, width, height, px, py, o, d);
+  return trace(o, d);
+}
+
+std::vector<RayRecord> Tracer::traceScreen(const Camera& camera, int width, int height) const {
+  camera.validate();
+  std::vector<RayRecord> records;
+  records.reserve(std::size_t(width) * std::size_t(height));
+  for (int py = 0; py < height; ++py)
+    for (int px = 0; px < width; ++px) records.push_back(tracePixel(camera, width, height, px, py));
+  return records;
+}
+
+Image Tracer::render(const Camera& camera, int width, int height, const ImageRenderOptions& options,
+                     RenderStats* stats) const {
+  camera.validate();
+  if (width < 1 || height < 1 || width > 16384 || height > 16384) {
+    throw SceneError("image size must be between 1x1 and 16384x16384, got " + std::to_string(width) + "x" +
+                     std::to_string(height));
+  }
+  const auto start = std::chrono::steady_clock::now();
+  Image image(width, height);
+  const int tile = std::max(1, options.tileSize);
+  const int tilesX = (width + tile - 1) / tile, tilesY = (height + tile - 1) / tile;
+  const int tiles = tilesX * tilesY;
+  int threads = options.threads > 0 ? options.threads : int(std::max(1u, std::thread::hardware_concurrency()));
+  threads = std::min(threads, tiles);
+
+  // Camera basis once per image (§3); per pixel only the direction.
+  const glm::vec3 F = glm::normalize(camera.target - camera.eye);
+  const glm::vec3 Rt = glm::normalize(glm::cross(F, camera.up));
+  const glm::vec3 U = glm::cross(Rt, F);
+  const float tanHalf = std::tan(glm::radians(camera.fovDegrees) * 0.5f);
+  NoSource none;
+  RaycastKernel<float, NoSource, void> rays(none, nullptr);
+
+  std::atomic<int> nextTile{0}, tilesDone{0};
+  std::vector<std::uint64_t> samples(std::size_t(threads), 0), capped(std::size_t(threads), 0);
+  auto worker = [&](int id) {
+    for (;;) {
+      if (options.cancel && options.cancel->load()) return;
+      const int t = nextTile.fetch_add(1);
+      if (t >= tiles) return;
+      const int x0 = (t % tilesX) * tile, y0 = (t / tilesX) * tile;
+      const int x1 = std::min(width, x0 + tile), y1 = std::min(height, y0 + tile);
+      for (int py = y0; py < y1; ++py) {
+        for (int px = x0; px < x1; ++px) {
+          const std::size_t i = std::size_t(py) * std::size_t(width) + std::size_t(px);
+          const glm::vec3 D = rays.pinholeDirection(float(px), float(py), float(width), float(height), tanHalf, Rt, U, F);
+          const float tGeom = options.geometry.distance ? options.geometry.distance[i]
+                                                        : std::numeric_limits<float>::infinity();
+          const auto R = march<float, void>(camera.eye, D, tGeom, nullptr);
+          const glm::vec3 B = (options.geometry.color && options.geometry.distance &&
+                               std::isfinite(options.geometry.distance[i]))
+                                  ? options.geometry.color[i]
+                                  : settings_.background;
+          image.pixels[i] = R.C + B * (1.0f - R.A);
+          samples[std::size_t(id)] += std::uint64_t(R.samplesTaken);
+          capped[std::size_t(id)] += R.capped ? 1u : 0u;
+        }
+      }
+      const int done = tilesDone.fetch_add(1) + 1;
+      if (options.progress) options.progress(float(done) / float(tiles));
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int i = 1; i < threads; ++i) pool.emplace_back(worker, i);
+  worker(0);
+  for (auto& th : pool) th.join();
+  if (options.cancel && options.cancel->load()) throw InputError("render cancelled");
+
+  if (stats) {
+    stats->renderMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    stats->rays = std::uint64_t(width) * std::uint64_t(height);
+    stats->samples = 0;
+    stats->cappedRays = 0;
+    for (int i = 0; i < threads; ++i) {
+      stats->samples += samples[std::size_t(i)];
+      stats->cappedRays += capped[std::size_t(i)];
+    }
+    stats->threads = threads;
+    stats->bytes = volume_.bytes() + sizeof(TransferFunction::Table) + image.pixels.size() * sizeof(glm::vec3);
+  }
+  return image;
+}
+
+}  // namespace vvrt
