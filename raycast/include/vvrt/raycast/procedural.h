@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -19,8 +20,15 @@ struct BuiltinInfo {
 
 const std::vector<BuiltinInfo>& builtinVolumes();
 
-// Generates builtin NAME at dims (0 = its default). Throws InputError naming the unknown NAME and
-// listing the known ones.
+// Generates builtin NAME (or "builtin:NAME") at dims; a component 0 takes that component of the
+// default dims. Throws InputError naming the unknown NAME and listing the known ones, VolumeError
+// for negative or too large dims. Deterministic; spacing 1; name "builtin:NAME"; histogram set.
 Volume makeBuiltinVolume(const std::string& name, glm::ivec3 dims = glm::ivec3(0));
+
+// The 60 vertices of a truncated icosahedron with edge length 2, centred at the origin: the even
+// (cyclic) permutations of (0, ±1, ±3φ), (±1, ±(2+φ), ±2φ), (±φ, ±2, ±φ³). The atoms of "buckyball".
+std::vector<glm::dvec3> truncatedIcosahedronVertices();
+// Its 90 edges (the vertex pairs at distance 2), as indices into the list above.
+std::vector<std::pair<int, int>> truncatedIcosahedronEdges(const std::vector<glm::dvec3>& vertices);
 
 }  // namespace vvrt
