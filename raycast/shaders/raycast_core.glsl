@@ -13,8 +13,10 @@
 //
 // Hooks each side supplies:
 //   real voxelDensity(ivec3 i)   density of voxel i, i already clamped to the grid (§1)
+//   Corners voxelCorners(ivec3 lo, ivec3 hi)   the 8 densities at {lo,hi}.x × {lo,hi}.y × {lo,hi}.z
 //   vec4 tfEntry(int j)          entry j of the 1024-entry TF table (§5)
 //   void recordSample(int k, SampleRecord s)   per-sample record (no-op unless RECORD_SAMPLES)
+//   bool emptyCell(ivec3 c)      macro cell c holds no voxel the TF makes visible (skipping)
 //   bool RECORD_SAMPLES          constant: are records wanted?
 
 // Compositing methods (RENDERING.md §6).
@@ -50,6 +52,11 @@ struct MarchParams {
   real shininess;
   bool pointLight;     // false: headlight (L = V = −D)
   vec3 lightPosition;  // box space, when pointLight
+  // Empty-space skipping (Accumulate only): macro cells of cellSize³ voxels; emptyCell(c) says
+  // every sample inside cell c has TF alpha 0. Skipping such samples changes no result.
+  bool skipEmpty;
+  int cellSize;
+  ivec3 cellDims;
 };
 
 // One sample as the teaching view shows it (§4–§6): where, how long, what it contributed, and the
@@ -73,7 +80,7 @@ struct RayResult {
   real t0;             // entry distance (≥ 0)
   real t1;             // exit distance, after the geometry cut
   int segments;        // N
-  int samplesTaken;    // samples composited (< N when terminated early)
+  int samplesTaken;    // samples evaluated (< N after early termination or skipped empty space)
   int terminatedAt;    // sample after which the ray stopped (Accumulate: A ≥ cutoff; First: the
                        // hit), −1 when it ran through all N samples
   bool capped;         // N was limited by maxSegments (the step was widened for this ray)
@@ -81,10 +88,24 @@ struct RayResult {
   real tHit;           // First: refined hit distance
 };
 
+// The 8 voxels around a sample (§2): cXYZ is the voxel at (X ? hi : lo) per axis.
+struct Corners {
+  real c000;
+  real c100;
+  real c010;
+  real c110;
+  real c001;
+  real c101;
+  real c011;
+  real c111;
+};
+
 #ifdef VVRT_GLSL
 real voxelDensity(ivec3 i);
+Corners voxelCorners(ivec3 lo, ivec3 hi);
 vec4 tfEntry(int j);
 void recordSample(int k, SampleRecord s);
+bool emptyCell(ivec3 c);
 #endif
 
 // ---------------------------------------------------------------------------------------------
@@ -130,18 +151,11 @@ real trilinear(vec3 g, ivec3 n) {
   ivec3 i0 = ivec3(base);
   ivec3 lo = clamp(i0, ivec3(0), n - ivec3(1));
   ivec3 hi = clamp(i0 + ivec3(1), ivec3(0), n - ivec3(1));
-  real c000 = voxelDensity(ivec3(lo.x, lo.y, lo.z));
-  real c100 = voxelDensity(ivec3(hi.x, lo.y, lo.z));
-  real c010 = voxelDensity(ivec3(lo.x, hi.y, lo.z));
-  real c110 = voxelDensity(ivec3(hi.x, hi.y, lo.z));
-  real c001 = voxelDensity(ivec3(lo.x, lo.y, hi.z));
-  real c101 = voxelDensity(ivec3(hi.x, lo.y, hi.z));
-  real c011 = voxelDensity(ivec3(lo.x, hi.y, hi.z));
-  real c111 = voxelDensity(ivec3(hi.x, hi.y, hi.z));
-  real c00 = mix(c000, c100, w.x);
-  real c10 = mix(c010, c110, w.x);
-  real c01 = mix(c001, c101, w.x);
-  real c11 = mix(c011, c111, w.x);
+  Corners c = voxelCorners(lo, hi);
+  real c00 = mix(c.c000, c.c100, w.x);
+  real c10 = mix(c.c010, c.c110, w.x);
+  real c01 = mix(c.c001, c.c101, w.x);
+  real c11 = mix(c.c011, c.c111, w.x);
   return mix(mix(c00, c10, w.y), mix(c01, c11, w.y), w.z);
 }
 
@@ -159,13 +173,25 @@ vec4 transferFunction(real d) {
   return mix(tfEntry(j0), tfEntry(j1), x - base);
 }
 
-// §5 Opacity correction: α = 1 − (1 − a)^(ℓ/Δ0). A zero-length segment absorbs nothing; the
-// branches also keep pow() away from 0^0 (undefined in GLSL).
-real correctedAlpha(real a, real segmentLength, MarchParams P) {
+// The alpha of transferFunction(d) alone, bit for bit the same value: lets a sample whose
+// alpha is 0 skip the colour lookup.
+real transferAlpha(real d) {
+  real x = clamp(d, real(0.0f), real(1.0f)) * real(VVRT_TF_SIZE - 1);
+  real base = floor(x);
+  int j0 = int(base);
+  int j1 = min(j0 + 1, VVRT_TF_SIZE - 1);
+  return mix(tfEntry(j0).w, tfEntry(j1).w, x - base);
+}
+
+// §5 Opacity correction: α = 1 − (1 − a)^(ℓ/Δ0), given the exponent ℓ/Δ0. A zero-length
+// segment absorbs nothing; the branches also keep pow() away from 0^0 (undefined in GLSL).
+real correctedAlpha(real a, real exponent, MarchParams P) {
   if (!P.opacityCorrection) return a;
-  if (a <= real(0.0f) || segmentLength <= real(0.0f)) return real(0.0f);
+  if (a <= real(0.0f) || exponent <= real(0.0f)) return real(0.0f);
   if (a >= real(1.0f)) return real(1.0f);
-  return real(1.0f) - pow(real(1.0f) - a, segmentLength / P.dt0);
+  // (1 − a)^1 = 1 − a exactly: a step of one voxel needs no pow() (and no rounding of 1−(1−a)).
+  if (exponent == real(1.0f)) return a;
+  return real(1.0f) - pow(real(1.0f) - a, exponent);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -197,6 +223,26 @@ vec3 shade(vec3 c, vec3 p, vec3 viewDir, MarchParams P) {
   real diffuse = abs(dot(N, L));
   real specular = pow(abs(dot(N, H)), P.shininess);
   return c * (P.ka + P.kd * diffuse) + vec3(P.ks * specular);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Empty-space skipping. Sample k sits at local distance `mid` (from the entry point). When its
+// macro cell is empty, returns the index of the next sample that may lie outside the cell —
+// conservatively one sample early, so no sample beyond the cell is ever skipped — else k.
+// A cell c covers u·n ∈ [c·B, (c+1)·B) (u the texture coordinate); the builder of emptyCell()
+// accounts for the neighbours that trilinear reconstruction reads there.
+int skipEmptySpace(int k, real mid, vec3 p, vec3 dir, real dt, MarchParams P) {
+  vec3 extent = P.boxMax - P.boxMin;
+  vec3 scaled = (p - P.boxMin) / extent * vec3(P.dims) / real(P.cellSize);
+  ivec3 cell = clamp(ivec3(floor(scaled)), ivec3(0), P.cellDims - ivec3(1));
+  if (!emptyCell(cell)) return k;
+  vec3 cellMin = P.boxMin + extent * (vec3(cell) * real(P.cellSize)) / vec3(P.dims);
+  vec3 cellMax = P.boxMin + extent * (vec3(cell + ivec3(1)) * real(P.cellSize)) / vec3(P.dims);
+  vec2 span = intersectBox(p, dir, cellMin, cellMax);
+  real exitLocal = mid + span.y;
+  real next = floor(exitLocal / dt - real(0.5f));
+  if (!(next > real(k + 1))) return k;
+  return int(min(next, real(P.maxSegments)));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -234,20 +280,40 @@ RayResult marchRay(vec3 origin, vec3 dir, vec3 viewDir, real tGeometry, MarchPar
   int N = max(int(segmentsF), 1);
   R.segments = N;
   vec3 entry = origin + dir * R.t0;
+  // The voxel coordinate is affine along the ray: g(t) = gEntry + gPerT·t (no divide per sample).
+  vec3 gEntry = voxelCoordinate(entry, P);
+  vec3 gPerT = dir / (P.boxMax - P.boxMin) * vec3(P.dims);
+  // Every segment but the last has length Δ exactly, so its correction exponent is Δ/Δ0.
+  real fullExponent = dt / P.dt0;
 
   real densitySum = real(0.0f);
   real densityMax = real(0.0f);
   real previousDensity = real(0.0f);
   real previousMid = real(0.0f);
 
+  // The running state lives in locals (not in R) so the C++ compiler can keep it in registers.
+  vec3 C = vec3(real(0.0f));
+  real A = real(0.0f);
+  int taken = 0;
+  // Skipping is tried only after a sample that contributed nothing (so dense regions pay
+  // nothing for it), and never when records are wanted (they show every sample).
+  bool trySkip = P.skipEmpty && P.method == VVRT_ACCUMULATE && !RECORD_SAMPLES;
+  bool lastWasEmpty = true;
   for (int k = 0; k < N; ++k) {
     real start = real(k) * dt;
-    real end = min(real(k + 1) * dt, len);
-    real segmentLength = max(end - start, real(0.0f));
-    real mid = real(0.5f) * (start + end);
+    real mid = real(0.5f) * (start + min(start + dt, len));
     vec3 p = entry + dir * mid;
-    real d = sampleVolume(p, P);
-    R.samplesTaken = k + 1;
+    if (trySkip && lastWasEmpty) {
+      int next = skipEmptySpace(k, mid, p, dir, dt, P);
+      if (next > k) {
+        k = min(next, N) - 1;  // the loop's ++k lands on `next`
+        continue;
+      }
+    }
+    bool last = k + 1 == N;
+    real segmentLength = last ? max(len - start, real(0.0f)) : dt;
+    real d = trilinear(gEntry + gPerT * mid, P.dims);
+    taken = taken + 1;
 
     SampleRecord S;
     S.t = R.t0 + mid;
@@ -259,17 +325,20 @@ RayResult marchRay(vec3 origin, vec3 dir, vec3 viewDir, real tGeometry, MarchPar
 
     bool stop = false;
     if (P.method == VVRT_ACCUMULATE) {
-      vec4 tf = transferFunction(d);
-      real alpha = correctedAlpha(tf.w, segmentLength, P);
-      vec3 c = vec3(tf.x, tf.y, tf.z);
-      // No gradient work unless lighting is on and the sample contributes.
-      if (P.lighting && alpha > real(0.0f)) c = shade(c, p, viewDir, P);
-      R.C = R.C + c * ((real(1.0f) - R.A) * alpha);
-      R.A = R.A + (real(1.0f) - R.A) * alpha;
-      S.tfColor = tf;
-      S.shadedColor = c;
+      real alpha = correctedAlpha(transferAlpha(d), last ? segmentLength / P.dt0 : fullExponent, P);
+      lastWasEmpty = alpha <= real(0.0f);
+      // A sample with α = 0 leaves C and A exactly as they are: no colour, no gradient work.
+      if (!lastWasEmpty || RECORD_SAMPLES) {
+        vec4 tf = transferFunction(d);
+        vec3 c = vec3(tf.x, tf.y, tf.z);
+        if (P.lighting && alpha > real(0.0f)) c = shade(c, p, viewDir, P);
+        C = C + c * ((real(1.0f) - A) * alpha);
+        A = A + (real(1.0f) - A) * alpha;
+        S.tfColor = tf;
+        S.shadedColor = c;
+      }
       S.alpha = alpha;
-      stop = P.earlyTermination && R.A >= P.cutoff;
+      stop = P.earlyTermination && A >= P.cutoff;
     } else if (P.method == VVRT_AVERAGE || P.method == VVRT_MAXIMUM) {
       densitySum = densitySum + d;
       densityMax = max(densityMax, d);
@@ -280,8 +349,8 @@ RayResult marchRay(vec3 origin, vec3 dir, vec3 viewDir, real tGeometry, MarchPar
         S.tfColor = transferFunction(d);
         S.shadedColor = vec3(S.tfColor.x, S.tfColor.y, S.tfColor.z);
         S.alpha = S.tfColor.w;
-        R.C = vec3(tfRunning.x, tfRunning.y, tfRunning.z) * tfRunning.w;
-        R.A = tfRunning.w;
+        C = vec3(tfRunning.x, tfRunning.y, tfRunning.z) * tfRunning.w;
+        A = tfRunning.w;
       }
     } else {
       // First: density matching with linear refinement between sample midpoints (§6).
@@ -301,8 +370,8 @@ RayResult marchRay(vec3 origin, vec3 dir, vec3 viewDir, real tGeometry, MarchPar
         vec4 tfIso = transferFunction(P.isoValue);
         vec3 c = vec3(tfIso.x, tfIso.y, tfIso.z);
         if (P.lighting) c = shade(c, hitPoint, viewDir, P);
-        R.C = c;
-        R.A = real(1.0f);
+        C = c;
+        A = real(1.0f);
         R.surfaceHit = true;
         R.tHit = R.t0 + tLocal;
         stop = true;
@@ -312,8 +381,8 @@ RayResult marchRay(vec3 origin, vec3 dir, vec3 viewDir, real tGeometry, MarchPar
     }
 
     if (RECORD_SAMPLES) {
-      S.C = R.C;
-      S.A = R.A;
+      S.C = C;
+      S.A = A;
       recordSample(k, S);
     }
     if (stop) {
@@ -322,6 +391,9 @@ RayResult marchRay(vec3 origin, vec3 dir, vec3 viewDir, real tGeometry, MarchPar
     }
   }
 
+  R.C = C;
+  R.A = A;
+  R.samplesTaken = taken;
   // Average and Maximum are decided by all N samples (§6).
   if (P.method == VVRT_AVERAGE || P.method == VVRT_MAXIMUM) {
     real dFinal = P.method == VVRT_AVERAGE ? densitySum / real(N) : densityMax;

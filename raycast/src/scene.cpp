@@ -231,6 +231,7 @@ Scene sceneFromJson(const std::string& text, const std::string& where, const std
       rs.pointLight = p;
     }
     g.integer("max_segments", rs.maxSegments);
+    g.boolean("skip_empty_space", rs.skipEmptySpace);
     g.finish();
   }
 
@@ -304,7 +305,8 @@ std::string sceneToJson(const Scene& s) {
          {"diffuse", rs.diffuse},
          {"specular", rs.specular},
          {"shininess", rs.shininess},
-         {"max_segments", rs.maxSegments}};
+         {"max_segments", rs.maxSegments},
+         {"skip_empty_space", rs.skipEmptySpace}};
   if (rs.pointLight) g["point_light"] = vec(*rs.pointLight);
   j["render"] = g;
   j["camera"] = cameraJson(s.camera);

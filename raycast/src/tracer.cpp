@@ -18,22 +18,41 @@ namespace vvrt {
 
 namespace {
 
+// The 8 corner fetches of a trilinear sample, with the row and slice offsets computed once.
+template <class Source, class C>
+inline void fetchCorners(const Source& s, glm::ivec3 lo, glm::ivec3 hi, C& c) {
+  const std::size_t x0 = std::size_t(lo.x), x1 = std::size_t(hi.x);
+  const std::size_t y0 = s.nx * std::size_t(lo.y), y1 = s.nx * std::size_t(hi.y);
+  const std::size_t z0 = s.nxy * std::size_t(lo.z), z1 = s.nxy * std::size_t(hi.z);
+  const std::size_t r00 = y0 + z0, r10 = y1 + z0, r01 = y0 + z1, r11 = y1 + z1;
+  c.c000 = s.at(r00 + x0);
+  c.c100 = s.at(r00 + x1);
+  c.c010 = s.at(r10 + x0);
+  c.c110 = s.at(r10 + x1);
+  c.c001 = s.at(r01 + x0);
+  c.c101 = s.at(r01 + x1);
+  c.c011 = s.at(r11 + x0);
+  c.c111 = s.at(r11 + x1);
+}
+
 // Voxel fetches, one per stored type (RENDERING.md §1). Indices are in range (the core clamps).
 struct VoxelsU8 {
   const std::uint8_t* data;
   std::size_t nx, nxy;
   const float* lut;  // v/255 for each of the 256 values: exact, and one load instead of a divide
-  float density(int x, int y, int z) const {
-    return lut[data[std::size_t(x) + nx * std::size_t(y) + nxy * std::size_t(z)]];
-  }
+  float at(std::size_t i) const { return lut[data[i]]; }
+  float density(int x, int y, int z) const { return at(std::size_t(x) + nx * std::size_t(y) + nxy * std::size_t(z)); }
+  template <class C>
+  void corners(glm::ivec3 lo, glm::ivec3 hi, C& c) const { fetchCorners(*this, lo, hi, c); }
 };
 
 struct VoxelsU16 {
   const std::uint16_t* data;
   std::size_t nx, nxy;
-  float density(int x, int y, int z) const {
-    return float(data[std::size_t(x) + nx * std::size_t(y) + nxy * std::size_t(z)]) * (1.0f / 65535.0f);
-  }
+  float at(std::size_t i) const { return float(data[i]) * (1.0f / 65535.0f); }
+  float density(int x, int y, int z) const { return at(std::size_t(x) + nx * std::size_t(y) + nxy * std::size_t(z)); }
+  template <class C>
+  void corners(glm::ivec3 lo, glm::ivec3 hi, C& c) const { fetchCorners(*this, lo, hi, c); }
 };
 
 // int16 and float32 map through the value range and may fall outside [0,1] when a narrower
@@ -43,10 +62,10 @@ struct VoxelsRanged {
   const T* data;
   std::size_t nx, nxy;
   float scale, offset;
-  float density(int x, int y, int z) const {
-    const float v = float(data[std::size_t(x) + nx * std::size_t(y) + nxy * std::size_t(z)]) * scale + offset;
-    return std::clamp(v, 0.0f, 1.0f);
-  }
+  float at(std::size_t i) const { return std::clamp(float(data[i]) * scale + offset, 0.0f, 1.0f); }
+  float density(int x, int y, int z) const { return at(std::size_t(x) + nx * std::size_t(y) + nxy * std::size_t(z)); }
+  template <class C>
+  void corners(glm::ivec3 lo, glm::ivec3 hi, C& c) const { fetchCorners(*this, lo, hi, c); }
 };
 
 const float* u8Table() {
@@ -94,6 +113,8 @@ struct MarchOutput {
 
 struct NoSource {
   float density(int, int, int) const { return 0.0f; }
+  template <class C>
+  void corners(glm::ivec3, glm::ivec3, C& c) const { c = C{}; }
 };
 
 template <class Real>
@@ -135,7 +156,7 @@ Tracer::Tracer(const Volume& volume, const TransferFunction& tf, const RenderSet
 
 template <class Real, class Sink>
 auto Tracer::march(const glm::vec<3, Real>& origin, const glm::vec<3, Real>& direction, Real tGeometry,
-                   Sink* sink) const {
+                   Sink* sink, bool skipEmpty) const {
   using vec3 = glm::vec<3, Real>;
   using mat4 = glm::mat<4, 4, Real>;
   const mat4 inv(inverseModel_);
@@ -149,7 +170,9 @@ auto Tracer::march(const glm::vec<3, Real>& origin, const glm::vec<3, Real>& dir
 
   auto run = [&](const auto& source) {
     using Kernel = RaycastKernel<Real, std::decay_t<decltype(source)>, Sink>;
-    Kernel kernel(source, table_.data(), sink);
+    const bool skipping = skipEmpty && !emptyFlags_.empty();
+    Kernel kernel(source, table_.data(), sink, skipping ? emptyFlags_.data() : nullptr,
+                  skipping ? cells_->cellDims() : glm::ivec3(0));
     typename Kernel::MarchParams P;
     P.boxMin = vec3(-e * 0.5f);
     P.boxMax = vec3(e * 0.5f);
@@ -169,6 +192,9 @@ auto Tracer::march(const glm::vec<3, Real>& origin, const glm::vec<3, Real>& dir
     P.shininess = Real(s.shininess);
     P.pointLight = s.pointLight.has_value();
     P.lightPosition = P.pointLight ? vec3(inv * glm::vec<4, Real>(vec3(*s.pointLight), Real(1))) : vec3(0);
+    P.skipEmpty = skipping;
+    P.cellSize = MacroCellGrid::kCellSize;
+    P.cellDims = skipping ? cells_->cellDims() : glm::ivec3(1);
     const auto R = kernel.marchRay(boxOrigin, boxDir, viewDir, tGeom, P);
     return MarchOutput<Real>{R.C, R.A, R.hitBox, R.capped, R.surfaceHit, R.t0, R.t1, R.tHit,
                              R.segments, R.samplesTaken, R.terminatedAt};
@@ -186,6 +212,25 @@ auto Tracer::march(const glm::vec<3, Real>& origin, const glm::vec<3, Real>& dir
       break;
   }
   return run(VoxelsRanged<float>{volume_.as<float>(), nx, nxy, volume_.densityScale(), volume_.densityOffset()});
+}
+
+void Tracer::setMacroCells(std::shared_ptr<const MacroCellGrid> cells) {
+  std::lock_guard<std::mutex> lock(cellsMutex_);
+  cells_ = std::move(cells);
+  emptyFlags_.clear();
+}
+
+bool Tracer::prepareSkipping(double& prepareMs) const {
+  prepareMs = 0;
+  if (!settings_.skipEmptySpace || settings_.compositing != Compositing::Accumulate) return false;
+  std::lock_guard<std::mutex> lock(cellsMutex_);
+  if (emptyFlags_.empty()) {
+    const auto start = std::chrono::steady_clock::now();
+    if (!cells_) cells_ = std::make_shared<const MacroCellGrid>(volume_);
+    emptyFlags_ = cells_->emptyFlags(table_);
+    prepareMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  }
+  return true;
 }
 
 RayRecord Tracer::trace(glm::vec3 origin, glm::vec3 direction, float tGeometry, glm::vec3 behind) const {
@@ -272,6 +317,8 @@ Image Tracer::render(const Camera& camera, int width, int height, const ImageRen
     throw SceneError("image size must be between 1x1 and 16384x16384, got " + std::to_string(width) + "x" +
                      std::to_string(height));
   }
+  double prepareMs = 0;
+  const bool skipEmpty = prepareSkipping(prepareMs);
   const auto start = std::chrono::steady_clock::now();
   Image image(width, height);
   const int tile = std::max(1, options.tileSize);
@@ -303,7 +350,7 @@ Image Tracer::render(const Camera& camera, int width, int height, const ImageRen
           const glm::vec3 D = rays.pinholeDirection(float(px), float(py), float(width), float(height), tanHalf, Rt, U, F);
           const float tGeom = options.geometry.distance ? options.geometry.distance[i]
                                                         : std::numeric_limits<float>::infinity();
-          const auto R = march<float, void>(camera.eye, D, tGeom, nullptr);
+          const auto R = march<float, void>(camera.eye, D, tGeom, nullptr, skipEmpty);
           const glm::vec3 B = (options.geometry.color && options.geometry.distance &&
                                std::isfinite(options.geometry.distance[i]))
                                   ? options.geometry.color[i]
@@ -333,7 +380,10 @@ Image Tracer::render(const Camera& camera, int width, int height, const ImageRen
       stats->cappedRays += capped[std::size_t(i)];
     }
     stats->threads = threads;
-    stats->bytes = volume_.bytes() + sizeof(TransferFunction::Table) + image.pixels.size() * sizeof(glm::vec3);
+    stats->bytes = volume_.bytes() + sizeof(TransferFunction::Table) + image.pixels.size() * sizeof(glm::vec3) +
+                   (skipEmpty ? cells_->bytes() + emptyFlags_.size() : 0);
+    stats->prepareMs = prepareMs;
+    stats->skippedEmptySpace = skipEmpty;
   }
   return image;
 }

@@ -4,7 +4,9 @@
 // and a per-sample sink that only exists when records are wanted (so image renders pay nothing).
 #pragma once
 
-#include <vector>
+#include <cstddef>
+#include <cstdint>
+#include <type_traits>
 
 #include <glm/glm.hpp>
 
@@ -15,7 +17,9 @@ namespace kernel_detail {
 using namespace glm;
 
 // Sink is a type with `void push(int k, const SampleRecordT& s)`, or void for no records.
-// VoxelSource has `float density(int x, int y, int z) const` for in-range indices.
+// VoxelSource has `float density(int x, int y, int z) const` for in-range indices, and
+// `template <class C> void corners(ivec3 lo, ivec3 hi, C& out) const` filling out.c000..c111
+// (the same values, with the index arithmetic shared between the 8 fetches).
 template <class Real, class VoxelSource, class Sink>
 class RaycastKernel {
  public:
@@ -26,13 +30,26 @@ class RaycastKernel {
   using ivec3 = glm::ivec3;
   static constexpr bool RECORD_SAMPLES = !std::is_void_v<Sink>;
 
-  RaycastKernel(const VoxelSource& source, const glm::vec4* tfTable, Sink* sink = nullptr)
-      : source_(source), tfTable_(tfTable), sink_(sink) {}
+  // emptyCells: one flag per macro cell (x fastest), or null when skipping is off.
+  RaycastKernel(const VoxelSource& source, const glm::vec4* tfTable, Sink* sink = nullptr,
+                const std::uint8_t* emptyCells = nullptr, glm::ivec3 cellDims = glm::ivec3(0))
+      : source_(source), tfTable_(tfTable), sink_(sink), emptyCells_(emptyCells), cellDims_(cellDims) {}
 
   real voxelDensity(ivec3 i) const { return real(source_.density(i.x, i.y, i.z)); }
+
   vec4 tfEntry(int j) const { return vec4(tfTable_[j]); }
+  bool emptyCell(ivec3 c) const {
+    return emptyCells_[std::size_t(c.x) + std::size_t(cellDims_.x) * (std::size_t(c.y) + std::size_t(cellDims_.y) * std::size_t(c.z))] != 0;
+  }
 
 #include "raycast_core.glsl"
+
+  // Hooks whose signatures use the core's types come after it (their bodies are seen anyway).
+  Corners voxelCorners(ivec3 lo, ivec3 hi) const {
+    Corners c;
+    source_.corners(lo, hi, c);
+    return c;
+  }
 
   template <class S>
   void recordSample(int k, const S& s) {
@@ -43,6 +60,8 @@ class RaycastKernel {
   const VoxelSource& source_;
   const glm::vec4* tfTable_;
   Sink* sink_;
+  const std::uint8_t* emptyCells_;
+  glm::ivec3 cellDims_;
 };
 
 }  // namespace kernel_detail

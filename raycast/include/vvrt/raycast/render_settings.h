@@ -29,6 +29,9 @@ struct RenderSettings {
   // Per-ray cap on the number of segments (RENDERING.md §4). A ray that would need more covers
   // its chord with this many (a wider step) and is counted as capped.
   int maxSegments = 1 << 16;
+  // Skip macro cells the TF leaves invisible (Accumulate image renders). Exact: only samples
+  // whose alpha is provably 0 are skipped. Off for measuring what it saves.
+  bool skipEmptySpace = true;
 
   // Throws SceneError naming the first bad field.
   void validate() const;

@@ -7,11 +7,14 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <memory>
+#include <mutex>
 #include <vector>
 
 #include <glm/glm.hpp>
 
 #include "vvrt/raycast/image.h"
+#include "vvrt/raycast/macro_cells.h"
 #include "vvrt/raycast/render_settings.h"
 #include "vvrt/raycast/transfer_function.h"
 #include "vvrt/raycast/volume.h"
@@ -67,7 +70,9 @@ struct RenderStats {
   std::uint64_t samples = 0;
   std::uint64_t cappedRays = 0;
   int threads = 0;
-  std::size_t bytes = 0;  // volume + TF table + image, the memory this render touched
+  std::size_t bytes = 0;  // volume + TF table + image (+ macro cells), the memory this render touched
+  double prepareMs = 0;   // building the empty-space structure, when this render had to
+  bool skippedEmptySpace = false;
 };
 
 // Optional per-pixel opaque geometry (hybrid scenes, §4): distance along each pixel's ray in
@@ -113,13 +118,19 @@ class Tracer {
   static void pixelRay(const Camera& camera, int width, int height, int px, int py,
                        glm::vec3& origin, glm::vec3& direction);
 
+  // Shares a macro-cell grid built for this volume (the app keeps one per loaded volume);
+  // otherwise the first Accumulate image render builds its own.
+  void setMacroCells(std::shared_ptr<const MacroCellGrid> cells);
+
   const RenderSettings& settings() const { return settings_; }
   const TransferFunction::Table& table() const { return table_; }
 
  private:
   template <class Real, class Sink>
   auto march(const glm::vec<3, Real>& origin, const glm::vec<3, Real>& direction, Real tGeometry,
-             Sink* sink) const;
+             Sink* sink, bool skipEmpty = false) const;
+  // Builds (once) what empty-space skipping needs; returns false when this render cannot skip.
+  bool prepareSkipping(double& prepareMs) const;
 
   const Volume& volume_;
   TransferFunction::Table table_;
@@ -127,6 +138,9 @@ class Tracer {
   glm::mat4 model_{1.0f};
   glm::mat4 inverseModel_{1.0f};
   float modelScale_ = 1.0f;
+  mutable std::mutex cellsMutex_;
+  mutable std::shared_ptr<const MacroCellGrid> cells_;
+  mutable std::vector<std::uint8_t> emptyFlags_;
 };
 
 }  // namespace vvrt

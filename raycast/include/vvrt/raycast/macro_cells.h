@@ -1,0 +1,35 @@
+// Empty-space skipping support: the density range of each macro cell of a volume (computed once
+// per volume), and which cells a transfer function leaves invisible (computed per TF, cheap).
+// Built only when a render can use it (Accumulate image renders): no other view allocates it.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "vvrt/raycast/transfer_function.h"
+#include "vvrt/raycast/volume.h"
+
+namespace vvrt {
+
+class MacroCellGrid {
+ public:
+  static constexpr int kCellSize = 8;  // voxels per cell side
+
+  explicit MacroCellGrid(const Volume& volume);
+
+  glm::ivec3 cellDims() const { return cellDims_; }
+  // Per cell: min and max density over every voxel trilinear reconstruction may read for a
+  // sample inside the cell (the cell's voxels and a two-voxel border, clamped to the grid).
+  const std::vector<glm::vec2>& ranges() const { return ranges_; }
+  // 1 where the table's alpha is zero over the whole lookup footprint of the cell's range.
+  std::vector<std::uint8_t> emptyFlags(const TransferFunction::Table& table) const;
+  std::size_t bytes() const { return ranges_.size() * sizeof(glm::vec2); }
+
+ private:
+  glm::ivec3 cellDims_{0};
+  std::vector<glm::vec2> ranges_;
+};
+
+}  // namespace vvrt

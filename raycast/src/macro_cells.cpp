@@ -1,0 +1,82 @@
+#include "vvrt/raycast/macro_cells.h"
+
+#include <algorithm>
+#include <cmath>
+#include <thread>
+
+namespace vvrt {
+
+namespace {
+// Per-voxel density as the tracer sees it (RENDERING.md §1), for one stored type.
+template <class T>
+void cellRanges(const Volume& v, const T* data, glm::ivec3 cells, std::vector<glm::vec2>& out) {
+  const glm::ivec3 n = v.dims();
+  const float scale = v.densityScale(), offset = v.densityOffset();
+  const int B = MacroCellGrid::kCellSize;
+  // First the range of each cell's own voxels, then widen by the neighbours: a sample in cell c
+  // reads voxels [cB − 1, (c+1)B] along each axis; one more on each side absorbs rounding.
+  std::vector<glm::vec2> own(out.size(), glm::vec2(1.0f, 0.0f));
+  auto cellIndex = [&](int cx, int cy, int cz) {
+    return std::size_t(cx) + std::size_t(cells.x) * (std::size_t(cy) + std::size_t(cells.y) * std::size_t(cz));
+  };
+  auto work = [&](int czBegin, int czEnd) {
+    for (int cz = czBegin; cz < czEnd; ++cz) {
+      for (int cy = 0; cy < cells.y; ++cy) {
+        for (int cx = 0; cx < cells.x; ++cx) {
+          float lo = 1.0f, hi = 0.0f;
+          const int z0 = std::max(0, cz * B - 2), z1 = std::min(n.z - 1, (cz + 1) * B + 1);
+          const int y0 = std::max(0, cy * B - 2), y1 = std::min(n.y - 1, (cy + 1) * B + 1);
+          const int x0 = std::max(0, cx * B - 2), x1 = std::min(n.x - 1, (cx + 1) * B + 1);
+          for (int z = z0; z <= z1; ++z)
+            for (int y = y0; y <= y1; ++y) {
+              const T* row = data + v.index(0, y, z);
+              for (int x = x0; x <= x1; ++x) {
+                const float d = std::clamp(float(row[x]) * scale + offset, 0.0f, 1.0f);
+                lo = std::min(lo, d);
+                hi = std::max(hi, d);
+              }
+            }
+          out[cellIndex(cx, cy, cz)] = glm::vec2(lo, hi);
+        }
+      }
+    }
+  };
+  const int threads = std::max(1, std::min<int>(int(std::thread::hardware_concurrency()), cells.z));
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t) {
+    pool.emplace_back(work, cells.z * t / threads, cells.z * (t + 1) / threads);
+  }
+  for (auto& th : pool) th.join();
+}
+}  // namespace
+
+MacroCellGrid::MacroCellGrid(const Volume& volume) {
+  const int B = kCellSize;
+  const glm::ivec3 n = volume.dims();
+  cellDims_ = (n + glm::ivec3(B - 1)) / B;
+  ranges_.assign(std::size_t(cellDims_.x) * std::size_t(cellDims_.y) * std::size_t(cellDims_.z), glm::vec2(0.0f));
+  switch (volume.dtype()) {
+    case DType::UInt8: cellRanges(volume, volume.as<std::uint8_t>(), cellDims_, ranges_); break;
+    case DType::UInt16: cellRanges(volume, volume.as<std::uint16_t>(), cellDims_, ranges_); break;
+    case DType::Int16: cellRanges(volume, volume.as<std::int16_t>(), cellDims_, ranges_); break;
+    case DType::Float32: cellRanges(volume, volume.as<float>(), cellDims_, ranges_); break;
+  }
+}
+
+std::vector<std::uint8_t> MacroCellGrid::emptyFlags(const TransferFunction::Table& table) const {
+  // Prefix count of non-zero alpha entries: "any visible entry in [j0, j1]" in O(1) per cell.
+  const int M = TransferFunction::kTableSize;
+  std::vector<int> visible(std::size_t(M) + 1, 0);
+  for (int j = 0; j < M; ++j) visible[std::size_t(j) + 1] = visible[std::size_t(j)] + (table[std::size_t(j)].w > 0.0f ? 1 : 0);
+  std::vector<std::uint8_t> flags(ranges_.size(), 0);
+  for (std::size_t i = 0; i < ranges_.size(); ++i) {
+    // The lookup at d reads entries floor(d·1023) and the next (§5); widen by one entry each side
+    // so rounding in the interpolated density cannot reach an entry outside the footprint.
+    const int j0 = std::clamp(int(std::floor(ranges_[i].x * float(M - 1))) - 1, 0, M - 1);
+    const int j1 = std::clamp(int(std::floor(ranges_[i].y * float(M - 1))) + 2, 0, M - 1);
+    flags[i] = visible[std::size_t(j1) + 1] - visible[std::size_t(j0)] == 0 ? 1 : 0;
+  }
+  return flags;
+}
+
+}  // namespace vvrt
