@@ -1,0 +1,130 @@
+#!/usr/bin/env bash
+# Our CPU tracer against VTK's ray casters on the reference scene of shared/bench/README.md: the
+# engine-like 256x256x128 uint8 volume, tf_engine_like.json, 512x512, step 1, accumulate, early
+# termination at 0.99 (VTK always terminates). Times both interleaved with vtk_compare.py, then
+# measures both images against OUR converged reference (step 1/16 voxel, no early termination).
+#
+#   scripts/vtk_compare.sh [--out DIR] [--frames N] [--gpu] [--threads N] [--vvrt PATH]
+#
+# Environment: VTKBENCH_VENV (the bench venv; default <repo>/../.venv-vtkbench, created with
+# shared/bench/setup.sh when missing), VVRT_SHARED (default <repo>/../shared), VVRT_BIN (default
+# build/release/vvrt). Owns nothing but the orchestration; the timing is vtk_compare.py's.
+set -euo pipefail
+repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$repo"
+
+out="build/vtk_compare"
+frames=15
+mappers="fixed"
+threads=0
+vvrt="${VVRT_BIN:-build/release/vvrt}"
+reference_step=0.0625
+usage() { sed -n '2,11p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --out) out="${2:?--out needs a folder}"; shift 2 ;;
+    --frames) frames="${2:?--frames needs a number}"; shift 2 ;;
+    --gpu) mappers="fixed,gpu"; shift ;;
+    --threads) threads="${2:?--threads needs a number}"; shift 2 ;;
+    --vvrt) vvrt="${2:?--vvrt needs a path}"; shift 2 ;;
+    -h|--help) usage; exit 0 ;;
+    *) echo "vtk_compare.sh: unknown argument '$1'" >&2; usage >&2; exit 2 ;;
+  esac
+done
+[[ "$frames" =~ ^[1-9][0-9]*$ ]] || { echo "vtk_compare.sh: --frames: expected a positive integer, got '$frames'" >&2; exit 2; }
+[[ "$threads" =~ ^[0-9]+$ ]] || { echo "vtk_compare.sh: --threads: expected 0 or more, got '$threads'" >&2; exit 2; }
+
+shared="${VVRT_SHARED:-$repo/../shared}"
+bench="$shared/bench"
+[ -f "$bench/vtk_compare.py" ] || { echo "vtk_compare.sh: $bench/vtk_compare.py not found (set VVRT_SHARED)" >&2; exit 1; }
+[ -x "$vvrt" ] || { echo "vtk_compare.sh: $vvrt is not built (scripts/build.sh, or --vvrt PATH / VVRT_BIN)" >&2; exit 1; }
+vvrt="$(cd "$(dirname "$vvrt")" && pwd)/$(basename "$vvrt")"
+
+# The bench venv: VTKBENCH_VENV as given, else the checkout's neighbour, created on first use.
+if [ -n "${VTKBENCH_VENV:-}" ]; then
+  venv="$VTKBENCH_VENV"
+  [ -x "$venv/bin/python" ] || { echo "vtk_compare.sh: VTKBENCH_VENV=$venv has no bin/python" >&2; exit 1; }
+else
+  venv="$repo/../.venv-vtkbench"
+  [ -x "$venv/bin/python" ] || "$bench/setup.sh" "$venv"
+fi
+venv="$(cd "$venv" && pwd)"
+py="$venv/bin/python"
+
+mkdir -p "$out"
+out="$(cd "$out" && pwd)"
+dims=256,256,128
+volume="$out/volumes/engine256x256x128.u8.raw"
+tf="$bench/tf_engine_like.json"
+eye=2.153,1.507,1.226; target=0,0,0; up=0,0,1; fov=30; size=512x512; step=1
+if [ ! -f "$volume" ]; then
+  echo "== generating the engine-like volume"
+  "$py" "$bench/gen_volumes.py" --only engine --dims 256x256x128 --out "$out/volumes"
+fi
+[ -f "$volume" ] || { echo "vtk_compare.sh: gen_volumes.py did not write $volume" >&2; exit 1; }
+
+scene=(--volume "$volume" --dims "$dims" --dtype uint8 --tf "$tf" --compositing accumulate
+       --eye "$eye" --target "$target" --up "$up" --fov "$fov" --size "$size")
+
+# Fail early, with vvrt's own message, if it cannot load the volume.
+echo "== checking that vvrt renders the scene"
+"$vvrt" render "${scene[@]}" --step "$step" --ert on --cutoff 0.99 --threads "$threads" \
+  --out "$out/vvrt_check.png" >/dev/null
+
+echo "== vtk_compare.py (mapper $mappers, $frames frames)"
+printf -v vs '%q render --volume {volume} --dims {dims} --dtype uint8 --tf {tf} --compositing accumulate --step {step} --ert on --cutoff 0.99 --eye {eye} --target {target} --up {up} --fov {fov} --size {size} --threads %q --out {out}/vvrt.png --stats {out}/vvrt_stats.json' "$vvrt" "$threads"
+VTKBENCH_VENV="$venv" "$py" "$bench/vtk_compare.py" --venv "$venv" "${scene[@]}" --step "$step" \
+  --frames "$frames" --mapper "$mappers" --out "$out" --vs "$vs"
+
+echo "== our converged reference (step $reference_step, no early termination)"
+"$vvrt" render "${scene[@]}" --step "$reference_step" --ert off --threads "$threads" \
+  --out "$out/vvrt_reference.png" --stats "$out/vvrt_reference_stats.json"
+
+echo "== errors against the reference, and the timing summary"
+"$py" - "$out" <<'EOF'
+import json, os, sys
+import numpy as np
+from PIL import Image
+
+out = sys.argv[1]
+def load(name):
+    return np.asarray(Image.open(os.path.join(out, name)).convert("RGB"), dtype=np.int32)
+
+ref = load("vvrt_reference.png")
+rows = []
+for label, name in (("vvrt", "vvrt.png"), ("vtk fixed", "vtk_fixed.png"), ("vtk gpu", "vtk_gpu.png")):
+    if not os.path.exists(os.path.join(out, name)):
+        continue
+    img = load(name)
+    if img.shape != ref.shape:
+        sys.exit("vtk_compare.sh: %s is %s, the reference %s" % (name, img.shape, ref.shape))
+    d = np.abs(img - ref)                       # 8-bit steps, per channel
+    rmse = float(np.sqrt(np.mean((d / 255.0) ** 2)))
+    over = int(np.count_nonzero(d.max(axis=2) > 1))
+    rows.append({"image": name, "label": label, "rmse": rmse, "max_abs": float(d.max() / 255.0),
+                 "psnr": 20 * np.log10(1 / rmse) if rmse > 0 else float("inf"),
+                 "pixels_over_1": over, "fraction_over_1": over / (d.shape[0] * d.shape[1])})
+
+res = json.load(open(os.path.join(out, "results.json")))["results"]
+by = {r["contender"]: r for r in res}
+print("%-10s %10s %9s %10s %9s %8s %9s" % ("", "median ms", "min ms", "rmse", "max abs", "psnr dB", ">1/255"))
+key = {"vvrt": "vs", "vtk fixed": "fixed", "vtk gpu": "gpu"}
+for r in rows:
+    t = by.get(key[r["label"]], {})
+    print("%-10s %10s %9s %10.4f %9.3f %8.2f %8.2f%%" % (
+        r["label"], "%.1f" % t["median_ms"] if "median_ms" in t else "-",
+        "%.1f" % t["min_ms"] if "min_ms" in t else "-", r["rmse"], r["max_abs"], r["psnr"],
+        100 * r["fraction_over_1"]))
+for m in ("fixed", "gpu"):
+    if m in by and "vs_over_this_median" in by[m]:
+        print("vvrt / vtk %-5s median ratio %.3f, min ratio %.3f  (> 1: vvrt slower)"
+              % (m, by[m]["vs_over_this_median"], by[m]["vs_over_this_min"]))
+print("(errors in 8-bit PNG values against vvrt at step 1/16 voxel, no early termination; VTK's fixed-point"
+      " image is misregistered by up to ~1/2 px at the rim, see shared/bench/README.md)")
+tmp = os.path.join(out, ".errors.json.tmp")
+with open(tmp, "w") as fh:
+    json.dump({"errors": rows, "timing": {k: {f: v.get(f) for f in ("median_ms", "min_ms", "vs_over_this_median",
+               "vs_over_this_min")} for k, v in by.items()}}, fh, indent=1)
+os.replace(tmp, os.path.join(out, "errors.json"))
+print("wrote %s/errors.json" % out)
+EOF
