@@ -74,10 +74,13 @@ bool parseOnOff(const std::string& text, const std::string& flag) {
 }
 
 Scene defaultScene() {
+  // The bundled MRI (assets/), so a fresh checkout shows real data; a builtin volume when the
+  // assets are not where this build expects them (a relocated binary).
+  const std::string bundled = std::string(VVRT_ASSET_DIR) + "/scenes/default.json";
+  if (std::filesystem::exists(bundled)) return loadScene(bundled);
   Scene s;
   s.volume.source = "builtin:buckyball";
   s.transferFunction = TransferFunction::preset("bucky");
-  s.render.stepVoxels = 1.0f;
   return s;
 }
 
