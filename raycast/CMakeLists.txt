@@ -18,4 +18,4 @@ vvrt_target_warnings(vvrt_raycast)
 # an instruction (SSE4.1 is in x86-64-v2), and errno-free math lets sqrt inline. None of these
 # changes a result: no fast-math, no reassociation.
 set_source_files_properties(src/tracer.cpp PROPERTIES COMPILE_DEFINITIONS "GLM_FORCE_INLINE"
-  COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math;$<$<STREQUAL:${CMAKE_SYSTEM_PROCESSOR},x86_64>:-march=x86-64-v2>")
+  COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math;$<$<STREQUAL:${CMAKE_SYSTEM_PROCESSOR},x86_64>:-march=x86-64-v3>;-ffp-contract=off")

@@ -137,6 +137,12 @@ vec2 intersectBox(vec3 origin, vec3 dir, vec3 boxMin, vec3 boxMax) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// Linear interpolation a + (b − a)·w: one operation fewer than mix()'s a·(1 − w) + b·w, and
+// exact at a = b. Used for every interpolation of the model (trilinear weights, the TF table).
+real lerp(real a, real b, real w) { return a + (b - a) * w; }
+vec4 lerp(vec4 a, vec4 b, real w) { return a + (b - a) * w; }
+
+// ---------------------------------------------------------------------------------------------
 // §2 Reconstruction: box-space point → continuous voxel coordinate g (cell-centred).
 vec3 voxelCoordinate(vec3 p, MarchParams P) {
   vec3 u = (p - P.boxMin) / (P.boxMax - P.boxMin);
@@ -152,11 +158,11 @@ real trilinear(vec3 g, ivec3 n) {
   ivec3 lo = clamp(i0, ivec3(0), n - ivec3(1));
   ivec3 hi = clamp(i0 + ivec3(1), ivec3(0), n - ivec3(1));
   Corners c = voxelCorners(lo, hi);
-  real c00 = mix(c.c000, c.c100, w.x);
-  real c10 = mix(c.c010, c.c110, w.x);
-  real c01 = mix(c.c001, c.c101, w.x);
-  real c11 = mix(c.c011, c.c111, w.x);
-  return mix(mix(c00, c10, w.y), mix(c01, c11, w.y), w.z);
+  real c00 = lerp(c.c000, c.c100, w.x);
+  real c10 = lerp(c.c010, c.c110, w.x);
+  real c01 = lerp(c.c001, c.c101, w.x);
+  real c11 = lerp(c.c011, c.c111, w.x);
+  return lerp(lerp(c00, c10, w.y), lerp(c01, c11, w.y), w.z);
 }
 
 real sampleVolume(vec3 p, MarchParams P) {
@@ -170,7 +176,7 @@ vec4 transferFunction(real d) {
   real base = floor(x);
   int j0 = int(base);
   int j1 = min(j0 + 1, VVRT_TF_SIZE - 1);
-  return mix(tfEntry(j0), tfEntry(j1), x - base);
+  return lerp(tfEntry(j0), tfEntry(j1), x - base);
 }
 
 // The alpha of transferFunction(d) alone, bit for bit the same value: lets a sample whose
@@ -180,7 +186,7 @@ real transferAlpha(real d) {
   real base = floor(x);
   int j0 = int(base);
   int j1 = min(j0 + 1, VVRT_TF_SIZE - 1);
-  return mix(tfEntry(j0).w, tfEntry(j1).w, x - base);
+  return lerp(tfEntry(j0).w, tfEntry(j1).w, x - base);
 }
 
 // §5 Opacity correction: α = 1 − (1 − a)^(ℓ/Δ0), given the exponent ℓ/Δ0. A zero-length
@@ -226,23 +232,34 @@ vec3 shade(vec3 c, vec3 p, vec3 viewDir, MarchParams P) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Empty-space skipping. Sample k sits at local distance `mid` (from the entry point). When its
-// macro cell is empty, returns the index of the next sample that may lie outside the cell —
-// conservatively one sample early, so no sample beyond the cell is ever skipped — else k.
-// A cell c covers u·n ∈ [c·B, (c+1)·B) (u the texture coordinate); the builder of emptyCell()
-// accounts for the neighbours that trilinear reconstruction reads there.
-int skipEmptySpace(int k, real mid, vec3 p, vec3 dir, real dt, MarchParams P) {
-  vec3 extent = P.boxMax - P.boxMin;
-  vec3 scaled = (p - P.boxMin) / extent * vec3(P.dims) / real(P.cellSize);
-  ivec3 cell = clamp(ivec3(floor(scaled)), ivec3(0), P.cellDims - ivec3(1));
-  if (!emptyCell(cell)) return k;
-  vec3 cellMin = P.boxMin + extent * (vec3(cell) * real(P.cellSize)) / vec3(P.dims);
-  vec3 cellMax = P.boxMin + extent * (vec3(cell + ivec3(1)) * real(P.cellSize)) / vec3(P.dims);
-  vec2 span = intersectBox(p, dir, cellMin, cellMax);
-  real exitLocal = mid + span.y;
-  real next = floor(exitLocal / dt - real(0.5f));
-  if (!(next > real(k + 1))) return k;
-  return int(min(next, real(P.maxSegments)));
+// Empty-space skipping, a 3D DDA over macro cells in voxel coordinates. A cell c covers
+// g + ½ ∈ [c·B, (c+1)·B) (g = u·n − ½ the continuous voxel coordinate, u the texture
+// coordinate); emptyCell(c) promises alpha 0 for every sample with g ∈ [c·B − 2, (c+1)·B + 1)
+// per axis (the builder widens the cell by the voxels trilinear reconstruction reads there).
+// Sample k (at local distance mid, coordinate g) lies in the cell returned; `next` is the first
+// sample that may leave the cell widened by half a voxel, so every sample in [k, next) is inside
+// the promise with half a voxel to spare for rounding. next ≥ k + 1, ≤ N.
+struct CellStep {
+  bool empty;
+  int next;
+};
+
+CellStep macroCellStep(int k, real mid, vec3 g, vec3 gPerT, vec3 gPerTInverse, real dtInverse,
+                       real cellInverse, int N, MarchParams P) {
+  ivec3 cell = clamp(ivec3(floor((g + vec3(real(0.5f))) * cellInverse)), ivec3(0), P.cellDims - ivec3(1));
+  CellStep s;
+  s.empty = emptyCell(cell);
+  vec3 cellLow = vec3(cell * P.cellSize) - vec3(real(1.0f));
+  vec3 cellHigh = vec3((cell + ivec3(1)) * P.cellSize);
+  real tExit = VVRT_BIG;
+  for (int i = 0; i < 3; ++i) {
+    if (gPerT[i] > real(0.0f)) tExit = min(tExit, (cellHigh[i] - g[i]) * gPerTInverse[i]);
+    if (gPerT[i] < real(0.0f)) tExit = min(tExit, (cellLow[i] - g[i]) * gPerTInverse[i]);
+  }
+  // Sample j sits at (j + ½)·Δ: the first at or beyond the exit is ceil(exit/Δ − ½).
+  real next = ceil((mid + tExit) * dtInverse - real(0.5f));
+  s.next = int(clamp(next, real(k + 1), real(N)));
+  return s;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -295,24 +312,35 @@ RayResult marchRay(vec3 origin, vec3 dir, vec3 viewDir, real tGeometry, MarchPar
   vec3 C = vec3(real(0.0f));
   real A = real(0.0f);
   int taken = 0;
-  // Skipping is tried only after a sample that contributed nothing (so dense regions pay
-  // nothing for it), and never when records are wanted (they show every sample).
+  // Skipping: the macro cell of a sample is looked up once per cell the ray crosses (checkAt is
+  // the first sample that may be in another cell), and only after a sample that contributed
+  // nothing (so dense regions pay nothing for it); never when records are wanted (they show
+  // every sample).
   bool trySkip = P.skipEmpty && P.method == VVRT_ACCUMULATE && !RECORD_SAMPLES;
   bool lastWasEmpty = true;
+  int checkAt = 0;
+  vec3 gPerTInverse = vec3(real(0.0f));
+  for (int i = 0; i < 3; ++i) {
+    if (gPerT[i] != real(0.0f)) gPerTInverse[i] = real(1.0f) / gPerT[i];
+  }
+  real dtInverse = real(1.0f) / dt;
+  real cellInverse = real(1.0f) / real(max(P.cellSize, 1));
   for (int k = 0; k < N; ++k) {
     real start = real(k) * dt;
     real mid = real(0.5f) * (start + min(start + dt, len));
-    vec3 p = entry + dir * mid;
-    if (trySkip && lastWasEmpty) {
-      int next = skipEmptySpace(k, mid, p, dir, dt, P);
-      if (next > k) {
-        k = min(next, N) - 1;  // the loop's ++k lands on `next`
+    vec3 g = gEntry + gPerT * mid;
+    if (trySkip && lastWasEmpty && k >= checkAt) {
+      CellStep cs = macroCellStep(k, mid, g, gPerT, gPerTInverse, dtInverse, cellInverse, N, P);
+      if (cs.empty) {
+        k = cs.next - 1;  // the loop's ++k lands on `next`
         continue;
       }
+      checkAt = cs.next;
     }
+    vec3 p = entry + dir * mid;
     bool last = k + 1 == N;
     real segmentLength = last ? max(len - start, real(0.0f)) : dt;
-    real d = trilinear(gEntry + gPerT * mid, P.dims);
+    real d = trilinear(g, P.dims);
     taken = taken + 1;
 
     SampleRecord S;

@@ -19,12 +19,14 @@ namespace vvrt {
 namespace {
 
 // The 8 corner fetches of a trilinear sample, with the row and slice offsets computed once.
-template <class Source, class C>
+// Index is the offset type: 32-bit when the volume has fewer than 2^32 voxels (no sign
+// extensions, narrower multiplies), size_t otherwise.
+template <class Index, class Source, class C>
 inline void fetchCorners(const Source& s, glm::ivec3 lo, glm::ivec3 hi, C& c) {
-  const std::size_t x0 = std::size_t(lo.x), x1 = std::size_t(hi.x);
-  const std::size_t y0 = s.nx * std::size_t(lo.y), y1 = s.nx * std::size_t(hi.y);
-  const std::size_t z0 = s.nxy * std::size_t(lo.z), z1 = s.nxy * std::size_t(hi.z);
-  const std::size_t r00 = y0 + z0, r10 = y1 + z0, r01 = y0 + z1, r11 = y1 + z1;
+  const Index x0 = Index(lo.x), x1 = Index(hi.x);
+  const Index y0 = s.nx * Index(lo.y), y1 = s.nx * Index(hi.y);
+  const Index z0 = s.nxy * Index(lo.z), z1 = s.nxy * Index(hi.z);
+  const Index r00 = y0 + z0, r10 = y1 + z0, r01 = y0 + z1, r11 = y1 + z1;
   c.c000 = s.at(r00 + x0);
   c.c100 = s.at(r00 + x1);
   c.c010 = s.at(r10 + x0);
@@ -36,36 +38,38 @@ inline void fetchCorners(const Source& s, glm::ivec3 lo, glm::ivec3 hi, C& c) {
 }
 
 // Voxel fetches, one per stored type (RENDERING.md §1). Indices are in range (the core clamps).
+template <class Index>
 struct VoxelsU8 {
   const std::uint8_t* data;
-  std::size_t nx, nxy;
+  Index nx, nxy;
   const float* lut;  // v/255 for each of the 256 values: exact, and one load instead of a divide
-  float at(std::size_t i) const { return lut[data[i]]; }
-  float density(int x, int y, int z) const { return at(std::size_t(x) + nx * std::size_t(y) + nxy * std::size_t(z)); }
+  float at(Index i) const { return lut[data[i]]; }
+  float density(int x, int y, int z) const { return at(Index(x) + nx * Index(y) + nxy * Index(z)); }
   template <class C>
-  void corners(glm::ivec3 lo, glm::ivec3 hi, C& c) const { fetchCorners(*this, lo, hi, c); }
+  void corners(glm::ivec3 lo, glm::ivec3 hi, C& c) const { fetchCorners<Index>(*this, lo, hi, c); }
 };
 
+template <class Index>
 struct VoxelsU16 {
   const std::uint16_t* data;
-  std::size_t nx, nxy;
-  float at(std::size_t i) const { return float(data[i]) * (1.0f / 65535.0f); }
-  float density(int x, int y, int z) const { return at(std::size_t(x) + nx * std::size_t(y) + nxy * std::size_t(z)); }
+  Index nx, nxy;
+  float at(Index i) const { return float(data[i]) * (1.0f / 65535.0f); }
+  float density(int x, int y, int z) const { return at(Index(x) + nx * Index(y) + nxy * Index(z)); }
   template <class C>
-  void corners(glm::ivec3 lo, glm::ivec3 hi, C& c) const { fetchCorners(*this, lo, hi, c); }
+  void corners(glm::ivec3 lo, glm::ivec3 hi, C& c) const { fetchCorners<Index>(*this, lo, hi, c); }
 };
 
 // int16 and float32 map through the value range and may fall outside [0,1] when a narrower
 // range was given: clamp.
-template <class T>
+template <class T, class Index>
 struct VoxelsRanged {
   const T* data;
-  std::size_t nx, nxy;
+  Index nx, nxy;
   float scale, offset;
-  float at(std::size_t i) const { return std::clamp(float(data[i]) * scale + offset, 0.0f, 1.0f); }
-  float density(int x, int y, int z) const { return at(std::size_t(x) + nx * std::size_t(y) + nxy * std::size_t(z)); }
+  float at(Index i) const { return std::clamp(float(data[i]) * scale + offset, 0.0f, 1.0f); }
+  float density(int x, int y, int z) const { return at(Index(x) + nx * Index(y) + nxy * Index(z)); }
   template <class C>
-  void corners(glm::ivec3 lo, glm::ivec3 hi, C& c) const { fetchCorners(*this, lo, hi, c); }
+  void corners(glm::ivec3 lo, glm::ivec3 hi, C& c) const { fetchCorners<Index>(*this, lo, hi, c); }
 };
 
 const float* u8Table() {
@@ -154,25 +158,25 @@ Tracer::Tracer(const Volume& volume, const TransferFunction& tf, const RenderSet
   modelScale_ = model.scale;
 }
 
-template <class Real, class Sink>
-auto Tracer::march(const glm::vec<3, Real>& origin, const glm::vec<3, Real>& direction, Real tGeometry,
-                   Sink* sink, bool skipEmpty) const {
+// Builds, once, everything a march needs that does not depend on the ray (the voxel source for
+// the stored type, the kernel, MarchParams, the inverse model matrix) and calls
+// f(marchOne) with marchOne(origin, direction, tGeometry) → MarchOutput<Real>. An image render
+// calls this once per worker, so the per-ray cost is the march alone.
+template <class Real, class Sink, class F>
+decltype(auto) Tracer::withMarcher(Sink* sink, bool skipEmpty, F&& f) const {
   using vec3 = glm::vec<3, Real>;
   using mat4 = glm::mat<4, 4, Real>;
   const mat4 inv(inverseModel_);
-  const vec3 boxOrigin = vec3(inv * glm::vec<4, Real>(origin, Real(1)));
-  const vec3 boxDir = glm::mat<3, 3, Real>(inv) * direction;
-  const vec3 viewDir = glm::normalize(boxDir);
+  const glm::mat<3, 3, Real> invLinear(inv);
   const glm::vec3 e = volume_.worldExtent();
   const Real delta = Real(volume_.voxelSize()) * Real(modelScale_);
   const RenderSettings& s = settings_;
-  const Real tGeom = finiteDistance(tGeometry);
 
-  auto run = [&](const auto& source) {
+  auto run = [&](const auto& source) -> decltype(auto) {
     using Kernel = RaycastKernel<Real, std::decay_t<decltype(source)>, Sink>;
     const bool skipping = skipEmpty && !emptyFlags_.empty();
     Kernel kernel(source, table_.data(), sink, skipping ? emptyFlags_.data() : nullptr,
-                  skipping ? cells_->cellDims() : glm::ivec3(0));
+                        skipping ? cells_->cellDims() : glm::ivec3(0));
     typename Kernel::MarchParams P;
     P.boxMin = vec3(-e * 0.5f);
     P.boxMax = vec3(e * 0.5f);
@@ -195,23 +199,43 @@ auto Tracer::march(const glm::vec<3, Real>& origin, const glm::vec<3, Real>& dir
     P.skipEmpty = skipping;
     P.cellSize = MacroCellGrid::kCellSize;
     P.cellDims = skipping ? cells_->cellDims() : glm::ivec3(1);
-    const auto R = kernel.marchRay(boxOrigin, boxDir, viewDir, tGeom, P);
-    return MarchOutput<Real>{R.C, R.A, R.hitBox, R.capped, R.surfaceHit, R.t0, R.t1, R.tHit,
-                             R.segments, R.samplesTaken, R.terminatedAt};
+    auto marchOne = [&](const vec3& origin, const vec3& direction, Real tGeometry) {
+      const vec3 boxOrigin = vec3(inv * glm::vec<4, Real>(origin, Real(1)));
+      const vec3 boxDir = invLinear * direction;
+      const vec3 viewDir = glm::normalize(boxDir);
+      const auto R = kernel.marchRay(boxOrigin, boxDir, viewDir, finiteDistance(tGeometry), P);
+      return MarchOutput<Real>{R.C, R.A, R.hitBox, R.capped, R.surfaceHit, R.t0, R.t1, R.tHit,
+                               R.segments, R.samplesTaken, R.terminatedAt};
+    };
+    return f(marchOne);
   };
 
   const glm::ivec3 n = volume_.dims();
-  const std::size_t nx = std::size_t(n.x), nxy = std::size_t(n.x) * std::size_t(n.y);
-  switch (volume_.dtype()) {
-    case DType::UInt8: return run(VoxelsU8{volume_.as<std::uint8_t>(), nx, nxy, u8Table()});
-    case DType::UInt16: return run(VoxelsU16{volume_.as<std::uint16_t>(), nx, nxy});
-    case DType::Int16:
-      return run(VoxelsRanged<std::int16_t>{volume_.as<std::int16_t>(), nx, nxy, volume_.densityScale(),
-                                            volume_.densityOffset()});
-    case DType::Float32:
-      break;
+  auto dispatch = [&](auto index) -> decltype(auto) {
+    using Index = decltype(index);
+    const Index nx = Index(n.x), nxy = Index(n.x) * Index(n.y);
+    switch (volume_.dtype()) {
+      case DType::UInt8: return run(VoxelsU8<Index>{volume_.as<std::uint8_t>(), nx, nxy, u8Table()});
+      case DType::UInt16: return run(VoxelsU16<Index>{volume_.as<std::uint16_t>(), nx, nxy});
+      case DType::Int16:
+        return run(VoxelsRanged<std::int16_t, Index>{volume_.as<std::int16_t>(), nx, nxy, volume_.densityScale(),
+                                                     volume_.densityOffset()});
+      case DType::Float32:
+        break;
+    }
+    return run(VoxelsRanged<float, Index>{volume_.as<float>(), nx, nxy, volume_.densityScale(),
+                                          volume_.densityOffset()});
+  };
+  if (volume_.voxelCount() <= std::size_t(std::numeric_limits<std::uint32_t>::max())) {
+    return dispatch(std::uint32_t{});
   }
-  return run(VoxelsRanged<float>{volume_.as<float>(), nx, nxy, volume_.densityScale(), volume_.densityOffset()});
+  return dispatch(std::size_t{});
+}
+
+template <class Real, class Sink>
+auto Tracer::march(const glm::vec<3, Real>& origin, const glm::vec<3, Real>& direction, Real tGeometry,
+                   Sink* sink, bool skipEmpty) const {
+  return withMarcher<Real, Sink>(sink, skipEmpty, [&](auto& marchOne) { return marchOne(origin, direction, tGeometry); });
 }
 
 void Tracer::setMacroCells(std::shared_ptr<const MacroCellGrid> cells) {
@@ -336,33 +360,40 @@ Image Tracer::render(const Camera& camera, int width, int height, const ImageRen
   RaycastKernel<float, NoSource, void> rays(none, nullptr);
 
   std::atomic<int> nextTile{0}, tilesDone{0};
+  // Per-thread totals, written once per worker (not per ray: neighbouring counters of two
+  // threads share a cache line).
   std::vector<std::uint64_t> samples(std::size_t(threads), 0), capped(std::size_t(threads), 0);
   auto worker = [&](int id) {
-    for (;;) {
-      if (options.cancel && options.cancel->load()) return;
-      const int t = nextTile.fetch_add(1);
-      if (t >= tiles) return;
-      const int x0 = (t % tilesX) * tile, y0 = (t / tilesX) * tile;
-      const int x1 = std::min(width, x0 + tile), y1 = std::min(height, y0 + tile);
-      for (int py = y0; py < y1; ++py) {
-        for (int px = x0; px < x1; ++px) {
-          const std::size_t i = std::size_t(py) * std::size_t(width) + std::size_t(px);
-          const glm::vec3 D = rays.pinholeDirection(float(px), float(py), float(width), float(height), tanHalf, Rt, U, F);
-          const float tGeom = options.geometry.distance ? options.geometry.distance[i]
-                                                        : std::numeric_limits<float>::infinity();
-          const auto R = march<float, void>(camera.eye, D, tGeom, nullptr, skipEmpty);
-          const glm::vec3 B = (options.geometry.color && options.geometry.distance &&
-                               std::isfinite(options.geometry.distance[i]))
-                                  ? options.geometry.color[i]
-                                  : settings_.background;
-          image.pixels[i] = R.C + B * (1.0f - R.A);
-          samples[std::size_t(id)] += std::uint64_t(R.samplesTaken);
-          capped[std::size_t(id)] += R.capped ? 1u : 0u;
+    withMarcher<float, void>(nullptr, skipEmpty, [&](auto& marchOne) {
+      std::uint64_t samplesHere = 0, cappedHere = 0;
+      for (;;) {
+        if (options.cancel && options.cancel->load()) break;
+        const int t = nextTile.fetch_add(1);
+        if (t >= tiles) break;
+        const int x0 = (t % tilesX) * tile, y0 = (t / tilesX) * tile;
+        const int x1 = std::min(width, x0 + tile), y1 = std::min(height, y0 + tile);
+        for (int py = y0; py < y1; ++py) {
+          for (int px = x0; px < x1; ++px) {
+            const std::size_t i = std::size_t(py) * std::size_t(width) + std::size_t(px);
+            const glm::vec3 D = rays.pinholeDirection(float(px), float(py), float(width), float(height), tanHalf, Rt, U, F);
+            const float tGeom = options.geometry.distance ? options.geometry.distance[i]
+                                                          : std::numeric_limits<float>::infinity();
+            const auto R = marchOne(camera.eye, D, tGeom);
+            const glm::vec3 B = (options.geometry.color && options.geometry.distance &&
+                                 std::isfinite(options.geometry.distance[i]))
+                                    ? options.geometry.color[i]
+                                    : settings_.background;
+            image.pixels[i] = R.C + B * (1.0f - R.A);
+            samplesHere += std::uint64_t(R.samplesTaken);
+            cappedHere += R.capped ? 1u : 0u;
+          }
         }
+        const int done = tilesDone.fetch_add(1) + 1;
+        if (options.progress) options.progress(float(done) / float(tiles));
       }
-      const int done = tilesDone.fetch_add(1) + 1;
-      if (options.progress) options.progress(float(done) / float(tiles));
-    }
+      samples[std::size_t(id)] = samplesHere;
+      capped[std::size_t(id)] = cappedHere;
+    });
   };
   std::vector<std::thread> pool;
   for (int i = 1; i < threads; ++i) pool.emplace_back(worker, i);

@@ -15,7 +15,7 @@ namespace vvrt {
 
 class MacroCellGrid {
  public:
-  static constexpr int kCellSize = 8;  // voxels per cell side
+  static constexpr int kCellSize = 4;  // voxels per cell side
 
   explicit MacroCellGrid(const Volume& volume);
 

@@ -126,6 +126,9 @@ class Tracer {
   const TransferFunction::Table& table() const { return table_; }
 
  private:
+  // Sets up the kernel for the stored voxel type once and calls f(marchOne) (tracer.cpp).
+  template <class Real, class Sink, class F>
+  decltype(auto) withMarcher(Sink* sink, bool skipEmpty, F&& f) const;
   template <class Real, class Sink>
   auto march(const glm::vec<3, Real>& origin, const glm::vec<3, Real>& direction, Real tGeometry,
              Sink* sink, bool skipEmpty = false) const;
