@@ -52,6 +52,21 @@ if(NOT GLSLANG_VALIDATOR)
                       "Install it with:  sudo apt-get install glslang-tools")
 endif()
 
+# GL for the engine. Entry points come from the committed glad loader, never from linking libGL:
+# libOSMesa exports every gl* symbol too, and GLFW loads libGL itself (dlopen) for its windows.
+# OSMesa: headless GL contexts (Mesa llvmpipe) for tests and headless renders.
+vvrt_require_header(GL/osmesa.h libosmesa6-dev OSMESA_INCLUDE_DIR)
+find_library(OSMESA_LIBRARY OSMesa)
+if(NOT OSMESA_LIBRARY)
+  message(FATAL_ERROR "VVRT needs OSMesa (libOSMesa), which was not found.\n"
+                      "Install it with:  sudo apt-get install libosmesa6-dev")
+endif()
+add_library(vvrt_osmesa INTERFACE)
+target_include_directories(vvrt_osmesa SYSTEM INTERFACE "${OSMESA_INCLUDE_DIR}")
+target_link_libraries(vvrt_osmesa INTERFACE "${OSMESA_LIBRARY}")
+# GLFW: desktop windows (X11; Xvfb in tests).
+vvrt_require_package(glfw3 libglfw3-dev 3.3)
+
 if(VVRT_BUILD_TESTS)
   vvrt_require_package(GTest libgtest-dev)
 endif()

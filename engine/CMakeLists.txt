@@ -1,3 +1,19 @@
-# engine: GL, scene and views come with the engine issue. For now it holds the app: the command
-# line (a library the tests link) and the thin main.
+# engine: GL (contexts, shaders, render targets; later the scene and views) on top of raycast,
+# and the app: the command line (a library the tests link) and the thin main.
+# Dependencies point one way: vvrt_engine links raycast; raycast never links GL.
+
+# The generated GL loader (committed; see third_party/glad/README.md).
+add_subdirectory("${PROJECT_SOURCE_DIR}/third_party/glad" "${PROJECT_BINARY_DIR}/third_party/glad")
+
+# One folder per concept (gl/ now; scene/, views/ later): every engine/<dir>/*.cpp but app's.
+file(GLOB VVRT_ENGINE_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*/*.cpp")
+list(FILTER VVRT_ENGINE_SOURCES EXCLUDE REGEX "/app/[^/]+\\.cpp$")
+add_library(vvrt_engine STATIC ${VVRT_ENGINE_SOURCES})
+add_library(vvrt::engine ALIAS vvrt_engine)
+target_include_directories(vvrt_engine PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(vvrt_engine
+  PUBLIC vvrt::raycast vvrt_glad
+  PRIVATE vvrt_osmesa glfw)
+vvrt_target_warnings(vvrt_engine)
+
 add_subdirectory(app)

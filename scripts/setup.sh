@@ -8,7 +8,7 @@ packages=(
   libglm-dev libglfw3-dev libopenxr-dev libopenxr-loader1 libtinygltf-dev libembree-dev
   libosmesa6-dev libgl-dev libimgui-dev libstb-dev nlohmann-json3-dev libcli11-dev
   libnifti2-dev zlib1g-dev libgtest-dev libgmock-dev libbenchmark-dev glslang-tools
-  python3 python3-numpy python3-matplotlib
+  xvfb python3 python3-numpy python3-matplotlib
 )
 
 missing=()

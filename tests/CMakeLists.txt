@@ -20,6 +20,10 @@ function(vvrt_add_test_file src)
   add_executable(${target} "${src}")
   target_link_libraries(${target} PRIVATE vvrt_cli vvrt::raycast GTest::gtest GTest::gtest_main
                         nlohmann_json::nlohmann_json vvrt_stb)
+  # raycast's tests stay GL-free (dependencies point one way; and libOSMesa loads LLVM at start).
+  if(TARGET vvrt_engine AND NOT module STREQUAL "raycast")
+    target_link_libraries(${target} PRIVATE vvrt_engine)
+  endif()
   target_include_directories(${target} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
   target_compile_definitions(${target} PRIVATE
     VVRT_SHARED_DATA="${VVRT_SHARED_DATA_DIR}"
@@ -28,6 +32,17 @@ function(vvrt_add_test_file src)
     VVRT_BINARY_DIR="${PROJECT_BINARY_DIR}"
     GLSLANG_VALIDATOR="${GLSLANG_VALIDATOR}")
   gtest_discover_tests(${target} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 60)
+  # gtest_discover_tests flattens a list in PROPERTIES ("LABELS unit gl": gl becomes a property
+  # name), so all labels are set again by a file ctest reads after the discovered tests.
+  list(LENGTH labels label_count)
+  if(label_count GREATER 1)
+    set(label_file "${CMAKE_CURRENT_BINARY_DIR}/${target}_labels.cmake")
+    file(WRITE "${label_file}"
+      "if(${target}_TESTS)\n"
+      "  set_tests_properties(\${${target}_TESTS} PROPERTIES LABELS \"${labels}\")\n"
+      "endif()\n")
+    set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${label_file}")
+  endif()
 endfunction()
 
 file(GLOB VVRT_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*/test_*.cpp")

@@ -21,7 +21,9 @@ int run(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and --version are successes; every other parse error is bad usage (docs/cli.md).
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
   }
   try {
     return action ? action() : 2;

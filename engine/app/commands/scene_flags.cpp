@@ -147,19 +147,43 @@ Scene buildScene(const SceneFlags& f, bool flagsMoveVirtualCamera) {
   if (!f.compositing.empty() && !parseCompositing(f.compositing, r.compositing)) {
     throw InputError("--compositing: expected accumulate, average, maximum or first, got '" + f.compositing + "'");
   }
-  if (f.step) r.stepVoxels = *f.step;
+  if (f.step) {
+    if (!(*f.step > 0.0f) || !std::isfinite(*f.step)) throw InputError("--step: must be a positive number of voxels, got " + std::to_string(*f.step));
+    r.stepVoxels = *f.step;
+  }
   if (!f.ert.empty()) r.earlyTermination = parseOnOff(f.ert, "--ert");
-  if (f.cutoff) r.opacityCutoff = *f.cutoff;
-  if (f.iso) r.isoValue = *f.iso;
+  if (f.cutoff) {
+    if (!(*f.cutoff >= 0.0f && *f.cutoff <= 1.0f)) throw InputError("--cutoff: must be in [0,1], got " + std::to_string(*f.cutoff));
+    r.opacityCutoff = *f.cutoff;
+  }
+  if (f.iso) {
+    if (!(*f.iso >= 0.0f && *f.iso <= 1.0f)) throw InputError("--iso: must be in [0,1], got " + std::to_string(*f.iso));
+    r.isoValue = *f.iso;
+  }
   if (!f.lighting.empty()) r.lighting = parseOnOff(f.lighting, "--lighting");
   if (!f.opacityCorrection.empty()) r.opacityCorrection = parseOnOff(f.opacityCorrection, "--opacity-correction");
-  if (!f.background.empty()) r.background = parseVec3(f.background, "--background");
+  if (!f.background.empty()) {
+    r.background = parseVec3(f.background, "--background");
+    for (int i = 0; i < 3; ++i) {
+      if (r.background[i] < 0.0f || r.background[i] > 1.0f) throw InputError("--background: each channel must be in [0,1], got '" + f.background + "'");
+    }
+  }
   Camera& cam = flagsMoveVirtualCamera ? s.virtualScreen.camera : s.camera;
   if (!f.eye.empty()) cam.eye = parseVec3(f.eye, "--eye");
   if (!f.target.empty()) cam.target = parseVec3(f.target, "--target");
   if (!f.up.empty()) cam.up = parseVec3(f.up, "--up");
-  if (f.fov) cam.fovDegrees = *f.fov;
+  if (f.fov) {
+    if (!(*f.fov > 0.0f && *f.fov < 180.0f)) throw InputError("--fov: must be in (0, 180) degrees, got " + std::to_string(*f.fov));
+    cam.fovDegrees = *f.fov;
+  }
   if (!f.size.empty()) s.imageSize = parseSize(f.size, "--size");
+  // Camera problems that only show in combination (eye == target, up along the view) name the
+  // flags that set them.
+  try {
+    cam.validate();
+  } catch (const SceneError& e) {
+    throw InputError(std::string("--eye/--target/--up/--fov: ") + e.what());
+  }
   s.validate();
   return s;
 }
