@@ -50,6 +50,8 @@ foreach(src ${VVRT_TEST_SOURCES})
   vvrt_add_test_file("${src}")
 endforeach()
 
+add_subdirectory(fuzz)  # libFuzzer targets, only with -DVVRT_FUZZ=ON and clang
+
 if(VVRT_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()

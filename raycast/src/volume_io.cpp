@@ -1,9 +1,59 @@
-// Placeholder until the loaders land (owned by the loader work).
+// loadVolume: picks the format by extension (or by the NRRD magic for other names), reads the
+// header with the format's parser, applies the user's hints and reads the voxels with the
+// shared reader (volume_io_common). Every failure leaves as a VolumeError naming the file.
 #include "vvrt/raycast/volume_io.h"
+
+#include <cstring>
+#include <new>
+#include <stdexcept>
+#include <string_view>
+
+#include "volume_io_common.h"
 #include "vvrt/raycast/error.h"
+
 namespace vvrt {
-Volume loadVolume(const std::string& path, const VolumeLoadOptions&) {
-  throw VolumeError(path + ": loading files is not implemented yet");
+
+namespace {
+
+enum class Format { Raw, Nrrd, Nifti };
+
+Format formatOf(const std::string& path) {
+  const std::string name = io::lower(path);
+  if (name.ends_with(".nrrd") || name.ends_with(".nhdr")) return Format::Nrrd;
+  if (name.ends_with(".nii") || name.ends_with(".nii.gz")) return Format::Nifti;
+  if (name.ends_with(".raw")) return Format::Raw;
+  // Other names (.dat, .vol, no extension): a NRRD announces itself; anything else is raw.
+  io::InputFile file(path, path);
+  char magic[4] = {0, 0, 0, 0};
+  if (file.read(magic, 4) == 4 && std::memcmp(magic, "NRRD", 4) == 0) return Format::Nrrd;
+  return Format::Raw;
 }
-bool layoutFromFileName(const std::string&, glm::ivec3&, std::optional<DType>&) { return false; }
+
+}  // namespace
+
+Volume loadVolume(const std::string& path, const VolumeLoadOptions& options) {
+  try {
+    io::checkReadableFile(path, path);
+    io::DataLayout layout;
+    switch (formatOf(path)) {
+      case Format::Raw: layout = io::rawLayout(path, options.hints); break;  // hints merged there
+      case Format::Nrrd:
+        layout = io::nrrdLayout(path);
+        io::applyHints(layout, options.hints, path);
+        break;
+      case Format::Nifti:
+        layout = io::niftiLayout(path);
+        io::applyHints(layout, options.hints, path);
+        break;
+    }
+    Volume volume = io::readVolumeData(layout, path, options);
+    if (options.progress) options.progress(1.0f);
+    return volume;
+  } catch (const std::bad_alloc&) {
+    throw VolumeError(path + ": not enough memory to load the volume");
+  } catch (const std::length_error& e) {
+    throw VolumeError(path + ": not enough memory to load the volume (" + e.what() + ")");
+  }
+}
+
 }  // namespace vvrt

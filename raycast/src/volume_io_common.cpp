@@ -1,0 +1,534 @@
+// The part of loading every format shares: files and byte streams (plain and gzip), size checks
+// before allocation, chunked reading with progress and cancel, byte order, type conversion,
+// scaling, NaN/Inf sanitising, value range and histogram. Header parsing lives in the
+// per-format files.
+#include "volume_io_common.h"
+
+#include <algorithm>
+#include <bit>
+#include <cerrno>
+#include <climits>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <limits>
+#include <system_error>
+
+#include <zlib.h>
+
+#include "vvrt/raycast/error.h"
+
+namespace vvrt::io {
+
+namespace {
+
+std::string dimsText(glm::ivec3 d) {
+  return std::to_string(d.x) + "x" + std::to_string(d.y) + "x" + std::to_string(d.z);
+}
+
+std::uint64_t saturatingAdd(std::uint64_t a, std::uint64_t b) {
+  return a > std::numeric_limits<std::uint64_t>::max() - b ? std::numeric_limits<std::uint64_t>::max() : a + b;
+}
+
+std::uint64_t saturatingMul(std::uint64_t a, std::uint64_t b) {
+  if (a != 0 && b > std::numeric_limits<std::uint64_t>::max() / a) return std::numeric_limits<std::uint64_t>::max();
+  return a * b;
+}
+
+// Reverses the bytes of each `width`-byte element in place (file order → native order).
+void swapBytes(std::byte* data, std::size_t bytes, std::size_t width) {
+  switch (width) {
+    case 2:
+      for (std::size_t i = 0; i + 2 <= bytes; i += 2) {
+        std::uint16_t v;
+        std::memcpy(&v, data + i, 2);
+        v = static_cast<std::uint16_t>((v >> 8) | (v << 8));
+        std::memcpy(data + i, &v, 2);
+      }
+      return;
+    case 4:
+      for (std::size_t i = 0; i + 4 <= bytes; i += 4) {
+        std::uint32_t v;
+        std::memcpy(&v, data + i, 4);
+        v = __builtin_bswap32(v);
+        std::memcpy(data + i, &v, 4);
+      }
+      return;
+    case 8:
+      for (std::size_t i = 0; i + 8 <= bytes; i += 8) {
+        std::uint64_t v;
+        std::memcpy(&v, data + i, 8);
+        v = __builtin_bswap64(v);
+        std::memcpy(data + i, &v, 8);
+      }
+      return;
+    default: return;
+  }
+}
+
+template <class T>
+T loadValue(const std::byte* p) {
+  T v;
+  std::memcpy(&v, p, sizeof(T));
+  return v;
+}
+
+// One source voxel (native byte order) as a double, for the converting path.
+double sourceValue(SourceType type, const std::byte* p) {
+  switch (type) {
+    case SourceType::UInt8: return double(loadValue<std::uint8_t>(p));
+    case SourceType::UInt16: return double(loadValue<std::uint16_t>(p));
+    case SourceType::Int16: return double(loadValue<std::int16_t>(p));
+    case SourceType::Float32: return double(loadValue<float>(p));
+    case SourceType::Int8: return double(loadValue<std::int8_t>(p));
+    case SourceType::Int32: return double(loadValue<std::int32_t>(p));
+    case SourceType::UInt32: return double(loadValue<std::uint32_t>(p));
+    case SourceType::Float64: return loadValue<double>(p);
+  }
+  return 0.0;
+}
+
+// Converts to float32; values beyond float's range become ±Inf and are sanitised later.
+float toFloat(double v) {
+  if (std::isnan(v)) return std::numeric_limits<float>::quiet_NaN();
+  if (v > double(std::numeric_limits<float>::max())) return std::numeric_limits<float>::infinity();
+  if (v < double(std::numeric_limits<float>::lowest())) return -std::numeric_limits<float>::infinity();
+  return static_cast<float>(v);
+}
+
+}  // namespace
+
+std::size_t sourceBytes(SourceType type) {
+  switch (type) {
+    case SourceType::UInt8:
+    case SourceType::Int8: return 1;
+    case SourceType::UInt16:
+    case SourceType::Int16: return 2;
+    case SourceType::Float32:
+    case SourceType::Int32:
+    case SourceType::UInt32: return 4;
+    case SourceType::Float64: return 8;
+  }
+  return 1;
+}
+
+const char* toString(SourceType type) {
+  switch (type) {
+    case SourceType::UInt8: return "uint8";
+    case SourceType::UInt16: return "uint16";
+    case SourceType::Int16: return "int16";
+    case SourceType::Float32: return "float32";
+    case SourceType::Int8: return "int8";
+    case SourceType::Int32: return "int32";
+    case SourceType::UInt32: return "uint32";
+    case SourceType::Float64: return "float64";
+  }
+  return "?";
+}
+
+SourceType sourceTypeOf(DType type) {
+  switch (type) {
+    case DType::UInt8: return SourceType::UInt8;
+    case DType::UInt16: return SourceType::UInt16;
+    case DType::Int16: return SourceType::Int16;
+    case DType::Float32: return SourceType::Float32;
+  }
+  return SourceType::UInt8;
+}
+
+void fail(const std::string& where, const std::string& what) { throw VolumeError(where + ": " + what); }
+
+std::string excerpt(std::string_view text, std::size_t maxLength) {
+  std::string out = "'";
+  for (std::size_t i = 0; i < text.size() && i < maxLength; ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    out += (c >= 0x20 && c < 0x7f) ? static_cast<char>(c) : '?';
+  }
+  if (text.size() > maxLength) out += "...";
+  return out + "'";
+}
+
+std::string number(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.9g", value);
+  return buffer;
+}
+
+std::string printable(std::string_view text) {
+  std::string out(text);
+  for (char& c : out) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u >= 0x7f) c = '?';
+  }
+  return out;
+}
+
+std::string lower(std::string_view text) {
+  std::string out(text);
+  for (char& c : out) {
+    if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
+  }
+  return out;
+}
+
+std::uint64_t checkReadableFile(const std::string& path, const std::string& name) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (ec || !fs::exists(st)) {
+    if (ec && ec != std::errc::no_such_file_or_directory && ec != std::errc::not_a_directory) {
+      fail(name, "cannot access: " + ec.message());
+    }
+    fail(name, "no such file");
+  }
+  if (fs::is_directory(st)) fail(name, "is a directory, not a volume file");
+  if (!fs::is_regular_file(st)) fail(name, "is not a regular file");
+  const auto size = fs::file_size(path, ec);
+  if (ec) fail(name, "cannot read its size: " + ec.message());
+  return size;
+}
+
+// ---------------------------------------------------------------------------------------------
+// InputFile
+
+InputFile::InputFile(const std::string& path, const std::string& name) : name_(name) {
+  size_ = checkReadableFile(path, name);
+  file_ = std::fopen(path.c_str(), "rb");
+  if (file_ == nullptr) fail(name, std::string("cannot open: ") + std::strerror(errno));
+}
+
+InputFile::~InputFile() {
+  if (file_ != nullptr) std::fclose(file_);
+}
+
+void InputFile::seek(std::uint64_t offset) {
+  if (offset > static_cast<std::uint64_t>(std::numeric_limits<off_t>::max()) ||
+      fseeko(file_, static_cast<off_t>(offset), SEEK_SET) != 0) {
+    fail(name_, "cannot seek to byte " + std::to_string(offset));
+  }
+}
+
+std::size_t InputFile::read(void* dst, std::size_t n) {
+  const std::size_t got = std::fread(dst, 1, n, file_);
+  if (got < n && std::ferror(file_)) fail(name_, std::string("read error: ") + std::strerror(errno));
+  return got;
+}
+
+// ---------------------------------------------------------------------------------------------
+// ByteStream
+
+struct ByteStream::Inflater {
+  z_stream zs{};
+  std::vector<unsigned char> input = std::vector<unsigned char>(std::size_t(1) << 16);
+  bool streamEnded = false;  // the current gzip member is complete
+  bool inputEnded = false;   // nothing more in the file
+};
+
+ByteStream::ByteStream(InputFile& file, std::uint64_t offset, bool gzip, std::string name)
+    : file_(file), gzip_(gzip), name_(std::move(name)) {
+  file_.seek(offset);
+  if (gzip_) {
+    inflater_ = new Inflater;
+    // 15 + 32: a 32 KiB window with automatic gzip / zlib header detection.
+    if (inflateInit2(&inflater_->zs, 15 + 32) != Z_OK) {
+      delete inflater_;
+      inflater_ = nullptr;
+      fail(name_, "cannot initialise zlib");
+    }
+  }
+}
+
+ByteStream::~ByteStream() {
+  if (inflater_ != nullptr) {
+    inflateEnd(&inflater_->zs);
+    delete inflater_;
+  }
+}
+
+std::size_t ByteStream::inflateSome(std::byte* dst, std::size_t n) {
+  Inflater& f = *inflater_;
+  z_stream& zs = f.zs;
+  auto refill = [&] {
+    if (zs.avail_in > 0 || f.inputEnded) return;
+    const std::size_t got = file_.read(f.input.data(), f.input.size());
+    if (got == 0) f.inputEnded = true;
+    zs.next_in = f.input.data();
+    zs.avail_in = static_cast<uInt>(got);
+  };
+  std::size_t produced = 0;
+  while (produced < n) {
+    if (f.streamEnded) {
+      // Concatenated gzip members continue the data; anything else after the end is ignored.
+      refill();
+      if (zs.avail_in == 0 || zs.next_in[0] != 0x1f) break;
+      if (inflateReset(&zs) != Z_OK) fail(name_, "corrupt gzip data (cannot restart after a member)");
+      f.streamEnded = false;
+    }
+    refill();
+    if (zs.avail_in == 0) break;  // the compressed data ended early: the caller reports it
+    const std::size_t want = std::min<std::size_t>(n - produced, std::size_t(1) << 30);
+    zs.next_out = reinterpret_cast<Bytef*>(dst + produced);
+    zs.avail_out = static_cast<uInt>(want);
+    const uInt inBefore = zs.avail_in;
+    const int ret = inflate(&zs, Z_NO_FLUSH);
+    const std::size_t out = want - zs.avail_out;
+    produced += out;
+    if (ret == Z_STREAM_END) {
+      f.streamEnded = true;
+    } else if (ret == Z_BUF_ERROR) {
+      // No progress possible with the input at hand: only legitimate when it was all used.
+      if (zs.avail_in > 0 && out == 0 && zs.avail_in == inBefore) fail(name_, "corrupt gzip data");
+    } else if (ret != Z_OK) {
+      fail(name_, std::string("corrupt gzip data (") + (zs.msg != nullptr ? zs.msg : "zlib error " + std::to_string(ret)) + ")");
+    }
+  }
+  return produced;
+}
+
+std::size_t ByteStream::readSome(std::byte* dst, std::size_t n) {
+  return gzip_ ? inflateSome(dst, n) : file_.read(dst, n);
+}
+
+std::size_t ByteStream::read(std::byte* dst, std::size_t n) {
+  std::size_t done = 0;
+  if (pendingPos_ < pending_.size()) {
+    done = std::min(n, pending_.size() - pendingPos_);
+    std::memcpy(dst, pending_.data() + pendingPos_, done);
+    pendingPos_ += done;
+  }
+  while (done < n) {
+    const std::size_t got = readSome(dst + done, n - done);
+    if (got == 0) break;
+    done += got;
+  }
+  return done;
+}
+
+std::uint64_t ByteStream::skip(std::uint64_t n) {
+  std::vector<std::byte> scratch(std::size_t(1) << 16);
+  std::uint64_t skipped = 0;
+  while (skipped < n) {
+    const auto want = static_cast<std::size_t>(std::min<std::uint64_t>(n - skipped, scratch.size()));
+    const std::size_t got = read(scratch.data(), want);
+    skipped += got;
+    if (got < want) break;
+  }
+  return skipped;
+}
+
+std::optional<std::uint64_t> ByteStream::skipLines(std::uint64_t n) {
+  std::uint64_t consumed = 0, lines = 0;
+  std::vector<std::byte> chunk(std::size_t(1) << 16);
+  while (lines < n) {
+    const std::size_t got = read(chunk.data(), chunk.size());
+    if (got == 0) return std::nullopt;
+    std::size_t i = 0;
+    for (; i < got && lines < n; ++i) {
+      if (chunk[i] == std::byte{'\n'}) ++lines;
+    }
+    consumed += i;
+    if (lines == n) {
+      // Keep what was read past the last line for the next read().
+      pending_.assign(chunk.begin() + static_cast<std::ptrdiff_t>(i), chunk.begin() + static_cast<std::ptrdiff_t>(got));
+      pendingPos_ = 0;
+    }
+  }
+  return consumed;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Hints and the shared reader
+
+void applyHints(DataLayout& layout, const VolumeLayoutHints& hints, const std::string& path) {
+  if (hints.dims) {
+    const glm::ivec3 d = *hints.dims;
+    if (d.x < 1 || d.y < 1 || d.z < 1) fail(path, "the given dimensions " + dimsText(d) + " must be at least 1 each");
+    layout.dims = d;
+  }
+  if (hints.dtype) layout.type = sourceTypeOf(*hints.dtype);
+  if (hints.bigEndian) layout.bigEndian = *hints.bigEndian;
+  if (hints.spacing) {
+    const glm::vec3 s = *hints.spacing;
+    for (int i = 0; i < 3; ++i) {
+      if (!(s[i] > 0.0f) || !std::isfinite(s[i])) {
+        fail(path, "the given spacing " + number(s.x) + "," + number(s.y) + "," + number(s.z) + " must be positive and finite");
+      }
+    }
+    layout.spacing = s;
+  }
+  if (hints.valueRange) {
+    const glm::vec2 r = *hints.valueRange;
+    if (!std::isfinite(r.x) || !std::isfinite(r.y) || !(r.x < r.y)) {
+      fail(path, "the given value range [" + number(r.x) + ", " + number(r.y) +
+                     "] must be finite with low < high");
+    }
+    layout.valueRange = r;
+  }
+}
+
+Volume readVolumeData(const DataLayout& layout, const std::string& path, const VolumeLoadOptions& options) {
+  const glm::ivec3 dims = layout.dims;
+  if (dims.x < 1 || dims.y < 1 || dims.z < 1) fail(path, "dimensions must be at least 1 each, got " + dimsText(dims));
+  for (int i = 0; i < 3; ++i) {
+    // The world box divides by the largest physical side (RENDERING.md §1): keep it finite.
+    if (!(layout.spacing[i] > 0.0f) || !std::isfinite(float(dims[i]) * layout.spacing[i])) {
+      fail(path, "spacing " + number(layout.spacing[i]) + " along axis " + std::to_string(i) +
+                     " gives a non-positive or infinite extent");
+    }
+  }
+
+  // 1. Sizes, overflow-checked, and compared with the file before anything is allocated.
+  const std::size_t srcWidth = sourceBytes(layout.type);
+  std::uint64_t voxels = 1;
+  for (int i = 0; i < 3; ++i) voxels = saturatingMul(voxels, static_cast<std::uint64_t>(dims[i]));
+  const std::uint64_t srcBytes = saturatingMul(voxels, srcWidth);
+  const std::string what = dimsText(dims) + " " + toString(layout.type);
+  if (srcBytes == std::numeric_limits<std::uint64_t>::max()) fail(path, "dimensions " + what + " overflow");
+
+  InputFile file(layout.dataPath, layout.dataName);
+  const std::uint64_t fileSize = file.size();
+  std::optional<ByteStream> stream;
+  if (!layout.gzip) {
+    std::uint64_t start = layout.fileOffset;
+    if (start > fileSize) fail(layout.dataName, "the data would start at byte " + std::to_string(start) + ", beyond the end of the file (" + std::to_string(fileSize) + " bytes)");
+    if (layout.lineSkip > 0) {
+      ByteStream lines(file, start, false, layout.dataName);
+      const auto consumed = lines.skipLines(layout.lineSkip);
+      if (!consumed) fail(layout.dataName, "line skip " + std::to_string(layout.lineSkip) + " goes past the end of the file");
+      start += *consumed;
+    }
+    if (layout.dataAtEnd) {
+      if (fileSize - start < srcBytes) {
+        fail(layout.dataName, "truncated: " + what + " needs " + std::to_string(srcBytes) + " bytes of voxel data, the file holds " + std::to_string(fileSize - start));
+      }
+      start = fileSize - srcBytes;
+    } else {
+      start = saturatingAdd(start, layout.byteSkip);
+      if (start > fileSize) {
+        fail(layout.dataName, "truncated: the voxel data should start at byte " + std::to_string(start) +
+                                  " but the file has only " + std::to_string(fileSize) + " bytes");
+      }
+    }
+    const std::uint64_t available = fileSize - start;
+    if (layout.exactSize && available != srcBytes) {
+      fail(layout.dataName, std::string(available < srcBytes ? "too short" : "too long") + ": the file has " +
+                                std::to_string(available) + " bytes but " + what + " needs " + std::to_string(srcBytes) +
+                                " (" + std::to_string(srcWidth) + " per voxel)");
+    }
+    if (available < srcBytes) {
+      fail(layout.dataName, "truncated: " + what + " needs " + std::to_string(srcBytes) + " bytes of voxel data from byte " +
+                                std::to_string(start) + ", the file has only " + std::to_string(available));
+    }
+    stream.emplace(file, start, false, layout.dataName);
+  } else {
+    if (layout.fileOffset > fileSize) fail(layout.dataName, "the compressed data would start beyond the end of the file");
+    const std::uint64_t compressed = fileSize - layout.fileOffset;
+    const std::uint64_t needed = saturatingAdd(srcBytes, layout.byteSkip);
+    if (needed > saturatingAdd(saturatingMul(compressed, kMaxDeflateRatio), 1024)) {
+      fail(layout.dataName, "truncated or wrong sizes: " + std::to_string(compressed) + " bytes of gzip data cannot hold the " +
+                                std::to_string(needed) + " bytes that " + what + " needs");
+    }
+    stream.emplace(file, layout.fileOffset, true, layout.dataName);
+    if (layout.lineSkip > 0 && !stream->skipLines(layout.lineSkip)) {
+      fail(layout.dataName, "line skip " + std::to_string(layout.lineSkip) + " goes past the end of the gzip data");
+    }
+    if (stream->skip(layout.byteSkip) < layout.byteSkip) {
+      fail(layout.dataName, "byte skip " + std::to_string(layout.byteSkip) + " goes past the end of the gzip data");
+    }
+  }
+
+  // 2. The stored type. NIfTI scaling (slope·v + inter) is applied to float data; for int16
+  //    with a positive slope the affine map leaves the density (v − lo)/(hi − lo) unchanged, so
+  //    the voxels stay int16 and only a given range is mapped back to stored units; a negative
+  //    slope flips the order and needs float32. uint8/uint16 density is v/255, v/65535
+  //    whatever the scaling (RENDERING.md §1).
+  const bool scaled = layout.slope != 1.0f || layout.inter != 0.0f;
+  DType stored = DType::Float32;
+  switch (layout.type) {
+    case SourceType::UInt8: stored = DType::UInt8; break;
+    case SourceType::UInt16: stored = DType::UInt16; break;
+    case SourceType::Int16: stored = (scaled && layout.slope < 0.0f) ? DType::Float32 : DType::Int16; break;
+    default: stored = DType::Float32; break;
+  }
+  const bool convert = sourceTypeOf(stored) != layout.type;
+  const bool scaleFloats = scaled && stored == DType::Float32;
+
+  Volume volume;
+  try {
+    volume = Volume(dims, stored, layout.spacing);
+  } catch (const VolumeError& e) {
+    fail(path, e.what());
+  }
+
+  // 3. The voxels, a chunk at a time: cancel checked before each, progress after each.
+  const bool swap = srcWidth > 1 && layout.bigEndian != (std::endian::native == std::endian::big);
+  const std::size_t chunkVoxels = (std::size_t(1) << 20) / srcWidth;
+  std::vector<std::byte> scratch(convert ? chunkVoxels * srcWidth : 0);
+  std::byte* out = volume.data();
+  const std::size_t total = static_cast<std::size_t>(voxels);
+  for (std::size_t done = 0; done < total;) {
+    if (options.cancel != nullptr && options.cancel->load()) fail(path, "loading cancelled");
+    const std::size_t n = std::min(chunkVoxels, total - done);
+    std::byte* dst = convert ? scratch.data() : out + done * srcWidth;
+    const std::size_t got = stream->read(dst, n * srcWidth);
+    if (got < n * srcWidth) {
+      fail(layout.dataName, "truncated: the voxel data ends after " + std::to_string(done * srcWidth + got) + " of the " +
+                                std::to_string(srcBytes) + " bytes that " + what + " needs");
+    }
+    if (swap) swapBytes(dst, got, srcWidth);
+    if (convert) {
+      float* f = volume.as<float>() + done;
+      for (std::size_t i = 0; i < n; ++i) {
+        const double v = sourceValue(layout.type, dst + i * srcWidth);
+        f[i] = toFloat(scaleFloats ? double(layout.slope) * v + double(layout.inter) : v);
+      }
+    } else if (scaleFloats) {
+      float* f = volume.as<float>() + done;
+      for (std::size_t i = 0; i < n; ++i) f[i] = toFloat(double(layout.slope) * double(f[i]) + double(layout.inter));
+    }
+    done += n;
+    if (options.progress) options.progress(float(double(done) / double(total)));
+  }
+
+  // 4. NaN/Inf out, then the value range (RENDERING.md §1), then the histogram.
+  try {
+    std::optional<glm::vec2> range;
+    if (layout.valueRange && (stored == DType::Int16 || stored == DType::Float32)) {
+      range = *layout.valueRange;
+      if (stored == DType::Int16 && scaled) {
+        // Physical → stored units (slope > 0 here, so the order is kept).
+        range = glm::vec2((double(range->x) - double(layout.inter)) / double(layout.slope),
+                          (double(range->y) - double(layout.inter)) / double(layout.slope));
+      }
+    }
+    if (stored == DType::Float32) {
+      if (range) {
+        // With a given range "density 0" is its low end, not the data minimum.
+        float* f = volume.as<float>();
+        std::size_t bad = 0;
+        for (std::size_t i = 0; i < total; ++i) {
+          if (!std::isfinite(f[i])) {
+            f[i] = range->x;
+            ++bad;
+          }
+        }
+        volume.sanitizedVoxels = bad;
+      } else {
+        volume.sanitizedVoxels = 0;
+        volume.sanitizeNonFinite();
+      }
+    }
+    if (range) {
+      volume.setValueRange(range->x, range->y);
+    } else {
+      volume.computeValueRange();
+    }
+  } catch (const VolumeError& e) {
+    fail(path, e.what());
+  }
+  volume.computeHistogram();
+  volume.name = path;
+  return volume;
+}
+
+}  // namespace vvrt::io
