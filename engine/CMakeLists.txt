@@ -8,6 +8,15 @@ add_subdirectory("${PROJECT_SOURCE_DIR}/third_party/glad" "${PROJECT_BINARY_DIR}
 # One folder per concept (gl/ now; scene/, views/ later): every engine/<dir>/*.cpp but app's.
 file(GLOB VVRT_ENGINE_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*/*.cpp")
 list(FILTER VVRT_ENGINE_SOURCES EXCLUDE REGEX "/app/[^/]+\\.cpp$")
+# The shared raycasting math and the engine's own shaders, carried inside the binary.
+include(VvrtEmbed)
+set(VVRT_RAYCAST_SHADERS "${PROJECT_SOURCE_DIR}/raycast/shaders")
+vvrt_embed_text("${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp"
+  "raycastPrelude=${VVRT_RAYCAST_SHADERS}/raycast_prelude.glsl"
+  "raycastCore=${VVRT_RAYCAST_SHADERS}/raycast_core.glsl"
+  "volumePassFragment=${CMAKE_CURRENT_SOURCE_DIR}/shaders/volume_pass.frag"
+  "fullscreenVertex=${CMAKE_CURRENT_SOURCE_DIR}/shaders/fullscreen.vert")
+list(APPEND VVRT_ENGINE_SOURCES "${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp")
 add_library(vvrt_engine STATIC ${VVRT_ENGINE_SOURCES})
 add_library(vvrt::engine ALIAS vvrt_engine)
 target_include_directories(vvrt_engine PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")

@@ -3,7 +3,7 @@
 file(GLOB VVRT_CLI_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/commands/*.cpp")
 add_library(vvrt_cli STATIC ${VVRT_CLI_SOURCES})
 target_include_directories(vvrt_cli PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(vvrt_cli PUBLIC vvrt::raycast PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json vvrt_stb)
+target_link_libraries(vvrt_cli PUBLIC vvrt::raycast vvrt::engine PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json vvrt_stb)
 target_compile_definitions(vvrt_cli PRIVATE VVRT_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
 vvrt_target_warnings(vvrt_cli)
 

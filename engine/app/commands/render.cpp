@@ -1,11 +1,14 @@
 // `vvrt render`: the image from the scene's camera (CPU tracer), as PNG, with optional stats.
+#include <algorithm>
 #include <chrono>
+#include <vector>
 #include <iostream>
 
 #include <nlohmann/json.hpp>
 
 #include "commands/commands.h"
 #include "commands/scene_flags.h"
+#include "render/headless.h"
 #include "vvrt/raycast/error.h"
 #include "vvrt/raycast/image.h"
 #include "vvrt/raycast/tracer.h"
@@ -20,22 +23,43 @@ struct RenderFlags {
   std::string stats;
   std::string saveScene;
   int threads = 0;
+  int frames = 1;
 };
+int renderWithGl(const RenderFlags& f, const Scene& scene, const Volume& volume, double loadMs) {
+  const engine::GlImage image = engine::renderVolumeHeadless(scene, volume, {}, f.frames);
+  writePngRgb8(f.out, image.width, image.height, image.rgb);
+  if (!f.saveScene.empty()) saveScene(f.saveScene, scene);
+  if (!f.stats.empty()) {
+    nlohmann::json j{{"backend", "gl"},
+                     {"render_ms", image.frameMs},
+                     {"load_ms", loadMs},
+                     {"rays", std::uint64_t(image.width) * std::uint64_t(image.height)},
+                     {"gl", image.glInfo},
+                     {"volume", {{"name", volume.name}, {"bytes", volume.bytes()}}},
+                     {"image", {{"width", image.width}, {"height", image.height}, {"path", f.out}}}};
+    writeFileAtomic(f.stats, j.dump(2) + "\n");
+  }
+  std::cout << "vvrt: wrote " << f.out << " (" << image.width << "x" << image.height << ", " << volume.name
+            << ", gl " << image.frameMs << " ms on " << image.glInfo << ")\n";
+  return 0;
+}
+
 }  // namespace
 
 void addRenderCommand(CLI::App& app, Action& action) {
   auto flags = std::make_shared<RenderFlags>();
   CLI::App* c = app.add_subcommand("render", "render the scene's camera view to a PNG");
   addSceneFlags(*c, flags->scene, "camera");
-  c->add_option("--backend", flags->backend, "cpu (the reference tracer); gl comes with the engine");
+  c->add_option("--backend", flags->backend, "cpu (the reference tracer) or gl (the live GLSL raycaster, headless)");
   c->add_option("--threads", flags->threads, "worker threads (0: all cores)");
   c->add_option("--out", flags->out, "output PNG");
+  c->add_option("--frames", flags->frames, "render N times and report the median time (benchmarks)");
   c->add_option("--stats", flags->stats, "write timing and counts as JSON");
   c->add_option("--save-scene", flags->saveScene, "also write the effective scene as JSON");
   c->callback([flags, &action] {
     action = [flags]() -> int {
       const RenderFlags& f = *flags;
-      if (f.backend != "cpu") throw InputError("--backend: '" + f.backend + "' is not available in this build (cpu)");
+      if (f.backend != "cpu" && f.backend != "gl") throw InputError("--backend: expected cpu or gl, got '" + f.backend + "'");
       if (f.threads < 0) throw InputError("--threads: must be 0 (all cores) or more");
       const Scene scene = buildScene(f.scene);
       const auto loadStart = std::chrono::steady_clock::now();
@@ -44,11 +68,20 @@ void addRenderCommand(CLI::App& app, Action& action) {
       if (volume.sanitizedVoxels > 0) {
         std::cerr << "vvrt: " << volume.name << ": " << volume.sanitizedVoxels << " NaN/Inf voxels set to density 0\n";
       }
+      if (f.backend == "gl") return renderWithGl(f, scene, volume, loadMs);
       const Tracer tracer(volume, scene.transferFunction, scene.render, scene.model);
       ImageRenderOptions options;
       options.threads = f.threads;
       RenderStats stats;
-      const Image image = tracer.render(scene.camera, scene.imageSize.x, scene.imageSize.y, options, &stats);
+      if (f.frames < 1) throw InputError("--frames: must be at least 1");
+      Image image;
+      std::vector<double> times;
+      for (int i = 0; i < f.frames; ++i) {
+        image = tracer.render(scene.camera, scene.imageSize.x, scene.imageSize.y, options, &stats);
+        times.push_back(stats.renderMs);
+      }
+      std::sort(times.begin(), times.end());
+      stats.renderMs = times[times.size() / 2];
       writePng(f.out, image);
       if (!f.saveScene.empty()) saveScene(f.saveScene, scene);
       if (stats.cappedRays > 0) {

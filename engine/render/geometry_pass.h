@@ -1,0 +1,113 @@
+// The geometry half of a frame: instanced cylinders, spheres, boxes, quads and lines from plain
+// CPU structs (GeometryList), shaded with ambient + Lambert from a light that moves with the
+// viewer. This file owns the instance layouts and the pass; what to draw (the teaching scene) is
+// engine/scene's, binding and clearing the render target is the caller's.
+//
+// Order within a frame, so that the live volume raycast can composite against our depth:
+//   drawOpaque(view)       translucent lines first (the floor grid: blended, no depth write, a
+//                          background layer), then every instance with opacity 1, depth written;
+//   <the volume pass>      reads that depth;
+//   drawTransparent(view)  instances with opacity < 1 (the virtual screen, the grey box), sorted
+//                          back to front by centre, depth tested, never written.
+// draw(list, view) = upload(list) + drawOpaque + drawTransparent. For several views of one list
+// (stereo), upload once and call the two draws per view.
+#pragma once
+
+#include <cstddef>
+#include <memory>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "render/view.h"
+
+namespace vvrt::engine {
+
+// A cylinder between two points (the unit cylinder stretched along end − start). The drawn
+// radius is at least `minPixelRadius` pixels wherever it lies, so a thin ray never breaks up
+// into dashes when it is smaller than a pixel.
+struct CylinderInstance {
+  glm::vec3 start{0.0f};
+  float radius = 0.01f;
+  glm::vec3 end{0.0f, 0.0f, 1.0f};
+  float minPixelRadius = 0.0f;
+  glm::vec4 colour{1.0f};  // rgb, opacity
+};
+
+struct SphereInstance {
+  glm::vec3 centre{0.0f};
+  float radius = 0.01f;
+  glm::vec4 colour{1.0f};
+};
+
+// A unit mesh placed by a matrix (affine for boxes and quads; any for lines, so the box edges
+// under an inverse view-projection are a frustum).
+struct MeshInstance {
+  glm::mat4 transform{1.0f};
+  glm::vec4 colour{1.0f};
+};
+
+// Everything the pass draws, by primitive (see mesh.h for each unit shape). Opacity 1 is
+// opaque; below 1 the instance is drawn in the transparent pass (lines: in the background).
+struct GeometryList {
+  std::vector<CylinderInstance> cylinders;  // lit
+  std::vector<SphereInstance> spheres;      // lit
+  std::vector<MeshInstance> boxes;          // lit, the solid [−1,1]³ box
+  std::vector<MeshInstance> quads;          // unlit (a pixel's colour reads as itself), [−1,1]² XY
+  std::vector<MeshInstance> boxEdges;       // unlit lines, [−1,1]³'s 12 edges
+  std::vector<MeshInstance> grids;          // unlit lines, [−1,1]² XZ grid of kGridCells cells
+
+  static constexpr int kGridCells = 40;
+
+  void clear();
+  std::size_t instanceCount() const;
+};
+
+// Shading shared by the lit families: c' = c·(ambient + diffuse·max(N·L, 0)) with L fixed in eye
+// space (a headlight a little above and left of the eye, so spheres read as spheres and their
+// brightest point is not a flat disc in the middle).
+struct GeometryShading {
+  float ambient = 0.3f;
+  float diffuse = 0.7f;
+  glm::vec3 lightDirectionEye{-0.3f, 0.45f, 1.0f};  // towards the light, normalised by the pass
+};
+
+struct GeometryPassStats {
+  std::size_t opaqueInstances = 0;
+  std::size_t transparentInstances = 0;
+  int drawCalls = 0;
+};
+
+class GeometryPass {
+ public:
+  // Builds the programs and meshes; needs a current context. A program that fails to build is
+  // logged and its family is skipped (ready() false), the rest still draws.
+  GeometryPass();
+  ~GeometryPass();
+  GeometryPass(const GeometryPass&) = delete;
+  GeometryPass& operator=(const GeometryPass&) = delete;
+
+  // Copies the list into instance buffers (opaque) and keeps the transparent instances for the
+  // per-view sort.
+  void upload(const GeometryList& list);
+  // Draw into the currently bound framebuffer with view.viewport. Leave depth test on, depth
+  // writes on, blending and culling off.
+  void drawOpaque(const View& view);
+  void drawTransparent(const View& view);
+  void draw(const GeometryList& list, const View& view);
+
+  bool ready() const;  // every program built
+  GeometryShading& shading() { return shading_; }
+  const GeometryPassStats& stats() const { return stats_; }
+
+  // Vertex count of the meshes (for tests and frame statistics).
+  int cylinderSegments() const { return 16; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  GeometryShading shading_;
+  GeometryPassStats stats_;
+};
+
+}  // namespace vvrt::engine

@@ -1,0 +1,77 @@
+#include "render/headless.h"
+
+#include <algorithm>
+#include <chrono>
+
+#include <glad/gl.h>
+
+#include "gl/framebuffer.h"
+#include "gl/gl_context.h"
+#include "render/view.h"
+#include "render/volume_pass.h"
+#include "vvrt/raycast/error.h"
+
+namespace vvrt::engine {
+
+namespace {
+// A 2D texture from top-row-first data (GL's row 0 is the bottom).
+unsigned int uploadFlipped(const void* data, int w, int h, GLenum internal, GLenum format, GLenum type, std::size_t pixelBytes) {
+  std::vector<std::uint8_t> flipped(std::size_t(w) * std::size_t(h) * pixelBytes);
+  const auto* src = static_cast<const std::uint8_t*>(data);
+  const std::size_t row = std::size_t(w) * pixelBytes;
+  for (int y = 0; y < h; ++y) std::copy_n(src + std::size_t(h - 1 - y) * row, row, flipped.data() + std::size_t(y) * row);
+  unsigned int tex = 0;
+  glGenTextures(1, &tex);
+  glBindTexture(GL_TEXTURE_2D, tex);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTexImage2D(GL_TEXTURE_2D, 0, GLint(internal), w, h, 0, format, type, flipped.data());
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glBindTexture(GL_TEXTURE_2D, 0);
+  return tex;
+}
+}  // namespace
+
+GlImage renderVolumeHeadless(const Scene& scene, const Volume& volume, const HeadlessGeometry& geometry, int frames) {
+  const glm::ivec2 size = scene.imageSize;
+  std::string error;
+  auto context = gl::createContext(gl::ContextKind::OSMesa, size, "vvrt", error);
+  if (!context) throw InputError("--backend gl: cannot create an OpenGL context (" + error + ")");
+  GlImage out;
+  {
+    VolumePass pass;
+    pass.setVolume(volume);
+    pass.setTransferFunction(scene.transferFunction);
+    pass.setSettings(scene.render, scene.model);
+    if (!pass.program().usable()) throw InputError("--backend gl: the raycasting shader did not build: " + pass.program().lastError());
+    gl::Framebuffer target(size, gl::DepthFormat::Depth32F);
+    if (!target.ready()) throw InputError("--backend gl: cannot create the render target: " + target.error());
+    GeometryInput input;
+    if (geometry.colorRgb8 && geometry.depth) {
+      input.colorTexture = uploadFlipped(geometry.colorRgb8->data(), size.x, size.y, GL_RGB8, GL_RGB, GL_UNSIGNED_BYTE, 3);
+      input.depthTexture = uploadFlipped(geometry.depth->data(), size.x, size.y, GL_R32F, GL_RED, GL_FLOAT, 4);
+    }
+    const Camera& c = scene.camera;
+    const View view = pinholeView(c.eye, c.target, c.up, c.fovDegrees, size);
+    std::vector<double> times;
+    for (int i = 0; i < std::max(1, frames); ++i) {
+      target.bind();
+      const auto start = std::chrono::steady_clock::now();
+      pass.draw(view, input);
+      glFinish();
+      times.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+    }
+    std::sort(times.begin(), times.end());
+    out.frameMs = times[times.size() / 2];
+    out.width = size.x;
+    out.height = size.y;
+    out.rgb = target.readPixelsRgb8();
+    if (input.colorTexture) glDeleteTextures(1, &input.colorTexture);
+    if (input.depthTexture) glDeleteTextures(1, &input.depthTexture);
+    const auto info = context->info();
+    out.glInfo = info.version + " | " + info.renderer;
+  }
+  return out;
+}
+
+}  // namespace vvrt::engine

@@ -1,0 +1,179 @@
+#include "render/volume_pass.h"
+
+#include <string_view>
+#include <vector>
+
+#include <glad/gl.h>
+
+#include "gl/gl_log.h"
+
+namespace vvrt::embedded {
+extern const std::string_view raycastPrelude;
+extern const std::string_view raycastCore;
+extern const std::string_view volumePassFragment;
+extern const std::string_view fullscreenVertex;
+}  // namespace vvrt::embedded
+
+namespace vvrt::engine {
+
+VolumePass::VolumePass() : program_(std::make_unique<gl::ShaderProgram>("volume raycaster")) {
+  glGenVertexArrays(1, &vertexArray_);
+}
+
+VolumePass::~VolumePass() {
+  if (volumeTexture_) glDeleteTextures(1, &volumeTexture_);
+  if (tfTexture_) glDeleteTextures(1, &tfTexture_);
+  if (emptyCellTexture_) glDeleteTextures(1, &emptyCellTexture_);
+  if (vertexArray_) glDeleteVertexArrays(1, &vertexArray_);
+}
+
+void VolumePass::buildProgram() {
+  gl::ShaderStageSource vs{"#version 450 core", {std::string(embedded::fullscreenVertex)}};
+  gl::ShaderStageSource fs{"#version 450 core",
+                           {volumeDefine_, std::string(embedded::raycastPrelude), std::string(embedded::raycastCore),
+                            std::string(embedded::volumePassFragment)}};
+  program_->build(vs, fs);
+}
+
+void VolumePass::setVolume(const Volume& volume) {
+  GLenum internal = GL_R8, format = GL_RED, type = GL_UNSIGNED_BYTE;
+  std::string define = "#define VOLUME_UNORM 1\n";
+  // Normalised types arrive as v/255 or v/65535 already; int16 and float32 map through the range.
+  densityScale_ = 1.0f;
+  densityOffset_ = 0.0f;
+  switch (volume.dtype()) {
+    case DType::UInt8: break;
+    case DType::UInt16: internal = GL_R16; type = GL_UNSIGNED_SHORT; break;
+    case DType::Int16:
+      internal = GL_R16I; format = GL_RED_INTEGER; type = GL_SHORT;
+      define = "#define VOLUME_INT16 1\n";
+      densityScale_ = volume.densityScale();
+      densityOffset_ = volume.densityOffset();
+      break;
+    case DType::Float32:
+      internal = GL_R32F; type = GL_FLOAT;
+      define = "#define VOLUME_FLOAT 1\n";
+      densityScale_ = volume.densityScale();
+      densityOffset_ = volume.densityOffset();
+      break;
+  }
+  if (!volumeTexture_) glGenTextures(1, &volumeTexture_);
+  glBindTexture(GL_TEXTURE_3D, volumeTexture_);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  const glm::ivec3 n = volume.dims();
+  glTexImage3D(GL_TEXTURE_3D, 0, GLint(internal), n.x, n.y, n.z, 0, format, type, volume.data());
+  // texelFetch only (the exact path of RENDERING.md §8): no filtering, no mipmaps.
+  glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAX_LEVEL, 0);
+  glBindTexture(GL_TEXTURE_3D, 0);
+  dims_ = n;
+  extent_ = volume.worldExtent();
+  voxelSize_ = volume.voxelSize();
+  textureBytes_ = volume.bytes();
+  cells_ = std::make_shared<const MacroCellGrid>(volume);
+  if (define != volumeDefine_ || !program_->usable()) {
+    volumeDefine_ = define;
+    buildProgram();
+  }
+  // The empty-cell flags depend on the volume as well as the TF: refresh them.
+  if (hasTable_) {
+    const TransferFunction::Table table = table_;
+    uploadTable(table);
+  }
+}
+
+void VolumePass::setTransferFunction(const TransferFunction& tf) { uploadTable(tf.table()); }
+
+void VolumePass::uploadTable(const TransferFunction::Table& table) {
+  table_ = table;
+  hasTable_ = true;
+  if (!tfTexture_) glGenTextures(1, &tfTexture_);
+  glBindTexture(GL_TEXTURE_1D, tfTexture_);
+  glTexImage1D(GL_TEXTURE_1D, 0, GL_RGBA32F, TransferFunction::kTableSize, 0, GL_RGBA, GL_FLOAT, table_.data());
+  glTexParameteri(GL_TEXTURE_1D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_1D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_1D, GL_TEXTURE_MAX_LEVEL, 0);
+  glBindTexture(GL_TEXTURE_1D, 0);
+  if (cells_) {
+    const std::vector<std::uint8_t> flags = cells_->emptyFlags(table_);
+    const glm::ivec3 c = cells_->cellDims();
+    if (!emptyCellTexture_) glGenTextures(1, &emptyCellTexture_);
+    glBindTexture(GL_TEXTURE_3D, emptyCellTexture_);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    glTexImage3D(GL_TEXTURE_3D, 0, GL_R8UI, c.x, c.y, c.z, 0, GL_RED_INTEGER, GL_UNSIGNED_BYTE, flags.data());
+    glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAX_LEVEL, 0);
+    glBindTexture(GL_TEXTURE_3D, 0);
+  }
+}
+
+void VolumePass::setSettings(const RenderSettings& settings, const ModelTransform& model) {
+  settings_ = settings;
+  model_ = model;
+}
+
+bool VolumePass::draw(const View& view, const GeometryInput& geometry) {
+  if (!program_->usable() || !volumeTexture_ || !tfTexture_ || !emptyCellTexture_) return false;
+  gl::ShaderProgram& p = *program_;
+  p.use();
+  const RenderSettings& s = settings_;
+  const glm::mat4 modelMatrix = model_.matrix();
+  const glm::mat4 inverseModel = glm::inverse(modelMatrix);
+  const float delta = voxelSize_ * model_.scale;
+
+  glActiveTexture(GL_TEXTURE0);
+  glBindTexture(GL_TEXTURE_3D, volumeTexture_);
+  glActiveTexture(GL_TEXTURE1);
+  glBindTexture(GL_TEXTURE_1D, tfTexture_);
+  glActiveTexture(GL_TEXTURE2);
+  glBindTexture(GL_TEXTURE_3D, emptyCellTexture_);
+  glActiveTexture(GL_TEXTURE3);
+  glBindTexture(GL_TEXTURE_2D, geometry.colorTexture);
+  glActiveTexture(GL_TEXTURE4);
+  glBindTexture(GL_TEXTURE_2D, geometry.depthTexture);
+  glActiveTexture(GL_TEXTURE0);
+  p.setUniform("volumeTexture", 0);
+  p.setUniform("tfTexture", 1);
+  p.setUniform("emptyCellTexture", 2);
+  p.setUniform("geometryColor", 3);
+  p.setUniform("geometryDepth", 4);
+  p.setUniform("hasGeometry", geometry.depthTexture != 0 ? 1 : 0);
+  p.setUniform("background", s.background);
+  p.setUniform("densityScale", densityScale_);
+  p.setUniform("densityOffset", densityOffset_);
+  p.setUniform("inverseViewProjection", glm::inverse(view.projection * view.view));
+  p.setUniform("eyeWorld", view.eyePosition());
+  p.setUniform("inverseModel", inverseModel);
+  p.setUniform("viewport", view.viewport);
+  p.setUniform("boxMin", -extent_ * 0.5f);
+  p.setUniform("boxMax", extent_ * 0.5f);
+  p.setUniform("dt", s.stepVoxels * delta);
+  p.setUniform("dt0", delta);
+  p.setUniform("method", int(s.compositing));
+  p.setUniform("earlyTermination", s.earlyTermination ? 1 : 0);
+  p.setUniform("cutoff", s.opacityCutoff);
+  p.setUniform("isoValue", s.isoValue);
+  p.setUniform("lighting", s.lighting ? 1 : 0);
+  p.setUniform("opacityCorrection", s.opacityCorrection ? 1 : 0);
+  p.setUniform("maxSegments", s.maxSegments);
+  p.setUniform("ka", s.ambient);
+  p.setUniform("kd", s.diffuse);
+  p.setUniform("ks", s.specular);
+  p.setUniform("shininess", s.shininess);
+  p.setUniform("pointLight", s.pointLight ? 1 : 0);
+  p.setUniform("lightPositionBox", s.pointLight ? glm::vec3(inverseModel * glm::vec4(*s.pointLight, 1.0f)) : glm::vec3(0.0f));
+  p.setUniform("skipEmpty", s.skipEmptySpace && s.compositing == Compositing::Accumulate ? 1 : 0);
+  p.setUniform("cellSize", MacroCellGrid::kCellSize);
+
+  glViewport(view.viewport.x, view.viewport.y, view.viewport.z, view.viewport.w);
+  glDisable(GL_DEPTH_TEST);
+  glDisable(GL_BLEND);
+  glBindVertexArray(vertexArray_);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glBindVertexArray(0);
+  return true;
+}
+
+}  // namespace vvrt::engine

@@ -1,0 +1,134 @@
+// volume_pass.frag — the live raycaster: the hooks raycast_core.glsl needs, read from textures,
+// and a main() that sets up each pixel's ray from the view and composites over the geometry.
+// Concatenated after "#version 450 core", a VOLUME_* define, raycast_prelude.glsl and
+// raycast_core.glsl. All of the math is the core's; nothing here composites or looks up the TF
+// except through it.
+
+// The volume in its stored type: R8 / R16 (normalised by GL: v/255, v/65535), R16I (int16) or
+// R32F (float32), mapped to density by densityScale/densityOffset and clamped (RENDERING.md §1).
+#if defined(VOLUME_INT16)
+uniform isampler3D volumeTexture;
+#else
+uniform sampler3D volumeTexture;
+#endif
+uniform float densityScale;
+uniform float densityOffset;
+uniform sampler1D tfTexture;          // 1024 RGBA32F entries (§5), read by texelFetch
+uniform usampler3D emptyCellTexture;  // one flag per macro cell (R8UI)
+
+// Depth compositing (§4): the geometry pass's colour and depth for this view, same size as the
+// viewport. geometryDepth = 1 where there is no geometry.
+uniform sampler2D geometryColor;
+uniform sampler2D geometryDepth;
+uniform bool hasGeometry;
+uniform vec3 background;
+
+uniform mat4 inverseViewProjection;
+uniform vec3 eyeWorld;
+uniform mat4 inverseModel;       // world → box space
+uniform ivec4 viewport;          // x, y, width, height in the target
+
+// MarchParams, field by field (§4–§7).
+uniform vec3 boxMin;
+uniform vec3 boxMax;
+uniform float dt;
+uniform float dt0;
+uniform int method;
+uniform bool earlyTermination;
+uniform float cutoff;
+uniform float isoValue;
+uniform bool lighting;
+uniform bool opacityCorrection;
+uniform int maxSegments;
+uniform float ka;
+uniform float kd;
+uniform float ks;
+uniform float shininess;
+uniform bool pointLight;
+uniform vec3 lightPositionBox;
+uniform bool skipEmpty;
+uniform int cellSize;
+
+out vec4 fragColor;
+
+real fetchDensity(ivec3 i) {
+#if defined(VOLUME_INT16)
+  return clamp(float(texelFetch(volumeTexture, i, 0).x) * densityScale + densityOffset, 0.0f, 1.0f);
+#else
+  return clamp(texelFetch(volumeTexture, i, 0).x * densityScale + densityOffset, 0.0f, 1.0f);
+#endif
+}
+
+real voxelDensity(ivec3 i) { return fetchDensity(i); }
+
+Corners voxelCorners(ivec3 lo, ivec3 hi) {
+  Corners c;
+  c.c000 = fetchDensity(ivec3(lo.x, lo.y, lo.z));
+  c.c100 = fetchDensity(ivec3(hi.x, lo.y, lo.z));
+  c.c010 = fetchDensity(ivec3(lo.x, hi.y, lo.z));
+  c.c110 = fetchDensity(ivec3(hi.x, hi.y, lo.z));
+  c.c001 = fetchDensity(ivec3(lo.x, lo.y, hi.z));
+  c.c101 = fetchDensity(ivec3(hi.x, lo.y, hi.z));
+  c.c011 = fetchDensity(ivec3(lo.x, hi.y, hi.z));
+  c.c111 = fetchDensity(ivec3(hi.x, hi.y, hi.z));
+  return c;
+}
+
+vec4 tfEntry(int j) { return texelFetch(tfTexture, j, 0); }
+bool emptyCell(ivec3 c) { return texelFetch(emptyCellTexture, c, 0).x != 0u; }
+void recordSample(int k, SampleRecord s) {}
+
+vec3 unproject(vec2 ndc, float ndcZ) {
+  vec4 p = inverseViewProjection * vec4(ndc, ndcZ, 1.0f);
+  return vec3(p.x, p.y, p.z) / p.w;
+}
+
+void main() {
+  ivec2 local = ivec2(gl_FragCoord.xy) - ivec2(viewport.x, viewport.y);
+  vec2 ndc = (vec2(local) + vec2(0.5f)) / vec2(float(viewport.z), float(viewport.w)) * 2.0f - vec2(1.0f);
+
+  // The pixel's ray: from the eye through the pixel centre. It starts at the near plane, so a
+  // camera inside the volume sees what is in front of it.
+  vec3 nearPoint = unproject(ndc, -1.0f);
+  vec3 D = normalize(unproject(ndc, 1.0f) - eyeWorld);
+  float tNearPlane = dot(nearPoint - eyeWorld, D);
+
+  // Geometry behind (§4): its depth unprojected to a world point and measured along the ray.
+  float tGeometry = VVRT_BIG;
+  vec3 behind = background;
+  if (hasGeometry) {
+    float depth = texelFetch(geometryDepth, local, 0).x;
+    if (depth < 1.0f) {
+      tGeometry = dot(unproject(ndc, depth * 2.0f - 1.0f) - eyeWorld, D) - tNearPlane;
+      behind = texelFetch(geometryColor, local, 0).xyz;
+    }
+  }
+
+  MarchParams P;
+  P.boxMin = boxMin;
+  P.boxMax = boxMax;
+  P.dims = textureSize(volumeTexture, 0);
+  P.dt = dt;
+  P.dt0 = dt0;
+  P.method = method;
+  P.earlyTermination = earlyTermination;
+  P.cutoff = cutoff;
+  P.isoValue = isoValue;
+  P.lighting = lighting;
+  P.opacityCorrection = opacityCorrection;
+  P.maxSegments = maxSegments;
+  P.ka = ka;
+  P.kd = kd;
+  P.ks = ks;
+  P.shininess = shininess;
+  P.pointLight = pointLight;
+  P.lightPosition = lightPositionBox;
+  P.skipEmpty = skipEmpty;
+  P.cellSize = cellSize;
+  P.cellDims = textureSize(emptyCellTexture, 0);
+
+  vec4 originBox = inverseModel * vec4(eyeWorld + D * tNearPlane, 1.0f);
+  vec3 dirBox = mat3(inverseModel) * D;
+  RayResult R = marchRay(vec3(originBox.x, originBox.y, originBox.z), dirBox, normalize(dirBox), tGeometry, P);
+  fragColor = vec4(finalPixel(R, behind), 1.0f);
+}
