@@ -29,6 +29,10 @@
 // A finite stand-in for infinity: GLSL has no portable infinity literal, and finite values keep
 // 0·∞ from ever appearing in the slab test.
 #define VVRT_BIG 1e30f
+// Samples per batch of the march (§4 order is kept; see marchRay).
+#ifndef VVRT_BATCH
+#define VVRT_BATCH 8
+#endif
 
 // Everything the march needs, in box space (the volume's own frame: box = [boxMin, boxMax] =
 // [−e/2, +e/2]). Ray parameters t are world distances along the world ray: the box-space ray
@@ -150,19 +154,35 @@ vec3 voxelCoordinate(vec3 p, MarchParams P) {
 }
 
 // Trilinear interpolation at voxel coordinate g, indices clamped to [0, n−1] (GL_LINEAR +
-// GL_CLAMP_TO_EDGE). The 8 fetches and float weights are the "exact path" of §8.
-real trilinear(vec3 g, ivec3 n) {
+// GL_CLAMP_TO_EDGE). The 8 fetches and float weights are the "exact path" of §8. In three steps
+// (the cell, the fetch, the blend) so that the march can run each step over a batch of samples.
+struct TrilinearCell {
+  ivec3 lo;
+  ivec3 hi;
+  vec3 w;
+};
+
+TrilinearCell trilinearCell(vec3 g, ivec3 n) {
   vec3 base = floor(g);
-  vec3 w = g - base;
   ivec3 i0 = ivec3(base);
-  ivec3 lo = clamp(i0, ivec3(0), n - ivec3(1));
-  ivec3 hi = clamp(i0 + ivec3(1), ivec3(0), n - ivec3(1));
-  Corners c = voxelCorners(lo, hi);
+  TrilinearCell t;
+  t.w = g - base;
+  t.lo = clamp(i0, ivec3(0), n - ivec3(1));
+  t.hi = clamp(i0 + ivec3(1), ivec3(0), n - ivec3(1));
+  return t;
+}
+
+real trilinearBlend(Corners c, vec3 w) {
   real c00 = lerp(c.c000, c.c100, w.x);
   real c10 = lerp(c.c010, c.c110, w.x);
   real c01 = lerp(c.c001, c.c101, w.x);
   real c11 = lerp(c.c011, c.c111, w.x);
   return lerp(lerp(c00, c10, w.y), lerp(c01, c11, w.y), w.z);
+}
+
+real trilinear(vec3 g, ivec3 n) {
+  TrilinearCell t = trilinearCell(g, n);
+  return trilinearBlend(voxelCorners(t.lo, t.hi), t.w);
 }
 
 real sampleVolume(vec3 p, MarchParams P) {
@@ -193,10 +213,11 @@ real transferAlpha(real d) {
 // segment absorbs nothing; the branches also keep pow() away from 0^0 (undefined in GLSL).
 real correctedAlpha(real a, real exponent, MarchParams P) {
   if (!P.opacityCorrection) return a;
+  // (1 − a)^1 = 1 − a exactly: a step of one voxel needs no pow() (and no rounding of 1−(1−a)),
+  // and no branch on a (a is in [0,1]; the clamp is the two cases below).
+  if (exponent == real(1.0f)) return clamp(a, real(0.0f), real(1.0f));
   if (a <= real(0.0f) || exponent <= real(0.0f)) return real(0.0f);
   if (a >= real(1.0f)) return real(1.0f);
-  // (1 − a)^1 = 1 − a exactly: a step of one voxel needs no pow() (and no rounding of 1−(1−a)).
-  if (exponent == real(1.0f)) return a;
   return real(1.0f) - pow(real(1.0f) - a, exponent);
 }
 
@@ -325,98 +346,190 @@ RayResult marchRay(vec3 origin, vec3 dir, vec3 viewDir, real tGeometry, MarchPar
   }
   real dtInverse = real(1.0f) / dt;
   real cellInverse = real(1.0f) / real(max(P.cellSize, 1));
-  for (int k = 0; k < N; ++k) {
-    real start = real(k) * dt;
-    real mid = real(0.5f) * (start + min(start + dt, len));
-    vec3 g = gEntry + gPerT * mid;
-    if (trySkip && lastWasEmpty && k >= checkAt) {
-      CellStep cs = macroCellStep(k, mid, g, gPerT, gPerTInverse, dtInverse, cellInverse, N, P);
+  bool accumulate = P.method == VVRT_ACCUMULATE;
+  // Samples are taken in batches of VVRT_BATCH consecutive segments: first the positions,
+  // densities and TF alphas of the whole batch, in fixed-count loops with independent iterations
+  // (the C++ compiler runs the arithmetic ones in SIMD lanes, and the voxel and table loads of
+  // the batch overlap), then the compositing of the batch in order, sample by sample, exactly as
+  // one sample at a time would (early termination stops at the same sample; the rest of the
+  // batch is dropped). Indices past the last segment repeat it and are never composited. Empty
+  // space is looked up at batch starts, after a batch that ended on an empty sample.
+  int k0 = 0;
+  while (k0 < N) {
+    if (trySkip && lastWasEmpty && k0 >= checkAt) {
+      real start0 = real(k0) * dt;
+      real mid0 = real(0.5f) * (start0 + min(start0 + dt, len));
+      CellStep cs = macroCellStep(k0, mid0, gEntry + gPerT * mid0, gPerT, gPerTInverse, dtInverse,
+                                  cellInverse, N, P);
       if (cs.empty) {
-        k = cs.next - 1;  // the loop's ++k lands on `next`
+        k0 = cs.next;
         continue;
       }
       checkAt = cs.next;
     }
-    vec3 p = entry + dir * mid;
-    bool last = k + 1 == N;
-    real segmentLength = last ? max(len - start, real(0.0f)) : dt;
-    real d = trilinear(g, P.dims);
-    taken = taken + 1;
+    int count = min(VVRT_BATCH, N - k0);
 
-    SampleRecord S;
-    S.t = R.t0 + mid;
-    S.position = p;
-    S.segmentLength = segmentLength;
-    S.density = d;
-    S.tfColor = vec4(real(0.0f));
-    S.alpha = real(0.0f);
+    // Phase 1: sample placement (§4), reconstruction (§2) and the TF alpha (§5), each step a
+    // loop over the batch (the arithmetic steps run in SIMD lanes on the CPU).
+    real mids[VVRT_BATCH];
+    real densities[VVRT_BATCH];
+    real tfAlphas[VVRT_BATCH];
+    int loX[VVRT_BATCH], loY[VVRT_BATCH], loZ[VVRT_BATCH];
+    int hiX[VVRT_BATCH], hiY[VVRT_BATCH], hiZ[VVRT_BATCH];
+    real wX[VVRT_BATCH], wY[VVRT_BATCH], wZ[VVRT_BATCH];
+    for (int j = 0; j < VVRT_BATCH; ++j) {
+      int k = min(k0 + j, N - 1);
+      real start = real(k) * dt;
+      real mid = real(0.5f) * (start + min(start + dt, len));
+      TrilinearCell t = trilinearCell(gEntry + gPerT * mid, P.dims);
+      mids[j] = mid;
+      loX[j] = t.lo.x;
+      loY[j] = t.lo.y;
+      loZ[j] = t.lo.z;
+      hiX[j] = t.hi.x;
+      hiY[j] = t.hi.y;
+      hiZ[j] = t.hi.z;
+      wX[j] = t.w.x;
+      wY[j] = t.w.y;
+      wZ[j] = t.w.z;
+    }
+    real c000[VVRT_BATCH], c100[VVRT_BATCH], c010[VVRT_BATCH], c110[VVRT_BATCH];
+    real c001[VVRT_BATCH], c101[VVRT_BATCH], c011[VVRT_BATCH], c111[VVRT_BATCH];
+    for (int j = 0; j < VVRT_BATCH; ++j) {
+      Corners c = voxelCorners(ivec3(loX[j], loY[j], loZ[j]), ivec3(hiX[j], hiY[j], hiZ[j]));
+      c000[j] = c.c000;
+      c100[j] = c.c100;
+      c010[j] = c.c010;
+      c110[j] = c.c110;
+      c001[j] = c.c001;
+      c101[j] = c.c101;
+      c011[j] = c.c011;
+      c111[j] = c.c111;
+    }
+    for (int j = 0; j < VVRT_BATCH; ++j) {
+      Corners c;
+      c.c000 = c000[j];
+      c.c100 = c100[j];
+      c.c010 = c010[j];
+      c.c110 = c110[j];
+      c.c001 = c001[j];
+      c.c101 = c101[j];
+      c.c011 = c011[j];
+      c.c111 = c111[j];
+      densities[j] = trilinearBlend(c, vec3(wX[j], wY[j], wZ[j]));
+    }
+    real alphaMax = real(0.0f);
+    for (int j = 0; j < VVRT_BATCH; ++j) {
+      real a = transferAlpha(densities[j]);
+      tfAlphas[j] = a;
+      alphaMax = max(alphaMax, a);
+    }
 
+    // A batch whose TF alphas are all 0 (so every α_k = 0) leaves C and A exactly as they are.
+    if (accumulate && !RECORD_SAMPLES && !(alphaMax > real(0.0f))) {
+      lastWasEmpty = true;
+      // A cannot have grown: only the batch's first sample can meet a cutoff of 0.
+      if (P.earlyTermination && A >= P.cutoff) {
+        taken = taken + 1;
+        R.terminatedAt = k0;
+        break;
+      }
+      taken = taken + count;
+      k0 = k0 + VVRT_BATCH;
+      continue;
+    }
+
+    // Phase 2: compositing (§5 opacity correction, §6), in sample order.
     bool stop = false;
-    if (P.method == VVRT_ACCUMULATE) {
-      real alpha = correctedAlpha(transferAlpha(d), last ? segmentLength / P.dt0 : fullExponent, P);
-      lastWasEmpty = alpha <= real(0.0f);
-      // A sample with α = 0 leaves C and A exactly as they are: no colour, no gradient work.
-      if (!lastWasEmpty || RECORD_SAMPLES) {
-        vec4 tf = transferFunction(d);
-        vec3 c = vec3(tf.x, tf.y, tf.z);
-        if (P.lighting && alpha > real(0.0f)) c = shade(c, p, viewDir, P);
-        C = C + c * ((real(1.0f) - A) * alpha);
-        A = A + (real(1.0f) - A) * alpha;
-        S.tfColor = tf;
-        S.shadedColor = c;
-      }
-      S.alpha = alpha;
-      stop = P.earlyTermination && A >= P.cutoff;
-    } else if (P.method == VVRT_AVERAGE || P.method == VVRT_MAXIMUM) {
-      densitySum = densitySum + d;
-      densityMax = max(densityMax, d);
-      if (RECORD_SAMPLES) {
-        // The running result, as the teaching table shows it after each sample.
-        real dRunning = P.method == VVRT_AVERAGE ? densitySum / real(k + 1) : densityMax;
-        vec4 tfRunning = transferFunction(dRunning);
-        S.tfColor = transferFunction(d);
-        S.shadedColor = vec3(S.tfColor.x, S.tfColor.y, S.tfColor.z);
-        S.alpha = S.tfColor.w;
-        C = vec3(tfRunning.x, tfRunning.y, tfRunning.z) * tfRunning.w;
-        A = tfRunning.w;
-      }
-    } else {
-      // First: density matching with linear refinement between sample midpoints (§6).
-      if (RECORD_SAMPLES) {
-        S.tfColor = transferFunction(d);
-        S.shadedColor = vec3(S.tfColor.x, S.tfColor.y, S.tfColor.z);
-        S.alpha = S.tfColor.w;
-      }
-      bool crossed = (k == 0) ? (d >= P.isoValue) : (previousDensity < P.isoValue && P.isoValue <= d);
-      if (crossed) {
-        real tLocal = mid;
-        if (k > 0) {
-          real f = (P.isoValue - previousDensity) / (d - previousDensity);
-          tLocal = previousMid + f * (mid - previousMid);
-        }
-        vec3 hitPoint = entry + dir * tLocal;
-        vec4 tfIso = transferFunction(P.isoValue);
-        vec3 c = vec3(tfIso.x, tfIso.y, tfIso.z);
-        if (P.lighting) c = shade(c, hitPoint, viewDir, P);
-        C = c;
-        A = real(1.0f);
-        R.surfaceHit = true;
-        R.tHit = R.t0 + tLocal;
-        stop = true;
-      }
-      previousDensity = d;
-      previousMid = mid;
-    }
+    for (int j = 0; j < count; ++j) {
+      int k = k0 + j;
+      real start = real(k) * dt;
+      real mid = mids[j];
+      real d = densities[j];
+      vec3 p = entry + dir * mid;
+      bool last = k + 1 == N;
+      real segmentLength = last ? max(len - start, real(0.0f)) : dt;
+      taken = taken + 1;
 
-    if (RECORD_SAMPLES) {
-      S.C = C;
-      S.A = A;
-      recordSample(k, S);
+      SampleRecord S;
+      S.t = R.t0 + mid;
+      S.position = p;
+      S.segmentLength = segmentLength;
+      S.density = d;
+      S.tfColor = vec4(real(0.0f));
+      S.alpha = real(0.0f);
+
+      if (accumulate) {
+        // A TF alpha of 0 gives α = 0 (corrected or not): no colour, no gradient work.
+        real alpha = real(0.0f);
+        if (tfAlphas[j] > real(0.0f) || RECORD_SAMPLES) {
+          alpha = correctedAlpha(tfAlphas[j], last ? segmentLength / P.dt0 : fullExponent, P);
+        }
+        lastWasEmpty = alpha <= real(0.0f);
+        if (!lastWasEmpty || RECORD_SAMPLES) {
+          vec4 tf = transferFunction(d);
+          vec3 c = vec3(tf.x, tf.y, tf.z);
+          if (P.lighting && alpha > real(0.0f)) c = shade(c, p, viewDir, P);
+          C = C + c * ((real(1.0f) - A) * alpha);
+          A = A + (real(1.0f) - A) * alpha;
+          S.tfColor = tf;
+          S.shadedColor = c;
+        }
+        S.alpha = alpha;
+        stop = P.earlyTermination && A >= P.cutoff;
+      } else if (P.method == VVRT_AVERAGE || P.method == VVRT_MAXIMUM) {
+        densitySum = densitySum + d;
+        densityMax = max(densityMax, d);
+        if (RECORD_SAMPLES) {
+          // The running result, as the teaching table shows it after each sample.
+          real dRunning = P.method == VVRT_AVERAGE ? densitySum / real(k + 1) : densityMax;
+          vec4 tfRunning = transferFunction(dRunning);
+          S.tfColor = transferFunction(d);
+          S.shadedColor = vec3(S.tfColor.x, S.tfColor.y, S.tfColor.z);
+          S.alpha = S.tfColor.w;
+          C = vec3(tfRunning.x, tfRunning.y, tfRunning.z) * tfRunning.w;
+          A = tfRunning.w;
+        }
+      } else {
+        // First: density matching with linear refinement between sample midpoints (§6).
+        if (RECORD_SAMPLES) {
+          S.tfColor = transferFunction(d);
+          S.shadedColor = vec3(S.tfColor.x, S.tfColor.y, S.tfColor.z);
+          S.alpha = S.tfColor.w;
+        }
+        bool crossed = (k == 0) ? (d >= P.isoValue) : (previousDensity < P.isoValue && P.isoValue <= d);
+        if (crossed) {
+          real tLocal = mid;
+          if (k > 0) {
+            real f = (P.isoValue - previousDensity) / (d - previousDensity);
+            tLocal = previousMid + f * (mid - previousMid);
+          }
+          vec3 hitPoint = entry + dir * tLocal;
+          vec4 tfIso = transferFunction(P.isoValue);
+          vec3 c = vec3(tfIso.x, tfIso.y, tfIso.z);
+          if (P.lighting) c = shade(c, hitPoint, viewDir, P);
+          C = c;
+          A = real(1.0f);
+          R.surfaceHit = true;
+          R.tHit = R.t0 + tLocal;
+          stop = true;
+        }
+        previousDensity = d;
+        previousMid = mid;
+      }
+
+      if (RECORD_SAMPLES) {
+        S.C = C;
+        S.A = A;
+        recordSample(k, S);
+      }
+      if (stop) {
+        R.terminatedAt = k;
+        break;
+      }
     }
-    if (stop) {
-      R.terminatedAt = k;
-      break;
-    }
+    if (stop) break;
+    k0 = k0 + VVRT_BATCH;
   }
 
   R.C = C;
