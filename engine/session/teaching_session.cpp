@@ -1,0 +1,110 @@
+#include "session/teaching_session.h"
+
+#include "vvrt/raycast/error.h"
+
+namespace vvrt::engine {
+
+namespace {
+bool sameSettings(const RenderSettings& a, const RenderSettings& b) {
+  return a.compositing == b.compositing && a.stepVoxels == b.stepVoxels && a.earlyTermination == b.earlyTermination &&
+         a.opacityCutoff == b.opacityCutoff && a.isoValue == b.isoValue && a.lighting == b.lighting &&
+         a.opacityCorrection == b.opacityCorrection && a.background == b.background && a.ambient == b.ambient &&
+         a.diffuse == b.diffuse && a.specular == b.specular && a.shininess == b.shininess &&
+         a.pointLight == b.pointLight && a.maxSegments == b.maxSegments && a.skipEmptySpace == b.skipEmptySpace;
+}
+bool sameCamera(const Camera& a, const Camera& b) {
+  return a.eye == b.eye && a.target == b.target && a.up == b.up && a.fovDegrees == b.fovDegrees;
+}
+}  // namespace
+
+TeachingSession::TeachingSession(Scene scene, std::shared_ptr<const Volume> volume)
+    : scene_(std::move(scene)), volume_(std::move(volume)) {
+  VVRT_CHECK(volume_ != nullptr, "a session needs a volume");
+  scene_.validate();
+}
+
+void TeachingSession::setVolume(std::shared_ptr<const Volume> volume, const VolumeSource& source) {
+  VVRT_CHECK(volume != nullptr, "setVolume needs a volume");
+  volume_ = std::move(volume);
+  scene_.volume = source;
+  cells_.reset();
+  tracerStale_ = recordsStale_ = true;
+  ++volumeRevision_;
+}
+
+void TeachingSession::setTransferFunction(const TransferFunction& tf) {
+  if (tf.points().size() == scene_.transferFunction.points().size()) {
+    bool same = true;
+    for (std::size_t i = 0; i < tf.points().size() && same; ++i) {
+      same = tf.points()[i].density == scene_.transferFunction.points()[i].density &&
+             tf.points()[i].rgba == scene_.transferFunction.points()[i].rgba;
+    }
+    if (same) return;
+  }
+  scene_.transferFunction = tf;
+  tracerStale_ = recordsStale_ = true;
+  ++tfRevision_;
+}
+
+void TeachingSession::setRenderSettings(const RenderSettings& settings) {
+  if (sameSettings(settings, scene_.render)) return;
+  settings.validate();
+  scene_.render = settings;
+  tracerStale_ = recordsStale_ = true;
+  ++settingsRevision_;
+}
+
+void TeachingSession::setModel(const ModelTransform& model) {
+  if (model.translation == scene_.model.translation && model.rotationDegrees == scene_.model.rotationDegrees &&
+      model.scale == scene_.model.scale) {
+    return;
+  }
+  model.validate();
+  scene_.model = model;
+  tracerStale_ = recordsStale_ = true;
+  ++settingsRevision_;
+}
+
+void TeachingSession::setVirtualScreen(const VirtualScreen& screen) {
+  const VirtualScreen& old = scene_.virtualScreen;
+  if (screen.width == old.width && screen.height == old.height && screen.screenDistance == old.screenDistance &&
+      sameCamera(screen.camera, old.camera)) {
+    return;
+  }
+  screen.validate();
+  // The screen's distance only moves where its quads are drawn, not the rays.
+  const bool raysChange = screen.width != old.width || screen.height != old.height || !sameCamera(screen.camera, old.camera);
+  scene_.virtualScreen = screen;
+  if (raysChange) recordsStale_ = true;
+}
+
+void TeachingSession::setObserverCamera(const Camera& camera) {
+  camera.validate();
+  scene_.camera = camera;
+}
+
+void TeachingSession::setImageSize(glm::ivec2 size) { scene_.imageSize = size; }
+
+const Tracer& TeachingSession::tracer() {
+  if (tracerStale_ || !tracer_) {
+    tracer_ = std::make_unique<Tracer>(*volume_, scene_.transferFunction, scene_.render, scene_.model);
+    // The macro cells depend on the volume only: keep them across TF and settings changes.
+    if (!cells_) cells_ = std::make_shared<const MacroCellGrid>(*volume_);
+    tracer_->setMacroCells(cells_);
+    tracerStale_ = false;
+  }
+  return *tracer_;
+}
+
+const std::vector<RayRecord>& TeachingSession::records() {
+  if (recordsStale_ || tracerStale_) {
+    const Tracer& t = tracer();
+    const VirtualScreen& vs = scene_.virtualScreen;
+    records_ = t.traceScreen(vs.camera, vs.width, vs.height);
+    ++traceCount_;
+    recordsStale_ = false;
+  }
+  return records_;
+}
+
+}  // namespace vvrt::engine

@@ -1,0 +1,59 @@
+// The one settings model of a running app: the scene (volume source, TF, render settings,
+// model transform, virtual camera and screen), the loaded volume, and what is derived from
+// them — the CPU tracer's per-ray records for the virtual screen. A change reaches both paths in
+// the same frame: the live raycaster reads the same RenderSettings each frame, and the tracer
+// re-traces only when an input it depends on changed (nothing is re-traced for an observer
+// camera move, a preview toggle or an animation step).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "vvrt/raycast/scene.h"
+#include "vvrt/raycast/tracer.h"
+#include "vvrt/raycast/volume.h"
+
+namespace vvrt::engine {
+
+class TeachingSession {
+ public:
+  TeachingSession(Scene scene, std::shared_ptr<const Volume> volume);
+
+  const Scene& scene() const { return scene_; }
+  const Volume& volume() const { return *volume_; }
+  std::shared_ptr<const Volume> volumePtr() const { return volume_; }
+
+  // Setters mark what they change; records are rebuilt lazily by records().
+  void setVolume(std::shared_ptr<const Volume> volume, const VolumeSource& source);
+  void setTransferFunction(const TransferFunction& tf);
+  void setRenderSettings(const RenderSettings& settings);
+  void setModel(const ModelTransform& model);
+  void setVirtualScreen(const VirtualScreen& screen);
+  void setObserverCamera(const Camera& camera);  // the image/observer camera: no re-trace
+  void setImageSize(glm::ivec2 size);           // no re-trace
+
+  // The virtual screen's rays (W·H, rows top to bottom), re-traced if needed.
+  const std::vector<RayRecord>& records();
+  const Tracer& tracer();
+
+  // Counters for tests and the UI: how often each derived thing was rebuilt.
+  std::uint64_t traceCount() const { return traceCount_; }
+  // Bumped on every change that the live raycaster must see (volume, TF, settings, model).
+  std::uint64_t volumeRevision() const { return volumeRevision_; }
+  std::uint64_t tfRevision() const { return tfRevision_; }
+  std::uint64_t settingsRevision() const { return settingsRevision_; }
+
+ private:
+  Scene scene_;
+  std::shared_ptr<const Volume> volume_;
+  std::shared_ptr<const MacroCellGrid> cells_;
+  std::unique_ptr<Tracer> tracer_;
+  std::vector<RayRecord> records_;
+  bool tracerStale_ = true;
+  bool recordsStale_ = true;
+  std::uint64_t traceCount_ = 0;
+  std::uint64_t volumeRevision_ = 1, tfRevision_ = 1, settingsRevision_ = 1;
+};
+
+}  // namespace vvrt::engine
