@@ -1,0 +1,257 @@
+// ctest-labels: unit
+// The `vvrt` command line run in-process (vvrt::cli::run): `render` writes the PNG and the stats,
+// `trace` writes the virtual screen's rays, and bad flags or files fail with a message that names
+// them (docs/cli.md) instead of crashing. Output files go to a scratch folder.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "commands/cli.h"
+#include "support/test_volumes.h"
+#include "vvrt/raycast/image.h"
+
+namespace vvrt {
+namespace {
+
+using nlohmann::json;
+
+struct CliResult {
+  int code = 0;
+  std::string out, err;
+};
+
+// Runs `vvrt ARGS...` with std::cout and std::cerr captured.
+CliResult runCli(const std::vector<std::string>& args) {
+  std::ostringstream out, err;
+  std::streambuf* oldOut = std::cout.rdbuf(out.rdbuf());
+  std::streambuf* oldErr = std::cerr.rdbuf(err.rdbuf());
+  CliResult r;
+  try {
+    r.code = cli::run(args);
+  } catch (...) {
+    std::cout.rdbuf(oldOut);
+    std::cerr.rdbuf(oldErr);
+    throw;
+  }
+  std::cout.rdbuf(oldOut);
+  std::cerr.rdbuf(oldErr);
+  r.out = out.str();
+  r.err = err.str();
+  return r;
+}
+
+std::string describe(const std::vector<std::string>& args, const CliResult& r) {
+  std::string line = "vvrt";
+  for (const std::string& a : args) line += " " + a;
+  return line + "\n  exit " + std::to_string(r.code) + "\n  stdout: " + r.out + "\n  stderr: " + r.err;
+}
+
+json readJson(const std::string& path) {
+  std::ifstream in(path);
+  EXPECT_TRUE(in.good()) << path;
+  return json::parse(in);
+}
+
+TEST(Cli, RenderWritesThePngAndTheStats) {
+  test::ScratchDir dir;
+  const std::string png = dir.file("X.png"), stats = dir.file("S.json");
+  // A red background (the default scene's is not this test's business) marks the empty corner.
+  const std::vector<std::string> args = {"render", "--volume", "builtin:sphere", "--size", "32x32", "--out", png,
+                                         "--stats", stats, "--background", "1,0,0"};
+  const CliResult r = runCli(args);
+  ASSERT_EQ(r.code, 0) << describe(args, r);
+  int w = 0, h = 0;
+  const std::vector<std::uint8_t> rgb = readPngRgb8(png, w, h);
+  EXPECT_EQ(w, 32);
+  EXPECT_EQ(h, 32);
+  ASSERT_EQ(rgb.size(), std::size_t(32 * 32 * 3));
+  // The sphere is in the middle of the default view; the corner shows the background.
+  const std::size_t centre = std::size_t(3 * (16 * 32 + 16)), corner = 0;
+  EXPECT_FALSE(rgb[centre] == 255 && rgb[centre + 1] == 0 && rgb[centre + 2] == 0) << "the sphere should cover the centre";
+  EXPECT_EQ(rgb[corner], 255);
+  EXPECT_EQ(rgb[corner + 1], 0);
+  EXPECT_EQ(rgb[corner + 2], 0);
+
+  const json s = readJson(stats);
+  for (const char* key : {"render_ms", "rays", "samples", "samples_per_second", "threads", "bytes"}) {
+    ASSERT_TRUE(s.contains(key)) << key << " missing from " << s.dump();
+    EXPECT_TRUE(s[key].is_number()) << key;
+  }
+  EXPECT_GE(s["render_ms"].get<double>(), 0.0);
+  EXPECT_EQ(s["rays"].get<std::uint64_t>(), 32u * 32u);
+  const auto samples = s["samples"].get<std::uint64_t>();
+  EXPECT_GT(samples, 32u * 32u);  // most rays cross the 64-voxel box: many samples each
+  EXPECT_GE(s["threads"].get<int>(), 1);
+  // The volume (64³ uint8 by default) and the image are part of what the render touched.
+  EXPECT_GE(s["bytes"].get<std::uint64_t>(), std::uint64_t(64 * 64 * 64) + 32u * 32u * 3u);
+  const double ms = s["render_ms"].get<double>(), sps = s["samples_per_second"].get<double>();
+  if (ms > 0) { EXPECT_NEAR(sps, double(samples) / (ms / 1000.0), 1e-6 * sps); }
+  EXPECT_GT(sps, 0.0);
+}
+
+TEST(Cli, RenderSaveSceneReproducesTheImage) {
+  // docs/scene-format.md: the scene `--save-scene` writes renders the same image.
+  test::ScratchDir dir;
+  const std::vector<std::string> first = {"render", "--volume", "builtin:sphere", "--dims", "16,16,16", "--size", "12x9",
+                                          "--compositing", "maximum", "--step", "0.6", "--eye", "0.3,1.2,1.7",
+                                          "--out", dir.file("a.png"), "--save-scene", dir.file("scene.json")};
+  const CliResult a = runCli(first);
+  ASSERT_EQ(a.code, 0) << describe(first, a);
+  const std::vector<std::string> second = {"render", "--scene", dir.file("scene.json"), "--out", dir.file("b.png")};
+  const CliResult b = runCli(second);
+  ASSERT_EQ(b.code, 0) << describe(second, b);
+  int w1 = 0, h1 = 0, w2 = 0, h2 = 0;
+  EXPECT_EQ(readPngRgb8(dir.file("a.png"), w1, h1), readPngRgb8(dir.file("b.png"), w2, h2));
+  EXPECT_EQ(w1, 12);
+  EXPECT_EQ(h2, 9);
+}
+
+TEST(Cli, BadFlagsAndFilesFailWithAMessageNamingThem) {
+  test::ScratchDir dir;
+  const std::string png = dir.file("never.png");
+  const std::string missingVolume = dir.file("no_such_volume_8x8x8.raw");
+  const std::string missingScene = dir.file("no_such_scene.json");
+  struct Case {
+    std::vector<std::string> flags;
+    std::string mentions;
+  };
+  const std::vector<Case> cases = {
+      {{"--compositing", "foo"}, "--compositing"},
+      {{"--step", "-1"}, "--step"},
+      {{"--step", "0"}, "--step"},
+      {{"--step", "abc"}, "--step"},
+      {{"--size", "0x5"}, "--size"},
+      {{"--size", "32"}, "--size"},
+      {{"--eye", "1,2"}, "--eye"},
+      {{"--eye", "1,2,x"}, "--eye"},
+      {{"--ert", "maybe"}, "--ert"},
+      {{"--cutoff", "1.5"}, "--cutoff"},
+      {{"--iso", "-0.5"}, "--iso"},
+      {{"--fov", "0"}, "--fov"},
+      {{"--background", "1,1"}, "--background"},
+      {{"--dims", "0,8,8"}, "--dims"},
+      {{"--tf", "preset:nope"}, "nope"},
+      {{"--tf", dir.file("missing_tf.json")}, "missing_tf.json"},
+      {{"--threads", "-2"}, "--threads"},
+      {{"--bogus", "1"}, "--bogus"},
+      {{"--volume", missingVolume}, missingVolume},
+      {{"--scene", missingScene}, missingScene},
+  };
+  for (const Case& c : cases) {
+    // The base command, less any flag the case gives itself (CLI11 rejects a repeated flag).
+    std::vector<std::string> args = {"render"};
+    const std::vector<std::pair<std::string, std::string>> base = {
+        {"--volume", "builtin:sphere"}, {"--dims", "8,8,8"}, {"--size", "4x4"}, {"--out", png}};
+    for (const auto& [flag, value] : base) {
+      if (std::find(c.flags.begin(), c.flags.end(), flag) != c.flags.end()) continue;
+      args.push_back(flag);
+      args.push_back(value);
+    }
+    args.insert(args.end(), c.flags.begin(), c.flags.end());
+    const CliResult r = runCli(args);
+    EXPECT_NE(r.code, 0) << describe(args, r);
+    EXPECT_NE(r.err.find(c.mentions), std::string::npos) << "the message should name " << c.mentions << "\n"
+                                                          << describe(args, r);
+    EXPECT_FALSE(std::filesystem::exists(png)) << describe(args, r);
+    std::filesystem::remove(png);
+  }
+}
+
+TEST(Cli, ExitCodesFollowTheDocs) {
+  // docs/cli.md: 1 for bad input (a file or value), 2 for bad usage.
+  test::ScratchDir dir;
+  const std::vector<std::string> missing = {"render", "--volume", dir.file("none.raw"), "--out", dir.file("x.png")};
+  const CliResult bad = runCli(missing);
+  EXPECT_EQ(bad.code, 1) << describe(missing, bad);
+  const std::vector<std::string> unknownFlag = {"render", "--bogus", "--out", dir.file("x.png")};
+  const CliResult usage = runCli(unknownFlag);
+  EXPECT_EQ(usage.code, 2) << describe(unknownFlag, usage);
+  const std::vector<std::string> none = {};
+  const CliResult noCommand = runCli(none);
+  EXPECT_EQ(noCommand.code, 2) << describe(none, noCommand);
+}
+
+TEST(Cli, TraceWritesOnePixelsRay) {
+  test::ScratchDir dir;
+  const std::string out = dir.file("T.json");
+  const std::vector<std::string> args = {"trace", "--volume", "builtin:sphere", "--virtual-screen", "3x2",
+                                         "--pixel", "1,1", "--out", out};
+  const CliResult r = runCli(args);
+  ASSERT_EQ(r.code, 0) << describe(args, r);
+  const json j = readJson(out);
+  EXPECT_EQ(j["screen"]["width"], 3);
+  EXPECT_EQ(j["screen"]["height"], 2);
+  ASSERT_TRUE(j["rays"].is_array());
+  ASSERT_EQ(j["rays"].size(), 1u);
+  const json& ray = j["rays"][0];
+  EXPECT_EQ(ray["pixel"], json::array({1, 1}));
+  EXPECT_TRUE(ray["hit"].get<bool>());
+  ASSERT_TRUE(ray["samples"].is_array());
+  ASSERT_FALSE(ray["samples"].empty());
+  EXPECT_EQ(int(ray["samples"].size()), ray["segments"].get<int>());
+  double previousT = -1;
+  for (const json& s : ray["samples"]) {
+    for (const char* key : {"k", "t", "position", "voxel", "length", "density", "tf", "shaded", "alpha", "C", "A"}) {
+      ASSERT_TRUE(s.contains(key)) << key;
+    }
+    EXPECT_GT(s["t"].get<double>(), previousT);
+    previousT = s["t"].get<double>();
+  }
+  // The table ends in the ray's colour, and rgb8 is its 8-bit form.
+  EXPECT_EQ(ray["samples"].back()["A"], ray["A"]);
+  for (int c = 0; c < 3; ++c) { EXPECT_EQ(ray["rgb8"][c].get<int>(), int(toByte(ray["color"][c].get<float>()))); }
+}
+
+TEST(Cli, TraceWritesTheWholeScreenInRowOrder) {
+  test::ScratchDir dir;
+  const std::vector<std::string> args = {"trace", "--volume", "builtin:sphere", "--dims", "12,12,12",
+                                         "--virtual-screen", "3x2", "--out", dir.file("all.json")};
+  const CliResult r = runCli(args);
+  ASSERT_EQ(r.code, 0) << describe(args, r);
+  const json j = readJson(dir.file("all.json"));
+  ASSERT_EQ(j["rays"].size(), 6u);
+  for (int i = 0; i < 6; ++i) { EXPECT_EQ(j["rays"][std::size_t(i)]["pixel"], json::array({i % 3, i / 3})) << i; }
+  // Standard output when --out is '-'.
+  const std::vector<std::string> toStdout = {"trace", "--volume", "builtin:sphere", "--dims", "12,12,12",
+                                             "--virtual-screen", "2x1", "--out", "-"};
+  const CliResult s = runCli(toStdout);
+  ASSERT_EQ(s.code, 0) << describe(toStdout, s);
+  EXPECT_EQ(json::parse(s.out)["rays"].size(), 2u);
+}
+
+TEST(Cli, TraceRejectsPixelsOffTheScreen) {
+  test::ScratchDir dir;
+  const std::string out = dir.file("T.json");
+  for (const std::vector<std::string>& extra : {std::vector<std::string>{"--pixel", "5,5"},
+                                               std::vector<std::string>{"--pixel", "3,0"},
+                                               std::vector<std::string>{"--pixel", "-1,0"},
+                                               std::vector<std::string>{"--pixel", "1"},
+                                               std::vector<std::string>{"--pixel", "1,1,1"}}) {
+    std::vector<std::string> args = {"trace", "--volume", "builtin:sphere", "--dims", "8,8,8", "--virtual-screen", "3x2",
+                                     "--out", out};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const CliResult r = runCli(args);
+    EXPECT_NE(r.code, 0) << describe(args, r);
+    EXPECT_NE(r.err.find("--pixel"), std::string::npos) << describe(args, r);
+    EXPECT_FALSE(std::filesystem::exists(out)) << describe(args, r);
+  }
+  for (const char* screen : {"0x2", "65x1", "3"}) {
+    const std::vector<std::string> args = {"trace", "--volume", "builtin:sphere", "--dims", "8,8,8",
+                                           "--virtual-screen", screen, "--out", out};
+    const CliResult r = runCli(args);
+    EXPECT_NE(r.code, 0) << describe(args, r);
+    EXPECT_FALSE(r.err.empty()) << describe(args, r);
+    EXPECT_FALSE(std::filesystem::exists(out)) << describe(args, r);
+  }
+}
+
+}  // namespace
+}  // namespace vvrt
