@@ -74,8 +74,35 @@ Corners voxelCorners(ivec3 lo, ivec3 hi) {
   return c;
 }
 
+// The batched hooks of the march: one fetch per corner and sample, as above.
+CornerBatch voxelCornersBatch(CornerIndices I) {
+  CornerBatch b;
+  for (int j = 0; j < VVRT_BATCH; ++j) {
+    Corners c = voxelCorners(ivec3(I.loX[j], I.loY[j], I.loZ[j]), ivec3(I.hiX[j], I.hiY[j], I.hiZ[j]));
+    b.c000[j] = c.c000;
+    b.c100[j] = c.c100;
+    b.c010[j] = c.c010;
+    b.c110[j] = c.c110;
+    b.c001[j] = c.c001;
+    b.c101[j] = c.c101;
+    b.c011[j] = c.c011;
+    b.c111[j] = c.c111;
+  }
+  return b;
+}
+
 vec4 tfEntry(int j) { return texelFetch(tfTexture, j, 0); }
-bool emptyCell(ivec3 c) { return texelFetch(emptyCellTexture, c, 0).x != 0u; }
+
+TableAlphas tfAlphaBatch(TableIndices T) {
+  TableAlphas a;
+  for (int j = 0; j < VVRT_BATCH; ++j) {
+    a.a0[j] = tfEntry(T.j0[j]).w;
+    a.a1[j] = tfEntry(T.j1[j]).w;
+  }
+  return a;
+}
+// One flag per cell: a radius of 1 where empty.
+int emptyRadius(ivec3 c) { return (texelFetch(emptyCellTexture, c, 0).x != 0u) ? 1 : 0; }
 void recordSample(int k, SampleRecord s) {}
 
 vec3 unproject(vec2 ndc, float ndcZ) {

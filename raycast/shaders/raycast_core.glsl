@@ -14,9 +14,13 @@
 // Hooks each side supplies:
 //   real voxelDensity(ivec3 i)   density of voxel i, i already clamped to the grid (§1)
 //   Corners voxelCorners(ivec3 lo, ivec3 hi)   the 8 densities at {lo,hi}.x × {lo,hi}.y × {lo,hi}.z
+//   CornerBatch voxelCornersBatch(CornerIndices I)   voxelCorners for each of a batch of samples
+//   TableAlphas tfAlphaBatch(TableIndices T)   tfEntry(j).w at each T.j0[j] and T.j1[j]
 //   vec4 tfEntry(int j)          entry j of the 1024-entry TF table (§5)
 //   void recordSample(int k, SampleRecord s)   per-sample record (no-op unless RECORD_SAMPLES)
-//   bool emptyCell(ivec3 c)      macro cell c holds no voxel the TF makes visible (skipping)
+//   int emptyRadius(ivec3 c)     0 when macro cell c may hold a voxel the TF makes visible; r ≥ 1
+//                                when every cell within Chebyshev distance r − 1 of c holds none
+//                                (1: c alone is empty) — skipping
 //   bool RECORD_SAMPLES          constant: are records wanted?
 
 // Compositing methods (RENDERING.md §6).
@@ -104,12 +108,48 @@ struct Corners {
   real c111;
 };
 
+// The march's batched fetches (see marchRay): the corner indices of VVRT_BATCH samples, and the
+// 8 densities of each, as voxelCorners(ivec3(loX[j], loY[j], loZ[j]), ivec3(hiX[j], ...)) gives
+// them. Indices are clamped to the grid; hi = lo or lo + 1 per axis.
+struct CornerIndices {
+  int loX[VVRT_BATCH];
+  int loY[VVRT_BATCH];
+  int loZ[VVRT_BATCH];
+  int hiX[VVRT_BATCH];
+  int hiY[VVRT_BATCH];
+  int hiZ[VVRT_BATCH];
+};
+
+struct CornerBatch {
+  real c000[VVRT_BATCH];
+  real c100[VVRT_BATCH];
+  real c010[VVRT_BATCH];
+  real c110[VVRT_BATCH];
+  real c001[VVRT_BATCH];
+  real c101[VVRT_BATCH];
+  real c011[VVRT_BATCH];
+  real c111[VVRT_BATCH];
+};
+
+// The two TF table entries a lookup reads (§5), for a batch of densities, and their alphas.
+struct TableIndices {
+  int j0[VVRT_BATCH];
+  int j1[VVRT_BATCH];
+};
+
+struct TableAlphas {
+  real a0[VVRT_BATCH];
+  real a1[VVRT_BATCH];
+};
+
 #ifdef VVRT_GLSL
 real voxelDensity(ivec3 i);
 Corners voxelCorners(ivec3 lo, ivec3 hi);
+CornerBatch voxelCornersBatch(CornerIndices I);
+TableAlphas tfAlphaBatch(TableIndices T);
 vec4 tfEntry(int j);
 void recordSample(int k, SampleRecord s);
-bool emptyCell(ivec3 c);
+int emptyRadius(ivec3 c);
 #endif
 
 // ---------------------------------------------------------------------------------------------
@@ -190,23 +230,33 @@ real sampleVolume(vec3 p, MarchParams P) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// §5 Transfer function: the 1024-entry table read with linear interpolation at d·1023.
-vec4 transferFunction(real d) {
+// §5 Transfer function: the 1024-entry table read with linear interpolation at d·1023. The
+// entries and the weight of the lookup at d:
+struct TableLookup {
+  int j0;
+  int j1;
+  real w;
+};
+
+TableLookup tableLookup(real d) {
   real x = clamp(d, real(0.0f), real(1.0f)) * real(VVRT_TF_SIZE - 1);
   real base = floor(x);
-  int j0 = int(base);
-  int j1 = min(j0 + 1, VVRT_TF_SIZE - 1);
-  return lerp(tfEntry(j0), tfEntry(j1), x - base);
+  TableLookup L;
+  L.j0 = int(base);
+  L.j1 = min(L.j0 + 1, VVRT_TF_SIZE - 1);
+  L.w = x - base;
+  return L;
 }
 
-// The alpha of transferFunction(d) alone, bit for bit the same value: lets a sample whose
-// alpha is 0 skip the colour lookup.
-real transferAlpha(real d) {
-  real x = clamp(d, real(0.0f), real(1.0f)) * real(VVRT_TF_SIZE - 1);
-  real base = floor(x);
-  int j0 = int(base);
-  int j1 = min(j0 + 1, VVRT_TF_SIZE - 1);
-  return lerp(tfEntry(j0).w, tfEntry(j1).w, x - base);
+vec4 transferFunction(real d) {
+  TableLookup L = tableLookup(d);
+  return lerp(tfEntry(L.j0), tfEntry(L.j1), L.w);
+}
+
+// The alpha of transferFunction(d) from its two entries' alphas, bit for bit the same value: lets
+// a sample whose alpha is 0 skip the colour lookup.
+real transferAlpha(real a0, real a1, TableLookup L) {
+  return lerp(a0, a1, L.w);
 }
 
 // §5 Opacity correction: α = 1 − (1 − a)^(ℓ/Δ0), given the exponent ℓ/Δ0. A zero-length
@@ -255,10 +305,12 @@ vec3 shade(vec3 c, vec3 p, vec3 viewDir, MarchParams P) {
 // ---------------------------------------------------------------------------------------------
 // Empty-space skipping, a 3D DDA over macro cells in voxel coordinates. A cell c covers
 // g + ½ ∈ [c·B, (c+1)·B) (g = u·n − ½ the continuous voxel coordinate, u the texture
-// coordinate); emptyCell(c) promises alpha 0 for every sample with g ∈ [c·B − 2, (c+1)·B + 1)
+// coordinate); an empty cell promises alpha 0 for every sample with g ∈ [c·B − 2, (c+1)·B + 1)
 // per axis (the builder widens the cell by the voxels trilinear reconstruction reads there).
-// Sample k (at local distance mid, coordinate g) lies in the cell returned; `next` is the first
-// sample that may leave the cell widened by half a voxel, so every sample in [k, next) is inside
+// emptyRadius(c) = r ≥ 1 makes the same promise for the cube of cells c ± (r − 1), so the step
+// leaves that cube (one cell when r = 1, or when c is not empty: then `next` is where to look
+// again). Sample k (at local distance mid, coordinate g) lies in cell c; `next` is the first
+// sample that may leave the cube widened by half a voxel, so every sample in [k, next) is inside
 // the promise with half a voxel to spare for rounding. next ≥ k + 1, ≤ N.
 struct CellStep {
   bool empty;
@@ -269,9 +321,11 @@ CellStep macroCellStep(int k, real mid, vec3 g, vec3 gPerT, vec3 gPerTInverse, r
                        real cellInverse, int N, MarchParams P) {
   ivec3 cell = clamp(ivec3(floor((g + vec3(real(0.5f))) * cellInverse)), ivec3(0), P.cellDims - ivec3(1));
   CellStep s;
-  s.empty = emptyCell(cell);
-  vec3 cellLow = vec3(cell * P.cellSize) - vec3(real(1.0f));
-  vec3 cellHigh = vec3((cell + ivec3(1)) * P.cellSize);
+  int radius = emptyRadius(cell);
+  s.empty = radius > 0;
+  ivec3 reach = ivec3(max(radius - 1, 0));
+  vec3 cellLow = vec3((cell - reach) * P.cellSize) - vec3(real(1.0f));
+  vec3 cellHigh = vec3((cell + reach + ivec3(1)) * P.cellSize);
   real tExit = VVRT_BIG;
   for (int i = 0; i < 3; ++i) {
     if (gPerT[i] > real(0.0f)) tExit = min(tExit, (cellHigh[i] - g[i]) * gPerTInverse[i]);
@@ -374,8 +428,7 @@ RayResult marchRay(vec3 origin, vec3 dir, vec3 viewDir, real tGeometry, MarchPar
     real mids[VVRT_BATCH];
     real densities[VVRT_BATCH];
     real tfAlphas[VVRT_BATCH];
-    int loX[VVRT_BATCH], loY[VVRT_BATCH], loZ[VVRT_BATCH];
-    int hiX[VVRT_BATCH], hiY[VVRT_BATCH], hiZ[VVRT_BATCH];
+    CornerIndices I;
     real wX[VVRT_BATCH], wY[VVRT_BATCH], wZ[VVRT_BATCH];
     for (int j = 0; j < VVRT_BATCH; ++j) {
       int k = min(k0 + j, N - 1);
@@ -383,44 +436,49 @@ RayResult marchRay(vec3 origin, vec3 dir, vec3 viewDir, real tGeometry, MarchPar
       real mid = real(0.5f) * (start + min(start + dt, len));
       TrilinearCell t = trilinearCell(gEntry + gPerT * mid, P.dims);
       mids[j] = mid;
-      loX[j] = t.lo.x;
-      loY[j] = t.lo.y;
-      loZ[j] = t.lo.z;
-      hiX[j] = t.hi.x;
-      hiY[j] = t.hi.y;
-      hiZ[j] = t.hi.z;
+      I.loX[j] = t.lo.x;
+      I.loY[j] = t.lo.y;
+      I.loZ[j] = t.lo.z;
+      I.hiX[j] = t.hi.x;
+      I.hiY[j] = t.hi.y;
+      I.hiZ[j] = t.hi.z;
       wX[j] = t.w.x;
       wY[j] = t.w.y;
       wZ[j] = t.w.z;
     }
-    real c000[VVRT_BATCH], c100[VVRT_BATCH], c010[VVRT_BATCH], c110[VVRT_BATCH];
-    real c001[VVRT_BATCH], c101[VVRT_BATCH], c011[VVRT_BATCH], c111[VVRT_BATCH];
-    for (int j = 0; j < VVRT_BATCH; ++j) {
-      Corners c = voxelCorners(ivec3(loX[j], loY[j], loZ[j]), ivec3(hiX[j], hiY[j], hiZ[j]));
-      c000[j] = c.c000;
-      c100[j] = c.c100;
-      c010[j] = c.c010;
-      c110[j] = c.c110;
-      c001[j] = c.c001;
-      c101[j] = c.c101;
-      c011[j] = c.c011;
-      c111[j] = c.c111;
-    }
+    // One hook call fetches the batch's 8 × VVRT_BATCH voxels (the CPU computes the offsets and
+    // gathers them in SIMD lanes).
+    CornerBatch cb = voxelCornersBatch(I);
     for (int j = 0; j < VVRT_BATCH; ++j) {
       Corners c;
-      c.c000 = c000[j];
-      c.c100 = c100[j];
-      c.c010 = c010[j];
-      c.c110 = c110[j];
-      c.c001 = c001[j];
-      c.c101 = c101[j];
-      c.c011 = c011[j];
-      c.c111 = c111[j];
+      c.c000 = cb.c000[j];
+      c.c100 = cb.c100[j];
+      c.c010 = cb.c010[j];
+      c.c110 = cb.c110[j];
+      c.c001 = cb.c001[j];
+      c.c101 = cb.c101[j];
+      c.c011 = cb.c011[j];
+      c.c111 = cb.c111[j];
       densities[j] = trilinearBlend(c, vec3(wX[j], wY[j], wZ[j]));
     }
+    // The TF alphas (§5): the table positions, one batched fetch of the two entries' alphas,
+    // then the interpolation.
+    TableIndices T;
+    real tableW[VVRT_BATCH];
+    for (int j = 0; j < VVRT_BATCH; ++j) {
+      TableLookup L = tableLookup(densities[j]);
+      T.j0[j] = L.j0;
+      T.j1[j] = L.j1;
+      tableW[j] = L.w;
+    }
+    TableAlphas ta = tfAlphaBatch(T);
     real alphaMax = real(0.0f);
     for (int j = 0; j < VVRT_BATCH; ++j) {
-      real a = transferAlpha(densities[j]);
+      TableLookup L;
+      L.j0 = T.j0[j];
+      L.j1 = T.j1[j];
+      L.w = tableW[j];
+      real a = transferAlpha(ta.a0[j], ta.a1[j], L);
       tfAlphas[j] = a;
       alphaMax = max(alphaMax, a);
     }

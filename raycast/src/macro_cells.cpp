@@ -79,4 +79,45 @@ std::vector<std::uint8_t> MacroCellGrid::emptyFlags(const TransferFunction::Tabl
   return flags;
 }
 
+std::vector<std::uint8_t> MacroCellGrid::emptyRadii(const std::vector<std::uint8_t>& flags, int maxRadius) const {
+  // Radius ≥ k + 1 ⟺ the (2k + 1)³ cube around the cell is empty: erode the set of cells with
+  // radius ≥ k by a 3×3×3 cube (separably: x, then y, then z) to get those with radius ≥ k + 1.
+  const glm::ivec3 n = cellDims_;
+  const std::size_t sx = 1, sy = std::size_t(n.x), sz = std::size_t(n.x) * std::size_t(n.y);
+  std::vector<std::uint8_t> radii(flags.size(), 0);
+  std::vector<std::uint8_t> in(flags.size()), tmp(flags.size());
+  for (std::size_t i = 0; i < flags.size(); ++i) in[i] = flags[i] != 0 ? 1 : 0;
+  radii = in;
+  // One axis of the erosion: out[i] = in[i−s] & in[i] & in[i+s], outside the grid counting as 1.
+  auto erode = [&](const std::vector<std::uint8_t>& src, std::vector<std::uint8_t>& dst, int axis) {
+    const std::size_t stride = axis == 0 ? sx : axis == 1 ? sy : sz;
+    const int len = n[axis];
+    for (int z = 0; z < n.z; ++z)
+      for (int y = 0; y < n.y; ++y)
+        for (int x = 0; x < n.x; ++x) {
+          const std::size_t i = std::size_t(x) * sx + std::size_t(y) * sy + std::size_t(z) * sz;
+          const int pos = axis == 0 ? x : axis == 1 ? y : z;
+          std::uint8_t v = src[i];
+          if (pos > 0) v &= src[i - stride];
+          if (pos + 1 < len) v &= src[i + stride];
+          dst[i] = v;
+        }
+  };
+  for (int k = 1; k < std::min(maxRadius, 255); ++k) {
+    erode(in, tmp, 0);
+    erode(tmp, in, 1);
+    erode(in, tmp, 2);
+    bool any = false;
+    for (std::size_t i = 0; i < tmp.size(); ++i) {
+      if (tmp[i]) {
+        radii[i] = std::uint8_t(k + 1);
+        any = true;
+      }
+    }
+    in.swap(tmp);
+    if (!any) break;
+  }
+  return radii;
+}
+
 }  // namespace vvrt

@@ -9,6 +9,9 @@
 #include <cstdint>
 #include <thread>
 
+#include <iterator>
+#include <type_traits>
+
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "vvrt/raycast/error.h"
@@ -43,10 +46,69 @@ struct VoxelsU8 {
   const std::uint8_t* data;
   Index nx, nxy;
   const float* lut;  // v/255 for each of the 256 values: exact, and one load instead of a divide
+  // The largest offset from which 4 bytes can be read inside the buffer (voxelCount − 4), or −1
+  // when the gather path is off (fewer than 4 voxels, or offsets beyond int32).
+  std::int32_t lastGatherStart;
   float at(Index i) const { return lut[data[i]]; }
   float density(int x, int y, int z) const { return at(Index(x) + nx * Index(y) + nxy * Index(z)); }
   template <class C>
   void corners(glm::ivec3 lo, glm::ivec3 hi, C& c) const { fetchCorners<Index>(*this, lo, hi, c); }
+
+  // A batch of 8 samples' corners. AVX2: offsets in 8 lanes, and one dword gather per row of the
+  // cell (4 per batch): bytes 0 and 1 of the dword at row + lo.x are the voxels at lo.x and
+  // lo.x + 1 (= hi.x, or lo.x again at the clamped edge). A batch that would read past the end
+  // of the buffer takes the scalar path.
+  template <class I, class B>
+  void cornersBatch(const I& in, B& out) const {
+#if defined(__AVX2__)
+    if constexpr (std::is_same_v<Index, std::uint32_t> &&
+                  std::is_same_v<std::remove_cvref_t<decltype(out.c000[0])>, float> && std::extent_v<decltype(I::loX)> == 8) {
+      const auto load = [](const int* p) { return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p)); };
+      const __m256i x0 = load(in.loX), x1 = load(in.hiX);
+      const __m256i nxv = _mm256_set1_epi32(std::int32_t(nx)), nxyv = _mm256_set1_epi32(std::int32_t(nxy));
+      const __m256i y0 = _mm256_mullo_epi32(load(in.loY), nxv), y1 = _mm256_mullo_epi32(load(in.hiY), nxv);
+      const __m256i z0 = _mm256_mullo_epi32(load(in.loZ), nxyv), z1 = _mm256_mullo_epi32(load(in.hiZ), nxyv);
+      const __m256i r00 = _mm256_add_epi32(_mm256_add_epi32(y0, z0), x0);
+      const __m256i r10 = _mm256_add_epi32(_mm256_add_epi32(y1, z0), x0);
+      const __m256i r01 = _mm256_add_epi32(_mm256_add_epi32(y0, z1), x0);
+      const __m256i r11 = _mm256_add_epi32(_mm256_add_epi32(y1, z1), x0);
+      // r11 is the largest of the four (hi ≥ lo per axis).
+      if (_mm256_movemask_epi8(_mm256_cmpgt_epi32(r11, _mm256_set1_epi32(lastGatherStart))) == 0) {
+        const int* base = reinterpret_cast<const int*>(data);
+        const __m256i byteMask = _mm256_set1_epi32(0xFF);
+        const __m256i sameX = _mm256_cmpeq_epi32(x0, x1);
+        const __m256 scale = _mm256_set1_ps(255.0f);
+        // v/255 by a correctly rounded divide: bit for bit the table's float(v)/255.
+        const auto row = [&](__m256i r, float* lo, float* hi) {
+          const __m256i g = _mm256_i32gather_epi32(base, r, 1);
+          const __m256i vLo = _mm256_and_si256(g, byteMask);
+          const __m256i vHi = _mm256_blendv_epi8(_mm256_and_si256(_mm256_srli_epi32(g, 8), byteMask), vLo, sameX);
+          _mm256_storeu_ps(lo, _mm256_div_ps(_mm256_cvtepi32_ps(vLo), scale));
+          _mm256_storeu_ps(hi, _mm256_div_ps(_mm256_cvtepi32_ps(vHi), scale));
+        };
+        row(r00, out.c000, out.c100);
+        row(r10, out.c010, out.c110);
+        row(r01, out.c001, out.c101);
+        row(r11, out.c011, out.c111);
+        return;
+      }
+    }
+#endif
+    for (std::size_t j = 0; j < std::extent_v<decltype(I::loX)>; ++j) {
+      struct {
+        float c000, c100, c010, c110, c001, c101, c011, c111;
+      } c;
+      fetchCorners<Index>(*this, glm::ivec3(in.loX[j], in.loY[j], in.loZ[j]), glm::ivec3(in.hiX[j], in.hiY[j], in.hiZ[j]), c);
+      out.c000[j] = c.c000;
+      out.c100[j] = c.c100;
+      out.c010[j] = c.c010;
+      out.c110[j] = c.c110;
+      out.c001[j] = c.c001;
+      out.c101[j] = c.c101;
+      out.c011[j] = c.c011;
+      out.c111[j] = c.c111;
+    }
+  }
 };
 
 template <class Index>
@@ -156,6 +218,7 @@ Tracer::Tracer(const Volume& volume, const TransferFunction& tf, const RenderSet
   model_ = model.matrix();
   inverseModel_ = glm::inverse(model_);
   modelScale_ = model.scale;
+  for (std::size_t j = 0; j < table_.size(); ++j) tableAlphas_[j] = table_[j].w;
 }
 
 // Builds, once, everything a march needs that does not depend on the ray (the voxel source for
@@ -176,7 +239,7 @@ decltype(auto) Tracer::withMarcher(Sink* sink, bool skipEmpty, F&& f) const {
     using Kernel = RaycastKernel<Real, std::decay_t<decltype(source)>, Sink>;
     const bool skipping = skipEmpty && !emptyFlags_.empty();
     Kernel kernel(source, table_.data(), sink, skipping ? emptyFlags_.data() : nullptr,
-                        skipping ? cells_->cellDims() : glm::ivec3(0));
+                  skipping ? cells_->cellDims() : glm::ivec3(0), tableAlphas_.data());
     typename Kernel::MarchParams P;
     P.boxMin = vec3(-e * 0.5f);
     P.boxMax = vec3(e * 0.5f);
@@ -215,7 +278,12 @@ decltype(auto) Tracer::withMarcher(Sink* sink, bool skipEmpty, F&& f) const {
     using Index = decltype(index);
     const Index nx = Index(n.x), nxy = Index(n.x) * Index(n.y);
     switch (volume_.dtype()) {
-      case DType::UInt8: return run(VoxelsU8<Index>{volume_.as<std::uint8_t>(), nx, nxy, u8Table()});
+      case DType::UInt8: {
+        const std::size_t count = volume_.voxelCount();
+        const std::int32_t lastGatherStart =
+            count >= 4 && count <= std::size_t(std::numeric_limits<std::int32_t>::max()) ? std::int32_t(count - 4) : -1;
+        return run(VoxelsU8<Index>{volume_.as<std::uint8_t>(), nx, nxy, u8Table(), lastGatherStart});
+      }
       case DType::UInt16: return run(VoxelsU16<Index>{volume_.as<std::uint16_t>(), nx, nxy});
       case DType::Int16:
         return run(VoxelsRanged<std::int16_t, Index>{volume_.as<std::int16_t>(), nx, nxy, volume_.densityScale(),
@@ -251,7 +319,7 @@ bool Tracer::prepareSkipping(double& prepareMs) const {
   if (emptyFlags_.empty()) {
     const auto start = std::chrono::steady_clock::now();
     if (!cells_) cells_ = std::make_shared<const MacroCellGrid>(volume_);
-    emptyFlags_ = cells_->emptyFlags(table_);
+    emptyFlags_ = cells_->emptyRadii(cells_->emptyFlags(table_));
     prepareMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   }
   return true;

@@ -9,8 +9,44 @@ uniform mat3 inverseModelRotation;
 
 real voxelDensity(ivec3 i) { return texelFetch(volumeTexture, i, 0).x; }
 vec4 tfEntry(int j) { return texelFetch(tfTexture, j, 0); }
+Corners voxelCorners(ivec3 lo, ivec3 hi) {
+  Corners c;
+  c.c000 = voxelDensity(ivec3(lo.x, lo.y, lo.z));
+  c.c100 = voxelDensity(ivec3(hi.x, lo.y, lo.z));
+  c.c010 = voxelDensity(ivec3(lo.x, hi.y, lo.z));
+  c.c110 = voxelDensity(ivec3(hi.x, hi.y, lo.z));
+  c.c001 = voxelDensity(ivec3(lo.x, lo.y, hi.z));
+  c.c101 = voxelDensity(ivec3(hi.x, lo.y, hi.z));
+  c.c011 = voxelDensity(ivec3(lo.x, hi.y, hi.z));
+  c.c111 = voxelDensity(ivec3(hi.x, hi.y, hi.z));
+  return c;
+}
+CornerBatch voxelCornersBatch(CornerIndices I) {
+  CornerBatch b;
+  for (int j = 0; j < VVRT_BATCH; ++j) {
+    Corners c = voxelCorners(ivec3(I.loX[j], I.loY[j], I.loZ[j]), ivec3(I.hiX[j], I.hiY[j], I.hiZ[j]));
+    b.c000[j] = c.c000;
+    b.c100[j] = c.c100;
+    b.c010[j] = c.c010;
+    b.c110[j] = c.c110;
+    b.c001[j] = c.c001;
+    b.c101[j] = c.c101;
+    b.c011[j] = c.c011;
+    b.c111[j] = c.c111;
+  }
+  return b;
+}
+TableAlphas tfAlphaBatch(TableIndices T) {
+  TableAlphas a;
+  for (int j = 0; j < VVRT_BATCH; ++j) {
+    a.a0[j] = tfEntry(T.j0[j]).w;
+    a.a1[j] = tfEntry(T.j1[j]).w;
+  }
+  return a;
+}
 void recordSample(int k, SampleRecord s) {}
-bool emptyCell(ivec3 c) { return texelFetch(emptyCellTexture, c, 0).x > 0.5f; }
+// One flag per cell: a radius of 1 where empty.
+int emptyRadius(ivec3 c) { return (texelFetch(emptyCellTexture, c, 0).x > 0.5f) ? 1 : 0; }
 
 in vec3 rayDirectionWorld;
 out vec4 fragColor;

@@ -25,6 +25,10 @@ class MacroCellGrid {
   const std::vector<glm::vec2>& ranges() const { return ranges_; }
   // 1 where the table's alpha is zero over the whole lookup footprint of the cell's range.
   std::vector<std::uint8_t> emptyFlags(const TransferFunction::Table& table) const;
+  // Per cell, from emptyFlags: 0 where not empty, else the largest r ≤ maxRadius such that every
+  // cell within Chebyshev distance r − 1 is empty (cells outside the grid count as empty: no
+  // sample reads them). Lets the march leave a whole empty cube at one lookup.
+  std::vector<std::uint8_t> emptyRadii(const std::vector<std::uint8_t>& flags, int maxRadius = 32) const;
   std::size_t bytes() const { return ranges_.size() * sizeof(glm::vec2); }
 
  private:

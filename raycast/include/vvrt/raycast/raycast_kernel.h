@@ -2,6 +2,8 @@
 // once per precision (float for the tracer, double for the precision reference). The class
 // supplies the hooks the core calls: voxel fetches from a VoxelSource, TF entries from a table,
 // and a per-sample sink that only exists when records are wanted (so image renders pay nothing).
+// The batched hooks (a batch of samples' corner voxels, a batch of TF alphas) are fetches only:
+// on AVX2 they compute offsets and load in SIMD lanes; the math stays in the core.
 #pragma once
 
 #include <cstddef>
@@ -9,6 +11,10 @@
 #include <type_traits>
 
 #include <glm/glm.hpp>
+
+#if defined(__AVX2__)
+#include <immintrin.h>
+#endif
 
 namespace vvrt {
 namespace kernel_detail {
@@ -19,7 +25,9 @@ using namespace glm;
 // Sink is a type with `void push(int k, const SampleRecordT& s)`, or void for no records.
 // VoxelSource has `float density(int x, int y, int z) const` for in-range indices, and
 // `template <class C> void corners(ivec3 lo, ivec3 hi, C& out) const` filling out.c000..c111
-// (the same values, with the index arithmetic shared between the 8 fetches).
+// (the same values, with the index arithmetic shared between the 8 fetches), and optionally
+// `template <class I, class B> void cornersBatch(const I& in, B& out) const` doing the same for
+// a batch (in.loX[j]..., out.c000[j]...); without it the kernel loops over corners().
 template <class Real, class VoxelSource, class Sink>
 class RaycastKernel {
  public:
@@ -30,16 +38,21 @@ class RaycastKernel {
   using ivec3 = glm::ivec3;
   static constexpr bool RECORD_SAMPLES = !std::is_void_v<Sink>;
 
-  // emptyCells: one flag per macro cell (x fastest), or null when skipping is off.
+  // emptyCells: one empty radius per macro cell (x fastest; MacroCellGrid::emptyRadii), or null
+  // when skipping is off. tfAlphas: the
+  // table's alphas alone (tfTable[j].w), contiguous so that a batch of them is one gather; null
+  // reads them from tfTable.
   RaycastKernel(const VoxelSource& source, const glm::vec4* tfTable, Sink* sink = nullptr,
-                const std::uint8_t* emptyCells = nullptr, glm::ivec3 cellDims = glm::ivec3(0))
-      : source_(source), tfTable_(tfTable), sink_(sink), emptyCells_(emptyCells), cellDims_(cellDims) {}
+                const std::uint8_t* emptyCells = nullptr, glm::ivec3 cellDims = glm::ivec3(0),
+                const float* tfAlphas = nullptr)
+      : source_(source), tfTable_(tfTable), tfAlphas_(tfAlphas), sink_(sink), emptyCells_(emptyCells),
+        cellDims_(cellDims) {}
 
   real voxelDensity(ivec3 i) const { return real(source_.density(i.x, i.y, i.z)); }
 
   vec4 tfEntry(int j) const { return vec4(tfTable_[j]); }
-  bool emptyCell(ivec3 c) const {
-    return emptyCells_[std::size_t(c.x) + std::size_t(cellDims_.x) * (std::size_t(c.y) + std::size_t(cellDims_.y) * std::size_t(c.z))] != 0;
+  int emptyRadius(ivec3 c) const {
+    return emptyCells_[std::size_t(c.x) + std::size_t(cellDims_.x) * (std::size_t(c.y) + std::size_t(cellDims_.y) * std::size_t(c.z))];
   }
 
 #include "raycast_core.glsl"
@@ -51,6 +64,46 @@ class RaycastKernel {
     return c;
   }
 
+  CornerBatch voxelCornersBatch(const CornerIndices& in) const {
+    CornerBatch b;
+    if constexpr (requires { source_.cornersBatch(in, b); }) {
+      source_.cornersBatch(in, b);
+    } else {
+      for (int j = 0; j < VVRT_BATCH; ++j) {
+        const Corners c = voxelCorners(ivec3(in.loX[j], in.loY[j], in.loZ[j]), ivec3(in.hiX[j], in.hiY[j], in.hiZ[j]));
+        b.c000[j] = c.c000;
+        b.c100[j] = c.c100;
+        b.c010[j] = c.c010;
+        b.c110[j] = c.c110;
+        b.c001[j] = c.c001;
+        b.c101[j] = c.c101;
+        b.c011[j] = c.c011;
+        b.c111[j] = c.c111;
+      }
+    }
+    return b;
+  }
+
+  TableAlphas tfAlphaBatch(const TableIndices& in) const {
+    TableAlphas a;
+#if defined(__AVX2__)
+    if constexpr (std::is_same_v<Real, float> && VVRT_BATCH == 8) {
+      if (tfAlphas_) {
+        const __m256i j0 = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(in.j0));
+        const __m256i j1 = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(in.j1));
+        _mm256_storeu_ps(a.a0, _mm256_i32gather_ps(tfAlphas_, j0, 4));
+        _mm256_storeu_ps(a.a1, _mm256_i32gather_ps(tfAlphas_, j1, 4));
+        return a;
+      }
+    }
+#endif
+    for (int j = 0; j < VVRT_BATCH; ++j) {
+      a.a0[j] = tfAlphas_ ? real(tfAlphas_[in.j0[j]]) : real(tfTable_[in.j0[j]].w);
+      a.a1[j] = tfAlphas_ ? real(tfAlphas_[in.j1[j]]) : real(tfTable_[in.j1[j]].w);
+    }
+    return a;
+  }
+
   template <class S>
   void recordSample(int k, const S& s) {
     if constexpr (RECORD_SAMPLES) sink_->push(k, s);
@@ -59,6 +112,7 @@ class RaycastKernel {
  private:
   const VoxelSource& source_;
   const glm::vec4* tfTable_;
+  const float* tfAlphas_;
   Sink* sink_;
   const std::uint8_t* emptyCells_;
   glm::ivec3 cellDims_;

@@ -3,6 +3,7 @@
 // camera, picks the voxel fetch for the stored type, and collects results.
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -137,12 +138,15 @@ class Tracer {
 
   const Volume& volume_;
   TransferFunction::Table table_;
+  // table_[j].w alone, contiguous: the march gathers a batch of TF alphas from it.
+  std::array<float, TransferFunction::kTableSize> tableAlphas_{};
   RenderSettings settings_;
   glm::mat4 model_{1.0f};
   glm::mat4 inverseModel_{1.0f};
   float modelScale_ = 1.0f;
   mutable std::mutex cellsMutex_;
   mutable std::shared_ptr<const MacroCellGrid> cells_;
+  // Per macro cell: the empty radius (MacroCellGrid::emptyRadii) for this table; 0 = not empty.
   mutable std::vector<std::uint8_t> emptyFlags_;
 };
 
