@@ -90,18 +90,15 @@ class GeometryPass {
   // Copies the list into instance buffers (opaque) and keeps the transparent instances for the
   // per-view sort.
   void upload(const GeometryList& list);
-  // Draw into the currently bound framebuffer with view.viewport. Leave depth test on, depth
-  // writes on, blending and culling off.
+  // Draw into the currently bound framebuffer with view.viewport. They leave GL's defaults for
+  // what they change: depth test, blending and culling off, depth writes on, vertex array 0.
   void drawOpaque(const View& view);
   void drawTransparent(const View& view);
   void draw(const GeometryList& list, const View& view);
 
   bool ready() const;  // every program built
   GeometryShading& shading() { return shading_; }
-  const GeometryPassStats& stats() const { return stats_; }
-
-  // Vertex count of the meshes (for tests and frame statistics).
-  int cylinderSegments() const { return 16; }
+  const GeometryPassStats& stats() const { return stats_; }  // of the last upload and draws
 
  private:
   struct Impl;

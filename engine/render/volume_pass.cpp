@@ -140,6 +140,7 @@ bool VolumePass::draw(const View& view, const GeometryInput& geometry) {
   p.setUniform("geometryColor", 3);
   p.setUniform("geometryDepth", 4);
   p.setUniform("hasGeometry", geometry.depthTexture != 0 ? 1 : 0);
+  p.setUniform("useGeometryDepth", geometry.depthTexture != 0 && geometry.useDepth ? 1 : 0);
   p.setUniform("background", s.background);
   p.setUniform("densityScale", densityScale_);
   p.setUniform("densityOffset", densityOffset_);

@@ -24,6 +24,9 @@ namespace vvrt::engine {
 struct GeometryInput {
   unsigned int colorTexture = 0;
   unsigned int depthTexture = 0;
+  // Cut rays at the geometry's depth (RENDERING.md §4). Off shows what the original's broken
+  // compositing looked like: the volume drawn over geometry that sits inside it.
+  bool useDepth = true;
 };
 
 class VolumePass {

@@ -20,7 +20,8 @@ uniform usampler3D emptyCellTexture;  // one flag per macro cell (R8UI)
 // viewport. geometryDepth = 1 where there is no geometry.
 uniform sampler2D geometryColor;
 uniform sampler2D geometryDepth;
-uniform bool hasGeometry;
+uniform bool hasGeometry;       // geometry colour stands behind the volume
+uniform bool useGeometryDepth;  // and cuts the rays at its depth (off: the original's Fig. 12 bug)
 uniform vec3 background;
 
 uniform mat4 inverseViewProjection;
@@ -123,13 +124,17 @@ void main() {
   // Geometry behind (§4): its depth unprojected to a world point and measured along the ray.
   float tGeometry = VVRT_BIG;
   vec3 behind = background;
+  float depth = 1.0f;
   if (hasGeometry) {
-    float depth = texelFetch(geometryDepth, local, 0).x;
+    depth = texelFetch(geometryDepth, local, 0).x;
     if (depth < 1.0f) {
-      tGeometry = dot(unproject(ndc, depth * 2.0f - 1.0f) - eyeWorld, D) - tNearPlane;
       behind = texelFetch(geometryColor, local, 0).xyz;
+      if (useGeometryDepth) tGeometry = dot(unproject(ndc, depth * 2.0f - 1.0f) - eyeWorld, D) - tNearPlane;
     }
   }
+  // The geometry's depth goes on into the target, so transparent geometry drawn after the
+  // volume is depth-tested against the opaque geometry.
+  gl_FragDepth = depth;
 
   MarchParams P;
   P.boxMin = boxMin;

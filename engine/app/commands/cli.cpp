@@ -13,8 +13,9 @@ namespace vvrt::cli {
 
 int run(int argc, char** argv) {
   CLI::App app{"VVRT — Virtual Volume Raycaster: how volume raycasting turns a voxel grid into an image"};
-  app.require_subcommand(1);
+  app.require_subcommand(0, 1);
   Action action;
+  addDesktopFlags(app, action);
   addRenderCommand(app, action);
   addTraceCommand(app, action);
   addBenchCommand(app, action);

@@ -8,6 +8,7 @@
 
 #include "commands/commands.h"
 #include "commands/scene_flags.h"
+#include "desktop/desktop_app.h"
 #include "render/headless.h"
 #include "vvrt/raycast/error.h"
 #include "vvrt/raycast/image.h"
@@ -24,6 +25,8 @@ struct RenderFlags {
   std::string saveScene;
   int threads = 0;
   int frames = 1;
+  std::string view = "volume";
+  std::string stereo = "off";
 };
 int renderWithGl(const RenderFlags& f, const Scene& scene, const Volume& volume, double loadMs) {
   const engine::GlImage image = engine::renderVolumeHeadless(scene, volume, {}, f.frames);
@@ -54,6 +57,8 @@ void addRenderCommand(CLI::App& app, Action& action) {
   c->add_option("--threads", flags->threads, "worker threads (0: all cores)");
   c->add_option("--out", flags->out, "output PNG");
   c->add_option("--frames", flags->frames, "render N times and report the median time (benchmarks)");
+  c->add_option("--view", flags->view, "volume (the camera's image) or scene (an observer's view of the whole teaching scene, GL)");
+  c->add_option("--stereo", flags->stereo, "off, sbs (side by side) or anaglyph (red-cyan); GL");
   c->add_option("--stats", flags->stats, "write timing and counts as JSON");
   c->add_option("--save-scene", flags->saveScene, "also write the effective scene as JSON");
   c->callback([flags, &action] {
@@ -61,12 +66,35 @@ void addRenderCommand(CLI::App& app, Action& action) {
       const RenderFlags& f = *flags;
       if (f.backend != "cpu" && f.backend != "gl") throw InputError("--backend: expected cpu or gl, got '" + f.backend + "'");
       if (f.threads < 0) throw InputError("--threads: must be 0 (all cores) or more");
-      const Scene scene = buildScene(f.scene);
+      Scene scene = buildScene(f.scene);
       const auto loadStart = std::chrono::steady_clock::now();
-      const Volume volume = loadSceneVolume(scene.volume);
+      Volume volume = loadSceneVolume(scene.volume);
       const double loadMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - loadStart).count();
       if (volume.sanitizedVoxels > 0) {
         std::cerr << "vvrt: " << volume.name << ": " << volume.sanitizedVoxels << " NaN/Inf voxels set to density 0\n";
+      }
+      if (f.view != "volume" && f.view != "scene") throw InputError("--view: expected volume or scene, got '" + f.view + "'");
+      engine::StereoMode stereo;
+      if (!engine::parseStereoMode(f.stereo, stereo)) throw InputError("--stereo: expected off, sbs or anaglyph, got '" + f.stereo + "'");
+      if (f.view == "scene" && f.scene.eye.empty() && f.scene.target.empty()) {
+        scene.camera = observerCameraFor(scene, volume);
+      }
+      if (f.view == "scene" || stereo != engine::StereoMode::Off) {
+        if (f.backend == "cpu" && f.view == "scene") {
+          // The scene view is the live engine's picture; say so rather than silently switching.
+          std::cerr << "vvrt: --view scene is drawn by the GL engine (the tracer supplies its rays)\n";
+        }
+        const auto shared = std::make_shared<const Volume>(std::move(volume));
+        const engine::SceneViewImage image = engine::renderSceneView(scene, shared, stereo, 0.064f, f.frames, f.view == "scene");
+        writePngRgb8(f.out, image.width, image.height, image.rgb);
+        if (!f.stats.empty()) {
+          nlohmann::json j{{"backend", "gl"}, {"view", f.view}, {"stereo", f.stereo}, {"render_ms", image.frameMs}, {"load_ms", loadMs},
+                           {"image", {{"width", image.width}, {"height", image.height}, {"path", f.out}}}};
+          writeFileAtomic(f.stats, j.dump(2) + "\n");
+        }
+        std::cout << "vvrt: wrote " << f.out << " (" << image.width << "x" << image.height << ", " << f.view << " view, "
+                  << image.frameMs << " ms)\n";
+        return 0;
       }
       if (f.backend == "gl") return renderWithGl(f, scene, volume, loadMs);
       const Tracer tracer(volume, scene.transferFunction, scene.render, scene.model);

@@ -1,0 +1,64 @@
+// `vvrt` with no subcommand: the desktop window. Without a display it says so once and renders
+// the same scene offscreen to a PNG instead (the observer's view of the whole teaching scene).
+#include <iostream>
+
+#include "commands/commands.h"
+#include "commands/scene_flags.h"
+#include "desktop/desktop_app.h"
+#include "vvrt/raycast/error.h"
+#include "vvrt/raycast/image.h"
+
+namespace vvrt::cli {
+
+namespace {
+struct DesktopFlags {
+  SceneFlags scene;
+  int frames = 0;
+  std::string screenshot;
+  std::string stereo = "off";
+  std::string window = "1280x800";
+  std::string fallbackOut = "vvrt-scene.png";
+};
+}  // namespace
+
+void addDesktopFlags(CLI::App& app, Action& action) {
+  auto flags = std::make_shared<DesktopFlags>();
+  addSceneFlags(app, flags->scene, "observer camera");
+  app.add_option("--frames", flags->frames, "run N frames and exit (0: until the window is closed)");
+  app.add_option("--screenshot", flags->screenshot, "save the last frame as PNG");
+  app.add_option("--stereo", flags->stereo, "off, sbs (side by side) or anaglyph (red-cyan)");
+  app.add_option("--window", flags->window, "window size WxH");
+  app.add_option("--no-display-out", flags->fallbackOut, "where the PNG goes when there is no display");
+  app.callback([flags, &action, &app] {
+    if (app.get_subcommands().empty()) {
+      action = [flags]() -> int {
+        const DesktopFlags& f = *flags;
+        if (f.frames < 0) throw InputError("--frames: must be 0 (until closed) or more");
+        engine::DesktopOptions options;
+        options.frames = f.frames;
+        options.screenshot = f.screenshot;
+        options.windowSize = parseSize(f.window, "--window");
+        if (!engine::parseStereoMode(f.stereo, options.stereo)) {
+          throw InputError("--stereo: expected off, sbs or anaglyph, got '" + f.stereo + "'");
+        }
+        Scene scene = buildScene(f.scene);
+        auto volume = std::make_shared<const Volume>(loadSceneVolume(scene.volume));
+        if (f.scene.eye.empty() && f.scene.target.empty()) scene.camera = observerCameraFor(scene, *volume);
+        const engine::DesktopResult r = engine::runDesktop(scene, volume, options);
+        if (!r.opened) {
+          const std::string out = f.screenshot.empty() ? f.fallbackOut : f.screenshot;
+          std::cerr << "vvrt: " << r.error << " — rendering the scene to " << out << " instead\n";
+          scene.imageSize = options.windowSize;
+          const engine::SceneViewImage image = engine::renderSceneView(scene, volume, options.stereo);
+          writePngRgb8(out, image.width, image.height, image.rgb);
+          std::cout << "vvrt: wrote " << out << " (" << image.width << "x" << image.height << ")\n";
+          return 0;
+        }
+        std::cout << "vvrt: " << r.framesRendered << " frames, median " << r.medianFrameMs << " ms\n";
+        return 0;
+      };
+    }
+  });
+}
+
+}  // namespace vvrt::cli

@@ -1,0 +1,290 @@
+#include "desktop/desktop_app.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <sstream>
+
+#include <glad/gl.h>
+// After glad: GLFW must not pull in the system GL header.
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+
+#include "gl/framebuffer.h"
+#include "gl/gl_context.h"
+#include "gl/glfw_context.h"
+#include "gl/gl_log.h"
+#include "input/orbit_controller.h"
+#include "render/frame_renderer.h"
+#include "scene/ray_animation.h"
+#include "scene/teaching_scene.h"
+#include "session/teaching_session.h"
+#include "vvrt/raycast/error.h"
+#include "vvrt/raycast/image.h"
+
+namespace vvrt::engine {
+
+bool parseStereoMode(const std::string& text, StereoMode& out) {
+  if (text == "off" || text.empty()) out = StereoMode::Off;
+  else if (text == "sbs") out = StereoMode::SideBySide;
+  else if (text == "anaglyph") out = StereoMode::Anaglyph;
+  else return false;
+  return true;
+}
+
+namespace {
+
+// The views of one frame for a target of `size`: one, two side by side, or two full-size for
+// anaglyph (the caller masks colour channels per eye).
+std::vector<View> frameViews(const Camera& c, glm::ivec2 size, StereoMode stereo, float separation) {
+  if (stereo == StereoMode::Off) return {pinholeView(c.eye, c.target, c.up, c.fovDegrees, size)};
+  const float convergence = std::max(0.1f, glm::length(c.target - c.eye));
+  if (stereo == StereoMode::SideBySide) {
+    const glm::ivec2 half(std::max(1, size.x / 2), size.y);
+    std::vector<View> v = stereoViews(c.eye, c.target, c.up, c.fovDegrees, half, separation, convergence);
+    v[1].viewport.x = half.x;
+    return v;
+  }
+  return stereoViews(c.eye, c.target, c.up, c.fovDegrees, size, separation, convergence);
+}
+
+// Everything one frame needs, shared by the window and the headless scene view.
+struct SceneState {
+  TeachingSession session;
+  TeachingSceneOptions sceneOptions;
+  RayAnimation animation;
+  GeometryList geometry;
+  std::uint64_t uploadedVolume = 0, uploadedTf = 0, uploadedSettings = 0;
+  std::uint64_t raysVersion = ~0ull;
+
+  SceneState(const Scene& scene, std::shared_ptr<const Volume> volume) : session(scene, std::move(volume)) {}
+
+  // Pushes what changed to the GPU and rebuilds the geometry for this frame.
+  void prepare(FrameRenderer& renderer) {
+    VolumePass& vp = renderer.volume();
+    if (uploadedVolume != session.volumeRevision()) {
+      vp.setVolume(session.volume());
+      uploadedVolume = session.volumeRevision();
+      uploadedTf = 0;
+    }
+    if (uploadedTf != session.tfRevision()) {
+      vp.setTransferFunction(session.scene().transferFunction);
+      uploadedTf = session.tfRevision();
+    }
+    vp.setSettings(session.scene().render, session.scene().model);
+    const std::vector<RayRecord>& rays = session.records();
+    const TeachingSceneInput input{session.scene(), session.volume().worldExtent(), rays};
+    if (raysVersion != session.traceCount()) {
+      animation.setRayLengths(teachingRayLengths(input, sceneOptions));
+      raysVersion = session.traceCount();
+    }
+    buildTeachingScene(input, sceneOptions, &animation, geometry);
+  }
+};
+
+void drawFrame(FrameRenderer& renderer, SceneState& state, const Camera& observer, glm::ivec2 size,
+               std::uint32_t framebuffer, StereoMode stereo, float separation, bool teachingGeometry = true) {
+  state.prepare(renderer);
+  FrameInput in;
+  in.geometry = teachingGeometry ? &state.geometry : nullptr;
+  in.showPreview = state.sceneOptions.showPreview;
+  in.background = state.session.scene().render.background;
+  const std::vector<View> views = frameViews(observer, size, stereo, separation);
+  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
+  glViewport(0, 0, size.x, size.y);
+  glClearColor(in.background.x, in.background.y, in.background.z, 1.0f);
+  glClearDepth(1.0);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  const RenderTarget target{framebuffer, size};
+  if (stereo == StereoMode::Anaglyph) {
+    // Red from the left eye, green and blue from the right (red–cyan glasses).
+    glColorMask(GL_TRUE, GL_FALSE, GL_FALSE, GL_TRUE);
+    renderer.render({views[0]}, target, in);
+    glClear(GL_DEPTH_BUFFER_BIT);
+    glColorMask(GL_FALSE, GL_TRUE, GL_TRUE, GL_TRUE);
+    renderer.render({views[1]}, target, in);
+    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  } else {
+    renderer.render(views, target, in);
+  }
+}
+
+std::vector<std::uint8_t> readBackBuffer(glm::ivec2 size) {
+  std::vector<std::uint8_t> rgb(std::size_t(size.x) * std::size_t(size.y) * 3), flipped(rgb.size());
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadBuffer(GL_BACK);
+  glReadPixels(0, 0, size.x, size.y, GL_RGB, GL_UNSIGNED_BYTE, rgb.data());
+  const std::size_t row = std::size_t(size.x) * 3;
+  for (int y = 0; y < size.y; ++y) std::copy_n(rgb.data() + std::size_t(size.y - 1 - y) * row, row, flipped.data() + std::size_t(y) * row);
+  return flipped;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+// Mouse wheel steps arrive through a callback; the loop reads and clears them.
+struct WindowInput {
+  double scroll = 0;
+};
+void onScroll(GLFWwindow* w, double, double dy) {
+  if (auto* in = static_cast<WindowInput*>(glfwGetWindowUserPointer(w))) in->scroll += dy;
+}
+
+std::string titleFor(const TeachingSession& s, double fps, bool preview) {
+  const RenderSettings& r = s.scene().render;
+  std::ostringstream t;
+  t.precision(3);
+  t << "VVRT — " << toString(r.compositing) << " | step " << r.stepVoxels << " voxels | ERT "
+    << (r.earlyTermination ? "on" : "off") << " (cutoff " << r.opacityCutoff << ") | lighting "
+    << (r.lighting ? "on" : "off") << " | preview " << (preview ? "on" : "off") << " | " << int(fps + 0.5) << " fps";
+  return t.str();
+}
+
+}  // namespace
+
+DesktopResult runDesktop(const Scene& scene, std::shared_ptr<const Volume> volume, const DesktopOptions& options) {
+  DesktopResult result;
+  gl::ContextOptions co;
+  co.kind = gl::ContextKind::Glfw;
+  co.size = options.windowSize;
+  co.title = "VVRT";
+  co.visible = options.visible;
+  std::string error;
+  std::unique_ptr<gl::GlfwContext> context = gl::GlfwContext::create(co, error);
+  if (!context) {
+    result.error = error;
+    return result;
+  }
+  result.opened = true;
+  GLFWwindow* window = context->window();
+  WindowInput input;
+  glfwSetWindowUserPointer(window, &input);
+  glfwSetScrollCallback(window, onScroll);
+
+  std::vector<double> frameTimes;
+  {
+    FrameRenderer renderer;
+    SceneState state(scene, std::move(volume));
+    state.animation.setSettings({options.animate});
+    OrbitController orbit(scene.camera);
+    double lastX = 0, lastY = 0;
+    glfwGetCursorPos(window, &lastX, &lastY);
+    auto last = std::chrono::steady_clock::now();
+    std::vector<int> previousKeys(GLFW_KEY_LAST + 1, GLFW_RELEASE);
+    auto pressed = [&](int key) {
+      const int now = glfwGetKey(window, key);
+      const bool edge = now == GLFW_PRESS && previousKeys[std::size_t(key)] != GLFW_PRESS;
+      previousKeys[std::size_t(key)] = now;
+      return edge;
+    };
+
+    for (int frame = 0; options.frames == 0 || frame < options.frames; ++frame) {
+      context->pollEvents();
+      if (context->shouldClose()) break;
+      const auto now = std::chrono::steady_clock::now();
+      const double dt = std::chrono::duration<double>(now - last).count();
+      last = now;
+      const glm::ivec2 size = context->framebufferSize();
+
+      // Mouse: left (or Ctrl+left) drag orbits, middle or right drag pans, the wheel zooms.
+      double x = 0, y = 0;
+      glfwGetCursorPos(window, &x, &y);
+      const float dx = float(x - lastX), dy = float(y - lastY);
+      lastX = x;
+      lastY = y;
+      if (glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS) orbit.orbitDrag(dx, dy, float(size.y));
+      if (glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_MIDDLE) == GLFW_PRESS ||
+          glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS) {
+        orbit.pan(dx, dy, float(size.y));
+      }
+      if (input.scroll != 0) {
+        orbit.zoom(float(input.scroll));
+        input.scroll = 0;
+      }
+      // Keys: Ctrl+arrows orbit, arrows pan; the main settings on single keys (docs/desktop.md).
+      const bool ctrl = glfwGetKey(window, GLFW_KEY_LEFT_CONTROL) == GLFW_PRESS || glfwGetKey(window, GLFW_KEY_RIGHT_CONTROL) == GLFW_PRESS;
+      const float keyRate = float(dt) * 1.5f;
+      const float ax = float(glfwGetKey(window, GLFW_KEY_RIGHT) == GLFW_PRESS) - float(glfwGetKey(window, GLFW_KEY_LEFT) == GLFW_PRESS);
+      const float ay = float(glfwGetKey(window, GLFW_KEY_UP) == GLFW_PRESS) - float(glfwGetKey(window, GLFW_KEY_DOWN) == GLFW_PRESS);
+      if (ctrl) orbit.orbit(-ax * keyRate, ay * keyRate);
+      else orbit.pan(ax * keyRate * 300.0f, -ay * keyRate * 300.0f, float(size.y));
+
+      RenderSettings r = state.session.scene().render;
+      if (pressed(GLFW_KEY_1)) r.compositing = Compositing::Accumulate;
+      if (pressed(GLFW_KEY_2)) r.compositing = Compositing::Average;
+      if (pressed(GLFW_KEY_3)) r.compositing = Compositing::Maximum;
+      if (pressed(GLFW_KEY_4)) r.compositing = Compositing::First;
+      if (pressed(GLFW_KEY_EQUAL) || pressed(GLFW_KEY_KP_ADD)) r.stepVoxels = std::min(64.0f, r.stepVoxels * 1.25f);
+      if (pressed(GLFW_KEY_MINUS) || pressed(GLFW_KEY_KP_SUBTRACT)) r.stepVoxels = std::max(0.0625f, r.stepVoxels / 1.25f);
+      if (pressed(GLFW_KEY_E)) r.earlyTermination = !r.earlyTermination;
+      if (pressed(GLFW_KEY_L)) r.lighting = !r.lighting;
+      if (pressed(GLFW_KEY_O)) r.opacityCorrection = !r.opacityCorrection;
+      if (pressed(GLFW_KEY_LEFT_BRACKET)) r.opacityCutoff = std::max(0.0f, r.opacityCutoff - 0.05f);
+      if (pressed(GLFW_KEY_RIGHT_BRACKET)) r.opacityCutoff = std::min(1.0f, r.opacityCutoff + 0.05f);
+      if (pressed(GLFW_KEY_COMMA)) r.isoValue = std::max(0.0f, r.isoValue - 0.05f);
+      if (pressed(GLFW_KEY_PERIOD)) r.isoValue = std::min(1.0f, r.isoValue + 0.05f);
+      state.session.setRenderSettings(r);
+      if (pressed(GLFW_KEY_P)) state.sceneOptions.showPreview = !state.sceneOptions.showPreview;
+      if (pressed(GLFW_KEY_H)) state.sceneOptions.hideMissedRays = !state.sceneOptions.hideMissedRays;
+      RayAnimationSettings anim = state.animation.settings();
+      if (pressed(GLFW_KEY_A)) anim.enabled = !anim.enabled;
+      if (pressed(GLFW_KEY_S)) anim.mode = anim.mode == RayAnimationMode::Sequential ? RayAnimationMode::AllAtOnce : RayAnimationMode::Sequential;
+      if (pressed(GLFW_KEY_R)) state.animation.reset();
+      state.animation.setSettings(anim);
+      if (pressed(GLFW_KEY_F)) orbit.flyTo(state.session.scene().virtualScreen.camera, 1.2f);
+      if (pressed(GLFW_KEY_HOME)) orbit.flyTo(scene.camera, 0.8f);
+      if (pressed(GLFW_KEY_ESCAPE)) break;
+
+      orbit.advance(float(dt));
+      state.animation.advance(options.frames > 0 ? 1.0 / 30.0 : dt);
+      state.session.setObserverCamera(orbit.camera());
+
+      const auto start = std::chrono::steady_clock::now();
+      drawFrame(renderer, state, orbit.camera(), size, 0, options.stereo, options.eyeSeparation);
+      glFinish();
+      frameTimes.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+      const bool lastFrame = options.frames > 0 && frame + 1 == options.frames;
+      if (lastFrame && !options.screenshot.empty()) writePngRgb8(options.screenshot, size.x, size.y, readBackBuffer(size));
+      context->swapBuffers();
+      ++result.framesRendered;
+      if (frame % 10 == 0) {
+        glfwSetWindowTitle(window, titleFor(state.session, 1000.0 / std::max(1e-3, median(frameTimes)), state.sceneOptions.showPreview).c_str());
+      }
+    }
+  }
+  result.medianFrameMs = median(frameTimes);
+  return result;
+}
+
+SceneViewImage renderSceneView(const Scene& scene, std::shared_ptr<const Volume> volume, StereoMode stereo,
+                               float eyeSeparation, int frames, bool teachingGeometry) {
+  const glm::ivec2 size = scene.imageSize;
+  std::string error;
+  auto context = gl::createContext(gl::ContextKind::OSMesa, size, "vvrt", error);
+  if (!context) throw InputError("cannot create an OpenGL context for the scene view (" + error + ")");
+  SceneViewImage out;
+  {
+    FrameRenderer renderer;
+    SceneState state(scene, std::move(volume));
+    state.animation.setSettings({false});  // the whole picture
+    gl::Framebuffer target(size, gl::DepthFormat::Depth24);
+    if (!target.ready()) throw InputError("cannot create the scene view's render target: " + target.error());
+    std::vector<double> times;
+    for (int i = 0; i < std::max(1, frames); ++i) {
+      const auto start = std::chrono::steady_clock::now();
+      drawFrame(renderer, state, scene.camera, size, target.id(), stereo, eyeSeparation, teachingGeometry);
+      glFinish();
+      times.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+    }
+    out.frameMs = median(times);
+    out.width = size.x;
+    out.height = size.y;
+    out.rgb = target.readPixelsRgb8();
+  }
+  return out;
+}
+
+}  // namespace vvrt::engine

@@ -1,0 +1,105 @@
+#include "render/frame_renderer.h"
+
+#include <chrono>
+
+#include <glad/gl.h>
+
+namespace vvrt::embedded {
+extern const std::string_view fullscreenVertex;
+}
+
+namespace vvrt::engine {
+
+namespace {
+// Copies the geometry target's colour and depth into the bound framebuffer (preview off).
+constexpr const char* kCopyFragment = R"glsl(#version 450 core
+uniform sampler2D colorTexture;
+uniform sampler2D depthTexture;
+uniform ivec2 viewportOrigin;
+out vec4 fragColor;
+void main() {
+  ivec2 p = ivec2(gl_FragCoord.xy) - viewportOrigin;
+  fragColor = vec4(texelFetch(colorTexture, p, 0).xyz, 1.0f);
+  gl_FragDepth = texelFetch(depthTexture, p, 0).x;
+}
+)glsl";
+
+double msSince(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
+}
+}  // namespace
+
+FrameRenderer::FrameRenderer()
+    : volume_(std::make_unique<VolumePass>()),
+      geometry_(std::make_unique<GeometryPass>()),
+      copy_(std::make_unique<gl::ShaderProgram>("geometry copy")) {
+  copy_->build("#version 450 core\n" + std::string(embedded::fullscreenVertex), kCopyFragment);
+  glGenVertexArrays(1, &emptyVertexArray_);
+}
+
+FrameRenderer::~FrameRenderer() {
+  if (emptyVertexArray_) glDeleteVertexArrays(1, &emptyVertexArray_);
+}
+
+void FrameRenderer::render(const std::vector<View>& views, const RenderTarget& target, const FrameInput& input,
+                           bool timed) {
+  const auto frameStart = std::chrono::steady_clock::now();
+  stats_ = {};
+  if (input.geometry) geometry_->upload(*input.geometry);
+  for (const View& view : views) {
+    // 1. Geometry for this view, offscreen at the view's size (origin 0).
+    const glm::ivec2 size(view.viewport.z, view.viewport.w);
+    if (geometryTarget_.size() != size || !geometryTarget_.ready()) geometryTarget_.resize(size);
+    View local = view;
+    local.viewport = glm::ivec4(0, 0, size.x, size.y);
+    auto t = std::chrono::steady_clock::now();
+    geometryTarget_.bind();
+    glClearColor(input.background.x, input.background.y, input.background.z, 1.0f);
+    glClearDepth(1.0);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    if (input.geometry) geometry_->drawOpaque(local);
+    if (timed) glFinish();
+    stats_.geometryMs += msSince(t);
+
+    // 2. Into the target: the volume over the geometry (it writes the geometry's depth on), or
+    //    the geometry alone.
+    t = std::chrono::steady_clock::now();
+    glBindFramebuffer(GL_FRAMEBUFFER, target.framebuffer);
+    glViewport(view.viewport.x, view.viewport.y, view.viewport.z, view.viewport.w);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_ALWAYS);
+    glDepthMask(GL_TRUE);
+    bool drawn = false;
+    if (input.showPreview) {
+      GeometryInput g;
+      g.colorTexture = geometryTarget_.colourTexture();
+      g.depthTexture = geometryTarget_.depthTexture();
+      g.useDepth = input.geometry != nullptr && input.depthCompositing;
+      drawn = volume_->draw(view, g);
+    }
+    if (!drawn && copy_->use()) {
+      glActiveTexture(GL_TEXTURE0);
+      glBindTexture(GL_TEXTURE_2D, geometryTarget_.colourTexture());
+      glActiveTexture(GL_TEXTURE1);
+      glBindTexture(GL_TEXTURE_2D, geometryTarget_.depthTexture());
+      glActiveTexture(GL_TEXTURE0);
+      copy_->setUniform("colorTexture", 0);
+      copy_->setUniform("depthTexture", 1);
+      copy_->setUniform("viewportOrigin", glm::ivec2(view.viewport.x, view.viewport.y));
+      glBindVertexArray(emptyVertexArray_);
+      glDrawArrays(GL_TRIANGLES, 0, 3);
+      glBindVertexArray(0);
+    }
+    glDepthFunc(GL_LESS);
+    glDisable(GL_DEPTH_TEST);
+    if (timed) glFinish();
+    stats_.volumeMs += msSince(t);
+
+    // 3. Transparent geometry (the virtual screen, the grey box) over everything.
+    if (input.geometry) geometry_->drawTransparent(view);
+  }
+  if (timed) glFinish();
+  stats_.totalMs = msSince(frameStart);
+}
+
+}  // namespace vvrt::engine

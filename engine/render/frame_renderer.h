@@ -1,0 +1,55 @@
+// One frame of the teaching scene for a list of views: per view, the geometry pass into an
+// offscreen colour+depth target, then the live volume raycast composited over it (depth carried
+// into the output so transparent geometry is depth-tested against the opaque geometry), then the
+// transparent geometry. The same call serves a desktop window, stereo, XR swapchain images and
+// test FBOs (the caller passes views and a target; the renderer knows no device).
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "gl/framebuffer.h"
+#include "gl/shader.h"
+#include "render/geometry_pass.h"
+#include "render/view.h"
+#include "render/volume_pass.h"
+
+namespace vvrt::engine {
+
+struct FrameInput {
+  const GeometryList* geometry = nullptr;  // null: the volume alone
+  bool showPreview = true;                 // the live raycast (off: the geometry alone)
+  bool depthCompositing = true;            // off: the volume ignores the geometry's depth (Fig. 12)
+  glm::vec3 background{0.68f};
+};
+
+struct FrameStats {
+  double geometryMs = 0, volumeMs = 0, totalMs = 0;  // CPU-side submission + glFinish when timed
+};
+
+class FrameRenderer {
+ public:
+  FrameRenderer();  // needs a current context
+  ~FrameRenderer();
+  FrameRenderer(const FrameRenderer&) = delete;
+  FrameRenderer& operator=(const FrameRenderer&) = delete;
+
+  VolumePass& volume() { return *volume_; }
+  GeometryPass& geometry() { return *geometry_; }
+
+  // Draws every view into `target` (bound here; each view's viewport). The target needs a depth
+  // buffer for transparent geometry to be depth-tested. timed: glFinish between passes.
+  void render(const std::vector<View>& views, const RenderTarget& target, const FrameInput& input,
+              bool timed = false);
+  const FrameStats& stats() const { return stats_; }
+
+ private:
+  std::unique_ptr<VolumePass> volume_;
+  std::unique_ptr<GeometryPass> geometry_;
+  std::unique_ptr<gl::ShaderProgram> copy_;  // geometry colour + depth into the target (preview off)
+  gl::Framebuffer geometryTarget_;
+  unsigned int emptyVertexArray_ = 0;
+  FrameStats stats_;
+};
+
+}  // namespace vvrt::engine

@@ -1,0 +1,226 @@
+// Scene + ray records → GeometryList. Each part of the picture is one function below.
+#include "scene/teaching_scene.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+namespace vvrt::engine {
+namespace {
+
+// (R, U, −F) is right-handed (R × U = −F): placements use −F as their third axis so that the
+// unit meshes keep their counter-clockwise outside under culling.
+struct CameraFrame {
+  glm::vec3 eye, F, R, U;
+  float tanHalf;  // tan(fov/2), vertical
+};
+
+// RENDERING.md §3's basis: F forward, R = F × up, U = R × F.
+CameraFrame frameOf(const Camera& camera) {
+  CameraFrame f;
+  f.eye = camera.eye;
+  f.F = glm::normalize(camera.target - camera.eye);
+  f.R = glm::normalize(glm::cross(f.F, camera.up));
+  f.U = glm::cross(f.R, f.F);
+  f.tanHalf = std::tan(glm::radians(camera.fovDegrees) * 0.5f);
+  return f;
+}
+
+glm::mat4 columns(glm::vec3 x, glm::vec3 y, glm::vec3 z, glm::vec3 origin) {
+  return glm::mat4(glm::vec4(x, 0.0f), glm::vec4(y, 0.0f), glm::vec4(z, 0.0f), glm::vec4(origin, 1.0f));
+}
+
+glm::vec3 displayColour(glm::vec3 c) {
+  // NaN-safe clamp: a bad pixel shows black rather than poisoning the instance.
+  const auto channel = [](float v) { return std::isfinite(v) ? std::clamp(v, 0.0f, 1.0f) : 0.0f; };
+  return {channel(c.x), channel(c.y), channel(c.z)};
+}
+
+// The volume box: model · scale(e/2) takes [−1,1]³ onto [−e/2, e/2] placed by the model.
+glm::mat4 boxTransform(const TeachingSceneInput& input) {
+  return input.scene.model.matrix() * glm::scale(glm::mat4(1.0f), 0.5f * input.volumeExtent);
+}
+
+// Where the ray's drawn parts end (distances along the ray from its origin).
+struct RaySpans {
+  bool hit = false;
+  float entry = 0, exit = 0;  // the inside section (hit only)
+  float end = 0;              // the far end of the whole drawn ray
+};
+
+RaySpans spansOf(const RayRecord& ray, const TeachingSceneOptions& options) {
+  RaySpans s;
+  s.hit = ray.hitBox && ray.t1 > ray.t0;
+  if (!s.hit) {
+    s.end = options.missLength;
+    return s;
+  }
+  s.entry = ray.t0;
+  s.exit = ray.t1;
+  const bool terminated = ray.terminatedAt >= 0 && std::size_t(ray.terminatedAt) < ray.samples.size();
+  if (options.cutRayAtTermination && terminated) {
+    const SampleRecord& last = ray.samples[std::size_t(ray.terminatedAt)];
+    s.exit = std::min(ray.t1, last.t + 0.5f * last.segmentLength);
+    s.end = s.exit;
+  } else {
+    // Past the box the ray runs on a little beyond VVRT's miss length (never shorter than it).
+    s.end = std::max(options.missLength, s.exit + 0.1f * options.missLength);
+  }
+  return s;
+}
+
+void addCylinder(GeometryList& out, const RayRecord& ray, float from, float to, float grown, float radius,
+                 float minPixels, glm::vec4 colour) {
+  to = std::min(to, grown);
+  if (!(to > from)) return;
+  out.cylinders.push_back({ray.origin + from * ray.direction, radius, ray.origin + to * ray.direction, minPixels,
+                           colour});
+}
+
+void addRay(GeometryList& out, const RayRecord& ray, const TeachingSceneOptions& options, float sizeScale,
+            float grown) {
+  const RaySpans s = spansOf(ray, options);
+  const glm::vec4 colour(displayColour(ray.pixel), 1.0f);
+  const float thin = options.outsideRadius * sizeScale, thick = options.insideRadius * sizeScale;
+  if (!s.hit) {
+    addCylinder(out, ray, 0.0f, s.end, grown, thin, options.outsideMinPixels, colour);
+    return;
+  }
+  addCylinder(out, ray, 0.0f, s.entry, grown, thin, options.outsideMinPixels, colour);
+  addCylinder(out, ray, s.entry, s.exit, grown, thick, options.insideMinPixels, colour);
+  if (grown > s.exit) addCylinder(out, ray, s.exit, s.end, grown, thin, options.outsideMinPixels, colour);
+
+  if (!options.showSamples) return;
+  const float radius = options.sampleRadius * sizeScale;
+  for (const SampleRecord& sample : ray.samples) {
+    if (sample.t > grown) break;  // samples are in ray order; the front has not reached the rest
+    out.spheres.push_back({sample.position, radius, glm::vec4(displayColour(glm::vec3(sample.tfColor)), 1.0f)});
+  }
+}
+
+void addScreen(GeometryList& out, const TeachingSceneInput& input, const TeachingSceneOptions& options) {
+  const VirtualScreen& screen = input.scene.virtualScreen;
+  const std::size_t pixels = std::size_t(screen.width) * std::size_t(screen.height);
+  for (int py = 0; py < screen.height; ++py) {
+    for (int px = 0; px < screen.width; ++px) {
+      const std::size_t i = std::size_t(py) * std::size_t(screen.width) + std::size_t(px);
+      // A pixel without a record (rays not traced yet) shows as a dark quad.
+      const glm::vec3 c = i < input.rays.size() && input.rays.size() == pixels ? displayColour(input.rays[i].pixel)
+                                                                              : glm::vec3(0.1f);
+      out.quads.push_back({screenPixelTransform(screen, px, py, options.pixelGap), glm::vec4(c, options.screenOpacity)});
+    }
+  }
+  if (options.selectedPixel) {
+    const glm::ivec2 p = *options.selectedPixel;
+    if (p.x >= 0 && p.y >= 0 && p.x < screen.width && p.y < screen.height) {
+      // The box edges flattened onto the quad's plane: its outline.
+      glm::mat4 outline = screenPixelTransform(screen, p.x, p.y, 0.0f);
+      outline[2] = glm::vec4(0.0f);
+      out.boxEdges.push_back({outline, options.selectionColour});
+    }
+  }
+}
+
+void addVirtualCamera(GeometryList& out, const TeachingSceneInput& input, const TeachingSceneOptions& options) {
+  const VirtualScreen& screen = input.scene.virtualScreen;
+  const CameraFrame f = frameOf(screen.camera);
+  // Body: a small box behind the eye, the eye at its front face; a lens in front of it.
+  const float w = 0.035f, h = 0.028f, depth = 0.045f;
+  out.boxes.push_back({columns(f.R * w, f.U * h, -f.F * depth, f.eye - f.F * depth), options.cameraColour});
+  const glm::vec4 lens(glm::vec3(options.cameraColour) * 0.55f, 1.0f);
+  out.cylinders.push_back({f.eye - f.F * 0.004f, 0.018f, f.eye + f.F * 0.016f, 0.0f, lens});
+  // Frustum from (almost) the eye to the screen plane: the cube's edges under the inverse of
+  // this camera's view-projection, its far face the screen's outline.
+  const float aspect = float(screen.width) / float(screen.height);
+  const float d = screen.screenDistance;
+  const glm::mat4 projection = glm::perspective(glm::radians(screen.camera.fovDegrees), aspect, 1e-3f * d, d);
+  const glm::mat4 view = glm::lookAt(screen.camera.eye, screen.camera.target, screen.camera.up);
+  out.boxEdges.push_back({glm::inverse(projection * view), options.frustumColour});
+}
+
+void addGrid(GeometryList& out, const TeachingSceneInput& input, const TeachingSceneOptions& options) {
+  // Just below the lowest corner of the (placed) box, centred under it.
+  const glm::mat4 box = boxTransform(input);
+  float lowest = std::numeric_limits<float>::infinity();
+  for (int i = 0; i < 8; ++i) {
+    const glm::vec4 corner = box * glm::vec4(i & 1 ? 1.0f : -1.0f, i & 2 ? 1.0f : -1.0f, i & 4 ? 1.0f : -1.0f, 1.0f);
+    lowest = std::min(lowest, corner.y);
+  }
+  const glm::vec3 centre(box[3]);
+  // Half-size 2 gives cells of 0.1 (kGridCells = 40); doubled until the virtual camera stands on it.
+  const glm::vec2 toCamera = glm::vec2(input.scene.virtualScreen.camera.eye.x - centre.x,
+                                       input.scene.virtualScreen.camera.eye.z - centre.z);
+  float half = 2.0f;
+  while (half < 64.0f && std::max(std::abs(toCamera.x), std::abs(toCamera.y)) + 0.25f > half) half *= 2.0f;
+  const float y = lowest - 0.02f;
+  out.grids.push_back({columns(glm::vec3(half, 0, 0), glm::vec3(0, 1, 0), glm::vec3(0, 0, half),
+                               glm::vec3(centre.x, y, centre.z)),
+                       options.gridColour});
+}
+
+}  // namespace
+
+glm::mat4 screenPixelTransform(const VirtualScreen& screen, int px, int py, float gap) {
+  const CameraFrame f = frameOf(screen.camera);
+  const float W = float(screen.width), H = float(screen.height), d = screen.screenDistance;
+  // The pixel centre's ray direction before normalising (§3), scaled to the screen plane.
+  const float x = (2.0f * (float(px) + 0.5f) / W - 1.0f) * f.tanHalf * W / H;
+  const float y = (1.0f - 2.0f * (float(py) + 0.5f) / H) * f.tanHalf;
+  const glm::vec3 centre = f.eye + d * (f.F + x * f.R + y * f.U);
+  const float half = d * f.tanHalf / H * (1.0f - std::clamp(gap, 0.0f, 0.9f));  // pixels are square
+  return columns(f.R * half, f.U * half, -f.F, centre);
+}
+
+bool rayVisible(const TeachingSceneInput& input, const TeachingSceneOptions& options, std::size_t index) {
+  if (index >= input.rays.size()) return false;
+  if (options.selectedPixel) {
+    const glm::ivec2 p = *options.selectedPixel;
+    const int W = input.scene.virtualScreen.width;
+    if (p.x < 0 || p.y < 0 || p.x >= W) return false;
+    if (index != std::size_t(p.y) * std::size_t(W) + std::size_t(p.x)) return false;
+  }
+  return !(options.hideMissedRays && !input.rays[index].hitBox);
+}
+
+std::vector<float> teachingRayLengths(const TeachingSceneInput& input, const TeachingSceneOptions& options) {
+  std::vector<float> lengths(input.rays.size(), 0.0f);
+  for (std::size_t i = 0; i < input.rays.size(); ++i) {
+    if (rayVisible(input, options, i)) lengths[i] = spansOf(input.rays[i], options).end;
+  }
+  return lengths;
+}
+
+void buildTeachingScene(const TeachingSceneInput& input, const TeachingSceneOptions& options,
+                        const RayAnimation* animation, GeometryList& out) {
+  out.clear();
+  const float sizeScale = input.scene.model.scale;
+  const glm::mat4 box = boxTransform(input);
+
+  // Rays and samples first: they are most of the instances (one pass, capacity reserved).
+  std::size_t samples = 0;
+  for (const RayRecord& ray : input.rays) samples += ray.samples.size();
+  if (options.showSamples) out.spheres.reserve(samples);
+  out.cylinders.reserve(3 * input.rays.size() + 1);
+  for (std::size_t i = 0; i < input.rays.size(); ++i) {
+    if (!rayVisible(input, options, i)) continue;
+    const float grown = animation ? animation->grownLength(i) : std::numeric_limits<float>::infinity();
+    if (grown > 0.0f) addRay(out, input.rays[i], options, sizeScale, grown);
+  }
+
+  if (options.showVirtualCamera) addVirtualCamera(out, input, options);
+  if (options.showScreen) addScreen(out, input, options);
+  if (options.showBoxEdges) out.boxEdges.push_back({box, options.boxEdgeColour});
+  if (!options.showPreview) out.boxes.push_back({box, options.boxColour});
+  if (options.showGrid) addGrid(out, input, options);
+}
+
+GeometryList buildTeachingScene(const TeachingSceneInput& input, const TeachingSceneOptions& options,
+                                const RayAnimation* animation) {
+  GeometryList out;
+  buildTeachingScene(input, options, animation, out);
+  return out;
+}
+
+}  // namespace vvrt::engine

@@ -1,0 +1,81 @@
+// The teaching scene as geometry (VVRT.md "What a user sees"): the virtual camera (a small body
+// and its frustum), the virtual screen (one quad per pixel in the pixel's final colour), every
+// ray as three cylinders (before, inside, after the volume), every sample as a sphere in its
+// transfer-function colour, the volume's box and a floor grid. It turns a Scene and the tracer's
+// RayRecords into a GeometryList of plain structs; it draws nothing and calls no GL (the
+// geometry pass does), so it is tested on the CPU alone.
+//
+// Sizes are VVRT's divided by 3 (its box is 3 units, ours 1: RENDERING.md §1). The ray and sample
+// sizes also follow the model's scale, as the sample spacing does.
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "render/geometry_pass.h"
+#include "scene/ray_animation.h"
+#include "vvrt/raycast/scene.h"
+#include "vvrt/raycast/tracer.h"
+
+namespace vvrt::engine {
+
+struct TeachingSceneOptions {
+  bool showPreview = true;                 // the live raycast shows the volume: no grey box
+  bool hideMissedRays = false;             // rays that miss the box are not drawn
+  std::optional<glm::ivec2> selectedPixel; // only this pixel's ray (x right, y down from the top)
+  bool showSamples = true;
+  bool showScreen = true;
+  bool showVirtualCamera = true;           // body and frustum lines
+  bool showBoxEdges = true;                // the volume box's 12 edges, preview or not
+  bool showGrid = true;
+  // With early ray termination the records stop at the terminating sample; the ray's inside
+  // section then ends with that sample's segment and there is no after section, so the
+  // termination is seen. Off: the ray runs on through the box as in VVRT.
+  bool cutRayAtTermination = true;
+
+  float screenOpacity = 0.8f;
+  float pixelGap = 0.06f;                  // fraction of a pixel left between screen quads
+
+  float insideRadius = 0.01f / 3.0f;       // ray inside the volume
+  float outsideRadius = 0.004f / 3.0f;     // ray before and after the volume
+  float sampleRadius = 0.05f / 3.0f;       // VVRT's spheres are 0.1 across
+  float missLength = 10.0f / 3.0f;         // a ray that hits nothing; the far end of the others
+  float insideMinPixels = 1.0f;            // radius floors in pixels, so rays stay visible
+  float outsideMinPixels = 0.5f;
+
+  glm::vec4 boxColour{0.55f, 0.56f, 0.6f, 0.22f};   // the grey box (preview off)
+  glm::vec4 boxEdgeColour{0.78f, 0.8f, 0.85f, 1.0f};
+  glm::vec4 gridColour{0.62f, 0.64f, 0.7f, 0.22f};  // translucent: a background layer
+  glm::vec4 cameraColour{0.5f, 0.52f, 0.58f, 1.0f};
+  glm::vec4 frustumColour{0.95f, 0.8f, 0.4f, 1.0f};  // not white: rays are often light grey
+  glm::vec4 selectionColour{1.0f, 1.0f, 1.0f, 1.0f};  // outline of the selected pixel
+};
+
+// Pixel (px, py)'s ray is rays[py·W + px] (Tracer::traceScreen's order).
+struct TeachingSceneInput {
+  const Scene& scene;
+  glm::vec3 volumeExtent;  // Volume::worldExtent()
+  const std::vector<RayRecord>& rays;
+};
+
+// Whether ray `index` is drawn under the options (selection, hidden misses).
+bool rayVisible(const TeachingSceneInput& input, const TeachingSceneOptions& options, std::size_t index);
+
+// The drawn length of each ray from its origin (0 for rays not drawn): what RayAnimation needs.
+// Call again (and hand the result to setRayLengths) when the rays or these options change.
+std::vector<float> teachingRayLengths(const TeachingSceneInput& input, const TeachingSceneOptions& options);
+
+// Fills `out` (cleared first, its capacity reused). With an animation, each ray is cut at the
+// animation's grown length and only the samples the front has passed are shown.
+void buildTeachingScene(const TeachingSceneInput& input, const TeachingSceneOptions& options,
+                        const RayAnimation* animation, GeometryList& out);
+GeometryList buildTeachingScene(const TeachingSceneInput& input, const TeachingSceneOptions& options,
+                                const RayAnimation* animation = nullptr);
+
+// The world transform of pixel (px, py)'s quad on the virtual screen ([−1,1]² → the pixel, gap
+// included): its centre lies on the pixel's ray at `screenDistance` along the view direction.
+glm::mat4 screenPixelTransform(const VirtualScreen& screen, int px, int py, float gap = 0.0f);
+
+}  // namespace vvrt::engine
