@@ -53,7 +53,8 @@ struct TeachingSceneOptions {
   glm::vec4 selectionColour{1.0f, 1.0f, 1.0f, 1.0f};  // outline of the selected pixel
 };
 
-// Pixel (px, py)'s ray is rays[py·W + px] (Tracer::traceScreen's order).
+// Pixel (px, py)'s ray is rays[py·W + px] (Tracer::traceScreen's order). Holds references: the
+// scene and the rays must outlive it.
 struct TeachingSceneInput {
   const Scene& scene;
   glm::vec3 volumeExtent;  // Volume::worldExtent()
@@ -75,7 +76,8 @@ GeometryList buildTeachingScene(const TeachingSceneInput& input, const TeachingS
                                 const RayAnimation* animation = nullptr);
 
 // The world transform of pixel (px, py)'s quad on the virtual screen ([−1,1]² → the pixel, gap
-// included): its centre lies on the pixel's ray at `screenDistance` along the view direction.
+// included, facing the virtual camera): its centre lies on the pixel's ray at `screenDistance`
+// along the view direction.
 glm::mat4 screenPixelTransform(const VirtualScreen& screen, int px, int py, float gap = 0.0f);
 
 }  // namespace vvrt::engine

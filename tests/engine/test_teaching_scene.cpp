@@ -1,0 +1,672 @@
+// ctest-labels: unit gl
+// The teaching scene's geometry: the unit meshes (CPU), the GeometryList built from a traced
+// virtual screen (CPU), the ray animation (CPU), and the geometry pass on OSMesa: a sample's
+// sphere shows its TF colour under the documented shading and writes its own depth; the grid,
+// grey box and virtual camera draw without GL errors; the animation shows nothing at t = 0 and
+// everything at the end; sequential mode grows pixel after pixel. Also prints build and frame
+// times (no timing assertion but a generous one on the CPU build of 10^5 samples) and writes
+// PNGs of the scene to the build folder.
+#include <gtest/gtest.h>
+
+#include <glad/gl.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <iostream>
+#include <memory>
+#include <numeric>
+#include <string>
+#include <vector>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "engine/lsan_mesa.h"
+#include "gl/framebuffer.h"
+#include "gl/gl_context.h"
+#include "gl/gl_log.h"
+#include "render/geometry_pass.h"
+#include "render/mesh.h"
+#include "render/view.h"
+#include "scene/ray_animation.h"
+#include "scene/teaching_scene.h"
+#include "vvrt/raycast/image.h"
+#include "vvrt/raycast/procedural.h"
+#include "vvrt/raycast/scene.h"
+#include "vvrt/raycast/tracer.h"
+
+namespace vvrt::engine {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+const glm::vec3 kBackground(0.13f, 0.14f, 0.17f);
+
+// ---- a traced virtual screen ------------------------------------------------------------------
+
+// Three shells of density 0.3 / 0.6 / 0.9 coloured red / green / blue, so that neighbouring
+// samples differ and a sphere's colour says which one it is.
+TransferFunction shellColours() {
+  return TransferFunction({{0.0f, {0.2f, 0.2f, 0.22f, 0.0f}},
+                           {0.2f, {0.2f, 0.2f, 0.22f, 0.0f}},
+                           {0.3f, {0.95f, 0.25f, 0.15f, 0.15f}},
+                           {0.6f, {0.2f, 0.85f, 0.3f, 0.3f}},
+                           {0.9f, {0.25f, 0.4f, 1.0f, 0.8f}},
+                           {1.0f, {0.25f, 0.4f, 1.0f, 0.8f}}});
+}
+
+struct Traced {
+  Scene scene;
+  Volume volume;
+  std::vector<RayRecord> rays;
+  TeachingSceneInput input() const { return {scene, volume.worldExtent(), rays}; }
+  std::size_t sampleCount() const {
+    return std::accumulate(rays.begin(), rays.end(), std::size_t(0),
+                           [](std::size_t n, const RayRecord& r) { return n + r.samples.size(); });
+  }
+};
+
+// FOV 30 (not VVRT's 45) so that the inner rays of a 4×4 screen cross the middle (green) shell.
+Traced traceScreen(const std::string& builtin, int dims, int width, int height, float stepVoxels,
+                   bool earlyTermination = false, float fovDegrees = 30.0f) {
+  Traced t;
+  t.volume = makeBuiltinVolume(builtin, glm::ivec3(dims));
+  t.scene.transferFunction = shellColours();
+  t.scene.render.stepVoxels = stepVoxels;
+  t.scene.render.earlyTermination = earlyTermination;
+  t.scene.render.opacityCutoff = 0.6f;
+  t.scene.render.background = glm::vec3(0.68f);
+  t.scene.virtualScreen.width = width;
+  t.scene.virtualScreen.height = height;
+  t.scene.virtualScreen.camera.fovDegrees = fovDegrees;
+  const Tracer tracer(t.volume, t.scene.transferFunction, t.scene.render, t.scene.model);
+  t.rays = tracer.traceScreen(t.scene.virtualScreen.camera, width, height);
+  return t;
+}
+
+const Traced& smallScreen() {
+  static const Traced traced = traceScreen("shells", 32, 4, 4, 3.0f);
+  return traced;
+}
+
+// An observer beside and above the virtual camera, looking across the rays at the volume.
+View observerView(glm::ivec2 size) {
+  return pinholeView(glm::vec3(2.4f, 1.5f, 3.4f), glm::vec3(0.0f, 0.05f, 0.85f), glm::vec3(0, 1, 0), 45.0f, size);
+}
+
+// ---- projection -------------------------------------------------------------------------------
+
+struct Projected {
+  glm::vec2 pixel;  // continuous, x right, y down from the top
+  float eyeDepth;   // −z in eye space
+  bool inFront;
+};
+
+Projected project(const View& view, glm::vec3 world) {
+  const glm::vec4 eye = view.view * glm::vec4(world, 1.0f);
+  const glm::vec4 clip = view.projection * eye;
+  Projected p;
+  p.inFront = clip.w > 0.0f;
+  const glm::vec3 ndc = glm::vec3(clip) / clip.w;
+  const float w = float(view.viewport.z), h = float(view.viewport.w);
+  p.pixel = glm::vec2((ndc.x * 0.5f + 0.5f) * w, h - (ndc.y * 0.5f + 0.5f) * h);
+  p.eyeDepth = -eye.z;
+  return p;
+}
+
+// Pixels per world unit at eye depth z.
+float pixelsPerUnit(const View& view, float eyeDepth) {
+  return view.projection[1][1] * float(view.viewport.w) * 0.5f / eyeDepth;
+}
+
+// Eye depth from a window depth in [0,1] (glm::perspective's near/far).
+float linearDepth(float windowDepth, float zNear, float zFar) {
+  const float ndc = 2.0f * windowDepth - 1.0f;
+  return 2.0f * zNear * zFar / (zFar + zNear - ndc * (zFar - zNear));
+}
+
+float segmentDistance(glm::vec2 p, glm::vec2 a, glm::vec2 b, float& along) {
+  const glm::vec2 ab = b - a;
+  const float len2 = glm::dot(ab, ab);
+  along = len2 > 0.0f ? std::clamp(glm::dot(p - a, ab) / len2, 0.0f, 1.0f) : 0.0f;
+  return glm::length(p - (a + along * ab));
+}
+
+// ---- GL fixture -------------------------------------------------------------------------------
+
+struct Rendered {
+  glm::ivec2 size{0};
+  std::vector<std::uint8_t> rgb;  // top row first
+  std::vector<float> depth;       // GL order: bottom row first
+  glm::vec3 colourAt(int x, int yTop) const {
+    const std::size_t i = (std::size_t(yTop) * std::size_t(size.x) + std::size_t(x)) * 3;
+    return glm::vec3(rgb[i], rgb[i + 1], rgb[i + 2]) / 255.0f;
+  }
+  float depthAt(int x, int yTop) const {
+    return depth[std::size_t(size.y - 1 - yTop) * std::size_t(size.x) + std::size_t(x)];
+  }
+};
+
+class TeachingSceneGl : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    std::string error;
+    context_ = gl::createContext(gl::ContextKind::OSMesa, {64, 64}, "teaching scene", error);
+    if (!context_) {
+      contextError_ = error;
+      return;
+    }
+    pass_ = std::make_unique<GeometryPass>();
+  }
+  static void TearDownTestSuite() {
+    pass_.reset();  // before its context
+    context_.reset();
+  }
+  void SetUp() override { ASSERT_NE(context_, nullptr) << contextError_; }
+
+  static Rendered render(const GeometryList& list, const View& view, bool readDepth = true) {
+    const glm::ivec2 size(view.viewport.z, view.viewport.w);
+    gl::Framebuffer target(size);
+    EXPECT_TRUE(target.ready()) << target.error();
+    target.bind();
+    glClearColor(kBackground.x, kBackground.y, kBackground.z, 1.0f);
+    glClearDepth(1.0);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    pass_->draw(list, view);
+    Rendered r;
+    r.size = size;
+    r.rgb = target.readPixelsRgb8();
+    if (readDepth) {
+      r.depth.resize(std::size_t(size.x) * std::size_t(size.y));
+      glPixelStorei(GL_PACK_ALIGNMENT, 4);
+      glReadPixels(0, 0, size.x, size.y, GL_DEPTH_COMPONENT, GL_FLOAT, r.depth.data());
+    }
+    gl::Framebuffer::bindDefault();
+    return r;
+  }
+
+  static void writePng(const Rendered& r, const std::string& name) {
+    const std::string path = std::string(VVRT_BINARY_DIR) + "/" + name;
+    writePngRgb8(path, r.size.x, r.size.y, r.rgb);
+    std::cout << "wrote " << path << "\n";
+  }
+
+  static std::unique_ptr<gl::GlContext> context_;
+  static std::string contextError_;
+  static std::unique_ptr<GeometryPass> pass_;
+};
+std::unique_ptr<gl::GlContext> TeachingSceneGl::context_;
+std::string TeachingSceneGl::contextError_;
+std::unique_ptr<GeometryPass> TeachingSceneGl::pass_;
+
+// ---- meshes (CPU) -----------------------------------------------------------------------------
+
+TEST(Mesh, TrianglesWindCounterClockwiseAroundTheirNormals) {
+  for (const MeshData& m : {makeCylinderMesh(16), makeSphereMesh(12, 8), makeQuadMesh(), makeBoxMesh()}) {
+    ASSERT_EQ(m.topology, MeshTopology::Triangles);
+    ASSERT_EQ(m.indices.size() % 3, 0u);
+    ASSERT_EQ(m.positions.size(), m.normals.size());
+    for (std::size_t t = 0; t < m.indices.size(); t += 3) {
+      const glm::vec3 a = m.positions[m.indices[t]], b = m.positions[m.indices[t + 1]],
+                      c = m.positions[m.indices[t + 2]];
+      const glm::vec3 n = m.normals[m.indices[t]] + m.normals[m.indices[t + 1]] + m.normals[m.indices[t + 2]];
+      const glm::vec3 face = glm::cross(b - a, c - a);
+      ASSERT_GT(glm::length(face), 0.0f) << "degenerate triangle " << t / 3;
+      EXPECT_GT(glm::dot(face, n), 0.0f) << "triangle " << t / 3 << " winds against its normals";
+    }
+  }
+}
+
+TEST(Mesh, UnitShapesHaveTheirDocumentedExtents) {
+  const MeshData cylinder = makeCylinderMesh(16);
+  for (const glm::vec3& p : cylinder.positions) {
+    EXPECT_TRUE(p.z == 0.0f || p.z == 1.0f);
+    EXPECT_LE(glm::length(glm::vec2(p)), 1.0f + 1e-6f);
+  }
+  const MeshData sphere = makeSphereMesh(12, 8);
+  for (const glm::vec3& p : sphere.positions) EXPECT_NEAR(glm::length(p), 1.0f, 1e-6f);
+  // 12 × 8 UV sphere: 12·(8−2)·2 quads' triangles plus 2·12 at the poles.
+  EXPECT_EQ(sphere.indices.size() / 3, 168u);
+  const MeshData edges = makeBoxEdgesMesh();
+  EXPECT_EQ(edges.topology, MeshTopology::Lines);
+  EXPECT_EQ(edges.indices.size(), 24u);
+  for (std::size_t i = 0; i < edges.indices.size(); i += 2) {
+    // Each edge joins corners that differ along exactly one axis.
+    const glm::vec3 d = glm::abs(edges.positions[edges.indices[i]] - edges.positions[edges.indices[i + 1]]);
+    EXPECT_FLOAT_EQ(d.x + d.y + d.z, 2.0f);
+  }
+  const MeshData grid = makeGridMesh(GeometryList::kGridCells);
+  EXPECT_EQ(grid.indices.size(), std::size_t(4 * (GeometryList::kGridCells + 1)));
+  for (const glm::vec3& p : grid.positions) EXPECT_EQ(p.y, 0.0f);
+}
+
+// ---- the scene's geometry (CPU) ---------------------------------------------------------------
+
+TEST(TeachingScene, InstancesFollowTheRaysAndOptions) {
+  const Traced t = traceScreen("shells", 32, 4, 4, 3.0f, false, 45.0f);  // the corner rays miss
+  const std::size_t samples = t.sampleCount();
+  ASSERT_GT(samples, 20u);
+  std::size_t hits = 0;
+  for (const RayRecord& r : t.rays) hits += r.hitBox ? 1 : 0;
+  ASSERT_GT(hits, 0u);
+  ASSERT_LT(hits, t.rays.size()) << "the test wants some rays that miss";
+
+  TeachingSceneOptions options;
+  GeometryList list = buildTeachingScene(t.input(), options);
+  EXPECT_EQ(list.spheres.size(), samples);
+  // A hit: before, inside, after (no early termination); a miss: one section; + the lens.
+  EXPECT_EQ(list.cylinders.size(), 3 * hits + (t.rays.size() - hits) + 1);
+  EXPECT_EQ(list.quads.size(), 16u);
+  EXPECT_TRUE(list.boxes.size() == 1u) << "the camera body only: the preview shows the volume";
+  EXPECT_EQ(list.grids.size(), 1u);
+  EXPECT_EQ(list.boxEdges.size(), 2u);  // the volume's box and the frustum
+
+  // Every sample sphere sits at its record's position in its TF colour.
+  std::size_t k = 0;
+  for (const RayRecord& r : t.rays) {
+    for (const SampleRecord& s : r.samples) {
+      ASSERT_LT(k, list.spheres.size());
+      EXPECT_EQ(list.spheres[k].centre, s.position);
+      EXPECT_EQ(glm::vec3(list.spheres[k].colour), glm::clamp(glm::vec3(s.tfColor), 0.0f, 1.0f));
+      EXPECT_NEAR(list.spheres[k].radius, 0.05f / 3.0f, 1e-7f);
+      ++k;
+    }
+  }
+  // Screen quads: the pixel's colour at the screen opacity, centred on the pixel's ray.
+  const VirtualScreen& vs = t.scene.virtualScreen;
+  for (int py = 0; py < 4; ++py) {
+    for (int px = 0; px < 4; ++px) {
+      const RayRecord& r = t.rays[std::size_t(py * 4 + px)];
+      const MeshInstance& q = list.quads[std::size_t(py * 4 + px)];
+      EXPECT_FLOAT_EQ(q.colour.w, 0.8f);
+      const glm::vec3 centre(q.transform[3]);
+      const glm::vec3 toCentre = glm::normalize(centre - r.origin);
+      EXPECT_NEAR(glm::dot(toCentre, r.direction), 1.0f, 1e-5f) << px << "," << py;
+      const glm::vec3 F = glm::normalize(vs.camera.target - vs.camera.eye);
+      EXPECT_NEAR(glm::dot(centre - vs.camera.eye, F), vs.screenDistance, 1e-5f);
+    }
+  }
+
+  // Preview off: the grey box appears, translucent.
+  options.showPreview = false;
+  list = buildTeachingScene(t.input(), options);
+  ASSERT_EQ(list.boxes.size(), 2u);
+  EXPECT_LT(list.boxes[1].colour.w, 1.0f);
+
+  // Misses hidden: one cylinder per hit section only.
+  options.hideMissedRays = true;
+  list = buildTeachingScene(t.input(), options);
+  EXPECT_EQ(list.cylinders.size(), 3 * hits + 1);
+
+  // A selected pixel: only its ray and samples, and an outline on its quad.
+  std::size_t selected = 0;
+  while (!t.rays[selected].hitBox) ++selected;
+  options.selectedPixel = glm::ivec2(int(selected % 4), int(selected / 4));
+  list = buildTeachingScene(t.input(), options);
+  EXPECT_EQ(list.spheres.size(), t.rays[selected].samples.size());
+  EXPECT_EQ(list.cylinders.size(), 3u + 1u);
+  EXPECT_EQ(list.boxEdges.size(), 3u);
+  EXPECT_EQ(list.quads.size(), 16u) << "the screen still shows the whole image";
+}
+
+TEST(TeachingScene, EarlyTerminationEndsTheRayAtItsLastSample) {
+  const Traced t = traceScreen("shells", 32, 3, 3, 2.0f, /*earlyTermination=*/true);
+  const RayRecord* stopped = nullptr;
+  for (const RayRecord& r : t.rays) {
+    if (r.terminatedAt >= 0) stopped = &r;
+  }
+  ASSERT_NE(stopped, nullptr) << "no ray reached the cutoff";
+  ASSERT_EQ(std::size_t(stopped->terminatedAt) + 1, stopped->samples.size()) << "records stop at the termination";
+  TeachingSceneOptions options;
+  options.selectedPixel = glm::ivec2(int((stopped - t.rays.data()) % 3), int((stopped - t.rays.data()) / 3));
+  GeometryList list = buildTeachingScene(t.input(), options);
+  ASSERT_EQ(list.cylinders.size(), 2u + 1u) << "before and inside, no after section; + the lens";
+  const SampleRecord& last = stopped->samples.back();
+  EXPECT_NEAR(glm::length(list.cylinders[1].end - stopped->origin), last.t + 0.5f * last.segmentLength, 1e-4f);
+  options.cutRayAtTermination = false;
+  list = buildTeachingScene(t.input(), options);
+  EXPECT_EQ(list.cylinders.size(), 3u + 1u);
+}
+
+// ---- the animation (CPU) ----------------------------------------------------------------------
+
+TEST(RayAnimation, GrowsAllRaysTogetherAtTheSetSpeed) {
+  RayAnimation animation;  // defaults: on, all at once, 2/3 units per second
+  animation.setRayLengths({1.0f, 2.0f, 0.0f});
+  EXPECT_FLOAT_EQ(animation.grownLength(0), 0.0f);
+  EXPECT_FALSE(animation.finished());
+  animation.advance(0.75);
+  EXPECT_NEAR(animation.grownLength(0), 0.5f, 1e-6f);
+  EXPECT_NEAR(animation.grownLength(1), 0.5f, 1e-6f);
+  EXPECT_FLOAT_EQ(animation.grownLength(2), 0.0f);
+  animation.advance(1.5);  // front at 1.5
+  EXPECT_FLOAT_EQ(animation.grownLength(0), 1.0f);
+  EXPECT_NEAR(animation.grownLength(1), 1.5f, 1e-6f);
+  EXPECT_NEAR(animation.duration(), 3.0, 1e-6);
+  animation.advance(0.75);
+  EXPECT_TRUE(animation.finished());
+  EXPECT_TRUE(std::isinf(animation.grownLength(1)));
+  animation.reset();
+  EXPECT_FLOAT_EQ(animation.grownLength(1), 0.0f);
+  animation.advance(-1.0);  // ignored
+  EXPECT_EQ(animation.time(), 0.0);
+}
+
+TEST(RayAnimation, SequentialModeGrowsOneRayAfterAnother) {
+  RayAnimation animation({true, RayAnimationMode::Sequential, false, 1.0f, 1.0f});
+  animation.setRayLengths({1.0f, 0.0f, 2.0f});  // the hidden ray (0) takes no time
+  animation.advance(0.5);
+  EXPECT_FLOAT_EQ(animation.grownLength(0), 0.5f);
+  EXPECT_FLOAT_EQ(animation.grownLength(2), 0.0f);
+  EXPECT_EQ(animation.growingRay(), 0);
+  animation.advance(1.0);
+  EXPECT_FLOAT_EQ(animation.grownLength(0), 1.0f);
+  EXPECT_FLOAT_EQ(animation.grownLength(2), 0.5f);
+  EXPECT_EQ(animation.growingRay(), 2);
+  EXPECT_NEAR(animation.duration(), 3.0, 1e-9);
+  animation.advance(1.5);
+  EXPECT_TRUE(animation.finished());
+  EXPECT_EQ(animation.growingRay(), -1);
+}
+
+TEST(RayAnimation, LoopsAfterAPauseAndIsDeterministic) {
+  RayAnimationSettings settings;
+  settings.loop = true;
+  settings.speed = 1.0f;
+  settings.loopPause = 0.5f;
+  RayAnimation a(settings), b(settings);
+  a.setRayLengths({1.0f});
+  b.setRayLengths({1.0f});
+  a.advance(1.25);  // in the pause: whole
+  EXPECT_TRUE(std::isinf(a.grownLength(0)));
+  EXPECT_FALSE(a.finished());
+  a.advance(0.5);  // 1.75 = 0.25 into the second loop
+  EXPECT_NEAR(a.grownLength(0), 0.25f, 1e-6f);
+  for (int i = 0; i < 7; ++i) b.advance(0.25);  // the same time in other steps
+  EXPECT_NEAR(b.grownLength(0), a.grownLength(0), 1e-6f);
+  RayAnimationSettings off;
+  off.enabled = false;
+  RayAnimation disabled(off);
+  disabled.setRayLengths({1.0f});
+  EXPECT_TRUE(disabled.finished());
+  EXPECT_TRUE(std::isinf(disabled.grownLength(0)));
+}
+
+TEST(TeachingScene, AnimationRevealsSamplesAsTheFrontPassesThem) {
+  const Traced& t = smallScreen();
+  const TeachingSceneOptions options;
+  RayAnimation animation;
+  animation.setRayLengths(teachingRayLengths(t.input(), options));
+  GeometryList list = buildTeachingScene(t.input(), options, &animation);
+  EXPECT_EQ(list.spheres.size(), 0u);
+  EXPECT_EQ(list.cylinders.size(), 1u) << "only the lens at t = 0";
+  std::size_t previous = 0;
+  while (!animation.finished()) {
+    animation.advance(0.2);
+    list = buildTeachingScene(t.input(), options, &animation);
+    EXPECT_GE(list.spheres.size(), previous);
+    previous = list.spheres.size();
+    // Each shown sphere is one the front has passed.
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < t.rays.size(); ++i) {
+      for (const SampleRecord& s : t.rays[i].samples) {
+        if (s.t <= animation.grownLength(i)) {
+          ASSERT_LT(k, list.spheres.size());
+          EXPECT_EQ(list.spheres[k++].centre, s.position);
+        }
+      }
+    }
+    EXPECT_EQ(k, list.spheres.size());
+  }
+  EXPECT_EQ(list.spheres.size(), t.sampleCount());
+}
+
+TEST(TeachingScene, HundredThousandSamplesBuildQuickly) {
+  const auto traceStart = Clock::now();
+  const Traced t = traceScreen("shells", 64, 64, 64, 0.5f, false, 45.0f);
+  const double traceMs = msSince(traceStart);
+  const std::size_t samples = t.sampleCount();
+  ASSERT_GE(samples, 100000u);
+  GeometryList list;
+  const TeachingSceneOptions options;
+  buildTeachingScene(t.input(), options, nullptr, list);  // warm: capacity
+  const auto start = Clock::now();
+  constexpr int kBuilds = 5;
+  for (int i = 0; i < kBuilds; ++i) buildTeachingScene(t.input(), options, nullptr, list);
+  const double buildMs = msSince(start) / kBuilds;
+  EXPECT_EQ(list.spheres.size(), samples);
+  EXPECT_EQ(list.quads.size(), 64u * 64u);
+  std::cout << "64x64 screen, " << samples << " samples, " << list.instanceCount() << " instances: trace "
+            << traceMs << " ms, build " << buildMs << " ms\n";
+  EXPECT_LT(buildMs, 1000.0) << "building the geometry should take a fraction of a frame budget per 10^5";
+}
+
+// ---- the geometry pass on OSMesa --------------------------------------------------------------
+
+TEST_F(TeachingSceneGl, ProgramsBuild) { EXPECT_TRUE(pass_->ready()); }
+
+TEST_F(TeachingSceneGl, SampleSpheresShowTheirColourAndDepth) {
+  const Traced& t = smallScreen();
+  TeachingSceneOptions options;
+  options.showScreen = false;  // nothing translucent over the samples
+  options.showGrid = false;
+  const GeometryList list = buildTeachingScene(t.input(), options);
+  // Close enough that a sample's sphere is several pixels across.
+  const View view = pinholeView(glm::vec3(1.5f, 0.8f, 1.5f), glm::vec3(0.0f, 0.0f, 0.1f), glm::vec3(0, 1, 0), 40.0f,
+                                {384, 384});
+  const Rendered image = render(list, view);
+  writePng(image, "teaching_scene_samples.png");
+
+  const glm::mat3 eyeToWorld = glm::mat3(glm::inverse(view.view));
+  const glm::vec3 lightWorld = eyeToWorld * glm::normalize(pass_->shading().lightDirectionEye);
+  const glm::vec3 eye = view.eyePosition();
+  int checked = 0;
+  for (std::size_t si = 0; si < list.spheres.size(); ++si) {
+    const SphereInstance& s = list.spheres[si];
+    const Projected p = project(view, s.centre);
+    const float radiusPx = s.radius * pixelsPerUnit(view, p.eyeDepth);
+    const glm::ivec2 px(glm::floor(p.pixel));
+    if (!p.inFront || radiusPx < 2.5f || px.x < 0 || px.y < 0 || px.x >= 384 || px.y >= 384) continue;
+    // A clear colour (one channel dominant) and nothing nearer over its centre.
+    const glm::vec3 c(s.colour);
+    const float top = std::max({c.x, c.y, c.z});
+    const float second = c.x + c.y + c.z - top - std::min({c.x, c.y, c.z});
+    if (top - second < 0.3f) continue;
+    const glm::vec2 centrePx = glm::vec2(px) + 0.5f;
+    bool occluded = false;
+    for (std::size_t oi = 0; oi < list.spheres.size() && !occluded; ++oi) {
+      if (oi == si) continue;
+      const Projected q = project(view, list.spheres[oi].centre);
+      const float rq = list.spheres[oi].radius * pixelsPerUnit(view, q.eyeDepth);
+      occluded = q.eyeDepth < p.eyeDepth + s.radius && glm::length(q.pixel - centrePx) < rq + 1.5f;
+    }
+    for (const CylinderInstance& cyl : list.cylinders) {
+      if (occluded) break;
+      const Projected a = project(view, cyl.start), b = project(view, cyl.end);
+      float along = 0;
+      const float d = segmentDistance(centrePx, a.pixel, b.pixel, along);
+      const float depth = a.eyeDepth + along * (b.eyeDepth - a.eyeDepth);
+      const float rc = std::max(cyl.radius * pixelsPerUnit(view, depth), cyl.minPixelRadius);
+      occluded = d < rc + 1.5f && depth < p.eyeDepth - s.radius;
+    }
+    if (occluded) continue;
+
+    // Colour: c·(ambient + diffuse·N·L) with N the sphere's normal towards the observer.
+    const glm::vec3 N = glm::normalize(eye - s.centre);
+    const GeometryShading& shading = pass_->shading();
+    const glm::vec3 expected = c * (shading.ambient + shading.diffuse * std::max(glm::dot(N, lightWorld), 0.0f));
+    const glm::vec3 got = image.colourAt(px.x, px.y);
+    const auto dominant = [](glm::vec3 v) { return v.x >= v.y && v.x >= v.z ? 0 : (v.y >= v.z ? 1 : 2); };
+    EXPECT_EQ(dominant(got), dominant(c)) << "sample " << si << " at " << px.x << "," << px.y;
+    for (int ch = 0; ch < 3; ++ch) {
+      EXPECT_NEAR(got[ch], expected[ch], 0.06f) << "sample " << si << " channel " << ch;
+    }
+    // Depth: the sphere's near surface (the tessellation is within 6 % of the radius).
+    const float depth = linearDepth(image.depthAt(px.x, px.y), 0.01f, 100.0f);
+    const float surface = p.eyeDepth - s.radius;
+    EXPECT_NEAR(depth, surface, 0.15f * s.radius) << "sample " << si;
+    ++checked;
+  }
+  EXPECT_GE(checked, 3) << "too few unoccluded samples to check";
+  std::cout << "checked " << checked << " of " << list.spheres.size() << " samples\n";
+}
+
+TEST_F(TeachingSceneGl, WholeSceneDrawsCleanly) {
+  const Traced& t = smallScreen();
+  gl::LogCapture capture(gl::LogLevel::Warning);
+  TeachingSceneOptions options;
+  const View view = observerView({512, 512});
+  Rendered preview = render(buildTeachingScene(t.input(), options), view);
+  writePng(preview, "teaching_scene_preview_on.png");
+
+  options.showPreview = false;  // the grey box
+  Rendered grey = render(buildTeachingScene(t.input(), options), view);
+  writePng(grey, "teaching_scene_preview_off.png");
+  options.selectedPixel = glm::ivec2(1, 2);
+  Rendered selected = render(buildTeachingScene(t.input(), options), view);
+  writePng(selected, "teaching_scene_selected.png");
+  // From the virtual camera's side, behind it: the frustum, the screen and the rays end-on.
+  const Camera& cam = t.scene.virtualScreen.camera;
+  options.selectedPixel.reset();
+  const View behind = pinholeView(cam.eye + glm::vec3(0.35f, 0.25f, 0.9f), glm::vec3(0.0f), glm::vec3(0, 1, 0), 45.0f,
+                                  {512, 512});
+  Rendered back = render(buildTeachingScene(t.input(), options), behind);
+  writePng(back, "teaching_scene_behind_camera.png");
+  const View closeUp = pinholeView(cam.eye + glm::vec3(0.25f, 0.12f, 0.3f), cam.eye + glm::vec3(0.0f, 0.0f, -0.2f),
+                                   glm::vec3(0, 1, 0), 45.0f, {512, 512});
+  Rendered close = render(buildTeachingScene(t.input(), options), closeUp);
+  writePng(close, "teaching_scene_camera_close.png");
+  EXPECT_EQ(capture.count(gl::LogLevel::Warning), 0u) << capture.text();
+  EXPECT_EQ(glGetError(), GLenum(GL_NO_ERROR));
+
+  // The grey box changes the picture; the background stays where nothing is.
+  std::size_t changed = 0, drawn = 0;
+  for (std::size_t i = 0; i < preview.rgb.size(); ++i) changed += preview.rgb[i] != grey.rgb[i] ? 1 : 0;
+  const glm::ivec3 bg = glm::ivec3(glm::round(kBackground * 255.0f));
+  for (std::size_t i = 0; i < preview.rgb.size(); i += 3) {
+    drawn += glm::ivec3(preview.rgb[i], preview.rgb[i + 1], preview.rgb[i + 2]) != bg ? 1 : 0;
+  }
+  EXPECT_GT(changed, 1000u);
+  EXPECT_GT(drawn, 5000u);
+  EXPECT_LT(drawn, preview.rgb.size() / 3);
+}
+
+TEST_F(TeachingSceneGl, AnimationStartsEmptyAndEndsWhole) {
+  const Traced& t = smallScreen();
+  const TeachingSceneOptions options;
+  const View view = observerView({256, 256});
+  RayAnimation animation;
+  animation.setRayLengths(teachingRayLengths(t.input(), options));
+  // t = 0: no ray and no sample (the one cylinder is the camera's lens), and the picture is
+  // the still scene with the rays and samples taken out.
+  const GeometryList start = buildTeachingScene(t.input(), options, &animation);
+  EXPECT_EQ(start.spheres.size(), 0u);
+  ASSERT_EQ(start.cylinders.size(), 1u);
+  GeometryList still = buildTeachingScene(t.input(), options);
+  ASSERT_GT(still.spheres.size(), 0u);
+  still.spheres.clear();
+  still.cylinders = {still.cylinders.back()};
+  const Rendered atStart = render(start, view, false);
+  EXPECT_EQ(atStart.rgb, render(still, view, false).rgb);
+  writePng(atStart, "teaching_scene_animation_start.png");
+
+  // Part way (the front inside the box): some spheres; at the end exactly the still picture.
+  animation.advance(0.6 * animation.duration());
+  const std::size_t half = buildTeachingScene(t.input(), options, &animation).spheres.size();
+  EXPECT_GT(half, 0u);
+  EXPECT_LT(half, t.sampleCount());
+  animation.advance(animation.duration());
+  ASSERT_TRUE(animation.finished());
+  const Rendered atEnd = render(buildTeachingScene(t.input(), options, &animation), view, false);
+  const Rendered whole = render(buildTeachingScene(t.input(), options), view, false);
+  EXPECT_EQ(atEnd.rgb, whole.rgb);
+  writePng(atEnd, "teaching_scene_animation_end.png");
+}
+
+TEST_F(TeachingSceneGl, SequentialAnimationGrowsPixelAfterPixel) {
+  const Traced& t = smallScreen();
+  const TeachingSceneOptions options;
+  RayAnimationSettings settings;
+  settings.mode = RayAnimationMode::Sequential;
+  settings.speed = 4.0f;
+  RayAnimation animation(settings);
+  const std::vector<float> lengths = teachingRayLengths(t.input(), options);
+  animation.setRayLengths(lengths);
+  int lastGrowing = -1;
+  int frame = 0;
+  while (!animation.finished()) {
+    animation.advance(1.0 / 30.0);
+    // At every moment: rays before the growing one are whole, those after it have not started.
+    const int growing = animation.growingRay();
+    if (growing >= 0) {
+      EXPECT_GE(growing, lastGrowing) << "pixels in order";
+      lastGrowing = growing;
+      for (std::size_t i = 0; i < lengths.size(); ++i) {
+        const float g = animation.grownLength(i);
+        if (int(i) < growing) {
+          EXPECT_FLOAT_EQ(g, lengths[i]);
+        } else if (int(i) > growing) {
+          EXPECT_FLOAT_EQ(g, 0.0f);
+        }
+      }
+    }
+    if (frame++ == 40) {
+      const Rendered mid = render(buildTeachingScene(t.input(), options, &animation), observerView({256, 256}), false);
+      writePng(mid, "teaching_scene_sequential.png");
+    }
+  }
+  EXPECT_EQ(lastGrowing, 15);
+}
+
+TEST_F(TeachingSceneGl, PrintsFrameTimeFor16x16Screen) {
+  const Traced t = traceScreen("shells", 32, 16, 16, 1.0f);
+  const TeachingSceneOptions options;
+  GeometryList list;
+  const auto buildStart = Clock::now();
+  buildTeachingScene(t.input(), options, nullptr, list);
+  const double buildMs = msSince(buildStart);
+  const View view = observerView({512, 512});
+  gl::Framebuffer target({512, 512});
+  ASSERT_TRUE(target.bind());
+  const auto frame = [&] {
+    glClearColor(kBackground.x, kBackground.y, kBackground.z, 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    pass_->draw(list, view);
+    glFinish();
+  };
+  // Warm-up: llvmpipe compiles each program's state variants on first use (tens of ms).
+  for (int i = 0; i < 3; ++i) frame();
+  constexpr int kFrames = 10;
+  const auto start = Clock::now();
+  for (int i = 0; i < kFrames; ++i) frame();
+  const double frameMs = msSince(start) / kFrames;
+  if (std::getenv("VVRT_SCENE_PROFILE")) {
+    GeometryList full = list;
+    const auto time = [&](const char* what) {
+      frame();
+      const auto s0 = Clock::now();
+      for (int i = 0; i < kFrames; ++i) frame();
+      std::cout << what << ": " << msSince(s0) / kFrames << " ms\n";
+    };
+    list = full; list.spheres.clear(); time("no spheres");
+    list = full; list.cylinders.clear(); time("no cylinders");
+    list = full; list.quads.clear(); list.grids.clear(); list.boxEdges.clear(); time("no quads/lines");
+    list = GeometryList{}; time("empty");
+    list = full; time("full again");
+  }
+  const Rendered r{{512, 512}, target.readPixelsRgb8(), {}};
+  gl::Framebuffer::bindDefault();
+  writePng(r, "teaching_scene_16x16.png");
+  std::cout << "16x16 screen, " << t.sampleCount() << " samples, " << list.instanceCount()
+            << " instances at 512x512 on " << context_->info().renderer << ": build " << buildMs
+            << " ms, frame (upload + draw + finish) " << frameMs << " ms, " << pass_->stats().drawCalls
+            << " draw calls\n";
+}
+
+}  // namespace
+}  // namespace vvrt::engine
