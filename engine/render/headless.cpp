@@ -32,7 +32,8 @@ unsigned int uploadFlipped(const void* data, int w, int h, GLenum internal, GLen
 }
 }  // namespace
 
-GlImage renderVolumeHeadless(const Scene& scene, const Volume& volume, const HeadlessGeometry& geometry, int frames) {
+GlImage renderVolumeHeadless(const Scene& scene, const Volume& volume, const HeadlessGeometry& geometry, int frames,
+                             bool hardwareFilter) {
   const glm::ivec2 size = scene.imageSize;
   std::string error;
   auto context = gl::createContext(gl::ContextKind::OSMesa, size, "vvrt", error);
@@ -40,6 +41,7 @@ GlImage renderVolumeHeadless(const Scene& scene, const Volume& volume, const Hea
   GlImage out;
   {
     VolumePass pass;
+    pass.setFilter(hardwareFilter ? VolumeFilter::Hardware : VolumeFilter::Exact);
     pass.setVolume(volume);
     pass.setTransferFunction(scene.transferFunction);
     pass.setSettings(scene.render, scene.model);

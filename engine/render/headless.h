@@ -27,6 +27,6 @@ struct HeadlessGeometry {
   const std::vector<float>* depth = nullptr;
 };
 GlImage renderVolumeHeadless(const Scene& scene, const Volume& volume, const HeadlessGeometry& geometry = {},
-                             int frames = 1);
+                             int frames = 1, bool hardwareFilter = false);
 
 }  // namespace vvrt::engine

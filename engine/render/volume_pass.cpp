@@ -27,15 +27,28 @@ VolumePass::~VolumePass() {
   if (vertexArray_) glDeleteVertexArrays(1, &vertexArray_);
 }
 
+void VolumePass::setFilter(VolumeFilter filter) {
+  if (filter == filter_) return;
+  filter_ = filter;
+  if (volumeTexture_) buildProgram();
+}
+
+VolumeFilter VolumePass::filter() const { return filterable_ ? filter_ : VolumeFilter::Exact; }
+
 void VolumePass::buildProgram() {
   gl::ShaderStageSource vs{"#version 450 core", {std::string(embedded::fullscreenVertex)}};
+  // One sample per batch on the GPU: the batches are for the CPU's SIMD lanes, and on a GPU (and
+  // llvmpipe) small arrays only cost registers.
+  std::string defines = "#define VVRT_BATCH 1\n" + volumeDefine_;
+  if (filter() == VolumeFilter::Hardware) defines += "#define VVRT_FILTERED_VOLUME 1\n";
   gl::ShaderStageSource fs{"#version 450 core",
-                           {volumeDefine_, std::string(embedded::raycastPrelude), std::string(embedded::raycastCore),
+                           {defines, std::string(embedded::raycastPrelude), std::string(embedded::raycastCore),
                             std::string(embedded::volumePassFragment)}};
   program_->build(vs, fs);
 }
 
 void VolumePass::setVolume(const Volume& volume) {
+  const bool wasFilterable = filterable_;
   GLenum internal = GL_R8, format = GL_RED, type = GL_UNSIGNED_BYTE;
   std::string define = "#define VOLUME_UNORM 1\n";
   // Normalised types arrive as v/255 or v/65535 already; int16 and float32 map through the range.
@@ -62,9 +75,15 @@ void VolumePass::setVolume(const Volume& volume) {
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   const glm::ivec3 n = volume.dims();
   glTexImage3D(GL_TEXTURE_3D, 0, GLint(internal), n.x, n.y, n.z, 0, format, type, volume.data());
-  // texelFetch only (the exact path of RENDERING.md §8): no filtering, no mipmaps.
-  glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  // The exact path reads with texelFetch (no filtering applies); the hardware path reads with
+  // GL_LINEAR + GL_CLAMP_TO_EDGE, the reconstruction of §2. Integer textures cannot filter.
+  filterable_ = volume.dtype() != DType::Int16;
+  const GLint filter = filterable_ ? GL_LINEAR : GL_NEAREST;
+  glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MIN_FILTER, filter);
+  glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAG_FILTER, filter);
+  glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_WRAP_R, GL_CLAMP_TO_EDGE);
   glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAX_LEVEL, 0);
   glBindTexture(GL_TEXTURE_3D, 0);
   dims_ = n;
@@ -72,7 +91,7 @@ void VolumePass::setVolume(const Volume& volume) {
   voxelSize_ = volume.voxelSize();
   textureBytes_ = volume.bytes();
   cells_ = std::make_shared<const MacroCellGrid>(volume);
-  if (define != volumeDefine_ || !program_->usable()) {
+  if (define != volumeDefine_ || !program_->usable() || filterable_ != wasFilterable) {
     volumeDefine_ = define;
     buildProgram();
   }

@@ -29,6 +29,12 @@ struct GeometryInput {
   bool useDepth = true;
 };
 
+// How the live raycaster reconstructs the volume (RENDERING.md §8): Exact = 8 texelFetch and
+// float weights, the path the CPU agreement rule applies to; Hardware = one GL_LINEAR read per
+// sample (much faster on llvmpipe and GPUs), whose deviation the golden tests measure and report.
+// int16 volumes (integer textures cannot be filtered) always take the exact path.
+enum class VolumeFilter { Exact, Hardware };
+
 class VolumePass {
  public:
   VolumePass();
@@ -42,6 +48,8 @@ class VolumePass {
   // Uploads the 1024-entry table and the empty-cell flags for it. Call when the TF changes.
   void setTransferFunction(const TransferFunction& tf);
   void setSettings(const RenderSettings& settings, const ModelTransform& model);
+  void setFilter(VolumeFilter filter);
+  VolumeFilter filter() const;  // the one in effect (Exact for int16)
 
   // Draws the volume for `view` into the bound framebuffer (the view's viewport), over
   // `geometry`. Returns false (and draws nothing) when there is no usable program or volume.
@@ -56,6 +64,8 @@ class VolumePass {
 
   std::unique_ptr<gl::ShaderProgram> program_;
   std::string volumeDefine_;
+  VolumeFilter filter_ = VolumeFilter::Exact;
+  bool filterable_ = true;
   unsigned int volumeTexture_ = 0, tfTexture_ = 0, emptyCellTexture_ = 0, vertexArray_ = 0;
   glm::ivec3 dims_{0};
   glm::vec3 extent_{1.0f};

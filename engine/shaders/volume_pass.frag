@@ -62,6 +62,15 @@ real fetchDensity(ivec3 i) {
 
 real voxelDensity(ivec3 i) { return fetchDensity(i); }
 
+#ifdef VVRT_FILTERED_VOLUME
+// GL_LINEAR + GL_CLAMP_TO_EDGE at texture coordinate u = (g + 0.5)/n: the same reconstruction
+// as §2, with the hardware's (often 8-bit) interpolation weights.
+real filteredDensity(vec3 g) {
+  vec3 u = (g + vec3(0.5f)) / vec3(textureSize(volumeTexture, 0));
+  return clamp(texture(volumeTexture, u).x * densityScale + densityOffset, 0.0f, 1.0f);
+}
+#endif
+
 Corners voxelCorners(ivec3 lo, ivec3 hi) {
   Corners c;
   c.c000 = fetchDensity(ivec3(lo.x, lo.y, lo.z));

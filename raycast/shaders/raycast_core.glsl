@@ -143,6 +143,9 @@ struct TableAlphas {
 };
 
 #ifdef VVRT_GLSL
+#ifdef VVRT_FILTERED_VOLUME
+real filteredDensity(vec3 g);  // hardware trilinear at continuous voxel coordinate g
+#endif
 real voxelDensity(ivec3 i);
 Corners voxelCorners(ivec3 lo, ivec3 hi);
 CornerBatch voxelCornersBatch(CornerIndices I);
@@ -428,6 +431,18 @@ RayResult marchRay(vec3 origin, vec3 dir, vec3 viewDir, real tGeometry, MarchPar
     real mids[VVRT_BATCH];
     real densities[VVRT_BATCH];
     real tfAlphas[VVRT_BATCH];
+#ifdef VVRT_FILTERED_VOLUME
+    // The hardware-filtered fast path (RENDERING.md §8, GPU only): one filtered texture read per
+    // sample instead of 8 fetches. Its deviation from the exact path is measured by the golden
+    // tests and reported; the exact path below is what the agreement rule applies to.
+    for (int j = 0; j < VVRT_BATCH; ++j) {
+      int k = min(k0 + j, N - 1);
+      real start = real(k) * dt;
+      real mid = real(0.5f) * (start + min(start + dt, len));
+      mids[j] = mid;
+      densities[j] = filteredDensity(gEntry + gPerT * mid);
+    }
+#else
     CornerIndices I;
     real wX[VVRT_BATCH], wY[VVRT_BATCH], wZ[VVRT_BATCH];
     for (int j = 0; j < VVRT_BATCH; ++j) {
@@ -461,6 +476,7 @@ RayResult marchRay(vec3 origin, vec3 dir, vec3 viewDir, real tGeometry, MarchPar
       c.c111 = cb.c111[j];
       densities[j] = trilinearBlend(c, vec3(wX[j], wY[j], wZ[j]));
     }
+#endif
     // The TF alphas (§5): the table positions, one batched fetch of the two entries' alphas,
     // then the interpolation.
     TableIndices T;

@@ -27,9 +27,11 @@ struct RenderFlags {
   int frames = 1;
   std::string view = "volume";
   std::string stereo = "off";
+  std::string glFilter = "exact";
 };
 int renderWithGl(const RenderFlags& f, const Scene& scene, const Volume& volume, double loadMs) {
-  const engine::GlImage image = engine::renderVolumeHeadless(scene, volume, {}, f.frames);
+  if (f.glFilter != "exact" && f.glFilter != "hardware") throw InputError("--gl-filter: expected exact or hardware, got '" + f.glFilter + "'");
+  const engine::GlImage image = engine::renderVolumeHeadless(scene, volume, {}, f.frames, f.glFilter == "hardware");
   writePngRgb8(f.out, image.width, image.height, image.rgb);
   if (!f.saveScene.empty()) saveScene(f.saveScene, scene);
   if (!f.stats.empty()) {
@@ -59,6 +61,7 @@ void addRenderCommand(CLI::App& app, Action& action) {
   c->add_option("--frames", flags->frames, "render N times and report the median time (benchmarks)");
   c->add_option("--view", flags->view, "volume (the camera's image) or scene (an observer's view of the whole teaching scene, GL)");
   c->add_option("--stereo", flags->stereo, "off, sbs (side by side) or anaglyph (red-cyan); GL");
+  c->add_option("--gl-filter", flags->glFilter, "GL volume reads: exact (8 fetches, matches cpu) or hardware (GL_LINEAR, fast)");
   c->add_option("--stats", flags->stats, "write timing and counts as JSON");
   c->add_option("--save-scene", flags->saveScene, "also write the effective scene as JSON");
   c->callback([flags, &action] {
