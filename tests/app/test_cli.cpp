@@ -174,9 +174,10 @@ TEST(Cli, ExitCodesFollowTheDocs) {
   const std::vector<std::string> unknownFlag = {"render", "--bogus", "--out", dir.file("x.png")};
   const CliResult usage = runCli(unknownFlag);
   EXPECT_EQ(usage.code, 2) << describe(unknownFlag, usage);
-  const std::vector<std::string> none = {};
-  const CliResult noCommand = runCli(none);
-  EXPECT_EQ(noCommand.code, 2) << describe(none, noCommand);
+  // (`vvrt` alone opens the desktop window: docs/cli.md.) An unknown subcommand is bad usage.
+  const std::vector<std::string> unknownCommand = {"bogus-command"};
+  const CliResult noCommand = runCli(unknownCommand);
+  EXPECT_EQ(noCommand.code, 2) << describe(unknownCommand, noCommand);
 }
 
 TEST(Cli, TraceWritesOnePixelsRay) {
