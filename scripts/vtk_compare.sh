@@ -65,19 +65,22 @@ fi
 
 scene=(--volume "$volume" --dims "$dims" --dtype uint8 --tf "$tf" --compositing accumulate
        --eye "$eye" --target "$target" --up "$up" --fov "$fov" --size "$size")
+# vvrt gets every setting: its default scene (the bundled MRI) has lighting on and a dark
+# background, which VTK's comparison scene does not.
+ours=(--lighting off --opacity-correction on --background 0.68,0.68,0.68)
 
 # Fail early, with vvrt's own message, if it cannot load the volume.
 echo "== checking that vvrt renders the scene"
-"$vvrt" render "${scene[@]}" --step "$step" --ert on --cutoff 0.99 --threads "$threads" \
+"$vvrt" render "${scene[@]}" "${ours[@]}" --step "$step" --ert on --cutoff 0.99 --threads "$threads" \
   --out "$out/vvrt_check.png" >/dev/null
 
 echo "== vtk_compare.py (mapper $mappers, $frames frames)"
-printf -v vs '%q render --volume {volume} --dims {dims} --dtype uint8 --tf {tf} --compositing accumulate --step {step} --ert on --cutoff 0.99 --eye {eye} --target {target} --up {up} --fov {fov} --size {size} --threads %q --out {out}/vvrt.png --stats {out}/vvrt_stats.json' "$vvrt" "$threads"
+printf -v vs '%q render --volume {volume} --dims {dims} --dtype uint8 --tf {tf} --compositing accumulate --lighting off --opacity-correction on --background 0.68,0.68,0.68 --step {step} --ert on --cutoff 0.99 --eye {eye} --target {target} --up {up} --fov {fov} --size {size} --threads %q --out {out}/vvrt.png --stats {out}/vvrt_stats.json' "$vvrt" "$threads"
 VTKBENCH_VENV="$venv" "$py" "$bench/vtk_compare.py" --venv "$venv" "${scene[@]}" --step "$step" \
   --frames "$frames" --mapper "$mappers" --out "$out" --vs "$vs"
 
 echo "== our converged reference (step $reference_step, no early termination)"
-"$vvrt" render "${scene[@]}" --step "$reference_step" --ert off --threads "$threads" \
+"$vvrt" render "${scene[@]}" "${ours[@]}" --step "$reference_step" --ert off --threads "$threads" \
   --out "$out/vvrt_reference.png" --stats "$out/vvrt_reference_stats.json"
 
 echo "== errors against the reference, and the timing summary"
