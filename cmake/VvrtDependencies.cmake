@@ -73,3 +73,11 @@ endif()
 if(VVRT_BUILD_BENCHMARKS)
   vvrt_require_package(benchmark libbenchmark-dev)
 endif()
+
+# Used by the modules that come next (xr/: OpenXR; ui/: Dear ImGui; glTF props and export:
+# tinygltf; meshes and picking in the tracer: Embree 3). Checked now so a machine that builds
+# today builds those too, and a missing one is named at configure time.
+vvrt_require_package(OpenXR libopenxr-dev)
+vvrt_require_package(TinyGLTF libtinygltf-dev)
+vvrt_require_package(embree libembree-dev 3)
+vvrt_require_header(imgui.h libimgui-dev IMGUI_INCLUDE_DIR imgui)
