@@ -83,9 +83,11 @@ struct SceneState {
 };
 
 void drawFrame(FrameRenderer& renderer, SceneState& state, const Camera& observer, glm::ivec2 size,
-               std::uint32_t framebuffer, StereoMode stereo, float separation, bool teachingGeometry = true) {
+               std::uint32_t framebuffer, StereoMode stereo, float separation, bool teachingGeometry = true,
+               float renderScale = 1.0f) {
   state.prepare(renderer);
   FrameInput in;
+  in.renderScale = renderScale;
   in.geometry = teachingGeometry ? &state.geometry : nullptr;
   in.showPreview = state.sceneOptions.showPreview;
   in.background = state.session.scene().render.background;
@@ -170,6 +172,10 @@ DesktopResult runDesktop(const Scene& scene, std::shared_ptr<const Volume> volum
     SceneState state(scene, std::move(volume));
     state.animation.setSettings({options.animate});
     OrbitController orbit(scene.camera);
+    float renderScale = options.renderScale;
+    // The live view reads the volume through the hardware filter (RENDERING.md §8 fast path);
+    // headless renders and the golden tests use the exact path.
+    renderer.volume().setFilter(VolumeFilter::Hardware);
     double lastX = 0, lastY = 0;
     glfwGetCursorPos(window, &lastX, &lastY);
     auto last = std::chrono::steady_clock::now();
@@ -236,6 +242,8 @@ DesktopResult runDesktop(const Scene& scene, std::shared_ptr<const Volume> volum
       state.animation.setSettings(anim);
       if (pressed(GLFW_KEY_F)) orbit.flyTo(state.session.scene().virtualScreen.camera, 1.2f);
       if (pressed(GLFW_KEY_HOME)) orbit.flyTo(scene.camera, 0.8f);
+      if (pressed(GLFW_KEY_9)) renderScale = std::max(0.25f, renderScale * 0.5f);
+      if (pressed(GLFW_KEY_0)) renderScale = std::min(1.0f, renderScale * 2.0f);
       if (pressed(GLFW_KEY_ESCAPE)) break;
 
       orbit.advance(float(dt));
@@ -243,7 +251,7 @@ DesktopResult runDesktop(const Scene& scene, std::shared_ptr<const Volume> volum
       state.session.setObserverCamera(orbit.camera());
 
       const auto start = std::chrono::steady_clock::now();
-      drawFrame(renderer, state, orbit.camera(), size, 0, options.stereo, options.eyeSeparation);
+      drawFrame(renderer, state, orbit.camera(), size, 0, options.stereo, options.eyeSeparation, true, renderScale);
       glFinish();
       frameTimes.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
       const bool lastFrame = options.frames > 0 && frame + 1 == options.frames;

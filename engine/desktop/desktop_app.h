@@ -22,6 +22,7 @@ struct DesktopOptions {
   StereoMode stereo = StereoMode::Off;
   float eyeSeparation = 0.064f;  // world units (the volume's box is 1 across)
   bool animate = true;
+  float renderScale = 1.0f;      // the live view's resolution scale (0.25–1); keys 9 / 0
   bool visible = true;
 };
 

@@ -21,6 +21,10 @@ struct FrameInput {
   bool showPreview = true;                 // the live raycast (off: the geometry alone)
   bool depthCompositing = true;            // off: the volume ignores the geometry's depth (Fig. 12)
   glm::vec3 background{0.68f};
+  // Fraction of the view's resolution the frame is drawn at (0.25–1), then scaled up with
+  // linear filtering: the speed-for-sharpness knob of the live view. 1 draws straight into the
+  // target.
+  float renderScale = 1.0f;
 };
 
 struct FrameStats {
@@ -47,7 +51,11 @@ class FrameRenderer {
   std::unique_ptr<VolumePass> volume_;
   std::unique_ptr<GeometryPass> geometry_;
   std::unique_ptr<gl::ShaderProgram> copy_;  // geometry colour + depth into the target (preview off)
+  // Draws one view into `framebuffer` with its viewport (the body of render()).
+  void renderView(const View& view, std::uint32_t framebuffer, const FrameInput& input, bool timed);
+
   gl::Framebuffer geometryTarget_;
+  gl::Framebuffer scaledTarget_;  // the frame at renderScale, before it is scaled up
   unsigned int emptyVertexArray_ = 0;
   FrameStats stats_;
 };

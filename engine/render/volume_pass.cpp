@@ -1,5 +1,8 @@
 #include "render/volume_pass.h"
 
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
 #include <string_view>
 #include <vector>
 
@@ -35,6 +38,24 @@ void VolumePass::setFilter(VolumeFilter filter) {
 
 VolumeFilter VolumePass::filter() const { return filterable_ ? filter_ : VolumeFilter::Exact; }
 
+namespace {
+// The shader sources: the embedded copies, or — when VVRT_SHADER_DIR names a folder holding
+// raycast_prelude.glsl, raycast_core.glsl and volume_pass.frag — those files, so a developer can
+// edit the shaders and rebuild the program without recompiling (a failed build keeps the last
+// good program running).
+std::string shaderSource(const char* file, std::string_view embeddedText) {
+  const char* dir = std::getenv("VVRT_SHADER_DIR");
+  if (!dir || !*dir) return std::string(embeddedText);
+  std::ifstream in(std::string(dir) + "/" + file);
+  if (!in) return std::string(embeddedText);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+}  // namespace
+
+void VolumePass::reloadShaders() { buildProgram(); }
+
 void VolumePass::buildProgram() {
   gl::ShaderStageSource vs{"#version 450 core", {std::string(embedded::fullscreenVertex)}};
   // One sample per batch on the GPU: the batches are for the CPU's SIMD lanes, and on a GPU (and
@@ -42,8 +63,9 @@ void VolumePass::buildProgram() {
   std::string defines = "#define VVRT_BATCH 1\n" + volumeDefine_;
   if (filter() == VolumeFilter::Hardware) defines += "#define VVRT_FILTERED_VOLUME 1\n";
   gl::ShaderStageSource fs{"#version 450 core",
-                           {defines, std::string(embedded::raycastPrelude), std::string(embedded::raycastCore),
-                            std::string(embedded::volumePassFragment)}};
+                           {defines, shaderSource("raycast_prelude.glsl", embedded::raycastPrelude),
+                            shaderSource("raycast_core.glsl", embedded::raycastCore),
+                            shaderSource("volume_pass.frag", embedded::volumePassFragment)}};
   program_->build(vs, fs);
 }
 

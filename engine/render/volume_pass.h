@@ -55,6 +55,10 @@ class VolumePass {
   // `geometry`. Returns false (and draws nothing) when there is no usable program or volume.
   bool draw(const View& view, const GeometryInput& geometry);
 
+  // Rebuilds the program from its sources (VVRT_SHADER_DIR, else the embedded copies); a build
+  // that fails keeps the previous program.
+  void reloadShaders();
+
   const gl::ShaderProgram& program() const { return *program_; }
   std::size_t textureBytes() const { return textureBytes_; }
 

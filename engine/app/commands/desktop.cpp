@@ -17,6 +17,7 @@ struct DesktopFlags {
   std::string screenshot;
   std::string stereo = "off";
   std::string window = "1280x800";
+  float renderScale = 1.0f;
   std::string fallbackOut = "vvrt-scene.png";
 };
 }  // namespace
@@ -28,6 +29,7 @@ void addDesktopFlags(CLI::App& app, Action& action) {
   app.add_option("--screenshot", flags->screenshot, "save the last frame as PNG");
   app.add_option("--stereo", flags->stereo, "off, sbs (side by side) or anaglyph (red-cyan)");
   app.add_option("--window", flags->window, "window size WxH");
+  app.add_option("--render-scale", flags->renderScale, "resolution scale of the live view, 0.25-1 (keys 9 and 0 halve and double it)");
   app.add_option("--no-display-out", flags->fallbackOut, "where the PNG goes when there is no display");
   app.callback([flags, &action, &app] {
     if (app.get_subcommands().empty()) {
@@ -38,6 +40,8 @@ void addDesktopFlags(CLI::App& app, Action& action) {
         options.frames = f.frames;
         options.screenshot = f.screenshot;
         options.windowSize = parseSize(f.window, "--window");
+        if (!(f.renderScale >= 0.25f && f.renderScale <= 1.0f)) throw InputError("--render-scale: must be in [0.25, 1]");
+        options.renderScale = f.renderScale;
         if (!engine::parseStereoMode(f.stereo, options.stereo)) {
           throw InputError("--stereo: expected off, sbs or anaglyph, got '" + f.stereo + "'");
         }
