@@ -16,6 +16,9 @@ vvrt_target_warnings(vvrt_raycast)
 
 # The tracer's inner loop: glm's small functions must inline (GLM_FORCE_INLINE), floor() must be
 # an instruction (SSE4.1 is in x86-64-v2), and errno-free math lets sqrt inline. None of these
-# changes a result: no fast-math, no reassociation.
+# changes a result: no fast-math, no reassociation. max-completely-peel-times=4 keeps GCC from
+# unrolling the march's 8-sample batch loops before the vectorizer sees them: unrolled, the TF
+# lookup's clamp became per-sample branches and the lookup ran scalar (~20 instructions a
+# sample more).
 set_source_files_properties(src/tracer.cpp PROPERTIES COMPILE_DEFINITIONS "GLM_FORCE_INLINE"
-  COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math;$<$<STREQUAL:${CMAKE_SYSTEM_PROCESSOR},x86_64>:-march=x86-64-v3>;-ffp-contract=off")
+  COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU>:--param=max-completely-peel-times=4>;-fno-math-errno;-fno-trapping-math;$<$<STREQUAL:${CMAKE_SYSTEM_PROCESSOR},x86_64>:-march=x86-64-v3>;-ffp-contract=off")

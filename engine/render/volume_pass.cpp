@@ -185,8 +185,21 @@ bool VolumePass::draw(const View& view, const GeometryInput& geometry) {
   p.setUniform("background", s.background);
   p.setUniform("densityScale", densityScale_);
   p.setUniform("densityOffset", densityOffset_);
-  p.setUniform("inverseViewProjection", glm::inverse(view.projection * view.view));
   p.setUniform("eyeWorld", view.eyePosition());
+  {
+    // Camera basis and projection tangents, in double so the shader's per-pixel direction is
+    // RENDERING.md §3's formula to float precision.
+    const glm::dmat4 inverseView = glm::inverse(glm::dmat4(view.view));
+    const glm::dmat4 P(view.projection);
+    p.setUniform("cameraRight", glm::vec3(glm::normalize(glm::dvec3(inverseView[0]))));
+    p.setUniform("cameraUp", glm::vec3(glm::normalize(glm::dvec3(inverseView[1]))));
+    p.setUniform("cameraForward", glm::vec3(-glm::normalize(glm::dvec3(inverseView[2]))));
+    p.setUniform("tanScale", glm::vec2(float(1.0 / P[0][0]), float(1.0 / P[1][1])));
+    p.setUniform("tanOffset", glm::vec2(float(P[2][0] / P[0][0]), float(P[2][1] / P[1][1])));
+    // Eye-space z_e = −P[3][2] / (ndc_z + P[2][2]); the shader wants the distance −z_e in front.
+    p.setUniform("depthTerms", glm::vec2(float(P[2][2]), float(P[3][2])));
+    p.setUniform("zNear", float(P[3][2] / (P[2][2] - 1.0)));
+  }
   p.setUniform("inverseModel", inverseModel);
   p.setUniform("viewport", view.viewport);
   p.setUniform("boxMin", -extent_ * 0.5f);

@@ -24,8 +24,17 @@ uniform bool hasGeometry;       // geometry colour stands behind the volume
 uniform bool useGeometryDepth;  // and cuts the rays at its depth (off: the original's Fig. 12 bug)
 uniform vec3 background;
 
-uniform mat4 inverseViewProjection;
 uniform vec3 eyeWorld;
+// The view's camera basis (world) and its projection as tangents, so each pixel's direction is
+// RENDERING.md §3's D = normalize(x·R + y·U + F) (the core's pinholeDirection for symmetric
+// views) rather than an unprojection through inverse(P·V), whose near/far terms cost ~1e-5 rad.
+uniform vec3 cameraRight;
+uniform vec3 cameraUp;
+uniform vec3 cameraForward;
+uniform vec2 tanScale;    // x, y tangent per NDC unit (1/P[0][0], 1/P[1][1])
+uniform vec2 tanOffset;   // asymmetric frusta: P[2][0]/P[0][0], P[2][1]/P[1][1]
+uniform vec2 depthTerms;  // P[2][2], P[3][2]: NDC depth → eye distance along the view axis
+uniform float zNear;
 uniform mat4 inverseModel;       // world → box space
 uniform ivec4 viewport;          // x, y, width, height in the target
 
@@ -115,10 +124,6 @@ TableAlphas tfAlphaBatch(TableIndices T) {
 int emptyRadius(ivec3 c) { return (texelFetch(emptyCellTexture, c, 0).x != 0u) ? 1 : 0; }
 void recordSample(int k, SampleRecord s) {}
 
-vec3 unproject(vec2 ndc, float ndcZ) {
-  vec4 p = inverseViewProjection * vec4(ndc, ndcZ, 1.0f);
-  return vec3(p.x, p.y, p.z) / p.w;
-}
 
 void main() {
   ivec2 local = ivec2(gl_FragCoord.xy) - ivec2(viewport.x, viewport.y);
@@ -126,9 +131,10 @@ void main() {
 
   // The pixel's ray: from the eye through the pixel centre. It starts at the near plane, so a
   // camera inside the volume sees what is in front of it.
-  vec3 nearPoint = unproject(ndc, -1.0f);
-  vec3 D = normalize(unproject(ndc, 1.0f) - eyeWorld);
-  float tNearPlane = dot(nearPoint - eyeWorld, D);
+  vec3 D = normalize(cameraRight * (ndc.x * tanScale.x + tanOffset.x) + cameraUp * (ndc.y * tanScale.y + tanOffset.y) +
+                     cameraForward);
+  float cosine = dot(D, cameraForward);
+  float tNearPlane = zNear / cosine;
 
   // Geometry behind (§4): its depth unprojected to a world point and measured along the ray.
   float tGeometry = VVRT_BIG;
@@ -138,7 +144,9 @@ void main() {
     depth = texelFetch(geometryDepth, local, 0).x;
     if (depth < 1.0f) {
       behind = texelFetch(geometryColor, local, 0).xyz;
-      if (useGeometryDepth) tGeometry = dot(unproject(ndc, depth * 2.0f - 1.0f) - eyeWorld, D) - tNearPlane;
+      // Window depth → eye-space distance along the view axis → distance along this ray.
+      float axial = depthTerms.y / (depth * 2.0f - 1.0f + depthTerms.x);
+      if (useGeometryDepth) tGeometry = axial / cosine - tNearPlane;
     }
   }
   // The geometry's depth goes on into the target, so transparent geometry drawn after the

@@ -488,16 +488,15 @@ RayResult marchRay(vec3 origin, vec3 dir, vec3 viewDir, real tGeometry, MarchPar
       tableW[j] = L.w;
     }
     TableAlphas ta = tfAlphaBatch(T);
-    real alphaMax = real(0.0f);
     for (int j = 0; j < VVRT_BATCH; ++j) {
       TableLookup L;
       L.j0 = T.j0[j];
       L.j1 = T.j1[j];
       L.w = tableW[j];
-      real a = transferAlpha(ta.a0[j], ta.a1[j], L);
-      tfAlphas[j] = a;
-      alphaMax = max(alphaMax, a);
+      tfAlphas[j] = transferAlpha(ta.a0[j], ta.a1[j], L);
     }
+    real alphaMax = real(0.0f);
+    for (int j = 0; j < VVRT_BATCH; ++j) alphaMax = max(alphaMax, tfAlphas[j]);
 
     // A batch whose TF alphas are all 0 (so every α_k = 0) leaves C and A exactly as they are.
     if (accumulate && !RECORD_SAMPLES && !(alphaMax > real(0.0f))) {
@@ -541,7 +540,8 @@ RayResult marchRay(vec3 origin, vec3 dir, vec3 viewDir, real tGeometry, MarchPar
         }
         lastWasEmpty = alpha <= real(0.0f);
         if (!lastWasEmpty || RECORD_SAMPLES) {
-          vec4 tf = transferFunction(d);
+          // transferFunction(d), from the table positions phase 1 found for d.
+          vec4 tf = lerp(tfEntry(T.j0[j]), tfEntry(T.j1[j]), tableW[j]);
           vec3 c = vec3(tf.x, tf.y, tf.z);
           if (P.lighting && alpha > real(0.0f)) c = shade(c, p, viewDir, P);
           C = C + c * ((real(1.0f) - A) * alpha);

@@ -77,14 +77,22 @@ struct VoxelsU8 {
         const int* base = reinterpret_cast<const int*>(data);
         const __m256i byteMask = _mm256_set1_epi32(0xFF);
         const __m256i sameX = _mm256_cmpeq_epi32(x0, x1);
-        const __m256 scale = _mm256_set1_ps(255.0f);
-        // v/255 by a correctly rounded divide: bit for bit the table's float(v)/255.
+        const __m256 scale = _mm256_set1_ps(255.0f), inverse = _mm256_set1_ps(1.0f / 255.0f);
+        // v/255 bit for bit as the table's correctly rounded float(v)/255, without a divide: the
+        // product with 1/255 (wrong in the last bit for 126 of the 256 values), corrected by one
+        // Newton step on its exact residual (two FMAs; exact for all 256 values, checked
+        // exhaustively by u8DivideByFmaIsExact, which the caller consults).
+        const auto toDensity = [&](__m256i v) {
+          const __m256 x = _mm256_cvtepi32_ps(v);
+          const __m256 q = _mm256_mul_ps(x, inverse);
+          return _mm256_fmadd_ps(_mm256_fnmadd_ps(q, scale, x), inverse, q);
+        };
         const auto row = [&](__m256i r, float* lo, float* hi) {
           const __m256i g = _mm256_i32gather_epi32(base, r, 1);
           const __m256i vLo = _mm256_and_si256(g, byteMask);
           const __m256i vHi = _mm256_blendv_epi8(_mm256_and_si256(_mm256_srli_epi32(g, 8), byteMask), vLo, sameX);
-          _mm256_storeu_ps(lo, _mm256_div_ps(_mm256_cvtepi32_ps(vLo), scale));
-          _mm256_storeu_ps(hi, _mm256_div_ps(_mm256_cvtepi32_ps(vHi), scale));
+          _mm256_storeu_ps(lo, toDensity(vLo));
+          _mm256_storeu_ps(hi, toDensity(vHi));
         };
         row(r00, out.c000, out.c100);
         row(r10, out.c010, out.c110);
@@ -141,6 +149,24 @@ const float* u8Table() {
     return t;
   }();
   return table.data();
+}
+
+// Does the gather path's divide-free v/255 (VoxelsU8::cornersBatch) give the table's value for
+// every v? It does under IEEE arithmetic (checked once; the scalar path is taken otherwise).
+bool u8DivideByFmaIsExact() {
+  static const bool exact = [] {
+    const float* table = u8Table();
+    volatile float scale = 255.0f;  // keeps the check a run-time one
+    const float inverse = 1.0f / scale;
+    for (int v = 0; v < 256; ++v) {
+      const float x = float(v);
+      const float q = x * inverse;
+      const float corrected = std::fma(std::fma(-q, float(scale), x), inverse, q);
+      if (corrected != table[v]) return false;
+    }
+    return true;
+  }();
+  return exact;
 }
 
 // Collects the core's per-sample records, converted to world space.
@@ -281,7 +307,9 @@ decltype(auto) Tracer::withMarcher(Sink* sink, bool skipEmpty, F&& f) const {
       case DType::UInt8: {
         const std::size_t count = volume_.voxelCount();
         const std::int32_t lastGatherStart =
-            count >= 4 && count <= std::size_t(std::numeric_limits<std::int32_t>::max()) ? std::int32_t(count - 4) : -1;
+            count >= 4 && count <= std::size_t(std::numeric_limits<std::int32_t>::max()) && u8DivideByFmaIsExact()
+                ? std::int32_t(count - 4)
+                : -1;
         return run(VoxelsU8<Index>{volume_.as<std::uint8_t>(), nx, nxy, u8Table(), lastGatherStart});
       }
       case DType::UInt16: return run(VoxelsU16<Index>{volume_.as<std::uint16_t>(), nx, nxy});
