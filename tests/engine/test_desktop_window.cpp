@@ -1,0 +1,164 @@
+// ctest-labels: gl window
+// The desktop app end to end: engine::runDesktop opens a real GLFW window (under a private Xvfb
+// when DISPLAY is unset), renders N frames of the teaching scene, writes the screenshot and
+// returns; with a display that does not exist it says so (opened = false, "display" in the
+// message) instead of crashing. And the `vvrt` command line with no display at all falls back to
+// an offscreen render into the --no-display-out PNG.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cstdint>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "commands/cli.h"
+#include "desktop/desktop_app.h"
+#include "engine/lsan_mesa.h"
+#include "engine/xvfb_server.h"
+#include "vvrt/raycast/image.h"
+#include "vvrt/raycast/procedural.h"
+#include "vvrt/raycast/scene.h"
+
+namespace vvrt::engine {
+namespace {
+
+// Sets an environment variable for one scope (null: unsets it), then restores it.
+class ScopedEnv {
+ public:
+  ScopedEnv(const char* name, const char* value) : name_(name) {
+    if (const char* old = std::getenv(name)) previous_ = old;
+    if (value) {
+      setenv(name, value, 1);
+    } else {
+      unsetenv(name);
+    }
+  }
+  ~ScopedEnv() {
+    if (previous_) {
+      setenv(name_.c_str(), previous_->c_str(), 1);
+    } else {
+      unsetenv(name_.c_str());
+    }
+  }
+  ScopedEnv(const ScopedEnv&) = delete;
+  ScopedEnv& operator=(const ScopedEnv&) = delete;
+
+ private:
+  std::string name_;
+  std::optional<std::string> previous_;
+};
+
+std::filesystem::path tempPath(const std::string& name) {
+  return std::filesystem::temp_directory_path() / ("vvrt-desktop-" + std::to_string(getpid()) + "-" + name);
+}
+
+// Pixels that are not the background (0.68 → 173 in 8 bits) by more than a rounding step.
+std::size_t nonBackgroundPixels(const std::vector<std::uint8_t>& rgb) {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i + 2 < rgb.size(); i += 3) {
+    bool other = false;
+    for (std::size_t c = 0; c < 3; ++c) other = other || std::abs(int(rgb[i + c]) - 173) > 2;
+    n += other ? 1u : 0u;
+  }
+  return n;
+}
+
+Scene smallSphereScene() {
+  Scene scene;
+  scene.volume.source = "builtin:sphere";
+  scene.volume.builtinDims = glm::ivec3(32);
+  scene.transferFunction = TransferFunction::preset("sphere");
+  return scene;
+}
+
+class DesktopWindow : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const char* display = std::getenv("DISPLAY");
+    if (display == nullptr || *display == '\0') {
+      std::string error;
+      if (!xvfb_.start(error)) {
+        if (error.find("not found") != std::string::npos) GTEST_SKIP() << error;
+        FAIL() << error;
+      }
+      display_.emplace("DISPLAY", xvfb_.display().c_str());
+      std::cout << "started Xvfb on " << xvfb_.display() << "\n";
+    }
+  }
+  void TearDown() override {
+    display_.reset();
+    xvfb_.stop();
+  }
+
+  test::XvfbServer xvfb_;
+  std::optional<ScopedEnv> display_;
+};
+
+TEST_F(DesktopWindow, RendersFiveFramesWritesTheScreenshotAndExits) {
+  const Scene scene = smallSphereScene();
+  auto volume = std::make_shared<const Volume>(makeBuiltinVolume("sphere", glm::ivec3(32)));
+  const std::filesystem::path png = tempPath("window.png");
+  std::filesystem::remove(png);
+  DesktopOptions options;
+  options.frames = 5;
+  options.screenshot = png.string();
+  options.windowSize = glm::ivec2(320, 240);
+  options.animate = false;
+  const DesktopResult r = runDesktop(scene, volume, options);
+  ASSERT_TRUE(r.opened) << r.error;
+  EXPECT_EQ(r.framesRendered, 5);
+  EXPECT_GT(r.medianFrameMs, 0.0);
+  std::cout << r.framesRendered << " frames, median " << r.medianFrameMs << " ms\n";
+  ASSERT_TRUE(std::filesystem::exists(png)) << "no screenshot at " << png;
+  int w = 0, h = 0;
+  const std::vector<std::uint8_t> rgb = readPngRgb8(png.string(), w, h);
+  EXPECT_EQ(w, 320);
+  EXPECT_EQ(h, 240);
+  const std::size_t drawn = nonBackgroundPixels(rgb);
+  std::cout << "screenshot " << w << "x" << h << ": " << drawn << " pixels not background\n";
+  EXPECT_GT(drawn, std::size_t(w * h) / 50) << "the screenshot is (nearly) all background";
+  std::filesystem::remove(png);
+}
+
+TEST(DesktopNoDisplay, ANonexistentDisplayIsAnErrorValueNotACrash) {
+  ScopedEnv env("DISPLAY", ":987");  // no server there (the private Xvfb numbers are 100–499)
+  ASSERT_FALSE(std::filesystem::exists("/tmp/.X11-unix/X987")) << "an X server runs on :987";
+  const Scene scene = smallSphereScene();
+  auto volume = std::make_shared<const Volume>(makeBuiltinVolume("sphere", glm::ivec3(32)));
+  DesktopOptions options;
+  options.frames = 5;
+  options.windowSize = glm::ivec2(320, 240);
+  options.animate = false;
+  const DesktopResult r = runDesktop(scene, volume, options);
+  EXPECT_FALSE(r.opened);
+  EXPECT_EQ(r.framesRendered, 0);
+  EXPECT_NE(r.error.find("display"), std::string::npos) << r.error;
+  std::cout << "DISPLAY=:987: " << r.error << "\n";
+}
+
+// No fixture: this one wants no display at all, not a private one.
+TEST(DesktopCli, WithoutADisplayTheCommandLineWritesTheFallbackPng) {
+  ScopedEnv noDisplay("DISPLAY", nullptr);
+  ScopedEnv noWayland("WAYLAND_DISPLAY", nullptr);
+  const std::filesystem::path png = tempPath("cli.png");
+  std::filesystem::remove(png);
+  const int code = cli::run({"--frames", "3", "--window", "200x150", "--volume", "builtin:sphere",
+                             "--no-display-out", png.string()});
+  EXPECT_EQ(code, 0);
+  ASSERT_TRUE(std::filesystem::exists(png)) << "no PNG at " << png;
+  int w = 0, h = 0;
+  const std::vector<std::uint8_t> rgb = readPngRgb8(png.string(), w, h);
+  EXPECT_EQ(w, 200);
+  EXPECT_EQ(h, 150);
+  EXPECT_GT(nonBackgroundPixels(rgb), std::size_t(w * h) / 50);
+  std::filesystem::remove(png);
+}
+
+}  // namespace
+}  // namespace vvrt::engine

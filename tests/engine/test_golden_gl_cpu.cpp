@@ -1,0 +1,444 @@
+// ctest-labels: golden gl
+// GL vs CPU golden images (RENDERING.md §8): the live GLSL raycaster (VolumePass, exact filter)
+// against the CPU reference tracer, for every compositing method × lighting × early termination,
+// on every bundled dataset. Agreement: max |Δ| ≤ 2/255 per channel outside knife-edge pixels and
+// ≥ 99.9 % of pixels within 1/255. Knife-edge pixels are found honestly: the CPU image is rendered
+// again with an input moved by 1e-5 (eye; iso value for First; cutoff with early termination), and
+// a pixel whose CPU value itself moves by more than 1/255 is exempt from the max rule (counted
+// and printed). The hardware-filtered fast path is measured and printed, with a loose sanity
+// bound only. A negative control (the GL table built from a TF shifted by half a table entry)
+// must fail the rule, so the test can fail. Failing cases write GL | CPU | diff PNGs.
+//
+// One OSMesa context and one VolumePass serve a whole test program (renderVolumeHeadless would
+// make a context per image).
+#include <gtest/gtest.h>
+
+#include <glad/gl.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "engine/lsan_mesa.h"
+#include "gl/framebuffer.h"
+#include "gl/gl_context.h"
+#include "render/view.h"
+#include "render/volume_pass.h"
+#include "vvrt/raycast/image.h"
+#include "vvrt/raycast/procedural.h"
+#include "vvrt/raycast/tracer.h"
+#include "vvrt/raycast/transfer_function.h"
+#include "vvrt/raycast/volume_io.h"
+
+namespace vvrt::engine {
+namespace {
+
+constexpr int kSize = 96;            // W = H: small enough for llvmpipe on 2 cores
+constexpr float kPerturbation = 1e-5f;  // RENDERING.md §8's knife-edge test
+
+// ---- comparison -------------------------------------------------------------------------------
+
+struct Agreement {
+  int maxDelta = 0;              // over all pixels and channels, 8-bit steps
+  int maxDeltaNotExempt = 0;     // the same outside knife-edge pixels
+  std::size_t within1 = 0;       // pixels whose every channel is within 1/255
+  std::size_t over2 = 0;         // pixels with some channel off by more than 2/255
+  std::size_t exempt = 0;        // of those, knife-edge pixels
+  std::size_t pixels = 0;
+  double fractionWithin1() const { return pixels ? double(within1) / double(pixels) : 0.0; }
+  bool passes() const { return maxDeltaNotExempt <= 2 && fractionWithin1() >= 0.999; }
+  std::string toString() const {
+    std::ostringstream s;
+    s << "max |Δ| " << maxDelta << "/255 (" << maxDeltaNotExempt << "/255 outside " << exempt
+      << " knife-edge px), " << std::fixed << std::setprecision(3) << 100.0 * fractionWithin1()
+      << " % within 1/255, " << over2 << " px over 2/255";
+    return s.str();
+  }
+};
+
+int channelDelta(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b, std::size_t pixel) {
+  int d = 0;
+  for (std::size_t c = 0; c < 3; ++c) d = std::max(d, std::abs(int(a[3 * pixel + c]) - int(b[3 * pixel + c])));
+  return d;
+}
+
+// `exempt` (may be empty): per pixel, true where the model itself jumps.
+Agreement compare(const std::vector<std::uint8_t>& gl, const std::vector<std::uint8_t>& cpu,
+                  const std::vector<bool>& exempt = {}) {
+  Agreement a;
+  a.pixels = cpu.size() / 3;
+  for (std::size_t i = 0; i < a.pixels; ++i) {
+    const int d = channelDelta(gl, cpu, i);
+    a.maxDelta = std::max(a.maxDelta, d);
+    if (d <= 1) ++a.within1;
+    if (d > 2) {
+      ++a.over2;
+      if (!exempt.empty() && exempt[i]) {
+        ++a.exempt;
+        continue;
+      }
+    }
+    a.maxDeltaNotExempt = std::max(a.maxDeltaNotExempt, d);
+  }
+  return a;
+}
+
+// OSPRay style: GL | CPU | |Δ|·32 side by side, so a failing case can be looked at.
+std::string writeDiffImage(const std::string& name, const std::vector<std::uint8_t>& gl,
+                           const std::vector<std::uint8_t>& cpu, int w, int h) {
+  const std::filesystem::path dir = std::filesystem::path(VVRT_BINARY_DIR) / "golden-diffs";
+  std::filesystem::create_directories(dir);
+  std::vector<std::uint8_t> out(std::size_t(3 * w) * std::size_t(h) * 3);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const std::size_t src = (std::size_t(y) * std::size_t(w) + std::size_t(x)) * 3;
+      for (int c = 0; c < 3; ++c) {
+        const std::size_t row = std::size_t(y) * std::size_t(3 * w);
+        out[(row + std::size_t(x)) * 3 + std::size_t(c)] = gl[src + std::size_t(c)];
+        out[(row + std::size_t(w + x)) * 3 + std::size_t(c)] = cpu[src + std::size_t(c)];
+        const int d = std::abs(int(gl[src + std::size_t(c)]) - int(cpu[src + std::size_t(c)]));
+        out[(row + std::size_t(2 * w + x)) * 3 + std::size_t(c)] = std::uint8_t(std::min(255, d * 32));
+      }
+    }
+  }
+  const std::string path = (dir / (name + ".png")).string();
+  writePngRgb8(path, 3 * w, h, out);
+  return path;
+}
+
+// ---- the two paths ----------------------------------------------------------------------------
+
+Camera goldenCamera() {
+  Camera c;
+  c.eye = glm::vec3(1.6f, 1.1f, 1.9f);
+  c.target = glm::vec3(0.0f);
+  c.fovDegrees = 32.0f;
+  return c;
+}
+
+Image renderCpu(const Volume& volume, const TransferFunction& tf, const RenderSettings& settings,
+                const Camera& camera) {
+  const Tracer tracer(volume, tf, settings);
+  return tracer.render(camera, kSize, kSize);
+}
+
+// Pixels whose CPU value moves by more than 1/255 (any channel, clamped display values) when an
+// input moves by 1e-5, each up and down: the camera translated along x, y and z (every ray moves
+// sideways), the target alone moved along x, y and z (every ray turns by a few 1e-6 rad: the size
+// of the GL path's own ray error), the iso value (First) and the cutoff (early termination).
+// Moving the eye alone would not do: the camera pivots about the target, so the rays near the
+// middle of the image hardly move.
+std::vector<bool> knifeEdgePixels(const Volume& volume, const TransferFunction& tf, const RenderSettings& settings,
+                                  const Camera& camera, const Image& reference) {
+  std::vector<bool> exempt(reference.pixels.size(), false);
+  auto mark = [&](const Image& moved) {
+    for (std::size_t i = 0; i < exempt.size(); ++i) {
+      const glm::vec3 a = glm::clamp(moved.pixels[i], 0.0f, 1.0f), b = glm::clamp(reference.pixels[i], 0.0f, 1.0f);
+      const glm::vec3 d = glm::abs(a - b);
+      if (std::max({d.x, d.y, d.z}) > 1.0f / 255.0f) exempt[i] = true;
+    }
+  };
+  for (const glm::vec3 axis : {glm::vec3(1, 0, 0), glm::vec3(0, 1, 0), glm::vec3(0, 0, 1)}) {
+    for (const float sign : {1.0f, -1.0f}) {
+      const glm::vec3 offset = axis * (sign * kPerturbation);
+      Camera translated = camera;
+      translated.eye += offset;
+      translated.target += offset;
+      mark(renderCpu(volume, tf, settings, translated));
+      Camera turned = camera;
+      turned.target += offset;
+      mark(renderCpu(volume, tf, settings, turned));
+    }
+  }
+  for (const float sign : {1.0f, -1.0f}) {
+    if (settings.compositing == Compositing::First) {
+      RenderSettings s = settings;
+      s.isoValue += sign * kPerturbation;
+      mark(renderCpu(volume, tf, s, camera));
+    }
+    if (settings.compositing == Compositing::Accumulate && settings.earlyTermination) {
+      RenderSettings s = settings;
+      s.opacityCutoff += sign * kPerturbation;
+      mark(renderCpu(volume, tf, s, camera));
+    }
+  }
+  return exempt;
+}
+
+// One context, one target and one VolumePass for the whole program.
+class GlHarness {
+ public:
+  static GlHarness& get() {
+    static GlHarness harness;
+    return harness;
+  }
+  bool ready() const { return ready_; }
+  const std::string& error() const { return error_; }
+  std::string info() const { return context_ ? context_->info().toString() : ""; }
+
+  std::vector<std::uint8_t> render(const Volume& volume, const TransferFunction& tf, const RenderSettings& settings,
+                                   const Camera& camera, VolumeFilter filter) {
+    context_->makeCurrent();
+    pass_->setFilter(filter);
+    if (uploaded_ != &volume) {
+      pass_->setVolume(volume);
+      uploaded_ = &volume;
+    }
+    pass_->setTransferFunction(tf);
+    pass_->setSettings(settings, {});
+    if (!pass_->program().usable()) {
+      ADD_FAILURE() << "the raycasting program did not build: " << pass_->program().lastError();
+      return {};
+    }
+    target_->bind();
+    const View view = pinholeView(camera.eye, camera.target, camera.up, camera.fovDegrees, glm::ivec2(kSize));
+    EXPECT_TRUE(pass_->draw(view, GeometryInput{}));
+    glFinish();
+    return target_->readPixelsRgb8();
+  }
+  // Volumes are kept by address: a test that frees its volume says so.
+  void forget(const Volume& volume) {
+    if (uploaded_ == &volume) uploaded_ = nullptr;
+  }
+
+ private:
+  GlHarness() {
+    context_ = gl::createContext(gl::ContextKind::OSMesa, glm::ivec2(kSize), "golden", error_);
+    if (!context_) return;
+    pass_ = std::make_unique<VolumePass>();
+    target_ = std::make_unique<gl::Framebuffer>(glm::ivec2(kSize), gl::DepthFormat::Depth32F);
+    ready_ = target_->ready();
+    if (!ready_) error_ = target_->error();
+  }
+  // Static: lives until exit; GL objects go before the context.
+  ~GlHarness() {
+    if (context_) context_->makeCurrent();
+    target_.reset();
+    pass_.reset();
+    context_.reset();
+  }
+
+  std::unique_ptr<gl::GlContext> context_;
+  std::unique_ptr<VolumePass> pass_;
+  std::unique_ptr<gl::Framebuffer> target_;
+  const Volume* uploaded_ = nullptr;
+  bool ready_ = false;
+  std::string error_;
+};
+
+// The worst pixel outside the exempt set, explained: both 8-bit values, the CPU ray's entry and
+// exit, its segment count, and the double-precision reference of the same ray.
+std::string explainWorstPixel(const Volume& volume, const TransferFunction& tf, const RenderSettings& settings,
+                              const Camera& camera, const std::vector<std::uint8_t>& gl,
+                              const std::vector<std::uint8_t>& cpu, const std::vector<bool>& exempt) {
+  std::size_t worst = 0;
+  int worstDelta = -1;
+  for (std::size_t i = 0; i < cpu.size() / 3; ++i) {
+    if (!exempt.empty() && exempt[i]) continue;
+    const int d = channelDelta(gl, cpu, i);
+    if (d > worstDelta) worstDelta = d, worst = i;
+  }
+  const int px = int(worst % kSize), py = int(worst / kSize);
+  const Tracer tracer(volume, tf, settings);
+  glm::vec3 origin, direction;
+  Tracer::pixelRay(camera, kSize, kSize, px, py, origin, direction);
+  const RayRecord r = tracer.trace(origin, direction);
+  const RayValue<double> ref = tracer.castDouble(glm::dvec3(origin), glm::dvec3(direction));
+  std::ostringstream s;
+  s << "pixel (" << px << "," << py << "): GL " << int(gl[3 * worst]) << "," << int(gl[3 * worst + 1]) << ","
+    << int(gl[3 * worst + 2]) << " CPU " << int(cpu[3 * worst]) << "," << int(cpu[3 * worst + 1]) << ","
+    << int(cpu[3 * worst + 2]) << std::setprecision(9) << "; CPU ray t0 " << r.t0 << " t1 " << r.t1
+    << " segments " << r.segments << " (chord/dt " << (r.t1 - r.t0) / (settings.stepVoxels * volume.voxelSize())
+    << ") surfaceHit " << r.surfaceHit << " tHit " << r.tHit << "; double reference pixel " << ref.pixel.x * 255
+    << "," << ref.pixel.y * 255 << "," << ref.pixel.z * 255 << " (x255), segments " << ref.segments;
+  return s.str();
+}
+
+// ---- the case matrix --------------------------------------------------------------------------
+
+struct Dataset {
+  std::string name;
+  std::string preset;
+  float isoValue;
+};
+
+std::string caseName(const std::string& dataset, const RenderSettings& s) {
+  return dataset + "-" + toString(s.compositing) + "-light" + (s.lighting ? "On" : "Off") + "-ert" +
+         (s.earlyTermination ? "On" : "Off");
+}
+
+std::vector<RenderSettings> allSettings(float isoValue) {
+  std::vector<RenderSettings> out;
+  for (const Compositing method :
+       {Compositing::Accumulate, Compositing::Average, Compositing::Maximum, Compositing::First}) {
+    for (const bool lighting : {false, true}) {
+      for (const bool ert : {false, true}) {
+        RenderSettings s;
+        s.compositing = method;
+        s.lighting = lighting;
+        s.earlyTermination = ert;
+        s.isoValue = isoValue;
+        out.push_back(s);
+      }
+    }
+  }
+  return out;
+}
+
+struct HardwareSummary {
+  int worstMax = 0;
+  double worstWithin1 = 1.0;
+};
+
+// Every method × lighting × ERT on one volume, exact filter against the rule, then the hardware
+// filter measured.
+void checkDataset(const Volume& volume, const Dataset& d) {
+  GlHarness& gl = GlHarness::get();
+  ASSERT_TRUE(gl.ready()) << gl.error();
+  const TransferFunction tf = TransferFunction::preset(d.preset);
+  const Camera camera = goldenCamera();
+  const std::vector<RenderSettings> cases = allSettings(d.isoValue);
+  std::vector<std::vector<std::uint8_t>> cpuImages;
+  std::size_t exemptTotal = 0;
+  std::cout << d.name << " " << volume.dims().x << "x" << volume.dims().y << "x" << volume.dims().z << " "
+            << toString(volume.dtype()) << ", preset " << d.preset << ", " << kSize << "x" << kSize << ", "
+            << gl.info() << "\n";
+  for (const RenderSettings& s : cases) {
+    const std::string name = caseName(d.name, s);
+    SCOPED_TRACE(name);
+    const Image cpuFloat = renderCpu(volume, tf, s, camera);
+    const std::vector<std::uint8_t> cpu = toRgb8(cpuFloat);
+    cpuImages.push_back(cpu);
+    const std::vector<std::uint8_t> glImage = gl.render(volume, tf, s, camera, VolumeFilter::Exact);
+    ASSERT_EQ(glImage.size(), cpu.size());
+    Agreement a = compare(glImage, cpu);
+    // Only pixels that break the max rule need the (costly) knife-edge test.
+    std::vector<bool> exempt;
+    if (a.over2 > 0) {
+      exempt = knifeEdgePixels(volume, tf, s, camera, cpuFloat);
+      a = compare(glImage, cpu, exempt);
+    }
+    exemptTotal += a.exempt;
+    std::cout << "  " << std::left << std::setw(44) << name << a.toString() << "\n";
+    EXPECT_LE(a.maxDeltaNotExempt, 2) << a.toString();
+    EXPECT_GE(a.fractionWithin1(), 0.999) << a.toString();
+    if (!a.passes()) {
+      std::cout << "    " << explainWorstPixel(volume, tf, s, camera, glImage, cpu, exempt) << "\n"
+                << "    diff image: " << writeDiffImage(name, glImage, cpu, kSize, kSize) << "\n";
+    }
+  }
+  std::cout << "  knife-edge pixels exempted on " << d.name << ": " << exemptTotal << "\n";
+
+  // The hardware-filtered path (RENDERING.md §8: measured and reported, not held to the rule).
+  HardwareSummary hw;
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const RenderSettings& s = cases[i];
+    const std::string name = caseName(d.name, s);
+    SCOPED_TRACE(name + " (hardware filter)");
+    const std::vector<std::uint8_t> glImage = gl.render(volume, tf, s, camera, VolumeFilter::Hardware);
+    ASSERT_EQ(glImage.size(), cpuImages[i].size());
+    const Agreement a = compare(glImage, cpuImages[i]);
+    hw.worstMax = std::max(hw.worstMax, a.maxDelta);
+    hw.worstWithin1 = std::min(hw.worstWithin1, a.fractionWithin1());
+    std::cout << "  hw " << std::left << std::setw(41) << name << a.toString() << "\n";
+    // Loose sanity bound: the fast path is a different filter, not a different picture.
+    EXPECT_GE(a.fractionWithin1(), 0.95) << a.toString();
+  }
+  std::cout << "  hardware filter on " << d.name << ": worst max |Δ| " << hw.worstMax << "/255, worst "
+            << std::fixed << std::setprecision(3) << 100.0 * hw.worstWithin1 << " % within 1/255\n";
+  gl.forget(volume);
+}
+
+std::string mniPath() { return std::string(VVRT_SOURCE_DIR) + "/assets/volumes/mni152_t1_197x233x189_uint8.nii.gz"; }
+
+TEST(GoldenGlCpu, MarschnerLobbAgrees) {
+  checkDataset(makeBuiltinVolume("marschner-lobb"), {"marschner-lobb", "ml", 0.5f});
+}
+
+TEST(GoldenGlCpu, SphereAgrees) { checkDataset(makeBuiltinVolume("sphere"), {"sphere", "sphere", 0.5f}); }
+
+TEST(GoldenGlCpu, BuckyballAgrees) {
+  checkDataset(makeBuiltinVolume("buckyball"), {"buckyball", "bucky", 0.5f});
+}
+
+TEST(GoldenGlCpu, MniBrainAgrees) {
+  if (!std::filesystem::exists(mniPath())) GTEST_SKIP() << "bundled MNI T1 missing: " << mniPath();
+  checkDataset(loadVolume(mniPath()), {"mni152-t1", "mri", 0.3f});
+}
+
+TEST(GoldenGlCpu, SharedBuckyAgrees) {
+  const std::string path = std::string(VVRT_SHARED_DATA) + "/bucky32x32x32.raw";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << "shared Bucky not found at " << path << " (shared data absent)";
+  checkDataset(loadVolume(path), {"bucky32", "bucky", 0.5f});
+}
+
+// GL drawn with `glTf` against the CPU with `cpuTf`, judged with the knife-edge exemption.
+Agreement judge(const Volume& volume, const TransferFunction& glTf, const TransferFunction& cpuTf,
+                const RenderSettings& s, const std::string& name) {
+  const Camera camera = goldenCamera();
+  const Image cpuFloat = renderCpu(volume, cpuTf, s, camera);
+  const std::vector<std::uint8_t> cpu = toRgb8(cpuFloat);
+  const std::vector<std::uint8_t> glImage = GlHarness::get().render(volume, glTf, s, camera, VolumeFilter::Exact);
+  if (glImage.size() != cpu.size()) return {};
+  Agreement a = compare(glImage, cpu);
+  if (a.over2 > 0) a = compare(glImage, cpu, knifeEdgePixels(volume, cpuTf, s, camera, cpuFloat));
+  std::cout << "  " << std::left << std::setw(44) << name << a.toString() << "\n";
+  if (!a.passes()) std::cout << "    diff image: " << writeDiffImage(name, glImage, cpu, kSize, kSize) << "\n";
+  return a;
+}
+
+// A steep TF on Marschner–Lobb: opacity 0 -> 0.8 and blue -> yellow over 8 table entries at
+// density 0.5, where half a table entry matters (on the presets' gentle slopes it moves a pixel
+// by less than 1/255).
+TransferFunction steepTf(float shift = 0.0f) {
+  const float edge = 0.5f + shift, width = 8.0f / 1023.0f;
+  return TransferFunction({ControlPoint{0.0f, glm::vec4(0.0f)}, ControlPoint{edge, glm::vec4(0.1f, 0.2f, 0.9f, 0.0f)},
+                           ControlPoint{edge + width, glm::vec4(1.0f, 0.9f, 0.2f, 0.8f)},
+                           ControlPoint{1.0f, glm::vec4(1.0f, 0.9f, 0.2f, 0.8f)}});
+}
+
+// Negative control: the GL table built from the TF with its points half a table entry higher
+// (0.5/1023 in density), the classic half-texel bug, must fail the rule where the correct table
+// passes. Maximum compositing: the TF is applied once per ray to the largest density, a quantity
+// that hardly moves with where exactly the ray runs, so the correct table agrees and the shifted
+// one shows wherever the maximum lies on the ramp.
+TEST(GoldenGlCpu, HalfTexelTfShiftFailsTheRule) {
+  ASSERT_TRUE(GlHarness::get().ready()) << GlHarness::get().error();
+  const Volume volume = makeBuiltinVolume("marschner-lobb");
+  RenderSettings s;
+  s.compositing = Compositing::Maximum;
+  const Agreement correct = judge(volume, steepTf(), steepTf(), s, "steep-tf-maximum-correct-table");
+  const Agreement shifted = judge(volume, steepTf(0.5f / 1023.0f), steepTf(), s, "steep-tf-maximum-half-texel-shift");
+  GlHarness::get().forget(volume);
+  EXPECT_TRUE(correct.passes()) << correct.toString();
+  EXPECT_GT(shifted.maxDeltaNotExempt, 2) << "a half-texel TF shift went unnoticed: " << shifted.toString();
+  EXPECT_FALSE(shifted.passes()) << shifted.toString();
+}
+
+// §8 also holds on steep TFs (that is why the TF lookup interpolates in float). Accumulate on the
+// steep TF: every sample on the ramp amplifies any difference in where the GL path samples.
+TEST(GoldenGlCpu, SteepTfAccumulateAgrees) {
+  ASSERT_TRUE(GlHarness::get().ready()) << GlHarness::get().error();
+  const Volume volume = makeBuiltinVolume("marschner-lobb");
+  for (const bool lighting : {false, true}) {
+    RenderSettings s;
+    s.lighting = lighting;
+    const std::string name = std::string("steep-tf-accumulate-light") + (lighting ? "On" : "Off");
+    SCOPED_TRACE(name);
+    const Agreement a = judge(volume, steepTf(), steepTf(), s, name);
+    EXPECT_LE(a.maxDeltaNotExempt, 2) << a.toString();
+    EXPECT_GE(a.fractionWithin1(), 0.999) << a.toString();
+  }
+  GlHarness::get().forget(volume);
+}
+
+}  // namespace
+}  // namespace vvrt::engine
