@@ -96,7 +96,13 @@ void addRay(GeometryList& out, const RayRecord& ray, const TeachingSceneOptions&
   const float radius = options.sampleRadius * sizeScale;
   for (const SampleRecord& sample : ray.samples) {
     if (sample.t > grown) break;  // samples are in ray order; the front has not reached the rest
-    out.spheres.push_back({sample.position, radius, glm::vec4(displayColour(glm::vec3(sample.tfColor)), 1.0f)});
+    // A sample whose TF opacity is 0 adds nothing to the pixel: a faint ghost, not a black ball
+    // (a TF's colour there is usually black, which reads as "dark matter" on a dark background).
+    if (sample.tfColor.w <= 0.0f) {
+      out.spheres.push_back({sample.position, radius * options.emptySampleScale, options.emptySampleColour});
+    } else {
+      out.spheres.push_back({sample.position, radius, glm::vec4(displayColour(glm::vec3(sample.tfColor)), 1.0f)});
+    }
   }
 }
 

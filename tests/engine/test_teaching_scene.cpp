@@ -266,17 +266,26 @@ TEST(TeachingScene, InstancesFollowTheRaysAndOptions) {
   EXPECT_EQ(list.grids.size(), 1u);
   EXPECT_EQ(list.boxEdges.size(), 2u);  // the volume's box and the frustum
 
-  // Every sample sphere sits at its record's position in its TF colour.
-  std::size_t k = 0;
+  // Every sample sphere sits at its record's position: in its TF colour when the TF gives it
+  // opacity, as a translucent ghost when it contributes nothing.
+  const TeachingSceneOptions defaults;
+  std::size_t k = 0, ghosts = 0;
   for (const RayRecord& r : t.rays) {
     for (const SampleRecord& s : r.samples) {
       ASSERT_LT(k, list.spheres.size());
       EXPECT_EQ(list.spheres[k].centre, s.position);
-      EXPECT_EQ(glm::vec3(list.spheres[k].colour), glm::clamp(glm::vec3(s.tfColor), 0.0f, 1.0f));
-      EXPECT_NEAR(list.spheres[k].radius, 0.05f / 3.0f, 1e-7f);
+      if (s.tfColor.w > 0.0f) {
+        EXPECT_EQ(list.spheres[k].colour, glm::vec4(glm::clamp(glm::vec3(s.tfColor), 0.0f, 1.0f), 1.0f));
+        EXPECT_NEAR(list.spheres[k].radius, 0.05f / 3.0f, 1e-7f);
+      } else {
+        ++ghosts;
+        EXPECT_EQ(list.spheres[k].colour, defaults.emptySampleColour);
+        EXPECT_NEAR(list.spheres[k].radius, 0.05f / 3.0f * defaults.emptySampleScale, 1e-7f);
+      }
       ++k;
     }
   }
+  EXPECT_GT(ghosts, 0u) << "the shells volume has empty gaps along the rays";
   // Screen quads: the pixel's colour at the screen opacity, centred on the pixel's ray.
   const VirtualScreen& vs = t.scene.virtualScreen;
   for (int py = 0; py < 4; ++py) {
