@@ -1,0 +1,53 @@
+#!/usr/bin/env bash
+# Frame times of the live view on this machine's GL (llvmpipe here): the live raycast alone
+# (exact and hardware-filtered volume reads) at 512^2 and 1024^2 per eye for the default scene
+# and, given a volume, the VTK reference scene; and the teaching-scene view with a 16x16 virtual
+# screen. Prints medians of N frames; asserts nothing.
+#
+#   scripts/bench_live_view.sh [--frames N] [--engine PATH/engine256x256x128.u8.raw] [--vvrt PATH]
+set -euo pipefail
+repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+frames=5
+engine=""
+vvrt="$repo/build/release/vvrt"
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --frames) frames="${2:?}"; shift 2 ;;
+    --engine) engine="${2:?}"; shift 2 ;;
+    --vvrt) vvrt="${2:?}"; shift 2 ;;
+    *) echo "bench_live_view.sh: unknown argument '$1'" >&2; exit 2 ;;
+  esac
+done
+[ -x "$vvrt" ] || { echo "bench_live_view.sh: $vvrt is not built (scripts/build.sh)" >&2; exit 1; }
+out="$(mktemp -d)"
+trap 'rm -rf "$out"' EXIT
+
+ms() { python3 -c "import json,sys; print('%.1f' % json.load(open(sys.argv[1]))['render_ms'])" "$1"; }
+row() {  # label, then vvrt render arguments
+  local label="$1"; shift
+  "$vvrt" render "$@" --frames "$frames" --out "$out/x.png" --stats "$out/s.json" >/dev/null 2>&1
+  printf '%-44s %8s ms\n' "$label" "$(ms "$out/s.json")"
+}
+
+echo "live view, median of $frames frames ($("$vvrt" render --backend gl --size 8x8 --volume builtin:sphere --out "$out/i.png" 2>/dev/null | sed 's/.* on //; s/)$//'))"
+for size in 512x512 1024x1024; do
+  row "default scene $size, gl exact" --backend gl --gl-filter exact --size "$size"
+  row "default scene $size, gl hardware" --backend gl --gl-filter hardware --size "$size"
+  row "default scene $size, cpu tracer" --backend cpu --size "$size"
+  if [ -n "$engine" ]; then
+    ref=(--volume "$engine" --dims 256,256,128 --dtype uint8 --tf "$repo/../shared/bench/tf_engine_like.json"
+         --lighting off --background 0.68,0.68,0.68 --step 1 --ert on --cutoff 0.99
+         --eye 2.153,1.507,1.226 --target 0,0,0 --up 0,0,1 --fov 30 --size "$size")
+    row "VTK reference scene $size, gl exact" "${ref[@]}" --backend gl --gl-filter exact
+    row "VTK reference scene $size, gl hardware" "${ref[@]}" --backend gl --gl-filter hardware
+  fi
+done
+scene="$out/scene16.json"
+"$vvrt" render --save-scene "$scene" --size 8x8 --out "$out/t.png" >/dev/null 2>&1
+python3 - "$scene" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+s["virtual_screen"]["width"] = s["virtual_screen"]["height"] = 16
+json.dump(s, open(sys.argv[1], "w"))
+PY
+row "scene view, 16x16 virtual screen, 1024x768" --scene "$scene" --view scene --size 1024x768
