@@ -1,6 +1,11 @@
 // The geometry pass: one program per primitive family (cylinders, spheres, matrix-placed meshes,
 // lines), one instanced draw per family and pass, a per-view back-to-front sort of the few
 // transparent instances. GLSL 3.30 so it runs on the 3.3 fallback context as well.
+//
+// Spheres are ray-cast impostors: one quad per instance that covers the sphere's projection, a
+// fragment shader that intersects the eye ray with the sphere, discards misses and writes the
+// hit's depth and normal. Sample spheres are most of the teaching scene (10^5 of them), and a
+// 12×8 mesh costs 168 triangles each where the impostor costs 2 and is exactly round.
 #include "render/geometry_pass.h"
 
 #include <glad/gl.h>
@@ -36,14 +41,22 @@ namespace {
 
 // ---- shaders ----------------------------------------------------------------------------------
 
-// Shared by every family: shading in eye space (the view matrix is rigid, so its 3×3 part maps
-// normals). Back faces (the grey box's far side, a quad from behind) are lit as front faces.
-constexpr const char* kFragment = R"(
-in vec3 vNormalEye;
-in vec4 vColour;
+// GeometryShading's ambient + Lambert, in eye space (the view matrix is rigid, so its 3×3 part
+// maps normals). N is unit length.
+constexpr const char* kShading = R"(
 uniform vec3 uLightEye;
 uniform float uAmbient;
 uniform float uDiffuse;
+vec3 shade(vec3 colour, vec3 N) {
+  return colour * (uAmbient + uDiffuse * max(dot(N, uLightEye), 0.0));
+}
+)";
+
+// Shared by the rasterised families. Back faces (the grey box's far side, a quad from behind)
+// are lit as front faces.
+constexpr const char* kFragment = R"(
+in vec3 vNormalEye;
+in vec4 vColour;
 uniform int uLit;
 out vec4 fragColour;
 void main() {
@@ -51,7 +64,7 @@ void main() {
   if (uLit != 0) {
     vec3 N = normalize(vNormalEye);
     if (!gl_FrontFacing) N = -N;
-    c *= uAmbient + uDiffuse * max(dot(N, uLightEye), 0.0);
+    c = shade(c, N);
   }
   fragColour = vec4(c, vColour.a);
 }
@@ -99,11 +112,90 @@ void main() {
 }
 )";
 
-constexpr const char* kSphereVertex = R"(
+// The unit sphere mesh scaled and moved (the fallback when impostors are switched off).
+constexpr const char* kSphereMeshVertex = R"(
 layout(location = 2) in vec4 iCentreRadius;
 layout(location = 4) in vec4 iColour;
 void main() {
   emit(iCentreRadius.xyz + aPosition * iCentreRadius.w, aNormal, iColour);
+}
+)";
+
+// Sphere impostor, vertex half: the unit quad's corner (aPosition.xy in [−1,1]²) placed in eye
+// space on the plane that touches the sphere's near side, perpendicular to the eye→centre
+// direction F. Every eye ray that meets the sphere crosses that plane inside the tangent cone
+// (half-angle asin(r/D) for centre distance D), whose radius there is (D − r)·r/√(D² − r²); a
+// square of that half-size holds the cone's section, so the quad covers the sphere's projection
+// under any projection matrix with the eye at the origin (symmetric, off-axis, stereo).
+// Orthographic: rays along −z, the quad faces +z at the sphere's front with half-size r.
+constexpr const char* kSphereImpostorVertex = R"(
+layout(location = 2) in vec4 iCentreRadius;
+layout(location = 4) in vec4 iColour;
+out vec3 vQuadEye;           // the quad point in eye space (a point on this fragment's eye ray)
+out vec3 vQuadFromCentre;    // the same point relative to the sphere's centre (small numbers)
+flat out float vRadius;
+void main() {
+  vec3 C = (uView * vec4(iCentreRadius.xyz, 1.0)).xyz;
+  float r = iCentreRadius.w;
+  vec3 F = vec3(0.0, 0.0, -1.0);
+  float halfSize = r;
+  vec3 planeCentre = C + vec3(0.0, 0.0, r);
+  if (uPerspective != 0) {
+    float D = length(C);
+    if (D <= r) {  // the eye inside the sphere: nothing to see from outside, drop it
+      gl_Position = vec4(0.0, 0.0, 2.0, 1.0);
+      vQuadEye = vQuadFromCentre = vec3(0.0);
+      vRadius = 0.0;
+      vColour = iColour;
+      vNormalEye = vec3(0.0, 0.0, 1.0);
+      return;
+    }
+    F = C / D;
+    halfSize = (D - r) * r / sqrt((D - r) * (D + r));
+    planeCentre = F * (D - r);
+  }
+  // A frame (R, U, −F), right-handed, so the quad winds counter-clockwise towards the eye.
+  vec3 helper = abs(F.y) < 0.9 ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0);
+  vec3 R = normalize(cross(F, helper));
+  vec3 U = cross(R, F);
+  vec3 offset = (R * aPosition.x + U * aPosition.y) * halfSize;
+  vQuadEye = planeCentre + offset;
+  vQuadFromCentre = -F * r + offset;  // planeCentre − C, without cancelling two large vectors
+  vRadius = r;
+  vColour = iColour;
+  vNormalEye = -F;
+  gl_Position = uProjection * vec4(vQuadEye, 1.0);
+}
+)";
+
+// Sphere impostor, fragment half: the eye ray through this fragment, o + t·d with o the quad
+// point, against |p − C| = r. Solved from the ray's closest approach to the centre (not the
+// textbook quadratic, whose b² − c cancels to nothing for a 10⁻³ sphere three units away):
+// closest = (o − C) − ((o − C)·d) d, h² = r² − |closest|², hit at t = −(o − C)·d − h, normal
+// (closest − h d)/r. The depth is the hit's, through the same projection and depth range as
+// the rasterised geometry, so the volume pass composites against the true surface.
+constexpr const char* kSphereImpostorFragment = R"(
+in vec3 vQuadEye;
+in vec3 vQuadFromCentre;
+flat in float vRadius;
+in vec4 vColour;
+uniform mat4 uProjection;
+uniform int uPerspective;
+uniform int uLit;
+out vec4 fragColour;
+void main() {
+  vec3 d = uPerspective != 0 ? normalize(vQuadEye) : vec3(0.0, 0.0, -1.0);
+  float along = dot(vQuadFromCentre, d);
+  vec3 closest = vQuadFromCentre - along * d;
+  float h2 = vRadius * vRadius - dot(closest, closest);
+  if (h2 < 0.0) discard;
+  float h = sqrt(h2);
+  vec3 hitEye = vQuadEye + (-along - h) * d;
+  vec4 clip = uProjection * vec4(hitEye, 1.0);
+  if (clip.z < -clip.w) discard;  // before the near plane: clipped, as a mesh would be
+  gl_FragDepth = 0.5 * (gl_DepthRange.diff * (clip.z / clip.w) + gl_DepthRange.near + gl_DepthRange.far);
+  vec3 N = (closest - h * d) / vRadius;
+  fragColour = vec4(uLit != 0 ? shade(vColour.rgb, normalize(N)) : vColour.rgb, vColour.a);
 }
 )";
 
@@ -135,7 +227,7 @@ void main() {
 // ---- families ---------------------------------------------------------------------------------
 
 enum Family { kCylinders, kSpheres, kBoxes, kQuads, kBoxEdges, kGrids, kFamilyCount };
-enum Program { kCylinderProgram, kSphereProgram, kMeshProgram, kLineProgram, kProgramCount };
+enum Program { kCylinderProgram, kSphereProgram, kMeshProgram, kLineProgram, kSphereMeshProgram, kProgramCount };
 
 constexpr std::array<Program, kFamilyCount> kProgramOf = {kCylinderProgram, kSphereProgram, kMeshProgram,
                                                           kMeshProgram,     kLineProgram,   kLineProgram};
@@ -198,11 +290,13 @@ float opacityOf(const MeshInstance& m) { return m.colour.w; }
 }  // namespace
 
 struct GeometryPass::Impl {
-  std::array<gl::ShaderProgram, kProgramCount> programs{gl::ShaderProgram("geometry-cylinders"),
-                                                       gl::ShaderProgram("geometry-spheres"),
-                                                       gl::ShaderProgram("geometry-meshes"),
-                                                       gl::ShaderProgram("geometry-lines")};
-  std::array<Mesh, kFamilyCount> meshes;
+  std::array<gl::ShaderProgram, kProgramCount> programs{
+      gl::ShaderProgram("geometry-cylinders"), gl::ShaderProgram("geometry-sphere-impostors"),
+      gl::ShaderProgram("geometry-meshes"), gl::ShaderProgram("geometry-lines"),
+      gl::ShaderProgram("geometry-sphere-meshes")};
+  std::array<Mesh, kFamilyCount> meshes;  // spheres: the impostor quad
+  Mesh sphereMesh;                        // the mesh path's UV sphere
+  SphereDrawing sphereDrawing = SphereDrawing::Impostor;
   std::array<GLuint, kFamilyCount> opaqueBuffers{};
   std::array<GLuint, kFamilyCount> transparentBuffers{};
   // Opaque instances are uploaded; transparent ones stay here for each view's sort.
@@ -234,6 +328,20 @@ struct GeometryPass::Impl {
     if (bytes > 0) glBufferSubData(GL_ARRAY_BUFFER, 0, GLsizeiptr(bytes), data);
   }
 
+  // Spheres as impostors unless switched off or their program failed to build.
+  bool impostors() const {
+    return sphereDrawing == SphereDrawing::Impostor && programs[kSphereProgram].state() == gl::ProgramState::Ready;
+  }
+  gl::ShaderProgram& programFor(Family f) {
+    return programs[f == kSpheres && !impostors() ? kSphereMeshProgram : kProgramOf[f]];
+  }
+  const Mesh& meshFor(Family f) const { return f == kSpheres && !impostors() ? sphereMesh : meshes[f]; }
+  // Closed meshes hide their back faces; quads, lines and impostors (a quad facing the eye) are
+  // drawn from both sides.
+  bool cullBackFaces(Family f) const {
+    return f == kCylinders || f == kBoxes || (f == kSpheres && !impostors());
+  }
+
   // Scratch for the opaque halves (kept to reuse their capacity).
   std::vector<CylinderInstance> opaqueCylinders;
   std::vector<SphereInstance> opaqueSpheres;
@@ -242,14 +350,16 @@ struct GeometryPass::Impl {
 
 GeometryPass::GeometryPass() : impl_(std::make_unique<Impl>()) {
   const std::string version = "#version 330 core";
-  const std::array<const char*, kProgramCount> vertexBodies = {kCylinderVertex, kSphereVertex, kMeshVertex,
-                                                               kLineVertex};
+  const std::array<const char*, kProgramCount> vertexBodies = {kCylinderVertex, kSphereImpostorVertex, kMeshVertex,
+                                                               kLineVertex, kSphereMeshVertex};
   for (int p = 0; p < kProgramCount; ++p) {
+    const char* fragment = p == kSphereProgram ? kSphereImpostorFragment : kFragment;
     impl_->programs[std::size_t(p)].build(gl::ShaderStageSource{version, {kCommonVertex, vertexBodies[std::size_t(p)]}},
-                                          gl::ShaderStageSource{version, {kFragment}});
+                                          gl::ShaderStageSource{version, {kShading, fragment}});
   }
   impl_->meshes[kCylinders] = Mesh(makeCylinderMesh(16));
-  impl_->meshes[kSpheres] = Mesh(makeSphereMesh(12, 8));
+  impl_->meshes[kSpheres] = Mesh(makeQuadMesh());
+  impl_->sphereMesh = Mesh(makeSphereMesh(12, 8));
   impl_->meshes[kBoxes] = Mesh(makeBoxMesh());
   impl_->meshes[kQuads] = Mesh(makeQuadMesh());
   impl_->meshes[kBoxEdges] = Mesh(makeBoxEdgesMesh());
@@ -269,6 +379,9 @@ bool GeometryPass::ready() const {
   return std::all_of(impl_->programs.begin(), impl_->programs.end(),
                      [](const gl::ShaderProgram& p) { return p.state() == gl::ProgramState::Ready; });
 }
+
+void GeometryPass::setSphereDrawing(SphereDrawing drawing) { impl_->sphereDrawing = drawing; }
+SphereDrawing GeometryPass::sphereDrawing() const { return impl_->sphereDrawing; }
 
 void GeometryPass::upload(const GeometryList& list) {
   Impl& m = *impl_;
@@ -292,20 +405,19 @@ void GeometryPass::upload(const GeometryList& list) {
 
 namespace {
 
-// Per-view uniforms of one program; returns false when the program is unusable.
-// `pixelSized`: the program reads the pixel-size uniforms (cylinders' radius floor); the others
-// have them compiled out, and setting them would warn.
+// Per-view uniforms of one program; returns false when the program is unusable. Only the
+// cylinders read the pixel size (their radius floor) and only they and the impostors read
+// uPerspective; the others have them compiled out, and setting them would warn.
 bool useProgram(gl::ShaderProgram& program, const View& view, const GeometryShading& shading, bool lit,
-                bool pixelSized) {
+                bool pixelSized, bool readsPerspective) {
   if (!program.use()) return false;
   program.setUniform("uView", view.view);
   program.setUniform("uProjection", view.projection);
   if (pixelSized) {
     const float height = float(std::max(view.viewport.w, 1));
-    const bool perspective = view.projection[2][3] != 0.0f;
     program.setUniform("uPixelScale", 2.0f / (std::abs(view.projection[1][1]) * height));
-    program.setUniform("uPerspective", perspective ? 1 : 0);
   }
+  if (pixelSized || readsPerspective) program.setUniform("uPerspective", view.projection[2][3] != 0.0f ? 1 : 0);
   program.setUniform("uLit", lit ? 1 : 0);
   if (lit) {
     program.setUniform("uLightEye", glm::normalize(shading.lightDirectionEye));
@@ -323,9 +435,6 @@ void setCulling(bool cullBack) {
     glDisable(GL_CULL_FACE);
   }
 }
-
-// Closed meshes hide their back faces; quads (and lines) are seen from both sides.
-bool closedMesh(Family f) { return f == kCylinders || f == kSpheres || f == kBoxes; }
 
 void restoreDefaults() {
   glDisable(GL_CULL_FACE);
@@ -353,7 +462,7 @@ void GeometryPass::drawOpaque(const View& view) {
   glDepthMask(GL_FALSE);
   for (Family f : {kGrids, kBoxEdges}) {
     const std::size_t n = m.transparentMeshes[f].size();
-    if (n == 0 || !useProgram(m.programs[kLineProgram], view, shading_, false, false)) continue;
+    if (n == 0 || !useProgram(m.programs[kLineProgram], view, shading_, false, false, false)) continue;
     glBindVertexArray(m.meshes[f].vertexArray());
     pointInstanceAttributes(f, m.transparentBuffers[f], 0);
     m.meshes[f].drawInstanced(int(n));
@@ -366,11 +475,14 @@ void GeometryPass::drawOpaque(const View& view) {
   for (int fi = 0; fi < kFamilyCount; ++fi) {
     const Family f = Family(fi);
     const std::size_t n = m.opaqueCounts[f];
-    if (n == 0 || !useProgram(m.programs[kProgramOf[f]], view, shading_, kLit[f], f == kCylinders)) continue;
-    setCulling(closedMesh(f));
-    glBindVertexArray(m.meshes[f].vertexArray());
+    if (n == 0 || !useProgram(m.programFor(f), view, shading_, kLit[f], f == kCylinders,
+                               f == kSpheres && m.impostors())) {
+      continue;
+    }
+    setCulling(m.cullBackFaces(f));
+    glBindVertexArray(m.meshFor(f).vertexArray());
     pointInstanceAttributes(f, m.opaqueBuffers[f], 0);
-    m.meshes[f].drawInstanced(int(n));
+    m.meshFor(f).drawInstanced(int(n));
     ++stats_.drawCalls;
   }
   restoreDefaults();
@@ -430,8 +542,8 @@ void GeometryPass::drawTransparent(const View& view) {
     const Family f = m.items[k].family;
     std::size_t end = k + 1;
     while (end < m.items.size() && m.items[end].family == f) ++end;
-    if (useProgram(m.programs[kProgramOf[f]], view, shading_, kLit[f], f == kCylinders)) {
-      glBindVertexArray(m.meshes[f].vertexArray());
+    if (useProgram(m.programFor(f), view, shading_, kLit[f], f == kCylinders, f == kSpheres && m.impostors())) {
+      glBindVertexArray(m.meshFor(f).vertexArray());
       pointInstanceAttributes(f, m.transparentBuffers[f], slot[k]);
       const int count = int(end - k);
       if (f == kBoxes) {
@@ -443,8 +555,8 @@ void GeometryPass::drawTransparent(const View& view) {
         m.meshes[f].drawInstanced(count);
         stats_.drawCalls += 2;
       } else {
-        setCulling(closedMesh(f));
-        m.meshes[f].drawInstanced(count);
+        setCulling(m.cullBackFaces(f));
+        m.meshFor(f).drawInstanced(count);
         ++stats_.drawCalls;
       }
     }

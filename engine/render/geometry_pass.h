@@ -11,6 +11,9 @@
 //                          back to front by centre, depth tested, never written.
 // draw(list, view) = upload(list) + drawOpaque + drawTransparent. For several views of one list
 // (stereo), upload once and call the two draws per view.
+//
+// Spheres are ray-cast impostors (a quad each; the fragment shader finds the true surface and
+// writes its depth), so they are exactly round and cost two triangles however many there are.
 #pragma once
 
 #include <cstddef>
@@ -72,6 +75,10 @@ struct GeometryShading {
   glm::vec3 lightDirectionEye{-0.3f, 0.45f, 1.0f};  // towards the light, normalised by the pass
 };
 
+// How spheres are drawn: ray-cast impostors (the default), or 12×8 UV meshes (192 triangles
+// each; kept for comparison and as the fallback where the impostor program fails to build).
+enum class SphereDrawing { Impostor, Mesh };
+
 struct GeometryPassStats {
   std::size_t opaqueInstances = 0;
   std::size_t transparentInstances = 0;
@@ -95,6 +102,9 @@ class GeometryPass {
   void drawOpaque(const View& view);
   void drawTransparent(const View& view);
   void draw(const GeometryList& list, const View& view);
+
+  void setSphereDrawing(SphereDrawing drawing);
+  SphereDrawing sphereDrawing() const;
 
   bool ready() const;  // every program built
   GeometryShading& shading() { return shading_; }

@@ -7,7 +7,7 @@
 // so that one affine (or, for lines, projective) transform places it:
 //   cylinder  along +Z from z = 0 to z = 1, radius 1, with end caps
 //   sphere    radius 1 at the origin (UV sphere)
-//   quad      [−1, 1]² in the XY plane, facing +Z
+//   quad      [−1, 1]² in the XY plane, facing +Z (also the sphere impostors' billboard)
 //   box       [−1, 1]³, 24 vertices so each face has its own normal
 //   box edges [−1, 1]³, the 12 edges as lines (an inverse view-projection makes it a frustum)
 //   grid      [−1, 1]² in the XZ plane (y = 0), `cells` cells each way, as lines

@@ -632,49 +632,173 @@ TEST_F(TeachingSceneGl, SequentialAnimationGrowsPixelAfterPixel) {
   EXPECT_EQ(lastGrowing, 15);
 }
 
-TEST_F(TeachingSceneGl, PrintsFrameTimeFor16x16Screen) {
-  const Traced t = traceScreen("shells", 32, 16, 16, 1.0f);
-  const TeachingSceneOptions options;
+// Impostor spheres against the analytic sphere, pixel by pixel: for each pixel centre's ray
+// (unprojected through the view's own projection, so off-axis stereo and orthographic views
+// are checked as they are), the nearest hit among the spheres decides which sphere the pixel
+// shows, its depth and its shaded colour. Big spheres, some intersecting, one reaching past the
+// frustum's edge, and a translucent one in front blended over the rest. Pixels on a silhouette
+// (an analytic neighbour that shows something else) are left out of the comparison.
+TEST_F(TeachingSceneGl, SphereImpostorsMatchTheAnalyticSpheres) {
   GeometryList list;
-  const auto buildStart = Clock::now();
-  buildTeachingScene(t.input(), options, nullptr, list);
-  const double buildMs = msSince(buildStart);
-  const View view = observerView({512, 512});
-  gl::Framebuffer target({512, 512});
-  ASSERT_TRUE(target.bind());
-  const auto frame = [&] {
-    glClearColor(kBackground.x, kBackground.y, kBackground.z, 1.0f);
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    pass_->draw(list, view);
-    glFinish();
+  list.spheres = {{{0.0f, 0.0f, 0.0f}, 0.35f, {0.9f, 0.3f, 0.2f, 1.0f}},
+                  {{0.4f, 0.1f, -0.2f}, 0.3f, {0.2f, 0.8f, 0.3f, 1.0f}},    // cuts into the first
+                  {{-1.3f, 0.5f, -0.4f}, 0.45f, {0.3f, 0.4f, 1.0f, 1.0f}},  // past the left eye's edge
+                  {{0.05f, -0.15f, 0.55f}, 0.18f, {0.9f, 0.9f, 0.9f, 0.5f}}};  // a ghost in front
+  const float zNear = 0.05f, zFar = 20.0f;
+  std::vector<View> views =
+      stereoViews(glm::vec3(0.3f, 0.2f, 2.2f), glm::vec3(0.0f), glm::vec3(0, 1, 0), 60.0f, {160, 160}, 0.6f, 1.5f,
+                  zNear, zFar);
+  View ortho = views[0];
+  ortho.projection = glm::ortho(-1.2f, 1.2f, -1.2f, 1.2f, zNear, zFar);
+  views.push_back(ortho);
+  const GeometryShading& shading = pass_->shading();
+  const glm::vec3 L = glm::normalize(shading.lightDirectionEye);
+  const auto shade = [&](glm::vec3 c, glm::vec3 N) {
+    return c * (shading.ambient + shading.diffuse * std::max(glm::dot(N, L), 0.0f));
   };
-  // Warm-up: llvmpipe compiles each program's state variants on first use (tens of ms).
-  for (int i = 0; i < 3; ++i) frame();
-  constexpr int kFrames = 10;
-  const auto start = Clock::now();
-  for (int i = 0; i < kFrames; ++i) frame();
-  const double frameMs = msSince(start) / kFrames;
-  if (std::getenv("VVRT_SCENE_PROFILE")) {
-    GeometryList full = list;
-    const auto time = [&](const char* what) {
-      frame();
-      const auto s0 = Clock::now();
-      for (int i = 0; i < kFrames; ++i) frame();
-      std::cout << what << ": " << msSince(s0) / kFrames << " ms\n";
+  for (std::size_t vi = 0; vi < views.size(); ++vi) {
+    const View& view = views[vi];
+    const Rendered image = render(list, view);
+    writePng(image, "teaching_scene_impostors_" + std::to_string(vi) + ".png");
+    const int w = view.viewport.z, h = view.viewport.w;
+    const glm::mat4 unproject = glm::inverse(view.projection);
+    // Per pixel: the nearest opaque sphere and the ghost, each with its eye-space hit.
+    struct Hit {
+      int sphere = -1;
+      glm::vec3 eye{0.0f};
+      glm::vec3 normal{0.0f};
     };
-    list = full; list.spheres.clear(); time("no spheres");
-    list = full; list.cylinders.clear(); time("no cylinders");
-    list = full; list.quads.clear(); list.grids.clear(); list.boxEdges.clear(); time("no quads/lines");
-    list = GeometryList{}; time("empty");
-    list = full; time("full again");
+    std::vector<Hit> opaque(std::size_t(w * h)), ghost(std::size_t(w * h));
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        const glm::vec2 ndc((float(x) + 0.5f) / float(w) * 2.0f - 1.0f, (float(y) + 0.5f) / float(h) * 2.0f - 1.0f);
+        const glm::vec4 n4 = unproject * glm::vec4(ndc, -1.0f, 1.0f), f4 = unproject * glm::vec4(ndc, 1.0f, 1.0f);
+        const glm::vec3 o = glm::vec3(n4) / n4.w, d = glm::normalize(glm::vec3(f4) / f4.w - o);
+        float nearestT = INFINITY;
+        for (std::size_t si = 0; si < list.spheres.size(); ++si) {
+          const SphereInstance& s = list.spheres[si];
+          const glm::vec3 oc = o - glm::vec3(view.view * glm::vec4(s.centre, 1.0f));
+          const float b = glm::dot(oc, d);
+          const float h2 = s.radius * s.radius - glm::dot(oc - b * d, oc - b * d);
+          if (h2 < 0.0f) continue;
+          const float t = -b - std::sqrt(h2);
+          Hit& slot = s.colour.w < 1.0f ? ghost[std::size_t(y * w + x)] : opaque[std::size_t(y * w + x)];
+          if (s.colour.w < 1.0f || t < nearestT) {
+            if (s.colour.w >= 1.0f) nearestT = t;
+            slot = {int(si), o + t * d, (oc + t * d) / s.radius};
+          }
+        }
+      }
+    }
+    const auto onSilhouette = [&](const std::vector<Hit>& map, int x, int y) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int nx = std::clamp(x + dx, 0, w - 1), ny = std::clamp(y + dy, 0, h - 1);
+          if (map[std::size_t(ny * w + nx)].sphere != map[std::size_t(y * w + x)].sphere) return true;
+        }
+      }
+      return false;
+    };
+    int compared = 0, blended = 0, wrong = 0;
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        if (onSilhouette(opaque, x, y) || onSilhouette(ghost, x, y)) continue;
+        const Hit& a = opaque[std::size_t(y * w + x)];
+        const Hit& g = ghost[std::size_t(y * w + x)];
+        const int yTop = h - 1 - y;
+        glm::vec3 expected = kBackground;
+        float expectedDepth = 1.0f;
+        if (a.sphere >= 0) {
+          expected = shade(glm::vec3(list.spheres[std::size_t(a.sphere)].colour), a.normal);
+          const glm::vec4 clip = view.projection * glm::vec4(a.eye, 1.0f);
+          expectedDepth = 0.5f * clip.z / clip.w + 0.5f;
+        }
+        const bool ghostInFront = g.sphere >= 0 && (a.sphere < 0 || g.eye.z > a.eye.z);
+        if (ghostInFront) {
+          const glm::vec4 c = list.spheres[std::size_t(g.sphere)].colour;
+          expected = c.w * shade(glm::vec3(c), g.normal) + (1.0f - c.w) * expected;
+          ++blended;
+        }
+        const glm::vec3 got = image.colourAt(x, yTop);
+        const float gotDepth = image.depthAt(x, yTop);
+        const bool ok = glm::all(glm::lessThanEqual(glm::abs(got - expected), glm::vec3(3.0f / 255.0f))) &&
+                        std::abs(gotDepth - expectedDepth) < 2e-5f;
+        if (!ok && ++wrong <= 5) {
+          ADD_FAILURE() << "view " << vi << " pixel " << x << "," << yTop << ": sphere " << a.sphere << " ghost "
+                        << g.sphere << ", colour " << got.x << " " << got.y << " " << got.z << " expected "
+                        << expected.x << " " << expected.y << " " << expected.z << ", depth " << gotDepth
+                        << " expected " << expectedDepth;
+        }
+        ++compared;
+      }
+    }
+    EXPECT_EQ(wrong, 0) << "view " << vi;
+    EXPECT_GT(compared, w * h / 2) << "view " << vi;
+    EXPECT_GT(blended, 100) << "view " << vi << ": the ghost should cover some pixels";
   }
-  const Rendered r{{512, 512}, target.readPixelsRgb8(), {}};
-  gl::Framebuffer::bindDefault();
-  writePng(r, "teaching_scene_16x16.png");
-  std::cout << "16x16 screen, " << t.sampleCount() << " samples, " << list.instanceCount()
-            << " instances at 512x512 on " << context_->info().renderer << ": build " << buildMs
-            << " ms, frame (upload + draw + finish) " << frameMs << " ms, " << pass_->stats().drawCalls
-            << " draw calls\n";
+}
+
+// Frame times (upload + draw + finish) of a 16×16 screen (~6k samples) and a 64×64 screen at
+// step 0.25 on 64³ (> 10^5 samples) at 512² and 1024², sample spheres as ray-cast impostors and
+// as the 12×8 meshes they replaced. Printed, not asserted: llvmpipe's speed is the machine's.
+// The meshes take seconds a frame at 10^5 samples, so that comparison runs only when
+// VVRT_COMPARE_SPHERE_MESHES is set.
+TEST_F(TeachingSceneGl, PrintsFrameTimes) {
+  struct Case {
+    const char* name;
+    Traced traced;
+  };
+  const auto traceStart = Clock::now();
+  const std::vector<Case> cases = {{"16x16 screen", traceScreen("shells", 32, 16, 16, 1.0f)},
+                                   {"64x64 screen", traceScreen("shells", 64, 64, 64, 0.25f, false, 45.0f)}};
+  std::cout << "traced both screens in " << msSince(traceStart) << " ms\n";
+  ASSERT_GE(cases[1].traced.sampleCount(), 100000u);
+  const bool compareBigMeshes = std::getenv("VVRT_COMPARE_SPHERE_MESHES") != nullptr;
+  const TeachingSceneOptions options;
+  for (const Case& c : cases) {
+    GeometryList list;
+    const auto buildStart = Clock::now();
+    buildTeachingScene(c.traced.input(), options, nullptr, list);
+    const double buildMs = msSince(buildStart);
+    for (int side : {512, 1024}) {
+      for (SphereDrawing drawing : {SphereDrawing::Impostor, SphereDrawing::Mesh}) {
+        const bool mesh = drawing == SphereDrawing::Mesh;
+        if (mesh && &c != &cases.front() && !compareBigMeshes) continue;
+        pass_->setSphereDrawing(drawing);
+        const View view = observerView({side, side});
+        gl::Framebuffer target({side, side});
+        ASSERT_TRUE(target.bind());
+        const auto frame = [&] {
+          glClearColor(kBackground.x, kBackground.y, kBackground.z, 1.0f);
+          glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+          pass_->draw(list, view);
+          glFinish();
+        };
+        // Warm-up: llvmpipe compiles each program's state variants on first use (tens of ms).
+        const auto warmStart = Clock::now();
+        frame();
+        if (msSince(warmStart) < 1000.0) frame();
+        // At least one frame, more while they take under a second together.
+        int frames = 0;
+        const auto start = Clock::now();
+        while (frames < 1 || (frames < 20 && msSince(start) < 1000.0)) {
+          frame();
+          ++frames;
+        }
+        const double frameMs = msSince(start) / frames;
+        if (side == 512 && !mesh) {
+          const Rendered r{{side, side}, target.readPixelsRgb8(), {}};
+          writePng(r, &c == &cases.front() ? "teaching_scene_16x16.png" : "teaching_scene_64x64.png");
+        }
+        gl::Framebuffer::bindDefault();
+        std::cout << c.name << ", " << c.traced.sampleCount() << " samples, " << list.instanceCount()
+                  << " instances, spheres as " << (mesh ? "meshes" : "impostors") << ", " << side << "x" << side
+                  << " on " << context_->info().renderer << ": build " << buildMs << " ms, frame " << frameMs
+                  << " ms (" << frames << " frames), " << pass_->stats().drawCalls << " draw calls\n";
+      }
+    }
+  }
+  pass_->setSphereDrawing(SphereDrawing::Impostor);
 }
 
 }  // namespace
