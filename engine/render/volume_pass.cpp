@@ -2,6 +2,7 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string_view>
 #include <vector>
@@ -19,7 +20,9 @@ extern const std::string_view fullscreenVertex;
 
 namespace vvrt::engine {
 
-VolumePass::VolumePass() : program_(std::make_unique<gl::ShaderProgram>("volume raycaster")) {
+VolumePass::VolumePass() {
+  // Until a volume selects a variant, program() is an empty (unusable) program.
+  program_ = programs_.emplace("", std::make_unique<gl::ShaderProgram>("volume raycaster")).first->second.get();
   glGenVertexArrays(1, &vertexArray_);
 }
 
@@ -33,7 +36,7 @@ VolumePass::~VolumePass() {
 void VolumePass::setFilter(VolumeFilter filter) {
   if (filter == filter_) return;
   filter_ = filter;
-  if (volumeTexture_) buildProgram();
+  selectProgram(false);
 }
 
 VolumeFilter VolumePass::filter() const { return filterable_ ? filter_ : VolumeFilter::Exact; }
@@ -54,23 +57,56 @@ std::string shaderSource(const char* file, std::string_view embeddedText) {
 }
 }  // namespace
 
-void VolumePass::reloadShaders() { buildProgram(); }
+void VolumePass::reloadShaders() {
+  if (!volumeTexture_) return;
+  // The variant in use is rebuilt now (a failure keeps it running); the others are dropped and
+  // built from the new sources when next selected.
+  const std::string key = programDefines();
+  for (auto it = programs_.begin(); it != programs_.end();) {
+    it = (it->first == key || it->first.empty()) ? std::next(it) : programs_.erase(it);
+  }
+  const auto current = programs_.find(key);
+  if (current != programs_.end()) {
+    buildProgram(*current->second, key);
+    program_ = current->second.get();
+  } else {
+    selectProgram(false);
+  }
+}
 
-void VolumePass::buildProgram() {
-  gl::ShaderStageSource vs{"#version 450 core", {std::string(embedded::fullscreenVertex)}};
+std::string VolumePass::programDefines() const {
   // One sample per batch on the GPU: the batches are for the CPU's SIMD lanes, and on a GPU (and
   // llvmpipe) small arrays only cost registers.
   std::string defines = "#define VVRT_BATCH 1\n" + volumeDefine_;
   if (filter() == VolumeFilter::Hardware) defines += "#define VVRT_FILTERED_VOLUME 1\n";
+  defines += "#define VVRT_METHOD " + std::to_string(int(settings_.compositing)) + "\n";
+  defines += std::string("#define VVRT_LIGHTING ") + (settings_.lighting ? "true" : "false") + "\n";
+  return defines;
+}
+
+void VolumePass::selectProgram(bool retryFailed) {
+  if (!volumeTexture_) return;
+  const std::string key = programDefines();
+  auto it = programs_.find(key);
+  if (it == programs_.end()) {
+    it = programs_.emplace(key, std::make_unique<gl::ShaderProgram>("volume raycaster")).first;
+    buildProgram(*it->second, key);
+  } else if (retryFailed && !it->second->usable()) {
+    buildProgram(*it->second, key);
+  }
+  program_ = it->second.get();
+}
+
+void VolumePass::buildProgram(gl::ShaderProgram& program, const std::string& defines) {
+  gl::ShaderStageSource vs{"#version 450 core", {std::string(embedded::fullscreenVertex)}};
   gl::ShaderStageSource fs{"#version 450 core",
                            {defines, shaderSource("raycast_prelude.glsl", embedded::raycastPrelude),
                             shaderSource("raycast_core.glsl", embedded::raycastCore),
                             shaderSource("volume_pass.frag", embedded::volumePassFragment)}};
-  program_->build(vs, fs);
+  program.build(vs, fs);
 }
 
 void VolumePass::setVolume(const Volume& volume) {
-  const bool wasFilterable = filterable_;
   GLenum internal = GL_R8, format = GL_RED, type = GL_UNSIGNED_BYTE;
   std::string define = "#define VOLUME_UNORM 1\n";
   // Normalised types arrive as v/255 or v/65535 already; int16 and float32 map through the range.
@@ -113,11 +149,9 @@ void VolumePass::setVolume(const Volume& volume) {
   voxelSize_ = volume.voxelSize();
   textureBytes_ = volume.bytes();
   cells_ = std::make_shared<const MacroCellGrid>(volume);
-  if (define != volumeDefine_ || !program_->usable() || filterable_ != wasFilterable) {
-    volumeDefine_ = define;
-    buildProgram();
-  }
-  // The empty-cell flags depend on the volume as well as the TF: refresh them.
+  volumeDefine_ = define;
+  selectProgram(true);
+  // The empty-cell radii depend on the volume as well as the TF: refresh them.
   if (hasTable_) {
     const TransferFunction::Table table = table_;
     uploadTable(table);
@@ -137,12 +171,13 @@ void VolumePass::uploadTable(const TransferFunction::Table& table) {
   glTexParameteri(GL_TEXTURE_1D, GL_TEXTURE_MAX_LEVEL, 0);
   glBindTexture(GL_TEXTURE_1D, 0);
   if (cells_) {
-    const std::vector<std::uint8_t> flags = cells_->emptyFlags(table_);
+    // The empty radii, as the CPU tracer skips with them (MacroCellGrid::emptyRadii).
+    const std::vector<std::uint8_t> radii = cells_->emptyRadii(cells_->emptyFlags(table_));
     const glm::ivec3 c = cells_->cellDims();
     if (!emptyCellTexture_) glGenTextures(1, &emptyCellTexture_);
     glBindTexture(GL_TEXTURE_3D, emptyCellTexture_);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-    glTexImage3D(GL_TEXTURE_3D, 0, GL_R8UI, c.x, c.y, c.z, 0, GL_RED_INTEGER, GL_UNSIGNED_BYTE, flags.data());
+    glTexImage3D(GL_TEXTURE_3D, 0, GL_R8UI, c.x, c.y, c.z, 0, GL_RED_INTEGER, GL_UNSIGNED_BYTE, radii.data());
     glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
     glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
     glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAX_LEVEL, 0);
@@ -153,6 +188,7 @@ void VolumePass::uploadTable(const TransferFunction::Table& table) {
 void VolumePass::setSettings(const RenderSettings& settings, const ModelTransform& model) {
   settings_ = settings;
   model_ = model;
+  selectProgram(false);
 }
 
 bool VolumePass::draw(const View& view, const GeometryInput& geometry) {
@@ -206,11 +242,9 @@ bool VolumePass::draw(const View& view, const GeometryInput& geometry) {
   p.setUniform("boxMax", extent_ * 0.5f);
   p.setUniform("dt", s.stepVoxels * delta);
   p.setUniform("dt0", delta);
-  p.setUniform("method", int(s.compositing));
   p.setUniform("earlyTermination", s.earlyTermination ? 1 : 0);
   p.setUniform("cutoff", s.opacityCutoff);
   p.setUniform("isoValue", s.isoValue);
-  p.setUniform("lighting", s.lighting ? 1 : 0);
   p.setUniform("opacityCorrection", s.opacityCorrection ? 1 : 0);
   p.setUniform("maxSegments", s.maxSegments);
   p.setUniform("ka", s.ambient);

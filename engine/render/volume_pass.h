@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <string>
 
@@ -42,11 +43,17 @@ class VolumePass {
   VolumePass(const VolumePass&) = delete;
   VolumePass& operator=(const VolumePass&) = delete;
 
-  // Uploads the voxels in their stored type (R8, R16, R16I, R32F) and rebuilds the program for
-  // that type when it changed. Call when the volume changes, not per frame.
+  // Uploads the voxels in their stored type (R8, R16, R16I, R32F) and selects (building it the
+  // first time) the program for that type. Call when the volume changes, not per frame.
+  //
+  // Programs: one per volume type, filter, compositing method and lighting, built when first
+  // needed and kept. The method and lighting are compile-time constants of the shader, because
+  // llvmpipe executes both sides of every branch: a run-time switch would make every sample pay
+  // for all four methods and for shading (volume_pass.frag).
   void setVolume(const Volume& volume);
-  // Uploads the 1024-entry table and the empty-cell flags for it. Call when the TF changes.
+  // Uploads the 1024-entry table and the empty-cell radii for it. Call when the TF changes.
   void setTransferFunction(const TransferFunction& tf);
+  // Switching the method or lighting selects another program (a compile the first time).
   void setSettings(const RenderSettings& settings, const ModelTransform& model);
   void setFilter(VolumeFilter filter);
   VolumeFilter filter() const;  // the one in effect (Exact for int16)
@@ -55,18 +62,25 @@ class VolumePass {
   // `geometry`. Returns false (and draws nothing) when there is no usable program or volume.
   bool draw(const View& view, const GeometryInput& geometry);
 
-  // Rebuilds the program from its sources (VVRT_SHADER_DIR, else the embedded copies); a build
-  // that fails keeps the previous program.
+  // Rebuilds the program in use from its sources (VVRT_SHADER_DIR, else the embedded copies); a
+  // build that fails keeps the previous program. The other variants are rebuilt when next used.
   void reloadShaders();
 
+  // The program for the current volume type, filter, method and lighting.
   const gl::ShaderProgram& program() const { return *program_; }
   std::size_t textureBytes() const { return textureBytes_; }
 
  private:
-  void buildProgram();
+  // The defines that pick the program variant for the current state.
+  std::string programDefines() const;
+  // Points program_ at the variant for the current state, building it when it is new (or, with
+  // retryFailed, when its last build failed). Does nothing before a volume is set.
+  void selectProgram(bool retryFailed);
+  void buildProgram(gl::ShaderProgram& program, const std::string& defines);
   void uploadTable(const TransferFunction::Table& table);
 
-  std::unique_ptr<gl::ShaderProgram> program_;
+  std::map<std::string, std::unique_ptr<gl::ShaderProgram>> programs_;  // by programDefines()
+  gl::ShaderProgram* program_ = nullptr;  // the one in use; a placeholder before the first volume
   std::string volumeDefine_;
   VolumeFilter filter_ = VolumeFilter::Exact;
   bool filterable_ = true;

@@ -1,8 +1,13 @@
 // volume_pass.frag — the live raycaster: the hooks raycast_core.glsl needs, read from textures,
 // and a main() that sets up each pixel's ray from the view and composites over the geometry.
-// Concatenated after "#version 450 core", a VOLUME_* define, raycast_prelude.glsl and
-// raycast_core.glsl. All of the math is the core's; nothing here composites or looks up the TF
-// except through it.
+// Concatenated after "#version 450 core", a VOLUME_* define, VVRT_METHOD and VVRT_LIGHTING,
+// raycast_prelude.glsl and raycast_core.glsl. All of the math is the core's; nothing here
+// composites or looks up the TF except through it.
+//
+// The compositing method and lighting are compile-time constants (one program per combination,
+// VolumePass builds them): llvmpipe, and GPUs short of uniform branching, run both sides of every
+// branch for all lanes, so a run-time method pays for every method's work, and lighting off still
+// pays for the 48 gradient fetches of shade(), at every sample (~10x on llvmpipe).
 
 // The volume in its stored type: R8 / R16 (normalised by GL: v/255, v/65535), R16I (int16) or
 // R32F (float32), mapped to density by densityScale/densityOffset and clamped (RENDERING.md §1).
@@ -14,7 +19,7 @@ uniform sampler3D volumeTexture;
 uniform float densityScale;
 uniform float densityOffset;
 uniform sampler1D tfTexture;          // 1024 RGBA32F entries (§5), read by texelFetch
-uniform usampler3D emptyCellTexture;  // one flag per macro cell (R8UI)
+uniform usampler3D emptyCellTexture;  // one empty radius per macro cell (R8UI)
 
 // Depth compositing (§4): the geometry pass's colour and depth for this view, same size as the
 // viewport. geometryDepth = 1 where there is no geometry.
@@ -43,11 +48,9 @@ uniform vec3 boxMin;
 uniform vec3 boxMax;
 uniform float dt;
 uniform float dt0;
-uniform int method;
 uniform bool earlyTermination;
 uniform float cutoff;
 uniform float isoValue;
-uniform bool lighting;
 uniform bool opacityCorrection;
 uniform int maxSegments;
 uniform float ka;
@@ -120,8 +123,8 @@ TableAlphas tfAlphaBatch(TableIndices T) {
   }
   return a;
 }
-// One flag per cell: a radius of 1 where empty.
-int emptyRadius(ivec3 c) { return (texelFetch(emptyCellTexture, c, 0).x != 0u) ? 1 : 0; }
+// MacroCellGrid::emptyRadii, as the CPU tracer reads them.
+int emptyRadius(ivec3 c) { return int(texelFetch(emptyCellTexture, c, 0).x); }
 void recordSample(int k, SampleRecord s) {}
 
 
@@ -159,11 +162,11 @@ void main() {
   P.dims = textureSize(volumeTexture, 0);
   P.dt = dt;
   P.dt0 = dt0;
-  P.method = method;
+  P.method = VVRT_METHOD;
   P.earlyTermination = earlyTermination;
   P.cutoff = cutoff;
   P.isoValue = isoValue;
-  P.lighting = lighting;
+  P.lighting = VVRT_LIGHTING;
   P.opacityCorrection = opacityCorrection;
   P.maxSegments = maxSegments;
   P.ka = ka;

@@ -424,7 +424,10 @@ RayResult marchRay(vec3 origin, vec3 dir, vec3 viewDir, real tGeometry, MarchPar
       }
       checkAt = cs.next;
     }
-    int count = min(VVRT_BATCH, N - k0);
+    // One sample per batch (the GPU): a constant count, so the compositing loop below folds away
+    // and the march is a single loop (llvmpipe runs every iteration of a nested loop in lockstep
+    // across its lanes, with the bookkeeping of both loops).
+    int count = VVRT_BATCH == 1 ? 1 : min(VVRT_BATCH, N - k0);
 
     // Phase 1: sample placement (§4), reconstruction (§2) and the TF alpha (§5), each step a
     // loop over the batch (the arithmetic steps run in SIMD lanes on the CPU).
@@ -499,7 +502,9 @@ RayResult marchRay(vec3 origin, vec3 dir, vec3 viewDir, real tGeometry, MarchPar
     for (int j = 0; j < VVRT_BATCH; ++j) alphaMax = max(alphaMax, tfAlphas[j]);
 
     // A batch whose TF alphas are all 0 (so every α_k = 0) leaves C and A exactly as they are.
-    if (accumulate && !RECORD_SAMPLES && !(alphaMax > real(0.0f))) {
+    // Not for a batch of one: phase 2 handles that sample the same way, and on llvmpipe (which
+    // executes both sides of a branch) the shortcut would only be paid for twice.
+    if (VVRT_BATCH > 1 && accumulate && !RECORD_SAMPLES && !(alphaMax > real(0.0f))) {
       lastWasEmpty = true;
       // A cannot have grown: only the batch's first sample can meet a cutoff of 0.
       if (P.earlyTermination && A >= P.cutoff) {
