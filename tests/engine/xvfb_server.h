@@ -104,9 +104,11 @@ class XvfbServer {
     posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, logPath.c_str(),
                                      O_WRONLY | O_CREAT | O_TRUNC, 0644);
     posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-    std::string args[] = {xvfb, displayArg, "-screen", "0", "640x480x24", "-nolisten", "tcp"};
+    // -noreset: Xvfb otherwise resets when its last client leaves, refusing connections for a
+    // moment, and a test that opens a second window right after the first fails at random.
+    std::string args[] = {xvfb, displayArg, "-screen", "0", "640x480x24", "-nolisten", "tcp", "-noreset"};
     char* argv[] = {args[0].data(), args[1].data(), args[2].data(), args[3].data(),
-                    args[4].data(), args[5].data(), args[6].data(), nullptr};
+                    args[4].data(), args[5].data(), args[6].data(), args[7].data(), nullptr};
     pid_t pid = -1;
     const int rc = posix_spawn(&pid, xvfb.c_str(), &actions, nullptr, argv, environ);
     posix_spawn_file_actions_destroy(&actions);
