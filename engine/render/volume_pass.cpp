@@ -255,6 +255,7 @@ bool VolumePass::draw(const View& view, const GeometryInput& geometry) {
   p.setUniform("lightPositionBox", s.pointLight ? glm::vec3(inverseModel * glm::vec4(*s.pointLight, 1.0f)) : glm::vec3(0.0f));
   p.setUniform("skipEmpty", s.skipEmptySpace && s.compositing == Compositing::Accumulate ? 1 : 0);
   p.setUniform("cellSize", MacroCellGrid::kCellSize);
+  p.setUniform("jitter", s.jitter ? 1 : 0);
 
   glViewport(view.viewport.x, view.viewport.y, view.viewport.z, view.viewport.w);
   glDisable(GL_DEPTH_TEST);

@@ -10,7 +10,8 @@ bool sameSettings(const RenderSettings& a, const RenderSettings& b) {
          a.opacityCutoff == b.opacityCutoff && a.isoValue == b.isoValue && a.lighting == b.lighting &&
          a.opacityCorrection == b.opacityCorrection && a.background == b.background && a.ambient == b.ambient &&
          a.diffuse == b.diffuse && a.specular == b.specular && a.shininess == b.shininess &&
-         a.pointLight == b.pointLight && a.maxSegments == b.maxSegments && a.skipEmptySpace == b.skipEmptySpace;
+         a.pointLight == b.pointLight && a.maxSegments == b.maxSegments && a.skipEmptySpace == b.skipEmptySpace &&
+         a.jitter == b.jitter;
 }
 bool sameCamera(const Camera& a, const Camera& b) {
   return a.eye == b.eye && a.target == b.target && a.up == b.up && a.fovDegrees == b.fovDegrees;

@@ -61,6 +61,7 @@ uniform bool pointLight;
 uniform vec3 lightPositionBox;
 uniform bool skipEmpty;
 uniform int cellSize;
+uniform bool jitter;
 
 out vec4 fragColor;
 
@@ -178,6 +179,7 @@ void main() {
   P.skipEmpty = skipEmpty;
   P.cellSize = cellSize;
   P.cellDims = textureSize(emptyCellTexture, 0);
+  P.jitter = jitter;
 
   vec4 originBox = inverseModel * vec4(eyeWorld + D * tNearPlane, 1.0f);
   vec3 dirBox = mat3(inverseModel) * D;

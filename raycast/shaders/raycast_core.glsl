@@ -65,6 +65,10 @@ struct MarchParams {
   bool skipEmpty;
   int cellSize;
   ivec3 cellDims;
+  // Jitter anchored to the volume: each ray's sample grid starts a fraction j ∈ [0,1) of Δ into
+  // the chord, j a hash of the voxel the ray enters (jitterFraction), so both eyes and both
+  // paths see the same pattern. Off: the grid starts at t0 (RENDERING.md §4).
+  bool jitter;
 };
 
 // One sample as the teaching view shows it (§4–§6): where, how long, what it contributed, and the
@@ -306,6 +310,20 @@ vec3 shade(vec3 c, vec3 p, vec3 viewDir, MarchParams P) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// Jitter (§4 with the grid offset): j ∈ [0,1) for entry voxel v = floor(g_entry), an integer hash
+// in unsigned arithmetic with wrap-around (the same bits in C++ and GLSL), its top 24 bits scaled
+// by 2^−24 (exact in float and double).
+real jitterFraction(ivec3 v) {
+  uint h = uint(v.x) * 73856093u ^ uint(v.y) * 19349663u ^ uint(v.z) * 83492791u;
+  h = h ^ (h >> 16u);
+  h = h * 0x7feb352du;
+  h = h ^ (h >> 15u);
+  h = h * 0x846ca68bu;
+  h = h ^ (h >> 16u);
+  return real(h >> 8u) * real(5.9604644775390625e-8f);
+}
+
+// ---------------------------------------------------------------------------------------------
 // Empty-space skipping, a 3D DDA over macro cells in voxel coordinates. A cell c covers
 // g + ½ ∈ [c·B, (c+1)·B) (g = u·n − ½ the continuous voxel coordinate, u the texture
 // coordinate); an empty cell promises alpha 0 for every sample with g ∈ [c·B − 2, (c+1)·B + 1)
@@ -321,7 +339,7 @@ struct CellStep {
 };
 
 CellStep macroCellStep(int k, real mid, vec3 g, vec3 gPerT, vec3 gPerTInverse, real dtInverse,
-                       real cellInverse, int N, MarchParams P) {
+                       real cellInverse, real shift, int N, MarchParams P) {
   ivec3 cell = clamp(ivec3(floor((g + vec3(real(0.5f))) * cellInverse)), ivec3(0), P.cellDims - ivec3(1));
   CellStep s;
   int radius = emptyRadius(cell);
@@ -334,8 +352,10 @@ CellStep macroCellStep(int k, real mid, vec3 g, vec3 gPerT, vec3 gPerTInverse, r
     if (gPerT[i] > real(0.0f)) tExit = min(tExit, (cellHigh[i] - g[i]) * gPerTInverse[i]);
     if (gPerT[i] < real(0.0f)) tExit = min(tExit, (cellLow[i] - g[i]) * gPerTInverse[i]);
   }
-  // Sample j sits at (j + ½)·Δ: the first at or beyond the exit is ceil(exit/Δ − ½).
-  real next = ceil((mid + tExit) * dtInverse - real(0.5f));
+  // Sample j ≥ 1 sits at (j + ½)·Δ − shift (the jitter's grid offset, 0 without it; sample 0 and
+  // the last, partial ones, sit no later): the first at or beyond the exit is
+  // ceil((exit + shift)/Δ − ½).
+  real next = ceil((mid + tExit + shift) * dtInverse - real(0.5f));
   s.next = int(clamp(next, real(k + 1), real(N)));
   return s;
 }
@@ -366,17 +386,27 @@ RayResult marchRay(vec3 origin, vec3 dir, vec3 viewDir, real tGeometry, MarchPar
   // camera loses no precision along the ray.
   real len = R.t1 - R.t0;
   real dt = P.dt;
-  real segmentsF = ceil(len / dt);
+  vec3 entry = origin + dir * R.t0;
+  // The voxel coordinate is affine along the ray: g(t) = gEntry + gPerT·t (no divide per sample).
+  vec3 gEntry = voxelCoordinate(entry, P);
+  // Jitter: segment k covers [max(kΔ − shift, 0), min((k+1)Δ − shift, len)] with
+  // shift = (1 − j)·Δ when j > 0, so the first segment is [0, jΔ] (partial) and the full ones
+  // start at jΔ; N = ceil((len + shift)/Δ). shift = 0 is the plain grid. A capped ray is not
+  // jittered.
+  real shift = real(0.0f);
+  if (P.jitter) {
+    real j = jitterFraction(ivec3(floor(gEntry)));
+    if (j > real(0.0f)) shift = (real(1.0f) - j) * dt;
+  }
+  real segmentsF = ceil((len + shift) / dt);
   if (segmentsF > real(P.maxSegments)) {
     segmentsF = real(P.maxSegments);
     dt = len / segmentsF;
+    shift = real(0.0f);
     R.capped = true;
   }
   int N = max(int(segmentsF), 1);
   R.segments = N;
-  vec3 entry = origin + dir * R.t0;
-  // The voxel coordinate is affine along the ray: g(t) = gEntry + gPerT·t (no divide per sample).
-  vec3 gEntry = voxelCoordinate(entry, P);
   vec3 gPerT = dir / (P.boxMax - P.boxMin) * vec3(P.dims);
   // Every segment but the last has length Δ exactly, so its correction exponent is Δ/Δ0.
   real fullExponent = dt / P.dt0;
@@ -414,10 +444,10 @@ RayResult marchRay(vec3 origin, vec3 dir, vec3 viewDir, real tGeometry, MarchPar
   int k0 = 0;
   while (k0 < N) {
     if (trySkip && lastWasEmpty && k0 >= checkAt) {
-      real start0 = real(k0) * dt;
-      real mid0 = real(0.5f) * (start0 + min(start0 + dt, len));
+      real start0 = real(k0) * dt - shift;
+      real mid0 = real(0.5f) * (max(start0, real(0.0f)) + min(start0 + dt, len));
       CellStep cs = macroCellStep(k0, mid0, gEntry + gPerT * mid0, gPerT, gPerTInverse, dtInverse,
-                                  cellInverse, N, P);
+                                  cellInverse, shift, N, P);
       if (cs.empty) {
         k0 = cs.next;
         continue;
@@ -440,8 +470,8 @@ RayResult marchRay(vec3 origin, vec3 dir, vec3 viewDir, real tGeometry, MarchPar
     // tests and reported; the exact path below is what the agreement rule applies to.
     for (int j = 0; j < VVRT_BATCH; ++j) {
       int k = min(k0 + j, N - 1);
-      real start = real(k) * dt;
-      real mid = real(0.5f) * (start + min(start + dt, len));
+      real start = real(k) * dt - shift;
+      real mid = real(0.5f) * (max(start, real(0.0f)) + min(start + dt, len));
       mids[j] = mid;
       densities[j] = filteredDensity(gEntry + gPerT * mid);
     }
@@ -450,8 +480,8 @@ RayResult marchRay(vec3 origin, vec3 dir, vec3 viewDir, real tGeometry, MarchPar
     real wX[VVRT_BATCH], wY[VVRT_BATCH], wZ[VVRT_BATCH];
     for (int j = 0; j < VVRT_BATCH; ++j) {
       int k = min(k0 + j, N - 1);
-      real start = real(k) * dt;
-      real mid = real(0.5f) * (start + min(start + dt, len));
+      real start = real(k) * dt - shift;
+      real mid = real(0.5f) * (max(start, real(0.0f)) + min(start + dt, len));
       TrilinearCell t = trilinearCell(gEntry + gPerT * mid, P.dims);
       mids[j] = mid;
       I.loX[j] = t.lo.x;
@@ -521,12 +551,14 @@ RayResult marchRay(vec3 origin, vec3 dir, vec3 viewDir, real tGeometry, MarchPar
     bool stop = false;
     for (int j = 0; j < count; ++j) {
       int k = k0 + j;
-      real start = real(k) * dt;
+      real start = real(k) * dt - shift;
       real mid = mids[j];
       real d = densities[j];
       vec3 p = entry + dir * mid;
       bool last = k + 1 == N;
-      real segmentLength = last ? max(len - start, real(0.0f)) : dt;
+      // The jittered grid's first segment [0, jΔ] is partial too (never with shift = 0).
+      bool partial = last || (k == 0 && shift > real(0.0f));
+      real segmentLength = last ? max(len - max(start, real(0.0f)), real(0.0f)) : (partial ? start + dt : dt);
       taken = taken + 1;
 
       SampleRecord S;
@@ -541,7 +573,7 @@ RayResult marchRay(vec3 origin, vec3 dir, vec3 viewDir, real tGeometry, MarchPar
         // A TF alpha of 0 gives α = 0 (corrected or not): no colour, no gradient work.
         real alpha = real(0.0f);
         if (tfAlphas[j] > real(0.0f) || RECORD_SAMPLES) {
-          alpha = correctedAlpha(tfAlphas[j], last ? segmentLength / P.dt0 : fullExponent, P);
+          alpha = correctedAlpha(tfAlphas[j], partial ? segmentLength / P.dt0 : fullExponent, P);
         }
         lastWasEmpty = alpha <= real(0.0f);
         if (!lastWasEmpty || RECORD_SAMPLES) {

@@ -232,6 +232,7 @@ Scene sceneFromJson(const std::string& text, const std::string& where, const std
     }
     g.integer("max_segments", rs.maxSegments);
     g.boolean("skip_empty_space", rs.skipEmptySpace);
+    g.boolean("jitter", rs.jitter);
     g.finish();
   }
 
@@ -306,7 +307,8 @@ std::string sceneToJson(const Scene& s) {
          {"specular", rs.specular},
          {"shininess", rs.shininess},
          {"max_segments", rs.maxSegments},
-         {"skip_empty_space", rs.skipEmptySpace}};
+         {"skip_empty_space", rs.skipEmptySpace},
+         {"jitter", rs.jitter}};
   if (rs.pointLight) g["point_light"] = vec(*rs.pointLight);
   j["render"] = g;
   j["camera"] = cameraJson(s.camera);

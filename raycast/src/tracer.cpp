@@ -288,6 +288,7 @@ decltype(auto) Tracer::withMarcher(Sink* sink, bool skipEmpty, F&& f) const {
     P.skipEmpty = skipping;
     P.cellSize = MacroCellGrid::kCellSize;
     P.cellDims = skipping ? cells_->cellDims() : glm::ivec3(1);
+    P.jitter = s.jitter;
     auto marchOne = [&](const vec3& origin, const vec3& direction, Real tGeometry) {
       const vec3 boxOrigin = vec3(inv * glm::vec<4, Real>(origin, Real(1)));
       const vec3 boxDir = invLinear * direction;

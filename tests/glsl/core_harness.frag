@@ -74,6 +74,7 @@ void main() {
   P.skipEmpty = true;
   P.cellSize = 8;
   P.cellDims = textureSize(emptyCellTexture, 0);
+  P.jitter = true;
   vec3 dir = inverseModelRotation * normalize(rayDirectionWorld);
   RayResult R = marchRay(eyeBox, dir, normalize(dir), VVRT_BIG, P);
   fragColor = vec4(finalPixel(R, vec3(0.68f)), 1.0f);

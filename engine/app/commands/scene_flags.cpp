@@ -119,6 +119,7 @@ void addSceneFlags(CLI::App& c, SceneFlags& f, const std::string& cameraHelp) {
   c.add_option("--iso", f.iso, "density matching value for first-hit, in [0,1]");
   c.add_option("--lighting", f.lighting, "Blinn-Phong headlight: on or off");
   c.add_option("--opacity-correction", f.opacityCorrection, "on, or off for the per-sample teaching mode");
+  c.add_option("--jitter", f.jitter, "sample grid offset per entry voxel (same in both eyes): on or off");
   c.add_option("--eye", f.eye, cameraHelp + " position X,Y,Z");
   c.add_option("--target", f.target, cameraHelp + " target X,Y,Z");
   c.add_option("--up", f.up, cameraHelp + " up hint X,Y,Z");
@@ -182,6 +183,7 @@ Scene buildScene(const SceneFlags& f, bool flagsMoveVirtualCamera) {
   }
   if (!f.lighting.empty()) r.lighting = parseOnOff(f.lighting, "--lighting");
   if (!f.opacityCorrection.empty()) r.opacityCorrection = parseOnOff(f.opacityCorrection, "--opacity-correction");
+  if (!f.jitter.empty()) r.jitter = parseOnOff(f.jitter, "--jitter");
   if (!f.background.empty()) {
     r.background = parseVec3(f.background, "--background");
     for (int i = 0; i < 3; ++i) {

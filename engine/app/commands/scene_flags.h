@@ -13,7 +13,7 @@ namespace vvrt::cli {
 
 struct SceneFlags {
   std::string scene;
-  std::string volume, dims, dtype, endian, spacing, tf, compositing, ert, lighting, opacityCorrection;
+  std::string volume, dims, dtype, endian, spacing, tf, compositing, ert, lighting, opacityCorrection, jitter;
   std::string eye, target, up, size, background;
   std::optional<float> step, cutoff, iso, fov;
 };

@@ -36,6 +36,7 @@ class RaycastKernel {
   using vec3 = glm::vec<3, Real>;
   using vec4 = glm::vec<4, Real>;
   using ivec3 = glm::ivec3;
+  using uint = unsigned int;  // GLSL's uint (the jitter hash wraps around)
   static constexpr bool RECORD_SAMPLES = !std::is_void_v<Sink>;
 
   // emptyCells: one empty radius per macro cell (x fastest; MacroCellGrid::emptyRadii), or null

@@ -32,6 +32,10 @@ struct RenderSettings {
   // Skip macro cells the TF leaves invisible (Accumulate image renders). Exact: only samples
   // whose alpha is provably 0 are skipped. Off for measuring what it saves.
   bool skipEmptySpace = true;
+  // Offset each ray's sample grid by a fraction of the step that depends on the voxel it enters
+  // the volume through (the same in both eyes and on both paths; RENDERING.md §4). Breaks the
+  // wood-grain rings of fixed-step sampling into noise.
+  bool jitter = false;
 
   // Throws SceneError naming the first bad field.
   void validate() const;
