@@ -80,7 +80,7 @@ void addCylinder(GeometryList& out, const RayRecord& ray, float from, float to, 
 }
 
 void addRay(GeometryList& out, const RayRecord& ray, const TeachingSceneOptions& options, float sizeScale,
-            float grown) {
+            float grown, bool ghosts) {
   const RaySpans s = spansOf(ray, options);
   const glm::vec4 colour(displayColour(ray.pixel), 1.0f);
   const float thin = options.outsideRadius * sizeScale, thick = options.insideRadius * sizeScale;
@@ -99,7 +99,7 @@ void addRay(GeometryList& out, const RayRecord& ray, const TeachingSceneOptions&
     // A sample whose TF opacity is 0 adds nothing to the pixel: a faint ghost, not a black ball
     // (a TF's colour there is usually black, which reads as "dark matter" on a dark background).
     if (sample.tfColor.w <= 0.0f) {
-      out.spheres.push_back({sample.position, radius * options.emptySampleScale, options.emptySampleColour});
+      if (ghosts) out.spheres.push_back({sample.position, radius * options.emptySampleScale, options.emptySampleColour});
     } else {
       out.spheres.push_back({sample.position, radius, glm::vec4(displayColour(glm::vec3(sample.tfColor)), 1.0f)});
     }
@@ -209,10 +209,13 @@ void buildTeachingScene(const TeachingSceneInput& input, const TeachingSceneOpti
   for (const RayRecord& ray : input.rays) samples += ray.samples.size();
   if (options.showSamples) out.spheres.reserve(samples);
   out.cylinders.reserve(3 * input.rays.size() + 1);
+  std::size_t visibleRays = 0;
+  for (std::size_t i = 0; i < input.rays.size(); ++i) visibleRays += rayVisible(input, options, i) ? 1 : 0;
+  const bool ghosts = visibleRays <= std::size_t(std::max(0, options.maxGhostRays));
   for (std::size_t i = 0; i < input.rays.size(); ++i) {
     if (!rayVisible(input, options, i)) continue;
     const float grown = animation ? animation->grownLength(i) : std::numeric_limits<float>::infinity();
-    if (grown > 0.0f) addRay(out, input.rays[i], options, sizeScale, grown);
+    if (grown > 0.0f) addRay(out, input.rays[i], options, sizeScale, grown, ghosts);
   }
 
   if (options.showVirtualCamera) addVirtualCamera(out, input, options);

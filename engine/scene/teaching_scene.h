@@ -41,9 +41,12 @@ struct TeachingSceneOptions {
   float insideRadius = 0.01f / 3.0f;       // ray inside the volume
   float outsideRadius = 0.004f / 3.0f;     // ray before and after the volume
   float sampleRadius = 0.05f / 3.0f;       // VVRT's spheres are 0.1 across
-  // Samples the TF makes fully transparent: drawn as translucent ghosts, a little smaller.
+  // Samples the TF makes fully transparent: drawn as translucent ghosts, a little smaller — up
+  // to maxGhostRays rays; beyond that (a dense screen) thousands of ghosts would only hide the
+  // volume behind a grey wall, so they are left out (0: never draw them).
   glm::vec4 emptySampleColour{0.8f, 0.82f, 0.88f, 0.3f};
   float emptySampleScale = 0.7f;
+  int maxGhostRays = 256;
   float missLength = 10.0f / 3.0f;         // a ray that hits nothing; the far end of the others
   float insideMinPixels = 1.0f;            // radius floors in pixels, so rays stay visible
   float outsideMinPixels = 0.5f;

@@ -442,7 +442,8 @@ TEST(TeachingScene, HundredThousandSamplesBuildQuickly) {
   const std::size_t samples = t.sampleCount();
   ASSERT_GE(samples, 100000u);
   GeometryList list;
-  const TeachingSceneOptions options;
+  TeachingSceneOptions options;
+  options.maxGhostRays = 1 << 30;  // every sample an instance, ghosts too: the worst case
   buildTeachingScene(t.input(), options, nullptr, list);  // warm: capacity
   const auto start = Clock::now();
   constexpr int kBuilds = 5;
@@ -453,6 +454,16 @@ TEST(TeachingScene, HundredThousandSamplesBuildQuickly) {
   std::cout << "64x64 screen, " << samples << " samples, " << list.instanceCount() << " instances: trace "
             << traceMs << " ms, build " << buildMs << " ms\n";
   EXPECT_LT(buildMs, 1000.0) << "building the geometry should take a fraction of a frame budget per 10^5";
+
+  // By default a dense screen (more rays than maxGhostRays) leaves the transparent samples out,
+  // and only those: every sample the TF makes visible is still drawn.
+  std::size_t visible = 0;
+  for (const RayRecord& r : t.rays)
+    for (const SampleRecord& sr : r.samples) visible += sr.tfColor.w > 0.0f ? 1 : 0;
+  GeometryList dense;
+  buildTeachingScene(t.input(), TeachingSceneOptions{}, nullptr, dense);
+  EXPECT_EQ(dense.spheres.size(), visible);
+  EXPECT_LT(visible, samples);
 }
 
 // ---- the geometry pass on OSMesa --------------------------------------------------------------
