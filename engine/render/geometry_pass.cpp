@@ -357,7 +357,8 @@ GeometryPass::GeometryPass() : impl_(std::make_unique<Impl>()) {
     impl_->programs[std::size_t(p)].build(gl::ShaderStageSource{version, {kCommonVertex, vertexBodies[std::size_t(p)]}},
                                           gl::ShaderStageSource{version, {kShading, fragment}});
   }
-  impl_->meshes[kCylinders] = Mesh(makeCylinderMesh(16));
+  // Rays are a few pixels wide: 8 sides look as round as 16 there, at half the triangles.
+  impl_->meshes[kCylinders] = Mesh(makeCylinderMesh(8));
   impl_->meshes[kSpheres] = Mesh(makeQuadMesh());
   impl_->sphereMesh = Mesh(makeSphereMesh(12, 8));
   impl_->meshes[kBoxes] = Mesh(makeBoxMesh());
