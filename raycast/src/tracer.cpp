@@ -58,8 +58,9 @@ struct VoxelsU8 {
   // cell (4 per batch): bytes 0 and 1 of the dword at row + lo.x are the voxels at lo.x and
   // lo.x + 1 (= hi.x, or lo.x again at the clamped edge). A batch that would read past the end
   // of the buffer takes the scalar path.
+  // True when the batch was gathered; false leaves it to the kernel's scalar fallback.
   template <class I, class B>
-  void cornersBatch(const I& in, B& out) const {
+  bool cornersBatch(const I& in, B& out) const {
 #if defined(__AVX2__)
     if constexpr (std::is_same_v<Index, std::uint32_t> &&
                   std::is_same_v<std::remove_cvref_t<decltype(out.c000[0])>, float> && std::extent_v<decltype(I::loX)> == 8) {
@@ -98,24 +99,14 @@ struct VoxelsU8 {
         row(r10, out.c010, out.c110);
         row(r01, out.c001, out.c101);
         row(r11, out.c011, out.c111);
-        return;
+        return true;
       }
     }
+#else
+    (void)in;
+    (void)out;
 #endif
-    for (std::size_t j = 0; j < std::extent_v<decltype(I::loX)>; ++j) {
-      struct {
-        float c000, c100, c010, c110, c001, c101, c011, c111;
-      } c;
-      fetchCorners<Index>(*this, glm::ivec3(in.loX[j], in.loY[j], in.loZ[j]), glm::ivec3(in.hiX[j], in.hiY[j], in.hiZ[j]), c);
-      out.c000[j] = c.c000;
-      out.c100[j] = c.c100;
-      out.c010[j] = c.c010;
-      out.c110[j] = c.c110;
-      out.c001[j] = c.c001;
-      out.c101[j] = c.c101;
-      out.c011[j] = c.c011;
-      out.c111[j] = c.c111;
-    }
+    return false;
   }
 };
 
@@ -198,6 +189,7 @@ template <class Real>
 struct MarchOutput {
   glm::vec<3, Real> C;
   Real A;
+  glm::vec<3, Real> pixel;  // the core's finalPixel over `behind`
   bool hitBox, capped, surfaceHit;
   Real t0, t1, tHit;
   int segments, samplesTaken, terminatedAt;
@@ -249,7 +241,7 @@ Tracer::Tracer(const Volume& volume, const TransferFunction& tf, const RenderSet
 
 // Builds, once, everything a march needs that does not depend on the ray (the voxel source for
 // the stored type, the kernel, MarchParams, the inverse model matrix) and calls
-// f(marchOne) with marchOne(origin, direction, tGeometry) → MarchOutput<Real>. An image render
+// f(marchOne) with marchOne(origin, direction, tGeometry, behind) → MarchOutput<Real>. An image render
 // calls this once per worker, so the per-ray cost is the march alone.
 template <class Real, class Sink, class F>
 decltype(auto) Tracer::withMarcher(Sink* sink, bool skipEmpty, F&& f) const {
@@ -289,13 +281,13 @@ decltype(auto) Tracer::withMarcher(Sink* sink, bool skipEmpty, F&& f) const {
     P.cellSize = MacroCellGrid::kCellSize;
     P.cellDims = skipping ? cells_->cellDims() : glm::ivec3(1);
     P.jitter = s.jitter;
-    auto marchOne = [&](const vec3& origin, const vec3& direction, Real tGeometry) {
+    auto marchOne = [&](const vec3& origin, const vec3& direction, Real tGeometry, const vec3& behind) {
       const vec3 boxOrigin = vec3(inv * glm::vec<4, Real>(origin, Real(1)));
       const vec3 boxDir = invLinear * direction;
       const vec3 viewDir = glm::normalize(boxDir);
       const auto R = kernel.marchRay(boxOrigin, boxDir, viewDir, finiteDistance(tGeometry), P);
-      return MarchOutput<Real>{R.C, R.A, R.hitBox, R.capped, R.surfaceHit, R.t0, R.t1, R.tHit,
-                               R.segments, R.samplesTaken, R.terminatedAt};
+      return MarchOutput<Real>{R.C, R.A, kernel.finalPixel(R, behind), R.hitBox, R.capped, R.surfaceHit, R.t0,
+                               R.t1, R.tHit, R.segments, R.samplesTaken, R.terminatedAt};
     };
     return f(marchOne);
   };
@@ -331,8 +323,9 @@ decltype(auto) Tracer::withMarcher(Sink* sink, bool skipEmpty, F&& f) const {
 
 template <class Real, class Sink>
 auto Tracer::march(const glm::vec<3, Real>& origin, const glm::vec<3, Real>& direction, Real tGeometry,
-                   Sink* sink, bool skipEmpty) const {
-  return withMarcher<Real, Sink>(sink, skipEmpty, [&](auto& marchOne) { return marchOne(origin, direction, tGeometry); });
+                   const glm::vec<3, Real>& behind, Sink* sink, bool skipEmpty) const {
+  return withMarcher<Real, Sink>(sink, skipEmpty,
+                                 [&](auto& marchOne) { return marchOne(origin, direction, tGeometry, behind); });
 }
 
 void Tracer::setMacroCells(std::shared_ptr<const MacroCellGrid> cells) {
@@ -360,7 +353,8 @@ RayRecord Tracer::trace(glm::vec3 origin, glm::vec3 direction, float tGeometry, 
   rec.direction = glm::normalize(direction);
   const glm::vec3 e = volume_.worldExtent();
   RecordSink sink{&rec.samples, model_, -e * 0.5f, e, glm::vec3(volume_.dims())};
-  const auto R = march<float, RecordSink>(origin, rec.direction, tGeometry, &sink);
+  const glm::vec3 B = behind.x >= 0.0f ? behind : settings_.background;
+  const auto R = march<float, RecordSink>(origin, rec.direction, tGeometry, B, &sink);
   rec.hitBox = R.hitBox;
   rec.t0 = R.t0;
   rec.t1 = R.t1;
@@ -373,17 +367,18 @@ RayRecord Tracer::trace(glm::vec3 origin, glm::vec3 direction, float tGeometry, 
   rec.tHit = R.tHit;
   rec.C = R.C;
   rec.A = R.A;
-  const glm::vec3 B = behind.x >= 0.0f ? behind : settings_.background;
-  rec.pixel = R.C + B * (1.0f - R.A);
+  rec.pixel = R.pixel;
   return rec;
 }
 
-RayValue<float> Tracer::cast(glm::vec3 origin, glm::vec3 direction, float tGeometry) const {
-  const auto R = march<float, void>(origin, glm::normalize(direction), tGeometry, nullptr);
-  RayValue<float> v;
+template <class Real>
+RayValue<Real> Tracer::castIn(const glm::vec<3, Real>& origin, const glm::vec<3, Real>& direction, Real tGeometry) const {
+  const auto R = march<Real, void>(origin, glm::normalize(direction), tGeometry,
+                                   glm::vec<3, Real>(settings_.background), nullptr);
+  RayValue<Real> v;
   v.C = R.C;
   v.A = R.A;
-  v.pixel = R.C + settings_.background * (1.0f - R.A);
+  v.pixel = R.pixel;
   v.segments = R.segments;
   v.samplesTaken = R.samplesTaken;
   v.capped = R.capped;
@@ -391,17 +386,12 @@ RayValue<float> Tracer::cast(glm::vec3 origin, glm::vec3 direction, float tGeome
   return v;
 }
 
+RayValue<float> Tracer::cast(glm::vec3 origin, glm::vec3 direction, float tGeometry) const {
+  return castIn<float>(origin, direction, tGeometry);
+}
+
 RayValue<double> Tracer::castDouble(glm::dvec3 origin, glm::dvec3 direction, double tGeometry) const {
-  const auto R = march<double, void>(origin, glm::normalize(direction), tGeometry, nullptr);
-  RayValue<double> v;
-  v.C = R.C;
-  v.A = R.A;
-  v.pixel = R.C + glm::dvec3(settings_.background) * (1.0 - R.A);
-  v.segments = R.segments;
-  v.samplesTaken = R.samplesTaken;
-  v.capped = R.capped;
-  v.hitBox = R.hitBox;
-  return v;
+  return castIn<double>(origin, direction, tGeometry);
 }
 
 void Tracer::pixelRay(const Camera& camera, int width, int height, int px, int py, glm::vec3& origin,
@@ -475,12 +465,12 @@ Image Tracer::render(const Camera& camera, int width, int height, const ImageRen
             const glm::vec3 D = rays.pinholeDirection(float(px), float(py), float(width), float(height), tanHalf, Rt, U, F);
             const float tGeom = options.geometry.distance ? options.geometry.distance[i]
                                                           : std::numeric_limits<float>::infinity();
-            const auto R = marchOne(camera.eye, D, tGeom);
             const glm::vec3 B = (options.geometry.color && options.geometry.distance &&
                                  std::isfinite(options.geometry.distance[i]))
                                     ? options.geometry.color[i]
                                     : settings_.background;
-            image.pixels[i] = R.C + B * (1.0f - R.A);
+            const auto R = marchOne(camera.eye, D, tGeom, B);
+            image.pixels[i] = R.pixel;
             samplesHere += std::uint64_t(R.samplesTaken);
             cappedHere += R.capped ? 1u : 0u;
           }

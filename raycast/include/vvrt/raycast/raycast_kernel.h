@@ -26,8 +26,9 @@ using namespace glm;
 // VoxelSource has `float density(int x, int y, int z) const` for in-range indices, and
 // `template <class C> void corners(ivec3 lo, ivec3 hi, C& out) const` filling out.c000..c111
 // (the same values, with the index arithmetic shared between the 8 fetches), and optionally
-// `template <class I, class B> void cornersBatch(const I& in, B& out) const` doing the same for
-// a batch (in.loX[j]..., out.c000[j]...); without it the kernel loops over corners().
+// `template <class I, class B> bool cornersBatch(const I& in, B& out) const` doing the same for
+// a batch (in.loX[j]..., out.c000[j]...) and returning false where it leaves a batch to the
+// kernel, which otherwise loops over corners().
 template <class Real, class VoxelSource, class Sink>
 class RaycastKernel {
  public:
@@ -67,9 +68,9 @@ class RaycastKernel {
 
   CornerBatch voxelCornersBatch(const CornerIndices& in) const {
     CornerBatch b;
-    if constexpr (requires { source_.cornersBatch(in, b); }) {
-      source_.cornersBatch(in, b);
-    } else {
+    bool gathered = false;
+    if constexpr (requires { source_.cornersBatch(in, b); }) gathered = source_.cornersBatch(in, b);
+    if (!gathered) {
       for (int j = 0; j < VVRT_BATCH; ++j) {
         const Corners c = voxelCorners(ivec3(in.loX[j], in.loY[j], in.loZ[j]), ivec3(in.hiX[j], in.hiY[j], in.hiZ[j]));
         b.c000[j] = c.c000;

@@ -132,7 +132,9 @@ class Tracer {
   decltype(auto) withMarcher(Sink* sink, bool skipEmpty, F&& f) const;
   template <class Real, class Sink>
   auto march(const glm::vec<3, Real>& origin, const glm::vec<3, Real>& direction, Real tGeometry,
-             Sink* sink, bool skipEmpty = false) const;
+             const glm::vec<3, Real>& behind, Sink* sink, bool skipEmpty = false) const;
+  template <class Real>
+  RayValue<Real> castIn(const glm::vec<3, Real>& origin, const glm::vec<3, Real>& direction, Real tGeometry) const;
   // Builds (once) what empty-space skipping needs; returns false when this render cannot skip.
   bool prepareSkipping(double& prepareMs) const;
 
