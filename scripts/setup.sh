@@ -8,7 +8,8 @@ packages=(
   libglm-dev libglfw3-dev libopenxr-dev libopenxr-loader1 libtinygltf-dev libembree-dev
   libosmesa6-dev libgl-dev libimgui-dev libstb-dev nlohmann-json3-dev libcli11-dev
   libnifti2-dev zlib1g-dev libgtest-dev libgmock-dev libbenchmark-dev glslang-tools
-  xvfb python3 python3-numpy python3-matplotlib
+  xvfb xserver-xorg-core xserver-xorg-video-dummy libopenxr-utils openxr-layer-corevalidation
+  libx11-dev python3 python3-numpy python3-matplotlib
 )
 
 missing=()

@@ -18,6 +18,8 @@
 #include "render/frame_renderer.h"
 #include "scene/ray_animation.h"
 #include "scene/teaching_scene.h"
+#include "desktop/desktop_extension.h"
+#include "session/live_scene.h"
 #include "session/teaching_session.h"
 #include "vvrt/raycast/error.h"
 #include "vvrt/raycast/image.h"
@@ -32,11 +34,9 @@ bool parseStereoMode(const std::string& text, StereoMode& out) {
   return true;
 }
 
-namespace {
-
 // The views of one frame for a target of `size`: one, two side by side, or two full-size for
 // anaglyph (the caller masks colour channels per eye).
-std::vector<View> frameViews(const Camera& c, glm::ivec2 size, StereoMode stereo, float separation) {
+std::vector<View> desktopViews(const Camera& c, glm::ivec2 size, StereoMode stereo, float separation) {
   if (stereo == StereoMode::Off) return {pinholeView(c.eye, c.target, c.up, c.fovDegrees, size)};
   const float convergence = std::max(0.1f, glm::length(c.target - c.eye));
   if (stereo == StereoMode::SideBySide) {
@@ -48,68 +48,7 @@ std::vector<View> frameViews(const Camera& c, glm::ivec2 size, StereoMode stereo
   return stereoViews(c.eye, c.target, c.up, c.fovDegrees, size, separation, convergence);
 }
 
-// Everything one frame needs, shared by the window and the headless scene view.
-struct SceneState {
-  TeachingSession session;
-  TeachingSceneOptions sceneOptions;
-  RayAnimation animation;
-  GeometryList geometry;
-  std::uint64_t uploadedVolume = 0, uploadedTf = 0, uploadedSettings = 0;
-  std::uint64_t raysVersion = ~0ull;
-
-  SceneState(const Scene& scene, std::shared_ptr<const Volume> volume) : session(scene, std::move(volume)) {}
-
-  // Pushes what changed to the GPU and rebuilds the geometry for this frame.
-  void prepare(FrameRenderer& renderer) {
-    VolumePass& vp = renderer.volume();
-    if (uploadedVolume != session.volumeRevision()) {
-      vp.setVolume(session.volume());
-      uploadedVolume = session.volumeRevision();
-      uploadedTf = 0;
-    }
-    if (uploadedTf != session.tfRevision()) {
-      vp.setTransferFunction(session.scene().transferFunction);
-      uploadedTf = session.tfRevision();
-    }
-    vp.setSettings(session.scene().render, session.scene().model);
-    const std::vector<RayRecord>& rays = session.records();
-    const TeachingSceneInput input{session.scene(), session.volume().worldExtent(), rays};
-    if (raysVersion != session.traceCount()) {
-      animation.setRayLengths(teachingRayLengths(input, sceneOptions));
-      raysVersion = session.traceCount();
-    }
-    buildTeachingScene(input, sceneOptions, &animation, geometry);
-  }
-};
-
-void drawFrame(FrameRenderer& renderer, SceneState& state, const Camera& observer, glm::ivec2 size,
-               std::uint32_t framebuffer, StereoMode stereo, float separation, bool teachingGeometry = true,
-               float renderScale = 1.0f) {
-  state.prepare(renderer);
-  FrameInput in;
-  in.renderScale = renderScale;
-  in.geometry = teachingGeometry ? &state.geometry : nullptr;
-  in.showPreview = state.sceneOptions.showPreview;
-  in.background = state.session.scene().render.background;
-  const std::vector<View> views = frameViews(observer, size, stereo, separation);
-  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
-  glViewport(0, 0, size.x, size.y);
-  glClearColor(in.background.x, in.background.y, in.background.z, 1.0f);
-  glClearDepth(1.0);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  const RenderTarget target{framebuffer, size};
-  if (stereo == StereoMode::Anaglyph) {
-    // Red from the left eye, green and blue from the right (red–cyan glasses).
-    glColorMask(GL_TRUE, GL_FALSE, GL_FALSE, GL_TRUE);
-    renderer.render({views[0]}, target, in);
-    glClear(GL_DEPTH_BUFFER_BIT);
-    glColorMask(GL_FALSE, GL_TRUE, GL_TRUE, GL_TRUE);
-    renderer.render({views[1]}, target, in);
-    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-  } else {
-    renderer.render(views, target, in);
-  }
-}
+namespace {
 
 std::vector<std::uint8_t> readBackBuffer(glm::ivec2 size) {
   std::vector<std::uint8_t> rgb(std::size_t(size.x) * std::size_t(size.y) * 3), flipped(rgb.size());
@@ -147,7 +86,8 @@ std::string titleFor(const TeachingSession& s, double fps, bool preview) {
 
 }  // namespace
 
-DesktopResult runDesktop(const Scene& scene, std::shared_ptr<const Volume> volume, const DesktopOptions& options) {
+DesktopResult runDesktop(const Scene& scene, std::shared_ptr<const Volume> volume, const DesktopOptions& options,
+                         const std::vector<DesktopExtension*>& extensions) {
   DesktopResult result;
   gl::ContextOptions co;
   co.kind = gl::ContextKind::Glfw;
@@ -169,22 +109,24 @@ DesktopResult runDesktop(const Scene& scene, std::shared_ptr<const Volume> volum
   std::vector<double> frameTimes;
   {
     FrameRenderer renderer;
-    SceneState state(scene, std::move(volume));
-    state.animation.setSettings({options.animate});
+    LiveScene live(scene, std::move(volume));
+    live.animation.setSettings({options.animate});
     OrbitController orbit(scene.camera);
-    float renderScale = options.renderScale;
+    DesktopContext ctx{*context, renderer, live, orbit, options, 0, 0.0, glm::ivec2(0), {}, options.renderScale, false};
     // The live view reads the volume through the hardware filter (RENDERING.md §8 fast path);
     // headless renders and the golden tests use the exact path.
     renderer.volume().setFilter(VolumeFilter::Hardware);
+    for (DesktopExtension* e : extensions) e->attach(ctx);
     double lastX = 0, lastY = 0;
     glfwGetCursorPos(window, &lastX, &lastY);
     auto last = std::chrono::steady_clock::now();
     std::vector<int> previousKeys(GLFW_KEY_LAST + 1, GLFW_RELEASE);
+    bool keyboardFree = true;
     auto pressed = [&](int key) {
       const int now = glfwGetKey(window, key);
       const bool edge = now == GLFW_PRESS && previousKeys[std::size_t(key)] != GLFW_PRESS;
       previousKeys[std::size_t(key)] = now;
-      return edge;
+      return edge && keyboardFree;
     };
 
     for (int frame = 0; options.frames == 0 || frame < options.frames; ++frame) {
@@ -194,6 +136,17 @@ DesktopResult runDesktop(const Scene& scene, std::shared_ptr<const Volume> volum
       const double dt = std::chrono::duration<double>(now - last).count();
       last = now;
       const glm::ivec2 size = context->framebufferSize();
+      ctx.frame = frame;
+      ctx.dt = dt;
+      ctx.framebufferSize = size;
+      ctx.views = desktopViews(orbit.camera(), size, options.stereo, options.eyeSeparation);
+      for (DesktopExtension* e : extensions) e->beginFrame(ctx);
+      bool mouseFree = true;
+      keyboardFree = true;
+      for (DesktopExtension* e : extensions) {
+        mouseFree = mouseFree && !e->capturesMouse();
+        keyboardFree = keyboardFree && !e->capturesKeyboard();
+      }
 
       // Mouse: left (or Ctrl+left) drag orbits, middle or right drag pans, the wheel zooms.
       double x = 0, y = 0;
@@ -201,24 +154,26 @@ DesktopResult runDesktop(const Scene& scene, std::shared_ptr<const Volume> volum
       const float dx = float(x - lastX), dy = float(y - lastY);
       lastX = x;
       lastY = y;
-      if (glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS) orbit.orbitDrag(dx, dy, float(size.y));
-      if (glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_MIDDLE) == GLFW_PRESS ||
-          glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS) {
-        orbit.pan(dx, dy, float(size.y));
+      if (mouseFree) {
+        if (glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS) orbit.orbitDrag(dx, dy, float(size.y));
+        if (glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_MIDDLE) == GLFW_PRESS ||
+            glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS) {
+          orbit.pan(dx, dy, float(size.y));
+        }
+        if (input.scroll != 0) orbit.zoom(float(input.scroll));
       }
-      if (input.scroll != 0) {
-        orbit.zoom(float(input.scroll));
-        input.scroll = 0;
-      }
+      input.scroll = 0;
       // Keys: Ctrl+arrows orbit, arrows pan; the main settings on single keys (docs/desktop.md).
-      const bool ctrl = glfwGetKey(window, GLFW_KEY_LEFT_CONTROL) == GLFW_PRESS || glfwGetKey(window, GLFW_KEY_RIGHT_CONTROL) == GLFW_PRESS;
-      const float keyRate = float(dt) * 1.5f;
-      const float ax = float(glfwGetKey(window, GLFW_KEY_RIGHT) == GLFW_PRESS) - float(glfwGetKey(window, GLFW_KEY_LEFT) == GLFW_PRESS);
-      const float ay = float(glfwGetKey(window, GLFW_KEY_UP) == GLFW_PRESS) - float(glfwGetKey(window, GLFW_KEY_DOWN) == GLFW_PRESS);
-      if (ctrl) orbit.orbit(-ax * keyRate, ay * keyRate);
-      else orbit.pan(ax * keyRate * 300.0f, -ay * keyRate * 300.0f, float(size.y));
+      if (keyboardFree) {
+        const bool ctrl = glfwGetKey(window, GLFW_KEY_LEFT_CONTROL) == GLFW_PRESS || glfwGetKey(window, GLFW_KEY_RIGHT_CONTROL) == GLFW_PRESS;
+        const float keyRate = float(dt) * 1.5f;
+        const float ax = float(glfwGetKey(window, GLFW_KEY_RIGHT) == GLFW_PRESS) - float(glfwGetKey(window, GLFW_KEY_LEFT) == GLFW_PRESS);
+        const float ay = float(glfwGetKey(window, GLFW_KEY_UP) == GLFW_PRESS) - float(glfwGetKey(window, GLFW_KEY_DOWN) == GLFW_PRESS);
+        if (ctrl) orbit.orbit(-ax * keyRate, ay * keyRate);
+        else orbit.pan(ax * keyRate * 300.0f, -ay * keyRate * 300.0f, float(size.y));
+      }
 
-      RenderSettings r = state.session.scene().render;
+      RenderSettings r = live.session.scene().render;
       if (pressed(GLFW_KEY_1)) r.compositing = Compositing::Accumulate;
       if (pressed(GLFW_KEY_2)) r.compositing = Compositing::Average;
       if (pressed(GLFW_KEY_3)) r.compositing = Compositing::Maximum;
@@ -232,36 +187,51 @@ DesktopResult runDesktop(const Scene& scene, std::shared_ptr<const Volume> volum
       if (pressed(GLFW_KEY_RIGHT_BRACKET)) r.opacityCutoff = std::min(1.0f, r.opacityCutoff + 0.05f);
       if (pressed(GLFW_KEY_COMMA)) r.isoValue = std::max(0.0f, r.isoValue - 0.05f);
       if (pressed(GLFW_KEY_PERIOD)) r.isoValue = std::min(1.0f, r.isoValue + 0.05f);
-      state.session.setRenderSettings(r);
-      if (pressed(GLFW_KEY_P)) state.sceneOptions.showPreview = !state.sceneOptions.showPreview;
-      if (pressed(GLFW_KEY_H)) state.sceneOptions.hideMissedRays = !state.sceneOptions.hideMissedRays;
-      RayAnimationSettings anim = state.animation.settings();
+      if (keyboardFree) live.session.setRenderSettings(r);
+      if (pressed(GLFW_KEY_P)) live.sceneOptions.showPreview = !live.sceneOptions.showPreview;
+      if (pressed(GLFW_KEY_H)) live.sceneOptions.hideMissedRays = !live.sceneOptions.hideMissedRays;
+      RayAnimationSettings anim = live.animation.settings();
       if (pressed(GLFW_KEY_A)) anim.enabled = !anim.enabled;
       if (pressed(GLFW_KEY_S)) anim.mode = anim.mode == RayAnimationMode::Sequential ? RayAnimationMode::AllAtOnce : RayAnimationMode::Sequential;
-      if (pressed(GLFW_KEY_R)) state.animation.reset();
-      state.animation.setSettings(anim);
-      if (pressed(GLFW_KEY_F)) orbit.flyTo(state.session.scene().virtualScreen.camera, 1.2f);
+      if (pressed(GLFW_KEY_R)) live.animation.reset();
+      live.animation.setSettings(anim);
+      if (pressed(GLFW_KEY_F)) orbit.flyTo(live.session.scene().virtualScreen.camera, 1.2f);
       if (pressed(GLFW_KEY_HOME)) orbit.flyTo(scene.camera, 0.8f);
-      if (pressed(GLFW_KEY_9)) renderScale = std::max(0.25f, renderScale * 0.5f);
-      if (pressed(GLFW_KEY_0)) renderScale = std::min(1.0f, renderScale * 2.0f);
+      if (pressed(GLFW_KEY_9)) ctx.renderScale = std::max(0.25f, ctx.renderScale * 0.5f);
+      if (pressed(GLFW_KEY_0)) ctx.renderScale = std::min(1.0f, ctx.renderScale * 2.0f);
       if (pressed(GLFW_KEY_ESCAPE)) break;
 
       orbit.advance(float(dt));
-      state.animation.advance(options.frames > 0 ? 1.0 / 30.0 : dt);
-      state.session.setObserverCamera(orbit.camera());
+      live.animation.advance(options.frames > 0 ? 1.0 / 30.0 : dt);
+      live.session.setObserverCamera(orbit.camera());
+      ctx.views = desktopViews(orbit.camera(), size, options.stereo, options.eyeSeparation);
 
       const auto start = std::chrono::steady_clock::now();
-      drawFrame(renderer, state, orbit.camera(), size, 0, options.stereo, options.eyeSeparation, true, renderScale);
+      live.prepare(renderer);
+      for (DesktopExtension* e : extensions) e->renderOffscreen(ctx);
+      const RenderTarget windowTarget{0, size};
+      bool drawn = false;
+      for (DesktopExtension* e : extensions) {
+        if (!drawn) drawn = e->drawScene(ctx, windowTarget);
+      }
+      if (!drawn) {
+        live.draw(renderer, ctx.views, windowTarget, live.frameInput(true, ctx.renderScale),
+                  options.stereo == StereoMode::Anaglyph);
+      }
+      for (DesktopExtension* e : extensions) e->drawOverlay(ctx, windowTarget);
       glFinish();
       frameTimes.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
       const bool lastFrame = options.frames > 0 && frame + 1 == options.frames;
       if (lastFrame && !options.screenshot.empty()) writePngRgb8(options.screenshot, size.x, size.y, readBackBuffer(size));
       context->swapBuffers();
+      for (DesktopExtension* e : extensions) e->endFrame(ctx);
       ++result.framesRendered;
       if (frame % 10 == 0) {
-        glfwSetWindowTitle(window, titleFor(state.session, 1000.0 / std::max(1e-3, median(frameTimes)), state.sceneOptions.showPreview).c_str());
+        glfwSetWindowTitle(window, titleFor(live.session, 1000.0 / std::max(1e-3, median(frameTimes)), live.sceneOptions.showPreview).c_str());
       }
+      if (ctx.quit) break;
     }
+    for (DesktopExtension* e : extensions) e->detach(ctx);
   }
   result.medianFrameMs = median(frameTimes);
   return result;
@@ -276,14 +246,16 @@ SceneViewImage renderSceneView(const Scene& scene, std::shared_ptr<const Volume>
   SceneViewImage out;
   {
     FrameRenderer renderer;
-    SceneState state(scene, std::move(volume));
-    state.animation.setSettings({false});  // the whole picture
+    LiveScene live(scene, std::move(volume));
+    live.animation.setSettings({false});  // the whole picture
     gl::Framebuffer target(size, gl::DepthFormat::Depth24);
     if (!target.ready()) throw InputError("cannot create the scene view's render target: " + target.error());
+    const std::vector<View> views = desktopViews(scene.camera, size, stereo, eyeSeparation);
     std::vector<double> times;
     for (int i = 0; i < std::max(1, frames); ++i) {
       const auto start = std::chrono::steady_clock::now();
-      drawFrame(renderer, state, scene.camera, size, target.id(), stereo, eyeSeparation, teachingGeometry);
+      live.prepare(renderer);
+      live.draw(renderer, views, {target.id(), size}, live.frameInput(teachingGeometry), stereo == StereoMode::Anaglyph);
       glFinish();
       times.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
     }

@@ -6,6 +6,10 @@
 
 #include <memory>
 #include <string>
+#include <vector>
+
+#include "desktop/desktop_extension.h"
+#include "render/view.h"
 
 #include "vvrt/raycast/scene.h"
 #include "vvrt/raycast/volume.h"
@@ -34,7 +38,13 @@ struct DesktopResult {
 };
 
 // Runs the window until closed or options.frames. The observer starts at scene.camera.
-DesktopResult runDesktop(const Scene& scene, std::shared_ptr<const Volume> volume, const DesktopOptions& options);
+// Extensions (the UI's panels, the headset) join the frame loop as desktop_extension.h says.
+DesktopResult runDesktop(const Scene& scene, std::shared_ptr<const Volume> volume, const DesktopOptions& options,
+                         const std::vector<DesktopExtension*>& extensions = {});
+
+// The observer views of one window frame for a framebuffer of `size`: one, two side by side, or
+// two full-size for anaglyph (LiveScene::draw masks the colour channels per eye).
+std::vector<View> desktopViews(const Camera& camera, glm::ivec2 size, StereoMode stereo, float separation);
 
 // The observer's view of the whole teaching scene (what the window shows on its first frame
 // with the animation finished), rendered offscreen with OSMesa into an RGB8 image.

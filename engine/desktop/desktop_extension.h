@@ -1,0 +1,68 @@
+// How the desktop window's frame loop is extended without it knowing by what: the UI's panels
+// (ui/) and the headset mode (xr/) plug in here, so the loop, the window's own mouse and key
+// handling, and the one LiveScene stay in one place (engine/desktop/desktop_app.cpp).
+//
+// One frame, in order:
+//   poll events → beginFrame (each extension) → the window's mouse/keys (unless captured) →
+//   animation and observer camera advance → LiveScene::prepare (uploads + geometry, once) →
+//   renderOffscreen (each: e.g. the headset's eyes) → the window's scene (the first extension
+//   whose drawScene returns true replaces the observer view: e.g. the headset mirror) →
+//   drawOverlay (each: e.g. the panels) → screenshot → swap → endFrame (each).
+#pragma once
+
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "render/frame_renderer.h"
+#include "render/view.h"
+
+namespace vvrt::gl {
+class GlfwContext;
+}
+
+namespace vvrt::engine {
+
+class LiveScene;
+class OrbitController;
+struct DesktopOptions;
+
+// What an extension sees of the running window. Valid from attach() to detach().
+struct DesktopContext {
+  gl::GlfwContext& window;
+  FrameRenderer& renderer;
+  LiveScene& scene;
+  OrbitController& orbit;
+  const DesktopOptions& options;
+  int frame = 0;                    // index of the frame being made
+  double dt = 0;                    // seconds since the previous frame
+  glm::ivec2 framebufferSize{0};    // the window's framebuffer this frame
+  std::vector<View> views;          // the window's observer views this frame (set before prepare)
+  float renderScale = 1.0f;         // the live view's resolution scale (extensions may change it)
+  bool quit = false;                // set by an extension to end the loop after this frame
+};
+
+class DesktopExtension {
+ public:
+  virtual ~DesktopExtension() = default;
+  // Once, after the window, its GL context and the renderer exist (the context is current).
+  virtual void attach(DesktopContext&) {}
+  // Start of each frame, after the window's events were polled.
+  virtual void beginFrame(DesktopContext&) {}
+  // Whether this extension uses the mouse / keyboard this frame (the pointer is over a panel, a
+  // text field has focus): the window's orbit, pan, zoom and keys then leave them alone.
+  virtual bool capturesMouse() const { return false; }
+  virtual bool capturesKeyboard() const { return false; }
+  // After LiveScene::prepare: views drawn into the extension's own targets (the headset's eyes).
+  virtual void renderOffscreen(DesktopContext&) {}
+  // Draw the window's scene instead of the observer's view (true: drawn; the default is skipped).
+  virtual bool drawScene(DesktopContext&, const RenderTarget&) { return false; }
+  // Drawn over the scene into the window (the UI's panels).
+  virtual void drawOverlay(DesktopContext&, const RenderTarget&) {}
+  // After the frame was shown.
+  virtual void endFrame(DesktopContext&) {}
+  // Once, before the renderer and the context go (free GL objects here).
+  virtual void detach(DesktopContext&) {}
+};
+
+}  // namespace vvrt::engine

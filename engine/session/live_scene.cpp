@@ -1,0 +1,60 @@
+#include "session/live_scene.h"
+
+#include <glad/gl.h>
+
+namespace vvrt::engine {
+
+LiveScene::LiveScene(const Scene& scene, std::shared_ptr<const Volume> volume)
+    : session(scene, std::move(volume)) {}
+
+void LiveScene::prepare(FrameRenderer& renderer) {
+  VolumePass& vp = renderer.volume();
+  if (uploadedVolume_ != session.volumeRevision()) {
+    vp.setVolume(session.volume());
+    uploadedVolume_ = session.volumeRevision();
+    uploadedTf_ = 0;
+  }
+  if (uploadedTf_ != session.tfRevision()) {
+    vp.setTransferFunction(session.scene().transferFunction);
+    uploadedTf_ = session.tfRevision();
+  }
+  vp.setSettings(session.scene().render, session.scene().model);
+  const std::vector<RayRecord>& rays = session.records();
+  const TeachingSceneInput input{session.scene(), session.volume().worldExtent(), rays};
+  if (raysVersion_ != session.traceCount()) {
+    animation.setRayLengths(teachingRayLengths(input, sceneOptions));
+    raysVersion_ = session.traceCount();
+  }
+  buildTeachingScene(input, sceneOptions, &animation, geometry_);
+}
+
+FrameInput LiveScene::frameInput(bool teachingGeometry, float renderScale) const {
+  FrameInput in;
+  in.renderScale = renderScale;
+  in.geometry = teachingGeometry ? &geometry_ : nullptr;
+  in.showPreview = sceneOptions.showPreview;
+  in.background = session.scene().render.background;
+  return in;
+}
+
+void LiveScene::draw(FrameRenderer& renderer, const std::vector<View>& views, const RenderTarget& target,
+                     const FrameInput& in, bool anaglyph) const {
+  glBindFramebuffer(GL_FRAMEBUFFER, target.framebuffer);
+  glViewport(0, 0, target.size.x, target.size.y);
+  glClearColor(in.background.x, in.background.y, in.background.z, 1.0f);
+  glClearDepth(1.0);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  if (anaglyph && views.size() >= 2) {
+    // Red from the left eye, green and blue from the right (red–cyan glasses).
+    glColorMask(GL_TRUE, GL_FALSE, GL_FALSE, GL_TRUE);
+    renderer.render({views[0]}, target, in);
+    glClear(GL_DEPTH_BUFFER_BIT);
+    glColorMask(GL_FALSE, GL_TRUE, GL_TRUE, GL_TRUE);
+    renderer.render({views[1]}, target, in);
+    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  } else {
+    renderer.render(views, target, in);
+  }
+}
+
+}  // namespace vvrt::engine

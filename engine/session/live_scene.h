@@ -1,0 +1,50 @@
+// What a running app draws: the one settings model (TeachingSession) plus the teaching scene's
+// view options, the ray animation and the per-frame geometry — and the uploads that keep the
+// live raycaster in step with the model. The desktop window, the headset, the UI's panels and
+// the headless scene view all share one LiveScene per app, so a change made anywhere reaches
+// every view in the same frame.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "render/frame_renderer.h"
+#include "render/geometry_pass.h"
+#include "render/view.h"
+#include "scene/ray_animation.h"
+#include "scene/teaching_scene.h"
+#include "session/teaching_session.h"
+
+namespace vvrt::engine {
+
+class LiveScene {
+ public:
+  LiveScene(const Scene& scene, std::shared_ptr<const Volume> volume);
+
+  TeachingSession session;
+  TeachingSceneOptions sceneOptions;
+  RayAnimation animation;
+
+  // Pushes what changed to the GPU (volume, TF, settings) and rebuilds this frame's geometry
+  // from the session's records and the animation. Call once per frame, before draw().
+  void prepare(FrameRenderer& renderer);
+
+  // The frame's input for the renderer (geometry, preview, background); teachingGeometry false:
+  // the volume alone.
+  FrameInput frameInput(bool teachingGeometry = true, float renderScale = 1.0f) const;
+
+  // Draws `views` into `target` (cleared to the background first; anaglyph: views[0] in red,
+  // views[1] in green and blue, both full size). prepare() must have run this frame.
+  void draw(FrameRenderer& renderer, const std::vector<View>& views, const RenderTarget& target,
+            const FrameInput& input, bool anaglyph = false) const;
+
+  const GeometryList& geometry() const { return geometry_; }
+
+ private:
+  GeometryList geometry_;
+  std::uint64_t uploadedVolume_ = 0, uploadedTf_ = 0;
+  std::uint64_t raysVersion_ = ~0ull;
+};
+
+}  // namespace vvrt::engine
