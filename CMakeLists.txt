@@ -34,6 +34,9 @@ endif()
 
 add_subdirectory(raycast)
 add_subdirectory(engine)
+add_subdirectory(xr)
+add_subdirectory(ui)
+add_subdirectory(engine/app)  # the command line and main, on top of all of them
 
 if(VVRT_BUILD_TESTS)
   enable_testing()

@@ -1,5 +1,6 @@
-# engine: GL (contexts, shaders, render targets; later the scene and views) on top of raycast,
-# and the app: the command line (a library the tests link) and the thin main.
+# engine: GL (contexts, shaders, render targets, the renderer, the teaching scene, the desktop
+# loop) on top of raycast. The app (engine/app: the command line and the thin main) is added
+# by the top level after xr/ and ui/, which it links.
 # Dependencies point one way: vvrt_engine links raycast; raycast never links GL.
 
 # The generated GL loader (committed; see third_party/glad/README.md).
@@ -25,4 +26,3 @@ target_link_libraries(vvrt_engine
   PRIVATE vvrt_osmesa glfw)
 vvrt_target_warnings(vvrt_engine)
 
-add_subdirectory(app)

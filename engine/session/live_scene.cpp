@@ -26,6 +26,13 @@ void LiveScene::prepare(FrameRenderer& renderer) {
     raysVersion_ = session.traceCount();
   }
   buildTeachingScene(input, sceneOptions, &animation, geometry_);
+  auto append = [](auto& to, const auto& from) { to.insert(to.end(), from.begin(), from.end()); };
+  append(geometry_.cylinders, extraGeometry.cylinders);
+  append(geometry_.spheres, extraGeometry.spheres);
+  append(geometry_.boxes, extraGeometry.boxes);
+  append(geometry_.quads, extraGeometry.quads);
+  append(geometry_.boxEdges, extraGeometry.boxEdges);
+  append(geometry_.grids, extraGeometry.grids);
 }
 
 FrameInput LiveScene::frameInput(bool teachingGeometry, float renderScale) const {

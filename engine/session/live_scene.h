@@ -25,6 +25,9 @@ class LiveScene {
   TeachingSession session;
   TeachingSceneOptions sceneOptions;
   RayAnimation animation;
+  // Drawn with the teaching scene in every view, set by whoever owns it (the headset's
+  // controllers and their aim rays, a pointer): appended to the geometry in prepare().
+  GeometryList extraGeometry;
 
   // Pushes what changed to the GPU (volume, TF, settings) and rebuilds this frame's geometry
   // from the session's records and the animation. Call once per frame, before draw().

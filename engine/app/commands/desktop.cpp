@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "commands/commands.h"
+#include "commands/desktop_plugins.h"
 #include "commands/scene_flags.h"
 #include "desktop/desktop_app.h"
 #include "vvrt/raycast/error.h"
@@ -24,6 +25,11 @@ struct DesktopFlags {
 
 void addDesktopFlags(CLI::App& app, Action& action) {
   auto flags = std::make_shared<DesktopFlags>();
+  // The headset mode and the panels add their own flags; each gives an extension per run.
+  auto plugins = std::make_shared<std::vector<std::unique_ptr<DesktopPlugin>>>();
+  plugins->push_back(makeXrPlugin());
+  plugins->push_back(makeUiPlugin());
+  for (auto& p : *plugins) p->addFlags(app);
   addSceneFlags(app, flags->scene, "observer camera");
   app.add_option("--frames", flags->frames, "run N frames and exit (0: until the window is closed)");
   app.add_option("--screenshot", flags->screenshot, "save the last frame as PNG");
@@ -31,9 +37,9 @@ void addDesktopFlags(CLI::App& app, Action& action) {
   app.add_option("--window", flags->window, "window size WxH");
   app.add_option("--render-scale", flags->renderScale, "resolution scale of the live view, 0.25-1 (keys 9 and 0 halve and double it)");
   app.add_option("--no-display-out", flags->fallbackOut, "where the PNG goes when there is no display");
-  app.callback([flags, &action, &app] {
+  app.callback([flags, plugins, &action, &app] {
     if (app.get_subcommands().empty()) {
-      action = [flags]() -> int {
+      action = [flags, plugins]() -> int {
         const DesktopFlags& f = *flags;
         if (f.frames < 0) throw InputError("--frames: must be 0 (until closed) or more");
         engine::DesktopOptions options;
@@ -48,7 +54,15 @@ void addDesktopFlags(CLI::App& app, Action& action) {
         Scene scene = buildScene(f.scene);
         auto volume = std::make_shared<const Volume>(loadSceneVolume(scene.volume));
         if (f.scene.eye.empty() && f.scene.target.empty()) scene.camera = observerCameraFor(scene, *volume);
-        const engine::DesktopResult r = engine::runDesktop(scene, volume, options);
+        std::vector<std::unique_ptr<engine::DesktopExtension>> owned;
+        std::vector<engine::DesktopExtension*> extensions;
+        for (auto& p : *plugins) {
+          if (auto e = p->create(scene, options)) {
+            extensions.push_back(e.get());
+            owned.push_back(std::move(e));
+          }
+        }
+        const engine::DesktopResult r = engine::runDesktop(scene, volume, options, extensions);
         if (!r.opened) {
           const std::string out = f.screenshot.empty() ? f.fallbackOut : f.screenshot;
           std::cerr << "vvrt: " << r.error << " — rendering the scene to " << out << " instead\n";
