@@ -24,6 +24,14 @@ function(vvrt_add_test_file src)
   if(TARGET vvrt_engine AND NOT module STREQUAL "raycast")
     target_link_libraries(${target} PRIVATE vvrt_engine)
   endif()
+  # ui's tests link the UI libraries this build has (the models always, the ImGui panels when built).
+  if(module STREQUAL "ui")
+    foreach(ui_lib vvrt_ui_model vvrt_ui)
+      if(TARGET ${ui_lib})
+        target_link_libraries(${target} PRIVATE ${ui_lib})
+      endif()
+    endforeach()
+  endif()
   target_include_directories(${target} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
   target_compile_definitions(${target} PRIVATE
     VVRT_SHARED_DATA="${VVRT_SHARED_DATA_DIR}"

@@ -2,3 +2,52 @@
 #   vvrt_ui_model  the GL-free, ImGui-free models (ray calculation, TF editor, tutorial),
 #                  tested on the CPU alone;
 #   vvrt_ui        the Dear ImGui panels that draw and edit them, on the desktop and in VR.
+
+# ---- vvrt_ui_model: the GL-free, ImGui-free models behind the panels ---------------------------
+# Ray calculation table, transfer-function editor, tutorial and scenarios (ui/model/). Links only
+# raycast and nlohmann_json, so it builds and tests without GL, ImGui or a display. Include as
+# "model/ray_calculation.h", "model/tf_editor.h", "model/tutorial.h".
+file(GLOB VVRT_UI_MODEL_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/model/*.cpp")
+add_library(vvrt_ui_model STATIC ${VVRT_UI_MODEL_SOURCES})
+add_library(vvrt::ui_model ALIAS vvrt_ui_model)
+target_include_directories(vvrt_ui_model PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(vvrt_ui_model PUBLIC vvrt::raycast nlohmann_json::nlohmann_json)
+vvrt_target_warnings(vvrt_ui_model)
+# The trilinear breakdown repeats the march's set-up in the tracer's float operations: no
+# contraction into FMAs (tracer.cpp is built with -ffp-contract=off too), so it lands on the very
+# voxel coordinate the tracer sampled.
+set_source_files_properties(model/ray_calculation.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
+# ---- end vvrt_ui_model ----------------------------------------------------------------------------
+
+# ---- vvrt_ui: the Dear ImGui panels (desktop window, headless tests, the headset's quad) ----------
+# Debian's libimgui.a carries an OpenGL3 backend built with its own GL loader, which finds no GL
+# under OSMesa; the backends are compiled here instead, the OpenGL3 one with
+# IMGUI_IMPL_OPENGL_LOADER_CUSTOM and the project's glad as its GL header (our objects come first
+# on the link line, so the archive's copies are never pulled in).
+find_file(VVRT_IMGUI_OPENGL3_BACKEND imgui_impl_opengl3.cpp
+  PATHS /usr/share/doc/libimgui-dev/examples/backends /usr/share/imgui/backends /usr/include/imgui/backends
+  NO_DEFAULT_PATH)
+find_file(VVRT_IMGUI_GLFW_BACKEND imgui_impl_glfw.cpp
+  PATHS /usr/share/doc/libimgui-dev/examples/backends /usr/share/imgui/backends /usr/include/imgui/backends
+  NO_DEFAULT_PATH)
+find_library(VVRT_IMGUI_LIBRARY imgui)
+find_library(VVRT_STB_LIBRARY stb)  # libimgui.a's font packing and rasterising (imgui.pc: Requires stb)
+if(NOT VVRT_IMGUI_OPENGL3_BACKEND OR NOT VVRT_IMGUI_GLFW_BACKEND OR NOT VVRT_IMGUI_LIBRARY OR NOT VVRT_STB_LIBRARY)
+  message(FATAL_ERROR "VVRT's UI needs Dear ImGui with its backend sources (imgui_impl_opengl3.cpp, "
+                      "imgui_impl_glfw.cpp).\nInstall it with:  sudo apt-get install libimgui-dev")
+endif()
+add_library(vvrt_imgui_backends STATIC "${VVRT_IMGUI_OPENGL3_BACKEND}" "${VVRT_IMGUI_GLFW_BACKEND}")
+target_include_directories(vvrt_imgui_backends SYSTEM PUBLIC "${IMGUI_INCLUDE_DIR}" "${IMGUI_INCLUDE_DIR}/backends")
+target_compile_definitions(vvrt_imgui_backends PUBLIC IMGUI_IMPL_OPENGL_LOADER_CUSTOM)
+set_source_files_properties("${VVRT_IMGUI_OPENGL3_BACKEND}" PROPERTIES COMPILE_OPTIONS "-include;glad/gl.h")
+set_source_files_properties("${VVRT_IMGUI_GLFW_BACKEND}" PROPERTIES COMPILE_DEFINITIONS "GLFW_INCLUDE_NONE")
+target_link_libraries(vvrt_imgui_backends PUBLIC vvrt_glad glfw "${VVRT_IMGUI_LIBRARY}" "${VVRT_STB_LIBRARY}")
+
+file(GLOB VVRT_UI_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp" "${CMAKE_CURRENT_SOURCE_DIR}/panels/*.cpp")
+add_library(vvrt_ui STATIC ${VVRT_UI_SOURCES})
+add_library(vvrt::ui ALIAS vvrt_ui)
+# "ui/teaching_ui.h" from the project root; the models as "model/...".
+target_include_directories(vvrt_ui PUBLIC "${PROJECT_SOURCE_DIR}")
+target_link_libraries(vvrt_ui PUBLIC vvrt_ui_model vvrt::engine vvrt_imgui_backends glfw)
+vvrt_target_warnings(vvrt_ui)
+# ---- end vvrt_ui ----------------------------------------------------------------------------------

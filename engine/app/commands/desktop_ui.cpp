@@ -1,14 +1,29 @@
-// Wiring of the ui module into the desktop window (desktop_plugins.h). Until the module's
-// extension lands, the plugin adds no flags and no extension.
+// Wiring of the ui module into the desktop window (desktop_plugins.h): the panels are on by
+// default in the window; --no-ui leaves the bare scene (and the window's own keys) alone.
 #include "commands/desktop_plugins.h"
+
+#include "ui/desktop_ui_extension.h"
 
 namespace vvrt::cli {
 
 namespace {
 class Plugin final : public DesktopPlugin {
  public:
-  void addFlags(CLI::App&) override {}
-  std::unique_ptr<engine::DesktopExtension> create(const Scene&, engine::DesktopOptions&) override { return nullptr; }
+  void addFlags(CLI::App& app) override {
+    app.add_flag("--no-ui", noUi_, "the window without the teaching panels");
+    app.add_flag("--no-tutorial", noTutorial_, "start with the tutorial panel closed");
+  }
+  std::unique_ptr<engine::DesktopExtension> create(const Scene&, engine::DesktopOptions&) override {
+    if (noUi_) return nullptr;
+    ui::UiOptions options;
+    options.assetDir = VVRT_ASSET_DIR;
+    options.showTutorial = !noTutorial_;
+    return std::make_unique<ui::DesktopUiExtension>(options);
+  }
+
+ private:
+  bool noUi_ = false;
+  bool noTutorial_ = false;
 };
 }  // namespace
 

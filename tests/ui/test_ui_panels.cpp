@@ -1,0 +1,364 @@
+// ctest-labels: ui gl
+// The panels, headless (OSMesa + ImGui fed by scripted input): a PNG of each panel; clicks and
+// drags through ImGui's IO change the settings model, the tracer's records and the rendered
+// image; the ray calculation panel shows what `vvrt trace` writes for the pixel; a tutorial step
+// completes when its action is done and not before; a bad file keeps the volume with a message;
+// the headset's quad takes a synthetic pointer ray.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <memory>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "commands/cli.h"
+#include "engine/lsan_mesa.h"
+#include "session/live_scene.h"
+#include "ui/headless_ui.h"
+#include "ui/scene_picking.h"
+#include "ui/teaching_ui.h"
+#include "ui/world_panel.h"
+#include "vvrt/raycast/image.h"
+#include "vvrt/raycast/procedural.h"
+
+namespace vvrt::ui {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path outputDir() {
+  const fs::path dir = fs::path(VVRT_BINARY_DIR) / "test_output" / "ui";
+  fs::create_directories(dir);
+  return dir;
+}
+
+Scene sphereScene() {
+  Scene scene;
+  scene.volume.source = "builtin:sphere";
+  scene.volume.builtinDims = glm::ivec3(24);
+  scene.transferFunction = TransferFunction::preset("sphere");
+  return scene;
+}
+
+std::size_t differingBytes(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b) {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i) n += a[i] != b[i] ? 1u : 0u;
+  return n;
+}
+
+std::size_t distinctColours(const std::vector<std::uint8_t>& rgb) {
+  std::set<std::uint32_t> seen;
+  for (std::size_t i = 0; i + 2 < rgb.size(); i += 3) seen.insert(std::uint32_t(rgb[i]) << 16 | std::uint32_t(rgb[i + 1]) << 8 | rgb[i + 2]);
+  return seen.size();
+}
+
+class UiPanels : public ::testing::Test {
+ protected:
+  void SetUp() override { start({1000, 760}); }
+
+  void start(glm::ivec2 size) {
+    std::string error;
+    headless_ = HeadlessUi::create(size, error);
+    if (!headless_) GTEST_SKIP() << "no headless GL: " << error;
+    const Scene scene = sphereScene();
+    live_ = std::make_unique<engine::LiveScene>(scene, std::make_shared<const Volume>(loadSceneVolume(scene.volume)));
+    live_->animation.setSettings({false});
+    UiOptions options;
+    options.assetDir = VVRT_SOURCE_DIR "/assets";
+    options.unicode = headless_->layer().unicodeFont();
+    ui_ = std::make_unique<TeachingUi>(options);
+    frame_ = std::make_unique<UiFrame>(UiFrame{*live_});
+    frame_->renderScale = &renderScale_;
+    idle();
+  }
+  void TearDown() override {
+    ui_.reset();  // its texture before the context
+    live_.reset();
+    headless_.reset();
+  }
+
+  void idle(int frames = 2, std::optional<Panel> single = std::nullopt) {
+    ScriptedInput in;
+    for (int i = 0; i < frames; ++i) headless_->frame(*ui_, *frame_, in, single);
+  }
+  glm::vec2 at(const std::string& key) {
+    const std::optional<ItemRect> r = ui_->item(key);
+    EXPECT_TRUE(r.has_value()) << "no item " << key;
+    return r ? r->centre() : glm::vec2(-1);
+  }
+  std::vector<std::uint8_t> sceneImage() {
+    ScriptedInput in;
+    headless_->frame(*ui_, *frame_, in, std::nullopt, true);
+    return headless_->readRgb8();
+  }
+
+  float renderScale_ = 1.0f;
+  std::unique_ptr<HeadlessUi> headless_;
+  std::unique_ptr<engine::LiveScene> live_;
+  std::unique_ptr<TeachingUi> ui_;
+  std::unique_ptr<UiFrame> frame_;
+};
+
+TEST_F(UiPanels, EveryPanelRendersToAPng) {
+  live_->sceneOptions.selectedPixel = glm::ivec2(1, 1);
+  for (Panel p : allPanels()) {
+    idle(3, p);
+    const fs::path out = outputDir() / ("panel_" + std::to_string(int(p)) + ".png");
+    headless_->savePng(out.string());
+    const std::vector<std::uint8_t> rgb = headless_->readRgb8();
+    // A panel with text and widgets has many colours (antialiased glyphs), a blank frame one.
+    EXPECT_GT(distinctColours(rgb), 20u) << toString(p) << " looks empty: " << out;
+  }
+  // The whole layout over the live scene.
+  sceneImage();
+  headless_->savePng((outputDir() / "all_panels.png").string());
+}
+
+TEST_F(UiPanels, ClickingACompositingMethodChangesSettingsRecordsAndImage) {
+  const std::vector<std::uint8_t> before = sceneImage();
+  const std::uint64_t traces = live_->session.traceCount();
+  const glm::vec3 pixelBefore = live_->session.records()[4].pixel;
+  ASSERT_EQ(live_->session.scene().render.compositing, Compositing::Accumulate);
+  headless_->click(*ui_, *frame_, at("Controls/Compositing/Maximum"));
+  EXPECT_EQ(live_->session.scene().render.compositing, Compositing::Maximum);
+  const glm::vec3 pixelAfter = live_->session.records()[4].pixel;
+  EXPECT_GT(live_->session.traceCount(), traces);
+  EXPECT_NE(pixelBefore, pixelAfter);
+  const std::vector<std::uint8_t> after = sceneImage();
+  EXPECT_GT(differingBytes(before, after), 1000u);
+  headless_->savePng((outputDir() / "maximum.png").string());
+}
+
+TEST_F(UiPanels, DraggingATransferFunctionPointChangesTheTfAndTheRecords) {
+  ASSERT_TRUE(ui_->item("TF/plot"));
+  const ItemRect plot = *ui_->item("TF/plot");
+  const std::vector<ControlPoint> points = live_->session.scene().transferFunction.points();
+  // The point with the highest alpha that is not at an end, dragged down to alpha 0.
+  int index = -1;
+  for (int i = 0; i < int(points.size()); ++i) {
+    if (points[std::size_t(i)].rgba.w > 0.05f && (index < 0 || points[std::size_t(i)].rgba.w > points[std::size_t(index)].rgba.w)) index = i;
+  }
+  ASSERT_GE(index, 0);
+  const glm::vec2 size = plot.max - plot.min;
+  const ControlPoint& p = points[std::size_t(index)];
+  // Inside the plot by a pixel or two (a point at density 1 sits on its right edge; picking has a
+  // tolerance of several pixels).
+  const glm::vec2 from = glm::clamp(plot.min + glm::vec2(p.density * size.x, (1.0f - p.rgba.w) * size.y),
+                                    plot.min + 2.0f, plot.max - 2.0f);
+  const glm::vec2 to(from.x, plot.max.y - 1.0f);
+  const glm::vec3 pixelBefore = live_->session.records()[4].pixel;
+  const std::uint64_t tfRevision = live_->session.tfRevision();
+  headless_->drag(*ui_, *frame_, from, to);
+  EXPECT_GT(live_->session.tfRevision(), tfRevision);
+  EXPECT_LT(live_->session.scene().transferFunction.points()[std::size_t(index)].rgba.w, 0.02f);
+  EXPECT_NE(live_->session.records()[4].pixel, pixelBefore);
+  headless_->savePng((outputDir() / "tf_dragged.png").string());
+}
+
+TEST_F(UiPanels, ClickingAPreviewPixelSelectsItsRayAndShowsItsCalculation) {
+  headless_->click(*ui_, *frame_, at("Preview/pixel 2,1"));
+  ASSERT_TRUE(live_->sceneOptions.selectedPixel.has_value());
+  EXPECT_EQ(*live_->sceneOptions.selectedPixel, glm::ivec2(2, 1));
+  idle();
+  ASSERT_NE(ui_->shownCalculation(), nullptr);
+  EXPECT_EQ(ui_->shownCalculation()->pixel, glm::ivec2(2, 1));
+  EXPECT_TRUE(ui_->item("Ray/row 0").has_value());
+  // Only that ray is drawn: its cylinders are the only ones (plus the camera's lens).
+  live_->prepare(headless_->renderer());
+  EXPECT_LE(live_->geometry().cylinders.size(), 4u);
+  // A row selected in the table highlights its sample in the scene (a white sphere) with its 8 voxels.
+  headless_->click(*ui_, *frame_, at("Ray/row 0"));
+  EXPECT_EQ(ui_->selectedRow(), 0);
+  idle();
+  EXPECT_EQ(live_->extraGeometry.spheres.size(), 9u);
+  EXPECT_TRUE(ui_->item("Ray/trilinear").has_value());
+  headless_->savePng((outputDir() / "ray_selected.png").string());
+  sceneImage();
+  headless_->savePng((outputDir() / "ray_selected_scene.png").string());
+}
+
+TEST_F(UiPanels, ClickingARayInThe3DViewSelectsIt) {
+  const Scene& scene = live_->session.scene();
+  const RayRecord& ray = live_->session.records()[5];  // pixel (2, 1)
+  ASSERT_TRUE(ray.hitBox);
+  // A pick ray from the side through the middle of that ray inside the volume.
+  const glm::vec3 middle = ray.origin + 0.5f * (ray.t0 + ray.t1) * ray.direction;
+  const glm::vec3 side = glm::normalize(glm::cross(ray.direction, glm::vec3(0, 1, 0)));
+  PickRay pick{middle + 2.0f * side, -side};
+  live_->sceneOptions.showScreen = true;
+  const auto hit = pickPixel(scene, live_->session.volume().worldExtent(), live_->session.records(), live_->sceneOptions, pick);
+  ASSERT_TRUE(hit.has_value());
+  EXPECT_TRUE(hit->viaRay);
+  EXPECT_EQ(hit->pixel, glm::ivec2(2, 1));
+  EXPECT_TRUE(ui_->clickScene(*frame_, pick));
+  EXPECT_EQ(*live_->sceneOptions.selectedPixel, glm::ivec2(2, 1));
+  // Through a screen quad along the virtual camera's own ray of pixel (0, 0).
+  glm::vec3 o, d;
+  Tracer::pixelRay(scene.virtualScreen.camera, scene.virtualScreen.width, scene.virtualScreen.height, 0, 0, o, d);
+  const auto quad = pickPixel(scene, live_->session.volume().worldExtent(), live_->session.records(), live_->sceneOptions, {o, d});
+  ASSERT_TRUE(quad.has_value());
+  EXPECT_EQ(quad->pixel, glm::ivec2(0, 0));
+}
+
+TEST_F(UiPanels, RayCalculationTableEqualsVvrtTrace) {
+  headless_->click(*ui_, *frame_, at("Controls/Compositing/Average"));
+  headless_->click(*ui_, *frame_, at("Preview/pixel 1,1"));
+  idle();
+  const RayCalculation* calc = ui_->shownCalculation();
+  ASSERT_NE(calc, nullptr);
+  // The same scene through `vvrt trace`.
+  const fs::path dir = outputDir();
+  const std::string scenePath = (dir / "trace_scene.json").string(), out = (dir / "trace_out.json").string();
+  saveScene(scenePath, live_->session.scene());
+  ASSERT_EQ(cli::run({"trace", "--scene", scenePath, "--pixel", "1,1", "--out", out}), 0);
+  std::ifstream in(out);
+  const nlohmann::json j = nlohmann::json::parse(in);
+  const nlohmann::json& samples = j["rays"][0]["samples"];
+  ASSERT_EQ(samples.size(), calc->rows.size());
+  ASSERT_FALSE(calc->rows.empty());
+  for (std::size_t k = 0; k < samples.size(); ++k) {
+    const RayCalculationRow& row = calc->rows[k];
+    EXPECT_FLOAT_EQ(row.t, samples[k]["t"].get<float>()) << k;
+    EXPECT_FLOAT_EQ(row.density, samples[k]["density"].get<float>()) << k;
+    EXPECT_FLOAT_EQ(row.alpha, samples[k]["alpha"].get<float>()) << k;
+    EXPECT_FLOAT_EQ(row.O, samples[k]["A"].get<float>()) << k;
+    for (int c = 0; c < 3; ++c) EXPECT_FLOAT_EQ(row.C[c], samples[k]["C"][std::size_t(c)].get<float>()) << k;
+  }
+  for (int c = 0; c < 3; ++c) EXPECT_FLOAT_EQ(calc->pixelColor[c], j["rays"][0]["color"][std::size_t(c)].get<float>());
+}
+
+TEST_F(UiPanels, ATutorialStepCompletesWhenItsActionIsDoneAndNotBefore) {
+  Tutorial& t = ui_->tutorial();
+  // "Watching the rays": switch "one pixel after another".
+  int level = -1, step = -1;
+  for (int l = 0; l < int(t.levels().size()); ++l) {
+    for (int s = 0; s < int(t.levels()[std::size_t(l)].steps.size()); ++s) {
+      if (t.levels()[std::size_t(l)].steps[std::size_t(s)].id == "rays.animate") level = l, step = s;
+    }
+  }
+  ASSERT_GE(level, 0);
+  ASSERT_TRUE(t.goTo(level, step, ui_->tutorialState(*frame_)));
+  idle(4);
+  EXPECT_FALSE(t.currentCompleted());
+  // Other actions do not complete it.
+  headless_->click(*ui_, *frame_, at("Controls/Lighting"));
+  idle();
+  EXPECT_FALSE(t.currentCompleted());
+  headless_->click(*ui_, *frame_, at("Controls/Sequential"));
+  idle();
+  EXPECT_TRUE(t.currentCompleted());
+  headless_->savePng((outputDir() / "tutorial_done.png").string());
+}
+
+TEST_F(UiPanels, AFailedLoadShowsItsMessageAndKeepsTheVolume) {
+  const std::string before = live_->session.volume().name;
+  VolumeSource bad;
+  bad.source = (outputDir() / "does_not_exist.nrrd").string();
+  ui_->loadVolume(bad);
+  ui_->finishWork(*frame_);
+  idle();
+  EXPECT_EQ(live_->session.volume().name, before);
+  EXPECT_TRUE(ui_->lastMessageIsError());
+  EXPECT_NE(ui_->lastMessage().find("does_not_exist"), std::string::npos) << ui_->lastMessage();
+  // A good one replaces it and brings its preset.
+  VolumeSource good;
+  good.source = "builtin:buckyball";
+  good.builtinDims = glm::ivec3(16);
+  ui_->loadVolume(good);
+  ui_->finishWork(*frame_);
+  EXPECT_EQ(live_->session.scene().volume.source, "builtin:buckyball");
+  EXPECT_FALSE(ui_->lastMessageIsError()) << ui_->lastMessage();
+}
+
+TEST_F(UiPanels, RenderImageRunsOnTheWorkerAndSaves) {
+  idle(2, Panel::RenderImage);
+  headless_->click(*ui_, *frame_, at("Image/Render"), Panel::RenderImage);
+  ui_->finishWork(*frame_);
+  idle(2, Panel::RenderImage);
+  ASSERT_EQ(ui_->renderedImage().width, 400);
+  EXPECT_TRUE(ui_->item("Image/image").has_value());
+  headless_->savePng((outputDir() / "render_image.png").string());
+}
+
+TEST_F(UiPanels, SceneSavesAndLoadsTheWholeState) {
+  const std::string path = (outputDir() / "state.json").string();
+  RenderSettings r = live_->session.scene().render;
+  r.compositing = Compositing::First;
+  r.isoValue = 0.3f;
+  live_->session.setRenderSettings(r);
+  Scene saved = live_->session.scene();
+  saveScene(path, saved);
+  r.compositing = Compositing::Average;
+  live_->session.setRenderSettings(r);
+  idle(2, Panel::SceneFile);
+  // Type the path into the field, then press Load.
+  headless_->click(*ui_, *frame_, at("Scene/Path"), Panel::SceneFile);
+  ScriptedInput in;
+  in.mouse = at("Scene/Path");
+  in.ctrl = true;
+  in.text = "";
+  for (int i = 0; i < 40; ++i) {
+    ScriptedInput bs = in;
+    bs.ctrl = false;
+    bs.backspace = i % 2 == 0;
+    headless_->frame(*ui_, *frame_, bs, Panel::SceneFile);
+  }
+  ScriptedInput typed;
+  typed.mouse = in.mouse;
+  typed.text = path;
+  headless_->frame(*ui_, *frame_, typed, Panel::SceneFile);
+  idle(1, Panel::SceneFile);
+  headless_->click(*ui_, *frame_, at("Scene/Load"), Panel::SceneFile);
+  ui_->finishWork(*frame_);
+  EXPECT_EQ(live_->session.scene().render.compositing, Compositing::First) << ui_->lastMessage();
+  EXPECT_FLOAT_EQ(live_->session.scene().render.isoValue, 0.3f);
+}
+
+TEST_F(UiPanels, AWorldPanelTakesAPointerRayClick) {
+  std::string error;
+  std::unique_ptr<WorldPanel> panel = WorldPanel::create({900, 700}, {0.9f, 0.7f}, error);
+  ASSERT_NE(panel, nullptr) << error;
+  panel->placeInFront(glm::vec3(0, 1.5f, 0), glm::vec3(0, 0, -1), 1.0f);
+  UiFrame f{*live_};
+  panel->render(*ui_, f);  // lays out the tabs; Controls is the first
+  panel->render(*ui_, f);
+  const std::optional<ItemRect> box = ui_->item("Controls/Show live preview");
+  ASSERT_TRUE(box.has_value());
+  // The checkbox's pixel → a point on the quad → a ray from a hand 40 cm in front of it.
+  const glm::vec2 px = box->min + glm::vec2(8, 8);
+  const glm::mat4 q = panel->quadTransform();
+  const glm::vec2 uv(px.x / 900.0f * 2.0f - 1.0f, 1.0f - px.y / 700.0f * 2.0f);
+  const glm::vec3 target = glm::vec3(q * glm::vec4(uv, 0, 1));
+  const glm::vec3 hand = target + glm::vec3(0.1f, -0.2f, 0.4f);
+  const bool before = live_->sceneOptions.showPreview;
+  const PanelPointerHit hit = panel->pointer(hand, target - hand, false, false);
+  ASSERT_TRUE(hit.hit);
+  EXPECT_NEAR(hit.pixel.x, px.x, 1.0f);
+  EXPECT_NEAR(hit.pixel.y, px.y, 1.0f);
+  panel->render(*ui_, f);
+  panel->pointer(hand, target - hand, true, false);
+  panel->render(*ui_, f);
+  panel->pointer(hand, target - hand, false, false);
+  panel->render(*ui_, f);
+  EXPECT_NE(live_->sceneOptions.showPreview, before);
+  // Squeeze grabs the quad and carries it with the ray.
+  const glm::vec3 centre(panel->pose()[3]);
+  panel->pointer(hand, target - hand, false, true);
+  EXPECT_TRUE(panel->grabbed());
+  panel->pointer(hand + glm::vec3(0.3f, 0, 0), target - hand, false, true);
+  EXPECT_NEAR(glm::vec3(panel->pose()[3]).x - centre.x, 0.3f, 0.05f);
+  panel->pointer(hand, target - hand, false, false);
+  EXPECT_FALSE(panel->grabbed());
+  // The texture holds the panels.
+  const std::vector<std::uint8_t> rgb = panel->target().readPixelsRgb8();
+  writePngRgb8((outputDir() / "world_panel.png").string(), 900, 700, rgb);
+  EXPECT_GT(distinctColours(rgb), 20u);
+}
+
+}  // namespace
+}  // namespace vvrt::ui

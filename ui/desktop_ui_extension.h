@@ -1,0 +1,44 @@
+// The panels in the desktop window (engine/desktop/desktop_extension.h): an ImGui context on the
+// window, the whole TeachingUi built in beginFrame (so its edits reach LiveScene::prepare in the
+// same frame), drawn over the scene in drawOverlay. A click in the 3D view that is not a drag and
+// not over a panel picks a virtual-screen pixel (through its quad or its ray).
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include <glm/glm.hpp>
+
+#include "desktop/desktop_extension.h"
+#include "ui/imgui_layer.h"
+#include "ui/teaching_ui.h"
+
+namespace vvrt::ui {
+
+class DesktopUiExtension final : public engine::DesktopExtension {
+ public:
+  explicit DesktopUiExtension(UiOptions options = {});
+  ~DesktopUiExtension() override;
+
+  void attach(engine::DesktopContext& ctx) override;
+  void beginFrame(engine::DesktopContext& ctx) override;
+  bool capturesMouse() const override;
+  bool capturesKeyboard() const override;
+  void drawOverlay(engine::DesktopContext& ctx, const engine::RenderTarget& target) override;
+  void detach(engine::DesktopContext& ctx) override;
+
+  TeachingUi* ui() { return ui_.get(); }
+  const std::string& error() const { return error_; }  // why the UI is off, when it is
+
+ private:
+  UiOptions options_;
+  std::unique_ptr<ImGuiLayer> layer_;
+  std::unique_ptr<TeachingUi> ui_;
+  std::string error_;
+  bool capturesMouse_ = false, capturesKeyboard_ = false;
+  bool wasDown_ = false;
+  glm::vec2 pressAt_{0};
+  bool pressOverUi_ = false;
+};
+
+}  // namespace vvrt::ui

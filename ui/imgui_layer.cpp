@@ -1,0 +1,172 @@
+#include "ui/imgui_layer.h"
+
+#include <filesystem>
+
+#include <glad/gl.h>
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <backends/imgui_impl_glfw.h>
+#include <backends/imgui_impl_opengl3.h>
+
+namespace vvrt::ui {
+
+namespace {
+
+// Latin-1, Greek, general punctuation, super/subscripts, arrows, math operators, check marks:
+// what the formulas (α, Σ, ←, −, ·, ≥, ℓ, δ, Δ) and the tutorial's ticks need.
+const ImWchar kGlyphRanges[] = {0x0020, 0x00FF, 0x0370, 0x03FF, 0x2000, 0x206F, 0x2070, 0x209F,
+                                0x2100, 0x214F, 0x2190, 0x21FF, 0x2200, 0x22FF, 0x2300, 0x23FF,
+                                0x25A0, 0x25FF, 0x2700, 0x27BF, 0};
+
+bool loadFonts(ImGuiIO& io) {
+  for (const char* path : {"/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
+                           "/usr/share/fonts/TTF/DejaVuSans.ttf"}) {
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) continue;
+    ImFontConfig config;
+    config.OversampleH = 2;
+    if (io.Fonts->AddFontFromFileTTF(path, 15.0f, &config, kGlyphRanges)) return true;
+  }
+  io.Fonts->AddFontDefault();
+  return false;
+}
+
+}  // namespace
+
+void applyVvrtStyle() {
+  ImGui::StyleColorsDark();
+  ImGuiStyle& s = ImGui::GetStyle();
+  s.WindowRounding = 4.0f;
+  s.FrameRounding = 3.0f;
+  s.GrabRounding = 3.0f;
+  s.WindowPadding = ImVec2(8, 8);
+  s.FramePadding = ImVec2(6, 3);
+  s.ItemSpacing = ImVec2(8, 5);
+  s.Colors[ImGuiCol_WindowBg].w = 0.94f;
+}
+
+std::unique_ptr<ImGuiLayer> ImGuiLayer::createForWindow(GLFWwindow* window, std::string& error) {
+  std::unique_ptr<ImGuiLayer> layer(new ImGuiLayer());
+  if (!window) {
+    error = "no window for the UI";
+    return nullptr;
+  }
+  if (!layer->init(window, error)) return nullptr;
+  return layer;
+}
+
+std::unique_ptr<ImGuiLayer> ImGuiLayer::createHeadless(std::string& error) {
+  std::unique_ptr<ImGuiLayer> layer(new ImGuiLayer());
+  if (!layer->init(nullptr, error)) return nullptr;
+  return layer;
+}
+
+bool ImGuiLayer::init(GLFWwindow* window, std::string& error) {
+  IMGUI_CHECKVERSION();
+  ImGuiContext* previous = ImGui::GetCurrentContext();
+  context_ = ImGui::CreateContext();
+  ImGui::SetCurrentContext(context_);
+  ImGuiIO& io = ImGui::GetIO();
+  io.IniFilename = nullptr;  // layouts come from the code, not from a file left in the cwd
+  io.LogFilename = nullptr;
+  unicodeFont_ = loadFonts(io);
+  applyVvrtStyle();
+  window_ = window;
+  if (window_) {
+    platformReady_ = ImGui_ImplGlfw_InitForOpenGL(window_, true);
+    if (!platformReady_) {
+      error = "the ImGui GLFW backend did not start";
+      return false;
+    }
+  } else {
+    io.BackendPlatformName = "vvrt_headless";
+    // Keys the scripted input can press (ImGui 1.86 maps named keys to KeysDown indices).
+    io.KeyMap[ImGuiKey_Enter] = 1;
+    io.KeyMap[ImGuiKey_Backspace] = 2;
+    io.KeyMap[ImGuiKey_Tab] = 3;
+  }
+  rendererReady_ = ImGui_ImplOpenGL3_Init("#version 330 core");
+  if (!rendererReady_) {
+    error = "the ImGui OpenGL3 backend did not start";
+    return false;
+  }
+  if (previous) ImGui::SetCurrentContext(previous);
+  return true;
+}
+
+ImGuiLayer::~ImGuiLayer() {
+  if (!context_) return;
+  ImGuiContext* previous = ImGui::GetCurrentContext();
+  ImGui::SetCurrentContext(context_);
+  if (frameOpen_) ImGui::EndFrame();
+  if (rendererReady_) ImGui_ImplOpenGL3_Shutdown();
+  if (platformReady_) ImGui_ImplGlfw_Shutdown();
+  ImGui::DestroyContext(context_);
+  ImGui::SetCurrentContext(previous == context_ ? nullptr : previous);
+}
+
+void ImGuiLayer::makeCurrent() const { ImGui::SetCurrentContext(context_); }
+
+void ImGuiLayer::newFrame(double dt) {
+  makeCurrent();
+  ImGui_ImplOpenGL3_NewFrame();
+  if (window_) {
+    ImGui_ImplGlfw_NewFrame();
+  } else {
+    ImGui::GetIO().DeltaTime = float(dt > 0 ? dt : 1.0 / 60.0);
+  }
+  ImGui::NewFrame();
+  frameOpen_ = true;
+}
+
+void ImGuiLayer::newFrame(glm::vec2 displaySize, double dt, const ScriptedInput& input) {
+  makeCurrent();
+  ImGuiIO& io = ImGui::GetIO();
+  io.DisplaySize = ImVec2(displaySize.x, displaySize.y);
+  io.DisplayFramebufferScale = ImVec2(1, 1);
+  io.DeltaTime = float(dt > 0 ? dt : 1.0 / 60.0);
+  io.MousePos = ImVec2(input.mouse.x, input.mouse.y);
+  io.MouseDown[0] = input.left;
+  io.MouseDown[1] = input.right;
+  io.MouseDown[2] = input.middle;
+  io.MouseWheel = input.wheel;
+  io.KeyCtrl = input.ctrl;
+  io.KeysDown[1] = input.enter;
+  io.KeysDown[2] = input.backspace;
+  if (!input.text.empty()) io.AddInputCharactersUTF8(input.text.c_str());
+  previous_ = input;
+  ImGui_ImplOpenGL3_NewFrame();
+  ImGui::NewFrame();
+  frameOpen_ = true;
+}
+
+void ImGuiLayer::endFrame() {
+  makeCurrent();
+  if (!frameOpen_) return;
+  ImGui::Render();
+  frameOpen_ = false;
+}
+
+void ImGuiLayer::render() {
+  makeCurrent();
+  if (ImDrawData* data = ImGui::GetDrawData()) ImGui_ImplOpenGL3_RenderDrawData(data);
+}
+
+bool ImGuiLayer::wantsMouse() const {
+  ImGuiContext* previous = ImGui::GetCurrentContext();
+  ImGui::SetCurrentContext(context_);
+  const bool w = ImGui::GetIO().WantCaptureMouse;
+  ImGui::SetCurrentContext(previous);
+  return w;
+}
+
+bool ImGuiLayer::wantsKeyboard() const {
+  ImGuiContext* previous = ImGui::GetCurrentContext();
+  ImGui::SetCurrentContext(context_);
+  const bool w = ImGui::GetIO().WantTextInput;
+  ImGui::SetCurrentContext(previous);
+  return w;
+}
+
+}  // namespace vvrt::ui

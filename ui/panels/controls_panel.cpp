@@ -1,0 +1,398 @@
+// The Ray caster tab (dataset, sampling, compositing, termination, lighting, opacity
+// correction, the teaching scene's view options, the ray animation, the background), the
+// virtual camera tab, the scene file tab, and the volume loader behind the dataset menu.
+#include <algorithm>
+#include <filesystem>
+
+#include <imgui.h>
+#include <imgui_stdlib.h>
+
+#include "input/orbit_controller.h"
+#include "session/live_scene.h"
+#include "ui/panels/panel_util.h"
+#include "ui/teaching_ui.h"
+#include "vvrt/raycast/error.h"
+#include "vvrt/raycast/procedural.h"
+
+namespace vvrt::ui {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+bool isVolumeFile(const fs::path& p) {
+  const std::string name = p.filename().string();
+  auto ends = [&](const char* s) {
+    const std::string e(s);
+    return name.size() >= e.size() && name.compare(name.size() - e.size(), e.size(), e) == 0;
+  };
+  return ends(".raw") || ends(".nrrd") || ends(".nhdr") || ends(".nii") || ends(".nii.gz");
+}
+
+std::vector<fs::path> listVolumes(const fs::path& dir) {
+  std::vector<fs::path> out;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return out;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    if (e.is_regular_file(ec) && isVolumeFile(e.path())) out.push_back(e.path());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace
+
+void TeachingUi::loadVolume(const VolumeSource& source) {
+  if (loadTask_.active()) {
+    setMessage("A volume is already loading; cancel it first.", true);
+    return;
+  }
+  pendingSource_ = source;
+  loadTask_.start([source](const std::function<void(float)>& progress, const std::atomic<bool>& cancel) {
+    VolumeLoadOptions options;
+    options.hints = source.hints;
+    options.progress = progress;
+    options.cancel = &cancel;
+    Loaded loaded;
+    loaded.volume = std::make_shared<Volume>(loadSceneVolume(source, options));
+    if (cancel) throw VolumeError("loading " + source.source + " was cancelled");
+    progress(1.0f);
+    return loaded;
+  });
+  setMessage("Loading " + source.source + " ...", false);
+}
+
+void TeachingUi::pollWorkers(UiFrame& frame) {
+  engine::LiveScene& live = frame.live;
+  if (auto outcome = loadTask_.take()) {
+    if (outcome->cancelled) {
+      setMessage("Loading " + pendingSource_.source + " was cancelled; the previous volume stays.", false);
+      pendingScene_.reset();
+    } else if (!outcome->value) {
+      setMessage(outcome->error + " (the previous volume stays)", true);
+      pendingScene_.reset();
+    } else {
+      const std::string name = pendingSource_.source;
+      live.session.setVolume(outcome->value->volume, pendingSource_);
+      if (pendingScene_) {
+        // A scene file: all of its state, now that its volume is here.
+        const Scene& s = *pendingScene_;
+        live.session.setTransferFunction(s.transferFunction);
+        applySettings(frame, s.render);
+        try {
+          live.session.setModel(s.model);
+          live.session.setVirtualScreen(s.virtualScreen);
+          live.session.setImageSize(s.imageSize);
+          live.session.setObserverCamera(s.camera);
+        } catch (const InputError& e) {
+          setMessage(e.what(), true);
+        }
+        if (frame.orbit) frame.orbit->setCamera(s.camera);
+        setMessage("Loaded the scene (" + name + ")", false);
+        pendingScene_.reset();
+      } else {
+        // A dataset brings its own transfer function (VVRT: a preset per dataset).
+        tf_.applyPresetForDataset(name);
+        live.session.setTransferFunction(tf_.transferFunction());
+        tfPushed_ = tf_.revision();
+        tfSeenSession_ = live.session.tfRevision();
+        setMessage("Loaded " + name, false);
+      }
+      selectPixel(frame, std::nullopt);
+      --pixelSelections_;  // not the learner's click
+      calculation_.reset();
+    }
+  }
+  if (auto outcome = renderTask_.take()) {
+    if (outcome->value) {
+      renderedImage_ = std::move(outcome->value->image);
+      renderedStats_ = outcome->value->stats;
+      renderTextureDirty_ = true;
+      ++imagesRendered_;
+      setMessage("Rendered " + std::to_string(renderedImage_.width) + "x" + std::to_string(renderedImage_.height), false);
+    } else if (outcome->cancelled) {
+      setMessage("Render cancelled", false);
+    } else {
+      setMessage("Render failed: " + outcome->error, true);
+    }
+  }
+  if (auto outcome = errorTask_.take()) {
+    if (outcome->value) lastError_ = *outcome->value;
+    else if (!outcome->cancelled) setMessage("Error measurement failed: " + outcome->error, true);
+  }
+}
+
+void TeachingUi::datasetSection(UiFrame& frame) {
+  engine::TeachingSession& s = frame.live.session;
+  ImGui::TextUnformatted("Dataset");
+  helpMarker("The voxel grid the rays sample. Each dataset brings its own transfer function.");
+  const std::string current = s.scene().volume.source;
+  const glm::ivec3 d = s.volume().dims();
+  const std::string shown = current.rfind("builtin:", 0) == 0 ? current : fs::path(current).filename().string();
+  const std::string preview = shown + "  (" + std::to_string(d.x) + "x" + std::to_string(d.y) + "x" + std::to_string(d.z) + ")";
+  ImGui::SetNextItemWidth(-1);
+  const bool loading = loadTask_.active();
+  ImGui::BeginDisabled(loading);
+  if (ImGui::BeginCombo("##dataset", preview.c_str())) {
+    if (!options_.assetDir.empty()) {
+      ImGui::TextDisabled("Bundled volumes");
+      for (const fs::path& p : listVolumes(fs::path(options_.assetDir) / "volumes")) {
+        if (ImGui::Selectable(p.filename().string().c_str(), current == p.string())) {
+          VolumeSource src;
+          src.source = p.string();
+          loadVolume(src);
+        }
+      }
+    }
+    ImGui::TextDisabled("Procedural");
+    for (const BuiltinInfo& b : builtinVolumes()) {
+      const std::string label = "builtin:" + b.name;
+      if (ImGui::Selectable(label.c_str(), current == label)) {
+        VolumeSource src;
+        src.source = label;
+        loadVolume(src);
+      }
+      if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", b.description.c_str());
+    }
+    ImGui::Separator();
+    if (ImGui::Selectable("Open file...")) showBrowser_ = true;
+    ImGui::EndCombo();
+  }
+  note("Controls/Dataset");
+  ImGui::EndDisabled();
+  if (showBrowser_) {
+    ImGui::SetNextItemWidth(-70);
+    ImGui::InputTextWithHint("##path", "path to .raw / .nrrd / .nii(.gz)", &datasetPath_);
+    note("Controls/Open path");
+    ImGui::SameLine();
+    ImGui::BeginDisabled(loading || datasetPath_.empty());
+    if (ImGui::Button("Open")) {
+      VolumeSource src;
+      src.source = datasetPath_;
+      loadVolume(src);
+    }
+    note("Controls/Open");
+    ImGui::EndDisabled();
+    // A simple file list of the folder in the path field (Debian's ImGui has no native dialog).
+    std::error_code ec;
+    fs::path dir = datasetPath_.empty() ? fs::current_path(ec) : fs::path(datasetPath_);
+    if (!fs::is_directory(dir, ec)) dir = dir.parent_path();
+    if (dir.empty()) dir = fs::current_path(ec);
+    if (ImGui::BeginChild("files", ImVec2(0, 110), true)) {
+      if (ImGui::Selectable("..")) datasetPath_ = dir.parent_path().string() + "/";
+      std::vector<fs::directory_entry> entries;
+      for (const auto& e : fs::directory_iterator(dir, fs::directory_options::skip_permission_denied, ec)) entries.push_back(e);
+      std::sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) { return a.path() < b.path(); });
+      for (const auto& e : entries) {
+        const bool folder = e.is_directory(ec);
+        if (!folder && !isVolumeFile(e.path())) continue;
+        const std::string label = e.path().filename().string() + (folder ? "/" : "");
+        if (ImGui::Selectable(label.c_str())) datasetPath_ = e.path().string() + (folder ? "/" : "");
+      }
+    }
+    ImGui::EndChild();
+  }
+  if (loading) {
+    ImGui::ProgressBar(loadTask_.progress(), ImVec2(-70, 0));
+    ImGui::SameLine();
+    if (ImGui::Button("Cancel##load")) loadTask_.cancel();
+    note("Controls/Cancel load");
+  }
+}
+
+void TeachingUi::controlsPanel(UiFrame& frame) {
+  engine::LiveScene& live = frame.live;
+  RenderSettings r = live.session.scene().render;
+  datasetSection(frame);
+  ImGui::Separator();
+
+  ImGui::SetNextItemWidth(120);
+  ImGui::SliderFloat("Sample distance (voxels)", &r.stepVoxels, 0.1f, 10.0f, "%.2f", ImGuiSliderFlags_Logarithmic);
+  note("Controls/Sample distance");
+  helpMarker("The distance between two samples along a ray, in voxels (Δ = step·δ). Smaller: more samples, more accurate, slower.");
+
+  ImGui::TextUnformatted("Compositing");
+  helpMarker("How the samples along a ray become one pixel.");
+  const Compositing methods[] = {Compositing::Accumulate, Compositing::Average, Compositing::Maximum, Compositing::First};
+  const char* names[] = {"Accumulate", "Average", "Maximum", "First hit"};
+  for (int i = 0; i < 4; ++i) {
+    if (i % 2) ImGui::SameLine(150);
+    if (ImGui::RadioButton(names[i], r.compositing == methods[i])) r.compositing = methods[i];
+    note(std::string("Controls/Compositing/") + names[i]);
+  }
+
+  ImGui::BeginDisabled(r.compositing != Compositing::Accumulate);
+  ImGui::Checkbox("Early ray termination", &r.earlyTermination);
+  note("Controls/Early ray termination");
+  helpMarker("Accumulate: stop a ray once its opacity O reaches the cutoff; what lies behind would hardly show.");
+  ImGui::BeginDisabled(!r.earlyTermination);
+  ImGui::SetNextItemWidth(120);
+  ImGui::SliderFloat("Opacity cutoff", &r.opacityCutoff, 0.0f, 1.0f, "%.2f");
+  note("Controls/Opacity cutoff");
+  ImGui::EndDisabled();
+  ImGui::EndDisabled();
+
+  ImGui::BeginDisabled(r.compositing != Compositing::First);
+  ImGui::SetNextItemWidth(120);
+  ImGui::SliderFloat("Density matching value", &r.isoValue, 0.0f, 1.0f, "%.3f");
+  note("Controls/Density matching value");
+  helpMarker("First hit: the ray stops where the density first reaches this value (an iso-surface).");
+  ImGui::EndDisabled();
+
+  ImGui::BeginDisabled(r.compositing == Compositing::Average || r.compositing == Compositing::Maximum);
+  ImGui::Checkbox("Lighting", &r.lighting);
+  note("Controls/Lighting");
+  helpMarker("Blinn-Phong shading with the density gradient as the normal and a headlight.");
+  ImGui::EndDisabled();
+  ImGui::Checkbox("Opacity correction", &r.opacityCorrection);
+  note("Controls/Opacity correction");
+  helpMarker("On: α = 1 − (1 − o)^(ℓ/δ), so the picture does not change with the sample distance. "
+             "Off (the per-sample teaching mode): α = o, so more samples make the volume more opaque.");
+  ImGui::ColorEdit3("Background", &r.background.x, ImGuiColorEditFlags_NoInputs);
+  note("Controls/Background");
+  applySettings(frame, r);
+
+  ImGui::Separator();
+  engine::TeachingSceneOptions& o = live.sceneOptions;
+  ImGui::Checkbox("Show live preview", &o.showPreview);
+  note("Controls/Show live preview");
+  helpMarker("The live GPU raycast of the whole volume from your view. Off: the grey box alone, so the rays stand out.");
+  ImGui::Checkbox("Hide rays that miss", &o.hideMissedRays);
+  note("Controls/Hide rays that miss");
+  ImGui::Checkbox("Show samples", &o.showSamples);
+
+  engine::RayAnimationSettings a = live.animation.settings();
+  ImGui::Checkbox("Animate rays", &a.enabled);
+  note("Controls/Animate");
+  ImGui::SameLine();
+  ImGui::Checkbox("Loop", &a.loop);
+  note("Controls/Loop");
+  bool sequential = a.mode == engine::RayAnimationMode::Sequential;
+  ImGui::Checkbox("One pixel after another", &sequential);
+  note("Controls/Sequential");
+  a.mode = sequential ? engine::RayAnimationMode::Sequential : engine::RayAnimationMode::AllAtOnce;
+  // VVRT's speed is in its 3-unit box's units per second; ours is a third of it.
+  float speed = a.speed * 3.0f;
+  ImGui::SetNextItemWidth(120);
+  ImGui::SliderFloat("Speed", &speed, 0.0f, 10.0f, "%.1f");
+  note("Controls/Speed");
+  a.speed = speed / 3.0f;
+  ImGui::SameLine();
+  if (ImGui::Button("Restart")) live.animation.reset();
+  live.animation.setSettings(a);
+
+  ImGui::Separator();
+  messageLine(message_, messageIsError_);
+}
+
+void TeachingUi::cameraPanel(UiFrame& frame) {
+  engine::LiveScene& live = frame.live;
+  VirtualScreen vs = live.session.scene().virtualScreen;
+  Camera& c = vs.camera;
+  ImGui::TextUnformatted("Virtual camera");
+  helpMarker("The camera whose rays you see: one ray per pixel of its small screen.");
+  glm::vec3 offset = c.target - c.eye;
+  const float distance = std::max(1e-3f, glm::length(offset));
+  glm::vec3 F = offset / distance;
+  float yaw = glm::degrees(std::atan2(F.x, -F.z));
+  float pitch = glm::degrees(std::asin(std::clamp(F.y, -1.0f, 1.0f)));
+  ImGui::SetNextItemWidth(-110);
+  if (ImGui::DragFloat3("Position", &c.eye.x, 0.01f, -10.0f, 10.0f, "%.2f")) c.target = c.eye + F * distance;
+  note("Camera/Position");
+  ImGui::SetNextItemWidth(-110);
+  float angles[2] = {yaw, pitch};
+  if (ImGui::DragFloat2("Rotation (yaw, pitch)", angles, 0.5f, -180.0f, 180.0f, "%.1f°")) {
+    angles[1] = std::clamp(angles[1], -89.0f, 89.0f);
+    const float ry = glm::radians(angles[0]), rp = glm::radians(angles[1]);
+    F = glm::vec3(std::sin(ry) * std::cos(rp), std::sin(rp), -std::cos(ry) * std::cos(rp));
+    c.target = c.eye + F * distance;
+  }
+  note("Camera/Rotation");
+  if (ImGui::Button("Look at the volume")) c.target = glm::vec3(live.session.scene().model.translation);
+  ImGui::SetNextItemWidth(-110);
+  ImGui::SliderFloat("Field of view", &c.fovDegrees, 20.0f, 120.0f, "%.0f°");
+  note("Camera/Field of view");
+  int pixels[2] = {vs.width, vs.height};
+  ImGui::SetNextItemWidth(-110);
+  ImGui::SliderInt2("Screen pixels W×H", pixels, 1, 64);
+  note("Camera/Screen pixels");
+  vs.width = std::clamp(pixels[0], 1, 64);
+  vs.height = std::clamp(pixels[1], 1, 64);
+  ImGui::SetNextItemWidth(-110);
+  ImGui::SliderFloat("Screen distance", &vs.screenDistance, 0.1f, 2.0f, "%.2f");
+  note("Camera/Screen distance");
+  ImGui::SetNextItemWidth(-110);
+  ImGui::SliderFloat("Screen opacity", &live.sceneOptions.screenOpacity, 0.0f, 1.0f, "%.2f");
+  note("Camera/Screen opacity");
+  const VirtualScreen& old = live.session.scene().virtualScreen;
+  if (vs.width != old.width || vs.height != old.height) selectPixel(frame, std::nullopt);
+  try {
+    live.session.setVirtualScreen(vs);
+  } catch (const InputError& e) {
+    setMessage(e.what(), true);
+  }
+  ImGui::BeginDisabled(frame.orbit == nullptr);
+  if (ImGui::Button("Fly to the virtual camera") && frame.orbit) {
+    frame.orbit->flyTo(live.session.scene().virtualScreen.camera, 1.2f);
+    ++flights_;
+  }
+  note("Camera/Fly");
+  ImGui::EndDisabled();
+
+  ImGui::Separator();
+  ImGui::TextUnformatted("Volume placement");
+  helpMarker("The model transform of the volume: where the box stands in the world.");
+  ModelTransform m = live.session.scene().model;
+  ImGui::SetNextItemWidth(-110);
+  ImGui::DragFloat3("Translation", &m.translation.x, 0.01f, -5.0f, 5.0f, "%.2f");
+  ImGui::SetNextItemWidth(-110);
+  ImGui::DragFloat3("Rotation", &m.rotationDegrees.x, 0.5f, -360.0f, 360.0f, "%.0f°");
+  ImGui::SetNextItemWidth(-110);
+  ImGui::SliderFloat("Scale", &m.scale, 0.25f, 4.0f, "%.2f", ImGuiSliderFlags_Logarithmic);
+  try {
+    live.session.setModel(m);
+  } catch (const InputError& e) {
+    setMessage(e.what(), true);
+  }
+  messageLine(message_, messageIsError_);
+}
+
+void TeachingUi::sceneFilePanel(UiFrame& frame) {
+  engine::LiveScene& live = frame.live;
+  ImGui::TextWrapped("The whole state (volume, transfer function, settings, cameras, virtual screen) as a scene file.");
+  ImGui::SetNextItemWidth(-1);
+  ImGui::InputText("##scene path", &scenePath_);
+  note("Scene/Path");
+  if (ImGui::Button("Save scene")) {
+    try {
+      Scene s = live.session.scene();
+      if (frame.orbit) s.camera = frame.orbit->camera();
+      saveScene(scenePath_, s);
+      setMessage("Saved " + scenePath_, false);
+    } catch (const std::exception& e) {
+      setMessage(e.what(), true);
+    }
+  }
+  note("Scene/Save");
+  ImGui::SameLine();
+  ImGui::BeginDisabled(loadTask_.active());
+  if (ImGui::Button("Load scene")) {
+    try {
+      Scene s = loadScene(scenePath_);
+      pendingScene_ = s;
+      loadVolume(s.volume);
+    } catch (const std::exception& e) {
+      setMessage(e.what(), true);
+    }
+  }
+  note("Scene/Load");
+  ImGui::EndDisabled();
+  if (loadTask_.active()) {
+    ImGui::ProgressBar(loadTask_.progress(), ImVec2(-70, 0));
+    ImGui::SameLine();
+    if (ImGui::Button("Cancel##scene")) loadTask_.cancel();
+  }
+  messageLine(message_, messageIsError_);
+}
+
+}  // namespace vvrt::ui

@@ -1,0 +1,203 @@
+// Render Image (the CPU tracer at a chosen size on the worker, with progress and cancel, shown
+// zoomable, saved as PNG) and Performance (frame time, samples per second, and on request the
+// error of the image at the current settings against a converged reference).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include <imgui.h>
+#include <imgui_stdlib.h>
+
+#include "session/live_scene.h"
+#include "ui/panels/panel_util.h"
+#include "ui/teaching_ui.h"
+#include "vvrt/raycast/macro_cells.h"
+
+namespace vvrt::ui {
+
+namespace {
+
+// The converged reference: a tenth of a voxel between samples, opacity correction on (it is
+// what makes the step size not matter as step → 0, RENDERING.md §8), no early termination.
+RenderSettings convergedSettings(RenderSettings s) {
+  s.stepVoxels = std::min(0.1f, s.stepVoxels);
+  s.opacityCorrection = true;
+  s.earlyTermination = false;
+  s.jitter = false;
+  return s;
+}
+
+}  // namespace
+
+void TeachingUi::renderImagePanel(UiFrame& frame) {
+  engine::TeachingSession& s = frame.live.session;
+  ImGui::TextWrapped("A full image with the CPU reference tracer, one ray per pixel, as the small screen does it.");
+  ImGui::SetNextItemWidth(160);
+  ImGui::InputInt2("Size W×H", &renderSize_.x);
+  renderSize_ = glm::clamp(renderSize_, glm::ivec2(1), glm::ivec2(4096));
+  ImGui::Checkbox("From the virtual camera", &renderFromVirtualCamera_);
+  helpMarker("Off: from your (observer) view instead.");
+  const bool running = renderTask_.active();
+  ImGui::BeginDisabled(running);
+  if (ImGui::Button("Render Image")) {
+    const std::shared_ptr<const Volume> volume = s.volumePtr();
+    const Scene scene = s.scene();
+    const Camera camera = renderFromVirtualCamera_ || !frame.orbit ? scene.virtualScreen.camera : scene.camera;
+    const glm::ivec2 size = renderSize_;
+    renderTask_.start([volume, scene, camera, size](const std::function<void(float)>& progress, const std::atomic<bool>& cancel) {
+      const Tracer tracer(*volume, scene.transferFunction, scene.render, scene.model);
+      ImageRenderOptions o;
+      o.cancel = &cancel;
+      o.progress = progress;
+      Rendered r;
+      r.image = tracer.render(camera, size.x, size.y, o, &r.stats);
+      return r;
+    });
+  }
+  note("Image/Render");
+  ImGui::EndDisabled();
+  if (running) {
+    ImGui::SameLine();
+    ImGui::ProgressBar(renderTask_.progress(), ImVec2(-70, 0));
+    ImGui::SameLine();
+    if (ImGui::Button("Cancel##render")) renderTask_.cancel();
+    note("Image/Cancel");
+  }
+  if (renderTextureDirty_ && renderedImage_.width > 0) {
+    renderTexture_.uploadRgb8({renderedImage_.width, renderedImage_.height}, toRgb8(renderedImage_), gl::TextureFilter::Nearest);
+    renderTextureDirty_ = false;
+  }
+  if (renderedImage_.width > 0) {
+    const RenderStats& st = renderedStats_;
+    ImGui::Text("%d×%d in %.0f ms, %.1f M samples/s on %d threads", renderedImage_.width, renderedImage_.height, st.renderMs,
+                st.renderMs > 0 ? double(st.samples) / st.renderMs / 1000.0 : 0.0, st.threads);
+    ImGui::SetNextItemWidth(160);
+    ImGui::SliderFloat("Zoom", &zoom_, 0.25f, 8.0f, "%.2f×", ImGuiSliderFlags_Logarithmic);
+    ImGui::SameLine();
+    if (ImGui::SmallButton("Fit")) {
+      const float availW = ImGui::GetContentRegionAvail().x;
+      zoom_ = std::clamp(availW / float(renderedImage_.width), 0.25f, 8.0f);
+    }
+    ImGui::SetNextItemWidth(std::max(80.0f, ImGui::GetContentRegionAvail().x - 90));
+    ImGui::InputText("##image path", &imagePath_);
+    ImGui::SameLine();
+    if (ImGui::Button("Save PNG")) {
+      try {
+        writePng(imagePath_, renderedImage_);
+        setMessage("Saved " + imagePath_, false);
+      } catch (const std::exception& e) {
+        setMessage(e.what(), true);
+      }
+    }
+    note("Image/Save");
+    messageLine(message_, messageIsError_);
+    if (ImGui::BeginChild("image", ImVec2(0, 0), true, ImGuiWindowFlags_HorizontalScrollbar)) {
+      // Ctrl + wheel zooms over the image.
+      if (ImGui::IsWindowHovered() && ImGui::GetIO().KeyCtrl && ImGui::GetIO().MouseWheel != 0) {
+        zoom_ = std::clamp(zoom_ * std::pow(1.2f, ImGui::GetIO().MouseWheel), 0.25f, 8.0f);
+      }
+      if (!renderTexture_.empty()) {
+        ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<std::uintptr_t>(renderTexture_.id())),
+                     ImVec2(float(renderedImage_.width) * zoom_, float(renderedImage_.height) * zoom_));
+        note("Image/image");
+      }
+    }
+    ImGui::EndChild();
+  } else {
+    messageLine(message_, messageIsError_);
+  }
+}
+
+void TeachingUi::performancePanel(UiFrame& frame) {
+  engine::TeachingSession& s = frame.live.session;
+  ImGui::Text("Frame: %.1f ms (%.0f fps)", smoothedFrameMs_, smoothedFrameMs_ > 0 ? 1000.0 / smoothedFrameMs_ : 0.0);
+  note("Performance/frame");
+  // Samples per ray of the live view: estimated from a small CPU render of the observer's view
+  // with the same settings (the GLSL raycaster places its samples as the tracer does, §4),
+  // refreshed at most twice a second when the settings or the view changed.
+  estimateAge_ += frame.dt;
+  const Camera observer = s.scene().camera;
+  std::uint64_t key = s.settingsRevision() * 1000003ull + s.tfRevision() * 7919ull + s.volumeRevision();
+  key ^= std::uint64_t(std::hash<float>{}(observer.eye.x + 3.0f * observer.eye.y + 7.0f * observer.eye.z));
+  if (key != estimateKey_ && estimateAge_ > 0.5) {
+    RenderSettings r = s.scene().render;
+    r.skipEmptySpace = false;  // the live raycaster takes every sample
+    const Tracer tracer(s.volume(), s.scene().transferFunction, r, s.scene().model);
+    ImageRenderOptions o;
+    o.threads = 1;
+    RenderStats st;
+    tracer.render(observer, 32, 32, o, &st);
+    samplesPerRay_ = st.rays ? double(st.samples) / double(st.rays) : 0.0;
+    estimateKey_ = key;
+    estimateAge_ = 0;
+  }
+  const float scale = frame.renderScale ? *frame.renderScale : 1.0f;
+  const glm::ivec2 live = glm::ivec2(glm::vec2(frame.liveViewSize) * scale);
+  const double pixels = double(live.x) * double(live.y);
+  const double samplesPerFrame = pixels * samplesPerRay_;
+  ImGui::Text("Live view: %d×%d rays, ≈ %.0f samples per ray", live.x, live.y, samplesPerRay_);
+  ImGui::Text("≈ %.1f M samples per frame, %.1f M samples/s", samplesPerFrame / 1e6,
+              smoothedFrameMs_ > 0 ? samplesPerFrame / (smoothedFrameMs_ / 1000.0) / 1e6 : 0.0);
+  note("Performance/samples");
+  if (frame.renderScale) {
+    ImGui::SetNextItemWidth(150);
+    ImGui::SliderFloat("Live view resolution", frame.renderScale, 0.25f, 1.0f, "%.2f");
+    helpMarker("Fewer rays for the live view: faster, blurrier. Keys 9 and 0.");
+  }
+  std::size_t samples = 0;
+  for (const RayRecord& r : s.records()) samples += r.samples.size();
+  ImGui::Text("Virtual screen: %zu rays, %zu samples, traced in %.2f ms", s.records().size(), samples, traceMs_);
+  if (renderedImage_.width > 0) {
+    ImGui::Text("Last Render Image: %.0f ms, %.1f M samples/s (CPU)", renderedStats_.renderMs,
+                renderedStats_.renderMs > 0 ? double(renderedStats_.samples) / renderedStats_.renderMs / 1000.0 : 0.0);
+  }
+
+  ImGui::Separator();
+  ImGui::TextWrapped("Error against a converged reference: the image at the current settings next to one with a "
+                     "tenth of a voxel between samples and opacity correction on, both from your view with the CPU "
+                     "tracer (the live GLSL image agrees with it to 2/255).");
+  const bool running = errorTask_.active();
+  ImGui::BeginDisabled(running);
+  if (ImGui::Button("Measure error")) {
+    const std::shared_ptr<const Volume> volume = s.volumePtr();
+    const Scene scene = s.scene();
+    errorTask_.start([volume, scene](const std::function<void(float)>& progress, const std::atomic<bool>& cancel) {
+      ErrorMeasurement m;
+      m.size = glm::ivec2(128, 128);
+      const RenderSettings converged = convergedSettings(scene.render);
+      m.referenceStep = converged.stepVoxels;
+      ImageRenderOptions o;
+      o.cancel = &cancel;
+      RenderStats ts, rs;
+      const Tracer test(*volume, scene.transferFunction, scene.render, scene.model);
+      const Image a = test.render(scene.camera, m.size.x, m.size.y, o, &ts);
+      progress(0.2f);
+      o.progress = [&progress](float f) { progress(0.2f + 0.8f * f); };
+      const Tracer reference(*volume, scene.transferFunction, converged, scene.model);
+      const Image b = reference.render(scene.camera, m.size.x, m.size.y, o, &rs);
+      if (cancel) throw std::runtime_error("cancelled");
+      m.error = compareImages(a, b);
+      m.testMs = ts.renderMs;
+      m.referenceMs = rs.renderMs;
+      return m;
+    });
+  }
+  note("Performance/Measure error");
+  ImGui::EndDisabled();
+  if (running) {
+    ImGui::SameLine();
+    ImGui::ProgressBar(errorTask_.progress(), ImVec2(-70, 0));
+    ImGui::SameLine();
+    if (ImGui::Button("Cancel##error")) errorTask_.cancel();
+  }
+  if (lastError_) {
+    const ImageError& e = lastError_->error;
+    ImGui::Text("RMSE %.4f (%.1f/255), max %.3f, PSNR %.1f dB", e.rmse, e.rmse * 255.0, e.maxAbs, e.psnr);
+    ImGui::Text("%.1f %% of pixels off by more than 1/255", e.pixels ? 100.0 * double(e.pixelsOver1) / double(e.pixels) : 0.0);
+    ImGui::Text("%d×%d: %.0f ms now, %.0f ms at step %.2f", lastError_->size.x, lastError_->size.y, lastError_->testMs,
+                lastError_->referenceMs, double(lastError_->referenceStep));
+    note("Performance/error");
+  }
+}
+
+}  // namespace vvrt::ui

@@ -1,0 +1,42 @@
+// Small ImGui helpers the panels share: a "(?)" tooltip, colours, a labelled value.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include <glm/glm.hpp>
+#include <imgui.h>
+
+namespace vvrt::ui {
+
+inline void helpMarker(const char* text) {
+  ImGui::SameLine();
+  ImGui::TextDisabled("(?)");
+  if (ImGui::IsItemHovered()) {
+    ImGui::BeginTooltip();
+    ImGui::PushTextWrapPos(ImGui::GetFontSize() * 30.0f);
+    ImGui::TextUnformatted(text);
+    ImGui::PopTextWrapPos();
+    ImGui::EndTooltip();
+  }
+}
+
+inline float clamp01(float v) { return std::isfinite(v) ? std::clamp(v, 0.0f, 1.0f) : 0.0f; }
+
+inline ImU32 colourU32(glm::vec3 c, float alpha = 1.0f) {
+  return ImGui::ColorConvertFloat4ToU32(ImVec4(clamp01(c.x), clamp01(c.y), clamp01(c.z), clamp01(alpha)));
+}
+
+inline const ImVec4 kErrorColour(1.0f, 0.45f, 0.4f, 1.0f);
+inline const ImVec4 kOkColour(0.45f, 0.9f, 0.5f, 1.0f);
+inline const ImVec4 kAccentColour(1.0f, 0.85f, 0.35f, 1.0f);
+
+inline void messageLine(const std::string& text, bool error) {
+  if (text.empty()) return;
+  ImGui::PushStyleColor(ImGuiCol_Text, error ? kErrorColour : kOkColour);
+  ImGui::TextWrapped("%s", text.c_str());
+  ImGui::PopStyleColor();
+}
+
+}  // namespace vvrt::ui

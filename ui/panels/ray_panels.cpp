@@ -1,0 +1,207 @@
+// The render preview (the virtual screen's image from the session's records, point-filtered:
+// one rectangle per pixel, hover outline, click selects) and the ray calculation panel on
+// ui/model's RayCalculation: the formula and its symbols, the termination rule, the table of
+// samples with the termination row, and for a selected row its trilinear interpolation.
+#include <algorithm>
+#include <cstdio>
+
+#include <imgui.h>
+
+#include "session/live_scene.h"
+#include "ui/panels/panel_util.h"
+#include "ui/teaching_ui.h"
+
+namespace vvrt::ui {
+
+namespace {
+std::string fmt3(glm::vec3 v, int digits = 3) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "%.*f, %.*f, %.*f", digits, double(v.x), digits, double(v.y), digits, double(v.z));
+  return buf;
+}
+}  // namespace
+
+void TeachingUi::previewPanel(UiFrame& frame) {
+  engine::LiveScene& live = frame.live;
+  engine::TeachingSession& s = live.session;
+  const std::vector<RayRecord>& records = s.records();
+  const VirtualScreen& vs = s.scene().virtualScreen;
+  ImGui::TextWrapped("The virtual camera's image: %d×%d pixels, one ray each. Click a pixel to follow its ray.", vs.width, vs.height);
+  const ImVec2 avail = ImGui::GetContentRegionAvail();
+  const float room = std::max(32.0f, std::min(avail.x, avail.y - 30.0f));
+  const float cell = std::max(2.0f, std::floor(room / float(std::max(vs.width, vs.height))));
+  const ImVec2 size(cell * float(vs.width), cell * float(vs.height));
+  const ImVec2 origin = ImGui::GetCursorScreenPos();
+  ImGui::InvisibleButton("preview", size);
+  note("Preview/image");
+  const bool hovered = ImGui::IsItemHovered();
+  const bool clicked = ImGui::IsItemClicked(ImGuiMouseButton_Left);
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  const bool complete = records.size() == std::size_t(vs.width) * std::size_t(vs.height);
+  for (int py = 0; py < vs.height; ++py) {
+    for (int px = 0; px < vs.width; ++px) {
+      const std::size_t i = std::size_t(py) * std::size_t(vs.width) + std::size_t(px);
+      const glm::vec3 c = complete ? records[i].pixel : glm::vec3(0.1f);
+      const ImVec2 a(origin.x + float(px) * cell, origin.y + float(py) * cell);
+      dl->AddRectFilled(a, ImVec2(a.x + cell, a.y + cell), colourU32(c));
+      items_["Preview/pixel " + std::to_string(px) + "," + std::to_string(py)] =
+          ItemRect{{a.x, a.y}, {a.x + cell, a.y + cell}};
+    }
+  }
+  if (hovered) {
+    const ImVec2 m = ImGui::GetIO().MousePos;
+    const int px = std::clamp(int((m.x - origin.x) / cell), 0, vs.width - 1);
+    const int py = std::clamp(int((m.y - origin.y) / cell), 0, vs.height - 1);
+    const ImVec2 a(origin.x + float(px) * cell, origin.y + float(py) * cell);
+    dl->AddRect(a, ImVec2(a.x + cell, a.y + cell), IM_COL32(255, 255, 255, 255), 0, 0, 2.0f);
+    if (complete) {
+      const glm::vec3 p = records[std::size_t(py) * std::size_t(vs.width) + std::size_t(px)].pixel;
+      ImGui::SetTooltip("pixel (%d, %d)\nP = (%.3f, %.3f, %.3f)", px, py, double(p.x), double(p.y), double(p.z));
+    }
+    if (clicked) selectPixel(frame, glm::ivec2(px, py));
+  }
+  if (const auto sel = live.sceneOptions.selectedPixel) {
+    const ImVec2 a(origin.x + float(sel->x) * cell, origin.y + float(sel->y) * cell);
+    dl->AddRect(ImVec2(a.x - 1, a.y - 1), ImVec2(a.x + cell + 1, a.y + cell + 1), IM_COL32(255, 215, 90, 255), 0, 0, 3.0f);
+    ImGui::Text("Selected pixel (%d, %d)", sel->x, sel->y);
+    ImGui::SameLine();
+    if (ImGui::SmallButton("Show all rays")) selectPixel(frame, std::nullopt);
+    note("Preview/Show all rays");
+  } else {
+    ImGui::TextDisabled("No pixel selected: every ray is drawn.");
+  }
+}
+
+void TeachingUi::rayCalculationPanel(UiFrame& frame) {
+  engine::TeachingSession& s = frame.live.session;
+  const RayCalculation* calc = currentCalculation(frame);
+  if (!calc) {
+    ImGui::TextWrapped("Click a pixel in the Render preview, or a ray or a screen pixel in the 3D view, to see how its colour is computed.");
+    return;
+  }
+  const CompositingFormula& f = calc->formula;
+  ImGui::PushStyleColor(ImGuiCol_Text, kAccentColour);
+  ImGui::Text("Pixel (%d, %d) — %s", calc->pixel.x, calc->pixel.y, f.name.c_str());
+  ImGui::PopStyleColor();
+  ImGui::TextWrapped("%s", f.summary.c_str());
+  const std::vector<std::string>& lines = options_.unicode ? f.prettyLines : f.plainLines;
+  for (const std::string& l : lines) ImGui::BulletText("%s", l.c_str());
+  note("Ray/formula");
+  if (ImGui::TreeNode("What the symbols mean")) {
+    for (const FormulaSymbol& sym : f.symbols) {
+      ImGui::Text("%s", (options_.unicode ? sym.pretty : sym.plain).c_str());
+      ImGui::SameLine(60);
+      ImGui::TextWrapped("%s", sym.meaning.c_str());
+    }
+    ImGui::TreePop();
+  }
+  ImGui::TextWrapped("Termination: %s", calc->terminationRule.c_str());
+  ImGui::TextWrapped("%s", calc->opacityCorrection.c_str());
+  if (calc->hitVolume) {
+    ImGui::TextWrapped("Enters at t0 = %.3f, leaves at t1 = %.3f; N = %d samples, Δ = %.4f", double(calc->t0), double(calc->t1),
+                calc->segments, double(calc->stepWorld));
+  }
+
+  // The table: one row per sample, with the termination row where the ray stops.
+  const int columns = 8;
+  const float tableHeight = std::max(90.0f, ImGui::GetContentRegionAvail().y - (selectedRow_ >= 0 ? 190.0f : 60.0f));
+  if (ImGui::BeginTable("samples", columns,
+                        ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY | ImGuiTableFlags_ScrollX | ImGuiTableFlags_BordersInnerV |
+                            ImGuiTableFlags_SizingFixedFit,
+                        ImVec2(0, tableHeight))) {
+    ImGui::TableSetupScrollFreeze(0, 1);
+    for (const char* h : {"k", "t", "d", "c", "o", options_.unicode ? "α" : "alpha", "C", "O"}) ImGui::TableSetupColumn(h);
+    ImGui::TableHeadersRow();
+    const int rows = int(calc->rows.size());
+    const bool terminationLine = calc->terminationRow >= 0 && calc->end != RayEnd::LeftVolume;
+    ImGuiListClipper clipper;
+    clipper.Begin(rows + (terminationLine ? 1 : 0));
+    while (clipper.Step()) {
+      for (int line = clipper.DisplayStart; line < clipper.DisplayEnd; ++line) {
+        // The termination row sits right after the last sample used.
+        if (terminationLine && line == calc->terminationRow + 1) {
+          ImGui::TableNextRow();
+          ImGui::TableSetBgColor(ImGuiTableBgTarget_RowBg0, IM_COL32(120, 40, 40, 200));
+          ImGui::TableNextColumn();
+          ImGui::TextUnformatted("■");
+          ImGui::TableNextColumn();
+          ImGui::TextUnformatted("Ray termination");
+          note("Ray/termination row");
+          continue;
+        }
+        const int r = terminationLine && line > calc->terminationRow + 1 ? line - 1 : line;
+        if (r >= rows) continue;
+        const RayCalculationRow& row = calc->rows[std::size_t(r)];
+        ImGui::TableNextRow();
+        ImGui::TableNextColumn();
+        char label[32];
+        std::snprintf(label, sizeof label, "%d", row.index);
+        if (ImGui::Selectable(label, selectedRow_ == r, ImGuiSelectableFlags_SpanAllColumns)) {
+          selectedRow_ = selectedRow_ == r ? -1 : r;
+          if (selectedRow_ >= 0) ++sampleSelections_;
+        }
+        note("Ray/row " + std::to_string(r));
+        if (r > calc->terminationRow && calc->terminationRow >= 0) ImGui::TableSetBgColor(ImGuiTableBgTarget_RowBg0, IM_COL32(60, 60, 60, 120));
+        ImGui::TableNextColumn();
+        ImGui::Text("%.3f", double(row.t));
+        ImGui::TableNextColumn();
+        ImGui::Text("%.4f", double(row.density));
+        ImGui::TableNextColumn();
+        ImGui::ColorButton("##c", ImVec4(clamp01(row.color.x), clamp01(row.color.y), clamp01(row.color.z), 1.0f),
+                           ImGuiColorEditFlags_NoTooltip, ImVec2(12, 12));
+        if (ImGui::IsItemHovered()) ImGui::SetTooltip("c = (%s)", fmt3(row.color).c_str());
+        ImGui::TableNextColumn();
+        ImGui::Text("%.4f", double(row.opacity));
+        ImGui::TableNextColumn();
+        ImGui::Text("%.4f", double(row.alpha));
+        ImGui::TableNextColumn();
+        ImGui::ColorButton("##C", ImVec4(clamp01(row.C.x), clamp01(row.C.y), clamp01(row.C.z), 1.0f),
+                           ImGuiColorEditFlags_NoTooltip, ImVec2(12, 12));
+        ImGui::SameLine();
+        ImGui::Text("%s", fmt3(row.C, 3).c_str());
+        ImGui::TableNextColumn();
+        ImGui::Text("%.4f", double(row.O));
+      }
+    }
+    ImGui::EndTable();
+  }
+  ImGui::TextWrapped("Ends: %s", calc->endReason.c_str());
+  ImGui::TextWrapped("%s", calc->resultText.c_str());
+  note("Ray/result");
+
+  // The selected row's trilinear interpolation.
+  if (selectedRow_ >= 0 && selectedRow_ < int(calc->rows.size())) {
+    const VirtualScreen& vs = s.scene().virtualScreen;
+    const RayRecord& record = s.records()[std::size_t(calc->pixel.y) * std::size_t(vs.width) + std::size_t(calc->pixel.x)];
+    try {
+      const TrilinearBreakdown t = trilinearBreakdown(record, selectedRow_, s.scene().render, s.volume(), s.scene().model);
+      ImGui::Separator();
+      ImGui::Text("Sample %d: trilinear interpolation at g = (%s)", selectedRow_, fmt3(t.voxelCoord, 2).c_str());
+      helpMarker("The density at a sample is a weighted mean of the 8 voxels around it; each weight is a product of "
+                 "(1 − f) or f along x, y and z. The sample is the white sphere in the scene, its 8 voxels the small blue ones.");
+      if (ImGui::BeginTable("trilinear", 4, ImGuiTableFlags_RowBg | ImGuiTableFlags_SizingFixedFit)) {
+        for (const char* h : {"voxel", "value", "weight", "weight·value"}) ImGui::TableSetupColumn(h);
+        ImGui::TableHeadersRow();
+        for (const TrilinearCorner& c : t.corners) {
+          ImGui::TableNextRow();
+          ImGui::TableNextColumn();
+          ImGui::Text("(%d, %d, %d)", c.voxel.x, c.voxel.y, c.voxel.z);
+          ImGui::TableNextColumn();
+          ImGui::Text("%.4f", double(c.value));
+          ImGui::TableNextColumn();
+          ImGui::Text("%.4f", double(c.weight));
+          ImGui::TableNextColumn();
+          ImGui::Text("%.4f", double(c.weight * c.value));
+        }
+        ImGui::EndTable();
+      }
+      note("Ray/trilinear");
+      ImGui::Text("Σ = %.4f (recorded d = %.4f) %s", double(t.reconstructed), double(t.recordedDensity),
+                  t.matchesRecord ? (options_.unicode ? "✓" : "ok") : "differs");
+    } catch (const std::exception& e) {
+      ImGui::TextWrapped("No interpolation for this row: %s", e.what());
+    }
+  }
+}
+
+}  // namespace vvrt::ui

@@ -1,0 +1,225 @@
+// The transfer-function editor panel on ui/model's TransferFunctionEditor: the volume's
+// histogram under the TF's opacity curve, a colour bar, control points to add (double-click),
+// drag and remove (right-click), a labelled row per point (density, colour, alpha), presets and
+// JSON save/load. Edits reach the session at the end of the frame (TeachingUi::endPanels).
+#include <algorithm>
+
+#include <imgui.h>
+#include <imgui_stdlib.h>
+
+#include "session/live_scene.h"
+#include "ui/panels/panel_util.h"
+#include "ui/teaching_ui.h"
+
+namespace vvrt::ui {
+
+void TeachingUi::tfEditorPanel(UiFrame& frame) {
+  engine::TeachingSession& s = frame.live.session;
+  ImGui::Checkbox("Log scale", &histogram_.logScale);
+  note("TF/Log scale");
+  helpMarker("Histogram bar heights ∝ log(1 + count): rare densities become visible.");
+  ImGui::SameLine();
+  ImGui::Checkbox("Hide low densities", &histogram_.hideLowDensities);
+  note("TF/Hide low densities");
+  helpMarker("Leave out the bins below 0.07 (mostly empty space), so the rest fill the plot.");
+
+  // The plot: x = density 0..1, y = alpha 0..1.
+  const float labelWidth = 34.0f;
+  const ImVec2 avail = ImGui::GetContentRegionAvail();
+  const float plotW = std::max(120.0f, avail.x - labelWidth - 4.0f);
+  const float plotH = std::clamp(avail.y * 0.5f, 80.0f, 170.0f);
+  ImGui::Dummy(ImVec2(labelWidth, 0));
+  ImGui::SameLine(0, 0);
+  const ImVec2 origin = ImGui::GetCursorScreenPos();
+  ImGui::InvisibleButton("tf plot", ImVec2(plotW, plotH), ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight);
+  note("TF/plot");
+  const bool hovered = ImGui::IsItemHovered();
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  const ImVec2 end(origin.x + plotW, origin.y + plotH);
+  dl->AddRectFilled(origin, end, IM_COL32(28, 30, 36, 255));
+  // Histogram bars.
+  const HistogramView hv = histogramView(s.volume().histogram(), histogram_);
+  const std::vector<float> bars = hv.barHeights(plotH);
+  const float binW = plotW / float(std::max<std::size_t>(1, bars.size()));
+  for (std::size_t i = 0; i < bars.size(); ++i) {
+    if (bars[i] <= 0) continue;
+    const float x0 = origin.x + float(i) * binW;
+    dl->AddRectFilled(ImVec2(x0, end.y - bars[i]), ImVec2(x0 + std::max(1.0f, binW), end.y), IM_COL32(95, 100, 115, 255));
+  }
+  if (histogram_.hideLowDensities && hv.firstShownBin > 0) {
+    const float x = origin.x + float(hv.firstShownBin) * binW;
+    dl->AddRectFilled(origin, ImVec2(x, end.y), IM_COL32(0, 0, 0, 70));
+  }
+  // Grid lines at quarter densities and alphas.
+  for (int k = 1; k < 4; ++k) {
+    const float fx = origin.x + plotW * float(k) / 4.0f, fy = origin.y + plotH * float(k) / 4.0f;
+    dl->AddLine(ImVec2(fx, origin.y), ImVec2(fx, end.y), IM_COL32(255, 255, 255, 25));
+    dl->AddLine(ImVec2(origin.x, fy), ImVec2(end.x, fy), IM_COL32(255, 255, 255, 25));
+  }
+  const TfPanel panel{plotW, plotH};
+  const std::vector<ControlPoint>& pts = tf_.points();
+  // The opacity curve through the points, extended flat to both ends (clamped outside them).
+  std::vector<ImVec2> line;
+  auto toScreen = [&](float d, float a) {
+    const glm::vec2 p = panel.toPixels(d, a);
+    return ImVec2(origin.x + p.x, origin.y + p.y);
+  };
+  if (!pts.empty()) line.push_back(toScreen(0.0f, pts.front().rgba.w));
+  for (const ControlPoint& p : pts) line.push_back(toScreen(p.density, p.rgba.w));
+  if (!pts.empty()) line.push_back(toScreen(1.0f, pts.back().rgba.w));
+  dl->AddPolyline(line.data(), int(line.size()), IM_COL32(255, 255, 255, 220), 0, 2.0f);
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const ImVec2 c = toScreen(pts[i].density, pts[i].rgba.w);
+    const bool sel = int(i) == tfSelected_;
+    dl->AddCircleFilled(c, sel ? 7.0f : 6.0f, colourU32(glm::vec3(pts[i].rgba)));
+    dl->AddCircle(c, sel ? 8.0f : 6.5f, sel ? IM_COL32(255, 215, 90, 255) : IM_COL32(255, 255, 255, 255), 0, sel ? 2.5f : 1.5f);
+    const std::string label = std::to_string(i + 1);
+    dl->AddText(ImVec2(c.x + 7, c.y - 18), IM_COL32(230, 230, 230, 255), label.c_str());
+  }
+  dl->AddRect(origin, end, IM_COL32(120, 120, 130, 255));
+  // Axis labels.
+  dl->AddText(ImVec2(origin.x - labelWidth, origin.y - 2), IM_COL32(200, 200, 200, 255), "α 1");
+  dl->AddText(ImVec2(origin.x - labelWidth, end.y - 14), IM_COL32(200, 200, 200, 255), "α 0");
+
+  // Interaction: press on a point drags it; double-click on empty space adds one; right-click
+  // on a point removes it.
+  const ImGuiIO& io = ImGui::GetIO();
+  const glm::vec2 cursor(io.MousePos.x - origin.x, io.MousePos.y - origin.y);
+  if (hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
+    const int hit = tf_.pickPixels(cursor, panel, 9.0f);
+    if (hit >= 0) {
+      tfSelected_ = hit;
+      tf_.beginDrag(hit);
+      tfDragging_ = true;
+    }
+  }
+  if (tfDragging_ && ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
+    const glm::vec2 da = panel.fromPixels(cursor);
+    tf_.dragTo(da.x, da.y);
+  }
+  if (tfDragging_ && !ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
+    tf_.endDrag();
+    tfDragging_ = false;
+  }
+  if (hovered && ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left) && tf_.pickPixels(cursor, panel, 9.0f) < 0) {
+    const glm::vec2 da = panel.fromPixels(cursor);
+    const int added = tf_.addPoint(da.x, da.y);
+    if (added >= 0) tfSelected_ = added;
+  }
+  if (hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Right)) {
+    const int hit = tf_.pickPixels(cursor, panel, 9.0f);
+    if (hit >= 0 && tf_.removePoint(hit)) tfSelected_ = -1;
+  }
+  if (hovered && !tfDragging_) {
+    const glm::vec2 da = panel.fromPixels(cursor);
+    const int bin = std::clamp(int(da.x * float(std::max<std::size_t>(1, s.volume().histogram().size()))), 0,
+                               int(s.volume().histogram().size()) - 1);
+    const std::uint64_t count = s.volume().histogram().empty() ? 0 : s.volume().histogram()[std::size_t(bin)];
+    ImGui::SetTooltip("density %.3f, alpha %.2f\n%llu voxels in this bin\ndouble-click: add a point, right-click a point: remove it",
+                      da.x, da.y, static_cast<unsigned long long>(count));
+  }
+  // The colour bar: TF(d).rgb over density, premultiplied-looking with its alpha over a dark strip.
+  ImGui::Dummy(ImVec2(labelWidth, 0));
+  ImGui::SameLine(0, 0);
+  const ImVec2 barOrigin = ImGui::GetCursorScreenPos();
+  ImGui::Dummy(ImVec2(plotW, 12));
+  const TransferFunction& tf = tf_.transferFunction();
+  const int steps = 128;
+  for (int i = 0; i < steps; ++i) {
+    const glm::vec4 c = tf.evaluate((float(i) + 0.5f) / float(steps));
+    const float x0 = barOrigin.x + plotW * float(i) / float(steps), x1 = barOrigin.x + plotW * float(i + 1) / float(steps);
+    dl->AddRectFilled(ImVec2(x0, barOrigin.y), ImVec2(x1, barOrigin.y + 12), colourU32(glm::vec3(c)));
+  }
+  dl->AddText(ImVec2(barOrigin.x - labelWidth, barOrigin.y - 2), IM_COL32(200, 200, 200, 255), "rgb");
+  ImGui::Dummy(ImVec2(labelWidth, 0));
+  ImGui::SameLine(0, 0);
+  ImGui::TextDisabled("density 0");
+  ImGui::SameLine(labelWidth + plotW - 50);
+  ImGui::TextDisabled("1");
+
+  // One labelled row per control point.
+  ImGui::TextUnformatted("Control points");
+  helpMarker("Each point gives a density its colour and its alpha (the opacity of a slab one voxel thick). "
+             "Between points the function is linear; outside them it keeps the first and last values.");
+  if (ImGui::BeginTable("points", 5, ImGuiTableFlags_SizingFixedFit | ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY,
+                        ImVec2(0, std::max(60.0f, ImGui::GetContentRegionAvail().y - 60.0f)))) {
+    ImGui::TableSetupColumn("#");
+    ImGui::TableSetupColumn("density", ImGuiTableColumnFlags_WidthStretch);
+    ImGui::TableSetupColumn("colour");
+    ImGui::TableSetupColumn("alpha", ImGuiTableColumnFlags_WidthStretch);
+    ImGui::TableSetupColumn("");
+    ImGui::TableSetupScrollFreeze(0, 1);
+    ImGui::TableHeadersRow();
+    int remove = -1;
+    for (int i = 0; i < int(tf_.size()); ++i) {
+      ControlPoint p = tf_.points()[std::size_t(i)];
+      ImGui::PushID(i);
+      ImGui::TableNextRow();
+      ImGui::TableNextColumn();
+      if (ImGui::Selectable(std::to_string(i + 1).c_str(), tfSelected_ == i)) tfSelected_ = i;
+      ImGui::TableNextColumn();
+      ImGui::SetNextItemWidth(-1);
+      if (ImGui::SliderFloat("##d", &p.density, 0.0f, 1.0f, "d %.3f")) tf_.setDensity(i, p.density);
+      note("TF/point " + std::to_string(i + 1) + "/density");
+      ImGui::TableNextColumn();
+      glm::vec3 rgb(p.rgba);
+      if (ImGui::ColorEdit3("##c", &rgb.x, ImGuiColorEditFlags_NoInputs)) tf_.setColor(i, rgb);
+      ImGui::TableNextColumn();
+      ImGui::SetNextItemWidth(-1);
+      if (ImGui::SliderFloat("##a", &p.rgba.w, 0.0f, 1.0f, "α %.3f")) tf_.setAlpha(i, p.rgba.w);
+      note("TF/point " + std::to_string(i + 1) + "/alpha");
+      ImGui::TableNextColumn();
+      ImGui::BeginDisabled(tf_.size() <= TransferFunctionEditor::kMinPoints);
+      if (ImGui::SmallButton("remove")) remove = i;
+      ImGui::EndDisabled();
+      ImGui::PopID();
+    }
+    ImGui::EndTable();
+    if (remove >= 0 && tf_.removePoint(remove)) tfSelected_ = -1;
+  }
+  if (ImGui::Button("Add point")) {
+    const int added = tf_.addPoint(tfSelected_ >= 0 ? std::min(1.0f, tf_.points()[std::size_t(tfSelected_)].density + 0.05f) : 0.5f);
+    if (added >= 0) tfSelected_ = added;
+  }
+  ImGui::SameLine();
+  ImGui::BeginDisabled(!tf_.canUndo());
+  if (ImGui::Button("Undo")) tf_.undo();
+  ImGui::EndDisabled();
+  ImGui::SameLine();
+  // Presets.
+  const std::vector<std::string> presets = TransferFunction::presetNames();
+  if (tfPreset_.empty()) tfPreset_ = TransferFunctionEditor::presetForDataset(s.scene().volume.source);
+  ImGui::SetNextItemWidth(110);
+  if (ImGui::BeginCombo("##preset", tfPreset_.c_str())) {
+    for (const std::string& p : presets) {
+      if (ImGui::Selectable(p.c_str(), p == tfPreset_)) {
+        tfPreset_ = p;
+        const EditorResult r = tf_.applyPreset(p);
+        setMessage(r.ok ? "Preset " + p : r.message, !r.ok);
+      }
+    }
+    ImGui::EndCombo();
+  }
+  ImGui::SameLine();
+  ImGui::TextUnformatted("preset");
+  ImGui::SameLine();
+  if (ImGui::Button("Dataset's preset")) tf_.applyPresetForDataset(s.scene().volume.source);
+  ImGui::SetNextItemWidth(std::max(80.0f, ImGui::GetContentRegionAvail().x - 110));
+  ImGui::InputText("##tf path", &tfPath_);
+  note("TF/path");
+  ImGui::SameLine();
+  if (ImGui::Button("Save")) {
+    const EditorResult r = tf_.save(tfPath_);
+    setMessage(r.ok ? "Saved " + tfPath_ : r.message, !r.ok);
+  }
+  note("TF/Save");
+  ImGui::SameLine();
+  if (ImGui::Button("Load")) {
+    const EditorResult r = tf_.load(tfPath_);
+    setMessage(r.ok ? "Loaded " + tfPath_ : r.message, !r.ok);
+  }
+  note("TF/Load");
+  messageLine(message_, messageIsError_);
+}
+
+}  // namespace vvrt::ui

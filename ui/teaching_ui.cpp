@@ -1,0 +1,378 @@
+// TeachingUi's frame: layout, the per-frame bookkeeping (workers, the TF in both directions,
+// the tutorial's check, the selection highlight) and the item locator. The panels themselves
+// are in ui/panels/*.cpp.
+#include "ui/teaching_ui.h"
+
+#include <algorithm>
+#include <chrono>
+
+#include <imgui.h>
+
+#include "input/orbit_controller.h"
+#include "session/live_scene.h"
+#include "ui/panels/panel_util.h"
+#include "vvrt/raycast/error.h"
+
+namespace vvrt::ui {
+
+const char* toString(Panel panel) {
+  switch (panel) {
+    case Panel::Controls: return "Controls";
+    case Panel::Camera: return "Virtual camera";
+    case Panel::RenderImage: return "Render Image";
+    case Panel::TransferFunction: return "Transfer function";
+    case Panel::Preview: return "Render preview";
+    case Panel::RayCalculation: return "Ray calculation";
+    case Panel::Tutorial: return "Tutorial";
+    case Panel::Performance: return "Performance";
+    case Panel::SceneFile: return "Scene file";
+  }
+  return "?";
+}
+
+std::vector<Panel> allPanels() {
+  return {Panel::Controls, Panel::Camera, Panel::RenderImage, Panel::TransferFunction, Panel::Preview,
+          Panel::RayCalculation, Panel::Tutorial, Panel::Performance, Panel::SceneFile};
+}
+
+TeachingUi::TeachingUi(UiOptions options) : options_(std::move(options)) {
+  for (Panel p : allPanels()) open_[p] = true;
+  open_[Panel::Tutorial] = options_.showTutorial;
+}
+
+TeachingUi::~TeachingUi() = default;
+
+bool TeachingUi::panelOpen(Panel p) const {
+  auto it = open_.find(p);
+  return it != open_.end() && it->second;
+}
+void TeachingUi::setPanelOpen(Panel p, bool open) { open_[p] = open; }
+
+void TeachingUi::note(const std::string& key) {
+  const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
+  items_[key] = ItemRect{{a.x, a.y}, {b.x, b.y}};
+}
+
+std::optional<ItemRect> TeachingUi::item(const std::string& key) const {
+  auto it = items_.find(key);
+  if (it == items_.end()) return std::nullopt;
+  return it->second;
+}
+
+std::vector<std::string> TeachingUi::itemKeys() const {
+  std::vector<std::string> keys;
+  for (const auto& [k, v] : items_) keys.push_back(k);
+  return keys;
+}
+
+void TeachingUi::setMessage(std::string text, bool error) {
+  message_ = std::move(text);
+  messageIsError_ = error;
+}
+
+void TeachingUi::applySettings(UiFrame& frame, const RenderSettings& settings) {
+  try {
+    frame.live.session.setRenderSettings(settings);
+  } catch (const InputError& e) {
+    setMessage(e.what(), true);
+  }
+}
+
+void TeachingUi::refreshAnimationLengths(UiFrame& frame) {
+  // LiveScene re-measures the rays only after a re-trace; a selection or "hide rays that miss"
+  // changes which rays are drawn, so the animation's lengths are refreshed here.
+  engine::TeachingSession& s = frame.live.session;
+  const engine::TeachingSceneInput input{s.scene(), s.volume().worldExtent(), s.records()};
+  frame.live.animation.setRayLengths(engine::teachingRayLengths(input, frame.live.sceneOptions));
+}
+
+void TeachingUi::selectPixel(UiFrame& frame, std::optional<glm::ivec2> pixel) {
+  engine::TeachingSceneOptions& o = frame.live.sceneOptions;
+  if (pixel) {
+    const VirtualScreen& vs = frame.live.session.scene().virtualScreen;
+    if (pixel->x < 0 || pixel->y < 0 || pixel->x >= vs.width || pixel->y >= vs.height) pixel.reset();
+  }
+  if (pixel) ++pixelSelections_;
+  if (o.selectedPixel != pixel) selectedRow_ = -1;
+  o.selectedPixel = pixel;
+  if (pixel) open_[Panel::RayCalculation] = true;
+}
+
+bool TeachingUi::clickScene(UiFrame& frame, const PickRay& ray) {
+  engine::TeachingSession& s = frame.live.session;
+  const std::optional<PixelPick> pick =
+      pickPixel(s.scene(), s.volume().worldExtent(), s.records(), frame.live.sceneOptions, ray);
+  if (!pick) return false;
+  selectPixel(frame, pick->pixel);
+  return true;
+}
+
+bool TeachingUi::busy() const { return loadTask_.active() || renderTask_.active() || errorTask_.active(); }
+
+void TeachingUi::finishWork(UiFrame& frame) {
+  // Waiting only joins; pollWorkers applies (the outcomes are kept until taken).
+  while (loadTask_.running() || renderTask_.running() || errorTask_.running()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  pollWorkers(frame);
+}
+
+TutorialState TeachingUi::tutorialState(const UiFrame& frame) const {
+  TutorialState t;
+  engine::LiveScene& live = frame.live;
+  t.scene = live.session.scene();
+  if (frame.orbit) t.scene.camera = frame.orbit->camera();
+  t.livePreview = live.sceneOptions.showPreview;
+  t.hideMissRays = live.sceneOptions.hideMissedRays;
+  t.selectedPixel = live.sceneOptions.selectedPixel;
+  if (t.selectedPixel && calculation_ && calculationPixel_ == *t.selectedPixel) t.selectedRayEnd = calculation_->end;
+  t.selectedSample = selectedRow_;
+  t.rayCalculationOpen = panelOpen(Panel::RayCalculation) && t.selectedPixel.has_value();
+  t.histogramLogScale = histogram_.logScale;
+  const engine::RayAnimationSettings& a = live.animation.settings();
+  t.animation = {a.enabled, a.mode == engine::RayAnimationMode::Sequential, a.loop, a.speed};
+  t.stats.frameMs = smoothedFrameMs_;
+  const double pixels = double(frame.liveViewSize.x) * double(frame.liveViewSize.y) *
+                        (frame.renderScale ? double(*frame.renderScale) * double(*frame.renderScale) : 1.0);
+  t.stats.samplesPerSecond = smoothedFrameMs_ > 0 ? pixels * samplesPerRay_ / (smoothedFrameMs_ / 1000.0) : 0.0;
+  t.stats.cpuRenderMs = renderedStats_.renderMs;
+  t.pixelSelections = pixelSelections_;
+  t.sampleSelections = sampleSelections_;
+  t.imagesRendered = imagesRendered_;
+  t.flightsToVirtualCamera = flights_;
+  return t;
+}
+
+const RayCalculation* TeachingUi::currentCalculation(UiFrame& frame) {
+  engine::LiveScene& live = frame.live;
+  const std::optional<glm::ivec2> p = live.sceneOptions.selectedPixel;
+  if (!p) {
+    calculation_.reset();
+    return nullptr;
+  }
+  engine::TeachingSession& s = live.session;
+  const std::vector<RayRecord>& records = s.records();
+  const VirtualScreen& vs = s.scene().virtualScreen;
+  const std::size_t index = std::size_t(p->y) * std::size_t(vs.width) + std::size_t(p->x);
+  if (p->x >= vs.width || p->y >= vs.height || index >= records.size()) {
+    calculation_.reset();
+    return nullptr;
+  }
+  // Rebuilt when the records were re-traced or another pixel was picked.
+  const std::uint64_t key = s.traceCount();
+  if (!calculation_ || key != calculationKey_ || calculationPixel_ != *p) {
+    calculation_ = buildRayCalculation(records[index], s.scene().render, s.volume(), s.scene().model, *p);
+    calculationKey_ = key;
+    calculationPixel_ = *p;
+    if (selectedRow_ >= int(calculation_->rows.size())) selectedRow_ = -1;
+  }
+  return &*calculation_;
+}
+
+void TeachingUi::updateHighlight(UiFrame& frame) {
+  engine::GeometryList& extra = frame.live.extraGeometry;
+  // Take back what this UI appended last frame (others — the headset's controllers — append
+  // their own and may have cleared the list meanwhile).
+  extra.spheres.resize(extra.spheres.size() - std::min(extra.spheres.size(), highlightSpheres_));
+  extra.boxEdges.resize(extra.boxEdges.size() - std::min(extra.boxEdges.size(), highlightEdges_));
+  highlightSpheres_ = highlightEdges_ = 0;
+  const RayCalculation* calc = currentCalculation(frame);
+  if (!calc || selectedRow_ < 0 || selectedRow_ >= int(calc->rows.size())) return;
+  const RayCalculationRow& row = calc->rows[std::size_t(selectedRow_)];
+  engine::TeachingSession& s = frame.live.session;
+  const float scale = s.scene().model.scale;
+  const float radius = frame.live.sceneOptions.sampleRadius * scale * 1.8f;
+  // The selected sample: a larger white sphere around it.
+  extra.spheres.push_back({row.position, radius, glm::vec4(1.0f)});
+  ++highlightSpheres_;
+  // Its cell of the voxel grid: the 8 voxel centres it interpolates between, as small spheres
+  // (brighter for a larger weight), and the cell's edges.
+  const glm::ivec3 dims = s.volume().dims();
+  const glm::vec3 extent = s.volume().worldExtent();
+  const glm::mat4 model = s.scene().model.matrix();
+  const auto voxelCentre = [&](glm::vec3 v) {
+    const glm::vec3 box = ((v + 0.5f) / glm::vec3(dims) - 0.5f) * extent;
+    return glm::vec3(model * glm::vec4(box, 1.0f));
+  };
+  try {
+    const TrilinearBreakdown t = trilinearBreakdown(frame.live.session.records()[std::size_t(calc->pixel.y) *
+                                                                                 std::size_t(s.scene().virtualScreen.width) +
+                                                                                 std::size_t(calc->pixel.x)],
+                                                    selectedRow_, s.scene().render, s.volume(), s.scene().model);
+    for (const TrilinearCorner& c : t.corners) {
+      const float w = std::clamp(c.weight, 0.0f, 1.0f);
+      extra.spheres.push_back({voxelCentre(glm::vec3(c.voxel)), radius * (0.25f + 0.35f * w),
+                               glm::vec4(glm::vec3(0.35f + 0.65f * w, 0.55f + 0.45f * w, 1.0f), 1.0f)});
+      ++highlightSpheres_;
+    }
+    // A [−1,1]³ box onto the cell between the two voxel-centre corners (world, model applied).
+    const glm::vec3 loBox = ((glm::vec3(t.base) + 0.5f) / glm::vec3(dims) - 0.5f) * extent;
+    const glm::vec3 hiBox = ((glm::vec3(t.base) + 1.5f) / glm::vec3(dims) - 0.5f) * extent;
+    const glm::mat4 cell = model * glm::mat4(glm::vec4(0.5f * (hiBox.x - loBox.x), 0, 0, 0), glm::vec4(0, 0.5f * (hiBox.y - loBox.y), 0, 0),
+                             glm::vec4(0, 0, 0.5f * (hiBox.z - loBox.z), 0), glm::vec4(0.5f * (loBox + hiBox), 1.0f));
+    extra.boxEdges.push_back({cell, glm::vec4(0.5f, 0.85f, 1.0f, 1.0f)});
+    ++highlightEdges_;
+  } catch (const std::exception&) {
+    // A row the breakdown cannot explain shows the sample alone.
+  }
+}
+
+void TeachingUi::beginPanels(UiFrame& frame) {
+  items_.clear();
+  engine::LiveScene& live = frame.live;
+  smoothedFrameMs_ = smoothedFrameMs_ <= 0 ? frame.dt * 1000.0 : 0.9 * smoothedFrameMs_ + 0.1 * frame.dt * 1000.0;
+  pollWorkers(frame);
+
+  // The records, traced here when stale so that the trace can be timed for the Performance panel.
+  const auto start = std::chrono::steady_clock::now();
+  live.session.records();
+  if (live.session.traceCount() != seenTraceCount_) {
+    traceMs_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    seenTraceCount_ = live.session.traceCount();
+  }
+
+  // The TF: a change made elsewhere (a scene load, another view) comes into the editor.
+  if (live.session.tfRevision() != tfSeenSession_) {
+    tf_.setTransferFunction(live.session.scene().transferFunction);
+    tfSeenSession_ = live.session.tfRevision();
+    tfPushed_ = tf_.revision();
+    if (tfSelected_ >= int(tf_.size())) tfSelected_ = -1;
+  }
+}
+
+void TeachingUi::endPanels(UiFrame& frame) {
+  engine::LiveScene& live = frame.live;
+  // The editor's edits go to the session in the same frame.
+  if (tf_.revision() != tfPushed_) {
+    live.session.setTransferFunction(tf_.transferFunction());
+    tfPushed_ = tf_.revision();
+    tfSeenSession_ = live.session.tfRevision();
+  }
+  if (live.sceneOptions.selectedPixel != lastSelected_ || live.sceneOptions.hideMissedRays != lastHide_) {
+    refreshAnimationLengths(frame);
+    lastSelected_ = live.sceneOptions.selectedPixel;
+    lastHide_ = live.sceneOptions.hideMissedRays;
+  }
+  updateHighlight(frame);
+  // The tutorial's current step is checked every frame on a fresh snapshot.
+  tutorial_.update(tutorialState(frame));
+}
+
+void TeachingUi::menuBar(UiFrame& frame) {
+  if (!ImGui::BeginMainMenuBar()) return;
+  if (ImGui::BeginMenu("File")) {
+    if (ImGui::MenuItem("Scene file...")) open_[Panel::SceneFile] = true;
+    if (frame.quit && ImGui::MenuItem("Quit", "Esc")) *frame.quit = true;
+    ImGui::EndMenu();
+  }
+  if (ImGui::BeginMenu("View")) {
+    for (Panel p : allPanels()) {
+      bool open = panelOpen(p);
+      if (ImGui::MenuItem(toString(p), nullptr, &open)) open_[p] = open;
+    }
+    ImGui::EndMenu();
+  }
+  if (ImGui::BeginMenu("Help")) {
+    ImGui::TextUnformatted("Left drag: orbit   Middle/right drag: pan   Wheel: zoom");
+    ImGui::TextUnformatted("Click a ray or a screen pixel: select it (ray calculation)");
+    ImGui::TextUnformatted("Keys (outside the panels): 1-4 method, +/- step, E ERT, L lighting,");
+    ImGui::TextUnformatted("O opacity correction, P preview, H hide misses, A animate, F fly to camera");
+    ImGui::EndMenu();
+  }
+  if (busy()) {
+    ImGui::Separator();
+    ImGui::TextUnformatted(loadTask_.active() ? "loading..." : "working...");
+  }
+  ImGui::EndMainMenuBar();
+}
+
+void TeachingUi::drawPanelContent(Panel panel, UiFrame& frame) {
+  switch (panel) {
+    case Panel::Controls: controlsPanel(frame); break;
+    case Panel::Camera: cameraPanel(frame); break;
+    case Panel::RenderImage: renderImagePanel(frame); break;
+    case Panel::TransferFunction: tfEditorPanel(frame); break;
+    case Panel::Preview: previewPanel(frame); break;
+    case Panel::RayCalculation: rayCalculationPanel(frame); break;
+    case Panel::Tutorial: tutorialPanel(frame); break;
+    case Panel::Performance: performancePanel(frame); break;
+    case Panel::SceneFile: sceneFilePanel(frame); break;
+  }
+}
+
+void TeachingUi::draw(UiFrame& frame) {
+  beginPanels(frame);
+  menuBar(frame);
+  const float W = frame.displaySize.x, H = frame.displaySize.y;
+  const float top = ImGui::GetFrameHeight();
+  const float left = std::min(370.0f, W * 0.32f), right = std::min(470.0f, W * 0.37f);
+  const float tfHeight = std::min(290.0f, H * 0.36f);
+  const ImGuiCond once = ImGuiCond_FirstUseEver;
+
+  // Left column: the settings, as tabs of one window.
+  if (panelOpen(Panel::Controls)) {
+    ImGui::SetNextWindowPos(ImVec2(0, top), once);
+    ImGui::SetNextWindowSize(ImVec2(left, H - top), once);
+    bool open = true;
+    if (ImGui::Begin("Settings", &open)) {
+      if (ImGui::BeginTabBar("settings tabs")) {
+        for (Panel p : {Panel::Controls, Panel::Camera, Panel::RenderImage, Panel::Performance, Panel::SceneFile}) {
+          if (ImGui::BeginTabItem(p == Panel::Controls ? "Ray caster" : p == Panel::Camera ? "Camera"
+                                  : p == Panel::RenderImage ? "Image" : p == Panel::Performance ? "Performance" : "Scene")) {
+            drawPanelContent(p, frame);
+            ImGui::EndTabItem();
+          }
+        }
+        ImGui::EndTabBar();
+      }
+    }
+    ImGui::End();
+    open_[Panel::Controls] = open;
+  }
+  // Right column: what one ray does.
+  auto window = [&](Panel p, ImVec2 pos, ImVec2 size) {
+    if (!panelOpen(p)) return;
+    ImGui::SetNextWindowPos(pos, once);
+    ImGui::SetNextWindowSize(size, once);
+    bool open = true;
+    if (ImGui::Begin(toString(p), &open)) drawPanelContent(p, frame);
+    ImGui::End();
+    open_[p] = open;
+  };
+  const float previewHeight = std::min(280.0f, H * 0.34f);
+  window(Panel::Preview, ImVec2(W - right, top), ImVec2(right, previewHeight));
+  window(Panel::RayCalculation, ImVec2(W - right, top + previewHeight), ImVec2(right, H - top - previewHeight));
+  window(Panel::TransferFunction, ImVec2(left, H - tfHeight), ImVec2(W - left - right, tfHeight));
+  window(Panel::Tutorial, ImVec2(left, top), ImVec2(W - left - right, std::min(190.0f, H * 0.25f)));
+  endPanels(frame);
+}
+
+void TeachingUi::drawTabbed(UiFrame& frame) {
+  beginPanels(frame);
+  ImGui::SetNextWindowPos(ImVec2(0, 0));
+  ImGui::SetNextWindowSize(ImVec2(frame.displaySize.x, frame.displaySize.y));
+  ImGui::Begin("VVRT", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+  if (ImGui::BeginTabBar("all panels")) {
+    for (Panel p : allPanels()) {
+      if (ImGui::BeginTabItem(toString(p))) {
+        drawPanelContent(p, frame);
+        ImGui::EndTabItem();
+      }
+    }
+    ImGui::EndTabBar();
+  }
+  ImGui::End();
+  endPanels(frame);
+}
+
+void TeachingUi::drawSingle(Panel panel, UiFrame& frame) {
+  beginPanels(frame);
+  ImGui::SetNextWindowPos(ImVec2(0, 0));
+  ImGui::SetNextWindowSize(ImVec2(frame.displaySize.x, frame.displaySize.y));
+  ImGui::Begin(toString(panel), nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+  drawPanelContent(panel, frame);
+  ImGui::End();
+  endPanels(frame);
+}
+
+}  // namespace vvrt::ui

@@ -1,0 +1,100 @@
+#include "ui/world_panel.h"
+
+#include <cmath>
+
+#include <glad/gl.h>
+
+namespace vvrt::ui {
+
+std::unique_ptr<WorldPanel> WorldPanel::create(glm::ivec2 pixels, glm::vec2 sizeWorld, std::string& error) {
+  std::unique_ptr<WorldPanel> p(new WorldPanel());
+  p->pixels_ = pixels;
+  p->sizeWorld_ = sizeWorld;
+  p->target_ = std::make_unique<gl::Framebuffer>(pixels, gl::DepthFormat::Depth24);
+  if (!p->target_->ready()) {
+    error = "the VR panel's render target: " + p->target_->error();
+    return nullptr;
+  }
+  p->layer_ = ImGuiLayer::createHeadless(error);
+  if (!p->layer_) return nullptr;
+  return p;
+}
+
+WorldPanel::~WorldPanel() = default;
+
+void WorldPanel::placeInFront(glm::vec3 eye, glm::vec3 forward, float distance) {
+  glm::vec3 f = forward;
+  f.y = 0;
+  if (glm::length(f) < 1e-6f) f = glm::vec3(0, 0, -1);
+  f = glm::normalize(f);
+  const glm::vec3 up(0, 1, 0), normal = -f, right = glm::normalize(glm::cross(up, normal));
+  pose_ = glm::mat4(glm::vec4(right, 0), glm::vec4(up, 0), glm::vec4(normal, 0), glm::vec4(eye + f * distance, 1));
+}
+
+glm::mat4 WorldPanel::quadTransform() const {
+  glm::mat4 m = pose_;
+  m[0] *= 0.5f * sizeWorld_.x;
+  m[1] *= 0.5f * sizeWorld_.y;
+  return m;
+}
+
+std::optional<PanelPointerHit> WorldPanel::intersect(glm::vec3 origin, glm::vec3 direction) const {
+  const glm::vec3 right(pose_[0]), up(pose_[1]), normal(pose_[2]), centre(pose_[3]);
+  const float denom = glm::dot(normal, direction);
+  if (std::abs(denom) < 1e-6f) return std::nullopt;
+  const float t = glm::dot(normal, centre - origin) / denom;
+  if (!(t > 0)) return std::nullopt;
+  const glm::vec3 point = origin + t * direction;
+  const glm::vec2 local(glm::dot(point - centre, right), glm::dot(point - centre, up));
+  if (std::abs(local.x) > 0.5f * sizeWorld_.x || std::abs(local.y) > 0.5f * sizeWorld_.y) return std::nullopt;
+  PanelPointerHit hit;
+  hit.hit = true;
+  hit.point = point;
+  hit.distance = t;
+  hit.pixel = glm::vec2((local.x / sizeWorld_.x + 0.5f) * float(pixels_.x), (0.5f - local.y / sizeWorld_.y) * float(pixels_.y));
+  return hit;
+}
+
+PanelPointerHit WorldPanel::pointer(glm::vec3 origin, glm::vec3 direction, bool select, bool squeeze) {
+  if (glm::length(direction) < 1e-9f) return {};
+  direction = glm::normalize(direction);
+  std::optional<PanelPointerHit> hit = intersect(origin, direction);
+  // Squeeze: grab where the ray meets the quad, then carry it along the ray.
+  if (squeeze && !grabbed_ && hit) {
+    grabbed_ = true;
+    grabDistance_ = hit->distance;
+    const glm::vec3 d = hit->point - glm::vec3(pose_[3]);
+    grabLocal_ = glm::vec2(glm::dot(d, glm::vec3(pose_[0])), glm::dot(d, glm::vec3(pose_[1])));
+  }
+  if (!squeeze) grabbed_ = false;
+  if (grabbed_) {
+    const glm::vec3 held = origin + grabDistance_ * direction;
+    glm::vec3 normal = origin - held;
+    normal.y = 0;
+    normal = glm::length(normal) > 1e-6f ? glm::normalize(normal) : glm::vec3(pose_[2]);
+    const glm::vec3 up(0, 1, 0), right = glm::normalize(glm::cross(up, normal));
+    const glm::vec3 centre = held - grabLocal_.x * right - grabLocal_.y * up;
+    pose_ = glm::mat4(glm::vec4(right, 0), glm::vec4(up, 0), glm::vec4(normal, 0), glm::vec4(centre, 1));
+    hit = intersect(origin, direction);
+  }
+  // Select is the left button; a press that began on the panel keeps dragging off it.
+  if (select && !input_.left) pressStartedOnPanel_ = hit.has_value() && !grabbed_;
+  input_.left = select && pressStartedOnPanel_;
+  if (!select) pressStartedOnPanel_ = false;
+  input_.mouse = hit && !grabbed_ ? hit->pixel : (input_.left ? input_.mouse : glm::vec2(-1e6f));
+  return hit.value_or(PanelPointerHit{});
+}
+
+void WorldPanel::render(TeachingUi& ui, UiFrame& frame) {
+  frame.displaySize = glm::vec2(pixels_);
+  layer_->newFrame(glm::vec2(pixels_), frame.dt, input_);
+  ui.drawTabbed(frame);
+  layer_->endFrame();
+  target_->bind();
+  glClearColor(0.1f, 0.1f, 0.12f, 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  layer_->render();
+  gl::Framebuffer::bindDefault();
+}
+
+}  // namespace vvrt::ui
