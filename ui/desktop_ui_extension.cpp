@@ -34,6 +34,15 @@ void DesktopUiExtension::beginFrame(engine::DesktopContext& ctx) {
   UiFrame frame{ctx.scene, &ctx.orbit, glm::vec2(io.DisplaySize.x, io.DisplaySize.y), ctx.dt, &ctx.renderScale,
                 ctx.framebufferSize, &ctx.quit};
   ui_->draw(frame);
+  // Frame the 3D view in what the panels leave (display pixels from the top → framebuffer
+  // pixels from the bottom).
+  if (io.DisplaySize.x > 0 && io.DisplaySize.y > 0) {
+    const glm::vec2 scale = glm::vec2(ctx.framebufferSize) / glm::vec2(io.DisplaySize.x, io.DisplaySize.y);
+    const glm::vec4 r = ui_->freeRect();
+    const int x0 = int(r.x * scale.x + 0.5f), x1 = int(r.z * scale.x + 0.5f);
+    const int yTop = int(r.y * scale.y + 0.5f), yBottom = int(r.w * scale.y + 0.5f);
+    ctx.sceneViewport = glm::ivec4(x0, ctx.framebufferSize.y - yBottom, x1 - x0, yBottom - yTop);
+  }
   capturesMouse_ = io.WantCaptureMouse;
   capturesKeyboard_ = io.WantTextInput;
 

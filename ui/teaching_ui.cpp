@@ -305,14 +305,18 @@ void TeachingUi::draw(UiFrame& frame) {
   menuBar(frame);
   const float W = frame.displaySize.x, H = frame.displaySize.y;
   const float top = ImGui::GetFrameHeight();
-  const float left = std::min(370.0f, W * 0.32f), right = std::min(470.0f, W * 0.37f);
-  const float tfHeight = std::min(290.0f, H * 0.36f);
+  // Two columns and a strip at the bottom leave the middle to the 3D view (freeRect()): the
+  // settings on the left above the tutorial that asks for them; on the right what one ray does;
+  // the transfer function below the view, where its changes are seen.
+  const float left = std::min(340.0f, W * 0.27f), right = std::min(460.0f, W * 0.36f);
+  const float tfHeight = std::min(250.0f, H * 0.32f);
   const ImGuiCond once = ImGuiCond_FirstUseEver;
 
+  const float tutorialHeight = panelOpen(Panel::Tutorial) ? std::min(230.0f, H * 0.28f) : 0.0f;
   // Left column: the settings, as tabs of one window.
   if (panelOpen(Panel::Controls)) {
     ImGui::SetNextWindowPos(ImVec2(0, top), once);
-    ImGui::SetNextWindowSize(ImVec2(left, H - top), once);
+    ImGui::SetNextWindowSize(ImVec2(left, H - top - tutorialHeight), once);
     bool open = true;
     if (ImGui::Begin("Settings", &open)) {
       if (ImGui::BeginTabBar("settings tabs")) {
@@ -339,11 +343,17 @@ void TeachingUi::draw(UiFrame& frame) {
     ImGui::End();
     open_[p] = open;
   };
-  const float previewHeight = std::min(280.0f, H * 0.34f);
+  const float previewHeight = std::min(250.0f, H * 0.32f);
+  window(Panel::Tutorial, ImVec2(0, H - tutorialHeight), ImVec2(left, tutorialHeight));
   window(Panel::Preview, ImVec2(W - right, top), ImVec2(right, previewHeight));
   window(Panel::RayCalculation, ImVec2(W - right, top + previewHeight), ImVec2(right, H - top - previewHeight));
   window(Panel::TransferFunction, ImVec2(left, H - tfHeight), ImVec2(W - left - right, tfHeight));
-  window(Panel::Tutorial, ImVec2(left, top), ImVec2(W - left - right, std::min(190.0f, H * 0.25f)));
+  // What the default layout leaves uncovered (panels the user closed give their room back).
+  const bool rightColumn = panelOpen(Panel::Preview) || panelOpen(Panel::RayCalculation);
+  const float x0 = panelOpen(Panel::Controls) || panelOpen(Panel::Tutorial) ? left : 0.0f;
+  const float x1 = rightColumn ? W - right : W;
+  const float y1 = panelOpen(Panel::TransferFunction) ? H - tfHeight : H;
+  freeRect_ = glm::vec4(x0, top, std::max(x0 + 1.0f, x1), std::max(top + 1.0f, y1));
   endPanels(frame);
 }
 

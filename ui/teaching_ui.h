@@ -65,6 +65,9 @@ struct ItemRect {
 
 class TeachingUi {
  public:
+  // The part of the display the default layout leaves to the 3D view after draw(): min x, min y
+  // (from the top), max x, max y in display pixels.
+  glm::vec4 freeRect() const { return freeRect_; }
   explicit TeachingUi(UiOptions options = {});
   ~TeachingUi();
   TeachingUi(const TeachingUi&) = delete;
@@ -210,6 +213,7 @@ class TeachingUi {
   std::uint64_t pixelSelections_ = 0, sampleSelections_ = 0, imagesRendered_ = 0, flights_ = 0;
   std::optional<glm::ivec2> lastSelected_;
   bool lastHide_ = false;
+  glm::vec4 freeRect_{0.0f};
 };
 
 }  // namespace vvrt::ui

@@ -112,7 +112,22 @@ DesktopResult runDesktop(const Scene& scene, std::shared_ptr<const Volume> volum
     LiveScene live(scene, std::move(volume));
     live.animation.setSettings({options.animate});
     OrbitController orbit(scene.camera);
-    DesktopContext ctx{*context, renderer, live, orbit, options, 0, 0.0, glm::ivec2(0), {}, options.renderScale, false};
+    DesktopContext ctx{*context, renderer, live, orbit, options, 0, 0.0, glm::ivec2(0), {}, options.renderScale, glm::ivec4(0), false};
+    // The observer's views in the part of the window the extensions leave uncovered.
+    auto observerViews = [&](glm::ivec2 size) {
+      glm::ivec4 vp = ctx.sceneViewport;
+      vp.x = std::clamp(vp.x, 0, std::max(0, size.x - 1));
+      vp.y = std::clamp(vp.y, 0, std::max(0, size.y - 1));
+      if (vp.z <= 0 || vp.w <= 0) vp = glm::ivec4(0, 0, size.x, size.y);
+      vp.z = std::max(1, std::min(vp.z, size.x - vp.x));
+      vp.w = std::max(1, std::min(vp.w, size.y - vp.y));
+      std::vector<View> views = desktopViews(orbit.camera(), glm::ivec2(vp.z, vp.w), options.stereo, options.eyeSeparation);
+      for (View& v : views) {
+        v.viewport.x += vp.x;
+        v.viewport.y += vp.y;
+      }
+      return views;
+    };
     // The live view reads the volume through the hardware filter (RENDERING.md §8 fast path);
     // headless renders and the golden tests use the exact path.
     renderer.volume().setFilter(VolumeFilter::Hardware);
@@ -139,7 +154,7 @@ DesktopResult runDesktop(const Scene& scene, std::shared_ptr<const Volume> volum
       ctx.frame = frame;
       ctx.dt = dt;
       ctx.framebufferSize = size;
-      ctx.views = desktopViews(orbit.camera(), size, options.stereo, options.eyeSeparation);
+      ctx.views = observerViews(size);
       for (DesktopExtension* e : extensions) e->beginFrame(ctx);
       bool mouseFree = true;
       keyboardFree = true;
@@ -204,7 +219,7 @@ DesktopResult runDesktop(const Scene& scene, std::shared_ptr<const Volume> volum
       orbit.advance(float(dt));
       live.animation.advance(options.frames > 0 ? 1.0 / 30.0 : dt);
       live.session.setObserverCamera(orbit.camera());
-      ctx.views = desktopViews(orbit.camera(), size, options.stereo, options.eyeSeparation);
+      ctx.views = observerViews(size);
 
       const auto start = std::chrono::steady_clock::now();
       live.prepare(renderer);

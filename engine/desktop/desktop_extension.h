@@ -39,6 +39,10 @@ struct DesktopContext {
   glm::ivec2 framebufferSize{0};    // the window's framebuffer this frame
   std::vector<View> views;          // the window's observer views this frame (set before prepare)
   float renderScale = 1.0f;         // the live view's resolution scale (extensions may change it)
+  // Where the observer's view goes in the window: x, y (bottom-left, framebuffer pixels), width,
+  // height; a zero size means the whole window. An extension that covers parts of the window
+  // (the panels) sets it in beginFrame, so the scene is framed in what is left uncovered.
+  glm::ivec4 sceneViewport{0};
   bool quit = false;                // set by an extension to end the loop after this frame
 };
 
