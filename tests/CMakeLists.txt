@@ -53,6 +53,7 @@ function(vvrt_add_test_file src)
   endif()
 endfunction()
 
+add_subdirectory(xr_runtime)
 file(GLOB VVRT_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*/test_*.cpp")
 foreach(src ${VVRT_TEST_SOURCES})
   vvrt_add_test_file("${src}")
