@@ -1,2 +1,20 @@
 # xr: the headset mode through OpenXR (Debian's loader). Every xr* call of the project lives
-# here; the GL it needs comes from engine/.
+# here; the GL it needs comes from engine/ (engine/gl: external targets, blits, GLX handles).
+add_library(vvrt_xr STATIC
+  xr_check.cpp
+  xr_math.cpp
+  interaction.cpp
+  controller_models.cpp
+  xr_input.cpp
+  headset.cpp
+  xr_extension.cpp)
+add_library(vvrt::xr ALIAS vvrt_xr)
+# Consumers include "xr/xr_extension.h" (from the top) or "xr_extension.h" (from here).
+target_include_directories(vvrt_xr PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}")
+# The loader only: no GLX link (the GLX handles come from engine/gl/glfw_context, which finds
+# GLX in the library GLFW loaded). X11/GLX headers are needed for the platform binding's types.
+target_link_libraries(vvrt_xr PUBLIC vvrt::engine OpenXR::headers OpenXR::openxr_loader PRIVATE glfw)
+vvrt_target_warnings(vvrt_xr)
+# OpenXR structs are initialised as `XrFoo foo{XR_TYPE_FOO};` (the spec's and hello_xr's idiom:
+# the type tag set, every other member zero), which -Wextra reports member by member.
+target_compile_options(vvrt_xr PRIVATE -Wno-missing-field-initializers)

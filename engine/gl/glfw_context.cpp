@@ -4,6 +4,16 @@
 #include "gl/glfw_context.h"
 
 #include <GLFW/glfw3.h>
+#include <GL/glx.h>
+#include <dlfcn.h>
+
+// GLFW's native accessors (glfw3native.h), declared here: that header's X11 part includes
+// Xrandr's headers, which are not installed (and not needed for these three).
+extern "C" {
+Display* glfwGetX11Display(void);
+GLXContext glfwGetGLXContext(GLFWwindow* window);
+GLXWindow glfwGetGLXWindow(GLFWwindow* window);
+}
 
 #include <cstdlib>
 #include <sstream>
@@ -121,5 +131,75 @@ glm::ivec2 GlfwContext::framebufferSize() const {
 void GlfwContext::swapBuffers() { glfwSwapBuffers(window_); }
 bool GlfwContext::shouldClose() const { return glfwWindowShouldClose(window_) == GLFW_TRUE; }
 void GlfwContext::pollEvents() { glfwPollEvents(); }
+
+namespace {
+// GLFW loads libGL at run time, so GLX's own functions are looked up in the library it loaded
+// (RTLD_NOLOAD: never a second copy) rather than linked: the engine stays free of a GLX link.
+template <class F>
+F glxFunction(const char* name) {
+  for (const char* lib : {"libGLX.so.0", "libGL.so.1", "libGL.so"}) {
+    if (void* handle = dlopen(lib, RTLD_LAZY | RTLD_NOLOAD)) {
+      void* f = dlsym(handle, name);
+      dlclose(handle);  // drops our reference only; GLFW still holds the library
+      if (f) return reinterpret_cast<F>(f);
+    }
+  }
+  return reinterpret_cast<F>(glfwGetProcAddress(name));
+}
+}  // namespace
+
+bool GlfwContext::glxHandles(GlxHandles& out, std::string& error) const {
+  out = {};
+  if (window_ == nullptr) {
+    error = "no window";
+    return false;
+  }
+  Display* display = glfwGetX11Display();
+  GLXContext context = glfwGetGLXContext(window_);
+  GLXWindow drawable = glfwGetGLXWindow(window_);
+  if (display == nullptr || context == nullptr || drawable == 0) {
+    error = "the GLFW window has no X11 display / GLX context / GLX window (" + g_lastGlfwError + ")";
+    return false;
+  }
+  using QueryContext = int (*)(Display*, GLXContext, int, int*);
+  using ChooseFBConfig = GLXFBConfig* (*)(Display*, int, const int*, int*);
+  using GetFBConfigAttrib = int (*)(Display*, GLXFBConfig, int, int*);
+  using XFreeFn = int (*)(void*);
+  const auto queryContext = glxFunction<QueryContext>("glXQueryContext");
+  const auto chooseFBConfig = glxFunction<ChooseFBConfig>("glXChooseFBConfig");
+  const auto getFBConfigAttrib = glxFunction<GetFBConfigAttrib>("glXGetFBConfigAttrib");
+  if (!queryContext || !chooseFBConfig || !getFBConfigAttrib) {
+    error = "GLX 1.3 functions (glXQueryContext, glXChooseFBConfig, glXGetFBConfigAttrib) not found";
+    return false;
+  }
+  // 1. The config the context was created with: its id, then the config of that id.
+  int configId = 0, screen = 0;
+  if (queryContext(display, context, GLX_FBCONFIG_ID, &configId) != Success) {
+    error = "glXQueryContext(GLX_FBCONFIG_ID) failed";
+    return false;
+  }
+  queryContext(display, context, GLX_SCREEN, &screen);
+  const int attributes[] = {GLX_FBCONFIG_ID, configId, None};
+  int count = 0;
+  GLXFBConfig* configs = chooseFBConfig(display, screen, attributes, &count);
+  if (configs == nullptr || count < 1) {
+    error = "glXChooseFBConfig found no config with id " + std::to_string(configId);
+    return false;
+  }
+  GLXFBConfig config = configs[0];
+  // The array is Xlib's (XFree); the config it points to lives as long as the display.
+  void* x11 = dlopen("libX11.so.6", RTLD_LAZY | RTLD_NOLOAD);
+  if (auto xFree = x11 ? reinterpret_cast<XFreeFn>(dlsym(x11, "XFree")) : nullptr) xFree(configs);
+  if (x11) dlclose(x11);
+  // 2. Its visual.
+  int visualId = 0;
+  getFBConfigAttrib(display, config, GLX_VISUAL_ID, &visualId);
+  out.display = display;
+  out.context = context;
+  out.drawable = static_cast<unsigned long>(drawable);
+  out.fbConfig = config;
+  out.visualId = static_cast<std::uint32_t>(visualId);
+  return true;
+}
 
 }  // namespace vvrt::gl

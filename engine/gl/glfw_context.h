@@ -3,6 +3,7 @@
 // own input handling beyond what shouldClose needs; the UI reads the window through window().
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <string>
 
@@ -11,6 +12,16 @@
 struct GLFWwindow;
 
 namespace vvrt::gl {
+
+// The window's native X11/GLX handles, as opaque pointers so that this header pulls in neither
+// Xlib nor GLX (an OpenXR GL session on Linux names them: XrGraphicsBindingOpenGLXlibKHR).
+struct GlxHandles {
+  void* display = nullptr;         // Display*
+  void* context = nullptr;         // GLXContext
+  unsigned long drawable = 0;      // GLXDrawable (the window's GLXWindow)
+  void* fbConfig = nullptr;        // GLXFBConfig the context was made with
+  std::uint32_t visualId = 0;      // that config's X visual id
+};
 
 class GlfwContext final : public GlContext {
  public:
@@ -28,6 +39,10 @@ class GlfwContext final : public GlContext {
   std::string_view kindName() const override { return "glfw"; }
 
   GLFWwindow* window() const { return window_; }
+
+  // The native handles of this window's GLX context (for an OpenXR session that shares it).
+  // False with `error` when GLFW does not run on GLX or a GLX query fails.
+  bool glxHandles(GlxHandles& out, std::string& error) const;
 
  private:
   GlfwContext() = default;

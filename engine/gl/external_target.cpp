@@ -1,0 +1,83 @@
+// Framebuffer objects around textures owned elsewhere (OpenXR swapchain images).
+#include "gl/external_target.h"
+
+#include <glad/gl.h>
+
+#include <sstream>
+#include <utility>
+
+#include "gl/gl_check.h"
+#include "gl/gl_log.h"
+
+namespace vvrt::gl {
+
+ExternalTarget::ExternalTarget(unsigned int colourTexture, unsigned int depthTexture, glm::ivec2 size)
+    : size_(size), colour_(colourTexture), depth_(depthTexture) {
+  GLint previousTexture = 0, previousFramebuffer = 0;
+  glGetIntegerv(GL_TEXTURE_BINDING_2D, &previousTexture);
+  glGetIntegerv(GL_FRAMEBUFFER_BINDING, &previousFramebuffer);
+  // 1. Our own depth when the owner gives none: the renderer depth-tests its passes.
+  if (depth_ == 0) {
+    ownsDepth_ = true;
+    glGenTextures(1, &depth_);
+    glBindTexture(GL_TEXTURE_2D, depth_);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    VVRT_GL_CHECK(glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT24, size.x, size.y, 0, GL_DEPTH_COMPONENT,
+                               GL_UNSIGNED_INT, nullptr));
+  }
+  // 2. Attach and check completeness.
+  glGenFramebuffers(1, &framebuffer_);
+  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
+  VVRT_GL_CHECK(glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, colour_, 0));
+  VVRT_GL_CHECK(glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, depth_, 0));
+  const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
+  glBindTexture(GL_TEXTURE_2D, GLuint(previousTexture));
+  glBindFramebuffer(GL_FRAMEBUFFER, GLuint(previousFramebuffer));
+  if (status != GL_FRAMEBUFFER_COMPLETE) {
+    std::ostringstream os;
+    os << "external render target (colour texture " << colourTexture << ", depth texture " << depthTexture
+       << ", " << size.x << " x " << size.y << ") is incomplete: status 0x" << std::hex << status;
+    error_ = os.str();
+    state_ = TargetState::Failed;
+    VVRT_LOG(LogLevel::Error, error_);
+    return;
+  }
+  state_ = TargetState::Ready;
+}
+
+ExternalTarget::~ExternalTarget() { release(); }
+
+ExternalTarget::ExternalTarget(ExternalTarget&& other) noexcept
+    : size_(other.size_),
+      state_(std::exchange(other.state_, TargetState::Empty)),
+      error_(std::move(other.error_)),
+      framebuffer_(std::exchange(other.framebuffer_, 0u)),
+      colour_(std::exchange(other.colour_, 0u)),
+      depth_(std::exchange(other.depth_, 0u)),
+      ownsDepth_(std::exchange(other.ownsDepth_, false)) {}
+
+ExternalTarget& ExternalTarget::operator=(ExternalTarget&& other) noexcept {
+  if (this != &other) {
+    release();
+    size_ = other.size_;
+    state_ = std::exchange(other.state_, TargetState::Empty);
+    error_ = std::move(other.error_);
+    framebuffer_ = std::exchange(other.framebuffer_, 0u);
+    colour_ = std::exchange(other.colour_, 0u);
+    depth_ = std::exchange(other.depth_, 0u);
+    ownsDepth_ = std::exchange(other.ownsDepth_, false);
+  }
+  return *this;
+}
+
+void ExternalTarget::release() {
+  if (framebuffer_ != 0) glDeleteFramebuffers(1, &framebuffer_);
+  if (ownsDepth_ && depth_ != 0) glDeleteTextures(1, &depth_);
+  framebuffer_ = 0;
+  depth_ = 0;
+  colour_ = 0;
+  ownsDepth_ = false;
+}
+
+}  // namespace vvrt::gl

@@ -1,0 +1,366 @@
+// ctest-labels: xr unit
+// The headset mode's pure parts, with no runtime, headset or GL: pose and field-of-view
+// conversions, where the tracked space lies in the world, and the controller interactions
+// (grab rotates the volume by the hand's rotation, two hands scale it, an aim ray picks the
+// virtual-screen pixel it points at, the thumbstick changes the step size, menu toggles the panel).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include <glm/gtc/matrix_transform.hpp>
+#define GLM_ENABLE_EXPERIMENTAL
+#include <glm/gtx/quaternion.hpp>
+
+#include "controller_models.h"
+#include "interaction.h"
+#include "scene/teaching_scene.h"
+#include "session/live_scene.h"
+#include "vvrt/raycast/procedural.h"
+#include "xr_check.h"
+#include "xr_input.h"
+#include "xr_math.h"
+
+namespace vvrt::xr {
+namespace {
+
+engine::LiveScene smallScene() {
+  Scene scene;
+  scene.volume.source = "builtin:sphere";
+  scene.volume.builtinDims = glm::ivec3(16);
+  scene.transferFunction = TransferFunction::preset("sphere");
+  return engine::LiveScene(scene, std::make_shared<const Volume>(makeBuiltinVolume("sphere", glm::ivec3(16))));
+}
+
+ControllerState handAt(glm::vec3 position, glm::quat orientation = glm::quat(1, 0, 0, 0)) {
+  ControllerState s;
+  s.tracked = true;
+  s.grip = {position, orientation};
+  s.aim = {position, orientation};
+  return s;
+}
+
+// The angle between two rotations, degrees.
+float angleBetween(const glm::quat& a, const glm::quat& b) {
+  return glm::degrees(2.0f * std::acos(std::min(1.0f, std::abs(glm::dot(glm::normalize(a), glm::normalize(b))))));
+}
+
+// A rotation that takes −Z (OpenXR's forward) to `direction`.
+glm::quat lookingAlong(glm::vec3 direction) { return glm::rotation(glm::vec3(0, 0, -1), glm::normalize(direction)); }
+
+TEST(XrMath, PoseMatrixIsTheRigidTransformAndEyeViewItsInverse) {
+  XrPosef pose{};
+  const glm::quat q = glm::angleAxis(glm::radians(30.0f), glm::normalize(glm::vec3(1, 2, 3)));
+  pose.orientation = {q.x, q.y, q.z, q.w};
+  pose.position = {0.1f, 1.6f, -0.3f};
+  const XrFovf fov{-0.8f, 0.7f, 0.75f, -0.85f};
+  const glm::mat4 world = glm::translate(glm::mat4(1.0f), glm::vec3(2, -1, 3));
+  const engine::View v = eyeView(pose, fov, {200, 100}, world);
+  EXPECT_NEAR(glm::distance(v.eyePosition(), glm::vec3(2.1f, 0.6f, 2.7f)), 0.0f, 1e-5f);
+  // The eye looks along its −Z: a point straight ahead projects to the centre of a symmetric fov.
+  const glm::vec3 ahead = glm::vec3(world * toMatrix(pose) * glm::vec4(0, 0, -2, 1));
+  const glm::vec4 eyeSpace = v.view * glm::vec4(ahead, 1.0f);
+  EXPECT_NEAR(eyeSpace.x, 0.0f, 1e-5f);
+  EXPECT_NEAR(eyeSpace.z, -2.0f, 1e-5f);
+  // The projection's edges: a point on the left edge of the fov lands at NDC x = −1.
+  const glm::vec4 leftEdge = v.projection * glm::vec4(std::tan(fov.angleLeft), 0.0f, -1.0f, 1.0f);
+  EXPECT_NEAR(leftEdge.x / leftEdge.w, -1.0f, 1e-5f);
+  const glm::vec4 top = v.projection * glm::vec4(0.0f, std::tan(fov.angleUp), -1.0f, 1.0f);
+  EXPECT_NEAR(top.y / top.w, 1.0f, 1e-5f);
+  EXPECT_EQ(v.viewport, glm::ivec4(0, 0, 200, 100));
+}
+
+TEST(XrMath, TheDefaultHeadSeesWhatTheObserverSeesAndTheFloorStaysLevel) {
+  Camera observer;
+  observer.eye = glm::vec3(3, 2, 4);
+  observer.target = glm::vec3(0, 0.5f, 0);
+  const SpacePlacement placement;  // stage: head at 1.6 m
+  const glm::mat4 m = worldFromSpace(observer, placement);
+  const glm::vec3 head = glm::vec3(m * glm::vec4(0, placement.eyeHeight, 0, 1));
+  const glm::vec3 flatDir = glm::normalize(glm::vec3(-3, 0, -4));
+  const glm::vec3 expected = observer.target - flatDir * glm::length(observer.target - observer.eye) * placement.distanceFactor;
+  EXPECT_NEAR(head.y, observer.target.y, 1e-6f) << "a level gaze meets the target";
+  EXPECT_NEAR(glm::distance(head, expected), 0.0f, 1e-5f);
+  // Forward (−Z) is the horizontal part of the observer's view direction; up stays up.
+  const glm::vec3 forward = glm::normalize(glm::vec3(m * glm::vec4(0, 0, -1, 0)));
+  const glm::vec3 flat = glm::normalize(glm::vec3(observer.target.x - observer.eye.x, 0, observer.target.z - observer.eye.z));
+  EXPECT_NEAR(glm::distance(forward, flat), 0.0f, 1e-5f);
+  EXPECT_NEAR(glm::distance(glm::vec3(m * glm::vec4(0, 1, 0, 0)), glm::vec3(0, 1, 0)), 0.0f, 1e-6f);
+}
+
+TEST(XrCheck, AFailureNamesTheCallTheResultAndWhere) {
+  try {
+    VVRT_XR(XR_ERROR_FORM_FACTOR_UNAVAILABLE);
+    FAIL() << "no throw";
+  } catch (const XrCallError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("XR_ERROR_FORM_FACTOR_UNAVAILABLE"), std::string::npos) << what;
+    EXPECT_NE(what.find("test_xr_app_interaction.cpp:"), std::string::npos) << what;
+    EXPECT_EQ(e.result(), XR_ERROR_FORM_FACTOR_UNAVAILABLE);
+  }
+  EXPECT_EQ(VVRT_XR(XR_SESSION_LOSS_PENDING), XR_SESSION_LOSS_PENDING);  // success codes pass through
+  EXPECT_EQ(resultName(XR_ERROR_RUNTIME_UNAVAILABLE), "XR_ERROR_RUNTIME_UNAVAILABLE");
+  EXPECT_EQ(resultName(XrResult(-987654)), "XrResult(-987654)");
+}
+
+TEST(XrBindings, EveryProfileBindsPosesAndSelectForBothHandsAndOnlyItsOwnComponents) {
+  for (const ProfileBindings& p : bindingTable()) {
+    int poses = 0, selects = 0;
+    for (const SuggestedBinding& b : p.bindings) {
+      const std::string path = b.path;
+      EXPECT_TRUE(path.rfind("/user/hand/left/input/", 0) == 0 || path.rfind("/user/hand/right/input/", 0) == 0) << path;
+      poses += b.action == ActionId::GripPose || b.action == ActionId::AimPose;
+      selects += b.action == ActionId::Select;
+      // Components the spec does not list for the profile (§6.4).
+      const std::string profile = p.profile;
+      if (profile.find("simple") != std::string::npos) {
+        EXPECT_TRUE(path.find("squeeze") == std::string::npos && path.find("thumbstick") == std::string::npos) << path;
+      }
+      if (profile.find("index") != std::string::npos) EXPECT_EQ(path.find("/menu/"), std::string::npos) << path;
+      if (profile.find("touch") != std::string::npos && path.find("/right/") != std::string::npos) {
+        EXPECT_EQ(path.find("/menu/"), std::string::npos) << "touch has menu on the left only: " << path;
+      }
+      if (profile.find("vive") != std::string::npos) EXPECT_EQ(path.find("thumbstick"), std::string::npos) << path;
+    }
+    EXPECT_EQ(poses, 4) << p.profile;
+    EXPECT_EQ(selects, 2) << p.profile;
+  }
+  EXPECT_EQ(bindingTable().size(), 4u);
+}
+
+TEST(Interaction, ModelRotationRoundTripsThroughEulerDegrees) {
+  ModelTransform m;
+  m.rotationDegrees = glm::vec3(20, -35, 50);
+  const glm::quat q = modelRotation(m);
+  // The quaternion is the rotation part of ModelTransform::matrix().
+  const glm::mat3 fromMatrix = glm::mat3(m.matrix());
+  EXPECT_LT(angleBetween(q, glm::quat_cast(fromMatrix)), 1e-3f);
+  ModelTransform back;
+  back.rotationDegrees = rotationDegreesOf(q);
+  EXPECT_LT(angleBetween(modelRotation(back), q), 1e-3f);
+}
+
+TEST(Interaction, AOneHandGrabRotatesTheVolumeByTheHandsRotationAboutTheHand) {
+  engine::LiveScene scene = smallScene();
+  Interaction interaction;
+  const glm::vec3 hand(0.3f, 0.2f, 0.5f);  // away from the virtual camera (0, 0.25, 2.2)
+  Controllers c{};
+  c[kRightHand] = handAt(hand);
+  c[kRightHand].squeeze = 1.0f;
+  interaction.update(c, 1.0 / 90, scene);
+  EXPECT_EQ(interaction.grabbed(kRightHand), Grabbed::Volume);
+  // Turn the hand 90° about Y in ten steps.
+  const glm::quat turn = glm::angleAxis(glm::radians(90.0f), glm::vec3(0, 1, 0));
+  for (int i = 1; i <= 10; ++i) {
+    c[kRightHand].grip.orientation = glm::slerp(glm::quat(1, 0, 0, 0), turn, float(i) / 10.0f);
+    interaction.update(c, 1.0 / 90, scene);
+  }
+  const ModelTransform& m = scene.session.scene().model;
+  EXPECT_LT(angleBetween(modelRotation(m), turn), 0.01f) << "rotation " << m.rotationDegrees.x << ", "
+                                                         << m.rotationDegrees.y << ", " << m.rotationDegrees.z;
+  // The volume's centre swung about the hand: origin − hand turned by 90°.
+  const glm::vec3 expected = hand + turn * (glm::vec3(0.0f) - hand);
+  EXPECT_LT(glm::distance(m.translation, expected), 1e-4f);
+  EXPECT_FLOAT_EQ(m.scale, 1.0f);
+  // Released: moving the hand no longer moves the volume.
+  c[kRightHand].squeeze = 0.0f;
+  interaction.update(c, 1.0 / 90, scene);
+  c[kRightHand].grip.position += glm::vec3(1, 0, 0);
+  interaction.update(c, 1.0 / 90, scene);
+  EXPECT_LT(glm::distance(scene.session.scene().model.translation, expected), 1e-4f);
+  EXPECT_EQ(interaction.grabbed(kRightHand), Grabbed::Nothing);
+}
+
+TEST(Interaction, SqueezeHasHysteresisSoATremblingFingerKeepsItsGrip) {
+  engine::LiveScene scene = smallScene();
+  Interaction interaction;
+  Controllers c{};
+  c[kLeftHand] = handAt(glm::vec3(0.5f, 0, 0));
+  c[kLeftHand].squeeze = 0.5f;  // between off (0.4) and on (0.6): not yet
+  interaction.update(c, 0.01, scene);
+  EXPECT_EQ(interaction.grabbed(kLeftHand), Grabbed::Nothing);
+  c[kLeftHand].squeeze = 0.65f;
+  interaction.update(c, 0.01, scene);
+  EXPECT_EQ(interaction.grabbed(kLeftHand), Grabbed::Volume);
+  c[kLeftHand].squeeze = 0.45f;  // still above off
+  interaction.update(c, 0.01, scene);
+  EXPECT_EQ(interaction.grabbed(kLeftHand), Grabbed::Volume);
+  c[kLeftHand].tracked = false;  // tracking lost: it lets go
+  interaction.update(c, 0.01, scene);
+  EXPECT_EQ(interaction.grabbed(kLeftHand), Grabbed::Nothing);
+}
+
+TEST(Interaction, TwoHandsScaleTheVolumeByTheChangeOfTheirDistance) {
+  engine::LiveScene scene = smallScene();
+  Interaction interaction;
+  Controllers c{};
+  c[kLeftHand] = handAt(glm::vec3(-0.2f, 0, 0.5f));
+  c[kRightHand] = handAt(glm::vec3(0.2f, 0, 0.5f));
+  c[kLeftHand].squeeze = c[kRightHand].squeeze = 1.0f;
+  interaction.update(c, 0.01, scene);
+  // Pull apart symmetrically to twice the distance.
+  c[kLeftHand].grip.position.x = -0.4f;
+  c[kRightHand].grip.position.x = 0.4f;
+  interaction.update(c, 0.01, scene);
+  const ModelTransform& m = scene.session.scene().model;
+  EXPECT_NEAR(m.scale, 2.0f, 1e-5f);
+  EXPECT_LT(angleBetween(modelRotation(m), glm::quat(1, 0, 0, 0)), 0.01f);
+  // The centre keeps its place relative to the hands' midpoint, scaled: (0,0,0.5) + 2·(0,0,−0.5).
+  EXPECT_LT(glm::distance(m.translation, glm::vec3(0, 0, -0.5f)), 1e-4f);
+  // One hand lets go: the other carries on from the current state (no jump).
+  c[kLeftHand].squeeze = 0.0f;
+  interaction.update(c, 0.01, scene);
+  EXPECT_NEAR(scene.session.scene().model.scale, 2.0f, 1e-5f);
+  EXPECT_LT(glm::distance(scene.session.scene().model.translation, glm::vec3(0, 0, -0.5f)), 1e-4f);
+  c[kRightHand].grip.position += glm::vec3(0, 0.1f, 0);
+  interaction.update(c, 0.01, scene);
+  EXPECT_LT(glm::distance(scene.session.scene().model.translation, glm::vec3(0, 0.1f, -0.5f)), 1e-4f);
+}
+
+TEST(Interaction, GrabbingAtTheVirtualCameraMovesTheCameraNotTheVolume) {
+  engine::LiveScene scene = smallScene();
+  Interaction interaction;
+  const Camera before = scene.session.scene().virtualScreen.camera;
+  Controllers c{};
+  c[kRightHand] = handAt(before.eye + glm::vec3(0.02f, 0, 0));
+  c[kRightHand].squeeze = 1.0f;
+  interaction.update(c, 0.01, scene);
+  ASSERT_EQ(interaction.grabbed(kRightHand), Grabbed::VirtualCamera);
+  const std::uint64_t traces = scene.session.traceCount();
+  (void)scene.session.records();
+  c[kRightHand].grip.position += glm::vec3(0.3f, 0.1f, 0);
+  interaction.update(c, 0.01, scene);
+  const Camera& after = scene.session.scene().virtualScreen.camera;
+  EXPECT_LT(glm::distance(after.eye, before.eye + glm::vec3(0.3f, 0.1f, 0)), 1e-5f);
+  EXPECT_LT(glm::distance(after.target, before.target + glm::vec3(0.3f, 0.1f, 0)), 1e-5f);
+  EXPECT_EQ(scene.session.scene().model.translation, glm::vec3(0.0f));
+  (void)scene.session.records();
+  EXPECT_GT(scene.session.traceCount(), traces) << "a moved camera re-traces its rays";
+}
+
+TEST(Interaction, AnAimRayPicksTheVirtualScreenPixelItPointsAt) {
+  engine::LiveScene scene = smallScene();
+  const VirtualScreen& screen = scene.session.scene().virtualScreen;
+  Interaction interaction;
+  // Every pixel of the 3×3 screen, aimed at from the side and in front of the screen.
+  for (int py = 0; py < screen.height; ++py) {
+    for (int px = 0; px < screen.width; ++px) {
+      const glm::vec3 centre = glm::vec3(engine::screenPixelTransform(screen, px, py)[3]);
+      const glm::vec3 from = centre + glm::vec3(0.4f, 0.3f, -0.6f);
+      const std::optional<PixelHit> hit = pickScreenPixel(screen, from, glm::normalize(centre - from));
+      ASSERT_TRUE(hit) << px << "," << py;
+      EXPECT_EQ(hit->pixel, glm::ivec2(px, py));
+      EXPECT_NEAR(hit->distance, glm::distance(from, centre), 1e-4f);
+    }
+  }
+  // Through the interaction: a select press selects, a second press on the same pixel deselects.
+  const glm::vec3 centre = glm::vec3(engine::screenPixelTransform(screen, 2, 0)[3]);
+  const glm::vec3 from = centre + glm::vec3(-0.5f, 0.2f, -0.3f);
+  Controllers c{};
+  c[kLeftHand] = handAt(from, lookingAlong(centre - from));
+  c[kLeftHand].select = true;
+  scene.sceneOptions.showSamples = false;  // the screen only
+  interaction.update(c, 0.01, scene);
+  ASSERT_TRUE(scene.sceneOptions.selectedPixel);
+  EXPECT_EQ(*scene.sceneOptions.selectedPixel, glm::ivec2(2, 0));
+  EXPECT_NEAR(interaction.pointerLength(kLeftHand), glm::distance(from, centre), 1e-3f);
+  interaction.update(c, 0.01, scene);  // held: no second pick
+  EXPECT_TRUE(scene.sceneOptions.selectedPixel);
+  c[kLeftHand].select = false;
+  interaction.update(c, 0.01, scene);
+  c[kLeftHand].select = true;
+  interaction.update(c, 0.01, scene);
+  EXPECT_FALSE(scene.sceneOptions.selectedPixel) << "the selected pixel again deselects";
+  // Away from the screen: no pixel.
+  EXPECT_FALSE(pickScreenPixel(screen, from, -glm::normalize(centre - from)));
+}
+
+TEST(Interaction, AnAimRayPicksTheNearestSampleSphere) {
+  engine::LiveScene scene = smallScene();
+  const std::vector<RayRecord>& rays = scene.session.records();
+  // The middle pixel's ray (1,1) passes through the sphere: aim at its third sample from the side.
+  const RayRecord& ray = rays[4];
+  ASSERT_GT(ray.samples.size(), 3u);
+  const glm::vec3 target = ray.samples[2].position;
+  const glm::vec3 from = target + glm::vec3(0.6f, 0.0f, 0.0f);
+  const engine::TeachingSceneInput input{scene.session.scene(), scene.session.volume().worldExtent(), rays};
+  const std::optional<SampleHit> hit = pickSample(input, scene.sceneOptions, from, glm::vec3(-1, 0, 0), 0.02f);
+  ASSERT_TRUE(hit);
+  EXPECT_EQ(hit->pixel, glm::ivec2(1, 1));
+  // The nearest sphere along the ray: sample 2 of ray 4 unless another ray's sample is in front.
+  EXPECT_LE(hit->distance, 0.6f);
+}
+
+TEST(Interaction, TheThumbstickStepsTheStepSizeOncePerPushAndRepeatsWhileHeld) {
+  engine::LiveScene scene = smallScene();
+  Interaction interaction;
+  const float start = scene.session.scene().render.stepVoxels;
+  Controllers c{};
+  c[kRightHand] = handAt(glm::vec3(1, 0, 0));
+  c[kRightHand].thumbstick = glm::vec2(0, 1);
+  interaction.update(c, 0.01, scene);  // pushed: one step
+  EXPECT_NEAR(scene.session.scene().render.stepVoxels, start * 1.25f, 1e-4f);
+  interaction.update(c, 0.1, scene);  // held 0.1 s: no repeat yet
+  EXPECT_NEAR(scene.session.scene().render.stepVoxels, start * 1.25f, 1e-4f);
+  interaction.update(c, 0.2, scene);  // held 0.3 s in all: one repeat (every 0.25 s)
+  EXPECT_NEAR(scene.session.scene().render.stepVoxels, start * 1.25f * 1.25f, 1e-4f);
+  c[kRightHand].thumbstick = glm::vec2(0, 0);
+  interaction.update(c, 0.01, scene);
+  c[kRightHand].thumbstick = glm::vec2(0.1f, -0.9f);  // down
+  interaction.update(c, 0.01, scene);
+  EXPECT_NEAR(scene.session.scene().render.stepVoxels, start * 1.25f, 1e-4f);
+  const std::uint64_t settings = scene.session.settingsRevision();
+  c[kRightHand].thumbstick = glm::vec2(0.3f, 0.3f);  // inside the dead zone: nothing changes
+  for (int i = 0; i < 50; ++i) interaction.update(c, 0.1, scene);
+  EXPECT_EQ(scene.session.settingsRevision(), settings);
+}
+
+TEST(Interaction, MenuTogglesThePanelOncePerPressAndPointersFollowTheAim) {
+  engine::LiveScene scene = smallScene();
+  Interaction interaction;
+  Controllers c{};
+  c[kLeftHand] = handAt(glm::vec3(0, 1, 0), lookingAlong(glm::vec3(1, 0, 0)));
+  c[kLeftHand].menu = true;
+  interaction.update(c, 0.01, scene);
+  EXPECT_TRUE(interaction.panelVisible());
+  interaction.update(c, 0.01, scene);
+  EXPECT_TRUE(interaction.panelVisible()) << "held, not toggled again";
+  c[kLeftHand].menu = false;
+  interaction.update(c, 0.01, scene);
+  c[kLeftHand].menu = true;
+  interaction.update(c, 0.01, scene);
+  EXPECT_FALSE(interaction.panelVisible());
+  const XrPointer& p = interaction.pointers()[kLeftHand];
+  EXPECT_TRUE(p.active);
+  EXPECT_LT(glm::distance(p.direction, glm::vec3(1, 0, 0)), 1e-5f);
+  EXPECT_FALSE(interaction.pointers()[kRightHand].active);
+}
+
+TEST(ControllerModels, EachTrackedHandGetsABodyAndAnAimRayAndTheHeadsetAFrustumPerEye) {
+  engine::LiveScene scene = smallScene();
+  Interaction interaction;
+  Controllers c{};
+  c[kRightHand] = handAt(glm::vec3(0.2f, 1.0f, 0.0f), lookingAlong(glm::vec3(0, 0, -1)));
+  interaction.update(c, 0.01, scene);
+  engine::GeometryList list;
+  appendControllers(c, interaction, list);
+  ASSERT_EQ(list.boxes.size(), 1u);
+  ASSERT_EQ(list.cylinders.size(), 1u);
+  EXPECT_LT(glm::distance(list.cylinders[0].end, glm::vec3(0.2f, 1.0f, -interaction.pointerLength(kRightHand))), 1e-4f);
+  std::array<engine::View, 2> eyes;
+  for (int e = 0; e < 2; ++e) {
+    XrPosef pose{};
+    pose.orientation.w = 1.0f;
+    pose.position = {e == 0 ? -0.032f : 0.032f, 1.6f, 0.0f};
+    eyes[std::size_t(e)] = eyeView(pose, XrFovf{-0.7f, 0.7f, 0.7f, -0.7f}, {64, 64}, glm::mat4(1.0f));
+  }
+  engine::GeometryList headset;
+  appendHeadset(eyes, headset, 0.25f);
+  EXPECT_EQ(headset.boxes.size(), 1u);
+  ASSERT_EQ(headset.boxEdges.size(), 2u);
+  // The frustum's far corners lie 0.25 in front of the eye.
+  const glm::vec4 corner = headset.boxEdges[0].transform * glm::vec4(1, 1, 1, 1);
+  EXPECT_NEAR(corner.z / corner.w, -0.25f, 1e-4f);
+}
+
+}  // namespace
+}  // namespace vvrt::xr

@@ -1,0 +1,270 @@
+// ctest-labels: xr gl window
+// The headset mode end to end against the project's OpenXR test runtime (tests/xr_runtime), loaded
+// by Debian's loader through XR_RUNTIME_JSON, under the core validation layer, in a window on a
+// private Xvfb: `vvrt --xr --frames N` submits its frames with no validation errors; each eye's
+// submitted image equals the engine's own render of that eye's logged pose and field of view; a
+// scripted grab rotates the volume by the scripted angle; a scripted aim-and-select picks the
+// pixel aimed at; a scripted loss falls back to the desktop; no runtime or no headset: the
+// desktop with one message. Skips when the test runtime is not built.
+#include <gtest/gtest.h>
+
+#define GLM_ENABLE_EXPERIMENTAL
+#include <glm/gtx/quaternion.hpp>
+
+#include <algorithm>
+#include <cstdio>
+
+#include "commands/scene_flags.h"
+#include "desktop/desktop_app.h"
+#include "gl/framebuffer.h"
+#include "gl/gl_context.h"
+#include "render/frame_renderer.h"
+#include "scene/teaching_scene.h"
+#include "session/live_scene.h"
+#include "vvrt/raycast/image.h"
+#include "vvrt/raycast/procedural.h"
+#include "xr/xr_app_fixture.h"
+#include "xr_extension.h"
+#include "xr_math.h"
+
+namespace vvrt::xr {
+namespace {
+
+using nlohmann::json;
+using test::pose;
+
+Scene sphereScene() {
+  Scene scene;
+  scene.volume.source = "builtin:sphere";
+  scene.volume.builtinDims = glm::ivec3(32);
+  scene.transferFunction = TransferFunction::preset("sphere");
+  return scene;
+}
+std::shared_ptr<const Volume> sphereVolume() {
+  return std::make_shared<const Volume>(makeBuiltinVolume("sphere", glm::ivec3(32)));
+}
+
+// Runs the window with the headset for `frames` frames (no animation: every frame is the whole
+// picture, so a render of any one frame's pose can be compared).
+struct HeadsetRun {
+  engine::DesktopResult desktop;
+  XrStatus status;
+};
+HeadsetRun runHeadset(const Scene& scene, int frames, XrOptions options = {}) {
+  engine::DesktopOptions d;
+  d.frames = frames;
+  d.windowSize = glm::ivec2(256, 160);
+  d.animate = false;
+  XrExtension xr(options);
+  HeadsetRun r;
+  r.desktop = engine::runDesktop(scene, sphereVolume(), d, {&xr});
+  r.status = xr.status();
+  return r;
+}
+
+json noHands() { return {{"present", false}}; }
+
+std::size_t countContaining(const std::vector<std::string>& lines, const std::string& needle) {
+  return std::size_t(std::count_if(lines.begin(), lines.end(), [&](const std::string& l) { return l.find(needle) != std::string::npos; }));
+}
+
+class XrApp : public test::XrRuntimeTest {};
+
+TEST_F(XrApp, TheCommandLineSubmitsItsFramesWithNoValidationErrors) {
+  useScript({{"keyframes", {{{"frame", 0}, {"head", pose({0, 1.6f, 0})}}}}});
+  const int frames = 12;
+  const std::string out = (dir_ / "out.txt").string();
+  const std::string shot = (dir_ / "mirror.png").string();
+  const std::string command = std::string(VVRT_BINARY_DIR) + "/vvrt --xr --frames " + std::to_string(frames) +
+                              " --window 200x120 --volume builtin:sphere --dims 32,32,32 --screenshot " + shot +
+                              " > " + out + " 2>&1";
+  const int code = std::system(command.c_str());
+  const std::string text = test::readText(out);
+  ASSERT_EQ(code, 0) << text;
+  EXPECT_NE(text.find("headset mode: VVRT test runtime"), std::string::npos) << text;
+  EXPECT_TRUE(std::filesystem::exists(shot)) << "no --screenshot of the mirror";
+  const std::vector<std::string> errors = validationErrors();
+  EXPECT_TRUE(errors.empty()) << errors.size() << " validation errors, the first: " << errors.front();
+  EXPECT_EQ(text.find("OpenXR error"), std::string::npos) << text;
+  // One frame waited per window frame; each the runtime wanted rendered has one projection layer
+  // with both eyes.
+  const std::vector<json> log = test::readFrames(dir_ / "dump");
+  ASSERT_EQ(int(log.size()), frames) << text;
+  int submitted = 0;
+  for (const json& f : log) {
+    if (!f.value("should_render", false)) continue;
+    ASSERT_EQ(f["layers"].size(), 1u) << f.dump();
+    EXPECT_EQ(f["layers"][0]["type"], "projection");
+    EXPECT_EQ(f["layers"][0]["views"].size(), 2u);
+    ++submitted;
+  }
+  EXPECT_GE(submitted, frames - 2) << "frames rendered of " << frames;
+  std::cout << submitted << " of " << frames << " frames submitted; " << text;
+}
+
+TEST_F(XrApp, EachEyesSubmittedImageEqualsTheEnginesRenderOfThatEyesPose) {
+  // The head walks and turns; no controllers (their models would be in the eyes too).
+  const glm::quat turn = glm::angleAxis(glm::radians(20.0f), glm::vec3(0, 1, 0)) *
+                         glm::angleAxis(glm::radians(-10.0f), glm::vec3(1, 0, 0));
+  useScript({{"view", {{"size", {96, 80}}}},
+             {"keyframes",
+              {{{"frame", 0}, {"head", pose({0, 1.6f, 0})}, {"left", noHands()}, {"right", noHands()}},
+               {{"frame", 6}, {"head", pose({0.3f, 1.5f, -0.4f}, turn)}}}}});
+  const Scene scene = sphereScene();
+  const HeadsetRun run = runHeadset(scene, 8);
+  ASSERT_TRUE(run.desktop.opened) << run.desktop.error;
+  ASSERT_GT(run.status.framesSubmitted, 4u);
+  EXPECT_EQ(run.status.debugErrors, 0u);
+  EXPECT_TRUE(validationErrors().empty());
+
+  // The reference: the same scene offscreen (OSMesa), the same live-view filter, the pose and
+  // field of view the runtime logged, placed in the world as the app placed its space.
+  std::string error;
+  auto context = gl::createContext(gl::ContextKind::OSMesa, {96, 80}, "reference", error);
+  ASSERT_TRUE(context) << error;
+  engine::FrameRenderer renderer;
+  renderer.volume().setFilter(engine::VolumeFilter::Hardware);
+  engine::LiveScene live(scene, sphereVolume());
+  live.animation.setSettings({false});
+  gl::Framebuffer target({96, 80});
+  ASSERT_TRUE(target.ready()) << target.error();
+  int compared = 0, worst = 0;
+  for (const json& f : test::readFrames(dir_ / "dump")) {
+    if (f["layers"].empty()) continue;
+    for (const json& v : f["layers"][0]["views"]) {
+      XrPosef p{};
+      p.orientation = {v["pose"]["orientation"][0], v["pose"]["orientation"][1], v["pose"]["orientation"][2],
+                       v["pose"]["orientation"][3]};
+      p.position = {v["pose"]["position"][0], v["pose"]["position"][1], v["pose"]["position"][2]};
+      const XrFovf fov{v["fov"]["left"], v["fov"]["right"], v["fov"]["up"], v["fov"]["down"]};
+      live.prepare(renderer);
+      live.draw(renderer, {eyeView(p, fov, {96, 80}, run.status.worldFromSpace)}, {target.id(), {96, 80}},
+                live.frameInput(true));
+      const std::vector<std::uint8_t> expected = target.readPixelsRgb8();
+      int w = 0, h = 0;
+      const std::vector<std::uint8_t> got = readPngRgb8((dir_ / "dump" / v["image"].get<std::string>()).string(), w, h);
+      ASSERT_EQ(w, 96);
+      ASSERT_EQ(h, 80);
+      int maxDiff = 0;
+      for (std::size_t i = 0; i < got.size(); ++i) maxDiff = std::max(maxDiff, std::abs(int(got[i]) - int(expected[i])));
+      EXPECT_LE(maxDiff, 1) << v["image"] << ": the submitted image differs from the engine's render by " << maxDiff << "/255";
+      worst = std::max(worst, maxDiff);
+      ++compared;
+    }
+  }
+  EXPECT_GE(compared, 8);
+  std::cout << compared << " eye images compared, largest difference " << worst << "/255\n";
+}
+
+TEST_F(XrApp, AScriptedGrabRotatesTheVolumeByTheScriptedAngle) {
+  // Right hand (Touch: squeeze/value) away from the virtual camera: squeeze, turn 90° about the
+  // vertical, let go; then move the hand away (the volume stays).
+  const glm::vec3 hand(0.2f, 1.3f, -0.3f);
+  const glm::quat quarter = glm::angleAxis(glm::radians(90.0f), glm::vec3(0, 1, 0));
+  auto right = [&](glm::quat q, double squeeze, glm::vec3 at) {
+    return json{{"grip", pose(at, q)}, {"aim", pose(at, q)}, {"squeeze", squeeze}};
+  };
+  useScript({{"interaction_profile", "/interaction_profiles/oculus/touch_controller"},
+             {"keyframes",
+              {{{"frame", 0}, {"head", pose({0, 1.6f, 0})}, {"left", noHands()}, {"right", right(glm::quat(1, 0, 0, 0), 0.0, hand)}},
+               {{"frame", 4}, {"right", right(glm::quat(1, 0, 0, 0), 1.0, hand)}},
+               {{"frame", 6}, {"right", right(glm::quat(1, 0, 0, 0), 1.0, hand)}},
+               {{"frame", 16}, {"right", right(quarter, 1.0, hand)}},
+               {{"frame", 18}, {"right", right(quarter, 0.0, hand)}},
+               {{"frame", 22}, {"right", right(quarter, 0.0, hand + glm::vec3(0.3f, 0, 0))}}}}});
+  const HeadsetRun run = runHeadset(sphereScene(), 26);
+  ASSERT_TRUE(run.status.everRan) << (run.status.messages.empty() ? "" : run.status.messages.back());
+  const glm::quat got = modelRotation(run.status.model);
+  const float angle = glm::degrees(glm::angle(got));
+  const glm::vec3 axis = glm::axis(got);
+  EXPECT_NEAR(angle, 90.0f, 0.5f) << "rotation " << run.status.model.rotationDegrees.x << ", "
+                                  << run.status.model.rotationDegrees.y << ", " << run.status.model.rotationDegrees.z;
+  EXPECT_GT(axis.y, 0.999f) << "about the vertical";
+  EXPECT_NEAR(run.status.model.scale, 1.0f, 1e-5f);
+  EXPECT_TRUE(validationErrors().empty());
+}
+
+TEST_F(XrApp, AScriptedAimAndSelectOnAVirtualScreenPixelSelectsThatPixel) {
+  const Scene scene = sphereScene();
+  // Where the app will put the stage (a pure function of the observer camera), and the pixel's
+  // centre on the virtual screen: aim at it from beside the head.
+  const glm::mat4 world = worldFromSpace(scene.camera, SpacePlacement{});
+  const glm::mat4 stageFromWorld = glm::inverse(world);
+  const glm::ivec2 pixel(2, 1);
+  const glm::vec3 centre = glm::vec3(engine::screenPixelTransform(scene.virtualScreen, pixel.x, pixel.y)[3]);
+  const glm::vec3 from = glm::vec3(world * glm::vec4(0.15f, 1.4f, -0.1f, 1.0f));
+  const glm::vec3 direction = glm::vec3(stageFromWorld * glm::vec4(glm::normalize(centre - from), 0.0f));
+  const glm::quat aim = glm::rotation(glm::vec3(0, 0, -1), glm::normalize(direction));
+  const glm::vec3 at = glm::vec3(stageFromWorld * glm::vec4(from, 1.0f));
+  auto right = [&](bool select) { return json{{"grip", pose(at, aim)}, {"aim", pose(at, aim)}, {"select", select}}; };
+  useScript({{"interaction_profile", "/interaction_profiles/khr/simple_controller"},
+             {"keyframes",
+              {{{"frame", 0}, {"head", pose({0, 1.6f, 0})}, {"left", noHands()}, {"right", right(false)}},
+               {{"frame", 6}, {"right", right(true)}},
+               {{"frame", 9}, {"right", right(false)}}}}});
+  const HeadsetRun run = runHeadset(scene, 12);
+  ASSERT_TRUE(run.status.everRan);
+  ASSERT_TRUE(run.status.selectedPixel) << "nothing selected";
+  EXPECT_EQ(*run.status.selectedPixel, pixel);
+  EXPECT_TRUE(validationErrors().empty());
+}
+
+TEST_F(XrApp, AScriptedLossFallsBackToTheDesktopSaysSoOnceAndComesBack) {
+  useScript({{"keyframes", {{{"frame", 0}, {"head", pose({0, 1.6f, 0})}}}},
+             {"events", {{{"frame", 5}, {"state", "loss_pending"}}}}});
+  XrOptions options;
+  options.retrySeconds = 0.0;  // no automatic retry: the desktop carries on alone
+  const HeadsetRun run = runHeadset(sphereScene(), 20, options);
+  ASSERT_TRUE(run.desktop.opened);
+  EXPECT_EQ(run.desktop.framesRendered, 20) << "the window ran on after the loss";
+  EXPECT_TRUE(run.status.lost);
+  EXPECT_FALSE(run.status.running);
+  EXPECT_GT(run.status.framesSubmitted, 0u);
+  EXPECT_EQ(countContaining(run.status.messages, "session was lost"), 1u);
+  EXPECT_TRUE(validationErrors().empty());
+
+  // With a retry, the headset comes back by itself after the loss (and, the script being the
+  // same for every instance, is lost again five frames into each new session).
+  XrOptions retry;
+  retry.retrySeconds = 0.01;
+  const HeadsetRun again = runHeadset(sphereScene(), 30, retry);
+  EXPECT_GE(again.status.sessionsStarted, 2u);
+  EXPECT_GT(again.status.framesSubmitted, run.status.framesSubmitted);
+  EXPECT_EQ(again.desktop.framesRendered, 30);
+}
+
+TEST_F(XrApp, NoHeadsetIsSaidOnceWhileRetryingAndTheHeadsetStartsWhenItAppears) {
+  useScript({{"headset_available_after_attempts", 4}, {"keyframes", {{{"frame", 0}, {"head", pose({0, 1.6f, 0})}}}}});
+  XrOptions options;
+  options.retrySeconds = 0.001;
+  const HeadsetRun run = runHeadset(sphereScene(), 16, options);
+  ASSERT_TRUE(run.desktop.opened);
+  EXPECT_EQ(countContaining(run.status.messages, "no headset"), 1u);
+  EXPECT_TRUE(run.status.everRan) << "the headset never started";
+}
+
+TEST_F(XrApp, ARuntimeExitRequestEndsTheSessionAndQuitsTheApp) {
+  useScript({{"keyframes", {{{"frame", 0}, {"head", pose({0, 1.6f, 0})}}}}, {"events", {{{"frame", 4}, {"request_exit", true}}}}});
+  const HeadsetRun run = runHeadset(sphereScene(), 40);
+  EXPECT_TRUE(run.status.exitRequested);
+  EXPECT_LT(run.desktop.framesRendered, 40);
+  EXPECT_TRUE(validationErrors().empty());
+}
+
+TEST_F(XrApp, NoRuntimeRunsTheDesktopWithOneMessage) {
+  env_.emplace_back(std::make_unique<test::ScopedEnv>("XR_RUNTIME_JSON", (dir_ / "missing.json").string()));
+  const std::string out = (dir_ / "out.txt").string();
+  const std::string command = std::string(VVRT_BINARY_DIR) +
+                              "/vvrt --xr --frames 3 --window 160x100 --volume builtin:sphere --dims 32,32,32 > " + out + " 2>&1";
+  const int code = std::system(command.c_str());
+  const std::string text = test::readText(out);
+  EXPECT_EQ(code, 0) << text;
+  const std::string needle = "no OpenXR runtime (xrEnumerateInstanceExtensionProperties: XR_ERROR_RUNTIME_UNAVAILABLE)";
+  const std::size_t first = text.find(needle);
+  EXPECT_NE(first, std::string::npos) << text;
+  EXPECT_EQ(text.find(needle, first + 1), std::string::npos) << "said more than once:\n" << text;
+  EXPECT_NE(text.find("3 frames"), std::string::npos) << "the desktop ran its frames:\n" << text;
+}
+
+}  // namespace
+}  // namespace vvrt::xr

@@ -1,0 +1,244 @@
+// The controllers' effect on the teaching scene (interaction.h).
+#include "interaction.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/gtc/matrix_transform.hpp>
+#define GLM_ENABLE_EXPERIMENTAL
+#include <glm/gtx/euler_angles.hpp>
+#include <glm/gtx/quaternion.hpp>
+
+namespace vvrt::xr {
+
+std::optional<PixelHit> pickScreenPixel(const VirtualScreen& screen, glm::vec3 origin, glm::vec3 direction) {
+  // The screen's plane (teaching_scene.cpp screenPixelTransform): at screenDistance along the
+  // virtual camera's forward F, spanned by R = F × up and U = R × F (RENDERING.md §3).
+  const Camera& c = screen.camera;
+  const glm::vec3 F = glm::normalize(c.target - c.eye);
+  const glm::vec3 R = glm::normalize(glm::cross(F, c.up));
+  const glm::vec3 U = glm::cross(R, F);
+  const float tanHalf = std::tan(glm::radians(c.fovDegrees) * 0.5f);
+  const float d = screen.screenDistance;
+  const glm::vec3 centre = c.eye + d * F;
+  const float facing = glm::dot(direction, F);
+  if (std::abs(facing) < 1e-6f) return std::nullopt;  // parallel to the screen
+  const float t = glm::dot(centre - origin, F) / facing;
+  if (!(t > 0.0f)) return std::nullopt;
+  const glm::vec3 hit = origin + t * direction;
+  // Square pixels of side 2·d·tan(fov/2)/H; x right from the left edge, y down from the top.
+  const float pixel = 2.0f * d * tanHalf / float(screen.height);
+  const float halfWidth = d * tanHalf * float(screen.width) / float(screen.height), halfHeight = d * tanHalf;
+  const float u = (glm::dot(hit - centre, R) + halfWidth) / pixel;
+  const float v = (halfHeight - glm::dot(hit - centre, U)) / pixel;
+  if (u < 0.0f || v < 0.0f || u >= float(screen.width) || v >= float(screen.height)) return std::nullopt;
+  return PixelHit{glm::ivec2(int(u), int(v)), t};
+}
+
+std::optional<SampleHit> pickSample(const engine::TeachingSceneInput& input, const engine::TeachingSceneOptions& options,
+                                    glm::vec3 origin, glm::vec3 direction, float radius) {
+  std::optional<SampleHit> best;
+  const int W = input.scene.virtualScreen.width;
+  for (std::size_t i = 0; i < input.rays.size(); ++i) {
+    if (!engine::rayVisible(input, options, i)) continue;
+    const std::vector<SampleRecord>& samples = input.rays[i].samples;
+    for (std::size_t k = 0; k < samples.size(); ++k) {
+      // Ray–sphere: the closest approach along the (unit) direction, then the entry distance.
+      const glm::vec3 toCentre = samples[k].position - origin;
+      const float along = glm::dot(toCentre, direction);
+      const float miss2 = glm::dot(toCentre, toCentre) - along * along;
+      if (miss2 > radius * radius) continue;
+      const float t = along - std::sqrt(std::max(0.0f, radius * radius - miss2));
+      if (t <= 0.0f || (best && t >= best->distance)) continue;
+      best = SampleHit{glm::ivec2(int(i) % W, int(i) / W), int(k), t};
+    }
+  }
+  return best;
+}
+
+glm::quat modelRotation(const ModelTransform& model) {
+  const glm::vec3 r = glm::radians(model.rotationDegrees);
+  return glm::normalize(glm::quat_cast(glm::eulerAngleZYX(r.z, r.y, r.x)));
+}
+
+glm::vec3 rotationDegreesOf(const glm::quat& rotation) {
+  float z = 0, y = 0, x = 0;
+  glm::extractEulerAngleZYX(glm::mat4_cast(glm::normalize(rotation)), z, y, x);
+  return glm::degrees(glm::vec3(x, y, z));
+}
+
+namespace {
+// The rigid motion that takes `from` to `to`, applied to a point.
+glm::vec3 carry(const Pose& from, const Pose& to, glm::vec3 point) {
+  return to.position + (to.orientation * glm::inverse(from.orientation)) * (point - from.position);
+}
+glm::vec3 carryDirection(const Pose& from, const Pose& to, glm::vec3 direction) {
+  return (to.orientation * glm::inverse(from.orientation)) * direction;
+}
+}  // namespace
+
+void Interaction::anchor(int hand, const ControllerState& state, Grabbed what, const engine::LiveScene& scene) {
+  Grab& g = grabs_[std::size_t(hand)];
+  g.what = what;
+  g.handStart = state.grip;
+  g.modelStart = scene.session.scene().model;
+  g.screenStart = scene.session.scene().virtualScreen;
+}
+
+void Interaction::release() {
+  for (Grab& g : grabs_) g.what = Grabbed::Nothing;
+  twoHand_.active = false;
+  squeezing_ = {false, false};
+  thumbstickDirection_ = 0;
+  for (XrPointer& p : pointers_) p.active = false;
+}
+
+void Interaction::update(const Controllers& hands, double dt, engine::LiveScene& scene) {
+  updateGrabs(hands, scene);
+  for (int h = 0; h < 2; ++h) {
+    const ControllerState& s = hands[std::size_t(h)];
+    XrPointer& p = pointers_[std::size_t(h)];
+    p.active = s.tracked;
+    p.origin = s.aim.position;
+    p.direction = s.aim.forward();
+    p.select = s.select;
+    p.squeeze = squeezing_[std::size_t(h)];
+    updatePick(h, s, scene);
+    // 3. Menu: a press toggles the panel.
+    if (s.menu && !previousMenu_[std::size_t(h)]) panelVisible_ = !panelVisible_;
+    previousMenu_[std::size_t(h)] = s.menu;
+  }
+  updateThumbstick(hands, dt, scene);
+}
+
+void Interaction::updateGrabs(const Controllers& hands, engine::LiveScene& scene) {
+  // 1. Squeeze edges with hysteresis; an untracked hand lets go.
+  std::array<bool, 2> started{false, false}, ended{false, false};
+  for (std::size_t h = 0; h < 2; ++h) {
+    const bool was = squeezing_[h];
+    const bool now = hands[h].tracked && (was ? hands[h].squeeze > settings_.squeezeOff : hands[h].squeeze >= settings_.squeezeOn);
+    started[h] = now && !was;
+    ended[h] = was && !now;
+    squeezing_[h] = now;
+  }
+  const Camera& vc = scene.session.scene().virtualScreen.camera;
+  const glm::vec3 body = vc.eye - glm::normalize(vc.target - vc.eye) * 0.0225f;  // the body's centre
+  for (int h = 0; h < 2; ++h) {
+    if (ended[std::size_t(h)]) grabs_[std::size_t(h)].what = Grabbed::Nothing;
+    if (started[std::size_t(h)]) {
+      const ControllerState& s = hands[std::size_t(h)];
+      const bool atCamera = std::min(glm::distance(s.grip.position, vc.eye), glm::distance(s.grip.position, body)) <
+                            settings_.cameraGrabRadius;
+      anchor(h, s, atCamera ? Grabbed::VirtualCamera : Grabbed::Volume, scene);
+    }
+  }
+  // 2. Both hands on the volume: scale, turn and carry about the hands' midpoint.
+  const bool both = grabs_[0].what == Grabbed::Volume && grabs_[1].what == Grabbed::Volume;
+  if (both && (!twoHand_.active || started[0] || started[1])) {
+    twoHand_ = {true, hands[0].grip.position, hands[1].grip.position, scene.session.scene().model};
+  }
+  if (!both && twoHand_.active) {
+    // One hand let go: the other carries on from here, not from where it first grabbed.
+    twoHand_.active = false;
+    for (int h = 0; h < 2; ++h) {
+      if (grabs_[std::size_t(h)].what == Grabbed::Volume) anchor(h, hands[std::size_t(h)], Grabbed::Volume, scene);
+    }
+  }
+  if (twoHand_.active) {
+    const glm::vec3 before = twoHand_.rightStart - twoHand_.leftStart;
+    const glm::vec3 after = hands[1].grip.position - hands[0].grip.position;
+    if (glm::length(before) > 1e-4f && glm::length(after) > 1e-4f) {
+      const ModelTransform& m0 = twoHand_.modelStart;
+      const float ratio = std::clamp(m0.scale * glm::length(after) / glm::length(before), settings_.minScale,
+                                     settings_.maxScale) / m0.scale;
+      const glm::quat turn = glm::rotation(glm::normalize(before), glm::normalize(after));
+      const glm::vec3 midBefore = 0.5f * (twoHand_.leftStart + twoHand_.rightStart);
+      const glm::vec3 midAfter = 0.5f * (hands[0].grip.position + hands[1].grip.position);
+      ModelTransform m = m0;
+      m.scale = m0.scale * ratio;
+      m.translation = midAfter + ratio * (turn * (m0.translation - midBefore));
+      m.rotationDegrees = rotationDegreesOf(turn * modelRotation(m0));
+      scene.session.setModel(m);
+    }
+    return;
+  }
+  // 3. One hand: what it holds follows it rigidly from where it was grabbed.
+  for (int h = 0; h < 2; ++h) {
+    const Grab& g = grabs_[std::size_t(h)];
+    const ControllerState& s = hands[std::size_t(h)];
+    if (g.what == Grabbed::Volume) {
+      ModelTransform m = g.modelStart;
+      m.translation = carry(g.handStart, s.grip, g.modelStart.translation);
+      m.rotationDegrees = rotationDegreesOf(s.grip.orientation * glm::inverse(g.handStart.orientation) *
+                                            modelRotation(g.modelStart));
+      scene.session.setModel(m);
+    } else if (g.what == Grabbed::VirtualCamera) {
+      VirtualScreen screen = g.screenStart;
+      screen.camera.eye = carry(g.handStart, s.grip, g.screenStart.camera.eye);
+      screen.camera.target = carry(g.handStart, s.grip, g.screenStart.camera.target);
+      screen.camera.up = carryDirection(g.handStart, s.grip, g.screenStart.camera.up);
+      scene.session.setVirtualScreen(screen);
+    }
+  }
+}
+
+void Interaction::updatePick(int hand, const ControllerState& s, engine::LiveScene& scene) {
+  const std::size_t h = std::size_t(hand);
+  const bool pressed = s.tracked && s.select && !previousSelect_[h];
+  previousSelect_[h] = s.tracked && s.select;
+  pointerLengths_[h] = settings_.pointerLength;
+  if (!s.tracked) return;
+  // What the ray points at, every frame (the drawn ray stops there); picked on a press.
+  const glm::vec3 origin = s.aim.position, direction = s.aim.forward();
+  const VirtualScreen& screen = scene.session.scene().virtualScreen;
+  const std::optional<PixelHit> pixel = pickScreenPixel(screen, origin, direction);
+  std::optional<SampleHit> sample;
+  if (scene.sceneOptions.showSamples) {
+    const engine::TeachingSceneInput input{scene.session.scene(), scene.session.volume().worldExtent(),
+                                           scene.session.records()};
+    // A little larger than the drawn sphere: small targets at arm's length are hard to hit.
+    const float radius = 1.5f * scene.sceneOptions.sampleRadius * scene.session.scene().model.scale;
+    sample = pickSample(input, scene.sceneOptions, origin, direction, radius);
+  }
+  const bool sampleFirst = sample && (!pixel || sample->distance < pixel->distance);
+  if (sampleFirst) pointerLengths_[h] = sample->distance;
+  else if (pixel) pointerLengths_[h] = pixel->distance;
+  if (!pressed || blocked_[h]) return;
+  if (sampleFirst) {
+    scene.sceneOptions.selectedPixel = sample->pixel;
+    selectedSample_ = sample->sample;
+  } else if (pixel) {
+    // The selected pixel again: back to every ray.
+    if (scene.sceneOptions.selectedPixel == pixel->pixel && !selectedSample_) scene.sceneOptions.selectedPixel.reset();
+    else scene.sceneOptions.selectedPixel = pixel->pixel;
+    selectedSample_.reset();
+  }
+}
+
+void Interaction::updateThumbstick(const Controllers& hands, double dt, engine::LiveScene& scene) {
+  // Either hand; the one pushed further wins.
+  float y = 0.0f;
+  for (const ControllerState& s : hands) {
+    if (s.tracked && std::abs(s.thumbstick.y) > std::abs(y)) y = s.thumbstick.y;
+  }
+  const int direction = y >= settings_.thumbstickThreshold ? 1 : (y <= -settings_.thumbstickThreshold ? -1 : 0);
+  bool step = false;
+  if (direction != thumbstickDirection_) {
+    step = direction != 0;  // pushed: one step now
+    thumbstickRepeat_ = settings_.repeatSeconds;
+  } else if (direction != 0) {
+    thumbstickRepeat_ -= std::max(0.0, dt);
+    if (thumbstickRepeat_ <= 0.0) {  // held: one more step per repeat period
+      step = true;
+      thumbstickRepeat_ += settings_.repeatSeconds;
+    }
+  }
+  thumbstickDirection_ = direction;
+  if (!step) return;
+  RenderSettings r = scene.session.scene().render;
+  const float next = direction > 0 ? r.stepVoxels * settings_.stepFactor : r.stepVoxels / settings_.stepFactor;
+  r.stepVoxels = std::clamp(next, settings_.minStepVoxels, settings_.maxStepVoxels);
+  scene.session.setRenderSettings(r);
+}
+
+}  // namespace vvrt::xr

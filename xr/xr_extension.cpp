@@ -1,0 +1,293 @@
+// The headset mode in the desktop window's frame loop (xr_extension.h).
+#include "xr_extension.h"
+
+#include <iostream>
+#include <sstream>
+
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+
+#include "controller_models.h"
+#include "gl/blit.h"
+#include "gl/glfw_context.h"
+#include "session/live_scene.h"
+#include "xr_check.h"
+
+namespace vvrt::xr {
+
+bool parseMirrorMode(const std::string& text, MirrorMode& out) {
+  if (text == "left") out = MirrorMode::LeftEye;
+  else if (text == "both") out = MirrorMode::BothEyes;
+  else if (text == "spectator") out = MirrorMode::Spectator;
+  else return false;
+  return true;
+}
+
+const char* toString(MirrorMode mode) {
+  switch (mode) {
+    case MirrorMode::LeftEye: return "left";
+    case MirrorMode::BothEyes: return "both";
+    case MirrorMode::Spectator: return "spectator";
+  }
+  return "?";
+}
+
+XrExtension::XrExtension(XrOptions options) : options_(std::move(options)), interaction_(options_.interaction) {}
+
+XrExtension::~XrExtension() {
+  if (!status_.attached) {
+    // The window never opened (no display): the headset shares its GL context, so it cannot run.
+    say("--xr: the headset mode did not start: it needs the desktop window (its GL context), and there is none");
+  }
+}
+
+void XrExtension::say(const std::string& line) {
+  std::cerr << "vvrt: " << line << "\n";
+  status_.messages.push_back(line);
+}
+
+std::array<engine::WorldPointer, 2> XrExtension::worldPointers() const {
+  std::array<engine::WorldPointer, 2> out{};
+  for (std::size_t hand = 0; hand < 2; ++hand) {
+    const XrPointer& p = interaction_.pointers()[hand];
+    out[hand] = {p.active && status_.running, p.origin, p.direction, p.select, p.squeeze};
+  }
+  return out;
+}
+
+bool XrExtension::headPose(glm::vec3& position, glm::vec3& forward) const {
+  if (!headKnown_ || !status_.running) return false;
+  position = 0.5f * (eyePositions_[0] + eyePositions_[1]);
+  forward = headForward_;
+  return true;
+}
+
+void XrExtension::attach(engine::DesktopContext& ctx) {
+  status_.attached = true;
+  ctx.worldPointers = this;
+  start(ctx, false);
+}
+
+void XrExtension::fallBack(StartProblem problem, const std::string& reason, bool asked) {
+  status_.lastProblem = problem;
+  std::ostringstream every;
+  every << options_.retrySeconds;
+  const std::string retry = options_.retrySeconds > 0 ? " (retrying every " + every.str() + " s)" : "";
+  std::string line;
+  switch (problem) {
+    case StartProblem::NoRuntime:
+      line = "no OpenXR runtime (" + reason + ") — running on the desktop; press X to try the headset again";
+      autoRetry_ = false;
+      break;
+    case StartProblem::NoHeadset:
+      line = "no headset (" + reason + ") — running on the desktop; press X to try again" + retry;
+      autoRetry_ = options_.retrySeconds > 0;
+      break;
+    case StartProblem::Failed:
+      line = "the headset mode failed (" + reason + ") — running on the desktop; press X to try again";
+      autoRetry_ = false;
+      break;
+    case StartProblem::None:
+      return;
+  }
+  if (problem == StartProblem::Failed && status_.lost) {
+    line = "the headset session was lost (" + reason + ") — running on the desktop; press X to try again" + retry;
+    autoRetry_ = options_.retrySeconds > 0;
+  }
+  nextRetry_ = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                                      std::chrono::duration<double>(options_.retrySeconds));
+  // Said once: a periodic retry that fails the same way stays quiet; a key press always answers.
+  if (asked || line != lastSaid_) say(line);
+  lastSaid_ = line;
+}
+
+void XrExtension::start(engine::DesktopContext& ctx, bool asked) {
+  StartProblem problem = StartProblem::Failed;
+  try {
+    if (!headset_) {
+      sessionCreated_ = false;
+      headset_ = Headset::createInstance(options_.headset, problem);
+    }
+    problem = StartProblem::Failed;
+    if (!headset_->findSystem()) {
+      // Keep the instance: the runtime is there, the headset may be plugged in later.
+      fallBack(StartProblem::NoHeadset, "xrGetSystem: XR_ERROR_FORM_FACTOR_UNAVAILABLE", asked);
+      return;
+    }
+    startSession(ctx);
+  } catch (const XrCallError& e) {
+    stopHeadset();
+    fallBack(problem, problem == StartProblem::Failed ? e.what() : e.shortText(), asked);
+  }
+}
+
+void XrExtension::startSession(engine::DesktopContext& ctx) {
+  gl::GlxHandles glx;
+  std::string error;
+  if (!ctx.window.glxHandles(glx, error)) {
+    throw XrCallError(XR_ERROR_GRAPHICS_DEVICE_INVALID, "xrCreateSession (no GLX handles: " + error + ")", "xr/xr_extension.cpp");
+  }
+  const gl::GlInfo& gi = ctx.window.info();
+  headset_->createSession(glx, gi.major * 100 + gi.minor * 10);
+  sessionCreated_ = true;
+  // Where the tracked space lies: the default head sees what the desktop observer sees.
+  SpacePlacement placement = options_.placement;
+  if (!headset_->info().stage) placement.eyeHeight = 0.0f;  // LOCAL's origin is the head
+  status_.worldFromSpace = xr::worldFromSpace(ctx.scene.session.scene().camera, placement);
+  headset_->setWorldFromSpace(status_.worldFromSpace);
+  status_.info = headset_->info();
+  status_.lost = false;
+  ++status_.sessionsStarted;
+  lastSaid_.clear();
+  say("headset mode: " + headset_->info().describe() + "; the window mirrors " + toString(options_.mirror) +
+      " (M switches)");
+}
+
+void XrExtension::stopHeadset() {
+  if (headset_) status_.debugErrors += headset_->debugErrors();
+  targets_.clear();  // the FBOs go before the runtime frees the textures they hold
+  headset_.reset();
+  sessionCreated_ = false;
+  mirrorValid_ = false;
+  status_.running = false;
+  interaction_.release();
+  controllers_ = {};
+}
+
+void XrExtension::beginFrame(engine::DesktopContext& ctx) {
+  // 1. Keys: M cycles the mirror, X tries the headset again now.
+  GLFWwindow* window = ctx.window.window();
+  const bool m = glfwGetKey(window, GLFW_KEY_M) == GLFW_PRESS, x = glfwGetKey(window, GLFW_KEY_X) == GLFW_PRESS;
+  if (m && !keyWasDown_[0]) options_.mirror = MirrorMode((int(options_.mirror) + 1) % 3);
+  const bool retryNow = x && !keyWasDown_[1];
+  keyWasDown_ = {m, x};
+
+  // 2. Not running: retry when asked or when due.
+  const bool due = autoRetry_ && std::chrono::steady_clock::now() >= nextRetry_;
+  if (!sessionCreated_ && (retryNow || due)) start(ctx, retryNow);
+
+  // 3. The life cycle, then this frame's begin and the controllers.
+  controllers_ = {};
+  if (sessionCreated_ && headset_) {
+    try {
+      const Headset::Event event = headset_->pollEvents();
+      if (event == Headset::Event::Lost) {
+        status_.lost = true;
+        stopHeadset();
+        fallBack(StartProblem::Failed, "XR_SESSION_STATE_LOSS_PENDING", false);
+      } else if (event == Headset::Event::Exit) {
+        status_.exitRequested = true;
+        stopHeadset();
+        say(options_.quitOnExit ? "the OpenXR runtime ended the session (EXITING) — quitting"
+                                : "the OpenXR runtime ended the session (EXITING) — running on the desktop; press X to start the headset again");
+        autoRetry_ = false;
+        if (options_.quitOnExit) ctx.quit = true;
+      } else if (headset_->beginFrame()) {
+        status_.running = true;
+        controllers_ = headset_->readControllers();
+        const XrTime now = headset_->predictedDisplayTime();
+        const double dt = lastDisplayTime_ > 0 && now > lastDisplayTime_ ? double(now - lastDisplayTime_) * 1e-9 : ctx.dt;
+        lastDisplayTime_ = now;
+        interaction_.update(controllers_, dt, ctx.scene);
+      } else {
+        status_.running = headset_->running();
+      }
+    } catch (const XrCallError& e) {
+      status_.lost = isLoss(e.result());
+      stopHeadset();
+      fallBack(StartProblem::Failed, status_.lost ? e.shortText() : e.what(), false);
+    }
+  }
+  // 4. The controllers' models with the scene (rebuilt each frame; before the UI's extension
+  //    adds its own, so it may append to extraGeometry after us).
+  if (contributedGeometry_ || status_.running) ctx.scene.extraGeometry.clear();
+  contributedGeometry_ = false;
+  if (status_.running) {
+    appendControllers(controllers_, interaction_, ctx.scene.extraGeometry);
+    contributedGeometry_ = true;
+  }
+  keepScene(ctx);
+}
+
+void XrExtension::keepScene(engine::DesktopContext& ctx) {
+  const Scene& s = ctx.scene.session.scene();
+  status_.model = s.model;
+  status_.virtualScreen = s.virtualScreen;
+  status_.selectedPixel = ctx.scene.sceneOptions.selectedPixel;
+  status_.stepVoxels = s.render.stepVoxels;
+  status_.panelVisible = interaction_.panelVisible();
+}
+
+void XrExtension::renderEye(engine::DesktopContext& ctx, const EyeImage& eye) {
+  // 1. The swapchain image as a render target (one FBO per image, made once).
+  auto it = targets_.find(eye.colourTexture);
+  if (it != targets_.end() && (it->second.depthTexture() != eye.depthTexture && eye.depthTexture != 0)) {
+    targets_.erase(it);  // the runtime paired this colour image with another depth image
+    it = targets_.end();
+  }
+  if (it == targets_.end()) it = targets_.emplace(eye.colourTexture, gl::ExternalTarget(eye.colourTexture, eye.depthTexture, eye.size)).first;
+  const gl::ExternalTarget& target = it->second;
+  if (!target.ready()) throw XrCallError(XR_ERROR_RUNTIME_FAILURE, "xrAcquireSwapchainImage (" + target.error() + ")", "xr/xr_extension.cpp");
+  // The head for world-space panels: where the eyes are and where they look.
+  const glm::mat4 worldFromEye = glm::inverse(eye.view.view);
+  eyePositions_[std::size_t(eye.eye) & 1u] = glm::vec3(worldFromEye[3]);
+  headForward_ = -glm::normalize(glm::vec3(worldFromEye[2]));
+  headKnown_ = true;
+  // 2. The eye, through the same renderer and scene as the window.
+  ctx.scene.draw(ctx.renderer, {eye.view}, {target.id(), eye.size}, ctx.scene.frameInput(true, ctx.renderScale));
+  // 3. A copy for the window's mirror (the image is the runtime's once released).
+  gl::Framebuffer& copy = mirrorEyes_[std::size_t(eye.eye)];
+  if (copy.size() != eye.size || !copy.ready()) copy.resize(eye.size);
+  gl::blitColour(target.id(), {0, 0, eye.size.x, eye.size.y}, copy.id(), {0, 0, eye.size.x, eye.size.y});
+}
+
+void XrExtension::renderOffscreen(engine::DesktopContext& ctx) {
+  if (!headset_ || !headset_->frameBegun()) return;
+  try {
+    const bool submitted = headset_->endFrame([&](const EyeImage& eye) { renderEye(ctx, eye); });
+    mirrorValid_ = mirrorValid_ || submitted;
+    status_.framesSubmitted += submitted ? 1 : 0;
+    status_.everRan = status_.everRan || submitted;
+  } catch (const XrCallError& e) {
+    status_.lost = isLoss(e.result());
+    stopHeadset();
+    fallBack(StartProblem::Failed, status_.lost ? e.shortText() : e.what(), false);
+  } catch (const std::exception& e) {
+    // Rendering failed (the frame was ended with no layers): the window carries on alone.
+    stopHeadset();
+    fallBack(StartProblem::Failed, std::string("rendering an eye: ") + e.what(), false);
+  }
+}
+
+bool XrExtension::drawScene(engine::DesktopContext& ctx, const engine::RenderTarget& target) {
+  if (!status_.running || !mirrorValid_ || options_.mirror == MirrorMode::Spectator) return false;
+  // Letterboxed eye images on black: the left eye, or both side by side.
+  const glm::ivec2 size = ctx.framebufferSize;
+  gl::clearRect(target.framebuffer, {0, 0, size.x, size.y}, glm::vec4(0, 0, 0, 1));
+  const int panes = options_.mirror == MirrorMode::BothEyes ? 2 : 1;
+  for (int eye = 0; eye < panes; ++eye) {
+    const gl::Framebuffer& image = mirrorEyes_[std::size_t(eye)];
+    const gl::PixelRect pane{eye * size.x / panes, 0, size.x / panes, size.y};
+    gl::blitColour(image.id(), {0, 0, image.size().x, image.size().y}, target.framebuffer, gl::fitRect(image.size(), pane));
+  }
+  return true;
+}
+
+void XrExtension::drawOverlay(engine::DesktopContext& ctx, const engine::RenderTarget& target) {
+  if (!status_.running || options_.mirror != MirrorMode::Spectator || !headset_ || !headset_->haveEyes()) return;
+  // The headset at its pose over the observer's view, depth-tested against the scene drawn.
+  engine::GeometryList headset;
+  appendHeadset(headset_->lastEyes(), headset);
+  (void)target;  // the window's default framebuffer, as bound by the loop
+  gl::Framebuffer::bindDefault();
+  for (const engine::View& view : ctx.views) ctx.renderer.geometry().draw(headset, view);
+}
+
+void XrExtension::detach(engine::DesktopContext& ctx) {
+  keepScene(ctx);
+  stopHeadset();
+  if (contributedGeometry_) ctx.scene.extraGeometry.clear();
+  for (gl::Framebuffer& f : mirrorEyes_) f = gl::Framebuffer();
+}
+
+}  // namespace vvrt::xr

@@ -1,0 +1,133 @@
+// The headset mode as a desktop extension (engine/desktop/desktop_extension.h): it joins the
+// window's frame loop, runs the OpenXR session on the window's GL context (headset.h), renders
+// both eyes through the window's FrameRenderer and LiveScene, turns the controllers into edits
+// of the scene (interaction.h), and shows a mirror in the window. When there is no runtime, no
+// headset, or the session is lost, it says so once on stderr and the window runs as the plain
+// desktop app; it tries again when asked (key X) and, for a missing or lost headset, every
+// retrySeconds by itself.
+//
+// Per window frame: beginFrame — keys (M: mirror mode, X: retry), the life cycle's events,
+// xrWaitFrame + xrBeginFrame, the controllers → the scene, their models into
+// LiveScene::extraGeometry; renderOffscreen — both eyes rendered and submitted (xrEndFrame);
+// drawScene — the mirror (left eye, both eyes) instead of the observer's view; drawOverlay — in
+// spectator mode the headset drawn at its pose over the observer's view; detach — the session
+// ended and every handle destroyed.
+#pragma once
+
+#include <array>
+#include <chrono>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "desktop/desktop_extension.h"
+#include "gl/external_target.h"
+#include "gl/framebuffer.h"
+#include "headset.h"
+#include "interaction.h"
+
+namespace vvrt::xr {
+
+enum class MirrorMode { LeftEye, BothEyes, Spectator };
+bool parseMirrorMode(const std::string& text, MirrorMode& out);  // "left", "both", "spectator"
+const char* toString(MirrorMode mode);
+
+struct XrOptions {
+  MirrorMode mirror = MirrorMode::LeftEye;
+  // Seconds between automatic retries while the headset is absent or after a lost session
+  // (0: only when X is pressed). A missing runtime or a failed call is retried on X only.
+  double retrySeconds = 2.0;
+  // When the runtime ends the session for good (EXITING: the user quit from the headset's
+  // menu), the app quits, as the runtime asks; false: it stays on the desktop.
+  bool quitOnExit = true;
+  HeadsetOptions headset;
+  SpacePlacement placement;  // eyeHeight is used for STAGE, 0 for LOCAL
+  InteractionSettings interaction;
+};
+
+// What happened, for tests and the UI's status line.
+struct XrStatus {
+  bool attached = false;
+  bool running = false;               // the session is running now
+  bool everRan = false;               // a frame was submitted at some point
+  std::uint64_t framesSubmitted = 0;  // over all sessions
+  std::uint64_t sessionsStarted = 0;
+  std::uint64_t debugErrors = 0;      // XR_EXT_debug_utils errors (validation layer, loader)
+  std::optional<StartProblem> lastProblem;
+  bool lost = false;                  // a session was lost (LOSS_PENDING, XR_ERROR_SESSION_LOST)
+  bool exitRequested = false;         // the runtime said EXITING
+  std::vector<std::string> messages;  // every line said on stderr, in order
+  HeadsetInfo info;
+  glm::mat4 worldFromSpace{1.0f};
+  // The scene as the last frame left it (the window's LiveScene is gone after runDesktop).
+  ModelTransform model;
+  VirtualScreen virtualScreen;
+  std::optional<glm::ivec2> selectedPixel;
+  float stepVoxels = 0.0f;
+  bool panelVisible = false;
+};
+
+class XrExtension final : public engine::DesktopExtension, public engine::WorldPointerSource {
+ public:
+  explicit XrExtension(XrOptions options = {});
+  ~XrExtension() override;
+
+  void attach(engine::DesktopContext& ctx) override;
+  void beginFrame(engine::DesktopContext& ctx) override;
+  void renderOffscreen(engine::DesktopContext& ctx) override;
+  bool drawScene(engine::DesktopContext& ctx, const engine::RenderTarget& target) override;
+  void drawOverlay(engine::DesktopContext& ctx, const engine::RenderTarget& target) override;
+  void detach(engine::DesktopContext& ctx) override;
+
+  // For the UI (ui/): whether the menu button showed the panel, each hand's aim ray and buttons
+  // (for its world-space panel), and a way to claim a hand's select while it points at a panel.
+  bool panelVisible() const override { return interaction_.panelVisible(); }
+  void setPanelVisible(bool visible) override { interaction_.setPanelVisible(visible); }
+  const std::array<XrPointer, 2>& pointers() const { return interaction_.pointers(); }
+  void setPointerBlocked(int hand, bool blocked) override { interaction_.setPointerBlocked(hand, blocked); }
+  // engine::WorldPointerSource: the same, for the UI's world-space panel (while running).
+  std::array<engine::WorldPointer, 2> worldPointers() const override;
+  bool headPose(glm::vec3& position, glm::vec3& forward) const override;
+  std::optional<int> selectedSample() const { return interaction_.selectedSample(); }
+  // Where the tracked space lies in the world (to place a panel in front of the user).
+  const glm::mat4& worldFromSpace() const { return status_.worldFromSpace; }
+  bool headsetRunning() const { return headset_ && headset_->running(); }
+
+  MirrorMode mirror() const { return options_.mirror; }
+  void setMirror(MirrorMode mode) { options_.mirror = mode; }
+  const XrStatus& status() const { return status_; }
+
+ private:
+  void start(engine::DesktopContext& ctx, bool asked);
+  void startSession(engine::DesktopContext& ctx);
+  void fallBack(StartProblem problem, const std::string& reason, bool asked);
+  void stopHeadset();
+  void say(const std::string& line);
+  void renderEye(engine::DesktopContext& ctx, const EyeImage& eye);
+  void keepScene(engine::DesktopContext& ctx);
+
+  XrOptions options_;
+  XrStatus status_;
+  std::unique_ptr<Headset> headset_;  // instance (and, once the system is found, the session)
+  bool sessionCreated_ = false;
+  Interaction interaction_;
+  Controllers controllers_{};
+  bool contributedGeometry_ = false;
+  std::string lastSaid_;              // the last fallback line (said once until it changes)
+  std::chrono::steady_clock::time_point nextRetry_{};
+  bool autoRetry_ = false;
+  XrTime lastDisplayTime_ = 0;
+  // FBOs around the swapchain images (by colour texture), and the eyes' copies for the mirror.
+  std::map<std::uint32_t, gl::ExternalTarget> targets_;
+  std::array<gl::Framebuffer, 2> mirrorEyes_;
+  bool mirrorValid_ = false;
+  std::array<bool, 2> keyWasDown_{false, false};  // M, X
+  // The head as the last rendered eyes saw it (world): the eyes' midpoint and view direction.
+  std::array<glm::vec3, 2> eyePositions_{};
+  glm::vec3 headForward_{0.0f, 0.0f, -1.0f};
+  bool headKnown_ = false;
+};
+
+}  // namespace vvrt::xr
