@@ -1,6 +1,8 @@
 #include "ui/desktop_ui_extension.h"
 
+#include <array>
 #include <iostream>
+#include <vector>
 
 #include <glad/gl.h>
 #define GLFW_INCLUDE_NONE
@@ -63,6 +65,53 @@ void DesktopUiExtension::beginFrame(engine::DesktopContext& ctx) {
   }
   wasDown_ = down;
   layer_->endFrame();
+  updateWorldPanel(ctx);
+}
+
+void DesktopUiExtension::updateWorldPanel(engine::DesktopContext& ctx) {
+  std::vector<engine::WorldTexture>& quads = ctx.scene.worldTextures;
+  const unsigned int ours = worldPanel_ ? worldPanel_->texture() : 0u;
+  std::erase_if(quads, [&](const engine::WorldTexture& q) { return ours != 0 && q.texture == ours; });
+  engine::WorldPointerSource* source = ctx.worldPointers;
+  const std::array<engine::WorldPointer, 2> pointers = source ? source->worldPointers() : std::array<engine::WorldPointer, 2>{};
+  const bool tracked = pointers[0].active || pointers[1].active;
+  if (!source || !source->panelVisible() || !tracked || worldPanelFailed_) {
+    if (source && worldPanelShown_) {
+      source->setPointerBlocked(0, false);
+      source->setPointerBlocked(1, false);
+    }
+    worldPanelShown_ = false;
+    return;
+  }
+  if (!worldPanel_) {
+    std::string error;
+    worldPanel_ = WorldPanel::create(glm::ivec2(960, 720), glm::vec2(0.64f, 0.48f), error);
+    if (!worldPanel_) {
+      std::cerr << "vvrt: the VR panel is off: " << error << "\n";
+      worldPanelFailed_ = true;
+      return;
+    }
+    UiOptions o = options_;
+    o.unicode = worldPanel_->layer().unicodeFont();
+    worldUi_ = std::make_unique<TeachingUi>(o);
+  }
+  if (!worldPanelShown_) {
+    // Shown again: in front of the viewer, at a comfortable reading distance.
+    glm::vec3 head{0.0f}, forward{0.0f, 0.0f, -1.0f};
+    if (source->headPose(head, forward)) worldPanel_->placeInFront(head, forward, 0.75f);
+    worldPanelShown_ = true;
+  }
+  // The pointing hand: the right one when it is tracked, else the left; its select and squeeze
+  // belong to the panel while it points at it (or carries it).
+  const int hand = pointers[1].active ? 1 : 0;
+  const engine::WorldPointer& p = pointers[std::size_t(hand)];
+  const PanelPointerHit hit = worldPanel_->pointer(p.origin, p.direction, p.select, p.squeeze);
+  source->setPointerBlocked(hand, hit.hit || worldPanel_->grabbed());
+  source->setPointerBlocked(1 - hand, false);
+  UiFrame frame{ctx.scene, &ctx.orbit, glm::vec2(worldPanel_->pixels()), ctx.dt, &ctx.renderScale,
+                ctx.framebufferSize, &ctx.quit};
+  worldPanel_->render(*worldUi_, frame);
+  quads.push_back({worldPanel_->texture(), worldPanel_->quadTransform()});
 }
 
 bool DesktopUiExtension::capturesMouse() const { return capturesMouse_; }
@@ -75,7 +124,10 @@ void DesktopUiExtension::drawOverlay(engine::DesktopContext&, const engine::Rend
   layer_->render();
 }
 
-void DesktopUiExtension::detach(engine::DesktopContext&) {
+void DesktopUiExtension::detach(engine::DesktopContext& ctx) {
+  ctx.scene.worldTextures.clear();
+  worldUi_.reset();
+  worldPanel_.reset();
   ui_.reset();  // its texture goes while the context is current
   layer_.reset();
 }

@@ -12,6 +12,7 @@
 #include "desktop/desktop_extension.h"
 #include "ui/imgui_layer.h"
 #include "ui/teaching_ui.h"
+#include "ui/world_panel.h"
 
 namespace vvrt::ui {
 
@@ -28,6 +29,9 @@ class DesktopUiExtension final : public engine::DesktopExtension {
   void detach(engine::DesktopContext& ctx) override;
 
   TeachingUi* ui() { return ui_.get(); }
+  // The panels on a quad in the world while a headset's menu button shows them (null before).
+  const WorldPanel* worldPanel() const { return worldPanel_.get(); }
+  bool worldPanelShown() const { return worldPanelShown_; }
   const std::string& error() const { return error_; }  // why the UI is off, when it is
 
  private:
@@ -39,6 +43,13 @@ class DesktopUiExtension final : public engine::DesktopExtension {
   bool wasDown_ = false;
   glm::vec2 pressAt_{0};
   bool pressOverUi_ = false;
+
+  // In VR: the panels as a world-space quad, driven by the headset's pointers.
+  void updateWorldPanel(engine::DesktopContext& ctx);
+  std::unique_ptr<WorldPanel> worldPanel_;
+  std::unique_ptr<TeachingUi> worldUi_;  // its own panel state; the same LiveScene
+  bool worldPanelShown_ = false;
+  bool worldPanelFailed_ = false;
 };
 
 }  // namespace vvrt::ui

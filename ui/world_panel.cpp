@@ -23,12 +23,15 @@ std::unique_ptr<WorldPanel> WorldPanel::create(glm::ivec2 pixels, glm::vec2 size
 WorldPanel::~WorldPanel() = default;
 
 void WorldPanel::placeInFront(glm::vec3 eye, glm::vec3 forward, float distance) {
-  glm::vec3 f = forward;
-  f.y = 0;
-  if (glm::length(f) < 1e-6f) f = glm::vec3(0, 0, -1);
-  f = glm::normalize(f);
-  const glm::vec3 up(0, 1, 0), normal = -f, right = glm::normalize(glm::cross(up, normal));
-  pose_ = glm::mat4(glm::vec4(right, 0), glm::vec4(up, 0), glm::vec4(normal, 0), glm::vec4(eye + f * distance, 1));
+  // Centred where the viewer looks, facing them, its top edge level (no roll).
+  glm::vec3 f = glm::length(forward) > 1e-6f ? glm::normalize(forward) : glm::vec3(0, 0, -1);
+  const glm::vec3 centre = eye + f * distance;
+  const glm::vec3 normal = -f;
+  glm::vec3 right = glm::cross(glm::vec3(0, 1, 0), normal);
+  if (glm::length(right) < 1e-4f) right = glm::vec3(1, 0, 0);  // looking straight up or down
+  right = glm::normalize(right);
+  const glm::vec3 up = glm::cross(normal, right);
+  pose_ = glm::mat4(glm::vec4(right, 0), glm::vec4(up, 0), glm::vec4(normal, 0), glm::vec4(centre, 1));
 }
 
 glm::mat4 WorldPanel::quadTransform() const {

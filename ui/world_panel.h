@@ -38,7 +38,8 @@ class WorldPanel {
   // centre; the axes unit length (the size is separate).
   void setPose(const glm::mat4& pose) { pose_ = pose; }
   const glm::mat4& pose() const { return pose_; }
-  // Places the quad `distance` in front of a viewer at `eye` looking along `forward`, upright.
+  // Places the quad `distance` in front of a viewer at `eye` looking along `forward`: centred on
+  // the gaze, facing the viewer, its top edge level.
   void placeInFront(glm::vec3 eye, glm::vec3 forward, float distance);
   glm::vec2 sizeWorld() const { return sizeWorld_; }
   glm::ivec2 pixels() const { return pixels_; }

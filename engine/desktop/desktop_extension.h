@@ -10,6 +10,7 @@
 //   drawOverlay (each: e.g. the panels) → screenshot → swap → endFrame (each).
 #pragma once
 
+#include <array>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -27,6 +28,30 @@ class LiveScene;
 class OrbitController;
 struct DesktopOptions;
 
+// Pointers in the world for panels placed in the scene: the headset's controllers (xr/) offer
+// them, the UI's world-space panel (ui/) reads them, and neither knows the other.
+struct WorldPointer {
+  bool active = false;                      // tracked this frame
+  glm::vec3 origin{0.0f};
+  glm::vec3 direction{0.0f, 0.0f, -1.0f};   // unit
+  bool select = false, squeeze = false;
+};
+
+class WorldPointerSource {
+ public:
+  virtual ~WorldPointerSource() = default;
+  // Whether the user asked for the panel (the menu button).
+  virtual bool panelVisible() const = 0;
+  virtual void setPanelVisible(bool visible) = 0;
+  // Left hand first.
+  virtual std::array<WorldPointer, 2> worldPointers() const = 0;
+  // While a hand points at a panel its select belongs to the panel, not to the scene's picking.
+  virtual void setPointerBlocked(int hand, bool blocked) = 0;
+  // The viewer's head in the world (between the eyes, and where it looks); false before the
+  // first located frame.
+  virtual bool headPose(glm::vec3& position, glm::vec3& forward) const = 0;
+};
+
 // What an extension sees of the running window. Valid from attach() to detach().
 struct DesktopContext {
   gl::GlfwContext& window;
@@ -43,6 +68,8 @@ struct DesktopContext {
   // height; a zero size means the whole window. An extension that covers parts of the window
   // (the panels) sets it in beginFrame, so the scene is framed in what is left uncovered.
   glm::ivec4 sceneViewport{0};
+  // Set by an extension whose pointers can drive world-space panels while it runs (the headset).
+  WorldPointerSource* worldPointers = nullptr;
   bool quit = false;                // set by an extension to end the loop after this frame
 };
 

@@ -45,7 +45,7 @@ FrameInput LiveScene::frameInput(bool teachingGeometry, float renderScale) const
 }
 
 void LiveScene::draw(FrameRenderer& renderer, const std::vector<View>& views, const RenderTarget& target,
-                     const FrameInput& in, bool anaglyph) const {
+                     const FrameInput& in, bool anaglyph) {
   glBindFramebuffer(GL_FRAMEBUFFER, target.framebuffer);
   glViewport(0, 0, target.size.x, target.size.y);
   glClearColor(in.background.x, in.background.y, in.background.z, 1.0f);
@@ -61,6 +61,11 @@ void LiveScene::draw(FrameRenderer& renderer, const std::vector<View>& views, co
     glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
   } else {
     renderer.render(views, target, in);
+  }
+  if (!worldTextures.empty()) {
+    if (!worldTexturePass_) worldTexturePass_ = std::make_unique<WorldTexturePass>();
+    glBindFramebuffer(GL_FRAMEBUFFER, target.framebuffer);
+    for (const View& v : views) worldTexturePass_->draw(worldTextures, v);
   }
 }
 

@@ -12,6 +12,7 @@
 #include "render/frame_renderer.h"
 #include "render/geometry_pass.h"
 #include "render/view.h"
+#include "render/world_texture_pass.h"
 #include "scene/ray_animation.h"
 #include "scene/teaching_scene.h"
 #include "session/teaching_session.h"
@@ -28,6 +29,9 @@ class LiveScene {
   // Drawn with the teaching scene in every view, set by whoever owns it (the headset's
   // controllers and their aim rays, a pointer): appended to the geometry in prepare().
   GeometryList extraGeometry;
+  // Textured quads in the world (the UI's panel in the headset), drawn over the scene in every
+  // view, depth-tested against it.
+  std::vector<WorldTexture> worldTextures;
 
   // Pushes what changed to the GPU (volume, TF, settings) and rebuilds this frame's geometry
   // from the session's records and the animation. Call once per frame, before draw().
@@ -40,12 +44,13 @@ class LiveScene {
   // Draws `views` into `target` (cleared to the background first; anaglyph: views[0] in red,
   // views[1] in green and blue, both full size). prepare() must have run this frame.
   void draw(FrameRenderer& renderer, const std::vector<View>& views, const RenderTarget& target,
-            const FrameInput& input, bool anaglyph = false) const;
+            const FrameInput& input, bool anaglyph = false);
 
   const GeometryList& geometry() const { return geometry_; }
 
  private:
   GeometryList geometry_;
+  std::unique_ptr<WorldTexturePass> worldTexturePass_;  // made on the first world texture
   std::uint64_t uploadedVolume_ = 0, uploadedTf_ = 0;
   std::uint64_t raysVersion_ = ~0ull;
 };
