@@ -157,7 +157,8 @@ void XrExtension::stopHeadset() {
 void XrExtension::beginFrame(engine::DesktopContext& ctx) {
   // 1. Keys: M cycles the mirror, X tries the headset again now.
   GLFWwindow* window = ctx.window.window();
-  const bool m = glfwGetKey(window, GLFW_KEY_M) == GLFW_PRESS, x = glfwGetKey(window, GLFW_KEY_X) == GLFW_PRESS;
+  const bool keys = !ctx.keyboardCaptured;  // not while a UI text field has the keyboard
+  const bool m = keys && glfwGetKey(window, GLFW_KEY_M) == GLFW_PRESS, x = keys && glfwGetKey(window, GLFW_KEY_X) == GLFW_PRESS;
   if (m && !keyWasDown_[0]) options_.mirror = MirrorMode((int(options_.mirror) + 1) % 3);
   const bool retryNow = x && !keyWasDown_[1];
   keyWasDown_ = {m, x};
@@ -262,12 +263,15 @@ void XrExtension::renderOffscreen(engine::DesktopContext& ctx) {
 bool XrExtension::drawScene(engine::DesktopContext& ctx, const engine::RenderTarget& target) {
   if (!status_.running || !mirrorValid_ || options_.mirror == MirrorMode::Spectator) return false;
   // Letterboxed eye images on black: the left eye, or both side by side.
+  // In the part of the window the panels leave uncovered (all of it without panels).
   const glm::ivec2 size = ctx.framebufferSize;
+  glm::ivec4 area = ctx.sceneViewport;
+  if (area.z <= 0 || area.w <= 0) area = glm::ivec4(0, 0, size.x, size.y);
   gl::clearRect(target.framebuffer, {0, 0, size.x, size.y}, glm::vec4(0, 0, 0, 1));
   const int panes = options_.mirror == MirrorMode::BothEyes ? 2 : 1;
   for (int eye = 0; eye < panes; ++eye) {
     const gl::Framebuffer& image = mirrorEyes_[std::size_t(eye)];
-    const gl::PixelRect pane{eye * size.x / panes, 0, size.x / panes, size.y};
+    const gl::PixelRect pane{area.x + eye * area.z / panes, area.y, area.z / panes, area.w};
     gl::blitColour(image.id(), {0, 0, image.size().x, image.size().y}, target.framebuffer, gl::fitRect(image.size(), pane));
   }
   return true;

@@ -112,7 +112,7 @@ DesktopResult runDesktop(const Scene& scene, std::shared_ptr<const Volume> volum
     LiveScene live(scene, std::move(volume));
     live.animation.setSettings({options.animate});
     OrbitController orbit(scene.camera);
-    DesktopContext ctx{*context, renderer, live, orbit, options, 0, 0.0, glm::ivec2(0), {}, options.renderScale, glm::ivec4(0), nullptr, false};
+    DesktopContext ctx{*context, renderer, live, orbit, options, 0, 0.0, glm::ivec2(0), {}, options.renderScale, glm::ivec4(0), nullptr, false, false};
     // The observer's views in the part of the window the extensions leave uncovered.
     auto observerViews = [&](glm::ivec2 size) {
       glm::ivec4 vp = ctx.sceneViewport;
@@ -162,6 +162,7 @@ DesktopResult runDesktop(const Scene& scene, std::shared_ptr<const Volume> volum
         mouseFree = mouseFree && !e->capturesMouse();
         keyboardFree = keyboardFree && !e->capturesKeyboard();
       }
+      ctx.keyboardCaptured = !keyboardFree;
 
       // Mouse: left (or Ctrl+left) drag orbits, middle or right drag pans, the wheel zooms.
       double x = 0, y = 0;

@@ -70,6 +70,9 @@ struct DesktopContext {
   glm::ivec4 sceneViewport{0};
   // Set by an extension whose pointers can drive world-space panels while it runs (the headset).
   WorldPointerSource* worldPointers = nullptr;
+  // Whether an extension held the keyboard last frame (a text field has focus): single-key
+  // shortcuts of other extensions stay quiet then.
+  bool keyboardCaptured = false;
   bool quit = false;                // set by an extension to end the loop after this frame
 };
 
