@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Frame times of the live view on this machine's GL (llvmpipe here): the live raycast alone
 # (exact and hardware-filtered volume reads) at 512^2 and 1024^2 per eye for the default scene
-# and, given a volume, the VTK reference scene; and the teaching-scene view with a 16x16 virtual
-# screen. Prints medians of N frames; asserts nothing.
+# and, given a volume, the VTK reference scene; and the teaching-scene view (1024x768) with 16x16,
+# 32x32 and 48x48 virtual screens and a ~10^5-sample one (64x64 at step 0.5 voxels: 98k visible
+# sample spheres on the bundled MRI). Prints medians of N frames; asserts nothing.
 #
 #   scripts/bench_live_view.sh [--frames N] [--engine PATH/engine256x256x128.u8.raw] [--vvrt PATH]
 set -euo pipefail
@@ -26,7 +27,7 @@ ms() { python3 -c "import json,sys; print('%.1f' % json.load(open(sys.argv[1]))[
 row() {  # label, then vvrt render arguments
   local label="$1"; shift
   "$vvrt" render "$@" --frames "$frames" --out "$out/x.png" --stats "$out/s.json" >/dev/null 2>&1
-  printf '%-44s %8s ms\n' "$label" "$(ms "$out/s.json")"
+  printf '%-56s %8s ms\n' "$label" "$(ms "$out/s.json")"
 }
 
 echo "live view, median of $frames frames ($("$vvrt" render --backend gl --size 8x8 --volume builtin:sphere --out "$out/i.png" 2>/dev/null | sed 's/.* on //; s/)$//'))"
@@ -42,12 +43,18 @@ for size in 512x512 1024x1024; do
     row "VTK reference scene $size, gl hardware" "${ref[@]}" --backend gl --gl-filter hardware
   fi
 done
-scene="$out/scene16.json"
-"$vvrt" render --save-scene "$scene" --size 8x8 --out "$out/t.png" >/dev/null 2>&1
-python3 - "$scene" <<'PY'
+base="$out/scene.json"
+"$vvrt" render --save-scene "$base" --size 8x8 --out "$out/t.png" >/dev/null 2>&1
+for screen in 16:1 32:1 48:1 64:0.5; do
+  side="${screen%%:*}"; step="${screen##*:}"
+  python3 - "$base" "$out/scene$side.json" "$side" "$step" <<'PY'
 import json, sys
 s = json.load(open(sys.argv[1]))
-s["virtual_screen"]["width"] = s["virtual_screen"]["height"] = 16
-json.dump(s, open(sys.argv[1], "w"))
+s["virtual_screen"]["width"] = s["virtual_screen"]["height"] = int(sys.argv[3])
+s["render"]["step"] = float(sys.argv[4])
+json.dump(s, open(sys.argv[2], "w"))
 PY
-row "scene view, 16x16 virtual screen, 1024x768" --scene "$scene" --view scene --size 1024x768
+  label="scene view, ${side}x${side} virtual screen"
+  [ "$step" = 1 ] || label="$label, step $step"
+  row "$label, 1024x768" --scene "$out/scene$side.json" --view scene --size 1024x768
+done

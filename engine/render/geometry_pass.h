@@ -12,8 +12,11 @@
 // draw(list, view) = upload(list) + drawOpaque + drawTransparent. For several views of one list
 // (stereo), upload once and call the two draws per view.
 //
-// Spheres are ray-cast impostors (a quad each; the fragment shader finds the true surface and
-// writes its depth), so they are exactly round and cost two triangles however many there are.
+// Spheres and cylinders are ray-cast impostors (a quad each; the fragment shader finds the true
+// surface and writes its depth), so they are exactly round and cost two triangles each; cylinders
+// only a few pixels wide (the rays) take a cheaper quad whose depth is the surface's to within
+// the radius. Opaque spheres hidden behind nearer ones are left out per view (the picture
+// is the same to the bit; tests/engine/test_teaching_scene.cpp checks it).
 #pragma once
 
 #include <cstddef>
@@ -79,10 +82,17 @@ struct GeometryShading {
 // each; kept for comparison and as the fallback where the impostor program fails to build).
 enum class SphereDrawing { Impostor, Mesh };
 
+// How cylinders are drawn: ray-cast impostors (the default: one screen-aligned quad each, the
+// fragment shader intersects the true cylinder and writes its depth), or 8-sided meshes (the
+// fallback where the impostor program fails to build, and the reference in the tests).
+enum class CylinderDrawing { Impostor, Mesh };
+
 struct GeometryPassStats {
   std::size_t opaqueInstances = 0;
   std::size_t transparentInstances = 0;
   int drawCalls = 0;
+  std::size_t culledSpheres = 0;  // opaque spheres the last drawOpaque found hidden (or off-screen)
+  double cullMs = 0;              // CPU time it took to find them
 };
 
 class GeometryPass {
@@ -105,6 +115,13 @@ class GeometryPass {
 
   void setSphereDrawing(SphereDrawing drawing);
   SphereDrawing sphereDrawing() const;
+  // Opaque sample spheres hidden behind nearer ones are left out per view, when there are many
+  // (see geometry_pass.cpp: the bounds are conservative, the picture does not change). On by
+  // default; off draws them all.
+  void setSphereCulling(bool on);
+  bool sphereCulling() const;
+  void setCylinderDrawing(CylinderDrawing drawing);
+  CylinderDrawing cylinderDrawing() const;
 
   bool ready() const;  // every program built
   GeometryShading& shading() { return shading_; }

@@ -5,7 +5,9 @@
 // grey box and virtual camera draw without GL errors; the animation shows nothing at t = 0 and
 // everything at the end; sequential mode grows pixel after pixel. Also prints build and frame
 // times (no timing assertion but a generous one on the CPU build of 10^5 samples) and writes
-// PNGs of the scene to the build folder.
+// PNGs of the scene to the build folder. Cylinder impostors against the analytic cylinder and
+// against the meshes they replaced; the hidden-sphere culling leaves the picture unchanged to the
+// bit; unchanged instances are not re-uploaded, changed ones are.
 #include <gtest/gtest.h>
 
 #include <glad/gl.h>
@@ -747,6 +749,321 @@ TEST_F(TeachingSceneGl, SphereImpostorsMatchTheAnalyticSpheres) {
     EXPECT_GT(compared, w * h / 2) << "view " << vi;
     EXPECT_GT(blended, 100) << "view " << vi << ": the ghost should cover some pixels";
   }
+}
+
+// ---- cylinder impostors ------------------------------------------------------------------------
+
+// The nearest hit of the ray o + t·d with the closed cylinder from A to B of radius r (eye space):
+// its t (INFINITY when it misses) and normal.
+struct CylinderHit {
+  float t = INFINITY;
+  glm::vec3 normal{0.0f};
+};
+CylinderHit intersectCylinder(glm::vec3 o, glm::vec3 d, glm::vec3 A, glm::vec3 B, float r) {
+  CylinderHit hit;
+  const glm::vec3 axis = B - A;
+  const float L = glm::length(axis);
+  const glm::vec3 w = axis / L;
+  const glm::vec3 m = o - A;
+  const float mw = glm::dot(m, w), dw = glm::dot(d, w);
+  const glm::vec3 mp = m - mw * w, dp = d - dw * w;
+  const float a = glm::dot(dp, dp);
+  if (a > 1e-12f) {
+    const float t0 = -glm::dot(mp, dp) / a;
+    const glm::vec3 closest = mp + t0 * dp;
+    const float h2 = r * r - glm::dot(closest, closest);
+    if (h2 >= 0.0f) {
+      const float t = t0 - std::sqrt(h2 / a);
+      const float s = mw + t * dw;
+      if (s >= 0.0f && s <= L && t > 0.0f) hit = {t, (mp + t * dp) / r};
+    }
+  }
+  for (int cap = 0; cap < 2; ++cap) {
+    if (std::abs(dw) < 1e-8f) break;
+    const float t = ((cap == 0 ? 0.0f : L) - mw) / dw;
+    const glm::vec3 q = mp + t * dp;
+    if (t > 0.0f && t < hit.t && glm::dot(q, q) <= r * r) hit = {t, cap == 0 ? -w : w};
+  }
+  return hit;
+}
+
+// Per pixel centre: the eye ray through it, unprojected through the view's own projection.
+void pixelRay(const View& view, int x, int y, glm::vec3& o, glm::vec3& d) {
+  const glm::mat4 unproject = glm::inverse(view.projection);
+  const float w = float(view.viewport.z), h = float(view.viewport.w);
+  const glm::vec2 ndc((float(x) + 0.5f) / w * 2.0f - 1.0f, (float(y) + 0.5f) / h * 2.0f - 1.0f);
+  const glm::vec4 n4 = unproject * glm::vec4(ndc, -1.0f, 1.0f), f4 = unproject * glm::vec4(ndc, 1.0f, 1.0f);
+  o = glm::vec3(n4) / n4.w;
+  d = glm::normalize(glm::vec3(f4) / f4.w - o);
+}
+
+// Thick cylinders (several pixels across, no pixel floor) as impostors against the analytic closed
+// cylinder, pixel by pixel as the spheres above: which cylinder a pixel shows, its depth (that of
+// the true surface, to 2e-5) and its colour. Cylinders seen from the side, at a slant (a cap in
+// view), end-on, crossing one another, and reaching out of the frustum; perspective, off-axis
+// stereo and orthographic.
+TEST_F(TeachingSceneGl, CylinderImpostorsMatchTheAnalyticCylinders) {
+  GeometryList list;
+  list.cylinders = {{{-0.8f, -0.3f, 0.0f}, 0.12f, {0.8f, -0.2f, 0.1f}, 0.0f, {0.9f, 0.3f, 0.2f, 1.0f}},
+                    {{0.1f, -0.7f, -0.3f}, 0.15f, {0.3f, 0.5f, 0.4f}, 0.0f, {0.2f, 0.8f, 0.3f, 1.0f}},  // slant
+                    {{-0.4f, 0.45f, -0.2f}, 0.1f, {-0.35f, 0.5f, 0.6f}, 0.0f, {0.3f, 0.4f, 1.0f, 1.0f}},  // end-on
+                    {{-1.6f, 0.1f, -0.5f}, 0.2f, {-0.9f, 0.9f, -0.5f}, 0.0f, {0.9f, 0.8f, 0.3f, 1.0f}}};  // past the edge
+  const float zNear = 0.05f, zFar = 20.0f;
+  std::vector<View> views = stereoViews(glm::vec3(0.3f, 0.2f, 2.2f), glm::vec3(0.0f), glm::vec3(0, 1, 0), 60.0f,
+                                        {160, 160}, 0.6f, 1.5f, zNear, zFar);
+  View ortho = views[0];
+  ortho.projection = glm::ortho(-1.2f, 1.2f, -1.2f, 1.2f, zNear, zFar);
+  views.push_back(ortho);
+  const GeometryShading& shading = pass_->shading();
+  const glm::vec3 L = glm::normalize(shading.lightDirectionEye);
+  ASSERT_EQ(pass_->cylinderDrawing(), CylinderDrawing::Impostor);
+  for (std::size_t vi = 0; vi < views.size(); ++vi) {
+    const View& view = views[vi];
+    const Rendered image = render(list, view);
+    writePng(image, "teaching_scene_cylinder_impostors_" + std::to_string(vi) + ".png");
+    const int w = view.viewport.z, h = view.viewport.w;
+    std::vector<int> shows(std::size_t(w * h), -1);
+    std::vector<CylinderHit> hits(std::size_t(w * h));
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        glm::vec3 o, d;
+        pixelRay(view, x, y, o, d);
+        for (std::size_t ci = 0; ci < list.cylinders.size(); ++ci) {
+          const CylinderInstance& c = list.cylinders[ci];
+          const CylinderHit hit = intersectCylinder(o, d, glm::vec3(view.view * glm::vec4(c.start, 1.0f)),
+                                                    glm::vec3(view.view * glm::vec4(c.end, 1.0f)), c.radius);
+          if (hit.t < hits[std::size_t(y * w + x)].t) {
+            hits[std::size_t(y * w + x)] = hit;
+            shows[std::size_t(y * w + x)] = int(ci);
+          }
+        }
+      }
+    }
+    int compared = 0, covered = 0, wrong = 0;
+    for (int y = 1; y + 1 < h; ++y) {
+      for (int x = 1; x + 1 < w; ++x) {
+        bool edge = false;
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) edge |= shows[std::size_t((y + dy) * w + x + dx)] != shows[std::size_t(y * w + x)];
+        if (edge) continue;
+        const int ci = shows[std::size_t(y * w + x)];
+        glm::vec3 expected = kBackground;
+        float expectedDepth = 1.0f;
+        if (ci >= 0) {
+          glm::vec3 o, d;
+          pixelRay(view, x, y, o, d);
+          const CylinderHit& hit = hits[std::size_t(y * w + x)];
+          const glm::vec4 clip = view.projection * glm::vec4(o + hit.t * d, 1.0f);
+          expectedDepth = 0.5f * clip.z / clip.w + 0.5f;
+          expected = glm::vec3(list.cylinders[std::size_t(ci)].colour) *
+                     (shading.ambient + shading.diffuse * std::max(glm::dot(hit.normal, L), 0.0f));
+          ++covered;
+        }
+        const int yTop = h - 1 - y;
+        const glm::vec3 got = image.colourAt(x, yTop);
+        const float gotDepth = image.depthAt(x, yTop);
+        const bool ok = glm::all(glm::lessThanEqual(glm::abs(got - expected), glm::vec3(3.0f / 255.0f))) &&
+                        std::abs(gotDepth - expectedDepth) < 2e-5f;
+        if (!ok && ++wrong <= 5) {
+          ADD_FAILURE() << "view " << vi << " pixel " << x << "," << yTop << ": cylinder " << ci << ", colour " << got.x
+                        << " " << got.y << " " << got.z << " expected " << expected.x << " " << expected.y << " "
+                        << expected.z << ", depth " << gotDepth << " expected " << expectedDepth;
+        }
+        ++compared;
+      }
+    }
+    EXPECT_EQ(wrong, 0) << "view " << vi;
+    EXPECT_GT(compared, w * h / 2) << "view " << vi;
+    EXPECT_GT(covered, w * h / 20) << "view " << vi;
+  }
+}
+
+// Impostors (thick and thin) against the 8-sided meshes they replaced, on the teaching scene's
+// own rays (their pixel floors included) and on a set of slanted, end-on and near-plane-crossing
+// cylinders: every pixel one covers, the other covers within a pixel of it, and where both cover
+// a pixel their depths agree to the cylinder's radius (a mesh facet lies within 8 % of the radius
+// of the surface; the thin program's depth within the radius).
+TEST_F(TeachingSceneGl, CylinderImpostorsCoverTheMeshesWithinAPixel) {
+  const Traced& t = smallScreen();
+  TeachingSceneOptions options;
+  options.showSamples = false;
+  options.showScreen = false;
+  options.showGrid = false;
+  options.showBoxEdges = false;
+  GeometryList scene = buildTeachingScene(t.input(), options);
+  scene.boxes.clear();  // the camera body: rays and the lens only
+  GeometryList shapes;
+  shapes.cylinders = {{{-0.8f, -0.3f, 0.0f}, 0.05f, {0.8f, -0.2f, 0.1f}, 0.0f, {0.9f, 0.3f, 0.2f, 1.0f}},
+                      {{0.1f, -0.7f, -0.3f}, 0.003f, {0.3f, 0.5f, 0.4f}, 1.0f, {0.2f, 0.8f, 0.3f, 1.0f}},
+                      {{-0.4f, 0.45f, -0.2f}, 0.08f, {-0.35f, 0.5f, 0.6f}, 0.0f, {0.3f, 0.4f, 1.0f, 1.0f}},
+                      {{0.6f, 0.5f, -3.0f}, 0.002f, {0.2f, 0.1f, 3.0f}, 0.5f, {0.9f, 0.8f, 0.3f, 1.0f}},  // through the eye plane
+                      {{-0.7f, -0.6f, 1.0f}, 0.02f, {0.9f, 0.7f, -2.0f}, 2.5f, {0.8f, 0.8f, 0.8f, 1.0f}}};
+  struct Case {
+    const GeometryList* list;
+    View view;
+    std::string name;
+  };
+  std::vector<Case> cases = {{&scene, observerView({256, 256}), "scene"},
+                             {&shapes, pinholeView(glm::vec3(0.3f, 0.2f, 2.2f), glm::vec3(0.0f), glm::vec3(0, 1, 0),
+                                                   60.0f, {200, 200}, 0.05f, 20.0f),
+                              "shapes"}};
+  View ortho = cases[1].view;
+  ortho.projection = glm::ortho(-1.2f, 1.2f, -1.2f, 1.2f, 0.05f, 20.0f);
+  cases.push_back({&shapes, ortho, "shapes-ortho"});
+  const Camera& cam = t.scene.virtualScreen.camera;
+  cases.push_back({&scene, pinholeView(cam.eye + glm::vec3(0.35f, 0.25f, 0.9f), glm::vec3(0.0f), glm::vec3(0, 1, 0),
+                                       45.0f, {256, 256}),
+                   "behind-camera"});
+  for (const Case& c : cases) {
+    pass_->setCylinderDrawing(CylinderDrawing::Mesh);
+    const Rendered mesh = render(*c.list, c.view);
+    pass_->setCylinderDrawing(CylinderDrawing::Impostor);
+    const Rendered impostor = render(*c.list, c.view);
+    writePng(mesh, "teaching_scene_cylinders_mesh_" + c.name + ".png");
+    writePng(impostor, "teaching_scene_cylinders_impostor_" + c.name + ".png");
+    const int w = c.view.viewport.z, h = c.view.viewport.w;
+    const glm::ivec3 bg = glm::ivec3(glm::round(kBackground * 255.0f));
+    const auto covers = [&](const Rendered& r, int x, int y) {
+      if (x < 0 || y < 0 || x >= w || y >= h) return false;
+      const std::size_t i = (std::size_t(y) * std::size_t(w) + std::size_t(x)) * 3;
+      return glm::ivec3(r.rgb[i], r.rgb[i + 1], r.rgb[i + 2]) != bg || r.depthAt(x, y) < 1.0f;
+    };
+    // Within a pixel of the other's outline: a 1-pixel-wide ray sampled at pixel centres breaks
+    // into dashes, and two shapes that differ by a tenth of a pixel may pick neighbouring pixels
+    // of a dash; so "near" is 2 pixels in the raster, a pixel in the geometry.
+    const auto near = [&](const Rendered& r, int x, int y) {
+      for (int dy = -2; dy <= 2; ++dy)
+        for (int dx = -2; dx <= 2; ++dx)
+          if (covers(r, x + dx, y + dy)) return true;
+      return false;
+    };
+    const float zNear = c.name == "scene" || c.name == "behind-camera" ? 0.01f : 0.05f;
+    const float zFar = c.name == "scene" || c.name == "behind-camera" ? 100.0f : 20.0f;
+    const bool orthographic = c.view.projection[2][3] == 0.0f;
+    const auto eyeDepth = [&](float window) {
+      return orthographic ? zNear + window * (zFar - zNear) : linearDepth(window, zNear, zFar);
+    };
+    float maxRadius = 0.0f;
+    for (const CylinderInstance& cyl : c.list->cylinders) maxRadius = std::max(maxRadius, cyl.radius);
+    int onlyMesh = 0, onlyImpostor = 0, both = 0, stray = 0, depthOff = 0, smoothPixels = 0;
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        const bool m = covers(mesh, x, y), i = covers(impostor, x, y);
+        if (m && i) {
+          ++both;
+          const float dm = eyeDepth(mesh.depthAt(x, y)), di = eyeDepth(impostor.depthAt(x, y));
+          // The pixel floor widens a thin ray: its radius there is up to 2.5 pixels.
+          const float pixel = orthographic ? 2.4f / float(h) : dm * 2.0f / (c.view.projection[1][1] * float(h));
+          const float tolerance = 1.1f * std::max(maxRadius, 2.5f * pixel);
+          // Depth, where both show one smooth surface (no outline of either in the 3×3 around).
+          bool smooth = true;
+          for (int dy = -1; dy <= 1 && smooth; ++dy) {
+            for (int dx = -1; dx <= 1 && smooth; ++dx) {
+              smooth = covers(mesh, x + dx, y + dy) && covers(impostor, x + dx, y + dy) &&
+                       std::abs(eyeDepth(mesh.depthAt(x + dx, y + dy)) - dm) < tolerance &&
+                       std::abs(eyeDepth(impostor.depthAt(x + dx, y + dy)) - di) < tolerance;
+            }
+          }
+          if (!smooth) continue;
+          ++smoothPixels;
+          if (std::abs(dm - di) > tolerance && ++depthOff <= 5) {
+            ADD_FAILURE() << c.name << " pixel " << x << "," << y << ": mesh depth " << dm << ", impostor " << di;
+          }
+          continue;
+        }
+        if (m) ++onlyMesh;
+        if (i) ++onlyImpostor;
+        if ((m && !near(impostor, x, y)) || (i && !near(mesh, x, y))) {
+          if (++stray <= 5) {
+            ADD_FAILURE() << c.name << " pixel " << x << "," << y << " is covered by the "
+                          << (m ? "mesh" : "impostor") << " only, with nothing of the other within a pixel";
+          }
+        }
+      }
+    }
+    std::cout << c.name << ": " << both << " pixels covered by both, " << onlyMesh << " by the mesh only, "
+              << onlyImpostor << " by the impostor only\n";
+    EXPECT_EQ(stray, 0) << c.name;
+    EXPECT_EQ(depthOff, 0) << c.name;
+    EXPECT_GT(both, 200) << c.name;
+    EXPECT_GT(smoothPixels, 20) << c.name << ": too few pixels to compare depths";
+    EXPECT_LT(onlyMesh + onlyImpostor, both / 2) << c.name;
+  }
+}
+
+// ---- hidden-sphere culling -------------------------------------------------------------------
+
+// A dense screen's samples (10^5, ray behind ray from the side): the pass leaves most of them out
+// as hidden, and the picture, colour and depth, is the same to the bit as with all of them drawn.
+// Perspective, both stereo eyes (off-axis), orthographic, and close to the samples (some cut by
+// the near plane, many off-screen).
+TEST_F(TeachingSceneGl, HiddenSphereCullingChangesNoPixel) {
+  static const Traced dense = traceScreen("shells", 64, 48, 48, 0.5f, false, 45.0f);
+  TeachingSceneOptions options;
+  options.maxGhostRays = 1 << 30;  // ghosts too (translucent: never culled, never hiding)
+  // Samples 3× VVRT's size: several pixels across in these small views, so that many are hidden
+  // whole and a culling that hid one sphere too many would show.
+  options.sampleRadius *= 3.0f;
+  const GeometryList list = buildTeachingScene(dense.input(), options);
+  ASSERT_GT(list.spheres.size(), 50000u);
+  std::vector<std::pair<std::string, View>> views = {{"observer", observerView({320, 320})}};
+  const std::vector<View> eyes = stereoViews(glm::vec3(2.4f, 1.5f, 3.4f), glm::vec3(0.0f, 0.05f, 0.85f),
+                                             glm::vec3(0, 1, 0), 45.0f, {320, 320}, 0.3f, 3.0f);
+  views.push_back({"left", eyes[0]});
+  views.push_back({"right", eyes[1]});
+  View ortho = views[0].second;
+  ortho.projection = glm::ortho(-1.5f, 1.5f, -1.5f, 1.5f, 0.01f, 100.0f);
+  views.push_back({"ortho", ortho});
+  views.push_back({"close", pinholeView(glm::vec3(0.3f, 0.2f, 0.9f), glm::vec3(0.0f, 0.0f, 0.3f), glm::vec3(0, 1, 0),
+                                        60.0f, {256, 256})});
+  for (const auto& [name, view] : views) {
+    pass_->setSphereCulling(false);
+    const Rendered all = render(list, view);
+    EXPECT_EQ(pass_->stats().culledSpheres, 0u);
+    pass_->setSphereCulling(true);
+    const Rendered culled = render(list, view);
+    const std::size_t left = pass_->stats().culledSpheres;
+    writePng(culled, "teaching_scene_culled_" + name + ".png");
+    std::cout << name << ": " << left << " of " << list.spheres.size() << " spheres left out\n";
+    EXPECT_GT(left, list.spheres.size() / 20) << name << ": the culling should find hidden samples here";
+    std::size_t colourDiffers = 0, depthDiffers = 0;
+    for (std::size_t i = 0; i < all.rgb.size(); ++i) colourDiffers += all.rgb[i] != culled.rgb[i] ? 1 : 0;
+    for (std::size_t i = 0; i < all.depth.size(); ++i) depthDiffers += all.depth[i] != culled.depth[i] ? 1 : 0;
+    EXPECT_EQ(colourDiffers, 0u) << name;
+    EXPECT_EQ(depthDiffers, 0u) << name;
+  }
+}
+
+// The pass skips re-uploading a family that did not change; one that changed must still show.
+TEST_F(TeachingSceneGl, ChangedInstancesAreUploadedUnchangedOnesKept) {
+  GeometryList list;
+  list.spheres = {{{0.0f, 0.0f, 0.0f}, 0.4f, {0.9f, 0.2f, 0.2f, 1.0f}}};
+  list.cylinders = {{{-0.8f, -0.6f, 0.0f}, 0.08f, {0.8f, -0.6f, 0.0f}, 0.0f, {0.2f, 0.9f, 0.2f, 1.0f}}};
+  const View view = pinholeView(glm::vec3(0.0f, 0.0f, 2.5f), glm::vec3(0.0f), glm::vec3(0, 1, 0), 60.0f, {96, 96});
+  const Rendered first = render(list, view, false);
+  EXPECT_EQ(render(list, view, false).rgb, first.rgb) << "the same list, uploaded or not, draws the same";
+  list.spheres[0].colour = {0.2f, 0.2f, 0.9f, 1.0f};
+  const Rendered recoloured = render(list, view, false);
+  EXPECT_GT(recoloured.colourAt(48, 48).z, recoloured.colourAt(48, 48).x) << "the sphere's new colour";
+  list.cylinders[0].start.y = list.cylinders[0].end.y = 0.6f;
+  const Rendered moved = render(list, view, false);
+  const glm::vec3 below = moved.colourAt(48, 48 + 20), above = moved.colourAt(48, 48 - 20);
+  EXPECT_NEAR(below.x, kBackground.x, 0.02f) << "the cylinder left y = −0.6";
+  EXPECT_GT(above.y, above.x + 0.2f) << "and shows at y = +0.6";
+  // Opaque lines (the box edges, the frustum) are drawn with the opaque families.
+  list.boxEdges = {{glm::scale(glm::mat4(1.0f), glm::vec3(0.5f)), {1.0f, 1.0f, 0.0f, 1.0f}}};
+  const Rendered edges = render(list, view, false);
+  int yellow = 0;
+  for (int y = 0; y < 96; ++y)
+    for (int x = 0; x < 96; ++x) yellow += edges.colourAt(x, y).x > 0.9f && edges.colourAt(x, y).z < 0.2f ? 1 : 0;
+  EXPECT_GT(yellow, 60) << "the box's edges";
+  list.boxEdges.clear();
+  // The pass's own GeometryList capacity aside, an emptied family draws nothing.
+  list.cylinders.clear();
+  list.spheres.clear();
+  const Rendered empty = render(list, view, false);
+  EXPECT_NEAR(empty.colourAt(48, 48 - 20).y, kBackground.y, 0.02f);
+  EXPECT_NEAR(empty.colourAt(48, 48).z, kBackground.z, 0.02f);
 }
 
 // Frame times (upload + draw + finish) of a 16×16 screen (~6k samples) and a 64×64 screen at
