@@ -68,6 +68,7 @@ std::vector<std::string> TeachingUi::itemKeys() const {
 void TeachingUi::setMessage(std::string text, bool error) {
   message_ = std::move(text);
   messageIsError_ = error;
+  messageOwner_.reset();
 }
 
 void TeachingUi::applySettings(UiFrame& frame, const RenderSettings& settings) {
@@ -107,11 +108,13 @@ bool TeachingUi::clickScene(UiFrame& frame, const PickRay& ray) {
   return true;
 }
 
-bool TeachingUi::busy() const { return loadTask_.active() || renderTask_.active() || errorTask_.active(); }
+bool TeachingUi::busy() const {
+  return loadTask_.active() || renderTask_.active() || errorTask_.active() || scenarioTask_.active();
+}
 
 void TeachingUi::finishWork(UiFrame& frame) {
   // Waiting only joins; pollWorkers applies (the outcomes are kept until taken).
-  while (loadTask_.running() || renderTask_.running() || errorTask_.running()) {
+  while (loadTask_.running() || renderTask_.running() || errorTask_.running() || scenarioTask_.running()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
   pollWorkers(frame);
@@ -132,15 +135,20 @@ TutorialState TeachingUi::tutorialState(const UiFrame& frame) const {
   const engine::RayAnimationSettings& a = live.animation.settings();
   t.animation = {a.enabled, a.mode == engine::RayAnimationMode::Sequential, a.loop, a.speed};
   t.stats.frameMs = smoothedFrameMs_;
-  const double pixels = double(frame.liveViewSize.x) * double(frame.liveViewSize.y) *
-                        (frame.renderScale ? double(*frame.renderScale) * double(*frame.renderScale) : 1.0);
-  t.stats.samplesPerSecond = smoothedFrameMs_ > 0 ? pixels * samplesPerRay_ / (smoothedFrameMs_ / 1000.0) : 0.0;
+  t.stats.samplesPerSecond = samplesPerSecondEstimate(frame);
   t.stats.cpuRenderMs = renderedStats_.renderMs;
   t.pixelSelections = pixelSelections_;
   t.sampleSelections = sampleSelections_;
   t.imagesRendered = imagesRendered_;
   t.flightsToVirtualCamera = flights_;
   return t;
+}
+
+double TeachingUi::samplesPerSecondEstimate(const UiFrame& frame) const {
+  const float scale = frame.renderScale ? *frame.renderScale : 1.0f;
+  const glm::ivec2 live = glm::ivec2(glm::vec2(frame.liveViewSize) * scale);
+  const double samplesPerFrame = double(live.x) * double(live.y) * samplesPerRay_;
+  return smoothedFrameMs_ > 0 ? samplesPerFrame / (smoothedFrameMs_ / 1000.0) : 0.0;
 }
 
 const RayCalculation* TeachingUi::currentCalculation(UiFrame& frame) {
@@ -181,9 +189,10 @@ void TeachingUi::updateHighlight(UiFrame& frame) {
   const RayCalculationRow& row = calc->rows[std::size_t(selectedRow_)];
   engine::TeachingSession& s = frame.live.session;
   const float scale = s.scene().model.scale;
-  const float radius = frame.live.sceneOptions.sampleRadius * scale * 1.8f;
-  // The selected sample: a larger white sphere around it.
-  extra.spheres.push_back({row.position, radius, glm::vec4(1.0f)});
+  const float radius = frame.live.sceneOptions.sampleRadius * scale * 2.2f;
+  // The selected sample: a larger sphere around it in a colour no transfer function, background
+  // or ray here uses (white was lost against the light grey background and pale tissue).
+  extra.spheres.push_back({row.position, radius, kHighlightColour});
   ++highlightSpheres_;
   // Its cell of the voxel grid: the 8 voxel centres it interpolates between, as small spheres
   // (brighter for a larger weight), and the cell's edges.
@@ -281,7 +290,10 @@ void TeachingUi::menuBar(UiFrame& frame) {
   }
   if (busy()) {
     ImGui::Separator();
-    ImGui::TextUnformatted(loadTask_.active() ? "loading..." : "working...");
+    ImGui::TextUnformatted(loadTask_.active()       ? "loading..."
+                           : scenarioTask_.active() ? "checking the scenario..."
+                           : renderTask_.active()   ? "rendering..."
+                                                    : "measuring...");
   }
   ImGui::EndMainMenuBar();
 }
@@ -308,11 +320,28 @@ void TeachingUi::draw(UiFrame& frame) {
   // Two columns and a strip at the bottom leave the middle to the 3D view (freeRect()): the
   // settings on the left above the tutorial that asks for them; on the right what one ray does;
   // the transfer function below the view, where its changes are seen.
-  const float left = std::min(340.0f, W * 0.27f), right = std::min(460.0f, W * 0.36f);
-  const float tfHeight = std::min(250.0f, H * 0.32f);
+  // The left column is as wide as the settings' tab names need (else they are cut to "Perfor..."),
+  // within 27–30 % of the display.
+  struct SettingsTab {
+    Panel panel;
+    const char* name;
+    const char* help;
+  };
+  static const SettingsTab tabs[] = {
+      {Panel::Controls, "Ray caster", "The dataset and how the rays sample and composite it."},
+      {Panel::Camera, "Camera", "The virtual camera, its screen, and where the volume stands."},
+      {Panel::RenderImage, "Image", "A full image with the CPU tracer, saved as PNG."},
+      {Panel::Performance, "Performance", "Frame time, samples per second, and the error against a converged image."},
+      {Panel::SceneFile, "Scene", "Save or load the whole state as a scene file."}};
+  const ImGuiStyle& style = ImGui::GetStyle();
+  float tabsWidth = 2.0f * style.WindowPadding.x + 6.0f;
+  for (const SettingsTab& t : tabs) tabsWidth += ImGui::CalcTextSize(t.name).x + 2.0f * style.FramePadding.x + style.ItemInnerSpacing.x;
+  const float left = std::min(std::max({340.0f, tabsWidth, W * 0.27f}), std::max(340.0f, W * 0.30f));
+  const float right = std::min(460.0f, W * 0.36f);
+  const float tfHeight = std::min(290.0f, H * 0.36f);
   const ImGuiCond once = ImGuiCond_FirstUseEver;
 
-  const float tutorialHeight = panelOpen(Panel::Tutorial) ? std::min(230.0f, H * 0.28f) : 0.0f;
+  const float tutorialHeight = panelOpen(Panel::Tutorial) ? std::min(250.0f, H * 0.30f) : 0.0f;
   // Left column: the settings, as tabs of one window.
   if (panelOpen(Panel::Controls)) {
     ImGui::SetNextWindowPos(ImVec2(0, top), once);
@@ -320,10 +349,12 @@ void TeachingUi::draw(UiFrame& frame) {
     bool open = true;
     if (ImGui::Begin("Settings", &open)) {
       if (ImGui::BeginTabBar("settings tabs")) {
-        for (Panel p : {Panel::Controls, Panel::Camera, Panel::RenderImage, Panel::Performance, Panel::SceneFile}) {
-          if (ImGui::BeginTabItem(p == Panel::Controls ? "Ray caster" : p == Panel::Camera ? "Camera"
-                                  : p == Panel::RenderImage ? "Image" : p == Panel::Performance ? "Performance" : "Scene")) {
-            drawPanelContent(p, frame);
+        for (const SettingsTab& t : tabs) {
+          const bool shown = ImGui::BeginTabItem(t.name);
+          note(std::string("Settings/tab ") + t.name);
+          if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s: %s", t.name, t.help);
+          if (shown) {
+            drawPanelContent(t.panel, frame);
             ImGui::EndTabItem();
           }
         }
@@ -343,7 +374,7 @@ void TeachingUi::draw(UiFrame& frame) {
     ImGui::End();
     open_[p] = open;
   };
-  const float previewHeight = std::min(250.0f, H * 0.32f);
+  const float previewHeight = std::min(280.0f, H * 0.34f);
   window(Panel::Tutorial, ImVec2(0, H - tutorialHeight), ImVec2(left, tutorialHeight));
   window(Panel::Preview, ImVec2(W - right, top), ImVec2(right, previewHeight));
   window(Panel::RayCalculation, ImVec2(W - right, top + previewHeight), ImVec2(right, H - top - previewHeight));
@@ -379,7 +410,8 @@ void TeachingUi::drawSingle(Panel panel, UiFrame& frame) {
   beginPanels(frame);
   ImGui::SetNextWindowPos(ImVec2(0, 0));
   ImGui::SetNextWindowSize(ImVec2(frame.displaySize.x, frame.displaySize.y));
-  ImGui::Begin(toString(panel), nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+  // Its own window name: the layout's window of the same panel keeps its place and size.
+  ImGui::Begin((std::string(toString(panel)) + "##single").c_str(), nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
   drawPanelContent(panel, frame);
   ImGui::End();
   endPanels(frame);

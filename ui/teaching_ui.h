@@ -7,7 +7,7 @@
 // tutorial) and from the session's records; nothing here recomputes the raycasting.
 //
 // Owns the panel state (selection, file paths, messages), the workers (volume loads, Render
-// Image, the error measurement) and the Render Image texture. Does not own the ImGui context
+// Image, the error measurement, the scenarios' Start and Check) and the Render Image texture. Does not own the ImGui context
 // (ImGuiLayer) or the window.
 #pragma once
 
@@ -16,6 +16,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -94,7 +95,7 @@ class TeachingUi {
   // Starts loading a volume (a builtin name or a file path) on the worker; its preset TF comes
   // with it. The previous volume stays until it is done; a failure leaves a message.
   void loadVolume(const VolumeSource& source);
-  bool busy() const;                 // a load, a render or a measurement is running
+  bool busy() const;                 // a load, a render, a measurement or a scenario check is running
   // Waits for the workers and applies what they produced (tests).
   void finishWork(UiFrame& frame);
   const std::string& lastMessage() const { return message_; }
@@ -112,6 +113,28 @@ class TeachingUi {
   bool panelOpen(Panel p) const;
   void setPanelOpen(Panel p, bool open);
   std::uint64_t pixelSelections() const { return pixelSelections_; }
+
+  // Scenarios: Start (which renders the scenario's reference images) and Check run the model's
+  // CPU tracer on a worker; the panel shows "checking…" meanwhile and keeps the last result.
+  bool scenarioWorking() const { return scenarioTask_.active(); }
+  bool scenarioStarted() const { return scenario_ != nullptr; }
+  const std::optional<ScenarioResult>& scenarioResult() const { return scenarioResult_; }
+  // The thread the last finished scenario work ran on (tests: never the UI's own).
+  std::thread::id scenarioWorkerThread() const { return scenarioWorkerThread_; }
+  // Smaller images for the scenario checks (tests); the default is the model's.
+  void setScenarioOptions(const ScenarioOptions& options) { scenarioOptions_ = options; }
+
+  // Performance: the live view's samples per ray (estimated from a 32×32 CPU trace of the same
+  // view), samples per second from it, and the last "Measure error".
+  struct ErrorMeasurement {
+    ImageError error;
+    double testMs = 0, referenceMs = 0;
+    float referenceStep = 0;
+    glm::ivec2 size{0};
+  };
+  double samplesPerRayEstimate() const { return samplesPerRay_; }
+  double samplesPerSecondEstimate(const UiFrame& frame) const;
+  const std::optional<ErrorMeasurement>& lastErrorMeasurement() const { return lastError_; }
 
  private:
   // Per frame, before any panel: workers' results, the TF in both directions, the tutorial.
@@ -143,6 +166,7 @@ class TeachingUi {
   std::map<std::string, ItemRect> items_;
   std::string message_;
   bool messageIsError_ = false;
+  std::optional<Panel> messageOwner_;  // the panel that alone shows message_ (none: every settings tab)
   std::map<Panel, bool> open_;
 
   // Transfer function editor.
@@ -182,12 +206,6 @@ class TeachingUi {
   std::string imagePath_ = "vvrt_render.png";
 
   // Performance.
-  struct ErrorMeasurement {
-    ImageError error;
-    double testMs = 0, referenceMs = 0;
-    float referenceStep = 0;
-    glm::ivec2 size{0};
-  };
   BackgroundTask<ErrorMeasurement> errorTask_;
   std::optional<ErrorMeasurement> lastError_;
   double smoothedFrameMs_ = 0;
@@ -207,8 +225,18 @@ class TeachingUi {
   // Tutorial and scenarios.
   Tutorial tutorial_;
   int scenarioIndex_ = 0;
-  std::unique_ptr<ScenarioRun> scenario_;
+  std::shared_ptr<const ScenarioRun> scenario_;  // shared with a check running on the worker
   std::optional<ScenarioResult> scenarioResult_;
+  struct ScenarioWork {
+    std::shared_ptr<const ScenarioRun> started;  // Start: the new run (its references rendered)
+    std::optional<ScenarioResult> result;        // Check: the verdict
+    std::thread::id thread;
+  };
+  BackgroundTask<ScenarioWork> scenarioTask_;
+  std::uint64_t scenarioGeneration_ = 0, scenarioTaskGeneration_ = 0;  // a switch drops a stale outcome
+  bool scenarioTaskIsCheck_ = false;
+  std::thread::id scenarioWorkerThread_;
+  ScenarioOptions scenarioOptions_;
   bool showHint_ = false;
   std::uint64_t pixelSelections_ = 0, sampleSelections_ = 0, imagesRendered_ = 0, flights_ = 0;
   std::optional<glm::ivec2> lastSelected_;

@@ -121,7 +121,15 @@ DesktopResult runDesktop(const Scene& scene, std::shared_ptr<const Volume> volum
       if (vp.z <= 0 || vp.w <= 0) vp = glm::ivec4(0, 0, size.x, size.y);
       vp.z = std::max(1, std::min(vp.z, size.x - vp.x));
       vp.w = std::max(1, std::min(vp.w, size.y - vp.y));
-      std::vector<View> views = desktopViews(orbit.camera(), glm::ivec2(vp.z, vp.w), options.stereo, options.eyeSeparation);
+      // The field of view spans the narrower side: in a tall area (panels either side) the
+      // scene keeps its width instead of being cut at the sides.
+      Camera camera = orbit.camera();
+      const int eyeWidth = options.stereo == StereoMode::SideBySide ? vp.z / 2 : vp.z;
+      if (eyeWidth < vp.w && eyeWidth > 0) {
+        const float tanHalf = std::tan(glm::radians(camera.fovDegrees) * 0.5f) * float(vp.w) / float(eyeWidth);
+        camera.fovDegrees = std::min(150.0f, glm::degrees(2.0f * std::atan(tanHalf)));
+      }
+      std::vector<View> views = desktopViews(camera, glm::ivec2(vp.z, vp.w), options.stereo, options.eyeSeparation);
       for (View& v : views) {
         v.viewport.x += vp.x;
         v.viewport.y += vp.y;

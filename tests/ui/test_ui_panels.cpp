@@ -10,9 +10,10 @@
 
 #include <filesystem>
 #include <fstream>
-#include <set>
 #include <memory>
+#include <set>
 #include <string>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 
@@ -49,6 +50,18 @@ std::size_t differingBytes(const std::vector<std::uint8_t>& a, const std::vector
   std::size_t n = 0;
   for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i) n += a[i] != b[i] ? 1u : 0u;
   return n;
+}
+
+// A cubic NRRD of `n`³ uint8 voxels: a ball of density 200 in a field of 20.
+void writeBallNrrd(const fs::path& path, int n) {
+  std::ofstream out(path, std::ios::binary);
+  out << "NRRD0004\ntype: uint8\ndimension: 3\nsizes: " << n << " " << n << " " << n << "\nencoding: raw\n\n";
+  for (int z = 0; z < n; ++z)
+    for (int y = 0; y < n; ++y)
+      for (int x = 0; x < n; ++x) {
+        const glm::vec3 d = (glm::vec3(x, y, z) + 0.5f) / float(n) - 0.5f;
+        out.put(char(glm::length(d) < 0.35f ? 200 : 20));
+      }
 }
 
 std::size_t distinctColours(const std::vector<std::uint8_t>& rgb) {
@@ -95,6 +108,24 @@ class UiPanels : public ::testing::Test {
     ScriptedInput in;
     headless_->frame(*ui_, *frame_, in, std::nullopt, true);
     return headless_->readRgb8();
+  }
+  std::vector<std::uint8_t> sceneImageFrom(const Camera& observer) {
+    ScriptedInput in;
+    headless_->frame(*ui_, *frame_, in, std::nullopt, true, &observer);
+    return headless_->readRgb8();
+  }
+  // Types `text` into the text field under `key` (of the single panel `panel`), optionally
+  // pressing Enter after it.
+  void type(const std::string& key, const std::string& text, Panel panel, bool enter = false) {
+    const glm::vec2 field = at(key);
+    headless_->click(*ui_, *frame_, field, panel);
+    ScriptedInput in;
+    in.mouse = field;
+    in.text = text;
+    headless_->frame(*ui_, *frame_, in, panel);
+    in.text.clear();
+    in.enter = enter;  // the last frame: what Enter started is still running or not yet taken
+    headless_->frame(*ui_, *frame_, in, panel);
   }
 
   float renderScale_ = 1.0f;
@@ -150,7 +181,8 @@ TEST_F(UiPanels, DraggingATransferFunctionPointChangesTheTfAndTheRecords) {
   // tolerance of several pixels).
   const glm::vec2 from = glm::clamp(plot.min + glm::vec2(p.density * size.x, (1.0f - p.rgba.w) * size.y),
                                     plot.min + 2.0f, plot.max - 2.0f);
-  const glm::vec2 to(from.x, plot.max.y - 1.0f);
+  // Past the plot's bottom edge, as a hand does: the editor clamps the alpha to 0.
+  const glm::vec2 to(from.x, plot.max.y + 10.0f);
   const glm::vec3 pixelBefore = live_->session.records()[4].pixel;
   const std::uint64_t tfRevision = live_->session.tfRevision();
   headless_->drag(*ui_, *frame_, from, to);
@@ -171,7 +203,7 @@ TEST_F(UiPanels, ClickingAPreviewPixelSelectsItsRayAndShowsItsCalculation) {
   // Only that ray is drawn: its cylinders are the only ones (plus the camera's lens).
   live_->prepare(headless_->renderer());
   EXPECT_LE(live_->geometry().cylinders.size(), 4u);
-  // A row selected in the table highlights its sample in the scene (a white sphere) with its 8 voxels.
+  // A row selected in the table highlights its sample in the scene (a magenta sphere) with its 8 voxels.
   headless_->click(*ui_, *frame_, at("Ray/row 0"));
   EXPECT_EQ(ui_->selectedRow(), 0);
   idle();
@@ -180,6 +212,56 @@ TEST_F(UiPanels, ClickingAPreviewPixelSelectsItsRayAndShowsItsCalculation) {
   headless_->savePng((outputDir() / "ray_selected.png").string());
   sceneImage();
   headless_->savePng((outputDir() / "ray_selected_scene.png").string());
+}
+
+TEST_F(UiPanels, ASelectedRowIsHighlightedVisiblyInTheSceneView) {
+  // The centre pixel's ray runs through the sphere; a sample inside it is selected in the table.
+  headless_->click(*ui_, *frame_, at("Preview/pixel 1,1"));
+  idle();
+  const RayCalculation* calc = ui_->shownCalculation();
+  ASSERT_NE(calc, nullptr);
+  ASSERT_GE(calc->rows.size(), 3u);
+  // The deepest row the table shows (the list is clipped to what fits).
+  int row = -1;
+  for (int r = 0; r < int(calc->rows.size()); ++r)
+    if (ui_->item("Ray/row " + std::to_string(r))) row = r;
+  ASSERT_GE(row, 1);
+  const glm::vec3 sample = calc->rows[std::size_t(row)].position;
+  const glm::vec3 dir = live_->session.records()[4].direction;
+  // An observer beside the ray, looking at that sample: it projects to the image's centre.
+  const glm::vec3 side = glm::normalize(glm::cross(dir, glm::vec3(0, 1, 0)));
+  const Camera observer{sample + 0.9f * side + glm::vec3(0, 0.3f, 0), sample, glm::vec3(0, 1, 0), 40.0f};
+  const std::vector<std::uint8_t> plain = sceneImageFrom(observer);
+  headless_->savePng((outputDir() / "highlight_off.png").string());
+  headless_->click(*ui_, *frame_, at("Ray/row " + std::to_string(row)));
+  ASSERT_EQ(ui_->selectedRow(), row);
+  const std::vector<std::uint8_t> lit = sceneImageFrom(observer);
+  headless_->savePng((outputDir() / "highlight_on.png").string());
+  // Near the centre, the highlight (a magenta sphere, its 8 voxels, the cell's edges) changes many
+  // pixels and adds bright ones; far from it nothing changes.
+  const glm::ivec2 size = headless_->size();
+  std::size_t changedNear = 0, brightNear = 0, brightBefore = 0, changedFar = 0;
+  for (int y = 0; y < size.y; ++y) {
+    for (int x = 0; x < size.x; ++x) {
+      const std::size_t i = (std::size_t(y) * std::size_t(size.x) + std::size_t(x)) * 3;
+      const bool changed = plain[i] != lit[i] || plain[i + 1] != lit[i + 1] || plain[i + 2] != lit[i + 2];
+      const float r = glm::length(glm::vec2(x, y) - glm::vec2(size) * 0.5f);
+      // Magenta: strong red and blue, weak green (nothing else in this scene is).
+      auto bright = [&](const std::vector<std::uint8_t>& img) {
+        return img[i] > 150 && img[i + 2] > 110 && int(img[i + 1]) < std::min(int(img[i]), int(img[i + 2])) - 60;
+      };
+      if (r < 60.0f) {
+        changedNear += changed ? 1u : 0u;
+        brightNear += bright(lit) ? 1u : 0u;
+        brightBefore += bright(plain) ? 1u : 0u;
+      } else if (r > 0.45f * float(size.y) && x > 300 && x < size.x - 400 && y < size.y - 300) {
+        changedFar += changed ? 1u : 0u;  // the 3D view's part away from the panels
+      }
+    }
+  }
+  EXPECT_GT(changedNear, 400u) << "the highlight barely shows: " << outputDir() / "highlight_on.png";
+  EXPECT_GT(brightNear, brightBefore + 100u) << "no magenta sphere at the sample";
+  EXPECT_LT(changedFar, 50u);
 }
 
 TEST_F(UiPanels, ClickingARayInThe3DViewSelectsIt) {
@@ -273,6 +355,178 @@ TEST_F(UiPanels, AFailedLoadShowsItsMessageAndKeepsTheVolume) {
   ui_->finishWork(*frame_);
   EXPECT_EQ(live_->session.scene().volume.source, "builtin:buckyball");
   EXPECT_FALSE(ui_->lastMessageIsError()) << ui_->lastMessage();
+}
+
+TEST_F(UiPanels, OpenFileLoadsATypedOrChosenFileOnTheWorkerAndABadOneKeepsTheVolume) {
+  const fs::path dir = outputDir() / "open_file";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  writeBallNrrd(dir / "ball8.nrrd", 8);
+  writeBallNrrd(dir / "ball6.nrrd", 6);
+  { std::ofstream(dir / "broken.nrrd") << "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 8 8\n\n"; }
+  { std::ofstream(dir / "notes.txt") << "not a volume\n"; }
+  idle(2, Panel::Controls);
+  // Dataset ▸ Open file... shows the path field and the file list.
+  EXPECT_FALSE(ui_->item("Controls/Open path").has_value());
+  headless_->click(*ui_, *frame_, at("Controls/Dataset"), Panel::Controls);
+  idle(1, Panel::Controls);
+  headless_->click(*ui_, *frame_, at("Controls/Open file"), Panel::Controls);
+  idle(1, Panel::Controls);
+  ASSERT_TRUE(ui_->item("Controls/Open path").has_value());
+
+  // A typed path and Enter: loaded on the worker (still working when the frame is over).
+  type("Controls/Open path", (dir / "ball8.nrrd").string(), Panel::Controls, true);
+  EXPECT_TRUE(ui_->busy());
+  ui_->finishWork(*frame_);
+  idle(2, Panel::Controls);
+  EXPECT_EQ(live_->session.volume().dims(), glm::ivec3(8)) << ui_->lastMessage();
+  EXPECT_FALSE(ui_->lastMessageIsError()) << ui_->lastMessage();
+  EXPECT_EQ(live_->session.scene().volume.source, (dir / "ball8.nrrd").string());
+
+  // The list shows the folder's volumes, not its other files.
+  EXPECT_TRUE(ui_->item("Controls/File/ball6.nrrd").has_value());
+  EXPECT_TRUE(ui_->item("Controls/File/broken.nrrd").has_value());
+  EXPECT_FALSE(ui_->item("Controls/File/notes.txt").has_value());
+
+  // A double-click on a bad file: its message, and the volume stays.
+  headless_->doubleClick(*ui_, *frame_, at("Controls/File/broken.nrrd"), Panel::Controls);
+  ui_->finishWork(*frame_);
+  idle(2, Panel::Controls);
+  EXPECT_TRUE(ui_->lastMessageIsError());
+  EXPECT_NE(ui_->lastMessage().find("broken.nrrd"), std::string::npos) << ui_->lastMessage();
+  EXPECT_EQ(live_->session.volume().dims(), glm::ivec3(8));
+  EXPECT_EQ(live_->session.scene().volume.source, (dir / "ball8.nrrd").string());
+
+  // A click puts a file into the path field (nothing loads); Open loads it.
+  headless_->click(*ui_, *frame_, at("Controls/File/ball6.nrrd"), Panel::Controls);
+  EXPECT_FALSE(ui_->busy());
+  idle(1, Panel::Controls);
+  headless_->click(*ui_, *frame_, at("Controls/Open"), Panel::Controls);
+  EXPECT_TRUE(ui_->busy());
+  ui_->finishWork(*frame_);
+  idle(2, Panel::Controls);
+  EXPECT_EQ(live_->session.volume().dims(), glm::ivec3(6)) << ui_->lastMessage();
+  EXPECT_FALSE(ui_->lastMessageIsError()) << ui_->lastMessage();
+  headless_->savePng((outputDir() / "open_file.png").string());
+}
+
+TEST_F(UiPanels, PerformanceEstimatesSamplesAndItsErrorFallsWithTheStep) {
+  frame_->liveViewSize = glm::ivec2(200, 100);
+  frame_->dt = 0.6;  // the estimate refreshes at most twice a second
+  auto setStep = [&](float step) {
+    RenderSettings r = live_->session.scene().render;
+    r.stepVoxels = step;
+    r.opacityCorrection = true;
+    r.earlyTermination = false;
+    live_->session.setRenderSettings(r);
+    idle(2, Panel::Performance);
+  };
+  // Samples per ray follow the step: half the step, about twice the samples.
+  setStep(1.0f);
+  const double coarse = ui_->samplesPerRayEstimate();
+  setStep(0.5f);
+  const double fine = ui_->samplesPerRayEstimate();
+  ASSERT_GT(coarse, 1.0);
+  EXPECT_NEAR(fine / coarse, 2.0, 0.3) << coarse << " -> " << fine;
+  // Samples per second: the live view's rays × samples per ray ÷ the frame time.
+  const double frameMs = ui_->tutorialState(*frame_).stats.frameMs;
+  ASSERT_GT(frameMs, 0.0);
+  EXPECT_NEAR(ui_->samplesPerSecondEstimate(*frame_), 200.0 * 100.0 * fine / (frameMs / 1000.0), 1.0);
+  renderScale_ = 0.5f;  // a quarter of the rays
+  EXPECT_NEAR(ui_->samplesPerSecondEstimate(*frame_), 100.0 * 50.0 * fine / (frameMs / 1000.0), 1.0);
+  renderScale_ = 1.0f;
+  frame_->dt = 1.0 / 60.0;
+
+  // Measure error on the worker: the error against the converged image falls with the step.
+  auto measure = [&](float step) {
+    setStep(step);
+    headless_->click(*ui_, *frame_, at("Performance/Measure error"), Panel::Performance);
+    EXPECT_TRUE(ui_->busy());
+    ui_->finishWork(*frame_);
+    idle(2, Panel::Performance);
+    EXPECT_TRUE(ui_->item("Performance/error").has_value());
+    const auto& m = ui_->lastErrorMeasurement();
+    EXPECT_TRUE(m.has_value());
+    return m ? m->error.rmse : -1.0;
+  };
+  const double big = measure(3.0f), medium = measure(1.0f), none = measure(0.1f);
+  EXPECT_GT(big, medium) << "step 3: " << big << ", step 1: " << medium;
+  EXPECT_GT(medium, none);
+  EXPECT_GT(big, 1.0 / 255.0);
+  EXPECT_EQ(none, 0.0);  // step 0.1 is the reference itself
+  ASSERT_TRUE(ui_->lastErrorMeasurement().has_value());
+  EXPECT_FLOAT_EQ(ui_->lastErrorMeasurement()->referenceStep, 0.1f);
+  headless_->savePng((outputDir() / "performance_measured.png").string());
+}
+
+TEST_F(UiPanels, ScenarioStartAndCheckRunOnTheWorkerAndKeepTheResult) {
+  // The "fewer samples with early termination" case of the model's tests: a Marschner-Lobb
+  // volume turning opaque above 0.5, step 0.25.
+  VolumeSource source;
+  source.source = "builtin:marschner-lobb";
+  source.builtinDims = glm::ivec3(32);
+  ui_->loadVolume(source);
+  ui_->finishWork(*frame_);
+  live_->session.setTransferFunction(TransferFunction({ControlPoint{0.0f, {1, 1, 1, 0}}, ControlPoint{0.35f, {1, 1, 1, 0}},
+                                                       ControlPoint{0.5f, {1, 0.8f, 0.6f, 1}}, ControlPoint{1.0f, {1, 0.8f, 0.6f, 1}}}));
+  RenderSettings r = live_->session.scene().render;
+  r.stepVoxels = 0.25f;
+  r.earlyTermination = false;
+  live_->session.setRenderSettings(r);
+  idle(2, Panel::Tutorial);
+  headless_->click(*ui_, *frame_, at("Tutorial/tab Scenarios"), Panel::Tutorial);
+  idle(1, Panel::Tutorial);
+  headless_->click(*ui_, *frame_, at("Scenario/choose"), Panel::Tutorial);
+  idle(1, Panel::Tutorial);
+  headless_->click(*ui_, *frame_, at("Scenario/item fewer-samples-ert"), Panel::Tutorial);
+  idle(1, Panel::Tutorial);
+  ASSERT_FALSE(ui_->scenarioStarted());
+
+  // Start renders the reference on the worker: the frame that pressed it shows "starting...".
+  headless_->click(*ui_, *frame_, at("Scenario/Start"), Panel::Tutorial);
+  EXPECT_TRUE(ui_->scenarioWorking());
+  EXPECT_TRUE(ui_->item("Scenario/working").has_value());
+  ui_->finishWork(*frame_);
+  idle(1, Panel::Tutorial);
+  ASSERT_TRUE(ui_->scenarioStarted()) << ui_->lastMessage();
+  EXPECT_FALSE(ui_->scenarioResult().has_value());
+  EXPECT_NE(ui_->scenarioWorkerThread(), std::this_thread::get_id());
+
+  // Check with nothing changed: on the worker, "checking...", then not passed.
+  headless_->click(*ui_, *frame_, at("Scenario/Check"), Panel::Tutorial);
+  EXPECT_TRUE(ui_->scenarioWorking());
+  EXPECT_TRUE(ui_->item("Scenario/working").has_value());
+  ui_->finishWork(*frame_);
+  idle(2, Panel::Tutorial);
+  ASSERT_TRUE(ui_->scenarioResult().has_value());
+  EXPECT_FALSE(ui_->scenarioResult()->passed) << ui_->scenarioResult()->message;
+  EXPECT_NEAR(ui_->scenarioResult()->speedup, 1.0, 1e-9);
+  EXPECT_TRUE(ui_->item("Scenario/result").has_value());
+  EXPECT_NE(ui_->scenarioWorkerThread(), std::this_thread::get_id());
+
+  // Early ray termination on (the Ray caster tab), then Check again: passes, and the verdict stays.
+  idle(2, Panel::Controls);
+  headless_->click(*ui_, *frame_, at("Controls/Early ray termination"), Panel::Controls);
+  ASSERT_TRUE(live_->session.scene().render.earlyTermination);
+  idle(2, Panel::Tutorial);
+  headless_->click(*ui_, *frame_, at("Scenario/Check"), Panel::Tutorial);
+  EXPECT_TRUE(ui_->item("Scenario/working").has_value());
+  ui_->finishWork(*frame_);
+  idle(5, Panel::Tutorial);
+  ASSERT_TRUE(ui_->scenarioResult().has_value());
+  EXPECT_TRUE(ui_->scenarioResult()->passed) << ui_->scenarioResult()->message;
+  EXPECT_GE(ui_->scenarioResult()->speedup, 1.5);
+  EXPECT_FALSE(ui_->scenarioWorking());
+  EXPECT_TRUE(ui_->item("Scenario/result").has_value());
+  headless_->savePng((outputDir() / "scenario_checked.png").string());
+
+  // Choosing another scenario drops the run and its verdict.
+  headless_->click(*ui_, *frame_, at("Scenario/choose"), Panel::Tutorial);
+  idle(1, Panel::Tutorial);
+  headless_->click(*ui_, *frame_, at("Scenario/item faster"), Panel::Tutorial);
+  idle(1, Panel::Tutorial);
+  EXPECT_FALSE(ui_->scenarioStarted());
+  EXPECT_FALSE(ui_->scenarioResult().has_value());
 }
 
 TEST_F(UiPanels, RenderImageRunsOnTheWorkerAndSaves) {

@@ -116,6 +116,21 @@ void TeachingUi::pollWorkers(UiFrame& frame) {
       setMessage("Render failed: " + outcome->error, true);
     }
   }
+  if (auto outcome = scenarioTask_.take()) {
+    // A scenario switched (or started again) meanwhile makes this outcome stale.
+    if (scenarioTaskGeneration_ == scenarioGeneration_) {
+      if (outcome->value) {
+        scenarioWorkerThread_ = outcome->value->thread;
+        if (outcome->value->started) {
+          scenario_ = outcome->value->started;
+          scenarioResult_.reset();
+        }
+        if (outcome->value->result) scenarioResult_ = outcome->value->result;
+      } else if (!outcome->cancelled) {
+        setMessage((scenarioTaskIsCheck_ ? "The check failed: " : "The scenario could not start: ") + outcome->error, true);
+      }
+    }
+  }
   if (auto outcome = errorTask_.take()) {
     if (outcome->value) lastError_ = *outcome->value;
     else if (!outcome->cancelled) setMessage("Error measurement failed: " + outcome->error, true);
@@ -126,14 +141,21 @@ void TeachingUi::datasetSection(UiFrame& frame) {
   engine::TeachingSession& s = frame.live.session;
   ImGui::TextUnformatted("Dataset");
   helpMarker("The voxel grid the rays sample. Each dataset brings its own transfer function.");
+  ImGui::SameLine();
+  if (ImGui::SmallButton(showBrowser_ ? "Close file list" : "Open file...")) showBrowser_ = !showBrowser_;
+  note("Controls/Open file button");
+  tip("Load a volume file of your own (.raw, .nrrd/.nhdr, .nii/.nii.gz): a path field and a file list.");
   const std::string current = s.scene().volume.source;
   const glm::ivec3 d = s.volume().dims();
   const std::string shown = current.rfind("builtin:", 0) == 0 ? current : fs::path(current).filename().string();
-  const std::string preview = shown + "  (" + std::to_string(d.x) + "x" + std::to_string(d.y) + "x" + std::to_string(d.z) + ")";
+  const std::string dims = std::to_string(d.x) + "x" + std::to_string(d.y) + "x" + std::to_string(d.z);
+  // The dimensions once: many file names carry them already.
+  const std::string preview = shown.find(dims) != std::string::npos ? shown : shown + "  (" + dims + ")";
   ImGui::SetNextItemWidth(-1);
   const bool loading = loadTask_.active();
   ImGui::BeginDisabled(loading);
-  if (ImGui::BeginCombo("##dataset", preview.c_str())) {
+  // Every entry in sight (the default height scrolled "Open file..." out of view).
+  if (ImGui::BeginCombo("##dataset", preview.c_str(), ImGuiComboFlags_HeightLargest)) {
     if (!options_.assetDir.empty()) {
       ImGui::TextDisabled("Bundled volumes");
       for (const fs::path& p : listVolumes(fs::path(options_.assetDir) / "volumes")) {
@@ -156,30 +178,41 @@ void TeachingUi::datasetSection(UiFrame& frame) {
     }
     ImGui::Separator();
     if (ImGui::Selectable("Open file...")) showBrowser_ = true;
+    note("Controls/Open file");
     ImGui::EndCombo();
   }
   note("Controls/Dataset");
+  if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled) && !ImGui::IsPopupOpen("##dataset")) {
+    ImGui::SetTooltip("%s\n%s voxels\nChoose a bundled volume, a procedural one, or Open file...", current.c_str(), dims.c_str());
+  }
   ImGui::EndDisabled();
   if (showBrowser_) {
-    ImGui::SetNextItemWidth(-70);
-    ImGui::InputTextWithHint("##path", "path to .raw / .nrrd / .nii(.gz)", &datasetPath_);
+    const float openW = ImGui::CalcTextSize("Open").x + 2.0f * ImGui::GetStyle().FramePadding.x + ImGui::GetStyle().ItemSpacing.x;
+    ImGui::SetNextItemWidth(-openW);
+    const bool entered = ImGui::InputTextWithHint("##path", "path to .raw / .nrrd / .nii(.gz)", &datasetPath_,
+                                                  ImGuiInputTextFlags_EnterReturnsTrue);
     note("Controls/Open path");
+    tip("Type a path (Enter opens it) or pick a file below. A .raw file needs a NAME.raw.json sidecar or its "
+        "layout in the name, e.g. engine_256x256x128_uint8.raw.");
     ImGui::SameLine();
     ImGui::BeginDisabled(loading || datasetPath_.empty());
-    if (ImGui::Button("Open")) {
+    if ((ImGui::Button("Open") || (entered && !loading)) && !datasetPath_.empty()) {
       VolumeSource src;
       src.source = datasetPath_;
       loadVolume(src);
     }
     note("Controls/Open");
+    tip("Load the file in the path field (on a worker: the window stays live; a bad file keeps the volume).");
     ImGui::EndDisabled();
     // A simple file list of the folder in the path field (Debian's ImGui has no native dialog).
     std::error_code ec;
     fs::path dir = datasetPath_.empty() ? fs::current_path(ec) : fs::path(datasetPath_);
     if (!fs::is_directory(dir, ec)) dir = dir.parent_path();
     if (dir.empty()) dir = fs::current_path(ec);
+    ImGui::TextDisabled("in %s", dir.string().c_str());
     if (ImGui::BeginChild("files", ImVec2(0, 110), true)) {
-      if (ImGui::Selectable("..")) datasetPath_ = dir.parent_path().string() + "/";
+      if (ImGui::Selectable("../")) datasetPath_ = dir.parent_path().string() + "/";
+      tip("The folder above.");
       std::vector<fs::directory_entry> entries;
       for (const auto& e : fs::directory_iterator(dir, fs::directory_options::skip_permission_denied, ec)) entries.push_back(e);
       std::sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) { return a.path() < b.path(); });
@@ -187,7 +220,17 @@ void TeachingUi::datasetSection(UiFrame& frame) {
         const bool folder = e.is_directory(ec);
         if (!folder && !isVolumeFile(e.path())) continue;
         const std::string label = e.path().filename().string() + (folder ? "/" : "");
-        if (ImGui::Selectable(label.c_str())) datasetPath_ = e.path().string() + (folder ? "/" : "");
+        // A folder opens in the list; a file goes into the path field, a double-click loads it.
+        if (ImGui::Selectable(label.c_str(), !folder && datasetPath_ == e.path().string(), ImGuiSelectableFlags_AllowDoubleClick)) {
+          datasetPath_ = e.path().string() + (folder ? "/" : "");
+          if (!folder && ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left) && !loading) {
+            VolumeSource src;
+            src.source = datasetPath_;
+            loadVolume(src);
+          }
+        }
+        note("Controls/File/" + label);
+        tip(folder ? "Open this folder." : "Click: put it in the path field. Double-click: load it.");
       }
     }
     ImGui::EndChild();
@@ -197,6 +240,7 @@ void TeachingUi::datasetSection(UiFrame& frame) {
     ImGui::SameLine();
     if (ImGui::Button("Cancel##load")) loadTask_.cancel();
     note("Controls/Cancel load");
+    tip("Stop loading; the current volume stays.");
   }
 }
 
@@ -205,8 +249,9 @@ void TeachingUi::controlsPanel(UiFrame& frame) {
   RenderSettings r = live.session.scene().render;
   datasetSection(frame);
   ImGui::Separator();
+  const float labels = labelRoom("Density matching value");
 
-  ImGui::SetNextItemWidth(120);
+  ImGui::SetNextItemWidth(-labels);
   ImGui::SliderFloat("Sample distance (voxels)", &r.stepVoxels, 0.1f, 10.0f, "%.2f", ImGuiSliderFlags_Logarithmic);
   note("Controls/Sample distance");
   helpMarker("The distance between two samples along a ray, in voxels (Δ = step·δ). Smaller: more samples, more accurate, slower.");
@@ -215,10 +260,18 @@ void TeachingUi::controlsPanel(UiFrame& frame) {
   helpMarker("How the samples along a ray become one pixel.");
   const Compositing methods[] = {Compositing::Accumulate, Compositing::Average, Compositing::Maximum, Compositing::First};
   const char* names[] = {"Accumulate", "Average", "Maximum", "First hit"};
+  const char* explain[] = {
+      "Front to back: each sample's colour weighted by its opacity and by the light still getting through (the "
+      "emission-absorption model).",
+      "The mean of the samples' densities along the ray (an X-ray-like picture).",
+      "The largest density along the ray (maximum intensity projection).",
+      "The first sample whose density reaches the density matching value: an iso-surface."};
+  const float column = std::max(150.0f, 0.5f * ImGui::GetContentRegionAvail().x);
   for (int i = 0; i < 4; ++i) {
-    if (i % 2) ImGui::SameLine(150);
+    if (i % 2) ImGui::SameLine(column);
     if (ImGui::RadioButton(names[i], r.compositing == methods[i])) r.compositing = methods[i];
     note(std::string("Controls/Compositing/") + names[i]);
+    tip(explain[i]);
   }
 
   ImGui::BeginDisabled(r.compositing != Compositing::Accumulate);
@@ -226,14 +279,15 @@ void TeachingUi::controlsPanel(UiFrame& frame) {
   note("Controls/Early ray termination");
   helpMarker("Accumulate: stop a ray once its opacity O reaches the cutoff; what lies behind would hardly show.");
   ImGui::BeginDisabled(!r.earlyTermination);
-  ImGui::SetNextItemWidth(120);
+  ImGui::SetNextItemWidth(-labels);
   ImGui::SliderFloat("Opacity cutoff", &r.opacityCutoff, 0.0f, 1.0f, "%.2f");
   note("Controls/Opacity cutoff");
+  tip("With early ray termination: the opacity O at which a ray stops (0.99: when 1 % of the light is left).");
   ImGui::EndDisabled();
   ImGui::EndDisabled();
 
   ImGui::BeginDisabled(r.compositing != Compositing::First);
-  ImGui::SetNextItemWidth(120);
+  ImGui::SetNextItemWidth(-labels);
   ImGui::SliderFloat("Density matching value", &r.isoValue, 0.0f, 1.0f, "%.3f");
   note("Controls/Density matching value");
   helpMarker("First hit: the ray stops where the density first reaches this value (an iso-surface).");
@@ -250,6 +304,7 @@ void TeachingUi::controlsPanel(UiFrame& frame) {
              "Off (the per-sample teaching mode): α = o, so more samples make the volume more opaque.");
   ImGui::ColorEdit3("Background", &r.background.x, ImGuiColorEditFlags_NoInputs);
   note("Controls/Background");
+  tip("The colour behind the volume: what a ray that gathers no opacity shows (B in P = C + (1 − O)·B).");
   applySettings(frame, r);
 
   ImGui::Separator();
@@ -259,26 +314,36 @@ void TeachingUi::controlsPanel(UiFrame& frame) {
   helpMarker("The live GPU raycast of the whole volume from your view. Off: the grey box alone, so the rays stand out.");
   ImGui::Checkbox("Hide rays that miss", &o.hideMissedRays);
   note("Controls/Hide rays that miss");
+  tip("Draw only the rays that pass through the volume's box.");
+  ImGui::SameLine(std::max(180.0f, 0.55f * ImGui::GetWindowContentRegionMax().x));
   ImGui::Checkbox("Show samples", &o.showSamples);
+  note("Controls/Show samples");
+  tip("Draw each sample along the rays as a small sphere in its colour and opacity from the transfer function.");
 
   engine::RayAnimationSettings a = live.animation.settings();
   ImGui::Checkbox("Animate rays", &a.enabled);
   note("Controls/Animate");
+  tip("Grow the rays from the virtual camera into the volume, step by step.");
   ImGui::SameLine();
   ImGui::Checkbox("Loop", &a.loop);
   note("Controls/Loop");
+  tip("Start the animation again when it has finished.");
+  ImGui::SameLine();
+  if (ImGui::Button("Restart")) live.animation.reset();
+  note("Controls/Restart");
+  tip("Start the ray animation from the beginning.");
   bool sequential = a.mode == engine::RayAnimationMode::Sequential;
   ImGui::Checkbox("One pixel after another", &sequential);
   note("Controls/Sequential");
+  tip("Animate the rays one pixel after another instead of all at once.");
   a.mode = sequential ? engine::RayAnimationMode::Sequential : engine::RayAnimationMode::AllAtOnce;
   // VVRT's speed is in its 3-unit box's units per second; ours is a third of it.
   float speed = a.speed * 3.0f;
-  ImGui::SetNextItemWidth(120);
+  ImGui::SetNextItemWidth(-labels);
   ImGui::SliderFloat("Speed", &speed, 0.0f, 10.0f, "%.1f");
   note("Controls/Speed");
+  tip("How fast the rays grow during the animation.");
   a.speed = speed / 3.0f;
-  ImGui::SameLine();
-  if (ImGui::Button("Restart")) live.animation.reset();
   live.animation.setSettings(a);
 
   ImGui::Separator();
@@ -291,39 +356,48 @@ void TeachingUi::cameraPanel(UiFrame& frame) {
   Camera& c = vs.camera;
   ImGui::TextUnformatted("Virtual camera");
   helpMarker("The camera whose rays you see: one ray per pixel of its small screen.");
+  const float labels = labelRoom("Screen distance", false);
   glm::vec3 offset = c.target - c.eye;
   const float distance = std::max(1e-3f, glm::length(offset));
   glm::vec3 F = offset / distance;
   float yaw = glm::degrees(std::atan2(F.x, -F.z));
   float pitch = glm::degrees(std::asin(std::clamp(F.y, -1.0f, 1.0f)));
-  ImGui::SetNextItemWidth(-110);
+  ImGui::SetNextItemWidth(-labels);
   if (ImGui::DragFloat3("Position", &c.eye.x, 0.01f, -10.0f, 10.0f, "%.2f")) c.target = c.eye + F * distance;
   note("Camera/Position");
-  ImGui::SetNextItemWidth(-110);
+  tip("Where the virtual camera stands (x, y, z in world units; drag or double-click to type). It keeps its direction.");
+  ImGui::SetNextItemWidth(-labels);
   float angles[2] = {yaw, pitch};
-  if (ImGui::DragFloat2("Rotation (yaw, pitch)", angles, 0.5f, -180.0f, 180.0f, "%.1f°")) {
+  if (ImGui::DragFloat2("Yaw, pitch", angles, 0.5f, -180.0f, 180.0f, "%.1f°")) {
     angles[1] = std::clamp(angles[1], -89.0f, 89.0f);
     const float ry = glm::radians(angles[0]), rp = glm::radians(angles[1]);
     F = glm::vec3(std::sin(ry) * std::cos(rp), std::sin(rp), -std::cos(ry) * std::cos(rp));
     c.target = c.eye + F * distance;
   }
   note("Camera/Rotation");
+  tip("Where the virtual camera looks: yaw turns it left/right about the vertical axis, pitch up/down (degrees).");
   if (ImGui::Button("Look at the volume")) c.target = glm::vec3(live.session.scene().model.translation);
-  ImGui::SetNextItemWidth(-110);
+  note("Camera/Look at the volume");
+  tip("Turn the virtual camera towards the volume's centre.");
+  ImGui::SetNextItemWidth(-labels);
   ImGui::SliderFloat("Field of view", &c.fovDegrees, 20.0f, 120.0f, "%.0f°");
   note("Camera/Field of view");
+  tip("The vertical opening angle of the virtual camera: wider sees more, each pixel's ray fans out more.");
   int pixels[2] = {vs.width, vs.height};
-  ImGui::SetNextItemWidth(-110);
-  ImGui::SliderInt2("Screen pixels W×H", pixels, 1, 64);
+  ImGui::SetNextItemWidth(-labels);
+  ImGui::SliderInt2("Pixels W×H", pixels, 1, 64);
   note("Camera/Screen pixels");
+  tip("The virtual screen's width and height in pixels (1–64): one ray per pixel.");
   vs.width = std::clamp(pixels[0], 1, 64);
   vs.height = std::clamp(pixels[1], 1, 64);
-  ImGui::SetNextItemWidth(-110);
+  ImGui::SetNextItemWidth(-labels);
   ImGui::SliderFloat("Screen distance", &vs.screenDistance, 0.1f, 2.0f, "%.2f");
   note("Camera/Screen distance");
-  ImGui::SetNextItemWidth(-110);
+  tip("How far in front of the camera the virtual screen is drawn (it only moves the drawn screen, not the rays).");
+  ImGui::SetNextItemWidth(-labels);
   ImGui::SliderFloat("Screen opacity", &live.sceneOptions.screenOpacity, 0.0f, 1.0f, "%.2f");
   note("Camera/Screen opacity");
+  tip("How opaque the virtual screen's pixels are drawn in the 3D view.");
   const VirtualScreen& old = live.session.scene().virtualScreen;
   if (vs.width != old.width || vs.height != old.height) selectPixel(frame, std::nullopt);
   try {
@@ -337,18 +411,25 @@ void TeachingUi::cameraPanel(UiFrame& frame) {
     ++flights_;
   }
   note("Camera/Fly");
+  tip("Move your view to the virtual camera's, to see what it sees (key F).");
   ImGui::EndDisabled();
 
   ImGui::Separator();
   ImGui::TextUnformatted("Volume placement");
   helpMarker("The model transform of the volume: where the box stands in the world.");
   ModelTransform m = live.session.scene().model;
-  ImGui::SetNextItemWidth(-110);
+  ImGui::SetNextItemWidth(-labels);
   ImGui::DragFloat3("Translation", &m.translation.x, 0.01f, -5.0f, 5.0f, "%.2f");
-  ImGui::SetNextItemWidth(-110);
+  note("Camera/Translation");
+  tip("Where the volume's centre is in the world (x, y, z).");
+  ImGui::SetNextItemWidth(-labels);
   ImGui::DragFloat3("Rotation", &m.rotationDegrees.x, 0.5f, -360.0f, 360.0f, "%.0f°");
-  ImGui::SetNextItemWidth(-110);
+  note("Camera/Volume rotation");
+  tip("The volume's rotation about x, y and z (degrees).");
+  ImGui::SetNextItemWidth(-labels);
   ImGui::SliderFloat("Scale", &m.scale, 0.25f, 4.0f, "%.2f", ImGuiSliderFlags_Logarithmic);
+  note("Camera/Scale");
+  tip("The volume's size in the world (1: its own size).");
   try {
     live.session.setModel(m);
   } catch (const InputError& e) {
@@ -363,6 +444,7 @@ void TeachingUi::sceneFilePanel(UiFrame& frame) {
   ImGui::SetNextItemWidth(-1);
   ImGui::InputText("##scene path", &scenePath_);
   note("Scene/Path");
+  tip("The scene file to save to or load from (JSON, docs/scene-format.md).");
   if (ImGui::Button("Save scene")) {
     try {
       Scene s = live.session.scene();
@@ -374,6 +456,7 @@ void TeachingUi::sceneFilePanel(UiFrame& frame) {
     }
   }
   note("Scene/Save");
+  tip("Write the whole state to the file.");
   ImGui::SameLine();
   ImGui::BeginDisabled(loadTask_.active());
   if (ImGui::Button("Load scene")) {
@@ -386,11 +469,13 @@ void TeachingUi::sceneFilePanel(UiFrame& frame) {
     }
   }
   note("Scene/Load");
+  tip("Read the file and load its volume on the worker; its settings apply once the volume is there.");
   ImGui::EndDisabled();
   if (loadTask_.active()) {
     ImGui::ProgressBar(loadTask_.progress(), ImVec2(-70, 0));
     ImGui::SameLine();
     if (ImGui::Button("Cancel##scene")) loadTask_.cancel();
+    tip("Stop loading; the current scene stays.");
   }
   messageLine(message_, messageIsError_);
 }

@@ -34,9 +34,12 @@ void TeachingUi::renderImagePanel(UiFrame& frame) {
   ImGui::TextWrapped("A full image with the CPU reference tracer, one ray per pixel, as the small screen does it.");
   ImGui::SetNextItemWidth(160);
   ImGui::InputInt2("Size W×H", &renderSize_.x);
+  note("Image/Size");
+  tip("The image's width and height in pixels (1–4096): one ray each.");
   renderSize_ = glm::clamp(renderSize_, glm::ivec2(1), glm::ivec2(4096));
   ImGui::Checkbox("From the virtual camera", &renderFromVirtualCamera_);
-  helpMarker("Off: from your (observer) view instead.");
+  note("Image/From the virtual camera");
+  helpMarker("On: what the virtual camera sees, at the size above. Off: from your (observer) view instead.");
   const bool running = renderTask_.active();
   ImGui::BeginDisabled(running);
   if (ImGui::Button("Render Image")) {
@@ -55,12 +58,14 @@ void TeachingUi::renderImagePanel(UiFrame& frame) {
     });
   }
   note("Image/Render");
+  tip("Trace every pixel with the CPU reference tracer on a worker (the window stays live).");
   ImGui::EndDisabled();
   if (running) {
     ImGui::SameLine();
     ImGui::ProgressBar(renderTask_.progress(), ImVec2(-70, 0));
     ImGui::SameLine();
     if (ImGui::Button("Cancel##render")) renderTask_.cancel();
+    tip("Stop rendering; the last image stays.");
     note("Image/Cancel");
   }
   if (renderTextureDirty_ && renderedImage_.width > 0) {
@@ -73,13 +78,20 @@ void TeachingUi::renderImagePanel(UiFrame& frame) {
                 st.renderMs > 0 ? double(st.samples) / st.renderMs / 1000.0 : 0.0, st.threads);
     ImGui::SetNextItemWidth(160);
     ImGui::SliderFloat("Zoom", &zoom_, 0.25f, 8.0f, "%.2f×", ImGuiSliderFlags_Logarithmic);
+    note("Image/Zoom");
+    tip("Screen pixels per image pixel (also Ctrl + mouse wheel over the image). Pixels stay sharp squares.");
     ImGui::SameLine();
-    if (ImGui::SmallButton("Fit")) {
+    const bool fit = ImGui::SmallButton("Fit");
+    note("Image/Fit");
+    tip("Zoom so that the image fills the panel's width.");
+    if (fit) {
       const float availW = ImGui::GetContentRegionAvail().x;
       zoom_ = std::clamp(availW / float(renderedImage_.width), 0.25f, 8.0f);
     }
     ImGui::SetNextItemWidth(std::max(80.0f, ImGui::GetContentRegionAvail().x - 90));
     ImGui::InputText("##image path", &imagePath_);
+    note("Image/path");
+    tip("Where Save PNG writes the image.");
     ImGui::SameLine();
     if (ImGui::Button("Save PNG")) {
       try {
@@ -90,6 +102,7 @@ void TeachingUi::renderImagePanel(UiFrame& frame) {
       }
     }
     note("Image/Save");
+    tip("Write the image to the file on the left as PNG.");
     messageLine(message_, messageIsError_);
     if (ImGui::BeginChild("image", ImVec2(0, 0), true, ImGuiWindowFlags_HorizontalScrollbar)) {
       // Ctrl + wheel zooms over the image.
@@ -136,12 +149,14 @@ void TeachingUi::performancePanel(UiFrame& frame) {
   const double pixels = double(live.x) * double(live.y);
   const double samplesPerFrame = pixels * samplesPerRay_;
   ImGui::Text("Live view: %d×%d rays, ≈ %.0f samples per ray", live.x, live.y, samplesPerRay_);
-  ImGui::Text("≈ %.1f M samples per frame, %.1f M samples/s", samplesPerFrame / 1e6,
-              smoothedFrameMs_ > 0 ? samplesPerFrame / (smoothedFrameMs_ / 1000.0) / 1e6 : 0.0);
+  ImGui::Text("≈ %.1f M samples per frame, %.1f M samples/s", samplesPerFrame / 1e6, samplesPerSecondEstimate(frame) / 1e6);
   note("Performance/samples");
+  tip("Samples per ray are estimated from a 32×32 CPU trace of your view with the same settings (the live GLSL "
+      "raycaster places its samples the same way); samples/s = rays × samples per ray ÷ frame time.");
   if (frame.renderScale) {
     ImGui::SetNextItemWidth(150);
     ImGui::SliderFloat("Live view resolution", frame.renderScale, 0.25f, 1.0f, "%.2f");
+    note("Performance/resolution");
     helpMarker("Fewer rays for the live view: faster, blurrier. Keys 9 and 0.");
   }
   std::size_t samples = 0;
@@ -183,12 +198,14 @@ void TeachingUi::performancePanel(UiFrame& frame) {
     });
   }
   note("Performance/Measure error");
+  tip("Render your view at 128×128 twice with the CPU tracer (now, and converged) on a worker and compare them.");
   ImGui::EndDisabled();
   if (running) {
     ImGui::SameLine();
     ImGui::ProgressBar(errorTask_.progress(), ImVec2(-70, 0));
     ImGui::SameLine();
     if (ImGui::Button("Cancel##error")) errorTask_.cancel();
+    tip("Stop the measurement.");
   }
   if (lastError_) {
     const ImageError& e = lastError_->error;

@@ -22,6 +22,27 @@ inline void helpMarker(const char* text) {
   }
 }
 
+// A tooltip for the last item while the mouse rests on it (not while it is being dragged).
+inline void tip(const char* text) {
+  if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled) && !ImGui::IsItemActive()) {
+    ImGui::BeginTooltip();
+    ImGui::PushTextWrapPos(ImGui::GetFontSize() * 30.0f);
+    ImGui::TextUnformatted(text);
+    ImGui::PopTextWrapPos();
+    ImGui::EndTooltip();
+  }
+}
+
+// The width a row of label-right widgets leaves its control when `longest` is the longest label
+// in the group (plus room for a "(?)" marker): use as SetNextItemWidth(-labelRoom(...)).
+inline float labelRoom(const char* longest, bool marker = true) {
+  const ImGuiStyle& st = ImGui::GetStyle();
+  float w = ImGui::CalcTextSize(longest).x + st.ItemInnerSpacing.x + 4.0f;
+  if (marker) w += ImGui::CalcTextSize("(?)").x + st.ItemSpacing.x;
+  // The control keeps at least 40 % of the row.
+  return std::min(w, 0.6f * ImGui::GetContentRegionAvail().x);
+}
+
 inline float clamp01(float v) { return std::isfinite(v) ? std::clamp(v, 0.0f, 1.0f) : 0.0f; }
 
 inline ImU32 colourU32(glm::vec3 c, float alpha = 1.0f) {
@@ -30,6 +51,7 @@ inline ImU32 colourU32(glm::vec3 c, float alpha = 1.0f) {
 
 inline const ImVec4 kErrorColour(1.0f, 0.45f, 0.4f, 1.0f);
 inline const ImVec4 kOkColour(0.45f, 0.9f, 0.5f, 1.0f);
+inline const glm::vec4 kHighlightColour(1.0f, 0.2f, 0.85f, 1.0f);  // the selected sample in the 3D view (magenta)
 inline const ImVec4 kAccentColour(1.0f, 0.85f, 0.35f, 1.0f);
 
 inline void messageLine(const std::string& text, bool error) {

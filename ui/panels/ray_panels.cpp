@@ -26,9 +26,14 @@ void TeachingUi::previewPanel(UiFrame& frame) {
   engine::TeachingSession& s = live.session;
   const std::vector<RayRecord>& records = s.records();
   const VirtualScreen& vs = s.scene().virtualScreen;
-  ImGui::TextWrapped("The virtual camera's image: %d×%d pixels, one ray each. Click a pixel to follow its ray.", vs.width, vs.height);
+  ImGui::TextWrapped("The virtual camera's image, %d×%d pixels, one ray each. Click a pixel to follow its ray.", vs.width, vs.height);
+  // As large as the panel allows (a 3×3 screen gets big cells), the selection beside it when
+  // the panel is wide, else below.
   const ImVec2 avail = ImGui::GetContentRegionAvail();
-  const float room = std::max(32.0f, std::min(avail.x, avail.y - 30.0f));
+  const float sideInfo = 150.0f;
+  const bool beside = avail.x - sideInfo > avail.y - ImGui::GetFrameHeightWithSpacing();
+  const float room = std::max(32.0f, beside ? std::min(avail.x - sideInfo, avail.y - 4.0f)
+                                            : std::min(avail.x, avail.y - ImGui::GetFrameHeightWithSpacing() - 4.0f));
   const float cell = std::max(2.0f, std::floor(room / float(std::max(vs.width, vs.height))));
   const ImVec2 size(cell * float(vs.width), cell * float(vs.height));
   const ImVec2 origin = ImGui::GetCursorScreenPos();
@@ -44,8 +49,27 @@ void TeachingUi::previewPanel(UiFrame& frame) {
       const glm::vec3 c = complete ? records[i].pixel : glm::vec3(0.1f);
       const ImVec2 a(origin.x + float(px) * cell, origin.y + float(py) * cell);
       dl->AddRectFilled(a, ImVec2(a.x + cell, a.y + cell), colourU32(c));
+      // Each pixel's coordinates where there is room: which pixel is which, at a glance.
+      if (cell >= 36.0f) {
+        char xy[24];
+        std::snprintf(xy, sizeof xy, "%d,%d", px, py);
+        const float lum = 0.3f * c.x + 0.59f * c.y + 0.11f * c.z;
+        dl->AddText(ImVec2(a.x + 3, a.y + 2), lum > 0.55f ? IM_COL32(0, 0, 0, 150) : IM_COL32(255, 255, 255, 130), xy);
+      }
       items_["Preview/pixel " + std::to_string(px) + "," + std::to_string(py)] =
           ItemRect{{a.x, a.y}, {a.x + cell, a.y + cell}};
+    }
+  }
+  // The grid between the pixels: a screen of 3×3 dark pixels still shows its 9 cells.
+  if (cell >= 6.0f) {
+    const ImU32 gridColour = IM_COL32(128, 128, 140, 160);
+    for (int px = 0; px <= vs.width; ++px) {
+      const float x = origin.x + float(px) * cell;
+      dl->AddLine(ImVec2(x, origin.y), ImVec2(x, origin.y + size.y), gridColour);
+    }
+    for (int py = 0; py <= vs.height; ++py) {
+      const float y = origin.y + float(py) * cell;
+      dl->AddLine(ImVec2(origin.x, y), ImVec2(origin.x + size.x, y), gridColour);
     }
   }
   if (hovered) {
@@ -56,19 +80,30 @@ void TeachingUi::previewPanel(UiFrame& frame) {
     dl->AddRect(a, ImVec2(a.x + cell, a.y + cell), IM_COL32(255, 255, 255, 255), 0, 0, 2.0f);
     if (complete) {
       const glm::vec3 p = records[std::size_t(py) * std::size_t(vs.width) + std::size_t(px)].pixel;
-      ImGui::SetTooltip("pixel (%d, %d)\nP = (%.3f, %.3f, %.3f)", px, py, double(p.x), double(p.y), double(p.z));
+      ImGui::SetTooltip("pixel (%d, %d)\nP = (%.3f, %.3f, %.3f)\nclick: show how its colour is computed", px, py, double(p.x),
+                        double(p.y), double(p.z));
     }
     if (clicked) selectPixel(frame, glm::ivec2(px, py));
+  }
+  if (beside) {
+    ImGui::SameLine();
+    ImGui::BeginGroup();
+    ImGui::PushTextWrapPos(ImGui::GetCursorPosX() + std::max(60.0f, ImGui::GetContentRegionAvail().x));
   }
   if (const auto sel = live.sceneOptions.selectedPixel) {
     const ImVec2 a(origin.x + float(sel->x) * cell, origin.y + float(sel->y) * cell);
     dl->AddRect(ImVec2(a.x - 1, a.y - 1), ImVec2(a.x + cell + 1, a.y + cell + 1), IM_COL32(255, 215, 90, 255), 0, 0, 3.0f);
     ImGui::Text("Selected pixel (%d, %d)", sel->x, sel->y);
-    ImGui::SameLine();
+    if (!beside) ImGui::SameLine();
     if (ImGui::SmallButton("Show all rays")) selectPixel(frame, std::nullopt);
     note("Preview/Show all rays");
+    tip("Deselect the pixel: every ray is drawn again.");
   } else {
-    ImGui::TextDisabled("No pixel selected: every ray is drawn.");
+    ImGui::TextWrapped("No pixel selected: every ray is drawn.");
+  }
+  if (beside) {
+    ImGui::PopTextWrapPos();
+    ImGui::EndGroup();
   }
 }
 
@@ -141,6 +176,8 @@ void TeachingUi::rayCalculationPanel(UiFrame& frame) {
           if (selectedRow_ >= 0) ++sampleSelections_;
         }
         note("Ray/row " + std::to_string(r));
+        tip("Click: show this sample's trilinear interpolation and highlight it in the 3D view (a magenta sphere, its 8 "
+            "voxels and their cell). Click again to deselect.");
         if (r > calc->terminationRow && calc->terminationRow >= 0) ImGui::TableSetBgColor(ImGuiTableBgTarget_RowBg0, IM_COL32(60, 60, 60, 120));
         ImGui::TableNextColumn();
         ImGui::Text("%.3f", double(row.t));
@@ -178,7 +215,7 @@ void TeachingUi::rayCalculationPanel(UiFrame& frame) {
       ImGui::Separator();
       ImGui::Text("Sample %d: trilinear interpolation at g = (%s)", selectedRow_, fmt3(t.voxelCoord, 2).c_str());
       helpMarker("The density at a sample is a weighted mean of the 8 voxels around it; each weight is a product of "
-                 "(1 − f) or f along x, y and z. The sample is the white sphere in the scene, its 8 voxels the small blue ones.");
+                 "(1 − f) or f along x, y and z. The sample is the magenta sphere in the scene, its 8 voxels the small blue ones.");
       if (ImGui::BeginTable("trilinear", 4, ImGuiTableFlags_RowBg | ImGuiTableFlags_SizingFixedFit)) {
         for (const char* h : {"voxel", "value", "weight", "weight·value"}) ImGui::TableSetupColumn(h);
         ImGui::TableHeadersRow();

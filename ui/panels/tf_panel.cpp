@@ -27,7 +27,7 @@ void TeachingUi::tfEditorPanel(UiFrame& frame) {
   const float labelWidth = 34.0f;
   const ImVec2 avail = ImGui::GetContentRegionAvail();
   const float plotW = std::max(120.0f, avail.x - labelWidth - 4.0f);
-  const float plotH = std::clamp(avail.y * 0.5f, 80.0f, 170.0f);
+  const float plotH = std::clamp(avail.y * 0.38f, 64.0f, 170.0f);
   ImGui::Dummy(ImVec2(labelWidth, 0));
   ImGui::SameLine(0, 0);
   const ImVec2 origin = ImGui::GetCursorScreenPos();
@@ -137,12 +137,73 @@ void TeachingUi::tfEditorPanel(UiFrame& frame) {
   ImGui::SameLine(labelWidth + plotW - 50);
   ImGui::TextDisabled("1");
 
+  // The buttons above the point table, which takes what is left: in a short panel they stay
+  // in sight and the table scrolls.
+  const bool addPoint = ImGui::Button("Add point");
+  note("TF/Add point");
+  tip("A new point after the selected one (or at density 0.5) with the colour and alpha already there; or "
+      "double-click in the plot.");
+  if (addPoint) {
+    const int added = tf_.addPoint(tfSelected_ >= 0 ? std::min(1.0f, tf_.points()[std::size_t(tfSelected_)].density + 0.05f) : 0.5f);
+    if (added >= 0) tfSelected_ = added;
+  }
+  ImGui::SameLine();
+  ImGui::BeginDisabled(!tf_.canUndo());
+  if (ImGui::Button("Undo")) tf_.undo();
+  note("TF/Undo");
+  tip("Take back the last change to the transfer function (a whole drag is one change).");
+  ImGui::EndDisabled();
+  ImGui::SameLine();
+  // Presets.
+  const std::vector<std::string> presets = TransferFunction::presetNames();
+  if (tfPreset_.empty()) tfPreset_ = TransferFunctionEditor::presetForDataset(s.scene().volume.source);
+  ImGui::SetNextItemWidth(std::min(150.0f, std::max(90.0f, ImGui::GetContentRegionAvail().x - 110.0f)));
+  if (ImGui::BeginCombo("##preset", ("Preset: " + tfPreset_).c_str())) {
+    for (const std::string& p : presets) {
+      if (ImGui::Selectable(p.c_str(), p == tfPreset_)) {
+        tfPreset_ = p;
+        const EditorResult r = tf_.applyPreset(p);
+        setMessage(r.ok ? "Preset " + p : r.message, !r.ok);
+        messageOwner_ = Panel::TransferFunction;
+      }
+    }
+    ImGui::EndCombo();
+  }
+  note("TF/preset");
+  tip("Replace the transfer function by a preset.");
+  ImGui::SameLine();
+  if (ImGui::Button("Reset")) tf_.applyPresetForDataset(s.scene().volume.source);
+  note("TF/Dataset's preset");
+  tip("Back to the transfer function this dataset comes with (its preset).");
+  helpMarker("Control points: each gives a density its colour and its alpha (the opacity of a slab one voxel thick). "
+             "Between points the function is linear; outside them it keeps the first and last values. In the plot: drag "
+             "a point, double-click to add one, right-click a point to remove it.");
+  ImGui::SetNextItemWidth(std::max(80.0f, ImGui::GetContentRegionAvail().x - 110));
+  ImGui::InputText("##tf path", &tfPath_);
+  note("TF/path");
+  tip("The JSON file Save writes and Load reads.");
+  ImGui::SameLine();
+  if (ImGui::Button("Save")) {
+    const EditorResult r = tf_.save(tfPath_);
+    setMessage(r.ok ? "Saved " + tfPath_ : r.message, !r.ok);
+    messageOwner_ = Panel::TransferFunction;
+  }
+  note("TF/Save");
+  tip("Write the transfer function to the file as JSON.");
+  ImGui::SameLine();
+  if (ImGui::Button("Load")) {
+    const EditorResult r = tf_.load(tfPath_);
+    setMessage(r.ok ? "Loaded " + tfPath_ : r.message, !r.ok);
+    messageOwner_ = Panel::TransferFunction;
+  }
+  note("TF/Load");
+  tip("Read a transfer function from the file (a bad file keeps the current one and says why).");
+  // Only its own messages (a load elsewhere reports in the settings).
+  if (messageOwner_ == Panel::TransferFunction) messageLine(message_, messageIsError_);
+
   // One labelled row per control point.
-  ImGui::TextUnformatted("Control points");
-  helpMarker("Each point gives a density its colour and its alpha (the opacity of a slab one voxel thick). "
-             "Between points the function is linear; outside them it keeps the first and last values.");
   if (ImGui::BeginTable("points", 5, ImGuiTableFlags_SizingFixedFit | ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY,
-                        ImVec2(0, std::max(60.0f, ImGui::GetContentRegionAvail().y - 60.0f)))) {
+                        ImVec2(0, std::max(60.0f, ImGui::GetContentRegionAvail().y)))) {
     ImGui::TableSetupColumn("#");
     ImGui::TableSetupColumn("density", ImGuiTableColumnFlags_WidthStretch);
     ImGui::TableSetupColumn("colour");
@@ -157,69 +218,31 @@ void TeachingUi::tfEditorPanel(UiFrame& frame) {
       ImGui::TableNextRow();
       ImGui::TableNextColumn();
       if (ImGui::Selectable(std::to_string(i + 1).c_str(), tfSelected_ == i)) tfSelected_ = i;
+      tip("Select this point (its circle in the plot gets a yellow ring).");
       ImGui::TableNextColumn();
       ImGui::SetNextItemWidth(-1);
       if (ImGui::SliderFloat("##d", &p.density, 0.0f, 1.0f, "d %.3f")) tf_.setDensity(i, p.density);
       note("TF/point " + std::to_string(i + 1) + "/density");
+      tip("The density this point sits at (it never passes its neighbours). Ctrl+click to type.");
       ImGui::TableNextColumn();
       glm::vec3 rgb(p.rgba);
-      if (ImGui::ColorEdit3("##c", &rgb.x, ImGuiColorEditFlags_NoInputs)) tf_.setColor(i, rgb);
+      if (ImGui::ColorEdit3("##c", &rgb.x, ImGuiColorEditFlags_NoInputs | ImGuiColorEditFlags_NoTooltip)) tf_.setColor(i, rgb);
+      tip("The colour c at this density: click to change it.");
       ImGui::TableNextColumn();
       ImGui::SetNextItemWidth(-1);
       if (ImGui::SliderFloat("##a", &p.rgba.w, 0.0f, 1.0f, "α %.3f")) tf_.setAlpha(i, p.rgba.w);
       note("TF/point " + std::to_string(i + 1) + "/alpha");
+      tip("The opacity o at this density: of a slab one voxel thick. Ctrl+click to type.");
       ImGui::TableNextColumn();
       ImGui::BeginDisabled(tf_.size() <= TransferFunctionEditor::kMinPoints);
       if (ImGui::SmallButton("remove")) remove = i;
+      tip("Remove this point (or right-click it in the plot); at least one point stays.");
       ImGui::EndDisabled();
       ImGui::PopID();
     }
     ImGui::EndTable();
     if (remove >= 0 && tf_.removePoint(remove)) tfSelected_ = -1;
   }
-  if (ImGui::Button("Add point")) {
-    const int added = tf_.addPoint(tfSelected_ >= 0 ? std::min(1.0f, tf_.points()[std::size_t(tfSelected_)].density + 0.05f) : 0.5f);
-    if (added >= 0) tfSelected_ = added;
-  }
-  ImGui::SameLine();
-  ImGui::BeginDisabled(!tf_.canUndo());
-  if (ImGui::Button("Undo")) tf_.undo();
-  ImGui::EndDisabled();
-  ImGui::SameLine();
-  // Presets.
-  const std::vector<std::string> presets = TransferFunction::presetNames();
-  if (tfPreset_.empty()) tfPreset_ = TransferFunctionEditor::presetForDataset(s.scene().volume.source);
-  ImGui::SetNextItemWidth(110);
-  if (ImGui::BeginCombo("##preset", tfPreset_.c_str())) {
-    for (const std::string& p : presets) {
-      if (ImGui::Selectable(p.c_str(), p == tfPreset_)) {
-        tfPreset_ = p;
-        const EditorResult r = tf_.applyPreset(p);
-        setMessage(r.ok ? "Preset " + p : r.message, !r.ok);
-      }
-    }
-    ImGui::EndCombo();
-  }
-  ImGui::SameLine();
-  ImGui::TextUnformatted("preset");
-  ImGui::SameLine();
-  if (ImGui::Button("Dataset's preset")) tf_.applyPresetForDataset(s.scene().volume.source);
-  ImGui::SetNextItemWidth(std::max(80.0f, ImGui::GetContentRegionAvail().x - 110));
-  ImGui::InputText("##tf path", &tfPath_);
-  note("TF/path");
-  ImGui::SameLine();
-  if (ImGui::Button("Save")) {
-    const EditorResult r = tf_.save(tfPath_);
-    setMessage(r.ok ? "Saved " + tfPath_ : r.message, !r.ok);
-  }
-  note("TF/Save");
-  ImGui::SameLine();
-  if (ImGui::Button("Load")) {
-    const EditorResult r = tf_.load(tfPath_);
-    setMessage(r.ok ? "Loaded " + tfPath_ : r.message, !r.ok);
-  }
-  note("TF/Load");
-  messageLine(message_, messageIsError_);
 }
 
 }  // namespace vvrt::ui

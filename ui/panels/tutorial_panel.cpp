@@ -2,6 +2,9 @@
 // from the TutorialState checked each frame in TeachingUi::endPanels) and the scenarios (goal,
 // hint, start and check).
 #include <algorithm>
+#include <functional>
+#include <memory>
+#include <thread>
 
 #include <imgui.h>
 
@@ -13,79 +16,164 @@ namespace vvrt::ui {
 
 void TeachingUi::tutorialPanel(UiFrame& frame) {
   if (ImGui::BeginTabBar("tutorial tabs")) {
-    if (ImGui::BeginTabItem("Tutorial")) {
+    const bool tutorialTab = ImGui::BeginTabItem("Tutorial");
+    note("Tutorial/tab Tutorial");
+    tip("Levels that follow the steps of raycasting, each step with something to do.");
+    if (tutorialTab) {
       const TutorialLevel& level = tutorial_.currentLevel();
       const TutorialStep& step = tutorial_.currentStep();
       const int levels = int(tutorial_.levels().size());
-      ImGui::SetNextItemWidth(220);
-      if (ImGui::BeginCombo("##level", ("Level " + std::to_string(tutorial_.levelIndex() + 1) + ": " + level.title).c_str())) {
+      // The level's whole title: the combo gets the panel's width (a fixed width cut it off).
+      const std::string current = "Level " + std::to_string(tutorial_.levelIndex() + 1) + ": " + level.title;
+      ImGui::SetNextItemWidth(-1);
+      if (ImGui::BeginCombo("##level", current.c_str())) {
         for (int i = 0; i < levels; ++i) {
           const std::string label = "Level " + std::to_string(i + 1) + ": " + tutorial_.levels()[std::size_t(i)].title;
           if (ImGui::Selectable(label.c_str(), i == tutorial_.levelIndex())) tutorial_.goTo(i, 0, tutorialState(frame));
         }
         ImGui::EndCombo();
       }
-      ImGui::SameLine();
-      ImGui::Text("step %d/%zu", tutorial_.stepIndex() + 1, level.steps.size());
-      const float done = float(tutorial_.completedCount()) / float(std::max<std::size_t>(1, tutorial_.stepCount()));
-      ImGui::ProgressBar(done, ImVec2(-1, 0),
-                         (std::to_string(tutorial_.completedCount()) + "/" + std::to_string(tutorial_.stepCount()) + " done").c_str());
-      ImGui::PushStyleColor(ImGuiCol_Text, kAccentColour);
-      ImGui::TextWrapped("%s", step.title.c_str());
-      ImGui::PopStyleColor();
-      ImGui::TextWrapped("%s", step.text.c_str());
-      note("Tutorial/text");
+      note("Tutorial/Level");
+      if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s\nChoose a level; each follows one step of raycasting.", current.c_str());
+      // One row to find the way: the step, Back and Next, the progress over all levels.
       const bool completed = tutorial_.currentCompleted();
-      ImGui::PushStyleColor(ImGuiCol_Text, completed ? kOkColour : ImVec4(0.75f, 0.85f, 1.0f, 1.0f));
-      ImGui::TextWrapped("%s %s", completed ? (options_.unicode ? "✓ Done:" : "Done:") : "Your turn:", step.action.c_str());
-      ImGui::PopStyleColor();
-      note("Tutorial/action");
+      ImGui::AlignTextToFramePadding();
+      ImGui::Text("Step %d of %zu", tutorial_.stepIndex() + 1, level.steps.size());
+      ImGui::SameLine();
       ImGui::BeginDisabled(tutorial_.levelIndex() == 0 && tutorial_.stepIndex() == 0);
       if (ImGui::Button("< Back")) tutorial_.previous(tutorialState(frame));
       note("Tutorial/Back");
+      tip("The previous step.");
       ImGui::EndDisabled();
       ImGui::SameLine();
       if (ImGui::Button(completed ? "Next >" : "Skip >")) tutorial_.next(tutorialState(frame));
       note("Tutorial/Next");
+      tip(completed ? "On to the next step." : "Go on without doing this step (it stays not done).");
+      ImGui::SameLine();
+      const float done = float(tutorial_.completedCount()) / float(std::max<std::size_t>(1, tutorial_.stepCount()));
+      ImGui::ProgressBar(done, ImVec2(-1, 0),
+                         (std::to_string(tutorial_.completedCount()) + "/" + std::to_string(tutorial_.stepCount()) + " done").c_str());
+      note("Tutorial/progress");
+      tip("Steps completed, in all levels.");
+      ImGui::PushStyleColor(ImGuiCol_Text, kAccentColour);
+      ImGui::TextWrapped("%s", step.title.c_str());
+      ImGui::PopStyleColor();
+      const std::string action = std::string(completed ? (options_.unicode ? "✓ Done: " : "Done: ") : "Your turn: ") + step.action;
+      // The step's text scrolls in its own region, so that the action below it stays in sight
+      // however short the panel is.
+      const ImGuiStyle& style = ImGui::GetStyle();
+      const float wrap = ImGui::GetContentRegionAvail().x;
+      const float actionH = ImGui::CalcTextSize(action.c_str(), nullptr, false, wrap).y + 2.0f * style.ItemSpacing.y;
+      const float textNeeded = ImGui::CalcTextSize(step.text.c_str(), nullptr, false, wrap - style.ScrollbarSize).y + style.ItemSpacing.y;
+      const float textH = std::min(textNeeded, ImGui::GetContentRegionAvail().y - actionH);
+      const bool ownRegion = textH >= 2.0f * ImGui::GetTextLineHeightWithSpacing() && textNeeded > textH;
+      if (ownRegion) ImGui::BeginChild("step text", ImVec2(0, textH), false);
+      ImGui::TextWrapped("%s", step.text.c_str());
+      note("Tutorial/text");
+      if (ownRegion) ImGui::EndChild();
+      ImGui::PushStyleColor(ImGuiCol_Text, completed ? kOkColour : ImVec4(0.75f, 0.85f, 1.0f, 1.0f));
+      ImGui::TextWrapped("%s", action.c_str());
+      ImGui::PopStyleColor();
+      note("Tutorial/action");
       ImGui::EndTabItem();
     }
-    if (ImGui::BeginTabItem("Scenarios")) {
+    const bool scenarioTab = ImGui::BeginTabItem("Scenarios");
+    note("Tutorial/tab Scenarios");
+    tip("Challenges with a goal and a check: put what you learnt to use.");
+    if (scenarioTab) {
       const std::vector<ScenarioInfo>& list = scenarios();
       scenarioIndex_ = std::clamp(scenarioIndex_, 0, std::max(0, int(list.size()) - 1));
       if (list.empty()) {
         ImGui::TextUnformatted("No scenarios.");
       } else {
+        const bool working = scenarioTask_.active();
         ImGui::SetNextItemWidth(-1);
         if (ImGui::BeginCombo("##scenario", list[std::size_t(scenarioIndex_)].title.c_str())) {
           for (int i = 0; i < int(list.size()); ++i) {
-            if (ImGui::Selectable(list[std::size_t(i)].title.c_str(), i == scenarioIndex_)) {
+            if (ImGui::Selectable(list[std::size_t(i)].title.c_str(), i == scenarioIndex_) && i != scenarioIndex_) {
               scenarioIndex_ = i;
               scenario_.reset();
               scenarioResult_.reset();
+              ++scenarioGeneration_;  // a check still running belongs to the old one
               showHint_ = false;
             }
+            note("Scenario/item " + list[std::size_t(i)].id);
           }
           ImGui::EndCombo();
         }
+        note("Scenario/choose");
+        if (ImGui::IsItemHovered()) ImGui::SetTooltip("Choose a challenge: a goal to reach with the settings.");
         const ScenarioInfo& info = list[std::size_t(scenarioIndex_)];
         ImGui::TextWrapped("Goal: %s", info.goal.c_str());
         if (ImGui::SmallButton(showHint_ ? "Hide hint" : "Hint")) showHint_ = !showHint_;
+        note("Scenario/Hint");
         if (showHint_) ImGui::TextWrapped("%s", info.hint.c_str());
+        // Start and Check run the CPU tracer (reference images, the check's images) on the worker.
+        auto runOnWorker = [&](bool isCheck, std::function<ScenarioWork()> work) {
+          scenarioTaskIsCheck_ = isCheck;
+          scenarioTaskGeneration_ = scenarioGeneration_;
+          scenarioTask_.start([work = std::move(work)](const std::function<void(float)>&, const std::atomic<bool>&) {
+            ScenarioWork w = work();
+            w.thread = std::this_thread::get_id();
+            return w;
+          });
+        };
+        ImGui::BeginDisabled(working);
         if (ImGui::Button(scenario_ ? "Start again" : "Start")) {
-          try {
-            scenario_ = std::make_unique<ScenarioRun>(info.id, tutorialState(frame), frame.live.session.volume());
-            scenarioResult_.reset();
-          } catch (const std::exception& e) {
-            setMessage(e.what(), true);
-          }
+          ++scenarioGeneration_;
+          const TutorialState state = tutorialState(frame);
+          const std::shared_ptr<const Volume> volume = frame.live.session.volumePtr();
+          const std::string id = info.id;
+          const ScenarioOptions options = scenarioOptions_;
+          scenarioResult_.reset();
+          runOnWorker(false, [id, state, volume, options] {
+            ScenarioWork w;
+            w.started = std::make_shared<const ScenarioRun>(id, state, *volume, options);
+            return w;
+          });
         }
         note("Scenario/Start");
+        if (ImGui::IsItemHovered()) {
+          ImGui::SetTooltip("Remember the settings now as the start (and render its reference picture); then change "
+                            "the settings and press Check.");
+        }
         ImGui::SameLine();
         ImGui::BeginDisabled(!scenario_);
-        if (ImGui::Button("Check")) scenarioResult_ = scenario_->check(tutorialState(frame), frame.live.session.volume());
+        if (ImGui::Button("Check") && scenario_) {
+          const std::shared_ptr<const ScenarioRun> run = scenario_;
+          const TutorialState state = tutorialState(frame);
+          const std::shared_ptr<const Volume> volume = frame.live.session.volumePtr();
+          runOnWorker(true, [run, state, volume] {
+            ScenarioWork w;
+            w.result = run->check(state, *volume);
+            return w;
+          });
+        }
         note("Scenario/Check");
+        if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled)) {
+          ImGui::SetTooltip(scenario_ ? "Judge the settings now against the goal." : "Press Start first.");
+        }
         ImGui::EndDisabled();
-        if (scenarioResult_) messageLine((scenarioResult_->passed ? "Passed: " : "Not yet: ") + scenarioResult_->message, !scenarioResult_->passed);
+        ImGui::EndDisabled();
+        if (scenarioTask_.active()) {
+          // The tracer runs on the worker; the panels stay live.
+          ImGui::SameLine();
+          const char* spin[] = {"|", "/", "-", "\\"};
+          ImGui::TextDisabled("%s %s", scenarioTaskIsCheck_ ? "checking..." : "starting (rendering the reference)...",
+                              spin[int(ImGui::GetTime() * 8.0) % 4]);
+          note("Scenario/working");
+        } else if (scenario_ && !scenarioResult_) {
+          ImGui::SameLine();
+          ImGui::TextDisabled("started: change the settings, then Check");
+        }
+        if (scenarioResult_) {
+          // The last verdict stays until the next Check (greyed while a new one runs).
+          const bool again = scenarioTask_.active();
+          if (again) ImGui::BeginDisabled();
+          messageLine((scenarioResult_->passed ? "Passed: " : "Not yet: ") + scenarioResult_->message, !scenarioResult_->passed);
+          note("Scenario/result");
+          if (again) ImGui::EndDisabled();
+        }
       }
       ImGui::EndTabItem();
     }
