@@ -4,21 +4,37 @@
 # and, given a volume, the VTK reference scene; and the teaching-scene view (1024x768) with 16x16,
 # 32x32 and 48x48 virtual screens and a ~10^5-sample one (64x64 at step 0.5 voxels: 98k visible
 # sample spheres on the bundled MRI). Prints medians of N frames; asserts nothing.
+# --geometry: instead, the teaching scene's geometry alone for those four screens (no live
+# volume; the camera moving a little every frame, so the per-view culling runs each time), through
+# the gated benchmark in tests/engine/test_teaching_scene.cpp (TeachingSceneBench): median and min
+# wall time, and the CPU time of all threads, which a busy machine disturbs less.
 #
 #   scripts/bench_live_view.sh [--frames N] [--engine PATH/engine256x256x128.u8.raw] [--vvrt PATH]
+#   scripts/bench_live_view.sh --geometry [--frames N] [--build DIR]   (DIR: default build/release)
 set -euo pipefail
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 frames=5
 engine=""
 vvrt="$repo/build/release/vvrt"
+geometry=0
+build="$repo/build/release"
 while [ $# -gt 0 ]; do
   case "$1" in
     --frames) frames="${2:?}"; shift 2 ;;
     --engine) engine="${2:?}"; shift 2 ;;
     --vvrt) vvrt="${2:?}"; shift 2 ;;
+    --geometry) geometry=1; shift ;;
+    --build) build="${2:?}"; shift 2 ;;
     *) echo "bench_live_view.sh: unknown argument '$1'" >&2; exit 2 ;;
   esac
 done
+if [ "$geometry" = 1 ]; then
+  bench="$build/tests/engine_test_teaching_scene"
+  [ -x "$bench" ] || { echo "bench_live_view.sh: $bench is not built" >&2; exit 1; }
+  VVRT_TEACHING_BENCH="16:1 32:1 48:1 64:0.5" VVRT_TEACHING_BENCH_FRAMES="$frames" \
+    "$bench" --gtest_filter='TeachingSceneBench.*' 2>/dev/null | grep '^bench '
+  exit 0
+fi
 [ -x "$vvrt" ] || { echo "bench_live_view.sh: $vvrt is not built (scripts/build.sh)" >&2; exit 1; }
 out="$(mktemp -d)"
 trap 'rm -rf "$out"' EXIT

@@ -290,9 +290,16 @@ constexpr const char* kThinCylinderVertex = R"(
 layout(location = 2) in vec4 iStartRadius;
 layout(location = 3) in vec4 iEndMinPixels;
 layout(location = 4) in vec4 iColour;
+uniform vec3 uLightEye;
+uniform float uAmbient;
+uniform float uDiffuse;
+uniform int uLit;
 out float vAcross;
-flat out vec3 vSide;
-flat out vec3 vFacing;
+// The shading across the width, per ray: colour · (ambient + diffuse · max(u·(S·L) + √(1 − u²)·(F·L), 0)),
+// which is shade() of N = u·S + √(1 − u²)·F with the dot products taken once per ray.
+flat out vec3 vAmbientColour;
+flat out vec3 vDiffuseColour;
+flat out vec2 vLightAcross;  // S·L, F·L
 vec3 towardsEye(vec3 p) { return uPerspective != 0 ? -normalize(p) : vec3(0.0, 0.0, 1.0); }
 vec3 across(vec3 w, vec3 v) {
   vec3 s = cross(w, v);
@@ -308,14 +315,24 @@ void main() {
   vColour = iColour;
   if (!thinnerThan(THIN_PIXELS, A, rA, B, rB)) {
     gl_Position = vec4(0.0, 0.0, 2.0, 1.0);
-    vSide = vFacing = vec3(0.0, 0.0, 1.0);
+    vAmbientColour = vDiffuseColour = vec3(0.0);
+    vLightAcross = vec2(0.0);
     return;
   }
   vec3 axis = B - A;
   float len = length(axis);
   vec3 w = len > 0.0 ? axis / len : vec3(0.0, 0.0, 1.0);
-  vSide = across(w, towardsEye(0.5 * (A + B)));
-  vFacing = cross(vSide, w);
+  vec3 side = across(w, towardsEye(0.5 * (A + B)));
+  vec3 facing = cross(side, w);
+  if (uLit != 0) {
+    vAmbientColour = iColour.rgb * uAmbient;
+    vDiffuseColour = iColour.rgb * uDiffuse;
+    vLightAcross = vec2(dot(side, uLightEye), dot(facing, uLightEye));
+  } else {
+    vAmbientColour = iColour.rgb;
+    vDiffuseColour = vec3(0.0);
+    vLightAcross = vec2(0.0);
+  }
   bool atB = aPosition.x > 0.0;
   vec3 E = atB ? B : A;
   float r = atB ? rB : rA;
@@ -328,15 +345,15 @@ void main() {
 
 constexpr const char* kThinCylinderFragment = R"(
 in float vAcross;
-flat in vec3 vSide;
-flat in vec3 vFacing;
+flat in vec3 vAmbientColour;
+flat in vec3 vDiffuseColour;
+flat in vec2 vLightAcross;
 flat in vec4 vColour;
-uniform int uLit;
 out vec4 fragColour;
 void main() {
   float u = clamp(vAcross, -1.0, 1.0);
-  vec3 N = u * vSide + sqrt(max(1.0 - u * u, 0.0)) * vFacing;
-  fragColour = vec4(uLit != 0 ? shade(vColour.rgb, N) : vColour.rgb, vColour.a);
+  float lambert = max(u * vLightAcross.x + sqrt(max(1.0 - u * u, 0.0)) * vLightAcross.y, 0.0);
+  fragColour = vec4(vAmbientColour + vDiffuseColour * lambert, vColour.a);
 }
 )";
 
@@ -675,23 +692,30 @@ void cullHiddenSpheres(const std::vector<SphereInstance>& in, const View& view, 
       continue;
     }
     const float inner = perspective ? f * r / c.distance : f * r;  // pixels
-    const float toRho = perspective ? c.distance / f : 1.0f / f;
+    const float toRho2 = perspective ? (c.distance / f) * (c.distance / f) : 1.0f / (f * f);
+    const float sphereFront = c.distance - r;  // no cell can get below this from this sphere
     cellRange(c.x - inner, c.x + inner, cw, x0, x1);
     cellRange(c.y - inner, c.y + inner, ch, y0, y1);
+    bool lowered = false;
     for (int cy = y0; cy <= y1; ++cy) {
       const float py0 = float(cy * kCullCell) + 0.5f, py1 = float(std::min((cy + 1) * kCullCell, H)) - 0.5f;
       const float dy = std::max(std::abs(py0 - c.y), std::abs(py1 - c.y));
       float* row = &s.cells[std::size_t(cy) * std::size_t(cw)];
       for (int cx = x0; cx <= x1; ++cx) {
+        if (row[cx] <= sphereFront) continue;  // already hidden from nearer than this sphere could
         const float px0 = float(cx * kCullCell) + 0.5f, px1 = float(std::min((cx + 1) * kCullCell, W)) - 0.5f;
         const float dx = std::max(std::abs(px0 - c.x), std::abs(px1 - c.x));
-        const float rho = std::sqrt(dx * dx + dy * dy) * toRho;
-        if (rho >= r) continue;
-        row[cx] = std::min(row[cx], c.distance - std::sqrt(r * r - rho * rho));
+        const float rho2 = (dx * dx + dy * dy) * toRho2;
+        if (rho2 >= r * r) continue;
+        const float hides = c.distance - std::sqrt(r * r - rho2);
+        if (hides < row[cx]) {
+          row[cx] = hides;
+          lowered = true;
+        }
       }
     }
     // The tiles those cells lie in: their largest cell again.
-    if (x0 > x1 || y0 > y1) continue;
+    if (!lowered || x0 > x1 || y0 > y1) continue;
     for (int ty = y0 / kTileCells; ty <= y1 / kTileCells; ++ty) {
       for (int tx = x0 / kTileCells; tx <= x1 / kTileCells; ++tx) {
         float largest = 0.0f;

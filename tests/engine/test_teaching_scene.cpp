@@ -6,8 +6,10 @@
 // everything at the end; sequential mode grows pixel after pixel. Also prints build and frame
 // times (no timing assertion but a generous one on the CPU build of 10^5 samples) and writes
 // PNGs of the scene to the build folder. Cylinder impostors against the analytic cylinder and
-// against the meshes they replaced; the hidden-sphere culling leaves the picture unchanged to the
-// bit; unchanged instances are not re-uploaded, changed ones are.
+// against the meshes they replaced; thin rays shaded as round cylinders; the hidden-sphere culling
+// leaves the picture unchanged to the bit; unchanged instances are not re-uploaded, changed ones
+// are. TeachingSceneBench (skipped unless VVRT_TEACHING_BENCH is set) times the bundled MRI's
+// scene for docs/performance.md.
 #include <gtest/gtest.h>
 
 #include <glad/gl.h>
@@ -17,9 +19,11 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <ctime>
 #include <iostream>
 #include <memory>
 #include <numeric>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -29,6 +33,8 @@
 #include "gl/framebuffer.h"
 #include "gl/gl_context.h"
 #include "gl/gl_log.h"
+#include "commands/scene_flags.h"
+#include "render/frame_renderer.h"
 #include "render/geometry_pass.h"
 #include "render/mesh.h"
 #include "render/view.h"
@@ -991,6 +997,48 @@ TEST_F(TeachingSceneGl, CylinderImpostorsCoverTheMeshesWithinAPixel) {
   }
 }
 
+// A thin cylinder (a ray: under 2 pixels in radius, drawn as one quad without per-fragment depth)
+// is shaded as the round cylinder it stands for: across its width the normal turns from the
+// lower side through the one facing the eye to the upper side, N = (0, y/r, √(1 − (y/r)²)) for a
+// cylinder along x seen from +z, and each pixel shows c·(ambient + diffuse·max(N·L, 0)). The
+// light comes from above left, so the upper edge is lit more than the lower one.
+TEST_F(TeachingSceneGl, ThinCylindersAreShadedAsRoundCylinders) {
+  const int side = 96;
+  const View view = pinholeView(glm::vec3(0.0f, 0.0f, 2.0f), glm::vec3(0.0f), glm::vec3(0, 1, 0), 30.0f, {side, side});
+  const float pixelsPerUnitAt2 = pixelsPerUnit(view, 2.0f);
+  const float r = 1.95f / pixelsPerUnitAt2;  // under 2 pixels: the thin program's; rows at u ≈ ±0.26, ±0.77
+  const glm::vec4 colour(0.9f, 0.6f, 0.3f, 1.0f);
+  GeometryList list;
+  list.cylinders = {{{-0.3f, 0.0f, 0.0f}, r, {0.3f, 0.0f, 0.0f}, 0.0f, colour}};
+  const Rendered image = render(list, view);
+  const GeometryShading& shading = pass_->shading();
+  const glm::vec3 L = glm::normalize(shading.lightDirectionEye);
+  int compared = 0, off = 0;
+  float upper = 0.0f, lower = 0.0f;
+  for (int yTop = 0; yTop < side; ++yTop) {
+    // The pixel centre's height above the axis in world units at the axis's depth (the quad's
+    // depth is nearer by r: its outline larger by r/2, under 1 %).
+    const float y = (float(side) * 0.5f - (float(yTop) + 0.5f)) / pixelsPerUnitAt2;
+    const float u = y / r;
+    if (std::abs(u) > 0.85f) continue;  // the outline's pixels are partly the rasteriser's choice
+    for (int x = side / 2 - 10; x <= side / 2 + 10; ++x) {
+      const glm::vec3 got = image.colourAt(x, yTop);
+      const glm::vec3 N(0.0f, u, std::sqrt(std::max(1.0f - u * u, 0.0f)));
+      const glm::vec3 expected = glm::vec3(colour) * (shading.ambient + shading.diffuse * std::max(glm::dot(N, L), 0.0f));
+      ++compared;
+      if (glm::length(got - expected) > 0.04f && ++off <= 5) {
+        ADD_FAILURE() << "pixel " << x << "," << yTop << " (u " << u << "): " << got.x << " " << got.y << " " << got.z
+                      << ", expected " << expected.x << " " << expected.y << " " << expected.z;
+      }
+      if (u > 0.5f) upper = std::max(upper, got.y);
+      if (u < -0.5f) lower = std::max(lower, got.y);
+    }
+  }
+  EXPECT_GE(compared, 21 * 2) << "the ray should cover at least two rows of pixels";
+  EXPECT_EQ(off, 0);
+  EXPECT_GT(upper, lower + 0.02f) << "the side towards the light is the brighter one";
+}
+
 // ---- hidden-sphere culling -------------------------------------------------------------------
 
 // A dense screen's samples (10^5, ray behind ray from the side): the pass leaves most of them out
@@ -1127,6 +1175,108 @@ TEST_F(TeachingSceneGl, PrintsFrameTimes) {
     }
   }
   pass_->setSphereDrawing(SphereDrawing::Impostor);
+}
+
+// The bundled MRI's teaching scene as docs/performance.md measures it (scripts/bench_live_view.sh
+// --geometry runs it): the default scene with an N×N virtual screen at a step, seen by the
+// observer camera `vvrt render --view scene` picks at 1024×768, the geometry alone (preview
+// off: upload + opaque + copy + transparent, FrameRenderer's timed passes), the camera moving a
+// little every frame so the per-view culling runs each time. Prints the median and min wall time
+// and the median CPU time of all threads (llvmpipe's too: steadier than wall time on a busy
+// machine). Runs only with VVRT_TEACHING_BENCH="16:1 64:0.5 ..." (side:step pairs; frames from
+// VVRT_TEACHING_BENCH_FRAMES, default 9; VVRT_TEACHING_BENCH_PNG=PREFIX writes the last frame);
+// asserts nothing.
+double processCpuMs() {  // CPU time of every thread of this process (llvmpipe's included)
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
+}
+
+TEST(TeachingSceneBench, BundledMriGeometryFrameTimes) {
+  const char* spec = std::getenv("VVRT_TEACHING_BENCH");
+  if (spec == nullptr || *spec == '\0') GTEST_SKIP() << "set VVRT_TEACHING_BENCH=\"SIDE:STEP ...\" to run";
+  const int frames = std::getenv("VVRT_TEACHING_BENCH_FRAMES") ? std::atoi(std::getenv("VVRT_TEACHING_BENCH_FRAMES")) : 9;
+  const glm::ivec2 size(1024, 768);
+  std::string error;
+  auto context = gl::createContext(gl::ContextKind::OSMesa, size, "teaching bench", error);
+  ASSERT_NE(context, nullptr) << error;
+  const Volume volume = loadSceneVolume(cli::defaultScene().volume);
+  std::istringstream pairs(spec);
+  std::string pair;
+  while (pairs >> pair) {
+    const int side = std::atoi(pair.c_str());
+    const float step = pair.find(':') != std::string::npos ? std::strtof(pair.c_str() + pair.find(':') + 1, nullptr) : 1.0f;
+    Scene scene = cli::defaultScene();
+    scene.virtualScreen.width = scene.virtualScreen.height = side;
+    scene.render.stepVoxels = step;
+    const Tracer tracer(volume, scene.transferFunction, scene.render, scene.model);
+    const std::vector<RayRecord> rays = tracer.traceScreen(scene.virtualScreen.camera, side, side);
+    const TeachingSceneInput input{scene, volume.worldExtent(), rays};
+    TeachingSceneOptions options;
+    options.showPreview = false;
+    GeometryList list;
+    buildTeachingScene(input, options, nullptr, list);
+    const Camera observer = cli::observerCameraFor(scene, volume);
+    FrameRenderer renderer;
+    gl::Framebuffer target(size, gl::DepthFormat::Depth24);
+    ASSERT_TRUE(target.ready()) << target.error();
+    // VVRT_TEACHING_BENCH_PART=no-spheres|no-cylinders|no-inside|no-outside|no-quads|nothing times the
+    // list without that part (what the part costs: the difference).
+    const std::string part = std::getenv("VVRT_TEACHING_BENCH_PART") ? std::getenv("VVRT_TEACHING_BENCH_PART") : "";
+    const auto strip = [&](GeometryList& l) {
+      const float inside = options.insideRadius * scene.model.scale;
+      const auto drop = [&](auto pred) {
+        l.cylinders.erase(std::remove_if(l.cylinders.begin(), l.cylinders.end(), pred), l.cylinders.end());
+      };
+      if (part == "no-spheres") l.spheres.clear();
+      if (part == "no-cylinders") l.cylinders.clear();
+      if (part == "no-inside") drop([&](const CylinderInstance& c) { return c.radius == inside; });
+      if (part == "no-outside") drop([&](const CylinderInstance& c) { return c.radius < inside; });
+      if (part == "no-quads") l.quads.clear();
+      if (part == "nothing") { l.spheres.clear(); l.cylinders.clear(); }
+    };
+    FrameInput in;
+    in.geometry = &list;
+    in.showPreview = false;
+    std::vector<double> total, opaque, cull, cpu;
+    std::size_t culled = 0;
+    for (int i = -2; i < frames; ++i) {  // two warm-up frames
+      Camera c = observer;
+      const float angle = 0.002f * float(i + 3);  // a slow orbit about the up axis
+      const glm::vec3 offset = c.eye - c.target;
+      c.eye = c.target + glm::vec3(glm::rotate(glm::mat4(1.0f), angle, glm::normalize(c.up)) * glm::vec4(offset, 0.0f));
+      const std::vector<View> views = {pinholeView(c.eye, c.target, c.up, c.fovDegrees, size)};
+      buildTeachingScene(input, options, nullptr, list);
+      strip(list);
+      const auto start = Clock::now();
+      const double cpuStart = processCpuMs();
+      renderer.render(views, {target.id(), size}, in, true);
+      glFinish();
+      const double ms = msSince(start);
+      if (i < 0) continue;
+      total.push_back(ms);
+      cpu.push_back(processCpuMs() - cpuStart);
+      opaque.push_back(renderer.stats().geometryMs);
+      cull.push_back(renderer.geometry().stats().cullMs);
+      culled = renderer.geometry().stats().culledSpheres;
+    }
+    const auto medianOf = [](std::vector<double> v) {
+      std::sort(v.begin(), v.end());
+      return v[v.size() / 2];
+    };
+    std::size_t cylinders = 0;
+    for (const CylinderInstance& c : list.cylinders) cylinders += c.colour.w >= 1.0f ? 1 : 0;
+    std::cout << "bench " << side << "x" << side << " step " << step << ": " << list.spheres.size() << " spheres ("
+              << culled << " culled), " << cylinders << " opaque cylinders; geometry median "
+              << medianOf(total) << " ms (min " << *std::min_element(total.begin(), total.end())
+              << "), opaque median " << medianOf(opaque) << " ms, cull median " << medianOf(cull) << " ms, CPU time (all threads) median " << medianOf(cpu) << " ms ("
+              << total.size() << " frames)\n";
+    if (std::getenv("VVRT_TEACHING_BENCH_PNG")) {
+      const std::vector<std::uint8_t> rgb = target.readPixelsRgb8();
+      writePngRgb8(std::string(std::getenv("VVRT_TEACHING_BENCH_PNG")) + std::to_string(side) + ".png", size.x,
+                   size.y, rgb);
+    }
+  }
 }
 
 }  // namespace
