@@ -10,6 +10,8 @@
 #include "xr/xorg_server.h"
 
 #include <gtest/gtest.h>
+
+#include "engine/lsan_mesa.h"
 #include <nlohmann/json.hpp>
 
 #include "vvrt/raycast/image.h"

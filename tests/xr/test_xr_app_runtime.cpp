@@ -8,6 +8,8 @@
 // desktop with one message. Skips when the test runtime is not built.
 #include <gtest/gtest.h>
 
+#include "engine/lsan_mesa.h"
+
 #define GLM_ENABLE_EXPERIMENTAL
 #include <glm/gtx/quaternion.hpp>
 

@@ -8,6 +8,8 @@
 #include <dlfcn.h>
 
 #include <gtest/gtest.h>
+
+#include "engine/lsan_mesa.h"
 #include <nlohmann/json.hpp>
 
 #include "vvrt/raycast/image.h"

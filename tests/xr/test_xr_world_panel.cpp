@@ -6,6 +6,8 @@
 // layer, with the window's UI extension and the headset extension in one frame loop.
 #include <gtest/gtest.h>
 
+#include "engine/lsan_mesa.h"
+
 #define GLM_ENABLE_EXPERIMENTAL
 #include <glm/gtx/quaternion.hpp>
 

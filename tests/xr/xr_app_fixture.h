@@ -94,6 +94,13 @@ class XrRuntimeTest : public ::testing::Test {
     env_.emplace_back(std::make_unique<ScopedEnv>("XR_CORE_VALIDATION_EXPORT_TYPE", "text"));
     env_.emplace_back(std::make_unique<ScopedEnv>("XR_CORE_VALIDATION_FILE_NAME", validationLog_.string()));
     env_.emplace_back(std::make_unique<ScopedEnv>("VVRT_XR_DUMP_DIR", (dir_ / "dump").string()));
+#if defined(VVRT_TEST_HAS_ASAN) && defined(VVRT_SOURCE_DIR)
+    // `vvrt` run as a child in the sanitizer build: address errors still abort it, but its leak
+    // check is off — GLX unloads Mesa's driver before the report, leaving driver leaks with no
+    // module to suppress by. The same code paths run in-process in the other tests of this
+    // program, under LeakSanitizer with the driver pinned (engine/lsan_mesa.h).
+    env_.emplace_back(std::make_unique<ScopedEnv>("ASAN_OPTIONS", "detect_leaks=0"));
+#endif
   }
   void TearDown() override {
     env_.clear();

@@ -25,6 +25,17 @@ set_target_properties(vvrt_xr_test_runtime PROPERTIES
   VISIBILITY_INLINES_HIDDEN ON
   LIBRARY_OUTPUT_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
 target_link_options(vvrt_xr_test_runtime PRIVATE -Wl,--no-undefined)
+# A runtime is loaded into other programs (hello_xr) that have no sanitizer runtime, so it is
+# never built with one, even in the sanitizer build (it still runs inside our sanitized tests).
+if(VVRT_SANITIZE)
+  foreach(property COMPILE_OPTIONS LINK_OPTIONS)
+    get_target_property(_options vvrt_xr_test_runtime ${property})
+    if(_options)
+      list(FILTER _options EXCLUDE REGEX "^-fsanitize|^-fno-omit-frame-pointer$")
+      set_target_properties(vvrt_xr_test_runtime PROPERTIES ${property} "${_options}")
+    endif()
+  endforeach()
+endif()
 
 # The manifest names the library by absolute path; written at generate time per configuration.
 set(VVRT_XR_TEST_RUNTIME_LIBRARY "$<TARGET_FILE:vvrt_xr_test_runtime>")
