@@ -21,6 +21,8 @@
 
 extern char** environ;
 
+#include "support/x_server_process.h"
+
 namespace vvrt::test {
 
 class XvfbServer {
@@ -67,32 +69,12 @@ class XvfbServer {
   bool running() const { return pid_ > 0; }
 
  private:
-  static std::string socketPath(int number) { return "/tmp/.X11-unix/X" + std::to_string(number); }
-  static bool exists(const std::string& path) {
-    struct stat info {};
-    return stat(path.c_str(), &info) == 0;
-  }
-  static std::string findInPath(const std::string& name) {
-    const char* path = std::getenv("PATH");
-    std::stringstream dirs(path ? path : "/usr/bin:/bin");
-    for (std::string dir; std::getline(dirs, dir, ':');) {
-      const std::string candidate = dir + "/" + name;
-      if (access(candidate.c_str(), X_OK) == 0) return candidate;
-    }
-    return {};
-  }
+  static std::string socketPath(int number) { return xserver::socketPath(number); }
+  static bool exists(const std::string& path) { return xserver::exists(path); }
+  static std::string findInPath(const std::string& name) { return xserver::findInPath(name); }
 
   // Reaps the server if it exited within `wait`; true when it is gone.
-  bool waitFor(std::chrono::milliseconds wait) {
-    const auto until = std::chrono::steady_clock::now() + wait;
-    while (true) {
-      int status = 0;
-      const pid_t r = waitpid(pid_, &status, WNOHANG);
-      if (r == pid_ || r < 0) return true;
-      if (std::chrono::steady_clock::now() >= until) return false;
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-  }
+  bool waitFor(std::chrono::milliseconds wait) { return xserver::reapWithin(pid_, wait); }
 
   bool launch(const std::string& xvfb, int number, std::chrono::steady_clock::time_point deadline,
               std::string& error) {

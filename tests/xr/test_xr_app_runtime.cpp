@@ -34,17 +34,8 @@ namespace {
 
 using nlohmann::json;
 using test::pose;
-
-Scene sphereScene() {
-  Scene scene;
-  scene.volume.source = "builtin:sphere";
-  scene.volume.builtinDims = glm::ivec3(32);
-  scene.transferFunction = TransferFunction::preset("sphere");
-  return scene;
-}
-std::shared_ptr<const Volume> sphereVolume() {
-  return std::make_shared<const Volume>(makeBuiltinVolume("sphere", glm::ivec3(32)));
-}
+using test::sphereScene;
+using test::sphereVolume;
 
 // Runs the window with the headset for `frames` frames (no animation: every frame is the whole
 // picture, so a render of any one frame's pose can be compared).

@@ -27,14 +27,8 @@ namespace {
 
 using nlohmann::json;
 using test::pose;
-
-Scene sphereScene() {
-  Scene scene;
-  scene.volume.source = "builtin:sphere";
-  scene.volume.builtinDims = glm::ivec3(32);
-  scene.transferFunction = TransferFunction::preset("sphere");
-  return scene;
-}
+using test::sphereScene;
+using test::sphereVolume;
 
 struct PanelRun {
   XrStatus status;
@@ -74,7 +68,7 @@ class XrWorldPanel : public test::XrRuntimeTest {
     XrExtension xr;
     ui::DesktopUiExtension panels(ui::UiOptions{});
     PanelRun r;
-    const engine::DesktopResult desktop = engine::runDesktop(scene, std::make_shared<const Volume>(makeBuiltinVolume("sphere", glm::ivec3(32))), d, {&xr, &panels});
+    const engine::DesktopResult desktop = engine::runDesktop(scene, sphereVolume(), d, {&xr, &panels});
     EXPECT_TRUE(desktop.opened) << desktop.error;
     r.status = xr.status();
     r.panelShown = panels.worldPanelShown();

@@ -24,6 +24,8 @@
 
 extern char** environ;
 
+#include "support/x_server_process.h"
+
 namespace vvrt::test {
 
 class XorgServer {
@@ -117,37 +119,18 @@ Section "Screen"
 EndSection
 )";
 
-  static std::string socketPath(int number) { return "/tmp/.X11-unix/X" + std::to_string(number); }
-  static bool exists(const std::string& path) {
-    struct stat info {};
-    return stat(path.c_str(), &info) == 0;
-  }
+  static std::string socketPath(int number) { return xserver::socketPath(number); }
+  static bool exists(const std::string& path) { return xserver::exists(path); }
   static std::string readFile(const std::string& path) {
     std::ifstream in(path);
     std::stringstream text;
     text << in.rdbuf();
     return text.str();
   }
-  static std::string findInPath(const std::string& name) {
-    const char* path = std::getenv("PATH");
-    std::stringstream dirs(path ? path : "/usr/bin:/bin");
-    for (std::string dir; std::getline(dirs, dir, ':');) {
-      const std::string candidate = dir + "/" + name;
-      if (access(candidate.c_str(), X_OK) == 0) return candidate;
-    }
-    return {};
-  }
+  static std::string findInPath(const std::string& name) { return xserver::findInPath(name); }
 
-  bool waitFor(std::chrono::milliseconds wait) {
-    const auto until = std::chrono::steady_clock::now() + wait;
-    while (true) {
-      int status = 0;
-      const pid_t r = waitpid(pid_, &status, WNOHANG);
-      if (r == pid_ || r < 0) return true;
-      if (std::chrono::steady_clock::now() >= until) return false;
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-  }
+  // Reaps the server if it exited within `wait`; true when it is gone.
+  bool waitFor(std::chrono::milliseconds wait) { return xserver::reapWithin(pid_, wait); }
 
   bool launch(int number, std::chrono::steady_clock::time_point deadline, std::string& error) {
     const std::string xorg = findInPath("Xorg");

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -20,6 +21,9 @@
 #include <glm/gtc/quaternion.hpp>
 
 #include "engine/xvfb_server.h"
+#include "vvrt/raycast/procedural.h"
+#include "vvrt/raycast/scene.h"
+#include "vvrt/raycast/volume.h"
 
 namespace vvrt::test {
 
@@ -133,6 +137,18 @@ class XrRuntimeTest : public ::testing::Test {
   std::vector<std::unique_ptr<ScopedEnv>> env_;
   std::filesystem::path dir_, validationLog_;
 };
+
+// The headset tests' scene: a 32³ sphere with its preset TF, the rest the defaults.
+inline Scene sphereScene() {
+  Scene scene;
+  scene.volume.source = "builtin:sphere";
+  scene.volume.builtinDims = glm::ivec3(32);
+  scene.transferFunction = TransferFunction::preset("sphere");
+  return scene;
+}
+inline std::shared_ptr<const Volume> sphereVolume() {
+  return std::make_shared<const Volume>(makeBuiltinVolume("sphere", glm::ivec3(32)));
+}
 
 inline nlohmann::json pose(glm::vec3 p, glm::quat q = glm::quat(1, 0, 0, 0)) {
   return {{"position", {p.x, p.y, p.z}}, {"orientation", {q.x, q.y, q.z, q.w}}};
