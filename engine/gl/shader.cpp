@@ -158,6 +158,7 @@ bool ShaderProgram::build(std::string_view vertexSource, std::string_view fragme
   }
   release();
   program_ = program;
+  source_ = std::string(vertexSource) + "\n" + std::string(fragmentSource);
   state_ = ProgramState::Ready;
   lastError_.clear();
   return true;
@@ -174,8 +175,12 @@ int ShaderProgram::uniformLocation(std::string_view uniform) {
   const std::string key(uniform);
   const GLint location = glGetUniformLocation(program_, key.c_str());
   if (location < 0) {
-    // Also what an unused (optimised-out) uniform gives; a warning, not an error.
-    VVRT_LOG(LogLevel::Warning, "program '" << name_ << "' has no active uniform '" << key << "'");
+    // A name the sources never mention is a mistake worth a warning; one they declare but this
+    // variant compiled out (the raycaster's programs per method and lighting share one uniform
+    // list) is normal, worth a debug line only.
+    const bool declared = source_.find(key) != std::string::npos;
+    VVRT_LOG(declared ? LogLevel::Debug : LogLevel::Warning,
+             "program '" << name_ << "' has no active uniform '" << key << "'" << (declared ? " (compiled out)" : ""));
   }
   locations_.emplace(key, location);
   return location;

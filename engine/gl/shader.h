@@ -80,6 +80,7 @@ class ShaderProgram {
   unsigned int program_ = 0;
   ProgramState state_ = ProgramState::Empty;
   std::string lastError_;
+  std::string source_;  // the current program's stages, to tell a typo from a compiled-out uniform
   std::unordered_map<std::string, int, StringHash, std::equal_to<>> locations_;
 };
 

@@ -267,6 +267,18 @@ TEST_F(OsMesa, UnknownUniformWarnsOnce) {
   EXPECT_GE(program.uniformLocation("uColour"), 0);
 }
 
+// A uniform the source declares but the compiler removed (a variant that does not use it) is
+// normal for the raycaster's per-method programs: a debug line, not a warning.
+TEST_F(OsMesa, ACompiledOutUniformIsADebugLineNotAWarning) {
+  ShaderProgram program("compiled out");
+  ASSERT_TRUE(program.build(stage(kFullScreenVertex), stage(std::string("uniform float uUnused;\n") + kUniformColourFragment)));
+  LogCapture capture;
+  program.setUniform("uUnused", 1.0f);
+  EXPECT_EQ(capture.count(LogLevel::Warning), 0u) << capture.text();
+  EXPECT_TRUE(capture.contains("'uUnused' (compiled out)", LogLevel::Debug)) << capture.text();
+  EXPECT_EQ(program.uniformLocation("uUnused"), -1);
+}
+
 TEST_F(OsMesa, CheckedCallNamesCallErrorAndLocation) {
   LogCapture capture;
   const bool clean = VVRT_GL_CHECK(glEnable(0xDEAD));
