@@ -20,7 +20,7 @@
 #include "commands/cli.h"
 #include "desktop/desktop_app.h"
 #include "engine/lsan_mesa.h"
-#include "engine/xvfb_server.h"
+#include "support/display_test.h"
 #include "vvrt/raycast/image.h"
 #include "vvrt/raycast/procedural.h"
 #include "vvrt/raycast/scene.h"
@@ -28,31 +28,7 @@
 namespace vvrt::engine {
 namespace {
 
-// Sets an environment variable for one scope (null: unsets it), then restores it.
-class ScopedEnv {
- public:
-  ScopedEnv(const char* name, const char* value) : name_(name) {
-    if (const char* old = std::getenv(name)) previous_ = old;
-    if (value) {
-      setenv(name, value, 1);
-    } else {
-      unsetenv(name);
-    }
-  }
-  ~ScopedEnv() {
-    if (previous_) {
-      setenv(name_.c_str(), previous_->c_str(), 1);
-    } else {
-      unsetenv(name_.c_str());
-    }
-  }
-  ScopedEnv(const ScopedEnv&) = delete;
-  ScopedEnv& operator=(const ScopedEnv&) = delete;
-
- private:
-  std::string name_;
-  std::optional<std::string> previous_;
-};
+using test::ScopedEnv;
 
 std::filesystem::path tempPath(const std::string& name) {
   return std::filesystem::temp_directory_path() / ("vvrt-desktop-" + std::to_string(getpid()) + "-" + name);
@@ -77,28 +53,7 @@ Scene smallSphereScene() {
   return scene;
 }
 
-class DesktopWindow : public ::testing::Test {
- protected:
-  void SetUp() override {
-    const char* display = std::getenv("DISPLAY");
-    if (display == nullptr || *display == '\0') {
-      std::string error;
-      if (!xvfb_.start(error)) {
-        if (error.find("not found") != std::string::npos) GTEST_SKIP() << error;
-        FAIL() << error;
-      }
-      display_.emplace("DISPLAY", xvfb_.display().c_str());
-      std::cout << "started Xvfb on " << xvfb_.display() << "\n";
-    }
-  }
-  void TearDown() override {
-    display_.reset();
-    xvfb_.stop();
-  }
-
-  test::XvfbServer xvfb_;
-  std::optional<ScopedEnv> display_;
-};
+class DesktopWindow : public test::DisplayTest {};
 
 TEST_F(DesktopWindow, RendersFiveFramesWritesTheScreenshotAndExits) {
   const Scene scene = smallSphereScene();

@@ -25,7 +25,7 @@ extern "C" Window glfwGetX11Window(GLFWwindow* window);
 #include <vector>
 
 #include "engine/lsan_mesa.h"
-#include "engine/xvfb_server.h"
+#include "support/display_test.h"
 #include "gl/gl_context.h"
 #include "gl/gl_log.h"
 #include "gl/glfw_context.h"
@@ -33,29 +33,7 @@ extern "C" Window glfwGetX11Window(GLFWwindow* window);
 namespace vvrt::gl {
 namespace {
 
-// Sets an environment variable for one scope, then restores it (or its absence).
-class ScopedEnv {
- public:
-  ScopedEnv(const char* name, const char* value) : name_(name) {
-    if (const char* old = std::getenv(name)) previous_ = old;
-    if (value) {
-      setenv(name, value, 1);
-    } else {
-      unsetenv(name);
-    }
-  }
-  ~ScopedEnv() {
-    if (previous_) {
-      setenv(name_.c_str(), previous_->c_str(), 1);
-    } else {
-      unsetenv(name_.c_str());
-    }
-  }
-
- private:
-  std::string name_;
-  std::optional<std::string> previous_;
-};
+using test::ScopedEnv;
 
 // The window's colour buffer `buffer` (GL_BACK or GL_FRONT) as RGBA8; GL's row order.
 std::vector<std::uint8_t> readBuffer(GLenum buffer, glm::ivec2 size) {
@@ -98,28 +76,7 @@ std::vector<unsigned long> windowPixelsOnServer(GLFWwindow* window, glm::ivec2 s
   return pixels;
 }
 
-class GlfwWindow : public ::testing::Test {
- protected:
-  void SetUp() override {
-    const char* display = std::getenv("DISPLAY");
-    if (display == nullptr || *display == '\0') {
-      std::string error;
-      if (!xvfb_.start(error)) {
-        if (error.find("not found") != std::string::npos) GTEST_SKIP() << error;
-        FAIL() << error;
-      }
-      display_.emplace("DISPLAY", xvfb_.display().c_str());
-      std::cout << "started Xvfb on " << xvfb_.display() << "\n";
-    }
-  }
-  void TearDown() override {
-    display_.reset();
-    xvfb_.stop();
-  }
-
-  test::XvfbServer xvfb_;
-  std::optional<ScopedEnv> display_;
-};
+class GlfwWindow : public test::DisplayTest {};
 
 TEST_F(GlfwWindow, OpensClearsReadsBackSwapsAndCloses) {
   constexpr std::uint8_t r = 51, g = 102, b = 204;  // exact in 8 bits

@@ -14,7 +14,7 @@
 #include "commands/cli.h"
 #include "desktop/desktop_app.h"
 #include "engine/lsan_mesa.h"
-#include "engine/xvfb_server.h"
+#include "support/display_test.h"
 #include "ui/desktop_ui_extension.h"
 #include "vvrt/raycast/image.h"
 #include "vvrt/raycast/procedural.h"
@@ -39,27 +39,7 @@ std::size_t differingPixels(const std::vector<std::uint8_t>& a, const std::vecto
   return n;
 }
 
-class UiWindow : public ::testing::Test {
- protected:
-  void SetUp() override {
-    const char* display = std::getenv("DISPLAY");
-    if (display == nullptr || *display == '\0') {
-      std::string error;
-      if (!xvfb_.start(error)) {
-        if (error.find("not found") != std::string::npos) GTEST_SKIP() << error;
-        FAIL() << error;
-      }
-      setenv("DISPLAY", xvfb_.display().c_str(), 1);
-      setDisplay_ = true;
-    }
-  }
-  void TearDown() override {
-    if (setDisplay_) unsetenv("DISPLAY");
-    xvfb_.stop();
-  }
-  test::XvfbServer xvfb_;
-  bool setDisplay_ = false;
-};
+class UiWindow : public test::DisplayTest {};
 
 TEST_F(UiWindow, VvrtWithTheUiRunsFiveFramesAndExitsCleanly) {
   const fs::path png = outputDir() / "window_ui.png";

@@ -20,31 +20,13 @@
 #include <glm/glm.hpp>
 #include <glm/gtc/quaternion.hpp>
 
-#include "engine/xvfb_server.h"
+#include "support/display_test.h"
+#include "support/scoped_env.h"
 #include "vvrt/raycast/procedural.h"
 #include "vvrt/raycast/scene.h"
 #include "vvrt/raycast/volume.h"
 
 namespace vvrt::test {
-
-class ScopedEnv {
- public:
-  ScopedEnv(const char* name, const std::optional<std::string>& value) : name_(name) {
-    if (const char* old = std::getenv(name)) previous_ = old;
-    if (value) setenv(name, value->c_str(), 1);
-    else unsetenv(name);
-  }
-  ~ScopedEnv() {
-    if (previous_) setenv(name_.c_str(), previous_->c_str(), 1);
-    else unsetenv(name_.c_str());
-  }
-  ScopedEnv(const ScopedEnv&) = delete;
-  ScopedEnv& operator=(const ScopedEnv&) = delete;
-
- private:
-  std::string name_;
-  std::optional<std::string> previous_;
-};
 
 inline std::string testRuntimeJson() {
 #ifdef VVRT_XR_TEST_RUNTIME_JSON
@@ -72,21 +54,14 @@ inline std::vector<nlohmann::json> readFrames(const std::filesystem::path& dir) 
 
 // A display (a private Xvfb when DISPLAY is unset), the test runtime selected through
 // XR_RUNTIME_JSON, the core validation layer writing to a file, and a dump folder per test.
-class XrRuntimeTest : public ::testing::Test {
+class XrRuntimeTest : public DisplayTest {
  protected:
   void SetUp() override {
     runtime_ = testRuntimeJson();
     if (runtime_.empty()) GTEST_SKIP() << "VVRT_XR_TEST_RUNTIME_JSON is not defined (the test runtime is not built)";
     if (!std::filesystem::exists(runtime_)) GTEST_SKIP() << "the test runtime's manifest " << runtime_ << " is missing";
-    const char* display = std::getenv("DISPLAY");
-    if (display == nullptr || *display == '\0') {
-      std::string error;
-      if (!xvfb_.start(error)) {
-        if (error.find("not found") != std::string::npos) GTEST_SKIP() << error;
-        FAIL() << error;
-      }
-      env_.emplace_back(std::make_unique<ScopedEnv>("DISPLAY", xvfb_.display()));
-    }
+    useDisplay();
+    if (IsSkipped() || HasFatalFailure()) return;
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
     dir_ = std::filesystem::temp_directory_path() /
            ("vvrt-xr-" + std::to_string(getpid()) + "-" + info->test_suite_name() + "-" + info->name());
@@ -108,7 +83,7 @@ class XrRuntimeTest : public ::testing::Test {
   }
   void TearDown() override {
     env_.clear();
-    xvfb_.stop();
+    DisplayTest::TearDown();
     if (!HasFailure() && !dir_.empty() && !std::getenv("VVRT_KEEP_TEST_OUTPUT")) std::filesystem::remove_all(dir_);
   }
 
@@ -133,7 +108,6 @@ class XrRuntimeTest : public ::testing::Test {
   }
 
   std::string runtime_;
-  XvfbServer xvfb_;
   std::vector<std::unique_ptr<ScopedEnv>> env_;
   std::filesystem::path dir_, validationLog_;
 };
