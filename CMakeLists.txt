@@ -26,6 +26,7 @@ endif()
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(VvrtDependencies)
 include(VvrtWarnings)
+include(VvrtModules)
 
 if(VVRT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
@@ -36,7 +37,7 @@ add_subdirectory(raycast)
 add_subdirectory(engine)
 add_subdirectory(xr)
 add_subdirectory(ui)
-add_subdirectory(engine/app)  # the command line and main, on top of all of them
+add_subdirectory(app)  # the composition root: the command line and main, on top of all of them
 
 if(VVRT_BUILD_TESTS)
   enable_testing()

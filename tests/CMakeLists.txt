@@ -18,21 +18,15 @@ function(vvrt_add_test_file src)
     set(labels unit)
   endif()
   add_executable(${target} "${src}")
-  target_link_libraries(${target} PRIVATE vvrt_cli vvrt::raycast GTest::gtest GTest::gtest_main
+  # Each executable links the module it tests (its folder) and the test support, nothing above.
+  set(module_target "vvrt::${module}")
+  if(module STREQUAL "glsl")
+    set(module_target vvrt::engine)  # the shared core compiled as GLSL, through the engine's GL
+  elseif(module STREQUAL "ui" AND name MATCHES "^test_ui_models_")
+    set(module_target vvrt::ui_model)
+  endif()
+  target_link_libraries(${target} PRIVATE ${module_target} vvrt_test_support GTest::gtest GTest::gtest_main
                         nlohmann_json::nlohmann_json vvrt_stb)
-  # raycast's tests stay GL-free (dependencies point one way; and libOSMesa loads LLVM at start).
-  if(TARGET vvrt_engine AND NOT module STREQUAL "raycast")
-    target_link_libraries(${target} PRIVATE vvrt_engine)
-  endif()
-  # ui's tests link the UI libraries this build has (the models always, the ImGui panels when built).
-  if(module STREQUAL "ui")
-    foreach(ui_lib vvrt_ui_model vvrt_ui)
-      if(TARGET ${ui_lib})
-        target_link_libraries(${target} PRIVATE ${ui_lib})
-      endif()
-    endforeach()
-  endif()
-  target_include_directories(${target} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
   target_compile_definitions(${target} PRIVATE
     VVRT_SHARED_DATA="${VVRT_SHARED_DATA_DIR}"
     VVRT_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
@@ -52,6 +46,11 @@ function(vvrt_add_test_file src)
     set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${label_file}")
   endif()
 endfunction()
+
+# Test support (tests/support, the fixtures and Xvfb helpers beside the tests), included as
+# "vvrt/tests/...".
+add_library(vvrt_test_support INTERFACE)
+vvrt_module_include_root(vvrt_test_support tests "${CMAKE_CURRENT_SOURCE_DIR}")
 
 add_subdirectory(xr_runtime)
 file(GLOB VVRT_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*/test_*.cpp")

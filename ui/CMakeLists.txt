@@ -6,11 +6,11 @@
 # ---- vvrt_ui_model: the GL-free, ImGui-free models behind the panels ---------------------------
 # Ray calculation table, transfer-function editor, tutorial and scenarios (ui/model/). Links only
 # raycast and nlohmann_json, so it builds and tests without GL, ImGui or a display. Include as
-# "model/ray_calculation.h", "model/tf_editor.h", "model/tutorial.h".
+# "vvrt/ui/model/ray_calculation.h" (the ui module's include root, shared with vvrt_ui).
 file(GLOB VVRT_UI_MODEL_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/model/*.cpp")
 add_library(vvrt_ui_model STATIC ${VVRT_UI_MODEL_SOURCES})
 add_library(vvrt::ui_model ALIAS vvrt_ui_model)
-target_include_directories(vvrt_ui_model PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+vvrt_module_include_root(vvrt_ui_model ui "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(vvrt_ui_model PUBLIC vvrt::raycast nlohmann_json::nlohmann_json)
 vvrt_target_warnings(vvrt_ui_model)
 # The trilinear breakdown repeats the march's set-up in the tracer's float operations: no
@@ -46,8 +46,6 @@ target_link_libraries(vvrt_imgui_backends PUBLIC vvrt_glad glfw "${VVRT_IMGUI_LI
 file(GLOB VVRT_UI_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp" "${CMAKE_CURRENT_SOURCE_DIR}/panels/*.cpp")
 add_library(vvrt_ui STATIC ${VVRT_UI_SOURCES})
 add_library(vvrt::ui ALIAS vvrt_ui)
-# "ui/teaching_ui.h" from the project root; the models as "model/...".
-target_include_directories(vvrt_ui PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(vvrt_ui PUBLIC vvrt_ui_model vvrt::engine vvrt_imgui_backends glfw)
 vvrt_target_warnings(vvrt_ui)
 # ---- end vvrt_ui ----------------------------------------------------------------------------------

@@ -1,4 +1,4 @@
-#include "ui/desktop_ui_extension.h"
+#include "vvrt/ui/desktop_ui_extension.h"
 
 #include <array>
 #include <iostream>
@@ -9,9 +9,9 @@
 #include <GLFW/glfw3.h>
 #include <imgui.h>
 
-#include "gl/glfw_context.h"
-#include "session/live_scene.h"
-#include "ui/scene_picking.h"
+#include "vvrt/engine/gl/glfw_context.h"
+#include "vvrt/engine/session/live_scene.h"
+#include "vvrt/ui/scene_picking.h"
 
 namespace vvrt::ui {
 

@@ -9,10 +9,10 @@
 
 #include <glm/glm.hpp>
 
-#include "desktop/desktop_extension.h"
-#include "ui/imgui_layer.h"
-#include "ui/teaching_ui.h"
-#include "ui/world_panel.h"
+#include "vvrt/engine/desktop/desktop_extension.h"
+#include "vvrt/ui/imgui_layer.h"
+#include "vvrt/ui/teaching_ui.h"
+#include "vvrt/ui/world_panel.h"
 
 namespace vvrt::ui {
 

@@ -1,8 +1,8 @@
-#include "ui/headless_ui.h"
+#include "vvrt/ui/headless_ui.h"
 
 #include <glad/gl.h>
 
-#include "session/live_scene.h"
+#include "vvrt/engine/session/live_scene.h"
 #include "vvrt/raycast/image.h"
 
 namespace vvrt::ui {

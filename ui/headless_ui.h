@@ -11,11 +11,11 @@
 
 #include <glm/glm.hpp>
 
-#include "gl/framebuffer.h"
-#include "gl/gl_context.h"
-#include "render/frame_renderer.h"
-#include "ui/imgui_layer.h"
-#include "ui/teaching_ui.h"
+#include "vvrt/engine/gl/framebuffer.h"
+#include "vvrt/engine/gl/gl_context.h"
+#include "vvrt/engine/render/frame_renderer.h"
+#include "vvrt/ui/imgui_layer.h"
+#include "vvrt/ui/teaching_ui.h"
 
 namespace vvrt::ui {
 

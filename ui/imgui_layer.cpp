@@ -1,4 +1,4 @@
-#include "ui/imgui_layer.h"
+#include "vvrt/ui/imgui_layer.h"
 
 #include <filesystem>
 

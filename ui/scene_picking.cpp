@@ -1,4 +1,4 @@
-#include "ui/scene_picking.h"
+#include "vvrt/ui/scene_picking.h"
 
 #include <algorithm>
 #include <cmath>

@@ -9,8 +9,8 @@
 
 #include <glm/glm.hpp>
 
-#include "render/view.h"
-#include "scene/teaching_scene.h"
+#include "vvrt/engine/render/view.h"
+#include "vvrt/engine/scene/teaching_scene.h"
 #include "vvrt/raycast/scene.h"
 #include "vvrt/raycast/tracer.h"
 

@@ -1,16 +1,16 @@
 // TeachingUi's frame: layout, the per-frame bookkeeping (workers, the TF in both directions,
 // the tutorial's check, the selection highlight) and the item locator. The panels themselves
 // are in ui/panels/*.cpp.
-#include "ui/teaching_ui.h"
+#include "vvrt/ui/teaching_ui.h"
 
 #include <algorithm>
 #include <chrono>
 
 #include <imgui.h>
 
-#include "input/orbit_controller.h"
-#include "session/live_scene.h"
-#include "ui/panels/panel_util.h"
+#include "vvrt/engine/input/orbit_controller.h"
+#include "vvrt/engine/session/live_scene.h"
+#include "vvrt/ui/panels/panel_util.h"
 #include "vvrt/raycast/error.h"
 
 namespace vvrt::ui {

@@ -21,12 +21,12 @@
 
 #include <glm/glm.hpp>
 
-#include "gl/texture2d.h"
-#include "model/ray_calculation.h"
-#include "model/tf_editor.h"
-#include "model/tutorial.h"
-#include "ui/background_task.h"
-#include "ui/scene_picking.h"
+#include "vvrt/engine/gl/texture2d.h"
+#include "vvrt/ui/model/ray_calculation.h"
+#include "vvrt/ui/model/tf_editor.h"
+#include "vvrt/ui/model/tutorial.h"
+#include "vvrt/ui/background_task.h"
+#include "vvrt/ui/scene_picking.h"
 #include "vvrt/raycast/image.h"
 #include "vvrt/raycast/scene.h"
 #include "vvrt/raycast/tracer.h"

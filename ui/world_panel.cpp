@@ -1,4 +1,4 @@
-#include "ui/world_panel.h"
+#include "vvrt/ui/world_panel.h"
 
 #include <cmath>
 

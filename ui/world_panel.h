@@ -14,9 +14,9 @@
 
 #include <glm/glm.hpp>
 
-#include "gl/framebuffer.h"
-#include "ui/imgui_layer.h"
-#include "ui/teaching_ui.h"
+#include "vvrt/engine/gl/framebuffer.h"
+#include "vvrt/ui/imgui_layer.h"
+#include "vvrt/ui/teaching_ui.h"
 
 namespace vvrt::ui {
 

@@ -9,8 +9,7 @@ add_library(vvrt_xr STATIC
   headset.cpp
   xr_extension.cpp)
 add_library(vvrt::xr ALIAS vvrt_xr)
-# Consumers include "xr/xr_extension.h" (from the top) or "xr_extension.h" (from here).
-target_include_directories(vvrt_xr PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}")
+vvrt_module_include_root(vvrt_xr xr "${CMAKE_CURRENT_SOURCE_DIR}")
 # The loader only: no GLX link (the GLX handles come from engine/gl/glfw_context, which finds
 # GLX in the library GLFW loaded). X11/GLX headers are needed for the platform binding's types.
 target_link_libraries(vvrt_xr PUBLIC vvrt::engine OpenXR::headers OpenXR::openxr_loader PRIVATE glfw)

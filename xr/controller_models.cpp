@@ -1,5 +1,5 @@
 // Controller and headset geometry (controller_models.h).
-#include "controller_models.h"
+#include "vvrt/xr/controller_models.h"
 
 #include <glm/gtc/matrix_transform.hpp>
 

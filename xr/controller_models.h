@@ -6,9 +6,9 @@
 
 #include <array>
 
-#include "interaction.h"
-#include "render/geometry_pass.h"
-#include "render/view.h"
+#include "vvrt/xr/interaction.h"
+#include "vvrt/engine/render/geometry_pass.h"
+#include "vvrt/engine/render/view.h"
 
 namespace vvrt::xr {
 

@@ -1,7 +1,7 @@
 // The OpenXR instance, system, session, swapchains, frame loop and life cycle (headset.h).
-#include "xr_platform.h"  // first: the X11/GLX types of the Xlib + OpenGL binding
+#include "vvrt/xr/xr_platform.h"  // first: the X11/GLX types of the Xlib + OpenGL binding
 
-#include "headset.h"
+#include "vvrt/xr/headset.h"
 
 #include <algorithm>
 #include <atomic>
@@ -12,8 +12,8 @@
 #include <sstream>
 #include <thread>
 
-#include "xr_check.h"
-#include "xr_math.h"
+#include "vvrt/xr/xr_check.h"
+#include "vvrt/xr/xr_math.h"
 
 namespace vvrt::xr {
 

@@ -33,10 +33,10 @@
 
 #include <openxr/openxr.h>
 
-#include "gl/glfw_context.h"
-#include "interaction.h"
-#include "render/view.h"
-#include "xr_input.h"
+#include "vvrt/engine/gl/glfw_context.h"
+#include "vvrt/xr/interaction.h"
+#include "vvrt/engine/render/view.h"
+#include "vvrt/xr/xr_input.h"
 
 namespace vvrt::xr {
 

@@ -1,5 +1,5 @@
 // The controllers' effect on the teaching scene (interaction.h).
-#include "interaction.h"
+#include "vvrt/xr/interaction.h"
 
 #include <algorithm>
 #include <cmath>

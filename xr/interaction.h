@@ -21,8 +21,8 @@
 
 #include <glm/glm.hpp>
 
-#include "session/live_scene.h"
-#include "xr_math.h"
+#include "vvrt/engine/session/live_scene.h"
+#include "vvrt/xr/xr_math.h"
 
 namespace vvrt::xr {
 

@@ -1,5 +1,5 @@
 // Result names and the checked-call error (xr_check.h).
-#include "xr_check.h"
+#include "vvrt/xr/xr_check.h"
 
 #include <openxr/openxr_reflection.h>
 

@@ -1,5 +1,5 @@
 // The headset mode in the desktop window's frame loop (xr_extension.h).
-#include "xr_extension.h"
+#include "vvrt/xr/xr_extension.h"
 
 #include <iostream>
 #include <sstream>
@@ -7,11 +7,11 @@
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
-#include "controller_models.h"
-#include "gl/blit.h"
-#include "gl/glfw_context.h"
-#include "session/live_scene.h"
-#include "xr_check.h"
+#include "vvrt/xr/controller_models.h"
+#include "vvrt/engine/gl/blit.h"
+#include "vvrt/engine/gl/glfw_context.h"
+#include "vvrt/engine/session/live_scene.h"
+#include "vvrt/xr/xr_check.h"
 
 namespace vvrt::xr {
 

@@ -22,11 +22,11 @@
 #include <string>
 #include <vector>
 
-#include "desktop/desktop_extension.h"
-#include "gl/external_target.h"
-#include "gl/framebuffer.h"
-#include "headset.h"
-#include "interaction.h"
+#include "vvrt/engine/desktop/desktop_extension.h"
+#include "vvrt/engine/gl/external_target.h"
+#include "vvrt/engine/gl/framebuffer.h"
+#include "vvrt/xr/headset.h"
+#include "vvrt/xr/interaction.h"
 
 namespace vvrt::xr {
 

@@ -1,10 +1,10 @@
 // Actions, suggested bindings and the per-frame read of both controllers (xr_input.h).
-#include "xr_input.h"
+#include "vvrt/xr/xr_input.h"
 
 #include <cstring>
 #include <iostream>
 
-#include "xr_check.h"
+#include "vvrt/xr/xr_check.h"
 
 namespace vvrt::xr {
 

@@ -13,7 +13,7 @@
 
 #include <openxr/openxr.h>
 
-#include "interaction.h"
+#include "vvrt/xr/interaction.h"
 
 namespace vvrt::xr {
 

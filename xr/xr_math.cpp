@@ -1,5 +1,5 @@
 // Pose and field-of-view conversions and the world placement of the tracked space (xr_math.h).
-#include "xr_math.h"
+#include "vvrt/xr/xr_math.h"
 
 #include <cmath>
 

@@ -11,7 +11,7 @@
 #include <glm/gtc/quaternion.hpp>
 #include <openxr/openxr.h>
 
-#include "render/view.h"
+#include "vvrt/engine/render/view.h"
 #include "vvrt/raycast/render_settings.h"
 
 namespace vvrt::xr {

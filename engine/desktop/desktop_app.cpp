@@ -1,4 +1,4 @@
-#include "desktop/desktop_app.h"
+#include "vvrt/engine/desktop/desktop_app.h"
 
 #include <algorithm>
 #include <chrono>
@@ -10,17 +10,17 @@
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
-#include "gl/framebuffer.h"
-#include "gl/gl_context.h"
-#include "gl/glfw_context.h"
-#include "gl/gl_log.h"
-#include "input/orbit_controller.h"
-#include "render/frame_renderer.h"
-#include "scene/ray_animation.h"
-#include "scene/teaching_scene.h"
-#include "desktop/desktop_extension.h"
-#include "session/live_scene.h"
-#include "session/teaching_session.h"
+#include "vvrt/engine/gl/framebuffer.h"
+#include "vvrt/engine/gl/gl_context.h"
+#include "vvrt/engine/gl/glfw_context.h"
+#include "vvrt/engine/gl/gl_log.h"
+#include "vvrt/engine/input/orbit_controller.h"
+#include "vvrt/engine/render/frame_renderer.h"
+#include "vvrt/engine/scene/ray_animation.h"
+#include "vvrt/engine/scene/teaching_scene.h"
+#include "vvrt/engine/desktop/desktop_extension.h"
+#include "vvrt/engine/session/live_scene.h"
+#include "vvrt/engine/session/teaching_session.h"
 #include "vvrt/raycast/error.h"
 #include "vvrt/raycast/image.h"
 

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "desktop/desktop_extension.h"
-#include "render/view.h"
+#include "vvrt/engine/desktop/desktop_extension.h"
+#include "vvrt/engine/render/view.h"
 
 #include "vvrt/raycast/scene.h"
 #include "vvrt/raycast/volume.h"

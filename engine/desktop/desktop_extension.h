@@ -15,8 +15,8 @@
 
 #include <glm/glm.hpp>
 
-#include "render/frame_renderer.h"
-#include "render/view.h"
+#include "vvrt/engine/render/frame_renderer.h"
+#include "vvrt/engine/render/view.h"
 
 namespace vvrt::gl {
 class GlfwContext;

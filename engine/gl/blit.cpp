@@ -1,11 +1,11 @@
 // Framebuffer-to-framebuffer copies and the letterbox fit (blit.h).
-#include "gl/blit.h"
+#include "vvrt/engine/gl/blit.h"
 
 #include <glad/gl.h>
 
 #include <algorithm>
 
-#include "gl/gl_check.h"
+#include "vvrt/engine/gl/gl_check.h"
 
 namespace vvrt::gl {
 

@@ -1,13 +1,13 @@
 // Framebuffer objects around textures owned elsewhere (OpenXR swapchain images).
-#include "gl/external_target.h"
+#include "vvrt/engine/gl/external_target.h"
 
 #include <glad/gl.h>
 
 #include <sstream>
 #include <utility>
 
-#include "gl/gl_check.h"
-#include "gl/gl_log.h"
+#include "vvrt/engine/gl/gl_check.h"
+#include "vvrt/engine/gl/gl_log.h"
 
 namespace vvrt::gl {
 

@@ -10,7 +10,7 @@
 
 #include <glm/glm.hpp>
 
-#include "gl/framebuffer.h"
+#include "vvrt/engine/gl/framebuffer.h"
 
 namespace vvrt::gl {
 

@@ -1,5 +1,5 @@
 // Framebuffer object creation, completeness reporting, and the top-row-first readback.
-#include "gl/framebuffer.h"
+#include "vvrt/engine/gl/framebuffer.h"
 
 #include <glad/gl.h>
 
@@ -7,8 +7,8 @@
 #include <sstream>
 #include <utility>
 
-#include "gl/gl_check.h"
-#include "gl/gl_log.h"
+#include "vvrt/engine/gl/gl_check.h"
+#include "vvrt/engine/gl/gl_log.h"
 
 namespace vvrt::gl {
 namespace {

@@ -1,12 +1,12 @@
 // glGetError names and the checked-call report (gl_check.h).
-#include "gl/gl_check.h"
+#include "vvrt/engine/gl/gl_check.h"
 
 #include <glad/gl.h>
 
 #include <cstdio>
 #include <string>
 
-#include "gl/gl_log.h"
+#include "vvrt/engine/gl/gl_log.h"
 
 namespace vvrt::gl {
 

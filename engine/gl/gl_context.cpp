@@ -1,16 +1,16 @@
 // GL loading shared by every context: glad's entry points are process globals, so they are
 // reloaded whenever a different context becomes current (OSMesa's and GLX's function pointers
 // are not interchangeable). Also the debug-output hook and the factory.
-#include "gl/gl_context.h"
+#include "vvrt/engine/gl/gl_context.h"
 
 #include <glad/gl.h>
 
 #include <atomic>
 #include <sstream>
 
-#include "gl/gl_log.h"
-#include "gl/glfw_context.h"
-#include "gl/osmesa_context.h"
+#include "vvrt/engine/gl/gl_log.h"
+#include "vvrt/engine/gl/glfw_context.h"
+#include "vvrt/engine/gl/osmesa_context.h"
 
 namespace vvrt::gl {
 namespace {

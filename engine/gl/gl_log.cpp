@@ -1,6 +1,6 @@
 // The logger's state: one sink and one level for the process, behind a mutex (GL debug
 // callbacks may arrive from a driver thread when output is not synchronous).
-#include "gl/gl_log.h"
+#include "vvrt/engine/gl/gl_log.h"
 
 #include <atomic>
 #include <cstdio>

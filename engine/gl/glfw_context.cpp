@@ -1,7 +1,7 @@
 // GLFW window creation with a clear "no display" answer, the 4.5 -> 3.3 core fallback, and the
 // reference count that pairs glfwInit with glfwTerminate.
 #define GLFW_INCLUDE_NONE
-#include "gl/glfw_context.h"
+#include "vvrt/engine/gl/glfw_context.h"
 
 #include <GLFW/glfw3.h>
 #include <GL/glx.h>
@@ -18,7 +18,7 @@ GLXWindow glfwGetGLXWindow(GLFWwindow* window);
 #include <cstdlib>
 #include <sstream>
 
-#include "gl/gl_log.h"
+#include "vvrt/engine/gl/gl_log.h"
 
 namespace vvrt::gl {
 namespace {

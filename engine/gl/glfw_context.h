@@ -7,7 +7,7 @@
 #include <memory>
 #include <string>
 
-#include "gl/gl_context.h"
+#include "vvrt/engine/gl/gl_context.h"
 
 struct GLFWwindow;
 

@@ -1,14 +1,14 @@
 // OSMesa context creation (4.5 core, else 3.3 core) and its client buffer. This file includes
 // Mesa's GL/osmesa.h (and so GL/gl.h) and therefore not glad; the one GL call it makes,
 // glFinish, goes through OSMesaGetProcAddress.
-#include "gl/osmesa_context.h"
+#include "vvrt/engine/gl/osmesa_context.h"
 
 #include <GL/osmesa.h>
 
 #include <cstring>
 #include <sstream>
 
-#include "gl/gl_log.h"
+#include "vvrt/engine/gl/gl_log.h"
 
 namespace vvrt::gl {
 namespace {

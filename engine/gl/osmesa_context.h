@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "gl/gl_context.h"
+#include "vvrt/engine/gl/gl_context.h"
 
 struct osmesa_context;  // OSMesaContext, from GL/osmesa.h
 

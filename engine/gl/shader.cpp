@@ -1,6 +1,6 @@
 // Shader compilation and linking with keep-the-last-good-program semantics, and uniform
 // setters with a per-program location cache.
-#include "gl/shader.h"
+#include "vvrt/engine/gl/shader.h"
 
 #include <glad/gl.h>
 
@@ -8,8 +8,8 @@
 #include <type_traits>
 #include <utility>
 
-#include "gl/gl_check.h"
-#include "gl/gl_log.h"
+#include "vvrt/engine/gl/gl_check.h"
+#include "vvrt/engine/gl/gl_log.h"
 
 namespace vvrt::gl {
 namespace {

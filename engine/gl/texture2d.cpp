@@ -1,10 +1,10 @@
-#include "gl/texture2d.h"
+#include "vvrt/engine/gl/texture2d.h"
 
 #include <utility>
 
 #include <glad/gl.h>
 
-#include "gl/gl_check.h"
+#include "vvrt/engine/gl/gl_check.h"
 
 namespace vvrt::gl {
 

@@ -1,4 +1,4 @@
-#include "input/orbit_controller.h"
+#include "vvrt/engine/input/orbit_controller.h"
 
 #include <algorithm>
 #include <cmath>

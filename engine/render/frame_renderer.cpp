@@ -1,4 +1,4 @@
-#include "render/frame_renderer.h"
+#include "vvrt/engine/render/frame_renderer.h"
 
 #include <algorithm>
 #include <chrono>

@@ -8,11 +8,11 @@
 #include <memory>
 #include <vector>
 
-#include "gl/framebuffer.h"
-#include "gl/shader.h"
-#include "render/geometry_pass.h"
-#include "render/view.h"
-#include "render/volume_pass.h"
+#include "vvrt/engine/gl/framebuffer.h"
+#include "vvrt/engine/gl/shader.h"
+#include "vvrt/engine/render/geometry_pass.h"
+#include "vvrt/engine/render/view.h"
+#include "vvrt/engine/render/volume_pass.h"
 
 namespace vvrt::engine {
 

@@ -16,7 +16,7 @@
 //     and the spheres stay;
 //   - spheres are drawn before the rays, so what they hide of the rays is never shaded;
 //   - an unchanged family is not uploaded again (the teaching scene is rebuilt every frame).
-#include "render/geometry_pass.h"
+#include "vvrt/engine/render/geometry_pass.h"
 
 #include <glad/gl.h>
 
@@ -30,10 +30,10 @@
 #include <string>
 #include <type_traits>
 
-#include "gl/gl_check.h"
-#include "gl/gl_log.h"
-#include "gl/shader.h"
-#include "render/mesh.h"
+#include "vvrt/engine/gl/gl_check.h"
+#include "vvrt/engine/gl/gl_log.h"
+#include "vvrt/engine/gl/shader.h"
+#include "vvrt/engine/render/mesh.h"
 
 namespace vvrt::engine {
 

@@ -25,7 +25,7 @@
 
 #include <glm/glm.hpp>
 
-#include "render/view.h"
+#include "vvrt/engine/render/view.h"
 
 namespace vvrt::engine {
 

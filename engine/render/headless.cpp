@@ -1,14 +1,14 @@
-#include "render/headless.h"
+#include "vvrt/engine/render/headless.h"
 
 #include <algorithm>
 #include <chrono>
 
 #include <glad/gl.h>
 
-#include "gl/framebuffer.h"
-#include "gl/gl_context.h"
-#include "render/view.h"
-#include "render/volume_pass.h"
+#include "vvrt/engine/gl/framebuffer.h"
+#include "vvrt/engine/gl/gl_context.h"
+#include "vvrt/engine/render/view.h"
+#include "vvrt/engine/render/volume_pass.h"
 #include "vvrt/raycast/error.h"
 
 namespace vvrt::engine {

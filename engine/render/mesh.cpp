@@ -1,5 +1,5 @@
 // The unit primitives' vertices and indices, and their upload into GL buffers.
-#include "render/mesh.h"
+#include "vvrt/engine/render/mesh.h"
 
 #include <glad/gl.h>
 
@@ -9,7 +9,7 @@
 
 #include <glm/gtc/constants.hpp>
 
-#include "gl/gl_check.h"
+#include "vvrt/engine/gl/gl_check.h"
 
 namespace vvrt::engine {
 namespace {

@@ -1,4 +1,4 @@
-#include "render/view.h"
+#include "vvrt/engine/render/view.h"
 
 #include <cmath>
 

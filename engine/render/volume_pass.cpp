@@ -1,4 +1,4 @@
-#include "render/volume_pass.h"
+#include "vvrt/engine/render/volume_pass.h"
 
 #include <cstdlib>
 #include <fstream>
@@ -9,7 +9,7 @@
 
 #include <glad/gl.h>
 
-#include "gl/gl_log.h"
+#include "vvrt/engine/gl/gl_log.h"
 
 namespace vvrt::embedded {
 extern const std::string_view raycastPrelude;

@@ -11,8 +11,8 @@
 
 #include <glm/glm.hpp>
 
-#include "gl/shader.h"
-#include "render/view.h"
+#include "vvrt/engine/gl/shader.h"
+#include "vvrt/engine/render/view.h"
 #include "vvrt/raycast/macro_cells.h"
 #include "vvrt/raycast/render_settings.h"
 #include "vvrt/raycast/transfer_function.h"

@@ -1,4 +1,4 @@
-#include "render/world_texture_pass.h"
+#include "vvrt/engine/render/world_texture_pass.h"
 
 #include <glad/gl.h>
 

@@ -9,8 +9,8 @@
 
 #include <glm/glm.hpp>
 
-#include "gl/shader.h"
-#include "render/view.h"
+#include "vvrt/engine/gl/shader.h"
+#include "vvrt/engine/render/view.h"
 
 namespace vvrt::engine {
 

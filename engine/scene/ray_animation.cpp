@@ -1,5 +1,5 @@
 // Ray growth as a function of time: lengths are prefix-summed once, so grownLength is O(1).
-#include "scene/ray_animation.h"
+#include "vvrt/engine/scene/ray_animation.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,5 +1,5 @@
 // Scene + ray records → GeometryList. Each part of the picture is one function below.
-#include "scene/teaching_scene.h"
+#include "vvrt/engine/scene/teaching_scene.h"
 
 #include <algorithm>
 #include <cmath>
@@ -230,6 +230,26 @@ GeometryList buildTeachingScene(const TeachingSceneInput& input, const TeachingS
   GeometryList out;
   buildTeachingScene(input, options, animation, out);
   return out;
+}
+
+Camera observerCameraFor(const Scene& scene, const Volume& volume) {
+  const Camera& vc = scene.virtualScreen.camera;
+  const glm::vec3 centre = glm::vec3(scene.model.matrix() * glm::vec4(0, 0, 0, 1));
+  const glm::vec3 target = 0.5f * (centre + vc.eye);
+  const glm::vec3 axis = vc.eye - centre;
+  const glm::vec3 up = glm::normalize(vc.up);
+  // Look across the virtual camera's axis: a side direction, raised 25 degrees.
+  glm::vec3 side = glm::cross(up, axis);
+  if (glm::length(side) < 1e-6f) side = glm::cross(glm::vec3(1, 0, 0), axis);
+  side = glm::normalize(side);
+  const glm::vec3 dir = glm::normalize(side * 0.9f + up * 0.42f + glm::normalize(axis) * 0.25f);
+  const float radius = 0.5f * glm::length(axis) + 0.5f * glm::length(volume.worldExtent()) * scene.model.scale;
+  Camera c;
+  c.fovDegrees = 40.0f;
+  c.target = target;
+  c.up = up;
+  c.eye = target + dir * (radius / std::tan(glm::radians(c.fovDegrees) * 0.5f) * 0.85f);
+  return c;
 }
 
 }  // namespace vvrt::engine

@@ -14,8 +14,8 @@
 
 #include <glm/glm.hpp>
 
-#include "render/geometry_pass.h"
-#include "scene/ray_animation.h"
+#include "vvrt/engine/render/geometry_pass.h"
+#include "vvrt/engine/scene/ray_animation.h"
 #include "vvrt/raycast/scene.h"
 #include "vvrt/raycast/tracer.h"
 
@@ -84,6 +84,10 @@ GeometryList buildTeachingScene(const TeachingSceneInput& input, const TeachingS
 // The world transform of pixel (px, py)'s quad on the virtual screen ([−1,1]² → the pixel, gap
 // included, facing the virtual camera): its centre lies on the pixel's ray at `screenDistance`
 // along the view direction.
+// An observer pose that frames the whole teaching scene: the volume, the virtual camera and its
+// rays, seen from the side and a little above.
+Camera observerCameraFor(const Scene& scene, const Volume& volume);
+
 glm::mat4 screenPixelTransform(const VirtualScreen& screen, int px, int py, float gap = 0.0f);
 
 }  // namespace vvrt::engine

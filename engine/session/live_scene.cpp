@@ -1,4 +1,4 @@
-#include "session/live_scene.h"
+#include "vvrt/engine/session/live_scene.h"
 
 #include <glad/gl.h>
 

@@ -9,13 +9,13 @@
 #include <memory>
 #include <vector>
 
-#include "render/frame_renderer.h"
-#include "render/geometry_pass.h"
-#include "render/view.h"
-#include "render/world_texture_pass.h"
-#include "scene/ray_animation.h"
-#include "scene/teaching_scene.h"
-#include "session/teaching_session.h"
+#include "vvrt/engine/render/frame_renderer.h"
+#include "vvrt/engine/render/geometry_pass.h"
+#include "vvrt/engine/render/view.h"
+#include "vvrt/engine/render/world_texture_pass.h"
+#include "vvrt/engine/scene/ray_animation.h"
+#include "vvrt/engine/scene/teaching_scene.h"
+#include "vvrt/engine/session/teaching_session.h"
 
 namespace vvrt::engine {
 

@@ -1,4 +1,4 @@
-#include "session/teaching_session.h"
+#include "vvrt/engine/session/teaching_session.h"
 
 #include "vvrt/raycast/error.h"
 

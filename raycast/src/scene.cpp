@@ -334,4 +334,13 @@ Volume loadSceneVolume(const VolumeSource& source, const VolumeLoadOptions& opti
   return loadVolume(source.source, o);
 }
 
+Scene defaultScene(const std::string& assetDir) {
+  const std::string bundled = assetDir + "/scenes/default.json";
+  if (std::filesystem::exists(bundled)) return loadScene(bundled);
+  Scene s;
+  s.volume.source = "builtin:buckyball";
+  s.transferFunction = TransferFunction::preset("bucky");
+  return s;
+}
+
 }  // namespace vvrt

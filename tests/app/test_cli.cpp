@@ -14,8 +14,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "commands/cli.h"
-#include "support/test_volumes.h"
+#include "vvrt/app/commands/cli.h"
+#include "vvrt/tests/support/test_volumes.h"
 #include "vvrt/raycast/image.h"
 
 namespace vvrt {

@@ -17,14 +17,14 @@
 #include <fstream>
 #include <iostream>
 
-#include "desktop/desktop_app.h"
-#include "engine/xvfb_server.h"
-#include "gl/glfw_context.h"
-#include "headset.h"
-#include "interaction.h"
-#include "session/live_scene.h"
+#include "vvrt/engine/desktop/desktop_app.h"
+#include "vvrt/tests/engine/xvfb_server.h"
+#include "vvrt/engine/gl/glfw_context.h"
+#include "vvrt/xr/headset.h"
+#include "vvrt/xr/interaction.h"
+#include "vvrt/engine/session/live_scene.h"
 #include "vvrt/raycast/procedural.h"
-#include "xr_extension.h"
+#include "vvrt/xr/xr_extension.h"
 
 namespace {
 

@@ -17,10 +17,9 @@
 #include <string>
 #include <vector>
 
-#include "commands/cli.h"
-#include "desktop/desktop_app.h"
-#include "engine/lsan_mesa.h"
-#include "support/display_test.h"
+#include "vvrt/engine/desktop/desktop_app.h"
+#include "vvrt/tests/engine/lsan_mesa.h"
+#include "vvrt/tests/support/display_test.h"
 #include "vvrt/raycast/image.h"
 #include "vvrt/raycast/procedural.h"
 #include "vvrt/raycast/scene.h"
@@ -95,24 +94,6 @@ TEST(DesktopNoDisplay, ANonexistentDisplayIsAnErrorValueNotACrash) {
   EXPECT_EQ(r.framesRendered, 0);
   EXPECT_NE(r.error.find("display"), std::string::npos) << r.error;
   std::cout << "DISPLAY=:987: " << r.error << "\n";
-}
-
-// No fixture: this one wants no display at all, not a private one.
-TEST(DesktopCli, WithoutADisplayTheCommandLineWritesTheFallbackPng) {
-  ScopedEnv noDisplay("DISPLAY", nullptr);
-  ScopedEnv noWayland("WAYLAND_DISPLAY", nullptr);
-  const std::filesystem::path png = tempPath("cli.png");
-  std::filesystem::remove(png);
-  const int code = cli::run({"--frames", "3", "--window", "200x150", "--volume", "builtin:sphere",
-                             "--no-display-out", png.string()});
-  EXPECT_EQ(code, 0);
-  ASSERT_TRUE(std::filesystem::exists(png)) << "no PNG at " << png;
-  int w = 0, h = 0;
-  const std::vector<std::uint8_t> rgb = readPngRgb8(png.string(), w, h);
-  EXPECT_EQ(w, 200);
-  EXPECT_EQ(h, 150);
-  EXPECT_GT(nonBackgroundPixels(rgb), std::size_t(w * h) / 50);
-  std::filesystem::remove(png);
 }
 
 }  // namespace

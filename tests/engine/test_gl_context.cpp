@@ -13,13 +13,13 @@
 #include <string>
 #include <vector>
 
-#include "engine/lsan_mesa.h"
-#include "gl/framebuffer.h"
-#include "gl/gl_check.h"
-#include "gl/gl_context.h"
-#include "gl/gl_log.h"
-#include "gl/osmesa_context.h"
-#include "gl/shader.h"
+#include "vvrt/tests/engine/lsan_mesa.h"
+#include "vvrt/engine/gl/framebuffer.h"
+#include "vvrt/engine/gl/gl_check.h"
+#include "vvrt/engine/gl/gl_context.h"
+#include "vvrt/engine/gl/gl_log.h"
+#include "vvrt/engine/gl/osmesa_context.h"
+#include "vvrt/engine/gl/shader.h"
 
 namespace vvrt::gl {
 namespace {

@@ -24,11 +24,11 @@ extern "C" Window glfwGetX11Window(GLFWwindow* window);
 #include <string>
 #include <vector>
 
-#include "engine/lsan_mesa.h"
-#include "support/display_test.h"
-#include "gl/gl_context.h"
-#include "gl/gl_log.h"
-#include "gl/glfw_context.h"
+#include "vvrt/tests/engine/lsan_mesa.h"
+#include "vvrt/tests/support/display_test.h"
+#include "vvrt/engine/gl/gl_context.h"
+#include "vvrt/engine/gl/gl_log.h"
+#include "vvrt/engine/gl/glfw_context.h"
 
 namespace vvrt::gl {
 namespace {

@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "support/golden_harness.h"
+#include "vvrt/tests/support/golden_harness.h"
 
 namespace vvrt::engine {
 namespace {

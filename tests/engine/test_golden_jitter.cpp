@@ -6,7 +6,7 @@
 // jump). Both paths hash the same entry voxel, so they sample at the same places.
 #include <gtest/gtest.h>
 
-#include "support/golden_harness.h"
+#include "vvrt/tests/support/golden_harness.h"
 
 namespace vvrt::engine {
 namespace {

@@ -18,12 +18,12 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
-#include "engine/lsan_mesa.h"
-#include "gl/framebuffer.h"
-#include "gl/gl_context.h"
-#include "render/frame_renderer.h"
-#include "render/geometry_pass.h"
-#include "render/view.h"
+#include "vvrt/tests/engine/lsan_mesa.h"
+#include "vvrt/engine/gl/framebuffer.h"
+#include "vvrt/engine/gl/gl_context.h"
+#include "vvrt/engine/render/frame_renderer.h"
+#include "vvrt/engine/render/geometry_pass.h"
+#include "vvrt/engine/render/view.h"
 
 namespace vvrt::engine {
 namespace {

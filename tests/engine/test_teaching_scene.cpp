@@ -29,17 +29,16 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
-#include "engine/lsan_mesa.h"
-#include "gl/framebuffer.h"
-#include "gl/gl_context.h"
-#include "gl/gl_log.h"
-#include "commands/scene_flags.h"
-#include "render/frame_renderer.h"
-#include "render/geometry_pass.h"
-#include "render/mesh.h"
-#include "render/view.h"
-#include "scene/ray_animation.h"
-#include "scene/teaching_scene.h"
+#include "vvrt/tests/engine/lsan_mesa.h"
+#include "vvrt/engine/gl/framebuffer.h"
+#include "vvrt/engine/gl/gl_context.h"
+#include "vvrt/engine/gl/gl_log.h"
+#include "vvrt/engine/render/frame_renderer.h"
+#include "vvrt/engine/render/geometry_pass.h"
+#include "vvrt/engine/render/mesh.h"
+#include "vvrt/engine/render/view.h"
+#include "vvrt/engine/scene/ray_animation.h"
+#include "vvrt/engine/scene/teaching_scene.h"
 #include "vvrt/raycast/image.h"
 #include "vvrt/raycast/procedural.h"
 #include "vvrt/raycast/scene.h"
@@ -1200,13 +1199,13 @@ TEST(TeachingSceneBench, BundledMriGeometryFrameTimes) {
   std::string error;
   auto context = gl::createContext(gl::ContextKind::OSMesa, size, "teaching bench", error);
   ASSERT_NE(context, nullptr) << error;
-  const Volume volume = loadSceneVolume(cli::defaultScene().volume);
+  const Volume volume = loadSceneVolume(defaultScene(VVRT_SOURCE_DIR "/assets").volume);
   std::istringstream pairs(spec);
   std::string pair;
   while (pairs >> pair) {
     const int side = std::atoi(pair.c_str());
     const float step = pair.find(':') != std::string::npos ? std::strtof(pair.c_str() + pair.find(':') + 1, nullptr) : 1.0f;
-    Scene scene = cli::defaultScene();
+    Scene scene = defaultScene(VVRT_SOURCE_DIR "/assets");
     scene.virtualScreen.width = scene.virtualScreen.height = side;
     scene.render.stepVoxels = step;
     const Tracer tracer(volume, scene.transferFunction, scene.render, scene.model);
@@ -1216,7 +1215,7 @@ TEST(TeachingSceneBench, BundledMriGeometryFrameTimes) {
     options.showPreview = false;
     GeometryList list;
     buildTeachingScene(input, options, nullptr, list);
-    const Camera observer = cli::observerCameraFor(scene, volume);
+    const Camera observer = observerCameraFor(scene, volume);
     FrameRenderer renderer;
     gl::Framebuffer target(size, gl::DepthFormat::Depth24);
     ASSERT_TRUE(target.ready()) << target.error();

@@ -5,8 +5,8 @@
 
 #include <memory>
 
-#include "input/orbit_controller.h"
-#include "session/teaching_session.h"
+#include "vvrt/engine/input/orbit_controller.h"
+#include "vvrt/engine/session/teaching_session.h"
 #include "vvrt/raycast/procedural.h"
 
 namespace vvrt::engine {

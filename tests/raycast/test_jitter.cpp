@@ -9,7 +9,7 @@
 #include <set>
 #include <vector>
 
-#include "support/test_volumes.h"
+#include "vvrt/tests/support/test_volumes.h"
 #include "vvrt/raycast/procedural.h"
 #include "vvrt/raycast/tracer.h"
 

@@ -11,7 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "support/test_volumes.h"
+#include "vvrt/tests/support/test_volumes.h"
 #include "vvrt/raycast/error.h"
 #include "vvrt/raycast/scene.h"
 #include "vvrt/raycast/tracer.h"

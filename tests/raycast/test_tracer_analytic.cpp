@@ -8,7 +8,7 @@
 #include <cstdio>
 #include <vector>
 
-#include "support/test_volumes.h"
+#include "vvrt/tests/support/test_volumes.h"
 #include "vvrt/raycast/tracer.h"
 
 namespace vvrt {

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "support/test_volumes.h"
+#include "vvrt/tests/support/test_volumes.h"
 #include "vvrt/raycast/tracer.h"
 
 namespace vvrt {

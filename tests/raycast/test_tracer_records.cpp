@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "support/test_volumes.h"
+#include "vvrt/tests/support/test_volumes.h"
 #include "vvrt/raycast/tracer.h"
 
 namespace vvrt {

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "support/test_volumes.h"
+#include "vvrt/tests/support/test_volumes.h"
 #include "vvrt/raycast/error.h"
 #include "vvrt/raycast/tracer.h"
 #include "vvrt/raycast/transfer_function.h"

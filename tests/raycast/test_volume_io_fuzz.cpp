@@ -27,7 +27,7 @@
 
 #include <unistd.h>
 
-#include "fuzz/volume_io_test_files.h"
+#include "vvrt/tests/fuzz/volume_io_test_files.h"
 #include "vvrt/raycast/error.h"
 #include "vvrt/raycast/volume_io.h"
 

@@ -10,8 +10,8 @@
 #include <optional>
 #include <string>
 
-#include "engine/xvfb_server.h"
-#include "support/scoped_env.h"
+#include "vvrt/tests/engine/xvfb_server.h"
+#include "vvrt/tests/support/scoped_env.h"
 
 namespace vvrt::test {
 

@@ -18,11 +18,11 @@
 #include <string>
 #include <vector>
 
-#include "engine/lsan_mesa.h"
-#include "gl/framebuffer.h"
-#include "gl/gl_context.h"
-#include "render/view.h"
-#include "render/volume_pass.h"
+#include "vvrt/tests/engine/lsan_mesa.h"
+#include "vvrt/engine/gl/framebuffer.h"
+#include "vvrt/engine/gl/gl_context.h"
+#include "vvrt/engine/render/view.h"
+#include "vvrt/engine/render/volume_pass.h"
 #include "vvrt/raycast/image.h"
 #include "vvrt/raycast/procedural.h"
 #include "vvrt/raycast/tracer.h"

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "model/tf_editor.h"
-#include "support/test_volumes.h"
+#include "vvrt/ui/model/tf_editor.h"
+#include "vvrt/tests/support/test_volumes.h"
 #include "vvrt/raycast/image.h"
 #include "vvrt/raycast/procedural.h"
 

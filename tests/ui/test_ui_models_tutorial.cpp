@@ -9,8 +9,8 @@
 #include <map>
 #include <string>
 
-#include "model/tutorial.h"
-#include "support/test_volumes.h"
+#include "vvrt/ui/model/tutorial.h"
+#include "vvrt/tests/support/test_volumes.h"
 #include "vvrt/raycast/error.h"
 #include "vvrt/raycast/procedural.h"
 

@@ -17,15 +17,15 @@
 
 #include <nlohmann/json.hpp>
 
-#include "commands/cli.h"
-#include "engine/lsan_mesa.h"
-#include "session/live_scene.h"
-#include "ui/headless_ui.h"
-#include "ui/scene_picking.h"
-#include "ui/teaching_ui.h"
-#include "ui/world_panel.h"
+#include "vvrt/tests/engine/lsan_mesa.h"
+#include "vvrt/engine/session/live_scene.h"
+#include "vvrt/ui/headless_ui.h"
+#include "vvrt/ui/scene_picking.h"
+#include "vvrt/ui/teaching_ui.h"
+#include "vvrt/ui/world_panel.h"
 #include "vvrt/raycast/image.h"
 #include "vvrt/raycast/procedural.h"
+#include "vvrt/raycast/tracer.h"
 
 namespace vvrt::ui {
 namespace {
@@ -287,31 +287,32 @@ TEST_F(UiPanels, ClickingARayInThe3DViewSelectsIt) {
   EXPECT_EQ(quad->pixel, glm::ivec2(0, 0));
 }
 
-TEST_F(UiPanels, RayCalculationTableEqualsVvrtTrace) {
+TEST_F(UiPanels, RayCalculationTableEqualsTheTracersRay) {
   headless_->click(*ui_, *frame_, at("Controls/Compositing/Average"));
   headless_->click(*ui_, *frame_, at("Preview/pixel 1,1"));
   idle();
   const RayCalculation* calc = ui_->shownCalculation();
   ASSERT_NE(calc, nullptr);
-  // The same scene through `vvrt trace`.
-  const fs::path dir = outputDir();
-  const std::string scenePath = (dir / "trace_scene.json").string(), out = (dir / "trace_out.json").string();
-  saveScene(scenePath, live_->session.scene());
-  ASSERT_EQ(cli::run({"trace", "--scene", scenePath, "--pixel", "1,1", "--out", out}), 0);
-  std::ifstream in(out);
-  const nlohmann::json j = nlohmann::json::parse(in);
-  const nlohmann::json& samples = j["rays"][0]["samples"];
-  ASSERT_EQ(samples.size(), calc->rows.size());
+  // The same scene, saved and loaded back as `vvrt trace --scene` would, through the CPU tracer.
+  const fs::path scenePath = outputDir() / "trace_scene.json";
+  saveScene(scenePath.string(), live_->session.scene());
+  const Scene scene = loadScene(scenePath.string());
+  const Volume volume = loadSceneVolume(scene.volume);
+  const Tracer tracer(volume, scene.transferFunction, scene.render, scene.model);
+  const VirtualScreen& vs = scene.virtualScreen;
+  const RayRecord ray = tracer.tracePixel(vs.camera, vs.width, vs.height, 1, 1);
+  ASSERT_EQ(ray.samples.size(), calc->rows.size());
   ASSERT_FALSE(calc->rows.empty());
-  for (std::size_t k = 0; k < samples.size(); ++k) {
+  for (std::size_t k = 0; k < ray.samples.size(); ++k) {
     const RayCalculationRow& row = calc->rows[k];
-    EXPECT_FLOAT_EQ(row.t, samples[k]["t"].get<float>()) << k;
-    EXPECT_FLOAT_EQ(row.density, samples[k]["density"].get<float>()) << k;
-    EXPECT_FLOAT_EQ(row.alpha, samples[k]["alpha"].get<float>()) << k;
-    EXPECT_FLOAT_EQ(row.O, samples[k]["A"].get<float>()) << k;
-    for (int c = 0; c < 3; ++c) EXPECT_FLOAT_EQ(row.C[c], samples[k]["C"][std::size_t(c)].get<float>()) << k;
+    const SampleRecord& sample = ray.samples[k];
+    EXPECT_FLOAT_EQ(row.t, sample.t) << k;
+    EXPECT_FLOAT_EQ(row.density, sample.density) << k;
+    EXPECT_FLOAT_EQ(row.alpha, sample.alpha) << k;
+    EXPECT_FLOAT_EQ(row.O, sample.A) << k;
+    for (int c = 0; c < 3; ++c) EXPECT_FLOAT_EQ(row.C[c], sample.C[c]) << k;
   }
-  for (int c = 0; c < 3; ++c) EXPECT_FLOAT_EQ(calc->pixelColor[c], j["rays"][0]["color"][std::size_t(c)].get<float>());
+  for (int c = 0; c < 3; ++c) EXPECT_FLOAT_EQ(calc->pixelColor[c], ray.pixel[c]);
 }
 
 TEST_F(UiPanels, ATutorialStepCompletesWhenItsActionIsDoneAndNotBefore) {

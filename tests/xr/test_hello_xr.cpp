@@ -7,11 +7,11 @@
 // so a private Xorg with the dummy driver is started. Its stdin must stay open without data:
 // hello_xr runs a thread that waits on getchar() ("Press any key to shutdown...") and leaves its
 // render loop as soon as that returns, which /dev/null or a closed pipe make immediate.
-#include "xr/xorg_server.h"
+#include "vvrt/tests/xr/xorg_server.h"
 
 #include <gtest/gtest.h>
 
-#include "engine/lsan_mesa.h"
+#include "vvrt/tests/engine/lsan_mesa.h"
 #include <nlohmann/json.hpp>
 
 #include "vvrt/raycast/image.h"

@@ -11,14 +11,14 @@
 #define GLM_ENABLE_EXPERIMENTAL
 #include <glm/gtx/quaternion.hpp>
 
-#include "controller_models.h"
-#include "interaction.h"
-#include "scene/teaching_scene.h"
-#include "session/live_scene.h"
+#include "vvrt/xr/controller_models.h"
+#include "vvrt/xr/interaction.h"
+#include "vvrt/engine/scene/teaching_scene.h"
+#include "vvrt/engine/session/live_scene.h"
 #include "vvrt/raycast/procedural.h"
-#include "xr_check.h"
-#include "xr_input.h"
-#include "xr_math.h"
+#include "vvrt/xr/xr_check.h"
+#include "vvrt/xr/xr_input.h"
+#include "vvrt/xr/xr_math.h"
 
 namespace vvrt::xr {
 namespace {

@@ -8,7 +8,7 @@
 // desktop with one message. Skips when the test runtime is not built.
 #include <gtest/gtest.h>
 
-#include "engine/lsan_mesa.h"
+#include "vvrt/tests/engine/lsan_mesa.h"
 
 #define GLM_ENABLE_EXPERIMENTAL
 #include <glm/gtx/quaternion.hpp>
@@ -16,18 +16,17 @@
 #include <algorithm>
 #include <cstdio>
 
-#include "commands/scene_flags.h"
-#include "desktop/desktop_app.h"
-#include "gl/framebuffer.h"
-#include "gl/gl_context.h"
-#include "render/frame_renderer.h"
-#include "scene/teaching_scene.h"
-#include "session/live_scene.h"
+#include "vvrt/engine/desktop/desktop_app.h"
+#include "vvrt/engine/gl/framebuffer.h"
+#include "vvrt/engine/gl/gl_context.h"
+#include "vvrt/engine/render/frame_renderer.h"
+#include "vvrt/engine/scene/teaching_scene.h"
+#include "vvrt/engine/session/live_scene.h"
 #include "vvrt/raycast/image.h"
 #include "vvrt/raycast/procedural.h"
-#include "xr/xr_app_fixture.h"
-#include "xr_extension.h"
-#include "xr_math.h"
+#include "vvrt/tests/xr/xr_app_fixture.h"
+#include "vvrt/xr/xr_extension.h"
+#include "vvrt/xr/xr_math.h"
 
 namespace vvrt::xr {
 namespace {

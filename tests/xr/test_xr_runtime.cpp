@@ -3,13 +3,13 @@
 // the loader is opened with dlopen and every function comes from xrGetInstanceProcAddr, exactly
 // as an application sees them (no link-time dependency on libopenxr_loader). GL comes from a
 // hidden GLFW window on a private Xvfb, whose GLX context is the session's graphics binding.
-#include "engine/xvfb_server.h"
+#include "vvrt/tests/engine/xvfb_server.h"
 
 #include <dlfcn.h>
 
 #include <gtest/gtest.h>
 
-#include "engine/lsan_mesa.h"
+#include "vvrt/tests/engine/lsan_mesa.h"
 #include <nlohmann/json.hpp>
 
 #include "vvrt/raycast/image.h"

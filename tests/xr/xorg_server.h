@@ -24,7 +24,7 @@
 
 extern char** environ;
 
-#include "support/x_server_process.h"
+#include "vvrt/tests/support/x_server_process.h"
 
 namespace vvrt::test {
 

@@ -20,8 +20,8 @@
 #include <glm/glm.hpp>
 #include <glm/gtc/quaternion.hpp>
 
-#include "support/display_test.h"
-#include "support/scoped_env.h"
+#include "vvrt/tests/support/display_test.h"
+#include "vvrt/tests/support/scoped_env.h"
 #include "vvrt/raycast/procedural.h"
 #include "vvrt/raycast/scene.h"
 #include "vvrt/raycast/volume.h"

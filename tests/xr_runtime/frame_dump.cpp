@@ -1,5 +1,5 @@
 // PNG and frames.jsonl writing for the runtime's dumps.
-#include "frame_dump.h"
+#include "vvrt/tests/xr_runtime/frame_dump.h"
 
 #include <fcntl.h>
 #include <unistd.h>

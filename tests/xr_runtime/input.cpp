@@ -7,7 +7,7 @@
 // bindings for it (XR_TYPE_EVENT_DATA_INTERACTION_PROFILE_CHANGED is queued); an action then
 // reads every scripted input its suggested bindings for that profile name. Without bindings for
 // that profile nothing is bound (a real runtime might remap; this one stays predictable).
-#include "runtime.h"
+#include "vvrt/tests/xr_runtime/runtime.h"
 
 #include <algorithm>
 #include <cctype>

@@ -1,6 +1,6 @@
 // The runtime's front door: loader negotiation, xrGetInstanceProcAddr and its dispatch table, and
 // the instance-level functions (instance, system, view configurations, paths, strings, events).
-#include "runtime.h"
+#include "vvrt/tests/xr_runtime/runtime.h"
 
 #include <openxr/openxr_reflection.h>
 

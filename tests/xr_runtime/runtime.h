@@ -16,8 +16,8 @@
 #include <openxr/openxr.h>
 #include <openxr/openxr_platform.h>
 
-#include "script.h"
-#include "xr_math.h"
+#include "vvrt/tests/xr_runtime/script.h"
+#include "vvrt/tests/xr_runtime/xr_math.h"
 
 #include <array>
 #include <cstdint>

@@ -1,6 +1,6 @@
 // Parsing and sampling of the runtime's script (README.md, "Script format"). Every field is
 // checked by name: unknown fields are errors (a typo must not silently become a default).
-#include "script.h"
+#include "vvrt/tests/xr_runtime/script.h"
 
 #include <nlohmann/json.hpp>
 

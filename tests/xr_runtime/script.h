@@ -3,7 +3,7 @@
 // handles or GL here, only data and the interpolation rules.
 #pragma once
 
-#include "xr_math.h"
+#include "vvrt/tests/xr_runtime/xr_math.h"
 
 #include <array>
 #include <cstdint>

@@ -6,8 +6,8 @@
 // session running; its first xrWaitFrame queues SYNCHRONIZED (shouldRender false for that frame),
 // the second VISIBLE and FOCUSED. An exit (xrRequestExitSession or the script) walks down through
 // VISIBLE and SYNCHRONIZED to STOPPING; xrEndSession (STOPPING only) queues IDLE then EXITING.
-#include "frame_dump.h"
-#include "runtime.h"
+#include "vvrt/tests/xr_runtime/frame_dump.h"
+#include "vvrt/tests/xr_runtime/runtime.h"
 
 #include <nlohmann/json.hpp>
 

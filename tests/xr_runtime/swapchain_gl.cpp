@@ -10,7 +10,7 @@
 // GL entry points all come from glXGetProcAddressARB (GLVND dispatches them to the current
 // context's vendor): a process that also links libOSMesa, which exports gl* too, cannot bind
 // these calls to the wrong library. GL state the runtime changes is saved and restored.
-#include "runtime.h"
+#include "vvrt/tests/xr_runtime/runtime.h"
 
 #include <GL/glext.h>
 

@@ -1,6 +1,6 @@
 // The ray calculation view: formulas and words per method, the table from the tracer's record,
 // and the trilinear breakdown of one sample recomputed with the shared core.
-#include "ray_calculation.h"
+#include "vvrt/ui/model/ray_calculation.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,6 +1,6 @@
 // The transfer-function editor: point edits with their ordering and clamping rules, undo,
 // presets per dataset, JSON files, and the histogram's bar heights.
-#include "tf_editor.h"
+#include "vvrt/ui/model/tf_editor.h"
 
 #include <algorithm>
 #include <cctype>

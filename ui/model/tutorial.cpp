@@ -1,6 +1,6 @@
 // The tutorial's levels (text accurate against RENDERING.md), the progress file, and the
 // scenarios with their checks.
-#include "tutorial.h"
+#include "vvrt/ui/model/tutorial.h"
 
 #include <algorithm>
 #include <cmath>

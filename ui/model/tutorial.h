@@ -21,8 +21,8 @@
 
 #include <glm/glm.hpp>
 
-#include "model/ray_calculation.h"
-#include "model/tf_editor.h"
+#include "vvrt/ui/model/ray_calculation.h"
+#include "vvrt/ui/model/tf_editor.h"
 #include "vvrt/raycast/image.h"
 #include "vvrt/raycast/scene.h"
 #include "vvrt/raycast/volume.h"

@@ -7,10 +7,10 @@
 #include <imgui.h>
 #include <imgui_stdlib.h>
 
-#include "input/orbit_controller.h"
-#include "session/live_scene.h"
-#include "ui/panels/panel_util.h"
-#include "ui/teaching_ui.h"
+#include "vvrt/engine/input/orbit_controller.h"
+#include "vvrt/engine/session/live_scene.h"
+#include "vvrt/ui/panels/panel_util.h"
+#include "vvrt/ui/teaching_ui.h"
 #include "vvrt/raycast/error.h"
 #include "vvrt/raycast/procedural.h"
 

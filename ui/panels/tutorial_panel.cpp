@@ -8,9 +8,9 @@
 
 #include <imgui.h>
 
-#include "session/live_scene.h"
-#include "ui/panels/panel_util.h"
-#include "ui/teaching_ui.h"
+#include "vvrt/engine/session/live_scene.h"
+#include "vvrt/ui/panels/panel_util.h"
+#include "vvrt/ui/teaching_ui.h"
 
 namespace vvrt::ui {
 

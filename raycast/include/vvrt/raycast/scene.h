@@ -48,6 +48,11 @@ Scene loadScene(const std::string& path);
 std::string sceneToJson(const Scene& scene);
 void saveScene(const std::string& path, const Scene& scene);  // atomic
 
+// The default scene: what `vvrt render` shows with no flags. The bundled scene
+// (assetDir/scenes/default.json, a real MRI), or a builtin volume when the assets are not there
+// (a relocated binary), so it never needs a data file.
+Scene defaultScene(const std::string& assetDir);
+
 // Loads the scene's volume: a builtin, or a file through loadVolume().
 Volume loadSceneVolume(const VolumeSource& source, const VolumeLoadOptions& options = {});
 

@@ -6,21 +6,21 @@
 // layer, with the window's UI extension and the headset extension in one frame loop.
 #include <gtest/gtest.h>
 
-#include "engine/lsan_mesa.h"
+#include "vvrt/tests/engine/lsan_mesa.h"
 
 #define GLM_ENABLE_EXPERIMENTAL
 #include <glm/gtx/quaternion.hpp>
 
 #include <cstdio>
 
-#include "desktop/desktop_app.h"
-#include "scene/teaching_scene.h"
-#include "ui/desktop_ui_extension.h"
+#include "vvrt/engine/desktop/desktop_app.h"
+#include "vvrt/engine/scene/teaching_scene.h"
+#include "vvrt/ui/desktop_ui_extension.h"
 #include "vvrt/raycast/image.h"
 #include "vvrt/raycast/procedural.h"
-#include "xr/xr_app_fixture.h"
-#include "xr_extension.h"
-#include "xr_math.h"
+#include "vvrt/tests/xr/xr_app_fixture.h"
+#include "vvrt/xr/xr_extension.h"
+#include "vvrt/xr/xr_math.h"
 
 namespace vvrt::xr {
 namespace {

@@ -4,8 +4,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "commands/commands.h"
-#include "commands/scene_flags.h"
+#include "vvrt/app/commands/commands.h"
+#include "vvrt/app/commands/scene_flags.h"
 #include "vvrt/raycast/error.h"
 #include "vvrt/raycast/image.h"
 #include "vvrt/raycast/tracer.h"

@@ -6,10 +6,11 @@
 
 #include <nlohmann/json.hpp>
 
-#include "commands/commands.h"
-#include "commands/scene_flags.h"
-#include "desktop/desktop_app.h"
-#include "render/headless.h"
+#include "vvrt/app/commands/commands.h"
+#include "vvrt/app/commands/scene_flags.h"
+#include "vvrt/engine/scene/teaching_scene.h"
+#include "vvrt/engine/desktop/desktop_app.h"
+#include "vvrt/engine/render/headless.h"
 #include "vvrt/raycast/error.h"
 #include "vvrt/raycast/image.h"
 #include "vvrt/raycast/tracer.h"
@@ -80,7 +81,7 @@ void addRenderCommand(CLI::App& app, Action& action) {
       engine::StereoMode stereo;
       if (!engine::parseStereoMode(f.stereo, stereo)) throw InputError("--stereo: expected off, sbs or anaglyph, got '" + f.stereo + "'");
       if (f.view == "scene" && f.scene.eye.empty() && f.scene.target.empty()) {
-        scene.camera = observerCameraFor(scene, volume);
+        scene.camera = engine::observerCameraFor(scene, volume);
       }
       if (f.view == "scene" || stereo != engine::StereoMode::Off) {
         if (f.backend == "cpu" && f.view == "scene") {

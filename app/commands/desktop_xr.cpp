@@ -1,12 +1,12 @@
 // Wiring of the xr module into the desktop window (desktop_plugins.h): `vvrt --xr` starts the
 // headset mode (xr/xr_extension.h) in the window's frame loop; --xr-mirror picks what the
 // window shows meanwhile, --xr-retry how often a missing or lost headset is looked for again.
-#include "commands/desktop_plugins.h"
+#include "vvrt/app/commands/desktop_plugins.h"
 
 #include <cmath>
 
 #include "vvrt/raycast/error.h"
-#include "xr_extension.h"
+#include "vvrt/xr/xr_extension.h"
 
 namespace vvrt::cli {
 

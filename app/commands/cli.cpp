@@ -1,12 +1,12 @@
 // `vvrt`: the subcommands, and the one place where a user error becomes a message and an exit
 // code (2 for bad flags, 1 for bad input files or values).
-#include "commands/cli.h"
+#include "vvrt/app/commands/cli.h"
 
 #include <iostream>
 
 #include <CLI/CLI.hpp>
 
-#include "commands/commands.h"
+#include "vvrt/app/commands/commands.h"
 #include "vvrt/raycast/error.h"
 
 namespace vvrt::cli {

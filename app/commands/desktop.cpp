@@ -2,10 +2,11 @@
 // the same scene offscreen to a PNG instead (the observer's view of the whole teaching scene).
 #include <iostream>
 
-#include "commands/commands.h"
-#include "commands/desktop_plugins.h"
-#include "commands/scene_flags.h"
-#include "desktop/desktop_app.h"
+#include "vvrt/app/commands/commands.h"
+#include "vvrt/app/commands/desktop_plugins.h"
+#include "vvrt/app/commands/scene_flags.h"
+#include "vvrt/engine/scene/teaching_scene.h"
+#include "vvrt/engine/desktop/desktop_app.h"
 #include "vvrt/raycast/error.h"
 #include "vvrt/raycast/image.h"
 
@@ -53,7 +54,7 @@ void addDesktopFlags(CLI::App& app, Action& action) {
         }
         Scene scene = buildScene(f.scene);
         auto volume = std::make_shared<const Volume>(loadSceneVolume(scene.volume));
-        if (f.scene.eye.empty() && f.scene.target.empty()) scene.camera = observerCameraFor(scene, *volume);
+        if (f.scene.eye.empty() && f.scene.target.empty()) scene.camera = engine::observerCameraFor(scene, *volume);
         std::vector<std::unique_ptr<engine::DesktopExtension>> owned;
         std::vector<engine::DesktopExtension*> extensions;
         for (auto& p : *plugins) {

@@ -7,8 +7,8 @@
 
 #include <CLI/CLI.hpp>
 
-#include "desktop/desktop_app.h"
-#include "desktop/desktop_extension.h"
+#include "vvrt/engine/desktop/desktop_app.h"
+#include "vvrt/engine/desktop/desktop_extension.h"
 #include "vvrt/raycast/scene.h"
 
 namespace vvrt::cli {

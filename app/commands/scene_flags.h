@@ -29,11 +29,4 @@ glm::ivec3 parseIVec3(const std::string& text, const std::string& flag);
 glm::ivec2 parseSize(const std::string& text, const std::string& flag);
 bool parseOnOff(const std::string& text, const std::string& flag);
 
-// The default scene: what `vvrt render` shows with no flags (a bundled volume, no data files).
-Scene defaultScene();
-
-// An observer pose that frames the whole teaching scene: the volume, the virtual camera and its
-// rays, seen from the side and a little above.
-Camera observerCameraFor(const Scene& scene, const Volume& volume);
-
 }  // namespace vvrt::cli

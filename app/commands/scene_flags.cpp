@@ -1,4 +1,4 @@
-#include "commands/scene_flags.h"
+#include "vvrt/app/commands/scene_flags.h"
 
 #include <cmath>
 #include <filesystem>
@@ -73,37 +73,6 @@ bool parseOnOff(const std::string& text, const std::string& flag) {
   throw InputError(flag + ": expected on or off, got '" + text + "'");
 }
 
-Scene defaultScene() {
-  // The bundled MRI (assets/), so a fresh checkout shows real data; a builtin volume when the
-  // assets are not where this build expects them (a relocated binary).
-  const std::string bundled = std::string(VVRT_ASSET_DIR) + "/scenes/default.json";
-  if (std::filesystem::exists(bundled)) return loadScene(bundled);
-  Scene s;
-  s.volume.source = "builtin:buckyball";
-  s.transferFunction = TransferFunction::preset("bucky");
-  return s;
-}
-
-Camera observerCameraFor(const Scene& scene, const Volume& volume) {
-  const Camera& vc = scene.virtualScreen.camera;
-  const glm::vec3 centre = glm::vec3(scene.model.matrix() * glm::vec4(0, 0, 0, 1));
-  const glm::vec3 target = 0.5f * (centre + vc.eye);
-  const glm::vec3 axis = vc.eye - centre;
-  const glm::vec3 up = glm::normalize(vc.up);
-  // Look across the virtual camera's axis: a side direction, raised 25 degrees.
-  glm::vec3 side = glm::cross(up, axis);
-  if (glm::length(side) < 1e-6f) side = glm::cross(glm::vec3(1, 0, 0), axis);
-  side = glm::normalize(side);
-  const glm::vec3 dir = glm::normalize(side * 0.9f + up * 0.42f + glm::normalize(axis) * 0.25f);
-  const float radius = 0.5f * glm::length(axis) + 0.5f * glm::length(volume.worldExtent()) * scene.model.scale;
-  Camera c;
-  c.fovDegrees = 40.0f;
-  c.target = target;
-  c.up = up;
-  c.eye = target + dir * (radius / std::tan(glm::radians(c.fovDegrees) * 0.5f) * 0.85f);
-  return c;
-}
-
 void addSceneFlags(CLI::App& c, SceneFlags& f, const std::string& cameraHelp) {
   c.add_option("--scene", f.scene, "scene file (JSON, docs/scene-format.md); the flags below override it");
   c.add_option("--volume", f.volume, "volume file (.raw, .nrrd, .nhdr, .nii, .nii.gz) or builtin:NAME");
@@ -129,7 +98,7 @@ void addSceneFlags(CLI::App& c, SceneFlags& f, const std::string& cameraHelp) {
 }
 
 Scene buildScene(const SceneFlags& f, bool flagsMoveVirtualCamera) {
-  Scene s = f.scene.empty() ? defaultScene() : loadScene(f.scene);
+  Scene s = f.scene.empty() ? defaultScene(VVRT_ASSET_DIR) : loadScene(f.scene);
   if (!f.volume.empty()) {
     VolumeSource fresh;
     fresh.source = f.volume;
