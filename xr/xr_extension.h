@@ -93,10 +93,8 @@ class XrExtension final : public engine::DesktopExtension, public engine::WorldP
   std::optional<int> selectedSample() const { return interaction_.selectedSample(); }
   // Where the tracked space lies in the world (to place a panel in front of the user).
   const glm::mat4& worldFromSpace() const { return status_.worldFromSpace; }
-  bool headsetRunning() const { return headset_ && headset_->running(); }
 
   MirrorMode mirror() const { return options_.mirror; }
-  void setMirror(MirrorMode mode) { options_.mirror = mode; }
   const XrStatus& status() const { return status_; }
 
  private:

@@ -125,7 +125,6 @@ ControllerInput::ControllerInput(XrInstance instance) : instance_(instance) {
     const XrResult r = xrSuggestInteractionProfileBindings(instance_, &suggested);
     if (r == XR_ERROR_PATH_UNSUPPORTED || r == XR_ERROR_PATH_INVALID) {
       // A runtime that does not know a profile (or one of its paths) refuses it; the rest work.
-      refused_.push_back(std::string(profile.profile) + " (" + resultName(r) + ")");
       std::cerr << "vvrt: OpenXR: the runtime refused the bindings for " << profile.profile << " ("
                 << resultName(r) << ")\n";
       continue;

@@ -50,7 +50,6 @@ class ControllerInput {
 
   // "left: /interaction_profiles/oculus/touch_controller, right: none" (logged on change).
   std::string currentProfiles() const;
-  const std::vector<std::string>& refusedProfiles() const { return refused_; }
 
  private:
   XrInstance instance_ = XR_NULL_HANDLE;
@@ -59,7 +58,6 @@ class ControllerInput {
   std::array<XrAction, 6> actions_{};
   std::array<XrPath, 2> hands_{};
   std::array<XrSpace, 2> gripSpaces_{}, aimSpaces_{};
-  std::vector<std::string> refused_;
 };
 
 }  // namespace vvrt::xr

@@ -20,9 +20,6 @@ class MacroCellGrid {
   explicit MacroCellGrid(const Volume& volume);
 
   glm::ivec3 cellDims() const { return cellDims_; }
-  // Per cell: min and max density over every voxel trilinear reconstruction may read for a
-  // sample inside the cell (the cell's voxels and a two-voxel border, clamped to the grid).
-  const std::vector<glm::vec2>& ranges() const { return ranges_; }
   // 1 where the table's alpha is zero over the whole lookup footprint of the cell's range.
   std::vector<std::uint8_t> emptyFlags(const TransferFunction::Table& table) const;
   // Per cell, from emptyFlags: 0 where not empty, else the largest r ≤ maxRadius such that every
@@ -33,6 +30,8 @@ class MacroCellGrid {
 
  private:
   glm::ivec3 cellDims_{0};
+  // Per cell: min and max density over every voxel trilinear reconstruction may read for a
+  // sample inside the cell (the cell's voxels and a two-voxel border, clamped to the grid).
   std::vector<glm::vec2> ranges_;
 };
 
