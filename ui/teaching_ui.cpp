@@ -93,8 +93,8 @@ void TeachingUi::selectPixel(UiFrame& frame, std::optional<glm::ivec2> pixel) {
     const VirtualScreen& vs = frame.live.session.scene().virtualScreen;
     if (pixel->x < 0 || pixel->y < 0 || pixel->x >= vs.width || pixel->y >= vs.height) pixel.reset();
   }
-  if (pixel) ++pixelSelections_;
-  if (o.selectedPixel != pixel) selectedRow_ = -1;
+  if (pixel) ++ray_.pixelSelections;
+  if (o.selectedPixel != pixel) ray_.selectedRow = -1;
   o.selectedPixel = pixel;
   if (pixel) open_[Panel::RayCalculation] = true;
 }
@@ -109,12 +109,12 @@ bool TeachingUi::clickScene(UiFrame& frame, const PickRay& ray) {
 }
 
 bool TeachingUi::busy() const {
-  return loadTask_.active() || renderTask_.active() || errorTask_.active() || scenarioTask_.active();
+  return dataset_.task.active() || renderImage_.task.active() || performance_.errorTask.active() || tutorialPanel_.scenarioTask.active();
 }
 
 void TeachingUi::finishWork(UiFrame& frame) {
   // Waiting only joins; pollWorkers applies (the outcomes are kept until taken).
-  while (loadTask_.running() || renderTask_.running() || errorTask_.running() || scenarioTask_.running()) {
+  while (dataset_.task.running() || renderImage_.task.running() || performance_.errorTask.running() || tutorialPanel_.scenarioTask.running()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
   pollWorkers(frame);
@@ -128,34 +128,34 @@ TutorialState TeachingUi::tutorialState(const UiFrame& frame) const {
   t.livePreview = live.sceneOptions.showPreview;
   t.hideMissRays = live.sceneOptions.hideMissedRays;
   t.selectedPixel = live.sceneOptions.selectedPixel;
-  if (t.selectedPixel && calculation_ && calculationPixel_ == *t.selectedPixel) t.selectedRayEnd = calculation_->end;
-  t.selectedSample = selectedRow_;
+  if (t.selectedPixel && ray_.calculation && ray_.calculationPixel == *t.selectedPixel) t.selectedRayEnd = ray_.calculation->end;
+  t.selectedSample = ray_.selectedRow;
   t.rayCalculationOpen = panelOpen(Panel::RayCalculation) && t.selectedPixel.has_value();
-  t.histogramLogScale = histogram_.logScale;
+  t.histogramLogScale = tfPanel_.histogram.logScale;
   const engine::RayAnimationSettings& a = live.animation.settings();
   t.animation = {a.enabled, a.mode == engine::RayAnimationMode::Sequential, a.loop, a.speed};
-  t.stats.frameMs = smoothedFrameMs_;
+  t.stats.frameMs = performance_.smoothedFrameMs;
   t.stats.samplesPerSecond = samplesPerSecondEstimate(frame);
-  t.stats.cpuRenderMs = renderedStats_.renderMs;
-  t.pixelSelections = pixelSelections_;
-  t.sampleSelections = sampleSelections_;
-  t.imagesRendered = imagesRendered_;
-  t.flightsToVirtualCamera = flights_;
+  t.stats.cpuRenderMs = renderImage_.stats.renderMs;
+  t.pixelSelections = ray_.pixelSelections;
+  t.sampleSelections = ray_.sampleSelections;
+  t.imagesRendered = renderImage_.imagesRendered;
+  t.flightsToVirtualCamera = camera_.flights;
   return t;
 }
 
 double TeachingUi::samplesPerSecondEstimate(const UiFrame& frame) const {
   const float scale = frame.renderScale ? *frame.renderScale : 1.0f;
   const glm::ivec2 live = glm::ivec2(glm::vec2(frame.liveViewSize) * scale);
-  const double samplesPerFrame = double(live.x) * double(live.y) * samplesPerRay_;
-  return smoothedFrameMs_ > 0 ? samplesPerFrame / (smoothedFrameMs_ / 1000.0) : 0.0;
+  const double samplesPerFrame = double(live.x) * double(live.y) * performance_.samplesPerRay;
+  return performance_.smoothedFrameMs > 0 ? samplesPerFrame / (performance_.smoothedFrameMs / 1000.0) : 0.0;
 }
 
 const RayCalculation* TeachingUi::currentCalculation(UiFrame& frame) {
   engine::LiveScene& live = frame.live;
   const std::optional<glm::ivec2> p = live.sceneOptions.selectedPixel;
   if (!p) {
-    calculation_.reset();
+    ray_.calculation.reset();
     return nullptr;
   }
   engine::TeachingSession& s = live.session;
@@ -163,37 +163,37 @@ const RayCalculation* TeachingUi::currentCalculation(UiFrame& frame) {
   const VirtualScreen& vs = s.scene().virtualScreen;
   const std::size_t index = std::size_t(p->y) * std::size_t(vs.width) + std::size_t(p->x);
   if (p->x >= vs.width || p->y >= vs.height || index >= records.size()) {
-    calculation_.reset();
+    ray_.calculation.reset();
     return nullptr;
   }
   // Rebuilt when the records were re-traced or another pixel was picked.
   const std::uint64_t key = s.traceCount();
-  if (!calculation_ || key != calculationKey_ || calculationPixel_ != *p) {
-    calculation_ = buildRayCalculation(records[index], s.scene().render, s.volume(), s.scene().model, *p);
-    calculationKey_ = key;
-    calculationPixel_ = *p;
-    if (selectedRow_ >= int(calculation_->rows.size())) selectedRow_ = -1;
+  if (!ray_.calculation || key != ray_.calculationKey || ray_.calculationPixel != *p) {
+    ray_.calculation = buildRayCalculation(records[index], s.scene().render, s.volume(), s.scene().model, *p);
+    ray_.calculationKey = key;
+    ray_.calculationPixel = *p;
+    if (ray_.selectedRow >= int(ray_.calculation->rows.size())) ray_.selectedRow = -1;
   }
-  return &*calculation_;
+  return &*ray_.calculation;
 }
 
 void TeachingUi::updateHighlight(UiFrame& frame) {
   engine::GeometryList& extra = frame.live.extraGeometry;
   // Take back what this UI appended last frame (others — the headset's controllers — append
   // their own and may have cleared the list meanwhile).
-  extra.spheres.resize(extra.spheres.size() - std::min(extra.spheres.size(), highlightSpheres_));
-  extra.boxEdges.resize(extra.boxEdges.size() - std::min(extra.boxEdges.size(), highlightEdges_));
-  highlightSpheres_ = highlightEdges_ = 0;
+  extra.spheres.resize(extra.spheres.size() - std::min(extra.spheres.size(), ray_.highlightSpheres));
+  extra.boxEdges.resize(extra.boxEdges.size() - std::min(extra.boxEdges.size(), ray_.highlightEdges));
+  ray_.highlightSpheres = ray_.highlightEdges = 0;
   const RayCalculation* calc = currentCalculation(frame);
-  if (!calc || selectedRow_ < 0 || selectedRow_ >= int(calc->rows.size())) return;
-  const RayCalculationRow& row = calc->rows[std::size_t(selectedRow_)];
+  if (!calc || ray_.selectedRow < 0 || ray_.selectedRow >= int(calc->rows.size())) return;
+  const RayCalculationRow& row = calc->rows[std::size_t(ray_.selectedRow)];
   engine::TeachingSession& s = frame.live.session;
   const float scale = s.scene().model.scale;
   const float radius = frame.live.sceneOptions.sampleRadius * scale * 2.2f;
   // The selected sample: a larger sphere around it in a colour no transfer function, background
   // or ray here uses (white was lost against the light grey background and pale tissue).
   extra.spheres.push_back({row.position, radius, kHighlightColour});
-  ++highlightSpheres_;
+  ++ray_.highlightSpheres;
   // Its cell of the voxel grid: the 8 voxel centres it interpolates between, as small spheres
   // (brighter for a larger weight), and the cell's edges.
   const glm::ivec3 dims = s.volume().dims();
@@ -207,12 +207,12 @@ void TeachingUi::updateHighlight(UiFrame& frame) {
     const TrilinearBreakdown t = trilinearBreakdown(frame.live.session.records()[std::size_t(calc->pixel.y) *
                                                                                  std::size_t(s.scene().virtualScreen.width) +
                                                                                  std::size_t(calc->pixel.x)],
-                                                    selectedRow_, s.scene().render, s.volume(), s.scene().model);
+                                                    ray_.selectedRow, s.scene().render, s.volume(), s.scene().model);
     for (const TrilinearCorner& c : t.corners) {
       const float w = std::clamp(c.weight, 0.0f, 1.0f);
       extra.spheres.push_back({voxelCentre(glm::vec3(c.voxel)), radius * (0.25f + 0.35f * w),
                                glm::vec4(glm::vec3(0.35f + 0.65f * w, 0.55f + 0.45f * w, 1.0f), 1.0f)});
-      ++highlightSpheres_;
+      ++ray_.highlightSpheres;
     }
     // A [−1,1]³ box onto the cell between the two voxel-centre corners (world, model applied).
     const glm::vec3 loBox = ((glm::vec3(t.base) + 0.5f) / glm::vec3(dims) - 0.5f) * extent;
@@ -220,7 +220,7 @@ void TeachingUi::updateHighlight(UiFrame& frame) {
     const glm::mat4 cell = model * glm::mat4(glm::vec4(0.5f * (hiBox.x - loBox.x), 0, 0, 0), glm::vec4(0, 0.5f * (hiBox.y - loBox.y), 0, 0),
                              glm::vec4(0, 0, 0.5f * (hiBox.z - loBox.z), 0), glm::vec4(0.5f * (loBox + hiBox), 1.0f));
     extra.boxEdges.push_back({cell, glm::vec4(0.5f, 0.85f, 1.0f, 1.0f)});
-    ++highlightEdges_;
+    ++ray_.highlightEdges;
   } catch (const std::exception&) {
     // A row the breakdown cannot explain shows the sample alone.
   }
@@ -229,33 +229,33 @@ void TeachingUi::updateHighlight(UiFrame& frame) {
 void TeachingUi::beginPanels(UiFrame& frame) {
   items_.clear();
   engine::LiveScene& live = frame.live;
-  smoothedFrameMs_ = smoothedFrameMs_ <= 0 ? frame.dt * 1000.0 : 0.9 * smoothedFrameMs_ + 0.1 * frame.dt * 1000.0;
+  performance_.smoothedFrameMs = performance_.smoothedFrameMs <= 0 ? frame.dt * 1000.0 : 0.9 * performance_.smoothedFrameMs + 0.1 * frame.dt * 1000.0;
   pollWorkers(frame);
 
   // The records, traced here when stale so that the trace can be timed for the Performance panel.
   const auto start = std::chrono::steady_clock::now();
   live.session.records();
-  if (live.session.traceCount() != seenTraceCount_) {
-    traceMs_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    seenTraceCount_ = live.session.traceCount();
+  if (live.session.traceCount() != performance_.seenTraceCount) {
+    performance_.traceMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    performance_.seenTraceCount = live.session.traceCount();
   }
 
   // The TF: a change made elsewhere (a scene load, another view) comes into the editor.
-  if (live.session.tfRevision() != tfSeenSession_) {
-    tf_.setTransferFunction(live.session.scene().transferFunction);
-    tfSeenSession_ = live.session.tfRevision();
-    tfPushed_ = tf_.revision();
-    if (tfSelected_ >= int(tf_.size())) tfSelected_ = -1;
+  if (live.session.tfRevision() != tfPanel_.seenSessionRevision) {
+    tfPanel_.editor.setTransferFunction(live.session.scene().transferFunction);
+    tfPanel_.seenSessionRevision = live.session.tfRevision();
+    tfPanel_.pushedRevision = tfPanel_.editor.revision();
+    if (tfPanel_.selectedPoint >= int(tfPanel_.editor.size())) tfPanel_.selectedPoint = -1;
   }
 }
 
 void TeachingUi::endPanels(UiFrame& frame) {
   engine::LiveScene& live = frame.live;
   // The editor's edits go to the session in the same frame.
-  if (tf_.revision() != tfPushed_) {
-    live.session.setTransferFunction(tf_.transferFunction());
-    tfPushed_ = tf_.revision();
-    tfSeenSession_ = live.session.tfRevision();
+  if (tfPanel_.editor.revision() != tfPanel_.pushedRevision) {
+    live.session.setTransferFunction(tfPanel_.editor.transferFunction());
+    tfPanel_.pushedRevision = tfPanel_.editor.revision();
+    tfPanel_.seenSessionRevision = live.session.tfRevision();
   }
   if (live.sceneOptions.selectedPixel != lastSelected_ || live.sceneOptions.hideMissedRays != lastHide_) {
     refreshAnimationLengths(frame);
@@ -264,7 +264,7 @@ void TeachingUi::endPanels(UiFrame& frame) {
   }
   updateHighlight(frame);
   // The tutorial's current step is checked every frame on a fresh snapshot.
-  tutorial_.update(tutorialState(frame));
+  tutorialPanel_.tutorial.update(tutorialState(frame));
 }
 
 void TeachingUi::menuBar(UiFrame& frame) {
@@ -290,9 +290,9 @@ void TeachingUi::menuBar(UiFrame& frame) {
   }
   if (busy()) {
     ImGui::Separator();
-    ImGui::TextUnformatted(loadTask_.active()       ? "loading..."
-                           : scenarioTask_.active() ? "checking the scenario..."
-                           : renderTask_.active()   ? "rendering..."
+    ImGui::TextUnformatted(dataset_.task.active()       ? "loading..."
+                           : tutorialPanel_.scenarioTask.active() ? "checking the scenario..."
+                           : renderImage_.task.active()   ? "rendering..."
                                                     : "measuring...");
   }
   ImGui::EndMainMenuBar();

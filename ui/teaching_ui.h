@@ -6,9 +6,10 @@
 // the same frame. The numbers a panel shows come from ui/model (ray calculation, TF editor,
 // tutorial) and from the session's records; nothing here recomputes the raycasting.
 //
-// Owns the panel state (selection, file paths, messages), the workers (volume loads, Render
-// Image, the error measurement, the scenarios' Start and Check) and the Render Image texture. Does not own the ImGui context
-// (ImGuiLayer) or the window.
+// Composes the panels' state (one type per panel, in ui/panels/*.h: selection, file paths, the
+// workers for volume loads, Render Image, the error measurement and the scenarios) and keeps what
+// the panels share (messages, which panels are open, the item locator). Does not own the ImGui
+// context (ImGuiLayer) or the window.
 #pragma once
 
 #include <cstdint>
@@ -21,15 +22,17 @@
 
 #include <glm/glm.hpp>
 
-#include "vvrt/engine/gl/texture2d.h"
+#include "vvrt/raycast/image.h"
+#include "vvrt/raycast/scene.h"
 #include "vvrt/ui/model/ray_calculation.h"
 #include "vvrt/ui/model/tf_editor.h"
 #include "vvrt/ui/model/tutorial.h"
-#include "vvrt/ui/background_task.h"
+#include "vvrt/ui/panels/controls_panel.h"
+#include "vvrt/ui/panels/image_panels.h"
+#include "vvrt/ui/panels/ray_panels.h"
+#include "vvrt/ui/panels/tf_panel.h"
+#include "vvrt/ui/panels/tutorial_panel.h"
 #include "vvrt/ui/scene_picking.h"
-#include "vvrt/raycast/image.h"
-#include "vvrt/raycast/scene.h"
-#include "vvrt/raycast/tracer.h"
 
 namespace vvrt::engine {
 class LiveScene;
@@ -104,37 +107,29 @@ class TeachingUi {
   // The snapshot the tutorial checks (filled from the session and the panels).
   TutorialState tutorialState(const UiFrame& frame) const;
 
-  TransferFunctionEditor& tfEditor() { return tf_; }
-  Tutorial& tutorial() { return tutorial_; }
-  int selectedRow() const { return selectedRow_; }
+  TransferFunctionEditor& tfEditor() { return tfPanel_.editor; }
+  Tutorial& tutorial() { return tutorialPanel_.tutorial; }
+  int selectedRow() const { return ray_.selectedRow; }
   // The ray calculation the panel showed last frame (null: no pixel selected).
-  const RayCalculation* shownCalculation() const { return calculation_ ? &*calculation_ : nullptr; }
-  const Image& renderedImage() const { return renderedImage_; }
+  const RayCalculation* shownCalculation() const { return ray_.calculation ? &*ray_.calculation : nullptr; }
+  const Image& renderedImage() const { return renderImage_.image; }
   bool panelOpen(Panel p) const;
   void setPanelOpen(Panel p, bool open);
-  std::uint64_t pixelSelections() const { return pixelSelections_; }
+  std::uint64_t pixelSelections() const { return ray_.pixelSelections; }
 
   // Scenarios: Start (which renders the scenario's reference images) and Check run the model's
   // CPU tracer on a worker; the panel shows "checking…" meanwhile and keeps the last result.
-  bool scenarioWorking() const { return scenarioTask_.active(); }
-  bool scenarioStarted() const { return scenario_ != nullptr; }
-  const std::optional<ScenarioResult>& scenarioResult() const { return scenarioResult_; }
+  bool scenarioWorking() const { return tutorialPanel_.scenarioTask.active(); }
+  bool scenarioStarted() const { return tutorialPanel_.scenario != nullptr; }
+  const std::optional<ScenarioResult>& scenarioResult() const { return tutorialPanel_.scenarioResult; }
   // The thread the last finished scenario work ran on (tests: never the UI's own).
-  std::thread::id scenarioWorkerThread() const { return scenarioWorkerThread_; }
-  // Smaller images for the scenario checks (tests); the default is the model's.
-  void setScenarioOptions(const ScenarioOptions& options) { scenarioOptions_ = options; }
+  std::thread::id scenarioWorkerThread() const { return tutorialPanel_.workerThread; }
 
   // Performance: the live view's samples per ray (estimated from a 32×32 CPU trace of the same
   // view), samples per second from it, and the last "Measure error".
-  struct ErrorMeasurement {
-    ImageError error;
-    double testMs = 0, referenceMs = 0;
-    float referenceStep = 0;
-    glm::ivec2 size{0};
-  };
-  double samplesPerRayEstimate() const { return samplesPerRay_; }
+  double samplesPerRayEstimate() const { return performance_.samplesPerRay; }
   double samplesPerSecondEstimate(const UiFrame& frame) const;
-  const std::optional<ErrorMeasurement>& lastErrorMeasurement() const { return lastError_; }
+  const std::optional<ErrorMeasurement>& lastErrorMeasurement() const { return performance_.lastError; }
 
  private:
   // Per frame, before any panel: workers' results, the TF in both directions, the tutorial.
@@ -169,76 +164,18 @@ class TeachingUi {
   std::optional<Panel> messageOwner_;  // the panel that alone shows message_ (none: every settings tab)
   std::map<Panel, bool> open_;
 
-  // Transfer function editor.
-  TransferFunctionEditor tf_;
-  std::uint64_t tfPushed_ = 0, tfSeenSession_ = 0;
-  HistogramOptions histogram_;
-  int tfSelected_ = -1;
-  std::string tfPath_ = "transfer_function.json";
-  std::string tfPreset_;
-  bool tfDragging_ = false;
+  // Each panel's own state (ui/panels/*.h). The order matters on destruction: a worker is joined
+  // before the state it reports into goes.
+  TfPanelState tfPanel_;
+  DatasetPanelState dataset_;
+  SceneFilePanelState sceneFile_;
+  CameraPanelState camera_;
+  RenderImagePanelState renderImage_;
+  PerformancePanelState performance_;
+  RayPanelState ray_;
+  TutorialPanelState tutorialPanel_;
 
-  // Loading (datasets and scene files).
-  struct Loaded {
-    std::shared_ptr<Volume> volume;
-  };
-  BackgroundTask<Loaded> loadTask_;
-  VolumeSource pendingSource_;
-  std::optional<Scene> pendingScene_;  // a scene file waiting for its volume
-  std::string datasetPath_;
-  std::string browseDir_;
-  bool showBrowser_ = false;
-  std::string scenePath_ = "vvrt_scene.json";
-
-  // Render Image.
-  struct Rendered {
-    Image image;
-    RenderStats stats;
-  };
-  BackgroundTask<Rendered> renderTask_;
-  glm::ivec2 renderSize_{400, 400};
-  bool renderFromVirtualCamera_ = true;
-  Image renderedImage_;
-  RenderStats renderedStats_;
-  gl::Texture2D renderTexture_;
-  bool renderTextureDirty_ = false;
-  float zoom_ = 1.0f;
-  std::string imagePath_ = "vvrt_render.png";
-
-  // Performance.
-  BackgroundTask<ErrorMeasurement> errorTask_;
-  std::optional<ErrorMeasurement> lastError_;
-  double smoothedFrameMs_ = 0;
-  double traceMs_ = 0;
-  std::uint64_t seenTraceCount_ = 0;
-  double samplesPerRay_ = 0;          // estimated for the live view from a small CPU trace
-  std::uint64_t estimateKey_ = 0;
-  double estimateAge_ = 1e9;
-
-  // Ray calculation.
-  int selectedRow_ = -1;
-  std::optional<RayCalculation> calculation_;
-  std::uint64_t calculationKey_ = ~0ull;
-  glm::ivec2 calculationPixel_{-1};
-  std::size_t highlightSpheres_ = 0, highlightEdges_ = 0;  // what this UI appended to extraGeometry
-
-  // Tutorial and scenarios.
-  Tutorial tutorial_;
-  int scenarioIndex_ = 0;
-  std::shared_ptr<const ScenarioRun> scenario_;  // shared with a check running on the worker
-  std::optional<ScenarioResult> scenarioResult_;
-  struct ScenarioWork {
-    std::shared_ptr<const ScenarioRun> started;  // Start: the new run (its references rendered)
-    std::optional<ScenarioResult> result;        // Check: the verdict
-    std::thread::id thread;
-  };
-  BackgroundTask<ScenarioWork> scenarioTask_;
-  std::uint64_t scenarioGeneration_ = 0, scenarioTaskGeneration_ = 0;  // a switch drops a stale outcome
-  bool scenarioTaskIsCheck_ = false;
-  std::thread::id scenarioWorkerThread_;
-  ScenarioOptions scenarioOptions_;
-  bool showHint_ = false;
-  std::uint64_t pixelSelections_ = 0, sampleSelections_ = 0, imagesRendered_ = 0, flights_ = 0;
+  // What the ray animation's lengths were last refreshed for (endPanels).
   std::optional<glm::ivec2> lastSelected_;
   bool lastHide_ = false;
   glm::vec4 freeRect_{0.0f};

@@ -43,17 +43,17 @@ std::vector<fs::path> listVolumes(const fs::path& dir) {
 }  // namespace
 
 void TeachingUi::loadVolume(const VolumeSource& source) {
-  if (loadTask_.active()) {
+  if (dataset_.task.active()) {
     setMessage("A volume is already loading; cancel it first.", true);
     return;
   }
-  pendingSource_ = source;
-  loadTask_.start([source](const std::function<void(float)>& progress, const std::atomic<bool>& cancel) {
+  dataset_.pendingSource = source;
+  dataset_.task.start([source](const std::function<void(float)>& progress, const std::atomic<bool>& cancel) {
     VolumeLoadOptions options;
     options.hints = source.hints;
     options.progress = progress;
     options.cancel = &cancel;
-    Loaded loaded;
+    LoadedVolume loaded;
     loaded.volume = std::make_shared<Volume>(loadSceneVolume(source, options));
     if (cancel) throw VolumeError("loading " + source.source + " was cancelled");
     progress(1.0f);
@@ -64,19 +64,19 @@ void TeachingUi::loadVolume(const VolumeSource& source) {
 
 void TeachingUi::pollWorkers(UiFrame& frame) {
   engine::LiveScene& live = frame.live;
-  if (auto outcome = loadTask_.take()) {
+  if (auto outcome = dataset_.task.take()) {
     if (outcome->cancelled) {
-      setMessage("Loading " + pendingSource_.source + " was cancelled; the previous volume stays.", false);
-      pendingScene_.reset();
+      setMessage("Loading " + dataset_.pendingSource.source + " was cancelled; the previous volume stays.", false);
+      dataset_.pendingScene.reset();
     } else if (!outcome->value) {
       setMessage(outcome->error + " (the previous volume stays)", true);
-      pendingScene_.reset();
+      dataset_.pendingScene.reset();
     } else {
-      const std::string name = pendingSource_.source;
-      live.session.setVolume(outcome->value->volume, pendingSource_);
-      if (pendingScene_) {
+      const std::string name = dataset_.pendingSource.source;
+      live.session.setVolume(outcome->value->volume, dataset_.pendingSource);
+      if (dataset_.pendingScene) {
         // A scene file: all of its state, now that its volume is here.
-        const Scene& s = *pendingScene_;
+        const Scene& s = *dataset_.pendingScene;
         live.session.setTransferFunction(s.transferFunction);
         applySettings(frame, s.render);
         try {
@@ -89,50 +89,50 @@ void TeachingUi::pollWorkers(UiFrame& frame) {
         }
         if (frame.orbit) frame.orbit->setCamera(s.camera);
         setMessage("Loaded the scene (" + name + ")", false);
-        pendingScene_.reset();
+        dataset_.pendingScene.reset();
       } else {
         // A dataset brings its own transfer function (VVRT: a preset per dataset).
-        tf_.applyPresetForDataset(name);
-        live.session.setTransferFunction(tf_.transferFunction());
-        tfPushed_ = tf_.revision();
-        tfSeenSession_ = live.session.tfRevision();
+        tfPanel_.editor.applyPresetForDataset(name);
+        live.session.setTransferFunction(tfPanel_.editor.transferFunction());
+        tfPanel_.pushedRevision = tfPanel_.editor.revision();
+        tfPanel_.seenSessionRevision = live.session.tfRevision();
         setMessage("Loaded " + name, false);
       }
       selectPixel(frame, std::nullopt);
-      --pixelSelections_;  // not the learner's click
-      calculation_.reset();
+      --ray_.pixelSelections;  // not the learner's click
+      ray_.calculation.reset();
     }
   }
-  if (auto outcome = renderTask_.take()) {
+  if (auto outcome = renderImage_.task.take()) {
     if (outcome->value) {
-      renderedImage_ = std::move(outcome->value->image);
-      renderedStats_ = outcome->value->stats;
-      renderTextureDirty_ = true;
-      ++imagesRendered_;
-      setMessage("Rendered " + std::to_string(renderedImage_.width) + "x" + std::to_string(renderedImage_.height), false);
+      renderImage_.image = std::move(outcome->value->image);
+      renderImage_.stats = outcome->value->stats;
+      renderImage_.textureDirty = true;
+      ++renderImage_.imagesRendered;
+      setMessage("Rendered " + std::to_string(renderImage_.image.width) + "x" + std::to_string(renderImage_.image.height), false);
     } else if (outcome->cancelled) {
       setMessage("Render cancelled", false);
     } else {
       setMessage("Render failed: " + outcome->error, true);
     }
   }
-  if (auto outcome = scenarioTask_.take()) {
+  if (auto outcome = tutorialPanel_.scenarioTask.take()) {
     // A scenario switched (or started again) meanwhile makes this outcome stale.
-    if (scenarioTaskGeneration_ == scenarioGeneration_) {
+    if (tutorialPanel_.taskGeneration == tutorialPanel_.scenarioGeneration) {
       if (outcome->value) {
-        scenarioWorkerThread_ = outcome->value->thread;
+        tutorialPanel_.workerThread = outcome->value->thread;
         if (outcome->value->started) {
-          scenario_ = outcome->value->started;
-          scenarioResult_.reset();
+          tutorialPanel_.scenario = outcome->value->started;
+          tutorialPanel_.scenarioResult.reset();
         }
-        if (outcome->value->result) scenarioResult_ = outcome->value->result;
+        if (outcome->value->result) tutorialPanel_.scenarioResult = outcome->value->result;
       } else if (!outcome->cancelled) {
-        setMessage((scenarioTaskIsCheck_ ? "The check failed: " : "The scenario could not start: ") + outcome->error, true);
+        setMessage((tutorialPanel_.taskIsCheck ? "The check failed: " : "The scenario could not start: ") + outcome->error, true);
       }
     }
   }
-  if (auto outcome = errorTask_.take()) {
-    if (outcome->value) lastError_ = *outcome->value;
+  if (auto outcome = performance_.errorTask.take()) {
+    if (outcome->value) performance_.lastError = *outcome->value;
     else if (!outcome->cancelled) setMessage("Error measurement failed: " + outcome->error, true);
   }
 }
@@ -142,7 +142,7 @@ void TeachingUi::datasetSection(UiFrame& frame) {
   ImGui::TextUnformatted("Dataset");
   helpMarker("The voxel grid the rays sample. Each dataset brings its own transfer function.");
   ImGui::SameLine();
-  if (ImGui::SmallButton(showBrowser_ ? "Close file list" : "Open file...")) showBrowser_ = !showBrowser_;
+  if (ImGui::SmallButton(dataset_.showBrowser ? "Close file list" : "Open file...")) dataset_.showBrowser = !dataset_.showBrowser;
   note("Controls/Open file button");
   tip("Load a volume file of your own (.raw, .nrrd/.nhdr, .nii/.nii.gz): a path field and a file list.");
   const std::string current = s.scene().volume.source;
@@ -152,7 +152,7 @@ void TeachingUi::datasetSection(UiFrame& frame) {
   // The dimensions once: many file names carry them already.
   const std::string preview = shown.find(dims) != std::string::npos ? shown : shown + "  (" + dims + ")";
   ImGui::SetNextItemWidth(-1);
-  const bool loading = loadTask_.active();
+  const bool loading = dataset_.task.active();
   ImGui::BeginDisabled(loading);
   // Every entry in sight (the default height scrolled "Open file..." out of view).
   if (ImGui::BeginCombo("##dataset", preview.c_str(), ImGuiComboFlags_HeightLargest)) {
@@ -177,7 +177,7 @@ void TeachingUi::datasetSection(UiFrame& frame) {
       if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", b.description.c_str());
     }
     ImGui::Separator();
-    if (ImGui::Selectable("Open file...")) showBrowser_ = true;
+    if (ImGui::Selectable("Open file...")) dataset_.showBrowser = true;
     note("Controls/Open file");
     ImGui::EndCombo();
   }
@@ -186,19 +186,19 @@ void TeachingUi::datasetSection(UiFrame& frame) {
     ImGui::SetTooltip("%s\n%s voxels\nChoose a bundled volume, a procedural one, or Open file...", current.c_str(), dims.c_str());
   }
   ImGui::EndDisabled();
-  if (showBrowser_) {
+  if (dataset_.showBrowser) {
     const float openW = ImGui::CalcTextSize("Open").x + 2.0f * ImGui::GetStyle().FramePadding.x + ImGui::GetStyle().ItemSpacing.x;
     ImGui::SetNextItemWidth(-openW);
-    const bool entered = ImGui::InputTextWithHint("##path", "path to .raw / .nrrd / .nii(.gz)", &datasetPath_,
+    const bool entered = ImGui::InputTextWithHint("##path", "path to .raw / .nrrd / .nii(.gz)", &dataset_.path,
                                                   ImGuiInputTextFlags_EnterReturnsTrue);
     note("Controls/Open path");
     tip("Type a path (Enter opens it) or pick a file below. A .raw file needs a NAME.raw.json sidecar or its "
         "layout in the name, e.g. engine_256x256x128_uint8.raw.");
     ImGui::SameLine();
-    ImGui::BeginDisabled(loading || datasetPath_.empty());
-    if ((ImGui::Button("Open") || (entered && !loading)) && !datasetPath_.empty()) {
+    ImGui::BeginDisabled(loading || dataset_.path.empty());
+    if ((ImGui::Button("Open") || (entered && !loading)) && !dataset_.path.empty()) {
       VolumeSource src;
-      src.source = datasetPath_;
+      src.source = dataset_.path;
       loadVolume(src);
     }
     note("Controls/Open");
@@ -206,12 +206,12 @@ void TeachingUi::datasetSection(UiFrame& frame) {
     ImGui::EndDisabled();
     // A simple file list of the folder in the path field (Debian's ImGui has no native dialog).
     std::error_code ec;
-    fs::path dir = datasetPath_.empty() ? fs::current_path(ec) : fs::path(datasetPath_);
+    fs::path dir = dataset_.path.empty() ? fs::current_path(ec) : fs::path(dataset_.path);
     if (!fs::is_directory(dir, ec)) dir = dir.parent_path();
     if (dir.empty()) dir = fs::current_path(ec);
     ImGui::TextDisabled("in %s", dir.string().c_str());
     if (ImGui::BeginChild("files", ImVec2(0, 110), true)) {
-      if (ImGui::Selectable("../")) datasetPath_ = dir.parent_path().string() + "/";
+      if (ImGui::Selectable("../")) dataset_.path = dir.parent_path().string() + "/";
       tip("The folder above.");
       std::vector<fs::directory_entry> entries;
       for (const auto& e : fs::directory_iterator(dir, fs::directory_options::skip_permission_denied, ec)) entries.push_back(e);
@@ -221,11 +221,11 @@ void TeachingUi::datasetSection(UiFrame& frame) {
         if (!folder && !isVolumeFile(e.path())) continue;
         const std::string label = e.path().filename().string() + (folder ? "/" : "");
         // A folder opens in the list; a file goes into the path field, a double-click loads it.
-        if (ImGui::Selectable(label.c_str(), !folder && datasetPath_ == e.path().string(), ImGuiSelectableFlags_AllowDoubleClick)) {
-          datasetPath_ = e.path().string() + (folder ? "/" : "");
+        if (ImGui::Selectable(label.c_str(), !folder && dataset_.path == e.path().string(), ImGuiSelectableFlags_AllowDoubleClick)) {
+          dataset_.path = e.path().string() + (folder ? "/" : "");
           if (!folder && ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left) && !loading) {
             VolumeSource src;
-            src.source = datasetPath_;
+            src.source = dataset_.path;
             loadVolume(src);
           }
         }
@@ -236,9 +236,9 @@ void TeachingUi::datasetSection(UiFrame& frame) {
     ImGui::EndChild();
   }
   if (loading) {
-    ImGui::ProgressBar(loadTask_.progress(), ImVec2(-70, 0));
+    ImGui::ProgressBar(dataset_.task.progress(), ImVec2(-70, 0));
     ImGui::SameLine();
-    if (ImGui::Button("Cancel##load")) loadTask_.cancel();
+    if (ImGui::Button("Cancel##load")) dataset_.task.cancel();
     note("Controls/Cancel load");
     tip("Stop loading; the current volume stays.");
   }
@@ -408,7 +408,7 @@ void TeachingUi::cameraPanel(UiFrame& frame) {
   ImGui::BeginDisabled(frame.orbit == nullptr);
   if (ImGui::Button("Fly to the virtual camera") && frame.orbit) {
     frame.orbit->flyTo(live.session.scene().virtualScreen.camera, 1.2f);
-    ++flights_;
+    ++camera_.flights;
   }
   note("Camera/Fly");
   tip("Move your view to the virtual camera's, to see what it sees (key F).");
@@ -442,15 +442,15 @@ void TeachingUi::sceneFilePanel(UiFrame& frame) {
   engine::LiveScene& live = frame.live;
   ImGui::TextWrapped("The whole state (volume, transfer function, settings, cameras, virtual screen) as a scene file.");
   ImGui::SetNextItemWidth(-1);
-  ImGui::InputText("##scene path", &scenePath_);
+  ImGui::InputText("##scene path", &sceneFile_.path);
   note("Scene/Path");
   tip("The scene file to save to or load from (JSON, docs/scene-format.md).");
   if (ImGui::Button("Save scene")) {
     try {
       Scene s = live.session.scene();
       if (frame.orbit) s.camera = frame.orbit->camera();
-      saveScene(scenePath_, s);
-      setMessage("Saved " + scenePath_, false);
+      saveScene(sceneFile_.path, s);
+      setMessage("Saved " + sceneFile_.path, false);
     } catch (const std::exception& e) {
       setMessage(e.what(), true);
     }
@@ -458,11 +458,11 @@ void TeachingUi::sceneFilePanel(UiFrame& frame) {
   note("Scene/Save");
   tip("Write the whole state to the file.");
   ImGui::SameLine();
-  ImGui::BeginDisabled(loadTask_.active());
+  ImGui::BeginDisabled(dataset_.task.active());
   if (ImGui::Button("Load scene")) {
     try {
-      Scene s = loadScene(scenePath_);
-      pendingScene_ = s;
+      Scene s = loadScene(sceneFile_.path);
+      dataset_.pendingScene = s;
       loadVolume(s.volume);
     } catch (const std::exception& e) {
       setMessage(e.what(), true);
@@ -471,10 +471,10 @@ void TeachingUi::sceneFilePanel(UiFrame& frame) {
   note("Scene/Load");
   tip("Read the file and load its volume on the worker; its settings apply once the volume is there.");
   ImGui::EndDisabled();
-  if (loadTask_.active()) {
-    ImGui::ProgressBar(loadTask_.progress(), ImVec2(-70, 0));
+  if (dataset_.task.active()) {
+    ImGui::ProgressBar(dataset_.task.progress(), ImVec2(-70, 0));
     ImGui::SameLine();
-    if (ImGui::Button("Cancel##scene")) loadTask_.cancel();
+    if (ImGui::Button("Cancel##scene")) dataset_.task.cancel();
     tip("Stop loading; the current scene stays.");
   }
   messageLine(message_, messageIsError_);

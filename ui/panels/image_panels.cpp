@@ -33,26 +33,26 @@ void TeachingUi::renderImagePanel(UiFrame& frame) {
   engine::TeachingSession& s = frame.live.session;
   ImGui::TextWrapped("A full image with the CPU reference tracer, one ray per pixel, as the small screen does it.");
   ImGui::SetNextItemWidth(160);
-  ImGui::InputInt2("Size W×H", &renderSize_.x);
+  ImGui::InputInt2("Size W×H", &renderImage_.size.x);
   note("Image/Size");
   tip("The image's width and height in pixels (1–4096): one ray each.");
-  renderSize_ = glm::clamp(renderSize_, glm::ivec2(1), glm::ivec2(4096));
-  ImGui::Checkbox("From the virtual camera", &renderFromVirtualCamera_);
+  renderImage_.size = glm::clamp(renderImage_.size, glm::ivec2(1), glm::ivec2(4096));
+  ImGui::Checkbox("From the virtual camera", &renderImage_.fromVirtualCamera);
   note("Image/From the virtual camera");
   helpMarker("On: what the virtual camera sees, at the size above. Off: from your (observer) view instead.");
-  const bool running = renderTask_.active();
+  const bool running = renderImage_.task.active();
   ImGui::BeginDisabled(running);
   if (ImGui::Button("Render Image")) {
     const std::shared_ptr<const Volume> volume = s.volumePtr();
     const Scene scene = s.scene();
-    const Camera camera = renderFromVirtualCamera_ || !frame.orbit ? scene.virtualScreen.camera : scene.camera;
-    const glm::ivec2 size = renderSize_;
-    renderTask_.start([volume, scene, camera, size](const std::function<void(float)>& progress, const std::atomic<bool>& cancel) {
+    const Camera camera = renderImage_.fromVirtualCamera || !frame.orbit ? scene.virtualScreen.camera : scene.camera;
+    const glm::ivec2 size = renderImage_.size;
+    renderImage_.task.start([volume, scene, camera, size](const std::function<void(float)>& progress, const std::atomic<bool>& cancel) {
       const Tracer tracer(*volume, scene.transferFunction, scene.render, scene.model);
       ImageRenderOptions o;
       o.cancel = &cancel;
       o.progress = progress;
-      Rendered r;
+      RenderedImage r;
       r.image = tracer.render(camera, size.x, size.y, o, &r.stats);
       return r;
     });
@@ -62,22 +62,22 @@ void TeachingUi::renderImagePanel(UiFrame& frame) {
   ImGui::EndDisabled();
   if (running) {
     ImGui::SameLine();
-    ImGui::ProgressBar(renderTask_.progress(), ImVec2(-70, 0));
+    ImGui::ProgressBar(renderImage_.task.progress(), ImVec2(-70, 0));
     ImGui::SameLine();
-    if (ImGui::Button("Cancel##render")) renderTask_.cancel();
+    if (ImGui::Button("Cancel##render")) renderImage_.task.cancel();
     tip("Stop rendering; the last image stays.");
     note("Image/Cancel");
   }
-  if (renderTextureDirty_ && renderedImage_.width > 0) {
-    renderTexture_.uploadRgb8({renderedImage_.width, renderedImage_.height}, toRgb8(renderedImage_), gl::TextureFilter::Nearest);
-    renderTextureDirty_ = false;
+  if (renderImage_.textureDirty && renderImage_.image.width > 0) {
+    renderImage_.texture.uploadRgb8({renderImage_.image.width, renderImage_.image.height}, toRgb8(renderImage_.image), gl::TextureFilter::Nearest);
+    renderImage_.textureDirty = false;
   }
-  if (renderedImage_.width > 0) {
-    const RenderStats& st = renderedStats_;
-    ImGui::Text("%d×%d in %.0f ms, %.1f M samples/s on %d threads", renderedImage_.width, renderedImage_.height, st.renderMs,
+  if (renderImage_.image.width > 0) {
+    const RenderStats& st = renderImage_.stats;
+    ImGui::Text("%d×%d in %.0f ms, %.1f M samples/s on %d threads", renderImage_.image.width, renderImage_.image.height, st.renderMs,
                 st.renderMs > 0 ? double(st.samples) / st.renderMs / 1000.0 : 0.0, st.threads);
     ImGui::SetNextItemWidth(160);
-    ImGui::SliderFloat("Zoom", &zoom_, 0.25f, 8.0f, "%.2f×", ImGuiSliderFlags_Logarithmic);
+    ImGui::SliderFloat("Zoom", &renderImage_.zoom, 0.25f, 8.0f, "%.2f×", ImGuiSliderFlags_Logarithmic);
     note("Image/Zoom");
     tip("Screen pixels per image pixel (also Ctrl + mouse wheel over the image). Pixels stay sharp squares.");
     ImGui::SameLine();
@@ -86,17 +86,17 @@ void TeachingUi::renderImagePanel(UiFrame& frame) {
     tip("Zoom so that the image fills the panel's width.");
     if (fit) {
       const float availW = ImGui::GetContentRegionAvail().x;
-      zoom_ = std::clamp(availW / float(renderedImage_.width), 0.25f, 8.0f);
+      renderImage_.zoom = std::clamp(availW / float(renderImage_.image.width), 0.25f, 8.0f);
     }
     ImGui::SetNextItemWidth(std::max(80.0f, ImGui::GetContentRegionAvail().x - 90));
-    ImGui::InputText("##image path", &imagePath_);
+    ImGui::InputText("##image path", &renderImage_.path);
     note("Image/path");
     tip("Where Save PNG writes the image.");
     ImGui::SameLine();
     if (ImGui::Button("Save PNG")) {
       try {
-        writePng(imagePath_, renderedImage_);
-        setMessage("Saved " + imagePath_, false);
+        writePng(renderImage_.path, renderImage_.image);
+        setMessage("Saved " + renderImage_.path, false);
       } catch (const std::exception& e) {
         setMessage(e.what(), true);
       }
@@ -107,11 +107,11 @@ void TeachingUi::renderImagePanel(UiFrame& frame) {
     if (ImGui::BeginChild("image", ImVec2(0, 0), true, ImGuiWindowFlags_HorizontalScrollbar)) {
       // Ctrl + wheel zooms over the image.
       if (ImGui::IsWindowHovered() && ImGui::GetIO().KeyCtrl && ImGui::GetIO().MouseWheel != 0) {
-        zoom_ = std::clamp(zoom_ * std::pow(1.2f, ImGui::GetIO().MouseWheel), 0.25f, 8.0f);
+        renderImage_.zoom = std::clamp(renderImage_.zoom * std::pow(1.2f, ImGui::GetIO().MouseWheel), 0.25f, 8.0f);
       }
-      if (!renderTexture_.empty()) {
-        ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<std::uintptr_t>(renderTexture_.id())),
-                     ImVec2(float(renderedImage_.width) * zoom_, float(renderedImage_.height) * zoom_));
+      if (!renderImage_.texture.empty()) {
+        ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<std::uintptr_t>(renderImage_.texture.id())),
+                     ImVec2(float(renderImage_.image.width) * renderImage_.zoom, float(renderImage_.image.height) * renderImage_.zoom));
         note("Image/image");
       }
     }
@@ -123,16 +123,16 @@ void TeachingUi::renderImagePanel(UiFrame& frame) {
 
 void TeachingUi::performancePanel(UiFrame& frame) {
   engine::TeachingSession& s = frame.live.session;
-  ImGui::Text("Frame: %.1f ms (%.0f fps)", smoothedFrameMs_, smoothedFrameMs_ > 0 ? 1000.0 / smoothedFrameMs_ : 0.0);
+  ImGui::Text("Frame: %.1f ms (%.0f fps)", performance_.smoothedFrameMs, performance_.smoothedFrameMs > 0 ? 1000.0 / performance_.smoothedFrameMs : 0.0);
   note("Performance/frame");
   // Samples per ray of the live view: estimated from a small CPU render of the observer's view
   // with the same settings (the GLSL raycaster places its samples as the tracer does, §4),
   // refreshed at most twice a second when the settings or the view changed.
-  estimateAge_ += frame.dt;
+  performance_.estimateAge += frame.dt;
   const Camera observer = s.scene().camera;
   std::uint64_t key = s.settingsRevision() * 1000003ull + s.tfRevision() * 7919ull + s.volumeRevision();
   key ^= std::uint64_t(std::hash<float>{}(observer.eye.x + 3.0f * observer.eye.y + 7.0f * observer.eye.z));
-  if (key != estimateKey_ && estimateAge_ > 0.5) {
+  if (key != performance_.estimateKey && performance_.estimateAge > 0.5) {
     RenderSettings r = s.scene().render;
     r.skipEmptySpace = false;  // the live raycaster takes every sample
     const Tracer tracer(s.volume(), s.scene().transferFunction, r, s.scene().model);
@@ -140,15 +140,15 @@ void TeachingUi::performancePanel(UiFrame& frame) {
     o.threads = 1;
     RenderStats st;
     tracer.render(observer, 32, 32, o, &st);
-    samplesPerRay_ = st.rays ? double(st.samples) / double(st.rays) : 0.0;
-    estimateKey_ = key;
-    estimateAge_ = 0;
+    performance_.samplesPerRay = st.rays ? double(st.samples) / double(st.rays) : 0.0;
+    performance_.estimateKey = key;
+    performance_.estimateAge = 0;
   }
   const float scale = frame.renderScale ? *frame.renderScale : 1.0f;
   const glm::ivec2 live = glm::ivec2(glm::vec2(frame.liveViewSize) * scale);
   const double pixels = double(live.x) * double(live.y);
-  const double samplesPerFrame = pixels * samplesPerRay_;
-  ImGui::Text("Live view: %d×%d rays, ≈ %.0f samples per ray", live.x, live.y, samplesPerRay_);
+  const double samplesPerFrame = pixels * performance_.samplesPerRay;
+  ImGui::Text("Live view: %d×%d rays, ≈ %.0f samples per ray", live.x, live.y, performance_.samplesPerRay);
   ImGui::Text("≈ %.1f M samples per frame, %.1f M samples/s", samplesPerFrame / 1e6, samplesPerSecondEstimate(frame) / 1e6);
   note("Performance/samples");
   tip("Samples per ray are estimated from a 32×32 CPU trace of your view with the same settings (the live GLSL "
@@ -161,22 +161,22 @@ void TeachingUi::performancePanel(UiFrame& frame) {
   }
   std::size_t samples = 0;
   for (const RayRecord& r : s.records()) samples += r.samples.size();
-  ImGui::Text("Virtual screen: %zu rays, %zu samples, traced in %.2f ms", s.records().size(), samples, traceMs_);
-  if (renderedImage_.width > 0) {
-    ImGui::Text("Last Render Image: %.0f ms, %.1f M samples/s (CPU)", renderedStats_.renderMs,
-                renderedStats_.renderMs > 0 ? double(renderedStats_.samples) / renderedStats_.renderMs / 1000.0 : 0.0);
+  ImGui::Text("Virtual screen: %zu rays, %zu samples, traced in %.2f ms", s.records().size(), samples, performance_.traceMs);
+  if (renderImage_.image.width > 0) {
+    ImGui::Text("Last Render Image: %.0f ms, %.1f M samples/s (CPU)", renderImage_.stats.renderMs,
+                renderImage_.stats.renderMs > 0 ? double(renderImage_.stats.samples) / renderImage_.stats.renderMs / 1000.0 : 0.0);
   }
 
   ImGui::Separator();
   ImGui::TextWrapped("Error against a converged reference: the image at the current settings next to one with a "
                      "tenth of a voxel between samples and opacity correction on, both from your view with the CPU "
                      "tracer (the live GLSL image agrees with it to 2/255).");
-  const bool running = errorTask_.active();
+  const bool running = performance_.errorTask.active();
   ImGui::BeginDisabled(running);
   if (ImGui::Button("Measure error")) {
     const std::shared_ptr<const Volume> volume = s.volumePtr();
     const Scene scene = s.scene();
-    errorTask_.start([volume, scene](const std::function<void(float)>& progress, const std::atomic<bool>& cancel) {
+    performance_.errorTask.start([volume, scene](const std::function<void(float)>& progress, const std::atomic<bool>& cancel) {
       ErrorMeasurement m;
       m.size = glm::ivec2(128, 128);
       const RenderSettings converged = convergedSettings(scene.render);
@@ -202,17 +202,17 @@ void TeachingUi::performancePanel(UiFrame& frame) {
   ImGui::EndDisabled();
   if (running) {
     ImGui::SameLine();
-    ImGui::ProgressBar(errorTask_.progress(), ImVec2(-70, 0));
+    ImGui::ProgressBar(performance_.errorTask.progress(), ImVec2(-70, 0));
     ImGui::SameLine();
-    if (ImGui::Button("Cancel##error")) errorTask_.cancel();
+    if (ImGui::Button("Cancel##error")) performance_.errorTask.cancel();
     tip("Stop the measurement.");
   }
-  if (lastError_) {
-    const ImageError& e = lastError_->error;
+  if (performance_.lastError) {
+    const ImageError& e = performance_.lastError->error;
     ImGui::Text("RMSE %.4f (%.1f/255), max %.3f, PSNR %.1f dB", e.rmse, e.rmse * 255.0, e.maxAbs, e.psnr);
     ImGui::Text("%.1f %% of pixels off by more than 1/255", e.pixels ? 100.0 * double(e.pixelsOver1) / double(e.pixels) : 0.0);
-    ImGui::Text("%d×%d: %.0f ms now, %.0f ms at step %.2f", lastError_->size.x, lastError_->size.y, lastError_->testMs,
-                lastError_->referenceMs, double(lastError_->referenceStep));
+    ImGui::Text("%d×%d: %.0f ms now, %.0f ms at step %.2f", performance_.lastError->size.x, performance_.lastError->size.y, performance_.lastError->testMs,
+                performance_.lastError->referenceMs, double(performance_.lastError->referenceStep));
     note("Performance/error");
   }
 }

@@ -139,7 +139,7 @@ void TeachingUi::rayCalculationPanel(UiFrame& frame) {
 
   // The table: one row per sample, with the termination row where the ray stops.
   const int columns = 8;
-  const float tableHeight = std::max(90.0f, ImGui::GetContentRegionAvail().y - (selectedRow_ >= 0 ? 190.0f : 60.0f));
+  const float tableHeight = std::max(90.0f, ImGui::GetContentRegionAvail().y - (ray_.selectedRow >= 0 ? 190.0f : 60.0f));
   if (ImGui::BeginTable("samples", columns,
                         ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY | ImGuiTableFlags_ScrollX | ImGuiTableFlags_BordersInnerV |
                             ImGuiTableFlags_SizingFixedFit,
@@ -171,9 +171,9 @@ void TeachingUi::rayCalculationPanel(UiFrame& frame) {
         ImGui::TableNextColumn();
         char label[32];
         std::snprintf(label, sizeof label, "%d", row.index);
-        if (ImGui::Selectable(label, selectedRow_ == r, ImGuiSelectableFlags_SpanAllColumns)) {
-          selectedRow_ = selectedRow_ == r ? -1 : r;
-          if (selectedRow_ >= 0) ++sampleSelections_;
+        if (ImGui::Selectable(label, ray_.selectedRow == r, ImGuiSelectableFlags_SpanAllColumns)) {
+          ray_.selectedRow = ray_.selectedRow == r ? -1 : r;
+          if (ray_.selectedRow >= 0) ++ray_.sampleSelections;
         }
         note("Ray/row " + std::to_string(r));
         tip("Click: show this sample's trilinear interpolation and highlight it in the 3D view (a magenta sphere, its 8 "
@@ -207,13 +207,13 @@ void TeachingUi::rayCalculationPanel(UiFrame& frame) {
   note("Ray/result");
 
   // The selected row's trilinear interpolation.
-  if (selectedRow_ >= 0 && selectedRow_ < int(calc->rows.size())) {
+  if (ray_.selectedRow >= 0 && ray_.selectedRow < int(calc->rows.size())) {
     const VirtualScreen& vs = s.scene().virtualScreen;
     const RayRecord& record = s.records()[std::size_t(calc->pixel.y) * std::size_t(vs.width) + std::size_t(calc->pixel.x)];
     try {
-      const TrilinearBreakdown t = trilinearBreakdown(record, selectedRow_, s.scene().render, s.volume(), s.scene().model);
+      const TrilinearBreakdown t = trilinearBreakdown(record, ray_.selectedRow, s.scene().render, s.volume(), s.scene().model);
       ImGui::Separator();
-      ImGui::Text("Sample %d: trilinear interpolation at g = (%s)", selectedRow_, fmt3(t.voxelCoord, 2).c_str());
+      ImGui::Text("Sample %d: trilinear interpolation at g = (%s)", ray_.selectedRow, fmt3(t.voxelCoord, 2).c_str());
       helpMarker("The density at a sample is a weighted mean of the 8 voxels around it; each weight is a product of "
                  "(1 − f) or f along x, y and z. The sample is the magenta sphere in the scene, its 8 voxels the small blue ones.");
       if (ImGui::BeginTable("trilinear", 4, ImGuiTableFlags_RowBg | ImGuiTableFlags_SizingFixedFit)) {

@@ -15,11 +15,11 @@ namespace vvrt::ui {
 
 void TeachingUi::tfEditorPanel(UiFrame& frame) {
   engine::TeachingSession& s = frame.live.session;
-  ImGui::Checkbox("Log scale", &histogram_.logScale);
+  ImGui::Checkbox("Log scale", &tfPanel_.histogram.logScale);
   note("TF/Log scale");
   helpMarker("Histogram bar heights ∝ log(1 + count): rare densities become visible.");
   ImGui::SameLine();
-  ImGui::Checkbox("Hide low densities", &histogram_.hideLowDensities);
+  ImGui::Checkbox("Hide low densities", &tfPanel_.histogram.hideLowDensities);
   note("TF/Hide low densities");
   helpMarker("Leave out the bins below 0.07 (mostly empty space), so the rest fill the plot.");
 
@@ -38,7 +38,7 @@ void TeachingUi::tfEditorPanel(UiFrame& frame) {
   const ImVec2 end(origin.x + plotW, origin.y + plotH);
   dl->AddRectFilled(origin, end, IM_COL32(28, 30, 36, 255));
   // Histogram bars.
-  const HistogramView hv = histogramView(s.volume().histogram(), histogram_);
+  const HistogramView hv = histogramView(s.volume().histogram(), tfPanel_.histogram);
   const std::vector<float> bars = hv.barHeights(plotH);
   const float binW = plotW / float(std::max<std::size_t>(1, bars.size()));
   for (std::size_t i = 0; i < bars.size(); ++i) {
@@ -46,7 +46,7 @@ void TeachingUi::tfEditorPanel(UiFrame& frame) {
     const float x0 = origin.x + float(i) * binW;
     dl->AddRectFilled(ImVec2(x0, end.y - bars[i]), ImVec2(x0 + std::max(1.0f, binW), end.y), IM_COL32(95, 100, 115, 255));
   }
-  if (histogram_.hideLowDensities && hv.firstShownBin > 0) {
+  if (tfPanel_.histogram.hideLowDensities && hv.firstShownBin > 0) {
     const float x = origin.x + float(hv.firstShownBin) * binW;
     dl->AddRectFilled(origin, ImVec2(x, end.y), IM_COL32(0, 0, 0, 70));
   }
@@ -57,7 +57,7 @@ void TeachingUi::tfEditorPanel(UiFrame& frame) {
     dl->AddLine(ImVec2(origin.x, fy), ImVec2(end.x, fy), IM_COL32(255, 255, 255, 25));
   }
   const TfPanel panel{plotW, plotH};
-  const std::vector<ControlPoint>& pts = tf_.points();
+  const std::vector<ControlPoint>& pts = tfPanel_.editor.points();
   // The opacity curve through the points, extended flat to both ends (clamped outside them).
   std::vector<ImVec2> line;
   auto toScreen = [&](float d, float a) {
@@ -70,7 +70,7 @@ void TeachingUi::tfEditorPanel(UiFrame& frame) {
   dl->AddPolyline(line.data(), int(line.size()), IM_COL32(255, 255, 255, 220), 0, 2.0f);
   for (std::size_t i = 0; i < pts.size(); ++i) {
     const ImVec2 c = toScreen(pts[i].density, pts[i].rgba.w);
-    const bool sel = int(i) == tfSelected_;
+    const bool sel = int(i) == tfPanel_.selectedPoint;
     dl->AddCircleFilled(c, sel ? 7.0f : 6.0f, colourU32(glm::vec3(pts[i].rgba)));
     dl->AddCircle(c, sel ? 8.0f : 6.5f, sel ? IM_COL32(255, 215, 90, 255) : IM_COL32(255, 255, 255, 255), 0, sel ? 2.5f : 1.5f);
     const std::string label = std::to_string(i + 1);
@@ -86,31 +86,31 @@ void TeachingUi::tfEditorPanel(UiFrame& frame) {
   const ImGuiIO& io = ImGui::GetIO();
   const glm::vec2 cursor(io.MousePos.x - origin.x, io.MousePos.y - origin.y);
   if (hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
-    const int hit = tf_.pickPixels(cursor, panel, 9.0f);
+    const int hit = tfPanel_.editor.pickPixels(cursor, panel, 9.0f);
     if (hit >= 0) {
-      tfSelected_ = hit;
-      tf_.beginDrag(hit);
-      tfDragging_ = true;
+      tfPanel_.selectedPoint = hit;
+      tfPanel_.editor.beginDrag(hit);
+      tfPanel_.dragging = true;
     }
   }
-  if (tfDragging_ && ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
+  if (tfPanel_.dragging && ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
     const glm::vec2 da = panel.fromPixels(cursor);
-    tf_.dragTo(da.x, da.y);
+    tfPanel_.editor.dragTo(da.x, da.y);
   }
-  if (tfDragging_ && !ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
-    tf_.endDrag();
-    tfDragging_ = false;
+  if (tfPanel_.dragging && !ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
+    tfPanel_.editor.endDrag();
+    tfPanel_.dragging = false;
   }
-  if (hovered && ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left) && tf_.pickPixels(cursor, panel, 9.0f) < 0) {
+  if (hovered && ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left) && tfPanel_.editor.pickPixels(cursor, panel, 9.0f) < 0) {
     const glm::vec2 da = panel.fromPixels(cursor);
-    const int added = tf_.addPoint(da.x, da.y);
-    if (added >= 0) tfSelected_ = added;
+    const int added = tfPanel_.editor.addPoint(da.x, da.y);
+    if (added >= 0) tfPanel_.selectedPoint = added;
   }
   if (hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Right)) {
-    const int hit = tf_.pickPixels(cursor, panel, 9.0f);
-    if (hit >= 0 && tf_.removePoint(hit)) tfSelected_ = -1;
+    const int hit = tfPanel_.editor.pickPixels(cursor, panel, 9.0f);
+    if (hit >= 0 && tfPanel_.editor.removePoint(hit)) tfPanel_.selectedPoint = -1;
   }
-  if (hovered && !tfDragging_) {
+  if (hovered && !tfPanel_.dragging) {
     const glm::vec2 da = panel.fromPixels(cursor);
     const int bin = std::clamp(int(da.x * float(std::max<std::size_t>(1, s.volume().histogram().size()))), 0,
                                int(s.volume().histogram().size()) - 1);
@@ -123,7 +123,7 @@ void TeachingUi::tfEditorPanel(UiFrame& frame) {
   ImGui::SameLine(0, 0);
   const ImVec2 barOrigin = ImGui::GetCursorScreenPos();
   ImGui::Dummy(ImVec2(plotW, 12));
-  const TransferFunction& tf = tf_.transferFunction();
+  const TransferFunction& tf = tfPanel_.editor.transferFunction();
   const int steps = 128;
   for (int i = 0; i < steps; ++i) {
     const glm::vec4 c = tf.evaluate((float(i) + 0.5f) / float(steps));
@@ -144,25 +144,25 @@ void TeachingUi::tfEditorPanel(UiFrame& frame) {
   tip("A new point after the selected one (or at density 0.5) with the colour and alpha already there; or "
       "double-click in the plot.");
   if (addPoint) {
-    const int added = tf_.addPoint(tfSelected_ >= 0 ? std::min(1.0f, tf_.points()[std::size_t(tfSelected_)].density + 0.05f) : 0.5f);
-    if (added >= 0) tfSelected_ = added;
+    const int added = tfPanel_.editor.addPoint(tfPanel_.selectedPoint >= 0 ? std::min(1.0f, tfPanel_.editor.points()[std::size_t(tfPanel_.selectedPoint)].density + 0.05f) : 0.5f);
+    if (added >= 0) tfPanel_.selectedPoint = added;
   }
   ImGui::SameLine();
-  ImGui::BeginDisabled(!tf_.canUndo());
-  if (ImGui::Button("Undo")) tf_.undo();
+  ImGui::BeginDisabled(!tfPanel_.editor.canUndo());
+  if (ImGui::Button("Undo")) tfPanel_.editor.undo();
   note("TF/Undo");
   tip("Take back the last change to the transfer function (a whole drag is one change).");
   ImGui::EndDisabled();
   ImGui::SameLine();
   // Presets.
   const std::vector<std::string> presets = TransferFunction::presetNames();
-  if (tfPreset_.empty()) tfPreset_ = TransferFunctionEditor::presetForDataset(s.scene().volume.source);
+  if (tfPanel_.preset.empty()) tfPanel_.preset = TransferFunctionEditor::presetForDataset(s.scene().volume.source);
   ImGui::SetNextItemWidth(std::min(150.0f, std::max(90.0f, ImGui::GetContentRegionAvail().x - 110.0f)));
-  if (ImGui::BeginCombo("##preset", ("Preset: " + tfPreset_).c_str())) {
+  if (ImGui::BeginCombo("##preset", ("Preset: " + tfPanel_.preset).c_str())) {
     for (const std::string& p : presets) {
-      if (ImGui::Selectable(p.c_str(), p == tfPreset_)) {
-        tfPreset_ = p;
-        const EditorResult r = tf_.applyPreset(p);
+      if (ImGui::Selectable(p.c_str(), p == tfPanel_.preset)) {
+        tfPanel_.preset = p;
+        const EditorResult r = tfPanel_.editor.applyPreset(p);
         setMessage(r.ok ? "Preset " + p : r.message, !r.ok);
         messageOwner_ = Panel::TransferFunction;
       }
@@ -172,28 +172,28 @@ void TeachingUi::tfEditorPanel(UiFrame& frame) {
   note("TF/preset");
   tip("Replace the transfer function by a preset.");
   ImGui::SameLine();
-  if (ImGui::Button("Reset")) tf_.applyPresetForDataset(s.scene().volume.source);
+  if (ImGui::Button("Reset")) tfPanel_.editor.applyPresetForDataset(s.scene().volume.source);
   note("TF/Dataset's preset");
   tip("Back to the transfer function this dataset comes with (its preset).");
   helpMarker("Control points: each gives a density its colour and its alpha (the opacity of a slab one voxel thick). "
              "Between points the function is linear; outside them it keeps the first and last values. In the plot: drag "
              "a point, double-click to add one, right-click a point to remove it.");
   ImGui::SetNextItemWidth(std::max(80.0f, ImGui::GetContentRegionAvail().x - 110));
-  ImGui::InputText("##tf path", &tfPath_);
+  ImGui::InputText("##tf path", &tfPanel_.path);
   note("TF/path");
   tip("The JSON file Save writes and Load reads.");
   ImGui::SameLine();
   if (ImGui::Button("Save")) {
-    const EditorResult r = tf_.save(tfPath_);
-    setMessage(r.ok ? "Saved " + tfPath_ : r.message, !r.ok);
+    const EditorResult r = tfPanel_.editor.save(tfPanel_.path);
+    setMessage(r.ok ? "Saved " + tfPanel_.path : r.message, !r.ok);
     messageOwner_ = Panel::TransferFunction;
   }
   note("TF/Save");
   tip("Write the transfer function to the file as JSON.");
   ImGui::SameLine();
   if (ImGui::Button("Load")) {
-    const EditorResult r = tf_.load(tfPath_);
-    setMessage(r.ok ? "Loaded " + tfPath_ : r.message, !r.ok);
+    const EditorResult r = tfPanel_.editor.load(tfPanel_.path);
+    setMessage(r.ok ? "Loaded " + tfPanel_.path : r.message, !r.ok);
     messageOwner_ = Panel::TransferFunction;
   }
   note("TF/Load");
@@ -212,36 +212,36 @@ void TeachingUi::tfEditorPanel(UiFrame& frame) {
     ImGui::TableSetupScrollFreeze(0, 1);
     ImGui::TableHeadersRow();
     int remove = -1;
-    for (int i = 0; i < int(tf_.size()); ++i) {
-      ControlPoint p = tf_.points()[std::size_t(i)];
+    for (int i = 0; i < int(tfPanel_.editor.size()); ++i) {
+      ControlPoint p = tfPanel_.editor.points()[std::size_t(i)];
       ImGui::PushID(i);
       ImGui::TableNextRow();
       ImGui::TableNextColumn();
-      if (ImGui::Selectable(std::to_string(i + 1).c_str(), tfSelected_ == i)) tfSelected_ = i;
+      if (ImGui::Selectable(std::to_string(i + 1).c_str(), tfPanel_.selectedPoint == i)) tfPanel_.selectedPoint = i;
       tip("Select this point (its circle in the plot gets a yellow ring).");
       ImGui::TableNextColumn();
       ImGui::SetNextItemWidth(-1);
-      if (ImGui::SliderFloat("##d", &p.density, 0.0f, 1.0f, "d %.3f")) tf_.setDensity(i, p.density);
+      if (ImGui::SliderFloat("##d", &p.density, 0.0f, 1.0f, "d %.3f")) tfPanel_.editor.setDensity(i, p.density);
       note("TF/point " + std::to_string(i + 1) + "/density");
       tip("The density this point sits at (it never passes its neighbours). Ctrl+click to type.");
       ImGui::TableNextColumn();
       glm::vec3 rgb(p.rgba);
-      if (ImGui::ColorEdit3("##c", &rgb.x, ImGuiColorEditFlags_NoInputs | ImGuiColorEditFlags_NoTooltip)) tf_.setColor(i, rgb);
+      if (ImGui::ColorEdit3("##c", &rgb.x, ImGuiColorEditFlags_NoInputs | ImGuiColorEditFlags_NoTooltip)) tfPanel_.editor.setColor(i, rgb);
       tip("The colour c at this density: click to change it.");
       ImGui::TableNextColumn();
       ImGui::SetNextItemWidth(-1);
-      if (ImGui::SliderFloat("##a", &p.rgba.w, 0.0f, 1.0f, "α %.3f")) tf_.setAlpha(i, p.rgba.w);
+      if (ImGui::SliderFloat("##a", &p.rgba.w, 0.0f, 1.0f, "α %.3f")) tfPanel_.editor.setAlpha(i, p.rgba.w);
       note("TF/point " + std::to_string(i + 1) + "/alpha");
       tip("The opacity o at this density: of a slab one voxel thick. Ctrl+click to type.");
       ImGui::TableNextColumn();
-      ImGui::BeginDisabled(tf_.size() <= TransferFunctionEditor::kMinPoints);
+      ImGui::BeginDisabled(tfPanel_.editor.size() <= TransferFunctionEditor::kMinPoints);
       if (ImGui::SmallButton("remove")) remove = i;
       tip("Remove this point (or right-click it in the plot); at least one point stays.");
       ImGui::EndDisabled();
       ImGui::PopID();
     }
     ImGui::EndTable();
-    if (remove >= 0 && tf_.removePoint(remove)) tfSelected_ = -1;
+    if (remove >= 0 && tfPanel_.editor.removePoint(remove)) tfPanel_.selectedPoint = -1;
   }
 }
 

@@ -20,39 +20,39 @@ void TeachingUi::tutorialPanel(UiFrame& frame) {
     note("Tutorial/tab Tutorial");
     tip("Levels that follow the steps of raycasting, each step with something to do.");
     if (tutorialTab) {
-      const TutorialLevel& level = tutorial_.currentLevel();
-      const TutorialStep& step = tutorial_.currentStep();
-      const int levels = int(tutorial_.levels().size());
+      const TutorialLevel& level = tutorialPanel_.tutorial.currentLevel();
+      const TutorialStep& step = tutorialPanel_.tutorial.currentStep();
+      const int levels = int(tutorialPanel_.tutorial.levels().size());
       // The level's whole title: the combo gets the panel's width (a fixed width cut it off).
-      const std::string current = "Level " + std::to_string(tutorial_.levelIndex() + 1) + ": " + level.title;
+      const std::string current = "Level " + std::to_string(tutorialPanel_.tutorial.levelIndex() + 1) + ": " + level.title;
       ImGui::SetNextItemWidth(-1);
       if (ImGui::BeginCombo("##level", current.c_str())) {
         for (int i = 0; i < levels; ++i) {
-          const std::string label = "Level " + std::to_string(i + 1) + ": " + tutorial_.levels()[std::size_t(i)].title;
-          if (ImGui::Selectable(label.c_str(), i == tutorial_.levelIndex())) tutorial_.goTo(i, 0, tutorialState(frame));
+          const std::string label = "Level " + std::to_string(i + 1) + ": " + tutorialPanel_.tutorial.levels()[std::size_t(i)].title;
+          if (ImGui::Selectable(label.c_str(), i == tutorialPanel_.tutorial.levelIndex())) tutorialPanel_.tutorial.goTo(i, 0, tutorialState(frame));
         }
         ImGui::EndCombo();
       }
       note("Tutorial/Level");
       if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s\nChoose a level; each follows one step of raycasting.", current.c_str());
       // One row to find the way: the step, Back and Next, the progress over all levels.
-      const bool completed = tutorial_.currentCompleted();
+      const bool completed = tutorialPanel_.tutorial.currentCompleted();
       ImGui::AlignTextToFramePadding();
-      ImGui::Text("Step %d of %zu", tutorial_.stepIndex() + 1, level.steps.size());
+      ImGui::Text("Step %d of %zu", tutorialPanel_.tutorial.stepIndex() + 1, level.steps.size());
       ImGui::SameLine();
-      ImGui::BeginDisabled(tutorial_.levelIndex() == 0 && tutorial_.stepIndex() == 0);
-      if (ImGui::Button("< Back")) tutorial_.previous(tutorialState(frame));
+      ImGui::BeginDisabled(tutorialPanel_.tutorial.levelIndex() == 0 && tutorialPanel_.tutorial.stepIndex() == 0);
+      if (ImGui::Button("< Back")) tutorialPanel_.tutorial.previous(tutorialState(frame));
       note("Tutorial/Back");
       tip("The previous step.");
       ImGui::EndDisabled();
       ImGui::SameLine();
-      if (ImGui::Button(completed ? "Next >" : "Skip >")) tutorial_.next(tutorialState(frame));
+      if (ImGui::Button(completed ? "Next >" : "Skip >")) tutorialPanel_.tutorial.next(tutorialState(frame));
       note("Tutorial/Next");
       tip(completed ? "On to the next step." : "Go on without doing this step (it stays not done).");
       ImGui::SameLine();
-      const float done = float(tutorial_.completedCount()) / float(std::max<std::size_t>(1, tutorial_.stepCount()));
+      const float done = float(tutorialPanel_.tutorial.completedCount()) / float(std::max<std::size_t>(1, tutorialPanel_.tutorial.stepCount()));
       ImGui::ProgressBar(done, ImVec2(-1, 0),
-                         (std::to_string(tutorial_.completedCount()) + "/" + std::to_string(tutorial_.stepCount()) + " done").c_str());
+                         (std::to_string(tutorialPanel_.tutorial.completedCount()) + "/" + std::to_string(tutorialPanel_.tutorial.stepCount()) + " done").c_str());
       note("Tutorial/progress");
       tip("Steps completed, in all levels.");
       ImGui::PushStyleColor(ImGuiCol_Text, kAccentColour);
@@ -82,20 +82,20 @@ void TeachingUi::tutorialPanel(UiFrame& frame) {
     tip("Challenges with a goal and a check: put what you learnt to use.");
     if (scenarioTab) {
       const std::vector<ScenarioInfo>& list = scenarios();
-      scenarioIndex_ = std::clamp(scenarioIndex_, 0, std::max(0, int(list.size()) - 1));
+      tutorialPanel_.scenarioIndex = std::clamp(tutorialPanel_.scenarioIndex, 0, std::max(0, int(list.size()) - 1));
       if (list.empty()) {
         ImGui::TextUnformatted("No scenarios.");
       } else {
-        const bool working = scenarioTask_.active();
+        const bool working = tutorialPanel_.scenarioTask.active();
         ImGui::SetNextItemWidth(-1);
-        if (ImGui::BeginCombo("##scenario", list[std::size_t(scenarioIndex_)].title.c_str())) {
+        if (ImGui::BeginCombo("##scenario", list[std::size_t(tutorialPanel_.scenarioIndex)].title.c_str())) {
           for (int i = 0; i < int(list.size()); ++i) {
-            if (ImGui::Selectable(list[std::size_t(i)].title.c_str(), i == scenarioIndex_) && i != scenarioIndex_) {
-              scenarioIndex_ = i;
-              scenario_.reset();
-              scenarioResult_.reset();
-              ++scenarioGeneration_;  // a check still running belongs to the old one
-              showHint_ = false;
+            if (ImGui::Selectable(list[std::size_t(i)].title.c_str(), i == tutorialPanel_.scenarioIndex) && i != tutorialPanel_.scenarioIndex) {
+              tutorialPanel_.scenarioIndex = i;
+              tutorialPanel_.scenario.reset();
+              tutorialPanel_.scenarioResult.reset();
+              ++tutorialPanel_.scenarioGeneration;  // a check still running belongs to the old one
+              tutorialPanel_.showHint = false;
             }
             note("Scenario/item " + list[std::size_t(i)].id);
           }
@@ -103,32 +103,31 @@ void TeachingUi::tutorialPanel(UiFrame& frame) {
         }
         note("Scenario/choose");
         if (ImGui::IsItemHovered()) ImGui::SetTooltip("Choose a challenge: a goal to reach with the settings.");
-        const ScenarioInfo& info = list[std::size_t(scenarioIndex_)];
+        const ScenarioInfo& info = list[std::size_t(tutorialPanel_.scenarioIndex)];
         ImGui::TextWrapped("Goal: %s", info.goal.c_str());
-        if (ImGui::SmallButton(showHint_ ? "Hide hint" : "Hint")) showHint_ = !showHint_;
+        if (ImGui::SmallButton(tutorialPanel_.showHint ? "Hide hint" : "Hint")) tutorialPanel_.showHint = !tutorialPanel_.showHint;
         note("Scenario/Hint");
-        if (showHint_) ImGui::TextWrapped("%s", info.hint.c_str());
+        if (tutorialPanel_.showHint) ImGui::TextWrapped("%s", info.hint.c_str());
         // Start and Check run the CPU tracer (reference images, the check's images) on the worker.
         auto runOnWorker = [&](bool isCheck, std::function<ScenarioWork()> work) {
-          scenarioTaskIsCheck_ = isCheck;
-          scenarioTaskGeneration_ = scenarioGeneration_;
-          scenarioTask_.start([work = std::move(work)](const std::function<void(float)>&, const std::atomic<bool>&) {
+          tutorialPanel_.taskIsCheck = isCheck;
+          tutorialPanel_.taskGeneration = tutorialPanel_.scenarioGeneration;
+          tutorialPanel_.scenarioTask.start([work = std::move(work)](const std::function<void(float)>&, const std::atomic<bool>&) {
             ScenarioWork w = work();
             w.thread = std::this_thread::get_id();
             return w;
           });
         };
         ImGui::BeginDisabled(working);
-        if (ImGui::Button(scenario_ ? "Start again" : "Start")) {
-          ++scenarioGeneration_;
+        if (ImGui::Button(tutorialPanel_.scenario ? "Start again" : "Start")) {
+          ++tutorialPanel_.scenarioGeneration;
           const TutorialState state = tutorialState(frame);
           const std::shared_ptr<const Volume> volume = frame.live.session.volumePtr();
           const std::string id = info.id;
-          const ScenarioOptions options = scenarioOptions_;
-          scenarioResult_.reset();
-          runOnWorker(false, [id, state, volume, options] {
+          tutorialPanel_.scenarioResult.reset();
+          runOnWorker(false, [id, state, volume] {
             ScenarioWork w;
-            w.started = std::make_shared<const ScenarioRun>(id, state, *volume, options);
+            w.started = std::make_shared<const ScenarioRun>(id, state, *volume, ScenarioOptions{});
             return w;
           });
         }
@@ -138,9 +137,9 @@ void TeachingUi::tutorialPanel(UiFrame& frame) {
                             "the settings and press Check.");
         }
         ImGui::SameLine();
-        ImGui::BeginDisabled(!scenario_);
-        if (ImGui::Button("Check") && scenario_) {
-          const std::shared_ptr<const ScenarioRun> run = scenario_;
+        ImGui::BeginDisabled(!tutorialPanel_.scenario);
+        if (ImGui::Button("Check") && tutorialPanel_.scenario) {
+          const std::shared_ptr<const ScenarioRun> run = tutorialPanel_.scenario;
           const TutorialState state = tutorialState(frame);
           const std::shared_ptr<const Volume> volume = frame.live.session.volumePtr();
           runOnWorker(true, [run, state, volume] {
@@ -151,26 +150,26 @@ void TeachingUi::tutorialPanel(UiFrame& frame) {
         }
         note("Scenario/Check");
         if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled)) {
-          ImGui::SetTooltip(scenario_ ? "Judge the settings now against the goal." : "Press Start first.");
+          ImGui::SetTooltip(tutorialPanel_.scenario ? "Judge the settings now against the goal." : "Press Start first.");
         }
         ImGui::EndDisabled();
         ImGui::EndDisabled();
-        if (scenarioTask_.active()) {
+        if (tutorialPanel_.scenarioTask.active()) {
           // The tracer runs on the worker; the panels stay live.
           ImGui::SameLine();
           const char* spin[] = {"|", "/", "-", "\\"};
-          ImGui::TextDisabled("%s %s", scenarioTaskIsCheck_ ? "checking..." : "starting (rendering the reference)...",
+          ImGui::TextDisabled("%s %s", tutorialPanel_.taskIsCheck ? "checking..." : "starting (rendering the reference)...",
                               spin[int(ImGui::GetTime() * 8.0) % 4]);
           note("Scenario/working");
-        } else if (scenario_ && !scenarioResult_) {
+        } else if (tutorialPanel_.scenario && !tutorialPanel_.scenarioResult) {
           ImGui::SameLine();
           ImGui::TextDisabled("started: change the settings, then Check");
         }
-        if (scenarioResult_) {
+        if (tutorialPanel_.scenarioResult) {
           // The last verdict stays until the next Check (greyed while a new one runs).
-          const bool again = scenarioTask_.active();
+          const bool again = tutorialPanel_.scenarioTask.active();
           if (again) ImGui::BeginDisabled();
-          messageLine((scenarioResult_->passed ? "Passed: " : "Not yet: ") + scenarioResult_->message, !scenarioResult_->passed);
+          messageLine((tutorialPanel_.scenarioResult->passed ? "Passed: " : "Not yet: ") + tutorialPanel_.scenarioResult->message, !tutorialPanel_.scenarioResult->passed);
           note("Scenario/result");
           if (again) ImGui::EndDisabled();
         }

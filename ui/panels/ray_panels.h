@@ -1,0 +1,25 @@
+// The state of the panels in ray_panels.cpp: the preview's pixel selection and the ray
+// calculation panel's table (cached per trace and pixel), selected row and its highlight in the
+// 3D view.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+
+#include <glm/glm.hpp>
+
+#include "vvrt/ui/model/ray_calculation.h"
+
+namespace vvrt::ui {
+
+struct RayPanelState {
+  int selectedRow = -1;
+  std::optional<RayCalculation> calculation;
+  std::uint64_t calculationKey = ~0ull;  // the session's trace count it was built from
+  glm::ivec2 calculationPixel{-1};
+  std::size_t highlightSpheres = 0, highlightEdges = 0;  // what this UI appended to extraGeometry
+  std::uint64_t pixelSelections = 0, sampleSelections = 0;
+};
+
+}  // namespace vvrt::ui
