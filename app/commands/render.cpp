@@ -9,7 +9,7 @@
 #include "vvrt/app/commands/commands.h"
 #include "vvrt/app/commands/scene_flags.h"
 #include "vvrt/engine/scene/teaching_scene.h"
-#include "vvrt/engine/desktop/desktop_app.h"
+#include "vvrt/engine/desktop/scene_view.h"
 #include "vvrt/engine/render/headless.h"
 #include "vvrt/raycast/error.h"
 #include "vvrt/raycast/image.h"

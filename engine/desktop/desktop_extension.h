@@ -1,6 +1,7 @@
 // How the desktop window's frame loop is extended without it knowing by what: the UI's panels
 // (ui/) and the headset mode (xr/) plug in here, so the loop, the window's own mouse and key
-// handling, and the one LiveScene stay in one place (engine/desktop/desktop_app.cpp).
+// handling, and the one LiveScene stay in engine/desktop (desktop_app.cpp's frame loop,
+// desktop_input.cpp and desktop_keys.cpp; extension_list.cpp makes the calls below).
 //
 // One frame, in order:
 //   poll events → beginFrame (each extension) → the window's mouse/keys (unless captured) →
@@ -62,7 +63,7 @@ struct DesktopContext {
   int frame = 0;                    // index of the frame being made
   double dt = 0;                    // seconds since the previous frame
   glm::ivec2 framebufferSize{0};    // the window's framebuffer this frame
-  std::vector<View> views;          // the window's observer views this frame (set before prepare)
+  std::vector<View> views{};        // the window's observer views this frame (set before prepare)
   float renderScale = 1.0f;         // the live view's resolution scale (extensions may change it)
   // Where the observer's view goes in the window: x, y (bottom-left, framebuffer pixels), width,
   // height; a zero size means the whole window. An extension that covers parts of the window

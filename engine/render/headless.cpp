@@ -5,8 +5,6 @@
 
 #include <glad/gl.h>
 
-#include "vvrt/engine/gl/framebuffer.h"
-#include "vvrt/engine/gl/gl_context.h"
 #include "vvrt/engine/render/view.h"
 #include "vvrt/engine/render/volume_pass.h"
 #include "vvrt/raycast/error.h"
@@ -32,47 +30,62 @@ unsigned int uploadFlipped(const void* data, int w, int h, GLenum internal, GLen
 }
 }  // namespace
 
+namespace {
+std::unique_ptr<gl::GlContext> createOffscreenContext(glm::ivec2 size, const HeadlessFailureText& text) {
+  std::string error;
+  auto context = gl::createContext(gl::ContextKind::OSMesa, size, "vvrt", error);
+  if (!context) throw InputError(text.noContext + " (" + error + ")");
+  return context;
+}
+}  // namespace
+
+// The context comes first in the member list: the target's GL objects are made in it.
+HeadlessTarget::HeadlessTarget(glm::ivec2 size, gl::DepthFormat depth, const HeadlessFailureText& text)
+    : context_(createOffscreenContext(size, text)), target_(size, depth) {
+  if (!target_.ready()) throw InputError(text.noTarget + ": " + target_.error());
+}
+
+GlImage HeadlessTarget::render(int frames, const std::function<void()>& draw) {
+  std::vector<double> times;
+  for (int i = 0; i < std::max(1, frames); ++i) {
+    target_.bind();
+    const auto start = std::chrono::steady_clock::now();
+    draw();
+    glFinish();
+    times.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+  }
+  std::sort(times.begin(), times.end());
+  GlImage out;
+  out.frameMs = times[times.size() / 2];
+  out.width = target_.size().x;
+  out.height = target_.size().y;
+  out.rgb = target_.readPixelsRgb8();
+  const auto info = context_->info();
+  out.glInfo = info.version + " | " + info.renderer;
+  return out;
+}
+
 GlImage renderVolumeHeadless(const Scene& scene, const Volume& volume, const HeadlessGeometry& geometry, int frames,
                              bool hardwareFilter) {
   const glm::ivec2 size = scene.imageSize;
-  std::string error;
-  auto context = gl::createContext(gl::ContextKind::OSMesa, size, "vvrt", error);
-  if (!context) throw InputError("--backend gl: cannot create an OpenGL context (" + error + ")");
-  GlImage out;
-  {
-    VolumePass pass;
-    pass.setFilter(hardwareFilter ? VolumeFilter::Hardware : VolumeFilter::Exact);
-    pass.setVolume(volume);
-    pass.setTransferFunction(scene.transferFunction);
-    pass.setSettings(scene.render, scene.model);
-    if (!pass.program().usable()) throw InputError("--backend gl: the raycasting shader did not build: " + pass.program().lastError());
-    gl::Framebuffer target(size, gl::DepthFormat::Depth32F);
-    if (!target.ready()) throw InputError("--backend gl: cannot create the render target: " + target.error());
-    GeometryInput input;
-    if (geometry.colorRgb8 && geometry.depth) {
-      input.colorTexture = uploadFlipped(geometry.colorRgb8->data(), size.x, size.y, GL_RGB8, GL_RGB, GL_UNSIGNED_BYTE, 3);
-      input.depthTexture = uploadFlipped(geometry.depth->data(), size.x, size.y, GL_R32F, GL_RED, GL_FLOAT, 4);
-    }
-    const Camera& c = scene.camera;
-    const View view = pinholeView(c.eye, c.target, c.up, c.fovDegrees, size);
-    std::vector<double> times;
-    for (int i = 0; i < std::max(1, frames); ++i) {
-      target.bind();
-      const auto start = std::chrono::steady_clock::now();
-      pass.draw(view, input);
-      glFinish();
-      times.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
-    }
-    std::sort(times.begin(), times.end());
-    out.frameMs = times[times.size() / 2];
-    out.width = size.x;
-    out.height = size.y;
-    out.rgb = target.readPixelsRgb8();
-    if (input.colorTexture) glDeleteTextures(1, &input.colorTexture);
-    if (input.depthTexture) glDeleteTextures(1, &input.depthTexture);
-    const auto info = context->info();
-    out.glInfo = info.version + " | " + info.renderer;
+  HeadlessTarget target(size, gl::DepthFormat::Depth32F,
+                        {"--backend gl: cannot create an OpenGL context", "--backend gl: cannot create the render target"});
+  VolumePass pass;
+  pass.setFilter(hardwareFilter ? VolumeFilter::Hardware : VolumeFilter::Exact);
+  pass.setVolume(volume);
+  pass.setTransferFunction(scene.transferFunction);
+  pass.setSettings(scene.render, scene.model);
+  if (!pass.program().usable()) throw InputError("--backend gl: the raycasting shader did not build: " + pass.program().lastError());
+  GeometryInput input;
+  if (geometry.colorRgb8 && geometry.depth) {
+    input.colorTexture = uploadFlipped(geometry.colorRgb8->data(), size.x, size.y, GL_RGB8, GL_RGB, GL_UNSIGNED_BYTE, 3);
+    input.depthTexture = uploadFlipped(geometry.depth->data(), size.x, size.y, GL_R32F, GL_RED, GL_FLOAT, 4);
   }
+  const Camera& c = scene.camera;
+  const View view = pinholeView(c.eye, c.target, c.up, c.fovDegrees, size);
+  GlImage out = target.render(frames, [&] { pass.draw(view, input); });
+  if (input.colorTexture) glDeleteTextures(1, &input.colorTexture);
+  if (input.depthTexture) glDeleteTextures(1, &input.depthTexture);
   return out;
 }
 

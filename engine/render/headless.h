@@ -1,12 +1,21 @@
-// Headless GL renders (OSMesa): the volume seen from a scene's camera, as the live raycaster
-// draws it. What `vvrt render --backend gl` and the GL-vs-CPU golden tests use.
+// Headless GL renders (OSMesa): the one offscreen path every image without a window takes
+// (HeadlessTarget: the context, the target, the timed frames, the read-back), and on it the
+// volume seen from a scene's camera as the live raycaster draws it, for `vvrt render --backend
+// gl` and the GL-vs-CPU golden tests. The teaching scene's view (renderSceneView,
+// engine/desktop/scene_view.h) draws through HeadlessTarget too.
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include <glm/glm.hpp>
+
+#include "vvrt/engine/gl/framebuffer.h"
+#include "vvrt/engine/gl/gl_context.h"
+#include "vvrt/engine/render/view.h"
 #include "vvrt/raycast/scene.h"
 #include "vvrt/raycast/volume.h"
 
@@ -17,6 +26,29 @@ struct GlImage {
   std::vector<std::uint8_t> rgb;  // row 0 at the top
   double frameMs = 0;             // the draw, glFinish included (median of `frames` when > 1)
   std::string glInfo;             // version | renderer
+};
+
+// What a failed set-up says, before the GL's reason: "<noContext> (<why>)", "<noTarget>: <why>".
+struct HeadlessFailureText {
+  std::string noContext;
+  std::string noTarget;
+};
+
+// An OSMesa context and one offscreen target of `size` (RGB8 colour, `depth`), current while it
+// lives: GL objects made meanwhile belong to it and must go before it does.
+class HeadlessTarget {
+ public:
+  // Throws InputError (the text's message) when there is no context or the target is incomplete.
+  HeadlessTarget(glm::ivec2 size, gl::DepthFormat depth, const HeadlessFailureText& text);
+
+  RenderTarget target() const { return {target_.id(), target_.size()}; }
+  // Binds the target and runs `draw` max(1, frames) times, each timed to glFinish; returns the
+  // image with the median time and the context's version | renderer.
+  GlImage render(int frames, const std::function<void()>& draw);
+
+ private:
+  std::unique_ptr<gl::GlContext> context_;
+  gl::Framebuffer target_;
 };
 
 // Renders scene.camera's view of `volume` with the GLSL raycaster. Optional per-pixel geometry

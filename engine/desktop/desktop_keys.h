@@ -1,0 +1,38 @@
+// The desktop window's single-key shortcuts, in one table: the key, its label, what it does.
+// A key acts once when pressed, and only while no extension holds the keyboard (a text field of
+// the panels has focus). The Help menu (ui/teaching_ui.cpp) lists the main ones; keep it in step.
+#pragma once
+
+#include <vector>
+
+#include "vvrt/engine/input/orbit_controller.h"
+#include "vvrt/engine/scene/ray_animation.h"
+#include "vvrt/engine/scene/teaching_scene.h"
+#include "vvrt/engine/session/live_scene.h"
+#include "vvrt/raycast/scene.h"
+
+namespace vvrt::engine {
+
+// What the shortcuts change in one frame. render and animationSettings are copies the window
+// applies after all keys were read (the session's settings only while the keyboard is free).
+struct KeyActionTarget {
+  RenderSettings& render;
+  RayAnimationSettings& animationSettings;
+  LiveScene& live;          // its scene options and animation directly
+  OrbitController& orbit;
+  const Camera& startCamera;  // where Home flies back to
+  float& renderScale;         // the live view's resolution scale
+  bool& closeWindow;
+};
+
+struct KeyBinding {
+  int key;             // GLFW_KEY_*
+  const char* label;   // as printed on the key
+  const char* action;  // what it does
+  void (*apply)(KeyActionTarget&);
+};
+
+// In the order the actions apply when several keys arrive in one frame.
+const std::vector<KeyBinding>& desktopKeyTable();
+
+}  // namespace vvrt::engine
