@@ -70,7 +70,6 @@ class BackgroundTask {
   bool active() const { return active_; }  // started and not yet taken
   float progress() const { return progress_; }
   void cancel() { cancel_ = true; }
-  bool cancelRequested() const { return cancel_; }
 
   // Once the work is done: its outcome (taken once; the task can start again). Else nothing.
   std::optional<Outcome> take() {

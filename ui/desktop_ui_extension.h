@@ -29,8 +29,7 @@ class DesktopUiExtension final : public engine::DesktopExtension {
   void detach(engine::DesktopContext& ctx) override;
 
   TeachingUi* ui() { return ui_.get(); }
-  // The panels on a quad in the world while a headset's menu button shows them (null before).
-  const WorldPanel* worldPanel() const { return worldPanel_.get(); }
+  // Whether the panels are on a quad in the world (a headset's menu button shows them).
   bool worldPanelShown() const { return worldPanelShown_; }
   const std::string& error() const { return error_; }  // why the UI is off, when it is
 

@@ -153,20 +153,4 @@ void ImGuiLayer::render() {
   if (ImDrawData* data = ImGui::GetDrawData()) ImGui_ImplOpenGL3_RenderDrawData(data);
 }
 
-bool ImGuiLayer::wantsMouse() const {
-  ImGuiContext* previous = ImGui::GetCurrentContext();
-  ImGui::SetCurrentContext(context_);
-  const bool w = ImGui::GetIO().WantCaptureMouse;
-  ImGui::SetCurrentContext(previous);
-  return w;
-}
-
-bool ImGuiLayer::wantsKeyboard() const {
-  ImGuiContext* previous = ImGui::GetCurrentContext();
-  ImGui::SetCurrentContext(context_);
-  const bool w = ImGui::GetIO().WantTextInput;
-  ImGui::SetCurrentContext(previous);
-  return w;
-}
-
 }  // namespace vvrt::ui

@@ -46,8 +46,6 @@ class ImGuiLayer {
   // Draws the last ended frame into the bound framebuffer (viewport = the display size).
   void render();
 
-  bool wantsMouse() const;
-  bool wantsKeyboard() const;
   // Whether a font with Greek letters and math symbols was loaded (else formulas use ASCII).
   bool unicodeFont() const { return unicodeFont_; }
   ImGuiContext* context() const { return context_; }

@@ -46,7 +46,6 @@ bool TeachingUi::panelOpen(Panel p) const {
   auto it = open_.find(p);
   return it != open_.end() && it->second;
 }
-void TeachingUi::setPanelOpen(Panel p, bool open) { open_[p] = open; }
 
 void TeachingUi::note(const std::string& key) {
   const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
@@ -57,12 +56,6 @@ std::optional<ItemRect> TeachingUi::item(const std::string& key) const {
   auto it = items_.find(key);
   if (it == items_.end()) return std::nullopt;
   return it->second;
-}
-
-std::vector<std::string> TeachingUi::itemKeys() const {
-  std::vector<std::string> keys;
-  for (const auto& [k, v] : items_) keys.push_back(k);
-  return keys;
 }
 
 void TeachingUi::setMessage(std::string text, bool error) {

@@ -1,4 +1,4 @@
-// The teaching UI's panels (issue 5), drawn with Dear ImGui into whatever ImGui context is
+// The teaching UI's panels, drawn with Dear ImGui into whatever ImGui context is
 // current: the desktop window's (DesktopUiExtension), a headless one (tests, PNGs of a panel) or
 // the headset's quad (WorldPanel). Every control edits the one settings model through
 // engine::LiveScene (its TeachingSession, scene options and animation), during the ImGui frame
@@ -93,7 +93,6 @@ class TeachingUi {
   // Where a widget was drawn in the last frame, by key ("Controls/Compositing/Maximum",
   // "Preview/pixel 1,2", "TF/plot", ...; see the panels). Tests drive the UI through these.
   std::optional<ItemRect> item(const std::string& key) const;
-  std::vector<std::string> itemKeys() const;
 
   // Starts loading a volume (a builtin name or a file path) on the worker; its preset TF comes
   // with it. The previous volume stays until it is done; a failure leaves a message.
@@ -107,14 +106,12 @@ class TeachingUi {
   // The snapshot the tutorial checks (filled from the session and the panels).
   TutorialState tutorialState(const UiFrame& frame) const;
 
-  TransferFunctionEditor& tfEditor() { return tfPanel_.editor; }
   Tutorial& tutorial() { return tutorialPanel_.tutorial; }
   int selectedRow() const { return ray_.selectedRow; }
   // The ray calculation the panel showed last frame (null: no pixel selected).
   const RayCalculation* shownCalculation() const { return ray_.calculation ? &*ray_.calculation : nullptr; }
   const Image& renderedImage() const { return renderImage_.image; }
   bool panelOpen(Panel p) const;
-  void setPanelOpen(Panel p, bool open);
   std::uint64_t pixelSelections() const { return ray_.pixelSelections; }
 
   // Scenarios: Start (which renders the scenario's reference images) and Check run the model's

@@ -36,7 +36,6 @@ class WorldPanel {
 
   // The quad's pose: column 0 its right, 1 its up, 2 its normal (towards the viewer), 3 its
   // centre; the axes unit length (the size is separate).
-  void setPose(const glm::mat4& pose) { pose_ = pose; }
   const glm::mat4& pose() const { return pose_; }
   // Places the quad `distance` in front of a viewer at `eye` looking along `forward`: centred on
   // the gaze, facing the viewer, its top edge level.

@@ -1,4 +1,4 @@
-// The transfer-function editor's model (issue 5): control points added, dragged, removed and
+// The transfer-function editor's model: control points added, dragged, removed and
 // recoloured with the rules a panel needs (ordered, clamped, never crossing a neighbour, never
 // fewer than the TF needs), hit-testing in a panel of a given pixel size, undo, a preset per
 // dataset, JSON save/load that keeps the current TF on a bad file, and the histogram's bar

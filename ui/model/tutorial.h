@@ -1,11 +1,11 @@
-// The tutorial and the scenarios (issue 5). The tutorial is a list of levels that follow the
+// The tutorial and the scenarios. The tutorial is a list of levels that follow the
 // steps of raycasting (what it is for, volume data, rays and the virtual screen, sampling and
 // interpolation, the transfer function, each compositing method, early termination, lighting,
 // the live view, speed against accuracy); each step has a title, teaching text, an action and a
 // check. Scenarios are open tasks with a goal ("show only the surface") checked on request,
 // some of them with the CPU tracer.
 //
-// Checks read a TutorialState: a snapshot of the app that the caller (the lead, from
+// Checks read a TutorialState: a snapshot of the app that the caller (TeachingUi, from
 // engine::TeachingSession and the panels) fills each frame. A step's check compares the state
 // now with the state when the step began, so a step never completes before its action is done.
 // No GL, no ImGui, no clock: the state carries everything.
