@@ -1,6 +1,6 @@
-// TeachingUi's frame: layout, the per-frame bookkeeping (workers, the TF in both directions,
-// the tutorial's check, the selection highlight) and the item locator. The panels themselves
-// are in ui/panels/*.cpp.
+// TeachingUi's frame: layout, the per-frame bookkeeping (the TF in both directions, the
+// tutorial's check, the selection highlight) and the item locator. The panels themselves are in
+// ui/panels/*.cpp, the workers' results are applied in teaching_ui_workers.cpp.
 #include "vvrt/ui/teaching_ui.h"
 
 #include <algorithm>

@@ -1,13 +1,12 @@
 // The Ray caster tab (dataset, sampling, compositing, termination, lighting, opacity
-// correction, the teaching scene's view options, the ray animation, the background), the
-// virtual camera tab, the scene file tab, and the volume loader behind the dataset menu.
+// correction, the teaching scene's view options, the ray animation, the background) and the
+// volume loader behind the dataset menu.
 #include <algorithm>
 #include <filesystem>
 
 #include <imgui.h>
 #include <imgui_stdlib.h>
 
-#include "vvrt/engine/input/orbit_controller.h"
 #include "vvrt/engine/session/live_scene.h"
 #include "vvrt/ui/panels/panel_util.h"
 #include "vvrt/ui/teaching_ui.h"
@@ -60,81 +59,6 @@ void TeachingUi::loadVolume(const VolumeSource& source) {
     return loaded;
   });
   setMessage("Loading " + source.source + " ...", false);
-}
-
-void TeachingUi::pollWorkers(UiFrame& frame) {
-  engine::LiveScene& live = frame.live;
-  if (auto outcome = dataset_.task.take()) {
-    if (outcome->cancelled) {
-      setMessage("Loading " + dataset_.pendingSource.source + " was cancelled; the previous volume stays.", false);
-      dataset_.pendingScene.reset();
-    } else if (!outcome->value) {
-      setMessage(outcome->error + " (the previous volume stays)", true);
-      dataset_.pendingScene.reset();
-    } else {
-      const std::string name = dataset_.pendingSource.source;
-      live.session.setVolume(outcome->value->volume, dataset_.pendingSource);
-      if (dataset_.pendingScene) {
-        // A scene file: all of its state, now that its volume is here.
-        const Scene& s = *dataset_.pendingScene;
-        live.session.setTransferFunction(s.transferFunction);
-        applySettings(frame, s.render);
-        try {
-          live.session.setModel(s.model);
-          live.session.setVirtualScreen(s.virtualScreen);
-          live.session.setImageSize(s.imageSize);
-          live.session.setObserverCamera(s.camera);
-        } catch (const InputError& e) {
-          setMessage(e.what(), true);
-        }
-        if (frame.orbit) frame.orbit->setCamera(s.camera);
-        setMessage("Loaded the scene (" + name + ")", false);
-        dataset_.pendingScene.reset();
-      } else {
-        // A dataset brings its own transfer function (VVRT: a preset per dataset).
-        tfPanel_.editor.applyPresetForDataset(name);
-        live.session.setTransferFunction(tfPanel_.editor.transferFunction());
-        tfPanel_.pushedRevision = tfPanel_.editor.revision();
-        tfPanel_.seenSessionRevision = live.session.tfRevision();
-        setMessage("Loaded " + name, false);
-      }
-      selectPixel(frame, std::nullopt);
-      --ray_.pixelSelections;  // not the learner's click
-      ray_.calculation.reset();
-    }
-  }
-  if (auto outcome = renderImage_.task.take()) {
-    if (outcome->value) {
-      renderImage_.image = std::move(outcome->value->image);
-      renderImage_.stats = outcome->value->stats;
-      renderImage_.textureDirty = true;
-      ++renderImage_.imagesRendered;
-      setMessage("Rendered " + std::to_string(renderImage_.image.width) + "x" + std::to_string(renderImage_.image.height), false);
-    } else if (outcome->cancelled) {
-      setMessage("Render cancelled", false);
-    } else {
-      setMessage("Render failed: " + outcome->error, true);
-    }
-  }
-  if (auto outcome = tutorialPanel_.scenarioTask.take()) {
-    // A scenario switched (or started again) meanwhile makes this outcome stale.
-    if (tutorialPanel_.taskGeneration == tutorialPanel_.scenarioGeneration) {
-      if (outcome->value) {
-        tutorialPanel_.workerThread = outcome->value->thread;
-        if (outcome->value->started) {
-          tutorialPanel_.scenario = outcome->value->started;
-          tutorialPanel_.scenarioResult.reset();
-        }
-        if (outcome->value->result) tutorialPanel_.scenarioResult = outcome->value->result;
-      } else if (!outcome->cancelled) {
-        setMessage((tutorialPanel_.taskIsCheck ? "The check failed: " : "The scenario could not start: ") + outcome->error, true);
-      }
-    }
-  }
-  if (auto outcome = performance_.errorTask.take()) {
-    if (outcome->value) performance_.lastError = *outcome->value;
-    else if (!outcome->cancelled) setMessage("Error measurement failed: " + outcome->error, true);
-  }
 }
 
 void TeachingUi::datasetSection(UiFrame& frame) {
@@ -347,136 +271,6 @@ void TeachingUi::controlsPanel(UiFrame& frame) {
   live.animation.setSettings(a);
 
   ImGui::Separator();
-  messageLine(message_, messageIsError_);
-}
-
-void TeachingUi::cameraPanel(UiFrame& frame) {
-  engine::LiveScene& live = frame.live;
-  VirtualScreen vs = live.session.scene().virtualScreen;
-  Camera& c = vs.camera;
-  ImGui::TextUnformatted("Virtual camera");
-  helpMarker("The camera whose rays you see: one ray per pixel of its small screen.");
-  const float labels = labelRoom("Screen distance", false);
-  glm::vec3 offset = c.target - c.eye;
-  const float distance = std::max(1e-3f, glm::length(offset));
-  glm::vec3 F = offset / distance;
-  float yaw = glm::degrees(std::atan2(F.x, -F.z));
-  float pitch = glm::degrees(std::asin(std::clamp(F.y, -1.0f, 1.0f)));
-  ImGui::SetNextItemWidth(-labels);
-  if (ImGui::DragFloat3("Position", &c.eye.x, 0.01f, -10.0f, 10.0f, "%.2f")) c.target = c.eye + F * distance;
-  note("Camera/Position");
-  tip("Where the virtual camera stands (x, y, z in world units; drag or double-click to type). It keeps its direction.");
-  ImGui::SetNextItemWidth(-labels);
-  float angles[2] = {yaw, pitch};
-  if (ImGui::DragFloat2("Yaw, pitch", angles, 0.5f, -180.0f, 180.0f, "%.1f°")) {
-    angles[1] = std::clamp(angles[1], -89.0f, 89.0f);
-    const float ry = glm::radians(angles[0]), rp = glm::radians(angles[1]);
-    F = glm::vec3(std::sin(ry) * std::cos(rp), std::sin(rp), -std::cos(ry) * std::cos(rp));
-    c.target = c.eye + F * distance;
-  }
-  note("Camera/Rotation");
-  tip("Where the virtual camera looks: yaw turns it left/right about the vertical axis, pitch up/down (degrees).");
-  if (ImGui::Button("Look at the volume")) c.target = glm::vec3(live.session.scene().model.translation);
-  note("Camera/Look at the volume");
-  tip("Turn the virtual camera towards the volume's centre.");
-  ImGui::SetNextItemWidth(-labels);
-  ImGui::SliderFloat("Field of view", &c.fovDegrees, 20.0f, 120.0f, "%.0f°");
-  note("Camera/Field of view");
-  tip("The vertical opening angle of the virtual camera: wider sees more, each pixel's ray fans out more.");
-  int pixels[2] = {vs.width, vs.height};
-  ImGui::SetNextItemWidth(-labels);
-  ImGui::SliderInt2("Pixels W×H", pixels, 1, 64);
-  note("Camera/Screen pixels");
-  tip("The virtual screen's width and height in pixels (1–64): one ray per pixel.");
-  vs.width = std::clamp(pixels[0], 1, 64);
-  vs.height = std::clamp(pixels[1], 1, 64);
-  ImGui::SetNextItemWidth(-labels);
-  ImGui::SliderFloat("Screen distance", &vs.screenDistance, 0.1f, 2.0f, "%.2f");
-  note("Camera/Screen distance");
-  tip("How far in front of the camera the virtual screen is drawn (it only moves the drawn screen, not the rays).");
-  ImGui::SetNextItemWidth(-labels);
-  ImGui::SliderFloat("Screen opacity", &live.sceneOptions.screenOpacity, 0.0f, 1.0f, "%.2f");
-  note("Camera/Screen opacity");
-  tip("How opaque the virtual screen's pixels are drawn in the 3D view.");
-  const VirtualScreen& old = live.session.scene().virtualScreen;
-  if (vs.width != old.width || vs.height != old.height) selectPixel(frame, std::nullopt);
-  try {
-    live.session.setVirtualScreen(vs);
-  } catch (const InputError& e) {
-    setMessage(e.what(), true);
-  }
-  ImGui::BeginDisabled(frame.orbit == nullptr);
-  if (ImGui::Button("Fly to the virtual camera") && frame.orbit) {
-    frame.orbit->flyTo(live.session.scene().virtualScreen.camera, 1.2f);
-    ++camera_.flights;
-  }
-  note("Camera/Fly");
-  tip("Move your view to the virtual camera's, to see what it sees (key F).");
-  ImGui::EndDisabled();
-
-  ImGui::Separator();
-  ImGui::TextUnformatted("Volume placement");
-  helpMarker("The model transform of the volume: where the box stands in the world.");
-  ModelTransform m = live.session.scene().model;
-  ImGui::SetNextItemWidth(-labels);
-  ImGui::DragFloat3("Translation", &m.translation.x, 0.01f, -5.0f, 5.0f, "%.2f");
-  note("Camera/Translation");
-  tip("Where the volume's centre is in the world (x, y, z).");
-  ImGui::SetNextItemWidth(-labels);
-  ImGui::DragFloat3("Rotation", &m.rotationDegrees.x, 0.5f, -360.0f, 360.0f, "%.0f°");
-  note("Camera/Volume rotation");
-  tip("The volume's rotation about x, y and z (degrees).");
-  ImGui::SetNextItemWidth(-labels);
-  ImGui::SliderFloat("Scale", &m.scale, 0.25f, 4.0f, "%.2f", ImGuiSliderFlags_Logarithmic);
-  note("Camera/Scale");
-  tip("The volume's size in the world (1: its own size).");
-  try {
-    live.session.setModel(m);
-  } catch (const InputError& e) {
-    setMessage(e.what(), true);
-  }
-  messageLine(message_, messageIsError_);
-}
-
-void TeachingUi::sceneFilePanel(UiFrame& frame) {
-  engine::LiveScene& live = frame.live;
-  ImGui::TextWrapped("The whole state (volume, transfer function, settings, cameras, virtual screen) as a scene file.");
-  ImGui::SetNextItemWidth(-1);
-  ImGui::InputText("##scene path", &sceneFile_.path);
-  note("Scene/Path");
-  tip("The scene file to save to or load from (JSON, docs/scene-format.md).");
-  if (ImGui::Button("Save scene")) {
-    try {
-      Scene s = live.session.scene();
-      if (frame.orbit) s.camera = frame.orbit->camera();
-      saveScene(sceneFile_.path, s);
-      setMessage("Saved " + sceneFile_.path, false);
-    } catch (const std::exception& e) {
-      setMessage(e.what(), true);
-    }
-  }
-  note("Scene/Save");
-  tip("Write the whole state to the file.");
-  ImGui::SameLine();
-  ImGui::BeginDisabled(dataset_.task.active());
-  if (ImGui::Button("Load scene")) {
-    try {
-      Scene s = loadScene(sceneFile_.path);
-      dataset_.pendingScene = s;
-      loadVolume(s.volume);
-    } catch (const std::exception& e) {
-      setMessage(e.what(), true);
-    }
-  }
-  note("Scene/Load");
-  tip("Read the file and load its volume on the worker; its settings apply once the volume is there.");
-  ImGui::EndDisabled();
-  if (dataset_.task.active()) {
-    ImGui::ProgressBar(dataset_.task.progress(), ImVec2(-70, 0));
-    ImGui::SameLine();
-    if (ImGui::Button("Cancel##scene")) dataset_.task.cancel();
-    tip("Stop loading; the current scene stays.");
-  }
   messageLine(message_, messageIsError_);
 }
 

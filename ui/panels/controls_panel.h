@@ -1,8 +1,7 @@
-// The state of the panels in controls_panel.cpp: the dataset section's volume loader (which the
-// scene file tab shares), the scene file tab, and the virtual camera tab.
+// The Ray caster tab's state: its dataset section's volume loader (the scene file tab loads its
+// volume through it too) and the "Open file..." list.
 #pragma once
 
-#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -24,14 +23,6 @@ struct DatasetPanelState {
   std::optional<Scene> pendingScene;  // a scene file waiting for its volume
   std::string path;                   // the "Open file..." path field
   bool showBrowser = false;
-};
-
-struct SceneFilePanelState {
-  std::string path = "vvrt_scene.json";
-};
-
-struct CameraPanelState {
-  std::uint64_t flights = 0;  // "Fly to the virtual camera" presses (the tutorial counts them)
 };
 
 }  // namespace vvrt::ui

@@ -1,0 +1,86 @@
+// TeachingUi::pollWorkers: what the panels' workers (volume and scene loads, Render Image, the
+// scenarios' Start and Check, the error measurement) produced, applied on the UI thread at the
+// start of a frame.
+#include "vvrt/engine/input/orbit_controller.h"
+#include "vvrt/engine/session/live_scene.h"
+#include "vvrt/raycast/error.h"
+#include "vvrt/ui/teaching_ui.h"
+
+namespace vvrt::ui {
+
+void TeachingUi::pollWorkers(UiFrame& frame) {
+  engine::LiveScene& live = frame.live;
+  if (auto outcome = dataset_.task.take()) {
+    if (outcome->cancelled) {
+      setMessage("Loading " + dataset_.pendingSource.source + " was cancelled; the previous volume stays.", false);
+      dataset_.pendingScene.reset();
+    } else if (!outcome->value) {
+      setMessage(outcome->error + " (the previous volume stays)", true);
+      dataset_.pendingScene.reset();
+    } else {
+      const std::string name = dataset_.pendingSource.source;
+      live.session.setVolume(outcome->value->volume, dataset_.pendingSource);
+      if (dataset_.pendingScene) {
+        // A scene file: all of its state, now that its volume is here.
+        const Scene& s = *dataset_.pendingScene;
+        live.session.setTransferFunction(s.transferFunction);
+        applySettings(frame, s.render);
+        try {
+          live.session.setModel(s.model);
+          live.session.setVirtualScreen(s.virtualScreen);
+          live.session.setImageSize(s.imageSize);
+          live.session.setObserverCamera(s.camera);
+        } catch (const InputError& e) {
+          setMessage(e.what(), true);
+        }
+        if (frame.orbit) frame.orbit->setCamera(s.camera);
+        setMessage("Loaded the scene (" + name + ")", false);
+        dataset_.pendingScene.reset();
+      } else {
+        // A dataset brings its own transfer function (VVRT: a preset per dataset).
+        tfPanel_.editor.applyPresetForDataset(name);
+        live.session.setTransferFunction(tfPanel_.editor.transferFunction());
+        tfPanel_.pushedRevision = tfPanel_.editor.revision();
+        tfPanel_.seenSessionRevision = live.session.tfRevision();
+        setMessage("Loaded " + name, false);
+      }
+      selectPixel(frame, std::nullopt);
+      --ray_.pixelSelections;  // not the learner's click
+      ray_.calculation.reset();
+    }
+  }
+  if (auto outcome = renderImage_.task.take()) {
+    if (outcome->value) {
+      renderImage_.image = std::move(outcome->value->image);
+      renderImage_.stats = outcome->value->stats;
+      renderImage_.textureDirty = true;
+      ++renderImage_.imagesRendered;
+      setMessage("Rendered " + std::to_string(renderImage_.image.width) + "x" + std::to_string(renderImage_.image.height), false);
+    } else if (outcome->cancelled) {
+      setMessage("Render cancelled", false);
+    } else {
+      setMessage("Render failed: " + outcome->error, true);
+    }
+  }
+  if (auto outcome = tutorialPanel_.scenarioTask.take()) {
+    // A scenario switched (or started again) meanwhile makes this outcome stale.
+    if (tutorialPanel_.taskGeneration == tutorialPanel_.scenarioGeneration) {
+      if (outcome->value) {
+        tutorialPanel_.workerThread = outcome->value->thread;
+        if (outcome->value->started) {
+          tutorialPanel_.scenario = outcome->value->started;
+          tutorialPanel_.scenarioResult.reset();
+        }
+        if (outcome->value->result) tutorialPanel_.scenarioResult = outcome->value->result;
+      } else if (!outcome->cancelled) {
+        setMessage((tutorialPanel_.taskIsCheck ? "The check failed: " : "The scenario could not start: ") + outcome->error, true);
+      }
+    }
+  }
+  if (auto outcome = performance_.errorTask.take()) {
+    if (outcome->value) performance_.lastError = *outcome->value;
+    else if (!outcome->cancelled) setMessage("Error measurement failed: " + outcome->error, true);
+  }
+}
+
+}  // namespace vvrt::ui
