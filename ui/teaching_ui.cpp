@@ -305,79 +305,100 @@ void TeachingUi::drawPanelContent(Panel panel, UiFrame& frame) {
   }
 }
 
+namespace {
+
+// The left column's tabs: the settings, each with the tooltip its name shows.
+struct SettingsTab {
+  Panel panel;
+  const char* name;
+  const char* help;
+};
+const SettingsTab kSettingsTabs[] = {
+    {Panel::Controls, "Ray caster", "The dataset and how the rays sample and composite it."},
+    {Panel::Camera, "Camera", "The virtual camera, its screen, and where the volume stands."},
+    {Panel::RenderImage, "Image", "A full image with the CPU tracer, saved as PNG."},
+    {Panel::Performance, "Performance", "Frame time, samples per second, and the error against a converged image."},
+    {Panel::SceneFile, "Scene", "Save or load the whole state as a scene file."}};
+
+// The default layout for a display of W×H below the menu bar: two columns and a strip at the
+// bottom leave the middle to the 3D view (freeRect()): the settings on the left above the
+// tutorial that asks for them; on the right what one ray does; the transfer function below the
+// view, where its changes are seen.
+struct Layout {
+  float W = 0, H = 0, top = 0;
+  float left = 0, right = 0;  // the columns' widths
+  float tfHeight = 0, tutorialHeight = 0, previewHeight = 0;
+};
+
+Layout defaultLayout(glm::vec2 display, bool tutorialOpen) {
+  Layout l;
+  l.W = display.x;
+  l.H = display.y;
+  l.top = ImGui::GetFrameHeight();
+  // The left column is as wide as the settings' tab names need (else they are cut to
+  // "Perfor..."), within 27–30 % of the display.
+  const ImGuiStyle& style = ImGui::GetStyle();
+  float tabsWidth = 2.0f * style.WindowPadding.x + 6.0f;
+  for (const SettingsTab& t : kSettingsTabs) tabsWidth += ImGui::CalcTextSize(t.name).x + 2.0f * style.FramePadding.x + style.ItemInnerSpacing.x;
+  l.left = std::min(std::max({340.0f, tabsWidth, l.W * 0.27f}), std::max(340.0f, l.W * 0.30f));
+  l.right = std::min(460.0f, l.W * 0.36f);
+  l.tfHeight = std::min(290.0f, l.H * 0.36f);
+  l.tutorialHeight = tutorialOpen ? std::min(250.0f, l.H * 0.30f) : 0.0f;
+  l.previewHeight = std::min(280.0f, l.H * 0.34f);
+  return l;
+}
+
+}  // namespace
+
+void TeachingUi::settingsWindow(UiFrame& frame, glm::vec2 pos, glm::vec2 size) {
+  if (!panelOpen(Panel::Controls)) return;
+  ImGui::SetNextWindowPos(ImVec2(pos.x, pos.y), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize(ImVec2(size.x, size.y), ImGuiCond_FirstUseEver);
+  bool open = true;
+  if (ImGui::Begin("Settings", &open)) {
+    if (ImGui::BeginTabBar("settings tabs")) {
+      for (const SettingsTab& t : kSettingsTabs) {
+        const bool shown = ImGui::BeginTabItem(t.name);
+        note(std::string("Settings/tab ") + t.name);
+        if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s: %s", t.name, t.help);
+        if (shown) {
+          drawPanelContent(t.panel, frame);
+          ImGui::EndTabItem();
+        }
+      }
+      ImGui::EndTabBar();
+    }
+  }
+  ImGui::End();
+  open_[Panel::Controls] = open;
+}
+
+void TeachingUi::panelWindow(Panel p, UiFrame& frame, glm::vec2 pos, glm::vec2 size) {
+  if (!panelOpen(p)) return;
+  ImGui::SetNextWindowPos(ImVec2(pos.x, pos.y), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize(ImVec2(size.x, size.y), ImGuiCond_FirstUseEver);
+  bool open = true;
+  if (ImGui::Begin(toString(p), &open)) drawPanelContent(p, frame);
+  ImGui::End();
+  open_[p] = open;
+}
+
 void TeachingUi::draw(UiFrame& frame) {
   beginPanels(frame);
   menuBar(frame);
-  const float W = frame.displaySize.x, H = frame.displaySize.y;
-  const float top = ImGui::GetFrameHeight();
-  // Two columns and a strip at the bottom leave the middle to the 3D view (freeRect()): the
-  // settings on the left above the tutorial that asks for them; on the right what one ray does;
-  // the transfer function below the view, where its changes are seen.
-  // The left column is as wide as the settings' tab names need (else they are cut to "Perfor..."),
-  // within 27–30 % of the display.
-  struct SettingsTab {
-    Panel panel;
-    const char* name;
-    const char* help;
-  };
-  static const SettingsTab tabs[] = {
-      {Panel::Controls, "Ray caster", "The dataset and how the rays sample and composite it."},
-      {Panel::Camera, "Camera", "The virtual camera, its screen, and where the volume stands."},
-      {Panel::RenderImage, "Image", "A full image with the CPU tracer, saved as PNG."},
-      {Panel::Performance, "Performance", "Frame time, samples per second, and the error against a converged image."},
-      {Panel::SceneFile, "Scene", "Save or load the whole state as a scene file."}};
-  const ImGuiStyle& style = ImGui::GetStyle();
-  float tabsWidth = 2.0f * style.WindowPadding.x + 6.0f;
-  for (const SettingsTab& t : tabs) tabsWidth += ImGui::CalcTextSize(t.name).x + 2.0f * style.FramePadding.x + style.ItemInnerSpacing.x;
-  const float left = std::min(std::max({340.0f, tabsWidth, W * 0.27f}), std::max(340.0f, W * 0.30f));
-  const float right = std::min(460.0f, W * 0.36f);
-  const float tfHeight = std::min(290.0f, H * 0.36f);
-  const ImGuiCond once = ImGuiCond_FirstUseEver;
-
-  const float tutorialHeight = panelOpen(Panel::Tutorial) ? std::min(250.0f, H * 0.30f) : 0.0f;
-  // Left column: the settings, as tabs of one window.
-  if (panelOpen(Panel::Controls)) {
-    ImGui::SetNextWindowPos(ImVec2(0, top), once);
-    ImGui::SetNextWindowSize(ImVec2(left, H - top - tutorialHeight), once);
-    bool open = true;
-    if (ImGui::Begin("Settings", &open)) {
-      if (ImGui::BeginTabBar("settings tabs")) {
-        for (const SettingsTab& t : tabs) {
-          const bool shown = ImGui::BeginTabItem(t.name);
-          note(std::string("Settings/tab ") + t.name);
-          if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s: %s", t.name, t.help);
-          if (shown) {
-            drawPanelContent(t.panel, frame);
-            ImGui::EndTabItem();
-          }
-        }
-        ImGui::EndTabBar();
-      }
-    }
-    ImGui::End();
-    open_[Panel::Controls] = open;
-  }
-  // Right column: what one ray does.
-  auto window = [&](Panel p, ImVec2 pos, ImVec2 size) {
-    if (!panelOpen(p)) return;
-    ImGui::SetNextWindowPos(pos, once);
-    ImGui::SetNextWindowSize(size, once);
-    bool open = true;
-    if (ImGui::Begin(toString(p), &open)) drawPanelContent(p, frame);
-    ImGui::End();
-    open_[p] = open;
-  };
-  const float previewHeight = std::min(280.0f, H * 0.34f);
-  window(Panel::Tutorial, ImVec2(0, H - tutorialHeight), ImVec2(left, tutorialHeight));
-  window(Panel::Preview, ImVec2(W - right, top), ImVec2(right, previewHeight));
-  window(Panel::RayCalculation, ImVec2(W - right, top + previewHeight), ImVec2(right, H - top - previewHeight));
-  window(Panel::TransferFunction, ImVec2(left, H - tfHeight), ImVec2(W - left - right, tfHeight));
+  const Layout l = defaultLayout(frame.displaySize, panelOpen(Panel::Tutorial));
+  settingsWindow(frame, {0, l.top}, {l.left, l.H - l.top - l.tutorialHeight});
+  panelWindow(Panel::Tutorial, frame, {0, l.H - l.tutorialHeight}, {l.left, l.tutorialHeight});
+  panelWindow(Panel::Preview, frame, {l.W - l.right, l.top}, {l.right, l.previewHeight});
+  panelWindow(Panel::RayCalculation, frame, {l.W - l.right, l.top + l.previewHeight},
+              {l.right, l.H - l.top - l.previewHeight});
+  panelWindow(Panel::TransferFunction, frame, {l.left, l.H - l.tfHeight}, {l.W - l.left - l.right, l.tfHeight});
   // What the default layout leaves uncovered (panels the user closed give their room back).
   const bool rightColumn = panelOpen(Panel::Preview) || panelOpen(Panel::RayCalculation);
-  const float x0 = panelOpen(Panel::Controls) || panelOpen(Panel::Tutorial) ? left : 0.0f;
-  const float x1 = rightColumn ? W - right : W;
-  const float y1 = panelOpen(Panel::TransferFunction) ? H - tfHeight : H;
-  freeRect_ = glm::vec4(x0, top, std::max(x0 + 1.0f, x1), std::max(top + 1.0f, y1));
+  const float x0 = panelOpen(Panel::Controls) || panelOpen(Panel::Tutorial) ? l.left : 0.0f;
+  const float x1 = rightColumn ? l.W - l.right : l.W;
+  const float y1 = panelOpen(Panel::TransferFunction) ? l.H - l.tfHeight : l.H;
+  freeRect_ = glm::vec4(x0, l.top, std::max(x0 + 1.0f, x1), std::max(l.top + 1.0f, y1));
   endPanels(frame);
 }
 

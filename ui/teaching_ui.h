@@ -136,6 +136,10 @@ class TeachingUi {
   void endPanels(UiFrame& frame);
   void drawPanelContent(Panel panel, UiFrame& frame);
   void menuBar(UiFrame& frame);
+  // The default layout's windows: the settings tabs, and one panel (both FirstUseEver: the
+  // user's moves and resizes stay).
+  void settingsWindow(UiFrame& frame, glm::vec2 pos, glm::vec2 size);
+  void panelWindow(Panel panel, UiFrame& frame, glm::vec2 pos, glm::vec2 size);
 
   void controlsPanel(UiFrame& frame);
   void cameraPanel(UiFrame& frame);
