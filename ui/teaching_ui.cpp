@@ -1,6 +1,6 @@
-// TeachingUi's frame: layout, the per-frame bookkeeping (workers, the TF in both directions,
-// the tutorial's check, the selection highlight) and the item locator. The panels themselves
-// are in ui/panels/*.cpp.
+// TeachingUi's frame: layout, the per-frame bookkeeping (the TF in both directions, the
+// tutorial's check, the selection highlight) and the item locator. The panels themselves are in
+// ui/panels/*.cpp, the workers' results are applied in teaching_ui_workers.cpp.
 #include "vvrt/ui/teaching_ui.h"
 
 #include <algorithm>
@@ -46,7 +46,6 @@ bool TeachingUi::panelOpen(Panel p) const {
   auto it = open_.find(p);
   return it != open_.end() && it->second;
 }
-void TeachingUi::setPanelOpen(Panel p, bool open) { open_[p] = open; }
 
 void TeachingUi::note(const std::string& key) {
   const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
@@ -57,12 +56,6 @@ std::optional<ItemRect> TeachingUi::item(const std::string& key) const {
   auto it = items_.find(key);
   if (it == items_.end()) return std::nullopt;
   return it->second;
-}
-
-std::vector<std::string> TeachingUi::itemKeys() const {
-  std::vector<std::string> keys;
-  for (const auto& [k, v] : items_) keys.push_back(k);
-  return keys;
 }
 
 void TeachingUi::setMessage(std::string text, bool error) {
@@ -93,8 +86,8 @@ void TeachingUi::selectPixel(UiFrame& frame, std::optional<glm::ivec2> pixel) {
     const VirtualScreen& vs = frame.live.session.scene().virtualScreen;
     if (pixel->x < 0 || pixel->y < 0 || pixel->x >= vs.width || pixel->y >= vs.height) pixel.reset();
   }
-  if (pixel) ++pixelSelections_;
-  if (o.selectedPixel != pixel) selectedRow_ = -1;
+  if (pixel) ++ray_.pixelSelections;
+  if (o.selectedPixel != pixel) ray_.selectedRow = -1;
   o.selectedPixel = pixel;
   if (pixel) open_[Panel::RayCalculation] = true;
 }
@@ -109,12 +102,12 @@ bool TeachingUi::clickScene(UiFrame& frame, const PickRay& ray) {
 }
 
 bool TeachingUi::busy() const {
-  return loadTask_.active() || renderTask_.active() || errorTask_.active() || scenarioTask_.active();
+  return dataset_.task.active() || renderImage_.task.active() || performance_.errorTask.active() || tutorialPanel_.scenarioTask.active();
 }
 
 void TeachingUi::finishWork(UiFrame& frame) {
   // Waiting only joins; pollWorkers applies (the outcomes are kept until taken).
-  while (loadTask_.running() || renderTask_.running() || errorTask_.running() || scenarioTask_.running()) {
+  while (dataset_.task.running() || renderImage_.task.running() || performance_.errorTask.running() || tutorialPanel_.scenarioTask.running()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
   pollWorkers(frame);
@@ -128,34 +121,34 @@ TutorialState TeachingUi::tutorialState(const UiFrame& frame) const {
   t.livePreview = live.sceneOptions.showPreview;
   t.hideMissRays = live.sceneOptions.hideMissedRays;
   t.selectedPixel = live.sceneOptions.selectedPixel;
-  if (t.selectedPixel && calculation_ && calculationPixel_ == *t.selectedPixel) t.selectedRayEnd = calculation_->end;
-  t.selectedSample = selectedRow_;
+  if (t.selectedPixel && ray_.calculation && ray_.calculationPixel == *t.selectedPixel) t.selectedRayEnd = ray_.calculation->end;
+  t.selectedSample = ray_.selectedRow;
   t.rayCalculationOpen = panelOpen(Panel::RayCalculation) && t.selectedPixel.has_value();
-  t.histogramLogScale = histogram_.logScale;
+  t.histogramLogScale = tfPanel_.histogram.logScale;
   const engine::RayAnimationSettings& a = live.animation.settings();
   t.animation = {a.enabled, a.mode == engine::RayAnimationMode::Sequential, a.loop, a.speed};
-  t.stats.frameMs = smoothedFrameMs_;
+  t.stats.frameMs = performance_.smoothedFrameMs;
   t.stats.samplesPerSecond = samplesPerSecondEstimate(frame);
-  t.stats.cpuRenderMs = renderedStats_.renderMs;
-  t.pixelSelections = pixelSelections_;
-  t.sampleSelections = sampleSelections_;
-  t.imagesRendered = imagesRendered_;
-  t.flightsToVirtualCamera = flights_;
+  t.stats.cpuRenderMs = renderImage_.stats.renderMs;
+  t.pixelSelections = ray_.pixelSelections;
+  t.sampleSelections = ray_.sampleSelections;
+  t.imagesRendered = renderImage_.imagesRendered;
+  t.flightsToVirtualCamera = camera_.flights;
   return t;
 }
 
 double TeachingUi::samplesPerSecondEstimate(const UiFrame& frame) const {
   const float scale = frame.renderScale ? *frame.renderScale : 1.0f;
   const glm::ivec2 live = glm::ivec2(glm::vec2(frame.liveViewSize) * scale);
-  const double samplesPerFrame = double(live.x) * double(live.y) * samplesPerRay_;
-  return smoothedFrameMs_ > 0 ? samplesPerFrame / (smoothedFrameMs_ / 1000.0) : 0.0;
+  const double samplesPerFrame = double(live.x) * double(live.y) * performance_.samplesPerRay;
+  return performance_.smoothedFrameMs > 0 ? samplesPerFrame / (performance_.smoothedFrameMs / 1000.0) : 0.0;
 }
 
 const RayCalculation* TeachingUi::currentCalculation(UiFrame& frame) {
   engine::LiveScene& live = frame.live;
   const std::optional<glm::ivec2> p = live.sceneOptions.selectedPixel;
   if (!p) {
-    calculation_.reset();
+    ray_.calculation.reset();
     return nullptr;
   }
   engine::TeachingSession& s = live.session;
@@ -163,37 +156,37 @@ const RayCalculation* TeachingUi::currentCalculation(UiFrame& frame) {
   const VirtualScreen& vs = s.scene().virtualScreen;
   const std::size_t index = std::size_t(p->y) * std::size_t(vs.width) + std::size_t(p->x);
   if (p->x >= vs.width || p->y >= vs.height || index >= records.size()) {
-    calculation_.reset();
+    ray_.calculation.reset();
     return nullptr;
   }
   // Rebuilt when the records were re-traced or another pixel was picked.
   const std::uint64_t key = s.traceCount();
-  if (!calculation_ || key != calculationKey_ || calculationPixel_ != *p) {
-    calculation_ = buildRayCalculation(records[index], s.scene().render, s.volume(), s.scene().model, *p);
-    calculationKey_ = key;
-    calculationPixel_ = *p;
-    if (selectedRow_ >= int(calculation_->rows.size())) selectedRow_ = -1;
+  if (!ray_.calculation || key != ray_.calculationKey || ray_.calculationPixel != *p) {
+    ray_.calculation = buildRayCalculation(records[index], s.scene().render, s.volume(), s.scene().model, *p);
+    ray_.calculationKey = key;
+    ray_.calculationPixel = *p;
+    if (ray_.selectedRow >= int(ray_.calculation->rows.size())) ray_.selectedRow = -1;
   }
-  return &*calculation_;
+  return &*ray_.calculation;
 }
 
 void TeachingUi::updateHighlight(UiFrame& frame) {
   engine::GeometryList& extra = frame.live.extraGeometry;
   // Take back what this UI appended last frame (others — the headset's controllers — append
   // their own and may have cleared the list meanwhile).
-  extra.spheres.resize(extra.spheres.size() - std::min(extra.spheres.size(), highlightSpheres_));
-  extra.boxEdges.resize(extra.boxEdges.size() - std::min(extra.boxEdges.size(), highlightEdges_));
-  highlightSpheres_ = highlightEdges_ = 0;
+  extra.spheres.resize(extra.spheres.size() - std::min(extra.spheres.size(), ray_.highlightSpheres));
+  extra.boxEdges.resize(extra.boxEdges.size() - std::min(extra.boxEdges.size(), ray_.highlightEdges));
+  ray_.highlightSpheres = ray_.highlightEdges = 0;
   const RayCalculation* calc = currentCalculation(frame);
-  if (!calc || selectedRow_ < 0 || selectedRow_ >= int(calc->rows.size())) return;
-  const RayCalculationRow& row = calc->rows[std::size_t(selectedRow_)];
+  if (!calc || ray_.selectedRow < 0 || ray_.selectedRow >= int(calc->rows.size())) return;
+  const RayCalculationRow& row = calc->rows[std::size_t(ray_.selectedRow)];
   engine::TeachingSession& s = frame.live.session;
   const float scale = s.scene().model.scale;
   const float radius = frame.live.sceneOptions.sampleRadius * scale * 2.2f;
   // The selected sample: a larger sphere around it in a colour no transfer function, background
   // or ray here uses (white was lost against the light grey background and pale tissue).
   extra.spheres.push_back({row.position, radius, kHighlightColour});
-  ++highlightSpheres_;
+  ++ray_.highlightSpheres;
   // Its cell of the voxel grid: the 8 voxel centres it interpolates between, as small spheres
   // (brighter for a larger weight), and the cell's edges.
   const glm::ivec3 dims = s.volume().dims();
@@ -207,12 +200,12 @@ void TeachingUi::updateHighlight(UiFrame& frame) {
     const TrilinearBreakdown t = trilinearBreakdown(frame.live.session.records()[std::size_t(calc->pixel.y) *
                                                                                  std::size_t(s.scene().virtualScreen.width) +
                                                                                  std::size_t(calc->pixel.x)],
-                                                    selectedRow_, s.scene().render, s.volume(), s.scene().model);
+                                                    ray_.selectedRow, s.scene().render, s.volume(), s.scene().model);
     for (const TrilinearCorner& c : t.corners) {
       const float w = std::clamp(c.weight, 0.0f, 1.0f);
       extra.spheres.push_back({voxelCentre(glm::vec3(c.voxel)), radius * (0.25f + 0.35f * w),
                                glm::vec4(glm::vec3(0.35f + 0.65f * w, 0.55f + 0.45f * w, 1.0f), 1.0f)});
-      ++highlightSpheres_;
+      ++ray_.highlightSpheres;
     }
     // A [−1,1]³ box onto the cell between the two voxel-centre corners (world, model applied).
     const glm::vec3 loBox = ((glm::vec3(t.base) + 0.5f) / glm::vec3(dims) - 0.5f) * extent;
@@ -220,7 +213,7 @@ void TeachingUi::updateHighlight(UiFrame& frame) {
     const glm::mat4 cell = model * glm::mat4(glm::vec4(0.5f * (hiBox.x - loBox.x), 0, 0, 0), glm::vec4(0, 0.5f * (hiBox.y - loBox.y), 0, 0),
                              glm::vec4(0, 0, 0.5f * (hiBox.z - loBox.z), 0), glm::vec4(0.5f * (loBox + hiBox), 1.0f));
     extra.boxEdges.push_back({cell, glm::vec4(0.5f, 0.85f, 1.0f, 1.0f)});
-    ++highlightEdges_;
+    ++ray_.highlightEdges;
   } catch (const std::exception&) {
     // A row the breakdown cannot explain shows the sample alone.
   }
@@ -229,33 +222,33 @@ void TeachingUi::updateHighlight(UiFrame& frame) {
 void TeachingUi::beginPanels(UiFrame& frame) {
   items_.clear();
   engine::LiveScene& live = frame.live;
-  smoothedFrameMs_ = smoothedFrameMs_ <= 0 ? frame.dt * 1000.0 : 0.9 * smoothedFrameMs_ + 0.1 * frame.dt * 1000.0;
+  performance_.smoothedFrameMs = performance_.smoothedFrameMs <= 0 ? frame.dt * 1000.0 : 0.9 * performance_.smoothedFrameMs + 0.1 * frame.dt * 1000.0;
   pollWorkers(frame);
 
   // The records, traced here when stale so that the trace can be timed for the Performance panel.
   const auto start = std::chrono::steady_clock::now();
   live.session.records();
-  if (live.session.traceCount() != seenTraceCount_) {
-    traceMs_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    seenTraceCount_ = live.session.traceCount();
+  if (live.session.traceCount() != performance_.seenTraceCount) {
+    performance_.traceMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    performance_.seenTraceCount = live.session.traceCount();
   }
 
   // The TF: a change made elsewhere (a scene load, another view) comes into the editor.
-  if (live.session.tfRevision() != tfSeenSession_) {
-    tf_.setTransferFunction(live.session.scene().transferFunction);
-    tfSeenSession_ = live.session.tfRevision();
-    tfPushed_ = tf_.revision();
-    if (tfSelected_ >= int(tf_.size())) tfSelected_ = -1;
+  if (live.session.tfRevision() != tfPanel_.seenSessionRevision) {
+    tfPanel_.editor.setTransferFunction(live.session.scene().transferFunction);
+    tfPanel_.seenSessionRevision = live.session.tfRevision();
+    tfPanel_.pushedRevision = tfPanel_.editor.revision();
+    if (tfPanel_.selectedPoint >= int(tfPanel_.editor.size())) tfPanel_.selectedPoint = -1;
   }
 }
 
 void TeachingUi::endPanels(UiFrame& frame) {
   engine::LiveScene& live = frame.live;
   // The editor's edits go to the session in the same frame.
-  if (tf_.revision() != tfPushed_) {
-    live.session.setTransferFunction(tf_.transferFunction());
-    tfPushed_ = tf_.revision();
-    tfSeenSession_ = live.session.tfRevision();
+  if (tfPanel_.editor.revision() != tfPanel_.pushedRevision) {
+    live.session.setTransferFunction(tfPanel_.editor.transferFunction());
+    tfPanel_.pushedRevision = tfPanel_.editor.revision();
+    tfPanel_.seenSessionRevision = live.session.tfRevision();
   }
   if (live.sceneOptions.selectedPixel != lastSelected_ || live.sceneOptions.hideMissedRays != lastHide_) {
     refreshAnimationLengths(frame);
@@ -264,7 +257,7 @@ void TeachingUi::endPanels(UiFrame& frame) {
   }
   updateHighlight(frame);
   // The tutorial's current step is checked every frame on a fresh snapshot.
-  tutorial_.update(tutorialState(frame));
+  tutorialPanel_.tutorial.update(tutorialState(frame));
 }
 
 void TeachingUi::menuBar(UiFrame& frame) {
@@ -290,9 +283,9 @@ void TeachingUi::menuBar(UiFrame& frame) {
   }
   if (busy()) {
     ImGui::Separator();
-    ImGui::TextUnformatted(loadTask_.active()       ? "loading..."
-                           : scenarioTask_.active() ? "checking the scenario..."
-                           : renderTask_.active()   ? "rendering..."
+    ImGui::TextUnformatted(dataset_.task.active()       ? "loading..."
+                           : tutorialPanel_.scenarioTask.active() ? "checking the scenario..."
+                           : renderImage_.task.active()   ? "rendering..."
                                                     : "measuring...");
   }
   ImGui::EndMainMenuBar();
@@ -312,79 +305,100 @@ void TeachingUi::drawPanelContent(Panel panel, UiFrame& frame) {
   }
 }
 
+namespace {
+
+// The left column's tabs: the settings, each with the tooltip its name shows.
+struct SettingsTab {
+  Panel panel;
+  const char* name;
+  const char* help;
+};
+const SettingsTab kSettingsTabs[] = {
+    {Panel::Controls, "Ray caster", "The dataset and how the rays sample and composite it."},
+    {Panel::Camera, "Camera", "The virtual camera, its screen, and where the volume stands."},
+    {Panel::RenderImage, "Image", "A full image with the CPU tracer, saved as PNG."},
+    {Panel::Performance, "Performance", "Frame time, samples per second, and the error against a converged image."},
+    {Panel::SceneFile, "Scene", "Save or load the whole state as a scene file."}};
+
+// The default layout for a display of W×H below the menu bar: two columns and a strip at the
+// bottom leave the middle to the 3D view (freeRect()): the settings on the left above the
+// tutorial that asks for them; on the right what one ray does; the transfer function below the
+// view, where its changes are seen.
+struct Layout {
+  float W = 0, H = 0, top = 0;
+  float left = 0, right = 0;  // the columns' widths
+  float tfHeight = 0, tutorialHeight = 0, previewHeight = 0;
+};
+
+Layout defaultLayout(glm::vec2 display, bool tutorialOpen) {
+  Layout l;
+  l.W = display.x;
+  l.H = display.y;
+  l.top = ImGui::GetFrameHeight();
+  // The left column is as wide as the settings' tab names need (else they are cut to
+  // "Perfor..."), within 27–30 % of the display.
+  const ImGuiStyle& style = ImGui::GetStyle();
+  float tabsWidth = 2.0f * style.WindowPadding.x + 6.0f;
+  for (const SettingsTab& t : kSettingsTabs) tabsWidth += ImGui::CalcTextSize(t.name).x + 2.0f * style.FramePadding.x + style.ItemInnerSpacing.x;
+  l.left = std::min(std::max({340.0f, tabsWidth, l.W * 0.27f}), std::max(340.0f, l.W * 0.30f));
+  l.right = std::min(460.0f, l.W * 0.36f);
+  l.tfHeight = std::min(290.0f, l.H * 0.36f);
+  l.tutorialHeight = tutorialOpen ? std::min(250.0f, l.H * 0.30f) : 0.0f;
+  l.previewHeight = std::min(280.0f, l.H * 0.34f);
+  return l;
+}
+
+}  // namespace
+
+void TeachingUi::settingsWindow(UiFrame& frame, glm::vec2 pos, glm::vec2 size) {
+  if (!panelOpen(Panel::Controls)) return;
+  ImGui::SetNextWindowPos(ImVec2(pos.x, pos.y), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize(ImVec2(size.x, size.y), ImGuiCond_FirstUseEver);
+  bool open = true;
+  if (ImGui::Begin("Settings", &open)) {
+    if (ImGui::BeginTabBar("settings tabs")) {
+      for (const SettingsTab& t : kSettingsTabs) {
+        const bool shown = ImGui::BeginTabItem(t.name);
+        note(std::string("Settings/tab ") + t.name);
+        if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s: %s", t.name, t.help);
+        if (shown) {
+          drawPanelContent(t.panel, frame);
+          ImGui::EndTabItem();
+        }
+      }
+      ImGui::EndTabBar();
+    }
+  }
+  ImGui::End();
+  open_[Panel::Controls] = open;
+}
+
+void TeachingUi::panelWindow(Panel p, UiFrame& frame, glm::vec2 pos, glm::vec2 size) {
+  if (!panelOpen(p)) return;
+  ImGui::SetNextWindowPos(ImVec2(pos.x, pos.y), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize(ImVec2(size.x, size.y), ImGuiCond_FirstUseEver);
+  bool open = true;
+  if (ImGui::Begin(toString(p), &open)) drawPanelContent(p, frame);
+  ImGui::End();
+  open_[p] = open;
+}
+
 void TeachingUi::draw(UiFrame& frame) {
   beginPanels(frame);
   menuBar(frame);
-  const float W = frame.displaySize.x, H = frame.displaySize.y;
-  const float top = ImGui::GetFrameHeight();
-  // Two columns and a strip at the bottom leave the middle to the 3D view (freeRect()): the
-  // settings on the left above the tutorial that asks for them; on the right what one ray does;
-  // the transfer function below the view, where its changes are seen.
-  // The left column is as wide as the settings' tab names need (else they are cut to "Perfor..."),
-  // within 27–30 % of the display.
-  struct SettingsTab {
-    Panel panel;
-    const char* name;
-    const char* help;
-  };
-  static const SettingsTab tabs[] = {
-      {Panel::Controls, "Ray caster", "The dataset and how the rays sample and composite it."},
-      {Panel::Camera, "Camera", "The virtual camera, its screen, and where the volume stands."},
-      {Panel::RenderImage, "Image", "A full image with the CPU tracer, saved as PNG."},
-      {Panel::Performance, "Performance", "Frame time, samples per second, and the error against a converged image."},
-      {Panel::SceneFile, "Scene", "Save or load the whole state as a scene file."}};
-  const ImGuiStyle& style = ImGui::GetStyle();
-  float tabsWidth = 2.0f * style.WindowPadding.x + 6.0f;
-  for (const SettingsTab& t : tabs) tabsWidth += ImGui::CalcTextSize(t.name).x + 2.0f * style.FramePadding.x + style.ItemInnerSpacing.x;
-  const float left = std::min(std::max({340.0f, tabsWidth, W * 0.27f}), std::max(340.0f, W * 0.30f));
-  const float right = std::min(460.0f, W * 0.36f);
-  const float tfHeight = std::min(290.0f, H * 0.36f);
-  const ImGuiCond once = ImGuiCond_FirstUseEver;
-
-  const float tutorialHeight = panelOpen(Panel::Tutorial) ? std::min(250.0f, H * 0.30f) : 0.0f;
-  // Left column: the settings, as tabs of one window.
-  if (panelOpen(Panel::Controls)) {
-    ImGui::SetNextWindowPos(ImVec2(0, top), once);
-    ImGui::SetNextWindowSize(ImVec2(left, H - top - tutorialHeight), once);
-    bool open = true;
-    if (ImGui::Begin("Settings", &open)) {
-      if (ImGui::BeginTabBar("settings tabs")) {
-        for (const SettingsTab& t : tabs) {
-          const bool shown = ImGui::BeginTabItem(t.name);
-          note(std::string("Settings/tab ") + t.name);
-          if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s: %s", t.name, t.help);
-          if (shown) {
-            drawPanelContent(t.panel, frame);
-            ImGui::EndTabItem();
-          }
-        }
-        ImGui::EndTabBar();
-      }
-    }
-    ImGui::End();
-    open_[Panel::Controls] = open;
-  }
-  // Right column: what one ray does.
-  auto window = [&](Panel p, ImVec2 pos, ImVec2 size) {
-    if (!panelOpen(p)) return;
-    ImGui::SetNextWindowPos(pos, once);
-    ImGui::SetNextWindowSize(size, once);
-    bool open = true;
-    if (ImGui::Begin(toString(p), &open)) drawPanelContent(p, frame);
-    ImGui::End();
-    open_[p] = open;
-  };
-  const float previewHeight = std::min(280.0f, H * 0.34f);
-  window(Panel::Tutorial, ImVec2(0, H - tutorialHeight), ImVec2(left, tutorialHeight));
-  window(Panel::Preview, ImVec2(W - right, top), ImVec2(right, previewHeight));
-  window(Panel::RayCalculation, ImVec2(W - right, top + previewHeight), ImVec2(right, H - top - previewHeight));
-  window(Panel::TransferFunction, ImVec2(left, H - tfHeight), ImVec2(W - left - right, tfHeight));
+  const Layout l = defaultLayout(frame.displaySize, panelOpen(Panel::Tutorial));
+  settingsWindow(frame, {0, l.top}, {l.left, l.H - l.top - l.tutorialHeight});
+  panelWindow(Panel::Tutorial, frame, {0, l.H - l.tutorialHeight}, {l.left, l.tutorialHeight});
+  panelWindow(Panel::Preview, frame, {l.W - l.right, l.top}, {l.right, l.previewHeight});
+  panelWindow(Panel::RayCalculation, frame, {l.W - l.right, l.top + l.previewHeight},
+              {l.right, l.H - l.top - l.previewHeight});
+  panelWindow(Panel::TransferFunction, frame, {l.left, l.H - l.tfHeight}, {l.W - l.left - l.right, l.tfHeight});
   // What the default layout leaves uncovered (panels the user closed give their room back).
   const bool rightColumn = panelOpen(Panel::Preview) || panelOpen(Panel::RayCalculation);
-  const float x0 = panelOpen(Panel::Controls) || panelOpen(Panel::Tutorial) ? left : 0.0f;
-  const float x1 = rightColumn ? W - right : W;
-  const float y1 = panelOpen(Panel::TransferFunction) ? H - tfHeight : H;
-  freeRect_ = glm::vec4(x0, top, std::max(x0 + 1.0f, x1), std::max(top + 1.0f, y1));
+  const float x0 = panelOpen(Panel::Controls) || panelOpen(Panel::Tutorial) ? l.left : 0.0f;
+  const float x1 = rightColumn ? l.W - l.right : l.W;
+  const float y1 = panelOpen(Panel::TransferFunction) ? l.H - l.tfHeight : l.H;
+  freeRect_ = glm::vec4(x0, l.top, std::max(x0 + 1.0f, x1), std::max(l.top + 1.0f, y1));
   endPanels(frame);
 }
 

@@ -1,13 +1,12 @@
 // The Ray caster tab (dataset, sampling, compositing, termination, lighting, opacity
-// correction, the teaching scene's view options, the ray animation, the background), the
-// virtual camera tab, the scene file tab, and the volume loader behind the dataset menu.
+// correction, the teaching scene's view options, the ray animation, the background) and the
+// volume loader behind the dataset menu.
 #include <algorithm>
 #include <filesystem>
 
 #include <imgui.h>
 #include <imgui_stdlib.h>
 
-#include "vvrt/engine/input/orbit_controller.h"
 #include "vvrt/engine/session/live_scene.h"
 #include "vvrt/ui/panels/panel_util.h"
 #include "vvrt/ui/teaching_ui.h"
@@ -43,17 +42,17 @@ std::vector<fs::path> listVolumes(const fs::path& dir) {
 }  // namespace
 
 void TeachingUi::loadVolume(const VolumeSource& source) {
-  if (loadTask_.active()) {
+  if (dataset_.task.active()) {
     setMessage("A volume is already loading; cancel it first.", true);
     return;
   }
-  pendingSource_ = source;
-  loadTask_.start([source](const std::function<void(float)>& progress, const std::atomic<bool>& cancel) {
+  dataset_.pendingSource = source;
+  dataset_.task.start([source](const std::function<void(float)>& progress, const std::atomic<bool>& cancel) {
     VolumeLoadOptions options;
     options.hints = source.hints;
     options.progress = progress;
     options.cancel = &cancel;
-    Loaded loaded;
+    LoadedVolume loaded;
     loaded.volume = std::make_shared<Volume>(loadSceneVolume(source, options));
     if (cancel) throw VolumeError("loading " + source.source + " was cancelled");
     progress(1.0f);
@@ -62,87 +61,12 @@ void TeachingUi::loadVolume(const VolumeSource& source) {
   setMessage("Loading " + source.source + " ...", false);
 }
 
-void TeachingUi::pollWorkers(UiFrame& frame) {
-  engine::LiveScene& live = frame.live;
-  if (auto outcome = loadTask_.take()) {
-    if (outcome->cancelled) {
-      setMessage("Loading " + pendingSource_.source + " was cancelled; the previous volume stays.", false);
-      pendingScene_.reset();
-    } else if (!outcome->value) {
-      setMessage(outcome->error + " (the previous volume stays)", true);
-      pendingScene_.reset();
-    } else {
-      const std::string name = pendingSource_.source;
-      live.session.setVolume(outcome->value->volume, pendingSource_);
-      if (pendingScene_) {
-        // A scene file: all of its state, now that its volume is here.
-        const Scene& s = *pendingScene_;
-        live.session.setTransferFunction(s.transferFunction);
-        applySettings(frame, s.render);
-        try {
-          live.session.setModel(s.model);
-          live.session.setVirtualScreen(s.virtualScreen);
-          live.session.setImageSize(s.imageSize);
-          live.session.setObserverCamera(s.camera);
-        } catch (const InputError& e) {
-          setMessage(e.what(), true);
-        }
-        if (frame.orbit) frame.orbit->setCamera(s.camera);
-        setMessage("Loaded the scene (" + name + ")", false);
-        pendingScene_.reset();
-      } else {
-        // A dataset brings its own transfer function (VVRT: a preset per dataset).
-        tf_.applyPresetForDataset(name);
-        live.session.setTransferFunction(tf_.transferFunction());
-        tfPushed_ = tf_.revision();
-        tfSeenSession_ = live.session.tfRevision();
-        setMessage("Loaded " + name, false);
-      }
-      selectPixel(frame, std::nullopt);
-      --pixelSelections_;  // not the learner's click
-      calculation_.reset();
-    }
-  }
-  if (auto outcome = renderTask_.take()) {
-    if (outcome->value) {
-      renderedImage_ = std::move(outcome->value->image);
-      renderedStats_ = outcome->value->stats;
-      renderTextureDirty_ = true;
-      ++imagesRendered_;
-      setMessage("Rendered " + std::to_string(renderedImage_.width) + "x" + std::to_string(renderedImage_.height), false);
-    } else if (outcome->cancelled) {
-      setMessage("Render cancelled", false);
-    } else {
-      setMessage("Render failed: " + outcome->error, true);
-    }
-  }
-  if (auto outcome = scenarioTask_.take()) {
-    // A scenario switched (or started again) meanwhile makes this outcome stale.
-    if (scenarioTaskGeneration_ == scenarioGeneration_) {
-      if (outcome->value) {
-        scenarioWorkerThread_ = outcome->value->thread;
-        if (outcome->value->started) {
-          scenario_ = outcome->value->started;
-          scenarioResult_.reset();
-        }
-        if (outcome->value->result) scenarioResult_ = outcome->value->result;
-      } else if (!outcome->cancelled) {
-        setMessage((scenarioTaskIsCheck_ ? "The check failed: " : "The scenario could not start: ") + outcome->error, true);
-      }
-    }
-  }
-  if (auto outcome = errorTask_.take()) {
-    if (outcome->value) lastError_ = *outcome->value;
-    else if (!outcome->cancelled) setMessage("Error measurement failed: " + outcome->error, true);
-  }
-}
-
 void TeachingUi::datasetSection(UiFrame& frame) {
   engine::TeachingSession& s = frame.live.session;
   ImGui::TextUnformatted("Dataset");
   helpMarker("The voxel grid the rays sample. Each dataset brings its own transfer function.");
   ImGui::SameLine();
-  if (ImGui::SmallButton(showBrowser_ ? "Close file list" : "Open file...")) showBrowser_ = !showBrowser_;
+  if (ImGui::SmallButton(dataset_.showBrowser ? "Close file list" : "Open file...")) dataset_.showBrowser = !dataset_.showBrowser;
   note("Controls/Open file button");
   tip("Load a volume file of your own (.raw, .nrrd/.nhdr, .nii/.nii.gz): a path field and a file list.");
   const std::string current = s.scene().volume.source;
@@ -152,7 +76,7 @@ void TeachingUi::datasetSection(UiFrame& frame) {
   // The dimensions once: many file names carry them already.
   const std::string preview = shown.find(dims) != std::string::npos ? shown : shown + "  (" + dims + ")";
   ImGui::SetNextItemWidth(-1);
-  const bool loading = loadTask_.active();
+  const bool loading = dataset_.task.active();
   ImGui::BeginDisabled(loading);
   // Every entry in sight (the default height scrolled "Open file..." out of view).
   if (ImGui::BeginCombo("##dataset", preview.c_str(), ImGuiComboFlags_HeightLargest)) {
@@ -177,7 +101,7 @@ void TeachingUi::datasetSection(UiFrame& frame) {
       if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", b.description.c_str());
     }
     ImGui::Separator();
-    if (ImGui::Selectable("Open file...")) showBrowser_ = true;
+    if (ImGui::Selectable("Open file...")) dataset_.showBrowser = true;
     note("Controls/Open file");
     ImGui::EndCombo();
   }
@@ -186,19 +110,19 @@ void TeachingUi::datasetSection(UiFrame& frame) {
     ImGui::SetTooltip("%s\n%s voxels\nChoose a bundled volume, a procedural one, or Open file...", current.c_str(), dims.c_str());
   }
   ImGui::EndDisabled();
-  if (showBrowser_) {
+  if (dataset_.showBrowser) {
     const float openW = ImGui::CalcTextSize("Open").x + 2.0f * ImGui::GetStyle().FramePadding.x + ImGui::GetStyle().ItemSpacing.x;
     ImGui::SetNextItemWidth(-openW);
-    const bool entered = ImGui::InputTextWithHint("##path", "path to .raw / .nrrd / .nii(.gz)", &datasetPath_,
+    const bool entered = ImGui::InputTextWithHint("##path", "path to .raw / .nrrd / .nii(.gz)", &dataset_.path,
                                                   ImGuiInputTextFlags_EnterReturnsTrue);
     note("Controls/Open path");
     tip("Type a path (Enter opens it) or pick a file below. A .raw file needs a NAME.raw.json sidecar or its "
         "layout in the name, e.g. engine_256x256x128_uint8.raw.");
     ImGui::SameLine();
-    ImGui::BeginDisabled(loading || datasetPath_.empty());
-    if ((ImGui::Button("Open") || (entered && !loading)) && !datasetPath_.empty()) {
+    ImGui::BeginDisabled(loading || dataset_.path.empty());
+    if ((ImGui::Button("Open") || (entered && !loading)) && !dataset_.path.empty()) {
       VolumeSource src;
-      src.source = datasetPath_;
+      src.source = dataset_.path;
       loadVolume(src);
     }
     note("Controls/Open");
@@ -206,12 +130,12 @@ void TeachingUi::datasetSection(UiFrame& frame) {
     ImGui::EndDisabled();
     // A simple file list of the folder in the path field (Debian's ImGui has no native dialog).
     std::error_code ec;
-    fs::path dir = datasetPath_.empty() ? fs::current_path(ec) : fs::path(datasetPath_);
+    fs::path dir = dataset_.path.empty() ? fs::current_path(ec) : fs::path(dataset_.path);
     if (!fs::is_directory(dir, ec)) dir = dir.parent_path();
     if (dir.empty()) dir = fs::current_path(ec);
     ImGui::TextDisabled("in %s", dir.string().c_str());
     if (ImGui::BeginChild("files", ImVec2(0, 110), true)) {
-      if (ImGui::Selectable("../")) datasetPath_ = dir.parent_path().string() + "/";
+      if (ImGui::Selectable("../")) dataset_.path = dir.parent_path().string() + "/";
       tip("The folder above.");
       std::vector<fs::directory_entry> entries;
       for (const auto& e : fs::directory_iterator(dir, fs::directory_options::skip_permission_denied, ec)) entries.push_back(e);
@@ -221,11 +145,11 @@ void TeachingUi::datasetSection(UiFrame& frame) {
         if (!folder && !isVolumeFile(e.path())) continue;
         const std::string label = e.path().filename().string() + (folder ? "/" : "");
         // A folder opens in the list; a file goes into the path field, a double-click loads it.
-        if (ImGui::Selectable(label.c_str(), !folder && datasetPath_ == e.path().string(), ImGuiSelectableFlags_AllowDoubleClick)) {
-          datasetPath_ = e.path().string() + (folder ? "/" : "");
+        if (ImGui::Selectable(label.c_str(), !folder && dataset_.path == e.path().string(), ImGuiSelectableFlags_AllowDoubleClick)) {
+          dataset_.path = e.path().string() + (folder ? "/" : "");
           if (!folder && ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left) && !loading) {
             VolumeSource src;
-            src.source = datasetPath_;
+            src.source = dataset_.path;
             loadVolume(src);
           }
         }
@@ -236,9 +160,9 @@ void TeachingUi::datasetSection(UiFrame& frame) {
     ImGui::EndChild();
   }
   if (loading) {
-    ImGui::ProgressBar(loadTask_.progress(), ImVec2(-70, 0));
+    ImGui::ProgressBar(dataset_.task.progress(), ImVec2(-70, 0));
     ImGui::SameLine();
-    if (ImGui::Button("Cancel##load")) loadTask_.cancel();
+    if (ImGui::Button("Cancel##load")) dataset_.task.cancel();
     note("Controls/Cancel load");
     tip("Stop loading; the current volume stays.");
   }
@@ -347,136 +271,6 @@ void TeachingUi::controlsPanel(UiFrame& frame) {
   live.animation.setSettings(a);
 
   ImGui::Separator();
-  messageLine(message_, messageIsError_);
-}
-
-void TeachingUi::cameraPanel(UiFrame& frame) {
-  engine::LiveScene& live = frame.live;
-  VirtualScreen vs = live.session.scene().virtualScreen;
-  Camera& c = vs.camera;
-  ImGui::TextUnformatted("Virtual camera");
-  helpMarker("The camera whose rays you see: one ray per pixel of its small screen.");
-  const float labels = labelRoom("Screen distance", false);
-  glm::vec3 offset = c.target - c.eye;
-  const float distance = std::max(1e-3f, glm::length(offset));
-  glm::vec3 F = offset / distance;
-  float yaw = glm::degrees(std::atan2(F.x, -F.z));
-  float pitch = glm::degrees(std::asin(std::clamp(F.y, -1.0f, 1.0f)));
-  ImGui::SetNextItemWidth(-labels);
-  if (ImGui::DragFloat3("Position", &c.eye.x, 0.01f, -10.0f, 10.0f, "%.2f")) c.target = c.eye + F * distance;
-  note("Camera/Position");
-  tip("Where the virtual camera stands (x, y, z in world units; drag or double-click to type). It keeps its direction.");
-  ImGui::SetNextItemWidth(-labels);
-  float angles[2] = {yaw, pitch};
-  if (ImGui::DragFloat2("Yaw, pitch", angles, 0.5f, -180.0f, 180.0f, "%.1f°")) {
-    angles[1] = std::clamp(angles[1], -89.0f, 89.0f);
-    const float ry = glm::radians(angles[0]), rp = glm::radians(angles[1]);
-    F = glm::vec3(std::sin(ry) * std::cos(rp), std::sin(rp), -std::cos(ry) * std::cos(rp));
-    c.target = c.eye + F * distance;
-  }
-  note("Camera/Rotation");
-  tip("Where the virtual camera looks: yaw turns it left/right about the vertical axis, pitch up/down (degrees).");
-  if (ImGui::Button("Look at the volume")) c.target = glm::vec3(live.session.scene().model.translation);
-  note("Camera/Look at the volume");
-  tip("Turn the virtual camera towards the volume's centre.");
-  ImGui::SetNextItemWidth(-labels);
-  ImGui::SliderFloat("Field of view", &c.fovDegrees, 20.0f, 120.0f, "%.0f°");
-  note("Camera/Field of view");
-  tip("The vertical opening angle of the virtual camera: wider sees more, each pixel's ray fans out more.");
-  int pixels[2] = {vs.width, vs.height};
-  ImGui::SetNextItemWidth(-labels);
-  ImGui::SliderInt2("Pixels W×H", pixels, 1, 64);
-  note("Camera/Screen pixels");
-  tip("The virtual screen's width and height in pixels (1–64): one ray per pixel.");
-  vs.width = std::clamp(pixels[0], 1, 64);
-  vs.height = std::clamp(pixels[1], 1, 64);
-  ImGui::SetNextItemWidth(-labels);
-  ImGui::SliderFloat("Screen distance", &vs.screenDistance, 0.1f, 2.0f, "%.2f");
-  note("Camera/Screen distance");
-  tip("How far in front of the camera the virtual screen is drawn (it only moves the drawn screen, not the rays).");
-  ImGui::SetNextItemWidth(-labels);
-  ImGui::SliderFloat("Screen opacity", &live.sceneOptions.screenOpacity, 0.0f, 1.0f, "%.2f");
-  note("Camera/Screen opacity");
-  tip("How opaque the virtual screen's pixels are drawn in the 3D view.");
-  const VirtualScreen& old = live.session.scene().virtualScreen;
-  if (vs.width != old.width || vs.height != old.height) selectPixel(frame, std::nullopt);
-  try {
-    live.session.setVirtualScreen(vs);
-  } catch (const InputError& e) {
-    setMessage(e.what(), true);
-  }
-  ImGui::BeginDisabled(frame.orbit == nullptr);
-  if (ImGui::Button("Fly to the virtual camera") && frame.orbit) {
-    frame.orbit->flyTo(live.session.scene().virtualScreen.camera, 1.2f);
-    ++flights_;
-  }
-  note("Camera/Fly");
-  tip("Move your view to the virtual camera's, to see what it sees (key F).");
-  ImGui::EndDisabled();
-
-  ImGui::Separator();
-  ImGui::TextUnformatted("Volume placement");
-  helpMarker("The model transform of the volume: where the box stands in the world.");
-  ModelTransform m = live.session.scene().model;
-  ImGui::SetNextItemWidth(-labels);
-  ImGui::DragFloat3("Translation", &m.translation.x, 0.01f, -5.0f, 5.0f, "%.2f");
-  note("Camera/Translation");
-  tip("Where the volume's centre is in the world (x, y, z).");
-  ImGui::SetNextItemWidth(-labels);
-  ImGui::DragFloat3("Rotation", &m.rotationDegrees.x, 0.5f, -360.0f, 360.0f, "%.0f°");
-  note("Camera/Volume rotation");
-  tip("The volume's rotation about x, y and z (degrees).");
-  ImGui::SetNextItemWidth(-labels);
-  ImGui::SliderFloat("Scale", &m.scale, 0.25f, 4.0f, "%.2f", ImGuiSliderFlags_Logarithmic);
-  note("Camera/Scale");
-  tip("The volume's size in the world (1: its own size).");
-  try {
-    live.session.setModel(m);
-  } catch (const InputError& e) {
-    setMessage(e.what(), true);
-  }
-  messageLine(message_, messageIsError_);
-}
-
-void TeachingUi::sceneFilePanel(UiFrame& frame) {
-  engine::LiveScene& live = frame.live;
-  ImGui::TextWrapped("The whole state (volume, transfer function, settings, cameras, virtual screen) as a scene file.");
-  ImGui::SetNextItemWidth(-1);
-  ImGui::InputText("##scene path", &scenePath_);
-  note("Scene/Path");
-  tip("The scene file to save to or load from (JSON, docs/scene-format.md).");
-  if (ImGui::Button("Save scene")) {
-    try {
-      Scene s = live.session.scene();
-      if (frame.orbit) s.camera = frame.orbit->camera();
-      saveScene(scenePath_, s);
-      setMessage("Saved " + scenePath_, false);
-    } catch (const std::exception& e) {
-      setMessage(e.what(), true);
-    }
-  }
-  note("Scene/Save");
-  tip("Write the whole state to the file.");
-  ImGui::SameLine();
-  ImGui::BeginDisabled(loadTask_.active());
-  if (ImGui::Button("Load scene")) {
-    try {
-      Scene s = loadScene(scenePath_);
-      pendingScene_ = s;
-      loadVolume(s.volume);
-    } catch (const std::exception& e) {
-      setMessage(e.what(), true);
-    }
-  }
-  note("Scene/Load");
-  tip("Read the file and load its volume on the worker; its settings apply once the volume is there.");
-  ImGui::EndDisabled();
-  if (loadTask_.active()) {
-    ImGui::ProgressBar(loadTask_.progress(), ImVec2(-70, 0));
-    ImGui::SameLine();
-    if (ImGui::Button("Cancel##scene")) loadTask_.cancel();
-    tip("Stop loading; the current scene stays.");
-  }
   messageLine(message_, messageIsError_);
 }
 
