@@ -1,15 +1,10 @@
-// PNG in and out (stb), atomic file writes, and image error statistics.
+// PNG in and out (stb), written through replaceFile (output_file.h), and image error statistics.
 #include "vvrt/raycast/image.h"
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <limits>
-#include <random>
-
-#include <unistd.h>
+#include <string>
 
 #define STB_IMAGE_WRITE_IMPLEMENTATION
 #define STB_IMAGE_IMPLEMENTATION
@@ -28,6 +23,7 @@
 #endif
 
 #include "vvrt/raycast/error.h"
+#include "vvrt/raycast/output_file.h"
 
 namespace vvrt {
 
@@ -46,60 +42,19 @@ std::vector<std::uint8_t> toRgb8(const Image& image) {
 }
 
 namespace {
-// A temporary name beside `path`, so the final rename stays on one file system.
-std::string temporaryBeside(const std::string& path) {
-  static thread_local std::mt19937_64 rng{std::random_device{}()};
-  return path + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(rng() % 1000000000ull);
-}
-
-void renameOver(const std::string& tmp, const std::string& path) {
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw InputError(path + ": cannot write (" + ec.message() + ")");
-  }
-}
-
-void writeToFile(void* context, void* data, int size) {
-  auto* out = static_cast<std::ofstream*>(context);
-  out->write(static_cast<const char*>(data), size);
+void appendToString(void* context, void* data, int size) {
+  static_cast<std::string*>(context)->append(static_cast<const char*>(data), std::size_t(size));
 }
 }  // namespace
 
-void writeFileAtomic(const std::string& path, const std::string& contents) {
-  const std::string tmp = temporaryBeside(path);
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(path + ": cannot write (cannot create a file in that folder)");
-    out.write(contents.data(), std::streamsize(contents.size()));
-    out.flush();
-    if (!out) {
-      out.close();
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      throw InputError(path + ": cannot write (disk full or I/O error)");
-    }
-  }
-  renameOver(tmp, path);
-}
+void writeFileAtomic(const std::string& path, const std::string& contents) { replaceFile(path, contents); }
 
 void writePngRgb8(const std::string& path, int width, int height, const std::vector<std::uint8_t>& rgb) {
-  const std::string tmp = temporaryBeside(path);
-  bool ok = false;
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(path + ": cannot write (cannot create a file in that folder)");
-    ok = stbi_write_png_to_func(writeToFile, &out, width, height, 3, rgb.data(), width * 3) != 0;
-    out.flush();
-    ok = ok && bool(out);
+  std::string png;
+  if (stbi_write_png_to_func(appendToString, &png, width, height, 3, rgb.data(), width * 3) == 0) {
+    throw InputError(path + ": cannot encode the PNG (" + std::to_string(width) + "x" + std::to_string(height) + ")");
   }
-  if (!ok) {
-    std::error_code ec;
-    std::filesystem::remove(tmp, ec);
-    throw InputError(path + ": cannot write the PNG");
-  }
-  renameOver(tmp, path);
+  replaceFile(path, png);
 }
 
 void writePng(const std::string& path, const Image& image) {

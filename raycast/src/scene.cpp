@@ -2,13 +2,14 @@
 #include "vvrt/raycast/scene.h"
 
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <set>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 
+#include "json_input.h"
 #include "vvrt/raycast/error.h"
 #include "vvrt/raycast/image.h"
 #include "vvrt/raycast/procedural.h"
@@ -27,7 +28,8 @@ class ObjectReader {
     if (!object_.is_object()) fail(path_.empty() ? "the scene" : path_, "must be an object");
   }
 
-  bool has(const std::string& key) { seen_.insert(key); return object_.contains(key) && !object_[key].is_null(); }
+  // null is present (and then the wrong type), not absent: a wrong value never passes silently.
+  bool has(const std::string& key) { seen_.insert(key); return object_.contains(key); }
   const json& at(const std::string& key) { seen_.insert(key); return object_[key]; }
   std::string field(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
 
@@ -36,13 +38,33 @@ class ObjectReader {
     const json& v = at(key);
     if (!v.is_number()) fail(field(key), "must be a number");
     out = v.get<float>();
-    if (!std::isfinite(out)) fail(field(key), "must be finite");
+    if (!std::isfinite(out)) fail(field(key), "must be a finite number within float range (about ±3.4e38)");
   }
-  void integer(const std::string& key, int& out) {
+  // A number in [lo, hi] (docs/limits.md); the range is in the message.
+  void number(const std::string& key, float& out, float lo, float hi) {
     if (!has(key)) return;
-    const json& v = at(key);
-    if (!v.is_number_integer()) fail(field(key), "must be an integer");
-    out = v.get<int>();
+    number(key, out);
+    if (!(out >= lo && out <= hi)) fail(field(key), "must be from " + text(lo) + " to " + text(hi) + ", got " + text(out));
+  }
+  // An integer in [lo, hi], checked on the 64-bit value the file holds so nothing wraps.
+  void integer(const std::string& key, int& out, int lo, int hi) {
+    if (!has(key)) return;
+    out = checkedInteger(at(key), field(key), lo, hi);
+  }
+  int checkedInteger(const json& v, const std::string& name, int lo, int hi) const {
+    const std::string range = "an integer from " + std::to_string(lo) + " to " + std::to_string(hi);
+    if (!v.is_number_integer()) fail(name, "must be " + range);
+    // The file's value as 64 bits (unsigned when non-negative), compared before any narrowing.
+    const bool inRange = v.is_number_unsigned()
+                             ? v.get<std::uint64_t>() <= std::uint64_t(hi) && std::int64_t(v.get<std::uint64_t>()) >= lo
+                             : v.get<std::int64_t>() >= lo && v.get<std::int64_t>() <= hi;
+    if (!inRange) fail(name, "must be " + range + ", got " + v.dump());
+    return int(v.get<std::int64_t>());
+  }
+  static std::string text(float v) {
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%g", double(v));
+    return buffer;
   }
   void boolean(const std::string& key, bool& out) {
     if (!has(key)) return;
@@ -56,20 +78,27 @@ class ObjectReader {
     if (!v.is_string()) fail(field(key), "must be a string");
     out = v.get<std::string>();
   }
-  template <int N, class T>
-  void vector(const std::string& key, glm::vec<N, T>& out) {
+  // N numbers, each finite and of magnitude at most `maxMagnitude`.
+  template <int N>
+  void vector(const std::string& key, glm::vec<N, float>& out, float maxMagnitude = 3.4e38f) {
     if (!has(key)) return;
     const json& v = at(key);
-    if (!v.is_array() || v.size() != std::size_t(N)) fail(field(key), "must be an array of " + std::to_string(N) + " numbers");
+    const std::string shape = "must be an array of " + std::to_string(N) + " numbers";
+    if (!v.is_array() || v.size() != std::size_t(N)) fail(field(key), shape);
     for (int i = 0; i < N; ++i) {
-      if (std::is_integral_v<T> ? !v[std::size_t(i)].is_number_integer() : !v[std::size_t(i)].is_number()) {
-        fail(field(key), std::string("must be an array of ") + std::to_string(N) + (std::is_integral_v<T> ? " integers" : " numbers"));
-      }
-      out[i] = v[std::size_t(i)].get<T>();
-      if constexpr (!std::is_integral_v<T>) {
-        if (!std::isfinite(out[i])) fail(field(key), "must hold finite numbers");
+      if (!v[std::size_t(i)].is_number()) fail(field(key), shape);
+      out[i] = v[std::size_t(i)].get<float>();
+      if (!std::isfinite(out[i]) || std::fabs(out[i]) > maxMagnitude) {
+        fail(field(key), "must hold finite numbers of magnitude at most " + text(maxMagnitude));
       }
     }
+  }
+  // 3 integers, each in [lo, hi].
+  void integers(const std::string& key, glm::ivec3& out, int lo, int hi) {
+    if (!has(key)) return;
+    const json& v = at(key);
+    if (!v.is_array() || v.size() != 3) fail(field(key), "must be an array of 3 integers");
+    for (std::size_t i = 0; i < 3; ++i) out[int(i)] = checkedInteger(v[i], field(key) + "[" + std::to_string(i) + "]", lo, hi);
   }
   ObjectReader object(const std::string& key) { return ObjectReader(at(key), where_, field(key)); }
 
@@ -100,9 +129,9 @@ std::string resolvePath(const std::string& p, const std::string& baseDir) {
 json vec(glm::vec3 v) { return json::array({v.x, v.y, v.z}); }
 
 void readCamera(ObjectReader r, Camera& c) {
-  r.vector("eye", c.eye);
-  r.vector("target", c.target);
-  r.vector("up", c.up);
+  r.vector("eye", c.eye, kMaxCoordinate);
+  r.vector("target", c.target, kMaxCoordinate);
+  r.vector("up", c.up, kMaxCoordinate);
   r.number("fov", c.fovDegrees);
   r.finish();
 }
@@ -114,7 +143,7 @@ json cameraJson(const Camera& c) {
 }  // namespace
 
 void VirtualScreen::validate() const {
-  if (width < 1 || height < 1 || width > 64 || height > 64) {
+  if (width < 1 || height < 1 || width > kMaxVirtualScreenPixels || height > kMaxVirtualScreenPixels) {
     throw SceneError("virtual screen: pixels must be 1..64 each way, got " + std::to_string(width) + "x" + std::to_string(height));
   }
   if (!(screenDistance > 0.0f) || !std::isfinite(screenDistance)) throw SceneError("virtual screen: distance must be positive");
@@ -126,23 +155,18 @@ void Scene::validate() const {
   camera.validate();
   model.validate();
   virtualScreen.validate();
-  if (imageSize.x < 1 || imageSize.y < 1 || imageSize.x > 16384 || imageSize.y > 16384) {
+  if (imageSize.x < 1 || imageSize.y < 1 || imageSize.x > kMaxImageSide || imageSize.y > kMaxImageSide) {
     throw SceneError("image size must be between 1x1 and 16384x16384");
   }
 }
 
 Scene sceneFromJson(const std::string& text, const std::string& where, const std::string& baseDir) {
-  json root;
-  try {
-    root = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw SceneError(where + ": not valid JSON (" + e.what() + ")");
-  }
+  const json root = json_input::parse(text, where);
   Scene s;
   ObjectReader r(root, where, "");
-  int version = 1;
-  r.integer("version", version);
-  if (version != 1) r.fail("version", "must be 1 (this build reads scene format 1)");
+  if (r.has("version") && !(r.at("version").is_number_integer() && r.at("version") == 1)) {
+    r.fail("version", "must be 1 (this build reads scene format 1), got " + r.at("version").dump());
+  }
 
   if (r.has("volume")) {
     ObjectReader v = r.object("volume");
@@ -150,8 +174,7 @@ Scene sceneFromJson(const std::string& text, const std::string& where, const std
     s.volume.source = resolvePath(s.volume.source, baseDir);
     if (v.has("dims")) {
       glm::ivec3 d(0);
-      v.vector("dims", d);
-      if (d.x < 1 || d.y < 1 || d.z < 1) v.fail(v.field("dims"), "must be positive");
+      v.integers("dims", d, 1, kMaxVolumeSide);
       if (s.volume.source.rfind("builtin:", 0) == 0) s.volume.builtinDims = d;
       else s.volume.hints.dims = d;
     }
@@ -184,26 +207,23 @@ Scene sceneFromJson(const std::string& text, const std::string& where, const std
 
   if (r.has("transfer_function")) {
     ObjectReader t = r.object("transfer_function");
-    const std::string field = t.field("");
-    int forms = 0;
+    // The form is decided before anything is loaded, so two forms are reported as such rather
+    // than as a problem with the file one of them names.
+    const int forms = int(t.has("preset")) + int(t.has("file")) + int(t.has("points"));
+    if (forms != 1) t.fail("transfer_function", "must have exactly one of 'points', 'preset' or 'file'");
+    t.finish();
     if (t.has("preset")) {
       std::string name;
       t.string("preset", name);
       s.transferFunction = TransferFunction::preset(name);
-      ++forms;
-    }
-    if (t.has("file")) {
+    } else if (t.has("file")) {
       std::string file;
       t.string("file", file);
       s.transferFunction = TransferFunction::fromFile(resolvePath(file, baseDir));
-      ++forms;
-    }
-    if (t.has("points")) {
+    } else {
+      // The depth was bounded by json_input::parse, so dumping the value again is safe.
       s.transferFunction = TransferFunction::fromJson(json{{"points", t.at("points")}}.dump(), where + " (transfer_function)");
-      ++forms;
     }
-    if (forms != 1) t.fail("transfer_function", "must have exactly one of 'points', 'preset' or 'file'");
-    t.finish();
   }
 
   if (r.has("render")) {
@@ -214,23 +234,24 @@ Scene sceneFromJson(const std::string& text, const std::string& where, const std
       g.string("compositing", c);
       if (!parseCompositing(c, rs.compositing)) g.fail(g.field("compositing"), "must be accumulate, average, maximum or first");
     }
-    g.number("step", rs.stepVoxels);
+    g.number("step", rs.stepVoxels, 1e-30f, 3.4e38f);
     g.boolean("early_termination", rs.earlyTermination);
-    g.number("cutoff", rs.opacityCutoff);
-    g.number("iso", rs.isoValue);
+    g.number("cutoff", rs.opacityCutoff, 0.0f, 1.0f);
+    g.number("iso", rs.isoValue, 0.0f, 1.0f);
     g.boolean("lighting", rs.lighting);
     g.boolean("opacity_correction", rs.opacityCorrection);
     g.vector("background", rs.background);
-    g.number("ambient", rs.ambient);
-    g.number("diffuse", rs.diffuse);
-    g.number("specular", rs.specular);
-    g.number("shininess", rs.shininess);
+    // Bounded so that colour × coefficient sums stay far from float overflow (a NaN pixel).
+    g.number("ambient", rs.ambient, 0.0f, kMaxLightCoefficient);
+    g.number("diffuse", rs.diffuse, 0.0f, kMaxLightCoefficient);
+    g.number("specular", rs.specular, 0.0f, kMaxLightCoefficient);
+    g.number("shininess", rs.shininess, 1e-3f, kMaxShininess);
     if (g.has("point_light")) {
       glm::vec3 p(0.0f);
-      g.vector("point_light", p);
+      g.vector("point_light", p, kMaxCoordinate);
       rs.pointLight = p;
     }
-    g.integer("max_segments", rs.maxSegments);
+    g.integer("max_segments", rs.maxSegments, 1, kMaxSegmentsLimit);
     g.boolean("skip_empty_space", rs.skipEmptySpace);
     g.boolean("jitter", rs.jitter);
     g.finish();
@@ -240,24 +261,24 @@ Scene sceneFromJson(const std::string& text, const std::string& where, const std
 
   if (r.has("image")) {
     ObjectReader im = r.object("image");
-    im.integer("width", s.imageSize.x);
-    im.integer("height", s.imageSize.y);
+    im.integer("width", s.imageSize.x, 1, kMaxImageSide);
+    im.integer("height", s.imageSize.y, 1, kMaxImageSide);
     im.finish();
   }
 
   if (r.has("model")) {
     ObjectReader m = r.object("model");
-    m.vector("translate", s.model.translation);
-    m.vector("rotate_degrees", s.model.rotationDegrees);
-    m.number("scale", s.model.scale);
+    m.vector("translate", s.model.translation, kMaxCoordinate);
+    m.vector("rotate_degrees", s.model.rotationDegrees, kMaxCoordinate);
+    m.number("scale", s.model.scale, 1e-6f, 1e6f);
     m.finish();
   }
 
   if (r.has("virtual_screen")) {
     ObjectReader vs = r.object("virtual_screen");
-    vs.integer("width", s.virtualScreen.width);
-    vs.integer("height", s.virtualScreen.height);
-    vs.number("distance", s.virtualScreen.screenDistance);
+    vs.integer("width", s.virtualScreen.width, 1, kMaxVirtualScreenPixels);
+    vs.integer("height", s.virtualScreen.height, 1, kMaxVirtualScreenPixels);
+    vs.number("distance", s.virtualScreen.screenDistance, 1e-6f, kMaxCoordinate);
     if (vs.has("camera")) readCamera(vs.object("camera"), s.virtualScreen.camera);
     vs.finish();
   }
@@ -272,12 +293,9 @@ Scene sceneFromJson(const std::string& text, const std::string& where, const std
 }
 
 Scene loadScene(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw SceneError(path + ": cannot open the scene file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
+  const std::string text = json_input::readFile(path, "scene file");
   const std::string base = std::filesystem::path(path).parent_path().string();
-  return sceneFromJson(ss.str(), path, base.empty() ? "." : base);
+  return sceneFromJson(text, path, base.empty() ? "." : base);
 }
 
 std::string sceneToJson(const Scene& s) {

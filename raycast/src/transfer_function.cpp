@@ -3,12 +3,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <map>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 
+#include "json_input.h"
 #include "vvrt/raycast/error.h"
 
 namespace vvrt {
@@ -53,18 +52,13 @@ TransferFunction::Table TransferFunction::table() const {
 }
 
 TransferFunction TransferFunction::fromJson(const std::string& jsonText, const std::string& where) {
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(jsonText);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw SceneError(where + ": not valid JSON (" + e.what() + ")");
-  }
+  const nlohmann::json j = json_input::parse(jsonText, where);
   if (!j.is_object()) throw SceneError(where + ": expected an object {\"points\": [[d, r, g, b, a], ...]}");
   for (auto it = j.begin(); it != j.end(); ++it) {
     if (it.key() != "points") throw SceneError(where + ": unknown field '" + it.key() + "' (expected 'points')");
   }
   if (!j.contains("points")) throw SceneError(where + ": missing field 'points'");
-  const auto& pts = j["points"];
+  const auto& pts = j.at("points");
   if (!pts.is_array()) throw SceneError(where + ": field 'points' must be an array of [d, r, g, b, a]");
   std::vector<ControlPoint> points;
   for (std::size_t i = 0; i < pts.size(); ++i) {
@@ -89,11 +83,7 @@ TransferFunction TransferFunction::fromJson(const std::string& jsonText, const s
 }
 
 TransferFunction TransferFunction::fromFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw SceneError(path + ": cannot open the transfer-function file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return fromJson(ss.str(), path);
+  return fromJson(json_input::readFile(path, "transfer-function file"), path);
 }
 
 std::string TransferFunction::toJson() const {

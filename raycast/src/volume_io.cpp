@@ -38,12 +38,12 @@ Volume loadVolume(const std::string& path, const VolumeLoadOptions& options) {
     switch (formatOf(path)) {
       case Format::Raw: layout = io::rawLayout(path, options.hints); break;  // hints merged there
       case Format::Nrrd:
-        layout = io::nrrdLayout(path);
-        io::applyHints(layout, options.hints, path);
+        layout = io::nrrdLayout(path, options.allowDataOutsideHeaderFolder);
+        io::applyHeaderHints(layout, options.hints, path);
         break;
       case Format::Nifti:
         layout = io::niftiLayout(path);
-        io::applyHints(layout, options.hints, path);
+        io::applyHeaderHints(layout, options.hints, path);
         break;
     }
     Volume volume = io::readVolumeData(layout, path, options);

@@ -366,6 +366,24 @@ void applyHints(DataLayout& layout, const VolumeLayoutHints& hints, const std::s
   }
 }
 
+void applyHeaderHints(DataLayout& layout, const VolumeLayoutHints& hints, const std::string& path) {
+  const std::string ignored = "; the header is the authority on the layout (--dims, --dtype and --endian apply to headerless raw files only)";
+  if (hints.dims && *hints.dims != layout.dims) {
+    fail(path, "the given dimensions " + dimsText(*hints.dims) + " disagree with the header's " + dimsText(layout.dims) + ignored);
+  }
+  if (hints.dtype && sourceTypeOf(*hints.dtype) != layout.type) {
+    fail(path, std::string("the given type ") + toString(sourceTypeOf(*hints.dtype)) + " disagrees with the header's " +
+                   toString(layout.type) + ignored);
+  }
+  if (hints.bigEndian && *hints.bigEndian != layout.bigEndian && sourceBytes(layout.type) > 1) {
+    fail(path, std::string("the given byte order ") + (*hints.bigEndian ? "big" : "little") + " disagrees with the header's" + ignored);
+  }
+  VolumeLayoutHints rest;
+  rest.spacing = hints.spacing;
+  rest.valueRange = hints.valueRange;
+  applyHints(layout, rest, path);
+}
+
 Volume readVolumeData(const DataLayout& layout, const std::string& path, const VolumeLoadOptions& options) {
   const glm::ivec3 dims = layout.dims;
   if (dims.x < 1 || dims.y < 1 || dims.z < 1) fail(path, "dimensions must be at least 1 each, got " + dimsText(dims));
@@ -427,6 +445,18 @@ Volume readVolumeData(const DataLayout& layout, const std::string& path, const V
     if (needed > saturatingAdd(saturatingMul(compressed, kMaxDeflateRatio), 1024)) {
       fail(layout.dataName, "truncated or wrong sizes: " + std::to_string(compressed) + " bytes of gzip data cannot hold the " +
                                 std::to_string(needed) + " bytes that " + what + " needs");
+    }
+    {
+      // The deflate ratio bounds a claim only loosely (a 2 MB file may claim 2 GB), so the
+      // stream is inflated once, into a small buffer, to see that it really holds the data
+      // before the volume is allocated: memory follows what the file holds, not what it claims.
+      ByteStream probe(file, layout.fileOffset, true, layout.dataName);
+      const bool linesOk = layout.lineSkip == 0 || probe.skipLines(layout.lineSkip).has_value();
+      const std::uint64_t held = linesOk ? probe.skip(needed) : 0;
+      if (held < needed) {
+        fail(layout.dataName, "truncated: the gzip data holds only " + std::to_string(held) + " of the " + std::to_string(needed) +
+                                  " bytes that the skipped header and " + what + " need (checked before allocating)");
+      }
     }
     stream.emplace(file, layout.fileOffset, true, layout.dataName);
     if (layout.lineSkip > 0 && !stream->skipLines(layout.lineSkip)) {

@@ -128,10 +128,13 @@ Volume readVolumeData(const DataLayout& layout, const std::string& path, const V
 
 // Overrides a header's layout with what the user gave (VolumeLayoutHints), validating it.
 void applyHints(DataLayout& layout, const VolumeLayoutHints& hints, const std::string& path);
+// For formats with a header: dims, dtype and endian hints must agree with it (a hint that
+// would reinterpret the bytes renders garbage); spacing and range are applied.
+void applyHeaderHints(DataLayout& layout, const VolumeLayoutHints& hints, const std::string& path);
 
 // Per-format header readers (volume_io_raw.cpp, volume_io_nrrd.cpp, volume_io_nifti.cpp).
 DataLayout rawLayout(const std::string& path, const VolumeLayoutHints& hints);
-DataLayout nrrdLayout(const std::string& path);
+DataLayout nrrdLayout(const std::string& path, bool allowDataOutsideHeaderFolder);
 DataLayout niftiLayout(const std::string& path);
 
 }  // namespace vvrt::io

@@ -85,6 +85,7 @@ struct Header {
   int spacingsLine = 0;
   std::optional<std::vector<double>> directionLengths;  // NaN: "none"
   int directionsLine = 0;
+  std::optional<int> spaceDimension;  // from "space" or "space dimension" (before "space directions")
   std::optional<std::string> dataFile;
   int dataFileLine = 0;
   std::int64_t byteSkip = 0;
@@ -161,14 +162,22 @@ void parseField(Header& h, int line, const std::string& field, std::string_view 
       if (close == std::string_view::npos) err("vector without ')' at " + excerpt(value.substr(i)));
       std::string_view inner = value.substr(i + 1, close - i - 1);
       double sum = 0.0;
+      int components = 0;
       while (true) {
         const std::size_t comma = inner.find(',');
         const std::string_view part = trim(inner.substr(0, comma));
         double c = 0.0;
         if (!parseReal(part, c) || !std::isfinite(c)) err("vector component " + excerpt(part) + " is not a finite number");
         sum += c * c;
+        ++components;
         if (comma == std::string_view::npos) break;
         inner.remove_prefix(comma + 1);
+      }
+      // Every vector lives in the world space: as many components as it has dimensions.
+      const int expected = h.spaceDimension.value_or(3);
+      if (components != expected) {
+        err("the vector " + excerpt(value.substr(i, close - i + 1)) + " has " + std::to_string(components) +
+            " components; the space has " + std::to_string(expected) + " dimensions");
       }
       const double length = std::sqrt(sum);
       if (!(length > 0.0) || !std::isfinite(length)) err("a space direction has zero or infinite length");
@@ -177,6 +186,13 @@ void parseField(Header& h, int line, const std::string& field, std::string_view 
     }
     h.directionLengths = std::move(lengths);
     h.directionsLine = line;
+  } else if (field == "space dimension") {
+    std::int64_t d = 0;
+    if (!parseInteger(value, d) || d < 1 || d > 16) err("not an integer from 1 to 16: " + excerpt(value));
+    h.spaceDimension = int(d);
+  } else if (field == "space") {
+    // The named spaces (format.html "space"): the "-time" ones have a fourth axis.
+    h.spaceDimension = lower(std::string(value)).find("time") != std::string::npos ? 4 : 3;
   } else if (field == "data file" || field == "datafile") {
     if (value.empty()) err("no file name given");
     if (value == "LIST" || value.substr(0, 5) == "LIST " || (value.find('%') != std::string_view::npos && words(value).size() >= 4)) {
@@ -248,9 +264,34 @@ void parseHeader(Header& h, std::string_view text, bool complete) {
   }
 }
 
+// The detached data file, relative to the header's folder. Unless allowed, it must resolve
+// (symbolic links included) to a file inside that folder, and never to the header itself.
+std::string detachedDataPath(const Header& h, const std::string& headerPath, bool allowOutside) {
+  namespace fs = std::filesystem;
+  const fs::path folder = fs::path(headerPath).parent_path();
+  fs::path data(*h.dataFile);
+  if (data.is_relative()) data = (folder.empty() ? fs::path(".") : folder) / data;
+  data = data.lexically_normal();
+  std::error_code ec;
+  const fs::path realData = fs::weakly_canonical(data, ec);
+  const fs::path realHeader = fs::weakly_canonical(headerPath, ec);
+  const auto where = h.path + ":" + std::to_string(h.dataFileLine);
+  if (realData == realHeader) fail(where, "field 'data file': " + excerpt(*h.dataFile) + " is the header itself");
+  if (!allowOutside) {
+    const fs::path realFolder = fs::weakly_canonical(folder.empty() ? fs::path(".") : folder, ec);
+    const fs::path rel = realData.lexically_relative(realFolder);
+    if (rel.empty() || *rel.begin() == "..") {
+      fail(where, "field 'data file': " + excerpt(*h.dataFile, 80) +
+                      " leaves the header's folder; a detached header may only name data beside or below it "
+                      "(--allow-data-outside permits it)");
+    }
+  }
+  return data.string();
+}
+
 }  // namespace
 
-DataLayout nrrdLayout(const std::string& path) {
+DataLayout nrrdLayout(const std::string& path, bool allowDataOutsideHeaderFolder) {
   Header h;
   h.path = path;
 
@@ -305,10 +346,8 @@ DataLayout nrrdLayout(const std::string& path) {
 
   // 3. Where the data is: after the header, or in the data file (relative to the header).
   if (h.dataFile) {
-    std::filesystem::path data(*h.dataFile);
-    if (data.is_relative()) data = std::filesystem::path(path).parent_path() / data;
-    layout.dataPath = data.string();
-    layout.dataName = layout.dataPath + " (data file of " + path + ")";
+    layout.dataPath = detachedDataPath(h, path, allowDataOutsideHeaderFolder);
+    layout.dataName = printable(layout.dataPath) + " (data file of " + path + ")";
     layout.fileOffset = 0;
   } else {
     if (!h.headerEnded) {

@@ -5,13 +5,12 @@
 #include <climits>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string_view>
 #include <system_error>
 
 #include <nlohmann/json.hpp>
 
+#include "json_input.h"
 #include "volume_io_common.h"
 #include "vvrt/raycast/error.h"
 #include "vvrt/raycast/volume_io.h"
@@ -43,7 +42,17 @@ bool parseNameDType(const std::string& token, DType& out) {
 
 }  // namespace
 
+namespace {
+// layoutFromFileName, also reporting in `zeroDims` the first "NxNxN" that holds a 0.
+bool scanFileName(const std::string& path, glm::ivec3& dims, std::optional<DType>& dtype, std::string* zeroDims);
+}  // namespace
+
 bool layoutFromFileName(const std::string& path, glm::ivec3& dims, std::optional<DType>& dtype) {
+  return scanFileName(path, dims, dtype, nullptr);
+}
+
+namespace {
+bool scanFileName(const std::string& path, glm::ivec3& dims, std::optional<DType>& dtype, std::string* zeroDims) {
   const std::string name = std::filesystem::path(path).filename().string();
   const std::string_view text(name);
 
@@ -61,10 +70,14 @@ bool layoutFromFileName(const std::string& path, glm::ivec3& dims, std::optional
         if (j < text.size() && (text[j] == 'x' || text[j] == 'X')) ++j;
         else ok = false;
       }
-      ok = ok && parseCount(text, j, n[k]) && n[k] >= 1;
+      ok = ok && parseCount(text, j, n[k]);
     }
     if (!ok) continue;
     if (j + 1 < text.size() && (text[j] == 'x' || text[j] == 'X') && isDigit(text[j + 1])) continue;
+    if (n[0] < 1 || n[1] < 1 || n[2] < 1) {
+      if (zeroDims != nullptr && zeroDims->empty()) *zeroDims = std::string(text.substr(i, j - i));
+      continue;
+    }
     dims = glm::ivec3(n[0], n[1], n[2]);
     found = true;
   }
@@ -85,6 +98,7 @@ bool layoutFromFileName(const std::string& path, glm::ivec3& dims, std::optional
   }
   return true;
 }
+}  // namespace
 
 namespace io {
 
@@ -105,20 +119,14 @@ std::string jsonExcerpt(const json& value) {
 // types are errors naming the field.
 void applySidecar(const std::string& sidecar, DataLayout& layout, std::optional<glm::ivec3>& dims) {
   const std::uint64_t size = checkReadableFile(sidecar, sidecar);
-  constexpr std::uint64_t kMaxSidecarBytes = 1 << 20;
-  if (size > kMaxSidecarBytes) fail(sidecar, "sidecar is " + std::to_string(size) + " bytes, more than a layout needs (limit 1 MiB)");
-  std::ifstream in(sidecar, std::ios::binary);
-  if (!in) fail(sidecar, "cannot open the sidecar");
-  std::ostringstream text;
-  text << in.rdbuf();
-
+  if (size > json_input::kMaxFileBytes) {
+    fail(sidecar, "sidecar is " + std::to_string(size) + " bytes, more than a layout needs (limit 1 MiB, docs/limits.md)");
+  }
   json doc;
   try {
-    doc = json::parse(text.str());
-  } catch (const json::exception& e) {  // parse_error, and out_of_range for numbers such as 1e400
-    std::string msg = e.what();
-    if (const auto p = msg.find("] "); p != std::string::npos) msg = msg.substr(p + 2);
-    fail(sidecar, "not valid JSON: " + printable(msg));
+    doc = json_input::parse(json_input::readFile(sidecar, "sidecar"), sidecar);
+  } catch (const SceneError& e) {
+    throw VolumeError(e.what());  // a sidecar is part of the volume
   }
   if (!doc.is_object()) fail(sidecar, "the sidecar must be a JSON object such as {\"dims\": [256, 256, 128], \"dtype\": \"uint8\"}");
 
@@ -180,15 +188,24 @@ DataLayout rawLayout(const std::string& path, const VolumeLayoutHints& hints) {
   std::optional<glm::ivec3> dims;
   glm::ivec3 nameDims;
   std::optional<DType> nameType;
-  if (layoutFromFileName(path, nameDims, nameType)) {
+  std::string zeroDims;
+  if (scanFileName(path, nameDims, nameType, &zeroDims)) {
     dims = nameDims;
     if (nameType) layout.type = sourceTypeOf(*nameType);
   }
   const std::string sidecar = path + ".json";
   std::error_code ec;
-  if (std::filesystem::exists(sidecar, ec)) applySidecar(sidecar, layout, dims);
+  const bool hasSidecar = std::filesystem::exists(sidecar, ec);
+  if (hasSidecar) applySidecar(sidecar, layout, dims);
   if (dims) layout.dims = *dims;
   applyHints(layout, hints, path);
+  if (!dims && !hints.dims && !zeroDims.empty()) {
+    // A name that states a layout with a zero is a mistake to report, not a name without one.
+    fail(path, "the file name gives the dimensions " + excerpt(zeroDims) + ", but each must be at least 1");
+  }
+  if (!dims && !hints.dims && hasSidecar) {
+    fail(sidecar, "the sidecar has no \"dims\" field, and neither the flags nor the file name give the dimensions");
+  }
   if (!dims && !hints.dims) {
     fail(path, "a headerless raw file needs its layout: give the dimensions (and type), write a sidecar " +
                    std::filesystem::path(sidecar).filename().string() +

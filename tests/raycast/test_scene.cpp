@@ -184,7 +184,7 @@ TEST(Scene, WrongTypesAreNamed) {
       {"render.step", json::array({1})},
       {"render.early_termination", 1},
       {"render.cutoff", "high"},
-      {"render.iso", nullptr},  // null: treated as absent, so it must not throw; checked below
+      {"render.iso", nullptr},  // null is a wrong type too, not "absent" (issue 10)
       {"render.lighting", "on"},
       {"render.opacity_correction", 0},
       {"render.background", json::array({1, 2})},
@@ -206,10 +206,6 @@ TEST(Scene, WrongTypesAreNamed) {
   };
   for (const Case& c : cases) {
     const std::string text = withField(c.field, c.value);
-    if (c.value.is_null()) {
-      EXPECT_NO_THROW((void)sceneFromJson(text, "null.json")) << c.field;
-      continue;
-    }
     const std::string message = sceneError(text);
     EXPECT_NE(message.find(c.field), std::string::npos) << c.field << " = " << c.value.dump() << " -> " << message;
   }

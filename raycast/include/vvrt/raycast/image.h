@@ -23,13 +23,13 @@ struct Image {
 // 8-bit channel value of a display value (clamp, ×255, round half up).
 std::uint8_t toByte(float v);
 std::vector<std::uint8_t> toRgb8(const Image& image);
-// Writes atomically: to a temporary file beside `path`, then renamed over it. Throws InputError
-// naming the path when it cannot be written.
+// Writes through replaceFile (output_file.h): atomically, only over a regular file, keeping its
+// mode. Throws InputError naming the path and the OS reason.
 void writePng(const std::string& path, const Image& image);
 void writePngRgb8(const std::string& path, int width, int height, const std::vector<std::uint8_t>& rgb);
 // Reads an 8-bit RGB(A) PNG (for tests and comparisons); throws InputError.
 std::vector<std::uint8_t> readPngRgb8(const std::string& path, int& width, int& height);
-// Writes text atomically (temp file + rename). Throws InputError naming the path.
+// Writes text through replaceFile (output_file.h). Throws InputError naming the path.
 void writeFileAtomic(const std::string& path, const std::string& contents);
 
 // Error statistics of `test` against `reference` (same size), per channel over all pixels.

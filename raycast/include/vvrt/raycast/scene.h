@@ -14,6 +14,15 @@
 
 namespace vvrt {
 
+// The bounds every scene field is checked against (docs/limits.md).
+constexpr int kMaxImageSide = 16384;
+constexpr int kMaxVirtualScreenPixels = 64;
+constexpr int kMaxSegmentsLimit = 1 << 18;      // render.max_segments: samples per ray
+constexpr int kMaxVolumeSide = 1 << 16;         // volume.dims, each axis
+constexpr float kMaxCoordinate = 1e6f;          // camera, light and model positions (world units)
+constexpr float kMaxLightCoefficient = 100.0f;  // ambient, diffuse, specular
+constexpr float kMaxShininess = 1e4f;
+
 // "builtin:NAME" or a file path (relative paths are relative to the scene file's folder).
 struct VolumeSource {
   std::string source = "builtin:buckyball";

@@ -16,8 +16,10 @@
 
 namespace vvrt {
 
-// What the user said about a file's layout (CLI flags or scene fields). Anything given here
-// overrides what the file name, the sidecar or the header says.
+// What the user said about a file's layout (CLI flags or scene fields). For a headerless raw
+// file it overrides what the file name or the sidecar says; a NRRD or NIfTI header is the
+// authority on dims, dtype and endian (a hint that disagrees is an error), and only spacing and
+// range may override it.
 struct VolumeLayoutHints {
   std::optional<glm::ivec3> dims;
   std::optional<DType> dtype;
@@ -32,6 +34,10 @@ struct VolumeLoadOptions {
   std::function<void(float)> progress;
   // When set and it becomes true, the load stops with VolumeError("... cancelled").
   const std::atomic<bool>* cancel = nullptr;
+  // A detached NRRD header's "data file" must lie in the header's folder (or below it) unless
+  // this is set (`--allow-data-outside`): a header from elsewhere must not make vvrt read, and
+  // show, an arbitrary file.
+  bool allowDataOutsideHeaderFolder = false;
 };
 
 // Loads any supported file, chosen by its extension (.raw / .nrrd / .nhdr / .nii / .nii.gz).
