@@ -68,7 +68,7 @@ std::vector<std::string> splitList(const std::string& text) {
 std::vector<float> parseFloatList(const std::string& text, const std::string& flag, float lo, float hi,
                                   bool loInclusive, const std::string& rangeText) {
   const auto parts = splitList(text);
-  if (parts.empty()) throw InputError(flag + ": expected a comma-separated list of numbers, got '" + text + "'");
+  if (parts.empty()) throw UsageError(flag + ": expected a comma-separated list of numbers, got '" + text + "'");
   std::vector<float> values;
   for (const std::string& p : parts) {
     std::size_t used = 0;
@@ -79,10 +79,10 @@ std::vector<float> parseFloatList(const std::string& text, const std::string& fl
       used = 0;
     }
     if (used == 0 || used != p.size() || !std::isfinite(v)) {
-      throw InputError(flag + ": '" + p + "' in '" + text + "' is not a number");
+      throw UsageError(flag + ": '" + p + "' in '" + text + "' is not a number");
     }
     const bool aboveLo = loInclusive ? v >= lo : v > lo;
-    if (!aboveLo || v > hi) throw InputError(flag + ": " + p + " is outside " + rangeText);
+    if (!aboveLo || v > hi) throw UsageError(flag + ": " + p + " is outside " + rangeText);
     values.push_back(v);
   }
   return values;
@@ -90,7 +90,7 @@ std::vector<float> parseFloatList(const std::string& text, const std::string& fl
 
 std::vector<glm::ivec2> parseSizeList(const std::string& text) {
   const auto parts = splitList(text);
-  if (parts.empty()) throw InputError("--sizes: expected a comma-separated list of WxH, got '" + text + "'");
+  if (parts.empty()) throw UsageError("--sizes: expected a comma-separated list of WxH, got '" + text + "'");
   std::vector<glm::ivec2> sizes;
   for (const std::string& p : parts) sizes.push_back(parseSize(p, "--sizes"));
   return sizes;
@@ -191,21 +191,21 @@ Image renderReference(const Tracer& tracer, const Camera& camera, glm::ivec2 siz
 
 int runBench(const BenchFlags& f) {
   // Check every flag before the (long) reference renders.
-  if (f.threads < 0) throw InputError("--threads: must be 0 (all cores) or more, got " + std::to_string(f.threads));
-  if (f.runs < 1) throw InputError("--runs: must be at least 1, got " + std::to_string(f.runs));
-  if (f.warmup < 0) throw InputError("--warmup: must be 0 or more, got " + std::to_string(f.warmup));
+  if (f.threads < 0) throw UsageError("--threads: must be 0 (all cores) or more, got " + std::to_string(f.threads));
+  if (f.runs < 1) throw UsageError("--runs: must be at least 1, got " + std::to_string(f.runs));
+  if (f.warmup < 0) throw UsageError("--warmup: must be 0 or more, got " + std::to_string(f.warmup));
   const std::vector<float> steps = parseFloatList(f.steps, "--steps", 0.0f, 1e6f, false, "(0, 1e6] voxels");
   const std::vector<float> cutoffs = parseFloatList(f.cutoffs, "--cutoffs", 0.0f, 1.0f, true, "[0, 1]");
   if (!(f.ertStep > 0.0f) || !std::isfinite(f.ertStep)) {
-    throw InputError("--ert-step: must be a positive number of voxels, got " + numberText(f.ertStep));
+    throw UsageError("--ert-step: must be a positive number of voxels, got " + numberText(f.ertStep));
   }
   if (!(f.referenceStep > 0.0f) || !std::isfinite(f.referenceStep)) {
-    throw InputError("--reference-step: must be a positive number of voxels, got " + numberText(f.referenceStep));
+    throw UsageError("--reference-step: must be a positive number of voxels, got " + numberText(f.referenceStep));
   }
   const Scene scene = buildScene(f.scene);
   const std::vector<glm::ivec2> sizes = f.sizes.empty() ? std::vector<glm::ivec2>{scene.imageSize} : parseSizeList(f.sizes);
   for (glm::ivec2 s : sizes) {
-    if (s.x > 16384 || s.y > 16384) throw InputError("--sizes: " + sizeText(s) + " is larger than 16384x16384");
+    if (s.x > 16384 || s.y > 16384) throw UsageError("--sizes: " + sizeText(s) + " is larger than 16384x16384");
   }
   if (f.scene.step || !f.scene.ert.empty() || f.scene.cutoff) {
     std::cerr << "vvrt bench: note: --step, --ert and --cutoff are replaced by the sweep (--steps, --cutoffs, "
@@ -228,7 +228,7 @@ int runBench(const BenchFlags& f) {
   const bool ertApplies = scene.render.compositing == Compositing::Accumulate;
   const std::vector<Config> configs = makeConfigs(steps, cutoffs, f.ertStep, f.full, ertApplies);
 
-  const Volume volume = loadSceneVolume(scene.volume);
+  const Volume volume = loadFlagVolume(scene, f.scene);
   if (volume.sanitizedVoxels > 0) {
     std::cerr << "vvrt bench: " << volume.name << ": " << volume.sanitizedVoxels << " NaN/Inf voxels set to density 0\n";
   }

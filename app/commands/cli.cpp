@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include "vvrt/app/commands/commands.h"
+#include "vvrt/app/commands/terminal_text.h"
 #include "vvrt/raycast/error.h"
 
 namespace vvrt::cli {
@@ -23,19 +24,24 @@ int run(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     // --help and --version are successes; every other parse error is bad usage (docs/cli.md).
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
+    if (e.get_exit_code() == 0) return app.exit(e);
+    std::cerr << "vvrt: " << terminalSafe(e.what()) << "\nRun with --help for more information.\n";
+    return 2;
   }
+  // Every message may quote a file name or file contents: printed terminal-safe.
   try {
     return action ? action() : 2;
+  } catch (const UsageError& e) {
+    std::cerr << "vvrt: " << terminalSafe(e.what()) << "\n";
+    return 2;
   } catch (const InputError& e) {
-    std::cerr << "vvrt: " << e.what() << "\n";
+    std::cerr << "vvrt: " << terminalSafe(e.what()) << "\n";
     return 1;
   } catch (const std::bad_alloc&) {
     std::cerr << "vvrt: out of memory\n";
     return 1;
   } catch (const std::exception& e) {
-    std::cerr << "vvrt: " << e.what() << "\n";
+    std::cerr << "vvrt: " << terminalSafe(e.what()) << "\n";
     return 1;
   }
 }

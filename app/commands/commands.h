@@ -6,7 +6,17 @@
 
 #include <CLI/CLI.hpp>
 
+#include "vvrt/raycast/error.h"
+
 namespace vvrt::cli {
+
+// A command line that is wrong in itself (a flag value that does not parse, is out of range, or
+// contradicts another flag): exit code 2, like CLI11's own parse errors. A file that is wrong,
+// or a path the system refuses, stays an InputError: exit code 1 (docs/cli.md).
+class UsageError : public InputError {
+ public:
+  using InputError::InputError;
+};
 
 using Action = std::function<int()>;
 

@@ -8,11 +8,13 @@
 
 #include "vvrt/app/commands/commands.h"
 #include "vvrt/app/commands/scene_flags.h"
+#include "vvrt/app/commands/terminal_text.h"
 #include "vvrt/engine/scene/teaching_scene.h"
 #include "vvrt/engine/desktop/desktop_app.h"
 #include "vvrt/engine/render/headless.h"
 #include "vvrt/raycast/error.h"
 #include "vvrt/raycast/image.h"
+#include "vvrt/raycast/output_file.h"
 #include "vvrt/raycast/tracer.h"
 
 namespace vvrt::cli {
@@ -30,8 +32,31 @@ struct RenderFlags {
   std::string stereo = "off";
   std::string glFilter = "exact";
 };
+// Every flag and every output path is checked before any work (and before the GL engine
+// prints its first line): a mistake costs nothing and leaves no file behind.
+void checkRenderFlags(const RenderFlags& f) {
+  if (f.backend != "cpu" && f.backend != "gl") throw UsageError("--backend: expected cpu or gl, got '" + f.backend + "'");
+  if (f.threads < 0) throw UsageError("--threads: must be 0 (all cores) or more");
+  if (f.frames < 1) throw UsageError("--frames: must be at least 1");
+  if (f.view != "volume" && f.view != "scene") throw UsageError("--view: expected volume or scene, got '" + f.view + "'");
+  engine::StereoMode stereo;
+  if (!engine::parseStereoMode(f.stereo, stereo)) throw UsageError("--stereo: expected off, sbs or anaglyph, got '" + f.stereo + "'");
+  if (f.glFilter != "exact" && f.glFilter != "hardware") throw UsageError("--gl-filter: expected exact or hardware, got '" + f.glFilter + "'");
+  if (f.out.empty()) throw UsageError("--out: must not be empty");
+  const std::vector<std::pair<std::string, std::string>> outputs = {{"--out", f.out}, {"--stats", f.stats}, {"--save-scene", f.saveScene}};
+  for (std::size_t i = 0; i < outputs.size(); ++i) {
+    if (outputs[i].second.empty()) continue;
+    for (std::size_t j = 0; j < i; ++j) {
+      if (!outputs[j].second.empty() && sameOutputFile(outputs[i].second, outputs[j].second)) {
+        throw UsageError(outputs[j].first + " and " + outputs[i].first + " name the same file '" + outputs[i].second +
+                         "'; each output needs its own");
+      }
+    }
+    checkOutputPath(outputs[i].second, outputs[i].first);
+  }
+}
+
 int renderWithGl(const RenderFlags& f, const Scene& scene, const Volume& volume, double loadMs) {
-  if (f.glFilter != "exact" && f.glFilter != "hardware") throw InputError("--gl-filter: expected exact or hardware, got '" + f.glFilter + "'");
   const engine::GlImage image = engine::renderVolumeHeadless(scene, volume, {}, f.frames, f.glFilter == "hardware");
   writePngRgb8(f.out, image.width, image.height, image.rgb);
   if (!f.saveScene.empty()) saveScene(f.saveScene, scene);
@@ -45,7 +70,7 @@ int renderWithGl(const RenderFlags& f, const Scene& scene, const Volume& volume,
                      {"image", {{"width", image.width}, {"height", image.height}, {"path", f.out}}}};
     writeFileAtomic(f.stats, j.dump(2) + "\n");
   }
-  std::cout << "vvrt: wrote " << f.out << " (" << image.width << "x" << image.height << ", " << volume.name
+  std::cout << "vvrt: wrote " << terminalSafe(f.out) << " (" << image.width << "x" << image.height << ", " << terminalSafe(volume.name)
             << ", gl " << image.frameMs << " ms on " << image.glInfo << ")\n";
   return 0;
 }
@@ -68,18 +93,13 @@ void addRenderCommand(CLI::App& app, Action& action) {
   c->callback([flags, &action] {
     action = [flags]() -> int {
       const RenderFlags& f = *flags;
-      if (f.backend != "cpu" && f.backend != "gl") throw InputError("--backend: expected cpu or gl, got '" + f.backend + "'");
-      if (f.threads < 0) throw InputError("--threads: must be 0 (all cores) or more");
+      checkRenderFlags(f);
       Scene scene = buildScene(f.scene);
       const auto loadStart = std::chrono::steady_clock::now();
-      Volume volume = loadSceneVolume(scene.volume);
+      Volume volume = loadFlagVolume(scene, f.scene);
       const double loadMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - loadStart).count();
-      if (volume.sanitizedVoxels > 0) {
-        std::cerr << "vvrt: " << volume.name << ": " << volume.sanitizedVoxels << " NaN/Inf voxels set to density 0\n";
-      }
-      if (f.view != "volume" && f.view != "scene") throw InputError("--view: expected volume or scene, got '" + f.view + "'");
       engine::StereoMode stereo;
-      if (!engine::parseStereoMode(f.stereo, stereo)) throw InputError("--stereo: expected off, sbs or anaglyph, got '" + f.stereo + "'");
+      engine::parseStereoMode(f.stereo, stereo);  // checked above
       if (f.view == "scene" && f.scene.eye.empty() && f.scene.target.empty()) {
         scene.camera = engine::observerCameraFor(scene, volume);
       }
@@ -96,7 +116,7 @@ void addRenderCommand(CLI::App& app, Action& action) {
                            {"image", {{"width", image.width}, {"height", image.height}, {"path", f.out}}}};
           writeFileAtomic(f.stats, j.dump(2) + "\n");
         }
-        std::cout << "vvrt: wrote " << f.out << " (" << image.width << "x" << image.height << ", " << f.view << " view, "
+        std::cout << "vvrt: wrote " << terminalSafe(f.out) << " (" << image.width << "x" << image.height << ", " << f.view << " view, "
                   << image.frameMs << " ms)\n";
         return 0;
       }
@@ -105,7 +125,6 @@ void addRenderCommand(CLI::App& app, Action& action) {
       ImageRenderOptions options;
       options.threads = f.threads;
       RenderStats stats;
-      if (f.frames < 1) throw InputError("--frames: must be at least 1");
       Image image;
       std::vector<double> times;
       for (int i = 0; i < f.frames; ++i) {
@@ -137,8 +156,8 @@ void addRenderCommand(CLI::App& app, Action& action) {
                          {"image", {{"width", image.width}, {"height", image.height}, {"path", f.out}}}};
         writeFileAtomic(f.stats, j.dump(2) + "\n");
       }
-      std::cout << "vvrt: wrote " << f.out << " (" << image.width << "x" << image.height << ", "
-                << volume.name << ", " << stats.renderMs << " ms)\n";
+      std::cout << "vvrt: wrote " << terminalSafe(f.out) << " (" << image.width << "x" << image.height << ", "
+                << terminalSafe(volume.name) << ", " << stats.renderMs << " ms)\n";
       return 0;
     };
   });

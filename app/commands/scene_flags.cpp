@@ -1,10 +1,16 @@
 #include "vvrt/app/commands/scene_flags.h"
 
+#include <cctype>
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
+#include <iostream>
+#include <limits>
 #include <sstream>
 #include <vector>
 
+#include "vvrt/app/commands/commands.h"
 #include "vvrt/raycast/error.h"
 
 namespace vvrt::cli {
@@ -20,15 +26,19 @@ std::vector<std::string> split(const std::string& text, char sep) {
 }
 
 float parseFloat(const std::string& s, const std::string& flag, const std::string& text) {
-  std::size_t used = 0;
-  float v = 0;
-  try {
-    v = std::stof(s, &used);
-  } catch (...) {
-    used = 0;
+  const auto bad = [&](const std::string& why) { return UsageError(flag + ": '" + text + "': " + why); };
+  if (s.empty() || std::isspace(static_cast<unsigned char>(s.front()))) throw bad("'" + s + "' is not a number");
+  errno = 0;
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (end != s.c_str() + s.size()) throw bad("'" + s + "' is not a number");
+  if (!std::isfinite(v) || std::fabs(v) > double(std::numeric_limits<float>::max())) {
+    throw bad("'" + s + "' is beyond the float range (about ±3.4e38)");
   }
-  if (used == 0 || used != s.size() || !std::isfinite(v)) throw InputError(flag + ": '" + text + "' is not a list of numbers");
-  return v;
+  if (v != 0.0 && std::fabs(v) < double(std::numeric_limits<float>::min())) {
+    throw bad("'" + s + "' is too small for a float (below 1.2e-38; write 0 for zero)");
+  }
+  return float(v);
 }
 
 int parseInt(const std::string& s, const std::string& flag, const std::string& text) {
@@ -40,61 +50,80 @@ int parseInt(const std::string& s, const std::string& flag, const std::string& t
     used = 0;
   }
   if (used == 0 || used != s.size() || v < -2147483647L || v > 2147483647L) {
-    throw InputError(flag + ": '" + text + "' is not a list of integers");
+    throw UsageError(flag + ": '" + text + "' is not a list of integers");
   }
   return int(v);
 }
+
+// Positions beyond kMaxCoordinate make the camera's arithmetic overflow (the view direction's
+// length squared is infinite) and would be misreported as "up is parallel".
+glm::vec3 parsePosition(const std::string& text, const std::string& flag) {
+  const glm::vec3 v = parseVec3(text, flag);
+  for (int i = 0; i < 3; ++i) {
+    if (std::fabs(v[i]) > kMaxCoordinate) {
+      throw UsageError(flag + ": '" + text + "': each coordinate must be within ±1e6 (docs/limits.md)");
+    }
+  }
+  return v;
+}
+
+// CLI11 check: a flag given with an empty value is a mistake, not "not given".
+const CLI::Validator kNonEmpty(
+    [](std::string& value) { return value.empty() ? std::string("must not be empty") : std::string(); }, "NONEMPTY");
+
 }  // namespace
 
 glm::vec3 parseVec3(const std::string& text, const std::string& flag) {
   const auto parts = split(text, ',');
-  if (parts.size() != 3) throw InputError(flag + ": expected X,Y,Z, got '" + text + "'");
+  if (parts.size() != 3) throw UsageError(flag + ": expected X,Y,Z, got '" + text + "'");
   return {parseFloat(parts[0], flag, text), parseFloat(parts[1], flag, text), parseFloat(parts[2], flag, text)};
 }
 
 glm::ivec3 parseIVec3(const std::string& text, const std::string& flag) {
   auto parts = split(text, ',');
   if (parts.size() != 3) parts = split(text, 'x');
-  if (parts.size() != 3) throw InputError(flag + ": expected X,Y,Z, got '" + text + "'");
+  if (parts.size() != 3) throw UsageError(flag + ": expected X,Y,Z, got '" + text + "'");
   return {parseInt(parts[0], flag, text), parseInt(parts[1], flag, text), parseInt(parts[2], flag, text)};
 }
 
 glm::ivec2 parseSize(const std::string& text, const std::string& flag) {
   const auto parts = split(text, 'x');
-  if (parts.size() != 2) throw InputError(flag + ": expected WxH, got '" + text + "'");
+  if (parts.size() != 2) throw UsageError(flag + ": expected WxH, got '" + text + "'");
   const glm::ivec2 s(parseInt(parts[0], flag, text), parseInt(parts[1], flag, text));
-  if (s.x < 1 || s.y < 1) throw InputError(flag + ": sizes must be positive, got '" + text + "'");
+  if (s.x < 1 || s.y < 1) throw UsageError(flag + ": sizes must be positive, got '" + text + "'");
   return s;
 }
 
 bool parseOnOff(const std::string& text, const std::string& flag) {
   if (text == "on" || text == "true" || text == "1") return true;
   if (text == "off" || text == "false" || text == "0") return false;
-  throw InputError(flag + ": expected on or off, got '" + text + "'");
+  throw UsageError(flag + ": expected on or off, got '" + text + "'");
 }
 
 void addSceneFlags(CLI::App& c, SceneFlags& f, const std::string& cameraHelp) {
-  c.add_option("--scene", f.scene, "scene file (JSON, docs/scene-format.md); the flags below override it");
-  c.add_option("--volume", f.volume, "volume file (.raw, .nrrd, .nhdr, .nii, .nii.gz) or builtin:NAME");
-  c.add_option("--dims", f.dims, "raw volume dimensions X,Y,Z (or the size of a builtin)");
-  c.add_option("--dtype", f.dtype, "raw voxel type: uint8, uint16, int16, float32");
-  c.add_option("--endian", f.endian, "raw byte order: little or big");
-  c.add_option("--spacing", f.spacing, "voxel spacing SX,SY,SZ");
-  c.add_option("--tf", f.tf, "transfer function: FILE.json ({\"points\": [[d,r,g,b,a],...]}) or preset:NAME");
-  c.add_option("--compositing", f.compositing, "accumulate, average, maximum or first");
+  c.add_option("--scene", f.scene, "scene file (JSON, docs/scene-format.md); the flags below override it")->check(kNonEmpty);
+  c.add_option("--volume", f.volume, "volume file (.raw, .nrrd, .nhdr, .nii, .nii.gz) or builtin:NAME")->check(kNonEmpty);
+  c.add_option("--dims", f.dims, "raw volume dimensions X,Y,Z (or the size of a builtin)")->check(kNonEmpty);
+  c.add_option("--dtype", f.dtype, "raw voxel type: uint8, uint16, int16, float32")->check(kNonEmpty);
+  c.add_option("--endian", f.endian, "raw byte order: little or big")->check(kNonEmpty);
+  c.add_option("--spacing", f.spacing, "voxel spacing SX,SY,SZ")->check(kNonEmpty);
+  c.add_option("--tf", f.tf, "transfer function: FILE.json ({\"points\": [[d,r,g,b,a],...]}) or preset:NAME")->check(kNonEmpty);
+  c.add_option("--compositing", f.compositing, "accumulate, average, maximum or first")->check(kNonEmpty);
   c.add_option("--step", f.step, "distance between samples, in voxels");
-  c.add_option("--ert", f.ert, "early ray termination: on or off");
+  c.add_option("--ert", f.ert, "early ray termination: on or off")->check(kNonEmpty);
   c.add_option("--cutoff", f.cutoff, "opacity cutoff for early termination, in [0,1]");
   c.add_option("--iso", f.iso, "density matching value for first-hit, in [0,1]");
-  c.add_option("--lighting", f.lighting, "Blinn-Phong headlight: on or off");
-  c.add_option("--opacity-correction", f.opacityCorrection, "on, or off for the per-sample teaching mode");
-  c.add_option("--jitter", f.jitter, "sample grid offset per entry voxel (same in both eyes): on or off");
-  c.add_option("--eye", f.eye, cameraHelp + " position X,Y,Z");
-  c.add_option("--target", f.target, cameraHelp + " target X,Y,Z");
-  c.add_option("--up", f.up, cameraHelp + " up hint X,Y,Z");
+  c.add_option("--lighting", f.lighting, "Blinn-Phong headlight: on or off")->check(kNonEmpty);
+  c.add_option("--opacity-correction", f.opacityCorrection, "on, or off for the per-sample teaching mode")->check(kNonEmpty);
+  c.add_option("--jitter", f.jitter, "sample grid offset per entry voxel (same in both eyes): on or off")->check(kNonEmpty);
+  c.add_option("--eye", f.eye, cameraHelp + " position X,Y,Z")->check(kNonEmpty);
+  c.add_option("--target", f.target, cameraHelp + " target X,Y,Z")->check(kNonEmpty);
+  c.add_option("--up", f.up, cameraHelp + " up hint X,Y,Z")->check(kNonEmpty);
   c.add_option("--fov", f.fov, cameraHelp + " vertical field of view, degrees");
-  c.add_option("--size", f.size, "image size WxH");
-  c.add_option("--background", f.background, "background colour R,G,B in [0,1]");
+  c.add_option("--size", f.size, "image size WxH")->check(kNonEmpty);
+  c.add_option("--background", f.background, "background colour R,G,B in [0,1]")->check(kNonEmpty);
+  c.add_flag("--allow-data-outside", f.allowDataOutside,
+             "let a detached NRRD header name a data file outside its own folder (refused by default)");
 }
 
 Scene buildScene(const SceneFlags& f, bool flagsMoveVirtualCamera) {
@@ -111,22 +140,24 @@ Scene buildScene(const SceneFlags& f, bool flagsMoveVirtualCamera) {
   const bool builtin = s.volume.source.rfind("builtin:", 0) == 0;
   if (!f.dims.empty()) {
     const glm::ivec3 d = parseIVec3(f.dims, "--dims");
-    if (d.x < 1 || d.y < 1 || d.z < 1) throw InputError("--dims: each dimension must be at least 1, got '" + f.dims + "'");
+    if (d.x < 1 || d.y < 1 || d.z < 1 || d.x > kMaxVolumeSide || d.y > kMaxVolumeSide || d.z > kMaxVolumeSide) {
+      throw UsageError("--dims: each dimension must be from 1 to " + std::to_string(kMaxVolumeSide) + ", got '" + f.dims + "'");
+    }
     if (builtin) s.volume.builtinDims = d;
     else s.volume.hints.dims = d;
   }
   if (!f.dtype.empty()) {
     DType t;
-    if (!parseDType(f.dtype, t)) throw InputError("--dtype: expected uint8, uint16, int16 or float32, got '" + f.dtype + "'");
+    if (!parseDType(f.dtype, t)) throw UsageError("--dtype: expected uint8, uint16, int16 or float32, got '" + f.dtype + "'");
     s.volume.hints.dtype = t;
   }
   if (!f.endian.empty()) {
-    if (f.endian != "little" && f.endian != "big") throw InputError("--endian: expected little or big, got '" + f.endian + "'");
+    if (f.endian != "little" && f.endian != "big") throw UsageError("--endian: expected little or big, got '" + f.endian + "'");
     s.volume.hints.bigEndian = f.endian == "big";
   }
   if (!f.spacing.empty()) {
     const glm::vec3 sp = parseVec3(f.spacing, "--spacing");
-    if (!(sp.x > 0 && sp.y > 0 && sp.z > 0)) throw InputError("--spacing: must be positive, got '" + f.spacing + "'");
+    if (!(sp.x > 0 && sp.y > 0 && sp.z > 0)) throw UsageError("--spacing: must be positive, got '" + f.spacing + "'");
     s.volume.hints.spacing = sp;
   }
   if (!f.tf.empty()) {
@@ -135,19 +166,19 @@ Scene buildScene(const SceneFlags& f, bool flagsMoveVirtualCamera) {
   }
   RenderSettings& r = s.render;
   if (!f.compositing.empty() && !parseCompositing(f.compositing, r.compositing)) {
-    throw InputError("--compositing: expected accumulate, average, maximum or first, got '" + f.compositing + "'");
+    throw UsageError("--compositing: expected accumulate, average, maximum or first, got '" + f.compositing + "'");
   }
   if (f.step) {
-    if (!(*f.step > 0.0f) || !std::isfinite(*f.step)) throw InputError("--step: must be a positive number of voxels, got " + std::to_string(*f.step));
+    if (!(*f.step > 0.0f) || !std::isfinite(*f.step)) throw UsageError("--step: must be a positive number of voxels, got " + std::to_string(*f.step));
     r.stepVoxels = *f.step;
   }
   if (!f.ert.empty()) r.earlyTermination = parseOnOff(f.ert, "--ert");
   if (f.cutoff) {
-    if (!(*f.cutoff >= 0.0f && *f.cutoff <= 1.0f)) throw InputError("--cutoff: must be in [0,1], got " + std::to_string(*f.cutoff));
+    if (!(*f.cutoff >= 0.0f && *f.cutoff <= 1.0f)) throw UsageError("--cutoff: must be in [0,1], got " + std::to_string(*f.cutoff));
     r.opacityCutoff = *f.cutoff;
   }
   if (f.iso) {
-    if (!(*f.iso >= 0.0f && *f.iso <= 1.0f)) throw InputError("--iso: must be in [0,1], got " + std::to_string(*f.iso));
+    if (!(*f.iso >= 0.0f && *f.iso <= 1.0f)) throw UsageError("--iso: must be in [0,1], got " + std::to_string(*f.iso));
     r.isoValue = *f.iso;
   }
   if (!f.lighting.empty()) r.lighting = parseOnOff(f.lighting, "--lighting");
@@ -156,15 +187,15 @@ Scene buildScene(const SceneFlags& f, bool flagsMoveVirtualCamera) {
   if (!f.background.empty()) {
     r.background = parseVec3(f.background, "--background");
     for (int i = 0; i < 3; ++i) {
-      if (r.background[i] < 0.0f || r.background[i] > 1.0f) throw InputError("--background: each channel must be in [0,1], got '" + f.background + "'");
+      if (r.background[i] < 0.0f || r.background[i] > 1.0f) throw UsageError("--background: each channel must be in [0,1], got '" + f.background + "'");
     }
   }
   Camera& cam = flagsMoveVirtualCamera ? s.virtualScreen.camera : s.camera;
-  if (!f.eye.empty()) cam.eye = parseVec3(f.eye, "--eye");
-  if (!f.target.empty()) cam.target = parseVec3(f.target, "--target");
-  if (!f.up.empty()) cam.up = parseVec3(f.up, "--up");
+  if (!f.eye.empty()) cam.eye = parsePosition(f.eye, "--eye");
+  if (!f.target.empty()) cam.target = parsePosition(f.target, "--target");
+  if (!f.up.empty()) cam.up = parsePosition(f.up, "--up");
   if (f.fov) {
-    if (!(*f.fov > 0.0f && *f.fov < 180.0f)) throw InputError("--fov: must be in (0, 180) degrees, got " + std::to_string(*f.fov));
+    if (!(*f.fov > 0.0f && *f.fov < 180.0f)) throw UsageError("--fov: must be in (0, 180) degrees, got " + std::to_string(*f.fov));
     cam.fovDegrees = *f.fov;
   }
   if (!f.size.empty()) s.imageSize = parseSize(f.size, "--size");
@@ -173,10 +204,31 @@ Scene buildScene(const SceneFlags& f, bool flagsMoveVirtualCamera) {
   try {
     cam.validate();
   } catch (const SceneError& e) {
-    throw InputError(std::string("--eye/--target/--up/--fov: ") + e.what());
+    throw UsageError(std::string("--eye/--target/--up/--fov: ") + e.what());
   }
   s.validate();
   return s;
+}
+
+}  // namespace vvrt::cli
+
+namespace vvrt::cli {
+
+Volume loadFlagVolume(const Scene& scene, const SceneFlags& flags) {
+  VolumeLoadOptions options;
+  options.allowDataOutsideHeaderFolder = flags.allowDataOutside;
+  Volume volume = loadSceneVolume(scene.volume, options);
+  if (volume.sanitizedVoxels > 0) {
+    std::cerr << "vvrt: " << volume.name << ": " << volume.sanitizedVoxels << " NaN/Inf voxels set to density 0\n";
+  }
+  if (volume.densityScale() == 0.0f) {
+    // A constant volume, or one whose range is too narrow for float (1e-40): every density is 0
+    // and the image shows only the background. Said, so that a blank image is not a mystery.
+    const glm::vec2 r = volume.valueRange();
+    std::cerr << "vvrt: " << volume.name << ": the values span [" << r.x << ", " << r.y
+              << "], too narrow a range to map to densities: every density is 0 (give volume.range to map it)\n";
+  }
+  return volume;
 }
 
 }  // namespace vvrt::cli

@@ -16,14 +16,20 @@ struct SceneFlags {
   std::string volume, dims, dtype, endian, spacing, tf, compositing, ert, lighting, opacityCorrection, jitter;
   std::string eye, target, up, size, background;
   std::optional<float> step, cutoff, iso, fov;
+  bool allowDataOutside = false;  // --allow-data-outside (VolumeLoadOptions)
 };
 
 // Adds the flags to `command`. `cameraHelp` says which camera --eye/--target/--up/--fov move.
 void addSceneFlags(CLI::App& command, SceneFlags& flags, const std::string& cameraHelp);
-// The scene file (or the default scene) with the flags applied; throws InputError naming the flag.
+// The scene file (or the default scene) with the flags applied; throws UsageError naming a bad
+// flag, InputError for a bad file.
 Scene buildScene(const SceneFlags& flags, bool flagsMoveVirtualCamera = false);
 
-// Parsers for "X,Y,Z" and "WxH"; throw InputError naming `flag`.
+// The scene's volume, loaded with the flags' load options; prints the warnings about it (NaN
+// voxels replaced, a value range too narrow to show anything) on stderr.
+Volume loadFlagVolume(const Scene& scene, const SceneFlags& flags);
+
+// Parsers for "X,Y,Z" and "WxH"; throw UsageError naming `flag`.
 glm::vec3 parseVec3(const std::string& text, const std::string& flag);
 glm::ivec3 parseIVec3(const std::string& text, const std::string& flag);
 glm::ivec2 parseSize(const std::string& text, const std::string& flag);

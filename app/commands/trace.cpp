@@ -1,6 +1,9 @@
 // `vvrt trace`: the per-ray records of the virtual screen (RENDERING.md §4–§6) as JSON — every
 // sample's position, density, TF colour, corrected alpha and the composited state after it.
+#include <cstdint>
 #include <iostream>
+#include <string_view>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -8,11 +11,16 @@
 #include "vvrt/app/commands/scene_flags.h"
 #include "vvrt/raycast/error.h"
 #include "vvrt/raycast/image.h"
+#include "vvrt/raycast/output_file.h"
 #include "vvrt/raycast/tracer.h"
 
 namespace vvrt::cli {
 
 namespace {
+// The most samples one trace may hold (docs/limits.md): about 90 MB of records in memory and
+// 400 MB of JSON. Beyond it the trace is refused before anything is written.
+constexpr std::uint64_t kMaxTraceSamples = 1000000;
+
 struct TraceFlags {
   SceneFlags scene;
   std::string screen;
@@ -60,6 +68,21 @@ json rayJson(const RayRecord& r, int px, int py) {
               {"rgb8", {toByte(p.x), toByte(p.y), toByte(p.z)}},
               {"samples", samples}};
 }
+void parsePixel(const std::string& text, int W, int H, int& px, int& py) {
+  const auto comma = text.find(',');
+  try {
+    if (comma == std::string::npos) throw std::invalid_argument("");
+    std::size_t a = 0, b = 0;
+    px = std::stoi(text.substr(0, comma), &a);
+    py = std::stoi(text.substr(comma + 1), &b);
+    if (a != comma || b != text.size() - comma - 1) throw std::invalid_argument("");
+  } catch (const std::exception&) {
+    throw UsageError("--pixel: expected X,Y, got '" + text + "'");
+  }
+  if (px < 0 || py < 0 || px >= W || py >= H) {
+    throw UsageError("--pixel: " + text + " is outside the " + std::to_string(W) + "x" + std::to_string(H) + " virtual screen");
+  }
+}
 }  // namespace
 
 void addTraceCommand(CLI::App& app, Action& action) {
@@ -77,45 +100,60 @@ void addTraceCommand(CLI::App& app, Action& action) {
         const glm::ivec2 s = parseSize(f.screen, "--virtual-screen");
         scene.virtualScreen.width = s.x;
         scene.virtualScreen.height = s.y;
-        scene.virtualScreen.validate();
+        try {
+          scene.virtualScreen.validate();
+        } catch (const SceneError& e) {
+          throw UsageError(std::string("--virtual-screen: ") + e.what());
+        }
       }
+      if (f.out.empty()) throw UsageError("--out: must not be empty (- is standard output)");
       const int W = scene.virtualScreen.width, H = scene.virtualScreen.height;
-      const Volume volume = loadSceneVolume(scene.volume);
+      int px = -1, py = -1;
+      if (!f.pixel.empty()) parsePixel(f.pixel, W, H, px, py);
+      if (f.out != "-") checkOutputPath(f.out, "--out");
+      const Volume volume = loadFlagVolume(scene, f.scene);
       const Tracer tracer(volume, scene.transferFunction, scene.render, scene.model);
       const Camera& cam = scene.virtualScreen.camera;
-      json rays = json::array();
-      if (!f.pixel.empty()) {
-        const auto parts = f.pixel.find(',');
-        int px = -1, py = -1;
-        try {
-          if (parts == std::string::npos) throw std::invalid_argument("");
-          std::size_t a = 0, b = 0;
-          px = std::stoi(f.pixel.substr(0, parts), &a);
-          py = std::stoi(f.pixel.substr(parts + 1), &b);
-          if (a != parts || b != f.pixel.size() - parts - 1) throw std::invalid_argument("");
-        } catch (const std::exception&) {
-          throw InputError("--pixel: expected X,Y, got '" + f.pixel + "'");
+      // Traced ray by ray with the samples counted, so that a trace beyond the limit is refused
+      // before anything is written and memory stays bounded by the limit, not by the request.
+      struct Traced {
+        RayRecord record;
+        int px, py;
+      };
+      std::vector<Traced> rays;
+      std::uint64_t samples = 0;
+      const auto traceOne = [&](int x, int y) {
+        rays.push_back({tracer.tracePixel(cam, W, H, x, y), x, y});
+        samples += rays.back().record.samples.size();
+        if (samples > kMaxTraceSamples) {
+          throw InputError("trace: more than " + std::to_string(kMaxTraceSamples) + " samples (the limit, docs/limits.md) at " +
+                           std::to_string(W) + "x" + std::to_string(H) + " rays with step " + std::to_string(scene.render.stepVoxels) +
+                           " voxels; trace one ray (--pixel), fewer rays (--virtual-screen) or a larger --step");
         }
-        if (px < 0 || py < 0 || px >= W || py >= H) {
-          throw InputError("--pixel: " + f.pixel + " is outside the " + std::to_string(W) + "x" + std::to_string(H) +
-                           " virtual screen");
+      };
+      cam.validate();
+      if (px >= 0) traceOne(px, py);
+      else
+        for (int y = 0; y < H; ++y)
+          for (int x = 0; x < W; ++x) traceOne(x, y);
+      json head{{"screen", {{"width", W}, {"height", H}}},
+                {"camera", {{"eye", v3(cam.eye)}, {"target", v3(cam.target)}, {"up", v3(cam.up)}, {"fov", cam.fovDegrees}}},
+                {"compositing", toString(scene.render.compositing)},
+                {"step_voxels", scene.render.stepVoxels},
+                {"voxel_size", volume.voxelSize() * scene.model.scale},
+                {"volume", volume.name}};
+      // The document is written a ray at a time: {head fields..., "rays": [ray, ray, ...]}.
+      const auto produce = [&](const ByteSink& sink) {
+        std::string text = head.dump(1);
+        text.pop_back();  // the closing brace; "rays" follows
+        sink(text + ",\n \"rays\": [\n");
+        for (std::size_t i = 0; i < rays.size(); ++i) {
+          sink(rayJson(rays[i].record, rays[i].px, rays[i].py).dump(1) + (i + 1 < rays.size() ? ",\n" : "\n"));
         }
-        rays.push_back(rayJson(tracer.tracePixel(cam, W, H, px, py), px, py));
-      } else {
-        const auto records = tracer.traceScreen(cam, W, H);
-        for (int py = 0; py < H; ++py)
-          for (int px = 0; px < W; ++px) rays.push_back(rayJson(records[std::size_t(py * W + px)], px, py));
-      }
-      json out{{"screen", {{"width", W}, {"height", H}}},
-               {"camera", {{"eye", v3(cam.eye)}, {"target", v3(cam.target)}, {"up", v3(cam.up)}, {"fov", cam.fovDegrees}}},
-               {"compositing", toString(scene.render.compositing)},
-               {"step_voxels", scene.render.stepVoxels},
-               {"voxel_size", volume.voxelSize() * scene.model.scale},
-               {"volume", volume.name},
-               {"rays", rays}};
-      const std::string text = out.dump(1) + "\n";
-      if (f.out == "-") std::cout << text;
-      else writeFileAtomic(f.out, text);
+        sink("]}\n");
+      };
+      if (f.out == "-") produce([](std::string_view bytes) { std::cout << bytes; });
+      else replaceFileStreaming(f.out, produce);
       return 0;
     };
   });
