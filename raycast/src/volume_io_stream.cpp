@@ -1,0 +1,183 @@
+// The byte sources of every loader: a checked regular file (InputFile) and a stream over it from
+// an offset, plain or gzip/zlib inflated, with byte and line skipping (ByteStream). Corrupt or
+// short compressed data is reported here; what the bytes mean is volume_io_common's.
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <limits>
+#include <system_error>
+
+#include <zlib.h>
+
+#include "volume_io_common.h"
+#include "vvrt/raycast/error.h"
+
+namespace vvrt::io {
+
+std::uint64_t checkReadableFile(const std::string& path, const std::string& name) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (ec || !fs::exists(st)) {
+    if (ec && ec != std::errc::no_such_file_or_directory && ec != std::errc::not_a_directory) {
+      fail(name, "cannot access: " + ec.message());
+    }
+    fail(name, "no such file");
+  }
+  if (fs::is_directory(st)) fail(name, "is a directory, not a volume file");
+  if (!fs::is_regular_file(st)) fail(name, "is not a regular file");
+  const auto size = fs::file_size(path, ec);
+  if (ec) fail(name, "cannot read its size: " + ec.message());
+  return size;
+}
+
+// ---------------------------------------------------------------------------------------------
+// InputFile
+
+InputFile::InputFile(const std::string& path, const std::string& name) : name_(name) {
+  size_ = checkReadableFile(path, name);
+  file_ = std::fopen(path.c_str(), "rb");
+  if (file_ == nullptr) fail(name, std::string("cannot open: ") + std::strerror(errno));
+}
+
+InputFile::~InputFile() {
+  if (file_ != nullptr) std::fclose(file_);
+}
+
+void InputFile::seek(std::uint64_t offset) {
+  if (offset > static_cast<std::uint64_t>(std::numeric_limits<off_t>::max()) ||
+      fseeko(file_, static_cast<off_t>(offset), SEEK_SET) != 0) {
+    fail(name_, "cannot seek to byte " + std::to_string(offset));
+  }
+}
+
+std::size_t InputFile::read(void* dst, std::size_t n) {
+  const std::size_t got = std::fread(dst, 1, n, file_);
+  if (got < n && std::ferror(file_)) fail(name_, std::string("read error: ") + std::strerror(errno));
+  return got;
+}
+
+// ---------------------------------------------------------------------------------------------
+// ByteStream
+
+struct ByteStream::Inflater {
+  z_stream zs{};
+  std::vector<unsigned char> input = std::vector<unsigned char>(std::size_t(1) << 16);
+  bool streamEnded = false;  // the current gzip member is complete
+  bool inputEnded = false;   // nothing more in the file
+};
+
+ByteStream::ByteStream(InputFile& file, std::uint64_t offset, bool gzip, std::string name)
+    : file_(file), gzip_(gzip), name_(std::move(name)) {
+  file_.seek(offset);
+  if (gzip_) {
+    inflater_ = new Inflater;
+    // 15 + 32: a 32 KiB window with automatic gzip / zlib header detection.
+    if (inflateInit2(&inflater_->zs, 15 + 32) != Z_OK) {
+      delete inflater_;
+      inflater_ = nullptr;
+      fail(name_, "cannot initialise zlib");
+    }
+  }
+}
+
+ByteStream::~ByteStream() {
+  if (inflater_ != nullptr) {
+    inflateEnd(&inflater_->zs);
+    delete inflater_;
+  }
+}
+
+std::size_t ByteStream::inflateSome(std::byte* dst, std::size_t n) {
+  Inflater& f = *inflater_;
+  z_stream& zs = f.zs;
+  auto refill = [&] {
+    if (zs.avail_in > 0 || f.inputEnded) return;
+    const std::size_t got = file_.read(f.input.data(), f.input.size());
+    if (got == 0) f.inputEnded = true;
+    zs.next_in = f.input.data();
+    zs.avail_in = static_cast<uInt>(got);
+  };
+  std::size_t produced = 0;
+  while (produced < n) {
+    if (f.streamEnded) {
+      // Concatenated gzip members continue the data; anything else after the end is ignored.
+      refill();
+      if (zs.avail_in == 0 || zs.next_in[0] != 0x1f) break;
+      if (inflateReset(&zs) != Z_OK) fail(name_, "corrupt gzip data (cannot restart after a member)");
+      f.streamEnded = false;
+    }
+    refill();
+    if (zs.avail_in == 0) break;  // the compressed data ended early: the caller reports it
+    const std::size_t want = std::min<std::size_t>(n - produced, std::size_t(1) << 30);
+    zs.next_out = reinterpret_cast<Bytef*>(dst + produced);
+    zs.avail_out = static_cast<uInt>(want);
+    const uInt inBefore = zs.avail_in;
+    const int ret = inflate(&zs, Z_NO_FLUSH);
+    const std::size_t out = want - zs.avail_out;
+    produced += out;
+    if (ret == Z_STREAM_END) {
+      f.streamEnded = true;
+    } else if (ret == Z_BUF_ERROR) {
+      // No progress possible with the input at hand: only legitimate when it was all used.
+      if (zs.avail_in > 0 && out == 0 && zs.avail_in == inBefore) fail(name_, "corrupt gzip data");
+    } else if (ret != Z_OK) {
+      fail(name_, std::string("corrupt gzip data (") + (zs.msg != nullptr ? zs.msg : "zlib error " + std::to_string(ret)) + ")");
+    }
+  }
+  return produced;
+}
+
+std::size_t ByteStream::readSome(std::byte* dst, std::size_t n) {
+  return gzip_ ? inflateSome(dst, n) : file_.read(dst, n);
+}
+
+std::size_t ByteStream::read(std::byte* dst, std::size_t n) {
+  std::size_t done = 0;
+  if (pendingPos_ < pending_.size()) {
+    done = std::min(n, pending_.size() - pendingPos_);
+    std::memcpy(dst, pending_.data() + pendingPos_, done);
+    pendingPos_ += done;
+  }
+  while (done < n) {
+    const std::size_t got = readSome(dst + done, n - done);
+    if (got == 0) break;
+    done += got;
+  }
+  return done;
+}
+
+std::uint64_t ByteStream::skip(std::uint64_t n) {
+  std::vector<std::byte> scratch(std::size_t(1) << 16);
+  std::uint64_t skipped = 0;
+  while (skipped < n) {
+    const auto want = static_cast<std::size_t>(std::min<std::uint64_t>(n - skipped, scratch.size()));
+    const std::size_t got = read(scratch.data(), want);
+    skipped += got;
+    if (got < want) break;
+  }
+  return skipped;
+}
+
+std::optional<std::uint64_t> ByteStream::skipLines(std::uint64_t n) {
+  std::uint64_t consumed = 0, lines = 0;
+  std::vector<std::byte> chunk(std::size_t(1) << 16);
+  while (lines < n) {
+    const std::size_t got = read(chunk.data(), chunk.size());
+    if (got == 0) return std::nullopt;
+    std::size_t i = 0;
+    for (; i < got && lines < n; ++i) {
+      if (chunk[i] == std::byte{'\n'}) ++lines;
+    }
+    consumed += i;
+    if (lines == n) {
+      // Keep what was read past the last line for the next read().
+      pending_.assign(chunk.begin() + static_cast<std::ptrdiff_t>(i), chunk.begin() + static_cast<std::ptrdiff_t>(got));
+      pendingPos_ = 0;
+    }
+  }
+  return consumed;
+}
+
+}  // namespace vvrt::io
