@@ -24,17 +24,13 @@ constexpr int kSlots = 16;
 constexpr std::size_t kPathBytes = 4096;
 char gTempPaths[kSlots][kPathBytes];
 std::atomic<bool> gTempUsed[kSlots];
-struct sigaction gPrevious[3];
 constexpr int kSignals[3] = {SIGINT, SIGTERM, SIGHUP};
 
 void removeTempsAndReraise(int sig) {
   for (int i = 0; i < kSlots; ++i) {
     if (gTempUsed[i].load(std::memory_order_acquire)) ::unlink(gTempPaths[i]);
   }
-  for (int k = 0; k < 3; ++k) {
-    if (kSignals[k] == sig) ::sigaction(sig, &gPrevious[k], nullptr);
-  }
-  ::raise(sig);
+  ::raise(sig);  // SA_RESETHAND restored the default: the process ends by the signal, as it would have
 }
 
 void installSignalCleanupOnce() {
@@ -43,8 +39,10 @@ void installSignalCleanupOnce() {
     for (int k = 0; k < 3; ++k) {
       struct sigaction current {};
       ::sigaction(kSignals[k], nullptr, &current);
-      gPrevious[k] = current;
-      if (current.sa_handler == SIG_IGN) continue;  // an ignored signal stays ignored (nohup)
+      // Only the default disposition (death) is replaced: an ignored signal stays ignored
+      // (nohup), and a program with its own handler (a window that quits cleanly) keeps it;
+      // its writes then finish or unwind normally and remove the temporary file themselves.
+      if (current.sa_handler != SIG_DFL || (current.sa_flags & SA_SIGINFO) != 0) continue;
       struct sigaction ours {};
       ours.sa_handler = removeTempsAndReraise;
       sigemptyset(&ours.sa_mask);

@@ -347,7 +347,7 @@ DataLayout nrrdLayout(const std::string& path, bool allowDataOutsideHeaderFolder
   // 3. Where the data is: after the header, or in the data file (relative to the header).
   if (h.dataFile) {
     layout.dataPath = detachedDataPath(h, path, allowDataOutsideHeaderFolder);
-    layout.dataName = printable(layout.dataPath) + " (data file of " + path + ")";
+    layout.dataName = layout.dataPath + " (data file of " + path + ")";
     layout.fileOffset = 0;
   } else {
     if (!h.headerEnded) {

@@ -6,7 +6,8 @@
 //    it is how a planted link makes a root process overwrite another file;
 //  - the new content goes to a temporary file beside the path, renamed over it when complete;
 //    a replaced file keeps its mode (and, for root, its owner);
-//  - the temporary file is removed on error and on SIGINT, SIGTERM and SIGHUP;
+//  - the temporary file is removed on error and on SIGINT, SIGTERM and SIGHUP (where the
+//    program left those at their default, fatal disposition);
 //  - every error names the path and the operating system's reason (strerror).
 #pragma once
 
