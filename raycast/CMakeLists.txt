@@ -2,6 +2,7 @@
 # No GL, no windowing, no XR. The shared math (shaders/raycast_core.glsl) is compiled here as
 # C++ and by the engine as GLSL.
 file(GLOB VVRT_RAYCAST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
+list(REMOVE_ITEM VVRT_RAYCAST_SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/src/tracer.cpp")  # built per SIMD path below
 add_library(vvrt_raycast STATIC ${VVRT_RAYCAST_SOURCES})
 add_library(vvrt::raycast ALIAS vvrt_raycast)
 target_include_directories(vvrt_raycast PUBLIC
@@ -14,11 +15,42 @@ target_compile_definitions(vvrt_raycast PUBLIC GLM_FORCE_XYZW_ONLY
   VVRT_SHADER_DIR="${CMAKE_CURRENT_SOURCE_DIR}/shaders")
 vvrt_target_warnings(vvrt_raycast)
 
-# The tracer's inner loop: glm's small functions must inline (GLM_FORCE_INLINE), floor() must be
-# an instruction (SSE4.1 is in x86-64-v2), and errno-free math lets sqrt inline. None of these
-# changes a result: no fast-math, no reassociation. max-completely-peel-times=4 keeps GCC from
-# unrolling the march's 8-sample batch loops before the vectorizer sees them: unrolled, the TF
-# lookup's clamp became per-sample branches and the lookup ran scalar (~20 instructions a
-# sample more).
-set_source_files_properties(src/tracer.cpp PROPERTIES COMPILE_DEFINITIONS "GLM_FORCE_INLINE"
-  COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU>:--param=max-completely-peel-times=4>;-fno-math-errno;-fno-trapping-math;$<$<STREQUAL:${CMAKE_SYSTEM_PROCESSOR},x86_64>:-march=x86-64-v3>;-ffp-contract=off")
+# The tracer's march (src/tracer.cpp) is compiled once per SIMD path, each copy an object
+# library with its own namespace (VVRT_SIMD_NS) and SimdPath, and linked into vvrt_raycast;
+# tracer_simd.cpp picks one at run time. "baseline" has the flags the rest of the build uses
+# (GCC's default -march, plain x86-64: SSE2); "x86_64_v3" adds -march=x86-64-v3 (AVX2 gathers)
+# and runs only on CPUs that have that level. Both give the same bits (-ffp-contract=off: no
+# FMA contraction; the one FMA the AVX2 gather uses is exact, see u8DivideByFmaIsExact).
+#
+# The other flags of the inner loop: glm's small functions must inline (GLM_FORCE_INLINE),
+# errno-free math lets sqrt inline. None of these changes a result: no fast-math, no
+# reassociation. max-completely-peel-times=4 keeps GCC from unrolling the march's 8-sample
+# batch loops before the vectorizer sees them: unrolled, the TF lookup's clamp became
+# per-sample branches and the lookup ran scalar (~20 instructions a sample more). (floor() is
+# one instruction only with SSE4.1, so in the baseline copy it is a few; its value is the same.)
+set(VVRT_SIMD_PATHS baseline)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64)$")
+  list(APPEND VVRT_SIMD_PATHS x86_64_v3)
+  target_compile_definitions(vvrt_raycast PRIVATE VVRT_SIMD_X86_64_V3)
+endif()
+foreach(path IN LISTS VVRT_SIMD_PATHS)
+  set(march vvrt_raycast_march_${path})
+  add_library(${march} OBJECT src/tracer.cpp)
+  target_include_directories(${march} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/include" "${CMAKE_CURRENT_SOURCE_DIR}/shaders")
+  target_link_libraries(${march} PRIVATE glm::glm Threads::Threads)
+  if(path STREQUAL "baseline")
+    set(path_enum Baseline)
+    set(path_flags "")
+  else()
+    set(path_enum X86_64_V3)
+    set(path_flags -march=x86-64-v3)
+  endif()
+  target_compile_definitions(${march} PRIVATE GLM_FORCE_XYZW_ONLY GLM_FORCE_INLINE VVRT_SIMD_NS=simd_${path}
+                             VVRT_SIMD_PATH=${path_enum} $<$<IN_LIST:x86_64_v3,${VVRT_SIMD_PATHS}>:VVRT_SIMD_X86_64_V3>)
+  target_compile_options(${march} PRIVATE "$<$<CXX_COMPILER_ID:GNU>:--param=max-completely-peel-times=4>"
+                         -fno-math-errno -fno-trapping-math ${path_flags} -ffp-contract=off)
+  vvrt_target_warnings(${march})
+  # The baseline copy first: where both copies hold an out-of-line copy of the same library
+  # function (a std:: template, say), the linker keeps the first, which every CPU runs.
+  target_sources(vvrt_raycast PRIVATE $<TARGET_OBJECTS:${march}>)
+endforeach()

@@ -1,6 +1,8 @@
-// The CPU reference tracer: ray set-up from cameras, the voxel fetch per stored type, and the
-// tile loop. The per-sample math is raycast_core.glsl (through RaycastKernel).
-#include "vvrt/raycast/tracer.h"
+// The CPU reference tracer's march: ray set-up from cameras, the voxel fetch per stored type,
+// and the tile loop. The per-sample math is raycast_core.glsl (through RaycastKernel). Compiled
+// once per SimdPath (raycast/CMakeLists.txt, tracer_march.h); the parts of the Tracer built once
+// are in tracer_api.cpp.
+#include "vvrt/raycast/tracer_march.h"
 
 #include <algorithm>
 #include <array>
@@ -17,7 +19,16 @@
 #include "vvrt/raycast/error.h"
 #include "vvrt/raycast/raycast_kernel.h"
 
+#if !defined(VVRT_SIMD_NS) || !defined(VVRT_SIMD_PATH)
+#error "tracer.cpp is compiled once per SimdPath, with VVRT_SIMD_NS and VVRT_SIMD_PATH defined"
+#endif
+
 namespace vvrt {
+
+namespace VVRT_SIMD_NS {
+struct Isa {};
+}  // namespace VVRT_SIMD_NS
+using Isa = VVRT_SIMD_NS::Isa;
 
 namespace {
 
@@ -208,42 +219,11 @@ Real finiteDistance(Real t) {
 
 }  // namespace
 
-const char* toString(Compositing c) {
-  switch (c) {
-    case Compositing::Accumulate: return "accumulate";
-    case Compositing::Average: return "average";
-    case Compositing::Maximum: return "maximum";
-    case Compositing::First: return "first";
-  }
-  return "?";
-}
-
-bool parseCompositing(const std::string& text, Compositing& out) {
-  if (text == "accumulate") out = Compositing::Accumulate;
-  else if (text == "average") out = Compositing::Average;
-  else if (text == "maximum") out = Compositing::Maximum;
-  else if (text == "first") out = Compositing::First;
-  else return false;
-  return true;
-}
-
-Tracer::Tracer(const Volume& volume, const TransferFunction& tf, const RenderSettings& settings,
-               const ModelTransform& model)
-    : volume_(volume), table_(tf.table()), settings_(settings) {
-  settings.validate();
-  model.validate();
-  VVRT_CHECK(volume.voxelCount() > 0, "tracer needs a volume with voxels");
-  model_ = model.matrix();
-  inverseModel_ = glm::inverse(model_);
-  modelScale_ = model.scale;
-  for (std::size_t j = 0; j < table_.size(); ++j) tableAlphas_[j] = table_[j].w;
-}
-
 // Builds, once, everything a march needs that does not depend on the ray (the voxel source for
 // the stored type, the kernel, MarchParams, the inverse model matrix) and calls
 // f(marchOne) with marchOne(origin, direction, tGeometry, behind) → MarchOutput<Real>. An image render
 // calls this once per worker, so the per-ray cost is the march alone.
-template <class Real, class Sink, class F>
+template <class Isa, class Real, class Sink, class F>
 decltype(auto) Tracer::withMarcher(Sink* sink, bool skipEmpty, F&& f) const {
   using vec3 = glm::vec<3, Real>;
   using mat4 = glm::mat<4, 4, Real>;
@@ -321,40 +301,22 @@ decltype(auto) Tracer::withMarcher(Sink* sink, bool skipEmpty, F&& f) const {
   return dispatch(std::size_t{});
 }
 
-template <class Real, class Sink>
+template <class Isa, class Real, class Sink>
 auto Tracer::march(const glm::vec<3, Real>& origin, const glm::vec<3, Real>& direction, Real tGeometry,
                    const glm::vec<3, Real>& behind, Sink* sink, bool skipEmpty) const {
-  return withMarcher<Real, Sink>(sink, skipEmpty,
+  return withMarcher<Isa, Real, Sink>(sink, skipEmpty,
                                  [&](auto& marchOne) { return marchOne(origin, direction, tGeometry, behind); });
 }
 
-void Tracer::setMacroCells(std::shared_ptr<const MacroCellGrid> cells) {
-  std::lock_guard<std::mutex> lock(cellsMutex_);
-  cells_ = std::move(cells);
-  emptyFlags_.clear();
-}
-
-bool Tracer::prepareSkipping(double& prepareMs) const {
-  prepareMs = 0;
-  if (!settings_.skipEmptySpace || settings_.compositing != Compositing::Accumulate) return false;
-  std::lock_guard<std::mutex> lock(cellsMutex_);
-  if (emptyFlags_.empty()) {
-    const auto start = std::chrono::steady_clock::now();
-    if (!cells_) cells_ = std::make_shared<const MacroCellGrid>(volume_);
-    emptyFlags_ = cells_->emptyRadii(cells_->emptyFlags(table_));
-    prepareMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  }
-  return true;
-}
-
-RayRecord Tracer::trace(glm::vec3 origin, glm::vec3 direction, float tGeometry, glm::vec3 behind) const {
+template <class Isa>
+RayRecord Tracer::traceIn(glm::vec3 origin, glm::vec3 direction, float tGeometry, glm::vec3 behind) const {
   RayRecord rec;
   rec.origin = origin;
   rec.direction = glm::normalize(direction);
   const glm::vec3 e = volume_.worldExtent();
   RecordSink sink{&rec.samples, model_, -e * 0.5f, e, glm::vec3(volume_.dims())};
   const glm::vec3 B = behind.x >= 0.0f ? behind : settings_.background;
-  const auto R = march<float, RecordSink>(origin, rec.direction, tGeometry, B, &sink);
+  const auto R = march<Isa, float, RecordSink>(origin, rec.direction, tGeometry, B, &sink);
   rec.hitBox = R.hitBox;
   rec.t0 = R.t0;
   rec.t1 = R.t1;
@@ -371,9 +333,9 @@ RayRecord Tracer::trace(glm::vec3 origin, glm::vec3 direction, float tGeometry, 
   return rec;
 }
 
-template <class Real>
+template <class Isa, class Real>
 RayValue<Real> Tracer::castIn(const glm::vec<3, Real>& origin, const glm::vec<3, Real>& direction, Real tGeometry) const {
-  const auto R = march<Real, void>(origin, glm::normalize(direction), tGeometry,
+  const auto R = march<Isa, Real, void>(origin, glm::normalize(direction), tGeometry,
                                    glm::vec<3, Real>(settings_.background), nullptr);
   RayValue<Real> v;
   v.C = R.C;
@@ -386,16 +348,9 @@ RayValue<Real> Tracer::castIn(const glm::vec<3, Real>& origin, const glm::vec<3,
   return v;
 }
 
-RayValue<float> Tracer::cast(glm::vec3 origin, glm::vec3 direction, float tGeometry) const {
-  return castIn<float>(origin, direction, tGeometry);
-}
-
-RayValue<double> Tracer::castDouble(glm::dvec3 origin, glm::dvec3 direction, double tGeometry) const {
-  return castIn<double>(origin, direction, tGeometry);
-}
-
-void Tracer::pixelRay(const Camera& camera, int width, int height, int px, int py, glm::vec3& origin,
-                      glm::vec3& direction) {
+template <class Isa>
+void Tracer::pixelRayIn(const Camera& camera, int width, int height, int px, int py, glm::vec3& origin,
+                        glm::vec3& direction) {
   const glm::vec3 F = glm::normalize(camera.target - camera.eye);
   const glm::vec3 R = glm::normalize(glm::cross(F, camera.up));
   const glm::vec3 U = glm::cross(R, F);
@@ -406,23 +361,9 @@ void Tracer::pixelRay(const Camera& camera, int width, int height, int px, int p
   direction = kernel.pinholeDirection(float(px), float(py), float(width), float(height), tanHalf, R, U, F);
 }
 
-RayRecord Tracer::tracePixel(const Camera& camera, int width, int height, int px, int py) const {
-  glm::vec3 o, d;
-  pixelRay(camera, width, height, px, py, o, d);
-  return trace(o, d);
-}
-
-std::vector<RayRecord> Tracer::traceScreen(const Camera& camera, int width, int height) const {
-  camera.validate();
-  std::vector<RayRecord> records;
-  records.reserve(std::size_t(width) * std::size_t(height));
-  for (int py = 0; py < height; ++py)
-    for (int px = 0; px < width; ++px) records.push_back(tracePixel(camera, width, height, px, py));
-  return records;
-}
-
-Image Tracer::render(const Camera& camera, int width, int height, const ImageRenderOptions& options,
-                     RenderStats* stats) const {
+template <class Isa>
+Image Tracer::renderIn(const Camera& camera, int width, int height, const ImageRenderOptions& options,
+                       RenderStats* stats) const {
   camera.validate();
   if (width < 1 || height < 1 || width > 16384 || height > 16384) {
     throw SceneError("image size must be between 1x1 and 16384x16384, got " + std::to_string(width) + "x" +
@@ -451,7 +392,7 @@ Image Tracer::render(const Camera& camera, int width, int height, const ImageRen
   // threads share a cache line).
   std::vector<std::uint64_t> samples(std::size_t(threads), 0), capped(std::size_t(threads), 0);
   auto worker = [&](int id) {
-    withMarcher<float, void>(nullptr, skipEmpty, [&](auto& marchOne) {
+    withMarcher<Isa, float, void>(nullptr, skipEmpty, [&](auto& marchOne) {
       std::uint64_t samplesHere = 0, cappedHere = 0;
       for (;;) {
         if (options.cancel && options.cancel->load()) break;
@@ -504,6 +445,17 @@ Image Tracer::render(const Camera& camera, int width, int height, const ImageRen
     stats->skippedEmptySpace = skipEmpty;
   }
   return image;
+}
+
+template <>
+const MarchPath& marchPathOf<Isa>() {
+  static const MarchPath path{SimdPath::VVRT_SIMD_PATH,
+                              &Tracer::traceIn<Isa>,
+                              &Tracer::castIn<Isa, float>,
+                              &Tracer::castIn<Isa, double>,
+                              &Tracer::renderIn<Isa>,
+                              &Tracer::pixelRayIn<Isa>};
+  return path;
 }
 
 }  // namespace vvrt

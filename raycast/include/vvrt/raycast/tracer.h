@@ -65,6 +65,17 @@ struct RayValue {
   bool hitBox = false;
 };
 
+// The compiled copies of the march (tracer_march.cpp): one for the build's baseline instruction
+// set (plain x86-64: SSE2), one for x86-64-v3 (AVX2 gathers) on x86-64 builds. Both give the
+// same bits; the tracer takes the fastest this CPU runs unless VVRT_SIMD=baseline says otherwise.
+enum class SimdPath { Baseline, X86_64_V3 };
+const char* toString(SimdPath path);
+// Whether this build holds that copy and this CPU can run it.
+bool simdPathSupported(SimdPath path);
+// The path new tracers take: VVRT_SIMD (baseline, x86-64-v3 or auto), read once; auto (or unset)
+// picks x86-64-v3 where supported. Throws InputError for another value or an unsupported one.
+SimdPath defaultSimdPath();
+
 struct RenderStats {
   double renderMs = 0;
   std::uint64_t rays = 0;
@@ -74,6 +85,7 @@ struct RenderStats {
   std::size_t bytes = 0;  // volume + TF table + image (+ macro cells), the memory this render touched
   double prepareMs = 0;   // building the empty-space structure, when this render had to
   bool skippedEmptySpace = false;
+  SimdPath simdPath = SimdPath::Baseline;  // the copy of the march that ran
 };
 
 // Optional per-pixel opaque geometry (hybrid scenes, §4): distance along each pixel's ray in
@@ -90,6 +102,10 @@ struct ImageRenderOptions {
   const std::atomic<bool>* cancel = nullptr;   // stops between tiles
   std::function<void(float)> progress;         // fraction of tiles done (called from workers)
 };
+
+struct MarchPath;
+template <class Isa>
+const MarchPath& marchPathOf();
 
 class Tracer {
  public:
@@ -126,15 +142,31 @@ class Tracer {
   const RenderSettings& settings() const { return settings_; }
   const TransferFunction::Table& table() const { return table_; }
 
+  // Runs this tracer's marches on `path` (defaultSimdPath() otherwise); throws InputError when
+  // simdPathSupported(path) is false. Lets a test compare the copies in one process.
+  void useSimdPath(SimdPath path);
+  SimdPath simdPath() const;
+
  private:
-  // Sets up the kernel for the stored voxel type once and calls f(marchOne) (tracer.cpp).
-  template <class Real, class Sink, class F>
+  // The march (tracer.cpp), compiled once per SimdPath. Isa is that copy's tag type
+  // (tracer_march.h), so each copy's instantiations are functions of their own.
+  template <class Isa>
+  friend const MarchPath& marchPathOf();
+  template <class Isa, class Real, class Sink, class F>
   decltype(auto) withMarcher(Sink* sink, bool skipEmpty, F&& f) const;
-  template <class Real, class Sink>
+  template <class Isa, class Real, class Sink>
   auto march(const glm::vec<3, Real>& origin, const glm::vec<3, Real>& direction, Real tGeometry,
              const glm::vec<3, Real>& behind, Sink* sink, bool skipEmpty = false) const;
-  template <class Real>
+  template <class Isa, class Real>
   RayValue<Real> castIn(const glm::vec<3, Real>& origin, const glm::vec<3, Real>& direction, Real tGeometry) const;
+  template <class Isa>
+  RayRecord traceIn(glm::vec3 origin, glm::vec3 direction, float tGeometry, glm::vec3 behind) const;
+  template <class Isa>
+  Image renderIn(const Camera& camera, int width, int height, const ImageRenderOptions& options,
+                 RenderStats* stats) const;
+  template <class Isa>
+  static void pixelRayIn(const Camera& camera, int width, int height, int px, int py, glm::vec3& origin,
+                         glm::vec3& direction);
   // Builds (once) what empty-space skipping needs; returns false when this render cannot skip.
   bool prepareSkipping(double& prepareMs) const;
 
@@ -146,6 +178,7 @@ class Tracer {
   glm::mat4 model_{1.0f};
   glm::mat4 inverseModel_{1.0f};
   float modelScale_ = 1.0f;
+  const MarchPath* path_ = nullptr;
   mutable std::mutex cellsMutex_;
   mutable std::shared_ptr<const MacroCellGrid> cells_;
   // Per macro cell: the empty radius (MacroCellGrid::emptyRadii) for this table; 0 = not empty.
