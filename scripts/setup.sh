@@ -10,6 +10,7 @@ packages=(
   libnifti2-dev zlib1g-dev libgtest-dev libgmock-dev libbenchmark-dev glslang-tools
   xvfb xserver-xorg-core xserver-xorg-video-dummy libopenxr-utils openxr-layer-corevalidation
   libx11-dev python3 python3-numpy python3-matplotlib
+  qemu-user  # the test that runs vvrt on a CPU without AVX2 (qemu-x86_64 -cpu Nehalem)
 )
 
 missing=()

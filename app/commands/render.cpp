@@ -129,6 +129,7 @@ void addRenderCommand(CLI::App& app, Action& action) {
                          {"capped_rays", stats.cappedRays},
                          {"threads", stats.threads},
                          {"bytes", stats.bytes},
+                         {"simd", toString(stats.simdPath)},
                          {"volume", {{"name", volume.name},
                                      {"dims", {volume.dims().x, volume.dims().y, volume.dims().z}},
                                      {"dtype", toString(volume.dtype())},
