@@ -57,6 +57,8 @@ file(GLOB VVRT_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*/tes
 foreach(src ${VVRT_TEST_SOURCES})
   vvrt_add_test_file("${src}")
 endforeach()
+# It runs the vvrt program itself (under qemu-x86_64, as a CPU without AVX2).
+add_dependencies(app_test_vvrt_without_avx2 vvrt)
 
 add_subdirectory(fuzz)  # libFuzzer targets, only with -DVVRT_FUZZ=ON and clang
 
