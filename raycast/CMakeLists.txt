@@ -29,10 +29,12 @@ vvrt_target_warnings(vvrt_raycast)
 # per-sample branches and the lookup ran scalar (~20 instructions a sample more). (floor() is
 # one instruction only with SSE4.1, so in the baseline copy it is a few; its value is the same.)
 set(VVRT_SIMD_PATHS baseline)
+set(VVRT_SIMD_DEFINES "")
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64)$")
   list(APPEND VVRT_SIMD_PATHS x86_64_v3)
-  target_compile_definitions(vvrt_raycast PRIVATE VVRT_SIMD_X86_64_V3)
+  set(VVRT_SIMD_DEFINES VVRT_SIMD_X86_64_V3)  # this build holds the x86-64-v3 copy
 endif()
+target_compile_definitions(vvrt_raycast PRIVATE ${VVRT_SIMD_DEFINES})
 foreach(path IN LISTS VVRT_SIMD_PATHS)
   set(march vvrt_raycast_march_${path})
   add_library(${march} OBJECT src/tracer.cpp)
@@ -46,7 +48,7 @@ foreach(path IN LISTS VVRT_SIMD_PATHS)
     set(path_flags -march=x86-64-v3)
   endif()
   target_compile_definitions(${march} PRIVATE GLM_FORCE_XYZW_ONLY GLM_FORCE_INLINE VVRT_SIMD_NS=simd_${path}
-                             VVRT_SIMD_PATH=${path_enum} $<$<IN_LIST:x86_64_v3,${VVRT_SIMD_PATHS}>:VVRT_SIMD_X86_64_V3>)
+                             VVRT_SIMD_PATH=${path_enum} ${VVRT_SIMD_DEFINES})
   target_compile_options(${march} PRIVATE "$<$<CXX_COMPILER_ID:GNU>:--param=max-completely-peel-times=4>"
                          -fno-math-errno -fno-trapping-math ${path_flags} -ffp-contract=off)
   vvrt_target_warnings(${march})

@@ -16,10 +16,10 @@ namespace {
 bool cpuRunsX86_64V3() {
 #if defined(VVRT_SIMD_X86_64_V3)
 #if defined(__clang__)
-  // Clang before 19 knows no level names: the features -march=x86-64-v3 enables beyond v2.
+  // Older Clang knows no level names, nor F16C, MOVBE and LZCNT: the level's other features
+  // (every CPU with AVX2 and BMI2, Haswell and Excavator on, has those three too).
   return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") && __builtin_cpu_supports("bmi") &&
-         __builtin_cpu_supports("bmi2") && __builtin_cpu_supports("f16c") && __builtin_cpu_supports("movbe") &&
-         __builtin_cpu_supports("popcnt") && __builtin_cpu_supports("sse4.2");
+         __builtin_cpu_supports("bmi2") && __builtin_cpu_supports("popcnt") && __builtin_cpu_supports("sse4.2");
 #else
   // GCC's check includes the OS's support for the AVX registers (XSAVE/XGETBV).
   return __builtin_cpu_supports("x86-64-v3");

@@ -41,8 +41,8 @@ std::string fileText(const fs::path& path) {
 // exit code and leaves NAME.png, NAME.json and NAME.log in the output folder.
 int render(const std::string& runner, const std::string& name) {
   const fs::path base = kOut / name;
-  return exitCode(runner + " '" + kVvrt.string() + "' render " + kScene + " --out '" + base.string() + ".png' --stats '" +
-                  base.string() + ".json' >'" + base.string() + ".log' 2>&1");
+  const std::string files = " --out '" + base.string() + ".png' --stats '" + base.string() + ".json'";
+  return exitCode(runner + " '" + kVvrt.string() + "' render " + kScene + files + " >'" + base.string() + ".log' 2>&1");
 }
 
 std::string simdOf(const std::string& name) {
