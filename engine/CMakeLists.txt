@@ -14,7 +14,21 @@ vvrt_embed_text("${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp"
   "raycastPrelude=${VVRT_RAYCAST_SHADERS}/raycast_prelude.glsl"
   "raycastCore=${VVRT_RAYCAST_SHADERS}/raycast_core.glsl"
   "volumePassFragment=${CMAKE_CURRENT_SOURCE_DIR}/shaders/volume_pass.frag"
-  "fullscreenVertex=${CMAKE_CURRENT_SOURCE_DIR}/shaders/fullscreen.vert")
+  "fullscreenVertex=${CMAKE_CURRENT_SOURCE_DIR}/shaders/fullscreen.vert"
+  "geometryShading=${CMAKE_CURRENT_SOURCE_DIR}/shaders/geometry_shading.glsl"
+  "geometryMeshFragment=${CMAKE_CURRENT_SOURCE_DIR}/shaders/geometry_mesh.frag"
+  "geometryCommonVertex=${CMAKE_CURRENT_SOURCE_DIR}/shaders/geometry_common.vert"
+  "geometryMeshVertex=${CMAKE_CURRENT_SOURCE_DIR}/shaders/geometry_mesh.vert"
+  "geometryLineVertex=${CMAKE_CURRENT_SOURCE_DIR}/shaders/geometry_line.vert"
+  "geometrySphereMeshVertex=${CMAKE_CURRENT_SOURCE_DIR}/shaders/geometry_sphere_mesh.vert"
+  "geometryCylinderMeshVertex=${CMAKE_CURRENT_SOURCE_DIR}/shaders/geometry_cylinder_mesh.vert"
+  "geometrySphereImpostorVertex=${CMAKE_CURRENT_SOURCE_DIR}/shaders/geometry_sphere_impostor.vert"
+  "geometrySphereImpostorFragment=${CMAKE_CURRENT_SOURCE_DIR}/shaders/geometry_sphere_impostor.frag"
+  "geometryImpostorCommonVertex=${CMAKE_CURRENT_SOURCE_DIR}/shaders/geometry_impostor_common.vert"
+  "geometryCylinderImpostorVertex=${CMAKE_CURRENT_SOURCE_DIR}/shaders/geometry_cylinder_impostor.vert"
+  "geometryCylinderImpostorFragment=${CMAKE_CURRENT_SOURCE_DIR}/shaders/geometry_cylinder_impostor.frag"
+  "geometryThinCylinderVertex=${CMAKE_CURRENT_SOURCE_DIR}/shaders/geometry_thin_cylinder.vert"
+  "geometryThinCylinderFragment=${CMAKE_CURRENT_SOURCE_DIR}/shaders/geometry_thin_cylinder.frag")
 list(APPEND VVRT_ENGINE_SOURCES "${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp")
 add_library(vvrt_engine STATIC ${VVRT_ENGINE_SOURCES})
 add_library(vvrt::engine ALIAS vvrt_engine)

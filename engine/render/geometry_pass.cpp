@@ -28,12 +28,30 @@
 #include <cstdint>
 #include <cstring>
 #include <string>
+#include <string_view>
 #include <type_traits>
 
 #include "vvrt/engine/gl/gl_check.h"
 #include "vvrt/engine/gl/gl_log.h"
 #include "vvrt/engine/gl/shader.h"
 #include "vvrt/engine/render/mesh.h"
+
+namespace vvrt::embedded {
+extern const std::string_view geometryShading;
+extern const std::string_view geometryMeshFragment;
+extern const std::string_view geometryCommonVertex;
+extern const std::string_view geometryMeshVertex;
+extern const std::string_view geometryLineVertex;
+extern const std::string_view geometrySphereMeshVertex;
+extern const std::string_view geometryCylinderMeshVertex;
+extern const std::string_view geometrySphereImpostorVertex;
+extern const std::string_view geometrySphereImpostorFragment;
+extern const std::string_view geometryImpostorCommonVertex;
+extern const std::string_view geometryCylinderImpostorVertex;
+extern const std::string_view geometryCylinderImpostorFragment;
+extern const std::string_view geometryThinCylinderVertex;
+extern const std::string_view geometryThinCylinderFragment;
+}  // namespace vvrt::embedded
 
 namespace vvrt::engine {
 
@@ -51,423 +69,6 @@ std::size_t GeometryList::instanceCount() const {
 }
 
 namespace {
-
-// ---- shaders ----------------------------------------------------------------------------------
-
-// GeometryShading's ambient + Lambert, in eye space (the view matrix is rigid, so its 3×3 part
-// maps normals). N is unit length.
-constexpr const char* kShading = R"(
-uniform vec3 uLightEye;
-uniform float uAmbient;
-uniform float uDiffuse;
-vec3 shade(vec3 colour, vec3 N) {
-  return colour * (uAmbient + uDiffuse * max(dot(N, uLightEye), 0.0));
-}
-)";
-
-// Shared by the rasterised families. Back faces (the grey box's far side, a quad from behind)
-// are lit as front faces.
-constexpr const char* kFragment = R"(
-in vec3 vNormalEye;
-in vec4 vColour;
-uniform int uLit;
-out vec4 fragColour;
-void main() {
-  vec3 c = vColour.rgb;
-  if (uLit != 0) {
-    vec3 N = normalize(vNormalEye);
-    if (!gl_FrontFacing) N = -N;
-    c = shade(c, N);
-  }
-  fragColour = vec4(c, vColour.a);
-}
-)";
-
-constexpr const char* kCommonVertex = R"(
-layout(location = 0) in vec3 aPosition;
-layout(location = 1) in vec3 aNormal;
-uniform mat4 uView;
-uniform mat4 uProjection;
-// World size of one pixel at eye distance 1 (perspective) or anywhere (orthographic).
-uniform float uPixelScale;
-uniform int uPerspective;
-out vec3 vNormalEye;
-out vec4 vColour;
-float worldPerPixel(vec3 world) {
-  float distance = max(-(uView * vec4(world, 1.0)).z, 0.0);
-  return uPerspective != 0 ? uPixelScale * distance : uPixelScale;
-}
-void emit(vec3 world, vec3 normal, vec4 colour) {
-  vNormalEye = mat3(uView) * normal;
-  vColour = colour;
-  gl_Position = uProjection * (uView * vec4(world, 1.0));
-}
-)";
-
-// The mesh path (the fallback, and the reference the impostors are tested against): the unit
-// 8-sided cylinder (z from 0 to 1, radius 1) laid along start→end in an orthonormal frame
-// (u, v, w) with u × v = w, so the winding stays counter-clockwise outside.
-constexpr const char* kCylinderMeshVertex = R"(
-layout(location = 2) in vec4 iStartRadius;
-layout(location = 3) in vec4 iEndMinPixels;
-layout(location = 4) in vec4 iColour;
-void main() {
-  vec3 a = iStartRadius.xyz;
-  vec3 axis = iEndMinPixels.xyz - a;
-  float len = length(axis);
-  vec3 w = len > 0.0 ? axis / len : vec3(0.0, 0.0, 1.0);
-  vec3 helper = abs(w.x) < 0.9 ? vec3(1.0, 0.0, 0.0) : vec3(0.0, 1.0, 0.0);
-  vec3 u = normalize(cross(helper, w));
-  vec3 v = cross(w, u);
-  vec3 centre = a + axis * aPosition.z;
-  float r = max(iStartRadius.w, iEndMinPixels.w * worldPerPixel(centre));
-  vec3 world = centre + (u * aPosition.x + v * aPosition.y) * r;
-  emit(world, u * aNormal.x + v * aNormal.y + w * aNormal.z, iColour);
-}
-)";
-
-// Cylinder impostors. The mesh above is 32 long thin triangles per ray, and llvmpipe pays for
-// each of them along the whole ray's length (a 1-pixel-wide facet still walks every 4×4 block it
-// crosses), so a 48×48 screen spent 20M fragment invocations on 4k rays. The impostor is one
-// screen-aligned quad that bounds the ray's projection; the fragment shader intersects the eye
-// ray with the true surface (side and flat caps) and writes that hit's depth and normal.
-//
-// The shape is the mesh's: the radius at each end is max(radius, minPixels · world size of a
-// pixel there) and varies linearly between the ends (a cone frustum when the pixel floor is in
-// force). The fragment shader takes the radius at the eye ray's closest approach to the axis and
-// intersects the cylinder of that radius, which differs from the frustum by far less than a
-// pixel (rays are thin, their ends' radii close).
-constexpr const char* kImpostorCommonVertex = R"(
-layout(location = 0) in vec3 aPosition;
-uniform mat4 uView;
-uniform mat4 uProjection;
-uniform mat4 uInverseProjection;
-uniform vec2 uViewportSize;
-uniform float uPixelScale;
-uniform int uPerspective;
-flat out vec4 vColour;
-float worldPerPixel(vec3 eye) {
-  return uPerspective != 0 ? uPixelScale * max(-eye.z, 0.0) : uPixelScale;
-}
-// Both ends' radii at most `pixels` pixels (and both ends in front of the eye).
-bool thinnerThan(float pixels, vec3 A, float rA, vec3 B, float rB) {
-  return rA <= pixels * worldPerPixel(A) && rB <= pixels * worldPerPixel(B);
-}
-)";
-
-// Vertex half: the axis in eye space, cut to the near plane (clip z ≥ −w) for the quad only; its
-// ends in pixels; the quad is the ends' segment widened by the larger end's half-width and
-// lengthened by each end's, where an end's half-width bounds the projected disc of its radius
-// (r · pixels per unit at its depth, stretched by 1/cos of its angle off the view axis as an
-// off-axis sphere's outline is) plus one pixel. Each corner keeps its end's clip w (so the eye
-// point it carries interpolates onto the pixel's eye ray) and gets clip z = 0, so the quad is
-// never cut by the near or far plane; the fragment shader clips the true hit instead.
-constexpr const char* kCylinderImpostorVertex = R"(
-layout(location = 2) in vec4 iStartRadius;
-layout(location = 3) in vec4 iEndMinPixels;
-layout(location = 4) in vec4 iColour;
-uniform int uThickOnly;  // leave the thin ones to the thin program (see kThinCylinderVertex)
-out vec3 vQuadEye;
-flat out vec3 vStart;
-flat out vec3 vAxis;
-flat out vec3 vLengthRadii;
-void main() {
-  vec3 A = (uView * vec4(iStartRadius.xyz, 1.0)).xyz;
-  vec3 B = (uView * vec4(iEndMinPixels.xyz, 1.0)).xyz;
-  vec3 axis = B - A;
-  float len = length(axis);
-  vStart = A;
-  vAxis = len > 0.0 ? axis / len : vec3(0.0, 0.0, 1.0);
-  float rA = max(iStartRadius.w, iEndMinPixels.w * worldPerPixel(A));
-  float rB = max(iStartRadius.w, iEndMinPixels.w * worldPerPixel(B));
-  vLengthRadii = vec3(len, rA, rB);
-  vColour = iColour;
-  vec4 cA = uProjection * vec4(A, 1.0);
-  vec4 cB = uProjection * vec4(B, 1.0);
-  float dA = cA.z + cA.w, dB = cB.z + cB.w;
-  vec3 qA = A, qB = B;
-  float wA = rA, wB = rB;
-  // Wholly before the near plane, or thin enough for the thin program (which draws up to
-  // kThinPixels; this one from a hair below, so that none falls between the two).
-  if ((dA < 0.0 && dB < 0.0) || (uThickOnly != 0 && thinnerThan(THIN_PIXELS * 0.99, A, rA, B, rB))) {
-    gl_Position = vec4(0.0, 0.0, 2.0, 1.0);
-    vQuadEye = vec3(0.0);
-    return;
-  }
-  if (dA < 0.0) {
-    float f = dA / (dA - dB);
-    cA = mix(cA, cB, f); qA = mix(A, B, f); wA = mix(rA, rB, f);
-  } else if (dB < 0.0) {
-    float f = dB / (dB - dA);
-    cB = mix(cB, cA, f); qB = mix(B, A, f); wB = mix(rB, rA, f);
-  }
-  vec2 halfViewport = 0.5 * uViewportSize;
-  vec2 pA = cA.xy / cA.w * halfViewport, pB = cB.xy / cB.w * halfViewport;
-  float pixelsPerUnit = uProjection[1][1] * halfViewport.y;
-  float stretchA = 1.0, stretchB = 1.0;
-  if (uPerspective != 0) {
-    stretchA = sqrt(1.0 + dot(qA.xy, qA.xy) / (qA.z * qA.z));
-    stretchB = sqrt(1.0 + dot(qB.xy, qB.xy) / (qB.z * qB.z));
-  }
-  float hA = wA * pixelsPerUnit / cA.w * stretchA * 1.02 + 1.0;
-  float hB = wB * pixelsPerUnit / cB.w * stretchB * 1.02 + 1.0;
-  vec2 along = pB - pA;
-  float pixels = length(along);
-  along = pixels > 1e-6 ? along / pixels : vec2(1.0, 0.0);
-  vec2 side = vec2(-along.y, along.x);
-  bool atB = aPosition.x > 0.0;
-  vec4 c = atB ? cB : cA;
-  vec2 offset = along * (atB ? hB : -hA) + side * (aPosition.y * max(hA, hB));
-  c.xy += offset / halfViewport * c.w;
-  vec4 e = uInverseProjection * c;
-  vQuadEye = e.xyz / e.w;
-  gl_Position = vec4(c.xy, 0.0, c.w);
-}
-)";
-
-// Fragment half: the eye ray o + t·d (o the quad point) against the cylinder of axis
-// A + s·w, s in [0, L]. With m = o − A split into its part along w and across it (m⊥, d⊥), the
-// ray's closest approach to the axis line is at t0 = −(m⊥·d⊥)/(d⊥·d⊥), at distance |m⊥ + t0 d⊥|
-// (taken as a vector, so nothing large cancels); the side is hit at t0 − √((r² − dist²)/(d⊥·d⊥)).
-// If that hit lies past an end, the ray may still enter through the cap there: the plane s = 0
-// (or L) crossed within the radius. Normals: radial on the side, ∓w on the caps.
-constexpr const char* kCylinderImpostorFragment = R"(
-in vec3 vQuadEye;
-flat in vec3 vStart;
-flat in vec3 vAxis;
-flat in vec3 vLengthRadii;
-flat in vec4 vColour;
-uniform mat4 uProjection;
-uniform int uPerspective;
-uniform int uLit;
-out vec4 fragColour;
-void main() {
-  vec3 o = vQuadEye;
-  vec3 d = uPerspective != 0 ? normalize(o) : vec3(0.0, 0.0, -1.0);
-  vec3 w = vAxis;
-  float L = vLengthRadii.x;
-  vec3 m = o - vStart;
-  float mw = dot(m, w), dw = dot(d, w);
-  vec3 mp = m - mw * w, dp = d - dw * w;
-  float a = dot(dp, dp);
-  float t0 = a > 1e-12 ? -dot(mp, dp) / a : 0.0;
-  vec3 closest = mp + t0 * dp;
-  float s0 = L > 0.0 ? clamp((mw + t0 * dw) / L, 0.0, 1.0) : 0.0;
-  float r = mix(vLengthRadii.y, vLengthRadii.z, s0);
-  float h2 = r * r - dot(closest, closest);
-  if (h2 < 0.0) discard;
-  float t = t0 - sqrt(h2 / max(a, 1e-12));
-  float s = mw + t * dw;
-  vec3 N = (mp + t * dp) / r;
-  if (!(a > 1e-12 && s >= 0.0 && s <= L)) {
-    if (abs(dw) < 1e-8) discard;
-    bool first = dw > 0.0;
-    float cap = first ? 0.0 : L;
-    float rc = first ? vLengthRadii.y : vLengthRadii.z;
-    t = (cap - mw) / dw;
-    vec3 q = mp + t * dp;
-    if (dot(q, q) > rc * rc) discard;
-    N = first ? -w : w;
-  }
-  vec3 hitEye = o + t * d;
-  vec4 clip = uProjection * vec4(hitEye, 1.0);
-  if (clip.z < -clip.w || clip.z > clip.w) discard;  // outside the near and far planes, as a mesh is clipped
-  gl_FragDepth = 0.5 * (gl_DepthRange.diff * (clip.z / clip.w) + gl_DepthRange.near + gl_DepthRange.far);
-  fragColour = vec4(uLit != 0 ? shade(vColour.rgb, normalize(N)) : vColour.rgb, vColour.a);
-}
-)";
-
-// Thin cylinders (both ends' radii at most THIN_PIXELS pixels: nearly every ray), drawn without
-// a per-fragment depth: a quad between the two silhouette lines, its corners on the surface at
-// E ± r·S (S across the axis and the line of sight), lengthened at each end by the cap's
-// foreshortened radius r·|v·w|, and its depth the axis's moved r towards the eye: the surface's
-// on the centre line, nearer than it by at most r towards the outline (where the mesh's facets
-// were as near, within 8 % of r, at the centre, and at the axis's depth at the outline). The normal is analytic across the width
-// (N = u·S + √(1 − u²)·F, u from −1 to 1, F the axis's side facing the eye), so the ray is shaded as
-// the round cylinder it stands for. With no gl_FragDepth and no discard llvmpipe tests depth
-// before shading, and a ray is one quad where the mesh was eight long facets per side.
-constexpr const char* kThinCylinderVertex = R"(
-layout(location = 2) in vec4 iStartRadius;
-layout(location = 3) in vec4 iEndMinPixels;
-layout(location = 4) in vec4 iColour;
-uniform vec3 uLightEye;
-uniform float uAmbient;
-uniform float uDiffuse;
-uniform int uLit;
-out float vAcross;
-// The shading across the width, per ray: colour · (ambient + diffuse · max(u·(S·L) + √(1 − u²)·(F·L), 0)),
-// which is shade() of N = u·S + √(1 − u²)·F with the dot products taken once per ray.
-flat out vec3 vAmbientColour;
-flat out vec3 vDiffuseColour;
-flat out vec2 vLightAcross;  // S·L, F·L
-vec3 towardsEye(vec3 p) { return uPerspective != 0 ? -normalize(p) : vec3(0.0, 0.0, 1.0); }
-vec3 across(vec3 w, vec3 v) {
-  vec3 s = cross(w, v);
-  float l = length(s);
-  return l > 1e-6 ? s / l : normalize(cross(w, abs(w.x) < 0.9 ? vec3(1.0, 0.0, 0.0) : vec3(0.0, 1.0, 0.0)));
-}
-void main() {
-  vec3 A = (uView * vec4(iStartRadius.xyz, 1.0)).xyz;
-  vec3 B = (uView * vec4(iEndMinPixels.xyz, 1.0)).xyz;
-  float rA = max(iStartRadius.w, iEndMinPixels.w * worldPerPixel(A));
-  float rB = max(iStartRadius.w, iEndMinPixels.w * worldPerPixel(B));
-  vAcross = aPosition.y;
-  vColour = iColour;
-  if (!thinnerThan(THIN_PIXELS, A, rA, B, rB)) {
-    gl_Position = vec4(0.0, 0.0, 2.0, 1.0);
-    vAmbientColour = vDiffuseColour = vec3(0.0);
-    vLightAcross = vec2(0.0);
-    return;
-  }
-  vec3 axis = B - A;
-  float len = length(axis);
-  vec3 w = len > 0.0 ? axis / len : vec3(0.0, 0.0, 1.0);
-  vec3 side = across(w, towardsEye(0.5 * (A + B)));
-  vec3 facing = cross(side, w);
-  if (uLit != 0) {
-    vAmbientColour = iColour.rgb * uAmbient;
-    vDiffuseColour = iColour.rgb * uDiffuse;
-    vLightAcross = vec2(dot(side, uLightEye), dot(facing, uLightEye));
-  } else {
-    vAmbientColour = iColour.rgb;
-    vDiffuseColour = vec3(0.0);
-    vLightAcross = vec2(0.0);
-  }
-  bool atB = aPosition.x > 0.0;
-  vec3 E = atB ? B : A;
-  float r = atB ? rB : rA;
-  vec3 v = towardsEye(E);
-  float cap = r * abs(dot(v, w));
-  vec3 corner = E + across(w, v) * (aPosition.y * r) + w * (atB ? cap : -cap);
-  gl_Position = uProjection * vec4(corner + towardsEye(corner) * r, 1.0);
-}
-)";
-
-constexpr const char* kThinCylinderFragment = R"(
-in float vAcross;
-flat in vec3 vAmbientColour;
-flat in vec3 vDiffuseColour;
-flat in vec2 vLightAcross;
-flat in vec4 vColour;
-out vec4 fragColour;
-void main() {
-  float u = clamp(vAcross, -1.0, 1.0);
-  float lambert = max(u * vLightAcross.x + sqrt(max(1.0 - u * u, 0.0)) * vLightAcross.y, 0.0);
-  fragColour = vec4(vAmbientColour + vDiffuseColour * lambert, vColour.a);
-}
-)";
-
-// The unit sphere mesh scaled and moved (the fallback when impostors are switched off).
-constexpr const char* kSphereMeshVertex = R"(
-layout(location = 2) in vec4 iCentreRadius;
-layout(location = 4) in vec4 iColour;
-void main() {
-  emit(iCentreRadius.xyz + aPosition * iCentreRadius.w, aNormal, iColour);
-}
-)";
-
-// Sphere impostor, vertex half: the unit quad's corner (aPosition.xy in [−1,1]²) placed in eye
-// space on the plane that touches the sphere's near side, perpendicular to the eye→centre
-// direction F. Every eye ray that meets the sphere crosses that plane inside the tangent cone
-// (half-angle asin(r/D) for centre distance D), whose radius there is (D − r)·r/√(D² − r²); a
-// square of that half-size holds the cone's section, so the quad covers the sphere's projection
-// under any projection matrix with the eye at the origin (symmetric, off-axis, stereo).
-// Orthographic: rays along −z, the quad faces +z at the sphere's front with half-size r.
-constexpr const char* kSphereImpostorVertex = R"(
-layout(location = 2) in vec4 iCentreRadius;
-layout(location = 4) in vec4 iColour;
-out vec3 vQuadEye;           // the quad point in eye space (a point on this fragment's eye ray)
-out vec3 vQuadFromCentre;    // the same point relative to the sphere's centre (small numbers)
-flat out float vRadius;
-void main() {
-  vec3 C = (uView * vec4(iCentreRadius.xyz, 1.0)).xyz;
-  float r = iCentreRadius.w;
-  vec3 F = vec3(0.0, 0.0, -1.0);
-  float halfSize = r;
-  vec3 planeCentre = C + vec3(0.0, 0.0, r);
-  if (uPerspective != 0) {
-    float D = length(C);
-    if (D <= r) {  // the eye inside the sphere: nothing to see from outside, drop it
-      gl_Position = vec4(0.0, 0.0, 2.0, 1.0);
-      vQuadEye = vQuadFromCentre = vec3(0.0);
-      vRadius = 0.0;
-      vColour = iColour;
-      vNormalEye = vec3(0.0, 0.0, 1.0);
-      return;
-    }
-    F = C / D;
-    halfSize = (D - r) * r / sqrt((D - r) * (D + r));
-    planeCentre = F * (D - r);
-  }
-  // A frame (R, U, −F), right-handed, so the quad winds counter-clockwise towards the eye.
-  vec3 helper = abs(F.y) < 0.9 ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0);
-  vec3 R = normalize(cross(F, helper));
-  vec3 U = cross(R, F);
-  vec3 offset = (R * aPosition.x + U * aPosition.y) * halfSize;
-  vQuadEye = planeCentre + offset;
-  vQuadFromCentre = -F * r + offset;  // planeCentre − C, without cancelling two large vectors
-  vRadius = r;
-  vColour = iColour;
-  vNormalEye = -F;
-  gl_Position = uProjection * vec4(vQuadEye, 1.0);
-}
-)";
-
-// Sphere impostor, fragment half: the eye ray through this fragment, o + t·d with o the quad
-// point, against |p − C| = r. Solved from the ray's closest approach to the centre (not the
-// textbook quadratic, whose b² − c cancels to nothing for a 10⁻³ sphere three units away):
-// closest = (o − C) − ((o − C)·d) d, h² = r² − |closest|², hit at t = −(o − C)·d − h, normal
-// (closest − h d)/r. The depth is the hit's, through the same projection and depth range as
-// the rasterised geometry, so the volume pass composites against the true surface.
-constexpr const char* kSphereImpostorFragment = R"(
-in vec3 vQuadEye;
-in vec3 vQuadFromCentre;
-flat in float vRadius;
-in vec4 vColour;
-uniform mat4 uProjection;
-uniform int uPerspective;
-uniform int uLit;
-out vec4 fragColour;
-void main() {
-  vec3 d = uPerspective != 0 ? normalize(vQuadEye) : vec3(0.0, 0.0, -1.0);
-  float along = dot(vQuadFromCentre, d);
-  vec3 closest = vQuadFromCentre - along * d;
-  float h2 = vRadius * vRadius - dot(closest, closest);
-  if (h2 < 0.0) discard;
-  float h = sqrt(h2);
-  vec3 hitEye = vQuadEye + (-along - h) * d;
-  vec4 clip = uProjection * vec4(hitEye, 1.0);
-  if (clip.z < -clip.w) discard;  // before the near plane: clipped, as a mesh would be
-  gl_FragDepth = 0.5 * (gl_DepthRange.diff * (clip.z / clip.w) + gl_DepthRange.near + gl_DepthRange.far);
-  vec3 N = (closest - h * d) / vRadius;
-  fragColour = vec4(uLit != 0 ? shade(vColour.rgb, normalize(N)) : vColour.rgb, vColour.a);
-}
-)";
-
-// Boxes and quads: affine placements (rotation, non-uniform scale, translation). Their normals
-// are axis-aligned in the unit mesh, so M·n keeps the right direction under any axis scaling.
-constexpr const char* kMeshVertex = R"(
-layout(location = 2) in mat4 iTransform;
-layout(location = 6) in vec4 iColour;
-void main() {
-  vec4 world = iTransform * vec4(aPosition, 1.0);
-  vec3 n = mat3(iTransform) * aNormal;
-  emit(world.xyz / world.w, length(n) > 0.0 ? normalize(n) : vec3(0.0, 0.0, 1.0), iColour);
-}
-)";
-
-// Lines may be placed projectively (a frustum is the cube's edges under an inverse
-// view-projection): clip = P·V·(M·p) with no divide in between, which is the same projective
-// point and keeps straight lines straight.
-constexpr const char* kLineVertex = R"(
-layout(location = 2) in mat4 iTransform;
-layout(location = 6) in vec4 iColour;
-void main() {
-  vNormalEye = vec3(0.0, 0.0, 1.0);
-  vColour = iColour;
-  gl_Position = uProjection * (uView * (iTransform * vec4(aPosition, 1.0)));
-}
-)";
 
 // ---- families ---------------------------------------------------------------------------------
 
@@ -494,7 +95,7 @@ static_assert(sizeof(CylinderInstance) == 48 && sizeof(SphereInstance) == 32 && 
               "instance structs must be tightly packed floats (their layout is the vertex format)");
 
 // Cylinders whose ends' radii are at most this many pixels take the thin program (no per-fragment
-// depth; see kThinCylinderVertex), the rest the ray-cast impostor.
+// depth; see geometry_thin_cylinder.vert), the rest the ray-cast impostor.
 constexpr float kThinCylinderPixels = 2.0f;
 
 const void* offset(std::size_t bytes) { return reinterpret_cast<const void*>(bytes); }
@@ -884,22 +485,28 @@ struct GeometryPass::Impl {
 };
 
 GeometryPass::GeometryPass() : impl_(std::make_unique<Impl>()) {
+  // Each program: a shared vertex prelude and its own vertex body; shade() and its own fragment
+  // body (engine/shaders/geometry_*, in Program's order).
+  struct Sources {
+    std::string_view common, vertex, fragment;
+  };
+  const std::string_view rasterised = embedded::geometryCommonVertex, impostor = embedded::geometryImpostorCommonVertex;
+  const std::array<Sources, kProgramCount> sources = {{
+      {impostor, embedded::geometryCylinderImpostorVertex, embedded::geometryCylinderImpostorFragment},
+      {rasterised, embedded::geometrySphereImpostorVertex, embedded::geometrySphereImpostorFragment},
+      {rasterised, embedded::geometryMeshVertex, embedded::geometryMeshFragment},
+      {rasterised, embedded::geometryLineVertex, embedded::geometryMeshFragment},
+      {rasterised, embedded::geometrySphereMeshVertex, embedded::geometryMeshFragment},
+      {rasterised, embedded::geometryCylinderMeshVertex, embedded::geometryMeshFragment},
+      {impostor, embedded::geometryThinCylinderVertex, embedded::geometryThinCylinderFragment},
+  }};
   const std::string version = "#version 330 core";
   const std::string thinPixelsDefine = "#define THIN_PIXELS " + std::to_string(kThinCylinderPixels) + "\n";
-  const std::array<const char*, kProgramCount> vertexBodies = {kCylinderImpostorVertex, kSphereImpostorVertex,
-                                                               kMeshVertex,             kLineVertex,
-                                                               kSphereMeshVertex,       kCylinderMeshVertex,
-                                                               kThinCylinderVertex};
-  for (int p = 0; p < kProgramCount; ++p) {
-    const char* fragment = p == kSphereProgram          ? kSphereImpostorFragment
-                           : p == kCylinderProgram      ? kCylinderImpostorFragment
-                           : p == kThinCylinderProgram  ? kThinCylinderFragment
-                                                        : kFragment;
-    const bool cylinderImpostor = p == kCylinderProgram || p == kThinCylinderProgram;
-    const char* common = cylinderImpostor ? kImpostorCommonVertex : kCommonVertex;
-    impl_->programs[std::size_t(p)].build(
-        gl::ShaderStageSource{version, {thinPixelsDefine, common, vertexBodies[std::size_t(p)]}},
-        gl::ShaderStageSource{version, {kShading, fragment}});
+  for (std::size_t p = 0; p < sources.size(); ++p) {
+    const Sources& s = sources[p];
+    impl_->programs[p].build(
+        gl::ShaderStageSource{version, {thinPixelsDefine, std::string(s.common), std::string(s.vertex)}},
+        gl::ShaderStageSource{version, {std::string(embedded::geometryShading), std::string(s.fragment)}});
   }
   // Cylinder impostors are quads; the mesh fallback has 8 sides (rays are a few pixels wide:
   // they look as round as 16 there, at half the triangles).
