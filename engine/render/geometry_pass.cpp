@@ -34,6 +34,7 @@
 #include "vvrt/engine/gl/gl_check.h"
 #include "vvrt/engine/gl/gl_log.h"
 #include "vvrt/engine/gl/shader.h"
+#include "vvrt/engine/render/instance_families.h"
 #include "vvrt/engine/render/mesh.h"
 
 namespace vvrt::embedded {
@@ -55,24 +56,10 @@ extern const std::string_view geometryThinCylinderFragment;
 
 namespace vvrt::engine {
 
-void GeometryList::clear() {
-  cylinders.clear();
-  spheres.clear();
-  boxes.clear();
-  quads.clear();
-  boxEdges.clear();
-  grids.clear();
-}
-
-std::size_t GeometryList::instanceCount() const {
-  return cylinders.size() + spheres.size() + boxes.size() + quads.size() + boxEdges.size() + grids.size();
-}
+using namespace geometry;  // the instance families: Family, kStride, kLit, centreOf, ...
 
 namespace {
 
-// ---- families ---------------------------------------------------------------------------------
-
-enum Family { kCylinders, kSpheres, kBoxes, kQuads, kBoxEdges, kGrids, kFamilyCount };
 enum Program {
   kCylinderProgram,
   kSphereProgram,
@@ -86,66 +73,10 @@ enum Program {
 
 constexpr std::array<Program, kFamilyCount> kProgramOf = {kCylinderProgram, kSphereProgram, kMeshProgram,
                                                           kMeshProgram,     kLineProgram,   kLineProgram};
-constexpr std::array<std::size_t, kFamilyCount> kStride = {sizeof(CylinderInstance), sizeof(SphereInstance),
-                                                           sizeof(MeshInstance),     sizeof(MeshInstance),
-                                                           sizeof(MeshInstance),     sizeof(MeshInstance)};
-constexpr std::array<bool, kFamilyCount> kLit = {true, true, true, false, false, false};
-
-static_assert(sizeof(CylinderInstance) == 48 && sizeof(SphereInstance) == 32 && sizeof(MeshInstance) == 80,
-              "instance structs must be tightly packed floats (their layout is the vertex format)");
 
 // Cylinders whose ends' radii are at most this many pixels take the thin program (no per-fragment
 // depth; see geometry_thin_cylinder.vert), the rest the ray-cast impostor.
 constexpr float kThinCylinderPixels = 2.0f;
-
-const void* offset(std::size_t bytes) { return reinterpret_cast<const void*>(bytes); }
-
-// Points the instance attributes of `family` at `buffer`, starting at instance `first`
-// (an attribute offset stands in for GL 4.2's base instance).
-void pointInstanceAttributes(Family family, GLuint buffer, std::size_t first) {
-  const GLsizei stride = GLsizei(kStride[std::size_t(family)]);
-  const std::size_t base = first * kStride[std::size_t(family)];
-  glBindBuffer(GL_ARRAY_BUFFER, buffer);
-  const auto attribute = [&](GLuint location, std::size_t bytes) {
-    glEnableVertexAttribArray(location);
-    glVertexAttribPointer(location, 4, GL_FLOAT, GL_FALSE, stride, offset(base + bytes));
-    glVertexAttribDivisor(location, 1);
-  };
-  switch (family) {
-    case kCylinders:
-      attribute(2, offsetof(CylinderInstance, start));
-      attribute(3, offsetof(CylinderInstance, end));
-      attribute(4, offsetof(CylinderInstance, colour));
-      break;
-    case kSpheres:
-      attribute(2, offsetof(SphereInstance, centre));
-      attribute(4, offsetof(SphereInstance, colour));
-      break;
-    default:
-      for (GLuint column = 0; column < 4; ++column) {
-        attribute(2 + column, offsetof(MeshInstance, transform) + column * sizeof(glm::vec4));
-      }
-      attribute(6, offsetof(MeshInstance, colour));
-      break;
-  }
-}
-
-// The family's vectors in the list, as bytes (all instance structs are plain floats).
-struct FamilyData {
-  const void* data = nullptr;
-  std::size_t count = 0;
-};
-
-glm::vec3 centreOf(const CylinderInstance& c) { return 0.5f * (c.start + c.end); }
-glm::vec3 centreOf(const SphereInstance& s) { return s.centre; }
-glm::vec3 centreOf(const MeshInstance& m) {
-  const glm::vec4 c = m.transform[3];
-  return c.w != 0.0f ? glm::vec3(c) / c.w : glm::vec3(c);
-}
-float opacityOf(const CylinderInstance& c) { return c.colour.w; }
-float opacityOf(const SphereInstance& s) { return s.colour.w; }
-float opacityOf(const MeshInstance& m) { return m.colour.w; }
-
 
 // ---- hidden sample spheres ----------------------------------------------------------------------
 

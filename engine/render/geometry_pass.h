@@ -1,7 +1,8 @@
 // The geometry half of a frame: instanced cylinders, spheres, boxes, quads and lines from plain
-// CPU structs (GeometryList), shaded with ambient + Lambert from a light that moves with the
-// viewer. This file owns the instance layouts and the pass; what to draw (the teaching scene) is
-// engine/scene's, binding and clearing the render target is the caller's.
+// CPU structs (GeometryList, geometry_list.h), shaded with ambient + Lambert from a light that
+// moves with the viewer. This file owns the pass; the instance layouts are instance_families.h's,
+// what to draw (the teaching scene) is engine/scene's, binding and clearing the render target is
+// the caller's.
 //
 // Order within a frame, so that the live volume raycast can composite against our depth:
 //   drawOpaque(view)       translucent lines first (the floor grid: blended, no depth write, a
@@ -25,49 +26,10 @@
 
 #include <glm/glm.hpp>
 
+#include "vvrt/engine/render/geometry_list.h"
 #include "vvrt/engine/render/view.h"
 
 namespace vvrt::engine {
-
-// A cylinder between two points (the unit cylinder stretched along end − start). The drawn
-// radius is at least `minPixelRadius` pixels wherever it lies, so a thin ray never breaks up
-// into dashes when it is smaller than a pixel.
-struct CylinderInstance {
-  glm::vec3 start{0.0f};
-  float radius = 0.01f;
-  glm::vec3 end{0.0f, 0.0f, 1.0f};
-  float minPixelRadius = 0.0f;
-  glm::vec4 colour{1.0f};  // rgb, opacity
-};
-
-struct SphereInstance {
-  glm::vec3 centre{0.0f};
-  float radius = 0.01f;
-  glm::vec4 colour{1.0f};
-};
-
-// A unit mesh placed by a matrix (affine for boxes and quads; any for lines, so the box edges
-// under an inverse view-projection are a frustum).
-struct MeshInstance {
-  glm::mat4 transform{1.0f};
-  glm::vec4 colour{1.0f};
-};
-
-// Everything the pass draws, by primitive (see mesh.h for each unit shape). Opacity 1 is
-// opaque; below 1 the instance is drawn in the transparent pass (lines: in the background).
-struct GeometryList {
-  std::vector<CylinderInstance> cylinders;  // lit
-  std::vector<SphereInstance> spheres;      // lit
-  std::vector<MeshInstance> boxes;          // lit, the solid [−1,1]³ box
-  std::vector<MeshInstance> quads;          // unlit (a pixel's colour reads as itself), [−1,1]² XY
-  std::vector<MeshInstance> boxEdges;       // unlit lines, [−1,1]³'s 12 edges
-  std::vector<MeshInstance> grids;          // unlit lines, [−1,1]² XZ grid of kGridCells cells
-
-  static constexpr int kGridCells = 40;
-
-  void clear();
-  std::size_t instanceCount() const;
-};
 
 // Shading shared by the lit families: c' = c·(ambient + diffuse·max(N·L, 0)) with L fixed in eye
 // space (a headlight a little above and left of the eye, so spheres read as spheres and their
@@ -78,7 +40,7 @@ struct GeometryShading {
   glm::vec3 lightDirectionEye{-0.3f, 0.45f, 1.0f};  // towards the light, normalised by the pass
 };
 
-// How spheres are drawn: ray-cast impostors (the default), or 12×8 UV meshes (192 triangles
+// How spheres are drawn: ray-cast impostors (the default), or 12×8 UV meshes (168 triangles
 // each; kept for comparison and as the fallback where the impostor program fails to build).
 enum class SphereDrawing { Impostor, Mesh };
 

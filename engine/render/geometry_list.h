@@ -1,0 +1,54 @@
+// What the geometry pass draws, as plain CPU structs: instanced cylinders, spheres, boxes, quads
+// and lines (see mesh.h for each unit shape). No GL here: the teaching scene builds a list, the
+// sphere culling reads one, tests inspect one without a context. The instance structs are
+// tightly packed floats because their layout is the pass's vertex format (instance_families.h).
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+namespace vvrt::engine {
+
+// A cylinder between two points (the unit cylinder stretched along end − start). The drawn
+// radius is at least `minPixelRadius` pixels wherever it lies, so a thin ray never breaks up
+// into dashes when it is smaller than a pixel.
+struct CylinderInstance {
+  glm::vec3 start{0.0f};
+  float radius = 0.01f;
+  glm::vec3 end{0.0f, 0.0f, 1.0f};
+  float minPixelRadius = 0.0f;
+  glm::vec4 colour{1.0f};  // rgb, opacity
+};
+
+struct SphereInstance {
+  glm::vec3 centre{0.0f};
+  float radius = 0.01f;
+  glm::vec4 colour{1.0f};
+};
+
+// A unit mesh placed by a matrix (affine for boxes and quads; any for lines, so the box edges
+// under an inverse view-projection are a frustum).
+struct MeshInstance {
+  glm::mat4 transform{1.0f};
+  glm::vec4 colour{1.0f};
+};
+
+// Everything the pass draws, by primitive. Opacity 1 is opaque; below 1 the instance is drawn in
+// the transparent pass (lines: in the background).
+struct GeometryList {
+  std::vector<CylinderInstance> cylinders;  // lit
+  std::vector<SphereInstance> spheres;      // lit
+  std::vector<MeshInstance> boxes;          // lit, the solid [−1,1]³ box
+  std::vector<MeshInstance> quads;          // unlit (a pixel's colour reads as itself), [−1,1]² XY
+  std::vector<MeshInstance> boxEdges;       // unlit lines, [−1,1]³'s 12 edges
+  std::vector<MeshInstance> grids;          // unlit lines, [−1,1]² XZ grid of kGridCells cells
+
+  static constexpr int kGridCells = 40;
+
+  void clear();
+  std::size_t instanceCount() const;
+};
+
+}  // namespace vvrt::engine
