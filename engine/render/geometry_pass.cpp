@@ -36,6 +36,7 @@
 #include "vvrt/engine/gl/shader.h"
 #include "vvrt/engine/render/instance_families.h"
 #include "vvrt/engine/render/mesh.h"
+#include "vvrt/engine/render/sphere_culling.h"
 
 namespace vvrt::embedded {
 extern const std::string_view geometryShading;
@@ -78,192 +79,9 @@ constexpr std::array<Program, kFamilyCount> kProgramOf = {kCylinderProgram, kSph
 // depth; see geometry_thin_cylinder.vert), the rest the ray-cast impostor.
 constexpr float kThinCylinderPixels = 2.0f;
 
-// ---- hidden sample spheres ----------------------------------------------------------------------
-
-// Sphere impostors write their depth, so llvmpipe shades every fragment of every quad before the
-// depth test: 10^5 samples overlapping ray behind ray are tens of millions of fragments. Most of
-// them are hidden behind nearer samples, and those are found on the CPU per view: front to back
-// (roughly: the order only decides how many are found), each sphere is tested against a grid of
-// 4×4-pixel cells holding, per cell, a distance beyond which everything in the cell is hidden;
-// a sphere that can show writes what its own disc hides into the cells inside it.
-//
-// Both bounds are conservative, so a culled sphere could not have changed a pixel: a sphere at
-// distance D from the eye (perspective; orthographic: its depth, rays parallel) with radius r
-//   - covers no pixel centre outside its projected centre ± (r·f·(1 + |x|/z)/(z − r) + 1) pixels
-//     (f pixels per unit on the image plane, x its eye-space offset, z its depth), and no ray
-//     reaches it before D − r;
-//   - hides, in a cell whose pixel centres are all within δ pixels of its projected centre, all
-//     beyond D − √(r² − ρ²) on every ray there, ρ = D·δ/f (two rays δ pixels apart on the image
-//     plane differ by at most δ/f radians, so the ray passes within ρ of the centre).
-// A sphere is culled when every cell its bounding box touches hides from nearer than its D − r,
-// less a margin of 2 % of r and a few depth-buffer steps (so equal depths never decide). Spheres
-// near the near or far plane, and off-screen ones' absence, are handled apart: the former are
-// always drawn and hide nothing, the latter are dropped.
-constexpr int kCullCell = 2;
-// Tiles of kTileCells² cells hold their cells' largest value: most hidden spheres are found on
-// them alone.
-constexpr int kTileCells = 4;
-// Below this many opaque spheres the pass draws them all (the culling costs ~50 ns a sphere).
+// Below this many opaque spheres the pass draws them all (the culling costs ~50 ns a sphere;
+// sphere_culling.h).
 constexpr std::size_t kCullFrom = 2048;
-
-struct SphereCulling {
-  std::vector<float> cells, tiles;
-  std::vector<std::uint8_t> keep;
-  struct Candidate {
-    float distance, x, y, extentX, extentY;
-    std::uint32_t index;
-  };
-  std::vector<Candidate> candidates, sorted;
-  std::vector<std::uint32_t> bucketStart;
-};
-
-// Appends to `out`, in their original order, the spheres of `in` that can show in `view`.
-void cullHiddenSpheres(const std::vector<SphereInstance>& in, const View& view, SphereCulling& s,
-                       std::vector<SphereInstance>& out) {
-  const int W = std::max(view.viewport.z, 1), H = std::max(view.viewport.w, 1);
-  const glm::mat4& P = view.projection;
-  const bool perspective = P[2][3] != 0.0f;
-  const float fx = 0.5f * float(W) * std::abs(P[0][0]), fy = 0.5f * float(H) * std::abs(P[1][1]);
-  const float f = std::min(fx, fy);
-  // Near and far planes and the depth buffer's step (24 bits; NDC step 2^-23) from the projection.
-  float nearPlane = 0, farPlane = 0, step = 0;
-  if (perspective) {
-    nearPlane = P[3][2] / (P[2][2] - 1.0f);
-    farPlane = P[3][2] / (P[2][2] + 1.0f);
-    step = std::ldexp(1.0f, -23) / std::abs(P[3][2]);  // × depth²
-  } else {
-    nearPlane = (1.0f + P[3][2]) / P[2][2];
-    farPlane = (P[3][2] - 1.0f) / P[2][2];
-    step = std::ldexp(1.0f, -23) / std::abs(P[2][2]);
-  }
-  const bool usable = std::isfinite(nearPlane) && std::isfinite(farPlane) && farPlane > nearPlane && f > 0.0f &&
-                      (!perspective || nearPlane > 0.0f);
-  if (!usable) {
-    out.insert(out.end(), in.begin(), in.end());
-    return;
-  }
-  // 1. Project: always-drawn, dropped (off-screen) or a candidate.
-  s.keep.assign(in.size(), 1);
-  s.candidates.clear();
-  float nearest = INFINITY, farthest = 0.0f;
-  for (std::size_t i = 0; i < in.size(); ++i) {
-    const SphereInstance& sp = in[i];
-    const glm::vec4 C = view.view * glm::vec4(sp.centre, 1.0f);
-    const float depth = -C.z, r = sp.radius;
-    if (!(r > 0.0f) || !(depth - r > 1.01f * nearPlane) || !(depth + r < 0.99f * farPlane)) continue;
-    const glm::vec4 clip = P * C;
-    const float x = (clip.x / clip.w * 0.5f + 0.5f) * float(W), y = (clip.y / clip.w * 0.5f + 0.5f) * float(H);
-    float ex = fx * r + 1.0f, ey = fy * r + 1.0f, distance = depth;
-    if (perspective) {
-      ex = fx * r * (1.0f + std::abs(C.x) / depth) / (depth - r) + 1.0f;
-      ey = fy * r * (1.0f + std::abs(C.y) / depth) / (depth - r) + 1.0f;
-      distance = glm::length(glm::vec3(C));
-    }
-    if (!(x + ex >= 0.0f && x - ex <= float(W) && y + ey >= 0.0f && y - ey <= float(H))) {
-      s.keep[i] = 0;  // off-screen (NaN positions are kept)
-      if (std::isnan(x) || std::isnan(y)) s.keep[i] = 1;
-      continue;
-    }
-    s.candidates.push_back({distance, x, y, ex, ey, std::uint32_t(i)});
-    nearest = std::min(nearest, distance);
-    farthest = std::max(farthest, distance);
-  }
-  // 2. Roughly front to back: a counting sort on distance.
-  const std::size_t n = s.candidates.size();
-  const std::size_t buckets = std::clamp<std::size_t>(n / 4, 1, 4096);
-  const float scale = farthest > nearest ? float(buckets - 1) / (farthest - nearest) : 0.0f;
-  const auto bucketOf = [&](float d) { return std::min(buckets - 1, std::size_t((d - nearest) * scale)); };
-  s.bucketStart.assign(buckets + 1, 0);
-  for (const auto& c : s.candidates) ++s.bucketStart[bucketOf(c.distance) + 1];
-  for (std::size_t b = 0; b < buckets; ++b) s.bucketStart[b + 1] += s.bucketStart[b];
-  s.sorted.resize(n);
-  for (const auto& c : s.candidates) s.sorted[s.bucketStart[bucketOf(c.distance)]++] = c;
-  // 3. Test, then let the visible ones hide.
-  const int cw = (W + kCullCell - 1) / kCullCell, ch = (H + kCullCell - 1) / kCullCell;
-  const int tw = (cw + kTileCells - 1) / kTileCells, th = (ch + kTileCells - 1) / kTileCells;
-  s.cells.assign(std::size_t(cw) * std::size_t(ch), INFINITY);
-  s.tiles.assign(std::size_t(tw) * std::size_t(th), INFINITY);
-  const auto cellRange = [](float lo, float hi, int count, int& a, int& b) {
-    a = std::max(0, int(std::floor(lo / float(kCullCell))));
-    b = std::min(count - 1, int(std::floor(hi / float(kCullCell))));
-  };
-  for (const auto& c : s.sorted) {
-    const float r = in[c.index].radius;
-    const float depthStep = perspective ? step * c.distance * c.distance : step;
-    const float front = c.distance - r - (0.02f * r + 4.0f * depthStep);
-    int x0, x1, y0, y1;
-    cellRange(c.x - c.extentX, c.x + c.extentX, cw, x0, x1);
-    cellRange(c.y - c.extentY, c.y + c.extentY, ch, y0, y1);
-    if (!(x0 <= x1 && y0 <= y1)) continue;  // no pixel of the viewport (kept)
-    bool tilesHide = true;
-    for (int ty = y0 / kTileCells; ty <= y1 / kTileCells && tilesHide; ++ty) {
-      const float* row = &s.tiles[std::size_t(ty) * std::size_t(tw)];
-      for (int tx = x0 / kTileCells; tx <= x1 / kTileCells; ++tx) {
-        if (!(row[tx] < front)) {
-          tilesHide = false;
-          break;
-        }
-      }
-    }
-    if (tilesHide) {
-      s.keep[c.index] = 0;
-      continue;
-    }
-    bool hidden = true;
-    for (int cy = y0; cy <= y1 && hidden; ++cy) {
-      const float* row = &s.cells[std::size_t(cy) * std::size_t(cw)];
-      for (int cx = x0; cx <= x1; ++cx) {
-        if (!(row[cx] < front)) {
-          hidden = false;
-          break;
-        }
-      }
-    }
-    if (hidden) {
-      s.keep[c.index] = 0;
-      continue;
-    }
-    const float inner = perspective ? f * r / c.distance : f * r;  // pixels
-    const float toRho2 = perspective ? (c.distance / f) * (c.distance / f) : 1.0f / (f * f);
-    const float sphereFront = c.distance - r;  // no cell can get below this from this sphere
-    cellRange(c.x - inner, c.x + inner, cw, x0, x1);
-    cellRange(c.y - inner, c.y + inner, ch, y0, y1);
-    bool lowered = false;
-    for (int cy = y0; cy <= y1; ++cy) {
-      const float py0 = float(cy * kCullCell) + 0.5f, py1 = float(std::min((cy + 1) * kCullCell, H)) - 0.5f;
-      const float dy = std::max(std::abs(py0 - c.y), std::abs(py1 - c.y));
-      float* row = &s.cells[std::size_t(cy) * std::size_t(cw)];
-      for (int cx = x0; cx <= x1; ++cx) {
-        if (row[cx] <= sphereFront) continue;  // already hidden from nearer than this sphere could
-        const float px0 = float(cx * kCullCell) + 0.5f, px1 = float(std::min((cx + 1) * kCullCell, W)) - 0.5f;
-        const float dx = std::max(std::abs(px0 - c.x), std::abs(px1 - c.x));
-        const float rho2 = (dx * dx + dy * dy) * toRho2;
-        if (rho2 >= r * r) continue;
-        const float hides = c.distance - std::sqrt(r * r - rho2);
-        if (hides < row[cx]) {
-          row[cx] = hides;
-          lowered = true;
-        }
-      }
-    }
-    // The tiles those cells lie in: their largest cell again.
-    if (!lowered || x0 > x1 || y0 > y1) continue;
-    for (int ty = y0 / kTileCells; ty <= y1 / kTileCells; ++ty) {
-      for (int tx = x0 / kTileCells; tx <= x1 / kTileCells; ++tx) {
-        float largest = 0.0f;
-        const int cx1 = std::min(cw, (tx + 1) * kTileCells), cy1 = std::min(ch, (ty + 1) * kTileCells);
-        for (int cy = ty * kTileCells; cy < cy1; ++cy) {
-          const float* row = &s.cells[std::size_t(cy) * std::size_t(cw)];
-          for (int cx = tx * kTileCells; cx < cx1; ++cx) largest = std::max(largest, row[cx]);
-        }
-        s.tiles[std::size_t(ty) * std::size_t(tw) + std::size_t(tx)] = largest;
-      }
-    }
-  }
-  for (std::size_t i = 0; i < in.size(); ++i) {
-    if (s.keep[i]) out.push_back(in[i]);
-  }
-}
 
 }  // namespace
 
@@ -329,7 +147,7 @@ struct GeometryPass::Impl {
     CullSlot& slot = cullSlots[0].lastUse <= cullSlots[1].lastUse ? cullSlots[0] : cullSlots[1];
     visibleSpheres.clear();
     const auto start = std::chrono::steady_clock::now();
-    cullHiddenSpheres(opaqueSpheres, view, culling, visibleSpheres);
+    culling.cull(opaqueSpheres, view, visibleSpheres);
     stats.cullMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     upload(slot.buffer, visibleSpheres.data(), visibleSpheres.size() * sizeof(SphereInstance));
     slot.view = view.view;
