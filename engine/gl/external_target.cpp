@@ -4,7 +4,6 @@
 #include <glad/gl.h>
 
 #include <sstream>
-#include <utility>
 
 #include "vvrt/engine/gl/gl_check.h"
 #include "vvrt/engine/gl/gl_log.h"
@@ -12,14 +11,14 @@
 namespace vvrt::gl {
 
 ExternalTarget::ExternalTarget(unsigned int colourTexture, unsigned int depthTexture, glm::ivec2 size)
-    : size_(size), colour_(colourTexture), depth_(depthTexture) {
+    : depth_(depthTexture) {
   GLint previousTexture = 0, previousFramebuffer = 0;
   glGetIntegerv(GL_TEXTURE_BINDING_2D, &previousTexture);
   glGetIntegerv(GL_FRAMEBUFFER_BINDING, &previousFramebuffer);
   // 1. Our own depth when the owner gives none: the renderer depth-tests its passes.
   if (depth_ == 0) {
-    ownsDepth_ = true;
-    glGenTextures(1, &depth_);
+    ownDepth_ = makeTexture();
+    depth_ = ownDepth_.get();
     glBindTexture(GL_TEXTURE_2D, depth_);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
@@ -27,9 +26,9 @@ ExternalTarget::ExternalTarget(unsigned int colourTexture, unsigned int depthTex
                                GL_UNSIGNED_INT, nullptr));
   }
   // 2. Attach and check completeness.
-  glGenFramebuffers(1, &framebuffer_);
-  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
-  VVRT_GL_CHECK(glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, colour_, 0));
+  framebuffer_ = makeFramebuffer();
+  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_.get());
+  VVRT_GL_CHECK(glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, colourTexture, 0));
   VVRT_GL_CHECK(glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, depth_, 0));
   const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
   glBindTexture(GL_TEXTURE_2D, GLuint(previousTexture));
@@ -44,40 +43,6 @@ ExternalTarget::ExternalTarget(unsigned int colourTexture, unsigned int depthTex
     return;
   }
   state_ = TargetState::Ready;
-}
-
-ExternalTarget::~ExternalTarget() { release(); }
-
-ExternalTarget::ExternalTarget(ExternalTarget&& other) noexcept
-    : size_(other.size_),
-      state_(std::exchange(other.state_, TargetState::Empty)),
-      error_(std::move(other.error_)),
-      framebuffer_(std::exchange(other.framebuffer_, 0u)),
-      colour_(std::exchange(other.colour_, 0u)),
-      depth_(std::exchange(other.depth_, 0u)),
-      ownsDepth_(std::exchange(other.ownsDepth_, false)) {}
-
-ExternalTarget& ExternalTarget::operator=(ExternalTarget&& other) noexcept {
-  if (this != &other) {
-    release();
-    size_ = other.size_;
-    state_ = std::exchange(other.state_, TargetState::Empty);
-    error_ = std::move(other.error_);
-    framebuffer_ = std::exchange(other.framebuffer_, 0u);
-    colour_ = std::exchange(other.colour_, 0u);
-    depth_ = std::exchange(other.depth_, 0u);
-    ownsDepth_ = std::exchange(other.ownsDepth_, false);
-  }
-  return *this;
-}
-
-void ExternalTarget::release() {
-  if (framebuffer_ != 0) glDeleteFramebuffers(1, &framebuffer_);
-  if (ownsDepth_ && depth_ != 0) glDeleteTextures(1, &depth_);
-  framebuffer_ = 0;
-  depth_ = 0;
-  colour_ = 0;
-  ownsDepth_ = false;
 }
 
 }  // namespace vvrt::gl

@@ -11,6 +11,7 @@
 #include <glm/glm.hpp>
 
 #include "vvrt/engine/gl/framebuffer.h"
+#include "vvrt/engine/gl/gl_handle.h"
 
 namespace vvrt::gl {
 
@@ -20,30 +21,19 @@ class ExternalTarget {
   // colourTexture: a GL_TEXTURE_2D of `size`; depthTexture: a depth GL_TEXTURE_2D of the same
   // size, or 0 for a DEPTH_COMPONENT24 texture owned by this target.
   ExternalTarget(unsigned int colourTexture, unsigned int depthTexture, glm::ivec2 size);
-  ~ExternalTarget();
-  ExternalTarget(ExternalTarget&& other) noexcept;
-  ExternalTarget& operator=(ExternalTarget&& other) noexcept;
-  ExternalTarget(const ExternalTarget&) = delete;
-  ExternalTarget& operator=(const ExternalTarget&) = delete;
 
   TargetState state() const { return state_; }
   bool ready() const { return state_ == TargetState::Ready; }
   const std::string& error() const { return error_; }
-  unsigned int id() const { return framebuffer_; }
-  glm::ivec2 size() const { return size_; }
-  unsigned int colourTexture() const { return colour_; }
+  unsigned int id() const { return framebuffer_.get(); }
   unsigned int depthTexture() const { return depth_; }
 
  private:
-  void release();
-
-  glm::ivec2 size_{0};
   TargetState state_ = TargetState::Empty;
   std::string error_;
-  unsigned int framebuffer_ = 0;
-  unsigned int colour_ = 0;      // not owned
-  unsigned int depth_ = 0;       // owned when ownsDepth_
-  bool ownsDepth_ = false;
+  unsigned int depth_ = 0;  // the owner's, or ownDepth_'s
+  TextureHandle ownDepth_;
+  FramebufferHandle framebuffer_;  // last, so it goes before the depth texture it holds
 };
 
 }  // namespace vvrt::gl

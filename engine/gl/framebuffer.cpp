@@ -5,7 +5,6 @@
 
 #include <cstring>
 #include <sstream>
-#include <utility>
 
 #include "vvrt/engine/gl/gl_check.h"
 #include "vvrt/engine/gl/gl_log.h"
@@ -38,40 +37,8 @@ void setTextureSampling() {
 
 Framebuffer::Framebuffer(glm::ivec2 size, DepthFormat depth) : depthFormat_(depth) { resize(size); }
 
-Framebuffer::~Framebuffer() { release(); }
-
-Framebuffer::Framebuffer(Framebuffer&& other) noexcept
-    : size_(std::exchange(other.size_, glm::ivec2(0))),
-      depthFormat_(other.depthFormat_),
-      state_(std::exchange(other.state_, TargetState::Empty)),
-      error_(std::move(other.error_)),
-      framebuffer_(std::exchange(other.framebuffer_, 0u)),
-      colour_(std::exchange(other.colour_, 0u)),
-      depth_(std::exchange(other.depth_, 0u)) {}
-
-Framebuffer& Framebuffer::operator=(Framebuffer&& other) noexcept {
-  if (this != &other) {
-    release();
-    size_ = std::exchange(other.size_, glm::ivec2(0));
-    depthFormat_ = other.depthFormat_;
-    state_ = std::exchange(other.state_, TargetState::Empty);
-    error_ = std::move(other.error_);
-    framebuffer_ = std::exchange(other.framebuffer_, 0u);
-    colour_ = std::exchange(other.colour_, 0u);
-    depth_ = std::exchange(other.depth_, 0u);
-  }
-  return *this;
-}
-
-void Framebuffer::release() {
-  if (framebuffer_ != 0) glDeleteFramebuffers(1, &framebuffer_);
-  if (colour_ != 0) glDeleteTextures(1, &colour_);
-  if (depth_ != 0) glDeleteTextures(1, &depth_);
-  framebuffer_ = colour_ = depth_ = 0;
-}
-
 bool Framebuffer::resize(glm::ivec2 size) {
-  release();
+  objects_ = {};
   size_ = size;
   error_.clear();
   GLint maxSize = 0;
@@ -90,14 +57,14 @@ bool Framebuffer::resize(glm::ivec2 size) {
   glGetIntegerv(GL_FRAMEBUFFER_BINDING, &previousFramebuffer);
 
   // 1. Colour: RGBA8, the format the readback and PNG files use.
-  glGenTextures(1, &colour_);
-  glBindTexture(GL_TEXTURE_2D, colour_);
+  objects_.colour = makeTexture();
+  glBindTexture(GL_TEXTURE_2D, objects_.colour.get());
   setTextureSampling();
   VVRT_GL_CHECK(glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, size.x, size.y, 0, GL_RGBA,
                              GL_UNSIGNED_BYTE, nullptr));
   // 2. Depth as a texture, so that the raycaster can read it (RENDERING.md §4, hybrid scenes).
-  glGenTextures(1, &depth_);
-  glBindTexture(GL_TEXTURE_2D, depth_);
+  objects_.depth = makeTexture();
+  glBindTexture(GL_TEXTURE_2D, objects_.depth.get());
   setTextureSampling();
   if (depthFormat_ == DepthFormat::Depth32F) {
     VVRT_GL_CHECK(glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT32F, size.x, size.y, 0,
@@ -107,10 +74,10 @@ bool Framebuffer::resize(glm::ivec2 size) {
                                GL_DEPTH_COMPONENT, GL_UNSIGNED_INT, nullptr));
   }
   // 3. Attach and check completeness.
-  glGenFramebuffers(1, &framebuffer_);
-  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
-  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, colour_, 0);
-  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, depth_, 0);
+  objects_.framebuffer = makeFramebuffer();
+  glBindFramebuffer(GL_FRAMEBUFFER, objects_.framebuffer.get());
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, objects_.colour.get(), 0);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, objects_.depth.get(), 0);
   const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
 
   glBindTexture(GL_TEXTURE_2D, GLuint(previousTexture));
@@ -124,7 +91,7 @@ bool Framebuffer::resize(glm::ivec2 size) {
     error_ = os.str();
     state_ = TargetState::Failed;
     VVRT_LOG(LogLevel::Error, error_);
-    release();
+    objects_ = {};
     return false;
   }
   state_ = TargetState::Ready;
@@ -133,7 +100,7 @@ bool Framebuffer::resize(glm::ivec2 size) {
 
 bool Framebuffer::bind() const {
   if (state_ != TargetState::Ready) return false;
-  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
+  glBindFramebuffer(GL_FRAMEBUFFER, objects_.framebuffer.get());
   glViewport(0, 0, size_.x, size_.y);
   return true;
 }
@@ -150,7 +117,7 @@ std::vector<std::uint8_t> Framebuffer::readPixelsRgb8() const {
 
   const std::size_t rowBytes = std::size_t(size_.x) * 3u;
   std::vector<std::uint8_t> bottomUp(rowBytes * std::size_t(size_.y));
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, framebuffer_);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, objects_.framebuffer.get());
   glReadBuffer(GL_COLOR_ATTACHMENT0);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);  // RGB rows are not 4-byte multiples in general
   VVRT_GL_CHECK(glReadPixels(0, 0, size_.x, size_.y, GL_RGB, GL_UNSIGNED_BYTE, bottomUp.data()));

@@ -12,6 +12,8 @@
 
 #include <glm/glm.hpp>
 
+#include "vvrt/engine/gl/gl_handle.h"
+
 namespace vvrt::gl {
 
 enum class DepthFormat { Depth24, Depth32F };
@@ -22,11 +24,6 @@ class Framebuffer {
  public:
   Framebuffer() = default;
   explicit Framebuffer(glm::ivec2 size, DepthFormat depth = DepthFormat::Depth24);
-  ~Framebuffer();
-  Framebuffer(Framebuffer&& other) noexcept;
-  Framebuffer& operator=(Framebuffer&& other) noexcept;
-  Framebuffer(const Framebuffer&) = delete;
-  Framebuffer& operator=(const Framebuffer&) = delete;
 
   // (Re)creates the attachments at `size` (contents undefined); true when complete.
   bool resize(glm::ivec2 size);
@@ -44,21 +41,23 @@ class Framebuffer {
   bool ready() const { return state_ == TargetState::Ready; }
   const std::string& error() const { return error_; }
   glm::ivec2 size() const { return size_; }
-  DepthFormat depthFormat() const { return depthFormat_; }
-  unsigned int id() const { return framebuffer_; }
-  unsigned int colourTexture() const { return colour_; }
-  unsigned int depthTexture() const { return depth_; }
+  unsigned int id() const { return objects_.framebuffer.get(); }
+  unsigned int colourTexture() const { return objects_.colour.get(); }
+  unsigned int depthTexture() const { return objects_.depth.get(); }
 
  private:
-  void release();
+  // The GL objects, dropped together (resize, failure); the framebuffer is declared last so it
+  // goes first.
+  struct Objects {
+    TextureHandle colour, depth;
+    FramebufferHandle framebuffer;
+  };
 
   glm::ivec2 size_{0, 0};
   DepthFormat depthFormat_ = DepthFormat::Depth24;
   TargetState state_ = TargetState::Empty;
   std::string error_;
-  unsigned int framebuffer_ = 0;
-  unsigned int colour_ = 0;
-  unsigned int depth_ = 0;
+  Objects objects_;
 };
 
 }  // namespace vvrt::gl

@@ -89,33 +89,6 @@ std::string_view toString(ProgramState state) {
 
 ShaderProgram::ShaderProgram(std::string name) : name_(std::move(name)) {}
 
-ShaderProgram::~ShaderProgram() { release(); }
-
-ShaderProgram::ShaderProgram(ShaderProgram&& other) noexcept
-    : name_(std::move(other.name_)),
-      program_(std::exchange(other.program_, 0u)),
-      state_(std::exchange(other.state_, ProgramState::Empty)),
-      lastError_(std::move(other.lastError_)),
-      locations_(std::move(other.locations_)) {}
-
-ShaderProgram& ShaderProgram::operator=(ShaderProgram&& other) noexcept {
-  if (this != &other) {
-    release();
-    name_ = std::move(other.name_);
-    program_ = std::exchange(other.program_, 0u);
-    state_ = std::exchange(other.state_, ProgramState::Empty);
-    lastError_ = std::move(other.lastError_);
-    locations_ = std::move(other.locations_);
-  }
-  return *this;
-}
-
-void ShaderProgram::release() {
-  if (program_ != 0) glDeleteProgram(program_);
-  program_ = 0;
-  locations_.clear();
-}
-
 bool ShaderProgram::build(const ShaderStageSource& vertex, const ShaderStageSource& fragment) {
   return build(assemble(vertex), assemble(fragment));
 }
@@ -151,13 +124,13 @@ bool ShaderProgram::build(std::string_view vertexSource, std::string_view fragme
 
   // 3. Swap in the new program, or keep the previous one.
   if (program == 0) {
-    state_ = program_ != 0 ? ProgramState::FailedKeptPrevious : ProgramState::Failed;
+    state_ = program_ ? ProgramState::FailedKeptPrevious : ProgramState::Failed;
     lastError_ = error;
-    VVRT_LOG(LogLevel::Error, error << (program_ != 0 ? "\n(keeping the previous program)" : ""));
+    VVRT_LOG(LogLevel::Error, error << (program_ ? "\n(keeping the previous program)" : ""));
     return false;
   }
-  release();
-  program_ = program;
+  program_.reset(program);
+  locations_.clear();  // the new program's uniforms may lie elsewhere
   source_ = std::string(vertexSource) + "\n" + std::string(fragmentSource);
   state_ = ProgramState::Ready;
   lastError_.clear();
@@ -165,15 +138,15 @@ bool ShaderProgram::build(std::string_view vertexSource, std::string_view fragme
 }
 
 bool ShaderProgram::use() const {
-  glUseProgram(program_);
-  return program_ != 0;
+  glUseProgram(program_.get());
+  return bool(program_);
 }
 
 int ShaderProgram::uniformLocation(std::string_view uniform) {
-  if (program_ == 0) return -1;
+  if (!program_) return -1;
   if (auto it = locations_.find(uniform); it != locations_.end()) return it->second;
   const std::string key(uniform);
-  const GLint location = glGetUniformLocation(program_, key.c_str());
+  const GLint location = glGetUniformLocation(program_.get(), key.c_str());
   if (location < 0) {
     // A name the sources never mention is a mistake worth a warning; one they declare but this
     // variant compiled out (the raycaster's programs per method and lighting share one uniform
@@ -196,9 +169,9 @@ void ShaderProgram::withLocation(std::string_view uniform, SetFn set) {
   }
   GLint current = 0;
   glGetIntegerv(GL_CURRENT_PROGRAM, &current);
-  if (GLuint(current) != program_) glUseProgram(program_);
+  if (GLuint(current) != program_.get()) glUseProgram(program_.get());
   set(location);
-  if (GLuint(current) != program_) glUseProgram(GLuint(current));
+  if (GLuint(current) != program_.get()) glUseProgram(GLuint(current));
 }
 
 // With 4.1 the lambdas use glProgramUniform*, otherwise glUniform* on the bound program.
@@ -213,25 +186,25 @@ void ShaderProgram::withLocation(std::string_view uniform, SetFn set) {
     });                                                                                   \
   }
 
-VVRT_SET_UNIFORM(float, glProgramUniform1f(program_, location, value), glUniform1f(location, value))
-VVRT_SET_UNIFORM(int, glProgramUniform1i(program_, location, value), glUniform1i(location, value))
-VVRT_SET_UNIFORM(const glm::vec2&, glProgramUniform2fv(program_, location, 1, glm::value_ptr(value)),
+VVRT_SET_UNIFORM(float, glProgramUniform1f(program_.get(), location, value), glUniform1f(location, value))
+VVRT_SET_UNIFORM(int, glProgramUniform1i(program_.get(), location, value), glUniform1i(location, value))
+VVRT_SET_UNIFORM(const glm::vec2&, glProgramUniform2fv(program_.get(), location, 1, glm::value_ptr(value)),
                  glUniform2fv(location, 1, glm::value_ptr(value)))
-VVRT_SET_UNIFORM(const glm::vec3&, glProgramUniform3fv(program_, location, 1, glm::value_ptr(value)),
+VVRT_SET_UNIFORM(const glm::vec3&, glProgramUniform3fv(program_.get(), location, 1, glm::value_ptr(value)),
                  glUniform3fv(location, 1, glm::value_ptr(value)))
-VVRT_SET_UNIFORM(const glm::vec4&, glProgramUniform4fv(program_, location, 1, glm::value_ptr(value)),
+VVRT_SET_UNIFORM(const glm::vec4&, glProgramUniform4fv(program_.get(), location, 1, glm::value_ptr(value)),
                  glUniform4fv(location, 1, glm::value_ptr(value)))
-VVRT_SET_UNIFORM(const glm::ivec2&, glProgramUniform2iv(program_, location, 1, glm::value_ptr(value)),
+VVRT_SET_UNIFORM(const glm::ivec2&, glProgramUniform2iv(program_.get(), location, 1, glm::value_ptr(value)),
                  glUniform2iv(location, 1, glm::value_ptr(value)))
-VVRT_SET_UNIFORM(const glm::ivec3&, glProgramUniform3iv(program_, location, 1, glm::value_ptr(value)),
+VVRT_SET_UNIFORM(const glm::ivec3&, glProgramUniform3iv(program_.get(), location, 1, glm::value_ptr(value)),
                  glUniform3iv(location, 1, glm::value_ptr(value)))
-VVRT_SET_UNIFORM(const glm::ivec4&, glProgramUniform4iv(program_, location, 1, glm::value_ptr(value)),
+VVRT_SET_UNIFORM(const glm::ivec4&, glProgramUniform4iv(program_.get(), location, 1, glm::value_ptr(value)),
                  glUniform4iv(location, 1, glm::value_ptr(value)))
 VVRT_SET_UNIFORM(const glm::mat3&,
-                 glProgramUniformMatrix3fv(program_, location, 1, GL_FALSE, glm::value_ptr(value)),
+                 glProgramUniformMatrix3fv(program_.get(), location, 1, GL_FALSE, glm::value_ptr(value)),
                  glUniformMatrix3fv(location, 1, GL_FALSE, glm::value_ptr(value)))
 VVRT_SET_UNIFORM(const glm::mat4&,
-                 glProgramUniformMatrix4fv(program_, location, 1, GL_FALSE, glm::value_ptr(value)),
+                 glProgramUniformMatrix4fv(program_.get(), location, 1, GL_FALSE, glm::value_ptr(value)),
                  glUniformMatrix4fv(location, 1, GL_FALSE, glm::value_ptr(value)))
 
 #undef VVRT_SET_UNIFORM

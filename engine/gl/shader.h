@@ -13,6 +13,8 @@
 
 #include <glm/glm.hpp>
 
+#include "vvrt/engine/gl/gl_handle.h"
+
 namespace vvrt::gl {
 
 struct ShaderStageSource {
@@ -31,11 +33,6 @@ std::string_view toString(ProgramState state);
 class ShaderProgram {
  public:
   explicit ShaderProgram(std::string name);
-  ~ShaderProgram();
-  ShaderProgram(ShaderProgram&& other) noexcept;
-  ShaderProgram& operator=(ShaderProgram&& other) noexcept;
-  ShaderProgram(const ShaderProgram&) = delete;
-  ShaderProgram& operator=(const ShaderProgram&) = delete;
 
   // Compiles and links; true when the new program replaced the old one. On failure the state
   // becomes Failed or FailedKeptPrevious and lastError() holds the logged message.
@@ -47,8 +44,8 @@ class ShaderProgram {
   bool use() const;
 
   ProgramState state() const { return state_; }
-  bool usable() const { return program_ != 0; }
-  unsigned int id() const { return program_; }
+  bool usable() const { return bool(program_); }
+  unsigned int id() const { return program_.get(); }
   const std::string& name() const { return name_; }
   const std::string& lastError() const { return lastError_; }
 
@@ -71,13 +68,12 @@ class ShaderProgram {
     using is_transparent = void;
     std::size_t operator()(std::string_view s) const { return std::hash<std::string_view>{}(s); }
   };
-  void release();
   // Runs `set(location)` with the program bound (glProgramUniform needs 4.1; 3.3 binds).
   template <typename SetFn>
   void withLocation(std::string_view uniform, SetFn set);
 
   std::string name_;
-  unsigned int program_ = 0;
+  ProgramHandle program_;
   ProgramState state_ = ProgramState::Empty;
   std::string lastError_;
   std::string source_;  // the current program's stages, to tell a typo from a compiled-out uniform

@@ -1,32 +1,10 @@
 #include "vvrt/engine/gl/texture2d.h"
 
-#include <utility>
-
 #include <glad/gl.h>
 
 #include "vvrt/engine/gl/gl_check.h"
 
 namespace vvrt::gl {
-
-Texture2D::~Texture2D() { release(); }
-
-Texture2D::Texture2D(Texture2D&& other) noexcept
-    : texture_(std::exchange(other.texture_, 0u)), size_(std::exchange(other.size_, glm::ivec2(0))) {}
-
-Texture2D& Texture2D::operator=(Texture2D&& other) noexcept {
-  if (this != &other) {
-    release();
-    texture_ = std::exchange(other.texture_, 0u);
-    size_ = std::exchange(other.size_, glm::ivec2(0));
-  }
-  return *this;
-}
-
-void Texture2D::release() {
-  if (texture_ != 0) glDeleteTextures(1, &texture_);
-  texture_ = 0;
-  size_ = glm::ivec2(0);
-}
 
 bool Texture2D::uploadRgb8(glm::ivec2 size, const std::vector<std::uint8_t>& rgb, TextureFilter filter) {
   if (size.x < 1 || size.y < 1 || rgb.size() != std::size_t(size.x) * std::size_t(size.y) * 3) return false;
@@ -41,8 +19,8 @@ bool Texture2D::uploadRgba8(glm::ivec2 size, const std::vector<std::uint8_t>& rg
 bool Texture2D::upload(glm::ivec2 size, const std::uint8_t* data, bool alpha, TextureFilter filter) {
   GLint previous = 0;
   glGetIntegerv(GL_TEXTURE_BINDING_2D, &previous);
-  if (texture_ == 0) glGenTextures(1, &texture_);
-  glBindTexture(GL_TEXTURE_2D, texture_);
+  if (!texture_) texture_ = makeTexture();
+  glBindTexture(GL_TEXTURE_2D, texture_.get());
   const GLint f = filter == TextureFilter::Nearest ? GL_NEAREST : GL_LINEAR;
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, f);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, f);

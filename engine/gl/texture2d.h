@@ -8,33 +8,27 @@
 
 #include <glm/glm.hpp>
 
+#include "vvrt/engine/gl/gl_handle.h"
+
 namespace vvrt::gl {
 
 enum class TextureFilter { Nearest, Linear };
 
 class Texture2D {
  public:
-  Texture2D() = default;
-  ~Texture2D();
-  Texture2D(Texture2D&& other) noexcept;
-  Texture2D& operator=(Texture2D&& other) noexcept;
-  Texture2D(const Texture2D&) = delete;
-  Texture2D& operator=(const Texture2D&) = delete;
-
   // Uploads tightly packed RGB8 (3 bytes a pixel) or RGBA8 (4) with row 0 at the top of the
   // image (stored so that texture coordinate v = 0 is the top row, as ImGui draws images).
   // (Re)allocates when the size changes. False when the byte count does not match the size.
   bool uploadRgb8(glm::ivec2 size, const std::vector<std::uint8_t>& rgb, TextureFilter filter = TextureFilter::Nearest);
   bool uploadRgba8(glm::ivec2 size, const std::vector<std::uint8_t>& rgba, TextureFilter filter = TextureFilter::Nearest);
 
-  unsigned int id() const { return texture_; }
+  unsigned int id() const { return texture_.get(); }
   glm::ivec2 size() const { return size_; }
-  bool empty() const { return texture_ == 0; }
-  void release();
+  bool empty() const { return !texture_; }
 
  private:
   bool upload(glm::ivec2 size, const std::uint8_t* data, bool alpha, TextureFilter filter);
-  unsigned int texture_ = 0;
+  TextureHandle texture_;
   glm::ivec2 size_{0};
 };
 

@@ -32,7 +32,7 @@
 #include <type_traits>
 
 #include "vvrt/engine/gl/gl_check.h"
-#include "vvrt/engine/gl/gl_log.h"
+#include "vvrt/engine/gl/gl_handle.h"
 #include "vvrt/engine/gl/shader.h"
 #include "vvrt/engine/render/instance_families.h"
 #include "vvrt/engine/render/mesh.h"
@@ -96,8 +96,8 @@ struct GeometryPass::Impl {
   Mesh cylinderMesh;                      // the mesh path's 8-sided cylinder
   SphereDrawing sphereDrawing = SphereDrawing::Impostor;
   CylinderDrawing cylinderDrawing = CylinderDrawing::Impostor;
-  std::array<GLuint, kFamilyCount> opaqueBuffers{};
-  std::array<GLuint, kFamilyCount> transparentBuffers{};
+  std::array<gl::BufferHandle, kFamilyCount> opaqueBuffers;
+  std::array<gl::BufferHandle, kFamilyCount> transparentBuffers;
   // Opaque instances are uploaded; transparent ones stay here for each view's sort.
   std::array<std::size_t, kFamilyCount> opaqueCounts{};
   std::vector<CylinderInstance> transparentCylinders;
@@ -126,7 +126,7 @@ struct GeometryPass::Impl {
     glm::mat4 view{0.0f}, projection{0.0f};
     glm::ivec4 viewport{0};
     std::uint64_t generation = 0;
-    GLuint buffer = 0;
+    gl::BufferHandle buffer;
     std::size_t visible = 0;
     std::uint64_t lastUse = 0;
   };
@@ -193,8 +193,8 @@ struct GeometryPass::Impl {
     uploadOpaque(family, opaque.data(), opaque.size() * sizeof(T));
   }
 
-  static void upload(GLuint buffer, const void* data, std::size_t bytes) {
-    glBindBuffer(GL_ARRAY_BUFFER, buffer);
+  static void upload(const gl::BufferHandle& buffer, const void* data, std::size_t bytes) {
+    glBindBuffer(GL_ARRAY_BUFFER, buffer.get());
     // Orphan, then fill: the driver need not wait for last frame's draws from this buffer.
     VVRT_GL_CHECK(glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(bytes), nullptr, GL_STREAM_DRAW));
     if (bytes > 0) glBufferSubData(GL_ARRAY_BUFFER, 0, GLsizeiptr(bytes), data);
@@ -267,18 +267,12 @@ GeometryPass::GeometryPass() : impl_(std::make_unique<Impl>()) {
   impl_->meshes[kQuads] = Mesh(makeQuadMesh());
   impl_->meshes[kBoxEdges] = Mesh(makeBoxEdgesMesh());
   impl_->meshes[kGrids] = Mesh(makeGridMesh(GeometryList::kGridCells));
-  glGenBuffers(kFamilyCount, impl_->opaqueBuffers.data());
-  glGenBuffers(kFamilyCount, impl_->transparentBuffers.data());
-  for (Impl::CullSlot& slot : impl_->cullSlots) glGenBuffers(1, &slot.buffer);
-  glBindBuffer(GL_ARRAY_BUFFER, 0);
+  for (gl::BufferHandle& buffer : impl_->opaqueBuffers) buffer = gl::makeBuffer();
+  for (gl::BufferHandle& buffer : impl_->transparentBuffers) buffer = gl::makeBuffer();
+  for (Impl::CullSlot& slot : impl_->cullSlots) slot.buffer = gl::makeBuffer();
 }
 
-GeometryPass::~GeometryPass() {
-  if (!impl_) return;
-  glDeleteBuffers(kFamilyCount, impl_->opaqueBuffers.data());
-  glDeleteBuffers(kFamilyCount, impl_->transparentBuffers.data());
-  for (Impl::CullSlot& slot : impl_->cullSlots) glDeleteBuffers(1, &slot.buffer);
-}
+GeometryPass::~GeometryPass() = default;
 
 bool GeometryPass::ready() const {
   return std::all_of(impl_->programs.begin(), impl_->programs.end(),
@@ -287,8 +281,6 @@ bool GeometryPass::ready() const {
 
 void GeometryPass::setSphereDrawing(SphereDrawing drawing) { impl_->sphereDrawing = drawing; }
 void GeometryPass::setSphereCulling(bool on) { impl_->cullSpheres = on; }
-bool GeometryPass::sphereCulling() const { return impl_->cullSpheres; }
-SphereDrawing GeometryPass::sphereDrawing() const { return impl_->sphereDrawing; }
 void GeometryPass::setCylinderDrawing(CylinderDrawing drawing) { impl_->cylinderDrawing = drawing; }
 CylinderDrawing GeometryPass::cylinderDrawing() const { return impl_->cylinderDrawing; }
 
@@ -381,7 +373,7 @@ void GeometryPass::drawOpaque(const View& view) {
     const std::size_t n = m.transparentMeshes[f].size();
     if (n == 0 || !useProgram(m.programs[kLineProgram], kLineProgram, view, shading_, false)) continue;
     glBindVertexArray(m.meshes[f].vertexArray());
-    pointInstanceAttributes(f, m.transparentBuffers[f], 0);
+    pointInstanceAttributes(f, m.transparentBuffers[f].get(), 0);
     m.meshes[f].drawInstanced(int(n));
     ++stats_.drawCalls;
   }
@@ -395,10 +387,10 @@ void GeometryPass::drawOpaque(const View& view) {
   stats_.cullMs = 0;
   for (Family f : {kSpheres, kBoxes, kQuads, kCylinders, kBoxEdges, kGrids}) {
     std::size_t n = m.opaqueCounts[f];
-    GLuint buffer = m.opaqueBuffers[f];
+    GLuint buffer = m.opaqueBuffers[f].get();
     if (f == kSpheres && n > 0 && m.cullingApplies()) {
       const Impl::CullSlot& slot = m.culledFor(view, stats_);
-      buffer = slot.buffer;
+      buffer = slot.buffer.get();
       n = slot.visible;
     }
     // Cylinder impostors: two programs over the same instances, the ray-cast one for the thick
@@ -480,7 +472,7 @@ void GeometryPass::drawTransparent(const View& view) {
     while (end < m.items.size() && m.items[end].family == f) ++end;
     if (useProgram(m.programFor(f), m.programIdFor(f), view, shading_, kLit[f])) {
       glBindVertexArray(m.meshFor(f).vertexArray());
-      pointInstanceAttributes(f, m.transparentBuffers[f], slot[k]);
+      pointInstanceAttributes(f, m.transparentBuffers[f].get(), slot[k]);
       const int count = int(end - k);
       if (f == kBoxes) {
         // A box seen through itself: its far faces first, then its near ones.

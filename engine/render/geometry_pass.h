@@ -16,8 +16,8 @@
 // Spheres and cylinders are ray-cast impostors (a quad each; the fragment shader finds the true
 // surface and writes its depth), so they are exactly round and cost two triangles each; cylinders
 // only a few pixels wide (the rays) take a cheaper quad whose depth is the surface's to within
-// the radius. Opaque spheres hidden behind nearer ones are left out per view (the picture
-// is the same to the bit; tests/engine/test_teaching_scene.cpp checks it).
+// the radius. Opaque spheres hidden behind nearer ones are left out per view (sphere_culling.h;
+// the picture is the same to the bit, tests/engine/test_teaching_scene.cpp checks it).
 #pragma once
 
 #include <cstddef>
@@ -76,12 +76,10 @@ class GeometryPass {
   void draw(const GeometryList& list, const View& view);
 
   void setSphereDrawing(SphereDrawing drawing);
-  SphereDrawing sphereDrawing() const;
   // Opaque sample spheres hidden behind nearer ones are left out per view, when there are many
-  // (see geometry_pass.cpp: the bounds are conservative, the picture does not change). On by
+  // (sphere_culling.h: the bounds are conservative, the picture does not change). On by
   // default; off draws them all.
   void setSphereCulling(bool on);
-  bool sphereCulling() const;
   void setCylinderDrawing(CylinderDrawing drawing);
   CylinderDrawing cylinderDrawing() const;
 

@@ -159,11 +159,11 @@ Mesh::Mesh(const MeshData& data) : topology_(data.topology) {
     const glm::vec3 n = i < data.normals.size() ? data.normals[i] : glm::vec3(0.0f);
     interleaved.insert(interleaved.end(), {data.positions[i].x, data.positions[i].y, data.positions[i].z, n.x, n.y, n.z});
   }
-  glGenVertexArrays(1, &vertexArray_);
-  glGenBuffers(1, &vertexBuffer_);
-  glGenBuffers(1, &indexBuffer_);
-  glBindVertexArray(vertexArray_);
-  glBindBuffer(GL_ARRAY_BUFFER, vertexBuffer_);
+  vertexArray_ = gl::makeVertexArray();
+  vertexBuffer_ = gl::makeBuffer();
+  indexBuffer_ = gl::makeBuffer();
+  glBindVertexArray(vertexArray_.get());
+  glBindBuffer(GL_ARRAY_BUFFER, vertexBuffer_.get());
   VVRT_GL_CHECK(glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(interleaved.size() * sizeof(float)), interleaved.data(),
                              GL_STATIC_DRAW));
   glEnableVertexAttribArray(0);
@@ -172,7 +172,7 @@ Mesh::Mesh(const MeshData& data) : topology_(data.topology) {
   glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float),
                         reinterpret_cast<const void*>(3 * sizeof(float)));
   // The element buffer binding is vertex-array state: it stays with this mesh.
-  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, indexBuffer_);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, indexBuffer_.get());
   VVRT_GL_CHECK(glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(data.indices.size() * sizeof(std::uint32_t)),
                              data.indices.data(), GL_STATIC_DRAW));
   glBindVertexArray(0);
@@ -180,33 +180,9 @@ Mesh::Mesh(const MeshData& data) : topology_(data.topology) {
   indexCount_ = int(data.indices.size());
 }
 
-Mesh::~Mesh() { release(); }
-
-Mesh::Mesh(Mesh&& other) noexcept { *this = std::move(other); }
-
-Mesh& Mesh::operator=(Mesh&& other) noexcept {
-  if (this != &other) {
-    release();
-    vertexArray_ = std::exchange(other.vertexArray_, 0u);
-    vertexBuffer_ = std::exchange(other.vertexBuffer_, 0u);
-    indexBuffer_ = std::exchange(other.indexBuffer_, 0u);
-    indexCount_ = std::exchange(other.indexCount_, 0);
-    topology_ = other.topology_;
-  }
-  return *this;
-}
-
-void Mesh::release() {
-  if (vertexArray_ != 0) glDeleteVertexArrays(1, &vertexArray_);
-  if (vertexBuffer_ != 0) glDeleteBuffers(1, &vertexBuffer_);
-  if (indexBuffer_ != 0) glDeleteBuffers(1, &indexBuffer_);
-  vertexArray_ = vertexBuffer_ = indexBuffer_ = 0;
-  indexCount_ = 0;
-}
-
 void Mesh::drawInstanced(int instances) const {
-  if (vertexArray_ == 0 || instances <= 0 || indexCount_ == 0) return;
-  glBindVertexArray(vertexArray_);
+  if (!vertexArray_ || instances <= 0 || indexCount_ == 0) return;
+  glBindVertexArray(vertexArray_.get());
   VVRT_GL_CHECK(glDrawElementsInstanced(topology_ == MeshTopology::Lines ? GL_LINES : GL_TRIANGLES, indexCount_,
                                         GL_UNSIGNED_INT, nullptr, instances));
 }

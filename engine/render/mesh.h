@@ -18,6 +18,8 @@
 
 #include <glm/glm.hpp>
 
+#include "vvrt/engine/gl/gl_handle.h"
+
 namespace vvrt::engine {
 
 enum class MeshTopology { Triangles, Lines };
@@ -42,27 +44,17 @@ class Mesh {
  public:
   Mesh() = default;
   explicit Mesh(const MeshData& data);
-  ~Mesh();
-  Mesh(Mesh&& other) noexcept;
-  Mesh& operator=(Mesh&& other) noexcept;
-  Mesh(const Mesh&) = delete;
-  Mesh& operator=(const Mesh&) = delete;
 
   // Draws `instances` instances with this mesh's vertex array bound (it stays bound, so the
   // caller may have re-pointed instance attributes on it just before).
   void drawInstanced(int instances) const;
 
-  unsigned int vertexArray() const { return vertexArray_; }
-  int indexCount() const { return indexCount_; }
-  MeshTopology topology() const { return topology_; }
-  bool empty() const { return vertexArray_ == 0; }
+  unsigned int vertexArray() const { return vertexArray_.get(); }
 
  private:
-  void release();
-
-  unsigned int vertexArray_ = 0;
-  unsigned int vertexBuffer_ = 0;
-  unsigned int indexBuffer_ = 0;
+  gl::BufferHandle vertexBuffer_;
+  gl::BufferHandle indexBuffer_;
+  gl::VertexArrayHandle vertexArray_;  // last, so it goes before the buffers it points at
   int indexCount_ = 0;
   MeshTopology topology_ = MeshTopology::Triangles;
 };
