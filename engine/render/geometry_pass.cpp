@@ -227,6 +227,48 @@ struct GeometryPass::Impl {
     return f == kBoxes || (f == kSpheres && !impostors()) || (f == kCylinders && !cylinderImpostors());
   }
 
+  // drawTransparent, 1: every transparent instance by its centre's distance from the eye, far
+  // first (into items).
+  void sortTransparent(glm::vec3 eye) {
+    items.clear();
+    const auto add = [&](Family f, std::size_t i, glm::vec3 centre) {
+      const glm::vec3 d = centre - eye;
+      items.push_back({glm::dot(d, d), f, std::uint32_t(i)});
+    };
+    for (std::size_t i = 0; i < transparentCylinders.size(); ++i) add(kCylinders, i, centreOf(transparentCylinders[i]));
+    for (std::size_t i = 0; i < transparentSpheres.size(); ++i) add(kSpheres, i, centreOf(transparentSpheres[i]));
+    for (Family f : {kBoxes, kQuads}) {
+      for (std::size_t i = 0; i < transparentMeshes[f].size(); ++i) add(f, i, centreOf(transparentMeshes[f][i]));
+    }
+    std::stable_sort(items.begin(), items.end(), [](const Item& a, const Item& b) { return a.distance2 > b.distance2; });
+  }
+
+  // drawTransparent, 2: each family's instances uploaded in that order, so a run of consecutive
+  // items of one family is a contiguous range of its buffer. Returns each item's place in its
+  // family's buffer.
+  std::vector<std::uint32_t> uploadTransparentInOrder() {
+    std::array<std::size_t, kFamilyCount> position{};
+    std::vector<std::uint32_t> slot(items.size());
+    std::vector<CylinderInstance> cylinders;
+    std::vector<SphereInstance> spheres;
+    std::array<std::vector<MeshInstance>, kFamilyCount> meshInstances;
+    for (std::size_t k = 0; k < items.size(); ++k) {
+      const Item& item = items[k];
+      slot[k] = std::uint32_t(position[item.family]++);
+      switch (item.family) {
+        case kCylinders: cylinders.push_back(transparentCylinders[item.index]); break;
+        case kSpheres: spheres.push_back(transparentSpheres[item.index]); break;
+        default: meshInstances[item.family].push_back(transparentMeshes[item.family][item.index]); break;
+      }
+    }
+    upload(transparentBuffers[kCylinders], cylinders.data(), cylinders.size() * sizeof(CylinderInstance));
+    upload(transparentBuffers[kSpheres], spheres.data(), spheres.size() * sizeof(SphereInstance));
+    for (Family f : {kBoxes, kQuads}) {
+      upload(transparentBuffers[f], meshInstances[f].data(), meshInstances[f].size() * sizeof(MeshInstance));
+    }
+    return slot;
+  }
+
   // Scratch for the opaque halves (kept to reuse their capacity).
   std::vector<CylinderInstance> opaqueCylinders;
   std::vector<SphereInstance> opaqueSpheres;
@@ -418,47 +460,11 @@ void GeometryPass::drawOpaque(const View& view) {
 
 void GeometryPass::drawTransparent(const View& view) {
   Impl& m = *impl_;
-  // 1. Order: every transparent instance by its centre's distance from the eye, far first.
-  const glm::vec3 eye = view.eyePosition();
-  m.items.clear();
-  const auto add = [&](Family f, std::size_t i, glm::vec3 centre) {
-    const glm::vec3 d = centre - eye;
-    m.items.push_back({glm::dot(d, d), f, std::uint32_t(i)});
-  };
-  for (std::size_t i = 0; i < m.transparentCylinders.size(); ++i) add(kCylinders, i, centreOf(m.transparentCylinders[i]));
-  for (std::size_t i = 0; i < m.transparentSpheres.size(); ++i) add(kSpheres, i, centreOf(m.transparentSpheres[i]));
-  for (Family f : {kBoxes, kQuads}) {
-    for (std::size_t i = 0; i < m.transparentMeshes[f].size(); ++i) add(f, i, centreOf(m.transparentMeshes[f][i]));
-  }
+  m.sortTransparent(view.eyePosition());
   if (m.items.empty()) return;
-  std::stable_sort(m.items.begin(), m.items.end(),
-                   [](const Impl::Item& a, const Impl::Item& b) { return a.distance2 > b.distance2; });
+  const std::vector<std::uint32_t> slot = m.uploadTransparentInOrder();
 
-  // 2. Each family's instances uploaded in that order, so a run of consecutive items of one
-  // family is a contiguous range of its buffer.
-  std::array<std::size_t, kFamilyCount> position{};
-  std::vector<std::uint32_t> slot(m.items.size());
-  {
-    std::vector<CylinderInstance> cylinders;
-    std::vector<SphereInstance> spheres;
-    std::array<std::vector<MeshInstance>, kFamilyCount> meshes;
-    for (std::size_t k = 0; k < m.items.size(); ++k) {
-      const Impl::Item& item = m.items[k];
-      slot[k] = std::uint32_t(position[item.family]++);
-      switch (item.family) {
-        case kCylinders: cylinders.push_back(m.transparentCylinders[item.index]); break;
-        case kSpheres: spheres.push_back(m.transparentSpheres[item.index]); break;
-        default: meshes[item.family].push_back(m.transparentMeshes[item.family][item.index]); break;
-      }
-    }
-    Impl::upload(m.transparentBuffers[kCylinders], cylinders.data(), cylinders.size() * sizeof(CylinderInstance));
-    Impl::upload(m.transparentBuffers[kSpheres], spheres.data(), spheres.size() * sizeof(SphereInstance));
-    for (Family f : {kBoxes, kQuads}) {
-      Impl::upload(m.transparentBuffers[f], meshes[f].data(), meshes[f].size() * sizeof(MeshInstance));
-    }
-  }
-
-  // 3. Draw the runs: blended, depth tested against the opaque pass, not written (the grey box
+  // Draw the runs: blended, depth tested against the opaque pass, not written (the grey box
   // must not hide the rays inside it, nor the screen the rays behind it).
   glViewport(view.viewport.x, view.viewport.y, view.viewport.z, view.viewport.w);
   glEnable(GL_DEPTH_TEST);
