@@ -83,7 +83,7 @@ void SphereCulling::cull(const std::vector<SphereInstance>& in, const View& view
 }
 
 // 1. Each sphere kept (near the near or far plane, or NaN), dropped (off-screen) or a candidate.
-void SphereCulling::project(const std::vector<SphereInstance>& in, const View& view, const Frame& fr) {
+void SphereCulling::project(const std::vector<SphereInstance>& in, const View& view, Frame fr) {
   const float W = float(fr.width), H = float(fr.height);
   keep_.assign(in.size(), 1);
   candidates_.clear();
@@ -126,7 +126,7 @@ void SphereCulling::sortFrontToBack() {
 }
 
 // 3. In that order: a sphere hidden by the nearer ones is dropped, a visible one hides.
-void SphereCulling::testAndHide(const std::vector<SphereInstance>& in, const Frame& fr) {
+void SphereCulling::testAndHide(const std::vector<SphereInstance>& in, Frame fr) {
   cells_.assign(std::size_t(fr.cellsX) * std::size_t(fr.cellsY), INFINITY);
   tiles_.assign(std::size_t(fr.tilesX) * std::size_t(fr.tilesY), INFINITY);
   for (const Candidate& c : sorted_) {
@@ -144,7 +144,7 @@ void SphereCulling::testAndHide(const std::vector<SphereInstance>& in, const Fra
   }
 }
 
-void SphereCulling::hideBehind(const Candidate& c, float r, const Frame& fr) {
+void SphereCulling::hideBehind(const Candidate& c, float r, Frame fr) {
   const float inner = fr.perspective ? fr.f * r / c.distance : fr.f * r;  // pixels
   const float toRho2 = fr.perspective ? (c.distance / fr.f) * (c.distance / fr.f) : 1.0f / (fr.f * fr.f);
   const float sphereFront = c.distance - r;  // no cell can get below this from this sphere

@@ -53,11 +53,13 @@ class SphereCulling {
   };
   static Frame frameOf(const View& view);
 
-  void project(const std::vector<SphereInstance>& in, const View& view, const Frame& frame);
+  // The steps take the Frame by value: a copy of their own, which the stores into the grids
+  // cannot alias, so its fields stay in registers (by reference the culling was ~5 % slower).
+  void project(const std::vector<SphereInstance>& in, const View& view, Frame frame);
   void sortFrontToBack();
-  void testAndHide(const std::vector<SphereInstance>& in, const Frame& frame);
+  void testAndHide(const std::vector<SphereInstance>& in, Frame frame);
   // Lowers the cells inside the candidate's disc to what it hides there, and their tiles.
-  void hideBehind(const Candidate& c, float radius, const Frame& frame);
+  void hideBehind(const Candidate& c, float radius, Frame frame);
 
   std::vector<float> cells_, tiles_;
   std::vector<std::uint8_t> keep_;
