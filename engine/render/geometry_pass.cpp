@@ -1,6 +1,8 @@
 // The geometry pass: one program per primitive family (cylinders, spheres, matrix-placed meshes,
 // lines), one instanced draw per family and pass, a per-view back-to-front sort of the few
-// transparent instances. GLSL 3.30 so it runs on the 3.3 fallback context as well.
+// transparent instances. GLSL 3.30 so it runs on the 3.3 fallback context as well. The shaders
+// are engine/shaders/geometry_*, the instance layouts instance_families.h, the hidden-sphere
+// culling sphere_culling.h; this file builds the programs and draws.
 //
 // Spheres are ray-cast impostors: one quad per instance that covers the sphere's projection, a
 // fragment shader that intersects the eye ray with the sphere, discards misses and writes the
