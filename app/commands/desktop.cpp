@@ -53,7 +53,9 @@ void addDesktopFlags(CLI::App& app, Action& action) {
           throw InputError("--stereo: expected off, sbs or anaglyph, got '" + f.stereo + "'");
         }
         Scene scene = buildScene(f.scene);
-        auto volume = std::make_shared<const Volume>(loadSceneVolume(scene.volume, {.allowDataOutsideHeaderFolder = flags->scene.allowDataOutside}));
+        VolumeLoadOptions loadOptions;
+        loadOptions.allowDataOutsideHeaderFolder = flags->scene.allowDataOutside;
+        auto volume = std::make_shared<const Volume>(loadSceneVolume(scene.volume, loadOptions));
         if (f.scene.eye.empty() && f.scene.target.empty()) scene.camera = engine::observerCameraFor(scene, *volume);
         std::vector<std::unique_ptr<engine::DesktopExtension>> owned;
         std::vector<engine::DesktopExtension*> extensions;
