@@ -13,7 +13,7 @@
 
 #include "vvrt/app/commands/cli.h"
 #include "vvrt/raycast/image.h"
-#include "vvrt/tests/engine/lsan_mesa.h"
+#include "vvrt/tests/support/lsan_mesa.h"
 #include "vvrt/tests/support/display_test.h"
 #include "vvrt/tests/support/scoped_env.h"
 

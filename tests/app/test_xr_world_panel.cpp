@@ -6,7 +6,7 @@
 // layer, with the window's UI extension and the headset extension in one frame loop.
 #include <gtest/gtest.h>
 
-#include "vvrt/tests/engine/lsan_mesa.h"
+#include "vvrt/tests/support/lsan_mesa.h"
 
 #define GLM_ENABLE_EXPERIMENTAL
 #include <glm/gtx/quaternion.hpp>

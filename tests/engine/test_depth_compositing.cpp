@@ -21,7 +21,7 @@
 #include <string>
 #include <vector>
 
-#include "vvrt/tests/engine/lsan_mesa.h"
+#include "vvrt/tests/support/lsan_mesa.h"
 #include "vvrt/engine/gl/framebuffer.h"
 #include "vvrt/engine/gl/gl_context.h"
 #include "vvrt/engine/render/frame_renderer.h"

@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "vvrt/engine/desktop/desktop_app.h"
-#include "vvrt/tests/engine/lsan_mesa.h"
+#include "vvrt/tests/support/lsan_mesa.h"
 #include "vvrt/tests/support/display_test.h"
 #include "vvrt/raycast/image.h"
 #include "vvrt/raycast/procedural.h"

@@ -24,7 +24,7 @@ extern "C" Window glfwGetX11Window(GLFWwindow* window);
 #include <string>
 #include <vector>
 
-#include "vvrt/tests/engine/lsan_mesa.h"
+#include "vvrt/tests/support/lsan_mesa.h"
 #include "vvrt/tests/support/display_test.h"
 #include "vvrt/engine/gl/gl_context.h"
 #include "vvrt/engine/gl/gl_log.h"

@@ -17,7 +17,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "vvrt/tests/engine/lsan_mesa.h"
+#include "vvrt/tests/support/lsan_mesa.h"
 #include "vvrt/engine/session/live_scene.h"
 #include "vvrt/ui/headless_ui.h"
 #include "vvrt/ui/scene_picking.h"

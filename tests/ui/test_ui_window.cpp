@@ -12,7 +12,7 @@
 #include <string>
 
 #include "vvrt/engine/desktop/desktop_app.h"
-#include "vvrt/tests/engine/lsan_mesa.h"
+#include "vvrt/tests/support/lsan_mesa.h"
 #include "vvrt/tests/support/display_test.h"
 #include "vvrt/ui/desktop_ui_extension.h"
 #include "vvrt/raycast/image.h"

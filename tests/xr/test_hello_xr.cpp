@@ -11,7 +11,7 @@
 
 #include <gtest/gtest.h>
 
-#include "vvrt/tests/engine/lsan_mesa.h"
+#include "vvrt/tests/support/lsan_mesa.h"
 #include <nlohmann/json.hpp>
 
 #include "vvrt/raycast/image.h"

@@ -8,7 +8,7 @@
 // desktop with one message. Skips when the test runtime is not built.
 #include <gtest/gtest.h>
 
-#include "vvrt/tests/engine/lsan_mesa.h"
+#include "vvrt/tests/support/lsan_mesa.h"
 
 #define GLM_ENABLE_EXPERIMENTAL
 #include <glm/gtx/quaternion.hpp>

@@ -77,7 +77,7 @@ class XrRuntimeTest : public DisplayTest {
     // `vvrt` run as a child in the sanitizer build: address errors still abort it, but its leak
     // check is off — GLX unloads Mesa's driver before the report, leaving driver leaks with no
     // module to suppress by. The same code paths run in-process in the other tests of this
-    // program, under LeakSanitizer with the driver pinned (engine/lsan_mesa.h).
+    // program, under LeakSanitizer with the driver pinned (support/lsan_mesa.h).
     env_.emplace_back(std::make_unique<ScopedEnv>("ASAN_OPTIONS", "detect_leaks=0"));
 #endif
   }

@@ -1,4 +1,4 @@
-// Under AddressSanitizer, points LeakSanitizer at tests/engine/lsan.supp (Mesa's own leaks)
+// Under AddressSanitizer, points LeakSanitizer at tests/support/lsan.supp (Mesa's own leaks)
 // so that the GL tests pass in the debug-asan build without an LSAN_OPTIONS set by hand.
 // Include it in exactly one file of a test program.
 #pragma once
@@ -15,7 +15,7 @@
 #include <dlfcn.h>
 
 extern "C" const char* __lsan_default_options() {
-  return "suppressions=" VVRT_SOURCE_DIR "/tests/engine/lsan.supp";
+  return "suppressions=" VVRT_SOURCE_DIR "/tests/support/lsan.supp";
 }
 
 // GLX loads Mesa's DRI driver with dlopen and unloads it before LeakSanitizer reports, which
