@@ -18,6 +18,7 @@ function(vvrt_add_test_file src)
     set(labels unit)
   endif()
   add_executable(${target} "${src}")
+  vvrt_target_warnings(${target})
   # Each executable links the module it tests (its folder) and the test support, nothing above.
   set(module_target "vvrt::${module}")
   if(module STREQUAL "glsl")

@@ -138,7 +138,9 @@ TEST(RayCalculation, TableEqualsVvrtTraceForEveryMethod) {
       EXPECT_EQ(rc.end, ui::RayEnd::FirstHit);
       const auto& hit = rc.rows[std::size_t(rc.terminationRow)];
       EXPECT_GE(hit.density, 0.45f);
-      if (rc.terminationRow > 0) EXPECT_LT(rc.rows[std::size_t(rc.terminationRow - 1)].density, 0.45f);
+      if (rc.terminationRow > 0) {
+        EXPECT_LT(rc.rows[std::size_t(rc.terminationRow - 1)].density, 0.45f);
+      }
     } else {
       EXPECT_EQ(rc.end, ui::RayEnd::LeftVolume);
       EXPECT_EQ(int(rc.rows.size()), rc.segments);

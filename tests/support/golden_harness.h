@@ -82,9 +82,10 @@ Agreement compare(const std::vector<std::uint8_t>& gl, const std::vector<std::ui
   return a;
 }
 
-// OSPRay style: GL | CPU | |Δ|·32 side by side, so a failing case can be looked at.
-std::string writeDiffImage(const std::string& name, const std::vector<std::uint8_t>& gl,
-                           const std::vector<std::uint8_t>& cpu, int w, int h) {
+// OSPRay style: GL | CPU | |Δ|·32 side by side, so a failing case can be looked at
+// (test_golden_jitter.cpp writes none: unused there).
+[[maybe_unused]] std::string writeDiffImage(const std::string& name, const std::vector<std::uint8_t>& gl,
+                                            const std::vector<std::uint8_t>& cpu, int w, int h) {
   const std::filesystem::path dir = std::filesystem::path(VVRT_BINARY_DIR) / "golden-diffs";
   std::filesystem::create_directories(dir);
   std::vector<std::uint8_t> out(std::size_t(3 * w) * std::size_t(h) * 3);

@@ -28,7 +28,9 @@ void expectOrdered(const TransferFunctionEditor& e) {
       EXPECT_GE(p.rgba[c], 0.0f);
       EXPECT_LE(p.rgba[c], 1.0f);
     }
-    if (i > 0) EXPECT_LE(e.points()[i - 1].density, p.density) << "points out of order at " << i;
+    if (i > 0) {
+      EXPECT_LE(e.points()[i - 1].density, p.density) << "points out of order at " << i;
+    }
   }
 }
 

@@ -115,11 +115,15 @@ TEST(XrBindings, EveryProfileBindsPosesAndSelectForBothHandsAndOnlyItsOwnCompone
       if (profile.find("simple") != std::string::npos) {
         EXPECT_TRUE(path.find("squeeze") == std::string::npos && path.find("thumbstick") == std::string::npos) << path;
       }
-      if (profile.find("index") != std::string::npos) EXPECT_EQ(path.find("/menu/"), std::string::npos) << path;
+      if (profile.find("index") != std::string::npos) {
+        EXPECT_EQ(path.find("/menu/"), std::string::npos) << path;
+      }
       if (profile.find("touch") != std::string::npos && path.find("/right/") != std::string::npos) {
         EXPECT_EQ(path.find("/menu/"), std::string::npos) << "touch has menu on the left only: " << path;
       }
-      if (profile.find("vive") != std::string::npos) EXPECT_EQ(path.find("thumbstick"), std::string::npos) << path;
+      if (profile.find("vive") != std::string::npos) {
+        EXPECT_EQ(path.find("thumbstick"), std::string::npos) << path;
+      }
     }
     EXPECT_EQ(poses, 4) << p.profile;
     EXPECT_EQ(selects, 2) << p.profile;

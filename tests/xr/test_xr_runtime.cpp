@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "vvrt/tests/support/lsan_mesa.h"
+#include "vvrt/tests/support/xr_struct.h"
 #include <nlohmann/json.hpp>
 
 #include "vvrt/raycast/image.h"
@@ -53,6 +54,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using vvrt::test::xrStruct;
 
 // ---- the loader ----------------------------------------------------------------------------
 
@@ -158,7 +160,7 @@ class XrRuntimeTest : public ::testing::Test {
   }
 
   XrResult createInstance(Xr& xr, std::vector<const char*> extensions = {XR_KHR_OPENGL_ENABLE_EXTENSION_NAME}) {
-    XrInstanceCreateInfo info{XR_TYPE_INSTANCE_CREATE_INFO};
+    auto info = xrStruct<XrInstanceCreateInfo>(XR_TYPE_INSTANCE_CREATE_INFO);
     std::strcpy(info.applicationInfo.applicationName, "vvrt-runtime-test");
     info.applicationInfo.apiVersion = XR_MAKE_VERSION(1, 0, 0);
     info.enabledExtensionCount = uint32_t(extensions.size());
@@ -169,7 +171,7 @@ class XrRuntimeTest : public ::testing::Test {
   }
 
   XrSystemId getSystem(Xr& xr) {
-    XrSystemGetInfo info{XR_TYPE_SYSTEM_GET_INFO};
+    auto info = xrStruct<XrSystemGetInfo>(XR_TYPE_SYSTEM_GET_INFO);
     info.formFactor = XR_FORM_FACTOR_HEAD_MOUNTED_DISPLAY;
     XrSystemId system = XR_NULL_SYSTEM_ID;
     EXPECT_EQ(xr.xrGetSystem(xr.instance, &info, &system), XR_SUCCESS);
@@ -187,14 +189,14 @@ class XrRuntimeTest : public ::testing::Test {
       return XR_NULL_HANDLE;
     }
     system = getSystem(xr);
-    XrGraphicsRequirementsOpenGLKHR requirements{XR_TYPE_GRAPHICS_REQUIREMENTS_OPENGL_KHR};
+    auto requirements = xrStruct<XrGraphicsRequirementsOpenGLKHR>(XR_TYPE_GRAPHICS_REQUIREMENTS_OPENGL_KHR);
     EXPECT_EQ(xr.xrGetOpenGLGraphicsRequirementsKHR(xr.instance, system, &requirements), XR_SUCCESS);
     glfwMakeContextCurrent(window_);
-    XrGraphicsBindingOpenGLXlibKHR binding{XR_TYPE_GRAPHICS_BINDING_OPENGL_XLIB_KHR};
+    auto binding = xrStruct<XrGraphicsBindingOpenGLXlibKHR>(XR_TYPE_GRAPHICS_BINDING_OPENGL_XLIB_KHR);
     binding.xDisplay = glfwGetX11Display();
     binding.glxDrawable = glfwGetGLXWindow(window_);
     binding.glxContext = glfwGetGLXContext(window_);
-    XrSessionCreateInfo info{XR_TYPE_SESSION_CREATE_INFO};
+    auto info = xrStruct<XrSessionCreateInfo>(XR_TYPE_SESSION_CREATE_INFO);
     info.next = &binding;
     info.systemId = system;
     XrSession session = XR_NULL_HANDLE;
@@ -205,31 +207,31 @@ class XrRuntimeTest : public ::testing::Test {
   // Drains the event queue: the session states seen, in order (other events counted by type).
   std::vector<XrSessionState> pollStates(Xr& xr, std::map<XrStructureType, int>* others = nullptr) {
     std::vector<XrSessionState> states;
-    XrEventDataBuffer event{XR_TYPE_EVENT_DATA_BUFFER};
+    auto event = xrStruct<XrEventDataBuffer>(XR_TYPE_EVENT_DATA_BUFFER);
     while (xr.xrPollEvent(xr.instance, &event) == XR_SUCCESS) {
       if (event.type == XR_TYPE_EVENT_DATA_SESSION_STATE_CHANGED) {
         states.push_back(reinterpret_cast<XrEventDataSessionStateChanged&>(event).state);
       } else if (others) {
         ++(*others)[event.type];
       }
-      event = {XR_TYPE_EVENT_DATA_BUFFER};
+      event = xrStruct<XrEventDataBuffer>(XR_TYPE_EVENT_DATA_BUFFER);
     }
     return states;
   }
 
   void beginSession(Xr& xr, XrSession session) {
-    XrSessionBeginInfo begin{XR_TYPE_SESSION_BEGIN_INFO};
+    auto begin = xrStruct<XrSessionBeginInfo>(XR_TYPE_SESSION_BEGIN_INFO);
     begin.primaryViewConfigurationType = XR_VIEW_CONFIGURATION_TYPE_PRIMARY_STEREO;
     ASSERT_EQ(xr.xrBeginSession(session, &begin), XR_SUCCESS);
   }
 
   // One frame without layers; returns xrWaitFrame's result and its frame state.
   XrResult emptyFrame(Xr& xr, XrSession session, XrFrameState* stateOut = nullptr) {
-    XrFrameState state{XR_TYPE_FRAME_STATE};
+    auto state = xrStruct<XrFrameState>(XR_TYPE_FRAME_STATE);
     const XrResult r = xr.xrWaitFrame(session, nullptr, &state);
     if (XR_FAILED(r)) return r;
     EXPECT_TRUE(XR_SUCCEEDED(xr.xrBeginFrame(session, nullptr)));
-    XrFrameEndInfo end{XR_TYPE_FRAME_END_INFO};
+    auto end = xrStruct<XrFrameEndInfo>(XR_TYPE_FRAME_END_INFO);
     end.displayTime = state.predictedDisplayTime;
     end.environmentBlendMode = XR_ENVIRONMENT_BLEND_MODE_OPAQUE;
     EXPECT_TRUE(XR_SUCCEEDED(xr.xrEndFrame(session, &end)));
@@ -244,7 +246,7 @@ class XrRuntimeTest : public ::testing::Test {
   }
 
   XrSpace referenceSpace(Xr& xr, XrSession session, XrReferenceSpaceType type) {
-    XrReferenceSpaceCreateInfo info{XR_TYPE_REFERENCE_SPACE_CREATE_INFO};
+    auto info = xrStruct<XrReferenceSpaceCreateInfo>(XR_TYPE_REFERENCE_SPACE_CREATE_INFO);
     info.referenceSpaceType = type;
     info.poseInReferenceSpace.orientation.w = 1;
     XrSpace space = XR_NULL_HANDLE;
@@ -271,7 +273,7 @@ TEST_F(XrRuntimeTest, ExtensionsFollowTheScriptAndTheTwoCallIdiom) {
   auto names = [&] {
     uint32_t count = 0;
     EXPECT_EQ(enumerate(nullptr, 0, &count, nullptr), XR_SUCCESS);
-    std::vector<XrExtensionProperties> props(count, {XR_TYPE_EXTENSION_PROPERTIES});
+    std::vector<XrExtensionProperties> props(count, xrStruct<XrExtensionProperties>(XR_TYPE_EXTENSION_PROPERTIES));
     EXPECT_EQ(enumerate(nullptr, 1, &count, props.data()), XR_ERROR_SIZE_INSUFFICIENT);
     EXPECT_EQ(enumerate(nullptr, count, &count, props.data()), XR_SUCCESS);
     std::vector<std::string> out;
@@ -329,7 +331,7 @@ TEST_F(XrRuntimeTest, EveryCoreFunctionIsInTheRuntimesOwnTable) {
   PFN_xrVoidFunction f = nullptr;
   ASSERT_EQ(gipa(XR_NULL_HANDLE, "xrCreateInstance", &f), XR_SUCCESS);
   EXPECT_EQ(gipa(XR_NULL_HANDLE, "xrGetSystem", &f), XR_ERROR_HANDLE_INVALID);
-  XrInstanceCreateInfo info{XR_TYPE_INSTANCE_CREATE_INFO};
+  auto info = xrStruct<XrInstanceCreateInfo>(XR_TYPE_INSTANCE_CREATE_INFO);
   std::strcpy(info.applicationInfo.applicationName, "direct");
   info.applicationInfo.apiVersion = XR_MAKE_VERSION(1, 0, 0);
   XrInstance instance = XR_NULL_HANDLE;
@@ -370,15 +372,15 @@ TEST_F(XrRuntimeTest, SystemPropertiesAndViews) {
   useScript(R"({"view": {"size": [320, 200], "fov_deg": {"left": -50, "right": 40, "up": 45, "down": -47}}})");
   Xr xr;
   ASSERT_EQ(createInstance(xr), XR_SUCCESS);
-  XrInstanceProperties instanceProps{XR_TYPE_INSTANCE_PROPERTIES};
+  auto instanceProps = xrStruct<XrInstanceProperties>(XR_TYPE_INSTANCE_PROPERTIES);
   ASSERT_EQ(xr.xrGetInstanceProperties(xr.instance, &instanceProps), XR_SUCCESS);
   EXPECT_STREQ(instanceProps.runtimeName, "VVRT test runtime");
-  XrSystemGetInfo handheld{XR_TYPE_SYSTEM_GET_INFO};
+  auto handheld = xrStruct<XrSystemGetInfo>(XR_TYPE_SYSTEM_GET_INFO);
   handheld.formFactor = XR_FORM_FACTOR_HANDHELD_DISPLAY;
   XrSystemId system = XR_NULL_SYSTEM_ID;
   EXPECT_EQ(xr.xrGetSystem(xr.instance, &handheld, &system), XR_ERROR_FORM_FACTOR_UNSUPPORTED);
   system = getSystem(xr);
-  XrSystemProperties props{XR_TYPE_SYSTEM_PROPERTIES};
+  auto props = xrStruct<XrSystemProperties>(XR_TYPE_SYSTEM_PROPERTIES);
   ASSERT_EQ(xr.xrGetSystemProperties(xr.instance, system, &props), XR_SUCCESS);
   EXPECT_TRUE(props.trackingProperties.positionTracking);
   EXPECT_GE(props.graphicsProperties.maxLayerCount, 16u);
@@ -388,7 +390,7 @@ TEST_F(XrRuntimeTest, SystemPropertiesAndViews) {
   ASSERT_EQ(xr.xrEnumerateViewConfigurationViews(xr.instance, system, XR_VIEW_CONFIGURATION_TYPE_PRIMARY_STEREO, 0, &count, nullptr),
             XR_SUCCESS);
   ASSERT_EQ(count, 2u);
-  std::vector<XrViewConfigurationView> views(2, {XR_TYPE_VIEW_CONFIGURATION_VIEW});
+  std::vector<XrViewConfigurationView> views(2, xrStruct<XrViewConfigurationView>(XR_TYPE_VIEW_CONFIGURATION_VIEW));
   EXPECT_EQ(xr.xrEnumerateViewConfigurationViews(xr.instance, system, XR_VIEW_CONFIGURATION_TYPE_PRIMARY_STEREO, 1, &count, views.data()),
             XR_ERROR_SIZE_INSUFFICIENT);
   ASSERT_EQ(xr.xrEnumerateViewConfigurationViews(xr.instance, system, XR_VIEW_CONFIGURATION_TYPE_PRIMARY_STEREO, 2, &count, views.data()),
@@ -423,7 +425,7 @@ TEST_F(XrRuntimeTest, SystemPropertiesAndViews) {
 }
 
 TEST_F(XrRuntimeTest, AbsentHeadsetAndItsReturn) {
-  XrSystemGetInfo info{XR_TYPE_SYSTEM_GET_INFO};
+  auto info = xrStruct<XrSystemGetInfo>(XR_TYPE_SYSTEM_GET_INFO);
   info.formFactor = XR_FORM_FACTOR_HEAD_MOUNTED_DISPLAY;
   XrSystemId system = XR_NULL_SYSTEM_ID;
   {
@@ -476,17 +478,17 @@ TEST_F(XrRuntimeTest, StateMachineAndCallOrder) {
   XrSession session = createSession(xr, system);
   ASSERT_NE(session, XR_NULL_HANDLE);
   EXPECT_EQ(pollStates(xr), (std::vector<XrSessionState>{XR_SESSION_STATE_IDLE, XR_SESSION_STATE_READY}));
-  XrFrameState state{XR_TYPE_FRAME_STATE};
+  auto state = xrStruct<XrFrameState>(XR_TYPE_FRAME_STATE);
   EXPECT_EQ(xr.xrWaitFrame(session, nullptr, &state), XR_ERROR_SESSION_NOT_RUNNING);
   EXPECT_EQ(xr.xrEndSession(session), XR_ERROR_SESSION_NOT_RUNNING);
   beginSession(xr, session);
-  XrSessionBeginInfo begin{XR_TYPE_SESSION_BEGIN_INFO};
+  auto begin = xrStruct<XrSessionBeginInfo>(XR_TYPE_SESSION_BEGIN_INFO);
   begin.primaryViewConfigurationType = XR_VIEW_CONFIGURATION_TYPE_PRIMARY_STEREO;
   EXPECT_EQ(xr.xrBeginSession(session, &begin), XR_ERROR_SESSION_RUNNING);
 
   // Call order: begin needs a wait, end needs a begin; a second begin discards the first frame.
   EXPECT_EQ(xr.xrBeginFrame(session, nullptr), XR_ERROR_CALL_ORDER_INVALID);
-  XrFrameEndInfo end{XR_TYPE_FRAME_END_INFO};
+  auto end = xrStruct<XrFrameEndInfo>(XR_TYPE_FRAME_END_INFO);
   end.displayTime = 1;
   end.environmentBlendMode = XR_ENVIRONMENT_BLEND_MODE_OPAQUE;
   EXPECT_EQ(xr.xrEndFrame(session, &end), XR_ERROR_CALL_ORDER_INVALID);
@@ -499,12 +501,12 @@ TEST_F(XrRuntimeTest, StateMachineAndCallOrder) {
   end.displayTime = state.predictedDisplayTime;
   EXPECT_EQ(xr.xrEndFrame(session, &end), XR_SUCCESS);
   EXPECT_EQ(xr.xrEndFrame(session, &end), XR_ERROR_CALL_ORDER_INVALID);
-  XrFrameState wrongType{XR_TYPE_VIEW_STATE};
+  auto wrongType = xrStruct<XrFrameState>(XR_TYPE_VIEW_STATE);
   EXPECT_EQ(xr.xrWaitFrame(session, nullptr, &wrongType), XR_ERROR_VALIDATION_FAILURE);
   EXPECT_EQ(pollStates(xr), (std::vector<XrSessionState>{XR_SESSION_STATE_SYNCHRONIZED, XR_SESSION_STATE_VISIBLE,
                                                           XR_SESSION_STATE_FOCUSED}));
   // The frame clock: one period per xrWaitFrame, deterministic.
-  XrFrameState next{XR_TYPE_FRAME_STATE};
+  auto next = xrStruct<XrFrameState>(XR_TYPE_FRAME_STATE);
   ASSERT_EQ(emptyFrame(xr, session, &next), XR_SUCCESS);
   EXPECT_EQ(next.predictedDisplayTime - state.predictedDisplayTime, next.predictedDisplayPeriod);
 
@@ -547,7 +549,7 @@ TEST_F(XrRuntimeTest, LossPendingThenLostThenRecreate) {
   ASSERT_EQ(emptyFrame(xr, session), XR_SUCCESS);
   ASSERT_EQ(emptyFrame(xr, session), XR_SUCCESS);
   pollStates(xr);
-  XrFrameState state{XR_TYPE_FRAME_STATE};
+  auto state = xrStruct<XrFrameState>(XR_TYPE_FRAME_STATE);
   EXPECT_EQ(xr.xrWaitFrame(session, nullptr, &state), XR_SESSION_LOSS_PENDING);
   EXPECT_EQ(xr.xrBeginFrame(session, nullptr), XR_SESSION_LOSS_PENDING);
   EXPECT_EQ(pollStates(xr), std::vector<XrSessionState>{XR_SESSION_STATE_LOSS_PENDING});
@@ -571,10 +573,10 @@ TEST_F(XrRuntimeTest, LossWithTheHeadsetGoneAndInstanceLoss) {
     ASSERT_NE(session, XR_NULL_HANDLE);
     beginSession(xr, session);
     ASSERT_EQ(emptyFrame(xr, session), XR_SUCCESS);
-    XrFrameState state{XR_TYPE_FRAME_STATE};
+    auto state = xrStruct<XrFrameState>(XR_TYPE_FRAME_STATE);
     EXPECT_EQ(xr.xrWaitFrame(session, nullptr, &state), XR_SESSION_LOSS_PENDING);
     EXPECT_EQ(xr.xrDestroySession(session), XR_SUCCESS);
-    XrSystemGetInfo info{XR_TYPE_SYSTEM_GET_INFO};
+    auto info = xrStruct<XrSystemGetInfo>(XR_TYPE_SYSTEM_GET_INFO);
     info.formFactor = XR_FORM_FACTOR_HEAD_MOUNTED_DISPLAY;
     EXPECT_EQ(xr.xrGetSystem(xr.instance, &info, &system), XR_ERROR_FORM_FACTOR_UNAVAILABLE);
   }
@@ -589,9 +591,9 @@ TEST_F(XrRuntimeTest, LossWithTheHeadsetGoneAndInstanceLoss) {
   std::map<XrStructureType, int> others;
   pollStates(xr, &others);
   EXPECT_EQ(others[XR_TYPE_EVENT_DATA_INSTANCE_LOSS_PENDING], 1);
-  XrFrameState state{XR_TYPE_FRAME_STATE};
+  auto state = xrStruct<XrFrameState>(XR_TYPE_FRAME_STATE);
   EXPECT_EQ(xr.xrWaitFrame(session, nullptr, &state), XR_ERROR_INSTANCE_LOST);
-  XrSystemProperties props{XR_TYPE_SYSTEM_PROPERTIES};
+  auto props = xrStruct<XrSystemProperties>(XR_TYPE_SYSTEM_PROPERTIES);
   EXPECT_EQ(xr.xrGetSystemProperties(xr.instance, system, &props), XR_ERROR_INSTANCE_LOST);
 }
 
@@ -611,15 +613,15 @@ TEST_F(XrRuntimeTest, LocateViewsFollowsTheScriptedHead) {
   XrSpace stage = referenceSpace(xr, session, XR_REFERENCE_SPACE_TYPE_STAGE);
   XrSpace local = referenceSpace(xr, session, XR_REFERENCE_SPACE_TYPE_LOCAL);
   XrSpace view = referenceSpace(xr, session, XR_REFERENCE_SPACE_TYPE_VIEW);
-  XrFrameState state{XR_TYPE_FRAME_STATE};
+  auto state = xrStruct<XrFrameState>(XR_TYPE_FRAME_STATE);
   for (int frame = 0; frame <= 5; ++frame) ASSERT_EQ(emptyFrame(xr, session, &state), XR_SUCCESS);
 
-  XrViewLocateInfo info{XR_TYPE_VIEW_LOCATE_INFO};
+  auto info = xrStruct<XrViewLocateInfo>(XR_TYPE_VIEW_LOCATE_INFO);
   info.viewConfigurationType = XR_VIEW_CONFIGURATION_TYPE_PRIMARY_STEREO;
   info.displayTime = state.predictedDisplayTime;  // frame 5: halfway
   info.space = stage;
-  XrViewState viewState{XR_TYPE_VIEW_STATE};
-  std::vector<XrView> views(2, {XR_TYPE_VIEW});
+  auto viewState = xrStruct<XrViewState>(XR_TYPE_VIEW_STATE);
+  std::vector<XrView> views(2, xrStruct<XrView>(XR_TYPE_VIEW));
   uint32_t count = 0;
   EXPECT_EQ(xr.xrLocateViews(session, &info, &viewState, 0, &count, nullptr), XR_SUCCESS);
   EXPECT_EQ(count, 2u);
@@ -650,7 +652,7 @@ TEST_F(XrRuntimeTest, LocateViewsFollowsTheScriptedHead) {
   EXPECT_NEAR(views[1].pose.position.x, 0.03, 1e-6);
   EXPECT_NEAR(views[1].pose.orientation.w, 1.0, 1e-6);
 
-  XrSpaceLocation location{XR_TYPE_SPACE_LOCATION};
+  auto location = xrStruct<XrSpaceLocation>(XR_TYPE_SPACE_LOCATION);
   ASSERT_EQ(xr.xrLocateSpace(view, local, state.predictedDisplayTime, &location), XR_SUCCESS);
   EXPECT_NEAR(location.pose.position.x, 0.5, 1e-5);
   EXPECT_NEAR(location.pose.position.y, 0.6, 1e-5);
@@ -668,7 +670,7 @@ TEST_F(XrRuntimeTest, NoStageWhenTheScriptSaysSo) {
   uint32_t count = 0;
   ASSERT_EQ(xr.xrEnumerateReferenceSpaces(session, 0, &count, nullptr), XR_SUCCESS);
   EXPECT_EQ(count, 2u);
-  XrReferenceSpaceCreateInfo info{XR_TYPE_REFERENCE_SPACE_CREATE_INFO};
+  auto info = xrStruct<XrReferenceSpaceCreateInfo>(XR_TYPE_REFERENCE_SPACE_CREATE_INFO);
   info.referenceSpaceType = XR_REFERENCE_SPACE_TYPE_STAGE;
   info.poseInReferenceSpace.orientation.w = 1;
   XrSpace space = XR_NULL_HANDLE;
@@ -696,12 +698,12 @@ class XrRuntimeInputTest : public XrRuntimeTest {
     Actions a;
     a.hands[0] = path(xr, "/user/hand/left");
     a.hands[1] = path(xr, "/user/hand/right");
-    XrActionSetCreateInfo setInfo{XR_TYPE_ACTION_SET_CREATE_INFO};
+    auto setInfo = xrStruct<XrActionSetCreateInfo>(XR_TYPE_ACTION_SET_CREATE_INFO);
     std::strcpy(setInfo.actionSetName, "main");
     std::strcpy(setInfo.localizedActionSetName, "Main");
     EXPECT_EQ(xr.xrCreateActionSet(xr.instance, &setInfo, &a.set), XR_SUCCESS);
     auto action = [&](const char* name, XrActionType type) {
-      XrActionCreateInfo info{XR_TYPE_ACTION_CREATE_INFO};
+      auto info = xrStruct<XrActionCreateInfo>(XR_TYPE_ACTION_CREATE_INFO);
       std::strcpy(info.actionName, name);
       std::strcpy(info.localizedActionName, name);
       info.actionType = type;
@@ -719,7 +721,7 @@ class XrRuntimeInputTest : public XrRuntimeTest {
     auto suggest = [&](const char* profile, std::vector<std::pair<XrAction, const char*>> list) {
       std::vector<XrActionSuggestedBinding> bindings;
       for (auto& [act, p] : list) bindings.push_back({act, path(xr, p)});
-      XrInteractionProfileSuggestedBinding s{XR_TYPE_INTERACTION_PROFILE_SUGGESTED_BINDING};
+      auto s = xrStruct<XrInteractionProfileSuggestedBinding>(XR_TYPE_INTERACTION_PROFILE_SUGGESTED_BINDING);
       s.interactionProfile = path(xr, profile);
       s.countSuggestedBindings = uint32_t(bindings.size());
       s.suggestedBindings = bindings.data();
@@ -749,7 +751,7 @@ class XrRuntimeInputTest : public XrRuntimeTest {
 
   XrResult sync(Xr& xr, XrSession session, const Actions& a) {
     XrActiveActionSet active{a.set, XR_NULL_PATH};
-    XrActionsSyncInfo info{XR_TYPE_ACTIONS_SYNC_INFO};
+    auto info = xrStruct<XrActionsSyncInfo>(XR_TYPE_ACTIONS_SYNC_INFO);
     info.countActiveActionSets = 1;
     info.activeActionSets = &active;
     return xr.xrSyncActions(session, &info);
@@ -764,7 +766,7 @@ class XrRuntimeInputTest : public XrRuntimeTest {
     }
     storage = makeActions(xr);
     XrSession session = createSession(xr, system);
-    XrSessionActionSetsAttachInfo attach{XR_TYPE_SESSION_ACTION_SETS_ATTACH_INFO};
+    auto attach = xrStruct<XrSessionActionSetsAttachInfo>(XR_TYPE_SESSION_ACTION_SETS_ATTACH_INFO);
     attach.countActionSets = 1;
     attach.actionSets = &storage.set;
     EXPECT_EQ(xr.xrAttachSessionActionSets(session, &attach), XR_SUCCESS);
@@ -786,7 +788,7 @@ TEST_F(XrRuntimeInputTest, TouchControllerThroughItsSuggestedBindings) {
   Actions storage;
   XrSession session = focusedSession(xr, a, storage, 3);
   ASSERT_NE(session, XR_NULL_HANDLE);
-  XrInteractionProfileState profile{XR_TYPE_INTERACTION_PROFILE_STATE};
+  auto profile = xrStruct<XrInteractionProfileState>(XR_TYPE_INTERACTION_PROFILE_STATE);
   ASSERT_EQ(xr.xrGetCurrentInteractionProfile(session, a->hands[0], &profile), XR_SUCCESS);
   EXPECT_EQ(profile.interactionProfile, XR_NULL_PATH);  // not before the first sync
   ASSERT_EQ(sync(xr, session, *a), XR_SUCCESS);
@@ -796,21 +798,21 @@ TEST_F(XrRuntimeInputTest, TouchControllerThroughItsSuggestedBindings) {
   ASSERT_EQ(xr.xrGetCurrentInteractionProfile(session, a->hands[1], &profile), XR_SUCCESS);
   EXPECT_EQ(profile.interactionProfile, path(xr, "/interaction_profiles/oculus/touch_controller"));
 
-  XrActionStateGetInfo get{XR_TYPE_ACTION_STATE_GET_INFO};
+  auto get = xrStruct<XrActionStateGetInfo>(XR_TYPE_ACTION_STATE_GET_INFO);
   get.action = a->squeeze;
   get.subactionPath = a->hands[0];
-  XrActionStateFloat squeeze{XR_TYPE_ACTION_STATE_FLOAT};
+  auto squeeze = xrStruct<XrActionStateFloat>(XR_TYPE_ACTION_STATE_FLOAT);
   ASSERT_EQ(xr.xrGetActionStateFloat(session, &get, &squeeze), XR_SUCCESS);
   EXPECT_TRUE(squeeze.isActive);
   EXPECT_FLOAT_EQ(squeeze.currentState, 0.75f);
   get.action = a->stick;
-  XrActionStateVector2f stick{XR_TYPE_ACTION_STATE_VECTOR2F};
+  auto stick = xrStruct<XrActionStateVector2f>(XR_TYPE_ACTION_STATE_VECTOR2F);
   ASSERT_EQ(xr.xrGetActionStateVector2f(session, &get, &stick), XR_SUCCESS);
   EXPECT_FLOAT_EQ(stick.currentState.x, 0.5f);
   EXPECT_FLOAT_EQ(stick.currentState.y, -0.25f);
   get.action = a->select;
   get.subactionPath = a->hands[1];
-  XrActionStateBoolean select{XR_TYPE_ACTION_STATE_BOOLEAN};
+  auto select = xrStruct<XrActionStateBoolean>(XR_TYPE_ACTION_STATE_BOOLEAN);
   ASSERT_EQ(xr.xrGetActionStateBoolean(session, &get, &select), XR_SUCCESS);
   EXPECT_TRUE(select.currentState);  // trigger 0.8 through "/input/trigger" as a boolean
   EXPECT_EQ(xr.xrGetActionStateFloat(session, &get, &squeeze), XR_ERROR_ACTION_TYPE_MISMATCH);
@@ -818,16 +820,16 @@ TEST_F(XrRuntimeInputTest, TouchControllerThroughItsSuggestedBindings) {
   EXPECT_EQ(xr.xrGetActionStateBoolean(session, &get, &select), XR_ERROR_PATH_UNSUPPORTED);
 
   // The grip pose of the left hand, in STAGE.
-  XrActionSpaceCreateInfo spaceInfo{XR_TYPE_ACTION_SPACE_CREATE_INFO};
+  auto spaceInfo = xrStruct<XrActionSpaceCreateInfo>(XR_TYPE_ACTION_SPACE_CREATE_INFO);
   spaceInfo.action = a->grip;
   spaceInfo.subactionPath = a->hands[0];
   spaceInfo.poseInActionSpace.orientation.w = 1;
   XrSpace grip = XR_NULL_HANDLE;
   ASSERT_EQ(xr.xrCreateActionSpace(session, &spaceInfo, &grip), XR_SUCCESS);
   XrSpace stage = referenceSpace(xr, session, XR_REFERENCE_SPACE_TYPE_STAGE);
-  XrFrameState state{XR_TYPE_FRAME_STATE};
+  auto state = xrStruct<XrFrameState>(XR_TYPE_FRAME_STATE);
   ASSERT_EQ(emptyFrame(xr, session, &state), XR_SUCCESS);
-  XrSpaceLocation location{XR_TYPE_SPACE_LOCATION};
+  auto location = xrStruct<XrSpaceLocation>(XR_TYPE_SPACE_LOCATION);
   ASSERT_EQ(xr.xrLocateSpace(grip, stage, state.predictedDisplayTime, &location), XR_SUCCESS);
   EXPECT_TRUE(location.locationFlags & XR_SPACE_LOCATION_POSITION_VALID_BIT);
   EXPECT_NEAR(location.pose.position.x, -0.3, 1e-6);
@@ -851,12 +853,12 @@ TEST_F(XrRuntimeInputTest, SimpleControllerThroughItsSuggestedBindings) {
   XrSession session = focusedSession(xr, a, storage, 3);
   ASSERT_NE(session, XR_NULL_HANDLE);
   ASSERT_EQ(sync(xr, session, *a), XR_SUCCESS);
-  XrInteractionProfileState profile{XR_TYPE_INTERACTION_PROFILE_STATE};
+  auto profile = xrStruct<XrInteractionProfileState>(XR_TYPE_INTERACTION_PROFILE_STATE);
   ASSERT_EQ(xr.xrGetCurrentInteractionProfile(session, a->hands[0], &profile), XR_SUCCESS);
   EXPECT_EQ(profile.interactionProfile, path(xr, "/interaction_profiles/khr/simple_controller"));
-  XrActionStateGetInfo get{XR_TYPE_ACTION_STATE_GET_INFO};
+  auto get = xrStruct<XrActionStateGetInfo>(XR_TYPE_ACTION_STATE_GET_INFO);
   get.action = a->select;
-  XrActionStateBoolean select{XR_TYPE_ACTION_STATE_BOOLEAN};
+  auto select = xrStruct<XrActionStateBoolean>(XR_TYPE_ACTION_STATE_BOOLEAN);
   ASSERT_EQ(xr.xrGetActionStateBoolean(session, &get, &select), XR_SUCCESS);  // any hand
   EXPECT_TRUE(select.isActive);
   EXPECT_TRUE(select.currentState);
@@ -866,18 +868,18 @@ TEST_F(XrRuntimeInputTest, SimpleControllerThroughItsSuggestedBindings) {
   // Squeeze has no binding on the simple controller: inactive.
   get.action = a->squeeze;
   get.subactionPath = XR_NULL_PATH;
-  XrActionStateFloat squeeze{XR_TYPE_ACTION_STATE_FLOAT};
+  auto squeeze = xrStruct<XrActionStateFloat>(XR_TYPE_ACTION_STATE_FLOAT);
   ASSERT_EQ(xr.xrGetActionStateFloat(session, &get, &squeeze), XR_SUCCESS);
   EXPECT_FALSE(squeeze.isActive);
-  XrHapticActionInfo hapticInfo{XR_TYPE_HAPTIC_ACTION_INFO};
+  auto hapticInfo = xrStruct<XrHapticActionInfo>(XR_TYPE_HAPTIC_ACTION_INFO);
   hapticInfo.action = a->haptic;
-  XrHapticVibration vibration{XR_TYPE_HAPTIC_VIBRATION};
+  auto vibration = xrStruct<XrHapticVibration>(XR_TYPE_HAPTIC_VIBRATION);
   vibration.duration = XR_MIN_HAPTIC_DURATION;
   vibration.amplitude = 0.5f;
   EXPECT_EQ(xr.xrApplyHapticFeedback(session, &hapticInfo, reinterpret_cast<XrHapticBaseHeader*>(&vibration)), XR_SUCCESS);
   // No new suggestions once attached.
   XrActionSuggestedBinding binding{a->select, path(xr, "/user/hand/left/input/select/click")};
-  XrInteractionProfileSuggestedBinding s{XR_TYPE_INTERACTION_PROFILE_SUGGESTED_BINDING};
+  auto s = xrStruct<XrInteractionProfileSuggestedBinding>(XR_TYPE_INTERACTION_PROFILE_SUGGESTED_BINDING);
   s.interactionProfile = path(xr, "/interaction_profiles/khr/simple_controller");
   s.countSuggestedBindings = 1;
   s.suggestedBindings = &binding;
@@ -902,7 +904,7 @@ TEST_F(XrRuntimeTest, SwapchainsAndDumpsOfSubmittedEyes) {
   EXPECT_EQ(formats[0], 0x8C43);  // GL_SRGB8_ALPHA8 preferred
 
   auto createChain = [&](int64_t format, XrSwapchainUsageFlags usage, XrSwapchain& out) {
-    XrSwapchainCreateInfo info{XR_TYPE_SWAPCHAIN_CREATE_INFO};
+    auto info = xrStruct<XrSwapchainCreateInfo>(XR_TYPE_SWAPCHAIN_CREATE_INFO);
     info.usageFlags = usage;
     info.format = format;
     info.sampleCount = 1;
@@ -917,13 +919,13 @@ TEST_F(XrRuntimeTest, SwapchainsAndDumpsOfSubmittedEyes) {
   EXPECT_EQ(createChain(0x1234, XR_SWAPCHAIN_USAGE_COLOR_ATTACHMENT_BIT, bad), XR_ERROR_SWAPCHAIN_FORMAT_UNSUPPORTED);
   ASSERT_EQ(createChain(0x8058 /* GL_RGBA8 */, XR_SWAPCHAIN_USAGE_COLOR_ATTACHMENT_BIT, color), XR_SUCCESS);
   ASSERT_EQ(createChain(0x81A6 /* GL_DEPTH_COMPONENT24 */, XR_SWAPCHAIN_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, depth), XR_SUCCESS);
-  std::vector<XrSwapchainImageOpenGLKHR> images(3, {XR_TYPE_SWAPCHAIN_IMAGE_OPENGL_KHR});
+  std::vector<XrSwapchainImageOpenGLKHR> images(3, xrStruct<XrSwapchainImageOpenGLKHR>(XR_TYPE_SWAPCHAIN_IMAGE_OPENGL_KHR));
   ASSERT_EQ(xr.xrEnumerateSwapchainImages(color, 3, &count, reinterpret_cast<XrSwapchainImageBaseHeader*>(images.data())),
             XR_SUCCESS);
   ASSERT_EQ(count, 3u);
 
   // Call order of images: wait needs an acquire, release needs a wait.
-  XrSwapchainImageWaitInfo waitInfo{XR_TYPE_SWAPCHAIN_IMAGE_WAIT_INFO};
+  auto waitInfo = xrStruct<XrSwapchainImageWaitInfo>(XR_TYPE_SWAPCHAIN_IMAGE_WAIT_INFO);
   waitInfo.timeout = XR_INFINITE_DURATION;
   EXPECT_EQ(xr.xrWaitSwapchainImage(color, &waitInfo), XR_ERROR_CALL_ORDER_INVALID);
   EXPECT_EQ(xr.xrReleaseSwapchainImage(color, nullptr), XR_ERROR_CALL_ORDER_INVALID);
@@ -948,16 +950,16 @@ TEST_F(XrRuntimeTest, SwapchainsAndDumpsOfSubmittedEyes) {
   beginSession(xr, session);
   XrSpace local = referenceSpace(xr, session, XR_REFERENCE_SPACE_TYPE_LOCAL);
   ASSERT_EQ(emptyFrame(xr, session), XR_SUCCESS);  // frame 0: synchronizing
-  XrFrameState state{XR_TYPE_FRAME_STATE};
+  auto state = xrStruct<XrFrameState>(XR_TYPE_FRAME_STATE);
   ASSERT_EQ(xr.xrWaitFrame(session, nullptr, &state), XR_SUCCESS);
   ASSERT_TRUE(state.shouldRender);
   ASSERT_EQ(xr.xrBeginFrame(session, nullptr), XR_SUCCESS);
-  XrViewLocateInfo locate{XR_TYPE_VIEW_LOCATE_INFO};
+  auto locate = xrStruct<XrViewLocateInfo>(XR_TYPE_VIEW_LOCATE_INFO);
   locate.viewConfigurationType = XR_VIEW_CONFIGURATION_TYPE_PRIMARY_STEREO;
   locate.displayTime = state.predictedDisplayTime;
   locate.space = local;
-  XrViewState viewState{XR_TYPE_VIEW_STATE};
-  std::vector<XrView> views(2, {XR_TYPE_VIEW});
+  auto viewState = xrStruct<XrViewState>(XR_TYPE_VIEW_STATE);
+  std::vector<XrView> views(2, xrStruct<XrView>(XR_TYPE_VIEW));
   ASSERT_EQ(xr.xrLocateViews(session, &locate, &viewState, 2, &count, views.data()), XR_SUCCESS);
 
   for (XrSwapchain chain : {color, depth}) {
@@ -987,24 +989,24 @@ TEST_F(XrRuntimeTest, SwapchainsAndDumpsOfSubmittedEyes) {
   XrCompositionLayerDepthInfoKHR depthInfo[2];
   XrCompositionLayerProjectionView projectionViews[2];
   for (uint32_t eye = 0; eye < 2; ++eye) {
-    depthInfo[eye] = {XR_TYPE_COMPOSITION_LAYER_DEPTH_INFO_KHR};
+    depthInfo[eye] = xrStruct<XrCompositionLayerDepthInfoKHR>(XR_TYPE_COMPOSITION_LAYER_DEPTH_INFO_KHR);
     depthInfo[eye].subImage = {depth, {{0, 0}, {64, 32}}, eye};
     depthInfo[eye].minDepth = 0;
     depthInfo[eye].maxDepth = 1;
     depthInfo[eye].nearZ = 0.05f;
     depthInfo[eye].farZ = 100;
-    projectionViews[eye] = {XR_TYPE_COMPOSITION_LAYER_PROJECTION_VIEW};
+    projectionViews[eye] = xrStruct<XrCompositionLayerProjectionView>(XR_TYPE_COMPOSITION_LAYER_PROJECTION_VIEW);
     projectionViews[eye].next = &depthInfo[eye];
     projectionViews[eye].pose = views[eye].pose;
     projectionViews[eye].fov = views[eye].fov;
     projectionViews[eye].subImage = {color, {{0, 0}, {64, 32}}, eye};
   }
-  XrCompositionLayerProjection layer{XR_TYPE_COMPOSITION_LAYER_PROJECTION};
+  auto layer = xrStruct<XrCompositionLayerProjection>(XR_TYPE_COMPOSITION_LAYER_PROJECTION);
   layer.space = local;
   layer.viewCount = 2;
   layer.views = projectionViews;
   const XrCompositionLayerBaseHeader* layers[] = {reinterpret_cast<XrCompositionLayerBaseHeader*>(&layer)};
-  XrFrameEndInfo end{XR_TYPE_FRAME_END_INFO};
+  auto end = xrStruct<XrFrameEndInfo>(XR_TYPE_FRAME_END_INFO);
   end.displayTime = state.predictedDisplayTime;
   end.environmentBlendMode = XR_ENVIRONMENT_BLEND_MODE_OPAQUE;
   end.layerCount = 1;
@@ -1052,7 +1054,7 @@ TEST_F(XrRuntimeTest, ValidationLayerReportsMisuseToItsFile) {
   const fs::path log = testDir() / "validation.txt";
   setenv("XR_CORE_VALIDATION_EXPORT_TYPE", "text", 1);
   setenv("XR_CORE_VALIDATION_FILE_NAME", log.c_str(), 1);
-  XrInstanceCreateInfo info{XR_TYPE_INSTANCE_CREATE_INFO};
+  auto info = xrStruct<XrInstanceCreateInfo>(XR_TYPE_INSTANCE_CREATE_INFO);
   std::strcpy(info.applicationInfo.applicationName, "validation-control");
   info.applicationInfo.apiVersion = XR_MAKE_VERSION(1, 0, 0);
   const char* layersList[] = {"XR_APILAYER_LUNARG_core_validation"};
@@ -1065,11 +1067,11 @@ TEST_F(XrRuntimeTest, ValidationLayerReportsMisuseToItsFile) {
   if (created == XR_ERROR_API_LAYER_NOT_PRESENT) GTEST_SKIP() << "core validation layer not installed";
   ASSERT_EQ(created, XR_SUCCESS);
   xr.load();
-  XrSystemGetInfo good{XR_TYPE_SYSTEM_GET_INFO};
+  auto good = xrStruct<XrSystemGetInfo>(XR_TYPE_SYSTEM_GET_INFO);
   good.formFactor = XR_FORM_FACTOR_HEAD_MOUNTED_DISPLAY;
   XrSystemId system = 0;
   EXPECT_EQ(xr.xrGetSystem(xr.instance, &good, &system), XR_SUCCESS);
-  XrSystemGetInfo wrong{XR_TYPE_SESSION_BEGIN_INFO};  // misuse: the layer must complain
+  auto wrong = xrStruct<XrSystemGetInfo>(XR_TYPE_SESSION_BEGIN_INFO);  // misuse: the layer must complain
   wrong.formFactor = XR_FORM_FACTOR_HEAD_MOUNTED_DISPLAY;
   EXPECT_EQ(xr.xrGetSystem(xr.instance, &wrong, &system), XR_ERROR_VALIDATION_FAILURE);
   xr.xrDestroyInstance(xr.instance);
