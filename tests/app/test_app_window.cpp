@@ -14,6 +14,7 @@
 #include "vvrt/app/commands/cli.h"
 #include "vvrt/raycast/image.h"
 #include "vvrt/tests/support/lsan_mesa.h"
+#include "vvrt/tests/support/test_output.h"
 #include "vvrt/tests/support/display_test.h"
 #include "vvrt/tests/support/scoped_env.h"
 
@@ -23,11 +24,7 @@ namespace {
 namespace fs = std::filesystem;
 using test::ScopedEnv;
 
-fs::path outputDir() {
-  const fs::path dir = fs::path(VVRT_BINARY_DIR) / "test_output" / "app";
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path outputDir() { return test::outputDir("app"); }
 
 // Pixels that differ between two frames of the same size.
 std::size_t differingPixels(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b) {

@@ -30,6 +30,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "vvrt/tests/support/lsan_mesa.h"
+#include "vvrt/tests/support/test_output.h"
 #include "vvrt/engine/gl/framebuffer.h"
 #include "vvrt/engine/gl/gl_context.h"
 #include "vvrt/engine/gl/gl_log.h"
@@ -198,7 +199,7 @@ class TeachingSceneGl : public ::testing::Test {
   }
 
   static void writePng(const Rendered& r, const std::string& name) {
-    const std::string path = std::string(VVRT_BINARY_DIR) + "/" + name;
+    const std::string path = (test::outputDir("engine") / name).string();
     writePngRgb8(path, r.size.x, r.size.y, r.rgb);
     std::cout << "wrote " << path << "\n";
   }

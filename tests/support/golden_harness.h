@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "vvrt/tests/support/lsan_mesa.h"
+#include "vvrt/tests/support/test_output.h"
 #include "vvrt/engine/gl/framebuffer.h"
 #include "vvrt/engine/gl/gl_context.h"
 #include "vvrt/engine/render/view.h"
@@ -86,8 +87,7 @@ Agreement compare(const std::vector<std::uint8_t>& gl, const std::vector<std::ui
 // (test_golden_jitter.cpp writes none: unused there).
 [[maybe_unused]] std::string writeDiffImage(const std::string& name, const std::vector<std::uint8_t>& gl,
                                             const std::vector<std::uint8_t>& cpu, int w, int h) {
-  const std::filesystem::path dir = std::filesystem::path(VVRT_BINARY_DIR) / "golden-diffs";
-  std::filesystem::create_directories(dir);
+  const std::filesystem::path dir = vvrt::test::outputDir("engine");
   std::vector<std::uint8_t> out(std::size_t(3 * w) * std::size_t(h) * 3);
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
@@ -101,7 +101,7 @@ Agreement compare(const std::vector<std::uint8_t>& gl, const std::vector<std::ui
       }
     }
   }
-  const std::string path = (dir / (name + ".png")).string();
+  const std::string path = (dir / ("golden_diff_" + name + ".png")).string();
   writePngRgb8(path, 3 * w, h, out);
   return path;
 }

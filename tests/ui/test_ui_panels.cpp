@@ -18,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "vvrt/tests/support/lsan_mesa.h"
+#include "vvrt/tests/support/test_output.h"
 #include "vvrt/engine/session/live_scene.h"
 #include "vvrt/ui/headless_ui.h"
 #include "vvrt/ui/scene_picking.h"
@@ -32,11 +33,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path outputDir() {
-  const fs::path dir = fs::path(VVRT_BINARY_DIR) / "test_output" / "ui";
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path outputDir() { return test::outputDir("ui"); }
 
 Scene sphereScene() {
   Scene scene;

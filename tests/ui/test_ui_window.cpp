@@ -13,6 +13,7 @@
 
 #include "vvrt/engine/desktop/desktop_app.h"
 #include "vvrt/tests/support/lsan_mesa.h"
+#include "vvrt/tests/support/test_output.h"
 #include "vvrt/tests/support/display_test.h"
 #include "vvrt/ui/desktop_ui_extension.h"
 #include "vvrt/raycast/image.h"
@@ -23,11 +24,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path outputDir() {
-  const fs::path dir = fs::path(VVRT_BINARY_DIR) / "test_output" / "ui";
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path outputDir() { return test::outputDir("ui"); }
 
 class UiWindow : public test::DisplayTest {};
 
