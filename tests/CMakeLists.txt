@@ -3,6 +3,14 @@
 # near the top of the file, so adding a test file needs no edit here.
 include(GoogleTest)
 
+# Hang guards in tests (tests/support/time_limit.h) are written for the release build; a Debug
+# build under ASan and UBSan runs the same code several times slower.
+if(VVRT_SANITIZE)
+  set(VVRT_TEST_TIME_SCALE 10)
+else()
+  set(VVRT_TEST_TIME_SCALE 1)
+endif()
+
 set(VVRT_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
     "The shared data folder (Bucky, MNI); tests that need it skip without it")
 
@@ -19,6 +27,7 @@ function(vvrt_add_test_file src)
   endif()
   add_executable(${target} "${src}")
   vvrt_target_warnings(${target})
+  vvrt_target_warnings(${target})
   # Each executable links the module it tests (its folder) and the test support, nothing above.
   set(module_target "vvrt::${module}")
   if(module STREQUAL "glsl")
@@ -33,7 +42,8 @@ function(vvrt_add_test_file src)
     VVRT_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
     VVRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     VVRT_BINARY_DIR="${PROJECT_BINARY_DIR}"
-    GLSLANG_VALIDATOR="${GLSLANG_VALIDATOR}")
+    GLSLANG_VALIDATOR="${GLSLANG_VALIDATOR}"
+    VVRT_TEST_TIME_SCALE=${VVRT_TEST_TIME_SCALE})
   gtest_discover_tests(${target} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 60)
   # gtest_discover_tests flattens a list in PROPERTIES ("LABELS unit gl": gl becomes a property
   # name), so all labels are set again by a file ctest reads after the discovered tests.

@@ -18,6 +18,7 @@
 #include <unistd.h>
 
 #include "vvrt/tests/fuzz/volume_io_test_files.h"
+#include "vvrt/tests/support/time_limit.h"
 #include "vvrt/raycast/error.h"
 #include "vvrt/raycast/volume_io.h"
 
@@ -290,8 +291,9 @@ TEST_F(VolumeIo, HugeDimensionsFailFastOnTheFileSize) {
   loadError(nii, {"truncated"});
   const std::string niiGz = write("huge.nii.gz", gzipped(niftiHeader(spec) + std::string(64, '\0')));
   loadError(niiGz, {"gzip"});
-  // Nothing was allocated: all of this takes far less than a second.
-  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(2));
+  // Nothing was allocated or read: all of this takes far less than a second; a loader that
+  // tried to read the claimed sizes would take minutes (a hang guard, scaled under sanitizers).
+  EXPECT_LT(std::chrono::steady_clock::now() - start, test::scaledTimeLimit(std::chrono::seconds(2)));
 }
 
 TEST_F(VolumeIo, MissingFileSaysNoSuchFile) {

@@ -28,6 +28,7 @@
 #include <unistd.h>
 
 #include "vvrt/tests/fuzz/volume_io_test_files.h"
+#include "vvrt/tests/support/time_limit.h"
 #include "vvrt/raycast/error.h"
 #include "vvrt/raycast/volume_io.h"
 
@@ -302,7 +303,7 @@ bool loadsOrThrowsInputError(const std::string& path, bool* loaded = nullptr) {
     return false;
   }
   const auto elapsed = std::chrono::steady_clock::now() - start;
-  EXPECT_LT(elapsed, std::chrono::seconds(3)) << path << " took too long: a near-hang";
+  EXPECT_LT(elapsed, test::scaledTimeLimit(std::chrono::seconds(3))) << path << " took too long: a near-hang";
   return true;
 }
 
