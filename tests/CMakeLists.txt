@@ -1,6 +1,9 @@
 # One GoogleTest executable per test source; its ctest labels come from a line
 #   // ctest-labels: unit golden slow
-# near the top of the file, so adding a test file needs no edit here.
+# near the top of the file, so adding a test file needs no edit here. A test that only prints
+# figures (frame times, a benchmark that needs the file's fixtures) is named on a line
+#   // ctest-slow: Suite.Name Suite.Other
+# and gets the label slow instead of unit, so `-L unit` stays fast.
 include(GoogleTest)
 
 # Hang guards in tests (tests/support/time_limit.h) are written for the release build; a Debug
@@ -25,8 +28,10 @@ function(vvrt_add_test_file src)
   if(NOT labels)
     set(labels unit)
   endif()
+  file(STRINGS "${src}" slow_line REGEX "^// ctest-slow:" LIMIT_COUNT 1)
+  string(REGEX REPLACE "^// ctest-slow:[ ]*" "" slow_tests "${slow_line}")
+  string(REPLACE " " ";" slow_tests "${slow_tests}")
   add_executable(${target} "${src}")
-  vvrt_target_warnings(${target})
   vvrt_target_warnings(${target})
   # Each executable links the module it tests (its folder) and the test support, nothing above.
   set(module_target "vvrt::${module}")
@@ -46,13 +51,24 @@ function(vvrt_add_test_file src)
     VVRT_TEST_TIME_SCALE=${VVRT_TEST_TIME_SCALE})
   gtest_discover_tests(${target} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 60)
   # gtest_discover_tests flattens a list in PROPERTIES ("LABELS unit gl": gl becomes a property
-  # name), so all labels are set again by a file ctest reads after the discovered tests.
+  # name), so all labels are set again by a file ctest reads after the discovered tests, and the
+  # printing-only tests' labels after them.
   list(LENGTH labels label_count)
-  if(label_count GREATER 1)
+  if(label_count GREATER 1 OR slow_tests)
+    set(slow_labels ${labels})
+    list(REMOVE_ITEM slow_labels unit slow)
+    list(APPEND slow_labels slow)
     set(label_file "${CMAKE_CURRENT_BINARY_DIR}/${target}_labels.cmake")
     file(WRITE "${label_file}"
       "if(${target}_TESTS)\n"
       "  set_tests_properties(\${${target}_TESTS} PROPERTIES LABELS \"${labels}\")\n"
+      "  foreach(slow_test ${slow_tests})\n"
+      "    if(slow_test IN_LIST ${target}_TESTS)\n"
+      "      set_tests_properties(\${slow_test} PROPERTIES LABELS \"${slow_labels}\")\n"
+      "    else()\n"
+      "      message(WARNING \"${src}: ctest-slow names \${slow_test}, which is no test of ${target}\")\n"
+      "    endif()\n"
+      "  endforeach()\n"
       "endif()\n")
     set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${label_file}")
   endif()

@@ -1,4 +1,5 @@
 // ctest-labels: unit gl
+// ctest-slow: TeachingSceneGl.PrintsFrameTimes TeachingSceneBench.BundledMriGeometryFrameTimes
 // The teaching scene's geometry: the unit meshes (CPU), the GeometryList built from a traced
 // virtual screen (CPU), the ray animation (CPU), and the geometry pass on OSMesa: a sample's
 // sphere shows its TF colour under the documented shading and writes its own depth; the grid,
@@ -443,7 +444,8 @@ TEST(TeachingScene, AnimationRevealsSamplesAsTheFrontPassesThem) {
   EXPECT_EQ(list.spheres.size(), t.sampleCount());
 }
 
-TEST(TeachingScene, HundredThousandSamplesBuildQuickly) {
+// The build time is printed, not asserted: it is the machine's (docs/performance.md measures it).
+TEST(TeachingScene, HundredThousandSamplesBuildOneSphereEach) {
   const auto traceStart = Clock::now();
   const Traced t = traceScreen("shells", 64, 64, 64, 0.5f, false, 45.0f);
   const double traceMs = msSince(traceStart);
@@ -461,7 +463,6 @@ TEST(TeachingScene, HundredThousandSamplesBuildQuickly) {
   EXPECT_EQ(list.quads.size(), 64u * 64u);
   std::cout << "64x64 screen, " << samples << " samples, " << list.instanceCount() << " instances: trace "
             << traceMs << " ms, build " << buildMs << " ms\n";
-  EXPECT_LT(buildMs, 1000.0) << "building the geometry should take a fraction of a frame budget per 10^5";
 
   // By default a dense screen (more rays than maxGhostRays) leaves the transparent samples out,
   // and only those: every sample the TF makes visible is still drawn.
