@@ -66,7 +66,8 @@ Image renderScene(const Scene& s, const Volume& v) {
 TEST(Scene, SaveLoadRoundTripKeepsJsonAndImage) {
   test::ScratchDir dir;
   const Volume v = test::noiseVolume(glm::ivec3(20, 18, 16));
-  std::vector<Scene> scenes{unusualScene(), Scene{}};
+  const Scene defaults;  // named: GCC 12 at -O2 takes a temporary Scene{}'s strings for uninitialised
+  std::vector<Scene> scenes{unusualScene(), defaults};
   // A file source with every layout hint (absolute, so it survives the relative-path rule).
   Scene withFile = unusualScene();
   withFile.volume.source = dir.file("data/engine.raw");
@@ -137,7 +138,8 @@ std::string sceneError(const std::string& text) {
 
 // The JSON of a full scene with `value` placed at dotted `field` (created when missing).
 std::string withField(const std::string& field, const json& value) {
-  json j = json::parse(sceneToJson(Scene{}));
+  const Scene defaults;
+  json j = json::parse(sceneToJson(defaults));
   json* node = &j;
   std::size_t start = 0;
   for (;;) {
