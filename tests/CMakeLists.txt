@@ -63,7 +63,8 @@ function(vvrt_add_test_file src)
       "if(${target}_TESTS)\n"
       "  set_tests_properties(\${${target}_TESTS} PROPERTIES LABELS \"${labels}\")\n"
       "  foreach(slow_test ${slow_tests})\n"
-      "    if(slow_test IN_LIST ${target}_TESTS)\n"
+      "    list(FIND ${target}_TESTS \${slow_test} index)\n"  # ctest sets no policies: no IN_LIST
+      "    if(index GREATER -1)\n"
       "      set_tests_properties(\${slow_test} PROPERTIES LABELS \"${slow_labels}\")\n"
       "    else()\n"
       "      message(WARNING \"${src}: ctest-slow names \${slow_test}, which is no test of ${target}\")\n"
