@@ -567,8 +567,9 @@ TEST(Scenario, ListAndUnknownIds) {
   }
   for (const char* id : {"surface", "densest", "faster"}) EXPECT_EQ(ids.count(id), 1u) << id;
   const Volume v = makeBuiltinVolume("sphere", glm::ivec3(8));
+  const TutorialState start;  // named: GCC 12 at -O2 takes a temporary's strings for uninitialised
   try {
-    ui::ScenarioRun run("nope", TutorialState{}, v);
+    ui::ScenarioRun run("nope", start, v);
     FAIL() << "an unknown id must throw";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("nope"), std::string::npos);

@@ -84,7 +84,13 @@ class XorgServer {
     }
   }
 
-  std::string display() const { return ":" + std::to_string(number_); }
+  // Appended, not ":" + ...: GCC 12 at -O2 reports that operator+'s insert may overlap (-Wrestrict,
+  // a false positive) once this is inlined into a test.
+  std::string display() const {
+    std::string name = ":";
+    name += std::to_string(number_);
+    return name;
+  }
   bool running() const { return pid_ > 0; }
   std::string log() const { return readFile(dir_ + "/xorg.log"); }
 
