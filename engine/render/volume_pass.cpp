@@ -10,6 +10,8 @@
 #include <glad/gl.h>
 
 #include "vvrt/engine/gl/gl_log.h"
+#include "vvrt/raycast/march_params.h"
+#include "vvrt/raycast/raycast_kernel.h"
 
 namespace vvrt::embedded {
 extern const std::string_view raycastPrelude;
@@ -54,6 +56,32 @@ std::string shaderSource(const char* file, std::string_view embeddedText) {
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
+}
+
+// The core's MarchParams as the shader's uniforms of the same names (volume_pass.frag), so the
+// live raycaster marches with exactly the tracer's parameters.
+void setMarchUniforms(gl::ShaderProgram& p, const MarchParamsOf<float>& P) {
+  p.setUniform("boxMin", P.boxMin);
+  p.setUniform("boxMax", P.boxMax);
+  p.setUniform("dims", P.dims);
+  p.setUniform("dt", P.dt);
+  p.setUniform("dt0", P.dt0);
+  p.setUniform("earlyTermination", P.earlyTermination ? 1 : 0);
+  p.setUniform("cutoff", P.cutoff);
+  p.setUniform("isoValue", P.isoValue);
+  p.setUniform("opacityCorrection", P.opacityCorrection ? 1 : 0);
+  p.setUniform("maxSegments", P.maxSegments);
+  p.setUniform("ka", P.ka);
+  p.setUniform("kd", P.kd);
+  p.setUniform("ks", P.ks);
+  p.setUniform("shininess", P.shininess);
+  p.setUniform("pointLight", P.pointLight ? 1 : 0);
+  p.setUniform("lightPosition", P.lightPosition);
+  p.setUniform("skipEmpty", P.skipEmpty ? 1 : 0);
+  p.setUniform("cellSize", P.cellSize);
+  p.setUniform("cellDims", P.cellDims);
+  p.setUniform("jitter", P.jitter ? 1 : 0);
+  p.setUniform("nearCut", P.nearCut);
 }
 }  // namespace
 
@@ -144,9 +172,7 @@ void VolumePass::setVolume(const Volume& volume) {
   glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_WRAP_R, GL_CLAMP_TO_EDGE);
   glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAX_LEVEL, 0);
   glBindTexture(GL_TEXTURE_3D, 0);
-  dims_ = n;
-  extent_ = volume.worldExtent();
-  voxelSize_ = volume.voxelSize();
+  shape_ = VolumeShape::of(volume);
   textureBytes_ = volume.bytes();
   cells_ = std::make_shared<const MacroCellGrid>(volume);
   volumeDefine_ = define;
@@ -195,10 +221,7 @@ bool VolumePass::draw(const View& view, const GeometryInput& geometry) {
   if (!program_->usable() || !volumeTexture_ || !tfTexture_ || !emptyCellTexture_) return false;
   gl::ShaderProgram& p = *program_;
   p.use();
-  const RenderSettings& s = settings_;
-  const glm::mat4 modelMatrix = model_.matrix();
-  const glm::mat4 inverseModel = glm::inverse(modelMatrix);
-  const float delta = voxelSize_ * model_.scale;
+  const glm::mat4 inverseModel = glm::inverse(model_.matrix());
 
   glActiveTexture(GL_TEXTURE0);
   glBindTexture(GL_TEXTURE_3D, volumeTexture_);
@@ -218,7 +241,7 @@ bool VolumePass::draw(const View& view, const GeometryInput& geometry) {
   p.setUniform("geometryDepth", 4);
   p.setUniform("hasGeometry", geometry.depthTexture != 0 ? 1 : 0);
   p.setUniform("useGeometryDepth", geometry.depthTexture != 0 && geometry.useDepth ? 1 : 0);
-  p.setUniform("background", s.background);
+  p.setUniform("background", settings_.background);
   p.setUniform("densityScale", densityScale_);
   p.setUniform("densityOffset", densityOffset_);
   p.setUniform("eyeWorld", view.eyePosition());
@@ -238,24 +261,7 @@ bool VolumePass::draw(const View& view, const GeometryInput& geometry) {
   }
   p.setUniform("inverseModel", inverseModel);
   p.setUniform("viewport", view.viewport);
-  p.setUniform("boxMin", -extent_ * 0.5f);
-  p.setUniform("boxMax", extent_ * 0.5f);
-  p.setUniform("dt", s.stepVoxels * delta);
-  p.setUniform("dt0", delta);
-  p.setUniform("earlyTermination", s.earlyTermination ? 1 : 0);
-  p.setUniform("cutoff", s.opacityCutoff);
-  p.setUniform("isoValue", s.isoValue);
-  p.setUniform("opacityCorrection", s.opacityCorrection ? 1 : 0);
-  p.setUniform("maxSegments", s.maxSegments);
-  p.setUniform("ka", s.ambient);
-  p.setUniform("kd", s.diffuse);
-  p.setUniform("ks", s.specular);
-  p.setUniform("shininess", s.shininess);
-  p.setUniform("pointLight", s.pointLight ? 1 : 0);
-  p.setUniform("lightPositionBox", s.pointLight ? glm::vec3(inverseModel * glm::vec4(*s.pointLight, 1.0f)) : glm::vec3(0.0f));
-  p.setUniform("skipEmpty", s.skipEmptySpace && s.compositing == Compositing::Accumulate ? 1 : 0);
-  p.setUniform("cellSize", MacroCellGrid::kCellSize);
-  p.setUniform("jitter", s.jitter ? 1 : 0);
+  setMarchUniforms(p, marchParams<MarchParamsOf<float>>(settings_, shape_, model_, cells_.get()));
 
   glViewport(view.viewport.x, view.viewport.y, view.viewport.z, view.viewport.w);
   glDisable(GL_DEPTH_TEST);

@@ -14,6 +14,7 @@
 #include "vvrt/engine/gl/shader.h"
 #include "vvrt/engine/render/view.h"
 #include "vvrt/raycast/macro_cells.h"
+#include "vvrt/raycast/march_params.h"
 #include "vvrt/raycast/render_settings.h"
 #include "vvrt/raycast/transfer_function.h"
 #include "vvrt/raycast/volume.h"
@@ -85,9 +86,7 @@ class VolumePass {
   VolumeFilter filter_ = VolumeFilter::Exact;
   bool filterable_ = true;
   unsigned int volumeTexture_ = 0, tfTexture_ = 0, emptyCellTexture_ = 0, vertexArray_ = 0;
-  glm::ivec3 dims_{0};
-  glm::vec3 extent_{1.0f};
-  float voxelSize_ = 1.0f;
+  VolumeShape shape_;
   float densityScale_ = 1.0f, densityOffset_ = 0.0f;
   std::shared_ptr<const MacroCellGrid> cells_;
   TransferFunction::Table table_{};

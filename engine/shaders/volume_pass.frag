@@ -43,9 +43,10 @@ uniform float zNear;
 uniform mat4 inverseModel;       // world → box space
 uniform ivec4 viewport;          // x, y, width, height in the target
 
-// MarchParams, field by field (§4–§7).
+// MarchParams, field by field (§4–§7), as VolumePass builds them (marchParams, the tracer's).
 uniform vec3 boxMin;
 uniform vec3 boxMax;
+uniform ivec3 dims;
 uniform float dt;
 uniform float dt0;
 uniform bool earlyTermination;
@@ -58,10 +59,12 @@ uniform float kd;
 uniform float ks;
 uniform float shininess;
 uniform bool pointLight;
-uniform vec3 lightPositionBox;
+uniform vec3 lightPosition;
 uniform bool skipEmpty;
 uniform int cellSize;
+uniform ivec3 cellDims;
 uniform bool jitter;
+uniform float nearCut;
 
 out vec4 fragColor;
 
@@ -72,8 +75,6 @@ real fetchDensity(ivec3 i) {
   return clamp(texelFetch(volumeTexture, i, 0).x * densityScale + densityOffset, 0.0f, 1.0f);
 #endif
 }
-
-real voxelDensity(ivec3 i) { return fetchDensity(i); }
 
 #ifdef VVRT_FILTERED_VOLUME
 // GL_LINEAR + GL_CLAMP_TO_EDGE at texture coordinate u = (g + 0.5)/n: the same reconstruction
@@ -160,7 +161,7 @@ void main() {
   MarchParams P;
   P.boxMin = boxMin;
   P.boxMax = boxMax;
-  P.dims = textureSize(volumeTexture, 0);
+  P.dims = dims;
   P.dt = dt;
   P.dt0 = dt0;
   P.method = VVRT_METHOD;
@@ -175,14 +176,16 @@ void main() {
   P.ks = ks;
   P.shininess = shininess;
   P.pointLight = pointLight;
-  P.lightPosition = lightPositionBox;
+  P.lightPosition = lightPosition;
   P.skipEmpty = skipEmpty;
   P.cellSize = cellSize;
-  P.cellDims = textureSize(emptyCellTexture, 0);
+  P.cellDims = cellDims;
   P.jitter = jitter;
+  P.nearCut = nearCut;
 
+  // The ray starts on the near plane already (above): t = 0 there.
   vec4 originBox = inverseModel * vec4(eyeWorld + D * tNearPlane, 1.0f);
   vec3 dirBox = mat3(inverseModel) * D;
-  RayResult R = marchRay(vec3(originBox.x, originBox.y, originBox.z), dirBox, normalize(dirBox), tGeometry, P);
+  RayResult R = marchRay(boxRay(vec3(originBox.x, originBox.y, originBox.z), dirBox, cosine, tGeometry), P);
   fragColor = vec4(finalPixel(R, behind), 1.0f);
 }

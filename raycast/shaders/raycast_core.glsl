@@ -1,20 +1,27 @@
-// raycast_core.glsl — the one source of the raycasting math (RENDERING.md §2–§7).
+// raycast_core.glsl — the raycasting model of RENDERING.md, one small function per step.
+//
+// Read it top to bottom: the ray and its entry into the box (§3), the voxel coordinate and the
+// trilinear reconstruction (§2), the segments and their samples (§4), the transfer function and
+// opacity correction (§5), lighting (§7), one compositing step per method (§6), termination, the
+// final pixel (§7); then empty-space skipping, the batch of samples, and marchRay, which only
+// drives those steps along a ray.
 //
 // Compiled twice: as GLSL by the live raycaster (after raycast_prelude.glsl), and as C++ as the
 // body of the class template vvrt::RaycastKernel<Real, ...> (raycast_kernel.h), for float and for
-// double. Owns: ray–box intersection, sample placement, trilinear reconstruction, the TF lookup,
-// opacity correction, gradients and shading, the four compositing methods and the final pixel.
-// Does not own: where rays come from (camera or fragment), how a voxel or a TF entry is fetched
-// (the hooks below), or what is done with per-sample records.
+// double. Does not own: where rays come from (camera or fragment), how a voxel or a TF entry is
+// fetched (the hooks below), or what is done with per-sample records.
 //
 // Rules that keep it valid in both languages: pure value functions returning structs (no out
 // parameters), no swizzles, no recursion, float literals with `f`, and any literal that meets a
 // vector wrapped as real(...) (glm will not mix float and double in one vector expression).
+// Rules that keep both paths' images as they are: every step keeps its floating-point operations
+// in the order written here (the C++ side is compiled without FMA contraction).
 //
 // Hooks each side supplies:
-//   real voxelDensity(ivec3 i)   density of voxel i, i already clamped to the grid (§1)
-//   Corners voxelCorners(ivec3 lo, ivec3 hi)   the 8 densities at {lo,hi}.x × {lo,hi}.y × {lo,hi}.z
+//   Corners voxelCorners(ivec3 lo, ivec3 hi)   the 8 densities at {lo,hi}.x × {lo,hi}.y × {lo,hi}.z,
+//                                              indices already clamped to the grid (§1)
 //   CornerBatch voxelCornersBatch(CornerIndices I)   voxelCorners for each of a batch of samples
+//   real filteredDensity(vec3 g)   only with VVRT_FILTERED_VOLUME (GPU): hardware trilinear at g
 //   TableAlphas tfAlphaBatch(TableIndices T)   tfEntry(j).w at each T.j0[j] and T.j1[j]
 //   vec4 tfEntry(int j)          entry j of the 1024-entry TF table (§5)
 //   void recordSample(int k, SampleRecord s)   per-sample record (no-op unless RECORD_SAMPLES)
@@ -33,7 +40,7 @@
 // A finite stand-in for infinity: GLSL has no portable infinity literal, and finite values keep
 // 0·∞ from ever appearing in the slab test.
 #define VVRT_BIG 1e30f
-// Samples per batch of the march (§4 order is kept; see marchRay).
+// Samples per batch of the march (§4 order is kept; see sampleBatch and marchRay).
 #ifndef VVRT_BATCH
 #define VVRT_BATCH 8
 #endif
@@ -69,6 +76,19 @@ struct MarchParams {
   // the chord, j a hash of the voxel the ray enters (jitterFraction), so both eyes and both
   // paths see the same pattern. Off: the grid starts at t0 (RENDERING.md §4).
   bool jitter;
+  // Near cut (§3): rays start no nearer than n along the view axis, t0 ≥ n/(D·F). 0: no cut
+  // (the headless renders; the live view starts its rays on its near plane instead).
+  real nearCut;
+};
+
+// A ray in box space: point = origin + t·dir with t a world distance (dir = M⁻¹·D, not
+// normalised); viewDir = normalize(dir), the direction shading sees.
+struct Ray {
+  vec3 origin;
+  vec3 dir;
+  vec3 viewDir;
+  real cosine;     // D·F: the world direction against the camera's view axis (for the near cut)
+  real tGeometry;  // opaque geometry at this distance cuts the ray (§4); VVRT_BIG: none
 };
 
 // One sample as the teaching view shows it (§4–§6): where, how long, what it contributed, and the
@@ -76,6 +96,7 @@ struct MarchParams {
 struct SampleRecord {
   real t;              // world distance of the segment midpoint from the ray origin
   vec3 position;       // box space
+  vec3 voxelCoord;     // g, the continuous voxel coordinate the density was reconstructed at (§2)
   real segmentLength;  // ℓ_k, world units
   real density;        // d_k
   vec4 tfColor;        // TF(d_k): c_k (rgb, unshaded) and a
@@ -148,9 +169,8 @@ struct TableAlphas {
 
 #ifdef VVRT_GLSL
 #ifdef VVRT_FILTERED_VOLUME
-real filteredDensity(vec3 g);  // hardware trilinear at continuous voxel coordinate g
+real filteredDensity(vec3 g);
 #endif
-real voxelDensity(ivec3 i);
 Corners voxelCorners(ivec3 lo, ivec3 hi);
 CornerBatch voxelCornersBatch(CornerIndices I);
 TableAlphas tfAlphaBatch(TableIndices T);
@@ -159,8 +179,12 @@ void recordSample(int k, SampleRecord s);
 int emptyRadius(ivec3 c);
 #endif
 
-// ---------------------------------------------------------------------------------------------
-// §3 Camera: the direction of pixel (px, py) of a W×H pinhole image (py = 0 the top row).
+// =============================================================================================
+// §3 Camera and rays
+// =============================================================================================
+
+// The direction of pixel (px, py) of a W×H pinhole image (py = 0 the top row), in the camera
+// basis R, U, F: D = normalize(x·R + y·U + F).
 vec3 pinholeDirection(real px, real py, real width, real height, real tanHalfFov, vec3 right,
                       vec3 up, vec3 forward) {
   real x = (real(2.0f) * (px + real(0.5f)) / width - real(1.0f)) * tanHalfFov * width / height;
@@ -168,7 +192,18 @@ vec3 pinholeDirection(real px, real py, real width, real height, real tanHalfFov
   return normalize(right * x + up * y + forward);
 }
 
-// §3 Ray–box slab test. Returns (t0, t1) with t0 = max(t_near, 0); no hit when t1 ≤ t0.
+// A box-space ray from origin along dir (M⁻¹·D), D·F = cosine, cut at tGeometry.
+Ray boxRay(vec3 origin, vec3 dir, real cosine, real tGeometry) {
+  Ray ray;
+  ray.origin = origin;
+  ray.dir = dir;
+  ray.viewDir = normalize(dir);
+  ray.cosine = cosine;
+  ray.tGeometry = tGeometry;
+  return ray;
+}
+
+// Ray–box slab test. Returns (t0, t1) with t0 = max(t_near, 0); no hit when t1 ≤ t0.
 // A zero direction component is an infinite slab when the origin lies within it (on a plane
 // counts as within) and a miss otherwise — never 0·∞.
 vec2 intersectBox(vec3 origin, vec3 dir, vec3 boxMin, vec3 boxMax) {
@@ -187,22 +222,42 @@ vec2 intersectBox(vec3 origin, vec3 dir, vec3 boxMin, vec3 boxMax) {
   return vec2(max(tNear, real(0.0f)), tFar);
 }
 
-// ---------------------------------------------------------------------------------------------
+// The part of the ray that is marched: t0 = max(t_near, n/(D·F), 0) (the near cut), t1 = t_far
+// cut at the geometry, min(t_far, t_g) (§4). hitBox: the ray meets the box at all.
+struct RaySpan {
+  real t0;
+  real t1;
+  bool hitBox;
+};
+
+RaySpan enterBox(Ray ray, MarchParams P) {
+  vec2 slab = intersectBox(ray.origin, ray.dir, P.boxMin, P.boxMax);
+  RaySpan span;
+  span.hitBox = slab.y > slab.x;
+  span.t0 = slab.x;
+  if (P.nearCut > real(0.0f)) span.t0 = max(span.t0, P.nearCut / ray.cosine);
+  span.t1 = min(slab.y, ray.tGeometry);
+  return span;
+}
+
+// =============================================================================================
+// §2 Reconstruction
+// =============================================================================================
+
 // Linear interpolation a + (b − a)·w: one operation fewer than mix()'s a·(1 − w) + b·w, and
 // exact at a = b. Used for every interpolation of the model (trilinear weights, the TF table).
 real lerp(real a, real b, real w) { return a + (b - a) * w; }
 vec4 lerp(vec4 a, vec4 b, real w) { return a + (b - a) * w; }
 
-// ---------------------------------------------------------------------------------------------
-// §2 Reconstruction: box-space point → continuous voxel coordinate g (cell-centred).
+// Box-space point → continuous voxel coordinate g = u·n − ½ (cell-centred).
 vec3 voxelCoordinate(vec3 p, MarchParams P) {
   vec3 u = (p - P.boxMin) / (P.boxMax - P.boxMin);
   return u * vec3(P.dims) - vec3(real(0.5f));
 }
 
-// Trilinear interpolation at voxel coordinate g, indices clamped to [0, n−1] (GL_LINEAR +
-// GL_CLAMP_TO_EDGE). The 8 fetches and float weights are the "exact path" of §8. In three steps
-// (the cell, the fetch, the blend) so that the march can run each step over a batch of samples.
+// Trilinear interpolation at g, indices clamped to [0, n−1] (GL_LINEAR + GL_CLAMP_TO_EDGE): the
+// cell (its two corners per axis and the weights), the 8 fetches, the blend. The 8 fetches and
+// float weights are the "exact path" of §8.
 struct TrilinearCell {
   ivec3 lo;
   ivec3 hi;
@@ -232,13 +287,96 @@ real trilinear(vec3 g, ivec3 n) {
   return trilinearBlend(voxelCorners(t.lo, t.hi), t.w);
 }
 
-real sampleVolume(vec3 p, MarchParams P) {
-  return trilinear(voxelCoordinate(p, P), P.dims);
+// =============================================================================================
+// §4 Segments and samples
+// =============================================================================================
+
+// Jitter: j ∈ [0,1) for entry voxel v = floor(g_entry), an integer hash in unsigned arithmetic
+// with wrap-around (the same bits in C++ and GLSL), its top 24 bits scaled by 2^−24 (exact in
+// float and double). Anchored to the volume, so both eyes and both paths see the same pattern.
+real jitterFraction(ivec3 v) {
+  uint h = uint(v.x) * 73856093u ^ uint(v.y) * 19349663u ^ uint(v.z) * 83492791u;
+  h = h ^ (h >> 16u);
+  h = h * 0x7feb352du;
+  h = h ^ (h >> 15u);
+  h = h * 0x846ca68bu;
+  h = h ^ (h >> 16u);
+  return real(h >> 8u) * real(5.9604644775390625e-8f);
 }
 
-// ---------------------------------------------------------------------------------------------
-// §5 Transfer function: the 1024-entry table read with linear interpolation at d·1023. The
-// entries and the weight of the lookup at d:
+// The ray's segments, in local distance from the entry t0 (positions are taken from the entry
+// point, so a far camera loses no precision along the ray). Segment k covers
+// [max(kΔ − shift, 0), min((k+1)Δ − shift, len)] and is sampled at its midpoint; N =
+// ceil((len + shift)/Δ). Jitter moves the grid by shift = (1 − j)·Δ (j > 0), so the first
+// segment is [0, jΔ] (partial) and the full ones start at jΔ; shift = 0 is the plain grid. A
+// ray that needs more than maxSegments keeps covering its whole chord with a wider step
+// (capped) and is not jittered.
+struct Segments {
+  vec3 entry;         // box-space point at t0
+  vec3 dir;           // box-space direction (a world distance per unit t)
+  vec3 gEntry;        // the voxel coordinate at the entry; g is affine along the ray:
+  vec3 gPerT;         // g(t) = gEntry + gPerT·t (no divide per sample)
+  real len;           // t1 − t0
+  real dt;            // Δ (the widened step when capped)
+  real shift;         // the jittered grid's offset, 0 for the plain grid
+  real fullExponent;  // Δ/Δ0: every segment but the partial ones has length Δ exactly
+  int N;
+  bool capped;
+};
+
+Segments placeSegments(Ray ray, RaySpan span, MarchParams P) {
+  Segments S;
+  S.len = span.t1 - span.t0;
+  S.dt = P.dt;
+  S.entry = ray.origin + ray.dir * span.t0;
+  S.dir = ray.dir;
+  S.gEntry = voxelCoordinate(S.entry, P);
+  S.shift = real(0.0f);
+  if (P.jitter) {
+    real j = jitterFraction(ivec3(floor(S.gEntry)));
+    if (j > real(0.0f)) S.shift = (real(1.0f) - j) * S.dt;
+  }
+  real segmentsF = ceil((S.len + S.shift) / S.dt);
+  S.capped = segmentsF > real(P.maxSegments);
+  if (S.capped) {
+    segmentsF = real(P.maxSegments);
+    S.dt = S.len / segmentsF;
+    S.shift = real(0.0f);
+  }
+  S.N = max(int(segmentsF), 1);
+  S.gPerT = ray.dir / (P.boxMax - P.boxMin) * vec3(P.dims);
+  S.fullExponent = S.dt / P.dt0;
+  return S;
+}
+
+real segmentStart(int k, Segments S) { return real(k) * S.dt - S.shift; }
+
+// The sample of segment k: its midpoint, as a local distance from the entry.
+real segmentMid(int k, Segments S) {
+  real start = segmentStart(k, S);
+  return real(0.5f) * (max(start, real(0.0f)) + min(start + S.dt, S.len));
+}
+
+// The last segment may be partial, even of zero length after rounding; so is the jittered
+// grid's first one, [0, jΔ] (never with shift = 0).
+bool isPartial(int k, Segments S) { return k + 1 == S.N || (k == 0 && S.shift > real(0.0f)); }
+
+// ℓ_k, world units.
+real segmentLength(int k, Segments S) {
+  real start = segmentStart(k, S);
+  if (k + 1 == S.N) return max(S.len - max(start, real(0.0f)), real(0.0f));
+  return isPartial(k, S) ? start + S.dt : S.dt;
+}
+
+vec3 samplePoint(real mid, Segments S) { return S.entry + S.dir * mid; }
+vec3 sampleVoxelCoordinate(real mid, Segments S) { return S.gEntry + S.gPerT * mid; }
+
+// =============================================================================================
+// §5 Transfer function and opacity correction
+// =============================================================================================
+
+// The 1024-entry table read with linear interpolation at d·1023: the two entries and the
+// weight of the lookup at d.
 struct TableLookup {
   int j0;
   int j1;
@@ -255,18 +393,15 @@ TableLookup tableLookup(real d) {
   return L;
 }
 
-vec4 transferFunction(real d) {
-  TableLookup L = tableLookup(d);
-  return lerp(tfEntry(L.j0), tfEntry(L.j1), L.w);
-}
+vec4 tableEntry(TableLookup L) { return lerp(tfEntry(L.j0), tfEntry(L.j1), L.w); }
 
-// The alpha of transferFunction(d) from its two entries' alphas, bit for bit the same value: lets
-// a sample whose alpha is 0 skip the colour lookup.
-real transferAlpha(real a0, real a1, TableLookup L) {
-  return lerp(a0, a1, L.w);
-}
+vec4 transferFunction(real d) { return tableEntry(tableLookup(d)); }
 
-// §5 Opacity correction: α = 1 − (1 − a)^(ℓ/Δ0), given the exponent ℓ/Δ0. A zero-length
+// The alpha of tableEntry(L) from its two entries' alphas, bit for bit the same value: lets a
+// sample whose alpha is 0 skip the colour lookup.
+real transferAlpha(real a0, real a1, TableLookup L) { return lerp(a0, a1, L.w); }
+
+// α = 1 − (1 − a)^(ℓ/Δ0), given the exponent ℓ/Δ0; α = a with correction off. A zero-length
 // segment absorbs nothing; the branches also keep pow() away from 0^0 (undefined in GLSL).
 real correctedAlpha(real a, real exponent, MarchParams P) {
   if (!P.opacityCorrection) return a;
@@ -278,8 +413,16 @@ real correctedAlpha(real a, real exponent, MarchParams P) {
   return real(1.0f) - pow(real(1.0f) - a, exponent);
 }
 
-// ---------------------------------------------------------------------------------------------
-// §7 Gradient by central differences of the reconstructed field, one voxel either side, halved,
+// ℓ_k/Δ0 for segment k.
+real correctionExponent(int k, Segments S, MarchParams P) {
+  return isPartial(k, S) ? segmentLength(k, S) / P.dt0 : S.fullExponent;
+}
+
+// =============================================================================================
+// §7 Lighting
+// =============================================================================================
+
+// The gradient by central differences of the reconstructed field, one voxel either side, halved,
 // in density per voxel (the 1e−6 threshold is applied to this).
 vec3 gradientPerVoxel(vec3 p, MarchParams P) {
   vec3 g = voxelCoordinate(p, P);
@@ -292,7 +435,7 @@ vec3 gradientPerVoxel(vec3 p, MarchParams P) {
   return vec3(gx, gy, gz) * real(0.5f);
 }
 
-// §7 Two-sided Blinn–Phong with a white light; c' is not clamped.
+// Two-sided Blinn–Phong with a white light at box-space point p; c' is not clamped.
 vec3 shade(vec3 c, vec3 p, vec3 viewDir, MarchParams P) {
   vec3 gv = gradientPerVoxel(p, P);
   if (length(gv) < real(1e-6f)) return c;
@@ -309,145 +452,361 @@ vec3 shade(vec3 c, vec3 p, vec3 viewDir, MarchParams P) {
   return c * (P.ka + P.kd * diffuse) + vec3(P.ks * specular);
 }
 
-// ---------------------------------------------------------------------------------------------
-// Jitter (§4 with the grid offset): j ∈ [0,1) for entry voxel v = floor(g_entry), an integer hash
-// in unsigned arithmetic with wrap-around (the same bits in C++ and GLSL), its top 24 bits scaled
-// by 2^−24 (exact in float and double).
-real jitterFraction(ivec3 v) {
-  uint h = uint(v.x) * 73856093u ^ uint(v.y) * 19349663u ^ uint(v.z) * 83492791u;
-  h = h ^ (h >> 16u);
-  h = h * 0x7feb352du;
-  h = h ^ (h >> 15u);
-  h = h * 0x846ca68bu;
-  h = h ^ (h >> 16u);
-  return real(h >> 8u) * real(5.9604644775390625e-8f);
+// =============================================================================================
+// §6 Compositing, front to back, one step per method
+// =============================================================================================
+
+// The state a ray carries from sample to sample.
+struct Composite {
+  vec3 C;                // composited colour (premultiplied)
+  real A;                // composited opacity
+  real densitySum;       // Average
+  real densityMax;       // Maximum
+  real previousDensity;  // First: the sample before, d_(k−1) ...
+  real previousMid;      // ... and its position
+  bool hit;              // First: the crossing was found ...
+  real tHit;             // ... here (local distance from t0)
+  real alpha;            // Accumulate: α_k of the last sample
+};
+
+Composite startComposite() {
+  Composite s;
+  s.C = vec3(real(0.0f));
+  s.A = real(0.0f);
+  s.densitySum = real(0.0f);
+  s.densityMax = real(0.0f);
+  s.previousDensity = real(0.0f);
+  s.previousMid = real(0.0f);
+  s.hit = false;
+  s.tHit = real(0.0f);
+  s.alpha = real(0.0f);
+  return s;
 }
 
-// ---------------------------------------------------------------------------------------------
-// Empty-space skipping, a 3D DDA over macro cells in voxel coordinates. A cell c covers
-// g + ½ ∈ [c·B, (c+1)·B) (g = u·n − ½ the continuous voxel coordinate, u the texture
-// coordinate); an empty cell promises alpha 0 for every sample with g ∈ [c·B − 2, (c+1)·B + 1)
-// per axis (the builder widens the cell by the voxels trilinear reconstruction reads there).
-// emptyRadius(c) = r ≥ 1 makes the same promise for the cube of cells c ± (r − 1), so the step
-// leaves that cube (one cell when r = 1, or when c is not empty: then `next` is where to look
-// again). Sample k (at local distance mid, coordinate g) lies in cell c; `next` is the first
-// sample that may leave the cube widened by half a voxel, so every sample in [k, next) is inside
-// the promise with half a voxel to spare for rounding. next ≥ k + 1, ≤ N.
+// c_k: the sample's TF colour, shaded when lighting is on and the sample is visible (α_k > 0).
+vec3 sampleColour(vec4 tf, real alpha, vec3 p, vec3 viewDir, MarchParams P) {
+  vec3 c = vec3(tf.x, tf.y, tf.z);
+  if (P.lighting && alpha > real(0.0f)) c = shade(c, p, viewDir, P);
+  return c;
+}
+
+// Average and Maximum colour one density: (c, a) = TF(d), C = a·c, A = a.
+Composite colourDensity(Composite s, real d) {
+  vec4 tf = transferFunction(d);
+  s.C = vec3(tf.x, tf.y, tf.z) * tf.w;
+  s.A = tf.w;
+  return s;
+}
+
+// The density Average (d̄ over `count` samples) or Maximum (d_max) colours.
+real compositedDensity(Composite s, int count, MarchParams P) {
+  return P.method == VVRT_AVERAGE ? s.densitySum / real(count) : s.densityMax;
+}
+
+// Accumulate: α_k from the TF alpha a_k (entries L) and the exponent ℓ_k/Δ0; c_k shaded at p;
+// C ← C + (1 − A)·α_k·c_k, A ← A + (1 − A)·α_k.
+Composite accumulateStep(Composite s, real tfAlpha, TableLookup L, real exponent, vec3 p, vec3 viewDir,
+                         MarchParams P) {
+  // A TF alpha of 0 gives α = 0 (corrected or not): no colour, no gradient work.
+  real alpha = real(0.0f);
+  if (tfAlpha > real(0.0f) || RECORD_SAMPLES) alpha = correctedAlpha(tfAlpha, exponent, P);
+  s.alpha = alpha;
+  if (!(alpha <= real(0.0f)) || RECORD_SAMPLES) {
+    vec3 c = sampleColour(tableEntry(L), alpha, p, viewDir, P);
+    s.C = s.C + c * ((real(1.0f) - s.A) * alpha);
+    s.A = s.A + (real(1.0f) - s.A) * alpha;
+  }
+  return s;
+}
+
+// Average and Maximum: the running sum and maximum; all N samples decide (see finishComposite).
+// Records show the running result after sample k.
+Composite densityStep(Composite s, int k, real d, MarchParams P) {
+  s.densitySum = s.densitySum + d;
+  s.densityMax = max(s.densityMax, d);
+  if (RECORD_SAMPLES) s = colourDensity(s, compositedDensity(s, k + 1, P));
+  return s;
+}
+
+// First (density matching): the first k ≥ 1 with d_(k−1) < v ≤ d_k, or d_0 ≥ v; the hit is
+// interpolated linearly between the two samples' midpoints.
+Composite firstHitStep(Composite s, int k, real d, real mid, real isoValue) {
+  bool crossed = (k == 0) ? (d >= isoValue) : (s.previousDensity < isoValue && isoValue <= d);
+  if (crossed) {
+    real tLocal = mid;
+    if (k > 0) {
+      real f = (isoValue - s.previousDensity) / (d - s.previousDensity);
+      tLocal = s.previousMid + f * (mid - s.previousMid);
+    }
+    s.hit = true;
+    s.tHit = tLocal;
+  }
+  s.previousDensity = d;
+  s.previousMid = mid;
+  return s;
+}
+
+// First, at the hit: C = TF(v).rgb, shaded at the hit point; A = 1.
+Composite surfaceColour(Composite s, Segments S, vec3 viewDir, MarchParams P) {
+  vec4 tfIso = transferFunction(P.isoValue);
+  vec3 c = vec3(tfIso.x, tfIso.y, tfIso.z);
+  if (P.lighting) c = shade(c, samplePoint(s.tHit, S), viewDir, P);
+  s.C = c;
+  s.A = real(1.0f);
+  return s;
+}
+
+// Termination: Accumulate stops after the first sample with A ≥ cutoff (early ray termination
+// on), First at its hit; Average and Maximum need every sample.
+bool rayStops(Composite s, MarchParams P) {
+  if (P.method == VVRT_ACCUMULATE) return P.earlyTermination && s.A >= P.cutoff;
+  if (P.method == VVRT_FIRST) return s.hit;
+  return false;
+}
+
+// After the last sample: Average and Maximum colour the density all N samples decided.
+Composite finishComposite(Composite s, int N, MarchParams P) {
+  if (P.method == VVRT_AVERAGE || P.method == VVRT_MAXIMUM) s = colourDensity(s, compositedDensity(s, N, P));
+  return s;
+}
+
+// §7 The final pixel: P = C + (1 − A)·B, B the background or the geometry colour behind.
+vec3 finalPixel(RayResult R, vec3 behind) {
+  return R.C + behind * (real(1.0f) - R.A);
+}
+
+// =============================================================================================
+// Empty-space skipping (Accumulate image renders; changes no result)
+// =============================================================================================
+
+// A 3D DDA over macro cells in voxel coordinates. A cell c covers g + ½ ∈ [c·B, (c+1)·B); an
+// empty cell promises alpha 0 for every sample with g ∈ [c·B − 2, (c+1)·B + 1) per axis (the
+// builder widens the cell by the voxels trilinear reconstruction reads there). emptyRadius(c) =
+// r ≥ 1 makes the same promise for the cube of cells c ± (r − 1), so the step leaves that cube
+// (one cell when r = 1, or when c is not empty: then `next` is where to look again). `next` is
+// the first sample that may leave the cube widened by half a voxel, so every sample in
+// [k, next) is inside the promise with half a voxel to spare for rounding. next ≥ k + 1, ≤ N.
+struct SkipGrid {
+  vec3 gPerTInverse;  // 1/gPerT per axis (0 where the ray is parallel to the axis)
+  real dtInverse;
+  real cellInverse;
+};
+
+SkipGrid skipGrid(Segments S, MarchParams P) {
+  SkipGrid G;
+  G.gPerTInverse = vec3(real(0.0f));
+  for (int i = 0; i < 3; ++i) {
+    if (S.gPerT[i] != real(0.0f)) G.gPerTInverse[i] = real(1.0f) / S.gPerT[i];
+  }
+  G.dtInverse = real(1.0f) / S.dt;
+  G.cellInverse = real(1.0f) / real(max(P.cellSize, 1));
+  return G;
+}
+
 struct CellStep {
   bool empty;
   int next;
 };
 
-CellStep macroCellStep(int k, real mid, vec3 g, vec3 gPerT, vec3 gPerTInverse, real dtInverse,
-                       real cellInverse, real shift, int N, MarchParams P) {
-  ivec3 cell = clamp(ivec3(floor((g + vec3(real(0.5f))) * cellInverse)), ivec3(0), P.cellDims - ivec3(1));
-  CellStep s;
+CellStep macroCellStep(int k, Segments S, SkipGrid G, MarchParams P) {
+  real mid = segmentMid(k, S);
+  vec3 g = sampleVoxelCoordinate(mid, S);
+  ivec3 cell = clamp(ivec3(floor((g + vec3(real(0.5f))) * G.cellInverse)), ivec3(0), P.cellDims - ivec3(1));
+  CellStep cs;
   int radius = emptyRadius(cell);
-  s.empty = radius > 0;
+  cs.empty = radius > 0;
   ivec3 reach = ivec3(max(radius - 1, 0));
   vec3 cellLow = vec3((cell - reach) * P.cellSize) - vec3(real(1.0f));
   vec3 cellHigh = vec3((cell + reach + ivec3(1)) * P.cellSize);
   real tExit = VVRT_BIG;
   for (int i = 0; i < 3; ++i) {
-    if (gPerT[i] > real(0.0f)) tExit = min(tExit, (cellHigh[i] - g[i]) * gPerTInverse[i]);
-    if (gPerT[i] < real(0.0f)) tExit = min(tExit, (cellLow[i] - g[i]) * gPerTInverse[i]);
+    if (S.gPerT[i] > real(0.0f)) tExit = min(tExit, (cellHigh[i] - g[i]) * G.gPerTInverse[i]);
+    if (S.gPerT[i] < real(0.0f)) tExit = min(tExit, (cellLow[i] - g[i]) * G.gPerTInverse[i]);
   }
-  // Sample j ≥ 1 sits at (j + ½)·Δ − shift (the jitter's grid offset, 0 without it; sample 0 and
-  // the last, partial ones, sit no later): the first at or beyond the exit is
-  // ceil((exit + shift)/Δ − ½).
-  real next = ceil((mid + tExit + shift) * dtInverse - real(0.5f));
-  s.next = int(clamp(next, real(k + 1), real(N)));
+  // Sample j ≥ 1 sits at (j + ½)·Δ − shift (sample 0 and the last, partial ones, sit no later):
+  // the first at or beyond the exit is ceil((exit + shift)/Δ − ½).
+  real next = ceil((mid + tExit + S.shift) * G.dtInverse - real(0.5f));
+  cs.next = int(clamp(next, real(k + 1), real(S.N)));
+  return cs;
+}
+
+// =============================================================================================
+// A batch of samples: placement (§4), reconstruction (§2) and the TF alpha (§5) of VVRT_BATCH
+// consecutive segments, each step a fixed-count loop with independent iterations (the C++
+// compiler runs the arithmetic in SIMD lanes; the batched fetch hooks overlap the loads).
+// Indices past the last segment repeat it and are never composited. The GPU uses batches of one.
+// =============================================================================================
+
+struct BatchDensities {
+  real mid[VVRT_BATCH];      // the samples' positions (local distance from t0)
+  real density[VVRT_BATCH];  // d_k
+};
+
+#ifdef VVRT_FILTERED_VOLUME
+// The hardware-filtered fast path (RENDERING.md §8, GPU only): one filtered texture read per
+// sample instead of 8 fetches. Its deviation from the exact path is measured by the golden tests
+// and reported; the exact path below is what the agreement rule applies to.
+BatchDensities batchDensities(int k0, Segments S, MarchParams P) {
+  BatchDensities b;
+  for (int j = 0; j < VVRT_BATCH; ++j) {
+    b.mid[j] = segmentMid(min(k0 + j, S.N - 1), S);
+    b.density[j] = filteredDensity(sampleVoxelCoordinate(b.mid[j], S));
+  }
+  return b;
+}
+#else
+// The exact path: each sample's trilinear cell, one hook call for the batch's 8 × VVRT_BATCH
+// voxels (the CPU computes the offsets and gathers them in SIMD lanes), then the blends.
+BatchDensities batchDensities(int k0, Segments S, MarchParams P) {
+  BatchDensities b;
+  CornerIndices I;
+  real wX[VVRT_BATCH], wY[VVRT_BATCH], wZ[VVRT_BATCH];
+  for (int j = 0; j < VVRT_BATCH; ++j) {
+    b.mid[j] = segmentMid(min(k0 + j, S.N - 1), S);
+    TrilinearCell t = trilinearCell(sampleVoxelCoordinate(b.mid[j], S), P.dims);
+    I.loX[j] = t.lo.x;
+    I.loY[j] = t.lo.y;
+    I.loZ[j] = t.lo.z;
+    I.hiX[j] = t.hi.x;
+    I.hiY[j] = t.hi.y;
+    I.hiZ[j] = t.hi.z;
+    wX[j] = t.w.x;
+    wY[j] = t.w.y;
+    wZ[j] = t.w.z;
+  }
+  CornerBatch cb = voxelCornersBatch(I);
+  for (int j = 0; j < VVRT_BATCH; ++j) {
+    Corners c;
+    c.c000 = cb.c000[j];
+    c.c100 = cb.c100[j];
+    c.c010 = cb.c010[j];
+    c.c110 = cb.c110[j];
+    c.c001 = cb.c001[j];
+    c.c101 = cb.c101[j];
+    c.c011 = cb.c011[j];
+    c.c111 = cb.c111[j];
+    b.density[j] = trilinearBlend(c, vec3(wX[j], wY[j], wZ[j]));
+  }
+  return b;
+}
+#endif
+
+// The TF alphas of a batch's densities: the table positions, one batched fetch of the two
+// entries' alphas, the interpolation.
+struct BatchAlphas {
+  TableIndices T;
+  real w[VVRT_BATCH];      // the lookups' weights
+  real alpha[VVRT_BATCH];  // a_k = TF(d_k).a
+  real alphaMax;
+};
+
+BatchAlphas batchAlphas(BatchDensities b) {
+  BatchAlphas a;
+  for (int j = 0; j < VVRT_BATCH; ++j) {
+    TableLookup L = tableLookup(b.density[j]);
+    a.T.j0[j] = L.j0;
+    a.T.j1[j] = L.j1;
+    a.w[j] = L.w;
+  }
+  TableAlphas fetched = tfAlphaBatch(a.T);
+  for (int j = 0; j < VVRT_BATCH; ++j) {
+    TableLookup L;
+    L.j0 = a.T.j0[j];
+    L.j1 = a.T.j1[j];
+    L.w = a.w[j];
+    a.alpha[j] = transferAlpha(fetched.a0[j], fetched.a1[j], L);
+  }
+  a.alphaMax = real(0.0f);
+  for (int j = 0; j < VVRT_BATCH; ++j) a.alphaMax = max(a.alphaMax, a.alpha[j]);
+  return a;
+}
+
+TableLookup batchLookup(BatchAlphas a, int j) {
+  TableLookup L;
+  L.j0 = a.T.j0[j];
+  L.j1 = a.T.j1[j];
+  L.w = a.w[j];
+  return L;
+}
+
+// Sample k (midpoint mid, density d, TF alpha a_k from the entries L) through its method's
+// compositing step.
+Composite compositeSample(Composite s, int k, real mid, real d, real tfAlpha, TableLookup L, Segments S,
+                          vec3 viewDir, MarchParams P) {
+  if (P.method == VVRT_ACCUMULATE) {
+    return accumulateStep(s, tfAlpha, L, correctionExponent(k, S, P), samplePoint(mid, S), viewDir, P);
+  }
+  if (P.method == VVRT_AVERAGE || P.method == VVRT_MAXIMUM) return densityStep(s, k, d, P);
+  s = firstHitStep(s, k, d, mid, P.isoValue);
+  if (s.hit) s = surfaceColour(s, S, viewDir, P);
   return s;
 }
 
-// ---------------------------------------------------------------------------------------------
-// §4 + §6: march one ray through the box. origin and dir are in box space (dir = M⁻¹·D, so t is
-// a world distance); viewDir is the normalised box-space direction (for shading); tGeometry
-// cuts the ray at opaque geometry (VVRT_BIG when there is none).
-RayResult marchRay(vec3 origin, vec3 dir, vec3 viewDir, real tGeometry, MarchParams P) {
+// The teaching record of sample k after its step: what the sample showed (Accumulate: TF(d_k),
+// c_k and α_k as the step composited them; the other methods: TF(d_k) as it is) and the state.
+SampleRecord sampleRecord(int k, real mid, real d, TableLookup L, real t0, Segments S, vec3 viewDir, Composite s,
+                          MarchParams P) {
+  SampleRecord r;
+  r.t = t0 + mid;
+  r.position = samplePoint(mid, S);
+  r.voxelCoord = sampleVoxelCoordinate(mid, S);
+  r.segmentLength = segmentLength(k, S);
+  r.density = d;
+  if (P.method == VVRT_ACCUMULATE) {
+    r.tfColor = tableEntry(L);
+    r.shadedColor = sampleColour(r.tfColor, s.alpha, r.position, viewDir, P);
+    r.alpha = s.alpha;
+  } else {
+    r.tfColor = transferFunction(d);
+    r.shadedColor = vec3(r.tfColor.x, r.tfColor.y, r.tfColor.z);
+    r.alpha = r.tfColor.w;
+  }
+  r.C = s.C;
+  r.A = s.A;
+  return r;
+}
+
+RayResult rayResult(RaySpan span, Composite s) {
   RayResult R;
-  R.C = vec3(real(0.0f));
-  R.A = real(0.0f);
+  R.C = s.C;
+  R.A = s.A;
+  R.hitBox = span.hitBox;
+  R.t0 = span.t0;
+  R.t1 = span.t1;
   R.segments = 0;
   R.samplesTaken = 0;
   R.terminatedAt = -1;
   R.capped = false;
-  R.surfaceHit = false;
-  R.tHit = real(0.0f);
+  R.surfaceHit = s.hit;
+  R.tHit = s.hit ? span.t0 + s.tHit : real(0.0f);
+  return R;
+}
 
-  vec2 span = intersectBox(origin, dir, P.boxMin, P.boxMax);
-  R.hitBox = span.y > span.x;
-  R.t0 = span.x;
-  R.t1 = min(span.y, tGeometry);
-  if (!(R.t1 > R.t0)) return R;
+// =============================================================================================
+// The march: one ray through the box, the steps above in order (§3 → §4 → §5/§6 per sample →
+// the result). Samples go in batches (sampleBatch); the compositing of a batch runs in sample
+// order exactly as one sample at a time would (termination stops at the same sample; the rest
+// of the batch is dropped).
+// =============================================================================================
+RayResult marchRay(Ray ray, MarchParams P) {
+  RaySpan span = enterBox(ray, P);
+  Composite s = startComposite();
+  if (!(span.t1 > span.t0)) return rayResult(span, s);
+  Segments S = placeSegments(ray, span, P);
 
-  // §4 Segments: N = ceil((t1 − t0)/Δ), capped; a capped ray keeps covering the whole chord with
-  // a wider step (reported through R.capped). Positions are taken from the entry point so a far
-  // camera loses no precision along the ray.
-  real len = R.t1 - R.t0;
-  real dt = P.dt;
-  vec3 entry = origin + dir * R.t0;
-  // The voxel coordinate is affine along the ray: g(t) = gEntry + gPerT·t (no divide per sample).
-  vec3 gEntry = voxelCoordinate(entry, P);
-  // Jitter: segment k covers [max(kΔ − shift, 0), min((k+1)Δ − shift, len)] with
-  // shift = (1 − j)·Δ when j > 0, so the first segment is [0, jΔ] (partial) and the full ones
-  // start at jΔ; N = ceil((len + shift)/Δ). shift = 0 is the plain grid. A capped ray is not
-  // jittered.
-  real shift = real(0.0f);
-  if (P.jitter) {
-    real j = jitterFraction(ivec3(floor(gEntry)));
-    if (j > real(0.0f)) shift = (real(1.0f) - j) * dt;
-  }
-  real segmentsF = ceil((len + shift) / dt);
-  if (segmentsF > real(P.maxSegments)) {
-    segmentsF = real(P.maxSegments);
-    dt = len / segmentsF;
-    shift = real(0.0f);
-    R.capped = true;
-  }
-  int N = max(int(segmentsF), 1);
-  R.segments = N;
-  vec3 gPerT = dir / (P.boxMax - P.boxMin) * vec3(P.dims);
-  // Every segment but the last has length Δ exactly, so its correction exponent is Δ/Δ0.
-  real fullExponent = dt / P.dt0;
-
-  real densitySum = real(0.0f);
-  real densityMax = real(0.0f);
-  real previousDensity = real(0.0f);
-  real previousMid = real(0.0f);
-
-  // The running state lives in locals (not in R) so the C++ compiler can keep it in registers.
-  vec3 C = vec3(real(0.0f));
-  real A = real(0.0f);
-  int taken = 0;
-  // Skipping: the macro cell of a sample is looked up once per cell the ray crosses (checkAt is
-  // the first sample that may be in another cell), and only after a sample that contributed
-  // nothing (so dense regions pay nothing for it); never when records are wanted (they show
-  // every sample).
+  // Skipping looks the macro cell up once per cell the ray crosses (checkAt: the first sample
+  // that may be in another cell), and only after a sample that contributed nothing (so dense
+  // regions pay nothing for it); never when records are wanted (they show every sample).
   bool trySkip = P.skipEmpty && P.method == VVRT_ACCUMULATE && !RECORD_SAMPLES;
+  SkipGrid G = skipGrid(S, P);
   bool lastWasEmpty = true;
   int checkAt = 0;
-  vec3 gPerTInverse = vec3(real(0.0f));
-  for (int i = 0; i < 3; ++i) {
-    if (gPerT[i] != real(0.0f)) gPerTInverse[i] = real(1.0f) / gPerT[i];
-  }
-  real dtInverse = real(1.0f) / dt;
-  real cellInverse = real(1.0f) / real(max(P.cellSize, 1));
-  bool accumulate = P.method == VVRT_ACCUMULATE;
-  // Samples are taken in batches of VVRT_BATCH consecutive segments: first the positions,
-  // densities and TF alphas of the whole batch, in fixed-count loops with independent iterations
-  // (the C++ compiler runs the arithmetic ones in SIMD lanes, and the voxel and table loads of
-  // the batch overlap), then the compositing of the batch in order, sample by sample, exactly as
-  // one sample at a time would (early termination stops at the same sample; the rest of the
-  // batch is dropped). Indices past the last segment repeat it and are never composited. Empty
-  // space is looked up at batch starts, after a batch that ended on an empty sample.
+  int taken = 0;
+  int terminatedAt = -1;
   int k0 = 0;
-  while (k0 < N) {
+  while (k0 < S.N) {
     if (trySkip && lastWasEmpty && k0 >= checkAt) {
-      real start0 = real(k0) * dt - shift;
-      real mid0 = real(0.5f) * (max(start0, real(0.0f)) + min(start0 + dt, len));
-      CellStep cs = macroCellStep(k0, mid0, gEntry + gPerT * mid0, gPerT, gPerTInverse, dtInverse,
-                                  cellInverse, shift, N, P);
+      CellStep cs = macroCellStep(k0, S, G, P);
       if (cs.empty) {
         k0 = cs.next;
         continue;
@@ -457,89 +816,19 @@ RayResult marchRay(vec3 origin, vec3 dir, vec3 viewDir, real tGeometry, MarchPar
     // One sample per batch (the GPU): a constant count, so the compositing loop below folds away
     // and the march is a single loop (llvmpipe runs every iteration of a nested loop in lockstep
     // across its lanes, with the bookkeeping of both loops).
-    int count = VVRT_BATCH == 1 ? 1 : min(VVRT_BATCH, N - k0);
-
-    // Phase 1: sample placement (§4), reconstruction (§2) and the TF alpha (§5), each step a
-    // loop over the batch (the arithmetic steps run in SIMD lanes on the CPU).
-    real mids[VVRT_BATCH];
-    real densities[VVRT_BATCH];
-    real tfAlphas[VVRT_BATCH];
-#ifdef VVRT_FILTERED_VOLUME
-    // The hardware-filtered fast path (RENDERING.md §8, GPU only): one filtered texture read per
-    // sample instead of 8 fetches. Its deviation from the exact path is measured by the golden
-    // tests and reported; the exact path below is what the agreement rule applies to.
-    for (int j = 0; j < VVRT_BATCH; ++j) {
-      int k = min(k0 + j, N - 1);
-      real start = real(k) * dt - shift;
-      real mid = real(0.5f) * (max(start, real(0.0f)) + min(start + dt, len));
-      mids[j] = mid;
-      densities[j] = filteredDensity(gEntry + gPerT * mid);
-    }
-#else
-    CornerIndices I;
-    real wX[VVRT_BATCH], wY[VVRT_BATCH], wZ[VVRT_BATCH];
-    for (int j = 0; j < VVRT_BATCH; ++j) {
-      int k = min(k0 + j, N - 1);
-      real start = real(k) * dt - shift;
-      real mid = real(0.5f) * (max(start, real(0.0f)) + min(start + dt, len));
-      TrilinearCell t = trilinearCell(gEntry + gPerT * mid, P.dims);
-      mids[j] = mid;
-      I.loX[j] = t.lo.x;
-      I.loY[j] = t.lo.y;
-      I.loZ[j] = t.lo.z;
-      I.hiX[j] = t.hi.x;
-      I.hiY[j] = t.hi.y;
-      I.hiZ[j] = t.hi.z;
-      wX[j] = t.w.x;
-      wY[j] = t.w.y;
-      wZ[j] = t.w.z;
-    }
-    // One hook call fetches the batch's 8 × VVRT_BATCH voxels (the CPU computes the offsets and
-    // gathers them in SIMD lanes).
-    CornerBatch cb = voxelCornersBatch(I);
-    for (int j = 0; j < VVRT_BATCH; ++j) {
-      Corners c;
-      c.c000 = cb.c000[j];
-      c.c100 = cb.c100[j];
-      c.c010 = cb.c010[j];
-      c.c110 = cb.c110[j];
-      c.c001 = cb.c001[j];
-      c.c101 = cb.c101[j];
-      c.c011 = cb.c011[j];
-      c.c111 = cb.c111[j];
-      densities[j] = trilinearBlend(c, vec3(wX[j], wY[j], wZ[j]));
-    }
-#endif
-    // The TF alphas (§5): the table positions, one batched fetch of the two entries' alphas,
-    // then the interpolation.
-    TableIndices T;
-    real tableW[VVRT_BATCH];
-    for (int j = 0; j < VVRT_BATCH; ++j) {
-      TableLookup L = tableLookup(densities[j]);
-      T.j0[j] = L.j0;
-      T.j1[j] = L.j1;
-      tableW[j] = L.w;
-    }
-    TableAlphas ta = tfAlphaBatch(T);
-    for (int j = 0; j < VVRT_BATCH; ++j) {
-      TableLookup L;
-      L.j0 = T.j0[j];
-      L.j1 = T.j1[j];
-      L.w = tableW[j];
-      tfAlphas[j] = transferAlpha(ta.a0[j], ta.a1[j], L);
-    }
-    real alphaMax = real(0.0f);
-    for (int j = 0; j < VVRT_BATCH; ++j) alphaMax = max(alphaMax, tfAlphas[j]);
+    int count = VVRT_BATCH == 1 ? 1 : min(VVRT_BATCH, S.N - k0);
+    BatchDensities b = batchDensities(k0, S, P);
+    BatchAlphas a = batchAlphas(b);
 
     // A batch whose TF alphas are all 0 (so every α_k = 0) leaves C and A exactly as they are.
-    // Not for a batch of one: phase 2 handles that sample the same way, and on llvmpipe (which
+    // Not for a batch of one: the step handles that sample the same way, and on llvmpipe (which
     // executes both sides of a branch) the shortcut would only be paid for twice.
-    if (VVRT_BATCH > 1 && accumulate && !RECORD_SAMPLES && !(alphaMax > real(0.0f))) {
+    if (VVRT_BATCH > 1 && P.method == VVRT_ACCUMULATE && !RECORD_SAMPLES && !(a.alphaMax > real(0.0f))) {
       lastWasEmpty = true;
       // A cannot have grown: only the batch's first sample can meet a cutoff of 0.
-      if (P.earlyTermination && A >= P.cutoff) {
+      if (rayStops(s, P)) {
         taken = taken + 1;
-        R.terminatedAt = k0;
+        terminatedAt = k0;
         break;
       }
       taken = taken + count;
@@ -547,116 +836,27 @@ RayResult marchRay(vec3 origin, vec3 dir, vec3 viewDir, real tGeometry, MarchPar
       continue;
     }
 
-    // Phase 2: compositing (§5 opacity correction, §6), in sample order.
-    bool stop = false;
     for (int j = 0; j < count; ++j) {
       int k = k0 + j;
-      real start = real(k) * dt - shift;
-      real mid = mids[j];
-      real d = densities[j];
-      vec3 p = entry + dir * mid;
-      bool last = k + 1 == N;
-      // The jittered grid's first segment [0, jΔ] is partial too (never with shift = 0).
-      bool partial = last || (k == 0 && shift > real(0.0f));
-      real segmentLength = last ? max(len - max(start, real(0.0f)), real(0.0f)) : (partial ? start + dt : dt);
+      s = compositeSample(s, k, b.mid[j], b.density[j], a.alpha[j], batchLookup(a, j), S, ray.viewDir, P);
       taken = taken + 1;
-
-      SampleRecord S;
-      S.t = R.t0 + mid;
-      S.position = p;
-      S.segmentLength = segmentLength;
-      S.density = d;
-      S.tfColor = vec4(real(0.0f));
-      S.alpha = real(0.0f);
-
-      if (accumulate) {
-        // A TF alpha of 0 gives α = 0 (corrected or not): no colour, no gradient work.
-        real alpha = real(0.0f);
-        if (tfAlphas[j] > real(0.0f) || RECORD_SAMPLES) {
-          alpha = correctedAlpha(tfAlphas[j], partial ? segmentLength / P.dt0 : fullExponent, P);
-        }
-        lastWasEmpty = alpha <= real(0.0f);
-        if (!lastWasEmpty || RECORD_SAMPLES) {
-          // transferFunction(d), from the table positions phase 1 found for d.
-          vec4 tf = lerp(tfEntry(T.j0[j]), tfEntry(T.j1[j]), tableW[j]);
-          vec3 c = vec3(tf.x, tf.y, tf.z);
-          if (P.lighting && alpha > real(0.0f)) c = shade(c, p, viewDir, P);
-          C = C + c * ((real(1.0f) - A) * alpha);
-          A = A + (real(1.0f) - A) * alpha;
-          S.tfColor = tf;
-          S.shadedColor = c;
-        }
-        S.alpha = alpha;
-        stop = P.earlyTermination && A >= P.cutoff;
-      } else if (P.method == VVRT_AVERAGE || P.method == VVRT_MAXIMUM) {
-        densitySum = densitySum + d;
-        densityMax = max(densityMax, d);
-        if (RECORD_SAMPLES) {
-          // The running result, as the teaching table shows it after each sample.
-          real dRunning = P.method == VVRT_AVERAGE ? densitySum / real(k + 1) : densityMax;
-          vec4 tfRunning = transferFunction(dRunning);
-          S.tfColor = transferFunction(d);
-          S.shadedColor = vec3(S.tfColor.x, S.tfColor.y, S.tfColor.z);
-          S.alpha = S.tfColor.w;
-          C = vec3(tfRunning.x, tfRunning.y, tfRunning.z) * tfRunning.w;
-          A = tfRunning.w;
-        }
-      } else {
-        // First: density matching with linear refinement between sample midpoints (§6).
-        if (RECORD_SAMPLES) {
-          S.tfColor = transferFunction(d);
-          S.shadedColor = vec3(S.tfColor.x, S.tfColor.y, S.tfColor.z);
-          S.alpha = S.tfColor.w;
-        }
-        bool crossed = (k == 0) ? (d >= P.isoValue) : (previousDensity < P.isoValue && P.isoValue <= d);
-        if (crossed) {
-          real tLocal = mid;
-          if (k > 0) {
-            real f = (P.isoValue - previousDensity) / (d - previousDensity);
-            tLocal = previousMid + f * (mid - previousMid);
-          }
-          vec3 hitPoint = entry + dir * tLocal;
-          vec4 tfIso = transferFunction(P.isoValue);
-          vec3 c = vec3(tfIso.x, tfIso.y, tfIso.z);
-          if (P.lighting) c = shade(c, hitPoint, viewDir, P);
-          C = c;
-          A = real(1.0f);
-          R.surfaceHit = true;
-          R.tHit = R.t0 + tLocal;
-          stop = true;
-        }
-        previousDensity = d;
-        previousMid = mid;
-      }
-
+      lastWasEmpty = s.alpha <= real(0.0f);
       if (RECORD_SAMPLES) {
-        S.C = C;
-        S.A = A;
-        recordSample(k, S);
+        recordSample(k, sampleRecord(k, b.mid[j], b.density[j], batchLookup(a, j), span.t0, S, ray.viewDir, s, P));
       }
-      if (stop) {
-        R.terminatedAt = k;
+      if (rayStops(s, P)) {
+        terminatedAt = k;
         break;
       }
     }
-    if (stop) break;
+    if (terminatedAt >= 0) break;
     k0 = k0 + VVRT_BATCH;
   }
 
-  R.C = C;
-  R.A = A;
+  RayResult R = rayResult(span, finishComposite(s, S.N, P));
+  R.segments = S.N;
   R.samplesTaken = taken;
-  // Average and Maximum are decided by all N samples (§6).
-  if (P.method == VVRT_AVERAGE || P.method == VVRT_MAXIMUM) {
-    real dFinal = P.method == VVRT_AVERAGE ? densitySum / real(N) : densityMax;
-    vec4 tf = transferFunction(dFinal);
-    R.C = vec3(tf.x, tf.y, tf.z) * tf.w;
-    R.A = tf.w;
-  }
+  R.terminatedAt = terminatedAt;
+  R.capped = S.capped;
   return R;
-}
-
-// §7 The final pixel: P = C + (1 − A)·B, B the background or the geometry colour behind.
-vec3 finalPixel(RayResult R, vec3 behind) {
-  return R.C + behind * (real(1.0f) - R.A);
 }

@@ -1,6 +1,6 @@
 // raycast_prelude.glsl — what GLSL needs before raycast_core.glsl: the scalar type and the
-// constant that turns per-sample records off. The hooks (voxelDensity, tfEntry, recordSample)
-// are defined by the shader that includes the core, after it.
+// constant that turns per-sample records off. The hooks (voxelCorners, tfEntry, recordSample,
+// ...) are defined by the shader that includes the core, after it.
 #define VVRT_GLSL 1
 #define real float
 const bool RECORD_SAMPLES = false;

@@ -7,18 +7,18 @@ uniform sampler3D emptyCellTexture;
 uniform vec3 eyeBox;
 uniform mat3 inverseModelRotation;
 
-real voxelDensity(ivec3 i) { return texelFetch(volumeTexture, i, 0).x; }
+real fetchVoxel(ivec3 i) { return texelFetch(volumeTexture, i, 0).x; }
 vec4 tfEntry(int j) { return texelFetch(tfTexture, j, 0); }
 Corners voxelCorners(ivec3 lo, ivec3 hi) {
   Corners c;
-  c.c000 = voxelDensity(ivec3(lo.x, lo.y, lo.z));
-  c.c100 = voxelDensity(ivec3(hi.x, lo.y, lo.z));
-  c.c010 = voxelDensity(ivec3(lo.x, hi.y, lo.z));
-  c.c110 = voxelDensity(ivec3(hi.x, hi.y, lo.z));
-  c.c001 = voxelDensity(ivec3(lo.x, lo.y, hi.z));
-  c.c101 = voxelDensity(ivec3(hi.x, lo.y, hi.z));
-  c.c011 = voxelDensity(ivec3(lo.x, hi.y, hi.z));
-  c.c111 = voxelDensity(ivec3(hi.x, hi.y, hi.z));
+  c.c000 = fetchVoxel(ivec3(lo.x, lo.y, lo.z));
+  c.c100 = fetchVoxel(ivec3(hi.x, lo.y, lo.z));
+  c.c010 = fetchVoxel(ivec3(lo.x, hi.y, lo.z));
+  c.c110 = fetchVoxel(ivec3(hi.x, hi.y, lo.z));
+  c.c001 = fetchVoxel(ivec3(lo.x, lo.y, hi.z));
+  c.c101 = fetchVoxel(ivec3(hi.x, lo.y, hi.z));
+  c.c011 = fetchVoxel(ivec3(lo.x, hi.y, hi.z));
+  c.c111 = fetchVoxel(ivec3(hi.x, hi.y, hi.z));
   return c;
 }
 CornerBatch voxelCornersBatch(CornerIndices I) {
@@ -75,7 +75,8 @@ void main() {
   P.cellSize = 8;
   P.cellDims = textureSize(emptyCellTexture, 0);
   P.jitter = true;
+  P.nearCut = 0.05f;
   vec3 dir = inverseModelRotation * normalize(rayDirectionWorld);
-  RayResult R = marchRay(eyeBox, dir, normalize(dir), VVRT_BIG, P);
+  RayResult R = marchRay(boxRay(eyeBox, dir, 1.0f, VVRT_BIG), P);
   fragColor = vec4(finalPixel(R, vec3(0.68f)), 1.0f);
 }

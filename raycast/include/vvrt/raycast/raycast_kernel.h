@@ -23,9 +23,8 @@ namespace kernel_detail {
 using namespace glm;
 
 // Sink is a type with `void push(int k, const SampleRecordT& s)`, or void for no records.
-// VoxelSource has `float density(int x, int y, int z) const` for in-range indices, and
-// `template <class C> void corners(ivec3 lo, ivec3 hi, C& out) const` filling out.c000..c111
-// (the same values, with the index arithmetic shared between the 8 fetches), and optionally
+// VoxelSource has `template <class C> void corners(ivec3 lo, ivec3 hi, C& out) const` filling
+// out.c000..c111 with the densities of the 8 voxels (indices in range), and optionally
 // `template <class I, class B> bool cornersBatch(const I& in, B& out) const` doing the same for
 // a batch (in.loX[j]..., out.c000[j]...) and returning false where it leaves a batch to the
 // kernel, which otherwise loops over corners().
@@ -50,14 +49,19 @@ class RaycastKernel {
       : source_(source), tfTable_(tfTable), tfAlphas_(tfAlphas), sink_(sink), emptyCells_(emptyCells),
         cellDims_(cellDims) {}
 
-  real voxelDensity(ivec3 i) const { return real(source_.density(i.x, i.y, i.z)); }
-
   vec4 tfEntry(int j) const { return vec4(tfTable_[j]); }
   int emptyRadius(ivec3 c) const {
     return emptyCells_[std::size_t(c.x) + std::size_t(cellDims_.x) * (std::size_t(c.y) + std::size_t(cellDims_.y) * std::size_t(c.z))];
   }
 
 #include "raycast_core.glsl"
+
+  // The march as tracer.cpp calls it until its rays are the core's Rays (it is being split for
+  // run-time SIMD dispatch; this goes with that change).
+  RayResult marchRay(vec3 origin, vec3 dir, vec3, real tGeometry, MarchParams P) {
+    P.nearCut = real(0.0f);
+    return marchRay(boxRay(origin, dir, real(1.0f), tGeometry), P);
+  }
 
   // Hooks whose signatures use the core's types come after it (their bodies are seen anyway).
   Corners voxelCorners(ivec3 lo, ivec3 hi) const {
@@ -120,8 +124,20 @@ class RaycastKernel {
   glm::ivec3 cellDims_;
 };
 
+// A voxel source for kernels that never fetch a voxel (camera rays, parameters).
+struct NoVoxels {
+  template <class C>
+  void corners(glm::ivec3, glm::ivec3, C& c) const { c = C{}; }
+};
+
 }  // namespace kernel_detail
 
 using kernel_detail::RaycastKernel;
+using kernel_detail::NoVoxels;
+
+// The core's MarchParams in precision Real, for code that builds them without marching (the
+// live raycaster's uniforms). Every kernel's MarchParams has these fields.
+template <class Real>
+using MarchParamsOf = typename RaycastKernel<Real, NoVoxels, void>::MarchParams;
 
 }  // namespace vvrt
