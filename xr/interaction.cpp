@@ -9,18 +9,18 @@
 #include <glm/gtx/euler_angles.hpp>
 #include <glm/gtx/quaternion.hpp>
 
+#include "vvrt/raycast/camera_frame.h"
+
 namespace vvrt::xr {
 
 std::optional<PixelHit> pickScreenPixel(const VirtualScreen& screen, glm::vec3 origin, glm::vec3 direction) {
   // The screen's plane (teaching_scene.cpp screenPixelTransform): at screenDistance along the
   // virtual camera's forward F, spanned by R = F × up and U = R × F (RENDERING.md §3).
-  const Camera& c = screen.camera;
-  const glm::vec3 F = glm::normalize(c.target - c.eye);
-  const glm::vec3 R = glm::normalize(glm::cross(F, c.up));
-  const glm::vec3 U = glm::cross(R, F);
-  const float tanHalf = std::tan(glm::radians(c.fovDegrees) * 0.5f);
+  const CameraFrame frame(screen.camera);
+  const glm::vec3 F = frame.F, R = frame.R, U = frame.U;
+  const float tanHalf = frame.tanHalfFov;
   const float d = screen.screenDistance;
-  const glm::vec3 centre = c.eye + d * F;
+  const glm::vec3 centre = frame.eye + d * F;
   const float facing = glm::dot(direction, F);
   if (std::abs(facing) < 1e-6f) return std::nullopt;  // parallel to the screen
   const float t = glm::dot(centre - origin, F) / facing;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "vvrt/raycast/camera_frame.h"
+
 namespace vvrt::engine {
 
 namespace {
@@ -65,13 +67,10 @@ void OrbitController::orbitDrag(float dx, float dy, float viewportHeight) {
 }
 
 void OrbitController::pan(float dx, float dy, float viewportHeight) {
-  const Camera c = camera();
-  const glm::vec3 F = glm::normalize(c.target - c.eye);
-  const glm::vec3 R = glm::normalize(glm::cross(F, c.up));
-  const glm::vec3 U = glm::cross(R, F);
+  const CameraFrame frame(camera());
   // One pixel moves the target by one pixel's worth of world at the target's distance.
   const float perPixel = 2.0f * distance_ * std::tan(glm::radians(fovDegrees_) * 0.5f) / std::max(1.0f, viewportHeight);
-  target_ += (-dx * R + dy * U) * perPixel;
+  target_ += (-dx * frame.R + dy * frame.U) * perPixel;
 }
 
 void OrbitController::zoom(float steps) { distance_ = std::clamp(distance_ * std::pow(0.9f, steps), 0.05f, 100.0f); }

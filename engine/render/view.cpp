@@ -4,6 +4,8 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "vvrt/raycast/camera_frame.h"
+
 namespace vvrt::engine {
 
 View pinholeView(glm::vec3 eye, glm::vec3 target, glm::vec3 up, float fovDegrees, glm::ivec2 size, float zNear,
@@ -24,8 +26,8 @@ glm::mat4 asymmetricProjection(float angleLeft, float angleRight, float angleUp,
 
 std::vector<View> stereoViews(glm::vec3 eye, glm::vec3 target, glm::vec3 up, float fovDegrees, glm::ivec2 eyeSize,
                               float separation, float convergence, float zNear, float zFar) {
-  const glm::vec3 F = glm::normalize(target - eye);
-  const glm::vec3 R = glm::normalize(glm::cross(F, up));
+  const CameraFrame frame(Camera{eye, target, up, fovDegrees});
+  const glm::vec3 F = frame.F, R = frame.R;
   const float halfV = glm::radians(fovDegrees) * 0.5f;
   const float aspect = float(eyeSize.x) / float(eyeSize.y);
   const float tanH = std::tan(halfV) * aspect;

@@ -7,26 +7,13 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "vvrt/raycast/camera_frame.h"
+
 namespace vvrt::engine {
 namespace {
 
-// (R, U, −F) is right-handed (R × U = −F): placements use −F as their third axis so that the
-// unit meshes keep their counter-clockwise outside under culling.
-struct CameraFrame {
-  glm::vec3 eye, F, R, U;
-  float tanHalf;  // tan(fov/2), vertical
-};
-
-// RENDERING.md §3's basis: F forward, R = F × up, U = R × F.
-CameraFrame frameOf(const Camera& camera) {
-  CameraFrame f;
-  f.eye = camera.eye;
-  f.F = glm::normalize(camera.target - camera.eye);
-  f.R = glm::normalize(glm::cross(f.F, camera.up));
-  f.U = glm::cross(f.R, f.F);
-  f.tanHalf = std::tan(glm::radians(camera.fovDegrees) * 0.5f);
-  return f;
-}
+// Placements take (R, U, −F) of the camera's frame (RENDERING.md §3) as their axes: it is
+// right-handed (R × U = −F), so the unit meshes keep their counter-clockwise outside under culling.
 
 glm::mat4 columns(glm::vec3 x, glm::vec3 y, glm::vec3 z, glm::vec3 origin) {
   return glm::mat4(glm::vec4(x, 0.0f), glm::vec4(y, 0.0f), glm::vec4(z, 0.0f), glm::vec4(origin, 1.0f));
@@ -131,7 +118,7 @@ void addScreen(GeometryList& out, const TeachingSceneInput& input, const Teachin
 
 void addVirtualCamera(GeometryList& out, const TeachingSceneInput& input, const TeachingSceneOptions& options) {
   const VirtualScreen& screen = input.scene.virtualScreen;
-  const CameraFrame f = frameOf(screen.camera);
+  const CameraFrame f(screen.camera);
   // Body: a small box behind the eye, the eye at its front face; a lens in front of it.
   const float w = 0.035f, h = 0.028f, depth = 0.045f;
   out.boxes.push_back({columns(f.R * w, f.U * h, -f.F * depth, f.eye - f.F * depth), options.cameraColour});
@@ -169,13 +156,13 @@ void addGrid(GeometryList& out, const TeachingSceneInput& input, const TeachingS
 }  // namespace
 
 glm::mat4 screenPixelTransform(const VirtualScreen& screen, int px, int py, float gap) {
-  const CameraFrame f = frameOf(screen.camera);
+  const CameraFrame f(screen.camera);
   const float W = float(screen.width), H = float(screen.height), d = screen.screenDistance;
   // The pixel centre's ray direction before normalising (§3), scaled to the screen plane.
-  const float x = (2.0f * (float(px) + 0.5f) / W - 1.0f) * f.tanHalf * W / H;
-  const float y = (1.0f - 2.0f * (float(py) + 0.5f) / H) * f.tanHalf;
+  const float x = (2.0f * (float(px) + 0.5f) / W - 1.0f) * f.tanHalfFov * W / H;
+  const float y = (1.0f - 2.0f * (float(py) + 0.5f) / H) * f.tanHalfFov;
   const glm::vec3 centre = f.eye + d * (f.F + x * f.R + y * f.U);
-  const float half = d * f.tanHalf / H * (1.0f - std::clamp(gap, 0.0f, 0.9f));  // pixels are square
+  const float half = d * f.tanHalfFov / H * (1.0f - std::clamp(gap, 0.0f, 0.9f));  // pixels are square
   return columns(f.R * half, f.U * half, -f.F, centre);
 }
 
