@@ -15,6 +15,11 @@ target_compile_definitions(vvrt_raycast PUBLIC GLM_FORCE_XYZW_ONLY
   VVRT_SHADER_DIR="${CMAKE_CURRENT_SOURCE_DIR}/shaders")
 vvrt_target_warnings(vvrt_raycast)
 
+# The core's math compiled outside the march (the pixel ray of camera_frame.cpp, the
+# reconstruction the ray-calculation panel explains a sample with) gives the march's bits only
+# without FMA contraction, as the march is built.
+set_source_files_properties(src/camera_frame.cpp src/reconstruction.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+
 # The tracer's march (src/tracer.cpp) is compiled once per SIMD path, each copy an object
 # library with its own namespace (VVRT_SIMD_NS) and SimdPath, and linked into vvrt_raycast;
 # tracer_simd.cpp picks one at run time. "baseline" has the flags the rest of the build uses

@@ -13,10 +13,6 @@ add_library(vvrt::ui_model ALIAS vvrt_ui_model)
 vvrt_module_include_root(vvrt_ui_model ui "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(vvrt_ui_model PUBLIC vvrt::raycast nlohmann_json::nlohmann_json)
 vvrt_target_warnings(vvrt_ui_model)
-# The trilinear breakdown repeats the march's set-up in the tracer's float operations: no
-# contraction into FMAs (tracer.cpp is built with -ffp-contract=off too), so it lands on the very
-# voxel coordinate the tracer sampled.
-set_source_files_properties(model/ray_calculation.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 # ---- end vvrt_ui_model ----------------------------------------------------------------------------
 
 # ---- vvrt_ui: the Dear ImGui panels (desktop window, headless tests, the headset's quad) ----------

@@ -16,7 +16,9 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "vvrt/raycast/camera_frame.h"
 #include "vvrt/raycast/error.h"
+#include "vvrt/raycast/march_params.h"
 #include "vvrt/raycast/raycast_kernel.h"
 
 #if !defined(VVRT_SIMD_NS) || !defined(VVRT_SIMD_PATH)
@@ -61,7 +63,6 @@ struct VoxelsU8 {
   // when the gather path is off (fewer than 4 voxels, or offsets beyond int32).
   std::int32_t lastGatherStart;
   float at(Index i) const { return lut[data[i]]; }
-  float density(int x, int y, int z) const { return at(Index(x) + nx * Index(y) + nxy * Index(z)); }
   template <class C>
   void corners(glm::ivec3 lo, glm::ivec3 hi, C& c) const { fetchCorners<Index>(*this, lo, hi, c); }
 
@@ -126,7 +127,6 @@ struct VoxelsU16 {
   const std::uint16_t* data;
   Index nx, nxy;
   float at(Index i) const { return float(data[i]) * (1.0f / 65535.0f); }
-  float density(int x, int y, int z) const { return at(Index(x) + nx * Index(y) + nxy * Index(z)); }
   template <class C>
   void corners(glm::ivec3 lo, glm::ivec3 hi, C& c) const { fetchCorners<Index>(*this, lo, hi, c); }
 };
@@ -139,7 +139,6 @@ struct VoxelsRanged {
   Index nx, nxy;
   float scale, offset;
   float at(Index i) const { return std::clamp(float(data[i]) * scale + offset, 0.0f, 1.0f); }
-  float density(int x, int y, int z) const { return at(Index(x) + nx * Index(y) + nxy * Index(z)); }
   template <class C>
   void corners(glm::ivec3 lo, glm::ivec3 hi, C& c) const { fetchCorners<Index>(*this, lo, hi, c); }
 };
@@ -175,15 +174,12 @@ bool u8DivideByFmaIsExact() {
 struct RecordSink {
   std::vector<SampleRecord>* out;
   glm::mat4 model;
-  glm::vec3 boxMin, boxSize;
-  glm::vec3 dims;
   template <class S>
   void push(int, const S& s) {
     SampleRecord r;
     r.t = float(s.t);
-    const glm::vec3 p(s.position);
-    r.position = glm::vec3(model * glm::vec4(p, 1.0f));
-    r.voxelCoord = (p - boxMin) / boxSize * dims - glm::vec3(0.5f);
+    r.position = glm::vec3(model * glm::vec4(glm::vec3(s.position), 1.0f));
+    r.voxelCoord = glm::vec3(s.voxelCoord);  // the coordinate the density was reconstructed at
     r.segmentLength = float(s.segmentLength);
     r.density = float(s.density);
     r.tfColor = glm::vec4(s.tfColor);
@@ -206,12 +202,6 @@ struct MarchOutput {
   int segments, samplesTaken, terminatedAt;
 };
 
-struct NoSource {
-  float density(int, int, int) const { return 0.0f; }
-  template <class C>
-  void corners(glm::ivec3, glm::ivec3, C& c) const { c = C{}; }
-};
-
 template <class Real>
 Real finiteDistance(Real t) {
   return std::isfinite(t) ? std::min(t, Real(1e30)) : Real(1e30);
@@ -229,43 +219,19 @@ decltype(auto) Tracer::withMarcher(Sink* sink, bool skipEmpty, F&& f) const {
   using mat4 = glm::mat<4, 4, Real>;
   const mat4 inv(inverseModel_);
   const glm::mat<3, 3, Real> invLinear(inv);
-  const glm::vec3 e = volume_.worldExtent();
-  const Real delta = Real(volume_.voxelSize()) * Real(modelScale_);
-  const RenderSettings& s = settings_;
 
   auto run = [&](const auto& source) -> decltype(auto) {
     using Kernel = RaycastKernel<Real, std::decay_t<decltype(source)>, Sink>;
     const bool skipping = skipEmpty && !emptyFlags_.empty();
     Kernel kernel(source, table_.data(), sink, skipping ? emptyFlags_.data() : nullptr,
                   skipping ? cells_->cellDims() : glm::ivec3(0), tableAlphas_.data());
-    typename Kernel::MarchParams P;
-    P.boxMin = vec3(-e * 0.5f);
-    P.boxMax = vec3(e * 0.5f);
-    P.dims = volume_.dims();
-    P.dt = Real(s.stepVoxels) * delta;
-    P.dt0 = delta;
-    P.method = int(s.compositing);
-    P.earlyTermination = s.earlyTermination;
-    P.cutoff = Real(s.opacityCutoff);
-    P.isoValue = Real(s.isoValue);
-    P.lighting = s.lighting;
-    P.opacityCorrection = s.opacityCorrection;
-    P.maxSegments = s.maxSegments;
-    P.ka = Real(s.ambient);
-    P.kd = Real(s.diffuse);
-    P.ks = Real(s.specular);
-    P.shininess = Real(s.shininess);
-    P.pointLight = s.pointLight.has_value();
-    P.lightPosition = P.pointLight ? vec3(inv * glm::vec<4, Real>(vec3(*s.pointLight), Real(1))) : vec3(0);
-    P.skipEmpty = skipping;
-    P.cellSize = MacroCellGrid::kCellSize;
-    P.cellDims = skipping ? cells_->cellDims() : glm::ivec3(1);
-    P.jitter = s.jitter;
+    const auto P = marchParams<typename Kernel::MarchParams>(settings_, VolumeShape::of(volume_), modelTransform_,
+                                                             skipping ? cells_.get() : nullptr);
     auto marchOne = [&](const vec3& origin, const vec3& direction, Real tGeometry, const vec3& behind) {
       const vec3 boxOrigin = vec3(inv * glm::vec<4, Real>(origin, Real(1)));
       const vec3 boxDir = invLinear * direction;
-      const vec3 viewDir = glm::normalize(boxDir);
-      const auto R = kernel.marchRay(boxOrigin, boxDir, viewDir, finiteDistance(tGeometry), P);
+      // No near cut (nearCut = 0, RENDERING.md §3), so no view axis is needed: D·F = 1.
+      const auto R = kernel.marchRay(kernel.boxRay(boxOrigin, boxDir, Real(1), finiteDistance(tGeometry)), P);
       return MarchOutput<Real>{R.C, R.A, kernel.finalPixel(R, behind), R.hitBox, R.capped, R.surfaceHit, R.t0,
                                R.t1, R.tHit, R.segments, R.samplesTaken, R.terminatedAt};
     };
@@ -313,8 +279,7 @@ RayRecord Tracer::traceIn(glm::vec3 origin, glm::vec3 direction, float tGeometry
   RayRecord rec;
   rec.origin = origin;
   rec.direction = glm::normalize(direction);
-  const glm::vec3 e = volume_.worldExtent();
-  RecordSink sink{&rec.samples, model_, -e * 0.5f, e, glm::vec3(volume_.dims())};
+  RecordSink sink{&rec.samples, model_};
   const glm::vec3 B = behind.x >= 0.0f ? behind : settings_.background;
   const auto R = march<Isa, float, RecordSink>(origin, rec.direction, tGeometry, B, &sink);
   rec.hitBox = R.hitBox;
@@ -349,19 +314,6 @@ RayValue<Real> Tracer::castIn(const glm::vec<3, Real>& origin, const glm::vec<3,
 }
 
 template <class Isa>
-void Tracer::pixelRayIn(const Camera& camera, int width, int height, int px, int py, glm::vec3& origin,
-                        glm::vec3& direction) {
-  const glm::vec3 F = glm::normalize(camera.target - camera.eye);
-  const glm::vec3 R = glm::normalize(glm::cross(F, camera.up));
-  const glm::vec3 U = glm::cross(R, F);
-  const float tanHalf = std::tan(glm::radians(camera.fovDegrees) * 0.5f);
-  NoSource none;
-  RaycastKernel<float, NoSource, void> kernel(none, nullptr);
-  origin = camera.eye;
-  direction = kernel.pinholeDirection(float(px), float(py), float(width), float(height), tanHalf, R, U, F);
-}
-
-template <class Isa>
 Image Tracer::renderIn(const Camera& camera, int width, int height, const ImageRenderOptions& options,
                        RenderStats* stats) const {
   camera.validate();
@@ -379,13 +331,8 @@ Image Tracer::renderIn(const Camera& camera, int width, int height, const ImageR
   int threads = options.threads > 0 ? options.threads : int(std::max(1u, std::thread::hardware_concurrency()));
   threads = std::min(threads, tiles);
 
-  // Camera basis once per image (§3); per pixel only the direction.
-  const glm::vec3 F = glm::normalize(camera.target - camera.eye);
-  const glm::vec3 Rt = glm::normalize(glm::cross(F, camera.up));
-  const glm::vec3 U = glm::cross(Rt, F);
-  const float tanHalf = std::tan(glm::radians(camera.fovDegrees) * 0.5f);
-  NoSource none;
-  RaycastKernel<float, NoSource, void> rays(none, nullptr);
+  // The camera's frame once per image (§3); per pixel only the direction.
+  const CameraFrame frame(camera);
 
   std::atomic<int> nextTile{0}, tilesDone{0};
   // Per-thread totals, written once per worker (not per ray: neighbouring counters of two
@@ -403,7 +350,7 @@ Image Tracer::renderIn(const Camera& camera, int width, int height, const ImageR
         for (int py = y0; py < y1; ++py) {
           for (int px = x0; px < x1; ++px) {
             const std::size_t i = std::size_t(py) * std::size_t(width) + std::size_t(px);
-            const glm::vec3 D = rays.pinholeDirection(float(px), float(py), float(width), float(height), tanHalf, Rt, U, F);
+            const glm::vec3 D = frame.pixelDirection(float(px), float(py), width, height);
             const float tGeom = options.geometry.distance ? options.geometry.distance[i]
                                                           : std::numeric_limits<float>::infinity();
             const glm::vec3 B = (options.geometry.color && options.geometry.distance &&
@@ -453,8 +400,7 @@ const MarchPath& marchPathOf<Isa>() {
                               &Tracer::traceIn<Isa>,
                               &Tracer::castIn<Isa, float>,
                               &Tracer::castIn<Isa, double>,
-                              &Tracer::renderIn<Isa>,
-                              &Tracer::pixelRayIn<Isa>};
+                              &Tracer::renderIn<Isa>};
   return path;
 }
 

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <string>
 
+#include "vvrt/raycast/camera_frame.h"
 #include "vvrt/raycast/error.h"
 #include "vvrt/raycast/tracer.h"
 #include "vvrt/raycast/tracer_march.h"
@@ -37,7 +38,7 @@ Tracer::Tracer(const Volume& volume, const TransferFunction& tf, const RenderSet
   VVRT_CHECK(volume.voxelCount() > 0, "tracer needs a volume with voxels");
   model_ = model.matrix();
   inverseModel_ = glm::inverse(model_);
-  modelScale_ = model.scale;
+  modelTransform_ = model;
   for (std::size_t j = 0; j < table_.size(); ++j) tableAlphas_[j] = table_[j].w;
   useSimdPath(defaultSimdPath());
 }
@@ -88,10 +89,10 @@ Image Tracer::render(const Camera& camera, int width, int height, const ImageRen
   return image;
 }
 
-// Static, so on the copy new tracers take; both copies give the same ray.
 void Tracer::pixelRay(const Camera& camera, int width, int height, int px, int py, glm::vec3& origin,
                       glm::vec3& direction) {
-  marchPathFor(defaultSimdPath())->pixelRay(camera, width, height, px, py, origin, direction);
+  origin = camera.eye;
+  direction = CameraFrame(camera).pixelDirection(float(px), float(py), width, height);
 }
 
 RayRecord Tracer::tracePixel(const Camera& camera, int width, int height, int px, int py) const {

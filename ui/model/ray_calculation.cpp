@@ -8,7 +8,9 @@
 #include <stdexcept>
 
 #include "vvrt/raycast/image.h"
+#include "vvrt/raycast/march_params.h"
 #include "vvrt/raycast/raycast_kernel.h"
+#include "vvrt/raycast/reconstruction.h"
 
 namespace vvrt::ui {
 
@@ -37,28 +39,9 @@ std::string join(const std::vector<std::string>& lines, const char* sep) {
   return out;
 }
 
-// The voxel fetch of the kernel for the breakdown: the tracer's normalisation, any stored type.
-struct BreakdownVoxels {
-  const Volume& volume;
-  float density(int x, int y, int z) const { return tracerVoxelDensity(volume, x, y, z); }
-  template <class C>
-  void corners(glm::ivec3 lo, glm::ivec3 hi, C& c) const {
-    c.c000 = density(lo.x, lo.y, lo.z);
-    c.c100 = density(hi.x, lo.y, lo.z);
-    c.c010 = density(lo.x, hi.y, lo.z);
-    c.c110 = density(hi.x, hi.y, lo.z);
-    c.c001 = density(lo.x, lo.y, hi.z);
-    c.c101 = density(hi.x, lo.y, hi.z);
-    c.c011 = density(lo.x, hi.y, hi.z);
-    c.c111 = density(hi.x, hi.y, hi.z);
-  }
-};
-
-using BreakdownKernel = RaycastKernel<float, BreakdownVoxels, void>;
-
-float voxelSizeOf(const Volume& volume, const ModelTransform& model) {
-  // As the tracer: δ = voxelSize · model scale, in float.
-  return float(volume.voxelSize()) * float(model.scale);
+// The step Δ and voxel size δ the tracer marched with: the same parameters as it builds them.
+MarchParamsOf<float> marchedWith(const RenderSettings& s, const Volume& volume, const ModelTransform& model) {
+  return marchParams<MarchParamsOf<float>>(s, VolumeShape::of(volume), model);
 }
 
 }  // namespace
@@ -249,8 +232,9 @@ RayCalculation buildRayCalculation(const RayRecord& record, const RenderSettings
   rc.t0 = record.t0;
   rc.t1 = record.t1;
   rc.segments = record.segments;
-  rc.voxelSize = voxelSizeOf(volume, model);
-  rc.stepWorld = s.stepVoxels * rc.voxelSize;
+  const MarchParamsOf<float> P = marchedWith(s, volume, model);
+  rc.voxelSize = P.dt0;
+  rc.stepWorld = P.dt;
   if (record.capped && record.segments > 0) rc.stepWorld = (record.t1 - record.t0) / float(record.segments);
   rc.C = record.C;
   rc.O = record.A;
@@ -332,7 +316,7 @@ RayCalculation buildRayCalculation(const RayRecord& record, const RenderSettings
     if (record.capped) {
       how = "the ray needed more than " + std::to_string(s.maxSegments) + " samples at this step, so its " +
             std::to_string(record.segments) + " samples were spread wider (Δ = " + num(rc.stepWorld, 5) +
-            " instead of " + num(s.stepVoxels * rc.voxelSize, 5) + "); ";
+            " instead of " + num(P.dt, 5) + "); ";
     }
     how += "all " + std::to_string(record.segments) + " samples taken, the ray leaves the volume at t1 = " +
            num(record.t1, 4);
@@ -359,67 +343,35 @@ RayCalculation buildRayCalculation(const RayRecord& record, const RenderSettings
   return rc;
 }
 
-TrilinearBreakdown trilinearBreakdown(const RayRecord& record, int row, const RenderSettings& s, const Volume& volume,
-                                      const ModelTransform& model) {
+TrilinearBreakdown trilinearBreakdown(const RayRecord& record, int row, const RenderSettings&, const Volume& volume,
+                                      const ModelTransform&) {
   if (row < 0 || std::size_t(row) >= record.samples.size()) {
     throw std::out_of_range("trilinearBreakdown: row " + std::to_string(row) + " is not in a ray of " +
                             std::to_string(record.samples.size()) + " samples");
   }
-  // The march's set-up (Tracer::withMarcher and marchRay in raycast_core.glsl), in the same float
-  // operations, so the voxel coordinate is the one the tracer sampled at (the record's voxelCoord
-  // is computed from the position and may differ in the last bits).
-  BreakdownVoxels voxels{volume};
-  BreakdownKernel kernel(voxels, nullptr);
-  BreakdownKernel::MarchParams P{};
-  const glm::vec3 e = volume.worldExtent();
-  P.boxMin = glm::vec3(-e * 0.5f);
-  P.boxMax = glm::vec3(e * 0.5f);
-  P.dims = volume.dims();
-  const float delta = voxelSizeOf(volume, model);
-  P.dt = s.stepVoxels * delta;
-  P.dt0 = delta;
-  P.maxSegments = s.maxSegments;
-  P.jitter = s.jitter;
-
-  const glm::mat4 inv = glm::inverse(model.matrix());
-  const glm::mat3 invLinear(inv);
-  const glm::vec3 origin = glm::vec3(inv * glm::vec4(record.origin, 1.0f));
-  const glm::vec3 dir = invLinear * record.direction;
-  const float len = record.t1 - record.t0;
-  float dt = P.dt;
-  const glm::vec3 entry = origin + dir * record.t0;
-  const glm::vec3 gEntry = kernel.voxelCoordinate(entry, P);
-  float shift = 0.0f;
-  if (P.jitter) {
-    const float j = kernel.jitterFraction(glm::ivec3(glm::floor(gEntry)));
-    if (j > 0.0f) shift = (1.0f - j) * dt;
-  }
-  const float segmentsF = std::ceil((len + shift) / dt);
-  if (segmentsF > float(P.maxSegments)) {
-    dt = len / float(P.maxSegments);
-    shift = 0.0f;
-  }
-  const glm::vec3 gPerT = dir / (P.boxMax - P.boxMin) * glm::vec3(P.dims);
-  const float start = float(row) * dt - shift;
-  const float mid = 0.5f * (std::max(start, 0.0f) + std::min(start + dt, len));
-  const glm::vec3 g = gEntry + gPerT * mid;
-  const auto cell = kernel.trilinearCell(g, P.dims);
+  // The voxel coordinate the march reconstructed this sample at, as the core recorded it, and
+  // the core's cell and weights there: nothing of the march is re-derived here.
+  const glm::vec3 g = record.samples[std::size_t(row)].voxelCoord;
+  const TrilinearWeights cell = trilinearCellOf(g, volume.dims());
 
   TrilinearBreakdown b;
   b.row = row;
   b.voxelCoord = g;
   b.base = glm::ivec3(glm::floor(g));
   b.fraction = cell.w;
-  BreakdownKernel::Corners c;
-  voxels.corners(cell.lo, cell.hi, c);
-  const float values[8] = {c.c000, c.c100, c.c010, c.c110, c.c001, c.c101, c.c011, c.c111};
+  std::array<float, 8> values{};
+  for (int i = 0; i < 8; ++i) {
+    const bool ux = (i & 1) != 0, uy = (i & 2) != 0, uz = (i & 4) != 0;
+    values[std::size_t(i)] = tracerVoxelDensity(volume, ux ? cell.hi.x : cell.lo.x, uy ? cell.hi.y : cell.lo.y,
+                                                uz ? cell.hi.z : cell.lo.z);
+  }
   double weightSum = 0, weighted = 0;
   b.text = "d = ";
   for (int i = 0; i < 8; ++i) {
     const bool ux = (i & 1) != 0, uy = (i & 2) != 0, uz = (i & 4) != 0;
     TrilinearCorner& corner = b.corners[std::size_t(i)];
     corner.voxel = glm::ivec3(ux ? cell.hi.x : cell.lo.x, uy ? cell.hi.y : cell.lo.y, uz ? cell.hi.z : cell.lo.z);
-    corner.value = values[i];
+    corner.value = values[std::size_t(i)];
     corner.weight = (ux ? cell.w.x : 1.0f - cell.w.x) * (uy ? cell.w.y : 1.0f - cell.w.y) *
                     (uz ? cell.w.z : 1.0f - cell.w.z);
     weightSum += double(corner.weight);
@@ -428,7 +380,7 @@ TrilinearBreakdown trilinearBreakdown(const RayRecord& record, int row, const Re
   }
   b.weightSum = float(weightSum);
   b.weightedSum = float(weighted);
-  b.reconstructed = kernel.trilinearBlend(c, cell.w);
+  b.reconstructed = trilinearBlendOf(values, cell.w);
   b.recordedDensity = record.samples[std::size_t(row)].density;
   b.matchesRecord = std::abs(b.reconstructed - b.recordedDensity) <= 1e-6f;
   b.text += " = " + num(b.weightedSum, 4);

@@ -5,9 +5,9 @@
 // trilinear interpolation that produced its density: the 8 voxels, their values and weights.
 //
 // Owns no rendering and no GL: plain values a panel prints. Does not recompute the compositing;
-// every number in the table is the tracer's. Only the trilinear breakdown is recomputed, with
-// the shared core (raycast_core.glsl through RaycastKernel), so that its weighted sum is the
-// row's density.
+// every number in the table is the tracer's. The trilinear breakdown reads the voxels around the
+// voxel coordinate the tracer recorded and blends them with the core's own reconstruction
+// (vvrt/raycast/reconstruction.h), so that its weighted sum is the row's density.
 #pragma once
 
 #include <array>
@@ -144,11 +144,11 @@ struct TrilinearBreakdown {
   std::string text;                  // the sum written out: "d = 0.125·0.2 + … = 0.4137"
 };
 
-// The trilinear interpolation of `row` of the record (an index into record.samples). Recomputes
-// the sample's voxel coordinate the way the march does (entry point, the step, jitter, the cap)
-// with the shared core, fetches the 8 voxels from `volume` and weighs them. Throws
-// std::out_of_range for a row that is not in the record. `settings`/`model` as for
-// buildRayCalculation.
+// The trilinear interpolation of `row` of the record (an index into record.samples), at the
+// voxel coordinate the march recorded for it: the core's cell and weights there, the 8 voxels
+// from `volume` and the core's blend of them. Throws std::out_of_range for a row that is not in
+// the record. `settings` and `model` are those the record was traced with; the record already
+// holds what they decide (kept so that callers pass the same arguments as buildRayCalculation).
 TrilinearBreakdown trilinearBreakdown(const RayRecord& record, int row, const RenderSettings& settings,
                                       const Volume& volume, const ModelTransform& model = {});
 

@@ -56,13 +56,6 @@ class RaycastKernel {
 
 #include "raycast_core.glsl"
 
-  // The march as tracer.cpp calls it until its rays are the core's Rays (it is being split for
-  // run-time SIMD dispatch; this goes with that change).
-  RayResult marchRay(vec3 origin, vec3 dir, vec3, real tGeometry, MarchParams P) {
-    P.nearCut = real(0.0f);
-    return marchRay(boxRay(origin, dir, real(1.0f), tGeometry), P);
-  }
-
   // Hooks whose signatures use the core's types come after it (their bodies are seen anyway).
   Corners voxelCorners(ivec3 lo, ivec3 hi) const {
     Corners c;

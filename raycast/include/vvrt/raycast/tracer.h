@@ -164,9 +164,6 @@ class Tracer {
   template <class Isa>
   Image renderIn(const Camera& camera, int width, int height, const ImageRenderOptions& options,
                  RenderStats* stats) const;
-  template <class Isa>
-  static void pixelRayIn(const Camera& camera, int width, int height, int px, int py, glm::vec3& origin,
-                         glm::vec3& direction);
   // Builds (once) what empty-space skipping needs; returns false when this render cannot skip.
   bool prepareSkipping(double& prepareMs) const;
 
@@ -177,7 +174,7 @@ class Tracer {
   RenderSettings settings_;
   glm::mat4 model_{1.0f};
   glm::mat4 inverseModel_{1.0f};
-  float modelScale_ = 1.0f;
+  ModelTransform modelTransform_;  // as given (the march's parameters are built from it)
   const MarchPath* path_ = nullptr;
   mutable std::mutex cellsMutex_;
   mutable std::shared_ptr<const MacroCellGrid> cells_;

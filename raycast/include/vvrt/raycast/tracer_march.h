@@ -20,8 +20,6 @@ struct MarchPath {
                                          double tGeometry) const;
   Image (Tracer::*render)(const Camera& camera, int width, int height, const ImageRenderOptions& options,
                           RenderStats* stats) const;
-  void (*pixelRay)(const Camera& camera, int width, int height, int px, int py, glm::vec3& origin,
-                   glm::vec3& direction);
 };
 
 namespace simd_baseline {
