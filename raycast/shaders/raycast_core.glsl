@@ -12,8 +12,9 @@
 // fetched (the hooks below), or what is done with per-sample records.
 //
 // Rules that keep it valid in both languages: pure value functions returning structs (no out
-// parameters), no swizzles, no recursion, float literals with `f`, and any literal that meets a
-// vector wrapped as real(...) (glm will not mix float and double in one vector expression).
+// parameters; a struct a step only reads is IN_REF(T): T in GLSL, const T& in C++, where a copy
+// per sample costs), no swizzles, no recursion, float literals with `f`, and any literal that
+// meets a vector wrapped as real(...) (glm will not mix float and double in one vector expression).
 // Rules that keep both paths' images as they are: every step keeps its floating-point operations
 // in the order written here (the C++ side is compiled without FMA contraction).
 //
@@ -230,7 +231,7 @@ struct RaySpan {
   bool hitBox;
 };
 
-RaySpan enterBox(Ray ray, MarchParams P) {
+RaySpan enterBox(IN_REF(Ray) ray, IN_REF(MarchParams) P) {
   vec2 slab = intersectBox(ray.origin, ray.dir, P.boxMin, P.boxMax);
   RaySpan span;
   span.hitBox = slab.y > slab.x;
@@ -250,7 +251,7 @@ real lerp(real a, real b, real w) { return a + (b - a) * w; }
 vec4 lerp(vec4 a, vec4 b, real w) { return a + (b - a) * w; }
 
 // Box-space point → continuous voxel coordinate g = u·n − ½ (cell-centred).
-vec3 voxelCoordinate(vec3 p, MarchParams P) {
+vec3 voxelCoordinate(vec3 p, IN_REF(MarchParams) P) {
   vec3 u = (p - P.boxMin) / (P.boxMax - P.boxMin);
   return u * vec3(P.dims) - vec3(real(0.5f));
 }
@@ -274,7 +275,7 @@ TrilinearCell trilinearCell(vec3 g, ivec3 n) {
   return t;
 }
 
-real trilinearBlend(Corners c, vec3 w) {
+real trilinearBlend(IN_REF(Corners) c, vec3 w) {
   real c00 = lerp(c.c000, c.c100, w.x);
   real c10 = lerp(c.c010, c.c110, w.x);
   real c01 = lerp(c.c001, c.c101, w.x);
@@ -324,7 +325,7 @@ struct Segments {
   bool capped;
 };
 
-Segments placeSegments(Ray ray, RaySpan span, MarchParams P) {
+Segments placeSegments(IN_REF(Ray) ray, IN_REF(RaySpan) span, IN_REF(MarchParams) P) {
   Segments S;
   S.len = span.t1 - span.t0;
   S.dt = P.dt;
@@ -349,27 +350,27 @@ Segments placeSegments(Ray ray, RaySpan span, MarchParams P) {
   return S;
 }
 
-real segmentStart(int k, Segments S) { return real(k) * S.dt - S.shift; }
+real segmentStart(int k, IN_REF(Segments) S) { return real(k) * S.dt - S.shift; }
 
 // The sample of segment k: its midpoint, as a local distance from the entry.
-real segmentMid(int k, Segments S) {
+real segmentMid(int k, IN_REF(Segments) S) {
   real start = segmentStart(k, S);
   return real(0.5f) * (max(start, real(0.0f)) + min(start + S.dt, S.len));
 }
 
 // The last segment may be partial, even of zero length after rounding; so is the jittered
 // grid's first one, [0, jΔ] (never with shift = 0).
-bool isPartial(int k, Segments S) { return k + 1 == S.N || (k == 0 && S.shift > real(0.0f)); }
+bool isPartial(int k, IN_REF(Segments) S) { return k + 1 == S.N || (k == 0 && S.shift > real(0.0f)); }
 
 // ℓ_k, world units.
-real segmentLength(int k, Segments S) {
+real segmentLength(int k, IN_REF(Segments) S) {
   real start = segmentStart(k, S);
   if (k + 1 == S.N) return max(S.len - max(start, real(0.0f)), real(0.0f));
   return isPartial(k, S) ? start + S.dt : S.dt;
 }
 
-vec3 samplePoint(real mid, Segments S) { return S.entry + S.dir * mid; }
-vec3 sampleVoxelCoordinate(real mid, Segments S) { return S.gEntry + S.gPerT * mid; }
+vec3 samplePoint(real mid, IN_REF(Segments) S) { return S.entry + S.dir * mid; }
+vec3 sampleVoxelCoordinate(real mid, IN_REF(Segments) S) { return S.gEntry + S.gPerT * mid; }
 
 // =============================================================================================
 // §5 Transfer function and opacity correction
@@ -403,7 +404,7 @@ real transferAlpha(real a0, real a1, TableLookup L) { return lerp(a0, a1, L.w); 
 
 // α = 1 − (1 − a)^(ℓ/Δ0), given the exponent ℓ/Δ0; α = a with correction off. A zero-length
 // segment absorbs nothing; the branches also keep pow() away from 0^0 (undefined in GLSL).
-real correctedAlpha(real a, real exponent, MarchParams P) {
+real correctedAlpha(real a, real exponent, IN_REF(MarchParams) P) {
   if (!P.opacityCorrection) return a;
   // (1 − a)^1 = 1 − a exactly: a step of one voxel needs no pow() (and no rounding of 1−(1−a)),
   // and no branch on a (a is in [0,1]; the clamp is the two cases below).
@@ -414,7 +415,7 @@ real correctedAlpha(real a, real exponent, MarchParams P) {
 }
 
 // ℓ_k/Δ0 for segment k.
-real correctionExponent(int k, Segments S, MarchParams P) {
+real correctionExponent(int k, IN_REF(Segments) S, IN_REF(MarchParams) P) {
   return isPartial(k, S) ? segmentLength(k, S) / P.dt0 : S.fullExponent;
 }
 
@@ -424,7 +425,7 @@ real correctionExponent(int k, Segments S, MarchParams P) {
 
 // The gradient by central differences of the reconstructed field, one voxel either side, halved,
 // in density per voxel (the 1e−6 threshold is applied to this).
-vec3 gradientPerVoxel(vec3 p, MarchParams P) {
+vec3 gradientPerVoxel(vec3 p, IN_REF(MarchParams) P) {
   vec3 g = voxelCoordinate(p, P);
   real gx = trilinear(g + vec3(real(1.0f), real(0.0f), real(0.0f)), P.dims) -
             trilinear(g - vec3(real(1.0f), real(0.0f), real(0.0f)), P.dims);
@@ -436,7 +437,7 @@ vec3 gradientPerVoxel(vec3 p, MarchParams P) {
 }
 
 // Two-sided Blinn–Phong with a white light at box-space point p; c' is not clamped.
-vec3 shade(vec3 c, vec3 p, vec3 viewDir, MarchParams P) {
+vec3 shade(vec3 c, vec3 p, vec3 viewDir, IN_REF(MarchParams) P) {
   vec3 gv = gradientPerVoxel(p, P);
   if (length(gv) < real(1e-6f)) return c;
   // Per voxel → per world unit: divide by the voxel's size along each axis (box units; a uniform
@@ -484,7 +485,7 @@ Composite startComposite() {
 }
 
 // c_k: the sample's TF colour, shaded when lighting is on and the sample is visible (α_k > 0).
-vec3 sampleColour(vec4 tf, real alpha, vec3 p, vec3 viewDir, MarchParams P) {
+vec3 sampleColour(vec4 tf, real alpha, vec3 p, vec3 viewDir, IN_REF(MarchParams) P) {
   vec3 c = vec3(tf.x, tf.y, tf.z);
   if (P.lighting && alpha > real(0.0f)) c = shade(c, p, viewDir, P);
   return c;
@@ -499,14 +500,14 @@ Composite colourDensity(Composite s, real d) {
 }
 
 // The density Average (d̄ over `count` samples) or Maximum (d_max) colours.
-real compositedDensity(Composite s, int count, MarchParams P) {
+real compositedDensity(IN_REF(Composite) s, int count, IN_REF(MarchParams) P) {
   return P.method == VVRT_AVERAGE ? s.densitySum / real(count) : s.densityMax;
 }
 
 // Accumulate: α_k from the TF alpha a_k (entries L) and the exponent ℓ_k/Δ0; c_k shaded at p;
 // C ← C + (1 − A)·α_k·c_k, A ← A + (1 − A)·α_k.
 Composite accumulateStep(Composite s, real tfAlpha, TableLookup L, real exponent, vec3 p, vec3 viewDir,
-                         MarchParams P) {
+                         IN_REF(MarchParams) P) {
   // A TF alpha of 0 gives α = 0 (corrected or not): no colour, no gradient work.
   real alpha = real(0.0f);
   if (tfAlpha > real(0.0f) || RECORD_SAMPLES) alpha = correctedAlpha(tfAlpha, exponent, P);
@@ -521,7 +522,7 @@ Composite accumulateStep(Composite s, real tfAlpha, TableLookup L, real exponent
 
 // Average and Maximum: the running sum and maximum; all N samples decide (see finishComposite).
 // Records show the running result after sample k.
-Composite densityStep(Composite s, int k, real d, MarchParams P) {
+Composite densityStep(Composite s, int k, real d, IN_REF(MarchParams) P) {
   s.densitySum = s.densitySum + d;
   s.densityMax = max(s.densityMax, d);
   if (RECORD_SAMPLES) s = colourDensity(s, compositedDensity(s, k + 1, P));
@@ -547,7 +548,7 @@ Composite firstHitStep(Composite s, int k, real d, real mid, real isoValue) {
 }
 
 // First, at the hit: C = TF(v).rgb, shaded at the hit point; A = 1.
-Composite surfaceColour(Composite s, Segments S, vec3 viewDir, MarchParams P) {
+Composite surfaceColour(Composite s, IN_REF(Segments) S, vec3 viewDir, IN_REF(MarchParams) P) {
   vec4 tfIso = transferFunction(P.isoValue);
   vec3 c = vec3(tfIso.x, tfIso.y, tfIso.z);
   if (P.lighting) c = shade(c, samplePoint(s.tHit, S), viewDir, P);
@@ -558,20 +559,20 @@ Composite surfaceColour(Composite s, Segments S, vec3 viewDir, MarchParams P) {
 
 // Termination: Accumulate stops after the first sample with A ≥ cutoff (early ray termination
 // on), First at its hit; Average and Maximum need every sample.
-bool rayStops(Composite s, MarchParams P) {
+bool rayStops(IN_REF(Composite) s, IN_REF(MarchParams) P) {
   if (P.method == VVRT_ACCUMULATE) return P.earlyTermination && s.A >= P.cutoff;
   if (P.method == VVRT_FIRST) return s.hit;
   return false;
 }
 
 // After the last sample: Average and Maximum colour the density all N samples decided.
-Composite finishComposite(Composite s, int N, MarchParams P) {
+Composite finishComposite(Composite s, int N, IN_REF(MarchParams) P) {
   if (P.method == VVRT_AVERAGE || P.method == VVRT_MAXIMUM) s = colourDensity(s, compositedDensity(s, N, P));
   return s;
 }
 
 // §7 The final pixel: P = C + (1 − A)·B, B the background or the geometry colour behind.
-vec3 finalPixel(RayResult R, vec3 behind) {
+vec3 finalPixel(IN_REF(RayResult) R, vec3 behind) {
   return R.C + behind * (real(1.0f) - R.A);
 }
 
@@ -592,7 +593,7 @@ struct SkipGrid {
   real cellInverse;
 };
 
-SkipGrid skipGrid(Segments S, MarchParams P) {
+SkipGrid skipGrid(IN_REF(Segments) S, IN_REF(MarchParams) P) {
   SkipGrid G;
   G.gPerTInverse = vec3(real(0.0f));
   for (int i = 0; i < 3; ++i) {
@@ -608,7 +609,7 @@ struct CellStep {
   int next;
 };
 
-CellStep macroCellStep(int k, Segments S, SkipGrid G, MarchParams P) {
+CellStep macroCellStep(int k, IN_REF(Segments) S, IN_REF(SkipGrid) G, IN_REF(MarchParams) P) {
   real mid = segmentMid(k, S);
   vec3 g = sampleVoxelCoordinate(mid, S);
   ivec3 cell = clamp(ivec3(floor((g + vec3(real(0.5f))) * G.cellInverse)), ivec3(0), P.cellDims - ivec3(1));
@@ -646,7 +647,7 @@ struct BatchDensities {
 // The hardware-filtered fast path (RENDERING.md §8, GPU only): one filtered texture read per
 // sample instead of 8 fetches. Its deviation from the exact path is measured by the golden tests
 // and reported; the exact path below is what the agreement rule applies to.
-BatchDensities batchDensities(int k0, Segments S, MarchParams P) {
+BatchDensities batchDensities(int k0, IN_REF(Segments) S, IN_REF(MarchParams) P) {
   BatchDensities b;
   for (int j = 0; j < VVRT_BATCH; ++j) {
     b.mid[j] = segmentMid(min(k0 + j, S.N - 1), S);
@@ -657,7 +658,7 @@ BatchDensities batchDensities(int k0, Segments S, MarchParams P) {
 #else
 // The exact path: each sample's trilinear cell, one hook call for the batch's 8 × VVRT_BATCH
 // voxels (the CPU computes the offsets and gathers them in SIMD lanes), then the blends.
-BatchDensities batchDensities(int k0, Segments S, MarchParams P) {
+BatchDensities batchDensities(int k0, IN_REF(Segments) S, IN_REF(MarchParams) P) {
   BatchDensities b;
   CornerIndices I;
   real wX[VVRT_BATCH], wY[VVRT_BATCH], wZ[VVRT_BATCH];
@@ -700,7 +701,7 @@ struct BatchAlphas {
   real alphaMax;
 };
 
-BatchAlphas batchAlphas(BatchDensities b) {
+BatchAlphas batchAlphas(IN_REF(BatchDensities) b) {
   BatchAlphas a;
   for (int j = 0; j < VVRT_BATCH; ++j) {
     TableLookup L = tableLookup(b.density[j]);
@@ -721,7 +722,7 @@ BatchAlphas batchAlphas(BatchDensities b) {
   return a;
 }
 
-TableLookup batchLookup(BatchAlphas a, int j) {
+TableLookup batchLookup(IN_REF(BatchAlphas) a, int j) {
   TableLookup L;
   L.j0 = a.T.j0[j];
   L.j1 = a.T.j1[j];
@@ -731,8 +732,8 @@ TableLookup batchLookup(BatchAlphas a, int j) {
 
 // Sample k (midpoint mid, density d, TF alpha a_k from the entries L) through its method's
 // compositing step.
-Composite compositeSample(Composite s, int k, real mid, real d, real tfAlpha, TableLookup L, Segments S,
-                          vec3 viewDir, MarchParams P) {
+Composite compositeSample(Composite s, int k, real mid, real d, real tfAlpha, TableLookup L,
+                          IN_REF(Segments) S, vec3 viewDir, IN_REF(MarchParams) P) {
   if (P.method == VVRT_ACCUMULATE) {
     return accumulateStep(s, tfAlpha, L, correctionExponent(k, S, P), samplePoint(mid, S), viewDir, P);
   }
@@ -744,8 +745,8 @@ Composite compositeSample(Composite s, int k, real mid, real d, real tfAlpha, Ta
 
 // The teaching record of sample k after its step: what the sample showed (Accumulate: TF(d_k),
 // c_k and α_k as the step composited them; the other methods: TF(d_k) as it is) and the state.
-SampleRecord sampleRecord(int k, real mid, real d, TableLookup L, real t0, Segments S, vec3 viewDir, Composite s,
-                          MarchParams P) {
+SampleRecord sampleRecord(int k, real mid, real d, TableLookup L, real t0, IN_REF(Segments) S,
+                          vec3 viewDir, IN_REF(Composite) s, IN_REF(MarchParams) P) {
   SampleRecord r;
   r.t = t0 + mid;
   r.position = samplePoint(mid, S);
@@ -766,7 +767,7 @@ SampleRecord sampleRecord(int k, real mid, real d, TableLookup L, real t0, Segme
   return r;
 }
 
-RayResult rayResult(RaySpan span, Composite s) {
+RayResult rayResult(IN_REF(RaySpan) span, IN_REF(Composite) s) {
   RayResult R;
   R.C = s.C;
   R.A = s.A;

@@ -54,7 +54,11 @@ class RaycastKernel {
     return emptyCells_[std::size_t(c.x) + std::size_t(cellDims_.x) * (std::size_t(c.y) + std::size_t(cellDims_.y) * std::size_t(c.z))];
   }
 
+// The core's read-only struct parameters (IN_REF(T): plain T in GLSL) are const references here:
+// by value, GCC copied MarchParams, Segments and the rest onto the stack for every sample.
+#define IN_REF(T) const T&
 #include "raycast_core.glsl"
+#undef IN_REF
 
   // Hooks whose signatures use the core's types come after it (their bodies are seen anyway).
   Corners voxelCorners(ivec3 lo, ivec3 hi) const {
