@@ -1,11 +1,20 @@
-# libFuzzer target for the volume loaders, OFF unless VVRT_FUZZ=ON (needs clang):
+# libFuzzer targets, one per parser, OFF unless VVRT_FUZZ=ON (needs clang); scripts/fuzz_smoke.sh
+# builds and runs them all for a short while. By hand:
 #   cmake -S . -B build/fuzz -G Ninja -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 \
 #         -DVVRT_FUZZ=ON -DVVRT_BUILD_BENCHMARKS=OFF
-#   ninja -C build/fuzz fuzz_volume_io
-#   build/fuzz/tests/fuzz/fuzz_volume_io -max_total_time=300 /tmp/fuzz-corpus tests/data/corpus/*/
+#   ninja -C build/fuzz vvrt_fuzzers
+#   build/fuzz/tests/fuzz/fuzz_nrrd -dict=tests/fuzz/nrrd.dict -runs=1000000 /tmp/nrrd-new tests/data/corpus/nrrd
 # (libFuzzer adds new inputs to the FIRST folder: keep that one outside the repository.)
-# A crash writes crash-<sha>; add it to tests/data/corpus/<format>/ once fixed, so the ctest
-# fuzz test (tests/raycast/test_volume_io_fuzz.cpp) keeps loading it.
+#   target       parser                         corpus (tests/data/corpus/)  dictionary
+#   fuzz_raw     raw sidecar JSON               raw/                         json.dict
+#   fuzz_nrrd    NRRD, attached and detached    nrrd/                        nrrd.dict
+#   fuzz_nifti   NIfTI-1, .nii and .nii.gz      nifti/                       -
+#   fuzz_scene   sceneFromJson                  scene/                       json.dict
+#   fuzz_tf      TransferFunction::fromJson     tf/                          json.dict
+# A crash writes crash-<sha>; add it to the target's corpus folder once fixed (each fuzz_*.cpp
+# says under which name), so the ctest replay (tests/raycast/test_volume_io_fuzz.cpp) keeps
+# loading it.
+# RUNS_RECORD (filled in below from the last long run)
 if(NOT VVRT_FUZZ)
   return()
 endif()
@@ -14,14 +23,26 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
                       "(found ${CMAKE_CXX_COMPILER_ID})")
 endif()
 
-# The loader sources are compiled into the fuzzer itself, so that only they carry the coverage
-# instrumentation and the rest of the build stays as configured.
-file(GLOB VVRT_FUZZ_LOADER_SOURCES CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/raycast/src/volume_io*.cpp")
-add_executable(fuzz_volume_io fuzz_volume_io.cpp ${VVRT_FUZZ_LOADER_SOURCES}
-               "${PROJECT_SOURCE_DIR}/raycast/src/volume.cpp")
-target_include_directories(fuzz_volume_io PRIVATE "${PROJECT_SOURCE_DIR}/raycast/include")
-target_link_libraries(fuzz_volume_io PRIVATE vvrt_test_support)
-target_link_libraries(fuzz_volume_io PRIVATE glm::glm nlohmann_json::nlohmann_json vvrt_nifti ZLIB::ZLIB)
-target_compile_definitions(fuzz_volume_io PRIVATE GLM_FORCE_XYZW_ONLY)
-target_compile_options(fuzz_volume_io PRIVATE -fsanitize=fuzzer,address,undefined -fno-omit-frame-pointer -g)
-target_link_options(fuzz_volume_io PRIVATE -fsanitize=fuzzer,address,undefined)
+# The raycast sources are compiled once more here, with coverage instrumentation and the
+# sanitizers, so that only the parsers (not the test support or third-party code) steer the
+# fuzzer, and the rest of the build stays as configured.
+set(VVRT_FUZZ_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=undefined)
+file(GLOB VVRT_FUZZ_RAYCAST_SOURCES CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/raycast/src/*.cpp")
+add_library(vvrt_fuzz_raycast STATIC ${VVRT_FUZZ_RAYCAST_SOURCES})
+target_include_directories(vvrt_fuzz_raycast PUBLIC "${PROJECT_SOURCE_DIR}/raycast/include"
+                           PRIVATE "${PROJECT_SOURCE_DIR}/raycast/shaders")
+target_link_libraries(vvrt_fuzz_raycast PUBLIC glm::glm Threads::Threads
+                      PRIVATE nlohmann_json::nlohmann_json vvrt_nifti ZLIB::ZLIB vvrt_stb)
+target_compile_definitions(vvrt_fuzz_raycast PUBLIC GLM_FORCE_XYZW_ONLY
+                           PRIVATE VVRT_SHADER_DIR="${PROJECT_SOURCE_DIR}/raycast/shaders")
+target_compile_options(vvrt_fuzz_raycast PRIVATE -fsanitize=fuzzer-no-link ${VVRT_FUZZ_SANITIZERS}
+                       -fno-omit-frame-pointer -g)
+
+add_custom_target(vvrt_fuzzers)
+foreach(target fuzz_raw fuzz_nrrd fuzz_nifti fuzz_scene fuzz_tf)
+  add_executable(${target} ${target}.cpp)
+  target_link_libraries(${target} PRIVATE vvrt_fuzz_raycast vvrt_test_support ZLIB::ZLIB)
+  target_compile_options(${target} PRIVATE -fsanitize=fuzzer ${VVRT_FUZZ_SANITIZERS} -fno-omit-frame-pointer -g)
+  target_link_options(${target} PRIVATE -fsanitize=fuzzer ${VVRT_FUZZ_SANITIZERS})
+  add_dependencies(vvrt_fuzzers ${target})
+endforeach()

@@ -1,0 +1,25 @@
+// libFuzzer target for the raw loader's JSON sidecar. The input is the sidecar (in.raw.json);
+// the data file beside it (in.raw) is a fixed 256 bytes, so the layouts that fit it (4x4x4
+// float32, 8x8x4 uint8, 8x4x4 uint16, ...) load and the rest are rejected by the size check:
+// the parser is what is fuzzed, with the loader's own checks after it. The data file's name
+// carries no layout, so every field comes from the sidecar.
+// A reproducer goes to tests/data/corpus/raw/ as NAME.raw.json with a copy of
+// tests/data/corpus/raw/seed_4x4x4_float32.raw as NAME.raw (the replay test loads the pair).
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+#include "vvrt/raycast/error.h"
+#include "vvrt/raycast/volume_io.h"
+#include "vvrt/tests/fuzz/fuzz_scratch.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  static const std::string rawPath = vvrt::fuzz::put("fuzz_raw", "in.raw", std::string(256, '\x3c'));
+  vvrt::fuzz::put("fuzz_raw", "in.raw.json", std::string_view(reinterpret_cast<const char*>(data), size));
+  try {
+    (void)vvrt::loadVolume(rawPath);
+  } catch (const vvrt::InputError&) {
+    // Expected for bad input; anything else escapes and libFuzzer reports it.
+  }
+  return 0;
+}
