@@ -4,7 +4,9 @@
 // header line and field edits) and every load must either succeed with a sane volume or throw
 // VolumeError / InputError: no other exception, no crash, no hang. A fixed seed keeps it
 // deterministic; VVRT_FUZZ_ITERATIONS scales it up locally. The regression corpus in
-// tests/data/corpus/ (inputs that once broke a loader, and the seeds) is loaded every run.
+// tests/data/corpus/ (inputs that once broke a loader, and the seeds) is loaded every run, and
+// so are the scene and transfer-function corpora (the libFuzzer targets' seeds and reproducers,
+// tests/fuzz/), through their parsers.
 //
 // A crash leaves the input that caused it in the folder printed at the start (mutant.*): copy
 // it into tests/data/corpus/<format>/ when the bug is fixed.
@@ -29,6 +31,8 @@
 
 #include "vvrt/tests/fuzz/volume_io_test_files.h"
 #include "vvrt/raycast/error.h"
+#include "vvrt/raycast/scene.h"
+#include "vvrt/raycast/transfer_function.h"
 #include "vvrt/raycast/volume_io.h"
 
 namespace vvrt {
@@ -407,6 +411,45 @@ TEST(VolumeIoCorpus, EveryCorpusFileLoadsOrThrowsInputError) {
     }
   }
   EXPECT_GT(files, 10);
+}
+
+// Runs parse on every file of tests/data/corpus/<format>/: each must parse or throw InputError,
+// and what parses must parse again from what the writer makes of it (the libFuzzer targets'
+// property). Returns how many files it read.
+template <class Parse, class Resave>
+int replayJsonCorpus(const char* format, Parse parse, Resave resave) {
+  const fs::path folder = fs::path(VVRT_TEST_DATA) / "corpus" / format;
+  EXPECT_TRUE(fs::is_directory(folder)) << folder << " is missing";
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(folder)) {
+    if (!entry.is_regular_file()) continue;
+    const std::string path = entry.path().string();
+    SCOPED_TRACE(path);
+    const std::string text = readFile(entry.path());
+    ++files;
+    try {
+      const auto parsed = parse(text, path);
+      EXPECT_NO_THROW(parse(resave(parsed), path + " (saved again)"));
+    } catch (const InputError&) {
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "unexpected exception " << typeid(e).name() << ": " << e.what();
+    }
+  }
+  return files;
+}
+
+TEST(SceneCorpus, EveryCorpusFileParsesOrThrowsInputError) {
+  const int files = replayJsonCorpus(
+      "scene", [](const std::string& text, const std::string& where) { return sceneFromJson(text, where); },
+      [](const Scene& s) { return sceneToJson(s); });
+  EXPECT_GE(files, 3);
+}
+
+TEST(TransferFunctionCorpus, EveryCorpusFileParsesOrThrowsInputError) {
+  const int files = replayJsonCorpus(
+      "tf", [](const std::string& text, const std::string& where) { return TransferFunction::fromJson(text, where); },
+      [](const TransferFunction& tf) { return tf.toJson(); });
+  EXPECT_GE(files, 3);
 }
 
 }  // namespace
