@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# A short libFuzzer run for CI: configures build/fuzz with clang-14 (-DVVRT_FUZZ=ON), builds
+# the five fuzz targets (tests/fuzz/) and runs each for FUZZ_SECONDS (default 20) over its
+# committed corpus (tests/data/corpus/<target>/), one process at a time. Fails on any crash,
+# sanitizer report, leak or timeout. New inputs go to a temporary folder, never into the
+# repository. No network needed.
+set -euo pipefail
+
+cd "$(dirname "$0")/.."
+seconds="${FUZZ_SECONDS:-20}"
+build=build/fuzz
+
+cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 \
+  -DVVRT_FUZZ=ON -DVVRT_BUILD_BENCHMARKS=OFF >/dev/null
+ninja -C "$build" -j2 vvrt_fuzzers >/dev/null
+
+scratch="$(mktemp -d)"
+trap 'rm -rf "$scratch"' EXIT
+
+status=0
+for target in raw nrrd nifti scene tf; do
+  case "$target" in
+    nrrd) dict=(-dict=tests/fuzz/nrrd.dict) ;;
+    nifti) dict=() ;;
+    *) dict=(-dict=tests/fuzz/json.dict) ;;
+  esac
+  mkdir -p "$scratch/$target"
+  log="$scratch/$target.log"
+  if "$build/tests/fuzz/fuzz_$target" "${dict[@]}" -max_total_time="$seconds" -timeout=10 \
+       -print_final_stats=1 -artifact_prefix="$scratch/crash-$target-" \
+       "$scratch/$target" "tests/data/corpus/$target" >"$log" 2>&1; then
+    runs="$(sed -n 's/^stat::number_of_executed_units: *//p' "$log")"
+    echo "fuzz_$target: ok, ${runs:-?} executions in ${seconds} s"
+  else
+    status=1
+    echo "fuzz_$target: FAILED; the end of its log:" >&2
+    tail -n 40 "$log" >&2
+    for artifact in "$scratch"/crash-"$target"-*; do
+      [ -e "$artifact" ] || continue
+      mkdir -p "$build/fuzz-artifacts"
+      cp "$artifact" "$build/fuzz-artifacts/"
+      echo "reproducer kept in $build/fuzz-artifacts/$(basename "$artifact")" >&2
+    done
+  fi
+done
+exit "$status"
