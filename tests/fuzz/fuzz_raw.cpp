@@ -3,8 +3,8 @@
 // float32, 8x8x4 uint8, 8x4x4 uint16, ...) load and the rest are rejected by the size check:
 // the parser is what is fuzzed, with the loader's own checks after it. The data file's name
 // carries no layout, so every field comes from the sidecar.
-// A reproducer goes to tests/data/corpus/raw/ as NAME.raw.json with a copy of
-// tests/data/corpus/raw/seed_4x4x4_float32.raw as NAME.raw (the replay test loads the pair).
+// A reproducer goes to tests/data/corpus/raw/ as NAME.raw.json alone: the replay test loads a
+// sidecar without its NAME.raw the way this target does.
 #include <cstdint>
 #include <string>
 #include <string_view>

@@ -413,6 +413,24 @@ TEST(VolumeIoCorpus, EveryCorpusFileLoadsOrThrowsInputError) {
   EXPECT_GT(files, 10);
 }
 
+// fuzz_raw's inputs are sidecars alone (tests/fuzz/fuzz_raw.cpp): a raw/NAME.raw.json with no
+// NAME.raw beside it is loaded the way that target loads it, with a fixed 256-byte data file.
+TEST_F(VolumeIoFuzz, EverySidecarOnlyCorpusFileLoadsOrThrowsInputError) {
+  const fs::path raw = fs::path(VVRT_TEST_DATA) / "corpus" / "raw";
+  const std::string data(256, '\x3c');
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(raw)) {
+    const std::string name = entry.path().filename().string();
+    if (!name.ends_with(".raw.json") || fs::exists(raw / name.substr(0, name.size() - 5))) continue;
+    SCOPED_TRACE(entry.path().string());
+    writeFile(dir_ / "in.raw.json", readFile(entry.path()));
+    writeFile(dir_ / "in.raw", data);
+    loadsOrThrowsInputError((dir_ / "in.raw").string());
+    ++files;
+  }
+  EXPECT_GT(files, 0) << "the fuzz_raw corpus is missing from " << raw;
+}
+
 // Runs parse on every file of tests/data/corpus/<format>/: each must parse or throw InputError,
 // and what parses must parse again from what the writer makes of it (the libFuzzer targets'
 // property). Returns how many files it read.
