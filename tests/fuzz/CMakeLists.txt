@@ -14,7 +14,16 @@
 # A crash writes crash-<sha>; add it to the target's corpus folder once fixed (each fuzz_*.cpp
 # says under which name), so the ctest replay (tests/raycast/test_volume_io_fuzz.cpp) keeps
 # loading it.
-# RUNS_RECORD (filled in below from the last long run)
+# Long runs, 2026-12-20, one process each on a 2-core machine shared with other builds (so the
+# exec/s are low and time-bound runs stopped short of 10^6 for the file-based targets), clang-14,
+# ASan+UBSan (-fno-sanitize-recover), no crash, no sanitizer report:
+#   fuzz_tf     1,000,000 executions in 341 s (2,932 exec/s); before it 934,757 in 171 s (5,466/s)
+#   fuzz_scene  1,000,000 executions in 238 s (4,201 exec/s); before it 505,735 in 171 s (2,957/s)
+#   fuzz_raw       91,070 executions in 171 s (532 exec/s)
+#   fuzz_nrrd      38,377 executions in 171 s (224 exec/s)
+#   fuzz_nifti     64,060 executions in 171 s (374 exec/s)
+# The file-based targets write each input to disk (the loaders take paths), which is what
+# bounds their rate; 10^6 for them needs ~30-75 min each on a free core (still to do).
 if(NOT VVRT_FUZZ)
   return()
 endif()
