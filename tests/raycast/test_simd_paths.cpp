@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -92,11 +93,12 @@ bool sameBytes(const void* a, const void* b, std::size_t n) { return std::memcmp
 std::string firstDifference(const Image& a, const Image& b) {
   for (std::size_t i = 0; i < a.pixels.size(); ++i) {
     if (!sameBytes(&a.pixels[i], &b.pixels[i], sizeof(glm::vec3))) {
-      char text[160];
-      std::snprintf(text, sizeof text, "pixel (%zu, %zu): baseline %.9g %.9g %.9g, x86-64-v3 %.9g %.9g %.9g",
-                    i % std::size_t(a.width), i / std::size_t(a.width), a.pixels[i].x, a.pixels[i].y, a.pixels[i].z,
-                    b.pixels[i].x, b.pixels[i].y, b.pixels[i].z);
-      return text;
+      std::ostringstream text;
+      text.precision(9);
+      text << "pixel (" << i % std::size_t(a.width) << ", " << i / std::size_t(a.width) << "): baseline "
+           << a.pixels[i].x << " " << a.pixels[i].y << " " << a.pixels[i].z << ", x86-64-v3 " << b.pixels[i].x << " "
+           << b.pixels[i].y << " " << b.pixels[i].z;
+      return text.str();
     }
   }
   return "none";
