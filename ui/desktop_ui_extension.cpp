@@ -1,10 +1,10 @@
 #include "vvrt/ui/desktop_ui_extension.h"
 
+#include <glad/gl.h>
+
 #include <array>
 #include <iostream>
 #include <vector>
-
-#include <glad/gl.h>
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 #include <imgui.h>
@@ -33,8 +33,9 @@ void DesktopUiExtension::beginFrame(engine::DesktopContext& ctx) {
   if (!layer_) return;
   layer_->newFrame(ctx.dt);
   const ImGuiIO& io = ImGui::GetIO();
-  UiFrame frame{ctx.scene, &ctx.orbit, glm::vec2(io.DisplaySize.x, io.DisplaySize.y), ctx.dt, &ctx.renderScale,
-                ctx.framebufferSize, &ctx.quit};
+  UiFrame frame{ctx.scene, &ctx.orbit,       glm::vec2(io.DisplaySize.x, io.DisplaySize.y),
+                ctx.dt,    &ctx.renderScale, ctx.framebufferSize,
+                &ctx.quit};
   ui_->draw(frame);
   // Frame the 3D view in what the panels leave (display pixels from the top → framebuffer
   // pixels from the bottom).
@@ -61,7 +62,8 @@ void DesktopUiExtension::beginFrame(engine::DesktopContext& ctx) {
   if (!down && wasDown_ && !pressOverUi_ && glm::length(mouse - pressAt_) < 4.0f && !ctx.views.empty()) {
     int ww = 0, wh = 0;
     glfwGetWindowSize(w, &ww, &wh);
-    if (auto ray = mouseRay(ctx.views[0], mouse, glm::vec2(ww, wh), glm::vec2(ctx.framebufferSize))) ui_->clickScene(frame, *ray);
+    if (auto ray = mouseRay(ctx.views[0], mouse, glm::vec2(ww, wh), glm::vec2(ctx.framebufferSize)))
+      ui_->clickScene(frame, *ray);
   }
   wasDown_ = down;
   layer_->endFrame();
@@ -73,7 +75,8 @@ void DesktopUiExtension::updateWorldPanel(engine::DesktopContext& ctx) {
   const unsigned int ours = worldPanel_ ? worldPanel_->texture() : 0u;
   std::erase_if(quads, [&](const engine::WorldTexture& q) { return ours != 0 && q.texture == ours; });
   engine::WorldPointerSource* source = ctx.worldPointers;
-  const std::array<engine::WorldPointer, 2> pointers = source ? source->worldPointers() : std::array<engine::WorldPointer, 2>{};
+  const std::array<engine::WorldPointer, 2> pointers =
+      source ? source->worldPointers() : std::array<engine::WorldPointer, 2>{};
   const bool tracked = pointers[0].active || pointers[1].active;
   if (!source || !source->panelVisible() || !tracked || worldPanelFailed_) {
     if (source && worldPanelShown_) {
@@ -108,7 +111,7 @@ void DesktopUiExtension::updateWorldPanel(engine::DesktopContext& ctx) {
   const PanelPointerHit hit = worldPanel_->pointer(p.origin, p.direction, p.select, p.squeeze);
   source->setPointerBlocked(hand, hit.hit || worldPanel_->grabbed());
   source->setPointerBlocked(1 - hand, false);
-  UiFrame frame{ctx.scene, &ctx.orbit, glm::vec2(worldPanel_->pixels()), ctx.dt, &ctx.renderScale,
+  UiFrame frame{ctx.scene,           &ctx.orbit, glm::vec2(worldPanel_->pixels()), ctx.dt, &ctx.renderScale,
                 ctx.framebufferSize, &ctx.quit};
   worldPanel_->render(*worldUi_, frame);
   quads.push_back({worldPanel_->texture(), worldPanel_->quadTransform()});

@@ -77,7 +77,8 @@ void HeadlessUi::doubleClick(TeachingUi& ui, UiFrame& f, glm::vec2 at, std::opti
   }
 }
 
-void HeadlessUi::drag(TeachingUi& ui, UiFrame& f, glm::vec2 from, glm::vec2 to, int steps, std::optional<Panel> single) {
+void HeadlessUi::drag(TeachingUi& ui, UiFrame& f, glm::vec2 from, glm::vec2 to, int steps,
+                      std::optional<Panel> single) {
   ScriptedInput in;
   in.mouse = from;
   frame(ui, f, in, single);

@@ -32,7 +32,8 @@ class HeadlessUi {
   // Mouse helpers: each runs frames (hover, press, release) at `at`.
   void click(TeachingUi& ui, UiFrame& f, glm::vec2 at, std::optional<Panel> single = std::nullopt, bool right = false);
   void doubleClick(TeachingUi& ui, UiFrame& f, glm::vec2 at, std::optional<Panel> single = std::nullopt);
-  void drag(TeachingUi& ui, UiFrame& f, glm::vec2 from, glm::vec2 to, int steps = 6, std::optional<Panel> single = std::nullopt);
+  void drag(TeachingUi& ui, UiFrame& f, glm::vec2 from, glm::vec2 to, int steps = 6,
+            std::optional<Panel> single = std::nullopt);
 
   std::vector<std::uint8_t> readRgb8() const;  // row 0 at the top
   void savePng(const std::string& path) const;

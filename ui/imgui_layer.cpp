@@ -1,13 +1,13 @@
 #include "vvrt/ui/imgui_layer.h"
 
-#include <filesystem>
-
 #include <glad/gl.h>
+
+#include <filesystem>
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
-#include <imgui.h>
 #include <backends/imgui_impl_glfw.h>
 #include <backends/imgui_impl_opengl3.h>
+#include <imgui.h>
 
 namespace vvrt::ui {
 
@@ -15,13 +15,11 @@ namespace {
 
 // Latin-1, Greek, general punctuation, super/subscripts, arrows, math operators, check marks:
 // what the formulas (α, Σ, ←, −, ·, ≥, ℓ, δ, Δ) and the tutorial's ticks need.
-const ImWchar kGlyphRanges[] = {0x0020, 0x00FF, 0x0370, 0x03FF, 0x2000, 0x206F, 0x2070, 0x209F,
-                                0x2100, 0x214F, 0x2190, 0x21FF, 0x2200, 0x22FF, 0x2300, 0x23FF,
-                                0x25A0, 0x25FF, 0x2700, 0x27BF, 0};
+const ImWchar kGlyphRanges[] = {0x0020, 0x00FF, 0x0370, 0x03FF, 0x2000, 0x206F, 0x2070, 0x209F, 0x2100, 0x214F, 0x2190,
+                                0x21FF, 0x2200, 0x22FF, 0x2300, 0x23FF, 0x25A0, 0x25FF, 0x2700, 0x27BF, 0};
 
 bool loadFonts(ImGuiIO& io) {
-  for (const char* path : {"/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
-                           "/usr/share/fonts/TTF/DejaVuSans.ttf"}) {
+  for (const char* path : {"/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf", "/usr/share/fonts/TTF/DejaVuSans.ttf"}) {
     std::error_code ec;
     if (!std::filesystem::exists(path, ec)) continue;
     ImFontConfig config;

@@ -21,7 +21,7 @@ struct ScriptedInput {
   glm::vec2 mouse{-1e6f, -1e6f};  // pixels from the top-left corner; far away: no mouse
   bool left = false, right = false, middle = false;
   float wheel = 0.0f;
-  std::string text;               // characters typed this frame (UTF-8)
+  std::string text;  // characters typed this frame (UTF-8)
   bool enter = false, backspace = false, ctrl = false;
 };
 

@@ -28,8 +28,8 @@ std::optional<PickRay> mouseRay(const engine::View& view, glm::vec2 mouse, glm::
 
 struct PixelPick {
   glm::ivec2 pixel{-1};
-  float distance = 0;  // along the pick ray
-  bool viaRay = false; // picked through the ray (else through the screen quad)
+  float distance = 0;   // along the pick ray
+  bool viaRay = false;  // picked through the ray (else through the screen quad)
 };
 
 // The nearest pixel whose quad or visible ray the pick ray meets; `rayTolerance` is the pick

@@ -10,8 +10,8 @@
 
 #include "vvrt/engine/input/orbit_controller.h"
 #include "vvrt/engine/session/live_scene.h"
-#include "vvrt/ui/panels/panel_util.h"
 #include "vvrt/raycast/error.h"
+#include "vvrt/ui/panels/panel_util.h"
 
 namespace vvrt::ui {
 
@@ -31,7 +31,7 @@ const char* toString(Panel panel) {
 }
 
 std::vector<Panel> allPanels() {
-  return {Panel::Controls, Panel::Camera, Panel::RenderImage, Panel::TransferFunction, Panel::Preview,
+  return {Panel::Controls,       Panel::Camera,   Panel::RenderImage, Panel::TransferFunction, Panel::Preview,
           Panel::RayCalculation, Panel::Tutorial, Panel::Performance, Panel::SceneFile};
 }
 
@@ -102,12 +102,14 @@ bool TeachingUi::clickScene(UiFrame& frame, const PickRay& ray) {
 }
 
 bool TeachingUi::busy() const {
-  return dataset_.task.active() || renderImage_.task.active() || performance_.errorTask.active() || tutorialPanel_.scenarioTask.active();
+  return dataset_.task.active() || renderImage_.task.active() || performance_.errorTask.active() ||
+         tutorialPanel_.scenarioTask.active();
 }
 
 void TeachingUi::finishWork(UiFrame& frame) {
   // Waiting only joins; pollWorkers applies (the outcomes are kept until taken).
-  while (dataset_.task.running() || renderImage_.task.running() || performance_.errorTask.running() || tutorialPanel_.scenarioTask.running()) {
+  while (dataset_.task.running() || renderImage_.task.running() || performance_.errorTask.running() ||
+         tutorialPanel_.scenarioTask.running()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
   pollWorkers(frame);
@@ -121,7 +123,8 @@ TutorialState TeachingUi::tutorialState(const UiFrame& frame) const {
   t.livePreview = live.sceneOptions.showPreview;
   t.hideMissRays = live.sceneOptions.hideMissedRays;
   t.selectedPixel = live.sceneOptions.selectedPixel;
-  if (t.selectedPixel && ray_.calculation && ray_.calculationPixel == *t.selectedPixel) t.selectedRayEnd = ray_.calculation->end;
+  if (t.selectedPixel && ray_.calculation && ray_.calculationPixel == *t.selectedPixel)
+    t.selectedRayEnd = ray_.calculation->end;
   t.selectedSample = ray_.selectedRow;
   t.rayCalculationOpen = panelOpen(Panel::RayCalculation) && t.selectedPixel.has_value();
   t.histogramLogScale = tfPanel_.histogram.logScale;
@@ -197,10 +200,10 @@ void TeachingUi::updateHighlight(UiFrame& frame) {
     return glm::vec3(model * glm::vec4(box, 1.0f));
   };
   try {
-    const TrilinearBreakdown t = trilinearBreakdown(frame.live.session.records()[std::size_t(calc->pixel.y) *
-                                                                                 std::size_t(s.scene().virtualScreen.width) +
-                                                                                 std::size_t(calc->pixel.x)],
-                                                    ray_.selectedRow, s.scene().render, s.volume(), s.scene().model);
+    const TrilinearBreakdown t = trilinearBreakdown(
+        frame.live.session.records()[std::size_t(calc->pixel.y) * std::size_t(s.scene().virtualScreen.width) +
+                                     std::size_t(calc->pixel.x)],
+        ray_.selectedRow, s.scene().render, s.volume(), s.scene().model);
     for (const TrilinearCorner& c : t.corners) {
       const float w = std::clamp(c.weight, 0.0f, 1.0f);
       extra.spheres.push_back({voxelCentre(glm::vec3(c.voxel)), radius * (0.25f + 0.35f * w),
@@ -210,8 +213,10 @@ void TeachingUi::updateHighlight(UiFrame& frame) {
     // A [−1,1]³ box onto the cell between the two voxel-centre corners (world, model applied).
     const glm::vec3 loBox = ((glm::vec3(t.base) + 0.5f) / glm::vec3(dims) - 0.5f) * extent;
     const glm::vec3 hiBox = ((glm::vec3(t.base) + 1.5f) / glm::vec3(dims) - 0.5f) * extent;
-    const glm::mat4 cell = model * glm::mat4(glm::vec4(0.5f * (hiBox.x - loBox.x), 0, 0, 0), glm::vec4(0, 0.5f * (hiBox.y - loBox.y), 0, 0),
-                             glm::vec4(0, 0, 0.5f * (hiBox.z - loBox.z), 0), glm::vec4(0.5f * (loBox + hiBox), 1.0f));
+    const glm::mat4 cell =
+        model * glm::mat4(glm::vec4(0.5f * (hiBox.x - loBox.x), 0, 0, 0),
+                          glm::vec4(0, 0.5f * (hiBox.y - loBox.y), 0, 0),
+                          glm::vec4(0, 0, 0.5f * (hiBox.z - loBox.z), 0), glm::vec4(0.5f * (loBox + hiBox), 1.0f));
     extra.boxEdges.push_back({cell, glm::vec4(0.5f, 0.85f, 1.0f, 1.0f)});
     ++ray_.highlightEdges;
   } catch (const std::exception&) {
@@ -222,7 +227,9 @@ void TeachingUi::updateHighlight(UiFrame& frame) {
 void TeachingUi::beginPanels(UiFrame& frame) {
   items_.clear();
   engine::LiveScene& live = frame.live;
-  performance_.smoothedFrameMs = performance_.smoothedFrameMs <= 0 ? frame.dt * 1000.0 : 0.9 * performance_.smoothedFrameMs + 0.1 * frame.dt * 1000.0;
+  performance_.smoothedFrameMs = performance_.smoothedFrameMs <= 0
+                                     ? frame.dt * 1000.0
+                                     : 0.9 * performance_.smoothedFrameMs + 0.1 * frame.dt * 1000.0;
   pollWorkers(frame);
 
   // The records, traced here when stale so that the trace can be timed for the Performance panel.
@@ -283,10 +290,10 @@ void TeachingUi::menuBar(UiFrame& frame) {
   }
   if (busy()) {
     ImGui::Separator();
-    ImGui::TextUnformatted(dataset_.task.active()       ? "loading..."
+    ImGui::TextUnformatted(dataset_.task.active()                 ? "loading..."
                            : tutorialPanel_.scenarioTask.active() ? "checking the scenario..."
-                           : renderImage_.task.active()   ? "rendering..."
-                                                    : "measuring...");
+                           : renderImage_.task.active()           ? "rendering..."
+                                                                  : "measuring...");
   }
   ImGui::EndMainMenuBar();
 }
@@ -339,7 +346,8 @@ Layout defaultLayout(glm::vec2 display, bool tutorialOpen) {
   // "Perfor..."), within 27–30 % of the display.
   const ImGuiStyle& style = ImGui::GetStyle();
   float tabsWidth = 2.0f * style.WindowPadding.x + 6.0f;
-  for (const SettingsTab& t : kSettingsTabs) tabsWidth += ImGui::CalcTextSize(t.name).x + 2.0f * style.FramePadding.x + style.ItemInnerSpacing.x;
+  for (const SettingsTab& t : kSettingsTabs)
+    tabsWidth += ImGui::CalcTextSize(t.name).x + 2.0f * style.FramePadding.x + style.ItemInnerSpacing.x;
   l.left = std::min(std::max({340.0f, tabsWidth, l.W * 0.27f}), std::max(340.0f, l.W * 0.30f));
   l.right = std::min(460.0f, l.W * 0.36f);
   l.tfHeight = std::min(290.0f, l.H * 0.36f);
@@ -425,7 +433,8 @@ void TeachingUi::drawSingle(Panel panel, UiFrame& frame) {
   ImGui::SetNextWindowPos(ImVec2(0, 0));
   ImGui::SetNextWindowSize(ImVec2(frame.displaySize.x, frame.displaySize.y));
   // Its own window name: the layout's window of the same panel keeps its place and size.
-  ImGui::Begin((std::string(toString(panel)) + "##single").c_str(), nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+  ImGui::Begin((std::string(toString(panel)) + "##single").c_str(), nullptr,
+               ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
   drawPanelContent(panel, frame);
   ImGui::End();
   endPanels(frame);

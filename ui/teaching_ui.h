@@ -43,7 +43,17 @@ class OrbitController;
 
 namespace vvrt::ui {
 
-enum class Panel { Controls, Camera, RenderImage, TransferFunction, Preview, RayCalculation, Tutorial, Performance, SceneFile };
+enum class Panel {
+  Controls,
+  Camera,
+  RenderImage,
+  TransferFunction,
+  Preview,
+  RayCalculation,
+  Tutorial,
+  Performance,
+  SceneFile
+};
 const char* toString(Panel panel);
 std::vector<Panel> allPanels();
 
@@ -59,8 +69,8 @@ struct UiFrame {
 };
 
 struct UiOptions {
-  std::string assetDir;          // bundled volumes are listed from assetDir/volumes
-  bool unicode = true;           // the font has Greek letters and math symbols
+  std::string assetDir;  // bundled volumes are listed from assetDir/volumes
+  bool unicode = true;   // the font has Greek letters and math symbols
   bool showTutorial = true;
 };
 
@@ -99,7 +109,7 @@ class TeachingUi {
   // Starts loading a volume (a builtin name or a file path) on the worker; its preset TF comes
   // with it. The previous volume stays until it is done; a failure leaves a message.
   void loadVolume(const VolumeSource& source);
-  bool busy() const;                 // a load, a render, a measurement or a scenario check is running
+  bool busy() const;  // a load, a render, a measurement or a scenario check is running
   // Waits for the workers and applies what they produced (tests).
   void finishWork(UiFrame& frame);
   const std::string& lastMessage() const { return message_; }

@@ -55,7 +55,9 @@ void TeachingUi::pollWorkers(UiFrame& frame) {
       renderImage_.stats = outcome->value->stats;
       renderImage_.textureDirty = true;
       ++renderImage_.imagesRendered;
-      setMessage("Rendered " + std::to_string(renderImage_.image.width) + "x" + std::to_string(renderImage_.image.height), false);
+      setMessage(
+          "Rendered " + std::to_string(renderImage_.image.width) + "x" + std::to_string(renderImage_.image.height),
+          false);
     } else if (outcome->cancelled) {
       setMessage("Render cancelled", false);
     } else {
@@ -73,7 +75,9 @@ void TeachingUi::pollWorkers(UiFrame& frame) {
         }
         if (outcome->value->result) tutorialPanel_.scenarioResult = outcome->value->result;
       } else if (!outcome->cancelled) {
-        setMessage((tutorialPanel_.taskIsCheck ? "The check failed: " : "The scenario could not start: ") + outcome->error, true);
+        setMessage(
+            (tutorialPanel_.taskIsCheck ? "The check failed: " : "The scenario could not start: ") + outcome->error,
+            true);
       }
     }
   }

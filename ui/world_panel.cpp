@@ -1,8 +1,8 @@
 #include "vvrt/ui/world_panel.h"
 
-#include <cmath>
-
 #include <glad/gl.h>
+
+#include <cmath>
 
 namespace vvrt::ui {
 
@@ -54,7 +54,8 @@ std::optional<PanelPointerHit> WorldPanel::intersect(glm::vec3 origin, glm::vec3
   hit.hit = true;
   hit.point = point;
   hit.distance = t;
-  hit.pixel = glm::vec2((local.x / sizeWorld_.x + 0.5f) * float(pixels_.x), (0.5f - local.y / sizeWorld_.y) * float(pixels_.y));
+  hit.pixel =
+      glm::vec2((local.x / sizeWorld_.x + 0.5f) * float(pixels_.x), (0.5f - local.y / sizeWorld_.y) * float(pixels_.y));
   return hit;
 }
 

@@ -22,9 +22,9 @@ namespace vvrt::ui {
 
 struct PanelPointerHit {
   bool hit = false;
-  glm::vec3 point{0};     // world
-  glm::vec2 pixel{0};     // in the panel's texture, from its top-left corner
-  float distance = 0;     // along the pointer ray
+  glm::vec3 point{0};  // world
+  glm::vec2 pixel{0};  // in the panel's texture, from its top-left corner
+  float distance = 0;  // along the pointer ray
 };
 
 class WorldPanel {

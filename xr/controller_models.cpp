@@ -28,9 +28,9 @@ void appendHeadset(const std::array<engine::View, 2>& eyes, engine::GeometryList
   const glm::mat4 worldFromEye = glm::inverse(eyes[0].view);
   glm::mat4 body = worldFromEye;
   body[3] = glm::vec4(0.5f * (eyes[0].eyePosition() + eyes[1].eyePosition()), 1.0f);
-  out.boxes.push_back({glm::scale(body, glm::vec3(0.09f, 0.05f, 0.05f)) *
-                           glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, 0.0f, 1.0f)),
-                       colour});
+  out.boxes.push_back(
+      {glm::scale(body, glm::vec3(0.09f, 0.05f, 0.05f)) * glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, 0.0f, 1.0f)),
+       colour});
   // 2. Each eye's frustum: the cube's edges under the inverse view-projection of a projection
   //    cut at frustumLength (the near plane kept), so it reads as the eye's field of view.
   for (const engine::View& eye : eyes) {

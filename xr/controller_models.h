@@ -6,9 +6,9 @@
 
 #include <array>
 
-#include "vvrt/xr/interaction.h"
 #include "vvrt/engine/render/geometry_pass.h"
 #include "vvrt/engine/render/view.h"
+#include "vvrt/xr/interaction.h"
 
 namespace vvrt::xr {
 

@@ -1,6 +1,4 @@
 // The OpenXR instance, system, session, swapchains, frame loop and life cycle (headset.h).
-#include "vvrt/xr/xr_platform.h"  // first: the X11/GLX types of the Xlib + OpenGL binding
-
 #include "vvrt/xr/headset.h"
 
 #include <algorithm>
@@ -14,6 +12,7 @@
 
 #include "vvrt/xr/xr_check.h"
 #include "vvrt/xr/xr_math.h"
+#include "vvrt/xr/xr_platform.h"  // first: the X11/GLX types of the Xlib + OpenGL binding
 
 namespace vvrt::xr {
 
@@ -48,8 +47,8 @@ bool loaderCannotFindRuntime(XrResult r) {
   // What the loader answers when XR_RUNTIME_JSON / active_runtime.json is missing or broken, or
   // the runtime library does not load.
   return r == XR_ERROR_RUNTIME_UNAVAILABLE || r == XR_ERROR_RUNTIME_FAILURE || r == XR_ERROR_INSTANCE_LOST ||
-         r == XR_ERROR_FILE_ACCESS_ERROR || r == XR_ERROR_FILE_CONTENTS_INVALID || r == XR_ERROR_INITIALIZATION_FAILED ||
-         r == XR_ERROR_API_VERSION_UNSUPPORTED;
+         r == XR_ERROR_FILE_ACCESS_ERROR || r == XR_ERROR_FILE_CONTENTS_INVALID ||
+         r == XR_ERROR_INITIALIZATION_FAILED || r == XR_ERROR_API_VERSION_UNSUPPORTED;
 }
 
 template <class F>
@@ -104,14 +103,13 @@ std::unique_ptr<Headset> Headset::createInstance(const HeadsetOptions& options, 
   std::vector<XrExtensionProperties> offered(count, {XR_TYPE_EXTENSION_PROPERTIES});
   VVRT_XR(xrEnumerateInstanceExtensionProperties(nullptr, count, &count, offered.data()));
   auto has = [&](const char* name) {
-    return std::any_of(offered.begin(), offered.end(), [&](const XrExtensionProperties& e) {
-      return std::strcmp(e.extensionName, name) == 0;
-    });
+    return std::any_of(offered.begin(), offered.end(),
+                       [&](const XrExtensionProperties& e) { return std::strcmp(e.extensionName, name) == 0; });
   };
   if (!has(XR_KHR_OPENGL_ENABLE_EXTENSION_NAME)) {
     problem = StartProblem::NoRuntime;
-    throw XrCallError(XR_ERROR_EXTENSION_NOT_PRESENT, "xrEnumerateInstanceExtensionProperties (no XR_KHR_opengl_enable)",
-                      "xr/headset.cpp");
+    throw XrCallError(XR_ERROR_EXTENSION_NOT_PRESENT,
+                      "xrEnumerateInstanceExtensionProperties (no XR_KHR_opengl_enable)", "xr/headset.cpp");
   }
   std::vector<const char*> enabled{XR_KHR_OPENGL_ENABLE_EXTENSION_NAME};
   h->depthExtension_ = has(XR_KHR_COMPOSITION_LAYER_DEPTH_EXTENSION_NAME);
@@ -142,7 +140,8 @@ std::unique_ptr<Headset> Headset::createInstance(const HeadsetOptions& options, 
   if (h->debugUtilsExtension_) {
     h->debug_ = std::make_unique<DebugCounter>();
     XrDebugUtilsMessengerCreateInfoEXT m{XR_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
-    m.messageSeverities = XR_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT | XR_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
+    m.messageSeverities =
+        XR_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT | XR_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
     m.messageTypes = XR_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT | XR_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT |
                      XR_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT | XR_DEBUG_UTILS_MESSAGE_TYPE_CONFORMANCE_BIT_EXT;
     m.userCallback = &DebugCounter::callback;
@@ -177,21 +176,24 @@ bool Headset::findSystem() {
   std::vector<XrEnvironmentBlendMode> modes(count);
   VVRT_XR(xrEnumerateEnvironmentBlendModes(instance_, system_, XR_VIEW_CONFIGURATION_TYPE_PRIMARY_STEREO, count, &count,
                                            modes.data()));
-  if (modes.empty()) throw XrCallError(XR_ERROR_RUNTIME_FAILURE, "xrEnumerateEnvironmentBlendModes (none)", "xr/headset.cpp");
+  if (modes.empty())
+    throw XrCallError(XR_ERROR_RUNTIME_FAILURE, "xrEnumerateEnvironmentBlendModes (none)", "xr/headset.cpp");
   info_.blendMode = modes[0];  // the runtime's preferred mode comes first (§10.5.1)
   return true;
 }
 
 void Headset::createSession(const gl::GlxHandles& glx, int glVersion) {
   // 1. The GL requirements must be queried before xrCreateSession (XR_KHR_opengl_enable).
-  auto requirementsOf = instanceFunction<PFN_xrGetOpenGLGraphicsRequirementsKHR>(instance_, "xrGetOpenGLGraphicsRequirementsKHR");
+  auto requirementsOf =
+      instanceFunction<PFN_xrGetOpenGLGraphicsRequirementsKHR>(instance_, "xrGetOpenGLGraphicsRequirementsKHR");
   XrGraphicsRequirementsOpenGLKHR requirements{XR_TYPE_GRAPHICS_REQUIREMENTS_OPENGL_KHR};
   VVRT_XR(requirementsOf(instance_, system_, &requirements));
   const XrVersion have = XR_MAKE_VERSION(glVersion / 100, (glVersion / 10) % 10, 0);
   if (have < requirements.minApiVersionSupported) {
     throw XrCallError(XR_ERROR_GRAPHICS_DEVICE_INVALID,
                       "xrGetOpenGLGraphicsRequirementsKHR (the runtime needs OpenGL " +
-                          versionText(requirements.minApiVersionSupported) + ", the window has " + versionText(have) + ")",
+                          versionText(requirements.minApiVersionSupported) + ", the window has " + versionText(have) +
+                          ")",
                       "xr/headset.cpp");
   }
   // 2. The session on the window's GLX context.
@@ -227,11 +229,12 @@ void Headset::createSwapchains() {
   VVRT_XR(xrEnumerateViewConfigurationViews(instance_, system_, XR_VIEW_CONFIGURATION_TYPE_PRIMARY_STEREO, 0, &count,
                                             nullptr));
   std::vector<XrViewConfigurationView> views(count, {XR_TYPE_VIEW_CONFIGURATION_VIEW});
-  VVRT_XR(xrEnumerateViewConfigurationViews(instance_, system_, XR_VIEW_CONFIGURATION_TYPE_PRIMARY_STEREO, count, &count,
-                                            views.data()));
+  VVRT_XR(xrEnumerateViewConfigurationViews(instance_, system_, XR_VIEW_CONFIGURATION_TYPE_PRIMARY_STEREO, count,
+                                            &count, views.data()));
   if (views.size() != 2) {
     throw XrCallError(XR_ERROR_VIEW_CONFIGURATION_TYPE_UNSUPPORTED,
-                      "xrEnumerateViewConfigurationViews (" + std::to_string(views.size()) + " views, not 2)", "xr/headset.cpp");
+                      "xrEnumerateViewConfigurationViews (" + std::to_string(views.size()) + " views, not 2)",
+                      "xr/headset.cpp");
   }
   glm::ivec2 size(int(views[0].recommendedImageRectWidth), int(views[0].recommendedImageRectHeight));
   if (options_.eyeSize.x > 0 && options_.eyeSize.y > 0) size = options_.eyeSize;
@@ -253,8 +256,8 @@ void Headset::createSwapchains() {
     if (info_.colourFormat == 0 && offered(f)) info_.colourFormat = f;
   }
   if (info_.colourFormat == 0) {
-    throw XrCallError(XR_ERROR_SWAPCHAIN_FORMAT_UNSUPPORTED, "xrEnumerateSwapchainFormats (neither GL_SRGB8_ALPHA8 nor GL_RGBA8)",
-                      "xr/headset.cpp");
+    throw XrCallError(XR_ERROR_SWAPCHAIN_FORMAT_UNSUPPORTED,
+                      "xrEnumerateSwapchainFormats (neither GL_SRGB8_ALPHA8 nor GL_RGBA8)", "xr/headset.cpp");
   }
   info_.depthFormat = 0;
   if (depthExtension_ && options_.depthLayers) {
@@ -278,7 +281,8 @@ void Headset::createSwapchains() {
     std::uint32_t n = 0;
     VVRT_XR(xrEnumerateSwapchainImages(out.handle, 0, &n, nullptr));
     std::vector<XrSwapchainImageOpenGLKHR> images(n, {XR_TYPE_SWAPCHAIN_IMAGE_OPENGL_KHR});
-    VVRT_XR(xrEnumerateSwapchainImages(out.handle, n, &n, reinterpret_cast<XrSwapchainImageBaseHeader*>(images.data())));
+    VVRT_XR(
+        xrEnumerateSwapchainImages(out.handle, n, &n, reinterpret_cast<XrSwapchainImageBaseHeader*>(images.data())));
     out.textures.clear();
     for (const auto& image : images) out.textures.push_back(image.image);
   };
@@ -409,11 +413,13 @@ bool Headset::endFrame(const RenderEye& render) {
           XrSwapchainImageWaitInfo waitInfo{XR_TYPE_SWAPCHAIN_IMAGE_WAIT_INFO};
           waitInfo.timeout = 1'000'000'000;  // 1 s: a compositor that holds an image longer is broken
           if (VVRT_XR(xrWaitSwapchainImage(sc.handle, &waitInfo)) == XR_TIMEOUT_EXPIRED) {
-            throw XrCallError(XR_TIMEOUT_EXPIRED, "xrWaitSwapchainImage", "xr/headset.cpp (eye " + std::to_string(eye) + ")");
+            throw XrCallError(XR_TIMEOUT_EXPIRED, "xrWaitSwapchainImage",
+                              "xr/headset.cpp (eye " + std::to_string(eye) + ")");
           }
           held.push_back(sc.handle);
           if (index >= sc.textures.size()) {
-            throw XrCallError(XR_ERROR_RUNTIME_FAILURE, "xrAcquireSwapchainImage (index out of range)", "xr/headset.cpp");
+            throw XrCallError(XR_ERROR_RUNTIME_FAILURE, "xrAcquireSwapchainImage (index out of range)",
+                              "xr/headset.cpp");
           }
           return sc.textures[index];
         };

@@ -34,8 +34,8 @@
 #include <openxr/openxr.h>
 
 #include "vvrt/engine/gl/glfw_context.h"
-#include "vvrt/xr/interaction.h"
 #include "vvrt/engine/render/view.h"
+#include "vvrt/xr/interaction.h"
 #include "vvrt/xr/xr_input.h"
 
 namespace vvrt::xr {
@@ -48,9 +48,9 @@ enum class ColourEncoding {
 struct HeadsetOptions {
   std::string applicationName = "VVRT";
   ColourEncoding colour = ColourEncoding::Srgb;
-  bool depthLayers = true;       // submit depth when XR_KHR_composition_layer_depth is offered
-  glm::ivec2 eyeSize{0};         // 0: the runtime's recommended size
-  bool debugMessenger = true;    // XR_EXT_debug_utils messages (loader, layers) to stderr
+  bool depthLayers = true;     // submit depth when XR_KHR_composition_layer_depth is offered
+  glm::ivec2 eyeSize{0};       // 0: the runtime's recommended size
+  bool debugMessenger = true;  // XR_EXT_debug_utils messages (loader, layers) to stderr
 };
 
 // Why the headset did not start: no runtime (install or select one), no headset (plug it in:
@@ -59,12 +59,12 @@ enum class StartProblem { None, NoRuntime, NoHeadset, Failed };
 
 // What the session runs with, for messages and tests.
 struct HeadsetInfo {
-  std::string runtime;          // "VVRT test runtime 0.1.0"
-  std::string system;           // the system's name
+  std::string runtime;  // "VVRT test runtime 0.1.0"
+  std::string system;   // the system's name
   glm::ivec2 eyeSize{0};
   std::int64_t colourFormat = 0, depthFormat = 0;  // GL internal formats (0: no depth swapchain)
   bool depthLayers = false;
-  bool stage = false;           // STAGE space (false: LOCAL)
+  bool stage = false;  // STAGE space (false: LOCAL)
   XrEnvironmentBlendMode blendMode = XR_ENVIRONMENT_BLEND_MODE_OPAQUE;
   std::string describe() const;  // one line
 };
@@ -74,7 +74,7 @@ struct HeadsetInfo {
 struct EyeImage {
   int eye = 0;
   engine::View view;
-  XrPosef pose{};               // what was located and is submitted
+  XrPosef pose{};  // what was located and is submitted
   XrFovf fov{};
   std::uint32_t colourTexture = 0, depthTexture = 0;
   glm::ivec2 size{0};
@@ -100,7 +100,7 @@ class Headset {
 
   // Drains the event queue and runs the life cycle (the switch above).
   Event pollEvents();
-  bool running() const { return running_; }          // between xrBeginSession and xrEndSession
+  bool running() const { return running_; }  // between xrBeginSession and xrEndSession
   bool focused() const { return state_ == XR_SESSION_STATE_FOCUSED; }
   XrSessionState state() const { return state_; }
 

@@ -35,8 +35,9 @@ std::optional<PixelHit> pickScreenPixel(const VirtualScreen& screen, glm::vec3 o
   return PixelHit{glm::ivec2(int(u), int(v)), t};
 }
 
-std::optional<SampleHit> pickSample(const engine::TeachingSceneInput& input, const engine::TeachingSceneOptions& options,
-                                    glm::vec3 origin, glm::vec3 direction, float radius) {
+std::optional<SampleHit> pickSample(const engine::TeachingSceneInput& input,
+                                    const engine::TeachingSceneOptions& options, glm::vec3 origin, glm::vec3 direction,
+                                    float radius) {
   std::optional<SampleHit> best;
   const int W = input.scene.virtualScreen.width;
   for (std::size_t i = 0; i < input.rays.size(); ++i) {
@@ -116,7 +117,8 @@ void Interaction::updateGrabs(const Controllers& hands, engine::LiveScene& scene
   std::array<bool, 2> started{false, false}, ended{false, false};
   for (std::size_t h = 0; h < 2; ++h) {
     const bool was = squeezing_[h];
-    const bool now = hands[h].tracked && (was ? hands[h].squeeze > settings_.squeezeOff : hands[h].squeeze >= settings_.squeezeOn);
+    const bool now =
+        hands[h].tracked && (was ? hands[h].squeeze > settings_.squeezeOff : hands[h].squeeze >= settings_.squeezeOn);
     started[h] = now && !was;
     ended[h] = was && !now;
     squeezing_[h] = now;
@@ -149,8 +151,9 @@ void Interaction::updateGrabs(const Controllers& hands, engine::LiveScene& scene
     const glm::vec3 after = hands[1].grip.position - hands[0].grip.position;
     if (glm::length(before) > 1e-4f && glm::length(after) > 1e-4f) {
       const ModelTransform& m0 = twoHand_.modelStart;
-      const float ratio = std::clamp(m0.scale * glm::length(after) / glm::length(before), settings_.minScale,
-                                     settings_.maxScale) / m0.scale;
+      const float ratio =
+          std::clamp(m0.scale * glm::length(after) / glm::length(before), settings_.minScale, settings_.maxScale) /
+          m0.scale;
       const glm::quat turn = glm::rotation(glm::normalize(before), glm::normalize(after));
       const glm::vec3 midBefore = 0.5f * (twoHand_.leftStart + twoHand_.rightStart);
       const glm::vec3 midAfter = 0.5f * (hands[0].grip.position + hands[1].grip.position);
@@ -169,8 +172,8 @@ void Interaction::updateGrabs(const Controllers& hands, engine::LiveScene& scene
     if (g.what == Grabbed::Volume) {
       ModelTransform m = g.modelStart;
       m.translation = carry(g.handStart, s.grip, g.modelStart.translation);
-      m.rotationDegrees = rotationDegreesOf(s.grip.orientation * glm::inverse(g.handStart.orientation) *
-                                            modelRotation(g.modelStart));
+      m.rotationDegrees =
+          rotationDegreesOf(s.grip.orientation * glm::inverse(g.handStart.orientation) * modelRotation(g.modelStart));
       scene.session.setModel(m);
     } else if (g.what == Grabbed::VirtualCamera) {
       VirtualScreen screen = g.screenStart;

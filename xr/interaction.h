@@ -60,7 +60,7 @@ struct InteractionSettings {
   float stepFactor = 1.25f;
   float minStepVoxels = 0.0625f, maxStepVoxels = 64.0f;  // as the desktop keys
   float minScale = 0.05f, maxScale = 20.0f;
-  float pointerLength = 2.0f;                 // drawn aim ray when it hits nothing
+  float pointerLength = 2.0f;  // drawn aim ray when it hits nothing
 };
 
 // The first virtual-screen pixel an aim ray hits: which pixel and how far along the ray.
@@ -76,8 +76,9 @@ struct SampleHit {
   int sample = 0;  // index into that ray's RayRecord::samples
   float distance = 0.0f;
 };
-std::optional<SampleHit> pickSample(const engine::TeachingSceneInput& input, const engine::TeachingSceneOptions& options,
-                                    glm::vec3 origin, glm::vec3 direction, float radius);
+std::optional<SampleHit> pickSample(const engine::TeachingSceneInput& input,
+                                    const engine::TeachingSceneOptions& options, glm::vec3 origin, glm::vec3 direction,
+                                    float radius);
 
 // ModelTransform's rotation (degrees, X then Y then Z: R = Rz·Ry·Rx) as a quaternion, and back.
 glm::quat modelRotation(const ModelTransform& model);

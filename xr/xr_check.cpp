@@ -1,29 +1,26 @@
 // Result names and the checked-call error (xr_check.h).
 #include "vvrt/xr/xr_check.h"
 
-#include <openxr/openxr_reflection.h>
-
 #include <cstring>
+
+#include <openxr/openxr_reflection.h>
 
 namespace vvrt::xr {
 
 std::string resultName(XrResult result) {
   switch (result) {
 #define VVRT_XR_RESULT_CASE(name, value) \
-  case name:                             \
-    return #name;
+  case name: return #name;
     XR_LIST_ENUM_XrResult(VVRT_XR_RESULT_CASE)
 #undef VVRT_XR_RESULT_CASE
-    default:
-      return "XrResult(" + std::to_string(int(result)) + ")";
+            default : return "XrResult(" +
+                      std::to_string(int(result)) + ")";
   }
 }
 
 XrCallError::XrCallError(XrResult result, std::string call, std::string where)
-    : std::runtime_error(call + " failed: " + resultName(result) + " (" + where + ")"),
-      result_(result),
-      call_(std::move(call)),
-      where_(std::move(where)) {}
+    : std::runtime_error(call + " failed: " + resultName(result) + " (" + where + ")"), result_(result),
+      call_(std::move(call)), where_(std::move(where)) {}
 
 std::string XrCallError::shortText() const { return call_ + ": " + resultName(result_); }
 

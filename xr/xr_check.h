@@ -21,8 +21,8 @@ class XrCallError : public std::runtime_error {
  public:
   XrCallError(XrResult result, std::string call, std::string where);
   XrResult result() const { return result_; }
-  const std::string& call() const { return call_; }     // "xrCreateSession"
-  const std::string& where() const { return where_; }   // "xr/headset.cpp:212"
+  const std::string& call() const { return call_; }    // "xrCreateSession"
+  const std::string& where() const { return where_; }  // "xr/headset.cpp:212"
   // "xrCreateSession: XR_ERROR_..." (no location: for one-line user messages).
   std::string shortText() const;
 

@@ -7,10 +7,10 @@
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
-#include "vvrt/xr/controller_models.h"
 #include "vvrt/engine/gl/blit.h"
 #include "vvrt/engine/gl/glfw_context.h"
 #include "vvrt/engine/session/live_scene.h"
+#include "vvrt/xr/controller_models.h"
 #include "vvrt/xr/xr_check.h"
 
 namespace vvrt::xr {
@@ -87,8 +87,7 @@ void XrExtension::fallBack(StartProblem problem, const std::string& reason, bool
       line = "the headset mode failed (" + reason + ") — running on the desktop; press X to try again";
       autoRetry_ = false;
       break;
-    case StartProblem::None:
-      return;
+    case StartProblem::None: return;
   }
   if (problem == StartProblem::Failed && status_.lost) {
     line = "the headset session was lost (" + reason + ") — running on the desktop; press X to try again" + retry;
@@ -125,7 +124,8 @@ void XrExtension::startSession(engine::DesktopContext& ctx) {
   gl::GlxHandles glx;
   std::string error;
   if (!ctx.window.glxHandles(glx, error)) {
-    throw XrCallError(XR_ERROR_GRAPHICS_DEVICE_INVALID, "xrCreateSession (no GLX handles: " + error + ")", "xr/xr_extension.cpp");
+    throw XrCallError(XR_ERROR_GRAPHICS_DEVICE_INVALID, "xrCreateSession (no GLX handles: " + error + ")",
+                      "xr/xr_extension.cpp");
   }
   const gl::GlInfo& gi = ctx.window.info();
   headset_->createSession(glx, gi.major * 100 + gi.minor * 10);
@@ -158,7 +158,8 @@ void XrExtension::beginFrame(engine::DesktopContext& ctx) {
   // 1. Keys: M cycles the mirror, X tries the headset again now.
   GLFWwindow* window = ctx.window.window();
   const bool keys = !ctx.keyboardCaptured;  // not while a UI text field has the keyboard
-  const bool m = keys && glfwGetKey(window, GLFW_KEY_M) == GLFW_PRESS, x = keys && glfwGetKey(window, GLFW_KEY_X) == GLFW_PRESS;
+  const bool m = keys && glfwGetKey(window, GLFW_KEY_M) == GLFW_PRESS,
+             x = keys && glfwGetKey(window, GLFW_KEY_X) == GLFW_PRESS;
   if (m && !keyWasDown_[0]) options_.mirror = MirrorMode((int(options_.mirror) + 1) % 3);
   const bool retryNow = x && !keyWasDown_[1];
   keyWasDown_ = {m, x};
@@ -180,14 +181,16 @@ void XrExtension::beginFrame(engine::DesktopContext& ctx) {
         status_.exitRequested = true;
         stopHeadset();
         say(options_.quitOnExit ? "the OpenXR runtime ended the session (EXITING) — quitting"
-                                : "the OpenXR runtime ended the session (EXITING) — running on the desktop; press X to start the headset again");
+                                : "the OpenXR runtime ended the session (EXITING) — running on the desktop; press X to "
+                                  "start the headset again");
         autoRetry_ = false;
         if (options_.quitOnExit) ctx.quit = true;
       } else if (headset_->beginFrame()) {
         status_.running = true;
         controllers_ = headset_->readControllers();
         const XrTime now = headset_->predictedDisplayTime();
-        const double dt = lastDisplayTime_ > 0 && now > lastDisplayTime_ ? double(now - lastDisplayTime_) * 1e-9 : ctx.dt;
+        const double dt =
+            lastDisplayTime_ > 0 && now > lastDisplayTime_ ? double(now - lastDisplayTime_) * 1e-9 : ctx.dt;
         lastDisplayTime_ = now;
         interaction_.update(controllers_, dt, ctx.scene);
       } else {
@@ -226,9 +229,12 @@ void XrExtension::renderEye(engine::DesktopContext& ctx, const EyeImage& eye) {
     targets_.erase(it);  // the runtime paired this colour image with another depth image
     it = targets_.end();
   }
-  if (it == targets_.end()) it = targets_.emplace(eye.colourTexture, gl::ExternalTarget(eye.colourTexture, eye.depthTexture, eye.size)).first;
+  if (it == targets_.end())
+    it = targets_.emplace(eye.colourTexture, gl::ExternalTarget(eye.colourTexture, eye.depthTexture, eye.size)).first;
   const gl::ExternalTarget& target = it->second;
-  if (!target.ready()) throw XrCallError(XR_ERROR_RUNTIME_FAILURE, "xrAcquireSwapchainImage (" + target.error() + ")", "xr/xr_extension.cpp");
+  if (!target.ready())
+    throw XrCallError(XR_ERROR_RUNTIME_FAILURE, "xrAcquireSwapchainImage (" + target.error() + ")",
+                      "xr/xr_extension.cpp");
   // The head for world-space panels: where the eyes are and where they look.
   const glm::mat4 worldFromEye = glm::inverse(eye.view.view);
   eyePositions_[std::size_t(eye.eye) & 1u] = glm::vec3(worldFromEye[3]);
@@ -272,7 +278,8 @@ bool XrExtension::drawScene(engine::DesktopContext& ctx, const engine::RenderTar
   for (int eye = 0; eye < panes; ++eye) {
     const gl::Framebuffer& image = mirrorEyes_[std::size_t(eye)];
     const gl::PixelRect pane{area.x + eye * area.z / panes, area.y, area.z / panes, area.w};
-    gl::blitColour(image.id(), {0, 0, image.size().x, image.size().y}, target.framebuffer, gl::fitRect(image.size(), pane));
+    gl::blitColour(image.id(), {0, 0, image.size().x, image.size().y}, target.framebuffer,
+                   gl::fitRect(image.size(), pane));
   }
   return true;
 }

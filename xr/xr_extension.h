@@ -54,7 +54,7 @@ struct XrStatus {
   bool everRan = false;               // a frame was submitted at some point
   std::uint64_t framesSubmitted = 0;  // over all sessions
   std::uint64_t sessionsStarted = 0;
-  std::uint64_t debugErrors = 0;      // XR_EXT_debug_utils errors (validation layer, loader)
+  std::uint64_t debugErrors = 0;  // XR_EXT_debug_utils errors (validation layer, loader)
   std::optional<StartProblem> lastProblem;
   bool lost = false;                  // a session was lost (LOSS_PENDING, XR_ERROR_SESSION_LOST)
   bool exitRequested = false;         // the runtime said EXITING
@@ -113,7 +113,7 @@ class XrExtension final : public engine::DesktopExtension, public engine::WorldP
   Interaction interaction_;
   Controllers controllers_{};
   bool contributedGeometry_ = false;
-  std::string lastSaid_;              // the last fallback line (said once until it changes)
+  std::string lastSaid_;  // the last fallback line (said once until it changes)
   std::chrono::steady_clock::time_point nextRetry_{};
   bool autoRetry_ = false;
   XrTime lastDisplayTime_ = 0;

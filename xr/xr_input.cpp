@@ -53,7 +53,8 @@ const std::vector<ProfileBindings>& bindingTable() {
       ProfileBindings p{"/interaction_profiles/oculus/touch_controller", {}};
       poses(p.bindings);
       both(p.bindings, ActionId::Select, "/user/hand/left/input/trigger/value", "/user/hand/right/input/trigger/value");
-      both(p.bindings, ActionId::Squeeze, "/user/hand/left/input/squeeze/value", "/user/hand/right/input/squeeze/value");
+      both(p.bindings, ActionId::Squeeze, "/user/hand/left/input/squeeze/value",
+           "/user/hand/right/input/squeeze/value");
       both(p.bindings, ActionId::Thumbstick, "/user/hand/left/input/thumbstick", "/user/hand/right/input/thumbstick");
       p.bindings.push_back({ActionId::Menu, "/user/hand/left/input/menu/click"});
       p.bindings.push_back({ActionId::Menu, "/user/hand/right/input/b/click"});
@@ -63,7 +64,8 @@ const std::vector<ProfileBindings>& bindingTable() {
       ProfileBindings p{"/interaction_profiles/valve/index_controller", {}};
       poses(p.bindings);
       both(p.bindings, ActionId::Select, "/user/hand/left/input/trigger/click", "/user/hand/right/input/trigger/click");
-      both(p.bindings, ActionId::Squeeze, "/user/hand/left/input/squeeze/value", "/user/hand/right/input/squeeze/value");
+      both(p.bindings, ActionId::Squeeze, "/user/hand/left/input/squeeze/value",
+           "/user/hand/right/input/squeeze/value");
       both(p.bindings, ActionId::Thumbstick, "/user/hand/left/input/thumbstick", "/user/hand/right/input/thumbstick");
       both(p.bindings, ActionId::Menu, "/user/hand/left/input/b/click", "/user/hand/right/input/b/click");
       t.push_back(std::move(p));
@@ -72,7 +74,8 @@ const std::vector<ProfileBindings>& bindingTable() {
       ProfileBindings p{"/interaction_profiles/htc/vive_controller", {}};
       poses(p.bindings);
       both(p.bindings, ActionId::Select, "/user/hand/left/input/trigger/click", "/user/hand/right/input/trigger/click");
-      both(p.bindings, ActionId::Squeeze, "/user/hand/left/input/squeeze/click", "/user/hand/right/input/squeeze/click");
+      both(p.bindings, ActionId::Squeeze, "/user/hand/left/input/squeeze/click",
+           "/user/hand/right/input/squeeze/click");
       both(p.bindings, ActionId::Thumbstick, "/user/hand/left/input/trackpad", "/user/hand/right/input/trackpad");
       both(p.bindings, ActionId::Menu, "/user/hand/left/input/menu/click", "/user/hand/right/input/menu/click");
       t.push_back(std::move(p));
@@ -125,8 +128,8 @@ ControllerInput::ControllerInput(XrInstance instance) : instance_(instance) {
     const XrResult r = xrSuggestInteractionProfileBindings(instance_, &suggested);
     if (r == XR_ERROR_PATH_UNSUPPORTED || r == XR_ERROR_PATH_INVALID) {
       // A runtime that does not know a profile (or one of its paths) refuses it; the rest work.
-      std::cerr << "vvrt: OpenXR: the runtime refused the bindings for " << profile.profile << " ("
-                << resultName(r) << ")\n";
+      std::cerr << "vvrt: OpenXR: the runtime refused the bindings for " << profile.profile << " (" << resultName(r)
+                << ")\n";
       continue;
     }
     VVRT_XR(r);
@@ -201,7 +204,8 @@ Controllers ControllerInput::read(XrSpace space, XrTime time, const glm::mat4& w
     XrActionStatePose pose{XR_TYPE_ACTION_STATE_POSE};
     VVRT_XR(xrGetActionStatePose(session_, &get, &pose));
     if (!pose.isActive) continue;
-    constexpr XrSpaceLocationFlags kValid = XR_SPACE_LOCATION_POSITION_VALID_BIT | XR_SPACE_LOCATION_ORIENTATION_VALID_BIT;
+    constexpr XrSpaceLocationFlags kValid =
+        XR_SPACE_LOCATION_POSITION_VALID_BIT | XR_SPACE_LOCATION_ORIENTATION_VALID_BIT;
     XrSpaceLocation grip{XR_TYPE_SPACE_LOCATION}, aim{XR_TYPE_SPACE_LOCATION};
     VVRT_XR(xrLocateSpace(gripSpaces_[h], space, time, &grip));
     VVRT_XR(xrLocateSpace(aimSpaces_[h], space, time, &aim));

@@ -146,8 +146,8 @@ std::string csvText(const std::vector<Row>& rows) {
     os << sizeText(r.size) << ',' << numberText(r.config.step) << ',' << (r.config.ert ? "on" : "off") << ','
        << (r.config.ert ? numberText(r.config.cutoff) : "") << ',' << numberText(r.medianMs, 8) << ','
        << numberText(r.minMs, 8) << ',' << r.samples << ',' << numberText(samplesPerSecond(r), 8) << ','
-       << numberText(r.error.rmse, 8) << ',' << numberText(r.error.maxAbs, 8) << ',' << psnrText(r.error.psnr)
-       << ',' << r.error.pixelsOver1 << ',' << numberText(fractionOver1(r), 8) << '\n';
+       << numberText(r.error.rmse, 8) << ',' << numberText(r.error.maxAbs, 8) << ',' << psnrText(r.error.psnr) << ','
+       << r.error.pixelsOver1 << ',' << numberText(fractionOver1(r), 8) << '\n';
   }
   return os.str();
 }
@@ -160,10 +160,10 @@ void printTableHeader() {
 void printRow(const Row& r) {
   const std::string cutoff = r.config.ert ? numberText(r.config.cutoff, 4) : "-";
   std::printf("%-10s %6g %5s %6s %10.1f %10.1f %12llu %9.2f %10.3g %9.3g %8s %9zu %7.3f%%%s\n",
-              sizeText(r.size).c_str(), double(r.config.step), r.config.ert ? "on" : "off", cutoff.c_str(),
-              r.medianMs, r.minMs, static_cast<unsigned long long>(r.samples), samplesPerSecond(r) / 1e6,
-              r.error.rmse, r.error.maxAbs, psnrText(r.error.psnr).c_str(), r.error.pixelsOver1,
-              100.0 * fractionOver1(r), r.cappedRays ? "  (capped rays)" : "");
+              sizeText(r.size).c_str(), double(r.config.step), r.config.ert ? "on" : "off", cutoff.c_str(), r.medianMs,
+              r.minMs, static_cast<unsigned long long>(r.samples), samplesPerSecond(r) / 1e6, r.error.rmse,
+              r.error.maxAbs, psnrText(r.error.psnr).c_str(), r.error.pixelsOver1, 100.0 * fractionOver1(r),
+              r.cappedRays ? "  (capped rays)" : "");
   std::fflush(stdout);
 }
 
@@ -203,7 +203,8 @@ int runBench(const BenchFlags& f) {
     throw UsageError("--reference-step: must be a positive number of voxels, got " + numberText(f.referenceStep));
   }
   const Scene scene = buildScene(f.scene);
-  const std::vector<glm::ivec2> sizes = f.sizes.empty() ? std::vector<glm::ivec2>{scene.imageSize} : parseSizeList(f.sizes);
+  const std::vector<glm::ivec2> sizes =
+      f.sizes.empty() ? std::vector<glm::ivec2>{scene.imageSize} : parseSizeList(f.sizes);
   for (glm::ivec2 s : sizes) {
     if (s.x > 16384 || s.y > 16384) throw UsageError("--sizes: " + sizeText(s) + " is larger than 16384x16384");
   }
@@ -230,13 +231,15 @@ int runBench(const BenchFlags& f) {
 
   const Volume volume = loadFlagVolume(scene, f.scene);
   if (volume.sanitizedVoxels > 0) {
-    std::cerr << "vvrt bench: " << volume.name << ": " << volume.sanitizedVoxels << " NaN/Inf voxels set to density 0\n";
+    std::cerr << "vvrt bench: " << volume.name << ": " << volume.sanitizedVoxels
+              << " NaN/Inf voxels set to density 0\n";
   }
-  std::printf("vvrt bench: %s (%dx%dx%d %s), %s, lighting %s; %d timed runs + %d warm-up per configuration; "
-              "reference step %g voxels, no early termination\n",
-              volume.name.c_str(), volume.dims().x, volume.dims().y, volume.dims().z, toString(volume.dtype()),
-              toString(scene.render.compositing), scene.render.lighting ? "on" : "off", f.runs, f.warmup,
-              double(f.referenceStep));
+  std::printf(
+      "vvrt bench: %s (%dx%dx%d %s), %s, lighting %s; %d timed runs + %d warm-up per configuration; "
+      "reference step %g voxels, no early termination\n",
+      volume.name.c_str(), volume.dims().x, volume.dims().y, volume.dims().z, toString(volume.dtype()),
+      toString(scene.render.compositing), scene.render.lighting ? "on" : "off", f.runs, f.warmup,
+      double(f.referenceStep));
   if (!ertApplies) {
     std::printf("vvrt bench: early termination applies to accumulate only; sweeping the step alone\n");
   }
@@ -295,9 +298,10 @@ int runBench(const BenchFlags& f) {
 
 void addBenchCommand(CLI::App& app, Action& action) {
   auto flags = std::make_shared<BenchFlags>();
-  CLI::App* c = app.add_subcommand(
-      "bench", "measure the speed-accuracy trade of a scene: time and error against a converged reference "
-               "for a sweep of steps and early-termination cutoffs");
+  CLI::App* c =
+      app.add_subcommand("bench",
+                         "measure the speed-accuracy trade of a scene: time and error against a converged reference "
+                         "for a sweep of steps and early-termination cutoffs");
   addSceneFlags(*c, flags->scene, "camera");
   c->add_option("--steps", flags->steps, "steps to sweep, in voxels (comma list)")->capture_default_str();
   c->add_option("--cutoffs", flags->cutoffs, "early-termination cutoffs to sweep (comma list)")->capture_default_str();

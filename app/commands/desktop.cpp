@@ -5,8 +5,8 @@
 #include "vvrt/app/commands/commands.h"
 #include "vvrt/app/commands/desktop_plugins.h"
 #include "vvrt/app/commands/scene_flags.h"
-#include "vvrt/engine/scene/teaching_scene.h"
 #include "vvrt/engine/desktop/desktop_app.h"
+#include "vvrt/engine/scene/teaching_scene.h"
 #include "vvrt/raycast/error.h"
 #include "vvrt/raycast/image.h"
 
@@ -36,7 +36,8 @@ void addDesktopFlags(CLI::App& app, Action& action) {
   app.add_option("--screenshot", flags->screenshot, "save the last frame as PNG");
   app.add_option("--stereo", flags->stereo, "off, sbs (side by side) or anaglyph (red-cyan)");
   app.add_option("--window", flags->window, "window size WxH");
-  app.add_option("--render-scale", flags->renderScale, "resolution scale of the live view, 0.25-1 (keys 9 and 0 halve and double it)");
+  app.add_option("--render-scale", flags->renderScale,
+                 "resolution scale of the live view, 0.25-1 (keys 9 and 0 halve and double it)");
   app.add_option("--no-display-out", flags->fallbackOut, "where the PNG goes when there is no display");
   app.callback([flags, plugins, &action, &app] {
     if (app.get_subcommands().empty()) {
@@ -47,7 +48,8 @@ void addDesktopFlags(CLI::App& app, Action& action) {
         options.frames = f.frames;
         options.screenshot = f.screenshot;
         options.windowSize = parseSize(f.window, "--window");
-        if (!(f.renderScale >= 0.25f && f.renderScale <= 1.0f)) throw InputError("--render-scale: must be in [0.25, 1]");
+        if (!(f.renderScale >= 0.25f && f.renderScale <= 1.0f))
+          throw InputError("--render-scale: must be in [0.25, 1]");
         options.renderScale = f.renderScale;
         if (!engine::parseStereoMode(f.stereo, options.stereo)) {
           throw InputError("--stereo: expected off, sbs or anaglyph, got '" + f.stereo + "'");

@@ -1,7 +1,6 @@
 // Wiring of the ui module into the desktop window (desktop_plugins.h): the panels are on by
 // default in the window; --no-ui leaves the bare scene (and the window's own keys) alone.
 #include "vvrt/app/commands/desktop_plugins.h"
-
 #include "vvrt/ui/desktop_ui_extension.h"
 
 namespace vvrt::cli {

@@ -1,10 +1,9 @@
 // Wiring of the xr module into the desktop window (desktop_plugins.h): `vvrt --xr` starts the
 // headset mode (xr/xr_extension.h) in the window's frame loop; --xr-mirror picks what the
 // window shows meanwhile, --xr-retry how often a missing or lost headset is looked for again.
-#include "vvrt/app/commands/desktop_plugins.h"
-
 #include <cmath>
 
+#include "vvrt/app/commands/desktop_plugins.h"
 #include "vvrt/raycast/error.h"
 #include "vvrt/xr/xr_extension.h"
 
@@ -14,8 +13,10 @@ namespace {
 class Plugin final : public DesktopPlugin {
  public:
   void addFlags(CLI::App& app) override {
-    app.add_flag("--xr", enabled_, "start in headset mode (OpenXR); without a runtime or headset the window runs as usual");
-    app.add_option("--xr-mirror", mirror_, "what the window shows in headset mode: left, both or spectator (key M cycles)");
+    app.add_flag("--xr", enabled_,
+                 "start in headset mode (OpenXR); without a runtime or headset the window runs as usual");
+    app.add_option("--xr-mirror", mirror_,
+                   "what the window shows in headset mode: left, both or spectator (key M cycles)");
     app.add_option("--xr-retry", retrySeconds_,
                    "seconds between looks for a missing or lost headset (0: only when X is pressed)");
   }
@@ -25,7 +26,8 @@ class Plugin final : public DesktopPlugin {
     if (!xr::parseMirrorMode(mirror_, options.mirror)) {
       throw InputError("--xr-mirror: expected left, both or spectator, got '" + mirror_ + "'");
     }
-    if (!(std::isfinite(retrySeconds_) && retrySeconds_ >= 0.0)) throw InputError("--xr-retry: must be 0 or more seconds");
+    if (!(std::isfinite(retrySeconds_) && retrySeconds_ >= 0.0))
+      throw InputError("--xr-retry: must be 0 or more seconds");
     options.retrySeconds = retrySeconds_;
     if (!enabled_) return nullptr;
     return std::make_unique<xr::XrExtension>(options);

@@ -1,17 +1,17 @@
 // `vvrt render`: the image from the scene's camera (CPU tracer), as PNG, with optional stats.
 #include <algorithm>
 #include <chrono>
-#include <vector>
 #include <iostream>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "vvrt/app/commands/commands.h"
 #include "vvrt/app/commands/scene_flags.h"
 #include "vvrt/app/commands/terminal_text.h"
-#include "vvrt/engine/scene/teaching_scene.h"
 #include "vvrt/engine/desktop/scene_view.h"
 #include "vvrt/engine/render/headless.h"
+#include "vvrt/engine/scene/teaching_scene.h"
 #include "vvrt/raycast/error.h"
 #include "vvrt/raycast/image.h"
 #include "vvrt/raycast/output_file.h"
@@ -35,15 +35,20 @@ struct RenderFlags {
 // Every flag and every output path is checked before any work (and before the GL engine
 // prints its first line): a mistake costs nothing and leaves no file behind.
 void checkRenderFlags(const RenderFlags& f) {
-  if (f.backend != "cpu" && f.backend != "gl") throw UsageError("--backend: expected cpu or gl, got '" + f.backend + "'");
+  if (f.backend != "cpu" && f.backend != "gl")
+    throw UsageError("--backend: expected cpu or gl, got '" + f.backend + "'");
   if (f.threads < 0) throw UsageError("--threads: must be 0 (all cores) or more");
   if (f.frames < 1) throw UsageError("--frames: must be at least 1");
-  if (f.view != "volume" && f.view != "scene") throw UsageError("--view: expected volume or scene, got '" + f.view + "'");
+  if (f.view != "volume" && f.view != "scene")
+    throw UsageError("--view: expected volume or scene, got '" + f.view + "'");
   engine::StereoMode stereo;
-  if (!engine::parseStereoMode(f.stereo, stereo)) throw UsageError("--stereo: expected off, sbs or anaglyph, got '" + f.stereo + "'");
-  if (f.glFilter != "exact" && f.glFilter != "hardware") throw UsageError("--gl-filter: expected exact or hardware, got '" + f.glFilter + "'");
+  if (!engine::parseStereoMode(f.stereo, stereo))
+    throw UsageError("--stereo: expected off, sbs or anaglyph, got '" + f.stereo + "'");
+  if (f.glFilter != "exact" && f.glFilter != "hardware")
+    throw UsageError("--gl-filter: expected exact or hardware, got '" + f.glFilter + "'");
   if (f.out.empty()) throw UsageError("--out: must not be empty");
-  const std::vector<std::pair<std::string, std::string>> outputs = {{"--out", f.out}, {"--stats", f.stats}, {"--save-scene", f.saveScene}};
+  const std::vector<std::pair<std::string, std::string>> outputs = {
+      {"--out", f.out}, {"--stats", f.stats}, {"--save-scene", f.saveScene}};
   for (std::size_t i = 0; i < outputs.size(); ++i) {
     if (outputs[i].second.empty()) continue;
     for (std::size_t j = 0; j < i; ++j) {
@@ -70,8 +75,8 @@ int renderWithGl(const RenderFlags& f, const Scene& scene, const Volume& volume,
                      {"image", {{"width", image.width}, {"height", image.height}, {"path", f.out}}}};
     writeFileAtomic(f.stats, j.dump(2) + "\n");
   }
-  std::cout << "vvrt: wrote " << terminalSafe(f.out) << " (" << image.width << "x" << image.height << ", " << terminalSafe(volume.name)
-            << ", gl " << image.frameMs << " ms on " << image.glInfo << ")\n";
+  std::cout << "vvrt: wrote " << terminalSafe(f.out) << " (" << image.width << "x" << image.height << ", "
+            << terminalSafe(volume.name) << ", gl " << image.frameMs << " ms on " << image.glInfo << ")\n";
   return 0;
 }
 
@@ -85,9 +90,11 @@ void addRenderCommand(CLI::App& app, Action& action) {
   c->add_option("--threads", flags->threads, "worker threads (0: all cores)");
   c->add_option("--out", flags->out, "output PNG");
   c->add_option("--frames", flags->frames, "render N times and report the median time (benchmarks)");
-  c->add_option("--view", flags->view, "volume (the camera's image) or scene (an observer's view of the whole teaching scene, GL)");
+  c->add_option("--view", flags->view,
+                "volume (the camera's image) or scene (an observer's view of the whole teaching scene, GL)");
   c->add_option("--stereo", flags->stereo, "off, sbs (side by side) or anaglyph (red-cyan); GL");
-  c->add_option("--gl-filter", flags->glFilter, "GL volume reads: exact (8 fetches, matches cpu) or hardware (GL_LINEAR, fast)");
+  c->add_option("--gl-filter", flags->glFilter,
+                "GL volume reads: exact (8 fetches, matches cpu) or hardware (GL_LINEAR, fast)");
   c->add_option("--stats", flags->stats, "write timing and counts as JSON");
   c->add_option("--save-scene", flags->saveScene, "also write the effective scene as JSON");
   c->callback([flags, &action] {
@@ -97,7 +104,8 @@ void addRenderCommand(CLI::App& app, Action& action) {
       Scene scene = buildScene(f.scene);
       const auto loadStart = std::chrono::steady_clock::now();
       Volume volume = loadFlagVolume(scene, f.scene);
-      const double loadMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - loadStart).count();
+      const double loadMs =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - loadStart).count();
       engine::StereoMode stereo;
       engine::parseStereoMode(f.stereo, stereo);  // checked above
       if (f.view == "scene" && f.scene.eye.empty() && f.scene.target.empty()) {
@@ -109,15 +117,18 @@ void addRenderCommand(CLI::App& app, Action& action) {
           std::cerr << "vvrt: --view scene is drawn by the GL engine (the tracer supplies its rays)\n";
         }
         const auto shared = std::make_shared<const Volume>(std::move(volume));
-        const engine::SceneViewImage image = engine::renderSceneView(scene, shared, stereo, 0.064f, f.frames, f.view == "scene");
+        const engine::SceneViewImage image =
+            engine::renderSceneView(scene, shared, stereo, 0.064f, f.frames, f.view == "scene");
         writePngRgb8(f.out, image.width, image.height, image.rgb);
         if (!f.stats.empty()) {
-          nlohmann::json j{{"backend", "gl"}, {"view", f.view}, {"stereo", f.stereo}, {"render_ms", image.frameMs}, {"load_ms", loadMs},
-                           {"image", {{"width", image.width}, {"height", image.height}, {"path", f.out}}}};
+          nlohmann::json j{
+              {"backend", "gl"},    {"view", f.view},
+              {"stereo", f.stereo}, {"render_ms", image.frameMs},
+              {"load_ms", loadMs},  {"image", {{"width", image.width}, {"height", image.height}, {"path", f.out}}}};
           writeFileAtomic(f.stats, j.dump(2) + "\n");
         }
-        std::cout << "vvrt: wrote " << terminalSafe(f.out) << " (" << image.width << "x" << image.height << ", " << f.view << " view, "
-                  << image.frameMs << " ms)\n";
+        std::cout << "vvrt: wrote " << terminalSafe(f.out) << " (" << image.width << "x" << image.height << ", "
+                  << f.view << " view, " << image.frameMs << " ms)\n";
         return 0;
       }
       if (f.backend == "gl") return renderWithGl(f, scene, volume, loadMs);
@@ -140,21 +151,23 @@ void addRenderCommand(CLI::App& app, Action& action) {
                   << " samples; their step was widened to cover the volume\n";
       }
       if (!f.stats.empty()) {
-        nlohmann::json j{{"render_ms", stats.renderMs},
-                         {"load_ms", loadMs},
-                         {"rays", stats.rays},
-                         {"samples", stats.samples},
-                         {"samples_per_second", stats.renderMs > 0 ? double(stats.samples) / (stats.renderMs / 1000.0) : 0.0},
-                         {"capped_rays", stats.cappedRays},
-                         {"threads", stats.threads},
-                         {"bytes", stats.bytes},
-                         {"simd", toString(stats.simdPath)},
-                         {"volume", {{"name", volume.name},
-                                     {"dims", {volume.dims().x, volume.dims().y, volume.dims().z}},
-                                     {"dtype", toString(volume.dtype())},
-                                     {"bytes", volume.bytes()},
-                                     {"sanitized_voxels", volume.sanitizedVoxels}}},
-                         {"image", {{"width", image.width}, {"height", image.height}, {"path", f.out}}}};
+        nlohmann::json j{
+            {"render_ms", stats.renderMs},
+            {"load_ms", loadMs},
+            {"rays", stats.rays},
+            {"samples", stats.samples},
+            {"samples_per_second", stats.renderMs > 0 ? double(stats.samples) / (stats.renderMs / 1000.0) : 0.0},
+            {"capped_rays", stats.cappedRays},
+            {"threads", stats.threads},
+            {"bytes", stats.bytes},
+            {"simd", toString(stats.simdPath)},
+            {"volume",
+             {{"name", volume.name},
+              {"dims", {volume.dims().x, volume.dims().y, volume.dims().z}},
+              {"dtype", toString(volume.dtype())},
+              {"bytes", volume.bytes()},
+              {"sanitized_voxels", volume.sanitizedVoxels}}},
+            {"image", {{"width", image.width}, {"height", image.height}, {"path", f.out}}}};
         writeFileAtomic(f.stats, j.dump(2) + "\n");
       }
       std::cout << "vvrt: wrote " << terminalSafe(f.out) << " (" << image.width << "x" << image.height << ", "

@@ -101,21 +101,26 @@ bool parseOnOff(const std::string& text, const std::string& flag) {
 }
 
 void addSceneFlags(CLI::App& c, SceneFlags& f, const std::string& cameraHelp) {
-  c.add_option("--scene", f.scene, "scene file (JSON, docs/scene-format.md); the flags below override it")->check(kNonEmpty);
-  c.add_option("--volume", f.volume, "volume file (.raw, .nrrd, .nhdr, .nii, .nii.gz) or builtin:NAME")->check(kNonEmpty);
+  c.add_option("--scene", f.scene, "scene file (JSON, docs/scene-format.md); the flags below override it")
+      ->check(kNonEmpty);
+  c.add_option("--volume", f.volume, "volume file (.raw, .nrrd, .nhdr, .nii, .nii.gz) or builtin:NAME")
+      ->check(kNonEmpty);
   c.add_option("--dims", f.dims, "raw volume dimensions X,Y,Z (or the size of a builtin)")->check(kNonEmpty);
   c.add_option("--dtype", f.dtype, "raw voxel type: uint8, uint16, int16, float32")->check(kNonEmpty);
   c.add_option("--endian", f.endian, "raw byte order: little or big")->check(kNonEmpty);
   c.add_option("--spacing", f.spacing, "voxel spacing SX,SY,SZ")->check(kNonEmpty);
-  c.add_option("--tf", f.tf, "transfer function: FILE.json ({\"points\": [[d,r,g,b,a],...]}) or preset:NAME")->check(kNonEmpty);
+  c.add_option("--tf", f.tf, "transfer function: FILE.json ({\"points\": [[d,r,g,b,a],...]}) or preset:NAME")
+      ->check(kNonEmpty);
   c.add_option("--compositing", f.compositing, "accumulate, average, maximum or first")->check(kNonEmpty);
   c.add_option("--step", f.step, "distance between samples, in voxels");
   c.add_option("--ert", f.ert, "early ray termination: on or off")->check(kNonEmpty);
   c.add_option("--cutoff", f.cutoff, "opacity cutoff for early termination, in [0,1]");
   c.add_option("--iso", f.iso, "density matching value for first-hit, in [0,1]");
   c.add_option("--lighting", f.lighting, "Blinn-Phong headlight: on or off")->check(kNonEmpty);
-  c.add_option("--opacity-correction", f.opacityCorrection, "on, or off for the per-sample teaching mode")->check(kNonEmpty);
-  c.add_option("--jitter", f.jitter, "sample grid offset per entry voxel (same in both eyes): on or off")->check(kNonEmpty);
+  c.add_option("--opacity-correction", f.opacityCorrection, "on, or off for the per-sample teaching mode")
+      ->check(kNonEmpty);
+  c.add_option("--jitter", f.jitter, "sample grid offset per entry voxel (same in both eyes): on or off")
+      ->check(kNonEmpty);
   c.add_option("--eye", f.eye, cameraHelp + " position X,Y,Z")->check(kNonEmpty);
   c.add_option("--target", f.target, cameraHelp + " target X,Y,Z")->check(kNonEmpty);
   c.add_option("--up", f.up, cameraHelp + " up hint X,Y,Z")->check(kNonEmpty);
@@ -141,18 +146,21 @@ Scene buildScene(const SceneFlags& f, bool flagsMoveVirtualCamera) {
   if (!f.dims.empty()) {
     const glm::ivec3 d = parseIVec3(f.dims, "--dims");
     if (d.x < 1 || d.y < 1 || d.z < 1 || d.x > kMaxVolumeSide || d.y > kMaxVolumeSide || d.z > kMaxVolumeSide) {
-      throw UsageError("--dims: each dimension must be from 1 to " + std::to_string(kMaxVolumeSide) + ", got '" + f.dims + "'");
+      throw UsageError("--dims: each dimension must be from 1 to " + std::to_string(kMaxVolumeSide) + ", got '" +
+                       f.dims + "'");
     }
     if (builtin) s.volume.builtinDims = d;
     else s.volume.hints.dims = d;
   }
   if (!f.dtype.empty()) {
     DType t;
-    if (!parseDType(f.dtype, t)) throw UsageError("--dtype: expected uint8, uint16, int16 or float32, got '" + f.dtype + "'");
+    if (!parseDType(f.dtype, t))
+      throw UsageError("--dtype: expected uint8, uint16, int16 or float32, got '" + f.dtype + "'");
     s.volume.hints.dtype = t;
   }
   if (!f.endian.empty()) {
-    if (f.endian != "little" && f.endian != "big") throw UsageError("--endian: expected little or big, got '" + f.endian + "'");
+    if (f.endian != "little" && f.endian != "big")
+      throw UsageError("--endian: expected little or big, got '" + f.endian + "'");
     s.volume.hints.bigEndian = f.endian == "big";
   }
   if (!f.spacing.empty()) {
@@ -161,20 +169,22 @@ Scene buildScene(const SceneFlags& f, bool flagsMoveVirtualCamera) {
     s.volume.hints.spacing = sp;
   }
   if (!f.tf.empty()) {
-    s.transferFunction = f.tf.rfind("preset:", 0) == 0 ? TransferFunction::preset(f.tf.substr(7))
-                                                       : TransferFunction::fromFile(f.tf);
+    s.transferFunction =
+        f.tf.rfind("preset:", 0) == 0 ? TransferFunction::preset(f.tf.substr(7)) : TransferFunction::fromFile(f.tf);
   }
   RenderSettings& r = s.render;
   if (!f.compositing.empty() && !parseCompositing(f.compositing, r.compositing)) {
     throw UsageError("--compositing: expected accumulate, average, maximum or first, got '" + f.compositing + "'");
   }
   if (f.step) {
-    if (!(*f.step > 0.0f) || !std::isfinite(*f.step)) throw UsageError("--step: must be a positive number of voxels, got " + std::to_string(*f.step));
+    if (!(*f.step > 0.0f) || !std::isfinite(*f.step))
+      throw UsageError("--step: must be a positive number of voxels, got " + std::to_string(*f.step));
     r.stepVoxels = *f.step;
   }
   if (!f.ert.empty()) r.earlyTermination = parseOnOff(f.ert, "--ert");
   if (f.cutoff) {
-    if (!(*f.cutoff >= 0.0f && *f.cutoff <= 1.0f)) throw UsageError("--cutoff: must be in [0,1], got " + std::to_string(*f.cutoff));
+    if (!(*f.cutoff >= 0.0f && *f.cutoff <= 1.0f))
+      throw UsageError("--cutoff: must be in [0,1], got " + std::to_string(*f.cutoff));
     r.opacityCutoff = *f.cutoff;
   }
   if (f.iso) {
@@ -187,7 +197,8 @@ Scene buildScene(const SceneFlags& f, bool flagsMoveVirtualCamera) {
   if (!f.background.empty()) {
     r.background = parseVec3(f.background, "--background");
     for (int i = 0; i < 3; ++i) {
-      if (r.background[i] < 0.0f || r.background[i] > 1.0f) throw UsageError("--background: each channel must be in [0,1], got '" + f.background + "'");
+      if (r.background[i] < 0.0f || r.background[i] > 1.0f)
+        throw UsageError("--background: each channel must be in [0,1], got '" + f.background + "'");
     }
   }
   Camera& cam = flagsMoveVirtualCamera ? s.virtualScreen.camera : s.camera;
@@ -195,7 +206,8 @@ Scene buildScene(const SceneFlags& f, bool flagsMoveVirtualCamera) {
   if (!f.target.empty()) cam.target = parsePosition(f.target, "--target");
   if (!f.up.empty()) cam.up = parsePosition(f.up, "--up");
   if (f.fov) {
-    if (!(*f.fov > 0.0f && *f.fov < 180.0f)) throw UsageError("--fov: must be in (0, 180) degrees, got " + std::to_string(*f.fov));
+    if (!(*f.fov > 0.0f && *f.fov < 180.0f))
+      throw UsageError("--fov: must be in (0, 180) degrees, got " + std::to_string(*f.fov));
     cam.fovDegrees = *f.fov;
   }
   if (!f.size.empty()) s.imageSize = parseSize(f.size, "--size");

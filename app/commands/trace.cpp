@@ -80,7 +80,8 @@ void parsePixel(const std::string& text, int W, int H, int& px, int& py) {
     throw UsageError("--pixel: expected X,Y, got '" + text + "'");
   }
   if (px < 0 || py < 0 || px >= W || py >= H) {
-    throw UsageError("--pixel: " + text + " is outside the " + std::to_string(W) + "x" + std::to_string(H) + " virtual screen");
+    throw UsageError("--pixel: " + text + " is outside the " + std::to_string(W) + "x" + std::to_string(H) +
+                     " virtual screen");
   }
 }
 }  // namespace
@@ -126,8 +127,9 @@ void addTraceCommand(CLI::App& app, Action& action) {
         rays.push_back({tracer.tracePixel(cam, W, H, x, y), x, y});
         samples += rays.back().record.samples.size();
         if (samples > kMaxTraceSamples) {
-          throw InputError("trace: more than " + std::to_string(kMaxTraceSamples) + " samples (the limit, docs/limits.md) at " +
-                           std::to_string(W) + "x" + std::to_string(H) + " rays with step " + std::to_string(scene.render.stepVoxels) +
+          throw InputError("trace: more than " + std::to_string(kMaxTraceSamples) +
+                           " samples (the limit, docs/limits.md) at " + std::to_string(W) + "x" + std::to_string(H) +
+                           " rays with step " + std::to_string(scene.render.stepVoxels) +
                            " voxels; trace one ray (--pixel), fewer rays (--virtual-screen) or a larger --step");
         }
       };
@@ -136,12 +138,13 @@ void addTraceCommand(CLI::App& app, Action& action) {
       else
         for (int y = 0; y < H; ++y)
           for (int x = 0; x < W; ++x) traceOne(x, y);
-      json head{{"screen", {{"width", W}, {"height", H}}},
-                {"camera", {{"eye", v3(cam.eye)}, {"target", v3(cam.target)}, {"up", v3(cam.up)}, {"fov", cam.fovDegrees}}},
-                {"compositing", toString(scene.render.compositing)},
-                {"step_voxels", scene.render.stepVoxels},
-                {"voxel_size", volume.voxelSize() * scene.model.scale},
-                {"volume", volume.name}};
+      json head{
+          {"screen", {{"width", W}, {"height", H}}},
+          {"camera", {{"eye", v3(cam.eye)}, {"target", v3(cam.target)}, {"up", v3(cam.up)}, {"fov", cam.fovDegrees}}},
+          {"compositing", toString(scene.render.compositing)},
+          {"step_voxels", scene.render.stepVoxels},
+          {"voxel_size", volume.voxelSize() * scene.model.scale},
+          {"volume", volume.name}};
       // The document is written a ray at a time: {head fields..., "rays": [ray, ray, ...]}.
       const auto produce = [&](const ByteSink& sink) {
         std::string text = head.dump(1);

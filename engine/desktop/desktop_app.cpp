@@ -3,12 +3,12 @@
 // into the extensions in extension_list.cpp.
 #include "vvrt/engine/desktop/desktop_app.h"
 
+#include <glad/gl.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
-
-#include <glad/gl.h>
 // After glad: GLFW must not pull in the system GL header.
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
@@ -33,7 +33,8 @@ std::vector<std::uint8_t> readBackBuffer(glm::ivec2 size) {
   glReadBuffer(GL_BACK);
   glReadPixels(0, 0, size.x, size.y, GL_RGB, GL_UNSIGNED_BYTE, rgb.data());
   const std::size_t row = std::size_t(size.x) * 3;
-  for (int y = 0; y < size.y; ++y) std::copy_n(rgb.data() + std::size_t(size.y - 1 - y) * row, row, flipped.data() + std::size_t(y) * row);
+  for (int y = 0; y < size.y; ++y)
+    std::copy_n(rgb.data() + std::size_t(size.y - 1 - y) * row, row, flipped.data() + std::size_t(y) * row);
   return flipped;
 }
 
@@ -139,7 +140,8 @@ void runFrames(gl::GlfwContext& window, WindowInput& input, DesktopContext& ctx,
     ctx.views = observerViews(ctx, size);
     frameTimes.push_back(drawFrame(ctx, extensions, renderer));
     const bool lastFrame = options.frames > 0 && frame + 1 == options.frames;
-    if (lastFrame && !options.screenshot.empty()) writePngRgb8(options.screenshot, size.x, size.y, readBackBuffer(size));
+    if (lastFrame && !options.screenshot.empty())
+      writePngRgb8(options.screenshot, size.x, size.y, readBackBuffer(size));
     window.swapBuffers();
     extensions.endFrame(ctx);
     ++result.framesRendered;
@@ -175,7 +177,11 @@ DesktopResult runDesktop(const Scene& scene, std::shared_ptr<const Volume> volum
   LiveScene live(scene, std::move(volume));
   live.animation.setSettings({options.animate});
   OrbitController orbit(scene.camera);
-  DesktopContext ctx{.window = *context, .renderer = renderer, .scene = live, .orbit = orbit, .options = options,
+  DesktopContext ctx{.window = *context,
+                     .renderer = renderer,
+                     .scene = live,
+                     .orbit = orbit,
+                     .options = options,
                      .renderScale = options.renderScale};
   // The live view reads the volume through the hardware filter (RENDERING.md §8 fast path);
   // headless renders and the golden tests use the exact path.

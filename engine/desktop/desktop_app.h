@@ -16,18 +16,18 @@
 namespace vvrt::engine {
 
 struct DesktopOptions {
-  int frames = 0;            // 0: until the window closes; N: render N frames and exit
-  std::string screenshot;    // save the last frame as PNG
+  int frames = 0;          // 0: until the window closes; N: render N frames and exit
+  std::string screenshot;  // save the last frame as PNG
   glm::ivec2 windowSize{1280, 800};
   StereoMode stereo = StereoMode::Off;
   float eyeSeparation = 0.064f;  // world units (the volume's box is 1 across)
   bool animate = true;
-  float renderScale = 1.0f;      // the live view's resolution scale (0.25–1); keys 9 / 0
+  float renderScale = 1.0f;  // the live view's resolution scale (0.25–1); keys 9 / 0
   bool visible = true;
 };
 
 struct DesktopResult {
-  bool opened = false;       // false: no display (message in error), nothing ran
+  bool opened = false;  // false: no display (message in error), nothing ran
   std::string error;
   int framesRendered = 0;
   double medianFrameMs = 0;

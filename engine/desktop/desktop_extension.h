@@ -32,9 +32,9 @@ struct DesktopOptions;
 // Pointers in the world for panels placed in the scene: the headset's controllers (xr/) offer
 // them, the UI's world-space panel (ui/) reads them, and neither knows the other.
 struct WorldPointer {
-  bool active = false;                      // tracked this frame
+  bool active = false;  // tracked this frame
   glm::vec3 origin{0.0f};
-  glm::vec3 direction{0.0f, 0.0f, -1.0f};   // unit
+  glm::vec3 direction{0.0f, 0.0f, -1.0f};  // unit
   bool select = false, squeeze = false;
 };
 
@@ -60,11 +60,11 @@ struct DesktopContext {
   LiveScene& scene;
   OrbitController& orbit;
   const DesktopOptions& options;
-  int frame = 0;                    // index of the frame being made
-  double dt = 0;                    // seconds since the previous frame
-  glm::ivec2 framebufferSize{0};    // the window's framebuffer this frame
-  std::vector<View> views{};        // the window's observer views this frame (set before prepare)
-  float renderScale = 1.0f;         // the live view's resolution scale (extensions may change it)
+  int frame = 0;                  // index of the frame being made
+  double dt = 0;                  // seconds since the previous frame
+  glm::ivec2 framebufferSize{0};  // the window's framebuffer this frame
+  std::vector<View> views{};      // the window's observer views this frame (set before prepare)
+  float renderScale = 1.0f;       // the live view's resolution scale (extensions may change it)
   // Where the observer's view goes in the window: x, y (bottom-left, framebuffer pixels), width,
   // height; a zero size means the whole window. An extension that covers parts of the window
   // (the panels) sets it in beginFrame, so the scene is framed in what is left uncovered.
@@ -74,7 +74,7 @@ struct DesktopContext {
   // Whether an extension held the keyboard last frame (a text field has focus): single-key
   // shortcuts of other extensions stay quiet then.
   bool keyboardCaptured = false;
-  bool quit = false;                // set by an extension to end the loop after this frame
+  bool quit = false;  // set by an extension to end the loop after this frame
 };
 
 class DesktopExtension {

@@ -23,9 +23,11 @@ const std::vector<KeyBinding>& desktopKeyTable() {
       {GLFW_KEY_KP_ADD, "keypad +", "longer step between samples", longerStep},
       {GLFW_KEY_MINUS, "-", "shorter step between samples (/1.25, down to 1/16 voxel)", shorterStep},
       {GLFW_KEY_KP_SUBTRACT, "keypad -", "shorter step between samples", shorterStep},
-      {GLFW_KEY_E, "E", "early ray termination on/off", [](T& t) { t.render.earlyTermination = !t.render.earlyTermination; }},
+      {GLFW_KEY_E, "E", "early ray termination on/off",
+       [](T& t) { t.render.earlyTermination = !t.render.earlyTermination; }},
       {GLFW_KEY_L, "L", "lighting on/off", [](T& t) { t.render.lighting = !t.render.lighting; }},
-      {GLFW_KEY_O, "O", "opacity correction on/off", [](T& t) { t.render.opacityCorrection = !t.render.opacityCorrection; }},
+      {GLFW_KEY_O, "O", "opacity correction on/off",
+       [](T& t) { t.render.opacityCorrection = !t.render.opacityCorrection; }},
       {GLFW_KEY_LEFT_BRACKET, "[", "opacity cutoff - 0.05",
        [](T& t) { t.render.opacityCutoff = std::max(0.0f, t.render.opacityCutoff - 0.05f); }},
       {GLFW_KEY_RIGHT_BRACKET, "]", "opacity cutoff + 0.05",
@@ -38,7 +40,8 @@ const std::vector<KeyBinding>& desktopKeyTable() {
        [](T& t) { t.live.sceneOptions.showPreview = !t.live.sceneOptions.showPreview; }},
       {GLFW_KEY_H, "H", "hide the rays that miss on/off",
        [](T& t) { t.live.sceneOptions.hideMissedRays = !t.live.sceneOptions.hideMissedRays; }},
-      {GLFW_KEY_A, "A", "ray animation on/off", [](T& t) { t.animationSettings.enabled = !t.animationSettings.enabled; }},
+      {GLFW_KEY_A, "A", "ray animation on/off",
+       [](T& t) { t.animationSettings.enabled = !t.animationSettings.enabled; }},
       {GLFW_KEY_S, "S", "animate the rays one pixel after another / all at once",
        [](T& t) {
          RayAnimationMode& m = t.animationSettings.mode;

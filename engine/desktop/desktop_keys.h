@@ -18,7 +18,7 @@ namespace vvrt::engine {
 struct KeyActionTarget {
   RenderSettings& render;
   RayAnimationSettings& animationSettings;
-  LiveScene& live;          // its scene options and animation directly
+  LiveScene& live;  // its scene options and animation directly
   OrbitController& orbit;
   const Camera& startCamera;  // where Home flies back to
   float& renderScale;         // the live view's resolution scale

@@ -13,11 +13,13 @@ void ExtensionList::beginFrame(DesktopContext& ctx) {
 }
 
 bool ExtensionList::capturesMouse() const {
-  return std::any_of(extensions_.begin(), extensions_.end(), [](const DesktopExtension* e) { return e->capturesMouse(); });
+  return std::any_of(extensions_.begin(), extensions_.end(),
+                     [](const DesktopExtension* e) { return e->capturesMouse(); });
 }
 
 bool ExtensionList::capturesKeyboard() const {
-  return std::any_of(extensions_.begin(), extensions_.end(), [](const DesktopExtension* e) { return e->capturesKeyboard(); });
+  return std::any_of(extensions_.begin(), extensions_.end(),
+                     [](const DesktopExtension* e) { return e->capturesKeyboard(); });
 }
 
 void ExtensionList::renderOffscreen(DesktopContext& ctx) {
@@ -25,7 +27,8 @@ void ExtensionList::renderOffscreen(DesktopContext& ctx) {
 }
 
 bool ExtensionList::drawScene(DesktopContext& ctx, const RenderTarget& target) {
-  return std::any_of(extensions_.begin(), extensions_.end(), [&](DesktopExtension* e) { return e->drawScene(ctx, target); });
+  return std::any_of(extensions_.begin(), extensions_.end(),
+                     [&](DesktopExtension* e) { return e->drawScene(ctx, target); });
 }
 
 void ExtensionList::drawOverlay(DesktopContext& ctx, const RenderTarget& target) {

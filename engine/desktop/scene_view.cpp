@@ -30,8 +30,9 @@ std::vector<View> desktopViews(const Camera& c, glm::ivec2 size, StereoMode ster
 SceneViewImage renderSceneView(const Scene& scene, std::shared_ptr<const Volume> volume, StereoMode stereo,
                                float eyeSeparation, int frames, bool teachingGeometry) {
   const glm::ivec2 size = scene.imageSize;
-  HeadlessTarget target(size, gl::DepthFormat::Depth24,
-                        {"cannot create an OpenGL context for the scene view", "cannot create the scene view's render target"});
+  HeadlessTarget target(
+      size, gl::DepthFormat::Depth24,
+      {"cannot create an OpenGL context for the scene view", "cannot create the scene view's render target"});
   FrameRenderer renderer;
   LiveScene live(scene, std::move(volume));
   live.animation.setSettings({false});  // the whole picture

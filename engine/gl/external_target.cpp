@@ -35,8 +35,8 @@ ExternalTarget::ExternalTarget(unsigned int colourTexture, unsigned int depthTex
   glBindFramebuffer(GL_FRAMEBUFFER, GLuint(previousFramebuffer));
   if (status != GL_FRAMEBUFFER_COMPLETE) {
     std::ostringstream os;
-    os << "external render target (colour texture " << colourTexture << ", depth texture " << depthTexture
-       << ", " << size.x << " x " << size.y << ") is incomplete: status 0x" << std::hex << status;
+    os << "external render target (colour texture " << colourTexture << ", depth texture " << depthTexture << ", "
+       << size.x << " x " << size.y << ") is incomplete: status 0x" << std::hex << status;
     error_ = os.str();
     state_ = TargetState::Failed;
     VVRT_LOG(LogLevel::Error, error_);

@@ -17,8 +17,7 @@ std::string_view framebufferStatusName(GLenum status) {
     case GL_FRAMEBUFFER_COMPLETE: return "GL_FRAMEBUFFER_COMPLETE";
     case GL_FRAMEBUFFER_UNDEFINED: return "GL_FRAMEBUFFER_UNDEFINED";
     case GL_FRAMEBUFFER_INCOMPLETE_ATTACHMENT: return "GL_FRAMEBUFFER_INCOMPLETE_ATTACHMENT";
-    case GL_FRAMEBUFFER_INCOMPLETE_MISSING_ATTACHMENT:
-      return "GL_FRAMEBUFFER_INCOMPLETE_MISSING_ATTACHMENT";
+    case GL_FRAMEBUFFER_INCOMPLETE_MISSING_ATTACHMENT: return "GL_FRAMEBUFFER_INCOMPLETE_MISSING_ATTACHMENT";
     case GL_FRAMEBUFFER_UNSUPPORTED: return "GL_FRAMEBUFFER_UNSUPPORTED";
     case GL_FRAMEBUFFER_INCOMPLETE_MULTISAMPLE: return "GL_FRAMEBUFFER_INCOMPLETE_MULTISAMPLE";
     default: return "unknown framebuffer status";
@@ -60,18 +59,17 @@ bool Framebuffer::resize(glm::ivec2 size) {
   objects_.colour = makeTexture();
   glBindTexture(GL_TEXTURE_2D, objects_.colour.get());
   setTextureSampling();
-  VVRT_GL_CHECK(glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, size.x, size.y, 0, GL_RGBA,
-                             GL_UNSIGNED_BYTE, nullptr));
+  VVRT_GL_CHECK(glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, size.x, size.y, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr));
   // 2. Depth as a texture, so that the raycaster can read it (RENDERING.md §4, hybrid scenes).
   objects_.depth = makeTexture();
   glBindTexture(GL_TEXTURE_2D, objects_.depth.get());
   setTextureSampling();
   if (depthFormat_ == DepthFormat::Depth32F) {
-    VVRT_GL_CHECK(glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT32F, size.x, size.y, 0,
-                               GL_DEPTH_COMPONENT, GL_FLOAT, nullptr));
+    VVRT_GL_CHECK(glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT32F, size.x, size.y, 0, GL_DEPTH_COMPONENT, GL_FLOAT,
+                               nullptr));
   } else {
-    VVRT_GL_CHECK(glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT24, size.x, size.y, 0,
-                               GL_DEPTH_COMPONENT, GL_UNSIGNED_INT, nullptr));
+    VVRT_GL_CHECK(glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT24, size.x, size.y, 0, GL_DEPTH_COMPONENT,
+                               GL_UNSIGNED_INT, nullptr));
   }
   // 3. Attach and check completeness.
   objects_.framebuffer = makeFramebuffer();
@@ -128,8 +126,8 @@ std::vector<std::uint8_t> Framebuffer::readPixelsRgb8() const {
   // GL's row 0 is the bottom one; images keep row 0 at the top.
   std::vector<std::uint8_t> topDown(bottomUp.size());
   for (int y = 0; y < size_.y; ++y) {
-    std::memcpy(topDown.data() + std::size_t(y) * rowBytes,
-                bottomUp.data() + std::size_t(size_.y - 1 - y) * rowBytes, rowBytes);
+    std::memcpy(topDown.data() + std::size_t(y) * rowBytes, bottomUp.data() + std::size_t(size_.y - 1 - y) * rowBytes,
+                rowBytes);
   }
   return topDown;
 }

@@ -20,12 +20,11 @@ bool checkGlErrors(const char* call, const char* file, int line);
 
 }  // namespace vvrt::gl
 
-#define VVRT_GL_CHECK(call) \
-  (static_cast<void>(call), ::vvrt::gl::checkGlErrors(#call, __FILE__, __LINE__))
+#define VVRT_GL_CHECK(call) (static_cast<void>(call), ::vvrt::gl::checkGlErrors(#call, __FILE__, __LINE__))
 
-#define VVRT_GL_CHECK_VALUE(call)                              \
-  ([&]() {                                                     \
-    auto vvrt_gl_value_ = (call);                              \
-    ::vvrt::gl::checkGlErrors(#call, __FILE__, __LINE__);      \
-    return vvrt_gl_value_;                                     \
+#define VVRT_GL_CHECK_VALUE(call)                         \
+  ([&]() {                                                \
+    auto vvrt_gl_value_ = (call);                         \
+    ::vvrt::gl::checkGlErrors(#call, __FILE__, __LINE__); \
+    return vvrt_gl_value_;                                \
   }())

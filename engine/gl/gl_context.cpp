@@ -51,16 +51,14 @@ LogLevel debugSeverityLevel(GLenum severity) {
   }
 }
 
-void GLAD_API_PTR onDebugMessage(GLenum source, GLenum type, GLuint id, GLenum severity,
-                                 GLsizei length, const GLchar* message, const void* /*user*/) {
+void GLAD_API_PTR onDebugMessage(GLenum source, GLenum type, GLuint id, GLenum severity, GLsizei length,
+                                 const GLchar* message, const void* /*user*/) {
   const std::string_view text =
       length >= 0 ? std::string_view(message, std::size_t(length)) : std::string_view(message);
   // Compiler messages repeat the info log that ShaderProgram reports with the program's name.
-  const LogLevel level =
-      source == GL_DEBUG_SOURCE_SHADER_COMPILER ? LogLevel::Debug : debugSeverityLevel(severity);
-  VVRT_LOG(level, "GL debug (" << debugSourceName(source) << ", "
-                                                      << debugTypeName(type) << ", id " << id
-                                                      << "): " << text);
+  const LogLevel level = source == GL_DEBUG_SOURCE_SHADER_COMPILER ? LogLevel::Debug : debugSeverityLevel(severity);
+  VVRT_LOG(level,
+           "GL debug (" << debugSourceName(source) << ", " << debugTypeName(type) << ", id " << id << "): " << text);
 }
 
 std::string glString(GLenum name) {
@@ -98,9 +96,8 @@ std::string_view toString(ContextKind kind) {
 
 std::string GlInfo::toString() const {
   std::ostringstream os;
-  os << major << '.' << minor << (coreProfile ? " core" : " compatibility") << ": " << version
-     << " | " << renderer << " | " << vendor << " | GLSL " << glslVersion
-     << (debugOutput ? " | debug output on" : " | no debug output");
+  os << major << '.' << minor << (coreProfile ? " core" : " compatibility") << ": " << version << " | " << renderer
+     << " | " << vendor << " | GLSL " << glslVersion << (debugOutput ? " | debug output on" : " | no debug output");
   return os.str();
 }
 

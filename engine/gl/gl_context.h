@@ -79,7 +79,6 @@ class GlContext {
 // Creates a context and makes it current; null with a message in `error` when it cannot (e.g.
 // GLFW with no display: "no display: ..."). Never throws and never exits.
 std::unique_ptr<GlContext> createContext(const ContextOptions& options, std::string& error);
-std::unique_ptr<GlContext> createContext(ContextKind kind, glm::ivec2 size, std::string_view title,
-                                         std::string& error);
+std::unique_ptr<GlContext> createContext(ContextKind kind, glm::ivec2 size, std::string_view title, std::string& error);
 
 }  // namespace vvrt::gl

@@ -20,8 +20,8 @@ LogSink& sinkSlot() {
 std::atomic<LogLevel> g_minimumLevel{LogLevel::Info};
 
 void writeToStderr(LogLevel level, std::string_view message) {
-  std::fprintf(stderr, "[vvrt %.*s] %.*s\n", int(toString(level).size()), toString(level).data(),
-               int(message.size()), message.data());
+  std::fprintf(stderr, "[vvrt %.*s] %.*s\n", int(toString(level).size()), toString(level).data(), int(message.size()),
+               message.data());
 }
 
 }  // namespace

@@ -58,11 +58,11 @@ class LogCapture {
 
 // Streams `expr` into a message, built only when `level` passes the filter:
 //   VVRT_LOG(LogLevel::Warning, "shader '" << name << "' failed");
-#define VVRT_LOG(level, expr)                                       \
-  do {                                                              \
-    if ((level) >= ::vvrt::gl::logLevel()) {                        \
-      std::ostringstream vvrt_log_os_;                              \
-      vvrt_log_os_ << expr;                                         \
-      ::vvrt::gl::log((level), vvrt_log_os_.str());                 \
-    }                                                               \
+#define VVRT_LOG(level, expr)                       \
+  do {                                              \
+    if ((level) >= ::vvrt::gl::logLevel()) {        \
+      std::ostringstream vvrt_log_os_;              \
+      vvrt_log_os_ << expr;                         \
+      ::vvrt::gl::log((level), vvrt_log_os_.str()); \
+    }                                               \
   } while (0)

@@ -3,9 +3,10 @@
 #define GLFW_INCLUDE_NONE
 #include "vvrt/engine/gl/glfw_context.h"
 
-#include <GLFW/glfw3.h>
-#include <GL/glx.h>
 #include <dlfcn.h>
+
+#include <GL/glx.h>
+#include <GLFW/glfw3.h>
 
 // GLFW's native accessors (glfw3native.h), declared here: that header's X11 part includes
 // Xrandr's headers, which are not installed (and not needed for these three).
@@ -78,8 +79,7 @@ GLFWwindow* createWindow(const ContextOptions& options, int major, int minor) {
 
 }  // namespace
 
-std::unique_ptr<GlfwContext> GlfwContext::create(const ContextOptions& options,
-                                                 std::string& error) {
+std::unique_ptr<GlfwContext> GlfwContext::create(const ContextOptions& options, std::string& error) {
   std::unique_ptr<GlfwContext> self(new GlfwContext());
   if (!acquireGlfw(error)) return nullptr;
   self->ownsGlfw_ = true;
@@ -87,8 +87,7 @@ std::unique_ptr<GlfwContext> GlfwContext::create(const ContextOptions& options,
   g_lastGlfwError.clear();
   self->window_ = createWindow(options, 4, 5);
   if (self->window_ == nullptr) {
-    VVRT_LOG(LogLevel::Warning, "GLFW: no 4.5 core context (" << g_lastGlfwError
-                                                             << "); trying 3.3 core");
+    VVRT_LOG(LogLevel::Warning, "GLFW: no 4.5 core context (" << g_lastGlfwError << "); trying 3.3 core");
     g_lastGlfwError.clear();
     self->window_ = createWindow(options, 3, 3);
     if (self->window_ == nullptr) {

@@ -16,11 +16,11 @@ namespace vvrt::gl {
 // The window's native X11/GLX handles, as opaque pointers so that this header pulls in neither
 // Xlib nor GLX (an OpenXR GL session on Linux names them: XrGraphicsBindingOpenGLXlibKHR).
 struct GlxHandles {
-  void* display = nullptr;         // Display*
-  void* context = nullptr;         // GLXContext
-  unsigned long drawable = 0;      // GLXDrawable (the window's GLXWindow)
-  void* fbConfig = nullptr;        // GLXFBConfig the context was made with
-  std::uint32_t visualId = 0;      // that config's X visual id
+  void* display = nullptr;     // Display*
+  void* context = nullptr;     // GLXContext
+  unsigned long drawable = 0;  // GLXDrawable (the window's GLXWindow)
+  void* fbConfig = nullptr;    // GLXFBConfig the context was made with
+  std::uint32_t visualId = 0;  // that config's X visual id
 };
 
 class GlfwContext final : public GlContext {

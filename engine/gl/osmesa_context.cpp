@@ -3,10 +3,10 @@
 // glFinish, goes through OSMesaGetProcAddress.
 #include "vvrt/engine/gl/osmesa_context.h"
 
-#include <GL/osmesa.h>
-
 #include <cstring>
 #include <sstream>
+
+#include <GL/osmesa.h>
 
 #include "vvrt/engine/gl/gl_log.h"
 
@@ -19,12 +19,18 @@ GlContext::GlProc osmesaProc(const char* name) {
 
 OSMesaContext createCore(int major, int minor) {
   const int attributes[] = {
-      OSMESA_FORMAT, OSMESA_RGBA,
-      OSMESA_DEPTH_BITS, 24,
-      OSMESA_STENCIL_BITS, 8,
-      OSMESA_PROFILE, OSMESA_CORE_PROFILE,
-      OSMESA_CONTEXT_MAJOR_VERSION, major,
-      OSMESA_CONTEXT_MINOR_VERSION, minor,
+      OSMESA_FORMAT,
+      OSMESA_RGBA,
+      OSMESA_DEPTH_BITS,
+      24,
+      OSMESA_STENCIL_BITS,
+      8,
+      OSMESA_PROFILE,
+      OSMESA_CORE_PROFILE,
+      OSMESA_CONTEXT_MAJOR_VERSION,
+      major,
+      OSMESA_CONTEXT_MINOR_VERSION,
+      minor,
       0,
   };
   return OSMesaCreateContextAttribs(attributes, nullptr);
@@ -38,8 +44,7 @@ void finish() {
 
 }  // namespace
 
-std::unique_ptr<OsMesaContext> OsMesaContext::create(const ContextOptions& options,
-                                                     std::string& error) {
+std::unique_ptr<OsMesaContext> OsMesaContext::create(const ContextOptions& options, std::string& error) {
   std::unique_ptr<OsMesaContext> self(new OsMesaContext());
   self->context_ = createCore(4, 5);
   if (self->context_ == nullptr) {
@@ -56,11 +61,10 @@ std::unique_ptr<OsMesaContext> OsMesaContext::create(const ContextOptions& optio
   int maxSize[2] = {0, 0};
   OSMesaGetIntegerv(OSMESA_MAX_WIDTH, &maxSize[0]);
   OSMesaGetIntegerv(OSMESA_MAX_HEIGHT, &maxSize[1]);
-  if ((maxSize[0] > 0 && options.size.x > maxSize[0]) ||
-      (maxSize[1] > 0 && options.size.y > maxSize[1])) {
+  if ((maxSize[0] > 0 && options.size.x > maxSize[0]) || (maxSize[1] > 0 && options.size.y > maxSize[1])) {
     std::ostringstream os;
-    os << "OSMesa buffer " << options.size.x << " x " << options.size.y << " exceeds the maximum "
-       << maxSize[0] << " x " << maxSize[1];
+    os << "OSMesa buffer " << options.size.x << " x " << options.size.y << " exceeds the maximum " << maxSize[0]
+       << " x " << maxSize[1];
     error = os.str();
     return nullptr;
   }
@@ -114,8 +118,8 @@ std::vector<std::uint8_t> OsMesaContext::readPixels() {
   const std::size_t rowBytes = std::size_t(size_.x) * 4u;
   std::vector<std::uint8_t> out(buffer_.size());
   for (int y = 0; y < size_.y; ++y) {
-    std::memcpy(out.data() + std::size_t(y) * rowBytes,
-                buffer_.data() + std::size_t(size_.y - 1 - y) * rowBytes, rowBytes);
+    std::memcpy(out.data() + std::size_t(y) * rowBytes, buffer_.data() + std::size_t(size_.y - 1 - y) * rowBytes,
+                rowBytes);
   }
   return out;
 }

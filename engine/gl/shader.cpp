@@ -4,9 +4,10 @@
 
 #include <glad/gl.h>
 
-#include <glm/gtc/type_ptr.hpp>
 #include <type_traits>
 #include <utility>
+
+#include <glm/gtc/type_ptr.hpp>
 
 #include "vvrt/engine/gl/gl_check.h"
 #include "vvrt/engine/gl/gl_log.h"
@@ -52,12 +53,10 @@ std::string assemble(const ShaderStageSource& source) {
 }
 
 // Compiles one stage; 0 with `error` set on failure.
-GLuint compile(GLenum stage, const std::string& text, const std::string& programName,
-               std::string& error) {
+GLuint compile(GLenum stage, const std::string& text, const std::string& programName, std::string& error) {
   const GLuint shader = glCreateShader(stage);
   if (shader == 0) {
-    error = "shader '" + programName + "' (" + std::string(stageName(stage)) +
-            "): glCreateShader failed";
+    error = "shader '" + programName + "' (" + std::string(stageName(stage)) + "): glCreateShader failed";
     return 0;
   }
   const char* data = text.c_str();
@@ -67,8 +66,8 @@ GLuint compile(GLenum stage, const std::string& text, const std::string& program
   GLint ok = GL_FALSE;
   glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
   if (ok != GL_TRUE) {
-    error = "shader '" + programName + "' (" + std::string(stageName(stage)) +
-            "): compile failed:\n" + shaderInfoLog(shader);
+    error = "shader '" + programName + "' (" + std::string(stageName(stage)) + "): compile failed:\n" +
+            shaderInfoLog(shader);
     glDeleteShader(shader);
     return 0;
   }
@@ -175,15 +174,15 @@ void ShaderProgram::withLocation(std::string_view uniform, SetFn set) {
 }
 
 // With 4.1 the lambdas use glProgramUniform*, otherwise glUniform* on the bound program.
-#define VVRT_SET_UNIFORM(Type, programCall, bareCall)                                     \
-  void ShaderProgram::setUniform(std::string_view uniform, Type value) {                  \
-    withLocation(uniform, [&](GLint location) {                                           \
-      if (GLAD_GL_VERSION_4_1) {                                                          \
-        programCall;                                                                      \
-      } else {                                                                            \
-        bareCall;                                                                         \
-      }                                                                                   \
-    });                                                                                   \
+#define VVRT_SET_UNIFORM(Type, programCall, bareCall)                    \
+  void ShaderProgram::setUniform(std::string_view uniform, Type value) { \
+    withLocation(uniform, [&](GLint location) {                          \
+      if (GLAD_GL_VERSION_4_1) {                                         \
+        programCall;                                                     \
+      } else {                                                           \
+        bareCall;                                                        \
+      }                                                                  \
+    });                                                                  \
   }
 
 VVRT_SET_UNIFORM(float, glProgramUniform1f(program_.get(), location, value), glUniform1f(location, value))

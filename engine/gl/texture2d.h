@@ -20,7 +20,8 @@ class Texture2D {
   // image (stored so that texture coordinate v = 0 is the top row, as ImGui draws images).
   // (Re)allocates when the size changes. False when the byte count does not match the size.
   bool uploadRgb8(glm::ivec2 size, const std::vector<std::uint8_t>& rgb, TextureFilter filter = TextureFilter::Nearest);
-  bool uploadRgba8(glm::ivec2 size, const std::vector<std::uint8_t>& rgba, TextureFilter filter = TextureFilter::Nearest);
+  bool uploadRgba8(glm::ivec2 size, const std::vector<std::uint8_t>& rgba,
+                   TextureFilter filter = TextureFilter::Nearest);
 
   unsigned int id() const { return texture_.get(); }
   glm::ivec2 size() const { return size_; }

@@ -1,9 +1,9 @@
 #include "vvrt/engine/render/frame_renderer.h"
 
+#include <glad/gl.h>
+
 #include <algorithm>
 #include <chrono>
-
-#include <glad/gl.h>
 
 namespace vvrt::embedded {
 extern const std::string_view fullscreenVertex;
@@ -31,8 +31,7 @@ double msSince(std::chrono::steady_clock::time_point t) {
 }  // namespace
 
 FrameRenderer::FrameRenderer()
-    : volume_(std::make_unique<VolumePass>()),
-      geometry_(std::make_unique<GeometryPass>()),
+    : volume_(std::make_unique<VolumePass>()), geometry_(std::make_unique<GeometryPass>()),
       copy_(std::make_unique<gl::ShaderProgram>("geometry copy")) {
   copy_->build("#version 450 core\n" + std::string(embedded::fullscreenVertex), kCopyFragment);
   glGenVertexArrays(1, &emptyVertexArray_);
@@ -72,7 +71,6 @@ void FrameRenderer::render(const std::vector<View>& views, const RenderTarget& t
   if (timed) glFinish();
   stats_.totalMs = msSince(frameStart);
 }
-
 
 void FrameRenderer::renderView(const View& view, std::uint32_t framebuffer, const FrameInput& input, bool timed) {
   // 1. Geometry for this view, offscreen at the view's size (origin 0).

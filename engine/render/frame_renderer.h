@@ -43,8 +43,7 @@ class FrameRenderer {
 
   // Draws every view into `target` (bound here; each view's viewport). The target needs a depth
   // buffer for transparent geometry to be depth-tested. timed: glFinish between passes.
-  void render(const std::vector<View>& views, const RenderTarget& target, const FrameInput& input,
-              bool timed = false);
+  void render(const std::vector<View>& views, const RenderTarget& target, const FrameInput& input, bool timed = false);
   const FrameStats& stats() const { return stats_; }
 
  private:

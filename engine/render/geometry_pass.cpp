@@ -89,8 +89,8 @@ constexpr std::size_t kCullFrom = 2048;
 
 struct GeometryPass::Impl {
   std::array<gl::ShaderProgram, kProgramCount> programs{
-      gl::ShaderProgram("geometry-cylinders"), gl::ShaderProgram("geometry-sphere-impostors"),
-      gl::ShaderProgram("geometry-meshes"), gl::ShaderProgram("geometry-lines"),
+      gl::ShaderProgram("geometry-cylinders"),     gl::ShaderProgram("geometry-sphere-impostors"),
+      gl::ShaderProgram("geometry-meshes"),        gl::ShaderProgram("geometry-lines"),
       gl::ShaderProgram("geometry-sphere-meshes"), gl::ShaderProgram("geometry-cylinder-meshes"),
       gl::ShaderProgram("geometry-thin-cylinders")};
   std::array<Mesh, kFamilyCount> meshes;  // spheres: the impostor quad
@@ -242,7 +242,8 @@ struct GeometryPass::Impl {
     for (Family f : {kBoxes, kQuads}) {
       for (std::size_t i = 0; i < transparentMeshes[f].size(); ++i) add(f, i, centreOf(transparentMeshes[f][i]));
     }
-    std::stable_sort(items.begin(), items.end(), [](const Item& a, const Item& b) { return a.distance2 > b.distance2; });
+    std::stable_sort(items.begin(), items.end(),
+                     [](const Item& a, const Item& b) { return a.distance2 > b.distance2; });
   }
 
   // drawTransparent, 2: each family's instances uploaded in that order, so a run of consecutive

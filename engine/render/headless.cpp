@@ -1,9 +1,9 @@
 #include "vvrt/engine/render/headless.h"
 
+#include <glad/gl.h>
+
 #include <algorithm>
 #include <chrono>
-
-#include <glad/gl.h>
 
 #include "vvrt/engine/render/view.h"
 #include "vvrt/engine/render/volume_pass.h"
@@ -13,11 +13,13 @@ namespace vvrt::engine {
 
 namespace {
 // A 2D texture from top-row-first data (GL's row 0 is the bottom).
-unsigned int uploadFlipped(const void* data, int w, int h, GLenum internal, GLenum format, GLenum type, std::size_t pixelBytes) {
+unsigned int uploadFlipped(const void* data, int w, int h, GLenum internal, GLenum format, GLenum type,
+                           std::size_t pixelBytes) {
   std::vector<std::uint8_t> flipped(std::size_t(w) * std::size_t(h) * pixelBytes);
   const auto* src = static_cast<const std::uint8_t*>(data);
   const std::size_t row = std::size_t(w) * pixelBytes;
-  for (int y = 0; y < h; ++y) std::copy_n(src + std::size_t(h - 1 - y) * row, row, flipped.data() + std::size_t(y) * row);
+  for (int y = 0; y < h; ++y)
+    std::copy_n(src + std::size_t(h - 1 - y) * row, row, flipped.data() + std::size_t(y) * row);
   unsigned int tex = 0;
   glGenTextures(1, &tex);
   glBindTexture(GL_TEXTURE_2D, tex);
@@ -68,17 +70,20 @@ GlImage HeadlessTarget::render(int frames, const std::function<void()>& draw) {
 GlImage renderVolumeHeadless(const Scene& scene, const Volume& volume, const HeadlessGeometry& geometry, int frames,
                              bool hardwareFilter) {
   const glm::ivec2 size = scene.imageSize;
-  HeadlessTarget target(size, gl::DepthFormat::Depth32F,
-                        {"--backend gl: cannot create an OpenGL context", "--backend gl: cannot create the render target"});
+  HeadlessTarget target(
+      size, gl::DepthFormat::Depth32F,
+      {"--backend gl: cannot create an OpenGL context", "--backend gl: cannot create the render target"});
   VolumePass pass;
   pass.setFilter(hardwareFilter ? VolumeFilter::Hardware : VolumeFilter::Exact);
   pass.setVolume(volume);
   pass.setTransferFunction(scene.transferFunction);
   pass.setSettings(scene.render, scene.model);
-  if (!pass.program().usable()) throw InputError("--backend gl: the raycasting shader did not build: " + pass.program().lastError());
+  if (!pass.program().usable())
+    throw InputError("--backend gl: the raycasting shader did not build: " + pass.program().lastError());
   GeometryInput input;
   if (geometry.colorRgb8 && geometry.depth) {
-    input.colorTexture = uploadFlipped(geometry.colorRgb8->data(), size.x, size.y, GL_RGB8, GL_RGB, GL_UNSIGNED_BYTE, 3);
+    input.colorTexture =
+        uploadFlipped(geometry.colorRgb8->data(), size.x, size.y, GL_RGB8, GL_RGB, GL_UNSIGNED_BYTE, 3);
     input.depthTexture = uploadFlipped(geometry.depth->data(), size.x, size.y, GL_R32F, GL_RED, GL_FLOAT, 4);
   }
   const Camera& c = scene.camera;

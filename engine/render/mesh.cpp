@@ -79,7 +79,7 @@ MeshData makeSphereMesh(int slices, int stacks) {
     for (int i = 0; i < slices; ++i) {
       const std::uint32_t a = u32(j * row + i), b = a + 1;
       const std::uint32_t c = u32((j + 1) * row + i), d = c + 1;
-      if (j != 0) m.indices.insert(m.indices.end(), {a, c, b});           // skip the pole's slivers
+      if (j != 0) m.indices.insert(m.indices.end(), {a, c, b});  // skip the pole's slivers
       if (j != stacks - 1) m.indices.insert(m.indices.end(), {b, c, d});
     }
   }
@@ -157,7 +157,8 @@ Mesh::Mesh(const MeshData& data) : topology_(data.topology) {
   interleaved.reserve(data.positions.size() * 6);
   for (std::size_t i = 0; i < data.positions.size(); ++i) {
     const glm::vec3 n = i < data.normals.size() ? data.normals[i] : glm::vec3(0.0f);
-    interleaved.insert(interleaved.end(), {data.positions[i].x, data.positions[i].y, data.positions[i].z, n.x, n.y, n.z});
+    interleaved.insert(interleaved.end(),
+                       {data.positions[i].x, data.positions[i].y, data.positions[i].z, n.x, n.y, n.z});
   }
   vertexArray_ = gl::makeVertexArray();
   vertexBuffer_ = gl::makeBuffer();
@@ -169,8 +170,7 @@ Mesh::Mesh(const MeshData& data) : topology_(data.topology) {
   glEnableVertexAttribArray(0);
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
   glEnableVertexAttribArray(1);
-  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float),
-                        reinterpret_cast<const void*>(3 * sizeof(float)));
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), reinterpret_cast<const void*>(3 * sizeof(float)));
   // The element buffer binding is vertex-array state: it stays with this mesh.
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, indexBuffer_.get());
   VVRT_GL_CHECK(glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(data.indices.size() * sizeof(std::uint32_t)),

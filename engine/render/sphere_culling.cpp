@@ -59,8 +59,8 @@ SphereCulling::Frame SphereCulling::frameOf(const View& view) {
     fr.farPlane = (P[3][2] - 1.0f) / P[2][2];
     fr.depthStep = std::ldexp(1.0f, -23) / std::abs(P[2][2]);
   }
-  fr.usable = std::isfinite(fr.nearPlane) && std::isfinite(fr.farPlane) && fr.farPlane > fr.nearPlane &&
-              fr.f > 0.0f && (!fr.perspective || fr.nearPlane > 0.0f);
+  fr.usable = std::isfinite(fr.nearPlane) && std::isfinite(fr.farPlane) && fr.farPlane > fr.nearPlane && fr.f > 0.0f &&
+              (!fr.perspective || fr.nearPlane > 0.0f);
   fr.cellsX = (fr.width + kCellPixels - 1) / kCellPixels;
   fr.cellsY = (fr.height + kCellPixels - 1) / kCellPixels;
   fr.tilesX = (fr.cellsX + kTileCells - 1) / kTileCells;

@@ -27,19 +27,18 @@ struct RenderTarget {
 
 // A pinhole camera (RENDERING.md §3) as a view: the projection the CPU tracer's rays imply, so
 // the live raycaster and the tracer cast the same ray through each pixel centre.
-View pinholeView(glm::vec3 eye, glm::vec3 target, glm::vec3 up, float fovDegrees, glm::ivec2 size,
-                 float zNear = 0.01f, float zFar = 100.0f);
+View pinholeView(glm::vec3 eye, glm::vec3 target, glm::vec3 up, float fovDegrees, glm::ivec2 size, float zNear = 0.01f,
+                 float zFar = 100.0f);
 
 // Two eyes for desktop stereo: the camera moved ±separation/2 along its right vector, parallel
 // axes with asymmetric frusta converging at `convergence` (the same form OpenXR's per-eye
 // asymmetric fields of view take). Left eye first.
-std::vector<View> stereoViews(glm::vec3 eye, glm::vec3 target, glm::vec3 up, float fovDegrees,
-                              glm::ivec2 eyeSize, float separation, float convergence,
-                              float zNear = 0.01f, float zFar = 100.0f);
+std::vector<View> stereoViews(glm::vec3 eye, glm::vec3 target, glm::vec3 up, float fovDegrees, glm::ivec2 eyeSize,
+                              float separation, float convergence, float zNear = 0.01f, float zFar = 100.0f);
 
 // A projection from the four half-angle tangents of an asymmetric field of view (OpenXR's
 // XrFovf, angles in radians: left and down negative).
-glm::mat4 asymmetricProjection(float angleLeft, float angleRight, float angleUp, float angleDown,
-                               float zNear, float zFar);
+glm::mat4 asymmetricProjection(float angleLeft, float angleRight, float angleUp, float angleDown, float zNear,
+                               float zFar);
 
 }  // namespace vvrt::engine

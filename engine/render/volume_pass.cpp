@@ -1,13 +1,13 @@
 #include "vvrt/engine/render/volume_pass.h"
 
+#include <glad/gl.h>
+
 #include <cstdlib>
 #include <fstream>
 #include <iterator>
 #include <sstream>
 #include <string_view>
 #include <vector>
-
-#include <glad/gl.h>
 
 #include "vvrt/engine/gl/gl_log.h"
 #include "vvrt/raycast/march_params.h"
@@ -142,15 +142,21 @@ void VolumePass::setVolume(const Volume& volume) {
   densityOffset_ = 0.0f;
   switch (volume.dtype()) {
     case DType::UInt8: break;
-    case DType::UInt16: internal = GL_R16; type = GL_UNSIGNED_SHORT; break;
+    case DType::UInt16:
+      internal = GL_R16;
+      type = GL_UNSIGNED_SHORT;
+      break;
     case DType::Int16:
-      internal = GL_R16I; format = GL_RED_INTEGER; type = GL_SHORT;
+      internal = GL_R16I;
+      format = GL_RED_INTEGER;
+      type = GL_SHORT;
       define = "#define VOLUME_INT16 1\n";
       densityScale_ = volume.densityScale();
       densityOffset_ = volume.densityOffset();
       break;
     case DType::Float32:
-      internal = GL_R32F; type = GL_FLOAT;
+      internal = GL_R32F;
+      type = GL_FLOAT;
       define = "#define VOLUME_FLOAT 1\n";
       densityScale_ = volume.densityScale();
       densityOffset_ = volume.densityOffset();

@@ -15,8 +15,8 @@
 namespace vvrt::engine {
 
 struct WorldTexture {
-  std::uint32_t texture = 0;   // a GL 2-D texture, RGBA; its bottom row at the quad's bottom edge
-  glm::mat4 transform{1.0f};   // [−1,1]² in the XY plane → the world (the geometry pass's quad)
+  std::uint32_t texture = 0;  // a GL 2-D texture, RGBA; its bottom row at the quad's bottom edge
+  glm::mat4 transform{1.0f};  // [−1,1]² in the XY plane → the world (the geometry pass's quad)
 };
 
 class WorldTexturePass {

@@ -16,11 +16,11 @@ enum class RayAnimationMode {
 };
 
 struct RayAnimationSettings {
-  bool enabled = true;              // off: every ray is drawn whole
+  bool enabled = true;  // off: every ray is drawn whole
   RayAnimationMode mode = RayAnimationMode::AllAtOnce;
-  bool loop = false;                // start over after `loopPause` seconds of the whole picture
-  float speed = 2.0f / 3.0f;        // world units per second (VVRT's 2 for its 3-unit box)
-  float loopPause = 1.0f;           // seconds the finished picture stays before a loop restarts
+  bool loop = false;          // start over after `loopPause` seconds of the whole picture
+  float speed = 2.0f / 3.0f;  // world units per second (VVRT's 2 for its 3-unit box)
+  float loopPause = 1.0f;     // seconds the finished picture stays before a loop restarts
 };
 
 class RayAnimation {

@@ -62,12 +62,12 @@ void addCylinder(GeometryList& out, const RayRecord& ray, float from, float to, 
                  float minPixels, glm::vec4 colour) {
   to = std::min(to, grown);
   if (!(to > from)) return;
-  out.cylinders.push_back({ray.origin + from * ray.direction, radius, ray.origin + to * ray.direction, minPixels,
-                           colour});
+  out.cylinders.push_back(
+      {ray.origin + from * ray.direction, radius, ray.origin + to * ray.direction, minPixels, colour});
 }
 
-void addRay(GeometryList& out, const RayRecord& ray, const TeachingSceneOptions& options, float sizeScale,
-            float grown, bool ghosts) {
+void addRay(GeometryList& out, const RayRecord& ray, const TeachingSceneOptions& options, float sizeScale, float grown,
+            bool ghosts) {
   const RaySpans s = spansOf(ray, options);
   const glm::vec4 colour(displayColour(ray.pixel), 1.0f);
   const float thin = options.outsideRadius * sizeScale, thick = options.insideRadius * sizeScale;
@@ -86,7 +86,8 @@ void addRay(GeometryList& out, const RayRecord& ray, const TeachingSceneOptions&
     // A sample whose TF opacity is 0 adds nothing to the pixel: a faint ghost, not a black ball
     // (a TF's colour there is usually black, which reads as "dark matter" on a dark background).
     if (sample.tfColor.w <= 0.0f) {
-      if (ghosts) out.spheres.push_back({sample.position, radius * options.emptySampleScale, options.emptySampleColour});
+      if (ghosts)
+        out.spheres.push_back({sample.position, radius * options.emptySampleScale, options.emptySampleColour});
     } else {
       out.spheres.push_back({sample.position, radius, glm::vec4(displayColour(glm::vec3(sample.tfColor)), 1.0f)});
     }
@@ -100,9 +101,10 @@ void addScreen(GeometryList& out, const TeachingSceneInput& input, const Teachin
     for (int px = 0; px < screen.width; ++px) {
       const std::size_t i = std::size_t(py) * std::size_t(screen.width) + std::size_t(px);
       // A pixel without a record (rays not traced yet) shows as a dark quad.
-      const glm::vec3 c = i < input.rays.size() && input.rays.size() == pixels ? displayColour(input.rays[i].pixel)
-                                                                              : glm::vec3(0.1f);
-      out.quads.push_back({screenPixelTransform(screen, px, py, options.pixelGap), glm::vec4(c, options.screenOpacity)});
+      const glm::vec3 c =
+          i < input.rays.size() && input.rays.size() == pixels ? displayColour(input.rays[i].pixel) : glm::vec3(0.1f);
+      out.quads.push_back(
+          {screenPixelTransform(screen, px, py, options.pixelGap), glm::vec4(c, options.screenOpacity)});
     }
   }
   if (options.selectedPixel) {
@@ -143,14 +145,14 @@ void addGrid(GeometryList& out, const TeachingSceneInput& input, const TeachingS
   }
   const glm::vec3 centre(box[3]);
   // Half-size 2 gives cells of 0.1 (kGridCells = 40); doubled until the virtual camera stands on it.
-  const glm::vec2 toCamera = glm::vec2(input.scene.virtualScreen.camera.eye.x - centre.x,
-                                       input.scene.virtualScreen.camera.eye.z - centre.z);
+  const glm::vec2 toCamera =
+      glm::vec2(input.scene.virtualScreen.camera.eye.x - centre.x, input.scene.virtualScreen.camera.eye.z - centre.z);
   float half = 2.0f;
   while (half < 64.0f && std::max(std::abs(toCamera.x), std::abs(toCamera.y)) + 0.25f > half) half *= 2.0f;
   const float y = lowest - 0.02f;
-  out.grids.push_back({columns(glm::vec3(half, 0, 0), glm::vec3(0, 1, 0), glm::vec3(0, 0, half),
-                               glm::vec3(centre.x, y, centre.z)),
-                       options.gridColour});
+  out.grids.push_back(
+      {columns(glm::vec3(half, 0, 0), glm::vec3(0, 1, 0), glm::vec3(0, 0, half), glm::vec3(centre.x, y, centre.z)),
+       options.gridColour});
 }
 
 }  // namespace

@@ -22,13 +22,13 @@
 namespace vvrt::engine {
 
 struct TeachingSceneOptions {
-  bool showPreview = true;                 // the live raycast shows the volume: no grey box
-  bool hideMissedRays = false;             // rays that miss the box are not drawn
-  std::optional<glm::ivec2> selectedPixel; // only this pixel's ray (x right, y down from the top)
+  bool showPreview = true;                  // the live raycast shows the volume: no grey box
+  bool hideMissedRays = false;              // rays that miss the box are not drawn
+  std::optional<glm::ivec2> selectedPixel;  // only this pixel's ray (x right, y down from the top)
   bool showSamples = true;
   bool showScreen = true;
-  bool showVirtualCamera = true;           // body and frustum lines
-  bool showBoxEdges = true;                // the volume box's 12 edges, preview or not
+  bool showVirtualCamera = true;  // body and frustum lines
+  bool showBoxEdges = true;       // the volume box's 12 edges, preview or not
   bool showGrid = true;
   // With early ray termination the records stop at the terminating sample; the ray's inside
   // section then ends with that sample's segment and there is no after section, so the
@@ -36,26 +36,26 @@ struct TeachingSceneOptions {
   bool cutRayAtTermination = true;
 
   float screenOpacity = 0.8f;
-  float pixelGap = 0.06f;                  // fraction of a pixel left between screen quads
+  float pixelGap = 0.06f;  // fraction of a pixel left between screen quads
 
-  float insideRadius = 0.01f / 3.0f;       // ray inside the volume
-  float outsideRadius = 0.004f / 3.0f;     // ray before and after the volume
-  float sampleRadius = 0.05f / 3.0f;       // VVRT's spheres are 0.1 across
+  float insideRadius = 0.01f / 3.0f;    // ray inside the volume
+  float outsideRadius = 0.004f / 3.0f;  // ray before and after the volume
+  float sampleRadius = 0.05f / 3.0f;    // VVRT's spheres are 0.1 across
   // Samples the TF makes fully transparent: drawn as translucent ghosts, a little smaller — up
   // to maxGhostRays rays; beyond that (a dense screen) thousands of ghosts would only hide the
   // volume behind a grey wall, so they are left out (0: never draw them).
   glm::vec4 emptySampleColour{0.8f, 0.82f, 0.88f, 0.3f};
   float emptySampleScale = 0.7f;
   int maxGhostRays = 256;
-  float missLength = 10.0f / 3.0f;         // a ray that hits nothing; the far end of the others
-  float insideMinPixels = 1.0f;            // radius floors in pixels, so rays stay visible
+  float missLength = 10.0f / 3.0f;  // a ray that hits nothing; the far end of the others
+  float insideMinPixels = 1.0f;     // radius floors in pixels, so rays stay visible
   float outsideMinPixels = 0.5f;
 
-  glm::vec4 boxColour{0.55f, 0.56f, 0.6f, 0.22f};   // the grey box (preview off)
+  glm::vec4 boxColour{0.55f, 0.56f, 0.6f, 0.22f};  // the grey box (preview off)
   glm::vec4 boxEdgeColour{0.78f, 0.8f, 0.85f, 1.0f};
   glm::vec4 gridColour{0.62f, 0.64f, 0.7f, 0.22f};  // translucent: a background layer
   glm::vec4 cameraColour{0.5f, 0.52f, 0.58f, 1.0f};
-  glm::vec4 frustumColour{0.95f, 0.8f, 0.4f, 1.0f};  // not white: rays are often light grey
+  glm::vec4 frustumColour{0.95f, 0.8f, 0.4f, 1.0f};   // not white: rays are often light grey
   glm::vec4 selectionColour{1.0f, 1.0f, 1.0f, 1.0f};  // outline of the selected pixel
 };
 

@@ -4,8 +4,7 @@
 
 namespace vvrt::engine {
 
-LiveScene::LiveScene(const Scene& scene, std::shared_ptr<const Volume> volume)
-    : session(scene, std::move(volume)) {}
+LiveScene::LiveScene(const Scene& scene, std::shared_ptr<const Volume> volume) : session(scene, std::move(volume)) {}
 
 void LiveScene::prepare(FrameRenderer& renderer) {
   VolumePass& vp = renderer.volume();

@@ -74,7 +74,8 @@ void TeachingSession::setVirtualScreen(const VirtualScreen& screen) {
   }
   screen.validate();
   // The screen's distance only moves where its quads are drawn, not the rays.
-  const bool raysChange = screen.width != old.width || screen.height != old.height || !sameCamera(screen.camera, old.camera);
+  const bool raysChange =
+      screen.width != old.width || screen.height != old.height || !sameCamera(screen.camera, old.camera);
   scene_.virtualScreen = screen;
   if (raysChange) recordsStale_ = true;
 }

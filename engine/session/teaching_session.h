@@ -31,7 +31,7 @@ class TeachingSession {
   void setModel(const ModelTransform& model);
   void setVirtualScreen(const VirtualScreen& screen);
   void setObserverCamera(const Camera& camera);  // the image/observer camera: no re-trace
-  void setImageSize(glm::ivec2 size);           // no re-trace
+  void setImageSize(glm::ivec2 size);            // no re-trace
 
   // The virtual screen's rays (W·H, rows top to bottom), re-traced if needed.
   const std::vector<RayRecord>& records();

@@ -8,11 +8,8 @@
 namespace vvrt {
 
 CameraFrame::CameraFrame(const Camera& camera)
-    : eye(camera.eye),
-      F(glm::normalize(camera.target - camera.eye)),
-      R(glm::normalize(glm::cross(F, camera.up))),
-      U(glm::cross(R, F)),
-      tanHalfFov(std::tan(glm::radians(camera.fovDegrees) * 0.5f)) {}
+    : eye(camera.eye), F(glm::normalize(camera.target - camera.eye)), R(glm::normalize(glm::cross(F, camera.up))),
+      U(glm::cross(R, F)), tanHalfFov(std::tan(glm::radians(camera.fovDegrees) * 0.5f)) {}
 
 glm::vec3 CameraFrame::pixelDirection(float px, float py, int width, int height) const {
   NoVoxels none;

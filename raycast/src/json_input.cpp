@@ -1,11 +1,12 @@
 // JSON input files with bounded size and depth (json_input.h).
 #include "json_input.h"
 
-#include <cerrno>
-#include <cstring>
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 
 #include "vvrt/raycast/error.h"
 

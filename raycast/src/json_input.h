@@ -12,7 +12,7 @@
 namespace vvrt::json_input {
 
 constexpr std::size_t kMaxFileBytes = std::size_t(1) << 20;  // 1 MiB: a scene or TF is a few KiB
-constexpr int kMaxDepth = 32;                                 // the deepest valid scene needs 4
+constexpr int kMaxDepth = 32;                                // the deepest valid scene needs 4
 
 // Reads at most kMaxFileBytes of `path` (a FIFO or device is read only that far); throws
 // SceneError "PATH: is a directory", "PATH: cannot open (strerror)", "PATH: larger than ...".

@@ -67,7 +67,8 @@ std::vector<std::uint8_t> MacroCellGrid::emptyFlags(const TransferFunction::Tabl
   // Prefix count of non-zero alpha entries: "any visible entry in [j0, j1]" in O(1) per cell.
   const int M = TransferFunction::kTableSize;
   std::vector<int> visible(std::size_t(M) + 1, 0);
-  for (int j = 0; j < M; ++j) visible[std::size_t(j) + 1] = visible[std::size_t(j)] + (table[std::size_t(j)].w > 0.0f ? 1 : 0);
+  for (int j = 0; j < M; ++j)
+    visible[std::size_t(j) + 1] = visible[std::size_t(j)] + (table[std::size_t(j)].w > 0.0f ? 1 : 0);
   std::vector<std::uint8_t> flags(ranges_.size(), 0);
   for (std::size_t i = 0; i < ranges_.size(); ++i) {
     // The lookup at d reads entries floor(d·1023) and the next (§5); widen by one entry each side

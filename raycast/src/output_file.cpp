@@ -1,6 +1,10 @@
 // Output files replaced safely (output_file.h): checks, temp file + rename, signal cleanup.
 #include "vvrt/raycast/output_file.h"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <atomic>
 #include <cerrno>
 #include <csignal>
@@ -8,10 +12,6 @@
 #include <filesystem>
 #include <mutex>
 #include <random>
-
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include "vvrt/raycast/error.h"
 
@@ -105,7 +105,8 @@ bool inspect(const std::string& path, const std::string& what, struct stat& st) 
   if (::lstat(path.c_str(), &st) == 0) {
     exists = true;
     if (S_ISLNK(st.st_mode)) {
-      throw InputError(what + ": " + path + " is a symbolic link; vvrt does not write through links (name the file itself)");
+      throw InputError(what + ": " + path +
+                       " is a symbolic link; vvrt does not write through links (name the file itself)");
     }
     if (!S_ISREG(st.st_mode)) {
       throw InputError(what + ": " + path + " is " + kindOf(st.st_mode) + "; vvrt only replaces regular files");
@@ -115,7 +116,8 @@ bool inspect(const std::string& path, const std::string& what, struct stat& st) 
   }
   const std::string folder = folderOf(path);
   struct stat dir {};
-  if (::stat(folder.c_str(), &dir) != 0) throw InputError(what + ": " + path + ": cannot write in " + folder + " (" + reason(errno) + ")");
+  if (::stat(folder.c_str(), &dir) != 0)
+    throw InputError(what + ": " + path + ": cannot write in " + folder + " (" + reason(errno) + ")");
   if (!S_ISDIR(dir.st_mode)) throw InputError(what + ": " + path + ": " + folder + " is not a directory");
   if (::access(folder.c_str(), W_OK | X_OK) != 0) {
     throw InputError(what + ": " + path + ": cannot write in " + folder + " (" + reason(errno) + ")");
@@ -153,7 +155,8 @@ bool sameOutputFile(const std::string& a, const std::string& b) {
   const fs::path ca = fs::weakly_canonical(fs::absolute(a, ea), ea);
   const fs::path cb = fs::weakly_canonical(fs::absolute(b, eb), eb);
   if (!ea && !eb && ca == cb) return true;
-  struct stat sa {}, sb {};
+  struct stat sa {
+  }, sb{};
   return ::stat(a.c_str(), &sa) == 0 && ::stat(b.c_str(), &sb) == 0 && sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
 }
 
@@ -184,7 +187,8 @@ void replaceFileStreaming(const std::string& path, const std::function<void(cons
   });
   if (replacing) {
     // The replaced file's permissions stay (0600 must not become 0644); root keeps its owner.
-    if (::geteuid() == 0 && (old.st_uid != 0 || old.st_gid != 0) && ::fchown(fd, old.st_uid, old.st_gid) != 0) fail(errno);
+    if (::geteuid() == 0 && (old.st_uid != 0 || old.st_gid != 0) && ::fchown(fd, old.st_uid, old.st_gid) != 0)
+      fail(errno);
     if (::fchmod(fd, old.st_mode & 07777) != 0) fail(errno);
   }
   cleanup.fd = -1;

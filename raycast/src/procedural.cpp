@@ -95,12 +95,11 @@ void fillSlices(Volume& volume, const SliceFn& sliceFn) {
             reinterpret_cast<std::uint8_t*>(data)[base + i] = static_cast<std::uint8_t>(std::lround(d * 255.0));
             break;
           case DType::UInt16:
-            reinterpret_cast<std::uint16_t*>(data)[base + i] =
-                static_cast<std::uint16_t>(std::lround(d * 65535.0));
+            reinterpret_cast<std::uint16_t*>(data)[base + i] = static_cast<std::uint16_t>(std::lround(d * 65535.0));
             break;
           case DType::Int16:
-            reinterpret_cast<std::int16_t*>(data)[base + i] = static_cast<std::int16_t>(
-                std::clamp(std::lround(range.x + d * (range.y - range.x)), -32768L, 32767L));
+            reinterpret_cast<std::int16_t*>(data)[base + i] =
+                static_cast<std::int16_t>(std::clamp(std::lround(range.x + d * (range.y - range.x)), -32768L, 32767L));
             break;
           case DType::Float32:
             reinterpret_cast<float*>(data)[base + i] = static_cast<float>(range.x + d * (range.y - range.x));
@@ -173,11 +172,11 @@ void generateRadial(Volume& volume, const std::vector<Shell>& shells) {
 // fainter Gaussian tube along each of the 90 bonds that fades towards its atoms (weight 4t(1−t)
 // along the bond), so the atoms stay the only maxima and a mid-range isovalue shows the rings.
 // The cage's circumradius is 0.36 of the box: atoms end (the 4σ cutoff) inside the faces.
-constexpr double kBuckyRadius = 0.36;       // world units
-constexpr double kAtomSigma = 0.20;         // × edge length
-constexpr double kBondSigma = 0.12;         // × edge length
-constexpr double kBondAmplitude = 0.30;     // relative to an atom's peak
-constexpr double kCutoffSigmas = 4.0;       // exp(−8) < 1/10 of a uint8 step: beyond it, 0
+constexpr double kBuckyRadius = 0.36;    // world units
+constexpr double kAtomSigma = 0.20;      // × edge length
+constexpr double kBondSigma = 0.12;      // × edge length
+constexpr double kBondAmplitude = 0.30;  // relative to an atom's peak
+constexpr double kCutoffSigmas = 4.0;    // exp(−8) < 1/10 of a uint8 step: beyond it, 0
 
 void generateBuckyball(Volume& volume) {
   const Grid grid(volume.dims());
@@ -301,8 +300,8 @@ void generateHeadPhantom(Volume& volume) {
     const double c = e.rotationDeg == 0.0 ? 1.0 : std::cos(angle);
     const double s = e.rotationDeg == 0.0 ? 0.0 : std::sin(angle);
     const glm::dvec3 half(std::hypot(c * e.axes.x, s * e.axes.y), std::hypot(s * e.axes.x, c * e.axes.y), e.axes.z);
-    ellipsoids.push_back({e.value, c, s, 1.0 / (e.axes * e.axes), e.centre, e.centre - half - margin,
-                          e.centre + half + margin});
+    ellipsoids.push_back(
+        {e.value, c, s, 1.0 / (e.axes * e.axes), e.centre, e.centre - half - margin, e.centre + half + margin});
   }
 
   fillSlices(volume, [&](int z, std::vector<double>& slice) {
@@ -323,15 +322,14 @@ void generateHeadPhantom(Volume& volume) {
           const double f = glm::dot(u * u, e.invAxes2) - 1.0;
           const glm::dvec3 gu = 2.0 * u * e.invAxes2;
           const double gradient = glm::length(gu);  // a rotation keeps the length
-          const double coverage =
-              gradient > 1e-12 ? edgeStep(f / gradient / voxel) : (f < 0.0 ? 1.0 : 0.0);
+          const double coverage = gradient > 1e-12 ? edgeStep(f / gradient / voxel) : (f < 0.0 ? 1.0 : 0.0);
           d += e.value * coverage;
           if (k == kBrainEllipsoid) brain = coverage;
         }
         if (brain > 0.0) {
           const double x2 = p.x * p.x, z2 = p.z * p.z;
-          const double g = 0.5 * std::cos(11.0 * x2 + 4.0 * p.y) * std::cos(9.0 * z2) +
-                           0.5 * std::cos(5.0 * (x2 + z2) - 3.0 * p.y);
+          const double g =
+              0.5 * std::cos(11.0 * x2 + 4.0 * p.y) * std::cos(9.0 * z2) + 0.5 * std::cos(5.0 * (x2 + z2) - 3.0 * p.y);
           d *= 1.0 + kTissueVariation * g * brain;
         }
         slice[i] = d;
@@ -352,20 +350,27 @@ const std::vector<Builtin>& builtins() {
       {{"marschner-lobb",
         "Marschner-Lobb test signal (fM = 6, alpha = 0.25) on [-1,1]^3, float32, for reconstruction-filter studies",
         glm::ivec3(64)},
-       DType::Float32, generateMarschnerLobb},
+       DType::Float32,
+       generateMarschnerLobb},
       {{"sphere", "solid sphere of density 1, radius 0.4 of the box, smooth antialiased edge, uint8", glm::ivec3(64)},
        DType::UInt8,
-       [](Volume& v) { generateRadial(v, {{-1.0, 0.4, 1.0}}); }},
+       [](Volume& v) {
+         generateRadial(v, {{-1.0, 0.4, 1.0}});
+       }},
       {{"shells", "three concentric spherical shells of density 0.3 (outer), 0.6 and 0.9 (inner), uint8",
         glm::ivec3(64)},
        DType::UInt8,
-       [](Volume& v) { generateRadial(v, {{0.36, 0.44, 0.3}, {0.22, 0.30, 0.6}, {0.08, 0.16, 0.9}}); }},
+       [](Volume& v) {
+         generateRadial(v, {{0.36, 0.44, 0.3}, {0.22, 0.30, 0.6}, {0.08, 0.16, 0.9}});
+       }},
       {{"buckyball", "C60 buckminsterfullerene: 60 Gaussian atoms with fainter bonds along the 90 edges, uint8",
         glm::ivec3(64)},
-       DType::UInt8, generateBuckyball},
+       DType::UInt8,
+       generateBuckyball},
       {{"head-phantom", "3-D Shepp-Logan head phantom (Kak & Slaney ellipsoids, modified contrast), uint16",
         glm::ivec3(128)},
-       DType::UInt16, generateHeadPhantom},
+       DType::UInt16,
+       generateHeadPhantom},
   };
   return table;
 }

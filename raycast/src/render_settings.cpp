@@ -18,11 +18,15 @@ void require(bool ok, const std::string& message) {
 }  // namespace
 
 void RenderSettings::validate() const {
-  require(std::isfinite(stepVoxels) && stepVoxels > 0.0f, "step must be a positive number of voxels, got " + std::to_string(stepVoxels));
-  require(std::isfinite(opacityCutoff) && opacityCutoff >= 0.0f && opacityCutoff <= 1.0f, "cutoff must be in [0,1], got " + std::to_string(opacityCutoff));
-  require(std::isfinite(isoValue) && isoValue >= 0.0f && isoValue <= 1.0f, "iso value must be in [0,1], got " + std::to_string(isoValue));
+  require(std::isfinite(stepVoxels) && stepVoxels > 0.0f,
+          "step must be a positive number of voxels, got " + std::to_string(stepVoxels));
+  require(std::isfinite(opacityCutoff) && opacityCutoff >= 0.0f && opacityCutoff <= 1.0f,
+          "cutoff must be in [0,1], got " + std::to_string(opacityCutoff));
+  require(std::isfinite(isoValue) && isoValue >= 0.0f && isoValue <= 1.0f,
+          "iso value must be in [0,1], got " + std::to_string(isoValue));
   require(finite3(background), "background must be finite");
-  require(std::isfinite(ambient) && std::isfinite(diffuse) && std::isfinite(specular) && ambient >= 0 && diffuse >= 0 && specular >= 0,
+  require(std::isfinite(ambient) && std::isfinite(diffuse) && std::isfinite(specular) && ambient >= 0 && diffuse >= 0 &&
+              specular >= 0,
           "lighting coefficients must be finite and non-negative");
   require(std::isfinite(shininess) && shininess > 0.0f, "shininess must be positive");
   require(!pointLight || finite3(*pointLight), "point light position must be finite");

@@ -29,8 +29,14 @@ class ObjectReader {
   }
 
   // null is present (and then the wrong type), not absent: a wrong value never passes silently.
-  bool has(const std::string& key) { seen_.insert(key); return object_.contains(key); }
-  const json& at(const std::string& key) { seen_.insert(key); return object_[key]; }
+  bool has(const std::string& key) {
+    seen_.insert(key);
+    return object_.contains(key);
+  }
+  const json& at(const std::string& key) {
+    seen_.insert(key);
+    return object_[key];
+  }
   std::string field(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
 
   void number(const std::string& key, float& out) {
@@ -44,7 +50,8 @@ class ObjectReader {
   void number(const std::string& key, float& out, float lo, float hi) {
     if (!has(key)) return;
     number(key, out);
-    if (!(out >= lo && out <= hi)) fail(field(key), "must be from " + text(lo) + " to " + text(hi) + ", got " + text(out));
+    if (!(out >= lo && out <= hi))
+      fail(field(key), "must be from " + text(lo) + " to " + text(hi) + ", got " + text(out));
   }
   // An integer in [lo, hi], checked on the 64-bit value the file holds so nothing wraps.
   void integer(const std::string& key, int& out, int lo, int hi) {
@@ -98,7 +105,8 @@ class ObjectReader {
     if (!has(key)) return;
     const json& v = at(key);
     if (!v.is_array() || v.size() != 3) fail(field(key), "must be an array of 3 integers");
-    for (std::size_t i = 0; i < 3; ++i) out[int(i)] = checkedInteger(v[i], field(key) + "[" + std::to_string(i) + "]", lo, hi);
+    for (std::size_t i = 0; i < 3; ++i)
+      out[int(i)] = checkedInteger(v[i], field(key) + "[" + std::to_string(i) + "]", lo, hi);
   }
   ObjectReader object(const std::string& key) { return ObjectReader(at(key), where_, field(key)); }
 
@@ -144,9 +152,11 @@ json cameraJson(const Camera& c) {
 
 void VirtualScreen::validate() const {
   if (width < 1 || height < 1 || width > kMaxVirtualScreenPixels || height > kMaxVirtualScreenPixels) {
-    throw SceneError("virtual screen: pixels must be 1..64 each way, got " + std::to_string(width) + "x" + std::to_string(height));
+    throw SceneError("virtual screen: pixels must be 1..64 each way, got " + std::to_string(width) + "x" +
+                     std::to_string(height));
   }
-  if (!(screenDistance > 0.0f) || !std::isfinite(screenDistance)) throw SceneError("virtual screen: distance must be positive");
+  if (!(screenDistance > 0.0f) || !std::isfinite(screenDistance))
+    throw SceneError("virtual screen: distance must be positive");
   camera.validate();
 }
 
@@ -222,7 +232,8 @@ Scene sceneFromJson(const std::string& text, const std::string& where, const std
       s.transferFunction = TransferFunction::fromFile(resolvePath(file, baseDir));
     } else {
       // The depth was bounded by json_input::parse, so dumping the value again is safe.
-      s.transferFunction = TransferFunction::fromJson(json{{"points", t.at("points")}}.dump(), where + " (transfer_function)");
+      s.transferFunction =
+          TransferFunction::fromJson(json{{"points", t.at("points")}}.dump(), where + " (transfer_function)");
     }
   }
 
@@ -232,7 +243,8 @@ Scene sceneFromJson(const std::string& text, const std::string& where, const std
     if (g.has("compositing")) {
       std::string c;
       g.string("compositing", c);
-      if (!parseCompositing(c, rs.compositing)) g.fail(g.field("compositing"), "must be accumulate, average, maximum or first");
+      if (!parseCompositing(c, rs.compositing))
+        g.fail(g.field("compositing"), "must be accumulate, average, maximum or first");
     }
     g.number("step", rs.stepVoxels, 1e-30f, 3.4e38f);
     g.boolean("early_termination", rs.earlyTermination);
@@ -331,7 +343,9 @@ std::string sceneToJson(const Scene& s) {
   j["render"] = g;
   j["camera"] = cameraJson(s.camera);
   j["image"] = {{"width", s.imageSize.x}, {"height", s.imageSize.y}};
-  j["model"] = {{"translate", vec(s.model.translation)}, {"rotate_degrees", vec(s.model.rotationDegrees)}, {"scale", s.model.scale}};
+  j["model"] = {{"translate", vec(s.model.translation)},
+                {"rotate_degrees", vec(s.model.rotationDegrees)},
+                {"scale", s.model.scale}};
   j["virtual_screen"] = {{"width", s.virtualScreen.width},
                          {"height", s.virtualScreen.height},
                          {"distance", s.virtualScreen.screenDistance},

@@ -2,16 +2,13 @@
 // and the tile loop. The per-sample math is raycast_core.glsl (through RaycastKernel). Compiled
 // once per SimdPath (raycast/CMakeLists.txt, tracer_march.h); the parts of the Tracer built once
 // are in tracer_api.cpp.
-#include "vvrt/raycast/tracer_march.h"
-
 #include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
-#include <thread>
-
 #include <iterator>
+#include <thread>
 #include <type_traits>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -20,6 +17,7 @@
 #include "vvrt/raycast/error.h"
 #include "vvrt/raycast/march_params.h"
 #include "vvrt/raycast/raycast_kernel.h"
+#include "vvrt/raycast/tracer_march.h"
 
 #if !defined(VVRT_SIMD_NS) || !defined(VVRT_SIMD_PATH)
 #error "tracer.cpp is compiled once per SimdPath, with VVRT_SIMD_NS and VVRT_SIMD_PATH defined"
@@ -64,7 +62,9 @@ struct VoxelsU8 {
   std::int32_t lastGatherStart;
   float at(Index i) const { return lut[data[i]]; }
   template <class C>
-  void corners(glm::ivec3 lo, glm::ivec3 hi, C& c) const { fetchCorners<Index>(*this, lo, hi, c); }
+  void corners(glm::ivec3 lo, glm::ivec3 hi, C& c) const {
+    fetchCorners<Index>(*this, lo, hi, c);
+  }
 
   // A batch of 8 samples' corners. AVX2: offsets in 8 lanes, and one dword gather per row of the
   // cell (4 per batch): bytes 0 and 1 of the dword at row + lo.x are the voxels at lo.x and
@@ -75,7 +75,8 @@ struct VoxelsU8 {
   bool cornersBatch(const I& in, B& out) const {
 #if defined(__AVX2__)
     if constexpr (std::is_same_v<Index, std::uint32_t> &&
-                  std::is_same_v<std::remove_cvref_t<decltype(out.c000[0])>, float> && std::extent_v<decltype(I::loX)> == 8) {
+                  std::is_same_v<std::remove_cvref_t<decltype(out.c000[0])>, float> &&
+                  std::extent_v<decltype(I::loX)> == 8) {
       const auto load = [](const int* p) { return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p)); };
       const __m256i x0 = load(in.loX), x1 = load(in.hiX);
       const __m256i nxv = _mm256_set1_epi32(std::int32_t(nx)), nxyv = _mm256_set1_epi32(std::int32_t(nxy));
@@ -128,7 +129,9 @@ struct VoxelsU16 {
   Index nx, nxy;
   float at(Index i) const { return float(data[i]) * (1.0f / 65535.0f); }
   template <class C>
-  void corners(glm::ivec3 lo, glm::ivec3 hi, C& c) const { fetchCorners<Index>(*this, lo, hi, c); }
+  void corners(glm::ivec3 lo, glm::ivec3 hi, C& c) const {
+    fetchCorners<Index>(*this, lo, hi, c);
+  }
 };
 
 // int16 and float32 map through the value range and may fall outside [0,1] when a narrower
@@ -140,7 +143,9 @@ struct VoxelsRanged {
   float scale, offset;
   float at(Index i) const { return std::clamp(float(data[i]) * scale + offset, 0.0f, 1.0f); }
   template <class C>
-  void corners(glm::ivec3 lo, glm::ivec3 hi, C& c) const { fetchCorners<Index>(*this, lo, hi, c); }
+  void corners(glm::ivec3 lo, glm::ivec3 hi, C& c) const {
+    fetchCorners<Index>(*this, lo, hi, c);
+  }
 };
 
 const float* u8Table() {
@@ -232,8 +237,18 @@ decltype(auto) Tracer::withMarcher(Sink* sink, bool skipEmpty, F&& f) const {
       const vec3 boxDir = invLinear * direction;
       // No near cut (nearCut = 0, RENDERING.md §3), so no view axis is needed: D·F = 1.
       const auto R = kernel.marchRay(kernel.boxRay(boxOrigin, boxDir, Real(1), finiteDistance(tGeometry)), P);
-      return MarchOutput<Real>{R.C, R.A, kernel.finalPixel(R, behind), R.hitBox, R.capped, R.surfaceHit, R.t0,
-                               R.t1, R.tHit, R.segments, R.samplesTaken, R.terminatedAt};
+      return MarchOutput<Real>{R.C,
+                               R.A,
+                               kernel.finalPixel(R, behind),
+                               R.hitBox,
+                               R.capped,
+                               R.surfaceHit,
+                               R.t0,
+                               R.t1,
+                               R.tHit,
+                               R.segments,
+                               R.samplesTaken,
+                               R.terminatedAt};
     };
     return f(marchOne);
   };
@@ -255,11 +270,10 @@ decltype(auto) Tracer::withMarcher(Sink* sink, bool skipEmpty, F&& f) const {
       case DType::Int16:
         return run(VoxelsRanged<std::int16_t, Index>{volume_.as<std::int16_t>(), nx, nxy, volume_.densityScale(),
                                                      volume_.densityOffset()});
-      case DType::Float32:
-        break;
+      case DType::Float32: break;
     }
-    return run(VoxelsRanged<float, Index>{volume_.as<float>(), nx, nxy, volume_.densityScale(),
-                                          volume_.densityOffset()});
+    return run(
+        VoxelsRanged<float, Index>{volume_.as<float>(), nx, nxy, volume_.densityScale(), volume_.densityOffset()});
   };
   if (volume_.voxelCount() <= std::size_t(std::numeric_limits<std::uint32_t>::max())) {
     return dispatch(std::uint32_t{});
@@ -271,7 +285,7 @@ template <class Isa, class Real, class Sink>
 auto Tracer::march(const glm::vec<3, Real>& origin, const glm::vec<3, Real>& direction, Real tGeometry,
                    const glm::vec<3, Real>& behind, Sink* sink, bool skipEmpty) const {
   return withMarcher<Isa, Real, Sink>(sink, skipEmpty,
-                                 [&](auto& marchOne) { return marchOne(origin, direction, tGeometry, behind); });
+                                      [&](auto& marchOne) { return marchOne(origin, direction, tGeometry, behind); });
 }
 
 template <class Isa>
@@ -299,9 +313,10 @@ RayRecord Tracer::traceIn(glm::vec3 origin, glm::vec3 direction, float tGeometry
 }
 
 template <class Isa, class Real>
-RayValue<Real> Tracer::castIn(const glm::vec<3, Real>& origin, const glm::vec<3, Real>& direction, Real tGeometry) const {
+RayValue<Real> Tracer::castIn(const glm::vec<3, Real>& origin, const glm::vec<3, Real>& direction,
+                              Real tGeometry) const {
   const auto R = march<Isa, Real, void>(origin, glm::normalize(direction), tGeometry,
-                                   glm::vec<3, Real>(settings_.background), nullptr);
+                                        glm::vec<3, Real>(settings_.background), nullptr);
   RayValue<Real> v;
   v.C = R.C;
   v.A = R.A;
@@ -351,12 +366,12 @@ Image Tracer::renderIn(const Camera& camera, int width, int height, const ImageR
           for (int px = x0; px < x1; ++px) {
             const std::size_t i = std::size_t(py) * std::size_t(width) + std::size_t(px);
             const glm::vec3 D = frame.pixelDirection(float(px), float(py), width, height);
-            const float tGeom = options.geometry.distance ? options.geometry.distance[i]
-                                                          : std::numeric_limits<float>::infinity();
-            const glm::vec3 B = (options.geometry.color && options.geometry.distance &&
-                                 std::isfinite(options.geometry.distance[i]))
-                                    ? options.geometry.color[i]
-                                    : settings_.background;
+            const float tGeom =
+                options.geometry.distance ? options.geometry.distance[i] : std::numeric_limits<float>::infinity();
+            const glm::vec3 B =
+                (options.geometry.color && options.geometry.distance && std::isfinite(options.geometry.distance[i]))
+                    ? options.geometry.color[i]
+                    : settings_.background;
             const auto R = marchOne(camera.eye, D, tGeom, B);
             image.pixels[i] = R.pixel;
             samplesHere += std::uint64_t(R.samplesTaken);
@@ -396,11 +411,8 @@ Image Tracer::renderIn(const Camera& camera, int width, int height, const ImageR
 
 template <>
 const MarchPath& marchPathOf<Isa>() {
-  static const MarchPath path{SimdPath::VVRT_SIMD_PATH,
-                              &Tracer::traceIn<Isa>,
-                              &Tracer::castIn<Isa, float>,
-                              &Tracer::castIn<Isa, double>,
-                              &Tracer::renderIn<Isa>};
+  static const MarchPath path{SimdPath::VVRT_SIMD_PATH, &Tracer::traceIn<Isa>, &Tracer::castIn<Isa, float>,
+                              &Tracer::castIn<Isa, double>, &Tracer::renderIn<Isa>};
   return path;
 }
 

@@ -31,10 +31,22 @@ const char* toString(DType type) {
 }
 
 bool parseDType(const std::string& text, DType& out) {
-  if (text == "uint8" || text == "u8") { out = DType::UInt8; return true; }
-  if (text == "uint16" || text == "u16") { out = DType::UInt16; return true; }
-  if (text == "int16" || text == "i16") { out = DType::Int16; return true; }
-  if (text == "float32" || text == "f32" || text == "float") { out = DType::Float32; return true; }
+  if (text == "uint8" || text == "u8") {
+    out = DType::UInt8;
+    return true;
+  }
+  if (text == "uint16" || text == "u16") {
+    out = DType::UInt16;
+    return true;
+  }
+  if (text == "int16" || text == "i16") {
+    out = DType::Int16;
+    return true;
+  }
+  if (text == "float32" || text == "f32" || text == "float") {
+    out = DType::Float32;
+    return true;
+  }
   return false;
 }
 
@@ -50,16 +62,16 @@ std::size_t bytesPerVoxel(DType type) {
 
 Volume::Volume(glm::ivec3 dims, DType type, glm::vec3 spacing) : dims_(dims), dtype_(type) {
   if (dims.x < 1 || dims.y < 1 || dims.z < 1) {
-    throw VolumeError("volume dimensions must be at least 1 each, got " + std::to_string(dims.x) +
-                      "x" + std::to_string(dims.y) + "x" + std::to_string(dims.z));
+    throw VolumeError("volume dimensions must be at least 1 each, got " + std::to_string(dims.x) + "x" +
+                      std::to_string(dims.y) + "x" + std::to_string(dims.z));
   }
   // Overflow-checked product: the size in bytes must fit in size_t (and in a sane limit).
   std::size_t count = 1;
   for (int i = 0; i < 3; ++i) {
     const auto n = static_cast<std::size_t>(dims[i]);
     if (count > std::numeric_limits<std::size_t>::max() / n) {
-      throw VolumeError("volume dimensions overflow: " + std::to_string(dims.x) + "x" +
-                        std::to_string(dims.y) + "x" + std::to_string(dims.z));
+      throw VolumeError("volume dimensions overflow: " + std::to_string(dims.x) + "x" + std::to_string(dims.y) + "x" +
+                        std::to_string(dims.z));
     }
     count *= n;
   }
@@ -87,8 +99,8 @@ Volume::Volume(glm::ivec3 dims, DType type, glm::vec3 spacing) : dims_(dims), dt
 void Volume::setSpacing(glm::vec3 spacing) {
   for (int i = 0; i < 3; ++i) {
     if (!(spacing[i] > 0.0f) || !std::isfinite(spacing[i])) {
-      throw VolumeError("volume spacing must be positive and finite, got " + std::to_string(spacing.x) +
-                        "," + std::to_string(spacing.y) + "," + std::to_string(spacing.z));
+      throw VolumeError("volume spacing must be positive and finite, got " + std::to_string(spacing.x) + "," +
+                        std::to_string(spacing.y) + "," + std::to_string(spacing.z));
     }
   }
   spacing_ = spacing;
@@ -104,8 +116,14 @@ void Volume::setValueRange(float lo, float hi) {
 
 void Volume::updateDensityMap() {
   switch (dtype_) {
-    case DType::UInt8: densityScale_ = 1.0f / 255.0f; densityOffset_ = 0.0f; return;
-    case DType::UInt16: densityScale_ = 1.0f / 65535.0f; densityOffset_ = 0.0f; return;
+    case DType::UInt8:
+      densityScale_ = 1.0f / 255.0f;
+      densityOffset_ = 0.0f;
+      return;
+    case DType::UInt16:
+      densityScale_ = 1.0f / 65535.0f;
+      densityOffset_ = 0.0f;
+      return;
     case DType::Int16:
     case DType::Float32: {
       const float lo = valueRange_.x, hi = valueRange_.y;

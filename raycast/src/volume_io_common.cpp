@@ -181,7 +181,8 @@ void applyHints(DataLayout& layout, const VolumeLayoutHints& hints, const std::s
     const glm::vec3 s = *hints.spacing;
     for (int i = 0; i < 3; ++i) {
       if (!(s[i] > 0.0f) || !std::isfinite(s[i])) {
-        fail(path, "the given spacing " + number(s.x) + "," + number(s.y) + "," + number(s.z) + " must be positive and finite");
+        fail(path, "the given spacing " + number(s.x) + "," + number(s.y) + "," + number(s.z) +
+                       " must be positive and finite");
       }
     }
     layout.spacing = s;
@@ -189,24 +190,26 @@ void applyHints(DataLayout& layout, const VolumeLayoutHints& hints, const std::s
   if (hints.valueRange) {
     const glm::vec2 r = *hints.valueRange;
     if (!std::isfinite(r.x) || !std::isfinite(r.y) || !(r.x < r.y)) {
-      fail(path, "the given value range [" + number(r.x) + ", " + number(r.y) +
-                     "] must be finite with low < high");
+      fail(path, "the given value range [" + number(r.x) + ", " + number(r.y) + "] must be finite with low < high");
     }
     layout.valueRange = r;
   }
 }
 
 void applyHeaderHints(DataLayout& layout, const VolumeLayoutHints& hints, const std::string& path) {
-  const std::string ignored = "; the header is the authority on the layout (--dims, --dtype and --endian apply to headerless raw files only)";
+  const std::string ignored =
+      "; the header is the authority on the layout (--dims, --dtype and --endian apply to headerless raw files only)";
   if (hints.dims && *hints.dims != layout.dims) {
-    fail(path, "the given dimensions " + dimsText(*hints.dims) + " disagree with the header's " + dimsText(layout.dims) + ignored);
+    fail(path, "the given dimensions " + dimsText(*hints.dims) + " disagree with the header's " +
+                   dimsText(layout.dims) + ignored);
   }
   if (hints.dtype && sourceTypeOf(*hints.dtype) != layout.type) {
     fail(path, std::string("the given type ") + toString(sourceTypeOf(*hints.dtype)) + " disagrees with the header's " +
                    toString(layout.type) + ignored);
   }
   if (hints.bigEndian && *hints.bigEndian != layout.bigEndian && sourceBytes(layout.type) > 1) {
-    fail(path, std::string("the given byte order ") + (*hints.bigEndian ? "big" : "little") + " disagrees with the header's" + ignored);
+    fail(path, std::string("the given byte order ") + (*hints.bigEndian ? "big" : "little") +
+                   " disagrees with the header's" + ignored);
   }
   VolumeLayoutHints rest;
   rest.spacing = hints.spacing;
@@ -238,16 +241,20 @@ Volume readVolumeData(const DataLayout& layout, const std::string& path, const V
   std::optional<ByteStream> stream;
   if (!layout.gzip) {
     std::uint64_t start = layout.fileOffset;
-    if (start > fileSize) fail(layout.dataName, "the data would start at byte " + std::to_string(start) + ", beyond the end of the file (" + std::to_string(fileSize) + " bytes)");
+    if (start > fileSize)
+      fail(layout.dataName, "the data would start at byte " + std::to_string(start) + ", beyond the end of the file (" +
+                                std::to_string(fileSize) + " bytes)");
     if (layout.lineSkip > 0) {
       ByteStream lines(file, start, false, layout.dataName);
       const auto consumed = lines.skipLines(layout.lineSkip);
-      if (!consumed) fail(layout.dataName, "line skip " + std::to_string(layout.lineSkip) + " goes past the end of the file");
+      if (!consumed)
+        fail(layout.dataName, "line skip " + std::to_string(layout.lineSkip) + " goes past the end of the file");
       start += *consumed;
     }
     if (layout.dataAtEnd) {
       if (fileSize - start < srcBytes) {
-        fail(layout.dataName, "truncated: " + what + " needs " + std::to_string(srcBytes) + " bytes of voxel data, the file holds " + std::to_string(fileSize - start));
+        fail(layout.dataName, "truncated: " + what + " needs " + std::to_string(srcBytes) +
+                                  " bytes of voxel data, the file holds " + std::to_string(fileSize - start));
       }
       start = fileSize - srcBytes;
     } else {
@@ -260,21 +267,24 @@ Volume readVolumeData(const DataLayout& layout, const std::string& path, const V
     const std::uint64_t available = fileSize - start;
     if (layout.exactSize && available != srcBytes) {
       fail(layout.dataName, std::string(available < srcBytes ? "too short" : "too long") + ": the file has " +
-                                std::to_string(available) + " bytes but " + what + " needs " + std::to_string(srcBytes) +
-                                " (" + std::to_string(srcWidth) + " per voxel)");
+                                std::to_string(available) + " bytes but " + what + " needs " +
+                                std::to_string(srcBytes) + " (" + std::to_string(srcWidth) + " per voxel)");
     }
     if (available < srcBytes) {
-      fail(layout.dataName, "truncated: " + what + " needs " + std::to_string(srcBytes) + " bytes of voxel data from byte " +
-                                std::to_string(start) + ", the file has only " + std::to_string(available));
+      fail(layout.dataName, "truncated: " + what + " needs " + std::to_string(srcBytes) +
+                                " bytes of voxel data from byte " + std::to_string(start) + ", the file has only " +
+                                std::to_string(available));
     }
     stream.emplace(file, start, false, layout.dataName);
   } else {
-    if (layout.fileOffset > fileSize) fail(layout.dataName, "the compressed data would start beyond the end of the file");
+    if (layout.fileOffset > fileSize)
+      fail(layout.dataName, "the compressed data would start beyond the end of the file");
     const std::uint64_t compressed = fileSize - layout.fileOffset;
     const std::uint64_t needed = saturatingAdd(srcBytes, layout.byteSkip);
     if (needed > saturatingAdd(saturatingMul(compressed, kMaxDeflateRatio), 1024)) {
-      fail(layout.dataName, "truncated or wrong sizes: " + std::to_string(compressed) + " bytes of gzip data cannot hold the " +
-                                std::to_string(needed) + " bytes that " + what + " needs");
+      fail(layout.dataName, "truncated or wrong sizes: " + std::to_string(compressed) +
+                                " bytes of gzip data cannot hold the " + std::to_string(needed) + " bytes that " +
+                                what + " needs");
     }
     {
       // The deflate ratio bounds a claim only loosely (a 2 MB file may claim 2 GB), so the
@@ -284,8 +294,9 @@ Volume readVolumeData(const DataLayout& layout, const std::string& path, const V
       const bool linesOk = layout.lineSkip == 0 || probe.skipLines(layout.lineSkip).has_value();
       const std::uint64_t held = linesOk ? probe.skip(needed) : 0;
       if (held < needed) {
-        fail(layout.dataName, "truncated: the gzip data holds only " + std::to_string(held) + " of the " + std::to_string(needed) +
-                                  " bytes that the skipped header and " + what + " need (checked before allocating)");
+        fail(layout.dataName, "truncated: the gzip data holds only " + std::to_string(held) + " of the " +
+                                  std::to_string(needed) + " bytes that the skipped header and " + what +
+                                  " need (checked before allocating)");
       }
     }
     stream.emplace(file, layout.fileOffset, true, layout.dataName);
@@ -332,8 +343,8 @@ Volume readVolumeData(const DataLayout& layout, const std::string& path, const V
     std::byte* dst = convert ? scratch.data() : out + done * srcWidth;
     const std::size_t got = stream->read(dst, n * srcWidth);
     if (got < n * srcWidth) {
-      fail(layout.dataName, "truncated: the voxel data ends after " + std::to_string(done * srcWidth + got) + " of the " +
-                                std::to_string(srcBytes) + " bytes that " + what + " needs");
+      fail(layout.dataName, "truncated: the voxel data ends after " + std::to_string(done * srcWidth + got) +
+                                " of the " + std::to_string(srcBytes) + " bytes that " + what + " needs");
     }
     if (swap) swapBytes(dst, got, srcWidth);
     if (convert) {

@@ -95,7 +95,8 @@ DataLayout niftiLayout(const std::string& path) {
     ByteStream stream(file, 0, gzip, path);
     const std::size_t got = stream.read(reinterpret_cast<std::byte*>(bytes.data()), kHeaderBytes);
     if (got < kHeaderBytes) {
-      fail(path, "too short for a NIfTI-1 header: " + std::to_string(got) + " bytes, need " + std::to_string(kHeaderBytes));
+      fail(path,
+           "too short for a NIfTI-1 header: " + std::to_string(got) + " bytes, need " + std::to_string(kHeaderBytes));
     }
   }
 
@@ -105,7 +106,8 @@ DataLayout niftiLayout(const std::string& path) {
   bool swap = false;
   if (sizeofHdr != 348) {
     if (byteSwap32(sizeofHdr) == 348u) swap = true;
-    else if (sizeofHdr == 540 || byteSwap32(sizeofHdr) == 540u) fail(path, "NIfTI-2 files are not supported (only NIfTI-1)");
+    else if (sizeofHdr == 540 || byteSwap32(sizeofHdr) == 540u)
+      fail(path, "NIfTI-2 files are not supported (only NIfTI-1)");
     else fail(path, "not a NIfTI-1 file: sizeof_hdr is " + std::to_string(sizeofHdr) + ", expected 348");
   }
   const RawHeader h(bytes, swap);
@@ -114,7 +116,8 @@ DataLayout niftiLayout(const std::string& path) {
       fail(path, "the header is of a two-file NIfTI pair (magic 'ni1', data in a separate .img): not supported");
     }
     fail(path, "not a NIfTI-1 file: the magic at byte 344 is " +
-                   excerpt(std::string_view(reinterpret_cast<const char*>(bytes.data() + 344), 4)) + ", expected 'n+1'");
+                   excerpt(std::string_view(reinterpret_cast<const char*>(bytes.data() + 344), 4)) +
+                   ", expected 'n+1'");
   }
   const int ndim = h.i16(40);
   if (ndim < 1 || ndim > 7) fail(path, "dim[0] = " + std::to_string(ndim) + " is out of range (1 to 7)");
@@ -122,13 +125,15 @@ DataLayout niftiLayout(const std::string& path) {
   for (int i = 1; i <= ndim; ++i) {
     const int n = h.i16(40 + 2 * std::size_t(i));
     if (n < 1) fail(path, "dim[" + std::to_string(i) + "] = " + std::to_string(n) + " must be at least 1");
-    if (i >= 4 && n != 1) fail(path, "4-D volumes are not supported (dim[" + std::to_string(i) + "] = " + std::to_string(n) + ")");
+    if (i >= 4 && n != 1)
+      fail(path, "4-D volumes are not supported (dim[" + std::to_string(i) + "] = " + std::to_string(n) + ")");
   }
   const int datatype = h.i16(70);
   SourceType type;
   if (!sourceTypeOfNifti(datatype, type)) {
-    fail(path, "datatype " + std::to_string(datatype) + " (" + nifti_datatype_string(datatype) +
-                   ") is not supported (uint8, uint16, int16, float32; int8, int32, uint32 and float64 load as float32)");
+    fail(path,
+         "datatype " + std::to_string(datatype) + " (" + nifti_datatype_string(datatype) +
+             ") is not supported (uint8, uint16, int16, float32; int8, int32, uint32 and float64 load as float32)");
   }
   const float voxOffset = h.f32(108);
   // niftilib keeps the offset in an int; the header ends at 348 (352 with the extension flag).

@@ -64,10 +64,24 @@ bool parseReal(std::string_view s, double& out) {
 
 bool parseNrrdType(const std::string& name, SourceType& out) {
   // NRRD's type names and their aliases (format.html "type").
-  if (name == "uchar" || name == "unsigned char" || name == "uint8" || name == "uint8_t") { out = SourceType::UInt8; return true; }
-  if (name == "ushort" || name == "unsigned short" || name == "unsigned short int" || name == "uint16" || name == "uint16_t") { out = SourceType::UInt16; return true; }
-  if (name == "short" || name == "short int" || name == "signed short" || name == "signed short int" || name == "int16" || name == "int16_t") { out = SourceType::Int16; return true; }
-  if (name == "float") { out = SourceType::Float32; return true; }
+  if (name == "uchar" || name == "unsigned char" || name == "uint8" || name == "uint8_t") {
+    out = SourceType::UInt8;
+    return true;
+  }
+  if (name == "ushort" || name == "unsigned short" || name == "unsigned short int" || name == "uint16" ||
+      name == "uint16_t") {
+    out = SourceType::UInt16;
+    return true;
+  }
+  if (name == "short" || name == "short int" || name == "signed short" || name == "signed short int" ||
+      name == "int16" || name == "int16_t") {
+    out = SourceType::Int16;
+    return true;
+  }
+  if (name == "float") {
+    out = SourceType::Float32;
+    return true;
+  }
   return false;
 }
 
@@ -90,8 +104,8 @@ struct Header {
   int dataFileLine = 0;
   std::int64_t byteSkip = 0;
   std::int64_t lineSkip = 0;
-  std::uint64_t dataStart = 0;   // attached data: the byte after the empty line
-  bool headerEnded = false;      // an empty line ended the header
+  std::uint64_t dataStart = 0;  // attached data: the byte after the empty line
+  bool headerEnded = false;     // an empty line ended the header
 };
 
 [[noreturn]] void lineError(const Header& h, int line, const std::string& what) {
@@ -128,7 +142,8 @@ void parseField(Header& h, int line, const std::string& field, std::string_view 
     std::vector<std::int64_t> sizes;
     for (std::string_view w : words(value)) {
       std::int64_t n = 0;
-      if (!parseInteger(w, n) || n < 1 || n > INT_MAX) err("size " + excerpt(w) + " is not an integer from 1 to 2147483647");
+      if (!parseInteger(w, n) || n < 1 || n > INT_MAX)
+        err("size " + excerpt(w) + " is not an integer from 1 to 2147483647");
       sizes.push_back(n);
     }
     if (sizes.empty()) err("no sizes given");
@@ -167,7 +182,8 @@ void parseField(Header& h, int line, const std::string& field, std::string_view 
         const std::size_t comma = inner.find(',');
         const std::string_view part = trim(inner.substr(0, comma));
         double c = 0.0;
-        if (!parseReal(part, c) || !std::isfinite(c)) err("vector component " + excerpt(part) + " is not a finite number");
+        if (!parseReal(part, c) || !std::isfinite(c))
+          err("vector component " + excerpt(part) + " is not a finite number");
         sum += c * c;
         ++components;
         if (comma == std::string_view::npos) break;
@@ -195,18 +211,21 @@ void parseField(Header& h, int line, const std::string& field, std::string_view 
     h.spaceDimension = lower(std::string(value)).find("time") != std::string::npos ? 4 : 3;
   } else if (field == "data file" || field == "datafile") {
     if (value.empty()) err("no file name given");
-    if (value == "LIST" || value.substr(0, 5) == "LIST " || (value.find('%') != std::string_view::npos && words(value).size() >= 4)) {
+    if (value == "LIST" || value.substr(0, 5) == "LIST " ||
+        (value.find('%') != std::string_view::npos && words(value).size() >= 4)) {
       err("data split over several files is not supported");
     }
     h.dataFile = std::string(value);
     h.dataFileLine = line;
   } else if (field == "byte skip" || field == "byteskip") {
     std::int64_t n = 0;
-    if (!parseInteger(value, n) || n < -1 || n > (std::int64_t(1) << 50)) err("must be -1 or a non-negative integer, got " + excerpt(value));
+    if (!parseInteger(value, n) || n < -1 || n > (std::int64_t(1) << 50))
+      err("must be -1 or a non-negative integer, got " + excerpt(value));
     h.byteSkip = n;
   } else if (field == "line skip" || field == "lineskip") {
     std::int64_t n = 0;
-    if (!parseInteger(value, n) || n < 0 || n > (std::int64_t(1) << 50)) err("must be a non-negative integer, got " + excerpt(value));
+    if (!parseInteger(value, n) || n < 0 || n > (std::int64_t(1) << 50))
+      err("must be a non-negative integer, got " + excerpt(value));
     h.lineSkip = n;
   }
   // Every other field (content, kinds, centers, space, space origin, units, min, max, ...) does
@@ -240,7 +259,8 @@ void parseHeader(Header& h, std::string_view text, bool complete) {
     if (line == 1) {
       const bool magic = raw.size() == 8 && raw.substr(0, 4) == "NRRD" &&
                          std::all_of(raw.begin() + 4, raw.end(), [](char c) { return c >= '0' && c <= '9'; });
-      if (!magic) lineError(h, 1, "not a NRRD file: the first line must be the magic NRRD0001..NRRD0005, got " + excerpt(raw));
+      if (!magic)
+        lineError(h, 1, "not a NRRD file: the first line must be the magic NRRD0001..NRRD0005, got " + excerpt(raw));
       continue;
     }
     if (raw.empty()) {  // the empty line ends the header; attached data follows it
@@ -250,14 +270,16 @@ void parseHeader(Header& h, std::string_view text, bool complete) {
     }
     for (char c : raw) {
       const auto u = static_cast<unsigned char>(c);
-      if (u < 0x20 && c != '\t') lineError(h, line, "binary data inside the header (a missing empty line before the data?)");
+      if (u < 0x20 && c != '\t')
+        lineError(h, line, "binary data inside the header (a missing empty line before the data?)");
     }
     if (raw.front() == '#') continue;  // comment
     const std::size_t field = raw.find(": ");
     const std::size_t keyValue = raw.find(":=");
     if (keyValue != std::string_view::npos && (field == std::string_view::npos || keyValue < field)) continue;
     if (field == std::string_view::npos || field == 0) {
-      lineError(h, line, "neither a field ('name: value'), a key/value pair ('key:=value') nor a comment: " + excerpt(raw));
+      lineError(h, line,
+                "neither a field ('name: value'), a key/value pair ('key:=value') nor a comment: " + excerpt(raw));
     }
     const std::string name = lower(normaliseSpaces(raw.substr(0, field)));
     parseField(h, line, name, trim(raw.substr(field + 2)));
@@ -309,13 +331,19 @@ DataLayout nrrdLayout(const std::string& path, bool allowDataOutsideHeaderFolder
   if (!h.sizes) fail(path, "the header has no 'sizes' field");
   const auto dimension = static_cast<std::size_t>(*h.dimension);
   if (h.sizes->size() != dimension) {
-    lineError(h, h.sizesLine, "field 'sizes': " + std::to_string(h.sizes->size()) + " sizes for dimension " + std::to_string(dimension));
+    lineError(
+        h, h.sizesLine,
+        "field 'sizes': " + std::to_string(h.sizes->size()) + " sizes for dimension " + std::to_string(dimension));
   }
   if (h.spacings && h.spacings->size() != dimension) {
-    lineError(h, h.spacingsLine, "field 'spacings': " + std::to_string(h.spacings->size()) + " values for dimension " + std::to_string(dimension));
+    lineError(h, h.spacingsLine,
+              "field 'spacings': " + std::to_string(h.spacings->size()) + " values for dimension " +
+                  std::to_string(dimension));
   }
   if (h.directionLengths && h.directionLengths->size() != dimension) {
-    lineError(h, h.directionsLine, "field 'space directions': " + std::to_string(h.directionLengths->size()) + " entries for dimension " + std::to_string(dimension));
+    lineError(h, h.directionsLine,
+              "field 'space directions': " + std::to_string(h.directionLengths->size()) + " entries for dimension " +
+                  std::to_string(dimension));
   }
 
   DataLayout layout;

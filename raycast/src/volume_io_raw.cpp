@@ -34,9 +34,18 @@ bool parseCount(std::string_view text, std::size_t& i, int& out) {
 bool parseNameDType(const std::string& token, DType& out) {
   const std::string t = io::lower(token);
   if (parseDType(t, out)) return true;
-  if (t == "uchar" || t == "ubyte") { out = DType::UInt8; return true; }
-  if (t == "ushort") { out = DType::UInt16; return true; }
-  if (t == "short") { out = DType::Int16; return true; }
+  if (t == "uchar" || t == "ubyte") {
+    out = DType::UInt8;
+    return true;
+  }
+  if (t == "ushort") {
+    out = DType::UInt16;
+    return true;
+  }
+  if (t == "short") {
+    out = DType::Int16;
+    return true;
+  }
   return false;
 }
 
@@ -120,7 +129,8 @@ std::string jsonExcerpt(const json& value) {
 void applySidecar(const std::string& sidecar, DataLayout& layout, std::optional<glm::ivec3>& dims) {
   const std::uint64_t size = checkReadableFile(sidecar, sidecar);
   if (size > json_input::kMaxFileBytes) {
-    fail(sidecar, "sidecar is " + std::to_string(size) + " bytes, more than a layout needs (limit 1 MiB, docs/limits.md)");
+    fail(sidecar,
+         "sidecar is " + std::to_string(size) + " bytes, more than a layout needs (limit 1 MiB, docs/limits.md)");
   }
   json doc;
   try {
@@ -128,18 +138,21 @@ void applySidecar(const std::string& sidecar, DataLayout& layout, std::optional<
   } catch (const SceneError& e) {
     throw VolumeError(e.what());  // a sidecar is part of the volume
   }
-  if (!doc.is_object()) fail(sidecar, "the sidecar must be a JSON object such as {\"dims\": [256, 256, 128], \"dtype\": \"uint8\"}");
+  if (!doc.is_object())
+    fail(sidecar, "the sidecar must be a JSON object such as {\"dims\": [256, 256, 128], \"dtype\": \"uint8\"}");
 
   for (const auto& [key, value] : doc.items()) {
     if (key == "dims") {
-      if (!value.is_array() || value.size() != 3) fieldError(sidecar, key, "must be an array of 3 positive integers", value);
+      if (!value.is_array() || value.size() != 3)
+        fieldError(sidecar, key, "must be an array of 3 positive integers", value);
       glm::ivec3 d;
       for (int i = 0; i < 3; ++i) {
         const json& v = value[std::size_t(i)];
         if (!v.is_number_integer()) fieldError(sidecar, key, "must be an array of 3 positive integers", value);
         const bool inRange = v.is_number_unsigned() ? v.get<std::uint64_t>() <= std::uint64_t(INT_MAX)
                                                     : (v.get<std::int64_t>() >= 1 && v.get<std::int64_t>() <= INT_MAX);
-        if (!inRange || v.get<std::int64_t>() < 1) fieldError(sidecar, key, "must hold integers from 1 to 2147483647", value);
+        if (!inRange || v.get<std::int64_t>() < 1)
+          fieldError(sidecar, key, "must hold integers from 1 to 2147483647", value);
         d[i] = static_cast<int>(v.get<std::int64_t>());
       }
       dims = d;
@@ -154,13 +167,15 @@ void applySidecar(const std::string& sidecar, DataLayout& layout, std::optional<
       else if (value == "big") layout.bigEndian = true;
       else fieldError(sidecar, key, "must be \"little\" or \"big\"", value);
     } else if (key == "spacing") {
-      if (!value.is_array() || value.size() != 3) fieldError(sidecar, key, "must be an array of 3 positive numbers", value);
+      if (!value.is_array() || value.size() != 3)
+        fieldError(sidecar, key, "must be an array of 3 positive numbers", value);
       glm::vec3 s;
       for (int i = 0; i < 3; ++i) {
         const json& v = value[std::size_t(i)];
         if (!v.is_number()) fieldError(sidecar, key, "must be an array of 3 positive numbers", value);
         s[i] = v.get<float>();
-        if (!(s[i] > 0.0f) || !std::isfinite(s[i])) fieldError(sidecar, key, "must hold positive finite numbers", value);
+        if (!(s[i] > 0.0f) || !std::isfinite(s[i]))
+          fieldError(sidecar, key, "must hold positive finite numbers", value);
       }
       layout.spacing = s;
     } else if (key == "range") {
@@ -168,7 +183,8 @@ void applySidecar(const std::string& sidecar, DataLayout& layout, std::optional<
         fieldError(sidecar, key, "must be an array [low, high] of 2 numbers", value);
       }
       const glm::vec2 r(value[0].get<float>(), value[1].get<float>());
-      if (!std::isfinite(r.x) || !std::isfinite(r.y) || !(r.x < r.y)) fieldError(sidecar, key, "must be finite with low < high", value);
+      if (!std::isfinite(r.x) || !std::isfinite(r.y) || !(r.x < r.y))
+        fieldError(sidecar, key, "must be finite with low < high", value);
       layout.valueRange = r;
     } else {
       fail(sidecar, "unknown field " + excerpt(key) + " (known: dims, dtype, endian, spacing, range)");

@@ -123,7 +123,8 @@ std::size_t ByteStream::inflateSome(std::byte* dst, std::size_t n) {
       // No progress possible with the input at hand: only legitimate when it was all used.
       if (zs.avail_in > 0 && out == 0 && zs.avail_in == inBefore) fail(name_, "corrupt gzip data");
     } else if (ret != Z_OK) {
-      fail(name_, std::string("corrupt gzip data (") + (zs.msg != nullptr ? zs.msg : "zlib error " + std::to_string(ret)) + ")");
+      fail(name_, std::string("corrupt gzip data (") +
+                      (zs.msg != nullptr ? zs.msg : "zlib error " + std::to_string(ret)) + ")");
     }
   }
   return produced;

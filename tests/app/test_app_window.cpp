@@ -13,10 +13,10 @@
 
 #include "vvrt/app/commands/cli.h"
 #include "vvrt/raycast/image.h"
-#include "vvrt/tests/support/lsan_mesa.h"
-#include "vvrt/tests/support/test_output.h"
 #include "vvrt/tests/support/display_test.h"
+#include "vvrt/tests/support/lsan_mesa.h"
 #include "vvrt/tests/support/scoped_env.h"
+#include "vvrt/tests/support/test_output.h"
 
 namespace vvrt::cli {
 namespace {
@@ -51,8 +51,8 @@ class UiWindow : public test::DisplayTest {};
 TEST_F(UiWindow, VvrtWithTheUiRunsFiveFramesAndExitsCleanly) {
   const fs::path png = outputDir() / "window_ui.png";
   fs::remove(png);
-  const int code = run({"--volume", "builtin:sphere", "--dims", "24,24,24", "--tf", "preset:sphere",
-                             "--frames", "5", "--window", "1280x800", "--screenshot", png.string()});
+  const int code = run({"--volume", "builtin:sphere", "--dims", "24,24,24", "--tf", "preset:sphere", "--frames", "5",
+                        "--window", "1280x800", "--screenshot", png.string()});
   ASSERT_EQ(code, 0);
   ASSERT_TRUE(fs::exists(png));
   int w = 0, h = 0;
@@ -63,7 +63,7 @@ TEST_F(UiWindow, VvrtWithTheUiRunsFiveFramesAndExitsCleanly) {
   // --no-ui: the bare scene; the panels cover a good part of the window.
   const fs::path bare = outputDir() / "window_no_ui.png";
   ASSERT_EQ(run({"--volume", "builtin:sphere", "--dims", "24,24,24", "--tf", "preset:sphere", "--frames", "5",
-                      "--window", "1280x800", "--no-ui", "--screenshot", bare.string()}),
+                 "--window", "1280x800", "--no-ui", "--screenshot", bare.string()}),
             0);
   int w2 = 0, h2 = 0;
   const std::vector<std::uint8_t> plain = readPngRgb8(bare.string(), w2, h2);
@@ -77,8 +77,8 @@ TEST(DesktopCli, WithoutADisplayTheCommandLineWritesTheFallbackPng) {
   ScopedEnv noWayland("WAYLAND_DISPLAY", nullptr);
   const fs::path png = outputDir() / "cli_no_display.png";
   fs::remove(png);
-  const int code = run({"--frames", "3", "--window", "200x150", "--volume", "builtin:sphere",
-                             "--no-display-out", png.string()});
+  const int code =
+      run({"--frames", "3", "--window", "200x150", "--volume", "builtin:sphere", "--no-display-out", png.string()});
   EXPECT_EQ(code, 0);
   ASSERT_TRUE(fs::exists(png)) << "no PNG at " << png;
   int w = 0, h = 0;

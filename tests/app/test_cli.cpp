@@ -15,8 +15,8 @@
 #include <nlohmann/json.hpp>
 
 #include "vvrt/app/commands/cli.h"
-#include "vvrt/tests/support/test_volumes.h"
 #include "vvrt/raycast/image.h"
+#include "vvrt/tests/support/test_volumes.h"
 
 namespace vvrt {
 namespace {
@@ -64,8 +64,8 @@ TEST(Cli, RenderWritesThePngAndTheStats) {
   test::ScratchDir dir;
   const std::string png = dir.file("X.png"), stats = dir.file("S.json");
   // A red background (the default scene's is not this test's business) marks the empty corner.
-  const std::vector<std::string> args = {"render", "--volume", "builtin:sphere", "--size", "32x32", "--out", png,
-                                         "--stats", stats, "--background", "1,0,0"};
+  const std::vector<std::string> args = {"render",  "--volume", "builtin:sphere", "--size", "32x32", "--out", png,
+                                         "--stats", stats,      "--background",   "1,0,0"};
   const CliResult r = runCli(args);
   ASSERT_EQ(r.code, 0) << describe(args, r);
   int w = 0, h = 0;
@@ -75,7 +75,8 @@ TEST(Cli, RenderWritesThePngAndTheStats) {
   ASSERT_EQ(rgb.size(), std::size_t(32 * 32 * 3));
   // The sphere is in the middle of the default view; the corner shows the background.
   const std::size_t centre = std::size_t(3 * (16 * 32 + 16)), corner = 0;
-  EXPECT_FALSE(rgb[centre] == 255 && rgb[centre + 1] == 0 && rgb[centre + 2] == 0) << "the sphere should cover the centre";
+  EXPECT_FALSE(rgb[centre] == 255 && rgb[centre + 1] == 0 && rgb[centre + 2] == 0)
+      << "the sphere should cover the centre";
   EXPECT_EQ(rgb[corner], 255);
   EXPECT_EQ(rgb[corner + 1], 0);
   EXPECT_EQ(rgb[corner + 2], 0);
@@ -93,16 +94,32 @@ TEST(Cli, RenderWritesThePngAndTheStats) {
   // The volume (64³ uint8 by default) and the image are part of what the render touched.
   EXPECT_GE(s["bytes"].get<std::uint64_t>(), std::uint64_t(64 * 64 * 64) + 32u * 32u * 3u);
   const double ms = s["render_ms"].get<double>(), sps = s["samples_per_second"].get<double>();
-  if (ms > 0) { EXPECT_NEAR(sps, double(samples) / (ms / 1000.0), 1e-6 * sps); }
+  if (ms > 0) {
+    EXPECT_NEAR(sps, double(samples) / (ms / 1000.0), 1e-6 * sps);
+  }
   EXPECT_GT(sps, 0.0);
 }
 
 TEST(Cli, RenderSaveSceneReproducesTheImage) {
   // docs/scene-format.md: the scene `--save-scene` writes renders the same image.
   test::ScratchDir dir;
-  const std::vector<std::string> first = {"render", "--volume", "builtin:sphere", "--dims", "16,16,16", "--size", "12x9",
-                                          "--compositing", "maximum", "--step", "0.6", "--eye", "0.3,1.2,1.7",
-                                          "--out", dir.file("a.png"), "--save-scene", dir.file("scene.json")};
+  const std::vector<std::string> first = {"render",
+                                          "--volume",
+                                          "builtin:sphere",
+                                          "--dims",
+                                          "16,16,16",
+                                          "--size",
+                                          "12x9",
+                                          "--compositing",
+                                          "maximum",
+                                          "--step",
+                                          "0.6",
+                                          "--eye",
+                                          "0.3,1.2,1.7",
+                                          "--out",
+                                          dir.file("a.png"),
+                                          "--save-scene",
+                                          dir.file("scene.json")};
   const CliResult a = runCli(first);
   ASSERT_EQ(a.code, 0) << describe(first, a);
   const std::vector<std::string> second = {"render", "--scene", dir.file("scene.json"), "--out", dir.file("b.png")};
@@ -159,7 +176,7 @@ TEST(Cli, BadFlagsAndFilesFailWithAMessageNamingThem) {
     const CliResult r = runCli(args);
     EXPECT_NE(r.code, 0) << describe(args, r);
     EXPECT_NE(r.err.find(c.mentions), std::string::npos) << "the message should name " << c.mentions << "\n"
-                                                          << describe(args, r);
+                                                         << describe(args, r);
     EXPECT_FALSE(std::filesystem::exists(png)) << describe(args, r);
     std::filesystem::remove(png);
   }
@@ -183,8 +200,8 @@ TEST(Cli, ExitCodesFollowTheDocs) {
 TEST(Cli, TraceWritesOnePixelsRay) {
   test::ScratchDir dir;
   const std::string out = dir.file("T.json");
-  const std::vector<std::string> args = {"trace", "--volume", "builtin:sphere", "--virtual-screen", "3x2",
-                                         "--pixel", "1,1", "--out", out};
+  const std::vector<std::string> args = {
+      "trace", "--volume", "builtin:sphere", "--virtual-screen", "3x2", "--pixel", "1,1", "--out", out};
   const CliResult r = runCli(args);
   ASSERT_EQ(r.code, 0) << describe(args, r);
   const json j = readJson(out);
@@ -208,21 +225,26 @@ TEST(Cli, TraceWritesOnePixelsRay) {
   }
   // The table ends in the ray's colour, and rgb8 is its 8-bit form.
   EXPECT_EQ(ray["samples"].back()["A"], ray["A"]);
-  for (int c = 0; c < 3; ++c) { EXPECT_EQ(ray["rgb8"][c].get<int>(), int(toByte(ray["color"][c].get<float>()))); }
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_EQ(ray["rgb8"][c].get<int>(), int(toByte(ray["color"][c].get<float>())));
+  }
 }
 
 TEST(Cli, TraceWritesTheWholeScreenInRowOrder) {
   test::ScratchDir dir;
-  const std::vector<std::string> args = {"trace", "--volume", "builtin:sphere", "--dims", "12,12,12",
-                                         "--virtual-screen", "3x2", "--out", dir.file("all.json")};
+  const std::vector<std::string> args = {"trace",  "--volume", "builtin:sphere",
+                                         "--dims", "12,12,12", "--virtual-screen",
+                                         "3x2",    "--out",    dir.file("all.json")};
   const CliResult r = runCli(args);
   ASSERT_EQ(r.code, 0) << describe(args, r);
   const json j = readJson(dir.file("all.json"));
   ASSERT_EQ(j["rays"].size(), 6u);
-  for (int i = 0; i < 6; ++i) { EXPECT_EQ(j["rays"][std::size_t(i)]["pixel"], json::array({i % 3, i / 3})) << i; }
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_EQ(j["rays"][std::size_t(i)]["pixel"], json::array({i % 3, i / 3})) << i;
+  }
   // Standard output when --out is '-'.
-  const std::vector<std::string> toStdout = {"trace", "--volume", "builtin:sphere", "--dims", "12,12,12",
-                                             "--virtual-screen", "2x1", "--out", "-"};
+  const std::vector<std::string> toStdout = {
+      "trace", "--volume", "builtin:sphere", "--dims", "12,12,12", "--virtual-screen", "2x1", "--out", "-"};
   const CliResult s = runCli(toStdout);
   ASSERT_EQ(s.code, 0) << describe(toStdout, s);
   EXPECT_EQ(json::parse(s.out)["rays"].size(), 2u);
@@ -231,13 +253,12 @@ TEST(Cli, TraceWritesTheWholeScreenInRowOrder) {
 TEST(Cli, TraceRejectsPixelsOffTheScreen) {
   test::ScratchDir dir;
   const std::string out = dir.file("T.json");
-  for (const std::vector<std::string>& extra : {std::vector<std::string>{"--pixel", "5,5"},
-                                               std::vector<std::string>{"--pixel", "3,0"},
-                                               std::vector<std::string>{"--pixel", "-1,0"},
-                                               std::vector<std::string>{"--pixel", "1"},
-                                               std::vector<std::string>{"--pixel", "1,1,1"}}) {
-    std::vector<std::string> args = {"trace", "--volume", "builtin:sphere", "--dims", "8,8,8", "--virtual-screen", "3x2",
-                                     "--out", out};
+  for (const std::vector<std::string>& extra :
+       {std::vector<std::string>{"--pixel", "5,5"}, std::vector<std::string>{"--pixel", "3,0"},
+        std::vector<std::string>{"--pixel", "-1,0"}, std::vector<std::string>{"--pixel", "1"},
+        std::vector<std::string>{"--pixel", "1,1,1"}}) {
+    std::vector<std::string> args = {
+        "trace", "--volume", "builtin:sphere", "--dims", "8,8,8", "--virtual-screen", "3x2", "--out", out};
     args.insert(args.end(), extra.begin(), extra.end());
     const CliResult r = runCli(args);
     EXPECT_NE(r.code, 0) << describe(args, r);
@@ -245,8 +266,8 @@ TEST(Cli, TraceRejectsPixelsOffTheScreen) {
     EXPECT_FALSE(std::filesystem::exists(out)) << describe(args, r);
   }
   for (const char* screen : {"0x2", "65x1", "3"}) {
-    const std::vector<std::string> args = {"trace", "--volume", "builtin:sphere", "--dims", "8,8,8",
-                                           "--virtual-screen", screen, "--out", out};
+    const std::vector<std::string> args = {
+        "trace", "--volume", "builtin:sphere", "--dims", "8,8,8", "--virtual-screen", screen, "--out", out};
     const CliResult r = runCli(args);
     EXPECT_NE(r.code, 0) << describe(args, r);
     EXPECT_FALSE(r.err.empty()) << describe(args, r);

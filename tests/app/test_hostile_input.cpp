@@ -5,6 +5,8 @@
 // damaged: no PNG, no stray *.tmp-* file, a FIFO, device, symlink or 0600 file left as it was.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -12,8 +14,6 @@
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <sys/stat.h>
 
 #include "vvrt/app/commands/cli.h"
 #include "vvrt/tests/support/test_volumes.h"
@@ -69,13 +69,16 @@ class Hostile : public ::testing::Test {
     std::string line = "vvrt";
     for (const auto& a : args) line += " " + a;
     EXPECT_EQ(r.code, code) << line << "\n" << r.err;
-    for (const auto& n : named) EXPECT_NE(r.err.find(n), std::string::npos) << line << ": '" << n << "' not in: " << r.err;
+    for (const auto& n : named)
+      EXPECT_NE(r.err.find(n), std::string::npos) << line << ": '" << n << "' not in: " << r.err;
     EXPECT_FALSE(fs::exists(png)) << line << ": wrote " << png;
     EXPECT_EQ(temporaryFiles(), 0u) << line;
     return r;
   }
   CliResult render(std::vector<std::string> extra, int code, const std::vector<std::string>& named) {
-    const auto given = [&](const std::string& flag) { return std::find(extra.begin(), extra.end(), flag) != extra.end(); };
+    const auto given = [&](const std::string& flag) {
+      return std::find(extra.begin(), extra.end(), flag) != extra.end();
+    };
     std::vector<std::string> args = {"render", "--size", "8x8"};
     if (!given("--out")) args.insert(args.end(), {"--out", png});
     if (!given("--volume") && !given("--scene")) args.insert(args.end(), {"--volume", "builtin:sphere"});
@@ -89,7 +92,8 @@ class Hostile : public ::testing::Test {
   }
   std::size_t temporaryFiles() const {
     std::size_t n = 0;
-    for (const auto& e : fs::recursive_directory_iterator(dir.path())) n += e.path().filename().string().find(".tmp-") != std::string::npos;
+    for (const auto& e : fs::recursive_directory_iterator(dir.path()))
+      n += e.path().filename().string().find(".tmp-") != std::string::npos;
     return n;
   }
 };
@@ -112,7 +116,8 @@ TEST_F(Hostile, DeepNestingInASceneOrSidecarIsRefusedNotACrash) {
 // ---- Hangs and unbounded memory ----
 
 TEST_F(Hostile, MaxSegmentsIsBounded) {
-  const std::string s = scene("ms.json", R"({"volume": {"source": "builtin:sphere"}, "render": {"max_segments": 2147483647, "step": 1e-7}})");
+  const std::string s = scene(
+      "ms.json", R"({"volume": {"source": "builtin:sphere"}, "render": {"max_segments": 2147483647, "step": 1e-7}})");
   render({"--scene", s}, 1, {s, "render.max_segments", "262144"});
 }
 
@@ -190,7 +195,8 @@ TEST_F(Hostile, SceneIntegersBeyond32BitsAreRefused) {
 
 TEST_F(Hostile, HugeLightingCoefficientsAreRefusedRatherThanNaNPixels) {
   for (const std::string field : {"ambient", "diffuse", "specular"}) {
-    const std::string s = scene("light.json", R"({"volume": {"source": "builtin:sphere"}, "render": {")" + field + R"(": 3e38}})");
+    const std::string s =
+        scene("light.json", R"({"volume": {"source": "builtin:sphere"}, "render": {")" + field + R"(": 3e38}})");
     render({"--scene", s}, 1, {s, "render." + field, "100"});
   }
 }
@@ -222,7 +228,9 @@ TEST_F(Hostile, ADetachedHeaderCannotShowFilesOutsideItsFolder) {
   const std::string nhdr = dir.file("in/h.nhdr");
   writeText(nhdr, "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: raw\ndata file: ../secret.raw\n");
   render({"--volume", nhdr}, 1, {nhdr, "leaves the header's folder", "--allow-data-outside"});
-  writeText(nhdr, "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: raw\ndata file: ../../../../../../etc/passwd\n");
+  writeText(
+      nhdr,
+      "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: raw\ndata file: ../../../../../../etc/passwd\n");
   render({"--volume", nhdr}, 1, {nhdr, "leaves the header's folder"});
   writeText(nhdr, "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: raw\ndata file: h.nhdr\n");
   render({"--volume", nhdr}, 1, {nhdr, "the header itself"});
@@ -233,8 +241,10 @@ TEST_F(Hostile, ADetachedHeaderCannotShowFilesOutsideItsFolder) {
 
 TEST_F(Hostile, SpaceDirectionsWithTooFewComponentsAreRefused) {
   const std::string nrrd = dir.file("d.nrrd");
-  writeText(nrrd, "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nspace directions: (1,0) (0,1,0) (0,0,1)\nencoding: raw\n\n" +
-                      std::string(8, '\1'));
+  writeText(
+      nrrd,
+      "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nspace directions: (1,0) (0,1,0) (0,0,1)\nencoding: raw\n\n" +
+          std::string(8, '\1'));
   render({"--volume", nrrd}, 1, {nrrd + ":5", "space directions", "2 components"});
 }
 

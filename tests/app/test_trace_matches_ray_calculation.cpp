@@ -29,8 +29,9 @@ Scene smallScene(const std::string& builtin, Compositing method) {
   Scene s;
   s.volume.source = "builtin:" + builtin;
   s.volume.builtinDims = glm::ivec3(20, 18, 16);
-  s.transferFunction = TransferFunction({ControlPoint{0.0f, {0, 0, 0, 0}}, ControlPoint{0.3f, {0.2f, 0.4f, 1.0f, 0.05f}},
-                                         ControlPoint{0.7f, {1.0f, 0.6f, 0.2f, 0.4f}}, ControlPoint{1.0f, {1, 1, 1, 0.8f}}});
+  s.transferFunction =
+      TransferFunction({ControlPoint{0.0f, {0, 0, 0, 0}}, ControlPoint{0.3f, {0.2f, 0.4f, 1.0f, 0.05f}},
+                        ControlPoint{0.7f, {1.0f, 0.6f, 0.2f, 0.4f}}, ControlPoint{1.0f, {1, 1, 1, 0.8f}}});
   s.render.compositing = method;
   s.render.stepVoxels = 0.7f;
   s.render.isoValue = 0.45f;
@@ -44,8 +45,8 @@ glm::vec3 v3(const json& j) { return {f(j[0]), f(j[1]), f(j[2])}; }
 json vvrtTrace(const Scene& scene, glm::ivec2 pixel, const test::ScratchDir& dir) {
   const std::string scenePath = dir.file("scene.json"), out = dir.file("trace.json");
   writeFileAtomic(scenePath, sceneToJson(scene));
-  const std::vector<std::string> args = {"trace", "--scene", scenePath, "--pixel",
-                                         std::to_string(pixel.x) + "," + std::to_string(pixel.y), "--out", out};
+  const std::vector<std::string> args = {
+      "trace", "--scene", scenePath, "--pixel", std::to_string(pixel.x) + "," + std::to_string(pixel.y), "--out", out};
   EXPECT_EQ(cli::run(args), 0);
   std::ifstream in(out);
   const json j = json::parse(in);
@@ -113,8 +114,10 @@ struct MethodCase {
 };
 
 TEST(RayCalculation, TableEqualsVvrtTraceForEveryMethod) {
-  const MethodCase cases[] = {{Compositing::Accumulate, false, false}, {Compositing::Accumulate, true, true},
-                              {Compositing::Maximum, false, false},    {Compositing::Average, false, false},
+  const MethodCase cases[] = {{Compositing::Accumulate, false, false},
+                              {Compositing::Accumulate, true, true},
+                              {Compositing::Maximum, false, false},
+                              {Compositing::Average, false, false},
                               {Compositing::First, false, true}};
   for (const MethodCase& c : cases) {
     SCOPED_TRACE(std::string(toString(c.method)) + (c.earlyTermination ? " ERT" : "") + (c.lighting ? " lit" : ""));

@@ -9,16 +9,16 @@
 #include "vvrt/tests/support/lsan_mesa.h"
 
 #define GLM_ENABLE_EXPERIMENTAL
-#include <glm/gtx/quaternion.hpp>
-
 #include <cstdio>
+
+#include <glm/gtx/quaternion.hpp>
 
 #include "vvrt/engine/desktop/desktop_app.h"
 #include "vvrt/engine/scene/teaching_scene.h"
-#include "vvrt/ui/desktop_ui_extension.h"
 #include "vvrt/raycast/image.h"
 #include "vvrt/raycast/procedural.h"
 #include "vvrt/tests/xr/xr_app_fixture.h"
+#include "vvrt/ui/desktop_ui_extension.h"
 #include "vvrt/xr/xr_extension.h"
 #include "vvrt/xr/xr_math.h"
 
@@ -53,14 +53,15 @@ class XrWorldPanel : public test::XrRuntimeTest {
     auto right = [&](bool select, bool menuDown) {
       return json{{"grip", pose(at, aim)}, {"aim", pose(at, aim)}, {"select", select}, {"menu", menuDown}};
     };
-    useScript({{"interaction_profile", "/interaction_profiles/khr/simple_controller"},
-               {"view", {{"size", {160, 120}}}},
-               {"keyframes",
-                {{{"frame", 0}, {"head", pose(at, aim)}, {"left", {{"present", false}}}, {"right", right(false, false)}},
-                 {{"frame", 3}, {"right", right(false, menu)}},
-                 {{"frame", 4}, {"right", right(false, false)}},
-                 {{"frame", 8}, {"right", right(true, false)}},
-                 {{"frame", 11}, {"right", right(false, false)}}}}});
+    useScript(
+        {{"interaction_profile", "/interaction_profiles/khr/simple_controller"},
+         {"view", {{"size", {160, 120}}}},
+         {"keyframes",
+          {{{"frame", 0}, {"head", pose(at, aim)}, {"left", {{"present", false}}}, {"right", right(false, false)}},
+           {{"frame", 3}, {"right", right(false, menu)}},
+           {{"frame", 4}, {"right", right(false, false)}},
+           {{"frame", 8}, {"right", right(true, false)}},
+           {{"frame", 11}, {"right", right(false, false)}}}}});
     engine::DesktopOptions d;
     d.frames = 14;
     d.windowSize = glm::ivec2(320, 200);

@@ -98,12 +98,10 @@ const int kRegistered = [] {
     Compositing compositing;
     bool lighting;
   };
-  const Method methods[] = {{"accumulate", Compositing::Accumulate, false},
-                            {"accumulate_lit", Compositing::Accumulate, true},
-                            {"average", Compositing::Average, false},
-                            {"maximum", Compositing::Maximum, false},
-                            {"first", Compositing::First, false},
-                            {"first_lit", Compositing::First, true}};
+  const Method methods[] = {
+      {"accumulate", Compositing::Accumulate, false}, {"accumulate_lit", Compositing::Accumulate, true},
+      {"average", Compositing::Average, false},       {"maximum", Compositing::Maximum, false},
+      {"first", Compositing::First, false},           {"first_lit", Compositing::First, true}};
   const DType types[] = {DType::UInt8, DType::UInt16, DType::Int16, DType::Float32};
   for (const Method& m : methods)
     for (DType t : types) {

@@ -9,21 +9,21 @@
 //                               (median over the run, as `vvrt --xr --frames N` reports it)
 // Run: build/<dir>/tests/bench/bench_xr_frame  (the test runtime is used unless XR_RUNTIME_JSON
 // is set; VVRT_XR_SCRIPT / VVRT_XR_DUMP_DIR are the runtime's own variables).
-#include <benchmark/benchmark.h>
-#include <nlohmann/json.hpp>
-
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 
+#include <benchmark/benchmark.h>
+#include <nlohmann/json.hpp>
+
 #include "vvrt/engine/desktop/desktop_app.h"
-#include "vvrt/tests/engine/xvfb_server.h"
 #include "vvrt/engine/gl/glfw_context.h"
-#include "vvrt/xr/headset.h"
-#include "vvrt/xr/interaction.h"
 #include "vvrt/engine/session/live_scene.h"
 #include "vvrt/raycast/procedural.h"
+#include "vvrt/tests/engine/xvfb_server.h"
+#include "vvrt/xr/headset.h"
+#include "vvrt/xr/interaction.h"
 #include "vvrt/xr/xr_extension.h"
 
 namespace {
@@ -58,10 +58,11 @@ struct Environment {
     };
     const json s{{"view", {{"size", {size, size}}}},
                  {"interaction_profile", "/interaction_profiles/oculus/touch_controller"},
-                 {"keyframes", {{{"frame", 0},
-                                 {"head", {{"position", {0, 1.6, 0}}, {"orientation", {0, 0, 0, 1}}}},
-                                 {"left", hand(-0.2f)},
-                                 {"right", hand(0.2f)}}}}};
+                 {"keyframes",
+                  {{{"frame", 0},
+                    {"head", {{"position", {0, 1.6, 0}}, {"orientation", {0, 0, 0, 1}}}},
+                    {"left", hand(-0.2f)},
+                    {"right", hand(0.2f)}}}}};
     const std::string path = (std::filesystem::temp_directory_path() / "vvrt-bench-xr-script.json").string();
     std::ofstream(path) << s.dump();
     setenv("VVRT_XR_SCRIPT", path.c_str(), 1);

@@ -21,7 +21,6 @@
 #include <string>
 #include <vector>
 
-#include "vvrt/tests/support/lsan_mesa.h"
 #include "vvrt/engine/gl/framebuffer.h"
 #include "vvrt/engine/gl/gl_context.h"
 #include "vvrt/engine/render/frame_renderer.h"
@@ -31,6 +30,7 @@
 #include "vvrt/raycast/image.h"
 #include "vvrt/raycast/procedural.h"
 #include "vvrt/raycast/tracer.h"
+#include "vvrt/tests/support/lsan_mesa.h"
 
 namespace vvrt::engine {
 namespace {
@@ -55,11 +55,11 @@ TransferFunction fogTf() {
 
 // The opaque analytic sphere, per pixel of the camera's image (row 0 at the top).
 struct SphereGeometry {
-  std::vector<float> distance;       // along the pixel's ray, +inf: none (CPU)
-  std::vector<glm::vec3> colour;     // byte/255, so both paths see the same colour
-  std::vector<std::uint8_t> rgb8;    // GL colour texture
-  std::vector<float> depth;          // GL window depth in [0,1], 1: none
-  std::size_t pixels = 0;            // pixels the sphere covers
+  std::vector<float> distance;     // along the pixel's ray, +inf: none (CPU)
+  std::vector<glm::vec3> colour;   // byte/255, so both paths see the same colour
+  std::vector<std::uint8_t> rgb8;  // GL colour texture
+  std::vector<float> depth;        // GL window depth in [0,1], 1: none
+  std::size_t pixels = 0;          // pixels the sphere covers
 };
 
 const glm::vec3 kSphereCentre(0.04f, -0.03f, 0.02f);
@@ -192,7 +192,8 @@ std::vector<bool> knifeEdges(const Volume& volume, const TransferFunction& tf, c
   std::vector<bool> exempt(reference.pixels.size(), false);
   auto mark = [&](const Image& moved) {
     for (std::size_t i = 0; i < exempt.size(); ++i) {
-      const glm::vec3 d = glm::abs(glm::clamp(moved.pixels[i], 0.0f, 1.0f) - glm::clamp(reference.pixels[i], 0.0f, 1.0f));
+      const glm::vec3 d =
+          glm::abs(glm::clamp(moved.pixels[i], 0.0f, 1.0f) - glm::clamp(reference.pixels[i], 0.0f, 1.0f));
       if (std::max({d.x, d.y, d.z}) > 1.0f / 255.0f) exempt[i] = true;
     }
   };
@@ -348,10 +349,10 @@ TEST_F(DepthCompositing, FrameRendererShowsGeometryInFrontAndHidesItBehind) {
   const glm::ivec2 behindPixel = projectToPixel(view, behind.centre);
   const glm::ivec3 f = at(hybrid, frontPixel), b = at(hybrid, behindPixel), v = at(volumeOnly, behindPixel);
   const glm::ivec3 fb = at(broken, frontPixel);
-  std::cout << "front sphere pixel (" << frontPixel.x << "," << frontPixel.y << "): " << f.x << "," << f.y << ","
-            << f.z << " (depth compositing off: " << fb.x << "," << fb.y << "," << fb.z << "); behind sphere pixel ("
-            << behindPixel.x << "," << behindPixel.y << "): " << b.x << "," << b.y << "," << b.z
-            << ", volume alone " << v.x << "," << v.y << "," << v.z << "\n";
+  std::cout << "front sphere pixel (" << frontPixel.x << "," << frontPixel.y << "): " << f.x << "," << f.y << "," << f.z
+            << " (depth compositing off: " << fb.x << "," << fb.y << "," << fb.z << "); behind sphere pixel ("
+            << behindPixel.x << "," << behindPixel.y << "): " << b.x << "," << b.y << "," << b.z << ", volume alone "
+            << v.x << "," << v.y << "," << v.z << "\n";
   // In front: the sphere's red, lit (ambient 0.3 at the least), not the volume's green.
   EXPECT_GT(f.x, 70);
   EXPECT_LT(f.y, 40);

@@ -27,10 +27,8 @@ const KeyBinding& bindingFor(int key) {
 // The state a frame's shortcuts change, as the window builds it.
 struct Frame {
   explicit Frame(const Scene& scene)
-      : live(scene, std::make_shared<const Volume>(makeBuiltinVolume("sphere", glm::ivec3(8)))),
-        orbit(scene.camera),
-        render(scene.render),
-        animation(live.animation.settings()) {}
+      : live(scene, std::make_shared<const Volume>(makeBuiltinVolume("sphere", glm::ivec3(8)))), orbit(scene.camera),
+        render(scene.render), animation(live.animation.settings()) {}
   void press(int key) {
     KeyActionTarget target{render, animation, live, orbit, start, renderScale, close};
     bindingFor(key).apply(target);

@@ -18,11 +18,11 @@
 #include <vector>
 
 #include "vvrt/engine/desktop/desktop_app.h"
-#include "vvrt/tests/support/lsan_mesa.h"
-#include "vvrt/tests/support/display_test.h"
 #include "vvrt/raycast/image.h"
 #include "vvrt/raycast/procedural.h"
 #include "vvrt/raycast/scene.h"
+#include "vvrt/tests/support/display_test.h"
+#include "vvrt/tests/support/lsan_mesa.h"
 
 namespace vvrt::engine {
 namespace {

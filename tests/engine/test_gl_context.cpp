@@ -13,22 +13,20 @@
 #include <string>
 #include <vector>
 
-#include "vvrt/tests/support/lsan_mesa.h"
 #include "vvrt/engine/gl/framebuffer.h"
 #include "vvrt/engine/gl/gl_check.h"
 #include "vvrt/engine/gl/gl_context.h"
 #include "vvrt/engine/gl/gl_log.h"
 #include "vvrt/engine/gl/osmesa_context.h"
 #include "vvrt/engine/gl/shader.h"
+#include "vvrt/tests/support/lsan_mesa.h"
 
 namespace vvrt::gl {
 namespace {
 
 // Exact in 8 bits: k/255 converts back to k (GL's float -> unorm8 rounds to nearest).
 constexpr std::uint8_t kRed = 51, kGreen = 102, kBlue = 204;
-glm::vec4 unorm(int r, int g, int b, int a = 255) {
-  return glm::vec4(float(r), float(g), float(b), float(a)) / 255.0f;
-}
+glm::vec4 unorm(int r, int g, int b, int a = 255) { return glm::vec4(float(r), float(g), float(b), float(a)) / 255.0f; }
 
 // A triangle covering the viewport from gl_VertexID alone (no vertex buffer; core profile
 // still needs a vertex array bound).
@@ -49,8 +47,7 @@ void main() { fragColour = uColour; }
 ShaderStageSource stage(std::string part) { return {"#version 330 core", {std::move(part)}}; }
 
 // Counts pixels of an RGB8 image that differ from (r, g, b).
-std::size_t countOther(const std::vector<std::uint8_t>& rgb, std::uint8_t r, std::uint8_t g,
-                       std::uint8_t b) {
+std::size_t countOther(const std::vector<std::uint8_t>& rgb, std::uint8_t r, std::uint8_t g, std::uint8_t b) {
   std::size_t n = 0;
   for (std::size_t i = 0; i + 2 < rgb.size(); i += 3) {
     n += (rgb[i] != r || rgb[i + 1] != g || rgb[i + 2] != b) ? 1 : 0;
@@ -165,8 +162,7 @@ TEST_F(OsMesa, FramebufferOfImpossibleSizeFailsWithMessage) {
 
 TEST_F(OsMesa, FullScreenTriangleDrawsUniformColour) {
   ShaderProgram program("uniform colour");
-  ASSERT_TRUE(program.build(stage(kFullScreenVertex), stage(kUniformColourFragment)))
-      << program.lastError();
+  ASSERT_TRUE(program.build(stage(kFullScreenVertex), stage(kUniformColourFragment))) << program.lastError();
   EXPECT_EQ(program.state(), ProgramState::Ready);
 
   Framebuffer target({40, 30});
@@ -187,10 +183,10 @@ TEST_F(OsMesa, FullScreenTriangleDrawsUniformColour) {
 
 TEST_F(OsMesa, SourcePartsFollowTheVersionLine) {
   // The fragment stage in three parts: declarations, a helper, main.
-  ShaderStageSource fragment{"#version 330 core",
-                             {"uniform vec4 uColour;\nout vec4 fragColour;",
-                              "vec4 halve(vec4 c) { return vec4(c.rgb * 0.5, c.a); }",
-                              "void main() { fragColour = halve(uColour); }"}};
+  ShaderStageSource fragment{
+      "#version 330 core",
+      {"uniform vec4 uColour;\nout vec4 fragColour;", "vec4 halve(vec4 c) { return vec4(c.rgb * 0.5, c.a); }",
+       "void main() { fragColour = halve(uColour); }"}};
   ShaderProgram program("parts");
   ASSERT_TRUE(program.build(stage(kFullScreenVertex), fragment)) << program.lastError();
   Framebuffer target({8, 8});
@@ -215,12 +211,11 @@ TEST_F(OsMesa, FailedCompileKeepsPreviousProgramAndLogsItsName) {
   program.setUniform("uColour", unorm(kRed, kGreen, kBlue));
 
   LogCapture capture;
-  EXPECT_FALSE(program.build(stage(kFullScreenVertex),
-                             stage("out vec4 fragColour;\nvoid main() { fragColour = oops; }")));
+  EXPECT_FALSE(
+      program.build(stage(kFullScreenVertex), stage("out vec4 fragColour;\nvoid main() { fragColour = oops; }")));
   EXPECT_EQ(program.state(), ProgramState::FailedKeptPrevious);
   EXPECT_EQ(program.id(), good);
-  EXPECT_TRUE(capture.contains("'tinted background' (fragment): compile failed", LogLevel::Error))
-      << capture.text();
+  EXPECT_TRUE(capture.contains("'tinted background' (fragment): compile failed", LogLevel::Error)) << capture.text();
   EXPECT_TRUE(capture.contains("oops", LogLevel::Error)) << capture.text();  // the info log
   EXPECT_NE(program.lastError().find("compile failed"), std::string::npos);
 
@@ -244,13 +239,11 @@ TEST_F(OsMesa, FirstBuildThatFailsToLinkIsFailedAndUseBindsNothing) {
   ShaderProgram program("mismatched varyings");
   LogCapture capture;
   // Each stage compiles, but the vertex stage writes vUv as a vec2 and this one reads a vec3.
-  EXPECT_FALSE(program.build(stage(kFullScreenVertex),
-                             stage("in vec3 vUv;\nout vec4 fragColour;\n"
-                                   "void main() { fragColour = vec4(vUv, 1.0); }")));
+  EXPECT_FALSE(program.build(stage(kFullScreenVertex), stage("in vec3 vUv;\nout vec4 fragColour;\n"
+                                                             "void main() { fragColour = vec4(vUv, 1.0); }")));
   EXPECT_EQ(program.state(), ProgramState::Failed);
   EXPECT_FALSE(program.usable());
-  EXPECT_TRUE(capture.contains("program 'mismatched varyings': link failed", LogLevel::Error))
-      << capture.text();
+  EXPECT_TRUE(capture.contains("program 'mismatched varyings': link failed", LogLevel::Error)) << capture.text();
   EXPECT_FALSE(program.use());
   program.setUniform("uColour", glm::vec4(1.0f));  // a no-op, not a crash
   EXPECT_EQ(glGetError(), GLenum(GL_NO_ERROR));
@@ -271,7 +264,8 @@ TEST_F(OsMesa, UnknownUniformWarnsOnce) {
 // normal for the raycaster's per-method programs: a debug line, not a warning.
 TEST_F(OsMesa, ACompiledOutUniformIsADebugLineNotAWarning) {
   ShaderProgram program("compiled out");
-  ASSERT_TRUE(program.build(stage(kFullScreenVertex), stage(std::string("uniform float uUnused;\n") + kUniformColourFragment)));
+  ASSERT_TRUE(
+      program.build(stage(kFullScreenVertex), stage(std::string("uniform float uUnused;\n") + kUniformColourFragment)));
   LogCapture capture;
   program.setUniform("uUnused", 1.0f);
   EXPECT_EQ(capture.count(LogLevel::Warning), 0u) << capture.text();
@@ -283,8 +277,7 @@ TEST_F(OsMesa, CheckedCallNamesCallErrorAndLocation) {
   LogCapture capture;
   const bool clean = VVRT_GL_CHECK(glEnable(0xDEAD));
   EXPECT_FALSE(clean);
-  EXPECT_TRUE(capture.contains("GL_INVALID_ENUM after glEnable(0xDEAD) at ", LogLevel::Error))
-      << capture.text();
+  EXPECT_TRUE(capture.contains("GL_INVALID_ENUM after glEnable(0xDEAD) at ", LogLevel::Error)) << capture.text();
   EXPECT_TRUE(capture.contains("test_gl_context.cpp:", LogLevel::Error)) << capture.text();
   // The same error also came through KHR_debug, inside the call.
   if (context_->info().debugOutput) {

@@ -21,13 +21,22 @@ class GlHandleTest : public testing::Test {
 };
 
 TEST_F(GlHandleTest, DeletesItsNameOnceWhenItGoes) {
-  { TestHandle h(7); EXPECT_EQ(h.get(), 7u); }
+  {
+    TestHandle h(7);
+    EXPECT_EQ(h.get(), 7u);
+  }
   EXPECT_EQ(deleted, std::vector<unsigned int>{7});
 }
 
 TEST_F(GlHandleTest, NameZeroIsNoneAndNeverDeleted) {
-  { TestHandle h; EXPECT_FALSE(h); }
-  { TestHandle h(0); EXPECT_FALSE(h); }
+  {
+    TestHandle h;
+    EXPECT_FALSE(h);
+  }
+  {
+    TestHandle h(0);
+    EXPECT_FALSE(h);
+  }
   EXPECT_TRUE(deleted.empty());
 }
 

@@ -6,10 +6,11 @@
 
 #include <glad/gl.h>
 #define GLFW_INCLUDE_NONE
+#include <dlfcn.h>
+
 #include <GLFW/glfw3.h>
 #include <X11/Xlib.h>
 #include <X11/Xutil.h>
-#include <dlfcn.h>
 
 // From GLFW/glfw3native.h (GLFW_EXPOSE_NATIVE_X11), declared here because that header also
 // wants Xrandr's headers (libxrandr-dev), which nothing else needs.
@@ -24,11 +25,11 @@ extern "C" Window glfwGetX11Window(GLFWwindow* window);
 #include <string>
 #include <vector>
 
-#include "vvrt/tests/support/lsan_mesa.h"
-#include "vvrt/tests/support/display_test.h"
 #include "vvrt/engine/gl/gl_context.h"
 #include "vvrt/engine/gl/gl_log.h"
 #include "vvrt/engine/gl/glfw_context.h"
+#include "vvrt/tests/support/display_test.h"
+#include "vvrt/tests/support/lsan_mesa.h"
 
 namespace vvrt::gl {
 namespace {
@@ -45,8 +46,7 @@ std::vector<std::uint8_t> readBuffer(GLenum buffer, glm::ivec2 size) {
   return rgba;
 }
 
-std::size_t countOther(const std::vector<std::uint8_t>& rgba, std::uint8_t r, std::uint8_t g,
-                       std::uint8_t b) {
+std::size_t countOther(const std::vector<std::uint8_t>& rgba, std::uint8_t r, std::uint8_t g, std::uint8_t b) {
   std::size_t n = 0;
   for (std::size_t i = 0; i + 3 < rgba.size(); i += 4) {
     n += (rgba[i] != r || rgba[i + 1] != g || rgba[i + 2] != b) ? 1 : 0;
@@ -65,8 +65,8 @@ std::vector<unsigned long> windowPixelsOnServer(GLFWwindow* window, glm::ivec2 s
   if (getImage == nullptr || sync == nullptr) return {};
   Display* display = glfwGetX11Display();
   sync(display, False);  // the swap's XPutImage has reached the server
-  XImage* image = getImage(display, glfwGetX11Window(window), 0, 0, unsigned(size.x),
-                           unsigned(size.y), AllPlanes, ZPixmap);
+  XImage* image =
+      getImage(display, glfwGetX11Window(window), 0, 0, unsigned(size.x), unsigned(size.y), AllPlanes, ZPixmap);
   if (image == nullptr) return {};
   std::vector<unsigned long> pixels;
   for (int y = 0; y < size.y; ++y) {
@@ -80,7 +80,7 @@ class GlfwWindow : public test::DisplayTest {};
 
 TEST_F(GlfwWindow, OpensClearsReadsBackSwapsAndCloses) {
   constexpr std::uint8_t r = 51, g = 102, b = 204;  // exact in 8 bits
-  for (int round = 0; round < 2; ++round) {  // the second checks GLFW re-initialises cleanly
+  for (int round = 0; round < 2; ++round) {         // the second checks GLFW re-initialises cleanly
     std::string error;
     ContextOptions options;
     options.kind = ContextKind::Glfw;
@@ -116,8 +116,8 @@ TEST_F(GlfwWindow, OpensClearsReadsBackSwapsAndCloses) {
     // buffer copy: it reads zeros there. Reported, not asserted.
     const std::size_t frontWrong = countOther(readBuffer(GL_FRONT, size), r, g, b);
     if (round == 0 && frontWrong != 0) {
-      std::cout << "note: glReadPixels(GL_FRONT) after the swap differs in " << frontWrong
-                << " pixels on " << info.renderer << " (driver keeps no front copy)\n";
+      std::cout << "note: glReadPixels(GL_FRONT) after the swap differs in " << frontWrong << " pixels on "
+                << info.renderer << " (driver keeps no front copy)\n";
     }
     EXPECT_EQ(glGetError(), GLenum(GL_NO_ERROR));
     context->pollEvents();

@@ -47,10 +47,10 @@ std::string explainWorstPixel(const Volume& volume, const TransferFunction& tf, 
   std::ostringstream s;
   s << "pixel (" << px << "," << py << "): GL " << int(gl[3 * worst]) << "," << int(gl[3 * worst + 1]) << ","
     << int(gl[3 * worst + 2]) << " CPU " << int(cpu[3 * worst]) << "," << int(cpu[3 * worst + 1]) << ","
-    << int(cpu[3 * worst + 2]) << std::setprecision(9) << "; CPU ray t0 " << r.t0 << " t1 " << r.t1
-    << " segments " << r.segments << " (chord/dt " << (r.t1 - r.t0) / (settings.stepVoxels * volume.voxelSize())
-    << ") surfaceHit " << r.surfaceHit << " tHit " << r.tHit << "; double reference pixel " << ref.pixel.x * 255
-    << "," << ref.pixel.y * 255 << "," << ref.pixel.z * 255 << " (x255), segments " << ref.segments;
+    << int(cpu[3 * worst + 2]) << std::setprecision(9) << "; CPU ray t0 " << r.t0 << " t1 " << r.t1 << " segments "
+    << r.segments << " (chord/dt " << (r.t1 - r.t0) / (settings.stepVoxels * volume.voxelSize()) << ") surfaceHit "
+    << r.surfaceHit << " tHit " << r.tHit << "; double reference pixel " << ref.pixel.x * 255 << ","
+    << ref.pixel.y * 255 << "," << ref.pixel.z * 255 << " (x255), segments " << ref.segments;
   return s.str();
 }
 
@@ -101,8 +101,8 @@ void checkDataset(const Volume& volume, const Dataset& d) {
   std::vector<std::vector<std::uint8_t>> cpuImages;
   std::size_t exemptTotal = 0;
   std::cout << d.name << " " << volume.dims().x << "x" << volume.dims().y << "x" << volume.dims().z << " "
-            << toString(volume.dtype()) << ", preset " << d.preset << ", " << kSize << "x" << kSize << ", "
-            << gl.info() << "\n";
+            << toString(volume.dtype()) << ", preset " << d.preset << ", " << kSize << "x" << kSize << ", " << gl.info()
+            << "\n";
   for (const RenderSettings& s : cases) {
     const std::string name = caseName(d.name, s);
     SCOPED_TRACE(name);
@@ -144,8 +144,8 @@ void checkDataset(const Volume& volume, const Dataset& d) {
     // Loose sanity bound: the fast path is a different filter, not a different picture.
     EXPECT_GE(a.fractionWithin1(), 0.95) << a.toString();
   }
-  std::cout << "  hardware filter on " << d.name << ": worst max |Δ| " << hw.worstMax << "/255, worst "
-            << std::fixed << std::setprecision(3) << 100.0 * hw.worstWithin1 << " % within 1/255\n";
+  std::cout << "  hardware filter on " << d.name << ": worst max |Δ| " << hw.worstMax << "/255, worst " << std::fixed
+            << std::setprecision(3) << 100.0 * hw.worstWithin1 << " % within 1/255\n";
   gl.forget(volume);
 }
 
@@ -157,9 +157,7 @@ TEST(GoldenGlCpu, MarschnerLobbAgrees) {
 
 TEST(GoldenGlCpu, SphereAgrees) { checkDataset(makeBuiltinVolume("sphere"), {"sphere", "sphere", 0.5f}); }
 
-TEST(GoldenGlCpu, BuckyballAgrees) {
-  checkDataset(makeBuiltinVolume("buckyball"), {"buckyball", "bucky", 0.5f});
-}
+TEST(GoldenGlCpu, BuckyballAgrees) { checkDataset(makeBuiltinVolume("buckyball"), {"buckyball", "bucky", 0.5f}); }
 
 TEST(GoldenGlCpu, MniBrainAgrees) {
   if (!std::filesystem::exists(mniPath())) GTEST_SKIP() << "bundled MNI T1 missing: " << mniPath();

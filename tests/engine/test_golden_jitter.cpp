@@ -24,7 +24,8 @@ void checkJittered(Compositing method, bool lighting) {
   s.lighting = lighting;
   s.isoValue = 0.5f;
   s.jitter = true;
-  const std::string name = std::string("marschner-lobb-jitter-") + toString(method) + "-light" + (lighting ? "On" : "Off");
+  const std::string name =
+      std::string("marschner-lobb-jitter-") + toString(method) + "-light" + (lighting ? "On" : "Off");
   SCOPED_TRACE(name);
   const Image cpuFloat = renderCpu(volume, tf, s, camera);
   const std::vector<std::uint8_t> cpu = toRgb8(cpuFloat);

@@ -199,10 +199,10 @@ TEST_P(SphereCullingTest, RandomScenesDropNoVisibleSphereAndManyHiddenOnes) {
 TEST_P(SphereCullingTest, OffScreenSpheresAreDroppedAndNearPlaneOnesKept) {
   const View v = viewFor(GetParam());
   const std::vector<SphereInstance> spheres = {
-      sphere({0, 0, 1}, 0.8f, 0),         // a large hider
-      sphere({30, 0, 0}, 0.2f, 1),        // far off to the side
-      sphere({0, 0, 4.88f}, 0.03f, 2),    // reaching to within 0.09 of the eye (near plane 0.1)
-      sphere({0, 0, -1}, 0.0f, 3),        // no radius: kept, never hides
+      sphere({0, 0, 1}, 0.8f, 0),       // a large hider
+      sphere({30, 0, 0}, 0.2f, 1),      // far off to the side
+      sphere({0, 0, 4.88f}, 0.03f, 2),  // reaching to within 0.09 of the eye (near plane 0.1)
+      sphere({0, 0, -1}, 0.0f, 3),      // no radius: kept, never hides
   };
   const std::vector<bool> kept = keptBy(spheres, v);
   EXPECT_TRUE(kept[0]);

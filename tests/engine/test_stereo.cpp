@@ -18,12 +18,12 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
-#include "vvrt/tests/support/lsan_mesa.h"
 #include "vvrt/engine/gl/framebuffer.h"
 #include "vvrt/engine/gl/gl_context.h"
 #include "vvrt/engine/render/frame_renderer.h"
 #include "vvrt/engine/render/geometry_pass.h"
 #include "vvrt/engine/render/view.h"
+#include "vvrt/tests/support/lsan_mesa.h"
 
 namespace vvrt::engine {
 namespace {

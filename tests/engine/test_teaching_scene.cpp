@@ -30,8 +30,6 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
-#include "vvrt/tests/support/lsan_mesa.h"
-#include "vvrt/tests/support/test_output.h"
 #include "vvrt/engine/gl/framebuffer.h"
 #include "vvrt/engine/gl/gl_context.h"
 #include "vvrt/engine/gl/gl_log.h"
@@ -45,6 +43,8 @@
 #include "vvrt/raycast/procedural.h"
 #include "vvrt/raycast/scene.h"
 #include "vvrt/raycast/tracer.h"
+#include "vvrt/tests/support/lsan_mesa.h"
+#include "vvrt/tests/support/test_output.h"
 
 namespace vvrt::engine {
 namespace {
@@ -453,7 +453,7 @@ TEST(TeachingScene, HundredThousandSamplesBuildOneSphereEach) {
   ASSERT_GE(samples, 100000u);
   GeometryList list;
   TeachingSceneOptions options;
-  options.maxGhostRays = 1 << 30;  // every sample an instance, ghosts too: the worst case
+  options.maxGhostRays = 1 << 30;                         // every sample an instance, ghosts too: the worst case
   buildTeachingScene(t.input(), options, nullptr, list);  // warm: capacity
   const auto start = Clock::now();
   constexpr int kBuilds = 5;
@@ -461,8 +461,8 @@ TEST(TeachingScene, HundredThousandSamplesBuildOneSphereEach) {
   const double buildMs = msSince(start) / kBuilds;
   EXPECT_EQ(list.spheres.size(), samples);
   EXPECT_EQ(list.quads.size(), 64u * 64u);
-  std::cout << "64x64 screen, " << samples << " samples, " << list.instanceCount() << " instances: trace "
-            << traceMs << " ms, build " << buildMs << " ms\n";
+  std::cout << "64x64 screen, " << samples << " samples, " << list.instanceCount() << " instances: trace " << traceMs
+            << " ms, build " << buildMs << " ms\n";
 
   // By default a dense screen (more rays than maxGhostRays) leaves the transparent samples out,
   // and only those: every sample the TF makes visible is still drawn.
@@ -486,8 +486,8 @@ TEST_F(TeachingSceneGl, SampleSpheresShowTheirColourAndDepth) {
   options.showGrid = false;
   const GeometryList list = buildTeachingScene(t.input(), options);
   // Close enough that a sample's sphere is several pixels across.
-  const View view = pinholeView(glm::vec3(1.5f, 0.8f, 1.5f), glm::vec3(0.0f, 0.0f, 0.1f), glm::vec3(0, 1, 0), 40.0f,
-                                {384, 384});
+  const View view =
+      pinholeView(glm::vec3(1.5f, 0.8f, 1.5f), glm::vec3(0.0f, 0.0f, 0.1f), glm::vec3(0, 1, 0), 40.0f, {384, 384});
   const Rendered image = render(list, view);
   writePng(image, "teaching_scene_samples.png");
 
@@ -562,8 +562,8 @@ TEST_F(TeachingSceneGl, WholeSceneDrawsCleanly) {
   // From the virtual camera's side, behind it: the frustum, the screen and the rays end-on.
   const Camera& cam = t.scene.virtualScreen.camera;
   options.selectedPixel.reset();
-  const View behind = pinholeView(cam.eye + glm::vec3(0.35f, 0.25f, 0.9f), glm::vec3(0.0f), glm::vec3(0, 1, 0), 45.0f,
-                                  {512, 512});
+  const View behind =
+      pinholeView(cam.eye + glm::vec3(0.35f, 0.25f, 0.9f), glm::vec3(0.0f), glm::vec3(0, 1, 0), 45.0f, {512, 512});
   Rendered back = render(buildTeachingScene(t.input(), options), behind);
   writePng(back, "teaching_scene_behind_camera.png");
   const View closeUp = pinholeView(cam.eye + glm::vec3(0.25f, 0.12f, 0.3f), cam.eye + glm::vec3(0.0f, 0.0f, -0.2f),
@@ -661,13 +661,12 @@ TEST_F(TeachingSceneGl, SequentialAnimationGrowsPixelAfterPixel) {
 TEST_F(TeachingSceneGl, SphereImpostorsMatchTheAnalyticSpheres) {
   GeometryList list;
   list.spheres = {{{0.0f, 0.0f, 0.0f}, 0.35f, {0.9f, 0.3f, 0.2f, 1.0f}},
-                  {{0.4f, 0.1f, -0.2f}, 0.3f, {0.2f, 0.8f, 0.3f, 1.0f}},    // cuts into the first
-                  {{-1.3f, 0.5f, -0.4f}, 0.45f, {0.3f, 0.4f, 1.0f, 1.0f}},  // past the left eye's edge
+                  {{0.4f, 0.1f, -0.2f}, 0.3f, {0.2f, 0.8f, 0.3f, 1.0f}},       // cuts into the first
+                  {{-1.3f, 0.5f, -0.4f}, 0.45f, {0.3f, 0.4f, 1.0f, 1.0f}},     // past the left eye's edge
                   {{0.05f, -0.15f, 0.55f}, 0.18f, {0.9f, 0.9f, 0.9f, 0.5f}}};  // a ghost in front
   const float zNear = 0.05f, zFar = 20.0f;
-  std::vector<View> views =
-      stereoViews(glm::vec3(0.3f, 0.2f, 2.2f), glm::vec3(0.0f), glm::vec3(0, 1, 0), 60.0f, {160, 160}, 0.6f, 1.5f,
-                  zNear, zFar);
+  std::vector<View> views = stereoViews(glm::vec3(0.3f, 0.2f, 2.2f), glm::vec3(0.0f), glm::vec3(0, 1, 0), 60.0f,
+                                        {160, 160}, 0.6f, 1.5f, zNear, zFar);
   View ortho = views[0];
   ortho.projection = glm::ortho(-1.2f, 1.2f, -1.2f, 1.2f, zNear, zFar);
   views.push_back(ortho);
@@ -811,10 +810,11 @@ void pixelRay(const View& view, int x, int y, glm::vec3& o, glm::vec3& d) {
 // stereo and orthographic.
 TEST_F(TeachingSceneGl, CylinderImpostorsMatchTheAnalyticCylinders) {
   GeometryList list;
-  list.cylinders = {{{-0.8f, -0.3f, 0.0f}, 0.12f, {0.8f, -0.2f, 0.1f}, 0.0f, {0.9f, 0.3f, 0.2f, 1.0f}},
-                    {{0.1f, -0.7f, -0.3f}, 0.15f, {0.3f, 0.5f, 0.4f}, 0.0f, {0.2f, 0.8f, 0.3f, 1.0f}},  // slant
-                    {{-0.4f, 0.45f, -0.2f}, 0.1f, {-0.35f, 0.5f, 0.6f}, 0.0f, {0.3f, 0.4f, 1.0f, 1.0f}},  // end-on
-                    {{-1.6f, 0.1f, -0.5f}, 0.2f, {-0.9f, 0.9f, -0.5f}, 0.0f, {0.9f, 0.8f, 0.3f, 1.0f}}};  // past the edge
+  list.cylinders = {
+      {{-0.8f, -0.3f, 0.0f}, 0.12f, {0.8f, -0.2f, 0.1f}, 0.0f, {0.9f, 0.3f, 0.2f, 1.0f}},
+      {{0.1f, -0.7f, -0.3f}, 0.15f, {0.3f, 0.5f, 0.4f}, 0.0f, {0.2f, 0.8f, 0.3f, 1.0f}},    // slant
+      {{-0.4f, 0.45f, -0.2f}, 0.1f, {-0.35f, 0.5f, 0.6f}, 0.0f, {0.3f, 0.4f, 1.0f, 1.0f}},  // end-on
+      {{-1.6f, 0.1f, -0.5f}, 0.2f, {-0.9f, 0.9f, -0.5f}, 0.0f, {0.9f, 0.8f, 0.3f, 1.0f}}};  // past the edge
   const float zNear = 0.05f, zFar = 20.0f;
   std::vector<View> views = stereoViews(glm::vec3(0.3f, 0.2f, 2.2f), glm::vec3(0.0f), glm::vec3(0, 1, 0), 60.0f,
                                         {160, 160}, 0.6f, 1.5f, zNear, zFar);
@@ -851,7 +851,8 @@ TEST_F(TeachingSceneGl, CylinderImpostorsMatchTheAnalyticCylinders) {
       for (int x = 1; x + 1 < w; ++x) {
         bool edge = false;
         for (int dy = -1; dy <= 1; ++dy)
-          for (int dx = -1; dx <= 1; ++dx) edge |= shows[std::size_t((y + dy) * w + x + dx)] != shows[std::size_t(y * w + x)];
+          for (int dx = -1; dx <= 1; ++dx)
+            edge |= shows[std::size_t((y + dy) * w + x + dx)] != shows[std::size_t(y * w + x)];
         if (edge) continue;
         const int ci = shows[std::size_t(y * w + x)];
         glm::vec3 expected = kBackground;
@@ -900,27 +901,30 @@ TEST_F(TeachingSceneGl, CylinderImpostorsCoverTheMeshesWithinAPixel) {
   GeometryList scene = buildTeachingScene(t.input(), options);
   scene.boxes.clear();  // the camera body: rays and the lens only
   GeometryList shapes;
-  shapes.cylinders = {{{-0.8f, -0.3f, 0.0f}, 0.05f, {0.8f, -0.2f, 0.1f}, 0.0f, {0.9f, 0.3f, 0.2f, 1.0f}},
-                      {{0.1f, -0.7f, -0.3f}, 0.003f, {0.3f, 0.5f, 0.4f}, 1.0f, {0.2f, 0.8f, 0.3f, 1.0f}},
-                      {{-0.4f, 0.45f, -0.2f}, 0.08f, {-0.35f, 0.5f, 0.6f}, 0.0f, {0.3f, 0.4f, 1.0f, 1.0f}},
-                      {{0.6f, 0.5f, -3.0f}, 0.002f, {0.2f, 0.1f, 3.0f}, 0.5f, {0.9f, 0.8f, 0.3f, 1.0f}},  // through the eye plane
-                      {{-0.7f, -0.6f, 1.0f}, 0.02f, {0.9f, 0.7f, -2.0f}, 2.5f, {0.8f, 0.8f, 0.8f, 1.0f}}};
+  shapes.cylinders = {
+      {{-0.8f, -0.3f, 0.0f}, 0.05f, {0.8f, -0.2f, 0.1f}, 0.0f, {0.9f, 0.3f, 0.2f, 1.0f}},
+      {{0.1f, -0.7f, -0.3f}, 0.003f, {0.3f, 0.5f, 0.4f}, 1.0f, {0.2f, 0.8f, 0.3f, 1.0f}},
+      {{-0.4f, 0.45f, -0.2f}, 0.08f, {-0.35f, 0.5f, 0.6f}, 0.0f, {0.3f, 0.4f, 1.0f, 1.0f}},
+      {{0.6f, 0.5f, -3.0f}, 0.002f, {0.2f, 0.1f, 3.0f}, 0.5f, {0.9f, 0.8f, 0.3f, 1.0f}},  // through the eye plane
+      {{-0.7f, -0.6f, 1.0f}, 0.02f, {0.9f, 0.7f, -2.0f}, 2.5f, {0.8f, 0.8f, 0.8f, 1.0f}}};
   struct Case {
     const GeometryList* list;
     View view;
     std::string name;
   };
-  std::vector<Case> cases = {{&scene, observerView({256, 256}), "scene"},
-                             {&shapes, pinholeView(glm::vec3(0.3f, 0.2f, 2.2f), glm::vec3(0.0f), glm::vec3(0, 1, 0),
-                                                   60.0f, {200, 200}, 0.05f, 20.0f),
-                              "shapes"}};
+  std::vector<Case> cases = {
+      {&scene, observerView({256, 256}), "scene"},
+      {&shapes,
+       pinholeView(glm::vec3(0.3f, 0.2f, 2.2f), glm::vec3(0.0f), glm::vec3(0, 1, 0), 60.0f, {200, 200}, 0.05f, 20.0f),
+       "shapes"}};
   View ortho = cases[1].view;
   ortho.projection = glm::ortho(-1.2f, 1.2f, -1.2f, 1.2f, 0.05f, 20.0f);
   cases.push_back({&shapes, ortho, "shapes-ortho"});
   const Camera& cam = t.scene.virtualScreen.camera;
-  cases.push_back({&scene, pinholeView(cam.eye + glm::vec3(0.35f, 0.25f, 0.9f), glm::vec3(0.0f), glm::vec3(0, 1, 0),
-                                       45.0f, {256, 256}),
-                   "behind-camera"});
+  cases.push_back(
+      {&scene,
+       pinholeView(cam.eye + glm::vec3(0.35f, 0.25f, 0.9f), glm::vec3(0.0f), glm::vec3(0, 1, 0), 45.0f, {256, 256}),
+       "behind-camera"});
   for (const Case& c : cases) {
     pass_->setCylinderDrawing(CylinderDrawing::Mesh);
     const Rendered mesh = render(*c.list, c.view);
@@ -982,8 +986,8 @@ TEST_F(TeachingSceneGl, CylinderImpostorsCoverTheMeshesWithinAPixel) {
         if (i) ++onlyImpostor;
         if ((m && !near(impostor, x, y)) || (i && !near(mesh, x, y))) {
           if (++stray <= 5) {
-            ADD_FAILURE() << c.name << " pixel " << x << "," << y << " is covered by the "
-                          << (m ? "mesh" : "impostor") << " only, with nothing of the other within a pixel";
+            ADD_FAILURE() << c.name << " pixel " << x << "," << y << " is covered by the " << (m ? "mesh" : "impostor")
+                          << " only, with nothing of the other within a pixel";
           }
         }
       }
@@ -1025,7 +1029,8 @@ TEST_F(TeachingSceneGl, ThinCylindersAreShadedAsRoundCylinders) {
     for (int x = side / 2 - 10; x <= side / 2 + 10; ++x) {
       const glm::vec3 got = image.colourAt(x, yTop);
       const glm::vec3 N(0.0f, u, std::sqrt(std::max(1.0f - u * u, 0.0f)));
-      const glm::vec3 expected = glm::vec3(colour) * (shading.ambient + shading.diffuse * std::max(glm::dot(N, L), 0.0f));
+      const glm::vec3 expected =
+          glm::vec3(colour) * (shading.ambient + shading.diffuse * std::max(glm::dot(N, L), 0.0f));
       ++compared;
       if (glm::length(got - expected) > 0.04f && ++off <= 5) {
         ADD_FAILURE() << "pixel " << x << "," << yTop << " (u " << u << "): " << got.x << " " << got.y << " " << got.z
@@ -1170,8 +1175,8 @@ TEST_F(TeachingSceneGl, PrintsFrameTimes) {
         gl::Framebuffer::bindDefault();
         std::cout << c.name << ", " << c.traced.sampleCount() << " samples, " << list.instanceCount()
                   << " instances, spheres as " << (mesh ? "meshes" : "impostors") << ", " << side << "x" << side
-                  << " on " << context_->info().renderer << ": build " << buildMs << " ms, frame " << frameMs
-                  << " ms (" << frames << " frames), " << pass_->stats().drawCalls << " draw calls\n";
+                  << " on " << context_->info().renderer << ": build " << buildMs << " ms, frame " << frameMs << " ms ("
+                  << frames << " frames), " << pass_->stats().drawCalls << " draw calls\n";
       }
     }
   }
@@ -1196,7 +1201,8 @@ double processCpuMs() {  // CPU time of every thread of this process (llvmpipe's
 TEST(TeachingSceneBench, BundledMriGeometryFrameTimes) {
   const char* spec = std::getenv("VVRT_TEACHING_BENCH");
   if (spec == nullptr || *spec == '\0') GTEST_SKIP() << "set VVRT_TEACHING_BENCH=\"SIDE:STEP ...\" to run";
-  const int frames = std::getenv("VVRT_TEACHING_BENCH_FRAMES") ? std::atoi(std::getenv("VVRT_TEACHING_BENCH_FRAMES")) : 9;
+  const int frames =
+      std::getenv("VVRT_TEACHING_BENCH_FRAMES") ? std::atoi(std::getenv("VVRT_TEACHING_BENCH_FRAMES")) : 9;
   const glm::ivec2 size(1024, 768);
   std::string error;
   auto context = gl::createContext(gl::ContextKind::OSMesa, size, "teaching bench", error);
@@ -1206,7 +1212,8 @@ TEST(TeachingSceneBench, BundledMriGeometryFrameTimes) {
   std::string pair;
   while (pairs >> pair) {
     const int side = std::atoi(pair.c_str());
-    const float step = pair.find(':') != std::string::npos ? std::strtof(pair.c_str() + pair.find(':') + 1, nullptr) : 1.0f;
+    const float step =
+        pair.find(':') != std::string::npos ? std::strtof(pair.c_str() + pair.find(':') + 1, nullptr) : 1.0f;
     Scene scene = defaultScene(VVRT_SOURCE_DIR "/assets");
     scene.virtualScreen.width = scene.virtualScreen.height = side;
     scene.render.stepVoxels = step;
@@ -1234,7 +1241,10 @@ TEST(TeachingSceneBench, BundledMriGeometryFrameTimes) {
       if (part == "no-inside") drop([&](const CylinderInstance& c) { return c.radius == inside; });
       if (part == "no-outside") drop([&](const CylinderInstance& c) { return c.radius < inside; });
       if (part == "no-quads") l.quads.clear();
-      if (part == "nothing") { l.spheres.clear(); l.cylinders.clear(); }
+      if (part == "nothing") {
+        l.spheres.clear();
+        l.cylinders.clear();
+      }
     };
     FrameInput in;
     in.geometry = &list;
@@ -1268,14 +1278,14 @@ TEST(TeachingSceneBench, BundledMriGeometryFrameTimes) {
     std::size_t cylinders = 0;
     for (const CylinderInstance& c : list.cylinders) cylinders += c.colour.w >= 1.0f ? 1 : 0;
     std::cout << "bench " << side << "x" << side << " step " << step << ": " << list.spheres.size() << " spheres ("
-              << culled << " culled), " << cylinders << " opaque cylinders; geometry median "
-              << medianOf(total) << " ms (min " << *std::min_element(total.begin(), total.end())
-              << "), opaque median " << medianOf(opaque) << " ms, cull median " << medianOf(cull) << " ms, CPU time (all threads) median " << medianOf(cpu) << " ms ("
-              << total.size() << " frames)\n";
+              << culled << " culled), " << cylinders << " opaque cylinders; geometry median " << medianOf(total)
+              << " ms (min " << *std::min_element(total.begin(), total.end()) << "), opaque median " << medianOf(opaque)
+              << " ms, cull median " << medianOf(cull) << " ms, CPU time (all threads) median " << medianOf(cpu)
+              << " ms (" << total.size() << " frames)\n";
     if (std::getenv("VVRT_TEACHING_BENCH_PNG")) {
       const std::vector<std::uint8_t> rgb = target.readPixelsRgb8();
-      writePngRgb8(std::string(std::getenv("VVRT_TEACHING_BENCH_PNG")) + std::to_string(side) + ".png", size.x,
-                   size.y, rgb);
+      writePngRgb8(std::string(std::getenv("VVRT_TEACHING_BENCH_PNG")) + std::to_string(side) + ".png", size.x, size.y,
+                   rgb);
     }
   }
 }

@@ -37,7 +37,7 @@ TEST(TeachingSession, RetracesOnlyWhenARayInputChanges) {
   session.setImageSize({64, 48});
   session.setRenderSettings(scene.render);  // unchanged values
   VirtualScreen moved = scene.virtualScreen;
-  moved.screenDistance = 0.5f;              // only where the quads are drawn
+  moved.screenDistance = 0.5f;  // only where the quads are drawn
   session.setVirtualScreen(moved);
   session.records();
   EXPECT_EQ(session.traceCount(), 1u);

@@ -82,21 +82,19 @@ class XvfbServer {
   // Reaps the server if it exited within `wait`; true when it is gone.
   bool waitFor(std::chrono::milliseconds wait) { return xserver::reapWithin(pid_, wait); }
 
-  bool launch(const std::string& xvfb, int number, std::chrono::steady_clock::time_point deadline,
-              std::string& error) {
+  bool launch(const std::string& xvfb, int number, std::chrono::steady_clock::time_point deadline, std::string& error) {
     const std::string displayArg = ":" + std::to_string(number);
     const std::string logPath = "/tmp/vvrt-xvfb-" + std::to_string(getpid()) + ".log";
     posix_spawn_file_actions_t actions;
     posix_spawn_file_actions_init(&actions);
     posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, logPath.c_str(),
-                                     O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, logPath.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
     // -noreset: Xvfb otherwise resets when its last client leaves, refusing connections for a
     // moment, and a test that opens a second window right after the first fails at random.
     std::string args[] = {xvfb, displayArg, "-screen", "0", "640x480x24", "-nolisten", "tcp", "-noreset"};
-    char* argv[] = {args[0].data(), args[1].data(), args[2].data(), args[3].data(),
-                    args[4].data(), args[5].data(), args[6].data(), args[7].data(), nullptr};
+    char* argv[] = {args[0].data(), args[1].data(), args[2].data(), args[3].data(), args[4].data(),
+                    args[5].data(), args[6].data(), args[7].data(), nullptr};
     pid_t pid = -1;
     const int rc = posix_spawn(&pid, xvfb.c_str(), &actions, nullptr, argv, environ);
     posix_spawn_file_actions_destroy(&actions);

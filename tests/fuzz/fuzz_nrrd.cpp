@@ -13,7 +13,8 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view input(reinterpret_cast<const char*>(data), size);
   const std::size_t blank = input.find("\n\n");
-  vvrt::fuzz::put("fuzz_nrrd", "in.data", blank == std::string_view::npos ? std::string_view() : input.substr(blank + 2));
+  vvrt::fuzz::put("fuzz_nrrd", "in.data",
+                  blank == std::string_view::npos ? std::string_view() : input.substr(blank + 2));
   const std::string path = vvrt::fuzz::put("fuzz_nrrd", "in.nrrd", input);
   try {
     (void)vvrt::loadVolume(path);

@@ -3,11 +3,11 @@
 // The loaders take paths, not bytes, so each input must be written before it is loaded.
 #pragma once
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <string>
 #include <string_view>
-
-#include <unistd.h>
 
 #include "vvrt/tests/fuzz/volume_io_test_files.h"
 
@@ -15,8 +15,8 @@ namespace vvrt::fuzz {
 
 inline const std::filesystem::path& scratchDir(const char* target) {
   static const std::filesystem::path dir = [target] {
-    const auto d = std::filesystem::temp_directory_path() /
-                   (std::string("vvrt_") + target + "_" + std::to_string(::getpid()));
+    const auto d =
+        std::filesystem::temp_directory_path() / (std::string("vvrt_") + target + "_" + std::to_string(::getpid()));
     std::filesystem::create_directories(d);
     return d;
   }();

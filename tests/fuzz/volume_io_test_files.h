@@ -111,26 +111,26 @@ struct NiftiSpec {
 inline std::string niftiHeader(const NiftiSpec& s) {
   std::string h;
   const bool be = s.bigEndian;
-  append(h, s.sizeofHdr, be);  // 0 sizeof_hdr
-  h.append(32, '\0');          // 4 data_type, 14 db_name, 32 extents
-  h.append(2, '\0');           // 36 session_error
-  h += 'r';                    // 38 regular
-  h += '\0';                   // 39 dim_info
+  append(h, s.sizeofHdr, be);                     // 0 sizeof_hdr
+  h.append(32, '\0');                             // 4 data_type, 14 db_name, 32 extents
+  h.append(2, '\0');                              // 36 session_error
+  h += 'r';                                       // 38 regular
+  h += '\0';                                      // 39 dim_info
   for (std::int16_t d : s.dim) append(h, d, be);  // 40 dim[8]
-  h.append(12, '\0');                               // 56 intent_p1..p3
-  append(h, std::int16_t(0), be);                   // 68 intent_code
-  append(h, s.datatype, be);                        // 70 datatype
-  append(h, s.bitpix, be);                          // 72 bitpix
-  append(h, std::int16_t(0), be);                   // 74 slice_start
-  for (float p : s.pixdim) append(h, p, be);        // 76 pixdim[8]
-  append(h, s.voxOffset, be);                       // 108 vox_offset
-  append(h, s.slope, be);                           // 112 scl_slope
-  append(h, s.inter, be);                           // 116 scl_inter
-  h.append(348 - 120 - 4, '\0');                    // 120 ... 344
+  h.append(12, '\0');                             // 56 intent_p1..p3
+  append(h, std::int16_t(0), be);                 // 68 intent_code
+  append(h, s.datatype, be);                      // 70 datatype
+  append(h, s.bitpix, be);                        // 72 bitpix
+  append(h, std::int16_t(0), be);                 // 74 slice_start
+  for (float p : s.pixdim) append(h, p, be);      // 76 pixdim[8]
+  append(h, s.voxOffset, be);                     // 108 vox_offset
+  append(h, s.slope, be);                         // 112 scl_slope
+  append(h, s.inter, be);                         // 116 scl_inter
+  h.append(348 - 120 - 4, '\0');                  // 120 ... 344
   std::string magic = s.magic;
   magic.resize(4, '\0');
-  h += magic;                                       // 344 magic
-  h.append(4, '\0');                                // 348 extension flag: none
+  h += magic;         // 344 magic
+  h.append(4, '\0');  // 348 extension flag: none
   return h;
 }
 

@@ -91,9 +91,9 @@ TEST(CoreSteps, TheNearCutStartsTheRayAtNOverTheCosine) {
     return core.enterBox(core.boxRay(glm::dvec3(0, 0, -2), glm::dvec3(0, 0, 1), cosine, 1e30), P);
   };
   EXPECT_EQ(start(0.0, 1.0).t0, 1.5);
-  EXPECT_EQ(start(1.0, 1.0).t0, 1.5);   // the cut lies before the box
-  EXPECT_EQ(start(1.8, 1.0).t0, 1.8);   // inside it: the ray starts at the cut
-  EXPECT_EQ(start(0.9, 0.5).t0, 1.8);   // an oblique ray meets the plane n farther out
+  EXPECT_EQ(start(1.0, 1.0).t0, 1.5);  // the cut lies before the box
+  EXPECT_EQ(start(1.8, 1.0).t0, 1.8);  // inside it: the ray starts at the cut
+  EXPECT_EQ(start(0.9, 0.5).t0, 1.8);  // an oblique ray meets the plane n farther out
   EXPECT_EQ(start(1.8, 1.0).t1, 2.5);
   EXPECT_TRUE(start(3.0, 1.0).hitBox);  // the box is still met; the span is empty
   EXPECT_FALSE(start(3.0, 1.0).t1 > start(3.0, 1.0).t0);

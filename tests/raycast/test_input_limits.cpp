@@ -6,14 +6,14 @@
 // file and the field (docs/limits.md).
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <filesystem>
 #include <random>
 #include <string>
 #include <vector>
-
-#include <sys/resource.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include "vvrt/raycast/error.h"
 #include "vvrt/raycast/scene.h"
@@ -69,7 +69,8 @@ TEST(InputLimits, DeepNestingIsRefusedBeforeParsing) {
 TEST(InputLimits, JsonFilesAreReadOnlyUpToTheSizeLimit) {
   test::ScratchDir dir;
   // /dev/zero never ends: the reader stops at the limit instead of growing to gigabytes.
-  expectSays(errorOf([] { (void)TransferFunction::fromFile("/dev/zero"); }), {"/dev/zero", "larger than 1048576 bytes"});
+  expectSays(errorOf([] { (void)TransferFunction::fromFile("/dev/zero"); }),
+             {"/dev/zero", "larger than 1048576 bytes"});
   expectSays(errorOf([] { (void)loadScene("/dev/zero"); }), {"/dev/zero", "larger than", "scene file"});
   const std::string big = dir.file("big.json");
   writeFile(big, "{\"version\": 1" + std::string(2 << 20, ' ') + "}");
@@ -80,7 +81,8 @@ TEST(InputLimits, JsonFilesAreReadOnlyUpToTheSizeLimit) {
 }
 
 TEST(InputLimits, NumbersBeyondDoubleNameTheFile) {
-  expectSays(errorOf([] { (void)sceneFromJson("{\"render\": {\"step\": 1e400}}", "s.json"); }), {"s.json", "out of range", "1e400"});
+  expectSays(errorOf([] { (void)sceneFromJson("{\"render\": {\"step\": 1e400}}", "s.json"); }),
+             {"s.json", "out of range", "1e400"});
   expectSays(errorOf([] { (void)TransferFunction::fromJson("{\"points\": [[1e400, 0, 0, 0, 0]]}", "t.json"); }),
              {"t.json", "out of range"});
 }
@@ -116,8 +118,10 @@ TEST(InputLimits, SceneIntegersAreRangeCheckedWithoutWrapping) {
 
 TEST(InputLimits, TwoTransferFunctionFormsAreReportedBeforeLoadingEither) {
   // The file does not exist: the message must be about the two forms, not the missing file.
-  const std::string m = errorOf(
-      [] { (void)sceneFromJson(R"({"transfer_function": {"preset": "grey", "file": "missing.json"}})", "two.json", "/nonexistent"); });
+  const std::string m = errorOf([] {
+    (void)sceneFromJson(R"({"transfer_function": {"preset": "grey", "file": "missing.json"}})", "two.json",
+                        "/nonexistent");
+  });
   expectSays(m, {"two.json", "exactly one of"});
   EXPECT_EQ(m.find("missing.json"), std::string::npos) << m;
 }
@@ -193,8 +197,10 @@ TEST(InputLimits, LayoutHintsDoNotReinterpretAHeader) {
 TEST(InputLimits, SpaceDirectionsNeedOneComponentPerSpaceAxis) {
   test::ScratchDir dir;
   const std::string nrrd = dir.file("dirs.nrrd");
-  writeFile(nrrd, "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nspace directions: (1,0) (0,1,0) (0,0,1)\nencoding: raw\n\n" +
-                      std::string(8, '\1'));
+  writeFile(
+      nrrd,
+      "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nspace directions: (1,0) (0,1,0) (0,0,1)\nencoding: raw\n\n" +
+          std::string(8, '\1'));
   expectSays(errorOf([&] { (void)loadVolume(nrrd); }), {nrrd + ":5", "space directions", "2 components"});
 }
 
@@ -206,7 +212,8 @@ TEST(InputLimits, DetachedDataStaysInTheHeadersFolder) {
   const std::string head = "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: raw\n";
   const std::string escape = dir.file("inner/escape.nhdr");
   writeFile(escape, head + "data file: ../outside.raw\n");
-  expectSays(errorOf([&] { (void)loadVolume(escape); }), {escape + ":6", "leaves the header's folder", "--allow-data-outside"});
+  expectSays(errorOf([&] { (void)loadVolume(escape); }),
+             {escape + ":6", "leaves the header's folder", "--allow-data-outside"});
   const std::string absolute = dir.file("inner/abs.nhdr");
   writeFile(absolute, head + "data file: /etc/passwd\n");
   expectSays(errorOf([&] { (void)loadVolume(absolute); }), {"leaves the header's folder"});

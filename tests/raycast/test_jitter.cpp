@@ -9,9 +9,9 @@
 #include <set>
 #include <vector>
 
-#include "vvrt/tests/support/test_volumes.h"
 #include "vvrt/raycast/procedural.h"
 #include "vvrt/raycast/tracer.h"
+#include "vvrt/tests/support/test_volumes.h"
 
 namespace vvrt {
 namespace {
@@ -35,7 +35,9 @@ TEST(Jitter, SlabStillTransmitsExactly) {
   const double voxel = 1.0 / 16.0;
   const glm::dvec3 e = test::worldExtent(cube.dims());
   const glm::dvec3 origins[] = {{-2.0, 0.1, -0.2}, {-1.0, -1.0, -1.0}, {-1.3, 0.4, 0.9}, {0.1, 0.02, -0.05}};
-  const glm::dvec3 dirs[] = {{1, 0, 0}, glm::normalize(glm::dvec3(1)), glm::normalize(glm::dvec3(1, -0.31, -0.62)),
+  const glm::dvec3 dirs[] = {{1, 0, 0},
+                             glm::normalize(glm::dvec3(1)),
+                             glm::normalize(glm::dvec3(1, -0.31, -0.62)),
                              glm::normalize(glm::dvec3(0.8, 0.3, -0.2))};
   int partialFirst = 0;
   for (const float a : {0.05f, 0.3f, 0.9f}) {
@@ -70,7 +72,8 @@ TEST(Jitter, SameEntryVoxelSameOffsetFromBothEyes) {
   for (int y = 0; y < 8; ++y) {
     for (int x = 0; x < 8; ++x) {
       // A point well inside entry voxel (x, y) of the z = +0.5 face (voxel centres at (i + ½)/32 − ½).
-      const glm::vec3 target((float(4 * x) + 0.5f) / 32.0f - 0.5f + 0.003f, (float(4 * y) + 0.5f) / 32.0f - 0.5f - 0.002f, 0.5f);
+      const glm::vec3 target((float(4 * x) + 0.5f) / 32.0f - 0.5f + 0.003f,
+                             (float(4 * y) + 0.5f) / 32.0f - 0.5f - 0.002f, 0.5f);
       const RayRecord a = tracer.trace(left, glm::normalize(target - left));
       const RayRecord b = tracer.trace(right, glm::normalize(target - right));
       ASSERT_TRUE(a.hitBox && b.hitBox);

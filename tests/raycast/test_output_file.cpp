@@ -4,15 +4,15 @@
 // survives an error or a SIGTERM/SIGINT in the middle of writing.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
-
-#include <sys/stat.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include "vvrt/raycast/error.h"
 #include "vvrt/raycast/output_file.h"
@@ -32,7 +32,8 @@ std::string contentsOf(const std::string& path) {
 
 std::size_t temporaryFilesIn(const fs::path& dir) {
   std::size_t n = 0;
-  for (const auto& e : fs::directory_iterator(dir)) n += e.path().filename().string().find(".tmp-") != std::string::npos;
+  for (const auto& e : fs::directory_iterator(dir))
+    n += e.path().filename().string().find(".tmp-") != std::string::npos;
   return n;
 }
 
@@ -94,10 +95,11 @@ TEST(OutputFile, AFailingProducerLeavesTheOldFileAndNoTemporary) {
   test::ScratchDir dir;
   const std::string path = dir.file("out.txt");
   std::ofstream(path) << "old";
-  EXPECT_THROW(replaceFileStreaming(path, [](const ByteSink& sink) {
-                 sink("half of it");
-                 throw InputError("the producer failed");
-               }),
+  EXPECT_THROW(replaceFileStreaming(path,
+                                    [](const ByteSink& sink) {
+                                      sink("half of it");
+                                      throw InputError("the producer failed");
+                                    }),
                InputError);
   EXPECT_EQ(contentsOf(path), "old");
   EXPECT_EQ(temporaryFilesIn(dir.path()), 0u);

@@ -92,9 +92,7 @@ TEST(Builtins, TinyAndThinDimsWork) {
   }
 }
 
-TEST(Builtins, NegativeDimsThrowVolumeError) {
-  EXPECT_THROW(makeBuiltinVolume("sphere", {-1, 4, 4}), VolumeError);
-}
+TEST(Builtins, NegativeDimsThrowVolumeError) { EXPECT_THROW(makeBuiltinVolume("sphere", {-1, 4, 4}), VolumeError); }
 
 TEST(Builtins, UnknownNameThrowsListingTheKnownOnes) {
   try {
@@ -103,8 +101,7 @@ TEST(Builtins, UnknownNameThrowsListingTheKnownOnes) {
   } catch (const InputError& e) {
     const std::string message = e.what();
     EXPECT_NE(message.find("teapot"), std::string::npos) << message;
-    for (const BuiltinInfo& info : builtinVolumes())
-      EXPECT_NE(message.find(info.name), std::string::npos) << message;
+    for (const BuiltinInfo& info : builtinVolumes()) EXPECT_NE(message.find(info.name), std::string::npos) << message;
   }
 }
 
@@ -132,8 +129,8 @@ TEST(BuiltinMarschnerLobb, MatchesTheFormulaAtVoxelCentres) {
   const glm::ivec3 probes[] = {{0, 0, 0}, {63, 63, 63}, {32, 32, 32}, {10, 20, 30}, {5, 40, 17}, {63, 0, 31}};
   for (const glm::ivec3 p : probes) {
     // [-1,1]^3 at voxel centres: (2i + 1)/n − 1.
-    const double expected = marschnerLobb((2.0 * p.x + 1.0) / n - 1.0, (2.0 * p.y + 1.0) / n - 1.0,
-                                          (2.0 * p.z + 1.0) / n - 1.0);
+    const double expected =
+        marschnerLobb((2.0 * p.x + 1.0) / n - 1.0, (2.0 * p.y + 1.0) / n - 1.0, (2.0 * p.z + 1.0) / n - 1.0);
     const float stored = v.as<float>()[v.index(p.x, p.y, p.z)];
     EXPECT_NEAR(stored, expected, 1e-6) << p.x << "," << p.y << "," << p.z;
     EXPECT_NEAR(v.density(p.x, p.y, p.z), expected, 1e-6);
@@ -360,10 +357,10 @@ TEST(BuiltinHeadPhantom, SymmetricWhereSheppLoganIs) {
 
 TEST(BuiltinHeadPhantom, ModifiedSheppLoganValues) {
   const Volume v = makeBuiltinVolume("head-phantom");
-  EXPECT_EQ(phantomAt(v, 0.0, 0.0, 0.95), 0.0f);            // outside the head
-  EXPECT_NEAR(phantomAt(v, 0.45, 0.0, 0.0), 0.2f, 0.015f);  // brain: 1 − 0.8 (± shading)
-  EXPECT_NEAR(phantomAt(v, 0.22, 0.0, 0.0), 0.0f, 0.002f);  // right ventricle: 1 − 0.8 − 0.2
-  EXPECT_NEAR(phantomAt(v, 0.0, 0.35, -0.15), 0.3f, 0.02f); // ellipsoid e: brain + 0.1
+  EXPECT_EQ(phantomAt(v, 0.0, 0.0, 0.95), 0.0f);             // outside the head
+  EXPECT_NEAR(phantomAt(v, 0.45, 0.0, 0.0), 0.2f, 0.015f);   // brain: 1 − 0.8 (± shading)
+  EXPECT_NEAR(phantomAt(v, 0.22, 0.0, 0.0), 0.0f, 0.002f);   // right ventricle: 1 − 0.8 − 0.2
+  EXPECT_NEAR(phantomAt(v, 0.0, 0.35, -0.15), 0.3f, 0.02f);  // ellipsoid e: brain + 0.1
   // Skull (density 1) reaches the top of the range; nothing exceeds it.
   const auto* values = v.as<std::uint16_t>();
   EXPECT_EQ(*std::max_element(values, values + v.voxelCount()), 65535);

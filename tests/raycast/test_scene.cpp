@@ -11,10 +11,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "vvrt/tests/support/test_volumes.h"
 #include "vvrt/raycast/error.h"
 #include "vvrt/raycast/scene.h"
 #include "vvrt/raycast/tracer.h"
+#include "vvrt/tests/support/test_volumes.h"
 
 namespace vvrt {
 namespace {
@@ -27,10 +27,9 @@ Scene unusualScene() {
   Scene s;
   s.volume.source = "builtin:sphere";
   s.volume.builtinDims = glm::ivec3(20, 18, 16);
-  s.transferFunction = TransferFunction({ControlPoint{0.1f, {0.0f, 0.1f, 0.2f, 0.0f}},
-                                         ControlPoint{1.0f / 3.0f, {0.7f, 0.3f, 0.9f, 0.15f}},
-                                         ControlPoint{1.0f / 3.0f, {0.2f, 0.8f, 0.1f, 0.4f}},
-                                         ControlPoint{0.95f, {1.0f, 0.95f, 0.9f, 0.7f}}});
+  s.transferFunction = TransferFunction(
+      {ControlPoint{0.1f, {0.0f, 0.1f, 0.2f, 0.0f}}, ControlPoint{1.0f / 3.0f, {0.7f, 0.3f, 0.9f, 0.15f}},
+       ControlPoint{1.0f / 3.0f, {0.2f, 0.8f, 0.1f, 0.4f}}, ControlPoint{0.95f, {1.0f, 0.95f, 0.9f, 0.7f}}});
   RenderSettings& r = s.render;
   r.compositing = Compositing::Accumulate;
   r.stepVoxels = 0.7f;
@@ -156,8 +155,14 @@ std::string withField(const std::string& field, const json& value) {
 }
 
 TEST(Scene, UnknownFieldsAtEveryLevelAreNamed) {
-  const char* fields[] = {"colour",        "volume.colour", "render.colour",         "camera.colour",
-                          "image.colour",  "model.colour",  "virtual_screen.colour", "virtual_screen.camera.colour",
+  const char* fields[] = {"colour",
+                          "volume.colour",
+                          "render.colour",
+                          "camera.colour",
+                          "image.colour",
+                          "model.colour",
+                          "virtual_screen.colour",
+                          "virtual_screen.camera.colour",
                           "transfer_function.colour"};
   for (const char* field : fields) {
     const std::string message = sceneError(withField(field, 1));
@@ -222,8 +227,9 @@ TEST(Scene, WrongTypesAreNamed) {
   EXPECT_NE(sceneError(R"({"render": {"cutoff": 1.5}})").find("cutoff"), std::string::npos);
   EXPECT_NE(sceneError(R"({"camera": {"eye": [0, 0, 0], "target": [0, 0, 0]}})").find("camera"), std::string::npos);
   EXPECT_NE(sceneError(R"({"camera": {"eye": [0, 2, 0], "up": [0, 1, 0]}})").find("parallel"), std::string::npos);
-  EXPECT_NE(sceneError(R"({"transfer_function": {"preset": "bucky", "points": [[0, 0, 0, 0, 0]]}})").find("exactly one"),
-            std::string::npos);
+  EXPECT_NE(
+      sceneError(R"({"transfer_function": {"preset": "bucky", "points": [[0, 0, 0, 0, 0]]}})").find("exactly one"),
+      std::string::npos);
   EXPECT_NE(sceneError("{\"render\": ").find("not valid JSON"), std::string::npos);
   EXPECT_NE(sceneError("[]").find("bad-scene.json"), std::string::npos);
 }

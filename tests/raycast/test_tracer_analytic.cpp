@@ -8,8 +8,8 @@
 #include <cstdio>
 #include <vector>
 
-#include "vvrt/tests/support/test_volumes.h"
 #include "vvrt/raycast/tracer.h"
+#include "vvrt/tests/support/test_volumes.h"
 
 namespace vvrt {
 namespace {
@@ -93,7 +93,9 @@ TEST(TracerAnalytic, PerSampleModeCompositesTheUncorrectedAlphaOncePerSegment) {
     const int expectedN = int(std::ceil(16.0 / double(step) - 1e-9));
     EXPECT_EQ(r.segments, expectedN) << "step " << step;
     EXPECT_NEAR(r.A, 1.0 - std::pow(1.0 - double(a), double(r.segments)), 1e-5) << "step " << step;
-    for (const SampleRecord& sample : r.samples) { EXPECT_FLOAT_EQ(sample.alpha, a) << "step " << step; }
+    for (const SampleRecord& sample : r.samples) {
+      EXPECT_FLOAT_EQ(sample.alpha, a) << "step " << step;
+    }
     const double slab = 1.0 - std::pow(1.0 - double(a), 16.0);
     if (step == 1.0f) {
       EXPECT_NEAR(r.A, slab, 1e-5);
@@ -173,7 +175,7 @@ TEST(TracerAnalytic, AverageOfALinearRampIsItsMean) {
   struct Case {
     double startX, endX;  // world; the end is a geometry cut when inside the box
   };
-  const Case cases[] = {{-2.0, 2.0},                                         // the whole chord
+  const Case cases[] = {{-2.0, 2.0},  // the whole chord
                         {test::worldOfVoxel({0, 0, 0}, dims).x, test::worldOfVoxel({n - 1, 0, 0}, dims).x},
                         {test::worldOfVoxel({3.3, 0, 0}, dims).x, test::worldOfVoxel({20.0, 0, 0}, dims).x},
                         {-2.0, test::worldOfVoxel({9.7, 0, 0}, dims).x}};
@@ -200,7 +202,9 @@ TEST(TracerAnalytic, AverageOfALinearRampIsItsMean) {
       EXPECT_NEAR(r.C.x, expected, 2e-5) << "step " << step << ", from x = " << c.startX << " to " << c.endX;
       EXPECT_FLOAT_EQ(r.A, 1.0f);
       // Cross-check the samples themselves against the exact ramp.
-      for (const SampleRecord& s : r.samples) { EXPECT_NEAR(s.density, density(double(s.position.x)), 2e-5); }
+      for (const SampleRecord& s : r.samples) {
+        EXPECT_NEAR(s.density, density(double(s.position.x)), 2e-5);
+      }
     }
   }
 }
@@ -215,11 +219,15 @@ TEST(TracerAnalytic, MaximumFindsASingleBrightVoxel) {
   const TransferFunction tf = test::rampTF(at0, at1);
   const Tracer tracer(v, tf, test::settingsFor(Compositing::Maximum, 1.0f));
   const RayValue<float> through = tracer.cast(glm::vec3(-3.0f, 0.0f, 0.0f), glm::vec3(1, 0, 0));
-  for (int c = 0; c < 3; ++c) { EXPECT_NEAR(through.C[c], at1[c] * at1.w, 1e-6) << "channel " << c; }
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_NEAR(through.C[c], at1[c] * at1.w, 1e-6) << "channel " << c;
+  }
   EXPECT_NEAR(through.A, at1.w, 1e-6);
   const float away = float(test::worldOfVoxel({4, 2, 4}, v.dims()).y);
   const RayValue<float> far = tracer.cast(glm::vec3(-3.0f, away, 0.0f), glm::vec3(1, 0, 0));
-  for (int c = 0; c < 3; ++c) { EXPECT_NEAR(far.C[c], at0[c] * at0.w, 1e-6) << "channel " << c; }
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_NEAR(far.C[c], at0[c] * at0.w, 1e-6) << "channel " << c;
+  }
   EXPECT_NEAR(far.A, at0.w, 1e-6);
   // Along the other axes too.
   for (const glm::vec3 dir : {glm::vec3(0, 1, 0), glm::vec3(0, 0, -1)}) {
@@ -238,9 +246,8 @@ TEST(TracerAnalytic, FirstHitLandsOnTheIsoSphere) {
   const int n = 64;
   const glm::ivec3 dims(n);
   const double R0 = 0.45, iso = 0.5, radius = R0 * (1.0 - iso);
-  const Volume v = test::fieldVolume(dims, [&](int x, int y, int z) {
-    return 1.0 - glm::length(test::worldOfVoxel(glm::dvec3(x, y, z), dims)) / R0;
-  });
+  const Volume v = test::fieldVolume(
+      dims, [&](int x, int y, int z) { return 1.0 - glm::length(test::worldOfVoxel(glm::dvec3(x, y, z), dims)) / R0; });
   const double delta = test::voxelSize(dims);
   const TransferFunction tf = test::rampTF(glm::vec4(0.2f, 0.4f, 0.6f, 0.1f), glm::vec4(0.8f, 0.6f, 0.4f, 0.9f));
   const glm::vec4 tfIso = tf.evaluate(float(iso));
@@ -265,9 +272,11 @@ TEST(TracerAnalytic, FirstHitLandsOnTheIsoSphere) {
       const double expected = -bq - std::sqrt(bq * bq - cq);
       const RayRecord r = tracer.trace(glm::vec3(ray.origin), glm::vec3(ray.dir));
       ASSERT_TRUE(r.surfaceHit) << "step " << step;
-      EXPECT_NEAR(r.tHit, expected, 0.25 * delta) << "step " << step << ", origin " << ray.origin.x << ","
-                                                  << ray.origin.y << "," << ray.origin.z;
-      for (int c = 0; c < 3; ++c) { EXPECT_NEAR(r.C[c], tfIso[c], 1e-5); }
+      EXPECT_NEAR(r.tHit, expected, 0.25 * delta)
+          << "step " << step << ", origin " << ray.origin.x << "," << ray.origin.y << "," << ray.origin.z;
+      for (int c = 0; c < 3; ++c) {
+        EXPECT_NEAR(r.C[c], tfIso[c], 1e-5);
+      }
       EXPECT_EQ(r.A, 1.0f);
       EXPECT_EQ(r.pixel, r.C);
     }
@@ -291,7 +300,8 @@ TEST(TracerAnalytic, LightingOfAPlanarGradientIsBlinnPhong) {
   // 1/32 × 1/16 × 1/32 world units (spacing 1×2×1 on 32×16×24), so per world unit it is
   // (0.32, 0.32, 0) and N = −(1, 1, 0)/√2 (§7: divided by the world size of a voxel per axis).
   const glm::ivec3 dims(32, 16, 24);
-  const Volume v = test::fieldVolume(dims, [](int x, int y, int) { return 0.01 * x + 0.02 * y; }, glm::vec3(1, 2, 1));
+  const Volume v = test::fieldVolume(
+      dims, [](int x, int y, int) { return 0.01 * x + 0.02 * y; }, glm::vec3(1, 2, 1));
   const glm::vec3 c(0.4f, 0.5f, 0.6f);
   const glm::dvec3 N = -glm::normalize(glm::dvec3(1, 1, 0));
   const double ka = 0.25, kd = 0.75, ks = 0.25, shininess = 32;

@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "vvrt/tests/support/test_volumes.h"
 #include "vvrt/raycast/tracer.h"
+#include "vvrt/tests/support/test_volumes.h"
 
 namespace vvrt {
 namespace {
@@ -88,16 +88,27 @@ std::vector<NamedSettings> extremeSettings() {
   add("step 1", 1.0f, ramp, none);
   add("step 1e-6 (capped)", 1e-6f, ramp, none);
   add("step 1e9", 1e9f, ramp, none);
-  add("cutoff 0", 0.7f, ramp, [](RenderSettings& s) { s.earlyTermination = true; s.opacityCutoff = 0.0f; });
-  add("cutoff 1", 0.7f, ramp, [](RenderSettings& s) { s.earlyTermination = true; s.opacityCutoff = 1.0f; });
+  add("cutoff 0", 0.7f, ramp, [](RenderSettings& s) {
+    s.earlyTermination = true;
+    s.opacityCutoff = 0.0f;
+  });
+  add("cutoff 1", 0.7f, ramp, [](RenderSettings& s) {
+    s.earlyTermination = true;
+    s.opacityCutoff = 1.0f;
+  });
   add("alpha 0", 0.5f, test::constantTF(glm::vec3(0.3f, 0.6f, 0.9f), 0.0f), none);
   add("alpha 1", 0.5f, test::constantTF(glm::vec3(0.3f, 0.6f, 0.9f), 1.0f), none);
-  add("alpha 1, cutoff 1", 0.5f, test::constantTF(glm::vec3(0.3f, 0.6f, 0.9f), 1.0f),
-      [](RenderSettings& s) { s.earlyTermination = true; s.opacityCutoff = 1.0f; });
+  add("alpha 1, cutoff 1", 0.5f, test::constantTF(glm::vec3(0.3f, 0.6f, 0.9f), 1.0f), [](RenderSettings& s) {
+    s.earlyTermination = true;
+    s.opacityCutoff = 1.0f;
+  });
   add("lighting, step 0.3", 0.3f, ramp, [](RenderSettings& s) { s.lighting = true; });
   add("per-sample mode, step 0.01", 0.01f, ramp, [](RenderSettings& s) { s.opacityCorrection = false; });
   add("iso 0", 1.0f, ramp, [](RenderSettings& s) { s.isoValue = 0.0f; });
-  add("iso 1", 1.0f, ramp, [](RenderSettings& s) { s.isoValue = 1.0f; s.lighting = true; });
+  add("iso 1", 1.0f, ramp, [](RenderSettings& s) {
+    s.isoValue = 1.0f;
+    s.lighting = true;
+  });
   return v;
 }
 
@@ -148,7 +159,9 @@ void expectSane(const RayRecord& r, const RenderSettings& s, const std::string& 
       ASSERT_GE(sample.A, previousA) << "A decreased at sample " << k;
       previousA = sample.A;
       // Early termination: the ray stops at the first sample with A ≥ cutoff, never earlier.
-      if (s.earlyTermination && int(k) < r.terminatedAt) { EXPECT_LT(sample.A, s.opacityCutoff) << "sample " << k; }
+      if (s.earlyTermination && int(k) < r.terminatedAt) {
+        EXPECT_LT(sample.A, s.opacityCutoff) << "sample " << k;
+      }
     }
   }
   if (s.compositing == Compositing::Accumulate && s.earlyTermination && r.terminatedAt >= 0) {
@@ -181,12 +194,18 @@ TEST(TracerExtremes, EveryCaseStaysFiniteBoundedAndMonotone) {
           const RayRecord r = tracer.trace(ray.origin, ray.dir);
           ++traced;
           expectSane(r, s, what);
-          if (ray.expectHit >= 0) { EXPECT_EQ(r.hitBox, ray.expectHit == 1) << what; }
+          if (ray.expectHit >= 0) {
+            EXPECT_EQ(r.hitBox, ray.expectHit == 1) << what;
+          }
           // Capped exactly when the chord needs more than maxSegments segments.
           if (r.hitBox) {
             const double need = (double(r.t1) - double(r.t0)) / (double(s.stepVoxels) * double(delta));
-            if (need > 1.01 * s.maxSegments) { EXPECT_TRUE(r.capped) << what << ": needs " << need << " segments"; }
-            if (need < 0.99 * s.maxSegments) { EXPECT_FALSE(r.capped) << what << ": needs " << need << " segments"; }
+            if (need > 1.01 * s.maxSegments) {
+              EXPECT_TRUE(r.capped) << what << ": needs " << need << " segments";
+            }
+            if (need < 0.99 * s.maxSegments) {
+              EXPECT_FALSE(r.capped) << what << ": needs " << need << " segments";
+            }
             if (r.capped) {
               ++capped;
               EXPECT_EQ(r.segments, s.maxSegments) << what;
@@ -244,7 +263,9 @@ TEST(TracerExtremes, SlabStaysExactAtExtremeStepsAndShapes) {
         if (r.capped) worstCapped = std::max(worstCapped, std::abs(double(r.A) - expected));
         EXPECT_NEAR(r.A, expected, tolerance) << shape.name << ", step " << step << ", axis " << axis << ", L = " << L;
         EXPECT_NEAR(r.C.x, expected, tolerance) << shape.name << ", step " << step << ", axis " << axis;
-        if (step == 1e9f) { EXPECT_EQ(r.segments, 1) << shape.name; }
+        if (step == 1e9f) {
+          EXPECT_EQ(r.segments, 1) << shape.name;
+        }
         if (step == 1e-6f) {
           EXPECT_TRUE(r.capped) << shape.name << " axis " << axis;
           EXPECT_EQ(r.segments, tracer.settings().maxSegments);
@@ -413,7 +434,9 @@ TEST(TracerExtremes, TinyStepsHitTheCapAndRenderReportsIt) {
         Tracer::pixelRay(camera, 8, 8, px, py, o, d);
         const RayValue<float> r = tracer.cast(o, d);
         EXPECT_EQ(r.capped, r.hitBox) << "pixel " << px << "," << py;
-        if (r.hitBox) { EXPECT_EQ(r.segments, cap); }
+        if (r.hitBox) {
+          EXPECT_EQ(r.segments, cap);
+        }
         expectedCapped += r.capped ? 1u : 0u;
         expectedSamples += std::uint64_t(r.samplesTaken);
         EXPECT_TRUE(test::finite(image.at(px, py)));

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "vvrt/tests/support/test_volumes.h"
 #include "vvrt/raycast/tracer.h"
+#include "vvrt/tests/support/test_volumes.h"
 
 namespace vvrt {
 namespace {
@@ -29,7 +29,8 @@ std::vector<Ray> longRays(glm::vec3 h) {
       rays.push_back({{2.0f, fz * h.y, fy * h.z}, {-1, 0, 0}});
     }
   }
-  for (const glm::vec3 corner : {glm::vec3(-1, -1, -1), glm::vec3(-1, 1, -1), glm::vec3(-1, -1, 1), glm::vec3(-1, 1, 1)}) {
+  for (const glm::vec3 corner :
+       {glm::vec3(-1, -1, -1), glm::vec3(-1, 1, -1), glm::vec3(-1, -1, 1), glm::vec3(-1, 1, 1)}) {
     const glm::vec3 from = corner * h * 1.5f;
     rays.push_back({from, glm::normalize(-from)});
   }
@@ -75,9 +76,10 @@ TEST(TracerPrecision, Float32AgreesWithFloat64OnLongRays) {
       minA = std::min(minA, d.A);
       maxAOverall = std::max(maxAOverall, d.A);
     }
-    std::printf("[ measured ] float32 vs float64, %s, %zu rays up to %d samples: max |dC| = %.3g, max |dA| = %.3g "
-                "(A in [%.3f, %.3f])\n",
-                c.name.c_str(), rays.size(), longest, maxC, maxA, minA, maxAOverall);
+    std::printf(
+        "[ measured ] float32 vs float64, %s, %zu rays up to %d samples: max |dC| = %.3g, max |dA| = %.3g "
+        "(A in [%.3f, %.3f])\n",
+        c.name.c_str(), rays.size(), longest, maxC, maxA, minA, maxAOverall);
     EXPECT_GE(longest, 4000) << "the rays should be long";
     EXPECT_LT(maxC, 1e-4) << c.name;
     EXPECT_LT(maxA, 1e-4) << c.name;

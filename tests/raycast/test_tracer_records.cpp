@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "vvrt/tests/support/test_volumes.h"
 #include "vvrt/raycast/tracer.h"
+#include "vvrt/tests/support/test_volumes.h"
 
 namespace vvrt {
 namespace {
@@ -41,7 +41,8 @@ struct Variant {
 
 std::vector<Variant> variants() {
   std::vector<Variant> v;
-  for (const Compositing method : {Compositing::Accumulate, Compositing::Average, Compositing::Maximum, Compositing::First}) {
+  for (const Compositing method :
+       {Compositing::Accumulate, Compositing::Average, Compositing::Maximum, Compositing::First}) {
     for (int flags = 0; flags < 4; ++flags) {
       RenderSettings s = test::settingsFor(method, flags & 1 ? 0.7f : 1.3f);
       s.earlyTermination = flags & 1;
@@ -49,7 +50,8 @@ std::vector<Variant> variants() {
       s.lighting = flags & 2;
       s.isoValue = 0.45f;
       s.background = glm::vec3(0.1f, 0.5f, 0.8f);
-      v.push_back({std::string(toString(method)) + (s.earlyTermination ? ", ERT 0.6" : "") + (s.lighting ? ", lit" : ""), s});
+      v.push_back(
+          {std::string(toString(method)) + (s.earlyTermination ? ", ERT 0.6" : "") + (s.lighting ? ", lit" : ""), s});
     }
   }
   return v;
@@ -108,8 +110,12 @@ void checkRecord(const RayRecord& r, const Volume& v, const Tracer& tracer, cons
     // §4 placement: segment k starts at t0 + kΔ and is sampled at its midpoint.
     const double start = double(r.t0) + double(k) * dt;
     EXPECT_NEAR(double(x.t), start + 0.5 * double(x.segmentLength), 2e-6) << row;
-    if (k + 1 < std::size_t(r.segments)) { EXPECT_NEAR(double(x.segmentLength), dt, 1e-6) << row; }
-    if (k > 0) { EXPECT_GT(x.t, r.samples[k - 1].t) << row; }
+    if (k + 1 < std::size_t(r.segments)) {
+      EXPECT_NEAR(double(x.segmentLength), dt, 1e-6) << row;
+    }
+    if (k > 0) {
+      EXPECT_GT(x.t, r.samples[k - 1].t) << row;
+    }
     lengthSum += double(x.segmentLength);
     EXPECT_LT(glm::length(glm::dvec3(x.position) - glm::dvec3(r.origin + r.direction * x.t)), 2e-6) << row;
     // §2: voxel coordinate and density from the position.
@@ -118,13 +124,18 @@ void checkRecord(const RayRecord& r, const Volume& v, const Tracer& tracer, cons
     EXPECT_NEAR(double(x.density), trilinear(v, glm::dvec3(x.voxelCoord)), 1e-5) << row;
     // §5: the TF through the table.
     const glm::dvec4 tf = tableLookup(tracer.table(), double(x.density));
-    for (int c = 0; c < 4; ++c) { EXPECT_NEAR(double(x.tfColor[c]), tf[c], 1e-6) << row << " channel " << c; }
+    for (int c = 0; c < 4; ++c) {
+      EXPECT_NEAR(double(x.tfColor[c]), tf[c], 1e-6) << row << " channel " << c;
+    }
     if (s.compositing == Compositing::Accumulate) {
       // §5 opacity correction, §6 front-to-back compositing from the recorded values.
       const double a = double(x.tfColor.w);
-      const double alpha = a <= 0 || x.segmentLength <= 0 ? 0.0 : 1.0 - std::pow(1.0 - a, double(x.segmentLength) / delta);
+      const double alpha =
+          a <= 0 || x.segmentLength <= 0 ? 0.0 : 1.0 - std::pow(1.0 - a, double(x.segmentLength) / delta);
       EXPECT_NEAR(double(x.alpha), alpha, 2e-6) << row;
-      if (!s.lighting) { EXPECT_EQ(x.shadedColor, glm::vec3(x.tfColor)) << row; }
+      if (!s.lighting) {
+        EXPECT_EQ(x.shadedColor, glm::vec3(x.tfColor)) << row;
+      }
       C += (1.0 - A) * double(x.alpha) * glm::dvec3(x.shadedColor);
       A += (1.0 - A) * double(x.alpha);
       EXPECT_LT(test::maxAbs(C, glm::dvec3(x.C)), 1e-5) << row;
@@ -174,7 +185,9 @@ void checkRecord(const RayRecord& r, const Volume& v, const Tracer& tracer, cons
     }
     if (r.surfaceHit) {
       EXPECT_EQ(r.A, 1.0f);
-      if (!s.lighting) { EXPECT_LT(test::maxAbs(glm::dvec3(r.C), glm::dvec3(tableLookup(tracer.table(), s.isoValue))), 1e-6); }
+      if (!s.lighting) {
+        EXPECT_LT(test::maxAbs(glm::dvec3(r.C), glm::dvec3(tableLookup(tracer.table(), s.isoValue))), 1e-6);
+      }
     } else {
       EXPECT_EQ(r.A, 0.0f);
       EXPECT_EQ(r.pixel, s.background);
@@ -203,8 +216,8 @@ TEST(TracerRecords, ScreenTablesEndInTheRenderedPixel) {
         const glm::vec3 P = image.at(px, py);
         for (int c = 0; c < 3; ++c) {
           EXPECT_EQ(toByte(r.pixel[c]), rgb[std::size_t(3 * (py * W + px) + c)]) << what << " channel " << c;
-          EXPECT_LT(std::abs(r.pixel[c] - P[c]), 1e-6f) << what << " channel " << c << ": record " << r.pixel[c]
-                                                         << ", render " << P[c];
+          EXPECT_LT(std::abs(r.pixel[c] - P[c]), 1e-6f)
+              << what << " channel " << c << ": record " << r.pixel[c] << ", render " << P[c];
         }
         // The single-pixel trace is the same ray.
         const RayRecord one = tracer.tracePixel(kCamera, W, H, px, py);
@@ -297,7 +310,9 @@ TEST(TracerRecords, GeometryLayerMatchesTheTracedCut) {
         const RayRecord r = tracer.trace(orig, d, distance[i], geometry ? color[i] : glm::vec3(-1.0f));
         EXPECT_LT(test::maxAbs(glm::dvec3(r.pixel), glm::dvec3(image.at(px, py))), 1e-6)
             << variant.name << " pixel " << px << "," << py;
-        if (geometry && r.hitBox) { EXPECT_LE(r.t1, distance[i]) << variant.name; }
+        if (geometry && r.hitBox) {
+          EXPECT_LE(r.t1, distance[i]) << variant.name;
+        }
       }
     }
   }
@@ -305,7 +320,8 @@ TEST(TracerRecords, GeometryLayerMatchesTheTracedCut) {
 
 TEST(TracerRecords, PixelRayFollowsThePinholeFormula) {
   // §3 in double: F, R = F × up, U = R × F, x = (2(px+0.5)/W − 1)·t·W/H, y = (1 − 2(py+0.5)/H)·t.
-  const Camera cams[] = {kCamera, Camera{}, Camera{glm::vec3(0, 0, -3), glm::vec3(0.1f, 0.2f, 0), glm::vec3(1, 1, 0), 75.0f}};
+  const Camera cams[] = {kCamera, Camera{},
+                         Camera{glm::vec3(0, 0, -3), glm::vec3(0.1f, 0.2f, 0), glm::vec3(1, 1, 0), 75.0f}};
   for (const Camera& cam : cams) {
     const int W = 9, H = 4;
     const glm::dvec3 F = glm::normalize(glm::dvec3(cam.target) - glm::dvec3(cam.eye));
@@ -343,36 +359,41 @@ TEST(TracerRecords, EmptySpaceSkippingLeavesTheImageBitForBit) {
     glm::ivec3 lo, hi;
     double density;
   };
-  const Box boxes[] = {{{18, 10, 26}, {20, 12, 28}, 0.9},   {{34, 2, 42}, {36, 4, 44}, 0.9},
-                       {{10, 18, 10}, {12, 21, 12}, 0.9},   {{11, 3, 43}, {13, 5, 45}, 0.9},
-                       {{26, 17, 34}, {26, 17, 34}, 0.9},   {{30, 18, 12}, {31, 19, 13}, 0.2515},
-                       {{5, 12, 30}, {6, 13, 31}, 0.2515},  {{22, 9, 50}, {23, 10, 51}, 0.2515}};
+  const Box boxes[] = {{{18, 10, 26}, {20, 12, 28}, 0.9},  {{34, 2, 42}, {36, 4, 44}, 0.9},
+                       {{10, 18, 10}, {12, 21, 12}, 0.9},  {{11, 3, 43}, {13, 5, 45}, 0.9},
+                       {{26, 17, 34}, {26, 17, 34}, 0.9},  {{30, 18, 12}, {31, 19, 13}, 0.2515},
+                       {{5, 12, 30}, {6, 13, 31}, 0.2515}, {{22, 9, 50}, {23, 10, 51}, 0.2515}};
   std::uint32_t state = 77u;
-  const Volume v = test::fieldVolume(dims, [&](int x, int y, int z) {
-    state = state * 1664525u + 1013904223u;
-    const double noise = 0.2 * double(state >> 8) / double(1u << 24);
-    for (const Box& b : boxes) {
-      if (glm::all(glm::greaterThanEqual(glm::ivec3(x, y, z), b.lo)) && glm::all(glm::lessThanEqual(glm::ivec3(x, y, z), b.hi))) {
-        return b.density;
-      }
-    }
-    const glm::dvec3 q(x - 30.0, y - 6.0, z - 9.5);
-    return std::max(noise, 0.8 * std::exp(-glm::dot(q, q) / 6.0));
-  }, glm::vec3(1.0f, 1.3f, 0.9f));
+  const Volume v = test::fieldVolume(
+      dims,
+      [&](int x, int y, int z) {
+        state = state * 1664525u + 1013904223u;
+        const double noise = 0.2 * double(state >> 8) / double(1u << 24);
+        for (const Box& b : boxes) {
+          if (glm::all(glm::greaterThanEqual(glm::ivec3(x, y, z), b.lo)) &&
+              glm::all(glm::lessThanEqual(glm::ivec3(x, y, z), b.hi))) {
+            return b.density;
+          }
+        }
+        const glm::dvec3 q(x - 30.0, y - 6.0, z - 9.5);
+        return std::max(noise, 0.8 * std::exp(-glm::dot(q, q) / 6.0));
+      },
+      glm::vec3(1.0f, 1.3f, 0.9f));
   const TransferFunction band({ControlPoint{0.0f, {0, 0, 0, 0}}, ControlPoint{0.3f, {0, 0, 0, 0}},
                                ControlPoint{0.31f, {1.0f, 0.5f, 0.2f, 0.4f}}, ControlPoint{0.32f, {0, 0, 0, 0}},
                                ControlPoint{0.7f, {0, 0, 0, 0}}, ControlPoint{1.0f, {0.9f, 0.9f, 1.0f, 0.9f}}});
   const TransferFunction threshold({ControlPoint{0.0f, {0, 0, 0, 0}}, ControlPoint{0.2505f, {0, 0, 0, 0}},
-                                    ControlPoint{0.2505f, {0.3f, 0.6f, 1.0f, 0.05f}}, ControlPoint{1.0f, {1, 1, 1, 0.7f}}});
+                                    ControlPoint{0.2505f, {0.3f, 0.6f, 1.0f, 0.05f}},
+                                    ControlPoint{1.0f, {1, 1, 1, 0.7f}}});
   const Camera cameras[] = {
       Camera{},
       Camera{glm::vec3(-0.2f, 0.1f, 0.3f), glm::vec3(0.3f, -0.1f, -0.4f), glm::vec3(0, 1, 0), 80.0f},  // inside
       Camera{glm::vec3(0.05f, 2.5f, 0.02f), glm::vec3(0.0f), glm::vec3(0, 0, 1), 25.0f},               // along -y
       Camera{glm::vec3(3.0f, 0.0f, 0.0f), glm::vec3(0.0f), glm::vec3(0, 1, 0), 22.0f},                 // along -x
       Camera{glm::vec3(-1.7f, -1.2f, -1.5f), glm::vec3(0.0f), glm::vec3(0, 1, 0), 30.0f},
-      Camera{glm::vec3(-2.6f, 0.05f, 0.1f), glm::vec3(0.0f), glm::vec3(0, 1, 0), 24.0f},              // along +x
-      Camera{glm::vec3(0.1f, -2.6f, 0.05f), glm::vec3(0.0f), glm::vec3(0, 0, 1), 24.0f},              // along +y
-      Camera{glm::vec3(0.02f, 0.1f, -2.6f), glm::vec3(0.0f), glm::vec3(0, 1, 0), 24.0f},              // along +z
+      Camera{glm::vec3(-2.6f, 0.05f, 0.1f), glm::vec3(0.0f), glm::vec3(0, 1, 0), 24.0f},  // along +x
+      Camera{glm::vec3(0.1f, -2.6f, 0.05f), glm::vec3(0.0f), glm::vec3(0, 0, 1), 24.0f},  // along +y
+      Camera{glm::vec3(0.02f, 0.1f, -2.6f), glm::vec3(0.0f), glm::vec3(0, 1, 0), 24.0f},  // along +z
   };
   ModelTransform moved;
   moved.rotationDegrees = glm::vec3(15.0f, -40.0f, 5.0f);
@@ -400,9 +421,9 @@ TEST(TracerRecords, EmptySpaceSkippingLeavesTheImageBitForBit) {
             samplesOn += on.samples;
             samplesOff += without.samples;
             const ImageError err = compareImages(a, b);
-            EXPECT_EQ(err.maxAbs, 0.0) << "camera " << c << ", step " << step << ", lighting " << s.lighting
-                                       << ", ERT " << s.earlyTermination << ", moved " << (model.scale != 1.0f)
-                                       << ", TF " << (tf == &band ? "band" : "threshold");
+            EXPECT_EQ(err.maxAbs, 0.0) << "camera " << c << ", step " << step << ", lighting " << s.lighting << ", ERT "
+                                       << s.earlyTermination << ", moved " << (model.scale != 1.0f) << ", TF "
+                                       << (tf == &band ? "band" : "threshold");
           }
         }
       }

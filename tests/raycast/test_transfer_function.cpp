@@ -10,10 +10,10 @@
 #include <string>
 #include <vector>
 
-#include "vvrt/tests/support/test_volumes.h"
 #include "vvrt/raycast/error.h"
 #include "vvrt/raycast/tracer.h"
 #include "vvrt/raycast/transfer_function.h"
+#include "vvrt/tests/support/test_volumes.h"
 
 namespace vvrt {
 namespace {
@@ -22,21 +22,33 @@ const glm::vec4 kX(0.1f, 0.2f, 0.3f, 0.4f), kA(0.9f, 0.0f, 0.5f, 0.25f), kB(0.0f
     kY(0.3f, 0.3f, 1.0f, 1.0f);
 
 void expectNear(glm::vec4 got, glm::vec4 want, float tolerance, const std::string& what) {
-  for (int c = 0; c < 4; ++c) { EXPECT_NEAR(got[c], want[c], tolerance) << what << " channel " << c; }
+  for (int c = 0; c < 4; ++c) {
+    EXPECT_NEAR(got[c], want[c], tolerance) << what << " channel " << c;
+  }
 }
 
 TEST(TransferFunction, ClampedOutsideTheEndPoints) {
   const TransferFunction tf({ControlPoint{0.2f, kX}, ControlPoint{0.8f, kY}});
-  for (const float d : {-10.0f, -0.0f, 0.0f, 0.1f, 0.19999f, 0.2f}) { EXPECT_EQ(tf.evaluate(d), kX) << d; }
-  for (const float d : {0.8f, 0.80001f, 0.9f, 1.0f, 42.0f}) { EXPECT_EQ(tf.evaluate(d), kY) << d; }
+  for (const float d : {-10.0f, -0.0f, 0.0f, 0.1f, 0.19999f, 0.2f}) {
+    EXPECT_EQ(tf.evaluate(d), kX) << d;
+  }
+  for (const float d : {0.8f, 0.80001f, 0.9f, 1.0f, 42.0f}) {
+    EXPECT_EQ(tf.evaluate(d), kY) << d;
+  }
   const TransferFunction::Table t = tf.table();
   EXPECT_EQ(t[0], kX);
   EXPECT_EQ(t[1023], kY);
-  for (int j = 0; j <= int(0.2 * 1023); ++j) { EXPECT_EQ(t[std::size_t(j)], kX) << j; }
-  for (int j = int(std::ceil(0.8 * 1023)); j < 1024; ++j) { EXPECT_EQ(t[std::size_t(j)], kY) << j; }
+  for (int j = 0; j <= int(0.2 * 1023); ++j) {
+    EXPECT_EQ(t[std::size_t(j)], kX) << j;
+  }
+  for (int j = int(std::ceil(0.8 * 1023)); j < 1024; ++j) {
+    EXPECT_EQ(t[std::size_t(j)], kY) << j;
+  }
   // One point: constant everywhere.
   const TransferFunction one({ControlPoint{0.6f, kA}});
-  for (const float d : {0.0f, 0.3f, 0.6f, 0.99f, 1.0f}) { EXPECT_EQ(one.evaluate(d), kA) << d; }
+  for (const float d : {0.0f, 0.3f, 0.6f, 0.99f, 1.0f}) {
+    EXPECT_EQ(one.evaluate(d), kA) << d;
+  }
 }
 
 TEST(TransferFunction, LinearBetweenPoints) {
@@ -56,7 +68,8 @@ TEST(TransferFunction, LinearBetweenPoints) {
 
 TEST(TransferFunction, StepsAreRightContinuous) {
   // Two points at 0.5: the later one holds at 0.5 and above, the earlier one is the limit below.
-  const TransferFunction tf({ControlPoint{0.0f, kX}, ControlPoint{0.5f, kA}, ControlPoint{0.5f, kB}, ControlPoint{1.0f, kY}});
+  const TransferFunction tf(
+      {ControlPoint{0.0f, kX}, ControlPoint{0.5f, kA}, ControlPoint{0.5f, kB}, ControlPoint{1.0f, kY}});
   EXPECT_EQ(tf.evaluate(0.5f), kB);
   expectNear(tf.evaluate(std::nextafter(0.5f, 0.0f)), kA, 1e-6f, "just below the step");
   expectNear(tf.evaluate(std::nextafter(0.5f, 1.0f)), kB, 1e-6f, "just above the step");
@@ -64,15 +77,16 @@ TEST(TransferFunction, StepsAreRightContinuous) {
   expectNear(tf.evaluate(0.75f), 0.5f * (kB + kY), 1e-6f, "above the step: B to Y");
 
   // Points given out of order: the sort is by density, and equal densities keep their order.
-  const TransferFunction shuffled({ControlPoint{1.0f, kY}, ControlPoint{0.5f, kA}, ControlPoint{0.0f, kX},
-                                   ControlPoint{0.5f, kB}});
+  const TransferFunction shuffled(
+      {ControlPoint{1.0f, kY}, ControlPoint{0.5f, kA}, ControlPoint{0.0f, kX}, ControlPoint{0.5f, kB}});
   EXPECT_EQ(shuffled.evaluate(0.5f), kB);
   ASSERT_EQ(shuffled.points().size(), 4u);
   EXPECT_EQ(shuffled.points()[1].rgba, kA);
   EXPECT_EQ(shuffled.points()[2].rgba, kB);
 
   // Steps at the ends: at 0 and at 1 the later point holds too.
-  const TransferFunction ends({ControlPoint{0.0f, kX}, ControlPoint{0.0f, kA}, ControlPoint{1.0f, kB}, ControlPoint{1.0f, kY}});
+  const TransferFunction ends(
+      {ControlPoint{0.0f, kX}, ControlPoint{0.0f, kA}, ControlPoint{1.0f, kB}, ControlPoint{1.0f, kY}});
   EXPECT_EQ(ends.evaluate(0.0f), kA);
   EXPECT_EQ(ends.evaluate(1.0f), kY);
   expectNear(ends.evaluate(0.5f), 0.5f * (kA + kB), 1e-6f, "between the end steps");
@@ -88,7 +102,8 @@ TEST(TransferFunction, StepsAreRightContinuous) {
 TEST(TransferFunction, TableEntryJIsEvaluateAtJOver1023) {
   std::vector<TransferFunction> tfs;
   for (const std::string& name : TransferFunction::presetNames()) tfs.push_back(TransferFunction::preset(name));
-  tfs.push_back(TransferFunction({ControlPoint{0.0f, kX}, ControlPoint{0.5f, kA}, ControlPoint{0.5f, kB}, ControlPoint{1.0f, kY}}));
+  tfs.push_back(TransferFunction(
+      {ControlPoint{0.0f, kX}, ControlPoint{0.5f, kA}, ControlPoint{0.5f, kB}, ControlPoint{1.0f, kY}}));
   tfs.push_back(TransferFunction({ControlPoint{0.37f, kA}}));
   for (const TransferFunction& tf : tfs) {
     const TransferFunction::Table t = tf.table();
@@ -115,7 +130,8 @@ TEST(TransferFunction, TracerReadsTheTableLinearlyAtDTimes1023) {
   struct Case {
     float density, expectedA;
   };
-  const Case cases[] = {{0.5f, 0.5f}, {511.25f / 1023.0f, 0.25f}, {511.9f / 1023.0f, 0.9f}, {0.49f, 0.0f}, {0.51f, 1.0f}};
+  const Case cases[] = {
+      {0.5f, 0.5f}, {511.25f / 1023.0f, 0.25f}, {511.9f / 1023.0f, 0.9f}, {0.49f, 0.0f}, {0.51f, 1.0f}};
   for (const Case& c : cases) {
     const Volume v = test::constantVolume(glm::ivec3(4), c.density);
     for (const Compositing method : {Compositing::Maximum, Compositing::Average}) {
@@ -151,7 +167,8 @@ TEST(TransferFunction, RejectsBadPoints) {
 }
 
 TEST(TransferFunction, JsonRoundTripAndErrorsNameTheField) {
-  const TransferFunction tf({ControlPoint{0.0f, kX}, ControlPoint{0.5f, kA}, ControlPoint{0.5f, kB}, ControlPoint{1.0f, kY}});
+  const TransferFunction tf(
+      {ControlPoint{0.0f, kX}, ControlPoint{0.5f, kA}, ControlPoint{0.5f, kB}, ControlPoint{1.0f, kY}});
   const TransferFunction back = TransferFunction::fromJson(tf.toJson(), "round trip");
   ASSERT_EQ(back.points().size(), tf.points().size());
   for (std::size_t i = 0; i < tf.points().size(); ++i) {
@@ -190,7 +207,9 @@ TEST(TransferFunction, PresetsLoadAndUnknownNamesAreListed) {
   for (const char* expected : {"bucky", "engine", "hazelnut", "grey", "mri", "ml", "phantom", "sphere"}) {
     EXPECT_NE(std::find(names.begin(), names.end(), expected), names.end()) << expected;
   }
-  for (const std::string& name : names) { EXPECT_NO_THROW((void)TransferFunction::preset(name)) << name; }
+  for (const std::string& name : names) {
+    EXPECT_NO_THROW((void)TransferFunction::preset(name)) << name;
+  }
   const TransferFunction grey = TransferFunction::preset("grey");
   expectNear(grey.evaluate(0.25f), glm::vec4(0.25f), 1e-6f, "grey is a linear ramp");
   try {

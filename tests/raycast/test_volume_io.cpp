@@ -5,6 +5,8 @@
 // MNI volumes load with their known dims and spacing.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -15,12 +17,10 @@
 #include <string>
 #include <vector>
 
-#include <unistd.h>
-
-#include "vvrt/tests/fuzz/volume_io_test_files.h"
-#include "vvrt/tests/support/time_limit.h"
 #include "vvrt/raycast/error.h"
 #include "vvrt/raycast/volume_io.h"
+#include "vvrt/tests/fuzz/volume_io_test_files.h"
+#include "vvrt/tests/support/time_limit.h"
 
 namespace vvrt {
 namespace {
@@ -182,7 +182,8 @@ TEST_F(VolumeIo, RawLayoutFromFileName) {
 TEST_F(VolumeIo, RawSidecarGivesLayout) {
   const auto values = pattern<std::int16_t>(kCount);
   const std::string path = write("scan.raw", bytesOf(values, true));
-  write("scan.raw.json", R"({"dims": [5, 4, 3], "dtype": "int16", "endian": "big", "spacing": [0.5, 1, 2], "range": [-100, 900]})");
+  write("scan.raw.json",
+        R"({"dims": [5, 4, 3], "dtype": "int16", "endian": "big", "spacing": [0.5, 1, 2], "range": [-100, 900]})");
   const Volume v = loadVolume(path);
   EXPECT_EQ(v.dims(), kDims);
   EXPECT_EQ(v.dtype(), DType::Int16);
@@ -280,9 +281,13 @@ TEST_F(VolumeIo, HugeDimensionsFailFastOnTheFileSize) {
   loadError(path, {"64", "1000000000000000"}, hinted(glm::ivec3(100000), DType::UInt8, false));
   // A product that overflows 64 bits.
   loadError(path, {"overflow"}, hinted(glm::ivec3(std::numeric_limits<int>::max()), DType::Float32, false));
-  const std::string nrrd = write("huge.nrrd", "NRRD0004\ntype: float\ndimension: 3\nsizes: 100000 100000 100000\nencoding: raw\n\n" + std::string(64, '\0'));
+  const std::string nrrd =
+      write("huge.nrrd", "NRRD0004\ntype: float\ndimension: 3\nsizes: 100000 100000 100000\nencoding: raw\n\n" +
+                             std::string(64, '\0'));
   loadError(nrrd, {"truncated"});
-  const std::string gz = write("huge_gz.nrrd", "NRRD0004\ntype: float\ndimension: 3\nsizes: 100000 100000 100000\nencoding: gzip\n\n" + gzipped(std::string(64, '\0')));
+  const std::string gz =
+      write("huge_gz.nrrd", "NRRD0004\ntype: float\ndimension: 3\nsizes: 100000 100000 100000\nencoding: gzip\n\n" +
+                                gzipped(std::string(64, '\0')));
   loadError(gz, {"gzip"});
   NiftiSpec spec;
   spec.dim = {3, 32767, 32767, 32767, 1, 1, 1, 1};
@@ -302,13 +307,15 @@ TEST_F(VolumeIo, MissingFileSaysNoSuchFile) {
   }
   fs::create_directories(dir_ / "folder.nrrd");
   loadError(file("folder.nrrd"), {"directory"});
-  const std::string header = write("detached.nhdr", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: raw\ndata file: missing.raw\n");
+  const std::string header = write(
+      "detached.nhdr", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: raw\ndata file: missing.raw\n");
   loadError(header, {"missing.raw", "no such file"});
 }
 
 TEST_F(VolumeIo, Float32NonFiniteVoxelsAreCountedAndGetDensityZero) {
-  std::vector<float> values = {1.0f, std::nanf(""), 3.0f, std::numeric_limits<float>::infinity(),
-                               -std::numeric_limits<float>::infinity(), 5.0f, 2.0f, 4.0f};
+  std::vector<float> values = {
+      1.0f, std::nanf(""), 3.0f, std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity(),
+      5.0f, 2.0f,          4.0f};
   const std::string path = write("nan_2x2x2_float32.raw", bytesOf(values, false));
   const Volume v = loadVolume(path);
   EXPECT_EQ(v.sanitizedVoxels, 3u);
@@ -358,9 +365,11 @@ TEST_F(VolumeIo, ProgressReachesOneAndCancelStops) {
 // ---------------------------------------------------------------------------------------------
 // NRRD
 
-std::string nrrdHeader(const std::string& type, const std::string& encoding, bool bigEndian, const std::string& extra = "") {
-  return "NRRD0004\n# written by the test\ntype: " + type + "\ndimension: 3\nsizes: 5 4 3\nendian: " +
-         (bigEndian ? "big" : "little") + "\nencoding: " + encoding + "\n" + extra;
+std::string nrrdHeader(const std::string& type, const std::string& encoding, bool bigEndian,
+                       const std::string& extra = "") {
+  return "NRRD0004\n# written by the test\ntype: " + type +
+         "\ndimension: 3\nsizes: 5 4 3\nendian: " + (bigEndian ? "big" : "little") + "\nencoding: " + encoding + "\n" +
+         extra;
 }
 
 template <class T>
@@ -369,13 +378,16 @@ void nrrdRoundTrips(VolumeIo& test) {
     SCOPED_TRACE(std::string(nrrdTypeOf<T>()) + (be ? " big" : " little"));
     const auto values = pattern<T>(kCount);
     const std::string data = bytesOf(values, be);
-    const std::string tag = std::string(dtypeOf<T>() == DType::UInt8 ? "u8" : toString(dtypeOf<T>())) + (be ? "be" : "le");
+    const std::string tag =
+        std::string(dtypeOf<T>() == DType::UInt8 ? "u8" : toString(dtypeOf<T>())) + (be ? "be" : "le");
     const std::string raw = test.write(tag + ".nrrd", nrrdHeader(nrrdTypeOf<T>(), "raw", be) + "\n" + data);
     const std::string gz = test.write(tag + "_gz.nrrd", nrrdHeader(nrrdTypeOf<T>(), "gzip", be) + "\n" + gzipped(data));
     test.write(tag + ".data", data);
-    const std::string nhdr = test.write(tag + ".nhdr", nrrdHeader(nrrdTypeOf<T>(), "raw", be, "data file: " + tag + ".data\n"));
+    const std::string nhdr =
+        test.write(tag + ".nhdr", nrrdHeader(nrrdTypeOf<T>(), "raw", be, "data file: " + tag + ".data\n"));
     test.write(tag + ".data.gz", gzipped(data));
-    const std::string nhdrGz = test.write(tag + "_gz.nhdr", nrrdHeader(nrrdTypeOf<T>(), "gz", be, "data file: " + tag + ".data.gz\n"));
+    const std::string nhdrGz =
+        test.write(tag + "_gz.nhdr", nrrdHeader(nrrdTypeOf<T>(), "gz", be, "data file: " + tag + ".data.gz\n"));
     for (const std::string& path : {raw, gz, nhdr, nhdrGz}) {
       SCOPED_TRACE(path);
       const Volume v = loadVolume(path);
@@ -398,22 +410,28 @@ TEST_F(VolumeIo, NrrdTypeAliasesAndCrlf) {
   const std::vector<std::int16_t> values = pattern<std::int16_t>(8);
   for (const char* type : {"short", "short int", "signed short", "signed  short int", "int16_t"}) {
     SCOPED_TRACE(type);
-    const std::string path = write("alias.nrrd", "NRRD0005\r\nType: " + std::string(type) +
-                                                     "\r\ndimension: 3\r\nsizes: 2 2 2\r\nendian: little\r\nencoding: raw\r\nkey:=value\r\n\r\n" +
-                                                     bytesOf(values, false));
+    const std::string path = write(
+        "alias.nrrd", "NRRD0005\r\nType: " + std::string(type) +
+                          "\r\ndimension: 3\r\nsizes: 2 2 2\r\nendian: little\r\nencoding: raw\r\nkey:=value\r\n\r\n" +
+                          bytesOf(values, false));
     expectVoxels(loadVolume(path), values);
   }
 }
 
 TEST_F(VolumeIo, NrrdSpacingFromSpacingsAndSpaceDirections) {
   const std::string data(kCount, '\x10');
-  const std::string a = write("spacings.nrrd", nrrdHeader("uchar", "raw", false, "spacings: 0.5 nan -2\n") + "\n" + data);
+  const std::string a =
+      write("spacings.nrrd", nrrdHeader("uchar", "raw", false, "spacings: 0.5 nan -2\n") + "\n" + data);
   EXPECT_EQ(loadVolume(a).spacing(), glm::vec3(0.5f, 1.0f, 2.0f));
-  const std::string b = write("directions.nrrd",
-                              nrrdHeader("uchar", "raw", false, "space: left-posterior-superior\nspace directions: (0,0,3) (0, 4 ,0) (1.5,2,0)\nspace origin: (1,2,3)\n") +
-                                  "\n" + data);
+  const std::string b = write(
+      "directions.nrrd",
+      nrrdHeader(
+          "uchar", "raw", false,
+          "space: left-posterior-superior\nspace directions: (0,0,3) (0, 4 ,0) (1.5,2,0)\nspace origin: (1,2,3)\n") +
+          "\n" + data);
   EXPECT_EQ(loadVolume(b).spacing(), glm::vec3(3.0f, 4.0f, 2.5f));
-  const std::string c = write("none.nrrd", nrrdHeader("uchar", "raw", false, "space directions: none (0,2,0) none\n") + "\n" + data);
+  const std::string c =
+      write("none.nrrd", nrrdHeader("uchar", "raw", false, "space directions: none (0,2,0) none\n") + "\n" + data);
   EXPECT_EQ(loadVolume(c).spacing(), glm::vec3(1.0f, 2.0f, 1.0f));
   // The user's spacing wins over the header's.
   VolumeLoadOptions o;
@@ -425,15 +443,18 @@ TEST_F(VolumeIo, NrrdByteSkipAndLineSkip) {
   const auto values = pattern<std::uint16_t>(kCount);
   const std::string data = bytesOf(values, true);
   write("skip.data", "two lines\nof text\nXYZ" + data);
-  const std::string a = write("skip.nhdr", nrrdHeader("ushort", "raw", true, "line skip: 2\nbyte skip: 3\ndata file: skip.data\n"));
+  const std::string a =
+      write("skip.nhdr", nrrdHeader("ushort", "raw", true, "line skip: 2\nbyte skip: 3\ndata file: skip.data\n"));
   expectVoxels(loadVolume(a), values);
   write("end.data", std::string(17, 'j') + data);
   const std::string b = write("end.nhdr", nrrdHeader("ushort", "raw", true, "byte skip: -1\ndata file: ./end.data\n"));
   expectVoxels(loadVolume(b), values);
-  const std::string c = write("skip_gz.nrrd", nrrdHeader("ushort", "gzip", true, "byte skip: 5\n") + "\n" + gzipped("12345" + data));
+  const std::string c =
+      write("skip_gz.nrrd", nrrdHeader("ushort", "gzip", true, "byte skip: 5\n") + "\n" + gzipped("12345" + data));
   expectVoxels(loadVolume(c), values);
   // Data given as an absolute path.
-  const std::string d = write("abs.nhdr", nrrdHeader("ushort", "raw", true, "byte skip: -1\ndata file: " + file("end.data") + "\n"));
+  const std::string d =
+      write("abs.nhdr", nrrdHeader("ushort", "raw", true, "byte skip: -1\ndata file: " + file("end.data") + "\n"));
   expectVoxels(loadVolume(d), values);
 }
 
@@ -455,8 +476,10 @@ TEST_F(VolumeIo, NrrdBadHeadersNameTheFileAndTheLine) {
       {"NRRD0004\ntype: uchar\ndimension: 3\nsizes: 5 4 x\nencoding: raw\n", {":4:", "sizes"}},
       {"NRRD0004\ntype: uchar\ndimension: 3\nsizes: 5 4 3\nendian: middle\nencoding: raw\n", {":5:", "endian"}},
       {"NRRD0004\ntype: uchar\ndimension: 3\nsizes: 5 4 3\nspacings: 1 0 1\nencoding: raw\n", {":5:", "spacings"}},
-      {"NRRD0004\ntype: uchar\ndimension: 3\nsizes: 5 4 3\nspace directions: (1,0,0) (0,0,0) (0,0,1)\nencoding: raw\n", {":5:", "space directions"}},
-      {"NRRD0004\ntype: uchar\ndimension: 3\nsizes: 5 4 3\nspace directions: (1,0,0) (0,1 none\nencoding: raw\n", {":5:", "space directions"}},
+      {"NRRD0004\ntype: uchar\ndimension: 3\nsizes: 5 4 3\nspace directions: (1,0,0) (0,0,0) (0,0,1)\nencoding: raw\n",
+       {":5:", "space directions"}},
+      {"NRRD0004\ntype: uchar\ndimension: 3\nsizes: 5 4 3\nspace directions: (1,0,0) (0,1 none\nencoding: raw\n",
+       {":5:", "space directions"}},
       {"NRRD0004\ntype: uchar\ndimension: 3\nsizes: 5 4 3\n", {"encoding"}},
       {"NRRD0004\ntype: uchar\ndimension: 3\nencoding: raw\n", {"sizes"}},
       {"NRRD0004\ndimension: 3\nsizes: 5 4 3\nencoding: raw\n", {"type"}},
@@ -480,7 +503,8 @@ TEST_F(VolumeIo, NrrdBadHeadersNameTheFileAndTheLine) {
     for (const auto& p : parts) EXPECT_NE(message.find(p), std::string::npos) << "lacks '" << p << "': " << message;
   }
   // A header with no empty line and no data file: binary data runs into it.
-  const std::string noBlank = write("noblank.nrrd", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 5 4 3\nencoding: raw\n" + std::string(10, '\x01'));
+  const std::string noBlank = write(
+      "noblank.nrrd", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 5 4 3\nencoding: raw\n" + std::string(10, '\x01'));
   loadError(noBlank, {"binary"});
   const std::string noData = write("nodata.nrrd", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 5 4 3\nencoding: raw\n");
   loadError(noData, {"data"});
@@ -556,7 +580,8 @@ TEST_F(VolumeIo, NiftiConvertsOtherTypesToFloat) {
     spec.datatype = 8;  // int32
     spec.bitpix = 32;
     const std::vector<std::int32_t> v = {-100000, 7, 1 << 20, 0};
-    expectVoxels(loadVolume(write("i32.nii", niftiHeader(spec) + bytesOf(v, true))), std::vector<float>{-100000, 7, 1 << 20, 0});
+    expectVoxels(loadVolume(write("i32.nii", niftiHeader(spec) + bytesOf(v, true))),
+                 std::vector<float>{-100000, 7, 1 << 20, 0});
   }
   {
     spec.datatype = 64;  // float64; 1e300 does not fit a float: it becomes Inf, then sanitised
@@ -689,7 +714,8 @@ std::string sharedFile(const std::string& name) {
 
 TEST(VolumeIoSharedData, BuckyLoads) {
   const std::string path = sharedFile("bucky32x32x32.raw");
-  if (path.empty()) GTEST_SKIP() << "bucky32x32x32.raw is not in " << VVRT_SHARED_DATA << " (see the shared data README)";
+  if (path.empty())
+    GTEST_SKIP() << "bucky32x32x32.raw is not in " << VVRT_SHARED_DATA << " (see the shared data README)";
   const Volume v = loadVolume(path);
   EXPECT_EQ(v.dims(), glm::ivec3(32));
   EXPECT_EQ(v.dtype(), DType::UInt8);

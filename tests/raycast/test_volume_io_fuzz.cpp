@@ -12,6 +12,8 @@
 // it into tests/data/corpus/<format>/ when the bug is fixed.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -27,14 +29,12 @@
 #include <utility>
 #include <vector>
 
-#include <unistd.h>
-
-#include "vvrt/tests/fuzz/volume_io_test_files.h"
-#include "vvrt/tests/support/time_limit.h"
 #include "vvrt/raycast/error.h"
 #include "vvrt/raycast/scene.h"
 #include "vvrt/raycast/transfer_function.h"
 #include "vvrt/raycast/volume_io.h"
+#include "vvrt/tests/fuzz/volume_io_test_files.h"
+#include "vvrt/tests/support/time_limit.h"
 
 namespace vvrt {
 namespace {
@@ -62,8 +62,9 @@ std::vector<Seed> seeds() {
   std::vector<Seed> s;
   {
     const std::string data = bytesOf(pattern<std::uint16_t>(6 * 5 * 4), true);
-    s.push_back({"seed_6x5x4_uint16.raw", data, Kind::Raw, false, "seed_6x5x4_uint16.raw.json",
-                 R"({"dims": [6, 5, 4], "dtype": "uint16", "endian": "big", "spacing": [1, 2, 3], "range": [0, 1000]})"});
+    s.push_back(
+        {"seed_6x5x4_uint16.raw", data, Kind::Raw, false, "seed_6x5x4_uint16.raw.json",
+         R"({"dims": [6, 5, 4], "dtype": "uint16", "endian": "big", "spacing": [1, 2, 3], "range": [0, 1000]})"});
     std::vector<float> f = pattern<float>(4 * 4 * 4);
     f[3] = std::nanf("");
     f[9] = -std::numeric_limits<float>::infinity();
@@ -73,12 +74,15 @@ std::vector<Seed> seeds() {
   {
     const std::string header =
         "NRRD0004\n# seed\ntype: short\ndimension: 3\nsizes: 6 5 4\nendian: big\nencoding: raw\n"
-        "space: right-anterior-superior\nspace directions: (1,0,0) (0,2,0) (0,0,0.5)\nspace origin: (0,0,0)\nkinds: domain domain domain\n\n";
+        "space: right-anterior-superior\nspace directions: (1,0,0) (0,2,0) (0,0,0.5)\nspace origin: (0,0,0)\nkinds: "
+        "domain domain domain\n\n";
     s.push_back({"seed_attached.nrrd", header + bytesOf(pattern<std::int16_t>(6 * 5 * 4), true), Kind::NrrdText});
-    const std::string gzHeader = "NRRD0005\ntype: float\ndimension: 3\nsizes: 4 4 4\nendian: little\nencoding: gzip\nspacings: 1 1 2\n\n";
+    const std::string gzHeader =
+        "NRRD0005\ntype: float\ndimension: 3\nsizes: 4 4 4\nendian: little\nencoding: gzip\nspacings: 1 1 2\n\n";
     s.push_back({"seed_gzip.nrrd", gzHeader + gzipped(bytesOf(pattern<float>(64), false)), Kind::NrrdText});
     s.push_back({"seed_detached.nhdr",
-                 "NRRD0004\ntype: ushort\ndimension: 3\nsizes: 4 3 2\nendian: little\nencoding: raw\nbyte skip: 2\ndata file: seed_detached.data\n",
+                 "NRRD0004\ntype: ushort\ndimension: 3\nsizes: 4 3 2\nendian: little\nencoding: raw\nbyte skip: "
+                 "2\ndata file: seed_detached.data\n",
                  Kind::NrrdText, false, "seed_detached.data", "xx" + bytesOf(pattern<std::uint16_t>(24), false)});
   }
   {
@@ -110,29 +114,108 @@ std::vector<Seed> seeds() {
 
 // Header lines that probe the NRRD parser's edges.
 const char* const kNrrdLines[] = {
-    "sizes: 100000 100000 100000", "sizes: 0 1 1", "sizes: -1 2 3", "sizes: 99999999999999999999 1 1",
-    "sizes: 2147483647 2147483647 2147483647", "sizes: 1 1", "sizes: 1 1 1 1", "sizes:", "dimension: 4",
-    "dimension: 0", "dimension: 3", "dimension: -2", "type: double", "type: uchar", "type: float", "type: int",
-    "encoding: bzip2", "encoding: raw", "encoding: gzip", "encoding: ascii", "endian: middle", "endian: big",
-    "spacings: -1 inf nan", "spacings: 1e39 1 1", "spacings: 0 0 0", "spacings: nan nan nan", "spacings: 1e-45 1 1",
-    "space directions: (0,0,0) none (nan,1,1)", "space directions: (1,0,0) (0,1,0)", "space directions: ((1,0,0)",
-    "space directions: (1e300,1e300,1e300) (1,0,0) (0,1,0)", "space directions: none none none",
-    "byte skip: -1", "byte skip: 99999999999", "byte skip: 1", "line skip: 3", "line skip: 1000000",
-    "data file: /nonexistent/x.raw", "data file: .", "data file: ..", "data file: LIST", "data file: x%03d.raw 1 10 1",
-    "data file: seed_detached.data", "key:=value", "#", ":", ": value", "field:", "NRRD0004", "", "\x01\x02\x03",
-    "type: unsigned short int", "content: \xff\xfe", "sizes: 4 4 4",
+    "sizes: 100000 100000 100000",
+    "sizes: 0 1 1",
+    "sizes: -1 2 3",
+    "sizes: 99999999999999999999 1 1",
+    "sizes: 2147483647 2147483647 2147483647",
+    "sizes: 1 1",
+    "sizes: 1 1 1 1",
+    "sizes:",
+    "dimension: 4",
+    "dimension: 0",
+    "dimension: 3",
+    "dimension: -2",
+    "type: double",
+    "type: uchar",
+    "type: float",
+    "type: int",
+    "encoding: bzip2",
+    "encoding: raw",
+    "encoding: gzip",
+    "encoding: ascii",
+    "endian: middle",
+    "endian: big",
+    "spacings: -1 inf nan",
+    "spacings: 1e39 1 1",
+    "spacings: 0 0 0",
+    "spacings: nan nan nan",
+    "spacings: 1e-45 1 1",
+    "space directions: (0,0,0) none (nan,1,1)",
+    "space directions: (1,0,0) (0,1,0)",
+    "space directions: ((1,0,0)",
+    "space directions: (1e300,1e300,1e300) (1,0,0) (0,1,0)",
+    "space directions: none none none",
+    "byte skip: -1",
+    "byte skip: 99999999999",
+    "byte skip: 1",
+    "line skip: 3",
+    "line skip: 1000000",
+    "data file: /nonexistent/x.raw",
+    "data file: .",
+    "data file: ..",
+    "data file: LIST",
+    "data file: x%03d.raw 1 10 1",
+    "data file: seed_detached.data",
+    "key:=value",
+    "#",
+    ":",
+    ": value",
+    "field:",
+    "NRRD0004",
+    "",
+    "\x01\x02\x03",
+    "type: unsigned short int",
+    "content: \xff\xfe",
+    "sizes: 4 4 4",
 };
 
 const char* const kJsonValues[] = {
-    "\"x\"", "-1", "0", "1e400", "[1,2,3]", "[[1]]", "null", "true", "{}", "[0,0,0]", "[1e9,1e9,1e9]",
-    "[2147483648,1,1]", "[2147483647,2147483647,2147483647]", "[6,5,4]", "[4,4,4]", "\"uint8\"", "\"float32\"",
-    "\"big\"", "[1,2]", "[5,1]", "[-1e38,1e38]", "[1,1,1e-40]", "\"\\u0000\"", "[1, \"2\", 3]", "99999999999999999999999",
+    "\"x\"",
+    "-1",
+    "0",
+    "1e400",
+    "[1,2,3]",
+    "[[1]]",
+    "null",
+    "true",
+    "{}",
+    "[0,0,0]",
+    "[1e9,1e9,1e9]",
+    "[2147483648,1,1]",
+    "[2147483647,2147483647,2147483647]",
+    "[6,5,4]",
+    "[4,4,4]",
+    "\"uint8\"",
+    "\"float32\"",
+    "\"big\"",
+    "[1,2]",
+    "[5,1]",
+    "[-1e38,1e38]",
+    "[1,1,1e-40]",
+    "\"\\u0000\"",
+    "[1, \"2\", 3]",
+    "99999999999999999999999",
 };
 
 // Interesting binary values for NIfTI header fields.
 const std::int16_t kShorts[] = {0, 1, -1, 2, 3, 4, 7, 8, 16, 64, 128, 256, 512, 768, 1024, 32767, -32768, 255};
-const float kFloats[] = {0.0f, -0.0f, 1.0f, -1.0f, 348.0f, 352.0f, 351.0f, 1e20f, -1e20f, 2147483648.0f,
-                         1e-40f, 3e38f, std::numeric_limits<float>::infinity(), std::nanf(""), 0.5f, 1e9f};
+const float kFloats[] = {0.0f,
+                         -0.0f,
+                         1.0f,
+                         -1.0f,
+                         348.0f,
+                         352.0f,
+                         351.0f,
+                         1e20f,
+                         -1e20f,
+                         2147483648.0f,
+                         1e-40f,
+                         3e38f,
+                         std::numeric_limits<float>::infinity(),
+                         std::nanf(""),
+                         0.5f,
+                         1e9f};
 
 class Mutator {
  public:
@@ -175,7 +258,8 @@ class Mutator {
           break;
         default:  // 4 bytes of an extreme value
           if (b.size() >= 4) {
-            const std::uint32_t values[] = {0, 0xffffffffu, 0x7fffffffu, 0x80000000u, 0x7f800000u, 0x7fc00000u, 348, 0x5c010000u};
+            const std::uint32_t values[] = {0,           0xffffffffu, 0x7fffffffu, 0x80000000u,
+                                            0x7f800000u, 0x7fc00000u, 348,         0x5c010000u};
             const std::uint32_t v = values[below(std::size(values))];
             std::memcpy(b.data() + below(b.size() - 3), &v, 4);
           }
@@ -208,7 +292,8 @@ class Mutator {
           std::string& l = lines[i];
           const std::size_t d = l.find_first_of("0123456789");
           if (d != std::string::npos) {
-            const char* numbers[] = {"0", "-1", "2147483647", "2147483648", "99999999999999999999", "1e309", "nan", "4294967296", "3"};
+            const char* numbers[] = {"0",     "-1",  "2147483647", "2147483648", "99999999999999999999",
+                                     "1e309", "nan", "4294967296", "3"};
             l.replace(d, l.find_first_not_of("0123456789.", d) - d, numbers[below(std::size(numbers))]);
           }
           break;
@@ -241,7 +326,8 @@ class Mutator {
         const char* keys[] = {"\"dims\"", "\"dtype\"", "\"endian\"", "\"spacing\"", "\"range\"", "\"extra\"", "\"\""};
         const std::size_t brace = text.find('{');
         if (brace != std::string::npos) {
-          text.insert(brace + 1, std::string(keys[below(std::size(keys))]) + ": " + kJsonValues[below(std::size(kJsonValues))] + ", ");
+          text.insert(brace + 1, std::string(keys[below(std::size(keys))]) + ": " +
+                                     kJsonValues[below(std::size(kJsonValues))] + ", ");
         }
         break;
       }
@@ -256,11 +342,26 @@ class Mutator {
     const bool be = chance(85) ? bigEndian : !bigEndian;
     std::string v;
     switch (below(6)) {
-      case 0: append(v, kShorts[below(std::size(kShorts))], be); std::memcpy(file.data() + 40 + 2 * below(8), v.data(), 2); break;  // dim[i]
-      case 1: append(v, kShorts[below(std::size(kShorts))], be); std::memcpy(file.data() + 70 + 2 * below(2), v.data(), 2); break;  // datatype, bitpix
-      case 2: append(v, kFloats[below(std::size(kFloats))], be); std::memcpy(file.data() + 76 + 4 * below(8), v.data(), 4); break;  // pixdim
-      case 3: append(v, kFloats[below(std::size(kFloats))], be); std::memcpy(file.data() + 108 + 4 * below(3), v.data(), 4); break;  // vox_offset, slope, inter
-      case 4: append(v, std::int32_t(chance(50) ? 540 : int(below(1000))), be); std::memcpy(file.data(), v.data(), 4); break;  // sizeof_hdr
+      case 0:
+        append(v, kShorts[below(std::size(kShorts))], be);
+        std::memcpy(file.data() + 40 + 2 * below(8), v.data(), 2);
+        break;  // dim[i]
+      case 1:
+        append(v, kShorts[below(std::size(kShorts))], be);
+        std::memcpy(file.data() + 70 + 2 * below(2), v.data(), 2);
+        break;  // datatype, bitpix
+      case 2:
+        append(v, kFloats[below(std::size(kFloats))], be);
+        std::memcpy(file.data() + 76 + 4 * below(8), v.data(), 4);
+        break;  // pixdim
+      case 3:
+        append(v, kFloats[below(std::size(kFloats))], be);
+        std::memcpy(file.data() + 108 + 4 * below(3), v.data(), 4);
+        break;  // vox_offset, slope, inter
+      case 4:
+        append(v, std::int32_t(chance(50) ? 540 : int(below(1000))), be);
+        std::memcpy(file.data(), v.data(), 4);
+        break;    // sizeof_hdr
       default: {  // the extension flag and a bogus extension
         file[348] = 1;
         std::string ext;
@@ -333,7 +434,8 @@ int iterationsPerSeed() {
 }
 
 std::uint32_t fuzzSeed() {
-  if (const char* env = std::getenv("VVRT_FUZZ_SEED")) return static_cast<std::uint32_t>(std::strtoul(env, nullptr, 10));
+  if (const char* env = std::getenv("VVRT_FUZZ_SEED"))
+    return static_cast<std::uint32_t>(std::strtoul(env, nullptr, 10));
   return 20240611u;
 }
 
@@ -405,7 +507,8 @@ TEST(VolumeIoCorpus, EveryCorpusFileLoadsOrThrowsInputError) {
     ASSERT_TRUE(fs::is_directory(corpus / format)) << (corpus / format) << " is missing";
     for (const auto& entry : fs::directory_iterator(corpus / format)) {
       const std::string path = entry.path().string();
-      if (!entry.is_regular_file() || entry.path().extension() == ".json" || entry.path().filename() == "README.md") continue;
+      if (!entry.is_regular_file() || entry.path().extension() == ".json" || entry.path().filename() == "README.md")
+        continue;
       SCOPED_TRACE(path);
       loadsOrThrowsInputError(path);
       ++files;

@@ -18,8 +18,6 @@
 #include <string>
 #include <vector>
 
-#include "vvrt/tests/support/lsan_mesa.h"
-#include "vvrt/tests/support/test_output.h"
 #include "vvrt/engine/gl/framebuffer.h"
 #include "vvrt/engine/gl/gl_context.h"
 #include "vvrt/engine/render/view.h"
@@ -29,29 +27,31 @@
 #include "vvrt/raycast/tracer.h"
 #include "vvrt/raycast/transfer_function.h"
 #include "vvrt/raycast/volume_io.h"
+#include "vvrt/tests/support/lsan_mesa.h"
+#include "vvrt/tests/support/test_output.h"
 
 namespace vvrt::engine::golden {
 namespace {  // one test program includes this once
 
-constexpr int kSize = 96;            // W = H: small enough for llvmpipe on 2 cores
+constexpr int kSize = 96;               // W = H: small enough for llvmpipe on 2 cores
 constexpr float kPerturbation = 1e-5f;  // RENDERING.md §8's knife-edge test
 
 // ---- comparison -------------------------------------------------------------------------------
 
 struct Agreement {
-  int maxDelta = 0;              // over all pixels and channels, 8-bit steps
-  int maxDeltaNotExempt = 0;     // the same outside knife-edge pixels
-  std::size_t within1 = 0;       // pixels whose every channel is within 1/255
-  std::size_t over2 = 0;         // pixels with some channel off by more than 2/255
-  std::size_t exempt = 0;        // of those, knife-edge pixels
+  int maxDelta = 0;           // over all pixels and channels, 8-bit steps
+  int maxDeltaNotExempt = 0;  // the same outside knife-edge pixels
+  std::size_t within1 = 0;    // pixels whose every channel is within 1/255
+  std::size_t over2 = 0;      // pixels with some channel off by more than 2/255
+  std::size_t exempt = 0;     // of those, knife-edge pixels
   std::size_t pixels = 0;
   double fractionWithin1() const { return pixels ? double(within1) / double(pixels) : 0.0; }
   bool passes() const { return maxDeltaNotExempt <= 2 && fractionWithin1() >= 0.999; }
   std::string toString() const {
     std::ostringstream s;
-    s << "max |Δ| " << maxDelta << "/255 (" << maxDeltaNotExempt << "/255 outside " << exempt
-      << " knife-edge px), " << std::fixed << std::setprecision(3) << 100.0 * fractionWithin1()
-      << " % within 1/255, " << over2 << " px over 2/255";
+    s << "max |Δ| " << maxDelta << "/255 (" << maxDeltaNotExempt << "/255 outside " << exempt << " knife-edge px), "
+      << std::fixed << std::setprecision(3) << 100.0 * fractionWithin1() << " % within 1/255, " << over2
+      << " px over 2/255";
     return s.str();
   }
 };

@@ -14,16 +14,15 @@
 #if defined(VVRT_TEST_HAS_ASAN) && defined(VVRT_SOURCE_DIR)
 #include <dlfcn.h>
 
-extern "C" const char* __lsan_default_options() {
-  return "suppressions=" VVRT_SOURCE_DIR "/tests/support/lsan.supp";
-}
+extern "C" const char* __lsan_default_options() { return "suppressions=" VVRT_SOURCE_DIR "/tests/support/lsan.supp"; }
 
 // GLX loads Mesa's DRI driver with dlopen and unloads it before LeakSanitizer reports, which
 // leaves the driver's leaks with frames no suppression can name. Loading it first with
 // RTLD_NODELETE keeps it mapped to the end, so `leak:swrast_dri.so` matches.
 namespace vvrt_test_lsan {
 inline const bool kDriverPinned = [] {
-  for (const char* path : {"/usr/lib/x86_64-linux-gnu/dri/swrast_dri.so", "/usr/lib/aarch64-linux-gnu/dri/swrast_dri.so"}) {
+  for (const char* path :
+       {"/usr/lib/x86_64-linux-gnu/dri/swrast_dri.so", "/usr/lib/aarch64-linux-gnu/dri/swrast_dri.so"}) {
     if (dlopen(path, RTLD_NOW | RTLD_GLOBAL | RTLD_NODELETE)) return true;
   }
   return false;

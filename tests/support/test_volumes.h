@@ -5,13 +5,14 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <limits>
 #include <string>
-#include <unistd.h>
 
 #include <glm/glm.hpp>
 
@@ -34,7 +35,8 @@ Volume fieldVolume(glm::ivec3 dims, Field field, glm::vec3 spacing = glm::vec3(1
 }
 
 inline Volume constantVolume(glm::ivec3 dims, float density, glm::vec3 spacing = glm::vec3(1.0f)) {
-  return fieldVolume(dims, [density](int, int, int) { return density; }, spacing);
+  return fieldVolume(
+      dims, [density](int, int, int) { return density; }, spacing);
 }
 
 // Deterministic uint8 noise (a 32-bit LCG), full 0..255 range.

@@ -9,12 +9,12 @@
 #include <string>
 #include <vector>
 
-#include "vvrt/ui/model/ray_calculation.h"
-#include "vvrt/tests/support/test_volumes.h"
 #include "vvrt/raycast/image.h"
 #include "vvrt/raycast/procedural.h"
 #include "vvrt/raycast/scene.h"
 #include "vvrt/raycast/tracer.h"
+#include "vvrt/tests/support/test_volumes.h"
+#include "vvrt/ui/model/ray_calculation.h"
 
 namespace vvrt {
 namespace {

@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
-#include "vvrt/ui/model/tf_editor.h"
-#include "vvrt/tests/support/test_volumes.h"
 #include "vvrt/raycast/image.h"
 #include "vvrt/raycast/procedural.h"
+#include "vvrt/tests/support/test_volumes.h"
+#include "vvrt/ui/model/tf_editor.h"
 
 namespace vvrt {
 namespace {

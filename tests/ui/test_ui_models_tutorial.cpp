@@ -9,10 +9,10 @@
 #include <map>
 #include <string>
 
-#include "vvrt/ui/model/tutorial.h"
-#include "vvrt/tests/support/test_volumes.h"
 #include "vvrt/raycast/error.h"
 #include "vvrt/raycast/procedural.h"
+#include "vvrt/tests/support/test_volumes.h"
+#include "vvrt/ui/model/tutorial.h"
 
 namespace vvrt {
 namespace {
@@ -149,9 +149,10 @@ const std::map<std::string, Action>& actions() {
 // Half-done or wrong actions that must not complete a step.
 const std::multimap<std::string, Action>& nearMisses() {
   static const std::multimap<std::string, Action> m = {
-      {"goal.preview", [](TutorialState& s) { s.scene.virtualScreen.width = std::max(1, s.scene.virtualScreen.width - 1); }},
+      {"goal.preview",
+       [](TutorialState& s) { s.scene.virtualScreen.width = std::max(1, s.scene.virtualScreen.width - 1); }},
       {"rays.select", [](TutorialState& s) { s.selectedPixel = glm::ivec2(0, 0); }},  // no click
-      {"sampling.trilinear", [](TutorialState& s) { s.selectedSample = 4; }},  // not clicked in the table
+      {"sampling.trilinear", [](TutorialState& s) { s.selectedSample = 4; }},         // not clicked in the table
       {"tf.opacity",
        [](TutorialState& s) {
          ui::TransferFunctionEditor e(s.scene.transferFunction);
@@ -201,8 +202,8 @@ TEST(Tutorial, LevelsFollowTheStepsOfRaycasting) {
   const auto& levels = ui::tutorialLevels();
   std::vector<std::string> ids;
   for (const auto& l : levels) ids.push_back(l.id);
-  EXPECT_EQ(ids, (std::vector<std::string>{"goal", "volume", "rays", "sampling", "tf", "compositing", "ert",
-                                           "lighting", "live", "speed"}));
+  EXPECT_EQ(ids, (std::vector<std::string>{"goal", "volume", "rays", "sampling", "tf", "compositing", "ert", "lighting",
+                                           "live", "speed"}));
   std::set<std::string> stepIds;
   for (const auto& l : levels) {
     EXPECT_FALSE(l.title.empty());
@@ -308,7 +309,8 @@ TEST(Tutorial, ProgressSavesAndLoads) {
   EXPECT_EQ(loaded.levelIndex(), t.levelIndex());
   EXPECT_EQ(loaded.stepIndex(), t.stepIndex());
   EXPECT_EQ(loaded.completedCount(), 4u);
-  for (const char* id : {"goal.picture", "goal.preview", "volume.grid", "volume.histogram"}) EXPECT_TRUE(loaded.isCompleted(id));
+  for (const char* id : {"goal.picture", "goal.preview", "volume.grid", "volume.histogram"})
+    EXPECT_TRUE(loaded.isCompleted(id));
   EXPECT_FALSE(loaded.begun());
   EXPECT_EQ(loaded.progressJson(), t.progressJson());
 }
@@ -519,14 +521,16 @@ TEST(Scenario, ShowOnlyTheDensestPart) {
   EXPECT_NE(grey.message.find("still shows density"), std::string::npos) << grey.message;
 
   TutorialState hidden = s;
-  hidden.scene.transferFunction = TransferFunction({ControlPoint{0.0f, {1, 1, 1, 0}}, ControlPoint{q - 0.03f, {1, 1, 1, 0}},
-                                                    ControlPoint{q, {1, 0.5f, 0.2f, 0.8f}}, ControlPoint{1.0f, {1, 1, 1, 1}}});
+  hidden.scene.transferFunction =
+      TransferFunction({ControlPoint{0.0f, {1, 1, 1, 0}}, ControlPoint{q - 0.03f, {1, 1, 1, 0}},
+                        ControlPoint{q, {1, 0.5f, 0.2f, 0.8f}}, ControlPoint{1.0f, {1, 1, 1, 1}}});
   const ui::ScenarioResult ok = run.check(hidden, volume);
   EXPECT_TRUE(ok.passed) << ok.message;
 
   TutorialState tooLow = s;
-  tooLow.scene.transferFunction = TransferFunction({ControlPoint{0.0f, {1, 1, 1, 0}}, ControlPoint{q - 0.2f, {1, 1, 1, 0}},
-                                                    ControlPoint{q - 0.15f, {1, 0.5f, 0.2f, 0.8f}}});
+  tooLow.scene.transferFunction =
+      TransferFunction({ControlPoint{0.0f, {1, 1, 1, 0}}, ControlPoint{q - 0.2f, {1, 1, 1, 0}},
+                        ControlPoint{q - 0.15f, {1, 0.5f, 0.2f, 0.8f}}});
   EXPECT_FALSE(run.check(tooLow, volume).passed);
 
   TutorialState transparent = s;

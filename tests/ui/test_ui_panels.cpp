@@ -17,16 +17,16 @@
 
 #include <nlohmann/json.hpp>
 
+#include "vvrt/engine/session/live_scene.h"
+#include "vvrt/raycast/image.h"
+#include "vvrt/raycast/procedural.h"
+#include "vvrt/raycast/tracer.h"
 #include "vvrt/tests/support/lsan_mesa.h"
 #include "vvrt/tests/support/test_output.h"
-#include "vvrt/engine/session/live_scene.h"
 #include "vvrt/ui/headless_ui.h"
 #include "vvrt/ui/scene_picking.h"
 #include "vvrt/ui/teaching_ui.h"
 #include "vvrt/ui/world_panel.h"
-#include "vvrt/raycast/image.h"
-#include "vvrt/raycast/procedural.h"
-#include "vvrt/raycast/tracer.h"
 
 namespace vvrt::ui {
 namespace {
@@ -63,7 +63,8 @@ void writeBallNrrd(const fs::path& path, int n) {
 
 std::size_t distinctColours(const std::vector<std::uint8_t>& rgb) {
   std::set<std::uint32_t> seen;
-  for (std::size_t i = 0; i + 2 < rgb.size(); i += 3) seen.insert(std::uint32_t(rgb[i]) << 16 | std::uint32_t(rgb[i + 1]) << 8 | rgb[i + 2]);
+  for (std::size_t i = 0; i + 2 < rgb.size(); i += 3)
+    seen.insert(std::uint32_t(rgb[i]) << 16 | std::uint32_t(rgb[i + 1]) << 8 | rgb[i + 2]);
   return seen.size();
 }
 
@@ -169,7 +170,9 @@ TEST_F(UiPanels, DraggingATransferFunctionPointChangesTheTfAndTheRecords) {
   // The point with the highest alpha that is not at an end, dragged down to alpha 0.
   int index = -1;
   for (int i = 0; i < int(points.size()); ++i) {
-    if (points[std::size_t(i)].rgba.w > 0.05f && (index < 0 || points[std::size_t(i)].rgba.w > points[std::size_t(index)].rgba.w)) index = i;
+    if (points[std::size_t(i)].rgba.w > 0.05f &&
+        (index < 0 || points[std::size_t(i)].rgba.w > points[std::size_t(index)].rgba.w))
+      index = i;
   }
   ASSERT_GE(index, 0);
   const glm::vec2 size = plot.max - plot.min;
@@ -270,7 +273,8 @@ TEST_F(UiPanels, ClickingARayInThe3DViewSelectsIt) {
   const glm::vec3 side = glm::normalize(glm::cross(ray.direction, glm::vec3(0, 1, 0)));
   PickRay pick{middle + 2.0f * side, -side};
   live_->sceneOptions.showScreen = true;
-  const auto hit = pickPixel(scene, live_->session.volume().worldExtent(), live_->session.records(), live_->sceneOptions, pick);
+  const auto hit =
+      pickPixel(scene, live_->session.volume().worldExtent(), live_->session.records(), live_->sceneOptions, pick);
   ASSERT_TRUE(hit.has_value());
   EXPECT_TRUE(hit->viaRay);
   EXPECT_EQ(hit->pixel, glm::ivec2(2, 1));
@@ -279,7 +283,8 @@ TEST_F(UiPanels, ClickingARayInThe3DViewSelectsIt) {
   // Through a screen quad along the virtual camera's own ray of pixel (0, 0).
   glm::vec3 o, d;
   Tracer::pixelRay(scene.virtualScreen.camera, scene.virtualScreen.width, scene.virtualScreen.height, 0, 0, o, d);
-  const auto quad = pickPixel(scene, live_->session.volume().worldExtent(), live_->session.records(), live_->sceneOptions, {o, d});
+  const auto quad =
+      pickPixel(scene, live_->session.volume().worldExtent(), live_->session.records(), live_->sceneOptions, {o, d});
   ASSERT_TRUE(quad.has_value());
   EXPECT_EQ(quad->pixel, glm::ivec2(0, 0));
 }
@@ -465,8 +470,9 @@ TEST_F(UiPanels, ScenarioStartAndCheckRunOnTheWorkerAndKeepTheResult) {
   source.builtinDims = glm::ivec3(32);
   ui_->loadVolume(source);
   ui_->finishWork(*frame_);
-  live_->session.setTransferFunction(TransferFunction({ControlPoint{0.0f, {1, 1, 1, 0}}, ControlPoint{0.35f, {1, 1, 1, 0}},
-                                                       ControlPoint{0.5f, {1, 0.8f, 0.6f, 1}}, ControlPoint{1.0f, {1, 0.8f, 0.6f, 1}}}));
+  live_->session.setTransferFunction(
+      TransferFunction({ControlPoint{0.0f, {1, 1, 1, 0}}, ControlPoint{0.35f, {1, 1, 1, 0}},
+                        ControlPoint{0.5f, {1, 0.8f, 0.6f, 1}}, ControlPoint{1.0f, {1, 0.8f, 0.6f, 1}}}));
   RenderSettings r = live_->session.scene().render;
   r.stepVoxels = 0.25f;
   r.earlyTermination = false;

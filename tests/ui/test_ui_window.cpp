@@ -12,12 +12,12 @@
 #include <string>
 
 #include "vvrt/engine/desktop/desktop_app.h"
-#include "vvrt/tests/support/lsan_mesa.h"
-#include "vvrt/tests/support/test_output.h"
-#include "vvrt/tests/support/display_test.h"
-#include "vvrt/ui/desktop_ui_extension.h"
 #include "vvrt/raycast/image.h"
 #include "vvrt/raycast/procedural.h"
+#include "vvrt/tests/support/display_test.h"
+#include "vvrt/tests/support/lsan_mesa.h"
+#include "vvrt/tests/support/test_output.h"
+#include "vvrt/ui/desktop_ui_extension.h"
 
 namespace vvrt::ui {
 namespace {

@@ -7,14 +7,7 @@
 // so a private Xorg with the dummy driver is started. Its stdin must stay open without data:
 // hello_xr runs a thread that waits on getchar() ("Press any key to shutdown...") and leaves its
 // render loop as soon as that returns, which /dev/null or a closed pipe make immediate.
-#include "vvrt/tests/xr/xorg_server.h"
-
 #include <gtest/gtest.h>
-
-#include "vvrt/tests/support/lsan_mesa.h"
-#include <nlohmann/json.hpp>
-
-#include "vvrt/raycast/image.h"
 
 #include <fcntl.h>
 #include <signal.h>
@@ -30,6 +23,12 @@
 #include <string>
 #include <thread>
 #include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "vvrt/raycast/image.h"
+#include "vvrt/tests/support/lsan_mesa.h"
+#include "vvrt/tests/xr/xorg_server.h"
 
 #ifndef VVRT_XR_TEST_RUNTIME_JSON
 #error "VVRT_XR_TEST_RUNTIME_JSON comes from tests/xr_runtime/CMakeLists.txt"
@@ -138,7 +137,8 @@ bool notBlank(const fs::path& png, std::string& why) {
 TEST(HelloXr, RunsToItsEndUnderTheValidationLayer) {
   if (access(kHelloXr, X_OK) != 0) GTEST_SKIP() << kHelloXr << " not installed (Debian package libopenxr-utils)";
   if (const std::string why = vvrt::test::XorgServer::unavailableReason(); !why.empty()) GTEST_SKIP() << why;
-  if (!layerInstalled()) GTEST_SKIP() << kValidationLayer << " not installed (Debian package openxr-layer-corevalidation)";
+  if (!layerInstalled())
+    GTEST_SKIP() << kValidationLayer << " not installed (Debian package openxr-layer-corevalidation)";
   ASSERT_TRUE(fs::exists(VVRT_XR_TEST_RUNTIME_JSON)) << VVRT_XR_TEST_RUNTIME_JSON;
 
   vvrt::test::XorgServer xorg;
@@ -153,15 +153,15 @@ TEST(HelloXr, RunsToItsEndUnderTheValidationLayer) {
   std::ofstream(dir / "script.json") << R"({"view": {"size": [160, 128]},
     "keyframes": [{"frame": 0, "head": {"position": [0, 1.6, 0]}},
                   {"frame": 9, "head": {"position": [0.1, 1.6, 0], "orientation": [0, 0.0871557, 0, 0.9961947]}}],
-    "events": [{"frame": )" << (kRenderedFrames + 1) << R"(, "request_exit": true}]})";
+    "events": [{"frame": )" << (kRenderedFrames + 1)
+                                     << R"(, "request_exit": true}]})";
   const fs::path validationLog = dir / "validation.txt";
-  const RunResult run = runHelloXr({"DISPLAY=" + xorg.display(), std::string("XR_RUNTIME_JSON=") + VVRT_XR_TEST_RUNTIME_JSON,
-                                    "VVRT_XR_SCRIPT=" + (dir / "script.json").string(),
-                                    "VVRT_XR_DUMP_DIR=" + (dir / "dump").string(),
-                                    std::string("XR_ENABLE_API_LAYERS=") + kValidationLayer,
-                                    "XR_CORE_VALIDATION_EXPORT_TYPE=text",
-                                    "XR_CORE_VALIDATION_FILE_NAME=" + validationLog.string()},
-                                   dir / "hello_xr.txt", std::chrono::seconds(120));
+  const RunResult run =
+      runHelloXr({"DISPLAY=" + xorg.display(), std::string("XR_RUNTIME_JSON=") + VVRT_XR_TEST_RUNTIME_JSON,
+                  "VVRT_XR_SCRIPT=" + (dir / "script.json").string(), "VVRT_XR_DUMP_DIR=" + (dir / "dump").string(),
+                  std::string("XR_ENABLE_API_LAYERS=") + kValidationLayer, "XR_CORE_VALIDATION_EXPORT_TYPE=text",
+                  "XR_CORE_VALIDATION_FILE_NAME=" + validationLog.string()},
+                 dir / "hello_xr.txt", std::chrono::seconds(120));
   ASSERT_FALSE(run.timedOut) << "hello_xr did not finish in 120 s:\n" << run.output;
   EXPECT_EQ(run.exitCode, 0) << run.output;
   // The loader logs the runtime it loaded; hello_xr the runtime's name.

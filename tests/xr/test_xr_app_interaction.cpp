@@ -11,11 +11,11 @@
 #define GLM_ENABLE_EXPERIMENTAL
 #include <glm/gtx/quaternion.hpp>
 
-#include "vvrt/xr/controller_models.h"
-#include "vvrt/xr/interaction.h"
 #include "vvrt/engine/scene/teaching_scene.h"
 #include "vvrt/engine/session/live_scene.h"
 #include "vvrt/raycast/procedural.h"
+#include "vvrt/xr/controller_models.h"
+#include "vvrt/xr/interaction.h"
 #include "vvrt/xr/xr_check.h"
 #include "vvrt/xr/xr_input.h"
 #include "vvrt/xr/xr_math.h"
@@ -77,12 +77,14 @@ TEST(XrMath, TheDefaultHeadSeesWhatTheObserverSeesAndTheFloorStaysLevel) {
   const glm::mat4 m = worldFromSpace(observer, placement);
   const glm::vec3 head = glm::vec3(m * glm::vec4(0, placement.eyeHeight, 0, 1));
   const glm::vec3 flatDir = glm::normalize(glm::vec3(-3, 0, -4));
-  const glm::vec3 expected = observer.target - flatDir * glm::length(observer.target - observer.eye) * placement.distanceFactor;
+  const glm::vec3 expected =
+      observer.target - flatDir * glm::length(observer.target - observer.eye) * placement.distanceFactor;
   EXPECT_NEAR(head.y, observer.target.y, 1e-6f) << "a level gaze meets the target";
   EXPECT_NEAR(glm::distance(head, expected), 0.0f, 1e-5f);
   // Forward (−Z) is the horizontal part of the observer's view direction; up stays up.
   const glm::vec3 forward = glm::normalize(glm::vec3(m * glm::vec4(0, 0, -1, 0)));
-  const glm::vec3 flat = glm::normalize(glm::vec3(observer.target.x - observer.eye.x, 0, observer.target.z - observer.eye.z));
+  const glm::vec3 flat =
+      glm::normalize(glm::vec3(observer.target.x - observer.eye.x, 0, observer.target.z - observer.eye.z));
   EXPECT_NEAR(glm::distance(forward, flat), 0.0f, 1e-5f);
   EXPECT_NEAR(glm::distance(glm::vec3(m * glm::vec4(0, 1, 0, 0)), glm::vec3(0, 1, 0)), 0.0f, 1e-6f);
 }
@@ -107,7 +109,8 @@ TEST(XrBindings, EveryProfileBindsPosesAndSelectForBothHandsAndOnlyItsOwnCompone
     int poses = 0, selects = 0;
     for (const SuggestedBinding& b : p.bindings) {
       const std::string path = b.path;
-      EXPECT_TRUE(path.rfind("/user/hand/left/input/", 0) == 0 || path.rfind("/user/hand/right/input/", 0) == 0) << path;
+      EXPECT_TRUE(path.rfind("/user/hand/left/input/", 0) == 0 || path.rfind("/user/hand/right/input/", 0) == 0)
+          << path;
       poses += b.action == ActionId::GripPose || b.action == ActionId::AimPose;
       selects += b.action == ActionId::Select;
       // Components the spec does not list for the profile (§6.4).
@@ -159,8 +162,8 @@ TEST(Interaction, AOneHandGrabRotatesTheVolumeByTheHandsRotationAboutTheHand) {
     interaction.update(c, 1.0 / 90, scene);
   }
   const ModelTransform& m = scene.session.scene().model;
-  EXPECT_LT(angleBetween(modelRotation(m), turn), 0.01f) << "rotation " << m.rotationDegrees.x << ", "
-                                                         << m.rotationDegrees.y << ", " << m.rotationDegrees.z;
+  EXPECT_LT(angleBetween(modelRotation(m), turn), 0.01f)
+      << "rotation " << m.rotationDegrees.x << ", " << m.rotationDegrees.y << ", " << m.rotationDegrees.z;
   // The volume's centre swung about the hand: origin − hand turned by 90°.
   const glm::vec3 expected = hand + turn * (glm::vec3(0.0f) - hand);
   EXPECT_LT(glm::distance(m.translation, expected), 1e-4f);

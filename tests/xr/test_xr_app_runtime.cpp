@@ -11,10 +11,10 @@
 #include "vvrt/tests/support/lsan_mesa.h"
 
 #define GLM_ENABLE_EXPERIMENTAL
-#include <glm/gtx/quaternion.hpp>
-
 #include <algorithm>
 #include <cstdio>
+
+#include <glm/gtx/quaternion.hpp>
 
 #include "vvrt/engine/desktop/desktop_app.h"
 #include "vvrt/engine/gl/framebuffer.h"
@@ -57,7 +57,8 @@ HeadsetRun runHeadset(const Scene& scene, int frames, XrOptions options = {}) {
 json noHands() { return {{"present", false}}; }
 
 std::size_t countContaining(const std::vector<std::string>& lines, const std::string& needle) {
-  return std::size_t(std::count_if(lines.begin(), lines.end(), [&](const std::string& l) { return l.find(needle) != std::string::npos; }));
+  return std::size_t(std::count_if(lines.begin(), lines.end(),
+                                   [&](const std::string& l) { return l.find(needle) != std::string::npos; }));
 }
 
 class XrApp : public test::XrRuntimeTest {};
@@ -68,8 +69,8 @@ TEST_F(XrApp, TheCommandLineSubmitsItsFramesWithNoValidationErrors) {
   const std::string out = (dir_ / "out.txt").string();
   const std::string shot = (dir_ / "mirror.png").string();
   const std::string command = std::string(VVRT_BINARY_DIR) + "/vvrt --xr --frames " + std::to_string(frames) +
-                              " --window 200x120 --volume builtin:sphere --dims 32,32,32 --screenshot " + shot +
-                              " > " + out + " 2>&1";
+                              " --window 200x120 --volume builtin:sphere --dims 32,32,32 --screenshot " + shot + " > " +
+                              out + " 2>&1";
   const int code = std::system(command.c_str());
   const std::string text = test::readText(out);
   ASSERT_EQ(code, 0) << text;
@@ -138,8 +139,10 @@ TEST_F(XrApp, EachEyesSubmittedImageEqualsTheEnginesRenderOfThatEyesPose) {
       ASSERT_EQ(w, 96);
       ASSERT_EQ(h, 80);
       int maxDiff = 0;
-      for (std::size_t i = 0; i < got.size(); ++i) maxDiff = std::max(maxDiff, std::abs(int(got[i]) - int(expected[i])));
-      EXPECT_LE(maxDiff, 1) << v["image"] << ": the submitted image differs from the engine's render by " << maxDiff << "/255";
+      for (std::size_t i = 0; i < got.size(); ++i)
+        maxDiff = std::max(maxDiff, std::abs(int(got[i]) - int(expected[i])));
+      EXPECT_LE(maxDiff, 1) << v["image"] << ": the submitted image differs from the engine's render by " << maxDiff
+                            << "/255";
       worst = std::max(worst, maxDiff);
       ++compared;
     }
@@ -158,7 +161,10 @@ TEST_F(XrApp, AScriptedGrabRotatesTheVolumeByTheScriptedAngle) {
   };
   useScript({{"interaction_profile", "/interaction_profiles/oculus/touch_controller"},
              {"keyframes",
-              {{{"frame", 0}, {"head", pose({0, 1.6f, 0})}, {"left", noHands()}, {"right", right(glm::quat(1, 0, 0, 0), 0.0, hand)}},
+              {{{"frame", 0},
+                {"head", pose({0, 1.6f, 0})},
+                {"left", noHands()},
+                {"right", right(glm::quat(1, 0, 0, 0), 0.0, hand)}},
                {{"frame", 4}, {"right", right(glm::quat(1, 0, 0, 0), 1.0, hand)}},
                {{"frame", 6}, {"right", right(glm::quat(1, 0, 0, 0), 1.0, hand)}},
                {{"frame", 16}, {"right", right(quarter, 1.0, hand)}},
@@ -236,7 +242,8 @@ TEST_F(XrApp, NoHeadsetIsSaidOnceWhileRetryingAndTheHeadsetStartsWhenItAppears) 
 }
 
 TEST_F(XrApp, ARuntimeExitRequestEndsTheSessionAndQuitsTheApp) {
-  useScript({{"keyframes", {{{"frame", 0}, {"head", pose({0, 1.6f, 0})}}}}, {"events", {{{"frame", 4}, {"request_exit", true}}}}});
+  useScript({{"keyframes", {{{"frame", 0}, {"head", pose({0, 1.6f, 0})}}}},
+             {"events", {{{"frame", 4}, {"request_exit", true}}}}});
   const HeadsetRun run = runHeadset(sphereScene(), 40);
   EXPECT_TRUE(run.status.exitRequested);
   EXPECT_LT(run.desktop.framesRendered, 40);
@@ -247,7 +254,8 @@ TEST_F(XrApp, NoRuntimeRunsTheDesktopWithOneMessage) {
   env_.emplace_back(std::make_unique<test::ScopedEnv>("XR_RUNTIME_JSON", (dir_ / "missing.json").string()));
   const std::string out = (dir_ / "out.txt").string();
   const std::string command = std::string(VVRT_BINARY_DIR) +
-                              "/vvrt --xr --frames 3 --window 160x100 --volume builtin:sphere --dims 32,32,32 > " + out + " 2>&1";
+                              "/vvrt --xr --frames 3 --window 160x100 --volume builtin:sphere --dims 32,32,32 > " +
+                              out + " 2>&1";
   const int code = std::system(command.c_str());
   const std::string text = test::readText(out);
   EXPECT_EQ(code, 0) << text;

@@ -3,17 +3,9 @@
 // the loader is opened with dlopen and every function comes from xrGetInstanceProcAddr, exactly
 // as an application sees them (no link-time dependency on libopenxr_loader). GL comes from a
 // hidden GLFW window on a private Xvfb, whose GLX context is the session's graphics binding.
-#include "vvrt/tests/engine/xvfb_server.h"
-
-#include <dlfcn.h>
-
 #include <gtest/gtest.h>
 
-#include "vvrt/tests/support/lsan_mesa.h"
-#include "vvrt/tests/support/xr_struct.h"
-#include <nlohmann/json.hpp>
-
-#include "vvrt/raycast/image.h"
+#include <dlfcn.h>
 
 #include <algorithm>
 #include <cmath>
@@ -25,6 +17,13 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "vvrt/raycast/image.h"
+#include "vvrt/tests/engine/xvfb_server.h"
+#include "vvrt/tests/support/lsan_mesa.h"
+#include "vvrt/tests/support/xr_struct.h"
 
 // X11 after gtest and the standard headers: its macros (None, Bool, Status) break them.
 #include <GL/glx.h>
@@ -78,17 +77,21 @@ F proc(XrInstance instance, const char* name) {
 struct Xr {
   XrInstance instance = XR_NULL_HANDLE;
 #define VVRT_FN(name) PFN_##name name = nullptr;
-#define VVRT_FNS(X)                                                                                                     \
-  X(xrDestroyInstance) X(xrGetSystem) X(xrGetSystemProperties) X(xrEnumerateViewConfigurationViews)                    \
-  X(xrEnumerateEnvironmentBlendModes) X(xrGetOpenGLGraphicsRequirementsKHR) X(xrCreateSession) X(xrDestroySession)     \
-  X(xrBeginSession) X(xrEndSession) X(xrRequestExitSession) X(xrPollEvent) X(xrWaitFrame) X(xrBeginFrame)             \
-  X(xrEndFrame) X(xrLocateViews) X(xrCreateReferenceSpace) X(xrLocateSpace) X(xrDestroySpace)                           \
-  X(xrEnumerateReferenceSpaces) X(xrEnumerateSwapchainFormats) X(xrCreateSwapchain) X(xrDestroySwapchain)              \
-  X(xrEnumerateSwapchainImages) X(xrAcquireSwapchainImage) X(xrWaitSwapchainImage) X(xrReleaseSwapchainImage)         \
-  X(xrStringToPath) X(xrPathToString) X(xrCreateActionSet) X(xrCreateAction) X(xrSuggestInteractionProfileBindings)   \
-  X(xrAttachSessionActionSets) X(xrSyncActions) X(xrGetActionStateBoolean) X(xrGetActionStateFloat)                   \
-  X(xrGetActionStateVector2f) X(xrGetActionStatePose) X(xrCreateActionSpace) X(xrGetCurrentInteractionProfile)        \
-  X(xrApplyHapticFeedback) X(xrResultToString) X(xrStructureTypeToString) X(xrGetInstanceProperties)
+#define VVRT_FNS(X)                                                                                                  \
+  X(xrDestroyInstance)                                                                                               \
+  X(xrGetSystem) X(xrGetSystemProperties) X(xrEnumerateViewConfigurationViews) X(xrEnumerateEnvironmentBlendModes)   \
+      X(xrGetOpenGLGraphicsRequirementsKHR) X(xrCreateSession) X(xrDestroySession) X(xrBeginSession) X(xrEndSession) \
+          X(xrRequestExitSession) X(xrPollEvent) X(xrWaitFrame) X(xrBeginFrame) X(xrEndFrame) X(xrLocateViews)       \
+              X(xrCreateReferenceSpace) X(xrLocateSpace) X(xrDestroySpace) X(xrEnumerateReferenceSpaces)             \
+                  X(xrEnumerateSwapchainFormats) X(xrCreateSwapchain) X(xrDestroySwapchain)                          \
+                      X(xrEnumerateSwapchainImages) X(xrAcquireSwapchainImage) X(xrWaitSwapchainImage)               \
+                          X(xrReleaseSwapchainImage) X(xrStringToPath) X(xrPathToString) X(xrCreateActionSet)        \
+                              X(xrCreateAction) X(xrSuggestInteractionProfileBindings) X(xrAttachSessionActionSets)  \
+                                  X(xrSyncActions) X(xrGetActionStateBoolean) X(xrGetActionStateFloat)               \
+                                      X(xrGetActionStateVector2f) X(xrGetActionStatePose) X(xrCreateActionSpace)     \
+                                          X(xrGetCurrentInteractionProfile) X(xrApplyHapticFeedback)                 \
+                                              X(xrResultToString) X(xrStructureTypeToString)                         \
+                                                  X(xrGetInstanceProperties)
   VVRT_FNS(VVRT_FN)
 #undef VVRT_FN
 
@@ -179,7 +182,8 @@ class XrRuntimeTest : public ::testing::Test {
   }
 
   // Instance, system and a GL session on the test window's context.
-  XrSession createSession(Xr& xr, XrSystemId& system, std::vector<const char*> extensions = {XR_KHR_OPENGL_ENABLE_EXTENSION_NAME}) {
+  XrSession createSession(Xr& xr, XrSystemId& system,
+                          std::vector<const char*> extensions = {XR_KHR_OPENGL_ENABLE_EXTENSION_NAME}) {
     if (!setupError_.empty()) {
       ADD_FAILURE() << setupError_;
       return XR_NULL_HANDLE;
@@ -338,21 +342,61 @@ TEST_F(XrRuntimeTest, EveryCoreFunctionIsInTheRuntimesOwnTable) {
   ASSERT_EQ(gipa(XR_NULL_HANDLE, "xrCreateInstance", &f), XR_SUCCESS);
   ASSERT_EQ(reinterpret_cast<PFN_xrCreateInstance>(f)(&info, &instance), XR_SUCCESS);
   // Every command of the XR_VERSION_1_0 block of openxr.h.
-  const char* core[] = {
-      "xrAcquireSwapchainImage", "xrApplyHapticFeedback", "xrAttachSessionActionSets", "xrBeginFrame",
-      "xrBeginSession", "xrCreateAction", "xrCreateActionSet", "xrCreateActionSpace", "xrCreateInstance",
-      "xrCreateReferenceSpace", "xrCreateSession", "xrCreateSwapchain", "xrDestroyAction", "xrDestroyActionSet",
-      "xrDestroyInstance", "xrDestroySession", "xrDestroySpace", "xrDestroySwapchain", "xrEndFrame", "xrEndSession",
-      "xrEnumerateApiLayerProperties", "xrEnumerateBoundSourcesForAction", "xrEnumerateEnvironmentBlendModes",
-      "xrEnumerateInstanceExtensionProperties", "xrEnumerateReferenceSpaces", "xrEnumerateSwapchainFormats",
-      "xrEnumerateSwapchainImages", "xrEnumerateViewConfigurationViews", "xrEnumerateViewConfigurations",
-      "xrGetActionStateBoolean", "xrGetActionStateFloat", "xrGetActionStatePose", "xrGetActionStateVector2f",
-      "xrGetCurrentInteractionProfile", "xrGetInputSourceLocalizedName", "xrGetInstanceProcAddr",
-      "xrGetInstanceProperties", "xrGetReferenceSpaceBoundsRect", "xrGetSystem", "xrGetSystemProperties",
-      "xrGetViewConfigurationProperties", "xrLocateSpace", "xrLocateViews", "xrPathToString", "xrPollEvent",
-      "xrReleaseSwapchainImage", "xrRequestExitSession", "xrResultToString", "xrStopHapticFeedback",
-      "xrStringToPath", "xrStructureTypeToString", "xrSuggestInteractionProfileBindings", "xrSyncActions",
-      "xrWaitFrame", "xrWaitSwapchainImage"};
+  const char* core[] = {"xrAcquireSwapchainImage",
+                        "xrApplyHapticFeedback",
+                        "xrAttachSessionActionSets",
+                        "xrBeginFrame",
+                        "xrBeginSession",
+                        "xrCreateAction",
+                        "xrCreateActionSet",
+                        "xrCreateActionSpace",
+                        "xrCreateInstance",
+                        "xrCreateReferenceSpace",
+                        "xrCreateSession",
+                        "xrCreateSwapchain",
+                        "xrDestroyAction",
+                        "xrDestroyActionSet",
+                        "xrDestroyInstance",
+                        "xrDestroySession",
+                        "xrDestroySpace",
+                        "xrDestroySwapchain",
+                        "xrEndFrame",
+                        "xrEndSession",
+                        "xrEnumerateApiLayerProperties",
+                        "xrEnumerateBoundSourcesForAction",
+                        "xrEnumerateEnvironmentBlendModes",
+                        "xrEnumerateInstanceExtensionProperties",
+                        "xrEnumerateReferenceSpaces",
+                        "xrEnumerateSwapchainFormats",
+                        "xrEnumerateSwapchainImages",
+                        "xrEnumerateViewConfigurationViews",
+                        "xrEnumerateViewConfigurations",
+                        "xrGetActionStateBoolean",
+                        "xrGetActionStateFloat",
+                        "xrGetActionStatePose",
+                        "xrGetActionStateVector2f",
+                        "xrGetCurrentInteractionProfile",
+                        "xrGetInputSourceLocalizedName",
+                        "xrGetInstanceProcAddr",
+                        "xrGetInstanceProperties",
+                        "xrGetReferenceSpaceBoundsRect",
+                        "xrGetSystem",
+                        "xrGetSystemProperties",
+                        "xrGetViewConfigurationProperties",
+                        "xrLocateSpace",
+                        "xrLocateViews",
+                        "xrPathToString",
+                        "xrPollEvent",
+                        "xrReleaseSwapchainImage",
+                        "xrRequestExitSession",
+                        "xrResultToString",
+                        "xrStopHapticFeedback",
+                        "xrStringToPath",
+                        "xrStructureTypeToString",
+                        "xrSuggestInteractionProfileBindings",
+                        "xrSyncActions",
+                        "xrWaitFrame",
+                        "xrWaitSwapchainImage"};
   EXPECT_EQ(sizeof(core) / sizeof(core[0]), 55u);
   for (const char* name : core) {
     f = nullptr;
@@ -387,17 +431,21 @@ TEST_F(XrRuntimeTest, SystemPropertiesAndViews) {
   EXPECT_EQ(xr.xrGetSystemProperties(xr.instance, system + 7, &props), XR_ERROR_SYSTEM_INVALID);
 
   uint32_t count = 0;
-  ASSERT_EQ(xr.xrEnumerateViewConfigurationViews(xr.instance, system, XR_VIEW_CONFIGURATION_TYPE_PRIMARY_STEREO, 0, &count, nullptr),
+  ASSERT_EQ(xr.xrEnumerateViewConfigurationViews(xr.instance, system, XR_VIEW_CONFIGURATION_TYPE_PRIMARY_STEREO, 0,
+                                                 &count, nullptr),
             XR_SUCCESS);
   ASSERT_EQ(count, 2u);
   std::vector<XrViewConfigurationView> views(2, xrStruct<XrViewConfigurationView>(XR_TYPE_VIEW_CONFIGURATION_VIEW));
-  EXPECT_EQ(xr.xrEnumerateViewConfigurationViews(xr.instance, system, XR_VIEW_CONFIGURATION_TYPE_PRIMARY_STEREO, 1, &count, views.data()),
+  EXPECT_EQ(xr.xrEnumerateViewConfigurationViews(xr.instance, system, XR_VIEW_CONFIGURATION_TYPE_PRIMARY_STEREO, 1,
+                                                 &count, views.data()),
             XR_ERROR_SIZE_INSUFFICIENT);
-  ASSERT_EQ(xr.xrEnumerateViewConfigurationViews(xr.instance, system, XR_VIEW_CONFIGURATION_TYPE_PRIMARY_STEREO, 2, &count, views.data()),
+  ASSERT_EQ(xr.xrEnumerateViewConfigurationViews(xr.instance, system, XR_VIEW_CONFIGURATION_TYPE_PRIMARY_STEREO, 2,
+                                                 &count, views.data()),
             XR_SUCCESS);
   EXPECT_EQ(views[0].recommendedImageRectWidth, 320u);
   EXPECT_EQ(views[1].recommendedImageRectHeight, 200u);
-  EXPECT_EQ(xr.xrEnumerateViewConfigurationViews(xr.instance, system, XR_VIEW_CONFIGURATION_TYPE_PRIMARY_MONO, 0, &count, nullptr),
+  EXPECT_EQ(xr.xrEnumerateViewConfigurationViews(xr.instance, system, XR_VIEW_CONFIGURATION_TYPE_PRIMARY_MONO, 0,
+                                                 &count, nullptr),
             XR_ERROR_VIEW_CONFIGURATION_TYPE_UNSUPPORTED);
 
   char text[XR_MAX_RESULT_STRING_SIZE];
@@ -432,7 +480,8 @@ TEST_F(XrRuntimeTest, AbsentHeadsetAndItsReturn) {
     useScript(R"({"headset": false})");
     Xr xr;
     ASSERT_EQ(createInstance(xr), XR_SUCCESS);
-    for (int i = 0; i < 3; ++i) EXPECT_EQ(xr.xrGetSystem(xr.instance, &info, &system), XR_ERROR_FORM_FACTOR_UNAVAILABLE);
+    for (int i = 0; i < 3; ++i)
+      EXPECT_EQ(xr.xrGetSystem(xr.instance, &info, &system), XR_ERROR_FORM_FACTOR_UNAVAILABLE);
   }
   useScript(R"({"headset": false, "headset_available_after_attempts": 2})");
   Xr xr;
@@ -504,7 +553,7 @@ TEST_F(XrRuntimeTest, StateMachineAndCallOrder) {
   auto wrongType = xrStruct<XrFrameState>(XR_TYPE_VIEW_STATE);
   EXPECT_EQ(xr.xrWaitFrame(session, nullptr, &wrongType), XR_ERROR_VALIDATION_FAILURE);
   EXPECT_EQ(pollStates(xr), (std::vector<XrSessionState>{XR_SESSION_STATE_SYNCHRONIZED, XR_SESSION_STATE_VISIBLE,
-                                                          XR_SESSION_STATE_FOCUSED}));
+                                                         XR_SESSION_STATE_FOCUSED}));
   // The frame clock: one period per xrWaitFrame, deterministic.
   auto next = xrStruct<XrFrameState>(XR_TYPE_FRAME_STATE);
   ASSERT_EQ(emptyFrame(xr, session, &next), XR_SUCCESS);
@@ -513,7 +562,7 @@ TEST_F(XrRuntimeTest, StateMachineAndCallOrder) {
   EXPECT_EQ(xr.xrEndSession(session), XR_ERROR_SESSION_NOT_STOPPING);
   ASSERT_EQ(xr.xrRequestExitSession(session), XR_SUCCESS);
   EXPECT_EQ(pollStates(xr), (std::vector<XrSessionState>{XR_SESSION_STATE_VISIBLE, XR_SESSION_STATE_SYNCHRONIZED,
-                                                          XR_SESSION_STATE_STOPPING}));
+                                                         XR_SESSION_STATE_STOPPING}));
   ASSERT_EQ(xr.xrEndSession(session), XR_SUCCESS);
   EXPECT_EQ(pollStates(xr), (std::vector<XrSessionState>{XR_SESSION_STATE_IDLE, XR_SESSION_STATE_EXITING}));
   EXPECT_EQ(xr.xrDestroySession(session), XR_SUCCESS);
@@ -521,7 +570,8 @@ TEST_F(XrRuntimeTest, StateMachineAndCallOrder) {
 }
 
 TEST_F(XrRuntimeTest, ScriptedFocusLossAndExit) {
-  useScript(R"({"events": [{"frame": 3, "state": "visible"}, {"frame": 5, "state": "focused"}, {"frame": 7, "request_exit": true}]})");
+  useScript(
+      R"({"events": [{"frame": 3, "state": "visible"}, {"frame": 5, "state": "focused"}, {"frame": 7, "request_exit": true}]})");
   Xr xr;
   XrSystemId system = 0;
   XrSession session = createSession(xr, system);
@@ -534,9 +584,9 @@ TEST_F(XrRuntimeTest, ScriptedFocusLossAndExit) {
     for (XrSessionState s : pollStates(xr)) seen.push_back(s);
   }
   EXPECT_EQ(seen, (std::vector<XrSessionState>{XR_SESSION_STATE_SYNCHRONIZED, XR_SESSION_STATE_VISIBLE,
-                                                XR_SESSION_STATE_FOCUSED, XR_SESSION_STATE_VISIBLE,
-                                                XR_SESSION_STATE_FOCUSED, XR_SESSION_STATE_VISIBLE,
-                                                XR_SESSION_STATE_SYNCHRONIZED, XR_SESSION_STATE_STOPPING}));
+                                               XR_SESSION_STATE_FOCUSED, XR_SESSION_STATE_VISIBLE,
+                                               XR_SESSION_STATE_FOCUSED, XR_SESSION_STATE_VISIBLE,
+                                               XR_SESSION_STATE_SYNCHRONIZED, XR_SESSION_STATE_STOPPING}));
 }
 
 TEST_F(XrRuntimeTest, LossPendingThenLostThenRecreate) {
@@ -727,21 +777,27 @@ class XrRuntimeInputTest : public XrRuntimeTest {
       s.suggestedBindings = bindings.data();
       return xr.xrSuggestInteractionProfileBindings(xr.instance, &s);
     };
-    EXPECT_EQ(suggest("/interaction_profiles/khr/simple_controller",
-                      {{a.select, "/user/hand/left/input/select/click"}, {a.select, "/user/hand/right/input/select/click"},
-                       {a.grip, "/user/hand/left/input/grip/pose"}, {a.grip, "/user/hand/right/input/grip/pose"},
-                       {a.haptic, "/user/hand/right/output/haptic"}}),
+    EXPECT_EQ(suggest("/interaction_profiles/khr/simple_controller", {{a.select, "/user/hand/left/input/select/click"},
+                                                                      {a.select, "/user/hand/right/input/select/click"},
+                                                                      {a.grip, "/user/hand/left/input/grip/pose"},
+                                                                      {a.grip, "/user/hand/right/input/grip/pose"},
+                                                                      {a.haptic, "/user/hand/right/output/haptic"}}),
               XR_SUCCESS);
     // Identifier paths (trigger, thumbstick) resolve by action type.
-    EXPECT_EQ(suggest("/interaction_profiles/oculus/touch_controller",
-                      {{a.select, "/user/hand/left/input/trigger"}, {a.select, "/user/hand/right/input/trigger"},
-                       {a.squeeze, "/user/hand/left/input/squeeze/value"}, {a.squeeze, "/user/hand/right/input/squeeze/value"},
-                       {a.stick, "/user/hand/left/input/thumbstick"}, {a.stick, "/user/hand/right/input/thumbstick"},
-                       {a.grip, "/user/hand/left/input/grip/pose"}, {a.grip, "/user/hand/right/input/grip/pose"}}),
-              XR_SUCCESS);
+    EXPECT_EQ(
+        suggest("/interaction_profiles/oculus/touch_controller", {{a.select, "/user/hand/left/input/trigger"},
+                                                                  {a.select, "/user/hand/right/input/trigger"},
+                                                                  {a.squeeze, "/user/hand/left/input/squeeze/value"},
+                                                                  {a.squeeze, "/user/hand/right/input/squeeze/value"},
+                                                                  {a.stick, "/user/hand/left/input/thumbstick"},
+                                                                  {a.stick, "/user/hand/right/input/thumbstick"},
+                                                                  {a.grip, "/user/hand/left/input/grip/pose"},
+                                                                  {a.grip, "/user/hand/right/input/grip/pose"}}),
+        XR_SUCCESS);
     // Paths a profile does not have are refused.
-    EXPECT_EQ(suggest("/interaction_profiles/khr/simple_controller", {{a.select, "/user/hand/left/input/trigger/value"}}),
-              XR_ERROR_PATH_UNSUPPORTED);
+    EXPECT_EQ(
+        suggest("/interaction_profiles/khr/simple_controller", {{a.select, "/user/hand/left/input/trigger/value"}}),
+        XR_ERROR_PATH_UNSUPPORTED);
     EXPECT_EQ(suggest("/interaction_profiles/oculus/touch_controller", {{a.select, "/user/hand/right/input/x/click"}}),
               XR_ERROR_PATH_UNSUPPORTED);
     EXPECT_EQ(suggest("/interaction_profiles/acme/wand", {{a.select, "/user/hand/left/input/select/click"}}),
@@ -876,7 +932,8 @@ TEST_F(XrRuntimeInputTest, SimpleControllerThroughItsSuggestedBindings) {
   auto vibration = xrStruct<XrHapticVibration>(XR_TYPE_HAPTIC_VIBRATION);
   vibration.duration = XR_MIN_HAPTIC_DURATION;
   vibration.amplitude = 0.5f;
-  EXPECT_EQ(xr.xrApplyHapticFeedback(session, &hapticInfo, reinterpret_cast<XrHapticBaseHeader*>(&vibration)), XR_SUCCESS);
+  EXPECT_EQ(xr.xrApplyHapticFeedback(session, &hapticInfo, reinterpret_cast<XrHapticBaseHeader*>(&vibration)),
+            XR_SUCCESS);
   // No new suggestions once attached.
   XrActionSuggestedBinding binding{a->select, path(xr, "/user/hand/left/input/select/click")};
   auto s = xrStruct<XrInteractionProfileSuggestedBinding>(XR_TYPE_INTERACTION_PROFILE_SUGGESTED_BINDING);
@@ -894,7 +951,8 @@ TEST_F(XrRuntimeTest, SwapchainsAndDumpsOfSubmittedEyes) {
   setenv("VVRT_XR_DUMP_DIR", dump.c_str(), 1);
   Xr xr;
   XrSystemId system = 0;
-  XrSession session = createSession(xr, system, {XR_KHR_OPENGL_ENABLE_EXTENSION_NAME, XR_KHR_COMPOSITION_LAYER_DEPTH_EXTENSION_NAME});
+  XrSession session =
+      createSession(xr, system, {XR_KHR_OPENGL_ENABLE_EXTENSION_NAME, XR_KHR_COMPOSITION_LAYER_DEPTH_EXTENSION_NAME});
   ASSERT_NE(session, XR_NULL_HANDLE);
   uint32_t count = 0;
   ASSERT_EQ(xr.xrEnumerateSwapchainFormats(session, 0, &count, nullptr), XR_SUCCESS);
@@ -918,10 +976,13 @@ TEST_F(XrRuntimeTest, SwapchainsAndDumpsOfSubmittedEyes) {
   XrSwapchain color = XR_NULL_HANDLE, depth = XR_NULL_HANDLE, bad = XR_NULL_HANDLE;
   EXPECT_EQ(createChain(0x1234, XR_SWAPCHAIN_USAGE_COLOR_ATTACHMENT_BIT, bad), XR_ERROR_SWAPCHAIN_FORMAT_UNSUPPORTED);
   ASSERT_EQ(createChain(0x8058 /* GL_RGBA8 */, XR_SWAPCHAIN_USAGE_COLOR_ATTACHMENT_BIT, color), XR_SUCCESS);
-  ASSERT_EQ(createChain(0x81A6 /* GL_DEPTH_COMPONENT24 */, XR_SWAPCHAIN_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, depth), XR_SUCCESS);
-  std::vector<XrSwapchainImageOpenGLKHR> images(3, xrStruct<XrSwapchainImageOpenGLKHR>(XR_TYPE_SWAPCHAIN_IMAGE_OPENGL_KHR));
-  ASSERT_EQ(xr.xrEnumerateSwapchainImages(color, 3, &count, reinterpret_cast<XrSwapchainImageBaseHeader*>(images.data())),
+  ASSERT_EQ(createChain(0x81A6 /* GL_DEPTH_COMPONENT24 */, XR_SWAPCHAIN_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, depth),
             XR_SUCCESS);
+  std::vector<XrSwapchainImageOpenGLKHR> images(
+      3, xrStruct<XrSwapchainImageOpenGLKHR>(XR_TYPE_SWAPCHAIN_IMAGE_OPENGL_KHR));
+  ASSERT_EQ(
+      xr.xrEnumerateSwapchainImages(color, 3, &count, reinterpret_cast<XrSwapchainImageBaseHeader*>(images.data())),
+      XR_SUCCESS);
   ASSERT_EQ(count, 3u);
 
   // Call order of images: wait needs an acquire, release needs a wait.
@@ -940,7 +1001,8 @@ TEST_F(XrRuntimeTest, SwapchainsAndDumpsOfSubmittedEyes) {
   using Enable = void (*)(GLenum);
   auto genFramebuffers = reinterpret_cast<GenFramebuffers>(glfwGetProcAddress("glGenFramebuffers"));
   auto bindFramebuffer = reinterpret_cast<BindFramebuffer>(glfwGetProcAddress("glBindFramebuffer"));
-  auto framebufferTextureLayer = reinterpret_cast<FramebufferTextureLayer>(glfwGetProcAddress("glFramebufferTextureLayer"));
+  auto framebufferTextureLayer =
+      reinterpret_cast<FramebufferTextureLayer>(glfwGetProcAddress("glFramebufferTextureLayer"));
   auto clearColor = reinterpret_cast<ClearColor>(glfwGetProcAddress("glClearColor"));
   auto clear = reinterpret_cast<Clear>(glfwGetProcAddress("glClear"));
   auto scissor = reinterpret_cast<Scissor>(glfwGetProcAddress("glScissor"));

@@ -148,8 +148,9 @@ EndSection
     posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, outPath.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
     // -noreset: do not reset (and refuse connections for a moment) when the last client leaves.
-    std::string args[] = {xorg,       displayArg, "-config",    dir_ + "/xorg.conf", "-configdir", dir_ + "/conf.d",
-                          "-logfile", dir_ + "/xorg.log", "-noreset", "-nolisten", "tcp", "-novtswitch"};
+    std::string args[] = {xorg,         displayArg,       "-config",  dir_ + "/xorg.conf",
+                          "-configdir", dir_ + "/conf.d", "-logfile", dir_ + "/xorg.log",
+                          "-noreset",   "-nolisten",      "tcp",      "-novtswitch"};
     char* argv[sizeof(args) / sizeof(args[0]) + 1];
     for (size_t i = 0; i < sizeof(args) / sizeof(args[0]); ++i) argv[i] = args[i].data();
     argv[sizeof(args) / sizeof(args[0])] = nullptr;

@@ -4,7 +4,7 @@
 #pragma once
 
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
+
 #include <unistd.h>
 
 #include <cstdlib>
@@ -19,12 +19,13 @@
 
 #include <glm/glm.hpp>
 #include <glm/gtc/quaternion.hpp>
+#include <nlohmann/json.hpp>
 
-#include "vvrt/tests/support/display_test.h"
-#include "vvrt/tests/support/scoped_env.h"
 #include "vvrt/raycast/procedural.h"
 #include "vvrt/raycast/scene.h"
 #include "vvrt/raycast/volume.h"
+#include "vvrt/tests/support/display_test.h"
+#include "vvrt/tests/support/scoped_env.h"
 
 namespace vvrt::test {
 

@@ -7,12 +7,12 @@
 // bindings for it (XR_TYPE_EVENT_DATA_INTERACTION_PROFILE_CHANGED is queued); an action then
 // reads every scripted input its suggested bindings for that profile name. Without bindings for
 // that profile nothing is bound (a real runtime might remap; this one stays predictable).
-#include "vvrt/tests/xr_runtime/runtime.h"
-
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstring>
+
+#include "vvrt/tests/xr_runtime/runtime.h"
 
 namespace vvrt::xrrt {
 namespace {
@@ -41,79 +41,151 @@ const std::string kGamepad = "/user/gamepad";
 
 std::vector<Profile> buildProfiles() {
   const std::vector<std::string> hands{kLeft, kRight};
-  auto add = [](Profile& p, const std::vector<std::string>& users, std::initializer_list<std::pair<const char*, Kind>> list) {
+  auto add = [](Profile& p, const std::vector<std::string>& users,
+                std::initializer_list<std::pair<const char*, Kind>> list) {
     for (const auto& [path, kind] : list) p.components.push_back({path, kind, users});
   };
   const auto B = Kind::Boolean, S = Kind::Scalar, A = Kind::Axis, P = Kind::Pose, H = Kind::Haptic;
   std::vector<Profile> profiles;
 
   Profile simple{"/interaction_profiles/khr/simple_controller", "Simple Controller", hands, {}};
-  add(simple, hands, {{"input/select/click", B}, {"input/menu/click", B}, {"input/grip/pose", P}, {"input/aim/pose", P},
-                      {"output/haptic", H}});
+  add(simple, hands,
+      {{"input/select/click", B},
+       {"input/menu/click", B},
+       {"input/grip/pose", P},
+       {"input/aim/pose", P},
+       {"output/haptic", H}});
   profiles.push_back(simple);
 
   Profile daydream{"/interaction_profiles/google/daydream_controller", "Daydream Controller", hands, {}};
-  add(daydream, hands, {{"input/select/click", B}, {"input/trackpad/x", A}, {"input/trackpad/y", A},
-                        {"input/trackpad/click", B}, {"input/trackpad/touch", B}, {"input/grip/pose", P},
-                        {"input/aim/pose", P}});
+  add(daydream, hands,
+      {{"input/select/click", B},
+       {"input/trackpad/x", A},
+       {"input/trackpad/y", A},
+       {"input/trackpad/click", B},
+       {"input/trackpad/touch", B},
+       {"input/grip/pose", P},
+       {"input/aim/pose", P}});
   profiles.push_back(daydream);
 
   Profile vive{"/interaction_profiles/htc/vive_controller", "Vive Controller", hands, {}};
-  add(vive, hands, {{"input/system/click", B}, {"input/squeeze/click", B}, {"input/menu/click", B},
-                    {"input/trigger/click", B}, {"input/trigger/value", S}, {"input/trackpad/x", A},
-                    {"input/trackpad/y", A}, {"input/trackpad/click", B}, {"input/trackpad/touch", B},
-                    {"input/grip/pose", P}, {"input/aim/pose", P}, {"output/haptic", H}});
+  add(vive, hands,
+      {{"input/system/click", B},
+       {"input/squeeze/click", B},
+       {"input/menu/click", B},
+       {"input/trigger/click", B},
+       {"input/trigger/value", S},
+       {"input/trackpad/x", A},
+       {"input/trackpad/y", A},
+       {"input/trackpad/click", B},
+       {"input/trackpad/touch", B},
+       {"input/grip/pose", P},
+       {"input/aim/pose", P},
+       {"output/haptic", H}});
   profiles.push_back(vive);
 
   Profile vivePro{"/interaction_profiles/htc/vive_pro", "Vive Pro", {kHead}, {}};
-  add(vivePro, {kHead}, {{"input/system/click", B}, {"input/volume_up/click", B}, {"input/volume_down/click", B},
-                         {"input/mute_mic/click", B}});
+  add(vivePro, {kHead},
+      {{"input/system/click", B},
+       {"input/volume_up/click", B},
+       {"input/volume_down/click", B},
+       {"input/mute_mic/click", B}});
   profiles.push_back(vivePro);
 
   Profile wmr{"/interaction_profiles/microsoft/motion_controller", "Mixed Reality Motion Controller", hands, {}};
-  add(wmr, hands, {{"input/menu/click", B}, {"input/squeeze/click", B}, {"input/trigger/value", S},
-                   {"input/thumbstick/x", A}, {"input/thumbstick/y", A}, {"input/thumbstick/click", B},
-                   {"input/trackpad/x", A}, {"input/trackpad/y", A}, {"input/trackpad/click", B},
-                   {"input/trackpad/touch", B}, {"input/grip/pose", P}, {"input/aim/pose", P}, {"output/haptic", H}});
+  add(wmr, hands,
+      {{"input/menu/click", B},
+       {"input/squeeze/click", B},
+       {"input/trigger/value", S},
+       {"input/thumbstick/x", A},
+       {"input/thumbstick/y", A},
+       {"input/thumbstick/click", B},
+       {"input/trackpad/x", A},
+       {"input/trackpad/y", A},
+       {"input/trackpad/click", B},
+       {"input/trackpad/touch", B},
+       {"input/grip/pose", P},
+       {"input/aim/pose", P},
+       {"output/haptic", H}});
   profiles.push_back(wmr);
 
   Profile xbox{"/interaction_profiles/microsoft/xbox_controller", "Xbox Controller", {kGamepad}, {}};
-  add(xbox, {kGamepad}, {{"input/menu/click", B}, {"input/view/click", B}, {"input/a/click", B}, {"input/b/click", B},
-                         {"input/x/click", B}, {"input/y/click", B}, {"input/dpad_down/click", B},
-                         {"input/dpad_right/click", B}, {"input/dpad_up/click", B}, {"input/dpad_left/click", B},
-                         {"input/shoulder_left/click", B}, {"input/shoulder_right/click", B},
-                         {"input/thumbstick_left/click", B}, {"input/thumbstick_right/click", B},
-                         {"input/trigger_left/value", S}, {"input/trigger_right/value", S},
-                         {"input/thumbstick_left/x", A}, {"input/thumbstick_left/y", A},
-                         {"input/thumbstick_right/x", A}, {"input/thumbstick_right/y", A}, {"output/haptic_left", H},
-                         {"output/haptic_right", H}, {"output/haptic_left_trigger", H}, {"output/haptic_right_trigger", H}});
+  add(xbox, {kGamepad},
+      {{"input/menu/click", B},
+       {"input/view/click", B},
+       {"input/a/click", B},
+       {"input/b/click", B},
+       {"input/x/click", B},
+       {"input/y/click", B},
+       {"input/dpad_down/click", B},
+       {"input/dpad_right/click", B},
+       {"input/dpad_up/click", B},
+       {"input/dpad_left/click", B},
+       {"input/shoulder_left/click", B},
+       {"input/shoulder_right/click", B},
+       {"input/thumbstick_left/click", B},
+       {"input/thumbstick_right/click", B},
+       {"input/trigger_left/value", S},
+       {"input/trigger_right/value", S},
+       {"input/thumbstick_left/x", A},
+       {"input/thumbstick_left/y", A},
+       {"input/thumbstick_right/x", A},
+       {"input/thumbstick_right/y", A},
+       {"output/haptic_left", H},
+       {"output/haptic_right", H},
+       {"output/haptic_left_trigger", H},
+       {"output/haptic_right_trigger", H}});
   profiles.push_back(xbox);
 
   Profile go{"/interaction_profiles/oculus/go_controller", "Oculus Go Controller", hands, {}};
-  add(go, hands, {{"input/system/click", B}, {"input/trigger/click", B}, {"input/back/click", B},
-                  {"input/trackpad/x", A}, {"input/trackpad/y", A}, {"input/trackpad/click", B},
-                  {"input/trackpad/touch", B}, {"input/grip/pose", P}, {"input/aim/pose", P}});
+  add(go, hands,
+      {{"input/system/click", B},
+       {"input/trigger/click", B},
+       {"input/back/click", B},
+       {"input/trackpad/x", A},
+       {"input/trackpad/y", A},
+       {"input/trackpad/click", B},
+       {"input/trackpad/touch", B},
+       {"input/grip/pose", P},
+       {"input/aim/pose", P}});
   profiles.push_back(go);
 
   Profile touch{"/interaction_profiles/oculus/touch_controller", "Oculus Touch Controller", hands, {}};
-  add(touch, {kLeft}, {{"input/x/click", B}, {"input/x/touch", B}, {"input/y/click", B}, {"input/y/touch", B},
-                       {"input/menu/click", B}});
-  add(touch, {kRight}, {{"input/a/click", B}, {"input/a/touch", B}, {"input/b/click", B}, {"input/b/touch", B},
-                        {"input/system/click", B}});
-  add(touch, hands, {{"input/squeeze/value", S}, {"input/trigger/value", S}, {"input/trigger/touch", B},
-                     {"input/thumbstick/x", A}, {"input/thumbstick/y", A}, {"input/thumbstick/click", B},
-                     {"input/thumbstick/touch", B}, {"input/thumbrest/touch", B}, {"input/grip/pose", P},
-                     {"input/aim/pose", P}, {"output/haptic", H}});
+  add(touch, {kLeft},
+      {{"input/x/click", B},
+       {"input/x/touch", B},
+       {"input/y/click", B},
+       {"input/y/touch", B},
+       {"input/menu/click", B}});
+  add(touch, {kRight},
+      {{"input/a/click", B},
+       {"input/a/touch", B},
+       {"input/b/click", B},
+       {"input/b/touch", B},
+       {"input/system/click", B}});
+  add(touch, hands,
+      {{"input/squeeze/value", S},
+       {"input/trigger/value", S},
+       {"input/trigger/touch", B},
+       {"input/thumbstick/x", A},
+       {"input/thumbstick/y", A},
+       {"input/thumbstick/click", B},
+       {"input/thumbstick/touch", B},
+       {"input/thumbrest/touch", B},
+       {"input/grip/pose", P},
+       {"input/aim/pose", P},
+       {"output/haptic", H}});
   profiles.push_back(touch);
 
   Profile index{"/interaction_profiles/valve/index_controller", "Index Controller", hands, {}};
-  add(index, hands, {{"input/system/click", B}, {"input/system/touch", B}, {"input/a/click", B}, {"input/a/touch", B},
-                     {"input/b/click", B}, {"input/b/touch", B}, {"input/squeeze/value", S}, {"input/squeeze/force", S},
-                     {"input/trigger/click", B}, {"input/trigger/value", S}, {"input/trigger/touch", B},
-                     {"input/thumbstick/x", A}, {"input/thumbstick/y", A}, {"input/thumbstick/click", B},
-                     {"input/thumbstick/touch", B}, {"input/trackpad/x", A}, {"input/trackpad/y", A},
-                     {"input/trackpad/force", S}, {"input/trackpad/touch", B}, {"input/grip/pose", P},
-                     {"input/aim/pose", P}, {"output/haptic", H}});
+  add(index, hands, {{"input/system/click", B},   {"input/system/touch", B},     {"input/a/click", B},
+                     {"input/a/touch", B},        {"input/b/click", B},          {"input/b/touch", B},
+                     {"input/squeeze/value", S},  {"input/squeeze/force", S},    {"input/trigger/click", B},
+                     {"input/trigger/value", S},  {"input/trigger/touch", B},    {"input/thumbstick/x", A},
+                     {"input/thumbstick/y", A},   {"input/thumbstick/click", B}, {"input/thumbstick/touch", B},
+                     {"input/trackpad/x", A},     {"input/trackpad/y", A},       {"input/trackpad/force", S},
+                     {"input/trackpad/touch", B}, {"input/grip/pose", P},        {"input/aim/pose", P},
+                     {"output/haptic", H}});
   profiles.push_back(index);
   return profiles;
 }
@@ -135,7 +207,7 @@ struct Source {
   std::string userPath;
   std::string component;  // the full component path ("input/trigger/value"); "input/thumbstick" for a 2D source
   Kind kind = Kind::Boolean;
-  bool vector = false;    // an identifier with x and y, read as one 2D value
+  bool vector = false;  // an identifier with x and y, read as one 2D value
 };
 
 // Splits a binding path into user path and rest, and resolves it against the profile: a component
@@ -215,7 +287,8 @@ double scalarValue(const HandState& h, const std::string& component) {
   if (is("input/thumbstick/x")) return h.thumbstick[0];
   if (is("input/thumbstick/y")) return h.thumbstick[1];
   if (is("input/thumbstick/click")) return h.thumbstickClick;
-  if (is("input/thumbstick/touch")) return h.thumbstickTouch || h.thumbstickClick || h.thumbstick[0] != 0 || h.thumbstick[1] != 0;
+  if (is("input/thumbstick/touch"))
+    return h.thumbstickTouch || h.thumbstickClick || h.thumbstick[0] != 0 || h.thumbstick[1] != 0;
   if (is("input/trackpad/x")) return h.trackpad[0];
   if (is("input/trackpad/y")) return h.trackpad[1];
   if (is("input/trackpad/click")) return h.trackpadClick;
@@ -248,8 +321,8 @@ bool validLocalizedName(const char* name, size_t capacity) {
 Instance& instanceFor(const Session& session) { return *instanceOf(session); }
 
 bool actionAttached(const Session& session, const Action& action) {
-  return session.attached &&
-         std::find(session.attachedSets.begin(), session.attachedSets.end(), action.actionSet) != session.attachedSets.end();
+  return session.attached && std::find(session.attachedSets.begin(), session.attachedSets.end(), action.actionSet) !=
+                                 session.attachedSets.end();
 }
 
 bool actionSetActive(const Session& session, const Action& action, XrPath& setSubaction) {
@@ -297,8 +370,8 @@ XrResult checkSubaction(const Instance& instance, const Action& action, XrPath s
 }
 
 // Shared opening of the xrGetActionState* functions.
-XrResult lookupActionForState(XrSession handle, const XrActionStateGetInfo* getInfo, XrActionType type, Session*& session,
-                              Action*& action) {
+XrResult lookupActionForState(XrSession handle, const XrActionStateGetInfo* getInfo, XrActionType type,
+                              Session*& session, Action*& action) {
   Instance* instance = nullptr;
   if (XrResult r = lookupSession(handle, session, instance); XR_FAILED(r)) return r;
   if (!hasType(getInfo, XR_TYPE_ACTION_STATE_GET_INFO)) return XR_ERROR_VALIDATION_FAILURE;
@@ -553,7 +626,8 @@ XrResult SyncActions(XrSession handle, const XrActionsSyncInfo* syncInfo) {
       const XrActiveActionSet& a = syncInfo->activeActionSets[i];
       ActionSet* set = find(runtime().actionSets, idOf(a.actionSet));
       if (!set || set->instance != instance->id) return XR_ERROR_HANDLE_INVALID;
-      if (std::find(session->attachedSets.begin(), session->attachedSets.end(), set->id) == session->attachedSets.end()) {
+      if (std::find(session->attachedSets.begin(), session->attachedSets.end(), set->id) ==
+          session->attachedSets.end()) {
         return XR_ERROR_ACTIONSET_NOT_ATTACHED;
       }
       if (a.subactionPath != XR_NULL_PATH) {
@@ -626,8 +700,10 @@ XrResult SyncActions(XrSession handle, const XrActionsSyncInfo* syncInfo) {
               case XR_ACTION_TYPE_VECTOR2F_INPUT:
                 if (s.vector) {
                   next.active = true;
-                  const XrVector2f v{float(scalarValue(h, s.component + "/x")), float(scalarValue(h, s.component + "/y"))};
-                  if (v.x * v.x + v.y * v.y > next.vector.x * next.vector.x + next.vector.y * next.vector.y) next.vector = v;
+                  const XrVector2f v{float(scalarValue(h, s.component + "/x")),
+                                     float(scalarValue(h, s.component + "/y"))};
+                  if (v.x * v.x + v.y * v.y > next.vector.x * next.vector.x + next.vector.y * next.vector.y)
+                    next.vector = v;
                 }
                 break;
               case XR_ACTION_TYPE_POSE_INPUT:
@@ -655,7 +731,8 @@ XrResult GetActionStateBoolean(XrSession handle, const XrActionStateGetInfo* get
   return guarded("xrGetActionStateBoolean", [&] {
     Session* session = nullptr;
     Action* action = nullptr;
-    if (XrResult r = lookupActionForState(handle, getInfo, XR_ACTION_TYPE_BOOLEAN_INPUT, session, action); XR_FAILED(r)) return r;
+    if (XrResult r = lookupActionForState(handle, getInfo, XR_ACTION_TYPE_BOOLEAN_INPUT, session, action); XR_FAILED(r))
+      return r;
     if (!hasType(state, XR_TYPE_ACTION_STATE_BOOLEAN)) return XR_ERROR_VALIDATION_FAILURE;
     const ActionState& s = stateOf(*session, action->id, getInfo->subactionPath);
     state->currentState = s.boolean ? XR_TRUE : XR_FALSE;
@@ -670,7 +747,8 @@ XrResult GetActionStateFloat(XrSession handle, const XrActionStateGetInfo* getIn
   return guarded("xrGetActionStateFloat", [&] {
     Session* session = nullptr;
     Action* action = nullptr;
-    if (XrResult r = lookupActionForState(handle, getInfo, XR_ACTION_TYPE_FLOAT_INPUT, session, action); XR_FAILED(r)) return r;
+    if (XrResult r = lookupActionForState(handle, getInfo, XR_ACTION_TYPE_FLOAT_INPUT, session, action); XR_FAILED(r))
+      return r;
     if (!hasType(state, XR_TYPE_ACTION_STATE_FLOAT)) return XR_ERROR_VALIDATION_FAILURE;
     const ActionState& s = stateOf(*session, action->id, getInfo->subactionPath);
     state->currentState = s.scalar;
@@ -685,7 +763,9 @@ XrResult GetActionStateVector2f(XrSession handle, const XrActionStateGetInfo* ge
   return guarded("xrGetActionStateVector2f", [&] {
     Session* session = nullptr;
     Action* action = nullptr;
-    if (XrResult r = lookupActionForState(handle, getInfo, XR_ACTION_TYPE_VECTOR2F_INPUT, session, action); XR_FAILED(r)) return r;
+    if (XrResult r = lookupActionForState(handle, getInfo, XR_ACTION_TYPE_VECTOR2F_INPUT, session, action);
+        XR_FAILED(r))
+      return r;
     if (!hasType(state, XR_TYPE_ACTION_STATE_VECTOR2F)) return XR_ERROR_VALIDATION_FAILURE;
     const ActionState& s = stateOf(*session, action->id, getInfo->subactionPath);
     state->currentState = s.vector;
@@ -700,7 +780,8 @@ XrResult GetActionStatePose(XrSession handle, const XrActionStateGetInfo* getInf
   return guarded("xrGetActionStatePose", [&] {
     Session* session = nullptr;
     Action* action = nullptr;
-    if (XrResult r = lookupActionForState(handle, getInfo, XR_ACTION_TYPE_POSE_INPUT, session, action); XR_FAILED(r)) return r;
+    if (XrResult r = lookupActionForState(handle, getInfo, XR_ACTION_TYPE_POSE_INPUT, session, action); XR_FAILED(r))
+      return r;
     if (!hasType(state, XR_TYPE_ACTION_STATE_POSE)) return XR_ERROR_VALIDATION_FAILURE;
     state->isActive = stateOf(*session, action->id, getInfo->subactionPath).active ? XR_TRUE : XR_FALSE;
     return sessionSuccess(*session);
@@ -736,8 +817,8 @@ XrResult CreateActionSpace(XrSession handle, const XrActionSpaceCreateInfo* crea
   });
 }
 
-XrResult EnumerateBoundSourcesForAction(XrSession handle, const XrBoundSourcesForActionEnumerateInfo* info, uint32_t capacity,
-                                        uint32_t* countOutput, XrPath* sources) {
+XrResult EnumerateBoundSourcesForAction(XrSession handle, const XrBoundSourcesForActionEnumerateInfo* info,
+                                        uint32_t capacity, uint32_t* countOutput, XrPath* sources) {
   return guarded("xrEnumerateBoundSourcesForAction", [&] {
     Session* session = nullptr;
     Instance* instance = nullptr;
@@ -766,8 +847,8 @@ XrResult EnumerateBoundSourcesForAction(XrSession handle, const XrBoundSourcesFo
   });
 }
 
-XrResult GetInputSourceLocalizedName(XrSession handle, const XrInputSourceLocalizedNameGetInfo* getInfo, uint32_t capacity,
-                                     uint32_t* countOutput, char* buffer) {
+XrResult GetInputSourceLocalizedName(XrSession handle, const XrInputSourceLocalizedNameGetInfo* getInfo,
+                                     uint32_t capacity, uint32_t* countOutput, char* buffer) {
   return guarded("xrGetInputSourceLocalizedName", [&] {
     Session* session = nullptr;
     Instance* instance = nullptr;

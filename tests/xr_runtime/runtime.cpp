@@ -2,12 +2,12 @@
 // the instance-level functions (instance, system, view configurations, paths, strings, events).
 #include "vvrt/tests/xr_runtime/runtime.h"
 
-#include <openxr/openxr_reflection.h>
-
 #include <algorithm>
 #include <cinttypes>
 #include <cstdio>
 #include <cstring>
+
+#include <openxr/openxr_reflection.h>
 
 namespace vvrt::xrrt {
 
@@ -82,9 +82,7 @@ XrResult lookupSession(XrSession handle, Session*& session, Instance*& instance)
   return XR_SUCCESS;
 }
 
-XrResult sessionSuccess(const Session& session) {
-  return session.lossPending ? XR_SESSION_LOSS_PENDING : XR_SUCCESS;
-}
+XrResult sessionSuccess(const Session& session) { return session.lossPending ? XR_SESSION_LOSS_PENDING : XR_SUCCESS; }
 
 XrResult twoCallString(const std::string& text, uint32_t capacity, uint32_t* countOutput, char* buffer) {
   if (!countOutput) return XR_ERROR_VALIDATION_FAILURE;
@@ -105,8 +103,7 @@ bool copyName(char* out, size_t capacity, const std::string& text) {
 const char* sessionStateName(XrSessionState state) {
   switch (state) {
 #define VVRT_STATE_CASE(name, value) \
-  case name:                         \
-    return #name + 17;  // without "XR_SESSION_STATE_"
+  case name: return #name + 17;  // without "XR_SESSION_STATE_"
     XR_LIST_ENUM_XrSessionState(VVRT_STATE_CASE)
 #undef VVRT_STATE_CASE
   }
@@ -182,9 +179,8 @@ std::vector<Extension> offeredExtensions(const Script& script) {
 
 XrResult EnumerateApiLayerProperties(uint32_t capacity, uint32_t* countOutput, XrApiLayerProperties* properties) {
   // The loader answers this itself; a runtime has no layers to offer.
-  return guarded("xrEnumerateApiLayerProperties", [&] {
-    return twoCall(capacity, countOutput, properties, 0, [](size_t) { return XR_SUCCESS; });
-  });
+  return guarded("xrEnumerateApiLayerProperties",
+                 [&] { return twoCall(capacity, countOutput, properties, 0, [](size_t) { return XR_SUCCESS; }); });
 }
 
 XrResult EnumerateInstanceExtensionProperties(const char* layerName, uint32_t capacity, uint32_t* countOutput,
@@ -229,7 +225,8 @@ XrResult CreateInstance(const XrInstanceCreateInfo* createInfo, XrInstance* inst
     for (uint32_t i = 0; i < createInfo->enabledExtensionCount; ++i) {
       const char* name = createInfo->enabledExtensionNames[i];
       if (!name) return XR_ERROR_VALIDATION_FAILURE;
-      auto it = std::find_if(offered.begin(), offered.end(), [&](const Extension& e) { return std::strcmp(e.name, name) == 0; });
+      auto it = std::find_if(offered.begin(), offered.end(),
+                             [&](const Extension& e) { return std::strcmp(e.name, name) == 0; });
       if (it == offered.end()) return XR_ERROR_EXTENSION_NOT_PRESENT;
       if (std::strcmp(name, XR_KHR_OPENGL_ENABLE_EXTENSION_NAME) == 0) instance->glEnabled = true;
       if (std::strcmp(name, XR_KHR_COMPOSITION_LAYER_DEPTH_EXTENSION_NAME) == 0) instance->depthEnabled = true;
@@ -298,16 +295,16 @@ XrResult ResultToString(XrInstance handle, XrResult value, char buffer[XR_MAX_RE
     if (XrResult r = lookupInstance(handle, instance); XR_FAILED(r)) return r;
     if (!buffer) return XR_ERROR_VALIDATION_FAILURE;
     switch (value) {
-#define VVRT_RESULT_CASE(name, v) \
-  case name:                      \
+#define VVRT_RESULT_CASE(name, v)                       \
+  case name:                                            \
     copyName(buffer, XR_MAX_RESULT_STRING_SIZE, #name); \
     return XR_SUCCESS;
       XR_LIST_ENUM_XrResult(VVRT_RESULT_CASE)
 #undef VVRT_RESULT_CASE
-      default: break;
+          default : break;
     }
-    std::snprintf(buffer, XR_MAX_RESULT_STRING_SIZE, "%s%d", XR_SUCCEEDED(value) ? "XR_UNKNOWN_SUCCESS_" : "XR_UNKNOWN_FAILURE_",
-                  int(value));
+    std::snprintf(buffer, XR_MAX_RESULT_STRING_SIZE, "%s%d",
+                  XR_SUCCEEDED(value) ? "XR_UNKNOWN_SUCCESS_" : "XR_UNKNOWN_FAILURE_", int(value));
     return XR_SUCCESS;
   });
 }
@@ -318,13 +315,13 @@ XrResult StructureTypeToString(XrInstance handle, XrStructureType value, char bu
     if (XrResult r = lookupInstance(handle, instance); XR_FAILED(r)) return r;
     if (!buffer) return XR_ERROR_VALIDATION_FAILURE;
     switch (value) {
-#define VVRT_TYPE_CASE(name, v) \
-  case name:                    \
+#define VVRT_TYPE_CASE(name, v)                          \
+  case name:                                             \
     copyName(buffer, XR_MAX_STRUCTURE_NAME_SIZE, #name); \
     return XR_SUCCESS;
       XR_LIST_ENUM_XrStructureType(VVRT_TYPE_CASE)
 #undef VVRT_TYPE_CASE
-      default: break;
+          default : break;
     }
     std::snprintf(buffer, XR_MAX_STRUCTURE_NAME_SIZE, "XR_UNKNOWN_STRUCTURE_TYPE_%d", int(value));
     return XR_SUCCESS;
@@ -492,8 +489,10 @@ struct Entry {
 
 // static_cast to the spec's PFN type first: a signature that differs from the header fails to
 // compile instead of crashing a client.
-#define VVRT_CORE(name) {"xr" #name, reinterpret_cast<PFN_xrVoidFunction>(static_cast<PFN_xr##name>(&name)), nullptr}
-#define VVRT_EXT(name, ext) {"xr" #name, reinterpret_cast<PFN_xrVoidFunction>(static_cast<PFN_xr##name>(&name)), ext}
+#define VVRT_CORE(name) \
+  { "xr" #name, reinterpret_cast<PFN_xrVoidFunction>(static_cast<PFN_xr##name>(&name)), nullptr }
+#define VVRT_EXT(name, ext) \
+  { "xr" #name, reinterpret_cast<PFN_xrVoidFunction>(static_cast<PFN_xr##name>(&name)), ext }
 
 // Every command of OpenXR 1.0 (openxr.h, XR_VERSION_1_0: 55 of them, xrGetInstanceProcAddr
 // included), then the extension commands.
@@ -583,7 +582,8 @@ XrResult GetInstanceProcAddr(XrInstance handle, const char* name, PFN_xrVoidFunc
     if (!instance) return XR_ERROR_HANDLE_INVALID;
     if (!entry) return XR_ERROR_FUNCTION_UNSUPPORTED;
     if (entry->extension) {
-      const bool enabled = (std::strcmp(entry->extension, XR_KHR_OPENGL_ENABLE_EXTENSION_NAME) == 0 && instance->glEnabled);
+      const bool enabled =
+          (std::strcmp(entry->extension, XR_KHR_OPENGL_ENABLE_EXTENSION_NAME) == 0 && instance->glEnabled);
       if (!enabled) return XR_ERROR_FUNCTION_UNSUPPORTED;
     }
     *function = entry->function;
@@ -634,7 +634,8 @@ typedef struct XrNegotiateRuntimeRequest {
 __attribute__((visibility("default"))) XrResult XRAPI_CALL
 xrNegotiateLoaderRuntimeInterface(const XrNegotiateLoaderInfo* loaderInfo, XrNegotiateRuntimeRequest* runtimeRequest) {
   if (!loaderInfo || !runtimeRequest || loaderInfo->structType != XR_LOADER_INTERFACE_STRUCT_LOADER_INFO ||
-      loaderInfo->structVersion != XR_LOADER_INFO_STRUCT_VERSION || loaderInfo->structSize != sizeof(XrNegotiateLoaderInfo) ||
+      loaderInfo->structVersion != XR_LOADER_INFO_STRUCT_VERSION ||
+      loaderInfo->structSize != sizeof(XrNegotiateLoaderInfo) ||
       runtimeRequest->structType != XR_LOADER_INTERFACE_STRUCT_RUNTIME_REQUEST ||
       runtimeRequest->structVersion != XR_RUNTIME_INFO_STRUCT_VERSION ||
       runtimeRequest->structSize != sizeof(XrNegotiateRuntimeRequest)) {

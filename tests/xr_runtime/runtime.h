@@ -13,12 +13,6 @@
 
 #define XR_USE_PLATFORM_XLIB
 #define XR_USE_GRAPHICS_API_OPENGL
-#include <openxr/openxr.h>
-#include <openxr/openxr_platform.h>
-
-#include "vvrt/tests/xr_runtime/script.h"
-#include "vvrt/tests/xr_runtime/xr_math.h"
-
 #include <array>
 #include <cstdint>
 #include <deque>
@@ -28,6 +22,12 @@
 #include <string>
 #include <unordered_map>
 #include <vector>
+
+#include <openxr/openxr.h>
+#include <openxr/openxr_platform.h>
+
+#include "vvrt/tests/xr_runtime/script.h"
+#include "vvrt/tests/xr_runtime/xr_math.h"
 
 namespace vvrt::xrrt {
 
@@ -54,22 +54,22 @@ struct Instance {
   std::vector<std::string> pathStrings;
   std::unordered_map<std::string, XrPath> pathIds;
 
-  uint64_t systemAttempts = 0;       // xrGetSystem calls so far
-  bool systemHandedOut = false;      // xrGetSystem has succeeded (the system id is valid)
-  bool headsetLost = false;          // a loss_pending event with headset_lost fired
+  uint64_t systemAttempts = 0;   // xrGetSystem calls so far
+  bool systemHandedOut = false;  // xrGetSystem has succeeded (the system id is valid)
+  bool headsetLost = false;      // a loss_pending event with headset_lost fired
   bool graphicsRequirementsQueried = false;
 
   std::deque<Event> events;
   uint64_t eventsLost = 0;
 
-  uint64_t frameCount = 0;           // xrWaitFrame calls on this instance: the script's frame index
+  uint64_t frameCount = 0;  // xrWaitFrame calls on this instance: the script's frame index
   std::vector<bool> scriptEventFired;
 
-  bool lossPending = false;          // XR_TYPE_EVENT_DATA_INSTANCE_LOSS_PENDING queued
+  bool lossPending = false;  // XR_TYPE_EVENT_DATA_INSTANCE_LOSS_PENDING queued
   uint64_t lostAtFrame = 0;
-  bool lost = false;                 // every call but destroy and poll: XR_ERROR_INSTANCE_LOST
+  bool lost = false;  // every call but destroy and poll: XR_ERROR_INSTANCE_LOST
 
-  uint64_t session = 0;              // the live session (one at a time)
+  uint64_t session = 0;                                      // the live session (one at a time)
   std::map<XrPath, std::vector<Binding>> suggestedBindings;  // by interaction profile
   bool anySessionAttached = false;
 
@@ -118,8 +118,8 @@ struct Session {
   bool runtimeHoldsFocus = false;  // a scripted "visible": stay VISIBLE until "focused"
   XrViewConfigurationType viewConfiguration = XR_VIEW_CONFIGURATION_TYPE_PRIMARY_STEREO;
 
-  bool frameWaited = false;        // an xrWaitFrame not yet followed by xrBeginFrame
-  bool frameBegun = false;         // an xrBeginFrame not yet followed by xrEndFrame
+  bool frameWaited = false;  // an xrWaitFrame not yet followed by xrBeginFrame
+  bool frameBegun = false;   // an xrBeginFrame not yet followed by xrEndFrame
   uint64_t waitedFrame = 0, begunFrame = 0;
   bool shouldRender = false;
 
@@ -130,7 +130,7 @@ struct Session {
   // Input.
   bool attached = false;
   std::vector<uint64_t> attachedSets;
-  std::vector<Binding> bindings;   // for the current profile, copied at the first sync
+  std::vector<Binding> bindings;  // for the current profile, copied at the first sync
   bool profileDetermined = false;
   XrPath currentProfile = XR_NULL_PATH;  // for /user/hand/left and /user/hand/right
   std::vector<uint64_t> activeSets;      // of the last xrSyncActions
@@ -287,7 +287,7 @@ constexpr XrTime kTimeBase = 1'000'000'000;
 XrDuration framePeriod(const Script& script);
 XrTime frameTime(const Script& script, uint64_t frame);
 double frameAt(const Script& script, XrTime time);  // fractional, clamped to >= 0
-XrTime currentTime(const Instance& instance);        // the last waited frame's predicted time
+XrTime currentTime(const Instance& instance);       // the last waited frame's predicted time
 
 // The system id handed out by xrGetSystem.
 constexpr XrSystemId kSystemId = 1;
@@ -351,10 +351,14 @@ VVRT_XR_API(XrResult, ResultToString, (XrInstance, XrResult, char[XR_MAX_RESULT_
 VVRT_XR_API(XrResult, StructureTypeToString, (XrInstance, XrStructureType, char[XR_MAX_STRUCTURE_NAME_SIZE]))
 VVRT_XR_API(XrResult, GetSystem, (XrInstance, const XrSystemGetInfo*, XrSystemId*))
 VVRT_XR_API(XrResult, GetSystemProperties, (XrInstance, XrSystemId, XrSystemProperties*))
-VVRT_XR_API(XrResult, EnumerateEnvironmentBlendModes, (XrInstance, XrSystemId, XrViewConfigurationType, uint32_t, uint32_t*, XrEnvironmentBlendMode*))
-VVRT_XR_API(XrResult, EnumerateViewConfigurations, (XrInstance, XrSystemId, uint32_t, uint32_t*, XrViewConfigurationType*))
-VVRT_XR_API(XrResult, GetViewConfigurationProperties, (XrInstance, XrSystemId, XrViewConfigurationType, XrViewConfigurationProperties*))
-VVRT_XR_API(XrResult, EnumerateViewConfigurationViews, (XrInstance, XrSystemId, XrViewConfigurationType, uint32_t, uint32_t*, XrViewConfigurationView*))
+VVRT_XR_API(XrResult, EnumerateEnvironmentBlendModes,
+            (XrInstance, XrSystemId, XrViewConfigurationType, uint32_t, uint32_t*, XrEnvironmentBlendMode*))
+VVRT_XR_API(XrResult, EnumerateViewConfigurations,
+            (XrInstance, XrSystemId, uint32_t, uint32_t*, XrViewConfigurationType*))
+VVRT_XR_API(XrResult, GetViewConfigurationProperties,
+            (XrInstance, XrSystemId, XrViewConfigurationType, XrViewConfigurationProperties*))
+VVRT_XR_API(XrResult, EnumerateViewConfigurationViews,
+            (XrInstance, XrSystemId, XrViewConfigurationType, uint32_t, uint32_t*, XrViewConfigurationView*))
 VVRT_XR_API(XrResult, StringToPath, (XrInstance, const char*, XrPath*))
 VVRT_XR_API(XrResult, PathToString, (XrInstance, XrPath, uint32_t, uint32_t*, char*))
 VVRT_XR_API(XrResult, GetOpenGLGraphicsRequirementsKHR, (XrInstance, XrSystemId, XrGraphicsRequirementsOpenGLKHR*))
@@ -395,8 +399,10 @@ VVRT_XR_API(XrResult, GetActionStateFloat, (XrSession, const XrActionStateGetInf
 VVRT_XR_API(XrResult, GetActionStateVector2f, (XrSession, const XrActionStateGetInfo*, XrActionStateVector2f*))
 VVRT_XR_API(XrResult, GetActionStatePose, (XrSession, const XrActionStateGetInfo*, XrActionStatePose*))
 VVRT_XR_API(XrResult, SyncActions, (XrSession, const XrActionsSyncInfo*))
-VVRT_XR_API(XrResult, EnumerateBoundSourcesForAction, (XrSession, const XrBoundSourcesForActionEnumerateInfo*, uint32_t, uint32_t*, XrPath*))
-VVRT_XR_API(XrResult, GetInputSourceLocalizedName, (XrSession, const XrInputSourceLocalizedNameGetInfo*, uint32_t, uint32_t*, char*))
+VVRT_XR_API(XrResult, EnumerateBoundSourcesForAction,
+            (XrSession, const XrBoundSourcesForActionEnumerateInfo*, uint32_t, uint32_t*, XrPath*))
+VVRT_XR_API(XrResult, GetInputSourceLocalizedName,
+            (XrSession, const XrInputSourceLocalizedNameGetInfo*, uint32_t, uint32_t*, char*))
 VVRT_XR_API(XrResult, ApplyHapticFeedback, (XrSession, const XrHapticActionInfo*, const XrHapticBaseHeader*))
 VVRT_XR_API(XrResult, StopHapticFeedback, (XrSession, const XrHapticActionInfo*))
 #undef VVRT_XR_API

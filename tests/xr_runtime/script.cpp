@@ -2,14 +2,14 @@
 // checked by name: unknown fields are errors (a typo must not silently become a default).
 #include "vvrt/tests/xr_runtime/script.h"
 
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+
+#include <nlohmann/json.hpp>
 
 namespace vvrt::xrrt {
 namespace {
@@ -23,15 +23,12 @@ struct ScriptError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-[[noreturn]] void fail(const std::string& field, const std::string& what) {
-  throw ScriptError(field + ": " + what);
-}
+[[noreturn]] void fail(const std::string& field, const std::string& what) { throw ScriptError(field + ": " + what); }
 
 void checkKeys(const json& object, const std::string& field, std::initializer_list<const char*> allowed) {
   if (!object.is_object()) fail(field, "expected an object");
   for (const auto& item : object.items()) {
-    if (std::find_if(allowed.begin(), allowed.end(), [&](const char* k) { return item.key() == k; }) ==
-        allowed.end()) {
+    if (std::find_if(allowed.begin(), allowed.end(), [&](const char* k) { return item.key() == k; }) == allowed.end()) {
       fail(field.empty() ? item.key() : field + "." + item.key(), "unknown field");
     }
   }
@@ -95,10 +92,10 @@ Fov getFov(const json& v, const std::string& field) {
 Fov mirrored(const Fov& f) { return {-f.right, -f.left, f.up, f.down}; }
 
 void parseHand(const json& v, const std::string& field, HandState& hand) {
-  checkKeys(v, field,
-            {"present", "grip", "aim", "select", "trigger", "squeeze", "thumbstick", "thumbstick_click",
-             "thumbstick_touch", "trackpad", "trackpad_click", "trackpad_touch", "menu", "system", "a", "b", "x",
-             "y", "thumbrest"});
+  checkKeys(
+      v, field,
+      {"present", "grip", "aim", "select", "trigger", "squeeze", "thumbstick", "thumbstick_click", "thumbstick_touch",
+       "trackpad", "trackpad_click", "trackpad_touch", "menu", "system", "a", "b", "x", "y", "thumbrest"});
   if (v.contains("present")) hand.present = getBool(v["present"], sub(field, "present"));
   if (v.contains("grip")) {
     hand.grip = getPose(v["grip"], sub(field, "grip"), hand.grip);
@@ -142,7 +139,8 @@ void parseHand(const json& v, const std::string& field, HandState& hand) {
     hand.trackpadClick = getBool(v["trackpad_click"], sub(field, "trackpad_click"));
     if (!v.contains("thumbstick_click")) hand.thumbstickClick = hand.trackpadClick;
   }
-  if (v.contains("thumbstick_touch")) hand.thumbstickTouch = getBool(v["thumbstick_touch"], sub(field, "thumbstick_touch"));
+  if (v.contains("thumbstick_touch"))
+    hand.thumbstickTouch = getBool(v["thumbstick_touch"], sub(field, "thumbstick_touch"));
   if (v.contains("trackpad_touch")) hand.trackpadTouch = getBool(v["trackpad_touch"], sub(field, "trackpad_touch"));
   if (v.contains("menu")) hand.menu = getBool(v["menu"], sub(field, "menu"));
   if (v.contains("system")) hand.system = getBool(v["system"], sub(field, "system"));
@@ -155,9 +153,8 @@ void parseHand(const json& v, const std::string& field, HandState& hand) {
 
 void parseScript(const json& root, Script& s) {
   checkKeys(root, "",
-            {"headset", "headset_available_after_attempts", "depth_layer_extension", "view", "stage",
-             "stage_bounds", "local_in_stage", "interaction_profile", "frame_period_ms", "throttle", "keyframes",
-             "events"});
+            {"headset", "headset_available_after_attempts", "depth_layer_extension", "view", "stage", "stage_bounds",
+             "local_in_stage", "interaction_profile", "frame_period_ms", "throttle", "keyframes", "events"});
   bool headset = true;
   if (root.contains("headset")) headset = getBool(root["headset"], "headset");
   if (root.contains("headset_available_after_attempts")) {
@@ -165,14 +162,16 @@ void parseScript(const json& root, Script& s) {
   } else if (!headset) {
     s.unavailableAttempts = std::numeric_limits<uint64_t>::max();
   }
-  if (root.contains("depth_layer_extension")) s.depthLayerExtension = getBool(root["depth_layer_extension"], "depth_layer_extension");
+  if (root.contains("depth_layer_extension"))
+    s.depthLayerExtension = getBool(root["depth_layer_extension"], "depth_layer_extension");
   if (root.contains("view")) {
     const json& v = root["view"];
     checkKeys(v, "view", {"size", "max_size", "fov_deg", "ipd"});
     auto size = [&](const char* key, uint32_t& w, uint32_t& h) {
       const auto n = getNumbers(v[key], sub("view", key), 2);
       for (double d : n) {
-        if (d < 1 || d > 16384 || d != std::floor(d)) fail(sub("view", key), "expected two whole numbers in [1, 16384]");
+        if (d < 1 || d > 16384 || d != std::floor(d))
+          fail(sub("view", key), "expected two whole numbers in [1, 16384]");
       }
       w = uint32_t(n[0]);
       h = uint32_t(n[1]);
@@ -182,7 +181,8 @@ void parseScript(const json& root, Script& s) {
     s.maxViewHeight = std::max(s.maxViewHeight, s.viewHeight);
     if (v.contains("max_size")) {
       size("max_size", s.maxViewWidth, s.maxViewHeight);
-      if (s.maxViewWidth < s.viewWidth || s.maxViewHeight < s.viewHeight) fail("view.max_size", "smaller than view.size");
+      if (s.maxViewWidth < s.viewWidth || s.maxViewHeight < s.viewHeight)
+        fail("view.max_size", "smaller than view.size");
     }
     if (v.contains("fov_deg")) {
       const json& f = v["fov_deg"];
@@ -274,17 +274,20 @@ void parseScript(const json& root, Script& s) {
       }
       if (e.contains("request_exit")) {
         ++kinds;
-        if (!getBool(e["request_exit"], sub(field, "request_exit"))) fail(sub(field, "request_exit"), "only true is meaningful");
+        if (!getBool(e["request_exit"], sub(field, "request_exit")))
+          fail(sub(field, "request_exit"), "only true is meaningful");
         event.kind = ScriptEventKind::RequestExit;
       }
       if (e.contains("instance_loss")) {
         ++kinds;
-        if (!getBool(e["instance_loss"], sub(field, "instance_loss"))) fail(sub(field, "instance_loss"), "only true is meaningful");
+        if (!getBool(e["instance_loss"], sub(field, "instance_loss")))
+          fail(sub(field, "instance_loss"), "only true is meaningful");
         event.kind = ScriptEventKind::InstanceLoss;
       }
       if (kinds != 1) fail(field, "needs exactly one of \"state\", \"request_exit\", \"instance_loss\"");
       if (e.contains("lost_after_frames") || e.contains("headset_lost")) {
-        if (event.kind != ScriptEventKind::LossPending) fail(field, "lost_after_frames and headset_lost go with \"state\": \"loss_pending\"");
+        if (event.kind != ScriptEventKind::LossPending)
+          fail(field, "lost_after_frames and headset_lost go with \"state\": \"loss_pending\"");
         if (e.contains("lost_after_frames")) {
           event.lostAfterFrames = getCount(e["lost_after_frames"], sub(field, "lost_after_frames"));
           if (event.lostAfterFrames < 1) fail(sub(field, "lost_after_frames"), "expected 1 or more");

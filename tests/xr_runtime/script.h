@@ -3,14 +3,14 @@
 // handles or GL here, only data and the interpolation rules.
 #pragma once
 
-#include "vvrt/tests/xr_runtime/xr_math.h"
-
 #include <array>
 #include <cstdint>
 #include <limits>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "vvrt/tests/xr_runtime/xr_math.h"
 
 namespace vvrt::xrrt {
 

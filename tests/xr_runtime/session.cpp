@@ -6,16 +6,16 @@
 // session running; its first xrWaitFrame queues SYNCHRONIZED (shouldRender false for that frame),
 // the second VISIBLE and FOCUSED. An exit (xrRequestExitSession or the script) walks down through
 // VISIBLE and SYNCHRONIZED to STOPPING; xrEndSession (STOPPING only) queues IDLE then EXITING.
-#include "vvrt/tests/xr_runtime/frame_dump.h"
-#include "vvrt/tests/xr_runtime/runtime.h"
-
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "vvrt/tests/xr_runtime/frame_dump.h"
+#include "vvrt/tests/xr_runtime/runtime.h"
 
 namespace vvrt::xrrt {
 namespace {
@@ -303,7 +303,7 @@ XrResult BeginFrame(XrSession handle, const XrFrameBeginInfo* beginInfo) {
     if (beginInfo && beginInfo->type != XR_TYPE_FRAME_BEGIN_INFO) return XR_ERROR_VALIDATION_FAILURE;
     if (!session->running) return XR_ERROR_SESSION_NOT_RUNNING;
     if (!session->frameWaited) return XR_ERROR_CALL_ORDER_INVALID;  // spec 10.4.2
-    const bool discarded = session->frameBegun;  // a begun frame never ended is discarded
+    const bool discarded = session->frameBegun;                     // a begun frame never ended is discarded
     session->frameWaited = false;
     session->frameBegun = true;
     session->begunFrame = session->waitedFrame;
@@ -365,7 +365,8 @@ XrResult EndFrame(XrSession handle, const XrFrameEndInfo* endInfo) {
           entry["depth"] = false;
           // XR_KHR_composition_layer_depth: a depth sub-image chained to the view.
           if (instance->depthEnabled) {
-            if (const auto* depth = findInChain<XrCompositionLayerDepthInfoKHR>(view.next, XR_TYPE_COMPOSITION_LAYER_DEPTH_INFO_KHR)) {
+            if (const auto* depth =
+                    findInChain<XrCompositionLayerDepthInfoKHR>(view.next, XR_TYPE_COMPOSITION_LAYER_DEPTH_INFO_KHR)) {
               Swapchain* depthChain = nullptr;
               if (XrResult r = checkSubImage(*session, depth->subImage, depthChain); XR_FAILED(r)) return r;
               if (!isDepthFormat(depthChain->format)) return XR_ERROR_VALIDATION_FAILURE;
@@ -442,10 +443,11 @@ XrResult EndFrame(XrSession handle, const XrFrameEndInfo* endInfo) {
         for (const DumpView& d : dumpViews) {
           char name[96];
           if (d.layer == 0) {
-            std::snprintf(name, sizeof(name), "frame_%04llu_eye_%u.png", static_cast<unsigned long long>(frame), d.view);
+            std::snprintf(name, sizeof(name), "frame_%04llu_eye_%u.png", static_cast<unsigned long long>(frame),
+                          d.view);
           } else {
-            std::snprintf(name, sizeof(name), "frame_%04llu_layer_%u_eye_%u.png", static_cast<unsigned long long>(frame),
-                          d.layer, d.view);
+            std::snprintf(name, sizeof(name), "frame_%04llu_layer_%u_eye_%u.png",
+                          static_cast<unsigned long long>(frame), d.layer, d.view);
           }
           std::vector<uint8_t> rgba;
           std::string error;
@@ -517,7 +519,8 @@ XrResult spacePoseInStage(const Session& session, const Space& space, XrTime tim
   return XR_SUCCESS;
 }
 
-XrResult EnumerateReferenceSpaces(XrSession handle, uint32_t capacity, uint32_t* countOutput, XrReferenceSpaceType* spaces) {
+XrResult EnumerateReferenceSpaces(XrSession handle, uint32_t capacity, uint32_t* countOutput,
+                                  XrReferenceSpaceType* spaces) {
   return guarded("xrEnumerateReferenceSpaces", [&] {
     Session* session = nullptr;
     Instance* instance = nullptr;
@@ -539,7 +542,8 @@ XrResult CreateReferenceSpace(XrSession handle, const XrReferenceSpaceCreateInfo
     if (XrResult r = lookupSession(handle, session, instance); XR_FAILED(r)) return r;
     if (!hasType(createInfo, XR_TYPE_REFERENCE_SPACE_CREATE_INFO) || !spaceOut) return XR_ERROR_VALIDATION_FAILURE;
     const XrReferenceSpaceType type = createInfo->referenceSpaceType;
-    if (type != XR_REFERENCE_SPACE_TYPE_VIEW && type != XR_REFERENCE_SPACE_TYPE_LOCAL && type != XR_REFERENCE_SPACE_TYPE_STAGE) {
+    if (type != XR_REFERENCE_SPACE_TYPE_VIEW && type != XR_REFERENCE_SPACE_TYPE_LOCAL &&
+        type != XR_REFERENCE_SPACE_TYPE_STAGE) {
       return XR_ERROR_VALIDATION_FAILURE;  // not a core enum value
     }
     if (!referenceSpaceOffered(*instance, type)) return XR_ERROR_REFERENCE_SPACE_UNSUPPORTED;
@@ -664,7 +668,8 @@ XrResult LocateViews(XrSession handle, const XrViewLocateInfo* locateInfo, XrVie
     record.space = spaceName(*space);
     const XrResult r = twoCall(capacity, countOutput, views, 2, [&](size_t i) {
       if (views[i].type != XR_TYPE_VIEW) return XR_ERROR_VALIDATION_FAILURE;
-      views[i].pose = tracked ? toXr(compose(toSpace, eyeInStage(script, head, int(i)))) : XrPosef{{0, 0, 0, 1}, {0, 0, 0}};
+      views[i].pose =
+          tracked ? toXr(compose(toSpace, eyeInStage(script, head, int(i)))) : XrPosef{{0, 0, 0, 1}, {0, 0, 0}};
       views[i].fov = toXrFov(script.fov[i]);
       record.views[i] = views[i];
       record.views[i].next = nullptr;

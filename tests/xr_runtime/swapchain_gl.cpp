@@ -10,12 +10,13 @@
 // GL entry points all come from glXGetProcAddressARB (GLVND dispatches them to the current
 // context's vendor): a process that also links libOSMesa, which exports gl* too, cannot bind
 // these calls to the wrong library. GL state the runtime changes is saved and restored.
-#include "vvrt/tests/xr_runtime/runtime.h"
-
-#include <GL/glext.h>
-
 #include <algorithm>
 #include <cstring>
+
+#include <GL/gl.h>  // glext.h needs its types
+#include <GL/glext.h>
+
+#include "vvrt/tests/xr_runtime/runtime.h"
 
 namespace vvrt::xrrt {
 namespace {
@@ -69,9 +70,9 @@ const GlFunctions* gl() {
     load(f.FramebufferTextureLayer, "glFramebufferTextureLayer");
     load(f.CheckFramebufferStatus, "glCheckFramebufferStatus");
     f.loaded = f.GetIntegerv && f.GenTextures && f.DeleteTextures && f.BindTexture && f.TexImage2D && f.TexParameteri &&
-               f.GetTexLevelParameteriv && f.ReadPixels && f.PixelStorei && f.ReadBuffer && f.TexImage3D && f.BindBuffer &&
-               f.GenFramebuffers && f.DeleteFramebuffers && f.BindFramebuffer && f.FramebufferTexture2D &&
-               f.FramebufferTextureLayer && f.CheckFramebufferStatus;
+               f.GetTexLevelParameteriv && f.ReadPixels && f.PixelStorei && f.ReadBuffer && f.TexImage3D &&
+               f.BindBuffer && f.GenFramebuffers && f.DeleteFramebuffers && f.BindFramebuffer &&
+               f.FramebufferTexture2D && f.FramebufferTextureLayer && f.CheckFramebufferStatus;
     if (!f.loaded) return nullptr;
   }
   return &f;
@@ -165,8 +166,8 @@ bool createTextures(const GlFunctions& f, Swapchain& swapchain, std::string& err
       const GLsizei w = GLsizei(std::max(1u, swapchain.width >> level));
       const GLsizei h = GLsizei(std::max(1u, swapchain.height >> level));
       if (swapchain.target == GL_TEXTURE_2D_ARRAY) {
-        f.TexImage3D(GL_TEXTURE_2D_ARRAY, GLint(level), GLint(format->internalFormat), w, h, GLsizei(swapchain.arraySize),
-                     0, format->format, format->type, nullptr);
+        f.TexImage3D(GL_TEXTURE_2D_ARRAY, GLint(level), GLint(format->internalFormat), w, h,
+                     GLsizei(swapchain.arraySize), 0, format->format, format->type, nullptr);
       } else if (swapchain.target == GL_TEXTURE_CUBE_MAP) {
         for (GLenum face = 0; face < 6; ++face) {
           f.TexImage2D(GL_TEXTURE_CUBE_MAP_POSITIVE_X + face, GLint(level), GLint(format->internalFormat), w, h, 0,
@@ -178,11 +179,13 @@ bool createTextures(const GlFunctions& f, Swapchain& swapchain, std::string& err
       }
     }
     f.TexParameteri(swapchain.target, GL_TEXTURE_MAX_LEVEL, GLint(swapchain.mipCount - 1));
-    f.TexParameteri(swapchain.target, GL_TEXTURE_MIN_FILTER, swapchain.mipCount > 1 ? GL_LINEAR_MIPMAP_LINEAR : GL_LINEAR);
+    f.TexParameteri(swapchain.target, GL_TEXTURE_MIN_FILTER,
+                    swapchain.mipCount > 1 ? GL_LINEAR_MIPMAP_LINEAR : GL_LINEAR);
     f.TexParameteri(swapchain.target, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
     // Checked by size rather than glGetError, which would also swallow the application's errors.
     GLint width = 0;
-    const GLenum query = swapchain.target == GL_TEXTURE_CUBE_MAP ? GLenum(GL_TEXTURE_CUBE_MAP_POSITIVE_X) : swapchain.target;
+    const GLenum query =
+        swapchain.target == GL_TEXTURE_CUBE_MAP ? GLenum(GL_TEXTURE_CUBE_MAP_POSITIVE_X) : swapchain.target;
     f.GetTexLevelParameteriv(query, 0, GL_TEXTURE_WIDTH, &width);
     if (width != GLint(swapchain.width)) ok = false;
   }
@@ -327,7 +330,8 @@ XrResult CreateSwapchain(XrSession handle, const XrSwapchainCreateInfo* createIn
     const XrSwapchainCreateInfo& info = *createInfo;
     const Format* format = findFormat(info.format);
     if (!format) return XR_ERROR_SWAPCHAIN_FORMAT_UNSUPPORTED;
-    const XrSwapchainCreateFlags knownFlags = XR_SWAPCHAIN_CREATE_PROTECTED_CONTENT_BIT | XR_SWAPCHAIN_CREATE_STATIC_IMAGE_BIT;
+    const XrSwapchainCreateFlags knownFlags =
+        XR_SWAPCHAIN_CREATE_PROTECTED_CONTENT_BIT | XR_SWAPCHAIN_CREATE_STATIC_IMAGE_BIT;
     if (info.createFlags & ~knownFlags) return XR_ERROR_VALIDATION_FAILURE;
     if (info.createFlags & XR_SWAPCHAIN_CREATE_PROTECTED_CONTENT_BIT) return XR_ERROR_FEATURE_UNSUPPORTED;
     // A colour format cannot be a depth attachment and the other way round.
@@ -338,7 +342,8 @@ XrResult CreateSwapchain(XrSession handle, const XrSwapchainCreateInfo* createIn
     if (info.sampleCount != 1) return XR_ERROR_FEATURE_UNSUPPORTED;  // maxSwapchainSampleCount is 1
     if (info.width == 0 || info.height == 0 || info.width > instance->script.maxViewWidth ||
         info.height > instance->script.maxViewHeight || info.arraySize == 0 || info.mipCount == 0 ||
-        (info.faceCount != 1 && info.faceCount != 6) || (info.faceCount == 6 && (info.arraySize != 1 || info.width != info.height))) {
+        (info.faceCount != 1 && info.faceCount != 6) ||
+        (info.faceCount == 6 && (info.arraySize != 1 || info.width != info.height))) {
       return XR_ERROR_VALIDATION_FAILURE;
     }
     uint32_t maxMips = 1;
@@ -355,7 +360,9 @@ XrResult CreateSwapchain(XrSession handle, const XrSwapchainCreateInfo* createIn
     swapchain->arraySize = info.arraySize;
     swapchain->faceCount = info.faceCount;
     swapchain->mipCount = info.mipCount;
-    swapchain->target = info.faceCount == 6 ? GL_TEXTURE_CUBE_MAP : info.arraySize > 1 ? GL_TEXTURE_2D_ARRAY : GL_TEXTURE_2D;
+    swapchain->target = info.faceCount == 6  ? GL_TEXTURE_CUBE_MAP
+                        : info.arraySize > 1 ? GL_TEXTURE_2D_ARRAY
+                                             : GL_TEXTURE_2D;
     swapchain->textures.assign((info.createFlags & XR_SWAPCHAIN_CREATE_STATIC_IMAGE_BIT) ? 1 : 3, 0);
     {
       ContextScope scope(*session);

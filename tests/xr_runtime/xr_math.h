@@ -3,9 +3,9 @@
 // float so that they convert to and from XrPosef without glm; no GL, no OpenXR calls.
 #pragma once
 
-#include <openxr/openxr.h>
-
 #include <cmath>
+
+#include <openxr/openxr.h>
 
 namespace vvrt::xrrt {
 
@@ -24,9 +24,7 @@ inline Vec3 operator+(Vec3 a, Vec3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}
 inline Vec3 operator-(Vec3 a, Vec3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
 inline Vec3 operator*(Vec3 a, double s) { return {a.x * s, a.y * s, a.z * s}; }
 inline double dot(Vec3 a, Vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-inline Vec3 cross(Vec3 a, Vec3 b) {
-  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
+inline Vec3 cross(Vec3 a, Vec3 b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
 
 inline Quat operator*(Quat a, Quat b) {
   return {a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y, a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x,
@@ -63,8 +61,7 @@ inline Quat slerp(Quat a, Quat b, double t) {
     d = -d;
   }
   if (d > 0.9995) {
-    return normalized({a.x + (b.x - a.x) * t, a.y + (b.y - a.y) * t, a.z + (b.z - a.z) * t,
-                       a.w + (b.w - a.w) * t});
+    return normalized({a.x + (b.x - a.x) * t, a.y + (b.y - a.y) * t, a.z + (b.z - a.z) * t, a.w + (b.w - a.w) * t});
   }
   const double theta = std::acos(d);
   const double s = std::sin(theta);
@@ -88,8 +85,7 @@ inline Vec3 angularVelocity(Quat a, Quat b, double dt) {
 
 inline XrPosef toXr(const Pose& p) {
   XrPosef r{};
-  r.orientation = {float(p.orientation.x), float(p.orientation.y), float(p.orientation.z),
-                   float(p.orientation.w)};
+  r.orientation = {float(p.orientation.x), float(p.orientation.y), float(p.orientation.z), float(p.orientation.w)};
   r.position = {float(p.position.x), float(p.position.y), float(p.position.z)};
   return r;
 }

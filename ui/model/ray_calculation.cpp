@@ -74,9 +74,9 @@ float tracerVoxelDensity(const Volume& volume, int x, int y, int z) {
     case DType::UInt8: return float(volume.as<std::uint8_t>()[i]) / 255.0f;
     case DType::UInt16: return float(volume.as<std::uint16_t>()[i]) * (1.0f / 65535.0f);
     case DType::Int16:
-      return std::clamp(float(volume.as<std::int16_t>()[i]) * volume.densityScale() + volume.densityOffset(), 0.0f, 1.0f);
-    case DType::Float32:
-      break;
+      return std::clamp(float(volume.as<std::int16_t>()[i]) * volume.densityScale() + volume.densityOffset(), 0.0f,
+                        1.0f);
+    case DType::Float32: break;
   }
   return std::clamp(volume.as<float>()[i] * volume.densityScale() + volume.densityOffset(), 0.0f, 1.0f);
 }
@@ -91,15 +91,16 @@ CompositingFormula compositingFormula(const RenderSettings& s) {
   const FormulaSymbol symd{"d", "d", "the sample's density, interpolated trilinearly from the 8 voxels around it"};
   const std::string lightLine = "c = c_TF·(ka + kd·|N·L|) + ks·|N·H|^p";
   const std::string lightPlain = "c = c_TF*(ka + kd*|N.L|) + ks*|N.H|^p";
-  const FormulaSymbol symLight{"N, L, H", "N, L, H",
-                               "surface normal (from the density gradient), direction to the light, half vector; ka = " +
-                                   num(s.ambient, 2) + ", kd = " + num(s.diffuse, 2) + ", ks = " + num(s.specular, 2) +
-                                   ", p = " + num(s.shininess, 0)};
+  const FormulaSymbol symLight{
+      "N, L, H", "N, L, H",
+      "surface normal (from the density gradient), direction to the light, half vector; ka = " + num(s.ambient, 2) +
+          ", kd = " + num(s.diffuse, 2) + ", ks = " + num(s.specular, 2) + ", p = " + num(s.shininess, 0)};
   switch (s.compositing) {
     case Compositing::Accumulate: {
       f.name = "Accumulate";
-      f.summary = "Front to back: each sample adds its colour, weighted by its opacity and by how much light still "
-                  "gets through the samples in front of it.";
+      f.summary =
+          "Front to back: each sample adds its colour, weighted by its opacity and by how much light still "
+          "gets through the samples in front of it.";
       f.prettyLines.push_back("(c, o) = TF(d)");
       f.plainLines.push_back("(c, o) = TF(d)");
       if (s.lighting) {
@@ -118,8 +119,9 @@ CompositingFormula compositingFormula(const RenderSettings& s) {
       f.prettyLines.push_back("O ← O + (1 − O)·α");
       f.plainLines.push_back("O <- O + (1 - O)*alpha");
       f.symbols.push_back(symd);
-      f.symbols.push_back({"c", "c", s.lighting ? "the sample's colour from the transfer function, then lit"
-                                                : "the sample's colour from the transfer function"});
+      f.symbols.push_back({"c", "c",
+                           s.lighting ? "the sample's colour from the transfer function, then lit"
+                                      : "the sample's colour from the transfer function"});
       f.symbols.push_back({"o", "o", "the transfer function's opacity: how much a slab one voxel thick absorbs"});
       if (s.opacityCorrection) {
         f.symbols.push_back({"α", "alpha", "the sample's opacity, corrected for the segment it stands for"});
@@ -136,8 +138,9 @@ CompositingFormula compositingFormula(const RenderSettings& s) {
     }
     case Compositing::Maximum: {
       f.name = "Maximum";
-      f.summary = "Maximum intensity projection: the ray keeps the highest density it meets, and only that density "
-                  "is coloured.";
+      f.summary =
+          "Maximum intensity projection: the ray keeps the highest density it meets, and only that density "
+          "is coloured.";
       f.prettyLines = {"d_max ← max(d_max, d)", "(c, o) = TF(d_max)", "C = o·c", "O = o"};
       f.plainLines = {"d_max <- max(d_max, d)", "(c, o) = TF(d_max)", "C = o*c", "O = o"};
       f.symbols = {symd,
@@ -164,8 +167,9 @@ CompositingFormula compositingFormula(const RenderSettings& s) {
     }
     case Compositing::First: {
       f.name = "First hit";
-      f.summary = "The ray stops at the first place where the density reaches the density matching value v: an "
-                  "iso-surface.";
+      f.summary =
+          "The ray stops at the first place where the density reaches the density matching value v: an "
+          "iso-surface.";
       f.prettyLines = {"first k with d_(k−1) < v ≤ d_k (or d₀ ≥ v)",
                        "t_hit = t_(k−1) + (v − d_(k−1)) / (d_k − d_(k−1)) · (t_k − t_(k−1))", "c = TF(v).rgb"};
       f.plainLines = {"first k with d_(k-1) < v <= d_k (or d_0 >= v)",
@@ -248,16 +252,17 @@ RayCalculation buildRayCalculation(const RayRecord& record, const RenderSettings
     const float stepVoxels = rc.stepWorld / rc.voxelSize;
     if (s.opacityCorrection) {
       const float example = 1.0f - std::pow(1.0f - 0.3f, stepVoxels);
-      rc.opacityCorrection = "α = 1 − (1 − o)^(ℓ/δ): o is the opacity of a slab one voxel thick (δ = " +
-                             num(rc.voxelSize, 5) + "); a full segment is ℓ/δ = " + num(stepVoxels, 3) +
-                             " voxels, so o = 0.300 gives α = " + num(example, 3);
+      rc.opacityCorrection =
+          "α = 1 − (1 − o)^(ℓ/δ): o is the opacity of a slab one voxel thick (δ = " + num(rc.voxelSize, 5) +
+          "); a full segment is ℓ/δ = " + num(stepVoxels, 3) + " voxels, so o = 0.300 gives α = " + num(example, 3);
     } else {
       rc.opacityCorrection = "per-sample mode: α = o whatever the step (" + num(stepVoxels, 3) +
                              " voxels), so the image changes with the step";
     }
   } else {
-    rc.opacityCorrection = rc.formula.name + " does not use opacity correction: o is the transfer function's "
-                                             "opacity as it is";
+    rc.opacityCorrection = rc.formula.name +
+                           " does not use opacity correction: o is the transfer function's "
+                           "opacity as it is";
   }
 
   const std::size_t n = record.samples.size();
@@ -306,9 +311,9 @@ RayCalculation buildRayCalculation(const RayRecord& record, const RenderSettings
     } else {
       const auto& before = rc.rows[std::size_t(k - 1)];
       rc.endReason = "d_" + std::to_string(k - 1) + " = " + num(before.density, 4) + " < v = " + num(s.isoValue, 3) +
-                     " ≤ d_" + std::to_string(k) + " = " + num(hit.density, 4) + ": the surface is hit at t = " +
-                     num(record.tHit, 4) + " (interpolated between samples " + std::to_string(k - 1) + " and " +
-                     std::to_string(k) + ")";
+                     " ≤ d_" + std::to_string(k) + " = " + num(hit.density, 4) +
+                     ": the surface is hit at t = " + num(record.tHit, 4) + " (interpolated between samples " +
+                     std::to_string(k - 1) + " and " + std::to_string(k) + ")";
     }
   } else {
     rc.terminationRow = int(n) - 1;
@@ -318,8 +323,8 @@ RayCalculation buildRayCalculation(const RayRecord& record, const RenderSettings
             std::to_string(record.segments) + " samples were spread wider (Δ = " + num(rc.stepWorld, 5) +
             " instead of " + num(P.dt, 5) + "); ";
     }
-    how += "all " + std::to_string(record.segments) + " samples taken, the ray leaves the volume at t1 = " +
-           num(record.t1, 4);
+    how += "all " + std::to_string(record.segments) +
+           " samples taken, the ray leaves the volume at t1 = " + num(record.t1, 4);
     if (s.compositing == Compositing::Average) {
       // The mean as the core sums it: in float, in sample order, divided by N.
       float sum = 0.0f;
@@ -362,8 +367,8 @@ TrilinearBreakdown trilinearBreakdown(const RayRecord& record, int row, const Re
   std::array<float, 8> values{};
   for (int i = 0; i < 8; ++i) {
     const bool ux = (i & 1) != 0, uy = (i & 2) != 0, uz = (i & 4) != 0;
-    values[std::size_t(i)] = tracerVoxelDensity(volume, ux ? cell.hi.x : cell.lo.x, uy ? cell.hi.y : cell.lo.y,
-                                                uz ? cell.hi.z : cell.lo.z);
+    values[std::size_t(i)] =
+        tracerVoxelDensity(volume, ux ? cell.hi.x : cell.lo.x, uy ? cell.hi.y : cell.lo.y, uz ? cell.hi.z : cell.lo.z);
   }
   double weightSum = 0, weighted = 0;
   b.text = "d = ";
@@ -372,8 +377,8 @@ TrilinearBreakdown trilinearBreakdown(const RayRecord& record, int row, const Re
     TrilinearCorner& corner = b.corners[std::size_t(i)];
     corner.voxel = glm::ivec3(ux ? cell.hi.x : cell.lo.x, uy ? cell.hi.y : cell.lo.y, uz ? cell.hi.z : cell.lo.z);
     corner.value = values[std::size_t(i)];
-    corner.weight = (ux ? cell.w.x : 1.0f - cell.w.x) * (uy ? cell.w.y : 1.0f - cell.w.y) *
-                    (uz ? cell.w.z : 1.0f - cell.w.z);
+    corner.weight =
+        (ux ? cell.w.x : 1.0f - cell.w.x) * (uy ? cell.w.y : 1.0f - cell.w.y) * (uz ? cell.w.z : 1.0f - cell.w.z);
     weightSum += double(corner.weight);
     weighted += double(corner.weight) * double(corner.value);
     b.text += (i ? " + " : "") + num(corner.weight, 3) + "·" + num(corner.value, 3);

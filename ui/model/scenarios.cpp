@@ -114,7 +114,8 @@ ScenarioResult ScenarioRun::check(const TutorialState& now, const Volume& volume
   if (id == "surface") {
     if (s.compositing == Compositing::First) {
       r.passed = true;
-      r.message = "First hit stops every ray at the density " + formatNumber(s.isoValue, 2) + ": the picture is that surface";
+      r.message =
+          "First hit stops every ray at the density " + formatNumber(s.isoValue, 2) + ": the picture is that surface";
       return r;
     }
     if (s.compositing != Compositing::Accumulate) {
@@ -149,22 +150,25 @@ ScenarioResult ScenarioRun::check(const TutorialState& now, const Volume& volume
     }
     const double fraction = double(surfaceLike) / double(visible);
     r.passed = fraction >= options_.surfaceFraction;
-    r.message = formatNumber(100.0 * fraction, 0) + " % of the visible rays turn opaque within " +
-                formatNumber(options_.surfaceDepthVoxels, 0) + " voxels of the first material they meet (needed: " +
-                formatNumber(100.0 * options_.surfaceFraction, 0) + " %)" +
-                (r.passed ? ": only the surface shows" : ": the rays still see into the volume; make the surface opaque");
+    r.message =
+        formatNumber(100.0 * fraction, 0) + " % of the visible rays turn opaque within " +
+        formatNumber(options_.surfaceDepthVoxels, 0) +
+        " voxels of the first material they meet (needed: " + formatNumber(100.0 * options_.surfaceFraction, 0) +
+        " %)" +
+        (r.passed ? ": only the surface shows" : ": the rays still see into the volume; make the surface opaque");
     return r;
   }
 
   if (id == "densest") {
     std::uint64_t nonEmpty = 0;
     const float q = densestThreshold(volume, options_.densestFraction, nonEmpty);
-    const std::string part = "the densest " + formatNumber(100.0 * options_.densestFraction, 0) + " % of the voxels have density ≥ " +
-                             formatNumber(q, 2);
+    const std::string part = "the densest " + formatNumber(100.0 * options_.densestFraction, 0) +
+                             " % of the voxels have density ≥ " + formatNumber(q, 2);
     if (s.compositing == Compositing::First) {
       r.passed = s.isoValue >= q - 0.02f;
       r.message = part + (r.passed ? "; First hit at " + formatNumber(s.isoValue, 2) + " shows only them"
-                                   : "; the density matching value " + formatNumber(s.isoValue, 2) + " also shows lighter parts");
+                                   : "; the density matching value " + formatNumber(s.isoValue, 2) +
+                                         " also shows lighter parts");
       return r;
     }
     // The transfer function must hide every density clearly below q and show some above it.
@@ -197,8 +201,8 @@ ScenarioResult ScenarioRun::check(const TutorialState& now, const Volume& volume
     r.samples = stats.samples;
     r.startMs = referenceMs_;
     r.ms = stats.renderMs;
-    r.speedup = stats.samples > 0 ? double(referenceSamples_) / double(stats.samples)
-                                  : (referenceSamples_ > 0 ? 1e9 : 1.0);
+    r.speedup =
+        stats.samples > 0 ? double(referenceSamples_) / double(stats.samples) : (referenceSamples_ > 0 ? 1e9 : 1.0);
     r.rmse = compareImages(image, reference_).rmse;
     const double needed = id == "faster" ? options_.requiredSpeedup : options_.requiredErtSpeedup;
     const bool fastEnough = r.speedup >= needed;
@@ -206,8 +210,9 @@ ScenarioResult ScenarioRun::check(const TutorialState& now, const Volume& volume
     const bool sameStep = id == "faster" || s.stepVoxels == start_.scene.render.stepVoxels;
     r.passed = fastEnough && same && sameStep;
     std::string m = formatNumber(r.speedup, 2) + "x fewer samples (" + std::to_string(r.startSamples) + " -> " +
-                    std::to_string(r.samples) + ", needed " + formatNumber(needed, 1) + "x), RMSE " + formatNumber(r.rmse * 255.0, 2) +
-                    "/255 (allowed " + formatNumber(options_.maxRmse * 255.0, 1) + "/255)";
+                    std::to_string(r.samples) + ", needed " + formatNumber(needed, 1) + "x), RMSE " +
+                    formatNumber(r.rmse * 255.0, 2) + "/255 (allowed " + formatNumber(options_.maxRmse * 255.0, 1) +
+                    "/255)";
     if (!sameStep) m += "; the sample distance must stay " + formatNumber(start_.scene.render.stepVoxels, 2);
     else if (!fastEnough) m += ": not fast enough yet";
     else if (!same) m += ": faster, but the picture changed visibly";
@@ -221,7 +226,8 @@ ScenarioResult ScenarioRun::check(const TutorialState& now, const Volume& volume
   r.rmse = compareImages(image, reference_).rmse;
   r.passed = r.rmse <= options_.maxRmse;
   r.message = "RMSE " + formatNumber(r.rmse * 255.0, 2) + "/255 against the reference (allowed " +
-              formatNumber(options_.maxRmse * 255.0, 1) + "/255)" + (r.passed ? ": the same picture" : ": not the same yet");
+              formatNumber(options_.maxRmse * 255.0, 1) + "/255)" +
+              (r.passed ? ": the same picture" : ": not the same yet");
   return r;
 }
 

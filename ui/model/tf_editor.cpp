@@ -34,9 +34,7 @@ std::string lower(std::string s) {
 
 }  // namespace
 
-glm::vec2 TfPanel::toPixels(float density, float alpha) const {
-  return {density * width, (1.0f - alpha) * height};
-}
+glm::vec2 TfPanel::toPixels(float density, float alpha) const { return {density * width, (1.0f - alpha) * height}; }
 
 glm::vec2 TfPanel::fromPixels(glm::vec2 pixel) const {
   const float d = width > 0.0f ? pixel.x / width : 0.0f;
@@ -86,8 +84,8 @@ int TransferFunctionEditor::addPoint(float density, std::optional<float> alpha) 
   std::vector<ControlPoint> pts = points();
   // After every point at density ≤ d: at a step the later point holds, and evaluate(d) is that
   // point's value, so the new one continues it.
-  const auto it = std::upper_bound(pts.begin(), pts.end(), d,
-                                   [](float v, const ControlPoint& p) { return v < p.density; });
+  const auto it =
+      std::upper_bound(pts.begin(), pts.end(), d, [](float v, const ControlPoint& p) { return v < p.density; });
   const int index = int(it - pts.begin());
   pts.insert(it, cp);
   commit(std::move(pts));  // the list grew, so this always commits (even if the function is the same)

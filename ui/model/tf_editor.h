@@ -72,9 +72,9 @@ class TransferFunctionEditor {
   // it, so indices stay as they are). The first point moves in [0, next], the last in [prev, 1].
   // Returns false for a bad index; a move that changes nothing returns true and bumps nothing.
   bool movePoint(int index, float density, float alpha);
-  bool setColor(int index, glm::vec3 rgb);   // each channel clamped to [0,1]
-  bool setAlpha(int index, float alpha);     // clamped to [0,1]
-  bool setDensity(int index, float density); // as movePoint, keeping the alpha
+  bool setColor(int index, glm::vec3 rgb);    // each channel clamped to [0,1]
+  bool setAlpha(int index, float alpha);      // clamped to [0,1]
+  bool setDensity(int index, float density);  // as movePoint, keeping the alpha
 
   // A drag is one undo step however many moves it makes: beginDrag(i), dragTo(...) per mouse
   // move, endDrag(). dragTo without beginDrag behaves as movePoint.
@@ -129,7 +129,7 @@ class TransferFunctionEditor {
 // The histogram under the TF plot, from Volume::histogram() (256 bins, bin i holds the densities
 // in [i/256, (i+1)/256)).
 struct HistogramOptions {
-  bool logScale = false;            // heights ∝ log(1 + count) instead of count
+  bool logScale = false;  // heights ∝ log(1 + count) instead of count
   // Most volumes are mostly empty space: its bins would dwarf everything else. With
   // hideLowDensities, the bins whose densities lie below lowDensityThreshold are left out: drawn
   // with height 0 and not counted when finding the tallest bin, so the rest fill the panel.
@@ -139,13 +139,13 @@ struct HistogramOptions {
 };
 
 struct HistogramView {
-  std::vector<float> heights;        // per bin, in [0,1] of the panel height (1 = the tallest shown bin)
-  std::vector<bool> hidden;          // per bin: left out by hideLowDensities
-  int firstShownBin = 0;             // the first bin not hidden
-  std::uint64_t maxCount = 0;        // the tallest shown bin's count
-  std::uint64_t hiddenCount = 0;     // voxels in the hidden bins
-  std::uint64_t totalCount = 0;      // all voxels
-  float binWidth = 1.0f / 256.0f;    // in density
+  std::vector<float> heights;      // per bin, in [0,1] of the panel height (1 = the tallest shown bin)
+  std::vector<bool> hidden;        // per bin: left out by hideLowDensities
+  int firstShownBin = 0;           // the first bin not hidden
+  std::uint64_t maxCount = 0;      // the tallest shown bin's count
+  std::uint64_t hiddenCount = 0;   // voxels in the hidden bins
+  std::uint64_t totalCount = 0;    // all voxels
+  float binWidth = 1.0f / 256.0f;  // in density
   // Bar heights in pixels for a panel `panelHeight` pixels tall.
   std::vector<float> barHeights(float panelHeight) const;
 };

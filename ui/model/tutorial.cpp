@@ -68,7 +68,7 @@ std::string Tutorial::progressJson() const {
     for (const auto& s : l.steps)
       if (isCompleted(s.id)) done.push_back(s.id);
   return nlohmann::json{{"version", 1}, {"level", currentLevel().id}, {"step", currentStep().id}, {"completed", done}}
-             .dump(1);
+      .dump(1);
 }
 
 EditorResult Tutorial::loadProgressJson(const std::string& text, const std::string& where) {
@@ -79,12 +79,14 @@ EditorResult Tutorial::loadProgressJson(const std::string& text, const std::stri
     } catch (const nlohmann::json::parse_error& e) {
       fail(where, std::string("not valid JSON (") + e.what() + ")");
     }
-    if (!j.is_object()) fail(where, "expected an object {\"version\": 1, \"level\": ..., \"step\": ..., \"completed\": [...]}");
+    if (!j.is_object())
+      fail(where, "expected an object {\"version\": 1, \"level\": ..., \"step\": ..., \"completed\": [...]}");
     for (auto it = j.begin(); it != j.end(); ++it) {
       const std::string& k = it.key();
       if (k != "version" && k != "level" && k != "step" && k != "completed") fail(where, "unknown field '" + k + "'");
     }
-    if (!j.contains("version") || !j["version"].is_number_integer()) fail(where, "field 'version' must be the number 1");
+    if (!j.contains("version") || !j["version"].is_number_integer())
+      fail(where, "field 'version' must be the number 1");
     if (j["version"].get<int>() != 1) fail(where, "field 'version' is " + j["version"].dump() + ", this build reads 1");
     for (const char* k : {"level", "step"}) {
       if (!j.contains(k) || !j[k].is_string()) fail(where, std::string("field '") + k + "' must be a string (an id)");

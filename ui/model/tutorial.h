@@ -21,11 +21,11 @@
 
 #include <glm/glm.hpp>
 
-#include "vvrt/ui/model/ray_calculation.h"
-#include "vvrt/ui/model/tf_editor.h"
 #include "vvrt/raycast/image.h"
 #include "vvrt/raycast/scene.h"
 #include "vvrt/raycast/volume.h"
+#include "vvrt/ui/model/ray_calculation.h"
+#include "vvrt/ui/model/tf_editor.h"
 
 namespace vvrt::ui {
 
@@ -40,17 +40,17 @@ struct AnimationSnapshot {
 
 // Frame and timing figures of the live view (the Performance panel's numbers).
 struct FrameStatsSnapshot {
-  double frameMs = 0;            // last frame's time
-  double samplesPerSecond = 0;   // of the live raycaster
-  double cpuRenderMs = 0;        // the last Render Image's time
+  double frameMs = 0;           // last frame's time
+  double samplesPerSecond = 0;  // of the live raycaster
+  double cpuRenderMs = 0;       // the last Render Image's time
 };
 
 // What a tutorial step or a scenario looks at. Fill it from the session and the panels each
 // frame (or whenever something changed). The counters only ever grow: they record events a
 // snapshot cannot otherwise see (the same pixel clicked twice, an image rendered).
 struct TutorialState {
-  Scene scene;                              // volume source, TF, render settings, cameras, virtual screen
-  bool livePreview = true;                  // the live GPU raycast is shown
+  Scene scene;              // volume source, TF, render settings, cameras, virtual screen
+  bool livePreview = true;  // the live GPU raycast is shown
   bool hideMissRays = false;
   std::optional<glm::ivec2> selectedPixel;  // the virtual-screen pixel selected, if any
   std::optional<RayEnd> selectedRayEnd;     // how that pixel's ray ended (rayEnd(record, method))
@@ -59,17 +59,17 @@ struct TutorialState {
   bool histogramLogScale = false;           // the TF editor's histogram toggle
   AnimationSnapshot animation;
   FrameStatsSnapshot stats;
-  std::uint64_t pixelSelections = 0;        // clicks that selected a pixel (preview or 3D view)
-  std::uint64_t sampleSelections = 0;       // clicks on a row of the ray calculation table
-  std::uint64_t imagesRendered = 0;         // finished "Render Image" runs
-  std::uint64_t flightsToVirtualCamera = 0; // "Fly to the virtual camera" presses
+  std::uint64_t pixelSelections = 0;         // clicks that selected a pixel (preview or 3D view)
+  std::uint64_t sampleSelections = 0;        // clicks on a row of the ray calculation table
+  std::uint64_t imagesRendered = 0;          // finished "Render Image" runs
+  std::uint64_t flightsToVirtualCamera = 0;  // "Fly to the virtual camera" presses
 };
 
 // A step's check: true when its action is done, given the state when the step began and now.
 using StepCheck = std::function<bool(const TutorialState& start, const TutorialState& now)>;
 
 struct TutorialStep {
-  std::string id;      // stable, "level.step" (saved in the progress file)
+  std::string id;  // stable, "level.step" (saved in the progress file)
   std::string title;
   std::string text;    // the teaching text, 2–6 sentences
   std::string action;  // what the learner must do, one sentence
@@ -140,33 +140,33 @@ class Tutorial {
 struct ScenarioInfo {
   std::string id;
   std::string title;
-  std::string goal;    // what to achieve, for the panel
-  std::string hint;    // a nudge, shown on request
-  bool usesTracer;     // its check renders with the CPU tracer (call it on a button press, not per frame)
+  std::string goal;  // what to achieve, for the panel
+  std::string hint;  // a nudge, shown on request
+  bool usesTracer;   // its check renders with the CPU tracer (call it on a button press, not per frame)
 };
 const std::vector<ScenarioInfo>& scenarios();
 
 struct ScenarioOptions {
-  int imageSize = 64;                  // images are rendered from the virtual camera, this many pixels
-                                       // on the long side (the virtual screen's aspect)
-  double maxRmse = 2.0 / 255.0;        // "no visible change": RMSE over all channels at most this
-  double requiredSpeedup = 3.0;        // "three times faster": start samples / samples now at least this
-  double requiredErtSpeedup = 1.5;     // "fewer samples with early termination" (same step): at least this
-  int threads = 0;                     // tracer threads, 0: all cores
-  int surfaceGrid = 16;                // "show only the surface": rays traced on a grid this size
-  float surfaceDepthVoxels = 4.0f;     // ... must turn opaque within this many voxels of first contact
-  double surfaceFraction = 0.85;       // ... for at least this fraction of the rays that show something
-  double densestFraction = 0.2;        // "the densest part": the densest 20 % of the non-empty voxels
+  int imageSize = 64;               // images are rendered from the virtual camera, this many pixels
+                                    // on the long side (the virtual screen's aspect)
+  double maxRmse = 2.0 / 255.0;     // "no visible change": RMSE over all channels at most this
+  double requiredSpeedup = 3.0;     // "three times faster": start samples / samples now at least this
+  double requiredErtSpeedup = 1.5;  // "fewer samples with early termination" (same step): at least this
+  int threads = 0;                  // tracer threads, 0: all cores
+  int surfaceGrid = 16;             // "show only the surface": rays traced on a grid this size
+  float surfaceDepthVoxels = 4.0f;  // ... must turn opaque within this many voxels of first contact
+  double surfaceFraction = 0.85;    // ... for at least this fraction of the rays that show something
+  double densestFraction = 0.2;     // "the densest part": the densest 20 % of the non-empty voxels
 };
 
 struct ScenarioResult {
   bool passed = false;
-  std::string message;                 // why it passed or what is still missing, with the numbers
+  std::string message;  // why it passed or what is still missing, with the numbers
   // Measurements where the check made them (0 otherwise).
   std::uint64_t startSamples = 0, samples = 0;
-  double speedup = 0;                  // startSamples / samples
-  double rmse = 0;                     // of the image now against the reference
-  double startMs = 0, ms = 0;          // render times (reported, never part of a check)
+  double speedup = 0;          // startSamples / samples
+  double rmse = 0;             // of the image now against the reference
+  double startMs = 0, ms = 0;  // render times (reported, never part of a check)
 };
 
 // One attempt at a scenario: begin remembers the start (and renders its reference images),

@@ -79,13 +79,13 @@ std::vector<TutorialLevel> buildLevels() {
       "sampling does later.",
       "Choose another dataset from the dataset menu.",
       [](const State& start, const State& now) { return !sameVolume(start.scene.volume, now.scene.volume); }));
-  levels.back().steps.push_back(step(
-      "volume.histogram", "How densities are spread",
-      "The histogram under the transfer function counts how many voxels have each density, in 256 bins. Most "
-      "volumes are largely empty space near density 0, whose bars would dwarf all others, so those are hidden by "
-      "default. Peaks are materials: air, soft tissue, bone, each at its own density.",
-      "Switch the histogram's log scale (on if it is off, off if it is on) and compare the peaks.",
-      [](const State& start, const State& now) { return now.histogramLogScale != start.histogramLogScale; }));
+  levels.back().steps.push_back(
+      step("volume.histogram", "How densities are spread",
+           "The histogram under the transfer function counts how many voxels have each density, in 256 bins. Most "
+           "volumes are largely empty space near density 0, whose bars would dwarf all others, so those are hidden by "
+           "default. Peaks are materials: air, soft tissue, bone, each at its own density.",
+           "Switch the histogram's log scale (on if it is off, off if it is on) and compare the peaks.",
+           [](const State& start, const State& now) { return now.histogramLogScale != start.histogramLogScale; }));
 
   levels.push_back({"rays", "Rays and the virtual screen", {}});
   levels.back().steps.push_back(step(
@@ -93,8 +93,7 @@ std::vector<TutorialLevel> buildLevels() {
       "Each ray starts at the virtual camera and passes through the centre of one pixel of the virtual screen; the "
       "field of view decides how widely the rays fan out. A ray samples only between where it enters the volume's "
       "box and where it leaves it. A ray that misses the box shows the background colour.",
-      "Move the virtual camera or change its field of view.",
-      [](const State& start, const State& now) {
+      "Move the virtual camera or change its field of view.", [](const State& start, const State& now) {
         return !sameCamera(start.scene.virtualScreen.camera, now.scene.virtualScreen.camera);
       }));
   levels.back().steps.push_back(step(
@@ -119,8 +118,7 @@ std::vector<TutorialLevel> buildLevels() {
       "the box is cut into segments of that length and each segment is sampled at its middle; the last one may be "
       "shorter. A smaller step takes more samples: finer detail, more work. A larger step is faster but can jump "
       "over thin structures.",
-      "Change the sample distance.",
-      [](const State& start, const State& now) {
+      "Change the sample distance.", [](const State& start, const State& now) {
         return std::abs(now.scene.render.stepVoxels - start.scene.render.stepVoxels) > 1e-4f;
       }));
   levels.back().steps.push_back(step(
@@ -140,8 +138,7 @@ std::vector<TutorialLevel> buildLevels() {
       "opacity), joined by straight lines, and held constant beyond the first and the last point. Materials are told "
       "apart only by their density, so the transfer function decides what the picture shows. The samples' spheres "
       "in the scene are drawn in their transfer-function colour.",
-      "Change the colour of a control point, or add or move one.",
-      [](const State& start, const State& now) {
+      "Change the colour of a control point, or add or move one.", [](const State& start, const State& now) {
         return tfColourChanged(start.scene.transferFunction, now.scene.transferFunction);
       }));
   levels.back().steps.push_back(step(
@@ -178,17 +175,16 @@ std::vector<TutorialLevel> buildLevels() {
       "result looks like an X-ray image: every part of the volume along the ray counts the same, wherever it is.",
       "Select Average and click a pixel to see the running mean in the table.",
       [](const State& start, const State& now) { return method(now) == Compositing::Average && clicked(start, now); }));
-  levels.back().steps.push_back(step(
-      "compositing.first", "First hit",
-      "First hit stops at the first sample whose density reaches the density matching value v, and finds the "
-      "crossing more precisely by interpolating between that sample and the one before. The pixel gets the "
-      "transfer function's colour at v and is fully opaque: the picture shows an iso-surface, the boundary of "
-      "everything denser than v.",
-      "Select First and move the density matching value.",
-      [](const State& start, const State& now) {
-        return method(now) == Compositing::First &&
-               std::abs(now.scene.render.isoValue - start.scene.render.isoValue) > 1e-4f;
-      }));
+  levels.back().steps.push_back(
+      step("compositing.first", "First hit",
+           "First hit stops at the first sample whose density reaches the density matching value v, and finds the "
+           "crossing more precisely by interpolating between that sample and the one before. The pixel gets the "
+           "transfer function's colour at v and is fully opaque: the picture shows an iso-surface, the boundary of "
+           "everything denser than v.",
+           "Select First and move the density matching value.", [](const State& start, const State& now) {
+             return method(now) == Compositing::First &&
+                    std::abs(now.scene.render.isoValue - start.scene.render.isoValue) > 1e-4f;
+           }));
 
   levels.push_back({"ert", "Early ray termination", {}});
   levels.back().steps.push_back(step(
@@ -249,15 +245,14 @@ std::vector<TutorialLevel> buildLevels() {
       [](const State& start, const State& now) {
         return now.scene.render.stepVoxels >= 2.0f * start.scene.render.stepVoxels - 1e-5f;
       }));
-  levels.back().steps.push_back(step(
-      "speed.correction", "Why opacity correction",
-      "Without opacity correction (the per-sample mode) every sample absorbs its transfer-function opacity o, "
-      "however long its segment. Then more samples make the same material more opaque, and the picture depends on "
-      "the step. Compare both modes while you change the step.",
-      "Switch opacity correction (off if it is on, on if it is off).",
-      [](const State& start, const State& now) {
-        return now.scene.render.opacityCorrection != start.scene.render.opacityCorrection;
-      }));
+  levels.back().steps.push_back(
+      step("speed.correction", "Why opacity correction",
+           "Without opacity correction (the per-sample mode) every sample absorbs its transfer-function opacity o, "
+           "however long its segment. Then more samples make the same material more opaque, and the picture depends on "
+           "the step. Compare both modes while you change the step.",
+           "Switch opacity correction (off if it is on, on if it is off).", [](const State& start, const State& now) {
+             return now.scene.render.opacityCorrection != start.scene.render.opacityCorrection;
+           }));
   return levels;
 }
 }  // namespace

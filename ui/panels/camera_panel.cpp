@@ -28,7 +28,8 @@ void TeachingUi::cameraPanel(UiFrame& frame) {
   ImGui::SetNextItemWidth(-labels);
   if (ImGui::DragFloat3("Position", &c.eye.x, 0.01f, -10.0f, 10.0f, "%.2f")) c.target = c.eye + F * distance;
   note("Camera/Position");
-  tip("Where the virtual camera stands (x, y, z in world units; drag or double-click to type). It keeps its direction.");
+  tip("Where the virtual camera stands (x, y, z in world units; drag or double-click to type). It keeps its "
+      "direction.");
   ImGui::SetNextItemWidth(-labels);
   float angles[2] = {yaw, pitch};
   if (ImGui::DragFloat2("Yaw, pitch", angles, 0.5f, -180.0f, 180.0f, "%.1f°")) {

@@ -8,10 +8,10 @@
 #include <imgui_stdlib.h>
 
 #include "vvrt/engine/session/live_scene.h"
-#include "vvrt/ui/panels/panel_util.h"
-#include "vvrt/ui/teaching_ui.h"
 #include "vvrt/raycast/error.h"
 #include "vvrt/raycast/procedural.h"
+#include "vvrt/ui/panels/panel_util.h"
+#include "vvrt/ui/teaching_ui.h"
 
 namespace vvrt::ui {
 
@@ -66,7 +66,8 @@ void TeachingUi::datasetSection(UiFrame& frame) {
   ImGui::TextUnformatted("Dataset");
   helpMarker("The voxel grid the rays sample. Each dataset brings its own transfer function.");
   ImGui::SameLine();
-  if (ImGui::SmallButton(dataset_.showBrowser ? "Close file list" : "Open file...")) dataset_.showBrowser = !dataset_.showBrowser;
+  if (ImGui::SmallButton(dataset_.showBrowser ? "Close file list" : "Open file..."))
+    dataset_.showBrowser = !dataset_.showBrowser;
   note("Controls/Open file button");
   tip("Load a volume file of your own (.raw, .nrrd/.nhdr, .nii/.nii.gz): a path field and a file list.");
   const std::string current = s.scene().volume.source;
@@ -107,11 +108,13 @@ void TeachingUi::datasetSection(UiFrame& frame) {
   }
   note("Controls/Dataset");
   if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled) && !ImGui::IsPopupOpen("##dataset")) {
-    ImGui::SetTooltip("%s\n%s voxels\nChoose a bundled volume, a procedural one, or Open file...", current.c_str(), dims.c_str());
+    ImGui::SetTooltip("%s\n%s voxels\nChoose a bundled volume, a procedural one, or Open file...", current.c_str(),
+                      dims.c_str());
   }
   ImGui::EndDisabled();
   if (dataset_.showBrowser) {
-    const float openW = ImGui::CalcTextSize("Open").x + 2.0f * ImGui::GetStyle().FramePadding.x + ImGui::GetStyle().ItemSpacing.x;
+    const float openW =
+        ImGui::CalcTextSize("Open").x + 2.0f * ImGui::GetStyle().FramePadding.x + ImGui::GetStyle().ItemSpacing.x;
     ImGui::SetNextItemWidth(-openW);
     const bool entered = ImGui::InputTextWithHint("##path", "path to .raw / .nrrd / .nii(.gz)", &dataset_.path,
                                                   ImGuiInputTextFlags_EnterReturnsTrue);
@@ -138,14 +141,16 @@ void TeachingUi::datasetSection(UiFrame& frame) {
       if (ImGui::Selectable("../")) dataset_.path = dir.parent_path().string() + "/";
       tip("The folder above.");
       std::vector<fs::directory_entry> entries;
-      for (const auto& e : fs::directory_iterator(dir, fs::directory_options::skip_permission_denied, ec)) entries.push_back(e);
+      for (const auto& e : fs::directory_iterator(dir, fs::directory_options::skip_permission_denied, ec))
+        entries.push_back(e);
       std::sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) { return a.path() < b.path(); });
       for (const auto& e : entries) {
         const bool folder = e.is_directory(ec);
         if (!folder && !isVolumeFile(e.path())) continue;
         const std::string label = e.path().filename().string() + (folder ? "/" : "");
         // A folder opens in the list; a file goes into the path field, a double-click loads it.
-        if (ImGui::Selectable(label.c_str(), !folder && dataset_.path == e.path().string(), ImGuiSelectableFlags_AllowDoubleClick)) {
+        if (ImGui::Selectable(label.c_str(), !folder && dataset_.path == e.path().string(),
+                              ImGuiSelectableFlags_AllowDoubleClick)) {
           dataset_.path = e.path().string() + (folder ? "/" : "");
           if (!folder && ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left) && !loading) {
             VolumeSource src;
@@ -178,11 +183,14 @@ void TeachingUi::controlsPanel(UiFrame& frame) {
   ImGui::SetNextItemWidth(-labels);
   ImGui::SliderFloat("Sample distance (voxels)", &r.stepVoxels, 0.1f, 10.0f, "%.2f", ImGuiSliderFlags_Logarithmic);
   note("Controls/Sample distance");
-  helpMarker("The distance between two samples along a ray, in voxels (Δ = step·δ). Smaller: more samples, more accurate, slower.");
+  helpMarker(
+      "The distance between two samples along a ray, in voxels (Δ = step·δ). Smaller: more samples, more accurate, "
+      "slower.");
 
   ImGui::TextUnformatted("Compositing");
   helpMarker("How the samples along a ray become one pixel.");
-  const Compositing methods[] = {Compositing::Accumulate, Compositing::Average, Compositing::Maximum, Compositing::First};
+  const Compositing methods[] = {Compositing::Accumulate, Compositing::Average, Compositing::Maximum,
+                                 Compositing::First};
   const char* names[] = {"Accumulate", "Average", "Maximum", "First hit"};
   const char* explain[] = {
       "Front to back: each sample's colour weighted by its opacity and by the light still getting through (the "
@@ -224,8 +232,9 @@ void TeachingUi::controlsPanel(UiFrame& frame) {
   ImGui::EndDisabled();
   ImGui::Checkbox("Opacity correction", &r.opacityCorrection);
   note("Controls/Opacity correction");
-  helpMarker("On: α = 1 − (1 − o)^(ℓ/δ), so the picture does not change with the sample distance. "
-             "Off (the per-sample teaching mode): α = o, so more samples make the volume more opaque.");
+  helpMarker(
+      "On: α = 1 − (1 − o)^(ℓ/δ), so the picture does not change with the sample distance. "
+      "Off (the per-sample teaching mode): α = o, so more samples make the volume more opaque.");
   ImGui::ColorEdit3("Background", &r.background.x, ImGuiColorEditFlags_NoInputs);
   note("Controls/Background");
   tip("The colour behind the volume: what a ray that gathers no opacity shows (B in P = C + (1 − O)·B).");
@@ -235,7 +244,8 @@ void TeachingUi::controlsPanel(UiFrame& frame) {
   engine::TeachingSceneOptions& o = live.sceneOptions;
   ImGui::Checkbox("Show live preview", &o.showPreview);
   note("Controls/Show live preview");
-  helpMarker("The live GPU raycast of the whole volume from your view. Off: the grey box alone, so the rays stand out.");
+  helpMarker(
+      "The live GPU raycast of the whole volume from your view. Off: the grey box alone, so the rays stand out.");
   ImGui::Checkbox("Hide rays that miss", &o.hideMissedRays);
   note("Controls/Hide rays that miss");
   tip("Draw only the rays that pass through the volume's box.");

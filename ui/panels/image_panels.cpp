@@ -9,9 +9,9 @@
 #include <imgui_stdlib.h>
 
 #include "vvrt/engine/session/live_scene.h"
+#include "vvrt/raycast/macro_cells.h"
 #include "vvrt/ui/panels/panel_util.h"
 #include "vvrt/ui/teaching_ui.h"
-#include "vvrt/raycast/macro_cells.h"
 
 namespace vvrt::ui {
 
@@ -47,15 +47,16 @@ void TeachingUi::renderImagePanel(UiFrame& frame) {
     const Scene scene = s.scene();
     const Camera camera = renderImage_.fromVirtualCamera || !frame.orbit ? scene.virtualScreen.camera : scene.camera;
     const glm::ivec2 size = renderImage_.size;
-    renderImage_.task.start([volume, scene, camera, size](const std::function<void(float)>& progress, const std::atomic<bool>& cancel) {
-      const Tracer tracer(*volume, scene.transferFunction, scene.render, scene.model);
-      ImageRenderOptions o;
-      o.cancel = &cancel;
-      o.progress = progress;
-      RenderedImage r;
-      r.image = tracer.render(camera, size.x, size.y, o, &r.stats);
-      return r;
-    });
+    renderImage_.task.start(
+        [volume, scene, camera, size](const std::function<void(float)>& progress, const std::atomic<bool>& cancel) {
+          const Tracer tracer(*volume, scene.transferFunction, scene.render, scene.model);
+          ImageRenderOptions o;
+          o.cancel = &cancel;
+          o.progress = progress;
+          RenderedImage r;
+          r.image = tracer.render(camera, size.x, size.y, o, &r.stats);
+          return r;
+        });
   }
   note("Image/Render");
   tip("Trace every pixel with the CPU reference tracer on a worker (the window stays live).");
@@ -69,13 +70,14 @@ void TeachingUi::renderImagePanel(UiFrame& frame) {
     note("Image/Cancel");
   }
   if (renderImage_.textureDirty && renderImage_.image.width > 0) {
-    renderImage_.texture.uploadRgb8({renderImage_.image.width, renderImage_.image.height}, toRgb8(renderImage_.image), gl::TextureFilter::Nearest);
+    renderImage_.texture.uploadRgb8({renderImage_.image.width, renderImage_.image.height}, toRgb8(renderImage_.image),
+                                    gl::TextureFilter::Nearest);
     renderImage_.textureDirty = false;
   }
   if (renderImage_.image.width > 0) {
     const RenderStats& st = renderImage_.stats;
-    ImGui::Text("%d×%d in %.0f ms, %.1f M samples/s on %d threads", renderImage_.image.width, renderImage_.image.height, st.renderMs,
-                st.renderMs > 0 ? double(st.samples) / st.renderMs / 1000.0 : 0.0, st.threads);
+    ImGui::Text("%d×%d in %.0f ms, %.1f M samples/s on %d threads", renderImage_.image.width, renderImage_.image.height,
+                st.renderMs, st.renderMs > 0 ? double(st.samples) / st.renderMs / 1000.0 : 0.0, st.threads);
     ImGui::SetNextItemWidth(160);
     ImGui::SliderFloat("Zoom", &renderImage_.zoom, 0.25f, 8.0f, "%.2f×", ImGuiSliderFlags_Logarithmic);
     note("Image/Zoom");
@@ -111,7 +113,8 @@ void TeachingUi::renderImagePanel(UiFrame& frame) {
       }
       if (!renderImage_.texture.empty()) {
         ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<std::uintptr_t>(renderImage_.texture.id())),
-                     ImVec2(float(renderImage_.image.width) * renderImage_.zoom, float(renderImage_.image.height) * renderImage_.zoom));
+                     ImVec2(float(renderImage_.image.width) * renderImage_.zoom,
+                            float(renderImage_.image.height) * renderImage_.zoom));
         note("Image/image");
       }
     }
@@ -123,7 +126,8 @@ void TeachingUi::renderImagePanel(UiFrame& frame) {
 
 void TeachingUi::performancePanel(UiFrame& frame) {
   engine::TeachingSession& s = frame.live.session;
-  ImGui::Text("Frame: %.1f ms (%.0f fps)", performance_.smoothedFrameMs, performance_.smoothedFrameMs > 0 ? 1000.0 / performance_.smoothedFrameMs : 0.0);
+  ImGui::Text("Frame: %.1f ms (%.0f fps)", performance_.smoothedFrameMs,
+              performance_.smoothedFrameMs > 0 ? 1000.0 / performance_.smoothedFrameMs : 0.0);
   note("Performance/frame");
   // Samples per ray of the live view: estimated from a small CPU render of the observer's view
   // with the same settings (the GLSL raycaster places its samples as the tracer does, §4),
@@ -149,7 +153,8 @@ void TeachingUi::performancePanel(UiFrame& frame) {
   const double pixels = double(live.x) * double(live.y);
   const double samplesPerFrame = pixels * performance_.samplesPerRay;
   ImGui::Text("Live view: %d×%d rays, ≈ %.0f samples per ray", live.x, live.y, performance_.samplesPerRay);
-  ImGui::Text("≈ %.1f M samples per frame, %.1f M samples/s", samplesPerFrame / 1e6, samplesPerSecondEstimate(frame) / 1e6);
+  ImGui::Text("≈ %.1f M samples per frame, %.1f M samples/s", samplesPerFrame / 1e6,
+              samplesPerSecondEstimate(frame) / 1e6);
   note("Performance/samples");
   tip("Samples per ray are estimated from a 32×32 CPU trace of your view with the same settings (the live GLSL "
       "raycaster places its samples the same way); samples/s = rays × samples per ray ÷ frame time.");
@@ -161,41 +166,46 @@ void TeachingUi::performancePanel(UiFrame& frame) {
   }
   std::size_t samples = 0;
   for (const RayRecord& r : s.records()) samples += r.samples.size();
-  ImGui::Text("Virtual screen: %zu rays, %zu samples, traced in %.2f ms", s.records().size(), samples, performance_.traceMs);
+  ImGui::Text("Virtual screen: %zu rays, %zu samples, traced in %.2f ms", s.records().size(), samples,
+              performance_.traceMs);
   if (renderImage_.image.width > 0) {
     ImGui::Text("Last Render Image: %.0f ms, %.1f M samples/s (CPU)", renderImage_.stats.renderMs,
-                renderImage_.stats.renderMs > 0 ? double(renderImage_.stats.samples) / renderImage_.stats.renderMs / 1000.0 : 0.0);
+                renderImage_.stats.renderMs > 0
+                    ? double(renderImage_.stats.samples) / renderImage_.stats.renderMs / 1000.0
+                    : 0.0);
   }
 
   ImGui::Separator();
-  ImGui::TextWrapped("Error against a converged reference: the image at the current settings next to one with a "
-                     "tenth of a voxel between samples and opacity correction on, both from your view with the CPU "
-                     "tracer (the live GLSL image agrees with it to 2/255).");
+  ImGui::TextWrapped(
+      "Error against a converged reference: the image at the current settings next to one with a "
+      "tenth of a voxel between samples and opacity correction on, both from your view with the CPU "
+      "tracer (the live GLSL image agrees with it to 2/255).");
   const bool running = performance_.errorTask.active();
   ImGui::BeginDisabled(running);
   if (ImGui::Button("Measure error")) {
     const std::shared_ptr<const Volume> volume = s.volumePtr();
     const Scene scene = s.scene();
-    performance_.errorTask.start([volume, scene](const std::function<void(float)>& progress, const std::atomic<bool>& cancel) {
-      ErrorMeasurement m;
-      m.size = glm::ivec2(128, 128);
-      const RenderSettings converged = convergedSettings(scene.render);
-      m.referenceStep = converged.stepVoxels;
-      ImageRenderOptions o;
-      o.cancel = &cancel;
-      RenderStats ts, rs;
-      const Tracer test(*volume, scene.transferFunction, scene.render, scene.model);
-      const Image a = test.render(scene.camera, m.size.x, m.size.y, o, &ts);
-      progress(0.2f);
-      o.progress = [&progress](float f) { progress(0.2f + 0.8f * f); };
-      const Tracer reference(*volume, scene.transferFunction, converged, scene.model);
-      const Image b = reference.render(scene.camera, m.size.x, m.size.y, o, &rs);
-      if (cancel) throw std::runtime_error("cancelled");
-      m.error = compareImages(a, b);
-      m.testMs = ts.renderMs;
-      m.referenceMs = rs.renderMs;
-      return m;
-    });
+    performance_.errorTask.start(
+        [volume, scene](const std::function<void(float)>& progress, const std::atomic<bool>& cancel) {
+          ErrorMeasurement m;
+          m.size = glm::ivec2(128, 128);
+          const RenderSettings converged = convergedSettings(scene.render);
+          m.referenceStep = converged.stepVoxels;
+          ImageRenderOptions o;
+          o.cancel = &cancel;
+          RenderStats ts, rs;
+          const Tracer test(*volume, scene.transferFunction, scene.render, scene.model);
+          const Image a = test.render(scene.camera, m.size.x, m.size.y, o, &ts);
+          progress(0.2f);
+          o.progress = [&progress](float f) { progress(0.2f + 0.8f * f); };
+          const Tracer reference(*volume, scene.transferFunction, converged, scene.model);
+          const Image b = reference.render(scene.camera, m.size.x, m.size.y, o, &rs);
+          if (cancel) throw std::runtime_error("cancelled");
+          m.error = compareImages(a, b);
+          m.testMs = ts.renderMs;
+          m.referenceMs = rs.renderMs;
+          return m;
+        });
   }
   note("Performance/Measure error");
   tip("Render your view at 128×128 twice with the CPU tracer (now, and converged) on a worker and compare them.");
@@ -210,9 +220,11 @@ void TeachingUi::performancePanel(UiFrame& frame) {
   if (performance_.lastError) {
     const ImageError& e = performance_.lastError->error;
     ImGui::Text("RMSE %.4f (%.1f/255), max %.3f, PSNR %.1f dB", e.rmse, e.rmse * 255.0, e.maxAbs, e.psnr);
-    ImGui::Text("%.1f %% of pixels off by more than 1/255", e.pixels ? 100.0 * double(e.pixelsOver1) / double(e.pixels) : 0.0);
-    ImGui::Text("%d×%d: %.0f ms now, %.0f ms at step %.2f", performance_.lastError->size.x, performance_.lastError->size.y, performance_.lastError->testMs,
-                performance_.lastError->referenceMs, double(performance_.lastError->referenceStep));
+    ImGui::Text("%.1f %% of pixels off by more than 1/255",
+                e.pixels ? 100.0 * double(e.pixelsOver1) / double(e.pixels) : 0.0);
+    ImGui::Text("%d×%d: %.0f ms now, %.0f ms at step %.2f", performance_.lastError->size.x,
+                performance_.lastError->size.y, performance_.lastError->testMs, performance_.lastError->referenceMs,
+                double(performance_.lastError->referenceStep));
     note("Performance/error");
   }
 }

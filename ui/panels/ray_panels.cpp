@@ -26,7 +26,8 @@ void TeachingUi::previewPanel(UiFrame& frame) {
   engine::TeachingSession& s = live.session;
   const std::vector<RayRecord>& records = s.records();
   const VirtualScreen& vs = s.scene().virtualScreen;
-  ImGui::TextWrapped("The virtual camera's image, %d×%d pixels, one ray each. Click a pixel to follow its ray.", vs.width, vs.height);
+  ImGui::TextWrapped("The virtual camera's image, %d×%d pixels, one ray each. Click a pixel to follow its ray.",
+                     vs.width, vs.height);
   // As large as the panel allows (a 3×3 screen gets big cells), the selection beside it when
   // the panel is wide, else below.
   const ImVec2 avail = ImGui::GetContentRegionAvail();
@@ -80,8 +81,8 @@ void TeachingUi::previewPanel(UiFrame& frame) {
     dl->AddRect(a, ImVec2(a.x + cell, a.y + cell), IM_COL32(255, 255, 255, 255), 0, 0, 2.0f);
     if (complete) {
       const glm::vec3 p = records[std::size_t(py) * std::size_t(vs.width) + std::size_t(px)].pixel;
-      ImGui::SetTooltip("pixel (%d, %d)\nP = (%.3f, %.3f, %.3f)\nclick: show how its colour is computed", px, py, double(p.x),
-                        double(p.y), double(p.z));
+      ImGui::SetTooltip("pixel (%d, %d)\nP = (%.3f, %.3f, %.3f)\nclick: show how its colour is computed", px, py,
+                        double(p.x), double(p.y), double(p.z));
     }
     if (clicked) selectPixel(frame, glm::ivec2(px, py));
   }
@@ -92,7 +93,8 @@ void TeachingUi::previewPanel(UiFrame& frame) {
   }
   if (const auto sel = live.sceneOptions.selectedPixel) {
     const ImVec2 a(origin.x + float(sel->x) * cell, origin.y + float(sel->y) * cell);
-    dl->AddRect(ImVec2(a.x - 1, a.y - 1), ImVec2(a.x + cell + 1, a.y + cell + 1), IM_COL32(255, 215, 90, 255), 0, 0, 3.0f);
+    dl->AddRect(ImVec2(a.x - 1, a.y - 1), ImVec2(a.x + cell + 1, a.y + cell + 1), IM_COL32(255, 215, 90, 255), 0, 0,
+                3.0f);
     ImGui::Text("Selected pixel (%d, %d)", sel->x, sel->y);
     if (!beside) ImGui::SameLine();
     if (ImGui::SmallButton("Show all rays")) selectPixel(frame, std::nullopt);
@@ -111,7 +113,9 @@ void TeachingUi::rayCalculationPanel(UiFrame& frame) {
   engine::TeachingSession& s = frame.live.session;
   const RayCalculation* calc = currentCalculation(frame);
   if (!calc) {
-    ImGui::TextWrapped("Click a pixel in the Render preview, or a ray or a screen pixel in the 3D view, to see how its colour is computed.");
+    ImGui::TextWrapped(
+        "Click a pixel in the Render preview, or a ray or a screen pixel in the 3D view, to see how its colour is "
+        "computed.");
     return;
   }
   const CompositingFormula& f = calc->formula;
@@ -133,19 +137,21 @@ void TeachingUi::rayCalculationPanel(UiFrame& frame) {
   ImGui::TextWrapped("Termination: %s", calc->terminationRule.c_str());
   ImGui::TextWrapped("%s", calc->opacityCorrection.c_str());
   if (calc->hitVolume) {
-    ImGui::TextWrapped("Enters at t0 = %.3f, leaves at t1 = %.3f; N = %d samples, Δ = %.4f", double(calc->t0), double(calc->t1),
-                calc->segments, double(calc->stepWorld));
+    ImGui::TextWrapped("Enters at t0 = %.3f, leaves at t1 = %.3f; N = %d samples, Δ = %.4f", double(calc->t0),
+                       double(calc->t1), calc->segments, double(calc->stepWorld));
   }
 
   // The table: one row per sample, with the termination row where the ray stops.
   const int columns = 8;
-  const float tableHeight = std::max(90.0f, ImGui::GetContentRegionAvail().y - (ray_.selectedRow >= 0 ? 190.0f : 60.0f));
+  const float tableHeight =
+      std::max(90.0f, ImGui::GetContentRegionAvail().y - (ray_.selectedRow >= 0 ? 190.0f : 60.0f));
   if (ImGui::BeginTable("samples", columns,
-                        ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY | ImGuiTableFlags_ScrollX | ImGuiTableFlags_BordersInnerV |
-                            ImGuiTableFlags_SizingFixedFit,
+                        ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY | ImGuiTableFlags_ScrollX |
+                            ImGuiTableFlags_BordersInnerV | ImGuiTableFlags_SizingFixedFit,
                         ImVec2(0, tableHeight))) {
     ImGui::TableSetupScrollFreeze(0, 1);
-    for (const char* h : {"k", "t", "d", "c", "o", options_.unicode ? "α" : "alpha", "C", "O"}) ImGui::TableSetupColumn(h);
+    for (const char* h : {"k", "t", "d", "c", "o", options_.unicode ? "α" : "alpha", "C", "O"})
+      ImGui::TableSetupColumn(h);
     ImGui::TableHeadersRow();
     const int rows = int(calc->rows.size());
     const bool terminationLine = calc->terminationRow >= 0 && calc->end != RayEnd::LeftVolume;
@@ -176,9 +182,11 @@ void TeachingUi::rayCalculationPanel(UiFrame& frame) {
           if (ray_.selectedRow >= 0) ++ray_.sampleSelections;
         }
         note("Ray/row " + std::to_string(r));
-        tip("Click: show this sample's trilinear interpolation and highlight it in the 3D view (a magenta sphere, its 8 "
+        tip("Click: show this sample's trilinear interpolation and highlight it in the 3D view (a magenta sphere, its "
+            "8 "
             "voxels and their cell). Click again to deselect.");
-        if (r > calc->terminationRow && calc->terminationRow >= 0) ImGui::TableSetBgColor(ImGuiTableBgTarget_RowBg0, IM_COL32(60, 60, 60, 120));
+        if (r > calc->terminationRow && calc->terminationRow >= 0)
+          ImGui::TableSetBgColor(ImGuiTableBgTarget_RowBg0, IM_COL32(60, 60, 60, 120));
         ImGui::TableNextColumn();
         ImGui::Text("%.3f", double(row.t));
         ImGui::TableNextColumn();
@@ -209,13 +217,17 @@ void TeachingUi::rayCalculationPanel(UiFrame& frame) {
   // The selected row's trilinear interpolation.
   if (ray_.selectedRow >= 0 && ray_.selectedRow < int(calc->rows.size())) {
     const VirtualScreen& vs = s.scene().virtualScreen;
-    const RayRecord& record = s.records()[std::size_t(calc->pixel.y) * std::size_t(vs.width) + std::size_t(calc->pixel.x)];
+    const RayRecord& record =
+        s.records()[std::size_t(calc->pixel.y) * std::size_t(vs.width) + std::size_t(calc->pixel.x)];
     try {
-      const TrilinearBreakdown t = trilinearBreakdown(record, ray_.selectedRow, s.scene().render, s.volume(), s.scene().model);
+      const TrilinearBreakdown t =
+          trilinearBreakdown(record, ray_.selectedRow, s.scene().render, s.volume(), s.scene().model);
       ImGui::Separator();
       ImGui::Text("Sample %d: trilinear interpolation at g = (%s)", ray_.selectedRow, fmt3(t.voxelCoord, 2).c_str());
-      helpMarker("The density at a sample is a weighted mean of the 8 voxels around it; each weight is a product of "
-                 "(1 − f) or f along x, y and z. The sample is the magenta sphere in the scene, its 8 voxels the small blue ones.");
+      helpMarker(
+          "The density at a sample is a weighted mean of the 8 voxels around it; each weight is a product of "
+          "(1 − f) or f along x, y and z. The sample is the magenta sphere in the scene, its 8 voxels the small blue "
+          "ones.");
       if (ImGui::BeginTable("trilinear", 4, ImGuiTableFlags_RowBg | ImGuiTableFlags_SizingFixedFit)) {
         for (const char* h : {"voxel", "value", "weight", "weight·value"}) ImGui::TableSetupColumn(h);
         ImGui::TableHeadersRow();

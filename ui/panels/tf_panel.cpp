@@ -31,7 +31,8 @@ void TeachingUi::tfEditorPanel(UiFrame& frame) {
   ImGui::Dummy(ImVec2(labelWidth, 0));
   ImGui::SameLine(0, 0);
   const ImVec2 origin = ImGui::GetCursorScreenPos();
-  ImGui::InvisibleButton("tf plot", ImVec2(plotW, plotH), ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight);
+  ImGui::InvisibleButton("tf plot", ImVec2(plotW, plotH),
+                         ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight);
   note("TF/plot");
   const bool hovered = ImGui::IsItemHovered();
   ImDrawList* dl = ImGui::GetWindowDrawList();
@@ -44,7 +45,8 @@ void TeachingUi::tfEditorPanel(UiFrame& frame) {
   for (std::size_t i = 0; i < bars.size(); ++i) {
     if (bars[i] <= 0) continue;
     const float x0 = origin.x + float(i) * binW;
-    dl->AddRectFilled(ImVec2(x0, end.y - bars[i]), ImVec2(x0 + std::max(1.0f, binW), end.y), IM_COL32(95, 100, 115, 255));
+    dl->AddRectFilled(ImVec2(x0, end.y - bars[i]), ImVec2(x0 + std::max(1.0f, binW), end.y),
+                      IM_COL32(95, 100, 115, 255));
   }
   if (tfPanel_.histogram.hideLowDensities && hv.firstShownBin > 0) {
     const float x = origin.x + float(hv.firstShownBin) * binW;
@@ -72,7 +74,8 @@ void TeachingUi::tfEditorPanel(UiFrame& frame) {
     const ImVec2 c = toScreen(pts[i].density, pts[i].rgba.w);
     const bool sel = int(i) == tfPanel_.selectedPoint;
     dl->AddCircleFilled(c, sel ? 7.0f : 6.0f, colourU32(glm::vec3(pts[i].rgba)));
-    dl->AddCircle(c, sel ? 8.0f : 6.5f, sel ? IM_COL32(255, 215, 90, 255) : IM_COL32(255, 255, 255, 255), 0, sel ? 2.5f : 1.5f);
+    dl->AddCircle(c, sel ? 8.0f : 6.5f, sel ? IM_COL32(255, 215, 90, 255) : IM_COL32(255, 255, 255, 255), 0,
+                  sel ? 2.5f : 1.5f);
     const std::string label = std::to_string(i + 1);
     dl->AddText(ImVec2(c.x + 7, c.y - 18), IM_COL32(230, 230, 230, 255), label.c_str());
   }
@@ -101,7 +104,8 @@ void TeachingUi::tfEditorPanel(UiFrame& frame) {
     tfPanel_.editor.endDrag();
     tfPanel_.dragging = false;
   }
-  if (hovered && ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left) && tfPanel_.editor.pickPixels(cursor, panel, 9.0f) < 0) {
+  if (hovered && ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left) &&
+      tfPanel_.editor.pickPixels(cursor, panel, 9.0f) < 0) {
     const glm::vec2 da = panel.fromPixels(cursor);
     const int added = tfPanel_.editor.addPoint(da.x, da.y);
     if (added >= 0) tfPanel_.selectedPoint = added;
@@ -115,8 +119,9 @@ void TeachingUi::tfEditorPanel(UiFrame& frame) {
     const int bin = std::clamp(int(da.x * float(std::max<std::size_t>(1, s.volume().histogram().size()))), 0,
                                int(s.volume().histogram().size()) - 1);
     const std::uint64_t count = s.volume().histogram().empty() ? 0 : s.volume().histogram()[std::size_t(bin)];
-    ImGui::SetTooltip("density %.3f, alpha %.2f\n%llu voxels in this bin\ndouble-click: add a point, right-click a point: remove it",
-                      da.x, da.y, static_cast<unsigned long long>(count));
+    ImGui::SetTooltip(
+        "density %.3f, alpha %.2f\n%llu voxels in this bin\ndouble-click: add a point, right-click a point: remove it",
+        da.x, da.y, static_cast<unsigned long long>(count));
   }
   // The colour bar: TF(d).rgb over density, premultiplied-looking with its alpha over a dark strip.
   ImGui::Dummy(ImVec2(labelWidth, 0));
@@ -127,7 +132,8 @@ void TeachingUi::tfEditorPanel(UiFrame& frame) {
   const int steps = 128;
   for (int i = 0; i < steps; ++i) {
     const glm::vec4 c = tf.evaluate((float(i) + 0.5f) / float(steps));
-    const float x0 = barOrigin.x + plotW * float(i) / float(steps), x1 = barOrigin.x + plotW * float(i + 1) / float(steps);
+    const float x0 = barOrigin.x + plotW * float(i) / float(steps),
+                x1 = barOrigin.x + plotW * float(i + 1) / float(steps);
     dl->AddRectFilled(ImVec2(x0, barOrigin.y), ImVec2(x1, barOrigin.y + 12), colourU32(glm::vec3(c)));
   }
   dl->AddText(ImVec2(barOrigin.x - labelWidth, barOrigin.y - 2), IM_COL32(200, 200, 200, 255), "rgb");
@@ -144,7 +150,10 @@ void TeachingUi::tfEditorPanel(UiFrame& frame) {
   tip("A new point after the selected one (or at density 0.5) with the colour and alpha already there; or "
       "double-click in the plot.");
   if (addPoint) {
-    const int added = tfPanel_.editor.addPoint(tfPanel_.selectedPoint >= 0 ? std::min(1.0f, tfPanel_.editor.points()[std::size_t(tfPanel_.selectedPoint)].density + 0.05f) : 0.5f);
+    const int added = tfPanel_.editor.addPoint(
+        tfPanel_.selectedPoint >= 0
+            ? std::min(1.0f, tfPanel_.editor.points()[std::size_t(tfPanel_.selectedPoint)].density + 0.05f)
+            : 0.5f);
     if (added >= 0) tfPanel_.selectedPoint = added;
   }
   ImGui::SameLine();
@@ -175,9 +184,10 @@ void TeachingUi::tfEditorPanel(UiFrame& frame) {
   if (ImGui::Button("Reset")) tfPanel_.editor.applyPresetForDataset(s.scene().volume.source);
   note("TF/Dataset's preset");
   tip("Back to the transfer function this dataset comes with (its preset).");
-  helpMarker("Control points: each gives a density its colour and its alpha (the opacity of a slab one voxel thick). "
-             "Between points the function is linear; outside them it keeps the first and last values. In the plot: drag "
-             "a point, double-click to add one, right-click a point to remove it.");
+  helpMarker(
+      "Control points: each gives a density its colour and its alpha (the opacity of a slab one voxel thick). "
+      "Between points the function is linear; outside them it keeps the first and last values. In the plot: drag "
+      "a point, double-click to add one, right-click a point to remove it.");
   ImGui::SetNextItemWidth(std::max(80.0f, ImGui::GetContentRegionAvail().x - 110));
   ImGui::InputText("##tf path", &tfPanel_.path);
   note("TF/path");
@@ -226,7 +236,8 @@ void TeachingUi::tfEditorPanel(UiFrame& frame) {
       tip("The density this point sits at (it never passes its neighbours). Ctrl+click to type.");
       ImGui::TableNextColumn();
       glm::vec3 rgb(p.rgba);
-      if (ImGui::ColorEdit3("##c", &rgb.x, ImGuiColorEditFlags_NoInputs | ImGuiColorEditFlags_NoTooltip)) tfPanel_.editor.setColor(i, rgb);
+      if (ImGui::ColorEdit3("##c", &rgb.x, ImGuiColorEditFlags_NoInputs | ImGuiColorEditFlags_NoTooltip))
+        tfPanel_.editor.setColor(i, rgb);
       tip("The colour c at this density: click to change it.");
       ImGui::TableNextColumn();
       ImGui::SetNextItemWidth(-1);

@@ -24,17 +24,21 @@ void TeachingUi::tutorialPanel(UiFrame& frame) {
       const TutorialStep& step = tutorialPanel_.tutorial.currentStep();
       const int levels = int(tutorialPanel_.tutorial.levels().size());
       // The level's whole title: the combo gets the panel's width (a fixed width cut it off).
-      const std::string current = "Level " + std::to_string(tutorialPanel_.tutorial.levelIndex() + 1) + ": " + level.title;
+      const std::string current =
+          "Level " + std::to_string(tutorialPanel_.tutorial.levelIndex() + 1) + ": " + level.title;
       ImGui::SetNextItemWidth(-1);
       if (ImGui::BeginCombo("##level", current.c_str())) {
         for (int i = 0; i < levels; ++i) {
-          const std::string label = "Level " + std::to_string(i + 1) + ": " + tutorialPanel_.tutorial.levels()[std::size_t(i)].title;
-          if (ImGui::Selectable(label.c_str(), i == tutorialPanel_.tutorial.levelIndex())) tutorialPanel_.tutorial.goTo(i, 0, tutorialState(frame));
+          const std::string label =
+              "Level " + std::to_string(i + 1) + ": " + tutorialPanel_.tutorial.levels()[std::size_t(i)].title;
+          if (ImGui::Selectable(label.c_str(), i == tutorialPanel_.tutorial.levelIndex()))
+            tutorialPanel_.tutorial.goTo(i, 0, tutorialState(frame));
         }
         ImGui::EndCombo();
       }
       note("Tutorial/Level");
-      if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s\nChoose a level; each follows one step of raycasting.", current.c_str());
+      if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("%s\nChoose a level; each follows one step of raycasting.", current.c_str());
       // One row to find the way: the step, Back and Next, the progress over all levels.
       const bool completed = tutorialPanel_.tutorial.currentCompleted();
       ImGui::AlignTextToFramePadding();
@@ -50,21 +54,26 @@ void TeachingUi::tutorialPanel(UiFrame& frame) {
       note("Tutorial/Next");
       tip(completed ? "On to the next step." : "Go on without doing this step (it stays not done).");
       ImGui::SameLine();
-      const float done = float(tutorialPanel_.tutorial.completedCount()) / float(std::max<std::size_t>(1, tutorialPanel_.tutorial.stepCount()));
+      const float done = float(tutorialPanel_.tutorial.completedCount()) /
+                         float(std::max<std::size_t>(1, tutorialPanel_.tutorial.stepCount()));
       ImGui::ProgressBar(done, ImVec2(-1, 0),
-                         (std::to_string(tutorialPanel_.tutorial.completedCount()) + "/" + std::to_string(tutorialPanel_.tutorial.stepCount()) + " done").c_str());
+                         (std::to_string(tutorialPanel_.tutorial.completedCount()) + "/" +
+                          std::to_string(tutorialPanel_.tutorial.stepCount()) + " done")
+                             .c_str());
       note("Tutorial/progress");
       tip("Steps completed, in all levels.");
       ImGui::PushStyleColor(ImGuiCol_Text, kAccentColour);
       ImGui::TextWrapped("%s", step.title.c_str());
       ImGui::PopStyleColor();
-      const std::string action = std::string(completed ? (options_.unicode ? "✓ Done: " : "Done: ") : "Your turn: ") + step.action;
+      const std::string action =
+          std::string(completed ? (options_.unicode ? "✓ Done: " : "Done: ") : "Your turn: ") + step.action;
       // The step's text scrolls in its own region, so that the action below it stays in sight
       // however short the panel is.
       const ImGuiStyle& style = ImGui::GetStyle();
       const float wrap = ImGui::GetContentRegionAvail().x;
       const float actionH = ImGui::CalcTextSize(action.c_str(), nullptr, false, wrap).y + 2.0f * style.ItemSpacing.y;
-      const float textNeeded = ImGui::CalcTextSize(step.text.c_str(), nullptr, false, wrap - style.ScrollbarSize).y + style.ItemSpacing.y;
+      const float textNeeded =
+          ImGui::CalcTextSize(step.text.c_str(), nullptr, false, wrap - style.ScrollbarSize).y + style.ItemSpacing.y;
       const float textH = std::min(textNeeded, ImGui::GetContentRegionAvail().y - actionH);
       const bool ownRegion = textH >= 2.0f * ImGui::GetTextLineHeightWithSpacing() && textNeeded > textH;
       if (ownRegion) ImGui::BeginChild("step text", ImVec2(0, textH), false);
@@ -90,7 +99,8 @@ void TeachingUi::tutorialPanel(UiFrame& frame) {
         ImGui::SetNextItemWidth(-1);
         if (ImGui::BeginCombo("##scenario", list[std::size_t(tutorialPanel_.scenarioIndex)].title.c_str())) {
           for (int i = 0; i < int(list.size()); ++i) {
-            if (ImGui::Selectable(list[std::size_t(i)].title.c_str(), i == tutorialPanel_.scenarioIndex) && i != tutorialPanel_.scenarioIndex) {
+            if (ImGui::Selectable(list[std::size_t(i)].title.c_str(), i == tutorialPanel_.scenarioIndex) &&
+                i != tutorialPanel_.scenarioIndex) {
               tutorialPanel_.scenarioIndex = i;
               tutorialPanel_.scenario.reset();
               tutorialPanel_.scenarioResult.reset();
@@ -105,18 +115,20 @@ void TeachingUi::tutorialPanel(UiFrame& frame) {
         if (ImGui::IsItemHovered()) ImGui::SetTooltip("Choose a challenge: a goal to reach with the settings.");
         const ScenarioInfo& info = list[std::size_t(tutorialPanel_.scenarioIndex)];
         ImGui::TextWrapped("Goal: %s", info.goal.c_str());
-        if (ImGui::SmallButton(tutorialPanel_.showHint ? "Hide hint" : "Hint")) tutorialPanel_.showHint = !tutorialPanel_.showHint;
+        if (ImGui::SmallButton(tutorialPanel_.showHint ? "Hide hint" : "Hint"))
+          tutorialPanel_.showHint = !tutorialPanel_.showHint;
         note("Scenario/Hint");
         if (tutorialPanel_.showHint) ImGui::TextWrapped("%s", info.hint.c_str());
         // Start and Check run the CPU tracer (reference images, the check's images) on the worker.
         auto runOnWorker = [&](bool isCheck, std::function<ScenarioWork()> work) {
           tutorialPanel_.taskIsCheck = isCheck;
           tutorialPanel_.taskGeneration = tutorialPanel_.scenarioGeneration;
-          tutorialPanel_.scenarioTask.start([work = std::move(work)](const std::function<void(float)>&, const std::atomic<bool>&) {
-            ScenarioWork w = work();
-            w.thread = std::this_thread::get_id();
-            return w;
-          });
+          tutorialPanel_.scenarioTask.start(
+              [work = std::move(work)](const std::function<void(float)>&, const std::atomic<bool>&) {
+                ScenarioWork w = work();
+                w.thread = std::this_thread::get_id();
+                return w;
+              });
         };
         ImGui::BeginDisabled(working);
         if (ImGui::Button(tutorialPanel_.scenario ? "Start again" : "Start")) {
@@ -133,8 +145,9 @@ void TeachingUi::tutorialPanel(UiFrame& frame) {
         }
         note("Scenario/Start");
         if (ImGui::IsItemHovered()) {
-          ImGui::SetTooltip("Remember the settings now as the start (and render its reference picture); then change "
-                            "the settings and press Check.");
+          ImGui::SetTooltip(
+              "Remember the settings now as the start (and render its reference picture); then change "
+              "the settings and press Check.");
         }
         ImGui::SameLine();
         ImGui::BeginDisabled(!tutorialPanel_.scenario);
@@ -150,7 +163,8 @@ void TeachingUi::tutorialPanel(UiFrame& frame) {
         }
         note("Scenario/Check");
         if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled)) {
-          ImGui::SetTooltip(tutorialPanel_.scenario ? "Judge the settings now against the goal." : "Press Start first.");
+          ImGui::SetTooltip(tutorialPanel_.scenario ? "Judge the settings now against the goal."
+                                                    : "Press Start first.");
         }
         ImGui::EndDisabled();
         ImGui::EndDisabled();
@@ -158,7 +172,8 @@ void TeachingUi::tutorialPanel(UiFrame& frame) {
           // The tracer runs on the worker; the panels stay live.
           ImGui::SameLine();
           const char* spin[] = {"|", "/", "-", "\\"};
-          ImGui::TextDisabled("%s %s", tutorialPanel_.taskIsCheck ? "checking..." : "starting (rendering the reference)...",
+          ImGui::TextDisabled("%s %s",
+                              tutorialPanel_.taskIsCheck ? "checking..." : "starting (rendering the reference)...",
                               spin[int(ImGui::GetTime() * 8.0) % 4]);
           note("Scenario/working");
         } else if (tutorialPanel_.scenario && !tutorialPanel_.scenarioResult) {
@@ -169,7 +184,9 @@ void TeachingUi::tutorialPanel(UiFrame& frame) {
           // The last verdict stays until the next Check (greyed while a new one runs).
           const bool again = tutorialPanel_.scenarioTask.active();
           if (again) ImGui::BeginDisabled();
-          messageLine((tutorialPanel_.scenarioResult->passed ? "Passed: " : "Not yet: ") + tutorialPanel_.scenarioResult->message, !tutorialPanel_.scenarioResult->passed);
+          messageLine((tutorialPanel_.scenarioResult->passed ? "Passed: " : "Not yet: ") +
+                          tutorialPanel_.scenarioResult->message,
+                      !tutorialPanel_.scenarioResult->passed);
           note("Scenario/result");
           if (again) ImGui::EndDisabled();
         }

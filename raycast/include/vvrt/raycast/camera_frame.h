@@ -15,7 +15,7 @@ struct CameraFrame {
   glm::vec3 F{0.0f, 0.0f, -1.0f};  // forward: normalize(target − eye)
   glm::vec3 R{1.0f, 0.0f, 0.0f};   // right: normalize(F × up)
   glm::vec3 U{0.0f, 1.0f, 0.0f};   // up: R × F (unit, orthogonal to F and R)
-  float tanHalfFov = 0.0f;          // tan(fov/2), vertical
+  float tanHalfFov = 0.0f;         // tan(fov/2), vertical
 
   CameraFrame() = default;
   // The camera as given (Camera::validate() says whether it makes a frame).

@@ -31,11 +31,11 @@ class SceneError : public InputError {
 }  // namespace vvrt
 
 // Programming errors: fatal, prints the expression and the values given.
-#define VVRT_CHECK(cond, msg)                                                    \
-  do {                                                                           \
-    if (!(cond)) {                                                               \
-      std::ostringstream vvrt_check_os_;                                         \
-      vvrt_check_os_ << msg;                                                     \
-      ::vvrt::checkFailed(#cond, __FILE__, __LINE__, vvrt_check_os_.str());      \
-    }                                                                            \
+#define VVRT_CHECK(cond, msg)                                               \
+  do {                                                                      \
+    if (!(cond)) {                                                          \
+      std::ostringstream vvrt_check_os_;                                    \
+      vvrt_check_os_ << msg;                                                \
+      ::vvrt::checkFailed(#cond, __FILE__, __LINE__, vvrt_check_os_.str()); \
+    }                                                                       \
   } while (0)

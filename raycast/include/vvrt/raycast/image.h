@@ -36,8 +36,8 @@ void writeFileAtomic(const std::string& path, const std::string& contents);
 struct ImageError {
   double rmse = 0;
   double maxAbs = 0;
-  double psnr = 0;               // dB, against a peak of 1 (inf when identical)
-  std::size_t pixelsOver1 = 0;   // pixels with any channel off by more than 1/255 (8-bit values)
+  double psnr = 0;              // dB, against a peak of 1 (inf when identical)
+  std::size_t pixelsOver1 = 0;  // pixels with any channel off by more than 1/255 (8-bit values)
   std::size_t pixels = 0;
 };
 ImageError compareImages(const Image& test, const Image& reference);

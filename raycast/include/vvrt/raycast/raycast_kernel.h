@@ -51,7 +51,8 @@ class RaycastKernel {
 
   vec4 tfEntry(int j) const { return vec4(tfTable_[j]); }
   int emptyRadius(ivec3 c) const {
-    return emptyCells_[std::size_t(c.x) + std::size_t(cellDims_.x) * (std::size_t(c.y) + std::size_t(cellDims_.y) * std::size_t(c.z))];
+    return emptyCells_[std::size_t(c.x) +
+                       std::size_t(cellDims_.x) * (std::size_t(c.y) + std::size_t(cellDims_.y) * std::size_t(c.z))];
   }
 
 // The core's read-only struct parameters (IN_REF(T): plain T in GLSL) are const references here:
@@ -124,13 +125,15 @@ class RaycastKernel {
 // A voxel source for kernels that never fetch a voxel (camera rays, parameters).
 struct NoVoxels {
   template <class C>
-  void corners(glm::ivec3, glm::ivec3, C& c) const { c = C{}; }
+  void corners(glm::ivec3, glm::ivec3, C& c) const {
+    c = C{};
+  }
 };
 
 }  // namespace kernel_detail
 
-using kernel_detail::RaycastKernel;
 using kernel_detail::NoVoxels;
+using kernel_detail::RaycastKernel;
 
 // The core's MarchParams in precision Real, for code that builds them without marching (the
 // live raycaster's uniforms). Every kernel's MarchParams has these fields.

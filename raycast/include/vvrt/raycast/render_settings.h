@@ -16,12 +16,12 @@ bool parseCompositing(const std::string& text, Compositing& out);
 
 struct RenderSettings {
   Compositing compositing = Compositing::Accumulate;
-  float stepVoxels = 1.0f;         // Δ/δ
+  float stepVoxels = 1.0f;  // Δ/δ
   bool earlyTermination = false;
-  float opacityCutoff = 0.99f;     // Accumulate: stop after the first sample with A ≥ cutoff
-  float isoValue = 0.5f;           // First: density matching value
+  float opacityCutoff = 0.99f;  // Accumulate: stop after the first sample with A ≥ cutoff
+  float isoValue = 0.5f;        // First: density matching value
   bool lighting = false;
-  bool opacityCorrection = true;   // off = the "per sample" teaching mode (α = a)
+  bool opacityCorrection = true;  // off = the "per sample" teaching mode (α = a)
   glm::vec3 background{0.68f, 0.68f, 0.68f};
   // Blinn–Phong (RENDERING.md §7).
   float ambient = 0.25f, diffuse = 0.75f, specular = 0.25f, shininess = 32.0f;

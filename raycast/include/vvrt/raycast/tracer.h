@@ -40,16 +40,16 @@ struct SampleRecord {
 struct RayRecord {
   glm::vec3 origin{0}, direction{0};  // world, direction normalised
   bool hitBox = false;
-  float t0 = 0, t1 = 0;               // entry / exit distance (exit after any geometry cut)
-  glm::vec3 entry{0}, exit{0};        // world points at t0, t1
+  float t0 = 0, t1 = 0;         // entry / exit distance (exit after any geometry cut)
+  glm::vec3 entry{0}, exit{0};  // world points at t0, t1
   int segments = 0;
-  int terminatedAt = -1;              // sample after which the ray stopped, −1: ran to the end
+  int terminatedAt = -1;  // sample after which the ray stopped, −1: ran to the end
   bool capped = false;
   bool surfaceHit = false;
   float tHit = 0;
   glm::vec3 C{0};
   float A = 0;
-  glm::vec3 pixel{0};                 // final pixel P (unclamped)
+  glm::vec3 pixel{0};  // final pixel P (unclamped)
   std::vector<SampleRecord> samples;
 };
 
@@ -91,16 +91,16 @@ struct RenderStats {
 // Optional per-pixel opaque geometry (hybrid scenes, §4): distance along each pixel's ray in
 // world units (+inf: none) and the colour that stands behind the volume there.
 struct GeometryLayer {
-  const float* distance = nullptr;     // W·H entries
-  const glm::vec3* color = nullptr;    // W·H entries
+  const float* distance = nullptr;   // W·H entries
+  const glm::vec3* color = nullptr;  // W·H entries
 };
 
 struct ImageRenderOptions {
-  int threads = 0;                     // 0: all cores
+  int threads = 0;  // 0: all cores
   int tileSize = 16;
   GeometryLayer geometry;
-  const std::atomic<bool>* cancel = nullptr;   // stops between tiles
-  std::function<void(float)> progress;         // fraction of tiles done (called from workers)
+  const std::atomic<bool>* cancel = nullptr;  // stops between tiles
+  std::function<void(float)> progress;        // fraction of tiles done (called from workers)
 };
 
 struct MarchPath;
@@ -114,8 +114,7 @@ class Tracer {
          const ModelTransform& model = {});
 
   // World-space ray through the volume, with every sample recorded.
-  RayRecord trace(glm::vec3 origin, glm::vec3 direction,
-                  float tGeometry = std::numeric_limits<float>::infinity(),
+  RayRecord trace(glm::vec3 origin, glm::vec3 direction, float tGeometry = std::numeric_limits<float>::infinity(),
                   glm::vec3 behind = glm::vec3(-1.0f)) const;
   // The same ray without records, in float (the tracer) or double (the precision reference).
   RayValue<float> cast(glm::vec3 origin, glm::vec3 direction,
@@ -132,8 +131,8 @@ class Tracer {
                RenderStats* stats = nullptr) const;
 
   // The world ray of pixel (px, py) (§3).
-  static void pixelRay(const Camera& camera, int width, int height, int px, int py,
-                       glm::vec3& origin, glm::vec3& direction);
+  static void pixelRay(const Camera& camera, int width, int height, int px, int py, glm::vec3& origin,
+                       glm::vec3& direction);
 
   // Shares a macro-cell grid built for this volume (the app keeps one per loaded volume);
   // otherwise the first Accumulate image render builds its own.

@@ -50,8 +50,14 @@ class Volume {
   // Raw access in the stored type. index = x + nx·(y + ny·z).
   std::byte* data() { return storage_.data(); }
   const std::byte* data() const { return storage_.data(); }
-  template <class T> T* as() { return reinterpret_cast<T*>(storage_.data()); }
-  template <class T> const T* as() const { return reinterpret_cast<const T*>(storage_.data()); }
+  template <class T>
+  T* as() {
+    return reinterpret_cast<T*>(storage_.data());
+  }
+  template <class T>
+  const T* as() const {
+    return reinterpret_cast<const T*>(storage_.data());
+  }
 
   std::size_t index(int x, int y, int z) const {
     return static_cast<std::size_t>(x) +
