@@ -11,8 +11,7 @@ target_include_directories(vvrt_raycast PUBLIC
 target_link_libraries(vvrt_raycast
   PUBLIC glm::glm Threads::Threads
   PRIVATE nlohmann_json::nlohmann_json vvrt_nifti ZLIB::ZLIB vvrt_stb)
-target_compile_definitions(vvrt_raycast PUBLIC GLM_FORCE_XYZW_ONLY
-  VVRT_SHADER_DIR="${CMAKE_CURRENT_SOURCE_DIR}/shaders")
+target_compile_definitions(vvrt_raycast PUBLIC GLM_FORCE_XYZW_ONLY)
 vvrt_target_warnings(vvrt_raycast)
 
 # The core's math compiled outside the march (the pixel ray of camera_frame.cpp, the

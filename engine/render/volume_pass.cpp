@@ -85,23 +85,6 @@ void setMarchUniforms(gl::ShaderProgram& p, const MarchParamsOf<float>& P) {
 }
 }  // namespace
 
-void VolumePass::reloadShaders() {
-  if (!volumeTexture_) return;
-  // The variant in use is rebuilt now (a failure keeps it running); the others are dropped and
-  // built from the new sources when next selected.
-  const std::string key = programDefines();
-  for (auto it = programs_.begin(); it != programs_.end();) {
-    it = (it->first == key || it->first.empty()) ? std::next(it) : programs_.erase(it);
-  }
-  const auto current = programs_.find(key);
-  if (current != programs_.end()) {
-    buildProgram(*current->second, key);
-    program_ = current->second.get();
-  } else {
-    selectProgram(false);
-  }
-}
-
 std::string VolumePass::programDefines() const {
   // One sample per batch on the GPU: the batches are for the CPU's SIMD lanes, and on a GPU (and
   // llvmpipe) small arrays only cost registers.
@@ -179,7 +162,6 @@ void VolumePass::setVolume(const Volume& volume) {
   glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAX_LEVEL, 0);
   glBindTexture(GL_TEXTURE_3D, 0);
   shape_ = VolumeShape::of(volume);
-  textureBytes_ = volume.bytes();
   cells_ = std::make_shared<const MacroCellGrid>(volume);
   volumeDefine_ = define;
   selectProgram(true);

@@ -63,13 +63,8 @@ class VolumePass {
   // `geometry`. Returns false (and draws nothing) when there is no usable program or volume.
   bool draw(const View& view, const GeometryInput& geometry);
 
-  // Rebuilds the program in use from its sources (VVRT_SHADER_DIR, else the embedded copies); a
-  // build that fails keeps the previous program. The other variants are rebuilt when next used.
-  void reloadShaders();
-
   // The program for the current volume type, filter, method and lighting.
   const gl::ShaderProgram& program() const { return *program_; }
-  std::size_t textureBytes() const { return textureBytes_; }
 
  private:
   // The defines that pick the program variant for the current state.
@@ -93,7 +88,6 @@ class VolumePass {
   bool hasTable_ = false;
   RenderSettings settings_;
   ModelTransform model_;
-  std::size_t textureBytes_ = 0;
 };
 
 }  // namespace vvrt::engine

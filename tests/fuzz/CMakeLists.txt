@@ -42,8 +42,7 @@ target_include_directories(vvrt_fuzz_raycast PUBLIC "${PROJECT_SOURCE_DIR}/rayca
                            PRIVATE "${PROJECT_SOURCE_DIR}/raycast/shaders")
 target_link_libraries(vvrt_fuzz_raycast PUBLIC glm::glm Threads::Threads
                       PRIVATE nlohmann_json::nlohmann_json vvrt_nifti ZLIB::ZLIB vvrt_stb)
-target_compile_definitions(vvrt_fuzz_raycast PUBLIC GLM_FORCE_XYZW_ONLY
-                           PRIVATE VVRT_SHADER_DIR="${PROJECT_SOURCE_DIR}/raycast/shaders")
+target_compile_definitions(vvrt_fuzz_raycast PUBLIC GLM_FORCE_XYZW_ONLY)
 target_compile_options(vvrt_fuzz_raycast PRIVATE -fsanitize=fuzzer-no-link ${VVRT_FUZZ_SANITIZERS}
                        -fno-omit-frame-pointer -g)
 

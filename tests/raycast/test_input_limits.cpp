@@ -1,5 +1,5 @@
 // ctest-labels: unit hostile
-// The raycast side of issue 10 (hostile files): every JSON input is bounded in size and nesting
+// The raycast side of hostile files: every JSON input is bounded in size and nesting
 // before it is parsed, every scene integer is range-checked on its 64-bit value, a compressed
 // volume's claim is measured before anything is allocated, layout hints never reinterpret a
 // header, and a detached NRRD header cannot point outside its folder. Each failure must name the
@@ -48,7 +48,7 @@ std::string nested(int depth) { return std::string(std::size_t(depth), '[') + st
 
 TEST(InputLimits, DeepNestingIsRefusedBeforeParsing) {
   test::ScratchDir dir;
-  // 100,000 levels overflowed the stack when the value was serialised again (issue 10).
+  // 100,000 levels overflowed the stack when the value was serialised again.
   const std::string scene = dir.file("deep.json");
   writeFile(scene, "{\"transfer_function\": {\"points\": " + nested(100000) + "}}");
   expectSays(errorOf([&] { (void)loadScene(scene); }), {scene, "nested deeper than 32"});

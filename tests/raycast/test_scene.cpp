@@ -191,7 +191,7 @@ TEST(Scene, WrongTypesAreNamed) {
       {"render.step", json::array({1})},
       {"render.early_termination", 1},
       {"render.cutoff", "high"},
-      {"render.iso", nullptr},  // null is a wrong type too, not "absent" (issue 10)
+      {"render.iso", nullptr},  // null is a wrong type too, not "absent"
       {"render.lighting", "on"},
       {"render.opacity_correction", 0},
       {"render.background", json::array({1, 2})},

@@ -1,4 +1,4 @@
-// The ray calculation view's model (issue 5): for one pixel of the virtual screen, the current
+// The ray calculation view's model: for one pixel of the virtual screen, the current
 // compositing method's formula with every symbol explained, the termination rule in words, and
 // the table — one row per sample, straight from the tracer's RayRecord (the same records
 // `vvrt trace` writes) — with the row where the ray stops and why. For a selected row, the
