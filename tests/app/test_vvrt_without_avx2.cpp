@@ -55,6 +55,11 @@ class VvrtWithoutAvx2 : public ::testing::Test {
 #if !defined(__x86_64__)
     GTEST_SKIP() << "an x86-64 check";
 #endif
+#if defined(__SANITIZE_ADDRESS__)
+    // qemu-user cannot map ASan's shadow memory for the emulated program (it is killed), and the
+    // check is about the release binary's instructions, which the release run covers.
+    GTEST_SKIP() << "the sanitizer build's vvrt does not run under qemu-user; the release run checks this";
+#endif
     ASSERT_TRUE(fs::exists(kVvrt)) << kVvrt << " is not built (the vvrt target)";
     if (exitCode("command -v qemu-x86_64 >/dev/null 2>&1") != 0) {
       GTEST_SKIP() << "qemu-x86_64 is not installed (Debian: qemu-user; scripts/setup.sh installs it)";
