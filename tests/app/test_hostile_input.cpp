@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "vvrt/app/commands/cli.h"
+#include "vvrt/tests/app/cli_capture.h"
 #include "vvrt/tests/support/test_volumes.h"
 
 namespace vvrt {
@@ -23,29 +24,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CliResult {
-  int code = 0;
-  std::string out, err;
-};
-
-CliResult runCli(const std::vector<std::string>& args) {
-  std::ostringstream out, err;
-  std::streambuf* oldOut = std::cout.rdbuf(out.rdbuf());
-  std::streambuf* oldErr = std::cerr.rdbuf(err.rdbuf());
-  CliResult r;
-  try {
-    r.code = cli::run(args);
-  } catch (...) {
-    std::cout.rdbuf(oldOut);
-    std::cerr.rdbuf(oldErr);
-    throw;
-  }
-  std::cout.rdbuf(oldOut);
-  std::cerr.rdbuf(oldErr);
-  r.out = out.str();
-  r.err = err.str();
-  return r;
-}
+using test::CliResult;
+using test::runCli;
 
 void writeText(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
 
