@@ -13,6 +13,7 @@
 
 #include "vvrt/app/commands/cli.h"
 #include "vvrt/raycast/image.h"
+#include "vvrt/tests/support/background_pixels.h"
 #include "vvrt/tests/support/display_test.h"
 #include "vvrt/tests/support/lsan_mesa.h"
 #include "vvrt/tests/support/scoped_env.h"
@@ -35,16 +36,7 @@ std::size_t differingPixels(const std::vector<std::uint8_t>& a, const std::vecto
   return n;
 }
 
-// Pixels that are not the background (0.68 → 173 in 8 bits) by more than a rounding step.
-std::size_t nonBackgroundPixels(const std::vector<std::uint8_t>& rgb) {
-  std::size_t n = 0;
-  for (std::size_t i = 0; i + 2 < rgb.size(); i += 3) {
-    bool other = false;
-    for (std::size_t c = 0; c < 3; ++c) other = other || std::abs(int(rgb[i + c]) - 173) > 2;
-    n += other ? 1u : 0u;
-  }
-  return n;
-}
+using test::nonBackgroundPixels;
 
 class UiWindow : public test::DisplayTest {};
 

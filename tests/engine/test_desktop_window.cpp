@@ -21,6 +21,7 @@
 #include "vvrt/raycast/image.h"
 #include "vvrt/raycast/procedural.h"
 #include "vvrt/raycast/scene.h"
+#include "vvrt/tests/support/background_pixels.h"
 #include "vvrt/tests/support/display_test.h"
 #include "vvrt/tests/support/lsan_mesa.h"
 
@@ -33,16 +34,7 @@ std::filesystem::path tempPath(const std::string& name) {
   return std::filesystem::temp_directory_path() / ("vvrt-desktop-" + std::to_string(getpid()) + "-" + name);
 }
 
-// Pixels that are not the background (0.68 → 173 in 8 bits) by more than a rounding step.
-std::size_t nonBackgroundPixels(const std::vector<std::uint8_t>& rgb) {
-  std::size_t n = 0;
-  for (std::size_t i = 0; i + 2 < rgb.size(); i += 3) {
-    bool other = false;
-    for (std::size_t c = 0; c < 3; ++c) other = other || std::abs(int(rgb[i + c]) - 173) > 2;
-    n += other ? 1u : 0u;
-  }
-  return n;
-}
+using test::nonBackgroundPixels;
 
 Scene smallSphereScene() {
   Scene scene;
