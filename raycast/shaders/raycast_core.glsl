@@ -722,6 +722,20 @@ BatchAlphas batchAlphas(IN_REF(BatchDensities) b) {
   return a;
 }
 
+// The batch of a method that reads no TF alpha per sample: Average and Maximum colour one density
+// after the march, First the iso-value at its hit (§6); only Accumulate composites a_k.
+BatchAlphas noBatchAlphas() {
+  BatchAlphas a;
+  for (int j = 0; j < VVRT_BATCH; ++j) {
+    a.T.j0[j] = 0;
+    a.T.j1[j] = 0;
+    a.w[j] = real(0.0f);
+    a.alpha[j] = real(0.0f);
+  }
+  a.alphaMax = real(0.0f);
+  return a;
+}
+
 TableLookup batchLookup(IN_REF(BatchAlphas) a, int j) {
   TableLookup L;
   L.j0 = a.T.j0[j];
@@ -819,7 +833,7 @@ RayResult marchRay(Ray ray, MarchParams P) {
     // across its lanes, with the bookkeeping of both loops).
     int count = VVRT_BATCH == 1 ? 1 : min(VVRT_BATCH, S.N - k0);
     BatchDensities b = batchDensities(k0, S, P);
-    BatchAlphas a = batchAlphas(b);
+    BatchAlphas a = P.method == VVRT_ACCUMULATE ? batchAlphas(b) : noBatchAlphas();
 
     // A batch whose TF alphas are all 0 (so every α_k = 0) leaves C and A exactly as they are.
     // Not for a batch of one: the step handles that sample the same way, and on llvmpipe (which
