@@ -26,21 +26,24 @@ endfunction()
 
 find_package(Threads REQUIRED)
 vvrt_require_package(ZLIB zlib1g-dev)
+vvrt_require_package(BZip2 libbz2-dev)  # NRRD "encoding: bzip2"
 vvrt_require_package(glm libglm-dev)
 vvrt_require_package(nlohmann_json nlohmann-json3-dev)
 vvrt_require_package(CLI11 libcli11-dev)
 # Debian's NIFTIConfig.cmake points at /usr/lib/libznz.so.3.0.0, which the package installs
 # under the multiarch folder instead, so find the libraries directly.
-vvrt_require_header(nifti1_io.h libnifti2-dev NIFTI_INCLUDE_DIR nifti)
-find_library(NIFTI_IO_LIBRARY niftiio)
+# The NIfTI-2 library (libnifti2) reads NIfTI-1 and NIfTI-2 files with 64-bit fields; its
+# header nifti2_io.h comes with libniftiio-dev, which libnifti2-dev pulls in.
+vvrt_require_header(nifti2_io.h libnifti2-dev NIFTI_INCLUDE_DIR nifti)
+find_library(NIFTI2_LIBRARY nifti2)  # its own cache name: older build trees hold libniftiio
 find_library(NIFTI_ZNZ_LIBRARY znz)
-if(NOT NIFTI_IO_LIBRARY OR NOT NIFTI_ZNZ_LIBRARY)
-  message(FATAL_ERROR "VVRT needs niftilib (libniftiio, libznz), which was not found.\n"
+if(NOT NIFTI2_LIBRARY OR NOT NIFTI_ZNZ_LIBRARY)
+  message(FATAL_ERROR "VVRT needs niftilib (libnifti2, libznz), which was not found.\n"
                       "Install it with:  sudo apt-get install libnifti2-dev")
 endif()
 add_library(vvrt_nifti INTERFACE)
 target_include_directories(vvrt_nifti SYSTEM INTERFACE "${NIFTI_INCLUDE_DIR}")
-target_link_libraries(vvrt_nifti INTERFACE "${NIFTI_IO_LIBRARY}" "${NIFTI_ZNZ_LIBRARY}" ZLIB::ZLIB m)
+target_link_libraries(vvrt_nifti INTERFACE "${NIFTI2_LIBRARY}" "${NIFTI_ZNZ_LIBRARY}" ZLIB::ZLIB m)
 
 vvrt_require_header(stb_image_write.h libstb-dev STB_INCLUDE_DIR stb)
 add_library(vvrt_stb INTERFACE)

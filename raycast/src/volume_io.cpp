@@ -46,6 +46,16 @@ Volume loadVolume(const std::string& path, const VolumeLoadOptions& options) {
         io::applyHeaderHints(layout, options.hints, path);
         break;
     }
+    if (options.hints.frame) {
+      const int frame = *options.hints.frame;
+      if (frame < 0 || frame >= layout.frames) {
+        io::fail(path, "volume " + std::to_string(frame) + " is out of range: the file holds " +
+                           (layout.frames == 1 ? std::string("only volume 0 (it is 3-D)")
+                                               : std::to_string(layout.frames) + " volumes, 0 to " +
+                                                     std::to_string(layout.frames - 1)));
+      }
+      layout.frame = frame;
+    }
     Volume volume = io::readVolumeData(layout, path, options);
     if (options.progress) options.progress(1.0f);
     return volume;

@@ -79,6 +79,8 @@ double sourceValue(SourceType type, const std::byte* p) {
     case SourceType::Int32: return double(loadValue<std::int32_t>(p));
     case SourceType::UInt32: return double(loadValue<std::uint32_t>(p));
     case SourceType::Float64: return loadValue<double>(p);
+    case SourceType::Int64: return double(loadValue<std::int64_t>(p));
+    case SourceType::UInt64: return double(loadValue<std::uint64_t>(p));
   }
   return 0.0;
 }
@@ -102,7 +104,9 @@ std::size_t sourceBytes(SourceType type) {
     case SourceType::Float32:
     case SourceType::Int32:
     case SourceType::UInt32: return 4;
-    case SourceType::Float64: return 8;
+    case SourceType::Float64:
+    case SourceType::Int64:
+    case SourceType::UInt64: return 8;
   }
   return 1;
 }
@@ -117,6 +121,8 @@ const char* toString(SourceType type) {
     case SourceType::Int32: return "int32";
     case SourceType::UInt32: return "uint32";
     case SourceType::Float64: return "float64";
+    case SourceType::Int64: return "int64";
+    case SourceType::UInt64: return "uint64";
   }
   return "?";
 }
@@ -236,27 +242,41 @@ Volume readVolumeData(const DataLayout& layout, const std::string& path, const V
   const std::string what = dimsText(dims) + " " + toString(layout.type);
   if (srcBytes == std::numeric_limits<std::uint64_t>::max()) fail(path, "dimensions " + what + " overflow");
 
+  // A 4-D file holds `frames` such volumes one after another; the one read is `frame`.
+  if (layout.frames < 1 || layout.frame < 0 || layout.frame >= layout.frames) {
+    fail(path, "volume " + std::to_string(layout.frame) + " is out of range: the file holds " +
+                   std::to_string(layout.frames) + (layout.frames == 1 ? " volume" : " volumes"));
+  }
+  const std::uint64_t allBytes = saturatingMul(srcBytes, static_cast<std::uint64_t>(layout.frames));
+  const std::uint64_t frameOffset = srcBytes * static_cast<std::uint64_t>(layout.frame);
+  if (allBytes == std::numeric_limits<std::uint64_t>::max()) {
+    fail(path, "dimensions " + what + " times " + std::to_string(layout.frames) + " volumes overflow");
+  }
+  const std::string allWhat = layout.frames > 1 ? what + " times " + std::to_string(layout.frames) + " volumes" : what;
+
   InputFile file(layout.dataPath, layout.dataName);
   const std::uint64_t fileSize = file.size();
   std::optional<ByteStream> stream;
-  if (!layout.gzip) {
-    std::uint64_t start = layout.fileOffset;
-    if (start > fileSize)
-      fail(layout.dataName, "the data would start at byte " + std::to_string(start) + ", beyond the end of the file (" +
-                                std::to_string(fileSize) + " bytes)");
-    if (layout.lineSkip > 0) {
-      ByteStream lines(file, start, false, layout.dataName);
-      const auto consumed = lines.skipLines(layout.lineSkip);
-      if (!consumed)
-        fail(layout.dataName, "line skip " + std::to_string(layout.lineSkip) + " goes past the end of the file");
-      start += *consumed;
-    }
+  std::uint64_t start = layout.fileOffset;
+  if (start > fileSize)
+    fail(layout.dataName, "the data would start at byte " + std::to_string(start) + ", beyond the end of the file (" +
+                              std::to_string(fileSize) + " bytes)");
+  // NRRD's line skip counts lines of the file as it is, before any decompression (teem: the
+  // byte skip applies to the decompressed data, the line skip never does).
+  if (layout.lineSkip > 0) {
+    ByteStream lines(file, start, false, layout.dataName);
+    const auto consumed = lines.skipLines(layout.lineSkip);
+    if (!consumed)
+      fail(layout.dataName, "line skip " + std::to_string(layout.lineSkip) + " goes past the end of the file");
+    start += *consumed;
+  }
+  if (!layout.gzip && !layout.bzip2) {
     if (layout.dataAtEnd) {
-      if (fileSize - start < srcBytes) {
-        fail(layout.dataName, "truncated: " + what + " needs " + std::to_string(srcBytes) +
+      if (fileSize - start < allBytes) {
+        fail(layout.dataName, "truncated: " + allWhat + " needs " + std::to_string(allBytes) +
                                   " bytes of voxel data, the file holds " + std::to_string(fileSize - start));
       }
-      start = fileSize - srcBytes;
+      start = fileSize - allBytes;
     } else {
       start = saturatingAdd(start, layout.byteSkip);
       if (start > fileSize) {
@@ -265,46 +285,64 @@ Volume readVolumeData(const DataLayout& layout, const std::string& path, const V
       }
     }
     const std::uint64_t available = fileSize - start;
-    if (layout.exactSize && available != srcBytes) {
-      fail(layout.dataName, std::string(available < srcBytes ? "too short" : "too long") + ": the file has " +
+    if (layout.exactSize && available != allBytes) {
+      fail(layout.dataName, std::string(available < allBytes ? "too short" : "too long") + ": the file has " +
                                 std::to_string(available) + " bytes but " + what + " needs " +
-                                std::to_string(srcBytes) + " (" + std::to_string(srcWidth) + " per voxel)");
+                                std::to_string(allBytes) + " (" + std::to_string(srcWidth) + " per voxel)");
     }
-    if (available < srcBytes) {
-      fail(layout.dataName, "truncated: " + what + " needs " + std::to_string(srcBytes) +
+    if (available < allBytes) {
+      fail(layout.dataName, "truncated: " + allWhat + " needs " + std::to_string(allBytes) +
                                 " bytes of voxel data from byte " + std::to_string(start) + ", the file has only " +
                                 std::to_string(available));
     }
-    stream.emplace(file, start, false, layout.dataName);
+    stream.emplace(file, start + frameOffset, false, layout.dataName);
   } else {
-    if (layout.fileOffset > fileSize)
-      fail(layout.dataName, "the compressed data would start beyond the end of the file");
-    const std::uint64_t compressed = fileSize - layout.fileOffset;
-    const std::uint64_t needed = saturatingAdd(srcBytes, layout.byteSkip);
-    if (needed > saturatingAdd(saturatingMul(compressed, kMaxDeflateRatio), 1024)) {
+    const auto compression = layout.bzip2 ? ByteStream::Compression::Bzip2 : ByteStream::Compression::Gzip;
+    const std::string kind = layout.bzip2 ? "bzip2" : "gzip";
+    const std::uint64_t compressed = fileSize - start;
+    const std::uint64_t needed = saturatingAdd(allBytes, layout.byteSkip);
+    // Deflate expands at most 1032:1, so a gzip claim beyond that is refused at once; bzip2's
+    // run-length stages expand far more, so only the probe below bounds it.
+    if (layout.gzip && needed > saturatingAdd(saturatingMul(compressed, kMaxDeflateRatio), 1024)) {
       fail(layout.dataName, "truncated or wrong sizes: " + std::to_string(compressed) +
                                 " bytes of gzip data cannot hold the " + std::to_string(needed) + " bytes that " +
-                                what + " needs");
+                                allWhat + " needs");
     }
     {
-      // The deflate ratio bounds a claim only loosely (a 2 MB file may claim 2 GB), so the
-      // stream is inflated once, into a small buffer, to see that it really holds the data
-      // before the volume is allocated: memory follows what the file holds, not what it claims.
-      ByteStream probe(file, layout.fileOffset, true, layout.dataName);
-      const bool linesOk = layout.lineSkip == 0 || probe.skipLines(layout.lineSkip).has_value();
-      const std::uint64_t held = linesOk ? probe.skip(needed) : 0;
+      // The ratio bounds a claim only loosely (a 2 MB file may claim 2 GB), so the stream is
+      // decompressed once, into a small buffer, to see that it really holds the data before the
+      // volume is allocated: memory follows what the file holds, not what it claims.
+      ByteStream probe(file, start, compression, layout.dataName);
+      const std::uint64_t held = probe.skip(needed);
       if (held < needed) {
-        fail(layout.dataName, "truncated: the gzip data holds only " + std::to_string(held) + " of the " +
-                                  std::to_string(needed) + " bytes that the skipped header and " + what +
+        fail(layout.dataName, "truncated: the " + kind + " data holds only " + std::to_string(held) + " of the " +
+                                  std::to_string(needed) + " bytes that " +
+                                  (layout.byteSkip > 0 ? "the byte skip and " : "") + allWhat +
                                   " need (checked before allocating)");
       }
+      if (layout.exactStream) {
+        // More data than the header accounts for: the header does not describe this data (a
+        // header in front of it that byte skip should skip, other sizes or type). Counted up to
+        // a bound, so that a bomb behind a small header costs bounded time.
+        const std::uint64_t bound = std::max<std::uint64_t>(needed, std::uint64_t(1) << 20);
+        const std::uint64_t extra = probe.skip(bound);
+        if (extra > 0) {
+          const std::string total =
+              extra == bound ? "at least " + std::to_string(needed + extra) : std::to_string(needed + extra);
+          fail(layout.dataName,
+               "the " + kind + " data holds " + total + " bytes once decompressed, but the header accounts for " +
+                   std::to_string(needed) + " (" +
+                   (layout.byteSkip > 0 ? "byte skip " + std::to_string(layout.byteSkip) + " + " : "") + allWhat +
+                   "): the sizes, type or byte skip are wrong (data behind its own header needs "
+                   "'byte skip: N' with N the header's length)");
+        }
+      }
     }
-    stream.emplace(file, layout.fileOffset, true, layout.dataName);
-    if (layout.lineSkip > 0 && !stream->skipLines(layout.lineSkip)) {
-      fail(layout.dataName, "line skip " + std::to_string(layout.lineSkip) + " goes past the end of the gzip data");
-    }
-    if (stream->skip(layout.byteSkip) < layout.byteSkip) {
-      fail(layout.dataName, "byte skip " + std::to_string(layout.byteSkip) + " goes past the end of the gzip data");
+    stream.emplace(file, start, compression, layout.dataName);
+    const std::uint64_t skip = saturatingAdd(layout.byteSkip, frameOffset);
+    if (stream->skip(skip) < skip) {
+      fail(layout.dataName,
+           "byte skip " + std::to_string(layout.byteSkip) + " goes past the end of the " + kind + " data");
     }
   }
 
@@ -399,6 +437,9 @@ Volume readVolumeData(const DataLayout& layout, const std::string& path, const V
   }
   volume.computeHistogram();
   volume.name = path;
+  volume.frameCount = layout.frames;
+  volume.frame = layout.frame;
+  volume.orientation = layout.orientation;
   return volume;
 }
 

@@ -10,6 +10,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -19,9 +20,9 @@
 
 namespace vvrt::io {
 
-// Types as found in files. The first four are stored as they are; the others (NIfTI only) are
-// converted to float32 at load.
-enum class SourceType { UInt8, UInt16, Int16, Float32, Int8, Int32, UInt32, Float64 };
+// Types as found in files. The first four are stored as they are; the others are converted to
+// float32 at load (docs/formats.md: the density of RENDERING.md §1 from their value range).
+enum class SourceType { UInt8, UInt16, Int16, Float32, Int8, Int32, UInt32, Float64, Int64, UInt64 };
 
 std::size_t sourceBytes(SourceType type);
 const char* toString(SourceType type);
@@ -39,10 +40,19 @@ struct DataLayout {
   std::string dataName;          // how messages name it ("a.raw" or "a.raw (data file of a.nhdr)")
   std::uint64_t fileOffset = 0;  // where the (possibly compressed) data stream starts in the file
   bool gzip = false;             // the stream is gzip (or zlib) compressed
-  std::uint64_t lineSkip = 0;    // NRRD "line skip": lines to skip in the stream first
+  bool bzip2 = false;            // the stream is bzip2 compressed (NRRD "encoding: bzip2")
+  std::uint64_t lineSkip = 0;    // NRRD "line skip": lines to skip in the file, before decompression
   std::uint64_t byteSkip = 0;    // bytes to skip in the (decompressed) stream after the lines
   bool dataAtEnd = false;        // NRRD "byte skip: -1": the voxels are the last bytes of the file
   bool exactSize = false;        // headerless raw: the file holds exactly the voxels, nothing more
+  // NRRD: a compressed stream must hold exactly byte skip + the voxels; more means the header
+  // does not describe the data (a misaligned read would render garbage).
+  bool exactStream = false;
+
+  // Several volumes one after another (4-D): `frames` of them, `frame` the one to read.
+  int frames = 1;
+  int frame = 0;
+  VolumeOrientation orientation;
 
   // NIfTI scl_slope / scl_inter: physical value = slope·stored + inter.
   float slope = 1.0f;
@@ -91,7 +101,10 @@ class InputFile {
 // returns fewer bytes than asked only at the end of the data; corrupt compressed data throws.
 class ByteStream {
  public:
-  ByteStream(InputFile& file, std::uint64_t offset, bool gzip, std::string name);
+  enum class Compression { None, Gzip, Bzip2 };
+  ByteStream(InputFile& file, std::uint64_t offset, Compression compression, std::string name);
+  ByteStream(InputFile& file, std::uint64_t offset, bool gzip, std::string name)
+      : ByteStream(file, offset, gzip ? Compression::Gzip : Compression::None, std::move(name)) {}
   ~ByteStream();
   ByteStream(const ByteStream&) = delete;
   ByteStream& operator=(const ByteStream&) = delete;
@@ -106,12 +119,15 @@ class ByteStream {
  private:
   std::size_t readSome(std::byte* dst, std::size_t n);  // unbuffered
   std::size_t inflateSome(std::byte* dst, std::size_t n);
+  std::size_t bunzipSome(std::byte* dst, std::size_t n);
 
   InputFile& file_;
   bool gzip_;
   std::string name_;
   struct Inflater;
   Inflater* inflater_ = nullptr;
+  struct Bunzipper;
+  Bunzipper* bunzipper_ = nullptr;
   std::vector<std::byte> pending_;  // bytes read ahead by skipLines, returned first
   std::size_t pendingPos_ = 0;
 };

@@ -1,8 +1,10 @@
 // NRRD headers (http://teem.sourceforge.net/nrrd/format.html): attached (.nrrd, data after the
-// first empty line) and detached (.nhdr with "data file:"), encodings raw and gzip, 3-D scalar
-// volumes of uchar / ushort / short / float. Only the fields that shape the voxels are read;
-// the others (content, kinds, space origin, ...) are accepted and ignored, as are key:=value
-// pairs. Errors name the file and the header line.
+// first empty line) and detached (.nhdr with "data file:"), encodings raw, gzip and bzip2, 3-D
+// scalar volumes of every NRRD scalar type, and 4-D ones whose last axis is not spatial (time,
+// a list: read one volume at a time). The fields that shape the voxels are read, and "space",
+// "space directions" and "space origin" for the orientation (docs/formats.md); the others
+// (content, centers, units, ...) are accepted and ignored, as are key:=value pairs. Errors name
+// the file and the header line.
 #include <algorithm>
 #include <charconv>
 #include <climits>
@@ -64,23 +66,98 @@ bool parseReal(std::string_view s, double& out) {
 
 bool parseNrrdType(const std::string& name, SourceType& out) {
   // NRRD's type names and their aliases (format.html "type").
-  if (name == "uchar" || name == "unsigned char" || name == "uint8" || name == "uint8_t") {
-    out = SourceType::UInt8;
-    return true;
+  struct Alias {
+    const char* name;
+    SourceType type;
+  };
+  static const Alias kAliases[] = {
+      {"signed char", SourceType::Int8},
+      {"int8", SourceType::Int8},
+      {"int8_t", SourceType::Int8},
+      {"uchar", SourceType::UInt8},
+      {"unsigned char", SourceType::UInt8},
+      {"uint8", SourceType::UInt8},
+      {"uint8_t", SourceType::UInt8},
+      {"short", SourceType::Int16},
+      {"short int", SourceType::Int16},
+      {"signed short", SourceType::Int16},
+      {"signed short int", SourceType::Int16},
+      {"int16", SourceType::Int16},
+      {"int16_t", SourceType::Int16},
+      {"ushort", SourceType::UInt16},
+      {"unsigned short", SourceType::UInt16},
+      {"unsigned short int", SourceType::UInt16},
+      {"uint16", SourceType::UInt16},
+      {"uint16_t", SourceType::UInt16},
+      {"int", SourceType::Int32},
+      {"signed int", SourceType::Int32},
+      {"int32", SourceType::Int32},
+      {"int32_t", SourceType::Int32},
+      {"uint", SourceType::UInt32},
+      {"unsigned int", SourceType::UInt32},
+      {"uint32", SourceType::UInt32},
+      {"uint32_t", SourceType::UInt32},
+      {"longlong", SourceType::Int64},
+      {"long long", SourceType::Int64},
+      {"long long int", SourceType::Int64},
+      {"signed long long", SourceType::Int64},
+      {"signed long long int", SourceType::Int64},
+      {"int64", SourceType::Int64},
+      {"int64_t", SourceType::Int64},
+      {"ulonglong", SourceType::UInt64},
+      {"unsigned long long", SourceType::UInt64},
+      {"unsigned long long int", SourceType::UInt64},
+      {"uint64", SourceType::UInt64},
+      {"uint64_t", SourceType::UInt64},
+      {"float", SourceType::Float32},
+      {"double", SourceType::Float64},
+  };
+  for (const Alias& a : kAliases) {
+    if (name == a.name) {
+      out = a.type;
+      return true;
+    }
   }
-  if (name == "ushort" || name == "unsigned short" || name == "unsigned short int" || name == "uint16" ||
-      name == "uint16_t") {
-    out = SourceType::UInt16;
-    return true;
-  }
-  if (name == "short" || name == "short int" || name == "signed short" || name == "signed short int" ||
-      name == "int16" || name == "int16_t") {
-    out = SourceType::Int16;
-    return true;
-  }
-  if (name == "float") {
-    out = SourceType::Float32;
-    return true;
+  return false;
+}
+
+// A named NRRD space (format.html "space"): its dimension, and for the anatomical ones the signs
+// that turn it into RAS.
+struct NamedSpace {
+  int dimension = 3;
+  bool anatomical = false;
+  glm::vec3 toRas{1.0f};
+  std::string name;  // the long name, as messages and VolumeOrientation::space say it
+};
+
+bool parseSpace(const std::string& value, NamedSpace& out) {
+  struct Entry {
+    const char* name;
+    const char* abbreviation;
+    int dimension;
+    bool anatomical;
+    glm::vec3 toRas;
+  };
+  static const Entry kSpaces[] = {
+      {"right-anterior-superior", "ras", 3, true, {1, 1, 1}},
+      {"left-anterior-superior", "las", 3, true, {-1, 1, 1}},
+      {"left-posterior-superior", "lps", 3, true, {-1, -1, 1}},
+      {"right-anterior-superior-time", "rast", 4, true, {1, 1, 1}},
+      {"left-anterior-superior-time", "last", 4, true, {-1, 1, 1}},
+      {"left-posterior-superior-time", "lpst", 4, true, {-1, -1, 1}},
+      {"scanner-xyz", "", 3, false, {1, 1, 1}},
+      {"scanner-xyz-time", "", 4, false, {1, 1, 1}},
+      {"3d-right-handed", "", 3, false, {1, 1, 1}},
+      {"3d-left-handed", "", 3, false, {1, 1, 1}},
+      {"3d-right-handed-time", "", 4, false, {1, 1, 1}},
+      {"3d-left-handed-time", "", 4, false, {1, 1, 1}},
+  };
+  const std::string v = lower(value);
+  for (const Entry& e : kSpaces) {
+    if (v == e.name || (e.abbreviation[0] != '\0' && v == e.abbreviation)) {
+      out = NamedSpace{e.dimension, e.anatomical, e.toRas, e.name};
+      return true;
+    }
   }
   return false;
 }
@@ -98,8 +175,14 @@ struct Header {
   std::optional<std::vector<double>> spacings;  // NaN: not given for that axis
   int spacingsLine = 0;
   std::optional<std::vector<double>> directionLengths;  // NaN: "none"
+  std::vector<std::vector<double>> directions;          // the vectors; empty: "none"
   int directionsLine = 0;
   std::optional<int> spaceDimension;  // from "space" or "space dimension" (before "space directions")
+  std::optional<NamedSpace> space;
+  std::optional<std::vector<double>> spaceOrigin;
+  int spaceOriginLine = 0;
+  std::optional<std::vector<std::string>> kinds;
+  int kindsLine = 0;
   std::optional<std::string> dataFile;
   int dataFileLine = 0;
   std::int64_t byteSkip = 0;
@@ -117,21 +200,25 @@ void parseField(Header& h, int line, const std::string& field, std::string_view 
   if (field == "dimension") {
     std::int64_t d = 0;
     if (!parseInteger(value, d) || d < 1) err("not a positive integer: " + excerpt(value));
-    if (d != 3) err("dimension " + std::to_string(d) + " is not supported (only 3-D volumes)");
-    h.dimension = 3;
+    if (d != 3 && d != 4)
+      err("dimension " + std::to_string(d) + " is not supported (3-D volumes, and 4-D ones read a volume at a time)");
+    h.dimension = int(d);
     h.dimensionLine = line;
   } else if (field == "type") {
     SourceType t;
     const std::string name = lower(normaliseSpaces(value));
     if (!parseNrrdType(name, t)) {
-      err("type " + excerpt(value) + " is not supported (uchar, ushort, short and float are)");
+      err("type " + excerpt(value) +
+          (name == "block" ? " (opaque blocks) holds no scalar values to render"
+                           : " is not a NRRD type (the integer types from int8 to uint64, float and double are)"));
     }
     h.type = t;
   } else if (field == "encoding") {
     const std::string e = lower(std::string(value));
     if (e == "raw") h.encoding = "raw";
     else if (e == "gzip" || e == "gz") h.encoding = "gzip";
-    else err("encoding " + excerpt(value) + " is not supported (raw and gzip are)");
+    else if (e == "bzip2" || e == "bz2") h.encoding = "bzip2";
+    else err("encoding " + excerpt(value) + " is not supported (raw, gzip and bzip2 are)");
     h.encodingLine = line;
   } else if (field == "endian") {
     const std::string e = lower(std::string(value));
@@ -163,12 +250,14 @@ void parseField(Header& h, int line, const std::string& field, std::string_view 
   } else if (field == "space directions") {
     // "(a,b,c) (d,e,f) none ...": one vector per axis; its length is the spacing.
     std::vector<double> lengths;
+    std::vector<std::vector<double>> vectors;
     std::size_t i = 0;
     while (i < value.size()) {
       while (i < value.size() && (value[i] == ' ' || value[i] == '\t')) ++i;
       if (i >= value.size()) break;
       if (value.substr(i, 4) == "none") {
         lengths.push_back(std::nan(""));
+        vectors.emplace_back();
         i += 4;
         continue;
       }
@@ -178,6 +267,7 @@ void parseField(Header& h, int line, const std::string& field, std::string_view 
       std::string_view inner = value.substr(i + 1, close - i - 1);
       double sum = 0.0;
       int components = 0;
+      std::vector<double> vector;
       while (true) {
         const std::size_t comma = inner.find(',');
         const std::string_view part = trim(inner.substr(0, comma));
@@ -185,6 +275,7 @@ void parseField(Header& h, int line, const std::string& field, std::string_view 
         if (!parseReal(part, c) || !std::isfinite(c))
           err("vector component " + excerpt(part) + " is not a finite number");
         sum += c * c;
+        vector.push_back(c);
         ++components;
         if (comma == std::string_view::npos) break;
         inner.remove_prefix(comma + 1);
@@ -198,9 +289,11 @@ void parseField(Header& h, int line, const std::string& field, std::string_view 
       const double length = std::sqrt(sum);
       if (!(length > 0.0) || !std::isfinite(length)) err("a space direction has zero or infinite length");
       lengths.push_back(length);
+      vectors.push_back(std::move(vector));
       i = close + 1;
     }
     h.directionLengths = std::move(lengths);
+    h.directions = std::move(vectors);
     h.directionsLine = line;
   } else if (field == "space dimension") {
     std::int64_t d = 0;
@@ -208,7 +301,41 @@ void parseField(Header& h, int line, const std::string& field, std::string_view 
     h.spaceDimension = int(d);
   } else if (field == "space") {
     // The named spaces (format.html "space"): the "-time" ones have a fourth axis.
-    h.spaceDimension = lower(std::string(value)).find("time") != std::string::npos ? 4 : 3;
+    NamedSpace named;
+    if (!parseSpace(std::string(value), named)) {
+      err("unknown space " + excerpt(value) +
+          " (NRRD names right-anterior-superior, left-anterior-superior, left-posterior-superior, scanner-xyz, "
+          "3D-right-handed, 3D-left-handed and their -time forms)");
+    }
+    h.spaceDimension = named.dimension;
+    h.space = named;
+  } else if (field == "space origin") {
+    // "(x,y,z)": where the centre of the first voxel is.
+    const std::string_view v = trim(value);
+    if (v.size() < 2 || v.front() != '(' || v.back() != ')') err("expected a vector '(x,y,z)', got " + excerpt(value));
+    std::vector<double> origin;
+    std::string_view inner = v.substr(1, v.size() - 2);
+    while (true) {
+      const std::size_t comma = inner.find(',');
+      const std::string_view part = trim(inner.substr(0, comma));
+      double c = 0.0;
+      if (!parseReal(part, c) || !std::isfinite(c)) err("component " + excerpt(part) + " is not a finite number");
+      origin.push_back(c);
+      if (comma == std::string_view::npos) break;
+      inner.remove_prefix(comma + 1);
+    }
+    const int expected = h.spaceDimension.value_or(3);
+    if (int(origin.size()) != expected) {
+      err("the origin has " + std::to_string(origin.size()) + " components; the space has " + std::to_string(expected) +
+          " dimensions");
+    }
+    h.spaceOrigin = std::move(origin);
+    h.spaceOriginLine = line;
+  } else if (field == "kinds") {
+    std::vector<std::string> kinds;
+    for (std::string_view w : words(value)) kinds.emplace_back(w);
+    h.kinds = std::move(kinds);
+    h.kindsLine = line;
   } else if (field == "data file" || field == "datafile") {
     if (value.empty()) err("no file name given");
     if (value == "LIST" || value.substr(0, 5) == "LIST " ||
@@ -346,8 +473,40 @@ DataLayout nrrdLayout(const std::string& path, bool allowDataOutsideHeaderFolder
                   std::to_string(dimension));
   }
 
+  if (h.kinds && h.kinds->size() != dimension) {
+    lineError(
+        h, h.kindsLine,
+        "field 'kinds': " + std::to_string(h.kinds->size()) + " kinds for dimension " + std::to_string(dimension));
+  }
+  if (dimension == 4) {
+    // The three spatial axes must come first (x fastest): a fourth axis last is a series of
+    // volumes (time, a list), read one at a time. A non-spatial axis first (a vector or colour
+    // per voxel, as for diffusion or RGB data) interleaves the values and is not a scalar volume.
+    auto spatialKind = [](const std::string& kind) {
+      const std::string k = lower(kind);
+      return k == "domain" || k == "space" || k == "???" || k == "none";
+    };
+    for (std::size_t i = 0; i < 3; ++i) {
+      const bool noDirection = !h.directions.empty() && h.directions[i].empty();
+      const bool otherKind = h.kinds && !spatialKind((*h.kinds)[i]);
+      if (noDirection || otherKind) {
+        lineError(h, otherKind ? h.kindsLine : h.directionsLine,
+                  "axis " + std::to_string(i) + " of the 4-D data is not spatial" +
+                      (otherKind ? " (kind '" + printable((*h.kinds)[i]) + "')" : " (space direction 'none')") +
+                      ": vvrt reads scalar volumes, and a 4-D file only with its non-spatial axis last");
+      }
+    }
+    if (!h.directions.empty() && !h.directions[3].empty()) {
+      lineError(h, h.directionsLine,
+                "field 'space directions': the fourth axis has a direction, so the data is not a series of "
+                "3-D volumes (its last entry must be 'none')");
+    }
+  }
+
   DataLayout layout;
   layout.type = *h.type;
+  layout.exactStream = true;
+  if (dimension == 4) layout.frames = static_cast<int>((*h.sizes)[3]);
   // Multi-byte data needs "endian"; a file without it was almost surely written little-endian.
   layout.bigEndian = h.bigEndian.value_or(false);
   for (int i = 0; i < 3; ++i) {
@@ -363,16 +522,38 @@ DataLayout nrrdLayout(const std::string& path, bool allowDataOutsideHeaderFolder
     layout.spacing[i] = float(s);
   }
   layout.gzip = *h.encoding == "gzip";
+  layout.bzip2 = *h.encoding == "bzip2";
   layout.lineSkip = static_cast<std::uint64_t>(h.lineSkip);
   if (h.byteSkip == -1) {
     // -1: the voxels are the last bytes of the file, which only means something uncompressed.
-    if (layout.gzip) fail(path, "'byte skip: -1' is only allowed with the raw encoding");
+    if (layout.gzip || layout.bzip2) fail(path, "'byte skip: -1' is only allowed with the raw encoding");
     layout.dataAtEnd = true;
   } else {
     layout.byteSkip = static_cast<std::uint64_t>(h.byteSkip);
   }
 
-  // 3. Where the data is: after the header, or in the data file (relative to the header).
+  // 3. The orientation: unit axis directions and the origin, in RAS for the anatomical spaces.
+  // A space of fewer than three dimensions (a 2-D space in a 3-D array) does not orient a volume.
+  if (!h.directions.empty() && h.spaceDimension.value_or(3) >= 3) {
+    VolumeOrientation& o = layout.orientation;
+    const glm::vec3 flip = h.space ? h.space->toRas : glm::vec3(1.0f);
+    o.known = true;
+    o.space = h.space ? (h.space->anatomical ? "RAS" : h.space->name) : "unnamed";
+    o.source = std::string("nrrd space directions") +
+               (h.space ? " (" + h.space->name + ")"
+                        : " (space dimension " + std::to_string(h.spaceDimension.value_or(3)) + ")");
+    for (int i = 0; i < 3; ++i) {
+      const std::vector<double>& d = h.directions[std::size_t(i)];
+      const double length = (*h.directionLengths)[std::size_t(i)];
+      for (int c = 0; c < 3 && c < int(d.size()); ++c) o.axes[i][c] = float(d[std::size_t(c)] / length) * flip[c];
+    }
+    if (h.spaceOrigin) {
+      for (int c = 0; c < 3 && c < int(h.spaceOrigin->size()); ++c)
+        o.origin[c] = float((*h.spaceOrigin)[std::size_t(c)]) * flip[c];
+    }
+  }
+
+  // 4. Where the data is: after the header, or in the data file (relative to the header).
   if (h.dataFile) {
     layout.dataPath = detachedDataPath(h, path, allowDataOutsideHeaderFolder);
     layout.dataName = layout.dataPath + " (data file of " + path + ")";

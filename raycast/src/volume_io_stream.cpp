@@ -1,5 +1,6 @@
 // The byte sources of every loader: a checked regular file (InputFile) and a stream over it from
-// an offset, plain or gzip/zlib inflated, with byte and line skipping (ByteStream). Corrupt or
+// an offset, plain, gzip/zlib inflated or bzip2 decompressed, with byte and line skipping
+// (ByteStream). Corrupt or
 // short compressed data is reported here; what the bytes mean is volume_io_common's.
 #include <algorithm>
 #include <cerrno>
@@ -8,6 +9,7 @@
 #include <limits>
 #include <system_error>
 
+#include <bzlib.h>
 #include <zlib.h>
 
 #include "volume_io_common.h"
@@ -68,9 +70,24 @@ struct ByteStream::Inflater {
   bool inputEnded = false;   // nothing more in the file
 };
 
-ByteStream::ByteStream(InputFile& file, std::uint64_t offset, bool gzip, std::string name)
-    : file_(file), gzip_(gzip), name_(std::move(name)) {
+struct ByteStream::Bunzipper {
+  bz_stream bz{};
+  std::vector<char> input = std::vector<char>(std::size_t(1) << 16);
+  bool streamEnded = false;  // the current bzip2 stream is complete
+  bool inputEnded = false;
+};
+
+ByteStream::ByteStream(InputFile& file, std::uint64_t offset, Compression compression, std::string name)
+    : file_(file), gzip_(compression == Compression::Gzip), name_(std::move(name)) {
   file_.seek(offset);
+  if (compression == Compression::Bzip2) {
+    bunzipper_ = new Bunzipper;
+    if (BZ2_bzDecompressInit(&bunzipper_->bz, 0, 0) != BZ_OK) {
+      delete bunzipper_;
+      bunzipper_ = nullptr;
+      fail(name_, "cannot initialise bzip2");
+    }
+  }
   if (gzip_) {
     inflater_ = new Inflater;
     // 15 + 32: a 32 KiB window with automatic gzip / zlib header detection.
@@ -87,6 +104,64 @@ ByteStream::~ByteStream() {
     inflateEnd(&inflater_->zs);
     delete inflater_;
   }
+  if (bunzipper_ != nullptr) {
+    BZ2_bzDecompressEnd(&bunzipper_->bz);
+    delete bunzipper_;
+  }
+}
+
+std::size_t ByteStream::bunzipSome(std::byte* dst, std::size_t n) {
+  Bunzipper& f = *bunzipper_;
+  bz_stream& bz = f.bz;
+  auto refill = [&] {
+    if (bz.avail_in > 0 || f.inputEnded) return;
+    const std::size_t got = file_.read(f.input.data(), f.input.size());
+    if (got == 0) f.inputEnded = true;
+    bz.next_in = f.input.data();
+    bz.avail_in = static_cast<unsigned>(got);
+  };
+  auto corrupt = [&](int ret) {
+    fail(name_, std::string("corrupt bzip2 data (") +
+                    (ret == BZ_DATA_ERROR_MAGIC ? "not bzip2: no 'BZh' signature"
+                     : ret == BZ_MEM_ERROR      ? "out of memory"
+                                                : "damaged block") +
+                    ")");
+  };
+  std::size_t produced = 0;
+  while (produced < n) {
+    if (f.streamEnded) {
+      // Concatenated streams (as pbzip2 writes) continue the data; anything else is ignored.
+      refill();
+      if (bz.avail_in == 0 || bz.next_in[0] != 'B') break;
+      // A fresh decoder for the next stream, fed the input already read.
+      char* const nextIn = bz.next_in;
+      const unsigned availIn = bz.avail_in;
+      BZ2_bzDecompressEnd(&bz);
+      bz = bz_stream{};
+      const int init = BZ2_bzDecompressInit(&bz, 0, 0);
+      if (init != BZ_OK) corrupt(init);
+      bz.next_in = nextIn;
+      bz.avail_in = availIn;
+      f.streamEnded = false;
+    }
+    refill();
+    if (bz.avail_in == 0) break;  // the compressed data ended early: the caller reports it
+    const std::size_t want = std::min<std::size_t>(n - produced, std::size_t(1) << 30);
+    bz.next_out = reinterpret_cast<char*>(dst + produced);
+    bz.avail_out = static_cast<unsigned>(want);
+    const unsigned inBefore = bz.avail_in;
+    const int ret = BZ2_bzDecompress(&bz);
+    const std::size_t out = want - bz.avail_out;
+    produced += out;
+    if (ret == BZ_STREAM_END) {
+      f.streamEnded = true;
+    } else if (ret != BZ_OK) {
+      corrupt(ret);
+    } else if (out == 0 && bz.avail_in == inBefore && bz.avail_in > 0) {
+      corrupt(BZ_DATA_ERROR);  // no progress with input at hand
+    }
+  }
+  return produced;
 }
 
 std::size_t ByteStream::inflateSome(std::byte* dst, std::size_t n) {
@@ -131,6 +206,7 @@ std::size_t ByteStream::inflateSome(std::byte* dst, std::size_t n) {
 }
 
 std::size_t ByteStream::readSome(std::byte* dst, std::size_t n) {
+  if (bunzipper_ != nullptr) return bunzipSome(dst, n);
   return gzip_ ? inflateSome(dst, n) : file_.read(dst, n);
 }
 

@@ -468,9 +468,9 @@ TEST_F(VolumeIo, NrrdBadHeadersNameTheFileAndTheLine) {
       {"NRRX0004\ntype: uchar\n", {":1:", "magic"}},
       {"\x89PNG\r\n\x1a\n", {":1:", "magic"}},
       {"NRRD0004\ntype: uchar\nthis is not a field\n", {":3:", "field"}},
-      {"NRRD0004\ntype: double\ndimension: 3\nsizes: 5 4 3\nencoding: raw\n", {":2:", "double", "type"}},
-      {"NRRD0004\ntype: uchar\ndimension: 3\nsizes: 5 4 3\nencoding: bzip2\n", {":5:", "bzip2", "encoding"}},
-      {"NRRD0004\ntype: uchar\ndimension: 4\nsizes: 1 5 4 3\nencoding: raw\n", {":3:", "dimension 4"}},
+      {"NRRD0004\ntype: quad\ndimension: 3\nsizes: 5 4 3\nencoding: raw\n", {":2:", "quad", "type"}},
+      {"NRRD0004\ntype: uchar\ndimension: 3\nsizes: 5 4 3\nencoding: hex\n", {":5:", "hex", "encoding"}},
+      {"NRRD0004\ntype: uchar\ndimension: 2\nsizes: 5 4\nencoding: raw\n", {":3:", "dimension 2"}},
       {"NRRD0004\ntype: uchar\ndimension: 3\nsizes: 5 4\nencoding: raw\n", {":4:", "sizes"}},
       {"NRRD0004\ntype: uchar\ndimension: 3\nsizes: 5 -4 3\nencoding: raw\n", {":4:", "sizes", "-4"}},
       {"NRRD0004\ntype: uchar\ndimension: 3\nsizes: 5 4 x\nencoding: raw\n", {":4:", "sizes"}},
@@ -657,9 +657,9 @@ TEST_F(VolumeIo, NiftiBadHeadersNameTheFileAndTheField) {
   NiftiSpec base;
   base.dim = {3, 4, 4, 4, 1, 1, 1, 1};
   NiftiSpec s = base;
-  s.dim = {4, 4, 4, 4, 3, 1, 1, 1};
-  with("time.nii", s, {"4-D volumes are not supported", "dim[4] = 3"});
-  with("time.nii.gz", s, {"4-D volumes are not supported"}, true);
+  s.dim = {5, 4, 4, 4, 1, 3, 1, 1};
+  with("vector.nii", s, {"dim[5] = 3", "scalar"});
+  with("vector.nii.gz", s, {"dim[5] = 3"}, true);
   s = base;
   s.dim = {2, 4, 4, 1, 1, 1, 1, 1};
   with("flat.nii", s, {"dim[0] = 2"});

@@ -14,6 +14,20 @@ namespace vvrt {
 
 enum class DType { UInt8, UInt16, Int16, Float32 };
 
+// Where the grid lies in the space the file names (NIfTI sform/qform, NRRD "space", "space
+// directions", "space origin"), carried as the file gives it; placement does not use it yet.
+// Convention (docs/formats.md): anatomical spaces are converted to RAS (+x right, +y anterior,
+// +z superior, millimetres as the file has them); axes(:,i) is the unit direction of voxel
+// index axis i (x, y, z in the grid's own order), origin the position of voxel (0,0,0)'s
+// centre. Spacing stays Volume::spacing().
+struct VolumeOrientation {
+  bool known = false;    // false: the file says nothing (raw, NIfTI codes 0, NRRD without a space)
+  std::string space;     // "RAS" when anatomical; else the file's own name ("scanner-xyz", ...)
+  std::string source;    // where it came from: "sform (scanner)", "qform (aligned)", "nrrd", ...
+  glm::mat3 axes{1.0f};  // columns: unit direction of index axes 0, 1, 2
+  glm::vec3 origin{0.0f};
+};
+
 const char* toString(DType type);
 // Parses "uint8", "uint16", "int16", "float32" (and the aliases u8, u16, i16, f32, float).
 // Returns false for anything else.
@@ -80,6 +94,11 @@ class Volume {
   // Free text: where the volume came from ("file.raw", "builtin:marschner-lobb").
   std::string name;
   std::size_t sanitizedVoxels = 0;  // NaN/Inf voxels replaced at load
+  // A file with several volumes (4-D NIfTI, a NRRD with a fourth axis): how many, and which one
+  // this is (VolumeLayoutHints::frame).
+  int frameCount = 1;
+  int frame = 0;
+  VolumeOrientation orientation;
 
  private:
   void updateDensityMap();

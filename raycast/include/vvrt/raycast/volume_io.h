@@ -1,7 +1,7 @@
 // Reading volumes from files: headerless raw (layout given, read from the file name, or from a
-// JSON sidecar NAME.raw.json), NRRD (raw and gzip encodings, attached and detached headers) and
-// NIfTI-1 (.nii / .nii.gz, through niftilib). Every failure throws VolumeError whose message
-// names the file and what is wrong; nothing here crashes or hangs on bad input.
+// JSON sidecar NAME.raw.json), NRRD (raw, gzip and bzip2 encodings, attached and detached
+// headers) and NIfTI-1 and NIfTI-2 (.nii / .nii.gz, through niftilib); docs/formats.md. Every failure throws
+// VolumeError whose message names the file and what is wrong; nothing here crashes or hangs on bad input.
 #pragma once
 
 #include <atomic>
@@ -26,6 +26,9 @@ struct VolumeLayoutHints {
   std::optional<bool> bigEndian;
   std::optional<glm::vec3> spacing;
   std::optional<glm::vec2> valueRange;  // for int16 / float32 normalisation
+  // Which volume of a 4-D file (0 first); a 3-D file has only volume 0. Unset: volume 0, and
+  // the volume's frameCount tells the caller there were more.
+  std::optional<int> frame;
 };
 
 struct VolumeLoadOptions {
