@@ -55,9 +55,7 @@ void addDesktopFlags(CLI::App& app, Action& action) {
           throw InputError("--stereo: expected off, sbs or anaglyph, got '" + f.stereo + "'");
         }
         Scene scene = buildScene(f.scene);
-        VolumeLoadOptions loadOptions;
-        loadOptions.allowDataOutsideHeaderFolder = flags->scene.allowDataOutside;
-        auto volume = std::make_shared<const Volume>(loadSceneVolume(scene.volume, loadOptions));
+        auto volume = std::make_shared<const Volume>(loadFlagVolume(scene, f.scene));
         if (f.scene.eye.empty() && f.scene.target.empty()) scene.camera = engine::observerCameraFor(scene, *volume);
         std::vector<std::unique_ptr<engine::DesktopExtension>> owned;
         std::vector<engine::DesktopExtension*> extensions;

@@ -61,6 +61,29 @@ void checkRenderFlags(const RenderFlags& f) {
   }
 }
 
+// The volume as --stats reports it: what was loaded, and what the file says about it that the
+// render does not use yet (which frame of several, the orientation in patient space).
+nlohmann::json volumeStats(const Volume& volume) {
+  nlohmann::json v{{"name", volume.name},
+                   {"dims", {volume.dims().x, volume.dims().y, volume.dims().z}},
+                   {"spacing", {volume.spacing().x, volume.spacing().y, volume.spacing().z}},
+                   {"dtype", toString(volume.dtype())},
+                   {"bytes", volume.bytes()},
+                   {"sanitized_voxels", volume.sanitizedVoxels},
+                   {"frame", volume.frame},
+                   {"frame_count", volume.frameCount}};
+  const VolumeOrientation& o = volume.orientation;
+  if (o.known) {
+    nlohmann::json axes = nlohmann::json::array();
+    for (int i = 0; i < 3; ++i) axes.push_back({o.axes[i].x, o.axes[i].y, o.axes[i].z});
+    v["orientation"] = {
+        {"space", o.space}, {"source", o.source}, {"axes", axes}, {"origin", {o.origin.x, o.origin.y, o.origin.z}}};
+  } else {
+    v["orientation"] = nullptr;
+  }
+  return v;
+}
+
 int renderWithGl(const RenderFlags& f, const Scene& scene, const Volume& volume, double loadMs) {
   const engine::GlImage image = engine::renderVolumeHeadless(scene, volume, {}, f.frames, f.glFilter == "hardware");
   writePngRgb8(f.out, image.width, image.height, image.rgb);
@@ -71,7 +94,7 @@ int renderWithGl(const RenderFlags& f, const Scene& scene, const Volume& volume,
                      {"load_ms", loadMs},
                      {"rays", std::uint64_t(image.width) * std::uint64_t(image.height)},
                      {"gl", image.glInfo},
-                     {"volume", {{"name", volume.name}, {"bytes", volume.bytes()}}},
+                     {"volume", volumeStats(volume)},
                      {"image", {{"width", image.width}, {"height", image.height}, {"path", f.out}}}};
     writeFileAtomic(f.stats, j.dump(2) + "\n");
   }
@@ -161,12 +184,7 @@ void addRenderCommand(CLI::App& app, Action& action) {
             {"threads", stats.threads},
             {"bytes", stats.bytes},
             {"simd", toString(stats.simdPath)},
-            {"volume",
-             {{"name", volume.name},
-              {"dims", {volume.dims().x, volume.dims().y, volume.dims().z}},
-              {"dtype", toString(volume.dtype())},
-              {"bytes", volume.bytes()},
-              {"sanitized_voxels", volume.sanitizedVoxels}}},
+            {"volume", volumeStats(volume)},
             {"image", {{"width", image.width}, {"height", image.height}, {"path", f.out}}}};
         writeFileAtomic(f.stats, j.dump(2) + "\n");
       }

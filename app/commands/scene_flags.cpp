@@ -10,6 +10,7 @@
 #include <sstream>
 #include <vector>
 
+#include "vvrt/app/commands/asset_dir.h"
 #include "vvrt/app/commands/commands.h"
 #include "vvrt/raycast/error.h"
 
@@ -109,6 +110,7 @@ void addSceneFlags(CLI::App& c, SceneFlags& f, const std::string& cameraHelp) {
   c.add_option("--dtype", f.dtype, "raw voxel type: uint8, uint16, int16, float32")->check(kNonEmpty);
   c.add_option("--endian", f.endian, "raw byte order: little or big")->check(kNonEmpty);
   c.add_option("--spacing", f.spacing, "voxel spacing SX,SY,SZ")->check(kNonEmpty);
+  c.add_option("--frame", f.frame, "which volume of a 4-D file (NIfTI time series, 4-D NRRD), 0 first");
   c.add_option("--tf", f.tf, "transfer function: FILE.json ({\"points\": [[d,r,g,b,a],...]}) or preset:NAME")
       ->check(kNonEmpty);
   c.add_option("--compositing", f.compositing, "accumulate, average, maximum or first")->check(kNonEmpty);
@@ -132,7 +134,7 @@ void addSceneFlags(CLI::App& c, SceneFlags& f, const std::string& cameraHelp) {
 }
 
 Scene buildScene(const SceneFlags& f, bool flagsMoveVirtualCamera) {
-  Scene s = f.scene.empty() ? defaultScene(VVRT_ASSET_DIR) : loadScene(f.scene);
+  Scene s = f.scene.empty() ? defaultScene(assetDir()) : loadScene(f.scene);
   if (!f.volume.empty()) {
     VolumeSource fresh;
     fresh.source = f.volume;
@@ -167,6 +169,12 @@ Scene buildScene(const SceneFlags& f, bool flagsMoveVirtualCamera) {
     const glm::vec3 sp = parseVec3(f.spacing, "--spacing");
     if (!(sp.x > 0 && sp.y > 0 && sp.z > 0)) throw UsageError("--spacing: must be positive, got '" + f.spacing + "'");
     s.volume.hints.spacing = sp;
+  }
+  if (f.frame) {
+    if (*f.frame < 0 || *f.frame > kMaxVolumeFrame)
+      throw UsageError("--frame: must be 0 (the first volume) or more, got " + std::to_string(*f.frame));
+    if (builtin) throw UsageError("--frame: a builtin volume has a single frame");
+    s.volume.hints.frame = *f.frame;
   }
   if (!f.tf.empty()) {
     s.transferFunction =
@@ -230,6 +238,10 @@ Volume loadFlagVolume(const Scene& scene, const SceneFlags& flags) {
   VolumeLoadOptions options;
   options.allowDataOutsideHeaderFolder = flags.allowDataOutside;
   Volume volume = loadSceneVolume(scene.volume, options);
+  if (volume.frameCount > 1 && !scene.volume.hints.frame) {
+    std::cerr << "vvrt: " << volume.name << " holds " << volume.frameCount << " volumes (4-D); showing volume 0 ("
+              << "--frame N, or volume.frame in a scene, picks another)\n";
+  }
   if (volume.sanitizedVoxels > 0) {
     std::cerr << "vvrt: " << volume.name << ": " << volume.sanitizedVoxels << " NaN/Inf voxels set to density 0\n";
   }

@@ -16,6 +16,7 @@ struct SceneFlags {
   std::string volume, dims, dtype, endian, spacing, tf, compositing, ert, lighting, opacityCorrection, jitter;
   std::string eye, target, up, size, background;
   std::optional<float> step, cutoff, iso, fov;
+  std::optional<int> frame;       // --frame: which volume of a 4-D file
   bool allowDataOutside = false;  // --allow-data-outside (VolumeLoadOptions)
 };
 

@@ -212,6 +212,12 @@ Scene sceneFromJson(const std::string& text, const std::string& where, const std
       v.vector("range", range);
       s.volume.hints.valueRange = range;
     }
+    if (v.has("frame")) {
+      // Which volume of a 4-D file; checked against the file when it is loaded.
+      int frame = 0;
+      v.integer("frame", frame, 0, kMaxVolumeFrame);
+      s.volume.hints.frame = frame;
+    }
     v.finish();
   }
 
@@ -321,6 +327,7 @@ std::string sceneToJson(const Scene& s) {
   if (h.bigEndian) v["endian"] = *h.bigEndian ? "big" : "little";
   if (h.spacing) v["spacing"] = vec(*h.spacing);
   if (h.valueRange) v["range"] = {h.valueRange->x, h.valueRange->y};
+  if (h.frame) v["frame"] = *h.frame;
   j["volume"] = v;
   j["transfer_function"] = json::parse(s.transferFunction.toJson());
   const RenderSettings& rs = s.render;

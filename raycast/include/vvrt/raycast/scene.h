@@ -19,6 +19,7 @@ constexpr int kMaxImageSide = 16384;
 constexpr int kMaxVirtualScreenPixels = 64;
 constexpr int kMaxSegmentsLimit = 1 << 18;      // render.max_segments: samples per ray
 constexpr int kMaxVolumeSide = 1 << 16;         // volume.dims, each axis
+constexpr int kMaxVolumeFrame = (1 << 30);      // volume.frame (the file's count bounds it further)
 constexpr float kMaxCoordinate = 1e6f;          // camera, light and model positions (world units)
 constexpr float kMaxLightCoefficient = 100.0f;  // ambient, diffuse, specular
 constexpr float kMaxShininess = 1e4f;
