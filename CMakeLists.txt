@@ -38,6 +38,10 @@ add_subdirectory(engine)
 add_subdirectory(xr)
 add_subdirectory(ui)
 add_subdirectory(app)  # the composition root: the command line and main, on top of all of them
+# Install rules and the .deb (scripts/package.sh). `install` and cpack take what is built rather
+# than building the tests and benchmarks first.
+set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY ON)
+add_subdirectory(packaging)
 
 if(VVRT_BUILD_TESTS)
   enable_testing()

@@ -8,7 +8,7 @@ vvrt_module_include_root(vvrt_app app "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(vvrt_app
   PUBLIC vvrt::raycast vvrt::engine vvrt::xr vvrt::ui
   PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json vvrt_stb)
-target_compile_definitions(vvrt_app PRIVATE VVRT_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
+target_compile_definitions(vvrt_app PRIVATE VVRT_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets" VVRT_VERSION="${PROJECT_VERSION}")
 vvrt_target_warnings(vvrt_app)
 
 add_executable(vvrt main.cpp)

@@ -88,6 +88,16 @@ endforeach()
 # It runs the vvrt program itself (under qemu-x86_64, as a CPU without AVX2).
 add_dependencies(app_test_vvrt_without_avx2 vvrt)
 
+# The .deb (scripts/package.sh): built, its file list checked, unpacked into a temporary root
+# and run from there (label package; not in -L unit). Not in the sanitizer build: a package is
+# made from a release build.
+if(NOT VVRT_SANITIZE)
+  add_test(NAME package.deb COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/package/test_package.sh" "${PROJECT_SOURCE_DIR}"
+                                    "${PROJECT_BINARY_DIR}")
+  # Serial: it runs the build tool on this build folder (a no-op when everything is built).
+  set_tests_properties(package.deb PROPERTIES LABELS package TIMEOUT 600 RUN_SERIAL TRUE)
+endif()
+
 add_subdirectory(fuzz)  # libFuzzer targets, only with -DVVRT_FUZZ=ON and clang
 
 if(VVRT_BUILD_BENCHMARKS)

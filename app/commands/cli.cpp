@@ -3,6 +3,7 @@
 #include "vvrt/app/commands/cli.h"
 
 #include <iostream>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
@@ -15,6 +16,7 @@ namespace vvrt::cli {
 int run(int argc, char** argv) {
   CLI::App app{"VVRT — Virtual Volume Raycaster: how volume raycasting turns a voxel grid into an image"};
   app.require_subcommand(0, 1);
+  app.set_version_flag("--version", std::string("vvrt ") + VVRT_VERSION);
   Action action;
   addDesktopFlags(app, action);
   addRenderCommand(app, action);

@@ -1,5 +1,6 @@
 // Wiring of the ui module into the desktop window (desktop_plugins.h): the panels are on by
 // default in the window; --no-ui leaves the bare scene (and the window's own keys) alone.
+#include "vvrt/app/commands/asset_dir.h"
 #include "vvrt/app/commands/desktop_plugins.h"
 #include "vvrt/ui/desktop_ui_extension.h"
 
@@ -15,7 +16,7 @@ class Plugin final : public DesktopPlugin {
   std::unique_ptr<engine::DesktopExtension> create(const Scene&, engine::DesktopOptions&) override {
     if (noUi_) return nullptr;
     ui::UiOptions options;
-    options.assetDir = VVRT_ASSET_DIR;
+    options.assetDir = assetDir();
     options.showTutorial = !noTutorial_;
     return std::make_unique<ui::DesktopUiExtension>(options);
   }
