@@ -7,6 +7,11 @@ out=$2
 command -v help2man >/dev/null || { echo "man_page.sh: needs help2man (sudo apt-get install help2man)" >&2; exit 1; }
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
+# Run as plain `vvrt` (through PATH), so that the usage lines say "vvrt", not the build path.
+mkdir "$work/bin"
+ln -s "$(realpath "$vvrt")" "$work/bin/vvrt"
+export PATH="$work/bin:$PATH"
+vvrt=vvrt
 {
   for command in render trace bench; do
     echo "[COMMAND: vvrt $command]"
@@ -31,6 +36,7 @@ The documentation in the source tree: docs/cli.md (every flag), docs/scene-forma
 docs/formats.md (the volume files vvrt reads).
 TEXT
 } > "$work/vvrt.h2m"
-help2man --no-info --no-discard-stderr --section=1 --name="volume raycasting teaching tool" \
+help2man --no-info --locale=C.UTF-8 --no-discard-stderr --section=1 --name="volume raycasting teaching tool" \
   --include="$work/vvrt.h2m" --output="$work/vvrt.1" "$vvrt"
-gzip -9n -c "$work/vvrt.1" > "$out"
+# The help text is UTF-8 (an em dash): read so by help2man (--locale), and declared for man-db.
+{ echo "'\\\" -*- coding: UTF-8 -*-"; cat "$work/vvrt.1"; } | gzip -9n -c > "$out"

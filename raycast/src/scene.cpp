@@ -364,6 +364,10 @@ void saveScene(const std::string& path, const Scene& scene) { writeFileAtomic(pa
 
 Volume loadSceneVolume(const VolumeSource& source, const VolumeLoadOptions& options) {
   if (source.source.rfind("builtin:", 0) == 0) {
+    if (source.hints.frame && *source.hints.frame != 0) {
+      throw VolumeError(source.source + ": volume.frame " + std::to_string(*source.hints.frame) +
+                        " is out of range: a builtin volume has only volume 0");
+    }
     Volume v = makeBuiltinVolume(source.source.substr(8), source.builtinDims);
     if (source.hints.spacing) v.setSpacing(*source.hints.spacing);
     return v;

@@ -610,6 +610,13 @@ TEST_F(VolumeIoFormats, SceneFrameFieldIsStrictAndRoundTrips) {
       EXPECT_NE(std::string(e.what()).find("volume.frame"), std::string::npos) << e.what();
     }
   }
+  // A builtin has only volume 0.
+  VolumeSource builtin;
+  builtin.source = "builtin:sphere";
+  builtin.hints.frame = 1;
+  EXPECT_THROW((void)loadSceneVolume(builtin), VolumeError);
+  builtin.hints.frame = 0;
+  EXPECT_EQ(loadSceneVolume(builtin).frameCount, 1);
   // The frame reaches the loader through the scene.
   const std::size_t n = 8;
   std::vector<std::uint8_t> all;
