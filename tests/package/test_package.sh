@@ -57,7 +57,7 @@ grep -q "$root/usr/share/vvrt/.*mni152_t1_197x233x189_uint8.nii.gz" <<<"$name" |
 # 4. The man page holds the top level and the subcommands' flags.
 zcat "$root/usr/share/man/man1/vvrt.1.gz" > vvrt.1
 grep -q '^\.TH VVRT' vvrt.1 || fail "man page header"
-grep -q 'COMMAND: vvrt render' vvrt.1 || fail "man page lacks the render command"
+grep -qi '^\.SH "COMMAND: VVRT RENDER"' vvrt.1 || fail "man page lacks the render command"
 grep -q -- '--frame' vvrt.1 || fail "man page lacks --frame"
 if command -v man >/dev/null; then
   MANWIDTH=80 man -l vvrt.1 2>&1 | grep -q "volume raycasting teaching tool" || fail "man -l cannot show it"
