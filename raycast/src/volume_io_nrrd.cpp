@@ -545,11 +545,12 @@ DataLayout nrrdLayout(const std::string& path, bool allowDataOutsideHeaderFolder
     for (int i = 0; i < 3; ++i) {
       const std::vector<double>& d = h.directions[std::size_t(i)];
       const double length = (*h.directionLengths)[std::size_t(i)];
-      for (int c = 0; c < 3 && c < int(d.size()); ++c) o.axes[i][c] = float(d[std::size_t(c)] / length) * flip[c];
+      for (int c = 0; c < 3 && c < int(d.size()); ++c)
+        o.axes[i][c] = float(d[std::size_t(c)] / length) * flip[c] + 0.0f;  // + 0: no -0 in reports
     }
     if (h.spaceOrigin) {
       for (int c = 0; c < 3 && c < int(h.spaceOrigin->size()); ++c)
-        o.origin[c] = float((*h.spaceOrigin)[std::size_t(c)]) * flip[c];
+        o.origin[c] = float((*h.spaceOrigin)[std::size_t(c)]) * flip[c] + 0.0f;
     }
   }
 
