@@ -496,10 +496,17 @@ DataLayout nrrdLayout(const std::string& path, bool allowDataOutsideHeaderFolder
                       ": vvrt reads scalar volumes, and a 4-D file only with its non-spatial axis last");
       }
     }
+    // The series axis has no direction ('none'), or in a "-time" space one along time only
+    // ((0,0,0,dt)); a spatial component would make it a fourth spatial axis.
     if (!h.directions.empty() && !h.directions[3].empty()) {
-      lineError(h, h.directionsLine,
-                "field 'space directions': the fourth axis has a direction, so the data is not a series of "
-                "3-D volumes (its last entry must be 'none')");
+      const std::vector<double>& d = h.directions[3];
+      const bool spatial = std::any_of(d.begin(), d.begin() + std::min<std::ptrdiff_t>(3, std::ptrdiff_t(d.size())),
+                                       [](double c) { return c != 0.0; });
+      if (spatial) {
+        lineError(h, h.directionsLine,
+                  "field 'space directions': the fourth axis points in space, so the data is not a series of "
+                  "3-D volumes (its entry must be 'none', or along time only in a -time space)");
+      }
     }
   }
 

@@ -446,6 +446,8 @@ TEST_F(VolumeIoFormats, FourDNiftiLoadsOneVolumeAtATime) {
   expectVoxels(v2, std::vector<std::uint8_t>(all.begin() + 3 * n, all.end()));
 }
 
+void expectOrientation(const Volume& v, const std::string& space, const glm::mat3& axes, glm::vec3 origin);
+
 TEST_F(VolumeIoFormats, FourDNrrdWithTheSeriesAxisLast) {
   const auto all = pattern<std::uint16_t>(kCount * 3);
   const std::string data = bytesOf(all, false);
@@ -463,6 +465,23 @@ TEST_F(VolumeIoFormats, FourDNrrdWithTheSeriesAxisLast) {
                  std::vector<std::uint16_t>(all.begin() + kCount, all.begin() + 2 * kCount));
     loadError(path, {"volume 3 is out of range", "3 volumes"}, frameOption(3));
   }
+  // A -time space: the series axis may have a direction along time only.
+  const std::string rast =
+      write("rast.nrrd", nrrd("ushort", "raw", false,
+                              "space: RAST\nspace directions: (2,0,0,0) (0,2,0,0) (0,0,2,0) (0,0,0,1.5)\n"
+                              "space origin: (1,2,3,0)\n",
+                              "5 4 3 3") +
+                             "\n" + data);
+  const Volume t = loadVolume(rast, frameOption(2));
+  EXPECT_EQ(t.frameCount, 3);
+  EXPECT_EQ(t.spacing(), glm::vec3(2.0f));
+  expectOrientation(t, "RAS", glm::mat3(1.0f), glm::vec3(1, 2, 3));
+  expectVoxels(t, std::vector<std::uint16_t>(all.begin() + 2 * kCount, all.end()));
+  loadError(write("spatial.nrrd",
+                  nrrd("ushort", "raw", false,
+                       "space: RAST\nspace directions: (2,0,0,0) (0,2,0,0) (0,0,2,0) (1,0,0,1)\n", "5 4 3 3") +
+                      "\n" + data),
+            {":8:", "fourth axis points in space"});
   // A vector or colour per voxel (the non-spatial axis first) is not a series of volumes.
   loadError(write("rgb.nrrd",
                   nrrd("ushort", "raw", false, "kinds: RGB-color domain domain domain\n", "3 5 4 3") + "\n" + data),
