@@ -34,6 +34,8 @@ SceneViewImage renderSceneView(const Scene& scene, std::shared_ptr<const Volume>
       size, gl::DepthFormat::Depth24,
       {"cannot create an OpenGL context for the scene view", "cannot create the scene view's render target"});
   FrameRenderer renderer;
+  // A headless image: the camera's near cut (RENDERING.md §3), not the views' near plane.
+  renderer.volume().setNearCut(scene.camera.nearCut);
   LiveScene live(scene, std::move(volume));
   live.animation.setSettings({false});  // the whole picture
   const std::vector<View> views = desktopViews(scene.camera, size, stereo, eyeSeparation);

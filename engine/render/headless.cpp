@@ -78,6 +78,8 @@ GlImage renderVolumeHeadless(const Scene& scene, const Volume& volume, const Hea
   pass.setVolume(volume);
   pass.setTransferFunction(scene.transferFunction);
   pass.setSettings(scene.render, scene.model);
+  // Rays start at the eye, cut only by the camera's near cut (RENDERING.md §3), as on the CPU.
+  pass.setNearCut(scene.camera.nearCut);
   if (!pass.program().usable())
     throw InputError("--backend gl: the raycasting shader did not build: " + pass.program().lastError());
   GeometryInput input;

@@ -43,6 +43,8 @@ void VolumePass::setFilter(VolumeFilter filter) {
 
 VolumeFilter VolumePass::filter() const { return filterable_ ? filter_ : VolumeFilter::Exact; }
 
+void VolumePass::setNearCut(std::optional<float> distance) { nearCut_ = distance; }
+
 namespace {
 // The shader sources: the embedded copies, or — when VVRT_SHADER_DIR names a folder holding
 // raycast_prelude.glsl, raycast_core.glsl and volume_pass.frag — those files, so a developer can
@@ -82,7 +84,19 @@ void setMarchUniforms(gl::ShaderProgram& p, const MarchParamsOf<float>& P) {
   p.setUniform("cellDims", P.cellDims);
   p.setUniform("jitter", P.jitter ? 1 : 0);
   p.setUniform("nearCut", P.nearCut);
+  p.setUniform("clipPlaneCount", P.clipPlaneCount);
+  for (int i = 0; i < P.clipPlaneCount; ++i) {
+    p.setUniform("clipPlanes[" + std::to_string(i) + "]", P.clipPlanes[i]);
+  }
+  p.setUniform("clipBox", P.clipBox ? 1 : 0);
+  p.setUniform("clipBoxRow0", P.clipBoxRow0);
+  p.setUniform("clipBoxRow1", P.clipBoxRow1);
+  p.setUniform("clipBoxRow2", P.clipBoxRow2);
+  p.setUniform("clipBoxOffset", P.clipBoxOffset);
+  p.setUniform("clipBoxHalf", P.clipBoxHalf);
 }
+
+static_assert(kMaxClipPlanes == VVRT_MAX_CLIP_PLANES, "the settings' plane limit is the core's");
 }  // namespace
 
 std::string VolumePass::programDefines() const {
@@ -245,11 +259,13 @@ bool VolumePass::draw(const View& view, const GeometryInput& geometry) {
     p.setUniform("tanOffset", glm::vec2(float(P[2][0] / P[0][0]), float(P[2][1] / P[1][1])));
     // Eye-space z_e = −P[3][2] / (ndc_z + P[2][2]); the shader wants the distance −z_e in front.
     p.setUniform("depthTerms", glm::vec2(float(P[2][2]), float(P[3][2])));
-    p.setUniform("zNear", float(P[3][2] / (P[2][2] - 1.0)));
   }
   p.setUniform("inverseModel", inverseModel);
   p.setUniform("viewport", view.viewport);
-  setMarchUniforms(p, marchParams<MarchParamsOf<float>>(settings_, shape_, model_, cells_.get()));
+  MarchParamsOf<float> march = marchParams<MarchParamsOf<float>>(settings_, shape_, model_, cells_.get());
+  // The near cut as set, or the view's near plane (eye-space distance n = P[3][2]/(P[2][2] − 1)).
+  march.nearCut = nearCut_ ? *nearCut_ : float(double(view.projection[3][2]) / (double(view.projection[2][2]) - 1.0));
+  setMarchUniforms(p, march);
 
   glViewport(view.viewport.x, view.viewport.y, view.viewport.z, view.viewport.w);
   glDisable(GL_DEPTH_TEST);

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <glm/glm.hpp>
@@ -58,6 +59,10 @@ class VolumePass {
   void setSettings(const RenderSettings& settings, const ModelTransform& model);
   void setFilter(VolumeFilter filter);
   VolumeFilter filter() const;  // the one in effect (Exact for int16)
+  // The near cut of RENDERING.md §3 (rays start at the eye and are cut at n along the view axis):
+  // a distance n ≥ 0, as the CPU tracer's Camera::nearCut (headless renders: the camera's, 0
+  // unless given), or none (the default, for live views) to cut at each view's near plane.
+  void setNearCut(std::optional<float> distance);
 
   // Draws the volume for `view` into the bound framebuffer (the view's viewport), over
   // `geometry`. Returns false (and draws nothing) when there is no usable program or volume.
@@ -88,6 +93,7 @@ class VolumePass {
   bool hasTable_ = false;
   RenderSettings settings_;
   ModelTransform model_;
+  std::optional<float> nearCut_;
 };
 
 }  // namespace vvrt::engine

@@ -39,7 +39,6 @@ uniform vec3 cameraForward;
 uniform vec2 tanScale;    // x, y tangent per NDC unit (1/P[0][0], 1/P[1][1])
 uniform vec2 tanOffset;   // asymmetric frusta: P[2][0]/P[0][0], P[2][1]/P[1][1]
 uniform vec2 depthTerms;  // P[2][2], P[3][2]: NDC depth → eye distance along the view axis
-uniform float zNear;
 uniform mat4 inverseModel;       // world → box space
 uniform ivec4 viewport;          // x, y, width, height in the target
 
@@ -64,7 +63,15 @@ uniform bool skipEmpty;
 uniform int cellSize;
 uniform ivec3 cellDims;
 uniform bool jitter;
-uniform float nearCut;
+uniform float nearCut;  // §3: 0 for headless renders unless given; a live view's near plane
+uniform int clipPlaneCount;
+uniform vec4 clipPlanes[VVRT_MAX_CLIP_PLANES];
+uniform bool clipBox;
+uniform vec3 clipBoxRow0;
+uniform vec3 clipBoxRow1;
+uniform vec3 clipBoxRow2;
+uniform vec3 clipBoxOffset;
+uniform vec3 clipBoxHalf;
 
 out vec4 fragColor;
 
@@ -134,12 +141,12 @@ void main() {
   ivec2 local = ivec2(gl_FragCoord.xy) - ivec2(viewport.x, viewport.y);
   vec2 ndc = (vec2(local) + vec2(0.5f)) / vec2(float(viewport.z), float(viewport.w)) * 2.0f - vec2(1.0f);
 
-  // The pixel's ray: from the eye through the pixel centre. It starts at the near plane, so a
-  // camera inside the volume sees what is in front of it.
+  // The pixel's ray: from the eye through the pixel centre, t measured from the eye as on the CPU
+  // (RENDERING.md §3); the near cut, when there is one, is the core's (enterBox), so a camera
+  // inside the volume samples the same grid as the tracer.
   vec3 D = normalize(cameraRight * (ndc.x * tanScale.x + tanOffset.x) + cameraUp * (ndc.y * tanScale.y + tanOffset.y) +
                      cameraForward);
   float cosine = dot(D, cameraForward);
-  float tNearPlane = zNear / cosine;
 
   // Geometry behind (§4): its depth unprojected to a world point and measured along the ray.
   float tGeometry = VVRT_BIG;
@@ -151,7 +158,7 @@ void main() {
       behind = texelFetch(geometryColor, local, 0).xyz;
       // Window depth → eye-space distance along the view axis → distance along this ray.
       float axial = depthTerms.y / (depth * 2.0f - 1.0f + depthTerms.x);
-      if (useGeometryDepth) tGeometry = axial / cosine - tNearPlane;
+      if (useGeometryDepth) tGeometry = axial / cosine;
     }
   }
   // The geometry's depth goes on into the target, so transparent geometry drawn after the
@@ -182,9 +189,16 @@ void main() {
   P.cellDims = cellDims;
   P.jitter = jitter;
   P.nearCut = nearCut;
+  P.clipPlaneCount = clipPlaneCount;
+  P.clipPlanes = clipPlanes;
+  P.clipBox = clipBox;
+  P.clipBoxRow0 = clipBoxRow0;
+  P.clipBoxRow1 = clipBoxRow1;
+  P.clipBoxRow2 = clipBoxRow2;
+  P.clipBoxOffset = clipBoxOffset;
+  P.clipBoxHalf = clipBoxHalf;
 
-  // The ray starts on the near plane already (above): t = 0 there.
-  vec4 originBox = inverseModel * vec4(eyeWorld + D * tNearPlane, 1.0f);
+  vec4 originBox = inverseModel * vec4(eyeWorld, 1.0f);
   vec3 dirBox = mat3(inverseModel) * D;
   RayResult R = marchRay(boxRay(vec3(originBox.x, originBox.y, originBox.z), dirBox, cosine, tGeometry), P);
   fragColor = vec4(finalPixel(R, behind), 1.0f);

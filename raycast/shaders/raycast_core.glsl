@@ -1,7 +1,7 @@
 // raycast_core.glsl — the raycasting model of RENDERING.md, one small function per step.
 //
-// Read it top to bottom: the ray and its entry into the box (§3), the voxel coordinate and the
-// trilinear reconstruction (§2), the segments and their samples (§4), the transfer function and
+// Read it top to bottom: the ray and its entry into the box (§3), clipping (§9), the voxel
+// coordinate and the trilinear reconstruction (§2), the segments and their samples (§4), the transfer function and
 // opacity correction (§5), lighting (§7), one compositing step per method (§6), termination, the
 // final pixel (§7); then empty-space skipping, the batch of samples, and marchRay, which only
 // drives those steps along a ray.
@@ -41,6 +41,8 @@
 // A finite stand-in for infinity: GLSL has no portable infinity literal, and finite values keep
 // 0·∞ from ever appearing in the slab test.
 #define VVRT_BIG 1e30f
+// Clip planes a scene may hold (§9; VTK's limit).
+#define VVRT_MAX_CLIP_PLANES 6
 // Samples per batch of the march (§4 order is kept; see sampleBatch and marchRay).
 #ifndef VVRT_BATCH
 #define VVRT_BATCH 8
@@ -78,8 +80,20 @@ struct MarchParams {
   // paths see the same pattern. Off: the grid starts at t0 (RENDERING.md §4).
   bool jitter;
   // Near cut (§3): rays start no nearer than n along the view axis, t0 ≥ n/(D·F). 0: no cut
-  // (the headless renders; the live view starts its rays on its near plane instead).
+  // (the headless renders unless told; a live view may set its near plane).
   real nearCut;
+  // Clipping (§9), in box space. Plane i < clipPlaneCount keeps the points p with
+  // dot(n_i, p) ≤ c_i, clipPlanes[i] = (n_i, c_i). The clip box (when clipBox) keeps the points
+  // whose box-local coordinate q = (dot(clipBoxRow0, p), dot(clipBoxRow1, p),
+  // dot(clipBoxRow2, p)) + clipBoxOffset lies within ±clipBoxHalf.
+  int clipPlaneCount;
+  vec4 clipPlanes[VVRT_MAX_CLIP_PLANES];
+  bool clipBox;
+  vec3 clipBoxRow0;
+  vec3 clipBoxRow1;
+  vec3 clipBoxRow2;
+  vec3 clipBoxOffset;
+  vec3 clipBoxHalf;
 };
 
 // A ray in box space: point = origin + t·dir with t a world distance (dir = M⁻¹·D, not
@@ -110,9 +124,10 @@ struct SampleRecord {
 struct RayResult {
   vec3 C;              // premultiplied colour
   real A;              // opacity
-  bool hitBox;         // the ray met the box (before any geometry cut)
-  real t0;             // entry distance (≥ 0)
-  real t1;             // exit distance, after the geometry cut
+  bool hitBox;         // the ray met the box (before any geometry cut or clipping)
+  bool clipped;        // clipping (§9) shortened or removed the marched interval
+  real t0;             // entry distance (≥ 0), after the near cut and clipping
+  real t1;             // exit distance, after the geometry cut and clipping
   int segments;        // N
   int samplesTaken;    // samples evaluated (< N after early termination or skipped empty space)
   int terminatedAt;    // sample after which the ray stopped (Accumulate: A ≥ cutoff; First: the
@@ -229,15 +244,67 @@ struct RaySpan {
   real t0;
   real t1;
   bool hitBox;
+  bool clipped;  // clipping (§9) moved t0 or t1
 };
 
 RaySpan enterBox(IN_REF(Ray) ray, IN_REF(MarchParams) P) {
   vec2 slab = intersectBox(ray.origin, ray.dir, P.boxMin, P.boxMax);
   RaySpan span;
   span.hitBox = slab.y > slab.x;
+  span.clipped = false;
   span.t0 = slab.x;
   if (P.nearCut > real(0.0f)) span.t0 = max(span.t0, P.nearCut / ray.cosine);
   span.t1 = min(slab.y, ray.tGeometry);
+  return span;
+}
+
+// =============================================================================================
+// §9 Clipping: the marched interval intersected with each kept region
+// =============================================================================================
+
+// The span cut to [from, to] (an empty span when they do not meet it); clipped says whether it
+// changed.
+RaySpan cutSpan(RaySpan span, real from, real to) {
+  real t0 = max(span.t0, from);
+  real t1 = min(span.t1, to);
+  span.clipped = span.clipped || t0 > span.t0 || t1 < span.t1;
+  span.t0 = t0;
+  span.t1 = t1;
+  return span;
+}
+
+// The half-space dot(n, p) ≤ c, plane = (n, c): the ray crosses the plane at t = (c − n·o)/(n·d)
+// and runs out of the half-space there (n·d > 0: the interval ends) or into it (n·d < 0: it
+// begins). A ray parallel to the plane keeps all of its interval (origin kept, on the plane
+// counts) or none.
+RaySpan clipToPlane(RaySpan span, IN_REF(Ray) ray, vec4 plane) {
+  vec3 n = vec3(plane.x, plane.y, plane.z);
+  real along = dot(n, ray.dir);
+  real room = plane.w - dot(n, ray.origin);  // ≥ 0: the origin is kept
+  if (along == real(0.0f)) {
+    if (room < real(0.0f)) return cutSpan(span, span.t0, -VVRT_BIG);
+    return span;
+  }
+  real t = room / along;
+  if (along > real(0.0f)) return cutSpan(span, -VVRT_BIG, t);
+  return cutSpan(span, t, VVRT_BIG);
+}
+
+// The clip box: the ray in the box's own frame (an affine map, so t stays the world distance)
+// against its slabs. One interval, the box being convex.
+RaySpan clipToBox(RaySpan span, IN_REF(Ray) ray, IN_REF(MarchParams) P) {
+  vec3 o = vec3(dot(P.clipBoxRow0, ray.origin), dot(P.clipBoxRow1, ray.origin), dot(P.clipBoxRow2, ray.origin)) +
+           P.clipBoxOffset;
+  vec3 d = vec3(dot(P.clipBoxRow0, ray.dir), dot(P.clipBoxRow1, ray.dir), dot(P.clipBoxRow2, ray.dir));
+  vec2 slab = intersectBox(o, d, -P.clipBoxHalf, P.clipBoxHalf);
+  return cutSpan(span, slab.x, slab.y);
+}
+
+// Every plane, then the box: the samples (§4) are placed on what remains, from its start.
+RaySpan clipSpan(RaySpan span, IN_REF(Ray) ray, IN_REF(MarchParams) P) {
+  if (!(span.t1 > span.t0)) return span;  // nothing to clip (and a miss is not "clipped")
+  for (int i = 0; i < P.clipPlaneCount; ++i) span = clipToPlane(span, ray, P.clipPlanes[i]);
+  if (P.clipBox) span = clipToBox(span, ray, P);
   return span;
 }
 
@@ -772,6 +839,7 @@ RayResult rayResult(IN_REF(RaySpan) span, IN_REF(Composite) s) {
   R.C = s.C;
   R.A = s.A;
   R.hitBox = span.hitBox;
+  R.clipped = span.clipped;
   R.t0 = span.t0;
   R.t1 = span.t1;
   R.segments = 0;
@@ -790,7 +858,7 @@ RayResult rayResult(IN_REF(RaySpan) span, IN_REF(Composite) s) {
 // of the batch is dropped).
 // =============================================================================================
 RayResult marchRay(Ray ray, MarchParams P) {
-  RaySpan span = enterBox(ray, P);
+  RaySpan span = clipSpan(enterBox(ray, P), ray, P);
   Composite s = startComposite();
   if (!(span.t1 > span.t0)) return rayResult(span, s);
   Segments S = placeSegments(ray, span, P);

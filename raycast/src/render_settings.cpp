@@ -31,6 +31,30 @@ void RenderSettings::validate() const {
   require(std::isfinite(shininess) && shininess > 0.0f, "shininess must be positive");
   require(!pointLight || finite3(*pointLight), "point light position must be finite");
   require(maxSegments >= 1, "maxSegments must be at least 1");
+  require(clipPlanes.size() <= std::size_t(kMaxClipPlanes),
+          "at most " + std::to_string(kMaxClipPlanes) + " clip planes, got " + std::to_string(clipPlanes.size()));
+  for (std::size_t i = 0; i < clipPlanes.size(); ++i) {
+    const ClipPlane& p = clipPlanes[i];
+    const std::string name = "clip plane " + std::to_string(i + 1);
+    require(finite3(p.normal) && std::isfinite(p.offset), name + ": normal and offset must be finite");
+    // In double: the length of a float vector can overflow or underflow in float.
+    require(glm::length(glm::dvec3(p.normal)) > 0.0, name + ": the normal is zero (it must give a direction)");
+  }
+  if (clipBox) {
+    const ClipBox& b = *clipBox;
+    require(finite3(b.min) && finite3(b.max) && finite3(b.rotationDegrees),
+            "clip box: min, max and rotation must be finite");
+    require(b.min.x < b.max.x && b.min.y < b.max.y && b.min.z < b.max.z,
+            "clip box: min must be below max on every axis (an inverted or flat box keeps nothing)");
+  }
+}
+
+glm::mat3 ClipBox::rotation() const {
+  glm::mat4 m(1.0f);
+  m = glm::rotate(m, glm::radians(rotationDegrees.z), glm::vec3(0, 0, 1));
+  m = glm::rotate(m, glm::radians(rotationDegrees.y), glm::vec3(0, 1, 0));
+  m = glm::rotate(m, glm::radians(rotationDegrees.x), glm::vec3(1, 0, 0));
+  return glm::mat3(m);
 }
 
 void Camera::validate() const {
@@ -42,6 +66,8 @@ void Camera::validate() const {
   require(glm::length(R) > 1e-6f, "camera: up is parallel to the view direction (RENDERING.md §3)");
   require(std::isfinite(fovDegrees) && fovDegrees > 0.0f && fovDegrees < 180.0f,
           "camera: fov must be in (0, 180) degrees, got " + std::to_string(fovDegrees));
+  require(std::isfinite(nearCut) && nearCut >= 0.0f,
+          "camera: the near cut must be a distance of 0 or more, got " + std::to_string(nearCut));
 }
 
 glm::mat4 ModelTransform::matrix() const {

@@ -25,6 +25,8 @@
 
 namespace vvrt {
 
+static_assert(kMaxClipPlanes == VVRT_MAX_CLIP_PLANES, "the settings' plane limit is the core's");
+
 namespace VVRT_SIMD_NS {
 struct Isa {};
 }  // namespace VVRT_SIMD_NS
@@ -202,7 +204,7 @@ struct MarchOutput {
   glm::vec<3, Real> C;
   Real A;
   glm::vec<3, Real> pixel;  // the core's finalPixel over `behind`
-  bool hitBox, capped, surfaceHit;
+  bool hitBox, clipped, capped, surfaceHit;
   Real t0, t1, tHit;
   int segments, samplesTaken, terminatedAt;
 };
@@ -212,6 +214,19 @@ Real finiteDistance(Real t) {
   return std::isfinite(t) ? std::min(t, Real(1e30)) : Real(1e30);
 }
 
+template <class P, class Real>
+P withNearCut(P params, Real nearCut) {
+  params.nearCut = nearCut;
+  return params;
+}
+
+// D·F for a ray with a near cut; 1 (unread by the core) without one.
+template <class Real>
+Real nearCosine(const glm::vec<3, Real>& unitDirection, const NearCut& near) {
+  if (!(near.distance > 0.0f)) return Real(1);
+  return glm::dot(unitDirection, glm::normalize(glm::vec<3, Real>(near.axis)));
+}
+
 }  // namespace
 
 // Builds, once, everything a march needs that does not depend on the ray (the voxel source for
@@ -219,7 +234,7 @@ Real finiteDistance(Real t) {
 // f(marchOne) with marchOne(origin, direction, tGeometry, behind) → MarchOutput<Real>. An image render
 // calls this once per worker, so the per-ray cost is the march alone.
 template <class Isa, class Real, class Sink, class F>
-decltype(auto) Tracer::withMarcher(Sink* sink, bool skipEmpty, F&& f) const {
+decltype(auto) Tracer::withMarcher(Sink* sink, bool skipEmpty, float nearCut, F&& f) const {
   using vec3 = glm::vec<3, Real>;
   using mat4 = glm::mat<4, 4, Real>;
   const mat4 inv(inverseModel_);
@@ -230,24 +245,18 @@ decltype(auto) Tracer::withMarcher(Sink* sink, bool skipEmpty, F&& f) const {
     const bool skipping = skipEmpty && !emptyFlags_.empty();
     Kernel kernel(source, table_.data(), sink, skipping ? emptyFlags_.data() : nullptr,
                   skipping ? cells_->cellDims() : glm::ivec3(0), tableAlphas_.data());
-    const auto P = marchParams<typename Kernel::MarchParams>(settings_, VolumeShape::of(volume_), modelTransform_,
-                                                             skipping ? cells_.get() : nullptr);
-    auto marchOne = [&](const vec3& origin, const vec3& direction, Real tGeometry, const vec3& behind) {
+    const auto P0 = marchParams<typename Kernel::MarchParams>(settings_, VolumeShape::of(volume_), modelTransform_,
+                                                              skipping ? cells_.get() : nullptr);
+    const auto P = withNearCut(P0, Real(nearCut));
+    // cosine: D·F, the ray against the camera's view axis (read only with a near cut, §3).
+    auto marchOne = [&](const vec3& origin, const vec3& direction, Real tGeometry, const vec3& behind, Real cosine) {
       const vec3 boxOrigin = vec3(inv * glm::vec<4, Real>(origin, Real(1)));
       const vec3 boxDir = invLinear * direction;
-      // No near cut (nearCut = 0, RENDERING.md §3), so no view axis is needed: D·F = 1.
-      const auto R = kernel.marchRay(kernel.boxRay(boxOrigin, boxDir, Real(1), finiteDistance(tGeometry)), P);
-      return MarchOutput<Real>{R.C,
-                               R.A,
-                               kernel.finalPixel(R, behind),
-                               R.hitBox,
-                               R.capped,
-                               R.surfaceHit,
-                               R.t0,
-                               R.t1,
-                               R.tHit,
-                               R.segments,
-                               R.samplesTaken,
+      const auto R = kernel.marchRay(kernel.boxRay(boxOrigin, boxDir, cosine, finiteDistance(tGeometry)), P);
+      return MarchOutput<Real>{R.C,           R.A,        kernel.finalPixel(R, behind),
+                               R.hitBox,      R.clipped,  R.capped,
+                               R.surfaceHit,  R.t0,       R.t1,
+                               R.tHit,        R.segments, R.samplesTaken,
                                R.terminatedAt};
     };
     return f(marchOne);
@@ -283,20 +292,23 @@ decltype(auto) Tracer::withMarcher(Sink* sink, bool skipEmpty, F&& f) const {
 
 template <class Isa, class Real, class Sink>
 auto Tracer::march(const glm::vec<3, Real>& origin, const glm::vec<3, Real>& direction, Real tGeometry,
-                   const glm::vec<3, Real>& behind, Sink* sink, bool skipEmpty) const {
-  return withMarcher<Isa, Real, Sink>(sink, skipEmpty,
-                                      [&](auto& marchOne) { return marchOne(origin, direction, tGeometry, behind); });
+                   const glm::vec<3, Real>& behind, Sink* sink, const NearCut& near) const {
+  return withMarcher<Isa, Real, Sink>(sink, false, near.distance, [&](auto& marchOne) {
+    return marchOne(origin, direction, tGeometry, behind, nearCosine(direction, near));
+  });
 }
 
 template <class Isa>
-RayRecord Tracer::traceIn(glm::vec3 origin, glm::vec3 direction, float tGeometry, glm::vec3 behind) const {
+RayRecord Tracer::traceIn(glm::vec3 origin, glm::vec3 direction, float tGeometry, glm::vec3 behind,
+                          NearCut near) const {
   RayRecord rec;
   rec.origin = origin;
   rec.direction = glm::normalize(direction);
   RecordSink sink{&rec.samples, model_};
   const glm::vec3 B = behind.x >= 0.0f ? behind : settings_.background;
-  const auto R = march<Isa, float, RecordSink>(origin, rec.direction, tGeometry, B, &sink);
+  const auto R = march<Isa, float, RecordSink>(origin, rec.direction, tGeometry, B, &sink, near);
   rec.hitBox = R.hitBox;
+  rec.clipped = R.clipped;
   rec.t0 = R.t0;
   rec.t1 = R.t1;
   rec.entry = origin + rec.direction * R.t0;
@@ -313,10 +325,10 @@ RayRecord Tracer::traceIn(glm::vec3 origin, glm::vec3 direction, float tGeometry
 }
 
 template <class Isa, class Real>
-RayValue<Real> Tracer::castIn(const glm::vec<3, Real>& origin, const glm::vec<3, Real>& direction,
-                              Real tGeometry) const {
+RayValue<Real> Tracer::castIn(const glm::vec<3, Real>& origin, const glm::vec<3, Real>& direction, Real tGeometry,
+                              NearCut near) const {
   const auto R = march<Isa, Real, void>(origin, glm::normalize(direction), tGeometry,
-                                        glm::vec<3, Real>(settings_.background), nullptr);
+                                        glm::vec<3, Real>(settings_.background), nullptr, near);
   RayValue<Real> v;
   v.C = R.C;
   v.A = R.A;
@@ -348,13 +360,14 @@ Image Tracer::renderIn(const Camera& camera, int width, int height, const ImageR
 
   // The camera's frame once per image (§3); per pixel only the direction.
   const CameraFrame frame(camera);
+  const bool nearCut = camera.nearCut > 0.0f;
 
   std::atomic<int> nextTile{0}, tilesDone{0};
   // Per-thread totals, written once per worker (not per ray: neighbouring counters of two
   // threads share a cache line).
   std::vector<std::uint64_t> samples(std::size_t(threads), 0), capped(std::size_t(threads), 0);
   auto worker = [&](int id) {
-    withMarcher<Isa, float, void>(nullptr, skipEmpty, [&](auto& marchOne) {
+    withMarcher<Isa, float, void>(nullptr, skipEmpty, camera.nearCut, [&](auto& marchOne) {
       std::uint64_t samplesHere = 0, cappedHere = 0;
       for (;;) {
         if (options.cancel && options.cancel->load()) break;
@@ -372,7 +385,7 @@ Image Tracer::renderIn(const Camera& camera, int width, int height, const ImageR
                 (options.geometry.color && options.geometry.distance && std::isfinite(options.geometry.distance[i]))
                     ? options.geometry.color[i]
                     : settings_.background;
-            const auto R = marchOne(camera.eye, D, tGeom, B);
+            const auto R = marchOne(camera.eye, D, tGeom, B, nearCut ? glm::dot(D, frame.F) : 1.0f);
             image.pixels[i] = R.pixel;
             samplesHere += std::uint64_t(R.samplesTaken);
             cappedHere += R.capped ? 1u : 0u;

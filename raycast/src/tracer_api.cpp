@@ -2,6 +2,7 @@
 // construction, the empty-space set-up, and the public calls, each handed to the copy of the
 // march (tracer.cpp) for this tracer's SimdPath.
 #include <chrono>
+#include <limits>
 #include <string>
 
 #include "vvrt/raycast/camera_frame.h"
@@ -70,16 +71,16 @@ bool Tracer::prepareSkipping(double& prepareMs) const {
   return true;
 }
 
-RayRecord Tracer::trace(glm::vec3 origin, glm::vec3 direction, float tGeometry, glm::vec3 behind) const {
-  return (this->*path_->trace)(origin, direction, tGeometry, behind);
+RayRecord Tracer::trace(glm::vec3 origin, glm::vec3 direction, float tGeometry, glm::vec3 behind, NearCut near) const {
+  return (this->*path_->trace)(origin, direction, tGeometry, behind, near);
 }
 
-RayValue<float> Tracer::cast(glm::vec3 origin, glm::vec3 direction, float tGeometry) const {
-  return (this->*path_->cast)(origin, direction, tGeometry);
+RayValue<float> Tracer::cast(glm::vec3 origin, glm::vec3 direction, float tGeometry, NearCut near) const {
+  return (this->*path_->cast)(origin, direction, tGeometry, near);
 }
 
-RayValue<double> Tracer::castDouble(glm::dvec3 origin, glm::dvec3 direction, double tGeometry) const {
-  return (this->*path_->castDouble)(origin, direction, tGeometry);
+RayValue<double> Tracer::castDouble(glm::dvec3 origin, glm::dvec3 direction, double tGeometry, NearCut near) const {
+  return (this->*path_->castDouble)(origin, direction, tGeometry, near);
 }
 
 Image Tracer::render(const Camera& camera, int width, int height, const ImageRenderOptions& options,
@@ -98,7 +99,8 @@ void Tracer::pixelRay(const Camera& camera, int width, int height, int px, int p
 RayRecord Tracer::tracePixel(const Camera& camera, int width, int height, int px, int py) const {
   glm::vec3 o, d;
   pixelRay(camera, width, height, px, py, o, d);
-  return trace(o, d);
+  return trace(o, d, std::numeric_limits<float>::infinity(), glm::vec3(-1.0f),
+               NearCut{camera.nearCut, CameraFrame(camera).F});
 }
 
 std::vector<RayRecord> Tracer::traceScreen(const Camera& camera, int width, int height) const {

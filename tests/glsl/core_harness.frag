@@ -76,6 +76,14 @@ void main() {
   P.cellDims = textureSize(emptyCellTexture, 0);
   P.jitter = true;
   P.nearCut = 0.05f;
+  P.clipPlaneCount = 1;
+  P.clipPlanes[0] = vec4(0.0f, 0.0f, 1.0f, 0.2f);
+  P.clipBox = true;
+  P.clipBoxRow0 = vec3(1.0f, 0.0f, 0.0f);
+  P.clipBoxRow1 = vec3(0.0f, 1.0f, 0.0f);
+  P.clipBoxRow2 = vec3(0.0f, 0.0f, 1.0f);
+  P.clipBoxOffset = vec3(0.0f);
+  P.clipBoxHalf = vec3(0.4f);
   vec3 dir = inverseModelRotation * normalize(rayDirectionWorld);
   RayResult R = marchRay(boxRay(eyeBox, dir, 1.0f, VVRT_BIG), P);
   fragColor = vec4(finalPixel(R, vec3(0.68f)), 1.0f);

@@ -11,9 +11,12 @@
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -108,7 +111,7 @@ Agreement compare(const std::vector<std::uint8_t>& gl, const std::vector<std::ui
 
 // ---- the two paths ----------------------------------------------------------------------------
 
-Camera goldenCamera() {
+[[maybe_unused]] Camera goldenCamera() {
   Camera c;
   c.eye = glm::vec3(1.6f, 1.1f, 1.9f);
   c.target = glm::vec3(0.0f);
@@ -116,10 +119,40 @@ Camera goldenCamera() {
   return c;
 }
 
-Image renderCpu(const Volume& volume, const TransferFunction& tf, const RenderSettings& settings,
-                const Camera& camera) {
-  const Tracer tracer(volume, tf, settings);
+// The camera's image on the CPU (with its near cut).
+Image renderCpu(const Volume& volume, const TransferFunction& tf, const RenderSettings& settings, const Camera& camera,
+                const ModelTransform& model = {}) {
+  const Tracer tracer(volume, tf, settings, model);
   return tracer.render(camera, kSize, kSize);
+}
+
+// A view's image (kSize², top row first) on the CPU, ray by ray: each pixel's direction as the
+// live raycaster forms it from the view (volume_pass.frag: the camera basis and the projection's
+// tangents, so asymmetric stereo frusta too), the near cut `nearCut` along the view axis.
+[[maybe_unused]] Image renderCpuView(const Volume& volume, const TransferFunction& tf, const RenderSettings& settings,
+                                     const View& view, float nearCut, const ModelTransform& model = {}) {
+  const Tracer tracer(volume, tf, settings, model);
+  const glm::dmat4 inverseView = glm::inverse(glm::dmat4(view.view));
+  const glm::dmat4 P(view.projection);
+  const glm::vec3 R(glm::normalize(glm::dvec3(inverseView[0]))), U(glm::normalize(glm::dvec3(inverseView[1])));
+  const glm::vec3 F(-glm::normalize(glm::dvec3(inverseView[2])));
+  const glm::vec2 tanScale(float(1.0 / P[0][0]), float(1.0 / P[1][1]));
+  const glm::vec2 tanOffset(float(P[2][0] / P[0][0]), float(P[2][1] / P[1][1]));
+  const glm::vec3 eye = view.eyePosition();
+  const int w = view.viewport.z, h = view.viewport.w;
+  Image image(w, h);
+  for (int py = 0; py < h; ++py) {
+    for (int px = 0; px < w; ++px) {
+      const int gy = h - 1 - py;  // GL's rows count from the bottom
+      const glm::vec2 ndc =
+          (glm::vec2(float(px), float(gy)) + glm::vec2(0.5f)) / glm::vec2(float(w), float(h)) * 2.0f - glm::vec2(1.0f);
+      const glm::vec3 D =
+          glm::normalize(R * (ndc.x * tanScale.x + tanOffset.x) + U * (ndc.y * tanScale.y + tanOffset.y) + F);
+      const RayValue<float> v = tracer.cast(eye, D, std::numeric_limits<float>::infinity(), NearCut{nearCut, F});
+      image.pixels[std::size_t(py) * std::size_t(w) + std::size_t(px)] = v.pixel;
+    }
+  }
+  return image;
 }
 
 // Pixels whose CPU value moves by more than 1/255 (any channel, clamped display values) when an
@@ -128,8 +161,11 @@ Image renderCpu(const Volume& volume, const TransferFunction& tf, const RenderSe
 // of the GL path's own ray error), the iso value (First) and the cutoff (early termination).
 // Moving the eye alone would not do: the camera pivots about the target, so the rays near the
 // middle of the image hardly move.
-std::vector<bool> knifeEdgePixels(const Volume& volume, const TransferFunction& tf, const RenderSettings& settings,
-                                  const Camera& camera, const Image& reference) {
+// `render` draws the CPU image of a (moved) camera with (moved) settings; knifeEdgePixels below
+// is this with the camera's own image.
+using CpuRender = std::function<Image(const Camera&, const RenderSettings&)>;
+std::vector<bool> knifeEdgePixelsOf(const CpuRender& renderCpuImage, const RenderSettings& settings,
+                                    const Camera& camera, const Image& reference) {
   std::vector<bool> exempt(reference.pixels.size(), false);
   auto mark = [&](const Image& moved) {
     for (std::size_t i = 0; i < exempt.size(); ++i) {
@@ -144,25 +180,32 @@ std::vector<bool> knifeEdgePixels(const Volume& volume, const TransferFunction& 
       Camera translated = camera;
       translated.eye += offset;
       translated.target += offset;
-      mark(renderCpu(volume, tf, settings, translated));
+      mark(renderCpuImage(translated, settings));
       Camera turned = camera;
       turned.target += offset;
-      mark(renderCpu(volume, tf, settings, turned));
+      mark(renderCpuImage(turned, settings));
     }
   }
   for (const float sign : {1.0f, -1.0f}) {
     if (settings.compositing == Compositing::First) {
       RenderSettings s = settings;
       s.isoValue += sign * kPerturbation;
-      mark(renderCpu(volume, tf, s, camera));
+      mark(renderCpuImage(camera, s));
     }
     if (settings.compositing == Compositing::Accumulate && settings.earlyTermination) {
       RenderSettings s = settings;
       s.opacityCutoff += sign * kPerturbation;
-      mark(renderCpu(volume, tf, s, camera));
+      mark(renderCpuImage(camera, s));
     }
   }
   return exempt;
+}
+
+[[maybe_unused]] std::vector<bool> knifeEdgePixels(const Volume& volume, const TransferFunction& tf,
+                                                   const RenderSettings& settings, const Camera& camera,
+                                                   const Image& reference, const ModelTransform& model = {}) {
+  return knifeEdgePixelsOf([&](const Camera& c, const RenderSettings& s) { return renderCpu(volume, tf, s, c, model); },
+                           settings, camera, reference);
 }
 
 // One context, one target and one VolumePass for the whole program.
@@ -176,8 +219,17 @@ class GlHarness {
   const std::string& error() const { return error_; }
   std::string info() const { return context_ ? context_->info().toString() : ""; }
 
+  // The camera's image, with its near cut (as renderVolumeHeadless draws it).
   std::vector<std::uint8_t> render(const Volume& volume, const TransferFunction& tf, const RenderSettings& settings,
-                                   const Camera& camera, VolumeFilter filter) {
+                                   const Camera& camera, VolumeFilter filter, const ModelTransform& model = {}) {
+    const View view = pinholeView(camera.eye, camera.target, camera.up, camera.fovDegrees, glm::ivec2(kSize));
+    return renderView(volume, tf, settings, view, filter, camera.nearCut, model);
+  }
+  // Any view of kSize² (a stereo eye: an asymmetric frustum) with the near cut `nearCut`, or with
+  // none to cut at the view's near plane (what live views do).
+  std::vector<std::uint8_t> renderView(const Volume& volume, const TransferFunction& tf, const RenderSettings& settings,
+                                       const View& view, VolumeFilter filter, std::optional<float> nearCut,
+                                       const ModelTransform& model = {}) {
     context_->makeCurrent();
     pass_->setFilter(filter);
     if (uploaded_ != &volume) {
@@ -185,13 +237,13 @@ class GlHarness {
       uploaded_ = &volume;
     }
     pass_->setTransferFunction(tf);
-    pass_->setSettings(settings, {});
+    pass_->setSettings(settings, model);
+    pass_->setNearCut(nearCut);
     if (!pass_->program().usable()) {
       ADD_FAILURE() << "the raycasting program did not build: " << pass_->program().lastError();
       return {};
     }
     target_->bind();
-    const View view = pinholeView(camera.eye, camera.target, camera.up, camera.fovDegrees, glm::ivec2(kSize));
     EXPECT_TRUE(pass_->draw(view, GeometryInput{}));
     glFinish();
     return target_->readPixelsRgb8();

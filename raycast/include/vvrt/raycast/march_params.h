@@ -5,6 +5,10 @@
 // kernel (float, double) has its own MarchParams type.
 #pragma once
 
+#include <algorithm>
+#include <cstddef>
+#include <type_traits>
+
 #include <glm/glm.hpp>
 
 #include "vvrt/raycast/macro_cells.h"
@@ -21,8 +25,44 @@ struct VolumeShape {
   static VolumeShape of(const Volume& volume);
 };
 
+// Clipping (§9): the settings' world-space planes and box carried into box space, where the
+// march runs. With world = M·p, M = [A | T]: a plane n·x ≤ c (n made unit) becomes
+// (Aᵀn)·p ≤ c − n·T, and the box's own coordinate R_bᵀ(x − centre) becomes
+// (R_bᵀA)·p + R_bᵀ(T − centre). Worked in double, rounded once.
+template <class MarchParams>
+void setClipParams(MarchParams& P, const RenderSettings& s, const ModelTransform& model) {
+  using Real = decltype(MarchParams::dt);
+  using vec3 = decltype(MarchParams::boxMin);
+  using vec4 = std::remove_cvref_t<decltype(P.clipPlanes[0])>;
+  const glm::dmat4 M(model.matrix());
+  const glm::dmat3 A(M);
+  const glm::dvec3 T(M[3]);
+  const std::size_t planes = std::min(s.clipPlanes.size(), std::size_t(kMaxClipPlanes));  // validate() says so
+  P.clipPlaneCount = int(planes);
+  for (std::size_t i = 0; i < planes; ++i) {
+    const glm::dvec3 normal(s.clipPlanes[i].normal);
+    const double length = glm::length(normal);
+    const glm::dvec3 n = normal / length;
+    const double c = double(s.clipPlanes[i].offset) / length;
+    P.clipPlanes[i] = vec4(vec3(glm::transpose(A) * n), Real(c - glm::dot(n, T)));
+  }
+  P.clipBox = s.clipBox.has_value();
+  if (P.clipBox) {
+    const ClipBox& b = *s.clipBox;
+    const glm::dvec3 lo(b.min), hi(b.max);
+    const glm::dmat3 inverseRotation = glm::transpose(glm::dmat3(b.rotation()));
+    const glm::dmat3 Q = inverseRotation * A;
+    // Rows of Q (glm is column-major: Q[column][row]).
+    P.clipBoxRow0 = vec3(glm::dvec3(Q[0][0], Q[1][0], Q[2][0]));
+    P.clipBoxRow1 = vec3(glm::dvec3(Q[0][1], Q[1][1], Q[2][1]));
+    P.clipBoxRow2 = vec3(glm::dvec3(Q[0][2], Q[1][2], Q[2][2]));
+    P.clipBoxOffset = vec3(inverseRotation * (T - 0.5 * (lo + hi)));
+    P.clipBoxHalf = vec3(0.5 * (hi - lo));
+  }
+}
+
 // `cells`: the macro cells to skip empty space with, or null (no skipping). Accumulate only, and
-// only with settings.skipEmptySpace. No near cut (nearCut = 0).
+// only with settings.skipEmptySpace. No near cut (nearCut = 0: the caller sets a camera's).
 template <class MarchParams>
 MarchParams marchParams(const RenderSettings& s, const VolumeShape& volume, const ModelTransform& model,
                         const MacroCellGrid* cells = nullptr) {
@@ -57,6 +97,7 @@ MarchParams marchParams(const RenderSettings& s, const VolumeShape& volume, cons
   P.cellDims = P.skipEmpty ? cells->cellDims() : glm::ivec3(1);
   P.jitter = s.jitter;
   P.nearCut = Real(0);
+  setClipParams(P, s, model);
   return P;
 }
 

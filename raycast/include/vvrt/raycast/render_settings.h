@@ -4,6 +4,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <glm/glm.hpp>
 #include <glm/gtc/quaternion.hpp>
@@ -13,6 +14,28 @@ namespace vvrt {
 enum class Compositing { Accumulate = 0, Average = 1, Maximum = 2, First = 3 };  // = VVRT_* in the core
 const char* toString(Compositing c);
 bool parseCompositing(const std::string& text, Compositing& out);
+
+// Clipping (RENDERING.md §9), in world space. At most kMaxClipPlanes planes (as VTK); the core's
+// VVRT_MAX_CLIP_PLANES is the same number.
+constexpr int kMaxClipPlanes = 6;
+
+// Keeps the half-space normal·x ≤ offset. Any non-zero normal: the half-space does not depend on
+// its length (the march uses normal/|normal| and offset/|normal|).
+struct ClipPlane {
+  glm::vec3 normal{0.0f, 0.0f, 1.0f};
+  float offset = 0.0f;
+  bool operator==(const ClipPlane&) const = default;
+};
+
+// Keeps the box [min, max] (world, axis aligned), turned about its centre by rotationDegrees
+// (X, then Y, then Z, as the model transform).
+struct ClipBox {
+  glm::vec3 min{-0.5f};
+  glm::vec3 max{0.5f};
+  glm::vec3 rotationDegrees{0.0f};
+  glm::mat3 rotation() const;
+  bool operator==(const ClipBox&) const = default;
+};
 
 struct RenderSettings {
   Compositing compositing = Compositing::Accumulate;
@@ -36,6 +59,10 @@ struct RenderSettings {
   // the volume through (the same in both eyes and on both paths; RENDERING.md §4). Breaks the
   // wood-grain rings of fixed-step sampling into noise.
   bool jitter = false;
+  // Clipping (§9): the marched interval of every ray is cut to the kept region. Geometry is not
+  // clipped.
+  std::vector<ClipPlane> clipPlanes;
+  std::optional<ClipBox> clipBox;
 
   // Throws SceneError naming the first bad field.
   void validate() const;
@@ -47,6 +74,9 @@ struct Camera {
   glm::vec3 target{0.0f};
   glm::vec3 up{0.0f, 1.0f, 0.0f};
   float fovDegrees = 30.0f;
+  // The near cut n of RENDERING.md §3: rays start no nearer than n along the view axis. 0: none
+  // (rays start at the eye, also inside the volume).
+  float nearCut = 0.0f;
   void validate() const;  // throws SceneError (eye == target, up parallel to the view, fov range)
 };
 

@@ -40,7 +40,9 @@ struct SampleRecord {
 struct RayRecord {
   glm::vec3 origin{0}, direction{0};  // world, direction normalised
   bool hitBox = false;
-  float t0 = 0, t1 = 0;         // entry / exit distance (exit after any geometry cut)
+  bool clipped = false;         // clipping (RENDERING.md §9) shortened or removed the marched interval
+  float t0 = 0, t1 = 0;         // the marched interval: entry (after the near cut and clipping) and
+                                // exit (after any geometry cut and clipping)
   glm::vec3 entry{0}, exit{0};  // world points at t0, t1
   int segments = 0;
   int terminatedAt = -1;  // sample after which the ray stopped, −1: ran to the end
@@ -103,6 +105,13 @@ struct ImageRenderOptions {
   std::function<void(float)> progress;        // fraction of tiles done (called from workers)
 };
 
+// The near cut of RENDERING.md §3 for a ray: it starts no nearer than `distance` along the
+// camera's view axis `axis` (unit), t0 ≥ distance/(D·axis). distance 0: no cut.
+struct NearCut {
+  float distance = 0.0f;
+  glm::vec3 axis{0.0f, 0.0f, -1.0f};
+};
+
 struct MarchPath;
 template <class Isa>
 const MarchPath& marchPathOf();
@@ -115,18 +124,19 @@ class Tracer {
 
   // World-space ray through the volume, with every sample recorded.
   RayRecord trace(glm::vec3 origin, glm::vec3 direction, float tGeometry = std::numeric_limits<float>::infinity(),
-                  glm::vec3 behind = glm::vec3(-1.0f)) const;
+                  glm::vec3 behind = glm::vec3(-1.0f), NearCut near = {}) const;
   // The same ray without records, in float (the tracer) or double (the precision reference).
-  RayValue<float> cast(glm::vec3 origin, glm::vec3 direction,
-                       float tGeometry = std::numeric_limits<float>::infinity()) const;
+  RayValue<float> cast(glm::vec3 origin, glm::vec3 direction, float tGeometry = std::numeric_limits<float>::infinity(),
+                       NearCut near = {}) const;
   RayValue<double> castDouble(glm::dvec3 origin, glm::dvec3 direction,
-                              double tGeometry = std::numeric_limits<double>::infinity()) const;
+                              double tGeometry = std::numeric_limits<double>::infinity(), NearCut near = {}) const;
 
-  // Records for every pixel of a W×H virtual screen seen from `camera` (rows top to bottom).
+  // Records for every pixel of a W×H virtual screen seen from `camera` (rows top to bottom), with
+  // the camera's near cut.
   std::vector<RayRecord> traceScreen(const Camera& camera, int width, int height) const;
   RayRecord tracePixel(const Camera& camera, int width, int height, int px, int py) const;
 
-  // The image from `camera`, on all cores in tiles. No per-sample records.
+  // The image from `camera` (with its near cut), on all cores in tiles. No per-sample records.
   Image render(const Camera& camera, int width, int height, const ImageRenderOptions& options = {},
                RenderStats* stats = nullptr) const;
 
@@ -152,14 +162,15 @@ class Tracer {
   template <class Isa>
   friend const MarchPath& marchPathOf();
   template <class Isa, class Real, class Sink, class F>
-  decltype(auto) withMarcher(Sink* sink, bool skipEmpty, F&& f) const;
+  decltype(auto) withMarcher(Sink* sink, bool skipEmpty, float nearCut, F&& f) const;
   template <class Isa, class Real, class Sink>
   auto march(const glm::vec<3, Real>& origin, const glm::vec<3, Real>& direction, Real tGeometry,
-             const glm::vec<3, Real>& behind, Sink* sink, bool skipEmpty = false) const;
+             const glm::vec<3, Real>& behind, Sink* sink, const NearCut& near) const;
   template <class Isa, class Real>
-  RayValue<Real> castIn(const glm::vec<3, Real>& origin, const glm::vec<3, Real>& direction, Real tGeometry) const;
+  RayValue<Real> castIn(const glm::vec<3, Real>& origin, const glm::vec<3, Real>& direction, Real tGeometry,
+                        NearCut near) const;
   template <class Isa>
-  RayRecord traceIn(glm::vec3 origin, glm::vec3 direction, float tGeometry, glm::vec3 behind) const;
+  RayRecord traceIn(glm::vec3 origin, glm::vec3 direction, float tGeometry, glm::vec3 behind, NearCut near) const;
   template <class Isa>
   Image renderIn(const Camera& camera, int width, int height, const ImageRenderOptions& options,
                  RenderStats* stats) const;

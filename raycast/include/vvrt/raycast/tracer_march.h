@@ -14,9 +14,12 @@ namespace vvrt {
 
 struct MarchPath {
   SimdPath id;
-  RayRecord (Tracer::*trace)(glm::vec3 origin, glm::vec3 direction, float tGeometry, glm::vec3 behind) const;
-  RayValue<float> (Tracer::*cast)(const glm::vec3& origin, const glm::vec3& direction, float tGeometry) const;
-  RayValue<double> (Tracer::*castDouble)(const glm::dvec3& origin, const glm::dvec3& direction, double tGeometry) const;
+  RayRecord (Tracer::*trace)(glm::vec3 origin, glm::vec3 direction, float tGeometry, glm::vec3 behind,
+                             NearCut near) const;
+  RayValue<float> (Tracer::*cast)(const glm::vec3& origin, const glm::vec3& direction, float tGeometry,
+                                  NearCut near) const;
+  RayValue<double> (Tracer::*castDouble)(const glm::dvec3& origin, const glm::dvec3& direction, double tGeometry,
+                                         NearCut near) const;
   Image (Tracer::*render)(const Camera& camera, int width, int height, const ImageRenderOptions& options,
                           RenderStats* stats) const;
 };
