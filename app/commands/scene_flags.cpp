@@ -31,7 +31,7 @@ float parseFloat(const std::string& s, const std::string& flag, const std::strin
   errno = 0;
   char* end = nullptr;
   const double v = std::strtod(s.c_str(), &end);
-  if (end != s.c_str() + s.size()) throw bad("'" + s + "' is not a number");
+  if (end != s.c_str() + s.size() || std::isnan(v)) throw bad("'" + s + "' is not a number");
   if (!std::isfinite(v) || std::fabs(v) > double(std::numeric_limits<float>::max())) {
     throw bad("'" + s + "' is beyond the float range (about ±3.4e38)");
   }
@@ -86,6 +86,47 @@ glm::ivec3 parseIVec3(const std::string& text, const std::string& flag) {
   return {parseInt(parts[0], flag, text), parseInt(parts[1], flag, text), parseInt(parts[2], flag, text)};
 }
 
+namespace {
+// "NX,NY,NZ,C": a non-zero normal and an offset, each within ±1e6 like positions.
+ClipPlane parseClipPlane(const std::string& text) {
+  const std::string flag = "--clip-plane";
+  const auto parts = split(text, ',');
+  if (parts.size() != 4) throw UsageError(flag + ": expected NX,NY,NZ,C, got '" + text + "'");
+  float v[4];
+  for (std::size_t i = 0; i < 4; ++i) {
+    v[i] = parseFloat(parts[i], flag, text);
+    if (std::fabs(v[i]) > kMaxCoordinate) {
+      throw UsageError(flag + ": '" + text + "': each number must be within ±1e6 (docs/limits.md)");
+    }
+  }
+  if (v[0] == 0.0f && v[1] == 0.0f && v[2] == 0.0f) {
+    throw UsageError(flag + ": '" + text + "': the normal NX,NY,NZ is zero (it must give a direction)");
+  }
+  return ClipPlane{glm::vec3(v[0], v[1], v[2]), v[3]};
+}
+
+// "MINX,MINY,MINZ,MAXX,MAXY,MAXZ", min below max on every axis.
+ClipBox parseClipBox(const std::string& text) {
+  const std::string flag = "--clip-box";
+  const auto parts = split(text, ',');
+  if (parts.size() != 6) throw UsageError(flag + ": expected MINX,MINY,MINZ,MAXX,MAXY,MAXZ, got '" + text + "'");
+  float v[6];
+  for (std::size_t i = 0; i < 6; ++i) {
+    v[i] = parseFloat(parts[i], flag, text);
+    if (std::fabs(v[i]) > kMaxCoordinate) {
+      throw UsageError(flag + ": '" + text + "': each coordinate must be within ±1e6 (docs/limits.md)");
+    }
+  }
+  ClipBox box;
+  box.min = glm::vec3(v[0], v[1], v[2]);
+  box.max = glm::vec3(v[3], v[4], v[5]);
+  if (!(box.min.x < box.max.x && box.min.y < box.max.y && box.min.z < box.max.z)) {
+    throw UsageError(flag + ": '" + text + "': each MIN must be below its MAX (an inverted or flat box keeps nothing)");
+  }
+  return box;
+}
+}  // namespace
+
 glm::ivec2 parseSize(const std::string& text, const std::string& flag) {
   const auto parts = split(text, 'x');
   if (parts.size() != 2) throw UsageError(flag + ": expected WxH, got '" + text + "'");
@@ -125,6 +166,17 @@ void addSceneFlags(CLI::App& c, SceneFlags& f, const std::string& cameraHelp) {
   c.add_option("--target", f.target, cameraHelp + " target X,Y,Z")->check(kNonEmpty);
   c.add_option("--up", f.up, cameraHelp + " up hint X,Y,Z")->check(kNonEmpty);
   c.add_option("--fov", f.fov, cameraHelp + " vertical field of view, degrees");
+  c.add_option("--near", f.nearCut,
+               cameraHelp + " near cut: rays start N (world units) along the view axis, 0 (default) at the eye");
+  c.add_option("--clip-plane", f.clipPlanes,
+               "clip plane NX,NY,NZ,C: keep world points with NX*x + NY*y + NZ*z <= C; repeatable, at most " +
+                   std::to_string(kMaxClipPlanes) + " (replaces the scene's planes; 'none' removes them)")
+      ->allow_extra_args(false)
+      ->check(kNonEmpty);
+  c.add_option("--clip-box", f.clipBox,
+               "clip box MINX,MINY,MINZ,MAXX,MAXY,MAXZ: keep the world-space box (axis aligned; 'none' removes "
+               "the scene's)")
+      ->check(kNonEmpty);
   c.add_option("--size", f.size, "image size WxH")->check(kNonEmpty);
   c.add_option("--background", f.background, "background colour R,G,B in [0,1]")->check(kNonEmpty);
   c.add_flag("--allow-data-outside", f.allowDataOutside,
@@ -209,6 +261,26 @@ Scene buildScene(const SceneFlags& f, bool flagsMoveVirtualCamera) {
     if (!(*f.fov > 0.0f && *f.fov < 180.0f))
       throw UsageError("--fov: must be in (0, 180) degrees, got " + std::to_string(*f.fov));
     cam.fovDegrees = *f.fov;
+  }
+  if (f.nearCut) {
+    if (!(*f.nearCut >= 0.0f && *f.nearCut <= kMaxCoordinate))
+      throw UsageError("--near: must be a distance from 0 to 1e6, got " + std::to_string(*f.nearCut));
+    cam.nearCut = *f.nearCut;
+  }
+  if (!f.clipPlanes.empty()) {
+    r.clipPlanes.clear();
+    const bool none = f.clipPlanes.size() == 1 && f.clipPlanes[0] == "none";
+    if (!none) {
+      if (f.clipPlanes.size() > std::size_t(kMaxClipPlanes)) {
+        throw UsageError("--clip-plane: given " + std::to_string(f.clipPlanes.size()) + " times; at most " +
+                         std::to_string(kMaxClipPlanes) + " planes");
+      }
+      for (const std::string& text : f.clipPlanes) r.clipPlanes.push_back(parseClipPlane(text));
+    }
+  }
+  if (!f.clipBox.empty()) {
+    if (f.clipBox == "none") r.clipBox.reset();
+    else r.clipBox = parseClipBox(f.clipBox);
   }
   if (!f.size.empty()) s.imageSize = parseSize(f.size, "--size");
   // Camera problems that only show in combination (eye == target, up along the view) name the

@@ -4,6 +4,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -15,7 +16,9 @@ struct SceneFlags {
   std::string scene;
   std::string volume, dims, dtype, endian, spacing, tf, compositing, ert, lighting, opacityCorrection, jitter;
   std::string eye, target, up, size, background;
-  std::optional<float> step, cutoff, iso, fov;
+  std::optional<float> step, cutoff, iso, fov, nearCut;
+  std::vector<std::string> clipPlanes;  // --clip-plane, repeatable
+  std::string clipBox;
   bool allowDataOutside = false;  // --allow-data-outside (VolumeLoadOptions)
 };
 

@@ -53,6 +53,7 @@ json rayJson(const RayRecord& r, int px, int py) {
               {"origin", v3(r.origin)},
               {"direction", v3(r.direction)},
               {"hit", r.hitBox},
+              {"clipped", r.clipped},
               {"t0", r.t0},
               {"t1", r.t1},
               {"entry", v3(r.entry)},
@@ -138,13 +139,17 @@ void addTraceCommand(CLI::App& app, Action& action) {
       else
         for (int y = 0; y < H; ++y)
           for (int x = 0; x < W; ++x) traceOne(x, y);
-      json head{
-          {"screen", {{"width", W}, {"height", H}}},
-          {"camera", {{"eye", v3(cam.eye)}, {"target", v3(cam.target)}, {"up", v3(cam.up)}, {"fov", cam.fovDegrees}}},
-          {"compositing", toString(scene.render.compositing)},
-          {"step_voxels", scene.render.stepVoxels},
-          {"voxel_size", volume.voxelSize() * scene.model.scale},
-          {"volume", volume.name}};
+      json head{{"screen", {{"width", W}, {"height", H}}},
+                {"camera",
+                 {{"eye", v3(cam.eye)},
+                  {"target", v3(cam.target)},
+                  {"up", v3(cam.up)},
+                  {"fov", cam.fovDegrees},
+                  {"near", cam.nearCut}}},
+                {"compositing", toString(scene.render.compositing)},
+                {"step_voxels", scene.render.stepVoxels},
+                {"voxel_size", volume.voxelSize() * scene.model.scale},
+                {"volume", volume.name}};
       // The document is written a ray at a time: {head fields..., "rays": [ray, ray, ...]}.
       const auto produce = [&](const ByteSink& sink) {
         std::string text = head.dump(1);

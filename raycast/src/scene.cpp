@@ -141,11 +141,70 @@ void readCamera(ObjectReader r, Camera& c) {
   r.vector("target", c.target, kMaxCoordinate);
   r.vector("up", c.up, kMaxCoordinate);
   r.number("fov", c.fovDegrees);
+  r.number("near", c.nearCut, 0.0f, kMaxCoordinate);
   r.finish();
 }
 
 json cameraJson(const Camera& c) {
-  return json{{"eye", vec(c.eye)}, {"target", vec(c.target)}, {"up", vec(c.up)}, {"fov", c.fovDegrees}};
+  json j{{"eye", vec(c.eye)}, {"target", vec(c.target)}, {"up", vec(c.up)}, {"fov", c.fovDegrees}};
+  if (c.nearCut > 0.0f) j["near"] = c.nearCut;  // written when set: scenes without one stay as they were
+  return j;
+}
+
+// "clip": {"planes": [[nx, ny, nz, c], ...], "box": {"min": [...], "max": [...], "rotate_degrees": [...]}}
+void readClip(ObjectReader r, RenderSettings& rs) {
+  if (r.has("planes")) {
+    const json& planes = r.at("planes");
+    const std::string field = r.field("planes");
+    const std::string shape = "must be an array of planes [nx, ny, nz, c] (keeping nx·x + ny·y + nz·z <= c)";
+    if (!planes.is_array()) r.fail(field, shape);
+    if (planes.size() > std::size_t(kMaxClipPlanes)) {
+      r.fail(field, "holds " + std::to_string(planes.size()) + " planes; at most " + std::to_string(kMaxClipPlanes));
+    }
+    rs.clipPlanes.clear();
+    for (std::size_t i = 0; i < planes.size(); ++i) {
+      const std::string name = field + "[" + std::to_string(i) + "]";
+      const json& p = planes[i];
+      if (!p.is_array() || p.size() != 4) r.fail(name, shape);
+      float v[4] = {};
+      for (std::size_t k = 0; k < 4; ++k) {
+        if (!p[k].is_number()) r.fail(name, shape);
+        v[k] = p[k].get<float>();
+        if (!std::isfinite(v[k]) || std::fabs(v[k]) > kMaxCoordinate) {
+          r.fail(name, "must hold finite numbers of magnitude at most " + ObjectReader::text(kMaxCoordinate));
+        }
+      }
+      if (v[0] == 0.0f && v[1] == 0.0f && v[2] == 0.0f) r.fail(name, "has a zero normal (it must give a direction)");
+      rs.clipPlanes.push_back(ClipPlane{glm::vec3(v[0], v[1], v[2]), v[3]});
+    }
+  }
+  if (r.has("box")) {
+    ObjectReader b = r.object("box");
+    ClipBox box;
+    const bool complete = b.has("min") && b.has("max");
+    b.vector("min", box.min, kMaxCoordinate);
+    b.vector("max", box.max, kMaxCoordinate);
+    b.vector("rotate_degrees", box.rotationDegrees, kMaxCoordinate);
+    b.finish();
+    if (!complete) b.fail(r.field("box"), "needs both 'min' and 'max'");
+    if (!(box.min.x < box.max.x && box.min.y < box.max.y && box.min.z < box.max.z)) {
+      b.fail(b.field("max"), "must be above min on every axis (an inverted or flat box keeps nothing)");
+    }
+    rs.clipBox = box;
+  }
+  r.finish();
+}
+
+json clipJson(const RenderSettings& rs) {
+  json planes = json::array();
+  for (const ClipPlane& p : rs.clipPlanes) planes.push_back({p.normal.x, p.normal.y, p.normal.z, p.offset});
+  json j{{"planes", planes}};
+  if (rs.clipBox) {
+    j["box"] = {{"min", vec(rs.clipBox->min)},
+                {"max", vec(rs.clipBox->max)},
+                {"rotate_degrees", vec(rs.clipBox->rotationDegrees)}};
+  }
+  return j;
 }
 
 }  // namespace
@@ -269,6 +328,8 @@ Scene sceneFromJson(const std::string& text, const std::string& where, const std
     g.finish();
   }
 
+  if (r.has("clip")) readClip(r.object("clip"), s.render);
+
   if (r.has("camera")) readCamera(r.object("camera"), s.camera);
 
   if (r.has("image")) {
@@ -341,6 +402,8 @@ std::string sceneToJson(const Scene& s) {
          {"jitter", rs.jitter}};
   if (rs.pointLight) g["point_light"] = vec(*rs.pointLight);
   j["render"] = g;
+  // Written when there is clipping: scenes without it stay as they were.
+  if (!rs.clipPlanes.empty() || rs.clipBox) j["clip"] = clipJson(rs);
   j["camera"] = cameraJson(s.camera);
   j["image"] = {{"width", s.imageSize.x}, {"height", s.imageSize.y}};
   j["model"] = {{"translate", vec(s.model.translation)},

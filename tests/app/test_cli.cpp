@@ -254,5 +254,69 @@ TEST(Cli, TraceRejectsPixelsOffTheScreen) {
   }
 }
 
+// Clipping and the near cut on the command line (docs/cli.md): `--clip-plane` (repeatable),
+// `--clip-box` and `--near` change the image on both backends, are saved by `--save-scene`, and
+// the saved scene renders the same image; `vvrt trace` shows the clipped interval.
+TEST(Cli, ClipFlagsCutTheImageAndAreSaved) {
+  test::ScratchDir dir;
+  const std::vector<std::string> base = {"render",   "--volume", "builtin:sphere", "--dims",
+                                         "16,16,16", "--size",   "16x16"};
+  const auto run = [&](std::vector<std::string> extra, const std::string& png) {
+    std::vector<std::string> args = base;
+    args.insert(args.end(), extra.begin(), extra.end());
+    args.insert(args.end(), {"--out", dir.file(png)});
+    const CliResult r = runCli(args);
+    EXPECT_EQ(r.code, 0) << describe(args, r);
+    int w = 0, h = 0;
+    return readPngRgb8(dir.file(png), w, h);
+  };
+  const auto plain = run({}, "plain.png");
+  const std::vector<std::string> clip = {"--clip-plane", "1,0,0,0",    "--clip-plane",
+                                         "0,1,0.5,0.1",  "--clip-box", "-0.4,-0.4,-0.4,0.4,0.4,0.3"};
+  std::vector<std::string> saving = clip;
+  saving.insert(saving.end(), {"--save-scene", dir.file("clipped.json")});
+  const auto clipped = run(saving, "clipped.png");
+  EXPECT_NE(plain, clipped);
+  const json scene = readJson(dir.file("clipped.json"));
+  ASSERT_TRUE(scene.contains("clip")) << scene.dump();
+  EXPECT_EQ(scene["clip"]["planes"].size(), 2u);
+  EXPECT_EQ(scene["clip"]["box"]["max"], json::array({0.4f, 0.4f, 0.3f}));
+  const std::vector<std::string> again = {"render", "--scene", dir.file("clipped.json"), "--out",
+                                          dir.file("again.png")};
+  ASSERT_EQ(runCli(again).code, 0);
+  int w = 0, h = 0;
+  EXPECT_EQ(readPngRgb8(dir.file("again.png"), w, h), clipped);
+  // 'none' removes the scene's clipping again.
+  const std::vector<std::string> removed = {"render",       "--scene", dir.file("clipped.json"),
+                                            "--clip-plane", "none",    "--clip-box",
+                                            "none",         "--out",   dir.file("removed.png")};
+  ASSERT_EQ(runCli(removed).code, 0);
+  EXPECT_EQ(readPngRgb8(dir.file("removed.png"), w, h), plain);
+  // The GL backend takes the same flags (its agreement is the golden tests').
+  std::vector<std::string> gl = clip;
+  gl.insert(gl.end(), {"--backend", "gl"});
+  EXPECT_NE(run(gl, "gl.png"), run({"--backend", "gl"}, "gl-plain.png"));
+  // A near cut from inside the sphere changes the image too.
+  EXPECT_NE(run({"--eye", "0.05,0.02,0.2", "--target", "0,0,-1", "--near", "0.2"}, "near.png"),
+            run({"--eye", "0.05,0.02,0.2", "--target", "0,0,-1"}, "inside.png"));
+}
+
+TEST(Cli, TraceShowsTheClippedInterval) {
+  test::ScratchDir dir;
+  const std::string out = dir.file("T.json");
+  const std::vector<std::string> args = {
+      "trace", "--volume", "builtin:sphere", "--virtual-screen", "1x1",       "--eye", "0,0,2", "--target",
+      "0,0,0", "--up",     "0,1,0",          "--clip-plane",     "0,0,1,0.1", "--out", out};
+  const CliResult r = runCli(args);
+  ASSERT_EQ(r.code, 0) << describe(args, r);
+  const json ray = readJson(out)["rays"][0];
+  EXPECT_TRUE(ray["clipped"].get<bool>());
+  // The box face is at z = 0.5 (t = 1.5); the plane z <= 0.1 starts the march at t = 1.9.
+  EXPECT_NEAR(ray["t0"].get<double>(), 1.9, 1e-5);
+  EXPECT_NEAR(ray["entry"][2].get<double>(), 0.1, 1e-5);
+  ASSERT_FALSE(ray["samples"].empty());
+  EXPECT_GT(ray["samples"][0]["t"].get<double>(), 1.9);
+}
+
 }  // namespace
 }  // namespace vvrt

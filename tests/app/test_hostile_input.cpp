@@ -297,5 +297,34 @@ TEST_F(Hostile, BadFlagValuesExitTwoWhateverTheirKind) {
   fails({"trace", "--volume", "builtin:sphere", "--virtual-screen", "65x65", "--out", png}, 2, {"--virtual-screen"});
 }
 
+// ---- Clipping and the near cut ----
+
+TEST_F(Hostile, BadClipFlagsAreUsageErrors) {
+  render({"--clip-plane", "0,0,0,1"}, 2, {"--clip-plane", "zero"});
+  render({"--clip-plane", "nan,0,1,0"}, 2, {"--clip-plane", "not a number"});
+  render({"--clip-plane", "1,0,0"}, 2, {"--clip-plane", "NX,NY,NZ,C"});
+  render({"--clip-plane", "1,0,0,1e30"}, 2, {"--clip-plane", "1e6"});
+  std::vector<std::string> seven;
+  for (int i = 0; i < 7; ++i) seven.insert(seven.end(), {"--clip-plane", "1,0,0,0"});
+  render(seven, 2, {"--clip-plane", "at most 6"});
+  render({"--clip-box", "0.5,0,0,0,1,1"}, 2, {"--clip-box", "below its MAX"});
+  render({"--clip-box", "0,0,0,0,1,1"}, 2, {"--clip-box", "below its MAX"});
+  render({"--clip-box", "0,0,0,1,1"}, 2, {"--clip-box", "MINX"});
+  render({"--clip-box", "inf,0,0,1,1,1"}, 2, {"--clip-box"});
+  render({"--near", "-1"}, 2, {"--near"});
+  render({"--near", "nan"}, 2, {"--near"});
+  fails({"trace", "--volume", "builtin:sphere", "--clip-plane", "0,0,0,0", "--out", png}, 2, {"--clip-plane"});
+}
+
+TEST_F(Hostile, BadClipFieldsInASceneNameTheField) {
+  const std::string zero = scene("zero.json", R"({"clip": {"planes": [[0, 0, 0, 1]]}})");
+  render({"--scene", zero}, 1, {zero, "clip.planes[0]", "zero normal"});
+  const std::string inverted = scene("inv.json", R"({"clip": {"box": {"min": [1, 0, 0], "max": [0, 1, 1]}}})");
+  render({"--scene", inverted}, 1, {inverted, "clip.box.max"});
+  const std::string many = scene(
+      "many.json", R"({"clip": {"planes": [[1,0,0,0],[1,0,0,0],[1,0,0,0],[1,0,0,0],[1,0,0,0],[1,0,0,0],[1,0,0,0]]}})");
+  render({"--scene", many}, 1, {many, "at most 6"});
+}
+
 }  // namespace
 }  // namespace vvrt

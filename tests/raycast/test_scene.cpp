@@ -79,6 +79,15 @@ TEST(Scene, SaveLoadRoundTripKeepsJsonAndImage) {
   withFile.render.compositing = Compositing::First;
   withFile.render.pointLight.reset();
   scenes.push_back(withFile);
+  // Clipping (planes and a turned box) and a near cut.
+  Scene clipped = unusualScene();
+  clipped.render.clipPlanes = {ClipPlane{glm::vec3(0.3f, -1.0f / 3.0f, 0.9f), 0.07f},
+                               ClipPlane{glm::vec3(0.0f, 0.0f, -2.0f), 1.0f / 7.0f}};
+  clipped.render.clipBox = ClipBox{glm::vec3(-0.4f, -0.3f, -1.0f / 3.0f), glm::vec3(0.2f, 0.45f, 0.3f),
+                                   glm::vec3(12.5f, -40.0f, 1.0f / 3.0f)};
+  clipped.camera.nearCut = 0.3f;
+  clipped.virtualScreen.camera.nearCut = 0.15f;
+  scenes.push_back(clipped);
   for (std::size_t i = 0; i < scenes.size(); ++i) {
     const Scene& s = scenes[i];
     const std::string path = dir.file("scene" + std::to_string(i) + ".json");
@@ -109,6 +118,19 @@ TEST(Scene, SaveLoadRoundTripKeepsJsonAndImage) {
     EXPECT_EQ(loaded.virtualScreen.width, s.virtualScreen.width);
     EXPECT_EQ(loaded.virtualScreen.screenDistance, s.virtualScreen.screenDistance);
     EXPECT_EQ(loaded.imageSize, s.imageSize);
+    EXPECT_EQ(loaded.camera.nearCut, s.camera.nearCut);
+    EXPECT_EQ(loaded.virtualScreen.camera.nearCut, s.virtualScreen.camera.nearCut);
+    ASSERT_EQ(loaded.render.clipPlanes.size(), s.render.clipPlanes.size());
+    for (std::size_t k = 0; k < s.render.clipPlanes.size(); ++k) {
+      EXPECT_EQ(loaded.render.clipPlanes[k].normal, s.render.clipPlanes[k].normal);
+      EXPECT_EQ(loaded.render.clipPlanes[k].offset, s.render.clipPlanes[k].offset);
+    }
+    ASSERT_EQ(loaded.render.clipBox.has_value(), s.render.clipBox.has_value());
+    if (s.render.clipBox) {
+      EXPECT_EQ(loaded.render.clipBox->min, s.render.clipBox->min);
+      EXPECT_EQ(loaded.render.clipBox->max, s.render.clipBox->max);
+      EXPECT_EQ(loaded.render.clipBox->rotationDegrees, s.render.clipBox->rotationDegrees);
+    }
     // The same image, bit for bit (the volume stands in for the scene's source).
     Scene small = s;
     Scene smallLoaded = loaded;
@@ -163,7 +185,9 @@ TEST(Scene, UnknownFieldsAtEveryLevelAreNamed) {
                           "model.colour",
                           "virtual_screen.colour",
                           "virtual_screen.camera.colour",
-                          "transfer_function.colour"};
+                          "transfer_function.colour",
+                          "clip.colour",
+                          "clip.box.colour"};
   for (const char* field : fields) {
     const std::string message = sceneError(withField(field, 1));
     EXPECT_NE(message.find(field), std::string::npos) << field << " -> " << message;
@@ -210,6 +234,14 @@ TEST(Scene, WrongTypesAreNamed) {
       {"virtual_screen.camera.up", json::array({0, 1})},
       {"render", json::array()},
       {"camera", 3},
+      {"camera.near", "far"},
+      {"clip", json::array()},
+      {"clip.planes", json::object()},
+      {"clip.planes", json::array({json::array({0, 0, 1})})},
+      {"clip.planes", json::array({json::array({0, 0, 1, "0"})})},
+      {"clip.box", 1},
+      {"clip.box.min", json::array({0, 0})},
+      {"clip.box.rotate_degrees", "none"},
   };
   for (const Case& c : cases) {
     const std::string text = withField(c.field, c.value);
@@ -231,6 +263,18 @@ TEST(Scene, WrongTypesAreNamed) {
       sceneError(R"({"transfer_function": {"preset": "bucky", "points": [[0, 0, 0, 0, 0]]}})").find("exactly one"),
       std::string::npos);
   EXPECT_NE(sceneError("{\"render\": ").find("not valid JSON"), std::string::npos);
+  // Clipping: hostile values name the field and say what is wrong.
+  EXPECT_NE(sceneError(R"({"clip": {"planes": [[0, 0, 0, 1]]}})").find("clip.planes[0]' has a zero normal"),
+            std::string::npos);
+  EXPECT_NE(sceneError(R"({"clip": {"planes": [[0, 0, 1, 2e6]]}})").find("clip.planes[0]"), std::string::npos);
+  EXPECT_NE(
+      sceneError(R"({"clip": {"planes": [[1,0,0,0],[1,0,0,0],[1,0,0,0],[1,0,0,0],[1,0,0,0],[1,0,0,0],[1,0,0,0]]}})")
+          .find("at most 6"),
+      std::string::npos);
+  EXPECT_NE(sceneError(R"({"clip": {"box": {"min": [0.1, 0, 0], "max": [0, 1, 1]}}})").find("clip.box.max"),
+            std::string::npos);
+  EXPECT_NE(sceneError(R"({"clip": {"box": {"min": [0, 0, 0]}}})").find("needs both"), std::string::npos);
+  EXPECT_NE(sceneError(R"({"camera": {"near": -0.5}})").find("camera.near"), std::string::npos);
   EXPECT_NE(sceneError("[]").find("bad-scene.json"), std::string::npos);
 }
 
