@@ -161,6 +161,7 @@ class TeachingUi {
   void performancePanel(UiFrame& frame);
   void sceneFilePanel(UiFrame& frame);
   void datasetSection(UiFrame& frame);
+  void clipPlaneControls(RenderSettings& settings, float labelWidth);
 
   void note(const std::string& key);  // the last item's rect under `key`
   void setMessage(std::string text, bool error);

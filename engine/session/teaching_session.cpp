@@ -11,10 +11,11 @@ bool sameSettings(const RenderSettings& a, const RenderSettings& b) {
          a.opacityCorrection == b.opacityCorrection && a.background == b.background && a.ambient == b.ambient &&
          a.diffuse == b.diffuse && a.specular == b.specular && a.shininess == b.shininess &&
          a.pointLight == b.pointLight && a.maxSegments == b.maxSegments && a.skipEmptySpace == b.skipEmptySpace &&
-         a.jitter == b.jitter;
+         a.jitter == b.jitter && a.clipPlanes == b.clipPlanes && a.clipBox == b.clipBox;
 }
 bool sameCamera(const Camera& a, const Camera& b) {
-  return a.eye == b.eye && a.target == b.target && a.up == b.up && a.fovDegrees == b.fovDegrees;
+  return a.eye == b.eye && a.target == b.target && a.up == b.up && a.fovDegrees == b.fovDegrees &&
+         a.nearCut == b.nearCut;
 }
 }  // namespace
 

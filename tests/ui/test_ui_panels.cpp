@@ -163,6 +163,31 @@ TEST_F(UiPanels, ClickingACompositingMethodChangesSettingsRecordsAndImage) {
   headless_->savePng((outputDir() / "maximum.png").string());
 }
 
+// The clip plane checkbox (RENDERING.md §9): on, it keeps z <= 0 (normal +z, offset 0), so the
+// virtual camera's centre ray (from z = 2.2 towards the origin) is marched from z = 0 on; the
+// records, the ray calculation's end and the scene image follow. Off again: back as it was.
+TEST_F(UiPanels, TheClipPlaneCheckboxCutsTheRecordsAndTheImage) {
+  const std::vector<std::uint8_t> before = sceneImage();
+  ASSERT_TRUE(live_->session.scene().render.clipPlanes.empty());
+  const RayRecord unclipped = live_->session.records()[4];
+  ASSERT_TRUE(unclipped.hitBox);
+  ASSERT_FALSE(unclipped.clipped);
+  headless_->click(*ui_, *frame_, at("Controls/Clip plane"));
+  ASSERT_EQ(live_->session.scene().render.clipPlanes.size(), 1u);
+  const RayRecord clipped = live_->session.records()[4];
+  EXPECT_TRUE(clipped.clipped);
+  const glm::vec3 eye = live_->session.scene().virtualScreen.camera.eye;
+  EXPECT_NEAR(clipped.entry.z, 0.0f, 1e-4f) << "the centre ray should enter the kept half at z = 0 (eye " << eye.z << ")";
+  EXPECT_GT(clipped.t0, unclipped.t0);
+  ASSERT_TRUE(ui_->item("Controls/Clip plane offset")) << "the plane's sliders appear once it is on";
+  const std::vector<std::uint8_t> after = sceneImage();
+  EXPECT_GT(differingBytes(before, after), 1000u);
+  headless_->savePng((outputDir() / "clip_plane.png").string());
+  headless_->click(*ui_, *frame_, at("Controls/Clip plane"));
+  EXPECT_TRUE(live_->session.scene().render.clipPlanes.empty());
+  EXPECT_FALSE(live_->session.records()[4].clipped);
+}
+
 TEST_F(UiPanels, DraggingATransferFunctionPointChangesTheTfAndTheRecords) {
   ASSERT_TRUE(ui_->item("TF/plot"));
   const ItemRect plot = *ui_->item("TF/plot");

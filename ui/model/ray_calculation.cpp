@@ -50,6 +50,7 @@ const char* toString(RayEnd end) {
   switch (end) {
     case RayEnd::MissedVolume: return "missed the volume";
     case RayEnd::NoSamples: return "no samples";
+    case RayEnd::ClippedAway: return "clipped away";
     case RayEnd::LeftVolume: return "left the volume";
     case RayEnd::EarlyTermination: return "early ray termination";
     case RayEnd::FirstHit: return "first hit";
@@ -60,7 +61,7 @@ const char* toString(RayEnd end) {
 
 RayEnd rayEnd(const RayRecord& record, Compositing method) {
   if (!record.hitBox) return RayEnd::MissedVolume;
-  if (record.samples.empty()) return RayEnd::NoSamples;
+  if (record.samples.empty()) return record.clipped ? RayEnd::ClippedAway : RayEnd::NoSamples;
   if (record.terminatedAt >= 0 && method == Compositing::Accumulate) return RayEnd::EarlyTermination;
   if (record.terminatedAt >= 0 && method == Compositing::First) return RayEnd::FirstHit;
   return record.capped ? RayEnd::SampleCap : RayEnd::LeftVolume;
@@ -292,7 +293,11 @@ RayCalculation buildRayCalculation(const RayRecord& record, const RenderSettings
   if (rc.end == RayEnd::MissedVolume) {
     rc.endReason = "the ray misses the volume: no samples, the pixel shows the background";
   } else if (rc.end == RayEnd::NoSamples) {
-    rc.endReason = "opaque geometry stands in front of the volume on this ray: no samples";
+    rc.endReason = "opaque geometry (or the near cut) stands in front of the volume on this ray: no samples";
+  } else if (rc.end == RayEnd::ClippedAway) {
+    rc.endReason =
+        "the clip planes and clip box keep no part of this ray inside the volume: no samples, the pixel "
+        "shows the background";
   } else if (rc.end == RayEnd::EarlyTermination) {
     rc.terminationRow = record.terminatedAt;
     const auto& last = rc.rows[std::size_t(rc.terminationRow)];
@@ -323,8 +328,9 @@ RayCalculation buildRayCalculation(const RayRecord& record, const RenderSettings
             std::to_string(record.segments) + " samples were spread wider (Δ = " + num(rc.stepWorld, 5) +
             " instead of " + num(P.dt, 5) + "); ";
     }
-    how += "all " + std::to_string(record.segments) +
-           " samples taken, the ray leaves the volume at t1 = " + num(record.t1, 4);
+    how += "all " + std::to_string(record.segments) + " samples taken, the ray leaves the " +
+           (record.clipped ? "clipped region" : "volume") + " at t1 = " + num(record.t1, 4);
+    if (record.clipped) how += " (clipping cut its interval to [" + num(record.t0, 4) + ", " + num(record.t1, 4) + "])";
     if (s.compositing == Compositing::Average) {
       // The mean as the core sums it: in float, in sample order, divided by N.
       float sum = 0.0f;

@@ -55,7 +55,8 @@ std::string terminationRule(const RenderSettings& settings);
 // Why the ray ended where it did.
 enum class RayEnd {
   MissedVolume,      // the ray does not meet the volume's box: no samples, the pixel is the background
-  NoSamples,         // the ray meets the box but opaque geometry cuts it before the entry
+  NoSamples,         // the ray meets the box but opaque geometry (or the near cut) cuts it before the entry
+  ClippedAway,       // the ray meets the box but the clip planes / clip box keep none of it (RENDERING.md §9)
   LeftVolume,        // ran through every sample and left the volume at t1
   EarlyTermination,  // Accumulate with early termination: O reached the cutoff
   FirstHit,          // First: the density crossed the matching value

@@ -2,6 +2,7 @@
 // correction, the teaching scene's view options, the ray animation, the background) and the
 // volume loader behind the dataset menu.
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 #include <imgui.h>
@@ -173,6 +174,47 @@ void TeachingUi::datasetSection(UiFrame& frame) {
   }
 }
 
+// The first clip plane (RENDERING.md §9) as a direction (azimuth about +y from +z, elevation
+// towards +y) and a signed distance from the origin: the half-space n·x ≤ offset is kept. The
+// plane is rewritten only when a slider moves, so one loaded from a scene keeps its exact values;
+// planes after the first (from a scene or --clip-plane) are kept as they are.
+void TeachingUi::clipPlaneControls(RenderSettings& r, float labels) {
+  bool clip = !r.clipPlanes.empty();
+  if (ImGui::Checkbox("Clip plane", &clip)) {
+    if (clip) r.clipPlanes.insert(r.clipPlanes.begin(), ClipPlane{glm::vec3(0.0f, 0.0f, 1.0f), 0.0f});
+    else r.clipPlanes.erase(r.clipPlanes.begin());
+  }
+  note("Controls/Clip plane");
+  helpMarker(
+      "Cut the volume open: every ray is marched only where n·x ≤ offset (the side the plane's normal points away "
+      "from). The samples start at the cut, so a cut through dense tissue shows its face; the same cut in the "
+      "live view, the virtual screen and the ray calculation.");
+  if (!clip) return;
+  ClipPlane& plane = r.clipPlanes.front();
+  const float length = glm::length(plane.normal);
+  const glm::vec3 n = plane.normal / length;
+  float azimuth = glm::degrees(std::atan2(n.x, n.z));
+  float elevation = glm::degrees(std::asin(std::clamp(n.y, -1.0f, 1.0f)));
+  float offset = plane.offset / length;
+  bool moved = false;
+  ImGui::SetNextItemWidth(-labels);
+  moved |= ImGui::SliderFloat("Plane azimuth", &azimuth, -180.0f, 180.0f, "%.0f°");
+  note("Controls/Clip plane azimuth");
+  tip("The plane normal's direction around the vertical axis (0°: +z, 90°: +x).");
+  ImGui::SetNextItemWidth(-labels);
+  moved |= ImGui::SliderFloat("Plane elevation", &elevation, -90.0f, 90.0f, "%.0f°");
+  note("Controls/Clip plane elevation");
+  tip("The plane normal's angle above the horizontal (90°: +y, straight up).");
+  ImGui::SetNextItemWidth(-labels);
+  moved |= ImGui::SliderFloat("Plane offset", &offset, -1.0f, 1.0f, "%.3f");
+  note("Controls/Clip plane offset");
+  tip("The plane's signed distance from the origin (the volume's centre) along its normal; world units.");
+  if (moved) {
+    const float a = glm::radians(azimuth), e = glm::radians(elevation);
+    plane = ClipPlane{glm::vec3(std::cos(e) * std::sin(a), std::sin(e), std::cos(e) * std::cos(a)), offset};
+  }
+}
+
 void TeachingUi::controlsPanel(UiFrame& frame) {
   engine::LiveScene& live = frame.live;
   RenderSettings r = live.session.scene().render;
@@ -238,6 +280,7 @@ void TeachingUi::controlsPanel(UiFrame& frame) {
   ImGui::ColorEdit3("Background", &r.background.x, ImGuiColorEditFlags_NoInputs);
   note("Controls/Background");
   tip("The colour behind the volume: what a ray that gathers no opacity shows (B in P = C + (1 − O)·B).");
+  clipPlaneControls(r, labels);
   applySettings(frame, r);
 
   ImGui::Separator();
