@@ -35,6 +35,28 @@ TEST(RayCalculation, SampleCapIsTheReasonWhenTheRayWasCapped) {
   EXPECT_NE(rc.endReason.find("more than 5 samples"), std::string::npos) << rc.endReason;
 }
 
+// Clipping (RENDERING.md §9): a ray the clip plane keeps nothing of is "clipped away", not
+// "geometry in front"; a ray it shortens leaves the clipped region at the cut's t1.
+TEST(RayCalculation, ClippedRaysSayTheClipCutThem) {
+  const Volume volume = makeBuiltinVolume("sphere", glm::ivec3(16));
+  RenderSettings s;
+  s.clipPlanes = {ClipPlane{glm::vec3(0, 0, 1), 0.1f}};  // keeps z <= 0.1
+  const Tracer tracer(volume, TransferFunction::preset("sphere"), s);
+  const RayRecord shortened = tracer.trace(glm::vec3(0, 0, 2), glm::vec3(0, 0, -1));
+  ASSERT_TRUE(shortened.clipped);
+  const ui::RayCalculation cut = ui::buildRayCalculation(shortened, s, volume);
+  EXPECT_EQ(cut.end, ui::RayEnd::LeftVolume);
+  EXPECT_NEAR(cut.t0, 1.9f, 1e-5f);
+  EXPECT_NE(cut.endReason.find("leaves the clipped region"), std::string::npos) << cut.endReason;
+  // Along the plane, on its far side: nothing kept.
+  const RayRecord away = tracer.trace(glm::vec3(-2, 0, 0.3f), glm::vec3(1, 0, 0));
+  ASSERT_TRUE(away.hitBox);
+  EXPECT_TRUE(away.samples.empty());
+  const ui::RayCalculation none = ui::buildRayCalculation(away, s, volume);
+  EXPECT_EQ(none.end, ui::RayEnd::ClippedAway);
+  EXPECT_NE(none.endReason.find("clip"), std::string::npos) << none.endReason;
+}
+
 TEST(RayCalculation, FirstWithoutCrossingLeavesTheVolume) {
   const Volume volume = makeBuiltinVolume("sphere", glm::ivec3(16));
   RenderSettings s;
