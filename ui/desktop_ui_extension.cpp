@@ -9,6 +9,7 @@
 #include <GLFW/glfw3.h>
 #include <imgui.h>
 
+#include "vvrt/engine/desktop/desktop_input.h"
 #include "vvrt/engine/gl/glfw_context.h"
 #include "vvrt/engine/session/live_scene.h"
 #include "vvrt/ui/scene_picking.h"
@@ -31,7 +32,15 @@ void DesktopUiExtension::attach(engine::DesktopContext& ctx) {
 
 void DesktopUiExtension::beginFrame(engine::DesktopContext& ctx) {
   if (!layer_) return;
-  layer_->newFrame(ctx.dt);
+  // Keys that went down and up again since the last frame: ImGui 1.86's backend keeps only
+  // their state (up by now), so the layer shows them down for this one frame.
+  std::vector<int> taps;
+  if (ctx.inputEvents) {
+    for (const engine::InputEvent& e : *ctx.inputEvents) {
+      if (e.kind == engine::InputEvent::Kind::Key && e.action == GLFW_PRESS) taps.push_back(e.code);
+    }
+  }
+  layer_->newFrame(ctx.dt, taps);
   const ImGuiIO& io = ImGui::GetIO();
   UiFrame frame{ctx.scene, &ctx.orbit,       glm::vec2(io.DisplaySize.x, io.DisplaySize.y),
                 ctx.dt,    &ctx.renderScale, ctx.framebufferSize,
@@ -49,23 +58,26 @@ void DesktopUiExtension::beginFrame(engine::DesktopContext& ctx) {
   capturesMouse_ = io.WantCaptureMouse;
   capturesKeyboard_ = io.WantTextInput;
 
-  // A click in the 3D view (pressed and released within a few pixels, not over a panel) picks.
+  // A click in the 3D view (pressed and released within a few pixels, not over a panel) picks;
+  // taken from the frame's events, so a click shorter than a frame counts too.
   GLFWwindow* w = ctx.window.window();
-  const bool down = glfwGetMouseButton(w, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS;
-  double x = 0, y = 0;
-  glfwGetCursorPos(w, &x, &y);
-  const glm::vec2 mouse{static_cast<float>(x), static_cast<float>(y)};
-  if (down && !wasDown_) {
-    pressAt_ = mouse;
-    pressOverUi_ = io.WantCaptureMouse;
+  static const std::vector<engine::InputEvent> none;
+  for (const engine::InputEvent& e : ctx.inputEvents ? *ctx.inputEvents : none) {
+    if (e.kind != engine::InputEvent::Kind::MouseButton || e.code != GLFW_MOUSE_BUTTON_LEFT) continue;
+    const glm::vec2 mouse(e.value);
+    if (e.action == GLFW_PRESS) {
+      pressAt_ = mouse;
+      pressOverUi_ = io.WantCaptureMouse;
+      pressed_ = true;
+    } else if (e.action == GLFW_RELEASE && pressed_) {
+      pressed_ = false;
+      if (pressOverUi_ || glm::length(mouse - pressAt_) >= 4.0f || ctx.views.empty()) continue;
+      int ww = 0, wh = 0;
+      glfwGetWindowSize(w, &ww, &wh);
+      if (auto ray = mouseRay(ctx.views[0], mouse, glm::vec2(ww, wh), glm::vec2(ctx.framebufferSize)))
+        ui_->clickScene(frame, *ray);
+    }
   }
-  if (!down && wasDown_ && !pressOverUi_ && glm::length(mouse - pressAt_) < 4.0f && !ctx.views.empty()) {
-    int ww = 0, wh = 0;
-    glfwGetWindowSize(w, &ww, &wh);
-    if (auto ray = mouseRay(ctx.views[0], mouse, glm::vec2(ww, wh), glm::vec2(ctx.framebufferSize)))
-      ui_->clickScene(frame, *ray);
-  }
-  wasDown_ = down;
   layer_->endFrame();
   updateWorldPanel(ctx);
 }

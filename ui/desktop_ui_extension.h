@@ -39,7 +39,7 @@ class DesktopUiExtension final : public engine::DesktopExtension {
   std::unique_ptr<TeachingUi> ui_;
   std::string error_;
   bool capturesMouse_ = false, capturesKeyboard_ = false;
-  bool wasDown_ = false;
+  bool pressed_ = false;  // the left button went down in the window and is not yet up
   glm::vec2 pressAt_{0};
   bool pressOverUi_ = false;
 

@@ -13,10 +13,12 @@ namespace vvrt::ui {
 
 namespace {
 
-// Latin-1, Greek, general punctuation, super/subscripts, arrows, math operators, check marks:
-// what the formulas (α, Σ, ←, −, ·, ≥, ℓ, δ, Δ) and the tutorial's ticks need.
-const ImWchar kGlyphRanges[] = {0x0020, 0x00FF, 0x0370, 0x03FF, 0x2000, 0x206F, 0x2070, 0x209F, 0x2100, 0x214F, 0x2190,
-                                0x21FF, 0x2200, 0x22FF, 0x2300, 0x23FF, 0x25A0, 0x25FF, 0x2700, 0x27BF, 0};
+// Latin-1, combining diacritics (the macron of d̄), Greek, general punctuation, super/subscripts,
+// arrows, math operators, shapes, check marks: what the formulas (α, Σ, ←, −, ·, ≥, ℓ, δ, Δ, d₀),
+// the table's ▸ ■ and the tutorial's ticks need (tests/ui/test_ui_classroom.cpp checks them).
+const ImWchar kGlyphRanges[] = {0x0020, 0x00FF, 0x0300, 0x036F, 0x0370, 0x03FF, 0x2000, 0x206F,
+                                0x2070, 0x209F, 0x2100, 0x214F, 0x2190, 0x21FF, 0x2200, 0x22FF,
+                                0x2300, 0x23FF, 0x25A0, 0x25FF, 0x2700, 0x27BF, 0};
 
 bool loadFonts(ImGuiIO& io) {
   for (const char* path : {"/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf", "/usr/share/fonts/TTF/DejaVuSans.ttf"}) {
@@ -106,11 +108,21 @@ ImGuiLayer::~ImGuiLayer() {
 
 void ImGuiLayer::makeCurrent() const { ImGui::SetCurrentContext(context_); }
 
-void ImGuiLayer::newFrame(double dt) {
+void ImGuiLayer::newFrame(double dt, const std::vector<int>& pressedKeys) {
   makeCurrent();
   ImGui_ImplOpenGL3_NewFrame();
   if (window_) {
     ImGui_ImplGlfw_NewFrame();
+    ImGuiIO& io = ImGui::GetIO();
+    constexpr int keyCount = int(sizeof(io.KeysDown) / sizeof(io.KeysDown[0]));
+    // Last frame's taps go up unless the key is really held now.
+    for (int key : tapped_) io.KeysDown[key] = glfwGetKey(window_, key) == GLFW_PRESS;
+    tapped_.clear();
+    for (int key : pressedKeys) {
+      if (key < 0 || key >= keyCount || io.KeysDown[key]) continue;
+      io.KeysDown[key] = true;
+      tapped_.push_back(key);
+    }
   } else {
     ImGui::GetIO().DeltaTime = float(dt > 0 ? dt : 1.0 / 60.0);
   }

@@ -8,6 +8,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <glm/glm.hpp>
 
@@ -39,7 +40,9 @@ class ImGuiLayer {
   // Makes this layer's ImGui context the current one (each layer has its own).
   void makeCurrent() const;
   // Starts a frame: from the window (size, input, time), or from the given size and input.
-  void newFrame(double dt);
+  // `pressedKeys`: the GLFW keys pressed since the last frame (the window's event queue); one
+  // already released again is shown down for this frame, so ImGui sees a tap shorter than a frame.
+  void newFrame(double dt, const std::vector<int>& pressedKeys = {});
   void newFrame(glm::vec2 displaySize, double dt, const ScriptedInput& input);
   // Ends the frame (ImGui::Render): the draw data is ready; widgets can no longer be added.
   void endFrame();
@@ -60,6 +63,7 @@ class ImGuiLayer {
   bool rendererReady_ = false, platformReady_ = false, unicodeFont_ = false;
   bool frameOpen_ = false;
   ScriptedInput previous_;
+  std::vector<int> tapped_;  // keys shown down for the last frame only
 };
 
 // A style for the panels: dark, readable on the grey scene background, slightly larger spacing.

@@ -118,6 +118,8 @@ void runFrames(gl::GlfwContext& window, WindowInput& input, DesktopContext& ctx,
   auto last = std::chrono::steady_clock::now();
   for (int frame = 0; options.frames == 0 || frame < options.frames; ++frame) {
     window.pollEvents();
+    input.beginFrame();
+    ctx.inputEvents = &input.events();
     if (window.shouldClose()) break;
     const auto now = std::chrono::steady_clock::now();
     const double dt = std::chrono::duration<double>(now - last).count();

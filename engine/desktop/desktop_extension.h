@@ -28,6 +28,7 @@ namespace vvrt::engine {
 class LiveScene;
 class OrbitController;
 struct DesktopOptions;
+struct InputEvent;
 
 // Pointers in the world for panels placed in the scene: the headset's controllers (xr/) offer
 // them, the UI's world-space panel (ui/) reads them, and neither knows the other.
@@ -71,6 +72,10 @@ struct DesktopContext {
   glm::ivec4 sceneViewport{0};
   // Set by an extension whose pointers can drive world-space panels while it runs (the headset).
   WorldPointerSource* worldPointers = nullptr;
+  // The window's keys, characters, mouse buttons and wheel steps since the last frame, in the
+  // order they arrived (desktop_input.h): a press shorter than a frame is in here even when the
+  // key or button is up again by the time the frame polls it. Null before the first frame.
+  const std::vector<InputEvent>* inputEvents = nullptr;
   // Whether an extension held the keyboard last frame (a text field has focus): single-key
   // shortcuts of other extensions stay quiet then.
   bool keyboardCaptured = false;

@@ -1,5 +1,5 @@
 // The desktop window's single-key shortcuts, in one table: the key, its label, what it does.
-// A key acts once when pressed, and only while no extension holds the keyboard (a text field of
+// A key acts once per press (however short: desktop_input.h), and only while no extension holds the keyboard (a text field of
 // the panels has focus). The Help menu (ui/teaching_ui.cpp) lists the main ones; keep it in step.
 #pragma once
 
@@ -32,7 +32,7 @@ struct KeyBinding {
   void (*apply)(KeyActionTarget&);
 };
 
-// In the order the actions apply when several keys arrive in one frame.
+// The table; when several keys arrive in one frame they act in the order they were pressed.
 const std::vector<KeyBinding>& desktopKeyTable();
 
 }  // namespace vvrt::engine

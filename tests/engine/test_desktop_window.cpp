@@ -8,6 +8,7 @@
 
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
@@ -15,9 +16,11 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "vvrt/engine/desktop/desktop_app.h"
+#include "vvrt/engine/session/live_scene.h"
 #include "vvrt/raycast/image.h"
 #include "vvrt/raycast/procedural.h"
 #include "vvrt/raycast/scene.h"
@@ -70,6 +73,44 @@ TEST_F(DesktopWindow, RendersFiveFramesWritesTheScreenshotAndExits) {
   std::cout << "screenshot " << w << "x" << h << ": " << drawn << " pixels not background\n";
   EXPECT_GT(drawn, std::size_t(w * h) / 50) << "the screenshot is (nearly) all background";
   std::filesystem::remove(png);
+}
+
+// Sends X key events from outside the window (xdotool's XTEST) during one frame.
+class TapDuringAFrame final : public DesktopExtension {
+ public:
+  explicit TapDuringAFrame(std::string command) : command_(std::move(command)) {}
+  void beginFrame(DesktopContext& ctx) override {
+    if (ctx.frame == 3) {
+      // The tap goes down and up while this frame runs (after its poll); the frame then stays
+      // slow, so the key is up again long before the next poll looks.
+      tapExit = std::system(command_.c_str());
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    }
+  }
+  void endFrame(DesktopContext& ctx) override { compositing = ctx.scene.session.scene().render.compositing; }
+  int tapExit = -1;
+  Compositing compositing = Compositing::Accumulate;
+
+ private:
+  std::string command_;
+};
+
+TEST_F(DesktopWindow, AKeyTapShorterThanAFrameActs) {
+  if (!std::filesystem::exists("/usr/bin/xdotool")) GTEST_SKIP() << "xdotool is not installed";
+  const Scene scene = smallSphereScene();
+  ASSERT_EQ(scene.render.compositing, Compositing::Accumulate);
+  auto volume = std::make_shared<const Volume>(makeBuiltinVolume("sphere", glm::ivec3(32)));
+  DesktopOptions options;
+  options.frames = 8;
+  options.windowSize = glm::ivec2(320, 240);
+  options.animate = false;
+  // Without a window manager the keyboard follows the pointer: into the window, then "3"
+  // (compositing: maximum) down and up at once.
+  TapDuringAFrame tap("/usr/bin/xdotool mousemove 40 40 sleep 0.05 key 3");
+  const DesktopResult r = runDesktop(scene, volume, options, {&tap});
+  ASSERT_TRUE(r.opened) << r.error;
+  ASSERT_EQ(tap.tapExit, 0) << "xdotool failed";
+  EXPECT_EQ(tap.compositing, Compositing::Maximum) << "the tap of '3' was lost";
 }
 
 TEST(DesktopNoDisplay, ANonexistentDisplayIsAnErrorValueNotACrash) {
