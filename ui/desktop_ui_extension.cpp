@@ -12,6 +12,8 @@
 #include "vvrt/engine/desktop/desktop_input.h"
 #include "vvrt/engine/gl/glfw_context.h"
 #include "vvrt/engine/session/live_scene.h"
+#include "vvrt/ui/model/teaching_defaults.h"
+#include "vvrt/ui/scene_framing.h"
 #include "vvrt/ui/scene_picking.h"
 
 namespace vvrt::ui {
@@ -28,6 +30,17 @@ void DesktopUiExtension::attach(engine::DesktopContext& ctx) {
   }
   options_.unicode = layer_->unicodeFont();
   ui_ = std::make_unique<TeachingUi>(options_);
+  if (options_.teachingStart) {
+    engine::TeachingSession& s = ctx.scene.session;
+    RenderSettings r = s.scene().render;
+    r.stepVoxels = teachingStepVoxels(s.volume().dims());
+    s.setRenderSettings(r);
+    ctx.scene.pictureStepVoxels = finePictureStep(r.stepVoxels);
+  }
+  if (options_.frameAtStart) {
+    const engine::TeachingSession& s = ctx.scene.session;
+    ctx.orbit.setCamera(frameTeachingScene(s.scene(), s.volume()));
+  }
 }
 
 void DesktopUiExtension::beginFrame(engine::DesktopContext& ctx) {

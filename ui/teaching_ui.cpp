@@ -11,6 +11,7 @@
 #include "vvrt/engine/input/orbit_controller.h"
 #include "vvrt/engine/session/live_scene.h"
 #include "vvrt/raycast/error.h"
+#include "vvrt/ui/model/teaching_defaults.h"
 #include "vvrt/ui/panels/panel_util.h"
 
 namespace vvrt::ui {
@@ -50,6 +51,11 @@ bool TeachingUi::panelOpen(Panel p) const {
 void TeachingUi::note(const std::string& key) {
   const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
   items_[key] = ItemRect{{a.x, a.y}, {b.x, b.y}};
+}
+
+void TeachingUi::noteWindow(const std::string& name) {
+  const ImVec2 a = ImGui::GetWindowPos(), size = ImGui::GetWindowSize();
+  items_["Window/" + name] = ItemRect{{a.x, a.y}, {a.x + size.x, a.y + size.y}};
 }
 
 std::optional<ItemRect> TeachingUi::item(const std::string& key) const {
@@ -251,6 +257,8 @@ void TeachingUi::beginPanels(UiFrame& frame) {
 
 void TeachingUi::endPanels(UiFrame& frame) {
   engine::LiveScene& live = frame.live;
+  // "Fine picture" follows the rays' step (a key may have changed it): never coarser than it.
+  if (live.pictureStepVoxels > 0.0f) live.pictureStepVoxels = finePictureStep(live.session.scene().render.stepVoxels);
   // The editor's edits go to the session in the same frame.
   if (tfPanel_.editor.revision() != tfPanel_.pushedRevision) {
     live.session.setTransferFunction(tfPanel_.editor.transferFunction());
@@ -349,10 +357,12 @@ Layout defaultLayout(glm::vec2 display, bool tutorialOpen) {
   for (const SettingsTab& t : kSettingsTabs)
     tabsWidth += ImGui::CalcTextSize(t.name).x + 2.0f * style.FramePadding.x + style.ItemInnerSpacing.x;
   l.left = std::min(std::max({340.0f, tabsWidth, l.W * 0.27f}), std::max(340.0f, l.W * 0.30f));
-  l.right = std::min(460.0f, l.W * 0.36f);
-  l.tfHeight = std::min(290.0f, l.H * 0.36f);
+  // The right column as wide as the ray table needs (every column in sight), within 36–40 %.
+  const float table = rayTableWidth() + 2.0f * style.WindowPadding.x + style.ScrollbarSize + 4.0f;
+  l.right = std::min(std::max(std::min(460.0f, l.W * 0.36f), table), l.W * 0.40f);
+  l.tfHeight = std::min(290.0f, l.H * 0.30f);
   l.tutorialHeight = tutorialOpen ? std::min(250.0f, l.H * 0.30f) : 0.0f;
-  l.previewHeight = std::min(280.0f, l.H * 0.34f);
+  l.previewHeight = std::min(280.0f, l.H * 0.28f);  // the ray table below it needs the room more
   return l;
 }
 
@@ -377,6 +387,7 @@ void TeachingUi::settingsWindow(UiFrame& frame, glm::vec2 pos, glm::vec2 size) {
       ImGui::EndTabBar();
     }
   }
+  noteWindow("Settings");
   ImGui::End();
   open_[Panel::Controls] = open;
 }
@@ -387,6 +398,7 @@ void TeachingUi::panelWindow(Panel p, UiFrame& frame, glm::vec2 pos, glm::vec2 s
   ImGui::SetNextWindowSize(ImVec2(size.x, size.y), ImGuiCond_FirstUseEver);
   bool open = true;
   if (ImGui::Begin(toString(p), &open)) drawPanelContent(p, frame);
+  noteWindow(toString(p));
   ImGui::End();
   open_[p] = open;
 }

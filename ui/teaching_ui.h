@@ -72,6 +72,12 @@ struct UiOptions {
   std::string assetDir;  // bundled volumes are listed from assetDir/volumes
   bool unicode = true;   // the font has Greek letters and math symbols
   bool showTutorial = true;
+  // The window's start (DesktopUiExtension::attach): the starting dataset gets its teaching step
+  // (teaching_defaults.h) and "Fine picture" is on. Off when the user chose a step or a scene.
+  bool teachingStart = false;
+  // The window's start: the observer camera frames the whole teaching scene (scene_framing.h).
+  // Off when the user placed the observer (--eye, --target).
+  bool frameAtStart = false;
 };
 
 struct ItemRect {
@@ -162,7 +168,8 @@ class TeachingUi {
   void sceneFilePanel(UiFrame& frame);
   void datasetSection(UiFrame& frame);
 
-  void note(const std::string& key);  // the last item's rect under `key`
+  void note(const std::string& key);         // the last item's rect under `key`
+  void noteWindow(const std::string& name);  // the current window's rect under "Window/<name>"
   void setMessage(std::string text, bool error);
   void applySettings(UiFrame& frame, const RenderSettings& settings);
   void refreshAnimationLengths(UiFrame& frame);

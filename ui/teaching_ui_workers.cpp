@@ -4,6 +4,8 @@
 #include "vvrt/engine/input/orbit_controller.h"
 #include "vvrt/engine/session/live_scene.h"
 #include "vvrt/raycast/error.h"
+#include "vvrt/ui/model/teaching_defaults.h"
+#include "vvrt/ui/scene_framing.h"
 #include "vvrt/ui/teaching_ui.h"
 
 namespace vvrt::ui {
@@ -34,14 +36,22 @@ void TeachingUi::pollWorkers(UiFrame& frame) {
           setMessage(e.what(), true);
         }
         if (frame.orbit) frame.orbit->setCamera(s.camera);
+        tfPanel_.preset.clear();  // the scene's own TF: the box shows its dataset's preset again
         setMessage("Loaded the scene (" + name + ")", false);
         dataset_.pendingScene.reset();
       } else {
         // A dataset brings its own transfer function (VVRT: a preset per dataset).
         tfPanel_.editor.applyPresetForDataset(name);
+        tfPanel_.preset = TransferFunctionEditor::presetForDataset(name);  // the Preset box follows
         live.session.setTransferFunction(tfPanel_.editor.transferFunction());
         tfPanel_.pushedRevision = tfPanel_.editor.revision();
         tfPanel_.seenSessionRevision = live.session.tfRevision();
+        // And a sample distance to teach with: a handful of samples per ray (teaching_defaults.h).
+        RenderSettings r = live.session.scene().render;
+        r.stepVoxels = teachingStepVoxels(outcome->value->volume->dims());
+        applySettings(frame, r);
+        // The new box in view, whatever its size.
+        if (frame.orbit) frame.orbit->flyTo(frameTeachingScene(live.session.scene(), live.session.volume()), 0.8f);
         setMessage("Loaded " + name, false);
       }
       selectPixel(frame, std::nullopt);

@@ -9,6 +9,7 @@ namespace {
 class Plugin final : public DesktopPlugin {
  public:
   void addFlags(CLI::App& app) override {
+    app_ = &app;
     app.add_flag("--no-ui", noUi_, "the window without the teaching panels");
     app.add_flag("--no-tutorial", noTutorial_, "start with the tutorial panel closed");
   }
@@ -17,10 +18,18 @@ class Plugin final : public DesktopPlugin {
     ui::UiOptions options;
     options.assetDir = VVRT_ASSET_DIR;
     options.showTutorial = !noTutorial_;
+    // The bundled scene opens with the teaching step; a step or a scene of the user's stays.
+    const auto given = [&](const char* name) {
+      const CLI::Option* o = app_->get_option_no_throw(name);
+      return o != nullptr && o->count() > 0;
+    };
+    options.teachingStart = !given("--step") && !given("--scene");
+    options.frameAtStart = !given("--eye") && !given("--target");
     return std::make_unique<ui::DesktopUiExtension>(options);
   }
 
  private:
+  CLI::App* app_ = nullptr;
   bool noUi_ = false;
   bool noTutorial_ = false;
 };

@@ -17,7 +17,9 @@ void LiveScene::prepare(FrameRenderer& renderer) {
     vp.setTransferFunction(session.scene().transferFunction);
     uploadedTf_ = session.tfRevision();
   }
-  vp.setSettings(session.scene().render, session.scene().model);
+  RenderSettings picture = session.scene().render;
+  if (pictureStepVoxels > 0.0f) picture.stepVoxels = pictureStepVoxels;
+  vp.setSettings(picture, session.scene().model);
   const std::vector<RayRecord>& rays = session.records();
   const TeachingSceneInput input{session.scene(), session.volume().worldExtent(), rays};
   if (raysVersion_ != session.traceCount()) {

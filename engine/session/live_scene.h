@@ -32,6 +32,9 @@ class LiveScene {
   // Textured quads in the world (the UI's panel in the headset), drawn over the scene in every
   // view, depth-tested against it.
   std::vector<WorldTexture> worldTextures;
+  // > 0: the live raycast samples at this step (voxels) instead of the session's, so the picture
+  // can be fine while the virtual screen's rays keep a coarse step to teach with; 0: the same.
+  float pictureStepVoxels = 0.0f;
 
   // Pushes what changed to the GPU (volume, TF, settings) and rebuilds this frame's geometry
   // from the session's records and the animation. Call once per frame, before draw().

@@ -199,13 +199,16 @@ TEST_F(UiPanels, ClickingAPreviewPixelSelectsItsRayAndShowsItsCalculation) {
   idle();
   ASSERT_NE(ui_->shownCalculation(), nullptr);
   EXPECT_EQ(ui_->shownCalculation()->pixel, glm::ivec2(2, 1));
-  EXPECT_TRUE(ui_->item("Ray/row 0").has_value());
+  // The table opens on the first sample that matters (the empty ones before it folded).
+  const int first = ui_->shownCalculation()->leadingEmptyRows;
+  const std::string firstRow = "Ray/row " + std::to_string(first);
+  EXPECT_TRUE(ui_->item(firstRow).has_value());
   // Only that ray is drawn: its cylinders are the only ones (plus the camera's lens).
   live_->prepare(headless_->renderer());
   EXPECT_LE(live_->geometry().cylinders.size(), 4u);
   // A row selected in the table highlights its sample in the scene (a magenta sphere) with its 8 voxels.
-  headless_->click(*ui_, *frame_, at("Ray/row 0"));
-  EXPECT_EQ(ui_->selectedRow(), 0);
+  headless_->click(*ui_, *frame_, at(firstRow));
+  EXPECT_EQ(ui_->selectedRow(), first);
   idle();
   EXPECT_EQ(live_->extraGeometry.spheres.size(), 9u);
   EXPECT_TRUE(ui_->item("Ray/trilinear").has_value());
@@ -221,10 +224,14 @@ TEST_F(UiPanels, ASelectedRowIsHighlightedVisiblyInTheSceneView) {
   const RayCalculation* calc = ui_->shownCalculation();
   ASSERT_NE(calc, nullptr);
   ASSERT_GE(calc->rows.size(), 3u);
-  // The deepest row the table shows (the list is clipped to what fits).
+  // The first row the table shows whole that is at the sphere's surface (density ≥ 0.5): the
+  // observer beside the ray sees it; deeper ones are hidden behind the opaque sphere.
   int row = -1;
-  for (int r = 0; r < int(calc->rows.size()); ++r)
-    if (ui_->item("Ray/row " + std::to_string(r))) row = r;
+  const ItemRect table = ui_->item("Ray/table").value_or(ItemRect{});
+  for (int r = 0; r < int(calc->rows.size()) && row < 0; ++r) {
+    const std::optional<ItemRect> item = ui_->item("Ray/row " + std::to_string(r));
+    if (item && item->max.y <= table.max.y - 12.0f && calc->rows[std::size_t(r)].density >= 0.5f) row = r;
+  }
   ASSERT_GE(row, 1);
   const glm::vec3 sample = calc->rows[std::size_t(row)].position;
   const glm::vec3 dir = live_->session.records()[4].direction;

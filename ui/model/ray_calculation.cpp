@@ -345,6 +345,14 @@ RayCalculation buildRayCalculation(const RayRecord& record, const RenderSettings
   rc.resultText = "P = C + (1 − O)·B = " + vec(record.C) + " + (1 − " + num(record.A, 3) + ")·" + vec(rc.background) +
                   " = " + vec(record.C + behind) + " → RGB " + std::to_string(rc.rgb8[0]) + ", " +
                   std::to_string(rc.rgb8[1]) + ", " + std::to_string(rc.rgb8[2]);
+  // The empty lead-in (outside the body the rays first cross air or background).
+  const auto empty = [&](const RayCalculationRow& r) {
+    return r.density == 0.0f || (s.compositing == Compositing::Accumulate && r.alpha == 0.0f);
+  };
+  const int foldable = rc.terminationRow >= 0 ? rc.terminationRow : int(rc.rows.size()) - 1;
+  int lead = 0;
+  while (lead < foldable && empty(rc.rows[std::size_t(lead)])) ++lead;
+  rc.leadingEmptyRows = lead >= 2 ? lead : 0;
   return rc;
 }
 

@@ -100,6 +100,10 @@ struct RayCalculation {
   float voxelSize = 0;   // δ in world units (model scale included)
   std::vector<RayCalculationRow> rows;
   int terminationRow = -1;  // index into rows of the last sample used, −1 when there are none
+  // The rows before the first sample that matters: each adds nothing (density 0, or with
+  // Accumulate α = 0, so C and O stay 0); the table folds them into one row. Never reaches the
+  // termination row; 0 or at least 2 (a single empty row is shown as it is).
+  int leadingEmptyRows = 0;
   RayEnd end = RayEnd::MissedVolume;
   std::string endReason;  // a sentence with the numbers: why the ray ended there
   float tHit = 0;         // First: refined hit distance, when end == FirstHit

@@ -71,7 +71,8 @@ using StepCheck = std::function<bool(const TutorialState& start, const TutorialS
 struct TutorialStep {
   std::string id;  // stable, "level.step" (saved in the progress file)
   std::string title;
-  std::string text;    // the teaching text, 2–6 sentences
+  std::string lead;    // the first thing read: one short, plain sentence
+  std::string text;    // the details (a click away in the panel), 2–6 sentences
   std::string action;  // what the learner must do, one sentence
   StepCheck check;
 };

@@ -2,6 +2,8 @@
 // RENDERING.md, the action, and the check that sees it done).
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <string>
 
 #include "vvrt/ui/model/tutorial.h"
 #include "vvrt/ui/model/tutorial_checks.h"
@@ -42,8 +44,40 @@ bool clicked(const State& start, const State& now) {
   return now.pixelSelections > start.pixelSelections && now.selectedPixel.has_value();
 }
 
+// Each step's first sentence: short and plain, what a student reads first; the text (a click
+// away in the panel) gives the details.
+const std::map<std::string, std::string>& leads() {
+  static const std::map<std::string, std::string> m = {
+      {"goal.picture", "A volume is a 3-D grid of numbers; raycasting turns it into a picture."},
+      {"goal.preview", "The Render preview shows the virtual camera's picture, one pixel per ray."},
+      {"volume.grid", "Each cell of the grid, a voxel, holds one density."},
+      {"volume.histogram", "The histogram shows how often each density occurs."},
+      {"rays.camera", "Each pixel of the screen sends one ray into the volume."},
+      {"rays.animate", "Watch the rays leave the camera and take their samples."},
+      {"rays.select", "Click a pixel to follow its ray, sample by sample."},
+      {"sampling.step", "A ray takes a sample every few voxels."},
+      {"sampling.trilinear", "A sample's density is blended from the 8 voxels around it."},
+      {"tf.colour", "The transfer function gives each density a colour."},
+      {"tf.opacity", "It also says how opaque each density is."},
+      {"compositing.accumulate", "Accumulate blends the samples front to back, like fog."},
+      {"compositing.maximum", "Maximum keeps only the densest sample on each ray."},
+      {"compositing.average", "Average takes the mean density, like an X-ray."},
+      {"compositing.first", "First hit stops at the first sample dense enough: a surface."},
+      {"ert.cutoff", "A ray can stop once its pixel is nearly opaque."},
+      {"ert.where", "A ray that stops early ends at its last sample."},
+      {"lighting.toggle", "Lighting shades the samples so shapes stand out."},
+      {"live.preview", "The live picture in the window uses the same math, on the graphics card."},
+      {"live.fly", "Fly into the virtual camera to see what it sees."},
+      {"speed.step", "Fewer samples make a ray faster."},
+      {"speed.correction", "Without opacity correction, the picture changes with the step."}};
+  return m;
+}
+
 TutorialStep step(std::string id, std::string title, std::string text, std::string action, StepCheck check) {
-  return TutorialStep{std::move(id), std::move(title), std::move(text), std::move(action), std::move(check)};
+  const auto lead = leads().find(id);
+  std::string first = lead != leads().end() ? lead->second : std::string();
+  return TutorialStep{std::move(id),   std::move(title),  std::move(first),
+                      std::move(text), std::move(action), std::move(check)};
 }
 
 std::vector<TutorialLevel> buildLevels() {
@@ -223,7 +257,8 @@ std::vector<TutorialLevel> buildLevels() {
   levels.back().steps.push_back(step(
       "live.preview", "The same math, live",
       "The live preview runs the same raycasting on the graphics card, for every pixel of the window, every frame: "
-      "the same samples, transfer function and compositing as the rays in the scene, only seen from your viewpoint. "
+      "the same samples, transfer function and compositing as the rays in the scene, only seen from your viewpoint "
+      "(with Fine picture off; on, it samples every half voxel for a cleaner picture). "
       "Both are computed by one shared piece of code, and their pictures agree to within 2/255 per colour channel.",
       "Switch the live preview (off if it is on, on if it is off) and compare the grey box with the raycast.",
       [](const State& start, const State& now) { return now.livePreview != start.livePreview; }));

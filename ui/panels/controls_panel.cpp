@@ -10,6 +10,8 @@
 #include "vvrt/engine/session/live_scene.h"
 #include "vvrt/raycast/error.h"
 #include "vvrt/raycast/procedural.h"
+#include "vvrt/ui/model/datasets.h"
+#include "vvrt/ui/model/teaching_defaults.h"
 #include "vvrt/ui/panels/panel_util.h"
 #include "vvrt/ui/teaching_ui.h"
 
@@ -72,35 +74,40 @@ void TeachingUi::datasetSection(UiFrame& frame) {
   tip("Load a volume file of your own (.raw, .nrrd/.nhdr, .nii/.nii.gz): a path field and a file list.");
   const std::string current = s.scene().volume.source;
   const glm::ivec3 d = s.volume().dims();
-  const std::string shown = current.rfind("builtin:", 0) == 0 ? current : fs::path(current).filename().string();
+  const DatasetLabel currentLabel = datasetLabel(current);
   const std::string dims = std::to_string(d.x) + "x" + std::to_string(d.y) + "x" + std::to_string(d.z);
   // The dimensions once: many file names carry them already.
-  const std::string preview = shown.find(dims) != std::string::npos ? shown : shown + "  (" + dims + ")";
+  const std::string preview =
+      currentLabel.name.find(dims) != std::string::npos ? currentLabel.name : currentLabel.name + "  (" + dims + ")";
   ImGui::SetNextItemWidth(-1);
   const bool loading = dataset_.task.active();
   ImGui::BeginDisabled(loading);
-  // Every entry in sight (the default height scrolled "Open file..." out of view).
+  // Each entry by its friendly name with its one line below; every entry in sight (the default
+  // height scrolled "Open file..." out of view).
+  const auto entry = [&](const std::string& source) {
+    const DatasetLabel l = datasetLabel(source);
+    if (ImGui::Selectable((l.name + "##" + source).c_str(), current == source)) {
+      VolumeSource src;
+      src.source = source;
+      loadVolume(src);
+    }
+    note("Controls/dataset " + l.name);
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", source.c_str());
+    if (!l.description.empty()) {
+      ImGui::Indent();
+      ImGui::PushTextWrapPos(ImGui::GetCursorPosX() + ImGui::GetFontSize() * 26.0f);
+      ImGui::TextDisabled("%s", l.description.c_str());
+      ImGui::PopTextWrapPos();
+      ImGui::Unindent();
+    }
+  };
   if (ImGui::BeginCombo("##dataset", preview.c_str(), ImGuiComboFlags_HeightLargest)) {
     if (!options_.assetDir.empty()) {
       ImGui::TextDisabled("Bundled volumes");
-      for (const fs::path& p : listVolumes(fs::path(options_.assetDir) / "volumes")) {
-        if (ImGui::Selectable(p.filename().string().c_str(), current == p.string())) {
-          VolumeSource src;
-          src.source = p.string();
-          loadVolume(src);
-        }
-      }
+      for (const fs::path& p : listVolumes(fs::path(options_.assetDir) / "volumes")) entry(p.string());
     }
     ImGui::TextDisabled("Procedural");
-    for (const BuiltinInfo& b : builtinVolumes()) {
-      const std::string label = "builtin:" + b.name;
-      if (ImGui::Selectable(label.c_str(), current == label)) {
-        VolumeSource src;
-        src.source = label;
-        loadVolume(src);
-      }
-      if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", b.description.c_str());
-    }
+    for (const BuiltinInfo& b : builtinVolumes()) entry("builtin:" + b.name);
     ImGui::Separator();
     if (ImGui::Selectable("Open file...")) dataset_.showBrowser = true;
     note("Controls/Open file");
@@ -108,7 +115,8 @@ void TeachingUi::datasetSection(UiFrame& frame) {
   }
   note("Controls/Dataset");
   if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled) && !ImGui::IsPopupOpen("##dataset")) {
-    ImGui::SetTooltip("%s\n%s voxels\nChoose a bundled volume, a procedural one, or Open file...", current.c_str(),
+    ImGui::SetTooltip("%s%s%s\n%s voxels\nChoose a bundled volume, a procedural one, or Open file...",
+                      currentLabel.description.c_str(), currentLabel.description.empty() ? "" : "\n", current.c_str(),
                       dims.c_str());
   }
   ImGui::EndDisabled();
@@ -181,11 +189,18 @@ void TeachingUi::controlsPanel(UiFrame& frame) {
   const float labels = labelRoom("Density matching value");
 
   ImGui::SetNextItemWidth(-labels);
-  ImGui::SliderFloat("Sample distance (voxels)", &r.stepVoxels, 0.1f, 10.0f, "%.2f", ImGuiSliderFlags_Logarithmic);
+  ImGui::SliderFloat("Sample distance (voxels)", &r.stepVoxels, 0.1f, 64.0f, "%.2f", ImGuiSliderFlags_Logarithmic);
   note("Controls/Sample distance");
   helpMarker(
       "The distance between two samples along a ray, in voxels (Δ = step·δ). Smaller: more samples, more accurate, "
-      "slower.");
+      "slower. A dataset opens with a step for teaching: its diagonal / 24, a handful of samples per ray.");
+  bool fine = live.pictureStepVoxels > 0.0f;
+  if (ImGui::Checkbox("Fine picture", &fine)) live.pictureStepVoxels = fine ? finePictureStep(r.stepVoxels) : 0.0f;
+  note("Controls/Fine picture");
+  helpMarker(
+      "On: the live view and Render Image sample every 0.5 voxel (or the step above if it is finer), for a clean "
+      "picture. The virtual screen's rays, the render preview and the ray table keep the step above. Off: "
+      "everything uses the step above, so you see what it does to the picture.");
 
   ImGui::TextUnformatted("Compositing");
   helpMarker("How the samples along a ray become one pixel.");

@@ -44,7 +44,9 @@ void TeachingUi::renderImagePanel(UiFrame& frame) {
   ImGui::BeginDisabled(running);
   if (ImGui::Button("Render Image")) {
     const std::shared_ptr<const Volume> volume = s.volumePtr();
-    const Scene scene = s.scene();
+    Scene scene = s.scene();
+    // "Fine picture" (Ray caster tab) holds for the image as for the live view.
+    if (frame.live.pictureStepVoxels > 0.0f) scene.render.stepVoxels = frame.live.pictureStepVoxels;
     const Camera camera = renderImage_.fromVirtualCamera || !frame.orbit ? scene.virtualScreen.camera : scene.camera;
     const glm::ivec2 size = renderImage_.size;
     renderImage_.task.start(

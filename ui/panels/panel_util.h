@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include <glm/glm.hpp>
 #include <imgui.h>
@@ -41,6 +42,55 @@ inline float labelRoom(const char* longest, bool marker = true) {
   if (marker) w += ImGui::CalcTextSize("(?)").x + st.ItemSpacing.x;
   // The control keeps at least 40 % of the row.
   return std::min(w, 0.6f * ImGui::GetContentRegionAvail().x);
+}
+
+// Text wrapped at spaces only, to the window's width. ImGui's own wrapping also breaks after
+// '.' and ',', which cuts a number in two ("0." / "1600"); here a word (a number, "(0.12,") is
+// never split, only moved to the next line whole.
+inline void wrappedText(const std::string& text) {
+  const float right = ImGui::GetCursorPosX() + ImGui::GetContentRegionAvail().x;
+  const float space = ImGui::CalcTextSize(" ").x;
+  const float left = ImGui::GetCursorPosX();
+  std::size_t start = 0;
+  bool first = true;
+  ImGui::BeginGroup();
+  while (start <= text.size()) {
+    std::size_t end = text.find(' ', start);
+    if (end == std::string::npos) end = text.size();
+    if (end > start) {
+      const char* b = text.data() + start;
+      const char* e = text.data() + end;
+      const float w = ImGui::CalcTextSize(b, e).x;
+      if (!first) {
+        ImGui::SameLine(0.0f, space);
+        if (ImGui::GetCursorPosX() + w > right && ImGui::GetCursorPosX() > left + 1.0f) {
+          ImGui::NewLine();
+        }
+      }
+      ImGui::TextUnformatted(b, e);
+      first = false;
+    }
+    start = end + 1;
+  }
+  ImGui::EndGroup();
+}
+
+// Pieces (formulas) side by side while they fit the window's width, each kept whole on one line
+// (one wider than the whole line wraps at its spaces), separated by `gap` pixels.
+inline void flowPieces(const std::vector<std::string>& pieces, float gap) {
+  const float left = ImGui::GetCursorPosX();
+  const float right = left + ImGui::GetContentRegionAvail().x;
+  bool first = true;
+  for (const std::string& p : pieces) {
+    const float w = ImGui::CalcTextSize(p.c_str()).x;
+    if (!first) {
+      ImGui::SameLine(0.0f, gap);
+      if (ImGui::GetCursorPosX() + w > right) ImGui::NewLine();
+    }
+    if (w > right - left) wrappedText(p);
+    else ImGui::TextUnformatted(p.c_str());
+    first = false;
+  }
 }
 
 inline float clamp01(float v) { return std::isfinite(v) ? std::clamp(v, 0.0f, 1.0f) : 0.0f; }

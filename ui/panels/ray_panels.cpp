@@ -3,6 +3,7 @@
 // ui/model's RayCalculation: the formula and its symbols, the termination rule, the table of
 // samples with the termination row, and for a selected row its trilinear interpolation.
 #include <algorithm>
+#include <array>
 #include <cstdio>
 
 #include <imgui.h>
@@ -12,6 +13,27 @@
 #include "vvrt/ui/teaching_ui.h"
 
 namespace vvrt::ui {
+
+std::array<float, kRayTableColumns> rayTableColumnWidths() {
+  // The numbers are never negative (densities are normalised to [0, 1]; t is ahead of the camera).
+  const float pad = 2.0f * ImGui::GetStyle().CellPadding.x;
+  const float swatch = 12.0f + ImGui::GetStyle().ItemSpacing.x;
+  const float num4 = ImGui::CalcTextSize("0.0000").x;
+  return {ImGui::CalcTextSize("000").x + pad,
+          ImGui::CalcTextSize("00.000").x,
+          num4,
+          12.0f,
+          num4,
+          num4,
+          swatch + ImGui::CalcTextSize("0.000 0.000 0.000").x,
+          num4};
+}
+
+float rayTableWidth() {
+  float w = 0.0f;
+  for (float c : rayTableColumnWidths()) w += c + 2.0f * ImGui::GetStyle().CellPadding.x + 1.0f;  // + the border
+  return w;
+}
 
 namespace {
 std::string fmt3(glm::vec3 v, int digits = 3) {
@@ -122,9 +144,12 @@ void TeachingUi::rayCalculationPanel(UiFrame& frame) {
   ImGui::PushStyleColor(ImGuiCol_Text, kAccentColour);
   ImGui::Text("Pixel (%d, %d) — %s", calc->pixel.x, calc->pixel.y, f.name.c_str());
   ImGui::PopStyleColor();
-  ImGui::TextWrapped("%s", f.summary.c_str());
+  wrappedText(f.summary);
+  // The formulas side by side (as many per line as fit), so the table below keeps its room.
   const std::vector<std::string>& lines = options_.unicode ? f.prettyLines : f.plainLines;
-  for (const std::string& l : lines) ImGui::BulletText("%s", l.c_str());
+  ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(0.80f, 0.90f, 1.0f, 1.0f));
+  flowPieces(lines, 2.5f * ImGui::GetFontSize());
+  ImGui::PopStyleColor();
   note("Ray/formula");
   if (ImGui::TreeNode("What the symbols mean")) {
     for (const FormulaSymbol& sym : f.symbols) {
@@ -134,33 +159,76 @@ void TeachingUi::rayCalculationPanel(UiFrame& frame) {
     }
     ImGui::TreePop();
   }
-  ImGui::TextWrapped("Termination: %s", calc->terminationRule.c_str());
-  ImGui::TextWrapped("%s", calc->opacityCorrection.c_str());
+  if (ImGui::TreeNode("When the ray stops, and opacity correction")) {
+    wrappedText("Termination: " + calc->terminationRule);
+    wrappedText(calc->opacityCorrection);
+    ImGui::TreePop();
+  }
+  note("Ray/termination and correction");
   if (calc->hitVolume) {
-    ImGui::TextWrapped("Enters at t0 = %.3f, leaves at t1 = %.3f; N = %d samples, Δ = %.4f", double(calc->t0),
-                       double(calc->t1), calc->segments, double(calc->stepWorld));
+    char span[160];
+    std::snprintf(span, sizeof span, "Enters at t0 = %.3f, leaves at t1 = %.3f; N = %d samples, %s = %.4f",
+                  double(calc->t0), double(calc->t1), calc->segments, options_.unicode ? "Δ" : "step",
+                  double(calc->stepWorld));
+    wrappedText(span);
   }
 
-  // The table: one row per sample, with the termination row where the ray stops.
-  const int columns = 8;
-  const float tableHeight =
-      std::max(90.0f, ImGui::GetContentRegionAvail().y - (ray_.selectedRow >= 0 ? 190.0f : 60.0f));
+  // The table: one row per sample, with the termination row where the ray stops; the empty
+  // samples before the first that matters folded into one row that opens them.
+  const int columns = kRayTableColumns;
+  // At least 8 samples in sight (the panel scrolls instead), the rest of the panel minus the
+  // lines below the table (why it ends, P; with a selected row its interpolation).
+  const float rowH = ImGui::GetTextLineHeight() + 2.0f * ImGui::GetStyle().CellPadding.y;
+  const float below = ImGui::GetTextLineHeightWithSpacing() * (ray_.selectedRow >= 0 ? 14.0f : 4.0f);
+  const float tableHeight = std::max(9.0f * rowH, ImGui::GetContentRegionAvail().y - below);
+  // Each column as wide as its widest number (so none wraps or is cut), from the text widths.
+  const std::array<float, kRayTableColumns> widths = rayTableColumnWidths();
   if (ImGui::BeginTable("samples", columns,
                         ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY | ImGuiTableFlags_ScrollX |
                             ImGuiTableFlags_BordersInnerV | ImGuiTableFlags_SizingFixedFit,
                         ImVec2(0, tableHeight))) {
     ImGui::TableSetupScrollFreeze(0, 1);
-    for (const char* h : {"k", "t", "d", "c", "o", options_.unicode ? "α" : "alpha", "C", "O"})
-      ImGui::TableSetupColumn(h);
+    const char* headers[columns] = {"k", "t", "d", "c", "o", options_.unicode ? "α" : "alpha", "C", "O"};
+    for (int c = 0; c < columns; ++c)
+      ImGui::TableSetupColumn(headers[c], ImGuiTableColumnFlags_WidthFixed,
+                              std::max(widths[std::size_t(c)], ImGui::CalcTextSize(headers[c]).x));
     ImGui::TableHeadersRow();
+    // Where each column's numbers go (tests: none runs past the table's right edge).
+    for (int c = 0; c < columns; ++c) {
+      ImGui::TableSetColumnIndex(c);
+      const ImVec2 at = ImGui::GetCursorScreenPos();
+      items_[std::string("Ray/column ") + headers[c]] =
+          ItemRect{{at.x, at.y}, {at.x + widths[std::size_t(c)], at.y + 1.0f}};
+    }
     const int rows = int(calc->rows.size());
     const bool terminationLine = calc->terminationRow >= 0 && calc->end != RayEnd::LeftVolume;
+    const int lead = calc->leadingEmptyRows;
+    const int firstShown = lead > 0 && !ray_.showEmptyLeadIn ? lead : 0;
+    const int toggleLines = lead > 0 ? 1 : 0;
     ImGuiListClipper clipper;
-    clipper.Begin(rows + (terminationLine ? 1 : 0));
+    clipper.Begin(toggleLines + rows - firstShown + (terminationLine ? 1 : 0));
     while (clipper.Step()) {
       for (int line = clipper.DisplayStart; line < clipper.DisplayEnd; ++line) {
-        // The termination row sits right after the last sample used.
-        if (terminationLine && line == calc->terminationRow + 1) {
+        if (toggleLines && line == 0) {
+          ImGui::TableNextRow();
+          ImGui::TableSetBgColor(ImGuiTableBgTarget_RowBg0, IM_COL32(50, 60, 80, 200));
+          ImGui::TableNextColumn();
+          if (ImGui::Selectable(ray_.showEmptyLeadIn ? "▾##fold" : "▸##fold", false,
+                                ImGuiSelectableFlags_SpanAllColumns))
+            ray_.showEmptyLeadIn = !ray_.showEmptyLeadIn;
+          note("Ray/empty rows");
+          tip("Before it reaches the tissue the ray samples air: density 0 (or opacity 0), so C and O stay 0. Click "
+              "to show or fold these rows.");
+          ImGui::TableNextColumn();
+          ImGui::Text("%d–%d", 0, lead - 1);
+          ImGui::TableSetColumnIndex(kRayTableColumns - 2);
+          ImGui::TextDisabled("%d empty samples", lead);
+          continue;
+        }
+        // The index in the full list (samples, then the termination line right after the last
+        // sample used).
+        const int q = line - toggleLines + firstShown;
+        if (terminationLine && q == calc->terminationRow + 1) {
           ImGui::TableNextRow();
           ImGui::TableSetBgColor(ImGuiTableBgTarget_RowBg0, IM_COL32(120, 40, 40, 200));
           ImGui::TableNextColumn();
@@ -170,7 +238,7 @@ void TeachingUi::rayCalculationPanel(UiFrame& frame) {
           note("Ray/termination row");
           continue;
         }
-        const int r = terminationLine && line > calc->terminationRow + 1 ? line - 1 : line;
+        const int r = terminationLine && q > calc->terminationRow + 1 ? q - 1 : q;
         if (r >= rows) continue;
         const RayCalculationRow& row = calc->rows[std::size_t(r)];
         ImGui::TableNextRow();
@@ -203,15 +271,16 @@ void TeachingUi::rayCalculationPanel(UiFrame& frame) {
         ImGui::ColorButton("##C", ImVec4(clamp01(row.C.x), clamp01(row.C.y), clamp01(row.C.z), 1.0f),
                            ImGuiColorEditFlags_NoTooltip, ImVec2(12, 12));
         ImGui::SameLine();
-        ImGui::Text("%s", fmt3(row.C, 3).c_str());
+        ImGui::Text("%.3f %.3f %.3f", double(row.C.x), double(row.C.y), double(row.C.z));
         ImGui::TableNextColumn();
         ImGui::Text("%.4f", double(row.O));
       }
     }
     ImGui::EndTable();
+    note("Ray/table");
   }
-  ImGui::TextWrapped("Ends: %s", calc->endReason.c_str());
-  ImGui::TextWrapped("%s", calc->resultText.c_str());
+  wrappedText("Ends: " + calc->endReason);
+  wrappedText(calc->resultText);
   note("Ray/result");
 
   // The selected row's trilinear interpolation.

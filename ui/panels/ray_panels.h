@@ -3,6 +3,7 @@
 // 3D view.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -13,6 +14,12 @@
 
 namespace vvrt::ui {
 
+// The ray table's columns (k, t, d, c, o, α, C, O), each as wide as its widest number in the
+// current font, and the whole table's width: the layout gives the right column that much.
+inline constexpr int kRayTableColumns = 8;
+std::array<float, kRayTableColumns> rayTableColumnWidths();
+float rayTableWidth();
+
 struct RayPanelState {
   int selectedRow = -1;
   std::optional<RayCalculation> calculation;
@@ -20,6 +27,7 @@ struct RayPanelState {
   glm::ivec2 calculationPixel{-1};
   std::size_t highlightSpheres = 0, highlightEdges = 0;  // what this UI appended to extraGeometry
   std::uint64_t pixelSelections = 0, sampleSelections = 0;
+  bool showEmptyLeadIn = false;  // the table's folded empty samples before the first that matters
 };
 
 }  // namespace vvrt::ui

@@ -67,23 +67,25 @@ void TeachingUi::tutorialPanel(UiFrame& frame) {
       ImGui::PopStyleColor();
       const std::string action =
           std::string(completed ? (options_.unicode ? "✓ Done: " : "Done: ") : "Your turn: ") + step.action;
-      // The step's text scrolls in its own region, so that the action below it stays in sight
-      // however short the panel is.
-      const ImGuiStyle& style = ImGui::GetStyle();
-      const float wrap = ImGui::GetContentRegionAvail().x;
-      const float actionH = ImGui::CalcTextSize(action.c_str(), nullptr, false, wrap).y + 2.0f * style.ItemSpacing.y;
-      const float textNeeded =
-          ImGui::CalcTextSize(step.text.c_str(), nullptr, false, wrap - style.ScrollbarSize).y + style.ItemSpacing.y;
-      const float textH = std::min(textNeeded, ImGui::GetContentRegionAvail().y - actionH);
-      const bool ownRegion = textH >= 2.0f * ImGui::GetTextLineHeightWithSpacing() && textNeeded > textH;
-      if (ownRegion) ImGui::BeginChild("step text", ImVec2(0, textH), false);
-      ImGui::TextWrapped("%s", step.text.c_str());
-      note("Tutorial/text");
-      if (ownRegion) ImGui::EndChild();
+      // The step at a glance: its one plain sentence and what to do; the details a click away
+      // (they scroll in their own region when the panel is short, the action stays in sight).
+      wrappedText(step.lead.empty() ? step.text : step.lead);
+      note("Tutorial/lead");
       ImGui::PushStyleColor(ImGuiCol_Text, completed ? kOkColour : ImVec4(0.75f, 0.85f, 1.0f, 1.0f));
-      ImGui::TextWrapped("%s", action.c_str());
+      wrappedText(action);
       ImGui::PopStyleColor();
       note("Tutorial/action");
+      if (!step.lead.empty()) {
+        if (ImGui::SmallButton(tutorialPanel_.showDetails ? "Fewer details" : "More details..."))
+          tutorialPanel_.showDetails = !tutorialPanel_.showDetails;
+        note("Tutorial/details button");
+        if (tutorialPanel_.showDetails) {
+          ImGui::BeginChild("step text", ImVec2(0, 0), false);
+          ImGui::TextWrapped("%s", step.text.c_str());
+          note("Tutorial/text");
+          ImGui::EndChild();
+        }
+      }
       ImGui::EndTabItem();
     }
     const bool scenarioTab = ImGui::BeginTabItem("Scenarios");

@@ -28,6 +28,7 @@ struct TutorialPanelState {
   bool taskIsCheck = false;
   std::thread::id workerThread;  // where the last finished scenario work ran
   bool showHint = false;
+  bool showDetails = false;  // the step's details under its first sentence
 };
 
 }  // namespace vvrt::ui

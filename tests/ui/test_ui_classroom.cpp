@@ -1,0 +1,300 @@
+// ctest-labels: ui gl
+// The panels as a class sees them at 1280×800 (headless, the default layout): every glyph the
+// panels can show is in the loaded font (no formula falls back to "?"), the ray table fits every
+// column without wrapping a number and starts at the first sample that matters, and the
+// tutorial's step reads at a glance with its details a click away.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <imgui.h>
+
+#include "vvrt/engine/session/live_scene.h"
+#include "vvrt/raycast/procedural.h"
+#include "vvrt/raycast/tracer.h"
+#include "vvrt/tests/support/lsan_mesa.h"
+#include "vvrt/tests/support/test_output.h"
+#include "vvrt/ui/headless_ui.h"
+#include "vvrt/ui/model/ray_calculation.h"
+#include "vvrt/ui/model/teaching_defaults.h"
+#include "vvrt/ui/model/tutorial.h"
+#include "vvrt/ui/scene_framing.h"
+#include "vvrt/ui/teaching_ui.h"
+
+namespace vvrt::ui {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The code points of a UTF-8 string (invalid bytes become U+FFFD, which no font here has).
+std::vector<unsigned> codepoints(const std::string& s) {
+  std::vector<unsigned> out;
+  for (std::size_t i = 0; i < s.size();) {
+    const auto b = static_cast<unsigned char>(s[i]);
+    int n = b < 0x80 ? 1 : (b >> 5) == 0x6 ? 2 : (b >> 4) == 0xE ? 3 : (b >> 3) == 0x1E ? 4 : 0;
+    if (n == 0 || i + std::size_t(n) > s.size()) {
+      out.push_back(0xFFFD);
+      ++i;
+      continue;
+    }
+    unsigned c = n == 1 ? b : n == 2 ? (b & 0x1Fu) : n == 3 ? (b & 0x0Fu) : (b & 0x07u);
+    for (int k = 1; k < n; ++k) c = (c << 6) | (static_cast<unsigned char>(s[i + std::size_t(k)]) & 0x3Fu);
+    out.push_back(c);
+    i += std::size_t(n);
+  }
+  return out;
+}
+
+// The string literals of a C++ source file (what the panels print), escapes left as they are.
+std::vector<std::string> stringLiterals(const fs::path& file) {
+  std::ifstream in(file);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string src = ss.str();
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < src.size(); ++i) {
+    if (src[i] == '/' && i + 1 < src.size() && src[i + 1] == '/') {  // a comment: to the line's end
+      i = src.find('\n', i);
+      if (i == std::string::npos) break;
+      continue;
+    }
+    if (src[i] == '\'' && i + 2 < src.size()) {  // a character literal ('"' included)
+      const std::size_t close = src.find('\'', i + (src[i + 1] == '\\' ? 3 : 2));
+      if (close != std::string::npos && close - i <= 4) {
+        i = close;
+        continue;
+      }
+    }
+    if (src[i] != '"') continue;
+    std::string lit;
+    for (++i; i < src.size() && src[i] != '"'; ++i) {
+      if (src[i] == '\\' && i + 1 < src.size()) lit += src[i++];
+      lit += src[i];
+    }
+    out.push_back(lit);
+  }
+  return out;
+}
+
+// Every text the models give the panels: formulas for every method and option, a ray's
+// calculation for each way a ray ends, the tutorial and the scenarios.
+std::vector<std::string> modelTexts() {
+  std::vector<std::string> out;
+  const Volume volume = makeBuiltinVolume("sphere", glm::ivec3(16));
+  for (Compositing m : {Compositing::Accumulate, Compositing::Average, Compositing::Maximum, Compositing::First}) {
+    for (int options = 0; options < 8; ++options) {
+      RenderSettings s;
+      s.compositing = m;
+      s.lighting = options & 1;
+      s.opacityCorrection = options & 2;
+      s.earlyTermination = options & 4;
+      s.opacityCutoff = 0.3f;
+      const CompositingFormula f = compositingFormula(s);
+      out.insert(out.end(), {f.name, f.summary, f.pretty, terminationRule(s)});
+      out.insert(out.end(), f.prettyLines.begin(), f.prettyLines.end());
+      for (const FormulaSymbol& sym : f.symbols) out.insert(out.end(), {sym.pretty, sym.meaning});
+      const Tracer tracer(volume, TransferFunction::preset("sphere"), s);
+      for (const glm::vec3 from : {glm::vec3(0, 0, 2), glm::vec3(0.48f, 0.48f, 2), glm::vec3(3, 3, 2)}) {
+        const RayRecord rec = tracer.trace(from, glm::vec3(0, 0, -1));
+        const RayCalculation rc = buildRayCalculation(rec, s, volume);
+        out.insert(out.end(), {rc.terminationRule, rc.opacityCorrection, rc.endReason, rc.resultText});
+        if (!rec.samples.empty()) out.push_back(trilinearBreakdown(rec, 0, s, volume).text);
+      }
+    }
+  }
+  for (const TutorialLevel& l : tutorialLevels()) {
+    out.push_back(l.title);
+    for (const TutorialStep& st : l.steps) out.insert(out.end(), {st.title, st.lead, st.text, st.action});
+  }
+  for (const ScenarioInfo& sc : scenarios()) out.insert(out.end(), {sc.title, sc.goal, sc.hint});
+  return out;
+}
+
+Scene sphereScene() {
+  Scene scene;
+  scene.volume.source = "builtin:sphere";
+  scene.volume.builtinDims = glm::ivec3(24);
+  scene.transferFunction = TransferFunction::preset("sphere");
+  return scene;
+}
+
+class Classroom : public ::testing::Test {
+ protected:
+  void start(glm::ivec2 size, const Scene& scene = sphereScene()) {
+    std::string error;
+    headless_ = HeadlessUi::create(size, error);
+    if (!headless_) GTEST_SKIP() << "no headless GL: " << error;
+    live_ = std::make_unique<engine::LiveScene>(scene, std::make_shared<const Volume>(loadSceneVolume(scene.volume)));
+    live_->animation.setSettings({false});
+    UiOptions options;
+    options.assetDir = VVRT_SOURCE_DIR "/assets";
+    options.unicode = headless_->layer().unicodeFont();
+    ui_ = std::make_unique<TeachingUi>(options);
+    frame_ = std::make_unique<UiFrame>(UiFrame{*live_});
+    frame_->displaySize = glm::vec2(size);
+    idle();
+  }
+  void TearDown() override {
+    ui_.reset();
+    live_.reset();
+    headless_.reset();
+  }
+  void idle(int frames = 3) {
+    ScriptedInput in;
+    for (int i = 0; i < frames; ++i) headless_->frame(*ui_, *frame_, in);
+  }
+  ItemRect item(const std::string& key) {
+    const std::optional<ItemRect> r = ui_->item(key);
+    EXPECT_TRUE(r.has_value()) << "no item " << key;
+    return r.value_or(ItemRect{});
+  }
+  std::unique_ptr<HeadlessUi> headless_;
+  std::unique_ptr<engine::LiveScene> live_;
+  std::unique_ptr<TeachingUi> ui_;
+  std::unique_ptr<UiFrame> frame_;
+};
+
+TEST_F(Classroom, EveryGlyphThePanelsShowIsInTheFont) {
+  start({1280, 800});
+  if (IsSkipped()) return;
+  ASSERT_TRUE(headless_->layer().unicodeFont()) << "DejaVu Sans is not installed (fonts-dejavu-core)";
+  headless_->layer().makeCurrent();
+  const ImFont* font = ImGui::GetFont();
+  ASSERT_NE(font, nullptr);
+  std::vector<std::string> texts = modelTexts();
+  std::size_t literals = 0;
+  for (const auto& e : fs::recursive_directory_iterator(VVRT_SOURCE_DIR "/ui")) {
+    const std::string ext = e.path().extension().string();
+    if (ext != ".cpp" && ext != ".h") continue;
+    for (std::string& s : stringLiterals(e.path())) {
+      texts.push_back(std::move(s));
+      ++literals;
+    }
+  }
+  ASSERT_GT(literals, 200u) << "the panels' sources were not found";
+  std::set<unsigned> missing, checked;
+  for (const std::string& t : texts) {
+    for (unsigned c : codepoints(t)) {
+      if (c < 0x20 || !checked.insert(c).second) continue;
+      if (font->FindGlyphNoFallback(ImWchar(c)) == nullptr) missing.insert(c);
+    }
+  }
+  std::ostringstream names;
+  for (unsigned c : missing) names << " U+" << std::hex << std::uppercase << c;
+  EXPECT_TRUE(missing.empty()) << "not in the font (they would show as '?'):" << names.str();
+  EXPECT_TRUE(checked.count(0x0304)) << "d̄'s combining macron was not among the texts checked";
+  std::cout << checked.size() << " distinct code points in " << texts.size() << " texts, all in the font\n";
+}
+
+// The bundled MRI as the window opens it: its teaching step, a pixel selected.
+Scene bundledScene() {
+  Scene scene = defaultScene(VVRT_SOURCE_DIR "/assets");
+  return scene;
+}
+
+bool overlaps(const ItemRect& a, glm::vec4 r) {
+  return a.min.x < r.z - 0.5f && a.max.x > r.x + 0.5f && a.min.y < r.w - 0.5f && a.max.y > r.y + 0.5f;
+}
+
+TEST_F(Classroom, TheRayTableShowsEveryColumnAndStartsWhereTheRayMeetsTissue) {
+  start({1280, 800}, bundledScene());
+  if (IsSkipped()) return;
+  RenderSettings r = live_->session.scene().render;
+  r.stepVoxels = teachingStepVoxels(live_->session.volume().dims());
+  live_->session.setRenderSettings(r);
+  ui_->selectPixel(*frame_, glm::ivec2(1, 1));
+  idle(4);
+  headless_->savePng((test::outputDir("ui") / "classroom_ray_table_1280x800.png").string());
+  const RayCalculation* calc = ui_->shownCalculation();
+  ASSERT_NE(calc, nullptr);
+  std::cout << calc->rows.size() << " samples, " << calc->leadingEmptyRows << " empty before the first that matters\n";
+  EXPECT_GE(calc->rows.size(), 8u);
+  EXPECT_LE(calc->rows.size(), 40u);
+  const ItemRect table = item("Ray/table");
+  for (const char* c : {"k", "t", "d", "c", "o", "α", "C", "O"}) {
+    const ItemRect col = item(std::string("Ray/column ") + c);
+    EXPECT_LE(col.max.x, table.max.x + 0.5f)
+        << "column " << c << " runs past the table's edge (" << col.max.x << " > " << table.max.x << ")";
+  }
+  // The table opens on the first sample that adds something, the empty ones folded above it.
+  if (calc->leadingEmptyRows > 0) {
+    EXPECT_TRUE(ui_->item("Ray/empty rows").has_value());
+    EXPECT_FALSE(ui_->item("Ray/row 0").has_value()) << "the empty lead-in is not folded";
+    EXPECT_TRUE(ui_->item("Ray/row " + std::to_string(calc->leadingEmptyRows)).has_value());
+    // One click opens it.
+    headless_->click(*ui_, *frame_, item("Ray/empty rows").centre());
+    idle(2);
+    EXPECT_TRUE(ui_->item("Ray/row 0").has_value()) << "the folded rows did not open";
+  }
+}
+
+TEST_F(Classroom, EveryTutorialStepShowsWholeInItsPanel) {
+  start({1280, 800});
+  if (IsSkipped()) return;
+  const std::vector<TutorialLevel>& levels = tutorialLevels();
+  for (int l = 0; l < int(levels.size()); ++l) {
+    for (int k = 0; k < int(levels[std::size_t(l)].steps.size()); ++k) {
+      const TutorialStep& step = levels[std::size_t(l)].steps[std::size_t(k)];
+      EXPECT_FALSE(step.lead.empty()) << step.id << " has no first sentence";
+      EXPECT_LE(step.lead.size(), 90u) << step.id << ": the first sentence is long: " << step.lead;
+      ui_->tutorial().goTo(l, k, ui_->tutorialState(*frame_));
+      idle(2);
+      const ItemRect window = item("Window/Tutorial");
+      const ItemRect action = item("Tutorial/action");
+      const ItemRect details = item("Tutorial/details button");
+      EXPECT_LE(action.max.y, window.max.y) << step.id << ": the action is cut off";
+      EXPECT_LE(details.max.y, window.max.y) << step.id << ": the details button is cut off";
+    }
+  }
+}
+
+TEST_F(Classroom, ThePanelsLeaveTheSceneViewFreeAt1280x800And1920x1080) {
+  for (const glm::ivec2 size : {glm::ivec2(1280, 800), glm::ivec2(1920, 1080)}) {
+    start(size);
+    if (IsSkipped()) return;
+    ui_->selectPixel(*frame_, glm::ivec2(1, 1));
+    idle(3);
+    headless_->savePng(
+        (test::outputDir("ui") / ("classroom_" + std::to_string(size.x) + "x" + std::to_string(size.y) + ".png"))
+            .string());
+    const glm::vec4 free = ui_->freeRect();
+    const float w = free.z - free.x, h = free.w - free.y;
+    std::cout << size.x << "x" << size.y << ": the 3D view gets " << w << "x" << h << "\n";
+    EXPECT_GE(w * h, 0.2f * float(size.x * size.y)) << "the 3D view is a small part of the window";
+    for (const char* name : {"Settings", "Tutorial", "Render preview", "Ray calculation", "Transfer function"}) {
+      const ItemRect r = item(std::string("Window/") + name);
+      EXPECT_FALSE(overlaps(r, free)) << name << " covers the 3D view at " << size.x << "x" << size.y;
+    }
+    TearDown();
+  }
+}
+
+TEST(SceneFraming, TheWholeTeachingSceneIsInViewAtAnyFreeArea) {
+  const Scene scene = defaultScene(VVRT_SOURCE_DIR "/assets");
+  const Volume volume = makeBuiltinVolume("sphere", glm::ivec3(64));
+  const Camera c = frameTeachingScene(scene, volume);
+  for (const glm::vec2 area : {glm::vec2(475, 490), glm::vec2(900, 400), glm::vec2(300, 700)}) {
+    // As the window frames it: the field of view across the narrower side.
+    const float narrow = std::min(area.x, area.y);
+    const float tanHalf = std::tan(glm::radians(c.fovDegrees) * 0.5f);
+    const glm::vec2 tanHalfXY = tanHalf * area / narrow;
+    const glm::mat4 view = glm::lookAt(c.eye, c.target, c.up);
+    for (const glm::vec3 p : teachingScenePoints(scene, volume.worldExtent())) {
+      const glm::vec3 e = glm::vec3(view * glm::vec4(p, 1.0f));
+      ASSERT_LT(e.z, 0.0f) << "behind the camera";
+      const glm::vec2 ndc = glm::vec2(e.x, e.y) / (-e.z) / tanHalfXY;
+      EXPECT_LE(std::abs(ndc.x), 0.97f) << "cut at the side in a " << area.x << "x" << area.y << " view";
+      EXPECT_LE(std::abs(ndc.y), 0.97f) << "cut at the top or bottom in a " << area.x << "x" << area.y << " view";
+    }
+  }
+}
+
+}  // namespace
+}  // namespace vvrt::ui
