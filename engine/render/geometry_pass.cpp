@@ -373,6 +373,8 @@ bool useProgram(gl::ShaderProgram& program, Program id, const View& view, const 
     program.setUniform("uThickOnly", thickOnly ? 1 : 0);
   }
   program.setUniform("uLit", lit ? 1 : 0);
+  if (id == kSphereProgram || id == kCylinderProgram || id == kThinCylinderProgram)
+    program.setUniform("uContrastRim", shading.contrastRim);
   if (lit) {
     program.setUniform("uLightEye", glm::normalize(shading.lightDirectionEye));
     program.setUniform("uAmbient", shading.ambient);

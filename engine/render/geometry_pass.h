@@ -38,6 +38,9 @@ struct GeometryShading {
   float ambient = 0.3f;
   float diffuse = 0.7f;
   glm::vec3 lightDirectionEye{-0.3f, 0.45f, 1.0f};  // towards the light, normalised by the pass
+  // The rays' and samples' contrasting rim (geometry_shading.glsl): 1 on, 0 off (the analytic
+  // shading tests compare the plain shading).
+  float contrastRim = 1.0f;
 };
 
 // How spheres are drawn: ray-cast impostors (the default), or 12×8 UV meshes (168 triangles

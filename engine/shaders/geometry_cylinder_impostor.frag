@@ -11,6 +11,7 @@ flat in vec3 vStart;
 flat in vec3 vAxis;
 flat in vec3 vLengthRadii;
 flat in vec4 vColour;
+flat in float vHalfPixels;
 uniform mat4 uProjection;
 uniform int uPerspective;
 uniform int uLit;
@@ -47,5 +48,10 @@ void main() {
   vec4 clip = uProjection * vec4(hitEye, 1.0);
   if (clip.z < -clip.w || clip.z > clip.w) discard;  // outside the near and far planes, as a mesh is clipped
   gl_FragDepth = 0.5 * (gl_DepthRange.diff * (clip.z / clip.w) + gl_DepthRange.near + gl_DepthRange.far);
-  fragColour = vec4(uLit != 0 ? shade(vColour.rgb, normalize(N)) : vColour.rgb, vColour.a);
+  vec3 c = uLit != 0 ? shade(vColour.rgb, normalize(N)) : vColour.rgb;
+  // The outermost pixel of the silhouette in a contrasting colour: how far this point is from
+  // the outline on screen, from how much the surface turns away from the eye.
+  float facing = abs(dot(normalize(N), d));
+  float fromEdge = (1.0 - sqrt(max(1.0 - facing * facing, 0.0))) * vHalfPixels;
+  fragColour = vec4(withContrastRim(c, 1.0 - smoothstep(0.5, 1.25, fromEdge)), vColour.a);
 }

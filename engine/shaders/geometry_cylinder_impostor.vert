@@ -16,6 +16,7 @@ out vec3 vQuadEye;
 flat out vec3 vStart;
 flat out vec3 vAxis;
 flat out vec3 vLengthRadii;
+flat out float vHalfPixels;  // the larger end's radius on screen (the rim's width is in pixels)
 void main() {
   vec3 A = (uView * vec4(iStartRadius.xyz, 1.0)).xyz;
   vec3 B = (uView * vec4(iEndMinPixels.xyz, 1.0)).xyz;
@@ -37,6 +38,7 @@ void main() {
   if ((dA < 0.0 && dB < 0.0) || (uThickOnly != 0 && thinnerThan(THIN_PIXELS * 0.99, A, rA, B, rB))) {
     gl_Position = vec4(0.0, 0.0, 2.0, 1.0);
     vQuadEye = vec3(0.0);
+    vHalfPixels = 0.0;
     return;
   }
   if (dA < 0.0) {
@@ -54,6 +56,7 @@ void main() {
     stretchA = sqrt(1.0 + dot(qA.xy, qA.xy) / (qA.z * qA.z));
     stretchB = sqrt(1.0 + dot(qB.xy, qB.xy) / (qB.z * qB.z));
   }
+  vHalfPixels = max(wA * pixelsPerUnit / cA.w, wB * pixelsPerUnit / cB.w);
   float hA = wA * pixelsPerUnit / cA.w * stretchA * 1.02 + 1.0;
   float hB = wB * pixelsPerUnit / cB.w * stretchB * 1.02 + 1.0;
   vec2 along = pB - pA;

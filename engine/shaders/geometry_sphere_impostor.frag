@@ -26,5 +26,7 @@ void main() {
   if (clip.z < -clip.w) discard;  // before the near plane: clipped, as a mesh would be
   gl_FragDepth = 0.5 * (gl_DepthRange.diff * (clip.z / clip.w) + gl_DepthRange.near + gl_DepthRange.far);
   vec3 N = (closest - h * d) / vRadius;
-  fragColour = vec4(uLit != 0 ? shade(vColour.rgb, normalize(N)) : vColour.rgb, vColour.a);
+  vec3 c = uLit != 0 ? shade(vColour.rgb, normalize(N)) : vColour.rgb;
+  // The outer ring (where the surface turns away from the eye) in a contrasting colour.
+  fragColour = vec4(withContrastRim(c, smoothstep(0.78, 0.92, length(closest) / vRadius)), vColour.a);
 }

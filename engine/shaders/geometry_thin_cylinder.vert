@@ -22,6 +22,7 @@ out float vAcross;
 flat out vec3 vAmbientColour;
 flat out vec3 vDiffuseColour;
 flat out vec2 vLightAcross;  // S·L, F·L
+flat out float vWidthPixels;  // 2r in pixels at the nearer end (the rim's width is in pixels)
 vec3 towardsEye(vec3 p) { return uPerspective != 0 ? -normalize(p) : vec3(0.0, 0.0, 1.0); }
 vec3 across(vec3 w, vec3 v) {
   vec3 s = cross(w, v);
@@ -39,8 +40,10 @@ void main() {
     gl_Position = vec4(0.0, 0.0, 2.0, 1.0);
     vAmbientColour = vDiffuseColour = vec3(0.0);
     vLightAcross = vec2(0.0);
+    vWidthPixels = 0.0;
     return;
   }
+  vWidthPixels = 2.0 * max(rA / worldPerPixel(A), rB / worldPerPixel(B));
   vec3 axis = B - A;
   float len = length(axis);
   vec3 w = len > 0.0 ? axis / len : vec3(0.0, 0.0, 1.0);

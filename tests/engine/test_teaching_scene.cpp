@@ -178,6 +178,15 @@ class TeachingSceneGl : public ::testing::Test {
   }
   void SetUp() override { ASSERT_NE(context_, nullptr) << contextError_; }
 
+  // For the tests that compare the plain shading with the analytic one: the contrasting rim off
+  // while it lives (the pass is shared by the suite).
+  struct PlainShading {
+    PlainShading() { pass_->shading().contrastRim = 0.0f; }
+    ~PlainShading() { pass_->shading().contrastRim = 1.0f; }
+    PlainShading(const PlainShading&) = delete;
+    PlainShading& operator=(const PlainShading&) = delete;
+  };
+
   static Rendered render(const GeometryList& list, const View& view, bool readDepth = true) {
     const glm::ivec2 size(view.viewport.z, view.viewport.w);
     gl::Framebuffer target(size);
@@ -659,6 +668,7 @@ TEST_F(TeachingSceneGl, SequentialAnimationGrowsPixelAfterPixel) {
 // frustum's edge, and a translucent one in front blended over the rest. Pixels on a silhouette
 // (an analytic neighbour that shows something else) are left out of the comparison.
 TEST_F(TeachingSceneGl, SphereImpostorsMatchTheAnalyticSpheres) {
+  const PlainShading plain;
   GeometryList list;
   list.spheres = {{{0.0f, 0.0f, 0.0f}, 0.35f, {0.9f, 0.3f, 0.2f, 1.0f}},
                   {{0.4f, 0.1f, -0.2f}, 0.3f, {0.2f, 0.8f, 0.3f, 1.0f}},       // cuts into the first
@@ -809,6 +819,7 @@ void pixelRay(const View& view, int x, int y, glm::vec3& o, glm::vec3& d) {
 // view), end-on, crossing one another, and reaching out of the frustum; perspective, off-axis
 // stereo and orthographic.
 TEST_F(TeachingSceneGl, CylinderImpostorsMatchTheAnalyticCylinders) {
+  const PlainShading plain;
   GeometryList list;
   list.cylinders = {
       {{-0.8f, -0.3f, 0.0f}, 0.12f, {0.8f, -0.2f, 0.1f}, 0.0f, {0.9f, 0.3f, 0.2f, 1.0f}},
@@ -1008,6 +1019,7 @@ TEST_F(TeachingSceneGl, CylinderImpostorsCoverTheMeshesWithinAPixel) {
 // cylinder along x seen from +z, and each pixel shows c·(ambient + diffuse·max(N·L, 0)). The
 // light comes from above left, so the upper edge is lit more than the lower one.
 TEST_F(TeachingSceneGl, ThinCylindersAreShadedAsRoundCylinders) {
+  const PlainShading plain;
   const int side = 96;
   const View view = pinholeView(glm::vec3(0.0f, 0.0f, 2.0f), glm::vec3(0.0f), glm::vec3(0, 1, 0), 30.0f, {side, side});
   const float pixelsPerUnitAt2 = pixelsPerUnit(view, 2.0f);
@@ -1043,6 +1055,47 @@ TEST_F(TeachingSceneGl, ThinCylindersAreShadedAsRoundCylinders) {
   EXPECT_GE(compared, 21 * 2) << "the ray should cover at least two rows of pixels";
   EXPECT_EQ(off, 0);
   EXPECT_GT(upper, lower + 0.02f) << "the side towards the light is the brighter one";
+}
+
+// Every ray and sample shows whatever its colour: a near-black ray on the dark background gets
+// light edge pixels, a near-white sample a dark ring (off: neither has any).
+TEST_F(TeachingSceneGl, DarkRaysAndLightSamplesGetAContrastingRim) {
+  const int side = 96;
+  const View view = pinholeView(glm::vec3(0.0f, 0.0f, 2.0f), glm::vec3(0.0f), glm::vec3(0, 1, 0), 30.0f, {side, side});
+  const float pixelsPerUnitAt2 = pixelsPerUnit(view, 2.0f);
+  GeometryList list;
+  list.cylinders = {
+      {{-0.3f, 0.1f, 0.0f}, 2.4f / pixelsPerUnitAt2, {0.3f, 0.1f, 0.0f}, 0.0f, {0.02f, 0.02f, 0.02f, 1.0f}},
+      {{-0.3f, 0.25f, 0.0f}, 0.9f / pixelsPerUnitAt2, {0.3f, 0.25f, 0.0f}, 0.0f, {0.02f, 0.02f, 0.02f, 1.0f}}};
+  list.spheres = {{{0.0f, -0.2f, 0.0f}, 0.12f, {0.97f, 0.97f, 0.97f, 1.0f}}};
+  const auto count = [&](const Rendered& image, int y0, int y1, bool bright) {
+    int n = 0;
+    for (int y = y0; y < y1; ++y)
+      for (int x = 0; x < side; ++x) {
+        const glm::vec3 c = image.colourAt(x, y);
+        const float lum = 0.3f * c.x + 0.59f * c.y + 0.11f * c.z;
+        n += bright ? lum > 0.45f : (lum < 0.12f && glm::length(c - kBackground) > 0.05f);
+      }
+    return n;
+  };
+  const Rendered rim = render(list, view);
+  Rendered plain;
+  {
+    const PlainShading off;
+    plain = render(list, view);
+  }
+  // Rows (from the top) of the thick ray, the thin one and the sphere.
+  const int thickY = side / 2 - int(0.1f * pixelsPerUnitAt2), thinY = side / 2 - int(0.25f * pixelsPerUnitAt2);
+  const int sphereY = side / 2 + int(0.2f * pixelsPerUnitAt2), sphereR = int(0.12f * pixelsPerUnitAt2);
+  EXPECT_EQ(count(plain, thickY - 4, thickY + 4, true), 0);
+  EXPECT_GT(count(rim, thickY - 4, thickY + 4, true), 20) << "the dark ray has no light edge";
+  EXPECT_EQ(count(plain, thinY - 3, thinY + 3, true), 0);
+  int thinLifted = 0;  // a ray too thin for an edge is tinted towards the light rim colour
+  for (int y = thinY - 3; y < thinY + 3; ++y)
+    for (int x = 0; x < side; ++x) thinLifted += rim.colourAt(x, y).x > plain.colourAt(x, y).x + 0.2f;
+  EXPECT_GT(thinLifted, 20);
+  EXPECT_EQ(count(plain, sphereY - sphereR, sphereY + sphereR, false), 0);
+  EXPECT_GT(count(rim, sphereY - sphereR, sphereY + sphereR, false), 10) << "the light sample has no dark ring";
 }
 
 // ---- hidden-sphere culling -------------------------------------------------------------------
