@@ -26,5 +26,8 @@ void main() {
   if (clip.z < -clip.w) discard;  // before the near plane: clipped, as a mesh would be
   gl_FragDepth = 0.5 * (gl_DepthRange.diff * (clip.z / clip.w) + gl_DepthRange.near + gl_DepthRange.far);
   vec3 N = (closest - h * d) / vRadius;
-  fragColour = vec4(uLit != 0 ? shade(vColour.rgb, normalize(N)) : vColour.rgb, vColour.a);
+  vec3 c = uLit != 0 ? shade(vColour.rgb, normalize(N)) : vColour.rgb;
+  // The outer ring (where the surface turns away from the eye) in a contrasting colour.
+  // (Squared: 0.78² and 0.92² of the radius, without a square root per fragment.)
+  fragColour = vec4(withContrastRim(c, smoothstep(0.61, 0.85, 1.0 - h2 / (vRadius * vRadius))), vColour.a);
 }
