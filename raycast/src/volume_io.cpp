@@ -3,6 +3,9 @@
 // shared reader (volume_io_common). Every failure leaves as a VolumeError naming the file.
 #include "vvrt/raycast/volume_io.h"
 
+#include <sys/stat.h>
+
+#include <cstdint>
 #include <cstring>
 #include <new>
 #include <stdexcept>
@@ -29,11 +32,30 @@ Format formatOf(const std::string& path) {
   return Format::Raw;
 }
 
+// What identifies the file at a path for as long as a load takes: the header is read through
+// one open and the voxels through another, so a file replaced or rewritten in between (a copy
+// still in progress, an editor saving) could pair one version's header with another's data.
+struct FileIdentity {
+  dev_t device = 0;
+  ino_t inode = 0;
+  off_t size = 0;
+  std::int64_t mtimeNs = 0;
+  bool operator==(const FileIdentity&) const = default;
+};
+
+FileIdentity identityOf(const std::string& path) {
+  if (io::memoryFiles() != nullptr) return {1, 1, 0, 0};  // held by the caller: unchanged
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) return {};
+  return {st.st_dev, st.st_ino, st.st_size, std::int64_t(st.st_mtim.tv_sec) * 1000000000 + st.st_mtim.tv_nsec};
+}
+
 }  // namespace
 
 Volume loadVolume(const std::string& path, const VolumeLoadOptions& options) {
   try {
     io::checkReadableFile(path, path);
+    const FileIdentity before = identityOf(path);
     io::DataLayout layout;
     switch (formatOf(path)) {
       case Format::Raw: layout = io::rawLayout(path, options.hints); break;  // hints merged there
@@ -47,6 +69,11 @@ Volume loadVolume(const std::string& path, const VolumeLoadOptions& options) {
         break;
     }
     Volume volume = io::readVolumeData(layout, path, options);
+    if (const FileIdentity after = identityOf(path); !(after == before)) {
+      io::fail(path, after.inode == 0 ? "was deleted while it was being loaded; its header and voxels may not match"
+                                      : "changed while it was being loaded (replaced or rewritten between its header "
+                                        "and its voxels); load it again once it is complete");
+    }
     if (options.progress) options.progress(1.0f);
     return volume;
   } catch (const std::bad_alloc&) {
@@ -54,6 +81,11 @@ Volume loadVolume(const std::string& path, const VolumeLoadOptions& options) {
   } catch (const std::length_error& e) {
     throw VolumeError(path + ": not enough memory to load the volume (" + e.what() + ")");
   }
+}
+
+Volume loadVolumeFromMemory(const std::string& path, const MemoryFiles& files, const VolumeLoadOptions& options) {
+  const io::MemoryFileScope scope(files);
+  return loadVolume(path, options);
 }
 
 }  // namespace vvrt

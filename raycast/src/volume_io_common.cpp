@@ -343,6 +343,9 @@ Volume readVolumeData(const DataLayout& layout, const std::string& path, const V
     std::byte* dst = convert ? scratch.data() : out + done * srcWidth;
     const std::size_t got = stream->read(dst, n * srcWidth);
     if (got < n * srcWidth) {
+      // Sizes were checked before reading: a short read now means the file shrank under us.
+      if (const std::string change = file.changedSinceOpen(); !change.empty())
+        fail(layout.dataName, "changed while it was being loaded (" + change + "); load it again once it is complete");
       fail(layout.dataName, "truncated: the voxel data ends after " + std::to_string(done * srcWidth + got) +
                                 " of the " + std::to_string(srcBytes) + " bytes that " + what + " needs");
     }
@@ -360,6 +363,9 @@ Volume readVolumeData(const DataLayout& layout, const std::string& path, const V
     done += n;
     if (options.progress) options.progress(float(double(done) / double(total)));
   }
+  // Voxels from a file that was written meanwhile may mix two versions of it.
+  if (const std::string change = file.changedSinceOpen(); !change.empty())
+    fail(layout.dataName, "changed while it was being loaded (" + change + "); load it again once it is complete");
 
   // 4. NaN/Inf out, then the value range (RENDERING.md §1), then the histogram.
   try {

@@ -64,6 +64,23 @@ std::string number(double value);
 // Untrusted text for messages with control and non-ASCII bytes replaced by '?'.
 std::string printable(std::string_view text);
 
+// While a MemoryFileScope lives, the loaders on this thread read the given files instead of the
+// disk (loadVolumeFromMemory): checkReadableFile, fileExists and InputFile look them up there.
+class MemoryFileScope {
+ public:
+  explicit MemoryFileScope(const MemoryFiles& files);
+  ~MemoryFileScope();
+  MemoryFileScope(const MemoryFileScope&) = delete;
+  MemoryFileScope& operator=(const MemoryFileScope&) = delete;
+
+ private:
+  const MemoryFiles* previous_;
+};
+// The files of the innermost MemoryFileScope on this thread; null: the disk.
+const MemoryFiles* memoryFiles();
+// Whether `path` names something (on disk, or in memory while a MemoryFileScope lives).
+bool fileExists(const std::string& path);
+
 // Lowercased copy (ASCII).
 std::string lower(std::string_view text);
 
@@ -75,16 +92,22 @@ class InputFile {
   InputFile(const InputFile&) = delete;
   InputFile& operator=(const InputFile&) = delete;
 
-  std::FILE* get() const { return file_; }
   std::uint64_t size() const { return size_; }
+  // Empty while the open file is as it was when opened; else what changed ("it had 10 bytes
+  // when opened and has 4 now", "it was modified while being read"), for a message. A file that
+  // is deleted or renamed over while open is not a change: its bytes stay readable as opened.
+  std::string changedSinceOpen() const;
   void seek(std::uint64_t offset);
   // Reads up to n bytes; fewer only at the end of the file. Throws on a read error.
   std::size_t read(void* dst, std::size_t n);
 
  private:
-  std::FILE* file_ = nullptr;
+  std::FILE* file_ = nullptr;     // null for a file held in memory
+  const char* memory_ = nullptr;  // the bytes of a file held in memory
+  std::uint64_t memoryPos_ = 0;
   std::string name_;
   std::uint64_t size_ = 0;
+  std::int64_t mtimeNs_ = 0;  // st_mtim at open
 };
 
 // A byte stream over a file from a given offset, plain or inflated, with skipping. read()

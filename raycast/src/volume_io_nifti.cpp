@@ -145,8 +145,12 @@ DataLayout niftiLayout(const std::string& path) {
     if (!std::isfinite(p)) fail(path, "pixdim[" + std::to_string(i) + "] = " + number(p) + " is not finite");
   }
 
-  // 3. niftilib's reading of the header (no data).
-  NiftiImagePtr image(nifti_image_read(path.c_str(), 0));
+  // 3. niftilib's reading of the header bytes read above (no second open: the path could name
+  //    another file by now, and under loadVolumeFromMemory there is no file).
+  nifti_1_header header;
+  static_assert(sizeof header == kHeaderBytes);
+  std::memcpy(&header, bytes.data(), kHeaderBytes);
+  NiftiImagePtr image(nifti_convert_nhdr2nim(header, path.c_str()));
   if (!image) fail(path, "niftilib could not read the header");
 
   DataLayout layout;

@@ -134,7 +134,11 @@ void applySidecar(const std::string& sidecar, DataLayout& layout, std::optional<
   }
   json doc;
   try {
-    doc = json_input::parse(json_input::readFile(sidecar, "sidecar"), sidecar);
+    // Read through the loaders' file layer (from memory under loadVolumeFromMemory).
+    InputFile file(sidecar, sidecar);
+    std::string text(static_cast<std::size_t>(file.size()), '\0');
+    text.resize(file.read(text.data(), text.size()));
+    doc = json_input::parse(text, sidecar);
   } catch (const SceneError& e) {
     throw VolumeError(e.what());  // a sidecar is part of the volume
   }
@@ -210,8 +214,7 @@ DataLayout rawLayout(const std::string& path, const VolumeLayoutHints& hints) {
     if (nameType) layout.type = sourceTypeOf(*nameType);
   }
   const std::string sidecar = path + ".json";
-  std::error_code ec;
-  const bool hasSidecar = std::filesystem::exists(sidecar, ec);
+  const bool hasSidecar = fileExists(sidecar);
   if (hasSidecar) applySidecar(sidecar, layout, dims);
   if (dims) layout.dims = *dims;
   applyHints(layout, hints, path);

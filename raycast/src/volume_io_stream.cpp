@@ -1,6 +1,8 @@
 // The byte sources of every loader: a checked regular file (InputFile) and a stream over it from
 // an offset, plain or gzip/zlib inflated, with byte and line skipping (ByteStream). Corrupt or
 // short compressed data is reported here; what the bytes mean is volume_io_common's.
+#include <sys/stat.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
@@ -15,7 +17,31 @@
 
 namespace vvrt::io {
 
+namespace {
+thread_local const MemoryFiles* t_memoryFiles = nullptr;
+
+const std::string_view* memoryFile(const std::string& path) {
+  auto it = t_memoryFiles->find(path);
+  return it == t_memoryFiles->end() ? nullptr : &it->second;
+}
+}  // namespace
+
+MemoryFileScope::MemoryFileScope(const MemoryFiles& files) : previous_(t_memoryFiles) { t_memoryFiles = &files; }
+MemoryFileScope::~MemoryFileScope() { t_memoryFiles = previous_; }
+const MemoryFiles* memoryFiles() { return t_memoryFiles; }
+
+bool fileExists(const std::string& path) {
+  if (t_memoryFiles != nullptr) return memoryFile(path) != nullptr;
+  std::error_code ec;
+  return std::filesystem::exists(path, ec);
+}
+
 std::uint64_t checkReadableFile(const std::string& path, const std::string& name) {
+  if (t_memoryFiles != nullptr) {
+    const std::string_view* bytes = memoryFile(path);
+    if (bytes == nullptr) fail(name, "no such file");
+    return bytes->size();
+  }
   namespace fs = std::filesystem;
   std::error_code ec;
   const fs::file_status st = fs::status(path, ec);
@@ -37,8 +63,30 @@ std::uint64_t checkReadableFile(const std::string& path, const std::string& name
 
 InputFile::InputFile(const std::string& path, const std::string& name) : name_(name) {
   size_ = checkReadableFile(path, name);
+  if (t_memoryFiles != nullptr) {
+    memory_ = memoryFile(path)->data();
+    return;
+  }
   file_ = std::fopen(path.c_str(), "rb");
   if (file_ == nullptr) fail(name, std::string("cannot open: ") + std::strerror(errno));
+  // The size and time of what was opened (the path may have changed since it was checked).
+  struct stat st {};
+  if (::fstat(fileno(file_), &st) == 0) {
+    size_ = static_cast<std::uint64_t>(st.st_size);
+    mtimeNs_ = std::int64_t(st.st_mtim.tv_sec) * 1000000000 + st.st_mtim.tv_nsec;
+  }
+}
+
+std::string InputFile::changedSinceOpen() const {
+  if (file_ == nullptr) return {};  // in memory: the caller's bytes do not change under a load
+  struct stat st {};
+  if (::fstat(fileno(file_), &st) != 0) return std::string("it cannot be examined any more: ") + std::strerror(errno);
+  const auto size = static_cast<std::uint64_t>(st.st_size);
+  if (size != size_)
+    return "it had " + std::to_string(size_) + " bytes when opened and has " + std::to_string(size) + " now";
+  if (std::int64_t(st.st_mtim.tv_sec) * 1000000000 + st.st_mtim.tv_nsec != mtimeNs_)
+    return "it was modified while being read";
+  return {};
 }
 
 InputFile::~InputFile() {
@@ -46,6 +94,10 @@ InputFile::~InputFile() {
 }
 
 void InputFile::seek(std::uint64_t offset) {
+  if (file_ == nullptr) {
+    memoryPos_ = std::min(offset, size_);
+    return;
+  }
   if (offset > static_cast<std::uint64_t>(std::numeric_limits<off_t>::max()) ||
       fseeko(file_, static_cast<off_t>(offset), SEEK_SET) != 0) {
     fail(name_, "cannot seek to byte " + std::to_string(offset));
@@ -53,6 +105,12 @@ void InputFile::seek(std::uint64_t offset) {
 }
 
 std::size_t InputFile::read(void* dst, std::size_t n) {
+  if (file_ == nullptr) {
+    const auto got = static_cast<std::size_t>(std::min<std::uint64_t>(n, size_ - memoryPos_));
+    if (got > 0) std::memcpy(dst, memory_ + memoryPos_, got);
+    memoryPos_ += got;
+    return got;
+  }
   const std::size_t got = std::fread(dst, 1, n, file_);
   if (got < n && std::ferror(file_)) fail(name_, std::string("read error: ") + std::strerror(errno));
   return got;

@@ -7,8 +7,10 @@
 #include <atomic>
 #include <cstddef>
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include <glm/glm.hpp>
 
@@ -43,6 +45,16 @@ struct VolumeLoadOptions {
 // Loads any supported file, chosen by its extension (.raw / .nrrd / .nhdr / .nii / .nii.gz).
 // The result has its value range, histogram and sanitised-voxel count computed.
 Volume loadVolume(const std::string& path, const VolumeLoadOptions& options = {});
+
+// Files held in memory, by path: the bytes stay the caller's while a load runs.
+using MemoryFiles = std::map<std::string, std::string_view, std::less<>>;
+
+// loadVolume on files held in memory: `path` and every file it leads to (a raw file's sidecar
+// PATH.json, a detached NRRD header's data file, resolved as on disk) are looked up in `files`
+// only; the disk is never touched, so a path missing there is "no such file". The same parsers
+// and checks run as for files on disk. For fuzzing (no file written per input) and for callers
+// that hold a file's bytes already.
+Volume loadVolumeFromMemory(const std::string& path, const MemoryFiles& files, const VolumeLoadOptions& options = {});
 
 // Layout from a file name such as "engine_256x256x128_uint8.raw" or "bucky32x32x32.raw"
 // (no type: uint8). Returns false when the name holds no dimensions.
