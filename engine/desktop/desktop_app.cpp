@@ -15,6 +15,8 @@
 
 #include "vvrt/engine/desktop/desktop_input.h"
 #include "vvrt/engine/desktop/extension_list.h"
+#include "vvrt/engine/gl/gl_check.h"
+#include "vvrt/engine/gl/gl_log.h"
 #include "vvrt/engine/gl/glfw_context.h"
 #include "vvrt/engine/input/orbit_controller.h"
 #include "vvrt/engine/render/frame_renderer.h"
@@ -44,13 +46,14 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-std::string titleFor(const TeachingSession& s, double fps, bool preview) {
+std::string titleFor(const TeachingSession& s, double fps, bool preview, bool liveViewOff) {
   const RenderSettings& r = s.scene().render;
   std::ostringstream t;
   t.precision(3);
   t << "VVRT — " << toString(r.compositing) << " | step " << r.stepVoxels << " voxels | ERT "
     << (r.earlyTermination ? "on" : "off") << " (cutoff " << r.opacityCutoff << ") | lighting "
-    << (r.lighting ? "on" : "off") << " | preview " << (preview ? "on" : "off") << " | " << int(fps + 0.5) << " fps";
+    << (r.lighting ? "on" : "off") << " | preview " << (preview ? (liveViewOff ? "off (see the log)" : "on") : "off")
+    << " | " << int(fps + 0.5) << " fps";
   return t.str();
 }
 
@@ -108,15 +111,24 @@ double drawFrame(DesktopContext& ctx, ExtensionList& extensions, FrameRenderer& 
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
-// The frames until the window closes, Esc, an extension's quit or options.frames.
-void runFrames(gl::GlfwContext& window, WindowInput& input, DesktopContext& ctx, ExtensionList& extensions,
-               FrameRenderer& renderer, const Camera& startCamera, DesktopResult& result) {
+// A message for the user: logged once and kept in the result.
+void say(DesktopResult& result, gl::LogLevel level, const std::string& text) {
+  VVRT_LOG(level, text);
+  result.messages.push_back(text);
+}
+
+// The frames until the window closes, Esc, an extension's quit or options.frames (counted over
+// every window the run made). True when the GL context was reset and the loop must go on in a
+// new one.
+bool runFrames(gl::GlfwContext& window, WindowInput& input, DesktopContext& ctx, ExtensionList& extensions,
+               FrameRenderer& renderer, const Camera& startCamera, std::vector<double>& frameTimes,
+               DesktopResult& result) {
   const DesktopOptions& options = ctx.options;
   LiveScene& live = ctx.scene;
   input.resetCursor();
-  std::vector<double> frameTimes;
   auto last = std::chrono::steady_clock::now();
-  for (int frame = 0; options.frames == 0 || frame < options.frames; ++frame) {
+  std::string liveViewProblem;
+  for (int frame = result.framesRendered; options.frames == 0 || frame < options.frames; ++frame) {
     window.pollEvents();
     if (window.shouldClose()) break;
     const auto now = std::chrono::steady_clock::now();
@@ -139,19 +151,31 @@ void runFrames(gl::GlfwContext& window, WindowInput& input, DesktopContext& ctx,
     live.session.setObserverCamera(ctx.orbit.camera());
     ctx.views = observerViews(ctx, size);
     frameTimes.push_back(drawFrame(ctx, extensions, renderer));
+    if (const std::string problem = renderer.volume().problem(); problem != liveViewProblem) {
+      // Said when it starts (and again if the reason changes), not every frame.
+      if (!problem.empty())
+        say(result, gl::LogLevel::Error,
+            "the live view is off: " + problem + "; the rays, samples and the rest of the scene are still drawn");
+      liveViewProblem = problem;
+    }
     const bool lastFrame = options.frames > 0 && frame + 1 == options.frames;
     if (lastFrame && !options.screenshot.empty())
       writePngRgb8(options.screenshot, size.x, size.y, readBackBuffer(size));
     window.swapBuffers();
     extensions.endFrame(ctx);
     ++result.framesRendered;
+    if (const gl::ContextReset reset = gl::contextResetStatus(); reset != gl::ContextReset::None) {
+      say(result, gl::LogLevel::Error, "the GL context was lost (" + std::string(gl::toString(reset)) + ")");
+      return true;
+    }
     if (frame % 10 == 0) {
       const double fps = 1000.0 / std::max(1e-3, median(frameTimes));
-      glfwSetWindowTitle(window.window(), titleFor(live.session, fps, live.sceneOptions.showPreview).c_str());
+      glfwSetWindowTitle(window.window(),
+                         titleFor(live.session, fps, live.sceneOptions.showPreview, !liveViewProblem.empty()).c_str());
     }
     if (ctx.quit) break;
   }
-  result.medianFrameMs = median(frameTimes);
+  return false;
 }
 
 }  // namespace
@@ -164,31 +188,51 @@ DesktopResult runDesktop(const Scene& scene, std::shared_ptr<const Volume> volum
   co.size = options.windowSize;
   co.title = "VVRT";
   co.visible = options.visible;
-  std::string error;
-  std::unique_ptr<gl::GlfwContext> context = gl::GlfwContext::create(co, error);
-  if (!context) {
-    result.error = error;
-    return result;
-  }
-  result.opened = true;
-  WindowInput input(context->window());
+  // What outlives a lost context: the scene the user set up, the camera, the frame count.
   ExtensionList extensions(extensionList);
-  FrameRenderer renderer;
   LiveScene live(scene, std::move(volume));
   live.animation.setSettings({options.animate});
   OrbitController orbit(scene.camera);
-  DesktopContext ctx{.window = *context,
-                     .renderer = renderer,
-                     .scene = live,
-                     .orbit = orbit,
-                     .options = options,
-                     .renderScale = options.renderScale};
-  // The live view reads the volume through the hardware filter (RENDERING.md §8 fast path);
-  // headless renders and the golden tests use the exact path.
-  renderer.volume().setFilter(VolumeFilter::Hardware);
-  extensions.attach(ctx);
-  runFrames(*context, input, ctx, extensions, renderer, scene.camera, result);
-  extensions.detach(ctx);
+  float renderScale = options.renderScale;
+  std::vector<double> frameTimes;
+  for (;;) {
+    std::string error;
+    std::unique_ptr<gl::GlfwContext> context = gl::GlfwContext::create(co, error);
+    if (!context) {
+      if (result.opened) say(result, gl::LogLevel::Error, "after the GL context was lost: " + error);
+      result.error = error;
+      break;
+    }
+    result.opened = true;
+    WindowInput input(context->window());
+    auto renderer = std::make_unique<FrameRenderer>();
+    DesktopContext ctx{.window = *context,
+                       .renderer = *renderer,
+                       .scene = live,
+                       .orbit = orbit,
+                       .options = options,
+                       .renderScale = renderScale};
+    // The live view reads the volume through the hardware filter (RENDERING.md §8 fast path);
+    // headless renders and the golden tests use the exact path.
+    renderer->volume().setFilter(VolumeFilter::Hardware);
+    extensions.attach(ctx);
+    const bool reset = runFrames(*context, input, ctx, extensions, *renderer, scene.camera, frameTimes, result);
+    extensions.detach(ctx);
+    renderScale = ctx.renderScale;
+    // The GL objects go while their (possibly lost) context is still current: deleting in a lost
+    // context does nothing, deleting in the next one would delete its objects.
+    live.releaseGpuObjects();
+    renderer.reset();
+    if (!reset) break;
+    if (++result.contextResets > kMaxContextResets) {
+      say(result, gl::LogLevel::Error,
+          "the GL context was lost " + std::to_string(result.contextResets) + " times; closing the window");
+      result.error = "the GL context kept being lost";
+      break;
+    }
+    say(result, gl::LogLevel::Info, "making a new window and uploading the scene again");
+  }
+  result.medianFrameMs = median(frameTimes);
   return result;
 }
 

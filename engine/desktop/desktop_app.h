@@ -28,13 +28,24 @@ struct DesktopOptions {
 
 struct DesktopResult {
   bool opened = false;  // false: no display (message in error), nothing ran
-  std::string error;
+  std::string error;    // also set when the window could not be made again after a context reset
   int framesRendered = 0;
   double medianFrameMs = 0;
+  int contextResets = 0;  // GL context resets the loop recovered from (a new window each)
+  // What the window said while it ran (each also logged once): the live view turned off (and
+  // why), a lost GL context.
+  std::vector<std::string> messages;
 };
 
 // Runs the window until closed or options.frames. The observer starts at scene.camera.
 // Extensions (the UI's panels, the headset) join the frame loop as desktop_extension.h says.
+//
+// Faults leave the window running with a message: when the live raycast cannot be drawn (a
+// shader that does not build, a volume beyond GL_MAX_3D_TEXTURE_SIZE or GPU memory) the scene
+// is drawn without it and the title and the log say why; after a GL context reset the window,
+// its context, the renderer and the extensions are made again (the scene, settings and camera
+// are kept), up to kMaxContextResets times.
+constexpr int kMaxContextResets = 3;
 DesktopResult runDesktop(const Scene& scene, std::shared_ptr<const Volume> volume, const DesktopOptions& options,
                          const std::vector<DesktopExtension*>& extensions = {});
 

@@ -3,6 +3,7 @@
 
 #include <glad/gl.h>
 
+#include <atomic>
 #include <cstdio>
 #include <string>
 
@@ -27,6 +28,14 @@ std::string_view glErrorName(unsigned int error) {
   return buffer;
 }
 
+namespace {
+// Process-wide, as GL errors are per context and tests inject from the thread that draws.
+std::atomic<unsigned int> g_injectedError{GL_NO_ERROR};
+std::atomic<int> g_simulatedReset{int(ContextReset::None)};
+
+unsigned int takeInjected() { return g_injectedError.exchange(GL_NO_ERROR); }
+}  // namespace
+
 bool checkGlErrors(const char* call, const char* file, int line) {
   if (glad_glGetError == nullptr) {
     VVRT_LOG(LogLevel::Error, call << " at " << file << ':' << line << ": GL is not loaded");
@@ -43,5 +52,51 @@ bool checkGlErrors(const char* call, const char* file, int line) {
   }
   return clean;
 }
+
+unsigned int takeGlError() {
+  unsigned int first = takeInjected();
+  if (glad_glGetError == nullptr) return first;
+  for (int i = 0; i < 16; ++i) {
+    const GLenum error = glGetError();
+    if (error == GL_NO_ERROR) break;
+    if (first == GL_NO_ERROR) first = error;
+  }
+  return first;
+}
+
+void discardPendingGlErrors(const char* before) {
+  if (glad_glGetError == nullptr) return;
+  for (int i = 0; i < 16; ++i) {
+    const GLenum error = glGetError();
+    if (error == GL_NO_ERROR) break;
+    VVRT_LOG(LogLevel::Warning, glErrorName(error) << " pending before " << before << " (left by an earlier call)");
+  }
+}
+
+void injectGlErrorForTesting(unsigned int error) { g_injectedError = error; }
+
+std::string_view toString(ContextReset reset) {
+  switch (reset) {
+    case ContextReset::None: return "no reset";
+    case ContextReset::Guilty: return "GL_GUILTY_CONTEXT_RESET (this context caused it)";
+    case ContextReset::Innocent: return "GL_INNOCENT_CONTEXT_RESET (another context caused it)";
+    case ContextReset::Unknown: return "GL_UNKNOWN_CONTEXT_RESET";
+  }
+  return "unknown reset";
+}
+
+ContextReset contextResetStatus() {
+  const auto simulated = ContextReset(g_simulatedReset.exchange(int(ContextReset::None)));
+  if (simulated != ContextReset::None) return simulated;
+  if (!GLAD_GL_VERSION_4_5 || glad_glGetGraphicsResetStatus == nullptr) return ContextReset::None;
+  switch (glGetGraphicsResetStatus()) {
+    case GL_GUILTY_CONTEXT_RESET: return ContextReset::Guilty;
+    case GL_INNOCENT_CONTEXT_RESET: return ContextReset::Innocent;
+    case GL_UNKNOWN_CONTEXT_RESET: return ContextReset::Unknown;
+    default: return ContextReset::None;
+  }
+}
+
+void simulateContextResetForTesting(ContextReset reset) { g_simulatedReset = int(reset); }
 
 }  // namespace vvrt::gl

@@ -71,6 +71,10 @@ GLFWwindow* createWindow(const ContextOptions& options, int major, int minor) {
   glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
   glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
   glfwWindowHint(GLFW_OPENGL_DEBUG_CONTEXT, options.debugContext ? GLFW_TRUE : GLFW_FALSE);
+  // Reset notification (GLX_ARB_create_context_robustness, ignored by GLFW where the driver
+  // lacks it): after a GPU reset glGetGraphicsResetStatus says so, and the desktop loop makes a
+  // new context instead of drawing into a dead one (gl_check.h, contextResetStatus).
+  glfwWindowHint(GLFW_CONTEXT_ROBUSTNESS, GLFW_LOSE_CONTEXT_ON_RESET);
   glfwWindowHint(GLFW_VISIBLE, options.visible ? GLFW_TRUE : GLFW_FALSE);
   glfwWindowHint(GLFW_DEPTH_BITS, 24);
   glfwWindowHint(GLFW_STENCIL_BITS, 8);

@@ -78,8 +78,10 @@ GlImage renderVolumeHeadless(const Scene& scene, const Volume& volume, const Hea
   pass.setVolume(volume);
   pass.setTransferFunction(scene.transferFunction);
   pass.setSettings(scene.render, scene.model);
-  if (!pass.program().usable())
-    throw InputError("--backend gl: the raycasting shader did not build: " + pass.program().lastError());
+  // A volume the GPU cannot hold, or a shader that did not build, is an error here, not a blank
+  // image with exit 0 (the CPU backend renders any volume that loads).
+  if (const std::string problem = pass.problem(); !problem.empty())
+    throw InputError("--backend gl: " + problem + " (--backend cpu renders it)");
   GeometryInput input;
   if (geometry.colorRgb8 && geometry.depth) {
     input.colorTexture =

@@ -9,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include "vvrt/engine/gl/gl_check.h"
 #include "vvrt/engine/gl/gl_log.h"
 #include "vvrt/raycast/march_params.h"
 #include "vvrt/raycast/raycast_kernel.h"
@@ -145,11 +146,34 @@ void VolumePass::setVolume(const Volume& volume) {
       densityOffset_ = volume.densityOffset();
       break;
   }
+  const glm::ivec3 n = volume.dims();
+  const std::string what = std::to_string(n.x) + "x" + std::to_string(n.y) + "x" + std::to_string(n.z) + " " +
+                           std::string(toString(volume.dtype()));
+  // Errors left by earlier calls are not this upload's: report them as theirs, then start clean.
+  gl::discardPendingGlErrors("the volume upload");
+  uploadProblem_.clear();
+  GLint maxSize = 0;
+  glGetIntegerv(GL_MAX_3D_TEXTURE_SIZE, &maxSize);
+  if (maxSize > 0 && (n.x > maxSize || n.y > maxSize || n.z > maxSize)) {
+    // glTexImage3D would fail with GL_INVALID_VALUE and leave an empty texture: a blank view.
+    rejectVolume("the volume (" + what + ") is larger than this GPU's 3D texture limit of " + std::to_string(maxSize) +
+                 " voxels per axis (GL_MAX_3D_TEXTURE_SIZE)");
+    return;
+  }
   if (!volumeTexture_) glGenTextures(1, &volumeTexture_);
   glBindTexture(GL_TEXTURE_3D, volumeTexture_);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  const glm::ivec3 n = volume.dims();
   glTexImage3D(GL_TEXTURE_3D, 0, GLint(internal), n.x, n.y, n.z, 0, format, type, volume.data());
+  if (const unsigned int error = gl::takeGlError()) {
+    glBindTexture(GL_TEXTURE_3D, 0);
+    const double mib = double(volume.bytes()) / (1024.0 * 1024.0);
+    std::ostringstream why;
+    why.precision(3);
+    why << "the GPU could not store the volume (" << what << ", " << mib << " MiB): " << gl::glErrorName(error)
+        << (error == GL_OUT_OF_MEMORY ? " (not enough GPU memory)" : "");
+    rejectVolume(why.str());
+    return;
+  }
   // The exact path reads with texelFetch (no filtering applies); the hardware path reads with
   // GL_LINEAR + GL_CLAMP_TO_EDGE, the reconstruction of §2. Integer textures cannot filter.
   filterable_ = volume.dtype() != DType::Int16;
@@ -170,6 +194,23 @@ void VolumePass::setVolume(const Volume& volume) {
     const TransferFunction::Table table = table_;
     uploadTable(table);
   }
+}
+
+void VolumePass::rejectVolume(std::string why) {
+  uploadProblem_ = std::move(why);
+  VVRT_LOG(gl::LogLevel::Error, "live view: " << uploadProblem_);
+  if (volumeTexture_) glDeleteTextures(1, &volumeTexture_);
+  volumeTexture_ = 0;
+  cells_.reset();
+}
+
+std::string VolumePass::problem() const {
+  if (!uploadProblem_.empty()) return uploadProblem_;
+  if (volumeTexture_ && !program_->usable()) {
+    return "the raycasting shader did not build" +
+           (program_->lastError().empty() ? std::string() : ": " + program_->lastError());
+  }
+  return {};
 }
 
 void VolumePass::setTransferFunction(const TransferFunction& tf) { uploadTable(tf.table()); }

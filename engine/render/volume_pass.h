@@ -60,8 +60,16 @@ class VolumePass {
   VolumeFilter filter() const;  // the one in effect (Exact for int16)
 
   // Draws the volume for `view` into the bound framebuffer (the view's viewport), over
-  // `geometry`. Returns false (and draws nothing) when there is no usable program or volume.
+  // `geometry`. Returns false (and draws nothing) when there is no usable program or volume:
+  // problem() then says why.
   bool draw(const View& view, const GeometryInput& geometry);
+
+  // Why draw() cannot show the volume, in a user's words; empty while it can. A volume larger
+  // than GL_MAX_3D_TEXTURE_SIZE along an axis, one the GPU has no memory for (GL_OUT_OF_MEMORY
+  // after the upload), or a raycasting shader that did not build (for a program that failed and
+  // had no earlier one). The texture of a volume that could not be uploaded is deleted rather
+  // than drawn blank.
+  std::string problem() const;
 
   // The program for the current volume type, filter, method and lighting.
   const gl::ShaderProgram& program() const { return *program_; }
@@ -74,6 +82,8 @@ class VolumePass {
   void selectProgram(bool retryFailed);
   void buildProgram(gl::ShaderProgram& program, const std::string& defines);
   void uploadTable(const TransferFunction::Table& table);
+  // Records why the volume could not be uploaded and drops its texture.
+  void rejectVolume(std::string why);
 
   std::map<std::string, std::unique_ptr<gl::ShaderProgram>> programs_;  // by programDefines()
   gl::ShaderProgram* program_ = nullptr;  // the one in use; a placeholder before the first volume
@@ -86,6 +96,7 @@ class VolumePass {
   std::shared_ptr<const MacroCellGrid> cells_;
   TransferFunction::Table table_{};
   bool hasTable_ = false;
+  std::string uploadProblem_;  // the last volume or table upload's failure, empty when it went well
   RenderSettings settings_;
   ModelTransform model_;
 };

@@ -34,6 +34,12 @@ void LiveScene::prepare(FrameRenderer& renderer) {
   append(geometry_.grids, extraGeometry.grids);
 }
 
+void LiveScene::releaseGpuObjects() {
+  worldTexturePass_.reset();
+  uploadedVolume_ = 0;
+  uploadedTf_ = 0;
+}
+
 FrameInput LiveScene::frameInput(bool teachingGeometry, float renderScale) const {
   FrameInput in;
   in.renderScale = renderScale;

@@ -48,6 +48,10 @@ class LiveScene {
 
   const GeometryList& geometry() const { return geometry_; }
 
+  // Drops this scene's GL objects and upload marks, so the next prepare() uploads everything
+  // into a new renderer and context (after a GL context reset). Call with the old context current.
+  void releaseGpuObjects();
+
  private:
   GeometryList geometry_;
   std::unique_ptr<WorldTexturePass> worldTexturePass_;  // made on the first world texture
