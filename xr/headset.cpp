@@ -318,6 +318,7 @@ Headset::Event Headset::pollEvents() {
           case XR_SESSION_STATE_LOSS_PENDING:
             // The session is going (§9.3.2): destroy it, no xrEndSession or exit request.
             lost_ = true;
+            lossReason_ = "XR_SESSION_STATE_LOSS_PENDING";
             result = Event::Lost;
             break;
           case XR_SESSION_STATE_EXITING:
@@ -330,6 +331,7 @@ Headset::Event Headset::pollEvents() {
       }
       case XR_TYPE_EVENT_DATA_INSTANCE_LOSS_PENDING:
         lost_ = true;
+        lossReason_ = "XR_TYPE_EVENT_DATA_INSTANCE_LOSS_PENDING: the runtime is going away";
         result = Event::Lost;
         break;
       case XR_TYPE_EVENT_DATA_INTERACTION_PROFILE_CHANGED:

@@ -83,6 +83,13 @@ struct EyeImage {
 class Headset {
  public:
   enum class Event { None, Exit, Lost };
+  // After Event::Lost: what was lost, for the message ("XR_SESSION_STATE_LOSS_PENDING",
+  // "XR_TYPE_EVENT_DATA_INSTANCE_LOSS_PENDING").
+  const std::string& lossReason() const { return lossReason_; }
+  // The runtime failed or the session or instance is gone (a call returned
+  // XR_ERROR_RUNTIME_FAILURE, _SESSION_LOST or _INSTANCE_LOST): destruction then skips the exit
+  // request and xrEndSession, which could only fail too, and only destroys the handles.
+  void markLost() { lost_ = true; }
 
   // Step 1: the instance (and the debug messenger). Throws XrCallError; `problem` says whether
   // that is "no runtime" (the loader found none, or it has no XR_KHR_opengl_enable).
@@ -150,6 +157,7 @@ class Headset {
   bool running_ = false;
   bool frameBegun_ = false;
   bool lost_ = false;  // LOSS_PENDING or instance loss: destroyed without ending
+  std::string lossReason_;
   bool depthExtension_ = false, debugUtilsExtension_ = false;
   XrFrameState frameState_{XR_TYPE_FRAME_STATE, nullptr, 0, 0, XR_FALSE};
   struct Swapchain {

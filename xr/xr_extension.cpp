@@ -175,8 +175,9 @@ void XrExtension::beginFrame(engine::DesktopContext& ctx) {
       const Headset::Event event = headset_->pollEvents();
       if (event == Headset::Event::Lost) {
         status_.lost = true;
+        const std::string reason = headset_->lossReason();
         stopHeadset();
-        fallBack(StartProblem::Failed, "XR_SESSION_STATE_LOSS_PENDING", false);
+        fallBack(StartProblem::Failed, reason, false);
       } else if (event == Headset::Event::Exit) {
         status_.exitRequested = true;
         stopHeadset();
@@ -198,6 +199,7 @@ void XrExtension::beginFrame(engine::DesktopContext& ctx) {
       }
     } catch (const XrCallError& e) {
       status_.lost = isLoss(e.result());
+      if (status_.lost) headset_->markLost();
       stopHeadset();
       fallBack(StartProblem::Failed, status_.lost ? e.shortText() : e.what(), false);
     }
@@ -257,6 +259,7 @@ void XrExtension::renderOffscreen(engine::DesktopContext& ctx) {
     status_.everRan = status_.everRan || submitted;
   } catch (const XrCallError& e) {
     status_.lost = isLoss(e.result());
+    if (status_.lost) headset_->markLost();
     stopHeadset();
     fallBack(StartProblem::Failed, status_.lost ? e.shortText() : e.what(), false);
   } catch (const std::exception& e) {

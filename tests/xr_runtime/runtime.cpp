@@ -66,6 +66,7 @@ bool wellFormedPath(const char* text) {
 XrResult lookupInstance(XrInstance handle, Instance*& instance) {
   instance = find(runtime().instances, idOf(handle));
   if (!instance) return XR_ERROR_HANDLE_INVALID;
+  if (instance->failed) return XR_ERROR_RUNTIME_FAILURE;
   if (instance->lost) return XR_ERROR_INSTANCE_LOST;
   return XR_SUCCESS;
 }
@@ -77,6 +78,7 @@ XrResult lookupSession(XrSession handle, Session*& session, Instance*& instance)
   if (!session) return XR_ERROR_HANDLE_INVALID;
   instance = instanceOf(*session);
   if (!instance) return XR_ERROR_HANDLE_INVALID;
+  if (instance->failed) return XR_ERROR_RUNTIME_FAILURE;
   if (instance->lost) return XR_ERROR_INSTANCE_LOST;
   if (session->lost) return XR_ERROR_SESSION_LOST;
   return XR_SUCCESS;
@@ -269,6 +271,7 @@ XrResult PollEvent(XrInstance handle, XrEventDataBuffer* eventData) {
   return guarded("xrPollEvent", [&] {
     Instance* instance = find(runtime().instances, idOf(handle));
     if (!instance) return XR_ERROR_HANDLE_INVALID;
+    if (instance->failed) return XR_ERROR_RUNTIME_FAILURE;
     // A lost instance still delivers what was queued before it was lost.
     if (instance->lost && instance->events.empty()) return XR_ERROR_INSTANCE_LOST;
     if (!hasType(eventData, XR_TYPE_EVENT_DATA_BUFFER)) return XR_ERROR_VALIDATION_FAILURE;

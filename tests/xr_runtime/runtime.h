@@ -68,6 +68,10 @@ struct Instance {
   bool lossPending = false;  // XR_TYPE_EVENT_DATA_INSTANCE_LOSS_PENDING queued
   uint64_t lostAtFrame = 0;
   bool lost = false;  // every call but destroy and poll: XR_ERROR_INSTANCE_LOST
+  // A scripted runtime_failure fired: the runtime is gone without warning (no event), and every
+  // call on the instance and its children but the destroy functions returns
+  // XR_ERROR_RUNTIME_FAILURE, xrPollEvent included.
+  bool failed = false;
 
   uint64_t session = 0;                                      // the live session (one at a time)
   std::map<XrPath, std::vector<Binding>> suggestedBindings;  // by interaction profile

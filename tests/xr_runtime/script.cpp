@@ -253,7 +253,9 @@ void parseScript(const json& root, Script& s) {
     for (size_t i = 0; i < list.size(); ++i) {
       const std::string field = "events[" + std::to_string(i) + "]";
       const json& e = list[i];
-      checkKeys(e, field, {"frame", "state", "request_exit", "instance_loss", "lost_after_frames", "headset_lost"});
+      checkKeys(
+          e, field,
+          {"frame", "state", "request_exit", "instance_loss", "runtime_failure", "lost_after_frames", "headset_lost"});
       if (!e.contains("frame")) fail(sub(field, "frame"), "missing");
       ScriptEvent event;
       event.frame = getCount(e["frame"], sub(field, "frame"));
@@ -284,7 +286,14 @@ void parseScript(const json& root, Script& s) {
           fail(sub(field, "instance_loss"), "only true is meaningful");
         event.kind = ScriptEventKind::InstanceLoss;
       }
-      if (kinds != 1) fail(field, "needs exactly one of \"state\", \"request_exit\", \"instance_loss\"");
+      if (e.contains("runtime_failure")) {
+        ++kinds;
+        if (!getBool(e["runtime_failure"], sub(field, "runtime_failure")))
+          fail(sub(field, "runtime_failure"), "only true is meaningful");
+        event.kind = ScriptEventKind::RuntimeFailure;
+      }
+      if (kinds != 1)
+        fail(field, "needs exactly one of \"state\", \"request_exit\", \"instance_loss\", \"runtime_failure\"");
       if (e.contains("lost_after_frames") || e.contains("headset_lost")) {
         if (event.kind != ScriptEventKind::LossPending)
           fail(field, "lost_after_frames and headset_lost go with \"state\": \"loss_pending\"");

@@ -46,7 +46,7 @@ struct Keyframe {
   HandState hands[2];  // 0 left, 1 right
 };
 
-enum class ScriptEventKind { Visible, Focused, LossPending, RequestExit, InstanceLoss };
+enum class ScriptEventKind { Visible, Focused, LossPending, RequestExit, InstanceLoss, RuntimeFailure };
 
 struct ScriptEvent {
   uint64_t frame = 0;

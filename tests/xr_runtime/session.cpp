@@ -76,6 +76,7 @@ void fireScriptEvents(Instance& instance, Session& session, uint64_t frame) {
           queueEvent(instance, &event, sizeof(event), 0);
         }
         break;
+      case ScriptEventKind::RuntimeFailure: instance.failed = true; break;
     }
   }
 }
@@ -269,6 +270,7 @@ XrResult WaitFrame(XrSession handle, const XrFrameWaitInfo* waitInfo, XrFrameSta
     // until the previous frame begins); the newer frame simply replaces the un-begun one.
     const uint64_t frame = instance->frameCount++;
     fireScriptEvents(*instance, *session, frame);
+    if (instance->failed) return XR_ERROR_RUNTIME_FAILURE;
     if (instance->lossPending && frame >= instance->lostAtFrame) {
       instance->lost = true;
       return XR_ERROR_INSTANCE_LOST;
