@@ -37,6 +37,11 @@ endif()
 # fuzzer, and the rest of the build stays as configured.
 set(VVRT_FUZZ_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=undefined)
 file(GLOB VVRT_FUZZ_RAYCAST_SOURCES CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/raycast/src/*.cpp")
+# The tracer's march (tracer.cpp) is compiled once per SIMD path in raycast/CMakeLists.txt; here
+# once, as the baseline path alone (no VVRT_SIMD_X86_64_V3, so tracer_simd.cpp asks for no other):
+# the parsers need tracer_api.cpp's names of the settings, which link the rest in.
+set_source_files_properties("${PROJECT_SOURCE_DIR}/raycast/src/tracer.cpp" PROPERTIES
+                            COMPILE_DEFINITIONS "VVRT_SIMD_NS=simd_baseline;VVRT_SIMD_PATH=Baseline")
 add_library(vvrt_fuzz_raycast STATIC ${VVRT_FUZZ_RAYCAST_SOURCES})
 target_include_directories(vvrt_fuzz_raycast PUBLIC "${PROJECT_SOURCE_DIR}/raycast/include"
                            PRIVATE "${PROJECT_SOURCE_DIR}/raycast/shaders")
