@@ -197,8 +197,8 @@ void VolumePass::setVolume(const Volume& volume) {
 }
 
 void VolumePass::rejectVolume(std::string why) {
+  // Not logged here: whoever draws says it once, in its own words (problem()).
   uploadProblem_ = std::move(why);
-  VVRT_LOG(gl::LogLevel::Error, "live view: " << uploadProblem_);
   if (volumeTexture_) glDeleteTextures(1, &volumeTexture_);
   volumeTexture_ = 0;
   cells_.reset();
