@@ -14,16 +14,16 @@
 # A crash writes crash-<sha>; add it to the target's corpus folder once fixed (each fuzz_*.cpp
 # says under which name), so the ctest replay (tests/raycast/test_volume_io_fuzz.cpp) keeps
 # loading it.
-# Long runs, 2026-12-20, one process each on a 2-core machine shared with other builds (so the
-# exec/s are low and time-bound runs stopped short of 10^6 for the file-based targets), clang-14,
-# ASan+UBSan (-fno-sanitize-recover), no crash, no sanitizer report:
-#   fuzz_tf     1,000,000 executions in 341 s (2,932 exec/s); before it 934,757 in 171 s (5,466/s)
-#   fuzz_scene  1,000,000 executions in 238 s (4,201 exec/s); before it 505,735 in 171 s (2,957/s)
-#   fuzz_raw       91,070 executions in 171 s (532 exec/s)
-#   fuzz_nrrd      38,377 executions in 171 s (224 exec/s)
-#   fuzz_nifti     64,060 executions in 171 s (374 exec/s)
-# The file-based targets write each input to disk (the loaders take paths), which is what
-# bounds their rate; 10^6 for them needs ~30-75 min each on a free core (still to do).
+# Long runs, 2026-12-21, -runs=1000000 each, one process at a time on a 2-core machine shared
+# with other builds (load 11-13, so the rates are a floor), clang-14, ASan+UBSan
+# (-fno-sanitize-recover), the loaders parsing from memory (loadVolumeFromMemory), over the
+# committed corpus: no crash, no sanitizer report, no timeout.
+#   fuzz_nrrd   1,000,000 executions in 432 s ( 2,314 exec/s; was 224 when each input was a file)
+#   fuzz_nifti  1,000,000 executions in 432 s ( 2,314 exec/s; was 374)
+#   fuzz_raw    1,000,000 executions in 126 s ( 7,936 exec/s; was 532)
+#   fuzz_scene  1,000,000 executions in 186 s ( 5,434 exec/s)
+#   fuzz_tf     1,000,000 executions in  89 s (11,363 exec/s)
+# Their new inputs were merged into the corpus (-merge=1, tests/data/corpus/README.md).
 if(NOT VVRT_FUZZ)
   return()
 endif()
