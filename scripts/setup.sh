@@ -12,6 +12,7 @@ packages=(
   libx11-dev python3 python3-numpy python3-matplotlib
   qemu-user  # the test that runs vvrt on a CPU without AVX2 (qemu-x86_64 -cpu Nehalem)
   help2man dpkg-dev  # the man page and the .deb (scripts/package.sh)
+  clang-14 libclang-rt-14-dev  # libFuzzer and its sanitizer runtimes (scripts/fuzz_smoke.sh)
 )
 
 missing=()
