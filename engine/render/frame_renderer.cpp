@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <optional>
 
 namespace vvrt::embedded {
 extern const std::string_view fullscreenVertex;
@@ -30,9 +31,21 @@ double msSince(std::chrono::steady_clock::time_point t) {
 }
 }  // namespace
 
+const char* toString(FramePass pass) {
+  switch (pass) {
+    case FramePass::Geometry: return "geometry";
+    case FramePass::Volume: return "volume";
+    case FramePass::WorldTextures: return "world_textures";
+    case FramePass::Mirror: return "mirror";
+    case FramePass::Overlay: return "overlay";
+    case FramePass::Count: break;
+  }
+  return "?";
+}
+
 FrameRenderer::FrameRenderer()
     : volume_(std::make_unique<VolumePass>()), geometry_(std::make_unique<GeometryPass>()),
-      copy_(std::make_unique<gl::ShaderProgram>("geometry copy")) {
+      copy_(std::make_unique<gl::ShaderProgram>("geometry copy")), gpuTimer_(std::make_unique<gl::GpuTimer>()) {
   copy_->build("#version 450 core\n" + std::string(embedded::fullscreenVertex), kCopyFragment);
   glGenVertexArrays(1, &emptyVertexArray_);
 }
@@ -46,6 +59,7 @@ void FrameRenderer::render(const std::vector<View>& views, const RenderTarget& t
   const auto frameStart = std::chrono::steady_clock::now();
   stats_ = {};
   if (input.geometry) geometry_->upload(*input.geometry);
+  volume_->setStepFactor(input.stepFactor);
   const float scale = std::clamp(input.renderScale, 0.25f, 1.0f);
   for (const View& view : views) {
     if (scale >= 1.0f) {
@@ -79,17 +93,21 @@ void FrameRenderer::renderView(const View& view, std::uint32_t framebuffer, cons
   View local = view;
   local.viewport = glm::ivec4(0, 0, size.x, size.y);
   auto t = std::chrono::steady_clock::now();
-  geometryTarget_.bind();
-  glClearColor(input.background.x, input.background.y, input.background.z, 1.0f);
-  glClearDepth(1.0);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  if (input.geometry) geometry_->drawOpaque(local);
+  {
+    gl::GpuPassScope gpu(gpuTimer_.get(), int(FramePass::Geometry));
+    geometryTarget_.bind();
+    glClearColor(input.background.x, input.background.y, input.background.z, 1.0f);
+    glClearDepth(1.0);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    if (input.geometry) geometry_->drawOpaque(local);
+  }
   if (timed) glFinish();
   stats_.geometryMs += msSince(t);
 
   // 2. Into the target: the volume over the geometry (it writes the geometry's depth on), or
   //    the geometry alone.
   t = std::chrono::steady_clock::now();
+  std::optional<gl::GpuPassScope> volumeGpu(std::in_place, gpuTimer_.get(), int(FramePass::Volume));
   glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
   glViewport(view.viewport.x, view.viewport.y, view.viewport.z, view.viewport.w);
   glEnable(GL_DEPTH_TEST);
@@ -118,11 +136,15 @@ void FrameRenderer::renderView(const View& view, std::uint32_t framebuffer, cons
   }
   glDepthFunc(GL_LESS);
   glDisable(GL_DEPTH_TEST);
+  volumeGpu.reset();
   if (timed) glFinish();
   stats_.volumeMs += msSince(t);
 
   // 3. Transparent geometry (the virtual screen, the grey box) over everything.
-  if (input.geometry) geometry_->drawTransparent(view);
+  if (input.geometry) {
+    gl::GpuPassScope gpu(gpuTimer_.get(), int(FramePass::Geometry));
+    geometry_->drawTransparent(view);
+  }
 }
 
 }  // namespace vvrt::engine

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "vvrt/engine/gl/framebuffer.h"
+#include "vvrt/engine/gl/gpu_timer.h"
 #include "vvrt/engine/gl/shader.h"
 #include "vvrt/engine/render/geometry_pass.h"
 #include "vvrt/engine/render/view.h"
@@ -25,7 +26,14 @@ struct FrameInput {
   // linear filtering: the speed-for-sharpness knob of the live view. 1 draws straight into the
   // target.
   float renderScale = 1.0f;
+  // The settings' step is multiplied by this in the live raycast (the frame budget's longer
+  // step while moving; 1 is the settings' own step).
+  float stepFactor = 1.0f;
 };
+
+// The passes the GPU timer reports (FrameRenderer::gpuTimer()), per frame.
+enum class FramePass { Geometry, Volume, WorldTextures, Mirror, Overlay, Count };
+const char* toString(FramePass pass);  // "geometry", "volume", "world_textures", "mirror", "overlay"
 
 struct FrameStats {
   double geometryMs = 0, volumeMs = 0, totalMs = 0;  // CPU-side submission + glFinish when timed
@@ -46,10 +54,15 @@ class FrameRenderer {
   void render(const std::vector<View>& views, const RenderTarget& target, const FrameInput& input, bool timed = false);
   const FrameStats& stats() const { return stats_; }
 
+  // GPU time per pass (FramePass), for whoever runs frames (beginFrame / endFrame there); the
+  // renderer times its geometry and volume passes inside a begun frame.
+  gl::GpuTimer& gpuTimer() { return *gpuTimer_; }
+
  private:
   std::unique_ptr<VolumePass> volume_;
   std::unique_ptr<GeometryPass> geometry_;
-  std::unique_ptr<gl::ShaderProgram> copy_;  // geometry colour + depth into the target (preview off)
+  std::unique_ptr<gl::ShaderProgram> copy_;
+  std::unique_ptr<gl::GpuTimer> gpuTimer_;  // geometry colour + depth into the target (preview off)
   // Draws one view into `framebuffer` with its viewport (the body of render()).
   void renderView(const View& view, std::uint32_t framebuffer, const FrameInput& input, bool timed);
 

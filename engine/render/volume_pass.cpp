@@ -249,7 +249,9 @@ bool VolumePass::draw(const View& view, const GeometryInput& geometry) {
   }
   p.setUniform("inverseModel", inverseModel);
   p.setUniform("viewport", view.viewport);
-  setMarchUniforms(p, marchParams<MarchParamsOf<float>>(settings_, shape_, model_, cells_.get()));
+  RenderSettings marched = settings_;
+  marched.stepVoxels *= stepFactor_;
+  setMarchUniforms(p, marchParams<MarchParamsOf<float>>(marched, shape_, model_, cells_.get()));
 
   glViewport(view.viewport.x, view.viewport.y, view.viewport.z, view.viewport.w);
   glDisable(GL_DEPTH_TEST);

@@ -57,6 +57,8 @@ class VolumePass {
   // Switching the method or lighting selects another program (a compile the first time).
   void setSettings(const RenderSettings& settings, const ModelTransform& model);
   void setFilter(VolumeFilter filter);
+  // Multiplies the settings' step (the frame budget's coarser step while moving; 1: as set).
+  void setStepFactor(float factor) { stepFactor_ = factor > 0.0f ? factor : 1.0f; }
   VolumeFilter filter() const;  // the one in effect (Exact for int16)
 
   // Draws the volume for `view` into the bound framebuffer (the view's viewport), over
@@ -88,6 +90,7 @@ class VolumePass {
   bool hasTable_ = false;
   RenderSettings settings_;
   ModelTransform model_;
+  float stepFactor_ = 1.0f;
 };
 
 }  // namespace vvrt::engine

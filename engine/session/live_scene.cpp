@@ -62,6 +62,7 @@ void LiveScene::draw(FrameRenderer& renderer, const std::vector<View>& views, co
     renderer.render(views, target, in);
   }
   if (!worldTextures.empty()) {
+    gl::GpuPassScope gpu(&renderer.gpuTimer(), int(FramePass::WorldTextures));
     if (!worldTexturePass_) worldTexturePass_ = std::make_unique<WorldTexturePass>();
     glBindFramebuffer(GL_FRAMEBUFFER, target.framebuffer);
     for (const View& v : views) worldTexturePass_->draw(worldTextures, v);
