@@ -36,6 +36,7 @@ void DesktopUiExtension::beginFrame(engine::DesktopContext& ctx) {
   UiFrame frame{ctx.scene, &ctx.orbit,       glm::vec2(io.DisplaySize.x, io.DisplaySize.y),
                 ctx.dt,    &ctx.renderScale, ctx.framebufferSize,
                 &ctx.quit};
+  frame.quality = ctx.quality;
   ui_->draw(frame);
   // Frame the 3D view in what the panels leave (display pixels from the top → framebuffer
   // pixels from the bottom).
@@ -113,6 +114,7 @@ void DesktopUiExtension::updateWorldPanel(engine::DesktopContext& ctx) {
   source->setPointerBlocked(1 - hand, false);
   UiFrame frame{ctx.scene,           &ctx.orbit, glm::vec2(worldPanel_->pixels()), ctx.dt, &ctx.renderScale,
                 ctx.framebufferSize, &ctx.quit};
+  frame.quality = ctx.quality;
   worldPanel_->render(*worldUi_, frame);
   quads.push_back({worldPanel_->texture(), worldPanel_->quadTransform()});
 }

@@ -39,6 +39,7 @@
 namespace vvrt::engine {
 class LiveScene;
 class OrbitController;
+class QualityController;
 }  // namespace vvrt::engine
 
 namespace vvrt::ui {
@@ -66,6 +67,8 @@ struct UiFrame {
   float* renderScale = nullptr;              // the live view's resolution scale (null: not adjustable)
   glm::ivec2 liveViewSize{0};                // the live view's framebuffer size
   bool* quit = nullptr;                      // File ▸ Quit sets it (null: no Quit item)
+  // The frame budget's controller (null: none): its level and measured error in Performance.
+  const engine::QualityController* quality = nullptr;
 };
 
 struct UiOptions {

@@ -6,9 +6,12 @@
 
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
+#include <glm/gtc/matrix_transform.hpp>
 
+#include "vvrt/engine/desktop/desktop_app.h"
 #include "vvrt/engine/gl/blit.h"
 #include "vvrt/engine/gl/glfw_context.h"
+#include "vvrt/engine/gl/gpu_timer.h"
 #include "vvrt/engine/session/live_scene.h"
 #include "vvrt/xr/controller_models.h"
 #include "vvrt/xr/xr_check.h"
@@ -193,6 +196,8 @@ void XrExtension::beginFrame(engine::DesktopContext& ctx) {
             lastDisplayTime_ > 0 && now > lastDisplayTime_ ? double(now - lastDisplayTime_) * 1e-9 : ctx.dt;
         lastDisplayTime_ = now;
         interaction_.update(controllers_, dt, ctx.scene);
+        ctx.displayPeriodMs = double(headset_->predictedDisplayPeriod()) * 1e-6;
+        if (ctx.options.orbitDegreesPerFrame != 0.0f) orbitWorld(ctx);
       } else {
         status_.running = headset_->running();
       }
@@ -202,6 +207,10 @@ void XrExtension::beginFrame(engine::DesktopContext& ctx) {
       fallBack(StartProblem::Failed, status_.lost ? e.shortText() : e.what(), false);
     }
   }
+  if (!status_.running) ctx.displayPeriodMs = 0.0;
+  // The head moved between the last two rendered frames (this frame's eyes are located only when
+  // it is drawn): the frame budget draws this one reduced.
+  if (status_.running && headMoved_) ctx.moved = true;
   // 4. The controllers' models with the scene (rebuilt each frame; before the UI's extension
   //    adds its own, so it may append to extraGeometry after us).
   if (contributedGeometry_ || status_.running) ctx.scene.extraGeometry.clear();
@@ -211,6 +220,20 @@ void XrExtension::beginFrame(engine::DesktopContext& ctx) {
     contributedGeometry_ = true;
   }
   keepScene(ctx);
+}
+
+void XrExtension::orbitWorld(engine::DesktopContext& ctx) {
+  // The tracked space turns about the volume's centre and the world's up: the head (standing
+  // still in the room) sees the volume turn, as the desktop observer orbits it.
+  const Scene& s = ctx.scene.session.scene();
+  const glm::vec3 centre(s.model.matrix() * glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
+  const glm::vec3 up = glm::normalize(s.camera.up);
+  const glm::mat4 turn = glm::translate(glm::mat4(1.0f), centre) *
+                         glm::rotate(glm::mat4(1.0f), glm::radians(ctx.options.orbitDegreesPerFrame), up) *
+                         glm::translate(glm::mat4(1.0f), -centre);
+  status_.worldFromSpace = turn * status_.worldFromSpace;
+  headset_->setWorldFromSpace(status_.worldFromSpace);
+  ctx.moved = true;
 }
 
 void XrExtension::keepScene(engine::DesktopContext& ctx) {
@@ -240,8 +263,13 @@ void XrExtension::renderEye(engine::DesktopContext& ctx, const EyeImage& eye) {
   eyePositions_[std::size_t(eye.eye) & 1u] = glm::vec3(worldFromEye[3]);
   headForward_ = -glm::normalize(glm::vec3(worldFromEye[2]));
   headKnown_ = true;
-  // 2. The eye, through the same renderer and scene as the window.
-  ctx.scene.draw(ctx.renderer, {eye.view}, {target.id(), eye.size}, ctx.scene.frameInput(true, ctx.renderScale));
+  {
+    engine::View& last = lastViews_[std::size_t(eye.eye) & 1u];
+    if (last.view != eye.view.view || last.projection != eye.view.projection) headMoved_ = true;
+    last = eye.view;
+  }
+  // 2. The eye, through the same renderer and scene as the window, at the frame budget's level.
+  ctx.scene.draw(ctx.renderer, {eye.view}, {target.id(), eye.size}, ctx.frameInput(true));
   // 3. A copy for the window's mirror (the image is the runtime's once released).
   gl::Framebuffer& copy = mirrorEyes_[std::size_t(eye.eye)];
   if (copy.size() != eye.size || !copy.ready()) copy.resize(eye.size);
@@ -251,6 +279,7 @@ void XrExtension::renderEye(engine::DesktopContext& ctx, const EyeImage& eye) {
 void XrExtension::renderOffscreen(engine::DesktopContext& ctx) {
   if (!headset_ || !headset_->frameBegun()) return;
   try {
+    headMoved_ = false;
     const bool submitted = headset_->endFrame([&](const EyeImage& eye) { renderEye(ctx, eye); });
     mirrorValid_ = mirrorValid_ || submitted;
     status_.framesSubmitted += submitted ? 1 : 0;
@@ -273,6 +302,7 @@ bool XrExtension::drawScene(engine::DesktopContext& ctx, const engine::RenderTar
   const glm::ivec2 size = ctx.framebufferSize;
   glm::ivec4 area = ctx.sceneViewport;
   if (area.z <= 0 || area.w <= 0) area = glm::ivec4(0, 0, size.x, size.y);
+  gl::GpuPassScope gpu(&ctx.renderer.gpuTimer(), int(engine::FramePass::Mirror));
   gl::clearRect(target.framebuffer, {0, 0, size.x, size.y}, glm::vec4(0, 0, 0, 1));
   const int panes = options_.mirror == MirrorMode::BothEyes ? 2 : 1;
   for (int eye = 0; eye < panes; ++eye) {

@@ -105,6 +105,7 @@ class XrExtension final : public engine::DesktopExtension, public engine::WorldP
   void say(const std::string& line);
   void renderEye(engine::DesktopContext& ctx, const EyeImage& eye);
   void keepScene(engine::DesktopContext& ctx);
+  void orbitWorld(engine::DesktopContext& ctx);  // --orbit: the tracked space turns a step
 
   XrOptions options_;
   XrStatus status_;
@@ -126,6 +127,9 @@ class XrExtension final : public engine::DesktopExtension, public engine::WorldP
   std::array<glm::vec3, 2> eyePositions_{};
   glm::vec3 headForward_{0.0f, 0.0f, -1.0f};
   bool headKnown_ = false;
+  // The eyes of the last rendered frame, and whether they differ from the frame before.
+  std::array<engine::View, 2> lastViews_{};
+  bool headMoved_ = false;
 };
 
 }  // namespace vvrt::xr

@@ -1,6 +1,11 @@
 // `vvrt` with no subcommand: the desktop window. Without a display it says so once and renders
 // the same scene offscreen to a PNG instead (the observer's view of the whole teaching scene).
+#include <algorithm>
+#include <cmath>
 #include <iostream>
+#include <optional>
+
+#include <nlohmann/json.hpp>
 
 #include "vvrt/app/commands/commands.h"
 #include "vvrt/app/commands/desktop_plugins.h"
@@ -9,6 +14,7 @@
 #include "vvrt/engine/scene/teaching_scene.h"
 #include "vvrt/raycast/error.h"
 #include "vvrt/raycast/image.h"
+#include "vvrt/raycast/output_file.h"
 
 namespace vvrt::cli {
 
@@ -20,8 +26,56 @@ struct DesktopFlags {
   std::string stereo = "off";
   std::string window = "1280x800";
   float renderScale = 1.0f;
+  std::optional<double> frameBudget;
+  float orbit = 0.0f;
+  std::string stats;
   std::string fallbackOut = "vvrt-scene.png";
 };
+
+// --stats: one object per frame (docs/cli.md), written through the careful output-file path.
+void writeFrameStats(const std::string& path, const engine::DesktopResult& r, const engine::DesktopOptions& o,
+                     bool xr) {
+  nlohmann::json frames = nlohmann::json::array();
+  for (const engine::FrameRecord& f : r.frames) {
+    nlohmann::json gpu = nlohmann::json::object();
+    if (f.gpuTotalMs >= 0) {
+      for (int p = 0; p < int(engine::FramePass::Count); ++p)
+        gpu[engine::toString(engine::FramePass(p))] = f.gpuMs[std::size_t(p)];
+      gpu["total"] = f.gpuTotalMs;
+    }
+    nlohmann::json j{{"frame", f.frame},
+                     {"wall_ms", f.wallMs},
+                     {"work_ms", f.workMs},
+                     {"gpu_ms", f.gpuTotalMs >= 0 ? gpu : nlohmann::json(nullptr)},
+                     {"render_scale", f.level.renderScale * o.renderScale},
+                     {"step_factor", f.level.stepFactor},
+                     {"step_voxels", f.stepVoxels},
+                     {"moved", f.moved},
+                     {"quality", f.phase}};
+    if (f.error) {
+      j["error"] = {{"render_scale", f.error->level.renderScale},
+                    {"step_factor", f.error->level.stepFactor},
+                    {"max_delta", f.error->maxDelta},
+                    {"fraction_over_1", f.error->fractionOver1},
+                    {"rmse", f.error->rmse}};
+    }
+    frames.push_back(std::move(j));
+  }
+  std::vector<double> wall;
+  for (const engine::FrameRecord& f : r.frames) wall.push_back(f.wallMs);
+  std::sort(wall.begin(), wall.end());
+  nlohmann::json out{{"frames_rendered", r.framesRendered},
+                     {"window", {o.windowSize.x, o.windowSize.y}},
+                     {"xr", xr},
+                     {"orbit_degrees_per_frame", o.orbitDegreesPerFrame},
+                     {"adaptive_quality", o.adaptiveQuality},
+                     {"frame_budget_ms", o.frameBudgetMs ? nlohmann::json(*o.frameBudgetMs) : nlohmann::json(nullptr)},
+                     {"gpu_timer", r.gpuTimerAvailable},
+                     {"median_wall_ms", wall.empty() ? 0.0 : wall[wall.size() / 2]},
+                     {"min_wall_ms", wall.empty() ? 0.0 : wall.front()},
+                     {"frames", std::move(frames)}};
+  writeFileAtomic(path, out.dump(1) + "\n");
+}
 }  // namespace
 
 void addDesktopFlags(CLI::App& app, Action& action) {
@@ -38,10 +92,16 @@ void addDesktopFlags(CLI::App& app, Action& action) {
   app.add_option("--window", flags->window, "window size WxH");
   app.add_option("--render-scale", flags->renderScale,
                  "resolution scale of the live view, 0.25-1 (keys 9 and 0 halve and double it)");
+  app.add_option("--frame-budget", flags->frameBudget,
+                 "target frame time in ms while moving (default 33, in the headset its display period); 0: always "
+                 "full quality");
+  app.add_option("--orbit", flags->orbit, "the observer turns DEG degrees per frame (for measuring while moving)");
+  app.add_option("--stats", flags->stats, "write per-frame times, GPU pass times, render scale and step as JSON");
   app.add_option("--no-display-out", flags->fallbackOut, "where the PNG goes when there is no display");
   app.callback([flags, plugins, &action, &app] {
     if (app.get_subcommands().empty()) {
-      action = [flags, plugins]() -> int {
+      const bool xr = app.count("--xr") > 0;
+      action = [flags, plugins, xr]() -> int {
         const DesktopFlags& f = *flags;
         if (f.frames < 0) throw InputError("--frames: must be 0 (until closed) or more");
         engine::DesktopOptions options;
@@ -51,6 +111,22 @@ void addDesktopFlags(CLI::App& app, Action& action) {
         if (!(f.renderScale >= 0.25f && f.renderScale <= 1.0f))
           throw InputError("--render-scale: must be in [0.25, 1]");
         options.renderScale = f.renderScale;
+        if (f.frameBudget) {
+          if (!(std::isfinite(*f.frameBudget) && *f.frameBudget >= 0.0 && *f.frameBudget <= 10000.0))
+            throw UsageError("--frame-budget: must be 0 (off) or a time in ms up to 10000");
+          if (*f.frameBudget == 0.0) options.adaptiveQuality = false;
+          else options.frameBudgetMs = *f.frameBudget;
+        }
+        if (!(std::isfinite(f.orbit) && std::abs(f.orbit) <= 180.0f))
+          throw UsageError("--orbit: must be degrees per frame in [-180, 180]");
+        options.orbitDegreesPerFrame = f.orbit;
+        if (!f.stats.empty()) {
+          if (!f.screenshot.empty() && sameOutputFile(f.stats, f.screenshot))
+            throw UsageError("--screenshot and --stats name the same file '" + f.stats +
+                             "'; each output needs its own");
+          checkOutputPath(f.stats, "--stats");
+          options.recordFrames = true;
+        }
         if (!engine::parseStereoMode(f.stereo, options.stereo)) {
           throw InputError("--stereo: expected off, sbs or anaglyph, got '" + f.stereo + "'");
         }
@@ -77,6 +153,7 @@ void addDesktopFlags(CLI::App& app, Action& action) {
           std::cout << "vvrt: wrote " << out << " (" << image.width << "x" << image.height << ")\n";
           return 0;
         }
+        if (!f.stats.empty()) writeFrameStats(f.stats, r, options, xr);
         std::cout << "vvrt: " << r.framesRendered << " frames, median " << r.medianFrameMs << " ms\n";
         return 0;
       };

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <sstream>
 // After glad: GLFW must not pull in the system GL header.
 #define GLFW_INCLUDE_NONE
@@ -16,6 +17,7 @@
 #include "vvrt/engine/desktop/desktop_input.h"
 #include "vvrt/engine/desktop/extension_list.h"
 #include "vvrt/engine/gl/glfw_context.h"
+#include "vvrt/engine/gl/gpu_timer.h"
 #include "vvrt/engine/input/orbit_controller.h"
 #include "vvrt/engine/render/frame_renderer.h"
 #include "vvrt/engine/scene/ray_animation.h"
@@ -44,13 +46,14 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-std::string titleFor(const TeachingSession& s, double fps, bool preview) {
+std::string titleFor(const TeachingSession& s, double fps, bool preview, const QualityController& quality) {
   const RenderSettings& r = s.scene().render;
   std::ostringstream t;
   t.precision(3);
   t << "VVRT — " << toString(r.compositing) << " | step " << r.stepVoxels << " voxels | ERT "
     << (r.earlyTermination ? "on" : "off") << " (cutoff " << r.opacityCutoff << ") | lighting "
-    << (r.lighting ? "on" : "off") << " | preview " << (preview ? "on" : "off") << " | " << int(fps + 0.5) << " fps";
+    << (r.lighting ? "on" : "off") << " | preview " << (preview ? "on" : "off") << " | " << int(fps + 0.5) << " fps | "
+    << quality.describe();
   return t.str();
 }
 
@@ -92,20 +95,105 @@ bool applyShortcuts(WindowInput& input, DesktopContext& ctx, const Camera& start
   return !close;
 }
 
-// Draws one frame into the window (not yet shown); its time in ms, glFinish included.
-double drawFrame(DesktopContext& ctx, ExtensionList& extensions, FrameRenderer& renderer) {
+// Whether anything the live volume depends on changed since the last frame: the observer camera,
+// the volume, TF, settings and model, the window and the part of it the scene gets, the render
+// scale, the preview. (The headset says so for its head through DesktopContext::moved.)
+class MotionProbe {
+ public:
+  bool changed(const DesktopContext& ctx) {
+    const Camera c = ctx.orbit.camera();
+    const TeachingSession& s = ctx.scene.session;
+    const State now{c.eye,
+                    c.target,
+                    c.up,
+                    c.fovDegrees,
+                    s.volumeRevision(),
+                    s.tfRevision(),
+                    s.settingsRevision(),
+                    ctx.framebufferSize,
+                    ctx.sceneViewport,
+                    ctx.renderScale,
+                    ctx.scene.sceneOptions.showPreview};
+    const bool moved = !first_ && !(now == last_);
+    last_ = now;
+    first_ = false;
+    return moved;
+  }
+
+ private:
+  struct State {
+    glm::vec3 eye, target, up;
+    float fov;
+    std::uint64_t volume, tf, settings;
+    glm::ivec2 size;
+    glm::ivec4 viewport;
+    float scale;
+    bool preview;
+    bool operator==(const State&) const = default;
+  };
+  State last_{};
+  bool first_ = true;
+};
+
+// The window's pixels under the observer's views (the scene's part of the window), row 0 at
+// the bottom: what the frame budget compares between a reduced and a full still frame.
+std::vector<std::uint8_t> readSceneRect(const std::vector<View>& views) {
+  if (views.empty()) return {};
+  glm::ivec4 r = views[0].viewport;
+  glm::ivec2 lo(r.x, r.y), hi(r.x + r.z, r.y + r.w);
+  for (const View& v : views) {
+    lo = glm::min(lo, glm::ivec2(v.viewport.x, v.viewport.y));
+    hi = glm::max(hi, glm::ivec2(v.viewport.x + v.viewport.z, v.viewport.y + v.viewport.w));
+  }
+  const glm::ivec2 size = hi - lo;
+  if (size.x <= 0 || size.y <= 0) return {};
+  std::vector<std::uint8_t> rgb(std::size_t(size.x) * std::size_t(size.y) * 3);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+  glReadBuffer(GL_BACK);
+  glReadPixels(lo.x, lo.y, size.x, size.y, GL_RGB, GL_UNSIGNED_BYTE, rgb.data());
+  return rgb;
+}
+
+// Draws one frame into the window (not yet shown). When the frame budget asks, the scene's
+// pixels are read back (before the panels go over them) to measure what the reduced level cost.
+struct StillCapture {
+  std::vector<std::uint8_t> rgb;
+  QualityLevel level;
+};
+
+void drawFrame(DesktopContext& ctx, ExtensionList& extensions, FrameRenderer& renderer, StillCapture& reduced,
+               std::optional<QualityError>& measured) {
   LiveScene& live = ctx.scene;
-  const auto start = std::chrono::steady_clock::now();
   live.prepare(renderer);
   extensions.renderOffscreen(ctx);
   const RenderTarget windowTarget{0, ctx.framebufferSize};
   if (!extensions.drawScene(ctx, windowTarget)) {
-    live.draw(renderer, ctx.views, windowTarget, live.frameInput(true, ctx.renderScale),
-              ctx.options.stereo == StereoMode::Anaglyph);
+    live.draw(renderer, ctx.views, windowTarget, ctx.frameInput(true), ctx.options.stereo == StereoMode::Anaglyph);
   }
+  QualityController& quality = *ctx.quality;
+  if (quality.captureReducedNow()) reduced = {readSceneRect(ctx.views), ctx.qualityLevel};
+  if (quality.captureFullNow() && !reduced.rgb.empty()) {
+    measured = compareFrames(reduced.rgb, readSceneRect(ctx.views), reduced.level);
+    if (measured) quality.setMeasuredError(*measured);
+    reduced.rgb.clear();
+  }
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  gl::GpuPassScope gpu(&renderer.gpuTimer(), int(FramePass::Overlay));
   extensions.drawOverlay(ctx, windowTarget);
-  glFinish();
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+double msBetween(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
+
+const char* phaseName(QualityController::Phase p) {
+  switch (p) {
+    case QualityController::Phase::Full: return "full";
+    case QualityController::Phase::Moving: return "moving";
+    case QualityController::Phase::Settling: return "settling";
+  }
+  return "?";
 }
 
 // The frames until the window closes, Esc, an extension's quit or options.frames.
@@ -113,10 +201,29 @@ void runFrames(gl::GlfwContext& window, WindowInput& input, DesktopContext& ctx,
                FrameRenderer& renderer, const Camera& startCamera, DesktopResult& result) {
   const DesktopOptions& options = ctx.options;
   LiveScene& live = ctx.scene;
+  QualityController& quality = *ctx.quality;
+  gl::GpuTimer& gpu = renderer.gpuTimer();
   input.resetCursor();
   std::vector<double> frameTimes;
-  auto last = std::chrono::steady_clock::now();
+  MotionProbe motion;
+  StillCapture reducedCapture;
+  double lastGpuTotalMs = 0;
+  const auto loopStart = std::chrono::steady_clock::now();
+  auto last = loopStart;
+  // The GPU's times arrive frames later: into the frames' records, and the newest total to the
+  // controller (with the wall time of the work: whichever is longer is the frame's cost).
+  auto collectGpu = [&] {
+    for (const gl::GpuTimer::FrameTimes& t : gpu.collect()) {
+      lastGpuTotalMs = t.totalMs;
+      if (!options.recordFrames || t.frame >= result.frames.size()) continue;
+      FrameRecord& r = result.frames[std::size_t(t.frame)];
+      for (std::size_t p = 0; p < r.gpuMs.size(); ++p) r.gpuMs[p] = t.ms[p];
+      r.gpuTotalMs = t.totalMs;
+    }
+  };
   for (int frame = 0; options.frames == 0 || frame < options.frames; ++frame) {
+    const auto frameStart = std::chrono::steady_clock::now();
+    if (options.recordFrames && !result.frames.empty()) result.frames.back().wallMs = msBetween(last, frameStart);
     window.pollEvents();
     if (window.shouldClose()) break;
     const auto now = std::chrono::steady_clock::now();
@@ -127,34 +234,75 @@ void runFrames(gl::GlfwContext& window, WindowInput& input, DesktopContext& ctx,
     ctx.dt = dt;
     ctx.framebufferSize = size;
     ctx.views = observerViews(ctx, size);
+    ctx.moved = false;
     extensions.beginFrame(ctx);
+    const auto workStart = std::chrono::steady_clock::now();  // after the headset's xrWaitFrame
     const bool mouseFree = !extensions.capturesMouse();
     const bool keyboardFree = !extensions.capturesKeyboard();
     ctx.keyboardCaptured = !keyboardFree;
     input.moveCamera(ctx.orbit, size, dt, mouseFree, keyboardFree);
     if (!applyShortcuts(input, ctx, startCamera, keyboardFree)) break;
 
+    if (options.orbitDegreesPerFrame != 0.0f) ctx.orbit.orbit(glm::radians(options.orbitDegreesPerFrame), 0.0f);
     ctx.orbit.advance(float(dt));
     live.animation.advance(options.frames > 0 ? 1.0 / 30.0 : dt);
     live.session.setObserverCamera(ctx.orbit.camera());
     ctx.views = observerViews(ctx, size);
-    frameTimes.push_back(drawFrame(ctx, extensions, renderer));
+
+    // The frame budget: the headset's display period unless one was given.
+    quality.setBudget(options.frameBudgetMs     ? *options.frameBudgetMs
+                      : ctx.displayPeriodMs > 0 ? ctx.displayPeriodMs
+                                                : 33.0);
+    const bool moved = motion.changed(ctx) || ctx.moved;
+    ctx.qualityLevel = quality.beginFrame(std::chrono::duration<double>(workStart - loopStart).count(), moved);
+    const char* phase = phaseName(quality.phase());
+
+    gpu.beginFrame(std::uint64_t(frame));
+    std::optional<QualityError> measured;
+    drawFrame(ctx, extensions, renderer, reducedCapture, measured);
+    gpu.endFrame();
     const bool lastFrame = options.frames > 0 && frame + 1 == options.frames;
     if (lastFrame && !options.screenshot.empty())
       writePngRgb8(options.screenshot, size.x, size.y, readBackBuffer(size));
     window.swapBuffers();
+    const double workMs = msBetween(workStart, std::chrono::steady_clock::now());
+    frameTimes.push_back(workMs);
+    if (options.recordFrames) {
+      FrameRecord r;
+      r.frame = frame;
+      r.workMs = workMs;
+      r.wallMs = msBetween(frameStart, std::chrono::steady_clock::now());
+      r.gpuMs.fill(-1.0);
+      r.level = ctx.qualityLevel;
+      r.stepVoxels = live.session.scene().render.stepVoxels * ctx.qualityLevel.stepFactor;
+      r.moved = moved;
+      r.phase = phase;
+      r.error = measured;
+      result.frames.push_back(r);
+    }
+    collectGpu();  // (llvmpipe has this frame's times already: the swap waited for it)
+    quality.endFrame(std::max(workMs, lastGpuTotalMs));
     extensions.endFrame(ctx);
     ++result.framesRendered;
     if (frame % 10 == 0) {
       const double fps = 1000.0 / std::max(1e-3, median(frameTimes));
-      glfwSetWindowTitle(window.window(), titleFor(live.session, fps, live.sceneOptions.showPreview).c_str());
+      glfwSetWindowTitle(window.window(), titleFor(live.session, fps, live.sceneOptions.showPreview, quality).c_str());
     }
     if (ctx.quit) break;
   }
+  // The last frames' GPU times: one wait at the end of the run, not per frame.
+  glFinish();
+  collectGpu();
   result.medianFrameMs = median(frameTimes);
 }
 
 }  // namespace
+
+FrameInput DesktopContext::frameInput(bool teachingGeometry) const {
+  FrameInput in = scene.frameInput(teachingGeometry, renderScale * qualityLevel.renderScale);
+  in.stepFactor = qualityLevel.stepFactor;
+  return in;
+}
 
 DesktopResult runDesktop(const Scene& scene, std::shared_ptr<const Volume> volume, const DesktopOptions& options,
                          const std::vector<DesktopExtension*>& extensionList) {
@@ -183,6 +331,12 @@ DesktopResult runDesktop(const Scene& scene, std::shared_ptr<const Volume> volum
                      .orbit = orbit,
                      .options = options,
                      .renderScale = options.renderScale};
+  QualityOptions qualityOptions;
+  qualityOptions.adaptive = options.adaptiveQuality;
+  if (options.frameBudgetMs) qualityOptions.budgetMs = *options.frameBudgetMs;
+  QualityController quality(qualityOptions);
+  ctx.quality = &quality;
+  result.gpuTimerAvailable = renderer.gpuTimer().available();
   // The live view reads the volume through the hardware filter (RENDERING.md §8 fast path);
   // headless renders and the golden tests use the exact path.
   renderer.volume().setFilter(VolumeFilter::Hardware);

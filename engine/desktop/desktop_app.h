@@ -4,12 +4,16 @@
 // is renderSceneView (scene_view.h).
 #pragma once
 
+#include <array>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "vvrt/engine/desktop/desktop_extension.h"
 #include "vvrt/engine/desktop/scene_view.h"
+#include "vvrt/engine/render/frame_renderer.h"
+#include "vvrt/engine/session/quality_controller.h"
 #include "vvrt/raycast/scene.h"
 #include "vvrt/raycast/volume.h"
 
@@ -24,6 +28,27 @@ struct DesktopOptions {
   bool animate = true;
   float renderScale = 1.0f;  // the live view's resolution scale (0.25–1); keys 9 / 0
   bool visible = true;
+  // The frame budget (engine/session/quality_controller.h): adaptive quality while moving,
+  // full quality when still. No budget given: 33 ms, or the headset's display period.
+  bool adaptiveQuality = true;
+  std::optional<double> frameBudgetMs;
+  float orbitDegreesPerFrame = 0.0f;  // the observer (and the headset's world) turns each frame
+  bool recordFrames = false;          // fill DesktopResult::frames
+};
+
+// One frame as it was made, for `--stats` (the GPU times arrive frames later; -1 when none
+// came: no timer queries, or the frame's results were not ready when the run ended).
+struct FrameRecord {
+  int frame = 0;
+  double wallMs = 0;  // start of this frame to the start of the next (what the user waits)
+  double workMs = 0;  // after the headset's wait for its frame, to after the swap
+  std::array<double, int(FramePass::Count)> gpuMs{};
+  double gpuTotalMs = -1;
+  QualityLevel level;
+  float stepVoxels = 0;  // the step drawn with (the settings' step times the level's factor)
+  bool moved = false;
+  std::string phase;                  // "full", "moving", "settling"
+  std::optional<QualityError> error;  // measured on this frame (the first full one after motion)
 };
 
 struct DesktopResult {
@@ -31,6 +56,8 @@ struct DesktopResult {
   std::string error;
   int framesRendered = 0;
   double medianFrameMs = 0;
+  bool gpuTimerAvailable = false;
+  std::vector<FrameRecord> frames;  // with options.recordFrames
 };
 
 // Runs the window until closed or options.frames. The observer starts at scene.camera.

@@ -18,6 +18,7 @@
 
 #include "vvrt/engine/render/frame_renderer.h"
 #include "vvrt/engine/render/view.h"
+#include "vvrt/engine/session/quality_controller.h"
 
 namespace vvrt::gl {
 class GlfwContext;
@@ -65,6 +66,16 @@ struct DesktopContext {
   glm::ivec2 framebufferSize{0};  // the window's framebuffer this frame
   std::vector<View> views{};      // the window's observer views this frame (set before prepare)
   float renderScale = 1.0f;       // the live view's resolution scale (extensions may change it)
+  // The frame budget (quality_controller.h): the level this frame is drawn at, set by the loop
+  // before renderOffscreen; views an extension draws use it too (frameInput() below).
+  QualityController* quality = nullptr;
+  QualityLevel qualityLevel{};
+  // Set by an extension in beginFrame when its views moved (the head) or it changed the scene
+  // in a way the loop cannot see: the frame budget then draws a reduced frame.
+  bool moved = false;
+  // The headset's predicted display period while it runs (ms; 0: none). The frame budget's
+  // target unless --frame-budget set one.
+  double displayPeriodMs = 0.0;
   // Where the observer's view goes in the window: x, y (bottom-left, framebuffer pixels), width,
   // height; a zero size means the whole window. An extension that covers parts of the window
   // (the panels) sets it in beginFrame, so the scene is framed in what is left uncovered.
@@ -75,6 +86,10 @@ struct DesktopContext {
   // shortcuts of other extensions stay quiet then.
   bool keyboardCaptured = false;
   bool quit = false;  // set by an extension to end the loop after this frame
+
+  // The live scene's frame input at this frame's quality (the user's render scale times the
+  // frame budget's, and its step factor).
+  FrameInput frameInput(bool teachingGeometry = true) const;
 };
 
 class DesktopExtension {

@@ -8,8 +8,11 @@
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "vvrt/app/commands/cli.h"
 #include "vvrt/raycast/image.h"
@@ -61,6 +64,47 @@ TEST_F(UiWindow, VvrtWithTheUiRunsFiveFramesAndExitsCleanly) {
   const std::vector<std::uint8_t> plain = readPngRgb8(bare.string(), w2, h2);
   ASSERT_EQ(plain.size(), rgb.size());
   EXPECT_GT(differingPixels(rgb, plain), std::size_t(w * h) / 3) << png << " vs " << bare;
+}
+
+// --orbit and --stats (docs/cli.md): a record per frame; while orbiting with a budget nothing can
+// meet the frames are reduced, and without motion they are all full quality.
+TEST_F(UiWindow, OrbitAndStatsRecordEveryFrameAndTheFrameBudgetReducesWhileMoving) {
+  const fs::path moving = outputDir() / "frames_orbit.json", still = outputDir() / "frames_still.json";
+  fs::remove(moving);
+  fs::remove(still);
+  const std::vector<std::string> base = {"--volume",      "builtin:sphere", "--dims",  "24,24,24", "--tf",
+                                         "preset:sphere", "--window",       "320x240", "--no-ui"};
+  auto with = [&](std::vector<std::string> more) {
+    std::vector<std::string> args = base;
+    args.insert(args.end(), more.begin(), more.end());
+    return args;
+  };
+  ASSERT_EQ(run(with({"--frames", "12", "--orbit", "3", "--frame-budget", "0.5", "--stats", moving.string()})), 0);
+  ASSERT_EQ(run(with({"--frames", "6", "--stats", still.string()})), 0);
+  const nlohmann::json m = nlohmann::json::parse(std::ifstream(moving)),
+                       s = nlohmann::json::parse(std::ifstream(still));
+  ASSERT_EQ(m["frames"].size(), 12u);
+  ASSERT_EQ(s["frames"].size(), 6u);
+  EXPECT_EQ(m["frame_budget_ms"], 0.5);
+  int reduced = 0, timed = 0;
+  for (const nlohmann::json& f : m["frames"]) {
+    EXPECT_GT(f["wall_ms"].get<double>(), 0.0);
+    EXPECT_GE(f["wall_ms"].get<double>(), f["work_ms"].get<double>());
+    if (f["frame"].get<int>() > 0) EXPECT_TRUE(f["moved"].get<bool>()) << f.dump();
+    reduced += f["render_scale"].get<double>() < 1.0 || f["step_factor"].get<double>() > 1.0 ? 1 : 0;
+    if (!f["gpu_ms"].is_null()) {
+      ++timed;
+      EXPECT_GT(f["gpu_ms"]["volume"].get<double>(), 0.0) << f.dump();
+      EXPECT_GT(f["gpu_ms"]["total"].get<double>(), 0.0) << f.dump();
+    }
+  }
+  EXPECT_GT(reduced, 6) << m.dump(1);
+  if (m["gpu_timer"].get<bool>()) EXPECT_GT(timed, 6) << "GPU times came back for few frames";
+  for (const nlohmann::json& f : s["frames"]) {
+    EXPECT_EQ(f["quality"], "full") << f.dump();
+    EXPECT_EQ(f["render_scale"], 1.0);
+    EXPECT_EQ(f["step_factor"], 1.0);
+  }
 }
 
 // No fixture: this one wants no display at all, not a private one.

@@ -176,6 +176,30 @@ TEST(Cli, ExitCodesFollowTheDocs) {
   EXPECT_EQ(noCommand.code, 2) << describe(unknownCommand, noCommand);
 }
 
+TEST(Cli, FrameBudgetFlagsOutOfRangeAreUsageErrors) {
+  // Checked before the window opens (so this runs without a display), and nothing is written.
+  test::ScratchDir dir;
+  const std::string stats = dir.file("frames.json");
+  const std::vector<std::vector<std::string>> cases = {
+      {"--orbit", "nan"},
+      {"--orbit", "200"},
+      {"--frame-budget", "-1"},
+      {"--frame-budget", "inf"},
+      {"--frame-budget", "abc"},
+      {"--stats", dir.file("no_such_dir/x.json")},
+      {"--stats", stats, "--screenshot", stats},
+  };
+  for (const std::vector<std::string>& c : cases) {
+    std::vector<std::string> args = {"--volume", "builtin:sphere", "--dims", "8,8,8", "--frames", "1"};
+    args.insert(args.end(), c.begin(), c.end());
+    const CliResult r = runCli(args);
+    EXPECT_EQ(r.code, c[0] == "--stats" && c.size() == 2 ? 1 : 2) << describe(args, r);
+    EXPECT_NE(r.err.find(c[0] == "--stats" && c.size() > 2 ? "--screenshot" : c[0]), std::string::npos)
+        << describe(args, r);
+    EXPECT_FALSE(std::filesystem::exists(stats)) << describe(args, r);
+  }
+}
+
 TEST(Cli, TraceWritesOnePixelsRay) {
   test::ScratchDir dir;
   const std::string out = dir.file("T.json");

@@ -9,6 +9,7 @@
 #include <imgui_stdlib.h>
 
 #include "vvrt/engine/session/live_scene.h"
+#include "vvrt/engine/session/quality_controller.h"
 #include "vvrt/raycast/macro_cells.h"
 #include "vvrt/ui/panels/panel_util.h"
 #include "vvrt/ui/teaching_ui.h"
@@ -129,6 +130,14 @@ void TeachingUi::performancePanel(UiFrame& frame) {
   ImGui::Text("Frame: %.1f ms (%.0f fps)", performance_.smoothedFrameMs,
               performance_.smoothedFrameMs > 0 ? 1000.0 / performance_.smoothedFrameMs : 0.0);
   note("Performance/frame");
+  if (frame.quality) {
+    // The frame budget: what the live view is drawn at now, and what that cost when last measured.
+    ImGui::TextWrapped("Quality: %s", frame.quality->describe().c_str());
+    tip("While the view or the settings move, the live volume is drawn at a lower resolution and a longer step to "
+        "hold the frame budget (--frame-budget; in the headset its display period); when everything is still it "
+        "is drawn at full quality again. The error is measured when the view comes to rest: the last reduced "
+        "frame against the full one of the same view.");
+  }
   // Samples per ray of the live view: estimated from a small CPU render of the observer's view
   // with the same settings (the GLSL raycaster places its samples as the tracer does, §4),
   // refreshed at most twice a second when the settings or the view changed.
