@@ -270,7 +270,11 @@ void XrExtension::renderEye(engine::DesktopContext& ctx, const EyeImage& eye) {
   }
   // 2. The eye, through the same renderer and scene as the window, at the frame budget's level.
   ctx.scene.draw(ctx.renderer, {eye.view}, {target.id(), eye.size}, ctx.frameInput(true));
-  // 3. A copy for the window's mirror (the image is the runtime's once released).
+  // 3. A copy for the window's mirror (the image is the runtime's once released): only of the
+  //    eyes the mirror shows (a full-size copy costs on a software GL).
+  const bool mirrored =
+      options_.mirror == MirrorMode::BothEyes || (options_.mirror == MirrorMode::LeftEye && eye.eye == 0);
+  if (!mirrored) return;
   gl::Framebuffer& copy = mirrorEyes_[std::size_t(eye.eye)];
   if (copy.size() != eye.size || !copy.ready()) copy.resize(eye.size);
   gl::blitColour(target.id(), {0, 0, eye.size.x, eye.size.y}, copy.id(), {0, 0, eye.size.x, eye.size.y});

@@ -47,6 +47,7 @@ void writeFrameStats(const std::string& path, const engine::DesktopResult& r, co
                      {"wall_ms", f.wallMs},
                      {"work_ms", f.workMs},
                      {"gpu_ms", f.gpuTotalMs >= 0 ? gpu : nlohmann::json(nullptr)},
+                     {"budget_ms", f.budgetMs},
                      {"render_scale", f.level.renderScale * o.renderScale},
                      {"step_factor", f.level.stepFactor},
                      {"step_voxels", f.stepVoxels},

@@ -274,6 +274,7 @@ void runFrames(gl::GlfwContext& window, WindowInput& input, DesktopContext& ctx,
       r.wallMs = msBetween(frameStart, std::chrono::steady_clock::now());
       r.gpuMs.fill(-1.0);
       r.level = ctx.qualityLevel;
+      r.budgetMs = quality.options().budgetMs;
       r.stepVoxels = live.session.scene().render.stepVoxels * ctx.qualityLevel.stepFactor;
       r.moved = moved;
       r.phase = phase;

@@ -45,6 +45,7 @@ struct FrameRecord {
   std::array<double, int(FramePass::Count)> gpuMs{};
   double gpuTotalMs = -1;
   QualityLevel level;
+  double budgetMs = 0;   // the target this frame (--frame-budget, the display period, or 33)
   float stepVoxels = 0;  // the step drawn with (the settings' step times the level's factor)
   bool moved = false;
   std::string phase;                  // "full", "moving", "settling"

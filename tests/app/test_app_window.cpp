@@ -90,7 +90,9 @@ TEST_F(UiWindow, OrbitAndStatsRecordEveryFrameAndTheFrameBudgetReducesWhileMovin
   for (const nlohmann::json& f : m["frames"]) {
     EXPECT_GT(f["wall_ms"].get<double>(), 0.0);
     EXPECT_GE(f["wall_ms"].get<double>(), f["work_ms"].get<double>());
-    if (f["frame"].get<int>() > 0) EXPECT_TRUE(f["moved"].get<bool>()) << f.dump();
+    if (f["frame"].get<int>() > 0) {
+      EXPECT_TRUE(f["moved"].get<bool>()) << f.dump();
+    }
     reduced += f["render_scale"].get<double>() < 1.0 || f["step_factor"].get<double>() > 1.0 ? 1 : 0;
     if (!f["gpu_ms"].is_null()) {
       ++timed;
@@ -99,7 +101,9 @@ TEST_F(UiWindow, OrbitAndStatsRecordEveryFrameAndTheFrameBudgetReducesWhileMovin
     }
   }
   EXPECT_GT(reduced, 6) << m.dump(1);
-  if (m["gpu_timer"].get<bool>()) EXPECT_GT(timed, 6) << "GPU times came back for few frames";
+  if (m["gpu_timer"].get<bool>()) {
+    EXPECT_GT(timed, 6) << "GPU times came back for few frames";
+  }
   for (const nlohmann::json& f : s["frames"]) {
     EXPECT_EQ(f["quality"], "full") << f.dump();
     EXPECT_EQ(f["render_scale"], 1.0);

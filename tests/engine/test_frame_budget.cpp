@@ -144,6 +144,24 @@ TEST(FrameBudget, GpuTimestampsPerPassComeBackWithoutWaiting) {
     EXPECT_EQ(t.ms[std::size_t(FramePass::Mirror)], 0.0) << "no mirror pass ran";
   }
   EXPECT_EQ(glGetError(), GLenum(GL_NO_ERROR));
+  // For the record (no timing is asserted): the same passes timed on the CPU with a glFinish
+  // after each, against the timestamps. On llvmpipe a pass's timestamps are taken as its
+  // rasteriser threads reach them, so the two agree only roughly.
+  for (int f = 0; f < 3; ++f) {
+    timer.beginFrame(std::uint64_t(100 + f));
+    target.render(1, [&] {
+      live.prepare(renderer);
+      renderer.render(desktopViews(live.session.scene().camera, kSize, StereoMode::Off, 0.064f), target.target(),
+                      live.frameInput(true), true);
+    });
+    timer.endFrame();
+    glFinish();
+    for (const auto& t : timer.collect()) {
+      std::cout << "glFinish-timed: geometry " << renderer.stats().geometryMs << " ms, volume "
+                << renderer.stats().volumeMs << " ms; timestamps: geometry " << t.ms[std::size_t(FramePass::Geometry)]
+                << " ms, volume " << t.ms[std::size_t(FramePass::Volume)] << " ms\n";
+    }
+  }
 }
 
 TEST(FrameBudget, PassesOutsideABegunFrameAreNotTimed) {

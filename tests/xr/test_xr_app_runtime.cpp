@@ -42,11 +42,13 @@ struct HeadsetRun {
   engine::DesktopResult desktop;
   XrStatus status;
 };
-HeadsetRun runHeadset(const Scene& scene, int frames, XrOptions options = {}) {
+HeadsetRun runHeadset(const Scene& scene, int frames, XrOptions options = {}, bool frameBudget = true) {
   engine::DesktopOptions d;
   d.frames = frames;
   d.windowSize = glm::ivec2(256, 160);
   d.animate = false;
+  d.adaptiveQuality = frameBudget;
+  d.recordFrames = true;
   XrExtension xr(options);
   HeadsetRun r;
   r.desktop = engine::runDesktop(scene, sphereVolume(), d, {&xr});
@@ -104,7 +106,9 @@ TEST_F(XrApp, EachEyesSubmittedImageEqualsTheEnginesRenderOfThatEyesPose) {
               {{{"frame", 0}, {"head", pose({0, 1.6f, 0})}, {"left", noHands()}, {"right", noHands()}},
                {{"frame", 6}, {"head", pose({0.3f, 1.5f, -0.4f}, turn)}}}}});
   const Scene scene = sphereScene();
-  const HeadsetRun run = runHeadset(scene, 8);
+  // At full quality throughout: the head moves, which would draw reduced frames (the frame
+  // budget's own test is the next one).
+  const HeadsetRun run = runHeadset(scene, 8, {}, false);
   ASSERT_TRUE(run.desktop.opened) << run.desktop.error;
   ASSERT_GT(run.status.framesSubmitted, 4u);
   EXPECT_EQ(run.status.debugErrors, 0u);
@@ -149,6 +153,32 @@ TEST_F(XrApp, EachEyesSubmittedImageEqualsTheEnginesRenderOfThatEyesPose) {
   }
   EXPECT_GE(compared, 8);
   std::cout << compared << " eye images compared, largest difference " << worst << "/255\n";
+}
+
+TEST_F(XrApp, WhileTheHeadMovesTheFrameBudgetHoldsTheDisplayPeriodWithReducedFrames) {
+  // The runtime's display period (no --frame-budget given) is the target, and a head that moves
+  // every frame makes the frames moving ones: drawn reduced, since no frame of the window and two
+  // eyes takes under 5 ms on a software GL.
+  useScript({{"view", {{"size", {96, 80}}}},
+             {"frame_period_ms", 5.0},
+             {"keyframes",
+              {{{"frame", 0}, {"head", pose({0, 1.6f, 0})}, {"left", noHands()}, {"right", noHands()}},
+               {{"frame", 40}, {"head", pose({0.4f, 1.5f, -0.4f}, glm::angleAxis(0.6f, glm::vec3(0, 1, 0)))}}}}});
+  const HeadsetRun run = runHeadset(sphereScene(), 10);
+  ASSERT_TRUE(run.desktop.opened) << run.desktop.error;
+  ASSERT_GT(run.status.framesSubmitted, 4u);
+  int atPeriod = 0, moving = 0, reduced = 0;
+  for (const engine::FrameRecord& f : run.desktop.frames) {
+    if (std::abs(f.budgetMs - 5.0) > 1e-6) continue;  // before the session ran: the desktop's 33 ms
+    ++atPeriod;
+    moving += f.moved ? 1 : 0;
+    reduced += f.level.full() ? 0 : 1;
+  }
+  EXPECT_GE(atPeriod, 4) << "the display period was not the target";
+  EXPECT_GE(moving, 4) << "the head moved every frame";
+  EXPECT_GE(reduced, 3);
+  std::cout << atPeriod << " frames at the display period's budget, " << moving << " moving, " << reduced
+            << " drawn reduced\n";
 }
 
 TEST_F(XrApp, AScriptedGrabRotatesTheVolumeByTheScriptedAngle) {
