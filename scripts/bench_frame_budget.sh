@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The frame budget measured (docs/performance.md): the desktop window at 1280x800 on the default
-# scene while the observer orbits (--orbit), with the controller (the default 33 ms budget) and
-# at full quality (--frame-budget 0); and the headset mode at 2 x 1024^2 against the test runtime
+# scene while the observer orbits (--orbit), with the controller (the default 33 ms budget), the
+# same without the panels (--no-ui), and at full quality (--frame-budget 0); and the headset mode
+# at 2 x 1024^2 against the test runtime
 # while the head turns (a scripted head motion), with the controller (the runtime's display
 # period as budget, or --xr-budget MS) and at full quality. The modes alternate run by run
 # (interleaved), each run writing --stats; prints per run the median and min wall time per frame
@@ -47,8 +48,10 @@ xvfb() { xvfb-run -a -s "-screen 0 1600x1000x24" "$@"; }
 echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
 for run in $(seq 1 "$runs"); do
   if [ "$only" != xr ]; then
-    for mode in controller full; do
+    # noui: the controller without the panels (what they cost).
+    for mode in controller noui full; do
       budget=(); [ "$mode" = full ] && budget=(--frame-budget 0)
+      [ "$mode" = noui ] && budget=(--no-ui)
       xvfb "$vvrt" --window 1280x800 --orbit 1 --frames "$frames" "${budget[@]}" \
         --stats "$out/desktop-$mode-$run.json" >/dev/null 2>"$out/desktop-$mode-$run.log"
     done

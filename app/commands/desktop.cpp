@@ -43,16 +43,17 @@ void writeFrameStats(const std::string& path, const engine::DesktopResult& r, co
         gpu[engine::toString(engine::FramePass(p))] = f.gpuMs[std::size_t(p)];
       gpu["total"] = f.gpuTotalMs;
     }
-    nlohmann::json j{{"frame", f.frame},
-                     {"wall_ms", f.wallMs},
-                     {"work_ms", f.workMs},
-                     {"gpu_ms", f.gpuTotalMs >= 0 ? gpu : nlohmann::json(nullptr)},
-                     {"budget_ms", f.budgetMs},
-                     {"render_scale", f.level.renderScale * o.renderScale},
-                     {"step_factor", f.level.stepFactor},
-                     {"step_voxels", f.stepVoxels},
-                     {"moved", f.moved},
-                     {"quality", f.phase}};
+    nlohmann::json j{
+        {"frame", f.frame},
+        {"wall_ms", f.wallMs},
+        {"work_ms", f.workMs},
+        {"gpu_ms", f.gpuTotalMs >= 0 ? gpu : nlohmann::json(nullptr)},
+        {"budget_ms", f.budgetMs},
+        {"render_scale", std::max(0.125f, f.level.renderScale * o.renderScale)},  // as FrameRenderer clamps
+        {"step_factor", f.level.stepFactor},
+        {"step_voxels", f.stepVoxels},
+        {"moved", f.moved},
+        {"quality", f.phase}};
     if (f.error) {
       j["error"] = {{"render_scale", f.error->level.renderScale},
                     {"step_factor", f.error->level.stepFactor},

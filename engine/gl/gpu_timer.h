@@ -6,9 +6,10 @@
 // GL_TIME_ELAPSED) because the passes nest and repeat within a frame (two eyes, the window),
 // and GL_TIME_ELAPSED queries cannot be nested.
 //
-// On a deferred renderer such as llvmpipe a timestamp is taken when the rasteriser reaches it,
-// so a pass's time is the span between its two timestamps as the GPU (or the rasteriser
-// threads) ran it: passes that overlap on the device may each count the overlap.
+// On llvmpipe (a tiling software rasteriser) a timestamp is taken as the rasteriser threads
+// reach it: a pass that has its own framebuffer is timed as glFinish around it would time it
+// (tests/engine/test_frame_budget.cpp prints both), while passes drawn into one framebuffer
+// share their time unevenly (docs/performance.md).
 #pragma once
 
 #include <array>

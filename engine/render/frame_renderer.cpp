@@ -35,6 +35,7 @@ const char* toString(FramePass pass) {
   switch (pass) {
     case FramePass::Geometry: return "geometry";
     case FramePass::Volume: return "volume";
+    case FramePass::Upscale: return "upscale";
     case FramePass::WorldTextures: return "world_textures";
     case FramePass::Mirror: return "mirror";
     case FramePass::Overlay: return "overlay";
@@ -60,7 +61,7 @@ void FrameRenderer::render(const std::vector<View>& views, const RenderTarget& t
   stats_ = {};
   if (input.geometry) geometry_->upload(*input.geometry);
   volume_->setStepFactor(input.stepFactor);
-  const float scale = std::clamp(input.renderScale, 0.25f, 1.0f);
+  const float scale = std::clamp(input.renderScale, 0.125f, 1.0f);
   for (const View& view : views) {
     if (scale >= 1.0f) {
       renderView(view, target.framebuffer, input, timed);
@@ -76,6 +77,7 @@ void FrameRenderer::render(const std::vector<View>& views, const RenderTarget& t
     glClearColor(input.background.x, input.background.y, input.background.z, 1.0f);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     renderView(scaled, scaledTarget_.id(), input, timed);
+    gl::GpuPassScope gpu(gpuTimer_.get(), int(FramePass::Upscale));
     glBindFramebuffer(GL_READ_FRAMEBUFFER, scaledTarget_.id());
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target.framebuffer);
     glBlitFramebuffer(0, 0, small.x, small.y, view.viewport.x, view.viewport.y, view.viewport.x + view.viewport.z,

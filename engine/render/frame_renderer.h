@@ -22,9 +22,9 @@ struct FrameInput {
   bool showPreview = true;                 // the live raycast (off: the geometry alone)
   bool depthCompositing = true;            // off: the volume ignores the geometry's depth (Fig. 12)
   glm::vec3 background{0.68f};
-  // Fraction of the view's resolution the frame is drawn at (0.25–1), then scaled up with
-  // linear filtering: the speed-for-sharpness knob of the live view. 1 draws straight into the
-  // target.
+  // Fraction of the view's resolution the frame is drawn at (0.125–1), then scaled up with
+  // linear filtering: the speed-for-sharpness knob of the live view (the user's, 0.25–1, times
+  // the frame budget's). 1 draws straight into the target.
   float renderScale = 1.0f;
   // The settings' step is multiplied by this in the live raycast (the frame budget's longer
   // step while moving; 1 is the settings' own step).
@@ -32,8 +32,9 @@ struct FrameInput {
 };
 
 // The passes the GPU timer reports (FrameRenderer::gpuTimer()), per frame.
-enum class FramePass { Geometry, Volume, WorldTextures, Mirror, Overlay, Count };
-const char* toString(FramePass pass);  // "geometry", "volume", "world_textures", "mirror", "overlay"
+// Upscale: a reduced frame stretched over its view; Mirror: the headset's eyes into the window.
+enum class FramePass { Geometry, Volume, Upscale, WorldTextures, Mirror, Overlay, Count };
+const char* toString(FramePass pass);  // "geometry", "volume", "upscale", "world_textures", "mirror", "overlay"
 
 struct FrameStats {
   double geometryMs = 0, volumeMs = 0, totalMs = 0;  // CPU-side submission + glFinish when timed

@@ -54,8 +54,8 @@ std::optional<QualityError> compareFrames(const std::vector<std::uint8_t>& reduc
 
 const std::vector<QualityLevel>& QualityController::ladder() {
   static const std::vector<QualityLevel> levels = {
-      {1.0f, 1.0f}, {0.75f, 1.0f}, {0.5f, 1.0f},  {0.5f, 1.5f},
-      {0.5f, 2.0f}, {0.35f, 2.0f}, {0.25f, 2.0f}, {0.25f, 4.0f},
+      {1.0f, 1.0f},  {0.75f, 1.0f}, {0.5f, 1.0f},  {0.5f, 1.5f},   {0.5f, 2.0f},
+      {0.35f, 2.0f}, {0.25f, 2.0f}, {0.25f, 4.0f}, {0.125f, 4.0f},
   };
   return levels;
 }
