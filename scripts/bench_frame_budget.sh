@@ -2,9 +2,8 @@
 # The frame budget measured (docs/performance.md): the desktop window at 1280x800 on the default
 # scene while the observer orbits (--orbit), with the controller (the default 33 ms budget), the
 # same without the panels (--no-ui), and at full quality (--frame-budget 0); and the headset mode
-# at 2 x 1024^2 against the test runtime
-# while the head turns (a scripted head motion), with the controller (the runtime's display
-# period as budget, or --xr-budget MS) and at full quality. The modes alternate run by run
+# at 2 x 1024^2 against the test runtime while the head turns (a scripted head motion), with the
+# controller (the runtime's display period as budget, or --xr-budget MS) and at full quality. The modes alternate run by run
 # (interleaved), each run writing --stats; prints per run the median and min wall time per frame
 # after the warm-up frames, the GPU pass medians and the levels used, then the median and min
 # over the runs per mode. Needs xvfb-run. Asserts nothing.
