@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "vvrt/engine/gl/framebuffer.h"
+#include "vvrt/engine/gl/gpu_timer.h"
 #include "vvrt/engine/gl/shader.h"
 #include "vvrt/engine/render/geometry_pass.h"
 #include "vvrt/engine/render/view.h"
@@ -21,11 +22,19 @@ struct FrameInput {
   bool showPreview = true;                 // the live raycast (off: the geometry alone)
   bool depthCompositing = true;            // off: the volume ignores the geometry's depth (Fig. 12)
   glm::vec3 background{0.68f};
-  // Fraction of the view's resolution the frame is drawn at (0.25–1), then scaled up with
-  // linear filtering: the speed-for-sharpness knob of the live view. 1 draws straight into the
-  // target.
+  // Fraction of the view's resolution the frame is drawn at (0.125–1), then scaled up with
+  // linear filtering: the speed-for-sharpness knob of the live view (the user's, 0.25–1, times
+  // the frame budget's). 1 draws straight into the target.
   float renderScale = 1.0f;
+  // The settings' step is multiplied by this in the live raycast (the frame budget's longer
+  // step while moving; 1 is the settings' own step).
+  float stepFactor = 1.0f;
 };
+
+// The passes the GPU timer reports (FrameRenderer::gpuTimer()), per frame.
+// Upscale: a reduced frame stretched over its view; Mirror: the headset's eyes into the window.
+enum class FramePass { Geometry, Volume, Upscale, WorldTextures, Mirror, Overlay, Count };
+const char* toString(FramePass pass);  // "geometry", "volume", "upscale", "world_textures", "mirror", "overlay"
 
 struct FrameStats {
   double geometryMs = 0, volumeMs = 0, totalMs = 0;  // CPU-side submission + glFinish when timed
@@ -46,10 +55,15 @@ class FrameRenderer {
   void render(const std::vector<View>& views, const RenderTarget& target, const FrameInput& input, bool timed = false);
   const FrameStats& stats() const { return stats_; }
 
+  // GPU time per pass (FramePass), for whoever runs frames (beginFrame / endFrame there); the
+  // renderer times its geometry and volume passes inside a begun frame.
+  gl::GpuTimer& gpuTimer() { return *gpuTimer_; }
+
  private:
   std::unique_ptr<VolumePass> volume_;
   std::unique_ptr<GeometryPass> geometry_;
-  std::unique_ptr<gl::ShaderProgram> copy_;  // geometry colour + depth into the target (preview off)
+  std::unique_ptr<gl::ShaderProgram> copy_;
+  std::unique_ptr<gl::GpuTimer> gpuTimer_;  // geometry colour + depth into the target (preview off)
   // Draws one view into `framebuffer` with its viewport (the body of render()).
   void renderView(const View& view, std::uint32_t framebuffer, const FrameInput& input, bool timed);
 

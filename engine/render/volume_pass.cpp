@@ -303,7 +303,9 @@ bool VolumePass::draw(const View& view, const GeometryInput& geometry) {
   }
   p.setUniform("inverseModel", inverseModel);
   p.setUniform("viewport", view.viewport);
-  MarchParamsOf<float> march = marchParams<MarchParamsOf<float>>(settings_, shape_, model_, cells_.get());
+  RenderSettings marched = settings_;
+  marched.stepVoxels *= stepFactor_;
+  MarchParamsOf<float> march = marchParams<MarchParamsOf<float>>(marched, shape_, model_, cells_.get());
   // The near cut as set, or the view's near plane (eye-space distance n = P[3][2]/(P[2][2] − 1)).
   march.nearCut = nearCut_ ? *nearCut_ : float(double(view.projection[3][2]) / (double(view.projection[2][2]) - 1.0));
   setMarchUniforms(p, march);

@@ -58,6 +58,8 @@ class VolumePass {
   // Switching the method or lighting selects another program (a compile the first time).
   void setSettings(const RenderSettings& settings, const ModelTransform& model);
   void setFilter(VolumeFilter filter);
+  // Multiplies the settings' step (the frame budget's coarser step while moving; 1: as set).
+  void setStepFactor(float factor) { stepFactor_ = factor > 0.0f ? factor : 1.0f; }
   VolumeFilter filter() const;  // the one in effect (Exact for int16)
   // The near cut of RENDERING.md §3 (rays start at the eye and are cut at n along the view axis):
   // a distance n ≥ 0, as the CPU tracer's Camera::nearCut (headless renders: the camera's, 0
@@ -105,6 +107,7 @@ class VolumePass {
   RenderSettings settings_;
   ModelTransform model_;
   std::optional<float> nearCut_;
+  float stepFactor_ = 1.0f;
 };
 
 }  // namespace vvrt::engine
