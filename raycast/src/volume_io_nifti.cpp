@@ -231,10 +231,18 @@ DataLayout niftiLayout(const std::string& path) {
 
   // 3. niftilib's reading of the header bytes read above (no second open: the path could name
   //    another file by now, and under loadVolumeFromMemory there is no file).
-  nifti_1_header header;
-  static_assert(sizeof header == kHeaderBytes);
-  std::memcpy(&header, bytes.data(), kHeaderBytes);
-  NiftiImagePtr image(nifti_convert_nhdr2nim(header, path.c_str()));
+  NiftiImagePtr image;
+  if (version == 1) {
+    nifti_1_header header;
+    static_assert(sizeof header == kHeader1Bytes);
+    std::memcpy(&header, bytes.data(), kHeader1Bytes);
+    image.reset(nifti_convert_n1hdr2nim(header, path.c_str()));
+  } else {
+    nifti_2_header header;
+    static_assert(sizeof header == kHeader2Bytes);
+    std::memcpy(&header, bytes.data(), kHeader2Bytes);
+    image.reset(nifti_convert_n2hdr2nim(header, path.c_str()));
+  }
   if (!image) fail(path, "niftilib could not read the header");
 
   DataLayout layout;
