@@ -59,6 +59,7 @@ void DesktopUiExtension::beginFrame(engine::DesktopContext& ctx) {
                 ctx.dt,    &ctx.renderScale, ctx.framebufferSize,
                 &ctx.quit};
   frame.quality = ctx.quality;
+  frame.liveViewProblem = ctx.renderer.volume().problem();
   ui_->draw(frame);
   // Frame the 3D view in what the panels leave (display pixels from the top → framebuffer
   // pixels from the bottom).

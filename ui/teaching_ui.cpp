@@ -404,6 +404,14 @@ void TeachingUi::panelWindow(Panel p, UiFrame& frame, glm::vec2 pos, glm::vec2 s
 }
 
 void TeachingUi::draw(UiFrame& frame) {
+  if (frame.liveViewProblem != shownLiveViewProblem_) {
+    if (!frame.liveViewProblem.empty()) {
+      setMessage("The live view is off: " + frame.liveViewProblem +
+                     ". The rays, samples, preview and Render Image still work (the CPU tracer).",
+                 true);
+    }
+    shownLiveViewProblem_ = frame.liveViewProblem;
+  }
   beginPanels(frame);
   menuBar(frame);
   const Layout l = defaultLayout(frame.displaySize, panelOpen(Panel::Tutorial));

@@ -69,6 +69,9 @@ struct UiFrame {
   bool* quit = nullptr;                      // File ▸ Quit sets it (null: no Quit item)
   // The frame budget's controller (null: none): its level and measured error in Performance.
   const engine::QualityController* quality = nullptr;
+  // Why the live volume cannot be drawn (a raycasting shader that did not build, a volume the GPU
+  // cannot hold), empty while it can: the panels say it once, as an error.
+  std::string liveViewProblem = {};
 };
 
 struct UiOptions {
@@ -184,6 +187,7 @@ class TeachingUi {
   UiOptions options_;
   std::map<std::string, ItemRect> items_;
   std::string message_;
+  std::string shownLiveViewProblem_;  // the live-view problem message_ last said (UiFrame)
   bool messageIsError_ = false;
   std::optional<Panel> messageOwner_;  // the panel that alone shows message_ (none: every settings tab)
   std::map<Panel, bool> open_;

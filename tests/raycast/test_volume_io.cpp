@@ -20,6 +20,7 @@
 #include "vvrt/raycast/error.h"
 #include "vvrt/raycast/volume_io.h"
 #include "vvrt/tests/fuzz/volume_io_test_files.h"
+#include "vvrt/tests/raycast/volume_load_error.h"
 #include "vvrt/tests/support/time_limit.h"
 
 namespace vvrt {
@@ -50,24 +51,6 @@ class VolumeIo : public ::testing::Test {
 
   fs::path dir_;
 };
-
-// The loader's message for a file that must fail; checks it names the file and says `parts`.
-std::string loadError(const std::string& path, std::initializer_list<std::string> parts = {},
-                      const VolumeLoadOptions& options = {}) {
-  std::string message;
-  try {
-    (void)loadVolume(path, options);
-    ADD_FAILURE() << "expected a VolumeError for " << path;
-    return "";
-  } catch (const VolumeError& e) {
-    message = e.what();
-  }
-  EXPECT_NE(message.find(path), std::string::npos) << "message does not name the file: " << message;
-  for (const std::string& part : parts) {
-    EXPECT_NE(message.find(part), std::string::npos) << "message lacks '" << part << "': " << message;
-  }
-  return message;
-}
 
 VolumeLoadOptions hinted(glm::ivec3 dims, DType type, bool bigEndian) {
   VolumeLoadOptions o;

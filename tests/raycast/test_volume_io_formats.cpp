@@ -24,6 +24,7 @@
 #include "vvrt/raycast/scene.h"
 #include "vvrt/raycast/volume_io.h"
 #include "vvrt/tests/fuzz/volume_io_test_files.h"
+#include "vvrt/tests/raycast/volume_load_error.h"
 #include "vvrt/tests/support/test_output.h"
 
 namespace vvrt {
@@ -55,24 +56,6 @@ std::string bzipped(std::string_view data) {
       BZ2_bzBuffToBuffCompress(out.data(), &length, const_cast<char*>(data.data()), unsigned(data.size()), 1, 0, 0);
   if (ret != BZ_OK) throw std::runtime_error("BZ2_bzBuffToBuffCompress failed");
   return std::string(out.data(), length);
-}
-
-// The message of the VolumeError loading `path` throws; checks it names the file and `parts`.
-std::string loadError(const std::string& path, std::initializer_list<std::string> parts,
-                      const VolumeLoadOptions& options = {}) {
-  std::string message;
-  try {
-    (void)loadVolume(path, options);
-    ADD_FAILURE() << "expected a VolumeError for " << path;
-    return "";
-  } catch (const VolumeError& e) {
-    message = e.what();
-  }
-  EXPECT_NE(message.find(path), std::string::npos) << "message does not name the file: " << message;
-  for (const std::string& part : parts) {
-    EXPECT_NE(message.find(part), std::string::npos) << "message lacks '" << part << "': " << message;
-  }
-  return message;
 }
 
 template <class T>

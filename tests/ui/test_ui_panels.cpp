@@ -177,7 +177,8 @@ TEST_F(UiPanels, TheClipPlaneCheckboxCutsTheRecordsAndTheImage) {
   const RayRecord clipped = live_->session.records()[4];
   EXPECT_TRUE(clipped.clipped);
   const glm::vec3 eye = live_->session.scene().virtualScreen.camera.eye;
-  EXPECT_NEAR(clipped.entry.z, 0.0f, 1e-4f) << "the centre ray should enter the kept half at z = 0 (eye " << eye.z << ")";
+  EXPECT_NEAR(clipped.entry.z, 0.0f, 1e-4f)
+      << "the centre ray should enter the kept half at z = 0 (eye " << eye.z << ")";
   EXPECT_GT(clipped.t0, unclipped.t0);
   ASSERT_TRUE(ui_->item("Controls/Clip plane offset")) << "the plane's sliders appear once it is on";
   const std::vector<std::uint8_t> after = sceneImage();
@@ -390,6 +391,22 @@ TEST_F(UiPanels, AFailedLoadShowsItsMessageAndKeepsTheVolume) {
   ui_->finishWork(*frame_);
   EXPECT_EQ(live_->session.scene().volume.source, "builtin:buckyball");
   EXPECT_FALSE(ui_->lastMessageIsError()) << ui_->lastMessage();
+}
+
+TEST_F(UiPanels, ALiveViewThatCannotBeDrawnIsSaidOnceAsAnError) {
+  frame_->liveViewProblem = "the raycasting shader did not build: volume_pass.frag: 0:1: syntax error";
+  idle();
+  EXPECT_TRUE(ui_->lastMessageIsError());
+  EXPECT_NE(ui_->lastMessage().find("live view is off"), std::string::npos) << ui_->lastMessage();
+  EXPECT_NE(ui_->lastMessage().find("volume_pass.frag"), std::string::npos) << ui_->lastMessage();
+  // Said once: a later message is not overwritten while the problem stays.
+  VolumeSource good;
+  good.source = "builtin:buckyball";
+  good.builtinDims = glm::ivec3(16);
+  ui_->loadVolume(good);
+  ui_->finishWork(*frame_);
+  idle();
+  EXPECT_EQ(ui_->lastMessage().find("live view is off"), std::string::npos) << ui_->lastMessage();
 }
 
 TEST_F(UiPanels, OpenFileLoadsATypedOrChosenFileOnTheWorkerAndABadOneKeepsTheVolume) {
