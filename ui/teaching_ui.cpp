@@ -427,7 +427,30 @@ void TeachingUi::draw(UiFrame& frame) {
   const float x1 = rightColumn ? l.W - l.right : l.W;
   const float y1 = panelOpen(Panel::TransferFunction) ? l.H - l.tfHeight : l.H;
   freeRect_ = glm::vec4(x0, l.top, std::max(x0 + 1.0f, x1), std::max(l.top + 1.0f, y1));
+  if (!frame.liveViewProblem.empty()) liveViewBanner(frame.liveViewProblem);
   endPanels(frame);
+}
+
+// Over the top of the 3D view, where the volume is missing: that the live view is off and the
+// first line of why (a compile log goes on for lines; the terminal has all of it).
+void TeachingUi::liveViewBanner(const std::string& problem) {
+  std::string reason = problem.substr(0, problem.find('\n'));
+  while (!reason.empty() && (reason.back() == ':' || reason.back() == ' ')) reason.pop_back();
+  if (reason.size() > 160) reason = reason.substr(0, 157) + "...";
+  const float width = std::max(120.0f, freeRect_.z - freeRect_.x - 16.0f);
+  ImGui::SetNextWindowPos(ImVec2(freeRect_.x + 8.0f, freeRect_.y + 8.0f));
+  ImGui::SetNextWindowSize(ImVec2(width, 0.0f));
+  ImGui::SetNextWindowBgAlpha(0.85f);
+  const ImGuiWindowFlags flags = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove |
+                                 ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoFocusOnAppearing |
+                                 ImGuiWindowFlags_NoNav | ImGuiWindowFlags_NoInputs;
+  ImGui::Begin("##live view off", nullptr, flags);
+  ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.6f, 0.5f, 1.0f));
+  ImGui::TextWrapped(
+      "Live view off: %s. The rest of the scene and the CPU images still work; the terminal has the details.",
+      reason.c_str());
+  ImGui::PopStyleColor();
+  ImGui::End();
 }
 
 void TeachingUi::drawTabbed(UiFrame& frame) {

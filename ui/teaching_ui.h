@@ -158,6 +158,7 @@ class TeachingUi {
   void endPanels(UiFrame& frame);
   void drawPanelContent(Panel panel, UiFrame& frame);
   void menuBar(UiFrame& frame);
+  void liveViewBanner(const std::string& problem);
   // The default layout's windows: the settings tabs, and one panel (both FirstUseEver: the
   // user's moves and resizes stay).
   void settingsWindow(UiFrame& frame, glm::vec2 pos, glm::vec2 size);
