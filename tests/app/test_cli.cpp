@@ -17,6 +17,7 @@
 #include "vvrt/app/commands/cli.h"
 #include "vvrt/raycast/image.h"
 #include "vvrt/tests/app/cli_capture.h"
+#include "vvrt/tests/support/lsan_mesa.h"
 #include "vvrt/tests/support/test_volumes.h"
 
 namespace vvrt {
