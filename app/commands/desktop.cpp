@@ -105,13 +105,13 @@ void addDesktopFlags(CLI::App& app, Action& action) {
       const bool xr = app.count("--xr") > 0;
       action = [flags, plugins, xr]() -> int {
         const DesktopFlags& f = *flags;
-        if (f.frames < 0) throw InputError("--frames: must be 0 (until closed) or more");
+        if (f.frames < 0) throw UsageError("--frames: must be 0 (until closed) or more");
         engine::DesktopOptions options;
         options.frames = f.frames;
         options.screenshot = f.screenshot;
         options.windowSize = parseSize(f.window, "--window");
         if (!(f.renderScale >= 0.25f && f.renderScale <= 1.0f))
-          throw InputError("--render-scale: must be in [0.25, 1]");
+          throw UsageError("--render-scale: must be in [0.25, 1]");
         options.renderScale = f.renderScale;
         if (f.frameBudget) {
           if (!(std::isfinite(*f.frameBudget) && *f.frameBudget >= 0.0 && *f.frameBudget <= 10000.0))
@@ -130,7 +130,7 @@ void addDesktopFlags(CLI::App& app, Action& action) {
           options.recordFrames = true;
         }
         if (!engine::parseStereoMode(f.stereo, options.stereo)) {
-          throw InputError("--stereo: expected off, sbs or anaglyph, got '" + f.stereo + "'");
+          throw UsageError("--stereo: expected off, sbs or anaglyph, got '" + f.stereo + "'");
         }
         Scene scene = buildScene(f.scene);
         auto volume = std::make_shared<const Volume>(loadFlagVolume(scene, f.scene));

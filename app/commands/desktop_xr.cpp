@@ -3,6 +3,7 @@
 // window shows meanwhile, --xr-retry how often a missing or lost headset is looked for again.
 #include <cmath>
 
+#include "vvrt/app/commands/commands.h"
 #include "vvrt/app/commands/desktop_plugins.h"
 #include "vvrt/raycast/error.h"
 #include "vvrt/xr/xr_extension.h"
@@ -24,10 +25,10 @@ class Plugin final : public DesktopPlugin {
   std::unique_ptr<engine::DesktopExtension> create(const Scene&, engine::DesktopOptions&) override {
     xr::XrOptions options;
     if (!xr::parseMirrorMode(mirror_, options.mirror)) {
-      throw InputError("--xr-mirror: expected left, both or spectator, got '" + mirror_ + "'");
+      throw UsageError("--xr-mirror: expected left, both or spectator, got '" + mirror_ + "'");
     }
     if (!(std::isfinite(retrySeconds_) && retrySeconds_ >= 0.0))
-      throw InputError("--xr-retry: must be 0 or more seconds");
+      throw UsageError("--xr-retry: must be 0 or more seconds");
     options.retrySeconds = retrySeconds_;
     if (!enabled_) return nullptr;
     return std::make_unique<xr::XrExtension>(options);

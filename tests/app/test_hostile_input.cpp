@@ -297,6 +297,14 @@ TEST_F(Hostile, BadFlagValuesExitTwoWhateverTheirKind) {
   fails({"trace", "--volume", "builtin:sphere", "--virtual-screen", "65x65", "--out", png}, 2, {"--virtual-screen"});
 }
 
+TEST_F(Hostile, BadWindowFlagsExitTwoBeforeAWindowOpens) {
+  fails({"--frames", "-1"}, 2, {"--frames"});
+  fails({"--render-scale", "2"}, 2, {"--render-scale"});
+  fails({"--stereo", "3d"}, 2, {"--stereo", "3d"});
+  fails({"--xr", "--xr-mirror", "right"}, 2, {"--xr-mirror", "right"});
+  fails({"--xr", "--xr-retry", "-1"}, 2, {"--xr-retry"});
+}
+
 // ---- Clipping and the near cut ----
 
 TEST_F(Hostile, BadClipFlagsAreUsageErrors) {
