@@ -34,7 +34,10 @@ set_source_files_properties(src/camera_frame.cpp src/reconstruction.cpp PROPERTI
 # one instruction only with SSE4.1, so in the baseline copy it is a few; its value is the same.)
 set(VVRT_SIMD_PATHS baseline)
 set(VVRT_SIMD_DEFINES "")
-if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64)$")
+# The sanitizer build holds the baseline copy alone, as the fuzz build does: ASan cannot check
+# the AVX2 gathers' loads anyway, and the second copy of the march costs that Debug build about
+# two minutes of CPU on CI's two cores (SimdPaths tests skip there, as on a CPU without AVX2).
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64)$" AND NOT VVRT_SANITIZE)
   list(APPEND VVRT_SIMD_PATHS x86_64_v3)
   set(VVRT_SIMD_DEFINES VVRT_SIMD_X86_64_V3)  # this build holds the x86-64-v3 copy
 endif()

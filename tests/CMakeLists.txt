@@ -31,6 +31,11 @@ function(vvrt_add_test_file src)
   file(STRINGS "${src}" slow_line REGEX "^// ctest-slow:" LIMIT_COUNT 1)
   string(REGEX REPLACE "^// ctest-slow:[ ]*" "" slow_tests "${slow_line}")
   string(REPLACE " " ";" slow_tests "${slow_tests}")
+  # The sanitizer run leaves out the golden and slow labels (its test preset's filter, timed in
+  # scripts/test_sanitized), so that build does not compile those programs either.
+  if(VVRT_SANITIZE AND ("golden" IN_LIST labels OR "slow" IN_LIST labels))
+    return()
+  endif()
   add_executable(${target} "${src}")
   vvrt_target_warnings(${target})
   # Each executable links the module it tests (its folder) and the test support, nothing above.
