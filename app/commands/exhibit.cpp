@@ -1,0 +1,183 @@
+// `vvrt exhibit CONFIG.json`: the museum installation (docs/exhibit.md). Reads the config
+// (strict: a broken config is an error at start, exit 1), loads every dataset it names (one that
+// cannot be read is logged and left out, the others are shown; none at all is an error), and
+// runs the window with the exhibit's extension (ui/exhibit_extension.h) instead of the teaching
+// panels. The operator's Reload reads the config again and starts over; Quit ends the program.
+#include <algorithm>
+#include <chrono>
+#include <ctime>
+#include <iostream>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "vvrt/app/commands/commands.h"
+#include "vvrt/app/commands/scene_flags.h"
+#include "vvrt/engine/desktop/desktop_app.h"
+#include "vvrt/raycast/error.h"
+#include "vvrt/raycast/image.h"
+#include "vvrt/raycast/output_file.h"
+#include "vvrt/ui/exhibit_extension.h"
+
+namespace vvrt::cli {
+
+namespace {
+
+struct ExhibitFlags {
+  std::string config;
+  int frames = 0;
+  std::string screenshot, stats, window;
+  double secondsPerFrame = 1.0 / 30.0;
+  std::string start = "attract";
+};
+
+// One log line: UTC time, then the text (stderr; journald keeps it under systemd).
+void logLine(const std::string& text) {
+  const std::time_t t = std::time(nullptr);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  std::cerr << stamp << " vvrt exhibit: " << text << "\n";
+}
+
+// The datasets that load, each with its scene and volume; the rest are logged and left out.
+std::vector<ui::ExhibitShownDataset> loadDatasets(const ui::ExhibitConfig& config, std::vector<std::string>& skipped) {
+  std::vector<ui::ExhibitShownDataset> shown;
+  for (const ui::ExhibitDataset& d : config.datasets) {
+    try {
+      ui::ExhibitShownDataset s;
+      s.config = &d;
+      s.scene = loadScene(d.scene);
+      s.volume = std::make_shared<const Volume>(loadSceneVolume(s.scene.volume));
+      s.camera = s.scene.camera;
+      shown.push_back(std::move(s));
+      logLine("dataset '" + d.id + "': " + d.scene);
+    } catch (const std::exception& e) {
+      // (std::exception: a volume that does not fit in memory is bad_alloc, not an InputError.)
+      const std::string why = "dataset '" + d.id + "' is left out: " + e.what();
+      logLine(why);
+      skipped.push_back(why);
+    }
+  }
+  return shown;
+}
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t i = std::min(v.size() - 1, std::size_t(p * double(v.size() - 1) + 0.5));
+  return v[i];
+}
+
+void writeStats(const std::string& path, const engine::DesktopResult& r, const ui::ExhibitExtension& exhibit,
+                const ui::ExhibitConfig& config, std::size_t shown, const std::vector<std::string>& skipped) {
+  std::vector<double> wall;
+  nlohmann::json frames = nlohmann::json::array();
+  for (const engine::FrameRecord& f : r.frames) {
+    wall.push_back(f.wallMs);
+    frames.push_back({{"frame", f.frame}, {"wall_ms", f.wallMs}, {"work_ms", f.workMs}, {"quality", f.phase}});
+  }
+  const ui::ExhibitCounters& c = exhibit.counters();
+  nlohmann::json out{{"config", config.where},
+                     {"frames_rendered", r.framesRendered},
+                     {"median_wall_ms", percentile(wall, 0.5)},
+                     {"p90_wall_ms", percentile(wall, 0.9)},
+                     {"p99_wall_ms", percentile(wall, 0.99)},
+                     {"min_wall_ms", wall.empty() ? 0.0 : *std::min_element(wall.begin(), wall.end())},
+                     {"datasets_shown", shown},
+                     {"datasets_left_out", skipped},
+                     {"mode", ui::toString(exhibit.mode())},
+                     {"dataset", exhibit.currentDataset()},
+                     {"sessions", c.sessions},
+                     {"visitor_seconds", c.visitorSeconds},
+                     {"idle_timeouts", c.idleTimeouts},
+                     {"session_limit_ends", c.limitEnds},
+                     {"wrong_pins", c.pinRejected},
+                     {"frames", std::move(frames)}};
+  writeFileAtomic(path, out.dump(1) + "\n");
+}
+
+int runExhibit(const ExhibitFlags& f) {
+  if (f.frames < 0) throw UsageError("--frames: must be 0 (until the operator quits) or more");
+  if (!(f.secondsPerFrame > 0 && f.secondsPerFrame <= 3600))
+    throw UsageError("--seconds-per-frame: must be more than 0 and at most 3600");
+  if (f.start != "attract" && f.start != "visitor")
+    throw UsageError("--start: expected attract or visitor, got '" + f.start + "'");
+  if (!f.stats.empty()) {
+    if (!f.screenshot.empty() && sameOutputFile(f.stats, f.screenshot))
+      throw UsageError("--screenshot and --stats name the same file '" + f.stats + "'; each output needs its own");
+    checkOutputPath(f.stats, "--stats");
+  }
+  for (;;) {
+    const ui::ExhibitConfig config = ui::loadExhibitConfig(f.config);
+    ui::ExhibitStrings strings = ui::ExhibitStrings::load(config.stringsDir, config.languages);
+    std::vector<std::string> keys = ui::exhibitUiKeys();
+    keys.push_back(config.title);
+    for (const ui::ExhibitDataset& d : config.datasets) {
+      keys.push_back(d.title);
+      keys.push_back(d.caption);
+      for (const ui::TourStep& s : d.tour) keys.push_back(s.caption);
+      for (const ui::StoryStep& s : d.story) keys.push_back(s.text);
+    }
+    for (const std::string& m : strings.missing(keys))
+      logLine("strings: no text for " + m + " (another language's is shown)");
+    std::vector<std::string> skipped;
+    std::vector<ui::ExhibitShownDataset> shown = loadDatasets(config, skipped);
+    if (shown.empty())
+      throw InputError(f.config + ": none of its " + std::to_string(config.datasets.size()) +
+                       " datasets could be loaded (see above)");
+    const std::size_t shownCount = shown.size();
+
+    engine::DesktopOptions options;
+    options.frames = f.frames;
+    options.screenshot = f.screenshot;
+    options.windowSize = f.window.empty() ? config.windowSize : parseSize(f.window, "--window");
+    options.recordFrames = !f.stats.empty();
+    const Scene first = shown.front().scene;
+    const std::shared_ptr<const Volume> volume = shown.front().volume;
+
+    ui::SteadyExhibitClock steady;
+    ui::ManualExhibitClock stepped;
+    ui::ExhibitOptions eo;
+    eo.config = &config;
+    eo.datasets = std::move(shown);
+    eo.strings = std::move(strings);
+    // A run of N frames is timed by its frames, so it gives the same pictures on any machine.
+    eo.clock = f.frames > 0 ? static_cast<const ui::ExhibitClock*>(&stepped) : &steady;
+    if (f.frames > 0) {
+      eo.steppedClock = &stepped;
+      eo.stepSeconds = f.secondsPerFrame;
+    }
+    eo.kiosk = f.window.empty();
+    eo.startAsVisitor = f.start == "visitor";
+    eo.log = logLine;
+    ui::ExhibitExtension exhibit(std::move(eo));
+    const engine::DesktopResult r = engine::runDesktop(first, volume, options, {&exhibit});
+    if (!r.opened) throw InputError("the exhibit needs a display: " + r.error);
+    if (!f.stats.empty()) writeStats(f.stats, r, exhibit, config, shownCount, skipped);
+    logLine(std::to_string(r.framesRendered) + " frames, median " + std::to_string(r.medianFrameMs) + " ms, " +
+            std::to_string(exhibit.counters().sessions) + " sessions");
+    if (!exhibit.counters().reloadRequested) return 0;
+    logLine("reloading " + f.config);
+  }
+}
+
+}  // namespace
+
+void addExhibitCommand(CLI::App& app, Action& action) {
+  auto flags = std::make_shared<ExhibitFlags>();
+  CLI::App* cmd = app.add_subcommand("exhibit",
+                                     "the museum installation: attract mode, visitor mode, operator menu "
+                                     "(docs/exhibit.md)");
+  cmd->add_option("config", flags->config, "the exhibit's config (JSON, docs/exhibit.md)")->required();
+  cmd->add_option("--frames", flags->frames, "run N frames and exit (0: until the operator quits)");
+  cmd->add_option("--screenshot", flags->screenshot, "save the last frame as PNG");
+  cmd->add_option("--stats", flags->stats, "write frame times, modes and counters as JSON");
+  cmd->add_option("--window", flags->window,
+                  "an ordinary window of WxH instead of full screen (cursor shown; for setting up and tests)");
+  cmd->add_option("--seconds-per-frame", flags->secondsPerFrame,
+                  "with --frames: the exhibit's clock moves this far each frame (default 1/30)");
+  cmd->add_option("--start", flags->start, "attract (default) or visitor: the mode at start");
+  cmd->callback([flags, &action] { action = [flags] { return runExhibit(*flags); }; });
+}
+
+}  // namespace vvrt::cli

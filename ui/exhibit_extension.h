@@ -1,0 +1,127 @@
+// The exhibit in the desktop window (`vvrt exhibit`, docs/exhibit.md): full screen on the chosen
+// monitor without decorations or cursor, attract mode's tour when nobody is there, the visitor's
+// big-button interface from the first touch, the fade back and the reset after the idle timeout,
+// and the operator's PIN pad and menu. The modes and timers are ExhibitSession's, the tour
+// ExhibitTour's (ui/model); this draws them with Dear ImGui and applies them to the one
+// LiveScene. The window's own keys (Esc, the shortcuts) never reach the scene here.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "vvrt/engine/desktop/desktop_extension.h"
+#include "vvrt/engine/gl/texture2d.h"
+#include "vvrt/raycast/scene.h"
+#include "vvrt/ui/imgui_layer.h"
+#include "vvrt/ui/model/exhibit_config.h"
+#include "vvrt/ui/model/exhibit_session.h"
+#include "vvrt/ui/model/exhibit_strings.h"
+#include "vvrt/ui/model/exhibit_tour.h"
+
+struct ImFont;
+
+namespace vvrt::ui {
+
+// A dataset that loaded: its config entry, scene, volume and the observer's framing of it.
+struct ExhibitShownDataset {
+  const ExhibitDataset* config = nullptr;
+  Scene scene;
+  std::shared_ptr<const Volume> volume;
+  Camera camera;  // where the tour's path starts and a visitor's view is reset to
+};
+
+struct ExhibitOptions {
+  const ExhibitConfig* config = nullptr;
+  std::vector<ExhibitShownDataset> datasets;  // at least one
+  ExhibitStrings strings;
+  const ExhibitClock* clock = nullptr;  // the session's time (SteadyExhibitClock, or a test's)
+  // A clock the extension moves by stepSeconds at the start of every frame (`--frames` runs:
+  // the same pictures on any machine); null: the clock runs by itself.
+  ManualExhibitClock* steppedClock = nullptr;
+  double stepSeconds = 1.0 / 30.0;
+  // Start in visitor mode, as if someone had just touched the screen (checks, screenshots).
+  bool startAsVisitor = false;
+  // Full screen on the config's monitor (when the config says so), no decorations, no cursor;
+  // off: an ordinary window (development, tests).
+  bool kiosk = true;
+  std::function<void(const std::string&)> log;  // one line for the log (mode changes, operator)
+};
+
+// What a run did, for `vvrt exhibit --stats` and the operator's stats.
+struct ExhibitCounters {
+  int sessions = 0;
+  double visitorSeconds = 0;
+  int idleTimeouts = 0, limitEnds = 0;
+  int pinRejected = 0;
+  int datasetSwitches = 0;
+  bool quitRequested = false, reloadRequested = false;
+};
+
+class ExhibitExtension final : public engine::DesktopExtension {
+ public:
+  explicit ExhibitExtension(ExhibitOptions options);
+  ~ExhibitExtension() override;
+
+  void attach(engine::DesktopContext& ctx) override;
+  void beginFrame(engine::DesktopContext& ctx) override;
+  bool capturesMouse() const override { return capturesMouse_; }
+  bool capturesKeyboard() const override { return true; }  // no window shortcut, no Esc
+  bool drawScene(engine::DesktopContext& ctx, const engine::RenderTarget& target) override;
+  void drawOverlay(engine::DesktopContext& ctx, const engine::RenderTarget& target) override;
+  void detach(engine::DesktopContext& ctx) override;
+
+  ExhibitSession& session() { return *session_; }
+  ExhibitMode mode() const { return session_->mode(); }
+  const ExhibitCounters& counters() const { return counters_; }
+  std::size_t currentDataset() const { return current_; }
+
+ private:
+  void handleInput(engine::DesktopContext& ctx);
+  void handleEvents(engine::DesktopContext& ctx);
+  void resetAll(engine::DesktopContext& ctx);
+  void showDataset(engine::DesktopContext& ctx, std::size_t index);
+  void applyLook(engine::DesktopContext& ctx, std::optional<Compositing> compositing, const std::string& tf,
+                 const std::string& cut, bool rays);
+  void runTour(engine::DesktopContext& ctx);
+  void makeThumbnails();
+
+  void drawAttract(glm::vec2 display);
+  void drawVisitor(engine::DesktopContext& ctx, glm::vec2 display);
+  void drawStory(engine::DesktopContext& ctx, glm::vec2 display);
+  void drawCountdown(glm::vec2 display);
+  void drawOperator(glm::vec2 display);
+  void drawFade(glm::vec2 display);
+  void say(const std::string& line);
+
+  ExhibitOptions options_;
+  std::unique_ptr<ExhibitSession> session_;
+  std::unique_ptr<ExhibitTour> tour_;
+  std::unique_ptr<ImGuiLayer> layer_;
+  ImFont* big_ = nullptr;
+  ImFont* medium_ = nullptr;
+  bool capturesMouse_ = true;
+
+  std::size_t current_ = 0;      // the dataset shown
+  std::size_t tourStep_ = ~0ul;  // the tour step last applied (attract)
+  std::size_t tourDataset_ = ~0ul;
+  bool rays_ = false;  // the virtual camera and its rays are drawn
+  std::string cut_;    // the visitor's cut-away
+  std::size_t storyStep_ = 0;
+  bool storyOpen_ = false;
+  bool pinRejectedShown_ = false;  // "wrong PIN" on the pad until the next digit
+
+  // Picture buttons: each dataset, and each compositing method of each dataset.
+  struct Thumbnails {
+    std::vector<std::uint8_t> dataset;
+    std::vector<std::vector<std::uint8_t>> methods;
+    gl::Texture2D datasetTexture;
+    std::vector<gl::Texture2D> methodTextures;
+  };
+  std::vector<Thumbnails> thumbnails_;
+  static constexpr int kThumbnail = 160;
+  ExhibitCounters counters_;
+};
+
+}  // namespace vvrt::ui

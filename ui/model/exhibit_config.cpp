@@ -1,0 +1,332 @@
+// The exhibit's config: strict JSON in, with every field's path in the messages.
+#include "vvrt/ui/model/exhibit_config.h"
+
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <set>
+
+#include <nlohmann/json.hpp>
+
+#include "vvrt/raycast/error.h"
+#include "vvrt/raycast/json_input.h"
+
+namespace vvrt::ui {
+
+using nlohmann::json;
+
+namespace {
+
+// One JSON object read field by field; a field nobody read is unknown (as scene files).
+class Reader {
+ public:
+  Reader(const json& object, const std::string& where, std::string path)
+      : object_(object), where_(where), path_(std::move(path)) {
+    if (!object_.is_object()) fail(path_.empty() ? "the config" : path_, "must be an object");
+  }
+  bool has(const std::string& key) {
+    seen_.insert(key);
+    return object_.contains(key);
+  }
+  const json& at(const std::string& key) {
+    seen_.insert(key);
+    return object_[key];
+  }
+  std::string field(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+
+  void seconds(const std::string& key, double& out, double lo) {
+    if (!has(key)) return;
+    const json& v = at(key);
+    if (!v.is_number()) fail(field(key), "must be a number of seconds");
+    const double d = v.get<double>();
+    if (!(std::isfinite(d) && d >= lo && d <= kMaxExhibitSeconds))
+      fail(field(key),
+           "must be from " + number(lo) + " to " + number(kMaxExhibitSeconds) + " seconds, got " + v.dump());
+    out = d;
+  }
+  void degrees(const std::string& key, float& out) {
+    if (!has(key)) return;
+    const json& v = at(key);
+    if (!v.is_number()) fail(field(key), "must be a number of degrees");
+    const double d = v.get<double>();
+    if (!(std::isfinite(d) && std::fabs(d) <= 3600.0)) fail(field(key), "must be degrees from -3600 to 3600");
+    out = float(d);
+  }
+  void integer(const std::string& key, int& out, int lo, int hi) {
+    if (!has(key)) return;
+    out = checkedInteger(at(key), field(key), lo, hi);
+  }
+  int checkedInteger(const json& v, const std::string& name, int lo, int hi) const {
+    const std::string range = "an integer from " + std::to_string(lo) + " to " + std::to_string(hi);
+    if (!v.is_number_integer()) fail(name, "must be " + range);
+    // The file's value as 64 bits (unsigned when non-negative), compared before any narrowing.
+    const bool inRange = v.is_number_unsigned()
+                             ? v.get<std::uint64_t>() <= std::uint64_t(hi) && std::int64_t(v.get<std::uint64_t>()) >= lo
+                             : v.get<std::int64_t>() >= lo && v.get<std::int64_t>() <= hi;
+    if (!inRange) fail(name, "must be " + range + ", got " + v.dump());
+    return int(v.get<std::int64_t>());
+  }
+  void boolean(const std::string& key, bool& out) {
+    if (!has(key)) return;
+    const json& v = at(key);
+    if (!v.is_boolean()) fail(field(key), "must be true or false");
+    out = v.get<bool>();
+  }
+  void string(const std::string& key, std::string& out) {
+    if (!has(key)) return;
+    const json& v = at(key);
+    if (!v.is_string()) fail(field(key), "must be a string");
+    out = v.get<std::string>();
+  }
+  // A strings key: letters, digits, '.', '_' and '-' (what the strings files use).
+  void key(const std::string& name, std::string& out) {
+    if (!has(name)) return;
+    string(name, out);
+    if (out.empty() || out.size() > 64) fail(field(name), "must be a strings key of 1 to 64 characters");
+    for (const char c : out) {
+      const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' ||
+                      c == '_' || c == '-';
+      if (!ok) fail(field(name), "must be a strings key (letters, digits, '.', '_', '-'), got \"" + out + "\"");
+    }
+  }
+  void compositing(const std::string& key, std::optional<Compositing>& out) {
+    if (!has(key)) return;
+    std::string text;
+    string(key, text);
+    Compositing c{};
+    if (!parseCompositing(text, c))
+      fail(field(key), "must be accumulate, average, maximum or first, got \"" + text + "\"");
+    out = c;
+  }
+  void cut(const std::string& key, std::string& out) {
+    if (!has(key)) return;
+    string(key, out);
+    if (out == "none") out.clear();
+    if (out.empty()) return;
+    for (const std::string& c : exhibitCuts())
+      if (c == out) return;
+    fail(field(key), "must be none, front, top or side, got \"" + out + "\"");
+  }
+  // An array of objects, each read by `each(reader, index)`; at most `max` of them.
+  template <typename F>
+  void array(const std::string& key, std::size_t min, std::size_t max, F each) {
+    if (!has(key)) {
+      if (min > 0) fail(field(key), "is missing");
+      return;
+    }
+    const json& v = at(key);
+    if (!v.is_array()) fail(field(key), "must be an array");
+    if (v.size() < min || v.size() > max)
+      fail(field(key), "must hold " + std::to_string(min) + " to " + std::to_string(max) + " entries, got " +
+                           std::to_string(v.size()));
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      Reader r(v[i], where_, field(key) + "[" + std::to_string(i) + "]");
+      each(r, i);
+      r.finish();
+    }
+  }
+  Reader object(const std::string& key) { return Reader(at(key), where_, field(key)); }
+  void finish() const {
+    for (auto it = object_.begin(); it != object_.end(); ++it)
+      if (!seen_.count(it.key())) fail(field(it.key()), "is not a known field");
+  }
+  [[noreturn]] void fail(const std::string& name, const std::string& what) const {
+    throw SceneError(where_ + ": field '" + name + "' " + what);
+  }
+  const std::string& where() const { return where_; }
+
+ private:
+  static std::string number(double v) {
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%g", v);
+    return buffer;
+  }
+  const json& object_;
+  const std::string& where_;
+  std::string path_;
+  std::set<std::string> seen_;
+};
+
+std::string resolve(const std::string& p, const std::string& baseDir) {
+  if (p.empty() || p.rfind("preset:", 0) == 0 || p.rfind("builtin:", 0) == 0 || baseDir.empty()) return p;
+  const std::filesystem::path path(p);
+  if (path.is_absolute()) return p;
+  return (std::filesystem::path(baseDir) / path).lexically_normal().string();
+}
+
+bool isLanguageCode(const std::string& s) {
+  if (s.size() < 2 || s.size() > 8) return false;
+  for (const char c : s)
+    if (!((c >= 'a' && c <= 'z') || c == '-')) return false;
+  return true;
+}
+
+bool isId(const std::string& s) {
+  if (s.empty() || s.size() > 32) return false;
+  for (const char c : s)
+    if (!((c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '-')) return false;
+  return true;
+}
+
+void readTourStep(Reader& r, TourStep& s, const std::string& baseDir) {
+  r.seconds("seconds", s.seconds, 0.5);
+  r.degrees("orbit_degrees", s.orbitDegrees);
+  r.degrees("elevation_degrees", s.elevationDegrees);
+  r.compositing("compositing", s.compositing);
+  if (r.has("transfer_function")) {
+    r.string("transfer_function", s.transferFunction);
+    if (s.transferFunction.empty()) r.fail(r.field("transfer_function"), "must name a preset or a file");
+    s.transferFunction = resolve(s.transferFunction, baseDir);
+  }
+  r.boolean("rays", s.rays);
+  r.cut("cut", s.cut);
+  r.key("caption", s.caption);
+}
+
+void readStoryStep(Reader& r, StoryStep& s) {
+  if (!r.has("text")) r.fail(r.field("text"), "is missing (every story step says something)");
+  r.key("text", s.text);
+  r.compositing("compositing", s.compositing);
+  r.cut("cut", s.cut);
+  r.boolean("rays", s.rays);
+  r.string("tutorial_step", s.tutorialStep);
+}
+
+}  // namespace
+
+const std::vector<std::string>& exhibitCuts() {
+  static const std::vector<std::string> cuts = {"front", "top", "side"};
+  return cuts;
+}
+
+RenderSettings withCut(RenderSettings settings, const std::string& cut, const Camera& view) {
+  settings.clipPlanes.clear();
+  settings.clipBox.reset();
+  if (cut.empty() || cut == "none") return settings;
+  const glm::vec3 up = glm::length(view.up) > 0 ? glm::normalize(view.up) : glm::vec3(0, 1, 0);
+  glm::vec3 toEye = view.eye - view.target;
+  toEye -= glm::dot(toEye, up) * up;  // horizontal: the front cut is vertical
+  if (glm::length(toEye) < 1e-6f) toEye = glm::abs(up.z) < 0.9f ? glm::vec3(0, 0, 1) : glm::vec3(0, 1, 0);
+  toEye = glm::normalize(toEye - glm::dot(toEye, up) * up);
+  const glm::vec3 right = glm::normalize(glm::cross(-toEye, up));
+  glm::vec3 normal;
+  if (cut == "front") normal = toEye;  // keeps n·x ≤ n·target: the far half
+  else if (cut == "top") normal = up;
+  else if (cut == "side") normal = right;
+  else throw InputError("unknown cut-away '" + cut + "' (expected none, front, top or side)");
+  settings.clipPlanes.push_back({normal, glm::dot(normal, view.target)});
+  return settings;
+}
+
+ExhibitConfig exhibitConfigFromJson(const std::string& text, const std::string& where, const std::string& baseDir) {
+  const json root = json_input::parse(text, where);
+  ExhibitConfig c;
+  c.where = where;
+  c.baseDir = baseDir;
+  Reader r(root, c.where, "");
+  int version = 1;
+  r.integer("version", version, 1, 1);
+  r.key("title", c.title);
+  r.string("language", c.language);
+  if (!isLanguageCode(c.language))
+    r.fail("language", "must be a language code such as \"en\", got \"" + c.language + "\"");
+  if (r.has("languages")) {
+    const json& v = r.at("languages");
+    if (!v.is_array() || v.empty() || v.size() > std::size_t(kMaxLanguages))
+      r.fail("languages", "must be an array of 1 to " + std::to_string(kMaxLanguages) + " language codes");
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      const std::string name = "languages[" + std::to_string(i) + "]";
+      if (!v[i].is_string() || !isLanguageCode(v[i].get<std::string>()))
+        r.fail(name, "must be a language code such as \"de\"");
+      for (const std::string& l : c.languages)
+        if (l == v[i].get<std::string>()) r.fail(name, "names \"" + l + "\" twice");
+      c.languages.push_back(v[i].get<std::string>());
+    }
+  }
+  // The start language leads the button's cycle.
+  std::erase(c.languages, c.language);
+  c.languages.insert(c.languages.begin(), c.language);
+  std::string strings = "strings";
+  r.string("strings", strings);
+  c.stringsDir = resolve(strings, baseDir);
+  if (r.has("display")) {
+    Reader d = r.object("display");
+    d.integer("monitor", c.monitor, 0, 15);
+    d.boolean("fullscreen", c.fullscreen);
+    if (d.has("window")) {
+      const json& v = d.at("window");
+      if (!v.is_array() || v.size() != 2) d.fail(d.field("window"), "must be [width, height]");
+      c.windowSize.x = d.checkedInteger(v[0], d.field("window") + "[0]", 64, 16384);
+      c.windowSize.y = d.checkedInteger(v[1], d.field("window") + "[1]", 64, 16384);
+    }
+    d.finish();
+  }
+  if (r.has("timeouts")) {
+    Reader t = r.object("timeouts");
+    t.seconds("idle_seconds", c.timeouts.idleSeconds, 5.0);
+    t.seconds("fade_seconds", c.timeouts.fadeSeconds, 0.0);
+    t.seconds("session_limit_seconds", c.timeouts.sessionLimitSeconds, 0.0);
+    t.seconds("countdown_seconds", c.timeouts.countdownSeconds, 0.0);
+    t.finish();
+    if (c.timeouts.sessionLimitSeconds > 0 && c.timeouts.sessionLimitSeconds < 10.0)
+      t.fail(t.field("session_limit_seconds"), "must be 0 (no limit) or at least 10 seconds");
+    if (c.timeouts.countdownSeconds >= c.timeouts.idleSeconds)
+      t.fail(t.field("countdown_seconds"), "must be shorter than idle_seconds");
+  }
+  if (r.has("operator")) {
+    Reader o = r.object("operator");
+    if (!o.has("pin")) o.fail(o.field("pin"), "is missing");
+    o.string("pin", c.pin);
+    bool digits = c.pin.size() >= 4 && c.pin.size() <= 8;
+    for (const char ch : c.pin) digits = digits && ch >= '0' && ch <= '9';
+    if (!digits) o.fail(o.field("pin"), "must be 4 to 8 digits (the operator types it on the screen's keypad)");
+    o.finish();
+  }
+  std::set<std::string> ids;
+  r.array("datasets", 1, std::size_t(kMaxExhibitDatasets), [&](Reader& d, std::size_t) {
+    ExhibitDataset ds;
+    if (!d.has("id")) d.fail(d.field("id"), "is missing");
+    d.string("id", ds.id);
+    if (!isId(ds.id)) d.fail(d.field("id"), "must be 1 to 32 of a-z, 0-9, '_', '-', got \"" + ds.id + "\"");
+    if (!ids.insert(ds.id).second) d.fail(d.field("id"), "\"" + ds.id + "\" is used by another dataset");
+    if (!d.has("scene")) d.fail(d.field("scene"), "is missing");
+    d.string("scene", ds.scene);
+    if (ds.scene.empty()) d.fail(d.field("scene"), "must name a scene file");
+    ds.scene = resolve(ds.scene, baseDir);
+    if (!d.has("title")) d.fail(d.field("title"), "is missing");
+    d.key("title", ds.title);
+    d.key("caption", ds.caption);
+    d.string("picture", ds.picture);
+    ds.picture = resolve(ds.picture, baseDir);
+    d.array("tour", 0, std::size_t(kMaxTourSteps), [&](Reader& s, std::size_t) {
+      TourStep step;
+      readTourStep(s, step, baseDir);
+      ds.tour.push_back(step);
+    });
+    // A dataset without a tour is still toured: one slow turn with its caption.
+    if (ds.tour.empty()) {
+      TourStep step;
+      step.seconds = 12.0;
+      step.orbitDegrees = 60.0f;
+      step.caption = ds.caption;
+      ds.tour.push_back(step);
+    }
+    d.array("story", 0, std::size_t(kMaxStorySteps), [&](Reader& s, std::size_t) {
+      StoryStep step;
+      readStoryStep(s, step);
+      ds.story.push_back(step);
+    });
+    c.datasets.push_back(std::move(ds));
+  });
+  r.finish();
+  return c;
+}
+
+ExhibitConfig loadExhibitConfig(const std::string& path) {
+  const std::string text = json_input::readFile(path, "exhibit config");
+  std::string base = std::filesystem::path(path).parent_path().string();
+  if (base.empty()) base = ".";
+  return exhibitConfigFromJson(text, path, base);
+}
+
+}  // namespace vvrt::ui

@@ -1,0 +1,63 @@
+// The attract mode's tour (exhibit_tour.h).
+#include "vvrt/ui/model/exhibit_tour.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+namespace vvrt::ui {
+
+ExhibitTour::ExhibitTour(std::vector<const ExhibitDataset*> datasets) : datasets_(std::move(datasets)) {
+  for (const ExhibitDataset* d : datasets_)
+    for (const TourStep& s : d->tour) loop_ += s.seconds;
+}
+
+TourPosition ExhibitTour::at(double seconds) const {
+  TourPosition p;
+  if (datasets_.empty() || !(loop_ > 0)) return p;
+  double t = std::fmod(std::max(0.0, seconds), loop_);
+  for (std::size_t d = 0; d < datasets_.size(); ++d) {
+    double turn = 0, rise = 0;
+    const std::vector<TourStep>& tour = datasets_[d]->tour;
+    for (std::size_t s = 0; s < tour.size(); ++s) {
+      if (t < tour[s].seconds || (d + 1 == datasets_.size() && s + 1 == tour.size())) {
+        p.dataset = d;
+        p.step = s;
+        p.stepSeconds = std::min(t, tour[s].seconds);
+        p.progress = std::clamp(p.stepSeconds / tour[s].seconds, 0.0, 1.0);
+        // Eased, so the camera starts and ends each shot at rest.
+        const double eased = 0.5 - 0.5 * std::cos(p.progress * 3.14159265358979323846);
+        p.turnDegrees = turn + eased * double(tour[s].orbitDegrees);
+        p.riseDegrees = rise + eased * double(tour[s].elevationDegrees);
+        return p;
+      }
+      t -= tour[s].seconds;
+      turn += double(tour[s].orbitDegrees);
+      rise += double(tour[s].elevationDegrees);
+    }
+  }
+  return p;
+}
+
+Camera touredCamera(const Camera& start, double turnDegrees, double riseDegrees) {
+  Camera c = start;
+  const glm::vec3 up = glm::length(start.up) > 0 ? glm::normalize(start.up) : glm::vec3(0, 1, 0);
+  glm::vec3 offset = start.eye - start.target;
+  // The rise first (about the horizontal axis across the view), held within 80° of the up axis.
+  const float distance = glm::length(offset);
+  if (distance <= 0) return c;
+  const float elevation = std::asin(std::clamp(glm::dot(offset / distance, up), -1.0f, 1.0f));
+  const float limit = glm::radians(80.0f);
+  const float target = std::clamp(elevation + glm::radians(float(riseDegrees)), -limit, limit);
+  const glm::vec3 across = glm::cross(up, offset);
+  if (glm::length(across) > 1e-6f) {
+    const glm::mat4 r = glm::rotate(glm::mat4(1.0f), -(target - elevation), glm::normalize(across));
+    offset = glm::vec3(r * glm::vec4(offset, 0.0f));
+  }
+  const glm::mat4 turn = glm::rotate(glm::mat4(1.0f), glm::radians(float(turnDegrees)), up);
+  c.eye = start.target + glm::vec3(turn * glm::vec4(offset, 0.0f));
+  return c;
+}
+
+}  // namespace vvrt::ui

@@ -1,0 +1,45 @@
+// The attract mode's tour: every shown dataset's tour steps one after another, looping. Where
+// the tour is at a time since attract mode began, and where the observer camera is then (the
+// scene's camera turned about its target by the step's orbit, so the path is a function of time
+// alone: an accelerated clock gives the same pictures, and a reset starts the same tour again).
+// No GL, no ImGui.
+#pragma once
+
+#include <vector>
+
+#include "vvrt/raycast/volume.h"
+#include "vvrt/ui/model/exhibit_config.h"
+
+namespace vvrt::ui {
+
+struct TourPosition {
+  std::size_t dataset = 0;  // index into the tour's datasets
+  std::size_t step = 0;     // index into that dataset's tour
+  double stepSeconds = 0;   // seconds into the step
+  double progress = 0;      // stepSeconds / the step's length, in [0, 1)
+  double turnDegrees = 0;   // the observer's turn about the target so far in this dataset
+  double riseDegrees = 0;   // and its rise
+};
+
+class ExhibitTour {
+ public:
+  // The datasets shown (a dataset that could not be loaded is not in here).
+  explicit ExhibitTour(std::vector<const ExhibitDataset*> datasets);
+  double loopSeconds() const { return loop_; }
+  bool empty() const { return datasets_.empty(); }
+  std::size_t datasetCount() const { return datasets_.size(); }
+  const ExhibitDataset& dataset(std::size_t i) const { return *datasets_[i]; }
+  // Where the tour is `seconds` after attract mode began (negative counts as 0).
+  TourPosition at(double seconds) const;
+  const TourStep& step(const TourPosition& p) const { return datasets_[p.dataset]->tour[p.step]; }
+
+ private:
+  std::vector<const ExhibitDataset*> datasets_;
+  double loop_ = 0;
+};
+
+// `start` turned by `turnDegrees` about its up axis through its target, and raised by
+// `riseDegrees` towards the up axis (held short of it).
+Camera touredCamera(const Camera& start, double turnDegrees, double riseDegrees);
+
+}  // namespace vvrt::ui
