@@ -443,7 +443,8 @@ void ExhibitExtension::drawVisitor(engine::DesktopContext& ctx, glm::vec2 displa
     const std::string next = (at == langs.end() || at + 1 == langs.end()) ? langs.front() : *(at + 1);
     ExhibitStrings preview = options_.strings;
     preview.setLanguage(next);
-    ImGui::SetCursorPosY(display.y - wide.y - ImGui::GetStyle().WindowPadding.y);
+    // At the foot of the column, or under the rest where the column is full.
+    ImGui::SetCursorPosY(std::max(ImGui::GetCursorPosY(), display.y - wide.y - style.WindowPadding.y));
     if (ImGui::Button((preview.text("language.name") + "##language").c_str(), wide)) {
       options_.strings.setLanguage(next);
       say("visitor: language " + next);
