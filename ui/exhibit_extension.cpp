@@ -243,6 +243,7 @@ void ExhibitExtension::handleInput(engine::DesktopContext& ctx) {
       session_->operatorChord();
       continue;
     }
+    if (session_->pinPadOpen() || session_->operatorMenuOpen()) session_->operatorActivity();
     if (session_->pinPadOpen()) {
       if (e.kind == Kind::Char && e.code >= '0' && e.code <= '9') session_->pinDigit(char(e.code));
       else if (e.kind == Kind::Key && e.action == GLFW_PRESS && e.code == GLFW_KEY_BACKSPACE) session_->pinBackspace();
@@ -250,7 +251,10 @@ void ExhibitExtension::handleInput(engine::DesktopContext& ctx) {
       continue;
     }
     if (session_->operatorMenuOpen()) continue;
-    if ((e.kind == Kind::Key && e.action == GLFW_PRESS) || e.kind == Kind::MouseButton || e.kind == Kind::Scroll)
+    // Modifier keys alone are not a visitor (the operator's chord begins with them).
+    const bool modifier = e.kind == Kind::Key && e.code >= GLFW_KEY_LEFT_SHIFT && e.code <= GLFW_KEY_RIGHT_SUPER;
+    if ((e.kind == Kind::Key && e.action == GLFW_PRESS && !modifier) || e.kind == Kind::MouseButton ||
+        e.kind == Kind::Scroll)
       visitor = true;
   }
   if (visitor) session_->visitorInput();
@@ -536,7 +540,6 @@ void ExhibitExtension::drawOperator(glm::vec2 display) {
   } else {
     const ImVec2 wide(size.x - 2 * pad, size.y * 0.12f);
     ImGui::TextUnformatted(s.text("operator.stats", counters_.sessions).c_str());
-    ImGui::Text("%.0f s", counters_.visitorSeconds);
     if (ImGui::Button((s.text("operator.reload") + "##reload").c_str(), wide)) session_->requestReload();
     if (ImGui::Button((s.text("operator.quit") + "##quit").c_str(), wide)) session_->requestQuit();
     if (ImGui::Button((s.text("operator.close") + "##close").c_str(), wide)) session_->closeOperator();

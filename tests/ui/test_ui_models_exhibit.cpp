@@ -356,7 +356,12 @@ TEST(ExhibitSession, AnOperatorPadLeftAloneClosesItselfAndTheTimersGoOn) {
   s.visitorInput();
   s.operatorChord();
   s.pinDigit('2');
-  clock.advance(ExhibitSession::kOperatorIdleSeconds);
+  clock.advance(ExhibitSession::kOperatorIdleSeconds - 1);
+  s.operatorActivity();  // a touch on the pad keeps it
+  clock.advance(ExhibitSession::kOperatorIdleSeconds - 1);
+  s.update();
+  EXPECT_TRUE(s.pinPadOpen());
+  clock.advance(1);
   s.update();
   EXPECT_FALSE(s.pinPadOpen());
   EXPECT_EQ(s.mode(), ExhibitMode::Visitor);

@@ -189,7 +189,6 @@ void readStoryStep(Reader& r, StoryStep& s) {
   r.compositing("compositing", s.compositing);
   r.cut("cut", s.cut);
   r.boolean("rays", s.rays);
-  r.string("tutorial_step", s.tutorialStep);
 }
 
 }  // namespace

@@ -46,9 +46,6 @@ struct StoryStep {
   std::optional<Compositing> compositing;
   std::string cut;  // empty: none
   bool rays = false;
-  // A tutorial step whose check the story step waits for ("level.step", tutorialLevels()); empty:
-  // the step only explains and Next is always there.
-  std::string tutorialStep;
 };
 
 struct ExhibitDataset {

@@ -166,6 +166,10 @@ void ExhibitSession::pinBackspace() {
   if (!typed_.empty()) typed_.pop_back();
 }
 
+void ExhibitSession::operatorActivity() {
+  if (pinPad_ || menu_) operatorLastKey_ = clock_.now();
+}
+
 void ExhibitSession::closeOperator() {
   pinPad_ = menu_ = false;
   typed_.clear();

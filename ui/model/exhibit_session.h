@@ -93,7 +93,8 @@ class ExhibitSession {
   void operatorChord();
   void pinDigit(char digit);
   void pinBackspace();
-  void closeOperator();  // the pad's Cancel, the menu's Close
+  void closeOperator();     // the pad's Cancel, the menu's Close
+  void operatorActivity();  // a touch or click while the pad or menu is open: it stays open
   bool pinPadOpen() const { return pinPad_; }
   bool operatorMenuOpen() const { return menu_; }
   std::size_t pinLength() const { return typed_.size(); }  // digits typed (shown as dots)
