@@ -262,6 +262,7 @@ void ExhibitExtension::handleInput(engine::DesktopContext& ctx) {
 
 void ExhibitExtension::handleEvents(engine::DesktopContext& ctx) {
   for (const ExhibitEvent& e : session_->takeEvents()) {
+    if (options_.onEvent) options_.onEvent(e);
     switch (e.kind) {
       case ExhibitEvent::Kind::SessionStarted:
         say("visitor: session " + std::to_string(session_->sessions()) + " started");
@@ -306,6 +307,7 @@ void ExhibitExtension::beginFrame(engine::DesktopContext& ctx) {
   // can take seconds a frame on software GL, and a visitor's touch must answer within a frame.
   // On a GPU that draws full quality within the budget the finest level is what is drawn.
   ctx.moved = true;
+  if (options_.onFrame && ctx.frame > 0) options_.onFrame(ctx.dt * 1000.0);
   if (options_.steppedClock) options_.steppedClock->advance(options_.stepSeconds);
   handleInput(ctx);
   session_->update();

@@ -46,7 +46,9 @@ struct ExhibitOptions {
   // Full screen on the config's monitor (when the config says so), no decorations, no cursor;
   // off: an ordinary window (development, tests).
   bool kiosk = true;
-  std::function<void(const std::string&)> log;  // one line for the log (mode changes, operator)
+  std::function<void(const std::string&)> log;       // one line for the log (mode changes, operator)
+  std::function<void(const ExhibitEvent&)> onEvent;  // each of the session's events, as they happen
+  std::function<void(double ms)> onFrame;            // each frame's wall time (the daily counters)
 };
 
 // What a run did, for `vvrt exhibit --stats` and the operator's stats.

@@ -6,18 +6,22 @@
 #include <algorithm>
 #include <chrono>
 #include <ctime>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
 
 #include <nlohmann/json.hpp>
 
 #include "vvrt/app/commands/commands.h"
+#include "vvrt/app/commands/exhibit_log.h"
 #include "vvrt/app/commands/scene_flags.h"
 #include "vvrt/engine/desktop/desktop_app.h"
 #include "vvrt/raycast/error.h"
 #include "vvrt/raycast/image.h"
 #include "vvrt/raycast/output_file.h"
 #include "vvrt/ui/exhibit_extension.h"
+#include "vvrt/ui/model/exhibit_counters.h"
 
 namespace vvrt::cli {
 
@@ -29,15 +33,70 @@ struct ExhibitFlags {
   std::string screenshot, stats, window;
   double secondsPerFrame = 1.0 / 30.0;
   std::string start = "attract";
+  std::string log, counters;
+  int logMaxKib = 1024;
+  bool check = false;
 };
+
+RotatingLog* logFile = nullptr;  // --log, while the command runs
 
 // One log line: UTC time, then the text (stderr; journald keeps it under systemd).
 void logLine(const std::string& text) {
   const std::time_t t = std::time(nullptr);
   char stamp[32];
   std::strftime(stamp, sizeof stamp, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
-  std::cerr << stamp << " vvrt exhibit: " << text << "\n";
+  const std::string line = std::string(stamp) + " vvrt exhibit: " + text;
+  std::cerr << line << "\n";
+  if (logFile) logFile->write(line);
 }
+
+// --counters DIR: today's counters in DIR/exhibit-YYYY-MM-DD.json, saved a minute apart and at
+// the end (and when the day changes), counting on from the file a start of the same day left.
+class CountersFile {
+ public:
+  explicit CountersFile(std::string dir) : dir_(std::move(dir)) {
+    std::error_code ec;
+    std::filesystem::create_directories(dir_, ec);
+    load(ui::utcDay());
+    counters_.start();
+    save();
+  }
+  ui::ExhibitDailyCounters& today() {
+    if (const std::string day = ui::utcDay(); day != counters_.day()) {
+      save();
+      load(day);  // a new day: counted from nothing (the program started on an earlier one)
+    }
+    return counters_;
+  }
+  void tick() {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - lastSave_ < std::chrono::seconds(60)) return;
+    save();
+  }
+  void save() {
+    lastSave_ = std::chrono::steady_clock::now();
+    try {
+      writeFileAtomic(path(counters_.day()), counters_.toJson().dump(1) + "\n");
+    } catch (const std::exception& e) {
+      if (!failed_) logLine(std::string("cannot write the counters: ") + e.what());
+      failed_ = true;
+    }
+  }
+
+ private:
+  std::string path(const std::string& day) const { return dir_ + "/exhibit-" + day + ".json"; }
+  void load(const std::string& day) {
+    counters_ = ui::ExhibitDailyCounters(day);
+    std::ifstream in(path(day));
+    if (!in) return;
+    const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+    if (!counters_.continueFrom(j)) logLine(path(day) + ": not the counters' JSON; counting afresh");
+  }
+  std::string dir_;
+  ui::ExhibitDailyCounters counters_;
+  std::chrono::steady_clock::time_point lastSave_{};
+  bool failed_ = false;
+};
 
 // The datasets that load, each with its scene and volume; the rest are logged and left out.
 std::vector<ui::ExhibitShownDataset> loadDatasets(const ui::ExhibitConfig& config, std::vector<std::string>& skipped) {
@@ -107,6 +166,15 @@ int runExhibit(const ExhibitFlags& f) {
       throw UsageError("--screenshot and --stats name the same file '" + f.stats + "'; each output needs its own");
     checkOutputPath(f.stats, "--stats");
   }
+  if (f.logMaxKib < 4 || f.logMaxKib > 1024 * 1024) throw UsageError("--log-max-kib: must be from 4 to 1048576");
+  std::unique_ptr<RotatingLog> log;
+  if (!f.log.empty()) log = std::make_unique<RotatingLog>(f.log, std::uint64_t(f.logMaxKib) * 1024u, 3);
+  logFile = log.get();
+  struct Unset {
+    ~Unset() { logFile = nullptr; }
+  } unset;
+  std::unique_ptr<CountersFile> counters;
+  if (!f.counters.empty()) counters = std::make_unique<CountersFile>(f.counters);
   for (;;) {
     const ui::ExhibitConfig config = ui::loadExhibitConfig(f.config);
     ui::ExhibitStrings strings = ui::ExhibitStrings::load(config.stringsDir, config.languages);
@@ -126,6 +194,13 @@ int runExhibit(const ExhibitFlags& f) {
       throw InputError(f.config + ": none of its " + std::to_string(config.datasets.size()) +
                        " datasets could be loaded (see above)");
     const std::size_t shownCount = shown.size();
+    if (f.check) {
+      std::cout << "vvrt exhibit: " << f.config << ": " << shownCount << " of " << config.datasets.size()
+                << " datasets load, languages";
+      for (const std::string& l : config.languages) std::cout << " " << l;
+      std::cout << "\n";
+      return 0;
+    }
 
     engine::DesktopOptions options;
     options.frames = f.frames;
@@ -150,12 +225,24 @@ int runExhibit(const ExhibitFlags& f) {
     eo.kiosk = f.window.empty();
     eo.startAsVisitor = f.start == "visitor";
     eo.log = logLine;
+    if (counters) {
+      CountersFile* c = counters.get();
+      eo.onFrame = [c](double ms) {
+        c->today().frame(ms);
+        c->tick();
+      };
+      eo.onEvent = [c](const ui::ExhibitEvent& e) {
+        if (e.kind == ui::ExhibitEvent::Kind::SessionEnded)
+          c->today().sessionEnded(e.sessionSeconds, e.reason == "limit");
+      };
+    }
     ui::ExhibitExtension exhibit(std::move(eo));
     const engine::DesktopResult r = engine::runDesktop(first, volume, options, {&exhibit});
     if (!r.opened) throw InputError("the exhibit needs a display: " + r.error);
     if (!f.stats.empty()) writeStats(f.stats, r, exhibit, config, shownCount, skipped);
     logLine(std::to_string(r.framesRendered) + " frames, median " + std::to_string(r.medianFrameMs) + " ms, " +
             std::to_string(exhibit.counters().sessions) + " sessions");
+    if (counters) counters->save();
     if (!exhibit.counters().reloadRequested) return 0;
     logLine("reloading " + f.config);
   }
@@ -177,6 +264,13 @@ void addExhibitCommand(CLI::App& app, Action& action) {
   cmd->add_option("--seconds-per-frame", flags->secondsPerFrame,
                   "with --frames: the exhibit's clock moves this far each frame (default 1/30)");
   cmd->add_option("--start", flags->start, "attract (default) or visitor: the mode at start");
+  cmd->add_flag("--check", flags->check,
+                "read the config, its strings and datasets, say what loads, and exit (1 when none does)");
+  cmd->add_option("--log", flags->log, "also log to FILE, rotated at --log-max-kib (FILE.1 .. FILE.3 kept)");
+  cmd->add_option("--log-max-kib", flags->logMaxKib, "the log file's size cap in KiB (default 1024)");
+  cmd->add_option("--counters", flags->counters,
+                  "keep daily counters (sessions, mean length, restarts, frame-time percentiles) in "
+                  "DIR/exhibit-YYYY-MM-DD.json");
   cmd->callback([flags, &action] { action = [flags] { return runExhibit(*flags); }; });
 }
 

@@ -13,6 +13,7 @@
 
 #include "vvrt/raycast/error.h"
 #include "vvrt/ui/model/exhibit_config.h"
+#include "vvrt/ui/model/exhibit_counters.h"
 #include "vvrt/ui/model/exhibit_session.h"
 #include "vvrt/ui/model/exhibit_strings.h"
 #include "vvrt/ui/model/exhibit_tour.h"
@@ -440,6 +441,43 @@ TEST(ExhibitTour, TheCameraTurnsAboutItsTargetAtTheSameDistance) {
   EXPECT_NEAR(r.eye.z, 1.0f, 1e-5f);  // 2 sin 30°
   const Camera high = touredCamera(c, 0, 170);
   EXPECT_LT(high.eye.z, 2.0f * std::sin(glm::radians(80.0f)) + 1e-4f);  // never over the top
+}
+
+}  // namespace
+}  // namespace vvrt::ui
+
+namespace vvrt::ui {
+namespace {
+
+TEST(ExhibitDailyCounters, CountSessionsFramesAndRestartsAndGoOnFromTheDaysFile) {
+  ExhibitDailyCounters c("2026-12-23");
+  c.start();
+  c.sessionEnded(30, false);
+  c.sessionEnded(90, true);
+  for (int i = 0; i < 90; ++i) c.frame(20.4);
+  for (int i = 0; i < 10; ++i) c.frame(75.0);
+  c.frame(1e9);  // a frame of a stalled machine: in the overflow bin, not a crash
+  EXPECT_EQ(c.sessions(), 2);
+  EXPECT_DOUBLE_EQ(c.meanSessionSeconds(), 60.0);
+  EXPECT_EQ(c.frames(), 101u);
+  EXPECT_DOUBLE_EQ(c.framePercentile(0.5), 21.0);  // the 1 ms bin's upper edge
+  EXPECT_DOUBLE_EQ(c.framePercentile(0.95), 76.0);
+  const nlohmann::json j = c.toJson();
+  EXPECT_EQ(j["restarts"], 0);
+  EXPECT_EQ(j["ended_limit"], 1);
+  // The next start of the same day counts on: a restart.
+  ExhibitDailyCounters again("2026-12-23");
+  ASSERT_TRUE(again.continueFrom(nlohmann::json::parse(j.dump())));
+  again.start();
+  EXPECT_EQ(again.toJson()["restarts"], 1);
+  EXPECT_EQ(again.sessions(), 2);
+  EXPECT_EQ(again.frames(), 101u);
+  EXPECT_DOUBLE_EQ(again.framePercentile(0.5), 21.0);
+  // Another day's file, or a damaged one, is not continued.
+  ExhibitDailyCounters tomorrow("2026-12-24");
+  EXPECT_FALSE(tomorrow.continueFrom(j));
+  EXPECT_FALSE(again.continueFrom(nlohmann::json::parse(R"({"day": "2026-12-23", "starts": "x"})")));
+  EXPECT_EQ(again.sessions(), 2);  // unchanged by the damaged one
 }
 
 }  // namespace
