@@ -13,7 +13,7 @@ ln -s "$(realpath "$vvrt")" "$work/bin/vvrt"
 export PATH="$work/bin:$PATH"
 vvrt=vvrt
 {
-  for command in render trace bench; do
+  for command in render trace bench exhibit; do
     echo "[COMMAND: vvrt $command]"
     # Shown as it is printed (no fill); backslashes and leading '.' or "'" escaped for roff.
     echo ".nf"
@@ -31,9 +31,12 @@ The bundled volumes (see NOTICE.md there for their licence).
 .TP
 .I /usr/share/vvrt/tf/
 Transfer functions for --tf.
+.TP
+.I /usr/share/vvrt/exhibit/exhibit.json
+An example exhibit (vvrt exhibit): its datasets, tour, stories and strings files (English, German).
 [SEE ALSO]
 The documentation in the source tree: docs/cli.md (every flag), docs/scene-format.md (scene files),
-docs/formats.md (the volume files vvrt reads).
+docs/formats.md (the volume files vvrt reads), docs/exhibit.md (the museum installation).
 TEXT
 } > "$work/vvrt.h2m"
 help2man --no-info --locale=C.UTF-8 --no-discard-stderr --section=1 --name="volume raycasting teaching tool" \
