@@ -338,6 +338,29 @@ Scene sceneFromJson(const std::string& text, const std::string& where, const std
 
   if (r.has("camera")) readCamera(r.object("camera"), s.camera);
 
+  if (r.has("up")) {
+    // "+z" / "-y" (an axis) or [x, y, z] (any non-zero world direction; up_axis.h).
+    const json& u = r.at("up");
+    static const char* kAxes[] = {"+x", "-x", "+y", "-y", "+z", "-z"};
+    bool found = false;
+    if (u.is_string()) {
+      for (int i = 0; i < 6; ++i) {
+        if (u.get<std::string>() != kAxes[i]) continue;
+        glm::vec3 v(0.0f);
+        v[i / 2] = i % 2 ? -1.0f : 1.0f;
+        s.up = v;
+        found = true;
+      }
+      if (!found)
+        r.fail("up", "must be one of \"+x\", \"-x\", \"+y\", \"-y\", \"+z\", \"-z\" or [x, y, z], got " + u.dump());
+    } else {
+      glm::vec3 v(0.0f);
+      r.vector("up", v, kMaxCoordinate);
+      if (!(glm::length(v) > 1e-6f)) r.fail("up", "must not be the zero vector");
+      s.up = glm::normalize(v);
+    }
+  }
+
   if (r.has("image")) {
     ObjectReader im = r.object("image");
     im.integer("width", s.imageSize.x, 1, kMaxImageSide);
@@ -412,6 +435,7 @@ std::string sceneToJson(const Scene& s) {
   // Written when there is clipping: scenes without it stay as they were.
   if (!rs.clipPlanes.empty() || rs.clipBox) j["clip"] = clipJson(rs);
   j["camera"] = cameraJson(s.camera);
+  if (s.up) j["up"] = vec(*s.up);  // written when set: without it the volume decides
   j["image"] = {{"width", s.imageSize.x}, {"height", s.imageSize.y}};
   j["model"] = {{"translate", vec(s.model.translation)},
                 {"rotate_degrees", vec(s.model.rotationDegrees)},

@@ -190,8 +190,21 @@ void applySidecar(const std::string& sidecar, DataLayout& layout, std::optional<
       if (!std::isfinite(r.x) || !std::isfinite(r.y) || !(r.x < r.y))
         fieldError(sidecar, key, "must be finite with low < high", value);
       layout.valueRange = r;
+    } else if (key == "up") {
+      // The grid direction (index axes x, y, z) that is up in the room (up_axis.h).
+      if (!value.is_array() || value.size() != 3)
+        fieldError(sidecar, key, "must be an array of 3 numbers (a direction in the grid's x, y, z)", value);
+      glm::vec3 u;
+      for (int i = 0; i < 3; ++i) {
+        const json& v = value[std::size_t(i)];
+        if (!v.is_number()) fieldError(sidecar, key, "must be an array of 3 numbers", value);
+        u[i] = v.get<float>();
+        if (!std::isfinite(u[i])) fieldError(sidecar, key, "must hold finite numbers", value);
+      }
+      if (!(glm::length(u) > 1e-6f)) fieldError(sidecar, key, "must not be the zero vector", value);
+      layout.orientation.up = glm::normalize(u);
     } else {
-      fail(sidecar, "unknown field " + excerpt(key) + " (known: dims, dtype, endian, spacing, range)");
+      fail(sidecar, "unknown field " + excerpt(key) + " (known: dims, dtype, endian, spacing, range, up)");
     }
   }
 }

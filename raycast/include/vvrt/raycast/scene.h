@@ -3,6 +3,7 @@
 // loading rejects unknown fields and wrong types with a message naming the field.
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include <glm/glm.hpp>
@@ -48,6 +49,8 @@ struct Scene {
   ModelTransform model;
   glm::ivec2 imageSize{512, 512};
   VirtualScreen virtualScreen;
+  // The world's up (scene file `up`; up_axis.h): absent, the volume's orientation decides.
+  std::optional<glm::vec3> up;
 
   void validate() const;  // every part; throws SceneError naming the field
 };

@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,9 @@ struct VolumeOrientation {
   std::string source;    // where it came from: "sform (scanner)", "qform (aligned)", "nrrd", ...
   glm::mat3 axes{1.0f};  // columns: unit direction of index axes 0, 1, 2
   glm::vec3 origin{0.0f};
+  // A raw sidecar's "up": the grid direction (index axes) that points up (up_axis.h). Given
+  // without a space, so `known` stays false.
+  std::optional<glm::vec3> up;
 };
 
 const char* toString(DType type);
