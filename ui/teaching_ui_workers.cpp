@@ -50,7 +50,8 @@ void TeachingUi::pollWorkers(UiFrame& frame) {
         RenderSettings r = live.session.scene().render;
         r.stepVoxels = teachingStepVoxels(outcome->value->volume->dims());
         applySettings(frame, r);
-        // The new box in view, whatever its size.
+        // The new box in view, whatever its size, upright under the new data's up.
+        if (frame.orbit) frame.orbit->setWorldUp(live.session.up());
         if (frame.orbit) frame.orbit->flyTo(frameTeachingScene(live.session.scene(), live.session.volume()), 0.8f);
         setMessage("Loaded " + name, false);
       }

@@ -345,7 +345,7 @@ DesktopResult runDesktop(const Scene& scene, std::shared_ptr<const Volume> volum
   ExtensionList extensions(extensionList);
   LiveScene live(scene, std::move(volume));
   live.animation.setSettings({options.animate});
-  OrbitController orbit(scene.camera);
+  OrbitController orbit(scene.camera, live.session.up());  // about the data's up (up_axis.h)
   float renderScale = options.renderScale;
   std::vector<double> frameTimes;
   // One controller for the run: it goes on across a context reset.

@@ -17,18 +17,30 @@ void frame(glm::vec3 up, glm::vec3& a, glm::vec3& b) {
 }
 }  // namespace
 
-OrbitController::OrbitController(const Camera& start) { setCamera(start); }
+OrbitController::OrbitController(const Camera& start) : OrbitController(start, start.up) {}
+
+OrbitController::OrbitController(const Camera& start, glm::vec3 up) {
+  worldUp_ = glm::length(up) > 1e-6f ? glm::normalize(up) : glm::vec3(0, 1, 0);
+  setCamera(start);
+}
+
+void OrbitController::setWorldUp(glm::vec3 up) {
+  if (!(glm::length(up) > 1e-6f)) return;
+  const Camera c = camera();
+  worldUp_ = glm::normalize(up);
+  setCamera(c);
+}
 
 void OrbitController::setCamera(const Camera& c) {
   target_ = c.target;
-  worldUp_ = glm::normalize(c.up);
   fovDegrees_ = c.fovDegrees;
   const glm::vec3 offset = c.eye - c.target;
   distance_ = std::max(1e-3f, glm::length(offset));
   glm::vec3 a, b;
   frame(worldUp_, a, b);
   const glm::vec3 d = offset / distance_;
-  pitch_ = std::asin(std::clamp(glm::dot(d, worldUp_), -1.0f, 1.0f));
+  // Short of the poles, as orbit() keeps it: along the up the view would have no upright roll.
+  pitch_ = std::clamp(std::asin(std::clamp(glm::dot(d, worldUp_), -1.0f, 1.0f)), -0.49f * kPi, 0.49f * kPi);
   yaw_ = std::atan2(glm::dot(d, b), glm::dot(d, a));
   flightDuration_ = flightTime_ = 0.0f;
 }
@@ -77,7 +89,9 @@ void OrbitController::zoom(float steps) { distance_ = std::clamp(distance_ * std
 
 void OrbitController::flyTo(const Camera& pose, float seconds) {
   flightFrom_ = camera();
-  flightTo_ = pose;
+  // Land upright: where the flight ends, setCamera makes the pose the orbit's, up included.
+  OrbitController landing(pose, worldUp_);
+  flightTo_ = landing.camera();
   flightTime_ = 0.0f;
   flightDuration_ = std::max(1e-3f, seconds);
 }

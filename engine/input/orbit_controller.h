@@ -2,6 +2,10 @@
 // or Ctrl + arrows), pan (middle drag, or arrows), zoom (wheel), and a smooth flight to a pose
 // ("fly to the virtual camera"). Pure state: the window feeds it input, the renderer reads
 // camera(). No GL, no GLFW.
+//
+// It turns about the world's up (the scene's, up_axis.h), not about whichever up a camera it is
+// given carries: a pose set or flown to keeps its eye and target, and is made upright, so the
+// floor stays level however the observer got there.
 #pragma once
 
 #include <glm/glm.hpp>
@@ -12,7 +16,13 @@ namespace vvrt::engine {
 
 class OrbitController {
  public:
+  // `up`: the world's up; the start camera's own up when not given.
   explicit OrbitController(const Camera& start = {});
+  OrbitController(const Camera& start, glm::vec3 up);
+
+  // A new world up (a dataset with another orientation): the eye and target stay.
+  void setWorldUp(glm::vec3 up);
+  glm::vec3 worldUp() const { return worldUp_; }
 
   // Angles in radians; drag deltas in pixels of a viewport `height` tall.
   void orbit(float yaw, float pitch);
@@ -20,7 +30,7 @@ class OrbitController {
   void zoom(float wheelSteps);  // positive: closer
   void orbitDrag(float dxPixels, float dyPixels, float viewportHeight);
 
-  // Starts a flight to `pose` lasting `seconds`; advance() moves along it.
+  // Starts a flight to `pose` (made upright) lasting `seconds`; advance() moves along it.
   void flyTo(const Camera& pose, float seconds = 1.0f);
   void advance(float dtSeconds);
   bool flying() const { return flightTime_ < flightDuration_; }

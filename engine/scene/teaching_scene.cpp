@@ -8,6 +8,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "vvrt/raycast/camera_frame.h"
+#include "vvrt/raycast/up_axis.h"
 
 namespace vvrt::engine {
 namespace {
@@ -136,23 +137,23 @@ void addVirtualCamera(GeometryList& out, const TeachingSceneInput& input, const 
 }
 
 void addGrid(GeometryList& out, const TeachingSceneInput& input, const TeachingSceneOptions& options) {
-  // Just below the lowest corner of the (placed) box, centred under it.
+  // Across the scene's up, just below the lowest corner of the (placed) box, centred under it.
+  const glm::mat3 frame = upFrame(input.up);
+  const glm::vec3 a = frame[0], up = frame[1], b = frame[2];
   const glm::mat4 box = boxTransform(input);
   float lowest = std::numeric_limits<float>::infinity();
   for (int i = 0; i < 8; ++i) {
     const glm::vec4 corner = box * glm::vec4(i & 1 ? 1.0f : -1.0f, i & 2 ? 1.0f : -1.0f, i & 4 ? 1.0f : -1.0f, 1.0f);
-    lowest = std::min(lowest, corner.y);
+    lowest = std::min(lowest, glm::dot(glm::vec3(corner), up));
   }
   const glm::vec3 centre(box[3]);
   // Half-size 2 gives cells of 0.1 (kGridCells = 40); doubled until the virtual camera stands on it.
-  const glm::vec2 toCamera =
-      glm::vec2(input.scene.virtualScreen.camera.eye.x - centre.x, input.scene.virtualScreen.camera.eye.z - centre.z);
+  const glm::vec3 toEye = input.scene.virtualScreen.camera.eye - centre;
+  const glm::vec2 toCamera(glm::dot(toEye, a), glm::dot(toEye, b));
   float half = 2.0f;
   while (half < 64.0f && std::max(std::abs(toCamera.x), std::abs(toCamera.y)) + 0.25f > half) half *= 2.0f;
-  const float y = lowest - 0.02f;
-  out.grids.push_back(
-      {columns(glm::vec3(half, 0, 0), glm::vec3(0, 1, 0), glm::vec3(0, 0, half), glm::vec3(centre.x, y, centre.z)),
-       options.gridColour});
+  const glm::vec3 origin = centre + (lowest - 0.02f - glm::dot(centre, up)) * up;
+  out.grids.push_back({columns(a * half, up, b * half, origin), options.gridColour});
 }
 
 }  // namespace
@@ -226,7 +227,7 @@ Camera observerCameraFor(const Scene& scene, const Volume& volume) {
   const glm::vec3 centre = glm::vec3(scene.model.matrix() * glm::vec4(0, 0, 0, 1));
   const glm::vec3 target = 0.5f * (centre + vc.eye);
   const glm::vec3 axis = vc.eye - centre;
-  const glm::vec3 up = glm::normalize(vc.up);
+  const glm::vec3 up = resolveUpAxis(scene, volume).up;
   // Look across the virtual camera's axis: a side direction, raised 25 degrees.
   glm::vec3 side = glm::cross(up, axis);
   if (glm::length(side) < 1e-6f) side = glm::cross(glm::vec3(1, 0, 0), axis);

@@ -65,6 +65,7 @@ struct TeachingSceneInput {
   const Scene& scene;
   glm::vec3 volumeExtent;  // Volume::worldExtent()
   const std::vector<RayRecord>& rays;
+  glm::vec3 up{0.0f, 1.0f, 0.0f};  // the world's up (TeachingSession::up()): the grid lies across it
 };
 
 // Whether ray `index` is drawn under the options (selection, hidden misses).
@@ -85,7 +86,7 @@ GeometryList buildTeachingScene(const TeachingSceneInput& input, const TeachingS
 // included, facing the virtual camera): its centre lies on the pixel's ray at `screenDistance`
 // along the view direction.
 // An observer pose that frames the whole teaching scene: the volume, the virtual camera and its
-// rays, seen from the side and a little above.
+// rays, seen from the side and a little above, upright under the scene's up (up_axis.h).
 Camera observerCameraFor(const Scene& scene, const Volume& volume);
 
 glm::mat4 screenPixelTransform(const VirtualScreen& screen, int px, int py, float gap = 0.0f);

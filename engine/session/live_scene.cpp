@@ -21,7 +21,7 @@ void LiveScene::prepare(FrameRenderer& renderer) {
   if (pictureStepVoxels > 0.0f) picture.stepVoxels = pictureStepVoxels;
   vp.setSettings(picture, session.scene().model);
   const std::vector<RayRecord>& rays = session.records();
-  const TeachingSceneInput input{session.scene(), session.volume().worldExtent(), rays};
+  const TeachingSceneInput input{session.scene(), session.volume().worldExtent(), rays, session.up()};
   if (raysVersion_ != session.traceCount()) {
     animation.setRayLengths(teachingRayLengths(input, sceneOptions));
     raysVersion_ = session.traceCount();

@@ -23,12 +23,14 @@ TeachingSession::TeachingSession(Scene scene, std::shared_ptr<const Volume> volu
     : scene_(std::move(scene)), volume_(std::move(volume)) {
   VVRT_CHECK(volume_ != nullptr, "a session needs a volume");
   scene_.validate();
+  up_ = resolveUpAxis(scene_, *volume_);
 }
 
 void TeachingSession::setVolume(std::shared_ptr<const Volume> volume, const VolumeSource& source) {
   VVRT_CHECK(volume != nullptr, "setVolume needs a volume");
   volume_ = std::move(volume);
   scene_.volume = source;
+  up_ = resolveUpAxis(scene_, *volume_);
   cells_.reset();
   tracerStale_ = recordsStale_ = true;
   ++volumeRevision_;

@@ -12,6 +12,7 @@
 
 #include "vvrt/raycast/scene.h"
 #include "vvrt/raycast/tracer.h"
+#include "vvrt/raycast/up_axis.h"
 #include "vvrt/raycast/volume.h"
 
 namespace vvrt::engine {
@@ -23,6 +24,10 @@ class TeachingSession {
   const Scene& scene() const { return scene_; }
   const Volume& volume() const { return *volume_; }
   std::shared_ptr<const Volume> volumePtr() const { return volume_; }
+  // The world's up (up_axis.h), resolved when the scene or a volume arrives, not on every model
+  // change: turning the volume by hand does not tip the floor.
+  const UpAxis& upAxis() const { return up_; }
+  glm::vec3 up() const { return up_.up; }
 
   // Setters mark what they change; records are rebuilt lazily by records().
   void setVolume(std::shared_ptr<const Volume> volume, const VolumeSource& source);
@@ -47,6 +52,7 @@ class TeachingSession {
  private:
   Scene scene_;
   std::shared_ptr<const Volume> volume_;
+  UpAxis up_;
   std::shared_ptr<const MacroCellGrid> cells_;
   std::unique_ptr<Tracer> tracer_;
   std::vector<RayRecord> records_;

@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "vvrt/engine/input/orbit_controller.h"
+#include "vvrt/engine/scene/teaching_scene.h"
 #include "vvrt/engine/session/teaching_session.h"
 #include "vvrt/raycast/procedural.h"
 
@@ -109,6 +110,75 @@ TEST(OrbitController, OrbitKeepsDistanceAndFlightArrives) {
   orbit.advance(0.6f);
   EXPECT_FALSE(orbit.flying());
   EXPECT_NEAR(glm::length(orbit.camera().eye - to.eye), 0.0f, 1e-4f);
+}
+
+TEST(OrbitController, ItTurnsAboutTheWorldsUpAndLandsFlightsUpright) {
+  // A Z-up world (the bundled MRI's); a start camera whose own up hint is tilted.
+  Camera start;
+  start.eye = glm::vec3(2, 0, 0.5f);
+  start.target = glm::vec3(0);
+  start.up = glm::normalize(glm::vec3(0.3f, 0, 1));
+  OrbitController orbit(start, glm::vec3(0, 0, 1));
+  EXPECT_EQ(orbit.camera().up, glm::vec3(0, 0, 1)) << "upright under the world's up, not the hint";
+  const float height = orbit.camera().eye.z;
+  orbit.orbit(1.2f, 0.0f);  // a yaw: the eye stays at its height above the floor
+  EXPECT_NEAR(orbit.camera().eye.z, height, 1e-5f);
+  EXPECT_NEAR(glm::length(orbit.camera().eye), glm::length(start.eye), 1e-4f);
+  // Flying to a rolled camera (the virtual camera's up leans) lands at its eye, upright.
+  Camera rolled;
+  rolled.eye = glm::vec3(0, 1.5f, 0.3f);
+  rolled.target = glm::vec3(0.1f, 0, 0);
+  rolled.up = glm::normalize(glm::vec3(1, 0, 1));
+  orbit.flyTo(rolled, 1.0f);
+  orbit.advance(1.1f);
+  EXPECT_NEAR(glm::distance(orbit.camera().eye, rolled.eye), 0.0f, 1e-4f);
+  EXPECT_EQ(orbit.camera().up, glm::vec3(0, 0, 1));
+  // A new dataset with another up: the eye and target stay, the orbit turns about the new up.
+  orbit.setWorldUp(glm::vec3(0, 1, 0));
+  EXPECT_NEAR(glm::distance(orbit.camera().eye, rolled.eye), 0.0f, 1e-4f);
+  const float y = orbit.camera().eye.y;
+  orbit.orbit(0.7f, 0.0f);
+  EXPECT_NEAR(orbit.camera().eye.y, y, 1e-5f);
+}
+
+TEST(TeachingSession, TheUpAxisComesFromTheDataAndTheFloorGridLiesAcrossIt) {
+  // A volume whose RAS orientation makes index z superior: the world's up is +z.
+  auto volume = std::make_shared<Volume>(makeBuiltinVolume("sphere", glm::ivec3(16)));
+  volume->orientation.known = true;
+  volume->orientation.space = "RAS";
+  Scene scene;
+  scene.volume.source = "builtin:sphere";
+  scene.virtualScreen.camera = {glm::vec3(0.3f, 2.0f, 0.2f), glm::vec3(0.0f), glm::vec3(0, 0, 1), 45.0f};
+  TeachingSession session(scene, volume);
+  EXPECT_EQ(session.up(), glm::vec3(0, 0, 1));
+  const std::vector<RayRecord> rays;
+  const TeachingSceneInput input{session.scene(), volume->worldExtent(), rays, session.up()};
+  TeachingSceneOptions options;
+  const GeometryList list = buildTeachingScene(input, options);
+  ASSERT_EQ(list.grids.size(), 1u);
+  const glm::mat4& grid = list.grids[0].transform;
+  // The grid's normal (its y column) is up; it lies just below the box's bottom (z = −0.5),
+  // under the box's centre; it reaches past the virtual camera (2 from the centre).
+  EXPECT_NEAR(glm::distance(glm::normalize(glm::vec3(grid[1])), glm::vec3(0, 0, 1)), 0.0f, 1e-6f);
+  EXPECT_NEAR(grid[3].z, -0.52f, 1e-5f);
+  EXPECT_NEAR(grid[3].x, 0.0f, 1e-6f);
+  EXPECT_NEAR(grid[3].y, 0.0f, 1e-6f);
+  EXPECT_NEAR(glm::dot(glm::vec3(grid[0]), glm::vec3(0, 0, 1)), 0.0f, 1e-6f);
+  EXPECT_GT(glm::length(glm::vec3(grid[0])), 2.0f);
+  EXPECT_NEAR(glm::determinant(glm::mat3(grid)) / (glm::length(glm::vec3(grid[0])) * glm::length(glm::vec3(grid[2]))),
+              1.0f, 1e-5f)
+      << "right-handed: the grid's lines face the same way as for Y-up";
+  // The observer's framing stands upright under the data's up.
+  EXPECT_EQ(observerCameraFor(session.scene(), *volume).up, glm::vec3(0, 0, 1));
+  // A model turn made later (a grab) does not tip the floor: up was resolved when the data came.
+  ModelTransform m;
+  m.rotationDegrees = glm::vec3(40, 0, 0);
+  session.setModel(m);
+  EXPECT_EQ(session.up(), glm::vec3(0, 0, 1));
+  // A Y-up default scene keeps the grid it always had.
+  const Scene yUp;  // named: a temporary Scene{} trips GCC 12's -Wmaybe-uninitialized
+  TeachingSession plainSession(yUp, std::make_shared<const Volume>(makeBuiltinVolume("sphere", glm::ivec3(8))));
+  EXPECT_EQ(plainSession.up(), glm::vec3(0, 1, 0));
 }
 
 }  // namespace
