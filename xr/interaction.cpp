@@ -95,6 +95,8 @@ void Interaction::release() {
 }
 
 void Interaction::update(const Controllers& hands, double dt, engine::LiveScene& scene) {
+  pulses_.clear();
+  recentre_ = false;
   updateGrabs(hands, scene);
   for (int h = 0; h < 2; ++h) {
     const ControllerState& s = hands[std::size_t(h)];
@@ -108,6 +110,10 @@ void Interaction::update(const Controllers& hands, double dt, engine::LiveScene&
     // 3. Menu: a press toggles the panel.
     if (s.menu && !previousMenu_[std::size_t(h)]) panelVisible_ = !panelVisible_;
     previousMenu_[std::size_t(h)] = s.menu;
+    // 4. Recentre: on the press.
+    const bool recentre = s.tracked && s.recentre;
+    if (recentre && !previousRecentre_[std::size_t(h)]) recentre_ = true;
+    previousRecentre_[std::size_t(h)] = recentre;
   }
   updateThumbstick(hands, dt, scene);
 }
@@ -132,6 +138,9 @@ void Interaction::updateGrabs(const Controllers& hands, engine::LiveScene& scene
       const bool atCamera = std::min(glm::distance(s.grip.position, vc.eye), glm::distance(s.grip.position, body)) <
                             settings_.cameraGrabRadius;
       anchor(h, s, atCamera ? Grabbed::VirtualCamera : Grabbed::Volume, scene);
+      HapticPulse pulse = settings_.grabPulse;
+      pulse.hand = h;
+      pulses_.push_back(pulse);
     }
   }
   // 2. Both hands on the volume: scale, turn and carry about the hands' midpoint.
@@ -198,7 +207,7 @@ void Interaction::updatePick(int hand, const ControllerState& s, engine::LiveSce
   std::optional<SampleHit> sample;
   if (scene.sceneOptions.showSamples) {
     const engine::TeachingSceneInput input{scene.session.scene(), scene.session.volume().worldExtent(),
-                                           scene.session.records()};
+                                           scene.session.records(), scene.session.up()};
     // A little larger than the drawn sphere: small targets at arm's length are hard to hit.
     const float radius = 1.5f * scene.sceneOptions.sampleRadius * scene.session.scene().model.scale;
     sample = pickSample(input, scene.sceneOptions, origin, direction, radius);
@@ -206,7 +215,15 @@ void Interaction::updatePick(int hand, const ControllerState& s, engine::LiveSce
   const bool sampleFirst = sample && (!pixel || sample->distance < pixel->distance);
   if (sampleFirst) pointerLengths_[h] = sample->distance;
   else if (pixel) pointerLengths_[h] = pixel->distance;
-  if (!pressed || blocked_[h]) return;
+  if (!pressed) return;
+  // A press that lands on something (a pixel, a sample, or the UI's panel, which then takes the
+  // select) is felt.
+  if (sampleFirst || pixel || blocked_[h]) {
+    HapticPulse pulse = settings_.selectPulse;
+    pulse.hand = hand;
+    pulses_.push_back(pulse);
+  }
+  if (blocked_[h]) return;
   if (sampleFirst) {
     scene.sceneOptions.selectedPixel = sample->pixel;
     selectedSample_ = sample->sample;

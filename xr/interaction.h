@@ -14,10 +14,15 @@
 //   thumbstick up / down    step size ×1.25 / ÷1.25 (the desktop's = and − keys), repeating
 //                           every repeatSeconds while held
 //   menu                    show / hide the UI panel (panelVisible(), read by ui/)
+//   recentre                recentreRequested(): the owner brings the volume in front of the head
+//
+// A grab that starts and a select that picks something ask for a haptic pulse on that hand
+// (pulses(), sent by the owner through xrApplyHapticFeedback), so a hand feels what it did.
 #pragma once
 
 #include <array>
 #include <optional>
+#include <vector>
 
 #include <glm/glm.hpp>
 
@@ -37,6 +42,7 @@ struct ControllerState {
   float squeeze = 0.0f;  // 0..1 (a click reads as 0 or 1)
   glm::vec2 thumbstick{0.0f};
   bool menu = false;
+  bool recentre = false;
 };
 using Controllers = std::array<ControllerState, 2>;
 
@@ -52,6 +58,13 @@ struct XrPointer {
 
 enum class Grabbed { Nothing, Volume, VirtualCamera };
 
+// A haptic pulse a hand should feel this frame.
+struct HapticPulse {
+  int hand = 0;
+  float amplitude = 0.5f;  // 0..1
+  double seconds = 0.03;
+};
+
 struct InteractionSettings {
   float squeezeOn = 0.6f, squeezeOff = 0.4f;  // hysteresis, so a trembling finger does not drop it
   float cameraGrabRadius = 0.1f;              // grip within this of the virtual camera's body
@@ -60,7 +73,9 @@ struct InteractionSettings {
   float stepFactor = 1.25f;
   float minStepVoxels = 0.0625f, maxStepVoxels = 64.0f;  // as the desktop keys
   float minScale = 0.05f, maxScale = 20.0f;
-  float pointerLength = 2.0f;  // drawn aim ray when it hits nothing
+  float pointerLength = 2.0f;               // drawn aim ray when it hits nothing
+  HapticPulse selectPulse{0, 0.35f, 0.02};  // short and light: a click
+  HapticPulse grabPulse{0, 0.6f, 0.05};     // firmer: it is in the hand
 };
 
 // The first virtual-screen pixel an aim ray hits: which pixel and how far along the ray.
@@ -100,6 +115,10 @@ class Interaction {
 
   const std::array<XrPointer, 2>& pointers() const { return pointers_; }
   Grabbed grabbed(int hand) const { return grabs_[std::size_t(hand)].what; }
+  // What this frame's update asks for: pulses (a grab started, a select picked something) and a
+  // recentre (the button went down on either hand).
+  const std::vector<HapticPulse>& pulses() const { return pulses_; }
+  bool recentreRequested() const { return recentre_; }
   // The sample picked on the selected pixel's ray, if the last pick hit a sample.
   std::optional<int> selectedSample() const { return selectedSample_; }
   // How far each hand's aim ray reaches this frame (to what it points at, or pointerLength).
@@ -127,7 +146,9 @@ class Interaction {
   std::array<Grab, 2> grabs_{};
   TwoHandGrab twoHand_;
   std::array<bool, 2> squeezing_{false, false};
-  std::array<bool, 2> previousSelect_{false, false}, previousMenu_{false, false};
+  std::array<bool, 2> previousSelect_{false, false}, previousMenu_{false, false}, previousRecentre_{false, false};
+  std::vector<HapticPulse> pulses_;
+  bool recentre_ = false;
   std::array<bool, 2> blocked_{false, false};
   std::array<XrPointer, 2> pointers_{};
   std::array<float, 2> pointerLengths_{2.0f, 2.0f};

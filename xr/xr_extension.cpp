@@ -65,6 +65,14 @@ bool XrExtension::headPose(glm::vec3& position, glm::vec3& forward) const {
   return true;
 }
 
+float XrExtension::eyePixelsPerRadian() const {
+  // The left eye as last rendered: its image width and its projection's horizontal scale
+  // (2 / (tan right − tan left) for an asymmetric frustum).
+  if (!headKnown_ || !status_.running) return 0.0f;
+  const engine::View& eye = lastViews_[0];
+  return float(eye.viewport.z) * eye.projection[0][0] * 0.5f;
+}
+
 void XrExtension::attach(engine::DesktopContext& ctx) {
   status_.attached = true;
   ctx.worldPointers = this;
@@ -133,10 +141,20 @@ void XrExtension::startSession(engine::DesktopContext& ctx) {
   const gl::GlInfo& gi = ctx.window.info();
   headset_->createSession(glx, gi.major * 100 + gi.minor * 10);
   sessionCreated_ = true;
-  // Where the tracked space lies: the default head sees what the desktop observer sees.
-  SpacePlacement placement = options_.placement;
-  if (!headset_->info().stage) placement.eyeHeight = 0.0f;  // LOCAL's origin is the head
-  status_.worldFromSpace = xr::worldFromSpace(ctx.scene.session.scene().camera, placement);
+  // Where the tracked space lies: the scene upright and room-sized in front of the default user,
+  // who faces it from the desktop observer's side (room_placement.h).
+  engine::TeachingSession& session = ctx.scene.session;
+  const glm::vec3 up = session.up();
+  Scene placed = session.scene();
+  status_.worldFromSpace =
+      placeInRoom(placed, session.volume().worldExtent(), up, options_.room, headset_->info().stage, !fitted_);
+  if (!fitted_) {
+    session.setModel(placed.model);
+    session.setVirtualScreen(placed.virtualScreen);
+    session.setRenderSettings(placed.render);
+    fitted_ = true;
+  }
+  facingWorld_ = levelFacing(placed.camera, up);
   headset_->setWorldFromSpace(status_.worldFromSpace);
   status_.info = headset_->info();
   status_.lost = false;
@@ -158,14 +176,16 @@ void XrExtension::stopHeadset() {
 }
 
 void XrExtension::beginFrame(engine::DesktopContext& ctx) {
-  // 1. Keys: M cycles the mirror, X tries the headset again now.
+  // 1. Keys: M cycles the mirror, X tries the headset again now, C recentres.
   GLFWwindow* window = ctx.window.window();
   const bool keys = !ctx.keyboardCaptured;  // not while a UI text field has the keyboard
   const bool m = keys && glfwGetKey(window, GLFW_KEY_M) == GLFW_PRESS,
-             x = keys && glfwGetKey(window, GLFW_KEY_X) == GLFW_PRESS;
+             x = keys && glfwGetKey(window, GLFW_KEY_X) == GLFW_PRESS,
+             c = keys && glfwGetKey(window, GLFW_KEY_C) == GLFW_PRESS;
   if (m && !keyWasDown_[0]) options_.mirror = MirrorMode((int(options_.mirror) + 1) % 3);
   const bool retryNow = x && !keyWasDown_[1];
-  keyWasDown_ = {m, x};
+  const bool recentreKey = c && !keyWasDown_[2];
+  keyWasDown_ = {m, x, c};
 
   // 2. Not running: retry when asked or when due.
   const bool due = autoRetry_ && std::chrono::steady_clock::now() >= nextRetry_;
@@ -197,6 +217,14 @@ void XrExtension::beginFrame(engine::DesktopContext& ctx) {
             lastDisplayTime_ > 0 && now > lastDisplayTime_ ? double(now - lastDisplayTime_) * 1e-9 : ctx.dt;
         lastDisplayTime_ = now;
         interaction_.update(controllers_, dt, ctx.scene);
+        // What the hands should feel, and a recentre asked for by a button or the key.
+        if (ControllerInput* input = headset_->input()) {
+          for (const HapticPulse& p : interaction_.pulses()) {
+            input->vibrate(p.hand, p.amplitude, p.seconds);
+            ++status_.hapticPulses;
+          }
+        }
+        if (interaction_.recentreRequested() || recentreKey) recentre(ctx);
         ctx.displayPeriodMs = double(headset_->predictedDisplayPeriod()) * 1e-6;
         if (ctx.options.orbitDegreesPerFrame != 0.0f) orbitWorld(ctx);
       } else {
@@ -219,8 +247,12 @@ void XrExtension::beginFrame(engine::DesktopContext& ctx) {
   contributedGeometry_ = false;
   if (status_.running) {
     appendControllers(controllers_, interaction_, ctx.scene.extraGeometry);
+    const engine::TeachingSession& s = ctx.scene.session;
+    appendRoom(status_.worldFromSpace, floorHeight(options_.room, status_.info.stage), s.scene().model,
+               s.volume().worldExtent(), options_.room, ctx.scene.extraGeometry);
     contributedGeometry_ = true;
   }
+  showRoom(ctx, status_.running);
   keepScene(ctx);
 }
 
@@ -229,13 +261,42 @@ void XrExtension::orbitWorld(engine::DesktopContext& ctx) {
   // still in the room) sees the volume turn, as the desktop observer orbits it.
   const Scene& s = ctx.scene.session.scene();
   const glm::vec3 centre(s.model.matrix() * glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
-  const glm::vec3 up = glm::normalize(s.camera.up);
+  const glm::vec3 up = ctx.scene.session.up();
   const glm::mat4 turn = glm::translate(glm::mat4(1.0f), centre) *
                          glm::rotate(glm::mat4(1.0f), glm::radians(ctx.options.orbitDegreesPerFrame), up) *
                          glm::translate(glm::mat4(1.0f), -centre);
   status_.worldFromSpace = turn * status_.worldFromSpace;
   headset_->setWorldFromSpace(status_.worldFromSpace);
   ctx.moved = true;
+}
+
+void XrExtension::recentre(engine::DesktopContext& ctx) {
+  // In front of where the head is now (the last rendered eyes), at the plinth's height, facing
+  // the volume from the side it was first seen from; its size and turn as the user left them.
+  if (!headKnown_ || !headset_) return;
+  const glm::mat4 spaceFromWorld = glm::inverse(status_.worldFromSpace);
+  const glm::vec3 head(spaceFromWorld * glm::vec4(0.5f * (eyePositions_[0] + eyePositions_[1]), 1.0f));
+  const glm::vec3 forward = glm::mat3(spaceFromWorld) * headForward_;
+  const RoomAnchor anchor = anchorAhead(options_.room, status_.info.stage, head, forward);
+  const Scene& s = ctx.scene.session.scene();
+  const glm::vec3 centre(s.model.matrix() * glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
+  status_.worldFromSpace = xr::worldFromSpace(centre, ctx.scene.session.up(), facingWorld_, anchor);
+  headset_->setWorldFromSpace(status_.worldFromSpace);
+  ++status_.recentres;
+  ctx.moved = true;
+}
+
+void XrExtension::showRoom(engine::DesktopContext& ctx, bool on) {
+  // While the room's floor is drawn, the teaching scene's own grid (under the box, 4 world units
+  // wide) would float at the plinth's top: it is hidden, and given back as it was.
+  bool& grid = ctx.scene.sceneOptions.showGrid;
+  if (on && !gridWas_) {
+    gridWas_ = grid;
+    grid = false;
+  } else if (!on && gridWas_) {
+    grid = *gridWas_;
+    gridWas_.reset();
+  }
 }
 
 void XrExtension::keepScene(engine::DesktopContext& ctx) {
@@ -334,6 +395,7 @@ void XrExtension::drawOverlay(engine::DesktopContext& ctx, const engine::RenderT
 void XrExtension::detach(engine::DesktopContext& ctx) {
   keepScene(ctx);
   stopHeadset();
+  showRoom(ctx, false);
   if (contributedGeometry_) ctx.scene.extraGeometry.clear();
   for (gl::Framebuffer& f : mirrorEyes_) f = gl::Framebuffer();
 }

@@ -6,7 +6,7 @@
 // desktop app; it tries again when asked (key X) and, for a missing or lost headset, every
 // retrySeconds by itself.
 //
-// Per window frame: beginFrame — keys (M: mirror mode, X: retry), the life cycle's events,
+// Per window frame: beginFrame — keys (M: mirror mode, X: retry, C: recentre), the life cycle's events,
 // xrWaitFrame + xrBeginFrame, the controllers → the scene, their models into
 // LiveScene::extraGeometry; renderOffscreen — both eyes rendered and submitted (xrEndFrame);
 // drawScene — the mirror (left eye, both eyes) instead of the observer's view; drawOverlay — in
@@ -27,6 +27,7 @@
 #include "vvrt/engine/gl/framebuffer.h"
 #include "vvrt/xr/headset.h"
 #include "vvrt/xr/interaction.h"
+#include "vvrt/xr/room_placement.h"
 
 namespace vvrt::xr {
 
@@ -43,7 +44,7 @@ struct XrOptions {
   // menu), the app quits, as the runtime asks; false: it stays on the desktop.
   bool quitOnExit = true;
   HeadsetOptions headset;
-  SpacePlacement placement;  // eyeHeight is used for STAGE, 0 for LOCAL
+  RoomLayout room;  // where the scene stands in the room (room_placement.h)
   InteractionSettings interaction;
 };
 
@@ -67,6 +68,8 @@ struct XrStatus {
   std::optional<glm::ivec2> selectedPixel;
   float stepVoxels = 0.0f;
   bool panelVisible = false;
+  std::uint64_t recentres = 0;     // key C or a controller's recentre button
+  std::uint64_t hapticPulses = 0;  // sent with xrApplyHapticFeedback
 };
 
 class XrExtension final : public engine::DesktopExtension, public engine::WorldPointerSource {
@@ -90,6 +93,7 @@ class XrExtension final : public engine::DesktopExtension, public engine::WorldP
   // engine::WorldPointerSource: the same, for the UI's world-space panel (while running).
   std::array<engine::WorldPointer, 2> worldPointers() const override;
   bool headPose(glm::vec3& position, glm::vec3& forward) const override;
+  float eyePixelsPerRadian() const override;
   std::optional<int> selectedSample() const { return interaction_.selectedSample(); }
   // Where the tracked space lies in the world (to place a panel in front of the user).
   const glm::mat4& worldFromSpace() const { return status_.worldFromSpace; }
@@ -106,6 +110,8 @@ class XrExtension final : public engine::DesktopExtension, public engine::WorldP
   void renderEye(engine::DesktopContext& ctx, const EyeImage& eye);
   void keepScene(engine::DesktopContext& ctx);
   void orbitWorld(engine::DesktopContext& ctx);  // --orbit: the tracked space turns a step
+  void recentre(engine::DesktopContext& ctx);    // the volume in front of the head again
+  void showRoom(engine::DesktopContext& ctx, bool on);
 
   XrOptions options_;
   XrStatus status_;
@@ -122,7 +128,12 @@ class XrExtension final : public engine::DesktopExtension, public engine::WorldP
   std::map<std::uint32_t, gl::ExternalTarget> targets_;
   std::array<gl::Framebuffer, 2> mirrorEyes_;
   bool mirrorValid_ = false;
-  std::array<bool, 2> keyWasDown_{false, false};  // M, X
+  std::array<bool, 3> keyWasDown_{false, false, false};  // M, X, C
+  // The room: fitted once (a later session keeps the user's size), the level world direction
+  // the user faces the volume along, and the teaching grid's setting while the floor stands in.
+  bool fitted_ = false;
+  glm::vec3 facingWorld_{0.0f, 0.0f, -1.0f};
+  std::optional<bool> gridWas_;
   // The head as the last rendered eyes saw it (world): the eyes' midpoint and view direction.
   std::array<glm::vec3, 2> eyePositions_{};
   glm::vec3 headForward_{0.0f, 0.0f, -1.0f};

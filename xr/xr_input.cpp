@@ -37,6 +37,9 @@ const std::vector<ProfileBindings>& bindingTable() {
   // or thumbstick, Index no menu button) the closest it has stands in, or nothing does.
   static const std::vector<ProfileBindings> table = [] {
     std::vector<ProfileBindings> t;
+    auto haptics = [](std::vector<SuggestedBinding>& b) {
+      both(b, ActionId::Haptic, "/user/hand/left/output/haptic", "/user/hand/right/output/haptic");
+    };
     auto poses = [](std::vector<SuggestedBinding>& b) {
       both(b, ActionId::GripPose, "/user/hand/left/input/grip/pose", "/user/hand/right/input/grip/pose");
       both(b, ActionId::AimPose, "/user/hand/left/input/aim/pose", "/user/hand/right/input/aim/pose");
@@ -46,6 +49,7 @@ const std::vector<ProfileBindings>& bindingTable() {
       poses(p.bindings);
       both(p.bindings, ActionId::Select, "/user/hand/left/input/select/click", "/user/hand/right/input/select/click");
       both(p.bindings, ActionId::Menu, "/user/hand/left/input/menu/click", "/user/hand/right/input/menu/click");
+      haptics(p.bindings);
       t.push_back(std::move(p));
     }
     {  // trigger/value (read as a boolean), squeeze/value, thumbstick; menu/click on the left
@@ -58,6 +62,10 @@ const std::vector<ProfileBindings>& bindingTable() {
       both(p.bindings, ActionId::Thumbstick, "/user/hand/left/input/thumbstick", "/user/hand/right/input/thumbstick");
       p.bindings.push_back({ActionId::Menu, "/user/hand/left/input/menu/click"});
       p.bindings.push_back({ActionId::Menu, "/user/hand/right/input/b/click"});
+      // Recentre on the lower face button of each hand: X on the left, A on the right.
+      p.bindings.push_back({ActionId::Recentre, "/user/hand/left/input/x/click"});
+      p.bindings.push_back({ActionId::Recentre, "/user/hand/right/input/a/click"});
+      haptics(p.bindings);
       t.push_back(std::move(p));
     }
     {  // trigger/click, squeeze/value, thumbstick; no menu button: b/click (system is SteamVR's)
@@ -68,6 +76,8 @@ const std::vector<ProfileBindings>& bindingTable() {
            "/user/hand/right/input/squeeze/value");
       both(p.bindings, ActionId::Thumbstick, "/user/hand/left/input/thumbstick", "/user/hand/right/input/thumbstick");
       both(p.bindings, ActionId::Menu, "/user/hand/left/input/b/click", "/user/hand/right/input/b/click");
+      both(p.bindings, ActionId::Recentre, "/user/hand/left/input/a/click", "/user/hand/right/input/a/click");
+      haptics(p.bindings);
       t.push_back(std::move(p));
     }
     {  // trigger/click, squeeze/click (read as 0 or 1), the trackpad as the thumbstick, menu/click
@@ -78,6 +88,10 @@ const std::vector<ProfileBindings>& bindingTable() {
            "/user/hand/right/input/squeeze/click");
       both(p.bindings, ActionId::Thumbstick, "/user/hand/left/input/trackpad", "/user/hand/right/input/trackpad");
       both(p.bindings, ActionId::Menu, "/user/hand/left/input/menu/click", "/user/hand/right/input/menu/click");
+      // The trackpad pressed (the step reads its touch position, so a press in its middle).
+      both(p.bindings, ActionId::Recentre, "/user/hand/left/input/trackpad/click",
+           "/user/hand/right/input/trackpad/click");
+      haptics(p.bindings);
       t.push_back(std::move(p));
     }
     return t;
@@ -105,6 +119,8 @@ ControllerInput::ControllerInput(XrInstance instance) : instance_(instance) {
       {ActionId::Squeeze, "squeeze", "Grab", XR_ACTION_TYPE_FLOAT_INPUT},
       {ActionId::Thumbstick, "thumbstick", "Step size", XR_ACTION_TYPE_VECTOR2F_INPUT},
       {ActionId::Menu, "menu", "Show or hide the panel", XR_ACTION_TYPE_BOOLEAN_INPUT},
+      {ActionId::Recentre, "recentre", "Bring the volume in front of you", XR_ACTION_TYPE_BOOLEAN_INPUT},
+      {ActionId::Haptic, "haptic", "Pulse on select and grab", XR_ACTION_TYPE_VIBRATION_OUTPUT},
   };
   for (const Spec& s : specs) {
     XrActionCreateInfo info{XR_TYPE_ACTION_CREATE_INFO};
@@ -191,6 +207,10 @@ Controllers ControllerInput::read(XrSpace space, XrTime time, const glm::mat4& w
     XrActionStateBoolean menu{XR_TYPE_ACTION_STATE_BOOLEAN};
     VVRT_XR(xrGetActionStateBoolean(session_, &get, &menu));
     s.menu = menu.isActive && menu.currentState;
+    get.action = actions_[std::size_t(ActionId::Recentre)];
+    XrActionStateBoolean recentre{XR_TYPE_ACTION_STATE_BOOLEAN};
+    VVRT_XR(xrGetActionStateBoolean(session_, &get, &recentre));
+    s.recentre = recentre.isActive && recentre.currentState;
     get.action = actions_[std::size_t(ActionId::Squeeze)];
     XrActionStateFloat squeeze{XR_TYPE_ACTION_STATE_FLOAT};
     VVRT_XR(xrGetActionStateFloat(session_, &get, &squeeze));
@@ -215,6 +235,19 @@ Controllers ControllerInput::read(XrSpace space, XrTime time, const glm::mat4& w
     s.aim = transformPose(worldFromSpace, toPose(aim.pose));
   }
   return out;
+}
+
+void ControllerInput::vibrate(int hand, float amplitude, double seconds) {
+  if (session_ == XR_NULL_HANDLE || hand < 0 || hand > 1) return;
+  XrHapticActionInfo info{XR_TYPE_HAPTIC_ACTION_INFO};
+  info.action = actions_[std::size_t(ActionId::Haptic)];
+  info.subactionPath = hands_[std::size_t(hand)];
+  XrHapticVibration vibration{XR_TYPE_HAPTIC_VIBRATION};
+  vibration.amplitude = amplitude;
+  vibration.duration = XrDuration(seconds * 1e9);
+  vibration.frequency = XR_FREQUENCY_UNSPECIFIED;
+  // XR_SESSION_NOT_FOCUSED is a success code: the pulse is dropped, as the spec allows.
+  VVRT_XR(xrApplyHapticFeedback(session_, &info, reinterpret_cast<const XrHapticBaseHeader*>(&vibration)));
 }
 
 std::string ControllerInput::currentProfiles() const {

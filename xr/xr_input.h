@@ -1,6 +1,7 @@
 // The controllers through OpenXR actions (spec §11): one action set "vvrt" with, per hand
 // (subaction paths /user/hand/left and /user/hand/right), the grip and aim poses, select
-// (boolean), squeeze (float), thumbstick (vector2) and menu (boolean); suggested bindings for
+// (boolean), squeeze (float), thumbstick (vector2), menu and recentre (boolean) and a haptic
+// output; suggested bindings for
 // khr/simple_controller, oculus/touch_controller, valve/index_controller and htc/vive_controller
 // (bindingTable() lists them); each frame it syncs the actions and reads each hand into a
 // ControllerState in the scene's world (interaction.h). Owns the action set and the action
@@ -17,7 +18,7 @@
 
 namespace vvrt::xr {
 
-enum class ActionId { GripPose, AimPose, Select, Squeeze, Thumbstick, Menu };
+enum class ActionId { GripPose, AimPose, Select, Squeeze, Thumbstick, Menu, Recentre, Haptic };
 
 struct SuggestedBinding {
   ActionId action;
@@ -48,6 +49,10 @@ class ControllerInput {
   // into the world by worldFromSpace. Not focused (another app has the input): nothing tracked.
   Controllers read(XrSpace space, XrTime time, const glm::mat4& worldFromSpace, bool focused);
 
+  // A vibration on one hand (xrApplyHapticFeedback on the haptic action): `amplitude` 0..1 for
+  // `seconds`, at the runtime's frequency. Nothing without a session.
+  void vibrate(int hand, float amplitude, double seconds);
+
   // "left: /interaction_profiles/oculus/touch_controller, right: none" (logged on change).
   std::string currentProfiles() const;
 
@@ -55,7 +60,7 @@ class ControllerInput {
   XrInstance instance_ = XR_NULL_HANDLE;
   XrSession session_ = XR_NULL_HANDLE;
   XrActionSet set_ = XR_NULL_HANDLE;
-  std::array<XrAction, 6> actions_{};
+  std::array<XrAction, 8> actions_{};
   std::array<XrPath, 2> hands_{};
   std::array<XrSpace, 2> gripSpaces_{}, aimSpaces_{};
 };

@@ -41,18 +41,4 @@ engine::View eyeView(const XrPosef& pose, const XrFovf& fov, glm::ivec2 size, co
   return v;
 }
 
-glm::mat4 worldFromSpace(const Camera& observer, const SpacePlacement& placement) {
-  // 1. Yaw only: the space's −Z along the horizontal part of the observer's view direction.
-  const glm::vec3 toTarget = observer.target - observer.eye;
-  glm::vec3 flat(toTarget.x, 0.0f, toTarget.z);
-  if (glm::length(flat) < 1e-5f) flat = glm::vec3(0, 0, -1);  // looking straight down or up
-  flat = glm::normalize(flat);
-  // 2. The default head at the target's height (a level gaze meets it), distanceFactor of the
-  //    observer's distance away from it, on the observer's side.
-  const glm::vec3 head = observer.target - flat * (glm::length(toTarget) * placement.distanceFactor);
-  const float yaw = std::atan2(-flat.x, -flat.z);  // rotation about +Y taking −Z to `flat`
-  glm::mat4 m = glm::translate(glm::mat4(1.0f), head - glm::vec3(0.0f, placement.eyeHeight, 0.0f));
-  return glm::rotate(m, yaw, glm::vec3(0, 1, 0));
-}
-
 }  // namespace vvrt::xr

@@ -39,16 +39,6 @@ inline constexpr float kEyeFar = 100.0f;
 engine::View eyeView(const XrPosef& pose, const XrFovf& fov, glm::ivec2 size, const glm::mat4& worldFromSpace,
                      float zNear = kEyeNear, float zFar = kEyeFar);
 
-// Where the tracked space lies in the world. A user standing at the stage's origin (or the
-// local space's origin, at the head) looks along −Z; we put that default head on the desktop
-// observer's side of its target, looking the same way turned about the vertical only (the floor
-// stays level), at the target's height (a level gaze meets it) and at `distanceFactor` of the
-// observer's distance (a headset's ~100° field of view needs to stand closer than the desktop's
-// ~40°).
-struct SpacePlacement {
-  float eyeHeight = 1.6f;        // stage: the head's default height above the stage floor; local: 0
-  float distanceFactor = 0.45f;  // of |observer.eye − observer.target|
-};
-glm::mat4 worldFromSpace(const Camera& observer, const SpacePlacement& placement);
+// Where the tracked space lies in the world: room_placement.h.
 
 }  // namespace vvrt::xr

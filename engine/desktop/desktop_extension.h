@@ -53,6 +53,9 @@ class WorldPointerSource {
   // The viewer's head in the world (between the eyes, and where it looks); false before the
   // first located frame.
   virtual bool headPose(glm::vec3& position, glm::vec3& forward) const = 0;
+  // How many pixels of the viewer's eye image one radian covers at its centre (the image width ·
+  // projection[0][0] / 2), so a panel can be placed where its text is legible; 0 when unknown.
+  virtual float eyePixelsPerRadian() const { return 0.0f; }
 };
 
 // What an extension sees of the running window. Valid from attach() to detach().

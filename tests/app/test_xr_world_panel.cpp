@@ -19,6 +19,7 @@
 #include "vvrt/raycast/procedural.h"
 #include "vvrt/tests/xr/xr_app_fixture.h"
 #include "vvrt/ui/desktop_ui_extension.h"
+#include "vvrt/xr/room_placement.h"
 #include "vvrt/xr/xr_extension.h"
 #include "vvrt/xr/xr_math.h"
 
@@ -41,9 +42,11 @@ class XrWorldPanel : public test::XrRuntimeTest {
   // `pixel`, aiming at it; select held over frames 8–10; the menu button pressed at frame 3 when
   // `menu`. 14 frames.
   PanelRun run(const Scene& scene, glm::ivec2 pixel, bool menu) {
-    const glm::mat4 world = worldFromSpace(scene.camera, SpacePlacement{});
+    // Where the app will stand the scene in the room (a pure function of the scene).
+    Scene placed = scene;
+    const glm::mat4 world = placeInRoom(placed, glm::vec3(1.0f), glm::vec3(0, 1, 0), RoomLayout{}, true, true);
     const glm::mat4 stageFromWorld = glm::inverse(world);
-    const glm::vec3 centre = glm::vec3(engine::screenPixelTransform(scene.virtualScreen, pixel.x, pixel.y)[3]);
+    const glm::vec3 centre = glm::vec3(engine::screenPixelTransform(placed.virtualScreen, pixel.x, pixel.y)[3]);
     const glm::vec3 beside = glm::vec3(world * glm::vec4(0.15f, 1.4f, -0.1f, 1.0f));
     const glm::vec3 dirWorld = glm::normalize(centre - beside);
     const glm::vec3 from = centre - 1.5f * dirWorld;  // the panel (0.75 m away) lies between

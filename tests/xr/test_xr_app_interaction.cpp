@@ -16,6 +16,7 @@
 #include "vvrt/raycast/procedural.h"
 #include "vvrt/xr/controller_models.h"
 #include "vvrt/xr/interaction.h"
+#include "vvrt/xr/room_placement.h"
 #include "vvrt/xr/xr_check.h"
 #include "vvrt/xr/xr_input.h"
 #include "vvrt/xr/xr_math.h"
@@ -69,24 +70,142 @@ TEST(XrMath, PoseMatrixIsTheRigidTransformAndEyeViewItsInverse) {
   EXPECT_EQ(v.viewport, glm::ivec4(0, 0, 200, 100));
 }
 
-TEST(XrMath, TheDefaultHeadSeesWhatTheObserverSeesAndTheFloorStaysLevel) {
-  Camera observer;
-  observer.eye = glm::vec3(3, 2, 4);
-  observer.target = glm::vec3(0, 0.5f, 0);
-  const SpacePlacement placement;  // stage: head at 1.6 m
-  const glm::mat4 m = worldFromSpace(observer, placement);
-  const glm::vec3 head = glm::vec3(m * glm::vec4(0, placement.eyeHeight, 0, 1));
-  const glm::vec3 flatDir = glm::normalize(glm::vec3(-3, 0, -4));
-  const glm::vec3 expected =
-      observer.target - flatDir * glm::length(observer.target - observer.eye) * placement.distanceFactor;
-  EXPECT_NEAR(head.y, observer.target.y, 1e-6f) << "a level gaze meets the target";
-  EXPECT_NEAR(glm::distance(head, expected), 0.0f, 1e-5f);
-  // Forward (−Z) is the horizontal part of the observer's view direction; up stays up.
-  const glm::vec3 forward = glm::normalize(glm::vec3(m * glm::vec4(0, 0, -1, 0)));
-  const glm::vec3 flat =
-      glm::normalize(glm::vec3(observer.target.x - observer.eye.x, 0, observer.target.z - observer.eye.z));
-  EXPECT_NEAR(glm::distance(forward, flat), 0.0f, 1e-5f);
-  EXPECT_NEAR(glm::distance(glm::vec3(m * glm::vec4(0, 1, 0, 0)), glm::vec3(0, 1, 0)), 0.0f, 1e-6f);
+void expectNear(glm::vec3 got, glm::vec3 want, float tolerance = 1e-5f) {
+  EXPECT_NEAR(glm::distance(got, want), 0.0f, tolerance)
+      << "got (" << got.x << ", " << got.y << ", " << got.z << "), want (" << want.x << ", " << want.y << ", " << want.z
+      << ")";
+}
+glm::vec3 apply(const glm::mat4& m, glm::vec3 p) { return glm::vec3(m * glm::vec4(p, 1.0f)); }
+glm::vec3 centreOf(const Scene& s) { return apply(s.model.matrix(), glm::vec3(0.0f)); }
+void expectRigid(const glm::mat4& m) {
+  const glm::mat3 r(m);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(glm::length(r[i]), 1.0f, 1e-5f);
+    EXPECT_NEAR(glm::dot(r[i], r[(i + 1) % 3]), 0.0f, 1e-5f);
+  }
+  EXPECT_NEAR(glm::determinant(r), 1.0f, 1e-5f) << "a rotation, not a mirror";
+}
+
+TEST(RoomPlacement, TheVolumeStandsUpright04MTallAt11MHigh06MInFrontOfTheStandingUser) {
+  // The bundled MRI's case: a Z-up scene (its up from the data's RAS orientation), a box
+  // 197 × 233 × 189 mm (extent 0.85 × 1 × 0.81), seen on the desktop from (1.6, 1.9, 1.1).
+  Scene scene;
+  scene.camera = {glm::vec3(1.6f, 1.9f, 1.1f), glm::vec3(0.0f), glm::vec3(0, 0, 1), 26.0f};
+  scene.virtualScreen.camera = {glm::vec3(0.4f, 2.0f, 0.3f), glm::vec3(0.0f), glm::vec3(0, 0, 1), 45.0f};
+  const glm::vec3 extent = glm::vec3(197, 233, 189) / 233.0f, up(0, 0, 1);
+  const Scene before = scene;
+  const RoomLayout room;
+  const glm::mat4 world = placeInRoom(scene, extent, up, room, true, true);
+  expectRigid(world);
+  // Up in the room is the scene's up; the floor is level.
+  expectNear(glm::mat3(world) * glm::vec3(0, 1, 0), up);
+  EXPECT_NEAR(standingHeight(scene.model, extent, up), 0.4f, 1e-5f);
+  // The centre 1.1 m above the stage floor, 0.6 m ahead of the user at the origin.
+  const glm::mat4 stage = glm::inverse(world);
+  expectNear(apply(stage, centreOf(scene)), glm::vec3(0.0f, 1.1f, -0.6f));
+  // Looked at from the desktop observer's side (the level part of its view direction).
+  const glm::vec3 forward = glm::mat3(world) * glm::vec3(0, 0, -1);
+  expectNear(forward, glm::normalize(glm::vec3(-1.6f, -1.9f, 0.0f)));
+  // The virtual camera came along: beside the volume, at the same place relative to it, scaled.
+  const float k = scene.model.scale / before.model.scale;
+  expectNear(scene.virtualScreen.camera.eye - centreOf(scene),
+             k * (before.virtualScreen.camera.eye - centreOf(before)));
+  EXPECT_NEAR(scene.virtualScreen.screenDistance, k * before.virtualScreen.screenDistance, 1e-6f);
+  const glm::vec3 camera = apply(stage, scene.virtualScreen.camera.eye);
+  EXPECT_NEAR(camera.y, 1.1f, 0.15f) << "at about the volume's height";
+  EXPECT_LT(glm::distance(camera, glm::vec3(0.0f, 1.1f, -0.6f)), 1.1f) << "within a step, beside it";
+}
+
+TEST(RoomPlacement, SeatedTheVolumeIs06MAheadOfAndALittleBelowTheHead) {
+  Scene scene;
+  const glm::mat4 world = placeInRoom(scene, glm::vec3(1.0f), glm::vec3(0, 1, 0), RoomLayout{}, false, true);
+  expectRigid(world);
+  expectNear(apply(glm::inverse(world), centreOf(scene)), glm::vec3(0.0f, -0.15f, -0.6f));
+  EXPECT_NEAR(floorHeight(RoomLayout{}, false), -1.2f, 1e-6f);
+  EXPECT_NEAR(floorHeight(RoomLayout{}, true), 0.0f, 1e-6f);
+  // Without fitting the scene keeps its size.
+  Scene kept;
+  (void)placeInRoom(kept, glm::vec3(1.0f), glm::vec3(0, 1, 0), RoomLayout{}, true, false);
+  EXPECT_EQ(kept.model.scale, 1.0f);
+}
+
+TEST(RoomPlacement, FittingScalesTheWholeTeachingSceneAboutTheVolumesCentre) {
+  Scene scene;
+  scene.model.translation = glm::vec3(0.3f, -0.2f, 0.1f);
+  scene.model.rotationDegrees = glm::vec3(0, 0, 90);  // the box's x now stands along y
+  scene.render.clipPlanes = {{glm::vec3(1, 0, 0), 0.35f}};
+  scene.render.clipBox = ClipBox{glm::vec3(0.0f, -0.5f, -0.3f), glm::vec3(0.5f, 0.2f, 0.4f), glm::vec3(0.0f)};
+  scene.render.pointLight = glm::vec3(2, 2, 2);
+  const Scene before = scene;
+  const glm::vec3 extent(1.0f, 0.5f, 0.25f), up(0, 1, 0);
+  EXPECT_NEAR(standingHeight(scene.model, extent, up), 1.0f, 1e-5f) << "x (1.0) stands up after the turn";
+  fitToHeight(scene, extent, up, 0.4f);
+  EXPECT_NEAR(standingHeight(scene.model, extent, up), 0.4f, 1e-5f);
+  const float k = 0.4f;
+  EXPECT_NEAR(scene.model.scale, k, 1e-6f);
+  expectNear(centreOf(scene), centreOf(before));
+  const glm::vec3 c = centreOf(before);
+  const auto scaled = [&](glm::vec3 p) { return c + k * (p - c); };
+  expectNear(scene.virtualScreen.camera.eye, scaled(before.virtualScreen.camera.eye));
+  expectNear(scene.virtualScreen.camera.target, scaled(before.virtualScreen.camera.target));
+  expectNear(*scene.render.pointLight, scaled(*before.render.pointLight));
+  expectNear(scene.render.clipBox->min, scaled(before.render.clipBox->min));
+  // A point on the old clip plane, scaled, lies on the new one: the cut stays where it was on
+  // the volume.
+  const glm::vec3 onPlane(0.35f, 0.7f, -0.2f);
+  EXPECT_NEAR(glm::dot(scene.render.clipPlanes[0].normal, scaled(onPlane)), scene.render.clipPlanes[0].offset, 1e-5f);
+  // Nothing to fit: unchanged.
+  Scene same = before;
+  fitToHeight(same, extent, up, 0.0f);
+  EXPECT_EQ(same.model.scale, before.model.scale);
+}
+
+TEST(RoomPlacement, RecentringPutsTheVolumeAheadOfWhereTheHeadIsAndLooks) {
+  const RoomLayout room;
+  // The user walked to (0.5, 1.7, 0.3) and turned to look along +X, a little down.
+  const glm::vec3 head(0.5f, 1.7f, 0.3f), look = glm::normalize(glm::vec3(1.0f, -0.3f, 0.0f));
+  const RoomAnchor standing = anchorAhead(room, true, head, look);
+  expectNear(standing.centre, glm::vec3(1.1f, 1.1f, 0.3f));
+  expectNear(standing.facing, glm::vec3(1, 0, 0));
+  const RoomAnchor seated = anchorAhead(room, false, head, look);
+  EXPECT_NEAR(seated.centre.y, 1.7f - 0.15f, 1e-6f);
+  // The space is placed so that this anchor lands on the volume, seen from the same side as before.
+  const glm::vec3 centre(0.2f, 0.1f, -0.3f), up(0, 0, 1), facing = glm::normalize(glm::vec3(-1, -1, 0));
+  const glm::mat4 world = worldFromSpace(centre, up, facing, standing);
+  expectRigid(world);
+  expectNear(apply(world, standing.centre), centre);
+  expectNear(glm::mat3(world) * standing.facing, facing);
+  expectNear(glm::mat3(world) * glm::vec3(0, 1, 0), up);
+}
+
+TEST(RoomPlacement, TheFloorIsAtTheSpacesFloorAndThePlinthReachesFromItToTheBox) {
+  Scene scene;
+  const RoomLayout room;
+  const glm::vec3 extent(1.0f);
+  const glm::mat4 world = placeInRoom(scene, extent, glm::vec3(0, 1, 0), room, true, true);
+  engine::GeometryList out;
+  appendRoom(world, 0.0f, scene.model, extent, room, out);
+  ASSERT_EQ(out.grids.size(), 1u);
+  ASSERT_EQ(out.boxes.size(), 1u);
+  const glm::mat4 stage = glm::inverse(world);
+  // The grid at the stage's floor (y = 0), level, 4 m across, under the volume.
+  const glm::vec3 gridCentre = apply(stage, glm::vec3(out.grids[0].transform[3]));
+  EXPECT_NEAR(gridCentre.y, 0.0f, 1e-5f);
+  EXPECT_NEAR(gridCentre.z, -0.6f, 1e-5f);
+  EXPECT_NEAR(glm::length(glm::vec3(out.grids[0].transform[0])), 2.0f, 1e-5f);
+  // The plinth: its bottom on the floor, its top just under the box (centre 1.1 − 0.2 = 0.9 m).
+  const glm::mat4 plinth = stage * out.boxes[0].transform;
+  const float bottom = apply(plinth, glm::vec3(0, -1, 0)).y, top = apply(plinth, glm::vec3(0, 1, 0)).y;
+  EXPECT_NEAR(bottom, 0.0f, 1e-4f);
+  EXPECT_NEAR(top, 0.9f, 0.005f);
+  EXPECT_LT(top, 0.9f) << "below the box, not into it";
+  EXPECT_LE(glm::length(glm::vec3(plinth[0])), 0.5f * room.plinthSide + 1e-5f);
+  // A box that reaches the floor stands on nothing.
+  Scene big;
+  big.model.translation = apply(world, glm::vec3(0.0f, 0.2f, -0.6f));
+  engine::GeometryList none;
+  appendRoom(world, 0.0f, big.model, extent, room, none);
+  EXPECT_TRUE(none.boxes.empty());
 }
 
 TEST(XrCheck, AFailureNamesTheCallTheResultAndWhere) {
@@ -106,11 +225,14 @@ TEST(XrCheck, AFailureNamesTheCallTheResultAndWhere) {
 
 TEST(XrBindings, EveryProfileBindsPosesAndSelectForBothHandsAndOnlyItsOwnComponents) {
   for (const ProfileBindings& p : bindingTable()) {
-    int poses = 0, selects = 0;
+    int poses = 0, selects = 0, haptics = 0, recentres = 0;
     for (const SuggestedBinding& b : p.bindings) {
       const std::string path = b.path;
-      EXPECT_TRUE(path.rfind("/user/hand/left/input/", 0) == 0 || path.rfind("/user/hand/right/input/", 0) == 0)
+      const std::string kind = b.action == ActionId::Haptic ? "/output/" : "/input/";
+      EXPECT_TRUE(path.rfind("/user/hand/left" + kind, 0) == 0 || path.rfind("/user/hand/right" + kind, 0) == 0)
           << path;
+      haptics += b.action == ActionId::Haptic;
+      recentres += b.action == ActionId::Recentre;
       poses += b.action == ActionId::GripPose || b.action == ActionId::AimPose;
       selects += b.action == ActionId::Select;
       // Components the spec does not list for the profile (§6.4).
@@ -130,6 +252,10 @@ TEST(XrBindings, EveryProfileBindsPosesAndSelectForBothHandsAndOnlyItsOwnCompone
     }
     EXPECT_EQ(poses, 4) << p.profile;
     EXPECT_EQ(selects, 2) << p.profile;
+    EXPECT_EQ(haptics, 2) << p.profile << ": a pulse on select and grab, either hand";
+    // Recentre on a button of each hand, but on the simple controller (select and menu only: the
+    // key C does it).
+    EXPECT_EQ(recentres, std::string(p.profile).find("simple") != std::string::npos ? 0 : 2) << p.profile;
   }
   EXPECT_EQ(bindingTable().size(), 4u);
 }
@@ -340,6 +466,47 @@ TEST(Interaction, MenuTogglesThePanelOncePerPressAndPointersFollowTheAim) {
   EXPECT_TRUE(p.active);
   EXPECT_LT(glm::distance(p.direction, glm::vec3(1, 0, 0)), 1e-5f);
   EXPECT_FALSE(interaction.pointers()[kRightHand].active);
+}
+
+TEST(Interaction, AGrabAndAPickAreFeltOnceOnTheirHandAndRecentreFiresOncePerPress) {
+  engine::LiveScene scene = smallScene();
+  Interaction interaction;
+  Controllers c{};
+  c[kRightHand] = handAt(glm::vec3(0.3f, 0.2f, 0.5f));  // away from the virtual camera
+  c[kRightHand].squeeze = 1.0f;
+  interaction.update(c, 0.01, scene);
+  ASSERT_EQ(interaction.pulses().size(), 1u) << "the grab starts: one pulse";
+  EXPECT_EQ(interaction.pulses()[0].hand, int(kRightHand));
+  EXPECT_FLOAT_EQ(interaction.pulses()[0].amplitude, interaction.settings().grabPulse.amplitude);
+  interaction.update(c, 0.01, scene);
+  EXPECT_TRUE(interaction.pulses().empty()) << "held: no more";
+  c[kRightHand].squeeze = 0.0f;
+
+  // A select on a pixel: a lighter pulse on the left hand; a select at nothing: none.
+  const VirtualScreen& screen = scene.session.scene().virtualScreen;
+  const glm::vec3 centre = glm::vec3(engine::screenPixelTransform(screen, 1, 1)[3]);
+  const glm::vec3 from = centre + glm::vec3(-0.5f, 0.2f, -0.3f);
+  scene.sceneOptions.showSamples = false;
+  c[kLeftHand] = handAt(from, lookingAlong(centre - from));
+  c[kLeftHand].select = true;
+  interaction.update(c, 0.01, scene);
+  ASSERT_EQ(interaction.pulses().size(), 1u);
+  EXPECT_EQ(interaction.pulses()[0].hand, int(kLeftHand));
+  EXPECT_FLOAT_EQ(interaction.pulses()[0].amplitude, interaction.settings().selectPulse.amplitude);
+  c[kLeftHand].select = false;
+  interaction.update(c, 0.01, scene);
+  c[kLeftHand] = handAt(from, lookingAlong(from - centre));  // away from the screen
+  c[kLeftHand].select = true;
+  interaction.update(c, 0.01, scene);
+  EXPECT_TRUE(interaction.pulses().empty()) << "a select that hits nothing is not felt";
+
+  // Recentre: on the press of either hand, once.
+  EXPECT_FALSE(interaction.recentreRequested());
+  c[kRightHand].recentre = true;
+  interaction.update(c, 0.01, scene);
+  EXPECT_TRUE(interaction.recentreRequested());
+  interaction.update(c, 0.01, scene);
+  EXPECT_FALSE(interaction.recentreRequested()) << "held: not again";
 }
 
 TEST(ControllerModels, EachTrackedHandGetsABodyAndAnAimRayAndTheHeadsetAFrustumPerEye) {

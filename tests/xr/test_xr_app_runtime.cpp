@@ -25,6 +25,7 @@
 #include "vvrt/raycast/image.h"
 #include "vvrt/raycast/procedural.h"
 #include "vvrt/tests/xr/xr_app_fixture.h"
+#include "vvrt/xr/room_placement.h"
 #include "vvrt/xr/xr_extension.h"
 #include "vvrt/xr/xr_math.h"
 
@@ -114,15 +115,24 @@ TEST_F(XrApp, EachEyesSubmittedImageEqualsTheEnginesRenderOfThatEyesPose) {
   EXPECT_EQ(run.status.debugErrors, 0u);
   EXPECT_TRUE(validationErrors().empty());
 
-  // The reference: the same scene offscreen (OSMesa), the same live-view filter, the pose and
-  // field of view the runtime logged, placed in the world as the app placed its space.
+  // The reference: the same scene offscreen (OSMesa), as the app stood it in the room (fitted to
+  // its height, on its plinth and floor, the teaching grid hidden), the same live-view filter,
+  // the pose and field of view the runtime logged, placed in the world as the app placed its space.
   std::string error;
   auto context = gl::createContext(gl::ContextKind::OSMesa, {96, 80}, "reference", error);
   ASSERT_TRUE(context) << error;
   engine::FrameRenderer renderer;
   renderer.volume().setFilter(engine::VolumeFilter::Hardware);
-  engine::LiveScene live(scene, sphereVolume());
+  Scene placed = scene;
+  placed.model = run.status.model;
+  placed.virtualScreen = run.status.virtualScreen;
+  engine::LiveScene live(placed, sphereVolume());
   live.animation.setSettings({false});
+  live.sceneOptions.showGrid = false;
+  const RoomLayout room;
+  appendRoom(run.status.worldFromSpace, floorHeight(room, run.status.info.stage), placed.model, glm::vec3(1.0f), room,
+             live.extraGeometry);
+  EXPECT_NEAR(run.status.model.scale, 0.4f, 1e-5f) << "the 1 m sphere box stands 0.4 m tall";
   gl::Framebuffer target({96, 80});
   ASSERT_TRUE(target.ready()) << target.error();
   int compared = 0, worst = 0;
@@ -208,7 +218,19 @@ TEST_F(XrApp, AScriptedGrabRotatesTheVolumeByTheScriptedAngle) {
   EXPECT_NEAR(angle, 90.0f, 0.5f) << "rotation " << run.status.model.rotationDegrees.x << ", "
                                   << run.status.model.rotationDegrees.y << ", " << run.status.model.rotationDegrees.z;
   EXPECT_GT(axis.y, 0.999f) << "about the vertical";
-  EXPECT_NEAR(run.status.model.scale, 1.0f, 1e-5f);
+  EXPECT_NEAR(run.status.model.scale, 0.4f, 1e-5f) << "the room's size (0.4 m), not changed by a one-hand grab";
+  // The grab was felt: one pulse on the right hand, in the frame the squeeze arrived.
+  int pulses = 0;
+  for (const json& f : test::readFrames(dir_ / "dump")) {
+    for (const json& h : f.value("haptics", json::array())) {
+      EXPECT_EQ(h["subaction"], "/user/hand/right") << h.dump();
+      EXPECT_NEAR(h["amplitude"].get<double>(), 0.6, 1e-6) << h.dump();
+      EXPECT_GT(h["duration"].get<double>(), 0.0) << h.dump();
+      ++pulses;
+    }
+  }
+  EXPECT_EQ(pulses, 1) << "one grab, one pulse";
+  EXPECT_EQ(run.status.hapticPulses, 1u);
   EXPECT_TRUE(validationErrors().empty());
 }
 
@@ -216,10 +238,11 @@ TEST_F(XrApp, AScriptedAimAndSelectOnAVirtualScreenPixelSelectsThatPixel) {
   const Scene scene = sphereScene();
   // Where the app will put the stage (a pure function of the observer camera), and the pixel's
   // centre on the virtual screen: aim at it from beside the head.
-  const glm::mat4 world = worldFromSpace(scene.camera, SpacePlacement{});
+  Scene placed = scene;
+  const glm::mat4 world = placeInRoom(placed, glm::vec3(1.0f), glm::vec3(0, 1, 0), RoomLayout{}, true, true);
   const glm::mat4 stageFromWorld = glm::inverse(world);
   const glm::ivec2 pixel(2, 1);
-  const glm::vec3 centre = glm::vec3(engine::screenPixelTransform(scene.virtualScreen, pixel.x, pixel.y)[3]);
+  const glm::vec3 centre = glm::vec3(engine::screenPixelTransform(placed.virtualScreen, pixel.x, pixel.y)[3]);
   const glm::vec3 from = glm::vec3(world * glm::vec4(0.15f, 1.4f, -0.1f, 1.0f));
   const glm::vec3 direction = glm::vec3(stageFromWorld * glm::vec4(glm::normalize(centre - from), 0.0f));
   const glm::quat aim = glm::rotation(glm::vec3(0, 0, -1), glm::normalize(direction));
@@ -234,6 +257,85 @@ TEST_F(XrApp, AScriptedAimAndSelectOnAVirtualScreenPixelSelectsThatPixel) {
   ASSERT_TRUE(run.status.everRan);
   ASSERT_TRUE(run.status.selectedPixel) << "nothing selected";
   EXPECT_EQ(*run.status.selectedPixel, pixel);
+  // The select was felt: a short light pulse on the right hand, once.
+  int pulses = 0;
+  for (const json& f : test::readFrames(dir_ / "dump")) {
+    for (const json& h : f.value("haptics", json::array())) {
+      EXPECT_EQ(h["subaction"], "/user/hand/right") << h.dump();
+      EXPECT_EQ(h["action"], "haptic") << h.dump();
+      EXPECT_NEAR(h["amplitude"].get<double>(), 0.35, 1e-6) << h.dump();
+      ++pulses;
+    }
+  }
+  EXPECT_EQ(pulses, 1);
+  EXPECT_TRUE(validationErrors().empty());
+}
+
+TEST_F(XrApp, AZUpVolumeStandsUprightOnAPlinthAndRecentreBringsItInFrontOfTheTurnedHead) {
+  // A Z-up scene (as the bundled MRI's data makes it). The user stands at the stage's origin,
+  // then walks to (1, 1.6, 0.5) turning to look along −X, and presses A (Touch: recentre).
+  Scene scene = sphereScene();
+  scene.up = glm::vec3(0, 0, 1);
+  scene.camera = {glm::vec3(1.6f, 1.9f, 1.1f), glm::vec3(0.0f), glm::vec3(0, 0, 1), 30.0f};
+  scene.virtualScreen.camera = {glm::vec3(0.4f, 2.0f, 0.3f), glm::vec3(0.0f), glm::vec3(0, 0, 1), 45.0f};
+  const glm::quat left = glm::angleAxis(glm::radians(90.0f), glm::vec3(0, 1, 0));
+  const glm::vec3 walked(1.0f, 1.6f, 0.5f);
+  auto right = [&](bool a, glm::vec3 head) {
+    const glm::vec3 at = head + glm::vec3(0.2f, -0.4f, -0.2f);
+    return json{{"grip", pose(at)}, {"aim", pose(at)}, {"a", a}};
+  };
+  useScript({{"interaction_profile", "/interaction_profiles/oculus/touch_controller"},
+             {"view", {{"size", {128, 128}}}},
+             {"keyframes",
+              {{{"frame", 0}, {"head", pose({0, 1.6f, 0})}, {"left", noHands()}, {"right", right(false, {0, 1.6f, 0})}},
+               {{"frame", 5}, {"head", pose({0, 1.6f, 0})}, {"right", right(false, {0, 1.6f, 0})}},
+               {{"frame", 10}, {"head", pose(walked, left)}, {"right", right(false, walked)}},
+               {{"frame", 14}, {"right", right(true, walked)}},
+               {{"frame", 16}, {"right", right(false, walked)}}}}});
+  Scene placed = scene;
+  const glm::mat4 before = placeInRoom(placed, glm::vec3(1.0f), glm::vec3(0, 0, 1), RoomLayout{}, true, true);
+  const HeadsetRun run = runHeadset(scene, 20);
+  ASSERT_TRUE(run.status.everRan) << (run.status.messages.empty() ? "" : run.status.messages.back());
+  EXPECT_EQ(run.status.recentres, 1u);
+  const glm::mat4& world = run.status.worldFromSpace;
+  // Upright: the stage's vertical is the scene's +Z, before and after.
+  EXPECT_LT(glm::distance(glm::mat3(before) * glm::vec3(0, 1, 0), glm::vec3(0, 0, 1)), 1e-5f);
+  EXPECT_LT(glm::distance(glm::mat3(world) * glm::vec3(0, 1, 0), glm::vec3(0, 0, 1)), 1e-5f);
+  EXPECT_NEAR(run.status.model.scale, 0.4f, 1e-5f);
+  // Recentred: 0.6 m ahead of where the head now looks, at the plinth's 1.1 m.
+  const glm::vec3 centre = glm::vec3(glm::inverse(world) * glm::vec4(run.status.model.translation, 1.0f));
+  EXPECT_LT(glm::distance(centre, glm::vec3(0.4f, 1.1f, 0.5f)), 1e-3f)
+      << "(" << centre.x << ", " << centre.y << ", " << centre.z << ")";
+  // Seen from the side it was first seen from: the stage's facing maps to the same world direction.
+  const glm::vec3 facingBefore = glm::mat3(before) * glm::vec3(0, 0, -1);
+  const glm::vec3 facingAfter = glm::mat3(world) * glm::vec3(-1, 0, 0);
+  EXPECT_LT(glm::distance(facingBefore, facingAfter), 1e-4f);
+  // The last eye image shows it where that eye's view puts its centre (0.5 m below the eyes,
+  // ~40° down: the lower middle of the picture), not background.
+  const std::vector<json> log = test::readFrames(dir_ / "dump");
+  ASSERT_FALSE(log.empty());
+  const json& last = log.back();
+  ASSERT_FALSE(last["layers"].empty()) << last.dump();
+  const json& v = last["layers"][0]["views"][0];
+  XrPosef p{};
+  p.orientation = {v["pose"]["orientation"][0], v["pose"]["orientation"][1], v["pose"]["orientation"][2],
+                   v["pose"]["orientation"][3]};
+  p.position = {v["pose"]["position"][0], v["pose"]["position"][1], v["pose"]["position"][2]};
+  const XrFovf fov{v["fov"]["left"], v["fov"]["right"], v["fov"]["up"], v["fov"]["down"]};
+  const engine::View eye = eyeView(p, fov, {128, 128}, world);
+  const glm::vec4 clip = eye.projection * eye.view * glm::vec4(run.status.model.translation, 1.0f);
+  const glm::vec2 ndc = glm::vec2(clip) / clip.w;
+  ASSERT_LT(std::abs(ndc.x), 0.2f) << "the volume is in front, left-right";
+  ASSERT_LT(std::abs(ndc.y), 1.0f) << "the volume is in the picture";
+  int w = 0, h = 0;
+  const std::vector<std::uint8_t> image = readPngRgb8((dir_ / "dump" / v["image"].get<std::string>()).string(), w, h);
+  ASSERT_EQ(w, 128);
+  const int px = int((ndc.x * 0.5f + 0.5f) * float(w)), py = int((0.5f - ndc.y * 0.5f) * float(h));  // top row first
+  const std::size_t at = (std::size_t(py) * std::size_t(w) + std::size_t(px)) * 3;
+  const glm::vec3 bg = scene.render.background * 255.0f;
+  const float d =
+      std::abs(float(image[at]) - bg.x) + std::abs(float(image[at + 1]) - bg.y) + std::abs(float(image[at + 2]) - bg.z);
+  EXPECT_GT(d, 30.0f) << "pixel (" << px << ", " << py << ") of " << v["image"] << " is background";
   EXPECT_TRUE(validationErrors().empty());
 }
 

@@ -1,0 +1,113 @@
+// The room: the scene upright and room-sized, the plinth and the floor (room_placement.h).
+#include "vvrt/xr/room_placement.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "vvrt/raycast/up_axis.h"
+
+namespace vvrt::xr {
+
+namespace {
+glm::vec3 level(glm::vec3 v, glm::vec3 up, glm::vec3 fallback) {
+  const glm::vec3 flat = v - glm::dot(v, up) * up;
+  return glm::length(flat) > 1e-5f ? glm::normalize(flat) : fallback;
+}
+glm::vec3 centreOf(const ModelTransform& model) { return glm::vec3(model.matrix() * glm::vec4(0, 0, 0, 1)); }
+}  // namespace
+
+RoomAnchor defaultAnchor(const RoomLayout& layout, bool stage) {
+  RoomAnchor a;
+  a.centre = glm::vec3(0.0f, stage ? layout.standingHeight : -layout.seatedBelowHead, -layout.distance);
+  return a;
+}
+
+RoomAnchor anchorAhead(const RoomLayout& layout, bool stage, glm::vec3 headPosition, glm::vec3 headForward) {
+  RoomAnchor a;
+  a.facing = level(headForward, glm::vec3(0, 1, 0), glm::vec3(0, 0, -1));
+  a.centre = headPosition + layout.distance * a.facing;
+  a.centre.y = stage ? layout.standingHeight : headPosition.y - layout.seatedBelowHead;
+  return a;
+}
+
+float floorHeight(const RoomLayout& layout, bool stage) { return stage ? 0.0f : -layout.seatedHeadHeight; }
+
+float standingHeight(const ModelTransform& model, glm::vec3 extent, glm::vec3 up) {
+  // The box's half axes in the world; its extent along up is the sum of their projections.
+  const glm::mat3 m(model.matrix());
+  float h = 0.0f;
+  for (int i = 0; i < 3; ++i) h += std::abs(glm::dot(m[i] * extent[i], up));
+  return h;
+}
+
+void fitToHeight(Scene& scene, glm::vec3 extent, glm::vec3 up, float height) {
+  const float now = standingHeight(scene.model, extent, up);
+  if (!(height > 0.0f) || !(now > 0.0f)) return;
+  const float k = height / now;
+  const glm::vec3 c = centreOf(scene.model);
+  const auto about = [&](glm::vec3 p) { return c + k * (p - c); };
+  scene.model.scale *= k;
+  VirtualScreen& vs = scene.virtualScreen;
+  vs.camera.eye = about(vs.camera.eye);
+  vs.camera.target = about(vs.camera.target);
+  vs.screenDistance *= k;
+  RenderSettings& r = scene.render;
+  for (ClipPlane& p : r.clipPlanes) p.offset = glm::dot(p.normal, c) + k * (p.offset - glm::dot(p.normal, c));
+  if (r.clipBox) {
+    r.clipBox->min = about(r.clipBox->min);
+    r.clipBox->max = about(r.clipBox->max);
+  }
+  if (r.pointLight) r.pointLight = about(*r.pointLight);
+}
+
+glm::vec3 levelFacing(const Camera& observer, glm::vec3 up) {
+  // Looking straight down or up: any level direction (the frame's first axis) will do.
+  return level(observer.target - observer.eye, up, upFrame(up)[2] * -1.0f);
+}
+
+glm::mat4 worldFromSpace(glm::vec3 centreWorld, glm::vec3 up, glm::vec3 facingWorld, const RoomAnchor& anchor) {
+  // Two right-handed frames (right, up, back), one in each space; the rotation takes the
+  // space's onto the world's, then the anchor's centre onto the volume's.
+  const auto frame = [](glm::vec3 u, glm::vec3 facing) {
+    const glm::vec3 back = -facing;
+    return glm::mat3(glm::cross(u, back), u, back);
+  };
+  const glm::vec3 u = glm::normalize(up);
+  const glm::mat3 world = frame(u, level(facingWorld, u, upFrame(u)[2] * -1.0f));
+  const glm::mat3 space = frame(glm::vec3(0, 1, 0), level(anchor.facing, glm::vec3(0, 1, 0), glm::vec3(0, 0, -1)));
+  const glm::mat3 rotation = world * glm::transpose(space);
+  glm::mat4 m(rotation);
+  m[3] = glm::vec4(centreWorld - rotation * anchor.centre, 1.0f);
+  return m;
+}
+
+glm::mat4 placeInRoom(Scene& scene, glm::vec3 extent, glm::vec3 up, const RoomLayout& layout, bool stage, bool fit) {
+  if (fit) fitToHeight(scene, extent, up, layout.volumeHeight);
+  return worldFromSpace(centreOf(scene.model), up, levelFacing(scene.camera, up), defaultAnchor(layout, stage));
+}
+
+void appendRoom(const glm::mat4& worldFromSpace, float floorY, const ModelTransform& model, glm::vec3 extent,
+                const RoomLayout& layout, engine::GeometryList& out) {
+  // The space's axes in the world: x and z span the floor, y is up.
+  const glm::vec3 x(worldFromSpace[0]), up(worldFromSpace[1]), z(worldFromSpace[2]);
+  const glm::vec3 floorPoint(worldFromSpace * glm::vec4(0.0f, floorY, 0.0f, 1.0f));
+  const glm::vec3 centre = centreOf(model);
+  // The floor, centred under the volume.
+  const glm::vec3 under = centre - glm::dot(centre - floorPoint, up) * up;
+  const float half = layout.floorHalfSize;
+  out.grids.push_back(
+      {glm::mat4(glm::vec4(x * half, 0.0f), glm::vec4(up, 0.0f), glm::vec4(z * half, 0.0f), glm::vec4(under, 1.0f)),
+       layout.floorColour});
+  // The plinth: from the floor to the box's lowest point (a few mm below, so they do not fight).
+  const float bottom = glm::dot(centre - under, up) - 0.5f * standingHeight(model, extent, up) - 0.003f;
+  if (bottom <= 0.01f) return;  // the box reaches the floor (or below): nothing to stand on
+  const float footprint = std::min(extent.x, std::min(extent.y, extent.z)) * model.scale;
+  const float side = 0.5f * std::min(layout.plinthSide, std::max(0.05f, footprint));
+  out.boxes.push_back({glm::mat4(glm::vec4(x * side, 0.0f), glm::vec4(up * (0.5f * bottom), 0.0f),
+                                 glm::vec4(z * side, 0.0f), glm::vec4(under + up * (0.5f * bottom), 1.0f)),
+                       layout.plinthColour});
+}
+
+}  // namespace vvrt::xr
