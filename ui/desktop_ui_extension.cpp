@@ -126,9 +126,18 @@ void DesktopUiExtension::updateWorldPanel(engine::DesktopContext& ctx) {
     worldUi_ = std::make_unique<TeachingUi>(o);
   }
   if (!worldPanelShown_) {
-    // Shown again: in front of the viewer, at a comfortable reading distance.
+    // Shown again: in front of the gaze, upright in the room (the scene's up), at the distance
+    // where its glyphs cover ~14 pixels of the eye's image (within arm's reach: 0.4–1 m).
     glm::vec3 head{0.0f}, forward{0.0f, 0.0f, -1.0f};
-    if (source->headPose(head, forward)) worldPanel_->placeInFront(head, forward, 0.75f);
+    const float perRadian = source->eyePixelsPerRadian();
+    const float distance = worldPanel_->readingDistance(perRadian);
+    if (source->headPose(head, forward)) worldPanel_->placeInFront(head, forward, distance, ctx.scene.session.up());
+    if (perRadian > 0.0f && !glyphSizeSaid_) {
+      glyphSizeSaid_ = true;
+      std::cerr << "vvrt: the VR panel " << distance << " m ahead: its glyphs (" << worldPanel_->glyphTexels()
+                << " texels) cover " << worldPanel_->glyphEyePixels(distance, perRadian) << " pixels of the eye's "
+                << perRadian << " per radian\n";
+    }
     worldPanelShown_ = true;
   }
   // The pointing hand: the right one when it is tracked, else the left; its select and squeeze

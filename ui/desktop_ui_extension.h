@@ -49,6 +49,7 @@ class DesktopUiExtension final : public engine::DesktopExtension {
   std::unique_ptr<TeachingUi> worldUi_;  // its own panel state; the same LiveScene
   bool worldPanelShown_ = false;
   bool worldPanelFailed_ = false;
+  bool glyphSizeSaid_ = false;  // the panel's legibility, said once on stderr
 };
 
 }  // namespace vvrt::ui

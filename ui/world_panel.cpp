@@ -2,7 +2,10 @@
 
 #include <glad/gl.h>
 
+#include <algorithm>
 #include <cmath>
+
+#include <imgui.h>
 
 namespace vvrt::ui {
 
@@ -17,18 +20,40 @@ std::unique_ptr<WorldPanel> WorldPanel::create(glm::ivec2 pixels, glm::vec2 size
   }
   p->layer_ = ImGuiLayer::createHeadless(error);
   if (!p->layer_) return nullptr;
+  p->layer_->makeCurrent();
+  ImGuiIO& io = ImGui::GetIO();
+  // A cursor drawn into the texture where the pointer meets the quad: in a headset there is no
+  // system cursor, and the aim ray alone does not say which widget it is on.
+  io.MouseDrawCursor = true;
+  // The font's size as loaded (ImFont::FontSize is set only once the atlas is built).
+  if (io.Fonts->ConfigData.Size > 0 && io.Fonts->ConfigData[0].SizePixels > 0.0f)
+    p->glyphTexels_ = io.Fonts->ConfigData[0].SizePixels;
   return p;
 }
 
 WorldPanel::~WorldPanel() = default;
 
-void WorldPanel::placeInFront(glm::vec3 eye, glm::vec3 forward, float distance) {
+float WorldPanel::glyphEyePixels(float distance, float eyePixelsPerRadian) const {
+  const float texel = sizeWorld_.x / float(std::max(1, pixels_.x));  // metres
+  return glyphTexels_ * texel / std::max(distance, 1e-3f) * eyePixelsPerRadian;
+}
+
+float WorldPanel::readingDistance(float eyePixelsPerRadian, float targetPixels, float minDistance,
+                                  float maxDistance) const {
+  if (!(eyePixelsPerRadian > 0.0f)) return 0.75f;  // no eye known: arm's length
+  const float texel = sizeWorld_.x / float(std::max(1, pixels_.x));
+  return std::clamp(glyphTexels_ * texel * eyePixelsPerRadian / targetPixels, minDistance, maxDistance);
+}
+
+void WorldPanel::placeInFront(glm::vec3 eye, glm::vec3 forward, float distance, glm::vec3 worldUp) {
   // Centred where the viewer looks, facing them, its top edge level (no roll).
+  up_ = glm::length(worldUp) > 1e-6f ? glm::normalize(worldUp) : glm::vec3(0, 1, 0);
   glm::vec3 f = glm::length(forward) > 1e-6f ? glm::normalize(forward) : glm::vec3(0, 0, -1);
   const glm::vec3 centre = eye + f * distance;
   const glm::vec3 normal = -f;
-  glm::vec3 right = glm::cross(glm::vec3(0, 1, 0), normal);
-  if (glm::length(right) < 1e-4f) right = glm::vec3(1, 0, 0);  // looking straight up or down
+  glm::vec3 right = glm::cross(up_, normal);
+  if (glm::length(right) < 1e-4f) right = glm::cross(up_, glm::vec3(pose_[2]));  // looking straight up or down
+  if (glm::length(right) < 1e-4f) right = glm::vec3(1, 0, 0);
   right = glm::normalize(right);
   const glm::vec3 up = glm::cross(normal, right);
   pose_ = glm::mat4(glm::vec4(right, 0), glm::vec4(up, 0), glm::vec4(normal, 0), glm::vec4(centre, 1));
@@ -74,9 +99,9 @@ PanelPointerHit WorldPanel::pointer(glm::vec3 origin, glm::vec3 direction, bool 
   if (grabbed_) {
     const glm::vec3 held = origin + grabDistance_ * direction;
     glm::vec3 normal = origin - held;
-    normal.y = 0;
+    normal -= glm::dot(normal, up_) * up_;  // level: it turns about the room's vertical only
     normal = glm::length(normal) > 1e-6f ? glm::normalize(normal) : glm::vec3(pose_[2]);
-    const glm::vec3 up(0, 1, 0), right = glm::normalize(glm::cross(up, normal));
+    const glm::vec3 up = up_, right = glm::normalize(glm::cross(up, normal));
     const glm::vec3 centre = held - grabLocal_.x * right - grabLocal_.y * up;
     pose_ = glm::mat4(glm::vec4(right, 0), glm::vec4(up, 0), glm::vec4(normal, 0), glm::vec4(centre, 1));
     hit = intersect(origin, direction);

@@ -38,8 +38,19 @@ class WorldPanel {
   // centre; the axes unit length (the size is separate).
   const glm::mat4& pose() const { return pose_; }
   // Places the quad `distance` in front of a viewer at `eye` looking along `forward`: centred on
-  // the gaze, facing the viewer, its top edge level.
-  void placeInFront(glm::vec3 eye, glm::vec3 forward, float distance);
+  // the gaze, facing the viewer, its top edge level under `up` (the room's vertical: the
+  // scene's up, up_axis.h); carried by squeeze it stays upright under the same up.
+  void placeInFront(glm::vec3 eye, glm::vec3 forward, float distance, glm::vec3 up = glm::vec3(0, 1, 0));
+
+  // Legibility. A glyph is glyphTexels() texels tall (the panel's font); seen from `distance` by
+  // an eye with `eyePixelsPerRadian` (its image width · projection[0][0] / 2: the runtime's
+  // recommended size and field of view) it covers glyphEyePixels() pixels.
+  // readingDistance() is the distance at which it covers `targetPixels`, kept within arm's
+  // reach for pointing [minDistance, maxDistance].
+  float glyphTexels() const { return glyphTexels_; }
+  float glyphEyePixels(float distance, float eyePixelsPerRadian) const;
+  float readingDistance(float eyePixelsPerRadian, float targetPixels = 14.0f, float minDistance = 0.4f,
+                        float maxDistance = 1.0f) const;
   glm::vec2 sizeWorld() const { return sizeWorld_; }
   glm::ivec2 pixels() const { return pixels_; }
   // [−1,1]² in the XY plane → the quad in the world (the geometry pass's quad convention).
@@ -65,6 +76,8 @@ class WorldPanel {
   glm::ivec2 pixels_{0};
   glm::vec2 sizeWorld_{1.0f, 0.75f};
   glm::mat4 pose_{1.0f};
+  glm::vec3 up_{0.0f, 1.0f, 0.0f};
+  float glyphTexels_ = 15.0f;
   std::unique_ptr<gl::Framebuffer> target_;
   std::unique_ptr<ImGuiLayer> layer_;
   ScriptedInput input_;

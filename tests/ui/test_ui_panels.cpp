@@ -667,5 +667,52 @@ TEST_F(UiPanels, AWorldPanelTakesAPointerRayClick) {
   EXPECT_GT(distinctColours(rgb), 20u);
 }
 
+TEST_F(UiPanels, AWorldPanelDrawsACursorWhereThePointerIsAndStandsWhereItsGlyphsAreLegible) {
+  std::string error;
+  std::unique_ptr<WorldPanel> panel = WorldPanel::create({960, 720}, {0.64f, 0.48f}, error);
+  ASSERT_NE(panel, nullptr) << error;
+  // Legibility: 14 eye pixels per glyph at the reading distance, within arm's reach.
+  EXPECT_GE(panel->glyphTexels(), 13.0f);
+  for (float perRadian : {557.0f, 814.0f, 1114.0f}) {  // 1024² and 2048² at ±45°, a Quest 2's 1832 px
+    const float d = panel->readingDistance(perRadian);
+    EXPECT_GE(d, 0.4f);
+    EXPECT_LE(d, 1.0f);
+    EXPECT_GE(panel->glyphEyePixels(d, perRadian), 13.5f) << perRadian << " px/rad at " << d << " m";
+  }
+  EXPECT_FLOAT_EQ(panel->readingDistance(139.0f), 0.4f) << "a 256² eye: as close as pointing allows";
+  // Upright under a Z-up room: the quad's up is +Z, its normal faces the viewer.
+  panel->placeInFront(glm::vec3(0, 0, 1.5f), glm::vec3(0, -1, 0), 0.6f, glm::vec3(0, 0, 1));
+  EXPECT_LT(glm::distance(glm::vec3(panel->pose()[1]), glm::vec3(0, 0, 1)), 1e-5f);
+  EXPECT_LT(glm::distance(glm::vec3(panel->pose()[2]), glm::vec3(0, 1, 0)), 1e-5f);
+  // The cursor: a pointer on the panel changes the texture around where it points (drawn by
+  // ImGui into the panel's image), and nowhere far from it.
+  UiFrame f{*live_};
+  const glm::mat4 q = panel->quadTransform();
+  const glm::vec2 px(700, 600);  // lower right: below the tabs' widgets
+  const glm::vec3 target = glm::vec3(q * glm::vec4(px.x / 960.0f * 2 - 1, 1 - px.y / 720.0f * 2, 0, 1));
+  const glm::vec3 hand = target + glm::vec3(0.05f, 0.4f, 0.05f);
+  panel->pointer(hand, hand - target, false, false);  // pointing away: misses the quad
+  panel->render(*ui_, f);
+  panel->render(*ui_, f);
+  const std::vector<std::uint8_t> without = panel->target().readPixelsRgb8();
+  ASSERT_TRUE(panel->pointer(hand, target - hand, false, false).hit);
+  panel->render(*ui_, f);
+  const std::vector<std::uint8_t> with = panel->target().readPixelsRgb8();
+  writePngRgb8((outputDir() / "world_panel_cursor.png").string(), 960, 720, with);
+  int near = 0, far = 0;
+  for (int y = 0; y < 720; ++y) {
+    for (int x = 0; x < 960; ++x) {
+      const std::size_t i = (std::size_t(y) * 960 + std::size_t(x)) * 3;  // row 0 at the top
+      const int d = std::abs(int(with[i]) - int(without[i])) + std::abs(int(with[i + 1]) - int(without[i + 1])) +
+                    std::abs(int(with[i + 2]) - int(without[i + 2]));
+      if (d < 60) continue;
+      const bool close = x >= int(px.x) - 2 && x <= int(px.x) + 24 && y >= int(px.y) - 2 && y <= int(px.y) + 30;
+      (close ? near : far) += 1;
+    }
+  }
+  EXPECT_GT(near, 40) << "no cursor drawn at the pointer";
+  EXPECT_LT(far, near) << "the pointer changed the panel elsewhere (a hover?)";
+}
+
 }  // namespace
 }  // namespace vvrt::ui
