@@ -27,7 +27,9 @@ struct RoomLayout {
   float distance = 0.6f;          // the centre ahead of the head, measured level
   float plinthSide = 0.3f;        // the plinth's square top, metres (at most the box's footprint)
   glm::vec4 plinthColour{0.33f, 0.34f, 0.38f, 1.0f};
-  glm::vec4 floorColour{0.62f, 0.64f, 0.7f, 0.3f};
+  // Opaque: translucent lines are a background layer that the live preview draws over, and the
+  // floor must stay visible under it (it writes depth only below the volume).
+  glm::vec4 floorColour{0.3f, 0.31f, 0.36f, 1.0f};
   float floorHalfSize = 2.0f;  // 4 m × 4 m of 0.1 m cells
 };
 
