@@ -156,6 +156,8 @@ void XrExtension::startSession(engine::DesktopContext& ctx) {
   }
   facingWorld_ = levelFacing(placed.camera, up);
   headset_->setWorldFromSpace(status_.worldFromSpace);
+  placeOnHead_ = !headset_->info().stage;
+  headKnown_ = false;  // this session's eyes, not the last one's
   status_.info = headset_->info();
   status_.lost = false;
   ++status_.sessionsStarted;
@@ -225,6 +227,10 @@ void XrExtension::beginFrame(engine::DesktopContext& ctx) {
           }
         }
         if (interaction_.recentreRequested() || recentreKey) recentre(ctx);
+        if (placeOnHead_ && headKnown_) {
+          recentre(ctx, false);
+          placeOnHead_ = false;
+        }
         ctx.displayPeriodMs = double(headset_->predictedDisplayPeriod()) * 1e-6;
         if (ctx.options.orbitDegreesPerFrame != 0.0f) orbitWorld(ctx);
       } else {
@@ -270,7 +276,7 @@ void XrExtension::orbitWorld(engine::DesktopContext& ctx) {
   ctx.moved = true;
 }
 
-void XrExtension::recentre(engine::DesktopContext& ctx) {
+void XrExtension::recentre(engine::DesktopContext& ctx, bool asked) {
   // In front of where the head is now (the last rendered eyes), at the plinth's height, facing
   // the volume from the side it was first seen from; its size and turn as the user left them.
   if (!headKnown_ || !headset_) return;
@@ -282,7 +288,7 @@ void XrExtension::recentre(engine::DesktopContext& ctx) {
   const glm::vec3 centre(s.model.matrix() * glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
   status_.worldFromSpace = xr::worldFromSpace(centre, ctx.scene.session.up(), facingWorld_, anchor);
   headset_->setWorldFromSpace(status_.worldFromSpace);
-  ++status_.recentres;
+  if (asked) ++status_.recentres;
   ctx.moved = true;
 }
 

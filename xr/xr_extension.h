@@ -109,8 +109,8 @@ class XrExtension final : public engine::DesktopExtension, public engine::WorldP
   void say(const std::string& line);
   void renderEye(engine::DesktopContext& ctx, const EyeImage& eye);
   void keepScene(engine::DesktopContext& ctx);
-  void orbitWorld(engine::DesktopContext& ctx);  // --orbit: the tracked space turns a step
-  void recentre(engine::DesktopContext& ctx);    // the volume in front of the head again
+  void orbitWorld(engine::DesktopContext& ctx);                   // --orbit: the tracked space turns a step
+  void recentre(engine::DesktopContext& ctx, bool asked = true);  // the volume in front of the head again
   void showRoom(engine::DesktopContext& ctx, bool on);
 
   XrOptions options_;
@@ -132,6 +132,9 @@ class XrExtension final : public engine::DesktopExtension, public engine::WorldP
   // The room: fitted once (a later session keeps the user's size), the level world direction
   // the user faces the volume along, and the teaching grid's setting while the floor stands in.
   bool fitted_ = false;
+  // LOCAL: its origin is where the runtime put it (often the head at start, not always), so the
+  // volume is placed in front of the head once the first eyes are located.
+  bool placeOnHead_ = false;
   glm::vec3 facingWorld_{0.0f, 0.0f, -1.0f};
   std::optional<bool> gridWas_;
   // The head as the last rendered eyes saw it (world): the eyes' midpoint and view direction.

@@ -339,6 +339,24 @@ TEST_F(XrApp, AZUpVolumeStandsUprightOnAPlinthAndRecentreBringsItInFrontOfTheTur
   EXPECT_TRUE(validationErrors().empty());
 }
 
+TEST_F(XrApp, SeatedInLocalSpaceTheVolumeIsPlacedInFrontOfTheHeadWhereverItsOriginIs) {
+  // No stage: LOCAL, whose origin the test runtime puts on the floor (the head 1.6 m above it),
+  // as some runtimes do: the volume is still 0.6 m ahead of and 0.15 m below the head.
+  useScript(
+      {{"stage", false},
+       {"view", {{"size", {64, 64}}}},
+       {"keyframes", {{{"frame", 0}, {"head", pose({0.1f, 1.6f, 0.2f})}, {"left", noHands()}, {"right", noHands()}}}}});
+  const HeadsetRun run = runHeadset(sphereScene(), 6);
+  ASSERT_TRUE(run.status.everRan);
+  EXPECT_FALSE(run.status.info.stage);
+  EXPECT_EQ(run.status.recentres, 0u) << "placed by itself, not asked";
+  const glm::vec3 centre =
+      glm::vec3(glm::inverse(run.status.worldFromSpace) * glm::vec4(run.status.model.translation, 1));
+  EXPECT_LT(glm::distance(centre, glm::vec3(0.1f, 1.45f, -0.4f)), 1e-3f)
+      << "(" << centre.x << ", " << centre.y << ", " << centre.z << ")";
+  EXPECT_TRUE(validationErrors().empty());
+}
+
 TEST_F(XrApp, AScriptedLossFallsBackToTheDesktopSaysSoOnceAndComesBack) {
   useScript({{"keyframes", {{{"frame", 0}, {"head", pose({0, 1.6f, 0})}}}},
              {"events", {{{"frame", 5}, {"state", "loss_pending"}}}}});
