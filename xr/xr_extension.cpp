@@ -157,6 +157,7 @@ void XrExtension::startSession(engine::DesktopContext& ctx) {
   facingWorld_ = levelFacing(placed.camera, up);
   headset_->setWorldFromSpace(status_.worldFromSpace);
   placeOnHead_ = !headset_->info().stage;
+  floorY_ = floorHeight(options_.room, headset_->info().stage);
   headKnown_ = false;  // this session's eyes, not the last one's
   status_.info = headset_->info();
   status_.lost = false;
@@ -254,8 +255,9 @@ void XrExtension::beginFrame(engine::DesktopContext& ctx) {
   if (status_.running) {
     appendControllers(controllers_, interaction_, ctx.scene.extraGeometry);
     const engine::TeachingSession& s = ctx.scene.session;
-    appendRoom(status_.worldFromSpace, floorHeight(options_.room, status_.info.stage), s.scene().model,
-               s.volume().worldExtent(), options_.room, ctx.scene.extraGeometry);
+    status_.floorHeight = floorY_;
+    appendRoom(status_.worldFromSpace, floorY_, s.scene().model, s.volume().worldExtent(), options_.room,
+               ctx.scene.extraGeometry);
     contributedGeometry_ = true;
   }
   showRoom(ctx, status_.running);
@@ -284,6 +286,7 @@ void XrExtension::recentre(engine::DesktopContext& ctx, bool asked) {
   const glm::vec3 head(spaceFromWorld * glm::vec4(0.5f * (eyePositions_[0] + eyePositions_[1]), 1.0f));
   const glm::vec3 forward = glm::mat3(spaceFromWorld) * headForward_;
   const RoomAnchor anchor = anchorAhead(options_.room, status_.info.stage, head, forward);
+  if (!status_.info.stage) floorY_ = head.y - options_.room.seatedHeadHeight;  // seated: below the head
   const Scene& s = ctx.scene.session.scene();
   const glm::vec3 centre(s.model.matrix() * glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
   status_.worldFromSpace = xr::worldFromSpace(centre, ctx.scene.session.up(), facingWorld_, anchor);

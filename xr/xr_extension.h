@@ -68,6 +68,7 @@ struct XrStatus {
   std::optional<glm::ivec2> selectedPixel;
   float stepVoxels = 0.0f;
   bool panelVisible = false;
+  float floorHeight = 0.0f;        // the floor drawn, in the tracked space
   std::uint64_t recentres = 0;     // key C or a controller's recentre button
   std::uint64_t hapticPulses = 0;  // sent with xrApplyHapticFeedback
 };
@@ -135,6 +136,7 @@ class XrExtension final : public engine::DesktopExtension, public engine::WorldP
   // LOCAL: its origin is where the runtime put it (often the head at start, not always), so the
   // volume is placed in front of the head once the first eyes are located.
   bool placeOnHead_ = false;
+  float floorY_ = 0.0f;  // the floor's height in the tracked space (LOCAL: below the head as placed)
   glm::vec3 facingWorld_{0.0f, 0.0f, -1.0f};
   std::optional<bool> gridWas_;
   // The head as the last rendered eyes saw it (world): the eyes' midpoint and view direction.

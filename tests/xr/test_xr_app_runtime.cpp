@@ -354,6 +354,8 @@ TEST_F(XrApp, SeatedInLocalSpaceTheVolumeIsPlacedInFrontOfTheHeadWhereverItsOrig
       glm::vec3(glm::inverse(run.status.worldFromSpace) * glm::vec4(run.status.model.translation, 1));
   EXPECT_LT(glm::distance(centre, glm::vec3(0.1f, 1.45f, -0.4f)), 1e-3f)
       << "(" << centre.x << ", " << centre.y << ", " << centre.z << ")";
+  // The plinth stands on a floor 1.2 m below the head (0.4 m above LOCAL's origin here).
+  EXPECT_NEAR(run.status.floorHeight, 0.4f, 1e-3f);
   EXPECT_TRUE(validationErrors().empty());
 }
 
