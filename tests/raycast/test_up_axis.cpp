@@ -87,7 +87,10 @@ TEST(UpAxis, SceneFileUpIsAnAxisNameOrAVectorAndRoundTrips) {
   EXPECT_FALSE(sceneFromJson("{}", "s.json").up.has_value());
   const Scene s = sceneFromJson(R"({"up": [0, 0, -1]})", "s.json");
   expectNear(*sceneFromJson(sceneToJson(s), "again.json").up, glm::vec3(0, 0, -1));
-  EXPECT_EQ(sceneFromJson(sceneToJson(Scene{}), "d.json").up, std::nullopt) << "absent stays absent";
+  // A named default scene: GCC 12 warns (-Wmaybe-uninitialized) on a temporary Scene{} here.
+  const Scene defaults;
+  const Scene reread = sceneFromJson(sceneToJson(defaults), "d.json");
+  EXPECT_EQ(reread.up, std::nullopt) << "absent stays absent";
 
   for (const char* bad :
        {R"({"up": "up"})", R"({"up": [0, 0, 0]})", R"({"up": [0, 1]})", R"({"up": null})", R"({"up": 1})"}) {
