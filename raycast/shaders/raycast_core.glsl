@@ -570,6 +570,23 @@ Composite colourDensity(Composite s, real d) {
 real compositedDensity(IN_REF(Composite) s, int count, IN_REF(MarchParams) P) {
   return P.method == VVRT_AVERAGE ? s.densitySum / real(count) : s.densityMax;
 }
+// One front-to-back step with α_k and c_k known: C ← C + (1 − A)·α_k·c_k, A ← A + (1 − A)·α_k.
+Composite compositeOver(Composite s, vec3 c, real alpha) {
+  s.C = s.C + c * ((real(1.0f) - s.A) * alpha);
+  s.A = s.A + (real(1.0f) - s.A) * alpha;
+  return s;
+}
+
+// Accumulate with α_k known (the second half of accumulateStep; the CPU's batches compute the
+// α_k of a batch in lanes first): c_k shaded at p, composited.
+Composite accumulateAlpha(Composite s, real alpha, TableLookup L, vec3 p, vec3 viewDir, IN_REF(MarchParams) P) {
+  s.alpha = alpha;
+  if (!(alpha <= real(0.0f)) || RECORD_SAMPLES) {
+    s = compositeOver(s, sampleColour(tableEntry(L), alpha, p, viewDir, P), alpha);
+  }
+  return s;
+}
+
 
 // Accumulate: α_k from the TF alpha a_k (entries L) and the exponent ℓ_k/Δ0; c_k shaded at p;
 // C ← C + (1 − A)·α_k·c_k, A ← A + (1 − A)·α_k.
@@ -578,13 +595,7 @@ Composite accumulateStep(Composite s, real tfAlpha, TableLookup L, real exponent
   // A TF alpha of 0 gives α = 0 (corrected or not): no colour, no gradient work.
   real alpha = real(0.0f);
   if (tfAlpha > real(0.0f) || RECORD_SAMPLES) alpha = correctedAlpha(tfAlpha, exponent, P);
-  s.alpha = alpha;
-  if (!(alpha <= real(0.0f)) || RECORD_SAMPLES) {
-    vec3 c = sampleColour(tableEntry(L), alpha, p, viewDir, P);
-    s.C = s.C + c * ((real(1.0f) - s.A) * alpha);
-    s.A = s.A + (real(1.0f) - s.A) * alpha;
-  }
-  return s;
+  return accumulateAlpha(s, alpha, L, p, viewDir, P);
 }
 
 // Average and Maximum: the running sum and maximum; all N samples decide (see finishComposite).
@@ -784,8 +795,14 @@ BatchAlphas batchAlphas(IN_REF(BatchDensities) b) {
     L.w = a.w[j];
     a.alpha[j] = transferAlpha(fetched.a0[j], fetched.a1[j], L);
   }
-  a.alphaMax = real(0.0f);
-  for (int j = 0; j < VVRT_BATCH; ++j) a.alphaMax = max(a.alphaMax, a.alpha[j]);
+  // The largest alpha as a tree of pairwise maxima (the same value in any order; a running max
+  // over the batch was a serial chain of scalar maxima).
+  real m[VVRT_BATCH];
+  for (int j = 0; j < VVRT_BATCH; ++j) m[j] = a.alpha[j];
+  for (int width = VVRT_BATCH / 2; width > 0; width = width / 2) {
+    for (int j = 0; j < width; ++j) m[j] = max(m[j], m[j + width]);
+  }
+  a.alphaMax = max(m[0], real(0.0f));
   return a;
 }
 
@@ -810,6 +827,35 @@ TableLookup batchLookup(IN_REF(BatchAlphas) a, int j) {
   L.w = a.w[j];
   return L;
 }
+
+#if VVRT_BATCH > 1
+// Accumulate's α_k for a whole batch (CPU batches only): correctedAlpha of each sample's TF alpha,
+// 0 where that is 0 — the values accumulateStep computes, sample for sample. Without correction,
+// or with every segment of the batch one Δ0 long (the usual step of one voxel, away from the
+// chord's partial ends), that is a clamp the compiler runs in SIMD lanes; otherwise each sample's
+// exponent and pow(). The compositing after it stays in sample order (marchRay).
+struct BatchOpacity {
+  real alpha[VVRT_BATCH];
+};
+
+BatchOpacity batchOpacity(int k0, IN_REF(BatchAlphas) a, IN_REF(Segments) S, IN_REF(MarchParams) P) {
+  BatchOpacity o;
+  bool edge = k0 == 0 || k0 + VVRT_BATCH >= S.N;  // may hold a partial segment (isPartial)
+  if (!P.opacityCorrection) {
+    for (int j = 0; j < VVRT_BATCH; ++j) o.alpha[j] = a.alpha[j] > real(0.0f) ? a.alpha[j] : real(0.0f);
+  } else if (!edge && S.fullExponent == real(1.0f)) {
+    for (int j = 0; j < VVRT_BATCH; ++j) {
+      o.alpha[j] = a.alpha[j] > real(0.0f) ? min(a.alpha[j], real(1.0f)) : real(0.0f);
+    }
+  } else {
+    for (int j = 0; j < VVRT_BATCH; ++j) {
+      real exponent = edge ? correctionExponent(min(k0 + j, S.N - 1), S, P) : S.fullExponent;
+      o.alpha[j] = a.alpha[j] > real(0.0f) ? correctedAlpha(a.alpha[j], exponent, P) : real(0.0f);
+    }
+  }
+  return o;
+}
+#endif
 
 // Sample k (midpoint mid, density d, TF alpha a_k from the entries L) through its method's
 // compositing step.
@@ -919,6 +965,35 @@ RayResult marchRay(Ray ray, MarchParams P) {
       continue;
     }
 
+#if VVRT_BATCH > 1
+    // Accumulate image renders: the batch's α_k in lanes, then the colours and the compositing
+    // in sample order (the same steps and values as compositeSample).
+    if (P.method == VVRT_ACCUMULATE && !RECORD_SAMPLES) {
+      BatchOpacity o = batchOpacity(k0, a, S, P);
+      for (int j = 0; j < count; ++j) {
+        if (P.lighting) {
+          s = accumulateAlpha(s, o.alpha[j], batchLookup(a, j), samplePoint(b.mid[j], S), ray.viewDir, P);
+        } else {
+          // accumulateAlpha unlit (sampleColour is the TF colour), without a branch: an α_k of 0
+          // adds (1 − A)·0 = +0 to A and c·(+0) = +0 to C (the table's colours are finite, in
+          // [0,1]), which leaves both bit for bit as they are, so every sample can take the step.
+          // A branch per sample mispredicted wherever visible and invisible samples mix.
+          s.alpha = o.alpha[j];
+          vec4 tf = tableEntry(batchLookup(a, j));
+          s = compositeOver(s, vec3(tf.x, tf.y, tf.z), s.alpha);
+        }
+        taken = taken + 1;
+        lastWasEmpty = s.alpha <= real(0.0f);
+        if (rayStops(s, P)) {
+          terminatedAt = k0 + j;
+          break;
+        }
+      }
+      if (terminatedAt >= 0) break;
+      k0 = k0 + VVRT_BATCH;
+      continue;
+    }
+#endif
     for (int j = 0; j < count; ++j) {
       int k = k0 + j;
       s = compositeSample(s, k, b.mid[j], b.density[j], a.alpha[j], batchLookup(a, j), S, ray.viewDir, P);
