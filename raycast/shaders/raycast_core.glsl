@@ -503,9 +503,9 @@ vec3 gradientPerVoxel(vec3 p, IN_REF(MarchParams) P) {
   return vec3(gx, gy, gz) * real(0.5f);
 }
 
-// Two-sided Blinn–Phong with a white light at box-space point p; c' is not clamped.
-vec3 shade(vec3 c, vec3 p, vec3 viewDir, IN_REF(MarchParams) P) {
-  vec3 gv = gradientPerVoxel(p, P);
+// Two-sided Blinn–Phong with a white light at box-space point p, given the gradient gv there
+// (gradientPerVoxel); c' is not clamped.
+vec3 shadeWithGradient(vec3 c, vec3 gv, vec3 p, vec3 viewDir, IN_REF(MarchParams) P) {
   if (length(gv) < real(1e-6f)) return c;
   // Per voxel → per world unit: divide by the voxel's size along each axis (box units; a uniform
   // model scale changes only the length, which normalisation removes).
@@ -518,6 +518,10 @@ vec3 shade(vec3 c, vec3 p, vec3 viewDir, IN_REF(MarchParams) P) {
   real diffuse = abs(dot(N, L));
   real specular = pow(abs(dot(N, H)), P.shininess);
   return c * (P.ka + P.kd * diffuse) + vec3(P.ks * specular);
+}
+
+vec3 shade(vec3 c, vec3 p, vec3 viewDir, IN_REF(MarchParams) P) {
+  return shadeWithGradient(c, gradientPerVoxel(p, P), p, viewDir, P);
 }
 
 // =============================================================================================
@@ -855,6 +859,74 @@ BatchOpacity batchOpacity(int k0, IN_REF(BatchAlphas) a, IN_REF(Segments) S, IN_
   }
   return o;
 }
+
+// gradientPerVoxel at each sample of a batch, the same values: the six trilinear reads of every
+// sample (g ± e_i, §7) as six batched fetches, with the blends and differences in SIMD lanes.
+struct BatchGradients {
+  real x[VVRT_BATCH];
+  real y[VVRT_BATCH];
+  real z[VVRT_BATCH];
+};
+
+// The trilinear density at g[j] + offset for every sample j of a batch (trilinear(), batched).
+struct BatchReads {
+  real d[VVRT_BATCH];
+};
+
+BatchReads batchTrilinear(IN_REF(BatchGradients) g, vec3 offset, ivec3 n) {
+  CornerIndices I;
+  real wX[VVRT_BATCH], wY[VVRT_BATCH], wZ[VVRT_BATCH];
+  for (int j = 0; j < VVRT_BATCH; ++j) {
+    TrilinearCell t = trilinearCell(vec3(g.x[j], g.y[j], g.z[j]) + offset, n);
+    I.loX[j] = t.lo.x;
+    I.loY[j] = t.lo.y;
+    I.loZ[j] = t.lo.z;
+    I.hiX[j] = t.hi.x;
+    I.hiY[j] = t.hi.y;
+    I.hiZ[j] = t.hi.z;
+    wX[j] = t.w.x;
+    wY[j] = t.w.y;
+    wZ[j] = t.w.z;
+  }
+  CornerBatch cb = voxelCornersBatch(I);
+  BatchReads r;
+  for (int j = 0; j < VVRT_BATCH; ++j) {
+    Corners c;
+    c.c000 = cb.c000[j];
+    c.c100 = cb.c100[j];
+    c.c010 = cb.c010[j];
+    c.c110 = cb.c110[j];
+    c.c001 = cb.c001[j];
+    c.c101 = cb.c101[j];
+    c.c011 = cb.c011[j];
+    c.c111 = cb.c111[j];
+    r.d[j] = trilinearBlend(c, vec3(wX[j], wY[j], wZ[j]));
+  }
+  return r;
+}
+
+BatchGradients batchGradients(IN_REF(BatchDensities) b, IN_REF(Segments) S, IN_REF(MarchParams) P) {
+  BatchGradients g;  // first the voxel coordinates of the sample points, as gradientPerVoxel takes them
+  for (int j = 0; j < VVRT_BATCH; ++j) {
+    vec3 v = voxelCoordinate(samplePoint(b.mid[j], S), P);
+    g.x[j] = v.x;
+    g.y[j] = v.y;
+    g.z[j] = v.z;
+  }
+  BatchReads xp = batchTrilinear(g, vec3(real(1.0f), real(0.0f), real(0.0f)), P.dims);
+  BatchReads xm = batchTrilinear(g, -vec3(real(1.0f), real(0.0f), real(0.0f)), P.dims);
+  BatchReads yp = batchTrilinear(g, vec3(real(0.0f), real(1.0f), real(0.0f)), P.dims);
+  BatchReads ym = batchTrilinear(g, -vec3(real(0.0f), real(1.0f), real(0.0f)), P.dims);
+  BatchReads zp = batchTrilinear(g, vec3(real(0.0f), real(0.0f), real(1.0f)), P.dims);
+  BatchReads zm = batchTrilinear(g, -vec3(real(0.0f), real(0.0f), real(1.0f)), P.dims);
+  BatchGradients G;
+  for (int j = 0; j < VVRT_BATCH; ++j) {
+    G.x[j] = (xp.d[j] - xm.d[j]) * real(0.5f);
+    G.y[j] = (yp.d[j] - ym.d[j]) * real(0.5f);
+    G.z[j] = (zp.d[j] - zm.d[j]) * real(0.5f);
+  }
+  return G;
+}
 #endif
 
 // Sample k (midpoint mid, density d, TF alpha a_k from the entries L) through its method's
@@ -970,9 +1042,23 @@ RayResult marchRay(Ray ray, MarchParams P) {
     // in sample order (the same steps and values as compositeSample).
     if (P.method == VVRT_ACCUMULATE && !RECORD_SAMPLES) {
       BatchOpacity o = batchOpacity(k0, a, S, P);
+      BatchGradients grad;
+      bool haveGradients = false;
       for (int j = 0; j < count; ++j) {
         if (P.lighting) {
-          s = accumulateAlpha(s, o.alpha[j], batchLookup(a, j), samplePoint(b.mid[j], S), ray.viewDir, P);
+          // accumulateAlpha with the batch's gradients (computed once the batch has a visible
+          // sample; the invisible ones are neither shaded nor composited, as there).
+          s.alpha = o.alpha[j];
+          if (!(s.alpha <= real(0.0f))) {
+            if (!haveGradients) {
+              grad = batchGradients(b, S, P);
+              haveGradients = true;
+            }
+            vec4 tf = tableEntry(batchLookup(a, j));
+            vec3 c = shadeWithGradient(vec3(tf.x, tf.y, tf.z), vec3(grad.x[j], grad.y[j], grad.z[j]),
+                                       samplePoint(b.mid[j], S), ray.viewDir, P);
+            s = compositeOver(s, c, s.alpha);
+          }
         } else {
           // accumulateAlpha unlit (sampleColour is the TF colour), without a branch: an α_k of 0
           // adds (1 − A)·0 = +0 to A and c·(+0) = +0 to C (the table's colours are finite, in
