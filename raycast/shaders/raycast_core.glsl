@@ -1042,12 +1042,14 @@ RayResult marchRay(Ray ray, MarchParams P) {
     // in sample order (the same steps and values as compositeSample).
     if (P.method == VVRT_ACCUMULATE && !RECORD_SAMPLES) {
       BatchOpacity o = batchOpacity(k0, a, S, P);
-      BatchGradients grad;
-      bool haveGradients = false;
-      for (int j = 0; j < count; ++j) {
-        if (P.lighting) {
-          // accumulateAlpha with the batch's gradients (computed once the batch has a visible
-          // sample; the invisible ones are neither shaded nor composited, as there).
+      // Two loops rather than a test per sample: the lit one's registers and calls kept the unlit
+      // one from staying in registers (8 % more instructions per sample when they shared a loop).
+      if (P.lighting) {
+        // accumulateAlpha with the batch's gradients (computed once the batch has a visible
+        // sample; the invisible ones are neither shaded nor composited, as there).
+        BatchGradients grad;
+        bool haveGradients = false;
+        for (int j = 0; j < count; ++j) {
           s.alpha = o.alpha[j];
           if (!(s.alpha <= real(0.0f))) {
             if (!haveGradients) {
@@ -1059,7 +1061,15 @@ RayResult marchRay(Ray ray, MarchParams P) {
                                        samplePoint(b.mid[j], S), ray.viewDir, P);
             s = compositeOver(s, c, s.alpha);
           }
-        } else {
+          taken = taken + 1;
+          lastWasEmpty = s.alpha <= real(0.0f);
+          if (rayStops(s, P)) {
+            terminatedAt = k0 + j;
+            break;
+          }
+        }
+      } else {
+        for (int j = 0; j < count; ++j) {
           // accumulateAlpha unlit (sampleColour is the TF colour), without a branch: an α_k of 0
           // adds (1 − A)·0 = +0 to A and c·(+0) = +0 to C (the table's colours are finite, in
           // [0,1]), which leaves both bit for bit as they are, so every sample can take the step.
@@ -1067,12 +1077,12 @@ RayResult marchRay(Ray ray, MarchParams P) {
           s.alpha = o.alpha[j];
           vec4 tf = tableEntry(batchLookup(a, j));
           s = compositeOver(s, vec3(tf.x, tf.y, tf.z), s.alpha);
-        }
-        taken = taken + 1;
-        lastWasEmpty = s.alpha <= real(0.0f);
-        if (rayStops(s, P)) {
-          terminatedAt = k0 + j;
-          break;
+          taken = taken + 1;
+          lastWasEmpty = s.alpha <= real(0.0f);
+          if (rayStops(s, P)) {
+            terminatedAt = k0 + j;
+            break;
+          }
         }
       }
       if (terminatedAt >= 0) break;
