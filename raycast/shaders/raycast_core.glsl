@@ -503,9 +503,9 @@ vec3 gradientPerVoxel(vec3 p, IN_REF(MarchParams) P) {
   return vec3(gx, gy, gz) * real(0.5f);
 }
 
-// Two-sided Blinn–Phong with a white light at box-space point p; c' is not clamped.
-vec3 shade(vec3 c, vec3 p, vec3 viewDir, IN_REF(MarchParams) P) {
-  vec3 gv = gradientPerVoxel(p, P);
+// Two-sided Blinn–Phong with a white light at box-space point p, given the gradient gv there
+// (gradientPerVoxel); c' is not clamped.
+vec3 shadeWithGradient(vec3 c, vec3 gv, vec3 p, vec3 viewDir, IN_REF(MarchParams) P) {
   if (length(gv) < real(1e-6f)) return c;
   // Per voxel → per world unit: divide by the voxel's size along each axis (box units; a uniform
   // model scale changes only the length, which normalisation removes).
@@ -518,6 +518,10 @@ vec3 shade(vec3 c, vec3 p, vec3 viewDir, IN_REF(MarchParams) P) {
   real diffuse = abs(dot(N, L));
   real specular = pow(abs(dot(N, H)), P.shininess);
   return c * (P.ka + P.kd * diffuse) + vec3(P.ks * specular);
+}
+
+vec3 shade(vec3 c, vec3 p, vec3 viewDir, IN_REF(MarchParams) P) {
+  return shadeWithGradient(c, gradientPerVoxel(p, P), p, viewDir, P);
 }
 
 // =============================================================================================
@@ -570,6 +574,23 @@ Composite colourDensity(Composite s, real d) {
 real compositedDensity(IN_REF(Composite) s, int count, IN_REF(MarchParams) P) {
   return P.method == VVRT_AVERAGE ? s.densitySum / real(count) : s.densityMax;
 }
+// One front-to-back step with α_k and c_k known: C ← C + (1 − A)·α_k·c_k, A ← A + (1 − A)·α_k.
+Composite compositeOver(Composite s, vec3 c, real alpha) {
+  s.C = s.C + c * ((real(1.0f) - s.A) * alpha);
+  s.A = s.A + (real(1.0f) - s.A) * alpha;
+  return s;
+}
+
+// Accumulate with α_k known (the second half of accumulateStep; the CPU's batches compute the
+// α_k of a batch in lanes first): c_k shaded at p, composited.
+Composite accumulateAlpha(Composite s, real alpha, TableLookup L, vec3 p, vec3 viewDir, IN_REF(MarchParams) P) {
+  s.alpha = alpha;
+  if (!(alpha <= real(0.0f)) || RECORD_SAMPLES) {
+    s = compositeOver(s, sampleColour(tableEntry(L), alpha, p, viewDir, P), alpha);
+  }
+  return s;
+}
+
 
 // Accumulate: α_k from the TF alpha a_k (entries L) and the exponent ℓ_k/Δ0; c_k shaded at p;
 // C ← C + (1 − A)·α_k·c_k, A ← A + (1 − A)·α_k.
@@ -578,13 +599,7 @@ Composite accumulateStep(Composite s, real tfAlpha, TableLookup L, real exponent
   // A TF alpha of 0 gives α = 0 (corrected or not): no colour, no gradient work.
   real alpha = real(0.0f);
   if (tfAlpha > real(0.0f) || RECORD_SAMPLES) alpha = correctedAlpha(tfAlpha, exponent, P);
-  s.alpha = alpha;
-  if (!(alpha <= real(0.0f)) || RECORD_SAMPLES) {
-    vec3 c = sampleColour(tableEntry(L), alpha, p, viewDir, P);
-    s.C = s.C + c * ((real(1.0f) - s.A) * alpha);
-    s.A = s.A + (real(1.0f) - s.A) * alpha;
-  }
-  return s;
+  return accumulateAlpha(s, alpha, L, p, viewDir, P);
 }
 
 // Average and Maximum: the running sum and maximum; all N samples decide (see finishComposite).
@@ -784,8 +799,14 @@ BatchAlphas batchAlphas(IN_REF(BatchDensities) b) {
     L.w = a.w[j];
     a.alpha[j] = transferAlpha(fetched.a0[j], fetched.a1[j], L);
   }
-  a.alphaMax = real(0.0f);
-  for (int j = 0; j < VVRT_BATCH; ++j) a.alphaMax = max(a.alphaMax, a.alpha[j]);
+  // The largest alpha as a tree of pairwise maxima (the same value in any order; a running max
+  // over the batch was a serial chain of scalar maxima).
+  real m[VVRT_BATCH];
+  for (int j = 0; j < VVRT_BATCH; ++j) m[j] = a.alpha[j];
+  for (int width = VVRT_BATCH / 2; width > 0; width = width / 2) {
+    for (int j = 0; j < width; ++j) m[j] = max(m[j], m[j + width]);
+  }
+  a.alphaMax = max(m[0], real(0.0f));
   return a;
 }
 
@@ -810,6 +831,103 @@ TableLookup batchLookup(IN_REF(BatchAlphas) a, int j) {
   L.w = a.w[j];
   return L;
 }
+
+#if VVRT_BATCH > 1
+// Accumulate's α_k for a whole batch (CPU batches only): correctedAlpha of each sample's TF alpha,
+// 0 where that is 0 — the values accumulateStep computes, sample for sample. Without correction,
+// or with every segment of the batch one Δ0 long (the usual step of one voxel, away from the
+// chord's partial ends), that is a clamp the compiler runs in SIMD lanes; otherwise each sample's
+// exponent and pow(). The compositing after it stays in sample order (marchRay).
+struct BatchOpacity {
+  real alpha[VVRT_BATCH];
+};
+
+BatchOpacity batchOpacity(int k0, IN_REF(BatchAlphas) a, IN_REF(Segments) S, IN_REF(MarchParams) P) {
+  BatchOpacity o;
+  bool edge = k0 == 0 || k0 + VVRT_BATCH >= S.N;  // may hold a partial segment (isPartial)
+  if (!P.opacityCorrection) {
+    for (int j = 0; j < VVRT_BATCH; ++j) o.alpha[j] = a.alpha[j] > real(0.0f) ? a.alpha[j] : real(0.0f);
+  } else if (!edge && S.fullExponent == real(1.0f)) {
+    for (int j = 0; j < VVRT_BATCH; ++j) {
+      o.alpha[j] = a.alpha[j] > real(0.0f) ? min(a.alpha[j], real(1.0f)) : real(0.0f);
+    }
+  } else {
+    for (int j = 0; j < VVRT_BATCH; ++j) {
+      real exponent = edge ? correctionExponent(min(k0 + j, S.N - 1), S, P) : S.fullExponent;
+      o.alpha[j] = a.alpha[j] > real(0.0f) ? correctedAlpha(a.alpha[j], exponent, P) : real(0.0f);
+    }
+  }
+  return o;
+}
+
+// gradientPerVoxel at each sample of a batch, the same values: the six trilinear reads of every
+// sample (g ± e_i, §7) as six batched fetches, with the blends and differences in SIMD lanes.
+struct BatchGradients {
+  real x[VVRT_BATCH];
+  real y[VVRT_BATCH];
+  real z[VVRT_BATCH];
+};
+
+// The trilinear density at g[j] + offset for every sample j of a batch (trilinear(), batched).
+struct BatchReads {
+  real d[VVRT_BATCH];
+};
+
+BatchReads batchTrilinear(IN_REF(BatchGradients) g, vec3 offset, ivec3 n) {
+  CornerIndices I;
+  real wX[VVRT_BATCH], wY[VVRT_BATCH], wZ[VVRT_BATCH];
+  for (int j = 0; j < VVRT_BATCH; ++j) {
+    TrilinearCell t = trilinearCell(vec3(g.x[j], g.y[j], g.z[j]) + offset, n);
+    I.loX[j] = t.lo.x;
+    I.loY[j] = t.lo.y;
+    I.loZ[j] = t.lo.z;
+    I.hiX[j] = t.hi.x;
+    I.hiY[j] = t.hi.y;
+    I.hiZ[j] = t.hi.z;
+    wX[j] = t.w.x;
+    wY[j] = t.w.y;
+    wZ[j] = t.w.z;
+  }
+  CornerBatch cb = voxelCornersBatch(I);
+  BatchReads r;
+  for (int j = 0; j < VVRT_BATCH; ++j) {
+    Corners c;
+    c.c000 = cb.c000[j];
+    c.c100 = cb.c100[j];
+    c.c010 = cb.c010[j];
+    c.c110 = cb.c110[j];
+    c.c001 = cb.c001[j];
+    c.c101 = cb.c101[j];
+    c.c011 = cb.c011[j];
+    c.c111 = cb.c111[j];
+    r.d[j] = trilinearBlend(c, vec3(wX[j], wY[j], wZ[j]));
+  }
+  return r;
+}
+
+BatchGradients batchGradients(IN_REF(BatchDensities) b, IN_REF(Segments) S, IN_REF(MarchParams) P) {
+  BatchGradients g;  // first the voxel coordinates of the sample points, as gradientPerVoxel takes them
+  for (int j = 0; j < VVRT_BATCH; ++j) {
+    vec3 v = voxelCoordinate(samplePoint(b.mid[j], S), P);
+    g.x[j] = v.x;
+    g.y[j] = v.y;
+    g.z[j] = v.z;
+  }
+  BatchReads xp = batchTrilinear(g, vec3(real(1.0f), real(0.0f), real(0.0f)), P.dims);
+  BatchReads xm = batchTrilinear(g, -vec3(real(1.0f), real(0.0f), real(0.0f)), P.dims);
+  BatchReads yp = batchTrilinear(g, vec3(real(0.0f), real(1.0f), real(0.0f)), P.dims);
+  BatchReads ym = batchTrilinear(g, -vec3(real(0.0f), real(1.0f), real(0.0f)), P.dims);
+  BatchReads zp = batchTrilinear(g, vec3(real(0.0f), real(0.0f), real(1.0f)), P.dims);
+  BatchReads zm = batchTrilinear(g, -vec3(real(0.0f), real(0.0f), real(1.0f)), P.dims);
+  BatchGradients G;
+  for (int j = 0; j < VVRT_BATCH; ++j) {
+    G.x[j] = (xp.d[j] - xm.d[j]) * real(0.5f);
+    G.y[j] = (yp.d[j] - ym.d[j]) * real(0.5f);
+    G.z[j] = (zp.d[j] - zm.d[j]) * real(0.5f);
+  }
+  return G;
+}
+#endif
 
 // Sample k (midpoint mid, density d, TF alpha a_k from the entries L) through its method's
 // compositing step.
@@ -919,6 +1037,59 @@ RayResult marchRay(Ray ray, MarchParams P) {
       continue;
     }
 
+#if VVRT_BATCH > 1
+    // Accumulate image renders: the batch's α_k in lanes, then the colours and the compositing
+    // in sample order (the same steps and values as compositeSample).
+    if (P.method == VVRT_ACCUMULATE && !RECORD_SAMPLES) {
+      BatchOpacity o = batchOpacity(k0, a, S, P);
+      // Two loops rather than a test per sample: the lit one's registers and calls kept the unlit
+      // one from staying in registers (8 % more instructions per sample when they shared a loop).
+      if (P.lighting) {
+        // accumulateAlpha with the batch's gradients (computed once the batch has a visible
+        // sample; the invisible ones are neither shaded nor composited, as there).
+        BatchGradients grad;
+        bool haveGradients = false;
+        for (int j = 0; j < count; ++j) {
+          s.alpha = o.alpha[j];
+          if (!(s.alpha <= real(0.0f))) {
+            if (!haveGradients) {
+              grad = batchGradients(b, S, P);
+              haveGradients = true;
+            }
+            vec4 tf = tableEntry(batchLookup(a, j));
+            vec3 c = shadeWithGradient(vec3(tf.x, tf.y, tf.z), vec3(grad.x[j], grad.y[j], grad.z[j]),
+                                       samplePoint(b.mid[j], S), ray.viewDir, P);
+            s = compositeOver(s, c, s.alpha);
+          }
+          taken = taken + 1;
+          lastWasEmpty = s.alpha <= real(0.0f);
+          if (rayStops(s, P)) {
+            terminatedAt = k0 + j;
+            break;
+          }
+        }
+      } else {
+        for (int j = 0; j < count; ++j) {
+          // accumulateAlpha unlit (sampleColour is the TF colour), without a branch: an α_k of 0
+          // adds (1 − A)·0 = +0 to A and c·(+0) = +0 to C (the table's colours are finite, in
+          // [0,1]), which leaves both bit for bit as they are, so every sample can take the step.
+          // A branch per sample mispredicted wherever visible and invisible samples mix.
+          s.alpha = o.alpha[j];
+          vec4 tf = tableEntry(batchLookup(a, j));
+          s = compositeOver(s, vec3(tf.x, tf.y, tf.z), s.alpha);
+          taken = taken + 1;
+          lastWasEmpty = s.alpha <= real(0.0f);
+          if (rayStops(s, P)) {
+            terminatedAt = k0 + j;
+            break;
+          }
+        }
+      }
+      if (terminatedAt >= 0) break;
+      k0 = k0 + VVRT_BATCH;
+      continue;
+    }
+#endif
     for (int j = 0; j < count; ++j) {
       int k = k0 + j;
       s = compositeSample(s, k, b.mid[j], b.density[j], a.alpha[j], batchLookup(a, j), S, ray.viewDir, P);
