@@ -353,6 +353,40 @@ Scene sceneFromJson(const std::string& text, const std::string& where, const std
     m.finish();
   }
 
+  if (r.has("meshes")) {
+    const json& list = r.at("meshes");
+    const std::string field = r.field("meshes");
+    if (!list.is_array())
+      r.fail(field, "must be an array of meshes {\"file\": ..., \"transform\": {...}, \"colour\": [r, g, b]}");
+    if (list.size() > std::size_t(kMaxSceneMeshes)) {
+      r.fail(field, "holds " + std::to_string(list.size()) + " meshes; at most " + std::to_string(kMaxSceneMeshes));
+    }
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      ObjectReader m(list[i], where, field + "[" + std::to_string(i) + "]");
+      MeshPlacement mesh;
+      if (!m.has("file")) m.fail(m.field("file"), "is missing (the glTF file, .gltf or .glb)");
+      m.string("file", mesh.file);
+      if (mesh.file.empty()) m.fail(m.field("file"), "must not be empty");
+      mesh.file = resolvePath(mesh.file, baseDir);
+      if (m.has("transform")) {
+        ObjectReader t = m.object("transform");
+        t.vector("translate", mesh.transform.translation, kMaxCoordinate);
+        t.vector("rotate_degrees", mesh.transform.rotationDegrees, kMaxCoordinate);
+        t.number("scale", mesh.transform.scale, 1e-6f, 1e6f);
+        t.finish();
+      }
+      if (m.has("colour")) {
+        glm::vec3 c(1.0f);
+        m.vector("colour", c);
+        if (!(c.x >= 0.0f && c.y >= 0.0f && c.z >= 0.0f && c.x <= 1.0f && c.y <= 1.0f && c.z <= 1.0f))
+          m.fail(m.field("colour"), "must hold three numbers in [0, 1]");
+        mesh.colour = c;
+      }
+      m.finish();
+      s.meshes.push_back(mesh);
+    }
+  }
+
   if (r.has("virtual_screen")) {
     ObjectReader vs = r.object("virtual_screen");
     vs.integer("width", s.virtualScreen.width, 1, kMaxVirtualScreenPixels);
@@ -420,6 +454,20 @@ std::string sceneToJson(const Scene& s) {
                          {"height", s.virtualScreen.height},
                          {"distance", s.virtualScreen.screenDistance},
                          {"camera", cameraJson(s.virtualScreen.camera)}};
+  // Written when there are meshes: scenes without them stay as they were.
+  if (!s.meshes.empty()) {
+    json meshes = json::array();
+    for (const MeshPlacement& m : s.meshes) {
+      json e{{"file", m.file},
+             {"transform",
+              {{"translate", vec(m.transform.translation)},
+               {"rotate_degrees", vec(m.transform.rotationDegrees)},
+               {"scale", m.transform.scale}}}};
+      if (m.colour) e["colour"] = vec(*m.colour);
+      meshes.push_back(e);
+    }
+    j["meshes"] = meshes;
+  }
   return j.dump(2) + "\n";
 }
 

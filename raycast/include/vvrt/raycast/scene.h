@@ -4,9 +4,11 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include <glm/glm.hpp>
 
+#include "vvrt/raycast/mesh_asset.h"
 #include "vvrt/raycast/render_settings.h"
 #include "vvrt/raycast/transfer_function.h"
 #include "vvrt/raycast/volume.h"
@@ -23,6 +25,7 @@ constexpr int kMaxVolumeFrame = (1 << 30);      // volume.frame (the file's coun
 constexpr float kMaxCoordinate = 1e6f;          // camera, light and model positions (world units)
 constexpr float kMaxLightCoefficient = 100.0f;  // ambient, diffuse, specular
 constexpr float kMaxShininess = 1e4f;
+constexpr int kMaxSceneMeshes = 256;  // meshes: entries (each file is held to MeshLimits)
 
 // "builtin:NAME" or a file path (relative paths are relative to the scene file's folder).
 struct VolumeSource {
@@ -48,6 +51,8 @@ struct Scene {
   ModelTransform model;
   glm::ivec2 imageSize{512, 512};
   VirtualScreen virtualScreen;
+  // Opaque triangle meshes in world space (RENDERING.md §10), loaded by loadSceneMeshes().
+  std::vector<MeshPlacement> meshes;
 
   void validate() const;  // every part; throws SceneError naming the field
 };
