@@ -46,7 +46,8 @@ const char* toString(FramePass pass) {
 
 FrameRenderer::FrameRenderer()
     : volume_(std::make_unique<VolumePass>()), geometry_(std::make_unique<GeometryPass>()),
-      copy_(std::make_unique<gl::ShaderProgram>("geometry copy")), gpuTimer_(std::make_unique<gl::GpuTimer>()) {
+      meshes_(std::make_unique<MeshPass>()), copy_(std::make_unique<gl::ShaderProgram>("geometry copy")),
+      gpuTimer_(std::make_unique<gl::GpuTimer>()) {
   copy_->build("#version 450 core\n" + std::string(embedded::fullscreenVertex), kCopyFragment);
   glGenVertexArrays(1, &emptyVertexArray_);
 }
@@ -89,7 +90,7 @@ void FrameRenderer::render(const std::vector<View>& views, const RenderTarget& t
 }
 
 void FrameRenderer::renderView(const View& view, std::uint32_t framebuffer, const FrameInput& input, bool timed) {
-  // 1. Geometry for this view, offscreen at the view's size (origin 0).
+  // 1. Geometry (the teaching scene's opaque part, the meshes) for this view, offscreen at the view's size (origin 0).
   const glm::ivec2 size(view.viewport.z, view.viewport.w);
   if (geometryTarget_.size() != size || !geometryTarget_.ready()) geometryTarget_.resize(size);
   View local = view;
@@ -102,6 +103,7 @@ void FrameRenderer::renderView(const View& view, std::uint32_t framebuffer, cons
     glClearDepth(1.0);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     if (input.geometry) geometry_->drawOpaque(local);
+    meshes_->draw(local);
   }
   if (timed) glFinish();
   stats_.geometryMs += msSince(t);
@@ -120,7 +122,7 @@ void FrameRenderer::renderView(const View& view, std::uint32_t framebuffer, cons
     GeometryInput g;
     g.colorTexture = geometryTarget_.colourTexture();
     g.depthTexture = geometryTarget_.depthTexture();
-    g.useDepth = input.geometry != nullptr && input.depthCompositing;
+    g.useDepth = (input.geometry != nullptr || !meshes_->empty()) && input.depthCompositing;
     drawn = volume_->draw(view, g);
   }
   if (!drawn && copy_->use()) {

@@ -12,6 +12,7 @@
 #include "vvrt/engine/gl/gpu_timer.h"
 #include "vvrt/engine/gl/shader.h"
 #include "vvrt/engine/render/geometry_pass.h"
+#include "vvrt/engine/render/mesh_pass.h"
 #include "vvrt/engine/render/view.h"
 #include "vvrt/engine/render/volume_pass.h"
 
@@ -49,6 +50,9 @@ class FrameRenderer {
 
   VolumePass& volume() { return *volume_; }
   GeometryPass& geometry() { return *geometry_; }
+  // The scene's glTF meshes (RENDERING.md §10): drawn opaque into the geometry target of every
+  // view, so the volume stops at them; upload when they change.
+  MeshPass& meshes() { return *meshes_; }
 
   // Draws every view into `target` (bound here; each view's viewport). The target needs a depth
   // buffer for transparent geometry to be depth-tested. timed: glFinish between passes.
@@ -62,6 +66,7 @@ class FrameRenderer {
  private:
   std::unique_ptr<VolumePass> volume_;
   std::unique_ptr<GeometryPass> geometry_;
+  std::unique_ptr<MeshPass> meshes_;
   std::unique_ptr<gl::ShaderProgram> copy_;
   std::unique_ptr<gl::GpuTimer> gpuTimer_;  // geometry colour + depth into the target (preview off)
   // Draws one view into `framebuffer` with its viewport (the body of render()).

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 
+#include "vvrt/engine/render/mesh_pass.h"
 #include "vvrt/engine/render/view.h"
 #include "vvrt/engine/render/volume_pass.h"
 #include "vvrt/raycast/error.h"
@@ -92,7 +93,31 @@ GlImage renderVolumeHeadless(const Scene& scene, const Volume& volume, const Hea
   }
   const Camera& c = scene.camera;
   const View view = pinholeView(c.eye, c.target, c.up, c.fovDegrees, size);
-  GlImage out = target.render(frames, [&] { pass.draw(view, input); });
+  // Meshes: drawn once into their own colour + depth target, which then stands behind the volume.
+  std::unique_ptr<MeshPass> meshPass;
+  std::unique_ptr<gl::Framebuffer> meshTarget;
+  // (Per-pixel geometry, when given too, is what stands behind; the two are not merged.)
+  if (geometry.meshes && !geometry.meshes->empty() && !input.colorTexture) {
+    meshPass = std::make_unique<MeshPass>();
+    if (!meshPass->program().usable())
+      throw InputError("--backend gl: the mesh shader did not build: " + meshPass->program().lastError());
+    meshPass->upload(*geometry.meshes);
+    meshPass->setLighting(scene.render);
+    meshTarget = std::make_unique<gl::Framebuffer>(size, gl::DepthFormat::Depth32F);
+    if (!meshTarget->ready()) throw InputError("--backend gl: cannot create the mesh target: " + meshTarget->error());
+    meshTarget->bind();
+    const glm::vec3 b = scene.render.background;
+    glClearColor(b.x, b.y, b.z, 1.0f);
+    glClearDepth(1.0);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    meshPass->draw(view);
+  }
+  GeometryInput drawInput = input;
+  if (meshTarget) {
+    drawInput.colorTexture = meshTarget->colourTexture();
+    drawInput.depthTexture = meshTarget->depthTexture();
+  }
+  GlImage out = target.render(frames, [&] { pass.draw(view, drawInput); });
   if (input.colorTexture) glDeleteTextures(1, &input.colorTexture);
   if (input.depthTexture) glDeleteTextures(1, &input.depthTexture);
   return out;

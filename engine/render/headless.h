@@ -16,6 +16,7 @@
 #include "vvrt/engine/gl/framebuffer.h"
 #include "vvrt/engine/gl/gl_context.h"
 #include "vvrt/engine/render/view.h"
+#include "vvrt/raycast/mesh_asset.h"
 #include "vvrt/raycast/scene.h"
 #include "vvrt/raycast/volume.h"
 
@@ -54,9 +55,12 @@ class HeadlessTarget {
 // Renders scene.camera's view of `volume` with the GLSL raycaster. Optional per-pixel geometry
 // (colour RGB8 and depth in [0,1], row 0 at the top, image size) stands behind the volume.
 // Throws InputError when no GL context can be made or the shader does not build.
+// Or meshes (world space, RENDERING.md §10), drawn by the mesh pass into a colour + depth target
+// that stands behind the volume the same way.
 struct HeadlessGeometry {
   const std::vector<std::uint8_t>* colorRgb8 = nullptr;
   const std::vector<float>* depth = nullptr;
+  const std::vector<MeshAsset>* meshes = nullptr;
 };
 GlImage renderVolumeHeadless(const Scene& scene, const Volume& volume, const HeadlessGeometry& geometry = {},
                              int frames = 1, bool hardwareFilter = false);

@@ -4,7 +4,13 @@
 
 namespace vvrt::engine {
 
-LiveScene::LiveScene(const Scene& scene, std::shared_ptr<const Volume> volume) : session(scene, std::move(volume)) {}
+LiveScene::LiveScene(const Scene& scene, std::shared_ptr<const Volume> volume)
+    : session(scene, std::move(volume)), meshes_(loadSceneMeshes(scene.meshes)) {}
+
+void LiveScene::setMeshes(std::vector<MeshAsset> meshes) {
+  meshes_ = std::move(meshes);
+  ++meshesRevision_;
+}
 
 void LiveScene::prepare(FrameRenderer& renderer) {
   VolumePass& vp = renderer.volume();
@@ -20,6 +26,11 @@ void LiveScene::prepare(FrameRenderer& renderer) {
   RenderSettings picture = session.scene().render;
   if (pictureStepVoxels > 0.0f) picture.stepVoxels = pictureStepVoxels;
   vp.setSettings(picture, session.scene().model);
+  if (uploadedMeshes_ != meshesRevision_) {
+    renderer.meshes().upload(meshes_);
+    uploadedMeshes_ = meshesRevision_;
+  }
+  renderer.meshes().setLighting(session.scene().render);  // the volume's light and coefficients (§10)
   const std::vector<RayRecord>& rays = session.records();
   const TeachingSceneInput input{session.scene(), session.volume().worldExtent(), rays};
   if (raysVersion_ != session.traceCount()) {
@@ -40,6 +51,7 @@ void LiveScene::releaseGpuObjects() {
   worldTexturePass_.reset();
   uploadedVolume_ = 0;
   uploadedTf_ = 0;
+  uploadedMeshes_ = 0;
 }
 
 FrameInput LiveScene::frameInput(bool teachingGeometry, float renderScale) const {

@@ -21,7 +21,13 @@ namespace vvrt::engine {
 
 class LiveScene {
  public:
+  // Loads the scene's meshes (scene.meshes, RENDERING.md §10); a bad mesh file throws MeshError.
   LiveScene(const Scene& scene, std::shared_ptr<const Volume> volume);
+
+  // The meshes every view draws (world space), and a replacement for them (uploaded by the next
+  // prepare()).
+  const std::vector<MeshAsset>& meshes() const { return meshes_; }
+  void setMeshes(std::vector<MeshAsset> meshes);
 
   TeachingSession session;
   TeachingSceneOptions sceneOptions;
@@ -60,6 +66,8 @@ class LiveScene {
   std::unique_ptr<WorldTexturePass> worldTexturePass_;  // made on the first world texture
   std::uint64_t uploadedVolume_ = 0, uploadedTf_ = 0;
   std::uint64_t raysVersion_ = ~0ull;
+  std::vector<MeshAsset> meshes_;
+  std::uint64_t meshesRevision_ = 1, uploadedMeshes_ = 0;
 };
 
 }  // namespace vvrt::engine

@@ -1,0 +1,15 @@
+// mesh_surface.vert — glTF meshes (RENDERING.md §10): vertices are already in world space
+// (mesh_asset.h places them), so only the view's projection moves them.
+layout(location = 0) in vec3 aPosition;
+layout(location = 1) in vec3 aNormal;
+layout(location = 2) in vec2 aUv;
+uniform mat4 uViewProjection;
+out vec3 vWorld;
+out vec3 vNormal;
+out vec2 vUv;
+void main() {
+  vWorld = aPosition;
+  vNormal = aNormal;
+  vUv = aUv;
+  gl_Position = uViewProjection * vec4(aPosition, 1.0);
+}
