@@ -14,6 +14,7 @@
 #include "vvrt/engine/scene/teaching_scene.h"
 #include "vvrt/raycast/error.h"
 #include "vvrt/raycast/image.h"
+#include "vvrt/raycast/mesh_scene.h"
 #include "vvrt/raycast/output_file.h"
 #include "vvrt/raycast/tracer.h"
 
@@ -84,8 +85,12 @@ nlohmann::json volumeStats(const Volume& volume) {
   return v;
 }
 
-int renderWithGl(const RenderFlags& f, const Scene& scene, const Volume& volume, double loadMs) {
-  const engine::GlImage image = engine::renderVolumeHeadless(scene, volume, {}, f.frames, f.glFilter == "hardware");
+int renderWithGl(const RenderFlags& f, const Scene& scene, const Volume& volume, const std::vector<MeshAsset>& meshes,
+                 double loadMs) {
+  engine::HeadlessGeometry geometry;
+  geometry.meshes = &meshes;
+  const engine::GlImage image =
+      engine::renderVolumeHeadless(scene, volume, geometry, f.frames, f.glFilter == "hardware");
   writePngRgb8(f.out, image.width, image.height, image.rgb);
   if (!f.saveScene.empty()) saveScene(f.saveScene, scene);
   if (!f.stats.empty()) {
@@ -154,10 +159,20 @@ void addRenderCommand(CLI::App& app, Action& action) {
                   << f.view << " view, " << image.frameMs << " ms)\n";
         return 0;
       }
-      if (f.backend == "gl") return renderWithGl(f, scene, volume, loadMs);
+      // The meshes (RENDERING.md §10): the scene's, and --mesh files.
+      const std::vector<MeshAsset> meshes = loadSceneMeshes(scene.meshes);
+      if (f.backend == "gl") return renderWithGl(f, scene, volume, meshes, loadMs);
       const Tracer tracer(volume, scene.transferFunction, scene.render, scene.model);
       ImageRenderOptions options;
       options.threads = f.threads;
+      // On the CPU, Embree finds each pixel's nearest triangle: t_g cuts the ray, G stands behind.
+      std::unique_ptr<MeshScene> meshScene;
+      MeshLayer meshLayer;
+      if (!meshes.empty()) {
+        meshScene = std::make_unique<MeshScene>(meshes);
+        meshLayer = meshScene->layer(scene.camera, scene.imageSize.x, scene.imageSize.y, scene.render, f.threads);
+        options.geometry = meshLayer.view();
+      }
       RenderStats stats;
       Image image;
       std::vector<double> times;
@@ -186,6 +201,12 @@ void addRenderCommand(CLI::App& app, Action& action) {
             {"simd", toString(stats.simdPath)},
             {"volume", volumeStats(volume)},
             {"image", {{"width", image.width}, {"height", image.height}, {"path", f.out}}}};
+        if (meshScene) {
+          j["meshes"] = {{"count", meshes.size()},
+                         {"triangles", meshScene->triangleCount()},
+                         {"bvh_ms", meshScene->buildMs()},
+                         {"pixels_hit", meshLayer.hits}};
+        }
         writeFileAtomic(f.stats, j.dump(2) + "\n");
       }
       std::cout << "vvrt: wrote " << terminalSafe(f.out) << " (" << image.width << "x" << image.height << ", "

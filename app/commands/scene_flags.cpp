@@ -179,6 +179,11 @@ void addSceneFlags(CLI::App& c, SceneFlags& f, const std::string& cameraHelp) {
                "clip box MINX,MINY,MINZ,MAXX,MAXY,MAXZ: keep the world-space box (axis aligned; 'none' removes "
                "the scene's)")
       ->check(kNonEmpty);
+  c.add_option("--mesh", f.meshes,
+               "glTF 2.0 mesh (.gltf or .glb) placed in world space as the file places it; repeatable, added to "
+               "the scene's meshes (docs/scene-format.md)")
+      ->allow_extra_args(false)
+      ->check(kNonEmpty);
   c.add_option("--size", f.size, "image size WxH")->check(kNonEmpty);
   c.add_option("--background", f.background, "background colour R,G,B in [0,1]")->check(kNonEmpty);
   c.add_flag("--allow-data-outside", f.allowDataOutside,
@@ -289,6 +294,13 @@ Scene buildScene(const SceneFlags& f, bool flagsMoveVirtualCamera) {
   if (!f.clipBox.empty()) {
     if (f.clipBox == "none") r.clipBox.reset();
     else r.clipBox = parseClipBox(f.clipBox);
+  }
+  if (s.meshes.size() + f.meshes.size() > std::size_t(kMaxSceneMeshes))
+    throw UsageError("--mesh: the scene would hold more than " + std::to_string(kMaxSceneMeshes) + " meshes");
+  for (const std::string& file : f.meshes) {
+    MeshPlacement m;
+    m.file = std::filesystem::path(file).lexically_normal().string();  // relative to the working directory
+    s.meshes.push_back(m);
   }
   if (!f.size.empty()) s.imageSize = parseSize(f.size, "--size");
   // Camera problems that only show in combination (eye == target, up along the view) name the

@@ -20,7 +20,8 @@ struct SceneFlags {
   std::optional<int> frame;             // --frame: which volume of a 4-D file
   std::vector<std::string> clipPlanes;  // --clip-plane, repeatable
   std::string clipBox;
-  bool allowDataOutside = false;  // --allow-data-outside (VolumeLoadOptions)
+  std::vector<std::string> meshes;  // --mesh, repeatable: glTF files added to the scene's meshes
+  bool allowDataOutside = false;    // --allow-data-outside (VolumeLoadOptions)
 };
 
 // Adds the flags to `command`. `cameraHelp` says which camera --eye/--target/--up/--fov move.
