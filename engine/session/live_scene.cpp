@@ -5,10 +5,14 @@
 namespace vvrt::engine {
 
 LiveScene::LiveScene(const Scene& scene, std::shared_ptr<const Volume> volume)
-    : session(scene, std::move(volume)), meshes_(loadSceneMeshes(scene.meshes)) {}
+    : session(scene, std::move(volume)),
+      meshes_(std::make_shared<const std::vector<MeshAsset>>(loadSceneMeshes(scene.meshes))) {
+  session.setMeshes(meshes_);
+}
 
 void LiveScene::setMeshes(std::vector<MeshAsset> meshes) {
-  meshes_ = std::move(meshes);
+  meshes_ = std::make_shared<const std::vector<MeshAsset>>(std::move(meshes));
+  session.setMeshes(meshes_);
   ++meshesRevision_;
 }
 
@@ -27,7 +31,7 @@ void LiveScene::prepare(FrameRenderer& renderer) {
   if (pictureStepVoxels > 0.0f) picture.stepVoxels = pictureStepVoxels;
   vp.setSettings(picture, session.scene().model);
   if (uploadedMeshes_ != meshesRevision_) {
-    renderer.meshes().upload(meshes_);
+    renderer.meshes().upload(*meshes_);
     uploadedMeshes_ = meshesRevision_;
   }
   renderer.meshes().setLighting(session.scene().render);  // the volume's light and coefficients (§10)

@@ -26,7 +26,7 @@ class LiveScene {
 
   // The meshes every view draws (world space), and a replacement for them (uploaded by the next
   // prepare()).
-  const std::vector<MeshAsset>& meshes() const { return meshes_; }
+  const std::vector<MeshAsset>& meshes() const { return *meshes_; }
   void setMeshes(std::vector<MeshAsset> meshes);
 
   TeachingSession session;
@@ -66,7 +66,7 @@ class LiveScene {
   std::unique_ptr<WorldTexturePass> worldTexturePass_;  // made on the first world texture
   std::uint64_t uploadedVolume_ = 0, uploadedTf_ = 0;
   std::uint64_t raysVersion_ = ~0ull;
-  std::vector<MeshAsset> meshes_;
+  std::shared_ptr<const std::vector<MeshAsset>> meshes_;  // shared with the session's BVH
   std::uint64_t meshesRevision_ = 1, uploadedMeshes_ = 0;
 };
 

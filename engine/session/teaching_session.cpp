@@ -1,5 +1,8 @@
 #include "vvrt/engine/session/teaching_session.h"
 
+#include <cmath>
+
+#include "vvrt/raycast/camera_frame.h"
 #include "vvrt/raycast/error.h"
 
 namespace vvrt::engine {
@@ -99,11 +102,36 @@ const Tracer& TeachingSession::tracer() {
   return *tracer_;
 }
 
+void TeachingSession::setMeshes(std::shared_ptr<const std::vector<MeshAsset>> meshes) {
+  meshScene_.reset();
+  meshes_ = std::move(meshes);
+  if (meshes_ && !meshes_->empty()) meshScene_ = std::make_unique<MeshScene>(*meshes_);
+  recordsStale_ = true;
+}
+
 const std::vector<RayRecord>& TeachingSession::records() {
   if (recordsStale_ || tracerStale_) {
     const Tracer& t = tracer();
     const VirtualScreen& vs = scene_.virtualScreen;
-    records_ = t.traceScreen(vs.camera, vs.width, vs.height);
+    if (!meshScene_) {
+      records_ = t.traceScreen(vs.camera, vs.width, vs.height);
+    } else {
+      // Each ray cut at its nearest triangle (t ≥ the near cut), the mesh's colour behind (§10).
+      vs.camera.validate();
+      const MeshLayer layer = meshScene_->layer(vs.camera, vs.width, vs.height, scene_.render, 1);
+      const CameraFrame frame(vs.camera);
+      records_.clear();
+      for (int py = 0; py < vs.height; ++py) {
+        for (int px = 0; px < vs.width; ++px) {
+          const std::size_t i = std::size_t(py) * std::size_t(vs.width) + std::size_t(px);
+          glm::vec3 o, d;
+          Tracer::pixelRay(vs.camera, vs.width, vs.height, px, py, o, d);
+          const bool hit = std::isfinite(layer.distance[i]);
+          records_.push_back(t.trace(o, d, layer.distance[i], hit ? layer.colour[i] : glm::vec3(-1.0f),
+                                     NearCut{vs.camera.nearCut, frame.F}));
+        }
+      }
+    }
     ++traceCount_;
     recordsStale_ = false;
   }

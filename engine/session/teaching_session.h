@@ -10,6 +10,8 @@
 #include <memory>
 #include <vector>
 
+#include "vvrt/raycast/mesh_asset.h"
+#include "vvrt/raycast/mesh_scene.h"
 #include "vvrt/raycast/scene.h"
 #include "vvrt/raycast/tracer.h"
 #include "vvrt/raycast/volume.h"
@@ -32,6 +34,9 @@ class TeachingSession {
   void setVirtualScreen(const VirtualScreen& screen);
   void setObserverCamera(const Camera& camera);  // the image/observer camera: no re-trace
   void setImageSize(glm::ivec2 size);            // no re-trace
+  // The scene's meshes in world space (RENDERING.md §10): the virtual screen's rays stop at them
+  // and their colour stands behind (Embree, one BVH rebuilt here when they change). Re-traces.
+  void setMeshes(std::shared_ptr<const std::vector<MeshAsset>> meshes);
 
   // The virtual screen's rays (W·H, rows top to bottom), re-traced if needed.
   const std::vector<RayRecord>& records();
@@ -50,6 +55,8 @@ class TeachingSession {
   std::shared_ptr<const MacroCellGrid> cells_;
   std::unique_ptr<Tracer> tracer_;
   std::vector<RayRecord> records_;
+  std::shared_ptr<const std::vector<MeshAsset>> meshes_;
+  std::unique_ptr<MeshScene> meshScene_;  // over *meshes_; null without meshes
   bool tracerStale_ = true;
   bool recordsStale_ = true;
   std::uint64_t traceCount_ = 0;

@@ -111,5 +111,39 @@ TEST(OrbitController, OrbitKeepsDistanceAndFlightArrives) {
   EXPECT_NEAR(glm::length(orbit.camera().eye - to.eye), 0.0f, 1e-4f);
 }
 
+// The virtual screen's rays stop at the scene's meshes (RENDERING.md §10): each ray's marched
+// interval ends at its triangle, the mesh's colour stands behind, and removing the meshes
+// re-traces the rays through.
+TEST(TeachingSession, VirtualScreenRaysStopAtTheMeshes) {
+  const Scene scene = smallScene();
+  TeachingSession session(scene, std::make_shared<const Volume>(makeBuiltinVolume("sphere", glm::ivec3(24))));
+  const std::vector<RayRecord> before = session.records();
+  // A plane across the box at z = 0 (two big triangles, red), facing the virtual camera at z = 2.2.
+  MeshPart plane;
+  plane.positions = {glm::vec3(-2, -2, 0), glm::vec3(2, -2, 0), glm::vec3(2, 2, 0), glm::vec3(-2, 2, 0)};
+  plane.normals.assign(4, glm::vec3(0, 0, 1));
+  plane.indices = {0, 1, 2, 0, 2, 3};
+  plane.baseColour = glm::vec4(1.0f, 0.0f, 0.0f, 1.0f);
+  MeshAsset asset;
+  asset.parts.push_back(plane);
+  session.setMeshes(std::make_shared<const std::vector<MeshAsset>>(std::vector<MeshAsset>{asset}));
+  const std::vector<RayRecord> cut = session.records();
+  ASSERT_EQ(cut.size(), before.size());
+  EXPECT_EQ(session.traceCount(), 2u);
+  std::size_t inBox = 0;
+  for (std::size_t i = 0; i < cut.size(); ++i) {
+    // Every ray meets the plane, inside the box or beside it (§10: then it shows the mesh alone).
+    EXPECT_GT(cut[i].pixel.x, cut[i].pixel.z + 0.2f) << "the red plane stands behind ray " << i;
+    if (!before[i].hitBox) continue;
+    ++inBox;
+    EXPECT_NEAR(cut[i].exit.z, 0.0f, 1e-4f) << "ray " << i << " should end on the plane";
+    EXPECT_LT(cut[i].segments, before[i].segments);
+  }
+  EXPECT_GE(inBox, 2u);
+  session.setMeshes(nullptr);
+  const std::vector<RayRecord> again = session.records();
+  for (std::size_t i = 0; i < again.size(); ++i) EXPECT_EQ(again[i].segments, before[i].segments);
+}
+
 }  // namespace
 }  // namespace vvrt::engine
