@@ -17,6 +17,7 @@
 #include "vvrt/app/commands/cli.h"
 #include "vvrt/raycast/image.h"
 #include "vvrt/tests/app/cli_capture.h"
+#include "vvrt/tests/support/gltf_files.h"
 #include "vvrt/tests/support/lsan_mesa.h"
 #include "vvrt/tests/support/test_volumes.h"
 
@@ -324,6 +325,62 @@ TEST(Cli, ClipFlagsCutTheImageAndAreSaved) {
   // A near cut from inside the sphere changes the image too.
   EXPECT_NE(run({"--eye", "0.05,0.02,0.2", "--target", "0,0,-1", "--near", "0.2"}, "near.png"),
             run({"--eye", "0.05,0.02,0.2", "--target", "0,0,-1"}, "inside.png"));
+}
+
+// `--mesh FILE` (repeatable, docs/cli.md): the mesh shows on both backends (their agreement is
+// tests/engine/test_golden_mesh.cpp's), --stats counts it, --save-scene keeps it, and a bad file
+// is an error naming it (exit 1).
+TEST(Cli, MeshFlagsDrawTheMeshOnBothBackendsAndAreSaved) {
+  test::ScratchDir dir;
+  test::GltfFile file;
+  test::GltfPrimitive box = test::flatBox(glm::vec3(-0.2f, -0.2f, 0.3f), glm::vec3(0.2f, 0.2f, 0.5f));
+  box.baseColour = glm::vec4(0.9f, 0.2f, 0.1f, 1.0f);
+  file.meshes.push_back({box});
+  file.nodes.push_back(test::GltfNode{0, {}, {}, {}, {}, {}});
+  const std::string glb = dir.file("box.glb");
+  file.writeGlb(glb);
+  const std::vector<std::string> base = {"render", "--volume", "builtin:sphere", "--dims", "16,16,16",
+                                         "--size", "32x32",    "--eye",          "0,0,2",  "--fov",
+                                         "40",     "--target", "0,0,0",          "--up",   "0,1,0"};
+  const auto run = [&](std::vector<std::string> extra, const std::string& png) {
+    std::vector<std::string> args = base;
+    args.insert(args.end(), extra.begin(), extra.end());
+    args.insert(args.end(), {"--out", dir.file(png)});
+    const CliResult r = runCli(args);
+    EXPECT_EQ(r.code, 0) << describe(args, r);
+    int w = 0, h = 0;
+    return readPngRgb8(dir.file(png), w, h);
+  };
+  const auto plain = run({}, "plain.png");
+  const auto cpu = run({"--mesh", glb, "--stats", dir.file("s.json"), "--save-scene", dir.file("m.json")}, "cpu.png");
+  const auto gl = run({"--mesh", glb, "--backend", "gl"}, "gl.png");
+  ASSERT_EQ(cpu.size(), plain.size());
+  ASSERT_EQ(gl.size(), cpu.size());
+  // The box covers the middle of the image: red there on both backends.
+  const std::size_t middle = (16 * 32 + 16) * 3;
+  EXPECT_GT(int(cpu[middle]), 2 * int(cpu[middle + 1])) << "the box is red";
+  EXPECT_NE(cpu, plain);
+  std::size_t close = 0;
+  for (std::size_t i = 0; i < cpu.size(); ++i) close += std::abs(int(cpu[i]) - int(gl[i])) <= 2 ? 1 : 0;
+  EXPECT_GE(double(close) / double(cpu.size()), 0.98);
+  const json stats = readJson(dir.file("s.json"));
+  ASSERT_TRUE(stats.contains("meshes")) << stats.dump();
+  EXPECT_EQ(stats["meshes"]["triangles"], 12);
+  EXPECT_GT(stats["meshes"]["pixels_hit"].get<int>(), 50);
+  const json scene = readJson(dir.file("m.json"));
+  ASSERT_EQ(scene["meshes"].size(), 1u) << scene.dump();
+  ASSERT_EQ(runCli({"render", "--scene", dir.file("m.json"), "--out", dir.file("again.png")}).code, 0);
+  int w = 0, h = 0;
+  EXPECT_EQ(readPngRgb8(dir.file("again.png"), w, h), cpu);
+  // Bad files: exit 1 and the file named.
+  std::ofstream(dir.file("bad.gltf")) << "{\"asset\": {\"version\": \"2.0\"}}";
+  for (const std::string& bad : {dir.file("bad.gltf"), dir.file("missing.glb")}) {
+    std::vector<std::string> args = base;
+    args.insert(args.end(), {"--mesh", bad, "--out", dir.file("bad.png")});
+    const CliResult r = runCli(args);
+    EXPECT_EQ(r.code, 1) << describe(args, r);
+    EXPECT_NE(r.err.find(bad), std::string::npos) << r.err;
+  }
 }
 
 TEST(Cli, TraceShowsTheClippedInterval) {
