@@ -11,6 +11,7 @@
 #   fuzz_nifti   NIfTI-1, .nii and .nii.gz      nifti/                       -
 #   fuzz_scene   sceneFromJson                  scene/                       json.dict
 #   fuzz_tf      TransferFunction::fromJson     tf/                          json.dict
+#   fuzz_gltf    meshAssetFromMemory (glTF)     gltf/                        json.dict
 # A crash writes crash-<sha>; add it to the target's corpus folder once fixed (each fuzz_*.cpp
 # says under which name), so the ctest replay (tests/raycast/test_volume_io_fuzz.cpp) keeps
 # loading it.
@@ -46,13 +47,14 @@ add_library(vvrt_fuzz_raycast STATIC ${VVRT_FUZZ_RAYCAST_SOURCES})
 target_include_directories(vvrt_fuzz_raycast PUBLIC "${PROJECT_SOURCE_DIR}/raycast/include"
                            PRIVATE "${PROJECT_SOURCE_DIR}/raycast/shaders")
 target_link_libraries(vvrt_fuzz_raycast PUBLIC glm::glm Threads::Threads
-                      PRIVATE nlohmann_json::nlohmann_json vvrt_nifti ZLIB::ZLIB BZip2::BZip2 vvrt_stb)
+                      PRIVATE nlohmann_json::nlohmann_json vvrt_nifti ZLIB::ZLIB BZip2::BZip2 vvrt_stb
+                      TinyGLTF::TinyGLTF embree)
 target_compile_definitions(vvrt_fuzz_raycast PUBLIC GLM_FORCE_XYZW_ONLY)
 target_compile_options(vvrt_fuzz_raycast PRIVATE -fsanitize=fuzzer-no-link ${VVRT_FUZZ_SANITIZERS}
                        -fno-omit-frame-pointer -g)
 
 add_custom_target(vvrt_fuzzers)
-foreach(target fuzz_raw fuzz_nrrd fuzz_nifti fuzz_scene fuzz_tf)
+foreach(target fuzz_raw fuzz_nrrd fuzz_nifti fuzz_scene fuzz_tf fuzz_gltf)
   add_executable(${target} ${target}.cpp)
   target_link_libraries(${target} PRIVATE vvrt_fuzz_raycast vvrt_test_support ZLIB::ZLIB)
   target_compile_options(${target} PRIVATE -fsanitize=fuzzer ${VVRT_FUZZ_SANITIZERS} -fno-omit-frame-pointer -g)
