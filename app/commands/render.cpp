@@ -168,9 +168,12 @@ void addRenderCommand(CLI::App& app, Action& action) {
       // On the CPU, Embree finds each pixel's nearest triangle: t_g cuts the ray, G stands behind.
       std::unique_ptr<MeshScene> meshScene;
       MeshLayer meshLayer;
+      double layerMs = 0;
       if (!meshes.empty()) {
         meshScene = std::make_unique<MeshScene>(meshes);
+        const auto layerStart = std::chrono::steady_clock::now();
         meshLayer = meshScene->layer(scene.camera, scene.imageSize.x, scene.imageSize.y, scene.render, f.threads);
+        layerMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - layerStart).count();
         options.geometry = meshLayer.view();
       }
       RenderStats stats;
@@ -205,6 +208,7 @@ void addRenderCommand(CLI::App& app, Action& action) {
           j["meshes"] = {{"count", meshes.size()},
                          {"triangles", meshScene->triangleCount()},
                          {"bvh_ms", meshScene->buildMs()},
+                         {"layer_ms", layerMs},
                          {"pixels_hit", meshLayer.hits}};
         }
         writeFileAtomic(f.stats, j.dump(2) + "\n");
