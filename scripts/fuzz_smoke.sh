@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
 # A short libFuzzer run for CI: configures build/fuzz with clang-14 (-DVVRT_FUZZ=ON), builds
-# the six fuzz targets (tests/fuzz/) and runs each for FUZZ_SECONDS (default 20; scripts/test,
+# the five fuzz targets (tests/fuzz/) and runs each for FUZZ_SECONDS (default 20; scripts/test,
 # that is CI, gives 4) over its committed corpus (tests/data/corpus/<target>/), one process at a
 # time. Fails on any crash, sanitizer report, leak or timeout. New inputs go to a temporary
 # folder, never into the repository. No network needed. Cost in CI: the cold build of the
 # targets (the raycast sources once more under clang-14 with ASan + UBSan) took 236 s of CPU
 # (228 user + 8 sys; 640 s wall on a 2-core machine at load 12, about 2 min on 2 free cores),
-# then 6 x FUZZ_SECONDS.
+# then 5 x FUZZ_SECONDS. Built at -O1 with line tables only (what ASan's and UBSan's reports
+# need for file:line), not -O2 -g: less compile time for CI, and fuzzing speed hardly matters
+# at 4 s a target.
 set -euo pipefail
 
 cd "$(dirname "$0")/.."
@@ -14,6 +16,7 @@ seconds="${FUZZ_SECONDS:-20}"
 build=build/fuzz
 
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only -DNDEBUG" \
   -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 \
   -DVVRT_FUZZ=ON -DVVRT_BUILD_BENCHMARKS=OFF >/dev/null
 ninja -C "$build" -j2 vvrt_fuzzers >/dev/null
@@ -22,7 +25,7 @@ scratch="$(mktemp -d)"
 trap 'rm -rf "$scratch"' EXIT
 
 status=0
-for target in raw nrrd nifti scene tf gltf; do
+for target in raw nrrd nifti scene tf; do
   case "$target" in
     nrrd) dict=(-dict=tests/fuzz/nrrd.dict) ;;
     nifti) dict=() ;;

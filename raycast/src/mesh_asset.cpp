@@ -63,11 +63,18 @@ bool readExternal(std::vector<unsigned char>* out, std::string* err, const std::
 }
 
 // Decodes an image as RGBA8 after checking its size from the header (stb_image: PNG, JPEG, ...).
-bool loadImage(tinygltf::Image* image, const int index, std::string* err, std::string*, int, int,
-               const unsigned char* bytes, int size, void* user) {
-  auto& ctx = *static_cast<LoadContext*>(user);
+bool decodeImage(tinygltf::Image* image, int index, std::string* err, const unsigned char* bytes, std::size_t size,
+                 LoadContext& ctx) {
+  if (!bytes || size == 0) {
+    *err = "image " + std::to_string(index) + " is empty";  // (stb_image would memcpy from null)
+    return false;
+  }
+  if (size > std::size_t(std::numeric_limits<int>::max())) {
+    *err = "image " + std::to_string(index) + " is too large";
+    return false;
+  }
   int w = 0, h = 0, comp = 0;
-  if (!stbi_info_from_memory(bytes, size, &w, &h, &comp)) {
+  if (!stbi_info_from_memory(bytes, int(size), &w, &h, &comp)) {
     *err = "image " + std::to_string(index) + " is not an image stb_image can read (PNG, JPEG, BMP, ...)";
     return false;
   }
@@ -82,7 +89,7 @@ bool loadImage(tinygltf::Image* image, const int index, std::string* err, std::s
     *err = "the images need more than the limit of " + std::to_string(ctx.limits->textureBytes) + " bytes decoded";
     return false;
   }
-  stbi_uc* pixels = stbi_load_from_memory(bytes, size, &w, &h, &comp, 4);
+  stbi_uc* pixels = stbi_load_from_memory(bytes, int(size), &w, &h, &comp, 4);
   if (!pixels) {
     *err = "image " + std::to_string(index) + " cannot be decoded: " + stbi_failure_reason();
     return false;
@@ -96,6 +103,39 @@ bool loadImage(tinygltf::Image* image, const int index, std::string* err, std::s
   image->image.assign(pixels, pixels + bytesNeeded);
   stbi_image_free(pixels);
   return true;
+}
+
+// tinygltf's image callback. An image in a buffer view is left for decodeBufferViewImages: tinygltf
+// 2.7 hands over the view's bytes without checking that the view lies inside its buffer (the fuzzer
+// found stb_image reading past the end), so those are decoded after the load, range-checked.
+bool loadImage(tinygltf::Image* image, const int index, std::string* err, std::string*, int, int,
+               const unsigned char* bytes, int size, void* user) {
+  if (image->bufferView >= 0) return true;
+  if (size < 0) {
+    *err = "image " + std::to_string(index) + " has a negative size";
+    return false;
+  }
+  return decodeImage(image, index, err, bytes, std::size_t(size), *static_cast<LoadContext*>(user));
+}
+
+// The images in buffer views, each view checked against its buffer before a byte is read.
+void decodeBufferViewImages(tinygltf::Model& model, LoadContext& ctx) {
+  for (std::size_t i = 0; i < model.images.size(); ++i) {
+    tinygltf::Image& im = model.images[i];
+    if (im.bufferView < 0 || !im.image.empty()) continue;
+    const std::string name = "image " + std::to_string(i);
+    if (std::size_t(im.bufferView) >= model.bufferViews.size())
+      throw MeshError(ctx.where + ": " + name + " names a missing buffer view");
+    const auto& v = model.bufferViews[std::size_t(im.bufferView)];
+    if (v.buffer < 0 || std::size_t(v.buffer) >= model.buffers.size())
+      throw MeshError(ctx.where + ": " + name + ": its buffer view names no buffer");
+    const auto& b = model.buffers[std::size_t(v.buffer)].data;
+    if (v.byteOffset > b.size() || v.byteLength > b.size() - v.byteOffset)
+      throw MeshError(ctx.where + ": " + name + ": its buffer view runs past the end of its buffer");
+    std::string err;
+    if (!decodeImage(&im, int(i), &err, b.data() + v.byteOffset, v.byteLength, ctx))
+      throw MeshError(ctx.where + ": " + err);
+  }
 }
 
 // Reads accessors and walks nodes, failing with the file's name and the glTF object at fault.
@@ -483,6 +523,7 @@ MeshAsset meshAssetFromMemory(const std::uint8_t* data, std::size_t size, const 
     while (!why.empty() && why.back() == ' ') why.pop_back();
     throw MeshError(where + ": cannot read it as glTF 2.0 (" + std::string(binary ? ".glb" : ".gltf") + "): " + why);
   }
+  decodeBufferViewImages(model, ctx);
   return Flattener(model, where, limits).run();
 }
 

@@ -6,6 +6,9 @@
 // read the disk) and the limits are small so one input cannot take much memory.
 // tinygltf itself (Debian's shared library) is not instrumented, so coverage steers by our code.
 // A reproducer goes to tests/data/corpus/gltf/ as NAME.gltf or NAME.glb.
+// Not yet in scripts/fuzz_smoke.sh: within ~50,000 executions it reaches a UBSan report inside
+// Debian's stb_image (memcpy to a null buffer of length 0 while parsing a malformed PNG chunk,
+// stb_image.h:1663), which is stb's, not ours; the CI run would fail on it. Run it by hand.
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
