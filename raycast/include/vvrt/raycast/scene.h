@@ -5,9 +5,11 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <glm/glm.hpp>
 
+#include "vvrt/raycast/mesh_asset.h"
 #include "vvrt/raycast/render_settings.h"
 #include "vvrt/raycast/transfer_function.h"
 #include "vvrt/raycast/volume.h"
@@ -24,6 +26,7 @@ constexpr int kMaxVolumeFrame = (1 << 30);      // volume.frame (the file's coun
 constexpr float kMaxCoordinate = 1e6f;          // camera, light and model positions (world units)
 constexpr float kMaxLightCoefficient = 100.0f;  // ambient, diffuse, specular
 constexpr float kMaxShininess = 1e4f;
+constexpr int kMaxSceneMeshes = 256;  // meshes: entries (each file is held to MeshLimits)
 
 // "builtin:NAME" or a file path (relative paths are relative to the scene file's folder).
 struct VolumeSource {
@@ -51,6 +54,8 @@ struct Scene {
   VirtualScreen virtualScreen;
   // The world's up (scene file `up`; up_axis.h): absent, the volume's orientation decides.
   std::optional<glm::vec3> up;
+  // Opaque triangle meshes in world space (RENDERING.md §10), loaded by loadSceneMeshes().
+  std::vector<MeshPlacement> meshes;
 
   void validate() const;  // every part; throws SceneError naming the field
 };
