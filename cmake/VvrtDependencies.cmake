@@ -45,6 +45,23 @@ add_library(vvrt_nifti INTERFACE)
 target_include_directories(vvrt_nifti SYSTEM INTERFACE "${NIFTI_INCLUDE_DIR}")
 target_link_libraries(vvrt_nifti INTERFACE "${NIFTI2_LIBRARY}" "${NIFTI_ZNZ_LIBRARY}" ZLIB::ZLIB m)
 
+# GDCM reads DICOM series (raycast/src/volume_io_dicom.cpp). Debian's GDCMConfig.cmake names
+# executables and VTK modules the -dev package does not install (and warns about each), so the
+# headers and libraries are found directly.
+vvrt_require_header(gdcmImageReader.h libgdcm-dev GDCM_INCLUDE_DIR gdcm-3.0)
+foreach(lib MSFF DSED Common)
+  find_library(GDCM_${lib}_LIBRARY gdcm${lib})
+  if(NOT GDCM_${lib}_LIBRARY)
+    message(FATAL_ERROR "VVRT needs GDCM (libgdcm${lib}), which was not found.\n"
+                        "Install it with:  sudo apt-get install libgdcm-dev")
+  endif()
+endforeach()
+add_library(vvrt_gdcm INTERFACE)
+target_include_directories(vvrt_gdcm SYSTEM INTERFACE "${GDCM_INCLUDE_DIR}")
+target_link_libraries(vvrt_gdcm INTERFACE "${GDCM_MSFF_LIBRARY}" "${GDCM_DSED_LIBRARY}" "${GDCM_Common_LIBRARY}")
+# libtiff reads TIFF stacks (raycast/src/volume_io_tiff.cpp).
+vvrt_require_package(TIFF libtiff-dev)
+
 vvrt_require_header(stb_image_write.h libstb-dev STB_INCLUDE_DIR stb)
 add_library(vvrt_stb INTERFACE)
 target_include_directories(vvrt_stb SYSTEM INTERFACE "${STB_INCLUDE_DIR}")

@@ -85,6 +85,13 @@ file(GLOB VVRT_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*/tes
 foreach(src ${VVRT_TEST_SOURCES})
   vvrt_add_test_file("${src}")
 endforeach()
+# The loader tests that write DICOM series and TIFF stacks with GDCM's and libtiff's own writers
+# (tests/support/dicom_writer.h).
+foreach(target raycast_test_volume_io_dicom raycast_test_volume_io_tiff app_test_hostile_input)
+  if(TARGET ${target})
+    target_link_libraries(${target} PRIVATE vvrt_gdcm TIFF::TIFF)
+  endif()
+endforeach()
 # It runs the vvrt program itself (under qemu-x86_64, as a CPU without AVX2).
 add_dependencies(app_test_vvrt_without_avx2 vvrt)
 

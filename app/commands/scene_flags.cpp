@@ -145,13 +145,17 @@ bool parseOnOff(const std::string& text, const std::string& flag) {
 void addSceneFlags(CLI::App& c, SceneFlags& f, const std::string& cameraHelp) {
   c.add_option("--scene", f.scene, "scene file (JSON, docs/scene-format.md); the flags below override it")
       ->check(kNonEmpty);
-  c.add_option("--volume", f.volume, "volume file (.raw, .nrrd, .nhdr, .nii, .nii.gz) or builtin:NAME")
+  c.add_option("--volume", f.volume,
+               "volume file (.raw, .nrrd, .nhdr, .nii, .nii.gz, .tif), a folder of DICOM or numbered TIFF slices (or "
+               "a .dcm file in it), or builtin:NAME")
       ->check(kNonEmpty);
   c.add_option("--dims", f.dims, "raw volume dimensions X,Y,Z (or the size of a builtin)")->check(kNonEmpty);
   c.add_option("--dtype", f.dtype, "raw voxel type: uint8, uint16, int16, float32")->check(kNonEmpty);
   c.add_option("--endian", f.endian, "raw byte order: little or big")->check(kNonEmpty);
   c.add_option("--spacing", f.spacing, "voxel spacing SX,SY,SZ")->check(kNonEmpty);
   c.add_option("--frame", f.frame, "which volume of a 4-D file (NIfTI time series, 4-D NRRD), 0 first");
+  c.add_option("--series", f.series, "which DICOM series of a folder that holds several (its Series Instance UID)")
+      ->check(kNonEmpty);
   c.add_option("--tf", f.tf, "transfer function: FILE.json ({\"points\": [[d,r,g,b,a],...]}) or preset:NAME")
       ->check(kNonEmpty);
   c.add_option("--compositing", f.compositing, "accumulate, average, maximum or first")->check(kNonEmpty);
@@ -227,6 +231,10 @@ Scene buildScene(const SceneFlags& f, bool flagsMoveVirtualCamera) {
       throw UsageError("--frame: must be 0 (the first volume) or more, got " + std::to_string(*f.frame));
     if (builtin) throw UsageError("--frame: a builtin volume has a single frame");
     s.volume.hints.frame = *f.frame;
+  }
+  if (!f.series.empty()) {
+    if (builtin) throw UsageError("--series: a builtin volume is no DICOM series");
+    s.volume.hints.series = f.series;
   }
   if (!f.tf.empty()) {
     s.transferFunction =

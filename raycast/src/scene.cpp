@@ -271,6 +271,13 @@ Scene sceneFromJson(const std::string& text, const std::string& where, const std
       v.vector("range", range);
       s.volume.hints.valueRange = range;
     }
+    if (v.has("series")) {
+      // Which DICOM series of a folder (its Series Instance UID); checked when it is loaded.
+      std::string uid;
+      v.string("series", uid);
+      if (uid.empty()) v.fail(v.field("series"), "must be a Series Instance UID, not empty");
+      s.volume.hints.series = uid;
+    }
     if (v.has("frame")) {
       // Which volume of a 4-D file; checked against the file when it is loaded.
       int frame = 0;
@@ -389,6 +396,7 @@ std::string sceneToJson(const Scene& s) {
   if (h.spacing) v["spacing"] = vec(*h.spacing);
   if (h.valueRange) v["range"] = {h.valueRange->x, h.valueRange->y};
   if (h.frame) v["frame"] = *h.frame;
+  if (h.series) v["series"] = *h.series;
   j["volume"] = v;
   j["transfer_function"] = json::parse(s.transferFunction.toJson());
   const RenderSettings& rs = s.render;

@@ -18,13 +18,22 @@ namespace vvrt {
 
 namespace {
 
-enum class Format { Raw, Nrrd, Nifti };
+enum class Format { Raw, Nrrd, Nifti, Dicom, Tiff };
+
+// A folder: DICOM slices, or a numbered TIFF stack.
+Format folderFormat(const std::string& path) { return io::isTiffFolder(path) ? Format::Tiff : Format::Dicom; }
 
 Format formatOf(const std::string& path) {
   const std::string name = io::lower(path);
+  const bool singleFileName = name.ends_with(".nrrd") || name.ends_with(".nhdr") || name.ends_with(".nii") ||
+                              name.ends_with(".nii.gz") || name.ends_with(".raw");
+  // A folder named like a single file is a mistake, said as "is a directory" below.
+  if (!singleFileName && io::isFolder(path)) return folderFormat(path);
   if (name.ends_with(".nrrd") || name.ends_with(".nhdr")) return Format::Nrrd;
   if (name.ends_with(".nii") || name.ends_with(".nii.gz")) return Format::Nifti;
   if (name.ends_with(".raw")) return Format::Raw;
+  if (io::isTiffFile(path)) return Format::Tiff;
+  if (io::isDicomFile(path)) return Format::Dicom;
   // Other names (.dat, .vol, no extension): a NRRD announces itself; anything else is raw.
   io::InputFile file(path, path);
   char magic[4] = {0, 0, 0, 0};
@@ -54,10 +63,20 @@ FileIdentity identityOf(const std::string& path) {
 
 Volume loadVolume(const std::string& path, const VolumeLoadOptions& options) {
   try {
+    const Format format = formatOf(path);
+    // Several files, each decoded by its library: loaded whole by their own readers.
+    if (format == Format::Dicom || format == Format::Tiff) {
+      Volume volume = format == Format::Dicom ? io::loadDicom(path, options) : io::loadTiff(path, options);
+      if (options.progress) options.progress(1.0f);
+      return volume;
+    }
+    if (options.hints.series) io::fail(path, "--series (volume.series) picks a DICOM series; this is no DICOM file");
     io::checkReadableFile(path, path);
     const FileIdentity before = identityOf(path);
     io::DataLayout layout;
-    switch (formatOf(path)) {
+    switch (format) {
+      case Format::Dicom:
+      case Format::Tiff: break;                                              // loaded above
       case Format::Raw: layout = io::rawLayout(path, options.hints); break;  // hints merged there
       case Format::Nrrd:
         layout = io::nrrdLayout(path, options.allowDataOutsideHeaderFolder);
@@ -90,6 +109,42 @@ Volume loadVolume(const std::string& path, const VolumeLoadOptions& options) {
     throw VolumeError(path + ": not enough memory to load the volume");
   } catch (const std::length_error& e) {
     throw VolumeError(path + ": not enough memory to load the volume (" + e.what() + ")");
+  }
+}
+
+VolumeFileInfo inspectVolume(const std::string& path, const VolumeLoadOptions& options) {
+  try {
+    const Format format = formatOf(path);
+    if (format == Format::Dicom) return io::inspectDicom(path, options);
+    if (format == Format::Tiff) return io::inspectTiff(path, options);
+    io::checkReadableFile(path, path);
+    io::DataLayout layout;
+    VolumeFileInfo info;
+    switch (format) {
+      case Format::Raw:
+        info.format = "raw";
+        layout = io::rawLayout(path, options.hints);
+        break;
+      case Format::Nrrd:
+        info.format = "NRRD";
+        layout = io::nrrdLayout(path, options.allowDataOutsideHeaderFolder);
+        io::applyHeaderHints(layout, options.hints, path);
+        break;
+      default:
+        info.format = "NIfTI";
+        layout = io::niftiLayout(path);
+        io::applyHeaderHints(layout, options.hints, path);
+        break;
+    }
+    info.dims = layout.dims;
+    info.type = io::toString(layout.type);
+    if (layout.bigEndian && io::sourceBytes(layout.type) > 1) info.type += ", big endian";
+    info.spacing = layout.spacing;
+    info.orientation = layout.orientation;
+    info.frames = layout.frames;
+    return info;
+  } catch (const std::bad_alloc&) {
+    throw VolumeError(path + ": not enough memory to read the header");
   }
 }
 

@@ -449,4 +449,32 @@ Volume readVolumeData(const DataLayout& layout, const std::string& path, const V
   return volume;
 }
 
+void finishVolume(Volume& volume, const VolumeLayoutHints& hints, const std::string& path) {
+  try {
+    if (hints.spacing) {
+      DataLayout layout;
+      VolumeLayoutHints only;
+      only.spacing = hints.spacing;
+      applyHints(layout, only, path);  // validates it
+      volume.setSpacing(layout.spacing);
+    }
+    if (volume.dtype() == DType::Float32) volume.sanitizedVoxels = volume.sanitizeNonFinite();
+    if (hints.valueRange && (volume.dtype() == DType::Int16 || volume.dtype() == DType::Float32)) {
+      DataLayout layout;
+      VolumeLayoutHints only;
+      only.valueRange = hints.valueRange;
+      applyHints(layout, only, path);
+      volume.setValueRange(hints.valueRange->x, hints.valueRange->y);
+    } else {
+      volume.computeValueRange();
+    }
+  } catch (const VolumeError& e) {
+    const std::string message = e.what();
+    if (message.starts_with(path)) throw;
+    fail(path, message);
+  }
+  volume.computeHistogram();
+  volume.name = path;
+}
+
 }  // namespace vvrt::io

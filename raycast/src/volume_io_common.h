@@ -91,6 +91,16 @@ const MemoryFiles* memoryFiles();
 // Whether `path` names something (on disk, or in memory while a MemoryFileScope lives).
 bool fileExists(const std::string& path);
 
+// Whether `path` names a folder (on disk, or in memory: some file's path starts with "PATH/").
+bool isFolder(const std::string& path);
+// The regular files directly in `folder` (not below), as paths "FOLDER/NAME", sorted by name;
+// at most `limit` of them, else a VolumeError naming the folder. From memory while a
+// MemoryFileScope lives.
+std::vector<std::string> filesInFolder(const std::string& folder, std::size_t limit);
+// The whole file, at most `limit` bytes (else a VolumeError naming it); through InputFile, so
+// from memory while a MemoryFileScope lives.
+std::string readWholeFile(const std::string& path, const std::string& name, std::uint64_t limit);
+
 // Lowercased copy (ASCII).
 std::string lower(std::string_view text);
 
@@ -171,9 +181,24 @@ void applyHints(DataLayout& layout, const VolumeLayoutHints& hints, const std::s
 // would reinterpret the bytes renders garbage); spacing and range are applied.
 void applyHeaderHints(DataLayout& layout, const VolumeLayoutHints& hints, const std::string& path);
 
+// The value range given by the user, the histogram, the name and the rest a loader that fills
+// the voxels itself (DICOM, TIFF) sets as readVolumeData does; `path` names the source.
+void finishVolume(Volume& volume, const VolumeLayoutHints& hints, const std::string& path);
+
 // Per-format header readers (volume_io_raw.cpp, volume_io_nrrd.cpp, volume_io_nifti.cpp).
 DataLayout rawLayout(const std::string& path, const VolumeLayoutHints& hints);
 DataLayout nrrdLayout(const std::string& path, bool allowDataOutsideHeaderFolder);
 DataLayout niftiLayout(const std::string& path);
+
+// Formats whose voxels come from several files or need their library's decoder: loaded whole
+// (volume_io_dicom.cpp, volume_io_tiff.cpp). `path` is a folder or a file in the series.
+bool isDicomFile(const std::string& path);  // "DICM" at byte 128, or a .dcm/.dicom/.ima name
+Volume loadDicom(const std::string& path, const VolumeLoadOptions& options);
+VolumeFileInfo inspectDicom(const std::string& path, const VolumeLoadOptions& options);
+bool isTiffFile(const std::string& path);  // a .tif/.tiff name or the TIFF magic
+// A folder holding .tif/.tiff files (and no DICOM): a numbered TIFF stack.
+bool isTiffFolder(const std::string& path);
+Volume loadTiff(const std::string& path, const VolumeLoadOptions& options);
+VolumeFileInfo inspectTiff(const std::string& path, const VolumeLoadOptions& options);
 
 }  // namespace vvrt::io

@@ -38,6 +38,58 @@ bool fileExists(const std::string& path) {
   return std::filesystem::exists(path, ec);
 }
 
+bool isFolder(const std::string& path) {
+  if (t_memoryFiles != nullptr) {
+    const std::string prefix = path.ends_with('/') ? path : path + "/";
+    auto it = t_memoryFiles->lower_bound(prefix);
+    return it != t_memoryFiles->end() && it->first.starts_with(prefix);
+  }
+  std::error_code ec;
+  return std::filesystem::is_directory(path, ec);
+}
+
+std::vector<std::string> filesInFolder(const std::string& folder, std::size_t limit) {
+  std::vector<std::string> out;
+  const std::string base = folder.ends_with('/') ? folder.substr(0, folder.size() - 1) : folder;
+  const auto tooMany = [&] {
+    fail(folder, "holds more than " + std::to_string(limit) + " files; a volume's slices are fewer (docs/formats.md)");
+  };
+  if (t_memoryFiles != nullptr) {
+    const std::string prefix = base + "/";
+    for (auto it = t_memoryFiles->lower_bound(prefix); it != t_memoryFiles->end() && it->first.starts_with(prefix);
+         ++it) {
+      if (it->first.find('/', prefix.size()) != std::string::npos) continue;  // below, not in
+      if (out.size() == limit) tooMany();
+      out.push_back(it->first);
+    }
+    return out;
+  }
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::directory_iterator it(folder, ec), end;
+  if (ec) fail(folder, "cannot list the folder: " + ec.message());
+  for (; it != end; it.increment(ec)) {
+    if (ec) fail(folder, "cannot list the folder: " + ec.message());
+    std::error_code fileEc;
+    if (!it->is_regular_file(fileEc)) continue;  // sub-folders, sockets, broken links
+    if (out.size() == limit) tooMany();
+    out.push_back(base + "/" + it->path().filename().string());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::string readWholeFile(const std::string& path, const std::string& name, std::uint64_t limit) {
+  InputFile file(path, name);
+  if (file.size() > limit) {
+    fail(name, "is " + std::to_string(file.size()) + " bytes, more than the " + std::to_string(limit) +
+                   " a file of this kind may have");
+  }
+  std::string bytes(static_cast<std::size_t>(file.size()), '\0');
+  bytes.resize(file.read(bytes.data(), bytes.size()));
+  return bytes;
+}
+
 std::uint64_t checkReadableFile(const std::string& path, const std::string& name) {
   if (t_memoryFiles != nullptr) {
     const std::string_view* bytes = memoryFile(path);

@@ -1,6 +1,8 @@
 // Reading volumes from files: headerless raw (layout given, read from the file name, or from a
 // JSON sidecar NAME.raw.json), NRRD (raw, gzip and bzip2 encodings, attached and detached
-// headers) and NIfTI-1 and NIfTI-2 (.nii / .nii.gz, through niftilib); docs/formats.md. Every failure throws
+// headers), NIfTI-1 and NIfTI-2 (.nii / .nii.gz, through niftilib), DICOM series (a folder of
+// slices or one file of it, through GDCM) and TIFF stacks (a multi-page TIFF or a folder of
+// numbered TIFFs, through libtiff); docs/formats.md. Every failure throws
 // VolumeError whose message names the file and what is wrong; nothing here crashes or hangs on bad input.
 #pragma once
 
@@ -11,6 +13,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <glm/glm.hpp>
 
@@ -31,6 +34,9 @@ struct VolumeLayoutHints {
   // Which volume of a 4-D file (0 first); a 3-D file has only volume 0. Unset: volume 0, and
   // the volume's frameCount tells the caller there were more.
   std::optional<int> frame;
+  // Which DICOM series of a folder that holds several (its Series Instance UID); unset: the
+  // folder must hold one, or the file named is in the series to load.
+  std::optional<std::string> series;
 };
 
 struct VolumeLoadOptions {
@@ -48,6 +54,31 @@ struct VolumeLoadOptions {
 // Loads any supported file, chosen by its extension (.raw / .nrrd / .nhdr / .nii / .nii.gz).
 // The result has its value range, histogram and sanitised-voxel count computed.
 Volume loadVolume(const std::string& path, const VolumeLoadOptions& options = {});
+
+// What a file's header says, read without its voxels: for the Open dialog to show before a
+// load (docs/ui.md) and for messages.
+struct VolumeFileInfo {
+  std::string format;  // "raw", "NRRD", "NIfTI", "DICOM", "TIFF"
+  glm::ivec3 dims{0};
+  std::string type;  // as stored in the file ("uint8", "int16", "uint16, 12 bits stored")
+  glm::vec3 spacing{1.0f};
+  VolumeOrientation orientation;
+  int frames = 1;           // volumes in a 4-D file
+  std::string description;  // DICOM: modality and series description; TIFF: its ImageDescription
+  // DICOM: every series of the folder (the one `dims` describes is `chosenSeries`; -1: the
+  // folder holds several and none is chosen yet, dims is zero).
+  struct Series {
+    std::string uid, description, modality;
+    int slices = 0;
+    glm::ivec2 size{0};  // columns x rows
+  };
+  std::vector<Series> series;
+  int chosenSeries = -1;
+};
+
+// The header of `path` (any format loadVolume reads, a folder for DICOM or TIFF slices): throws
+// VolumeError as loadVolume does for a header it cannot read. Reads no voxels.
+VolumeFileInfo inspectVolume(const std::string& path, const VolumeLoadOptions& options = {});
 
 // Files held in memory, by path: the bytes stay the caller's while a load runs.
 using MemoryFiles = std::map<std::string, std::string_view, std::less<>>;
