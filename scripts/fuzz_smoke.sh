@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
 # A short libFuzzer run for CI: configures build/fuzz with clang-14 (-DVVRT_FUZZ=ON), builds
-# the five fuzz targets (tests/fuzz/) and runs each for FUZZ_SECONDS (default 20; scripts/test,
+# the seven fuzz targets (tests/fuzz/) and runs each for FUZZ_SECONDS (default 20; scripts/test,
 # that is CI, gives 4) over its committed corpus (tests/data/corpus/<target>/), one process at a
 # time. Fails on any crash, sanitizer report, leak or timeout. New inputs go to a temporary
 # folder, never into the repository. No network needed. Cost in CI: the cold build of the
 # targets (the raycast sources once more under clang-14 with ASan + UBSan) took 236 s of CPU
 # (228 user + 8 sys; 640 s wall on a 2-core machine at load 12, about 2 min on 2 free cores),
-# then 5 x FUZZ_SECONDS.
+# then 7 x FUZZ_SECONDS.
 set -euo pipefail
 
 cd "$(dirname "$0")/.."
@@ -22,10 +22,10 @@ scratch="$(mktemp -d)"
 trap 'rm -rf "$scratch"' EXIT
 
 status=0
-for target in raw nrrd nifti scene tf; do
+for target in raw nrrd nifti scene tf dicom tiff; do
   case "$target" in
     nrrd) dict=(-dict=tests/fuzz/nrrd.dict) ;;
-    nifti) dict=() ;;
+    nifti | dicom | tiff) dict=() ;;
     *) dict=(-dict=tests/fuzz/json.dict) ;;
   esac
   mkdir -p "$scratch/$target"

@@ -450,7 +450,15 @@ Folder scanFolder(const std::string& folder, const VolumeLoadOptions& options) {
     if (options.cancel != nullptr && options.cancel->load()) fail(folder, "loading cancelled");
     Slice s;
     std::string why;
-    if (!readSliceHeader(files[i], s, why)) {
+    bool image = false;
+    try {
+      image = readSliceHeader(files[i], s, why);
+    } catch (const VolumeError& e) {
+      // One broken file does not hide the rest of the folder; it is named if the series then
+      // lacks it (missing slices) or nothing else is found.
+      why = std::string(e.what()).substr(std::min(files[i].size() + 2, std::strlen(e.what())));
+    }
+    if (!image) {
       if (out.skipped++ == 0) out.firstSkipped = fileName(files[i]) + ": " + why;
       continue;
     }
@@ -471,9 +479,12 @@ std::string seriesList(const Folder& folder) {
   std::string list;
   for (const auto& series : folder.series) {
     const Slice& s = series.front();
-    list += "\n  " + (s.seriesUid.empty() ? std::string("(no Series Instance UID)") : printable(s.seriesUid)) + "  " +
-            seriesLabel(s) + (seriesLabel(s).empty() ? "" : ", ") + std::to_string(series.size()) + " slices of " +
-            std::to_string(s.columns) + "x" + std::to_string(s.rows);
+    // One line for the terminal (messages escape newlines): "UID (CT "desc", 40 slices of 512x512)".
+    list += std::string(list.empty() ? " " : "; ") +
+            (s.seriesUid.empty() ? std::string("(no Series Instance UID)") : printable(s.seriesUid)) + " (" +
+            seriesLabel(s) + (seriesLabel(s).empty() ? "" : ", ") + std::to_string(series.size()) +
+            (series.size() == 1 ? " slice of " : " slices of ") + std::to_string(s.columns) + "x" +
+            std::to_string(s.rows) + ")";
   }
   return list;
 }
@@ -485,7 +496,7 @@ std::vector<Slice> chooseSeries(Folder& folder, const std::string& named, const 
     for (auto& series : folder.series) {
       if (series.front().seriesUid == *hints.series) return series;
     }
-    fail(path, "holds no DICOM series " + excerpt(*hints.series, 80) + "; it holds:" + seriesList(folder));
+    fail(path, "holds no DICOM series " + excerpt(*hints.series, 80) + "; it holds" + seriesList(folder));
   }
   if (!named.empty()) {
     for (auto& series : folder.series) {
@@ -761,7 +772,14 @@ Volume loadDicom(const std::string& path, const VolumeLoadOptions& options) {
     fail(path, "volume " + std::to_string(*options.hints.frame) +
                    " is out of range: a DICOM series holds only volume 0 (it is 3-D)");
   }
-  const Geometry geometry = orderSlices(slices, path);
+  Geometry geometry;
+  try {
+    geometry = orderSlices(slices, path);
+  } catch (const VolumeError& e) {
+    if (folder.skipped == 0) throw;
+    throw VolumeError(std::string(e.what()) + " (" + std::to_string(folder.skipped) +
+                      " files of the folder were skipped, e.g. " + folder.firstSkipped + ")");
+  }
   const Slice& first = slices.front();
   const glm::ivec3 dims(first.columns, first.rows, int(slices.size()));
   {

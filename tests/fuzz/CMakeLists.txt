@@ -11,6 +11,8 @@
 #   fuzz_nifti   NIfTI-1, .nii and .nii.gz      nifti/                       -
 #   fuzz_scene   sceneFromJson                  scene/                       json.dict
 #   fuzz_tf      TransferFunction::fromJson     tf/                          json.dict
+#   fuzz_dicom   DICOM (element walk, GDCM)     dicom/                       -
+#   fuzz_tiff    TIFF stacks (libtiff)          tiff/                        -
 # A crash writes crash-<sha>; add it to the target's corpus folder once fixed (each fuzz_*.cpp
 # says under which name), so the ctest replay (tests/raycast/test_volume_io_fuzz.cpp) keeps
 # loading it.
@@ -52,7 +54,7 @@ target_compile_options(vvrt_fuzz_raycast PRIVATE -fsanitize=fuzzer-no-link ${VVR
                        -fno-omit-frame-pointer -g)
 
 add_custom_target(vvrt_fuzzers)
-foreach(target fuzz_raw fuzz_nrrd fuzz_nifti fuzz_scene fuzz_tf)
+foreach(target fuzz_raw fuzz_nrrd fuzz_nifti fuzz_scene fuzz_tf fuzz_dicom fuzz_tiff)
   add_executable(${target} ${target}.cpp)
   target_link_libraries(${target} PRIVATE vvrt_fuzz_raycast vvrt_test_support ZLIB::ZLIB)
   target_compile_options(${target} PRIVATE -fsanitize=fuzzer ${VVRT_FUZZ_SANITIZERS} -fno-omit-frame-pointer -g)

@@ -20,7 +20,9 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <iterator>
 #include <limits>
 #include <optional>
 #include <random>
@@ -515,6 +517,34 @@ TEST(VolumeIoCorpus, EveryCorpusFileLoadsOrThrowsInputError) {
     }
   }
   EXPECT_GT(files, 10);
+}
+
+// fuzz_dicom's and fuzz_tiff's inputs are one file alone in its folder (tests/fuzz/): each is
+// loaded that way, from memory, so that the other files of the corpus folder are no part of its
+// series.
+TEST(VolumeIoCorpus, EveryDicomAndTiffCorpusFileLoadsOrThrowsInputError) {
+  int files = 0, loaded = 0;
+  for (const auto& [format, name] : {std::pair<const char*, const char*>{"dicom", "/fuzz/in.dcm"},
+                                     std::pair<const char*, const char*>{"tiff", "/fuzz/in.tif"}}) {
+    const fs::path folder = fs::path(VVRT_TEST_DATA) / "corpus" / format;
+    ASSERT_TRUE(fs::is_directory(folder)) << folder << " is missing";
+    for (const auto& entry : fs::directory_iterator(folder)) {
+      if (!entry.is_regular_file() || entry.path().filename() == "README.md") continue;
+      SCOPED_TRACE(entry.path().string());
+      std::ifstream in(entry.path(), std::ios::binary);
+      const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      const MemoryFiles memory{{name, bytes}};
+      try {
+        const Volume v = loadVolumeFromMemory(name, memory);
+        EXPECT_GE(v.voxelCount(), 1u);
+        ++loaded;
+      } catch (const InputError&) {
+      }
+      ++files;
+    }
+  }
+  EXPECT_GT(files, 10);
+  EXPECT_GE(loaded, 7);  // the seeds
 }
 
 // fuzz_raw's inputs are sidecars alone (tests/fuzz/fuzz_raw.cpp): a raw/NAME.raw.json with no
