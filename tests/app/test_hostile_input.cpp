@@ -17,6 +17,7 @@
 
 #include "vvrt/app/commands/cli.h"
 #include "vvrt/tests/app/cli_capture.h"
+#include "vvrt/tests/support/dicom_writer.h"
 #include "vvrt/tests/support/test_volumes.h"
 
 namespace vvrt {
@@ -226,6 +227,51 @@ TEST_F(Hostile, SpaceDirectionsWithTooFewComponentsAreRefused) {
       "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nspace directions: (1,0) (0,1,0) (0,0,1)\nencoding: raw\n\n" +
           std::string(8, '\1'));
   render({"--volume", nrrd}, 1, {nrrd + ":5", "space directions", "2 components"});
+}
+
+// A DICOM series of `positions` along z, each slice 4x3 pixels, in `folder` under dir.
+std::string dicomSeries(const fs::path& folder, const std::vector<double>& positions,
+                        const std::string& uid = "1.2.826.0.1.3680043.10.99.1", double drift = 0.0) {
+  fs::create_directories(folder);
+  for (std::size_t i = 0; i < positions.size(); ++i) {
+    test::DicomSlice s;
+    s.seriesUid = uid;
+    s.rows = 3;
+    s.columns = 4;
+    s.bitsStored = 12;
+    s.pixels = std::vector<std::uint8_t>(24, std::uint8_t(10 * i));
+    s.position = glm::dvec3(0.0, drift * double(i), positions[i]);
+    s.instance = int(i) + 1;
+    std::string name(1, uid.back());  // (GCC 12 warns falsely, -Wrestrict, on substr() + "_")
+    name += '_';
+    name += std::to_string(i);
+    name += ".dcm";
+    test::writeDicomSlice((folder / name).string(), s);
+  }
+  return folder.string();
+}
+
+TEST_F(Hostile, DicomSeriesThatWouldRenderDistortedAreRefusedByName) {
+  const std::string gap = dicomSeries(dir.path() / "gap", {0, 1, 2, 4, 5});
+  render({"--volume", gap}, 1, {gap, "missing slices", "1_2.dcm", "1_3.dcm"});
+  const std::string tilt = dicomSeries(dir.path() / "tilt", {0, 1, 2, 3}, "1.2.826.0.1.3680043.10.99.1", 0.5);
+  render({"--volume", tilt}, 1, {tilt, "gantry tilt"});
+  const std::string two = dicomSeries(dir.path() / "two", {0, 1, 2});
+  dicomSeries(dir.path() / "two", {0, 1}, "1.2.826.0.1.3680043.10.99.2");
+  render({"--volume", two}, 1, {two, "2 DICOM series", "--series", "1.2.826.0.1.3680043.10.99.2"});
+  render({"--volume", two, "--series", "1.2.3"}, 1, {two, "no DICOM series '1.2.3'"});
+  render({"--volume", "builtin:sphere", "--series", "1.2.3"}, 2, {"--series", "builtin"});
+  const CliResult picked =
+      runCli({"render", "--volume", two, "--series", "1.2.826.0.1.3680043.10.99.2", "--size", "8x8", "--out", png});
+  EXPECT_EQ(picked.code, 0) << picked.err;
+  EXPECT_TRUE(fs::exists(png));
+  fs::remove(png);
+  // A TIFF folder with a hole in its numbering.
+  fs::create_directories(dir.path() / "tif");
+  for (const char* name : {"z0.tif", "z1.tif", "z3.tif"})
+    test::writeTiff((dir.path() / "tif" / name).string(), 2, 2, std::vector<std::vector<std::uint8_t>>{{1, 2, 3, 4}},
+                    SAMPLEFORMAT_UINT);
+  render({"--volume", (dir.path() / "tif").string()}, 1, {"missing slice 2"});
 }
 
 // ---- Unclear messages ----

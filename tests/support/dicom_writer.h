@@ -87,7 +87,10 @@ inline void writeDicomSlice(const std::string& path, const DicomSlice& s) {
   }
   if (s.orientation) {
     std::string o;
-    for (int i = 0; i < 6; ++i) o += (i ? "\\" : "") + dicomNumber((*s.orientation)[std::size_t(i)]);
+    for (int i = 0; i < 6; ++i) {
+      if (i > 0) o += '\\';
+      o += dicomNumber((*s.orientation)[std::size_t(i)]);
+    }
     dicomPut(ds, 0x0020, 0x0037, gdcm::VR::DS, o);
   }
   if (s.pixelSpacing) {
