@@ -87,7 +87,8 @@ foreach(src ${VVRT_TEST_SOURCES})
 endforeach()
 # The loader tests that write DICOM series and TIFF stacks with GDCM's and libtiff's own writers
 # (tests/support/dicom_writer.h).
-foreach(target raycast_test_volume_io_dicom raycast_test_volume_io_tiff app_test_hostile_input)
+foreach(target raycast_test_volume_io_dicom raycast_test_volume_io_tiff app_test_hostile_input ui_test_ui_panels
+               ui_test_ui_models_volume_facts)
   if(TARGET ${target})
     target_link_libraries(${target} PRIVATE vvrt_gdcm TIFF::TIFF)
   endif()

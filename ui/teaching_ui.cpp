@@ -108,14 +108,15 @@ bool TeachingUi::clickScene(UiFrame& frame, const PickRay& ray) {
 }
 
 bool TeachingUi::busy() const {
+  // (Reading a header for the Open browser is not "busy": nothing loads.)
   return dataset_.task.active() || renderImage_.task.active() || performance_.errorTask.active() ||
          tutorialPanel_.scenarioTask.active();
 }
 
 void TeachingUi::finishWork(UiFrame& frame) {
   // Waiting only joins; pollWorkers applies (the outcomes are kept until taken).
-  while (dataset_.task.running() || renderImage_.task.running() || performance_.errorTask.running() ||
-         tutorialPanel_.scenarioTask.running()) {
+  while (dataset_.task.running() || dataset_.inspect.running() || renderImage_.task.running() ||
+         performance_.errorTask.running() || tutorialPanel_.scenarioTask.running()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
   pollWorkers(frame);

@@ -174,6 +174,8 @@ class TeachingUi {
   void performancePanel(UiFrame& frame);
   void sceneFilePanel(UiFrame& frame);
   void datasetSection(UiFrame& frame);
+  void headerFacts();                // the Open browser's facts about its path (controls_panel.cpp)
+  void frameSlider(UiFrame& frame);  // a 4-D volume's Frame slider
   void clipPlaneControls(RenderSettings& settings, float labelWidth);
 
   void note(const std::string& key);         // the last item's rect under `key`

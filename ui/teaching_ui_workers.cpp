@@ -1,6 +1,8 @@
 // TeachingUi::pollWorkers: what the panels' workers (volume and scene loads, Render Image, the
 // scenarios' Start and Check, the error measurement) produced, applied on the UI thread at the
 // start of a frame.
+#include <utility>
+
 #include "vvrt/engine/input/orbit_controller.h"
 #include "vvrt/engine/session/live_scene.h"
 #include "vvrt/raycast/error.h"
@@ -13,6 +15,7 @@ namespace vvrt::ui {
 void TeachingUi::pollWorkers(UiFrame& frame) {
   engine::LiveScene& live = frame.live;
   if (auto outcome = dataset_.task.take()) {
+    const bool keepTransferFunction = std::exchange(dataset_.keepTransferFunction, false);
     if (outcome->cancelled) {
       setMessage("Loading " + dataset_.pendingSource.source + " was cancelled; the previous volume stays.", false);
       dataset_.pendingScene.reset();
@@ -39,6 +42,11 @@ void TeachingUi::pollWorkers(UiFrame& frame) {
         tfPanel_.preset.clear();  // the scene's own TF: the box shows its dataset's preset again
         setMessage("Loaded the scene (" + name + ")", false);
         dataset_.pendingScene.reset();
+      } else if (keepTransferFunction) {
+        // Another volume of the same 4-D file: the same data, so the learner's TF, step and view stay.
+        setMessage("Loaded volume " + std::to_string(live.session.volume().frame) + " of " +
+                       std::to_string(live.session.volume().frameCount) + " (" + name + ")",
+                   false);
       } else {
         // A dataset brings its own transfer function (VVRT: a preset per dataset).
         tfPanel_.editor.applyPresetForDataset(name);

@@ -21,6 +21,7 @@
 #include "vvrt/raycast/image.h"
 #include "vvrt/raycast/procedural.h"
 #include "vvrt/raycast/tracer.h"
+#include "vvrt/tests/support/dicom_writer.h"
 #include "vvrt/tests/support/lsan_mesa.h"
 #include "vvrt/tests/support/test_output.h"
 #include "vvrt/ui/headless_ui.h"
@@ -460,6 +461,90 @@ TEST_F(UiPanels, OpenFileLoadsATypedOrChosenFileOnTheWorkerAndABadOneKeepsTheVol
   EXPECT_EQ(live_->session.volume().dims(), glm::ivec3(6)) << ui_->lastMessage();
   EXPECT_FALSE(ui_->lastMessageIsError()) << ui_->lastMessage();
   headless_->savePng((outputDir() / "open_file.png").string());
+}
+
+// Open file... on a DICOM folder: the header's facts before anything loads, the folder's series
+// to pick from, and Open loads the picked one; a 4-D file brings a Frame slider that loads the
+// volume it is let go at, keeping the transfer function.
+TEST_F(UiPanels, OpenShowsAFoldersHeaderFactsAndItsSeriesAndAFrameSliderSteps4D) {
+  const fs::path dir = outputDir() / "open_dicom";
+  fs::remove_all(dir);
+  const fs::path study = dir / "study";
+  fs::create_directories(study);
+  const auto series = [&](const std::string& uid, const std::string& description, int slices, int size) {
+    for (int z = 0; z < slices; ++z) {
+      test::DicomSlice s;
+      s.seriesUid = uid;
+      s.description = description;
+      s.rows = s.columns = size;
+      s.bitsStored = 12;
+      s.slope = 1;
+      s.intercept = -1024;
+      std::vector<std::uint16_t> pixels;
+      for (int y = 0; y < size; ++y)
+        for (int x = 0; x < size; ++x) {
+          const glm::vec3 d = (glm::vec3(x, y, z * size / slices) + 0.5f) / float(size) - 0.5f;
+          pixels.push_back(std::uint16_t(glm::length(d) < 0.35f ? 2000 : 24));
+        }
+      s.pixels = test::littleEndianBytes(pixels);
+      s.position = glm::dvec3(0, 0, 2.0 * z);
+      s.pixelSpacing = glm::dvec2(1.0);
+      s.instance = z + 1;
+      test::writeDicomSlice((study / (description + std::to_string(z) + ".dcm")).string(), s);
+    }
+  };
+  series("1.2.826.0.1.3680043.10.77.1", "ball", 8, 16);
+  {
+    std::ofstream out(study / "a_run.nrrd", std::ios::binary);
+    out << "NRRD0004\ntype: uint8\ndimension: 4\nsizes: 6 6 6 3\nencoding: raw\n\n";
+    for (int f = 0; f < 3; ++f)
+      for (int i = 0; i < 216; ++i) out.put(char(40 * (f + 1)));
+  }
+  series("1.2.826.0.1.3680043.10.77.2", "scout", 2, 12);
+  idle(2, Panel::Controls);
+  headless_->click(*ui_, *frame_, at("Controls/Dataset"), Panel::Controls);
+  idle(1, Panel::Controls);
+  headless_->click(*ui_, *frame_, at("Controls/Open file"), Panel::Controls);
+  idle(1, Panel::Controls);
+  type("Controls/Open path", study.string(), Panel::Controls);
+  ui_->finishWork(*frame_);
+  idle(2, Panel::Controls);
+  // Two series: both listed, nothing loaded yet.
+  ASSERT_TRUE(ui_->item("Controls/Header facts").has_value());
+  ASSERT_TRUE(ui_->item("Controls/Series 0").has_value());
+  ASSERT_TRUE(ui_->item("Controls/Series 1").has_value());
+  const glm::ivec3 before = live_->session.volume().dims();
+  headless_->click(*ui_, *frame_, at("Controls/Series 0"), Panel::Controls);
+  ui_->finishWork(*frame_);
+  idle(2, Panel::Controls);
+  EXPECT_EQ(live_->session.volume().dims(), before);  // picking reads the header only
+  headless_->savePng((outputDir() / "open_dicom_facts.png").string());
+  headless_->click(*ui_, *frame_, at("Controls/Open"), Panel::Controls);
+  ui_->finishWork(*frame_);
+  idle(2, Panel::Controls);
+  EXPECT_FALSE(ui_->lastMessageIsError()) << ui_->lastMessage();
+  EXPECT_EQ(live_->session.volume().dims(), glm::ivec3(16, 16, 8)) << ui_->lastMessage();
+  EXPECT_EQ(live_->session.scene().volume.hints.series, std::optional<std::string>("1.2.826.0.1.3680043.10.77.1"));
+  EXPECT_FALSE(ui_->item("Controls/Frame").has_value());  // 3-D: no slider
+
+  // A 4-D NRRD of 3 volumes in the same folder (a file the DICOM scan skips): the slider
+  // appears; let go at volume 2, volume 2 loads.
+  headless_->doubleClick(*ui_, *frame_, at("Controls/File/a_run.nrrd"), Panel::Controls);
+  ui_->finishWork(*frame_);
+  idle(2, Panel::Controls);
+  ASSERT_EQ(live_->session.volume().frameCount, 3) << ui_->lastMessage();
+  ASSERT_TRUE(ui_->item("Controls/Frame").has_value());
+  const TransferFunction tf = live_->session.scene().transferFunction;
+  const ItemRect slider = *ui_->item("Controls/Frame");
+  headless_->drag(*ui_, *frame_, slider.centre(), glm::vec2(slider.max.x - 2.0f, slider.centre().y), 6,
+                  Panel::Controls);
+  ui_->finishWork(*frame_);
+  idle(2, Panel::Controls);
+  EXPECT_EQ(live_->session.volume().frame, 2) << ui_->lastMessage();
+  EXPECT_FLOAT_EQ(live_->session.volume().density(0, 0, 0), 120.0f / 255.0f);
+  EXPECT_EQ(live_->session.scene().transferFunction.toJson(), tf.toJson());  // kept
+  EXPECT_NE(ui_->lastMessage().find("volume 2 of 3"), std::string::npos) << ui_->lastMessage();
+  headless_->savePng((outputDir() / "open_frame_slider.png").string());
 }
 
 TEST_F(UiPanels, PerformanceEstimatesSamplesAndItsErrorFallsWithTheStep) {

@@ -13,6 +13,7 @@
 #include "vvrt/raycast/procedural.h"
 #include "vvrt/ui/model/datasets.h"
 #include "vvrt/ui/model/teaching_defaults.h"
+#include "vvrt/ui/model/volume_facts.h"
 #include "vvrt/ui/panels/panel_util.h"
 #include "vvrt/ui/teaching_ui.h"
 
@@ -28,7 +29,8 @@ bool isVolumeFile(const fs::path& p) {
     const std::string e(s);
     return name.size() >= e.size() && name.compare(name.size() - e.size(), e.size(), e) == 0;
   };
-  return ends(".raw") || ends(".nrrd") || ends(".nhdr") || ends(".nii") || ends(".nii.gz");
+  return ends(".raw") || ends(".nrrd") || ends(".nhdr") || ends(".nii") || ends(".nii.gz") || ends(".tif") ||
+         ends(".tiff") || ends(".dcm");
 }
 
 std::vector<fs::path> listVolumes(const fs::path& dir) {
@@ -121,12 +123,13 @@ void TeachingUi::datasetSection(UiFrame& frame) {
                       dims.c_str());
   }
   ImGui::EndDisabled();
+  frameSlider(frame);
   if (dataset_.showBrowser) {
     const float openW =
         ImGui::CalcTextSize("Open").x + 2.0f * ImGui::GetStyle().FramePadding.x + ImGui::GetStyle().ItemSpacing.x;
     ImGui::SetNextItemWidth(-openW);
-    const bool entered = ImGui::InputTextWithHint("##path", "path to .raw / .nrrd / .nii(.gz)", &dataset_.path,
-                                                  ImGuiInputTextFlags_EnterReturnsTrue);
+    const bool entered = ImGui::InputTextWithHint("##path", "path to a volume file or a DICOM / TIFF folder",
+                                                  &dataset_.path, ImGuiInputTextFlags_EnterReturnsTrue);
     note("Controls/Open path");
     tip("Type a path (Enter opens it) or pick a file below. A .raw file needs a NAME.raw.json sidecar or its "
         "layout in the name, e.g. engine_256x256x128_uint8.raw.");
@@ -135,10 +138,12 @@ void TeachingUi::datasetSection(UiFrame& frame) {
     if ((ImGui::Button("Open") || (entered && !loading)) && !dataset_.path.empty()) {
       VolumeSource src;
       src.source = dataset_.path;
+      if (!dataset_.series.empty()) src.hints.series = dataset_.series;
       loadVolume(src);
     }
     note("Controls/Open");
-    tip("Load the file in the path field (on a worker: the window stays live; a bad file keeps the volume).");
+    tip("Load the file or folder in the path field (on a worker: the window stays live; a bad file keeps the "
+        "volume). A folder of DICOM slices or numbered TIFFs loads as one volume.");
     ImGui::EndDisabled();
     // A simple file list of the folder in the path field (Debian's ImGui has no native dialog).
     std::error_code ec;
@@ -168,10 +173,14 @@ void TeachingUi::datasetSection(UiFrame& frame) {
           }
         }
         note("Controls/File/" + label);
-        tip(folder ? "Open this folder." : "Click: put it in the path field. Double-click: load it.");
+        tip(folder ? "Open this folder (Open loads a folder of DICOM or TIFF slices as one volume)."
+                   : "Click: put it in the path field. Double-click: load it.");
       }
     }
     ImGui::EndChild();
+    // Below the list, so that the list does not move while the facts are read (a double-click
+    // lands where its first click did).
+    headerFacts();
   }
   if (loading) {
     ImGui::ProgressBar(dataset_.task.progress(), ImVec2(-70, 0));
@@ -179,6 +188,97 @@ void TeachingUi::datasetSection(UiFrame& frame) {
     if (ImGui::Button("Cancel##load")) dataset_.task.cancel();
     note("Controls/Cancel load");
     tip("Stop loading; the current volume stays.");
+  }
+}
+
+// The header of what the path field names, read on a worker whenever the field (or the series
+// picked) changes; its facts below the field, and a DICOM folder's series to pick from.
+void TeachingUi::headerFacts() {
+  if (auto outcome = dataset_.inspect.take()) {
+    dataset_.facts.reset();
+    dataset_.factsError.clear();
+    if (outcome->value) dataset_.facts = std::move(*outcome->value);
+    else if (!outcome->cancelled) dataset_.factsError = outcome->error;
+  }
+  std::error_code ec;
+  const std::string path = dataset_.path;
+  const bool readable =
+      !path.empty() && (fs::is_directory(path, ec) || (fs::is_regular_file(path, ec) && isVolumeFile(fs::path(path))));
+  if ((path != dataset_.inspectedPath || dataset_.series != dataset_.inspectedSeries) && !dataset_.inspect.active()) {
+    if (path != dataset_.inspectedPath && !dataset_.inspectedPath.empty() &&
+        fs::path(path).parent_path() != fs::path(dataset_.inspectedPath).parent_path() &&
+        !fs::equivalent(path, dataset_.inspectedPath, ec)) {
+      dataset_.series.clear();  // another folder: the series picked was this one's
+    }
+    dataset_.inspectedPath = path;
+    dataset_.inspectedSeries = dataset_.series;
+    dataset_.facts.reset();
+    dataset_.factsError.clear();
+    if (readable) {
+      VolumeLoadOptions options;
+      if (!dataset_.series.empty()) options.hints.series = dataset_.series;
+      dataset_.inspect.start([path, options](const std::function<void(float)>&, const std::atomic<bool>& cancel) {
+        VolumeLoadOptions o = options;
+        o.cancel = &cancel;
+        return inspectVolume(path, o);
+      });
+    }
+  }
+  if (dataset_.inspect.running()) {
+    ImGui::TextDisabled("reading the header ...");
+    return;
+  }
+  if (!dataset_.factsError.empty()) {
+    // A folder of other things is no mistake to shout about; a broken header is worth its reason.
+    ImGui::PushTextWrapPos(0.0f);
+    ImGui::TextDisabled("%s", dataset_.factsError.c_str());
+    ImGui::PopTextWrapPos();
+    note("Controls/Header facts");
+    return;
+  }
+  if (!dataset_.facts) return;
+  const VolumeFileInfo& info = *dataset_.facts;
+  ImGui::BeginGroup();
+  for (const std::string& line : volumeFacts(info)) ImGui::TextUnformatted(line.c_str());
+  ImGui::EndGroup();
+  note("Controls/Header facts");
+  if (info.format == "DICOM" && info.series.size() > 1) {
+    for (std::size_t i = 0; i < info.series.size(); ++i) {
+      const VolumeFileInfo::Series& series = info.series[i];
+      const bool chosen = int(i) == info.chosenSeries;
+      if (ImGui::Selectable((seriesLine(series) + "##series" + std::to_string(i)).c_str(), chosen))
+        dataset_.series = series.uid;
+      note("Controls/Series " + std::to_string(i));
+      if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("Series Instance UID %s\nClick to pick it; Open loads it.", series.uid.c_str());
+    }
+  }
+}
+
+// A 4-D volume (fMRI, a time series): a slider through its volumes. Each release loads the volume
+// picked (the same file, the same transfer function).
+void TeachingUi::frameSlider(UiFrame& frame) {
+  engine::TeachingSession& s = frame.live.session;
+  const int count = s.volume().frameCount;
+  if (count <= 1) return;
+  const bool loading = dataset_.task.active();
+  if (!dataset_.frameDragging && !loading) dataset_.frameSlider = s.volume().frame;
+  ImGui::BeginDisabled(loading);
+  ImGui::SetNextItemWidth(-ImGui::CalcTextSize("Frame").x - ImGui::GetStyle().ItemSpacing.x);
+  ImGui::SliderInt("Frame", &dataset_.frameSlider, 0, count - 1, "%d");
+  const bool released = ImGui::IsItemDeactivatedAfterEdit();
+  dataset_.frameDragging = ImGui::IsItemActive();
+  note("Controls/Frame");
+  const std::string help = "The file holds " + std::to_string(count) +
+                           " volumes (4-D: a time series); drag to pick one, it loads when you let go (--frame N, "
+                           "volume.frame).";
+  tip(help.c_str());
+  ImGui::EndDisabled();
+  if (released && dataset_.frameSlider != s.volume().frame) {
+    VolumeSource src = s.scene().volume;
+    src.hints.frame = dataset_.frameSlider;
+    dataset_.keepTransferFunction = true;
+    loadVolume(src);
   }
 }
 
