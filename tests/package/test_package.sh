@@ -41,6 +41,9 @@ echo "$control"
 grep -q '^Package: vvrt$' <<<"$control" || fail "package name"
 grep -q '^Depends: .*libglfw3' <<<"$control" || fail "Depends lacks libglfw3 (shlibdeps)"
 grep -q '^Depends: .*libgl1' <<<"$control" || fail "Depends lacks libgl1"
+# The DICOM and TIFF loaders' libraries (issue 16): GDCM and libtiff, from shlibdeps.
+grep -q '^Depends: .*libgdcm' <<<"$control" || fail "Depends lacks libgdcm (the DICOM loader)"
+grep -q '^Depends: .*libtiff6' <<<"$control" || fail "Depends lacks libtiff6 (the TIFF loader)"
 
 # 3. Unpacked elsewhere and run from a third folder, it renders the bundled MRI scene.
 root="$work/root"
@@ -54,11 +57,19 @@ name=$(grep '"name"' stats.json)
 grep -q "$root/usr/share/vvrt/.*mni152_t1_197x233x189_uint8.nii.gz" <<<"$name" ||
   fail "the render did not use the unpacked assets: $name"
 
+# 3b. The unpacked binary reads a DICOM slice (GDCM) and a TIFF stack (libtiff) from the
+#     source tree's fuzz seeds: the libraries it depends on are the ones it loads.
+"$root/usr/bin/vvrt" render --size 16x16 --volume "$source_dir/tests/data/corpus/dicom/seed_ct.dcm" --out dicom.png
+[ -s dicom.png ] || fail "no image of the DICOM seed"
+"$root/usr/bin/vvrt" render --size 16x16 --volume "$source_dir/tests/data/corpus/tiff/seed_u8_2pages.tif" --out tiff.png
+[ -s tiff.png ] || fail "no image of the TIFF seed"
+
 # 4. The man page holds the top level and the subcommands' flags.
 zcat "$root/usr/share/man/man1/vvrt.1.gz" > vvrt.1
 grep -q '^\.TH VVRT' vvrt.1 || fail "man page header"
 grep -qi '^\.SH "COMMAND: VVRT RENDER"' vvrt.1 || fail "man page lacks the render command"
 grep -q -- '--frame' vvrt.1 || fail "man page lacks --frame"
+grep -q -- '--series' vvrt.1 || fail "man page lacks --series"
 if command -v man >/dev/null; then
   MANWIDTH=80 man -l vvrt.1 2>&1 | grep -q "volume raycasting teaching tool" || fail "man -l cannot show it"
 fi

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "vvrt/raycast/error.h"
+#include "vvrt/raycast/scene.h"
 #include "vvrt/raycast/volume_io.h"
 #include "vvrt/tests/raycast/volume_load_error.h"
 #include "vvrt/tests/support/dicom_writer.h"
@@ -240,6 +241,15 @@ TEST(VolumeIoDicom, SeveralSeriesAreListedAndOneIsPicked) {
   EXPECT_TRUE(one.orientation.known);
   EXPECT_NE(one.type.find("uint16"), std::string::npos) << one.type;
   EXPECT_NE(one.type.find("int16"), std::string::npos) << one.type;
+}
+
+TEST(VolumeIoDicom, AScenePicksASeriesAndSavesIt) {
+  const Scene s =
+      sceneFromJson(R"({"volume": {"source": "study", "series": "1.2.826.0.1.3680043.10.1234.2"}})", "s.json", "/data");
+  EXPECT_EQ(s.volume.hints.series, std::optional<std::string>("1.2.826.0.1.3680043.10.1234.2"));
+  EXPECT_EQ(sceneFromJson(sceneToJson(s), "again.json").volume.hints.series, s.volume.hints.series);
+  EXPECT_THROW((void)sceneFromJson(R"({"volume": {"source": "study", "series": ""}})", "e.json"), SceneError);
+  EXPECT_THROW((void)sceneFromJson(R"({"volume": {"source": "study", "series": 7}})", "n.json"), SceneError);
 }
 
 TEST(VolumeIoDicom, MissingSlicesAreAMessage) {
