@@ -235,22 +235,27 @@ class ElementWalker {
     return length;
   }
 
-  // Elements from pos up to end (a dataset or an item of defined length) or, with `item`, up
-  // to an item delimiter.
-  std::size_t dataset(std::size_t pos, std::size_t end, int depth, bool item = false) {
+  // Elements from pos up to end (a dataset or an item of defined length) or up to an item
+  // delimiter.
+  std::size_t dataset(std::size_t pos, std::size_t end, int depth) {
     if (depth > 16) fail(path_, "nests sequences deeper than 16 levels");
     while (pos + 8 <= end) {
       const std::size_t start = pos;
       const std::uint16_t group = u16(pos), element = u16(pos + 2);
       const std::uint64_t length = header(pos, explicit_);
       if (group == 0xfffe && element == 0xe00d) return pos;  // item delimiter
+      const bool pixels = depth == 0 && group == 0x7fe0 && element == 0x0010;
       if (length == kUndefined) {
         pos = sequence(pos, depth + 1);  // SQ, UN or encapsulated pixel data
+        if (pixels) {
+          pixelBytes_ = pos - start;
+          encapsulated_ = true;
+        }
         continue;
       }
       need(pos, length, start);
       pos += std::size_t(length);
-      (void)item;
+      if (pixels) pixelBytes_ = length;
     }
     return end;
   }
@@ -267,7 +272,7 @@ class ElementWalker {
       pos += 8;
       if (element == 0xe0dd) return pos;  // sequence delimiter
       if (length == kUndefined) {
-        pos = dataset(pos, b_.size(), depth + 1, true);
+        pos = dataset(pos, b_.size(), depth + 1);
         continue;
       }
       need(pos, length, start);
@@ -279,6 +284,12 @@ class ElementWalker {
   const std::string& b_;
   const std::string& path_;
   bool explicit_ = true;
+  std::uint64_t pixelBytes_ = 0;  // the top-level Pixel Data's value length (encapsulated: all of it)
+  bool encapsulated_ = false;
+
+ public:
+  std::uint64_t pixelBytes() const { return pixelBytes_; }
+  bool encapsulated() const { return encapsulated_; }
 };
 
 // What one slice's header says.
@@ -300,6 +311,7 @@ struct Slice {
   double instance = 0.0;
   double tilt = 0.0;  // Gantry/Detector Tilt, degrees, for the message
   bool encapsulated = false;
+  std::uint64_t pixelBytes = 0;  // what the file's Pixel Data holds (ElementWalker)
   double along = 0.0;  // position along the series normal, set when sorting
 };
 
@@ -310,8 +322,9 @@ bool readSliceHeader(const std::string& path, Slice& s, std::string& why) {
   quietGdcm();
   DicomBytes file(readWholeFile(path, path, kMaxDicomFileBytes));
   const bool magic = file.bytes.size() >= 132 && std::memcmp(file.bytes.data() + 128, "DICM", 4) == 0;
+  ElementWalker walker(file.bytes, path);
   try {
-    ElementWalker(file.bytes, path).walk();
+    walker.walk();
   } catch (const VolumeError& e) {
     if (magic) throw;  // a DICOM file, broken: said as such
     why = std::string("no DICOM file (") + (std::string(e.what()).substr(path.size() + 2)) + ")";
@@ -419,6 +432,23 @@ bool readSliceHeader(const std::string& path, Slice& s, std::string& why) {
   if (s.pixelRepresentation != 0 && s.pixelRepresentation != 1) {
     fail(path, "Pixel Representation (0028,0103) is " + std::to_string(s.pixelRepresentation) + ", not 0 or 1");
   }
+  // What the pixels need against what the file holds, before anything is allocated for them
+  // (a folder of small files each claiming 16384² pixels must not allocate gigabytes).
+  s.pixelBytes = walker.pixelBytes();
+  const std::uint64_t needed = std::uint64_t(s.rows) * std::uint64_t(s.columns) * std::uint64_t(s.bitsAllocated / 8);
+  if (s.pixelBytes == 0) {
+    why = "holds no Pixel Data (7FE0,0010)";
+    return false;
+  }
+  if (!walker.encapsulated() && s.pixelBytes < needed) {
+    fail(path, "truncated: its Pixel Data holds " + std::to_string(s.pixelBytes) + " bytes, " +
+                   std::to_string(s.columns) + "x" + std::to_string(s.rows) + " " + std::to_string(s.bitsAllocated) +
+                   "-bit pixels need " + std::to_string(needed));
+  }
+  if (walker.encapsulated() && needed > s.pixelBytes * kMaxDecodeRatio + (1u << 20)) {
+    fail(path, "its compressed Pixel Data (" + std::to_string(s.pixelBytes) + " bytes) cannot hold " +
+                   std::to_string(needed) + " bytes of pixels; the header's sizes are wrong");
+  }
   if (s.frames != 1) {
     fail(path, "is a multi-frame image (Number of Frames " + excerpt(text(ds, 0x0028, 0x0008)) +
                    ", an enhanced CT/MR or ultrasound file); series of single-frame slices are supported (convert "
@@ -469,7 +499,7 @@ Folder scanFolder(const std::string& folder, const VolumeLoadOptions& options) {
     if (options.progress) options.progress(0.1f * float(i + 1) / float(files.size()));
   }
   if (out.series.empty()) {
-    fail(folder, "holds no DICOM image (" + std::to_string(files.size()) + " files" +
+    fail(folder, "holds no readable DICOM image (" + std::to_string(files.size()) + " files" +
                      (out.firstSkipped.empty() ? std::string(")") : ", e.g. " + out.firstSkipped + ")"));
   }
   return out;

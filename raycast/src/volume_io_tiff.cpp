@@ -424,6 +424,17 @@ Volume loadTiff(const std::string& path, const VolumeLoadOptions& options) {
     checked.valueRange.reset();
     applyHeaderHints(layout, checked, path);
   }
+  // Memory follows what the files hold, not what a header claims: no codec libtiff has expands
+  // more than a few thousand to one (deflate 1032:1, LZW about 2700:1).
+  std::uint64_t held = 0;
+  for (const std::string& f : stack.files) held += checkReadableFile(f, f);
+  const std::uint64_t claimed =
+      std::uint64_t(dims.x) * std::uint64_t(dims.y) * std::uint64_t(dims.z) * sourceBytes(stack.first.type);
+  if (claimed > held * 4096 + (std::uint64_t(1) << 24)) {
+    fail(path, std::to_string(dims.x) + "x" + std::to_string(dims.y) + "x" + std::to_string(dims.z) + " " +
+                   toString(stack.first.type) + " (" + std::to_string(claimed) + " bytes) cannot come from " +
+                   std::to_string(held) + " bytes of TIFF; the header's sizes are wrong");
+  }
   const DType type = storedTypeOf(stack.first.type);
   Volume volume;
   try {

@@ -312,7 +312,7 @@ TEST(VolumeIoDicom, HostileAndBrokenFilesAreRefusedByName) {
   };
   DicomSlice s = baseSlice(0);
   s.pixels.resize(10);
-  loadError(one("truncated", s), {"x.dcm", "truncated", "Pixel Data holds 10 bytes", "needs 60"});
+  loadError(one("truncated", s), {"x.dcm", "truncated", "Pixel Data holds 10 bytes", "need 60"});
   s = baseSlice(0);
   s.rows = 60000;
   s.columns = 60000;  // a claim of 7 GB behind 60 bytes
@@ -345,9 +345,9 @@ TEST(VolumeIoDicom, HostileAndBrokenFilesAreRefusedByName) {
   const fs::path junk = dir.path() / "junk";
   fs::create_directories(junk);
   std::ofstream(junk / "readme.txt") << "not an image\n";
-  loadError(junk.string(), {"holds no DICOM image", "1 files", "readme.txt"});
+  loadError(junk.string(), {"holds no readable DICOM image", "1 files", "readme.txt"});
   fs::create_directories(dir.path() / "empty");
-  loadError((dir.path() / "empty").string(), {"holds no DICOM image", "0 files"});
+  loadError((dir.path() / "empty").string(), {"holds no readable DICOM image", "0 files"});
   std::ofstream(junk / "fake.dcm") << std::string(300, 'A');
   loadError((junk / "fake.dcm").string(), {"is no DICOM image"});
   VolumeLoadOptions frame;
