@@ -180,6 +180,9 @@ class ElementWalker {
       if (element == 0x0010) syntax = std::string(b_.data() + pos, std::size_t(length));
       pos += std::size_t(length);
     }
+    // A few bytes that cannot be an element: cut off. (GDCM asserts, and so aborts the program,
+    // on a meta header that ends inside an element: found by fuzz_dicom.)
+    if (pos < b_.size() && pos + 8 > b_.size()) cutOff(pos);
     while (!syntax.empty() && (syntax.back() == '\0' || syntax.back() == ' ')) syntax.pop_back();
     if (syntax == "1.2.840.10008.1.2") explicitVr = false;
     else if (syntax == "1.2.840.10008.1.2.1.99")
@@ -221,6 +224,18 @@ class ElementWalker {
       return length;
     }
     const char vr[2] = {b_[pos + 4], b_[pos + 5]};
+    // A VR that is none of Part 5's: GDCM would give up on the declared transfer syntax and
+    // parse the file again under others, where any four bytes can become a 4 GiB length (a
+    // fuzzed "LS" for "CS" cost 8 s and gigabytes). Said here instead.
+    static const char* const kAll[] = {"AE", "AS", "AT", "CS", "DA", "DS", "DT", "FD", "FL", "IS", "LO", "LT",
+                                       "OB", "OD", "OF", "OL", "OV", "OW", "PN", "SH", "SL", "SQ", "SS", "ST",
+                                       "SV", "TM", "UC", "UI", "UL", "UN", "UR", "US", "UT", "UV"};
+    if (!std::any_of(std::begin(kAll), std::end(kAll), [&](const char* v) { return v[0] == vr[0] && v[1] == vr[1]; })) {
+      char tag[16];
+      std::snprintf(tag, sizeof tag, "(%04X,%04X)", group, u16(pos + 2));
+      fail(path_, std::string("corrupt: element ") + tag + " at byte " + std::to_string(pos) + " has the VR " +
+                      excerpt(std::string_view(vr, 2)) + ", which DICOM does not define");
+    }
     static const char* const kLong[] = {"OB", "OD", "OF", "OL", "OV", "OW", "SQ", "SV", "UC", "UN", "UR", "UT", "UV"};
     const bool isLong =
         std::any_of(std::begin(kLong), std::end(kLong), [&](const char* v) { return v[0] == vr[0] && v[1] == vr[1]; });
@@ -257,7 +272,13 @@ class ElementWalker {
       pos += std::size_t(length);
       if (pixels) pixelBytes_ = length;
     }
+    if (pos < end) cutOff(pos);
     return end;
+  }
+
+  [[noreturn]] void cutOff(std::size_t pos) const {
+    fail(path_, "truncated: the file ends " + std::to_string(b_.size() - pos) +
+                    " bytes into an element header at byte " + std::to_string(pos));
   }
 
   // Items of an undefined-length sequence (or fragments), up to the sequence delimiter.
@@ -312,7 +333,7 @@ struct Slice {
   double tilt = 0.0;  // Gantry/Detector Tilt, degrees, for the message
   bool encapsulated = false;
   std::uint64_t pixelBytes = 0;  // what the file's Pixel Data holds (ElementWalker)
-  double along = 0.0;  // position along the series normal, set when sorting
+  double along = 0.0;            // position along the series normal, set when sorting
 };
 
 // Reads a file's header (up to the pixel data). Returns false with `why` when it is no DICOM

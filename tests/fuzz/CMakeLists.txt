@@ -26,6 +26,11 @@
 #   fuzz_scene  1,000,000 executions in 186 s ( 5,434 exec/s)
 #   fuzz_tf     1,000,000 executions in  89 s (11,363 exec/s)
 # Their new inputs were merged into the corpus (-merge=1, tests/data/corpus/README.md).
+# fuzz_dicom and fuzz_tiff (2026-12-23, 20 s each at load 15-18, ASan+UBSan): fuzz_dicom found
+# within seconds that GDCM re-parses a file under other transfer syntaxes when its VR is not
+# one DICOM defines (a 4 GiB length from four bytes: 8 s) and asserts (aborts) on a meta header
+# cut inside an element; the loader's element walk refuses both now (corpus: dicom/timeout_*,
+# dicom/crash_*). After that: fuzz_dicom 4,316 and fuzz_tiff 8,000-odd executions in 20 s, clean.
 if(NOT VVRT_FUZZ)
   return()
 endif()
