@@ -257,11 +257,17 @@ class ElementWalker {
     while (pos + 8 <= end) {
       const std::size_t start = pos;
       const std::uint16_t group = u16(pos), element = u16(pos + 2);
+      // UN of undefined length holds its items in implicit VR (Part 5 §6.2.2), whatever the
+      // file's transfer syntax.
+      const bool unknown = explicit_ && group != 0xfffe && b_[pos + 4] == 'U' && b_[pos + 5] == 'N';
       const std::uint64_t length = header(pos, explicit_);
       if (group == 0xfffe && element == 0xe00d) return pos;  // item delimiter
       const bool pixels = depth == 0 && group == 0x7fe0 && element == 0x0010;
       if (length == kUndefined) {
+        const bool wasExplicit = explicit_;
+        if (unknown) explicit_ = false;
         pos = sequence(pos, depth + 1);  // SQ, UN or encapsulated pixel data
+        explicit_ = wasExplicit;
         if (pixels) {
           pixelBytes_ = pos - start;
           encapsulated_ = true;
