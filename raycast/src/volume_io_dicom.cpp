@@ -275,8 +275,11 @@ class ElementWalker {
         continue;
       }
       need(pos, length, start);
+      if (pixels) {
+        pixelBytes_ = length;
+        pixelOffset_ = pos;
+      }
       pos += std::size_t(length);
-      if (pixels) pixelBytes_ = length;
     }
     if (pos < end) cutOff(pos);
     return end;
@@ -312,9 +315,11 @@ class ElementWalker {
   const std::string& path_;
   bool explicit_ = true;
   std::uint64_t pixelBytes_ = 0;  // the top-level Pixel Data's value length (encapsulated: all of it)
+  std::size_t pixelOffset_ = 0;   // where its value starts (not encapsulated)
   bool encapsulated_ = false;
 
  public:
+  std::size_t pixelOffset() const { return pixelOffset_; }
   std::uint64_t pixelBytes() const { return pixelBytes_; }
   bool encapsulated() const { return encapsulated_; }
 };
@@ -705,10 +710,45 @@ std::string typeText(const Slice& s) {
 }
 
 // Decodes one slice's pixels (GDCM) into `out` (rows·columns values of `type`), the rescale applied.
+void decodeCompressed(DicomBytes& file, const Slice& expected, std::size_t needed, std::vector<char>& buffer);
+void convertPixels(const Slice& expected, DType type, const std::vector<char>& buffer, std::byte* out);
+
 void readSlicePixels(const Slice& expected, DType type, std::byte* out) {
   const std::string& path = expected.path;
+  // The file may have changed since it was scanned: its header is read again.
+  Slice now;
+  std::string why;
+  if (!readSliceHeader(path, now, why) || now.rows != expected.rows || now.columns != expected.columns ||
+      now.bitsAllocated != expected.bitsAllocated || now.bitsStored != expected.bitsStored ||
+      now.pixelRepresentation != expected.pixelRepresentation) {
+    fail(path, "changed while the series was being loaded; load it again once it is complete");
+  }
+  const std::size_t pixels = std::size_t(expected.rows) * std::size_t(expected.columns);
+  const std::size_t width = std::size_t(expected.bitsAllocated / 8);
+  const std::size_t needed = pixels * width;
   DicomBytes file(readWholeFile(path, path, kMaxDicomFileBytes));
-  ElementWalker(file.bytes, path).walk();  // the file may have changed since it was scanned
+  ElementWalker walker(file.bytes, path);
+  walker.walk();
+  std::vector<char> buffer(needed);
+  if (!walker.encapsulated()) {
+    // Uncompressed (little endian, checked by the walk): the bytes as they are. GDCM's
+    // ImageReader is kept for compressed data only: it derives rescale, spacing and more from the
+    // header by rules of its own, and asserts (aborts) on values it does not expect (fuzz_dicom).
+    if (walker.pixelBytes() < needed) {
+      fail(path, "truncated: its Pixel Data holds " + std::to_string(walker.pixelBytes()) + " bytes, " +
+                     std::to_string(expected.columns) + "x" + std::to_string(expected.rows) + " " + typeText(expected) +
+                     " needs " + std::to_string(needed));
+    }
+    std::memcpy(buffer.data(), file.bytes.data() + walker.pixelOffset(), needed);
+  } else {
+    decodeCompressed(file, expected, needed, buffer);
+  }
+  convertPixels(expected, type, buffer, out);
+}
+
+// A compressed slice's pixels through GDCM's codecs.
+void decodeCompressed(DicomBytes& file, const Slice& expected, std::size_t needed, std::vector<char>& buffer) {
+  const std::string& path = expected.path;
   gdcm::ImageReader reader;
   reader.SetStream(file.stream);
   bool ok = false;
@@ -720,15 +760,6 @@ void readSlicePixels(const Slice& expected, DType type, std::byte* out) {
   if (!ok) fail(path, "GDCM cannot read its image");
   const gdcm::Image& image = reader.GetImage();
   const gdcm::DataSet& ds = reader.GetFile().GetDataSet();
-  // The file must be the one scanned (it may have been replaced meanwhile).
-  if (unsignedShort(ds, 0x0028, 0x0010).value_or(-1) != expected.rows ||
-      unsignedShort(ds, 0x0028, 0x0011).value_or(-1) != expected.columns ||
-      unsignedShort(ds, 0x0028, 0x0100).value_or(-1) != expected.bitsAllocated) {
-    fail(path, "changed while the series was being loaded; load it again once it is complete");
-  }
-  const std::size_t pixels = std::size_t(expected.rows) * std::size_t(expected.columns);
-  const std::size_t width = std::size_t(expected.bitsAllocated / 8);
-  const std::size_t needed = pixels * width;
   const gdcm::Tag pixelTag(0x7fe0, 0x0010);
   if (!ds.FindDataElement(pixelTag)) fail(path, "has no Pixel Data (7FE0,0010)");
   const gdcm::DataElement& pixelData = ds.GetDataElement(pixelTag);
@@ -752,7 +783,6 @@ void readSlicePixels(const Slice& expected, DType type, std::byte* out) {
                    std::to_string(expected.columns) + "x" + std::to_string(expected.rows) + " " + typeText(expected) +
                    " is " + std::to_string(needed));
   }
-  std::vector<char> buffer(needed);
   bool decoded = false;
   try {
     decoded = image.GetBuffer(buffer.data());
@@ -760,6 +790,12 @@ void readSlicePixels(const Slice& expected, DType type, std::byte* out) {
     decoded = false;
   }
   if (!decoded) fail(path, "GDCM cannot decode its pixel data (corrupt or an unsupported compression)");
+}
+
+// One slice's stored values (the low Bits Stored bits) into the volume's type, rescaled.
+void convertPixels(const Slice& expected, DType type, const std::vector<char>& buffer, std::byte* out) {
+  const std::size_t pixels = std::size_t(expected.rows) * std::size_t(expected.columns);
+  const std::size_t width = std::size_t(expected.bitsAllocated / 8);
 
   // The values are the low Bits Stored bits (two's complement when signed): the bits above may
   // hold overlays or garbage.

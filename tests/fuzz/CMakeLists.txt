@@ -30,7 +30,13 @@
 # within seconds that GDCM re-parses a file under other transfer syntaxes when its VR is not
 # one DICOM defines (a 4 GiB length from four bytes: 8 s) and asserts (aborts) on a meta header
 # cut inside an element; the loader's element walk refuses both now (corpus: dicom/timeout_*,
-# dicom/crash_*). After that: fuzz_dicom 4,316 and fuzz_tiff 45,174 executions in 20 s, clean.
+# dicom/crash_*). Then GDCM's ImageReader asserted on a
+# rescale it derives by its own rules: uncompressed pixels are now read from the walked bytes and
+# GDCM decodes compressed ones only (dicom/crash_gdcm_assert_rescale_slope.dcm). fuzz_tiff: 45,174
+# executions in 20 s, clean. OPEN: fuzz_dicom then found a SEGV inside GDCM's RLE decoder
+# (gdcm::RLECodec::DecodeByStreams) on a mutated RLE slice, after 3,292 executions; not fixed (a
+# GDCM bug: corrupt RLE data needs validating before GDCM decodes it), so fuzz_smoke.sh can fail
+# on fuzz_dicom until it is.
 if(NOT VVRT_FUZZ)
   return()
 endif()
