@@ -184,6 +184,7 @@ class ElementWalker {
     // on a meta header that ends inside an element: found by fuzz_dicom.)
     if (pos < b_.size() && pos + 8 > b_.size()) cutOff(pos);
     while (!syntax.empty() && (syntax.back() == '\0' || syntax.back() == ' ')) syntax.pop_back();
+    syntax_ = syntax;
     if (syntax == "1.2.840.10008.1.2") explicitVr = false;
     else if (syntax == "1.2.840.10008.1.2.1.99")
       fail(path_, "uses the Deflated Explicit VR Little Endian transfer syntax, which is not supported");
@@ -271,6 +272,7 @@ class ElementWalker {
         if (pixels) {
           pixelBytes_ = pos - start;
           encapsulated_ = true;
+          pixelOffset_ = start + (explicit_ ? 12 : 8);  // the first item (the offset table)
         }
         continue;
       }
@@ -317,9 +319,42 @@ class ElementWalker {
   std::uint64_t pixelBytes_ = 0;  // the top-level Pixel Data's value length (encapsulated: all of it)
   std::size_t pixelOffset_ = 0;   // where its value starts (not encapsulated)
   bool encapsulated_ = false;
+  std::string syntax_;
 
  public:
   std::size_t pixelOffset() const { return pixelOffset_; }
+
+  // RLE Lossless (PS3.5 Annex G): the first fragment's header must name one segment per byte of
+  // a sample with offsets inside the fragment, in order. GDCM's decoder reads past its buffers
+  // on headers that do not (a SEGV found by fuzz_dicom), so they are refused first.
+  void checkRle(int bytesPerSample) const {
+    if (syntax_ != "1.2.840.10008.1.2.5" || !encapsulated_) return;
+    std::size_t pos = pixelOffset_;
+    const auto item = [&](std::uint32_t& length) {
+      if (pos + 8 > b_.size() || u16(pos) != 0xfffe || u16(pos + 2) != 0xe000)
+        fail(path_, "corrupt RLE pixel data: no fragment at byte " + std::to_string(pos));
+      length = u32(pos + 4);
+      pos += 8;
+      if (length > b_.size() - pos) fail(path_, "corrupt RLE pixel data: a fragment runs past the end of the file");
+    };
+    std::uint32_t length = 0;
+    item(length);  // the basic offset table
+    pos += length;
+    item(length);  // the first frame's first fragment
+    if (length < 64) fail(path_, "corrupt RLE pixel data: the fragment is shorter than the 64-byte RLE header");
+    const std::uint32_t segments = u32(pos);
+    if (segments != std::uint32_t(bytesPerSample))
+      fail(path_, "corrupt RLE pixel data: " + std::to_string(segments) + " segments where " +
+                      std::to_string(bytesPerSample) + "-byte samples need " + std::to_string(bytesPerSample));
+    std::uint32_t previous = 0;
+    for (std::uint32_t i = 0; i < segments; ++i) {
+      const std::uint32_t offset = u32(pos + 4 + 4 * i);
+      if ((i == 0 && offset != 64) || (i > 0 && offset <= previous) || offset >= length)
+        fail(path_, "corrupt RLE pixel data: segment " + std::to_string(i) + " starts at " + std::to_string(offset) +
+                        ", outside its fragment of " + std::to_string(length) + " bytes or out of order");
+      previous = offset;
+    }
+  }
   std::uint64_t pixelBytes() const { return pixelBytes_; }
   bool encapsulated() const { return encapsulated_; }
 };
@@ -741,6 +776,7 @@ void readSlicePixels(const Slice& expected, DType type, std::byte* out) {
     }
     std::memcpy(buffer.data(), file.bytes.data() + walker.pixelOffset(), needed);
   } else {
+    walker.checkRle(expected.bitsAllocated / 8);
     decodeCompressed(file, expected, needed, buffer);
   }
   convertPixels(expected, type, buffer, out);

@@ -33,10 +33,10 @@
 # dicom/crash_*). Then GDCM's ImageReader asserted on a
 # rescale it derives by its own rules: uncompressed pixels are now read from the walked bytes and
 # GDCM decodes compressed ones only (dicom/crash_gdcm_assert_rescale_slope.dcm). fuzz_tiff: 45,174
-# executions in 20 s, clean. OPEN: fuzz_dicom then found a SEGV inside GDCM's RLE decoder
-# (gdcm::RLECodec::DecodeByStreams) on a mutated RLE slice, after 3,292 executions; not fixed (a
-# GDCM bug: corrupt RLE data needs validating before GDCM decodes it), so fuzz_smoke.sh can fail
-# on fuzz_dicom until it is.
+# executions in 20 s, clean. Next a SEGV inside GDCM's RLE decoder on a mutated RLE header: the
+# walk checks the RLE header now (dicom/crash_gdcm_rle_segv.dcm). OPEN: after 3,637 executions
+# GDCM asserted again, in its meta header reader (ReadExplicitDataElement, "Should not happen");
+# not fixed yet, so fuzz_smoke.sh can fail on fuzz_dicom until the walk refuses that case too.
 if(NOT VVRT_FUZZ)
   return()
 endif()
