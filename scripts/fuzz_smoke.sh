@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
 # A short libFuzzer run for CI: configures build/fuzz with clang-14 (-DVVRT_FUZZ=ON), builds
-# the five fuzz targets (tests/fuzz/) and runs each for FUZZ_SECONDS (default 20; scripts/test,
+# the seven fuzz targets (tests/fuzz/) and runs each for FUZZ_SECONDS (default 20; scripts/test,
 # that is CI, gives 4) over its committed corpus (tests/data/corpus/<target>/), one process at a
 # time. Fails on any crash, sanitizer report, leak or timeout. New inputs go to a temporary
 # folder, never into the repository. No network needed. Cost in CI: the cold build of the
 # targets (the raycast sources once more under clang-14 with ASan + UBSan) took 236 s of CPU
 # (228 user + 8 sys; 640 s wall on a 2-core machine at load 12, about 2 min on 2 free cores),
-# then 5 x FUZZ_SECONDS. Built at -O1 with line tables only (what ASan's and UBSan's reports
+# then 6 x FUZZ_SECONDS. Built at -O1 with line tables only (what ASan's and UBSan's reports
 # need for file:line), not -O2 -g: less compile time for CI, and fuzzing speed hardly matters
 # at 4 s a target.
 set -euo pipefail
@@ -19,16 +19,21 @@ cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only -DNDEBUG" \
   -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 \
   -DVVRT_FUZZ=ON -DVVRT_BUILD_BENCHMARKS=OFF >/dev/null
-ninja -C "$build" -j2 vvrt_fuzzers >/dev/null
+# The targets CI runs. fuzz_gltf and fuzz_dicom are built by `ninja -C build/fuzz vvrt_fuzzers`
+# and run by hand until their open findings in the libraries are handled (stb_image's UBSan
+# report on a malformed PNG chunk inside a glTF, tests/fuzz/fuzz_gltf.cpp; an assert in GDCM's
+# explicit-VR element reader, docs/formats.md): within 4 s either can fail CI on a known issue.
+targets=(raw nrrd nifti scene tf tiff)
+ninja -C "$build" -j2 "${targets[@]/#/fuzz_}" >/dev/null
 
 scratch="$(mktemp -d)"
 trap 'rm -rf "$scratch"' EXIT
 
 status=0
-for target in raw nrrd nifti scene tf; do
+for target in "${targets[@]}"; do
   case "$target" in
     nrrd) dict=(-dict=tests/fuzz/nrrd.dict) ;;
-    nifti) dict=() ;;
+    nifti | dicom | tiff) dict=() ;;
     *) dict=(-dict=tests/fuzz/json.dict) ;;
   esac
   mkdir -p "$scratch/$target"

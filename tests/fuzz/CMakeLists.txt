@@ -12,6 +12,8 @@
 #   fuzz_scene   sceneFromJson                  scene/                       json.dict
 #   fuzz_tf      TransferFunction::fromJson     tf/                          json.dict
 #   fuzz_gltf    meshAssetFromMemory (glTF)     gltf/                        json.dict
+#   fuzz_dicom   DICOM (element walk, GDCM)     dicom/                       -
+#   fuzz_tiff    TIFF stacks (libtiff)          tiff/                        -
 # A crash writes crash-<sha>; add it to the target's corpus folder once fixed (each fuzz_*.cpp
 # says under which name), so the ctest replay (tests/raycast/test_volume_io_fuzz.cpp) keeps
 # loading it.
@@ -25,6 +27,17 @@
 #   fuzz_scene  1,000,000 executions in 186 s ( 5,434 exec/s)
 #   fuzz_tf     1,000,000 executions in  89 s (11,363 exec/s)
 # Their new inputs were merged into the corpus (-merge=1, tests/data/corpus/README.md).
+# fuzz_dicom and fuzz_tiff (2026-12-23, 20 s each at load 15-18, ASan+UBSan): fuzz_dicom found
+# within seconds that GDCM re-parses a file under other transfer syntaxes when its VR is not
+# one DICOM defines (a 4 GiB length from four bytes: 8 s) and asserts (aborts) on a meta header
+# cut inside an element; the loader's element walk refuses both now (corpus: dicom/timeout_*,
+# dicom/crash_*). Then GDCM's ImageReader asserted on a
+# rescale it derives by its own rules: uncompressed pixels are now read from the walked bytes and
+# GDCM decodes compressed ones only (dicom/crash_gdcm_assert_rescale_slope.dcm). fuzz_tiff: 45,174
+# executions in 20 s, clean. Next a SEGV inside GDCM's RLE decoder on a mutated RLE header: the
+# walk checks the RLE header now (dicom/crash_gdcm_rle_segv.dcm). OPEN: after 3,637 executions
+# GDCM asserted again, in its meta header reader (ReadExplicitDataElement, "Should not happen");
+# not fixed yet, so fuzz_smoke.sh can fail on fuzz_dicom until the walk refuses that case too.
 if(NOT VVRT_FUZZ)
   return()
 endif()
@@ -47,14 +60,14 @@ add_library(vvrt_fuzz_raycast STATIC ${VVRT_FUZZ_RAYCAST_SOURCES})
 target_include_directories(vvrt_fuzz_raycast PUBLIC "${PROJECT_SOURCE_DIR}/raycast/include"
                            PRIVATE "${PROJECT_SOURCE_DIR}/raycast/shaders")
 target_link_libraries(vvrt_fuzz_raycast PUBLIC glm::glm Threads::Threads
-                      PRIVATE nlohmann_json::nlohmann_json vvrt_nifti ZLIB::ZLIB BZip2::BZip2 vvrt_stb
+                      PRIVATE nlohmann_json::nlohmann_json vvrt_nifti vvrt_gdcm TIFF::TIFF ZLIB::ZLIB BZip2::BZip2 vvrt_stb
                       TinyGLTF::TinyGLTF embree)
 target_compile_definitions(vvrt_fuzz_raycast PUBLIC GLM_FORCE_XYZW_ONLY)
 target_compile_options(vvrt_fuzz_raycast PRIVATE -fsanitize=fuzzer-no-link ${VVRT_FUZZ_SANITIZERS}
                        -fno-omit-frame-pointer -g)
 
 add_custom_target(vvrt_fuzzers)
-foreach(target fuzz_raw fuzz_nrrd fuzz_nifti fuzz_scene fuzz_tf fuzz_gltf)
+foreach(target fuzz_raw fuzz_nrrd fuzz_nifti fuzz_scene fuzz_tf fuzz_gltf fuzz_dicom fuzz_tiff)
   add_executable(${target} ${target}.cpp)
   target_link_libraries(${target} PRIVATE vvrt_fuzz_raycast vvrt_test_support ZLIB::ZLIB)
   target_compile_options(${target} PRIVATE -fsanitize=fuzzer ${VVRT_FUZZ_SANITIZERS} -fno-omit-frame-pointer -g)
