@@ -154,10 +154,16 @@ void addRenderCommand(CLI::App& app, Action& action) {
                   << f.view << " view, " << image.frameMs << " ms)\n";
         return 0;
       }
-      if (f.backend == "gl") return renderWithGl(f, scene, volume, loadMs);
+      if (f.backend == "gl") {
+        if (scene.virtualScreen.supersample > 1)
+          std::cerr << "vvrt: --backend gl casts one ray per pixel; super-sampling (--supersample) is the CPU "
+                       "tracer's\n";
+        return renderWithGl(f, scene, volume, loadMs);
+      }
       const Tracer tracer(volume, scene.transferFunction, scene.render, scene.model);
       ImageRenderOptions options;
       options.threads = f.threads;
+      options.supersample = scene.virtualScreen.supersample;
       RenderStats stats;
       Image image;
       std::vector<double> times;

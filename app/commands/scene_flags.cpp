@@ -179,6 +179,9 @@ void addSceneFlags(CLI::App& c, SceneFlags& f, const std::string& cameraHelp) {
                "clip box MINX,MINY,MINZ,MAXX,MAXY,MAXZ: keep the world-space box (axis aligned; 'none' removes "
                "the scene's)")
       ->check(kNonEmpty);
+  c.add_option("--supersample", f.supersample,
+               "k x k rays per pixel, 1 to 3 (RENDERING.md 3): the virtual screen's (window, trace) and the CPU "
+               "image's; the pixel is their mean");
   c.add_option("--size", f.size, "image size WxH")->check(kNonEmpty);
   c.add_option("--background", f.background, "background colour R,G,B in [0,1]")->check(kNonEmpty);
   c.add_flag("--allow-data-outside", f.allowDataOutside,
@@ -291,6 +294,17 @@ Scene buildScene(const SceneFlags& f, bool flagsMoveVirtualCamera) {
     else r.clipBox = parseClipBox(f.clipBox);
   }
   if (!f.size.empty()) s.imageSize = parseSize(f.size, "--size");
+  if (f.supersample) {
+    if (*f.supersample < 1 || *f.supersample > kMaxSupersample)
+      throw UsageError("--supersample: must be 1, 2 or 3 (k x k rays per pixel), got " +
+                       std::to_string(*f.supersample));
+    s.virtualScreen.supersample = *f.supersample;
+    try {
+      s.virtualScreen.validate();
+    } catch (const SceneError& e) {
+      throw UsageError(std::string("--supersample: ") + e.what());
+    }
+  }
   // Camera problems that only show in combination (eye == target, up along the view) name the
   // flags that set them.
   try {

@@ -18,6 +18,7 @@ struct SceneFlags {
   std::string eye, target, up, size, background;
   std::optional<float> step, cutoff, iso, fov, nearCut;
   std::optional<int> frame;             // --frame: which volume of a 4-D file
+  std::optional<int> supersample;       // --supersample: k×k rays per pixel (virtual_screen.supersample)
   std::vector<std::string> clipPlanes;  // --clip-plane, repeatable
   std::string clipBox;
   bool allowDataOutside = false;  // --allow-data-outside (VolumeLoadOptions)

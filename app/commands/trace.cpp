@@ -120,12 +120,13 @@ void addTraceCommand(CLI::App& app, Action& action) {
       // before anything is written and memory stays bounded by the limit, not by the request.
       struct Traced {
         RayRecord record;
-        int px, py;
+        int px, py, sub;
       };
       std::vector<Traced> rays;
       std::uint64_t samples = 0;
-      const auto traceOne = [&](int x, int y) {
-        rays.push_back({tracer.tracePixel(cam, W, H, x, y), x, y});
+      const int k = scene.virtualScreen.supersample;
+      const auto traceSub = [&](int x, int y, int sub) {
+        rays.push_back({tracer.traceSubPixel(cam, W, H, x, y, k, sub), x, y, sub});
         samples += rays.back().record.samples.size();
         if (samples > kMaxTraceSamples) {
           throw InputError("trace: more than " + std::to_string(kMaxTraceSamples) +
@@ -133,6 +134,10 @@ void addTraceCommand(CLI::App& app, Action& action) {
                            " rays with step " + std::to_string(scene.render.stepVoxels) +
                            " voxels; trace one ray (--pixel), fewer rays (--virtual-screen) or a larger --step");
         }
+      };
+      // Super-sampled: the pixel's k² rays one after another (Tracer::traceScreen's order).
+      const auto traceOne = [&](int x, int y) {
+        for (int sub = 0; sub < superSampleCount(k); ++sub) traceSub(x, y, sub);
       };
       cam.validate();
       if (px >= 0) traceOne(px, py);
@@ -150,15 +155,40 @@ void addTraceCommand(CLI::App& app, Action& action) {
                 {"step_voxels", scene.render.stepVoxels},
                 {"voxel_size", volume.voxelSize() * scene.model.scale},
                 {"volume", volume.name}};
+      // With k > 1 each ray says which of its pixel's rays it is, and "pixels" holds each pixel's
+      // P, the mean of its rays' (RENDERING.md §3). k = 1 writes what it always did.
+      if (k > 1) head["supersample"] = k;
       // The document is written a ray at a time: {head fields..., "rays": [ray, ray, ...]}.
       const auto produce = [&](const ByteSink& sink) {
         std::string text = head.dump(1);
         text.pop_back();  // the closing brace; "rays" follows
         sink(text + ",\n \"rays\": [\n");
         for (std::size_t i = 0; i < rays.size(); ++i) {
-          sink(rayJson(rays[i].record, rays[i].px, rays[i].py).dump(1) + (i + 1 < rays.size() ? ",\n" : "\n"));
+          json ray = rayJson(rays[i].record, rays[i].px, rays[i].py);
+          if (k > 1) {
+            const int sub = rays[i].sub;
+            ray["sub"] = sub;
+            ray["through"] = {float(rays[i].px) + subPixelOffset(k, sub % k),
+                              float(rays[i].py) + subPixelOffset(k, sub / k)};
+          }
+          sink(ray.dump(1) + (i + 1 < rays.size() ? ",\n" : "\n"));
         }
-        sink("]}\n");
+        if (k > 1) {
+          const std::size_t n = std::size_t(superSampleCount(k));
+          json pixels = json::array();
+          for (std::size_t i = 0; i + n <= rays.size(); i += n) {
+            // As superSampledPixel: summed in sub-ray order, then divided by k².
+            glm::vec3 sum(0.0f);
+            for (std::size_t s = 0; s < n; ++s) sum += rays[i + s].record.pixel;
+            const glm::vec3 p = sum / float(n);
+            pixels.push_back({{"pixel", {rays[i].px, rays[i].py}},
+                              {"color", v3(p)},
+                              {"rgb8", {toByte(p.x), toByte(p.y), toByte(p.z)}}});
+          }
+          sink("], \"pixels\": " + pixels.dump(1) + "}\n");
+        } else {
+          sink("]}\n");
+        }
       };
       if (f.out == "-") produce([](std::string_view bytes) { std::cout << bytes; });
       else replaceFileStreaming(f.out, produce);

@@ -216,6 +216,14 @@ void VirtualScreen::validate() const {
   }
   if (!(screenDistance > 0.0f) || !std::isfinite(screenDistance))
     throw SceneError("virtual screen: distance must be positive");
+  if (supersample < 1 || supersample > kMaxSupersample)
+    throw SceneError("virtual screen: supersample must be 1..3 (k×k rays per pixel), got " +
+                     std::to_string(supersample));
+  if (width * height * supersample * supersample > kMaxVirtualScreenRays) {
+    throw SceneError("virtual screen: " + std::to_string(width) + "x" + std::to_string(height) + " pixels at " +
+                     std::to_string(supersample) + "x" + std::to_string(supersample) + " rays each are more than " +
+                     std::to_string(kMaxVirtualScreenRays) + " rays (64x64 at supersample 1, 32x32 at 2, 21x21 at 3)");
+  }
   camera.validate();
 }
 
@@ -358,6 +366,7 @@ Scene sceneFromJson(const std::string& text, const std::string& where, const std
     vs.integer("width", s.virtualScreen.width, 1, kMaxVirtualScreenPixels);
     vs.integer("height", s.virtualScreen.height, 1, kMaxVirtualScreenPixels);
     vs.number("distance", s.virtualScreen.screenDistance, 1e-6f, kMaxCoordinate);
+    vs.integer("supersample", s.virtualScreen.supersample, 1, kMaxSupersample);
     if (vs.has("camera")) readCamera(vs.object("camera"), s.virtualScreen.camera);
     vs.finish();
   }
@@ -419,6 +428,7 @@ std::string sceneToJson(const Scene& s) {
   j["virtual_screen"] = {{"width", s.virtualScreen.width},
                          {"height", s.virtualScreen.height},
                          {"distance", s.virtualScreen.screenDistance},
+                         {"supersample", s.virtualScreen.supersample},
                          {"camera", cameraJson(s.virtualScreen.camera)}};
   return j.dump(2) + "\n";
 }

@@ -348,6 +348,9 @@ Image Tracer::renderIn(const Camera& camera, int width, int height, const ImageR
     throw SceneError("image size must be between 1x1 and 16384x16384, got " + std::to_string(width) + "x" +
                      std::to_string(height));
   }
+  if (options.supersample < 1 || options.supersample > 3)
+    throw SceneError("supersample must be 1..3 (k×k rays per pixel), got " + std::to_string(options.supersample));
+  const int k = options.supersample;
   double prepareMs = 0;
   const bool skipEmpty = prepareSkipping(prepareMs);
   const auto start = std::chrono::steady_clock::now();
@@ -378,17 +381,34 @@ Image Tracer::renderIn(const Camera& camera, int width, int height, const ImageR
         for (int py = y0; py < y1; ++py) {
           for (int px = x0; px < x1; ++px) {
             const std::size_t i = std::size_t(py) * std::size_t(width) + std::size_t(px);
-            const glm::vec3 D = frame.pixelDirection(float(px), float(py), width, height);
             const float tGeom =
                 options.geometry.distance ? options.geometry.distance[i] : std::numeric_limits<float>::infinity();
             const glm::vec3 B =
                 (options.geometry.color && options.geometry.distance && std::isfinite(options.geometry.distance[i]))
                     ? options.geometry.color[i]
                     : settings_.background;
-            const auto R = marchOne(camera.eye, D, tGeom, B, nearCut ? glm::dot(D, frame.F) : 1.0f);
-            image.pixels[i] = R.pixel;
-            samplesHere += std::uint64_t(R.samplesTaken);
-            cappedHere += R.capped ? 1u : 0u;
+            if (k == 1) {
+              const glm::vec3 D = frame.pixelDirection(float(px), float(py), width, height);
+              const auto R = marchOne(camera.eye, D, tGeom, B, nearCut ? glm::dot(D, frame.F) : 1.0f);
+              image.pixels[i] = R.pixel;
+              samplesHere += std::uint64_t(R.samplesTaken);
+              cappedHere += R.capped ? 1u : 0u;
+              continue;
+            }
+            // Super-sampling (§3): k×k rays through the pixel, its P their mean, summed in sub-ray
+            // order as superSampledPixel sums a traced screen's records.
+            glm::vec3 sum(0.0f);
+            for (int j = 0; j < k; ++j) {
+              for (int si = 0; si < k; ++si) {
+                const glm::vec3 Ds = frame.pixelDirection(float(px) + subPixelOffset(k, si) - 0.5f,
+                                                          float(py) + subPixelOffset(k, j) - 0.5f, width, height);
+                const auto R = marchOne(camera.eye, Ds, tGeom, B, nearCut ? glm::dot(Ds, frame.F) : 1.0f);
+                sum += R.pixel;
+                samplesHere += std::uint64_t(R.samplesTaken);
+                cappedHere += R.capped ? 1u : 0u;
+              }
+            }
+            image.pixels[i] = sum / float(k * k);
           }
         }
         const int done = tilesDone.fetch_add(1) + 1;
@@ -406,7 +426,7 @@ Image Tracer::renderIn(const Camera& camera, int width, int height, const ImageR
 
   if (stats) {
     stats->renderMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    stats->rays = std::uint64_t(width) * std::uint64_t(height);
+    stats->rays = std::uint64_t(width) * std::uint64_t(height) * std::uint64_t(k * k);
     stats->samples = 0;
     stats->cappedRays = 0;
     for (int i = 0; i < threads; ++i) {

@@ -96,20 +96,53 @@ void Tracer::pixelRay(const Camera& camera, int width, int height, int px, int p
   direction = CameraFrame(camera).pixelDirection(float(px), float(py), width, height);
 }
 
+void Tracer::subPixelRay(const Camera& camera, int width, int height, int px, int py, int supersample, int sub,
+                         glm::vec3& origin, glm::vec3& direction) {
+  if (supersample == 1) {
+    pixelRay(camera, width, height, px, py, origin, direction);
+    return;
+  }
+  // The core's pinholeDirection adds the half pixel of the centre ray; the sub-ray's offset
+  // replaces it.
+  const int i = sub % supersample, j = sub / supersample;
+  origin = camera.eye;
+  direction = CameraFrame(camera).pixelDirection(float(px) + subPixelOffset(supersample, i) - 0.5f,
+                                                 float(py) + subPixelOffset(supersample, j) - 0.5f, width, height);
+}
+
 RayRecord Tracer::tracePixel(const Camera& camera, int width, int height, int px, int py) const {
+  return traceSubPixel(camera, width, height, px, py, 1, 0);
+}
+
+RayRecord Tracer::traceSubPixel(const Camera& camera, int width, int height, int px, int py, int supersample,
+                                int sub) const {
+  VVRT_CHECK(supersample >= 1 && supersample <= 3 && sub >= 0 && sub < superSampleCount(supersample),
+             "super-sampling is 1..3 and its sub-ray 0..k²-1");
   glm::vec3 o, d;
-  pixelRay(camera, width, height, px, py, o, d);
+  subPixelRay(camera, width, height, px, py, supersample, sub, o, d);
   return trace(o, d, std::numeric_limits<float>::infinity(), glm::vec3(-1.0f),
                NearCut{camera.nearCut, CameraFrame(camera).F});
 }
 
-std::vector<RayRecord> Tracer::traceScreen(const Camera& camera, int width, int height) const {
+std::vector<RayRecord> Tracer::traceScreen(const Camera& camera, int width, int height, int supersample) const {
   camera.validate();
+  const int n = superSampleCount(supersample);
   std::vector<RayRecord> records;
-  records.reserve(std::size_t(width) * std::size_t(height));
+  records.reserve(std::size_t(width) * std::size_t(height) * std::size_t(n));
   for (int py = 0; py < height; ++py)
-    for (int px = 0; px < width; ++px) records.push_back(tracePixel(camera, width, height, px, py));
+    for (int px = 0; px < width; ++px)
+      for (int sub = 0; sub < n; ++sub)
+        records.push_back(traceSubPixel(camera, width, height, px, py, supersample, sub));
   return records;
+}
+
+glm::vec3 superSampledPixel(const std::vector<RayRecord>& rays, std::size_t first, int supersample) {
+  const int n = superSampleCount(supersample);
+  VVRT_CHECK(n >= 1 && first + std::size_t(n) <= rays.size(), "superSampledPixel: a pixel past the records");
+  if (n == 1) return rays[first].pixel;
+  glm::vec3 sum(0.0f);
+  for (int s = 0; s < n; ++s) sum += rays[first + std::size_t(s)].pixel;
+  return sum / float(n);
 }
 
 }  // namespace vvrt

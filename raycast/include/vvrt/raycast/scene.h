@@ -17,6 +17,10 @@ namespace vvrt {
 // The bounds every scene field is checked against (docs/limits.md).
 constexpr int kMaxImageSide = 16384;
 constexpr int kMaxVirtualScreenPixels = 64;
+constexpr int kMaxSupersample = 3;  // virtual_screen.supersample: k×k rays per pixel, k ≤ 3
+// W·H·k² at most: the rays a virtual screen traces with every sample recorded (64×64 at k = 1,
+// 32×32 at k = 2, 21×21 at k = 3), so the records stay within memory at a fine step.
+constexpr int kMaxVirtualScreenRays = kMaxVirtualScreenPixels * kMaxVirtualScreenPixels;
 constexpr int kMaxSegmentsLimit = 1 << 18;      // render.max_segments: samples per ray
 constexpr int kMaxVolumeSide = 1 << 16;         // volume.dims, each axis
 constexpr int kMaxVolumeFrame = (1 << 30);      // volume.frame (the file's count bounds it further)
@@ -31,10 +35,12 @@ struct VolumeSource {
   glm::ivec3 builtinDims{0};  // 0: the builtin's default
 };
 
-// The virtual camera and its small screen: one ray per pixel (the teaching view).
+// The virtual camera and its small screen: k×k rays per pixel (the teaching view; k = 1: one ray
+// through the pixel's centre).
 struct VirtualScreen {
   int width = 3;
   int height = 3;
+  int supersample = 1;  // k (1..kMaxSupersample): RENDERING.md §3's super-sampling
   Camera camera{glm::vec3(0.0f, 0.25f, 2.2f), glm::vec3(0.0f), glm::vec3(0.0f, 1.0f, 0.0f), 45.0f};
   float screenDistance = 1.0f;  // where the screen quads are drawn, in front of the camera
   void validate() const;

@@ -100,6 +100,9 @@ struct GeometryLayer {
 struct ImageRenderOptions {
   int threads = 0;  // 0: all cores
   int tileSize = 16;
+  // k (1..3): k×k rays per pixel, the pixel their mean P (RENDERING.md §3). A geometry layer
+  // stays per pixel: its sub-rays share the pixel's distance and colour.
+  int supersample = 1;
   GeometryLayer geometry;
   const std::atomic<bool>* cancel = nullptr;  // stops between tiles
   std::function<void(float)> progress;        // fraction of tiles done (called from workers)
@@ -111,6 +114,19 @@ struct NearCut {
   float distance = 0.0f;
   glm::vec3 axis{0.0f, 0.0f, -1.0f};
 };
+
+// Super-sampling's bookkeeping (RENDERING.md §3). A screen traced with k×k rays per pixel holds
+// them pixel by pixel: ray [(py·W + px)·k² + j·k + i] passes through (px + (i+0.5)/k, py + (j+0.5)/k).
+inline int superSampleCount(int supersample) { return supersample * supersample; }
+inline std::size_t superSampleIndex(int width, int px, int py, int supersample, int sub) {
+  return (std::size_t(py) * std::size_t(width) + std::size_t(px)) * std::size_t(superSampleCount(supersample)) +
+         std::size_t(sub);
+}
+// The pixel P of a super-sampled pixel: the mean of its k² rays' P, summed in sub-ray order (the
+// order the image render sums them in), before any clamping. `first` is its first ray.
+glm::vec3 superSampledPixel(const std::vector<RayRecord>& rays, std::size_t first, int supersample);
+// The sub-pixel offset of sub-ray index i (or j) within its pixel, from the pixel's corner.
+inline float subPixelOffset(int supersample, int i) { return (float(i) + 0.5f) / float(supersample); }
 
 struct MarchPath;
 template <class Isa>
@@ -132,9 +148,12 @@ class Tracer {
                               double tGeometry = std::numeric_limits<double>::infinity(), NearCut near = {}) const;
 
   // Records for every pixel of a W×H virtual screen seen from `camera` (rows top to bottom), with
-  // the camera's near cut.
-  std::vector<RayRecord> traceScreen(const Camera& camera, int width, int height) const;
+  // the camera's near cut: k² per pixel, pixel by pixel (superSampleIndex), so with k = 1 pixel
+  // (px, py)'s ray is [py·W + px].
+  std::vector<RayRecord> traceScreen(const Camera& camera, int width, int height, int supersample = 1) const;
   RayRecord tracePixel(const Camera& camera, int width, int height, int px, int py) const;
+  // Sub-ray `sub` (0..k²−1, superSampleIndex) of pixel (px, py) under k×k super-sampling.
+  RayRecord traceSubPixel(const Camera& camera, int width, int height, int px, int py, int supersample, int sub) const;
 
   // The image from `camera` (with its near cut), on all cores in tiles. No per-sample records.
   Image render(const Camera& camera, int width, int height, const ImageRenderOptions& options = {},
@@ -143,6 +162,10 @@ class Tracer {
   // The world ray of pixel (px, py) (§3).
   static void pixelRay(const Camera& camera, int width, int height, int px, int py, glm::vec3& origin,
                        glm::vec3& direction);
+  // The world ray of sub-ray `sub` of pixel (px, py) under k×k super-sampling: through
+  // (px + (i + 0.5)/k, py + (j + 0.5)/k) with i = sub mod k, j = sub / k (§3). k = 1 is pixelRay.
+  static void subPixelRay(const Camera& camera, int width, int height, int px, int py, int supersample, int sub,
+                          glm::vec3& origin, glm::vec3& direction);
 
   // Shares a macro-cell grid built for this volume (the app keeps one per loaded volume);
   // otherwise the first Accumulate image render builds its own.
