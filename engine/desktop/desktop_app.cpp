@@ -91,7 +91,8 @@ bool applyShortcuts(WindowInput& input, DesktopContext& ctx, const Camera& start
   RenderSettings render = live.session.scene().render;
   RayAnimationSettings animation = live.animation.settings();
   bool close = false;
-  KeyActionTarget target{render, animation, live, ctx.orbit, startCamera, ctx.renderScale, close};
+  const Camera& home = ctx.homeCamera ? *ctx.homeCamera : startCamera;
+  KeyActionTarget target{render, animation, live, ctx.orbit, home, ctx.renderScale, close};
   input.applyShortcuts(target, keyboardFree);
   if (keyboardFree) live.session.setRenderSettings(render);
   live.animation.setSettings(animation);

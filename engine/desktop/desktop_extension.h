@@ -12,6 +12,7 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -91,6 +92,10 @@ struct DesktopContext {
   // shortcuts of other extensions stay quiet then.
   bool keyboardCaptured = false;
   bool quit = false;  // set by an extension to end the loop after this frame
+  // Where the Home key flies the observer: set by an extension that frames the scene itself (the
+  // panels frame it in the view they leave free, at the start and after a load); unset, the
+  // run's start camera.
+  std::optional<Camera> homeCamera{};
 
   // The live scene's frame input at this frame's quality (the user's render scale times the
   // frame budget's, and its step factor).

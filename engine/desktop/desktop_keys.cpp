@@ -50,12 +50,28 @@ const std::vector<KeyBinding>& desktopKeyTable() {
       {GLFW_KEY_R, "R", "restart the ray animation", [](T& t) { t.live.animation.reset(); }},
       {GLFW_KEY_F, "F", "fly to the virtual camera",
        [](T& t) { t.orbit.flyTo(t.live.session.scene().virtualScreen.camera, 1.2f); }},
-      {GLFW_KEY_HOME, "Home", "fly back to the start view", [](T& t) { t.orbit.flyTo(t.startCamera, 0.8f); }},
+      {GLFW_KEY_HOME, "Home", "fly back to the start view (the whole scene in view)",
+       [](T& t) { t.orbit.flyTo(t.startCamera, 0.8f); }},
       {GLFW_KEY_9, "9", "halve the live view's resolution (down to 1/4)",
        [](T& t) { t.renderScale = std::max(0.25f, t.renderScale * 0.5f); }},
       {GLFW_KEY_0, "0", "double the live view's resolution (up to 1)",
        [](T& t) { t.renderScale = std::min(1.0f, t.renderScale * 2.0f); }},
+      {GLFW_KEY_F1, "F1", "help: every key and control (with the panels)",
+       [](T& t) { t.live.showHelp = !t.live.showHelp; }},
       {GLFW_KEY_ESCAPE, "Esc", "close the window", [](T& t) { t.closeWindow = true; }},
+  };
+  return table;
+}
+
+const std::vector<PointerBinding>& desktopPointerTable() {
+  // In step with WindowInput::moveCamera (desktop_input.cpp) and the panels' scene click.
+  static const std::vector<PointerBinding> table = {
+      {"left drag", "orbit the view about its target"},
+      {"middle or right drag", "pan (move the view sideways)"},
+      {"wheel", "zoom in and out"},
+      {"click a ray or a screen pixel", "select that pixel's ray (the Ray calculation panel shows it)"},
+      {"arrows", "pan"},
+      {"Ctrl + arrows", "orbit"},
   };
   return table;
 }

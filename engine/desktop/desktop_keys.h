@@ -1,6 +1,7 @@
 // The desktop window's single-key shortcuts, in one table: the key, its label, what it does.
-// A key acts once per press (however short: desktop_input.h), and only while no extension holds the keyboard (a text field of
-// the panels has focus). The Help menu (ui/teaching_ui.cpp) lists the main ones; keep it in step.
+// A key acts once per press (however short: desktop_input.h), and only while no extension holds the keyboard (a text
+// field of the panels has focus). The help panel (ui/panels/help_panel.cpp) lists this table and the pointer table
+// below as they are, so a key added here is documented there.
 #pragma once
 
 #include <vector>
@@ -20,7 +21,7 @@ struct KeyActionTarget {
   RayAnimationSettings& animationSettings;
   LiveScene& live;  // its scene options and animation directly
   OrbitController& orbit;
-  const Camera& startCamera;  // where Home flies back to
+  const Camera& startCamera;  // where Home flies back to (DesktopContext::homeCamera, else the start)
   float& renderScale;         // the live view's resolution scale
   bool& closeWindow;
 };
@@ -34,5 +35,13 @@ struct KeyBinding {
 
 // The table; when several keys arrive in one frame they act in the order they were pressed.
 const std::vector<KeyBinding>& desktopKeyTable();
+
+// The mouse and the held keys that move the observer (WindowInput::moveCamera): what they are and
+// what they do, for the help. Outside the panels only, as the keys.
+struct PointerBinding {
+  const char* input;
+  const char* action;
+};
+const std::vector<PointerBinding>& desktopPointerTable();
 
 }  // namespace vvrt::engine

@@ -10,10 +10,12 @@ void GeometryList::clear() {
   quads.clear();
   boxEdges.clear();
   grids.clear();
+  hazeCylinders.clear();
 }
 
 std::size_t GeometryList::instanceCount() const {
-  return cylinders.size() + spheres.size() + boxes.size() + quads.size() + boxEdges.size() + grids.size();
+  return cylinders.size() + spheres.size() + boxes.size() + quads.size() + boxEdges.size() + grids.size() +
+         hazeCylinders.size();
 }
 
 }  // namespace vvrt::engine

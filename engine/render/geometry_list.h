@@ -44,6 +44,10 @@ struct GeometryList {
   std::vector<MeshInstance> quads;          // unlit (a pixel's colour reads as itself), [−1,1]² XY
   std::vector<MeshInstance> boxEdges;       // unlit lines, [−1,1]³'s 12 edges
   std::vector<MeshInstance> grids;          // unlit lines, [−1,1]² XZ grid of kGridCells cells
+  // Translucent cylinders drawn in one unsorted batch under the volume (blended into the picture
+  // the volume composites over, no depth written): a dense screen's thousands of faded rays cost
+  // one draw and no sort, and the volume stays in front of them where it is in front. Lit.
+  std::vector<CylinderInstance> hazeCylinders;
 
   static constexpr int kGridCells = 40;
 

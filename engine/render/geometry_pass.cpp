@@ -100,6 +100,8 @@ struct GeometryPass::Impl {
   CylinderDrawing cylinderDrawing = CylinderDrawing::Impostor;
   std::array<gl::BufferHandle, kFamilyCount> opaqueBuffers;
   std::array<gl::BufferHandle, kFamilyCount> transparentBuffers;
+  gl::BufferHandle hazeBuffer;  // GeometryList::hazeCylinders, as given
+  std::size_t hazeCount = 0;
   // Opaque instances are uploaded; transparent ones stay here for each view's sort.
   std::array<std::size_t, kFamilyCount> opaqueCounts{};
   std::vector<CylinderInstance> transparentCylinders;
@@ -314,6 +316,7 @@ GeometryPass::GeometryPass() : impl_(std::make_unique<Impl>()) {
   impl_->meshes[kGrids] = Mesh(makeGridMesh(GeometryList::kGridCells));
   for (gl::BufferHandle& buffer : impl_->opaqueBuffers) buffer = gl::makeBuffer();
   for (gl::BufferHandle& buffer : impl_->transparentBuffers) buffer = gl::makeBuffer();
+  impl_->hazeBuffer = gl::makeBuffer();
   for (Impl::CullSlot& slot : impl_->cullSlots) slot.buffer = gl::makeBuffer();
 }
 
@@ -342,10 +345,12 @@ void GeometryPass::upload(const GeometryList& list) {
     Impl::upload(m.transparentBuffers[f], m.transparentMeshes[f].data(),
                  m.transparentMeshes[f].size() * sizeof(MeshInstance));
   }
+  Impl::upload(m.hazeBuffer, list.hazeCylinders.data(), list.hazeCylinders.size() * sizeof(CylinderInstance));
+  m.hazeCount = list.hazeCylinders.size();
   glBindBuffer(GL_ARRAY_BUFFER, 0);
   stats_ = {};
   for (std::size_t count : m.opaqueCounts) stats_.opaqueInstances += count;
-  stats_.transparentInstances = m.transparentCylinders.size() + m.transparentSpheres.size();
+  stats_.transparentInstances = m.transparentCylinders.size() + m.transparentSpheres.size() + m.hazeCount;
   for (const auto& v : m.transparentMeshes) stats_.transparentInstances += v.size();
 }
 
@@ -356,7 +361,7 @@ namespace {
 // the pixel size for the cylinders' radius floor, uPerspective for them and the impostors, the
 // inverse projection and viewport size for the cylinder impostors' screen-space quads.
 bool useProgram(gl::ShaderProgram& program, Program id, const View& view, const GeometryShading& shading, bool lit,
-                bool thickOnly = false) {
+                bool thickOnly = false, bool quadRim = false) {
   if (!program.use()) return false;
   const bool pixelSized = id == kCylinderProgram || id == kCylinderMeshProgram || id == kThinCylinderProgram;
   const bool readsPerspective = pixelSized || id == kSphereProgram;
@@ -373,8 +378,10 @@ bool useProgram(gl::ShaderProgram& program, Program id, const View& view, const 
     program.setUniform("uThickOnly", thickOnly ? 1 : 0);
   }
   program.setUniform("uLit", lit ? 1 : 0);
-  if (id == kSphereProgram || id == kCylinderProgram || id == kThinCylinderProgram)
-    program.setUniform("uContrastRim", shading.contrastRim);
+  program.setUniform("uContrastRim", shading.contrastRim);  // every fragment stage has the rim
+  const bool meshFragment =
+      id == kMeshProgram || id == kLineProgram || id == kSphereMeshProgram || id == kCylinderMeshProgram;
+  if (meshFragment) program.setUniform("uQuadRim", quadRim ? 1 : 0);
   if (lit) {
     program.setUniform("uLightEye", glm::normalize(shading.lightDirectionEye));
     program.setUniform("uAmbient", shading.ambient);
@@ -443,7 +450,8 @@ void GeometryPass::drawOpaque(const View& view) {
     // Cylinder impostors: two programs over the same instances, the ray-cast one for the thick
     // cylinders and the thin one for the rest (each drops the other's in its vertex shader).
     const bool twoCylinderPrograms = f == kCylinders && m.cylinderImpostors();
-    if (n == 0 || !useProgram(m.programFor(f), m.programIdFor(f), view, shading_, kLit[f], twoCylinderPrograms)) {
+    if (n == 0 ||
+        !useProgram(m.programFor(f), m.programIdFor(f), view, shading_, kLit[f], twoCylinderPrograms, f == kQuads)) {
       continue;
     }
     setCulling(m.cullBackFaces(f));
@@ -459,6 +467,29 @@ void GeometryPass::drawOpaque(const View& view) {
       m.meshFor(f).drawInstanced(int(n));
     }
     ++stats_.drawCalls;
+  }
+
+  // 3. The haze (a dense screen's faded rays): blended over what is drawn, depth tested, not
+  // written, in the order given. Unsorted, since thin translucent rays of similar colours show no
+  // order, and a sort among the screen's quads would split them into thousands of draws.
+  if (m.hazeCount > 0) {
+    glEnable(GL_BLEND);
+    glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    glDepthMask(GL_FALSE);
+    const bool twoPrograms = m.cylinderImpostors();
+    if (useProgram(m.programFor(kCylinders), m.programIdFor(kCylinders), view, shading_, kLit[kCylinders],
+                   twoPrograms)) {
+      setCulling(m.cullBackFaces(kCylinders));
+      glBindVertexArray(m.meshFor(kCylinders).vertexArray());
+      pointInstanceAttributes(kCylinders, m.hazeBuffer.get(), 0);
+      m.meshFor(kCylinders).drawInstanced(int(m.hazeCount));
+      ++stats_.drawCalls;
+      if (twoPrograms &&
+          useProgram(m.programs[kThinCylinderProgram], kThinCylinderProgram, view, shading_, kLit[kCylinders])) {
+        m.meshFor(kCylinders).drawInstanced(int(m.hazeCount));
+        ++stats_.drawCalls;
+      }
+    }
   }
   restoreDefaults();
 }
@@ -481,7 +512,7 @@ void GeometryPass::drawTransparent(const View& view) {
     const Family f = m.items[k].family;
     std::size_t end = k + 1;
     while (end < m.items.size() && m.items[end].family == f) ++end;
-    if (useProgram(m.programFor(f), m.programIdFor(f), view, shading_, kLit[f])) {
+    if (useProgram(m.programFor(f), m.programIdFor(f), view, shading_, kLit[f], false, f == kQuads)) {
       glBindVertexArray(m.meshFor(f).vertexArray());
       pointInstanceAttributes(f, m.transparentBuffers[f].get(), slot[k]);
       const int count = int(end - k);

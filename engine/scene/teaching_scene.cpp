@@ -58,29 +58,36 @@ RaySpans spansOf(const RayRecord& ray, const TeachingSceneOptions& options) {
   return s;
 }
 
-void addCylinder(GeometryList& out, const RayRecord& ray, float from, float to, float grown, float radius,
-                 float minPixels, glm::vec4 colour) {
+void addCylinder(std::vector<CylinderInstance>& out, const RayRecord& ray, float from, float to, float grown,
+                 float radius, float minPixels, glm::vec4 colour) {
   to = std::min(to, grown);
   if (!(to > from)) return;
-  out.cylinders.push_back(
-      {ray.origin + from * ray.direction, radius, ray.origin + to * ray.direction, minPixels, colour});
+  out.push_back({ray.origin + from * ray.direction, radius, ray.origin + to * ray.direction, minPixels, colour});
 }
 
+// fade < 1: a dense screen's ray, as haze (TeachingSceneOptions::denseRays).
 void addRay(GeometryList& out, const RayRecord& ray, const TeachingSceneOptions& options, float sizeScale, float grown,
-            bool ghosts) {
+            bool ghosts, bool samples, float fade) {
   const RaySpans s = spansOf(ray, options);
-  const glm::vec4 colour(displayColour(ray.pixel), 1.0f);
+  const bool haze = fade < 1.0f;
+  std::vector<CylinderInstance>& to = haze ? out.hazeCylinders : out.cylinders;
+  // Outside the volume a faded ray is lighter still: the part that samples nothing.
+  const glm::vec4 inside(displayColour(ray.pixel), haze ? fade : 1.0f);
+  const glm::vec4 outside(glm::vec3(inside), haze ? 0.5f * fade : 1.0f);
   const float thin = options.outsideRadius * sizeScale, thick = options.insideRadius * sizeScale;
   if (!s.hit) {
-    addCylinder(out, ray, 0.0f, s.end, grown, thin, options.outsideMinPixels, colour);
+    addCylinder(to, ray, 0.0f, s.end, grown, thin, options.outsideMinPixels, outside);
     return;
   }
-  addCylinder(out, ray, 0.0f, s.entry, grown, thin, options.outsideMinPixels, colour);
-  addCylinder(out, ray, s.entry, s.exit, grown, thick, options.insideMinPixels, colour);
-  if (grown > s.exit) addCylinder(out, ray, s.exit, s.end, grown, thin, options.outsideMinPixels, colour);
+  addCylinder(to, ray, 0.0f, s.entry, grown, thin, options.outsideMinPixels, outside);
+  addCylinder(to, ray, s.entry, s.exit, grown, thick, options.insideMinPixels, inside);
+  if (grown > s.exit) addCylinder(to, ray, s.exit, s.end, grown, thin, options.outsideMinPixels, outside);
 
-  if (!options.showSamples) return;
-  const float radius = options.sampleRadius * sizeScale;
+  if (!options.showSamples || !samples) return;
+  const float radius =
+      options.selectedPixel && options.selectedSampleRadius > 0.0f
+          ? options.selectedSampleRadius
+          : options.sampleRadius * sizeScale * (haze ? std::max(fade, options.minDenseSampleScale) : 1.0f);
   for (const SampleRecord& sample : ray.samples) {
     if (sample.t > grown) break;  // samples are in ray order; the front has not reached the rest
     // A sample whose TF opacity is 0 adds nothing to the pixel: a faint ghost, not a black ball
@@ -96,13 +103,15 @@ void addRay(GeometryList& out, const RayRecord& ray, const TeachingSceneOptions&
 
 void addScreen(GeometryList& out, const TeachingSceneInput& input, const TeachingSceneOptions& options) {
   const VirtualScreen& screen = input.scene.virtualScreen;
-  const std::size_t pixels = std::size_t(screen.width) * std::size_t(screen.height);
+  const int k = screen.supersample;
+  const bool complete = raysComplete(input);
   for (int py = 0; py < screen.height; ++py) {
     for (int px = 0; px < screen.width; ++px) {
-      const std::size_t i = std::size_t(py) * std::size_t(screen.width) + std::size_t(px);
-      // A pixel without a record (rays not traced yet) shows as a dark quad.
+      // A pixel without a record (rays not traced yet) shows as a dark quad; a super-sampled
+      // one the mean of its k² rays (§3).
       const glm::vec3 c =
-          i < input.rays.size() && input.rays.size() == pixels ? displayColour(input.rays[i].pixel) : glm::vec3(0.1f);
+          complete ? displayColour(superSampledPixel(input.rays, superSampleIndex(screen.width, px, py, k, 0), k))
+                   : glm::vec3(0.1f);
       out.quads.push_back(
           {screenPixelTransform(screen, px, py, options.pixelGap), glm::vec4(c, options.screenOpacity)});
     }
@@ -114,6 +123,22 @@ void addScreen(GeometryList& out, const TeachingSceneInput& input, const Teachin
       glm::mat4 outline = screenPixelTransform(screen, p.x, p.y, 0.0f);
       outline[2] = glm::vec4(0.0f);
       out.boxEdges.push_back({outline, options.selectionColour});
+      // Super-sampled: its k×k sub-pixels, each crossed by one of the pixel's rays at its centre.
+      if (k > 1) {
+        const glm::vec4 dim(glm::vec3(options.selectionColour) * 0.7f, 0.8f);
+        for (int j = 0; j < k; ++j) {
+          for (int i = 0; i < k; ++i) {
+            glm::mat4 cell = outline;
+            cell[0] /= float(k);
+            cell[1] /= float(k);
+            // The quad spans [−1,1]: sub-pixel (i, j)'s centre sits at −1 + 2(i + 0.5)/k along R
+            // and 1 − 2(j + 0.5)/k along U (rows go down).
+            cell[3] = outline[3] + outline[0] * (2.0f * subPixelOffset(k, i) - 1.0f) -
+                      outline[1] * (2.0f * subPixelOffset(k, j) - 1.0f);
+            out.boxEdges.push_back({cell, dim});
+          }
+        }
+      }
     }
   }
 }
@@ -168,15 +193,30 @@ glm::mat4 screenPixelTransform(const VirtualScreen& screen, int px, int py, floa
   return columns(f.R * half, f.U * half, -f.F, centre);
 }
 
+std::size_t pixelOfRay(const TeachingSceneInput& input, std::size_t index) {
+  return index / std::size_t(superSampleCount(input.scene.virtualScreen.supersample));
+}
+
+bool raysComplete(const TeachingSceneInput& input) {
+  const VirtualScreen& screen = input.scene.virtualScreen;
+  return input.rays.size() ==
+         std::size_t(screen.width) * std::size_t(screen.height) * std::size_t(superSampleCount(screen.supersample));
+}
+
 bool rayVisible(const TeachingSceneInput& input, const TeachingSceneOptions& options, std::size_t index) {
   if (index >= input.rays.size()) return false;
   if (options.selectedPixel) {
     const glm::ivec2 p = *options.selectedPixel;
     const int W = input.scene.virtualScreen.width;
     if (p.x < 0 || p.y < 0 || p.x >= W) return false;
-    if (index != std::size_t(p.y) * std::size_t(W) + std::size_t(p.x)) return false;
+    if (pixelOfRay(input, index) != std::size_t(p.y) * std::size_t(W) + std::size_t(p.x)) return false;
   }
   return !(options.hideMissedRays && !input.rays[index].hitBox);
+}
+
+float denseRayFade(const TeachingSceneOptions& options, std::size_t visibleRays) {
+  if (options.denseRays <= 0 || visibleRays <= std::size_t(options.denseRays)) return 1.0f;
+  return std::max(options.minDenseFade, std::sqrt(float(options.denseRays) / float(visibleRays)));
 }
 
 std::vector<float> teachingRayLengths(const TeachingSceneInput& input, const TeachingSceneOptions& options) {
@@ -201,10 +241,17 @@ void buildTeachingScene(const TeachingSceneInput& input, const TeachingSceneOpti
   std::size_t visibleRays = 0;
   for (std::size_t i = 0; i < input.rays.size(); ++i) visibleRays += rayVisible(input, options, i) ? 1 : 0;
   const bool ghosts = visibleRays <= std::size_t(std::max(0, options.maxGhostRays));
+  const float fade = options.selectedPixel ? 1.0f : denseRayFade(options, visibleRays);
+  if (fade < 1.0f) out.hazeCylinders.reserve(3 * visibleRays);
   for (std::size_t i = 0; i < input.rays.size(); ++i) {
     if (!rayVisible(input, options, i)) continue;
     const float grown = animation ? animation->grownLength(i) : std::numeric_limits<float>::infinity();
-    if (grown > 0.0f) addRay(out, input.rays[i], options, sizeScale, grown, ghosts);
+    // A selected super-sampled pixel: the sub-ray in the ray table with its samples, the others
+    // of its group as bare rays.
+    const bool samplesHere =
+        !options.selectedPixel || options.selectedSubRay < 0 ||
+        i % std::size_t(superSampleCount(input.scene.virtualScreen.supersample)) == std::size_t(options.selectedSubRay);
+    if (grown > 0.0f) addRay(out, input.rays[i], options, sizeScale, grown, ghosts, samplesHere, fade);
   }
 
   if (options.showVirtualCamera) addVirtualCamera(out, input, options);

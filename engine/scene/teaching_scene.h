@@ -24,7 +24,13 @@ namespace vvrt::engine {
 struct TeachingSceneOptions {
   bool showPreview = true;                  // the live raycast shows the volume: no grey box
   bool hideMissedRays = false;              // rays that miss the box are not drawn
-  std::optional<glm::ivec2> selectedPixel;  // only this pixel's ray (x right, y down from the top)
+  std::optional<glm::ivec2> selectedPixel;  // only this pixel's rays (x right, y down from the top)
+  // Super-sampled (k > 1): the selected pixel's sub-ray the ray table shows (0..k²−1); the
+  // pixel's other k² − 1 rays are drawn without their samples. −1: all with samples.
+  int selectedSubRay = -1;
+  // > 0: the selected pixel's samples at this world radius instead of sampleRadius (the voxel
+  // grid along the ray needs them smaller than a voxel to show where they fall).
+  float selectedSampleRadius = 0.0f;
   bool showSamples = true;
   bool showScreen = true;
   bool showVirtualCamera = true;  // body and frustum lines
@@ -47,6 +53,15 @@ struct TeachingSceneOptions {
   glm::vec4 emptySampleColour{0.8f, 0.82f, 0.88f, 0.3f};
   float emptySampleScale = 0.7f;
   int maxGhostRays = 256;
+  // Dense screens: beyond denseRays drawn rays, each ray fades to f = √(denseRays / rays) (not
+  // below minDenseFade) of full opacity inside the volume and half that outside it, drawn as haze
+  // under the volume (GeometryList::hazeCylinders: one draw, no sort); its samples shrink by
+  // max(f, minDenseSampleScale). So 64×64 = 4096 rays (f = 0.25) veil the volume no more than
+  // 256 opaque ones would. A selected pixel's rays are drawn in full.
+  int denseRays = 256;
+  float minDenseFade = 0.1f;
+  float minDenseSampleScale = 0.5f;
+
   float missLength = 10.0f / 3.0f;  // a ray that hits nothing; the far end of the others
   float insideMinPixels = 1.0f;     // radius floors in pixels, so rays stay visible
   float outsideMinPixels = 0.5f;
@@ -59,16 +74,24 @@ struct TeachingSceneOptions {
   glm::vec4 selectionColour{1.0f, 1.0f, 1.0f, 1.0f};  // outline of the selected pixel
 };
 
-// Pixel (px, py)'s ray is rays[py·W + px] (Tracer::traceScreen's order). Holds references: the
-// scene and the rays must outlive it.
+// Pixel (px, py)'s rays are rays[(py·W + px)·k² + sub] (Tracer::traceScreen's order, k the
+// screen's supersample; k = 1: rays[py·W + px]). Holds references: the scene and the rays must
+// outlive it.
 struct TeachingSceneInput {
   const Scene& scene;
   glm::vec3 volumeExtent;  // Volume::worldExtent()
   const std::vector<RayRecord>& rays;
 };
 
+// The pixel (py·W + px) ray `index` belongs to, and whether the rays are a whole screen's.
+std::size_t pixelOfRay(const TeachingSceneInput& input, std::size_t index);
+bool raysComplete(const TeachingSceneInput& input);
+
 // Whether ray `index` is drawn under the options (selection, hidden misses).
 bool rayVisible(const TeachingSceneInput& input, const TeachingSceneOptions& options, std::size_t index);
+
+// The fade of a screen's rays when `visibleRays` are drawn (1: opaque; TeachingSceneOptions::denseRays).
+float denseRayFade(const TeachingSceneOptions& options, std::size_t visibleRays);
 
 // The drawn length of each ray from its origin (0 for rays not drawn): what RayAnimation needs.
 // Call again (and hand the result to setRayLengths) when the rays or these options change.

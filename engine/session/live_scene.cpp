@@ -34,6 +34,7 @@ void LiveScene::prepare(FrameRenderer& renderer) {
   append(geometry_.quads, extraGeometry.quads);
   append(geometry_.boxEdges, extraGeometry.boxEdges);
   append(geometry_.grids, extraGeometry.grids);
+  append(geometry_.hazeCylinders, extraGeometry.hazeCylinders);
 }
 
 void LiveScene::releaseGpuObjects() {

@@ -35,6 +35,8 @@ class LiveScene {
   // > 0: the live raycast samples at this step (voxels) instead of the session's, so the picture
   // can be fine while the virtual screen's rays keep a coarse step to teach with; 0: the same.
   float pictureStepVoxels = 0.0f;
+  // The help (every key and control) asked for by its key (F1); the panels show it.
+  bool showHelp = false;
 
   // Pushes what changed to the GPU (volume, TF, settings) and rebuilds this frame's geometry
   // from the session's records and the animation. Call once per frame, before draw().

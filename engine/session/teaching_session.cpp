@@ -69,14 +69,14 @@ void TeachingSession::setModel(const ModelTransform& model) {
 
 void TeachingSession::setVirtualScreen(const VirtualScreen& screen) {
   const VirtualScreen& old = scene_.virtualScreen;
-  if (screen.width == old.width && screen.height == old.height && screen.screenDistance == old.screenDistance &&
-      sameCamera(screen.camera, old.camera)) {
+  if (screen.width == old.width && screen.height == old.height && screen.supersample == old.supersample &&
+      screen.screenDistance == old.screenDistance && sameCamera(screen.camera, old.camera)) {
     return;
   }
   screen.validate();
   // The screen's distance only moves where its quads are drawn, not the rays.
-  const bool raysChange =
-      screen.width != old.width || screen.height != old.height || !sameCamera(screen.camera, old.camera);
+  const bool raysChange = screen.width != old.width || screen.height != old.height ||
+                          screen.supersample != old.supersample || !sameCamera(screen.camera, old.camera);
   scene_.virtualScreen = screen;
   if (raysChange) recordsStale_ = true;
 }
@@ -103,7 +103,7 @@ const std::vector<RayRecord>& TeachingSession::records() {
   if (recordsStale_ || tracerStale_) {
     const Tracer& t = tracer();
     const VirtualScreen& vs = scene_.virtualScreen;
-    records_ = t.traceScreen(vs.camera, vs.width, vs.height);
+    records_ = t.traceScreen(vs.camera, vs.width, vs.height, vs.supersample);
     ++traceCount_;
     recordsStale_ = false;
   }

@@ -33,7 +33,8 @@ class TeachingSession {
   void setObserverCamera(const Camera& camera);  // the image/observer camera: no re-trace
   void setImageSize(glm::ivec2 size);            // no re-trace
 
-  // The virtual screen's rays (W·H, rows top to bottom), re-traced if needed.
+  // The virtual screen's rays (W·H·k², rows top to bottom, a pixel's k² rays together:
+  // superSampleIndex), re-traced if needed.
   const std::vector<RayRecord>& records();
   const Tracer& tracer();
 

@@ -9,6 +9,7 @@ uniform float uPixelScale;
 uniform int uPerspective;
 out vec3 vNormalEye;
 out vec4 vColour;
+out vec2 vQuadUV;  // the unit mesh's x, y: across a [−1,1]² quad (geometry_mesh.frag's rim)
 float worldPerPixel(vec3 world) {
   float distance = max(-(uView * vec4(world, 1.0)).z, 0.0);
   return uPerspective != 0 ? uPixelScale * distance : uPixelScale;
@@ -16,5 +17,6 @@ float worldPerPixel(vec3 world) {
 void emit(vec3 world, vec3 normal, vec4 colour) {
   vNormalEye = mat3(uView) * normal;
   vColour = colour;
+  vQuadUV = aPosition.xy;
   gl_Position = uProjection * (uView * vec4(world, 1.0));
 }

@@ -4,7 +4,9 @@
 // are lit as front faces.
 in vec3 vNormalEye;
 in vec4 vColour;
+in vec2 vQuadUV;
 uniform int uLit;
+uniform int uQuadRim;  // 1: the virtual screen's pixel quads, which get a contrasting rim
 out vec4 fragColour;
 void main() {
   vec3 c = vColour.rgb;
@@ -12,6 +14,16 @@ void main() {
     vec3 N = normalize(vNormalEye);
     if (!gl_FrontFacing) N = -N;
     c = shade(c, N);
+  }
+  if (uQuadRim != 0) {
+    // The outermost pixel of each quad in the rim colour (geometry_shading.glsl), so a pixel in
+    // the background's colour (a near-black pixel on the dark background) still shows its square;
+    // a quad under 4 pixels across is tinted instead.
+    vec2 perPixel = max(fwidth(vQuadUV), vec2(1e-6));
+    vec2 toEdge = (1.0 - abs(vQuadUV)) / perPixel;
+    float across = 2.0 / max(perPixel.x, perPixel.y);
+    float rim = across >= 4.0 ? 1.0 - smoothstep(0.5, 1.25, min(toEdge.x, toEdge.y)) : 0.4;
+    c = withContrastRim(c, rim);
   }
   fragColour = vec4(c, vColour.a);
 }
