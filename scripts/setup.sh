@@ -11,6 +11,7 @@ packages=(
   xvfb xserver-xorg-core xserver-xorg-video-dummy libopenxr-utils openxr-layer-corevalidation
   libx11-dev python3 python3-numpy python3-matplotlib
   qemu-user  # the test that runs vvrt on a CPU without AVX2 (qemu-x86_64 -cpu Nehalem)
+  xdotool imagemagick  # scripts/screenshots.sh: the window driven and grabbed under Xvfb
   help2man dpkg-dev  # the man page and the .deb (scripts/package.sh)
   clang-14 libclang-rt-14-dev  # libFuzzer and its sanitizer runtimes (scripts/fuzz_smoke.sh)
 )

@@ -40,6 +40,7 @@ void DesktopUiExtension::attach(engine::DesktopContext& ctx) {
   if (options_.frameAtStart) {
     const engine::TeachingSession& s = ctx.scene.session;
     ctx.orbit.setCamera(frameTeachingScene(s.scene(), s.volume()));
+    ctx.homeCamera = ctx.orbit.camera();  // Home comes back here
   }
 }
 
@@ -59,6 +60,7 @@ void DesktopUiExtension::beginFrame(engine::DesktopContext& ctx) {
                 ctx.dt,    &ctx.renderScale, ctx.framebufferSize,
                 &ctx.quit};
   frame.quality = ctx.quality;
+  frame.homeCamera = &ctx.homeCamera;
   frame.liveViewProblem = ctx.renderer.volume().problem();
   ui_->draw(frame);
   // Frame the 3D view in what the panels leave (display pixels from the top → framebuffer

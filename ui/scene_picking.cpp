@@ -83,8 +83,7 @@ std::optional<PixelPick> pickPixel(const Scene& scene, glm::vec3 volumeExtent, c
     }
   }
   const engine::TeachingSceneInput input{scene, volumeExtent, rays};
-  const std::size_t expected = std::size_t(screen.width) * std::size_t(screen.height);
-  if (rays.size() == expected) {
+  if (engine::raysComplete(input)) {
     const float tolerance = rayTolerance * scene.model.scale;
     for (std::size_t i = 0; i < rays.size(); ++i) {
       if (!engine::rayVisible(input, options, i)) continue;
@@ -94,8 +93,8 @@ std::optional<PixelPick> pickPixel(const Scene& scene, glm::vec3 volumeExtent, c
       float gap = 0, t = 0;
       closestToSegment(ray, r.origin, r.origin + end * r.direction, gap, t);
       if (gap <= tolerance) {
-        const int W = screen.width;
-        consider({int(i) % W, int(i) / W}, t, true);
+        const int W = screen.width, pixel = int(engine::pixelOfRay(input, i));
+        consider({pixel % W, pixel / W}, t, true);
       }
     }
   }

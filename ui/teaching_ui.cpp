@@ -4,11 +4,14 @@
 #include "vvrt/ui/teaching_ui.h"
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
+#include <cstdio>
 
 #include <imgui.h>
 
 #include "vvrt/engine/input/orbit_controller.h"
+#include "vvrt/engine/scene/voxel_grid.h"
 #include "vvrt/engine/session/live_scene.h"
 #include "vvrt/raycast/error.h"
 #include "vvrt/ui/model/teaching_defaults.h"
@@ -27,18 +30,20 @@ const char* toString(Panel panel) {
     case Panel::Tutorial: return "Tutorial";
     case Panel::Performance: return "Performance";
     case Panel::SceneFile: return "Scene file";
+    case Panel::Help: return "Help";
   }
   return "?";
 }
 
 std::vector<Panel> allPanels() {
   return {Panel::Controls,       Panel::Camera,   Panel::RenderImage, Panel::TransferFunction, Panel::Preview,
-          Panel::RayCalculation, Panel::Tutorial, Panel::Performance, Panel::SceneFile};
+          Panel::RayCalculation, Panel::Tutorial, Panel::Performance, Panel::SceneFile,        Panel::Help};
 }
 
 TeachingUi::TeachingUi(UiOptions options) : options_(std::move(options)) {
   for (Panel p : allPanels()) open_[p] = true;
   open_[Panel::Tutorial] = options_.showTutorial;
+  open_[Panel::Help] = false;  // F1 or Help ▸ Keys and controls
 }
 
 TeachingUi::~TeachingUi() = default;
@@ -48,9 +53,39 @@ bool TeachingUi::panelOpen(Panel p) const {
   return it != open_.end() && it->second;
 }
 
+namespace {
+// "Ray/row 12" and "Preview/pixel 1,2" are one control each for the help: the numbers go.
+std::string controlName(const std::string& key) {
+  const std::size_t space = key.rfind(' ');
+  if (space == std::string::npos || space + 1 >= key.size()) return key;
+  for (std::size_t i = space + 1; i < key.size(); ++i)
+    if (!std::isdigit(static_cast<unsigned char>(key[i])) && key[i] != ',') return key;
+  return key.substr(0, space);
+}
+bool sameRect(const ItemRect& a, const ItemRect& b) { return a.min == b.min && a.max == b.max; }
+}  // namespace
+
 void TeachingUi::note(const std::string& key) {
   const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
-  items_[key] = ItemRect{{a.x, a.y}, {b.x, b.y}};
+  const ItemRect rect{{a.x, a.y}, {b.x, b.y}};
+  items_[key] = rect;
+  lastNoteKey_ = key;
+  lastNoteRect_ = rect;
+  if (!pendingTip_.empty() && sameRect(pendingTipRect_, rect)) controlHelp_[controlName(key)] = pendingTip_;
+  pendingTip_.clear();
+}
+
+void TeachingUi::tip(const char* text) {
+  ui::tip(text);
+  // Tied to its item by the item's rectangle: some panels note() an item before its tip, some after.
+  const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
+  const ItemRect rect{{a.x, a.y}, {b.x, b.y}};
+  if (!lastNoteKey_.empty() && sameRect(lastNoteRect_, rect)) {
+    controlHelp_[controlName(lastNoteKey_)] = text;
+  } else {
+    pendingTip_ = text;
+    pendingTipRect_ = rect;
+  }
 }
 
 void TeachingUi::noteWindow(const std::string& name) {
@@ -93,7 +128,10 @@ void TeachingUi::selectPixel(UiFrame& frame, std::optional<glm::ivec2> pixel) {
     if (pixel->x < 0 || pixel->y < 0 || pixel->x >= vs.width || pixel->y >= vs.height) pixel.reset();
   }
   if (pixel) ++ray_.pixelSelections;
-  if (o.selectedPixel != pixel) ray_.selectedRow = -1;
+  if (o.selectedPixel != pixel) {
+    ray_.selectedRow = -1;
+    ray_.subRay = 0;
+  }
   o.selectedPixel = pixel;
   if (pixel) open_[Panel::RayCalculation] = true;
 }
@@ -163,17 +201,21 @@ const RayCalculation* TeachingUi::currentCalculation(UiFrame& frame) {
   engine::TeachingSession& s = live.session;
   const std::vector<RayRecord>& records = s.records();
   const VirtualScreen& vs = s.scene().virtualScreen;
-  const std::size_t index = std::size_t(p->y) * std::size_t(vs.width) + std::size_t(p->x);
+  ray_.subRay = std::clamp(ray_.subRay, 0, superSampleCount(vs.supersample) - 1);
+  live.sceneOptions.selectedSubRay = vs.supersample > 1 ? ray_.subRay : -1;
+  const std::size_t index = superSampleIndex(vs.width, p->x, p->y, vs.supersample, ray_.subRay);
   if (p->x >= vs.width || p->y >= vs.height || index >= records.size()) {
     ray_.calculation.reset();
     return nullptr;
   }
-  // Rebuilt when the records were re-traced or another pixel was picked.
+  // Rebuilt when the records were re-traced or another pixel or sub-ray was picked.
   const std::uint64_t key = s.traceCount();
-  if (!ray_.calculation || key != ray_.calculationKey || ray_.calculationPixel != *p) {
+  if (!ray_.calculation || key != ray_.calculationKey || ray_.calculationPixel != *p ||
+      ray_.calculationSubRay != ray_.subRay) {
     ray_.calculation = buildRayCalculation(records[index], s.scene().render, s.volume(), s.scene().model, *p);
     ray_.calculationKey = key;
     ray_.calculationPixel = *p;
+    ray_.calculationSubRay = ray_.subRay;
     if (ray_.selectedRow >= int(ray_.calculation->rows.size())) ray_.selectedRow = -1;
   }
   return &*ray_.calculation;
@@ -187,11 +229,36 @@ void TeachingUi::updateHighlight(UiFrame& frame) {
   extra.boxEdges.resize(extra.boxEdges.size() - std::min(extra.boxEdges.size(), ray_.highlightEdges));
   ray_.highlightSpheres = ray_.highlightEdges = 0;
   const RayCalculation* calc = currentCalculation(frame);
-  if (!calc || ray_.selectedRow < 0 || ray_.selectedRow >= int(calc->rows.size())) return;
+  engine::TeachingSceneOptions& sceneOptions = frame.live.sceneOptions;
+  sceneOptions.selectedSampleRadius = 0.0f;
+  ray_.gridCells = 0;
+  ray_.gridTruncated = false;
+  if (!calc) return;
+  if (ray_.showVoxelGrid) {
+    // The cells the selected ray crosses and their voxel centres; its samples drawn small enough
+    // (a third of a voxel) to be seen between the centres.
+    engine::TeachingSession& s = frame.live.session;
+    const VirtualScreen& vs = s.scene().virtualScreen;
+    const RayRecord& ray =
+        s.records()[superSampleIndex(vs.width, calc->pixel.x, calc->pixel.y, vs.supersample, ray_.calculationSubRay)];
+    const std::size_t edgesBefore = extra.boxEdges.size(), spheresBefore = extra.spheres.size();
+    bool truncated = false;
+    ray_.gridCells = engine::addVoxelGrid(ray, s.volume().dims(), s.volume().worldExtent(), s.scene().model.matrix(),
+                                          engine::VoxelGridOptions{}, extra, &truncated);
+    ray_.gridTruncated = truncated;
+    ray_.highlightEdges += extra.boxEdges.size() - edgesBefore;
+    ray_.highlightSpheres += extra.spheres.size() - spheresBefore;
+    const glm::vec3 voxel = s.volume().worldExtent() / glm::vec3(s.volume().dims());
+    if (ray_.gridCells > 0)
+      sceneOptions.selectedSampleRadius = 0.3f * std::min({voxel.x, voxel.y, voxel.z}) * s.scene().model.scale;
+  }
+  if (ray_.selectedRow < 0 || ray_.selectedRow >= int(calc->rows.size())) return;
   const RayCalculationRow& row = calc->rows[std::size_t(ray_.selectedRow)];
   engine::TeachingSession& s = frame.live.session;
   const float scale = s.scene().model.scale;
-  const float radius = frame.live.sceneOptions.sampleRadius * scale * 2.2f;
+  const float radius = (sceneOptions.selectedSampleRadius > 0.0f ? sceneOptions.selectedSampleRadius
+                                                                 : sceneOptions.sampleRadius * scale) *
+                       2.2f;
   // The selected sample: a larger sphere around it in a colour no transfer function, background
   // or ray here uses (white was lost against the light grey background and pale tissue).
   extra.spheres.push_back({row.position, radius, kHighlightColour});
@@ -206,10 +273,11 @@ void TeachingUi::updateHighlight(UiFrame& frame) {
     return glm::vec3(model * glm::vec4(box, 1.0f));
   };
   try {
-    const TrilinearBreakdown t = trilinearBreakdown(
-        frame.live.session.records()[std::size_t(calc->pixel.y) * std::size_t(s.scene().virtualScreen.width) +
-                                     std::size_t(calc->pixel.x)],
-        ray_.selectedRow, s.scene().render, s.volume(), s.scene().model);
+    const VirtualScreen& vs = s.scene().virtualScreen;
+    const TrilinearBreakdown t =
+        trilinearBreakdown(frame.live.session.records()[superSampleIndex(vs.width, calc->pixel.x, calc->pixel.y,
+                                                                         vs.supersample, ray_.calculationSubRay)],
+                           ray_.selectedRow, s.scene().render, s.volume(), s.scene().model);
     for (const TrilinearCorner& c : t.corners) {
       const float w = std::clamp(c.weight, 0.0f, 1.0f);
       extra.spheres.push_back({voxelCentre(glm::vec3(c.voxel)), radius * (0.25f + 0.35f * w),
@@ -290,12 +358,12 @@ void TeachingUi::menuBar(UiFrame& frame) {
     ImGui::EndMenu();
   }
   if (ImGui::BeginMenu("Help")) {
-    ImGui::TextUnformatted("Left drag: orbit   Middle/right drag: pan   Wheel: zoom");
-    ImGui::TextUnformatted("Click a ray or a screen pixel: select it (ray calculation)");
-    ImGui::TextUnformatted("Keys (outside the panels): 1-4 method, +/- step, E ERT, L lighting,");
-    ImGui::TextUnformatted("O opacity correction, P preview, H hide misses, A animate, F fly to camera");
+    bool open = panelOpen(Panel::Help);
+    if (ImGui::MenuItem("Keys and controls", "F1", &open)) open_[Panel::Help] = open;
+    note("Menu/Help/Keys and controls");
     ImGui::EndMenu();
   }
+  note("Menu/Help");
   if (busy()) {
     ImGui::Separator();
     ImGui::TextUnformatted(dataset_.task.active()                 ? "loading..."
@@ -317,6 +385,7 @@ void TeachingUi::drawPanelContent(Panel panel, UiFrame& frame) {
     case Panel::Tutorial: tutorialPanel(frame); break;
     case Panel::Performance: performancePanel(frame); break;
     case Panel::SceneFile: sceneFilePanel(frame); break;
+    case Panel::Help: helpPanel(frame); break;
   }
 }
 
@@ -428,7 +497,55 @@ void TeachingUi::draw(UiFrame& frame) {
   const float y1 = panelOpen(Panel::TransferFunction) ? l.H - l.tfHeight : l.H;
   freeRect_ = glm::vec4(x0, l.top, std::max(x0 + 1.0f, x1), std::max(l.top + 1.0f, y1));
   if (!frame.liveViewProblem.empty()) liveViewBanner(frame.liveViewProblem);
+  // The help floats over the 3D view (it is asked for: F1, the window's key, or Help ▸ Keys and
+  // controls); on opening, every panel is drawn once out of sight so it lists every control.
+  if (frame.live.showHelp != helpWasOpen_) open_[Panel::Help] = frame.live.showHelp;
+  if (panelOpen(Panel::Help) && !censusDone_) controlsCensus(frame);
+  // Centred on the 3D view, wider than it when the view is narrow (it is read, then closed).
+  const float helpW = std::min(640.0f, l.W - 32.0f), helpH = std::max(240.0f, freeRect_.w - freeRect_.y - 32.0f);
+  const float helpX = std::clamp(0.5f * (freeRect_.x + freeRect_.z - helpW), 0.0f, std::max(0.0f, l.W - helpW));
+  panelWindow(Panel::Help, frame, {helpX, freeRect_.y + 16.0f}, {helpW, helpH});
+  frame.live.showHelp = helpWasOpen_ = panelOpen(Panel::Help);
+  fpsReadout();
   endPanels(frame);
+}
+
+void TeachingUi::controlsCensus(UiFrame& frame) {
+  // Nothing here is seen or clicked (no inputs, off the display): the panels only register their
+  // controls' tooltips. The item rectangles tests and the tutorial read stay those of the real
+  // windows.
+  const std::map<std::string, ItemRect> items = items_;
+  ImGui::SetNextWindowPos(ImVec2(-20000.0f, -20000.0f));
+  ImGui::SetNextWindowSize(ImVec2(640.0f, 900.0f));
+  const ImGuiWindowFlags flags = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoInputs | ImGuiWindowFlags_NoNav |
+                                 ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoFocusOnAppearing |
+                                 ImGuiWindowFlags_NoBringToFrontOnFocus;
+  ImGui::Begin("##controls census", nullptr, flags);
+  for (Panel p : allPanels()) {
+    if (p == Panel::Help) continue;
+    ImGui::PushID(int(p));
+    drawPanelContent(p, frame);
+    ImGui::PopID();
+  }
+  ImGui::End();
+  items_ = items;
+  censusDone_ = true;
+}
+
+void TeachingUi::fpsReadout() {
+  // The frame rate where the class looks: over the 3D view's top right corner, under the panels.
+  const double ms = performance_.smoothedFrameMs;
+  if (!(ms > 0.0)) return;
+  char text[64];
+  std::snprintf(text, sizeof text, "%.0f fps  %.1f ms", 1000.0 / ms, ms);
+  const ImVec2 size = ImGui::CalcTextSize(text);
+  const float pad = 6.0f;
+  const ImVec2 a(freeRect_.z - size.x - 3.0f * pad, freeRect_.y + pad);
+  const ImVec2 b(a.x + size.x + 2.0f * pad, a.y + size.y + pad);
+  ImDrawList* dl = ImGui::GetBackgroundDrawList();
+  dl->AddRectFilled(a, b, IM_COL32(0, 0, 0, 150), 4.0f);
+  dl->AddText(ImVec2(a.x + pad, a.y + 0.5f * pad), IM_COL32(235, 235, 235, 255), text);
+  items_["View/fps"] = ItemRect{{a.x, a.y}, {b.x, b.y}};
 }
 
 // Over the top of the 3D view, where the volume is missing: that the live view is off and the

@@ -38,6 +38,7 @@
 
 namespace vvrt::engine {
 class LiveScene;
+class TeachingSession;
 class OrbitController;
 class QualityController;
 }  // namespace vvrt::engine
@@ -53,7 +54,8 @@ enum class Panel {
   RayCalculation,
   Tutorial,
   Performance,
-  SceneFile
+  SceneFile,
+  Help
 };
 const char* toString(Panel panel);
 std::vector<Panel> allPanels();
@@ -72,6 +74,8 @@ struct UiFrame {
   // Why the live volume cannot be drawn (a raycasting shader that did not build, a volume the GPU
   // cannot hold), empty while it can: the panels say it once, as an error.
   std::string liveViewProblem = {};
+  // Where the window's Home key flies (null: no window); a load that frames the new scene sets it.
+  std::optional<Camera>* homeCamera = nullptr;
 };
 
 struct UiOptions {
@@ -137,6 +141,12 @@ class TeachingUi {
   const Image& renderedImage() const { return renderImage_.image; }
   bool panelOpen(Panel p) const;
   std::uint64_t pixelSelections() const { return ray_.pixelSelections; }
+  // The help's list of controls (key → tooltip), as the help panel shows it.
+  const std::map<std::string, std::string>& controlHelp() const { return controlHelp_; }
+  // The voxel grid along the selected ray: the cells drawn last frame (0: none).
+  int voxelGridCells() const { return ray_.gridCells; }
+  // Which of the selected pixel's k² rays the ray table shows.
+  int shownSubRay() const { return ray_.calculationSubRay; }
 
   // Scenarios: Start (which renders the scenario's reference images) and Check run the model's
   // CPU tracer on a worker; the panel shows "checking…" meanwhile and keeps the last result.
@@ -170,13 +180,23 @@ class TeachingUi {
   void tfEditorPanel(UiFrame& frame);
   void previewPanel(UiFrame& frame);
   void rayCalculationPanel(UiFrame& frame);
+  void superSampleChooser(engine::TeachingSession& s, glm::ivec2 pixel);
   void tutorialPanel(UiFrame& frame);
   void performancePanel(UiFrame& frame);
   void sceneFilePanel(UiFrame& frame);
   void datasetSection(UiFrame& frame);
   void clipPlaneControls(RenderSettings& settings, float labelWidth);
 
-  void note(const std::string& key);         // the last item's rect under `key`
+  void helpPanel(UiFrame& frame);
+  // Draws every panel once out of sight, so the help lists the controls of tabs not yet opened.
+  void controlsCensus(UiFrame& frame);
+  // The frame rate over the 3D view's top right corner.
+  void fpsReadout();
+
+  void note(const std::string& key);  // the last item's rect under `key`
+  // A tooltip for the last item (panel_util.h's tip), also kept for the help under the item's
+  // note() key: the help's list of controls is the panels' own tooltips.
+  void tip(const char* text);
   void noteWindow(const std::string& name);  // the current window's rect under "Window/<name>"
   void setMessage(std::string text, bool error);
   void applySettings(UiFrame& frame, const RenderSettings& settings);
@@ -187,6 +207,13 @@ class TeachingUi {
 
   UiOptions options_;
   std::map<std::string, ItemRect> items_;
+  // Every control drawn so far: its note() key (numbers at the end dropped: "Ray/row") → its tip.
+  std::map<std::string, std::string> controlHelp_;
+  std::string lastNoteKey_;
+  ItemRect lastNoteRect_, pendingTipRect_;
+  std::string pendingTip_;  // a tip given before its item's note()
+  bool helpWasOpen_ = false;
+  bool censusDone_ = false;
   std::string message_;
   std::string shownLiveViewProblem_;  // the live-view problem message_ last said (UiFrame)
   bool messageIsError_ = false;

@@ -51,7 +51,9 @@ void TeachingUi::pollWorkers(UiFrame& frame) {
         r.stepVoxels = teachingStepVoxels(outcome->value->volume->dims());
         applySettings(frame, r);
         // The new box in view, whatever its size.
-        if (frame.orbit) frame.orbit->flyTo(frameTeachingScene(live.session.scene(), live.session.volume()), 0.8f);
+        const Camera framed = frameTeachingScene(live.session.scene(), live.session.volume());
+        if (frame.orbit) frame.orbit->flyTo(framed, 0.8f);
+        if (frame.homeCamera) *frame.homeCamera = framed;  // Home comes back to the new framing
         setMessage("Loaded " + name, false);
       }
       selectPixel(frame, std::nullopt);

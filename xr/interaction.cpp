@@ -51,7 +51,8 @@ std::optional<SampleHit> pickSample(const engine::TeachingSceneInput& input,
       if (miss2 > radius * radius) continue;
       const float t = along - std::sqrt(std::max(0.0f, radius * radius - miss2));
       if (t <= 0.0f || (best && t >= best->distance)) continue;
-      best = SampleHit{glm::ivec2(int(i) % W, int(i) / W), int(k), t};
+      const int pixel = int(engine::pixelOfRay(input, i));  // super-sampled: k² rays per pixel
+      best = SampleHit{glm::ivec2(pixel % W, pixel / W), int(k), t};
     }
   }
   return best;

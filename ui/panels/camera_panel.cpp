@@ -55,6 +55,17 @@ void TeachingUi::cameraPanel(UiFrame& frame) {
   vs.width = std::clamp(pixels[0], 1, 64);
   vs.height = std::clamp(pixels[1], 1, 64);
   ImGui::SetNextItemWidth(-labels);
+  const char* const rayGrids[] = {"", "1 ray", "2×2 rays", "3×3 rays"};
+  ImGui::SliderInt("Super-sampling", &vs.supersample, 1, kMaxSupersample, rayGrids[std::clamp(vs.supersample, 1, 3)],
+                   ImGuiSliderFlags_AlwaysClamp);
+  note("Camera/Super-sampling");
+  tip("k×k rays per pixel (1–3), spread evenly over the pixel; the pixel's colour is the mean of their colours. "
+      "Smooths the edges the single centre ray gets wrong (aliasing), at k² the work.");
+  vs.supersample = std::clamp(vs.supersample, 1, kMaxSupersample);
+  // At most kMaxVirtualScreenRays rays in all: a larger screen takes fewer rays per pixel.
+  while (vs.supersample > 1 && vs.width * vs.height * vs.supersample * vs.supersample > kMaxVirtualScreenRays)
+    --vs.supersample;
+  ImGui::SetNextItemWidth(-labels);
   ImGui::SliderFloat("Screen distance", &vs.screenDistance, 0.1f, 2.0f, "%.2f");
   note("Camera/Screen distance");
   tip("How far in front of the camera the virtual screen is drawn (it only moves the drawn screen, not the rays).");
@@ -64,6 +75,7 @@ void TeachingUi::cameraPanel(UiFrame& frame) {
   tip("How opaque the virtual screen's pixels are drawn in the 3D view.");
   const VirtualScreen& old = live.session.scene().virtualScreen;
   if (vs.width != old.width || vs.height != old.height) selectPixel(frame, std::nullopt);
+  if (vs.supersample != old.supersample) ray_.subRay = 0;
   try {
     live.session.setVirtualScreen(vs);
   } catch (const InputError& e) {

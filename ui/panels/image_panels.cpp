@@ -32,7 +32,10 @@ RenderSettings convergedSettings(RenderSettings s) {
 
 void TeachingUi::renderImagePanel(UiFrame& frame) {
   engine::TeachingSession& s = frame.live.session;
-  ImGui::TextWrapped("A full image with the CPU reference tracer, one ray per pixel, as the small screen does it.");
+  ImGui::TextWrapped("A full image with the CPU reference tracer, %s per pixel, as the small screen does it.",
+                     s.scene().virtualScreen.supersample == 1   ? "one ray"
+                     : s.scene().virtualScreen.supersample == 2 ? "2×2 rays"
+                                                                : "3×3 rays");
   ImGui::SetNextItemWidth(160);
   ImGui::InputInt2("Size W×H", &renderImage_.size.x);
   note("Image/Size");
@@ -56,6 +59,7 @@ void TeachingUi::renderImagePanel(UiFrame& frame) {
           ImageRenderOptions o;
           o.cancel = &cancel;
           o.progress = progress;
+          o.supersample = scene.virtualScreen.supersample;  // as the small screen does it
           RenderedImage r;
           r.image = tracer.render(camera, size.x, size.y, o, &r.stats);
           return r;

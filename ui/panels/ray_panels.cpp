@@ -48,8 +48,15 @@ void TeachingUi::previewPanel(UiFrame& frame) {
   engine::TeachingSession& s = live.session;
   const std::vector<RayRecord>& records = s.records();
   const VirtualScreen& vs = s.scene().virtualScreen;
-  ImGui::TextWrapped("The virtual camera's image, %d×%d pixels, one ray each. Click a pixel to follow its ray.",
-                     vs.width, vs.height);
+  const int k = vs.supersample;
+  if (k == 1)
+    ImGui::TextWrapped("The virtual camera's image, %d×%d pixels, one ray each. Click a pixel to follow its ray.",
+                       vs.width, vs.height);
+  else
+    ImGui::TextWrapped(
+        "The virtual camera's image, %d×%d pixels, %d×%d rays each (their mean). Click a pixel to "
+        "follow its rays.",
+        vs.width, vs.height, k, k);
   // As large as the panel allows (a 3×3 screen gets big cells), the selection beside it when
   // the panel is wide, else below.
   const ImVec2 avail = ImGui::GetContentRegionAvail();
@@ -65,11 +72,14 @@ void TeachingUi::previewPanel(UiFrame& frame) {
   const bool hovered = ImGui::IsItemHovered();
   const bool clicked = ImGui::IsItemClicked(ImGuiMouseButton_Left);
   ImDrawList* dl = ImGui::GetWindowDrawList();
-  const bool complete = records.size() == std::size_t(vs.width) * std::size_t(vs.height);
+  const bool complete =
+      records.size() == std::size_t(vs.width) * std::size_t(vs.height) * std::size_t(superSampleCount(k));
+  const auto pixelColour = [&](int px, int py) {
+    return complete ? superSampledPixel(records, superSampleIndex(vs.width, px, py, k, 0), k) : glm::vec3(0.1f);
+  };
   for (int py = 0; py < vs.height; ++py) {
     for (int px = 0; px < vs.width; ++px) {
-      const std::size_t i = std::size_t(py) * std::size_t(vs.width) + std::size_t(px);
-      const glm::vec3 c = complete ? records[i].pixel : glm::vec3(0.1f);
+      const glm::vec3 c = pixelColour(px, py);
       const ImVec2 a(origin.x + float(px) * cell, origin.y + float(py) * cell);
       dl->AddRectFilled(a, ImVec2(a.x + cell, a.y + cell), colourU32(c));
       // Each pixel's coordinates where there is room: which pixel is which, at a glance.
@@ -102,9 +112,9 @@ void TeachingUi::previewPanel(UiFrame& frame) {
     const ImVec2 a(origin.x + float(px) * cell, origin.y + float(py) * cell);
     dl->AddRect(a, ImVec2(a.x + cell, a.y + cell), IM_COL32(255, 255, 255, 255), 0, 0, 2.0f);
     if (complete) {
-      const glm::vec3 p = records[std::size_t(py) * std::size_t(vs.width) + std::size_t(px)].pixel;
-      ImGui::SetTooltip("pixel (%d, %d)\nP = (%.3f, %.3f, %.3f)\nclick: show how its colour is computed", px, py,
-                        double(p.x), double(p.y), double(p.z));
+      const glm::vec3 p = pixelColour(px, py);
+      ImGui::SetTooltip("pixel (%d, %d)\nP = (%.3f, %.3f, %.3f)%s\nclick: show how its colour is computed", px, py,
+                        double(p.x), double(p.y), double(p.z), k > 1 ? ", the mean of its rays" : "");
     }
     if (clicked) selectPixel(frame, glm::ivec2(px, py));
   }
@@ -131,6 +141,42 @@ void TeachingUi::previewPanel(UiFrame& frame) {
   }
 }
 
+void TeachingUi::superSampleChooser(engine::TeachingSession& s, glm::ivec2 pixel) {
+  // The pixel's k×k rays as a small grid of their colours, laid out as they cross the pixel: one
+  // click shows that ray in the table (and its samples in the scene).
+  const VirtualScreen& vs = s.scene().virtualScreen;
+  const int k = vs.supersample;
+  const std::vector<RayRecord>& records = s.records();
+  ImGui::TextUnformatted("Its rays:");
+  ImGui::SameLine();
+  const float cell = ImGui::GetFrameHeight();
+  ImGui::BeginGroup();
+  for (int j = 0; j < k; ++j) {
+    for (int i = 0; i < k; ++i) {
+      const int sub = j * k + i;
+      const std::size_t index = superSampleIndex(vs.width, pixel.x, pixel.y, k, sub);
+      if (index >= records.size()) continue;
+      const glm::vec3 c = records[index].pixel;
+      if (i > 0) ImGui::SameLine(0, 2);
+      ImGui::PushID(sub);
+      const bool chosen = sub == ray_.subRay;
+      if (chosen) ImGui::PushStyleVar(ImGuiStyleVar_FrameBorderSize, 2.0f);
+      if (ImGui::ColorButton("##sub", ImVec4(clamp01(c.x), clamp01(c.y), clamp01(c.z), 1.0f),
+                             ImGuiColorEditFlags_NoTooltip, ImVec2(cell, cell))) {
+        ray_.subRay = sub;
+        ray_.selectedRow = -1;
+      }
+      if (chosen) ImGui::PopStyleVar();
+      note("Ray/sub-ray " + std::to_string(sub));
+      if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("ray %d through (%.2f, %.2f) of the pixel\nP = (%s)", sub + 1, double(subPixelOffset(k, i)),
+                          double(subPixelOffset(k, j)), fmt3(c).c_str());
+      ImGui::PopID();
+    }
+  }
+  ImGui::EndGroup();
+}
+
 void TeachingUi::rayCalculationPanel(UiFrame& frame) {
   engine::TeachingSession& s = frame.live.session;
   const RayCalculation* calc = currentCalculation(frame);
@@ -141,9 +187,15 @@ void TeachingUi::rayCalculationPanel(UiFrame& frame) {
     return;
   }
   const CompositingFormula& f = calc->formula;
+  const VirtualScreen& screen = s.scene().virtualScreen;
+  const int k = screen.supersample;
   ImGui::PushStyleColor(ImGuiCol_Text, kAccentColour);
-  ImGui::Text("Pixel (%d, %d) — %s", calc->pixel.x, calc->pixel.y, f.name.c_str());
+  if (k == 1) ImGui::Text("Pixel (%d, %d) — %s", calc->pixel.x, calc->pixel.y, f.name.c_str());
+  else
+    ImGui::Text("Pixel (%d, %d), ray %d of %d — %s", calc->pixel.x, calc->pixel.y, ray_.calculationSubRay + 1, k * k,
+                f.name.c_str());
   ImGui::PopStyleColor();
+  if (k > 1) superSampleChooser(s, calc->pixel);
   wrappedText(f.summary);
   // The formulas side by side (as many per line as fit), so the table below keeps its room.
   const std::vector<std::string>& lines = options_.unicode ? f.prettyLines : f.plainLines;
@@ -171,6 +223,16 @@ void TeachingUi::rayCalculationPanel(UiFrame& frame) {
                   double(calc->t0), double(calc->t1), calc->segments, options_.unicode ? "Δ" : "step",
                   double(calc->stepWorld));
     wrappedText(span);
+  }
+
+  ImGui::Checkbox("Voxel grid along the ray", &ray_.showVoxelGrid);
+  note("Ray/Voxel grid");
+  tip("Draw the cells the ray crosses: blue lines between voxel centres, the centres as small blue dots, and the "
+      "ray's samples small. Each sample's density is interpolated from the 8 voxel centres of its cell; zoom in "
+      "(wheel) to see where the samples fall.");
+  if (ray_.showVoxelGrid && ray_.gridCells > 0) {
+    ImGui::SameLine();
+    ImGui::TextDisabled("%d cells%s", ray_.gridCells, ray_.gridTruncated ? " (the first ones)" : "");
   }
 
   // The table: one row per sample, with the termination row where the ray stops; the empty
@@ -282,12 +344,17 @@ void TeachingUi::rayCalculationPanel(UiFrame& frame) {
   wrappedText("Ends: " + calc->endReason);
   wrappedText(calc->resultText);
   note("Ray/result");
+  if (k > 1) {
+    const glm::vec3 mean =
+        superSampledPixel(s.records(), superSampleIndex(screen.width, calc->pixel.x, calc->pixel.y, k, 0), k);
+    wrappedText("The pixel: the mean of its " + std::to_string(k * k) + " rays' colours, P = (" + fmt3(mean) + ").");
+    note("Ray/pixel mean");
+  }
 
   // The selected row's trilinear interpolation.
   if (ray_.selectedRow >= 0 && ray_.selectedRow < int(calc->rows.size())) {
-    const VirtualScreen& vs = s.scene().virtualScreen;
     const RayRecord& record =
-        s.records()[std::size_t(calc->pixel.y) * std::size_t(vs.width) + std::size_t(calc->pixel.x)];
+        s.records()[superSampleIndex(screen.width, calc->pixel.x, calc->pixel.y, k, ray_.calculationSubRay)];
     try {
       const TrilinearBreakdown t =
           trilinearBreakdown(record, ray_.selectedRow, s.scene().render, s.volume(), s.scene().model);

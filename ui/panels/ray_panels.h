@@ -25,6 +25,13 @@ struct RayPanelState {
   std::optional<RayCalculation> calculation;
   std::uint64_t calculationKey = ~0ull;  // the session's trace count it was built from
   glm::ivec2 calculationPixel{-1};
+  // Super-sampled screens: which of the selected pixel's k² rays the table shows (0..k²−1).
+  int subRay = 0;
+  int calculationSubRay = -1;
+  // The voxel grid along the selected ray (engine/scene/voxel_grid.h) and what it drew.
+  bool showVoxelGrid = true;
+  int gridCells = 0;
+  bool gridTruncated = false;
   std::size_t highlightSpheres = 0, highlightEdges = 0;  // what this UI appended to extraGeometry
   std::uint64_t pixelSelections = 0, sampleSelections = 0;
   bool showEmptyLeadIn = false;  // the table's folded empty samples before the first that matters
