@@ -121,6 +121,7 @@ void FrameRenderer::renderView(const View& view, std::uint32_t framebuffer, cons
     g.colorTexture = geometryTarget_.colourTexture();
     g.depthTexture = geometryTarget_.depthTexture();
     g.useDepth = input.geometry != nullptr && input.depthCompositing;
+    g.colourWithoutDepth = input.geometry != nullptr && geometry_->hasHaze();
     drawn = volume_->draw(view, g);
   }
   if (!drawn && copy_->use()) {

@@ -327,6 +327,8 @@ bool GeometryPass::ready() const {
                      [](const gl::ShaderProgram& p) { return p.state() == gl::ProgramState::Ready; });
 }
 
+bool GeometryPass::hasHaze() const { return impl_->hazeCount > 0; }
+
 void GeometryPass::setSphereDrawing(SphereDrawing drawing) { impl_->sphereDrawing = drawing; }
 void GeometryPass::setSphereCulling(bool on) { impl_->cullSpheres = on; }
 void GeometryPass::setCylinderDrawing(CylinderDrawing drawing) { impl_->cylinderDrawing = drawing; }

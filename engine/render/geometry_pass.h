@@ -87,6 +87,9 @@ class GeometryPass {
   CylinderDrawing cylinderDrawing() const;
 
   bool ready() const;  // every program built
+  // Whether the last upload had a haze (GeometryList::hazeCylinders): drawn without depth, the
+  // volume must take the geometry's colour where there is no depth.
+  bool hasHaze() const;
   GeometryShading& shading() { return shading_; }
   const GeometryPassStats& stats() const { return stats_; }  // of the last upload and draws
 

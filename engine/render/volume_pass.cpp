@@ -284,6 +284,7 @@ bool VolumePass::draw(const View& view, const GeometryInput& geometry) {
   p.setUniform("geometryDepth", 4);
   p.setUniform("hasGeometry", geometry.depthTexture != 0 ? 1 : 0);
   p.setUniform("useGeometryDepth", geometry.depthTexture != 0 && geometry.useDepth ? 1 : 0);
+  p.setUniform("geometryColourWithoutDepth", geometry.depthTexture != 0 && geometry.colourWithoutDepth ? 1 : 0);
   p.setUniform("background", settings_.background);
   p.setUniform("densityScale", densityScale_);
   p.setUniform("densityOffset", densityOffset_);

@@ -30,6 +30,10 @@ struct GeometryInput {
   // Cut rays at the geometry's depth (RENDERING.md §4). Off shows what the original's broken
   // compositing looked like: the volume drawn over geometry that sits inside it.
   bool useDepth = true;
+  // Take the geometry's colour also where it wrote no depth: translucent layers blended into it
+  // without depth (a dense screen's haze of rays, GeometryList::hazeCylinders) show behind the
+  // volume. Off (no such layer): the background there, exactly as before.
+  bool colourWithoutDepth = false;
 };
 
 // How the live raycaster reconstructs the volume (RENDERING.md §8): Exact = 8 texelFetch and

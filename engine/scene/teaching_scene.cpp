@@ -74,7 +74,13 @@ void addRay(GeometryList& out, const RayRecord& ray, const TeachingSceneOptions&
   // Outside the volume a faded ray is lighter still: the part that samples nothing.
   const glm::vec4 inside(displayColour(ray.pixel), haze ? fade : 1.0f);
   const glm::vec4 outside(glm::vec3(inside), haze ? 0.5f * fade : 1.0f);
-  const float thin = options.outsideRadius * sizeScale, thick = options.insideRadius * sizeScale;
+  float thin = options.outsideRadius * sizeScale, thick = options.insideRadius * sizeScale;
+  if (options.selectedPixel && options.selectedSampleRadius > 0.0f) {
+    // The voxel grid is shown around this ray: a line through the cells (its pixel floor keeps
+    // it in sight), so it hides neither them nor its small samples.
+    thick = std::min(thick, 0.25f * options.selectedSampleRadius);
+    thin = std::min(thin, thick);
+  }
   if (!s.hit) {
     addCylinder(to, ray, 0.0f, s.end, grown, thin, options.outsideMinPixels, outside);
     return;

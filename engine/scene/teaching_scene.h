@@ -28,8 +28,9 @@ struct TeachingSceneOptions {
   // Super-sampled (k > 1): the selected pixel's sub-ray the ray table shows (0..k²−1); the
   // pixel's other k² − 1 rays are drawn without their samples. −1: all with samples.
   int selectedSubRay = -1;
-  // > 0: the selected pixel's samples at this world radius instead of sampleRadius (the voxel
-  // grid along the ray needs them smaller than a voxel to show where they fall).
+  // > 0: the selected pixel's samples at this world radius instead of sampleRadius, and its rays
+  // no thicker than a quarter of it (the voxel grid along the ray needs both smaller than a voxel
+  // to show where the samples fall).
   float selectedSampleRadius = 0.0f;
   bool showSamples = true;
   bool showScreen = true;

@@ -25,6 +25,7 @@ uniform usampler3D emptyCellTexture;  // one empty radius per macro cell (R8UI)
 // viewport. geometryDepth = 1 where there is no geometry.
 uniform sampler2D geometryColor;
 uniform sampler2D geometryDepth;
+uniform bool geometryColourWithoutDepth;  // a haze drawn without depth stands behind (GeometryInput)
 uniform bool hasGeometry;       // geometry colour stands behind the volume
 uniform bool useGeometryDepth;  // and cuts the rays at its depth (off: the original's Fig. 12 bug)
 uniform vec3 background;
@@ -154,6 +155,7 @@ void main() {
   float depth = 1.0f;
   if (hasGeometry) {
     depth = texelFetch(geometryDepth, local, 0).x;
+    if (depth >= 1.0f && geometryColourWithoutDepth) behind = texelFetch(geometryColor, local, 0).xyz;
     if (depth < 1.0f) {
       behind = texelFetch(geometryColor, local, 0).xyz;
       // Window depth → eye-space distance along the view axis → distance along this ray.

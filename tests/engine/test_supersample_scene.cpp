@@ -98,6 +98,28 @@ TEST(SupersampleScene, RaysAreDrawnGroupedByPixelAndTheQuadIsTheirMean) {
   EXPECT_EQ(sel.boxEdges.size(), 1u + 4u);
 }
 
+TEST(VoxelGrid, WithTheGridShownTheSelectedRayAndItsSamplesAreSmallerThanAVoxel) {
+  TeachingSession session(sceneWith(1), sphere());
+  const TeachingSceneInput in{session.scene(), session.volume().worldExtent(), session.records()};
+  TeachingSceneOptions options;
+  options.selectedPixel = glm::ivec2(1, 1);
+  const float voxel = 1.0f / 24.0f;
+  options.selectedSampleRadius = 0.3f * voxel;
+  const GeometryList g = buildTeachingScene(in, options);
+  ASSERT_FALSE(g.cylinders.empty());
+  for (const CylinderInstance& c : g.cylinders) {
+    if (c.radius > 0.017f) continue;  // the virtual camera's lens
+    EXPECT_LE(c.radius, 0.25f * options.selectedSampleRadius + 1e-7f);
+  }
+  std::size_t samples = 0;
+  for (const SphereInstance& s : g.spheres) {
+    EXPECT_FLOAT_EQ(s.radius, options.selectedSampleRadius *
+                                  (s.colour == options.emptySampleColour ? options.emptySampleScale : 1.0f));
+    ++samples;
+  }
+  EXPECT_GT(samples, 3u);
+}
+
 TEST(VoxelGrid, CellsAlongASegmentAreTheCellsItCrossesInOrder) {
   const glm::ivec3 dims(9, 7, 11);
   const glm::vec3 extent(0.9f, 0.7f, 1.1f);
