@@ -236,7 +236,9 @@ TEST_F(UiPanels, ClickingAPreviewPixelSelectsItsRayAndShowsItsCalculation) {
   headless_->click(*ui_, *frame_, at(firstRow));
   EXPECT_EQ(ui_->selectedRow(), first);
   idle();
-  EXPECT_EQ(live_->extraGeometry.spheres.size(), 9u);
+  // The magenta sphere and its 8 voxels, beside the voxel grid's centres along the ray.
+  EXPECT_GT(ui_->voxelGridCells(), 0);
+  EXPECT_GE(live_->extraGeometry.spheres.size(), 9u + 8u);
   EXPECT_TRUE(ui_->item("Ray/trilinear").has_value());
   headless_->savePng((outputDir() / "ray_selected.png").string());
   sceneImage();
