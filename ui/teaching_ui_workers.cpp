@@ -60,7 +60,9 @@ void TeachingUi::pollWorkers(UiFrame& frame) {
         applySettings(frame, r);
         // The new box in view, whatever its size, upright under the new data's up.
         if (frame.orbit) frame.orbit->setWorldUp(live.session.up());
-        if (frame.orbit) frame.orbit->flyTo(frameTeachingScene(live.session.scene(), live.session.volume()), 0.8f);
+        const Camera framed = frameTeachingScene(live.session.scene(), live.session.volume());
+        if (frame.orbit) frame.orbit->flyTo(framed, 0.8f);
+        if (frame.homeCamera) *frame.homeCamera = framed;  // Home comes back to the new framing
         setMessage("Loaded " + name, false);
       }
       selectPixel(frame, std::nullopt);

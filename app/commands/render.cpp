@@ -161,15 +161,26 @@ void addRenderCommand(CLI::App& app, Action& action) {
       }
       // The meshes (RENDERING.md §10): the scene's, and --mesh files.
       const std::vector<MeshAsset> meshes = loadSceneMeshes(scene.meshes);
-      if (f.backend == "gl") return renderWithGl(f, scene, volume, meshes, loadMs);
+      if (f.backend == "gl") {
+        if (scene.virtualScreen.supersample > 1)
+          std::cerr << "vvrt: --backend gl casts one ray per pixel; super-sampling (--supersample) is the CPU "
+                       "tracer's\n";
+        return renderWithGl(f, scene, volume, meshes, loadMs);
+      }
       const Tracer tracer(volume, scene.transferFunction, scene.render, scene.model);
       ImageRenderOptions options;
       options.threads = f.threads;
+      options.supersample = scene.virtualScreen.supersample;
       // On the CPU, Embree finds each pixel's nearest triangle: t_g cuts the ray, G stands behind.
       std::unique_ptr<MeshScene> meshScene;
       MeshLayer meshLayer;
       double layerMs = 0;
       if (!meshes.empty()) {
+        if (options.supersample > 1) {
+          // The mesh layer holds one t_g and G per pixel, not per sub-ray.
+          std::cerr << "vvrt: super-sampling an image with meshes is not supported yet; one ray per pixel\n";
+          options.supersample = 1;
+        }
         meshScene = std::make_unique<MeshScene>(meshes);
         const auto layerStart = std::chrono::steady_clock::now();
         meshLayer = meshScene->layer(scene.camera, scene.imageSize.x, scene.imageSize.y, scene.render, f.threads);

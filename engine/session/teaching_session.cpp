@@ -74,14 +74,14 @@ void TeachingSession::setModel(const ModelTransform& model) {
 
 void TeachingSession::setVirtualScreen(const VirtualScreen& screen) {
   const VirtualScreen& old = scene_.virtualScreen;
-  if (screen.width == old.width && screen.height == old.height && screen.screenDistance == old.screenDistance &&
-      sameCamera(screen.camera, old.camera)) {
+  if (screen.width == old.width && screen.height == old.height && screen.supersample == old.supersample &&
+      screen.screenDistance == old.screenDistance && sameCamera(screen.camera, old.camera)) {
     return;
   }
   screen.validate();
   // The screen's distance only moves where its quads are drawn, not the rays.
-  const bool raysChange =
-      screen.width != old.width || screen.height != old.height || !sameCamera(screen.camera, old.camera);
+  const bool raysChange = screen.width != old.width || screen.height != old.height ||
+                          screen.supersample != old.supersample || !sameCamera(screen.camera, old.camera);
   scene_.virtualScreen = screen;
   if (raysChange) recordsStale_ = true;
 }
@@ -116,21 +116,25 @@ const std::vector<RayRecord>& TeachingSession::records() {
     const Tracer& t = tracer();
     const VirtualScreen& vs = scene_.virtualScreen;
     if (!meshScene_) {
-      records_ = t.traceScreen(vs.camera, vs.width, vs.height);
+      records_ = t.traceScreen(vs.camera, vs.width, vs.height, vs.supersample);
     } else {
-      // Each ray cut at its nearest triangle (t ≥ the near cut), the mesh's colour behind (§10).
+      // Each ray (each of a pixel's k² sub-rays) cut at its nearest triangle (t ≥ the near cut),
+      // the mesh's colour behind (§10).
       vs.camera.validate();
-      const MeshLayer layer = meshScene_->layer(vs.camera, vs.width, vs.height, scene_.render, 1);
       const CameraFrame frame(vs.camera);
+      const int subRays = superSampleCount(vs.supersample);
       records_.clear();
       for (int py = 0; py < vs.height; ++py) {
         for (int px = 0; px < vs.width; ++px) {
-          const std::size_t i = std::size_t(py) * std::size_t(vs.width) + std::size_t(px);
-          glm::vec3 o, d;
-          Tracer::pixelRay(vs.camera, vs.width, vs.height, px, py, o, d);
-          const bool hit = std::isfinite(layer.distance[i]);
-          records_.push_back(t.trace(o, d, layer.distance[i], hit ? layer.colour[i] : glm::vec3(-1.0f),
-                                     NearCut{vs.camera.nearCut, frame.F}));
+          for (int sub = 0; sub < subRays; ++sub) {
+            glm::vec3 o, d;
+            Tracer::subPixelRay(vs.camera, vs.width, vs.height, px, py, vs.supersample, sub, o, d);
+            const float tMin = vs.camera.nearCut > 0.0f ? vs.camera.nearCut / glm::dot(d, frame.F) : 0.0f;
+            const MeshHit hit = meshScene_->intersect(o, d, tMin);
+            records_.push_back(t.trace(o, d, hit.t, hit.hit ? meshScene_->storedColourAt(hit, o, d, scene_.render)
+                                                             : glm::vec3(-1.0f),
+                                       NearCut{vs.camera.nearCut, frame.F}));
+          }
         }
       }
     }

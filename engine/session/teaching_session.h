@@ -43,7 +43,8 @@ class TeachingSession {
   // and their colour stands behind (Embree, one BVH rebuilt here when they change). Re-traces.
   void setMeshes(std::shared_ptr<const std::vector<MeshAsset>> meshes);
 
-  // The virtual screen's rays (W·H, rows top to bottom), re-traced if needed.
+  // The virtual screen's rays (W·H·k², rows top to bottom, a pixel's k² rays together:
+  // superSampleIndex), re-traced if needed.
   const std::vector<RayRecord>& records();
   const Tracer& tracer();
 

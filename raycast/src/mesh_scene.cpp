@@ -135,6 +135,12 @@ glm::vec3 MeshScene::colourAt(const MeshHit& hit, glm::vec3 origin, glm::vec3 di
   return shadeSurface(glm::vec3(base), N, L, V, s.ambient, s.diffuse, s.specular, s.shininess);
 }
 
+glm::vec3 MeshScene::storedColourAt(const MeshHit& hit, glm::vec3 origin, glm::vec3 direction,
+                                     const RenderSettings& settings) const {
+  const glm::vec3 g = glm::clamp(colourAt(hit, origin, direction, settings), 0.0f, 1.0f);
+  return glm::floor(g * 255.0f + 0.5f) / 255.0f;
+}
+
 MeshLayer MeshScene::layer(const Camera& camera, int width, int height, const RenderSettings& settings,
                            int threads) const {
   camera.validate();
@@ -157,9 +163,7 @@ MeshLayer MeshScene::layer(const Camera& camera, int width, int height, const Re
         if (!h.hit) continue;
         const std::size_t i = std::size_t(py) * std::size_t(width) + std::size_t(px);
         out.distance[i] = h.t;
-        // G as the GL path holds it: in an RGBA8 colour buffer, so clamped and rounded to 8 bits.
-        const glm::vec3 g = glm::clamp(colourAt(h, camera.eye, D, settings), 0.0f, 1.0f);
-        out.colour[i] = glm::floor(g * 255.0f + 0.5f) / 255.0f;
+        out.colour[i] = storedColourAt(h, camera.eye, D, settings);
         ++hits[std::size_t(id)];
       }
     }

@@ -53,6 +53,9 @@ class MeshScene {
 
   // The layer for camera's image: each pixel's ray from the eye (RENDERING.md §3), cut at the
   // camera's near cut (t ≥ n/(D·F), §10), on `threads` threads (0: all cores).
+  // G as the GL path holds it, in an RGBA8 colour buffer: colourAt clamped and rounded to 8 bits.
+  glm::vec3 storedColourAt(const MeshHit& hit, glm::vec3 origin, glm::vec3 direction,
+                           const RenderSettings& settings) const;
   MeshLayer layer(const Camera& camera, int width, int height, const RenderSettings& settings, int threads = 0) const;
 
   std::size_t triangleCount() const { return triangles_; }
