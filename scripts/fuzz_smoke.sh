@@ -20,9 +20,10 @@ cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 \
   -DVVRT_FUZZ=ON -DVVRT_BUILD_BENCHMARKS=OFF >/dev/null
 # The targets CI runs. fuzz_gltf and fuzz_dicom are built by `ninja -C build/fuzz vvrt_fuzzers`
-# and run by hand until their open findings in the libraries are handled (stb_image's UBSan
-# report on a malformed PNG chunk inside a glTF, tests/fuzz/fuzz_gltf.cpp; an assert in GDCM's
-# explicit-VR element reader, docs/formats.md): within 4 s either can fail CI on a known issue.
+# and run by hand until longer runs come back clean (fuzz_gltf: stb_image's open UBSan report on a
+# malformed PNG chunk inside a glTF, tests/fuzz/fuzz_gltf.cpp; fuzz_dicom: the GDCM asserts found
+# so far are refused before GDCM, tests/fuzz/CMakeLists.txt): within 4 s either could
+# fail CI on a finding in a library.
 targets=(raw nrrd nifti scene tf tiff)
 ninja -C "$build" -j2 "${targets[@]/#/fuzz_}" >/dev/null
 

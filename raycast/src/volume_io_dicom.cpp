@@ -183,6 +183,11 @@ class ElementWalker {
     // A few bytes that cannot be an element: cut off. (GDCM asserts, and so aborts the program,
     // on a meta header that ends inside an element: found by fuzz_dicom.)
     if (pos < b_.size() && pos + 8 > b_.size()) cutOff(pos);
+    // Nothing after the preamble or the meta header: GDCM asserts (aborts the program) on such a
+    // file, in its meta header reader or at the end of the stream (found by fuzz_dicom).
+    if (pos > 0 && pos >= b_.size())
+      fail(path_,
+           std::string("holds no data set: the file ends after its ") + (pos > 132 ? "meta header" : "preamble"));
     while (!syntax.empty() && (syntax.back() == '\0' || syntax.back() == ' ')) syntax.pop_back();
     syntax_ = syntax;
     if (syntax == "1.2.840.10008.1.2") explicitVr = false;

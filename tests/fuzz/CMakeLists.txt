@@ -35,9 +35,11 @@
 # rescale it derives by its own rules: uncompressed pixels are now read from the walked bytes and
 # GDCM decodes compressed ones only (dicom/crash_gdcm_assert_rescale_slope.dcm). fuzz_tiff: 45,174
 # executions in 20 s, clean. Next a SEGV inside GDCM's RLE decoder on a mutated RLE header: the
-# walk checks the RLE header now (dicom/crash_gdcm_rle_segv.dcm). OPEN: after 3,637 executions
-# GDCM asserted again, in its meta header reader (ReadExplicitDataElement, "Should not happen");
-# not fixed yet, so fuzz_smoke.sh can fail on fuzz_dicom until the walk refuses that case too.
+# walk checks the RLE header now (dicom/crash_gdcm_rle_segv.dcm). Then, after 3,637 executions,
+# GDCM asserted in its meta header reader (ReadExplicitDataElement, "Should not happen") on a file
+# that ends right after its meta header, and in its reader on one that ends after its preamble:
+# the walk refuses both (dicom/crash_gdcm_assert_meta_header_only.dcm, ..._preamble_only.dcm).
+# fuzz_dicom stays out of CI's 4 s smoke run until longer runs come back clean.
 if(NOT VVRT_FUZZ)
   return()
 endif()

@@ -11,8 +11,10 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "vvrt/raycast/error.h"
@@ -350,6 +352,24 @@ TEST(VolumeIoDicom, HostileAndBrokenFilesAreRefusedByName) {
   loadError((dir.path() / "empty").string(), {"holds no readable DICOM image", "0 files"});
   std::ofstream(junk / "fake.dcm") << std::string(300, 'A');
   loadError((junk / "fake.dcm").string(), {"is no DICOM image"});
+  {
+    // A slice cut right after its meta header, or after its preamble: GDCM asserts (aborts) on
+    // both, so the loader refuses them first (fuzz_dicom's finds).
+    const std::string written = one("whole", baseSlice(0)) + "/x.dcm";
+    std::ifstream in(written, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    ASSERT_GT(bytes.size(), 144u);
+    ASSERT_EQ(bytes.substr(128, 4), "DICM");
+    const std::size_t groupLength =
+        std::size_t(static_cast<unsigned char>(bytes[140])) | std::size_t(static_cast<unsigned char>(bytes[141])) << 8;
+    for (const auto& [name, size, where] :
+         {std::tuple<std::string, std::size_t, std::string>{"metaonly", 144 + groupLength, "meta header"},
+          {"preambleonly", 132, "preamble"}}) {
+      fs::create_directories(dir.path() / name);
+      std::ofstream(dir.path() / name / "x.dcm", std::ios::binary) << bytes.substr(0, size);
+      loadError((dir.path() / name).string(), {"x.dcm", "holds no data set", where});
+    }
+  }
   VolumeLoadOptions frame;
   frame.hints.frame = 2;
   writeSeries(dir.path() / "ct", ctSeries());
