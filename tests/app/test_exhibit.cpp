@@ -15,6 +15,7 @@
 #include "vvrt/raycast/image.h"
 #include "vvrt/tests/app/cli_capture.h"
 #include "vvrt/tests/support/display_test.h"
+#include "vvrt/tests/support/lsan_mesa.h"
 #include "vvrt/tests/support/test_output.h"
 
 namespace vvrt::cli {
