@@ -266,9 +266,24 @@ class ElementWalker {
       // UN of undefined length holds its items in implicit VR (Part 5 §6.2.2), whatever the
       // file's transfer syntax.
       const bool unknown = explicit_ && group != 0xfffe && b_[pos + 4] == 'U' && b_[pos + 5] == 'N';
+      const char vr0 = b_[pos + 4], vr1 = b_[pos + 5];
       const std::uint64_t length = header(pos, explicit_);
       if (group == 0xfffe && element == 0xe00d) return pos;  // item delimiter
       const bool pixels = depth == 0 && group == 0x7fe0 && element == 0x0010;
+      if (length == kUndefined && explicit_ && group != 0xfffe) {
+        // Part 5 §7.1.2: undefined length only for SQ, UN and encapsulated Pixel Data (OB/OW).
+        // GDCM asserts (aborts the program) on any other, e.g. an OB of undefined length under
+        // a mutated tag (found by fuzz_dicom).
+        const bool sq = vr0 == 'S' && vr1 == 'Q';
+        const bool encapsulated = group == 0x7fe0 && element == 0x0010 && vr0 == 'O' && (vr1 == 'B' || vr1 == 'W');
+        if (!sq && !unknown && !encapsulated) {
+          char tag[16];
+          std::snprintf(tag, sizeof tag, "(%04X,%04X)", group, element);
+          fail(path_, std::string("corrupt: element ") + tag + " at byte " + std::to_string(start) + " (VR " +
+                          excerpt(std::string_view(b_.data() + start + 4, 2)) +
+                          ") has an undefined length, which DICOM allows only for SQ, UN and encapsulated Pixel Data");
+        }
+      }
       if (length == kUndefined) {
         const bool wasExplicit = explicit_;
         if (unknown) explicit_ = false;

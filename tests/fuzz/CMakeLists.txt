@@ -39,6 +39,9 @@
 # GDCM asserted in its meta header reader (ReadExplicitDataElement, "Should not happen") on a file
 # that ends right after its meta header, and in its reader on one that ends after its preamble:
 # the walk refuses both (dicom/crash_gdcm_assert_meta_header_only.dcm, ..._preamble_only.dcm).
+# A 400 s run then asserted in ExplicitDataElement::ReadValue within 10,302 executions on an OB of
+# undefined length under a mutated tag: the walk allows undefined lengths only where Part 5 does
+# (dicom/crash_gdcm_assert_undefined_length_ob.dcm).
 # fuzz_dicom stays out of CI's 4 s smoke run until longer runs come back clean.
 if(NOT VVRT_FUZZ)
   return()
