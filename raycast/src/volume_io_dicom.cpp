@@ -208,6 +208,11 @@ class ElementWalker {
   std::uint16_t u16(std::size_t at) const {
     return std::uint16_t(static_cast<unsigned char>(b_[at]) | (static_cast<unsigned char>(b_[at + 1]) << 8));
   }
+  static std::string hex4(std::uint16_t v) {
+    char text[8];
+    std::snprintf(text, sizeof text, "%04X", v);
+    return text;
+  }
   std::uint32_t u32(std::size_t at) const { return std::uint32_t(u16(at)) | (std::uint32_t(u16(at + 2)) << 16); }
 
   void need(std::size_t pos, std::uint64_t length, std::size_t elementStart) const {
@@ -269,6 +274,9 @@ class ElementWalker {
       const char vr0 = b_[pos + 4], vr1 = b_[pos + 5];
       const std::uint64_t length = header(pos, explicit_);
       if (group == 0xfffe && element == 0xe00d) return pos;  // item delimiter
+      if (group == 0xfffe)
+        fail(path_,
+             "corrupt: an item tag (FFFE," + hex4(element) + ") outside a sequence at byte " + std::to_string(start));
       const bool pixels = depth == 0 && group == 0x7fe0 && element == 0x0010;
       if (length == kUndefined && explicit_ && group != 0xfffe) {
         // Part 5 §7.1.2: undefined length only for SQ, UN and encapsulated Pixel Data (OB/OW).
@@ -318,7 +326,9 @@ class ElementWalker {
     while (pos + 8 <= b_.size()) {
       const std::size_t start = pos;
       const std::uint16_t group = u16(pos), element = u16(pos + 2);
-      if (group != 0xfffe)
+      // Only items (FFFE,E000) and the delimiter (FFFE,E0DD): GDCM asserts (aborts) on any other
+      // (FFFE,xxxx) there (found by fuzz_dicom).
+      if (group != 0xfffe || (element != 0xe000 && element != 0xe0dd))
         fail(path_, "corrupt: a sequence holds something other than items at byte " + std::to_string(pos));
       const std::uint32_t length = u32(pos + 4);
       pos += 8;
@@ -330,6 +340,8 @@ class ElementWalker {
       need(pos, length, start);
       pos += length;
     }
+    // The file ends a few bytes into an item's header: GDCM asserts (aborts) there (fuzz_dicom).
+    if (pos < b_.size()) cutOff(pos);
     return b_.size();
   }
 

@@ -41,7 +41,9 @@
 # the walk refuses both (dicom/crash_gdcm_assert_meta_header_only.dcm, ..._preamble_only.dcm).
 # A 400 s run then asserted in ExplicitDataElement::ReadValue within 10,302 executions on an OB of
 # undefined length under a mutated tag: the walk allows undefined lengths only where Part 5 does
-# (dicom/crash_gdcm_assert_undefined_length_ob.dcm).
+# (dicom/crash_gdcm_assert_undefined_length_ob.dcm). Next (2,845 executions): a file that ends
+# inside an item header of encapsulated pixel data (dicom/crash_gdcm_assert_item_header_cut_off.dcm);
+# items hold only (FFFE,E000) and (FFFE,E0DD) now, and no (FFFE,xxxx) stands outside a sequence.
 # fuzz_dicom stays out of CI's 4 s smoke run until longer runs come back clean.
 if(NOT VVRT_FUZZ)
   return()
