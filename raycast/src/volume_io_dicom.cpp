@@ -278,6 +278,7 @@ class ElementWalker {
         fail(path_,
              "corrupt: an item tag (FFFE," + hex4(element) + ") outside a sequence at byte " + std::to_string(start));
       const bool pixels = depth == 0 && group == 0x7fe0 && element == 0x0010;
+      if (explicit_ && depth == 0 && group == 0x0028) imagePixelVr(element, vr0, vr1, start);
       if (length == kUndefined && explicit_ && group != 0xfffe) {
         // Part 5 §7.1.2: undefined length only for SQ, UN and encapsulated Pixel Data (OB/OW).
         // GDCM asserts (aborts the program) on any other, e.g. an OB of undefined length under
@@ -313,6 +314,22 @@ class ElementWalker {
     }
     if (pos < end) cutOff(pos);
     return end;
+  }
+
+  // The Image Pixel module's elements GDCM reads as typed attributes while it decodes: GDCM
+  // asserts (aborts) when one has another VR than the dictionary's (a fuzzed Bits Stored).
+  void imagePixelVr(std::uint16_t element, char vr0, char vr1, std::size_t start) const {
+    static const struct {
+      std::uint16_t element;
+      const char* vr;
+    } kImagePixel[] = {{0x0002, "US"}, {0x0004, "CS"}, {0x0006, "US"}, {0x0008, "IS"}, {0x0010, "US"},
+                       {0x0011, "US"}, {0x0030, "DS"}, {0x0100, "US"}, {0x0101, "US"}, {0x0102, "US"},
+                       {0x0103, "US"}, {0x1050, "DS"}, {0x1051, "DS"}, {0x1052, "DS"}, {0x1053, "DS"}};
+    for (const auto& e : kImagePixel) {
+      if (e.element != element || (e.vr[0] == vr0 && e.vr[1] == vr1)) continue;
+      fail(path_, "corrupt: element (0028," + hex4(element) + ") at byte " + std::to_string(start) + " has the VR " +
+                      excerpt(std::string_view(b_.data() + start + 4, 2)) + ", where DICOM says " + e.vr);
+    }
   }
 
   [[noreturn]] void cutOff(std::size_t pos) const {

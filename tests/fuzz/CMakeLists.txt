@@ -44,6 +44,10 @@
 # (dicom/crash_gdcm_assert_undefined_length_ob.dcm). Next (2,845 executions): a file that ends
 # inside an item header of encapsulated pixel data (dicom/crash_gdcm_assert_item_header_cut_off.dcm);
 # items hold only (FFFE,E000) and (FFFE,E0DD) now, and no (FFFE,xxxx) stands outside a sequence.
+# Next (16,438 executions): GDCM's pixmap reader asserted on a Bits Stored whose VR was UI: the
+# Image Pixel module's elements must have the dictionary's VR (crash_gdcm_assert_bits_stored_vr).
+# GDCM (Debian's build keeps its asserts) has more asserts than a walk can pre-empt one by one;
+# fuzz_dicom keeps finding them every few thousand executions, so it is not in the CI smoke run.
 # fuzz_dicom stays out of CI's 4 s smoke run until longer runs come back clean.
 if(NOT VVRT_FUZZ)
   return()
