@@ -47,7 +47,8 @@
 # Next (16,438 executions): GDCM's pixmap reader asserted on a Bits Stored whose VR was UI: the
 # Image Pixel module's elements must have the dictionary's VR (crash_gdcm_assert_bits_stored_vr).
 # GDCM (Debian's build keeps its asserts) has more asserts than a walk can pre-empt one by one;
-# fuzz_dicom keeps finding them every few thousand executions, so it is not in the CI smoke run.
+# fuzz_dicom found them every few thousand executions; after the last fix a 151 s run (121,414
+# executions) came back clean. It stays out of the CI smoke run until longer runs do too.
 # fuzz_dicom stays out of CI's 4 s smoke run until longer runs come back clean.
 if(NOT VVRT_FUZZ)
   return()
