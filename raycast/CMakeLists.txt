@@ -55,7 +55,11 @@ foreach(path IN LISTS VVRT_SIMD_PATHS)
     set(path_enum X86_64_V3)
     set(path_flags -march=x86-64-v3)
   endif()
-  target_compile_definitions(${march} PRIVATE GLM_FORCE_XYZW_ONLY GLM_FORCE_INLINE VVRT_SIMD_NS=simd_${path}
+  # GLM_FORCE_INLINE only where the optimiser runs: at -O0 (the sanitizer build's Debug) GCC
+  # honours always_inline by pasting every glm call into the march under ASan's checks, and this
+  # one file took 150 s of CPU to compile instead of 33 s, a sixth of that build (CI's 30 minutes).
+  target_compile_definitions(${march} PRIVATE GLM_FORCE_XYZW_ONLY $<$<NOT:$<CONFIG:Debug>>:GLM_FORCE_INLINE>
+                             VVRT_SIMD_NS=simd_${path}
                              VVRT_SIMD_PATH=${path_enum} ${VVRT_SIMD_DEFINES})
   target_compile_options(${march} PRIVATE "$<$<CXX_COMPILER_ID:GNU>:--param=max-completely-peel-times=4>"
                          -fno-math-errno -fno-trapping-math ${path_flags} -ffp-contract=off)
