@@ -19,8 +19,12 @@ option(VVRT_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
-  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
-  set(CMAKE_C_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+  # The tests' precompiled header (tests/CMakeLists.txt) is cacheable only with these
+  # sloppinesses (ccache's manual, "Precompiled headers"); without them ccache compiles each test
+  # file uncached.
+  set(vvrt_ccache env "CCACHE_SLOPPINESS=pch_defines,time_macros" "${CCACHE_PROGRAM}")
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${vvrt_ccache})
+  set(CMAKE_C_COMPILER_LAUNCHER ${vvrt_ccache})
 endif()
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")

@@ -38,6 +38,7 @@ function(vvrt_add_test_file src)
   endif()
   add_executable(${target} "${src}")
   vvrt_target_warnings(${target})
+  target_precompile_headers(${target} REUSE_FROM vvrt_test_pch)
   # Each executable links the module it tests (its folder) and the test support, nothing above.
   set(module_target "vvrt::${module}")
   if(module STREQUAL "glsl")
@@ -84,6 +85,19 @@ endfunction()
 # "vvrt/tests/...".
 add_library(vvrt_test_support INTERFACE)
 vvrt_module_include_root(vvrt_test_support tests "${CMAKE_CURRENT_SOURCE_DIR}")
+
+# One precompiled header for every test program: GoogleTest, nlohmann::json and the standard
+# headers the tests share took ~5 s of the ~12 s a test file costs the sanitizer build (~40% of
+# the release build's), in two builds of ~75 test programs each: about 10 minutes of CI's CPU.
+# Only headers no project macro changes (no glm: its GLM_FORCE_* come per module), so one PCH
+# fits every test; GCC falls back to the plain headers where it would not (-Winvalid-pch says so).
+add_library(vvrt_test_pch OBJECT pch/pch_owner.cpp)
+target_link_libraries(vvrt_test_pch PRIVATE GTest::gtest nlohmann_json::nlohmann_json)
+vvrt_target_warnings(vvrt_test_pch)
+target_precompile_headers(vvrt_test_pch PRIVATE
+  <gtest/gtest.h> <nlohmann/json.hpp>
+  <algorithm> <array> <cmath> <cstdint> <cstdio> <cstdlib> <cstring> <filesystem> <fstream>
+  <functional> <map> <memory> <optional> <sstream> <string> <string_view> <thread> <vector>)
 
 add_subdirectory(xr_runtime)
 file(GLOB VVRT_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*/test_*.cpp")
