@@ -179,13 +179,25 @@ void expectSane(const RayRecord& r, const RenderSettings& s, const std::string& 
 }
 
 TEST(TracerExtremes, EveryCaseStaysFiniteBoundedAndMonotone) {
-  int traced = 0, capped = 0;
+  // The release build traces every volume × settings × method × ray. The sanitizer build
+  // (Debug, ASan) is ~20x slower at this (223 s of its CI run for this test alone), so there
+  // each volume × settings pair takes one of the four methods in turn: every method still
+  // meets every volume and every settings case, at a quarter of the rays.
+#if defined(__SANITIZE_ADDRESS__)
+  constexpr int methodStride = 4;
+#else
+  constexpr int methodStride = 1;
+#endif
+  int traced = 0, capped = 0, pair = 0;
   for (const NamedVolume& nv : extremeVolumes()) {
     const glm::vec3 h = nv.volume.worldExtent() * 0.5f;
     const float delta = nv.volume.voxelSize();
     for (const NamedSettings& ns : extremeSettings()) {
+      ++pair;
+      int methodIndex = 0;
       for (const Compositing method :
            {Compositing::Accumulate, Compositing::Average, Compositing::Maximum, Compositing::First}) {
+        if ((methodIndex++ + pair) % methodStride != 0) continue;
         RenderSettings s = ns.settings;
         s.compositing = method;
         const Tracer tracer(nv.volume, ns.tf, s);
