@@ -78,6 +78,19 @@ void writeFrameStats(const std::string& path, const engine::DesktopResult& r, co
                      {"frames", std::move(frames)}};
   writeFileAtomic(path, out.dump(1) + "\n");
 }
+
+// --near (or a scene file's camera "near") in the live views: the contract's near cut
+// (RENDERING.md §3) at that distance along each view's axis, the window's and the headset's
+// eyes alike, in place of each view's near plane; `--near 0` starts every ray at the eye, as a
+// headless render does. Set again on each attach (a context reset brings a new renderer).
+class NearCutExtension final : public engine::DesktopExtension {
+ public:
+  explicit NearCutExtension(float distance) : distance_(distance) {}
+  void attach(engine::DesktopContext& ctx) override { ctx.renderer.volume().setNearCut(distance_); }
+
+ private:
+  float distance_;
+};
 }  // namespace
 
 void addDesktopFlags(CLI::App& app, Action& action) {
@@ -134,9 +147,17 @@ void addDesktopFlags(CLI::App& app, Action& action) {
         }
         Scene scene = buildScene(f.scene);
         auto volume = std::make_shared<const Volume>(loadFlagVolume(scene, f.scene));
-        if (f.scene.eye.empty() && f.scene.target.empty()) scene.camera = engine::observerCameraFor(scene, *volume);
+        const float nearCut = scene.camera.nearCut;  // --near, or the scene file's
+        if (f.scene.eye.empty() && f.scene.target.empty()) {
+          scene.camera = engine::observerCameraFor(scene, *volume);
+          scene.camera.nearCut = nearCut;
+        }
         std::vector<std::unique_ptr<engine::DesktopExtension>> owned;
         std::vector<engine::DesktopExtension*> extensions;
+        if (f.scene.nearCut || nearCut > 0.0f) {
+          owned.push_back(std::make_unique<NearCutExtension>(nearCut));
+          extensions.push_back(owned.back().get());
+        }
         for (auto& p : *plugins) {
           if (auto e = p->create(scene, options)) {
             extensions.push_back(e.get());
