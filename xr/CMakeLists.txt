@@ -4,6 +4,7 @@ add_library(vvrt_xr STATIC
   xr_check.cpp
   xr_math.cpp
   room_placement.cpp
+  clip_tools.cpp
   interaction.cpp
   controller_models.cpp
   xr_input.cpp

@@ -98,6 +98,18 @@ void Interaction::release() {
 void Interaction::update(const Controllers& hands, double dt, engine::LiveScene& scene) {
   pulses_.clear();
   recentre_ = false;
+  // 0. The tool button: on the press, the hand's next tool (a squeeze in this frame uses it).
+  for (int h = 0; h < 2; ++h) {
+    const std::size_t i = std::size_t(h);
+    const bool pressed = hands[i].tracked && hands[i].tool;
+    if (pressed && !previousTool_[i]) {
+      tools_[i] = nextTool(tools_[i]);
+      HapticPulse pulse = settings_.toolPulse;
+      pulse.hand = h;
+      pulses_.push_back(pulse);
+    }
+    previousTool_[i] = pressed;
+  }
   updateGrabs(hands, scene);
   for (int h = 0; h < 2; ++h) {
     const ControllerState& s = hands[std::size_t(h)];
@@ -136,11 +148,16 @@ void Interaction::updateGrabs(const Controllers& hands, engine::LiveScene& scene
     if (ended[std::size_t(h)]) grabs_[std::size_t(h)].what = Grabbed::Nothing;
     if (started[std::size_t(h)]) {
       const ControllerState& s = hands[std::size_t(h)];
+      HapticPulse pulse = settings_.grabPulse;
+      pulse.hand = h;
+      if (tools_[std::size_t(h)] != HandTool::Grab) {
+        startClipGrab(h, s, scene);
+        pulses_.push_back(pulse);
+        continue;
+      }
       const bool atCamera = std::min(glm::distance(s.grip.position, vc.eye), glm::distance(s.grip.position, body)) <
                             settings_.cameraGrabRadius;
       anchor(h, s, atCamera ? Grabbed::VirtualCamera : Grabbed::Volume, scene);
-      HapticPulse pulse = settings_.grabPulse;
-      pulse.hand = h;
       pulses_.push_back(pulse);
     }
   }
@@ -191,8 +208,58 @@ void Interaction::updateGrabs(const Controllers& hands, engine::LiveScene& scene
       screen.camera.target = carry(g.handStart, s.grip, g.screenStart.camera.target);
       screen.camera.up = carryDirection(g.handStart, s.grip, g.screenStart.camera.up);
       scene.session.setVirtualScreen(screen);
+    } else if (g.what != Grabbed::Nothing) {
+      applyClipGrab(h, s, scene);
     }
   }
+}
+
+void Interaction::startClipGrab(int hand, const ControllerState& s, engine::LiveScene& scene) {
+  Grab& g = grabs_[std::size_t(hand)];
+  g.handStart = s.grip;
+  if (tools_[std::size_t(hand)] == HandTool::Plane) {
+    g.what = Grabbed::ClipPlane;
+    return;
+  }
+  // The box tool: a box to hold first (on the volume's box: nothing cut yet), then a corner
+  // under the hand is dragged, or else the whole box is carried.
+  RenderSettings r = scene.session.scene().render;
+  if (!r.clipBox) {
+    r.clipBox = boxOnVolume(scene.session.scene().model, scene.session.volume().worldExtent());
+    scene.session.setRenderSettings(r);
+  }
+  g.boxStart = *r.clipBox;
+  const std::optional<int> corner = cornerNear(g.boxStart, s.grip.position, settings_.clipCornerRadius);
+  g.what = corner ? Grabbed::ClipBoxCorner : Grabbed::ClipBox;
+  g.corner = corner.value_or(0);
+}
+
+void Interaction::applyClipGrab(int hand, const ControllerState& s, engine::LiveScene& scene) {
+  const Grab& g = grabs_[std::size_t(hand)];
+  RenderSettings r = scene.session.scene().render;
+  if (g.what == Grabbed::ClipPlane) {
+    // The blade is the hand: the first plane (the one the desktop's controls edit) follows it.
+    const ClipPlane blade = planeAtHand(s.aim);
+    if (r.clipPlanes.empty()) r.clipPlanes.push_back(blade);
+    else r.clipPlanes.front() = blade;
+  } else if (g.what == Grabbed::ClipBox) {
+    r.clipBox = carryBox(g.boxStart, g.handStart, s.grip);
+  } else if (g.what == Grabbed::ClipBoxCorner) {
+    r.clipBox = dragCorner(g.boxStart, g.corner, s.grip.position - g.handStart.position, settings_.minClipBoxSide);
+  } else {
+    return;
+  }
+  scene.session.setRenderSettings(r);
+}
+
+bool Interaction::removeCut(int hand, engine::LiveScene& scene) {
+  RenderSettings r = scene.session.scene().render;
+  const HandTool tool = tools_[std::size_t(hand)];
+  if (tool == HandTool::Plane && !r.clipPlanes.empty()) r.clipPlanes.erase(r.clipPlanes.begin());
+  else if (tool == HandTool::Box && r.clipBox) r.clipBox.reset();
+  else return false;
+  scene.session.setRenderSettings(r);
+  return true;
 }
 
 void Interaction::updatePick(int hand, const ControllerState& s, engine::LiveScene& scene) {
@@ -217,6 +284,15 @@ void Interaction::updatePick(int hand, const ControllerState& s, engine::LiveSce
   if (sampleFirst) pointerLengths_[h] = sample->distance;
   else if (pixel) pointerLengths_[h] = pixel->distance;
   if (!pressed) return;
+  if (tools_[h] != HandTool::Grab && !blocked_[h]) {
+    // A cutting tool's select removes its cut (felt when there was one).
+    if (removeCut(hand, scene)) {
+      HapticPulse pulse = settings_.selectPulse;
+      pulse.hand = hand;
+      pulses_.push_back(pulse);
+    }
+    return;
+  }
   // A press that lands on something (a pixel, a sample, or the UI's panel, which then takes the
   // select) is felt.
   if (sampleFirst || pixel || blocked_[h]) {

@@ -15,9 +15,15 @@
 //                           every repeatSeconds while held
 //   menu                    show / hide the UI panel (panelVisible(), read by ui/)
 //   recentre                recentreRequested(): the owner brings the volume in front of the head
+//   tool                    that hand's tool: grab → clip plane → clip box → grab (clip_tools.h)
+//   squeeze, plane tool     the scissors: the first clip plane is the blade at the hand while held
+//   squeeze, box tool       at a corner of the clip box: drags it; elsewhere: carries the box
+//                           (the first grab makes one on the volume's box)
+//   select, plane/box tool  removes the clip plane / the clip box
 //
-// A grab that starts and a select that picks something ask for a haptic pulse on that hand
-// (pulses(), sent by the owner through xrApplyHapticFeedback), so a hand feels what it did.
+// A grab that starts, a select that picks something and a tool change ask for a haptic pulse on
+// that hand (pulses(), sent by the owner through xrApplyHapticFeedback), so a hand feels what it
+// did.
 #pragma once
 
 #include <array>
@@ -27,6 +33,7 @@
 #include <glm/glm.hpp>
 
 #include "vvrt/engine/session/live_scene.h"
+#include "vvrt/xr/clip_tools.h"
 #include "vvrt/xr/xr_math.h"
 
 namespace vvrt::xr {
@@ -43,6 +50,7 @@ struct ControllerState {
   glm::vec2 thumbstick{0.0f};
   bool menu = false;
   bool recentre = false;
+  bool tool = false;  // the tool button (Touch, Index: the thumbstick's click)
 };
 using Controllers = std::array<ControllerState, 2>;
 
@@ -56,7 +64,7 @@ struct XrPointer {
   bool squeeze = false;
 };
 
-enum class Grabbed { Nothing, Volume, VirtualCamera };
+enum class Grabbed { Nothing, Volume, VirtualCamera, ClipPlane, ClipBox, ClipBoxCorner };
 
 // A haptic pulse a hand should feel this frame.
 struct HapticPulse {
@@ -76,6 +84,9 @@ struct InteractionSettings {
   float pointerLength = 2.0f;               // drawn aim ray when it hits nothing
   HapticPulse selectPulse{0, 0.35f, 0.02};  // short and light: a click
   HapticPulse grabPulse{0, 0.6f, 0.05};     // firmer: it is in the hand
+  HapticPulse toolPulse{0, 0.2f, 0.015};    // faint: the hand changed tools
+  float clipCornerRadius = 0.06f;           // grip within this of a clip box corner drags it
+  float minClipBoxSide = 0.01f;             // a dragged clip box stays at least 1 cm thick
 };
 
 // The first virtual-screen pixel an aim ray hits: which pixel and how far along the ray.
@@ -115,6 +126,10 @@ class Interaction {
 
   const std::array<XrPointer, 2>& pointers() const { return pointers_; }
   Grabbed grabbed(int hand) const { return grabs_[std::size_t(hand)].what; }
+  // What squeeze does with each hand (its tool button cycles it).
+  HandTool tool(int hand) const { return tools_[std::size_t(hand)]; }
+  const std::array<HandTool, 2>& tools() const { return tools_; }
+  void setTool(int hand, HandTool tool) { tools_[std::size_t(hand)] = tool; }
   // What this frame's update asks for: pulses (a grab started, a select picked something) and a
   // recentre (the button went down on either hand).
   const std::vector<HapticPulse>& pulses() const { return pulses_; }
@@ -131,6 +146,8 @@ class Interaction {
     Pose handStart;
     ModelTransform modelStart;
     VirtualScreen screenStart;
+    ClipBox boxStart;  // the clip box as grabbed, and the corner dragged (ClipBoxCorner)
+    int corner = 0;
   };
   struct TwoHandGrab {
     bool active = false;
@@ -141,12 +158,17 @@ class Interaction {
   void updatePick(int hand, const ControllerState& state, engine::LiveScene& scene);
   void updateThumbstick(const Controllers& hands, double dt, engine::LiveScene& scene);
   void anchor(int hand, const ControllerState& state, Grabbed what, const engine::LiveScene& scene);
+  void startClipGrab(int hand, const ControllerState& state, engine::LiveScene& scene);
+  void applyClipGrab(int hand, const ControllerState& state, engine::LiveScene& scene);
+  bool removeCut(int hand, engine::LiveScene& scene);
 
   InteractionSettings settings_;
   std::array<Grab, 2> grabs_{};
   TwoHandGrab twoHand_;
   std::array<bool, 2> squeezing_{false, false};
-  std::array<bool, 2> previousSelect_{false, false}, previousMenu_{false, false}, previousRecentre_{false, false};
+  std::array<bool, 2> previousSelect_{false, false}, previousMenu_{false, false}, previousRecentre_{false, false},
+      previousTool_{false, false};
+  std::array<HandTool, 2> tools_{HandTool::Grab, HandTool::Grab};
   std::vector<HapticPulse> pulses_;
   bool recentre_ = false;
   std::array<bool, 2> blocked_{false, false};

@@ -146,14 +146,19 @@ void XrExtension::startSession(engine::DesktopContext& ctx) {
   engine::TeachingSession& session = ctx.scene.session;
   const glm::vec3 up = session.up();
   Scene placed = session.scene();
+  // Fitted once per run, and again for a volume other than the one fitted (loaded meanwhile).
+  const FittedVolume volume{session.scene().volume.source, session.volume().worldExtent(), up};
+  const bool fit = !fitted_ || !(volume == fittedVolume_);
   status_.worldFromSpace =
-      placeInRoom(placed, session.volume().worldExtent(), up, options_.room, headset_->info().stage, !fitted_);
-  if (!fitted_) {
+      placeInRoom(placed, session.volume().worldExtent(), up, options_.room, headset_->info().stage, fit);
+  if (fit) {
     session.setModel(placed.model);
     session.setVirtualScreen(placed.virtualScreen);
     session.setRenderSettings(placed.render);
     fitted_ = true;
+    fittedVolume_ = volume;
   }
+  anchor_ = defaultAnchor(options_.room, headset_->info().stage);
   facingWorld_ = levelFacing(placed.camera, up);
   headset_->setWorldFromSpace(status_.worldFromSpace);
   placeOnHead_ = !headset_->info().stage;
@@ -214,6 +219,7 @@ void XrExtension::beginFrame(engine::DesktopContext& ctx) {
         if (options_.quitOnExit) ctx.quit = true;
       } else if (headset_->beginFrame()) {
         status_.running = true;
+        refitIfNewVolume(ctx);  // before the hands are read in the world it may move
         controllers_ = headset_->readControllers();
         const XrTime now = headset_->predictedDisplayTime();
         const double dt =
@@ -258,6 +264,8 @@ void XrExtension::beginFrame(engine::DesktopContext& ctx) {
     status_.floorHeight = floorY_;
     appendRoom(status_.worldFromSpace, floorY_, s.scene().model, s.volume().worldExtent(), options_.room,
                ctx.scene.extraGeometry);
+    appendClipTools({controllers_[0].tracked, controllers_[1].tracked}, {controllers_[0].aim, controllers_[1].aim},
+                    interaction_.tools(), s.scene().render.clipBox, ctx.scene.extraGeometry);
     contributedGeometry_ = true;
   }
   showRoom(ctx, status_.running);
@@ -286,12 +294,38 @@ void XrExtension::recentre(engine::DesktopContext& ctx, bool asked) {
   const glm::vec3 head(spaceFromWorld * glm::vec4(0.5f * (eyePositions_[0] + eyePositions_[1]), 1.0f));
   const glm::vec3 forward = glm::mat3(spaceFromWorld) * headForward_;
   const RoomAnchor anchor = anchorAhead(options_.room, status_.info.stage, head, forward);
+  anchor_ = anchor;
   if (!status_.info.stage) floorY_ = head.y - options_.room.seatedHeadHeight;  // seated: below the head
   const Scene& s = ctx.scene.session.scene();
   const glm::vec3 centre(s.model.matrix() * glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
   status_.worldFromSpace = xr::worldFromSpace(centre, ctx.scene.session.up(), facingWorld_, anchor);
   headset_->setWorldFromSpace(status_.worldFromSpace);
   if (asked) ++status_.recentres;
+  ctx.moved = true;
+}
+
+void XrExtension::refitIfNewVolume(engine::DesktopContext& ctx) {
+  // A dataset (or a scene file with its own model) loaded while the headset runs: like the first
+  // one, it stands 0.4 m tall, upright under its own up, where the volume was put last (on the
+  // plinth, in front of the user), so it is neither lost across the room nor taller than a person.
+  engine::TeachingSession& session = ctx.scene.session;
+  const glm::vec3 up = session.up();
+  const FittedVolume volume{session.scene().volume.source, session.volume().worldExtent(), up};
+  if (volume == fittedVolume_) return;  // the same data (another frame of a 4-D file): the user's size stays
+  fittedVolume_ = volume;
+  Scene placed = session.scene();
+  fitToHeight(placed, volume.extent, up, options_.room.volumeHeight);
+  session.setModel(placed.model);
+  session.setVirtualScreen(placed.virtualScreen);
+  session.setRenderSettings(placed.render);
+  // Seen from the same side where that is still level under the new up, else from the observer's.
+  const glm::vec3 level = facingWorld_ - glm::dot(facingWorld_, up) * up;
+  facingWorld_ = glm::length(level) > 0.1f ? glm::normalize(level) : levelFacing(placed.camera, up);
+  const glm::vec3 centre(placed.model.matrix() * glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
+  status_.worldFromSpace = xr::worldFromSpace(centre, up, facingWorld_, anchor_);
+  headset_->setWorldFromSpace(status_.worldFromSpace);
+  interaction_.release();  // a grab anchored in the old placement would jump
+  ++status_.refits;
   ctx.moved = true;
 }
 
@@ -315,6 +349,9 @@ void XrExtension::keepScene(engine::DesktopContext& ctx) {
   status_.selectedPixel = ctx.scene.sceneOptions.selectedPixel;
   status_.stepVoxels = s.render.stepVoxels;
   status_.panelVisible = interaction_.panelVisible();
+  status_.clipPlanes = s.render.clipPlanes;
+  status_.clipBox = s.render.clipBox;
+  status_.tools = interaction_.tools();
 }
 
 void XrExtension::renderEye(engine::DesktopContext& ctx, const EyeImage& eye) {

@@ -68,6 +68,10 @@ struct XrStatus {
   std::optional<glm::ivec2> selectedPixel;
   float stepVoxels = 0.0f;
   bool panelVisible = false;
+  std::vector<ClipPlane> clipPlanes;  // the cuts (RENDERING.md §9), as the hands left them
+  std::optional<ClipBox> clipBox;
+  std::array<HandTool, 2> tools{HandTool::Grab, HandTool::Grab};
+  std::uint64_t refits = 0;        // a dataset loaded while the headset ran: fitted and placed again
   float floorHeight = 0.0f;        // the floor drawn, in the tracked space
   std::uint64_t recentres = 0;     // key C or a controller's recentre button
   std::uint64_t hapticPulses = 0;  // sent with xrApplyHapticFeedback
@@ -113,6 +117,7 @@ class XrExtension final : public engine::DesktopExtension, public engine::WorldP
   void orbitWorld(engine::DesktopContext& ctx);                   // --orbit: the tracked space turns a step
   void recentre(engine::DesktopContext& ctx, bool asked = true);  // the volume in front of the head again
   void showRoom(engine::DesktopContext& ctx, bool on);
+  void refitIfNewVolume(engine::DesktopContext& ctx);  // a dataset loaded in VR: 0.4 m on the plinth again
 
   XrOptions options_;
   XrStatus status_;
@@ -138,6 +143,16 @@ class XrExtension final : public engine::DesktopExtension, public engine::WorldP
   bool placeOnHead_ = false;
   float floorY_ = 0.0f;  // the floor's height in the tracked space (LOCAL: below the head as placed)
   glm::vec3 facingWorld_{0.0f, 0.0f, -1.0f};
+  // Where the volume's centre was last put in the tracked space (the default user's spot, or the
+  // last recentre's): a new dataset stands there.
+  RoomAnchor anchor_;
+  // The volume the room was fitted to (its source, extent and up), to see a new one arrive.
+  struct FittedVolume {
+    std::string source;
+    glm::vec3 extent{0.0f}, up{0.0f};
+    bool operator==(const FittedVolume&) const = default;
+  };
+  FittedVolume fittedVolume_;
   std::optional<bool> gridWas_;
   // The head as the last rendered eyes saw it (world): the eyes' midpoint and view direction.
   std::array<glm::vec3, 2> eyePositions_{};

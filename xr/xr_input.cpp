@@ -65,6 +65,9 @@ const std::vector<ProfileBindings>& bindingTable() {
       // Recentre on the lower face button of each hand: X on the left, A on the right.
       p.bindings.push_back({ActionId::Recentre, "/user/hand/left/input/x/click"});
       p.bindings.push_back({ActionId::Recentre, "/user/hand/right/input/a/click"});
+      // The cutting tools (clip_tools.h) on the thumbstick's click, which the step leaves free.
+      both(p.bindings, ActionId::Tool, "/user/hand/left/input/thumbstick/click",
+           "/user/hand/right/input/thumbstick/click");
       haptics(p.bindings);
       t.push_back(std::move(p));
     }
@@ -77,6 +80,8 @@ const std::vector<ProfileBindings>& bindingTable() {
       both(p.bindings, ActionId::Thumbstick, "/user/hand/left/input/thumbstick", "/user/hand/right/input/thumbstick");
       both(p.bindings, ActionId::Menu, "/user/hand/left/input/b/click", "/user/hand/right/input/b/click");
       both(p.bindings, ActionId::Recentre, "/user/hand/left/input/a/click", "/user/hand/right/input/a/click");
+      both(p.bindings, ActionId::Tool, "/user/hand/left/input/thumbstick/click",
+           "/user/hand/right/input/thumbstick/click");
       haptics(p.bindings);
       t.push_back(std::move(p));
     }
@@ -91,6 +96,8 @@ const std::vector<ProfileBindings>& bindingTable() {
       // The trackpad pressed (the step reads its touch position, so a press in its middle).
       both(p.bindings, ActionId::Recentre, "/user/hand/left/input/trackpad/click",
            "/user/hand/right/input/trackpad/click");
+      // No button is left for the cutting tools (its trackpad's click recentres, its menu
+      // shows the panel): a Vive hand keeps the grab tool.
       haptics(p.bindings);
       t.push_back(std::move(p));
     }
@@ -120,6 +127,7 @@ ControllerInput::ControllerInput(XrInstance instance) : instance_(instance) {
       {ActionId::Thumbstick, "thumbstick", "Step size", XR_ACTION_TYPE_VECTOR2F_INPUT},
       {ActionId::Menu, "menu", "Show or hide the panel", XR_ACTION_TYPE_BOOLEAN_INPUT},
       {ActionId::Recentre, "recentre", "Bring the volume in front of you", XR_ACTION_TYPE_BOOLEAN_INPUT},
+      {ActionId::Tool, "tool", "Grab, clip plane or clip box", XR_ACTION_TYPE_BOOLEAN_INPUT},
       {ActionId::Haptic, "haptic", "Pulse on select and grab", XR_ACTION_TYPE_VIBRATION_OUTPUT},
   };
   for (const Spec& s : specs) {
@@ -211,6 +219,10 @@ Controllers ControllerInput::read(XrSpace space, XrTime time, const glm::mat4& w
     XrActionStateBoolean recentre{XR_TYPE_ACTION_STATE_BOOLEAN};
     VVRT_XR(xrGetActionStateBoolean(session_, &get, &recentre));
     s.recentre = recentre.isActive && recentre.currentState;
+    get.action = actions_[std::size_t(ActionId::Tool)];
+    XrActionStateBoolean tool{XR_TYPE_ACTION_STATE_BOOLEAN};
+    VVRT_XR(xrGetActionStateBoolean(session_, &get, &tool));
+    s.tool = tool.isActive && tool.currentState;
     get.action = actions_[std::size_t(ActionId::Squeeze)];
     XrActionStateFloat squeeze{XR_TYPE_ACTION_STATE_FLOAT};
     VVRT_XR(xrGetActionStateFloat(session_, &get, &squeeze));

@@ -1,7 +1,7 @@
 // The controllers through OpenXR actions (spec §11): one action set "vvrt" with, per hand
 // (subaction paths /user/hand/left and /user/hand/right), the grip and aim poses, select
-// (boolean), squeeze (float), thumbstick (vector2), menu and recentre (boolean) and a haptic
-// output; suggested bindings for
+// (boolean), squeeze (float), thumbstick (vector2), menu, recentre and tool (boolean) and a
+// haptic output; suggested bindings for
 // khr/simple_controller, oculus/touch_controller, valve/index_controller and htc/vive_controller
 // (bindingTable() lists them); each frame it syncs the actions and reads each hand into a
 // ControllerState in the scene's world (interaction.h). Owns the action set and the action
@@ -18,7 +18,7 @@
 
 namespace vvrt::xr {
 
-enum class ActionId { GripPose, AimPose, Select, Squeeze, Thumbstick, Menu, Recentre, Haptic };
+enum class ActionId { GripPose, AimPose, Select, Squeeze, Thumbstick, Menu, Recentre, Tool, Haptic };
 
 struct SuggestedBinding {
   ActionId action;
@@ -60,7 +60,7 @@ class ControllerInput {
   XrInstance instance_ = XR_NULL_HANDLE;
   XrSession session_ = XR_NULL_HANDLE;
   XrActionSet set_ = XR_NULL_HANDLE;
-  std::array<XrAction, 8> actions_{};
+  std::array<XrAction, 9> actions_{};
   std::array<XrPath, 2> hands_{};
   std::array<XrSpace, 2> gripSpaces_{}, aimSpaces_{};
 };

@@ -14,6 +14,8 @@
 #include "vvrt/engine/scene/teaching_scene.h"
 #include "vvrt/engine/session/live_scene.h"
 #include "vvrt/raycast/procedural.h"
+#include "vvrt/raycast/scene.h"
+#include "vvrt/xr/clip_tools.h"
 #include "vvrt/xr/controller_models.h"
 #include "vvrt/xr/interaction.h"
 #include "vvrt/xr/room_placement.h"
@@ -225,7 +227,7 @@ TEST(XrCheck, AFailureNamesTheCallTheResultAndWhere) {
 
 TEST(XrBindings, EveryProfileBindsPosesAndSelectForBothHandsAndOnlyItsOwnComponents) {
   for (const ProfileBindings& p : bindingTable()) {
-    int poses = 0, selects = 0, haptics = 0, recentres = 0;
+    int poses = 0, selects = 0, haptics = 0, recentres = 0, tools = 0;
     for (const SuggestedBinding& b : p.bindings) {
       const std::string path = b.path;
       const std::string kind = b.action == ActionId::Haptic ? "/output/" : "/input/";
@@ -233,6 +235,7 @@ TEST(XrBindings, EveryProfileBindsPosesAndSelectForBothHandsAndOnlyItsOwnCompone
           << path;
       haptics += b.action == ActionId::Haptic;
       recentres += b.action == ActionId::Recentre;
+      tools += b.action == ActionId::Tool;
       poses += b.action == ActionId::GripPose || b.action == ActionId::AimPose;
       selects += b.action == ActionId::Select;
       // Components the spec does not list for the profile (§6.4).
@@ -256,6 +259,11 @@ TEST(XrBindings, EveryProfileBindsPosesAndSelectForBothHandsAndOnlyItsOwnCompone
     // Recentre on a button of each hand, but on the simple controller (select and menu only: the
     // key C does it).
     EXPECT_EQ(recentres, std::string(p.profile).find("simple") != std::string::npos ? 0 : 2) << p.profile;
+    // The cutting tools on the thumbstick's click (Touch, Index); the simple and Vive controllers
+    // have no button left for them.
+    const bool thumbstick = std::string(p.profile).find("touch") != std::string::npos ||
+                            std::string(p.profile).find("index") != std::string::npos;
+    EXPECT_EQ(tools, thumbstick ? 2 : 0) << p.profile;
   }
   EXPECT_EQ(bindingTable().size(), 4u);
 }
@@ -507,6 +515,160 @@ TEST(Interaction, AGrabAndAPickAreFeltOnceOnTheirHandAndRecentreFiresOncePerPres
   EXPECT_TRUE(interaction.recentreRequested());
   interaction.update(c, 0.01, scene);
   EXPECT_FALSE(interaction.recentreRequested()) << "held: not again";
+}
+
+TEST(ClipTools, TheBladeKeepsWhatLiesAheadOfTheHandAndTheBoxCornersDragAndCarry) {
+  // The blade: through the aim's origin, keeping what the hand points into.
+  const Pose aim{glm::vec3(0.1f, 1.2f, -0.3f), lookingAlong(glm::vec3(0, 0, -1))};
+  const ClipPlane blade = planeAtHand(aim);
+  EXPECT_NEAR(glm::dot(blade.normal, aim.position), blade.offset, 1e-6f);
+  EXPECT_LE(glm::dot(blade.normal, aim.position + 0.1f * aim.forward()), blade.offset) << "ahead: kept";
+  EXPECT_GT(glm::dot(blade.normal, aim.position - 0.1f * aim.forward()), blade.offset) << "behind: cut";
+
+  // A box on a turned, scaled volume: the same centre, turn and size as the volume's box.
+  ModelTransform model;
+  model.translation = glm::vec3(0.2f, 1.0f, -0.5f);
+  model.rotationDegrees = glm::vec3(0, 30, 0);
+  model.scale = 0.4f;
+  const glm::vec3 extent(1.0f, 0.5f, 0.8f);
+  const ClipBox box = boxOnVolume(model, extent);
+  for (int k = 0; k < 8; ++k) {
+    const glm::vec3 local((k & 1) ? 0.5f : -0.5f, (k & 2) ? 0.5f : -0.5f, (k & 4) ? 0.5f : -0.5f);
+    expectNear(boxCorner(box, k), apply(model.matrix(), local * extent), 1e-5f);
+  }
+  EXPECT_EQ(cornerNear(box, boxCorner(box, 5) + glm::vec3(0.01f, 0, 0), 0.05f), std::optional<int>(5));
+  EXPECT_FALSE(cornerNear(box, boxCentre(box), 0.05f));
+
+  // Dragging corner 7 (+x +y +z) by an offset: corner 0 stays, 7 lands at its new place.
+  const glm::vec3 offset(0.05f, -0.03f, 0.02f);
+  const ClipBox dragged = dragCorner(box, 7, offset, 0.01f);
+  expectNear(boxCorner(dragged, 0), boxCorner(box, 0), 1e-5f);
+  expectNear(boxCorner(dragged, 7), boxCorner(box, 7) + offset, 1e-5f);
+  EXPECT_LT(angleBetween(boxRotation(dragged), boxRotation(box)), 0.01f) << "the turn stays";
+  // Dragged through the opposite corner: never thinner than the minimum on any side.
+  const ClipBox flat = dragCorner(box, 7, boxCorner(box, 0) - boxCorner(box, 7), 0.01f);
+  EXPECT_NO_THROW({
+    RenderSettings r;
+    r.clipBox = flat;
+    r.validate();
+  });
+  EXPECT_NEAR(boxHalfSize(flat).x, 0.005f, 1e-5f);
+
+  // Carried by the hand: a turn of the hand about itself turns the box about the hand.
+  const Pose from{glm::vec3(0.3f, 1.1f, -0.4f), glm::quat(1, 0, 0, 0)};
+  const Pose to{from.position + glm::vec3(0.0f, 0.1f, 0.0f), glm::angleAxis(glm::radians(40.0f), glm::vec3(0, 0, 1))};
+  const ClipBox carried = carryBox(box, from, to);
+  for (int k = 0; k < 8; ++k) {
+    expectNear(boxCorner(carried, k), to.position + to.orientation * (boxCorner(box, k) - from.position), 1e-4f);
+  }
+  EXPECT_EQ(nextTool(HandTool::Grab), HandTool::Plane);
+  EXPECT_EQ(nextTool(HandTool::Plane), HandTool::Box);
+  EXPECT_EQ(nextTool(HandTool::Box), HandTool::Grab);
+}
+
+TEST(Interaction, TheScissorsHoldTheClipPlaneAtTheHandAndTheBoxToolGrabsTheClipBox) {
+  engine::LiveScene scene = smallScene();
+  scene.sceneOptions.showSamples = false;
+  Interaction interaction;
+  Controllers c{};
+  const glm::vec3 hand(0.3f, 0.2f, 0.5f);  // away from the virtual camera
+  c[kRightHand] = handAt(hand, lookingAlong(glm::vec3(-1, 0, -1)));
+  // The tool button: one press, one step (Grab → Plane), felt faintly.
+  c[kRightHand].tool = true;
+  interaction.update(c, 0.01, scene);
+  EXPECT_EQ(interaction.tool(kRightHand), HandTool::Plane);
+  ASSERT_EQ(interaction.pulses().size(), 1u);
+  EXPECT_FLOAT_EQ(interaction.pulses()[0].amplitude, interaction.settings().toolPulse.amplitude);
+  interaction.update(c, 0.01, scene);
+  EXPECT_EQ(interaction.tool(kRightHand), HandTool::Plane) << "held: not again";
+  c[kRightHand].tool = false;
+  // Squeezed: the first clip plane is the blade, and follows the hand while held; the volume stays.
+  ASSERT_TRUE(scene.session.scene().render.clipPlanes.empty());
+  c[kRightHand].squeeze = 1.0f;
+  interaction.update(c, 0.01, scene);
+  EXPECT_EQ(interaction.grabbed(kRightHand), Grabbed::ClipPlane);
+  ASSERT_EQ(interaction.pulses().size(), 1u) << "the grab is felt";
+  EXPECT_FLOAT_EQ(interaction.pulses()[0].amplitude, interaction.settings().grabPulse.amplitude);
+  const Pose moved{glm::vec3(0.1f, 0.0f, 0.2f), lookingAlong(glm::vec3(0, -1, -1))};
+  c[kRightHand].grip = c[kRightHand].aim = moved;
+  const std::uint64_t traces = scene.session.traceCount();
+  (void)scene.session.records();
+  interaction.update(c, 0.01, scene);
+  ASSERT_EQ(scene.session.scene().render.clipPlanes.size(), 1u);
+  const ClipPlane& plane = scene.session.scene().render.clipPlanes[0];
+  expectNear(plane.normal, -moved.forward());
+  EXPECT_NEAR(plane.offset, glm::dot(plane.normal, moved.position), 1e-5f);
+  EXPECT_EQ(scene.session.scene().model.translation, glm::vec3(0.0f)) << "the volume did not move";
+  (void)scene.session.records();
+  EXPECT_GT(scene.session.traceCount(), traces) << "the virtual screen's rays are cut too (re-traced)";
+  // Let go: the cut stays where the hand left it, and is saved with the scene.
+  c[kRightHand].squeeze = 0.0f;
+  interaction.update(c, 0.01, scene);
+  c[kRightHand].grip.position += glm::vec3(0.2f, 0, 0);
+  c[kRightHand].aim = c[kRightHand].grip;
+  interaction.update(c, 0.01, scene);
+  EXPECT_NEAR(scene.session.scene().render.clipPlanes[0].offset, glm::dot(plane.normal, moved.position), 1e-5f);
+  const Scene saved = sceneFromJson(sceneToJson(scene.session.scene()), "test");
+  ASSERT_EQ(saved.render.clipPlanes.size(), 1u);
+  expectNear(saved.render.clipPlanes[0].normal, scene.session.scene().render.clipPlanes[0].normal, 1e-6f);
+
+  // The box tool: the first squeeze makes a clip box on the volume's box, at a corner it drags it.
+  c[kRightHand].tool = true;
+  interaction.update(c, 0.01, scene);
+  EXPECT_EQ(interaction.tool(kRightHand), HandTool::Box);
+  c[kRightHand].tool = false;
+  const ClipBox onVolume = boxOnVolume(scene.session.scene().model, scene.session.volume().worldExtent());
+  c[kRightHand].grip.position = boxCorner(onVolume, 7) + glm::vec3(0.02f, 0.0f, 0.0f);
+  c[kRightHand].aim = c[kRightHand].grip;
+  c[kRightHand].squeeze = 1.0f;
+  interaction.update(c, 0.01, scene);
+  EXPECT_EQ(interaction.grabbed(kRightHand), Grabbed::ClipBoxCorner);
+  ASSERT_TRUE(scene.session.scene().render.clipBox);
+  c[kRightHand].grip.position += glm::vec3(-0.3f, -0.2f, -0.1f);
+  interaction.update(c, 0.01, scene);
+  const ClipBox& cropped = *scene.session.scene().render.clipBox;
+  expectNear(boxCorner(cropped, 7), boxCorner(onVolume, 7) + glm::vec3(-0.3f, -0.2f, -0.1f), 1e-5f);
+  expectNear(boxCorner(cropped, 0), boxCorner(onVolume, 0), 1e-5f);
+  c[kRightHand].squeeze = 0.0f;
+  interaction.update(c, 0.01, scene);
+  // Squeezed away from the corners: the box is carried.
+  const ClipBox before = *scene.session.scene().render.clipBox;
+  c[kRightHand].grip.position = boxCentre(before);
+  c[kRightHand].squeeze = 1.0f;
+  interaction.update(c, 0.01, scene);
+  EXPECT_EQ(interaction.grabbed(kRightHand), Grabbed::ClipBox);
+  c[kRightHand].grip.position += glm::vec3(0.0f, 0.1f, 0.0f);
+  interaction.update(c, 0.01, scene);
+  expectNear(boxCentre(*scene.session.scene().render.clipBox), boxCentre(before) + glm::vec3(0, 0.1f, 0), 1e-5f);
+  c[kRightHand].squeeze = 0.0f;
+  interaction.update(c, 0.01, scene);
+  // Select with a cutting tool removes its cut (felt), and picks no pixel.
+  c[kRightHand].select = true;
+  interaction.update(c, 0.01, scene);
+  EXPECT_FALSE(scene.session.scene().render.clipBox);
+  EXPECT_EQ(scene.session.scene().render.clipPlanes.size(), 1u) << "the box tool removes the box only";
+  EXPECT_EQ(interaction.pulses().size(), 1u);
+  EXPECT_FALSE(scene.sceneOptions.selectedPixel);
+  // Back to grab: the next squeeze holds the volume again.
+  c[kRightHand].select = false;
+  c[kRightHand].tool = true;
+  interaction.update(c, 0.01, scene);
+  c[kRightHand].tool = false;
+  c[kRightHand].squeeze = 1.0f;
+  interaction.update(c, 0.01, scene);
+  EXPECT_EQ(interaction.tool(kRightHand), HandTool::Grab);
+  EXPECT_EQ(interaction.grabbed(kRightHand), Grabbed::Volume);
+
+  // Drawn: the blade at a hand with the plane tool, the box's edges and handles with the box tool.
+  engine::GeometryList list;
+  const ClipBox shown = boxOnVolume(ModelTransform{}, glm::vec3(1.0f));
+  appendClipTools({true, true}, {Pose{}, Pose{}}, {HandTool::Plane, HandTool::Grab}, shown, list);
+  EXPECT_EQ(list.quads.size(), 1u);
+  EXPECT_EQ(list.boxEdges.size(), 1u) << "the blade's outline; no box without the box tool";
+  engine::GeometryList boxList;
+  appendClipTools({true, false}, {Pose{}, Pose{}}, {HandTool::Box, HandTool::Grab}, shown, boxList);
+  EXPECT_EQ(boxList.boxEdges.size(), 1u);
+  EXPECT_EQ(boxList.spheres.size(), 8u);
 }
 
 TEST(ControllerModels, EachTrackedHandGetsABodyAndAnAimRayAndTheHeadsetAFrustumPerEye) {
