@@ -111,6 +111,33 @@ TEST_F(UiWindow, OrbitAndStatsRecordEveryFrameAndTheFrameBudgetReducesWhileMovin
   }
 }
 
+// --near in the live window as on the command line (docs/cli.md): the contract's near cut at N
+// along the view axis in place of the view's near plane. From 1.5 in front of the sphere's
+// centre, --near 1.5 cuts its front half away (the window shows the section); --near 0 starts the
+// rays at the eye, which from outside the box is the picture the near plane gives.
+TEST_F(UiWindow, NearCutsTheLiveViewAsOnTheCommandLine) {
+  auto shot = [&](const std::string& name, std::vector<std::string> more) {
+    const fs::path png = outputDir() / name;
+    fs::remove(png);
+    std::vector<std::string> args = {"--volume", "builtin:sphere", "--dims",    "24,24,24", "--tf",  "preset:sphere",
+                                     "--window", "160x120",        "--no-ui",   "--frames", "3",     "--frame-budget",
+                                     "0",        "--eye",          "0,0,1.5",   "--target", "0,0,0", "--up",
+                                     "0,1,0",    "--screenshot",   png.string()};
+    args.insert(args.end(), more.begin(), more.end());
+    EXPECT_EQ(run(args), 0);
+    int w = 0, h = 0;
+    return readPngRgb8(png.string(), w, h);
+  };
+  const std::vector<std::uint8_t> plain = shot("window_near_none.png", {}),
+                                  cut = shot("window_near_1.5.png", {"--near", "1.5"}),
+                                  atEye = shot("window_near_0.png", {"--near", "0"});
+  ASSERT_EQ(plain.size(), std::size_t(160 * 120 * 3));
+  ASSERT_EQ(cut.size(), plain.size());
+  ASSERT_EQ(atEye.size(), plain.size());
+  EXPECT_GT(differingPixels(plain, cut), std::size_t(160 * 120 / 50)) << "the near cut changed too little";
+  EXPECT_EQ(differingPixels(plain, atEye), 0u);
+}
+
 // No fixture: this one wants no display at all, not a private one.
 TEST(DesktopCli, WithoutADisplayTheCommandLineWritesTheFallbackPng) {
   ScopedEnv noDisplay("DISPLAY", nullptr);
