@@ -25,6 +25,7 @@
 #include "vvrt/raycast/image.h"
 #include "vvrt/raycast/procedural.h"
 #include "vvrt/tests/xr/xr_app_fixture.h"
+#include "vvrt/xr/clip_tools.h"
 #include "vvrt/xr/room_placement.h"
 #include "vvrt/xr/xr_extension.h"
 #include "vvrt/xr/xr_math.h"
@@ -356,6 +357,133 @@ TEST_F(XrApp, SeatedInLocalSpaceTheVolumeIsPlacedInFrontOfTheHeadWhereverItsOrig
       << "(" << centre.x << ", " << centre.y << ", " << centre.z << ")";
   // The plinth stands on a floor 1.2 m below the head (0.4 m above LOCAL's origin here).
   EXPECT_NEAR(run.status.floorHeight, 0.4f, 1e-3f);
+  EXPECT_TRUE(validationErrors().empty());
+}
+
+TEST_F(XrApp, ScriptedScissorsCutWithTheClipPlaneAtTheHandAndDragAClipBoxCorner) {
+  // Touch controllers. The right hand clicks its thumbstick once (grab → clip plane), squeezes and
+  // pushes the blade into the volume, and lets go; the left clicks twice (→ clip box), squeezes at
+  // the volume box's corner nearest the user and drags it in. Where the app puts the stage is a
+  // pure function of the scene (placeInRoom), so the corner's stage position is known.
+  Scene placed = sphereScene();
+  const glm::mat4 world = placeInRoom(placed, glm::vec3(1.0f), glm::vec3(0, 1, 0), RoomLayout{}, true, true);
+  const glm::mat4 stageFromWorld = glm::inverse(world);
+  const ClipBox volumeBox = boxOnVolume(placed.model, glm::vec3(1.0f));
+  int corner = 0;
+  glm::vec3 cornerStage(0.0f, 0.0f, -10.0f);
+  for (int k = 0; k < 8; ++k) {
+    const glm::vec3 c(stageFromWorld * glm::vec4(boxCorner(volumeBox, k), 1.0f));
+    if (c.y > 1.2f && c.z > cornerStage.z) {
+      corner = k;
+      cornerStage = c;
+    }
+  }
+  const glm::vec3 drag(-0.05f, -0.08f, -0.1f);  // in the stage
+  const glm::quat ahead = glm::rotation(glm::vec3(0, 0, -1), glm::normalize(glm::vec3(0.0f, -0.3f, -1.0f)));
+  const glm::vec3 bladeStart(0.15f, 1.3f, -0.3f), bladeEnd(0.05f, 1.15f, -0.55f);
+  auto right = [&](glm::vec3 at, double squeeze, bool click) {
+    return json{{"grip", pose(at, ahead)}, {"aim", pose(at, ahead)}, {"squeeze", squeeze}, {"thumbstick_click", click}};
+  };
+  auto left = [&](glm::vec3 at, double squeeze, bool click) {
+    return json{{"grip", pose(at)}, {"aim", pose(at)}, {"squeeze", squeeze}, {"thumbstick_click", click}};
+  };
+  const glm::vec3 rest(-0.3f, 1.2f, -0.1f), atCorner = cornerStage + glm::vec3(0.01f, 0.0f, 0.0f);
+  useScript({{"interaction_profile", "/interaction_profiles/oculus/touch_controller"},
+             {"view", {{"size", {96, 96}}}},
+             {"keyframes",
+              {{{"frame", 0},
+                {"head", pose({0, 1.6f, 0})},
+                {"left", left(rest, 0, false)},
+                {"right", right(bladeStart, 0, false)}},
+               {{"frame", 3}, {"left", left(rest, 0, true)}, {"right", right(bladeStart, 0, true)}},
+               {{"frame", 4}, {"left", left(rest, 0, false)}, {"right", right(bladeStart, 0, false)}},
+               {{"frame", 5}, {"left", left(rest, 0, true)}},
+               {{"frame", 6}, {"left", left(atCorner, 0, false)}},
+               {{"frame", 8}, {"left", left(atCorner, 1, false)}, {"right", right(bladeStart, 1, false)}},
+               {{"frame", 14}, {"left", left(atCorner + drag, 1, false)}, {"right", right(bladeEnd, 1, false)}},
+               {{"frame", 16}, {"left", left(atCorner + drag, 0, false)}, {"right", right(bladeEnd, 0, false)}},
+               {{"frame", 19}, {"left", left(rest, 0, false)}, {"right", right(bladeStart, 0, false)}}}}});
+  const HeadsetRun run = runHeadset(sphereScene(), 22);
+  ASSERT_TRUE(run.status.everRan) << (run.status.messages.empty() ? "" : run.status.messages.back());
+  EXPECT_EQ(run.status.tools[kRightHand], HandTool::Plane);
+  EXPECT_EQ(run.status.tools[kLeftHand], HandTool::Box);
+  // The plane is the blade where the hand let go: through it, facing back along its aim.
+  ASSERT_EQ(run.status.clipPlanes.size(), 1u);
+  const ClipPlane& plane = run.status.clipPlanes[0];
+  const glm::vec3 bladeWorld(run.status.worldFromSpace * glm::vec4(bladeEnd, 1.0f));
+  const glm::vec3 normalWorld = glm::mat3(run.status.worldFromSpace) * (ahead * glm::vec3(0, 0, 1));
+  EXPECT_LT(glm::distance(plane.normal, normalWorld), 1e-4f);
+  EXPECT_NEAR(plane.offset, glm::dot(normalWorld, bladeWorld), 1e-4f);
+  // The box: on the volume's box, the grabbed corner dragged with the hand, the opposite one kept.
+  ASSERT_TRUE(run.status.clipBox);
+  const glm::vec3 dragWorld = glm::mat3(run.status.worldFromSpace) * drag;
+  EXPECT_LT(glm::distance(boxCorner(*run.status.clipBox, corner), boxCorner(volumeBox, corner) + dragWorld), 1e-4f);
+  EXPECT_LT(glm::distance(boxCorner(*run.status.clipBox, 7 - corner), boxCorner(volumeBox, 7 - corner)), 1e-4f);
+  EXPECT_NEAR(run.status.model.scale, 0.4f, 1e-5f) << "neither tool moved the volume";
+  // Felt: each tool change faintly, each grab firmly.
+  std::array<int, 2> toolPulses{0, 0}, grabPulses{0, 0};
+  for (const json& f : test::readFrames(dir_ / "dump")) {
+    for (const json& h : f.value("haptics", json::array())) {
+      const std::size_t hand = h["subaction"] == "/user/hand/left" ? 0 : 1;
+      const double a = h["amplitude"].get<double>();
+      toolPulses[hand] += std::abs(a - 0.2) < 1e-6 ? 1 : 0;
+      grabPulses[hand] += std::abs(a - 0.6) < 1e-6 ? 1 : 0;
+    }
+  }
+  EXPECT_EQ(toolPulses, (std::array<int, 2>{2, 1}));
+  EXPECT_EQ(grabPulses, (std::array<int, 2>{1, 1}));
+  EXPECT_TRUE(validationErrors().empty());
+}
+
+// Loads another dataset at one frame, as the panels' loader does (a scene file brings its model).
+class LoadAtFrame final : public engine::DesktopExtension {
+ public:
+  LoadAtFrame(int frame, std::shared_ptr<const Volume> volume, VolumeSource source)
+      : frame_(frame), volume_(std::move(volume)), source_(std::move(source)) {}
+  void beginFrame(engine::DesktopContext& ctx) override {
+    if (ctx.frame != frame_) return;
+    ctx.scene.session.setVolume(volume_, source_);
+    ctx.scene.session.setModel(ModelTransform{});
+  }
+
+ private:
+  int frame_;
+  std::shared_ptr<const Volume> volume_;
+  VolumeSource source_;
+};
+
+TEST_F(XrApp, ADatasetLoadedInTheHeadsetStands04MTallOnThePlinthAgain) {
+  useScript({{"view", {{"size", {64, 64}}}},
+             {"keyframes", {{{"frame", 0}, {"head", pose({0, 1.6f, 0})}, {"left", noHands()}, {"right", noHands()}}}}});
+  // A flatter box (1 × 0.5 × 1) at the scene file's size: 0.5 m tall before the refit.
+  VolumeSource source;
+  source.source = "builtin:shells";
+  source.builtinDims = glm::ivec3(32, 16, 32);
+  auto flat = std::make_shared<const Volume>(makeBuiltinVolume("shells", source.builtinDims));
+  LoadAtFrame load(6, flat, source);
+  XrExtension xr;
+  engine::DesktopOptions d;
+  d.frames = 12;
+  d.windowSize = glm::ivec2(160, 120);
+  d.animate = false;
+  const engine::DesktopResult desktop = engine::runDesktop(sphereScene(), sphereVolume(), d, {&load, &xr});
+  ASSERT_TRUE(desktop.opened) << desktop.error;
+  const XrStatus& status = xr.status();
+  ASSERT_TRUE(status.everRan);
+  EXPECT_EQ(status.refits, 1u);
+  const glm::vec3 extent = flat->worldExtent(), up(0, 1, 0);
+  EXPECT_NEAR(standingHeight(status.model, extent, up), 0.4f, 1e-5f);
+  EXPECT_NEAR(status.model.scale, 0.8f, 1e-5f);
+  // Where the first one stood: 1.1 m up, 0.6 m in front of the user; the plinth under it again.
+  const glm::mat4 stage = glm::inverse(status.worldFromSpace);
+  const glm::vec3 centre(stage * glm::vec4(status.model.translation, 1.0f));
+  EXPECT_LT(glm::distance(centre, glm::vec3(0.0f, 1.1f, -0.6f)), 1e-3f)
+      << "(" << centre.x << ", " << centre.y << ", " << centre.z << ")";
+  engine::GeometryList room;
+  appendRoom(status.worldFromSpace, status.floorHeight, status.model, extent, RoomLayout{}, room);
+  ASSERT_EQ(room.boxes.size(), 1u);
+  const glm::mat4 plinth = stage * room.boxes[0].transform;
+  EXPECT_NEAR(glm::vec3(plinth * glm::vec4(0, 1, 0, 1)).y, 0.9f, 0.005f) << "its top just under the new box";
   EXPECT_TRUE(validationErrors().empty());
 }
 
