@@ -4,8 +4,9 @@
 // private Xvfb: `vvrt --xr --frames N` submits its frames with no validation errors; each eye's
 // submitted image equals the engine's own render of that eye's logged pose and field of view; a
 // scripted grab rotates the volume by the scripted angle; a scripted aim-and-select picks the
-// pixel aimed at; a scripted loss falls back to the desktop; no runtime or no headset: the
-// desktop with one message. Skips when the test runtime is not built.
+// pixel aimed at; scripted scissors leave the clip plane at the hand and drag a clip box corner;
+// a dataset loaded mid-session stands 0.4 m tall on the plinth again; a scripted loss falls back
+// to the desktop; no runtime or no headset: the desktop with one message. Skips when the test runtime is not built.
 #include <gtest/gtest.h>
 
 #include "vvrt/tests/support/lsan_mesa.h"
