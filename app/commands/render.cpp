@@ -96,6 +96,7 @@ int renderWithGl(const RenderFlags& f, const Scene& scene, const Volume& volume,
   if (!f.stats.empty()) {
     nlohmann::json j{{"backend", "gl"},
                      {"render_ms", image.frameMs},
+                     {"render_cpu_ms", image.frameCpuMs},
                      {"load_ms", loadMs},
                      {"rays", std::uint64_t(image.width) * std::uint64_t(image.height)},
                      {"gl", image.glInfo},

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <chrono>
 
+#include <time.h>
+
 #include "vvrt/engine/render/mesh_pass.h"
 #include "vvrt/engine/render/view.h"
 #include "vvrt/engine/render/volume_pass.h"
@@ -34,6 +36,13 @@ unsigned int uploadFlipped(const void* data, int w, int h, GLenum internal, GLen
 }  // namespace
 
 namespace {
+// CPU time of every thread of this process so far, ms.
+double processCpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
+}
+
 std::unique_ptr<gl::GlContext> createOffscreenContext(glm::ivec2 size, const HeadlessFailureText& text) {
   std::string error;
   auto context = gl::createContext(gl::ContextKind::OSMesa, size, "vvrt", error);
@@ -48,18 +57,28 @@ HeadlessTarget::HeadlessTarget(glm::ivec2 size, gl::DepthFormat depth, const Hea
   if (!target_.ready()) throw InputError(text.noTarget + ": " + target_.error());
 }
 
-GlImage HeadlessTarget::render(int frames, const std::function<void()>& draw) {
-  std::vector<double> times;
+GlImage HeadlessTarget::render(int frames, const std::function<void()>& draw, int warmup) {
+  for (int i = 0; i < warmup; ++i) {
+    target_.bind();
+    draw();
+    glFinish();
+  }
+  std::vector<double> times, cpuTimes;
   for (int i = 0; i < std::max(1, frames); ++i) {
     target_.bind();
+    const double cpuStart = processCpuMs();
     const auto start = std::chrono::steady_clock::now();
     draw();
     glFinish();
     times.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+    cpuTimes.push_back(processCpuMs() - cpuStart);
   }
   std::sort(times.begin(), times.end());
+  std::sort(cpuTimes.begin(), cpuTimes.end());
   GlImage out;
   out.frameMs = times[times.size() / 2];
+  out.frameCpuMs = cpuTimes[cpuTimes.size() / 2];
+  out.frameMinMs = times.front();
   out.width = target_.size().x;
   out.height = target_.size().y;
   out.rgb = target_.readPixelsRgb8();
@@ -69,7 +88,7 @@ GlImage HeadlessTarget::render(int frames, const std::function<void()>& draw) {
 }
 
 GlImage renderVolumeHeadless(const Scene& scene, const Volume& volume, const HeadlessGeometry& geometry, int frames,
-                             bool hardwareFilter) {
+                             bool hardwareFilter, int warmup) {
   const glm::ivec2 size = scene.imageSize;
   HeadlessTarget target(
       size, gl::DepthFormat::Depth32F,
@@ -117,7 +136,8 @@ GlImage renderVolumeHeadless(const Scene& scene, const Volume& volume, const Hea
     drawInput.colorTexture = meshTarget->colourTexture();
     drawInput.depthTexture = meshTarget->depthTexture();
   }
-  GlImage out = target.render(frames, [&] { pass.draw(view, drawInput); });
+  GlImage out = target.render(
+      frames, [&] { pass.draw(view, drawInput); }, warmup);
   if (input.colorTexture) glDeleteTextures(1, &input.colorTexture);
   if (input.depthTexture) glDeleteTextures(1, &input.depthTexture);
   return out;

@@ -26,7 +26,12 @@ struct GlImage {
   int width = 0, height = 0;
   std::vector<std::uint8_t> rgb;  // row 0 at the top
   double frameMs = 0;             // the draw, glFinish included (median of `frames` when > 1)
-  std::string glInfo;             // version | renderer
+  // The process's CPU time over the same frames (all threads: llvmpipe's rasteriser threads run
+  // in this process), median like frameMs. On a shared machine it moves less with the load than
+  // wall time does, so A/B comparisons of the live raycaster can use it.
+  double frameCpuMs = 0;
+  double frameMinMs = 0;  // the fastest of the timed frames
+  std::string glInfo;     // version | renderer
 };
 
 // What a failed set-up says, before the GL's reason: "<noContext> (<why>)", "<noTarget>: <why>".
@@ -45,7 +50,8 @@ class HeadlessTarget {
   RenderTarget target() const { return {target_.id(), target_.size()}; }
   // Binds the target and runs `draw` max(1, frames) times, each timed to glFinish; returns the
   // image with the median time and the context's version | renderer.
-  GlImage render(int frames, const std::function<void()>& draw);
+  // `warmup` untimed frames first (llvmpipe compiles a shader variant at its first draw).
+  GlImage render(int frames, const std::function<void()>& draw, int warmup = 0);
 
  private:
   std::unique_ptr<gl::GlContext> context_;
@@ -63,6 +69,6 @@ struct HeadlessGeometry {
   const std::vector<MeshAsset>* meshes = nullptr;
 };
 GlImage renderVolumeHeadless(const Scene& scene, const Volume& volume, const HeadlessGeometry& geometry = {},
-                             int frames = 1, bool hardwareFilter = false);
+                             int frames = 1, bool hardwareFilter = false, int warmup = 0);
 
 }  // namespace vvrt::engine
