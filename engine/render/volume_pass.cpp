@@ -2,7 +2,9 @@
 
 #include <glad/gl.h>
 
+#include <algorithm>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <iterator>
 #include <sstream>
@@ -33,6 +35,7 @@ VolumePass::~VolumePass() {
   if (volumeTexture_) glDeleteTextures(1, &volumeTexture_);
   if (tfTexture_) glDeleteTextures(1, &tfTexture_);
   if (emptyCellTexture_) glDeleteTextures(1, &emptyCellTexture_);
+  if (cornerTexture_) glDeleteTextures(1, &cornerTexture_);
   if (vertexArray_) glDeleteVertexArrays(1, &vertexArray_);
 }
 
@@ -59,6 +62,33 @@ std::string shaderSource(const char* file, std::string_view embeddedText) {
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
+}
+
+// The corner texture's texels: texel (x, y, z) holds the voxels (x, y), (x+1, y), (x, y+1) and
+// (x+1, y+1) of slice z, indices clamped to the grid as §1 clamps them, so the 8 corners of a
+// trilinear cell are two fetches (volume_pass.frag's voxelCorners) instead of eight. llvmpipe
+// gathers texels lane by lane, and a fetch of 4 channels costs about what a fetch of 1 does.
+template <class T>
+std::vector<T> cornerQuads(const Volume& volume) {
+  const glm::ivec3 n = volume.dims();
+  const T* v = volume.as<T>();
+  std::vector<T> quads(std::size_t(n.x) * std::size_t(n.y) * std::size_t(n.z) * 4);
+  std::size_t o = 0;
+  for (int z = 0; z < n.z; ++z) {
+    for (int y = 0; y < n.y; ++y) {
+      const int y1 = std::min(y + 1, n.y - 1);
+      const T* row0 = v + volume.index(0, y, z);
+      const T* row1 = v + volume.index(0, y1, z);
+      for (int x = 0; x < n.x; ++x, o += 4) {
+        const int x1 = std::min(x + 1, n.x - 1);
+        quads[o] = row0[x];
+        quads[o + 1] = row0[x1];
+        quads[o + 2] = row1[x];
+        quads[o + 3] = row1[x1];
+      }
+    }
+  }
+  return quads;
 }
 
 // The core's MarchParams as the shader's uniforms of the same names (volume_pass.frag), so the
@@ -105,6 +135,7 @@ std::string VolumePass::programDefines() const {
   // llvmpipe) small arrays only cost registers.
   std::string defines = "#define VVRT_BATCH 1\n" + volumeDefine_;
   if (filter() == VolumeFilter::Hardware) defines += "#define VVRT_FILTERED_VOLUME 1\n";
+  if (hasCorners_) defines += "#define VVRT_CORNER_QUADS 1\n";
   defines += "#define VVRT_METHOD " + std::to_string(int(settings_.compositing)) + "\n";
   defines += std::string("#define VVRT_LIGHTING ") + (settings_.lighting ? "true" : "false") + "\n";
   return defines;
@@ -199,6 +230,12 @@ void VolumePass::setVolume(const Volume& volume) {
   glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_WRAP_R, GL_CLAMP_TO_EDGE);
   glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAX_LEVEL, 0);
   glBindTexture(GL_TEXTURE_3D, 0);
+  uploadCorners(volume,
+                internal == GL_R8     ? GL_RGBA8
+                : internal == GL_R16  ? GL_RGBA16
+                : internal == GL_R16I ? GL_RGBA16I
+                                      : GL_RGBA32F,
+                format == GL_RED_INTEGER ? GL_RGBA_INTEGER : GL_RGBA, type);
   shape_ = VolumeShape::of(volume);
   cells_ = std::make_shared<const MacroCellGrid>(volume);
   volumeDefine_ = define;
@@ -210,11 +247,44 @@ void VolumePass::setVolume(const Volume& volume) {
   }
 }
 
+void VolumePass::uploadCorners(const Volume& volume, unsigned int internal, unsigned int format, unsigned int type) {
+  std::vector<std::byte> quads;
+  const auto take = [&quads](const auto& values) {
+    quads.resize(values.size() * sizeof(values[0]));
+    std::memcpy(quads.data(), values.data(), quads.size());
+  };
+  switch (volume.dtype()) {
+    case DType::UInt8: take(cornerQuads<std::uint8_t>(volume)); break;
+    case DType::UInt16: take(cornerQuads<std::uint16_t>(volume)); break;
+    case DType::Int16: take(cornerQuads<std::int16_t>(volume)); break;
+    case DType::Float32: take(cornerQuads<float>(volume)); break;
+  }
+  const glm::ivec3 n = volume.dims();
+  if (!cornerTexture_) glGenTextures(1, &cornerTexture_);
+  glBindTexture(GL_TEXTURE_3D, cornerTexture_);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTexImage3D(GL_TEXTURE_3D, 0, GLint(internal), n.x, n.y, n.z, 0, format, type, quads.data());
+  // Four times the volume's memory: where the GPU cannot hold it, the shader falls back to eight
+  // fetches from the volume texture (the same values, slower).
+  hasCorners_ = gl::takeGlError() == 0;
+  glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAX_LEVEL, 0);
+  glBindTexture(GL_TEXTURE_3D, 0);
+  if (!hasCorners_) {
+    glDeleteTextures(1, &cornerTexture_);
+    cornerTexture_ = 0;
+  }
+}
+
 void VolumePass::rejectVolume(std::string why) {
   // Not logged here: whoever draws says it once, in its own words (problem()).
   uploadProblem_ = std::move(why);
   if (volumeTexture_) glDeleteTextures(1, &volumeTexture_);
   volumeTexture_ = 0;
+  if (cornerTexture_) glDeleteTextures(1, &cornerTexture_);
+  cornerTexture_ = 0;
+  hasCorners_ = false;
   cells_.reset();
 }
 
@@ -276,12 +346,15 @@ bool VolumePass::draw(const View& view, const GeometryInput& geometry) {
   glBindTexture(GL_TEXTURE_2D, geometry.colorTexture);
   glActiveTexture(GL_TEXTURE4);
   glBindTexture(GL_TEXTURE_2D, geometry.depthTexture);
+  glActiveTexture(GL_TEXTURE5);
+  glBindTexture(GL_TEXTURE_3D, cornerTexture_);
   glActiveTexture(GL_TEXTURE0);
   p.setUniform("volumeTexture", 0);
   p.setUniform("tfTexture", 1);
   p.setUniform("emptyCellTexture", 2);
   p.setUniform("geometryColor", 3);
   p.setUniform("geometryDepth", 4);
+  if (hasCorners_) p.setUniform("cornerTexture", 5);
   p.setUniform("hasGeometry", geometry.depthTexture != 0 ? 1 : 0);
   p.setUniform("useGeometryDepth", geometry.depthTexture != 0 && geometry.useDepth ? 1 : 0);
   p.setUniform("geometryColourWithoutDepth", geometry.depthTexture != 0 && geometry.colourWithoutDepth ? 1 : 0);

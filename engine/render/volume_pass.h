@@ -93,6 +93,8 @@ class VolumePass {
   void selectProgram(bool retryFailed);
   void buildProgram(gl::ShaderProgram& program, const std::string& defines);
   void uploadTable(const TransferFunction::Table& table);
+  // The corner texture (2×2 voxels per texel, volume_pass.cpp's cornerQuads) in the volume's type.
+  void uploadCorners(const Volume& volume, unsigned int internal, unsigned int format, unsigned int type);
   // Records why the volume could not be uploaded and drops its texture.
   void rejectVolume(std::string why);
 
@@ -102,6 +104,8 @@ class VolumePass {
   VolumeFilter filter_ = VolumeFilter::Exact;
   bool filterable_ = true;
   unsigned int volumeTexture_ = 0, tfTexture_ = 0, emptyCellTexture_ = 0, vertexArray_ = 0;
+  unsigned int cornerTexture_ = 0;
+  bool hasCorners_ = false;  // the corner texture is uploaded (the exact reads take 2 fetches, not 8)
   VolumeShape shape_;
   float densityScale_ = 1.0f, densityOffset_ = 0.0f;
   std::shared_ptr<const MacroCellGrid> cells_;

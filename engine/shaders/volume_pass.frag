@@ -7,7 +7,7 @@
 // The compositing method and lighting are compile-time constants (one program per combination,
 // VolumePass builds them): llvmpipe, and GPUs short of uniform branching, run both sides of every
 // branch for all lanes, so a run-time method pays for every method's work, and lighting off still
-// pays for the 48 gradient fetches of shade(), at every sample (~10x on llvmpipe).
+// pays for the gradient fetches of shade() (48; 12 from the corner texture) at every sample (~10x).
 
 // The volume in its stored type: R8 / R16 (normalised by GL: v/255, v/65535), R16I (int16) or
 // R32F (float32), mapped to density by densityScale/densityOffset and clamped (RENDERING.md §1).
@@ -15,6 +15,16 @@
 uniform isampler3D volumeTexture;
 #else
 uniform sampler3D volumeTexture;
+#endif
+#ifdef VVRT_CORNER_QUADS
+// The same voxels, 2×2 per texel (VolumePass's cornerQuads): texel (x, y, z) = the voxels (x, y),
+// (x+1, y), (x, y+1), (x+1, y+1) of slice z, clamped to the grid. A cell's 8 corners are 2
+// fetches; llvmpipe gathers lane by lane, so 8 single-voxel fetches cost ~4x as much.
+#if defined(VOLUME_INT16)
+uniform isampler3D cornerTexture;
+#else
+uniform sampler3D cornerTexture;
+#endif
 #endif
 uniform float densityScale;
 uniform float densityOffset;
@@ -93,6 +103,32 @@ real filteredDensity(vec3 g) {
 }
 #endif
 
+#ifdef VVRT_CORNER_QUADS
+// Densities of a corner texel, component by component as fetchDensity maps one voxel.
+vec4 cornerQuad(ivec3 i) {
+  return clamp(vec4(texelFetch(cornerTexture, i, 0)) * densityScale + densityOffset, vec4(0.0f), vec4(1.0f));
+}
+
+// The texel at (lo.x, lo.y) holds lo and lo + 1 per axis; where the core's hi equals lo (at the
+// grid's edges, §1's clamp) the corner is lo's voxel, so the selects give exactly the 8 values
+// the fetches below would.
+Corners voxelCorners(ivec3 lo, ivec3 hi) {
+  vec4 a = cornerQuad(lo);
+  vec4 b = cornerQuad(ivec3(lo.x, lo.y, hi.z));
+  bool sx = hi.x != lo.x;
+  bool sy = hi.y != lo.y;
+  Corners c;
+  c.c000 = a.x;
+  c.c100 = sx ? a.y : a.x;
+  c.c010 = sy ? a.z : a.x;
+  c.c110 = sy ? (sx ? a.w : a.z) : c.c100;
+  c.c001 = b.x;
+  c.c101 = sx ? b.y : b.x;
+  c.c011 = sy ? b.z : b.x;
+  c.c111 = sy ? (sx ? b.w : b.z) : c.c101;
+  return c;
+}
+#else
 Corners voxelCorners(ivec3 lo, ivec3 hi) {
   Corners c;
   c.c000 = fetchDensity(ivec3(lo.x, lo.y, lo.z));
@@ -105,6 +141,7 @@ Corners voxelCorners(ivec3 lo, ivec3 hi) {
   c.c111 = fetchDensity(ivec3(hi.x, hi.y, hi.z));
   return c;
 }
+#endif
 
 // The batched hooks of the march: one fetch per corner and sample, as above.
 CornerBatch voxelCornersBatch(CornerIndices I) {
