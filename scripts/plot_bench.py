@@ -3,10 +3,12 @@
 
 Error (RMSE against the converged reference, log scale) against median render time (log
 scale), one series per image size and early-termination setting, each point labelled with its
-step in voxels. Writes a PNG.
+step in voxels. Writes a PNG. --peers adds the renderers measured by scripts/vtk_compare.sh in
+its errors.json (VTK's fixed-point and GPU mappers, and vvrt's render of the same scene) as
+single labelled points: their median time and their RMSE against vvrt's converged reference.
 
 Usage:
-    scripts/plot_bench.py bench.csv [-o bench.png] [--title TEXT]
+    scripts/plot_bench.py bench.csv [-o bench.png] [--title TEXT] [--peers DIR/errors.json]
 """
 import argparse
 import csv
@@ -47,6 +49,28 @@ def read_rows(path):
     return rows
 
 
+def read_peers(path):
+    """(label, median ms, rmse) of each renderer in vtk_compare.sh's errors.json that was timed."""
+    import json
+    try:
+        data = json.load(open(path))
+        timing = data["timing"]
+        errors = data["errors"]
+    except (ValueError, KeyError, TypeError) as e:
+        sys.exit("plot_bench: %s: not vtk_compare.sh's errors.json (%s)" % (path, e))
+    key = {"vvrt": "vs", "vtk fixed": "fixed", "vtk gpu": "gpu"}
+    peers = []
+    for e in errors:
+        t = timing.get(key.get(e.get("label"), ""), {})
+        if t.get("median_ms") is not None and e.get("rmse") is not None:
+            label = {"vvrt": "vvrt render (vtk_compare run)", "vtk fixed": "VTK fixed-point",
+                     "vtk gpu": "VTK GPU (llvmpipe)"}[e["label"]]
+            peers.append((label, float(t["median_ms"]), float(e["rmse"])))
+    if not peers:
+        sys.exit("plot_bench: %s: no timed renderer with an error" % path)
+    return peers
+
+
 def series_key(r):
     return (r["size"], "ERT off" if not r["ert"] else "ERT %g" % r["cutoff"])
 
@@ -64,12 +88,14 @@ def main():
     ap.add_argument("csv", help="output of vvrt bench --csv")
     ap.add_argument("-o", "--out", help="PNG to write (default: the CSV's name with .png)")
     ap.add_argument("--title", default=None)
+    ap.add_argument("--peers", help="errors.json of scripts/vtk_compare.sh: its renderers as points")
     a = ap.parse_args()
     out = a.out or os.path.splitext(a.csv)[0] + ".png"
     rows = read_rows(a.csv)
+    peers = read_peers(a.peers) if a.peers else []
 
     # An identical image has RMSE 0, which a log axis cannot show: pin it below the smallest error.
-    positive = [r["rmse"] for r in rows if r["rmse"] > 0]
+    positive = [r["rmse"] for r in rows if r["rmse"] > 0] + [p[2] for p in peers if p[2] > 0]
     floor = min(positive) / 3 if positive else 1e-6
 
     sizes = sorted({r["size"] for r in rows}, key=size_order)
@@ -90,6 +116,9 @@ def main():
             for r, x, y in zip(pts, xs, ys):
                 ax.annotate("%g" % r["step"], (x, y), textcoords="offset points", xytext=(4, 4), fontsize=7,
                             color=colors[ei % len(colors)])
+    for pi, (label, ms, rmse) in enumerate(peers):
+        ax.plot([ms], [max(rmse, floor)], "X*P"[pi % 3], color="black" if pi == 0 else colors[(pi + 5) % len(colors)],
+                markersize=10, linestyle="none", label="%s: %.0f ms" % (label, ms))
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("median render time (ms)")

@@ -5,6 +5,12 @@
 # measures both images against OUR converged reference (step 1/16 voxel, no early termination).
 #
 #   scripts/vtk_compare.sh [--out DIR] [--frames N] [--gpu] [--threads N] [--vvrt PATH]
+#                          [--backend cpu|gl] [--gl-filter hardware|exact]
+#
+# --backend gl times vvrt's live GLSL raycaster (headless, llvmpipe here) instead of the tracer,
+# with --gl-filter's volume reads (default hardware, the live view's); each of its rounds renders
+# 3 frames and reports their median (the first draw of a process compiles llvmpipe's variant).
+# errors.json then feeds scripts/plot_bench.py --peers, next to `vvrt bench --backend gl`.
 #
 # Environment: VTKBENCH_VENV (the bench venv; default <repo>/../.venv-vtkbench, created with
 # shared/bench/setup.sh when missing), VVRT_SHARED (default <repo>/../shared), VVRT_BIN (default
@@ -19,7 +25,9 @@ mappers="fixed"
 threads=0
 vvrt="${VVRT_BIN:-build/release/vvrt}"
 reference_step=0.0625
-usage() { sed -n '2,11p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+backend=cpu
+gl_filter=hardware
+usage() { sed -n '2,18p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 while [ $# -gt 0 ]; do
   case "$1" in
     --out) out="${2:?--out needs a folder}"; shift 2 ;;
@@ -27,12 +35,18 @@ while [ $# -gt 0 ]; do
     --gpu) mappers="fixed,gpu"; shift ;;
     --threads) threads="${2:?--threads needs a number}"; shift 2 ;;
     --vvrt) vvrt="${2:?--vvrt needs a path}"; shift 2 ;;
+    --backend) backend="${2:?--backend needs cpu or gl}"; shift 2 ;;
+    --gl-filter) gl_filter="${2:?--gl-filter needs hardware or exact}"; shift 2 ;;
     -h|--help) usage; exit 0 ;;
     *) echo "vtk_compare.sh: unknown argument '$1'" >&2; usage >&2; exit 2 ;;
   esac
 done
 [[ "$frames" =~ ^[1-9][0-9]*$ ]] || { echo "vtk_compare.sh: --frames: expected a positive integer, got '$frames'" >&2; exit 2; }
 [[ "$threads" =~ ^[0-9]+$ ]] || { echo "vtk_compare.sh: --threads: expected 0 or more, got '$threads'" >&2; exit 2; }
+case "$backend" in cpu|gl) ;; *) echo "vtk_compare.sh: --backend: expected cpu or gl, got '$backend'" >&2; exit 2 ;; esac
+case "$gl_filter" in hardware|exact) ;; *) echo "vtk_compare.sh: --gl-filter: expected hardware or exact, got '$gl_filter'" >&2; exit 2 ;; esac
+# The renderer timed: the tracer (--threads), or the GL raycaster (3 frames a round, their median).
+if [ "$backend" = gl ]; then backend_flags="--backend gl --gl-filter $gl_filter --frames 3"; else backend_flags="--threads $threads"; fi
 
 shared="${VVRT_SHARED:-$repo/../shared}"
 bench="$shared/bench"
@@ -74,8 +88,8 @@ echo "== checking that vvrt renders the scene"
 "$vvrt" render "${scene[@]}" "${ours[@]}" --step "$step" --ert on --cutoff 0.99 --threads "$threads" \
   --out "$out/vvrt_check.png" >/dev/null
 
-echo "== vtk_compare.py (mapper $mappers, $frames frames)"
-printf -v vs '%q render --volume {volume} --dims {dims} --dtype uint8 --tf {tf} --compositing accumulate --lighting off --opacity-correction on --background 0.68,0.68,0.68 --step {step} --ert on --cutoff 0.99 --eye {eye} --target {target} --up {up} --fov {fov} --size {size} --threads %q --out {out}/vvrt.png --stats {out}/vvrt_stats.json' "$vvrt" "$threads"
+echo "== vtk_compare.py (mapper $mappers, $frames frames; vvrt: $backend_flags)"
+printf -v vs '%q render --volume {volume} --dims {dims} --dtype uint8 --tf {tf} --compositing accumulate --lighting off --opacity-correction on --background 0.68,0.68,0.68 --step {step} --ert on --cutoff 0.99 --eye {eye} --target {target} --up {up} --fov {fov} --size {size} %s --out {out}/vvrt.png --stats {out}/vvrt_stats.json' "$vvrt" "$backend_flags"
 VTKBENCH_VENV="$venv" "$py" "$bench/vtk_compare.py" --venv "$venv" "${scene[@]}" --step "$step" \
   --frames "$frames" --mapper "$mappers" --out "$out" --vs "$vs"
 

@@ -1,8 +1,9 @@
-// `vvrt bench`: the speed–accuracy trade of a scene on the CPU tracer. For each image size it
-// renders a converged reference once (a tiny step, no early termination, everything else as the
-// scene says), then times each configuration of step and early termination and measures its
-// error against that reference. Owns the sweep, the timing and the report (table and CSV); the
-// rendering is the tracer's, the error statistics are compareImages()'s.
+// `vvrt bench`: the speed–accuracy trade of a scene on the CPU tracer or (--backend gl) the live
+// GLSL raycaster, headless. For each image size it renders a converged reference once with the
+// CPU tracer (a tiny step, no early termination, everything else as the scene says), then times
+// each configuration of step and early termination and measures its error against that
+// reference. Owns the sweep, the timing and the report (table and CSV); the rendering is the
+// tracer's or VolumePass's, the error statistics are compareImages()'s.
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -17,6 +18,7 @@
 
 #include "vvrt/app/commands/commands.h"
 #include "vvrt/app/commands/scene_flags.h"
+#include "vvrt/engine/render/headless.h"
 #include "vvrt/raycast/error.h"
 #include "vvrt/raycast/image.h"
 #include "vvrt/raycast/tracer.h"
@@ -37,6 +39,8 @@ struct BenchFlags {
   int threads = 0;
   bool full = false;
   std::string csv;
+  std::string backend = "cpu";
+  std::string glFilter = "hardware";
 };
 
 // One timed configuration: the sweep only moves step and early termination.
@@ -167,6 +171,15 @@ void printRow(const Row& r) {
   std::fflush(stdout);
 }
 
+// An 8-bit RGB image (row 0 at the top) as display values v/255.
+Image imageFromRgb8(const std::vector<std::uint8_t>& rgb, glm::ivec2 size) {
+  Image image(size.x, size.y);
+  for (std::size_t i = 0; i < image.pixels.size(); ++i) {
+    image.pixels[i] = glm::vec3(float(rgb[3 * i]), float(rgb[3 * i + 1]), float(rgb[3 * i + 2])) / 255.0f;
+  }
+  return image;
+}
+
 // The reference render prints its progress in tenths: it may take many seconds.
 Image renderReference(const Tracer& tracer, const Camera& camera, glm::ivec2 size, int threads, RenderStats& stats) {
   std::atomic<int> lastTenth{0};
@@ -194,6 +207,11 @@ int runBench(const BenchFlags& f) {
   if (f.threads < 0) throw UsageError("--threads: must be 0 (all cores) or more, got " + std::to_string(f.threads));
   if (f.runs < 1) throw UsageError("--runs: must be at least 1, got " + std::to_string(f.runs));
   if (f.warmup < 0) throw UsageError("--warmup: must be 0 or more, got " + std::to_string(f.warmup));
+  if (f.backend != "cpu" && f.backend != "gl")
+    throw UsageError("--backend: expected cpu or gl, got '" + f.backend + "'");
+  if (f.glFilter != "exact" && f.glFilter != "hardware")
+    throw UsageError("--gl-filter: expected exact or hardware, got '" + f.glFilter + "'");
+  const bool gl = f.backend == "gl";
   const std::vector<float> steps = parseFloatList(f.steps, "--steps", 0.0f, 1e6f, false, "(0, 1e6] voxels");
   const std::vector<float> cutoffs = parseFloatList(f.cutoffs, "--cutoffs", 0.0f, 1.0f, true, "[0, 1]");
   if (!(f.ertStep > 0.0f) || !std::isfinite(f.ertStep)) {
@@ -235,10 +253,11 @@ int runBench(const BenchFlags& f) {
               << " NaN/Inf voxels set to density 0\n";
   }
   std::printf(
-      "vvrt bench: %s (%dx%dx%d %s), %s, lighting %s; %d timed runs + %d warm-up per configuration; "
-      "reference step %g voxels, no early termination\n",
+      "vvrt bench: %s (%dx%dx%d %s), %s, lighting %s; %s; %d timed runs + %d warm-up per configuration; "
+      "reference step %g voxels, no early termination (CPU tracer)\n",
       volume.name.c_str(), volume.dims().x, volume.dims().y, volume.dims().z, toString(volume.dtype()),
-      toString(scene.render.compositing), scene.render.lighting ? "on" : "off", f.runs, f.warmup,
+      toString(scene.render.compositing), scene.render.lighting ? "on" : "off",
+      gl ? ("GL (" + f.glFilter + " reads), errors of the 8-bit images").c_str() : "CPU tracer", f.runs, f.warmup,
       double(f.referenceStep));
   if (!ertApplies) {
     std::printf("vvrt bench: early termination applies to accumulate only; sweeping the step alone\n");
@@ -253,7 +272,10 @@ int runBench(const BenchFlags& f) {
     referenceSettings.validate();
     const Tracer referenceTracer(volume, scene.transferFunction, referenceSettings, scene.model);
     RenderStats referenceStats;
-    const Image reference = renderReference(referenceTracer, scene.camera, size, f.threads, referenceStats);
+    Image reference = renderReference(referenceTracer, scene.camera, size, f.threads, referenceStats);
+    // The GL image is 8-bit: its error is measured against the reference as 8-bit too (as
+    // scripts/vtk_compare.sh measures VTK's PNGs), so a perfect GL image scores 0.
+    if (gl) reference = imageFromRgb8(toRgb8(reference), size);
     std::printf("reference %s: %.1f ms, %llu samples%s\n", sizeText(size).c_str(), referenceStats.renderMs,
                 static_cast<unsigned long long>(referenceStats.samples),
                 referenceStats.cappedRays ? " (WARNING: rays hit the segment cap; not converged)" : "");
@@ -265,6 +287,23 @@ int runBench(const BenchFlags& f) {
       settings.earlyTermination = config.ert;
       if (config.ert) settings.opacityCutoff = config.cutoff;
       settings.validate();
+      if (gl) {
+        Scene s = scene;
+        s.render = settings;
+        s.imageSize = size;
+        const engine::GlImage glImage =
+            engine::renderVolumeHeadless(s, volume, {}, f.runs, f.glFilter == "hardware", f.warmup);
+        Row row;
+        row.size = size;
+        row.config = config;
+        row.medianMs = glImage.frameMs;
+        row.minMs = glImage.frameMinMs;
+        row.error = compareImages(imageFromRgb8(glImage.rgb, size), reference);
+        rows.push_back(row);
+        printRow(row);
+        if (!f.csv.empty()) writeFileAtomic(f.csv, csvText(rows));
+        continue;
+      }
       const Tracer tracer(volume, scene.transferFunction, settings, scene.model);
       ImageRenderOptions options;
       options.threads = f.threads;
@@ -314,6 +353,12 @@ void addBenchCommand(CLI::App& app, Action& action) {
   c->add_option("--threads", flags->threads, "worker threads (0: all cores)")->capture_default_str();
   c->add_flag("--full", flags->full, "every step with every termination setting (default: two separate sweeps)");
   c->add_option("--csv", flags->csv, "write the results as CSV");
+  c->add_option("--backend", flags->backend,
+                "cpu (the reference tracer) or gl (the live GLSL raycaster, headless; samples are not counted)")
+      ->capture_default_str();
+  c->add_option("--gl-filter", flags->glFilter,
+                "GL volume reads: hardware (GL_LINEAR, the live view's) or exact (8 fetches, matches cpu)")
+      ->capture_default_str();
   c->callback([flags, &action] { action = [flags]() -> int { return runBench(*flags); }; });
 }
 
