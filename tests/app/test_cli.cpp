@@ -81,6 +81,47 @@ TEST(Cli, RenderWritesThePngAndTheStats) {
   EXPECT_GT(sps, 0.0);
 }
 
+// The sweep on both backends: one row per configuration, the GL rows timed and measured against
+// the same CPU reference (an 8-bit image of the same model: a small error, like the CPU's).
+TEST(Cli, BenchSweepsOnTheCpuAndOnGl) {
+  test::ScratchDir dir;
+  for (const std::string backend : {"cpu", "gl"}) {
+    const std::string csv = dir.file(backend + ".csv");
+    const std::vector<std::string> args = {
+        "bench", "--volume",  "builtin:sphere", "--sizes", "16x16", "--steps",
+        "1,2",   "--cutoffs", "0.99",           "--runs",  "1",     "--warmup",
+        "0",     "--backend", backend,          "--csv",   csv,     "--reference-step",
+        "0.25"};
+    const CliResult r = runCli(args);
+    ASSERT_EQ(r.code, 0) << describe(args, r);
+    std::ifstream in(csv);
+    std::string line;
+    std::vector<std::string> lines;
+    while (std::getline(in, line)) lines.push_back(line);
+    ASSERT_EQ(lines.size(), 4u) << backend << ": a header and three rows (steps 1 and 2, the cutoff)";
+    EXPECT_EQ(lines[0].rfind("size,step,ert,cutoff,median_ms,min_ms,", 0), 0u);
+    for (std::size_t i = 1; i < lines.size(); ++i) {
+      std::vector<std::string> cells;
+      std::stringstream ss(lines[i]);
+      std::string cell;
+      while (std::getline(ss, cell, ',')) cells.push_back(cell);
+      ASSERT_EQ(cells.size(), 13u) << lines[i];
+      EXPECT_EQ(cells[0], "16x16");
+      EXPECT_GT(std::stod(cells[4]), 0.0) << "median_ms: " << lines[i];
+      EXPECT_LE(std::stod(cells[5]), std::stod(cells[4])) << "min_ms <= median_ms: " << lines[i];
+      const double rmse = std::stod(cells[8]);
+      EXPECT_GE(rmse, 0.0);
+      EXPECT_LT(rmse, 0.05) << backend << ": " << lines[i];
+      // The tracer counts its samples; the GL path counts none.
+      if (backend == "cpu") {
+        EXPECT_GT(std::stoull(cells[6]), 0u) << lines[i];
+      } else {
+        EXPECT_EQ(cells[6], "0") << lines[i];
+      }
+    }
+  }
+}
+
 TEST(Cli, RenderSaveSceneReproducesTheImage) {
   // docs/scene-format.md: the scene `--save-scene` writes renders the same image.
   test::ScratchDir dir;
