@@ -248,6 +248,14 @@ void VolumePass::setVolume(const Volume& volume) {
 }
 
 void VolumePass::uploadCorners(const Volume& volume, unsigned int internal, unsigned int format, unsigned int type) {
+  hasCorners_ = false;
+  // Beyond 1 GiB for the copy (a volume over 256 MiB) the eight fetches stay: the corner texture
+  // is a speed-up, not worth a host allocation that could fail or a GPU's memory.
+  if (volume.bytes() > (std::size_t(1) << 28)) {
+    if (cornerTexture_) glDeleteTextures(1, &cornerTexture_);
+    cornerTexture_ = 0;
+    return;
+  }
   std::vector<std::byte> quads;
   const auto take = [&quads](const auto& values) {
     quads.resize(values.size() * sizeof(values[0]));
