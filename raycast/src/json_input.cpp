@@ -6,7 +6,9 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdint>
 #include <cstring>
+#include <filesystem>
 
 #include "vvrt/raycast/error.h"
 
@@ -95,6 +97,67 @@ nlohmann::json parse(const std::string& text, const std::string& where) {
   } catch (const nlohmann::json::exception& e) {
     throw SceneError(where + ": not valid JSON (" + libraryReason(e) + ")");
   }
+}
+
+ObjectReader::ObjectReader(const nlohmann::json& object, std::string where, std::string path, const char* whole)
+    : object_(object), where_(std::move(where)), path_(std::move(path)) {
+  if (!object_.is_object()) fail(path_.empty() ? whole : path_, "must be an object");
+}
+
+bool ObjectReader::has(const std::string& key) {
+  seen_.insert(key);
+  return object_.contains(key);
+}
+
+const nlohmann::json& ObjectReader::at(const std::string& key) {
+  seen_.insert(key);
+  return object_[key];
+}
+
+void ObjectReader::integer(const std::string& key, int& out, int lo, int hi) {
+  if (!has(key)) return;
+  out = checkedInteger(at(key), field(key), lo, hi);
+}
+
+int ObjectReader::checkedInteger(const nlohmann::json& v, const std::string& name, int lo, int hi) const {
+  const std::string range = "an integer from " + std::to_string(lo) + " to " + std::to_string(hi);
+  if (!v.is_number_integer()) fail(name, "must be " + range);
+  // The file's value as 64 bits (unsigned when non-negative), compared before any narrowing.
+  const bool inRange = v.is_number_unsigned()
+                           ? v.get<std::uint64_t>() <= std::uint64_t(hi) && std::int64_t(v.get<std::uint64_t>()) >= lo
+                           : v.get<std::int64_t>() >= lo && v.get<std::int64_t>() <= hi;
+  if (!inRange) fail(name, "must be " + range + ", got " + v.dump());
+  return int(v.get<std::int64_t>());
+}
+
+void ObjectReader::boolean(const std::string& key, bool& out) {
+  if (!has(key)) return;
+  const nlohmann::json& v = at(key);
+  if (!v.is_boolean()) fail(field(key), "must be true or false");
+  out = v.get<bool>();
+}
+
+void ObjectReader::string(const std::string& key, std::string& out) {
+  if (!has(key)) return;
+  const nlohmann::json& v = at(key);
+  if (!v.is_string()) fail(field(key), "must be a string");
+  out = v.get<std::string>();
+}
+
+void ObjectReader::finish() const {
+  for (auto it = object_.begin(); it != object_.end(); ++it)
+    if (!seen_.count(it.key())) fail(field(it.key()), "is not a known field");
+}
+
+void ObjectReader::fail(const std::string& name, const std::string& what) const {
+  throw SceneError(where_ + ": field '" + name + "' " + what);
+}
+
+std::string resolvePath(const std::string& p, const std::string& baseDir) {
+  if (p.empty() || p.rfind("builtin:", 0) == 0 || p.rfind("preset:", 0) == 0 || baseDir.empty()) return p;
+  const std::filesystem::path path(p);
+  if (path.is_absolute()) return p;
+  return (std::filesystem::path(baseDir) / path).lexically_normal().string();
 }
 
 }  // namespace vvrt::json_input

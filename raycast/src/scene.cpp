@@ -20,24 +20,12 @@ using nlohmann::json;
 
 namespace {
 
-// Reads one JSON object, field by field, and complains about the fields nobody read.
-class ObjectReader {
+// The scene's reader: the shared strict one (json_input.h) with floats, vectors and integer
+// triples.
+class ObjectReader : public json_input::ObjectReader {
  public:
   ObjectReader(const json& object, std::string where, std::string path)
-      : object_(object), where_(std::move(where)), path_(std::move(path)) {
-    if (!object_.is_object()) fail(path_.empty() ? "the scene" : path_, "must be an object");
-  }
-
-  // null is present (and then the wrong type), not absent: a wrong value never passes silently.
-  bool has(const std::string& key) {
-    seen_.insert(key);
-    return object_.contains(key);
-  }
-  const json& at(const std::string& key) {
-    seen_.insert(key);
-    return object_[key];
-  }
-  std::string field(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+      : json_input::ObjectReader(object, std::move(where), std::move(path), "the scene") {}
 
   void number(const std::string& key, float& out) {
     if (!has(key)) return;
@@ -53,37 +41,10 @@ class ObjectReader {
     if (!(out >= lo && out <= hi))
       fail(field(key), "must be from " + text(lo) + " to " + text(hi) + ", got " + text(out));
   }
-  // An integer in [lo, hi], checked on the 64-bit value the file holds so nothing wraps.
-  void integer(const std::string& key, int& out, int lo, int hi) {
-    if (!has(key)) return;
-    out = checkedInteger(at(key), field(key), lo, hi);
-  }
-  int checkedInteger(const json& v, const std::string& name, int lo, int hi) const {
-    const std::string range = "an integer from " + std::to_string(lo) + " to " + std::to_string(hi);
-    if (!v.is_number_integer()) fail(name, "must be " + range);
-    // The file's value as 64 bits (unsigned when non-negative), compared before any narrowing.
-    const bool inRange = v.is_number_unsigned()
-                             ? v.get<std::uint64_t>() <= std::uint64_t(hi) && std::int64_t(v.get<std::uint64_t>()) >= lo
-                             : v.get<std::int64_t>() >= lo && v.get<std::int64_t>() <= hi;
-    if (!inRange) fail(name, "must be " + range + ", got " + v.dump());
-    return int(v.get<std::int64_t>());
-  }
   static std::string text(float v) {
     char buffer[32];
     std::snprintf(buffer, sizeof buffer, "%g", double(v));
     return buffer;
-  }
-  void boolean(const std::string& key, bool& out) {
-    if (!has(key)) return;
-    const json& v = at(key);
-    if (!v.is_boolean()) fail(field(key), "must be true or false");
-    out = v.get<bool>();
-  }
-  void string(const std::string& key, std::string& out) {
-    if (!has(key)) return;
-    const json& v = at(key);
-    if (!v.is_string()) fail(field(key), "must be a string");
-    out = v.get<std::string>();
   }
   // N numbers, each finite and of magnitude at most `maxMagnitude`.
   template <int N>
@@ -108,31 +69,10 @@ class ObjectReader {
     for (std::size_t i = 0; i < 3; ++i)
       out[int(i)] = checkedInteger(v[i], field(key) + "[" + std::to_string(i) + "]", lo, hi);
   }
-  ObjectReader object(const std::string& key) { return ObjectReader(at(key), where_, field(key)); }
-
-  // Call when done: any field not read is unknown.
-  void finish() const {
-    for (auto it = object_.begin(); it != object_.end(); ++it) {
-      if (!seen_.count(it.key())) fail(field(it.key()), "is not a known field");
-    }
-  }
-  [[noreturn]] void fail(const std::string& field, const std::string& what) const {
-    throw SceneError(where_ + ": field '" + field + "' " + what);
-  }
-
- private:
-  const json& object_;
-  std::string where_;
-  std::string path_;
-  std::set<std::string> seen_;
+  ObjectReader object(const std::string& key) { return ObjectReader(at(key), where(), field(key)); }
 };
 
-std::string resolvePath(const std::string& p, const std::string& baseDir) {
-  if (p.rfind("builtin:", 0) == 0 || p.rfind("preset:", 0) == 0 || baseDir.empty()) return p;
-  std::filesystem::path path(p);
-  if (path.is_absolute()) return p;
-  return (std::filesystem::path(baseDir) / path).lexically_normal().string();
-}
+using json_input::resolvePath;
 
 json vec(glm::vec3 v) { return json::array({v.x, v.y, v.z}); }
 

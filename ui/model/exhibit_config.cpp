@@ -2,7 +2,7 @@
 #include "vvrt/ui/model/exhibit_config.h"
 
 #include <cmath>
-#include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <set>
 
@@ -17,22 +17,12 @@ using nlohmann::json;
 
 namespace {
 
-// One JSON object read field by field; a field nobody read is unknown (as scene files).
-class Reader {
+// The config's reader: the shared strict one (json_input.h, as scene files) with seconds,
+// degrees, strings keys, methods, cut-aways and arrays of objects.
+class Reader : public json_input::ObjectReader {
  public:
   Reader(const json& object, const std::string& where, std::string path)
-      : object_(object), where_(where), path_(std::move(path)) {
-    if (!object_.is_object()) fail(path_.empty() ? "the config" : path_, "must be an object");
-  }
-  bool has(const std::string& key) {
-    seen_.insert(key);
-    return object_.contains(key);
-  }
-  const json& at(const std::string& key) {
-    seen_.insert(key);
-    return object_[key];
-  }
-  std::string field(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+      : json_input::ObjectReader(object, where, std::move(path), "the config") {}
 
   void seconds(const std::string& key, double& out, double lo) {
     if (!has(key)) return;
@@ -51,32 +41,6 @@ class Reader {
     const double d = v.get<double>();
     if (!(std::isfinite(d) && std::fabs(d) <= 3600.0)) fail(field(key), "must be degrees from -3600 to 3600");
     out = float(d);
-  }
-  void integer(const std::string& key, int& out, int lo, int hi) {
-    if (!has(key)) return;
-    out = checkedInteger(at(key), field(key), lo, hi);
-  }
-  int checkedInteger(const json& v, const std::string& name, int lo, int hi) const {
-    const std::string range = "an integer from " + std::to_string(lo) + " to " + std::to_string(hi);
-    if (!v.is_number_integer()) fail(name, "must be " + range);
-    // The file's value as 64 bits (unsigned when non-negative), compared before any narrowing.
-    const bool inRange = v.is_number_unsigned()
-                             ? v.get<std::uint64_t>() <= std::uint64_t(hi) && std::int64_t(v.get<std::uint64_t>()) >= lo
-                             : v.get<std::int64_t>() >= lo && v.get<std::int64_t>() <= hi;
-    if (!inRange) fail(name, "must be " + range + ", got " + v.dump());
-    return int(v.get<std::int64_t>());
-  }
-  void boolean(const std::string& key, bool& out) {
-    if (!has(key)) return;
-    const json& v = at(key);
-    if (!v.is_boolean()) fail(field(key), "must be true or false");
-    out = v.get<bool>();
-  }
-  void string(const std::string& key, std::string& out) {
-    if (!has(key)) return;
-    const json& v = at(key);
-    if (!v.is_string()) fail(field(key), "must be a string");
-    out = v.get<std::string>();
   }
   // A strings key: letters, digits, '.', '_' and '-' (what the strings files use).
   void key(const std::string& name, std::string& out) {
@@ -120,20 +84,12 @@ class Reader {
       fail(field(key), "must hold " + std::to_string(min) + " to " + std::to_string(max) + " entries, got " +
                            std::to_string(v.size()));
     for (std::size_t i = 0; i < v.size(); ++i) {
-      Reader r(v[i], where_, field(key) + "[" + std::to_string(i) + "]");
+      Reader r(v[i], where(), field(key) + "[" + std::to_string(i) + "]");
       each(r, i);
       r.finish();
     }
   }
-  Reader object(const std::string& key) { return Reader(at(key), where_, field(key)); }
-  void finish() const {
-    for (auto it = object_.begin(); it != object_.end(); ++it)
-      if (!seen_.count(it.key())) fail(field(it.key()), "is not a known field");
-  }
-  [[noreturn]] void fail(const std::string& name, const std::string& what) const {
-    throw SceneError(where_ + ": field '" + name + "' " + what);
-  }
-  const std::string& where() const { return where_; }
+  Reader object(const std::string& key) { return Reader(at(key), where(), field(key)); }
 
  private:
   static std::string number(double v) {
@@ -141,18 +97,7 @@ class Reader {
     std::snprintf(buffer, sizeof buffer, "%g", v);
     return buffer;
   }
-  const json& object_;
-  const std::string& where_;
-  std::string path_;
-  std::set<std::string> seen_;
 };
-
-std::string resolve(const std::string& p, const std::string& baseDir) {
-  if (p.empty() || p.rfind("preset:", 0) == 0 || p.rfind("builtin:", 0) == 0 || baseDir.empty()) return p;
-  const std::filesystem::path path(p);
-  if (path.is_absolute()) return p;
-  return (std::filesystem::path(baseDir) / path).lexically_normal().string();
-}
 
 bool isLanguageCode(const std::string& s) {
   if (s.size() < 2 || s.size() > 8) return false;
@@ -176,7 +121,7 @@ void readTourStep(Reader& r, TourStep& s, const std::string& baseDir) {
   if (r.has("transfer_function")) {
     r.string("transfer_function", s.transferFunction);
     if (s.transferFunction.empty()) r.fail(r.field("transfer_function"), "must name a preset or a file");
-    s.transferFunction = resolve(s.transferFunction, baseDir);
+    s.transferFunction = json_input::resolvePath(s.transferFunction, baseDir);
   }
   r.boolean("rays", s.rays);
   r.cut("cut", s.cut);
@@ -247,7 +192,7 @@ ExhibitConfig exhibitConfigFromJson(const std::string& text, const std::string& 
   c.languages.insert(c.languages.begin(), c.language);
   std::string strings = "strings";
   r.string("strings", strings);
-  c.stringsDir = resolve(strings, baseDir);
+  c.stringsDir = json_input::resolvePath(strings, baseDir);
   if (r.has("display")) {
     Reader d = r.object("display");
     d.integer("monitor", c.monitor, 0, 15);
@@ -291,12 +236,12 @@ ExhibitConfig exhibitConfigFromJson(const std::string& text, const std::string& 
     if (!d.has("scene")) d.fail(d.field("scene"), "is missing");
     d.string("scene", ds.scene);
     if (ds.scene.empty()) d.fail(d.field("scene"), "must name a scene file");
-    ds.scene = resolve(ds.scene, baseDir);
+    ds.scene = json_input::resolvePath(ds.scene, baseDir);
     if (!d.has("title")) d.fail(d.field("title"), "is missing");
     d.key("title", ds.title);
     d.key("caption", ds.caption);
     d.string("picture", ds.picture);
-    ds.picture = resolve(ds.picture, baseDir);
+    ds.picture = json_input::resolvePath(ds.picture, baseDir);
     d.array("tour", 0, std::size_t(kMaxTourSteps), [&](Reader& s, std::size_t) {
       TourStep step;
       readTourStep(s, step, baseDir);
