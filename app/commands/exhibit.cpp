@@ -36,6 +36,10 @@ struct ExhibitFlags {
   std::string log, counters;
   int logMaxKib = 1024;
   bool check = false;
+  // The frame budget's first level (0 finest): coarsest, so that the first frames on software
+  // GL take milliseconds, not the tens of seconds of full quality; a GPU climbs to full quality
+  // within a second.
+  int qualityStart = -1;  // -1: the ladder's coarsest
 };
 
 RotatingLog* logFile = nullptr;  // --log, while the command runs
@@ -133,7 +137,20 @@ void writeStats(const std::string& path, const engine::DesktopResult& r, const u
   nlohmann::json frames = nlohmann::json::array();
   for (const engine::FrameRecord& f : r.frames) {
     wall.push_back(f.wallMs);
-    frames.push_back({{"frame", f.frame}, {"wall_ms", f.wallMs}, {"work_ms", f.workMs}, {"quality", f.phase}});
+    nlohmann::json gpu = nullptr;
+    if (f.gpuTotalMs >= 0) {
+      gpu = nlohmann::json::object();
+      for (int p = 0; p < int(engine::FramePass::Count); ++p)
+        gpu[engine::toString(engine::FramePass(p))] = f.gpuMs[std::size_t(p)];
+      gpu["total"] = f.gpuTotalMs;
+    }
+    frames.push_back({{"frame", f.frame},
+                      {"wall_ms", f.wallMs},
+                      {"work_ms", f.workMs},
+                      {"gpu_ms", std::move(gpu)},
+                      {"quality", f.phase},
+                      {"render_scale", std::max(0.125f, f.level.renderScale)},
+                      {"step_factor", f.level.stepFactor}});
   }
   const ui::ExhibitCounters& c = exhibit.counters();
   nlohmann::json out{{"config", config.where},
@@ -166,6 +183,10 @@ int runExhibit(const ExhibitFlags& f) {
       throw UsageError("--screenshot and --stats name the same file '" + f.stats + "'; each output needs its own");
     checkOutputPath(f.stats, "--stats");
   }
+  if (const int coarsest = int(engine::QualityController::ladder().size()) - 1;
+      f.qualityStart < -1 || f.qualityStart > coarsest)
+    throw UsageError("--quality-start: must be a level from 0 (full quality) to " + std::to_string(coarsest) +
+                     " (the coarsest)");
   if (f.logMaxKib < 4 || f.logMaxKib > 1024 * 1024) throw UsageError("--log-max-kib: must be from 4 to 1048576");
   std::unique_ptr<RotatingLog> log;
   if (!f.log.empty()) log = std::make_unique<RotatingLog>(f.log, std::uint64_t(f.logMaxKib) * 1024u, 3);
@@ -207,6 +228,8 @@ int runExhibit(const ExhibitFlags& f) {
     options.screenshot = f.screenshot;
     options.windowSize = f.window.empty() ? config.windowSize : parseSize(f.window, "--window");
     options.recordFrames = !f.stats.empty();
+    const int coarsest = int(engine::QualityController::ladder().size()) - 1;
+    options.qualityStartLevel = f.qualityStart < 0 ? coarsest : f.qualityStart;
     const Scene first = shown.front().scene;
     const std::shared_ptr<const Volume> volume = shown.front().volume;
 
@@ -264,6 +287,9 @@ void addExhibitCommand(CLI::App& app, Action& action) {
   cmd->add_option("--seconds-per-frame", flags->secondsPerFrame,
                   "with --frames: the exhibit's clock moves this far each frame (default 1/30)");
   cmd->add_option("--start", flags->start, "attract (default) or visitor: the mode at start");
+  cmd->add_option("--quality-start", flags->qualityStart,
+                  "the frame budget's first level, 0 (full quality) to 8 (coarsest, the default): where "
+                  "it starts before it has measured a frame");
   cmd->add_flag("--check", flags->check,
                 "read the config, its strings and datasets, say what loads, and exit (1 when none does)");
   cmd->add_option("--log", flags->log, "also log to FILE, rotated at --log-max-kib (FILE.1 .. FILE.3 kept)");

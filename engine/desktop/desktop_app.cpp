@@ -353,6 +353,7 @@ DesktopResult runDesktop(const Scene& scene, std::shared_ptr<const Volume> volum
   QualityOptions qualityOptions;
   qualityOptions.adaptive = options.adaptiveQuality;
   if (options.frameBudgetMs) qualityOptions.budgetMs = *options.frameBudgetMs;
+  qualityOptions.startLevel = options.qualityStartLevel;
   QualityController quality(qualityOptions);
   for (;;) {
     std::string error;

@@ -32,6 +32,7 @@ struct DesktopOptions {
   // full quality when still. No budget given: 33 ms, or the headset's display period.
   bool adaptiveQuality = true;
   std::optional<double> frameBudgetMs;
+  int qualityStartLevel = 0;          // QualityOptions::startLevel: where the first motion starts
   float orbitDegreesPerFrame = 0.0f;  // the observer (and the headset's world) turns each frame
   bool recordFrames = false;          // fill DesktopResult::frames
 };

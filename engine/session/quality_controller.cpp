@@ -60,7 +60,11 @@ const std::vector<QualityLevel>& QualityController::ladder() {
   return levels;
 }
 
-QualityController::QualityController(QualityOptions options) : options_(options) {}
+QualityController::QualityController(QualityOptions options) : options_(options) {
+  // A still view is drawn at full quality from the first frame; the start level is where the
+  // first motion begins.
+  moving_ = options_.startLevel = std::clamp(options_.startLevel, 0, int(ladder().size()) - 1);
+}
 
 void QualityController::setBudget(double ms) {
   if (std::isfinite(ms) && ms > 0.0) options_.budgetMs = ms;

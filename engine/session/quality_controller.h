@@ -38,6 +38,11 @@ struct QualityOptions {
   // Coarser when a frame takes more than budget, finer when it takes less than this fraction
   // of the budget at the finer level's predicted cost.
   double headroom = 0.8;
+  // The ladder's level (0 finest) that motion starts at before any frame was measured. 0 suits a
+  // GPU; an installation that may run on software GL starts coarse (full quality at 1920×1080
+  // takes tens of seconds a frame on llvmpipe, and the controller needs framesToJudge frames at
+  // a level before it moves on), and steps finer within a few frames where there is time.
+  int startLevel = 0;
 };
 
 // The error of a reduced frame against the full-quality frame of the same view (8-bit RGB).

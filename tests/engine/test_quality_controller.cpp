@@ -53,6 +53,24 @@ TEST(QualityController, MovingLowersTheLevelUntilTheBudgetHolds) {
   EXPECT_LT(l.renderScale, 1.0f);
 }
 
+TEST(QualityController, AStartLevelIsWhereTheFirstMotionBeginsAndItClimbsFromThere) {
+  QualityOptions o;
+  o.budgetMs = 33;
+  o.startLevel = int(QualityController::ladder().size()) - 1;
+  Drive r{QualityController(o)};
+  // Still: full quality, whatever the start level.
+  EXPECT_TRUE(r.frame(false, 10, 150).full());
+  // The first moving frame is drawn at the start level, not at full quality (which would take
+  // 160 ms here, tens of seconds on software GL at 1920×1080).
+  EXPECT_EQ(r.frame(true, 2, 20), QualityController::ladder().back());
+  // Light work: it climbs to full quality, a level per judgement.
+  for (int i = 0; i < 40; ++i) r.frame(true, 2, 20);
+  EXPECT_EQ(r.controller.levelIndex(), 0);
+  // Out of range: clamped to the ladder.
+  o.startLevel = 99;
+  EXPECT_EQ(QualityController(o).options().startLevel, int(QualityController::ladder().size()) - 1);
+}
+
 TEST(QualityController, RoomInTheBudgetRaisesTheLevelAgain) {
   QualityOptions o;
   o.budgetMs = 33;
