@@ -236,8 +236,15 @@ void ExhibitExtension::runTour(engine::DesktopContext& ctx) {
 void ExhibitExtension::handleInput(engine::DesktopContext& ctx) {
   bool visitor = false;
   static const std::vector<engine::InputEvent> none;
+  // The operator's corner (top-left, in window coordinates as the events' cursor is).
+  int windowWidth = 0, windowHeight = 0;
+  glfwGetWindowSize(ctx.window.window(), &windowWidth, &windowHeight);
+  const double corner = std::max(48.0, 0.08 * double(std::min(windowWidth, windowHeight)));
   for (const engine::InputEvent& e : ctx.inputEvents ? *ctx.inputEvents : none) {
     using Kind = engine::InputEvent::Kind;
+    if (e.kind == Kind::MouseButton && e.code == GLFW_MOUSE_BUTTON_LEFT)
+      cornerDown_ =
+          e.action == GLFW_PRESS && e.value.x >= 0 && e.value.y >= 0 && e.value.x < corner && e.value.y < corner;
     if (e.kind == Kind::Key && e.action == GLFW_PRESS && e.code == GLFW_KEY_O && (e.mods & GLFW_MOD_CONTROL) &&
         (e.mods & GLFW_MOD_SHIFT)) {
       session_->operatorChord();
@@ -258,6 +265,7 @@ void ExhibitExtension::handleInput(engine::DesktopContext& ctx) {
       visitor = true;
   }
   if (visitor) session_->visitorInput();
+  session_->cornerHeld(cornerDown_);
 }
 
 void ExhibitExtension::handleEvents(engine::DesktopContext& ctx) {

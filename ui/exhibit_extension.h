@@ -113,6 +113,7 @@ class ExhibitExtension final : public engine::DesktopExtension {
   std::size_t storyStep_ = 0;
   bool storyOpen_ = false;
   bool pinRejectedShown_ = false;  // "wrong PIN" on the pad until the next digit
+  bool cornerDown_ = false;        // a press in the operator's corner, not lifted yet
 
   // Picture buttons: each dataset, and each compositing method of each dataset.
   struct Thumbnails {

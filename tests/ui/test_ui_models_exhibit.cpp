@@ -351,6 +351,36 @@ TEST(ExhibitSession, WrongPinsAreRejectedAndFiveInARowLockThePad) {
   EXPECT_TRUE(s.operatorMenuOpen());
 }
 
+TEST(ExhibitSession, APressHeldInTheCornerOpensThePinPadByTouchAlone) {
+  ManualExhibitClock clock;
+  ExhibitSession s(timeouts(), "2718", clock);
+  // Lifted half a second early: nothing; the next press starts counting afresh.
+  for (double t = 0; t < ExhibitSession::kCornerHoldSeconds - 0.5; t += 0.1) {
+    s.cornerHeld(true);
+    clock.advance(0.1);
+  }
+  s.cornerHeld(false);
+  s.cornerHeld(true);
+  clock.advance(ExhibitSession::kCornerHoldSeconds - 0.1);
+  s.cornerHeld(true);
+  EXPECT_FALSE(s.pinPadOpen());
+  clock.advance(0.2);
+  s.cornerHeld(true);
+  EXPECT_TRUE(s.pinPadOpen());
+  // Held on after the pad opened and its Cancel pressed: the same press opens nothing again.
+  s.closeOperator();
+  clock.advance(ExhibitSession::kCornerHoldSeconds * 2);
+  s.cornerHeld(true);
+  EXPECT_FALSE(s.pinPadOpen());
+  s.cornerHeld(false);
+  s.cornerHeld(true);
+  clock.advance(ExhibitSession::kCornerHoldSeconds);
+  s.cornerHeld(true);
+  EXPECT_TRUE(s.pinPadOpen());
+  for (const char c : std::string("2718")) s.pinDigit(c);
+  EXPECT_TRUE(s.operatorMenuOpen());
+}
+
 TEST(ExhibitSession, AnOperatorPadLeftAloneClosesItselfAndTheTimersGoOn) {
   ManualExhibitClock clock;
   ExhibitSession s(timeouts(60, 0, 0, 10), "2718", clock);

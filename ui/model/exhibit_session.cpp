@@ -139,6 +139,19 @@ void ExhibitSession::operatorChord() {
   operatorLastKey_ = clock_.now();
 }
 
+void ExhibitSession::cornerHeld(bool down) {
+  if (!down) {
+    cornerSince_.reset();
+    cornerUsed_ = false;
+    return;
+  }
+  const double now = clock_.now();
+  if (!cornerSince_) cornerSince_ = now;
+  if (cornerUsed_ || now - *cornerSince_ < kCornerHoldSeconds) return;
+  cornerUsed_ = true;
+  operatorChord();
+}
+
 void ExhibitSession::pinDigit(char digit) {
   if (!pinPad_ || digit < '0' || digit > '9') return;
   operatorLastKey_ = clock_.now();

@@ -91,6 +91,10 @@ class ExhibitSession {
 
   // The operator: the chord opens the PIN pad (in either mode); digits go to the pad.
   void operatorChord();
+  // The same by touch alone (a station may have no keyboard): a press held kCornerHoldSeconds in
+  // the screen's top-left corner. Call every frame with whether a finger or button is down there
+  // now; a press that leaves the corner or lifts early starts over.
+  void cornerHeld(bool down);
   void pinDigit(char digit);
   void pinBackspace();
   void closeOperator();     // the pad's Cancel, the menu's Close
@@ -117,6 +121,7 @@ class ExhibitSession {
   // chord by chance is not left with a keypad).
   static constexpr double kOperatorIdleSeconds = 30.0;
   static constexpr double kLimitHoldOffSeconds = 8.0;
+  static constexpr double kCornerHoldSeconds = 3.0;
 
  private:
   void endSession(const std::string& reason);
@@ -136,6 +141,8 @@ class ExhibitSession {
   std::string typed_;
   int wrongTries_ = 0;
   double lockedUntil_ = -1.0, operatorLastKey_ = 0;
+  std::optional<double> cornerSince_;  // the corner press began then
+  bool cornerUsed_ = false;            // this press opened the pad: it opens nothing more
   std::vector<ExhibitEvent> events_;
   int sessions_ = 0;
   double visitorSeconds_ = 0;
