@@ -321,6 +321,11 @@ void ExhibitExtension::beginFrame(engine::DesktopContext& ctx) {
   session_->update();
   handleEvents(ctx);
   if (session_->mode() == ExhibitMode::Attract) runTour(ctx);
+  // A synthetic visitor's presses (tests): only where the buttons are, in visitor mode.
+  for (const VisitorAction& a : queued_)
+    if (session_->mode() == ExhibitMode::Visitor && !session_->pinPadOpen() && !session_->operatorMenuOpen())
+      act(ctx, a);
+  queued_.clear();
   if (!layer_) {
     capturesMouse_ = session_->mode() == ExhibitMode::Attract;
     return;
@@ -349,6 +354,60 @@ bool ExhibitExtension::drawScene(engine::DesktopContext& ctx, const engine::Rend
 
 void ExhibitExtension::drawOverlay(engine::DesktopContext&, const engine::RenderTarget&) {
   if (layer_) layer_->render();
+}
+
+const std::vector<std::string>& ExhibitExtension::visitorCuts() {
+  static const std::vector<std::string> cuts = {"", "front", "top", "side"};
+  return cuts;
+}
+
+void ExhibitExtension::act(engine::DesktopContext& ctx, const VisitorAction& a) {
+  // What each of the visitor's buttons does (the buttons and a test's synthetic visitor alike).
+  const Compositing now = ctx.scene.session.scene().render.compositing;
+  const std::vector<StoryStep>& story = options_.datasets[current_].config->story;
+  switch (a.kind) {
+    case VisitorAction::Kind::Dataset:
+      if (a.index >= options_.datasets.size()) return;
+      cut_.clear();
+      storyStep_ = 0;
+      storyOpen_ = false;
+      showDataset(ctx, a.index);
+      break;
+    case VisitorAction::Kind::Method:
+      if (a.index < methods().size()) applyLook(ctx, methods()[a.index].first, "", cut_, rays_);
+      break;
+    case VisitorAction::Kind::Cut:
+      if (a.index < visitorCuts().size()) applyLook(ctx, now, "", visitorCuts()[a.index], rays_);
+      break;
+    case VisitorAction::Kind::Rays: applyLook(ctx, now, "", cut_, !rays_); break;
+    case VisitorAction::Kind::Story:
+      if (story.empty()) return;
+      storyOpen_ = !storyOpen_;
+      storyStep_ = 0;
+      break;
+    case VisitorAction::Kind::StoryBack:
+      if (storyOpen_ && storyStep_ > 0) --storyStep_;
+      break;
+    case VisitorAction::Kind::StoryNext: {
+      if (!storyOpen_ || story.empty()) return;
+      if (storyStep_ + 1 >= story.size()) {
+        storyOpen_ = false;
+        break;
+      }
+      const StoryStep& st = story[++storyStep_];
+      applyLook(ctx, st.compositing ? st.compositing : now, "", st.cut, st.rays);
+      break;
+    }
+    case VisitorAction::Kind::Language: {
+      const std::vector<std::string>& langs = options_.strings.languages();
+      if (langs.size() < 2) return;
+      const auto at = std::find(langs.begin(), langs.end(), options_.strings.language());
+      const std::string next = (at == langs.end() || at + 1 == langs.end()) ? langs.front() : *(at + 1);
+      options_.strings.setLanguage(next);
+      say("visitor: language " + next);
+      break;
+    }
+  }
 }
 
 void ExhibitExtension::drawAttract(glm::vec2 display) {
@@ -386,12 +445,8 @@ void ExhibitExtension::drawVisitor(engine::DesktopContext& ctx, glm::vec2 displa
   ImGui::Separator();
   for (std::size_t i = 0; i < options_.datasets.size(); ++i) {
     ImGui::PushID(int(i));
-    if (ImGui::ImageButton(textureId(thumbnails_[i].datasetTexture), ImVec2(pic, pic), ImVec2(0, 0), ImVec2(1, 1), 6)) {
-      cut_.clear();
-      storyStep_ = 0;
-      storyOpen_ = false;
-      showDataset(ctx, i);
-    }
+    if (ImGui::ImageButton(textureId(thumbnails_[i].datasetTexture), ImVec2(pic, pic), ImVec2(0, 0), ImVec2(1, 1), 6))
+      act(ctx, {VisitorAction::Kind::Dataset, i});
     if (i == current_) markChosen();
     ImGui::TextWrapped("%s", s.text(options_.datasets[i].config->title).c_str());
     ImGui::Spacing();
@@ -418,7 +473,7 @@ void ExhibitExtension::drawVisitor(engine::DesktopContext& ctx, glm::vec2 displa
     ImGui::BeginGroup();
     if (ImGui::ImageButton(textureId(thumbnails_[current_].methodTextures[m]), ImVec2(small, small), ImVec2(0, 0),
                            ImVec2(1, 1), 4))
-      applyLook(ctx, methods()[m].first, "", cut_, rays_);
+      act(ctx, {VisitorAction::Kind::Method, m});
     if (methods()[m].first == now) markChosen();
     ImGui::PushTextWrapPos(ImGui::GetCursorPosX() + column);
     ImGui::TextWrapped("%s", s.text(methods()[m].second).c_str());
@@ -430,25 +485,22 @@ void ExhibitExtension::drawVisitor(engine::DesktopContext& ctx, glm::vec2 displa
   ImGui::TextUnformatted(s.text("ui.cut").c_str());
   ImGui::Separator();
   const ImVec2 half(column, display.y * 0.06f);
-  const std::vector<std::string> cuts = {"", "front", "top", "side"};
+  const std::vector<std::string>& cuts = visitorCuts();
   for (std::size_t c = 0; c < cuts.size(); ++c) {
     const bool chosen = cuts[c] == cut_;
     if (chosen) ImGui::PushStyleColor(ImGuiCol_Button, ImVec4(0.75f, 0.55f, 0.15f, 1.0f));
     const std::string label = s.text(cuts[c].empty() ? "cut.none" : "cut." + cuts[c]) + "##cut" + std::to_string(c);
-    if (ImGui::Button(label.c_str(), half)) applyLook(ctx, now, "", cuts[c], rays_);
+    if (ImGui::Button(label.c_str(), half)) act(ctx, {VisitorAction::Kind::Cut, c});
     if (chosen) ImGui::PopStyleColor();
     if (c % 2 == 0) ImGui::SameLine(style.WindowPadding.x + column + style.ItemSpacing.x);
   }
   ImGui::Spacing();
   const ImVec2 wide(side - 2 * style.WindowPadding.x, display.y * 0.06f);
   if (rays_) ImGui::PushStyleColor(ImGuiCol_Button, ImVec4(0.75f, 0.55f, 0.15f, 1.0f));
-  if (ImGui::Button((s.text("ui.rays") + "##rays").c_str(), wide)) applyLook(ctx, now, "", cut_, !rays_);
+  if (ImGui::Button((s.text("ui.rays") + "##rays").c_str(), wide)) act(ctx, {VisitorAction::Kind::Rays});
   if (rays_) ImGui::PopStyleColor();
   if (!options_.datasets[current_].config->story.empty()) {
-    if (ImGui::Button((s.text("ui.story") + "##story").c_str(), wide)) {
-      storyOpen_ = !storyOpen_;
-      storyStep_ = 0;
-    }
+    if (ImGui::Button((s.text("ui.story") + "##story").c_str(), wide)) act(ctx, {VisitorAction::Kind::Story});
   }
   // The language button names the language it switches to, in that language.
   const std::vector<std::string>& langs = options_.strings.languages();
@@ -459,10 +511,8 @@ void ExhibitExtension::drawVisitor(engine::DesktopContext& ctx, glm::vec2 displa
     preview.setLanguage(next);
     // At the foot of the column, or under the rest where the column is full.
     ImGui::SetCursorPosY(std::max(ImGui::GetCursorPosY(), display.y - wide.y - style.WindowPadding.y));
-    if (ImGui::Button((preview.text("language.name") + "##language").c_str(), wide)) {
-      options_.strings.setLanguage(next);
-      say("visitor: language " + next);
-    }
+    if (ImGui::Button((preview.text("language.name") + "##language").c_str(), wide))
+      act(ctx, {VisitorAction::Kind::Language});
   }
   ImGui::PopFont();
   ImGui::End();
@@ -491,19 +541,12 @@ void ExhibitExtension::drawStory(engine::DesktopContext& ctx, glm::vec2 display)
   const ImVec2 button(width * 0.3f, display.y * 0.06f);
   ImGui::SetCursorPosY(display.y * 0.27f - button.y - ImGui::GetStyle().WindowPadding.y);
   if (storyStep_ > 0) {
-    if (ImGui::Button((s.text("ui.back") + "##storyback").c_str(), button)) --storyStep_;
+    if (ImGui::Button((s.text("ui.back") + "##storyback").c_str(), button)) act(ctx, {VisitorAction::Kind::StoryBack});
     ImGui::SameLine();
   }
   const bool last = storyStep_ + 1 == story.size();
-  if (ImGui::Button((s.text(last ? "ui.story_done" : "ui.next") + "##storynext").c_str(), button)) {
-    if (last) storyOpen_ = false;
-    else ++storyStep_;
-    if (!last) {
-      const StoryStep& st = story[storyStep_];
-      applyLook(ctx, st.compositing ? st.compositing : ctx.scene.session.scene().render.compositing, "", st.cut,
-                st.rays);
-    }
-  }
+  if (ImGui::Button((s.text(last ? "ui.story_done" : "ui.next") + "##storynext").c_str(), button))
+    act(ctx, {VisitorAction::Kind::StoryNext});
   ImGui::PopFont();
   ImGui::End();
 }

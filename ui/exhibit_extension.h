@@ -61,6 +61,14 @@ struct ExhibitCounters {
   bool quitRequested = false, reloadRequested = false;
 };
 
+// What one of the visitor's buttons does: a dataset's picture, a method's picture, a cut-away
+// (0 whole, 1 front, 2 top, 3 side), the rays, the story's button, Back, Next, the language.
+struct VisitorAction {
+  enum class Kind { Dataset, Method, Cut, Rays, Story, StoryBack, StoryNext, Language };
+  Kind kind;
+  std::size_t index = 0;  // Dataset, Method, Cut
+};
+
 class ExhibitExtension final : public engine::DesktopExtension {
  public:
   explicit ExhibitExtension(ExhibitOptions options);
@@ -78,6 +86,10 @@ class ExhibitExtension final : public engine::DesktopExtension {
   ExhibitMode mode() const { return session_->mode(); }
   const ExhibitCounters& counters() const { return counters_; }
   std::size_t currentDataset() const { return current_; }
+  // A press on a visitor's button without the pointer (a test's synthetic visitor, with its
+  // touches in the frame's input events): done at the next frame, in visitor mode only, as the
+  // button would.
+  void press(const VisitorAction& a) { queued_.push_back(a); }
 
  private:
   void handleInput(engine::DesktopContext& ctx);
@@ -88,6 +100,8 @@ class ExhibitExtension final : public engine::DesktopExtension {
                  const std::string& cut, bool rays);
   void runTour(engine::DesktopContext& ctx);
   void makeThumbnails();
+  void act(engine::DesktopContext& ctx, const VisitorAction& a);
+  static const std::vector<std::string>& visitorCuts();
 
   void drawAttract(glm::vec2 display);
   void drawVisitor(engine::DesktopContext& ctx, glm::vec2 display);
@@ -114,6 +128,7 @@ class ExhibitExtension final : public engine::DesktopExtension {
   bool storyOpen_ = false;
   bool pinRejectedShown_ = false;  // "wrong PIN" on the pad until the next digit
   bool cornerDown_ = false;        // a press in the operator's corner, not lifted yet
+  std::vector<VisitorAction> queued_;
 
   // Picture buttons: each dataset, and each compositing method of each dataset.
   struct Thumbnails {
