@@ -100,6 +100,8 @@ foreach(target raycast_test_volume_io_dicom raycast_test_volume_io_tiff app_test
 endforeach()
 # It runs the vvrt program itself (under qemu-x86_64, as a CPU without AVX2).
 add_dependencies(app_test_vvrt_without_avx2 vvrt)
+# The exhibit's crash-restart test runs the unit's ExecStart, the vvrt program.
+add_dependencies(app_test_exhibit vvrt)
 
 # The .deb (scripts/package.sh): built, its file list checked, unpacked into a temporary root
 # and run from there (label package; not in -L unit). Not in the sanitizer build: a package is

@@ -1,22 +1,44 @@
 // ctest-labels: exhibit gl window
+// ctest-slow: ExhibitWindow.SoakHoursOfVisitorsHoldMemoryGlObjectsFilesAndFrameTime
 // `vvrt exhibit` run in-process under a private Xvfb as the technician runs it, with the clock
 // driven by the frames (--seconds-per-frame): a broken or missing dataset in the config is logged
 // and the others are shown, a config with none left is an error, a broken config names its field,
 // and a visitor's session ends by the idle timeout and resets to attract mode on the accelerated
-// clock. The screenshots are written to the test output folder for looking at.
+// clock. The soak test runs the exhibit's window for hours of simulated time with synthetic
+// visitors and checks memory, GL objects, open files and frame time; the crash-restart test runs
+// the systemd unit's ExecStart under a tiny supervisor that restarts it as Restart=always does,
+// after a SIGSEGV. The screenshots are written to the test output folder for looking at.
 #include <gtest/gtest.h>
 
+#include <glad/gl.h>
+#define GLFW_INCLUDE_NONE
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <sstream>
 #include <string>
+#include <thread>
 
+#include <GLFW/glfw3.h>
 #include <nlohmann/json.hpp>
 
+#include "vvrt/engine/desktop/desktop_app.h"
+#include "vvrt/engine/desktop/desktop_input.h"
 #include "vvrt/raycast/image.h"
+#include "vvrt/raycast/procedural.h"
+#include "vvrt/raycast/scene.h"
 #include "vvrt/tests/app/cli_capture.h"
 #include "vvrt/tests/support/display_test.h"
 #include "vvrt/tests/support/lsan_mesa.h"
 #include "vvrt/tests/support/test_output.h"
+#include "vvrt/ui/exhibit_extension.h"
 
 namespace vvrt::cli {
 namespace {
@@ -123,6 +145,341 @@ TEST_F(ExhibitWindow, AConfigWithNoDatasetLeftOrABrokenFieldIsAnErrorAtStart) {
   EXPECT_NE(r.err.find("field 'datasets[0].captoin' is not a known field"), std::string::npos) << r.err;
   r = test::runCli({"exhibit", (dir / "typo.json").string(), "--start", "sleep"});
   EXPECT_EQ(r.code, 2);
+}
+
+// ---- The soak test ----------------------------------------------------------------------------
+
+long residentKib() {
+  std::ifstream in("/proc/self/statm");
+  long pages = 0, resident = 0;
+  in >> pages >> resident;
+  return resident * (sysconf(_SC_PAGESIZE) / 1024);
+}
+
+int openFiles() {
+  int n = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator("/proc/self/fd")) ++n;
+  return n;
+}
+
+// GL names alive in the current context, of every kind the renderer makes (names are small
+// integers handed out from 1; a leak shows as names that keep being taken), as "textures 12,
+// buffers 30, ..." for the messages.
+std::string glNamesByKind(int& total) {
+  using IsName = GLboolean (*)(GLuint);
+  const std::pair<const char*, IsName> kinds[] = {{"textures", glIsTexture},
+                                                  {"buffers", glIsBuffer},
+                                                  {"framebuffers", glIsFramebuffer},
+                                                  {"renderbuffers", glIsRenderbuffer},
+                                                  {"vertex arrays", glIsVertexArray},
+                                                  {"programs", glIsProgram},
+                                                  {"shaders", glIsShader},
+                                                  {"queries", glIsQuery},
+                                                  {"samplers", glIsSampler}};
+  std::string text;
+  total = 0;
+  for (const auto& [name, is] : kinds) {
+    int n = 0;
+    for (GLuint id = 1; id <= 4096; ++id) n += is(id) ? 1 : 0;
+    total += n;
+    text += std::string(text.empty() ? "" : ", ") + name + " " + std::to_string(n);
+  }
+  return text;
+}
+
+struct SoakSample {
+  double simulatedSeconds = 0;
+  long rssKib = 0;
+  int files = 0, glNames = 0;
+  std::string glKinds;
+};
+
+// Visitors who come, touch the screen and press its buttons for a while, and go; the exhibit's
+// clock moved by uneven frames of 0.25 to 4 s; the process measured every few frames.
+class SyntheticVisitors final : public engine::DesktopExtension {
+ public:
+  SyntheticVisitors(ui::ManualExhibitClock& clock, ui::ExhibitExtension& exhibit, double seconds, std::size_t datasets)
+      : clock_(clock), exhibit_(exhibit), end_(seconds) {
+    // First one visitor who presses every combination of dataset, method, cut-away and rays once
+    // (what the renderer compiles and allocates on first use is then made), a press a frame.
+    using K = ui::VisitorAction::Kind;
+    for (std::size_t d = 0; d < datasets; ++d) {
+      script_.push_back({K::Dataset, d});
+      for (std::size_t m = 0; m < 4; ++m)
+        for (std::size_t c = 0; c < 4; ++c)
+          for (int rays = 0; rays < 2; ++rays) {
+            script_.push_back({K::Method, m});
+            script_.push_back({K::Cut, c});
+            script_.push_back({K::Rays});
+          }
+    }
+  }
+
+  void beginFrame(engine::DesktopContext& ctx) override {
+    events_.clear();
+    if (ctx.frame > 0) frameMs.push_back(ctx.dt * 1000.0);
+    if (scriptAt_ < script_.size()) {
+      clock_.advance(0.1);
+      const glm::dvec2 at(100.0, 50.0);
+      events_.push_back(engine::InputEvent::mouseButton(GLFW_MOUSE_BUTTON_LEFT, GLFW_PRESS, at));
+      events_.push_back(engine::InputEvent::mouseButton(GLFW_MOUSE_BUTTON_LEFT, GLFW_RELEASE, at));
+      if (ctx.frame > 0) exhibit_.press(script_[scriptAt_++]);  // (frame 0 starts the session)
+      if (scriptAt_ == script_.size()) scriptEndSample = samples.size();
+      ctx.inputEvents = &events_;
+      sample(ctx);
+      return;
+    }
+    clock_.advance(0.25 * double(1 + next() % 16));
+    if (clock_.now() >= end_) ctx.quit = true;
+    if (!present_ && next() % 100 < 5) {
+      present_ = true;
+      leaves_ = clock_.now() + 10.0 + double(next() % 200);  // some stay past the session limit
+    }
+    if (present_ && clock_.now() > leaves_) present_ = false;
+    if (present_ && next() % 3 == 0) {
+      const glm::dvec2 at(80.0 + double(next() % 60), 40.0 + double(next() % 40));  // not the corner
+      events_.push_back(engine::InputEvent::mouseButton(GLFW_MOUSE_BUTTON_LEFT, GLFW_PRESS, at));
+      events_.push_back(engine::InputEvent::mouseButton(GLFW_MOUSE_BUTTON_LEFT, GLFW_RELEASE, at));
+      using K = ui::VisitorAction::Kind;
+      static const K kinds[] = {K::Dataset, K::Method,    K::Cut,       K::Rays,
+                                K::Story,   K::StoryNext, K::StoryBack, K::Language};
+      exhibit_.press({kinds[next() % 8], std::size_t(next() % 4)});
+    }
+    ctx.inputEvents = &events_;
+    sample(ctx);
+  }
+
+  std::vector<SoakSample> samples;
+  std::size_t scriptEndSample = 0;  // the first sample after every combination was pressed
+  std::vector<double> frameMs;
+
+ private:
+  void sample(const engine::DesktopContext& ctx) {
+    if (ctx.frame % 20 != 0) return;
+    SoakSample x{clock_.now(), residentKib(), openFiles(), 0, ""};
+    x.glKinds = glNamesByKind(x.glNames);
+    samples.push_back(x);
+  }
+  std::uint32_t next() { return (seed_ = seed_ * 1664525u + 1013904223u) >> 8; }
+  ui::ManualExhibitClock& clock_;
+  ui::ExhibitExtension& exhibit_;
+  double end_;
+  std::uint32_t seed_ = 2718;
+  bool present_ = false;
+  double leaves_ = 0;
+  std::vector<engine::InputEvent> events_;
+  std::vector<ui::VisitorAction> script_;
+  std::size_t scriptAt_ = 0;
+};
+
+double medianOf(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+// Simulated hours from VVRT_EXHIBIT_SOAK_HOURS (the 8-hour run, by hand: docs/exhibit.md);
+// without it a quarter of an hour (CI), less in the sanitizer build.
+double soakHours() {
+  if (const char* h = std::getenv("VVRT_EXHIBIT_SOAK_HOURS"); h && *h) return std::max(0.05, std::atof(h));
+  return 0.25 / double(VVRT_TEST_TIME_SCALE);
+}
+
+TEST_F(ExhibitWindow, SoakHoursOfVisitorsHoldMemoryGlObjectsFilesAndFrameTime) {
+  const fs::path dir = outputDir() / "soak";
+  fs::create_directories(dir);
+  write(dir / "sphere.json", R"({"version": 1, "volume": {"source": "builtin:sphere", "dims": [24, 24, 24]},
+    "transfer_function": {"preset": "sphere"}, "camera": {"eye": [1.5, 1, 1.8], "target": [0, 0, 0], "up": [0, 1, 0]}})");
+  write(dir / "shells.json", R"({"version": 1, "volume": {"source": "builtin:shells", "dims": [24, 24, 24]},
+    "camera": {"eye": [0, 1, 2.2], "target": [0, 0, 0], "up": [0, 1, 0]}})");
+  const nlohmann::json tour = {{{"seconds", 6}, {"caption", "bucky.tour.look"}},
+                               {{"seconds", 6}, {"cut", "front"}, {"compositing", "maximum"}},
+                               {{"seconds", 6}, {"rays", true}, {"transfer_function", "preset:shells"}}};
+  const nlohmann::json story = {{{"text", "brain.story.1"}},
+                                {{"text", "brain.story.2"}, {"rays", true}},
+                                {{"text", "brain.story.3"}, {"cut", "top"}, {"compositing", "first"}}};
+  const nlohmann::json config = {
+      {"strings", std::string(VVRT_SOURCE_DIR) + "/assets/exhibit/strings"},
+      {"languages", {"en", "de"}},
+      {"timeouts",
+       {{"idle_seconds", 20}, {"fade_seconds", 1.5}, {"countdown_seconds", 8}, {"session_limit_seconds", 120}}},
+      {"datasets",
+       {{{"id", "sphere"}, {"scene", "sphere.json"}, {"title", "bucky.title"}, {"tour", tour}, {"story", story}},
+        {{"id", "shells"}, {"scene", "shells.json"}, {"title", "gm.title"}, {"tour", tour}, {"story", story}}}}};
+  write(dir / "exhibit.json", config.dump(1));
+  const ui::ExhibitConfig cfg = ui::loadExhibitConfig((dir / "exhibit.json").string());
+  ui::ManualExhibitClock clock;
+  ui::ExhibitOptions eo;
+  eo.config = &cfg;
+  for (const ui::ExhibitDataset& d : cfg.datasets) {
+    ui::ExhibitShownDataset shown;
+    shown.config = &d;
+    shown.scene = loadScene(d.scene);
+    shown.volume = std::make_shared<const Volume>(loadSceneVolume(shown.scene.volume));
+    shown.camera = shown.scene.camera;
+    eo.datasets.push_back(std::move(shown));
+  }
+  eo.strings = ui::ExhibitStrings::load(cfg.stringsDir, cfg.languages);
+  eo.clock = &clock;
+  eo.kiosk = false;
+  int sessionsEnded = 0;
+  eo.onEvent = [&](const ui::ExhibitEvent& e) { sessionsEnded += e.kind == ui::ExhibitEvent::Kind::SessionEnded; };
+  const Scene first = eo.datasets.front().scene;
+  const std::shared_ptr<const Volume> volume = eo.datasets.front().volume;
+  ui::ExhibitExtension exhibit(std::move(eo));
+  const double hours = soakHours();
+  SyntheticVisitors visitors(clock, exhibit, hours * 3600.0, cfg.datasets.size());
+  engine::DesktopOptions options;
+  options.windowSize = {160, 90};
+  options.qualityStartLevel = int(engine::QualityController::ladder().size()) - 1;
+  const auto start = std::chrono::steady_clock::now();
+  const engine::DesktopResult r = engine::runDesktop(first, volume, options, {&visitors, &exhibit});
+  const double wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  ASSERT_TRUE(r.opened) << r.error;
+  const std::vector<SoakSample>& s = visitors.samples;
+  ASSERT_GE(s.size(), 10u);
+  // Warm-up: every combination pressed, then a fifth of the rest (every tour step drawn too).
+  const std::size_t warm = visitors.scriptEndSample + (s.size() - visitors.scriptEndSample) / 5;
+  long rssWarm = 0;
+  int filesWarm = 0, glWarm = 0;
+  for (std::size_t i = 0; i <= warm; ++i) {
+    rssWarm = std::max(rssWarm, s[i].rssKib);
+    filesWarm = std::max(filesWarm, s[i].files);
+    glWarm = std::max(glWarm, s[i].glNames);
+  }
+  long rssMax = 0;
+  int filesMax = 0, glMax = 0;
+  for (std::size_t i = warm + 1; i < s.size(); ++i) {
+    rssMax = std::max(rssMax, s[i].rssKib);
+    filesMax = std::max(filesMax, s[i].files);
+    glMax = std::max(glMax, s[i].glNames);
+  }
+  const std::vector<double>& ms = visitors.frameMs;
+  const std::size_t q = ms.size() / 4;
+  const double early = medianOf({ms.begin() + std::ptrdiff_t(q), ms.begin() + std::ptrdiff_t(2 * q)});
+  const double late = medianOf({ms.end() - std::ptrdiff_t(q), ms.end()});
+  std::printf(
+      "soak: %.2f h simulated in %d frames, %.1f s wall; %d sessions, %d ended; RSS %ld KiB after warm-up, "
+      "at most %ld after (%+.2f %%); open files %d / %d; GL names %d / %d; frame median %.2f ms early, %.2f ms "
+      "late\n",
+      hours, r.framesRendered, wallSeconds, exhibit.counters().sessions, sessionsEnded, rssWarm, rssMax,
+      100.0 * double(rssMax - rssWarm) / double(rssWarm), filesWarm, filesMax, glWarm, glMax, early, late);
+  {
+    std::ofstream csv(outputDir() / "soak.csv");
+    csv << "simulated_s,rss_kib,open_files,gl_names\n";
+    for (const SoakSample& x : s)
+      csv << x.simulatedSeconds << "," << x.rssKib << "," << x.files << "," << x.glNames << "\n";
+  }
+  EXPECT_GE(exhibit.counters().sessions, int(hours * 10)) << "the visitors came";
+  EXPECT_GE(sessionsEnded, exhibit.counters().sessions - 1) << "every session ended (the last may still run)";
+  EXPECT_GT(exhibit.counters().limitEnds, 0);
+  EXPECT_GT(exhibit.counters().idleTimeouts, 0);
+  EXPECT_LE(double(rssMax), 1.05 * double(rssWarm)) << "RSS grew by more than 5 % after the warm-up";
+  EXPECT_LE(filesMax, filesWarm) << "open files grew";
+  EXPECT_LE(glMax, glWarm) << "GL names grew: after the warm-up " << s[warm].glKinds << "; at the end "
+                           << s.back().glKinds;
+  EXPECT_GT(glWarm, 0) << "the GL count sees the renderer's objects";
+  // Stable: the late frames no slower than twice the early ones (and 5 ms of other load).
+  EXPECT_LE(late, 2.0 * early + 5.0);
+}
+
+// ---- The crash and its restart ------------------------------------------------------------------
+
+// The unit's [Service] value of `key` (the first), or "".
+std::string unitValue(const std::string& unit, const std::string& key) {
+  std::istringstream in(unit);
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind(key + "=", 0) == 0) return line.substr(key.size() + 1);
+  return "";
+}
+
+std::vector<std::string> splitWords(const std::string& s) {
+  std::istringstream in(s);
+  std::vector<std::string> words;
+  for (std::string w; in >> w;) words.push_back(w);
+  return words;
+}
+
+pid_t spawn(const std::vector<std::string>& argv) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::vector<char*> args;
+    for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    execv(args[0], args.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+// The day's counters, or null while the file is not there (or half written: it is replaced
+// atomically, so not that).
+nlohmann::json countersIn(const fs::path& dir) {
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().filename().string().rfind("exhibit-", 0) == 0 && e.path().extension() == ".json") {
+      std::ifstream in(e.path());
+      return nlohmann::json::parse(in, nullptr, false);
+    }
+  return nullptr;
+}
+
+bool waitFor(const std::function<bool()>& done, double seconds) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < until) {
+    if (done()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return done();
+}
+
+TEST_F(ExhibitWindow, ACrashIsRestartedAsTheUnitSaysAndTheCountersCountTheRestart) {
+  std::ifstream unitFile(std::string(VVRT_SOURCE_DIR) + "/packaging/exhibit/vvrt-exhibit.service");
+  const std::string unit((std::istreambuf_iterator<char>(unitFile)), std::istreambuf_iterator<char>());
+  ASSERT_EQ(unitValue(unit, "Restart"), "always");
+  ASSERT_EQ(unitValue(unit, "StartLimitIntervalSec"), "0");
+  ASSERT_FALSE(unitValue(unit, "RestartSec").empty());
+  // The unit's ExecStart with its placeholders filled in as the install script and systemd do.
+  const fs::path home = outputDir() / "crash_home";
+  fs::remove_all(home);
+  fs::create_directories(home);
+  const fs::path config = makeExhibit();
+  std::string exec = unitValue(unit, "ExecStart");
+  for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
+           {"@VVRT@", std::string(VVRT_BINARY_DIR) + "/vvrt"}, {"@CONFIG@", config.string()}, {"%h", home.string()}})
+    for (std::size_t at; (at = exec.find(from)) != std::string::npos;) exec.replace(at, from.size(), to);
+  std::vector<std::string> argv = splitWords(exec);
+  argv.insert(argv.end(), {"--window", "160x90"});  // the unit's full screen, small for the test
+  const fs::path state = home / ".local/state/vvrt-exhibit";
+  // The tiny supervisor: start; once it runs (its counters are written), SIGSEGV it; it died,
+  // so Restart=always starts it again (RestartSec shortened to nothing here).
+  pid_t pid = spawn(argv);
+  ASSERT_GT(pid, 0);
+  const bool running = waitFor(
+      [&] {
+        if (!fs::exists(state)) return false;
+        const nlohmann::json c = countersIn(state);
+        return c.is_object() && c.value("starts", 0) == 1;
+      },
+      60.0 * VVRT_TEST_TIME_SCALE);
+  kill(pid, SIGSEGV);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(running) << "the first start wrote no counters";
+  // A signal's death (ASan's handler exits non-zero instead): either is a crash to systemd.
+  EXPECT_TRUE((WIFSIGNALED(status) && WTERMSIG(status) == SIGSEGV) || (WIFEXITED(status) && WEXITSTATUS(status) != 0))
+      << status;
+  std::vector<std::string> again = argv;
+  again.insert(again.end(), {"--frames", "2"});
+  pid = spawn(again);
+  waitpid(pid, &status, 0);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
+  const nlohmann::json c = countersIn(state);
+  ASSERT_TRUE(c.is_object());
+  EXPECT_EQ(c["starts"], 2);
+  EXPECT_EQ(c["restarts"], 1);
+  std::ifstream log(state / "exhibit.log");
+  const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("2 frames"), std::string::npos) << text;
 }
 
 }  // namespace
