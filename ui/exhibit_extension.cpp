@@ -346,6 +346,15 @@ void ExhibitExtension::beginFrame(engine::DesktopContext& ctx) {
   handleEvents(ctx);  // the buttons' own (the operator's menu)
 }
 
+void ExhibitExtension::endFrame(engine::DesktopContext& ctx) {
+  // Constrained interaction: a visitor's drag, wheel or pan cannot take the object out of view;
+  // what went past the limits this frame is pulled back before the next.
+  if (session_->mode() != ExhibitMode::Visitor || ctx.orbit.flying()) return;
+  const Camera now = ctx.orbit.camera();
+  const Camera held = limitVisitorCamera(now, options_.datasets[current_].camera);
+  if (held.eye != now.eye || held.target != now.target) ctx.orbit.setCamera(held);
+}
+
 bool ExhibitExtension::drawScene(engine::DesktopContext& ctx, const engine::RenderTarget& target) {
   // The object, and the virtual camera's rays only when the tour or the visitor asks for them.
   ctx.scene.draw(ctx.renderer, ctx.views, target, ctx.frameInput(rays_), false);

@@ -76,6 +76,7 @@ class ExhibitExtension final : public engine::DesktopExtension {
 
   void attach(engine::DesktopContext& ctx) override;
   void beginFrame(engine::DesktopContext& ctx) override;
+  void endFrame(engine::DesktopContext& ctx) override;
   bool capturesMouse() const override { return capturesMouse_; }
   bool capturesKeyboard() const override { return true; }  // no window shortcut, no Esc
   bool drawScene(engine::DesktopContext& ctx, const engine::RenderTarget& target) override;

@@ -458,6 +458,36 @@ TEST(ExhibitTour, StepsFollowEachOtherAcrossDatasetsAndLoop) {
   EXPECT_EQ(tour.at(-5).dataset, 0u);
 }
 
+TEST(ExhibitTour, AVisitorsViewIsHeldWithinTheLimitsAboutTheStartingView) {
+  Camera start;
+  start.eye = {0, 0, 2};
+  start.target = {0, 0, 0};
+  start.up = {0, 1, 0};
+  // Within the limits: unchanged.
+  Camera c = touredCamera(start, 120, 30);
+  Camera held = limitVisitorCamera(c, start);
+  EXPECT_NEAR(glm::length(held.eye - c.eye), 0.0f, 1e-5f);
+  // Zoomed through the object and far away: held at 0.5 and 1.6 of the start's distance.
+  c = start;
+  c.eye = {0, 0, 0.1f};
+  EXPECT_NEAR(glm::length(limitVisitorCamera(c, start).eye), 1.0f, 1e-5f);
+  c.eye = {0, 0, 50};
+  EXPECT_NEAR(glm::length(limitVisitorCamera(c, start).eye), 3.2f, 1e-4f);
+  // Over the top: held at 75° of elevation, the same way round.
+  c.eye = {0, 2, 0.01f};
+  held = limitVisitorCamera(c, start);
+  const glm::vec3 d = glm::normalize(held.eye - held.target);
+  EXPECT_NEAR(glm::degrees(std::asin(d.y)), 75.0f, 0.01f);
+  EXPECT_GT(d.z, 0.0f);
+  // Panned away: the target comes back to 0.35 of the distance from the start's.
+  c = start;
+  c.target = {5, 0, 0};
+  c.eye = {5, 0, 2};
+  held = limitVisitorCamera(c, start);
+  EXPECT_NEAR(glm::length(held.target - start.target), 0.7f, 1e-5f);
+  EXPECT_NEAR(glm::length(held.eye - held.target), 2.0f, 1e-5f);
+}
+
 TEST(ExhibitTour, TheCameraTurnsAboutItsTargetAtTheSameDistance) {
   Camera c;
   c.eye = {2, 0, 0};

@@ -60,4 +60,42 @@ Camera touredCamera(const Camera& start, double turnDegrees, double riseDegrees)
   return c;
 }
 
+Camera limitVisitorCamera(const Camera& c, const Camera& start, const VisitorOrbitLimits& limits) {
+  const float startDistance = glm::length(start.eye - start.target);
+  if (!(startDistance > 0)) return c;
+  Camera out = c;
+  bool changed = false;
+  const glm::vec3 up = glm::length(start.up) > 0 ? glm::normalize(start.up) : glm::vec3(0, 1, 0);
+  // The target: within panRadius of the start's.
+  const glm::vec3 moved = c.target - start.target;
+  const float pan = glm::length(moved), maxPan = limits.panRadius * startDistance;
+  if (pan > maxPan) {
+    out.target = start.target + moved * (maxPan / pan);
+    changed = true;
+  }
+  // The eye: the same direction from the (limited) target, at an allowed distance and elevation.
+  glm::vec3 offset = c.eye - c.target;
+  float distance = glm::length(offset);
+  if (!(distance > 0)) {
+    offset = start.eye - start.target;
+    distance = startDistance;
+    changed = true;
+  }
+  glm::vec3 dir = offset / distance;
+  const float maxElevation = glm::radians(limits.maxElevationDegrees);
+  const float elevation = std::asin(std::clamp(glm::dot(dir, up), -1.0f, 1.0f));
+  if (std::fabs(elevation) > maxElevation) {
+    glm::vec3 flat = dir - glm::dot(dir, up) * up;
+    if (glm::length(flat) < 1e-6f) flat = start.eye - start.target - glm::dot(start.eye - start.target, up) * up;
+    flat = glm::length(flat) > 1e-6f ? glm::normalize(flat) : glm::vec3(0, 0, 1);
+    const float e = std::copysign(maxElevation, elevation);
+    dir = std::cos(e) * flat + std::sin(e) * up;
+    changed = true;
+  }
+  const float held = std::clamp(distance, limits.nearest * startDistance, limits.farthest * startDistance);
+  changed = changed || held != distance;
+  if (changed) out.eye = out.target + dir * held;
+  return out;
+}
+
 }  // namespace vvrt::ui

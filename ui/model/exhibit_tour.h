@@ -42,4 +42,18 @@ class ExhibitTour {
 // `riseDegrees` towards the up axis (held short of it).
 Camera touredCamera(const Camera& start, double turnDegrees, double riseDegrees);
 
+// How far a visitor may take the view from the dataset's starting one (constrained interaction:
+// the object stays the focus, a drag cannot lose it). Distances are fractions of the start's
+// eye-to-target distance.
+struct VisitorOrbitLimits {
+  float nearest = 0.5f, farthest = 1.6f;  // the eye's distance to the target
+  float panRadius = 0.35f;                // how far the target may move from the start's
+  float maxElevationDegrees = 75.0f;      // above or below the horizontal through the target
+};
+
+// `c` moved back within the limits about `start` (unchanged when it is within them): the target
+// pulled towards the start's, then the eye onto the allowed distance and elevation, looking the
+// same way round.
+Camera limitVisitorCamera(const Camera& c, const Camera& start, const VisitorOrbitLimits& limits = {});
+
 }  // namespace vvrt::ui
