@@ -37,6 +37,7 @@
 #include "vvrt/tests/app/cli_capture.h"
 #include "vvrt/tests/support/display_test.h"
 #include "vvrt/tests/support/lsan_mesa.h"
+#include "vvrt/tests/support/scoped_env.h"
 #include "vvrt/tests/support/test_output.h"
 #include "vvrt/ui/exhibit_extension.h"
 
@@ -450,6 +451,11 @@ TEST_F(ExhibitWindow, ACrashIsRestartedAsTheUnitSaysAndTheCountersCountTheRestar
   std::vector<std::string> argv = splitWords(exec);
   argv.insert(argv.end(), {"--window", "160x90"});  // the unit's full screen, small for the test
   const fs::path state = home / ".local/state/vvrt-exhibit";
+#if defined(VVRT_TEST_HAS_ASAN)
+  // The sanitizer build's vvrt: Mesa's leaks at its exit are not this test's (the in-process
+  // window tests suppress them); its exit code must say how it ended.
+  const test::ScopedEnv noLeakCheck("ASAN_OPTIONS", "detect_leaks=0");
+#endif
   // The tiny supervisor: start; once it runs (its counters are written), SIGSEGV it; it died,
   // so Restart=always starts it again (RestartSec shortened to nothing here).
   pid_t pid = spawn(argv);
