@@ -1,14 +1,19 @@
-// DICOM series through GDCM: a folder of single-frame slices (CT, MR, the files a scanner
-// writes), or one file of it, becomes one volume. GDCM parses the files and decodes the pixel
-// data (uncompressed, JPEG, JPEG-LS, JPEG 2000, RLE); the series logic is here, as ParaView and
-// 3D Slicer users expect it (docs/formats.md):
+// DICOM series: a folder of slices (CT, MR, the files a scanner writes), one file of it, or a
+// multi-frame file (enhanced CT/MR, or frames at a Spacing Between Slices), becomes one volume.
+// The header is read by the loader's own bounded element walk (volume_io_dicom_walk.h); GDCM's
+// codecs decode compressed pixel data only (RLE, JPEG, JPEG-LS, JPEG 2000), handed the fragments
+// of a file the walk accepted: no library parses a header (GDCM's parser asserted, aborting vvrt,
+// on one fuzzed header after another). The series logic is here, as ParaView and 3D Slicer
+// users expect it (docs/formats.md):
 //  - the files of a folder are grouped by Series Instance UID; a folder with several series
 //    lists them and VolumeLayoutHints::series (--series UID) picks one; a file named picks its
 //    own series.
-//  - slices are ordered by their Image Position (Patient) along the slice normal (the cross
-//    product of Image Orientation (Patient)'s row and column directions), not by file name or
-//    Instance Number; the spacing between slices comes from those positions (the Slice
-//    Thickness is not the spacing), in-plane spacing from Pixel Spacing.
+//  - slices (the frames of every file) are ordered by their Image Position (Patient) along the
+//    slice normal (the cross product of Image Orientation (Patient)'s row and column
+//    directions), not by file name or Instance Number; the spacing between slices comes from
+//    those positions (the Slice Thickness is not the spacing), in-plane spacing from Pixel
+//    Spacing. A multi-frame file's frames take them from the per-frame and shared functional
+//    groups, else from the file's position stepped by Spacing Between Slices.
 //  - a gap of more than 1.5 times the usual step is "missing slices", steps that differ by more
 //    than 1 % are "irregular spacing", slices whose positions drift sideways by half a pixel or
 //    more over the stack are "gantry tilt", two slices at one position are "duplicates": each a
@@ -24,41 +29,48 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <istream>
 #include <limits>
 #include <map>
-#include <memory>
 #include <mutex>
-#include <set>
-#include <streambuf>
 #include <string>
+#include <utility>
 #include <vector>
 
-#include <gdcmDataSet.h>
-#include <gdcmFile.h>
+#include <gdcmDataElement.h>
+#include <gdcmFragment.h>
 #include <gdcmImage.h>
-#include <gdcmImageReader.h>
-#include <gdcmReader.h>
+#include <gdcmPhotometricInterpretation.h>
+#include <gdcmPixelFormat.h>
+#include <gdcmSequenceOfFragments.h>
 #include <gdcmTag.h>
 #include <gdcmTrace.h>
 #include <gdcmTransferSyntax.h>
+#include <gdcmVR.h>
 
 #include "volume_io_common.h"
+#include "volume_io_dicom_walk.h"
 #include "vvrt/raycast/error.h"
 
 namespace vvrt::io {
 
 namespace {
 
+using dicom::ElementWalk;
+using dicom::tag;
+using dicom::WalkedElement;
+using dicom::WalkedItem;
+
 constexpr std::size_t kMaxFolderFiles = 100000;           // more than any series has slices
 constexpr std::uint64_t kMaxDicomFileBytes = 1ull << 31;  // one slice, even uncompressed float 16384²
 constexpr int kMaxSide = 1 << 14;                         // rows or columns of one slice
+constexpr int kMaxFrames = 1 << 16;                       // frames of one file, as a TIFF stack's pages
+constexpr std::size_t kMaxSlices = 1u << 18;              // slices (frames) a folder's headers may describe
 // A compressed slice decodes to at most this many times its encoded bytes (plus 1 MiB): JPEG-LS
 // and RLE reach a few hundred to one on flat images; a claim beyond that is a broken header,
 // refused before the decoder allocates.
 constexpr std::uint64_t kMaxDecodeRatio = 4096;
 
-// GDCM reports parse problems on stderr through gdcm::Trace; ours are the messages.
+// GDCM's codecs report problems on stderr through gdcm::Trace; ours are the messages.
 void quietGdcm() {
   static std::once_flag once;
   std::call_once(once, [] {
@@ -68,68 +80,11 @@ void quietGdcm() {
   });
 }
 
-// A read-only std::streambuf over bytes in memory (GDCM reads from a std::istream, and seeks).
-class MemoryBuffer : public std::streambuf {
- public:
-  explicit MemoryBuffer(const std::string& bytes) {
-    char* begin = const_cast<char*>(bytes.data());
-    setg(begin, begin, begin + bytes.size());
-  }
-
- protected:
-  pos_type seekoff(off_type off, std::ios_base::seekdir dir, std::ios_base::openmode) override {
-    const off_type size = egptr() - eback();
-    off_type base = 0;
-    if (dir == std::ios_base::cur) base = gptr() - eback();
-    else if (dir == std::ios_base::end) base = size;
-    const off_type target = base + off;
-    if (target < 0 || target > size) return pos_type(off_type(-1));
-    setg(eback(), eback() + target, egptr());
-    return pos_type(target);
-  }
-  pos_type seekpos(pos_type pos, std::ios_base::openmode mode) override {
-    return seekoff(off_type(pos), std::ios_base::beg, mode);
-  }
-};
-
-// A file's bytes and an istream over them for GDCM.
-struct DicomBytes {
-  std::string bytes;
-  MemoryBuffer buffer;
-  std::istream stream;
-  explicit DicomBytes(std::string b) : bytes(std::move(b)), buffer(bytes), stream(&buffer) {}
-};
-
 std::string fileName(const std::string& path) { return std::filesystem::path(path).filename().string(); }
 
-// The value of a string element (trailing spaces and NULs, DICOM's padding, removed).
-std::string text(const gdcm::DataSet& ds, std::uint16_t group, std::uint16_t element) {
-  const gdcm::Tag tag(group, element);
-  if (!ds.FindDataElement(tag)) return {};
-  const gdcm::ByteValue* value = ds.GetDataElement(tag).GetByteValue();
-  if (value == nullptr || value->GetPointer() == nullptr) return {};
-  std::string s(value->GetPointer(), value->GetLength());
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\0')) s.pop_back();
-  std::size_t start = 0;
-  while (start < s.size() && s[start] == ' ') ++start;
-  return s.substr(start);
-}
-
-// A US element (little endian: big-endian files are refused before this is asked).
-std::optional<int> unsignedShort(const gdcm::DataSet& ds, std::uint16_t group, std::uint16_t element) {
-  const gdcm::Tag tag(group, element);
-  if (!ds.FindDataElement(tag)) return std::nullopt;
-  const gdcm::ByteValue* value = ds.GetDataElement(tag).GetByteValue();
-  if (value == nullptr || value->GetPointer() == nullptr || value->GetLength() < 2) return std::nullopt;
-  const auto* b = reinterpret_cast<const unsigned char*>(value->GetPointer());
-  return int(b[0]) | (int(b[1]) << 8);
-}
-
-// A DS or IS element: backslash-separated decimals. Empty when absent; a value that is no
-// finite number fails naming the attribute.
-std::vector<double> decimals(const gdcm::DataSet& ds, std::uint16_t group, std::uint16_t element, const char* what,
-                             const std::string& where) {
-  const std::string s = text(ds, group, element);
+// A DS or IS value: backslash-separated decimals. Empty when absent; a value that is no finite
+// number fails naming the attribute.
+std::vector<double> decimals(const std::string& s, const char* what, const std::string& where) {
   std::vector<double> out;
   if (s.empty()) return out;
   std::size_t pos = 0;
@@ -154,272 +109,20 @@ std::vector<double> decimals(const gdcm::DataSet& ds, std::uint16_t group, std::
 
 glm::dvec3 cross(const glm::dvec3& a, const glm::dvec3& b) { return glm::cross(a, b); }
 
-// GDCM trusts element lengths: a 4 GiB length in a 300-byte file makes it allocate and zero
-// the 4 GiB (and, when the read then fails, try again under other transfer syntaxes), which
-// took over 30 s in a test. So before GDCM sees a file, its element structure is walked here
-// (Part 5 §7: the meta group in explicit VR little endian, the rest as its transfer syntax
-// says; sequences and encapsulated pixel data of undefined length item by item) and any length
-// beyond the end of the file, or nesting deeper than any real file has, is refused.
-class ElementWalker {
- public:
-  ElementWalker(const std::string& bytes, const std::string& path) : b_(bytes), path_(path) {}
-
-  // Throws VolumeError naming the file for a length or nesting it cannot hold.
-  void walk() {
-    std::size_t pos = 0;
-    if (b_.size() >= 132 && std::memcmp(b_.data() + 128, "DICM", 4) == 0) pos = 132;
-    bool explicitVr = true;
-    std::string syntax;
-    // The meta group (0002,xxxx): explicit VR little endian.
-    while (pos + 8 <= b_.size() && u16(pos) == 0x0002) {
-      const std::size_t start = pos;
-      const std::uint16_t element = u16(pos + 2);
-      const std::uint64_t length = header(pos, true);
-      if (length == kUndefined) fail(path_, "a meta header element has an undefined length");
-      need(pos, length, start);
-      if (element == 0x0010) syntax = std::string(b_.data() + pos, std::size_t(length));
-      pos += std::size_t(length);
-    }
-    // A few bytes that cannot be an element: cut off. (GDCM asserts, and so aborts the program,
-    // on a meta header that ends inside an element: found by fuzz_dicom.)
-    if (pos < b_.size() && pos + 8 > b_.size()) cutOff(pos);
-    // Nothing after the preamble or the meta header: GDCM asserts (aborts the program) on such a
-    // file, in its meta header reader or at the end of the stream (found by fuzz_dicom).
-    if (pos > 0 && pos >= b_.size())
-      fail(path_,
-           std::string("holds no data set: the file ends after its ") + (pos > 132 ? "meta header" : "preamble"));
-    while (!syntax.empty() && (syntax.back() == '\0' || syntax.back() == ' ')) syntax.pop_back();
-    syntax_ = syntax;
-    if (syntax == "1.2.840.10008.1.2") explicitVr = false;
-    else if (syntax == "1.2.840.10008.1.2.1.99")
-      fail(path_, "uses the Deflated Explicit VR Little Endian transfer syntax, which is not supported");
-    else if (syntax.empty() && pos + 6 <= b_.size()) {
-      // No meta header: guess as GDCM does, from whether a VR follows the first tag.
-      explicitVr = std::isupper(static_cast<unsigned char>(b_[pos + 4])) &&
-                   std::isupper(static_cast<unsigned char>(b_[pos + 5]));
-    }
-    explicit_ = explicitVr;
-    dataset(pos, b_.size(), 0);
-  }
-
- private:
-  static constexpr std::uint64_t kUndefined = 0xffffffffu;
-
-  std::uint16_t u16(std::size_t at) const {
-    return std::uint16_t(static_cast<unsigned char>(b_[at]) | (static_cast<unsigned char>(b_[at + 1]) << 8));
-  }
-  static std::string hex4(std::uint16_t v) {
-    char text[8];
-    std::snprintf(text, sizeof text, "%04X", v);
-    return text;
-  }
-  std::uint32_t u32(std::size_t at) const { return std::uint32_t(u16(at)) | (std::uint32_t(u16(at + 2)) << 16); }
-
-  void need(std::size_t pos, std::uint64_t length, std::size_t elementStart) const {
-    if (length > b_.size() - pos) {
-      char tag[16];
-      std::snprintf(tag, sizeof tag, "(%04X,%04X)", u16(elementStart), u16(elementStart + 2));
-      fail(path_, std::string("truncated or corrupt: element ") + tag + " claims " + std::to_string(length) +
-                      " bytes at byte " + std::to_string(pos) + ", the file has " + std::to_string(b_.size() - pos) +
-                      " left");
-    }
-  }
-
-  // Reads an element header at pos (advanced past it); returns its value length.
-  std::uint64_t header(std::size_t& pos, bool explicitVr) const {
-    if (pos + 8 > b_.size()) fail(path_, "truncated: an element header is cut off at byte " + std::to_string(pos));
-    const std::uint16_t group = u16(pos);
-    if (group == 0xfffe || !explicitVr) {  // items and delimiters have no VR
-      const std::uint32_t length = u32(pos + 4);
-      pos += 8;
-      return length;
-    }
-    const char vr[2] = {b_[pos + 4], b_[pos + 5]};
-    // A VR that is none of Part 5's: GDCM would give up on the declared transfer syntax and
-    // parse the file again under others, where any four bytes can become a 4 GiB length (a
-    // fuzzed "LS" for "CS" cost 8 s and gigabytes). Said here instead.
-    static const char* const kAll[] = {"AE", "AS", "AT", "CS", "DA", "DS", "DT", "FD", "FL", "IS", "LO", "LT",
-                                       "OB", "OD", "OF", "OL", "OV", "OW", "PN", "SH", "SL", "SQ", "SS", "ST",
-                                       "SV", "TM", "UC", "UI", "UL", "UN", "UR", "US", "UT", "UV"};
-    if (!std::any_of(std::begin(kAll), std::end(kAll), [&](const char* v) { return v[0] == vr[0] && v[1] == vr[1]; })) {
-      char tag[16];
-      std::snprintf(tag, sizeof tag, "(%04X,%04X)", group, u16(pos + 2));
-      fail(path_, std::string("corrupt: element ") + tag + " at byte " + std::to_string(pos) + " has the VR " +
-                      excerpt(std::string_view(vr, 2)) + ", which DICOM does not define");
-    }
-    static const char* const kLong[] = {"OB", "OD", "OF", "OL", "OV", "OW", "SQ", "SV", "UC", "UN", "UR", "UT", "UV"};
-    const bool isLong =
-        std::any_of(std::begin(kLong), std::end(kLong), [&](const char* v) { return v[0] == vr[0] && v[1] == vr[1]; });
-    if (isLong) {
-      if (pos + 12 > b_.size()) fail(path_, "truncated: an element header is cut off at byte " + std::to_string(pos));
-      const std::uint32_t length = u32(pos + 8);
-      pos += 12;
-      return length;
-    }
-    const std::uint16_t length = u16(pos + 6);
-    pos += 8;
-    return length;
-  }
-
-  // Elements from pos up to end (a dataset or an item of defined length) or up to an item
-  // delimiter.
-  std::size_t dataset(std::size_t pos, std::size_t end, int depth) {
-    if (depth > 16) fail(path_, "nests sequences deeper than 16 levels");
-    while (pos + 8 <= end) {
-      const std::size_t start = pos;
-      const std::uint16_t group = u16(pos), element = u16(pos + 2);
-      // UN of undefined length holds its items in implicit VR (Part 5 §6.2.2), whatever the
-      // file's transfer syntax.
-      const bool unknown = explicit_ && group != 0xfffe && b_[pos + 4] == 'U' && b_[pos + 5] == 'N';
-      const char vr0 = b_[pos + 4], vr1 = b_[pos + 5];
-      const std::uint64_t length = header(pos, explicit_);
-      if (group == 0xfffe && element == 0xe00d) return pos;  // item delimiter
-      if (group == 0xfffe)
-        fail(path_,
-             "corrupt: an item tag (FFFE," + hex4(element) + ") outside a sequence at byte " + std::to_string(start));
-      const bool pixels = depth == 0 && group == 0x7fe0 && element == 0x0010;
-      if (explicit_ && depth == 0 && group == 0x0028) imagePixelVr(element, vr0, vr1, start);
-      if (length == kUndefined && explicit_ && group != 0xfffe) {
-        // Part 5 §7.1.2: undefined length only for SQ, UN and encapsulated Pixel Data (OB/OW).
-        // GDCM asserts (aborts the program) on any other, e.g. an OB of undefined length under
-        // a mutated tag (found by fuzz_dicom).
-        const bool sq = vr0 == 'S' && vr1 == 'Q';
-        const bool encapsulated = group == 0x7fe0 && element == 0x0010 && vr0 == 'O' && (vr1 == 'B' || vr1 == 'W');
-        if (!sq && !unknown && !encapsulated) {
-          char tag[16];
-          std::snprintf(tag, sizeof tag, "(%04X,%04X)", group, element);
-          fail(path_, std::string("corrupt: element ") + tag + " at byte " + std::to_string(start) + " (VR " +
-                          excerpt(std::string_view(b_.data() + start + 4, 2)) +
-                          ") has an undefined length, which DICOM allows only for SQ, UN and encapsulated Pixel Data");
-        }
-      }
-      if (length == kUndefined) {
-        const bool wasExplicit = explicit_;
-        if (unknown) explicit_ = false;
-        pos = sequence(pos, depth + 1);  // SQ, UN or encapsulated pixel data
-        explicit_ = wasExplicit;
-        if (pixels) {
-          pixelBytes_ = pos - start;
-          encapsulated_ = true;
-          pixelOffset_ = start + (explicit_ ? 12 : 8);  // the first item (the offset table)
-        }
-        continue;
-      }
-      need(pos, length, start);
-      if (pixels) {
-        pixelBytes_ = length;
-        pixelOffset_ = pos;
-      }
-      pos += std::size_t(length);
-    }
-    if (pos < end) cutOff(pos);
-    return end;
-  }
-
-  // The Image Pixel module's elements GDCM reads as typed attributes while it decodes: GDCM
-  // asserts (aborts) when one has another VR than the dictionary's (a fuzzed Bits Stored).
-  void imagePixelVr(std::uint16_t element, char vr0, char vr1, std::size_t start) const {
-    static const struct {
-      std::uint16_t element;
-      const char* vr;
-    } kImagePixel[] = {{0x0002, "US"}, {0x0004, "CS"}, {0x0006, "US"}, {0x0008, "IS"}, {0x0010, "US"},
-                       {0x0011, "US"}, {0x0030, "DS"}, {0x0100, "US"}, {0x0101, "US"}, {0x0102, "US"},
-                       {0x0103, "US"}, {0x1050, "DS"}, {0x1051, "DS"}, {0x1052, "DS"}, {0x1053, "DS"}};
-    for (const auto& e : kImagePixel) {
-      if (e.element != element || (e.vr[0] == vr0 && e.vr[1] == vr1)) continue;
-      fail(path_, "corrupt: element (0028," + hex4(element) + ") at byte " + std::to_string(start) + " has the VR " +
-                      excerpt(std::string_view(b_.data() + start + 4, 2)) + ", where DICOM says " + e.vr);
-    }
-  }
-
-  [[noreturn]] void cutOff(std::size_t pos) const {
-    fail(path_, "truncated: the file ends " + std::to_string(b_.size() - pos) +
-                    " bytes into an element header at byte " + std::to_string(pos));
-  }
-
-  // Items of an undefined-length sequence (or fragments), up to the sequence delimiter.
-  std::size_t sequence(std::size_t pos, int depth) {
-    if (depth > 16) fail(path_, "nests sequences deeper than 16 levels");
-    while (pos + 8 <= b_.size()) {
-      const std::size_t start = pos;
-      const std::uint16_t group = u16(pos), element = u16(pos + 2);
-      // Only items (FFFE,E000) and the delimiter (FFFE,E0DD): GDCM asserts (aborts) on any other
-      // (FFFE,xxxx) there (found by fuzz_dicom).
-      if (group != 0xfffe || (element != 0xe000 && element != 0xe0dd))
-        fail(path_, "corrupt: a sequence holds something other than items at byte " + std::to_string(pos));
-      const std::uint32_t length = u32(pos + 4);
-      pos += 8;
-      if (element == 0xe0dd) return pos;  // sequence delimiter
-      if (length == kUndefined) {
-        pos = dataset(pos, b_.size(), depth + 1);
-        continue;
-      }
-      need(pos, length, start);
-      pos += length;
-    }
-    // The file ends a few bytes into an item's header: GDCM asserts (aborts) there (fuzz_dicom).
-    if (pos < b_.size()) cutOff(pos);
-    return b_.size();
-  }
-
-  const std::string& b_;
-  const std::string& path_;
-  bool explicit_ = true;
-  std::uint64_t pixelBytes_ = 0;  // the top-level Pixel Data's value length (encapsulated: all of it)
-  std::size_t pixelOffset_ = 0;   // where its value starts (not encapsulated)
-  bool encapsulated_ = false;
-  std::string syntax_;
-
- public:
-  std::size_t pixelOffset() const { return pixelOffset_; }
-
-  // RLE Lossless (PS3.5 Annex G): the first fragment's header must name one segment per byte of
-  // a sample with offsets inside the fragment, in order. GDCM's decoder reads past its buffers
-  // on headers that do not (a SEGV found by fuzz_dicom), so they are refused first.
-  void checkRle(int bytesPerSample) const {
-    if (syntax_ != "1.2.840.10008.1.2.5" || !encapsulated_) return;
-    std::size_t pos = pixelOffset_;
-    const auto item = [&](std::uint32_t& length) {
-      if (pos + 8 > b_.size() || u16(pos) != 0xfffe || u16(pos + 2) != 0xe000)
-        fail(path_, "corrupt RLE pixel data: no fragment at byte " + std::to_string(pos));
-      length = u32(pos + 4);
-      pos += 8;
-      if (length > b_.size() - pos) fail(path_, "corrupt RLE pixel data: a fragment runs past the end of the file");
-    };
-    std::uint32_t length = 0;
-    item(length);  // the basic offset table
-    pos += length;
-    item(length);  // the first frame's first fragment
-    if (length < 64) fail(path_, "corrupt RLE pixel data: the fragment is shorter than the 64-byte RLE header");
-    const std::uint32_t segments = u32(pos);
-    if (segments != std::uint32_t(bytesPerSample))
-      fail(path_, "corrupt RLE pixel data: " + std::to_string(segments) + " segments where " +
-                      std::to_string(bytesPerSample) + "-byte samples need " + std::to_string(bytesPerSample));
-    std::uint32_t previous = 0;
-    for (std::uint32_t i = 0; i < segments; ++i) {
-      const std::uint32_t offset = u32(pos + 4 + 4 * i);
-      if ((i == 0 && offset != 64) || (i > 0 && offset <= previous) || offset >= length)
-        fail(path_, "corrupt RLE pixel data: segment " + std::to_string(i) + " starts at " + std::to_string(offset) +
-                        ", outside its fragment of " + std::to_string(length) + " bytes or out of order");
-      previous = offset;
-    }
-  }
-  std::uint64_t pixelBytes() const { return pixelBytes_; }
-  bool encapsulated() const { return encapsulated_; }
-};
-
-// What one slice's header says.
+// What one slice's header says (one frame of a file: a single-frame file has one).
 struct Slice {
   std::string path;
   std::string seriesUid, seriesDescription, modality;
   int rows = 0, columns = 0;
   int bitsAllocated = 0, bitsStored = 0, highBit = 0, pixelRepresentation = 0, samples = 1;
   std::string photometric;
-  int frames = 1;
+  int frames = 1;  // the file's
+  int frame = 0;   // which of them this is
   bool hasPosition = false;
   glm::dvec3 position{0.0};
   glm::dvec3 row{1, 0, 0}, column{0, 1, 0};
   bool hasOrientation = false;
+  bool placedByLoader = false;   // a multi-frame file without position: stacked along +z, orientation unknown
   glm::dvec2 pixelSpacing{1.0};  // (between columns = x, between rows = y)
   bool hasPixelSpacing = false;
   double sliceThickness = 0.0;
@@ -427,105 +130,129 @@ struct Slice {
   double instance = 0.0;
   double tilt = 0.0;  // Gantry/Detector Tilt, degrees, for the message
   bool encapsulated = false;
-  std::uint64_t pixelBytes = 0;  // what the file's Pixel Data holds (ElementWalker)
+  std::uint64_t pixelBytes = 0;  // what the file's Pixel Data holds (ElementWalk)
   double along = 0.0;            // position along the series normal, set when sorting
 };
 
-// Reads a file's header (up to the pixel data). Returns false with `why` when it is no DICOM
-// image (a DICOMDIR, a text file, a DICOM file without pixels); throws for a DICOM image whose
-// header is broken in a way worth saying.
-bool readSliceHeader(const std::string& path, Slice& s, std::string& why) {
-  quietGdcm();
-  DicomBytes file(readWholeFile(path, path, kMaxDicomFileBytes));
-  const bool magic = file.bytes.size() >= 132 && std::memcmp(file.bytes.data() + 128, "DICM", 4) == 0;
-  ElementWalker walker(file.bytes, path);
-  try {
-    walker.walk();
-  } catch (const VolumeError& e) {
-    if (magic) throw;  // a DICOM file, broken: said as such
-    why = std::string("no DICOM file (") + (std::string(e.what()).substr(path.size() + 2)) + ")";
-    return false;
+// A slice for messages: the file, and the frame of a multi-frame file.
+std::string sliceName(const Slice& s) {
+  return fileName(s.path) + (s.frames > 1 ? " frame " + std::to_string(s.frame + 1) : std::string());
+}
+
+// Where a frame's attribute is: the frame's item of the Per-frame Functional Groups, else the
+// Shared Functional Groups (each: the macro's sequence, its first item), else the top level.
+class FrameAttributes {
+ public:
+  FrameAttributes(const ElementWalk& walk, int frames, const std::string& path) : walk_(walk) {
+    const WalkedItem& top = walk.dataset();
+    if (const WalkedElement* s = top.find(tag(0x5200, 0x9229)); s != nullptr && !s->items.empty())
+      shared_ = &s->items.front();
+    if (const WalkedElement* p = top.find(tag(0x5200, 0x9230)); p != nullptr) {
+      if (p->items.size() != std::size_t(frames)) {
+        fail(path, "its Per-frame Functional Groups Sequence (5200,9230) holds " + std::to_string(p->items.size()) +
+                       " items for " + std::to_string(frames) + " frames");
+      }
+      perFrame_ = &p->items;
+    }
   }
-  gdcm::Reader reader;
-  reader.SetStream(file.stream);
-  const std::set<gdcm::Tag> skip;
-  bool ok = false;
-  try {
-    ok = reader.ReadUpToTag(gdcm::Tag(0x7fe0, 0x0010), skip);
-  } catch (const std::exception& e) {
-    why = std::string("GDCM cannot parse it (") + printable(e.what()) + ")";
-    return false;
-  } catch (...) {
-    why = "GDCM cannot parse it";
-    return false;
+  // The value (as text) for frame i, from the functional group macro `sequence` or the top level.
+  std::string value(int i, dicom::Tag sequence, dicom::Tag attribute) const {
+    return walk_.text(find(i, sequence, attribute, true));
   }
-  if (!ok) {
-    why = "GDCM cannot parse it as DICOM";
-    return false;
+  // Whether the per-frame groups (not the shared ones or the top level) give frame i the value.
+  bool perFrame(int i, dicom::Tag sequence, dicom::Tag attribute) const {
+    return perFrame_ != nullptr && inMacro(&(*perFrame_)[std::size_t(i)], sequence, attribute) != nullptr;
   }
-  const gdcm::File& f = reader.GetFile();
-  const gdcm::DataSet& ds = f.GetDataSet();
-  const gdcm::TransferSyntax& ts = f.GetHeader().GetDataSetTransferSyntax();
-  s.path = path;
-  const auto rows = unsignedShort(ds, 0x0028, 0x0010), columns = unsignedShort(ds, 0x0028, 0x0011);
-  if (!rows || !columns) {
-    why = "holds no image (no Rows / Columns)";
-    return false;
+  const WalkedElement* find(int i, dicom::Tag sequence, dicom::Tag attribute, bool top) const {
+    if (perFrame_ != nullptr) {
+      if (const WalkedElement* e = inMacro(&(*perFrame_)[std::size_t(i)], sequence, attribute)) return e;
+    }
+    if (const WalkedElement* e = inMacro(shared_, sequence, attribute)) return e;
+    return top ? walk_.dataset().find(attribute) : nullptr;
   }
-  if (ts == gdcm::TransferSyntax::ExplicitVRBigEndian) {
-    fail(path,
-         "uses the retired Explicit VR Big Endian transfer syntax, which is not supported (convert it, "
-         "e.g. gdcmconv --raw)");
+
+ private:
+  static const WalkedElement* inMacro(const WalkedItem* group, dicom::Tag sequence, dicom::Tag attribute) {
+    if (group == nullptr) return nullptr;
+    const WalkedElement* s = group->find(sequence);
+    if (s == nullptr || s->items.empty()) return nullptr;
+    return s->items.front().find(attribute);
   }
-  s.encapsulated = ts.IsEncapsulated();
-  s.rows = *rows;
-  s.columns = *columns;
-  s.bitsAllocated = unsignedShort(ds, 0x0028, 0x0100).value_or(0);
-  s.bitsStored = unsignedShort(ds, 0x0028, 0x0101).value_or(s.bitsAllocated);
-  s.highBit = unsignedShort(ds, 0x0028, 0x0102).value_or(s.bitsStored - 1);
-  s.pixelRepresentation = unsignedShort(ds, 0x0028, 0x0103).value_or(0);
-  s.samples = unsignedShort(ds, 0x0028, 0x0002).value_or(1);
-  s.photometric = text(ds, 0x0028, 0x0004);
-  s.seriesUid = text(ds, 0x0020, 0x000e);
-  s.seriesDescription = printable(text(ds, 0x0008, 0x103e));
-  s.modality = printable(text(ds, 0x0008, 0x0060));
-  if (const auto n = decimals(ds, 0x0028, 0x0008, "Number of Frames (0028,0008)", path); !n.empty()) {
-    s.frames = n[0] >= 1.0 && n[0] < 1e9 ? int(n[0]) : 0;
-  }
-  if (const auto p = decimals(ds, 0x0020, 0x0032, "Image Position (Patient) (0020,0032)", path); !p.empty()) {
+  const ElementWalk& walk_;
+  const WalkedItem* shared_ = nullptr;
+  const std::vector<WalkedItem>* perFrame_ = nullptr;
+};
+
+// Position, orientation, pixel spacing, thickness and rescale of one slice from their texts.
+void readPlacement(Slice& s, const std::string& position, const std::string& orientation, const std::string& spacing,
+                   const std::string& thickness, const std::string& slope, const std::string& intercept,
+                   const std::string& path) {
+  if (const auto p = decimals(position, "Image Position (Patient) (0020,0032)", path); !p.empty()) {
     if (p.size() != 3) fail(path, "Image Position (Patient) (0020,0032) must hold 3 numbers");
     s.position = glm::dvec3(p[0], p[1], p[2]);
     s.hasPosition = true;
   }
-  if (const auto o = decimals(ds, 0x0020, 0x0037, "Image Orientation (Patient) (0020,0037)", path); !o.empty()) {
+  if (const auto o = decimals(orientation, "Image Orientation (Patient) (0020,0037)", path); !o.empty()) {
     if (o.size() != 6) fail(path, "Image Orientation (Patient) (0020,0037) must hold 6 numbers");
     const glm::dvec3 r(o[0], o[1], o[2]), c(o[3], o[4], o[5]);
     const double lr = glm::length(r), lc = glm::length(c);
     if (std::abs(lr - 1.0) > 0.01 || std::abs(lc - 1.0) > 0.01 || std::abs(glm::dot(r, c)) > 0.01) {
-      fail(path, "Image Orientation (Patient) (0020,0037) " + excerpt(text(ds, 0x0020, 0x0037), 80) +
+      fail(path, "Image Orientation (Patient) (0020,0037) " + excerpt(orientation, 80) +
                      " is not two perpendicular unit directions");
     }
     s.row = r / lr;
     s.column = c / lc;
     s.hasOrientation = true;
   }
-  if (const auto sp = decimals(ds, 0x0028, 0x0030, "Pixel Spacing (0028,0030)", path); !sp.empty()) {
+  if (const auto sp = decimals(spacing, "Pixel Spacing (0028,0030)", path); !sp.empty()) {
     if (sp.size() != 2 || !(sp[0] > 0.0) || !(sp[1] > 0.0))
-      fail(path, "Pixel Spacing (0028,0030) must hold 2 positive numbers, got " + excerpt(text(ds, 0x0028, 0x0030)));
+      fail(path, "Pixel Spacing (0028,0030) must hold 2 positive numbers, got " + excerpt(spacing));
     s.pixelSpacing = glm::dvec2(sp[1], sp[0]);  // DICOM gives row spacing (y) first
     s.hasPixelSpacing = true;
   }
-  if (const auto t = decimals(ds, 0x0018, 0x0050, "Slice Thickness (0018,0050)", path); !t.empty() && t[0] > 0.0) {
+  if (const auto t = decimals(thickness, "Slice Thickness (0018,0050)", path); !t.empty() && t[0] > 0.0)
     s.sliceThickness = t[0];
-  }
-  if (const auto v = decimals(ds, 0x0028, 0x1053, "Rescale Slope (0028,1053)", path); !v.empty()) {
+  if (const auto v = decimals(slope, "Rescale Slope (0028,1053)", path); !v.empty()) {
     if (v[0] == 0.0) fail(path, "Rescale Slope (0028,1053) is 0: every voxel would have one value");
     s.slope = v[0];
   }
-  if (const auto v = decimals(ds, 0x0028, 0x1052, "Rescale Intercept (0028,1052)", path); !v.empty())
-    s.intercept = v[0];
-  if (const auto v = decimals(ds, 0x0020, 0x0013, "Instance Number (0020,0013)", path); !v.empty()) s.instance = v[0];
-  if (const auto v = decimals(ds, 0x0018, 0x1120, "Gantry/Detector Tilt (0018,1120)", path); !v.empty()) s.tilt = v[0];
+  if (const auto v = decimals(intercept, "Rescale Intercept (0028,1052)", path); !v.empty()) s.intercept = v[0];
+}
+
+// One file's slices from its walked header: one, or one per frame. Returns false with `why` when
+// it is no DICOM image (a DICOMDIR, a text file, a DICOM file without pixels); throws for a
+// DICOM image whose header is broken in a way worth saying.
+bool slicesFromWalk(const ElementWalk& walk, const std::string& path, std::vector<Slice>& out, std::string& why) {
+  Slice s;
+  s.path = path;
+  const auto rows = walk.unsignedShort(tag(0x0028, 0x0010)), columns = walk.unsignedShort(tag(0x0028, 0x0011));
+  if (!rows || !columns) {
+    why = "holds no image (no Rows / Columns)";
+    return false;
+  }
+  s.rows = *rows;
+  s.columns = *columns;
+  s.bitsAllocated = walk.unsignedShort(tag(0x0028, 0x0100)).value_or(0);
+  s.bitsStored = walk.unsignedShort(tag(0x0028, 0x0101)).value_or(s.bitsAllocated);
+  s.highBit = walk.unsignedShort(tag(0x0028, 0x0102)).value_or(s.bitsStored - 1);
+  s.pixelRepresentation = walk.unsignedShort(tag(0x0028, 0x0103)).value_or(0);
+  s.samples = walk.unsignedShort(tag(0x0028, 0x0002)).value_or(1);
+  s.photometric = walk.text(tag(0x0028, 0x0004));
+  s.seriesUid = walk.text(tag(0x0020, 0x000e));
+  s.seriesDescription = printable(walk.text(tag(0x0008, 0x103e)));
+  s.modality = printable(walk.text(tag(0x0008, 0x0060)));
+  s.encapsulated = walk.encapsulated();
+  const std::string framesText = walk.text(tag(0x0028, 0x0008));
+  if (const auto n = decimals(framesText, "Number of Frames (0028,0008)", path); !n.empty()) {
+    if (!(n[0] >= 1.0 && n[0] <= double(kMaxFrames) && n[0] == std::floor(n[0])))
+      fail(path, "Number of Frames (0028,0008) is " + excerpt(framesText) + "; 1 to " + std::to_string(kMaxFrames) +
+                     " frames are supported");
+    s.frames = int(n[0]);
+  }
+  if (const auto v = decimals(walk.text(tag(0x0020, 0x0013)), "Instance Number (0020,0013)", path); !v.empty())
+    s.instance = v[0];
+  if (const auto v = decimals(walk.text(tag(0x0018, 0x1120)), "Gantry/Detector Tilt (0018,1120)", path); !v.empty())
+    s.tilt = v[0];
 
   // The pixel layout, checked once here so that the load cannot be steered into a huge or
   // misread buffer.
@@ -550,27 +277,115 @@ bool readSliceHeader(const std::string& path, Slice& s, std::string& why) {
   }
   // What the pixels need against what the file holds, before anything is allocated for them
   // (a folder of small files each claiming 16384² pixels must not allocate gigabytes).
-  s.pixelBytes = walker.pixelBytes();
-  const std::uint64_t needed = std::uint64_t(s.rows) * std::uint64_t(s.columns) * std::uint64_t(s.bitsAllocated / 8);
+  s.pixelBytes = walk.pixelBytes();
+  const std::uint64_t needed =
+      std::uint64_t(s.rows) * std::uint64_t(s.columns) * std::uint64_t(s.bitsAllocated / 8) * std::uint64_t(s.frames);
   if (s.pixelBytes == 0) {
     why = "holds no Pixel Data (7FE0,0010)";
     return false;
   }
-  if (!walker.encapsulated() && s.pixelBytes < needed) {
-    fail(path, "truncated: its Pixel Data holds " + std::to_string(s.pixelBytes) + " bytes, " +
+  const std::string& syntax = walk.transferSyntax();
+  const bool nativeSyntax = syntax.empty() || syntax == "1.2.840.10008.1.2" || syntax == "1.2.840.10008.1.2.1";
+  if (nativeSyntax == walk.encapsulated()) {
+    fail(path, walk.encapsulated()
+                   ? "has encapsulated (compressed) Pixel Data under the uncompressed transfer syntax " +
+                         excerpt(syntax.empty() ? std::string("(none)") : syntax, 64)
+                   : "has uncompressed Pixel Data under the compressed transfer syntax " + excerpt(syntax, 64));
+  }
+  const std::string frameText = s.frames > 1 ? std::to_string(s.frames) + " frames of " : std::string();
+  if (!walk.encapsulated() && s.pixelBytes < needed) {
+    fail(path, "truncated: its Pixel Data holds " + std::to_string(s.pixelBytes) + " bytes, " + frameText +
                    std::to_string(s.columns) + "x" + std::to_string(s.rows) + " " + std::to_string(s.bitsAllocated) +
                    "-bit pixels need " + std::to_string(needed));
   }
-  if (walker.encapsulated() && needed > s.pixelBytes * kMaxDecodeRatio + (1u << 20)) {
-    fail(path, "its compressed Pixel Data (" + std::to_string(s.pixelBytes) + " bytes) cannot hold " +
-                   std::to_string(needed) + " bytes of pixels; the header's sizes are wrong");
+  if (walk.encapsulated()) {
+    if (needed > s.pixelBytes * kMaxDecodeRatio + (1u << 20)) {
+      fail(path, "its compressed Pixel Data (" + std::to_string(s.pixelBytes) + " bytes) cannot hold " +
+                     std::to_string(needed) + " bytes of pixels; the header's sizes are wrong");
+    }
+    (void)walk.checkFrames(s.frames, s.columns, s.rows, s.bitsAllocated);
   }
-  if (s.frames != 1) {
-    fail(path, "is a multi-frame image (Number of Frames " + excerpt(text(ds, 0x0028, 0x0008)) +
-                   ", an enhanced CT/MR or ultrasound file); series of single-frame slices are supported (convert "
-                   "it, e.g. with dcm2niix, to NIfTI)");
+
+  if (s.frames == 1) {
+    readPlacement(s, walk.text(tag(0x0020, 0x0032)), walk.text(tag(0x0020, 0x0037)), walk.text(tag(0x0028, 0x0030)),
+                  walk.text(tag(0x0018, 0x0050)), walk.text(tag(0x0028, 0x1053)), walk.text(tag(0x0028, 0x1052)), path);
+    out.push_back(std::move(s));
+    return true;
+  }
+
+  // A multi-frame file: each frame a slice, placed by the functional groups (enhanced CT/MR/PET)
+  // or stepped from the file's position by Spacing Between Slices (NM, older multi-frame files).
+  const FrameAttributes groups(walk, s.frames, path);
+  const dicom::Tag position = tag(0x0020, 0x9113), orientation = tag(0x0020, 0x9116);
+  const dicom::Tag measures = tag(0x0028, 0x9110), transform = tag(0x0028, 0x9145);
+  bool perFramePositions = true;
+  for (int i = 0; i < s.frames && perFramePositions; ++i)
+    perFramePositions = groups.perFrame(i, position, tag(0x0020, 0x0032));
+  std::optional<double> step;
+  if (!perFramePositions) {
+    // Frames in time (a cine loop: ultrasound, angiography) are no stack of slices.
+    const WalkedElement* pointer = walk.dataset().find(tag(0x0028, 0x0009));
+    if (pointer != nullptr && pointer->length >= 4) {
+      const std::string& b = walk.bytes();
+      const auto at = [&](std::size_t i) {
+        return std::uint16_t(static_cast<unsigned char>(b[pointer->offset + i]) |
+                             static_cast<unsigned char>(b[pointer->offset + i + 1]) << 8);
+      };
+      if (at(0) == 0x0018 && (at(2) == 0x1063 || at(2) == 0x1065)) {
+        fail(path, "is a multi-frame image whose " + std::to_string(s.frames) +
+                       " frames follow one another in time (Frame Increment Pointer: Frame Time), a cine loop, "
+                       "not a stack of slices");
+      }
+    }
+    const std::string text = groups.value(0, measures, tag(0x0018, 0x0088));
+    const auto v = decimals(text, "Spacing Between Slices (0018,0088)", path);
+    if (v.empty() || !(v[0] > 0.0)) {
+      fail(path, "is a multi-frame image of " + std::to_string(s.frames) +
+                     " frames without a position per frame (Per-frame Functional Groups, Plane Position) or a "
+                     "positive Spacing Between Slices (0018,0088): its frames cannot be placed as slices");
+    }
+    step = v[0];
+  }
+  for (int i = 0; i < s.frames; ++i) {
+    Slice f = s;
+    f.frame = i;
+    const int from = perFramePositions ? i : 0;
+    readPlacement(f, groups.value(from, position, tag(0x0020, 0x0032)),
+                  groups.value(i, orientation, tag(0x0020, 0x0037)), groups.value(i, measures, tag(0x0028, 0x0030)),
+                  groups.value(i, measures, tag(0x0018, 0x0050)), groups.value(i, transform, tag(0x0028, 0x1053)),
+                  groups.value(i, transform, tag(0x0028, 0x1052)), path);
+    if (step) {
+      if (!f.hasPosition || !f.hasOrientation) {
+        // No place in the patient: the frames are stacked along the grid's z; the orientation
+        // stays unknown.
+        f.placedByLoader = true;
+        f.hasPosition = f.hasOrientation = true;
+        f.row = {1, 0, 0};
+        f.column = {0, 1, 0};
+        f.position = glm::dvec3(0.0);
+      }
+      f.position += double(i) * *step * cross(f.row, f.column);
+    }
+    out.push_back(std::move(f));
   }
   return true;
+}
+
+// Reads a file's header. Returns false with `why` when it is no DICOM image; throws for a
+// DICOM image whose header is broken in a way worth saying.
+bool readSliceHeader(const std::string& path, std::vector<Slice>& out, std::string& why) {
+  const std::string bytes = readWholeFile(path, path, kMaxDicomFileBytes);
+  const bool magic = bytes.size() >= 132 && std::memcmp(bytes.data() + 128, "DICM", 4) == 0;
+  std::optional<ElementWalk> walk;
+  try {
+    walk.emplace(bytes, path);
+  } catch (const VolumeError& e) {
+    if (magic) throw;  // a DICOM file, broken: said as such
+    why = std::string("no DICOM file (") +
+          (std::string(e.what()).substr(std::min(path.size() + 2, std::strlen(e.what())))) + ")";
+    return false;
+  }
+  return slicesFromWalk(*walk, path, out, why);
 }
 
 std::string seriesLabel(const Slice& s) {
@@ -591,14 +406,15 @@ Folder scanFolder(const std::string& folder, const VolumeLoadOptions& options) {
   Folder out;
   out.path = folder;
   std::map<std::string, std::size_t> index;
+  std::size_t total = 0;
   const std::vector<std::string> files = filesInFolder(folder, kMaxFolderFiles);
   for (std::size_t i = 0; i < files.size(); ++i) {
     if (options.cancel != nullptr && options.cancel->load()) fail(folder, "loading cancelled");
-    Slice s;
+    std::vector<Slice> slices;
     std::string why;
     bool image = false;
     try {
-      image = readSliceHeader(files[i], s, why);
+      image = readSliceHeader(files[i], slices, why);
     } catch (const VolumeError& e) {
       // One broken file does not hide the rest of the folder; it is named if the series then
       // lacks it (missing slices) or nothing else is found.
@@ -608,9 +424,13 @@ Folder scanFolder(const std::string& folder, const VolumeLoadOptions& options) {
       if (out.skipped++ == 0) out.firstSkipped = fileName(files[i]) + ": " + why;
       continue;
     }
-    auto [it, fresh] = index.emplace(s.seriesUid, out.series.size());
+    total += slices.size();
+    if (total > kMaxSlices)
+      fail(folder,
+           "its files hold more than " + std::to_string(kMaxSlices) + " slices (frames), more than a volume can");
+    auto [it, fresh] = index.emplace(slices.front().seriesUid, out.series.size());
     if (fresh) out.series.emplace_back();
-    out.series[it->second].push_back(std::move(s));
+    for (Slice& s : slices) out.series[it->second].push_back(std::move(s));
     // The headers are a small part of the work; the slices' pixels the rest.
     if (options.progress) options.progress(0.1f * float(i + 1) / float(files.size()));
   }
@@ -671,7 +491,7 @@ Geometry orderSlices(std::vector<Slice>& slices, const std::string& path) {
   const Slice& first = slices.front();
   for (const Slice& s : slices) {
     const auto differs = [&](const std::string& what) {
-      fail(path, "the series mixes images: " + fileName(s.path) + " has " + what + " than " + fileName(first.path) +
+      fail(path, "the series mixes images: " + sliceName(s) + " has " + what + " than " + sliceName(first) +
                      " (a localizer or another acquisition in the series?); move the odd files out");
     };
     if (s.rows != first.rows || s.columns != first.columns) differs("another image size");
@@ -702,7 +522,7 @@ Geometry orderSlices(std::vector<Slice>& slices, const std::string& path) {
   }
   for (const Slice& s : slices) {
     if (!s.hasPosition || !s.hasOrientation) {
-      fail(path, fileName(s.path) +
+      fail(path, sliceName(s) +
                      " has no Image Position / Orientation (Patient) (0020,0032 / 0020,0037): the slices of the "
                      "series cannot be placed in order");
     }
@@ -716,7 +536,7 @@ Geometry orderSlices(std::vector<Slice>& slices, const std::string& path) {
     const double step = slices[i].along - slices[i - 1].along;
     const double pixel = std::min(first.pixelSpacing.x, first.pixelSpacing.y);
     if (step < 1e-3 * pixel) {
-      fail(path, fileName(slices[i - 1].path) + " and " + fileName(slices[i].path) + " lie at the same position (" +
+      fail(path, sliceName(slices[i - 1]) + " and " + sliceName(slices[i]) + " lie at the same position (" +
                      positionText(slices[i].position) +
                      "): the series holds several images per position (echoes, phases or a repeated "
                      "acquisition); keep one set in the folder");
@@ -729,15 +549,15 @@ Geometry orderSlices(std::vector<Slice>& slices, const std::string& path) {
   for (std::size_t i = 0; i < steps.size(); ++i) {
     if (steps[i] > 1.5 * usual) {
       const double missing = std::round(steps[i] / usual) - 1.0;
-      fail(path, "missing slices: " + number(steps[i]) + " mm between " + fileName(slices[i].path) + " and " +
-                     fileName(slices[i + 1].path) + " where the other slices are " + number(usual) +
-                     " mm apart (about " + number(missing) + " missing); the volume would be distorted");
+      fail(path, "missing slices: " + number(steps[i]) + " mm between " + sliceName(slices[i]) + " and " +
+                     sliceName(slices[i + 1]) + " where the other slices are " + number(usual) + " mm apart (about " +
+                     number(missing) + " missing); the volume would be distorted");
     }
   }
   for (std::size_t i = 0; i < steps.size(); ++i) {
     if (std::abs(steps[i] - usual) > 0.01 * usual) {
-      fail(path, "irregular slice spacing: " + number(steps[i]) + " mm between " + fileName(slices[i].path) + " and " +
-                     fileName(slices[i + 1].path) + ", " + number(usual) +
+      fail(path, "irregular slice spacing: " + number(steps[i]) + " mm between " + sliceName(slices[i]) + " and " +
+                     sliceName(slices[i + 1]) + ", " + number(usual) +
                      " mm elsewhere; a volume needs evenly spaced slices");
     }
   }
@@ -754,6 +574,7 @@ Geometry orderSlices(std::vector<Slice>& slices, const std::string& path) {
                    "acquisition-geometry regularisation, or dcm2niix)");
   }
   g.spacing.z = float((slices.back().along - slices.front().along) / double(slices.size() - 1));
+  if (first.placedByLoader) return g;  // frames stacked along z without a place in the patient
   g.orientation.known = true;
   g.orientation.space = "RAS";
   g.orientation.source = "dicom";
@@ -793,76 +614,35 @@ std::string typeText(const Slice& s) {
   return t;
 }
 
-// Decodes one slice's pixels (GDCM) into `out` (rows·columns values of `type`), the rescale applied.
-void decodeCompressed(DicomBytes& file, const Slice& expected, std::size_t needed, std::vector<char>& buffer);
-void convertPixels(const Slice& expected, DType type, const std::vector<char>& buffer, std::byte* out);
-
-void readSlicePixels(const Slice& expected, DType type, std::byte* out) {
+// A frame's compressed pixels through GDCM's codecs: an image made here from the walked header
+// and the frame's fragments (checked by ElementWalk::checkFrames), so GDCM parses nothing of the
+// file.
+void decodeFrame(const ElementWalk& walk, const std::vector<dicom::Fragment>& fragments, const Slice& expected,
+                 std::size_t needed, std::vector<char>& buffer) {
+  quietGdcm();
   const std::string& path = expected.path;
-  // The file may have changed since it was scanned: its header is read again.
-  Slice now;
-  std::string why;
-  if (!readSliceHeader(path, now, why) || now.rows != expected.rows || now.columns != expected.columns ||
-      now.bitsAllocated != expected.bitsAllocated || now.bitsStored != expected.bitsStored ||
-      now.pixelRepresentation != expected.pixelRepresentation) {
-    fail(path, "changed while the series was being loaded; load it again once it is complete");
+  const gdcm::TransferSyntax::TSType syntax = gdcm::TransferSyntax::GetTSType(walk.transferSyntax().c_str());
+  if (syntax == gdcm::TransferSyntax::TS_END) fail(path, "GDCM does not know its transfer syntax");
+  gdcm::Image image;
+  image.SetNumberOfDimensions(2);
+  image.SetDimension(0, unsigned(expected.columns));
+  image.SetDimension(1, unsigned(expected.rows));
+  image.SetPixelFormat(gdcm::PixelFormat(1, std::uint16_t(expected.bitsAllocated), std::uint16_t(expected.bitsStored),
+                                         std::uint16_t(expected.highBit), std::uint16_t(expected.pixelRepresentation)));
+  image.SetPhotometricInterpretation(expected.photometric == "MONOCHROME1"
+                                         ? gdcm::PhotometricInterpretation::MONOCHROME1
+                                         : gdcm::PhotometricInterpretation::MONOCHROME2);
+  image.SetTransferSyntax(gdcm::TransferSyntax(syntax));
+  gdcm::SmartPointer<gdcm::SequenceOfFragments> sequence = new gdcm::SequenceOfFragments;
+  for (const dicom::Fragment& f : fragments) {
+    gdcm::Fragment fragment;
+    fragment.SetByteValue(walk.bytes().data() + f.offset, gdcm::VL(std::uint32_t(f.length)));
+    sequence->AddFragment(fragment);
   }
-  const std::size_t pixels = std::size_t(expected.rows) * std::size_t(expected.columns);
-  const std::size_t width = std::size_t(expected.bitsAllocated / 8);
-  const std::size_t needed = pixels * width;
-  DicomBytes file(readWholeFile(path, path, kMaxDicomFileBytes));
-  ElementWalker walker(file.bytes, path);
-  walker.walk();
-  std::vector<char> buffer(needed);
-  if (!walker.encapsulated()) {
-    // Uncompressed (little endian, checked by the walk): the bytes as they are. GDCM's
-    // ImageReader is kept for compressed data only: it derives rescale, spacing and more from the
-    // header by rules of its own, and asserts (aborts) on values it does not expect (fuzz_dicom).
-    if (walker.pixelBytes() < needed) {
-      fail(path, "truncated: its Pixel Data holds " + std::to_string(walker.pixelBytes()) + " bytes, " +
-                     std::to_string(expected.columns) + "x" + std::to_string(expected.rows) + " " + typeText(expected) +
-                     " needs " + std::to_string(needed));
-    }
-    std::memcpy(buffer.data(), file.bytes.data() + walker.pixelOffset(), needed);
-  } else {
-    walker.checkRle(expected.bitsAllocated / 8);
-    decodeCompressed(file, expected, needed, buffer);
-  }
-  convertPixels(expected, type, buffer, out);
-}
-
-// A compressed slice's pixels through GDCM's codecs.
-void decodeCompressed(DicomBytes& file, const Slice& expected, std::size_t needed, std::vector<char>& buffer) {
-  const std::string& path = expected.path;
-  gdcm::ImageReader reader;
-  reader.SetStream(file.stream);
-  bool ok = false;
-  try {
-    ok = reader.Read();
-  } catch (...) {
-    ok = false;
-  }
-  if (!ok) fail(path, "GDCM cannot read its image");
-  const gdcm::Image& image = reader.GetImage();
-  const gdcm::DataSet& ds = reader.GetFile().GetDataSet();
-  const gdcm::Tag pixelTag(0x7fe0, 0x0010);
-  if (!ds.FindDataElement(pixelTag)) fail(path, "has no Pixel Data (7FE0,0010)");
-  const gdcm::DataElement& pixelData = ds.GetDataElement(pixelTag);
-  if (const gdcm::ByteValue* raw = pixelData.GetByteValue(); raw != nullptr) {
-    if (raw->GetLength() < needed) {
-      fail(path, "truncated: its Pixel Data holds " + std::to_string(raw->GetLength()) + " bytes, " +
-                     std::to_string(expected.columns) + "x" + std::to_string(expected.rows) + " " + typeText(expected) +
-                     " needs " + std::to_string(needed));
-    }
-  } else if (const gdcm::SequenceOfFragments* fragments = pixelData.GetSequenceOfFragments(); fragments != nullptr) {
-    const std::uint64_t encoded = fragments->ComputeByteLength();
-    if (needed > encoded * kMaxDecodeRatio + (1u << 20)) {
-      fail(path, "its compressed Pixel Data (" + std::to_string(encoded) + " bytes) cannot hold " +
-                     std::to_string(needed) + " bytes of pixels; the header's sizes are wrong");
-    }
-  } else {
-    fail(path, "has an empty Pixel Data (7FE0,0010)");
-  }
+  gdcm::DataElement pixels(gdcm::Tag(0x7fe0, 0x0010));
+  pixels.SetVR(gdcm::VR::OB);
+  pixels.SetValue(*sequence);
+  image.SetDataElement(pixels);
   if (image.GetBufferLength() != needed) {
     fail(path, "GDCM decodes " + std::to_string(image.GetBufferLength()) + " bytes of pixels where " +
                    std::to_string(expected.columns) + "x" + std::to_string(expected.rows) + " " + typeText(expected) +
@@ -874,11 +654,55 @@ void decodeCompressed(DicomBytes& file, const Slice& expected, std::size_t neede
   } catch (...) {
     decoded = false;
   }
-  if (!decoded) fail(path, "GDCM cannot decode its pixel data (corrupt or an unsupported compression)");
+  if (!decoded)
+    fail(path, std::string("GDCM cannot decode its pixel data") +
+                   (expected.frames > 1 ? " (frame " + std::to_string(expected.frame + 1) + ")" : std::string()) +
+                   " (corrupt or an unsupported compression)");
+}
+
+void convertPixels(const Slice& expected, DType type, const char* data, std::byte* out);
+
+// Whether a file read again still has the layout it had when the folder was scanned.
+bool sameLayout(const std::vector<Slice>& now, const Slice& expected) {
+  if (now.size() != std::size_t(expected.frames)) return false;
+  const Slice& s = now.front();
+  return s.rows == expected.rows && s.columns == expected.columns && s.bitsAllocated == expected.bitsAllocated &&
+         s.bitsStored == expected.bitsStored && s.pixelRepresentation == expected.pixelRepresentation &&
+         s.encapsulated == expected.encapsulated;
+}
+
+// The pixels of one file's slices (its frames in the series), each to where the volume holds it:
+// the file is read and walked once, whatever the number of frames.
+void readFilePixels(const std::vector<std::pair<const Slice*, std::byte*>>& targets, DType type) {
+  const Slice& first = *targets.front().first;
+  const std::string& path = first.path;
+  const std::string bytes = readWholeFile(path, path, kMaxDicomFileBytes);
+  const ElementWalk walk(bytes, path);
+  // The file may have changed since it was scanned: its header is read again.
+  std::vector<Slice> now;
+  std::string why;
+  if (!slicesFromWalk(walk, path, now, why) || !sameLayout(now, first))
+    fail(path, "changed while the series was being loaded; load it again once it is complete");
+  const std::size_t frameBytes =
+      std::size_t(first.rows) * std::size_t(first.columns) * std::size_t(first.bitsAllocated / 8);
+  if (!walk.encapsulated()) {
+    // Uncompressed (little endian, checked by the walk; its length by slicesFromWalk): the bytes
+    // as they are.
+    for (const auto& [slice, out] : targets)
+      convertPixels(*slice, type, bytes.data() + walk.pixelOffset() + std::size_t(slice->frame) * frameBytes, out);
+    return;
+  }
+  const std::vector<std::vector<dicom::Fragment>> frames =
+      walk.checkFrames(first.frames, first.columns, first.rows, first.bitsAllocated);
+  std::vector<char> buffer(frameBytes);
+  for (const auto& [slice, out] : targets) {
+    decodeFrame(walk, frames[std::size_t(slice->frame)], *slice, frameBytes, buffer);
+    convertPixels(*slice, type, buffer.data(), out);
+  }
 }
 
 // One slice's stored values (the low Bits Stored bits) into the volume's type, rescaled.
-void convertPixels(const Slice& expected, DType type, const std::vector<char>& buffer, std::byte* out) {
+void convertPixels(const Slice& expected, DType type, const char* data, std::byte* out) {
   const std::size_t pixels = std::size_t(expected.rows) * std::size_t(expected.columns);
   const std::size_t width = std::size_t(expected.bitsAllocated / 8);
 
@@ -890,7 +714,7 @@ void convertPixels(const Slice& expected, DType type, const std::vector<char>& b
   const double slope = expected.slope, intercept = expected.intercept;
   for (std::size_t i = 0; i < pixels; ++i) {
     std::uint64_t u = 0;
-    const auto* p = reinterpret_cast<const unsigned char*>(buffer.data() + i * width);
+    const auto* p = reinterpret_cast<const unsigned char*>(data + i * width);
     for (std::size_t b = 0; b < width; ++b) u |= std::uint64_t(p[b]) << (8 * b);
     u &= mask;
     std::int64_t v = std::int64_t(u);
@@ -935,9 +759,9 @@ bool isDicomFile(const std::string& path) {
 // A file named must itself be a DICOM image (before its folder is scanned).
 void checkNamedFile(const std::string& named) {
   if (named.empty()) return;
-  Slice s;
+  std::vector<Slice> slices;
   std::string why;
-  if (!readSliceHeader(named, s, why)) fail(named, "is no DICOM image (" + why + ")");
+  if (!readSliceHeader(named, slices, why)) fail(named, "is no DICOM image (" + why + ")");
 }
 
 Volume loadDicom(const std::string& path, const VolumeLoadOptions& options) {
@@ -983,10 +807,21 @@ Volume loadDicom(const std::string& path, const VolumeLoadOptions& options) {
     fail(path, e.what());
   }
   const std::size_t sliceBytes = std::size_t(dims.x) * std::size_t(dims.y) * bytesPerVoxel(type);
+  // Each file once, in the order its first slice appears: a multi-frame file's frames together.
+  std::vector<std::string> order;
+  std::map<std::string, std::vector<std::pair<const Slice*, std::byte*>>> byFile;
   for (std::size_t z = 0; z < slices.size(); ++z) {
+    auto& targets = byFile[slices[z].path];
+    if (targets.empty()) order.push_back(slices[z].path);
+    targets.emplace_back(&slices[z], volume.data() + z * sliceBytes);
+  }
+  std::size_t done = 0;
+  for (const std::string& file : order) {
     if (options.cancel != nullptr && options.cancel->load()) fail(path, "loading cancelled");
-    readSlicePixels(slices[z], type, volume.data() + z * sliceBytes);
-    if (options.progress) options.progress(0.1f + 0.9f * float(z + 1) / float(slices.size()));
+    const auto& targets = byFile[file];
+    readFilePixels(targets, type);
+    done += targets.size();
+    if (options.progress) options.progress(0.1f + 0.9f * float(done) / float(slices.size()));
   }
   finishVolume(volume, options.hints, path);
   volume.orientation = geometry.orientation;

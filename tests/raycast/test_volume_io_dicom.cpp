@@ -2,8 +2,8 @@
 // DICOM series (docs/formats.md): every series is written by the test through GDCM's writer from
 // values it knows, in file-name orders that are not the slice order, and read back voxel-exact;
 // ordering along the normal, spacing from the positions, rescale, orientation, several series
-// and --series, RLE-compressed pixels; and the series that must be refused with a message
-// (missing slices, gantry tilt, duplicates, mixed images, broken and hostile headers).
+// and --series, compressed pixels (RLE, JPEG, JPEG-LS, JPEG 2000), multi-frame files; and the series that must be
+// refused with a message (missing slices, gantry tilt, duplicates, mixed images, broken and hostile headers).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -12,10 +12,13 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <tuple>
 #include <vector>
+
+#include <gdcmTransferSyntax.h>
 
 #include "vvrt/raycast/error.h"
 #include "vvrt/raycast/scene.h"
@@ -199,6 +202,174 @@ TEST(VolumeIoDicom, RleCompressedSlicesDecodeToTheSameVoxels) {
   EXPECT_EQ(std::memcmp(plain.data(), rle.data(), plain.bytes()), 0);
 }
 
+// The compressed transfer syntaxes GDCM's codecs encode here: the same 12-bit CT series (and an
+// 8-bit one for baseline JPEG, which holds 8 bits only) written through each, read back. The
+// lossless ones voxel-exact; the lossy ones within a bound.
+struct Compression {
+  gdcm::TransferSyntax::TSType syntax;
+  const char* name;
+  int bits;                                 // stored bits of the series written
+  int maxError;                             // 0: lossless
+  std::optional<int> lossy = std::nullopt;  // DicomSlice::lossy
+};
+
+class VolumeIoDicomCompressed : public ::testing::TestWithParam<Compression> {};
+
+TEST_P(VolumeIoDicomCompressed, DecodesToTheVoxelsWritten) {
+  const Compression c = GetParam();
+  test::ScratchDir dir;
+  // 32x24 smooth slices (GDCM's JPEG 2000 encoder writes past its buffer on images of a few
+  // pixels, whose codestream is larger than their raw bytes).
+  std::vector<DicomSlice> slices = ctSeries();
+  for (int z = 0; z < kSlices; ++z) {
+    DicomSlice& s = slices[std::size_t(z)];
+    s.columns = 32;
+    s.rows = 24;
+    s.bitsAllocated = c.bits == 8 ? 8 : 16;
+    s.bitsStored = c.bits;
+    std::vector<std::uint16_t> values;
+    for (int y = 0; y < s.rows; ++y)
+      for (int x = 0; x < s.columns; ++x)
+        values.push_back(std::uint16_t((c.bits == 8 ? 20 + 3 * x + 2 * y + 40 * z : 100 + 5 * x + 40 * y + 900 * z) +
+                                       ((x * 7 + y * 13 + z) % 5) * 3));  // some texture for the lossy codecs
+    s.pixels.clear();
+    for (const std::uint16_t v : values) {
+      s.pixels.push_back(std::uint8_t(v & 0xff));
+      if (c.bits != 8) s.pixels.push_back(std::uint8_t(v >> 8));
+    }
+  }
+  writeSeries(dir.path() / "plain", slices);
+  for (auto& s : slices) {
+    s.syntax = c.syntax;
+    s.lossy = c.lossy;
+  }
+  writeSeries(dir.path() / "compressed", slices);
+  {
+    // The files are what the name says (GDCM's writer did not fall back to raw).
+    std::ifstream in(dir.path() / "compressed" / "im0.dcm", std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    ASSERT_NE(bytes.find(gdcm::TransferSyntax::GetTSString(c.syntax)), std::string::npos) << c.name;
+  }
+  const Volume plain = loadVolume((dir.path() / "plain").string());
+  const Volume packed = loadVolume((dir.path() / "compressed").string());
+  ASSERT_EQ(plain.dims(), packed.dims());
+  ASSERT_EQ(plain.dtype(), packed.dtype());
+  int worst = 0;
+  for (std::size_t i = 0; i < plain.voxelCount(); ++i) {
+    const int a = c.bits == 8 ? int(plain.as<std::uint8_t>()[i]) : int(plain.as<std::int16_t>()[i]);
+    const int b = c.bits == 8 ? int(packed.as<std::uint8_t>()[i]) : int(packed.as<std::int16_t>()[i]);
+    worst = std::max(worst, std::abs(a - b));
+  }
+  EXPECT_LE(worst, c.maxError) << c.name;
+  if (c.lossy) {
+    EXPECT_GT(worst, 0) << c.name << " was meant to lose something";
+  }
+  if (c.maxError == 0) {
+    EXPECT_EQ(std::memcmp(plain.data(), packed.data(), plain.bytes()), 0) << c.name;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Syntaxes, VolumeIoDicomCompressed,
+    ::testing::Values(Compression{gdcm::TransferSyntax::RLELossless, "RLE", 12, 0},
+                      Compression{gdcm::TransferSyntax::JPEGLosslessProcess14_1, "JpegLosslessSV1", 12, 0},
+                      Compression{gdcm::TransferSyntax::JPEGLosslessProcess14, "JpegLossless", 12, 0},
+                      Compression{gdcm::TransferSyntax::JPEGLSLossless, "JpegLs", 12, 0},
+                      Compression{gdcm::TransferSyntax::JPEG2000Lossless, "Jpeg2000Lossless", 12, 0},
+                      // Lossy syntaxes at GDCM's default settings (JPEG quality 100: at most 1 grey
+                      // level off here; JPEG-LS and JPEG 2000 stay exact), and really lossy: JPEG at
+                      // quality 50 (worst measured 9 and 10 grey levels on these slices; the bound
+                      // leaves room for other libjpeg builds), JPEG-LS with NEAR = 3 (the standard
+                      // bounds each error by NEAR).
+                      Compression{gdcm::TransferSyntax::JPEGBaselineProcess1, "JpegBaseline8", 8, 2},
+                      Compression{gdcm::TransferSyntax::JPEGExtendedProcess2_4, "JpegExtended12", 12, 2},
+                      Compression{gdcm::TransferSyntax::JPEGLSNearLossless, "JpegLsNear", 12, 0},
+                      Compression{gdcm::TransferSyntax::JPEG2000, "Jpeg2000", 12, 0},
+                      Compression{gdcm::TransferSyntax::JPEGBaselineProcess1, "JpegBaseline8Quality50", 8, 16, 50},
+                      Compression{gdcm::TransferSyntax::JPEGExtendedProcess2_4, "JpegExtended12Quality50", 12, 16, 50},
+                      Compression{gdcm::TransferSyntax::JPEGLSNearLossless, "JpegLsNear3", 12, 3, 3}),
+    [](const ::testing::TestParamInfo<Compression>& p) { return std::string(p.param.name); });
+
+// Multi-frame files: one file holding the whole stack.
+std::vector<std::uint8_t> allFrames(const std::vector<int>& order) {
+  std::vector<std::uint8_t> bytes;
+  for (int z : order) {
+    const auto frame = slicePixels(z);
+    bytes.insert(bytes.end(), frame.begin(), frame.end());
+  }
+  return bytes;
+}
+
+// An enhanced CT: per-frame positions (in an order that is not the slice order), the orientation,
+// pixel spacing and rescale in the shared functional groups.
+DicomSlice enhancedCt(const std::vector<int>& order) {
+  DicomSlice s = baseSlice(0);
+  s.frames = int(order.size());
+  s.pixels = allFrames(order);
+  s.slope = 1.0;
+  s.intercept = -1024.0;
+  for (int z : order) s.framePositions.push_back(glm::dvec3(-10.0, 20.0, 30.0 + 2.5 * z));
+  return s;
+}
+
+TEST(VolumeIoDicom, AnEnhancedMultiFrameFileLoadsAsTheSeriesWouldVoxelExact) {
+  test::ScratchDir dir;
+  writeSeries(dir.path() / "series", ctSeries());
+  const Volume series = loadVolume((dir.path() / "series").string());
+  for (const bool compressed : {false, true}) {
+    DicomSlice s = enhancedCt({2, 0, 3, 1});
+    if (compressed) s.syntax = gdcm::TransferSyntax::JPEGLSLossless;
+    const fs::path folder = dir.path() / (compressed ? "enhanced_jls" : "enhanced");
+    fs::create_directories(folder);
+    test::writeDicomSlice((folder / "ct.dcm").string(), s);
+    const Volume v = loadVolume((folder / "ct.dcm").string());
+    ASSERT_EQ(v.dims(), glm::ivec3(kCols, kRows, kSlices));
+    EXPECT_EQ(v.dtype(), DType::Int16);
+    EXPECT_FLOAT_EQ(v.spacing().x, 0.5f);
+    EXPECT_FLOAT_EQ(v.spacing().y, 0.75f);
+    EXPECT_FLOAT_EQ(v.spacing().z, 2.5f);
+    ASSERT_EQ(v.bytes(), series.bytes());
+    EXPECT_EQ(std::memcmp(v.data(), series.data(), v.bytes()), 0) << (compressed ? "JPEG-LS" : "raw");
+    EXPECT_TRUE(v.orientation.known);
+    EXPECT_EQ(v.orientation.origin, glm::vec3(10, -20, 30));
+    EXPECT_EQ(v.orientation.axes[2], glm::vec3(0, 0, 1));
+  }
+  // Two frames at one position (echoes, phases): refused naming the frames.
+  DicomSlice twice = enhancedCt({0, 1, 1, 2});
+  fs::create_directories(dir.path() / "twice");
+  test::writeDicomSlice((dir.path() / "twice" / "mr.dcm").string(), twice);
+  loadError((dir.path() / "twice").string(), {"mr.dcm frame 2 and mr.dcm frame 3", "same position"});
+  // A per-frame sequence that does not hold one item per frame.
+  DicomSlice short3 = enhancedCt({0, 1, 2});
+  short3.frames = 2;
+  short3.pixels.resize(short3.pixels.size() * 2 / 3);
+  fs::create_directories(dir.path() / "short");
+  test::writeDicomSlice((dir.path() / "short" / "x.dcm").string(), short3);
+  loadError((dir.path() / "short").string(), {"x.dcm", "Per-frame Functional Groups", "3 items for 2 frames"});
+}
+
+TEST(VolumeIoDicom, APlainMultiFrameFileIsStackedBySpacingBetweenSlices) {
+  test::ScratchDir dir;
+  DicomSlice s = baseSlice(0);
+  s.modality = "NM";
+  s.frames = kSlices;
+  s.pixels = allFrames({0, 1, 2, 3});
+  s.spacingBetweenSlices = 2.0;
+  fs::create_directories(dir.path() / "nm");
+  test::writeDicomSlice((dir.path() / "nm" / "nm.dcm").string(), s);
+  const Volume v = loadVolume((dir.path() / "nm").string());
+  ASSERT_EQ(v.dims(), glm::ivec3(kCols, kRows, kSlices));
+  EXPECT_FLOAT_EQ(v.spacing().z, 2.0f);
+  for (int z = 0; z < kSlices; ++z)
+    ASSERT_EQ(v.as<std::int16_t>()[v.index(4, 3, z)], int(storedValue(4, 3, z))) << "frame " << z;
+  EXPECT_EQ(v.orientation.origin, glm::vec3(10, -20, 30));
+  // Without a spacing (nor per-frame positions), the frames cannot be placed.
+  s.spacingBetweenSlices.reset();
+  fs::create_directories(dir.path() / "nospacing");
+  test::writeDicomSlice((dir.path() / "nospacing" / "nm.dcm").string(), s);
+  loadError((dir.path() / "nospacing").string(), {"nm.dcm", "multi-frame", "Spacing Between Slices"});
+}
+
 TEST(VolumeIoDicom, AFileOfTheSeriesLoadsTheSeries) {
   test::ScratchDir dir;
   writeSeries(dir.path() / "ct", ctSeries());
@@ -324,8 +495,8 @@ TEST(VolumeIoDicom, HostileAndBrokenFilesAreRefusedByName) {
   s.photometric = "RGB";
   loadError(one("rgb", s), {"x.dcm", "RGB", "one grey value"});
   s = baseSlice(0);
-  s.frames = 40;
-  loadError(one("multi", s), {"x.dcm", "multi-frame", "'40'"});
+  s.frames = 40;  // the pixels of one
+  loadError(one("multi", s), {"x.dcm", "truncated", "40 frames of 6x5", "need 2400"});
   s = baseSlice(0);
   s.bitsAllocated = 12;
   loadError(one("bits", s), {"x.dcm", "Bits Allocated", "12"});

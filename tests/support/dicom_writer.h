@@ -18,6 +18,9 @@
 #include <gdcmImageChangeTransferSyntax.h>
 #include <gdcmImageReader.h>
 #include <gdcmImageWriter.h>
+#include <gdcmJPEGCodec.h>
+#include <gdcmJPEGLSCodec.h>
+#include <gdcmSequenceOfItems.h>
 #include <gdcmTag.h>
 #include <gdcmTransferSyntax.h>
 #include <gdcmVR.h>
@@ -42,8 +45,18 @@ struct DicomSlice {
   int instance = 1;
   std::string photometric = "MONOCHROME2";
   int samples = 1;
-  std::optional<int> frames;
+  std::optional<int> frames;  // Number of Frames; `pixels` then holds every frame, one after another
+  // An enhanced multi-frame image: each frame's Image Position (Patient) in the Per-frame
+  // Functional Groups, orientation, pixel spacing, thickness and rescale in the Shared ones (not
+  // at the top level, as scanners write them).
+  std::vector<glm::dvec3> framePositions;
+  std::optional<double> spacingBetweenSlices;  // (0018,0088), for a plain multi-frame image
   bool rle = false;  // RLE Lossless (through GDCM's codec) instead of Explicit VR Little Endian
+  // Any other transfer syntax GDCM's codecs encode (JPEG, JPEG-LS, JPEG 2000); wins over rle.
+  std::optional<gdcm::TransferSyntax::TSType> syntax;
+  // Lossy encoding for JPEGBaselineProcess1 / JPEGExtendedProcess2_4 (the JPEG quality, 1-100)
+  // and JPEGLSNearLossless (the largest error allowed, NEAR); unset: the codec's default.
+  std::optional<int> lossy;
 };
 
 inline std::string dicomNumber(double v) {
@@ -81,25 +94,85 @@ inline void writeDicomSlice(const std::string& path, const DicomSlice& s) {
   dicomPut(ds, 0x0020, 0x000d, gdcm::VR::UI, "1.2.826.0.1.3680043.10.1234");
   dicomPut(ds, 0x0020, 0x000e, gdcm::VR::UI, s.seriesUid);
   dicomPut(ds, 0x0020, 0x0013, gdcm::VR::IS, std::to_string(s.instance));
-  if (s.position) {
-    dicomPut(ds, 0x0020, 0x0032, gdcm::VR::DS,
-             dicomNumber(s.position->x) + "\\" + dicomNumber(s.position->y) + "\\" + dicomNumber(s.position->z));
-  }
+  const auto triple = [](const glm::dvec3& p) {
+    return dicomNumber(p.x) + "\\" + dicomNumber(p.y) + "\\" + dicomNumber(p.z);
+  };
+  std::string orientation;
   if (s.orientation) {
-    std::string o;
     for (int i = 0; i < 6; ++i) {
-      if (i > 0) o += '\\';
-      o += dicomNumber((*s.orientation)[std::size_t(i)]);
+      if (i > 0) orientation += '\\';
+      orientation += dicomNumber((*s.orientation)[std::size_t(i)]);
     }
-    dicomPut(ds, 0x0020, 0x0037, gdcm::VR::DS, o);
   }
-  if (s.pixelSpacing) {
-    dicomPut(ds, 0x0028, 0x0030, gdcm::VR::DS, dicomNumber(s.pixelSpacing->y) + "\\" + dicomNumber(s.pixelSpacing->x));
+  if (s.framePositions.empty()) {
+    if (s.position) dicomPut(ds, 0x0020, 0x0032, gdcm::VR::DS, triple(*s.position));
+    if (s.orientation) dicomPut(ds, 0x0020, 0x0037, gdcm::VR::DS, orientation);
+    if (s.pixelSpacing)
+      dicomPut(ds, 0x0028, 0x0030, gdcm::VR::DS,
+               dicomNumber(s.pixelSpacing->y) + "\\" + dicomNumber(s.pixelSpacing->x));
+    if (s.thickness) dicomPut(ds, 0x0018, 0x0050, gdcm::VR::DS, dicomNumber(*s.thickness));
+    if (s.slope) dicomPut(ds, 0x0028, 0x1053, gdcm::VR::DS, dicomNumber(*s.slope));
+    if (s.intercept) dicomPut(ds, 0x0028, 0x1052, gdcm::VR::DS, dicomNumber(*s.intercept));
+  } else {
+    // The functional groups: one item holding a macro's sequence of one item.
+    const auto macro = [](gdcm::DataSet& group, std::uint16_t g, std::uint16_t e, const gdcm::DataSet& content) {
+      gdcm::SmartPointer<gdcm::SequenceOfItems> sq = new gdcm::SequenceOfItems;
+      sq->SetLengthToUndefined();
+      gdcm::Item item;
+      item.SetVLToUndefined();
+      item.SetNestedDataSet(content);
+      sq->AddItem(item);
+      gdcm::DataElement de(gdcm::Tag(g, e));
+      de.SetVR(gdcm::VR::SQ);
+      de.SetValue(*sq);
+      de.SetVLToUndefined();
+      group.Replace(de);
+    };
+    const auto groups = [](gdcm::DataSet& target, std::uint16_t e, const std::vector<gdcm::DataSet>& items) {
+      gdcm::SmartPointer<gdcm::SequenceOfItems> sq = new gdcm::SequenceOfItems;
+      sq->SetLengthToUndefined();
+      for (const gdcm::DataSet& content : items) {
+        gdcm::Item item;
+        item.SetVLToUndefined();
+        item.SetNestedDataSet(content);
+        sq->AddItem(item);
+      }
+      gdcm::DataElement de(gdcm::Tag(0x5200, e));
+      de.SetVR(gdcm::VR::SQ);
+      de.SetValue(*sq);
+      de.SetVLToUndefined();
+      target.Replace(de);
+    };
+    gdcm::DataSet shared;
+    if (s.orientation) {
+      gdcm::DataSet o;
+      dicomPut(o, 0x0020, 0x0037, gdcm::VR::DS, orientation);
+      macro(shared, 0x0020, 0x9116, o);
+    }
+    gdcm::DataSet measures;
+    if (s.pixelSpacing)
+      dicomPut(measures, 0x0028, 0x0030, gdcm::VR::DS,
+               dicomNumber(s.pixelSpacing->y) + "\\" + dicomNumber(s.pixelSpacing->x));
+    if (s.thickness) dicomPut(measures, 0x0018, 0x0050, gdcm::VR::DS, dicomNumber(*s.thickness));
+    macro(shared, 0x0028, 0x9110, measures);
+    if (s.slope || s.intercept) {
+      gdcm::DataSet t;
+      dicomPut(t, 0x0028, 0x1053, gdcm::VR::DS, dicomNumber(s.slope.value_or(1.0)));
+      dicomPut(t, 0x0028, 0x1052, gdcm::VR::DS, dicomNumber(s.intercept.value_or(0.0)));
+      macro(shared, 0x0028, 0x9145, t);
+    }
+    groups(ds, 0x9229, {shared});
+    std::vector<gdcm::DataSet> perFrame;
+    for (const glm::dvec3& p : s.framePositions) {
+      gdcm::DataSet frame, position;
+      dicomPut(position, 0x0020, 0x0032, gdcm::VR::DS, triple(p));
+      macro(frame, 0x0020, 0x9113, position);
+      perFrame.push_back(frame);
+    }
+    groups(ds, 0x9230, perFrame);
   }
-  if (s.thickness) dicomPut(ds, 0x0018, 0x0050, gdcm::VR::DS, dicomNumber(*s.thickness));
+  if (s.spacingBetweenSlices) dicomPut(ds, 0x0018, 0x0088, gdcm::VR::DS, dicomNumber(*s.spacingBetweenSlices));
   if (s.tilt) dicomPut(ds, 0x0018, 0x1120, gdcm::VR::DS, dicomNumber(*s.tilt));
-  if (s.slope) dicomPut(ds, 0x0028, 0x1053, gdcm::VR::DS, dicomNumber(*s.slope));
-  if (s.intercept) dicomPut(ds, 0x0028, 0x1052, gdcm::VR::DS, dicomNumber(*s.intercept));
   if (s.frames) dicomPut(ds, 0x0028, 0x0008, gdcm::VR::IS, std::to_string(*s.frames));
   dicomPutUS(ds, 0x0028, 0x0002, s.samples);
   dicomPut(ds, 0x0028, 0x0004, gdcm::VR::CS, s.photometric);
@@ -121,21 +194,38 @@ inline void writeDicomSlice(const std::string& path, const DicomSlice& s) {
   file.GetHeader().SetDataSetTransferSyntax(gdcm::TransferSyntax::ExplicitVRLittleEndian);
   writer.SetFileName(path.c_str());
   if (!writer.Write()) throw std::runtime_error("GDCM could not write " + path);
-  if (!s.rle) return;
-  // Re-encoded by GDCM's own RLE codec: the loader then decodes what a compressing scanner or
-  // PACS would have written.
+  if (!s.rle && !s.syntax) return;
+  // The pixels encoded by GDCM's own codecs (RLE, JPEG, JPEG-LS, JPEG 2000), as a compressing
+  // scanner or PACS would write them, and put back into the header written above (GDCM's
+  // ImageWriter would rewrite position, spacing and the functional groups by its own rules).
   gdcm::ImageReader reader;
   reader.SetFileName(path.c_str());
   if (!reader.Read()) throw std::runtime_error("GDCM could not read back " + path);
   gdcm::ImageChangeTransferSyntax change;
-  change.SetTransferSyntax(gdcm::TransferSyntax::RLELossless);
+  const gdcm::TransferSyntax::TSType syntax = s.syntax ? *s.syntax : gdcm::TransferSyntax::RLELossless;
+  change.SetTransferSyntax(syntax);
   change.SetInput(reader.GetImage());
-  if (!change.Change()) throw std::runtime_error("GDCM could not RLE-encode " + path);
-  gdcm::ImageWriter out;
-  out.SetFileName(path.c_str());
-  out.SetFile(reader.GetFile());
-  out.SetImage(change.GetOutput());
-  if (!out.Write()) throw std::runtime_error("GDCM could not write the RLE " + path);
+  gdcm::JPEGCodec jpeg;
+  gdcm::JPEGLSCodec jpegLs;
+  if (s.lossy && syntax == gdcm::TransferSyntax::JPEGLSNearLossless) {
+    jpegLs.SetLossless(false);
+    jpegLs.SetLossyError(*s.lossy);
+    change.SetUserCodec(&jpegLs);
+  } else if (s.lossy) {
+    jpeg.SetLossless(false);
+    jpeg.SetQuality(double(*s.lossy));
+    change.SetUserCodec(&jpeg);
+  }
+  if (!change.Change()) throw std::runtime_error("GDCM could not compress " + path);
+  gdcm::DataElement encoded = change.GetOutput().GetDataElement();
+  encoded.SetTag(gdcm::Tag(0x7fe0, 0x0010));
+  encoded.SetVR(gdcm::VR::OB);  // encapsulated pixel data is OB (Part 5 §A.4)
+  ds.Replace(encoded);
+  gdcm::Writer compressed;
+  compressed.GetFile().SetDataSet(ds);
+  compressed.GetFile().GetHeader().SetDataSetTransferSyntax(syntax);
+  compressed.SetFileName(path.c_str());
+  if (!compressed.Write()) throw std::runtime_error("GDCM could not write the compressed " + path);
 }
 
 template <class T>
