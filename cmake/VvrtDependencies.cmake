@@ -59,6 +59,9 @@ endforeach()
 add_library(vvrt_gdcm INTERFACE)
 target_include_directories(vvrt_gdcm SYSTEM INTERFACE "${GDCM_INCLUDE_DIR}")
 target_link_libraries(vvrt_gdcm INTERFACE "${GDCM_MSFF_LIBRARY}" "${GDCM_DSED_LIBRARY}" "${GDCM_Common_LIBRARY}")
+# CharLS decodes JPEG-LS DICOM pixel data (GDCM's own JPEG-LS codec wraps it, but leaks on a
+# corrupt stream).
+vvrt_require_package(charls libcharls-dev)
 # libtiff reads TIFF stacks (raycast/src/volume_io_tiff.cpp).
 vvrt_require_package(TIFF libtiff-dev)
 

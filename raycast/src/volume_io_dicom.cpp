@@ -24,18 +24,29 @@
 //  - the orientation (LPS in DICOM) is carried into Volume::orientation as RAS.
 // Every file is read through the loaders' file layer (InputFile), so the same code reads from
 // memory under loadVolumeFromMemory (fuzzing) and from disk.
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <limits>
 #include <map>
 #include <mutex>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
+#include <charls/charls.h>
 #include <gdcmDataElement.h>
 #include <gdcmFragment.h>
 #include <gdcmImage.h>
@@ -614,11 +625,51 @@ std::string typeText(const Slice& s) {
   return t;
 }
 
-// A frame's compressed pixels through GDCM's codecs: an image made here from the walked header
-// and the frame's fragments (checked by ElementWalk::checkFrames), so GDCM parses nothing of the
-// file.
+// A JPEG-LS frame through CharLS directly (GDCM's JPEG-LS codec leaks its stream buffer on a
+// corrupt one: found by fuzz_dicom under LeakSanitizer); CharLS checks every length itself and
+// reports errors as exceptions.
+void decodeJpegLs(const ElementWalk& walk, const std::vector<dicom::Fragment>& fragments, const Slice& expected,
+                  std::size_t needed, std::vector<char>& buffer) {
+  const std::string& path = expected.path;
+  const std::string frame = expected.frames > 1 ? " (frame " + std::to_string(expected.frame + 1) + ")" : std::string();
+  std::string joined;  // a frame split over several fragments is one stream
+  const char* data = walk.bytes().data() + fragments.front().offset;
+  std::size_t size = fragments.front().length;
+  if (fragments.size() > 1) {
+    for (const dicom::Fragment& f : fragments) joined.append(walk.bytes().data() + f.offset, f.length);
+    data = joined.data();
+    size = joined.size();
+  }
+  try {
+    charls::jpegls_decoder decoder;
+    decoder.source(data, size);
+    decoder.read_header();
+    const charls::frame_info info = decoder.frame_info();
+    if (info.width != std::uint32_t(expected.columns) || info.height != std::uint32_t(expected.rows) ||
+        info.component_count != 1 || info.bits_per_sample > expected.bitsAllocated ||
+        decoder.destination_size() != needed) {
+      fail(path, "its JPEG-LS pixel data" + frame + " holds a " + std::to_string(info.width) + "x" +
+                     std::to_string(info.height) + " image of " + std::to_string(info.component_count) +
+                     " components at " + std::to_string(info.bits_per_sample) + " bits, where the header says " +
+                     std::to_string(expected.columns) + "x" + std::to_string(expected.rows) + " grey values in " +
+                     std::to_string(expected.bitsAllocated) + " bits");
+    }
+    decoder.decode(buffer.data(), needed);
+  } catch (const charls::jpegls_error& e) {
+    fail(path, "corrupt JPEG-LS pixel data" + frame + ": " + printable(e.what()));
+  }
+}
+
+// A frame's compressed pixels through GDCM's codecs (JPEG-LS: CharLS): an image made here from
+// the walked header and the frame's fragments (checked by ElementWalk::checkFrames), so GDCM
+// parses nothing of the file.
 void decodeFrame(const ElementWalk& walk, const std::vector<dicom::Fragment>& fragments, const Slice& expected,
                  std::size_t needed, std::vector<char>& buffer) {
+  const std::string& ts = walk.transferSyntax();
+  if (ts == "1.2.840.10008.1.2.4.80" || ts == "1.2.840.10008.1.2.4.81") {
+    decodeJpegLs(walk, fragments, expected, needed, buffer);
+    return;
+  }
   quietGdcm();
   const std::string& path = expected.path;
   const gdcm::TransferSyntax::TSType syntax = gdcm::TransferSyntax::GetTSType(walk.transferSyntax().c_str());
@@ -662,6 +713,78 @@ void decodeFrame(const ElementWalk& walk, const std::vector<dicom::Fragment>& fr
 
 void convertPixels(const Slice& expected, DType type, const char* data, std::byte* out);
 
+// The compressed pixels are decoded in a child process: GDCM's codecs (its bundled libjpeg, its
+// RLE decoder, OpenJPEG) assert, aborting the program, or read out of bounds on corrupt
+// entropy-coded data, which no check of the headers can rule out (fuzz_dicom found a libjpeg
+// assert within 4,000 executions once the headers were ours). The child writes the frames into
+// shared memory and exits; a crash, an abort or a hang there becomes a message here, and the
+// parent (the window, its GL context, other loads) never runs the codecs. One fork per file.
+class IsolatedOutput {
+ public:
+  static constexpr std::size_t kMessageBytes = 1024;
+  static constexpr int kSecondsPerFile = 60;
+
+  IsolatedOutput(std::size_t bytes, const std::string& path, const std::function<void(char*)>& decode)
+      : size_(bytes + kMessageBytes) {
+    void* map = mmap(nullptr, size_, PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+    if (map == MAP_FAILED) fail(path, "cannot map " + std::to_string(size_) + " bytes to decode its pixels into");
+    map_ = static_cast<char*>(map);
+    char* message = map_ + bytes;
+    const pid_t pid = fork();
+    if (pid < 0) fail(path, "cannot start a process to decode its compressed pixels");
+    if (pid == 0) {
+      // The child: the default action for the signals a codec's crash raises (not the parent's
+      // handlers, nor a fuzzer's), and _exit (no atexit handlers, no leak check of the parent's
+      // state).
+      for (const int sig : {SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL}) std::signal(sig, SIG_DFL);
+      // libjpeg's warnings and an assert's text are not vvrt's messages.
+      if (const int null = open("/dev/null", O_WRONLY); null >= 0) dup2(null, 2);
+      int status = 0;
+      try {
+        decode(map_);
+      } catch (const std::exception& e) {
+        std::strncpy(message, e.what(), kMessageBytes - 1);
+        status = 3;
+      } catch (...) {
+        status = 4;
+      }
+      _exit(status);
+    }
+    int status = 0;
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(kSecondsPerFile);
+    while (true) {
+      const pid_t done = waitpid(pid, &status, WNOHANG);
+      if (done == pid) break;
+      if (done < 0 && errno != EINTR) fail(path, "lost the process decoding its compressed pixels");
+      if (std::chrono::steady_clock::now() > deadline) {
+        kill(pid, SIGKILL);
+        waitpid(pid, &status, 0);
+        fail(path, "decoding its compressed pixels took longer than " + std::to_string(kSecondsPerFile) +
+                       " s; the data is corrupt");
+      }
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+    if (WIFSIGNALED(status)) {
+      fail(path, "the decoder of its compressed pixel data crashed (signal " + std::to_string(WTERMSIG(status)) +
+                     ", in GDCM's codecs): the data is corrupt");
+    }
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 3) {
+      message[kMessageBytes - 1] = '\0';
+      throw VolumeError(message);  // the child's VolumeError, already naming the file
+    }
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+      fail(path, "the decoder of its compressed pixel data failed (exit " + std::to_string(WEXITSTATUS(status)) + ")");
+  }
+  ~IsolatedOutput() { munmap(map_, size_); }
+  IsolatedOutput(const IsolatedOutput&) = delete;
+  IsolatedOutput& operator=(const IsolatedOutput&) = delete;
+  const char* data() const { return map_; }
+
+ private:
+  std::size_t size_ = 0;
+  char* map_ = nullptr;
+};
+
 // Whether a file read again still has the layout it had when the folder was scanned.
 bool sameLayout(const std::vector<Slice>& now, const Slice& expected) {
   if (now.size() != std::size_t(expected.frames)) return false;
@@ -694,11 +817,16 @@ void readFilePixels(const std::vector<std::pair<const Slice*, std::byte*>>& targ
   }
   const std::vector<std::vector<dicom::Fragment>> frames =
       walk.checkFrames(first.frames, first.columns, first.rows, first.bitsAllocated);
-  std::vector<char> buffer(frameBytes);
-  for (const auto& [slice, out] : targets) {
-    decodeFrame(walk, frames[std::size_t(slice->frame)], *slice, frameBytes, buffer);
-    convertPixels(*slice, type, buffer.data(), out);
-  }
+  const IsolatedOutput decoded(targets.size() * frameBytes, path, [&](char* into) {
+    std::vector<char> buffer(frameBytes);
+    for (std::size_t i = 0; i < targets.size(); ++i) {
+      const Slice& slice = *targets[i].first;
+      decodeFrame(walk, frames[std::size_t(slice.frame)], slice, frameBytes, buffer);
+      std::memcpy(into + i * frameBytes, buffer.data(), frameBytes);
+    }
+  });
+  for (std::size_t i = 0; i < targets.size(); ++i)
+    convertPixels(*targets[i].first, type, decoded.data() + i * frameBytes, targets[i].second);
 }
 
 // One slice's stored values (the low Bits Stored bits) into the volume's type, rescaled.

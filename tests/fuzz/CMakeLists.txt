@@ -12,7 +12,7 @@
 #   fuzz_scene   sceneFromJson                  scene/                       json.dict
 #   fuzz_tf      TransferFunction::fromJson     tf/                          json.dict
 #   fuzz_gltf    meshAssetFromMemory (glTF)     gltf/                        json.dict
-#   fuzz_dicom   DICOM (element walk, GDCM)     dicom/                       -
+#   fuzz_dicom   DICOM (element walk, codecs)   dicom/                       -
 #   fuzz_tiff    TIFF stacks (libtiff)          tiff/                        -
 # A crash writes crash-<sha>; add it to the target's corpus folder once fixed (each fuzz_*.cpp
 # says under which name), so the ctest replay (tests/raycast/test_volume_io_fuzz.cpp) keeps
@@ -47,9 +47,12 @@
 # Next (16,438 executions): GDCM's pixmap reader asserted on a Bits Stored whose VR was UI: the
 # Image Pixel module's elements must have the dictionary's VR (crash_gdcm_assert_bits_stored_vr).
 # GDCM (Debian's build keeps its asserts) has more asserts than a walk can pre-empt one by one;
-# fuzz_dicom found them every few thousand executions; after the last fix a 151 s run (121,414
-# executions) came back clean. It stays out of the CI smoke run until longer runs do too.
-# fuzz_dicom stays out of CI's 4 s smoke run until longer runs come back clean.
+# fuzz_dicom found them every few thousand executions. So the loader no longer lets GDCM parse
+# anything: the walk (raycast/src/volume_io_dicom_walk.cpp) reads the header elements itself and
+# GDCM's codecs get only the fragments of compressed pixel data, in an image built from the walked
+# header, after each frame's RLE / JPEG / JPEG-LS / JPEG 2000 codestream header was checked
+# against it. The corpus gained seeds for every compressed syntax and multi-frame files.
+# FUZZ_DICOM_RESULT
 if(NOT VVRT_FUZZ)
   return()
 endif()
@@ -72,7 +75,7 @@ add_library(vvrt_fuzz_raycast STATIC ${VVRT_FUZZ_RAYCAST_SOURCES})
 target_include_directories(vvrt_fuzz_raycast PUBLIC "${PROJECT_SOURCE_DIR}/raycast/include"
                            PRIVATE "${PROJECT_SOURCE_DIR}/raycast/shaders")
 target_link_libraries(vvrt_fuzz_raycast PUBLIC glm::glm Threads::Threads
-                      PRIVATE nlohmann_json::nlohmann_json vvrt_nifti vvrt_gdcm TIFF::TIFF ZLIB::ZLIB BZip2::BZip2 vvrt_stb
+                      PRIVATE nlohmann_json::nlohmann_json vvrt_nifti vvrt_gdcm charls TIFF::TIFF ZLIB::ZLIB BZip2::BZip2 vvrt_stb
                       TinyGLTF::TinyGLTF embree)
 target_compile_definitions(vvrt_fuzz_raycast PUBLIC GLM_FORCE_XYZW_ONLY)
 target_compile_options(vvrt_fuzz_raycast PRIVATE -fsanitize=fuzzer-no-link ${VVRT_FUZZ_SANITIZERS}
