@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
 # A short libFuzzer run for CI: configures build/fuzz with clang-14 (-DVVRT_FUZZ=ON), builds
-# the seven fuzz targets (tests/fuzz/) and runs each for FUZZ_SECONDS (default 20; scripts/test,
+# the fuzz targets below (tests/fuzz/) and runs each for FUZZ_SECONDS (default 20; scripts/test,
 # that is CI, gives 4) over its committed corpus (tests/data/corpus/<target>/), one process at a
 # time. Fails on any crash, sanitizer report, leak or timeout. New inputs go to a temporary
 # folder, never into the repository. No network needed. Cost in CI: the cold build of the
 # targets (the raycast sources once more under clang-14 with ASan + UBSan) took 236 s of CPU
 # (228 user + 8 sys; 640 s wall on a 2-core machine at load 12, about 2 min on 2 free cores),
-# then 6 x FUZZ_SECONDS. Built at -O1 with line tables only (what ASan's and UBSan's reports
+# then 7 x FUZZ_SECONDS. Built at -O1 with line tables only (what ASan's and UBSan's reports
 # need for file:line), not -O2 -g: less compile time for CI, and fuzzing speed hardly matters
 # at 4 s a target.
 set -euo pipefail
@@ -19,12 +19,10 @@ cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only -DNDEBUG" \
   -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 \
   -DVVRT_FUZZ=ON -DVVRT_BUILD_BENCHMARKS=OFF >/dev/null
-# The targets CI runs. fuzz_gltf and fuzz_dicom are built by `ninja -C build/fuzz vvrt_fuzzers`
-# and run by hand until longer runs come back clean (fuzz_gltf: stb_image's open UBSan report on a
-# malformed PNG chunk inside a glTF, tests/fuzz/fuzz_gltf.cpp; fuzz_dicom: the GDCM asserts found
-# so far are refused before GDCM, tests/fuzz/CMakeLists.txt): within 4 s either could
-# fail CI on a finding in a library.
-targets=(raw nrrd nifti scene tf tiff)
+# The targets CI runs. fuzz_gltf is built by `ninja -C build/fuzz vvrt_fuzzers` and run by hand
+# until stb_image's open UBSan report on a malformed PNG chunk inside a glTF is dealt with
+# (tests/fuzz/fuzz_gltf.cpp): within 4 s it could fail CI on a finding in a library.
+targets=(raw nrrd nifti scene tf tiff dicom)
 ninja -C "$build" -j2 "${targets[@]/#/fuzz_}" >/dev/null
 
 scratch="$(mktemp -d)"

@@ -30,6 +30,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -718,18 +719,28 @@ void convertPixels(const Slice& expected, DType type, const char* data, std::byt
 // entropy-coded data, which no check of the headers can rule out (fuzz_dicom found a libjpeg
 // assert within 4,000 executions once the headers were ours). The child writes the frames into
 // shared memory and exits; a crash, an abort or a hang there becomes a message here, and the
-// parent (the window, its GL context, other loads) never runs the codecs. One fork per file.
+// parent (the window, its GL context, other loads) never runs the codecs. One child decodes every
+// compressed file of a load (a fork per file cost 13 ms of page-table copying and copy-on-write
+// faults each, doubling a 256-file series' CPU time).
 class IsolatedOutput {
  public:
   static constexpr std::size_t kMessageBytes = 1024;
   static constexpr int kSecondsPerFile = 60;
+  static constexpr std::size_t kFileBytes = kMessageBytes / 2 - 16;
 
-  IsolatedOutput(std::size_t bytes, const std::string& path, const std::function<void(char*)>& decode)
+  // decode(into, done, file) runs in the child, writing `bytes` into `into`, the number of frames
+  // decoded so far into *done and the file it decodes into `file` (kFileBytes, for the message
+  // when it crashes); progress(done) runs here while it works; cancel stops it.
+  IsolatedOutput(std::size_t bytes, const std::string& path, int files,
+                 const std::function<void(char*, std::uint64_t*, char*)>& decode,
+                 const std::function<void(std::uint64_t)>& progress, const std::atomic<bool>* cancel)
       : size_(bytes + kMessageBytes) {
     void* map = mmap(nullptr, size_, PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
     if (map == MAP_FAILED) fail(path, "cannot map " + std::to_string(size_) + " bytes to decode its pixels into");
     map_ = static_cast<char*>(map);
-    char* message = map_ + bytes;
+    auto* done = reinterpret_cast<std::uint64_t*>(map_ + bytes + (8 - bytes % 8) % 8);
+    char* message = map_ + bytes + 16;
+    char* file = message + kMessageBytes / 2;  // the child's exception text stays in the first half
     const pid_t pid = fork();
     if (pid < 0) fail(path, "cannot start a process to decode its compressed pixels");
     if (pid == 0) {
@@ -741,9 +752,9 @@ class IsolatedOutput {
       if (const int null = open("/dev/null", O_WRONLY); null >= 0) dup2(null, 2);
       int status = 0;
       try {
-        decode(map_);
+        decode(map_, done, file);
       } catch (const std::exception& e) {
-        std::strncpy(message, e.what(), kMessageBytes - 1);
+        std::strncpy(message, e.what(), kMessageBytes / 2 - 1);
         status = 3;
       } catch (...) {
         status = 4;
@@ -751,29 +762,41 @@ class IsolatedOutput {
       _exit(status);
     }
     int status = 0;
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(kSecondsPerFile);
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(kSecondsPerFile * files);
+    std::uint64_t reported = 0;
     while (true) {
-      const pid_t done = waitpid(pid, &status, WNOHANG);
-      if (done == pid) break;
-      if (done < 0 && errno != EINTR) fail(path, "lost the process decoding its compressed pixels");
+      const pid_t ended = waitpid(pid, &status, WNOHANG);
+      if (ended == pid) break;
+      if (ended < 0 && errno != EINTR) fail(path, "lost the process decoding its compressed pixels");
+      if (const std::uint64_t now = __atomic_load_n(done, __ATOMIC_RELAXED); now != reported && progress) {
+        reported = now;
+        progress(now);
+      }
+      if (cancel != nullptr && cancel->load()) {
+        kill(pid, SIGKILL);
+        waitpid(pid, &status, 0);
+        fail(path, "loading cancelled");
+      }
       if (std::chrono::steady_clock::now() > deadline) {
         kill(pid, SIGKILL);
         waitpid(pid, &status, 0);
         fail(path, "decoding its compressed pixels took longer than " + std::to_string(kSecondsPerFile) +
-                       " s; the data is corrupt");
+                       " s a file; the data is corrupt");
       }
       std::this_thread::sleep_for(std::chrono::microseconds(200));
     }
+    file[kFileBytes - 1] = '\0';
+    const std::string where = file[0] != '\0' ? std::string(file) : path;
     if (WIFSIGNALED(status)) {
-      fail(path, "the decoder of its compressed pixel data crashed (signal " + std::to_string(WTERMSIG(status)) +
-                     ", in GDCM's codecs): the data is corrupt");
+      fail(where, "the decoder of its compressed pixel data crashed (signal " + std::to_string(WTERMSIG(status)) +
+                      ", in GDCM's codecs): the data is corrupt");
     }
     if (WIFEXITED(status) && WEXITSTATUS(status) == 3) {
-      message[kMessageBytes - 1] = '\0';
+      message[kMessageBytes / 2 - 1] = '\0';
       throw VolumeError(message);  // the child's VolumeError, already naming the file
     }
     if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
-      fail(path, "the decoder of its compressed pixel data failed (exit " + std::to_string(WEXITSTATUS(status)) + ")");
+      fail(where, "the decoder of its compressed pixel data failed (exit " + std::to_string(WEXITSTATUS(status)) + ")");
   }
   ~IsolatedOutput() { munmap(map_, size_); }
   IsolatedOutput(const IsolatedOutput&) = delete;
@@ -794,9 +817,11 @@ bool sameLayout(const std::vector<Slice>& now, const Slice& expected) {
          s.encapsulated == expected.encapsulated;
 }
 
-// The pixels of one file's slices (its frames in the series), each to where the volume holds it:
-// the file is read and walked once, whatever the number of frames.
-void readFilePixels(const std::vector<std::pair<const Slice*, std::byte*>>& targets, DType type) {
+// The pixels of one file's slices (its frames in the series): the file is read and walked once,
+// whatever the number of frames. Uncompressed frames are converted into the volume (`targets`);
+// compressed ones are decoded into `decodedInto`, one frame after another, which only the
+// decoding child process passes (IsolatedOutput).
+void readFilePixels(const std::vector<std::pair<const Slice*, std::byte*>>& targets, DType type, char* decodedInto) {
   const Slice& first = *targets.front().first;
   const std::string& path = first.path;
   const std::string bytes = readWholeFile(path, path, kMaxDicomFileBytes);
@@ -815,18 +840,15 @@ void readFilePixels(const std::vector<std::pair<const Slice*, std::byte*>>& targ
       convertPixels(*slice, type, bytes.data() + walk.pixelOffset() + std::size_t(slice->frame) * frameBytes, out);
     return;
   }
+  if (decodedInto == nullptr) fail(path, "holds compressed pixels outside the decoding process");
   const std::vector<std::vector<dicom::Fragment>> frames =
       walk.checkFrames(first.frames, first.columns, first.rows, first.bitsAllocated);
-  const IsolatedOutput decoded(targets.size() * frameBytes, path, [&](char* into) {
-    std::vector<char> buffer(frameBytes);
-    for (std::size_t i = 0; i < targets.size(); ++i) {
-      const Slice& slice = *targets[i].first;
-      decodeFrame(walk, frames[std::size_t(slice.frame)], slice, frameBytes, buffer);
-      std::memcpy(into + i * frameBytes, buffer.data(), frameBytes);
-    }
-  });
-  for (std::size_t i = 0; i < targets.size(); ++i)
-    convertPixels(*targets[i].first, type, decoded.data() + i * frameBytes, targets[i].second);
+  std::vector<char> buffer(frameBytes);
+  for (std::size_t i = 0; i < targets.size(); ++i) {
+    const Slice& slice = *targets[i].first;
+    decodeFrame(walk, frames[std::size_t(slice.frame)], slice, frameBytes, buffer);
+    std::memcpy(decodedInto + i * frameBytes, buffer.data(), frameBytes);
+  }
 }
 
 // One slice's stored values (the low Bits Stored bits) into the volume's type, rescaled.
@@ -944,12 +966,44 @@ Volume loadDicom(const std::string& path, const VolumeLoadOptions& options) {
     targets.emplace_back(&slices[z], volume.data() + z * sliceBytes);
   }
   std::size_t done = 0;
+  const auto progress = [&](std::size_t frames) {
+    if (options.progress) options.progress(0.1f + 0.9f * float(frames) / float(slices.size()));
+  };
+  std::vector<const std::string*> compressed;
+  std::size_t compressedFrames = 0;
   for (const std::string& file : order) {
-    if (options.cancel != nullptr && options.cancel->load()) fail(path, "loading cancelled");
     const auto& targets = byFile[file];
-    readFilePixels(targets, type);
+    if (targets.front().first->encapsulated) {
+      compressed.push_back(&file);
+      compressedFrames += targets.size();
+      continue;
+    }
+    if (options.cancel != nullptr && options.cancel->load()) fail(path, "loading cancelled");
+    readFilePixels(targets, type, nullptr);
     done += targets.size();
-    if (options.progress) options.progress(0.1f + 0.9f * float(done) / float(slices.size()));
+    progress(done);
+  }
+  if (!compressed.empty()) {
+    const std::size_t frameBytes =
+        std::size_t(first.rows) * std::size_t(first.columns) * std::size_t(first.bitsAllocated / 8);
+    const IsolatedOutput decoded(
+        compressedFrames * frameBytes, path, int(compressed.size()),
+        [&](char* into, std::uint64_t* decodedFrames, char* current) {
+          std::size_t at = 0;
+          for (const std::string* file : compressed) {
+            std::strncpy(current, file->c_str(), IsolatedOutput::kFileBytes - 1);
+            const auto& targets = byFile[*file];
+            readFilePixels(targets, type, into + at * frameBytes);
+            at += targets.size();
+            __atomic_store_n(decodedFrames, std::uint64_t(at), __ATOMIC_RELAXED);
+          }
+        },
+        [&](std::uint64_t frames) { progress(done + std::size_t(frames)); }, options.cancel);
+    std::size_t at = 0;
+    for (const std::string* file : compressed) {
+      for (const auto& [slice, out] : byFile[*file])
+        convertPixels(*slice, type, decoded.data() + at++ * frameBytes, out);
+    }
   }
   finishVolume(volume, options.hints, path);
   volume.orientation = geometry.orientation;
