@@ -52,7 +52,13 @@
 # GDCM's codecs get only the fragments of compressed pixel data, in an image built from the walked
 # header, after each frame's RLE / JPEG / JPEG-LS / JPEG 2000 codestream header was checked
 # against it. The corpus gained seeds for every compressed syntax and multi-frame files.
-# FUZZ_DICOM_RESULT
+# Within 4,000 executions GDCM's libjpeg then asserted on a corrupt JPEG stream (entropy-coded data
+# no header check can vouch for), and GDCM's JPEG-LS codec leaked its buffer on a corrupt stream:
+# the codecs now run in a child process (a crash there is a message) and JPEG-LS goes through
+# CharLS (dicom/crash_gdcm_assert_jpeg8_decode.dcm, dicom/leak_gdcm_jpegls_corrupt_stream.dcm).
+# 2026-12-23, ASan+UBSan, load 19-25 on 2 cores: 182 s clean (7,018 executions, a fork per file),
+# then 151 s clean with one fork per load (36,586 executions, 242 exec/s). fuzz_dicom is in CI's
+# smoke run (scripts/fuzz_smoke.sh).
 if(NOT VVRT_FUZZ)
   return()
 endif()
