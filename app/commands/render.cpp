@@ -11,6 +11,7 @@
 #include "vvrt/app/commands/terminal_text.h"
 #include "vvrt/engine/desktop/scene_view.h"
 #include "vvrt/engine/render/headless.h"
+#include "vvrt/engine/scene/cpu_scene_view.h"
 #include "vvrt/engine/scene/teaching_scene.h"
 #include "vvrt/raycast/error.h"
 #include "vvrt/raycast/image.h"
@@ -119,7 +120,8 @@ void addRenderCommand(CLI::App& app, Action& action) {
   c->add_option("--out", flags->out, "output PNG");
   c->add_option("--frames", flags->frames, "render N times and report the median time (benchmarks)");
   c->add_option("--view", flags->view,
-                "volume (the camera's image) or scene (an observer's view of the whole teaching scene, GL)");
+                "volume (the camera's image) or scene (an observer's view of the whole teaching scene; cpu: Embree and "
+                "the tracer)");
   c->add_option("--stereo", flags->stereo, "off, sbs (side by side) or anaglyph (red-cyan); GL");
   c->add_option("--gl-filter", flags->glFilter,
                 "GL volume reads: exact (8 fetches, matches cpu) or hardware (GL_LINEAR, fast)");
@@ -139,11 +141,38 @@ void addRenderCommand(CLI::App& app, Action& action) {
       if (f.view == "scene" && f.scene.eye.empty() && f.scene.target.empty()) {
         scene.camera = engine::observerCameraFor(scene, volume);
       }
-      if (f.view == "scene" || stereo != engine::StereoMode::Off) {
-        if (f.backend == "cpu" && f.view == "scene") {
-          // The scene view is the live engine's picture; say so rather than silently switching.
-          std::cerr << "vvrt: --view scene is drawn by the GL engine (the tracer supplies its rays)\n";
+      if (f.view == "scene" && f.backend == "cpu") {
+        if (stereo != engine::StereoMode::Off)
+          throw UsageError("--stereo: the CPU scene view is one view; use --backend gl for stereo");
+        // The teaching scene through Embree and the tracer (cpu_scene_view.h).
+        const auto shared = std::make_shared<const Volume>(std::move(volume));
+        engine::CpuSceneView view;
+        std::vector<double> times;
+        for (int i = 0; i < f.frames; ++i) {
+          engine::CpuSceneViewOptions options;
+          options.threads = f.threads;
+          view = engine::renderSceneViewCpu(scene, shared, options);
+          times.push_back(view.totalMs);
         }
+        std::sort(times.begin(), times.end());
+        writePng(f.out, view.image);
+        if (!f.saveScene.empty()) saveScene(f.saveScene, scene);
+        if (!f.stats.empty()) {
+          nlohmann::json j{{"backend", "cpu"},
+                           {"view", f.view},
+                           {"render_ms", times[times.size() / 2]},
+                           {"load_ms", loadMs},
+                           {"shapes", view.shapes},
+                           {"bvh_ms", view.bvhMs},
+                           {"geometry_pixels", view.geometryPixels},
+                           {"image", {{"width", view.image.width}, {"height", view.image.height}, {"path", f.out}}}};
+          writeFileAtomic(f.stats, j.dump(2) + "\n");
+        }
+        std::cout << "vvrt: wrote " << terminalSafe(f.out) << " (" << view.image.width << "x" << view.image.height
+                  << ", scene view, cpu " << times[times.size() / 2] << " ms, " << view.shapes << " shapes)\n";
+        return 0;
+      }
+      if (f.view == "scene" || stereo != engine::StereoMode::Off) {
         const auto shared = std::make_shared<const Volume>(std::move(volume));
         const engine::SceneViewImage image =
             engine::renderSceneView(scene, shared, stereo, 0.064f, f.frames, f.view == "scene");

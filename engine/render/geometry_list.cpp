@@ -11,6 +11,10 @@ void GeometryList::clear() {
   boxEdges.clear();
   grids.clear();
   hazeCylinders.clear();
+  cylinderTags.clear();
+  sphereTags.clear();
+  quadTags.clear();
+  hazeTags.clear();
 }
 
 std::size_t GeometryList::instanceCount() const {

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -35,6 +36,15 @@ struct MeshInstance {
   glm::vec4 colour{1.0f};
 };
 
+// What an instance stands for, for picking (engine/scene/scene_shapes.h): the teaching scene
+// tags its rays, samples and screen quads; an instance past the end of its family's tags (what
+// others append) is picked as itself, standing for nothing in the screen.
+struct InstanceTag {
+  std::int32_t pixel = -1;   // py·W + px on the virtual screen; −1: none
+  std::int32_t ray = -1;     // index into the traced rays (RayRecord)
+  std::int32_t sample = -1;  // index into that ray's samples; −1: not a sample
+};
+
 // Everything the pass draws, by primitive. Opacity 1 is opaque; below 1 the instance is drawn in
 // the transparent pass (lines: in the background).
 struct GeometryList {
@@ -48,6 +58,8 @@ struct GeometryList {
   // the volume composites over, no depth written): a dense screen's thousands of faded rays cost
   // one draw and no sort, and the volume stays in front of them where it is in front. Lit.
   std::vector<CylinderInstance> hazeCylinders;
+  // Tags of the first instances of their family (InstanceTag); the pass draws without them.
+  std::vector<InstanceTag> cylinderTags, sphereTags, quadTags, hazeTags;
 
   static constexpr int kGridCells = 40;
 

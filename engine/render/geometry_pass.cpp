@@ -41,6 +41,7 @@
 #include "vvrt/engine/render/sphere_culling.h"
 
 namespace vvrt::embedded {
+extern const std::string_view geometryShadingCore;
 extern const std::string_view geometryShading;
 extern const std::string_view geometryMeshFragment;
 extern const std::string_view geometryCommonVertex;
@@ -302,7 +303,9 @@ GeometryPass::GeometryPass() : impl_(std::make_unique<Impl>()) {
     const Sources& s = sources[p];
     impl_->programs[p].build(
         gl::ShaderStageSource{version, {thinPixelsDefine, std::string(s.common), std::string(s.vertex)}},
-        gl::ShaderStageSource{version, {std::string(embedded::geometryShading), std::string(s.fragment)}});
+        gl::ShaderStageSource{version,
+                              {std::string(embedded::geometryShadingCore), std::string(embedded::geometryShading),
+                               std::string(s.fragment)}});
   }
   // Cylinder impostors are quads; the mesh fallback has 8 sides (rays are a few pixels wide:
   // they look as round as 16 there, at half the triangles).

@@ -59,19 +59,24 @@ RaySpans spansOf(const RayRecord& ray, const TeachingSceneOptions& options) {
   return s;
 }
 
-void addCylinder(std::vector<CylinderInstance>& out, const RayRecord& ray, float from, float to, float grown,
-                 float radius, float minPixels, glm::vec4 colour) {
+void addCylinder(std::vector<CylinderInstance>& out, std::vector<InstanceTag>& tags, InstanceTag tag,
+                 const RayRecord& ray, float from, float to, float grown, float radius, float minPixels,
+                 glm::vec4 colour) {
   to = std::min(to, grown);
   if (!(to > from)) return;
+  // Tags run alongside the instances (the teaching scene's come first in each family).
+  tags.resize(out.size());
   out.push_back({ray.origin + from * ray.direction, radius, ray.origin + to * ray.direction, minPixels, colour});
+  tags.push_back(tag);
 }
 
 // fade < 1: a dense screen's ray, as haze (TeachingSceneOptions::denseRays).
-void addRay(GeometryList& out, const RayRecord& ray, const TeachingSceneOptions& options, float sizeScale, float grown,
-            bool ghosts, bool samples, float fade) {
+void addRay(GeometryList& out, const RayRecord& ray, InstanceTag tag, const TeachingSceneOptions& options,
+            float sizeScale, float grown, bool ghosts, bool samples, float fade) {
   const RaySpans s = spansOf(ray, options);
   const bool haze = fade < 1.0f;
   std::vector<CylinderInstance>& to = haze ? out.hazeCylinders : out.cylinders;
+  std::vector<InstanceTag>& tags = haze ? out.hazeTags : out.cylinderTags;
   // Outside the volume a faded ray is lighter still: the part that samples nothing.
   const glm::vec4 inside(displayColour(ray.pixel), haze ? fade : 1.0f);
   const glm::vec4 outside(glm::vec3(inside), haze ? 0.5f * fade : 1.0f);
@@ -83,27 +88,34 @@ void addRay(GeometryList& out, const RayRecord& ray, const TeachingSceneOptions&
     thin = std::min(thin, thick);
   }
   if (!s.hit) {
-    addCylinder(to, ray, 0.0f, s.end, grown, thin, options.outsideMinPixels, outside);
+    addCylinder(to, tags, tag, ray, 0.0f, s.end, grown, thin, options.outsideMinPixels, outside);
     return;
   }
-  addCylinder(to, ray, 0.0f, s.entry, grown, thin, options.outsideMinPixels, outside);
-  addCylinder(to, ray, s.entry, s.exit, grown, thick, options.insideMinPixels, inside);
-  if (grown > s.exit) addCylinder(to, ray, s.exit, s.end, grown, thin, options.outsideMinPixels, outside);
+  addCylinder(to, tags, tag, ray, 0.0f, s.entry, grown, thin, options.outsideMinPixels, outside);
+  addCylinder(to, tags, tag, ray, s.entry, s.exit, grown, thick, options.insideMinPixels, inside);
+  if (grown > s.exit) addCylinder(to, tags, tag, ray, s.exit, s.end, grown, thin, options.outsideMinPixels, outside);
 
   if (!options.showSamples || !samples) return;
   const float radius =
       options.selectedPixel && options.selectedSampleRadius > 0.0f
           ? options.selectedSampleRadius
           : options.sampleRadius * sizeScale * (haze ? std::max(fade, options.minDenseSampleScale) : 1.0f);
-  for (const SampleRecord& sample : ray.samples) {
-    if (sample.t > grown) break;  // samples are in ray order; the front has not reached the rest
+  out.sphereTags.resize(out.spheres.size());
+  for (std::size_t k = 0; k < ray.samples.size(); ++k) {
+    const SampleRecord& sample = ray.samples[k];
+    if (sample.t > grown) break;
+    const InstanceTag sampleTag{tag.pixel, tag.ray,
+                                std::int32_t(k)};  // samples are in ray order; the front has not reached the rest
     // A sample whose TF opacity is 0 adds nothing to the pixel: a faint ghost, not a black ball
     // (a TF's colour there is usually black, which reads as "dark matter" on a dark background).
     if (sample.tfColor.w <= 0.0f) {
-      if (ghosts)
+      if (ghosts) {
         out.spheres.push_back({sample.position, radius * options.emptySampleScale, options.emptySampleColour});
+        out.sphereTags.push_back(sampleTag);
+      }
     } else {
       out.spheres.push_back({sample.position, radius, glm::vec4(displayColour(glm::vec3(sample.tfColor)), 1.0f)});
+      out.sphereTags.push_back(sampleTag);
     }
   }
 }
@@ -119,8 +131,10 @@ void addScreen(GeometryList& out, const TeachingSceneInput& input, const Teachin
       const glm::vec3 c =
           complete ? displayColour(superSampledPixel(input.rays, superSampleIndex(screen.width, px, py, k, 0), k))
                    : glm::vec3(0.1f);
+      out.quadTags.resize(out.quads.size());
       out.quads.push_back(
           {screenPixelTransform(screen, px, py, options.pixelGap), glm::vec4(c, options.screenOpacity)});
+      out.quadTags.push_back({std::int32_t(py * screen.width + px), -1, -1});
     }
   }
   if (options.selectedPixel) {
@@ -243,13 +257,20 @@ void buildTeachingScene(const TeachingSceneInput& input, const TeachingSceneOpti
   // Rays and samples first: they are most of the instances (one pass, capacity reserved).
   std::size_t samples = 0;
   for (const RayRecord& ray : input.rays) samples += ray.samples.size();
-  if (options.showSamples) out.spheres.reserve(samples);
+  if (options.showSamples) {
+    out.spheres.reserve(samples);
+    out.sphereTags.reserve(samples);
+  }
   out.cylinders.reserve(3 * input.rays.size() + 1);
+  out.cylinderTags.reserve(3 * input.rays.size());
   std::size_t visibleRays = 0;
   for (std::size_t i = 0; i < input.rays.size(); ++i) visibleRays += rayVisible(input, options, i) ? 1 : 0;
   const bool ghosts = visibleRays <= std::size_t(std::max(0, options.maxGhostRays));
   const float fade = options.selectedPixel ? 1.0f : denseRayFade(options, visibleRays);
-  if (fade < 1.0f) out.hazeCylinders.reserve(3 * visibleRays);
+  if (fade < 1.0f) {
+    out.hazeCylinders.reserve(3 * visibleRays);
+    out.hazeTags.reserve(3 * visibleRays);
+  }
   for (std::size_t i = 0; i < input.rays.size(); ++i) {
     if (!rayVisible(input, options, i)) continue;
     const float grown = animation ? animation->grownLength(i) : std::numeric_limits<float>::infinity();
@@ -258,7 +279,8 @@ void buildTeachingScene(const TeachingSceneInput& input, const TeachingSceneOpti
     const bool samplesHere =
         !options.selectedPixel || options.selectedSubRay < 0 ||
         i % std::size_t(superSampleCount(input.scene.virtualScreen.supersample)) == std::size_t(options.selectedSubRay);
-    if (grown > 0.0f) addRay(out, input.rays[i], options, sizeScale, grown, ghosts, samplesHere, fade);
+    const InstanceTag tag{std::int32_t(pixelOfRay(input, i)), std::int32_t(i), -1};
+    if (grown > 0.0f) addRay(out, input.rays[i], tag, options, sizeScale, grown, ghosts, samplesHere, fade);
   }
 
   if (options.showVirtualCamera) addVirtualCamera(out, input, options);

@@ -53,5 +53,5 @@ void main() {
   // the outline on screen, from how much the surface turns away from the eye.
   float facing = abs(dot(normalize(N), d));
   float fromEdge = (1.0 - sqrt(max(1.0 - facing * facing, 0.0))) * vHalfPixels;
-  fragColour = vec4(withContrastRim(c, 1.0 - smoothstep(0.5, 1.25, fromEdge)), vColour.a);
+  fragColour = vec4(withContrastRim(c, outlineRimWeight(fromEdge)), vColour.a);
 }

@@ -22,8 +22,7 @@ void main() {
     vec2 perPixel = max(fwidth(vQuadUV), vec2(1e-6));
     vec2 toEdge = (1.0 - abs(vQuadUV)) / perPixel;
     float across = 2.0 / max(perPixel.x, perPixel.y);
-    float rim = across >= 4.0 ? 1.0 - smoothstep(0.5, 1.25, min(toEdge.x, toEdge.y)) : 0.4;
-    c = withContrastRim(c, rim);
+    c = withContrastRim(c, quadRimWeight(min(toEdge.x, toEdge.y), across));
   }
   fragColour = vec4(c, vColour.a);
 }

@@ -29,5 +29,5 @@ void main() {
   vec3 c = uLit != 0 ? shade(vColour.rgb, normalize(N)) : vColour.rgb;
   // The outer ring (where the surface turns away from the eye) in a contrasting colour.
   // (Squared: 0.78² and 0.92² of the radius, without a square root per fragment.)
-  fragColour = vec4(withContrastRim(c, smoothstep(0.61, 0.85, 1.0 - h2 / (vRadius * vRadius))), vColour.a);
+  fragColour = vec4(withContrastRim(c, sphereRimWeight(1.0 - h2 / (vRadius * vRadius))), vColour.a);
 }

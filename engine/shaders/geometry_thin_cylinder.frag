@@ -13,7 +13,5 @@ void main() {
   vec3 c = vAmbientColour + vDiffuseColour * lambert;
   // The outermost pixel on each side is the rim; a ray too thin for a rim and a core (under
   // 3 pixels) is tinted towards the rim colour instead, so it still shows its own.
-  float fromEdge = (1.0 - abs(u)) * 0.5 * vWidthPixels;
-  float rim = vWidthPixels >= 3.0 ? 1.0 - smoothstep(0.5, 1.25, fromEdge) : 0.4;
-  fragColour = vec4(withContrastRim(c, rim), vColour.a);
+  fragColour = vec4(withContrastRim(c, bandRimWeight(u, vWidthPixels)), vColour.a);
 }

@@ -114,11 +114,16 @@ MeshHit MeshScene::intersect(glm::vec3 origin, glm::vec3 direction, float tMin) 
 
 glm::vec3 MeshScene::colourAt(const MeshHit& hit, glm::vec3 origin, glm::vec3 direction,
                               const RenderSettings& s) const {
-  const MeshAsset& mesh = meshes_[std::size_t(hit.mesh)];
-  const MeshPart& part = mesh.parts[std::size_t(hit.part)];
-  const std::size_t t = std::size_t(hit.triangle) * 3;
+  return meshColourAt(meshes_[std::size_t(hit.mesh)], hit.part, hit.triangle, hit.barycentric, hit.t, origin, direction,
+                      s);
+}
+
+glm::vec3 meshColourAt(const MeshAsset& mesh, int partIndex, unsigned int triangle, glm::vec2 barycentric,
+                       float distance, glm::vec3 origin, glm::vec3 direction, const RenderSettings& s) {
+  const MeshPart& part = mesh.parts[std::size_t(partIndex)];
+  const std::size_t t = std::size_t(triangle) * 3;
   const std::uint32_t i0 = part.indices[t], i1 = part.indices[t + 1], i2 = part.indices[t + 2];
-  const float u = hit.barycentric.x, v = hit.barycentric.y, w = 1.0f - u - v;
+  const float u = barycentric.x, v = barycentric.y, w = 1.0f - u - v;
   // The vertex normals interpolated as the rasteriser does (perspective-correct barycentrics are
   // the ray's own), then normalised (§10).
   glm::vec3 N = part.normals[i0] * w + part.normals[i1] * u + part.normals[i2] * v;
@@ -129,14 +134,14 @@ glm::vec3 MeshScene::colourAt(const MeshHit& hit, glm::vec3 origin, glm::vec3 di
     const glm::vec2 uv = part.uvs[i0] * w + part.uvs[i1] * u + part.uvs[i2] * v;
     base *= mesh.textures[std::size_t(part.texture)].sample(uv);
   }
-  const glm::vec3 P = origin + direction * hit.t;
+  const glm::vec3 P = origin + direction * distance;
   const glm::vec3 V = -direction;
   const glm::vec3 L = s.pointLight ? glm::normalize(*s.pointLight - P) : V;
   return shadeSurface(glm::vec3(base), N, L, V, s.ambient, s.diffuse, s.specular, s.shininess);
 }
 
 glm::vec3 MeshScene::storedColourAt(const MeshHit& hit, glm::vec3 origin, glm::vec3 direction,
-                                     const RenderSettings& settings) const {
+                                    const RenderSettings& settings) const {
   const glm::vec3 g = glm::clamp(colourAt(hit, origin, direction, settings), 0.0f, 1.0f);
   return glm::floor(g * 255.0f + 0.5f) / 255.0f;
 }

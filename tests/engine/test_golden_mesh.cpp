@@ -4,6 +4,11 @@
 // by a scene transform. Cases: a mesh crossing the volume (in front of it, inside it and out the
 // other side; one textured, one without normals), the eye inside the volume with a mesh in
 // front, every compositing method, lit and unlit, and both eyes of a stereo pair.
+// The whole teaching scene (issue 14 item 4): the observer's view drawn by LiveScene and the
+// FrameRenderer (what `vvrt render --view scene --backend gl` draws) against the CPU scene view
+// (cpu_scene_view.h: Embree's shapes, the tracer), with the volume's preview, without it (the
+// grey box), with a mesh, and a dense screen (haze); silhouette pixels (CpuSceneView::silhouette)
+// are exempt from the max rule and counted.
 //   mono:   GL = renderVolumeHeadless (what `vvrt render --backend gl --mesh` draws: the mesh
 //           pass into a depth target, the volume pass over it); CPU = Embree's layer
 //           (MeshScene::layer) + Tracer::render (what `--backend cpu --mesh` does).
@@ -27,6 +32,9 @@
 
 #include "vvrt/engine/render/frame_renderer.h"
 #include "vvrt/engine/render/headless.h"
+#include "vvrt/engine/scene/cpu_scene_view.h"
+#include "vvrt/engine/scene/teaching_scene.h"
+#include "vvrt/engine/session/live_scene.h"
 #include "vvrt/raycast/camera_frame.h"
 #include "vvrt/raycast/mesh_asset.h"
 #include "vvrt/raycast/mesh_scene.h"
@@ -450,6 +458,107 @@ TEST_F(GoldenMeshStereo, IgnoringTheMeshDepthBreaksTheRule) {
   EXPECT_TRUE(good.passes()) << good.toString();
   EXPECT_FALSE(bad.passes()) << bad.toString();
   EXPECT_GT(bad.maxDelta, 30);
+}
+
+// ---- the whole teaching scene ----------------------------------------------------------------
+
+struct SceneCase {
+  std::string name;
+  int screen = 3;       // virtual screen W = H
+  bool preview = true;  // the volume's live raycast (off: the grey box)
+  bool mesh = false;    // the rod through the volume
+  // Known open difference: where a ray enters or leaves the volume's preview, its thin outside
+  // band meets its 2-pixel inside band, and GL and the CPU put the joint a pixel apart: up to
+  // this many pixels there differ by more than 2/255 (docs/geometry-shading.md). 0: none allowed.
+  std::size_t jointPixels = 0;
+};
+
+TEST(GoldenSceneView, CpuSceneViewAgreesWithGl) {
+  GlHarness& h = GlHarness::get();
+  if (!h.ready()) GTEST_SKIP() << "no OSMesa context: " << h.error();
+  const glm::ivec2 size(160, 120);
+  const std::vector<MeshAsset> meshesForFiles = crossingMeshes();  // writes rod.gltf and ball.glb
+  const fs::path dir = vvrt::test::outputDir("engine") / "meshes";
+  for (const SceneCase& c : {SceneCase{"default", 3, true, false, 12}, SceneCase{"no-preview", 3, false, false, 0},
+                             SceneCase{"mesh", 4, true, true, 16}, SceneCase{"dense-haze", 20, true, false, 0}}) {
+    SCOPED_TRACE(c.name);
+    Scene scene;
+    scene.volume.source = "builtin:sphere";
+    scene.transferFunction = fogTf();
+    scene.imageSize = size;
+    scene.virtualScreen.width = scene.virtualScreen.height = c.screen;
+    if (c.mesh) {
+      MeshPlacement rod;
+      rod.file = (dir / "rod.gltf").string();
+      rod.transform.rotationDegrees = glm::vec3(10.0f, 35.0f, 20.0f);
+      scene.meshes.push_back(rod);
+    }
+    const auto volume = std::make_shared<const Volume>(makeBuiltinVolume("sphere"));
+    scene.camera = observerCameraFor(scene, *volume);
+    TeachingSceneOptions options;
+    options.showPreview = c.preview;
+
+    std::vector<std::uint8_t> gl;
+    {
+      FrameRenderer renderer;
+      renderer.volume().setNearCut(scene.camera.nearCut);
+      LiveScene live(scene, volume);
+      live.sceneOptions = options;
+      live.animation.setSettings({false});
+      gl::Framebuffer target(size, gl::DepthFormat::Depth24);
+      ASSERT_TRUE(target.ready()) << target.error();
+      const View view =
+          pinholeView(scene.camera.eye, scene.camera.target, scene.camera.up, scene.camera.fovDegrees, size);
+      live.prepare(renderer);
+      live.draw(renderer, {view}, RenderTarget{target.id(), size}, live.frameInput(true));
+      glFinish();
+      gl = target.readPixelsRgb8();
+    }
+    CpuSceneViewOptions cpuOptions;
+    cpuOptions.scene = options;
+    cpuOptions.silhouettes = true;
+    const CpuSceneView cpuView = renderSceneViewCpu(scene, volume, cpuOptions);
+    const std::vector<std::uint8_t> cpu = toRgb8(cpuView.image);
+    const Agreement a = compare(gl, cpu, cpuView.silhouette);
+    // §8's 99.9 % rule over the pixels that are not silhouette pixels (a scene of lines and
+    // 1-pixel rays is mostly outline: each is counted and printed).
+    std::size_t kept = 0, keptWithin1 = 0;
+    for (std::size_t i = 0; i < cpu.size() / 3; ++i) {
+      if (cpuView.silhouette[i]) continue;
+      ++kept;
+      keptWithin1 += channelDelta(gl, cpu, i) <= 1 ? 1 : 0;
+    }
+    const double within1 = kept ? double(keptWithin1) / double(kept) : 0.0;
+    const std::size_t notExemptOver2 = a.over2 - a.exempt;
+    const bool passes =
+        (c.jointPixels > 0 ? notExemptOver2 <= c.jointPixels : a.maxDeltaNotExempt <= 2) && within1 >= 0.999;
+    std::cout << "  scene view " << c.name << ": " << a.toString() << "; " << cpuView.silhouettePixels
+              << " silhouette px (" << std::fixed << std::setprecision(3) << 100.0 * within1
+              << " % of the others within 1/255), " << cpuView.geometryPixels << " px with geometry, " << cpuView.shapes
+              << " shapes\n";
+    if (!passes) {
+      std::cout << "  diff: " << writeDiffImage("scene_" + c.name, gl, cpu, size.x, size.y) << "\n  not exempt:";
+      for (std::size_t i = 0, shown = 0; i < cpu.size() / 3 && shown < 12; ++i) {
+        if (channelDelta(gl, cpu, i) <= 2 || cpuView.silhouette[i]) continue;
+        std::cout << " (" << i % std::size_t(size.x) << "," << i / std::size_t(size.x) << ")";
+        ++shown;
+      }
+      std::cout << "\n";
+    }
+    if (c.jointPixels > 0) {
+      EXPECT_LE(notExemptOver2, c.jointPixels) << a.toString();
+    } else {
+      EXPECT_LE(a.maxDeltaNotExempt, 2) << a.toString();
+    }
+    EXPECT_GE(within1, 0.999) << a.toString();
+    // Silhouettes are a minority where the volume hides the floor grid (its 1-pixel lines
+    // 4 pixels apart make most of the floor outline where it shows).
+    if (c.preview && c.screen < 16) {
+      EXPECT_LT(cpuView.silhouettePixels, std::size_t(size.x * size.y / 4));
+    }
+    // The comparison sees the geometry: it covers a good part of the picture.
+    EXPECT_GT(cpuView.geometryPixels, std::size_t(size.x * size.y / 50));
+  }
 }
 
 }  // namespace

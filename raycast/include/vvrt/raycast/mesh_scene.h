@@ -25,6 +25,13 @@ struct MeshHit {
   glm::vec2 barycentric{0.0f};  // Embree's (u, v): P = (1−u−v)·v0 + u·v1 + v·v2
 };
 
+// G at a hit on triangle `triangle` of mesh.parts[part] (Embree's barycentrics, distance t along
+// the unit ray (origin, direction)): base colour × texture, shaded by §7's two-sided Blinn–Phong
+// with the interpolated vertex normal and the settings' light. MeshScene::colourAt and the
+// teaching scene's CPU view (engine/scene/scene_shapes.h) both light a mesh with it.
+glm::vec3 meshColourAt(const MeshAsset& mesh, int part, unsigned int triangle, glm::vec2 barycentric, float t,
+                       glm::vec3 origin, glm::vec3 direction, const RenderSettings& settings);
+
 // t_g and G per pixel of an image (row 0 at the top): what ImageRenderOptions::geometry takes.
 struct MeshLayer {
   std::vector<float> distance;  // +inf: no mesh on that pixel's ray
