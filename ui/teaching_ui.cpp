@@ -137,11 +137,15 @@ void TeachingUi::selectPixel(UiFrame& frame, std::optional<glm::ivec2> pixel) {
 }
 
 bool TeachingUi::clickScene(UiFrame& frame, const PickRay& ray) {
-  engine::TeachingSession& s = frame.live.session;
-  const std::optional<PixelPick> pick =
-      pickPixel(s.scene(), s.volume().worldExtent(), s.records(), frame.live.sceneOptions, ray);
-  if (!pick) return false;
-  selectPixel(frame, pick->pixel);
+  // A sample, a ray or a screen pixel selects its pixel; anything else (a mesh, the virtual
+  // camera) takes the click without selecting.
+  const engine::ScenePick pick = frame.live.pick(ray.origin, ray.direction);
+  if (pick.kind != engine::PickKind::Sample && pick.kind != engine::PickKind::Ray &&
+      pick.kind != engine::PickKind::ScreenPixel) {
+    return false;
+  }
+  if (pick.pixel.x < 0) return false;
+  selectPixel(frame, pick.pixel);
   return true;
 }
 

@@ -13,51 +13,6 @@
 
 namespace vvrt::xr {
 
-std::optional<PixelHit> pickScreenPixel(const VirtualScreen& screen, glm::vec3 origin, glm::vec3 direction) {
-  // The screen's plane (teaching_scene.cpp screenPixelTransform): at screenDistance along the
-  // virtual camera's forward F, spanned by R = F × up and U = R × F (RENDERING.md §3).
-  const CameraFrame frame(screen.camera);
-  const glm::vec3 F = frame.F, R = frame.R, U = frame.U;
-  const float tanHalf = frame.tanHalfFov;
-  const float d = screen.screenDistance;
-  const glm::vec3 centre = frame.eye + d * F;
-  const float facing = glm::dot(direction, F);
-  if (std::abs(facing) < 1e-6f) return std::nullopt;  // parallel to the screen
-  const float t = glm::dot(centre - origin, F) / facing;
-  if (!(t > 0.0f)) return std::nullopt;
-  const glm::vec3 hit = origin + t * direction;
-  // Square pixels of side 2·d·tan(fov/2)/H; x right from the left edge, y down from the top.
-  const float pixel = 2.0f * d * tanHalf / float(screen.height);
-  const float halfWidth = d * tanHalf * float(screen.width) / float(screen.height), halfHeight = d * tanHalf;
-  const float u = (glm::dot(hit - centre, R) + halfWidth) / pixel;
-  const float v = (halfHeight - glm::dot(hit - centre, U)) / pixel;
-  if (u < 0.0f || v < 0.0f || u >= float(screen.width) || v >= float(screen.height)) return std::nullopt;
-  return PixelHit{glm::ivec2(int(u), int(v)), t};
-}
-
-std::optional<SampleHit> pickSample(const engine::TeachingSceneInput& input,
-                                    const engine::TeachingSceneOptions& options, glm::vec3 origin, glm::vec3 direction,
-                                    float radius) {
-  std::optional<SampleHit> best;
-  const int W = input.scene.virtualScreen.width;
-  for (std::size_t i = 0; i < input.rays.size(); ++i) {
-    if (!engine::rayVisible(input, options, i)) continue;
-    const std::vector<SampleRecord>& samples = input.rays[i].samples;
-    for (std::size_t k = 0; k < samples.size(); ++k) {
-      // Ray–sphere: the closest approach along the (unit) direction, then the entry distance.
-      const glm::vec3 toCentre = samples[k].position - origin;
-      const float along = glm::dot(toCentre, direction);
-      const float miss2 = glm::dot(toCentre, toCentre) - along * along;
-      if (miss2 > radius * radius) continue;
-      const float t = along - std::sqrt(std::max(0.0f, radius * radius - miss2));
-      if (t <= 0.0f || (best && t >= best->distance)) continue;
-      const int pixel = int(engine::pixelOfRay(input, i));  // super-sampled: k² rays per pixel
-      best = SampleHit{glm::ivec2(pixel % W, pixel / W), int(k), t};
-    }
-  }
-  return best;
-}
-
 glm::quat modelRotation(const ModelTransform& model) {
   const glm::vec3 r = glm::radians(model.rotationDegrees);
   return glm::normalize(glm::quat_cast(glm::eulerAngleZYX(r.z, r.y, r.x)));
@@ -201,37 +156,32 @@ void Interaction::updatePick(int hand, const ControllerState& s, engine::LiveSce
   previousSelect_[h] = s.tracked && s.select;
   pointerLengths_[h] = settings_.pointerLength;
   if (!s.tracked) return;
-  // What the ray points at, every frame (the drawn ray stops there); picked on a press.
+  // What the ray points at, every frame (the drawn ray stops there); picked on a press. One query
+  // of the teaching geometry's Embree scene (LiveScene::pick): samples, rays, screen pixels,
+  // meshes and the UI's panel, the nearest first.
   const glm::vec3 origin = s.aim.position, direction = s.aim.forward();
-  const VirtualScreen& screen = scene.session.scene().virtualScreen;
-  const std::optional<PixelHit> pixel = pickScreenPixel(screen, origin, direction);
-  std::optional<SampleHit> sample;
-  if (scene.sceneOptions.showSamples) {
-    const engine::TeachingSceneInput input{scene.session.scene(), scene.session.volume().worldExtent(),
-                                           scene.session.records(), scene.session.up()};
-    // A little larger than the drawn sphere: small targets at arm's length are hard to hit.
-    const float radius = 1.5f * scene.sceneOptions.sampleRadius * scene.session.scene().model.scale;
-    sample = pickSample(input, scene.sceneOptions, origin, direction, radius);
-  }
-  const bool sampleFirst = sample && (!pixel || sample->distance < pixel->distance);
-  if (sampleFirst) pointerLengths_[h] = sample->distance;
-  else if (pixel) pointerLengths_[h] = pixel->distance;
+  const engine::ScenePick pick = scene.pick(origin, direction);
+  const bool selects = (pick.kind == engine::PickKind::Sample || pick.kind == engine::PickKind::Ray ||
+                        pick.kind == engine::PickKind::ScreenPixel) &&
+                       pick.pixel.x >= 0;
+  const bool onPanel = pick.kind == engine::PickKind::Panel;
+  if (pick.kind != engine::PickKind::Nothing) pointerLengths_[h] = pick.distance;
   if (!pressed) return;
-  // A press that lands on something (a pixel, a sample, or the UI's panel, which then takes the
-  // select) is felt.
-  if (sampleFirst || pixel || blocked_[h]) {
+  // A press that lands on something (a pixel, a sample, a ray, or the UI's panel, which then
+  // takes the select) is felt.
+  if (selects || onPanel || blocked_[h]) {
     HapticPulse pulse = settings_.selectPulse;
     pulse.hand = hand;
     pulses_.push_back(pulse);
   }
-  if (blocked_[h]) return;
-  if (sampleFirst) {
-    scene.sceneOptions.selectedPixel = sample->pixel;
-    selectedSample_ = sample->sample;
-  } else if (pixel) {
+  if (blocked_[h] || onPanel || !selects) return;
+  if (pick.kind == engine::PickKind::Sample) {
+    scene.sceneOptions.selectedPixel = pick.pixel;
+    selectedSample_ = pick.tag.sample;
+  } else {
     // The selected pixel again: back to every ray.
-    if (scene.sceneOptions.selectedPixel == pixel->pixel && !selectedSample_) scene.sceneOptions.selectedPixel.reset();
-    else scene.sceneOptions.selectedPixel = pixel->pixel;
+    if (scene.sceneOptions.selectedPixel == pick.pixel && !selectedSample_) scene.sceneOptions.selectedPixel.reset();
+    else scene.sceneOptions.selectedPixel = pick.pixel;
     selectedSample_.reset();
   }
 }

@@ -78,23 +78,6 @@ struct InteractionSettings {
   HapticPulse grabPulse{0, 0.6f, 0.05};     // firmer: it is in the hand
 };
 
-// The first virtual-screen pixel an aim ray hits: which pixel and how far along the ray.
-struct PixelHit {
-  glm::ivec2 pixel{0};  // x right, y down from the top (TeachingSceneOptions::selectedPixel)
-  float distance = 0.0f;
-};
-std::optional<PixelHit> pickScreenPixel(const VirtualScreen& screen, glm::vec3 origin, glm::vec3 direction);
-
-// The first drawn sample sphere an aim ray hits (rays hidden by the options are skipped).
-struct SampleHit {
-  glm::ivec2 pixel{0};
-  int sample = 0;  // index into that ray's RayRecord::samples
-  float distance = 0.0f;
-};
-std::optional<SampleHit> pickSample(const engine::TeachingSceneInput& input,
-                                    const engine::TeachingSceneOptions& options, glm::vec3 origin, glm::vec3 direction,
-                                    float radius);
-
 // ModelTransform's rotation (degrees, X then Y then Z: R = Rz·Ry·Rx) as a quaternion, and back.
 glm::quat modelRotation(const ModelTransform& model);
 glm::vec3 rotationDegreesOf(const glm::quat& rotation);

@@ -30,7 +30,7 @@ const char* toString(PickKind kind) {
 }
 
 // What a batch's shapes are: which family they came from, and per shape what shading needs.
-enum class Source : std::uint8_t { Cylinder, Haze, Sphere, Box, Quad, BoxEdge, Grid, Mesh, Panel, RayHalo };
+enum class Source : std::uint8_t { Cylinder, Haze, Sphere, Box, Quad, QuadPick, BoxEdge, Grid, Mesh, Panel, RayHalo };
 
 struct SceneShapes::Batch {
   Source source = Source::Cylinder;
@@ -165,12 +165,36 @@ void SceneShapes::build(const GeometryList& list, const std::vector<MeshAsset>* 
         b.colour.push_back(m.colour);
         b.transform.push_back(m.transform);
       }
-      add(scene_->addTriangles(positions, indices, (transparent ? kShapeTransparent : kShapeOpaque) | kShapePickable),
+      // Quads are picked through their widened copy (QuadPick), boxes as they are.
+      const unsigned pickable = source == Source::Quad ? 0u : kShapePickable;
+      add(scene_->addTriangles(positions, indices, (transparent ? kShapeTransparent : kShapeOpaque) | pickable),
           std::move(b));
     }
   };
   triangles(list.boxes, nullptr, makeBoxMesh(), Source::Box);
   triangles(list.quads, &list.quadTags, makeQuadMesh(), Source::Quad);
+  {
+    // The screen's quads for picking only, widened over the gaps between them.
+    Batch b;
+    b.source = Source::QuadPick;
+    const MeshData unit = makeQuadMesh();
+    std::vector<glm::vec3> positions;
+    std::vector<unsigned> indices;
+    for (std::size_t i = 0; i < list.quads.size(); ++i) {
+      const auto base = unsigned(positions.size());
+      glm::mat4 m = list.quads[i].transform;
+      m[0] *= options.quadPickScale;
+      m[1] *= options.quadPickScale;
+      for (const glm::vec3& p : unit.positions) {
+        const glm::vec4 w = m * glm::vec4(p, 1.0f);
+        positions.push_back(glm::vec3(w) / w.w);
+      }
+      for (std::uint32_t k : unit.indices) indices.push_back(base + k);
+      for (std::size_t k = 0; k < unit.indices.size() / 3; ++k) b.owner.push_back(std::uint32_t(i));
+      b.tags.push_back(tagOf(list.quadTags, i));
+    }
+    add(scene_->addTriangles(positions, indices, kShapePickable), std::move(b));
+  }
 
   // Lines: ribbons `linePixels` wide; opaque ones hide what is behind, translucent ones are the
   // background layer (the pass draws them first, without depth).
@@ -247,7 +271,7 @@ ScenePick SceneShapes::pick(glm::vec3 origin, glm::vec3 direction, int screenWid
   switch (b.source) {
     case Source::Sphere: p.kind = p.tag.sample >= 0 ? PickKind::Sample : PickKind::Geometry; break;
     case Source::RayHalo: p.kind = p.tag.ray >= 0 ? PickKind::Ray : PickKind::Geometry; break;
-    case Source::Quad: p.kind = p.tag.pixel >= 0 ? PickKind::ScreenPixel : PickKind::Geometry; break;
+    case Source::QuadPick: p.kind = p.tag.pixel >= 0 ? PickKind::ScreenPixel : PickKind::Geometry; break;
     case Source::Mesh:
       p.kind = PickKind::Mesh;
       p.mesh = b.mesh;

@@ -52,6 +52,8 @@ struct SceneShapesOptions {
   float rayPickRadius = 0.012f;
   // Line width in pixels (GL draws lines 1 pixel wide).
   float linePixels = 1.0f;
+  // Screen-pixel quads are picked this much larger (1/(1 − gap): the gap between them too).
+  float quadPickScale = 1.0f;
 };
 
 class SceneShapes {

@@ -2,6 +2,8 @@
 
 #include <glad/gl.h>
 
+#include <algorithm>
+
 namespace vvrt::engine {
 
 LiveScene::LiveScene(const Scene& scene, std::shared_ptr<const Volume> volume)
@@ -50,6 +52,53 @@ void LiveScene::prepare(FrameRenderer& renderer) {
   append(geometry_.boxEdges, extraGeometry.boxEdges);
   append(geometry_.grids, extraGeometry.grids);
   append(geometry_.hazeCylinders, extraGeometry.hazeCylinders);
+}
+
+std::vector<std::uint64_t> LiveScene::pickKey() {
+  const TeachingSceneOptions& o = sceneOptions;
+  std::vector<std::uint64_t> key = {
+      session.traceCount(),
+      meshesRevision_,
+      o.selectedPixel ? std::uint64_t(std::uint32_t(o.selectedPixel->x)) << 32 | std::uint32_t(o.selectedPixel->y)
+                      : ~0ull,
+      std::uint64_t(std::int64_t(o.selectedSubRay)),
+      std::uint64_t(o.showPreview) | std::uint64_t(o.hideMissedRays) << 1 | std::uint64_t(o.showSamples) << 2 |
+          std::uint64_t(o.showScreen) << 3 | std::uint64_t(o.showVirtualCamera) << 4 |
+          std::uint64_t(o.cutRayAtTermination) << 5,
+      std::uint64_t(o.selectedSampleRadius * 1e6f)};
+  for (const WorldTexture& w : worldTextures) {
+    for (int c = 0; c < 4; ++c) {
+      for (int r = 0; r < 4; ++r) key.push_back(std::uint64_t(std::int64_t(w.transform[c][r] * 1e5f)));
+    }
+  }
+  return key;
+}
+
+const SceneShapes& LiveScene::pickShapes() {
+  // records() first: it may re-trace, which moves traceCount.
+  const std::vector<RayRecord>& rays = session.records();
+  std::vector<std::uint64_t> key = pickKey();
+  if (!pickShapes_ || key != pickKey_) {
+    if (!pickShapes_) pickShapes_ = std::make_unique<SceneShapes>();
+    const TeachingSceneInput input{session.scene(), session.volume().worldExtent(), rays, session.up()};
+    const GeometryList list = buildTeachingScene(input, sceneOptions, nullptr);
+    std::vector<PickablePanel> panels;
+    for (const WorldTexture& w : worldTextures) panels.push_back({w.transform});
+    // The rays' pixel floors from the virtual camera's side (picking widens rays to
+    // rayPickRadius anyway); the screen's quads picked gap and all, as one plane.
+    const Camera& c = session.scene().camera;
+    SceneShapesOptions options;
+    options.rayPickRadius = 0.012f * session.scene().model.scale;
+    options.quadPickScale = 1.0f / std::max(1e-3f, 1.0f - sceneOptions.pixelGap);
+    pickShapes_->build(list, meshes_.get(), pinholeView(c.eye, c.target, c.up, c.fovDegrees, session.scene().imageSize),
+                       panels, options);
+    pickKey_ = std::move(key);
+  }
+  return *pickShapes_;
+}
+
+ScenePick LiveScene::pick(glm::vec3 origin, glm::vec3 direction) {
+  return pickShapes().pick(origin, direction, session.scene().virtualScreen.width);
 }
 
 void LiveScene::releaseGpuObjects() {

@@ -14,6 +14,7 @@
 #include "vvrt/engine/render/view.h"
 #include "vvrt/engine/render/world_texture_pass.h"
 #include "vvrt/engine/scene/ray_animation.h"
+#include "vvrt/engine/scene/scene_shapes.h"
 #include "vvrt/engine/scene/teaching_scene.h"
 #include "vvrt/engine/session/teaching_session.h"
 
@@ -59,6 +60,16 @@ class LiveScene {
 
   const GeometryList& geometry() const { return geometry_; }
 
+  // What a ray (the mouse's, a controller's aim; unit direction) points at: the nearest sample,
+  // ray, screen pixel, mesh or world texture (the headset's panel) — one query of one Embree
+  // scene of the teaching geometry (scene_shapes.h, the one the CPU scene view renders), built
+  // from the whole picture (not the animation's grown part, not extraGeometry: the pointers
+  // themselves) and rebuilt when the rays (the virtual screen), the view options, the meshes or
+  // the world textures change.
+  ScenePick pick(glm::vec3 origin, glm::vec3 direction);
+  // The query's scene, brought up to date (benchmarks, tests).
+  const SceneShapes& pickShapes();
+
   // Drops this scene's GL objects and upload marks, so the next prepare() uploads everything
   // into a new renderer and context (after a GL context reset). Call with the old context current.
   void releaseGpuObjects();
@@ -70,6 +81,10 @@ class LiveScene {
   std::uint64_t raysVersion_ = ~0ull;
   std::shared_ptr<const std::vector<MeshAsset>> meshes_;  // shared with the session's BVH
   std::uint64_t meshesRevision_ = 1, uploadedMeshes_ = 0;
+  // The pick query's scene and what it was built from.
+  std::unique_ptr<SceneShapes> pickShapes_;
+  std::vector<std::uint64_t> pickKey_;
+  std::vector<std::uint64_t> pickKey();
 };
 
 }  // namespace vvrt::engine

@@ -309,20 +309,19 @@ TEST_F(UiPanels, ClickingARayInThe3DViewSelectsIt) {
   const glm::vec3 side = glm::normalize(glm::cross(ray.direction, glm::vec3(0, 1, 0)));
   PickRay pick{middle + 2.0f * side, -side};
   live_->sceneOptions.showScreen = true;
-  const auto hit =
-      pickPixel(scene, live_->session.volume().worldExtent(), live_->session.records(), live_->sceneOptions, pick);
-  ASSERT_TRUE(hit.has_value());
-  EXPECT_TRUE(hit->viaRay);
-  EXPECT_EQ(hit->pixel, glm::ivec2(2, 1));
+  const engine::ScenePick hit = live_->pick(pick.origin, pick.direction);
+  // The ray or one of its samples (LiveScene::pick: one Embree query), either way pixel (2, 1).
+  EXPECT_TRUE(hit.kind == engine::PickKind::Ray || hit.kind == engine::PickKind::Sample) << toString(hit.kind);
+  EXPECT_EQ(hit.pixel, glm::ivec2(2, 1));
   EXPECT_TRUE(ui_->clickScene(*frame_, pick));
   EXPECT_EQ(*live_->sceneOptions.selectedPixel, glm::ivec2(2, 1));
-  // Through a screen quad along the virtual camera's own ray of pixel (0, 0).
+  // Through a screen quad along the virtual camera's own ray of pixel (0, 0), from just in front
+  // of the screen (at the eye every ray's pick radius overlaps).
   glm::vec3 o, d;
   Tracer::pixelRay(scene.virtualScreen.camera, scene.virtualScreen.width, scene.virtualScreen.height, 0, 0, o, d);
-  const auto quad =
-      pickPixel(scene, live_->session.volume().worldExtent(), live_->session.records(), live_->sceneOptions, {o, d});
-  ASSERT_TRUE(quad.has_value());
-  EXPECT_EQ(quad->pixel, glm::ivec2(0, 0));
+  const engine::ScenePick quad = live_->pick(o + 0.8f * scene.virtualScreen.screenDistance * d, d);
+  EXPECT_TRUE(quad.kind == engine::PickKind::ScreenPixel || quad.kind == engine::PickKind::Ray) << toString(quad.kind);
+  EXPECT_EQ(quad.pixel, glm::ivec2(0, 0));
 }
 
 TEST_F(UiPanels, RayCalculationTableEqualsTheTracersRay) {

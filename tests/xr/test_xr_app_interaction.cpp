@@ -374,15 +374,19 @@ TEST(Interaction, AnAimRayPicksTheVirtualScreenPixelItPointsAt) {
   engine::LiveScene scene = smallScene();
   const VirtualScreen& screen = scene.session.scene().virtualScreen;
   Interaction interaction;
-  // Every pixel of the 3×3 screen, aimed at from the side and in front of the screen.
+  // Every pixel of the 3×3 screen, aimed at from the side and in front of the screen: one
+  // query of the teaching geometry's Embree scene (LiveScene::pick).
   for (int py = 0; py < screen.height; ++py) {
     for (int px = 0; px < screen.width; ++px) {
       const glm::vec3 centre = glm::vec3(engine::screenPixelTransform(screen, px, py)[3]);
       const glm::vec3 from = centre + glm::vec3(0.4f, 0.3f, -0.6f);
-      const std::optional<PixelHit> hit = pickScreenPixel(screen, from, glm::normalize(centre - from));
-      ASSERT_TRUE(hit) << px << "," << py;
-      EXPECT_EQ(hit->pixel, glm::ivec2(px, py));
-      EXPECT_NEAR(hit->distance, glm::distance(from, centre), 1e-4f);
+      const engine::ScenePick hit = scene.pick(from, glm::normalize(centre - from));
+      // The quad, or the pixel's own ray just before it (each ray passes through its quad's
+      // centre, picked within its pick radius): the same pixel either way.
+      ASSERT_TRUE(hit.kind == engine::PickKind::ScreenPixel || hit.kind == engine::PickKind::Ray)
+          << px << "," << py << ": " << toString(hit.kind);
+      EXPECT_EQ(hit.pixel, glm::ivec2(px, py));
+      EXPECT_NEAR(hit.distance, glm::distance(from, centre), 0.05f);
     }
   }
   // Through the interaction: a select press selects, a second press on the same pixel deselects.
@@ -395,7 +399,7 @@ TEST(Interaction, AnAimRayPicksTheVirtualScreenPixelItPointsAt) {
   interaction.update(c, 0.01, scene);
   ASSERT_TRUE(scene.sceneOptions.selectedPixel);
   EXPECT_EQ(*scene.sceneOptions.selectedPixel, glm::ivec2(2, 0));
-  EXPECT_NEAR(interaction.pointerLength(kLeftHand), glm::distance(from, centre), 1e-3f);
+  EXPECT_NEAR(interaction.pointerLength(kLeftHand), glm::distance(from, centre), 0.05f);
   interaction.update(c, 0.01, scene);  // held: no second pick
   EXPECT_TRUE(scene.sceneOptions.selectedPixel);
   c[kLeftHand].select = false;
@@ -404,7 +408,7 @@ TEST(Interaction, AnAimRayPicksTheVirtualScreenPixelItPointsAt) {
   interaction.update(c, 0.01, scene);
   EXPECT_FALSE(scene.sceneOptions.selectedPixel) << "the selected pixel again deselects";
   // Away from the screen: no pixel.
-  EXPECT_FALSE(pickScreenPixel(screen, from, -glm::normalize(centre - from)));
+  EXPECT_NE(scene.pick(from, -glm::normalize(centre - from)).kind, engine::PickKind::ScreenPixel);
 }
 
 TEST(Interaction, AnAimRayPicksTheNearestSampleSphere) {
@@ -414,13 +418,27 @@ TEST(Interaction, AnAimRayPicksTheNearestSampleSphere) {
   const RayRecord& ray = rays[4];
   ASSERT_GT(ray.samples.size(), 3u);
   const glm::vec3 target = ray.samples[2].position;
-  const glm::vec3 from = target + glm::vec3(0.6f, 0.0f, 0.0f);
-  const engine::TeachingSceneInput input{scene.session.scene(), scene.session.volume().worldExtent(), rays};
-  const std::optional<SampleHit> hit = pickSample(input, scene.sceneOptions, from, glm::vec3(-1, 0, 0), 0.02f);
-  ASSERT_TRUE(hit);
-  EXPECT_EQ(hit->pixel, glm::ivec2(1, 1));
+  // From halfway to the next ray (pixel (2, 1)'s, about 0.6 to the side): one query sees every
+  // ray too, and the nearest thing along the aim is what it picks.
+  const glm::vec3 from = target + glm::vec3(0.3f, 0.0f, 0.0f);
+  const engine::ScenePick hit = scene.pick(from, glm::vec3(-1, 0, 0));
+  ASSERT_EQ(hit.kind, engine::PickKind::Sample) << toString(hit.kind);
+  EXPECT_EQ(hit.pixel, glm::ivec2(1, 1));
+  EXPECT_EQ(hit.tag.ray, 4);
   // The nearest sphere along the ray: sample 2 of ray 4 unless another ray's sample is in front.
-  EXPECT_LE(hit->distance, 0.6f);
+  EXPECT_LE(hit.distance, 0.3f);
+  if (hit.tag.sample == 2) {
+    EXPECT_NEAR(hit.distance, 0.3f - scene.sceneOptions.sampleRadius, 1e-3f);
+  }
+  // Through the interaction: a press selects the sample's pixel and the sample.
+  Interaction interaction;
+  Controllers c{};
+  c[kLeftHand] = handAt(from, lookingAlong(glm::vec3(-1, 0, 0)));
+  c[kLeftHand].select = true;
+  interaction.update(c, 0.01, scene);
+  ASSERT_TRUE(scene.sceneOptions.selectedPixel);
+  EXPECT_EQ(*scene.sceneOptions.selectedPixel, glm::ivec2(1, 1));
+  EXPECT_EQ(interaction.selectedSample(), hit.tag.sample);
 }
 
 TEST(Interaction, TheThumbstickStepsTheStepSizeOncePerPushAndRepeatsWhileHeld) {
