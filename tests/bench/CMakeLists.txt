@@ -6,6 +6,10 @@ foreach(src ${VVRT_BENCH_SOURCES})
   target_link_libraries(${name} PRIVATE vvrt::raycast benchmark::benchmark)
   vvrt_target_warnings(${name})
 endforeach()
+# The pick query's benchmark needs the engine (scene_shapes.h, the teaching scene and session).
+if(TARGET bench_scene_pick)
+  target_link_libraries(bench_scene_pick PRIVATE vvrt::engine)
+endif()
 # The headset mode's frame loop (bench_xr_frame.cpp) needs the app's libraries, the test
 # runtime's manifest and the tests' Xvfb helper.
 if(TARGET bench_xr_frame)
