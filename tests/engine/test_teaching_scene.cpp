@@ -38,6 +38,7 @@
 #include "vvrt/engine/render/mesh.h"
 #include "vvrt/engine/render/view.h"
 #include "vvrt/engine/scene/ray_animation.h"
+#include "vvrt/engine/scene/scene_shapes.h"
 #include "vvrt/engine/scene/teaching_scene.h"
 #include "vvrt/raycast/image.h"
 #include "vvrt/raycast/procedural.h"
@@ -361,6 +362,66 @@ TEST(TeachingScene, EarlyTerminationEndsTheRayAtItsLastSample) {
 }
 
 // ---- the animation (CPU) ----------------------------------------------------------------------
+
+// Picking's tags (InstanceTag) and one query of the teaching geometry's Embree scene
+// (scene_shapes.h), on the CPU.
+TEST(TeachingScene, TagsNameEachSampleRayAndScreenPixel) {
+  const Traced& t = smallScreen();
+  const GeometryList list = buildTeachingScene(t.input(), TeachingSceneOptions{});
+  ASSERT_EQ(list.sphereTags.size(), list.spheres.size());
+  ASSERT_EQ(list.cylinderTags.size(), list.cylinders.size() - 1);  // the lens is not a ray
+  ASSERT_EQ(list.quadTags.size(), list.quads.size());
+  for (std::size_t i = 0; i < list.spheres.size(); ++i) {
+    const InstanceTag& tag = list.sphereTags[i];
+    ASSERT_GE(tag.ray, 0);
+    ASSERT_GE(tag.sample, 0);
+    const SampleRecord& s = t.rays[std::size_t(tag.ray)].samples[std::size_t(tag.sample)];
+    EXPECT_EQ(s.position, list.spheres[i].centre);
+    EXPECT_EQ(tag.pixel, tag.ray);  // one ray per pixel
+  }
+  for (std::size_t i = 0; i < list.quads.size(); ++i) EXPECT_EQ(list.quadTags[i].pixel, int(i));
+}
+
+TEST(SceneShapes, OneQueryPicksSamplesRaysPixelsAndPanels) {
+  const Traced& t = smallScreen();
+  const GeometryList list = buildTeachingScene(t.input(), TeachingSceneOptions{});
+  SceneShapes shapes;
+  const PickablePanel panel{glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, 3.0f, 0.0f))};
+  shapes.build(list, nullptr, observerView(glm::ivec2(640, 480)), {panel});
+  // Samples, each aimed at through its centre from right next to it: that sample.
+  std::size_t checked = 0;
+  for (std::size_t i = 0; i < list.spheres.size(); i += 3) {
+    // (A ghost sample, 0.7 of the size, lies inside its ray's pick radius: it picks as the ray.)
+    if (list.spheres[i].colour.w < 1.0f) continue;
+    const glm::vec3 c = list.spheres[i].centre;
+    const float r = list.spheres[i].radius;
+    const ScenePick p = shapes.pick(c + glm::vec3(1.5f * r, 0, 0), glm::vec3(-1, 0, 0), t.scene.virtualScreen.width);
+    ASSERT_EQ(p.kind, PickKind::Sample) << i;
+    EXPECT_EQ(p.tag.ray, list.sphereTags[i].ray);
+    EXPECT_EQ(p.tag.sample, list.sphereTags[i].sample);
+    EXPECT_NEAR(p.distance, 0.5f * r, 1e-4f);
+    EXPECT_EQ(p.pixel, glm::ivec2(p.tag.pixel % 4, p.tag.pixel / 4));
+    ++checked;
+  }
+  EXPECT_GE(checked, 5u);
+  // A screen pixel's quad from in front (the virtual camera's side, halfway to the screen).
+  const glm::mat4 q = screenPixelTransform(t.scene.virtualScreen, 3, 2, 0.0f);
+  const glm::vec3 centre(q[3]), normal = glm::normalize(glm::cross(glm::vec3(q[0]), glm::vec3(q[1])));
+  // Off the pixel's centre (where its own ray passes) by a third of its half-size.
+  const glm::vec3 aim = centre + 0.33f * glm::vec3(q[0]) + 0.33f * glm::vec3(q[1]);
+  const ScenePick px = shapes.pick(aim + 0.3f * normal, -normal, 4);
+  ASSERT_EQ(px.kind, PickKind::ScreenPixel) << toString(px.kind);
+  EXPECT_EQ(px.pixel, glm::ivec2(3, 2));
+  EXPECT_NEAR(px.distance, 0.3f, 1e-3f);
+  // The panel, at a known point of its texture.
+  const ScenePick pp = shapes.pick(glm::vec3(0.5f, 3.5f, 2.0f), glm::vec3(0, 0, -1), 4);
+  ASSERT_EQ(pp.kind, PickKind::Panel);
+  EXPECT_EQ(pp.panel, 0);
+  EXPECT_NEAR(pp.panelUv.x, 0.75f, 1e-4f);
+  EXPECT_NEAR(pp.panelUv.y, 0.25f, 1e-4f);
+  // Nothing there.
+  EXPECT_EQ(shapes.pick(glm::vec3(0, -5, 0), glm::vec3(0, -1, 0), 4).kind, PickKind::Nothing);
+}
 
 TEST(RayAnimation, GrowsAllRaysTogetherAtTheSetSpeed) {
   RayAnimation animation;  // defaults: on, all at once, 2/3 units per second
