@@ -720,6 +720,53 @@ CellStep macroCellStep(int k, IN_REF(Segments) S, IN_REF(SkipGrid) G, IN_REF(Mar
 // Indices past the last segment repeat it and are never composited. The GPU uses batches of one.
 // =============================================================================================
 
+// Voxel coordinates g of a batch of positions, one array per axis (SIMD lanes on the CPU).
+struct BatchPoints {
+  real x[VVRT_BATCH];
+  real y[VVRT_BATCH];
+  real z[VVRT_BATCH];
+};
+
+// The trilinear density at each of a batch of voxel coordinates: trilinear() at every g[j], its
+// cells, one hook call for the batch's 8 × VVRT_BATCH voxels (the CPU computes the offsets and
+// gathers them in SIMD lanes), then the blends. The samples' densities and the lit batches'
+// gradient reads both come from here.
+struct BatchReads {
+  real d[VVRT_BATCH];
+};
+
+BatchReads batchTrilinear(IN_REF(BatchPoints) g, ivec3 n) {
+  CornerIndices I;
+  real wX[VVRT_BATCH], wY[VVRT_BATCH], wZ[VVRT_BATCH];
+  for (int j = 0; j < VVRT_BATCH; ++j) {
+    TrilinearCell t = trilinearCell(vec3(g.x[j], g.y[j], g.z[j]), n);
+    I.loX[j] = t.lo.x;
+    I.loY[j] = t.lo.y;
+    I.loZ[j] = t.lo.z;
+    I.hiX[j] = t.hi.x;
+    I.hiY[j] = t.hi.y;
+    I.hiZ[j] = t.hi.z;
+    wX[j] = t.w.x;
+    wY[j] = t.w.y;
+    wZ[j] = t.w.z;
+  }
+  CornerBatch cb = voxelCornersBatch(I);
+  BatchReads r;
+  for (int j = 0; j < VVRT_BATCH; ++j) {
+    Corners c;
+    c.c000 = cb.c000[j];
+    c.c100 = cb.c100[j];
+    c.c010 = cb.c010[j];
+    c.c110 = cb.c110[j];
+    c.c001 = cb.c001[j];
+    c.c101 = cb.c101[j];
+    c.c011 = cb.c011[j];
+    c.c111 = cb.c111[j];
+    r.d[j] = trilinearBlend(c, vec3(wX[j], wY[j], wZ[j]));
+  }
+  return r;
+}
+
 struct BatchDensities {
   real mid[VVRT_BATCH];      // the samples' positions (local distance from t0)
   real density[VVRT_BATCH];  // d_k
@@ -738,38 +785,19 @@ BatchDensities batchDensities(int k0, IN_REF(Segments) S, IN_REF(MarchParams) P)
   return b;
 }
 #else
-// The exact path: each sample's trilinear cell, one hook call for the batch's 8 × VVRT_BATCH
-// voxels (the CPU computes the offsets and gathers them in SIMD lanes), then the blends.
+// The exact path: the samples' voxel coordinates, then batchTrilinear.
 BatchDensities batchDensities(int k0, IN_REF(Segments) S, IN_REF(MarchParams) P) {
   BatchDensities b;
-  CornerIndices I;
-  real wX[VVRT_BATCH], wY[VVRT_BATCH], wZ[VVRT_BATCH];
+  BatchPoints g;
   for (int j = 0; j < VVRT_BATCH; ++j) {
     b.mid[j] = segmentMid(min(k0 + j, S.N - 1), S);
-    TrilinearCell t = trilinearCell(sampleVoxelCoordinate(b.mid[j], S), P.dims);
-    I.loX[j] = t.lo.x;
-    I.loY[j] = t.lo.y;
-    I.loZ[j] = t.lo.z;
-    I.hiX[j] = t.hi.x;
-    I.hiY[j] = t.hi.y;
-    I.hiZ[j] = t.hi.z;
-    wX[j] = t.w.x;
-    wY[j] = t.w.y;
-    wZ[j] = t.w.z;
+    vec3 v = sampleVoxelCoordinate(b.mid[j], S);
+    g.x[j] = v.x;
+    g.y[j] = v.y;
+    g.z[j] = v.z;
   }
-  CornerBatch cb = voxelCornersBatch(I);
-  for (int j = 0; j < VVRT_BATCH; ++j) {
-    Corners c;
-    c.c000 = cb.c000[j];
-    c.c100 = cb.c100[j];
-    c.c010 = cb.c010[j];
-    c.c110 = cb.c110[j];
-    c.c001 = cb.c001[j];
-    c.c101 = cb.c101[j];
-    c.c011 = cb.c011[j];
-    c.c111 = cb.c111[j];
-    b.density[j] = trilinearBlend(c, vec3(wX[j], wY[j], wZ[j]));
-  }
+  BatchReads r = batchTrilinear(g, P.dims);
+  for (int j = 0; j < VVRT_BATCH; ++j) b.density[j] = r.d[j];
   return b;
 }
 #endif
@@ -868,57 +896,35 @@ struct BatchGradients {
   real z[VVRT_BATCH];
 };
 
-// The trilinear density at g[j] + offset for every sample j of a batch (trilinear(), batched).
-struct BatchReads {
-  real d[VVRT_BATCH];
-};
-
-BatchReads batchTrilinear(IN_REF(BatchGradients) g, vec3 offset, ivec3 n) {
-  CornerIndices I;
-  real wX[VVRT_BATCH], wY[VVRT_BATCH], wZ[VVRT_BATCH];
+// The batch's points moved by one voxel along an axis (g ± e_i; adding 0 on the other axes, as
+// gradientPerVoxel's g ± vec3(...) does).
+BatchPoints shiftedPoints(IN_REF(BatchPoints) g, vec3 offset) {
+  BatchPoints s;
   for (int j = 0; j < VVRT_BATCH; ++j) {
-    TrilinearCell t = trilinearCell(vec3(g.x[j], g.y[j], g.z[j]) + offset, n);
-    I.loX[j] = t.lo.x;
-    I.loY[j] = t.lo.y;
-    I.loZ[j] = t.lo.z;
-    I.hiX[j] = t.hi.x;
-    I.hiY[j] = t.hi.y;
-    I.hiZ[j] = t.hi.z;
-    wX[j] = t.w.x;
-    wY[j] = t.w.y;
-    wZ[j] = t.w.z;
+    s.x[j] = g.x[j] + offset.x;
+    s.y[j] = g.y[j] + offset.y;
+    s.z[j] = g.z[j] + offset.z;
   }
-  CornerBatch cb = voxelCornersBatch(I);
-  BatchReads r;
-  for (int j = 0; j < VVRT_BATCH; ++j) {
-    Corners c;
-    c.c000 = cb.c000[j];
-    c.c100 = cb.c100[j];
-    c.c010 = cb.c010[j];
-    c.c110 = cb.c110[j];
-    c.c001 = cb.c001[j];
-    c.c101 = cb.c101[j];
-    c.c011 = cb.c011[j];
-    c.c111 = cb.c111[j];
-    r.d[j] = trilinearBlend(c, vec3(wX[j], wY[j], wZ[j]));
-  }
-  return r;
+  return s;
 }
 
 BatchGradients batchGradients(IN_REF(BatchDensities) b, IN_REF(Segments) S, IN_REF(MarchParams) P) {
-  BatchGradients g;  // first the voxel coordinates of the sample points, as gradientPerVoxel takes them
+  BatchPoints g;  // the voxel coordinates of the sample points, as gradientPerVoxel takes them
   for (int j = 0; j < VVRT_BATCH; ++j) {
     vec3 v = voxelCoordinate(samplePoint(b.mid[j], S), P);
     g.x[j] = v.x;
     g.y[j] = v.y;
     g.z[j] = v.z;
   }
-  BatchReads xp = batchTrilinear(g, vec3(real(1.0f), real(0.0f), real(0.0f)), P.dims);
-  BatchReads xm = batchTrilinear(g, -vec3(real(1.0f), real(0.0f), real(0.0f)), P.dims);
-  BatchReads yp = batchTrilinear(g, vec3(real(0.0f), real(1.0f), real(0.0f)), P.dims);
-  BatchReads ym = batchTrilinear(g, -vec3(real(0.0f), real(1.0f), real(0.0f)), P.dims);
-  BatchReads zp = batchTrilinear(g, vec3(real(0.0f), real(0.0f), real(1.0f)), P.dims);
-  BatchReads zm = batchTrilinear(g, -vec3(real(0.0f), real(0.0f), real(1.0f)), P.dims);
+  vec3 ex = vec3(real(1.0f), real(0.0f), real(0.0f));
+  vec3 ey = vec3(real(0.0f), real(1.0f), real(0.0f));
+  vec3 ez = vec3(real(0.0f), real(0.0f), real(1.0f));
+  BatchReads xp = batchTrilinear(shiftedPoints(g, ex), P.dims);
+  BatchReads xm = batchTrilinear(shiftedPoints(g, -ex), P.dims);
+  BatchReads yp = batchTrilinear(shiftedPoints(g, ey), P.dims);
+  BatchReads ym = batchTrilinear(shiftedPoints(g, -ey), P.dims);
+  BatchReads zp = batchTrilinear(shiftedPoints(g, ez), P.dims);
+  BatchReads zm = batchTrilinear(shiftedPoints(g, -ez), P.dims);
   BatchGradients G;
   for (int j = 0; j < VVRT_BATCH; ++j) {
     G.x[j] = (xp.d[j] - xm.d[j]) * real(0.5f);
