@@ -1,10 +1,15 @@
 #!/usr/bin/env bash
-# Our CPU tracer against VTK's ray casters on the reference scene of shared/bench/README.md: the
-# engine-like 256x256x128 uint8 volume, tf_engine_like.json, 512x512, step 1, accumulate, early
-# termination at 0.99 (VTK always terminates). Times both interleaved with vtk_compare.py, then
-# measures both images against OUR converged reference (step 1/16 voxel, no early termination).
+# Our CPU tracer against VTK's ray casters on a reference scene of shared/bench/README.md: the
+# engine-like 256x256x128 uint8 volume with tf_engine_like.json (--scene engine, the default) or
+# the MNI152 T1 with tf_mni.json (--scene mni), 512x512, step 1, accumulate, early termination at
+# 0.99 (VTK always terminates). Times both interleaved with vtk_compare.py, then measures both
+# images against OUR converged reference (step 1/16 voxel, no early termination).
 #
-#   scripts/vtk_compare.sh [--out DIR] [--frames N] [--gpu] [--threads N] [--vvrt PATH]
+#   scripts/vtk_compare.sh [--scene engine|mni] [--out DIR] [--frames N] [--gpu] [--threads N] [--vvrt PATH]
+#                          [--baseline PATH]
+#
+# --baseline PATH: a second vvrt binary (the commit before a change, say) rendered in every round
+# beside --vvrt, the two in alternating order, so before and after are timed interleaved with VTK.
 #
 # Environment: VTKBENCH_VENV (the bench venv; default <repo>/../.venv-vtkbench, created with
 # shared/bench/setup.sh when missing), VVRT_SHARED (default <repo>/../shared), VVRT_BIN (default
@@ -13,24 +18,33 @@ set -euo pipefail
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$repo"
 
-out="build/vtk_compare"
+out=""
+scene_name=engine
 frames=15
 mappers="fixed"
 threads=0
 vvrt="${VVRT_BIN:-build/release/vvrt}"
+baseline=""
 reference_step=0.0625
-usage() { sed -n '2,11p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,16p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 while [ $# -gt 0 ]; do
   case "$1" in
+    --scene) scene_name="${2:?--scene needs engine or mni}"; shift 2 ;;
     --out) out="${2:?--out needs a folder}"; shift 2 ;;
     --frames) frames="${2:?--frames needs a number}"; shift 2 ;;
     --gpu) mappers="fixed,gpu"; shift ;;
     --threads) threads="${2:?--threads needs a number}"; shift 2 ;;
     --vvrt) vvrt="${2:?--vvrt needs a path}"; shift 2 ;;
+    --baseline) baseline="${2:?--baseline needs a path}"; shift 2 ;;
     -h|--help) usage; exit 0 ;;
     *) echo "vtk_compare.sh: unknown argument '$1'" >&2; usage >&2; exit 2 ;;
   esac
 done
+case "$scene_name" in
+  engine|mni) ;;
+  *) echo "vtk_compare.sh: --scene: expected engine or mni, got '$scene_name'" >&2; exit 2 ;;
+esac
+[ -n "$out" ] || out="build/vtk_compare$([ "$scene_name" = engine ] || echo "_$scene_name")"
 [[ "$frames" =~ ^[1-9][0-9]*$ ]] || { echo "vtk_compare.sh: --frames: expected a positive integer, got '$frames'" >&2; exit 2; }
 [[ "$threads" =~ ^[0-9]+$ ]] || { echo "vtk_compare.sh: --threads: expected 0 or more, got '$threads'" >&2; exit 2; }
 
@@ -39,6 +53,10 @@ bench="$shared/bench"
 [ -f "$bench/vtk_compare.py" ] || { echo "vtk_compare.sh: $bench/vtk_compare.py not found (set VVRT_SHARED)" >&2; exit 1; }
 [ -x "$vvrt" ] || { echo "vtk_compare.sh: $vvrt is not built (scripts/build.sh, or --vvrt PATH / VVRT_BIN)" >&2; exit 1; }
 vvrt="$(cd "$(dirname "$vvrt")" && pwd)/$(basename "$vvrt")"
+if [ -n "$baseline" ]; then
+  [ -x "$baseline" ] || { echo "vtk_compare.sh: --baseline $baseline is not an executable" >&2; exit 1; }
+  baseline="$(cd "$(dirname "$baseline")" && pwd)/$(basename "$baseline")"
+fi
 
 # The bench venv: VTKBENCH_VENV as given, else the checkout's neighbour, created on first use.
 if [ -n "${VTKBENCH_VENV:-}" ]; then
@@ -53,17 +71,27 @@ py="$venv/bin/python"
 
 mkdir -p "$out"
 out="$(cd "$out" && pwd)"
-dims=256,256,128
-volume="$out/volumes/engine256x256x128.u8.raw"
-tf="$bench/tf_engine_like.json"
 eye=2.153,1.507,1.226; target=0,0,0; up=0,0,1; fov=30; size=512x512; step=1
-if [ ! -f "$volume" ]; then
-  echo "== generating the engine-like volume"
-  "$py" "$bench/gen_volumes.py" --only engine --dims 256x256x128 --out "$out/volumes"
+if [ "$scene_name" = engine ]; then
+  dims=256,256,128
+  volume="$out/volumes/engine256x256x128.u8.raw"
+  tf="$bench/tf_engine_like.json"
+  if [ ! -f "$volume" ]; then
+    echo "== generating the engine-like volume"
+    "$py" "$bench/gen_volumes.py" --only engine --dims 256x256x128 --out "$out/volumes"
+  fi
+  [ -f "$volume" ] || { echo "vtk_compare.sh: gen_volumes.py did not write $volume" >&2; exit 1; }
+  raw=(--dims "$dims" --dtype uint8)
+  raw_vs='--dims {dims} --dtype uint8'
+else
+  volume="$shared/data/mni152_t1_197x233x189_uint8.nii.gz"
+  tf="$bench/tf_mni.json"
+  [ -f "$volume" ] || { echo "vtk_compare.sh: $volume not found (shared/data)" >&2; exit 1; }
+  raw=()
+  raw_vs=''
 fi
-[ -f "$volume" ] || { echo "vtk_compare.sh: gen_volumes.py did not write $volume" >&2; exit 1; }
 
-scene=(--volume "$volume" --dims "$dims" --dtype uint8 --tf "$tf" --compositing accumulate
+scene=(--volume "$volume" "${raw[@]}" --tf "$tf" --compositing accumulate
        --eye "$eye" --target "$target" --up "$up" --fov "$fov" --size "$size")
 # vvrt gets every setting: its default scene (the bundled MRI) has lighting on and a dark
 # background, which VTK's comparison scene does not.
@@ -75,9 +103,48 @@ echo "== checking that vvrt renders the scene"
   --out "$out/vvrt_check.png" >/dev/null
 
 echo "== vtk_compare.py (mapper $mappers, $frames frames)"
-printf -v vs '%q render --volume {volume} --dims {dims} --dtype uint8 --tf {tf} --compositing accumulate --lighting off --opacity-correction on --background 0.68,0.68,0.68 --step {step} --ert on --cutoff 0.99 --eye {eye} --target {target} --up {up} --fov {fov} --size {size} --threads %q --out {out}/vvrt.png --stats {out}/vvrt_stats.json' "$vvrt" "$threads"
+render_vs="--volume {volume} $raw_vs --tf {tf} --compositing accumulate --lighting off --opacity-correction on --background 0.68,0.68,0.68 --step {step} --ert on --cutoff 0.99 --eye {eye} --target {target} --up {up} --fov {fov} --size {size} --threads $threads"
+if [ -z "$baseline" ]; then
+  printf -v vs '%q render %s --out {out}/vvrt.png --stats {out}/vvrt_stats.json' "$vvrt" "$render_vs"
+else
+  # One round: both binaries, the first of them alternating; the baseline's render_ms go to
+  # baseline_ms.txt (its first line is vtk_compare.py's untimed warm-up run).
+  rm -f "$out/baseline_ms.txt" "$out/round"
+  cat > "$out/vs_round.sh" <<'ROUND'
+#!/usr/bin/env bash
+set -euo pipefail
+out=$1 vvrt=$2 baseline=$3; shift 3
+n=$(cat "$out/round" 2>/dev/null || echo 0); echo $((n + 1)) > "$out/round"
+ours() { "$vvrt" render "$@" --out "$out/vvrt.png" --stats "$out/vvrt_stats.json" >/dev/null; }
+theirs() {
+  "$baseline" render "$@" --out "$out/baseline.png" --stats "$out/baseline_stats.json" >/dev/null
+  sed -n 's/.*"render_ms": *\([0-9.eE+-]*\).*/\1/p' "$out/baseline_stats.json" >> "$out/baseline_ms.txt"
+}
+if [ $((n % 2)) -eq 0 ]; then ours "$@"; theirs "$@"; else theirs "$@"; ours "$@"; fi
+ROUND
+  printf -v vs 'bash %q %q %q %q %s' "$out/vs_round.sh" "$out" "$vvrt" "$baseline" "$render_vs"
+fi
 VTKBENCH_VENV="$venv" "$py" "$bench/vtk_compare.py" --venv "$venv" "${scene[@]}" --step "$step" \
-  --frames "$frames" --mapper "$mappers" --out "$out" --vs "$vs"
+  --frames "$frames" --mapper "$mappers" --out "$out" --vs "$vs" --vs-stats "$out/vvrt_stats.json"
+
+if [ -n "$baseline" ]; then
+  echo "== the baseline binary ($baseline), timed in the same rounds"
+  "$py" - "$out" <<'EOF2'
+import json, os, sys
+import numpy as np
+out = sys.argv[1]
+base = [float(x) for x in open(os.path.join(out, "baseline_ms.txt")).read().split()][1:]  # [0]: warm-up
+res = {r["contender"]: r for r in json.load(open(os.path.join(out, "results.json")))["results"]}
+print("baseline  median %.1f ms, min %.1f ms over %d runs" % (np.median(base), min(base), len(base)))
+print("vvrt      median %.1f ms, min %.1f ms" % (res["vs"]["median_ms"], res["vs"]["min_ms"]))
+print("vvrt / baseline: median %.3f, min %.3f" % (res["vs"]["median_ms"] / np.median(base), res["vs"]["min_ms"] / min(base)))
+for m in ("fixed", "gpu"):
+    if m in res and "median_ms" in res[m]:
+        print("baseline / vtk %-5s median %.3f, min %.3f" % (m, np.median(base) / res[m]["median_ms"], min(base) / res[m]["min_ms"]))
+json.dump({"baseline_ms": base, "median_ms": float(np.median(base)), "min_ms": min(base)},
+          open(os.path.join(out, "baseline.json"), "w"), indent=1)
+EOF2
+fi
 
 echo "== our converged reference (step $reference_step, no early termination)"
 "$vvrt" render "${scene[@]}" "${ours[@]}" --step "$reference_step" --ert off --threads "$threads" \
