@@ -45,6 +45,11 @@
 #define VVRT_BIG 1e30f
 // Clip planes a scene may hold (§9; VTK's limit).
 #define VVRT_MAX_CLIP_PLANES 6
+// The C++ kernel defines VVRT_INLINE as a forced inline for the batch helpers the march calls
+// several times per batch; GLSL inlines every function anyway.
+#ifndef VVRT_INLINE
+#define VVRT_INLINE
+#endif
 // Samples per batch of the march (§4 order is kept; see sampleBatch and marchRay).
 #ifndef VVRT_BATCH
 #define VVRT_BATCH 8
@@ -746,7 +751,7 @@ struct BatchReads {
   real d[VVRT_BATCH];
 };
 
-BatchReads batchTrilinear(IN_REF(BatchPoints) g, ivec3 n) {
+VVRT_INLINE BatchReads batchTrilinear(IN_REF(BatchPoints) g, ivec3 n) {
   CornerIndices I;
   real wX[VVRT_BATCH], wY[VVRT_BATCH], wZ[VVRT_BATCH];
   for (int j = 0; j < VVRT_BATCH; ++j) {

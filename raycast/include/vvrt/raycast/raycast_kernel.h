@@ -58,7 +58,13 @@ class RaycastKernel {
 // The core's read-only struct parameters (IN_REF(T): plain T in GLSL) are const references here:
 // by value, GCC copied MarchParams, Segments and the rest onto the stack for every sample.
 #define IN_REF(T) const T&
+// A helper the march calls several times per batch (batchTrilinear), inlined into each: as a
+// call (GCC's choice), its argument and result went through memory in pieces wider loads read
+// back at once, and the march took 5–15 % more CPU time than before the helper existed although
+// it ran 21 % fewer instructions (bench_inner_loop, engine scene; docs/performance.md).
+#define VVRT_INLINE [[gnu::always_inline]] inline
 #include "raycast_core.glsl"
+#undef VVRT_INLINE
 #undef IN_REF
 
   // Hooks whose signatures use the core's types come after it (their bodies are seen anyway).
