@@ -24,8 +24,6 @@
 //   CornerBatch voxelCornersBatch(CornerIndices I)   voxelCorners for each of a batch of samples
 //   real filteredDensity(vec3 g)   only with VVRT_FILTERED_VOLUME (GPU): hardware trilinear at g
 //   TableAlphas tfAlphaBatch(TableIndices T)   tfEntry(j).w at each T.j0[j] and T.j1[j]
-//   TableColours tfColourBatch(TableIndices T)   tfEntry(j).xyz at each T.j0[j] and T.j1[j]
-//                                              (CPU batches only: VVRT_BATCH > 1)
 //   vec4 tfEntry(int j)          entry j of the 1024-entry TF table (§5)
 //   void recordSample(int k, SampleRecord s)   per-sample record (no-op unless RECORD_SAMPLES)
 //   int emptyRadius(ivec3 c)     0 when macro cell c may hold a voxel the TF makes visible; r ≥ 1
@@ -188,15 +186,6 @@ struct TableIndices {
 struct TableAlphas {
   real a0[VVRT_BATCH];
   real a1[VVRT_BATCH];
-};
-
-struct TableColours {
-  real r0[VVRT_BATCH];
-  real g0[VVRT_BATCH];
-  real b0[VVRT_BATCH];
-  real r1[VVRT_BATCH];
-  real g1[VVRT_BATCH];
-  real b1[VVRT_BATCH];
 };
 
 #ifdef VVRT_GLSL
@@ -904,26 +893,6 @@ BatchOpacity batchOpacity(int k0, IN_REF(BatchAlphas) a, IN_REF(Segments) S, IN_
   return o;
 }
 
-// The TF colours of a batch (tableEntry(L).xyz of each sample, the same values: lerp per channel
-// is the vec4 lerp's per component), in SIMD lanes, so the in-order compositing after it only
-// composites.
-struct BatchColours {
-  real r[VVRT_BATCH];
-  real g[VVRT_BATCH];
-  real b[VVRT_BATCH];
-};
-
-BatchColours batchColours(IN_REF(BatchAlphas) a) {
-  TableColours t = tfColourBatch(a.T);
-  BatchColours c;
-  for (int j = 0; j < VVRT_BATCH; ++j) {
-    c.r[j] = lerp(t.r0[j], t.r1[j], a.w[j]);
-    c.g[j] = lerp(t.g0[j], t.g1[j], a.w[j]);
-    c.b[j] = lerp(t.b0[j], t.b1[j], a.w[j]);
-  }
-  return c;
-}
-
 // gradientPerVoxel at each sample of a batch, the same values: the six trilinear reads of every
 // sample (g ± e_i, §7) as six batched fetches, with the blends and differences in SIMD lanes.
 struct BatchGradients {
@@ -1111,25 +1080,21 @@ RayResult marchRay(Ray ray, MarchParams P) {
           }
         }
       } else {
-        // accumulateAlpha unlit (sampleColour is the TF colour), without a branch: an α_k of 0
-        // adds (1 − A)·0 = +0 to A and c·(+0) = +0 to C (the table's colours are finite, in
-        // [0,1]), which leaves both bit for bit as they are, so every sample can take the step.
-        // A branch per sample mispredicted wherever visible and invisible samples mix. The
-        // colours come from the batch's lanes; the loop carries only the compositing and the
-        // stop test (the last composited sample's α_k is the state's, as one step at a time).
-        BatchColours c = batchColours(a);
-        int j = 0;
-        for (; j < count; ++j) {
-          s = compositeOver(s, vec3(c.r[j], c.g[j], c.b[j]), o.alpha[j]);
+        for (int j = 0; j < count; ++j) {
+          // accumulateAlpha unlit (sampleColour is the TF colour), without a branch: an α_k of 0
+          // adds (1 − A)·0 = +0 to A and c·(+0) = +0 to C (the table's colours are finite, in
+          // [0,1]), which leaves both bit for bit as they are, so every sample can take the step.
+          // A branch per sample mispredicted wherever visible and invisible samples mix.
+          s.alpha = o.alpha[j];
+          vec4 tf = tableEntry(batchLookup(a, j));
+          s = compositeOver(s, vec3(tf.x, tf.y, tf.z), s.alpha);
+          taken = taken + 1;
+          lastWasEmpty = s.alpha <= real(0.0f);
           if (rayStops(s, P)) {
             terminatedAt = k0 + j;
             break;
           }
         }
-        int last = min(j, count - 1);
-        s.alpha = o.alpha[last];
-        taken = taken + last + 1;
-        lastWasEmpty = s.alpha <= real(0.0f);
       }
       if (terminatedAt >= 0) break;
       k0 = k0 + VVRT_BATCH;

@@ -74,7 +74,7 @@ struct VoxelsU8 {
   // of the buffer takes the scalar path.
   // True when the batch was gathered; false leaves it to the kernel's scalar fallback.
   template <class I, class B>
-  [[gnu::always_inline]] bool cornersBatch(const I& in, B& out) const {
+  bool cornersBatch(const I& in, B& out) const {
 #if defined(__AVX2__)
     if constexpr (std::is_same_v<Index, std::uint32_t> &&
                   std::is_same_v<std::remove_cvref_t<decltype(out.c000[0])>, float> &&

@@ -74,9 +74,7 @@ class RaycastKernel {
     return c;
   }
 
-  // Always inlined: where GCC made it a call (main before batchTrilinear), the batch's 64 corners
-  // went through memory and the call cost 27 M of the engine scene's 191 M instructions at 256².
-  [[gnu::always_inline]] CornerBatch voxelCornersBatch(const CornerIndices& in) const {
+  CornerBatch voxelCornersBatch(const CornerIndices& in) const {
     CornerBatch b;
     bool gathered = false;
     if constexpr (requires { source_.cornersBatch(in, b); }) gathered = source_.cornersBatch(in, b);
@@ -114,37 +112,6 @@ class RaycastKernel {
       a.a1[j] = tfAlphas_ ? real(tfAlphas_[in.j1[j]]) : real(tfTable_[in.j1[j]].w);
     }
     return a;
-  }
-
-  TableColours tfColourBatch(const TableIndices& in) const {
-    TableColours c;
-#if defined(__AVX2__)
-    if constexpr (std::is_same_v<Real, float> && VVRT_BATCH == 8) {
-      // Entry j's red is float 4j of the table (glm::vec4 is four packed floats): gather each
-      // channel of the batch's entries in one go.
-      static_assert(sizeof(glm::vec4) == 4 * sizeof(float));
-      const float* table = &tfTable_[0].x;
-      const __m256i j0 = _mm256_slli_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(in.j0)), 2);
-      const __m256i j1 = _mm256_slli_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(in.j1)), 2);
-      _mm256_storeu_ps(c.r0, _mm256_i32gather_ps(table, j0, 4));
-      _mm256_storeu_ps(c.g0, _mm256_i32gather_ps(table + 1, j0, 4));
-      _mm256_storeu_ps(c.b0, _mm256_i32gather_ps(table + 2, j0, 4));
-      _mm256_storeu_ps(c.r1, _mm256_i32gather_ps(table, j1, 4));
-      _mm256_storeu_ps(c.g1, _mm256_i32gather_ps(table + 1, j1, 4));
-      _mm256_storeu_ps(c.b1, _mm256_i32gather_ps(table + 2, j1, 4));
-      return c;
-    }
-#endif
-    for (int j = 0; j < VVRT_BATCH; ++j) {
-      const glm::vec4 e0 = tfTable_[in.j0[j]], e1 = tfTable_[in.j1[j]];
-      c.r0[j] = real(e0.x);
-      c.g0[j] = real(e0.y);
-      c.b0[j] = real(e0.z);
-      c.r1[j] = real(e1.x);
-      c.g1[j] = real(e1.y);
-      c.b1[j] = real(e1.z);
-    }
-    return c;
   }
 
   template <class S>
