@@ -1,7 +1,9 @@
 // This machine's ceilings for the tracer (issue 15's roofline): memory bandwidth with a
 // STREAM-like triad, on one core and on all of them, and how many trilinear reconstructions per
 // second one core can do when the voxels are in cache (a 64³ uint8 volume: 256 KiB, inside L2),
-// scalar and with AVX2 gathers the way the tracer fetches (one dword gather per cell row).
+// scalar and with AVX2 gathers the way the tracer fetches (one dword gather per cell row), and
+// how many samples per second one core can composite front to back in sample order (the chain
+// A ← A + (1 − A)·α that no lanes can shorten: each sample waits for the one before).
 // docs/performance.md sets the tracer's samples/s against these. Prints figures; asserts nothing.
 #include <algorithm>
 #include <cstdint>
@@ -141,6 +143,50 @@ void trilinearAvx2(benchmark::State& state) {
 }
 #endif
 
+// Front-to-back compositing in sample order, as the tracer's in-order loop does it: C ← C +
+// c·((1 − A)·α), A ← A + (1 − A)·α, α and c from arrays (as the batch's lanes leave them). Rays
+// of 256 samples (A and C start again at 0), so several rays' chains may overlap in the core as
+// neighbouring rays do in the tracer; the alphas are small (the engine scene's TF), so A stays
+// below the cutoff.
+constexpr int kChainSamples = 256;
+constexpr int kChainRays = 64;
+
+struct ChainFixture {
+  std::vector<float> alpha, r, g, b;
+  ChainFixture() : alpha(kChainSamples), r(kChainSamples), g(kChainSamples), b(kChainSamples) {
+    std::mt19937 rng(15);
+    std::uniform_real_distribution<float> a(0.0f, 0.03f), c(0.0f, 1.0f);
+    for (int i = 0; i < kChainSamples; ++i) {
+      alpha[std::size_t(i)] = a(rng);
+      r[std::size_t(i)] = c(rng);
+      g[std::size_t(i)] = c(rng);
+      b[std::size_t(i)] = c(rng);
+    }
+  }
+};
+
+void compositingChain(benchmark::State& state) {
+  static const ChainFixture f;
+  float sum = 0.0f;
+  for (auto _ : state) {
+    for (int ray = 0; ray < kChainRays; ++ray) {
+      float A = 0.0f, Cr = 0.0f, Cg = 0.0f, Cb = 0.0f;
+      for (int k = 0; k < kChainSamples; ++k) {
+        const float t = (1.0f - A) * f.alpha[std::size_t(k)];
+        Cr = Cr + f.r[std::size_t(k)] * t;
+        Cg = Cg + f.g[std::size_t(k)] * t;
+        Cb = Cb + f.b[std::size_t(k)] * t;
+        A = A + t;
+        if (A >= 0.99f) break;  // the cutoff test, as the loop has it (never taken here)
+      }
+      sum += A + Cr + Cg + Cb;
+    }
+    benchmark::DoNotOptimize(sum);
+  }
+  state.counters["samples/s"] =
+      benchmark::Counter(double(state.iterations()) * kChainRays * kChainSamples, benchmark::Counter::kIsRate);
+}
+
 const int kRegistered = [] {
   const int cores = int(std::max(1u, std::thread::hardware_concurrency()));
   benchmark::RegisterBenchmark("Roofline/stream_triad", streamTriad)->Threads(1)->UseRealTime();
@@ -149,6 +195,7 @@ const int kRegistered = [] {
 #if defined(VVRT_ROOFLINE_X86)
   benchmark::RegisterBenchmark("Roofline/trilinear_cached/avx2_gather", trilinearAvx2);
 #endif
+  benchmark::RegisterBenchmark("Roofline/compositing_chain", compositingChain);
   return 0;
 }();
 
