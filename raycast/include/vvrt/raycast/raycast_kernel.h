@@ -59,10 +59,16 @@ class RaycastKernel {
 // by value, GCC copied MarchParams, Segments and the rest onto the stack for every sample.
 #define IN_REF(T) const T&
 // A helper the march calls several times per batch (batchTrilinear), inlined into each: as a
-// call (GCC's choice), its argument and result went through memory in pieces wider loads read
-// back at once, and the march took 5–15 % more CPU time than before the helper existed although
-// it ran 21 % fewer instructions (bench_inner_loop, engine scene; docs/performance.md).
+// call (GCC's choice), its argument and result went through memory in pieces that wider loads
+// read back, and the march took 4–15 % more CPU time than before the helper existed with about
+// as many instructions (docs/performance.md, issue 15's second pass).
+// Only where the optimiser runs: at -O0 (the sanitizer build) forcing it buys nothing and costs
+// compile time.
+#if defined(__OPTIMIZE__)
 #define VVRT_INLINE [[gnu::always_inline]] inline
+#else
+#define VVRT_INLINE inline
+#endif
 #include "raycast_core.glsl"
 #undef VVRT_INLINE
 #undef IN_REF
