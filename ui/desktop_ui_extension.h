@@ -1,7 +1,9 @@
 // The panels in the desktop window (engine/desktop/desktop_extension.h): an ImGui context on the
 // window, the whole TeachingUi built in beginFrame (so its edits reach LiveScene::prepare in the
 // same frame), drawn over the scene in drawOverlay. A click in the 3D view that is not a drag and
-// not over a panel picks a virtual-screen pixel (through its quad or its ray).
+// not over a panel picks a virtual-screen pixel (through its quad or its ray); a press on a
+// handle of the gizmo (ui/gizmo_tool.h) drags it, and the gizmo is drawn over the scene, under the
+// panels.
 #pragma once
 
 #include <memory>
@@ -42,6 +44,11 @@ class DesktopUiExtension final : public engine::DesktopExtension {
   bool pressed_ = false;  // the left button went down in the window and is not yet up
   glm::vec2 pressAt_{0};
   bool pressOverUi_ = false;
+  bool pressOnGizmo_ = false;  // the press went down on a gizmo handle: it drags until released
+
+  // The panel layout kept in options_.layoutFile: read at attach, written at detach.
+  void restoreLayout(engine::DesktopContext& ctx);
+  void saveLayout(engine::DesktopContext& ctx);
 
   // In VR: the panels as a world-space quad, driven by the headset's pointers.
   void updateWorldPanel(engine::DesktopContext& ctx);

@@ -7,7 +7,7 @@
 
 namespace vvrt::ui {
 
-std::unique_ptr<HeadlessUi> HeadlessUi::create(glm::ivec2 size, std::string& error) {
+std::unique_ptr<HeadlessUi> HeadlessUi::create(glm::ivec2 size, std::string& error, float uiScale) {
   std::unique_ptr<HeadlessUi> h(new HeadlessUi());
   h->size_ = size;
   h->context_ = gl::createContext(gl::ContextKind::OSMesa, size, "vvrt-ui", error);
@@ -18,7 +18,7 @@ std::unique_ptr<HeadlessUi> HeadlessUi::create(glm::ivec2 size, std::string& err
     error = "the UI's render target: " + h->target_->error();
     return nullptr;
   }
-  h->layer_ = ImGuiLayer::createHeadless(error);
+  h->layer_ = ImGuiLayer::createHeadless(error, uiScale);
   if (!h->layer_) return nullptr;
   return h;
 }

@@ -22,7 +22,8 @@ namespace vvrt::ui {
 class HeadlessUi {
  public:
   // Null with `error` when there is no GL context or the target or the UI cannot be made.
-  static std::unique_ptr<HeadlessUi> create(glm::ivec2 size, std::string& error);
+  // `uiScale`: the content scale the panels are made for (a 4K monitor's 2, forced).
+  static std::unique_ptr<HeadlessUi> create(glm::ivec2 size, std::string& error, float uiScale = 1.0f);
   ~HeadlessUi();
 
   // One frame: the UI (all panels, or `single` alone) built from `input`, then the scene from

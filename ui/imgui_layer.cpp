@@ -2,6 +2,7 @@
 
 #include <glad/gl.h>
 
+#include <algorithm>
 #include <filesystem>
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
@@ -20,15 +21,17 @@ const ImWchar kGlyphRanges[] = {0x0020, 0x00FF, 0x0300, 0x036F, 0x0370, 0x03FF, 
                                 0x2070, 0x209F, 0x2100, 0x214F, 0x2190, 0x21FF, 0x2200, 0x22FF,
                                 0x2300, 0x23FF, 0x25A0, 0x25FF, 0x2700, 0x27BF, 0};
 
-bool loadFonts(ImGuiIO& io) {
+bool loadFonts(ImGuiIO& io, float scale) {
   for (const char* path : {"/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf", "/usr/share/fonts/TTF/DejaVuSans.ttf"}) {
     std::error_code ec;
     if (!std::filesystem::exists(path, ec)) continue;
     ImFontConfig config;
     config.OversampleH = 2;
-    if (io.Fonts->AddFontFromFileTTF(path, 15.0f, &config, kGlyphRanges)) return true;
+    if (io.Fonts->AddFontFromFileTTF(path, 15.0f * scale, &config, kGlyphRanges)) return true;
   }
-  io.Fonts->AddFontDefault();
+  ImFontConfig config;
+  config.SizePixels = 13.0f * scale;
+  io.Fonts->AddFontDefault(&config);
   return false;
 }
 
@@ -46,23 +49,29 @@ void applyVvrtStyle() {
   s.Colors[ImGuiCol_WindowBg].w = 0.94f;
 }
 
-std::unique_ptr<ImGuiLayer> ImGuiLayer::createForWindow(GLFWwindow* window, std::string& error) {
+static float monitorContentScale(GLFWwindow* window) {
+  float x = 1.0f, y = 1.0f;
+  if (window) glfwGetWindowContentScale(window, &x, &y);
+  return std::max(x, y);
+}
+
+std::unique_ptr<ImGuiLayer> ImGuiLayer::createForWindow(GLFWwindow* window, std::string& error, float scale) {
   std::unique_ptr<ImGuiLayer> layer(new ImGuiLayer());
   if (!window) {
     error = "no window for the UI";
     return nullptr;
   }
-  if (!layer->init(window, error)) return nullptr;
+  if (!layer->init(window, error, scale > 0.0f ? scale : monitorContentScale(window))) return nullptr;
   return layer;
 }
 
-std::unique_ptr<ImGuiLayer> ImGuiLayer::createHeadless(std::string& error) {
+std::unique_ptr<ImGuiLayer> ImGuiLayer::createHeadless(std::string& error, float scale) {
   std::unique_ptr<ImGuiLayer> layer(new ImGuiLayer());
-  if (!layer->init(nullptr, error)) return nullptr;
+  if (!layer->init(nullptr, error, scale > 0.0f ? scale : 1.0f)) return nullptr;
   return layer;
 }
 
-bool ImGuiLayer::init(GLFWwindow* window, std::string& error) {
+bool ImGuiLayer::init(GLFWwindow* window, std::string& error, float scale) {
   IMGUI_CHECKVERSION();
   ImGuiContext* previous = ImGui::GetCurrentContext();
   context_ = ImGui::CreateContext();
@@ -70,8 +79,13 @@ bool ImGuiLayer::init(GLFWwindow* window, std::string& error) {
   ImGuiIO& io = ImGui::GetIO();
   io.IniFilename = nullptr;  // layouts come from the code, not from a file left in the cwd
   io.LogFilename = nullptr;
-  unicodeFont_ = loadFonts(io);
+  // A 4K monitor at 200 % says 2 here: the fonts are rasterised at that size (sharp, not
+  // stretched) and every padding, spacing and rounding grows with them; the layout's widths follow
+  // the font size (teaching_ui.cpp's defaultLayout).
+  scale_ = std::clamp(scale, kMinContentScale, kMaxContentScale);
+  unicodeFont_ = loadFonts(io, scale_);
   applyVvrtStyle();
+  ImGui::GetStyle().ScaleAllSizes(scale_);
   window_ = window;
   if (window_) {
     platformReady_ = ImGui_ImplGlfw_InitForOpenGL(window_, true);

@@ -28,11 +28,15 @@ struct ScriptedInput {
 
 class ImGuiLayer {
  public:
+  // The content scales the panels follow (fonts and sizes), outside which a value is clamped.
+  static constexpr float kMinContentScale = 0.5f, kMaxContentScale = 4.0f;
   // A context for a GLFW window (its GL context current): installs GLFW's callbacks (chained
-  // to any the window had). Null with `error` when the GL backend cannot start.
-  static std::unique_ptr<ImGuiLayer> createForWindow(GLFWwindow* window, std::string& error);
-  // A context with no window (a GL context must be current).
-  static std::unique_ptr<ImGuiLayer> createHeadless(std::string& error);
+  // to any the window had). `scale`: the panels' size (fonts, paddings) as a multiple of the
+  // default; 0 takes the monitor's content scale (glfwGetWindowContentScale: 2 on a 4K monitor
+  // at 200 %). Null with `error` when the GL backend cannot start.
+  static std::unique_ptr<ImGuiLayer> createForWindow(GLFWwindow* window, std::string& error, float scale = 0.0f);
+  // A context with no window (a GL context must be current); `scale` as above, 0: 1.
+  static std::unique_ptr<ImGuiLayer> createHeadless(std::string& error, float scale = 0.0f);
   ~ImGuiLayer();
   ImGuiLayer(const ImGuiLayer&) = delete;
   ImGuiLayer& operator=(const ImGuiLayer&) = delete;
@@ -49,6 +53,8 @@ class ImGuiLayer {
   // Draws the last ended frame into the bound framebuffer (viewport = the display size).
   void render();
 
+  // The scale the fonts and sizes were made for.
+  float contentScale() const { return scale_; }
   // Whether a font with Greek letters and math symbols was loaded (else formulas use ASCII).
   bool unicodeFont() const { return unicodeFont_; }
   ImGuiContext* context() const { return context_; }
@@ -56,12 +62,13 @@ class ImGuiLayer {
 
  private:
   ImGuiLayer() = default;
-  bool init(GLFWwindow* window, std::string& error);
+  bool init(GLFWwindow* window, std::string& error, float scale);
 
   ImGuiContext* context_ = nullptr;
   GLFWwindow* window_ = nullptr;
   bool rendererReady_ = false, platformReady_ = false, unicodeFont_ = false;
   bool frameOpen_ = false;
+  float scale_ = 1.0f;
   ScriptedInput previous_;
   std::vector<int> tapped_;  // keys shown down for the last frame only
 };

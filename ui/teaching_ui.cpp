@@ -415,6 +415,10 @@ struct Layout {
   float tfHeight = 0, tutorialHeight = 0, previewHeight = 0;
 };
 
+// The panels' size against the default (1; a 4K monitor's content scale 2): applyVvrtStyle's
+// 8-pixel window padding, which ImGuiLayer scales with the fonts.
+float uiScale() { return std::max(0.25f, ImGui::GetStyle().WindowPadding.x / 8.0f); }
+
 Layout defaultLayout(glm::vec2 display, bool tutorialOpen) {
   Layout l;
   l.W = display.x;
@@ -426,13 +430,16 @@ Layout defaultLayout(glm::vec2 display, bool tutorialOpen) {
   float tabsWidth = 2.0f * style.WindowPadding.x + 6.0f;
   for (const SettingsTab& t : kSettingsTabs)
     tabsWidth += ImGui::CalcTextSize(t.name).x + 2.0f * style.FramePadding.x + style.ItemInnerSpacing.x;
-  l.left = std::min(std::max({340.0f, tabsWidth, l.W * 0.27f}), std::max(340.0f, l.W * 0.30f));
+  // The pixel sizes below are for the default scale; a monitor's content scale (imgui_layer.h)
+  // makes the fonts larger, and the columns grow with them.
+  const float k = uiScale();
+  l.left = std::min(std::max({340.0f * k, tabsWidth, l.W * 0.27f}), std::max(340.0f * k, l.W * 0.30f));
   // The right column as wide as the ray table needs (every column in sight), within 36–40 %.
   const float table = rayTableWidth() + 2.0f * style.WindowPadding.x + style.ScrollbarSize + 4.0f;
-  l.right = std::min(std::max(std::min(460.0f, l.W * 0.36f), table), l.W * 0.40f);
-  l.tfHeight = std::min(290.0f, l.H * 0.30f);
-  l.tutorialHeight = tutorialOpen ? std::min(250.0f, l.H * 0.30f) : 0.0f;
-  l.previewHeight = std::min(280.0f, l.H * 0.28f);  // the ray table below it needs the room more
+  l.right = std::min(std::max(std::min(460.0f * k, l.W * 0.36f), table), l.W * 0.40f);
+  l.tfHeight = std::min(290.0f * k, l.H * 0.30f);
+  l.tutorialHeight = tutorialOpen ? std::min(250.0f * k, l.H * 0.30f) : 0.0f;
+  l.previewHeight = std::min(280.0f * k, l.H * 0.28f);  // the ray table below it needs the room more
   return l;
 }
 
@@ -503,11 +510,13 @@ void TeachingUi::draw(UiFrame& frame) {
   if (frame.live.showHelp != helpWasOpen_) open_[Panel::Help] = frame.live.showHelp;
   if (panelOpen(Panel::Help) && !censusDone_) controlsCensus(frame);
   // Centred on the 3D view, wider than it when the view is narrow (it is read, then closed).
-  const float helpW = std::min(640.0f, l.W - 32.0f), helpH = std::max(240.0f, freeRect_.w - freeRect_.y - 32.0f);
+  const float helpW = std::min(640.0f * uiScale(), l.W - 32.0f),
+              helpH = std::max(240.0f * uiScale(), freeRect_.w - freeRect_.y - 32.0f);
   const float helpX = std::clamp(0.5f * (freeRect_.x + freeRect_.z - helpW), 0.0f, std::max(0.0f, l.W - helpW));
   panelWindow(Panel::Help, frame, {helpX, freeRect_.y + 16.0f}, {helpW, helpH});
   frame.live.showHelp = helpWasOpen_ = panelOpen(Panel::Help);
   fpsReadout();
+  gizmoToolbar(frame);
   endPanels(frame);
 }
 

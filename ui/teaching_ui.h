@@ -22,8 +22,10 @@
 
 #include <glm/glm.hpp>
 
+#include "vvrt/engine/desktop/desktop_keys.h"
 #include "vvrt/raycast/image.h"
 #include "vvrt/raycast/scene.h"
+#include "vvrt/ui/gizmo_tool.h"
 #include "vvrt/ui/model/ray_calculation.h"
 #include "vvrt/ui/model/tf_editor.h"
 #include "vvrt/ui/model/tutorial.h"
@@ -76,6 +78,8 @@ struct UiFrame {
   std::string liveViewProblem = {};
   // Where the window's Home key flies (null: no window); a load that frames the new scene sets it.
   std::optional<Camera>* homeCamera = nullptr;
+  // The keys other extensions read themselves (the headset's), listed in the help (null: none).
+  const std::vector<engine::KeyHelp>* extensionKeys = nullptr;
 };
 
 struct UiOptions {
@@ -88,6 +92,12 @@ struct UiOptions {
   // The window's start: the observer camera frames the whole teaching scene (scene_framing.h).
   // Off when the user placed the observer (--eye, --target).
   bool frameAtStart = false;
+  // The panels' size (fonts, paddings, the layout's columns) as a multiple of the default; 0: the
+  // monitor's content scale (glfwGetWindowContentScale: 2 on a 4K monitor at 200 %). `--ui-scale`.
+  float uiScale = 0.0f;
+  // Where the window keeps its panel layout between runs (DesktopUiExtension: restored at the
+  // start when it was saved for the same window size, saved at the end); empty: not kept.
+  std::string layoutFile;
 };
 
 struct ItemRect {
@@ -140,7 +150,20 @@ class TeachingUi {
   const RayCalculation* shownCalculation() const { return ray_.calculation ? &*ray_.calculation : nullptr; }
   const Image& renderedImage() const { return renderImage_.image; }
   bool panelOpen(Panel p) const;
+  void setPanelOpen(Panel p, bool open);
+  // The layout to keep between runs (layout_state.cpp): the windows' places and sizes, which
+  // panels are open, the gizmo's mode and target, and the display size and scale it is for (JSON).
+  std::string layoutState(glm::vec2 display) const;
+  // Puts a kept layout back (between frames) when it was made for this display size and scale;
+  // false with `why` (a layout for another screen, a bad file) and nothing changed.
+  bool restoreLayoutState(const std::string& text, glm::vec2 display, std::string& why);
   std::uint64_t pixelSelections() const { return ray_.pixelSelections; }
+  // The help's key table as it showed last (label, what it does): the window's, the gizmo's and
+  // the other extensions' keys.
+  const std::vector<std::pair<std::string, std::string>>& helpKeys() const { return helpKeys_; }
+  // The gizmo in the 3D view (the desktop window feeds it the mouse; the toolbar sets its mode).
+  GizmoTool& gizmo() { return gizmo_; }
+  const GizmoTool& gizmo() const { return gizmo_; }
   // The help's list of controls (key → tooltip), as the help panel shows it.
   const std::map<std::string, std::string>& controlHelp() const { return controlHelp_; }
   // The voxel grid along the selected ray: the cells drawn last frame (0: none).
@@ -190,6 +213,8 @@ class TeachingUi {
   void clipPlaneControls(RenderSettings& settings, float labelWidth);
 
   void helpPanel(UiFrame& frame);
+  // The gizmo's mode and target over the 3D view's top left corner.
+  void gizmoToolbar(UiFrame& frame);
   // Draws every panel once out of sight, so the help lists the controls of tabs not yet opened.
   void controlsCensus(UiFrame& frame);
   // The frame rate over the 3D view's top right corner.
@@ -211,6 +236,8 @@ class TeachingUi {
   std::map<std::string, ItemRect> items_;
   // Every control drawn so far: its note() key (numbers at the end dropped: "Ray/row") → its tip.
   std::map<std::string, std::string> controlHelp_;
+  std::vector<std::pair<std::string, std::string>> helpKeys_;
+  GizmoTool gizmo_;
   std::string lastNoteKey_;
   ItemRect lastNoteRect_, pendingTipRect_;
   std::string pendingTip_;  // a tip given before its item's note()

@@ -75,6 +75,11 @@ float XrExtension::eyePixelsPerRadian() const {
 
 void XrExtension::attach(engine::DesktopContext& ctx) {
   status_.attached = true;
+  // The keys beginFrame reads, for the window's help.
+  ctx.extensionKeys.push_back(
+      {"M", "headset mode: switch what the window mirrors (left eye, both eyes, a spectator's view)"});
+  ctx.extensionKeys.push_back({"X", "headset mode: try starting the headset again now"});
+  ctx.extensionKeys.push_back({"C", "headset mode: recentre the volume in front of the head"});
   ctx.worldPointers = this;
   start(ctx, false);
 }

@@ -17,6 +17,7 @@
 
 #include <glm/glm.hpp>
 
+#include "vvrt/engine/desktop/desktop_keys.h"
 #include "vvrt/engine/render/frame_renderer.h"
 #include "vvrt/engine/render/view.h"
 #include "vvrt/engine/session/quality_controller.h"
@@ -94,6 +95,9 @@ struct DesktopContext {
   // Whether an extension held the keyboard last frame (a text field has focus): single-key
   // shortcuts of other extensions stay quiet then.
   bool keyboardCaptured = false;
+  // The keys extensions read themselves, for the help (desktop_keys.h's KeyHelp): each appends
+  // its table in attach().
+  std::vector<KeyHelp> extensionKeys{};
   bool quit = false;  // set by an extension to end the loop after this frame
   // Where the Home key flies the observer: set by an extension that frames the scene itself (the
   // panels frame it in the view they leave free, at the start and after a load); unset, the

@@ -4,6 +4,7 @@
 // below as they are, so a key added here is documented there.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "vvrt/engine/input/orbit_controller.h"
@@ -43,5 +44,13 @@ struct PointerBinding {
   const char* action;
 };
 const std::vector<PointerBinding>& desktopPointerTable();
+
+// A key an extension reads itself (the headset's mirror, retry and recentre keys; the panels'
+// gizmo keys): what the help lists beside desktopKeyTable(). Each extension appends its own to
+// DesktopContext::extensionKeys in attach(), from the same table it acts on.
+struct KeyHelp {
+  std::string label;
+  std::string action;
+};
 
 }  // namespace vvrt::engine

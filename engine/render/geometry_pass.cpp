@@ -543,4 +543,14 @@ void GeometryPass::draw(const GeometryList& list, const View& view) {
   drawTransparent(view);
 }
 
+void GeometryPass::drawOver(const GeometryList& list, const View& view) {
+  glEnable(GL_SCISSOR_TEST);
+  glScissor(view.viewport.x, view.viewport.y, view.viewport.z, view.viewport.w);
+  glDepthMask(GL_TRUE);
+  glClearDepth(1.0);
+  glClear(GL_DEPTH_BUFFER_BIT);
+  glDisable(GL_SCISSOR_TEST);
+  draw(list, view);
+}
+
 }  // namespace vvrt::engine

@@ -77,6 +77,9 @@ class GeometryPass {
   void drawOpaque(const View& view);
   void drawTransparent(const View& view);
   void draw(const GeometryList& list, const View& view);
+  // Draws `list` over whatever the bound framebuffer already holds in view.viewport (its depth
+  // there cleared first): the 3D view's gizmo, which must stay in sight inside the volume.
+  void drawOver(const GeometryList& list, const View& view);
 
   void setSphereDrawing(SphereDrawing drawing);
   // Opaque sample spheres hidden behind nearer ones are left out per view, when there are many

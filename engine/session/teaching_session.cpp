@@ -111,6 +111,12 @@ void TeachingSession::setMeshes(std::shared_ptr<const std::vector<MeshAsset>> me
   recordsStale_ = true;
 }
 
+void TeachingSession::setMeshPlacement(std::size_t index, const MeshPlacement& placement) {
+  if (index >= scene_.meshes.size()) return;
+  placement.transform.validate();
+  scene_.meshes[index] = placement;
+}
+
 const std::vector<RayRecord>& TeachingSession::records() {
   if (recordsStale_ || tracerStale_) {
     const Tracer& t = tracer();

@@ -42,6 +42,10 @@ class TeachingSession {
   // The scene's meshes in world space (RENDERING.md §10): the virtual screen's rays stop at them
   // and their colour stands behind (Embree, one BVH rebuilt here when they change). Re-traces.
   void setMeshes(std::shared_ptr<const std::vector<MeshAsset>> meshes);
+  // Where mesh `index` of the scene file stands (scene().meshes, what Save writes), after the
+  // gizmo moved it; the placed mesh itself comes through setMeshes. No re-trace. An index past the
+  // scene's meshes is ignored.
+  void setMeshPlacement(std::size_t index, const MeshPlacement& placement);
 
   // The virtual screen's rays (W·H·k², rows top to bottom, a pixel's k² rays together:
   // superSampleIndex), re-traced if needed.

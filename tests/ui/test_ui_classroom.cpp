@@ -21,6 +21,7 @@
 #include "vvrt/raycast/tracer.h"
 #include "vvrt/tests/support/lsan_mesa.h"
 #include "vvrt/tests/support/test_output.h"
+#include "vvrt/tests/ui/headless_panels.h"
 #include "vvrt/ui/headless_ui.h"
 #include "vvrt/ui/model/ray_calculation.h"
 #include "vvrt/ui/model/teaching_defaults.h"
@@ -117,49 +118,7 @@ std::vector<std::string> modelTexts() {
   return out;
 }
 
-Scene sphereScene() {
-  Scene scene;
-  scene.volume.source = "builtin:sphere";
-  scene.volume.builtinDims = glm::ivec3(24);
-  scene.transferFunction = TransferFunction::preset("sphere");
-  return scene;
-}
-
-class Classroom : public ::testing::Test {
- protected:
-  void start(glm::ivec2 size, const Scene& scene = sphereScene()) {
-    std::string error;
-    headless_ = HeadlessUi::create(size, error);
-    if (!headless_) GTEST_SKIP() << "no headless GL: " << error;
-    live_ = std::make_unique<engine::LiveScene>(scene, std::make_shared<const Volume>(loadSceneVolume(scene.volume)));
-    live_->animation.setSettings({false});
-    UiOptions options;
-    options.assetDir = VVRT_SOURCE_DIR "/assets";
-    options.unicode = headless_->layer().unicodeFont();
-    ui_ = std::make_unique<TeachingUi>(options);
-    frame_ = std::make_unique<UiFrame>(UiFrame{*live_});
-    frame_->displaySize = glm::vec2(size);
-    idle();
-  }
-  void TearDown() override {
-    ui_.reset();
-    live_.reset();
-    headless_.reset();
-  }
-  void idle(int frames = 3) {
-    ScriptedInput in;
-    for (int i = 0; i < frames; ++i) headless_->frame(*ui_, *frame_, in);
-  }
-  ItemRect item(const std::string& key) {
-    const std::optional<ItemRect> r = ui_->item(key);
-    EXPECT_TRUE(r.has_value()) << "no item " << key;
-    return r.value_or(ItemRect{});
-  }
-  std::unique_ptr<HeadlessUi> headless_;
-  std::unique_ptr<engine::LiveScene> live_;
-  std::unique_ptr<TeachingUi> ui_;
-  std::unique_ptr<UiFrame> frame_;
-};
+using Classroom = fixtures::HeadlessPanels;
 
 TEST_F(Classroom, EveryGlyphThePanelsShowIsInTheFont) {
   start({1280, 800});

@@ -24,6 +24,7 @@
 #include "vvrt/tests/support/dicom_writer.h"
 #include "vvrt/tests/support/lsan_mesa.h"
 #include "vvrt/tests/support/test_output.h"
+#include "vvrt/tests/ui/headless_panels.h"
 #include "vvrt/ui/headless_ui.h"
 #include "vvrt/ui/scene_picking.h"
 #include "vvrt/ui/teaching_ui.h"
@@ -36,13 +37,7 @@ namespace fs = std::filesystem;
 
 fs::path outputDir() { return test::outputDir("ui"); }
 
-Scene sphereScene() {
-  Scene scene;
-  scene.volume.source = "builtin:sphere";
-  scene.volume.builtinDims = glm::ivec3(24);
-  scene.transferFunction = TransferFunction::preset("sphere");
-  return scene;
-}
+using fixtures::sphereScene;
 
 std::size_t differingBytes(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b) {
   std::size_t n = 0;
@@ -69,40 +64,11 @@ std::size_t distinctColours(const std::vector<std::uint8_t>& rgb) {
   return seen.size();
 }
 
-class UiPanels : public ::testing::Test {
+class UiPanels : public fixtures::HeadlessPanels {
  protected:
   void SetUp() override { start({1000, 760}); }
+  void idle(int frames = 2, std::optional<Panel> single = std::nullopt) { HeadlessPanels::idle(frames, single); }
 
-  void start(glm::ivec2 size) {
-    std::string error;
-    headless_ = HeadlessUi::create(size, error);
-    if (!headless_) GTEST_SKIP() << "no headless GL: " << error;
-    const Scene scene = sphereScene();
-    live_ = std::make_unique<engine::LiveScene>(scene, std::make_shared<const Volume>(loadSceneVolume(scene.volume)));
-    live_->animation.setSettings({false});
-    UiOptions options;
-    options.assetDir = VVRT_SOURCE_DIR "/assets";
-    options.unicode = headless_->layer().unicodeFont();
-    ui_ = std::make_unique<TeachingUi>(options);
-    frame_ = std::make_unique<UiFrame>(UiFrame{*live_});
-    frame_->renderScale = &renderScale_;
-    idle();
-  }
-  void TearDown() override {
-    ui_.reset();  // its texture before the context
-    live_.reset();
-    headless_.reset();
-  }
-
-  void idle(int frames = 2, std::optional<Panel> single = std::nullopt) {
-    ScriptedInput in;
-    for (int i = 0; i < frames; ++i) headless_->frame(*ui_, *frame_, in, single);
-  }
-  glm::vec2 at(const std::string& key) {
-    const std::optional<ItemRect> r = ui_->item(key);
-    EXPECT_TRUE(r.has_value()) << "no item " << key;
-    return r ? r->centre() : glm::vec2(-1);
-  }
   std::vector<std::uint8_t> sceneImage() {
     ScriptedInput in;
     headless_->frame(*ui_, *frame_, in, std::nullopt, true);
@@ -126,12 +92,6 @@ class UiPanels : public ::testing::Test {
     in.enter = enter;  // the last frame: what Enter started is still running or not yet taken
     headless_->frame(*ui_, *frame_, in, panel);
   }
-
-  float renderScale_ = 1.0f;
-  std::unique_ptr<HeadlessUi> headless_;
-  std::unique_ptr<engine::LiveScene> live_;
-  std::unique_ptr<TeachingUi> ui_;
-  std::unique_ptr<UiFrame> frame_;
 };
 
 TEST_F(UiPanels, EveryPanelRendersToAPng) {

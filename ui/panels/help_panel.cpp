@@ -1,7 +1,8 @@
-// The help: every key and mouse control of the window, read from the window's own tables
-// (engine/desktop/desktop_keys.h), and every control of the panels with its tooltip, as the panels
-// registered them (TeachingUi::tip). Nothing here is a hand-written list, so it cannot drift from
-// what the keys and controls do.
+// The help: every key and mouse control of the window, read from the tables the keys act from
+// (the window's, engine/desktop/desktop_keys.h; the gizmo's, gizmo_tool.h; the other extensions',
+// DesktopContext::extensionKeys: the headset's M, X, C), and every control of the panels with its
+// tooltip, as the panels registered them (TeachingUi::tip). Nothing here is a hand-written list, so it cannot drift
+// from what the keys and controls do.
 #include <map>
 #include <string>
 #include <vector>
@@ -9,6 +10,7 @@
 #include <imgui.h>
 
 #include "vvrt/engine/desktop/desktop_keys.h"
+#include "vvrt/ui/gizmo_tool.h"
 #include "vvrt/ui/panels/panel_util.h"
 #include "vvrt/ui/teaching_ui.h"
 
@@ -44,26 +46,34 @@ std::string groupTitle(const std::string& prefix) {
                                                             {"TF", "Transfer function"},
                                                             {"Preview", "Render preview"},
                                                             {"Ray", "Ray calculation"},
-                                                            {"Tutorial", "Tutorial"}};
+                                                            {"Tutorial", "Tutorial"},
+                                                            {"Gizmo", "3D view ▸ Gizmo"}};
   const auto it = titles.find(prefix);
   return it != titles.end() ? it->second : prefix;
 }
 
 }  // namespace
 
-void TeachingUi::helpPanel(UiFrame&) {
+void TeachingUi::helpPanel(UiFrame& frame) {
   wrappedText(
       "Keys and the mouse act on the 3D view while the pointer is outside the panels (and no text field has "
       "the keyboard). Every panel control also explains itself when the mouse rests on it.");
   if (ImGui::CollapsingHeader("Mouse and moving the view", ImGuiTreeNodeFlags_DefaultOpen)) {
     std::vector<std::pair<std::string, std::string>> rows;
     for (const engine::PointerBinding& b : engine::desktopPointerTable()) rows.emplace_back(b.input, b.action);
+    rows.emplace_back("left drag on a gizmo handle",
+                      "move, turn or scale what the gizmo holds (the toolbar over the 3D view, or G, T, Z and V)");
     twoColumns("pointer", "input", "does", rows);
     note("Help/pointer table");
   }
   if (ImGui::CollapsingHeader("Keys", ImGuiTreeNodeFlags_DefaultOpen)) {
     std::vector<std::pair<std::string, std::string>> rows;
     for (const engine::KeyBinding& b : engine::desktopKeyTable()) rows.emplace_back(b.label, b.action);
+    for (const GizmoKey& k : gizmoKeyTable()) rows.emplace_back(k.label, k.action);
+    if (frame.extensionKeys) {
+      for (const engine::KeyHelp& k : *frame.extensionKeys) rows.emplace_back(k.label, k.action);
+    }
+    helpKeys_ = rows;
     twoColumns("keys", "key", "does", rows);
     note("Help/key table");
   }
