@@ -10,6 +10,9 @@
 #                  the head: the voxel grid along the ray and the (empty) samples in it
 #   supersample    --supersample 2, pixel (1,1) selected: its four rays
 #   dense          a 64x64 virtual screen (4096 rays) at the teaching step
+#   gizmo          G: the gizmo's arrows on the volume, its toolbar at the view's bottom left
+# Each run keeps no panel layout (--layout none), so a layout kept by the user's own runs does
+# not move the widgets the clicks aim at.
 # Usage: scripts/screenshots.sh [BUILD_DIR] [OUT_DIR]   (defaults: build/release, docs/figures)
 # Needs xvfb, xdotool and imagemagick (scripts/setup.sh installs them).
 set -euo pipefail
@@ -44,7 +47,7 @@ shoot() {  # size state args... ; actions come from the state name
   Xvfb "$display" -screen 0 "${w}x${h}x24" -nolisten tcp >/dev/null 2>&1 &
   local xvfb=$!
   sleep 2
-  DISPLAY="$display" "$vvrt" --window "$size" "$@" >"$work/log" 2>&1 &
+  DISPLAY="$display" "$vvrt" --window "$size" --layout none "$@" >"$work/log" 2>&1 &
   local app=$!
   DISPLAY="$display" xdotool search --sync --onlyvisible --name "VVRT" >/dev/null 2>&1 || true
   sleep "$settle"
@@ -68,6 +71,8 @@ shoot() {  # size state args... ; actions come from the state name
       clickAt 124 60 ;;
     help)
       DISPLAY="$display" xdotool mousemove $((w / 2)) $((h / 3)) key F1 ;;
+    gizmo)
+      DISPLAY="$display" xdotool mousemove $((w / 2)) $((h / 3)) key g ;;
   esac
   sleep "$settle"
   DISPLAY="$display" import -window root "$out/window_${state}_${size}.png"
@@ -80,7 +85,7 @@ shoot() {  # size state args... ; actions come from the state name
 
 # VVRT_SCREENSHOT_SIZES and VVRT_SCREENSHOT_STATES pick a part (a space-separated list each).
 for size in ${VVRT_SCREENSHOT_SIZES:-1280x800 1920x1080}; do
-  for state in ${VVRT_SCREENSHOT_STATES:-default ray grid camera help supersample dense}; do
+  for state in ${VVRT_SCREENSHOT_STATES:-default ray grid camera help supersample dense gizmo}; do
     case "$state" in
       supersample) shoot "$size" "$state" --supersample 2 ;;
       grid) shoot "$size" "$state" --eye 0.266,0.311,0.102 --target 0.07,0.35,0.052 ;;

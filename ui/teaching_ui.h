@@ -213,7 +213,7 @@ class TeachingUi {
   void clipPlaneControls(RenderSettings& settings, float labelWidth);
 
   void helpPanel(UiFrame& frame);
-  // The gizmo's mode and target over the 3D view's top left corner.
+  // The gizmo's mode and target over the 3D view's bottom left corner.
   void gizmoToolbar(UiFrame& frame);
   // Draws every panel once out of sight, so the help lists the controls of tabs not yet opened.
   void controlsCensus(UiFrame& frame);

@@ -32,7 +32,11 @@ class XvfbServer {
   XvfbServer(const XvfbServer&) = delete;
   XvfbServer& operator=(const XvfbServer&) = delete;
 
-  // Starts `Xvfb :N -screen 0 640x480x24` on the first free N it finds, trying a few numbers
+  // The screen Xvfb makes (WxHxDEPTH); a window larger than it is cut, and so is the pointer's
+  // reach (xdotool cannot move it past the screen's edge).
+  std::string screen = "640x480x24";
+
+  // Starts `Xvfb :N -screen 0 <screen>` on the first free N it finds, trying a few numbers
   // (a parallel test may take the same one) within `timeout` in all. False with `error`.
   bool start(std::string& error, std::chrono::milliseconds timeout = std::chrono::seconds(15)) {
     const std::string xvfb = findInPath("Xvfb");
@@ -92,7 +96,7 @@ class XvfbServer {
     posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
     // -noreset: Xvfb otherwise resets when its last client leaves, refusing connections for a
     // moment, and a test that opens a second window right after the first fails at random.
-    std::string args[] = {xvfb, displayArg, "-screen", "0", "640x480x24", "-nolisten", "tcp", "-noreset"};
+    std::string args[] = {xvfb, displayArg, "-screen", "0", screen, "-nolisten", "tcp", "-noreset"};
     char* argv[] = {args[0].data(), args[1].data(), args[2].data(), args[3].data(), args[4].data(),
                     args[5].data(), args[6].data(), args[7].data(), nullptr};
     pid_t pid = -1;

@@ -1,4 +1,4 @@
-// The gizmo's toolbar over the 3D view's top left corner: its mode (off, move, turn, scale, as
+// The gizmo's toolbar over the 3D view's bottom left corner: its mode (off, move, turn, scale, as
 // the keys G, T and Z), what it holds (the volume, the virtual camera, each mesh, the clip plane,
 // the clip box; V steps through them), Add for a clip plane or box not there yet, and Undo of the
 // last drag (Ctrl+Z). The gizmo itself is ui/gizmo_tool.h; the window feeds it the mouse.
@@ -14,7 +14,9 @@ namespace vvrt::ui {
 
 void TeachingUi::gizmoToolbar(UiFrame& frame) {
   engine::LiveScene& live = frame.live;
-  ImGui::SetNextWindowPos(ImVec2(freeRect_.x + 8.0f, freeRect_.y + 8.0f));
+  // The bottom left corner: the frame rate has the top right, and a narrow view has no room for
+  // both along its top.
+  ImGui::SetNextWindowPos(ImVec2(freeRect_.x + 8.0f, freeRect_.w - 8.0f), ImGuiCond_Always, ImVec2(0.0f, 1.0f));
   ImGui::SetNextWindowBgAlpha(0.75f);
   const ImGuiWindowFlags flags = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove |
                                  ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoSavedSettings |
