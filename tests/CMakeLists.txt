@@ -55,7 +55,9 @@ function(vvrt_add_test_file src)
     VVRT_BINARY_DIR="${PROJECT_BINARY_DIR}"
     GLSLANG_VALIDATOR="${GLSLANG_VALIDATOR}"
     VVRT_TEST_TIME_SCALE=${VVRT_TEST_TIME_SCALE})
-  gtest_discover_tests(${target} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 60)
+  # VVRT_LAYOUT=none: a window run keeps no panel layout in the user's config folder, so no test
+  # starts from what another left there (the layout tests name their file with --layout).
+  gtest_discover_tests(${target} PROPERTIES ENVIRONMENT "VVRT_LAYOUT=none" LABELS "${labels}" DISCOVERY_TIMEOUT 60)
   # gtest_discover_tests flattens a list in PROPERTIES ("LABELS unit gl": gl becomes a property
   # name), so all labels are set again by a file ctest reads after the discovered tests, and the
   # printing-only tests' labels after them.

@@ -38,7 +38,11 @@ class Plugin final : public DesktopPlugin {
     options.teachingStart = !given("--step") && !given("--scene");
     options.frameAtStart = !given("--eye") && !given("--target");
     options.uiScale = uiScale_;
-    options.layoutFile = layout_ == "none" ? std::string() : !layout_.empty() ? layout_ : defaultLayoutFile();
+    // --layout, else VVRT_LAYOUT (a kiosk's image, or the test suite, which sets it to none so that
+    // no test reads a layout another test left), else the user's config folder.
+    const char* env = std::getenv("VVRT_LAYOUT");
+    const std::string chosen = !layout_.empty() ? layout_ : (env != nullptr && *env != '\0') ? std::string(env) : "";
+    options.layoutFile = chosen == "none" ? std::string() : !chosen.empty() ? chosen : defaultLayoutFile();
     return std::make_unique<ui::DesktopUiExtension>(options);
   }
 
