@@ -14,6 +14,7 @@ packages=(
   xdotool imagemagick  # scripts/screenshots.sh: the window driven and grabbed under Xvfb
   help2man dpkg-dev  # the man page and the .deb (scripts/package.sh)
   clang-14 libclang-rt-14-dev  # libFuzzer and its sanitizer runtimes (scripts/fuzz_smoke.sh)
+  nodejs  # the Khronos glTF-Validator the export tests run (tools/gltf-validator, installed below)
 )
 
 missing=()
@@ -23,15 +24,30 @@ for p in "${packages[@]}"; do
     missing+=("$p")
   fi
 done
-[ ${#missing[@]} -eq 0 ] && exit 0
-
-echo "setup: installing ${missing[*]}"
 sudo=""
 [ "$(id -u)" -ne 0 ] && sudo="sudo"
 export DEBIAN_FRONTEND=noninteractive
-# Update the package lists once, only when a package cannot be found in the current ones.
-if ! apt-cache show "${missing[@]}" >/dev/null 2>&1; then
-  $sudo apt-get update -qq
+apt_install() {
+  # Update the package lists once, only when a package cannot be found in the current ones.
+  if ! apt-cache show "$@" >/dev/null 2>&1; then
+    $sudo apt-get update -qq
+  fi
+  $sudo apt-get install -y -qq --no-install-recommends "$@" >/dev/null
+}
+
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}"
+  apt_install "${missing[@]}"
+  echo "setup: done"
 fi
-$sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
-echo "setup: done"
+
+# The Khronos glTF-Validator (npm package gltf-validator, pinned by tools/gltf-validator's lock
+# file) into tools/gltf-validator/node_modules, once; nothing at build time. Debian's nodejs comes
+# without npm (its own package); a nodejs that bundles npm needs none.
+validator="$(cd "$(dirname "$0")/.." && pwd)/tools/gltf-validator"
+if [ ! -f "$validator/node_modules/gltf-validator/package.json" ]; then
+  echo "setup: installing the glTF-Validator (npm ci in tools/gltf-validator)"
+  command -v npm >/dev/null 2>&1 || apt_install npm
+  (cd "$validator" && npm ci --no-audit --no-fund --loglevel=error >/dev/null)
+  echo "setup: done"
+fi

@@ -222,18 +222,68 @@ class Flattener {
     }
     if (n.mesh >= 0) {
       if (std::size_t(n.mesh) >= m_.meshes.size()) fail("node " + std::to_string(index) + " names a missing mesh");
-      if (++instances_ > limits_.nodeInstances) {
-        fail("its nodes place more than the limit of " + std::to_string(limits_.nodeInstances) + " meshes");
-      }
-      const double det = glm::determinant(glm::dmat3(world));
-      if (!(std::fabs(det) > 1e-30)) fail("node " + std::to_string(index) + " has a singular transform (a zero scale)");
-      const auto& mesh = m_.meshes[std::size_t(n.mesh)];
-      for (std::size_t p = 0; p < mesh.primitives.size(); ++p) {
-        addPrimitive(mesh.primitives[p], "mesh " + std::to_string(n.mesh) + " primitive " + std::to_string(p), world,
-                     asset);
+      for (const glm::dmat4& instance : instanceMatrices(n, index)) {
+        if (++instances_ > limits_.nodeInstances) {
+          fail("its nodes place more than the limit of " + std::to_string(limits_.nodeInstances) + " meshes");
+        }
+        const glm::dmat4 placed = world * instance;
+        const double det = glm::determinant(glm::dmat3(placed));
+        if (!(std::fabs(det) > 1e-30) || !std::isfinite(det))
+          fail("node " + std::to_string(index) + " has a singular transform (a zero scale)");
+        const auto& mesh = m_.meshes[std::size_t(n.mesh)];
+        for (std::size_t p = 0; p < mesh.primitives.size(); ++p) {
+          addPrimitive(mesh.primitives[p], "mesh " + std::to_string(n.mesh) + " primitive " + std::to_string(p),
+                       placed, asset);
+        }
       }
     }
     for (int c : n.children) visit(c, world, depth + 1, asset);
+  }
+
+  // The node's mesh placements within the node: one identity, or with EXT_mesh_gpu_instancing
+  // (vvrt export writes it) one T·R·S per instance from its accessors, each counted against the
+  // instance limit before the list is built.
+  std::vector<glm::dmat4> instanceMatrices(const tinygltf::Node& n, int index) const {
+    const auto ext = n.extensions.find("EXT_mesh_gpu_instancing");
+    if (ext == n.extensions.end()) return {glm::dmat4(1.0)};
+    const std::string what = "node " + std::to_string(index) + " EXT_mesh_gpu_instancing";
+    if (!ext->second.IsObject() || !ext->second.Has("attributes") || !ext->second.Get("attributes").IsObject())
+      fail(what + " has no attributes object");
+    const tinygltf::Value& attrs = ext->second.Get("attributes");
+    std::size_t count = 0;
+    bool any = false;
+    auto attribute = [&](const char* name, int type, int components, bool allowInts) {
+      if (!attrs.Has(name)) return std::vector<double>();
+      const tinygltf::Value& v = attrs.Get(name);
+      if (!v.IsNumber()) fail(what + " " + name + " is not an accessor index");
+      std::vector<double> values = read(v.GetNumberAsInt(), type, what + " " + name, allowInts);
+      const std::size_t c = values.size() / std::size_t(components);
+      if (any && c != count) fail(what + " " + name + " has " + std::to_string(c) + " instances, another attribute " +
+                                  std::to_string(count));
+      if (c > limits_.nodeInstances) {
+        fail(what + " places " + std::to_string(c) + " instances, more than the limit of " +
+             std::to_string(limits_.nodeInstances) + " meshes");
+      }
+      count = c;
+      any = true;
+      return values;
+    };
+    const std::vector<double> T = attribute("TRANSLATION", TINYGLTF_TYPE_VEC3, 3, false);
+    const std::vector<double> R = attribute("ROTATION", TINYGLTF_TYPE_VEC4, 4, true);  // may be normalised ints
+    const std::vector<double> S = attribute("SCALE", TINYGLTF_TYPE_VEC3, 3, false);
+    if (!any) fail(what + " names none of TRANSLATION, ROTATION and SCALE");
+    std::vector<glm::dmat4> out(count, glm::dmat4(1.0));
+    for (std::size_t i = 0; i < count; ++i) {
+      glm::dmat4 t(1.0), r(1.0), sc(1.0);
+      if (!T.empty()) t = glm::translate(glm::dmat4(1.0), glm::dvec3(T[3 * i], T[3 * i + 1], T[3 * i + 2]));
+      if (!R.empty()) {
+        const glm::dquat q(R[4 * i + 3], R[4 * i], R[4 * i + 1], R[4 * i + 2]);  // x, y, z, w
+        if (glm::length(q) > 0.0) r = glm::mat4_cast(glm::normalize(q));
+      }
+      if (!S.empty()) sc = glm::scale(glm::dmat4(1.0), glm::dvec3(S[3 * i], S[3 * i + 1], S[3 * i + 2]));
+      out[i] = t * r * sc;
+    }
+    return out;
   }
 
   // The elements of an accessor as doubles, `components` per element, range-checked.

@@ -9,15 +9,18 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <string>
 #include <vector>
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "vvrt/raycast/gltf_export.h"
 #include "vvrt/raycast/mesh_asset.h"
 #include "vvrt/raycast/mesh_scene.h"
 #include "vvrt/raycast/scene.h"
 #include "vvrt/tests/support/gltf_files.h"
+#include "vvrt/tests/support/gltf_validator.h"
 #include "vvrt/tests/support/test_output.h"
 
 namespace vvrt {
@@ -337,6 +340,127 @@ TEST(MeshAsset, EveryCorpusFileLoadsOrIsRefused) {
   }
   EXPECT_GE(seeds, 4u);
   EXPECT_GE(refused, 4u);
+}
+
+// The glTF writer (gltf_export.h): what it writes reads back through our own loader with the
+// shapes, places and colours it was given, instanced (EXT_mesh_gpu_instancing, which the loader
+// expands) and baked alike, and passes the Khronos validator.
+GltfExport exampleExport(bool instancing) {
+  GltfExportOptions o;
+  o.instancing = instancing;
+  GltfExport out(o);
+  std::vector<GltfTrs> samples(3);
+  for (int i = 0; i < 3; ++i) {
+    samples[std::size_t(i)].translation = glm::vec3(float(i), 0.0f, 0.0f);
+    samples[std::size_t(i)].scale = glm::vec3(0.1f);
+  }
+  out.addInstances("samples", GltfShape::Sphere, samples, glm::vec4(1.0f, 0.5f, 0.0f, 1.0f), true);
+  GltfTrs ray;  // the unit cylinder's +Z turned onto +Y, 2 long
+  ray.rotation = glm::quat(glm::vec3(0.0f, 0.0f, 1.0f), glm::vec3(0.0f, 1.0f, 0.0f));
+  ray.scale = glm::vec3(0.01f, 0.01f, 2.0f);
+  out.addInstances("ray", GltfShape::Cylinder, {ray}, glm::vec4(0.2f, 0.2f, 0.2f, 1.0f), true);
+  out.addTriangles("pixel", {{0, 0, -1}, {1, 0, -1}, {1, 1, -1}, {0, 1, -1}}, {}, {0, 1, 2, 0, 2, 3},
+                   glm::vec4(0.0f, 0.0f, 1.0f, 0.8f), false);
+  out.addLines("edges", {{0, 0, 0}, {0, 0, 3}}, glm::vec4(1.0f));
+  out.addCamera("virtual camera", {0, 0, 5}, {0, 0, 0}, {0, 1, 0}, 30.0f, 1.0f);
+  return out;
+}
+
+std::size_t unitTriangles(GltfShape shape) {
+  GltfExport one;
+  one.addInstances("one", shape, {GltfTrs{}}, glm::vec4(1.0f), true);
+  return one.counts().triangles;
+}
+
+TEST(GltfExport, InstancedAndBakedFilesReadBackWithTheirShapesPlacesAndColours) {
+  const std::size_t sphere = unitTriangles(GltfShape::Sphere), cylinder = unitTriangles(GltfShape::Cylinder);
+  ASSERT_GT(sphere, 100u);
+  ASSERT_GT(cylinder, 10u);
+  std::size_t instancedBytes = 0, bakedBytes = 0;
+  for (bool instancing : {true, false}) {
+    SCOPED_TRACE(instancing ? "instanced" : "baked");
+    const GltfExport out = exampleExport(instancing);
+    const GltfExportCounts n = out.counts();
+    EXPECT_EQ(n.instances, 4u);
+    EXPECT_EQ(n.instancedNodes, instancing ? 1u : 0u);  // one sphere family; the single ray needs none
+    EXPECT_EQ(n.lineSegments, 1u);
+    EXPECT_EQ(n.cameras, 1u);
+    EXPECT_EQ(n.materials, 4u);
+    EXPECT_EQ(n.triangles, (instancing ? sphere : 3 * sphere) + cylinder + 2);
+    (instancing ? instancedBytes : bakedBytes) = n.bufferBytes;
+    const std::string glb = out.glb();
+    const MeshAsset back = meshAssetFromMemory(reinterpret_cast<const std::uint8_t*>(glb.data()), glb.size(),
+                                               "export.glb", "");
+    // Lines are no surface: the loader keeps the triangles, every instance placed.
+    EXPECT_EQ(back.triangleCount(), 3 * sphere + cylinder + 2);
+    EXPECT_NEAR(back.boundsMin().x, -0.1f, 1e-5f);
+    EXPECT_NEAR(back.boundsMax().x, 2.1f, 1e-5f);
+    EXPECT_NEAR(back.boundsMax().y, 2.0f, 1e-5f);  // the ray's far end: rotation and scale applied
+    EXPECT_NEAR(back.boundsMin().z, -1.0f, 1e-5f);
+    // Colours are stored linear (glTF's), alpha as given; the loader reads the factors as stored.
+    const glm::vec4 orange(1.0f, GltfExport::linearFromDisplay(128.0f / 255.0f), 0.0f, 1.0f);
+    std::size_t orangeTriangles = 0, pixelTriangles = 0;
+    for (const MeshPart& p : back.parts) {
+      if (glm::length(p.baseColour - orange) < 1e-6f) orangeTriangles += p.triangleCount();
+      if (glm::length(p.baseColour - glm::vec4(0.0f, 0.0f, 1.0f, 204.0f / 255.0f)) < 1e-6f)
+        pixelTriangles += p.triangleCount();
+    }
+    EXPECT_EQ(orangeTriangles, 3 * sphere);
+    EXPECT_EQ(pixelTriangles, 2u);
+    const fs::path path = dir() / (instancing ? "export_instanced.glb" : "export_baked.glb");
+    out.write(path.string());
+    const test::GltfValidation v = test::validateGltf(path.string());
+    if (!v.ran) {
+      std::cout << "[  SKIPPED ] the glTF-Validator part: " << v.report << "\n";
+      continue;
+    }
+    EXPECT_EQ(v.exitCode, 0) << v.report;
+    EXPECT_NE(v.report.find(" 0 errors, 0 warnings"), std::string::npos) << v.report;
+  }
+  EXPECT_LT(instancedBytes, bakedBytes);
+}
+
+TEST(GltfExport, BakingPastTheBufferLimitIsRefusedWithAMessage) {
+  GltfExportOptions o;
+  o.instancing = false;
+  o.maxBufferBytes = 1 << 20;
+  GltfExport out(o);
+  const std::vector<GltfTrs> many(2000);
+  try {
+    out.addInstances("samples", GltfShape::Sphere, many, glm::vec4(1.0f), true);
+    FAIL() << "2000 baked spheres fit 1 MiB";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("over the limit of 1 MiB"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("instancing on"), std::string::npos) << e.what();
+  }
+  GltfExport instanced;  // the same as instances: 40 bytes each
+  instanced.addInstances("samples", GltfShape::Sphere, many, glm::vec4(1.0f), true);
+  EXPECT_LT(instanced.counts().bufferBytes, std::size_t(1) << 20);
+}
+
+TEST(GltfExport, TexturedMeshesKeepTheirTextureAndFactorsAsRead) {
+  GltfFile f;
+  GltfPrimitive quad;
+  quad.positions = {glm::vec3(0, 0, 0), glm::vec3(1, 0, 0), glm::vec3(0, 1, 0)};
+  quad.uvs = {glm::vec2(0, 0), glm::vec2(1, 0), glm::vec2(0, 1)};
+  quad.texture = 0;
+  quad.baseColour = glm::vec4(0.5f, 0.25f, 1.0f, 1.0f);
+  f.meshes.push_back({quad});
+  f.textures.push_back({2, 2, {255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255, 255, 255, 255, 255}, 33071});
+  f.nodes = {GltfNode{0, {}, {}, {}, {}, {}}};
+  const fs::path path = dir() / "textured_for_export.glb";
+  f.writeGlb(path.string());
+  const MeshAsset a = loadMeshAsset(path.string());
+  GltfExport out;
+  out.addMesh(a, "textured");
+  const std::string glb = out.glb();
+  const MeshAsset b = meshAssetFromMemory(reinterpret_cast<const std::uint8_t*>(glb.data()), glb.size(), "export", "");
+  expectSameTriangles(a, b);
+  ASSERT_EQ(b.textures.size(), 1u);
+  EXPECT_EQ(b.textures[0].rgba, a.textures[0].rgba);
+  EXPECT_EQ(b.textures[0].wrapS, TextureWrap::ClampToEdge);
+  ASSERT_EQ(b.parts[0].uvs.size(), 3u);
+  EXPECT_EQ(b.parts[0].uvs[1], glm::vec2(1, 0));
 }
 
 // The assets the project makes (scripts/make_mesh_assets.py, committed with its output) load

@@ -72,7 +72,8 @@ struct MeshAsset {
 };
 
 // The file (.gltf or .glb, by its content), its default scene (or its first, or every root node
-// when it has none) flattened: every node's mesh with the product of the node transforms.
+// when it has none) flattened: every node's mesh with the product of the node transforms, once
+// per instance where the node has EXT_mesh_gpu_instancing.
 // Throws MeshError naming the file and the problem.
 MeshAsset loadMeshAsset(const std::string& path, const MeshLimits& limits = {});
 // The same from bytes in memory; `where` names them in messages, `baseDir` resolves external files.
