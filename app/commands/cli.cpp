@@ -22,6 +22,7 @@ int run(int argc, char** argv) {
   addRenderCommand(app, action);
   addTraceCommand(app, action);
   addBenchCommand(app, action);
+  addExportCommand(app, action);
   addExhibitCommand(app, action);
   try {
     app.parse(argc, argv);

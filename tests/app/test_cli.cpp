@@ -17,7 +17,9 @@
 #include "vvrt/app/commands/cli.h"
 #include "vvrt/raycast/image.h"
 #include "vvrt/tests/app/cli_capture.h"
+#include "vvrt/raycast/mesh_asset.h"
 #include "vvrt/tests/support/gltf_files.h"
+#include "vvrt/tests/support/gltf_validator.h"
 #include "vvrt/tests/support/lsan_mesa.h"
 #include "vvrt/tests/support/test_volumes.h"
 
@@ -380,6 +382,55 @@ TEST(Cli, MeshFlagsDrawTheMeshOnBothBackendsAndAreSaved) {
     const CliResult r = runCli(args);
     EXPECT_EQ(r.code, 1) << describe(args, r);
     EXPECT_NE(r.err.find(bad), std::string::npos) << r.err;
+  }
+}
+
+// `vvrt export --gltf`: the teaching scene with a mesh as a .glb the Khronos validator passes
+// (no errors, no warnings), instanced and baked; both read back through our loader to the same
+// triangles, the mesh's among them; bad flags exit 2 naming the flag.
+TEST(Cli, ExportWritesAValidGltfOfTheTeachingScene) {
+  test::ScratchDir dir;
+  test::GltfFile file;
+  test::GltfPrimitive box = test::flatBox(glm::vec3(-0.2f, -0.2f, 0.3f), glm::vec3(0.2f, 0.2f, 0.5f));
+  box.baseColour = glm::vec4(0.9f, 0.2f, 0.1f, 1.0f);
+  file.meshes.push_back({box});
+  file.nodes.push_back(test::GltfNode{0, {}, {}, {}, {}, {}});
+  const std::string mesh = dir.file("box.glb");
+  file.writeGlb(mesh);
+  const std::vector<std::string> base = {"export", "--volume", "builtin:sphere", "--dims", "16,16,16",
+                                         "--virtual-screen", "3x3", "--mesh", mesh};
+  std::size_t triangles[2] = {0, 0};
+  for (const bool instancing : {true, false}) {
+    const std::string out = dir.file(instancing ? "scene.glb" : "baked.glb");
+    std::vector<std::string> args = base;
+    args.insert(args.end(), {"--gltf", out, "--instancing", instancing ? "on" : "off"});
+    const CliResult r = runCli(args);
+    ASSERT_EQ(r.code, 0) << describe(args, r);
+    EXPECT_NE(r.out.find("wrote " + out), std::string::npos) << r.out;
+    const MeshAsset back = loadMeshAsset(out);
+    triangles[instancing ? 0 : 1] = back.triangleCount();
+    bool red = false;  // the mesh's own factor, as its file had it
+    for (const MeshPart& p : back.parts) red = red || p.baseColour == box.baseColour;
+    EXPECT_TRUE(red) << "the mesh is in the export";
+    const test::GltfValidation v = test::validateGltf(out);
+    if (!v.ran) {
+      std::cout << "[  SKIPPED ] the glTF-Validator part: " << v.report << "\n";
+      continue;
+    }
+    EXPECT_EQ(v.exitCode, 0) << v.report;
+    EXPECT_NE(v.report.find(" 0 errors, 0 warnings"), std::string::npos) << v.report;
+  }
+  EXPECT_GT(triangles[0], 1000u);
+  EXPECT_EQ(triangles[0], triangles[1]) << "instanced and baked hold the same triangles";
+  for (const std::vector<std::string>& bad :
+       {std::vector<std::string>{"export", "--volume", "builtin:sphere", "--gltf", dir.file("x.glb"), "--instancing",
+                                 "maybe"},
+        std::vector<std::string>{"export", "--volume", "builtin:sphere"},
+        std::vector<std::string>{"export", "--volume", "builtin:sphere", "--gltf", dir.file("x.glb"),
+                                 "--virtual-screen", "0x3"}}) {
+    const CliResult r = runCli(bad);
+    EXPECT_EQ(r.code, 2) << describe(bad, r);
+    EXPECT_FALSE(std::filesystem::exists(dir.file("x.glb")));
   }
 }
 

@@ -38,8 +38,11 @@
 #include "vvrt/engine/render/mesh.h"
 #include "vvrt/engine/render/view.h"
 #include "vvrt/engine/scene/ray_animation.h"
+#include "vvrt/engine/scene/scene_export.h"
 #include "vvrt/engine/scene/teaching_scene.h"
+#include "vvrt/raycast/gltf_export.h"
 #include "vvrt/raycast/image.h"
+#include "vvrt/raycast/mesh_asset.h"
 #include "vvrt/raycast/procedural.h"
 #include "vvrt/raycast/scene.h"
 #include "vvrt/raycast/tracer.h"
@@ -339,6 +342,67 @@ TEST(TeachingScene, InstancesFollowTheRaysAndOptions) {
   EXPECT_EQ(list.cylinders.size(), 3u + 1u);
   EXPECT_EQ(list.boxEdges.size(), 3u);
   EXPECT_EQ(list.quads.size(), 16u) << "the screen still shows the whole image";
+}
+
+// The export (scene_export.h) read back through our own glTF loader: every pixel's quad in its
+// colour (stored linear, as glTF wants), every sample and ray piece placed (the loader expands
+// EXT_mesh_gpu_instancing), the box and the camera body; the frustum, box edges and grid as lines.
+TEST(TeachingSceneExport, EveryPixelSampleAndRayReadsBackInItsColour) {
+  const Traced t = traceScreen("shells", 32, 4, 4, 3.0f, false, 45.0f);
+  TeachingSceneOptions options;
+  options.showPreview = false;  // the export's box
+  const GeometryList list = buildTeachingScene(t.input(), options);
+  ASSERT_EQ(list.quads.size(), 16u);
+  ASSERT_EQ(list.boxes.size(), 2u);  // the grey box and the camera body
+  auto unitTriangles = [](GltfShape shape) {
+    GltfExport one;
+    one.addInstances("one", shape, {GltfTrs{}}, glm::vec4(1.0f), true);
+    return one.counts().triangles;
+  };
+  std::size_t cylinders = 0;
+  for (const auto* family : {&list.cylinders, &list.hazeCylinders})
+    for (const CylinderInstance& c : *family) cylinders += glm::length(c.end - c.start) > 0.0f ? 1 : 0;
+  GltfExport out;
+  addTeachingScene(list, {}, out);
+  const GltfExportCounts n = out.counts();
+  EXPECT_EQ(n.instances, list.spheres.size() + cylinders);
+  const std::size_t gridSegments = makeGridMesh(GeometryList::kGridCells).indices.size() / 2;
+  EXPECT_EQ(n.lineSegments, gridSegments * list.grids.size() + 12 * list.boxEdges.size());
+  const std::string glb = out.glb();
+  const MeshAsset back =
+      meshAssetFromMemory(reinterpret_cast<const std::uint8_t*>(glb.data()), glb.size(), "scene.glb", "");
+  EXPECT_EQ(back.triangleCount(), 12 * list.boxes.size() + 2 * list.quads.size() +
+                                      unitTriangles(GltfShape::Sphere) * list.spheres.size() +
+                                      unitTriangles(GltfShape::Cylinder) * cylinders);
+  auto stored = [](glm::vec4 c) {
+    glm::vec4 s;
+    for (int i = 0; i < 4; ++i) s[i] = float(std::lround(glm::clamp(c[i], 0.0f, 1.0f) * 255.0f)) / 255.0f;
+    return glm::vec4(GltfExport::linearFromDisplay(s.x), GltfExport::linearFromDisplay(s.y),
+                     GltfExport::linearFromDisplay(s.z), s.w);
+  };
+  auto trianglesIn = [&](glm::vec4 colour) {
+    std::size_t count = 0;
+    for (const MeshPart& p : back.parts)
+      count += glm::length(p.baseColour - stored(colour)) < 1e-6f ? p.triangleCount() : 0;
+    return count;
+  };
+  // Each pixel's colour is in the file; pixels of one colour share a primitive (2 triangles each).
+  std::size_t screenTriangles = 0;
+  std::vector<glm::vec4> seen;
+  for (const MeshInstance& q : list.quads) {
+    EXPECT_GT(trianglesIn(q.colour), 0u) << "pixel colour " << q.colour.x << "," << q.colour.y << "," << q.colour.z;
+    if (std::find(seen.begin(), seen.end(), stored(q.colour)) == seen.end()) {
+      seen.push_back(stored(q.colour));
+      screenTriangles += trianglesIn(q.colour);
+    }
+  }
+  EXPECT_EQ(screenTriangles, 2 * list.quads.size());
+  EXPECT_EQ(trianglesIn(options.cameraColour), 12u);
+  // A sample's sphere in its colour (a family shares one material).
+  ASSERT_FALSE(list.spheres.empty());
+  std::size_t sameColour = 0;
+  for (const SphereInstance& s : list.spheres) sameColour += stored(s.colour) == stored(list.spheres[0].colour) ? 1 : 0;
+  EXPECT_EQ(trianglesIn(list.spheres[0].colour), sameColour * unitTriangles(GltfShape::Sphere));
 }
 
 TEST(TeachingScene, EarlyTerminationEndsTheRayAtItsLastSample) {
