@@ -348,9 +348,23 @@ void TeachingUi::menuBar(UiFrame& frame) {
   if (!ImGui::BeginMainMenuBar()) return;
   if (ImGui::BeginMenu("File")) {
     if (ImGui::MenuItem("Scene file...")) open_[Panel::SceneFile] = true;
+    // The mesh list and its path field are on the scene file tab.
+    if (ImGui::MenuItem("Open mesh...")) open_[Panel::SceneFile] = true;
+    note("Menu/File/Open mesh");
     if (frame.quit && ImGui::MenuItem("Quit", "Esc")) *frame.quit = true;
     ImGui::EndMenu();
   }
+  note("Menu/File");
+  if (ImGui::BeginMenu("Scene")) {
+    // Writes at once to the scene file tab's glTF path, which opens to show the message.
+    if (ImGui::MenuItem("Export glTF")) {
+      open_[Panel::SceneFile] = true;
+      exportGltf(frame);
+    }
+    note("Menu/Scene/Export glTF");
+    ImGui::EndMenu();
+  }
+  note("Menu/Scene");
   if (ImGui::BeginMenu("View")) {
     for (Panel p : allPanels()) {
       bool open = panelOpen(p);

@@ -129,6 +129,8 @@ class TeachingUi {
   // Waits for the workers and applies what they produced (tests).
   void finishWork(UiFrame& frame);
   const std::string& lastMessage() const { return message_; }
+  // The meshes the scene file tab lists (empty before it first ran).
+  std::size_t openedMeshCount() const { return sceneFile_.meshes ? sceneFile_.meshes->size() : 0; }
   bool lastMessageIsError() const { return messageIsError_; }
 
   // The snapshot the tutorial checks (filled from the session and the panels).
@@ -184,6 +186,9 @@ class TeachingUi {
   void tutorialPanel(UiFrame& frame);
   void performancePanel(UiFrame& frame);
   void sceneFilePanel(UiFrame& frame);
+  void exportGltf(UiFrame& frame);  // the scene file tab's Export glTF (and Scene ▸ Export glTF)
+  void meshSection(UiFrame& frame);  // the scene file tab's meshes (File ▸ Open mesh…)
+  void openMesh(UiFrame& frame, const std::string& path);
   void datasetSection(UiFrame& frame);
   void headerFacts();                // the Open browser's facts about its path (controls_panel.cpp)
   void frameSlider(UiFrame& frame);  // a 4-D volume's Frame slider

@@ -19,9 +19,12 @@
 
 #include "vvrt/engine/session/live_scene.h"
 #include "vvrt/raycast/image.h"
+#include "vvrt/raycast/mesh_asset.h"
 #include "vvrt/raycast/procedural.h"
 #include "vvrt/raycast/tracer.h"
 #include "vvrt/tests/support/dicom_writer.h"
+#include "vvrt/tests/support/gltf_files.h"
+#include "vvrt/tests/support/gltf_validator.h"
 #include "vvrt/tests/support/lsan_mesa.h"
 #include "vvrt/tests/support/test_output.h"
 #include "vvrt/ui/headless_ui.h"
@@ -711,6 +714,76 @@ TEST_F(UiPanels, SceneSavesAndLoadsTheWholeState) {
   ui_->finishWork(*frame_);
   EXPECT_EQ(live_->session.scene().render.compositing, Compositing::First) << ui_->lastMessage();
   EXPECT_FLOAT_EQ(live_->session.scene().render.isoValue, 0.3f);
+}
+
+// File ▸ Open mesh… and Scene ▸ Export glTF: the scene tab opens a typed mesh (Enter), lists it,
+// overrides its colour and removes it, each reaching the live scene's meshes at once; a bad file
+// leaves a message and the list as it was; Export glTF writes a file the validator passes, with
+// the mesh in its override colour; Save scene writes the list.
+TEST_F(UiPanels, SceneTabOpensRecoloursAndRemovesMeshesAndExportsGltf) {
+  test::GltfFile file;
+  test::GltfPrimitive box = test::flatBox(glm::vec3(-0.2f), glm::vec3(0.2f));
+  box.baseColour = glm::vec4(0.9f, 0.2f, 0.1f, 1.0f);
+  file.meshes.push_back({box});
+  file.nodes.push_back(test::GltfNode{0, {}, {}, {}, {}, {}});
+  const std::string glb = (outputDir() / "ui_box.glb").string(), out = (outputDir() / "ui_export.glb").string();
+  file.writeGlb(glb);
+  fs::remove(out);
+  auto clear = [&](const std::string& key) {
+    headless_->click(*ui_, *frame_, at(key), Panel::SceneFile);
+    for (int i = 0; i < 2 * 200; ++i) {
+      ScriptedInput bs;
+      bs.mouse = at(key);
+      bs.backspace = i % 2 == 0;
+      headless_->frame(*ui_, *frame_, bs, Panel::SceneFile);
+    }
+  };
+  idle(2, Panel::SceneFile);
+  EXPECT_EQ(ui_->openedMeshCount(), 0u);
+  type("Scene/Mesh path", glb, Panel::SceneFile, true);
+  ASSERT_EQ(live_->meshes().size(), 1u) << ui_->lastMessage();
+  EXPECT_EQ(ui_->openedMeshCount(), 1u);
+  EXPECT_EQ(live_->meshes()[0].parts[0].baseColour, box.baseColour);
+  EXPECT_EQ(live_->meshes()[0].triangleCount(), 12u);
+  idle(1, Panel::SceneFile);
+  headless_->click(*ui_, *frame_, at("Scene/mesh 0 override"), Panel::SceneFile);
+  ASSERT_EQ(live_->meshes().size(), 1u);
+  EXPECT_EQ(glm::vec3(live_->meshes()[0].parts[0].baseColour), glm::vec3(0.8f)) << "the override's colour";
+  // A bad file: the message names it, the list stays.
+  clear("Scene/Mesh path");
+  type("Scene/Mesh path", glb + ".missing", Panel::SceneFile, true);
+  EXPECT_TRUE(ui_->lastMessageIsError());
+  EXPECT_NE(ui_->lastMessage().find(glb + ".missing"), std::string::npos) << ui_->lastMessage();
+  EXPECT_EQ(live_->meshes().size(), 1u);
+  // Export glTF: the file reads back with the mesh in its override colour and passes the validator.
+  type("Scene/glTF path", out, Panel::SceneFile);
+  headless_->click(*ui_, *frame_, at("Scene/Export glTF"), Panel::SceneFile);
+  EXPECT_FALSE(ui_->lastMessageIsError()) << ui_->lastMessage();
+  const MeshAsset back = loadMeshAsset(out);
+  std::size_t grey = 0;
+  for (const MeshPart& p : back.parts) grey += glm::vec3(p.baseColour) == glm::vec3(0.8f) ? p.triangleCount() : 0;
+  EXPECT_EQ(grey, 12u);
+  const test::GltfValidation v = test::validateGltf(out);
+  if (v.ran) EXPECT_EQ(v.exitCode, 0) << v.report;
+  else std::cout << "[  SKIPPED ] the glTF-Validator part: " << v.report << "\n";
+  // Scene ▸ Export glTF (the full layout's menu bar) writes the same file at once.
+  fs::remove(out);
+  idle(2);
+  headless_->click(*ui_, *frame_, at("Menu/Scene"));
+  idle(1);
+  headless_->click(*ui_, *frame_, at("Menu/Scene/Export glTF"));
+  EXPECT_TRUE(fs::exists(out)) << ui_->lastMessage();
+  // Save scene writes the list; Remove empties it.
+  const std::string saved = (outputDir() / "ui_meshes.json").string();
+  clear("Scene/Path");
+  type("Scene/Path", saved, Panel::SceneFile);
+  headless_->click(*ui_, *frame_, at("Scene/Save"), Panel::SceneFile);
+  const Scene written = loadScene(saved);
+  ASSERT_EQ(written.meshes.size(), 1u) << ui_->lastMessage();
+  EXPECT_EQ(written.meshes[0].colour, std::optional<glm::vec3>(glm::vec3(0.8f)));
+  headless_->click(*ui_, *frame_, at("Scene/mesh 0 remove"), Panel::SceneFile);
+  EXPECT_TRUE(live_->meshes().empty());
+  EXPECT_EQ(ui_->openedMeshCount(), 0u);
 }
 
 TEST_F(UiPanels, AWorldPanelTakesAPointerRayClick) {
