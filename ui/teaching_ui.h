@@ -186,7 +186,7 @@ class TeachingUi {
   void tutorialPanel(UiFrame& frame);
   void performancePanel(UiFrame& frame);
   void sceneFilePanel(UiFrame& frame);
-  void exportGltf(UiFrame& frame);  // the scene file tab's Export glTF (and Scene ▸ Export glTF)
+  void exportGltf(UiFrame& frame);   // the scene file tab's Export glTF (and Scene ▸ Export glTF)
   void meshSection(UiFrame& frame);  // the scene file tab's meshes (File ▸ Open mesh…)
   void openMesh(UiFrame& frame, const std::string& path);
   void datasetSection(UiFrame& frame);

@@ -23,7 +23,7 @@ using Action = std::function<int()>;
 void addRenderCommand(CLI::App& app, Action& action);
 void addTraceCommand(CLI::App& app, Action& action);
 void addBenchCommand(CLI::App& app, Action& action);
-void addExportCommand(CLI::App& app, Action& action);  // export.cpp: the teaching scene as glTF
+void addExportCommand(CLI::App& app, Action& action);   // export.cpp: the teaching scene as glTF
 void addExhibitCommand(CLI::App& app, Action& action);  // exhibit.cpp
 // The top-level flags of `vvrt` itself: with no subcommand it opens the desktop window.
 void addDesktopFlags(CLI::App& app, Action& action);

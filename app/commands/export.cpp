@@ -25,8 +25,9 @@ struct ExportFlags {
 
 void addExportCommand(CLI::App& app, Action& action) {
   auto flags = std::make_shared<ExportFlags>();
-  CLI::App* c = app.add_subcommand("export", "write the teaching scene (box, cameras, screen, rays, samples, meshes) "
-                                             "as a glTF 2.0 file");
+  CLI::App* c = app.add_subcommand("export",
+                                   "write the teaching scene (box, cameras, screen, rays, samples, meshes) "
+                                   "as a glTF 2.0 file");
   addSceneFlags(*c, flags->scene, "virtual camera");
   c->add_option("--gltf", flags->gltf, "output .glb file (glTF 2.0 binary)")->required();
   c->add_option("--virtual-screen", flags->screen, "virtual screen pixels WxH (1..64 each)");

@@ -110,7 +110,9 @@ void addTeachingScene(const GeometryList& geometry, const std::vector<MeshAsset>
   addCylinders(geometry.cylinders, "rays", out);
   addCylinders(geometry.hazeCylinders, "rays (faded)", out);
   addSpheres(geometry.spheres, "samples", out);
-  for (std::size_t i = 0; i < meshes.size(); ++i) out.addMesh(meshes[i], "mesh " + std::to_string(i) + " " + std::filesystem::path(meshes[i].name).filename().string());
+  for (std::size_t i = 0; i < meshes.size(); ++i)
+    out.addMesh(meshes[i],
+                "mesh " + std::to_string(i) + " " + std::filesystem::path(meshes[i].name).filename().string());
 }
 
 GltfExportCounts exportTeachingScene(const GeometryList& geometry, const std::vector<MeshAsset>& meshes,

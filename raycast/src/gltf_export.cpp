@@ -277,10 +277,10 @@ void GltfExport::addInstances(const std::string& name, GltfShape shape, const st
   const int mat = d.material(colour, lit);
   counts_.instances += instances.size();
   if (d.options.instancing) {
-    d.checkSize(instances.size() * 10 * sizeof(float) + (d.shapeMesh[shape == GltfShape::Sphere ? 0 : 1] < 0
-                                                              ? g.positions.size() * 24 + g.indices.size() * 4
-                                                              : 0),
-                name);
+    d.checkSize(
+        instances.size() * 10 * sizeof(float) +
+            (d.shapeMesh[shape == GltfShape::Sphere ? 0 : 1] < 0 ? g.positions.size() * 24 + g.indices.size() * 4 : 0),
+        name);
     const auto& acc = d.shape(shape);
     tinygltf::Primitive prim;
     prim.attributes["POSITION"] = acc[0];

@@ -232,8 +232,8 @@ class Flattener {
           fail("node " + std::to_string(index) + " has a singular transform (a zero scale)");
         const auto& mesh = m_.meshes[std::size_t(n.mesh)];
         for (std::size_t p = 0; p < mesh.primitives.size(); ++p) {
-          addPrimitive(mesh.primitives[p], "mesh " + std::to_string(n.mesh) + " primitive " + std::to_string(p),
-                       placed, asset);
+          addPrimitive(mesh.primitives[p], "mesh " + std::to_string(n.mesh) + " primitive " + std::to_string(p), placed,
+                       asset);
         }
       }
     }
@@ -258,8 +258,9 @@ class Flattener {
       if (!v.IsNumber()) fail(what + " " + name + " is not an accessor index");
       std::vector<double> values = read(v.GetNumberAsInt(), type, what + " " + name, allowInts);
       const std::size_t c = values.size() / std::size_t(components);
-      if (any && c != count) fail(what + " " + name + " has " + std::to_string(c) + " instances, another attribute " +
-                                  std::to_string(count));
+      if (any && c != count)
+        fail(what + " " + name + " has " + std::to_string(c) + " instances, another attribute " +
+             std::to_string(count));
       if (c > limits_.nodeInstances) {
         fail(what + " places " + std::to_string(c) + " instances, more than the limit of " +
              std::to_string(limits_.nodeInstances) + " meshes");

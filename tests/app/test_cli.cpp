@@ -16,8 +16,8 @@
 
 #include "vvrt/app/commands/cli.h"
 #include "vvrt/raycast/image.h"
-#include "vvrt/tests/app/cli_capture.h"
 #include "vvrt/raycast/mesh_asset.h"
+#include "vvrt/tests/app/cli_capture.h"
 #include "vvrt/tests/support/gltf_files.h"
 #include "vvrt/tests/support/gltf_validator.h"
 #include "vvrt/tests/support/lsan_mesa.h"
@@ -397,8 +397,8 @@ TEST(Cli, ExportWritesAValidGltfOfTheTeachingScene) {
   file.nodes.push_back(test::GltfNode{0, {}, {}, {}, {}, {}});
   const std::string mesh = dir.file("box.glb");
   file.writeGlb(mesh);
-  const std::vector<std::string> base = {"export", "--volume", "builtin:sphere", "--dims", "16,16,16",
-                                         "--virtual-screen", "3x3", "--mesh", mesh};
+  const std::vector<std::string> base = {"export",           "--volume", "builtin:sphere", "--dims", "16,16,16",
+                                         "--virtual-screen", "3x3",      "--mesh",         mesh};
   std::size_t triangles[2] = {0, 0};
   for (const bool instancing : {true, false}) {
     const std::string out = dir.file(instancing ? "scene.glb" : "baked.glb");
@@ -422,12 +422,11 @@ TEST(Cli, ExportWritesAValidGltfOfTheTeachingScene) {
   }
   EXPECT_GT(triangles[0], 1000u);
   EXPECT_EQ(triangles[0], triangles[1]) << "instanced and baked hold the same triangles";
-  for (const std::vector<std::string>& bad :
-       {std::vector<std::string>{"export", "--volume", "builtin:sphere", "--gltf", dir.file("x.glb"), "--instancing",
-                                 "maybe"},
-        std::vector<std::string>{"export", "--volume", "builtin:sphere"},
-        std::vector<std::string>{"export", "--volume", "builtin:sphere", "--gltf", dir.file("x.glb"),
-                                 "--virtual-screen", "0x3"}}) {
+  for (const std::vector<std::string>& bad : {std::vector<std::string>{"export", "--volume", "builtin:sphere", "--gltf",
+                                                                       dir.file("x.glb"), "--instancing", "maybe"},
+                                              std::vector<std::string>{"export", "--volume", "builtin:sphere"},
+                                              std::vector<std::string>{"export", "--volume", "builtin:sphere", "--gltf",
+                                                                       dir.file("x.glb"), "--virtual-screen", "0x3"}}) {
     const CliResult r = runCli(bad);
     EXPECT_EQ(r.code, 2) << describe(bad, r);
     EXPECT_FALSE(std::filesystem::exists(dir.file("x.glb")));

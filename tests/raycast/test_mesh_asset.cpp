@@ -389,8 +389,8 @@ TEST(GltfExport, InstancedAndBakedFilesReadBackWithTheirShapesPlacesAndColours) 
     EXPECT_EQ(n.triangles, (instancing ? sphere : 3 * sphere) + cylinder + 2);
     (instancing ? instancedBytes : bakedBytes) = n.bufferBytes;
     const std::string glb = out.glb();
-    const MeshAsset back = meshAssetFromMemory(reinterpret_cast<const std::uint8_t*>(glb.data()), glb.size(),
-                                               "export.glb", "");
+    const MeshAsset back =
+        meshAssetFromMemory(reinterpret_cast<const std::uint8_t*>(glb.data()), glb.size(), "export.glb", "");
     // Lines are no surface: the loader keeps the triangles, every instance placed.
     EXPECT_EQ(back.triangleCount(), 3 * sphere + cylinder + 2);
     EXPECT_NEAR(back.boundsMin().x, -0.1f, 1e-5f);

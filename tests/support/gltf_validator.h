@@ -25,8 +25,7 @@ inline GltfValidation validateGltf(const std::string& file) {
     v.report = "node is not installed, so the Khronos glTF-Validator cannot run (scripts/setup.sh installs nodejs)";
     return v;
   }
-  const std::string command =
-      "node '" VVRT_SOURCE_DIR "/tools/gltf-validator/validate.js' '" + file + "' 2>&1";
+  const std::string command = "node '" VVRT_SOURCE_DIR "/tools/gltf-validator/validate.js' '" + file + "' 2>&1";
   FILE* p = popen(command.c_str(), "r");
   if (!p) {
     v.report = "cannot run " + command;

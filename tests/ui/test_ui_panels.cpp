@@ -729,9 +729,9 @@ TEST_F(UiPanels, SceneTabOpensRecoloursAndRemovesMeshesAndExportsGltf) {
   const std::string glb = (outputDir() / "ui_box.glb").string(), out = (outputDir() / "ui_export.glb").string();
   file.writeGlb(glb);
   fs::remove(out);
-  auto clear = [&](const std::string& key) {
+  auto clear = [&](const std::string& key) {  // the scene path's default, vvrt_scene.json (15 characters)
     headless_->click(*ui_, *frame_, at(key), Panel::SceneFile);
-    for (int i = 0; i < 2 * 200; ++i) {
+    for (int i = 0; i < 2 * 20; ++i) {
       ScriptedInput bs;
       bs.mouse = at(key);
       bs.backspace = i % 2 == 0;
@@ -742,6 +742,7 @@ TEST_F(UiPanels, SceneTabOpensRecoloursAndRemovesMeshesAndExportsGltf) {
   EXPECT_EQ(ui_->openedMeshCount(), 0u);
   type("Scene/Mesh path", glb, Panel::SceneFile, true);
   ASSERT_EQ(live_->meshes().size(), 1u) << ui_->lastMessage();
+  EXPECT_NE(ui_->lastMessage().find("Opened " + glb), std::string::npos) << ui_->lastMessage();
   EXPECT_EQ(ui_->openedMeshCount(), 1u);
   EXPECT_EQ(live_->meshes()[0].parts[0].baseColour, box.baseColour);
   EXPECT_EQ(live_->meshes()[0].triangleCount(), 12u);
@@ -749,8 +750,7 @@ TEST_F(UiPanels, SceneTabOpensRecoloursAndRemovesMeshesAndExportsGltf) {
   headless_->click(*ui_, *frame_, at("Scene/mesh 0 override"), Panel::SceneFile);
   ASSERT_EQ(live_->meshes().size(), 1u);
   EXPECT_EQ(glm::vec3(live_->meshes()[0].parts[0].baseColour), glm::vec3(0.8f)) << "the override's colour";
-  // A bad file: the message names it, the list stays.
-  clear("Scene/Mesh path");
+  // A bad file: the message names it, the list stays (the field was emptied by the good open).
   type("Scene/Mesh path", glb + ".missing", Panel::SceneFile, true);
   EXPECT_TRUE(ui_->lastMessageIsError());
   EXPECT_NE(ui_->lastMessage().find(glb + ".missing"), std::string::npos) << ui_->lastMessage();
@@ -775,6 +775,7 @@ TEST_F(UiPanels, SceneTabOpensRecoloursAndRemovesMeshesAndExportsGltf) {
   EXPECT_TRUE(fs::exists(out)) << ui_->lastMessage();
   // Save scene writes the list; Remove empties it.
   const std::string saved = (outputDir() / "ui_meshes.json").string();
+  idle(2, Panel::SceneFile);
   clear("Scene/Path");
   type("Scene/Path", saved, Panel::SceneFile);
   headless_->click(*ui_, *frame_, at("Scene/Save"), Panel::SceneFile);

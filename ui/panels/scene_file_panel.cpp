@@ -2,10 +2,10 @@
 // the dataset's worker; the rest applies once it is there, TeachingUi::pollWorkers); the teaching
 // scene exported as glTF (engine/scene/scene_export.h); the scene's meshes, opened, recoloured
 // and removed (RENDERING.md §10).
+#include <filesystem>
+
 #include <imgui.h>
 #include <imgui_stdlib.h>
-
-#include <filesystem>
 
 #include "vvrt/engine/input/orbit_controller.h"
 #include "vvrt/engine/scene/scene_export.h"
@@ -61,8 +61,9 @@ void TeachingUi::sceneFilePanel(UiFrame& frame) {
 
   ImGui::Separator();
   ImGui::TextUnformatted("Export glTF");
-  helpMarker("The teaching scene (box, virtual camera and frustum, screen pixels, rays, samples, meshes) as a "
-             "glTF 2.0 file any glTF viewer or web page opens (docs/cli.md, vvrt export).");
+  helpMarker(
+      "The teaching scene (box, virtual camera and frustum, screen pixels, rays, samples, meshes) as a "
+      "glTF 2.0 file any glTF viewer or web page opens (docs/cli.md, vvrt export).");
   ImGui::SetNextItemWidth(-1);
   ImGui::InputTextWithHint("##gltf path", SceneFilePanelState::kDefaultGltfPath, &sceneFile_.gltfPath);
   note("Scene/glTF path");
@@ -88,8 +89,8 @@ void TeachingUi::exportGltf(UiFrame& frame) {
     GltfExportOptions gltf;
     gltf.instancing = sceneFile_.gltfInstancing;
     const std::optional<Camera> observer = frame.orbit ? std::optional<Camera>(frame.orbit->camera()) : std::nullopt;
-    const GltfExportCounts n = engine::exportTeachingSession(live.session, live.meshes(), live.sceneOptions, gltf,
-                                                             path, observer ? &*observer : nullptr);
+    const GltfExportCounts n = engine::exportTeachingSession(live.session, live.meshes(), live.sceneOptions, gltf, path,
+                                                             observer ? &*observer : nullptr);
     setMessage("Exported " + path + " (" + std::to_string(n.instances) + " samples and ray pieces, " +
                    std::to_string(n.triangles) + " triangles, " + std::to_string((n.bufferBytes + 1023) / 1024) +
                    " KiB)",
@@ -115,8 +116,8 @@ void TeachingUi::openMesh(UiFrame& frame, const std::string& path) {
     m.file = loadMeshAsset(path);
     sceneFile_.meshes->push_back(std::move(m));
     frame.live.setMeshes(placedMeshes(*sceneFile_.meshes));
-    setMessage("Opened " + path + " (" + std::to_string(sceneFile_.meshes->back().file.triangleCount()) +
-                   " triangles)",
+    sceneFile_.meshPath.clear();  // ready for the next; a failed path stays to be corrected
+    setMessage("Opened " + path + " (" + std::to_string(sceneFile_.meshes->back().file.triangleCount()) + " triangles)",
                false);
   } catch (const std::exception& e) {
     setMessage(e.what(), true);  // the meshes stay as they were
@@ -138,10 +139,11 @@ void TeachingUi::meshSection(UiFrame& frame) {
     }
   }
   ImGui::TextUnformatted("Meshes");
-  helpMarker("Opaque glTF meshes in the volume's world (RENDERING.md §10): the rays stop at them and the live "
-             "view draws them in depth with the volume.");
-  const float openW = ImGui::CalcTextSize("Open mesh").x + 2.0f * ImGui::GetStyle().FramePadding.x +
-                      ImGui::GetStyle().ItemSpacing.x;
+  helpMarker(
+      "Opaque glTF meshes in the volume's world (RENDERING.md §10): the rays stop at them and the live "
+      "view draws them in depth with the volume.");
+  const float openW =
+      ImGui::CalcTextSize("Open mesh").x + 2.0f * ImGui::GetStyle().FramePadding.x + ImGui::GetStyle().ItemSpacing.x;
   ImGui::SetNextItemWidth(-openW);
   const bool entered = ImGui::InputTextWithHint("##mesh path", "path to a .glb or .gltf file", &sceneFile_.meshPath,
                                                 ImGuiInputTextFlags_EnterReturnsTrue);
@@ -149,7 +151,10 @@ void TeachingUi::meshSection(UiFrame& frame) {
   tip("Type the path of a glTF 2.0 file (Enter opens it).");
   ImGui::SameLine();
   ImGui::BeginDisabled(sceneFile_.meshPath.empty());
-  if ((ImGui::Button("Open mesh") || entered) && !sceneFile_.meshPath.empty()) openMesh(frame, sceneFile_.meshPath);
+  if ((ImGui::Button("Open mesh") || entered) && !sceneFile_.meshPath.empty()) {
+    const std::string path = sceneFile_.meshPath;  // openMesh clears the field
+    openMesh(frame, path);
+  }
   note("Scene/Open mesh");
   tip("Read the file and place it as the file places it; a bad file leaves a message and the meshes as they were.");
   ImGui::EndDisabled();

@@ -46,9 +46,9 @@ struct GltfExportOptions {
 // What was written, for messages and tests.
 struct GltfExportCounts {
   std::size_t nodes = 0, meshes = 0, materials = 0, cameras = 0;
-  std::size_t instances = 0;        // unit shapes placed, instanced or baked
-  std::size_t instancedNodes = 0;   // nodes with EXT_mesh_gpu_instancing
-  std::size_t triangles = 0;        // written triangles (a unit shape's once when instanced)
+  std::size_t instances = 0;       // unit shapes placed, instanced or baked
+  std::size_t instancedNodes = 0;  // nodes with EXT_mesh_gpu_instancing
+  std::size_t triangles = 0;       // written triangles (a unit shape's once when instanced)
   std::size_t lineSegments = 0;
   std::size_t bufferBytes = 0;
 };
@@ -66,12 +66,12 @@ class GltfExport {
   GltfExport& operator=(GltfExport&&) noexcept;
 
   // A family of unit shapes of one colour (rgb, opacity: below 1 is alpha-blended).
-  void addInstances(const std::string& name, GltfShape shape, const std::vector<GltfTrs>& instances,
-                    glm::vec4 colour, bool lit);
+  void addInstances(const std::string& name, GltfShape shape, const std::vector<GltfTrs>& instances, glm::vec4 colour,
+                    bool lit);
   // Triangles already in world space, of one colour; normals empty: face normals are computed.
   void addTriangles(const std::string& name, const std::vector<glm::vec3>& positions,
-                    const std::vector<glm::vec3>& normals, const std::vector<std::uint32_t>& indices,
-                    glm::vec4 colour, bool lit);
+                    const std::vector<glm::vec3>& normals, const std::vector<std::uint32_t>& indices, glm::vec4 colour,
+                    bool lit);
   // Line segments (pairs of points) of one colour, unlit.
   void addLines(const std::string& name, const std::vector<glm::vec3>& segmentEnds, glm::vec4 colour);
   // A perspective camera at `eye` looking at `target` (a viewer lists it to look through).
