@@ -420,6 +420,16 @@ TEST(GltfExport, InstancedAndBakedFilesReadBackWithTheirShapesPlacesAndColours) 
   EXPECT_LT(instancedBytes, bakedBytes);
 }
 
+// The validator check can fail: a file naming a mesh it lacks is an error for it.
+TEST(GltfExport, TheValidatorReportsABrokenFileAsAnError) {
+  const fs::path bad = dir() / "validator_bad.gltf";
+  std::ofstream(bad) << R"({"asset": {"version": "2.0"}, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 5}]})";
+  const test::GltfValidation v = test::validateGltf(bad.string());
+  if (!v.ran) GTEST_SKIP() << v.report;
+  EXPECT_EQ(v.exitCode, 1) << v.report;
+  EXPECT_NE(v.report.find("1 errors"), std::string::npos) << v.report;
+}
+
 TEST(GltfExport, BakingPastTheBufferLimitIsRefusedWithAMessage) {
   GltfExportOptions o;
   o.instancing = false;
