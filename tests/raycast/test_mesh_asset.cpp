@@ -409,6 +409,7 @@ TEST(GltfExport, InstancedAndBakedFilesReadBackWithTheirShapesPlacesAndColours) 
     EXPECT_EQ(pixelTriangles, 2u);
     const fs::path path = dir() / (instancing ? "export_instanced.glb" : "export_baked.glb");
     out.write(path.string());
+    if (!instancing) continue;  // the baked layout is validated by the CLI's export test (one node start each)
     const test::GltfValidation v = test::validateGltf(path.string());
     if (!v.ran) {
       std::cout << "[  SKIPPED ] the glTF-Validator part: " << v.report << "\n";
