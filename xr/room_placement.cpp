@@ -62,6 +62,32 @@ void fitToHeight(Scene& scene, glm::vec3 extent, glm::vec3 up, float height) {
   if (r.pointLight) r.pointLight = about(*r.pointLight);
 }
 
+Camera standingOn(const Camera& camera, glm::vec3 pivot, glm::vec3 up) {
+  const glm::vec3 u = glm::normalize(up), own = glm::normalize(camera.up);
+  const float cosine = glm::dot(own, u);
+  if (!(cosine < 1.0f - 1e-6f)) return camera;  // already upright (or an up that is no direction)
+  glm::vec3 axis = glm::cross(own, u);
+  if (glm::length(axis) < 1e-6f) {
+    // Upside down: half a turn about its right axis (the view is never along its up).
+    axis = glm::cross(camera.target - camera.eye, own);
+    if (!(glm::length(axis) > 1e-12f)) return camera;
+  }
+  const glm::mat3 turn(glm::rotate(glm::mat4(1.0f), std::acos(std::clamp(cosine, -1.0f, 1.0f)), glm::normalize(axis)));
+  Camera c = camera;
+  c.eye = pivot + turn * (camera.eye - pivot);
+  c.target = pivot + turn * (camera.target - pivot);
+  c.up = u;
+  return c;
+}
+
+void standVirtualCamera(Scene& scene, glm::vec3 up) {
+  scene.virtualScreen.camera = standingOn(scene.virtualScreen.camera, centreOf(scene.model), up);
+}
+
+glm::vec3 roomFacing(const Scene& scene, glm::vec3 up) {
+  return levelFacing(standingOn(scene.camera, centreOf(scene.model), up), up);
+}
+
 glm::vec3 levelFacing(const Camera& observer, glm::vec3 up) {
   // Looking straight down or up: any level direction (the frame's first axis) will do.
   return level(observer.target - observer.eye, up, upFrame(up)[2] * -1.0f);
@@ -84,8 +110,11 @@ glm::mat4 worldFromSpace(glm::vec3 centreWorld, glm::vec3 up, glm::vec3 facingWo
 }
 
 glm::mat4 placeInRoom(Scene& scene, glm::vec3 extent, glm::vec3 up, const RoomLayout& layout, bool stage, bool fit) {
-  if (fit) fitToHeight(scene, extent, up, layout.volumeHeight);
-  return worldFromSpace(centreOf(scene.model), up, levelFacing(scene.camera, up), defaultAnchor(layout, stage));
+  if (fit) {
+    fitToHeight(scene, extent, up, layout.volumeHeight);
+    standVirtualCamera(scene, up);
+  }
+  return worldFromSpace(centreOf(scene.model), up, roomFacing(scene, up), defaultAnchor(layout, stage));
 }
 
 void appendRoom(const glm::mat4& worldFromSpace, float floorY, const ModelTransform& model, glm::vec3 extent,

@@ -2,7 +2,8 @@
 // (up_axis.h) on the room's vertical; the volume's box ~0.4 m tall, its centre ~1.1 m above the
 // floor and ~0.6 m in front of the standing user (STAGE) or, seated (LOCAL), ~0.6 m ahead of
 // and a little below the head; on a plinth that reaches the floor; the virtual camera and its
-// screen beside it as the scene has them (scaled with it, so the rays still meet the volume);
+// screen beside it at about its height (scaled with it, so the rays still meet the volume, and
+// stood on the scene's up like the volume: standingOn);
 // a floor grid; and recentring, which brings the volume back in front of the head. Pure
 // functions of plain values: tested without a runtime.
 //
@@ -55,17 +56,32 @@ float standingHeight(const ModelTransform& model, glm::vec3 extent, glm::vec3 up
 // light — the teaching scene keeps its shape. height ≤ 0 changes nothing.
 void fitToHeight(Scene& scene, glm::vec3 extent, glm::vec3 up, float height);
 
+// A camera stood on `up` (unit): turned rigidly about `pivot` by the smallest rotation that takes
+// its own up onto `up` (by half a turn about its right axis when they are opposite), its up then
+// `up`; unchanged when its up is `up` already. A camera keeps its distance from the pivot and its
+// angle above or below its own level, so one made beside the volume for another up (the bundled
+// Z-up scene's with a Y-up builtin from --volume, the built-in Y-up default with Z-up data)
+// stands beside it at about its height, as in the scene it was made for; one made for this up
+// (a scene file's, the bundled MRI's) is kept as authored.
+Camera standingOn(const Camera& camera, glm::vec3 pivot, glm::vec3 up);
+
 // The level direction (⊥ up, unit) the desktop observer looks along: the user faces the volume
 // from the side the desktop shows it from.
 glm::vec3 levelFacing(const Camera& observer, glm::vec3 up);
+// What the user faces the volume along in the room: levelFacing of the scene's observer stood on
+// `up` like its virtual camera (standingOn), so the two keep the layout they were made with (the
+// virtual camera beside the user's view of the volume, its screen's face towards the user).
+glm::vec3 roomFacing(const Scene& scene, glm::vec3 up);
+// The virtual camera stood on `up` about the volume's centre (standingOn), in place.
+void standVirtualCamera(Scene& scene, glm::vec3 up);
 
 // The rigid placement of the tracked space: its +Y on `up`, the anchor's facing on
 // `facingWorld` (level, unit), the anchor's centre on `centreWorld`.
 glm::mat4 worldFromSpace(glm::vec3 centreWorld, glm::vec3 up, glm::vec3 facingWorld, const RoomAnchor& anchor);
 
-// What the headset does when it starts: fits `scene` to the room (when `fit` and
-// layout.volumeHeight > 0) and returns where the tracked space lies — the default user (
-// defaultAnchor) facing the volume from the desktop observer's side (levelFacing).
+// What the headset does when it starts: fits `scene` to the room and stands its virtual camera on
+// `up` (when `fit`; the size only when layout.volumeHeight > 0) and returns where the tracked
+// space lies — the default user (defaultAnchor) facing the volume along roomFacing.
 glm::mat4 placeInRoom(Scene& scene, glm::vec3 extent, glm::vec3 up, const RoomLayout& layout, bool stage, bool fit);
 
 // The floor grid at the space's floor height, and the plinth: a box from the floor up to the

@@ -142,7 +142,8 @@ void XrExtension::startSession(engine::DesktopContext& ctx) {
   headset_->createSession(glx, gi.major * 100 + gi.minor * 10);
   sessionCreated_ = true;
   // Where the tracked space lies: the scene upright and room-sized in front of the default user,
-  // who faces it from the desktop observer's side (room_placement.h).
+  // who faces it from the desktop observer's side, the virtual camera stood beside it
+  // (room_placement.h).
   engine::TeachingSession& session = ctx.scene.session;
   const glm::vec3 up = session.up();
   Scene placed = session.scene();
@@ -159,7 +160,7 @@ void XrExtension::startSession(engine::DesktopContext& ctx) {
     fittedVolume_ = volume;
   }
   anchor_ = defaultAnchor(options_.room, headset_->info().stage);
-  facingWorld_ = levelFacing(placed.camera, up);
+  facingWorld_ = roomFacing(placed, up);
   headset_->setWorldFromSpace(status_.worldFromSpace);
   placeOnHead_ = !headset_->info().stage;
   floorY_ = floorHeight(options_.room, headset_->info().stage);
@@ -315,12 +316,13 @@ void XrExtension::refitIfNewVolume(engine::DesktopContext& ctx) {
   fittedVolume_ = volume;
   Scene placed = session.scene();
   fitToHeight(placed, volume.extent, up, options_.room.volumeHeight);
+  standVirtualCamera(placed, up);  // beside it at about its height under the new up (room_placement.h)
   session.setModel(placed.model);
   session.setVirtualScreen(placed.virtualScreen);
   session.setRenderSettings(placed.render);
   // Seen from the same side where that is still level under the new up, else from the observer's.
   const glm::vec3 level = facingWorld_ - glm::dot(facingWorld_, up) * up;
-  facingWorld_ = glm::length(level) > 0.1f ? glm::normalize(level) : levelFacing(placed.camera, up);
+  facingWorld_ = glm::length(level) > 0.1f ? glm::normalize(level) : roomFacing(placed, up);
   const glm::vec3 centre(placed.model.matrix() * glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
   status_.worldFromSpace = xr::worldFromSpace(centre, up, facingWorld_, anchor_);
   headset_->setWorldFromSpace(status_.worldFromSpace);

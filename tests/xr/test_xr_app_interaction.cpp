@@ -180,6 +180,80 @@ TEST(RoomPlacement, RecentringPutsTheVolumeAheadOfWhereTheHeadIsAndLooks) {
   expectNear(glm::mat3(world) * glm::vec3(0, 1, 0), up);
 }
 
+// Where the fitted, placed virtual camera's eye and the middle of its screen are in the stage.
+struct PlacedCamera {
+  glm::vec3 centre, eye, screen, up;
+};
+PlacedCamera placedCamera(Scene& scene, glm::vec3 extent, glm::vec3 up) {
+  const glm::mat4 stage = glm::inverse(placeInRoom(scene, extent, up, RoomLayout{}, true, true));
+  const Camera& c = scene.virtualScreen.camera;
+  const glm::vec3 screen = c.eye + scene.virtualScreen.screenDistance * glm::normalize(c.target - c.eye);
+  return {apply(stage, centreOf(scene)), apply(stage, c.eye), apply(stage, screen), glm::mat3(stage) * c.up};
+}
+// Beside the volume (outside its 0.4 m box, within a step of it), at about its height (within
+// the box's height), on the user's side of it (the user at the stage origin, the volume at
+// z = −0.6), upright.
+void expectBesideAtItsHeight(const PlacedCamera& p, const std::string& what) {
+  SCOPED_TRACE(what);
+  EXPECT_NEAR(p.eye.y, p.centre.y, 0.2f) << "the eye at about the volume's height";
+  EXPECT_NEAR(p.screen.y, p.centre.y, 0.2f) << "the screen at about the volume's height";
+  const float level = glm::length(glm::vec2(p.eye.x - p.centre.x, p.eye.z - p.centre.z));
+  EXPECT_GT(level, 0.35f) << "beside the box, not over or in it";
+  EXPECT_LT(level, 1.2f) << "within a step of it";
+  EXPECT_GT(p.eye.z, p.centre.z) << "on the user's side, its screen's face towards the user";
+  expectNear(p.up, glm::vec3(0, 1, 0));
+}
+
+TEST(RoomPlacement, EveryDefaultVirtualCameraStandsBesideTheVolumeAtItsHeight) {
+  // The bundled scene's cameras (made for the Z-up MRI) with a Y-up builtin, as `vvrt --xr
+  // --volume builtin:sphere` has them: the virtual camera was 0.8 m over the volume, looking down.
+  Scene bundled;
+  bundled.camera = {glm::vec3(1.6f, 1.9f, 1.1f), glm::vec3(0.0f), glm::vec3(0, 0, 1), 26.0f};
+  bundled.virtualScreen.camera = {glm::vec3(0.4f, 2.0f, 0.3f), glm::vec3(0.0f), glm::vec3(0, 0, 1), 45.0f};
+  const PlacedCamera b = placedCamera(bundled, glm::vec3(1.0f), glm::vec3(0, 1, 0));
+  expectBesideAtItsHeight(b, "the bundled scene's cameras, a Y-up builtin");
+  // As the MRI has it: 0.3 of its 2.04 units above (0.12 m at this size), 2.04 from the centre.
+  EXPECT_NEAR(b.eye.y - b.centre.y, 0.4f * 0.3f, 1e-4f);
+  EXPECT_NEAR(glm::distance(b.eye, b.centre), 0.4f * glm::length(glm::vec3(0.4f, 2.0f, 0.3f)), 1e-4f);
+  // The built-in defaults (Y-up) with Z-up data (a scene file that names no cameras).
+  Scene builtIn;
+  const PlacedCamera z = placedCamera(builtIn, glm::vec3(1.0f), glm::vec3(0, 0, 1));
+  expectBesideAtItsHeight(z, "the built-in default cameras, Z-up data");
+  // ... with data whose up is another axis (a sidecar's up along −X).
+  Scene sideways;
+  expectBesideAtItsHeight(placedCamera(sideways, glm::vec3(1.0f), glm::vec3(-1, 0, 0)),
+                          "the built-in default cameras, up −X");
+  // And with Y-up data: made for this up, kept as it is (0.25 of 2.2 above, scaled).
+  Scene y;
+  const Scene before = y;
+  const PlacedCamera p = placedCamera(y, glm::vec3(1.0f), glm::vec3(0, 1, 0));
+  expectBesideAtItsHeight(p, "the built-in default cameras, Y-up data");
+  expectNear(y.virtualScreen.camera.eye, 0.4f * before.virtualScreen.camera.eye);
+}
+
+TEST(RoomPlacement, AVirtualCameraMadeForTheScenesUpIsKeptAsAuthoredOneMadeForAnotherIsStoodOnIt) {
+  const glm::vec3 pivot(0.1f, 0.2f, -0.3f), up(0, 1, 0);
+  // A scene file's camera with the scene's up, high over the volume: kept exactly.
+  const Camera high{glm::vec3(0.1f, 2.2f, 0.5f), pivot, up, 40.0f};
+  const Camera kept = standingOn(high, pivot, up);
+  EXPECT_EQ(kept.eye, high.eye);
+  EXPECT_EQ(kept.target, high.target);
+  EXPECT_EQ(kept.up, high.up);
+  // A top-down camera (its up along −Z): turned about the pivot until its up is the scene's,
+  // so it looks level from beside, at its distance.
+  const Camera down{pivot + glm::vec3(0, 2, 0), pivot, glm::vec3(0, 0, -1), 40.0f};
+  const Camera stood = standingOn(down, pivot, up);
+  expectNear(stood.eye, pivot + glm::vec3(0, 0, 2));
+  expectNear(stood.target, pivot);
+  expectNear(stood.up, up);
+  // Upside down: half a turn about its right axis, the eye as far above as it was below.
+  const Camera flipped{pivot + glm::vec3(0.0f, 0.3f, 2.0f), pivot, glm::vec3(0, -1, 0), 40.0f};
+  const Camera righted = standingOn(flipped, pivot, up);
+  expectNear(righted.eye, pivot + glm::vec3(0.0f, -0.3f, -2.0f));
+  expectNear(righted.up, up);
+  EXPECT_NEAR(glm::distance(righted.eye, pivot), glm::distance(flipped.eye, pivot), 1e-5f);
+}
+
 TEST(RoomPlacement, TheFloorIsAtTheSpacesFloorAndThePlinthReachesFromItToTheBox) {
   Scene scene;
   const RoomLayout room;

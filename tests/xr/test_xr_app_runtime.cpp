@@ -4,9 +4,11 @@
 // private Xvfb: `vvrt --xr --frames N` submits its frames with no validation errors; each eye's
 // submitted image equals the engine's own render of that eye's logged pose and field of view; a
 // scripted grab rotates the volume by the scripted angle; a scripted aim-and-select picks the
-// pixel aimed at; scripted scissors leave the clip plane at the hand and drag a clip box corner;
-// a dataset loaded mid-session stands 0.4 m tall on the plinth again; a scripted loss falls back
-// to the desktop; no runtime or no headset: the desktop with one message. Skips when the test runtime is not built.
+// pixel aimed at; a builtin with the bundled scene's Z-up cameras has the virtual camera beside
+// it at its height and the plinth's top at the box's bottom; scripted scissors leave the clip
+// plane at the hand and drag a clip box corner; a dataset loaded mid-session stands 0.4 m tall on
+// the plinth again; a scripted loss falls back to the desktop; no runtime or no headset: the
+// desktop with one message. Skips when the test runtime is not built.
 #include <gtest/gtest.h>
 
 #include "vvrt/tests/support/lsan_mesa.h"
@@ -358,6 +360,43 @@ TEST_F(XrApp, SeatedInLocalSpaceTheVolumeIsPlacedInFrontOfTheHeadWhereverItsOrig
       << "(" << centre.x << ", " << centre.y << ", " << centre.z << ")";
   // The plinth stands on a floor 1.2 m below the head (0.4 m above LOCAL's origin here).
   EXPECT_NEAR(run.status.floorHeight, 0.4f, 1e-3f);
+  EXPECT_TRUE(validationErrors().empty());
+}
+
+TEST_F(XrApp, ABuiltinWithTheBundledScenesCamerasHasTheVirtualCameraBesideItAtItsHeightOnThePlinth) {
+  // What `vvrt --xr --volume builtin:sphere` runs: the bundled scene's cameras, made for the Z-up
+  // MRI, with a Y-up volume, which left the virtual camera 0.8 m over it looking down. In the room
+  // it stands beside the volume at about its height (within the 0.4 m box's height), upright,
+  // on the user's side; the plinth's top meets the box's bottom.
+  Scene scene = sphereScene();
+  scene.camera = {glm::vec3(1.6f, 1.9f, 1.1f), glm::vec3(0.0f), glm::vec3(0, 0, 1), 26.0f};
+  scene.virtualScreen.camera = {glm::vec3(0.4f, 2.0f, 0.3f), glm::vec3(0.0f), glm::vec3(0, 0, 1), 45.0f};
+  useScript({{"view", {{"size", {64, 64}}}},
+             {"keyframes", {{{"frame", 0}, {"head", pose({0, 1.6f, 0})}, {"left", noHands()}, {"right", noHands()}}}}});
+  const HeadsetRun run = runHeadset(scene, 6);
+  ASSERT_TRUE(run.status.everRan) << (run.status.messages.empty() ? "" : run.status.messages.back());
+  const glm::mat4 stage = glm::inverse(run.status.worldFromSpace);
+  const auto inStage = [&](glm::vec3 p) { return glm::vec3(stage * glm::vec4(p, 1.0f)); };
+  const glm::vec3 centre = inStage(run.status.model.translation);
+  EXPECT_LT(glm::distance(centre, glm::vec3(0.0f, 1.1f, -0.6f)), 1e-3f);
+  const VirtualScreen& vs = run.status.virtualScreen;
+  const glm::vec3 eye = inStage(vs.camera.eye);
+  const glm::vec3 screen =
+      inStage(vs.camera.eye + vs.screenDistance * glm::normalize(vs.camera.target - vs.camera.eye));
+  EXPECT_NEAR(eye.y, centre.y, 0.2f) << "the camera at " << eye.y << " m, the centre at " << centre.y << " m";
+  EXPECT_NEAR(screen.y, centre.y, 0.2f) << "its screen at " << screen.y << " m";
+  EXPECT_NEAR(eye.y - centre.y, 0.12f, 1e-3f) << "as high above the centre as the MRI's (0.3 of 2.04), scaled";
+  const float level = glm::length(glm::vec2(eye.x - centre.x, eye.z - centre.z));
+  EXPECT_GT(level, 0.35f) << "beside the box, not over it";
+  EXPECT_LT(level, 1.2f);
+  EXPECT_GT(eye.z, centre.z) << "on the user's side";
+  EXPECT_LT(glm::distance(glm::mat3(stage) * vs.camera.up, glm::vec3(0, 1, 0)), 1e-4f) << "upright";
+  // The plinth's top 3 mm under the box's bottom (centre − 0.2 m): no plinth inside the box.
+  engine::GeometryList room;
+  appendRoom(run.status.worldFromSpace, run.status.floorHeight, run.status.model, glm::vec3(1.0f), RoomLayout{}, room);
+  ASSERT_EQ(room.boxes.size(), 1u);
+  const float top = glm::vec3(stage * room.boxes[0].transform * glm::vec4(0, 1, 0, 1)).y;
+  EXPECT_NEAR(top, centre.y - 0.2f - 0.003f, 1e-4f);
   EXPECT_TRUE(validationErrors().empty());
 }
 
