@@ -59,7 +59,11 @@ grep -q "$root/usr/share/vvrt/.*mni152_t1_197x233x189_uint8.nii.gz" <<<"$name" |
 
 # 3b. The unpacked binary reads a DICOM slice (GDCM) and a TIFF stack (libtiff) from the
 #     source tree's fuzz seeds: the libraries it depends on are the ones it loads.
-"$root/usr/bin/vvrt" render --size 16x16 --volume "$source_dir/tests/data/corpus/dicom/seed_ct.dcm" --out dicom.png
+#     The DICOM seed is copied into a folder of its own: a .dcm names its folder's series, and the
+#     corpus folder holds other series and broken files beside it.
+mkdir "$work/dicom"
+cp "$source_dir/tests/data/corpus/dicom/seed_ct.dcm" "$work/dicom/"
+"$root/usr/bin/vvrt" render --size 16x16 --volume "$work/dicom/seed_ct.dcm" --out dicom.png
 [ -s dicom.png ] || fail "no image of the DICOM seed"
 "$root/usr/bin/vvrt" render --size 16x16 --volume "$source_dir/tests/data/corpus/tiff/seed_u8_2pages.tif" --out tiff.png
 [ -s tiff.png ] || fail "no image of the TIFF seed"
