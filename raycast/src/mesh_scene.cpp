@@ -12,6 +12,7 @@
 
 #include <embree3/rtcore.h>
 
+#include "embree_ray.h"
 #include "vvrt/raycast/camera_frame.h"
 #include "vvrt/raycast/error.h"
 #include "vvrt/raycast/surface_shading.h"
@@ -88,18 +89,8 @@ MeshScene::~MeshScene() = default;
 MeshHit MeshScene::intersect(glm::vec3 origin, glm::vec3 direction, float tMin) const {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
-  RTCRayHit rh{};
-  rh.ray.org_x = origin.x;
-  rh.ray.org_y = origin.y;
-  rh.ray.org_z = origin.z;
-  rh.ray.dir_x = direction.x;
-  rh.ray.dir_y = direction.y;
-  rh.ray.dir_z = direction.z;
-  rh.ray.tnear = std::max(tMin, 0.0f);
-  rh.ray.tfar = std::numeric_limits<float>::infinity();
-  rh.ray.mask = ~0u;
-  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  RTCRayHit rh =
+      detail::embreeRayHit(origin, direction, std::max(tMin, 0.0f), std::numeric_limits<float>::infinity(), ~0u);
   rtcIntersect1(impl_->scene, &context, &rh);
   MeshHit h;
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID || rh.hit.geomID >= geometryParts_.size()) return h;

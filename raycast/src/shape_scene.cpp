@@ -9,6 +9,7 @@
 
 #include <embree3/rtcore.h>
 
+#include "embree_ray.h"
 #include "vvrt/raycast/error.h"
 
 namespace vvrt {
@@ -139,18 +140,7 @@ ShapeHit ShapeScene::intersect(glm::vec3 origin, glm::vec3 direction, unsigned l
   if (impl_->dirty) return h;  // not committed: nothing to hit (commit() first)
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
-  RTCRayHit rh{};
-  rh.ray.org_x = origin.x;
-  rh.ray.org_y = origin.y;
-  rh.ray.org_z = origin.z;
-  rh.ray.dir_x = direction.x;
-  rh.ray.dir_y = direction.y;
-  rh.ray.dir_z = direction.z;
-  rh.ray.tnear = std::max(tMin, 0.0f);
-  rh.ray.tfar = tMax;
-  rh.ray.mask = layers;
-  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  RTCRayHit rh = detail::embreeRayHit(origin, direction, std::max(tMin, 0.0f), tMax, layers);
   rtcIntersect1(impl_->scene, &context, &rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return h;
   h.hit = true;
