@@ -10,6 +10,13 @@ target_link_libraries(vvrt_app
   PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json vvrt_stb)
 target_compile_definitions(vvrt_app PRIVATE VVRT_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets" VVRT_VERSION="${PROJECT_VERSION}")
 vvrt_target_warnings(vvrt_app)
+# A precompiled header for the commands: CLI11 and nlohmann::json, header-only and included by
+# nearly every command, were about a third of each command's compile time, in both CI builds.
+# No glm or project header here, so a change in them never rebuilds the PCH.
+target_precompile_headers(vvrt_app PRIVATE
+  <CLI/CLI.hpp> <nlohmann/json.hpp>
+  <algorithm> <cmath> <cstdint> <cstdio> <cstdlib> <filesystem> <functional> <iostream> <memory>
+  <optional> <sstream> <string> <vector>)
 
 add_executable(vvrt main.cpp)
 target_link_libraries(vvrt PRIVATE vvrt_app)

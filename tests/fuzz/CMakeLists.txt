@@ -75,8 +75,11 @@ file(GLOB VVRT_FUZZ_RAYCAST_SOURCES CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/ray
 # The tracer's march (tracer.cpp) is compiled once per SIMD path in raycast/CMakeLists.txt; here
 # once, as the baseline path alone (no VVRT_SIMD_X86_64_V3, so tracer_simd.cpp asks for no other):
 # the parsers need tracer_api.cpp's names of the settings, which link the rest in.
+# No fuzz target runs the march, so it is built at -O0: clang at -O1 with ASan spent 190 s of CPU
+# on this one file (17 s at -O0), over half of the fuzz build CI waits for.
 set_source_files_properties("${PROJECT_SOURCE_DIR}/raycast/src/tracer.cpp" PROPERTIES
-                            COMPILE_DEFINITIONS "VVRT_SIMD_NS=simd_baseline;VVRT_SIMD_PATH=Baseline")
+                            COMPILE_DEFINITIONS "VVRT_SIMD_NS=simd_baseline;VVRT_SIMD_PATH=Baseline"
+                            COMPILE_OPTIONS -O0)
 add_library(vvrt_fuzz_raycast STATIC ${VVRT_FUZZ_RAYCAST_SOURCES})
 target_include_directories(vvrt_fuzz_raycast PUBLIC "${PROJECT_SOURCE_DIR}/raycast/include"
                            PRIVATE "${PROJECT_SOURCE_DIR}/raycast/shaders")
@@ -85,13 +88,13 @@ target_link_libraries(vvrt_fuzz_raycast PUBLIC glm::glm Threads::Threads
                       TinyGLTF::TinyGLTF embree)
 target_compile_definitions(vvrt_fuzz_raycast PUBLIC GLM_FORCE_XYZW_ONLY)
 target_compile_options(vvrt_fuzz_raycast PRIVATE -fsanitize=fuzzer-no-link ${VVRT_FUZZ_SANITIZERS}
-                       -fno-omit-frame-pointer -g)
+                       -fno-omit-frame-pointer -gline-tables-only)
 
 add_custom_target(vvrt_fuzzers)
 foreach(target fuzz_raw fuzz_nrrd fuzz_nifti fuzz_scene fuzz_tf fuzz_gltf fuzz_dicom fuzz_tiff)
   add_executable(${target} ${target}.cpp)
   target_link_libraries(${target} PRIVATE vvrt_fuzz_raycast vvrt_test_support ZLIB::ZLIB)
-  target_compile_options(${target} PRIVATE -fsanitize=fuzzer ${VVRT_FUZZ_SANITIZERS} -fno-omit-frame-pointer -g)
+  target_compile_options(${target} PRIVATE -fsanitize=fuzzer ${VVRT_FUZZ_SANITIZERS} -fno-omit-frame-pointer -gline-tables-only)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer ${VVRT_FUZZ_SANITIZERS})
   add_dependencies(vvrt_fuzzers ${target})
 endforeach()
