@@ -8,7 +8,8 @@
 # (228 user + 8 sys; 640 s wall on a 2-core machine at load 12, about 2 min on 2 free cores),
 # then 7 x FUZZ_SECONDS. Built at -O1 with line tables only (what ASan's and UBSan's reports
 # need for file:line), not -O2 -g: less compile time for CI, and fuzzing speed hardly matters
-# at 4 s a target.
+# at 4 s a target. The march (tracer.cpp), which no target runs, is built at -O0: at -O1 it alone
+# took 190 s of the build's CPU (tests/fuzz/CMakeLists.txt).
 set -euo pipefail
 
 cd "$(dirname "$0")/.."
