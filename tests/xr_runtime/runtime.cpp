@@ -275,6 +275,7 @@ XrResult PollEvent(XrInstance handle, XrEventDataBuffer* eventData) {
     // A lost instance still delivers what was queued before it was lost.
     if (instance->lost && instance->events.empty()) return XR_ERROR_INSTANCE_LOST;
     if (!hasType(eventData, XR_TYPE_EVENT_DATA_BUFFER)) return XR_ERROR_VALIDATION_FAILURE;
+    sessionPolled(*instance);
     if (instance->eventsLost > 0) {
       XrEventDataEventsLost lost{};
       lost.type = XR_TYPE_EVENT_DATA_EVENTS_LOST;

@@ -120,6 +120,11 @@ struct Session {
   bool running = false;            // between xrBeginSession and xrEndSession
   bool exitRequested = false;      // by xrRequestExitSession or the script: IDLE then EXITING
   bool runtimeHoldsFocus = false;  // a scripted "visible": stay VISIBLE until "focused"
+  // A scripted "stopping" (the headset taken off): walking down to STOPPING without an exit;
+  // after xrEndSession IDLE, and READY again after readyAfterPolls xrPollEvent calls (-1: never).
+  bool stopRequested = false;
+  int64_t readyAfterPolls = -1;
+  int64_t idlePollsLeft = -1;  // counting down while IDLE after a scripted stop
   XrViewConfigurationType viewConfiguration = XR_VIEW_CONFIGURATION_TYPE_PRIMARY_STEREO;
 
   bool frameWaited = false;  // an xrWaitFrame not yet followed by xrBeginFrame
@@ -284,6 +289,8 @@ const char* referenceSpaceName(XrReferenceSpaceType type);
 
 void queueEvent(Instance& instance, const void* event, size_t size, uint64_t session);
 void queueSessionState(Instance& instance, Session& session, XrSessionState state);
+// Each xrPollEvent: a session IDLE after a scripted stop counts towards READY (session.cpp).
+void sessionPolled(Instance& instance);
 
 // The frame clock: frame n is predicted to be displayed at kTimeBase + n * period. Synthetic and
 // deterministic, so that a test can predict every pose the runtime reports.

@@ -253,25 +253,29 @@ void parseScript(const json& root, Script& s) {
     for (size_t i = 0; i < list.size(); ++i) {
       const std::string field = "events[" + std::to_string(i) + "]";
       const json& e = list[i];
-      checkKeys(
-          e, field,
-          {"frame", "state", "request_exit", "instance_loss", "runtime_failure", "lost_after_frames", "headset_lost"});
+      checkKeys(e, field,
+                {"frame", "state", "request_exit", "instance_loss", "runtime_failure", "lost_after_frames",
+                 "headset_lost", "ready_after_polls"});
       if (!e.contains("frame")) fail(sub(field, "frame"), "missing");
       ScriptEvent event;
       event.frame = getCount(e["frame"], sub(field, "frame"));
       int kinds = 0;
       if (e.contains("state")) {
         ++kinds;
-        if (!e["state"].is_string()) fail(sub(field, "state"), "expected \"visible\", \"focused\" or \"loss_pending\"");
+        if (!e["state"].is_string())
+          fail(sub(field, "state"), "expected \"visible\", \"focused\", \"stopping\" or \"loss_pending\"");
         const std::string state = e["state"].get<std::string>();
         if (state == "visible") {
           event.kind = ScriptEventKind::Visible;
         } else if (state == "focused") {
           event.kind = ScriptEventKind::Focused;
+        } else if (state == "stopping") {
+          event.kind = ScriptEventKind::Stopping;
         } else if (state == "loss_pending") {
           event.kind = ScriptEventKind::LossPending;
         } else {
-          fail(sub(field, "state"), "'" + state + "' is not one of \"visible\", \"focused\", \"loss_pending\"");
+          fail(sub(field, "state"),
+               "'" + state + "' is not one of \"visible\", \"focused\", \"stopping\", \"loss_pending\"");
         }
       }
       if (e.contains("request_exit")) {
@@ -302,6 +306,10 @@ void parseScript(const json& root, Script& s) {
           if (event.lostAfterFrames < 1) fail(sub(field, "lost_after_frames"), "expected 1 or more");
         }
         if (e.contains("headset_lost")) event.headsetLost = getBool(e["headset_lost"], sub(field, "headset_lost"));
+      }
+      if (e.contains("ready_after_polls")) {
+        if (event.kind != ScriptEventKind::Stopping) fail(field, "ready_after_polls goes with \"state\": \"stopping\"");
+        event.readyAfterPolls = int64_t(getCount(e["ready_after_polls"], sub(field, "ready_after_polls")));
       }
       s.events.push_back(event);
     }

@@ -46,13 +46,16 @@ struct Keyframe {
   HandState hands[2];  // 0 left, 1 right
 };
 
-enum class ScriptEventKind { Visible, Focused, LossPending, RequestExit, InstanceLoss, RuntimeFailure };
+enum class ScriptEventKind { Visible, Focused, Stopping, LossPending, RequestExit, InstanceLoss, RuntimeFailure };
 
 struct ScriptEvent {
   uint64_t frame = 0;
   ScriptEventKind kind = ScriptEventKind::RequestExit;
   uint64_t lostAfterFrames = 1;  // loss_pending: xrWaitFrame calls until XR_ERROR_SESSION_LOST
   bool headsetLost = false;      // loss_pending: the system is gone afterwards
+  // stopping (the headset taken off): after xrEndSession the session is IDLE for this many
+  // xrPollEvent calls, then READY (put on again); -1: it stays IDLE.
+  int64_t readyAfterPolls = -1;
 };
 
 struct Script {

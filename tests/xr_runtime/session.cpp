@@ -47,6 +47,20 @@ void beginExit(Instance& instance, Session& session) {
   if (session.state == XR_SESSION_STATE_SYNCHRONIZED) queueSessionState(instance, session, XR_SESSION_STATE_STOPPING);
 }
 
+// A scripted stop (the headset taken off, spec 9.3: the runtime may stop a session that the user
+// cannot see): FOCUSED -> VISIBLE -> SYNCHRONIZED -> STOPPING, without an exit request, so
+// xrEndSession leads to IDLE, not EXITING.
+void beginStop(Instance& instance, Session& session, int64_t readyAfterPolls) {
+  if (session.exitRequested || session.stopRequested || !session.running) return;
+  session.stopRequested = true;
+  session.readyAfterPolls = readyAfterPolls;
+  if (session.state == XR_SESSION_STATE_FOCUSED) queueSessionState(instance, session, XR_SESSION_STATE_VISIBLE);
+  if (session.state == XR_SESSION_STATE_VISIBLE || session.state == XR_SESSION_STATE_READY) {
+    queueSessionState(instance, session, XR_SESSION_STATE_SYNCHRONIZED);
+  }
+  if (session.state == XR_SESSION_STATE_SYNCHRONIZED) queueSessionState(instance, session, XR_SESSION_STATE_STOPPING);
+}
+
 // The script's events for frame `frame` and earlier, each once per instance.
 void fireScriptEvents(Instance& instance, Session& session, uint64_t frame) {
   const Script& script = instance.script;
@@ -57,6 +71,7 @@ void fireScriptEvents(Instance& instance, Session& session, uint64_t frame) {
     switch (e.kind) {
       case ScriptEventKind::Visible: session.runtimeHoldsFocus = true; break;
       case ScriptEventKind::Focused: session.runtimeHoldsFocus = false; break;
+      case ScriptEventKind::Stopping: beginStop(instance, session, e.readyAfterPolls); break;
       case ScriptEventKind::RequestExit: beginExit(instance, session); break;
       case ScriptEventKind::LossPending:
         if (!session.lossPending) {
@@ -83,7 +98,7 @@ void fireScriptEvents(Instance& instance, Session& session, uint64_t frame) {
 
 // The runtime side of the running session's progress, once per xrWaitFrame.
 void advanceState(Instance& instance, Session& session) {
-  if (session.exitRequested || session.lossPending) return;
+  if (session.exitRequested || session.stopRequested || session.lossPending) return;
   switch (session.state) {
     case XR_SESSION_STATE_READY: queueSessionState(instance, session, XR_SESSION_STATE_SYNCHRONIZED); break;
     case XR_SESSION_STATE_SYNCHRONIZED:
@@ -237,7 +252,12 @@ XrResult EndSession(XrSession handle) {
     session->running = false;
     session->frameWaited = session->frameBegun = false;
     queueSessionState(*instance, *session, XR_SESSION_STATE_IDLE);
-    if (session->exitRequested) queueSessionState(*instance, *session, XR_SESSION_STATE_EXITING);
+    if (session->exitRequested) {
+      queueSessionState(*instance, *session, XR_SESSION_STATE_EXITING);
+    } else if (session->stopRequested) {
+      session->stopRequested = false;
+      session->idlePollsLeft = session->readyAfterPolls;
+    }
     return sessionSuccess(*session);
   });
 }
@@ -251,6 +271,14 @@ XrResult RequestExitSession(XrSession handle) {
     beginExit(*instance, *session);
     return sessionSuccess(*session);
   });
+}
+
+void sessionPolled(Instance& instance) {
+  Session* session = instance.session ? find(runtime().sessions, instance.session) : nullptr;
+  if (!session || session->lossPending || session->state != XR_SESSION_STATE_IDLE || session->idlePollsLeft < 0) return;
+  if (session->idlePollsLeft-- > 0) return;
+  session->idlePollsLeft = -1;
+  queueSessionState(instance, *session, XR_SESSION_STATE_READY);  // the headset is put on again
 }
 
 // ---- the frame loop ------------------------------------------------------------------------
