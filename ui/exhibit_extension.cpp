@@ -318,6 +318,7 @@ void ExhibitExtension::beginFrame(engine::DesktopContext& ctx) {
   if (options_.onFrame && ctx.frame > 0) options_.onFrame(ctx.dt * 1000.0);
   if (options_.steppedClock) options_.steppedClock->advance(options_.stepSeconds);
   handleInput(ctx);
+  followHeadset();
   session_->update();
   handleEvents(ctx);
   if (session_->mode() == ExhibitMode::Attract) runTour(ctx);
@@ -333,8 +334,14 @@ void ExhibitExtension::beginFrame(engine::DesktopContext& ctx) {
   layer_->newFrame(ctx.dt);
   const ImGuiIO& io = ImGui::GetIO();
   const glm::vec2 display(io.DisplaySize.x, io.DisplaySize.y);
-  if (session_->mode() == ExhibitMode::Attract) drawAttract(display);
-  else drawVisitor(ctx, display);
+  if (session_->mode() == ExhibitMode::Attract) {
+    drawAttract(display);
+    drawStationInvite(display);
+  } else if (mirrorShown()) {
+    drawStation(display);
+  } else {
+    drawVisitor(ctx, display);
+  }
   drawCountdown(display);
   drawOperator(display);
   drawFade(display);
@@ -356,7 +363,9 @@ void ExhibitExtension::endFrame(engine::DesktopContext& ctx) {
 }
 
 bool ExhibitExtension::drawScene(engine::DesktopContext& ctx, const engine::RenderTarget& target) {
-  // The object, and the virtual camera's rays only when the tour or the visitor asks for them.
+  // The headset's wearer's view while one wears it (the queue watches), else the object, and the
+  // virtual camera's rays only when the tour or the visitor asks for them.
+  if (mirrorShown() && options_.drawHeadsetMirror && options_.drawHeadsetMirror(ctx, target)) return true;
   ctx.scene.draw(ctx.renderer, ctx.views, target, ctx.frameInput(rays_), false);
   return true;
 }

@@ -32,6 +32,12 @@ struct ExhibitShownDataset {
   Camera camera;  // where the tour's path starts and a visitor's view is reset to
 };
 
+// The headset station's state, each frame (app/commands/exhibit_station.h joins the headset).
+struct ExhibitHeadsetState {
+  bool running = false;  // a session runs: a headset is there
+  bool worn = false;     // and is worn (its session FOCUSED)
+};
+
 struct ExhibitOptions {
   const ExhibitConfig* config = nullptr;
   std::vector<ExhibitShownDataset> datasets;  // at least one
@@ -49,6 +55,11 @@ struct ExhibitOptions {
   std::function<void(const std::string&)> log;       // one line for the log (mode changes, operator)
   std::function<void(const ExhibitEvent&)> onEvent;  // each of the session's events, as they happen
   std::function<void(double ms)> onFrame;            // each frame's wall time (the daily counters)
+  // The headset station (config "headset" not off): its state, read every frame (putting it on and
+  // taking it off switch the modes through ExhibitSession::headsetWorn), and the wearer's view
+  // drawn into the window's target while a visitor wears it (false: none to draw). Unset: none.
+  std::function<ExhibitHeadsetState()> headset;
+  std::function<bool(engine::DesktopContext&, const engine::RenderTarget&)> drawHeadsetMirror;
 };
 
 // What a run did, for `vvrt exhibit --stats` and the operator's stats.
@@ -58,6 +69,7 @@ struct ExhibitCounters {
   int idleTimeouts = 0, limitEnds = 0;
   int pinRejected = 0;
   int datasetSwitches = 0;
+  int headsetPutOn = 0;  // the station's headset put on (a session's start or its continuation)
   bool quitRequested = false, reloadRequested = false;
 };
 
@@ -85,6 +97,7 @@ class ExhibitExtension final : public engine::DesktopExtension {
 
   ExhibitSession& session() { return *session_; }
   ExhibitMode mode() const { return session_->mode(); }
+  const ExhibitHeadsetState& headset() const { return headset_; }
   const ExhibitCounters& counters() const { return counters_; }
   std::size_t currentDataset() const { return current_; }
   // A press on a visitor's button without the pointer (a test's synthetic visitor, with its
@@ -111,6 +124,11 @@ class ExhibitExtension final : public engine::DesktopExtension {
   void drawOperator(glm::vec2 display);
   void drawFade(glm::vec2 display);
   void say(const std::string& line);
+  // The headset station (exhibit_station.cpp).
+  void followHeadset();
+  bool mirrorShown() const;
+  void drawStation(glm::vec2 display);
+  void drawStationInvite(glm::vec2 display);
 
   ExhibitOptions options_;
   std::unique_ptr<ExhibitSession> session_;
@@ -141,6 +159,7 @@ class ExhibitExtension final : public engine::DesktopExtension {
   std::vector<Thumbnails> thumbnails_;
   static constexpr int kThumbnail = 160;
   ExhibitCounters counters_;
+  ExhibitHeadsetState headset_;  // as read this frame
 };
 
 }  // namespace vvrt::ui

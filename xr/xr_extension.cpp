@@ -1,6 +1,7 @@
 // The headset mode in the desktop window's frame loop (xr_extension.h).
 #include "vvrt/xr/xr_extension.h"
 
+#include <algorithm>
 #include <iostream>
 #include <sstream>
 
@@ -35,7 +36,28 @@ const char* toString(MirrorMode mode) {
   return "?";
 }
 
-XrExtension::XrExtension(XrOptions options) : options_(std::move(options)), interaction_(options_.interaction) {}
+XrExtension::XrExtension(XrOptions options) : options_(std::move(options)), interaction_(options_.interaction) {
+  retryDelay_ = options_.retrySeconds;
+}
+
+bool probeHeadset(std::string& what) {
+  StartProblem problem = StartProblem::Failed;
+  try {
+    HeadsetOptions options;
+    options.debugMessenger = false;
+    const std::unique_ptr<Headset> headset = Headset::createInstance(options, problem);
+    if (!headset->findSystem()) {
+      what = "no headset (" + headset->info().runtime + ": xrGetSystem: XR_ERROR_FORM_FACTOR_UNAVAILABLE)";
+      return false;
+    }
+    what = headset->info().runtime + ", " + headset->info().system;
+    return true;
+  } catch (const XrCallError& e) {
+    what = std::string(problem == StartProblem::NoRuntime ? "no OpenXR runtime (" : "the headset failed (") +
+           (problem == StartProblem::NoRuntime ? e.shortText() : e.what()) + ")";
+    return false;
+  }
+}
 
 XrExtension::~XrExtension() {
   if (!status_.attached) {
@@ -45,7 +67,8 @@ XrExtension::~XrExtension() {
 }
 
 void XrExtension::say(const std::string& line) {
-  std::cerr << "vvrt: " << line << "\n";
+  if (options_.station.log) options_.station.log("headset: " + line);
+  else std::cerr << "vvrt: " << line << "\n";
   status_.messages.push_back(line);
 }
 
@@ -86,6 +109,27 @@ void XrExtension::attach(engine::DesktopContext& ctx) {
 
 void XrExtension::fallBack(StartProblem problem, const std::string& reason, bool asked) {
   status_.lastProblem = problem;
+  if (options_.station.enabled && problem != StartProblem::None) {
+    // The station looks again by itself, whatever the problem, forever: at the backoff's delay,
+    // which doubles up to its cap (a headset left unplugged all day costs one look a half
+    // minute); the screen keeps the exhibit meanwhile. Said once per problem.
+    const char* what = problem == StartProblem::NoRuntime   ? "no OpenXR runtime"
+                       : problem == StartProblem::NoHeadset ? "no headset"
+                       : status_.lost                       ? "the headset session was lost"
+                                                            : "the headset stopped";
+    std::ostringstream line;
+    line << what << " (" << reason << ") — the exhibit goes on on the screen; looking for the headset again "
+         << "every " << options_.retrySeconds << " s, then less often, at least every "
+         << options_.station.retryMaxSeconds << " s";
+    autoRetry_ = true;
+    status_.retryDelaySeconds = retryDelay_;
+    nextRetry_ = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                                        std::chrono::duration<double>(retryDelay_));
+    retryDelay_ = std::min(std::max(retryDelay_ * 2.0, 0.01), options_.station.retryMaxSeconds);
+    if (line.str() != lastSaid_) say(line.str());
+    lastSaid_ = line.str();
+    return;
+  }
   std::ostringstream every;
   every << options_.retrySeconds;
   const std::string retry = options_.retrySeconds > 0 ? " (retrying every " + every.str() + " s)" : "";
@@ -154,7 +198,8 @@ void XrExtension::startSession(engine::DesktopContext& ctx) {
   Scene placed = session.scene();
   // Fitted once per run, and again for a volume other than the one fitted (loaded meanwhile).
   const FittedVolume volume{session.scene().volume.source, session.volume().worldExtent(), up};
-  const bool fit = !fitted_ || !(volume == fittedVolume_);
+  // (The station fits when the headset is put on, stationFrame: until then the exhibit's sizes.)
+  const bool fit = !options_.station.enabled && (!fitted_ || !(volume == fittedVolume_));
   status_.worldFromSpace =
       placeInRoom(placed, session.volume().worldExtent(), up, options_.room, headset_->info().stage, fit);
   if (fit) {
@@ -174,8 +219,12 @@ void XrExtension::startSession(engine::DesktopContext& ctx) {
   status_.lost = false;
   ++status_.sessionsStarted;
   lastSaid_.clear();
-  say("headset mode: " + headset_->info().describe() + "; the window mirrors " + toString(options_.mirror) +
-      " (M switches)");
+  retryDelay_ = options_.retrySeconds;  // the backoff starts over
+  fittedScene_.reset();                 // a new session: fitted again when worn
+  if (options_.station.enabled) say("found: " + headset_->info().describe());
+  else
+    say("headset mode: " + headset_->info().describe() + "; the window mirrors " + toString(options_.mirror) +
+        " (M switches)");
 }
 
 void XrExtension::stopHeadset() {
@@ -185,6 +234,7 @@ void XrExtension::stopHeadset() {
   sessionCreated_ = false;
   mirrorValid_ = false;
   status_.running = false;
+  status_.worn = false;
   interaction_.release();
   controllers_ = {};
 }
@@ -192,7 +242,8 @@ void XrExtension::stopHeadset() {
 void XrExtension::beginFrame(engine::DesktopContext& ctx) {
   // 1. Keys: M cycles the mirror, X tries the headset again now, C recentres.
   GLFWwindow* window = ctx.window.window();
-  const bool keys = !ctx.keyboardCaptured;  // not while a UI text field has the keyboard
+  // Not while a UI text field has the keyboard, nor at a station (its keyboard is the exhibit's).
+  const bool keys = !ctx.keyboardCaptured && !options_.station.enabled;
   const bool m = keys && glfwGetKey(window, GLFW_KEY_M) == GLFW_PRESS,
              x = keys && glfwGetKey(window, GLFW_KEY_X) == GLFW_PRESS,
              c = keys && glfwGetKey(window, GLFW_KEY_C) == GLFW_PRESS;
@@ -203,7 +254,17 @@ void XrExtension::beginFrame(engine::DesktopContext& ctx) {
 
   // 2. Not running: retry when asked or when due.
   const bool due = autoRetry_ && std::chrono::steady_clock::now() >= nextRetry_;
-  if (!sessionCreated_ && (retryNow || due)) start(ctx, retryNow);
+  if (!sessionCreated_ && (retryNow || due)) {
+    if (due) ++status_.retries;
+    start(ctx, retryNow);
+  }
+  if (resetPending_) {
+    // The next visitor: nothing held, every hand back to grabbing, and the room fitted afresh when
+    // the headset is next worn (the exhibit has reset the scene).
+    resetPending_ = false;
+    interaction_ = Interaction(options_.interaction);
+    fittedScene_.reset();
+  }
 
   // 3. The life cycle, then this frame's begin and the controllers.
   controllers_ = {};
@@ -215,6 +276,11 @@ void XrExtension::beginFrame(engine::DesktopContext& ctx) {
         const std::string reason = headset_->lossReason();
         stopHeadset();
         fallBack(StartProblem::Failed, reason, false);
+      } else if (event == Headset::Event::Exit && options_.station.enabled) {
+        // At a station the next visitor needs the headset again: a fresh instance, by the retry.
+        status_.exitRequested = true;
+        stopHeadset();
+        fallBack(StartProblem::Failed, "the runtime ended the session (EXITING)", false);
       } else if (event == Headset::Event::Exit) {
         status_.exitRequested = true;
         stopHeadset();
@@ -225,7 +291,9 @@ void XrExtension::beginFrame(engine::DesktopContext& ctx) {
         if (options_.quitOnExit) ctx.quit = true;
       } else if (headset_->beginFrame()) {
         status_.running = true;
-        refitIfNewVolume(ctx);  // before the hands are read in the world it may move
+        // Before the hands are read in the world it may move.
+        if (options_.station.enabled) stationFrame(ctx);
+        else refitIfNewVolume(ctx);
         controllers_ = headset_->readControllers();
         const XrTime now = headset_->predictedDisplayTime();
         const double dt =
@@ -246,8 +314,10 @@ void XrExtension::beginFrame(engine::DesktopContext& ctx) {
         }
         ctx.displayPeriodMs = double(headset_->predictedDisplayPeriod()) * 1e-6;
         if (ctx.options.orbitDegreesPerFrame != 0.0f) orbitWorld(ctx);
+        if (status_.worn) rememberFit(ctx);  // the hands' edits are the wearer's, not the exhibit's
       } else {
         status_.running = headset_->running();
+        status_.worn = false;
       }
     } catch (const XrCallError& e) {
       status_.lost = isLoss(e.result());
@@ -336,6 +406,56 @@ void XrExtension::refitIfNewVolume(engine::DesktopContext& ctx) {
   ctx.moved = true;
 }
 
+void XrExtension::stationFrame(engine::DesktopContext& ctx) {
+  // Worn is FOCUSED: the runtime gives the app input focus while the headset is on a head (a
+  // presence sensor; a system menu takes focus too, and that pauses the wearer as well).
+  const bool worn = headset_->focused();
+  if (worn && !status_.worn) ++status_.putOn;
+  status_.worn = worn;
+  if (worn && !sceneIsFitted(ctx)) fitForWearer(ctx);
+}
+
+void XrExtension::fitForWearer(engine::DesktopContext& ctx) {
+  // As at the desktop's first start: the exhibit's scene (a dataset, or the reset after the last
+  // visitor) stood 0.4 m tall on its plinth in front of the default user, the virtual camera
+  // beside it (room_placement.h); the hands let go of what they held in the old placement.
+  engine::TeachingSession& session = ctx.scene.session;
+  const glm::vec3 up = session.up();
+  Scene placed = session.scene();
+  const bool stage = headset_->info().stage;
+  status_.worldFromSpace = placeInRoom(placed, session.volume().worldExtent(), up, options_.room, stage, true);
+  session.setModel(placed.model);
+  session.setVirtualScreen(placed.virtualScreen);
+  session.setRenderSettings(placed.render);
+  fitted_ = true;
+  fittedVolume_ = {session.scene().volume.source, session.volume().worldExtent(), up};
+  anchor_ = defaultAnchor(options_.room, stage);
+  facingWorld_ = roomFacing(placed, up);
+  headset_->setWorldFromSpace(status_.worldFromSpace);
+  placeOnHead_ = !stage;
+  floorY_ = floorHeight(options_.room, stage);
+  interaction_.release();
+  ++status_.stationFits;
+  ctx.moved = true;
+  rememberFit(ctx);
+}
+
+bool XrExtension::sceneIsFitted(const engine::DesktopContext& ctx) const {
+  if (!fittedScene_) return false;
+  const Scene& s = ctx.scene.session.scene();
+  const FittedScene& f = *fittedScene_;
+  const Camera& a = s.virtualScreen.camera;
+  const Camera& b = f.screen.camera;
+  return s.model.translation == f.model.translation && s.model.rotationDegrees == f.model.rotationDegrees &&
+         s.model.scale == f.model.scale && a.eye == b.eye && a.target == b.target && a.up == b.up &&
+         s.virtualScreen.screenDistance == f.screen.screenDistance && s.volume.source == f.source;
+}
+
+void XrExtension::rememberFit(const engine::DesktopContext& ctx) {
+  const Scene& s = ctx.scene.session.scene();
+  fittedScene_ = FittedScene{s.model, s.virtualScreen, s.volume.source};
+}
+
 void XrExtension::showRoom(engine::DesktopContext& ctx, bool on) {
   // While the room's floor is drawn, the teaching scene's own grid (under the box, 4 world units
   // wide) would float at the plinth's top: it is hidden, and given back as it was.
@@ -417,6 +537,11 @@ void XrExtension::renderOffscreen(engine::DesktopContext& ctx) {
 }
 
 bool XrExtension::drawScene(engine::DesktopContext& ctx, const engine::RenderTarget& target) {
+  if (options_.station.enabled) return false;  // the exhibit asks for the mirror when it shows it
+  return drawMirror(ctx, target);
+}
+
+bool XrExtension::drawMirror(engine::DesktopContext& ctx, const engine::RenderTarget& target) {
   if (!status_.running || !mirrorValid_ || options_.mirror == MirrorMode::Spectator) return false;
   // Letterboxed eye images on black: the left eye, or both side by side.
   // In the part of the window the panels leave uncovered (all of it without panels).

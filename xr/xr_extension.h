@@ -16,6 +16,7 @@
 
 #include <array>
 #include <chrono>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -35,6 +36,21 @@ enum class MirrorMode { LeftEye, BothEyes, Spectator };
 bool parseMirrorMode(const std::string& text, MirrorMode& out);  // "left", "both", "spectator"
 const char* toString(MirrorMode mode);
 
+// The exhibit's headset station (docs/exhibit.md, app/commands/exhibit_station.h): a headset that
+// visitors put on and take off all day and that may be unplugged and plugged back at any time.
+// Unlike the desktop's --xr: no keys (the visitor's keyboard is the exhibit's); every problem —
+// no runtime, no headset, a lost session or instance, the runtime's EXITING — is retried by
+// itself, forever, with a backoff from XrOptions::retrySeconds doubling up to retryMaxSeconds
+// (back to the start once a session runs); the room is fitted when the headset is put on (FOCUSED)
+// and again whenever the exhibit has set another scene (a dataset, the reset after a visitor), so
+// the screen's attract mode keeps the exhibit's own sizes while nobody wears it; the mirror is
+// drawn only when the exhibit asks for it (drawMirror).
+struct StationOptions {
+  bool enabled = false;
+  double retryMaxSeconds = 30.0;
+  std::function<void(const std::string&)> log;  // every line said (else stderr)
+};
+
 struct XrOptions {
   MirrorMode mirror = MirrorMode::LeftEye;
   // Seconds between automatic retries while the headset is absent or after a lost session
@@ -46,6 +62,7 @@ struct XrOptions {
   HeadsetOptions headset;
   RoomLayout room;  // where the scene stands in the room (room_placement.h)
   InteractionSettings interaction;
+  StationOptions station;
 };
 
 // What happened, for tests and the UI's status line.
@@ -75,7 +92,18 @@ struct XrStatus {
   float floorHeight = 0.0f;        // the floor drawn, in the tracked space
   std::uint64_t recentres = 0;     // key C or a controller's recentre button
   std::uint64_t hapticPulses = 0;  // sent with xrApplyHapticFeedback
+  // The station (StationOptions): the headset worn now (its session FOCUSED), how often it was put
+  // on and the room fitted for its wearer, starts tried after a problem, and the delay until the
+  // next one.
+  bool worn = false;
+  std::uint64_t putOn = 0, stationFits = 0, retries = 0;
+  double retryDelaySeconds = 0.0;
 };
+
+// Whether an OpenXR runtime and a headset are there now (`vvrt exhibit --check` of a station
+// whose config requires one): an instance and its system, no session, no GL. `what` says which
+// runtime and system, or why not.
+bool probeHeadset(std::string& what);
 
 class XrExtension final : public engine::DesktopExtension, public engine::WorldPointerSource {
  public:
@@ -104,6 +132,13 @@ class XrExtension final : public engine::DesktopExtension, public engine::WorldP
   const glm::mat4& worldFromSpace() const { return status_.worldFromSpace; }
 
   MirrorMode mirror() const { return options_.mirror; }
+  // The station (StationOptions): whether the headset is worn now; the mirror into the window's
+  // `target` (false when there is none to draw); and the room put back for the next visitor
+  // (after the exhibit's reset: the hands' tools and grabs let go, the volume fitted again and
+  // placed at the default spot when the headset is next worn).
+  bool worn() const { return status_.worn; }
+  bool drawMirror(engine::DesktopContext& ctx, const engine::RenderTarget& target);
+  void resetForNextVisitor() { resetPending_ = true; }
   const XrStatus& status() const { return status_; }
 
  private:
@@ -118,6 +153,10 @@ class XrExtension final : public engine::DesktopExtension, public engine::WorldP
   void recentre(engine::DesktopContext& ctx, bool asked = true);  // the volume in front of the head again
   void showRoom(engine::DesktopContext& ctx, bool on);
   void refitIfNewVolume(engine::DesktopContext& ctx);  // a dataset loaded in VR: 0.4 m on the plinth again
+  void stationFrame(engine::DesktopContext& ctx);      // the station: worn or not, the wearer's fit
+  void fitForWearer(engine::DesktopContext& ctx);
+  bool sceneIsFitted(const engine::DesktopContext& ctx) const;
+  void rememberFit(const engine::DesktopContext& ctx);
 
   XrOptions options_;
   XrStatus status_;
@@ -161,6 +200,16 @@ class XrExtension final : public engine::DesktopExtension, public engine::WorldP
   // The eyes of the last rendered frame, and whether they differ from the frame before.
   std::array<engine::View, 2> lastViews_{};
   bool headMoved_ = false;
+  // The station: the retry's delay now (the backoff), a reset asked for, and the scene as the
+  // wearer's fit (and the hands since) left it, to see the exhibit set another.
+  double retryDelay_ = 0.0;
+  bool resetPending_ = false;
+  struct FittedScene {
+    ModelTransform model;
+    VirtualScreen screen;
+    std::string source;
+  };
+  std::optional<FittedScene> fittedScene_;
 };
 
 }  // namespace vvrt::xr

@@ -15,6 +15,7 @@
 
 #include "vvrt/app/commands/commands.h"
 #include "vvrt/app/commands/exhibit_log.h"
+#include "vvrt/app/commands/exhibit_station.h"
 #include "vvrt/app/commands/scene_flags.h"
 #include "vvrt/engine/desktop/desktop_app.h"
 #include "vvrt/raycast/error.h"
@@ -22,6 +23,7 @@
 #include "vvrt/raycast/output_file.h"
 #include "vvrt/ui/exhibit_extension.h"
 #include "vvrt/ui/model/exhibit_counters.h"
+#include "vvrt/xr/xr_extension.h"
 
 namespace vvrt::cli {
 
@@ -39,7 +41,8 @@ struct ExhibitFlags {
   // The frame budget's first level (0 finest): coarsest, so that the first frames on software
   // GL take milliseconds, not the tens of seconds of full quality; a GPU climbs to full quality
   // within a second.
-  int qualityStart = -1;  // -1: the ladder's coarsest
+  int qualityStart = -1;          // -1: the ladder's coarsest
+  ExhibitStationOptions headset;  // the station's retry backoff
 };
 
 RotatingLog* logFile = nullptr;  // --log, while the command runs
@@ -168,6 +171,10 @@ void writeStats(const std::string& path, const engine::DesktopResult& r, const u
                      {"idle_timeouts", c.idleTimeouts},
                      {"session_limit_ends", c.limitEnds},
                      {"wrong_pins", c.pinRejected},
+                     {"headset", ui::toString(config.headset)},
+                     {"headset_running", exhibit.headset().running},
+                     {"headset_worn", exhibit.headset().worn},
+                     {"headset_put_on", c.headsetPutOn},
                      {"frames", std::move(frames)}};
   writeFileAtomic(path, out.dump(1) + "\n");
 }
@@ -187,6 +194,10 @@ int runExhibit(const ExhibitFlags& f) {
       f.qualityStart < -1 || f.qualityStart > coarsest)
     throw UsageError("--quality-start: must be a level from 0 (full quality) to " + std::to_string(coarsest) +
                      " (the coarsest)");
+  if (!(f.headset.retrySeconds >= 0.01 && f.headset.retrySeconds <= 3600))
+    throw UsageError("--headset-retry: must be from 0.01 to 3600 seconds");
+  if (!(f.headset.retryMaxSeconds >= f.headset.retrySeconds && f.headset.retryMaxSeconds <= 3600))
+    throw UsageError("--headset-retry-max: must be at least --headset-retry and at most 3600 seconds");
   if (f.logMaxKib < 4 || f.logMaxKib > 1024 * 1024) throw UsageError("--log-max-kib: must be from 4 to 1048576");
   std::unique_ptr<RotatingLog> log;
   if (!f.log.empty()) log = std::make_unique<RotatingLog>(f.log, std::uint64_t(f.logMaxKib) * 1024u, 3);
@@ -220,7 +231,13 @@ int runExhibit(const ExhibitFlags& f) {
                 << " datasets load, languages";
       for (const std::string& l : config.languages) std::cout << " " << l;
       std::cout << "\n";
-      return 0;
+      if (config.headset == ui::ExhibitHeadset::Off) return 0;
+      // A station's headset: there now or not (a required one that is not is the setup's fault).
+      std::string what;
+      const bool found = xr::probeHeadset(what);
+      std::cout << "vvrt exhibit: headset (" << ui::toString(config.headset)
+                << "): " << (found ? "found: " : "not found: ") << what << "\n";
+      return found || config.headset != ui::ExhibitHeadset::Required ? 0 : 1;
     }
 
     engine::DesktopOptions options;
@@ -259,8 +276,12 @@ int runExhibit(const ExhibitFlags& f) {
           c->today().sessionEnded(e.sessionSeconds, e.reason == "limit");
       };
     }
+    ExhibitStation station(config, logLine, f.headset);
+    station.wire(eo);
     ui::ExhibitExtension exhibit(std::move(eo));
-    const engine::DesktopResult r = engine::runDesktop(first, volume, options, {&exhibit});
+    std::vector<engine::DesktopExtension*> extensions{&exhibit};
+    if (station.extension()) extensions.push_back(station.extension());
+    const engine::DesktopResult r = engine::runDesktop(first, volume, options, extensions);
     if (!r.opened) throw InputError("the exhibit needs a display: " + r.error);
     if (!f.stats.empty()) writeStats(f.stats, r, exhibit, config, shownCount, skipped);
     logLine(std::to_string(r.framesRendered) + " frames, median " + std::to_string(r.medianFrameMs) + " ms, " +
@@ -293,6 +314,11 @@ void addExhibitCommand(CLI::App& app, Action& action) {
   cmd->add_flag("--check", flags->check,
                 "read the config, its strings and datasets, say what loads, and exit (1 when none does)");
   cmd->add_option("--log", flags->log, "also log to FILE, rotated at --log-max-kib (FILE.1 .. FILE.3 kept)");
+  cmd->add_option("--headset-retry", flags->headset.retrySeconds,
+                  "a station's headset: seconds before the first look again after it went or was not found "
+                  "(default 2; doubling from there)");
+  cmd->add_option("--headset-retry-max", flags->headset.retryMaxSeconds,
+                  "a station's headset: the longest wait between looks (default 30)");
   cmd->add_option("--log-max-kib", flags->logMaxKib, "the log file's size cap in KiB (default 1024)");
   cmd->add_option("--counters", flags->counters,
                   "keep daily counters (sessions, mean length, restarts, frame-time percentiles) in "

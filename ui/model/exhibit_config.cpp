@@ -162,6 +162,15 @@ RenderSettings withCut(RenderSettings settings, const std::string& cut, const Ca
   return settings;
 }
 
+const char* toString(ExhibitHeadset h) {
+  switch (h) {
+    case ExhibitHeadset::Off: return "off";
+    case ExhibitHeadset::Auto: return "auto";
+    case ExhibitHeadset::Required: return "required";
+  }
+  return "?";
+}
+
 ExhibitConfig exhibitConfigFromJson(const std::string& text, const std::string& where, const std::string& baseDir) {
   const json root = json_input::parse(text, where);
   ExhibitConfig c;
@@ -226,6 +235,12 @@ ExhibitConfig exhibitConfigFromJson(const std::string& text, const std::string& 
     if (!digits) o.fail(o.field("pin"), "must be 4 to 8 digits (the operator types it on the screen's keypad)");
     o.finish();
   }
+  std::string headset = "off";
+  r.string("headset", headset);
+  if (headset == "auto") c.headset = ExhibitHeadset::Auto;
+  else if (headset == "required") c.headset = ExhibitHeadset::Required;
+  else if (headset == "off") c.headset = ExhibitHeadset::Off;
+  else r.fail(r.field("headset"), "must be \"auto\", \"required\" or \"off\", got \"" + headset + "\"");
   std::set<std::string> ids;
   r.array("datasets", 1, std::size_t(kMaxExhibitDatasets), [&](Reader& d, std::size_t) {
     ExhibitDataset ds;

@@ -65,6 +65,13 @@ struct ExhibitTimeouts {
   double countdownSeconds = 20.0;  // the gentle countdown before the idle timeout or the limit
 };
 
+// The headset station (docs/exhibit.md): off (a screen only), auto (the headset when there is one:
+// without a runtime or headset the station is a screen exhibit, and keeps looking), required (the
+// same, but a missing headset is the technician's fault: `--check` fails, the log says so each
+// time, and attract mode tells visitors the headset is resting).
+enum class ExhibitHeadset { Off, Auto, Required };
+const char* toString(ExhibitHeadset h);
+
 struct ExhibitConfig {
   std::string where;  // the config's path (messages)
   std::string baseDir;
@@ -77,6 +84,7 @@ struct ExhibitConfig {
   glm::ivec2 windowSize{1920, 1080};  // when not full screen
   ExhibitTimeouts timeouts;
   std::string pin = "0000";  // the operator's PIN, 4 to 8 digits
+  ExhibitHeadset headset = ExhibitHeadset::Off;
   std::vector<ExhibitDataset> datasets;
 };
 

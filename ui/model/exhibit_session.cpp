@@ -98,6 +98,18 @@ void ExhibitSession::visitorInput() {
   if (fadeOutStart_ && fadeReason_ == "idle") fadeOutStart_.reset();
 }
 
+void ExhibitSession::headsetWorn(bool worn) {
+  const bool putOn = worn && !headsetWorn_;
+  headsetWorn_ = worn;
+  if (putOn) {
+    visitorInput();
+    return;
+  }
+  // Worn: someone is there, as a touch every frame would say; but never a new session (a limit
+  // that ended one under the same headset needs it off and on again).
+  if (worn && mode_ == ExhibitMode::Visitor) visitorInput();
+}
+
 double ExhibitSession::fade() const {
   const double now = clock_.now();
   if (timeouts_.fadeSeconds <= 0) return 0.0;

@@ -73,6 +73,14 @@ class ExhibitSession {
   // next starts only kLimitHoldOffSeconds after it ended: the same hands touching on do not
   // begin a new session at once).
   void visitorInput();
+  // The headset station (docs/exhibit.md): call every frame with whether the headset is worn (its
+  // session FOCUSED). Putting it on is a visitor's input (it starts a session in attract mode);
+  // while it is worn the session is kept going as by input every frame (the idle timeout runs
+  // from when it was taken off; the session limit ends a session regardless). A session that the
+  // limit ended while the headset stayed on does not start again until it has been taken off and
+  // put on again (or the screen is touched): the same wearer does not hold the station.
+  void headsetWorn(bool worn);
+  bool headsetOn() const { return headsetWorn_; }
 
   ExhibitMode mode() const { return mode_; }
   // How dark the screen is (0: clear, 1: black): the fade out of visitor mode and into attract.
@@ -137,6 +145,7 @@ class ExhibitSession {
   std::string fadeReason_;
   bool fadeIn_ = false;
   double holdOffUntil_ = -1.0;  // after a session limit: input starts no session before this
+  bool headsetWorn_ = false;
   bool pinPad_ = false, menu_ = false;
   std::string typed_;
   int wrongTries_ = 0;

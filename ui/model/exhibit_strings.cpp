@@ -40,6 +40,11 @@ const std::vector<std::string>& exhibitUiKeys() {
       "operator.stats",
       "operator.close",
       "operator.cancel",
+      "station.watching",
+      "station.next_turn",
+      "station.wait_turn",
+      "station.put_on",
+      "station.resting",
   };
   return keys;
 }
