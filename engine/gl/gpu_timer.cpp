@@ -65,6 +65,11 @@ void GpuTimer::beginFrame(std::uint64_t frame) {
   if (slot.queries.empty()) {
     slot.queries.resize(2 + 2 * kMaxPairs);
     glGenQueries(GLsizei(slot.queries.size()), slot.queries.data());
+    // Each name made an object now (a name is one only once a query has used it): what the ring
+    // holds is then there from its first frame, and a leak check counting live queries
+    // (glIsQuery, the exhibit's soak test) does not see it grow as later frames first use more
+    // pairs (the headset's eyes and mirror on some frames, not on others).
+    for (const GLuint q : slot.queries) glQueryCounter(q, GL_TIMESTAMP);
   }
   slot.frame = frame;
   slot.used = 0;
