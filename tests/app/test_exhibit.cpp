@@ -1,4 +1,4 @@
-// ctest-labels: exhibit gl window
+// ctest-labels: exhibit gl window xr
 // ctest-slow: ExhibitWindow.SoakHoursOfVisitorsHoldMemoryGlObjectsFilesAndFrameTime
 // `vvrt exhibit` run in-process under a private Xvfb as the technician runs it, with the clock
 // driven by the frames (--seconds-per-frame): a broken or missing dataset in the config is logged
@@ -7,7 +7,11 @@
 // clock. The soak test runs the exhibit's window for hours of simulated time with synthetic
 // visitors and checks memory, GL objects, open files and frame time; the crash-restart test runs
 // the systemd unit's ExecStart under a tiny supervisor that restarts it as Restart=always does,
-// after a SIGSEGV. The screenshots are written to the test output folder for looking at.
+// after a SIGSEGV. The headset station's tests run the project's OpenXR test runtime
+// (tests/xr_runtime): the headset put on, taken off (STOPPING) and on again switching the modes,
+// its wearer's view on the screen, and twenty unplug/replug cycles without growth in GL names or
+// open files; the soak test puts the headset on and takes it off all along. The screenshots are
+// written to the test output folder for looking at.
 #include <gtest/gtest.h>
 
 #include <glad/gl.h>
@@ -29,6 +33,7 @@
 #include <GLFW/glfw3.h>
 #include <nlohmann/json.hpp>
 
+#include "vvrt/app/commands/exhibit_station.h"
 #include "vvrt/engine/desktop/desktop_app.h"
 #include "vvrt/engine/desktop/desktop_input.h"
 #include "vvrt/raycast/image.h"
@@ -146,6 +151,16 @@ TEST_F(ExhibitWindow, AConfigWithNoDatasetLeftOrABrokenFieldIsAnErrorAtStart) {
   EXPECT_NE(r.err.find("field 'datasets[0].captoin' is not a known field"), std::string::npos) << r.err;
   r = test::runCli({"exhibit", (dir / "typo.json").string(), "--start", "sleep"});
   EXPECT_EQ(r.code, 2);
+}
+
+// ---- The headset station ------------------------------------------------------------------------
+
+std::string testRuntime() {
+#ifdef VVRT_XR_TEST_RUNTIME_JSON
+  return VVRT_XR_TEST_RUNTIME_JSON;
+#else
+  return {};
+#endif
 }
 
 // ---- The soak test ----------------------------------------------------------------------------
@@ -306,8 +321,18 @@ TEST_F(ExhibitWindow, SoakHoursOfVisitorsHoldMemoryGlObjectsFilesAndFrameTime) {
        {{"idle_seconds", 20}, {"fade_seconds", 1.5}, {"countdown_seconds", 8}, {"session_limit_seconds", 120}}},
       {"datasets",
        {{{"id", "sphere"}, {"scene", "sphere.json"}, {"title", "bucky.title"}, {"tour", tour}, {"story", story}},
-        {{"id", "shells"}, {"scene", "shells.json"}, {"title", "gm.title"}, {"tour", tour}, {"story", story}}}}};
+        {{"id", "shells"}, {"scene", "shells.json"}, {"title", "gm.title"}, {"tour", tour}, {"story", story}}}},
+      {"headset", "auto"}};
   write(dir / "exhibit.json", config.dump(1));
+  // The headset put on and taken off all along, through the test runtime: worn for 60 of its
+  // frames, then taken off (STOPPING) for 40 polls of its events, over and over.
+  nlohmann::json offAndOn = nlohmann::json::array();
+  for (int k = 1; k <= 400; ++k)
+    offAndOn.push_back({{"frame", 60 * k}, {"state", "stopping"}, {"ready_after_polls", 40}});
+  write(dir / "headset_script.json", nlohmann::json{{"view", {{"size", {48, 36}}}}, {"events", offAndOn}}.dump());
+  const test::ScopedEnv runtime("XR_RUNTIME_JSON", testRuntime()),
+      script("VVRT_XR_SCRIPT", (dir / "headset_script.json").string()), noDumps("VVRT_XR_DUMP_DIR", nullptr),
+      noLayers("XR_ENABLE_API_LAYERS", nullptr);
   const ui::ExhibitConfig cfg = ui::loadExhibitConfig((dir / "exhibit.json").string());
   ui::ManualExhibitClock clock;
   ui::ExhibitOptions eo;
@@ -327,6 +352,8 @@ TEST_F(ExhibitWindow, SoakHoursOfVisitorsHoldMemoryGlObjectsFilesAndFrameTime) {
   eo.onEvent = [&](const ui::ExhibitEvent& e) { sessionsEnded += e.kind == ui::ExhibitEvent::Kind::SessionEnded; };
   const Scene first = eo.datasets.front().scene;
   const std::shared_ptr<const Volume> volume = eo.datasets.front().volume;
+  ExhibitStation station(cfg, {}, {0.05, 1.0});
+  station.wire(eo);
   ui::ExhibitExtension exhibit(std::move(eo));
   const double hours = soakHours();
   SyntheticVisitors visitors(clock, exhibit, hours * 3600.0, cfg.datasets.size());
@@ -334,7 +361,10 @@ TEST_F(ExhibitWindow, SoakHoursOfVisitorsHoldMemoryGlObjectsFilesAndFrameTime) {
   options.windowSize = {160, 90};
   options.qualityStartLevel = int(engine::QualityController::ladder().size()) - 1;
   const auto start = std::chrono::steady_clock::now();
-  const engine::DesktopResult r = engine::runDesktop(first, volume, options, {&visitors, &exhibit});
+  std::vector<engine::DesktopExtension*> extensions{&visitors, &exhibit};
+  const bool headset = !testRuntime().empty() && fs::exists(testRuntime());
+  if (headset) extensions.push_back(station.extension());
+  const engine::DesktopResult r = engine::runDesktop(first, volume, options, extensions);
   const double wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   ASSERT_TRUE(r.opened) << r.error;
   const std::vector<SoakSample>& s = visitors.samples;
@@ -362,9 +392,10 @@ TEST_F(ExhibitWindow, SoakHoursOfVisitorsHoldMemoryGlObjectsFilesAndFrameTime) {
   std::printf(
       "soak: %.2f h simulated in %d frames, %.1f s wall; %d sessions, %d ended; RSS %ld KiB after warm-up, "
       "at most %ld after (%+.2f %%); open files %d / %d; GL names %d / %d; frame median %.2f ms early, %.2f ms "
-      "late\n",
+      "late; the headset put on %d times\n",
       hours, r.framesRendered, wallSeconds, exhibit.counters().sessions, sessionsEnded, rssWarm, rssMax,
-      100.0 * double(rssMax - rssWarm) / double(rssWarm), filesWarm, filesMax, glWarm, glMax, early, late);
+      100.0 * double(rssMax - rssWarm) / double(rssWarm), filesWarm, filesMax, glWarm, glMax, early, late,
+      exhibit.counters().headsetPutOn);
   {
     std::ofstream csv(outputDir() / "soak.csv");
     csv << "simulated_s,rss_kib,open_files,gl_names\n";
@@ -375,6 +406,10 @@ TEST_F(ExhibitWindow, SoakHoursOfVisitorsHoldMemoryGlObjectsFilesAndFrameTime) {
   EXPECT_GE(sessionsEnded, exhibit.counters().sessions - 1) << "every session ended (the last may still run)";
   EXPECT_GT(exhibit.counters().limitEnds, 0);
   EXPECT_GT(exhibit.counters().idleTimeouts, 0);
+  if (headset) {
+    EXPECT_GE(exhibit.counters().headsetPutOn, 3) << "the headset went on and off";
+    EXPECT_GE(station.extension()->status().putOn, std::uint64_t(exhibit.counters().headsetPutOn));
+  }
   EXPECT_LE(double(rssMax), 1.05 * double(rssWarm)) << "RSS grew by more than 5 % after the warm-up";
   EXPECT_LE(filesMax, filesWarm) << "open files grew";
   EXPECT_LE(glMax, glWarm) << "GL names grew: after the warm-up " << s[warm].glKinds << "; at the end "
@@ -382,6 +417,195 @@ TEST_F(ExhibitWindow, SoakHoursOfVisitorsHoldMemoryGlObjectsFilesAndFrameTime) {
   EXPECT_GT(glWarm, 0) << "the GL count sees the renderer's objects";
   // Stable: the late frames no slower than twice the early ones (and 5 ms of other load).
   EXPECT_LE(late, 2.0 * early + 5.0);
+}
+
+// ---- The headset station: its switches and the unplug/replug cycle --------------------------
+
+// The test runtime selected (no dumps, no validation layer: these tests count states and
+// objects, not pixels of the eyes) with `script`.
+class HeadsetStation : public test::DisplayTest {
+ protected:
+  void SetUp() override {
+    if (testRuntime().empty() || !fs::exists(testRuntime())) GTEST_SKIP() << "the OpenXR test runtime is not built";
+    useDisplay();
+  }
+  void useScript(const nlohmann::json& script) {
+    const fs::path path =
+        outputDir() / (std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_script.json");
+    write(path, script.dump(1));
+    env_.clear();
+    env_.emplace_back(std::make_unique<test::ScopedEnv>("XR_RUNTIME_JSON", testRuntime()));
+    env_.emplace_back(std::make_unique<test::ScopedEnv>("VVRT_XR_SCRIPT", path.string()));
+    env_.emplace_back(std::make_unique<test::ScopedEnv>("VVRT_XR_DUMP_DIR", nullptr));
+    env_.emplace_back(std::make_unique<test::ScopedEnv>("XR_ENABLE_API_LAYERS", nullptr));
+  }
+  std::vector<std::unique_ptr<test::ScopedEnv>> env_;
+};
+
+// makeExhibit's config as a station (its headset "auto").
+fs::path makeStation() {
+  const fs::path plain = makeExhibit();
+  nlohmann::json config = readJson(plain);
+  config["headset"] = "auto";
+  const fs::path path = plain.parent_path() / "station.json";
+  write(path, config.dump(1));
+  return path;
+}
+
+std::size_t at(const std::string& text, const std::string& what, std::size_t from = 0) {
+  const std::size_t i = text.find(what, from);
+  return i == std::string::npos ? std::string::npos - 1 : i;
+}
+
+TEST_F(HeadsetStation, TheHeadsetPutOnStartsAVisitorTakenOffTheIdleTimeoutEndsItAndOnAgainStartsTheNext) {
+  // Worn from its first frames (the runtime focuses the session at its second wait); taken off at
+  // frame 12 (STOPPING, then IDLE); put on again after 60 polls of its events.
+  useScript({{"view", {{"size", {64, 48}}}},
+             {"events", {{{"frame", 12}, {"state", "stopping"}, {"ready_after_polls", 60}}}}});
+  const fs::path config = makeStation(), stats = outputDir() / "station_cycle.json";
+  const test::CliResult r = test::runCli({"exhibit", config.string(), "--window", "320x180", "--frames", "100",
+                                          "--seconds-per-frame", "0.5", "--stats", stats.string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json s = readJson(stats);
+  EXPECT_EQ(s["headset"], "auto");
+  EXPECT_EQ(s["mode"], "visitor") << r.err;
+  EXPECT_EQ(s["sessions"], 2) << r.err;
+  EXPECT_EQ(s["idle_timeouts"], 1) << r.err;
+  EXPECT_EQ(s["headset_put_on"], 2) << r.err;
+  EXPECT_EQ(s["headset_worn"], true);
+  // In this order: found, put on, the session, taken off, the idle timeout (6 s + 1 s fade after
+  // it came off), put on, the next session.
+  const std::string& e = r.err;
+  const std::size_t found = at(e, "headset: found: VVRT test runtime"), on = at(e, "headset: put on", found),
+                    started = at(e, "visitor: session 1 started", on), off = at(e, "headset: taken off", started),
+                    ended = at(e, "attract: session ended (idle)", off), again = at(e, "headset: put on", ended),
+                    next = at(e, "visitor: session 2 started", again);
+  EXPECT_LT(found, on) << e;
+  EXPECT_LT(on, started) << e;
+  EXPECT_LT(started, off) << e;
+  EXPECT_LT(off, ended) << e;
+  EXPECT_LT(ended, again) << e;
+  EXPECT_LT(again, next) << e;
+  EXPECT_NE(next, std::string::npos - 1) << e;
+}
+
+TEST_F(HeadsetStation, TheScreenShowsTheWearersViewWithTheQueuesCaptions) {
+  useScript({{"view", {{"size", {64, 48}}}}});
+  const fs::path config = makeStation();
+  const fs::path worn = outputDir() / "station_worn.png", plain = outputDir() / "station_plain.png";
+  test::CliResult r =
+      test::runCli({"exhibit", config.string(), "--window", "480x270", "--frames", "6", "--screenshot", worn.string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  ASSERT_NE(r.err.find("headset: put on"), std::string::npos) << r.err;
+  // The same frames without a headset (the plain config): the exhibit's own view.
+  r = test::runCli({"exhibit", makeExhibit().string(), "--window", "480x270", "--frames", "6", "--start", "visitor",
+                    "--screenshot", plain.string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  int w = 0, h = 0;
+  const std::vector<std::uint8_t> a = readPngRgb8(worn.string(), w, h);
+  ASSERT_EQ(w, 480);
+  // The 4:3 eye letterboxed in 16:9: black bars left and right at mid-height (the exhibit's own
+  // view has its buttons there), and the captions' white text.
+  const auto pixel = [&](const std::vector<std::uint8_t>& rgb, int x, int y) {
+    const std::size_t i = (std::size_t(y) * std::size_t(w) + std::size_t(x)) * 3;
+    return glm::ivec3(rgb[i], rgb[i + 1], rgb[i + 2]);
+  };
+  for (int y = 90; y < 180; y += 10) {
+    EXPECT_EQ(pixel(a, 5, y), glm::ivec3(0)) << y;
+    EXPECT_EQ(pixel(a, 474, y), glm::ivec3(0)) << y;
+  }
+  std::size_t white = 0;
+  for (std::size_t i = 0; i + 2 < a.size(); i += 3) white += a[i] > 230 && a[i + 1] > 230 && a[i + 2] > 230;
+  EXPECT_GT(white, 200u) << worn;
+  const std::vector<std::uint8_t> b = readPngRgb8(plain.string(), w, h);
+  EXPECT_NE(pixel(b, 5, 135), glm::ivec3(0)) << "the plain exhibit's left column is not black";
+}
+
+// Samples GL names and open files each time the headset is found again, and says whether the
+// screen stayed in attract mode throughout.
+class StationProbe final : public engine::DesktopExtension {
+ public:
+  StationProbe(xr::XrExtension& xr, ui::ExhibitExtension& exhibit, std::uint64_t cycles)
+      : xr_(xr), exhibit_(exhibit), cycles_(cycles) {}
+  void beginFrame(engine::DesktopContext& ctx) override {
+    attractThroughout = attractThroughout && exhibit_.mode() == ui::ExhibitMode::Attract;
+    const std::uint64_t started = xr_.status().sessionsStarted;
+    if (started != lastStarted_) {
+      lastStarted_ = started;
+      int names = 0;
+      glNamesByKind(names);
+      glNames.push_back(names);
+      files.push_back(openFiles());
+    }
+    if (started > cycles_ || ctx.frame > 4000) ctx.quit = true;
+  }
+  std::vector<int> glNames, files;
+  bool attractThroughout = true;
+
+ private:
+  xr::XrExtension& xr_;
+  ui::ExhibitExtension& exhibit_;
+  std::uint64_t cycles_, lastStarted_ = 0;
+};
+
+TEST_F(HeadsetStation, AHeadsetUnpluggedAndPluggedBackTwentyTimesIsPickedUpEachTimeWithNothingLeft) {
+  // Each instance: the session runs 6 frames, then the instance is lost (the headset's cable
+  // pulled: XR_ERROR_INSTANCE_LOST); the next instance finds no headset twice (still unplugged),
+  // then it is there again. Nobody wears it (the runtime holds focus): the screen stays in attract
+  // mode all along.
+  useScript({{"view", {{"size", {64, 48}}}},
+             {"headset_available_after_attempts", 2},
+             {"events", {{{"frame", 0}, {"state", "visible"}}, {{"frame", 6}, {"instance_loss", true}}}}});
+  const ui::ExhibitConfig cfg = ui::loadExhibitConfig(makeStation().string());
+  ui::ManualExhibitClock clock;
+  ui::ExhibitOptions eo;
+  eo.config = &cfg;
+  const ui::ExhibitDataset& d = cfg.datasets[1];  // the sphere (the others do not load)
+  ui::ExhibitShownDataset shown;
+  shown.config = &d;
+  shown.scene = loadScene(d.scene);
+  shown.volume = std::make_shared<const Volume>(loadSceneVolume(shown.scene.volume));
+  shown.camera = shown.scene.camera;
+  eo.datasets.push_back(shown);
+  eo.strings = ui::ExhibitStrings::load(cfg.stringsDir, cfg.languages);
+  eo.clock = &clock;
+  eo.steppedClock = &clock;
+  eo.kiosk = false;
+  std::vector<std::string> log;
+  ExhibitStation station(cfg, [&](const std::string& line) { log.push_back(line); }, {0.005, 0.02});
+  ASSERT_NE(station.extension(), nullptr);
+  station.wire(eo);
+  ui::ExhibitExtension exhibit(std::move(eo));
+  const std::uint64_t cycles = 21;  // the first start and twenty replugs
+  StationProbe probe(*station.extension(), exhibit, cycles);
+  engine::DesktopOptions options;
+  options.windowSize = {160, 90};
+  const engine::DesktopResult r =
+      engine::runDesktop(shown.scene, shown.volume, options, {&probe, &exhibit, station.extension()});
+  ASSERT_TRUE(r.opened) << r.error;
+  const xr::XrStatus& st = station.extension()->status();
+  EXPECT_GE(st.sessionsStarted, cycles) << "picked up again each time";
+  EXPECT_GE(st.retries, 2 * (cycles - 1)) << "each replug found no headset twice first";
+  EXPECT_TRUE(probe.attractThroughout);
+  EXPECT_EQ(exhibit.counters().sessions, 0);
+  ASSERT_GE(probe.glNames.size(), std::size_t(cycles));
+  // Nothing left behind by a cycle: the names and files at the last start no more than at the
+  // second (the first made what every later one reuses).
+  EXPECT_LE(probe.glNames.back(), probe.glNames[1]);
+  EXPECT_LE(probe.files.back(), probe.files[1]);
+  std::printf("unplug/replug: %llu starts in %d frames, %llu retries; GL names %d then %d, open files %d then %d\n",
+              static_cast<unsigned long long>(st.sessionsStarted), r.framesRendered,
+              static_cast<unsigned long long>(st.retries), probe.glNames[1], probe.glNames.back(), probe.files[1],
+              probe.files.back());
+  // Logged, each time, and never more than a line per change.
+  const auto count = [&](const std::string& what) {
+    return std::count_if(log.begin(), log.end(),
+                         [&](const std::string& l) { return l.find(what) != std::string::npos; });
+  };
+  EXPECT_GE(count("headset: found"), std::ptrdiff_t(cycles));
+  EXPECT_GE(count("the headset session was lost (XR_TYPE_EVENT_DATA_INSTANCE_LOSS_PENDING"),
+            std::ptrdiff_t(cycles - 1));
+  EXPECT_LE(log.size(), std::size_t(4 * cycles));
 }
 
 // ---- The crash and its restart ------------------------------------------------------------------

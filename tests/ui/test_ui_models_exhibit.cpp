@@ -122,6 +122,17 @@ TEST(ExhibitConfig, EveryMistakeNamesTheFileAndTheField) {
   EXPECT_NE(errorOf(twice.dump()).find("'datasets[1].id' \"a\" is used by another dataset"), std::string::npos);
 }
 
+TEST(ExhibitConfig, TheHeadsetStationIsOffUnlessTheConfigNamesIt) {
+  EXPECT_EQ(exhibitConfigFromJson(config(), "x.json", "/base").headset, ExhibitHeadset::Off);
+  EXPECT_EQ(exhibitConfigFromJson(config({{"headset", "auto"}}), "x.json", "/base").headset, ExhibitHeadset::Auto);
+  EXPECT_EQ(exhibitConfigFromJson(config({{"headset", "required"}}), "x.json", "/base").headset,
+            ExhibitHeadset::Required);
+  EXPECT_EQ(errorOf(config({{"headset", "yes"}})),
+            "x.json: field 'headset' must be \"auto\", \"required\" or \"off\", got \"yes\"");
+  EXPECT_NE(errorOf(config({{"headset", true}})).find("'headset'"), std::string::npos);
+  EXPECT_EQ(loadExhibitConfig(kExhibitDir + "/exhibit.json").headset, ExhibitHeadset::Auto);
+}
+
 TEST(ExhibitCuts, EachCutIsAPlaneThroughTheTargetFixedToTheStartingView) {
   Camera view;
   view.eye = {0, -3, 0};
@@ -255,6 +266,84 @@ TEST(ExhibitSession, InputStartsAVisitorSessionAndTheIdleTimeoutFadesBackAndRese
   EXPECT_NEAR(s.fade(), 0.5, 1e-9);
   EXPECT_DOUBLE_EQ(s.attractSeconds(), 1.0);
   EXPECT_EQ(s.sessions(), 1);
+}
+
+TEST(ExhibitSession, PuttingTheHeadsetOnStartsASessionTakingItOffLetsTheIdleTimeoutEndIt) {
+  ManualExhibitClock clock;
+  ExhibitSession s(timeouts(60, 2, 0, 10), "1234", clock);
+  clock.advance(30);
+  s.headsetWorn(false);
+  s.update();
+  EXPECT_EQ(s.mode(), ExhibitMode::Attract);
+  s.headsetWorn(true);  // put on
+  EXPECT_EQ(s.mode(), ExhibitMode::Visitor);
+  EXPECT_EQ(kinds(s), std::vector<Kind>{Kind::SessionStarted});
+  // Worn for ten minutes without a touch: no countdown, no timeout.
+  for (int i = 0; i < 600; ++i) {
+    clock.advance(1);
+    s.headsetWorn(true);
+    s.update();
+    EXPECT_FALSE(s.countdown().has_value());
+  }
+  EXPECT_EQ(s.mode(), ExhibitMode::Visitor);
+  // Taken off: the idle timeout runs from then (60 s, the fade 2 s) and resets everything.
+  for (int i = 0; i < 55; ++i) {
+    clock.advance(1);
+    s.headsetWorn(false);
+    s.update();
+  }
+  ASSERT_TRUE(s.countdown().has_value());
+  EXPECT_EQ(s.countdown()->secondsLeft, 5);
+  for (int i = 0; i < 7; ++i) {
+    clock.advance(1);
+    s.headsetWorn(false);
+    s.update();
+  }
+  EXPECT_EQ(s.mode(), ExhibitMode::Attract);
+  const std::vector<ExhibitEvent> ended = s.takeEvents();
+  ASSERT_EQ(ended.size(), 1u);
+  EXPECT_EQ(ended[0].reason, "idle");
+  EXPECT_NEAR(ended[0].sessionSeconds, 600 + 62, 1e-9);
+  // Put on again within the idle time keeps the session; after it, starts a new one.
+  s.headsetWorn(true);
+  EXPECT_EQ(s.mode(), ExhibitMode::Visitor);
+  EXPECT_EQ(s.sessions(), 2);
+  clock.advance(20);
+  s.headsetWorn(false);
+  s.update();
+  clock.advance(20);
+  s.headsetWorn(true);
+  s.update();
+  EXPECT_EQ(s.sessions(), 2);
+  EXPECT_EQ(s.mode(), ExhibitMode::Visitor);
+}
+
+TEST(ExhibitSession, ASessionLimitUnderTheHeadsetIsNotStartedAgainUntilItIsTakenOffAndOn) {
+  ManualExhibitClock clock;
+  ExhibitSession s(timeouts(60, 1, 120, 10), "1234", clock);
+  s.headsetWorn(true);
+  ASSERT_EQ(s.mode(), ExhibitMode::Visitor);
+  for (int i = 0; i < 122; ++i) {
+    clock.advance(1);
+    s.headsetWorn(true);
+    s.update();
+  }
+  EXPECT_EQ(s.mode(), ExhibitMode::Attract);
+  EXPECT_EQ(kinds(s), (std::vector<Kind>{Kind::SessionStarted, Kind::SessionEnded}));
+  // Still worn a minute later: no new session (the same wearer does not hold the station).
+  for (int i = 0; i < 60; ++i) {
+    clock.advance(1);
+    s.headsetWorn(true);
+    s.update();
+  }
+  EXPECT_EQ(s.mode(), ExhibitMode::Attract);
+  EXPECT_EQ(s.sessions(), 1);
+  // Off and on again (the next visitor): a new session.
+  s.headsetWorn(false);
+  clock.advance(5);
+  s.headsetWorn(true);
+  EXPECT_EQ(s.mode(), ExhibitMode::Visitor);
+  EXPECT_EQ(s.sessions(), 2);
 }
 
 TEST(ExhibitSession, InputDuringTheIdleFadeKeepsTheSession) {
