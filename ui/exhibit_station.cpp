@@ -70,11 +70,12 @@ void ExhibitExtension::drawStation(glm::vec2 display) {
 }
 
 void ExhibitExtension::drawStationInvite(glm::vec2 display) {
+  // Between the shot's caption (0.80) and "Touch the screen" (0.92).
   if (!options_.headset) return;
   const ExhibitStrings& s = options_.strings;
-  if (headset_.running) stationBand(medium_, s.text("station.put_on"), {display.x * 0.5f, display.y * 0.975f});
+  if (headset_.running) stationBand(medium_, s.text("station.put_on"), {display.x * 0.5f, display.y * 0.865f});
   else if (options_.config->headset == ExhibitHeadset::Required)
-    stationBand(medium_, s.text("station.resting"), {display.x * 0.5f, display.y * 0.975f});
+    stationBand(medium_, s.text("station.resting"), {display.x * 0.5f, display.y * 0.865f});
 }
 
 }  // namespace vvrt::ui

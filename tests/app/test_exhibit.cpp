@@ -521,6 +521,21 @@ TEST_F(HeadsetStation, TheScreenShowsTheWearersViewWithTheQueuesCaptions) {
   EXPECT_NE(pixel(b, 5, 135), glm::ivec3(0)) << "the plain exhibit's left column is not black";
 }
 
+TEST_F(HeadsetStation, ARequiredHeadsetThatIsNotThereFailsTheCheck) {
+  useScript(nlohmann::json::object());
+  nlohmann::json config = readJson(makeStation());
+  config["headset"] = "required";
+  const fs::path path = outputDir() / "exhibit" / "required.json";
+  write(path, config.dump(1));
+  test::CliResult r = test::runCli({"exhibit", path.string(), "--check"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("headset (required): found: VVRT test runtime"), std::string::npos) << r.out;
+  const test::ScopedEnv none("XR_RUNTIME_JSON", (outputDir() / "no_runtime.json").string());
+  r = test::runCli({"exhibit", path.string(), "--check"});
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("headset (required): not found: no OpenXR runtime"), std::string::npos) << r.out;
+}
+
 // Samples GL names and open files each time the headset is found again, and says whether the
 // screen stayed in attract mode throughout.
 class StationProbe final : public engine::DesktopExtension {

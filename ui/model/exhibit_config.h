@@ -67,8 +67,8 @@ struct ExhibitTimeouts {
 
 // The headset station (docs/exhibit.md): off (a screen only), auto (the headset when there is one:
 // without a runtime or headset the station is a screen exhibit, and keeps looking), required (the
-// same, but a missing headset is the technician's fault: `--check` fails, the log says so each
-// time, and attract mode tells visitors the headset is resting).
+// same, but a missing headset is the technician's fault: `--check` fails without it, and attract
+// mode tells visitors the headset is resting while it is not there).
 enum class ExhibitHeadset { Off, Auto, Required };
 const char* toString(ExhibitHeadset h);
 
