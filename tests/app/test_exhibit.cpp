@@ -521,6 +521,61 @@ TEST_F(HeadsetStation, TheScreenShowsTheWearersViewWithTheQueuesCaptions) {
   EXPECT_NE(pixel(b, 5, 135), glm::ivec3(0)) << "the plain exhibit's left column is not black";
 }
 
+// The scene's model each frame (the probe runs first: what the last frame left).
+class ModelProbe final : public engine::DesktopExtension {
+ public:
+  void beginFrame(engine::DesktopContext& ctx) override {
+    scales.push_back(ctx.scene.session.scene().model.scale);
+    if (ctx.frame >= 110) ctx.quit = true;
+  }
+  std::vector<float> scales;
+};
+
+TEST_F(HeadsetStation, EachWearerGetsTheRoomFittedAfreshAndTheScreenKeepsTheExhibitsSizes) {
+  // Worn from frame 2, taken off at 10 (STOPPING), on again after 80 polls.
+  useScript({{"view", {{"size", {48, 36}}}},
+             {"events", {{{"frame", 10}, {"state", "stopping"}, {"ready_after_polls", 80}}}}});
+  const ui::ExhibitConfig cfg = ui::loadExhibitConfig(makeStation().string());
+  ui::ManualExhibitClock clock;
+  ui::ExhibitOptions eo;
+  eo.config = &cfg;
+  ui::ExhibitShownDataset shown;
+  shown.config = &cfg.datasets[1];  // the sphere
+  shown.scene = loadScene(shown.config->scene);
+  shown.volume = std::make_shared<const Volume>(loadSceneVolume(shown.scene.volume));
+  shown.camera = shown.scene.camera;
+  eo.datasets.push_back(shown);
+  eo.strings = ui::ExhibitStrings::load(cfg.stringsDir, cfg.languages);
+  eo.clock = &clock;
+  eo.steppedClock = &clock;
+  eo.stepSeconds = 0.5;
+  eo.kiosk = false;
+  ExhibitStation station(cfg, {}, {0.01, 0.02});
+  station.wire(eo);
+  ui::ExhibitExtension exhibit(std::move(eo));
+  ModelProbe probe;
+  engine::DesktopOptions options;
+  options.windowSize = {160, 90};
+  const engine::DesktopResult r =
+      engine::runDesktop(shown.scene, shown.volume, options, {&probe, &exhibit, station.extension()});
+  ASSERT_TRUE(r.opened) << r.error;
+  const xr::XrStatus& st = station.extension()->status();
+  EXPECT_EQ(st.putOn, 2u);
+  EXPECT_EQ(st.stationFits, 2u) << "fitted for each wearer";
+  EXPECT_EQ(exhibit.counters().sessions, 2);
+  EXPECT_EQ(exhibit.counters().idleTimeouts, 1);
+  const std::vector<float>& k = probe.scales;
+  ASSERT_GT(k.size(), 100u);
+  const float own = shown.scene.model.scale;
+  // Worn: the object stood 0.4 m tall (its box is 1 unit tall: a scale of 0.4).
+  EXPECT_NEAR(k[8], 0.4f * own, 1e-3f) << "fitted while worn";
+  // After the idle timeout (about 7 s after it came off at 5.5 s): the exhibit's reset, its own
+  // size on the screen, and nobody wears it until the next puts it on.
+  EXPECT_FLOAT_EQ(k[40], own);
+  EXPECT_FLOAT_EQ(k[60], own);
+  EXPECT_NEAR(k.back(), 0.4f * own, 1e-3f) << "fitted afresh for the next wearer";
+}
+
 TEST_F(HeadsetStation, ARequiredHeadsetThatIsNotThereFailsTheCheck) {
   useScript(nlohmann::json::object());
   nlohmann::json config = readJson(makeStation());
