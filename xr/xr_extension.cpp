@@ -332,9 +332,12 @@ void XrExtension::beginFrame(engine::DesktopContext& ctx) {
   if (status_.running && headMoved_) ctx.moved = true;
   // 4. The controllers' models with the scene (rebuilt each frame; before the UI's extension
   //    adds its own, so it may append to extraGeometry after us).
-  if (contributedGeometry_ || status_.running) ctx.scene.extraGeometry.clear();
+  //    At a station only while the headset is worn: the scene is also the screen's exhibit, whose
+  //    attract mode and touch interface have no floor, plinth or controllers in them.
+  const bool room = status_.running && (!options_.station.enabled || status_.worn);
+  if (contributedGeometry_ || room) ctx.scene.extraGeometry.clear();
   contributedGeometry_ = false;
-  if (status_.running) {
+  if (room) {
     appendControllers(controllers_, interaction_, ctx.scene.extraGeometry);
     const engine::TeachingSession& s = ctx.scene.session;
     status_.floorHeight = floorY_;
@@ -344,7 +347,7 @@ void XrExtension::beginFrame(engine::DesktopContext& ctx) {
                     interaction_.tools(), s.scene().render.clipBox, ctx.scene.extraGeometry);
     contributedGeometry_ = true;
   }
-  showRoom(ctx, status_.running);
+  showRoom(ctx, room);
   keepScene(ctx);
 }
 

@@ -526,9 +526,11 @@ class ModelProbe final : public engine::DesktopExtension {
  public:
   void beginFrame(engine::DesktopContext& ctx) override {
     scales.push_back(ctx.scene.session.scene().model.scale);
+    grids.push_back(ctx.scene.extraGeometry.grids.size());  // the room's floor
     if (ctx.frame >= 110) ctx.quit = true;
   }
   std::vector<float> scales;
+  std::vector<std::size_t> grids;
 };
 
 TEST_F(HeadsetStation, EachWearerGetsTheRoomFittedAfreshAndTheScreenKeepsTheExhibitsSizes) {
@@ -573,6 +575,11 @@ TEST_F(HeadsetStation, EachWearerGetsTheRoomFittedAfreshAndTheScreenKeepsTheExhi
   // size on the screen, and nobody wears it until the next puts it on.
   EXPECT_FLOAT_EQ(k[40], own);
   EXPECT_FLOAT_EQ(k[60], own);
+  // The room (its floor, the plinth, the controllers) is in the scene only while worn: the
+  // screen's exhibit has none of it.
+  EXPECT_GT(probe.grids[8], 0u);
+  EXPECT_EQ(probe.grids[40], 0u);
+  EXPECT_GT(probe.grids.back(), 0u);
   EXPECT_NEAR(k.back(), 0.4f * own, 1e-3f) << "fitted afresh for the next wearer";
 }
 
