@@ -1,5 +1,5 @@
 // ctest-labels: exhibit gl window xr
-// ctest-slow: ExhibitWindow.SoakHoursOfVisitorsHoldMemoryGlObjectsFilesAndFrameTime
+// ctest-slow: ExhibitWindow.SoakHoursOfVisitorsHoldMemoryGlObjectsFilesAndFrameTime HeadsetStation.AHeadsetUnpluggedAndPluggedBackTwentyTimesIsPickedUpEachTimeWithNothingLeft
 // `vvrt exhibit` run in-process under a private Xvfb as the technician runs it, with the clock
 // driven by the frames (--seconds-per-frame): a broken or missing dataset in the config is logged
 // and the others are shown, a config with none left is an error, a broken config names its field,
