@@ -133,10 +133,11 @@ double percentile(std::vector<double> v, double p) {
 
 void writeStats(const std::string& path, const engine::DesktopResult& r, const ui::ExhibitExtension& exhibit,
                 const ui::ExhibitConfig& config, std::size_t shown, const std::vector<std::string>& skipped) {
-  std::vector<double> wall;
+  std::vector<double> wall, cpu;
   nlohmann::json frames = nlohmann::json::array();
   for (const engine::FrameRecord& f : r.frames) {
     wall.push_back(f.wallMs);
+    if (f.cpuMs >= 0) cpu.push_back(f.cpuMs);
     nlohmann::json gpu = nullptr;
     if (f.gpuTotalMs >= 0) {
       gpu = nlohmann::json::object();
@@ -147,6 +148,7 @@ void writeStats(const std::string& path, const engine::DesktopResult& r, const u
     frames.push_back({{"frame", f.frame},
                       {"wall_ms", f.wallMs},
                       {"work_ms", f.workMs},
+                      {"cpu_ms", f.cpuMs >= 0 ? nlohmann::json(f.cpuMs) : nlohmann::json(nullptr)},
                       {"gpu_ms", std::move(gpu)},
                       {"quality", f.phase},
                       {"render_scale", std::max(0.125f, f.level.renderScale)},
@@ -159,6 +161,7 @@ void writeStats(const std::string& path, const engine::DesktopResult& r, const u
                      {"p90_wall_ms", percentile(wall, 0.9)},
                      {"p99_wall_ms", percentile(wall, 0.99)},
                      {"min_wall_ms", wall.empty() ? 0.0 : *std::min_element(wall.begin(), wall.end())},
+                     {"median_cpu_ms", percentile(cpu, 0.5)},
                      {"datasets_shown", shown},
                      {"datasets_left_out", skipped},
                      {"mode", ui::toString(exhibit.mode())},

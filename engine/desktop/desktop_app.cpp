@@ -5,6 +5,8 @@
 
 #include <glad/gl.h>
 
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -187,6 +189,14 @@ void drawFrame(DesktopContext& ctx, ExtensionList& extensions, FrameRenderer& re
   extensions.drawOverlay(ctx, windowTarget);
 }
 
+// The process's CPU time so far (all threads), ms; -1 where getrusage fails.
+double processCpuMs() {
+  rusage u{};
+  if (getrusage(RUSAGE_SELF, &u) != 0) return -1.0;
+  const auto ms = [](const timeval& t) { return double(t.tv_sec) * 1000.0 + double(t.tv_usec) / 1000.0; };
+  return ms(u.ru_utime) + ms(u.ru_stime);
+}
+
 double msBetween(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
 }
@@ -223,6 +233,7 @@ bool runFrames(gl::GlfwContext& window, WindowInput& input, DesktopContext& ctx,
   double lastGpuTotalMs = 0;
   const auto loopStart = std::chrono::steady_clock::now();
   auto last = loopStart;
+  double lastCpu = -1.0;  // processCpuMs() at the last frame's start (with recordFrames)
   // The GPU's times arrive frames later: into the frames' records, and the newest total to the
   // controller (with the wall time of the work: whichever is longer is the frame's cost).
   auto collectGpu = [&] {
@@ -237,7 +248,12 @@ bool runFrames(gl::GlfwContext& window, WindowInput& input, DesktopContext& ctx,
   // Frames count on over the windows a context reset made.
   for (int frame = result.framesRendered; options.frames == 0 || frame < options.frames; ++frame) {
     const auto frameStart = std::chrono::steady_clock::now();
-    if (options.recordFrames && !result.frames.empty()) result.frames.back().wallMs = msBetween(last, frameStart);
+    const double cpuStart = options.recordFrames ? processCpuMs() : -1.0;
+    if (options.recordFrames && !result.frames.empty()) {
+      result.frames.back().wallMs = msBetween(last, frameStart);
+      if (cpuStart >= 0 && lastCpu >= 0) result.frames.back().cpuMs = cpuStart - lastCpu;
+    }
+    lastCpu = cpuStart;
     window.pollEvents();
     input.beginFrame();
     ctx.inputEvents = &input.events();
@@ -295,6 +311,7 @@ bool runFrames(gl::GlfwContext& window, WindowInput& input, DesktopContext& ctx,
       r.frame = frame;
       r.workMs = workMs;
       r.wallMs = msBetween(frameStart, std::chrono::steady_clock::now());
+      if (const double c = processCpuMs(); c >= 0 && cpuStart >= 0) r.cpuMs = c - cpuStart;
       r.gpuMs.fill(-1.0);
       r.level = ctx.qualityLevel;
       r.budgetMs = quality.options().budgetMs;

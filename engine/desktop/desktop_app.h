@@ -43,6 +43,10 @@ struct FrameRecord {
   int frame = 0;
   double wallMs = 0;  // start of this frame to the start of the next (what the user waits)
   double workMs = 0;  // after the headset's wait for its frame, to after the swap
+  // The process's CPU time (user + system, every thread: llvmpipe's too) over the same span as
+  // wallMs: on a shared machine it says what the frame costs where the wall time says how long
+  // it waited for a core. -1 where getrusage failed.
+  double cpuMs = -1;
   std::array<double, int(FramePass::Count)> gpuMs{};
   double gpuTotalMs = -1;
   QualityLevel level;
