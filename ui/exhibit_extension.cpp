@@ -67,7 +67,30 @@ ExhibitExtension::ExhibitExtension(ExhibitOptions options) : options_(std::move(
   for (const ExhibitShownDataset& d : options_.datasets) shown.push_back(d.config);
   tour_ = std::make_unique<ExhibitTour>(std::move(shown));
   options_.strings.setLanguage(options_.config->language);
+  buildStory();
   makeThumbnails();
+}
+
+void ExhibitExtension::buildStory() {
+  // Steps on a dataset that did not load are left out (logged); the rest keep their order.
+  std::size_t previous = kStoryStart;
+  const std::vector<StoryStep>& steps = options_.config->story;
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    const StoryBasis* basis = findStoryBasis(steps[i].basis);
+    std::size_t dataset = previous;
+    if (!steps[i].dataset.empty()) {
+      dataset = options_.datasets.size();
+      for (std::size_t d = 0; d < options_.datasets.size(); ++d)
+        if (options_.datasets[d].config->id == steps[i].dataset) dataset = d;
+    }
+    if (!basis || dataset == options_.datasets.size()) {
+      say("story: step " + std::to_string(i + 1) + " is left out (its dataset '" + steps[i].dataset +
+          "' is not shown)");
+      continue;
+    }
+    previous = dataset;
+    story_.push_back({&steps[i], basis, dataset});
+  }
 }
 
 ExhibitExtension::~ExhibitExtension() = default;
@@ -110,6 +133,16 @@ void ExhibitExtension::makeThumbnails() {
     t.methodTextures.resize(t.methods.size());
     thumbnails_.push_back(std::move(t));
   }
+  if (!story_.empty()) {
+    // The story's button: its first step's dataset cut open, with that step's look.
+    const ShownStoryStep& first = story_.front();
+    const ExhibitShownDataset& d = options_.datasets[first.dataset == kStoryStart ? 0 : first.dataset];
+    Scene scene = d.scene;
+    StoryView view;
+    applyStoryLook(first.basis->look, scene, view);
+    const Tracer tracer(*d.volume, scene.transferFunction, withCut(scene.render, "front", d.camera), scene.model);
+    storyPicture_ = toRgb8(tracer.render(d.camera, kThumbnail, kThumbnail));
+  }
 }
 
 void ExhibitExtension::attach(engine::DesktopContext& ctx) {
@@ -147,6 +180,8 @@ void ExhibitExtension::attach(engine::DesktopContext& ctx) {
     if (!big_ || !medium_) big_ = medium_ = io.Fonts->Fonts[0];
     io.IniFilename = nullptr;  // no imgui.ini: every start looks the same
   }
+  if (!storyPicture_.empty())
+    storyTexture_.uploadRgb8({kThumbnail, kThumbnail}, storyPicture_, gl::TextureFilter::Linear);
   for (Thumbnails& t : thumbnails_) {
     t.datasetTexture.uploadRgb8({kThumbnail, kThumbnail}, t.dataset, gl::TextureFilter::Linear);
     for (std::size_t m = 0; m < t.methods.size(); ++m)
@@ -157,6 +192,7 @@ void ExhibitExtension::attach(engine::DesktopContext& ctx) {
 }
 
 void ExhibitExtension::detach(engine::DesktopContext&) {
+  storyTexture_ = {};
   for (Thumbnails& t : thumbnails_) {
     t.datasetTexture = {};
     for (gl::Texture2D& m : t.methodTextures) m = {};
@@ -197,12 +233,52 @@ void ExhibitExtension::applyLook(engine::DesktopContext& ctx, std::optional<Comp
     }
   }
   s.setTransferFunction(transfer);
+  s.setVirtualScreen(d.scene.virtualScreen);  // a story step may have moved it
+  ctx.scene.sceneOptions.selectedPixel.reset();
   if (rays != rays_) ctx.scene.animation.reset();
   rays_ = rays;
   engine::RayAnimationSettings a = ctx.scene.animation.settings();
   a.enabled = true;
   a.loop = true;
+  a.mode = engine::RayAnimationMode::AllAtOnce;
   ctx.scene.animation.setSettings(a);
+}
+
+void ExhibitExtension::applyStoryLookNow(engine::DesktopContext& ctx, const StoryLook& look, const std::string& cut) {
+  // The look over the dataset's own scene (exhibit_story.h), the way the tutorial's step does it.
+  const ExhibitShownDataset& d = options_.datasets[current_];
+  engine::TeachingSession& s = ctx.scene.session;
+  Scene scene = d.scene;
+  StoryView view;
+  applyStoryLook(look, scene, view);
+  cut_ = cut;
+  s.setRenderSettings(withCut(scene.render, cut_, d.camera));
+  s.setTransferFunction(scene.transferFunction);
+  s.setVirtualScreen(scene.virtualScreen);
+  ctx.scene.sceneOptions.selectedPixel = view.selectedPixel;
+  engine::RayAnimationSettings a = ctx.scene.animation.settings();
+  const engine::RayAnimationMode mode =
+      view.sequential ? engine::RayAnimationMode::Sequential : engine::RayAnimationMode::AllAtOnce;
+  if (view.rays != rays_ || a.mode != mode) ctx.scene.animation.reset();
+  rays_ = view.rays;
+  a.enabled = true;
+  a.loop = true;
+  a.mode = mode;
+  ctx.scene.animation.setSettings(a);
+}
+
+void ExhibitExtension::showStoryStep(engine::DesktopContext& ctx, std::size_t index) {
+  if (index >= story_.size()) return;
+  storyStep_ = index;
+  const ShownStoryStep& st = story_[index];
+  const std::size_t dataset = st.dataset == kStoryStart ? storyStartDataset_ : st.dataset;
+  if (dataset != current_) {
+    cut_.clear();
+    showDataset(ctx, dataset);
+  }
+  applyStoryLookNow(ctx, st.basis->look, st.step->cut);
+  ctx.orbit.setCamera(
+      touredCamera(options_.datasets[current_].camera, st.step->orbitDegrees, st.step->elevationDegrees));
 }
 
 void ExhibitExtension::resetAll(engine::DesktopContext& ctx) {
@@ -227,7 +303,12 @@ void ExhibitExtension::runTour(engine::DesktopContext& ctx) {
     tourStep_ = ~0ul;
   }
   if (p.step != tourStep_) {
-    applyLook(ctx, step.compositing, step.transferFunction, step.cut, step.rays);
+    if (step.storyStep >= 0 && std::size_t(step.storyStep) < options_.config->story.size()) {
+      const StoryStep& st = options_.config->story[std::size_t(step.storyStep)];
+      if (const StoryBasis* b = findStoryBasis(st.basis)) applyStoryLookNow(ctx, b->look, st.cut);
+    } else {
+      applyLook(ctx, step.compositing, step.transferFunction, step.cut, step.rays);
+    }
     tourStep_ = p.step;
   }
   ctx.orbit.setCamera(touredCamera(options_.datasets[current_].camera, p.turnDegrees, p.riseDegrees));
@@ -373,7 +454,6 @@ const std::vector<std::string>& ExhibitExtension::visitorCuts() {
 void ExhibitExtension::act(engine::DesktopContext& ctx, const VisitorAction& a) {
   // What each of the visitor's buttons does (the buttons and a test's synthetic visitor alike).
   const Compositing now = ctx.scene.session.scene().render.compositing;
-  const std::vector<StoryStep>& story = options_.datasets[current_].config->story;
   switch (a.kind) {
     case VisitorAction::Kind::Dataset:
       if (a.index >= options_.datasets.size()) return;
@@ -390,23 +470,27 @@ void ExhibitExtension::act(engine::DesktopContext& ctx, const VisitorAction& a) 
       break;
     case VisitorAction::Kind::Rays: applyLook(ctx, now, "", cut_, !rays_); break;
     case VisitorAction::Kind::Story:
-      if (story.empty()) return;
+      if (story_.empty()) return;
       storyOpen_ = !storyOpen_;
-      storyStep_ = 0;
+      if (storyOpen_) {
+        storyStartDataset_ = current_;
+        showStoryStep(ctx, 0);
+      } else {
+        storyStep_ = 0;
+      }
       break;
     case VisitorAction::Kind::StoryBack:
-      if (storyOpen_ && storyStep_ > 0) --storyStep_;
+      if (storyOpen_ && storyStep_ > 0) showStoryStep(ctx, storyStep_ - 1);
       break;
-    case VisitorAction::Kind::StoryNext: {
-      if (!storyOpen_ || story.empty()) return;
-      if (storyStep_ + 1 >= story.size()) {
-        storyOpen_ = false;
+    case VisitorAction::Kind::StoryNext:
+      if (!storyOpen_ || story_.empty()) return;
+      if (storyStep_ + 1 >= story_.size()) {
+        storyOpen_ = false;  // Done: the last step stays on the screen to play with
+        storyStep_ = 0;
         break;
       }
-      const StoryStep& st = story[++storyStep_];
-      applyLook(ctx, st.compositing ? st.compositing : now, "", st.cut, st.rays);
+      showStoryStep(ctx, storyStep_ + 1);
       break;
-    }
     case VisitorAction::Kind::Language: {
       const std::vector<std::string>& langs = options_.strings.languages();
       if (langs.size() < 2) return;
@@ -430,8 +514,11 @@ void ExhibitExtension::drawAttract(glm::vec2 display) {
   // A caption fades in and out with its shot.
   const double fadeIn = std::min(1.0, p.stepSeconds / 0.8),
                fadeOut = std::min(1.0, (step.seconds - p.stepSeconds) / 0.8);
-  if (!step.caption.empty())
-    bandText(medium_, s.text(step.caption), {display.x * 0.5f, display.y * 0.80f}, float(std::min(fadeIn, fadeOut)));
+  std::string caption = step.caption;
+  if (caption.empty() && step.storyStep >= 0 && std::size_t(step.storyStep) < options_.config->story.size())
+    caption = storyCaption(options_.config->story[std::size_t(step.storyStep)]);
+  if (!caption.empty())
+    bandText(medium_, s.text(caption), {display.x * 0.5f, display.y * 0.80f}, float(std::min(fadeIn, fadeOut)));
   const float pulse = 0.65f + 0.35f * float(std::sin(session_->attractSeconds() * 2.5));
   bandText(big_, s.text("ui.touch_to_start"), {display.x * 0.5f, display.y * 0.92f}, pulse);
 }
@@ -508,8 +595,19 @@ void ExhibitExtension::drawVisitor(engine::DesktopContext& ctx, glm::vec2 displa
   if (rays_) ImGui::PushStyleColor(ImGuiCol_Button, ImVec4(0.75f, 0.55f, 0.15f, 1.0f));
   if (ImGui::Button((s.text("ui.rays") + "##rays").c_str(), wide)) act(ctx, {VisitorAction::Kind::Rays});
   if (rays_) ImGui::PopStyleColor();
-  if (!options_.datasets[current_].config->story.empty()) {
-    if (ImGui::Button((s.text("ui.story") + "##story").c_str(), wide)) act(ctx, {VisitorAction::Kind::Story});
+  if (!story_.empty()) {
+    // The story as a picture button with its name beside it (the whole row presses it).
+    ImGui::Spacing();
+    ImGui::PushID("story");
+    const bool pressed =
+        ImGui::ImageButton(textureId(storyTexture_), ImVec2(small * 0.7f, small * 0.7f), ImVec2(0, 0), ImVec2(1, 1), 4);
+    if (storyOpen_) markChosen();
+    ImGui::SameLine();
+    const float rest = wide.x - small * 0.7f - 2 * 4.0f - style.ItemSpacing.x;
+    const bool label = ImGui::Button((s.text("ui.story") + "##storylabel").c_str(),
+                                     ImVec2(std::max(40.0f, rest), small * 0.7f + 8.0f));
+    if (pressed || label) act(ctx, {VisitorAction::Kind::Story});
+    ImGui::PopID();
   }
   // The language button names the language it switches to, in that language.
   const std::vector<std::string>& langs = options_.strings.languages();
@@ -534,7 +632,7 @@ void ExhibitExtension::drawVisitor(engine::DesktopContext& ctx, glm::vec2 displa
 
 void ExhibitExtension::drawStory(engine::DesktopContext& ctx, glm::vec2 display) {
   const ExhibitStrings& s = options_.strings;
-  const std::vector<StoryStep>& story = options_.datasets[current_].config->story;
+  const std::vector<ShownStoryStep>& story = story_;
   if (story.empty()) return;
   storyStep_ = std::min(storyStep_, story.size() - 1);
   const float side = std::max(200.0f, display.x * 0.19f);
@@ -546,7 +644,7 @@ void ExhibitExtension::drawStory(engine::DesktopContext& ctx, glm::vec2 display)
   ImGui::PushFont(medium_);
   ImGui::Text("%s  %zu / %zu", s.text("ui.story").c_str(), storyStep_ + 1, story.size());
   ImGui::Separator();
-  ImGui::TextWrapped("%s", s.text(story[storyStep_].text).c_str());
+  ImGui::TextWrapped("%s", s.text(storyCaption(*story[storyStep_].step)).c_str());
   const ImVec2 button(width * 0.3f, display.y * 0.06f);
   ImGui::SetCursorPosY(display.y * 0.27f - button.y - ImGui::GetStyle().WindowPadding.y);
   if (storyStep_ > 0) {

@@ -17,6 +17,7 @@
 #include "vvrt/ui/imgui_layer.h"
 #include "vvrt/ui/model/exhibit_config.h"
 #include "vvrt/ui/model/exhibit_session.h"
+#include "vvrt/ui/model/exhibit_story.h"
 #include "vvrt/ui/model/exhibit_strings.h"
 #include "vvrt/ui/model/exhibit_tour.h"
 
@@ -87,6 +88,10 @@ class ExhibitExtension final : public engine::DesktopExtension {
   ExhibitMode mode() const { return session_->mode(); }
   const ExhibitCounters& counters() const { return counters_; }
   std::size_t currentDataset() const { return current_; }
+  // The story as shown (its steps whose datasets loaded), where it is, and whether it is open.
+  std::size_t storySteps() const { return story_.size(); }
+  std::size_t storyStep() const { return storyStep_; }
+  bool storyOpen() const { return storyOpen_; }
   // A press on a visitor's button without the pointer (a test's synthetic visitor, with its
   // touches in the frame's input events): done at the next frame, in visitor mode only, as the
   // button would.
@@ -100,6 +105,9 @@ class ExhibitExtension final : public engine::DesktopExtension {
   void applyLook(engine::DesktopContext& ctx, std::optional<Compositing> compositing, const std::string& tf,
                  const std::string& cut, bool rays);
   void runTour(engine::DesktopContext& ctx);
+  void buildStory();
+  void showStoryStep(engine::DesktopContext& ctx, std::size_t index);
+  void applyStoryLookNow(engine::DesktopContext& ctx, const StoryLook& look, const std::string& cut);
   void makeThumbnails();
   void act(engine::DesktopContext& ctx, const VisitorAction& a);
   static const std::vector<std::string>& visitorCuts();
@@ -125,8 +133,20 @@ class ExhibitExtension final : public engine::DesktopExtension {
   std::size_t tourDataset_ = ~0ul;
   bool rays_ = false;  // the virtual camera and its rays are drawn
   std::string cut_;    // the visitor's cut-away
+  // The story's steps whose datasets are shown, each with the dataset it shows (kStoryStart:
+  // the one shown when the visitor opened the story).
+  struct ShownStoryStep {
+    const StoryStep* step;
+    const StoryBasis* basis;
+    std::size_t dataset;
+  };
+  static constexpr std::size_t kStoryStart = ~std::size_t(0);
+  std::vector<ShownStoryStep> story_;
   std::size_t storyStep_ = 0;
+  std::size_t storyStartDataset_ = 0;
   bool storyOpen_ = false;
+  std::vector<std::uint8_t> storyPicture_;  // the story's button (CPU tracer, at start)
+  gl::Texture2D storyTexture_;
   bool pinRejectedShown_ = false;  // "wrong PIN" on the pad until the next digit
   bool cornerDown_ = false;        // a press in the operator's corner, not lifted yet
   std::vector<VisitorAction> queued_;

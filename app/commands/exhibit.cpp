@@ -208,8 +208,8 @@ int runExhibit(const ExhibitFlags& f) {
       keys.push_back(d.title);
       keys.push_back(d.caption);
       for (const ui::TourStep& s : d.tour) keys.push_back(s.caption);
-      for (const ui::StoryStep& s : d.story) keys.push_back(s.text);
     }
+    for (const ui::StoryStep& s : config.story) keys.push_back(ui::storyCaption(s));
     for (const std::string& m : strings.missing(keys))
       logLine("strings: no text for " + m + " (another language's is shown)");
     std::vector<std::string> skipped;

@@ -295,18 +295,20 @@ TEST_F(ExhibitWindow, SoakHoursOfVisitorsHoldMemoryGlObjectsFilesAndFrameTime) {
     "camera": {"eye": [0, 1, 2.2], "target": [0, 0, 0], "up": [0, 1, 0]}})");
   const nlohmann::json tour = {{{"seconds", 6}, {"caption", "bucky.tour.look"}},
                                {{"seconds", 6}, {"cut", "front"}, {"compositing", "maximum"}},
-                               {{"seconds", 6}, {"rays", true}, {"transfer_function", "preset:shells"}}};
-  const nlohmann::json story = {{{"text", "brain.story.1"}},
-                                {{"text", "brain.story.2"}, {"rays", true}},
-                                {{"text", "brain.story.3"}, {"cut", "top"}, {"compositing", "first"}}};
+                               {{"seconds", 6}, {"rays", true}, {"transfer_function", "preset:shells"}},
+                               {{"seconds", 6}, {"story_step", 2}}};
+  const nlohmann::json story = {{{"tutorial", "rays.camera"}},
+                                {{"tutorial", "tf.opacity"}, {"dataset", "shells"}, {"cut", "top"}},
+                                {{"scenario", "surface"}, {"dataset", "sphere"}, {"orbit_degrees", 40}}};
   const nlohmann::json config = {
       {"strings", std::string(VVRT_SOURCE_DIR) + "/assets/exhibit/strings"},
       {"languages", {"en", "de"}},
       {"timeouts",
        {{"idle_seconds", 20}, {"fade_seconds", 1.5}, {"countdown_seconds", 8}, {"session_limit_seconds", 120}}},
       {"datasets",
-       {{{"id", "sphere"}, {"scene", "sphere.json"}, {"title", "bucky.title"}, {"tour", tour}, {"story", story}},
-        {{"id", "shells"}, {"scene", "shells.json"}, {"title", "gm.title"}, {"tour", tour}, {"story", story}}}}};
+       {{{"id", "sphere"}, {"scene", "sphere.json"}, {"title", "bucky.title"}, {"tour", tour}},
+        {{"id", "shells"}, {"scene", "shells.json"}, {"title", "gm.title"}, {"tour", tour}}}},
+      {"story", story}};
   write(dir / "exhibit.json", config.dump(1));
   const ui::ExhibitConfig cfg = ui::loadExhibitConfig((dir / "exhibit.json").string());
   ui::ManualExhibitClock clock;

@@ -15,8 +15,10 @@
 #include "vvrt/ui/model/exhibit_config.h"
 #include "vvrt/ui/model/exhibit_counters.h"
 #include "vvrt/ui/model/exhibit_session.h"
+#include "vvrt/ui/model/exhibit_story.h"
 #include "vvrt/ui/model/exhibit_strings.h"
 #include "vvrt/ui/model/exhibit_tour.h"
+#include "vvrt/ui/model/tutorial.h"
 
 namespace vvrt::ui {
 namespace {
@@ -44,8 +46,15 @@ TEST(ExhibitConfig, TheShippedExampleReadsWithItsDatasetsAndPathsResolved) {
   const ExhibitConfig c = loadExhibitConfig(kExhibitDir + "/exhibit.json");
   ASSERT_EQ(c.datasets.size(), 3u);
   EXPECT_EQ(c.datasets[0].id, "brain");
-  EXPECT_EQ(c.datasets[0].tour.size(), 4u);
-  EXPECT_EQ(c.datasets[0].story.size(), 5u);
+  EXPECT_EQ(c.datasets[0].tour.size(), 5u);
+  ASSERT_EQ(c.story.size(), 6u);
+  EXPECT_EQ(c.story[0].basis, "rays.camera");
+  EXPECT_EQ(c.story[0].dataset, "brain");
+  EXPECT_EQ(c.story[5].basis, "scenario:surface");
+  EXPECT_EQ(storyCaption(c.story[5]), "story.scenario.surface");
+  // The attract tour plays the story's first two steps.
+  EXPECT_EQ(c.datasets[0].tour[3].storyStep, 0);
+  EXPECT_EQ(c.datasets[0].tour[4].storyStep, 1);
   EXPECT_TRUE(fs::exists(c.datasets[0].scene)) << c.datasets[0].scene;
   EXPECT_TRUE(fs::exists(c.stringsDir + "/de.json"));
   EXPECT_EQ(c.languages, (std::vector<std::string>{"en", "de"}));
@@ -113,13 +122,132 @@ TEST(ExhibitConfig, EveryMistakeNamesTheFileAndTheField) {
   EXPECT_NE(errorOf(withDataset(d)).find("'datasets[0].tour[0].cut' must be none, front, top or side"),
             std::string::npos);
   d = ok;
-  d["story"] = {{{"cut", "top"}}};
-  EXPECT_NE(errorOf(withDataset(d)).find("'datasets[0].story[0].text' is missing"), std::string::npos);
+  d["story"] = {{{"tutorial", "rays.camera"}}};
+  EXPECT_NE(errorOf(withDataset(d)).find("'datasets[0].story' is not a dataset's any more"), std::string::npos);
   d = ok;
-  d["story"] = {{{"text", "s.1"}, {"speed", 2}}};
-  EXPECT_NE(errorOf(withDataset(d)).find("'datasets[0].story[0].speed' is not a known field"), std::string::npos);
+  d["tour"] = {{{"story_step", 1}}};
+  EXPECT_NE(errorOf(withDataset(d)).find("'datasets[0].tour[0].story_step' must be a step of 'story' (1 to 0), got 1"),
+            std::string::npos);
+  d["tour"] = {{{"story_step", 1}, {"cut", "top"}}};
+  EXPECT_NE(errorOf(withDataset(d)).find("'datasets[0].tour[0].cut' must not be given with story_step"),
+            std::string::npos);
   const nlohmann::json twice = {{"datasets", {ok, ok}}};
   EXPECT_NE(errorOf(twice.dump()).find("'datasets[1].id' \"a\" is used by another dataset"), std::string::npos);
+}
+
+TEST(ExhibitConfig, AStoryStepIsBuiltOnOneTutorialStepOrScenarioAndNamesAKnownDataset) {
+  const auto story = [](const nlohmann::json& steps) { return config({{"story", steps}}); };
+  const ExhibitConfig c = exhibitConfigFromJson(
+      story({{{"tutorial", "compositing.maximum"}, {"dataset", "a"}, {"orbit_degrees", 30}, {"cut", "top"}},
+             {{"scenario", "surface"}, {"caption", "my.caption"}}}),
+      "x.json", "/base");
+  ASSERT_EQ(c.story.size(), 2u);
+  EXPECT_EQ(c.story[0].basis, "compositing.maximum");
+  EXPECT_EQ(storyCaption(c.story[0]), "story.compositing.maximum");
+  EXPECT_FLOAT_EQ(c.story[0].orbitDegrees, 30.0f);
+  EXPECT_EQ(c.story[0].cut, "top");
+  EXPECT_EQ(c.story[1].basis, "scenario:surface");
+  EXPECT_EQ(c.story[1].dataset, "");
+  EXPECT_EQ(storyCaption(c.story[1]), "my.caption");
+
+  EXPECT_NE(errorOf(story({{{"dataset", "a"}}})).find("'story[0].tutorial' is missing: a story step is built on one"),
+            std::string::npos);
+  EXPECT_NE(errorOf(story({{{"tutorial", "rays.camera"}, {"scenario", "surface"}}}))
+                .find("'story[0].tutorial' and 'scenario' are both given"),
+            std::string::npos);
+  // A tutorial step the story cannot show (it needs the learner's own click on Render Image).
+  const std::string unknown = errorOf(story({{{"tutorial", "goal.picture"}}}));
+  EXPECT_NE(unknown.find("'story[0].tutorial' \"goal.picture\" is not one the story can show (tutorial steps: "
+                         "rays.camera, "),
+            std::string::npos)
+      << unknown;
+  EXPECT_NE(unknown.find("; scenarios: surface)"), std::string::npos) << unknown;
+  EXPECT_NE(errorOf(story({{{"scenario", "faster"}}})).find("'story[0].scenario' \"faster\" is not one"),
+            std::string::npos);
+  EXPECT_NE(errorOf(story({{{"tutorial", "rays.camera"}, {"dataset", "b"}}}))
+                .find("'story[0].dataset' \"b\" is not the id of a dataset"),
+            std::string::npos);
+  EXPECT_NE(errorOf(story({{{"tutorial", "rays.camera"}, {"text", "x"}}})).find("'story[0].text' is not a known field"),
+            std::string::npos);
+}
+
+// The state of a learner who has just opened `scene` (the dataset shown, nothing clicked).
+TutorialState freshState(const Scene& scene) {
+  TutorialState s;
+  s.scene = scene;
+  return s;
+}
+
+const TutorialStep* tutorialStep(const std::string& id) {
+  for (const TutorialLevel& l : tutorialLevels())
+    for (const TutorialStep& s : l.steps)
+      if (s.id == id) return &s;
+  return nullptr;
+}
+
+TEST(ExhibitStory, EveryStepDoesWhatItsTutorialStepAsksOnEveryShippedScene) {
+  // The tutorial's own checks judge the story: a step built on "compositing.maximum" leaves the
+  // state in which that tutorial step counts as done.
+  for (const char* file : {"brain.json", "grey_matter.json", "buckyball.json"}) {
+    const Scene scene = loadScene(kExhibitDir + "/scenes/" + file);
+    const TutorialState start = freshState(scene);
+    for (const StoryBasis& b : storyBases()) {
+      if (b.scenario) continue;
+      const TutorialStep* step = tutorialStep(b.id);
+      ASSERT_NE(step, nullptr) << b.id << " is not a tutorial step";
+      EXPECT_FALSE(step->check(start, start)) << b.id << ": done before the step did anything";
+      EXPECT_TRUE(step->check(start, storyState(start, b.look))) << file << ": " << b.id;
+    }
+  }
+}
+
+TEST(ExhibitStory, AScenarioStepPassesTheScenariosCheck) {
+  Scene scene;
+  scene.volume.source = "builtin:sphere";
+  scene.volume.builtinDims = glm::ivec3(24);
+  scene.transferFunction = TransferFunction::preset("sphere");
+  const Volume volume = loadSceneVolume(scene.volume);
+  const TutorialState start = freshState(scene);
+  for (const StoryBasis& b : storyBases()) {
+    if (!b.scenario) continue;
+    ScenarioOptions options;
+    options.imageSize = 16;  // the checks' own pictures, small: this is a unit test
+    const ScenarioRun run(b.scenarioId(), start, volume, options);
+    const ScenarioResult r = run.check(storyState(start, b.look), volume);
+    EXPECT_TRUE(r.passed) << b.id << ": " << r.message;
+  }
+}
+
+TEST(ExhibitStory, StepsDoNotAddUpAndShowTheirRaysAndPixel) {
+  const Scene scene = loadScene(kExhibitDir + "/scenes/brain.json");
+  const StoryBasis* select = findStoryBasis("rays.select");
+  const StoryBasis* opacity = findStoryBasis("tf.opacity");
+  const StoryBasis* camera = findStoryBasis("rays.camera");
+  ASSERT_TRUE(select && opacity && camera);
+  EXPECT_EQ(findStoryBasis("goal.picture"), nullptr);
+  Scene a = scene;
+  StoryView view;
+  applyStoryLook(select->look, a, view);
+  EXPECT_TRUE(view.rays);
+  ASSERT_TRUE(view.selectedPixel.has_value());
+  EXPECT_EQ(*view.selectedPixel, glm::ivec2(1, 1));  // the 3x3 screen's centre
+  // The same step twice, from the dataset's scene each time: the same look (Back shows exactly
+  // what Next showed).
+  Scene once = scene, twice = scene;
+  applyStoryLook(opacity->look, once, view);
+  applyStoryLook(opacity->look, twice, view);
+  EXPECT_FALSE(view.selectedPixel.has_value());
+  EXPECT_FALSE(view.rays);
+  for (float d = 0.0f; d <= 1.0f; d += 0.125f) {
+    EXPECT_FLOAT_EQ(once.transferFunction.evaluate(d).w, twice.transferFunction.evaluate(d).w);
+    EXPECT_LE(once.transferFunction.evaluate(d).w, scene.transferFunction.evaluate(d).w);
+  }
+  Scene turned = scene;
+  applyStoryLook(camera->look, turned, view);
+  const Camera& v0 = scene.virtualScreen.camera;
+  const Camera& v1 = turned.virtualScreen.camera;
+  EXPECT_NEAR(glm::length(v1.eye - v1.target), glm::length(v0.eye - v0.target), 1e-5f);
+  EXPECT_GT(glm::length(v1.eye - v0.eye), 0.1f);
 }
 
 TEST(ExhibitCuts, EachCutIsAPlaneThroughTheTargetFixedToTheStartingView) {
@@ -155,8 +283,10 @@ TEST(ExhibitStrings, TheShippedLanguagesHoldEveryTextTheUiAndTheExampleUse) {
     keys.push_back(d.title);
     keys.push_back(d.caption);
     for (const TourStep& t : d.tour) keys.push_back(t.caption);
-    for (const StoryStep& t : d.story) keys.push_back(t.text);
   }
+  for (const StoryStep& t : c.story) keys.push_back(storyCaption(t));
+  // Every step a story may be built on has its caption in both languages, not only the example's.
+  for (const StoryBasis& b : storyBases()) keys.push_back(b.captionKey());
   EXPECT_EQ(s.missing(keys), std::vector<std::string>{});
   ExhibitStrings de = s;
   de.setLanguage("de");

@@ -10,6 +10,7 @@
 
 #include "vvrt/raycast/error.h"
 #include "vvrt/raycast/json_input.h"
+#include "vvrt/ui/model/exhibit_story.h"
 
 namespace vvrt::ui {
 
@@ -126,14 +127,42 @@ void readTourStep(Reader& r, TourStep& s, const std::string& baseDir) {
   r.boolean("rays", s.rays);
   r.cut("cut", s.cut);
   r.key("caption", s.caption);
+  if (r.has("story_step")) {
+    // The step sets the look: a shot that also sets one would say two things at once.
+    for (const char* k : {"compositing", "transfer_function", "rays", "cut"})
+      if (r.has(k)) r.fail(r.field(k), "must not be given with story_step (the story's step sets the look)");
+    int n = 0;
+    r.integer("story_step", n, 1, kMaxStorySteps);
+    s.storyStep = n - 1;
+  }
+}
+
+std::string knownBases() {
+  std::string tutorial, scenarios;
+  for (const StoryBasis& b : storyBases()) {
+    std::string& list = b.scenario ? scenarios : tutorial;
+    list += (list.empty() ? "" : ", ") + (b.scenario ? b.scenarioId() : b.id);
+  }
+  return "tutorial steps: " + tutorial + "; scenarios: " + scenarios;
 }
 
 void readStoryStep(Reader& r, StoryStep& s) {
-  if (!r.has("text")) r.fail(r.field("text"), "is missing (every story step says something)");
-  r.key("text", s.text);
-  r.compositing("compositing", s.compositing);
+  const bool tutorial = r.has("tutorial"), scenario = r.has("scenario");
+  if (tutorial == scenario)
+    r.fail(r.field("tutorial"), std::string(tutorial ? "and 'scenario' are both given" : "is missing") +
+                                    ": a story step is built on one tutorial step or one scenario (" + knownBases() +
+                                    ")");
+  std::string id;
+  r.string(tutorial ? "tutorial" : "scenario", id);
+  s.basis = tutorial ? id : "scenario:" + id;
+  if (!findStoryBasis(s.basis))
+    r.fail(r.field(tutorial ? "tutorial" : "scenario"),
+           "\"" + id + "\" is not one the story can show (" + knownBases() + ")");
+  r.string("dataset", s.dataset);
+  r.key("caption", s.caption);
   r.cut("cut", s.cut);
-  r.boolean("rays", s.rays);
+  r.degrees("orbit_degrees", s.orbitDegrees);
+  r.degrees("elevation_degrees", s.elevationDegrees);
 }
 
 }  // namespace
@@ -255,15 +284,32 @@ ExhibitConfig exhibitConfigFromJson(const std::string& text, const std::string& 
       step.caption = ds.caption;
       ds.tour.push_back(step);
     }
-    d.array("story", 0, std::size_t(kMaxStorySteps), [&](Reader& s, std::size_t) {
-      StoryStep step;
-      readStoryStep(s, step);
-      ds.story.push_back(step);
-    });
+    if (d.has("story"))
+      d.fail(d.field("story"),
+             "is not a dataset's any more: the exhibit has one story, the top-level 'story', whose steps name "
+             "their datasets (docs/exhibit.md)");
     c.datasets.push_back(std::move(ds));
   });
+  r.array("story", 0, std::size_t(kMaxStorySteps), [&](Reader& s, std::size_t) {
+    StoryStep step;
+    readStoryStep(s, step);
+    if (!step.dataset.empty() && !ids.count(step.dataset))
+      s.fail(s.field("dataset"), "\"" + step.dataset + "\" is not the id of a dataset");
+    c.story.push_back(step);
+  });
+  for (std::size_t i = 0; i < c.datasets.size(); ++i)
+    for (std::size_t t = 0; t < c.datasets[i].tour.size(); ++t)
+      if (const int n = c.datasets[i].tour[t].storyStep; n >= int(c.story.size()))
+        r.fail("datasets[" + std::to_string(i) + "].tour[" + std::to_string(t) + "].story_step",
+               "must be a step of 'story' (1 to " + std::to_string(c.story.size()) + "), got " + std::to_string(n + 1));
   r.finish();
   return c;
+}
+
+std::string storyCaption(const StoryStep& step) {
+  if (!step.caption.empty()) return step.caption;
+  const StoryBasis* b = findStoryBasis(step.basis);
+  return b ? b->captionKey() : step.basis;
 }
 
 ExhibitConfig loadExhibitConfig(const std::string& path) {

@@ -37,16 +37,22 @@ struct TourStep {
   bool rays = false;                       // show the virtual camera's rays, animated
   std::string cut;                         // a cut-away name (exhibitCuts()), empty: none
   std::string caption;                     // strings key
+  // The story's step shown in this shot (its index into ExhibitConfig::story): its look over
+  // the toured dataset, its caption unless the shot names one. -1: none.
+  int storyStep = -1;
 };
 
-// One step of a guided story: a strings key for its text, and what the step sets (the visitor
-// presses Next to go on).
+// One step of the guided story (exhibit_story.h): the tutorial step or scenario it is built on,
+// the dataset it shows, its caption (a strings key; empty: the basis's story.<id>) and the view.
 struct StoryStep {
-  std::string text;  // strings key
-  std::optional<Compositing> compositing;
-  std::string cut;  // empty: none
-  bool rays = false;
+  std::string basis;    // a storyBases() id: "compositing.maximum", "scenario:surface"
+  std::string dataset;  // a dataset's id; empty: the previous step's (the first: the one shown)
+  std::string caption;  // strings key; empty: the basis's captionKey()
+  std::string cut;      // a cut-away over the look, empty: none
+  float orbitDegrees = 0.0f, elevationDegrees = 0.0f;  // the observer about the dataset's start
 };
+// The caption's strings key of a step.
+std::string storyCaption(const StoryStep& step);
 
 struct ExhibitDataset {
   std::string id;       // stable, [a-z0-9_-]
@@ -55,7 +61,6 @@ struct ExhibitDataset {
   std::string caption;  // strings key: one line under the title
   std::string picture;  // optional PNG for its button (resolved); empty: a rendered thumbnail
   std::vector<TourStep> tour;
-  std::vector<StoryStep> story;
 };
 
 struct ExhibitTimeouts {
@@ -78,6 +83,7 @@ struct ExhibitConfig {
   ExhibitTimeouts timeouts;
   std::string pin = "0000";  // the operator's PIN, 4 to 8 digits
   std::vector<ExhibitDataset> datasets;
+  std::vector<StoryStep> story;  // the one guided story, over the datasets
 };
 
 // The cut-aways a visitor can choose ("virtual scissors"), in the order of their buttons: a clip
