@@ -432,7 +432,8 @@ void ExhibitExtension::endFrame(engine::DesktopContext& ctx) {
   // what went past the limits this frame is pulled back before the next.
   if (session_->mode() != ExhibitMode::Visitor || ctx.orbit.flying()) return;
   const Camera now = ctx.orbit.camera();
-  const Camera held = limitVisitorCamera(now, options_.datasets[current_].camera);
+  const Camera held =
+      limitVisitorCamera(now, options_.datasets[current_].camera, options_.datasets[current_].config->pointsOfInterest);
   if (held.eye != now.eye || held.target != now.target) ctx.orbit.setCamera(held);
 }
 

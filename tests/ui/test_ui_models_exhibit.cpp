@@ -618,6 +618,88 @@ TEST(ExhibitTour, AVisitorsViewIsHeldWithinTheLimitsAboutTheStartingView) {
   EXPECT_NEAR(glm::length(held.eye - held.target), 2.0f, 1e-5f);
 }
 
+TEST(ExhibitTour, NearAPointOfInterestTheViewMayComeCloserAndSteeperAndPanToIt) {
+  Camera start;
+  start.eye = {0, 0, 2};
+  start.target = {0, 0, 0};
+  start.up = {0, 1, 0};
+  PointOfInterest poi;
+  poi.at = {1.2f, 0, 0};  // beyond the usual pan radius (0.35 x 2 = 0.7)
+  poi.radius = 0.4f;
+  poi.nearest = 0.1f;
+  poi.maxElevationDegrees = 88.0f;
+  const std::vector<PointOfInterest> points = {poi};
+  // Far from it: the usual limits, exactly as without points.
+  Camera c = start;
+  c.eye = {0, 0, 0.1f};
+  EXPECT_NEAR(glm::length(limitVisitorCamera(c, start, points).eye), 1.0f, 1e-5f);
+  EXPECT_FLOAT_EQ(pointOfInterestCloseness(start.target, points), 0.0f);
+  // At the point: the target may be there, the eye as close as 0.1 x 2 and up to 88° high.
+  c.target = poi.at;
+  c.eye = poi.at + glm::vec3(0, 0, 0.3f);
+  Camera held = limitVisitorCamera(c, start, points);
+  EXPECT_NEAR(glm::length(held.target - poi.at), 0.0f, 1e-5f);
+  EXPECT_NEAR(glm::length(held.eye - held.target), 0.3f, 1e-5f);
+  c.eye = poi.at + glm::vec3(0, 0.1f, 0);  // straight above, closer than allowed
+  held = limitVisitorCamera(c, start, points);
+  const glm::vec3 d = glm::normalize(held.eye - held.target);
+  EXPECT_NEAR(glm::degrees(std::asin(d.y)), 88.0f, 0.01f);
+  EXPECT_NEAR(glm::length(held.eye - held.target), 0.2f, 1e-5f);
+  // Without the point the same view is pulled back to the usual limits.
+  held = limitVisitorCamera(c, start);
+  EXPECT_NEAR(glm::length(held.target), 0.7f, 1e-5f);
+  EXPECT_NEAR(glm::length(held.eye - held.target), 1.0f, 1e-5f);
+  // Between half the radius and the radius the limits loosen gradually: no snap.
+  const float mid = limitsNear(poi.at + glm::vec3(0.3f, 0, 0), points).nearest;
+  EXPECT_GT(mid, 0.1f);
+  EXPECT_LT(mid, 0.5f);
+  EXPECT_FLOAT_EQ(limitsNear(poi.at + glm::vec3(0.15f, 0, 0), points).nearest, 0.1f);
+  EXPECT_FLOAT_EQ(limitsNear(poi.at + glm::vec3(0.45f, 0, 0), points).nearest, 0.5f);
+  // Panned past both: the target comes back to the nearest allowed place (the point's ball).
+  c.target = {3, 0, 0};
+  c.eye = {3, 0, 2};
+  held = limitVisitorCamera(c, start, points);
+  EXPECT_NEAR(held.target.x, 1.6f, 1e-5f);
+  // A point never makes the view stricter than the usual limits.
+  PointOfInterest strict = poi;
+  strict.nearest = 0.9f;
+  strict.maxElevationDegrees = 10.0f;
+  const VisitorOrbitLimits l = limitsNear(poi.at, {strict});
+  EXPECT_FLOAT_EQ(l.nearest, 0.5f);
+  EXPECT_FLOAT_EQ(l.maxElevationDegrees, 75.0f);
+}
+
+TEST(ExhibitConfig, PointsOfInterestAreReadStrictly) {
+  const auto withPoints = [](const nlohmann::json& p) {
+    nlohmann::json d = {{"id", "a"}, {"scene", "a.json"}, {"title", "a.title"}, {"points_of_interest", p}};
+    return nlohmann::json{{"datasets", {d}}}.dump();
+  };
+  const ExhibitConfig c = exhibitConfigFromJson(
+      withPoints({{{"at", {0.1, 0.2, 0.3}}, {"radius", 0.25}, {"nearest", 0.15}, {"max_elevation_degrees", 85}},
+                  {{"at", {0, 0, 0}}, {"radius", 0.1}}}),
+      "x.json", "/base");
+  ASSERT_EQ(c.datasets[0].pointsOfInterest.size(), 2u);
+  EXPECT_FLOAT_EQ(c.datasets[0].pointsOfInterest[0].at.z, 0.3f);
+  EXPECT_FLOAT_EQ(c.datasets[0].pointsOfInterest[0].nearest, 0.15f);
+  EXPECT_FLOAT_EQ(c.datasets[0].pointsOfInterest[1].nearest, 0.2f);  // the default
+  EXPECT_NE(errorOf(withPoints({{{"radius", 0.2}}})).find("'datasets[0].points_of_interest[0].at' is missing"),
+            std::string::npos);
+  EXPECT_NE(errorOf(withPoints({{{"at", {0, 0}}, {"radius", 0.2}}}))
+                .find("'datasets[0].points_of_interest[0].at' must be [x, y, z]"),
+            std::string::npos);
+  EXPECT_NE(errorOf(withPoints({{{"at", {0, 0, 0}}}})).find("'datasets[0].points_of_interest[0].radius' is missing"),
+            std::string::npos);
+  EXPECT_NE(errorOf(withPoints({{{"at", {0, 0, 0}}, {"radius", 5}}}))
+                .find("'datasets[0].points_of_interest[0].radius' must be from 0.01 to 2"),
+            std::string::npos);
+  EXPECT_NE(errorOf(withPoints({{{"at", {0, 0, 0}}, {"radius", 0.2}, {"max_elevation_degrees", 95}}}))
+                .find("'datasets[0].points_of_interest[0].max_elevation_degrees' must be from 0 to 89"),
+            std::string::npos);
+  EXPECT_NE(errorOf(withPoints({{{"at", {0, 0, 0}}, {"radius", 0.2}, {"zoom", 2}}}))
+                .find("'datasets[0].points_of_interest[0].zoom' is not a known field"),
+            std::string::npos);
+}
+
 TEST(ExhibitTour, TheCameraTurnsAboutItsTargetAtTheSameDistance) {
   Camera c;
   c.eye = {2, 0, 0};

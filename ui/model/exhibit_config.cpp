@@ -137,6 +137,31 @@ void readTourStep(Reader& r, TourStep& s, const std::string& baseDir) {
   }
 }
 
+// A number in [lo, hi] (a float field of a point of interest).
+void boundedNumber(Reader& r, const std::string& key, float& out, double lo, double hi, const std::string& what) {
+  if (!r.has(key)) return;
+  const json& v = r.at(key);
+  const double d = v.is_number() ? v.get<double>() : std::nan("");
+  if (!(std::isfinite(d) && d >= lo && d <= hi)) r.fail(r.field(key), "must be " + what);
+  out = float(d);
+}
+
+void readPointOfInterest(Reader& r, PointOfInterest& p) {
+  if (!r.has("at")) r.fail(r.field("at"), "is missing");
+  const json& at = r.at("at");
+  if (!at.is_array() || at.size() != 3) r.fail(r.field("at"), "must be [x, y, z] in world coordinates");
+  for (int i = 0; i < 3; ++i) {
+    const double v = at[std::size_t(i)].is_number() ? at[std::size_t(i)].get<double>() : std::nan("");
+    if (!(std::isfinite(v) && std::fabs(v) <= 10.0))
+      r.fail(r.field("at") + "[" + std::to_string(i) + "]", "must be a number from -10 to 10");
+    p.at[i] = float(v);
+  }
+  if (!r.has("radius")) r.fail(r.field("radius"), "is missing");
+  boundedNumber(r, "radius", p.radius, 0.01, 2.0, "from 0.01 to 2 (world units; the volume's box is about 1 across)");
+  boundedNumber(r, "nearest", p.nearest, 0.05, 1.0, "from 0.05 to 1 (a fraction of the starting view's distance)");
+  boundedNumber(r, "max_elevation_degrees", p.maxElevationDegrees, 0.0, 89.0, "from 0 to 89 degrees");
+}
+
 std::string knownBases() {
   std::string tutorial, scenarios;
   for (const StoryBasis& b : storyBases()) {
@@ -284,6 +309,11 @@ ExhibitConfig exhibitConfigFromJson(const std::string& text, const std::string& 
       step.caption = ds.caption;
       ds.tour.push_back(step);
     }
+    d.array("points_of_interest", 0, std::size_t(kMaxPointsOfInterest), [&](Reader& p, std::size_t) {
+      PointOfInterest poi;
+      readPointOfInterest(p, poi);
+      ds.pointsOfInterest.push_back(poi);
+    });
     if (d.has("story"))
       d.fail(d.field("story"),
              "is not a dataset's any more: the exhibit has one story, the top-level 'story', whose steps name "

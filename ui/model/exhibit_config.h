@@ -23,6 +23,7 @@ constexpr int kMaxExhibitDatasets = 16;
 constexpr int kMaxTourSteps = 32;
 constexpr int kMaxStorySteps = 16;
 constexpr int kMaxLanguages = 8;
+constexpr int kMaxPointsOfInterest = 8;
 constexpr double kMaxExhibitSeconds = 24.0 * 3600.0;
 
 // One shot of the attract tour over a dataset: for `seconds` the observer turns `orbitDegrees`
@@ -54,6 +55,15 @@ struct StoryStep {
 // The caption's strings key of a step.
 std::string storyCaption(const StoryStep& step);
 
+// A point of interest of a dataset: near it a visitor's view gets more freedom (exhibit_tour.h,
+// limitVisitorCamera).
+struct PointOfInterest {
+  glm::vec3 at{0.0f};                 // world coordinates (the volume's box is about 1 across)
+  float radius = 0.2f;                // world units: "near" is the view's target within this
+  float nearest = 0.2f;               // the eye's nearest distance there (fraction of the start's)
+  float maxElevationDegrees = 89.0f;  // and its steepest angle
+};
+
 struct ExhibitDataset {
   std::string id;       // stable, [a-z0-9_-]
   std::string scene;    // the scene file (resolved against the config's folder)
@@ -61,6 +71,7 @@ struct ExhibitDataset {
   std::string caption;  // strings key: one line under the title
   std::string picture;  // optional PNG for its button (resolved); empty: a rendered thumbnail
   std::vector<TourStep> tour;
+  std::vector<PointOfInterest> pointsOfInterest;  // at most kMaxPointsOfInterest
 };
 
 struct ExhibitTimeouts {

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -96,6 +97,64 @@ Camera limitVisitorCamera(const Camera& c, const Camera& start, const VisitorOrb
   changed = changed || held != distance;
   if (changed) out.eye = out.target + dir * held;
   return out;
+}
+
+float pointOfInterestCloseness(const glm::vec3& target, const std::vector<PointOfInterest>& points,
+                               std::size_t* which) {
+  float best = 0.0f;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const float r = std::max(1e-6f, points[i].radius);
+    // 1 within half the radius, 0 at the radius and beyond, smooth between.
+    const float x = std::clamp((r - glm::length(target - points[i].at)) / (0.5f * r), 0.0f, 1.0f);
+    const float w = x * x * (3.0f - 2.0f * x);
+    if (w > best) {
+      best = w;
+      if (which) *which = i;
+    }
+  }
+  return best;
+}
+
+VisitorOrbitLimits limitsNear(const glm::vec3& target, const std::vector<PointOfInterest>& points,
+                              const VisitorOrbitLimits& base) {
+  std::size_t i = 0;
+  const float w = pointOfInterestCloseness(target, points, &i);
+  if (w <= 0.0f) return base;
+  VisitorOrbitLimits l = base;
+  const PointOfInterest& p = points[i];
+  // Only ever looser: a point cannot make the view stricter than the base.
+  l.nearest = base.nearest + w * (std::min(p.nearest, base.nearest) - base.nearest);
+  l.maxElevationDegrees = base.maxElevationDegrees +
+                          w * (std::max(p.maxElevationDegrees, base.maxElevationDegrees) - base.maxElevationDegrees);
+  return l;
+}
+
+Camera limitVisitorCamera(const Camera& c, const Camera& start, const std::vector<PointOfInterest>& points,
+                          const VisitorOrbitLimits& base) {
+  if (points.empty()) return limitVisitorCamera(c, start, base);
+  const float startDistance = glm::length(start.eye - start.target);
+  if (!(startDistance > 0)) return c;
+  // The target: where it is when that is within the pan radius or a point's radius, else the
+  // nearest place that is.
+  Camera moved = c;
+  const glm::vec3 fromStart = c.target - start.target;
+  const float maxPan = base.panRadius * startDistance;
+  bool inside = glm::length(fromStart) <= maxPan;
+  for (const PointOfInterest& p : points) inside = inside || glm::length(c.target - p.at) <= p.radius;
+  if (!inside) {
+    glm::vec3 best = start.target + fromStart * (maxPan / glm::length(fromStart));
+    for (const PointOfInterest& p : points) {
+      const glm::vec3 d = c.target - p.at;
+      const glm::vec3 onBall = p.at + d * (p.radius / glm::length(d));
+      if (glm::length(onBall - c.target) < glm::length(best - c.target)) best = onBall;
+    }
+    moved.eye += best - c.target;  // the whole view moves: the eye keeps its offset
+    moved.target = best;
+  }
+  // The distance and the angle: the limits at that target, the pan already settled.
+  VisitorOrbitLimits limits = limitsNear(moved.target, points, base);
+  limits.panRadius = std::numeric_limits<float>::max();
+  return limitVisitorCamera(moved, start, limits);
 }
 
 }  // namespace vvrt::ui

@@ -56,4 +56,20 @@ struct VisitorOrbitLimits {
 // same way round.
 Camera limitVisitorCamera(const Camera& c, const Camera& start, const VisitorOrbitLimits& limits = {});
 
+// More freedom near a point of interest (PointOfInterest, exhibit_config.h): while the view's
+// target is near one, the visitor may come closer and look from steeper angles, and the target
+// may wander about the point even where it lies beyond the usual pan radius. Loosened gradually
+// (full within half the radius, none beyond it), so nothing snaps as a drag goes by.
+// How near `target` is to the points, 0 (beyond every radius) to 1 (within half a radius of
+// one), and the limits that closeness gives (the base's, loosened towards the nearest point's).
+float pointOfInterestCloseness(const glm::vec3& target, const std::vector<PointOfInterest>& points,
+                               std::size_t* which = nullptr);
+VisitorOrbitLimits limitsNear(const glm::vec3& target, const std::vector<PointOfInterest>& points,
+                              const VisitorOrbitLimits& base = {});
+
+// limitVisitorCamera with the points: the target may stay within the usual pan radius or within
+// a point's radius; the distance and elevation limits are limitsNear's at that target.
+Camera limitVisitorCamera(const Camera& c, const Camera& start, const std::vector<PointOfInterest>& points,
+                          const VisitorOrbitLimits& base = {});
+
 }  // namespace vvrt::ui
