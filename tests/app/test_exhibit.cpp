@@ -273,6 +273,122 @@ class SyntheticVisitors final : public engine::DesktopExtension {
   std::size_t scriptAt_ = 0;
 };
 
+// Presses the story's buttons one a frame and writes down what each left on the screen.
+class StoryVisitor final : public engine::DesktopExtension {
+ public:
+  StoryVisitor(ui::ExhibitExtension& exhibit, std::vector<ui::VisitorAction> presses)
+      : exhibit_(exhibit), presses_(std::move(presses)) {}
+  struct Seen {
+    std::size_t dataset, step;
+    bool open;
+    Compositing compositing;
+    std::optional<glm::ivec2> pixel;
+    float firstOpacity;  // the transfer function's opacity at density 0.6
+    engine::RayAnimationMode mode;
+  };
+  void beginFrame(engine::DesktopContext& ctx) override {
+    if (ctx.frame > 1)
+      seen.push_back({exhibit_.currentDataset(), exhibit_.storyStep(), exhibit_.storyOpen(),
+                      ctx.scene.session.scene().render.compositing, ctx.scene.sceneOptions.selectedPixel,
+                      ctx.scene.session.scene().transferFunction.evaluate(0.6f).w,
+                      ctx.scene.animation.settings().mode});
+    if (ctx.frame >= 1 && std::size_t(ctx.frame - 1) < presses_.size())
+      exhibit_.press(presses_[std::size_t(ctx.frame - 1)]);
+    if (std::size_t(ctx.frame) > presses_.size() + 1) ctx.quit = true;
+  }
+  std::vector<Seen> seen;
+
+ private:
+  ui::ExhibitExtension& exhibit_;
+  std::vector<ui::VisitorAction> presses_;
+};
+
+TEST_F(ExhibitWindow, TheStoryShowsEachStepsTutorialLookAndItsDatasetAndBackShowsTheStepBefore) {
+  const fs::path dir = outputDir() / "story";
+  fs::create_directories(dir);
+  write(dir / "sphere.json", R"({"version": 1, "volume": {"source": "builtin:sphere", "dims": [24, 24, 24]},
+    "transfer_function": {"preset": "sphere"}, "camera": {"eye": [1.5, 1, 1.8], "target": [0, 0, 0], "up": [0, 1, 0]}})");
+  write(dir / "shells.json", R"({"version": 1, "volume": {"source": "builtin:shells", "dims": [24, 24, 24]},
+    "transfer_function": {"preset": "sphere"}, "camera": {"eye": [0, 1, 2.2], "target": [0, 0, 0], "up": [0, 1, 0]}})");
+  const nlohmann::json config = {{"strings", std::string(VVRT_SOURCE_DIR) + "/assets/exhibit/strings"},
+                                 {"datasets",
+                                  {{{"id", "sphere"}, {"scene", "sphere.json"}, {"title", "bucky.title"}},
+                                   {{"id", "shells"}, {"scene", "shells.json"}, {"title", "gm.title"}}}},
+                                 {"story",
+                                  {{{"tutorial", "rays.animate"}},
+                                   {{"tutorial", "tf.opacity"}},
+                                   {{"tutorial", "compositing.maximum"}, {"dataset", "shells"}},
+                                   {{"scenario", "surface"}}}}};
+  write(dir / "exhibit.json", config.dump(1));
+  const ui::ExhibitConfig cfg = ui::loadExhibitConfig((dir / "exhibit.json").string());
+  ui::ManualExhibitClock clock;
+  ui::ExhibitOptions eo;
+  eo.config = &cfg;
+  for (const ui::ExhibitDataset& d : cfg.datasets) {
+    ui::ExhibitShownDataset shown;
+    shown.config = &d;
+    shown.scene = loadScene(d.scene);
+    shown.volume = std::make_shared<const Volume>(loadSceneVolume(shown.scene.volume));
+    shown.camera = shown.scene.camera;
+    eo.datasets.push_back(std::move(shown));
+  }
+  eo.strings = ui::ExhibitStrings::load(cfg.stringsDir, cfg.languages);
+  eo.clock = &clock;
+  eo.kiosk = false;
+  eo.startAsVisitor = true;
+  const Scene first = eo.datasets.front().scene;
+  const std::shared_ptr<const Volume> volume = eo.datasets.front().volume;
+  const float sceneOpacity = first.transferFunction.evaluate(0.6f).w;
+  ui::ExhibitExtension exhibit(std::move(eo));
+  using K = ui::VisitorAction::Kind;
+  StoryVisitor visitor(exhibit, {{K::Story},
+                                 {K::StoryNext},
+                                 {K::StoryNext},
+                                 {K::StoryNext},
+                                 {K::StoryBack},
+                                 {K::StoryBack},
+                                 {K::StoryNext},
+                                 {K::StoryNext},
+                                 {K::StoryNext}});
+  engine::DesktopOptions options;
+  options.windowSize = {160, 90};
+  options.qualityStartLevel = int(engine::QualityController::ladder().size()) - 1;
+  const engine::DesktopResult r = engine::runDesktop(first, volume, options, {&visitor, &exhibit});
+  ASSERT_TRUE(r.opened) << r.error;
+  ASSERT_EQ(exhibit.storySteps(), 4u);
+  const auto& s = visitor.seen;
+  ASSERT_GE(s.size(), 9u);
+  // 1: rays one pixel after another, on the dataset shown when the story opened.
+  EXPECT_TRUE(s[0].open);
+  EXPECT_EQ(s[0].step, 0u);
+  EXPECT_EQ(s[0].dataset, 0u);
+  EXPECT_EQ(s[0].mode, engine::RayAnimationMode::Sequential);
+  // 2: the transfer function more see-through, the rays all at once again.
+  EXPECT_EQ(s[1].step, 1u);
+  EXPECT_LT(s[1].firstOpacity, sceneOpacity);
+  EXPECT_EQ(s[1].mode, engine::RayAnimationMode::AllAtOnce);
+  // 3: Maximum on the other dataset, its centre pixel's ray selected (3x3: pixel 1, 1).
+  EXPECT_EQ(s[2].dataset, 1u);
+  EXPECT_EQ(s[2].compositing, Compositing::Maximum);
+  ASSERT_TRUE(s[2].pixel.has_value());
+  EXPECT_EQ(*s[2].pixel, glm::ivec2(1, 1));
+  // 4: the surface scenario: First hit, on the previous step's dataset; no pixel.
+  EXPECT_EQ(s[3].step, 3u);
+  EXPECT_EQ(s[3].dataset, 1u);
+  EXPECT_EQ(s[3].compositing, Compositing::First);
+  EXPECT_FALSE(s[3].pixel.has_value());
+  // Back twice: step 3 exactly as Next showed it, then step 2 (back on the first dataset).
+  EXPECT_EQ(s[4].step, 2u);
+  EXPECT_EQ(s[4].compositing, Compositing::Maximum);
+  EXPECT_TRUE(s[4].pixel.has_value());
+  EXPECT_EQ(s[5].step, 1u);
+  EXPECT_EQ(s[5].dataset, 0u);
+  EXPECT_FLOAT_EQ(s[5].firstOpacity, s[1].firstOpacity);
+  // Next past the last step: the story closes and the last picture stays.
+  EXPECT_FALSE(s[8].open);
+  EXPECT_EQ(s[8].compositing, Compositing::First);
+}
+
 double medianOf(std::vector<double> v) {
   if (v.empty()) return 0;
   std::sort(v.begin(), v.end());
