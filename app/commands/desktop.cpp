@@ -47,6 +47,7 @@ void writeFrameStats(const std::string& path, const engine::DesktopResult& r, co
         {"frame", f.frame},
         {"wall_ms", f.wallMs},
         {"work_ms", f.workMs},
+        {"cpu_ms", f.cpuMs >= 0 ? nlohmann::json(f.cpuMs) : nlohmann::json(nullptr)},
         {"gpu_ms", f.gpuTotalMs >= 0 ? gpu : nlohmann::json(nullptr)},
         {"budget_ms", f.budgetMs},
         {"render_scale", std::max(0.125f, f.level.renderScale * o.renderScale)},  // as FrameRenderer clamps
