@@ -15,8 +15,10 @@
 #include "vvrt/ui/model/exhibit_config.h"
 #include "vvrt/ui/model/exhibit_counters.h"
 #include "vvrt/ui/model/exhibit_session.h"
+#include "vvrt/ui/model/exhibit_story.h"
 #include "vvrt/ui/model/exhibit_strings.h"
 #include "vvrt/ui/model/exhibit_tour.h"
+#include "vvrt/ui/model/tutorial.h"
 
 namespace vvrt::ui {
 namespace {
@@ -44,8 +46,15 @@ TEST(ExhibitConfig, TheShippedExampleReadsWithItsDatasetsAndPathsResolved) {
   const ExhibitConfig c = loadExhibitConfig(kExhibitDir + "/exhibit.json");
   ASSERT_EQ(c.datasets.size(), 3u);
   EXPECT_EQ(c.datasets[0].id, "brain");
-  EXPECT_EQ(c.datasets[0].tour.size(), 4u);
-  EXPECT_EQ(c.datasets[0].story.size(), 5u);
+  EXPECT_EQ(c.datasets[0].tour.size(), 5u);
+  ASSERT_EQ(c.story.size(), 6u);
+  EXPECT_EQ(c.story[0].basis, "rays.camera");
+  EXPECT_EQ(c.story[0].dataset, "brain");
+  EXPECT_EQ(c.story[5].basis, "scenario:surface");
+  EXPECT_EQ(storyCaption(c.story[5]), "story.scenario.surface");
+  // The attract tour plays the story's first two steps.
+  EXPECT_EQ(c.datasets[0].tour[3].storyStep, 0);
+  EXPECT_EQ(c.datasets[0].tour[4].storyStep, 1);
   EXPECT_TRUE(fs::exists(c.datasets[0].scene)) << c.datasets[0].scene;
   EXPECT_TRUE(fs::exists(c.stringsDir + "/de.json"));
   EXPECT_EQ(c.languages, (std::vector<std::string>{"en", "de"}));
@@ -113,11 +122,15 @@ TEST(ExhibitConfig, EveryMistakeNamesTheFileAndTheField) {
   EXPECT_NE(errorOf(withDataset(d)).find("'datasets[0].tour[0].cut' must be none, front, top or side"),
             std::string::npos);
   d = ok;
-  d["story"] = {{{"cut", "top"}}};
-  EXPECT_NE(errorOf(withDataset(d)).find("'datasets[0].story[0].text' is missing"), std::string::npos);
+  d["story"] = {{{"tutorial", "rays.camera"}}};
+  EXPECT_NE(errorOf(withDataset(d)).find("'datasets[0].story' is not a dataset's any more"), std::string::npos);
   d = ok;
-  d["story"] = {{{"text", "s.1"}, {"speed", 2}}};
-  EXPECT_NE(errorOf(withDataset(d)).find("'datasets[0].story[0].speed' is not a known field"), std::string::npos);
+  d["tour"] = {{{"story_step", 1}}};
+  EXPECT_NE(errorOf(withDataset(d)).find("'datasets[0].tour[0].story_step' must be a step of 'story' (1 to 0), got 1"),
+            std::string::npos);
+  d["tour"] = {{{"story_step", 1}, {"cut", "top"}}};
+  EXPECT_NE(errorOf(withDataset(d)).find("'datasets[0].tour[0].cut' must not be given with story_step"),
+            std::string::npos);
   const nlohmann::json twice = {{"datasets", {ok, ok}}};
   EXPECT_NE(errorOf(twice.dump()).find("'datasets[1].id' \"a\" is used by another dataset"), std::string::npos);
 }
@@ -131,6 +144,121 @@ TEST(ExhibitConfig, TheHeadsetStationIsOffUnlessTheConfigNamesIt) {
             "x.json: field 'headset' must be \"auto\", \"required\" or \"off\", got \"yes\"");
   EXPECT_NE(errorOf(config({{"headset", true}})).find("'headset'"), std::string::npos);
   EXPECT_EQ(loadExhibitConfig(kExhibitDir + "/exhibit.json").headset, ExhibitHeadset::Auto);
+}
+
+TEST(ExhibitConfig, AStoryStepIsBuiltOnOneTutorialStepOrScenarioAndNamesAKnownDataset) {
+  const auto story = [](const nlohmann::json& steps) { return config({{"story", steps}}); };
+  const ExhibitConfig c = exhibitConfigFromJson(
+      story({{{"tutorial", "compositing.maximum"}, {"dataset", "a"}, {"orbit_degrees", 30}, {"cut", "top"}},
+             {{"scenario", "surface"}, {"caption", "my.caption"}}}),
+      "x.json", "/base");
+  ASSERT_EQ(c.story.size(), 2u);
+  EXPECT_EQ(c.story[0].basis, "compositing.maximum");
+  EXPECT_EQ(storyCaption(c.story[0]), "story.compositing.maximum");
+  EXPECT_FLOAT_EQ(c.story[0].orbitDegrees, 30.0f);
+  EXPECT_EQ(c.story[0].cut, "top");
+  EXPECT_EQ(c.story[1].basis, "scenario:surface");
+  EXPECT_EQ(c.story[1].dataset, "");
+  EXPECT_EQ(storyCaption(c.story[1]), "my.caption");
+
+  EXPECT_NE(errorOf(story({{{"dataset", "a"}}})).find("'story[0].tutorial' is missing: a story step is built on one"),
+            std::string::npos);
+  EXPECT_NE(errorOf(story({{{"tutorial", "rays.camera"}, {"scenario", "surface"}}}))
+                .find("'story[0].tutorial' and 'scenario' are both given"),
+            std::string::npos);
+  // A tutorial step the story cannot show (it needs the learner's own click on Render Image).
+  const std::string unknown = errorOf(story({{{"tutorial", "goal.picture"}}}));
+  EXPECT_NE(unknown.find("'story[0].tutorial' \"goal.picture\" is not one the story can show (tutorial steps: "
+                         "rays.camera, "),
+            std::string::npos)
+      << unknown;
+  EXPECT_NE(unknown.find("; scenarios: surface)"), std::string::npos) << unknown;
+  EXPECT_NE(errorOf(story({{{"scenario", "faster"}}})).find("'story[0].scenario' \"faster\" is not one"),
+            std::string::npos);
+  EXPECT_NE(errorOf(story({{{"tutorial", "rays.camera"}, {"dataset", "b"}}}))
+                .find("'story[0].dataset' \"b\" is not the id of a dataset"),
+            std::string::npos);
+  EXPECT_NE(errorOf(story({{{"tutorial", "rays.camera"}, {"text", "x"}}})).find("'story[0].text' is not a known field"),
+            std::string::npos);
+}
+
+// The state of a learner who has just opened `scene` (the dataset shown, nothing clicked).
+TutorialState freshState(const Scene& scene) {
+  TutorialState s;
+  s.scene = scene;
+  return s;
+}
+
+const TutorialStep* tutorialStep(const std::string& id) {
+  for (const TutorialLevel& l : tutorialLevels())
+    for (const TutorialStep& s : l.steps)
+      if (s.id == id) return &s;
+  return nullptr;
+}
+
+TEST(ExhibitStory, EveryStepDoesWhatItsTutorialStepAsksOnEveryShippedScene) {
+  // The tutorial's own checks judge the story: a step built on "compositing.maximum" leaves the
+  // state in which that tutorial step counts as done.
+  for (const char* file : {"brain.json", "grey_matter.json", "buckyball.json"}) {
+    const Scene scene = loadScene(kExhibitDir + "/scenes/" + file);
+    const TutorialState start = freshState(scene);
+    for (const StoryBasis& b : storyBases()) {
+      if (b.scenario) continue;
+      const TutorialStep* step = tutorialStep(b.id);
+      ASSERT_NE(step, nullptr) << b.id << " is not a tutorial step";
+      EXPECT_FALSE(step->check(start, start)) << b.id << ": done before the step did anything";
+      EXPECT_TRUE(step->check(start, storyState(start, b.look))) << file << ": " << b.id;
+    }
+  }
+}
+
+TEST(ExhibitStory, AScenarioStepPassesTheScenariosCheck) {
+  Scene scene;
+  scene.volume.source = "builtin:sphere";
+  scene.volume.builtinDims = glm::ivec3(24);
+  scene.transferFunction = TransferFunction::preset("sphere");
+  const Volume volume = loadSceneVolume(scene.volume);
+  const TutorialState start = freshState(scene);
+  for (const StoryBasis& b : storyBases()) {
+    if (!b.scenario) continue;
+    ScenarioOptions options;
+    options.imageSize = 16;  // the checks' own pictures, small: this is a unit test
+    const ScenarioRun run(b.scenarioId(), start, volume, options);
+    const ScenarioResult r = run.check(storyState(start, b.look), volume);
+    EXPECT_TRUE(r.passed) << b.id << ": " << r.message;
+  }
+}
+
+TEST(ExhibitStory, StepsDoNotAddUpAndShowTheirRaysAndPixel) {
+  const Scene scene = loadScene(kExhibitDir + "/scenes/brain.json");
+  const StoryBasis* select = findStoryBasis("rays.select");
+  const StoryBasis* opacity = findStoryBasis("tf.opacity");
+  const StoryBasis* camera = findStoryBasis("rays.camera");
+  ASSERT_TRUE(select && opacity && camera);
+  EXPECT_EQ(findStoryBasis("goal.picture"), nullptr);
+  Scene a = scene;
+  StoryView view;
+  applyStoryLook(select->look, a, view);
+  EXPECT_TRUE(view.rays);
+  ASSERT_TRUE(view.selectedPixel.has_value());
+  EXPECT_EQ(*view.selectedPixel, glm::ivec2(1, 1));  // the 3x3 screen's centre
+  // The same step twice, from the dataset's scene each time: the same look (Back shows exactly
+  // what Next showed).
+  Scene once = scene, twice = scene;
+  applyStoryLook(opacity->look, once, view);
+  applyStoryLook(opacity->look, twice, view);
+  EXPECT_FALSE(view.selectedPixel.has_value());
+  EXPECT_FALSE(view.rays);
+  for (float d = 0.0f; d <= 1.0f; d += 0.125f) {
+    EXPECT_FLOAT_EQ(once.transferFunction.evaluate(d).w, twice.transferFunction.evaluate(d).w);
+    EXPECT_LE(once.transferFunction.evaluate(d).w, scene.transferFunction.evaluate(d).w);
+  }
+  Scene turned = scene;
+  applyStoryLook(camera->look, turned, view);
+  const Camera& v0 = scene.virtualScreen.camera;
+  const Camera& v1 = turned.virtualScreen.camera;
+  EXPECT_NEAR(glm::length(v1.eye - v1.target), glm::length(v0.eye - v0.target), 1e-5f);
+  EXPECT_GT(glm::length(v1.eye - v0.eye), 0.1f);
 }
 
 TEST(ExhibitCuts, EachCutIsAPlaneThroughTheTargetFixedToTheStartingView) {
@@ -166,8 +294,10 @@ TEST(ExhibitStrings, TheShippedLanguagesHoldEveryTextTheUiAndTheExampleUse) {
     keys.push_back(d.title);
     keys.push_back(d.caption);
     for (const TourStep& t : d.tour) keys.push_back(t.caption);
-    for (const StoryStep& t : d.story) keys.push_back(t.text);
   }
+  for (const StoryStep& t : c.story) keys.push_back(storyCaption(t));
+  // Every step a story may be built on has its caption in both languages, not only the example's.
+  for (const StoryBasis& b : storyBases()) keys.push_back(b.captionKey());
   EXPECT_EQ(s.missing(keys), std::vector<std::string>{});
   ExhibitStrings de = s;
   de.setLanguage("de");
@@ -575,6 +705,88 @@ TEST(ExhibitTour, AVisitorsViewIsHeldWithinTheLimitsAboutTheStartingView) {
   held = limitVisitorCamera(c, start);
   EXPECT_NEAR(glm::length(held.target - start.target), 0.7f, 1e-5f);
   EXPECT_NEAR(glm::length(held.eye - held.target), 2.0f, 1e-5f);
+}
+
+TEST(ExhibitTour, NearAPointOfInterestTheViewMayComeCloserAndSteeperAndPanToIt) {
+  Camera start;
+  start.eye = {0, 0, 2};
+  start.target = {0, 0, 0};
+  start.up = {0, 1, 0};
+  PointOfInterest poi;
+  poi.at = {1.2f, 0, 0};  // beyond the usual pan radius (0.35 x 2 = 0.7)
+  poi.radius = 0.4f;
+  poi.nearest = 0.1f;
+  poi.maxElevationDegrees = 88.0f;
+  const std::vector<PointOfInterest> points = {poi};
+  // Far from it: the usual limits, exactly as without points.
+  Camera c = start;
+  c.eye = {0, 0, 0.1f};
+  EXPECT_NEAR(glm::length(limitVisitorCamera(c, start, points).eye), 1.0f, 1e-5f);
+  EXPECT_FLOAT_EQ(pointOfInterestCloseness(start.target, points), 0.0f);
+  // At the point: the target may be there, the eye as close as 0.1 x 2 and up to 88° high.
+  c.target = poi.at;
+  c.eye = poi.at + glm::vec3(0, 0, 0.3f);
+  Camera held = limitVisitorCamera(c, start, points);
+  EXPECT_NEAR(glm::length(held.target - poi.at), 0.0f, 1e-5f);
+  EXPECT_NEAR(glm::length(held.eye - held.target), 0.3f, 1e-5f);
+  c.eye = poi.at + glm::vec3(0, 0.1f, 0);  // straight above, closer than allowed
+  held = limitVisitorCamera(c, start, points);
+  const glm::vec3 d = glm::normalize(held.eye - held.target);
+  EXPECT_NEAR(glm::degrees(std::asin(d.y)), 88.0f, 0.01f);
+  EXPECT_NEAR(glm::length(held.eye - held.target), 0.2f, 1e-5f);
+  // Without the point the same view is pulled back to the usual limits.
+  held = limitVisitorCamera(c, start);
+  EXPECT_NEAR(glm::length(held.target), 0.7f, 1e-5f);
+  EXPECT_NEAR(glm::length(held.eye - held.target), 1.0f, 1e-5f);
+  // Between half the radius and the radius the limits loosen gradually: no snap.
+  const float mid = limitsNear(poi.at + glm::vec3(0.3f, 0, 0), points).nearest;
+  EXPECT_GT(mid, 0.1f);
+  EXPECT_LT(mid, 0.5f);
+  EXPECT_FLOAT_EQ(limitsNear(poi.at + glm::vec3(0.15f, 0, 0), points).nearest, 0.1f);
+  EXPECT_FLOAT_EQ(limitsNear(poi.at + glm::vec3(0.45f, 0, 0), points).nearest, 0.5f);
+  // Panned past both: the target comes back to the nearest allowed place (the point's ball).
+  c.target = {3, 0, 0};
+  c.eye = {3, 0, 2};
+  held = limitVisitorCamera(c, start, points);
+  EXPECT_NEAR(held.target.x, 1.6f, 1e-5f);
+  // A point never makes the view stricter than the usual limits.
+  PointOfInterest strict = poi;
+  strict.nearest = 0.9f;
+  strict.maxElevationDegrees = 10.0f;
+  const VisitorOrbitLimits l = limitsNear(poi.at, {strict});
+  EXPECT_FLOAT_EQ(l.nearest, 0.5f);
+  EXPECT_FLOAT_EQ(l.maxElevationDegrees, 75.0f);
+}
+
+TEST(ExhibitConfig, PointsOfInterestAreReadStrictly) {
+  const auto withPoints = [](const nlohmann::json& p) {
+    nlohmann::json d = {{"id", "a"}, {"scene", "a.json"}, {"title", "a.title"}, {"points_of_interest", p}};
+    return nlohmann::json{{"datasets", {d}}}.dump();
+  };
+  const ExhibitConfig c = exhibitConfigFromJson(
+      withPoints({{{"at", {0.1, 0.2, 0.3}}, {"radius", 0.25}, {"nearest", 0.15}, {"max_elevation_degrees", 85}},
+                  {{"at", {0, 0, 0}}, {"radius", 0.1}}}),
+      "x.json", "/base");
+  ASSERT_EQ(c.datasets[0].pointsOfInterest.size(), 2u);
+  EXPECT_FLOAT_EQ(c.datasets[0].pointsOfInterest[0].at.z, 0.3f);
+  EXPECT_FLOAT_EQ(c.datasets[0].pointsOfInterest[0].nearest, 0.15f);
+  EXPECT_FLOAT_EQ(c.datasets[0].pointsOfInterest[1].nearest, 0.2f);  // the default
+  EXPECT_NE(errorOf(withPoints({{{"radius", 0.2}}})).find("'datasets[0].points_of_interest[0].at' is missing"),
+            std::string::npos);
+  EXPECT_NE(errorOf(withPoints({{{"at", {0, 0}}, {"radius", 0.2}}}))
+                .find("'datasets[0].points_of_interest[0].at' must be [x, y, z]"),
+            std::string::npos);
+  EXPECT_NE(errorOf(withPoints({{{"at", {0, 0, 0}}}})).find("'datasets[0].points_of_interest[0].radius' is missing"),
+            std::string::npos);
+  EXPECT_NE(errorOf(withPoints({{{"at", {0, 0, 0}}, {"radius", 5}}}))
+                .find("'datasets[0].points_of_interest[0].radius' must be from 0.01 to 2"),
+            std::string::npos);
+  EXPECT_NE(errorOf(withPoints({{{"at", {0, 0, 0}}, {"radius", 0.2}, {"max_elevation_degrees", 95}}}))
+                .find("'datasets[0].points_of_interest[0].max_elevation_degrees' must be from 0 to 89"),
+            std::string::npos);
+  EXPECT_NE(errorOf(withPoints({{{"at", {0, 0, 0}}, {"radius", 0.2}, {"zoom", 2}}}))
+                .find("'datasets[0].points_of_interest[0].zoom' is not a known field"),
+            std::string::npos);
 }
 
 TEST(ExhibitTour, TheCameraTurnsAboutItsTargetAtTheSameDistance) {

@@ -23,6 +23,7 @@ constexpr int kMaxExhibitDatasets = 16;
 constexpr int kMaxTourSteps = 32;
 constexpr int kMaxStorySteps = 16;
 constexpr int kMaxLanguages = 8;
+constexpr int kMaxPointsOfInterest = 8;
 constexpr double kMaxExhibitSeconds = 24.0 * 3600.0;
 
 // One shot of the attract tour over a dataset: for `seconds` the observer turns `orbitDegrees`
@@ -37,15 +38,30 @@ struct TourStep {
   bool rays = false;                       // show the virtual camera's rays, animated
   std::string cut;                         // a cut-away name (exhibitCuts()), empty: none
   std::string caption;                     // strings key
+  // The story's step shown in this shot (its index into ExhibitConfig::story): its look over
+  // the toured dataset, its caption unless the shot names one. -1: none.
+  int storyStep = -1;
 };
 
-// One step of a guided story: a strings key for its text, and what the step sets (the visitor
-// presses Next to go on).
+// One step of the guided story (exhibit_story.h): the tutorial step or scenario it is built on,
+// the dataset it shows, its caption (a strings key; empty: the basis's story.<id>) and the view.
 struct StoryStep {
-  std::string text;  // strings key
-  std::optional<Compositing> compositing;
-  std::string cut;  // empty: none
-  bool rays = false;
+  std::string basis;    // a storyBases() id: "compositing.maximum", "scenario:surface"
+  std::string dataset;  // a dataset's id; empty: the previous step's (the first: the one shown)
+  std::string caption;  // strings key; empty: the basis's captionKey()
+  std::string cut;      // a cut-away over the look, empty: none
+  float orbitDegrees = 0.0f, elevationDegrees = 0.0f;  // the observer about the dataset's start
+};
+// The caption's strings key of a step.
+std::string storyCaption(const StoryStep& step);
+
+// A point of interest of a dataset: near it a visitor's view gets more freedom (exhibit_tour.h,
+// limitVisitorCamera).
+struct PointOfInterest {
+  glm::vec3 at{0.0f};                 // world coordinates (the volume's box is about 1 across)
+  float radius = 0.2f;                // world units: "near" is the view's target within this
+  float nearest = 0.2f;               // the eye's nearest distance there (fraction of the start's)
+  float maxElevationDegrees = 89.0f;  // and its steepest angle
 };
 
 struct ExhibitDataset {
@@ -55,7 +71,7 @@ struct ExhibitDataset {
   std::string caption;  // strings key: one line under the title
   std::string picture;  // optional PNG for its button (resolved); empty: a rendered thumbnail
   std::vector<TourStep> tour;
-  std::vector<StoryStep> story;
+  std::vector<PointOfInterest> pointsOfInterest;  // at most kMaxPointsOfInterest
 };
 
 struct ExhibitTimeouts {
@@ -86,6 +102,7 @@ struct ExhibitConfig {
   std::string pin = "0000";  // the operator's PIN, 4 to 8 digits
   ExhibitHeadset headset = ExhibitHeadset::Off;
   std::vector<ExhibitDataset> datasets;
+  std::vector<StoryStep> story;  // the one guided story, over the datasets
 };
 
 // The cut-aways a visitor can choose ("virtual scissors"), in the order of their buttons: a clip
