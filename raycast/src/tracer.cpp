@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <iterator>
 #include <thread>
 #include <type_traits>
@@ -59,20 +60,20 @@ struct VoxelsU8 {
   const std::uint8_t* data;
   Index nx, nxy;
   const float* lut;  // v/255 for each of the 256 values: exact, and one load instead of a divide
-  // The largest offset from which 4 bytes can be read inside the buffer (voxelCount − 4), or −1
-  // when the gather path is off (fewer than 4 voxels, or offsets beyond int32).
-  std::int32_t lastGatherStart;
+  // The largest offset from which 2 bytes can be read inside the buffer (voxelCount − 2), or −1
+  // when the batched path is off (fewer than 2 voxels, or offsets beyond int32).
+  std::int32_t lastPairStart;
   float at(Index i) const { return lut[data[i]]; }
   template <class C>
   void corners(glm::ivec3 lo, glm::ivec3 hi, C& c) const {
     fetchCorners<Index>(*this, lo, hi, c);
   }
 
-  // A batch of 8 samples' corners. AVX2: offsets in 8 lanes, and one dword gather per row of the
-  // cell (4 per batch): bytes 0 and 1 of the dword at row + lo.x are the voxels at lo.x and
-  // lo.x + 1 (= hi.x, or lo.x again at the clamped edge). A batch that would read past the end
-  // of the buffer takes the scalar path.
-  // True when the batch was gathered; false leaves it to the kernel's scalar fallback.
+  // A batch of 8 samples' corners. AVX2: offsets in 8 lanes, and one 2-byte load per row of each
+  // sample's cell (4 per sample): bytes 0 and 1 at row + lo.x are the voxels at lo.x and lo.x + 1
+  // (= hi.x, or lo.x again at the clamped edge, where byte 1 is replaced). A batch that would
+  // read past the end of the buffer takes the scalar path.
+  // True when the batch was read; false leaves it to the kernel's scalar fallback.
   template <class I, class B>
   bool cornersBatch(const I& in, B& out) const {
 #if defined(__AVX2__)
@@ -89,8 +90,7 @@ struct VoxelsU8 {
       const __m256i r01 = _mm256_add_epi32(_mm256_add_epi32(y0, z1), x0);
       const __m256i r11 = _mm256_add_epi32(_mm256_add_epi32(y1, z1), x0);
       // r11 is the largest of the four (hi ≥ lo per axis).
-      if (_mm256_movemask_epi8(_mm256_cmpgt_epi32(r11, _mm256_set1_epi32(lastGatherStart))) == 0) {
-        const int* base = reinterpret_cast<const int*>(data);
+      if (_mm256_movemask_epi8(_mm256_cmpgt_epi32(r11, _mm256_set1_epi32(lastPairStart))) == 0) {
         const __m256i byteMask = _mm256_set1_epi32(0xFF);
         const __m256i sameX = _mm256_cmpeq_epi32(x0, x1);
         const __m256 scale = _mm256_set1_ps(255.0f), inverse = _mm256_set1_ps(1.0f / 255.0f);
@@ -103,17 +103,31 @@ struct VoxelsU8 {
           const __m256 q = _mm256_mul_ps(x, inverse);
           return _mm256_fmadd_ps(_mm256_fnmadd_ps(q, scale, x), inverse, q);
         };
-        const auto row = [&](__m256i r, float* lo, float* hi) {
-          const __m256i g = _mm256_i32gather_epi32(base, r, 1);
+        // The 32 pairs as scalar 16-bit loads, not as 4 dword gathers: on the AMD Zen 3 this is
+        // measured on, a ymm gather costs ~20 cycles however cached its lines are
+        // (bench_roofline), and the march waited on them (the samples landed on the
+        // instructions after the gathers); 32 loads issue 3 a cycle and overlap. The values are
+        // the same bytes, so the densities are bit for bit the gathers' (docs/performance.md).
+        alignas(32) std::int32_t offsets[4][8];
+        _mm256_store_si256(reinterpret_cast<__m256i*>(offsets[0]), r00);
+        _mm256_store_si256(reinterpret_cast<__m256i*>(offsets[1]), r10);
+        _mm256_store_si256(reinterpret_cast<__m256i*>(offsets[2]), r01);
+        _mm256_store_si256(reinterpret_cast<__m256i*>(offsets[3]), r11);
+        alignas(16) std::uint16_t pairs[4][8];
+        for (int q = 0; q < 4; ++q) {
+          for (int j = 0; j < 8; ++j) std::memcpy(&pairs[q][j], data + offsets[q][j], 2);
+        }
+        const auto row = [&](int q, float* lo, float* hi) {
+          const __m256i g = _mm256_cvtepu16_epi32(_mm_load_si128(reinterpret_cast<const __m128i*>(pairs[q])));
           const __m256i vLo = _mm256_and_si256(g, byteMask);
           const __m256i vHi = _mm256_blendv_epi8(_mm256_and_si256(_mm256_srli_epi32(g, 8), byteMask), vLo, sameX);
           _mm256_storeu_ps(lo, toDensity(vLo));
           _mm256_storeu_ps(hi, toDensity(vHi));
         };
-        row(r00, out.c000, out.c100);
-        row(r10, out.c010, out.c110);
-        row(r01, out.c001, out.c101);
-        row(r11, out.c011, out.c111);
+        row(0, out.c000, out.c100);
+        row(1, out.c010, out.c110);
+        row(2, out.c001, out.c101);
+        row(3, out.c011, out.c111);
         return true;
       }
     }
@@ -159,7 +173,7 @@ const float* u8Table() {
   return table.data();
 }
 
-// Does the gather path's divide-free v/255 (VoxelsU8::cornersBatch) give the table's value for
+// Does the batched path's divide-free v/255 (VoxelsU8::cornersBatch) give the table's value for
 // every v? It does under IEEE arithmetic (checked once; the scalar path is taken otherwise).
 bool u8DivideByFmaIsExact() {
   static const bool exact = [] {
@@ -269,11 +283,11 @@ decltype(auto) Tracer::withMarcher(Sink* sink, bool skipEmpty, float nearCut, F&
     switch (volume_.dtype()) {
       case DType::UInt8: {
         const std::size_t count = volume_.voxelCount();
-        const std::int32_t lastGatherStart =
-            count >= 4 && count <= std::size_t(std::numeric_limits<std::int32_t>::max()) && u8DivideByFmaIsExact()
-                ? std::int32_t(count - 4)
+        const std::int32_t lastPairStart =
+            count >= 2 && count <= std::size_t(std::numeric_limits<std::int32_t>::max()) && u8DivideByFmaIsExact()
+                ? std::int32_t(count - 2)
                 : -1;
-        return run(VoxelsU8<Index>{volume_.as<std::uint8_t>(), nx, nxy, u8Table(), lastGatherStart});
+        return run(VoxelsU8<Index>{volume_.as<std::uint8_t>(), nx, nxy, u8Table(), lastPairStart});
       }
       case DType::UInt16: return run(VoxelsU16<Index>{volume_.as<std::uint16_t>(), nx, nxy});
       case DType::Int16:
