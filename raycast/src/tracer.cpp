@@ -104,10 +104,10 @@ struct VoxelsU8 {
           return _mm256_fmadd_ps(_mm256_fnmadd_ps(q, scale, x), inverse, q);
         };
         // The 32 pairs as scalar 16-bit loads, not as 4 dword gathers: on the AMD Zen 3 this is
-        // measured on, a ymm gather costs ~20 cycles however cached its lines are
-        // (bench_roofline), and the march waited on them (the samples landed on the
-        // instructions after the gathers); 32 loads issue 3 a cycle and overlap. The values are
-        // the same bytes, so the densities are bit for bit the gathers' (docs/performance.md).
+        // measured on, the march waited on the gathers (the profile's samples landed after them),
+        // and the loads made it 10-12 % faster (engine scene), though on independent cached
+        // points (bench_roofline) both run at about the same rate. The values are the same
+        // bytes, so the densities are bit for bit the gathers' (docs/performance.md).
         alignas(32) std::int32_t offsets[4][8];
         _mm256_store_si256(reinterpret_cast<__m256i*>(offsets[0]), r00);
         _mm256_store_si256(reinterpret_cast<__m256i*>(offsets[1]), r10);

@@ -1,12 +1,14 @@
 // This machine's ceilings for the tracer (issue 15's roofline): memory bandwidth with a
 // STREAM-like triad, on one core and on all of them, and how many trilinear reconstructions per
 // second one core can do when the voxels are in cache (a 64³ uint8 volume: 256 KiB, inside L2),
-// scalar and with AVX2 gathers the way the tracer fetches (one dword gather per cell row), and
+// scalar, with AVX2 gathers (one dword gather per cell row, as the tracer fetched) and with
+// scalar 16-bit loads per row into AVX2 lanes (as it fetches now), and
 // how many samples per second one core can composite front to back in sample order (the chain
 // A ← A + (1 − A)·α that no lanes can shorten: each sample waits for the one before).
 // docs/performance.md sets the tracer's samples/s against these. Prints figures; asserts nothing.
 #include <algorithm>
 #include <cstdint>
+#include <cstring>
 #include <random>
 #include <thread>
 #include <vector>
@@ -93,20 +95,35 @@ void trilinearScalar(benchmark::State& state) {
 }
 
 #if defined(VVRT_ROOFLINE_X86)
-// Eight points at a time in AVX2 lanes: offsets, four dword gathers (a cell row's two voxels are
-// bytes 0 and 1 of the dword at its start, as VoxelsU8::cornersBatch reads them), the blends.
+// A row of 8 points without a gather: the offsets stored, 8 scalar 16-bit loads, the pairs
+// widened from memory into dwords (byte 0 at lo.x, byte 1 at lo.x + 1), as cornersBatch now does.
+__attribute__((target("avx2"))) inline __m256i pairsOf(const std::uint8_t* bytes, __m256i offsets) {
+  alignas(32) std::int32_t o[8];
+  _mm256_store_si256(reinterpret_cast<__m256i*>(o), offsets);
+  alignas(16) std::uint16_t pairs[8];
+  for (int j = 0; j < 8; ++j) std::memcpy(&pairs[j], bytes + o[j], 2);
+  return _mm256_cvtepu16_epi32(_mm_load_si128(reinterpret_cast<const __m128i*>(pairs)));
+}
+
+// Eight points at a time in AVX2 lanes: offsets, four rows (dword gathers or pairsOf: a cell
+// row's two voxels are bytes 0 and 1 of the dword at its start), the blends.
 // (Macros, not lambdas: a lambda does not inherit the function's target attribute.)
 #define VVRT_LERP8(a, b, w) _mm256_add_ps((a), _mm256_mul_ps(_mm256_sub_ps((b), (a)), (w)))
-#define VVRT_ROW8(offset, w, out)                                                            \
-  do {                                                                                       \
-    const __m256i g_ = _mm256_i32gather_epi32(base, (offset), 1);                            \
-    const __m256 lo_ = _mm256_cvtepi32_ps(_mm256_and_si256(g_, mask));                       \
-    const __m256 hi_ = _mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srli_epi32(g_, 8), mask)); \
-    (out) = VVRT_LERP8(lo_, hi_, (w));                                                       \
+#define VVRT_ROW8(offset, w, out)                                                                    \
+  do {                                                                                               \
+    const __m256i g_ = Pairs ? pairsOf(bytes, (offset)) : _mm256_i32gather_epi32(base, (offset), 1); \
+    const __m256 lo_ = _mm256_cvtepi32_ps(_mm256_and_si256(g_, mask));                               \
+    const __m256 hi_ = _mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srli_epi32(g_, 8), mask));         \
+    (out) = VVRT_LERP8(lo_, hi_, (w));                                                               \
   } while (false)
 
+// The same rows read as the tracer reads them now (VoxelsU8::cornersBatch): the offsets stored,
+// one scalar 16-bit load per row and point, the pairs widened from memory (Pairs = true); or
+// with the dword gathers it read them with before (Pairs = false).
+template <bool Pairs>
 __attribute__((target("avx2,fma"))) float trilinearAvx2Pass(const TrilinearFixture& f) {
   const int* base = reinterpret_cast<const int*>(f.voxels.data());
+  const std::uint8_t* bytes = f.voxels.data();
   const __m256i mask = _mm256_set1_epi32(0xFF);
   const __m256i n = _mm256_set1_epi32(kN), dy = _mm256_set1_epi32(kN), dz = _mm256_set1_epi32(kN * kN);
   __m256 sum = _mm256_setzero_ps();
@@ -132,13 +149,14 @@ __attribute__((target("avx2,fma"))) float trilinearAvx2Pass(const TrilinearFixtu
 #undef VVRT_ROW8
 #undef VVRT_LERP8
 
+template <bool Pairs>
 void trilinearAvx2(benchmark::State& state) {
   if (!__builtin_cpu_supports("avx2") || !__builtin_cpu_supports("fma")) {
     state.SkipWithError("this CPU has no AVX2");
     return;
   }
   const TrilinearFixture& f = fixture();
-  for (auto _ : state) benchmark::DoNotOptimize(trilinearAvx2Pass(f));
+  for (auto _ : state) benchmark::DoNotOptimize(trilinearAvx2Pass<Pairs>(f));
   state.counters["trilinear/s"] = benchmark::Counter(double(state.iterations()) * kPoints, benchmark::Counter::kIsRate);
 }
 #endif
@@ -193,7 +211,8 @@ const int kRegistered = [] {
   if (cores > 1) benchmark::RegisterBenchmark("Roofline/stream_triad", streamTriad)->Threads(cores)->UseRealTime();
   benchmark::RegisterBenchmark("Roofline/trilinear_cached/scalar", trilinearScalar);
 #if defined(VVRT_ROOFLINE_X86)
-  benchmark::RegisterBenchmark("Roofline/trilinear_cached/avx2_gather", trilinearAvx2);
+  benchmark::RegisterBenchmark("Roofline/trilinear_cached/avx2_gather", trilinearAvx2<false>);
+  benchmark::RegisterBenchmark("Roofline/trilinear_cached/avx2_scalar_pairs", trilinearAvx2<true>);
 #endif
   benchmark::RegisterBenchmark("Roofline/compositing_chain", compositingChain);
   return 0;
