@@ -9,6 +9,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "vvrt/engine/desktop/desktop_app.h"
+#include "vvrt/engine/desktop/desktop_input.h"
 #include "vvrt/engine/gl/blit.h"
 #include "vvrt/engine/gl/glfw_context.h"
 #include "vvrt/engine/gl/gpu_timer.h"
@@ -190,16 +191,14 @@ void XrExtension::stopHeadset() {
 }
 
 void XrExtension::beginFrame(engine::DesktopContext& ctx) {
-  // 1. Keys: M cycles the mirror, X tries the headset again now, C recentres.
-  GLFWwindow* window = ctx.window.window();
-  const bool keys = !ctx.keyboardCaptured;  // not while a UI text field has the keyboard
-  const bool m = keys && glfwGetKey(window, GLFW_KEY_M) == GLFW_PRESS,
-             x = keys && glfwGetKey(window, GLFW_KEY_X) == GLFW_PRESS,
-             c = keys && glfwGetKey(window, GLFW_KEY_C) == GLFW_PRESS;
-  if (m && !keyWasDown_[0]) options_.mirror = MirrorMode((int(options_.mirror) + 1) % 3);
-  const bool retryNow = x && !keyWasDown_[1];
-  const bool recentreKey = c && !keyWasDown_[2];
-  keyWasDown_ = {m, x, c};
+  // 1. Keys: M cycles the mirror, X tries the headset again now, C recentres. From the frame's
+  // key events (desktop_input.h), as the window's own keys: a tap shorter than a frame counts.
+  // Not while a UI text field has the keyboard.
+  const std::vector<engine::InputEvent>* keys = ctx.keyboardCaptured ? nullptr : ctx.inputEvents;
+  const int mirrorPresses = engine::keyPresses(keys, GLFW_KEY_M);
+  options_.mirror = MirrorMode((int(options_.mirror) + mirrorPresses) % 3);
+  const bool retryNow = engine::keyPresses(keys, GLFW_KEY_X) > 0;
+  const bool recentreKey = engine::keyPresses(keys, GLFW_KEY_C) > 0;
 
   // 2. Not running: retry when asked or when due.
   const bool due = autoRetry_ && std::chrono::steady_clock::now() >= nextRetry_;

@@ -134,7 +134,6 @@ class XrExtension final : public engine::DesktopExtension, public engine::WorldP
   std::map<std::uint32_t, gl::ExternalTarget> targets_;
   std::array<gl::Framebuffer, 2> mirrorEyes_;
   bool mirrorValid_ = false;
-  std::array<bool, 3> keyWasDown_{false, false, false};  // M, X, C
   // The room: fitted once (a later session keeps the user's size), the level world direction
   // the user faces the volume along, and the teaching grid's setting while the floor stands in.
   bool fitted_ = false;

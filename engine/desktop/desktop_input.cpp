@@ -90,6 +90,13 @@ void WindowInput::moveCamera(OrbitController& orbit, glm::ivec2 size, double dt,
   else orbit.pan(ax * keyRate * 300.0f, -ay * keyRate * 300.0f, float(size.y));
 }
 
+int keyPresses(const std::vector<InputEvent>* events, int key) {
+  if (!events) return 0;
+  int n = 0;
+  for (const InputEvent& e : *events) n += e.kind == InputEvent::Kind::Key && e.action == GLFW_PRESS && e.code == key;
+  return n;
+}
+
 void applyKeyPresses(const std::vector<InputEvent>& events, KeyActionTarget& target) {
   const std::vector<KeyBinding>& table = desktopKeyTable();
   for (const InputEvent& e : events) {

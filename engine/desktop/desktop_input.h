@@ -78,6 +78,11 @@ class WindowInput {
   double lastX_ = 0, lastY_ = 0;
 };
 
+// How many times `key` went down in `events` (presses, not the auto-repeat), whatever the
+// modifiers; null events: none. For the keys an extension reads itself (the headset's M, X, C):
+// a tap shorter than a frame counts, and two taps in one frame count twice.
+int keyPresses(const std::vector<InputEvent>* events, int key);
+
 // Applies every key press of `events` that the shortcut table binds, in arrival order.
 void applyKeyPresses(const std::vector<InputEvent>& events, KeyActionTarget& target);
 

@@ -8,7 +8,6 @@
 
 #include <unistd.h>
 
-#include <chrono>
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
@@ -16,7 +15,6 @@
 #include <memory>
 #include <optional>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "vvrt/engine/desktop/desktop_app.h"
@@ -26,6 +24,7 @@
 #include "vvrt/raycast/scene.h"
 #include "vvrt/tests/support/background_pixels.h"
 #include "vvrt/tests/support/display_test.h"
+#include "vvrt/tests/support/key_tap.h"
 #include "vvrt/tests/support/lsan_mesa.h"
 
 namespace vvrt::engine {
@@ -75,24 +74,12 @@ TEST_F(DesktopWindow, RendersFiveFramesWritesTheScreenshotAndExits) {
   std::filesystem::remove(png);
 }
 
-// Sends X key events from outside the window (xdotool's XTEST) during one frame.
-class TapDuringAFrame final : public DesktopExtension {
+// Taps a key during a frame (support/key_tap.h) and keeps the compositing each frame left.
+class TapDuringAFrame final : public test::TapDuringAFrame {
  public:
-  explicit TapDuringAFrame(std::string command) : command_(std::move(command)) {}
-  void beginFrame(DesktopContext& ctx) override {
-    if (ctx.frame == 3) {
-      // The tap goes down and up while this frame runs (after its poll); the frame then stays
-      // slow, so the key is up again long before the next poll looks.
-      tapExit = std::system(command_.c_str());
-      std::this_thread::sleep_for(std::chrono::milliseconds(200));
-    }
-  }
+  using test::TapDuringAFrame::TapDuringAFrame;
   void endFrame(DesktopContext& ctx) override { compositing = ctx.scene.session.scene().render.compositing; }
-  int tapExit = -1;
   Compositing compositing = Compositing::Accumulate;
-
- private:
-  std::string command_;
 };
 
 TEST_F(DesktopWindow, AKeyTapShorterThanAFrameActs) {

@@ -27,6 +27,7 @@
 #include "vvrt/engine/session/live_scene.h"
 #include "vvrt/raycast/image.h"
 #include "vvrt/raycast/procedural.h"
+#include "vvrt/tests/support/key_tap.h"
 #include "vvrt/tests/xr/xr_app_fixture.h"
 #include "vvrt/xr/clip_tools.h"
 #include "vvrt/xr/room_placement.h"
@@ -525,6 +526,26 @@ TEST_F(XrApp, ADatasetLoadedInTheHeadsetStands04MTallOnThePlinthAgain) {
   const glm::mat4 plinth = stage * room.boxes[0].transform;
   EXPECT_NEAR(glm::vec3(plinth * glm::vec4(0, 1, 0, 1)).y, 0.9f, 0.005f) << "its top just under the new box";
   EXPECT_TRUE(validationErrors().empty());
+}
+
+TEST_F(XrApp, TheHeadsetKeysActOnATapShorterThanAFrame) {
+  // M (mirror) and C (recentre) go down and up while one frame runs (support/key_tap.h): read
+  // from the frame's key events, as the window's own keys, they act; polled, they were lost.
+  if (!std::filesystem::exists("/usr/bin/xdotool")) GTEST_SKIP() << "xdotool is not installed";
+  useScript({{"keyframes", {{{"frame", 0}, {"head", pose({0, 1.6f, 0})}}}}});
+  XrExtension xr;
+  // Without a window manager the keyboard follows the pointer: into the window first.
+  test::TapDuringAFrame tap("/usr/bin/xdotool mousemove 40 40 sleep 0.05 key m c", 4);
+  engine::DesktopOptions d;
+  d.frames = 8;
+  d.windowSize = glm::ivec2(160, 120);
+  d.animate = false;
+  const engine::DesktopResult desktop = engine::runDesktop(sphereScene(), sphereVolume(), d, {&tap, &xr});
+  ASSERT_TRUE(desktop.opened) << desktop.error;
+  ASSERT_EQ(tap.tapExit, 0) << "xdotool failed";
+  ASSERT_TRUE(xr.status().everRan);
+  EXPECT_EQ(xr.mirror(), MirrorMode::BothEyes) << "the tap of M was lost";
+  EXPECT_EQ(xr.status().recentres, 1u) << "the tap of C was lost";
 }
 
 TEST_F(XrApp, AScriptedLossFallsBackToTheDesktopSaysSoOnceAndComesBack) {
