@@ -29,6 +29,45 @@ std::vector<glm::vec3> teachingScenePoints(const Scene& scene, glm::vec3 extent)
   return points;
 }
 
+glm::vec4 largestFreeRect(glm::vec4 area, const std::vector<glm::vec4>& covered) {
+  // Every maximal empty rectangle has its sides on the area's or a panel's edges, so trying each
+  // pair of those x and y edges finds the largest (a handful of panels: a few thousand tries).
+  std::vector<glm::vec4> rects;
+  std::vector<float> xs{area.x, area.z}, ys{area.y, area.w};
+  for (const glm::vec4& r : covered) {
+    const glm::vec4 c(std::max(r.x, area.x), std::max(r.y, area.y), std::min(r.z, area.z), std::min(r.w, area.w));
+    if (!(c.z > c.x && c.w > c.y)) continue;
+    rects.push_back(c);
+    xs.insert(xs.end(), {c.x, c.z});
+    ys.insert(ys.end(), {c.y, c.w});
+  }
+  for (std::vector<float>* v : {&xs, &ys}) {
+    std::sort(v->begin(), v->end());
+    v->erase(std::unique(v->begin(), v->end()), v->end());
+  }
+  glm::vec4 best(area.x, area.y, area.x + 1.0f, area.y + 1.0f);
+  float bestArea = 0.0f;
+  for (std::size_t i = 0; i < xs.size(); ++i) {
+    for (std::size_t j = i + 1; j < xs.size(); ++j) {
+      for (std::size_t k = 0; k < ys.size(); ++k) {
+        for (std::size_t l = k + 1; l < ys.size(); ++l) {
+          const glm::vec4 c(xs[i], ys[k], xs[j], ys[l]);
+          const float a = (c.z - c.x) * (c.w - c.y);
+          if (a <= bestArea) continue;
+          const bool free = std::none_of(rects.begin(), rects.end(), [&](const glm::vec4& r) {
+            return r.x < c.z && r.z > c.x && r.y < c.w && r.w > c.y;
+          });
+          if (free) {
+            best = c;
+            bestArea = a;
+          }
+        }
+      }
+    }
+  }
+  return best;
+}
+
 Camera frameTeachingScene(const Scene& scene, const Volume& volume, float fovDegrees) {
   const std::vector<glm::vec3> points = teachingScenePoints(scene, volume.worldExtent());
   glm::vec3 lo(points.front()), hi(points.front());

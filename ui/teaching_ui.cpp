@@ -16,6 +16,7 @@
 #include "vvrt/raycast/error.h"
 #include "vvrt/ui/model/teaching_defaults.h"
 #include "vvrt/ui/panels/panel_util.h"
+#include "vvrt/ui/scene_framing.h"
 
 namespace vvrt::ui {
 
@@ -516,12 +517,14 @@ void TeachingUi::draw(UiFrame& frame) {
   panelWindow(Panel::RayCalculation, frame, {l.W - l.right, l.top + l.previewHeight},
               {l.right, l.H - l.top - l.previewHeight});
   panelWindow(Panel::TransferFunction, frame, {l.left, l.H - l.tfHeight}, {l.W - l.left - l.right, l.tfHeight});
-  // What the default layout leaves uncovered (panels the user closed give their room back).
-  const bool rightColumn = panelOpen(Panel::Preview) || panelOpen(Panel::RayCalculation);
-  const float x0 = panelOpen(Panel::Controls) || panelOpen(Panel::Tutorial) ? l.left : 0.0f;
-  const float x1 = rightColumn ? l.W - l.right : l.W;
-  const float y1 = panelOpen(Panel::TransferFunction) ? l.H - l.tfHeight : l.H;
-  freeRect_ = glm::vec4(x0, l.top, std::max(x0 + 1.0f, x1), std::max(l.top + 1.0f, y1));
+  // What the panels leave uncovered where they are this frame: moved, resized or collapsed by
+  // the user, put back from a kept layout, or closed (their room given back).
+  std::vector<glm::vec4> panels;
+  for (const char* name : {"Settings", "Tutorial", "Render preview", "Ray calculation", "Transfer function"}) {
+    if (const std::optional<ItemRect> r = item(std::string("Window/") + name))
+      panels.emplace_back(r->min.x, r->min.y, r->max.x, r->max.y);
+  }
+  freeRect_ = largestFreeRect(glm::vec4(0.0f, l.top, l.W, l.H), panels);
   if (!frame.liveViewProblem.empty()) liveViewBanner(frame.liveViewProblem);
   // The help floats over the 3D view (it is asked for: F1, the window's key, or Help ▸ Keys and
   // controls); on opening, every panel is drawn once out of sight so it lists every control.

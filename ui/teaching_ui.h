@@ -107,8 +107,9 @@ struct ItemRect {
 
 class TeachingUi {
  public:
-  // The part of the display the default layout leaves to the 3D view after draw(): min x, min y
-  // (from the top), max x, max y in display pixels.
+  // The part of the display the panels leave to the 3D view after draw(), where they are this
+  // frame (the largest rectangle none of them covers: scene_framing.h's largestFreeRect): min x,
+  // min y (from the top), max x, max y in display pixels.
   glm::vec4 freeRect() const { return freeRect_; }
   explicit TeachingUi(UiOptions options = {});
   ~TeachingUi();

@@ -235,6 +235,69 @@ TEST_F(Classroom, ThePanelsLeaveTheSceneViewFreeAt1280x800And1920x1080) {
   }
 }
 
+TEST_F(Classroom, TheSceneViewFollowsThePanelsWhereTheUserPutThem) {
+  // freeRect (the 3D view's viewport and what the framing fits) comes from the panels' rects as
+  // they are, not from the default layout: a panel dragged, resized or collapsed moves it.
+  start({1280, 800});
+  if (IsSkipped()) return;
+  const glm::vec4 before = ui_->freeRect();
+  const auto noneCovers = [&](const char* what) {
+    const glm::vec4 free = ui_->freeRect();
+    for (const char* name : {"Settings", "Tutorial", "Render preview", "Ray calculation", "Transfer function"}) {
+      if (const std::optional<ItemRect> r = ui_->item(std::string("Window/") + name)) {
+        EXPECT_FALSE(overlaps(*r, free)) << name << " covers the 3D view " << what;
+      }
+    }
+  };
+  // The transfer function dragged 120 pixels down by its title bar: the view grows down to it.
+  const ItemRect tf = item("Window/Transfer function");
+  headless_->drag(*ui_, *frame_, {tf.min.x + 80.0f, tf.min.y + 8.0f}, {tf.min.x + 80.0f, tf.min.y + 128.0f});
+  idle(2);
+  const ItemRect tfMoved = item("Window/Transfer function");
+  ASSERT_NEAR(tfMoved.min.y, tf.min.y + 120.0f, 2.0f) << "the drag did not move the panel";
+  EXPECT_NEAR(ui_->freeRect().w, tfMoved.min.y, 0.5f);
+  EXPECT_GT(ui_->freeRect().w, before.w + 100.0f);
+  noneCovers("after the transfer function was moved");
+  // The right column resized 150 pixels narrower: the view widens by as much.
+  headless_->layer().makeCurrent();
+  for (const char* name : {"Render preview", "Ray calculation"}) {
+    const ItemRect r = item(std::string("Window/") + name);
+    ImGui::SetWindowPos(name, ImVec2(r.min.x + 150.0f, r.min.y));
+    ImGui::SetWindowSize(name, ImVec2(r.max.x - r.min.x - 150.0f, r.max.y - r.min.y));
+  }
+  idle(2);
+  EXPECT_NEAR(ui_->freeRect().z, before.z + 150.0f, 1.0f);
+  noneCovers("after the right column was resized");
+  // The settings collapsed to their title bar and the tutorial closed: the left column's room
+  // below the title bar goes to the view.
+  headless_->layer().makeCurrent();
+  ImGui::SetWindowCollapsed("Settings", true);
+  ui_->setPanelOpen(Panel::Tutorial, false);
+  idle(2);
+  const ItemRect settings = item("Window/Settings");
+  EXPECT_LT(settings.max.y - settings.min.y, 40.0f) << "not collapsed";
+  EXPECT_NEAR(ui_->freeRect().x, 0.0f, 0.5f);
+  EXPECT_NEAR(ui_->freeRect().y, settings.max.y, 0.5f);
+  noneCovers("after the settings were collapsed");
+}
+
+TEST(SceneFraming, TheLargestFreeRectAvoidsEveryPanelWhereverItIs) {
+  const glm::vec4 area(0, 20, 1000, 700);
+  // Nothing over it: all of it.
+  EXPECT_EQ(largestFreeRect(area, {}), area);
+  // Two columns and a strip: the middle.
+  EXPECT_EQ(largestFreeRect(area, {{0, 20, 300, 700}, {700, 20, 1000, 700}, {300, 500, 700, 700}}),
+            glm::vec4(300, 20, 700, 500));
+  // A panel floating in the middle of the view: the larger side of it.
+  EXPECT_EQ(largestFreeRect(area, {{400, 20, 500, 700}}), glm::vec4(500, 20, 1000, 700));
+  // Panels reaching out of the area count for their part in it.
+  EXPECT_EQ(largestFreeRect(area, {{-100, 0, 200, 900}, {900, 600, 1400, 900}}), glm::vec4(200, 20, 900, 700));
+  // Covered whole: a 1×1 rect, never an empty or inverted one.
+  const glm::vec4 none = largestFreeRect(area, {{0, 0, 1000, 800}});
+  EXPECT_EQ(none.z - none.x, 1.0f);
+  EXPECT_EQ(none.w - none.y, 1.0f);
+}
+
 TEST(SceneFraming, TheWholeTeachingSceneIsInViewAtAnyFreeArea) {
   const Scene scene = defaultScene(VVRT_SOURCE_DIR "/assets");
   const Volume volume = makeBuiltinVolume("sphere", glm::ivec3(64));
