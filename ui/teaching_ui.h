@@ -135,7 +135,8 @@ class TeachingUi {
 
   // Starts loading a volume (a builtin name or a file path) on the worker; its preset TF comes
   // with it. The previous volume stays until it is done; a failure leaves a message.
-  void loadVolume(const VolumeSource& source);
+  // A scene file's load passes its meshes, read on the worker too (a bad one fails the load).
+  void loadVolume(const VolumeSource& source, const std::vector<MeshPlacement>& meshes = {});
   bool busy() const;  // a load, a render, a measurement or a scenario check is running
   // Waits for the workers and applies what they produced (tests).
   void finishWork(UiFrame& frame);

@@ -39,6 +39,12 @@ void TeachingUi::pollWorkers(UiFrame& frame) {
           setMessage(e.what(), true);
         }
         if (frame.orbit) frame.orbit->setCamera(s.camera);
+        // Its meshes, read with the volume, replace the last scene's (the scene tab lists them).
+        sceneFile_.meshes.emplace();
+        for (std::size_t i = 0; i < s.meshes.size() && i < outcome->value->meshFiles.size(); ++i)
+          sceneFile_.meshes->push_back({s.meshes[i], outcome->value->meshFiles[i]});
+        live.setMeshes(placedMeshes(*sceneFile_.meshes));
+        live.session.setMeshPlacements(s.meshes);
         tfPanel_.preset.clear();  // the scene's own TF: the box shows its dataset's preset again
         setMessage("Loaded the scene (" + name + ")", false);
         dataset_.pendingScene.reset();

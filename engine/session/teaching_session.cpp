@@ -117,6 +117,11 @@ void TeachingSession::setMeshPlacement(std::size_t index, const MeshPlacement& p
   scene_.meshes[index] = placement;
 }
 
+void TeachingSession::setMeshPlacements(const std::vector<MeshPlacement>& placements) {
+  for (const MeshPlacement& p : placements) p.transform.validate();
+  scene_.meshes = placements;
+}
+
 const std::vector<RayRecord>& TeachingSession::records() {
   if (recordsStale_ || tracerStale_) {
     const Tracer& t = tracer();
@@ -137,9 +142,9 @@ const std::vector<RayRecord>& TeachingSession::records() {
             Tracer::subPixelRay(vs.camera, vs.width, vs.height, px, py, vs.supersample, sub, o, d);
             const float tMin = vs.camera.nearCut > 0.0f ? vs.camera.nearCut / glm::dot(d, frame.F) : 0.0f;
             const MeshHit hit = meshScene_->intersect(o, d, tMin);
-            records_.push_back(t.trace(o, d, hit.t, hit.hit ? meshScene_->storedColourAt(hit, o, d, scene_.render)
-                                                             : glm::vec3(-1.0f),
-                                       NearCut{vs.camera.nearCut, frame.F}));
+            records_.push_back(
+                t.trace(o, d, hit.t, hit.hit ? meshScene_->storedColourAt(hit, o, d, scene_.render) : glm::vec3(-1.0f),
+                        NearCut{vs.camera.nearCut, frame.F}));
           }
         }
       }

@@ -46,6 +46,8 @@ class TeachingSession {
   // gizmo moved it; the placed mesh itself comes through setMeshes. No re-trace. An index past the
   // scene's meshes is ignored.
   void setMeshPlacement(std::size_t index, const MeshPlacement& placement);
+  // All of them at once (a scene file loaded in the panels, with its meshes through setMeshes).
+  void setMeshPlacements(const std::vector<MeshPlacement>& placements);
 
   // The virtual screen's rays (W·H·k², rows top to bottom, a pixel's k² rays together:
   // superSampleIndex), re-traced if needed.

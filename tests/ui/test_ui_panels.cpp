@@ -744,6 +744,17 @@ TEST_F(UiPanels, SceneTabOpensRecoloursAndRemovesMeshesAndExportsGltf) {
   headless_->click(*ui_, *frame_, at("Scene/mesh 0 remove"), Panel::SceneFile);
   EXPECT_TRUE(live_->meshes().empty());
   EXPECT_EQ(ui_->openedMeshCount(), 0u);
+  // Load scene brings the file's mesh back, as the file places and colours it: drawn, listed,
+  // and the session's placements (what the gizmo moves) are the file's.
+  headless_->click(*ui_, *frame_, at("Scene/Load"), Panel::SceneFile);
+  ui_->finishWork(*frame_);
+  idle(2, Panel::SceneFile);
+  EXPECT_FALSE(ui_->lastMessageIsError()) << ui_->lastMessage();
+  ASSERT_EQ(live_->meshes().size(), 1u) << ui_->lastMessage();
+  EXPECT_EQ(glm::vec3(live_->meshes()[0].parts[0].baseColour), glm::vec3(0.8f));
+  EXPECT_EQ(ui_->openedMeshCount(), 1u);
+  ASSERT_EQ(live_->session.scene().meshes.size(), 1u);
+  EXPECT_EQ(live_->session.scene().meshes[0].file, written.meshes[0].file);
 }
 
 TEST_F(UiPanels, AWorldPanelTakesAPointerRayClick) {

@@ -46,13 +46,13 @@ std::vector<fs::path> listVolumes(const fs::path& dir) {
 
 }  // namespace
 
-void TeachingUi::loadVolume(const VolumeSource& source) {
+void TeachingUi::loadVolume(const VolumeSource& source, const std::vector<MeshPlacement>& meshes) {
   if (dataset_.task.active()) {
     setMessage("A volume is already loading; cancel it first.", true);
     return;
   }
   dataset_.pendingSource = source;
-  dataset_.task.start([source](const std::function<void(float)>& progress, const std::atomic<bool>& cancel) {
+  dataset_.task.start([source, meshes](const std::function<void(float)>& progress, const std::atomic<bool>& cancel) {
     VolumeLoadOptions options;
     options.hints = source.hints;
     options.progress = progress;
@@ -60,6 +60,7 @@ void TeachingUi::loadVolume(const VolumeSource& source) {
     LoadedVolume loaded;
     loaded.volume = std::make_shared<Volume>(loadSceneVolume(source, options));
     if (cancel) throw VolumeError("loading " + source.source + " was cancelled");
+    for (const MeshPlacement& m : meshes) loaded.meshFiles.push_back(loadMeshAsset(m.file));
     progress(1.0f);
     return loaded;
   });

@@ -5,7 +5,9 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
+#include "vvrt/raycast/mesh_asset.h"
 #include "vvrt/raycast/scene.h"
 #include "vvrt/raycast/volume.h"
 #include "vvrt/raycast/volume_io.h"
@@ -15,6 +17,9 @@ namespace vvrt::ui {
 
 struct LoadedVolume {
   std::shared_ptr<Volume> volume;
+  // A scene file's meshes, read on the same worker, each in its file's own space (their
+  // placements are the pending scene's meshes, in the same order).
+  std::vector<MeshAsset> meshFiles;
 };
 
 // One worker loads a dataset or a scene file's volume; the previous volume stays until it is done.

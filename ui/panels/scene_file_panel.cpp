@@ -44,7 +44,7 @@ void TeachingUi::sceneFilePanel(UiFrame& frame) {
     try {
       Scene s = loadScene(sceneFile_.path);
       dataset_.pendingScene = s;
-      loadVolume(s.volume);
+      loadVolume(s.volume, s.meshes);
     } catch (const std::exception& e) {
       setMessage(e.what(), true);
     }
@@ -100,13 +100,11 @@ void TeachingUi::exportGltf(UiFrame& frame) {
   }
 }
 
-namespace {
 std::vector<MeshAsset> placedMeshes(const std::vector<OpenedMesh>& meshes) {
   std::vector<MeshAsset> out;
   for (const OpenedMesh& m : meshes) out.push_back(placeMesh(m.file, m.placement.transform, m.placement.colour));
   return out;
 }
-}  // namespace
 
 void TeachingUi::openMesh(UiFrame& frame, const std::string& path) {
   if (!sceneFile_.meshes) return;

@@ -17,6 +17,9 @@ struct OpenedMesh {
   MeshAsset file;  // in the file's own space
 };
 
+// The meshes as the scene draws them: each file placed and coloured as its placement says.
+std::vector<MeshAsset> placedMeshes(const std::vector<OpenedMesh>& meshes);
+
 struct SceneFilePanelState {
   std::string path = "vvrt_scene.json";
   std::string gltfPath;  // empty: kDefaultGltfPath
