@@ -64,13 +64,10 @@ shoot() {  # size state args... ; actions come from the state name
       sleep "$settle"
       DISPLAY="$display" xdotool mousemove $((w / 2)) $((h / 3)) ;;
     ray | supersample)
+      # One click: the preview's layout is the same before and after a pixel is selected, with
+      # or without super-sampling (tests/ui/test_ui_window.cpp clicks a super-sampled preview's
+      # pixel 1,1 at 1920x1080 through the X server and checks that it is the one selected).
       clickAt "$px" "$py"
-      # At 1920x1080 the preview of a super-sampled screen is laid out otherwise until a pixel is
-      # selected (the first click lands on 2,0); a second click, in the layout it has then, picks 1,1.
-      if [ "$state" = supersample ] && [ "$w" -ge 1900 ]; then
-        sleep "$settle"
-        clickAt "$px" "$py"
-      fi
       sleep 2
       DISPLAY="$display" xdotool mousemove $((w / 2)) $((h / 3)) ;;
     camera)

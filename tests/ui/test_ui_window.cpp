@@ -1,9 +1,11 @@
 // ctest-labels: ui gl window
 // ctest-slow: UiWindow.AGizmoArrowDraggedWithTheMouseMovesTheVolumeAndCtrlZPutsItBack
+// ctest-slow: UiWindowFullHd.TheFirstClickOnASuperSampledPreviewPicksThePixelUnderThePointer
 // The desktop window with the panels, under a private Xvfb when DISPLAY is unset: the
 // extension in runDesktop shows its panels over the scene (the `vvrt` command line's window is
 // tests/app/test_app_window); the gizmo's arrow dragged with the X server's mouse (xdotool) moves
-// the volume, and Ctrl+Z puts it back.
+// the volume, and Ctrl+Z puts it back; at 1920x1080 the first click on a super-sampled screen's
+// render preview selects the pixel under the pointer.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -153,6 +155,65 @@ TEST_F(UiWindow, AGizmoArrowDraggedWithTheMouseMovesTheVolumeAndCtrlZPutsItBack)
   EXPECT_NEAR(moved.translation.z, 0.0f, 1e-5f) << "it left the arrow's axis";
   ASSERT_TRUE(dragger.afterUndo.has_value());
   EXPECT_EQ(dragger.afterUndo->translation, glm::vec3(0.0f)) << "Ctrl+Z did not put it back";
+}
+
+class UiWindowFullHd : public test::DisplayTest {
+ protected:
+  void SetUp() override {
+    xvfb_.screen = "1920x1080x24";
+    useDisplay();
+  }
+};
+
+// Moves the X server's pointer onto the preview's pixel 1,1 and clicks at once (one xdotool
+// call, inside one frame: the press and the move reach the window in the same poll), in the
+// first frame after the panels were laid out; keeps the selection each frame left.
+class PreviewClicker final : public engine::DesktopExtension {
+ public:
+  explicit PreviewClicker(DesktopUiExtension& ui) : ui_(ui) {}
+  void beginFrame(engine::DesktopContext& ctx) override {
+    if (clicked || !ui_.ui()) return;
+    const std::optional<ItemRect> r = ui_.ui()->item("Preview/pixel 1,1");
+    if (!r) return;
+    aimed = r->centre();
+    std::ostringstream command;
+    command << "/usr/bin/xdotool mousemove " << int(aimed.x) << " " << int(aimed.y) << " click 1";
+    exitCode = std::system(command.str().c_str());
+    clicked = true;
+    clickFrame = ctx.frame;
+  }
+  void endFrame(engine::DesktopContext& ctx) override { selected = ctx.scene.sceneOptions.selectedPixel; }
+  bool clicked = false;
+  int exitCode = -1, clickFrame = -1;
+  glm::vec2 aimed{0.0f};
+  std::optional<glm::ivec2> selected;
+
+ private:
+  DesktopUiExtension& ui_;
+};
+
+TEST_F(UiWindowFullHd, TheFirstClickOnASuperSampledPreviewPicksThePixelUnderThePointer) {
+  // scripts/screenshots.sh once clicked twice here, its first click said to land on 2,0.
+  if (!std::filesystem::exists("/usr/bin/xdotool")) GTEST_SKIP() << "xdotool is not installed";
+  Scene scene;
+  scene.volume.source = "builtin:sphere";
+  scene.volume.builtinDims = glm::ivec3(24);
+  scene.transferFunction = TransferFunction::preset("sphere");
+  scene.virtualScreen.supersample = 2;
+  auto volume = std::make_shared<const Volume>(makeBuiltinVolume("sphere", glm::ivec3(24)));
+  DesktopUiExtension extension;
+  PreviewClicker clicker(extension);
+  engine::DesktopOptions options;
+  options.frames = 6;
+  options.windowSize = glm::ivec2(1920, 1080);
+  options.animate = false;
+  const engine::DesktopResult r = engine::runDesktop(scene, volume, options, {&extension, &clicker});
+  ASSERT_TRUE(r.opened) << r.error;
+  ASSERT_TRUE(clicker.clicked) << "the preview was never laid out";
+  ASSERT_EQ(clicker.exitCode, 0) << "xdotool failed";
+  std::cout << "clicked (" << clicker.aimed.x << ", " << clicker.aimed.y << ") in frame " << clicker.clickFrame << "\n";
+  ASSERT_TRUE(clicker.selected.has_value()) << "the click selected nothing";
+  EXPECT_EQ(*clicker.selected, glm::ivec2(1, 1));
 }
 
 }  // namespace
