@@ -1400,6 +1400,9 @@ TEST(TeachingSceneBench, BundledMriGeometryFrameTimes) {
     const TeachingSceneInput input{scene, volume.worldExtent(), rays};
     TeachingSceneOptions options;
     options.showPreview = false;
+    // VVRT_TEACHING_BENCH_DENSE_RAYS=N: the dense-screen fading starts beyond N rays (default 256;
+    // a large N turns the haze off, the rays drawn opaque as before it), to time what it costs.
+    if (const char* dense = std::getenv("VVRT_TEACHING_BENCH_DENSE_RAYS")) options.denseRays = std::atoi(dense);
     GeometryList list;
     buildTeachingScene(input, options, nullptr, list);
     const Camera observer = observerCameraFor(scene, volume);
@@ -1456,8 +1459,9 @@ TEST(TeachingSceneBench, BundledMriGeometryFrameTimes) {
     std::size_t cylinders = 0;
     for (const CylinderInstance& c : list.cylinders) cylinders += c.colour.w >= 1.0f ? 1 : 0;
     std::cout << "bench " << side << "x" << side << " step " << step << ": " << list.spheres.size() << " spheres ("
-              << culled << " culled), " << cylinders << " opaque cylinders; geometry median " << medianOf(total)
-              << " ms (min " << *std::min_element(total.begin(), total.end()) << "), opaque median " << medianOf(opaque)
+              << culled << " culled), " << cylinders << " opaque cylinders, " << list.hazeCylinders.size()
+              << " haze cylinders; geometry median " << medianOf(total) << " ms (min "
+              << *std::min_element(total.begin(), total.end()) << "), opaque median " << medianOf(opaque)
               << " ms, cull median " << medianOf(cull) << " ms, CPU time (all threads) median " << medianOf(cpu)
               << " ms (" << total.size() << " frames)\n";
     if (std::getenv("VVRT_TEACHING_BENCH_PNG")) {
