@@ -10,6 +10,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "vvrt/engine/desktop/desktop_app.h"
+#include "vvrt/engine/desktop/desktop_input.h"
 #include "vvrt/engine/gl/blit.h"
 #include "vvrt/engine/gl/glfw_context.h"
 #include "vvrt/engine/gl/gpu_timer.h"
@@ -240,17 +241,15 @@ void XrExtension::stopHeadset() {
 }
 
 void XrExtension::beginFrame(engine::DesktopContext& ctx) {
-  // 1. Keys: M cycles the mirror, X tries the headset again now, C recentres.
-  GLFWwindow* window = ctx.window.window();
+  // 1. Keys: M cycles the mirror, X tries the headset again now, C recentres. From the frame's
+  // key events (desktop_input.h), as the window's own keys: a tap shorter than a frame counts.
   // Not while a UI text field has the keyboard, nor at a station (its keyboard is the exhibit's).
-  const bool keys = !ctx.keyboardCaptured && !options_.station.enabled;
-  const bool m = keys && glfwGetKey(window, GLFW_KEY_M) == GLFW_PRESS,
-             x = keys && glfwGetKey(window, GLFW_KEY_X) == GLFW_PRESS,
-             c = keys && glfwGetKey(window, GLFW_KEY_C) == GLFW_PRESS;
-  if (m && !keyWasDown_[0]) options_.mirror = MirrorMode((int(options_.mirror) + 1) % 3);
-  const bool retryNow = x && !keyWasDown_[1];
-  const bool recentreKey = c && !keyWasDown_[2];
-  keyWasDown_ = {m, x, c};
+  const std::vector<engine::InputEvent>* keys =
+      ctx.keyboardCaptured || options_.station.enabled ? nullptr : ctx.inputEvents;
+  const int mirrorPresses = engine::keyPresses(keys, GLFW_KEY_M);
+  options_.mirror = MirrorMode((int(options_.mirror) + mirrorPresses) % 3);
+  const bool retryNow = engine::keyPresses(keys, GLFW_KEY_X) > 0;
+  const bool recentreKey = engine::keyPresses(keys, GLFW_KEY_C) > 0;
 
   // 2. Not running: retry when asked or when due.
   const bool due = autoRetry_ && std::chrono::steady_clock::now() >= nextRetry_;
