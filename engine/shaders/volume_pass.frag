@@ -173,6 +173,7 @@ TableAlphas tfAlphaBatch(TableIndices T) {
 // MacroCellGrid::emptyRadii, as the CPU tracer reads them.
 int emptyRadius(ivec3 c) { return int(texelFetch(emptyCellTexture, c, 0).x); }
 void recordSample(int k, SampleRecord s) {}
+void recordSkip(int from, int to, ivec3 cellLow, ivec3 cellHigh) {}
 
 
 void main() {

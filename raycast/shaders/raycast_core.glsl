@@ -29,6 +29,9 @@
 //   int emptyRadius(ivec3 c)     0 when macro cell c may hold a voxel the TF makes visible; r ≥ 1
 //                                when every cell within Chebyshev distance r − 1 of c holds none
 //                                (1: c alone is empty) — skipping
+//   void recordSkip(int from, int to, ivec3 cellLow, ivec3 cellHigh)   the march skipped samples
+//                                [from, to) inside the cells cellLow..cellHigh (no-op unless the
+//                                teaching view asks what was skipped)
 //   bool RECORD_SAMPLES          constant: are records wanted?
 
 // Compositing methods (RENDERING.md §6).
@@ -198,6 +201,7 @@ TableAlphas tfAlphaBatch(TableIndices T);
 vec4 tfEntry(int j);
 void recordSample(int k, SampleRecord s);
 int emptyRadius(ivec3 c);
+void recordSkip(int from, int to, ivec3 cellLow, ivec3 cellHigh);
 #endif
 
 // =============================================================================================
@@ -694,6 +698,8 @@ SkipGrid skipGrid(IN_REF(Segments) S, IN_REF(MarchParams) P) {
 struct CellStep {
   bool empty;
   int next;
+  ivec3 cellLow;   // the cube of cells the promise covers (may reach outside the grid)
+  ivec3 cellHigh;
 };
 
 CellStep macroCellStep(int k, IN_REF(Segments) S, IN_REF(SkipGrid) G, IN_REF(MarchParams) P) {
@@ -704,8 +710,10 @@ CellStep macroCellStep(int k, IN_REF(Segments) S, IN_REF(SkipGrid) G, IN_REF(Mar
   int radius = emptyRadius(cell);
   cs.empty = radius > 0;
   ivec3 reach = ivec3(max(radius - 1, 0));
-  vec3 cellLow = vec3((cell - reach) * P.cellSize) - vec3(real(1.0f));
-  vec3 cellHigh = vec3((cell + reach + ivec3(1)) * P.cellSize);
+  cs.cellLow = cell - reach;
+  cs.cellHigh = cell + reach;
+  vec3 cellLow = vec3(cs.cellLow * P.cellSize) - vec3(real(1.0f));
+  vec3 cellHigh = vec3((cs.cellHigh + ivec3(1)) * P.cellSize);
   real tExit = VVRT_BIG;
   for (int i = 0; i < 3; ++i) {
     if (S.gPerT[i] > real(0.0f)) tExit = min(tExit, (cellHigh[i] - g[i]) * G.gPerTInverse[i]);
@@ -1020,6 +1028,7 @@ RayResult marchRay(Ray ray, MarchParams P) {
     if (trySkip && lastWasEmpty && k0 >= checkAt) {
       CellStep cs = macroCellStep(k0, S, G, P);
       if (cs.empty) {
+        recordSkip(k0, cs.next, cs.cellLow, cs.cellHigh);
         k0 = cs.next;
         continue;
       }

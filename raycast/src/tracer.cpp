@@ -198,6 +198,20 @@ struct RecordSink {
   }
 };
 
+// Collects the intervals the march skips (RaycastKernel's SkipSink), the cells clamped to the grid.
+struct SkipSink {
+  std::vector<SkippedInterval>* out;
+  glm::ivec3 cellDims;
+  void skip(int from, int to, glm::ivec3 cellLow, glm::ivec3 cellHigh) {
+    SkippedInterval s;
+    s.from = from;
+    s.to = to;
+    s.cellLow = glm::clamp(cellLow, glm::ivec3(0), cellDims - 1);
+    s.cellHigh = glm::clamp(cellHigh, glm::ivec3(0), cellDims - 1);
+    out->push_back(s);
+  }
+};
+
 // The march's result, independent of which kernel instantiation produced it.
 template <class Real>
 struct MarchOutput {
@@ -292,8 +306,8 @@ decltype(auto) Tracer::withMarcher(Sink* sink, bool skipEmpty, float nearCut, F&
 
 template <class Isa, class Real, class Sink>
 auto Tracer::march(const glm::vec<3, Real>& origin, const glm::vec<3, Real>& direction, Real tGeometry,
-                   const glm::vec<3, Real>& behind, Sink* sink, const NearCut& near) const {
-  return withMarcher<Isa, Real, Sink>(sink, false, near.distance, [&](auto& marchOne) {
+                   const glm::vec<3, Real>& behind, Sink* sink, const NearCut& near, bool skipEmpty) const {
+  return withMarcher<Isa, Real, Sink>(sink, skipEmpty, near.distance, [&](auto& marchOne) {
     return marchOne(origin, direction, tGeometry, behind, nearCosine(direction, near));
   });
 }
@@ -321,6 +335,23 @@ RayRecord Tracer::traceIn(glm::vec3 origin, glm::vec3 direction, float tGeometry
   rec.C = R.C;
   rec.A = R.A;
   rec.pixel = R.pixel;
+  // What an image render skips of this ray: the same march as render()'s (no records, skipping
+  // on), telling only where it jumped.
+  double prepareMs = 0;
+  rec.skipping = prepareSkipping(prepareMs);
+  if (rec.skipping && rec.hitBox) {
+    SkipSink skips{&rec.skipped, cells_->cellDims()};
+    march<Isa, float, SkipSink>(origin, rec.direction, tGeometry, B, &skips, near, true);
+    for (SkippedInterval& s : rec.skipped) {
+      // Records hold every sample up to the termination, which no skip passes (it only leaves
+      // out samples of alpha 0); the chord's ends where an interval reaches past them.
+      const std::size_t n = rec.samples.size();
+      const auto start = [&](std::size_t k) { return rec.samples[k].t - 0.5f * rec.samples[k].segmentLength; };
+      const auto end = [&](std::size_t k) { return rec.samples[k].t + 0.5f * rec.samples[k].segmentLength; };
+      s.t0 = std::size_t(s.from) < n ? start(std::size_t(s.from)) : rec.t1;
+      s.t1 = s.to >= 1 && std::size_t(s.to - 1) < n ? end(std::size_t(s.to - 1)) : rec.t1;
+    }
+  }
   return rec;
 }
 

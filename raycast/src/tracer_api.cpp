@@ -136,6 +136,12 @@ std::vector<RayRecord> Tracer::traceScreen(const Camera& camera, int width, int 
   return records;
 }
 
+int RayRecord::skippedSamples() const {
+  int n = 0;
+  for (const SkippedInterval& s : skipped) n += s.to - s.from;
+  return n;
+}
+
 glm::vec3 superSampledPixel(const std::vector<RayRecord>& rays, std::size_t first, int supersample) {
   const int n = superSampleCount(supersample);
   VVRT_CHECK(n >= 1 && first + std::size_t(n) <= rays.size(), "superSampledPixel: a pixel past the records");

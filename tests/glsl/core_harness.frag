@@ -45,6 +45,7 @@ TableAlphas tfAlphaBatch(TableIndices T) {
   return a;
 }
 void recordSample(int k, SampleRecord s) {}
+void recordSkip(int from, int to, ivec3 cellLow, ivec3 cellHigh) {}
 // One flag per cell: a radius of 1 where empty.
 int emptyRadius(ivec3 c) { return (texelFetch(emptyCellTexture, c, 0).x > 0.5f) ? 1 : 0; }
 

@@ -434,5 +434,72 @@ TEST(TracerRecords, EmptySpaceSkippingLeavesTheImageBitForBit) {
   EXPECT_LT(samplesOn, samplesOff);
 }
 
+TEST(TracerRecords, SkippedIntervalsAreWhatTheImageRenderSkips) {
+  // A ray's `skipped` lists the samples render() leaves out of that ray as empty space: the
+  // render's sample count is, ray for ray, the records' samples up to the termination less the
+  // skipped ones; each skipped sample is one the TF leaves invisible; the intervals come in ray
+  // order without overlap, inside the chord, their cells around the samples they cover.
+  const glm::ivec3 dims(36, 28, 40);
+  const Volume v = test::fieldVolume(dims, [](int x, int y, int z) {
+    const glm::dvec3 a(x - 12.0, y - 14.0, z - 25.0), b(x - 26.0, y - 10.0, z - 12.0);
+    return 0.9 * std::exp(-glm::dot(a, a) / 10.0) + 0.7 * std::exp(-glm::dot(b, b) / 4.0);
+  });
+  const TransferFunction tf({ControlPoint{0.0f, {0, 0, 0, 0}}, ControlPoint{0.3f, {0, 0, 0, 0}},
+                             ControlPoint{0.5f, {1.0f, 0.6f, 0.2f, 0.3f}}, ControlPoint{1.0f, {1, 1, 1, 0.9f}}});
+  const Camera camera{glm::vec3(1.1f, 0.6f, 1.6f), glm::vec3(0.0f), glm::vec3(0, 1, 0), 38.0f};
+  const int W = 24, H = 18;
+  int skippingRays = 0;
+  for (const float step : {1.0f, 0.45f, 2.7f}) {
+    for (const bool ert : {false, true}) {
+      RenderSettings s = test::settingsFor(Compositing::Accumulate, step);
+      s.earlyTermination = ert;
+      s.opacityCutoff = 0.6f;
+      s.skipEmptySpace = true;
+      const Tracer tracer(v, tf, s);
+      RenderStats stats;
+      tracer.render(camera, W, H, {}, &stats);
+      const std::vector<RayRecord> rays = tracer.traceScreen(camera, W, H);
+      std::uint64_t expected = 0;
+      for (const RayRecord& r : rays) {
+        EXPECT_TRUE(r.skipping);
+        const int marched = r.terminatedAt >= 0 ? r.terminatedAt + 1 : r.segments;
+        expected += std::uint64_t(marched - r.skippedSamples());
+        skippingRays += r.skipped.empty() ? 0 : 1;
+        int previous = 0;
+        for (const SkippedInterval& k : r.skipped) {
+          ASSERT_LE(previous, k.from);
+          ASSERT_LT(k.from, k.to);
+          ASSERT_LE(k.to, marched);
+          previous = k.to;
+          EXPECT_LE(r.t0 - 1e-5f, k.t0);
+          EXPECT_LT(k.t0, k.t1);
+          EXPECT_LE(k.t1, r.t1 + 1e-5f);
+          EXPECT_TRUE(glm::all(glm::lessThanEqual(k.cellLow, k.cellHigh)));
+          for (int j = k.from; j < k.to; ++j) {
+            const SampleRecord& sample = r.samples[std::size_t(j)];
+            EXPECT_EQ(sample.tfColor.w, 0.0f) << "skipped sample " << j << " is visible";
+            // Its voxel coordinate lies in the cells (cell c covers g + ½ ∈ [4c, 4c + 4)), widened by
+            // the half voxel the step keeps to spare.
+            const glm::vec3 cell = (sample.voxelCoord + 0.5f) / float(MacroCellGrid::kCellSize);
+            EXPECT_TRUE(glm::all(glm::greaterThanEqual(cell, glm::vec3(k.cellLow) - 0.13f)) &&
+                        glm::all(glm::lessThan(cell, glm::vec3(k.cellHigh + 1) + 0.13f)))
+                << "sample " << j << " outside its skipped cells";
+          }
+        }
+      }
+      EXPECT_EQ(expected, stats.samples) << "step " << step << ", ERT " << ert;
+    }
+  }
+  EXPECT_GT(skippingRays, 100);
+  // Off, or another method: nothing is said to be skipped.
+  RenderSettings off = test::settingsFor(Compositing::Accumulate, 1.0f);
+  off.skipEmptySpace = false;
+  const RayRecord none = Tracer(v, tf, off).tracePixel(camera, W, H, W / 2, H / 2);
+  EXPECT_FALSE(none.skipping);
+  EXPECT_TRUE(none.skipped.empty());
+  RenderSettings maximum = test::settingsFor(Compositing::Maximum, 1.0f);
+  EXPECT_FALSE(Tracer(v, tf, maximum).tracePixel(camera, W, H, W / 2, H / 2).skipping);
+}
+
 }  // namespace
 }  // namespace vvrt

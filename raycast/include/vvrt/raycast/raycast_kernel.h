@@ -22,7 +22,16 @@ namespace kernel_detail {
 // versions into the namespace the kernel is defined in.
 using namespace glm;
 
-// Sink is a type with `void push(int k, const SampleRecordT& s)`, or void for no records.
+// A sink that asks only which samples empty-space skipping left out (the teaching view's
+// skipped intervals): `void skip(int from, int to, ivec3 cellLow, ivec3 cellHigh)`. With it the
+// march runs as an image render's (no per-sample records, skipping on).
+template <class S>
+concept SkipSink = requires(S& s) {
+  s.skip(0, 0, glm::ivec3(0), glm::ivec3(0));
+};
+
+// Sink is a type with `void push(int k, const SampleRecordT& s)`, a SkipSink, or void for no
+// records.
 // VoxelSource has `template <class C> void corners(ivec3 lo, ivec3 hi, C& out) const` filling
 // out.c000..c111 with the densities of the 8 voxels (indices in range), and optionally
 // `template <class I, class B> bool cornersBatch(const I& in, B& out) const` doing the same for
@@ -37,7 +46,8 @@ class RaycastKernel {
   using vec4 = glm::vec<4, Real>;
   using ivec3 = glm::ivec3;
   using uint = unsigned int;  // GLSL's uint (the jitter hash wraps around)
-  static constexpr bool RECORD_SAMPLES = !std::is_void_v<Sink>;
+  static constexpr bool RECORD_SKIPS = SkipSink<Sink>;
+  static constexpr bool RECORD_SAMPLES = !std::is_void_v<Sink> && !RECORD_SKIPS;
 
   // emptyCells: one empty radius per macro cell (x fastest; MacroCellGrid::emptyRadii), or null
   // when skipping is off. tfAlphas: the
@@ -123,6 +133,9 @@ class RaycastKernel {
   template <class S>
   void recordSample(int k, const S& s) {
     if constexpr (RECORD_SAMPLES) sink_->push(k, s);
+  }
+  void recordSkip(int from, int to, ivec3 cellLow, ivec3 cellHigh) {
+    if constexpr (RECORD_SKIPS) sink_->skip(from, to, cellLow, cellHigh);
   }
 
  private:

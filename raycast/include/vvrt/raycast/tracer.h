@@ -36,6 +36,16 @@ struct SampleRecord {
   float A = 0;               // composited opacity after this sample
 };
 
+// Samples [from, to) of a ray that an image render skips as empty space (RENDERING.md's
+// skipping: the macro cells cellLow..cellHigh, inclusive and clamped to the grid, hold nothing
+// the TF makes visible), and the stretch of the ray they cover: t0 the start of sample from's
+// segment, t1 the end of sample to − 1's (world distances from the ray origin).
+struct SkippedInterval {
+  int from = 0, to = 0;
+  glm::ivec3 cellLow{0}, cellHigh{0};
+  float t0 = 0, t1 = 0;
+};
+
 // A whole ray of the virtual screen: where it enters and leaves, every sample, the end result.
 struct RayRecord {
   glm::vec3 origin{0}, direction{0};  // world, direction normalised
@@ -52,7 +62,14 @@ struct RayRecord {
   glm::vec3 C{0};
   float A = 0;
   glm::vec3 pixel{0};  // final pixel P (unclamped)
+  // Every sample: records never skip. Which of them an image render of the same ray leaves out
+  // is in `skipped` (in ray order), filled when the settings skip (Accumulate with
+  // skipEmptySpace); skipping says whether they do.
   std::vector<SampleRecord> samples;
+  bool skipping = false;
+  std::vector<SkippedInterval> skipped;
+  // The samples the skipped intervals hold together.
+  int skippedSamples() const;
 };
 
 // Result of one ray without records, in the precision it was computed in.
@@ -188,7 +205,7 @@ class Tracer {
   decltype(auto) withMarcher(Sink* sink, bool skipEmpty, float nearCut, F&& f) const;
   template <class Isa, class Real, class Sink>
   auto march(const glm::vec<3, Real>& origin, const glm::vec<3, Real>& direction, Real tGeometry,
-             const glm::vec<3, Real>& behind, Sink* sink, const NearCut& near) const;
+             const glm::vec<3, Real>& behind, Sink* sink, const NearCut& near, bool skipEmpty = false) const;
   template <class Isa, class Real>
   RayValue<Real> castIn(const glm::vec<3, Real>& origin, const glm::vec<3, Real>& direction, Real tGeometry,
                         NearCut near) const;
