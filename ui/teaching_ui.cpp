@@ -117,7 +117,7 @@ void TeachingUi::refreshAnimationLengths(UiFrame& frame) {
   // LiveScene re-measures the rays only after a re-trace; a selection or "hide rays that miss"
   // changes which rays are drawn, so the animation's lengths are refreshed here.
   engine::TeachingSession& s = frame.live.session;
-  const engine::TeachingSceneInput input{s.scene(), s.volume().worldExtent(), s.records(), s.up()};
+  const engine::TeachingSceneInput input{s.scene(), s.volume().worldExtent(), s.records(), s.up(), s.volume().dims()};
   frame.live.animation.setRayLengths(engine::teachingRayLengths(input, frame.live.sceneOptions));
 }
 

@@ -1,7 +1,9 @@
 // `vvrt render`: the image from the scene's camera (CPU tracer), as PNG, with optional stats.
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <iostream>
+#include <optional>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -33,6 +35,7 @@ struct RenderFlags {
   std::string view = "volume";
   std::string stereo = "off";
   std::string glFilter = "exact";
+  std::string selectPixel;  // --select-pixel X,Y (the scene view)
 };
 // Every flag and every output path is checked before any work (and before the GL engine
 // prints its first line): a mistake costs nothing and leaves no file behind.
@@ -48,6 +51,8 @@ void checkRenderFlags(const RenderFlags& f) {
     throw UsageError("--stereo: expected off, sbs or anaglyph, got '" + f.stereo + "'");
   if (f.glFilter != "exact" && f.glFilter != "hardware")
     throw UsageError("--gl-filter: expected exact or hardware, got '" + f.glFilter + "'");
+  if (!f.selectPixel.empty() && f.view != "scene")
+    throw UsageError("--select-pixel: only with --view scene (it picks a pixel of the virtual screen)");
   if (f.out.empty()) throw UsageError("--out: must not be empty");
   const std::vector<std::pair<std::string, std::string>> outputs = {
       {"--out", f.out}, {"--stats", f.stats}, {"--save-scene", f.saveScene}};
@@ -84,6 +89,18 @@ nlohmann::json volumeStats(const Volume& volume) {
     v["orientation"] = nullptr;
   }
   return v;
+}
+
+// --select-pixel X,Y: a pixel of the virtual screen.
+glm::ivec2 selectedPixel(const std::string& text, const VirtualScreen& screen) {
+  int x = 0, y = 0;
+  char comma = 0, rest = 0;
+  if (std::sscanf(text.c_str(), " %d %c %d %c", &x, &comma, &y, &rest) != 3 || comma != ',')
+    throw UsageError("--select-pixel: expected X,Y, got '" + text + "'");
+  if (x < 0 || y < 0 || x >= screen.width || y >= screen.height)
+    throw UsageError("--select-pixel: " + text + " is outside the " + std::to_string(screen.width) + "x" +
+                     std::to_string(screen.height) + " virtual screen");
+  return {x, y};
 }
 
 int renderWithGl(const RenderFlags& f, const Scene& scene, const Volume& volume, const std::vector<MeshAsset>& meshes,
@@ -126,6 +143,9 @@ void addRenderCommand(CLI::App& app, Action& action) {
   c->add_option("--stereo", flags->stereo, "off, sbs (side by side) or anaglyph (red-cyan); GL");
   c->add_option("--gl-filter", flags->glFilter,
                 "GL volume reads: exact (8 fetches, matches cpu) or hardware (GL_LINEAR, fast)");
+  c->add_option("--select-pixel", flags->selectPixel,
+                "--view scene: show only this virtual-screen pixel's ray, X,Y (0,0 the top left), with its samples and "
+                "the empty space skipping jumps over");
   c->add_option("--stats", flags->stats, "write timing and counts as JSON");
   c->add_option("--save-scene", flags->saveScene, "also write the effective scene as JSON");
   c->callback([flags, &action] {
@@ -142,6 +162,8 @@ void addRenderCommand(CLI::App& app, Action& action) {
       if (f.view == "scene" && f.scene.eye.empty() && f.scene.target.empty()) {
         scene.camera = engine::observerCameraFor(scene, volume);
       }
+      std::optional<glm::ivec2> selected;
+      if (!f.selectPixel.empty()) selected = selectedPixel(f.selectPixel, scene.virtualScreen);
       if (f.view == "scene" && f.backend == "cpu") {
         if (stereo != engine::StereoMode::Off)
           throw UsageError("--stereo: the CPU scene view is one view; use --backend gl for stereo");
@@ -152,6 +174,7 @@ void addRenderCommand(CLI::App& app, Action& action) {
         for (int i = 0; i < f.frames; ++i) {
           engine::CpuSceneViewOptions options;
           options.threads = f.threads;
+          options.scene.selectedPixel = selected;
           view = engine::renderSceneViewCpu(scene, shared, options);
           times.push_back(view.totalMs);
         }
@@ -176,7 +199,7 @@ void addRenderCommand(CLI::App& app, Action& action) {
       if (f.view == "scene" || stereo != engine::StereoMode::Off) {
         const auto shared = std::make_shared<const Volume>(std::move(volume));
         const engine::SceneViewImage image =
-            engine::renderSceneView(scene, shared, stereo, 0.064f, f.frames, f.view == "scene");
+            engine::renderSceneView(scene, shared, stereo, 0.064f, f.frames, f.view == "scene", selected);
         writePngRgb8(f.out, image.width, image.height, image.rgb);
         if (!f.stats.empty()) {
           nlohmann::json j{

@@ -168,6 +168,8 @@ void addSceneFlags(CLI::App& c, SceneFlags& f, const std::string& cameraHelp) {
       ->check(kNonEmpty);
   c.add_option("--jitter", f.jitter, "sample grid offset per entry voxel (same in both eyes): on or off")
       ->check(kNonEmpty);
+  c.add_option("--skip-empty", f.skipEmpty,
+               "empty-space skipping (Accumulate): on (the default) or off; the image is the same bit for bit");
   c.add_option("--eye", f.eye, cameraHelp + " position X,Y,Z")->check(kNonEmpty);
   c.add_option("--target", f.target, cameraHelp + " target X,Y,Z")->check(kNonEmpty);
   c.add_option("--up", f.up, cameraHelp + " up hint X,Y,Z")->check(kNonEmpty);
@@ -270,6 +272,7 @@ Scene buildScene(const SceneFlags& f, bool flagsMoveVirtualCamera) {
   if (!f.lighting.empty()) r.lighting = parseOnOff(f.lighting, "--lighting");
   if (!f.opacityCorrection.empty()) r.opacityCorrection = parseOnOff(f.opacityCorrection, "--opacity-correction");
   if (!f.jitter.empty()) r.jitter = parseOnOff(f.jitter, "--jitter");
+  if (!f.skipEmpty.empty()) r.skipEmptySpace = parseOnOff(f.skipEmpty, "--skip-empty");
   if (!f.background.empty()) {
     r.background = parseVec3(f.background, "--background");
     for (int i = 0; i < 3; ++i) {

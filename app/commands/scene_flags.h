@@ -14,7 +14,8 @@ namespace vvrt::cli {
 
 struct SceneFlags {
   std::string scene;
-  std::string volume, dims, dtype, endian, spacing, tf, compositing, ert, lighting, opacityCorrection, jitter;
+  std::string volume, dims, dtype, endian, spacing, tf, compositing, ert, lighting, opacityCorrection, jitter,
+      skipEmpty;
   std::string eye, target, up, size, background;
   std::optional<float> step, cutoff, iso, fov, nearCut;
   std::optional<int> frame;             // --frame: which volume of a 4-D file

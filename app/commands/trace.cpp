@@ -48,6 +48,16 @@ json rayJson(const RayRecord& r, int px, int py) {
                        {"C", v3(s.C)},
                        {"A", s.A}});
   }
+  // What an image render of this ray skips as empty space (sample indices [from, to)).
+  json skipped = json::array();
+  for (const SkippedInterval& k : r.skipped) {
+    skipped.push_back(
+        {{"from", k.from},
+         {"to", k.to},
+         {"t0", k.t0},
+         {"t1", k.t1},
+         {"cells", {{k.cellLow.x, k.cellLow.y, k.cellLow.z}, {k.cellHigh.x, k.cellHigh.y, k.cellHigh.z}}}});
+  }
   const glm::vec3 p = r.pixel;
   return json{{"pixel", {px, py}},
               {"origin", v3(r.origin)},
@@ -67,7 +77,8 @@ json rayJson(const RayRecord& r, int px, int py) {
               {"A", r.A},
               {"color", v3(p)},
               {"rgb8", {toByte(p.x), toByte(p.y), toByte(p.z)}},
-              {"samples", samples}};
+              {"samples", samples},
+              {"skipped", skipped}};
 }
 void parsePixel(const std::string& text, int W, int H, int& px, int& py) {
   const auto comma = text.find(',');

@@ -28,7 +28,8 @@ std::vector<View> desktopViews(const Camera& c, glm::ivec2 size, StereoMode ster
 }
 
 SceneViewImage renderSceneView(const Scene& scene, std::shared_ptr<const Volume> volume, StereoMode stereo,
-                               float eyeSeparation, int frames, bool teachingGeometry) {
+                               float eyeSeparation, int frames, bool teachingGeometry,
+                               std::optional<glm::ivec2> selectedPixel) {
   const glm::ivec2 size = scene.imageSize;
   HeadlessTarget target(
       size, gl::DepthFormat::Depth24,
@@ -38,6 +39,7 @@ SceneViewImage renderSceneView(const Scene& scene, std::shared_ptr<const Volume>
   renderer.volume().setNearCut(scene.camera.nearCut);
   LiveScene live(scene, std::move(volume));
   live.animation.setSettings({false});  // the whole picture
+  live.sceneOptions.selectedPixel = selectedPixel;
   const std::vector<View> views = desktopViews(scene.camera, size, stereo, eyeSeparation);
   return target.render(frames, [&] {
     live.prepare(renderer);

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,9 +26,12 @@ std::vector<View> desktopViews(const Camera& camera, glm::ivec2 size, StereoMode
 
 // The observer's view of the whole teaching scene (what the window shows on its first frame
 // with the animation finished), rendered offscreen (HeadlessTarget) into an RGB8 image.
-// teachingGeometry false: the volume alone (for stereo renders of `--view volume`).
+// teachingGeometry false: the volume alone (for stereo renders of `--view volume`). selectedPixel:
+// only that pixel's rays, as when it is picked in the window (its samples, the skipped empty
+// space).
 using SceneViewImage = GlImage;
 SceneViewImage renderSceneView(const Scene& scene, std::shared_ptr<const Volume> volume, StereoMode stereo,
-                               float eyeSeparation = 0.064f, int frames = 1, bool teachingGeometry = true);
+                               float eyeSeparation = 0.064f, int frames = 1, bool teachingGeometry = true,
+                               std::optional<glm::ivec2> selectedPixel = std::nullopt);
 
 }  // namespace vvrt::engine

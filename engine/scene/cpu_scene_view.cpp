@@ -48,7 +48,8 @@ CpuSceneView renderSceneViewCpu(const Scene& scene, std::shared_ptr<const Volume
   session.setMeshes(meshes);
   const TeachingSceneOptions& options = viewOptions.scene;
   const std::vector<RayRecord>& rays = session.records();
-  const TeachingSceneInput input{session.scene(), session.volume().worldExtent(), rays, session.up()};
+  const TeachingSceneInput input{session.scene(), session.volume().worldExtent(), rays, session.up(),
+                                 session.volume().dims()};
   const GeometryList list = buildTeachingScene(input, options, nullptr);  // the whole picture, no animation
 
   const Camera& camera = scene.camera;

@@ -127,7 +127,8 @@ GltfExportCounts exportTeachingSession(TeachingSession& session, const std::vect
                                        TeachingSceneOptions options, GltfExportOptions gltf, const std::string& path,
                                        const Camera* observer) {
   options.showPreview = false;
-  const TeachingSceneInput input{session.scene(), session.volume().worldExtent(), session.records(), session.up()};
+  const TeachingSceneInput input{session.scene(), session.volume().worldExtent(), session.records(), session.up(),
+                                 session.volume().dims()};
   const GeometryList geometry = buildTeachingScene(input, options);
   gltf.up = session.up();
   GltfExport out(gltf);

@@ -120,6 +120,44 @@ void addRay(GeometryList& out, const RayRecord& ray, InstanceTag tag, const Teac
   }
 }
 
+// The jumps of empty-space skipping along a selected ray: dashes over each skipped stretch, a
+// faint line box around the macro cells it crossed (cells of kCellSize voxels: cell c covers the
+// voxel coordinates g + ½ ∈ [c·B, (c+1)·B), cut to the box where the grid overhangs it).
+void addSkips(GeometryList& out, const RayRecord& ray, InstanceTag tag, const TeachingSceneInput& input,
+              const TeachingSceneOptions& options, float sizeScale, float grown) {
+  if (ray.skipped.empty()) return;
+  const glm::vec3 extent = input.volumeExtent;
+  const glm::vec3 dims = glm::vec3(glm::max(input.volumeDims, glm::ivec3(1)));
+  const glm::vec3 voxel = extent / dims * sizeScale;
+  const float dash = std::min({voxel.x, voxel.y, voxel.z});
+  float thick = options.insideRadius * sizeScale;
+  if (options.selectedPixel && options.selectedSampleRadius > 0.0f)
+    thick = std::min(thick, 0.25f * options.selectedSampleRadius);
+  const float radius = 1.8f * thick;
+  const glm::mat4 box = boxTransform(input);  // [−1,1]³ onto the placed box
+  const float B = float(MacroCellGrid::kCellSize);
+  for (const SkippedInterval& s : ray.skipped) {
+    const float length = s.t1 - s.t0;
+    if (!(length > 0.0f)) continue;
+    // Dash and gap of equal length: n dashes of length/(2n − 1), each at least a voxel long.
+    const int n =
+        std::clamp(int((length / std::max(dash, 1e-6f) + 1.0f) / 2.0f), 1, std::max(1, options.maxSkipDashes));
+    const float piece = length / float(2 * n - 1);
+    for (int i = 0; i < n; ++i) {
+      const float from = s.t0 + float(2 * i) * piece;
+      addCylinder(out.cylinders, out.cylinderTags, tag, ray, from, from + piece, grown, radius,
+                  options.insideMinPixels + 0.5f, options.skipColour);
+    }
+    if (input.volumeDims.x <= 0 || !(grown > s.t0)) continue;
+    // The cells' box in [−1,1]³ of the volume box: g + ½ = c·B ↦ 2(c·B/n) − 1.
+    const glm::vec3 lo = glm::max(2.0f * glm::vec3(s.cellLow) * B / dims - 1.0f, glm::vec3(-1.0f));
+    const glm::vec3 hi = glm::min(2.0f * glm::vec3(s.cellHigh + 1) * B / dims - 1.0f, glm::vec3(1.0f));
+    const glm::mat4 cells =
+        box * glm::translate(glm::mat4(1.0f), 0.5f * (lo + hi)) * glm::scale(glm::mat4(1.0f), 0.5f * (hi - lo));
+    out.boxEdges.push_back({cells, options.skipCellColour});
+  }
+}
+
 void addScreen(GeometryList& out, const TeachingSceneInput& input, const TeachingSceneOptions& options) {
   const VirtualScreen& screen = input.scene.virtualScreen;
   const int k = screen.supersample;
@@ -281,6 +319,8 @@ void buildTeachingScene(const TeachingSceneInput& input, const TeachingSceneOpti
         i % std::size_t(superSampleCount(input.scene.virtualScreen.supersample)) == std::size_t(options.selectedSubRay);
     const InstanceTag tag{std::int32_t(pixelOfRay(input, i)), std::int32_t(i), -1};
     if (grown > 0.0f) addRay(out, input.rays[i], tag, options, sizeScale, grown, ghosts, samplesHere, fade);
+    if (grown > 0.0f && options.showSkipped && options.selectedPixel && samplesHere)
+      addSkips(out, input.rays[i], tag, input, options, sizeScale, grown);
   }
 
   if (options.showVirtualCamera) addVirtualCamera(out, input, options);

@@ -41,6 +41,14 @@ struct TeachingSceneOptions {
   // section then ends with that sample's segment and there is no after section, so the
   // termination is seen. Off: the ray runs on through the box as in VVRT.
   bool cutRayAtTermination = true;
+  // Empty-space skipping along the selected pixel's ray(s) (RayRecord::skipped): each interval an
+  // image render jumps over as dashes along the ray (skipColour, a little thicker than the ray),
+  // and the macro cells it jumps through as one faint line box per jump (skipCellColour:
+  // translucent, the background layer). Needs TeachingSceneInput::volumeDims.
+  bool showSkipped = true;
+  glm::vec4 skipColour{0.3f, 0.95f, 0.55f, 1.0f};
+  glm::vec4 skipCellColour{0.3f, 0.9f, 0.55f, 0.35f};
+  int maxSkipDashes = 48;  // per interval: dashes of at least a voxel, at most this many
 
   float screenOpacity = 0.8f;
   float pixelGap = 0.06f;  // fraction of a pixel left between screen quads
@@ -83,6 +91,7 @@ struct TeachingSceneInput {
   glm::vec3 volumeExtent;  // Volume::worldExtent()
   const std::vector<RayRecord>& rays;
   glm::vec3 up{0.0f, 1.0f, 0.0f};  // the world's up (TeachingSession::up()): the grid lies across it
+  glm::ivec3 volumeDims{0};        // Volume::dims(), for the skipped macro cells (0: not drawn)
 };
 
 // The pixel (py·W + px) ray `index` belongs to, and whether the rays are a whole screen's.

@@ -38,7 +38,8 @@ void LiveScene::prepare(FrameRenderer& renderer) {
   }
   renderer.meshes().setLighting(session.scene().render);  // the volume's light and coefficients (§10)
   const std::vector<RayRecord>& rays = session.records();
-  const TeachingSceneInput input{session.scene(), session.volume().worldExtent(), rays, session.up()};
+  const TeachingSceneInput input{session.scene(), session.volume().worldExtent(), rays, session.up(),
+                                 session.volume().dims()};
   if (raysVersion_ != session.traceCount()) {
     animation.setRayLengths(teachingRayLengths(input, sceneOptions));
     raysVersion_ = session.traceCount();
@@ -80,7 +81,8 @@ const SceneShapes& LiveScene::pickShapes() {
   std::vector<std::uint64_t> key = pickKey();
   if (!pickShapes_ || key != pickKey_) {
     if (!pickShapes_) pickShapes_ = std::make_unique<SceneShapes>();
-    const TeachingSceneInput input{session.scene(), session.volume().worldExtent(), rays, session.up()};
+    const TeachingSceneInput input{session.scene(), session.volume().worldExtent(), rays, session.up(),
+                                   session.volume().dims()};
     const GeometryList list = buildTeachingScene(input, sceneOptions, nullptr);
     std::vector<PickablePanel> panels;
     for (const WorldTexture& w : worldTextures) panels.push_back({w.transform});

@@ -230,5 +230,54 @@ TEST(GoldenGlCpu, SteepTfAccumulateAgrees) {
   GlHarness::get().forget(volume);
 }
 
+// Empty-space skipping on the GL path: the live raycaster skips with the CPU's macro cells (the
+// empty radii uploaded as a texture, the core's macroCellStep), and its image must be the one it
+// draws without skipping, byte for byte, on both filters, lit and unlit, with early termination
+// and jitter. On the same cases the CPU tracer takes fewer samples with skipping (the grid and
+// TF are the ones GL uploads), so these are cases where skipping happens.
+TEST(GoldenGlCpu, EmptySpaceSkippingLeavesTheGlImageByteForByte) {
+  ASSERT_TRUE(GlHarness::get().ready()) << GlHarness::get().error();
+  const Camera camera = goldenCamera();
+  struct Case {
+    std::string name;
+    Volume volume;
+    TransferFunction tf;
+  };
+  std::vector<Case> cases;
+  cases.push_back({"buckyball", makeBuiltinVolume("buckyball"), TransferFunction::preset("bucky")});
+  cases.push_back({"marschner-lobb-steep", makeBuiltinVolume("marschner-lobb"), steepTf()});
+  for (const Case& c : cases) {
+    for (int variant = 0; variant < 4; ++variant) {
+      RenderSettings on;
+      on.lighting = variant & 1;
+      on.earlyTermination = variant == 2;
+      on.opacityCutoff = 0.6f;
+      on.jitter = variant == 3;
+      on.stepVoxels = variant == 3 ? 0.7f : 1.0f;
+      on.skipEmptySpace = true;
+      RenderSettings off = on;
+      off.skipEmptySpace = false;
+      const VolumeFilter filter = variant >= 2 ? VolumeFilter::Hardware : VolumeFilter::Exact;
+      const std::string name = c.name + " lighting " + std::to_string(int(on.lighting)) + " ERT " +
+                               std::to_string(int(on.earlyTermination)) + " jitter " + std::to_string(int(on.jitter)) +
+                               (filter == VolumeFilter::Hardware ? " hardware" : " exact");
+      SCOPED_TRACE(name);
+      const std::vector<std::uint8_t> a = GlHarness::get().render(c.volume, c.tf, on, camera, filter);
+      const std::vector<std::uint8_t> b = GlHarness::get().render(c.volume, c.tf, off, camera, filter);
+      ASSERT_EQ(a.size(), b.size());
+      std::size_t differing = 0;
+      for (std::size_t i = 0; i < a.size(); ++i) differing += a[i] != b[i] ? 1 : 0;
+      EXPECT_EQ(differing, 0u) << "bytes differ with skipping on and off";
+      RenderStats withSkips, without;
+      Tracer(c.volume, c.tf, on).render(camera, kSize, kSize, {}, &withSkips);
+      Tracer(c.volume, c.tf, off).render(camera, kSize, kSize, {}, &without);
+      EXPECT_LT(withSkips.samples, without.samples);
+      std::cout << "  " << std::left << std::setw(56) << name << " identical; CPU samples with skipping "
+                << withSkips.samples << " of " << without.samples << "\n";
+    }
+    GlHarness::get().forget(c.volume);
+  }
+}
+
 }  // namespace
 }  // namespace vvrt::engine

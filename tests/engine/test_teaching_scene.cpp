@@ -429,6 +429,64 @@ TEST(TeachingScene, EarlyTerminationEndsTheRayAtItsLastSample) {
 
 // Picking's tags (InstanceTag) and one query of the teaching geometry's Embree scene
 // (scene_shapes.h), on the CPU.
+// Empty-space skipping along the selected ray: one faint line box per skipped interval around
+// its macro cells, and dashes in the skip colour over each interval's stretch of the ray, inside
+// the box; nothing of it for a screen without a selection, or with showSkipped off.
+TEST(TeachingScene, SelectedRayShowsTheSkippedIntervalsAndTheirCells) {
+  const Traced& t = smallScreen();
+  const TeachingSceneInput base = t.input();
+  const TeachingSceneInput input{base.scene, base.volumeExtent, base.rays, base.up, t.volume.dims()};
+  std::size_t pick = t.rays.size();
+  for (std::size_t i = 0; i < t.rays.size() && pick == t.rays.size(); ++i)
+    if (t.rays[i].skipped.size() >= 2) pick = i;
+  ASSERT_LT(pick, t.rays.size()) << "no ray of the small screen skips twice";
+  const RayRecord& ray = t.rays[pick];
+  TeachingSceneOptions options;
+  options.selectedPixel = glm::ivec2(int(pick) % 4, int(pick) / 4);
+  const GeometryList list = buildTeachingScene(input, options);
+  const auto isSkipColour = [&](glm::vec4 c) { return c == options.skipColour; };
+  std::size_t dashes = 0;
+  for (const CylinderInstance& c : list.cylinders) {
+    if (!isSkipColour(c.colour)) continue;
+    ++dashes;
+    // On the ray, within one of its skipped stretches.
+    const float a = glm::dot(c.start - ray.origin, ray.direction), b = glm::dot(c.end - ray.origin, ray.direction);
+    bool inside = false;
+    for (const SkippedInterval& k : ray.skipped) inside = inside || (a >= k.t0 - 1e-4f && b <= k.t1 + 1e-4f);
+    EXPECT_TRUE(inside) << "a dash at t " << a << ".." << b << " outside every skipped interval";
+    EXPECT_LT(glm::length(glm::cross(c.end - c.start, ray.direction)), 1e-4f);
+  }
+  EXPECT_GE(dashes, ray.skipped.size());
+  std::size_t boxes = 0;
+  for (const MeshInstance& e : list.boxEdges) {
+    if (e.colour != options.skipCellColour) continue;
+    // Within the volume box, and holding the middle of its interval (to the half voxel the skip
+    // keeps to spare: a quarter of a one-cell box's half-width).
+    const SkippedInterval& k = ray.skipped[boxes];
+    const glm::vec3 mid = ray.origin + 0.5f * (k.t0 + k.t1) * ray.direction;
+    const glm::vec3 local(glm::inverse(e.transform) * glm::vec4(mid, 1.0f));
+    EXPECT_TRUE(glm::all(glm::lessThanEqual(glm::abs(local), glm::vec3(1.3f)))) << "interval " << boxes;
+    const glm::vec3 half(glm::length(glm::vec3(e.transform[0])), glm::length(glm::vec3(e.transform[1])),
+                         glm::length(glm::vec3(e.transform[2])));
+    EXPECT_TRUE(glm::all(glm::lessThanEqual(half, 0.5f * t.volume.worldExtent() + 1e-5f)));
+    ++boxes;
+  }
+  EXPECT_EQ(boxes, ray.skipped.size());
+  EXPECT_GT(options.skipCellColour.w, 0.0f);
+  EXPECT_LT(options.skipCellColour.w, 1.0f);  // faint: the translucent background layer
+
+  TeachingSceneOptions whole;  // no selection: a screen of rays, no skips drawn
+  TeachingSceneOptions hidden = options;
+  hidden.showSkipped = false;
+  for (const TeachingSceneOptions& o : {whole, hidden}) {
+    const GeometryList other = buildTeachingScene(input, o);
+    EXPECT_TRUE(std::none_of(other.cylinders.begin(), other.cylinders.end(),
+                             [&](const CylinderInstance& c) { return isSkipColour(c.colour); }));
+    EXPECT_TRUE(std::none_of(other.boxEdges.begin(), other.boxEdges.end(),
+                             [&](const MeshInstance& e) { return e.colour == options.skipCellColour; }));
+  }
+}
+
 TEST(TeachingScene, TagsNameEachSampleRayAndScreenPixel) {
   const Traced& t = smallScreen();
   const GeometryList list = buildTeachingScene(t.input(), TeachingSceneOptions{});

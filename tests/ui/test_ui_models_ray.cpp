@@ -57,6 +57,50 @@ TEST(RayCalculation, ClippedRaysSayTheClipCutThem) {
   EXPECT_NE(none.endReason.find("clip"), std::string::npos) << none.endReason;
 }
 
+// Empty-space skipping in the table: the line "skipped: N samples in M intervals" with the
+// record's numbers, the skipped rows flagged (and only those), and why nothing is skipped when
+// skipping is off or the method is not Accumulate.
+TEST(RayCalculation, TheTableSaysWhatSkippingJumpsOver) {
+  const Volume volume = makeBuiltinVolume("shells", glm::ivec3(32));
+  // Nothing shows below density 0.2: the space around and between the shells is empty.
+  const TransferFunction tf({ControlPoint{0.0f, {0, 0, 0, 0}}, ControlPoint{0.2f, {0, 0, 0, 0}},
+                             ControlPoint{0.3f, {0.9f, 0.3f, 0.2f, 0.2f}}, ControlPoint{1.0f, {1, 1, 1, 0.8f}}});
+  RenderSettings s;
+  s.stepVoxels = 0.5f;
+  const Tracer tracer(volume, tf, s);
+  // Off the centre: the ray crosses the outer shell only, with empty space before and after it.
+  const RayRecord rec = tracer.trace(glm::vec3(0.3f, 0.25f, 2), glm::vec3(0, 0, -1));
+  ASSERT_TRUE(rec.skipping);
+  ASSERT_GE(rec.skipped.size(), 1u);
+  const ui::RayCalculation rc = ui::buildRayCalculation(rec, s, volume);
+  EXPECT_EQ(rc.skippedIntervals, int(rec.skipped.size()));
+  EXPECT_EQ(rc.skippedSamples, rec.skippedSamples());
+  EXPECT_GT(rc.skippedSamples, 0);
+  const std::string line = "skipped: " + std::to_string(rec.skippedSamples()) + " samples in " +
+                           std::to_string(rec.skipped.size()) + " intervals";
+  EXPECT_EQ(rc.skippingText.rfind(line, 0), 0u) << rc.skippingText;
+  int flagged = 0;
+  for (const ui::RayCalculationRow& row : rc.rows) {
+    if (!row.skipped) continue;
+    ++flagged;
+    EXPECT_EQ(row.opacity, 0.0f) << "row " << row.index;
+    EXPECT_FALSE(row.contributes);
+  }
+  EXPECT_EQ(flagged, rc.skippedSamples);
+
+  RenderSettings off = s;
+  off.skipEmptySpace = false;
+  const ui::RayCalculation none = ui::buildRayCalculation(
+      Tracer(volume, tf, off).trace(glm::vec3(0.3f, 0.25f, 2), glm::vec3(0, 0, -1)), off, volume);
+  EXPECT_EQ(none.skippedSamples, 0);
+  EXPECT_NE(none.skippingText.find("off"), std::string::npos) << none.skippingText;
+  RenderSettings maximum = s;
+  maximum.compositing = Compositing::Maximum;
+  const ui::RayCalculation mip = ui::buildRayCalculation(
+      Tracer(volume, tf, maximum).trace(glm::vec3(0.3f, 0.25f, 2), glm::vec3(0, 0, -1)), maximum, volume);
+  EXPECT_NE(mip.skippingText.find("Accumulate only"), std::string::npos) << mip.skippingText;
+}
+
 TEST(RayCalculation, FirstWithoutCrossingLeavesTheVolume) {
   const Volume volume = makeBuiltinVolume("sphere", glm::ivec3(16));
   RenderSettings s;

@@ -288,6 +288,23 @@ RayCalculation buildRayCalculation(const RayRecord& record, const RenderSettings
     rc.rows.push_back(row);
   }
 
+  // Empty-space skipping: what the image render leaves out of this ray (the rows stay, the
+  // records hold every sample).
+  for (const SkippedInterval& skip : record.skipped) {
+    for (int k = std::max(skip.from, 0); k < skip.to && std::size_t(k) < n; ++k) rc.rows[std::size_t(k)].skipped = true;
+  }
+  rc.skippedSamples = record.skippedSamples();
+  rc.skippedIntervals = int(record.skipped.size());
+  if (record.skipping) {
+    rc.skippingText = "skipped: " + std::to_string(rc.skippedSamples) + " samples in " +
+                      std::to_string(rc.skippedIntervals) + " intervals (empty space: their macro cells hold nothing " +
+                      "the transfer function shows, so the image render jumps over them; the table lists them all)";
+  } else if (!s.skipEmptySpace) {
+    rc.skippingText = "skipped: none, empty-space skipping is off";
+  } else {
+    rc.skippingText = "skipped: none, empty-space skipping works with Accumulate only";
+  }
+
   // Why and where the ray ended.
   rc.end = rayEnd(record, s.compositing);
   if (rc.end == RayEnd::MissedVolume) {

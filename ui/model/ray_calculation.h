@@ -86,6 +86,7 @@ struct RayCalculationRow {
   float O = 0;               // composited opacity after this sample (the tracer's A)
   bool terminates = false;   // the ray ends at this row (see RayCalculation::end)
   bool contributes = false;  // Accumulate: α_k > 0 (the sample changed C and O)
+  bool skipped = false;      // an image render never computes it: empty-space skipping jumps it
 };
 
 // The whole view for one pixel.
@@ -106,6 +107,12 @@ struct RayCalculation {
   // termination row; 0 or at least 2 (a single empty row is shown as it is).
   int leadingEmptyRows = 0;
   RayEnd end = RayEnd::MissedVolume;
+  // Empty-space skipping (RayRecord::skipped): the samples an image render of this ray jumps
+  // over, in how many intervals, and the line the table shows ("skipped: N samples in M
+  // intervals", or why nothing is skipped).
+  int skippedSamples = 0;
+  int skippedIntervals = 0;
+  std::string skippingText;
   std::string endReason;  // a sentence with the numbers: why the ray ended there
   float tHit = 0;         // First: refined hit distance, when end == FirstHit
   glm::vec3 C{0};         // the ray's result (premultiplied colour and opacity)

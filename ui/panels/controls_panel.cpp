@@ -373,6 +373,10 @@ void TeachingUi::controlsPanel(UiFrame& frame) {
   note("Controls/Opacity cutoff");
   tip("With early ray termination: the opacity O at which a ray stops (0.99: when 1 % of the light is left).");
   ImGui::EndDisabled();
+  ImGui::Checkbox("Skip empty space", &r.skipEmptySpace);
+  note("Controls/Skip empty space");
+  helpMarker("Accumulate: jump over macro cells (4x4x4 voxels) where the transfer function shows nothing. The "
+             "picture is the same bit for bit, with fewer samples; the selected ray shows the jumps.");
   ImGui::EndDisabled();
 
   ImGui::BeginDisabled(r.compositing != Compositing::First);

@@ -152,8 +152,10 @@ void TeachingUi::performancePanel(UiFrame& frame) {
   std::uint64_t key = s.settingsRevision() * 1000003ull + s.tfRevision() * 7919ull + s.volumeRevision();
   key ^= std::uint64_t(std::hash<float>{}(observer.eye.x + 3.0f * observer.eye.y + 7.0f * observer.eye.z));
   if (key != performance_.estimateKey && performance_.estimateAge > 0.5) {
-    RenderSettings r = s.scene().render;
-    r.skipEmptySpace = false;  // the live raycaster takes every sample
+    // As set: the live raycaster skips empty space with the same macro cells when skipping is on
+    // (its batches of one sample look a cell up a little more often, so the counts differ by a
+    // few samples per ray at most).
+    const RenderSettings& r = s.scene().render;
     const Tracer tracer(s.volume(), s.scene().transferFunction, r, s.scene().model);
     ImageRenderOptions o;
     o.threads = 1;

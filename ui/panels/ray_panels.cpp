@@ -223,6 +223,15 @@ void TeachingUi::rayCalculationPanel(UiFrame& frame) {
                   double(calc->t0), double(calc->t1), calc->segments, options_.unicode ? "Δ" : "step",
                   double(calc->stepWorld));
     wrappedText(span);
+    // Empty-space skipping: what the image render jumps over on this ray (the 3D view draws the
+    // jumps along the ray and their macro cells; the table tints those rows).
+    ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(0.55f, 0.95f, 0.75f, 1.0f));
+    wrappedText(calc->skippingText);
+    ImGui::PopStyleColor();
+    note("Ray/skipped");
+    tip("Empty-space skipping: the volume is divided into macro cells of 4x4x4 voxels; where the transfer function "
+        "shows nothing in a cell, the image render jumps to where the ray leaves it (green dashes along the ray, the "
+        "cells as faint green boxes). The picture is the same bit for bit; the samples saved are the speed-up.");
   }
 
   ImGui::Checkbox("Voxel grid along the ray", &ray_.showVoxelGrid);
@@ -317,6 +326,8 @@ void TeachingUi::rayCalculationPanel(UiFrame& frame) {
             "voxels and their cell). Click again to deselect.");
         if (r > calc->terminationRow && calc->terminationRow >= 0)
           ImGui::TableSetBgColor(ImGuiTableBgTarget_RowBg0, IM_COL32(60, 60, 60, 120));
+        else if (row.skipped)
+          ImGui::TableSetBgColor(ImGuiTableBgTarget_RowBg0, IM_COL32(30, 70, 50, 150));  // jumped: empty space
         ImGui::TableNextColumn();
         ImGui::Text("%.3f", double(row.t));
         ImGui::TableNextColumn();
