@@ -101,9 +101,17 @@ void addRay(GeometryList& out, const RayRecord& ray, InstanceTag tag, const Teac
           ? options.selectedSampleRadius
           : options.sampleRadius * sizeScale * (haze ? std::max(fade, options.minDenseSampleScale) : 1.0f);
   out.sphereTags.resize(out.spheres.size());
+  // A selected ray's skipped samples are not drawn: the image render never computes them, and
+  // the skip's dashes stand where they would be (addSkips).
+  const bool showSkips = options.showSkipped && options.selectedPixel && !ray.skipped.empty();
+  std::size_t nextSkip = 0;
   for (std::size_t k = 0; k < ray.samples.size(); ++k) {
     const SampleRecord& sample = ray.samples[k];
     if (sample.t > grown) break;
+    if (showSkips) {
+      while (nextSkip < ray.skipped.size() && std::size_t(ray.skipped[nextSkip].to) <= k) ++nextSkip;
+      if (nextSkip < ray.skipped.size() && std::size_t(ray.skipped[nextSkip].from) <= k) continue;
+    }
     const InstanceTag sampleTag{tag.pixel, tag.ray,
                                 std::int32_t(k)};  // samples are in ray order; the front has not reached the rest
     // A sample whose TF opacity is 0 adds nothing to the pixel: a faint ghost, not a black ball
@@ -133,7 +141,7 @@ void addSkips(GeometryList& out, const RayRecord& ray, InstanceTag tag, const Te
   float thick = options.insideRadius * sizeScale;
   if (options.selectedPixel && options.selectedSampleRadius > 0.0f)
     thick = std::min(thick, 0.25f * options.selectedSampleRadius);
-  const float radius = 1.8f * thick;
+  const float radius = 2.5f * thick;
   const glm::mat4 box = boxTransform(input);  // [−1,1]³ onto the placed box
   const float B = float(MacroCellGrid::kCellSize);
   for (const SkippedInterval& s : ray.skipped) {

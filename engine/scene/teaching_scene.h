@@ -42,12 +42,14 @@ struct TeachingSceneOptions {
   // termination is seen. Off: the ray runs on through the box as in VVRT.
   bool cutRayAtTermination = true;
   // Empty-space skipping along the selected pixel's ray(s) (RayRecord::skipped): each interval an
-  // image render jumps over as dashes along the ray (skipColour, a little thicker than the ray),
-  // and the macro cells it jumps through as one faint line box per jump (skipCellColour:
-  // translucent, the background layer). Needs TeachingSceneInput::volumeDims.
+  // image render jumps over as dashes along the ray (skipColour, thicker than the ray; its
+  // skipped samples are then not drawn: the render never computes them),
+  // and the macro cells it jumps through as one faint line box per jump (skipCellColour: dim but
+  // opaque, as the voxel grid's cells: a translucent line is the background layer, which the
+  // volume pass paints over inside the box's outline). Needs TeachingSceneInput::volumeDims.
   bool showSkipped = true;
   glm::vec4 skipColour{0.3f, 0.95f, 0.55f, 1.0f};
-  glm::vec4 skipCellColour{0.3f, 0.9f, 0.55f, 0.35f};
+  glm::vec4 skipCellColour{0.2f, 0.5f, 0.34f, 1.0f};
   int maxSkipDashes = 48;  // per interval: dashes of at least a voxel, at most this many
 
   float screenOpacity = 0.8f;

@@ -472,8 +472,8 @@ TEST(TeachingScene, SelectedRayShowsTheSkippedIntervalsAndTheirCells) {
     ++boxes;
   }
   EXPECT_EQ(boxes, ray.skipped.size());
-  EXPECT_GT(options.skipCellColour.w, 0.0f);
-  EXPECT_LT(options.skipCellColour.w, 1.0f);  // faint: the translucent background layer
+  // Faint: dimmer than the dashes.
+  EXPECT_LT(glm::length(glm::vec3(options.skipCellColour)), 0.7f * glm::length(glm::vec3(options.skipColour)));
 
   TeachingSceneOptions whole;  // no selection: a screen of rays, no skips drawn
   TeachingSceneOptions hidden = options;

@@ -105,7 +105,7 @@ std::vector<std::string> modelTexts() {
       for (const glm::vec3 from : {glm::vec3(0, 0, 2), glm::vec3(0.48f, 0.48f, 2), glm::vec3(3, 3, 2)}) {
         const RayRecord rec = tracer.trace(from, glm::vec3(0, 0, -1));
         const RayCalculation rc = buildRayCalculation(rec, s, volume);
-        out.insert(out.end(), {rc.terminationRule, rc.opacityCorrection, rc.endReason, rc.resultText});
+        out.insert(out.end(), {rc.terminationRule, rc.opacityCorrection, rc.endReason, rc.resultText, rc.skippingText});
         if (!rec.samples.empty()) out.push_back(trilinearBreakdown(rec, 0, s, volume).text);
       }
     }
@@ -182,6 +182,15 @@ TEST_F(Classroom, TheRayTableShowsEveryColumnAndStartsWhereTheRayMeetsTissue) {
     EXPECT_LE(col.max.x, table.max.x + 0.5f)
         << "column " << c << " runs past the table's edge (" << col.max.x << " > " << table.max.x << ")";
   }
+  // Above the table: what empty-space skipping jumps over on this ray, with the record's count.
+  const ItemRect skipped = item("Ray/skipped");
+  EXPECT_LE(skipped.max.y, table.min.y + 0.5f) << "the skipping line is not above the table";
+  EXPECT_EQ(calc->skippingText.rfind("skipped: " + std::to_string(calc->skippedSamples) + " samples in " +
+                                         std::to_string(calc->skippedIntervals) + " intervals",
+                                     0),
+            0u)
+      << calc->skippingText;
+  EXPECT_GT(calc->skippedSamples, 0) << "the bundled MRI's pixel (1, 1) crosses empty space before the head";
   // The table opens on the first sample that adds something, the empty ones folded above it.
   if (calc->leadingEmptyRows > 0) {
     EXPECT_TRUE(ui_->item("Ray/empty rows").has_value());
