@@ -41,6 +41,16 @@ struct TeachingSceneOptions {
   // section then ends with that sample's segment and there is no after section, so the
   // termination is seen. Off: the ray runs on through the box as in VVRT.
   bool cutRayAtTermination = true;
+  // Empty-space skipping along the selected pixel's ray(s) (RayRecord::skipped): each interval an
+  // image render jumps over as dashes along the ray (skipColour, thicker than the ray; its
+  // skipped samples are then not drawn: the render never computes them),
+  // and the macro cells it jumps through as one faint line box per jump (skipCellColour: dim but
+  // opaque, as the voxel grid's cells: a translucent line is the background layer, which the
+  // volume pass paints over inside the box's outline). Needs TeachingSceneInput::volumeDims.
+  bool showSkipped = true;
+  glm::vec4 skipColour{0.3f, 0.95f, 0.55f, 1.0f};
+  glm::vec4 skipCellColour{0.2f, 0.5f, 0.34f, 1.0f};
+  int maxSkipDashes = 48;  // per interval: dashes of at least a voxel, at most this many
 
   float screenOpacity = 0.8f;
   float pixelGap = 0.06f;  // fraction of a pixel left between screen quads
@@ -83,6 +93,7 @@ struct TeachingSceneInput {
   glm::vec3 volumeExtent;  // Volume::worldExtent()
   const std::vector<RayRecord>& rays;
   glm::vec3 up{0.0f, 1.0f, 0.0f};  // the world's up (TeachingSession::up()): the grid lies across it
+  glm::ivec3 volumeDims{0};        // Volume::dims(), for the skipped macro cells (0: not drawn)
 };
 
 // The pixel (py·W + px) ray `index` belongs to, and whether the rays are a whole screen's.
