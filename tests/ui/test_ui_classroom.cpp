@@ -185,8 +185,11 @@ TEST_F(Classroom, TheRayTableShowsEveryColumnAndStartsWhereTheRayMeetsTissue) {
   // Above the table: what empty-space skipping jumps over on this ray, with the record's count.
   const ItemRect skipped = item("Ray/skipped");
   EXPECT_LE(skipped.max.y, table.min.y + 0.5f) << "the skipping line is not above the table";
-  EXPECT_EQ(calc->skippingText.rfind("skipped: " + std::to_string(calc->skippedSamples) + " samples in " +
-                                         std::to_string(calc->skippedIntervals) + " intervals",
+  const auto counted = [](int n, const std::string& noun) {
+    return std::to_string(n) + " " + noun + (n == 1 ? "" : "s");
+  };
+  EXPECT_EQ(calc->skippingText.rfind("skipped: " + counted(calc->skippedSamples, "sample") + " in " +
+                                         counted(calc->skippedIntervals, "interval"),
                                      0),
             0u)
       << calc->skippingText;

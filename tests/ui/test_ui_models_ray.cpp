@@ -76,8 +76,11 @@ TEST(RayCalculation, TheTableSaysWhatSkippingJumpsOver) {
   EXPECT_EQ(rc.skippedIntervals, int(rec.skipped.size()));
   EXPECT_EQ(rc.skippedSamples, rec.skippedSamples());
   EXPECT_GT(rc.skippedSamples, 0);
-  const std::string line = "skipped: " + std::to_string(rec.skippedSamples()) + " samples in " +
-                           std::to_string(rec.skipped.size()) + " intervals";
+  const auto counted = [](std::size_t n, const std::string& noun) {
+    return std::to_string(n) + " " + noun + (n == 1 ? "" : "s");
+  };
+  const std::string line = "skipped: " + counted(std::size_t(rec.skippedSamples()), "sample") + " in " +
+                           counted(rec.skipped.size(), "interval");
   EXPECT_EQ(rc.skippingText.rfind(line, 0), 0u) << rc.skippingText;
   int flagged = 0;
   for (const ui::RayCalculationRow& row : rc.rows) {

@@ -296,8 +296,9 @@ RayCalculation buildRayCalculation(const RayRecord& record, const RenderSettings
   rc.skippedSamples = record.skippedSamples();
   rc.skippedIntervals = int(record.skipped.size());
   if (record.skipping) {
-    rc.skippingText = "skipped: " + std::to_string(rc.skippedSamples) + " samples in " +
-                      std::to_string(rc.skippedIntervals) + " intervals (empty space: their macro cells hold nothing " +
+    const auto counted = [](int n, const char* noun) { return std::to_string(n) + " " + noun + (n == 1 ? "" : "s"); };
+    rc.skippingText = "skipped: " + counted(rc.skippedSamples, "sample") + " in " +
+                      counted(rc.skippedIntervals, "interval") + " (empty space: their macro cells hold nothing " +
                       "the transfer function shows, so the image render jumps over them; the table lists them all)";
   } else if (!s.skipEmptySpace) {
     rc.skippingText = "skipped: none, empty-space skipping is off";
