@@ -5,15 +5,18 @@
 
 namespace vvrt::xr {
 
-void appendControllers(const Controllers& hands, const Interaction& interaction, engine::GeometryList& out,
+void appendControllers(const Controllers& hands, const Interaction& interaction, const RoomMeshes& meshes,
+                       std::vector<engine::PropInstance>& bodies, engine::GeometryList& out,
                        const ControllerLook& look) {
   for (int h = 0; h < 2; ++h) {
     const ControllerState& s = hands[std::size_t(h)];
     if (!s.tracked) continue;
-    // 1. The body: the unit box [−1,1]³ scaled to half sizes and placed at the grip, its long
-    //    axis along the grip's z (the direction the hand points).
+    // 1. The body: the model at the aim pose (its ring around the ray's start, its grip below),
+    //    one colour while it grabs.
     const bool grabbing = interaction.grabbed(h) != Grabbed::Nothing;
-    out.boxes.push_back({glm::scale(s.grip.matrix(), look.halfSize), grabbing ? look.grabbingColour : look.colour});
+    if (meshes.controller >= 0)
+      bodies.push_back(
+          {meshes.controller, s.aim.matrix(), grabbing ? std::optional<glm::vec4>(look.grabbingColour) : std::nullopt});
     // 2. The aim ray and a dot where it ends.
     const glm::vec3 end = s.aim.position + s.aim.forward() * interaction.pointerLength(h);
     const glm::vec4 ray = s.select ? look.selectingColour : look.rayColour;

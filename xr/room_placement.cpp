@@ -118,25 +118,31 @@ glm::mat4 placeInRoom(Scene& scene, glm::vec3 extent, glm::vec3 up, const RoomLa
 }
 
 void appendRoom(const glm::mat4& worldFromSpace, float floorY, const ModelTransform& model, glm::vec3 extent,
-                const RoomLayout& layout, engine::GeometryList& out) {
+                const RoomLayout& layout, const RoomMeshes& meshes, std::vector<engine::PropInstance>& out) {
   // The space's axes in the world: x and z span the floor, y is up.
   const glm::vec3 x(worldFromSpace[0]), up(worldFromSpace[1]), z(worldFromSpace[2]);
   const glm::vec3 floorPoint(worldFromSpace * glm::vec4(0.0f, floorY, 0.0f, 1.0f));
   const glm::vec3 centre = centreOf(model);
-  // The floor, centred under the volume.
+  // The floor, centred under the volume (the file's y = 0 on the floor, its y on up).
   const glm::vec3 under = centre - glm::dot(centre - floorPoint, up) * up;
-  const float half = layout.floorHalfSize;
-  out.grids.push_back(
-      {glm::mat4(glm::vec4(x * half, 0.0f), glm::vec4(up, 0.0f), glm::vec4(z * half, 0.0f), glm::vec4(under, 1.0f)),
-       layout.floorColour});
+  if (meshes.floor >= 0)
+    out.push_back({meshes.floor,
+                   glm::mat4(glm::vec4(x, 0.0f), glm::vec4(up, 0.0f), glm::vec4(z, 0.0f), glm::vec4(under, 1.0f)),
+                   std::nullopt});
   // The plinth: from the floor to the box's lowest point (a few mm below, so they do not fight).
   const float bottom = glm::dot(centre - under, up) - 0.5f * standingHeight(model, extent, up) - 0.003f;
-  if (bottom <= 0.01f) return;  // the box reaches the floor (or below): nothing to stand on
+  if (bottom <= 0.01f || meshes.plinth < 0) return;  // the box reaches the floor (or below): nothing to stand on
   const float footprint = std::min(extent.x, std::min(extent.y, extent.z)) * model.scale;
-  const float side = 0.5f * std::min(layout.plinthSide, std::max(0.05f, footprint));
-  out.boxes.push_back({glm::mat4(glm::vec4(x * side, 0.0f), glm::vec4(up * (0.5f * bottom), 0.0f),
-                                 glm::vec4(z * side, 0.0f), glm::vec4(under + up * (0.5f * bottom), 1.0f)),
-                       layout.plinthColour});
+  const float side = std::min(layout.plinthSide, std::max(0.05f, footprint));
+  // The file's footprint scaled to side × side and its height to `bottom`, its base centre (x, z
+  // mid, lowest y) on the floor under the volume.
+  const glm::vec3 size = glm::max(meshes.plinthMax - meshes.plinthMin, glm::vec3(1e-6f));
+  const glm::vec3 s(side / size.x, bottom / size.y, side / size.z);
+  const glm::vec3 base(0.5f * (meshes.plinthMin.x + meshes.plinthMax.x), meshes.plinthMin.y,
+                       0.5f * (meshes.plinthMin.z + meshes.plinthMax.z));
+  const glm::mat4 place(glm::vec4(x * s.x, 0.0f), glm::vec4(up * s.y, 0.0f), glm::vec4(z * s.z, 0.0f),
+                        glm::vec4(under, 1.0f));
+  out.push_back({meshes.plinth, place * glm::translate(glm::mat4(1.0f), -base), std::nullopt});
 }
 
 }  // namespace vvrt::xr

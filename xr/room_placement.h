@@ -14,7 +14,7 @@
 
 #include <glm/glm.hpp>
 
-#include "vvrt/engine/render/geometry_list.h"
+#include "vvrt/engine/render/mesh_pass.h"
 #include "vvrt/raycast/scene.h"
 #include "vvrt/xr/xr_math.h"
 
@@ -27,11 +27,13 @@ struct RoomLayout {
   float seatedHeadHeight = 1.2f;  // LOCAL: the floor this far below the head (a seated eye)
   float distance = 0.6f;          // the centre ahead of the head, measured level
   float plinthSide = 0.3f;        // the plinth's square top, metres (at most the box's footprint)
-  glm::vec4 plinthColour{0.33f, 0.34f, 0.38f, 1.0f};
-  // Opaque: translucent lines are a background layer that the live preview draws over, and the
-  // floor must stay visible under it (it writes depth only below the volume).
-  glm::vec4 floorColour{0.3f, 0.31f, 0.36f, 1.0f};
-  float floorHalfSize = 2.0f;  // 4 m × 4 m of 0.1 m cells
+};
+
+// The room's glTF props as registered with the LiveScene (room_meshes.h): their numbers (−1: not
+// loaded, not drawn) and the plinth file's bounds, which placing it scales to the room.
+struct RoomMeshes {
+  int floor = -1, plinth = -1, controller = -1;
+  glm::vec3 plinthMin{-0.3f, 0.0f, -0.3f}, plinthMax{0.3f, 0.9f, 0.3f};
 };
 
 // Where the volume's centre goes in the tracked space, and the level direction (unit) the user
@@ -84,9 +86,10 @@ glm::mat4 worldFromSpace(glm::vec3 centreWorld, glm::vec3 up, glm::vec3 facingWo
 // space lies — the default user (defaultAnchor) facing the volume along roomFacing.
 glm::mat4 placeInRoom(Scene& scene, glm::vec3 extent, glm::vec3 up, const RoomLayout& layout, bool stage, bool fit);
 
-// The floor grid at the space's floor height, and the plinth: a box from the floor up to the
-// volume box's lowest point, under its centre.
+// The floor (floor.glb, level, centred under the volume at the space's floor height) and the
+// plinth (plinth.glb scaled to stand from the floor up to the volume box's lowest point, under
+// its centre, its top at most layout.plinthSide square): where the mesh pass draws them.
 void appendRoom(const glm::mat4& worldFromSpace, float floorY, const ModelTransform& model, glm::vec3 extent,
-                const RoomLayout& layout, engine::GeometryList& out);
+                const RoomLayout& layout, const RoomMeshes& meshes, std::vector<engine::PropInstance>& out);
 
 }  // namespace vvrt::xr

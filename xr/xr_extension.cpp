@@ -13,6 +13,7 @@
 #include "vvrt/engine/gl/glfw_context.h"
 #include "vvrt/engine/gl/gpu_timer.h"
 #include "vvrt/engine/session/live_scene.h"
+#include "vvrt/raycast/mesh_asset.h"
 #include "vvrt/xr/controller_models.h"
 #include "vvrt/xr/xr_check.h"
 
@@ -81,6 +82,18 @@ void XrExtension::attach(engine::DesktopContext& ctx) {
   ctx.extensionKeys.push_back({"X", "headset mode: try starting the headset again now"});
   ctx.extensionKeys.push_back({"C", "headset mode: recentre the volume in front of the head"});
   ctx.worldPointers = this;
+  // The room's and the hands' glTF props, registered once with this window's scene (attach comes
+  // again after a GL context reset: the scene re-uploads them itself). Without them the headset
+  // still runs, the room bare and the hands their aim rays alone.
+  if (meshesFor_ != &ctx.scene) {
+    meshesFor_ = &ctx.scene;
+    try {
+      roomMeshes_ = addRoomMeshes(ctx.scene, options_.meshDir.empty() ? defaultMeshDir() : options_.meshDir);
+    } catch (const MeshError& e) {
+      roomMeshes_ = {};
+      say(std::string("headset mode: the room's models are not drawn: ") + e.what());
+    }
+  }
   start(ctx, false);
 }
 
@@ -262,14 +275,17 @@ void XrExtension::beginFrame(engine::DesktopContext& ctx) {
   if (status_.running && headMoved_) ctx.moved = true;
   // 4. The controllers' models with the scene (rebuilt each frame; before the UI's extension
   //    adds its own, so it may append to extraGeometry after us).
-  if (contributedGeometry_ || status_.running) ctx.scene.extraGeometry.clear();
+  if (contributedGeometry_ || status_.running) {
+    ctx.scene.extraGeometry.clear();
+    ctx.scene.extraMeshes.clear();
+  }
   contributedGeometry_ = false;
   if (status_.running) {
-    appendControllers(controllers_, interaction_, ctx.scene.extraGeometry);
+    appendControllers(controllers_, interaction_, roomMeshes_, ctx.scene.extraMeshes, ctx.scene.extraGeometry);
     const engine::TeachingSession& s = ctx.scene.session;
     status_.floorHeight = floorY_;
-    appendRoom(status_.worldFromSpace, floorY_, s.scene().model, s.volume().worldExtent(), options_.room,
-               ctx.scene.extraGeometry);
+    appendRoom(status_.worldFromSpace, floorY_, s.scene().model, s.volume().worldExtent(), options_.room, roomMeshes_,
+               ctx.scene.extraMeshes);
     appendClipTools({controllers_[0].tracked, controllers_[1].tracked}, {controllers_[0].aim, controllers_[1].aim},
                     interaction_.tools(), s.scene().render.clipBox, ctx.scene.extraGeometry);
     contributedGeometry_ = true;
@@ -449,7 +465,10 @@ void XrExtension::detach(engine::DesktopContext& ctx) {
   keepScene(ctx);
   stopHeadset();
   showRoom(ctx, false);
-  if (contributedGeometry_) ctx.scene.extraGeometry.clear();
+  if (contributedGeometry_) {
+    ctx.scene.extraGeometry.clear();
+    ctx.scene.extraMeshes.clear();
+  }
   for (gl::Framebuffer& f : mirrorEyes_) f = gl::Framebuffer();
 }
 

@@ -27,6 +27,7 @@
 #include "vvrt/engine/gl/framebuffer.h"
 #include "vvrt/xr/headset.h"
 #include "vvrt/xr/interaction.h"
+#include "vvrt/xr/room_meshes.h"
 #include "vvrt/xr/room_placement.h"
 
 namespace vvrt::xr {
@@ -45,6 +46,9 @@ struct XrOptions {
   bool quitOnExit = true;
   HeadsetOptions headset;
   RoomLayout room;  // where the scene stands in the room (room_placement.h)
+  // Where floor.glb, plinth.glb and controller.glb are read from (room_meshes.h; empty: the
+  // source tree's, defaultMeshDir()).
+  std::string meshDir;
   InteractionSettings interaction;
 };
 
@@ -126,6 +130,9 @@ class XrExtension final : public engine::DesktopExtension, public engine::WorldP
   Interaction interaction_;
   Controllers controllers_{};
   bool contributedGeometry_ = false;
+  // The room's props and the scene they were registered with.
+  RoomMeshes roomMeshes_;
+  const engine::LiveScene* meshesFor_ = nullptr;
   std::string lastSaid_;  // the last fallback line (said once until it changes)
   std::chrono::steady_clock::time_point nextRetry_{};
   bool autoRetry_ = false;

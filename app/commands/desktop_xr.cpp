@@ -3,6 +3,7 @@
 // window shows meanwhile, --xr-retry how often a missing or lost headset is looked for again.
 #include <cmath>
 
+#include "vvrt/app/commands/asset_dir.h"
 #include "vvrt/app/commands/commands.h"
 #include "vvrt/app/commands/desktop_plugins.h"
 #include "vvrt/raycast/error.h"
@@ -30,6 +31,7 @@ class Plugin final : public DesktopPlugin {
     if (!(std::isfinite(retrySeconds_) && retrySeconds_ >= 0.0))
       throw UsageError("--xr-retry: must be 0 or more seconds");
     options.retrySeconds = retrySeconds_;
+    options.meshDir = assetDir() + "/meshes";  // the room's and hands' models, installed or in the tree
     if (!enabled_) return nullptr;
     return std::make_unique<xr::XrExtension>(options);
   }

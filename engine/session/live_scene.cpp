@@ -18,6 +18,11 @@ void LiveScene::setMeshes(std::vector<MeshAsset> meshes) {
   ++meshesRevision_;
 }
 
+int LiveScene::addPropMesh(std::shared_ptr<const MeshAsset> asset) {
+  props_.push_back(std::move(asset));
+  return int(props_.size()) - 1;
+}
+
 void LiveScene::prepare(FrameRenderer& renderer) {
   VolumePass& vp = renderer.volume();
   if (uploadedVolume_ != session.volumeRevision()) {
@@ -37,6 +42,11 @@ void LiveScene::prepare(FrameRenderer& renderer) {
     uploadedMeshes_ = meshesRevision_;
   }
   renderer.meshes().setLighting(session.scene().render);  // the volume's light and coefficients (§10)
+  // The props a fresh renderer lacks (all of them after a context reset), then this frame's places.
+  MeshPass& mp = renderer.meshes();
+  if (mp.propCount() > int(props_.size())) mp.clearProps();
+  while (mp.propCount() < int(props_.size())) mp.addProp(*props_[std::size_t(mp.propCount())]);
+  mp.setInstances(extraMeshes);
   const std::vector<RayRecord>& rays = session.records();
   const TeachingSceneInput input{session.scene(), session.volume().worldExtent(), rays, session.up()};
   if (raysVersion_ != session.traceCount()) {

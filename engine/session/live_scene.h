@@ -36,6 +36,13 @@ class LiveScene {
   // Drawn with the teaching scene in every view, set by whoever owns it (the headset's
   // controllers and their aim rays, a pointer): appended to the geometry in prepare().
   GeometryList extraGeometry;
+  // Meshes that move, placed each frame by whoever owns them (the headset's controllers, plinth
+  // and floor): each asset registered once (addPropMesh, uploaded by prepare(), again after a
+  // context reset), its placements in extraMeshes, set anew every frame like extraGeometry
+  // (drawn by the mesh pass with the scene's meshes: lit alike, the volume stopping at them;
+  // not picked, as extraGeometry is not).
+  int addPropMesh(std::shared_ptr<const MeshAsset> asset);
+  std::vector<PropInstance> extraMeshes;
   // Textured quads in the world (the UI's panel in the headset), drawn over the scene in every
   // view, depth-tested against it.
   std::vector<WorldTexture> worldTextures;
@@ -81,6 +88,7 @@ class LiveScene {
   std::uint64_t raysVersion_ = ~0ull;
   std::shared_ptr<const std::vector<MeshAsset>> meshes_;  // shared with the session's BVH
   std::uint64_t meshesRevision_ = 1, uploadedMeshes_ = 0;
+  std::vector<std::shared_ptr<const MeshAsset>> props_;  // by prop number
   // The pick query's scene and what it was built from.
   std::unique_ptr<SceneShapes> pickShapes_;
   std::vector<std::uint64_t> pickKey_;

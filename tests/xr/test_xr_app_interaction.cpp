@@ -259,29 +259,49 @@ TEST(RoomPlacement, TheFloorIsAtTheSpacesFloorAndThePlinthReachesFromItToTheBox)
   const RoomLayout room;
   const glm::vec3 extent(1.0f);
   const glm::mat4 world = placeInRoom(scene, extent, glm::vec3(0, 1, 0), room, true, true);
-  engine::GeometryList out;
-  appendRoom(world, 0.0f, scene.model, extent, room, out);
-  ASSERT_EQ(out.grids.size(), 1u);
-  ASSERT_EQ(out.boxes.size(), 1u);
+  // The props' numbers, and a plinth file other than the bundled one (off centre, 2 m tall), so
+  // its placement is seen to scale and move the file's bounds, not assume them.
+  RoomMeshes meshes{4, 7, 9};
+  meshes.plinthMin = glm::vec3(0.5f, -1.0f, 0.0f);
+  meshes.plinthMax = glm::vec3(1.5f, 1.0f, 2.0f);
+  std::vector<engine::PropInstance> out;
+  appendRoom(world, 0.0f, scene.model, extent, room, meshes, out);
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_EQ(out[0].prop, 4);
+  EXPECT_EQ(out[1].prop, 7);
   const glm::mat4 stage = glm::inverse(world);
-  // The grid at the stage's floor (y = 0), level, 4 m across, under the volume.
-  const glm::vec3 gridCentre = apply(stage, glm::vec3(out.grids[0].transform[3]));
-  EXPECT_NEAR(gridCentre.y, 0.0f, 1e-5f);
-  EXPECT_NEAR(gridCentre.z, -0.6f, 1e-5f);
-  EXPECT_NEAR(glm::length(glm::vec3(out.grids[0].transform[0])), 2.0f, 1e-5f);
-  // The plinth: its bottom on the floor, its top just under the box (centre 1.1 − 0.2 = 0.9 m).
-  const glm::mat4 plinth = stage * out.boxes[0].transform;
-  const float bottom = apply(plinth, glm::vec3(0, -1, 0)).y, top = apply(plinth, glm::vec3(0, 1, 0)).y;
+  // The floor file's origin at the stage's floor (y = 0) under the volume, level and unscaled
+  // (floor.glb is 6 m across in metres).
+  const glm::mat4 floor = stage * out[0].model;
+  const glm::vec3 floorCentre = apply(floor, glm::vec3(0.0f));
+  EXPECT_NEAR(floorCentre.y, 0.0f, 1e-5f);
+  EXPECT_NEAR(floorCentre.z, -0.6f, 1e-5f);
+  expectNear(glm::mat3(floor) * glm::vec3(0, 1, 0), glm::vec3(0, 1, 0));
+  EXPECT_NEAR(glm::length(glm::mat3(floor) * glm::vec3(1, 0, 0)), 1.0f, 1e-5f);
+  // The plinth: the file's bottom on the floor, its top just under the box (centre 1.1 − 0.2 =
+  // 0.9 m), its base centred under the volume, its top plinthSide across.
+  const glm::mat4 plinth = stage * out[1].model;
+  const float bottom = apply(plinth, glm::vec3(1.0f, -1.0f, 1.0f)).y,
+              top = apply(plinth, glm::vec3(1.0f, 1.0f, 1.0f)).y;
   EXPECT_NEAR(bottom, 0.0f, 1e-4f);
   EXPECT_NEAR(top, 0.9f, 0.005f);
   EXPECT_LT(top, 0.9f) << "below the box, not into it";
-  EXPECT_LE(glm::length(glm::vec3(plinth[0])), 0.5f * room.plinthSide + 1e-5f);
-  // A box that reaches the floor stands on nothing.
+  const glm::vec3 base = apply(plinth, glm::vec3(1.0f, -1.0f, 1.0f));
+  EXPECT_NEAR(base.x, 0.0f, 1e-5f);
+  EXPECT_NEAR(base.z, -0.6f, 1e-5f);
+  EXPECT_NEAR(glm::distance(apply(plinth, glm::vec3(0.5f, 1.0f, 1.0f)), apply(plinth, glm::vec3(1.5f, 1.0f, 1.0f))),
+              room.plinthSide, 1e-5f);
+  // A box that reaches the floor stands on nothing; the floor is still there.
   Scene big;
   big.model.translation = apply(world, glm::vec3(0.0f, 0.2f, -0.6f));
-  engine::GeometryList none;
-  appendRoom(world, 0.0f, big.model, extent, room, none);
-  EXPECT_TRUE(none.boxes.empty());
+  std::vector<engine::PropInstance> none;
+  appendRoom(world, 0.0f, big.model, extent, room, meshes, none);
+  ASSERT_EQ(none.size(), 1u);
+  EXPECT_EQ(none[0].prop, 4);
+  // Props not loaded: nothing drawn.
+  std::vector<engine::PropInstance> bare;
+  appendRoom(world, 0.0f, scene.model, extent, room, RoomMeshes{}, bare);
+  EXPECT_TRUE(bare.empty());
 }
 
 TEST(XrCheck, AFailureNamesTheCallTheResultAndWhere) {
@@ -763,15 +783,21 @@ TEST(Interaction, TheScissorsHoldTheClipPlaneAtTheHandAndTheBoxToolGrabsTheClipB
   EXPECT_EQ(boxList.spheres.size(), 8u);
 }
 
-TEST(ControllerModels, EachTrackedHandGetsABodyAndAnAimRayAndTheHeadsetAFrustumPerEye) {
+TEST(ControllerModels, EachTrackedHandGetsItsModelAndAnAimRayAndTheHeadsetAFrustumPerEye) {
   engine::LiveScene scene = smallScene();
   Interaction interaction;
   Controllers c{};
   c[kRightHand] = handAt(glm::vec3(0.2f, 1.0f, 0.0f), lookingAlong(glm::vec3(0, 0, -1)));
   interaction.update(c, 0.01, scene);
   engine::GeometryList list;
-  appendControllers(c, interaction, list);
-  ASSERT_EQ(list.boxes.size(), 1u);
+  std::vector<engine::PropInstance> bodies;
+  const RoomMeshes meshes{0, 1, 2};
+  appendControllers(c, interaction, meshes, bodies, list);
+  ASSERT_EQ(bodies.size(), 1u);
+  EXPECT_EQ(bodies[0].prop, 2);
+  EXPECT_EQ(bodies[0].model, c[kRightHand].aim.matrix()) << "the model at the aim pose, moved every frame";
+  EXPECT_FALSE(bodies[0].colour) << "its own colours while it grabs nothing";
+  EXPECT_TRUE(list.boxes.empty()) << "no hand-built body";
   ASSERT_EQ(list.cylinders.size(), 1u);
   EXPECT_LT(glm::distance(list.cylinders[0].end, glm::vec3(0.2f, 1.0f, -interaction.pointerLength(kRightHand))), 1e-4f);
   std::array<engine::View, 2> eyes;

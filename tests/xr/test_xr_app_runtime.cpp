@@ -15,8 +15,10 @@
 
 #define GLM_ENABLE_EXPERIMENTAL
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
+#include <glm/gtc/constants.hpp>
 #include <glm/gtx/quaternion.hpp>
 
 #include "vvrt/engine/desktop/desktop_app.h"
@@ -134,8 +136,10 @@ TEST_F(XrApp, EachEyesSubmittedImageEqualsTheEnginesRenderOfThatEyesPose) {
   live.animation.setSettings({false});
   live.sceneOptions.showGrid = false;
   const RoomLayout room;
+  const RoomMeshes meshes = addRoomMeshes(live, defaultMeshDir());
   appendRoom(run.status.worldFromSpace, floorHeight(room, run.status.info.stage), placed.model, glm::vec3(1.0f), room,
-             live.extraGeometry);
+             meshes, live.extraMeshes);
+  ASSERT_EQ(live.extraMeshes.size(), 2u) << "the floor and the plinth";
   EXPECT_NEAR(run.status.model.scale, 0.4f, 1e-5f) << "the 1 m sphere box stands 0.4 m tall";
   gl::Framebuffer target({96, 80});
   ASSERT_TRUE(target.ready()) << target.error();
@@ -167,6 +171,71 @@ TEST_F(XrApp, EachEyesSubmittedImageEqualsTheEnginesRenderOfThatEyesPose) {
   }
   EXPECT_GE(compared, 8);
   std::cout << compared << " eye images compared, largest difference " << worst << "/255\n";
+}
+
+TEST_F(XrApp, TheControllerModelIsDrawnInBothEyesWhereItsPoseProjects) {
+  // The right hand held still 0.25 m in front of the eyes, its aim straight ahead: the model's
+  // tracking ring (controller.glb: radius 4 cm about the aim ray, orange) faces the user; the
+  // left hand to the left and lower, tilted 20 degrees, so a model that did not follow its pose
+  // would be missed there. (The grip, dark, may hide a point or two of the ring's bottom.)
+  const glm::vec3 right(0.0f, 1.6f, -0.25f), left(-0.15f, 1.5f, -0.3f);
+  const glm::quat turned = glm::angleAxis(glm::radians(20.0f), glm::vec3(1, 0, 0));
+  useScript({{"view", {{"size", {160, 128}}}},
+             {"keyframes",
+              {{{"frame", 0},
+                {"head", pose({0, 1.6f, 0})},
+                {"left", {{"grip", pose(left, turned)}, {"aim", pose(left, turned)}}},
+                {"right", {{"grip", pose(right)}, {"aim", pose(right)}}}}}}});
+  const HeadsetRun run = runHeadset(sphereScene(), 6, {}, false);
+  ASSERT_TRUE(run.status.everRan) << (run.status.messages.empty() ? "" : run.status.messages.back());
+  for (const std::string& m : run.status.messages) EXPECT_EQ(m.find("models are not drawn"), std::string::npos) << m;
+  // The ring's centre line, in the stage, for each hand.
+  auto ringPoints = [](glm::vec3 at, glm::quat q) {
+    std::vector<glm::vec3> out;
+    for (int i = 0; i < 16; ++i) {
+      const float u = glm::two_pi<float>() * float(i) / 16.0f;
+      out.push_back(at + q * glm::vec3(0.04f * std::cos(u), 0.04f * std::sin(u), 0.0f));
+    }
+    return out;
+  };
+  const std::vector<glm::vec3> rings[2] = {ringPoints(left, turned), ringPoints(right, glm::quat(1, 0, 0, 0))};
+  int images = 0, layered = 0;
+  for (const json& f : test::readFrames(dir_ / "dump")) {
+    if (f["layers"].empty()) continue;
+    // The first frame submitted is drawn before the session is focused, when no hand is read
+    // (xrSyncActions: XR_SESSION_NOT_FOCUSED); from the next the hands are there.
+    if (++layered == 1) continue;
+    for (const json& v : f["layers"][0]["views"]) {
+      XrPosef p{};
+      p.orientation = {v["pose"]["orientation"][0], v["pose"]["orientation"][1], v["pose"]["orientation"][2],
+                       v["pose"]["orientation"][3]};
+      p.position = {v["pose"]["position"][0], v["pose"]["position"][1], v["pose"]["position"][2]};
+      const XrFovf fov{v["fov"]["left"], v["fov"]["right"], v["fov"]["up"], v["fov"]["down"]};
+      // Stage poses in the eye's own space (the world's placement cancels out).
+      const engine::View eye = eyeView(p, fov, {160, 128}, glm::mat4(1.0f));
+      int w = 0, h = 0;
+      const std::vector<std::uint8_t> rgb = readPngRgb8((dir_ / "dump" / v["image"].get<std::string>()).string(), w, h);
+      ASSERT_EQ(w, 160);
+      for (int hand = 0; hand < 2; ++hand) {
+        int orange = 0;
+        for (const glm::vec3& q : rings[hand]) {
+          const glm::vec4 clip = eye.projection * eye.view * glm::vec4(q, 1.0f);
+          const glm::vec2 ndc = glm::vec2(clip) / clip.w;
+          const int x = int(std::floor((ndc.x * 0.5f + 0.5f) * float(w)));
+          const int y = int(std::floor((0.5f - ndc.y * 0.5f) * float(h)));  // the PNG's top row first
+          ASSERT_TRUE(x >= 0 && x < w && y >= 0 && y < h) << "the ring projects outside the eye";
+          const std::uint8_t* c = &rgb[(std::size_t(y) * std::size_t(w) + std::size_t(x)) * 3];
+          // The ring's base colour (0.85, 0.45, 0.12), lit: red well over green over blue.
+          if (c[0] > 90 && c[0] > c[1] + 30 && c[1] > c[2] + 20) ++orange;
+        }
+        EXPECT_GE(orange, 10) << v["image"] << ": of the " << (hand == 0 ? "left" : "right")
+                              << " hand's 16 ring points, " << orange << " show the ring's orange";
+      }
+      ++images;
+    }
+  }
+  EXPECT_GE(images, 4);
+  EXPECT_TRUE(validationErrors().empty());
 }
 
 TEST_F(XrApp, WhileTheHeadMovesTheFrameBudgetHoldsTheDisplayPeriodWithReducedFrames) {
@@ -392,10 +461,12 @@ TEST_F(XrApp, ABuiltinWithTheBundledScenesCamerasHasTheVirtualCameraBesideItAtIt
   EXPECT_GT(eye.z, centre.z) << "on the user's side";
   EXPECT_LT(glm::distance(glm::mat3(stage) * vs.camera.up, glm::vec3(0, 1, 0)), 1e-4f) << "upright";
   // The plinth's top 3 mm under the box's bottom (centre − 0.2 m): no plinth inside the box.
-  engine::GeometryList room;
-  appendRoom(run.status.worldFromSpace, run.status.floorHeight, run.status.model, glm::vec3(1.0f), RoomLayout{}, room);
-  ASSERT_EQ(room.boxes.size(), 1u);
-  const float top = glm::vec3(stage * room.boxes[0].transform * glm::vec4(0, 1, 0, 1)).y;
+  std::vector<engine::PropInstance> room;
+  const RoomMeshes numbers{0, 1, 2};
+  appendRoom(run.status.worldFromSpace, run.status.floorHeight, run.status.model, glm::vec3(1.0f), RoomLayout{},
+             numbers, room);
+  ASSERT_EQ(room.size(), 2u);
+  const float top = glm::vec3(stage * room[1].model * glm::vec4(0.0f, numbers.plinthMax.y, 0.0f, 1.0f)).y;
   EXPECT_NEAR(top, centre.y - 0.2f - 0.003f, 1e-4f);
   EXPECT_TRUE(validationErrors().empty());
 }
@@ -519,11 +590,13 @@ TEST_F(XrApp, ADatasetLoadedInTheHeadsetStands04MTallOnThePlinthAgain) {
   const glm::vec3 centre(stage * glm::vec4(status.model.translation, 1.0f));
   EXPECT_LT(glm::distance(centre, glm::vec3(0.0f, 1.1f, -0.6f)), 1e-3f)
       << "(" << centre.x << ", " << centre.y << ", " << centre.z << ")";
-  engine::GeometryList room;
-  appendRoom(status.worldFromSpace, status.floorHeight, status.model, extent, RoomLayout{}, room);
-  ASSERT_EQ(room.boxes.size(), 1u);
-  const glm::mat4 plinth = stage * room.boxes[0].transform;
-  EXPECT_NEAR(glm::vec3(plinth * glm::vec4(0, 1, 0, 1)).y, 0.9f, 0.005f) << "its top just under the new box";
+  std::vector<engine::PropInstance> room;
+  const RoomMeshes numbers{0, 1, 2};
+  appendRoom(status.worldFromSpace, status.floorHeight, status.model, extent, RoomLayout{}, numbers, room);
+  ASSERT_EQ(room.size(), 2u);
+  const glm::mat4 plinth = stage * room[1].model;
+  EXPECT_NEAR(glm::vec3(plinth * glm::vec4(0.0f, numbers.plinthMax.y, 0.0f, 1.0f)).y, 0.9f, 0.005f)
+      << "its top just under the new box";
   EXPECT_TRUE(validationErrors().empty());
 }
 
