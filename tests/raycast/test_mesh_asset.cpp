@@ -476,7 +476,7 @@ TEST(GltfExport, TexturedMeshesKeepTheirTextureAndFactorsAsRead) {
 
 // The assets the project makes (scripts/make_mesh_assets.py, committed with its output) load
 // through the same path as --mesh, with the shapes the script promises.
-TEST(MeshAsset, TheBundledAssetsLoadAndAreWhatTheScriptWrites) {
+TEST(MeshAsset, TheBundledAssetsLoadAreWhatTheScriptWritesAndPassTheValidator) {
   const fs::path assets = fs::path(VVRT_SOURCE_DIR) / "assets" / "meshes";
   const MeshAsset plinth = loadMeshAsset((assets / "plinth.glb").string());
   EXPECT_NEAR(plinth.boundsMax().y, 0.9f, 1e-6f);
@@ -503,6 +503,15 @@ TEST(MeshAsset, TheBundledAssetsLoadAndAreWhatTheScriptWrites) {
     const std::string written((std::istreambuf_iterator<char>(b)), std::istreambuf_iterator<char>());
     EXPECT_EQ(committed, written) << name << " differs from what scripts/make_mesh_assets.py writes";
   }
+  // And they are valid glTF for the Khronos validator (all three in one node start).
+  std::vector<std::string> files;
+  for (const char* name : {"plinth.glb", "floor.glb", "controller.glb"}) files.push_back((assets / name).string());
+  const test::GltfValidation v = test::validateGltf(files);
+  if (!v.ran) GTEST_SKIP() << v.report;
+  EXPECT_EQ(v.exitCode, 0) << v.report;
+  std::size_t clean = 0;
+  for (std::size_t at = 0; (at = v.report.find(": 0 errors, 0 warnings", at)) != std::string::npos; ++at) ++clean;
+  EXPECT_EQ(clean, 3u) << v.report;
 }
 
 // ---- the Embree scene -------------------------------------------------------------------------

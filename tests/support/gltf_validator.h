@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 namespace vvrt::test {
 
@@ -19,13 +20,16 @@ struct GltfValidation {
   std::string report;  // the validator's lines, or why it did not run
 };
 
-inline GltfValidation validateGltf(const std::string& file) {
+// Every file in one run of the validator (one node start): exitCode 0 when none has an error.
+inline GltfValidation validateGltf(const std::vector<std::string>& files) {
   GltfValidation v;
   if (std::system("command -v node >/dev/null 2>&1") != 0) {
     v.report = "node is not installed, so the Khronos glTF-Validator cannot run (scripts/setup.sh installs nodejs)";
     return v;
   }
-  const std::string command = "node '" VVRT_SOURCE_DIR "/tools/gltf-validator/validate.js' '" + file + "' 2>&1";
+  std::string command = "node '" VVRT_SOURCE_DIR "/tools/gltf-validator/validate.js'";
+  for (const std::string& file : files) command += " '" + file + "'";
+  command += " 2>&1";
   FILE* p = popen(command.c_str(), "r");
   if (!p) {
     v.report = "cannot run " + command;
@@ -39,5 +43,7 @@ inline GltfValidation validateGltf(const std::string& file) {
   v.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return v;
 }
+
+inline GltfValidation validateGltf(const std::string& file) { return validateGltf(std::vector<std::string>{file}); }
 
 }  // namespace vvrt::test
