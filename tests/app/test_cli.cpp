@@ -82,6 +82,51 @@ TEST(Cli, RenderWritesThePngAndTheStats) {
   }
   EXPECT_GT(sps, 0.0);
 }
+// The teaching scene without GL (`--view scene --backend cpu`, cpu_scene_view.h): an observer's
+// view with the box, the virtual camera, its screen and rays drawn (geometry pixels), its stats,
+// more shapes for a larger virtual screen, and stereo refused (one view).
+TEST(Cli, RenderTheSceneViewOnTheCpu) {
+  test::ScratchDir dir;
+  std::size_t shapes[2] = {0, 0};
+  for (int screen = 2; screen <= 3; ++screen) {
+    const std::string png = dir.file("scene" + std::to_string(screen) + ".png"),
+                      stats = dir.file("scene" + std::to_string(screen) + ".json");
+    // The virtual screen's size comes from a scene file (render has no flag for it).
+    const std::string sceneFile = dir.file("scene" + std::to_string(screen) + "_in.json");
+    const std::string n = std::to_string(screen);
+    std::ofstream(sceneFile) << R"({"version": 1, "volume": {"source": "builtin:sphere", "dims": [24, 24, 24]},)"
+                             << R"( "virtual_screen": {"width": )" << n << R"(, "height": )" << n << "}}";
+    const std::vector<std::string> args = {"render", "--scene", sceneFile, "--view", "scene",   "--backend", "cpu",
+                                           "--size", "48x40",   "--out",   png,      "--stats", stats};
+    const CliResult r = runCli(args);
+    ASSERT_EQ(r.code, 0) << describe(args, r);
+    EXPECT_NE(r.out.find("scene view, cpu"), std::string::npos) << r.out;
+    int w = 0, h = 0;
+    const std::vector<std::uint8_t> rgb = readPngRgb8(png, w, h);
+    EXPECT_EQ(w, 48);
+    EXPECT_EQ(h, 40);
+    std::size_t unlikeCorner = 0;
+    for (std::size_t i = 0; i < rgb.size(); i += 3)
+      unlikeCorner += (rgb[i] != rgb[0] || rgb[i + 1] != rgb[1] || rgb[i + 2] != rgb[2]) ? 1 : 0;
+    EXPECT_GT(unlikeCorner, std::size_t(48 * 40 / 20)) << "the scene should cover part of the image";
+    const json s = readJson(stats);
+    EXPECT_EQ(s["backend"], "cpu");
+    EXPECT_EQ(s["view"], "scene");
+    for (const char* key : {"render_ms", "shapes", "bvh_ms", "geometry_pixels"}) {
+      ASSERT_TRUE(s.contains(key) && s[key].is_number()) << key << " missing from " << s.dump();
+    }
+    EXPECT_GT(s["geometry_pixels"].get<std::uint64_t>(), 0u);
+    EXPECT_LE(s["geometry_pixels"].get<std::uint64_t>(), 48u * 40u);
+    shapes[screen - 2] = s["shapes"].get<std::size_t>();
+  }
+  EXPECT_GT(shapes[1], shapes[0]) << "a 3x3 screen has more pixels and rays than a 2x2";
+  const std::vector<std::string> stereo = {
+      "render", "--view", "scene", "--backend",           "cpu", "--stereo", "sbs", "--volume", "builtin:sphere",
+      "--size", "16x16",  "--out", dir.file("stereo.png")};
+  const CliResult r = runCli(stereo);
+  EXPECT_EQ(r.code, 2) << describe(stereo, r);
+  EXPECT_NE(r.err.find("--stereo"), std::string::npos) << r.err;
+}
 
 // The sweep on both backends: one row per configuration, the GL rows timed and measured against
 // the same CPU reference (an 8-bit image of the same model: a small error, like the CPU's).
