@@ -419,6 +419,76 @@ TEST_F(GoldenMeshStereo, BothEyesOfTheLiveFrameAgree) {
   EXPECT_GT(eyesDiffer, 50u) << "the two eyes should see the meshes from different places";
 }
 
+// Props (mesh_pass.h: the headset's controllers, plinth and floor) go through the same mesh pass
+// as the scene's meshes: an asset uploaded once in its file's space and placed by a model matrix
+// each frame draws what the same asset placed as a scene mesh draws, the volume stopping at it
+// alike (the scene-mesh path is the one held to the CPU above); the next frame's matrix moves it
+// with no upload, and an instance's colour replaces the file's as a placement's does.
+TEST_F(GoldenMeshStereo, APropPlacedEachFrameDrawsAsTheSameMeshPlacedInTheScene) {
+  const Volume volume = makeBuiltinVolume("sphere");
+  const TransferFunction tf = fogTf();
+  (void)crossingMeshes();  // writes rod.gltf
+  const MeshAsset rod = loadMeshAsset((vvrt::test::outputDir("engine") / "meshes" / "rod.gltf").string());
+  ModelTransform first, second;
+  first.rotationDegrees = glm::vec3(10.0f, 35.0f, 20.0f);
+  first.translation = glm::vec3(0.02f, -0.05f, 0.0f);
+  second.rotationDegrees = glm::vec3(-30.0f, 80.0f, 5.0f);
+  second.translation = glm::vec3(0.05f, 0.1f, 0.1f);
+  second.scale = 0.7f;
+  const glm::vec3 green(0.2f, 0.9f, 0.3f);
+  const Camera camera = goldenCamera();
+  const View view = pinholeView(camera.eye, camera.target, camera.up, camera.fovDegrees, glm::ivec2(kSize));
+  RenderSettings s;
+  s.lighting = true;
+  std::vector<std::uint8_t> sceneFirst, propFirst, sceneSecond, propSecond, volumeAlone;
+  {
+    FrameRenderer renderer;
+    renderer.volume().setVolume(volume);
+    renderer.volume().setTransferFunction(tf);
+    renderer.volume().setNearCut(0.0f);
+    renderer.volume().setSettings(s, {});
+    renderer.meshes().setLighting(s);
+    gl::Framebuffer target(glm::ivec2(kSize), gl::DepthFormat::Depth24);
+    ASSERT_TRUE(target.ready()) << target.error();
+    auto draw = [&]() {
+      target.bind();
+      glClearColor(s.background.x, s.background.y, s.background.z, 1.0f);
+      glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+      FrameInput in;
+      in.background = s.background;
+      renderer.render({view}, RenderTarget{target.id(), glm::ivec2(kSize)}, in);
+      glFinish();
+      return target.readPixelsRgb8();
+    };
+    volumeAlone = draw();
+    renderer.meshes().upload({placeMesh(rod, first, std::nullopt)});
+    sceneFirst = draw();
+    renderer.meshes().upload({placeMesh(rod, second, green)});
+    sceneSecond = draw();
+    renderer.meshes().upload({});
+    ASSERT_EQ(renderer.meshes().addProp(rod), 0);
+    renderer.meshes().setInstances({{0, first.matrix(), std::nullopt}});
+    propFirst = draw();
+    renderer.meshes().setInstances({{0, second.matrix(), glm::vec4(green, 1.0f)}});
+    propSecond = draw();
+  }
+  const auto differing = [](const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b, int by) {
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < a.size() / 3; ++i) n += channelDelta(a, b, i) > by ? 1 : 0;
+    return n;
+  };
+  const std::size_t pixels = std::size_t(kSize) * kSize;
+  // The rod shows (in and out of the fog) and moves between the frames.
+  EXPECT_GT(differing(sceneFirst, volumeAlone, 8), pixels / 50);
+  EXPECT_GT(differing(sceneFirst, sceneSecond, 8), pixels / 50);
+  // The prop's frames equal the scene mesh's (the same triangles placed on the GPU instead of the
+  // CPU: a rounding may move an edge pixel).
+  const std::size_t a = differing(propFirst, sceneFirst, 1), b = differing(propSecond, sceneSecond, 1);
+  std::cout << "  prop vs scene mesh: " << a << " and " << b << " of " << pixels << " pixels differ by > 1/255\n";
+  EXPECT_LE(a, pixels / 500);
+  EXPECT_LE(b, pixels / 500);
+}
+
 // Negative control: the live frame with depth compositing off (the volume drawn over the meshes,
 // the peers' bug) must break the rule the tests above hold it to, where the rod is in the fog.
 TEST_F(GoldenMeshStereo, IgnoringTheMeshDepthBreaksTheRule) {
