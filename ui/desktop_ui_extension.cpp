@@ -204,14 +204,18 @@ void DesktopUiExtension::updateWorldPanel(engine::DesktopContext& ctx) {
   // belong to the panel while it points at it (or carries it).
   const int hand = pointers[1].active ? 1 : 0;
   const engine::WorldPointer& p = pointers[std::size_t(hand)];
-  const PanelPointerHit hit = worldPanel_->pointer(p.origin, p.direction, p.select, p.squeeze);
+  // The quad among the scene's world textures first: the pointer finds it through the scene's
+  // one query (LiveScene::pick), and the eyes draw it there.
+  quads.push_back({worldPanel_->texture(), worldPanel_->quadTransform()});
+  const PanelPointerHit hit =
+      worldPanel_->pointer(ctx.scene, quads.size() - 1, p.origin, p.direction, p.select, p.squeeze);
   source->setPointerBlocked(hand, hit.hit || worldPanel_->grabbed());
   source->setPointerBlocked(1 - hand, false);
   UiFrame frame{ctx.scene,           &ctx.orbit, glm::vec2(worldPanel_->pixels()), ctx.dt, &ctx.renderScale,
                 ctx.framebufferSize, &ctx.quit};
   frame.quality = ctx.quality;
   worldPanel_->render(*worldUi_, frame);
-  quads.push_back({worldPanel_->texture(), worldPanel_->quadTransform()});
+  quads.back().texture = worldPanel_->texture();
 }
 
 bool DesktopUiExtension::capturesMouse() const { return capturesMouse_; }

@@ -66,29 +66,26 @@ glm::mat4 WorldPanel::quadTransform() const {
   return m;
 }
 
-std::optional<PanelPointerHit> WorldPanel::intersect(glm::vec3 origin, glm::vec3 direction) const {
-  const glm::vec3 right(pose_[0]), up(pose_[1]), normal(pose_[2]), centre(pose_[3]);
-  const float denom = glm::dot(normal, direction);
-  if (std::abs(denom) < 1e-6f) return std::nullopt;
-  const float t = glm::dot(normal, centre - origin) / denom;
-  if (!(t > 0)) return std::nullopt;
-  const glm::vec3 point = origin + t * direction;
-  const glm::vec2 local(glm::dot(point - centre, right), glm::dot(point - centre, up));
-  if (std::abs(local.x) > 0.5f * sizeWorld_.x || std::abs(local.y) > 0.5f * sizeWorld_.y) return std::nullopt;
+PanelPointerHit WorldPanel::hitAt(glm::vec3 point, float distance, glm::vec2 uv) const {
   PanelPointerHit hit;
   hit.hit = true;
   hit.point = point;
-  hit.distance = t;
-  hit.pixel =
-      glm::vec2((local.x / sizeWorld_.x + 0.5f) * float(pixels_.x), (0.5f - local.y / sizeWorld_.y) * float(pixels_.y));
+  hit.distance = distance;
+  hit.pixel = uv * glm::vec2(pixels_);
   return hit;
 }
 
-PanelPointerHit WorldPanel::pointer(glm::vec3 origin, glm::vec3 direction, bool select, bool squeeze) {
-  if (glm::length(direction) < 1e-9f) return {};
+PanelPointerHit WorldPanel::pointer(engine::LiveScene& scene, std::size_t index, glm::vec3 origin, glm::vec3 direction,
+                                    bool select, bool squeeze) {
+  if (glm::length(direction) < 1e-9f || index >= scene.worldTextures.size()) return {};
   direction = glm::normalize(direction);
-  std::optional<PanelPointerHit> hit = intersect(origin, direction);
-  // Squeeze: grab where the ray meets the quad, then carry it along the ray.
+  // 1. What the ray meets first, by the one query, this quad where it stands now.
+  scene.worldTextures[index].transform = quadTransform();
+  const engine::ScenePick pick = scene.pick(origin, direction);
+  std::optional<PanelPointerHit> hit;
+  if (pick.kind == engine::PickKind::Panel && pick.panel == int(index))
+    hit = hitAt(pick.point, pick.distance, pick.panelUv);
+  // 2. Squeeze: grab where the ray meets the quad, then carry it along the ray.
   if (squeeze && !grabbed_ && hit) {
     grabbed_ = true;
     grabDistance_ = hit->distance;
@@ -104,9 +101,12 @@ PanelPointerHit WorldPanel::pointer(glm::vec3 origin, glm::vec3 direction, bool 
     const glm::vec3 up = up_, right = glm::normalize(glm::cross(up, normal));
     const glm::vec3 centre = held - grabLocal_.x * right - grabLocal_.y * up;
     pose_ = glm::mat4(glm::vec4(right, 0), glm::vec4(up, 0), glm::vec4(normal, 0), glm::vec4(centre, 1));
-    hit = intersect(origin, direction);
+    scene.worldTextures[index].transform = quadTransform();
+    // The ray holds the quad where it was grabbed: that point, by construction (no query).
+    const glm::vec2 uv(grabLocal_.x / sizeWorld_.x + 0.5f, 0.5f - grabLocal_.y / sizeWorld_.y);
+    hit = hitAt(held, grabDistance_, uv);
   }
-  // Select is the left button; a press that began on the panel keeps dragging off it.
+  // 3. Select is the left button; a press that began on the panel keeps dragging off it.
   if (select && !input_.left) pressStartedOnPanel_ = hit.has_value() && !grabbed_;
   input_.left = select && pressStartedOnPanel_;
   if (!select) pressStartedOnPanel_ = false;

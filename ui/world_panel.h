@@ -2,12 +2,13 @@
 // one window) rendered into a texture, driven by a pointer ray — the controller's aim pose from
 // the headset side (xr/) — with select to click and squeeze to grab and place the quad.
 //
-// The headset's extension calls, per frame: pointer(aim origin, aim direction, select, squeeze)
-// for the hand that points, render(ui, frame) (GL current), then draws texture() on
-// quadTransform() in each eye (a textured quad; the geometry pass draws colours only). This
-// file owns the panel's ImGui context, its render target and its pose; not the XR session.
+// The headset's extension calls, per frame: pointer(scene, its entry in the scene's world
+// textures, aim origin, aim direction, select, squeeze) for the hand that points, render(ui, frame) (GL current), then
+// draws texture() on quadTransform() in each eye (a textured quad; the geometry pass draws colours only). This file
+// owns the panel's ImGui context, its render target and its pose; not the XR session.
 #pragma once
 
+#include <cstddef>
 #include <memory>
 #include <optional>
 #include <string>
@@ -15,6 +16,7 @@
 #include <glm/glm.hpp>
 
 #include "vvrt/engine/gl/framebuffer.h"
+#include "vvrt/engine/session/live_scene.h"
 #include "vvrt/ui/imgui_layer.h"
 #include "vvrt/ui/teaching_ui.h"
 
@@ -57,9 +59,13 @@ class WorldPanel {
   glm::mat4 quadTransform() const;
 
   // The pointer of this frame: where its ray meets the quad, fed to the panel as the mouse
-  // (select = the left button). While squeeze is held after it started on the quad, the quad
+  // (select = the left button). Found by the scene's one query (LiveScene::pick: samples, rays,
+  // screen pixels, meshes and panels, the nearest first), so a panel behind a sample or a mesh
+  // is not hit through it; `index` is this panel's entry in scene.worldTextures, whose transform
+  // it keeps at the quad's pose. While squeeze is held after it started on the quad, the quad
   // follows the ray at the distance it was grabbed at and turns to face the pointer.
-  PanelPointerHit pointer(glm::vec3 origin, glm::vec3 direction, bool select, bool squeeze);
+  PanelPointerHit pointer(engine::LiveScene& scene, std::size_t index, glm::vec3 origin, glm::vec3 direction,
+                          bool select, bool squeeze);
   bool grabbed() const { return grabbed_; }
 
   // Builds this frame's panels (TeachingUi::drawTabbed) from the last pointer and renders them
@@ -71,7 +77,8 @@ class WorldPanel {
 
  private:
   WorldPanel() = default;
-  std::optional<PanelPointerHit> intersect(glm::vec3 origin, glm::vec3 direction) const;
+  // The pick's hit on this panel as a pointer hit (the texture's pixel from its uv).
+  PanelPointerHit hitAt(glm::vec3 point, float distance, glm::vec2 uv) const;
 
   glm::ivec2 pixels_{0};
   glm::vec2 sizeWorld_{1.0f, 0.75f};

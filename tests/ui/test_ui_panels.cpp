@@ -746,6 +746,14 @@ TEST_F(UiPanels, SceneTabOpensRecoloursAndRemovesMeshesAndExportsGltf) {
   EXPECT_EQ(ui_->openedMeshCount(), 0u);
 }
 
+// The panel as the headset's UI points at it (desktop_ui_extension.cpp): its quad among the
+// scene's world textures, the ray's hit found by the scene's one query (LiveScene::pick).
+PanelPointerHit pointAt(WorldPanel& panel, engine::LiveScene& live, glm::vec3 from, glm::vec3 direction, bool select,
+                        bool squeeze) {
+  live.worldTextures = {{panel.texture(), panel.quadTransform()}};
+  return panel.pointer(live, 0, from, direction, select, squeeze);
+}
+
 TEST_F(UiPanels, AWorldPanelTakesAPointerRayClick) {
   std::string error;
   std::unique_ptr<WorldPanel> panel = WorldPanel::create({900, 700}, {0.9f, 0.7f}, error);
@@ -763,23 +771,42 @@ TEST_F(UiPanels, AWorldPanelTakesAPointerRayClick) {
   const glm::vec3 target = glm::vec3(q * glm::vec4(uv, 0, 1));
   const glm::vec3 hand = target + glm::vec3(0.1f, -0.2f, 0.4f);
   const bool before = live_->sceneOptions.showPreview;
-  const PanelPointerHit hit = panel->pointer(hand, target - hand, false, false);
+  const PanelPointerHit hit = pointAt(*panel, *live_, hand, target - hand, false, false);
   ASSERT_TRUE(hit.hit);
   EXPECT_NEAR(hit.pixel.x, px.x, 1.0f);
   EXPECT_NEAR(hit.pixel.y, px.y, 1.0f);
   panel->render(*ui_, f);
-  panel->pointer(hand, target - hand, true, false);
+  pointAt(*panel, *live_, hand, target - hand, true, false);
   panel->render(*ui_, f);
-  panel->pointer(hand, target - hand, false, false);
+  pointAt(*panel, *live_, hand, target - hand, false, false);
   panel->render(*ui_, f);
   EXPECT_NE(live_->sceneOptions.showPreview, before);
+  // One query: a mesh between the hand and the panel takes the ray, and the panel is not hit
+  // through it (its own ray/quad test would have been).
+  {
+    MeshPart plate;
+    const glm::vec3 mid = 0.5f * (hand + target), n = glm::normalize(target - hand);
+    const glm::vec3 r = glm::normalize(glm::cross(n, glm::vec3(0, 1, 0))), u = glm::cross(r, n);
+    for (const glm::vec2 c : {glm::vec2(-1, -1), glm::vec2(1, -1), glm::vec2(1, 1), glm::vec2(-1, 1)}) {
+      plate.positions.push_back(mid + 0.03f * (c.x * r + c.y * u));
+      plate.normals.push_back(-n);
+    }
+    plate.indices = {0, 1, 2, 0, 2, 3};
+    MeshAsset asset;
+    asset.name = "plate";
+    asset.parts.push_back(plate);
+    live_->setMeshes({asset});
+    EXPECT_FALSE(pointAt(*panel, *live_, hand, target - hand, false, false).hit) << "hit through the mesh";
+    live_->setMeshes({});
+    EXPECT_TRUE(pointAt(*panel, *live_, hand, target - hand, false, false).hit);
+  }
   // Squeeze grabs the quad and carries it with the ray.
   const glm::vec3 centre(panel->pose()[3]);
-  panel->pointer(hand, target - hand, false, true);
+  pointAt(*panel, *live_, hand, target - hand, false, true);
   EXPECT_TRUE(panel->grabbed());
-  panel->pointer(hand + glm::vec3(0.3f, 0, 0), target - hand, false, true);
+  pointAt(*panel, *live_, hand + glm::vec3(0.3f, 0, 0), target - hand, false, true);
   EXPECT_NEAR(glm::vec3(panel->pose()[3]).x - centre.x, 0.3f, 0.05f);
-  panel->pointer(hand, target - hand, false, false);
+  pointAt(*panel, *live_, hand, target - hand, false, false);
   EXPECT_FALSE(panel->grabbed());
   // The texture holds the panels.
   const std::vector<std::uint8_t> rgb = panel->target().readPixelsRgb8();
@@ -811,11 +838,11 @@ TEST_F(UiPanels, AWorldPanelDrawsACursorWhereThePointerIsAndStandsWhereItsGlyphs
   const glm::vec2 px(700, 600);  // lower right: below the tabs' widgets
   const glm::vec3 target = glm::vec3(q * glm::vec4(px.x / 960.0f * 2 - 1, 1 - px.y / 720.0f * 2, 0, 1));
   const glm::vec3 hand = target + glm::vec3(0.05f, 0.4f, 0.05f);
-  panel->pointer(hand, hand - target, false, false);  // pointing away: misses the quad
+  pointAt(*panel, *live_, hand, hand - target, false, false);  // pointing away: misses the quad
   panel->render(*ui_, f);
   panel->render(*ui_, f);
   const std::vector<std::uint8_t> without = panel->target().readPixelsRgb8();
-  ASSERT_TRUE(panel->pointer(hand, target - hand, false, false).hit);
+  ASSERT_TRUE(pointAt(*panel, *live_, hand, target - hand, false, false).hit);
   panel->render(*ui_, f);
   const std::vector<std::uint8_t> with = panel->target().readPixelsRgb8();
   writePngRgb8((outputDir() / "world_panel_cursor.png").string(), 960, 720, with);
