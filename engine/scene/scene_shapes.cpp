@@ -68,7 +68,7 @@ std::size_t SceneShapes::shapeCount() const { return scene_->shapeCount(); }
 void SceneShapes::build(const GeometryList& list, const std::vector<MeshAsset>* meshes, const View& view,
                         const std::vector<PickablePanel>& panels, const SceneShapesOptions& options) {
   const auto start = std::chrono::steady_clock::now();
-  scene_->clear();
+  scene_->clear(options.build);
   batches_.clear();
   meshes_ = meshes;
   panels_ = panels;

@@ -54,6 +54,9 @@ struct SceneShapesOptions {
   float linePixels = 1.0f;
   // Screen-pixel quads are picked this much larger (1/(1 − gap): the gap between them too).
   float quadPickScale = 1.0f;
+  // The BVH's build (shape_scene.h): Medium for a rendered view, Fast for picking (rebuilt when
+  // the virtual screen changes, then queried by a pointer or two a frame).
+  ShapeBuild build = ShapeBuild::Medium;
 };
 
 class SceneShapes {

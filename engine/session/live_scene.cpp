@@ -100,6 +100,7 @@ const SceneShapes& LiveScene::pickShapes() {
     SceneShapesOptions options;
     options.rayPickRadius = 0.012f * session.scene().model.scale;
     options.quadPickScale = 1.0f / std::max(1e-3f, 1.0f - sceneOptions.pixelGap);
+    options.build = ShapeBuild::Fast;  // rebuilt on every new screen, asked a few rays a frame
     pickShapes_->build(list, meshes_.get(), pinholeView(c.eye, c.target, c.up, c.fovDegrees, session.scene().imageSize),
                        panels, options);
     pickKey_ = std::move(key);

@@ -18,12 +18,14 @@ struct ShapeScene::Impl {
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
   bool dirty = true;
-  void newScene() {
+  void newScene(ShapeBuild build) {
     if (scene) rtcReleaseScene(scene);
     scene = rtcNewScene(device);
     // Robust: a ray through a shared triangle edge hits one of the two, never slips between.
-    rtcSetSceneFlags(scene, RTC_SCENE_FLAG_ROBUST);
-    rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_MEDIUM);
+    const bool fast = build == ShapeBuild::Fast;
+    rtcSetSceneFlags(scene,
+                     fast ? RTCSceneFlags(RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_DYNAMIC) : RTC_SCENE_FLAG_ROBUST);
+    rtcSetSceneBuildQuality(scene, fast ? RTC_BUILD_QUALITY_LOW : RTC_BUILD_QUALITY_MEDIUM);
     dirty = true;
   }
   ~Impl() {
@@ -57,13 +59,13 @@ void* newBuffer(RTCDevice device, RTCGeometry g, RTCBufferType type, RTCFormat f
 ShapeScene::ShapeScene() : impl_(std::make_unique<Impl>()) {
   impl_->device = rtcNewDevice("verbose=0");
   if (!impl_->device) throw InputError("teaching scene shapes: Embree could not start (rtcNewDevice failed)");
-  impl_->newScene();
+  impl_->newScene(ShapeBuild::Medium);
 }
 
 ShapeScene::~ShapeScene() = default;
 
-void ShapeScene::clear() {
-  impl_->newScene();
+void ShapeScene::clear(ShapeBuild build) {
+  impl_->newScene(build);
   shapes_ = 0;
 }
 

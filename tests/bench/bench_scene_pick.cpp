@@ -1,10 +1,14 @@
 // Picking through Embree (issue 14 item 5): the teaching scene's geometry (buildTeachingScene of
 // a traced virtual screen) in one SceneShapes BVH, as LiveScene::pick holds it. Figures:
-//   BM_Pick/<samples>:     one pick query (LiveScene::pick's path) at ~10^4, 10^5, 10^6 samples;
-//   BM_Rebuild/<samples>:  what a changed virtual screen costs the query: the geometry list built
-//                          from the traced rays and the BVH built over it (the trace itself is the
-//                          session's, timed by bench_inner_loop).
+//   BM_Pick/samples:N/fast:F:     one pick query (LiveScene::pick's path) at ~10^4, 10^5, 10^6
+//                                 samples, the BVH built Medium (F = 0) or Fast (1, the pick's);
+//   BM_Rebuild/samples:N/fast:F:  what a changed virtual screen costs the query: the geometry list
+//                                 built from the traced rays (list_ms) and the BVH over it
+//                                 (build_ms, of which Embree's commit bvh_ms), wall and the
+//                                 process's CPU (the trace itself is the session's, timed by
+//                                 bench_inner_loop).
 // Prints figures; asserts nothing about time (docs/performance.md quotes them).
+#include <chrono>
 #include <cmath>
 #include <map>
 #include <memory>
@@ -12,6 +16,7 @@
 #include <vector>
 
 #include <benchmark/benchmark.h>
+#include <time.h>
 
 #include "vvrt/engine/render/view.h"
 #include "vvrt/engine/scene/scene_shapes.h"
@@ -66,10 +71,18 @@ engine::View viewOf(const Scene& scene) {
   return engine::pinholeView(c.eye, c.target, c.up, c.fovDegrees, glm::ivec2(1280, 800));
 }
 
+// The BVH's build: the second argument 0 for Medium (the CPU view's), 1 for Fast (the pick's,
+// LiveScene::pickShapes).
+engine::SceneShapesOptions buildOptions(const benchmark::State& state) {
+  engine::SceneShapesOptions o;
+  o.build = state.range(1) != 0 ? ShapeBuild::Fast : ShapeBuild::Medium;
+  return o;
+}
+
 void BM_Pick(benchmark::State& state) {
   Fixture& f = fixture(state.range(0));
   engine::SceneShapes shapes;
-  shapes.build(f.list, nullptr, viewOf(f.scene));
+  shapes.build(f.list, nullptr, viewOf(f.scene), {}, buildOptions(state));
   // Picks from the observer's side towards points inside the volume's box.
   std::mt19937 random(7);
   std::uniform_real_distribution<float> u(-0.45f, 0.45f);
@@ -87,24 +100,47 @@ void BM_Pick(benchmark::State& state) {
   state.counters["shapes"] = double(shapes.shapeCount());
   state.counters["hit_fraction"] = double(hits) / double(std::max<std::size_t>(1, i));
 }
-BENCHMARK(BM_Pick)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Pick)
+    ->ArgsProduct({{10000, 100000, 1000000}, {0, 1}})
+    ->ArgNames({"samples", "fast"})
+    ->Unit(benchmark::kMicrosecond);
+
+// The process's CPU time (every thread: Embree builds on its own workers), milliseconds.
+double processCpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
+}
 
 void BM_Rebuild(benchmark::State& state) {
   Fixture& f = fixture(state.range(0));
   engine::SceneShapes shapes;
   const engine::TeachingSceneInput input{f.session->scene(), f.session->volume().worldExtent(), f.session->records()};
-  double bvhMs = 0;
+  double listMs = 0, buildMs = 0, bvhMs = 0, cpuMs = 0;
   for (auto _ : state) {
+    const double cpu0 = processCpuMs();
+    const auto t0 = std::chrono::steady_clock::now();
     const engine::GeometryList list = engine::buildTeachingScene(input, options());
-    shapes.build(list, nullptr, viewOf(f.scene));
-    bvhMs += shapes.buildMs();
+    listMs += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    shapes.build(list, nullptr, viewOf(f.scene), {}, buildOptions(state));
+    cpuMs += processCpuMs() - cpu0;
+    buildMs += shapes.buildMs();
+    bvhMs += shapes.shapes().buildMs();
   }
+  const double n = double(state.iterations());
   state.counters["samples"] = double(f.samples);
   state.counters["spheres"] = double(f.list.spheres.size());
   state.counters["shapes"] = double(shapes.shapeCount());
-  state.counters["build_ms"] = bvhMs / double(state.iterations());
+  state.counters["list_ms"] = listMs / n;        // buildTeachingScene: the geometry list from the rays
+  state.counters["build_ms"] = buildMs / n;      // SceneShapes::build: conversion and BVH
+  state.counters["bvh_ms"] = bvhMs / n;          // of which Embree's commit (the BVH build)
+  state.counters["process_cpu_ms"] = cpuMs / n;  // CPU of every thread (Embree's workers too)
 }
-BENCHMARK(BM_Rebuild)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Rebuild)
+    ->ArgsProduct({{100000, 1000000}, {0, 1}})
+    ->ArgNames({"samples", "fast"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 

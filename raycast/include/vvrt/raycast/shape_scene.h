@@ -34,6 +34,11 @@ struct ShapeHit {
   glm::vec2 uv{0.0f};                                // Embree's hit parameters (curves: u along the segment)
 };
 
+// How the BVH is built: Medium for scenes queried by many rays (a rendered view); Fast for
+// scenes rebuilt often and queried by few (picking after the virtual screen changed): Embree's
+// low-quality (Morton) builder with its dynamic-scene flag, quicker to build, slower to query.
+enum class ShapeBuild { Medium, Fast };
+
 class ShapeScene {
  public:
   ShapeScene();  // throws InputError when Embree cannot start
@@ -52,8 +57,8 @@ class ShapeScene {
 
   // Builds the BVH over every batch added (call before querying; again after adding more).
   void commit();
-  // Drops every batch (the ids start again from 0).
-  void clear();
+  // Drops every batch (the ids start again from 0); the next scene is built as `build` says.
+  void clear(ShapeBuild build = ShapeBuild::Medium);
 
   // The nearest shape in `layers` with tMin ≤ t ≤ tMax along a unit direction.
   ShapeHit intersect(glm::vec3 origin, glm::vec3 direction, unsigned layers, float tMin = 0.0f,
