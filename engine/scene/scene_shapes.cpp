@@ -299,7 +299,15 @@ bool SceneShapes::drawnByGl(const ShapeHit& h, glm::vec3 origin, glm::vec3 direc
   const float len = glm::length(B - A);
   if (!(len > 0.0f)) return true;
   const glm::vec3 w = (B - A) / len;
-  const glm::vec3 P = origin + h.t * direction;
+  // Along the axis as GL's band covers it: where the ray crosses the band's plane (the axis and
+  // S across it, facing the eye; the band's corners are pulled towards the eye along their own
+  // line of sight, which moves nothing on screen). Embree's hit point lies on the round tube up
+  // to r in front of that plane, and measured there s is off by up to r·|v·w| at an end, which
+  // moved the joint of a thin outside band and its thicker inside band by a pixel.
+  const glm::vec3 S = across(w, glm::normalize(origin - 0.5f * (A + B))), n = glm::cross(S, w);
+  const float dn = glm::dot(direction, n);
+  const glm::vec3 P =
+      std::abs(dn) > 1e-6f ? origin + (glm::dot(A - origin, n) / dn) * direction : origin + h.t * direction;
   const float s = glm::dot(P - A, w);
   const float capA = b.ends[2 * i].w * std::abs(glm::dot(glm::normalize(origin - A), w));
   const float capB = b.ends[2 * i + 1].w * std::abs(glm::dot(glm::normalize(origin - B), w));

@@ -549,8 +549,8 @@ TEST(GoldenSceneView, CpuSceneViewAgreesWithGl) {
   const glm::ivec2 size(160, 120);
   const std::vector<MeshAsset> meshesForFiles = crossingMeshes();  // writes rod.gltf and ball.glb
   const fs::path dir = vvrt::test::outputDir("engine") / "meshes";
-  for (const SceneCase& c : {SceneCase{"default", 3, true, false, 12}, SceneCase{"no-preview", 3, false, false, 0},
-                             SceneCase{"mesh", 4, true, true, 16}, SceneCase{"dense-haze", 20, true, false, 0}}) {
+  for (const SceneCase& c : {SceneCase{"default", 3, true, false, 11}, SceneCase{"no-preview", 3, false, false, 0},
+                             SceneCase{"mesh", 4, true, true, 13}, SceneCase{"dense-haze", 20, true, false, 0}}) {
     SCOPED_TRACE(c.name);
     Scene scene;
     scene.volume.source = "builtin:sphere";
@@ -606,9 +606,9 @@ TEST(GoldenSceneView, CpuSceneViewAgreesWithGl) {
               << " silhouette px (" << std::fixed << std::setprecision(3) << 100.0 * within1
               << " % of the others within 1/255), " << cpuView.geometryPixels << " px with geometry, " << cpuView.shapes
               << " shapes\n";
-    if (!passes) {
+    if (!passes || c.jointPixels > 0) {
       std::cout << "  diff: " << writeDiffImage("scene_" + c.name, gl, cpu, size.x, size.y) << "\n  not exempt:";
-      for (std::size_t i = 0, shown = 0; i < cpu.size() / 3 && shown < 12; ++i) {
+      for (std::size_t i = 0, shown = 0; i < cpu.size() / 3 && shown < 16; ++i) {
         if (channelDelta(gl, cpu, i) <= 2 || cpuView.silhouette[i]) continue;
         std::cout << " (" << i % std::size_t(size.x) << "," << i / std::size_t(size.x) << ")";
         ++shown;
