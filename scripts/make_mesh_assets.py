@@ -7,7 +7,7 @@ glTF. The app loads them through the same path as `--mesh` (raycast/src/mesh_ass
 
     plinth.glb      a 0.6 x 0.9 x 0.6 m stand whose top (y = 0.9) is where a volume sits,
                     with a 2 cm bevelled top edge; flat faces (no NORMAL: face normals)
-    floor.glb       a 6 x 6 m floor at y = 0, checkered 0.5 m tiles from a 2x2 texture
+    floor.glb       a 6 x 6 m floor at y = 0, checkered 0.5 m tiles from a 16x16 texture (8 texels a tile)
                     (repeat-wrapped uvs), facing up
     controller.glb  a hand controller: a 12 cm grip (cylinder, smooth normals) tilted 30 degrees
                     forward, topped by a tracking ring (torus); its aim ray leaves along -Z from
@@ -133,7 +133,14 @@ def floor(path):
     pos = [(-half, 0.0, -half), (half, 0.0, -half), (half, 0.0, half), (-half, 0.0, half)]
     uv = [(0.0, 0.0), (tiles / 2, 0.0), (tiles / 2, tiles / 2), (0.0, tiles / 2)]  # 2 tiles per texture repeat
     light, dark = [200, 200, 196, 255], [150, 152, 158, 255]
-    tex = g.texture(2, 2, light + dark + dark + light)
+    # 8 texels a tile: the mesh pass filters bilinearly (RENDERING.md §10), which blurs a 2x2
+    # texture into soft blotches; at 8 texels only each tile's edge is blended.
+    side = 16
+    rgba = []
+    for y in range(side):
+        for x in range(side):
+            rgba += light if (x < side // 2) == (y < side // 2) else dark
+    tex = g.texture(side, side, rgba)
     prim = g.primitive(pos, [0, 2, 1, 0, 3, 2], g.material((1.0, 1.0, 1.0), tex), normals=[(0.0, 1.0, 0.0)] * 4,
                        uvs=uv)
     g.mesh([prim], "floor")
