@@ -3,9 +3,9 @@
 // floor and ~0.6 m in front of the standing user (STAGE) or, seated (LOCAL), ~0.6 m ahead of
 // and a little below the head; on a plinth that reaches the floor; the virtual camera and its
 // screen beside it at about its height (scaled with it, so the rays still meet the volume, and
-// stood on the scene's up like the volume: standingOn); the floor (floor.glb and plinth.glb placed: appendRoom); and
-// recentring, which brings the volume back in front of the head. Pure functions of plain values: tested without a
-// runtime.
+// stood on the scene's up like the volume: standingOn); the floor and the plinth (floor.glb and
+// plinth.glb placed: appendRoom); and recentring, which brings the volume back in front of the
+// head. Pure functions of plain values: tested without a runtime.
 //
 // One world unit is one metre in the room (worldFromSpace is rigid), so the depth submitted to
 // the compositor and the hands' distances are true; the scene is made room-sized by scaling it
