@@ -15,6 +15,7 @@
 #include "vvrt/engine/gl/glfw_context.h"
 #include "vvrt/engine/gl/gpu_timer.h"
 #include "vvrt/engine/session/live_scene.h"
+#include "vvrt/raycast/mesh_asset.h"
 #include "vvrt/xr/controller_models.h"
 #include "vvrt/xr/xr_check.h"
 
@@ -105,6 +106,18 @@ void XrExtension::attach(engine::DesktopContext& ctx) {
   ctx.extensionKeys.push_back({"X", "headset mode: try starting the headset again now"});
   ctx.extensionKeys.push_back({"C", "headset mode: recentre the volume in front of the head"});
   ctx.worldPointers = this;
+  // The room's and the hands' glTF props, registered once with this window's scene (attach comes
+  // again after a GL context reset: the scene re-uploads them itself). Without them the headset
+  // still runs, the room bare and the hands their aim rays alone.
+  if (meshesFor_ != &ctx.scene) {
+    meshesFor_ = &ctx.scene;
+    try {
+      roomMeshes_ = addRoomMeshes(ctx.scene, options_.meshDir.empty() ? defaultMeshDir() : options_.meshDir);
+    } catch (const MeshError& e) {
+      roomMeshes_ = {};
+      say(std::string("headset mode: the room's models are not drawn: ") + e.what());
+    }
+  }
   start(ctx, false);
 }
 
@@ -334,14 +347,17 @@ void XrExtension::beginFrame(engine::DesktopContext& ctx) {
   //    At a station only while the headset is worn: the scene is also the screen's exhibit, whose
   //    attract mode and touch interface have no floor, plinth or controllers in them.
   const bool room = status_.running && (!options_.station.enabled || status_.worn);
-  if (contributedGeometry_ || room) ctx.scene.extraGeometry.clear();
+  if (contributedGeometry_ || room) {
+    ctx.scene.extraGeometry.clear();
+    ctx.scene.extraMeshes.clear();
+  }
   contributedGeometry_ = false;
   if (room) {
-    appendControllers(controllers_, interaction_, ctx.scene.extraGeometry);
+    appendControllers(controllers_, interaction_, roomMeshes_, ctx.scene.extraMeshes, ctx.scene.extraGeometry);
     const engine::TeachingSession& s = ctx.scene.session;
     status_.floorHeight = floorY_;
-    appendRoom(status_.worldFromSpace, floorY_, s.scene().model, s.volume().worldExtent(), options_.room,
-               ctx.scene.extraGeometry);
+    appendRoom(status_.worldFromSpace, floorY_, s.scene().model, s.volume().worldExtent(), options_.room, roomMeshes_,
+               ctx.scene.extraMeshes);
     appendClipTools({controllers_[0].tracked, controllers_[1].tracked}, {controllers_[0].aim, controllers_[1].aim},
                     interaction_.tools(), s.scene().render.clipBox, ctx.scene.extraGeometry);
     contributedGeometry_ = true;
@@ -576,7 +592,10 @@ void XrExtension::detach(engine::DesktopContext& ctx) {
   keepScene(ctx);
   stopHeadset();
   showRoom(ctx, false);
-  if (contributedGeometry_) ctx.scene.extraGeometry.clear();
+  if (contributedGeometry_) {
+    ctx.scene.extraGeometry.clear();
+    ctx.scene.extraMeshes.clear();
+  }
   for (gl::Framebuffer& f : mirrorEyes_) f = gl::Framebuffer();
 }
 

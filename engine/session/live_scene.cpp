@@ -18,6 +18,11 @@ void LiveScene::setMeshes(std::vector<MeshAsset> meshes) {
   ++meshesRevision_;
 }
 
+int LiveScene::addPropMesh(std::shared_ptr<const MeshAsset> asset) {
+  props_.push_back(std::move(asset));
+  return int(props_.size()) - 1;
+}
+
 void LiveScene::prepare(FrameRenderer& renderer) {
   VolumePass& vp = renderer.volume();
   if (uploadedVolume_ != session.volumeRevision()) {
@@ -37,6 +42,11 @@ void LiveScene::prepare(FrameRenderer& renderer) {
     uploadedMeshes_ = meshesRevision_;
   }
   renderer.meshes().setLighting(session.scene().render);  // the volume's light and coefficients (§10)
+  // The props a fresh renderer lacks (all of them after a context reset), then this frame's places.
+  MeshPass& mp = renderer.meshes();
+  if (mp.propCount() > int(props_.size())) mp.clearProps();
+  while (mp.propCount() < int(props_.size())) mp.addProp(*props_[std::size_t(mp.propCount())]);
+  mp.setInstances(extraMeshes);
   const std::vector<RayRecord>& rays = session.records();
   const TeachingSceneInput input{session.scene(), session.volume().worldExtent(), rays, session.up(),
                                  session.volume().dims()};
@@ -92,6 +102,7 @@ const SceneShapes& LiveScene::pickShapes() {
     SceneShapesOptions options;
     options.rayPickRadius = 0.012f * session.scene().model.scale;
     options.quadPickScale = 1.0f / std::max(1e-3f, 1.0f - sceneOptions.pixelGap);
+    options.build = ShapeBuild::Fast;  // rebuilt on every new screen, asked a few rays a frame
     pickShapes_->build(list, meshes_.get(), pinholeView(c.eye, c.target, c.up, c.fovDegrees, session.scene().imageSize),
                        panels, options);
     pickKey_ = std::move(key);
