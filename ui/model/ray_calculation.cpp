@@ -296,7 +296,9 @@ RayCalculation buildRayCalculation(const RayRecord& record, const RenderSettings
   rc.skippedSamples = record.skippedSamples();
   rc.skippedIntervals = int(record.skipped.size());
   if (record.skipping) {
-    const auto counted = [](int n, const char* noun) { return std::to_string(n) + " " + noun + (n == 1 ? "" : "s"); };
+    const auto counted = [](int count, const char* noun) {
+      return std::to_string(count) + " " + noun + (count == 1 ? "" : "s");
+    };
     rc.skippingText = "skipped: " + counted(rc.skippedSamples, "sample") + " in " +
                       counted(rc.skippedIntervals, "interval") + " (empty space: their macro cells hold nothing " +
                       "the transfer function shows, so the image render jumps over them; the table lists them all)";
