@@ -212,6 +212,7 @@ void ExhibitExtension::showDataset(engine::DesktopContext& ctx, std::size_t inde
   s.setRenderSettings(withCut(d.scene.render, cut_, d.camera));
   s.setModel(d.scene.model);
   s.setVirtualScreen(d.scene.virtualScreen);
+  storyMovedScreen_ = false;
   ctx.orbit.setCamera(d.camera);
   current_ = index;
 }
@@ -233,7 +234,10 @@ void ExhibitExtension::applyLook(engine::DesktopContext& ctx, std::optional<Comp
     }
   }
   s.setTransferFunction(transfer);
-  s.setVirtualScreen(d.scene.virtualScreen);  // a story step may have moved it
+  // Only where a story step moved the virtual camera: at a headset station the room's fit has
+  // placed it beside the volume, and a reset here (a session starting) would undo that fit.
+  if (storyMovedScreen_) s.setVirtualScreen(d.scene.virtualScreen);
+  storyMovedScreen_ = false;
   ctx.scene.sceneOptions.selectedPixel.reset();
   if (rays != rays_) ctx.scene.animation.reset();
   rays_ = rays;
@@ -255,6 +259,7 @@ void ExhibitExtension::applyStoryLookNow(engine::DesktopContext& ctx, const Stor
   s.setRenderSettings(withCut(scene.render, cut_, d.camera));
   s.setTransferFunction(scene.transferFunction);
   s.setVirtualScreen(scene.virtualScreen);
+  storyMovedScreen_ = true;
   ctx.scene.sceneOptions.selectedPixel = view.selectedPixel;
   engine::RayAnimationSettings a = ctx.scene.animation.settings();
   const engine::RayAnimationMode mode =

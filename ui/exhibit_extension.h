@@ -149,8 +149,9 @@ class ExhibitExtension final : public engine::DesktopExtension {
   std::size_t current_ = 0;      // the dataset shown
   std::size_t tourStep_ = ~0ul;  // the tour step last applied (attract)
   std::size_t tourDataset_ = ~0ul;
-  bool rays_ = false;  // the virtual camera and its rays are drawn
-  std::string cut_;    // the visitor's cut-away
+  bool rays_ = false;              // the virtual camera and its rays are drawn
+  bool storyMovedScreen_ = false;  // a story step set the virtual camera (applyLook puts it back)
+  std::string cut_;                // the visitor's cut-away
   // The story's steps whose datasets are shown, each with the dataset it shows (kStoryStart:
   // the one shown when the visitor opened the story).
   struct ShownStoryStep {

@@ -376,8 +376,9 @@ void TeachingUi::controlsPanel(UiFrame& frame) {
   ImGui::EndDisabled();
   ImGui::Checkbox("Skip empty space", &r.skipEmptySpace);
   note("Controls/Skip empty space");
-  helpMarker("Accumulate: jump over macro cells (4x4x4 voxels) where the transfer function shows nothing. The "
-             "picture is the same bit for bit, with fewer samples; the selected ray shows the jumps.");
+  helpMarker(
+      "Accumulate: jump over macro cells (4x4x4 voxels) where the transfer function shows nothing. The "
+      "picture is the same bit for bit, with fewer samples; the selected ray shows the jumps.");
   ImGui::EndDisabled();
 
   ImGui::BeginDisabled(r.compositing != Compositing::First);
@@ -400,6 +401,9 @@ void TeachingUi::controlsPanel(UiFrame& frame) {
   ImGui::ColorEdit3("Background", &r.background.x, ImGuiColorEditFlags_NoInputs);
   note("Controls/Background");
   tip("The colour behind the volume: what a ray that gathers no opacity shows (B in P = C + (1 − O)·B).");
+  // The clip plane's switch beside it: a row saved, so the Settings tab still ends above the fold
+  // at 1280x800 with "Skip empty space" added.
+  ImGui::SameLine(column);
   clipPlaneControls(r, labels);
   applySettings(frame, r);
 
