@@ -53,7 +53,14 @@ namespace fs = std::filesystem;
 
 fs::path outputDir() { return test::outputDir("app_exhibit"); }
 
-void write(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
+// ctest runs this program's tests two at a time, and several write the same fixture files (the
+// same text): each file is written whole under a name of this process's and renamed into place,
+// so a test that reads one never meets another's half-written copy.
+void write(const fs::path& p, const std::string& text) {
+  const fs::path part = p.string() + ".part" + std::to_string(::getpid());
+  std::ofstream(part) << text;
+  fs::rename(part, p);
+}
 
 // A folder with a small scene that loads, and a config naming it, a scene file that is not there
 // and a scene whose volume file is broken.
