@@ -3,8 +3,10 @@
 #include <glad/gl.h>
 
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
 #include <iostream>
+
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 #include <imgui.h>
@@ -16,6 +18,7 @@
 #include "vvrt/raycast/error.h"
 #include "vvrt/raycast/image.h"
 #include "vvrt/raycast/tracer.h"
+#include "vvrt/ui/exhibit_band.h"
 
 namespace vvrt::ui {
 
@@ -36,10 +39,16 @@ const char* kFontPath = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
 
 ImTextureID textureId(const gl::Texture2D& t) { return reinterpret_cast<ImTextureID>(std::uintptr_t(t.id())); }
 
-// A text centred at the foot (or anywhere) of the display, on a dark band so it reads over any
-// picture.
-void bandText(ImFont* font, const std::string& text, glm::vec2 centre, float alpha = 1.0f) {
-  if (text.empty()) return;
+// A thick frame around the last item: the chosen dataset or method.
+void markChosen() {
+  ImGui::GetWindowDrawList()->AddRect(ImGui::GetItemRectMin(), ImGui::GetItemRectMax(), IM_COL32(242, 190, 76, 255),
+                                      6.0f, 0, 5.0f);
+}
+
+}  // namespace
+
+void bandText(ImFont* font, const std::string& text, glm::vec2 centre, float alpha) {
+  if (text.empty() || !font) return;
   ImDrawList* dl = ImGui::GetForegroundDrawList();
   ImGui::PushFont(font);
   const float wrap = ImGui::GetIO().DisplaySize.x * 0.8f;
@@ -50,14 +59,6 @@ void bandText(ImFont* font, const std::string& text, glm::vec2 centre, float alp
   dl->AddText(font, font->FontSize, at, IM_COL32(255, 255, 255, int(255 * alpha)), text.c_str(), nullptr, wrap);
   ImGui::PopFont();
 }
-
-// A thick frame around the last item: the chosen dataset or method.
-void markChosen() {
-  ImGui::GetWindowDrawList()->AddRect(ImGui::GetItemRectMin(), ImGui::GetItemRectMax(), IM_COL32(242, 190, 76, 255),
-                                      6.0f, 0, 5.0f);
-}
-
-}  // namespace
 
 ExhibitExtension::ExhibitExtension(ExhibitOptions options) : options_(std::move(options)) {
   if (!options_.config || options_.datasets.empty() || !options_.clock)

@@ -3,29 +3,17 @@
 // attract mode that says the headset is there (or resting). The headset itself is xr/'s; the app
 // joins the two (app/commands/exhibit_station.h).
 #include <algorithm>
-#include <cfloat>
 #include <cmath>
 #include <cstdio>
 
 #include <imgui.h>
 
+#include "vvrt/ui/exhibit_band.h"
 #include "vvrt/ui/exhibit_extension.h"
 
 namespace vvrt::ui {
 
 namespace {
-
-// A line of text centred at `centre` on a dark band (as the exhibit's captions are).
-void stationBand(ImFont* font, const std::string& text, glm::vec2 centre, float alpha = 1.0f) {
-  if (text.empty() || !font) return;
-  ImDrawList* dl = ImGui::GetForegroundDrawList();
-  const float wrap = ImGui::GetIO().DisplaySize.x * 0.8f;
-  const ImVec2 size = font->CalcTextSizeA(font->FontSize, FLT_MAX, wrap, text.c_str());
-  const ImVec2 at(centre.x - size.x * 0.5f, centre.y - size.y * 0.5f);
-  dl->AddRectFilled(ImVec2(at.x - 24, at.y - 12), ImVec2(at.x + size.x + 24, at.y + size.y + 12),
-                    IM_COL32(0, 0, 0, int(150 * alpha)), 12.0f);
-  dl->AddText(font, font->FontSize, at, IM_COL32(255, 255, 255, int(255 * alpha)), text.c_str(), nullptr, wrap);
-}
 
 // "1:20": whole minutes and seconds, rounded up (the queue reads a clock, not a number of seconds).
 std::string minutesSeconds(double seconds) {
@@ -61,21 +49,21 @@ bool ExhibitExtension::mirrorShown() const {
 void ExhibitExtension::drawStation(glm::vec2 display) {
   // For the queue: what the wearer sees (the mirror under it), and when the next turn comes.
   const ExhibitStrings& s = options_.strings;
-  stationBand(medium_, s.text("station.watching"), {display.x * 0.5f, display.y * 0.07f});
+  bandText(medium_, s.text("station.watching"), {display.x * 0.5f, display.y * 0.07f});
   const double limit = session_->timeouts().sessionLimitSeconds;
   const std::string turn =
       limit > 0 ? replaced(s.text("station.next_turn"), "{t}", minutesSeconds(limit - session_->sessionSeconds()))
                 : s.text("station.wait_turn");
-  stationBand(medium_, turn, {display.x * 0.5f, display.y * 0.92f});
+  bandText(medium_, turn, {display.x * 0.5f, display.y * 0.92f});
 }
 
 void ExhibitExtension::drawStationInvite(glm::vec2 display) {
   // Between the shot's caption (0.80) and "Touch the screen" (0.92).
   if (!options_.headset) return;
   const ExhibitStrings& s = options_.strings;
-  if (headset_.running) stationBand(medium_, s.text("station.put_on"), {display.x * 0.5f, display.y * 0.865f});
+  if (headset_.running) bandText(medium_, s.text("station.put_on"), {display.x * 0.5f, display.y * 0.865f});
   else if (options_.config->headset == ExhibitHeadset::Required)
-    stationBand(medium_, s.text("station.resting"), {display.x * 0.5f, display.y * 0.865f});
+    bandText(medium_, s.text("station.resting"), {display.x * 0.5f, display.y * 0.865f});
 }
 
 }  // namespace vvrt::ui
