@@ -62,6 +62,25 @@ void write(const fs::path& p, const std::string& text) {
   fs::rename(part, p);
 }
 
+// The in-process exhibit's options for `cfg`: every dataset loaded and shown, its strings, the
+// test's clock, in a window (not kiosk).
+ui::ExhibitOptions shownExhibit(const ui::ExhibitConfig& cfg, ui::ManualExhibitClock& clock) {
+  ui::ExhibitOptions eo;
+  eo.config = &cfg;
+  for (const ui::ExhibitDataset& d : cfg.datasets) {
+    ui::ExhibitShownDataset shown;
+    shown.config = &d;
+    shown.scene = loadScene(d.scene);
+    shown.volume = std::make_shared<const Volume>(loadSceneVolume(shown.scene.volume));
+    shown.camera = shown.scene.camera;
+    eo.datasets.push_back(std::move(shown));
+  }
+  eo.strings = ui::ExhibitStrings::load(cfg.stringsDir, cfg.languages);
+  eo.clock = &clock;
+  eo.kiosk = false;
+  return eo;
+}
+
 // A folder with a small scene that loads, and a config naming it, a scene file that is not there
 // and a scene whose volume file is broken.
 fs::path makeExhibit(const nlohmann::json& timeouts = {
@@ -344,19 +363,7 @@ TEST_F(ExhibitWindow, TheStoryShowsEachStepsTutorialLookAndItsDatasetAndBackShow
   write(dir / "exhibit.json", config.dump(1));
   const ui::ExhibitConfig cfg = ui::loadExhibitConfig((dir / "exhibit.json").string());
   ui::ManualExhibitClock clock;
-  ui::ExhibitOptions eo;
-  eo.config = &cfg;
-  for (const ui::ExhibitDataset& d : cfg.datasets) {
-    ui::ExhibitShownDataset shown;
-    shown.config = &d;
-    shown.scene = loadScene(d.scene);
-    shown.volume = std::make_shared<const Volume>(loadSceneVolume(shown.scene.volume));
-    shown.camera = shown.scene.camera;
-    eo.datasets.push_back(std::move(shown));
-  }
-  eo.strings = ui::ExhibitStrings::load(cfg.stringsDir, cfg.languages);
-  eo.clock = &clock;
-  eo.kiosk = false;
+  ui::ExhibitOptions eo = shownExhibit(cfg, clock);
   eo.startAsVisitor = true;
   const Scene first = eo.datasets.front().scene;
   const std::shared_ptr<const Volume> volume = eo.datasets.front().volume;
@@ -460,19 +467,7 @@ TEST_F(ExhibitWindow, SoakHoursOfVisitorsHoldMemoryGlObjectsFilesAndFrameTime) {
       noLayers("XR_ENABLE_API_LAYERS", nullptr);
   const ui::ExhibitConfig cfg = ui::loadExhibitConfig((dir / "exhibit.json").string());
   ui::ManualExhibitClock clock;
-  ui::ExhibitOptions eo;
-  eo.config = &cfg;
-  for (const ui::ExhibitDataset& d : cfg.datasets) {
-    ui::ExhibitShownDataset shown;
-    shown.config = &d;
-    shown.scene = loadScene(d.scene);
-    shown.volume = std::make_shared<const Volume>(loadSceneVolume(shown.scene.volume));
-    shown.camera = shown.scene.camera;
-    eo.datasets.push_back(std::move(shown));
-  }
-  eo.strings = ui::ExhibitStrings::load(cfg.stringsDir, cfg.languages);
-  eo.clock = &clock;
-  eo.kiosk = false;
+  ui::ExhibitOptions eo = shownExhibit(cfg, clock);
   int sessionsEnded = 0;
   eo.onEvent = [&](const ui::ExhibitEvent& e) { sessionsEnded += e.kind == ui::ExhibitEvent::Kind::SessionEnded; };
   const Scene first = eo.datasets.front().scene;
