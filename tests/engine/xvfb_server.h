@@ -83,6 +83,13 @@ class XvfbServer {
   static bool exists(const std::string& path) { return xserver::exists(path); }
   static std::string findInPath(const std::string& name) { return xserver::findInPath(name); }
 
+  // The pid an X server writes into /tmp/.X<number>-lock, or -1.
+  static pid_t lockHolder(int number) {
+    std::ifstream lock("/tmp/.X" + std::to_string(number) + "-lock");
+    long pid = -1;
+    return lock >> pid ? pid_t(pid) : pid_t(-1);
+  }
+
   // Reaps the server if it exited within `wait`; true when it is gone.
   bool waitFor(std::chrono::milliseconds wait) { return xserver::reapWithin(pid_, wait); }
 
@@ -119,7 +126,10 @@ class XvfbServer {
         std::remove(logPath.c_str());
         return false;  // e.g. the number was taken meanwhile: the caller tries the next
       }
-      if (exists(socketPath(number))) {
+      // The socket alone is not enough: a parallel test's Xvfb may have taken this number a moment
+      // earlier, and ours then dies on its lock while the socket is the other's (this test would
+      // draw on the other's server and lose it when that test ends). Ours holds the lock file.
+      if (exists(socketPath(number)) && lockHolder(number) == pid_) {
         std::remove(logPath.c_str());
         return true;
       }
