@@ -72,5 +72,7 @@ json.dump(s, open(sys.argv[2], "w"))
 PY
   label="scene view, ${side}x${side} virtual screen"
   [ "$step" = 1 ] || label="$label, step $step"
-  row "$label, 1024x768" --scene "$out/scene$side.json" --view scene --size 1024x768
+  # The saved scene's backend is the render default (cpu: Embree's teaching scene, issue 14);
+  # the live view is GL, so say it.
+  row "$label, 1024x768" --scene "$out/scene$side.json" --view scene --backend gl --size 1024x768
 done
