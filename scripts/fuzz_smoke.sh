@@ -20,10 +20,8 @@ cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only -DNDEBUG" \
   -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 \
   -DVVRT_FUZZ=ON -DVVRT_BUILD_BENCHMARKS=OFF >/dev/null
-# The targets CI runs. fuzz_gltf is built by `ninja -C build/fuzz vvrt_fuzzers` and run by hand
-# until stb_image's open UBSan report on a malformed PNG chunk inside a glTF is dealt with
-# (tests/fuzz/fuzz_gltf.cpp): within 4 s it could fail CI on a finding in a library.
-targets=(raw nrrd nifti scene tf tiff dicom)
+# The targets CI runs: every fuzz target of tests/fuzz.
+targets=(raw nrrd nifti scene tf tiff dicom gltf)
 ninja -C "$build" -j2 "${targets[@]/#/fuzz_}" >/dev/null
 
 scratch="$(mktemp -d)"

@@ -80,6 +80,12 @@ file(GLOB VVRT_FUZZ_RAYCAST_SOURCES CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/ray
 set_source_files_properties("${PROJECT_SOURCE_DIR}/raycast/src/tracer.cpp" PROPERTIES
                             COMPILE_DEFINITIONS "VVRT_SIMD_NS=simd_baseline;VVRT_SIMD_PATH=Baseline"
                             COMPILE_OPTIONS -O0)
+# stb_image copies a zero-length PNG chunk with memcpy(NULL, src, 0), which reads and writes
+# nothing but trips UBSan's nonnull-attribute check (fuzz_gltf found it within ~50,000 runs; it
+# is stb's, Debian's header). That one check is off for stb's own file alone, so fuzz_gltf can
+# run in CI's smoke run; our code, the mesh loader that calls stb included, keeps every check.
+set_source_files_properties("${PROJECT_SOURCE_DIR}/raycast/src/stb_image_impl.cpp" PROPERTIES
+                            COMPILE_OPTIONS -fno-sanitize=nonnull-attribute)
 add_library(vvrt_fuzz_raycast STATIC ${VVRT_FUZZ_RAYCAST_SOURCES})
 target_include_directories(vvrt_fuzz_raycast PUBLIC "${PROJECT_SOURCE_DIR}/raycast/include"
                            PRIVATE "${PROJECT_SOURCE_DIR}/raycast/shaders")

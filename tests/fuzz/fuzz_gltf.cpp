@@ -6,9 +6,10 @@
 // read the disk) and the limits are small so one input cannot take much memory.
 // tinygltf itself (Debian's shared library) is not instrumented, so coverage steers by our code.
 // A reproducer goes to tests/data/corpus/gltf/ as NAME.gltf or NAME.glb.
-// Not yet in scripts/fuzz_smoke.sh: within ~50,000 executions it reaches a UBSan report inside
-// Debian's stb_image (memcpy to a null buffer of length 0 while parsing a malformed PNG chunk,
-// stb_image.h:1663), which is stb's, not ours; the CI run would fail on it. Run it by hand.
+// In CI's smoke run (scripts/fuzz_smoke.sh). stb_image's one report here, memcpy(NULL, src, 0) on
+// a zero-length PNG chunk (stb_image.h, stbi__getn; it copies nothing), is stb's: the fuzz build
+// turns UBSan's nonnull-attribute check off for stb's implementation file alone
+// (raycast/src/stb_image_impl.cpp, tests/fuzz/CMakeLists.txt).
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
