@@ -62,7 +62,8 @@ bool readExternal(std::vector<unsigned char>* out, std::string* err, const std::
   return true;
 }
 
-// Decodes an image as RGBA8 after checking its size from the header (stb_image: PNG, JPEG, ...).
+// Decodes an image as RGBA8 after checking its size from the header (stb_image: PNG and JPEG,
+// glTF's two image formats).
 bool decodeImage(tinygltf::Image* image, int index, std::string* err, const unsigned char* bytes, std::size_t size,
                  LoadContext& ctx) {
   if (!bytes || size == 0) {
@@ -75,7 +76,7 @@ bool decodeImage(tinygltf::Image* image, int index, std::string* err, const unsi
   }
   int w = 0, h = 0, comp = 0;
   if (!stbi_info_from_memory(bytes, int(size), &w, &h, &comp)) {
-    *err = "image " + std::to_string(index) + " is not an image stb_image can read (PNG, JPEG, BMP, ...)";
+    *err = "image " + std::to_string(index) + " is neither PNG nor JPEG (the image formats glTF allows)";
     return false;
   }
   const int side = ctx.limits->textureSide;

@@ -132,6 +132,30 @@ TEST(MeshAsset, AFileWithoutNormalsGetsFaceNormals) {
   }
 }
 
+// glTF allows image/jpeg beside image/png; stb decodes both (quality 100 keeps a flat colour
+// within a few levels).
+TEST(MeshAsset, JpegTextureIsRead) {
+  GltfFile f;
+  GltfPrimitive tri;
+  tri.positions = {glm::vec3(0, 0, 0), glm::vec3(1, 0, 0), glm::vec3(0, 1, 0)};
+  tri.uvs = {glm::vec2(0, 0), glm::vec2(1, 0), glm::vec2(0, 1)};
+  tri.texture = 0;
+  f.meshes.push_back({tri});
+  std::vector<std::uint8_t> rgba;
+  for (int i = 0; i < 8 * 8; ++i) rgba.insert(rgba.end(), {200, 60, 30, 255});
+  f.textures.push_back({8, 8, rgba, 10497, true});
+  f.nodes = {GltfNode{0, {}, {}, {}, {}, {}}};
+  const fs::path path = dir() / "textured_jpeg.glb";
+  f.writeGlb(path.string());
+  const MeshAsset a = loadMeshAsset(path.string());
+  ASSERT_EQ(a.textures.size(), 1u);
+  const glm::vec4 c = a.textures[0].sample(glm::vec2(0.5f));
+  EXPECT_NEAR(c.x * 255.0f, 200.0f, 4.0f);
+  EXPECT_NEAR(c.y * 255.0f, 60.0f, 4.0f);
+  EXPECT_NEAR(c.z * 255.0f, 30.0f, 4.0f);
+  EXPECT_EQ(c.w, 1.0f);
+}
+
 TEST(MeshAsset, TextureIsReadAndFilteredAsGlLinear) {
   GltfFile f;
   GltfPrimitive quad;

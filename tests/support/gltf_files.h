@@ -1,8 +1,8 @@
 // glTF 2.0 files made by the tests (no binary assets in the repository): primitives with
 // positions, optional normals, uvs and indices, a material (base colour factor, optional RGBA8
-// texture as PNG), nodes with TRS or a matrix, written as .gltf (buffer in a .bin beside it or as
+// texture as PNG or JPEG), nodes with TRS or a matrix, written as .gltf (buffer in a .bin beside it or as
 // a data: URI) or as .glb. JSON by hand (nlohmann), so a test can also break any field on purpose.
-// Header-only; the PNG encoder is stb_image_write's (implemented in vvrt_raycast).
+// Header-only; the PNG and JPEG encoders are stb_image_write's (implemented in vvrt_raycast).
 #pragma once
 
 #include <algorithm>
@@ -34,7 +34,8 @@ struct GltfPrimitive {
 struct GltfTextureImage {
   int width = 0, height = 0;
   std::vector<std::uint8_t> rgba;
-  int wrap = 10497;  // REPEAT; 33071 CLAMP_TO_EDGE, 33648 MIRRORED_REPEAT
+  int wrap = 10497;   // REPEAT; 33071 CLAMP_TO_EDGE, 33648 MIRRORED_REPEAT
+  bool jpeg = false;  // stored as image/jpeg (quality 100, alpha dropped) instead of image/png
 };
 
 struct GltfNode {
@@ -116,16 +117,16 @@ class GltfFile {
     }
     json images = json::array(), jtextures = json::array(), samplers = json::array();
     for (const GltfTextureImage& t : textures) {
-      std::vector<std::uint8_t> png;
-      stbi_write_png_to_func(
-          [](void* context, void* data, int size) {
-            auto* out = static_cast<std::vector<std::uint8_t>*>(context);
-            const auto* p = static_cast<const std::uint8_t*>(data);
-            out->insert(out->end(), p, p + size);
-          },
-          &png, t.width, t.height, 4, t.rgba.data(), t.width * 4);
-      const int view = addView(png.data(), png.size(), 0);
-      images.push_back({{"bufferView", view}, {"mimeType", "image/png"}});
+      std::vector<std::uint8_t> encoded;
+      const auto append = [](void* context, void* data, int size) {
+        auto* out = static_cast<std::vector<std::uint8_t>*>(context);
+        const auto* p = static_cast<const std::uint8_t*>(data);
+        out->insert(out->end(), p, p + size);
+      };
+      if (t.jpeg) stbi_write_jpg_to_func(append, &encoded, t.width, t.height, 4, t.rgba.data(), 100);
+      else stbi_write_png_to_func(append, &encoded, t.width, t.height, 4, t.rgba.data(), t.width * 4);
+      const int view = addView(encoded.data(), encoded.size(), 0);
+      images.push_back({{"bufferView", view}, {"mimeType", t.jpeg ? "image/jpeg" : "image/png"}});
       samplers.push_back({{"magFilter", 9729}, {"minFilter", 9729}, {"wrapS", t.wrap}, {"wrapT", t.wrap}});
       jtextures.push_back({{"source", int(images.size() - 1)}, {"sampler", int(samplers.size() - 1)}});
     }
