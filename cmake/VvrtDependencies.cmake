@@ -64,6 +64,9 @@ target_link_libraries(vvrt_gdcm INTERFACE "${GDCM_MSFF_LIBRARY}" "${GDCM_DSED_LI
 vvrt_require_package(charls libcharls-dev)
 # libtiff reads TIFF stacks (raycast/src/volume_io_tiff.cpp).
 vvrt_require_package(TIFF libtiff-dev)
+# libjpeg-turbo decodes glTF's JPEG textures (raycast/src/jpeg_image.cpp; stb's JPEG decoder
+# writes out of bounds on hostile files).
+vvrt_require_package(JPEG libjpeg-dev)
 
 vvrt_require_header(stb_image_write.h libstb-dev STB_INCLUDE_DIR stb)
 add_library(vvrt_stb INTERFACE)

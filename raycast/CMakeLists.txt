@@ -10,7 +10,7 @@ target_include_directories(vvrt_raycast PUBLIC
   "${CMAKE_CURRENT_SOURCE_DIR}/shaders")
 target_link_libraries(vvrt_raycast
   PUBLIC glm::glm Threads::Threads
-  PRIVATE nlohmann_json::nlohmann_json vvrt_nifti vvrt_gdcm charls TIFF::TIFF ZLIB::ZLIB BZip2::BZip2 vvrt_stb
+  PRIVATE nlohmann_json::nlohmann_json vvrt_nifti vvrt_gdcm charls TIFF::TIFF JPEG::JPEG ZLIB::ZLIB BZip2::BZip2 vvrt_stb
           TinyGLTF::TinyGLTF embree)  # meshes (mesh_asset.cpp: glTF; mesh_scene.cpp: the BVH)
 target_compile_definitions(vvrt_raycast PUBLIC GLM_FORCE_XYZW_ONLY)
 vvrt_target_warnings(vvrt_raycast)

@@ -7,7 +7,7 @@ packages=(
   build-essential cmake ninja-build ccache pkg-config
   libglm-dev libglfw3-dev libopenxr-dev libopenxr-loader1 libtinygltf-dev libembree-dev
   libosmesa6-dev libgl-dev libimgui-dev libstb-dev nlohmann-json3-dev libcli11-dev
-  libnifti2-dev zlib1g-dev libbz2-dev libgdcm-dev libcharls-dev libtiff-dev libgtest-dev libgmock-dev libbenchmark-dev glslang-tools
+  libnifti2-dev zlib1g-dev libbz2-dev libgdcm-dev libcharls-dev libtiff-dev libjpeg-dev libgtest-dev libgmock-dev libbenchmark-dev glslang-tools
   xvfb xserver-xorg-core xserver-xorg-video-dummy libopenxr-utils openxr-layer-corevalidation
   libx11-dev python3 python3-numpy python3-matplotlib
   qemu-user  # the test that runs vvrt on a CPU without AVX2 (qemu-x86_64 -cpu Nehalem)

@@ -18,6 +18,8 @@
 #include <stb_image.h>
 #include <tiny_gltf.h>
 
+#include "jpeg_image.h"
+
 namespace vvrt {
 
 namespace {
@@ -62,8 +64,8 @@ bool readExternal(std::vector<unsigned char>* out, std::string* err, const std::
   return true;
 }
 
-// Decodes an image as RGBA8 after checking its size from the header (stb_image: PNG and JPEG,
-// glTF's two image formats).
+// Decodes an image as RGBA8 after checking its size from the header: PNG through stb_image, JPEG
+// through libjpeg-turbo (jpeg_image.h), glTF's two image formats.
 bool decodeImage(tinygltf::Image* image, int index, std::string* err, const unsigned char* bytes, std::size_t size,
                  LoadContext& ctx) {
   if (!bytes || size == 0) {
@@ -74,35 +76,46 @@ bool decodeImage(tinygltf::Image* image, int index, std::string* err, const unsi
     *err = "image " + std::to_string(index) + " is too large";
     return false;
   }
-  int w = 0, h = 0, comp = 0;
-  if (!stbi_info_from_memory(bytes, int(size), &w, &h, &comp)) {
-    *err = "image " + std::to_string(index) + " is neither PNG nor JPEG (the image formats glTF allows)";
-    return false;
-  }
   const int side = ctx.limits->textureSide;
-  if (w < 1 || h < 1 || w > side || h > side) {
-    *err = "image " + std::to_string(index) + " is " + std::to_string(w) + "x" + std::to_string(h) +
-           ", outside the limit of 1.." + std::to_string(side) + " a side";
-    return false;
+  const std::size_t bytesLeft = ctx.limits->textureBytes - std::min(ctx.textureBytes, ctx.limits->textureBytes);
+  int w = 0, h = 0, comp = 0;
+  std::vector<std::uint8_t> rgba;
+  if (looksLikeJpeg(bytes, size)) {
+    std::string why;
+    if (!decodeJpeg(bytes, size, side, bytesLeft, w, h, rgba, &why)) {
+      *err = "image " + std::to_string(index) + ": " + why;
+      return false;
+    }
+  } else {
+    if (!stbi_info_from_memory(bytes, int(size), &w, &h, &comp)) {
+      *err = "image " + std::to_string(index) + " is neither PNG nor JPEG (the image formats glTF allows)";
+      return false;
+    }
+    if (w < 1 || h < 1 || w > side || h > side) {
+      *err = "image " + std::to_string(index) + " is " + std::to_string(w) + "x" + std::to_string(h) +
+             ", outside the limit of 1.." + std::to_string(side) + " a side";
+      return false;
+    }
+    if (std::size_t(w) * std::size_t(h) * 4 > bytesLeft) {
+      *err = "the images need more than the limit of " + std::to_string(ctx.limits->textureBytes) + " bytes decoded";
+      return false;
+    }
+    stbi_uc* pixels = stbi_load_from_memory(bytes, int(size), &w, &h, &comp, 4);
+    if (!pixels) {
+      *err = "image " + std::to_string(index) + " cannot be decoded: " + stbi_failure_reason();
+      return false;
+    }
+    rgba.assign(pixels, pixels + std::size_t(w) * std::size_t(h) * 4);
+    stbi_image_free(pixels);
   }
-  const std::size_t bytesNeeded = std::size_t(w) * std::size_t(h) * 4;
-  if (ctx.textureBytes + bytesNeeded > ctx.limits->textureBytes) {
-    *err = "the images need more than the limit of " + std::to_string(ctx.limits->textureBytes) + " bytes decoded";
-    return false;
-  }
-  stbi_uc* pixels = stbi_load_from_memory(bytes, int(size), &w, &h, &comp, 4);
-  if (!pixels) {
-    *err = "image " + std::to_string(index) + " cannot be decoded: " + stbi_failure_reason();
-    return false;
-  }
+  const std::size_t bytesNeeded = rgba.size();
   ctx.textureBytes += bytesNeeded;
   image->width = w;
   image->height = h;
   image->component = 4;
   image->bits = 8;
   image->pixel_type = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE;
-  image->image.assign(pixels, pixels + bytesNeeded);
-  stbi_image_free(pixels);
+  image->image = std::move(rgba);
   return true;
 }
 

@@ -90,7 +90,7 @@ add_library(vvrt_fuzz_raycast STATIC ${VVRT_FUZZ_RAYCAST_SOURCES})
 target_include_directories(vvrt_fuzz_raycast PUBLIC "${PROJECT_SOURCE_DIR}/raycast/include"
                            PRIVATE "${PROJECT_SOURCE_DIR}/raycast/shaders")
 target_link_libraries(vvrt_fuzz_raycast PUBLIC glm::glm Threads::Threads
-                      PRIVATE nlohmann_json::nlohmann_json vvrt_nifti vvrt_gdcm charls TIFF::TIFF ZLIB::ZLIB BZip2::BZip2 vvrt_stb
+                      PRIVATE nlohmann_json::nlohmann_json vvrt_nifti vvrt_gdcm charls TIFF::TIFF JPEG::JPEG ZLIB::ZLIB BZip2::BZip2 vvrt_stb
                       TinyGLTF::TinyGLTF embree)
 target_compile_definitions(vvrt_fuzz_raycast PUBLIC GLM_FORCE_XYZW_ONLY)
 target_compile_options(vvrt_fuzz_raycast PRIVATE -fsanitize=fuzzer-no-link ${VVRT_FUZZ_SANITIZERS}

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Writes the seed corpus of fuzz_gltf (tests/data/corpus/gltf/): small glTF 2.0 files, valid and
 hostile, each a few hundred bytes. Run from the repository root; the output is committed."""
-import base64, json, os, struct, zlib
+import base64, json, os, struct, subprocess, zlib
 
 OUT = "tests/data/corpus/gltf"
 
@@ -14,7 +14,14 @@ def png(w, h, rgba):
             chunk(b"IDAT", zlib.compress(raw)) + chunk(b"IEND", b""))
 
 
-def model(positions, indices=None, normals=None, uvs=None, image=None, mode=4, index_type=5125, nodes=None):
+def jpeg(w, h, colour):
+    """A baseline JPEG of one flat colour, from ImageMagick (scripts/setup.sh installs it)."""
+    return subprocess.run(["convert", "-size", "%dx%d" % (w, h), "xc:rgb(%d,%d,%d)" % colour,
+                           "-strip", "-quality", "90", "jpeg:-"], check=True, capture_output=True).stdout
+
+
+def model(positions, indices=None, normals=None, uvs=None, image=None, mode=4, index_type=5125, nodes=None,
+          mime="image/png"):
     buf = bytearray()
     views, accessors = [], []
     def add(data, count, ctype, typ):
@@ -46,7 +53,7 @@ def model(positions, indices=None, normals=None, uvs=None, image=None, mode=4, i
             buf.append(0)
         views.append({"buffer": 0, "byteOffset": len(buf), "byteLength": len(image)})
         buf.extend(image)
-        j["images"] = [{"bufferView": len(views) - 1, "mimeType": "image/png"}]
+        j["images"] = [{"bufferView": len(views) - 1, "mimeType": mime}]
         j["samplers"] = [{"wrapS": 33071, "wrapT": 33648}]
         j["textures"] = [{"source": 0, "sampler": 0}]
         pbr["baseColorTexture"] = {"index": 0}
@@ -85,6 +92,9 @@ quad = [(0, 0, 0), (1, 0, 0), (0, 1, 0), (1, 1, 0)]
 j, b = model(quad, [0, 1, 2, 3], uvs=[(0, 0), (1, 0), (0, 1), (1, 1)], mode=5, index_type=5123,
              image=png(2, 2, [255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255, 255, 255, 255, 128]))
 glb("seed_textured_strip.glb", j, b)
+j, b = model(quad, [0, 1, 2, 3], uvs=[(0, 0), (1, 0), (0, 1), (1, 1)], mode=5, index_type=5123,
+             image=jpeg(4, 4, (200, 60, 30)), mime="image/jpeg")
+glb("seed_textured_jpeg.glb", j, b)
 j, b = model(quad, [0, 1, 2, 3], mode=6, index_type=5121,
              nodes=[{"children": [1], "translation": [1, 2, 3], "scale": [2, 2, 2]},
                     {"mesh": 0, "rotation": [0, 0.7071, 0, 0.7071], "children": [2]},
