@@ -161,33 +161,12 @@ std::vector<std::uint8_t> readSceneRect(const std::vector<View>& views) {
   return rgb;
 }
 
-// Draws one frame into the window (not yet shown). When the frame budget asks, the scene's
-// pixels are read back (before the panels go over them) to measure what the reduced level cost.
+// The frame budget's reduced still: the scene's pixels at the level it was drawn at, kept until
+// the full frame it is compared with.
 struct StillCapture {
   std::vector<std::uint8_t> rgb;
   QualityLevel level;
 };
-
-void drawFrame(DesktopContext& ctx, ExtensionList& extensions, FrameRenderer& renderer, StillCapture& reduced,
-               std::optional<QualityError>& measured) {
-  LiveScene& live = ctx.scene;
-  live.prepare(renderer);
-  extensions.renderOffscreen(ctx);
-  const RenderTarget windowTarget{0, ctx.framebufferSize};
-  if (!extensions.drawScene(ctx, windowTarget)) {
-    live.draw(renderer, ctx.views, windowTarget, ctx.frameInput(true), ctx.options.stereo == StereoMode::Anaglyph);
-  }
-  QualityController& quality = *ctx.quality;
-  if (quality.captureReducedNow()) reduced = {readSceneRect(ctx.views), ctx.qualityLevel};
-  if (quality.captureFullNow() && !reduced.rgb.empty()) {
-    measured = compareFrames(reduced.rgb, readSceneRect(ctx.views), reduced.level);
-    if (measured) quality.setMeasuredError(*measured);
-    reduced.rgb.clear();
-  }
-  glBindFramebuffer(GL_FRAMEBUFFER, 0);
-  gl::GpuPassScope gpu(&renderer.gpuTimer(), int(FramePass::Overlay));
-  extensions.drawOverlay(ctx, windowTarget);
-}
 
 // The process's CPU time so far (all threads), ms; -1 where getrusage fails.
 double processCpuMs() {
@@ -216,132 +195,244 @@ void say(DesktopResult& result, gl::LogLevel level, const std::string& text) {
   result.messages.push_back(text);
 }
 
-// The frames until the window closes, Esc, an extension's quit or options.frames (counted over
-// every window the run made). True when the GL context was reset and the loop must go on in a
-// new one.
-bool runFrames(gl::GlfwContext& window, WindowInput& input, DesktopContext& ctx, ExtensionList& extensions,
-               FrameRenderer& renderer, const Camera& startCamera, std::vector<double>& frameTimes,
-               DesktopResult& result) {
-  const DesktopOptions& options = ctx.options;
-  LiveScene& live = ctx.scene;
-  QualityController& quality = *ctx.quality;
-  gl::GpuTimer& gpu = renderer.gpuTimer();
-  input.resetCursor();
-  std::string liveViewProblem;
-  MotionProbe motion;
-  StillCapture reducedCapture;
-  double lastGpuTotalMs = 0;
-  const auto loopStart = std::chrono::steady_clock::now();
-  auto last = loopStart;
-  double lastCpu = -1.0;  // processCpuMs() at the last frame's start (with recordFrames)
-  // The GPU's times arrive frames later: into the frames' records, and the newest total to the
-  // controller (with the wall time of the work: whichever is longer is the frame's cost).
-  auto collectGpu = [&] {
-    for (const gl::GpuTimer::FrameTimes& t : gpu.collect()) {
-      lastGpuTotalMs = t.totalMs;
-      if (!options.recordFrames || t.frame >= result.frames.size()) continue;
-      FrameRecord& r = result.frames[std::size_t(t.frame)];
+// One window's frame loop. run() shows a frame's steps in desktop_extension.h's order; each step
+// is a member below, and the members hold what lives from one frame to the next (the clocks, the
+// GPU times that arrive frames late, the frame budget's reduced still).
+class FrameLoop {
+ public:
+  FrameLoop(DesktopContext& ctx, WindowInput& input, ExtensionList& extensions, const Camera& startCamera,
+            std::vector<double>& frameTimes, DesktopResult& result)
+      : ctx_(ctx), input_(input), extensions_(extensions), startCamera_(startCamera), frameTimes_(frameTimes),
+        result_(result) {}
+
+  // The frames until the window closes, Esc, an extension's quit or options.frames (counted over
+  // every window the run made). True when the GL context was reset and the loop must go on in a
+  // new one.
+  bool run() {
+    const DesktopOptions& options = ctx_.options;
+    input_.resetCursor();
+    loopStart_ = last_ = Clock::now();
+    // Frames count on over the windows a context reset made.
+    for (int i = result_.framesRendered; options.frames == 0 || i < options.frames; ++i) {
+      Frame f = startFrame(i);
+      if (!pollWindow()) break;
+      beginFrame(f);
+      if (!applyInput(f)) break;
+      updateState(f);
+      gpu().beginFrame(std::uint64_t(i));
+      drawScene(f);
+      drawUi();
+      gpu().endFrame();
+      reportLiveView();
+      present(f);
+      if (options.recordFrames) record(f);
+      if (endFrame(f)) return true;
+      if (i % 10 == 0) showTitle();
+      if (ctx_.quit) break;
+    }
+    // The last frames' GPU times: one wait at the end of the run, not per frame.
+    glFinish();
+    collectGpu();
+    return false;
+  }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+
+  // What a frame's early steps hand on to its later ones.
+  struct Frame {
+    int index = 0;
+    Clock::time_point start, workStart;
+    double cpuStart = -1.0;  // processCpuMs() at the start (with recordFrames)
+    double dt = 0;
+    glm::ivec2 size{0};
+    bool moved = false;
+    const char* phase = "";
+    std::optional<QualityError> measured;
+    double workMs = 0;
+  };
+
+  gl::GpuTimer& gpu() { return ctx_.renderer.gpuTimer(); }
+
+  // The previous frame's record is closed here: what the user waited for it runs to this start.
+  Frame startFrame(int index) {
+    Frame f;
+    f.index = index;
+    f.start = Clock::now();
+    f.cpuStart = ctx_.options.recordFrames ? processCpuMs() : -1.0;
+    if (ctx_.options.recordFrames && !result_.frames.empty()) {
+      result_.frames.back().wallMs = msBetween(last_, f.start);
+      if (f.cpuStart >= 0 && lastCpu_ >= 0) result_.frames.back().cpuMs = f.cpuStart - lastCpu_;
+    }
+    lastCpu_ = f.cpuStart;
+    return f;
+  }
+
+  // False: the window was closed.
+  bool pollWindow() {
+    ctx_.window.pollEvents();
+    input_.beginFrame();
+    ctx_.inputEvents = &input_.events();
+    return !ctx_.window.shouldClose();
+  }
+
+  // The extensions see the frame's size, time and views first: the panels set the scene's part of
+  // the window, the headset waits for its frame (that wait is not the frame's work).
+  void beginFrame(Frame& f) {
+    const auto now = Clock::now();
+    f.dt = std::chrono::duration<double>(now - last_).count();
+    last_ = now;
+    f.size = ctx_.window.framebufferSize();
+    ctx_.frame = f.index;
+    ctx_.dt = f.dt;
+    ctx_.framebufferSize = f.size;
+    ctx_.views = observerViews(ctx_, f.size);
+    ctx_.moved = false;
+    extensions_.beginFrame(ctx_);
+    f.workStart = Clock::now();
+  }
+
+  // The window's mouse and keys, unless an extension holds them (the pointer over a panel, a text
+  // field with focus). False: Esc.
+  bool applyInput(const Frame& f) {
+    const bool mouseFree = !extensions_.capturesMouse();
+    const bool keyboardFree = !extensions_.capturesKeyboard();
+    ctx_.keyboardCaptured = !keyboardFree;
+    input_.moveCamera(ctx_.orbit, f.size, f.dt, mouseFree, keyboardFree);
+    return applyShortcuts(input_, ctx_, startCamera_, keyboardFree);
+  }
+
+  // The camera and the animation move first: the frame budget picks this frame's level from
+  // whether anything moved.
+  void updateState(Frame& f) {
+    const DesktopOptions& options = ctx_.options;
+    LiveScene& live = ctx_.scene;
+    QualityController& quality = *ctx_.quality;
+    if (options.orbitDegreesPerFrame != 0.0f) ctx_.orbit.orbit(glm::radians(options.orbitDegreesPerFrame), 0.0f);
+    ctx_.orbit.advance(float(f.dt));
+    live.animation.advance(options.frames > 0 ? 1.0 / 30.0 : f.dt);
+    live.session.setObserverCamera(ctx_.orbit.camera());
+    ctx_.views = observerViews(ctx_, f.size);
+    // The frame budget: the headset's display period unless one was given.
+    quality.setBudget(options.frameBudgetMs      ? *options.frameBudgetMs
+                      : ctx_.displayPeriodMs > 0 ? ctx_.displayPeriodMs
+                                                 : 33.0);
+    f.moved = motion_.changed(ctx_) || ctx_.moved;
+    ctx_.qualityLevel = quality.beginFrame(std::chrono::duration<double>(f.workStart - loopStart_).count(), f.moved);
+    f.phase = phaseName(quality.phase());
+  }
+
+  // The scene into the window (not yet shown). When the frame budget asks, the scene's pixels are
+  // read back before the panels go over them, to measure what the reduced level cost.
+  void drawScene(Frame& f) {
+    LiveScene& live = ctx_.scene;
+    QualityController& quality = *ctx_.quality;
+    live.prepare(ctx_.renderer);
+    extensions_.renderOffscreen(ctx_);
+    const RenderTarget windowTarget{0, ctx_.framebufferSize};
+    if (!extensions_.drawScene(ctx_, windowTarget)) {
+      live.draw(ctx_.renderer, ctx_.views, windowTarget, ctx_.frameInput(true),
+                ctx_.options.stereo == StereoMode::Anaglyph);
+    }
+    if (quality.captureReducedNow()) reduced_ = {readSceneRect(ctx_.views), ctx_.qualityLevel};
+    if (quality.captureFullNow() && !reduced_.rgb.empty()) {
+      f.measured = compareFrames(reduced_.rgb, readSceneRect(ctx_.views), reduced_.level);
+      if (f.measured) quality.setMeasuredError(*f.measured);
+      reduced_.rgb.clear();
+    }
+  }
+
+  // The extensions' panels over the scene, timed as a pass of their own.
+  void drawUi() {
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    gl::GpuPassScope pass(&gpu(), int(FramePass::Overlay));
+    extensions_.drawOverlay(ctx_, RenderTarget{0, ctx_.framebufferSize});
+  }
+
+  // Said when the live view goes off (and again if the reason changes), not every frame.
+  void reportLiveView() {
+    const std::string problem = ctx_.renderer.volume().problem();
+    if (problem == liveViewProblem_) return;
+    if (!problem.empty())
+      say(result_, gl::LogLevel::Error,
+          "the live view is off: " + problem + "; the rays, samples and the rest of the scene are still drawn");
+    liveViewProblem_ = problem;
+  }
+
+  // The screenshot is read before the swap, which leaves the back buffer undefined.
+  void present(Frame& f) {
+    const DesktopOptions& options = ctx_.options;
+    const bool lastFrame = options.frames > 0 && f.index + 1 == options.frames;
+    if (lastFrame && !options.screenshot.empty())
+      writePngRgb8(options.screenshot, f.size.x, f.size.y, readBackBuffer(f.size));
+    ctx_.window.swapBuffers();
+    f.workMs = msBetween(f.workStart, Clock::now());
+    frameTimes_.push_back(f.workMs);
+  }
+
+  // The frame's record; its GPU times come with a later frame (collectGpu).
+  void record(const Frame& f) {
+    FrameRecord r;
+    r.frame = f.index;
+    r.workMs = f.workMs;
+    r.wallMs = msBetween(f.start, Clock::now());
+    if (const double c = processCpuMs(); c >= 0 && f.cpuStart >= 0) r.cpuMs = c - f.cpuStart;
+    r.gpuMs.fill(-1.0);
+    r.level = ctx_.qualityLevel;
+    r.budgetMs = ctx_.quality->options().budgetMs;
+    r.stepVoxels = ctx_.scene.session.scene().render.stepVoxels * ctx_.qualityLevel.stepFactor;
+    r.moved = f.moved;
+    r.phase = f.phase;
+    r.error = f.measured;
+    result_.frames.push_back(r);
+  }
+
+  // The frame's cost to the frame budget is the wall time of its work or the GPU's, whichever is
+  // longer. True when the GL context was lost.
+  bool endFrame(const Frame& f) {
+    collectGpu();  // (llvmpipe has this frame's times already: the swap waited for it)
+    ctx_.quality->endFrame(std::max(f.workMs, lastGpuTotalMs_));
+    extensions_.endFrame(ctx_);
+    ++result_.framesRendered;
+    const gl::ContextReset reset = gl::contextResetStatus();
+    if (reset == gl::ContextReset::None) return false;
+    say(result_, gl::LogLevel::Error, "the GL context was lost (" + std::string(gl::toString(reset)) + ")");
+    return true;
+  }
+
+  void showTitle() {
+    const LiveScene& live = ctx_.scene;
+    const double fps = 1000.0 / std::max(1e-3, median(frameTimes_));
+    glfwSetWindowTitle(
+        ctx_.window.window(),
+        titleFor(live.session, fps, live.sceneOptions.showPreview, !liveViewProblem_.empty(), *ctx_.quality).c_str());
+  }
+
+  // The GPU's times arrive frames later: into those frames' records, and the newest total to the
+  // frame budget.
+  void collectGpu() {
+    for (const gl::GpuTimer::FrameTimes& t : gpu().collect()) {
+      lastGpuTotalMs_ = t.totalMs;
+      if (!ctx_.options.recordFrames || t.frame >= result_.frames.size()) continue;
+      FrameRecord& r = result_.frames[std::size_t(t.frame)];
       for (std::size_t p = 0; p < r.gpuMs.size(); ++p) r.gpuMs[p] = t.ms[p];
       r.gpuTotalMs = t.totalMs;
     }
-  };
-  // Frames count on over the windows a context reset made.
-  for (int frame = result.framesRendered; options.frames == 0 || frame < options.frames; ++frame) {
-    const auto frameStart = std::chrono::steady_clock::now();
-    const double cpuStart = options.recordFrames ? processCpuMs() : -1.0;
-    if (options.recordFrames && !result.frames.empty()) {
-      result.frames.back().wallMs = msBetween(last, frameStart);
-      if (cpuStart >= 0 && lastCpu >= 0) result.frames.back().cpuMs = cpuStart - lastCpu;
-    }
-    lastCpu = cpuStart;
-    window.pollEvents();
-    input.beginFrame();
-    ctx.inputEvents = &input.events();
-    if (window.shouldClose()) break;
-    const auto now = std::chrono::steady_clock::now();
-    const double dt = std::chrono::duration<double>(now - last).count();
-    last = now;
-    const glm::ivec2 size = window.framebufferSize();
-    ctx.frame = frame;
-    ctx.dt = dt;
-    ctx.framebufferSize = size;
-    ctx.views = observerViews(ctx, size);
-    ctx.moved = false;
-    extensions.beginFrame(ctx);
-    const auto workStart = std::chrono::steady_clock::now();  // after the headset's xrWaitFrame
-    const bool mouseFree = !extensions.capturesMouse();
-    const bool keyboardFree = !extensions.capturesKeyboard();
-    ctx.keyboardCaptured = !keyboardFree;
-    input.moveCamera(ctx.orbit, size, dt, mouseFree, keyboardFree);
-    if (!applyShortcuts(input, ctx, startCamera, keyboardFree)) break;
-
-    if (options.orbitDegreesPerFrame != 0.0f) ctx.orbit.orbit(glm::radians(options.orbitDegreesPerFrame), 0.0f);
-    ctx.orbit.advance(float(dt));
-    live.animation.advance(options.frames > 0 ? 1.0 / 30.0 : dt);
-    live.session.setObserverCamera(ctx.orbit.camera());
-    ctx.views = observerViews(ctx, size);
-
-    // The frame budget: the headset's display period unless one was given.
-    quality.setBudget(options.frameBudgetMs     ? *options.frameBudgetMs
-                      : ctx.displayPeriodMs > 0 ? ctx.displayPeriodMs
-                                                : 33.0);
-    const bool moved = motion.changed(ctx) || ctx.moved;
-    ctx.qualityLevel = quality.beginFrame(std::chrono::duration<double>(workStart - loopStart).count(), moved);
-    const char* phase = phaseName(quality.phase());
-
-    gpu.beginFrame(std::uint64_t(frame));
-    std::optional<QualityError> measured;
-    drawFrame(ctx, extensions, renderer, reducedCapture, measured);
-    gpu.endFrame();
-    if (const std::string problem = renderer.volume().problem(); problem != liveViewProblem) {
-      // Said when it starts (and again if the reason changes), not every frame.
-      if (!problem.empty())
-        say(result, gl::LogLevel::Error,
-            "the live view is off: " + problem + "; the rays, samples and the rest of the scene are still drawn");
-      liveViewProblem = problem;
-    }
-    const bool lastFrame = options.frames > 0 && frame + 1 == options.frames;
-    if (lastFrame && !options.screenshot.empty())
-      writePngRgb8(options.screenshot, size.x, size.y, readBackBuffer(size));
-    window.swapBuffers();
-    const double workMs = msBetween(workStart, std::chrono::steady_clock::now());
-    frameTimes.push_back(workMs);
-    if (options.recordFrames) {
-      FrameRecord r;
-      r.frame = frame;
-      r.workMs = workMs;
-      r.wallMs = msBetween(frameStart, std::chrono::steady_clock::now());
-      if (const double c = processCpuMs(); c >= 0 && cpuStart >= 0) r.cpuMs = c - cpuStart;
-      r.gpuMs.fill(-1.0);
-      r.level = ctx.qualityLevel;
-      r.budgetMs = quality.options().budgetMs;
-      r.stepVoxels = live.session.scene().render.stepVoxels * ctx.qualityLevel.stepFactor;
-      r.moved = moved;
-      r.phase = phase;
-      r.error = measured;
-      result.frames.push_back(r);
-    }
-    collectGpu();  // (llvmpipe has this frame's times already: the swap waited for it)
-    quality.endFrame(std::max(workMs, lastGpuTotalMs));
-    extensions.endFrame(ctx);
-    ++result.framesRendered;
-    if (const gl::ContextReset reset = gl::contextResetStatus(); reset != gl::ContextReset::None) {
-      say(result, gl::LogLevel::Error, "the GL context was lost (" + std::string(gl::toString(reset)) + ")");
-      return true;
-    }
-    if (frame % 10 == 0) {
-      const double fps = 1000.0 / std::max(1e-3, median(frameTimes));
-      glfwSetWindowTitle(
-          window.window(),
-          titleFor(live.session, fps, live.sceneOptions.showPreview, !liveViewProblem.empty(), quality).c_str());
-    }
-    if (ctx.quit) break;
   }
-  // The last frames' GPU times: one wait at the end of the run, not per frame.
-  glFinish();
-  collectGpu();
-  return false;
-}
+
+  DesktopContext& ctx_;
+  WindowInput& input_;
+  ExtensionList& extensions_;
+  const Camera& startCamera_;
+  std::vector<double>& frameTimes_;
+  DesktopResult& result_;
+  Clock::time_point loopStart_, last_;
+  double lastCpu_ = -1.0;  // processCpuMs() at the last frame's start (with recordFrames)
+  double lastGpuTotalMs_ = 0;
+  std::string liveViewProblem_;
+  MotionProbe motion_;
+  StillCapture reduced_;
+};
 
 }  // namespace
 
@@ -395,7 +486,7 @@ DesktopResult runDesktop(const Scene& scene, std::shared_ptr<const Volume> volum
     // headless renders and the golden tests use the exact path.
     renderer->volume().setFilter(VolumeFilter::Hardware);
     extensions.attach(ctx);
-    const bool reset = runFrames(*context, input, ctx, extensions, *renderer, scene.camera, frameTimes, result);
+    const bool reset = FrameLoop(ctx, input, extensions, scene.camera, frameTimes, result).run();
     extensions.detach(ctx);
     renderScale = ctx.renderScale;
     // The GL objects go while their (possibly lost) context is still current: deleting in a lost
