@@ -230,6 +230,15 @@ struct GltfExport::Impl {
     return i;
   }
 
+  // How every part but a camera ends: its mesh shown by a node of the part's name under the root.
+  // `placed` brings the node's own placement, where it has one (a single instance, or the
+  // instancing extension).
+  void meshNode(const std::string& name, int meshIndex, tinygltf::Node placed = {}) {
+    placed.name = name;
+    placed.mesh = meshIndex;
+    node(std::move(placed));
+  }
+
   const std::array<int, 3>& shape(GltfShape s) {
     const std::size_t i = s == GltfShape::Sphere ? 0 : 1;
     if (shapeMesh[i] < 0) {
@@ -262,7 +271,6 @@ GltfExport::GltfExport(GltfExportOptions options) : impl_(std::make_unique<Impl>
   m.scenes.push_back(tinygltf::Scene());
   m.scenes[0].nodes.push_back(0);
   m.defaultScene = 0;
-  counts_.nodes = 1;
 }
 
 GltfExport::~GltfExport() = default;
@@ -288,9 +296,8 @@ void GltfExport::addInstances(const std::string& name, GltfShape shape, const st
     prim.indices = acc[2];
     prim.material = mat;
     prim.mode = TINYGLTF_MODE_TRIANGLES;
+    const int mesh = d.mesh(name + " (" + shapeName(shape) + ")", prim);
     tinygltf::Node n;
-    n.name = name;
-    n.mesh = d.mesh(name + " (" + shapeName(shape) + ")", prim);
     if (instances.size() == 1) {
       // One instance needs no extension: the node's own TRS.
       const GltfTrs& t = instances[0];
@@ -319,9 +326,7 @@ void GltfExport::addInstances(const std::string& name, GltfShape shape, const st
       d.instancingUsed = true;
       ++counts_.instancedNodes;
     }
-    d.node(std::move(n));
-    ++counts_.nodes;
-    ++counts_.meshes;
+    d.meshNode(name, mesh, std::move(n));
     counts_.triangles += g.indices.size() / 3;
     return;
   }
@@ -364,12 +369,7 @@ void GltfExport::addTriangles(const std::string& name, const std::vector<glm::ve
   prim.indices = d.indices(I);
   prim.material = d.material(colour, lit);
   prim.mode = TINYGLTF_MODE_TRIANGLES;
-  tinygltf::Node n;
-  n.name = name;
-  n.mesh = d.mesh(name, prim);
-  d.node(std::move(n));
-  ++counts_.nodes;
-  ++counts_.meshes;
+  d.meshNode(name, d.mesh(name, prim));
   counts_.triangles += I.size() / 3;
 }
 
@@ -382,12 +382,7 @@ void GltfExport::addLines(const std::string& name, const std::vector<glm::vec3>&
   prim.attributes["POSITION"] = d.vec3s(ends, true);
   prim.material = d.material(colour, false);
   prim.mode = TINYGLTF_MODE_LINE;
-  tinygltf::Node n;
-  n.name = name;
-  n.mesh = d.mesh(name, prim);
-  d.node(std::move(n));
-  ++counts_.nodes;
-  ++counts_.meshes;
+  d.meshNode(name, d.mesh(name, prim));
   counts_.lineSegments += ends.size() / 2;
 }
 
@@ -413,8 +408,6 @@ void GltfExport::addCamera(const std::string& name, glm::vec3 eye, glm::vec3 tar
   n.translation = {eye.x, eye.y, eye.z};
   n.rotation = {q.x, q.y, q.z, q.w};
   d.node(std::move(n));
-  ++counts_.nodes;
-  ++counts_.cameras;
 }
 
 void GltfExport::addMesh(const MeshAsset& mesh, const std::string& name) {
@@ -469,16 +462,16 @@ void GltfExport::addMesh(const MeshAsset& mesh, const std::string& name) {
   }
   if (m.primitives.empty()) return;
   d.model.meshes.push_back(std::move(m));
-  tinygltf::Node n;
-  n.name = name;
-  n.mesh = int(d.model.meshes.size() - 1);
-  d.node(std::move(n));
-  ++counts_.nodes;
-  ++counts_.meshes;
+  d.meshNode(name, int(d.model.meshes.size() - 1));
 }
 
 GltfExportCounts GltfExport::counts() const {
+  // What the model holds is counted from it; counts_ keeps what it cannot tell (instances,
+  // triangles, segments).
   GltfExportCounts c = counts_;
+  c.nodes = impl_->model.nodes.size();
+  c.meshes = impl_->model.meshes.size();
+  c.cameras = impl_->model.cameras.size();
   c.materials = impl_->model.materials.size();
   c.bufferBytes = impl_->bin.size();
   return c;
