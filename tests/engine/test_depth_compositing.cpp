@@ -31,6 +31,7 @@
 #include "vvrt/raycast/procedural.h"
 #include "vvrt/raycast/tracer.h"
 #include "vvrt/tests/support/lsan_mesa.h"
+#include "vvrt/tests/support/method_cases.h"
 
 namespace vvrt::engine {
 namespace {
@@ -218,42 +219,36 @@ TEST_F(DepthCompositing, GlEqualsCpuWithGeometryInside) {
   const SphereGeometry g = analyticSphere(camera);
   ASSERT_GT(g.pixels, 200u) << "the geometry sphere should cover a good part of the image";
   std::cout << "geometry sphere covers " << g.pixels << " of " << kSize * kSize << " pixels\n";
-  for (const Compositing method :
-       {Compositing::Accumulate, Compositing::Average, Compositing::Maximum, Compositing::First}) {
-    for (const bool lighting : {false, true}) {
-      RenderSettings s;
-      s.compositing = method;
-      s.lighting = lighting;
-      const std::string name = std::string(toString(method)) + (lighting ? " lit" : " unlit");
-      SCOPED_TRACE(name);
-      const Image cpuFloat = renderCpu(volume, tf, s, camera, g);
-      const std::vector<std::uint8_t> cpu = toRgb8(cpuFloat);
-      const std::vector<std::uint8_t> gl = renderGl(volume, tf, s, camera, g, true);
-      ASSERT_EQ(gl.size(), cpu.size());
-      std::vector<bool> exempt;
-      int maxDelta = 0, maxNotExempt = 0;
-      std::size_t within1 = 0, over2 = 0, exempted = 0;
-      for (std::size_t i = 0; i < cpu.size() / 3; ++i) maxDelta = std::max(maxDelta, channelDelta(gl, cpu, i));
-      if (maxDelta > 2) exempt = knifeEdges(volume, tf, s, camera, cpuFloat);
-      for (std::size_t i = 0; i < cpu.size() / 3; ++i) {
-        const int d = channelDelta(gl, cpu, i);
-        within1 += d <= 1 ? 1u : 0u;
-        if (d > 2) {
-          ++over2;
-          if (!exempt.empty() && exempt[i]) {
-            ++exempted;
-            continue;
-          }
+  for (const RenderSettings& s : test::everyMethodUnlitAndLit()) {
+    const std::string name = std::string(toString(s.compositing)) + (s.lighting ? " lit" : " unlit");
+    SCOPED_TRACE(name);
+    const Image cpuFloat = renderCpu(volume, tf, s, camera, g);
+    const std::vector<std::uint8_t> cpu = toRgb8(cpuFloat);
+    const std::vector<std::uint8_t> gl = renderGl(volume, tf, s, camera, g, true);
+    ASSERT_EQ(gl.size(), cpu.size());
+    std::vector<bool> exempt;
+    int maxDelta = 0, maxNotExempt = 0;
+    std::size_t within1 = 0, over2 = 0, exempted = 0;
+    for (std::size_t i = 0; i < cpu.size() / 3; ++i) maxDelta = std::max(maxDelta, channelDelta(gl, cpu, i));
+    if (maxDelta > 2) exempt = knifeEdges(volume, tf, s, camera, cpuFloat);
+    for (std::size_t i = 0; i < cpu.size() / 3; ++i) {
+      const int d = channelDelta(gl, cpu, i);
+      within1 += d <= 1 ? 1u : 0u;
+      if (d > 2) {
+        ++over2;
+        if (!exempt.empty() && exempt[i]) {
+          ++exempted;
+          continue;
         }
-        maxNotExempt = std::max(maxNotExempt, d);
       }
-      const double fraction = double(within1) / double(cpu.size() / 3);
-      std::cout << "  depth on, " << std::left << std::setw(16) << name << " max |Δ| " << maxDelta << "/255 ("
-                << maxNotExempt << "/255 outside " << exempted << " knife-edge px), " << std::fixed
-                << std::setprecision(3) << 100.0 * fraction << " % within 1/255\n";
-      EXPECT_LE(maxNotExempt, 2);
-      EXPECT_GE(fraction, 0.999);
+      maxNotExempt = std::max(maxNotExempt, d);
     }
+    const double fraction = double(within1) / double(cpu.size() / 3);
+    std::cout << "  depth on, " << std::left << std::setw(16) << name << " max |Δ| " << maxDelta << "/255 ("
+              << maxNotExempt << "/255 outside " << exempted << " knife-edge px), " << std::fixed
+              << std::setprecision(3) << 100.0 * fraction << " % within 1/255\n";
+    EXPECT_LE(maxNotExempt, 2);
+    EXPECT_GE(fraction, 0.999);
   }
 }
 

@@ -13,6 +13,7 @@
 
 #include "vvrt/tests/support/background_pixels.h"
 #include "vvrt/tests/support/golden_harness.h"
+#include "vvrt/tests/support/method_cases.h"
 
 namespace vvrt::engine {
 namespace {
@@ -64,38 +65,33 @@ void checkClipCases(const std::string& dataset, const std::string& preset, float
   std::cout << dataset << ", clipped, " << kSize << "x" << kSize << ", " << gl.info() << "\n";
   for (const ClipCase& c : clipCases()) {
     int changed = 0;
-    for (const Compositing method :
-         {Compositing::Accumulate, Compositing::Average, Compositing::Maximum, Compositing::First}) {
-      for (const bool lighting : {false, true}) {
-        RenderSettings s;
-        s.compositing = method;
-        s.lighting = lighting;
-        s.isoValue = iso;
-        s.clipPlanes = c.planes;
-        s.clipBox = c.box;
-        const std::string name =
-            dataset + "-clip-" + c.name + "-" + toString(method) + "-light" + (lighting ? "On" : "Off");
-        SCOPED_TRACE(name);
-        const Image cpuFloat = renderCpu(volume, tf, s, c.camera, c.model);
-        const std::vector<std::uint8_t> cpu = toRgb8(cpuFloat);
-        const std::vector<std::uint8_t> glImage = gl.render(volume, tf, s, c.camera, VolumeFilter::Exact, c.model);
-        ASSERT_EQ(glImage.size(), cpu.size());
-        Agreement a = compare(glImage, cpu);
-        if (a.over2 > 0) a = compare(glImage, cpu, knifeEdgePixels(volume, tf, s, c.camera, cpuFloat, c.model));
-        std::cout << "  " << std::left << std::setw(60) << name << a.toString() << "\n";
-        EXPECT_LE(a.maxDeltaNotExempt, 2) << a.toString();
-        EXPECT_GE(a.fractionWithin1(), 0.999) << a.toString();
-        if (!a.passes()) std::cout << "    diff image: " << writeDiffImage(name, glImage, cpu, kSize, kSize) << "\n";
-        RenderSettings unclipped = s;
-        unclipped.clipPlanes.clear();
-        unclipped.clipBox.reset();
-        const std::vector<std::uint8_t> whole = toRgb8(renderCpu(volume, tf, unclipped, c.camera, c.model));
-        // (An image of background alone, as Average from inside Bucky, has nothing to cut.)
-        if (test::nonBackgroundPixels(whole) > 0) {
-          EXPECT_NE(whole, cpu) << "the clip changed nothing";
-        }
-        changed += whole != cpu;
+    RenderSettings clipped;
+    clipped.isoValue = iso;
+    clipped.clipPlanes = c.planes;
+    clipped.clipBox = c.box;
+    for (const RenderSettings& s : test::everyMethodUnlitAndLit(clipped)) {
+      const std::string name =
+          dataset + "-clip-" + c.name + "-" + toString(s.compositing) + "-light" + (s.lighting ? "On" : "Off");
+      SCOPED_TRACE(name);
+      const Image cpuFloat = renderCpu(volume, tf, s, c.camera, c.model);
+      const std::vector<std::uint8_t> cpu = toRgb8(cpuFloat);
+      const std::vector<std::uint8_t> glImage = gl.render(volume, tf, s, c.camera, VolumeFilter::Exact, c.model);
+      ASSERT_EQ(glImage.size(), cpu.size());
+      Agreement a = compare(glImage, cpu);
+      if (a.over2 > 0) a = compare(glImage, cpu, knifeEdgePixels(volume, tf, s, c.camera, cpuFloat, c.model));
+      std::cout << "  " << std::left << std::setw(60) << name << a.toString() << "\n";
+      EXPECT_LE(a.maxDeltaNotExempt, 2) << a.toString();
+      EXPECT_GE(a.fractionWithin1(), 0.999) << a.toString();
+      if (!a.passes()) std::cout << "    diff image: " << writeDiffImage(name, glImage, cpu, kSize, kSize) << "\n";
+      RenderSettings unclipped = s;
+      unclipped.clipPlanes.clear();
+      unclipped.clipBox.reset();
+      const std::vector<std::uint8_t> whole = toRgb8(renderCpu(volume, tf, unclipped, c.camera, c.model));
+      // (An image of background alone, as Average from inside Bucky, has nothing to cut.)
+      if (test::nonBackgroundPixels(whole) > 0) {
+        EXPECT_NE(whole, cpu) << "the clip changed nothing";
       }
+      changed += whole != cpu;
     }
     EXPECT_GT(changed, 0) << c.name << ": the clip changed no image";
   }

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "vvrt/tests/support/golden_harness.h"
+#include "vvrt/tests/support/method_cases.h"
 
 namespace vvrt::engine {
 namespace {
@@ -47,19 +48,10 @@ std::vector<InsideCamera> insideCameras() {
 }
 
 std::vector<RenderSettings> insideSettings(float step) {
-  std::vector<RenderSettings> out;
-  for (const Compositing method :
-       {Compositing::Accumulate, Compositing::Average, Compositing::Maximum, Compositing::First}) {
-    for (const bool lighting : {false, true}) {
-      RenderSettings s;
-      s.compositing = method;
-      s.lighting = lighting;
-      s.stepVoxels = step;
-      s.isoValue = 0.5f;
-      out.push_back(s);
-    }
-  }
-  return out;
+  RenderSettings base;
+  base.stepVoxels = step;
+  base.isoValue = 0.5f;
+  return test::everyMethodUnlitAndLit(base);
 }
 
 std::string settingsName(const RenderSettings& s) {

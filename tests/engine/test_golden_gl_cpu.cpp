@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "vvrt/tests/support/golden_harness.h"
+#include "vvrt/tests/support/method_cases.h"
 
 namespace vvrt::engine {
 namespace {
@@ -68,18 +69,13 @@ std::string caseName(const std::string& dataset, const RenderSettings& s) {
 }
 
 std::vector<RenderSettings> allSettings(float isoValue) {
+  RenderSettings base;
+  base.isoValue = isoValue;
   std::vector<RenderSettings> out;
-  for (const Compositing method :
-       {Compositing::Accumulate, Compositing::Average, Compositing::Maximum, Compositing::First}) {
-    for (const bool lighting : {false, true}) {
-      for (const bool ert : {false, true}) {
-        RenderSettings s;
-        s.compositing = method;
-        s.lighting = lighting;
-        s.earlyTermination = ert;
-        s.isoValue = isoValue;
-        out.push_back(s);
-      }
+  for (RenderSettings s : test::everyMethodUnlitAndLit(base)) {
+    for (const bool ert : {false, true}) {
+      s.earlyTermination = ert;
+      out.push_back(s);
     }
   }
   return out;

@@ -41,6 +41,7 @@
 #include "vvrt/raycast/scene.h"
 #include "vvrt/tests/support/gltf_files.h"
 #include "vvrt/tests/support/golden_harness.h"
+#include "vvrt/tests/support/method_cases.h"
 
 namespace vvrt::engine {
 namespace {
@@ -57,18 +58,9 @@ TransferFunction fogTf() {
 }
 
 std::vector<RenderSettings> allSettings() {
-  std::vector<RenderSettings> out;
-  for (const Compositing method :
-       {Compositing::Accumulate, Compositing::Average, Compositing::Maximum, Compositing::First}) {
-    for (const bool lighting : {false, true}) {
-      RenderSettings s;
-      s.compositing = method;
-      s.lighting = lighting;
-      s.isoValue = 0.5f;
-      out.push_back(s);
-    }
-  }
-  return out;
+  RenderSettings base;
+  base.isoValue = 0.5f;
+  return test::everyMethodUnlitAndLit(base);
 }
 
 std::string settingsName(const RenderSettings& s) {

@@ -14,6 +14,7 @@
 
 #include "vvrt/raycast/error.h"
 #include "vvrt/raycast/tracer.h"
+#include "vvrt/tests/support/method_cases.h"
 
 namespace vvrt {
 namespace {
@@ -58,22 +59,21 @@ struct Case {
 
 std::vector<Case> cases() {
   std::vector<Case> out;
-  for (const Compositing method :
-       {Compositing::Accumulate, Compositing::Average, Compositing::Maximum, Compositing::First}) {
-    for (int flags = 0; flags < 8; ++flags) {
-      RenderSettings s;
-      s.compositing = method;
-      s.stepVoxels = flags & 4 ? 0.6f : 1.3f;
-      s.lighting = flags & 1;
-      s.jitter = flags & 2;
-      s.skipEmptySpace = flags & 4;  // takes effect for Accumulate only
-      s.earlyTermination = flags & 4;
-      s.opacityCutoff = 0.7f;
-      s.isoValue = 0.45f;
-      s.background = glm::vec3(0.1f, 0.5f, 0.8f);
-      out.push_back({std::string(toString(method)) + (s.lighting ? " lit" : "") + (s.jitter ? " jitter" : "") +
-                         (flags & 4 ? " skip+ERT step 0.6" : " step 1.3"),
-                     s});
+  RenderSettings base;
+  base.opacityCutoff = 0.7f;
+  base.isoValue = 0.45f;
+  base.background = glm::vec3(0.1f, 0.5f, 0.8f);
+  for (RenderSettings s : test::everyMethodUnlitAndLit(base)) {
+    for (const bool skipAndErt : {false, true}) {
+      for (const bool jitter : {false, true}) {
+        s.stepVoxels = skipAndErt ? 0.6f : 1.3f;
+        s.jitter = jitter;
+        s.skipEmptySpace = skipAndErt;  // takes effect for Accumulate only
+        s.earlyTermination = skipAndErt;
+        out.push_back({std::string(toString(s.compositing)) + (s.lighting ? " lit" : "") + (jitter ? " jitter" : "") +
+                           (skipAndErt ? " skip+ERT step 0.6" : " step 1.3"),
+                       s});
+      }
     }
   }
   RenderSettings point;

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "vvrt/raycast/tracer.h"
+#include "vvrt/tests/support/method_cases.h"
 #include "vvrt/tests/support/test_volumes.h"
 
 namespace vvrt {
@@ -41,17 +42,17 @@ struct Variant {
 
 std::vector<Variant> variants() {
   std::vector<Variant> v;
-  for (const Compositing method :
-       {Compositing::Accumulate, Compositing::Average, Compositing::Maximum, Compositing::First}) {
-    for (int flags = 0; flags < 4; ++flags) {
-      RenderSettings s = test::settingsFor(method, flags & 1 ? 0.7f : 1.3f);
-      s.earlyTermination = flags & 1;
-      s.opacityCutoff = 0.6f;
-      s.lighting = flags & 2;
-      s.isoValue = 0.45f;
-      s.background = glm::vec3(0.1f, 0.5f, 0.8f);
+  RenderSettings base;
+  base.opacityCutoff = 0.6f;
+  base.isoValue = 0.45f;
+  base.background = glm::vec3(0.1f, 0.5f, 0.8f);
+  for (RenderSettings s : test::everyMethodUnlitAndLit(base)) {
+    for (const bool ert : {false, true}) {
+      s.stepVoxels = ert ? 0.7f : 1.3f;
+      s.earlyTermination = ert;
       v.push_back(
-          {std::string(toString(method)) + (s.earlyTermination ? ", ERT 0.6" : "") + (s.lighting ? ", lit" : ""), s});
+          {std::string(toString(s.compositing)) + (s.earlyTermination ? ", ERT 0.6" : "") + (s.lighting ? ", lit" : ""),
+           s});
     }
   }
   return v;
