@@ -393,11 +393,19 @@ bool VolumePass::draw(const View& view, const GeometryInput& geometry) {
   setMarchUniforms(p, march);
 
   glViewport(view.viewport.x, view.viewport.y, view.viewport.z, view.viewport.w);
-  glDisable(GL_DEPTH_TEST);
+  // The shader writes the geometry's depth on (gl_FragDepth), so the translucent geometry drawn
+  // after it is hidden behind the opaque (docs/geometry-shading.md, layer 5). GL writes depth
+  // only while the depth test is enabled: with it disabled the target kept its cleared 1.0 and
+  // the screen's quads and the ghost samples showed through the rays in front of them.
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_ALWAYS);
+  glDepthMask(GL_TRUE);
   glDisable(GL_BLEND);
   glBindVertexArray(vertexArray_);
   glDrawArrays(GL_TRIANGLES, 0, 3);
   glBindVertexArray(0);
+  glDepthFunc(GL_LESS);
+  glDisable(GL_DEPTH_TEST);
   return true;
 }
 

@@ -337,8 +337,23 @@ TEST_F(DepthCompositing, FrameRendererShowsGeometryInFrontAndHidesItBehind) {
     glFinish();
     return target.readPixelsRgb8();
   };
+  // The target's window depth at a pixel (x right, y down) after a frame.
+  auto depthAt = [&](glm::ivec2 p) {
+    target.bind();
+    float d = -1.0f;
+    glReadPixels(p.x, kSize - 1 - p.y, 1, 1, GL_DEPTH_COMPONENT, GL_FLOAT, &d);
+    return d;
+  };
   const std::vector<std::uint8_t> volumeOnly = draw(none, true);
   const std::vector<std::uint8_t> hybrid = draw(list, true);
+  // The volume pass carries the opaque geometry's depth on into the target, so the translucent
+  // geometry drawn after it (the virtual screen, ghost samples) is hidden behind it (GL writes
+  // depth only with the depth test on; the pass once switched it off, and the target kept 1).
+  const float frontDepth = depthAt(projectToPixel(view, front.centre)), cornerDepth = depthAt({0, 0});
+  std::cout << "target depth after the frame: front sphere " << frontDepth << ", empty corner " << cornerDepth << "\n";
+  EXPECT_LT(frontDepth, 0.999f) << "the volume pass did not write the geometry's depth on";
+  EXPECT_GT(frontDepth, 0.0f);
+  EXPECT_EQ(cornerDepth, 1.0f);
   const std::vector<std::uint8_t> broken = draw(list, false);
 
   auto at = [&](const std::vector<std::uint8_t>& img, glm::ivec2 p) {
