@@ -22,8 +22,11 @@ struct CpuSceneViewOptions {
   // Find the silhouette pixels (CpuSceneView::silhouette): a pixel whose ray meets other thin
   // things (lines, rays under 2 pixels wide: GL rasterises them as bands, with its own coverage
   // rule) within thinOffset pixels sideways, or other solid things within solidOffset pixels.
+  // Half a pixel: GL's band and line coverage differ from a ribbon's or a round tube's by up to
+  // that (a pixel is drawn when its centre is inside the band; 0.4 leaves a floor line's
+  // neighbour 16/255 off in the golden test, docs/geometry-shading.md).
   bool silhouettes = false;
-  float thinOffset = 0.75f;
+  float thinOffset = 0.5f;
   float solidOffset = 1.0f / 16.0f;
 };
 

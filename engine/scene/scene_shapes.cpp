@@ -302,8 +302,7 @@ bool SceneShapes::drawnByGl(const ShapeHit& h, glm::vec3 origin, glm::vec3 direc
   // Along the axis as GL's band covers it: where the ray crosses the band's plane (the axis and
   // S across it, facing the eye; the band's corners are pulled towards the eye along their own
   // line of sight, which moves nothing on screen). Embree's hit point lies on the round tube up
-  // to r in front of that plane, and measured there s is off by up to r·|v·w| at an end, which
-  // moved the joint of a thin outside band and its thicker inside band by a pixel.
+  // to r in front of that plane, and measured there s is off by up to r·|v·w| at an end.
   const glm::vec3 S = across(w, glm::normalize(origin - 0.5f * (A + B))), n = glm::cross(S, w);
   const float dn = glm::dot(direction, n);
   const glm::vec3 P =

@@ -537,10 +537,6 @@ struct SceneCase {
   int screen = 3;       // virtual screen W = H
   bool preview = true;  // the volume's live raycast (off: the grey box)
   bool mesh = false;    // the rod through the volume
-  // Known open difference: where a ray enters or leaves the volume's preview, its thin outside
-  // band meets its 2-pixel inside band, and GL and the CPU put the joint a pixel apart: up to
-  // this many pixels there differ by more than 2/255 (docs/geometry-shading.md). 0: none allowed.
-  std::size_t jointPixels = 0;
 };
 
 TEST(GoldenSceneView, CpuSceneViewAgreesWithGl) {
@@ -549,8 +545,8 @@ TEST(GoldenSceneView, CpuSceneViewAgreesWithGl) {
   const glm::ivec2 size(160, 120);
   const std::vector<MeshAsset> meshesForFiles = crossingMeshes();  // writes rod.gltf and ball.glb
   const fs::path dir = vvrt::test::outputDir("engine") / "meshes";
-  for (const SceneCase& c : {SceneCase{"default", 3, true, false, 11}, SceneCase{"no-preview", 3, false, false, 0},
-                             SceneCase{"mesh", 4, true, true, 13}, SceneCase{"dense-haze", 20, true, false, 0}}) {
+  for (const SceneCase& c : {SceneCase{"default", 3, true, false}, SceneCase{"no-preview", 3, false, false},
+                             SceneCase{"mesh", 4, true, true}, SceneCase{"dense-haze", 20, true, false}}) {
     SCOPED_TRACE(c.name);
     Scene scene;
     scene.volume.source = "builtin:sphere";
@@ -599,15 +595,16 @@ TEST(GoldenSceneView, CpuSceneViewAgreesWithGl) {
       keptWithin1 += channelDelta(gl, cpu, i) <= 1 ? 1 : 0;
     }
     const double within1 = kept ? double(keptWithin1) / double(kept) : 0.0;
-    const std::size_t notExemptOver2 = a.over2 - a.exempt;
-    const bool passes =
-        (c.jointPixels > 0 ? notExemptOver2 <= c.jointPixels : a.maxDeltaNotExempt <= 2) && within1 >= 0.999;
+    // Only the silhouette pixels are exempt: every other pixel within 2/255 (§8's max rule).
+    const bool passes = a.maxDeltaNotExempt <= 2 && within1 >= 0.999;
     std::cout << "  scene view " << c.name << ": " << a.toString() << "; " << cpuView.silhouettePixels
               << " silhouette px (" << std::fixed << std::setprecision(3) << 100.0 * within1
               << " % of the others within 1/255), " << cpuView.geometryPixels << " px with geometry, " << cpuView.shapes
               << " shapes\n";
-    if (!passes || c.jointPixels > 0) {
-      std::cout << "  diff: " << writeDiffImage("scene_" + c.name, gl, cpu, size.x, size.y) << "\n  not exempt:";
+    // Always written (GL | CPU | difference): what is left differs only on silhouettes.
+    std::cout << "  diff: " << writeDiffImage("scene_" + c.name, gl, cpu, size.x, size.y) << "\n";
+    if (!passes) {
+      std::cout << "  not exempt:";
       for (std::size_t i = 0, shown = 0; i < cpu.size() / 3 && shown < 16; ++i) {
         if (channelDelta(gl, cpu, i) <= 2 || cpuView.silhouette[i]) continue;
         std::cout << " (" << i % std::size_t(size.x) << "," << i / std::size_t(size.x) << ")";
@@ -615,11 +612,7 @@ TEST(GoldenSceneView, CpuSceneViewAgreesWithGl) {
       }
       std::cout << "\n";
     }
-    if (c.jointPixels > 0) {
-      EXPECT_LE(notExemptOver2, c.jointPixels) << a.toString();
-    } else {
-      EXPECT_LE(a.maxDeltaNotExempt, 2) << a.toString();
-    }
+    EXPECT_LE(a.maxDeltaNotExempt, 2) << a.toString();
     EXPECT_GE(within1, 0.999) << a.toString();
     // Silhouettes are a minority where the volume hides the floor grid (its 1-pixel lines
     // 4 pixels apart make most of the floor outline where it shows).
