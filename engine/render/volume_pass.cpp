@@ -91,6 +91,33 @@ std::vector<T> cornerQuads(const Volume& volume) {
   return quads;
 }
 
+// The corner texture in bricks of 4×4×2 texels (volume_pass.frag's cornerTexel): texel (x, y, z)
+// at ((x & 3) | (y & 3) << 2 | (z & 1) << 4 | (x >> 2) << 5, y >> 2, z >> 1), so the texels a ray's
+// neighbouring samples (and a lit sample's gradient) read lie in one 32-texel run of memory
+// rather than in rows a slice apart. Rows are 32·⌈n.x/4⌉ texels: volumes up to 256 voxels wide
+// fit GL 4.5's guaranteed 2048 (wider ones keep the plain layout). Same values, same images;
+// llvmpipe stores textures linearly, and there it is ~5–10 % faster.
+bool cornerBricksFit(glm::ivec3 n) { return n.x <= 256; }
+glm::ivec3 brickedCornerSize(glm::ivec3 n) { return {32 * ((n.x + 3) / 4), (n.y + 3) / 4, (n.z + 1) / 2}; }
+
+template <class T>
+std::vector<T> brickedCorners(const std::vector<T>& quads, const Volume& volume) {
+  const glm::ivec3 n = volume.dims();
+  const glm::ivec3 b = brickedCornerSize(n);
+  std::vector<T> out(std::size_t(b.x) * std::size_t(b.y) * std::size_t(b.z) * 4, T{});
+  for (int z = 0; z < n.z; ++z) {
+    for (int y = 0; y < n.y; ++y) {
+      for (int x = 0; x < n.x; ++x) {
+        const int bx = (x & 3) | ((y & 3) << 2) | ((z & 1) << 4) | ((x >> 2) << 5);
+        const std::size_t to =
+            ((std::size_t(z >> 1) * std::size_t(b.y) + std::size_t(y >> 2)) * std::size_t(b.x) + std::size_t(bx)) * 4;
+        std::copy_n(quads.begin() + std::ptrdiff_t(volume.index(x, y, z) * 4), 4, out.begin() + std::ptrdiff_t(to));
+      }
+    }
+  }
+  return out;
+}
+
 // The core's MarchParams as the shader's uniforms of the same names (volume_pass.frag), so the
 // live raycaster marches with exactly the tracer's parameters.
 void setMarchUniforms(gl::ShaderProgram& p, const MarchParamsOf<float>& P) {
@@ -136,6 +163,7 @@ std::string VolumePass::programDefines() const {
   std::string defines = "#define VVRT_BATCH 1\n" + volumeDefine_;
   if (filter() == VolumeFilter::Hardware) defines += "#define VVRT_FILTERED_VOLUME 1\n";
   if (hasCorners_) defines += "#define VVRT_CORNER_QUADS 1\n";
+  if (hasCorners_ && cornerBricksFit(shape_.dims)) defines += "#define VVRT_CORNER_BRICKS 1\n";
   defines += "#define VVRT_METHOD " + std::to_string(int(settings_.compositing)) + "\n";
   defines += std::string("#define VVRT_LIGHTING ") + (settings_.lighting ? "true" : "false") + "\n";
   return defines;
@@ -257,7 +285,9 @@ void VolumePass::uploadCorners(const Volume& volume, unsigned int internal, unsi
     return;
   }
   std::vector<std::byte> quads;
-  const auto take = [&quads](const auto& values) {
+  const bool bricks = cornerBricksFit(volume.dims());
+  const auto take = [&](const auto& plain) {
+    const auto values = bricks ? brickedCorners(plain, volume) : plain;
     quads.resize(values.size() * sizeof(values[0]));
     std::memcpy(quads.data(), values.data(), quads.size());
   };
@@ -267,7 +297,7 @@ void VolumePass::uploadCorners(const Volume& volume, unsigned int internal, unsi
     case DType::Int16: take(cornerQuads<std::int16_t>(volume)); break;
     case DType::Float32: take(cornerQuads<float>(volume)); break;
   }
-  const glm::ivec3 n = volume.dims();
+  const glm::ivec3 n = bricks ? brickedCornerSize(volume.dims()) : volume.dims();
   if (!cornerTexture_) glGenTextures(1, &cornerTexture_);
   glBindTexture(GL_TEXTURE_3D, cornerTexture_);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);

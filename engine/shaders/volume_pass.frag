@@ -18,7 +18,7 @@ uniform sampler3D volumeTexture;
 #endif
 #ifdef VVRT_CORNER_QUADS
 // The same voxels, 2×2 per texel (VolumePass's cornerQuads): texel (x, y, z) = the voxels (x, y),
-// (x+1, y), (x, y+1), (x+1, y+1) of slice z, clamped to the grid. A cell's 8 corners are 2
+// (x+1, y), (x, y+1), (x+1, y+1) of slice z, clamped to the grid (stored in bricks: cornerTexel). A cell's 8 corners are 2
 // fetches; llvmpipe gathers lane by lane, so 8 single-voxel fetches cost ~4x as much.
 #if defined(VOLUME_INT16)
 uniform isampler3D cornerTexture;
@@ -105,8 +105,18 @@ real filteredDensity(vec3 g) {
 
 #ifdef VVRT_CORNER_QUADS
 // Densities of a corner texel, component by component as fetchDensity maps one voxel.
+// Where voxel i's texel lies: in bricks of 4×4×2 texels (VolumePass's brickedCorners, volumes up
+// to 256 voxels wide), so that neighbouring reads share cache lines; else at i.
+ivec3 cornerTexel(ivec3 i) {
+#ifdef VVRT_CORNER_BRICKS
+  return ivec3((i.x & 3) | ((i.y & 3) << 2) | ((i.z & 1) << 4) | ((i.x >> 2) << 5), i.y >> 2, i.z >> 1);
+#else
+  return i;
+#endif
+}
+
 vec4 cornerQuad(ivec3 i) {
-  return clamp(vec4(texelFetch(cornerTexture, i, 0)) * densityScale + densityOffset, vec4(0.0f), vec4(1.0f));
+  return clamp(vec4(texelFetch(cornerTexture, cornerTexel(i), 0)) * densityScale + densityOffset, vec4(0.0f), vec4(1.0f));
 }
 
 // The texel at (lo.x, lo.y) holds lo and lo + 1 per axis; where the core's hi equals lo (at the
