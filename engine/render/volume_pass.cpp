@@ -286,10 +286,17 @@ void VolumePass::uploadCorners(const Volume& volume, unsigned int internal, unsi
   }
   std::vector<std::byte> quads;
   const bool bricks = cornerBricksFit(volume.dims());
-  const auto take = [&](const auto& plain) {
-    const auto values = bricks ? brickedCorners(plain, volume) : plain;
+  // (No copy of the plain quads when they are not bricked: they can be 1 GiB.)
+  const auto store = [&quads](const auto& values) {
     quads.resize(values.size() * sizeof(values[0]));
     std::memcpy(quads.data(), values.data(), quads.size());
+  };
+  const auto take = [&](const auto& plain) {
+    if (bricks) {
+      store(brickedCorners(plain, volume));
+    } else {
+      store(plain);
+    }
   };
   switch (volume.dtype()) {
     case DType::UInt8: take(cornerQuads<std::uint8_t>(volume)); break;
