@@ -35,6 +35,7 @@ void TeachingSession::setVolume(std::shared_ptr<const Volume> volume, const Volu
   scene_.volume = source;
   up_ = resolveUpAxis(scene_, *volume_);
   cells_.reset();
+  gradients_.reset();
   tracerStale_ = recordsStale_ = true;
   ++volumeRevision_;
 }
@@ -99,6 +100,11 @@ const Tracer& TeachingSession::tracer() {
     // The macro cells depend on the volume only: keep them across TF and settings changes.
     if (!cells_) cells_ = std::make_shared<const MacroCellGrid>(*volume_);
     tracer_->setMacroCells(cells_);
+    // So is the lit march's gradient table (built when a lit tracer first needs it).
+    if (tracer_->readsGradientTable()) {
+      if (!gradients_) gradients_ = std::make_shared<const GradientTable>(*volume_);
+      tracer_->setGradientTable(gradients_);
+    }
     tracerStale_ = false;
   }
   return *tracer_;

@@ -66,6 +66,7 @@ class TeachingSession {
   std::shared_ptr<const Volume> volume_;
   UpAxis up_;
   std::shared_ptr<const MacroCellGrid> cells_;
+  std::shared_ptr<const GradientTable> gradients_;  // the volume's, for lit tracers (tracer())
   std::unique_ptr<Tracer> tracer_;
   std::vector<RayRecord> records_;
   std::shared_ptr<const std::vector<MeshAsset>> meshes_;

@@ -26,6 +26,10 @@
 //   TableAlphas tfAlphaBatch(TableIndices T)   tfEntry(j).w at each T.j0[j] and T.j1[j]
 //   vec4 tfEntry(int j)          entry j of the 1024-entry TF table (§5)
 //   void recordSample(int k, SampleRecord s)   per-sample record (no-op unless RECORD_SAMPLES)
+//   bool hasDifferenceTable()    C++ only: does the voxel source hold a table of central
+//                                differences (then sampleGradient reads it instead of six reads)
+//   DifferenceCorners voxelDifferences(ivec3 lo)   C++ only: the table's 8 entries lo + {0,1}³
+//   DifferenceBatch voxelDifferencesBatch(DifferenceIndices I)   the same for a batch
 //   int emptyRadius(ivec3 c)     0 when macro cell c may hold a voxel the TF makes visible; r ≥ 1
 //                                when every cell within Chebyshev distance r − 1 of c holds none
 //                                (1: c alone is empty) — skipping
@@ -529,8 +533,61 @@ vec3 shadeWithGradient(vec3 c, vec3 gv, vec3 p, vec3 viewDir, IN_REF(MarchParams
   return c * (P.ka + P.kd * diffuse) + vec3(P.ks * specular);
 }
 
+#ifndef VVRT_GLSL
+// The same gradient from a table of central differences (the CPU tracer's uint8 volumes,
+// gradient_table.h): d(g + e_x) − d(g − e_x) is, with the sample's own weights, the trilinear
+// blend of the voxels' D_x(i, j, k) = d(c(i + 1), c(j), c(k)) − d(c(i − 1), c(j), c(k)) (c: the
+// clamp of §1), which is linear in the voxels. Taken on the grid widened by one entry on every
+// side (i ∈ [−1, n], entry i + 1; D_x = 0 at i = −1 and i = n, as the clamped reads give), the
+// blend needs no clamp of its own, so it holds in the outer half voxel too. Equal to
+// gradientPerVoxel up to float rounding (other subtractions and blends), within §8; 8 entries
+// per axis instead of 48 voxels.
+//
+// The 8 entries of a cell of the widened grid, per axis in the table's units (stored values):
+// the density difference is D·scale, applied once after the blend (the weights sum to 1).
+struct DifferenceCorners {
+  Corners x;
+  Corners y;
+  Corners z;
+  real scale;
+};
+
+// The cell of the widened grid a voxel coordinate g lies in: entries lo .. lo + 1 (lo = floor(g)
+// + 1, in [0, n]) and the weights, trilinearCell's.
+struct DifferenceCell {
+  ivec3 lo;
+  vec3 w;
+};
+
+DifferenceCell differenceCell(vec3 g, ivec3 n) {
+  vec3 base = floor(g);
+  DifferenceCell c;
+  c.lo = clamp(ivec3(base) + ivec3(1), ivec3(0), n);
+  c.w = g - base;
+  return c;
+}
+
+// §7's ∂d/∂g_i = (d(g + e_i) − d(g − e_i))/2 from the central differences of the cell around g.
+VVRT_INLINE vec3 gradientFromCentralDifferences(IN_REF(DifferenceCorners) D, vec3 w) {
+  return vec3(trilinearBlend(D.x, w), trilinearBlend(D.y, w), trilinearBlend(D.z, w)) * (D.scale * real(0.5f));
+}
+#endif
+
+// The gradient the shading uses: from the table where the tracer has one (hasDifferenceTable),
+// else the six reads. The GPU always takes the six reads (a table was slower on llvmpipe,
+// docs/performance.md).
+vec3 sampleGradient(vec3 p, IN_REF(MarchParams) P) {
+#ifndef VVRT_GLSL
+  if (hasDifferenceTable()) {
+    DifferenceCell c = differenceCell(voxelCoordinate(p, P), P.dims);
+    return gradientFromCentralDifferences(voxelDifferences(c.lo), c.w);
+  }
+#endif
+  return gradientPerVoxel(p, P);
+}
+
 vec3 shade(vec3 c, vec3 p, vec3 viewDir, IN_REF(MarchParams) P) {
-  return shadeWithGradient(c, gradientPerVoxel(p, P), p, viewDir, P);
+  return shadeWithGradient(c, sampleGradient(p, P), p, viewDir, P);
 }
 
 // =============================================================================================
@@ -901,8 +958,9 @@ BatchOpacity batchOpacity(int k0, IN_REF(BatchAlphas) a, IN_REF(Segments) S, IN_
   return o;
 }
 
-// gradientPerVoxel at each sample of a batch, the same values: the six trilinear reads of every
-// sample (g ± e_i, §7) as six batched fetches, with the blends and differences in SIMD lanes.
+// sampleGradient at each sample of a batch, the same values: from the table of central
+// differences where there is one, else the six trilinear reads of every sample (g ± e_i, §7) as
+// six batched fetches, with the blends and differences in SIMD lanes.
 struct BatchGradients {
   real x[VVRT_BATCH];
   real y[VVRT_BATCH];
@@ -921,6 +979,64 @@ BatchPoints shiftedPoints(IN_REF(BatchPoints) g, vec3 offset) {
   return s;
 }
 
+// The cells of the widened difference grid a batch reads (differenceCell's lo per sample), and
+// their entries: x.c000[j] is D_x at sample j's entry lo, and so on (DifferenceCorners).
+struct DifferenceIndices {
+  int x[VVRT_BATCH];
+  int y[VVRT_BATCH];
+  int z[VVRT_BATCH];
+};
+
+struct DifferenceBatch {
+  CornerBatch x;
+  CornerBatch y;
+  CornerBatch z;
+  real scale;
+};
+
+Corners batchCorners(IN_REF(CornerBatch) b, int j) {
+  Corners c;
+  c.c000 = b.c000[j];
+  c.c100 = b.c100[j];
+  c.c010 = b.c010[j];
+  c.c110 = b.c110[j];
+  c.c001 = b.c001[j];
+  c.c101 = b.c101[j];
+  c.c011 = b.c011[j];
+  c.c111 = b.c111[j];
+  return c;
+}
+
+// sampleGradient's table path for a batch: one batched fetch of each sample's 8 entries (8 words
+// on the CPU), the blends in lanes; the values sampleGradient gives, sample for sample.
+VVRT_INLINE BatchGradients batchGradientsFromDifferences(IN_REF(BatchPoints) g, IN_REF(MarchParams) P) {
+  DifferenceIndices I;
+  real wX[VVRT_BATCH], wY[VVRT_BATCH], wZ[VVRT_BATCH];
+  for (int j = 0; j < VVRT_BATCH; ++j) {
+    DifferenceCell c = differenceCell(vec3(g.x[j], g.y[j], g.z[j]), P.dims);
+    I.x[j] = c.lo.x;
+    I.y[j] = c.lo.y;
+    I.z[j] = c.lo.z;
+    wX[j] = c.w.x;
+    wY[j] = c.w.y;
+    wZ[j] = c.w.z;
+  }
+  DifferenceBatch D = voxelDifferencesBatch(I);
+  BatchGradients G;
+  for (int j = 0; j < VVRT_BATCH; ++j) {
+    DifferenceCorners d;
+    d.x = batchCorners(D.x, j);
+    d.y = batchCorners(D.y, j);
+    d.z = batchCorners(D.z, j);
+    d.scale = D.scale;
+    vec3 v = gradientFromCentralDifferences(d, vec3(wX[j], wY[j], wZ[j]));
+    G.x[j] = v.x;
+    G.y[j] = v.y;
+    G.z[j] = v.z;
+  }
+  return G;
+}
+
 BatchGradients batchGradients(IN_REF(BatchDensities) b, IN_REF(Segments) S, IN_REF(MarchParams) P) {
   BatchPoints g;  // the voxel coordinates of the sample points, as gradientPerVoxel takes them
   for (int j = 0; j < VVRT_BATCH; ++j) {
@@ -929,6 +1045,7 @@ BatchGradients batchGradients(IN_REF(BatchDensities) b, IN_REF(Segments) S, IN_R
     g.y[j] = v.y;
     g.z[j] = v.z;
   }
+  if (hasDifferenceTable()) return batchGradientsFromDifferences(g, P);
   vec3 ex = vec3(real(1.0f), real(0.0f), real(0.0f));
   vec3 ey = vec3(real(0.0f), real(1.0f), real(0.0f));
   vec3 ez = vec3(real(0.0f), real(0.0f), real(1.0f));

@@ -16,6 +16,7 @@
 
 #include "vvrt/raycast/camera_frame.h"
 #include "vvrt/raycast/error.h"
+#include "vvrt/raycast/gradient_table.h"
 #include "vvrt/raycast/march_params.h"
 #include "vvrt/raycast/raycast_kernel.h"
 #include "vvrt/raycast/tracer_march.h"
@@ -63,10 +64,53 @@ struct VoxelsU8 {
   // The largest offset from which 2 bytes can be read inside the buffer (voxelCount − 2), or −1
   // when the batched path is off (fewer than 2 voxels, or offsets beyond int32).
   std::int32_t lastPairStart;
+  // The table of central differences (gradient_table.h) lit marches read gradients from, or
+  // null (unlit, or no table for this volume), and its row and slice strides.
+  const std::uint32_t* differences;
+  Index mx, mxy;
   float at(Index i) const { return lut[data[i]]; }
   template <class C>
   void corners(glm::ivec3 lo, glm::ivec3 hi, C& c) const {
     fetchCorners<Index>(*this, lo, hi, c);
+  }
+
+  bool hasDifferences() const { return differences != nullptr; }
+  // A batch's 8 words per sample (the cell lo + {0,1}³ of the widened grid: two adjacent words
+  // in each of 4 rows), then the 9-bit fields as integers in lanes; exact in any precision, and
+  // the same bits on either SIMD path (integer operations and exact conversions only).
+  template <class I, class B>
+  void differencesBatch(const I& in, B& out) const {
+    constexpr int n = int(std::extent_v<decltype(I::x)>);
+    using R = std::remove_cvref_t<decltype(out.scale)>;
+    std::uint32_t w[8][n];
+    for (int j = 0; j < n; ++j) {
+      const std::uint32_t* e = differences + (Index(in.x[j]) + mx * Index(in.y[j]) + mxy * Index(in.z[j]));
+      w[0][j] = e[0];
+      w[1][j] = e[1];
+      w[2][j] = e[mx];
+      w[3][j] = e[mx + 1];
+      w[4][j] = e[mxy];
+      w[5][j] = e[mxy + 1];
+      w[6][j] = e[mxy + mx];
+      w[7][j] = e[mxy + mx + 1];
+    }
+    const auto unpack = [&](int q, R* x, R* y, R* z) {
+      for (int j = 0; j < n; ++j) {
+        const std::uint32_t v = w[q][j];
+        x[j] = R(std::int32_t(v & 511u) - 256);
+        y[j] = R(std::int32_t((v >> 9) & 511u) - 256);
+        z[j] = R(std::int32_t((v >> 18) & 511u) - 256);
+      }
+    };
+    unpack(0, out.x.c000, out.y.c000, out.z.c000);
+    unpack(1, out.x.c100, out.y.c100, out.z.c100);
+    unpack(2, out.x.c010, out.y.c010, out.z.c010);
+    unpack(3, out.x.c110, out.y.c110, out.z.c110);
+    unpack(4, out.x.c001, out.y.c001, out.z.c001);
+    unpack(5, out.x.c101, out.y.c101, out.z.c101);
+    unpack(6, out.x.c011, out.y.c011, out.z.c011);
+    unpack(7, out.x.c111, out.y.c111, out.z.c111);
+    out.scale = R(1) / R(255);  // a stored unit in density, in the march's precision
   }
 
   // A batch of 8 samples' corners. AVX2: offsets in 8 lanes, and one 2-byte load per row of each
@@ -301,7 +345,10 @@ decltype(auto) Tracer::withMarcher(Sink* sink, bool skipEmpty, float nearCut, F&
             count >= 2 && count <= std::size_t(std::numeric_limits<std::int32_t>::max()) && u8DivideByFmaIsExact()
                 ? std::int32_t(count - 2)
                 : -1;
-        return run(VoxelsU8<Index>{volume_.as<std::uint8_t>(), nx, nxy, u8Table(), lastPairStart});
+        const GradientTable* g = gradientTable(nullptr);
+        return run(VoxelsU8<Index>{volume_.as<std::uint8_t>(), nx, nxy, u8Table(), lastPairStart,
+                                   g ? g->words() : nullptr, g ? Index(g->rowStride()) : Index(0),
+                                   g ? Index(g->sliceStride()) : Index(0)});
       }
       case DType::UInt16: return run(VoxelsU16<Index>{volume_.as<std::uint16_t>(), nx, nxy});
       case DType::Int16:
@@ -396,8 +443,11 @@ Image Tracer::renderIn(const Camera& camera, int width, int height, const ImageR
   if (options.supersample < 1 || options.supersample > 3)
     throw SceneError("supersample must be 1..3 (k×k rays per pixel), got " + std::to_string(options.supersample));
   const int k = options.supersample;
-  double prepareMs = 0;
+  double prepareMs = 0, gradientsMs = 0;
   const bool skipEmpty = prepareSkipping(prepareMs);
+  // Built here, once, rather than by the first worker to need it.
+  const GradientTable* gradients = gradientTable(&gradientsMs);
+  prepareMs += gradientsMs;
   const auto start = std::chrono::steady_clock::now();
   Image image(width, height);
   const int tile = std::max(1, options.tileSize);
@@ -480,7 +530,7 @@ Image Tracer::renderIn(const Camera& camera, int width, int height, const ImageR
     }
     stats->threads = threads;
     stats->bytes = volume_.bytes() + sizeof(TransferFunction::Table) + image.pixels.size() * sizeof(glm::vec3) +
-                   (skipEmpty ? cells_->bytes() + emptyFlags_.size() : 0);
+                   (skipEmpty ? cells_->bytes() + emptyFlags_.size() : 0) + (gradients ? gradients->bytes() : 0);
     stats->prepareMs = prepareMs;
     stats->skippedEmptySpace = skipEmpty;
   }

@@ -71,6 +71,30 @@ bool Tracer::prepareSkipping(double& prepareMs) const {
   return true;
 }
 
+void Tracer::setGradientTable(std::shared_ptr<const GradientTable> table) {
+  VVRT_CHECK(!table || table->bytes() == GradientTable::bytesFor(volume_.dims()),
+             "a shared gradient table must be built from this tracer's volume");
+  std::lock_guard<std::mutex> lock(gradientsMutex_);
+  gradients_ = std::move(table);
+}
+
+bool Tracer::readsGradientTable() const {
+  return settings_.lighting &&
+         (settings_.compositing == Compositing::Accumulate || settings_.compositing == Compositing::First) &&
+         GradientTable::suits(volume_);
+}
+
+const GradientTable* Tracer::gradientTable(double* buildMs) const {
+  if (buildMs) *buildMs = 0;
+  if (!readsGradientTable()) return nullptr;
+  std::lock_guard<std::mutex> lock(gradientsMutex_);
+  if (!gradients_) {
+    gradients_ = std::make_shared<const GradientTable>(volume_);
+    if (buildMs) *buildMs = gradients_->buildMs();
+  }
+  return gradients_.get();
+}
+
 RayRecord Tracer::trace(glm::vec3 origin, glm::vec3 direction, float tGeometry, glm::vec3 behind, NearCut near) const {
   return (this->*path_->trace)(origin, direction, tGeometry, behind, near);
 }

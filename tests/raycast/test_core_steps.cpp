@@ -6,10 +6,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "vvrt/raycast/camera_frame.h"
+#include "vvrt/raycast/gradient_table.h"
 #include "vvrt/raycast/march_params.h"
 #include "vvrt/raycast/raycast_kernel.h"
 #include "vvrt/raycast/tracer.h"
@@ -116,6 +118,115 @@ TEST(CoreSteps, SegmentsCoverTheChordWithAPartialLastOne) {
   EXPECT_TRUE(core.isPartial(2, S));
   EXPECT_DOUBLE_EQ(core.correctionExponent(2, S, P), 0.25 / 0.125);
   EXPECT_EQ(core.sampleVoxelCoordinate(core.segmentMid(0, S), S), glm::dvec3(3.5, 3.5, 1.0));
+}
+
+// A uint8 volume's voxels (v/255) and, when `table` is set, its table of central differences,
+// with the hooks the tracer's VoxelsU8 has (corners, hasDifferences, differencesBatch).
+template <class Real>
+struct TableVoxels {
+  const Volume& volume;
+  const GradientTable* table;
+  template <class C>
+  void corners(glm::ivec3 lo, glm::ivec3 hi, C& c) const {
+    const auto d = [&](int x, int y, int z) {
+      return Real(volume.as<std::uint8_t>()[volume.index(x, y, z)]) / Real(255);
+    };
+    c.c000 = d(lo.x, lo.y, lo.z);
+    c.c100 = d(hi.x, lo.y, lo.z);
+    c.c010 = d(lo.x, hi.y, lo.z);
+    c.c110 = d(hi.x, hi.y, lo.z);
+    c.c001 = d(lo.x, lo.y, hi.z);
+    c.c101 = d(hi.x, lo.y, hi.z);
+    c.c011 = d(lo.x, hi.y, hi.z);
+    c.c111 = d(hi.x, hi.y, hi.z);
+  }
+  bool hasDifferences() const { return table != nullptr; }
+  template <class I, class B>
+  void differencesBatch(const I& in, B& out) const {
+    for (int j = 0; j < int(std::extent_v<decltype(I::x)>); ++j) {
+      const auto entry = [&](int x, int y, int z) {
+        return glm::vec<3, Real>(
+            unpackDifferences(table->words()[std::size_t(in.x[j] + x) + table->rowStride() * std::size_t(in.y[j] + y) +
+                                             table->sliceStride() * std::size_t(in.z[j] + z)]));
+      };
+      const auto put = [&](auto member, glm::vec<3, Real> d) {
+        (out.x.*member)[j] = d.x;
+        (out.y.*member)[j] = d.y;
+        (out.z.*member)[j] = d.z;
+      };
+      using CB = decltype(out.x);
+      put(&CB::c000, entry(0, 0, 0));
+      put(&CB::c100, entry(1, 0, 0));
+      put(&CB::c010, entry(0, 1, 0));
+      put(&CB::c110, entry(1, 1, 0));
+      put(&CB::c001, entry(0, 0, 1));
+      put(&CB::c101, entry(1, 0, 1));
+      put(&CB::c011, entry(0, 1, 1));
+      put(&CB::c111, entry(1, 1, 1));
+    }
+    out.scale = Real(1) / Real(255);
+  }
+};
+
+// The largest difference between §7's six reads and the table's blend at n random points over
+// the whole box, its outer half voxel included (where the six reads clamp).
+template <class Real>
+double worstTableGradient(const Volume& v, const GradientTable& table, int n, std::mt19937& rng) {
+  const TableVoxels<Real> six{v, nullptr}, blend{v, &table};
+  using Kernel = RaycastKernel<Real, TableVoxels<Real>, void>;
+  Kernel sixCore(six, nullptr), tableCore(blend, nullptr);
+  RenderSettings s;
+  const auto P = marchParams<typename Kernel::MarchParams>(s, VolumeShape::of(v), {});
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  double worst = 0.0;
+  for (int k = 0; k < n; ++k) {
+    const glm::dvec3 f(u(rng), u(rng), u(rng));
+    const auto p = glm::vec<3, Real>(glm::dvec3(P.boxMin) + f * glm::dvec3(P.boxMax - P.boxMin));
+    EXPECT_FALSE(sixCore.hasDifferenceTable());
+    const glm::dvec3 a(sixCore.sampleGradient(p, P));  // gradientPerVoxel
+    const glm::dvec3 b(tableCore.sampleGradient(p, P));
+    EXPECT_EQ(a, glm::dvec3(sixCore.gradientPerVoxel(p, P)));
+    worst = std::max(worst, glm::length(a - b));
+  }
+  return worst;
+}
+
+TEST(CoreSteps, TheTableOfCentralDifferencesGivesTheSixReadsGradient) {
+  // Random voxels (so every difference and clamp matters) on an odd grid.
+  Volume v(glm::ivec3(7, 5, 6), DType::UInt8);
+  std::mt19937 rng(15);
+  for (std::size_t i = 0; i < v.voxelCount(); ++i) v.as<std::uint8_t>()[i] = std::uint8_t(rng() % 256);
+  v.as<std::uint8_t>()[0] = 255;  // the extremes of the 9-bit fields: D = ±255
+  v.as<std::uint8_t>()[2] = 0;
+  EXPECT_EQ(unpackDifferences(packDifferences(glm::ivec3(-255, 255, 0))), glm::ivec3(-255, 255, 0));
+  const GradientTable table(v);
+  EXPECT_EQ(table.bytes(), GradientTable::bytesFor(v.dims()));
+  EXPECT_EQ(table.bytes(), std::size_t(9 * 7 * 8 * 4));
+  // Voxel (0, 0, 0) is entry (1, 1, 1): the clamp makes its differences one-sided; the widened
+  // entries (0, b, c) differ nothing along x.
+  const auto u8 = [&](int x, int y, int z) { return int(v.as<std::uint8_t>()[v.index(x, y, z)]); };
+  EXPECT_EQ(unpackDifferences(table.words()[1 + 9 + 63]),
+            glm::ivec3(u8(1, 0, 0) - u8(0, 0, 0), u8(0, 1, 0) - u8(0, 0, 0), u8(0, 0, 1) - u8(0, 0, 0)));
+  EXPECT_EQ(unpackDifferences(table.words()[0 + 9 * 3 + 63 * 2]).x, 0);
+  // In double the same numbers up to rounding; in float (the tracer's) within a few ulps of 1.
+  EXPECT_LT(worstTableGradient<double>(v, table, 3000, rng), 1e-13);
+  EXPECT_LT(worstTableGradient<float>(v, table, 3000, rng), 4e-6);
+  // On a voxel centre the table's gradient is that voxel's half difference; at the box's corner
+  // g = −½, where both reads of an axis clamp to voxel 0 on one side, half of (v1 − v0) weighted ½.
+  const TableVoxels<double> blend{v, &table};
+  RaycastKernel<double, TableVoxels<double>, void> core(blend, nullptr);
+  const auto at = [&](int x, int y, int z) { return double(v.as<std::uint8_t>()[v.index(x, y, z)]) / 255.0; };
+  const auto cellGradient = [&](glm::dvec3 g) {
+    const auto c = core.differenceCell(g, v.dims());
+    return core.gradientFromCentralDifferences(core.voxelDifferences(c.lo), c.w);
+  };
+  EXPECT_NEAR(cellGradient(glm::dvec3(3.0, 2.0, 4.0)).x, (at(4, 2, 4) - at(2, 2, 4)) / 2, 1e-15);
+  EXPECT_NEAR(cellGradient(glm::dvec3(-0.5, 0.0, 0.0)).x, 0.5 * (at(1, 0, 0) - at(0, 0, 0)) / 2, 1e-15);
+  // Other stored types, and tables past the bound, keep the six reads.
+  EXPECT_FALSE(GradientTable::suits(Volume(glm::ivec3(4), DType::UInt16)));
+  EXPECT_FALSE(GradientTable::suits(Volume(glm::ivec3(4), DType::Float32)));
+  EXPECT_TRUE(GradientTable::suits(v));
+  EXPECT_GT(GradientTable::bytesFor(glm::ivec3(700)), GradientTable::kMaxBytes);
 }
 
 }  // namespace

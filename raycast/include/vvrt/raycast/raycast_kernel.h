@@ -110,6 +110,42 @@ class RaycastKernel {
     return b;
   }
 
+  // The table of central differences (sampleGradient), where the source has one: `bool
+  // hasDifferences() const` and `template <class I, class B> void differencesBatch(const I& in,
+  // B& out) const` filling out.x/y/z.c000[j].. with the entries of the cells
+  // (in.x[j], in.y[j], in.z[j]) + {0,1}³ of the widened grid, and out.scale.
+  bool hasDifferenceTable() const {
+    if constexpr (requires { source_.hasDifferences(); }) return source_.hasDifferences();
+    return false;
+  }
+
+  DifferenceBatch voxelDifferencesBatch(const DifferenceIndices& in) const {
+    DifferenceBatch b{};
+    if constexpr (requires { source_.differencesBatch(in, b); }) source_.differencesBatch(in, b);
+    return b;
+  }
+
+  // One cell's entries: the batch's first sample (the fetch is the batched one's, so a lone
+  // sample and a batch read the same words the same way).
+  DifferenceCorners voxelDifferences(ivec3 lo) const {
+    DifferenceIndices in;
+    for (int j = 0; j < VVRT_BATCH; ++j) {
+      in.x[j] = lo.x;
+      in.y[j] = lo.y;
+      in.z[j] = lo.z;
+    }
+    const DifferenceBatch b = voxelDifferencesBatch(in);
+    const auto first = [](const CornerBatch& a) {
+      return Corners{a.c000[0], a.c100[0], a.c010[0], a.c110[0], a.c001[0], a.c101[0], a.c011[0], a.c111[0]};
+    };
+    DifferenceCorners c;
+    c.x = first(b.x);
+    c.y = first(b.y);
+    c.z = first(b.z);
+    c.scale = b.scale;
+    return c;
+  }
+
   TableAlphas tfAlphaBatch(const TableIndices& in) const {
     TableAlphas a;
 #if defined(__AVX2__)

@@ -14,6 +14,7 @@
 
 #include <glm/glm.hpp>
 
+#include "vvrt/raycast/gradient_table.h"
 #include "vvrt/raycast/image.h"
 #include "vvrt/raycast/macro_cells.h"
 #include "vvrt/raycast/render_settings.h"
@@ -101,8 +102,10 @@ struct RenderStats {
   std::uint64_t samples = 0;
   std::uint64_t cappedRays = 0;
   int threads = 0;
-  std::size_t bytes = 0;  // volume + TF table + image (+ macro cells), the memory this render touched
-  double prepareMs = 0;   // building the empty-space structure, when this render had to
+  std::size_t bytes = 0;  // volume + TF table + image (+ macro cells, gradient table), the memory
+                          // this render touched
+  double prepareMs = 0;   // building the empty-space structure and the gradient table, when this
+                          // render had to
   bool skippedEmptySpace = false;
   SimdPath simdPath = SimdPath::Baseline;  // the copy of the march that ran
 };
@@ -188,6 +191,14 @@ class Tracer {
   // otherwise the first Accumulate image render builds its own.
   void setMacroCells(std::shared_ptr<const MacroCellGrid> cells);
 
+  // Shares a table of central differences built for this volume (GradientTable; the app keeps
+  // one per loaded volume); otherwise the first lit march of a uint8 volume builds its own. Lit
+  // Accumulate and First marches of a volume that GradientTable::suits take their gradients from
+  // it (render, trace and cast alike, so records and images agree); others take the six reads.
+  void setGradientTable(std::shared_ptr<const GradientTable> table);
+  // Whether this tracer's marches read a gradient table (the settings light, the volume suits).
+  bool readsGradientTable() const;
+
   const RenderSettings& settings() const { return settings_; }
   const TransferFunction::Table& table() const { return table_; }
 
@@ -216,6 +227,9 @@ class Tracer {
                  RenderStats* stats) const;
   // Builds (once) what empty-space skipping needs; returns false when this render cannot skip.
   bool prepareSkipping(double& prepareMs) const;
+  // The gradient table when readsGradientTable() (built once, the time it took in *buildMs, 0
+  // when it was there), else null.
+  const GradientTable* gradientTable(double* buildMs) const;
 
   const Volume& volume_;
   TransferFunction::Table table_;
@@ -230,6 +244,8 @@ class Tracer {
   mutable std::shared_ptr<const MacroCellGrid> cells_;
   // Per macro cell: the empty radius (MacroCellGrid::emptyRadii) for this table; 0 = not empty.
   mutable std::vector<std::uint8_t> emptyFlags_;
+  mutable std::mutex gradientsMutex_;
+  mutable std::shared_ptr<const GradientTable> gradients_;
 };
 
 }  // namespace vvrt

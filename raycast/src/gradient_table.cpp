@@ -1,0 +1,60 @@
+// The central-difference table of a uint8 volume (gradient_table.h).
+#include "vvrt/raycast/gradient_table.h"
+
+#include <algorithm>
+#include <chrono>
+
+#include "vvrt/raycast/error.h"
+#include "vvrt/raycast/volume.h"
+
+namespace vvrt {
+
+std::uint32_t packDifferences(glm::ivec3 d) {
+  return std::uint32_t(d.x + 256) | (std::uint32_t(d.y + 256) << 9) | (std::uint32_t(d.z + 256) << 18);
+}
+
+glm::ivec3 unpackDifferences(std::uint32_t word) {
+  return glm::ivec3(int(word & 511u) - 256, int((word >> 9) & 511u) - 256, int((word >> 18) & 511u) - 256);
+}
+
+std::size_t GradientTable::bytesFor(glm::ivec3 dims) {
+  return std::size_t(dims.x + 2) * std::size_t(dims.y + 2) * std::size_t(dims.z + 2) * sizeof(std::uint32_t);
+}
+
+bool GradientTable::suits(const Volume& volume) {
+  return volume.dtype() == DType::UInt8 && volume.voxelCount() > 0 && bytesFor(volume.dims()) <= kMaxBytes;
+}
+
+GradientTable::GradientTable(const Volume& volume) {
+  VVRT_CHECK(suits(volume), "a gradient table needs a uint8 volume of at most 1 GiB of table");
+  const auto start = std::chrono::steady_clock::now();
+  const glm::ivec3 n = volume.dims();
+  const std::size_t mx = std::size_t(n.x) + 2, my = std::size_t(n.y) + 2, mz = std::size_t(n.z) + 2;
+  rowStride_ = mx;
+  sliceStride_ = mx * my;
+  scale_ = volume.densityScale();
+  words_.resize(mx * my * mz);
+  const std::uint8_t* v = volume.as<std::uint8_t>();
+  const std::size_t nx = std::size_t(n.x), nxy = nx * std::size_t(n.y);
+  const auto clampTo = [](int i, int size) { return std::size_t(std::clamp(i, 0, size - 1)); };
+  std::size_t o = 0;
+  for (int k = -1; k <= n.z; ++k) {
+    const std::size_t z = clampTo(k, n.z) * nxy, zm = clampTo(k - 1, n.z) * nxy, zp = clampTo(k + 1, n.z) * nxy;
+    for (int j = -1; j <= n.y; ++j) {
+      const std::size_t y = clampTo(j, n.y) * nx, ym = clampTo(j - 1, n.y) * nx, yp = clampTo(j + 1, n.y) * nx;
+      const std::uint8_t* row = v + z + y;
+      const std::uint8_t* rowYm = v + z + ym;
+      const std::uint8_t* rowYp = v + z + yp;
+      const std::uint8_t* rowZm = v + zm + y;
+      const std::uint8_t* rowZp = v + zp + y;
+      for (int i = -1; i <= n.x; ++i, ++o) {
+        const std::size_t x = clampTo(i, n.x), xm = clampTo(i - 1, n.x), xp = clampTo(i + 1, n.x);
+        words_[o] = packDifferences(
+            glm::ivec3(int(row[xp]) - int(row[xm]), int(rowYp[x]) - int(rowYm[x]), int(rowZp[x]) - int(rowZm[x])));
+      }
+    }
+  }
+  buildMs_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace vvrt
