@@ -10,6 +10,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "vvrt/raycast/gradient_table.h"
 #include "vvrt/raycast/procedural.h"
 #include "vvrt/raycast/render_settings.h"
 #include "vvrt/raycast/tracer.h"
@@ -78,6 +79,9 @@ void innerLoop(benchmark::State& state, Compositing compositing, bool lighting, 
   const vvrt::Tracer tracer(volume, vvrt::TransferFunction::preset("phantom"), settings);
   const RayBundle& bundle = rays();
 
+  // One ray first: a lit uint8 tracer builds its gradient table at its first march (timed on its
+  // own below), which is not the loop.
+  benchmark::DoNotOptimize(tracer.cast(bundle.origins[0], bundle.directions[0]).pixel);
   std::uint64_t samples = 0;
   for (auto _ : state) {
     for (std::size_t i = 0; i < bundle.origins.size(); ++i) {
@@ -90,6 +94,20 @@ void innerLoop(benchmark::State& state, Compositing compositing, bool lighting, 
   state.counters["samples/ray"] =
       benchmark::Counter(double(samples) / double(state.iterations()) / double(bundle.origins.size()));
 }
+
+// Building the lit march's table of central differences (gradient_table.h) for the uint8 phantom:
+// what a lit tracer's first march of a volume pays once.
+void gradientTable(benchmark::State& state) {
+  const vvrt::Volume& volume = phantom(DType::UInt8);
+  for (auto _ : state) {
+    const vvrt::GradientTable table(volume);
+    benchmark::DoNotOptimize(table.words());
+  }
+  state.counters["entries/s"] =
+      benchmark::Counter(double(vvrt::GradientTable::bytesFor(volume.dims()) / 4) * double(state.iterations()),
+                         benchmark::Counter::kIsRate);
+}
+BENCHMARK(gradientTable)->Name("GradientTable/uint8")->Unit(benchmark::kMillisecond);
 
 // Registered by name: method[_lit]/type.
 const int kRegistered = [] {
