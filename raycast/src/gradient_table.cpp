@@ -37,21 +37,33 @@ GradientTable::GradientTable(const Volume& volume) {
   const std::uint8_t* v = volume.as<std::uint8_t>();
   const std::size_t nx = std::size_t(n.x), nxy = nx * std::size_t(n.y);
   const auto clampTo = [](int i, int size) { return std::size_t(std::clamp(i, 0, size - 1)); };
-  std::size_t o = 0;
+  std::uint32_t* out = words_.data();
   for (int k = -1; k <= n.z; ++k) {
     const std::size_t z = clampTo(k, n.z) * nxy, zm = clampTo(k - 1, n.z) * nxy, zp = clampTo(k + 1, n.z) * nxy;
-    for (int j = -1; j <= n.y; ++j) {
+    for (int j = -1; j <= n.y; ++j, out += mx) {
       const std::size_t y = clampTo(j, n.y) * nx, ym = clampTo(j - 1, n.y) * nx, yp = clampTo(j + 1, n.y) * nx;
       const std::uint8_t* row = v + z + y;
       const std::uint8_t* rowYm = v + z + ym;
       const std::uint8_t* rowYp = v + z + yp;
       const std::uint8_t* rowZm = v + zm + y;
       const std::uint8_t* rowZp = v + zp + y;
-      for (int i = -1; i <= n.x; ++i, ++o) {
+      // Entry a = i + 1 of the row; x clamps only at the row's two ends and its widened entries.
+      const auto entry = [&](int i) {
         const std::size_t x = clampTo(i, n.x), xm = clampTo(i - 1, n.x), xp = clampTo(i + 1, n.x);
-        words_[o] = packDifferences(
+        return packDifferences(
             glm::ivec3(int(row[xp]) - int(row[xm]), int(rowYp[x]) - int(rowYm[x]), int(rowZp[x]) - int(rowZm[x])));
+      };
+      out[0] = entry(-1);
+      out[1] = entry(0);
+      // The interior without clamps, a loop the compiler runs in SIMD lanes (the clamped form
+      // took ~35 instructions an entry, a third of a lit engine frame's instructions).
+      for (std::size_t i = 1; i + 1 < nx; ++i) {
+        out[i + 1] = std::uint32_t(int(row[i + 1]) - int(row[i - 1]) + 256) |
+                     (std::uint32_t(int(rowYp[i]) - int(rowYm[i]) + 256) << 9) |
+                     (std::uint32_t(int(rowZp[i]) - int(rowZm[i]) + 256) << 18);
       }
+      if (n.x > 1) out[nx] = entry(n.x - 1);
+      out[nx + 1] = entry(n.x);
     }
   }
   buildMs_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
