@@ -54,9 +54,11 @@ struct GeometryList {
   std::vector<MeshInstance> quads;          // unlit (a pixel's colour reads as itself), [−1,1]² XY
   std::vector<MeshInstance> boxEdges;       // unlit lines, [−1,1]³'s 12 edges
   std::vector<MeshInstance> grids;          // unlit lines, [−1,1]² XZ grid of kGridCells cells
-  // Translucent cylinders drawn in one unsorted batch under the volume (blended into the picture
-  // the volume composites over, no depth written): a dense screen's thousands of faded rays cost
-  // one draw and no sort, and the volume stays in front of them where it is in front. Lit.
+  // Translucent cylinders drawn in one batch under the volume (blended into the picture the
+  // volume composites over, the target's depth not written): a dense screen's thousands of
+  // faded rays cost one draw, and the volume stays in front of them where it is in front. Drawn
+  // near first (hazeDrawOrder), each depth tested against the opaque things and the haze drawn
+  // before it, so a pixel is mostly one layer (GeometryPass). Lit.
   std::vector<CylinderInstance> hazeCylinders;
   // Tags of the first instances of their family (InstanceTag); the pass draws without them.
   std::vector<InstanceTag> cylinderTags, sphereTags, quadTags, hazeTags;
@@ -66,5 +68,10 @@ struct GeometryList {
   void clear();
   std::size_t instanceCount() const;
 };
+
+// The order the haze is drawn in for an eye at `eye`: the instances' indices by the distance of
+// their centre from the eye, near first (equal distances in list order). The GL pass draws in
+// it, and the CPU scene view blends in it (engine/scene/scene_shapes.cpp), so the two agree.
+void hazeDrawOrder(const std::vector<CylinderInstance>& haze, glm::vec3 eye, std::vector<std::uint32_t>& order);
 
 }  // namespace vvrt::engine

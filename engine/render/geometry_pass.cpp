@@ -103,6 +103,22 @@ struct GeometryPass::Impl {
   std::array<gl::BufferHandle, kFamilyCount> transparentBuffers;
   gl::BufferHandle hazeBuffer;  // GeometryList::hazeCylinders, as given
   std::size_t hazeCount = 0;
+  // drawHazeNearFirst's framebuffer: the bound target's colour texture with a depth of its own
+  // (the target's opaque depth copied, then the haze's), so the target's depth, which the volume
+  // pass cuts its rays at, keeps only the opaque things.
+  gl::FramebufferHandle hazeFramebuffer;
+  gl::TextureHandle hazeDepth;
+  glm::ivec2 hazeDepthSize{0};
+  GLenum hazeDepthFormat = 0;
+  // The haze as given (its list order), and per view in hazeDrawOrder, in its own buffer.
+  std::vector<CylinderInstance> haze;
+  std::vector<std::uint32_t> hazeOrder;
+  std::vector<CylinderInstance> hazeSorted;
+  gl::BufferHandle hazeSortedBuffer;
+  // The haze's instances in `buffer` drawn with the pass's cylinder program(s), in the GL state set.
+  void drawHazeInstances(const View& view, const GeometryShading& shading, GLuint buffer, GeometryPassStats& stats);
+  bool drawHazeNearFirst(const View& view, const GeometryShading& shading, GeometryPassStats& stats);
+  void drawHazeBlended(const View& view, const GeometryShading& shading, GeometryPassStats& stats);
   // Opaque instances are uploaded; transparent ones stay here for each view's sort.
   std::array<std::size_t, kFamilyCount> opaqueCounts{};
   std::vector<CylinderInstance> transparentCylinders;
@@ -320,6 +336,7 @@ GeometryPass::GeometryPass() : impl_(std::make_unique<Impl>()) {
   for (gl::BufferHandle& buffer : impl_->opaqueBuffers) buffer = gl::makeBuffer();
   for (gl::BufferHandle& buffer : impl_->transparentBuffers) buffer = gl::makeBuffer();
   impl_->hazeBuffer = gl::makeBuffer();
+  impl_->hazeSortedBuffer = gl::makeBuffer();
   for (Impl::CullSlot& slot : impl_->cullSlots) slot.buffer = gl::makeBuffer();
 }
 
@@ -352,6 +369,7 @@ void GeometryPass::upload(const GeometryList& list) {
   }
   Impl::upload(m.hazeBuffer, list.hazeCylinders.data(), list.hazeCylinders.size() * sizeof(CylinderInstance));
   m.hazeCount = list.hazeCylinders.size();
+  m.haze.assign(list.hazeCylinders.begin(), list.hazeCylinders.end());
   glBindBuffer(GL_ARRAY_BUFFER, 0);
   stats_ = {};
   for (std::size_t count : m.opaqueCounts) stats_.opaqueInstances += count;
@@ -416,9 +434,135 @@ void restoreDefaults() {
 
 }  // namespace
 
+void GeometryPass::Impl::drawHazeInstances(const View& view, const GeometryShading& shading, GLuint buffer,
+                                           GeometryPassStats& stats) {
+  const bool twoPrograms = cylinderImpostors();
+  if (!useProgram(programFor(kCylinders), programIdFor(kCylinders), view, shading, kLit[kCylinders], twoPrograms)) {
+    return;
+  }
+  setCulling(cullBackFaces(kCylinders));
+  glBindVertexArray(meshFor(kCylinders).vertexArray());
+  pointInstanceAttributes(kCylinders, buffer, 0);
+  meshFor(kCylinders).drawInstanced(int(hazeCount));
+  ++stats.drawCalls;
+  if (twoPrograms &&
+      useProgram(programs[kThinCylinderProgram], kThinCylinderProgram, view, shading, kLit[kCylinders])) {
+    meshFor(kCylinders).drawInstanced(int(hazeCount));
+    ++stats.drawCalls;
+  }
+}
+
+// Every haze fragment blended over what is drawn, depth tested, not written, in list order: where
+// a dense bundle overlaps itself each pixel is shaded and blended once per layer (~13 for a 64×64
+// screen). The fallback of drawHazeNearFirst.
+void GeometryPass::Impl::drawHazeBlended(const View& view, const GeometryShading& shading, GeometryPassStats& stats) {
+  glEnable(GL_BLEND);
+  glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  glDepthMask(GL_FALSE);
+  drawHazeInstances(view, shading, hazeBuffer.get(), stats);
+}
+
+// The haze near first (hazeDrawOrder), blended and depth tested with depth written, so a haze
+// fragment behind one drawn before it at that pixel fails llvmpipe's early depth test and is
+// neither shaded nor blended: a pixel is mostly one layer, the nearest ray's, where blending
+// every layer shaded the ~13 a 64×64 bundle stacks and cost ~25 % of the frame
+// (docs/performance.md; a depth pre-pass and then GL_EQUAL, exactly one layer, cost more: it
+// rasterises the haze twice). The pass goes to a framebuffer of our own holding the bound
+// target's colour texture and a copy of its depth, so the target's depth stays the opaque
+// things' (the volume is cut there, and the haze stands behind it). False where the bound target
+// does not allow this (the default framebuffer, multisampling, a renderbuffer or layered colour,
+// a depth format not listed): nothing was drawn, the caller blends the haze instead.
+bool GeometryPass::Impl::drawHazeNearFirst(const View& view, const GeometryShading& shading, GeometryPassStats& stats) {
+  GLint target = 0, read = 0, samples = 0;
+  glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &target);
+  glGetIntegerv(GL_READ_FRAMEBUFFER_BINDING, &read);
+  if (target == 0) return false;
+  glGetIntegerv(GL_SAMPLES, &samples);
+  if (samples != 0) return false;
+  const auto attachment = [](GLenum which, GLenum what) {
+    GLint value = 0;
+    glGetFramebufferAttachmentParameteriv(GL_DRAW_FRAMEBUFFER, which, what, &value);
+    return value;
+  };
+  if (attachment(GL_COLOR_ATTACHMENT0, GL_FRAMEBUFFER_ATTACHMENT_OBJECT_TYPE) != GL_TEXTURE ||
+      attachment(GL_COLOR_ATTACHMENT0, GL_FRAMEBUFFER_ATTACHMENT_TEXTURE_LEVEL) != 0 ||
+      attachment(GL_COLOR_ATTACHMENT0, GL_FRAMEBUFFER_ATTACHMENT_TEXTURE_CUBE_MAP_FACE) != 0 ||
+      attachment(GL_COLOR_ATTACHMENT0, GL_FRAMEBUFFER_ATTACHMENT_LAYERED) != GL_FALSE ||
+      attachment(GL_COLOR_ATTACHMENT0, GL_FRAMEBUFFER_ATTACHMENT_TEXTURE_LAYER) != 0 ||
+      attachment(GL_DEPTH_ATTACHMENT, GL_FRAMEBUFFER_ATTACHMENT_OBJECT_TYPE) == GL_NONE) {
+    return false;
+  }
+  const auto colour = GLuint(attachment(GL_COLOR_ATTACHMENT0, GL_FRAMEBUFFER_ATTACHMENT_OBJECT_NAME));
+  // The copy of the depth must be in the target's format (glBlitFramebuffer copies depth only
+  // between equal formats).
+  const GLint depthBits = attachment(GL_DEPTH_ATTACHMENT, GL_FRAMEBUFFER_ATTACHMENT_DEPTH_SIZE);
+  const GLint stencilBits = attachment(GL_DEPTH_ATTACHMENT, GL_FRAMEBUFFER_ATTACHMENT_STENCIL_SIZE);
+  const bool floatDepth = attachment(GL_DEPTH_ATTACHMENT, GL_FRAMEBUFFER_ATTACHMENT_COMPONENT_TYPE) == GL_FLOAT;
+  GLenum format = 0;
+  if (stencilBits == 0) {
+    if (floatDepth) format = depthBits == 32 ? GL_DEPTH_COMPONENT32F : 0;
+    else format = depthBits == 16 ? GL_DEPTH_COMPONENT16 : depthBits == 24 ? GL_DEPTH_COMPONENT24 : 0;
+  } else if (stencilBits == 8) {
+    format = floatDepth ? GL_DEPTH32F_STENCIL8 : depthBits == 24 ? GL_DEPTH24_STENCIL8 : 0;
+  }
+  if (format == 0) return false;
+
+  const glm::ivec4 vp = view.viewport;
+  const glm::ivec2 size(vp.x + vp.z, vp.y + vp.w);
+  if (!hazeFramebuffer) hazeFramebuffer = gl::makeFramebuffer();
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, hazeFramebuffer.get());
+  const GLenum depthAttachment = stencilBits > 0 ? GL_DEPTH_STENCIL_ATTACHMENT : GL_DEPTH_ATTACHMENT;
+  if (!hazeDepth || hazeDepthSize != size || hazeDepthFormat != format) {
+    glFramebufferTexture2D(GL_DRAW_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_TEXTURE_2D, 0, 0);
+    GLint previousTexture = 0;
+    glGetIntegerv(GL_TEXTURE_BINDING_2D, &previousTexture);
+    hazeDepth = gl::makeTexture();
+    glBindTexture(GL_TEXTURE_2D, hazeDepth.get());
+    const GLenum base = stencilBits > 0 ? GL_DEPTH_STENCIL : GL_DEPTH_COMPONENT;
+    const GLenum type = stencilBits > 0 ? (floatDepth ? GL_FLOAT_32_UNSIGNED_INT_24_8_REV : GL_UNSIGNED_INT_24_8)
+                                        : (floatDepth ? GL_FLOAT : GL_UNSIGNED_INT);
+    VVRT_GL_CHECK(glTexImage2D(GL_TEXTURE_2D, 0, GLint(format), size.x, size.y, 0, base, type, nullptr));
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glBindTexture(GL_TEXTURE_2D, GLuint(previousTexture));
+    glFramebufferTexture2D(GL_DRAW_FRAMEBUFFER, depthAttachment, GL_TEXTURE_2D, hazeDepth.get(), 0);
+    hazeDepthSize = size;
+    hazeDepthFormat = format;
+  }
+  // The target's colour, attached each time (a target resized has a new texture, maybe under
+  // the old name). A colour texture that is not 2D (an array's layer 0) fails to attach: then
+  // the error is taken here and the caller blends the haze.
+  glFramebufferTexture2D(GL_DRAW_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, colour, 0);
+  const bool attached = GLuint(attachment(GL_COLOR_ATTACHMENT0, GL_FRAMEBUFFER_ATTACHMENT_OBJECT_NAME)) == colour &&
+                        attachment(GL_COLOR_ATTACHMENT0, GL_FRAMEBUFFER_ATTACHMENT_OBJECT_TYPE) == GL_TEXTURE;
+  if (!attached || glCheckFramebufferStatus(GL_DRAW_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+    if (!attached) glGetError();
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, GLuint(target));
+    return false;
+  }
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, GLuint(target));
+  VVRT_GL_CHECK(glBlitFramebuffer(vp.x, vp.y, vp.x + vp.z, vp.y + vp.w, vp.x, vp.y, vp.x + vp.z, vp.y + vp.w,
+                                  GL_DEPTH_BUFFER_BIT, GL_NEAREST));
+
+  hazeDrawOrder(haze, view.eyePosition(), hazeOrder);
+  hazeSorted.resize(haze.size());
+  for (std::size_t k = 0; k < hazeOrder.size(); ++k) hazeSorted[k] = haze[hazeOrder[k]];
+  upload(hazeSortedBuffer, hazeSorted.data(), hazeSorted.size() * sizeof(CylinderInstance));
+  glEnable(GL_BLEND);
+  glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  glDepthMask(GL_TRUE);
+  glDepthFunc(GL_LESS);
+  drawHazeInstances(view, shading, hazeSortedBuffer.get(), stats);
+  glDepthFunc(GL_LESS);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, GLuint(target));
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, GLuint(read));
+  return true;
+}
+
 void GeometryPass::drawOpaque(const View& view) {
   Impl& m = *impl_;
   stats_.drawCalls = 0;
+  stats_.hazeNearFirst = false;
   glViewport(view.viewport.x, view.viewport.y, view.viewport.z, view.viewport.w);
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
@@ -474,27 +618,12 @@ void GeometryPass::drawOpaque(const View& view) {
     ++stats_.drawCalls;
   }
 
-  // 3. The haze (a dense screen's faded rays): blended over what is drawn, depth tested, not
-  // written, in the order given. Unsorted, since thin translucent rays of similar colours show no
-  // order, and a sort among the screen's quads would split them into thousands of draws.
+  // 3. The haze (a dense screen's faded rays): near first, each fragment behind the haze drawn
+  // before it dropped (Impl::drawHazeNearFirst), or where the target does not allow that, every
+  // haze fragment blended (Impl::drawHazeBlended).
   if (m.hazeCount > 0) {
-    glEnable(GL_BLEND);
-    glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-    glDepthMask(GL_FALSE);
-    const bool twoPrograms = m.cylinderImpostors();
-    if (useProgram(m.programFor(kCylinders), m.programIdFor(kCylinders), view, shading_, kLit[kCylinders],
-                   twoPrograms)) {
-      setCulling(m.cullBackFaces(kCylinders));
-      glBindVertexArray(m.meshFor(kCylinders).vertexArray());
-      pointInstanceAttributes(kCylinders, m.hazeBuffer.get(), 0);
-      m.meshFor(kCylinders).drawInstanced(int(m.hazeCount));
-      ++stats_.drawCalls;
-      if (twoPrograms &&
-          useProgram(m.programs[kThinCylinderProgram], kThinCylinderProgram, view, shading_, kLit[kCylinders])) {
-        m.meshFor(kCylinders).drawInstanced(int(m.hazeCount));
-        ++stats_.drawCalls;
-      }
-    }
+    stats_.hazeNearFirst = m.drawHazeNearFirst(view, shading_, stats_);
+    if (!stats_.hazeNearFirst) m.drawHazeBlended(view, shading_, stats_);
   }
   restoreDefaults();
 }

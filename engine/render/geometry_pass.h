@@ -58,6 +58,9 @@ struct GeometryPassStats {
   int drawCalls = 0;
   std::size_t culledSpheres = 0;  // opaque spheres the last drawOpaque found hidden (or off-screen)
   double cullMs = 0;              // CPU time it took to find them
+  // The last drawOpaque drew the haze near first, depth tested among itself (mostly one layer a
+  // pixel); false: every haze fragment blended (a target that does not allow it), or no haze.
+  bool hazeNearFirst = false;
 };
 
 class GeometryPass {

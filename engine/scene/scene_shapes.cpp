@@ -9,6 +9,7 @@
 #include <cmath>
 #include <functional>
 #include <tuple>
+#include <utility>
 
 #include "vvrt/engine/render/mesh.h"
 #include "vvrt/raycast/geometry_shading.h"
@@ -123,6 +124,11 @@ void SceneShapes::build(const GeometryList& list, const std::vector<MeshAsset>* 
   cylinders(list.cylinders, list.cylinderTags, Source::Cylinder, false, kShapeOpaque);
   cylinders(list.cylinders, list.cylinderTags, Source::Cylinder, true, kShapeTransparent);
   cylinders(list.hazeCylinders, list.hazeTags, Source::Haze, true, kShapeHaze);
+  // The haze's draw order in this view (GeometryPass draws it near first): each instance's place.
+  std::vector<std::uint32_t> order;
+  hazeDrawOrder(list.hazeCylinders, view.eyePosition(), order);
+  hazeRank_.assign(order.size(), 0);
+  for (std::size_t k = 0; k < order.size(); ++k) hazeRank_[order[k]] = std::uint32_t(k);
   add(scene_->addCones(haloEnds, kShapePickable), std::move(halo));
 
   for (bool transparent : {false, true}) {
@@ -522,12 +528,32 @@ SceneShapes::Behind SceneShapes::behind(const RayContext& ray, glm::vec3 backgro
         quantise(glm::vec3(shadeHit(batches_[h.batch], h, ray, sh, perPixel, meshes_, meshLighting, &out.distance)));
     out.any = true;
   }
-  // 3. The haze over it, in list order, each ray's front once.
+  // 3. The haze over it as GeometryPass draws it: the program for the thick rays first, then the
+  // thin one's, each near first (hazeDrawOrder); a haze ray's front is blended where it is
+  // nearer than what the depth holds (the opaque thing's, or the haze blended before it), and
+  // then holds its depth (a thin ray's band's, as GL's depth test sees it).
   drawnHitsAlong(ray.origin, ray.direction, kShapeHaze, ray.tMin, out.distance, hits);
   if (!hits.empty()) {
-    std::stable_sort(hits.begin(), hits.end(), [&](const ShapeHit& a, const ShapeHit& b) { return a.index < b.index; });
-    for (const ShapeHit& hz : hits)
-      out.colour = blend(out.colour, shadeHit(batches_[hz.batch], hz, ray, sh, perPixel, meshes_, meshLighting));
+    const auto instance = [&](const ShapeHit& hit) {
+      const Batch& b = batches_[hit.batch];
+      return hit.index < b.owner.size() ? b.owner[hit.index] : hit.index;
+    };
+    const auto drawOrder = [&](const ShapeHit& hit) {
+      const Batch& b = batches_[hit.batch];
+      const std::uint32_t i = instance(hit);
+      const bool thin = i < b.thin.size() && b.thin[i];
+      return std::make_pair(thin ? 1 : 0, i < hazeRank_.size() ? hazeRank_[i] : i);
+    };
+    std::stable_sort(hits.begin(), hits.end(),
+                     [&](const ShapeHit& a, const ShapeHit& b) { return drawOrder(a) < drawOrder(b); });
+    float held = out.distance;
+    for (const ShapeHit& hz : hits) {
+      float depth = hz.t;
+      const glm::vec4 c = shadeHit(batches_[hz.batch], hz, ray, sh, perPixel, meshes_, meshLighting, &depth);
+      if (!(depth < held)) continue;
+      out.colour = blend(out.colour, c);
+      held = depth;
+    }
     out.hazed = true;
     out.any = true;
   }

@@ -117,7 +117,8 @@ class SceneShapes {
                       std::vector<ShapeHit>& out) const;
 
   std::unique_ptr<ShapeScene> scene_;
-  std::vector<Batch> batches_;  // by batch id
+  std::vector<Batch> batches_;           // by batch id
+  std::vector<std::uint32_t> hazeRank_;  // each haze instance's place in the view's draw order
   const std::vector<MeshAsset>* meshes_ = nullptr;
   View view_;
   glm::vec3 lightWorld_{0.0f, 0.0f, 1.0f};

@@ -1281,6 +1281,70 @@ TEST_F(TeachingSceneGl, DarkRaysAndLightSamplesGetAContrastingRim) {
   EXPECT_GT(count(rim, sphereY - sphereR, sphereY + sphereR, false), 10) << "the light sample has no dark ring";
 }
 
+// A dense screen's haze is one layer per pixel (GeometryPass, drawHazeOnce): where six faded
+// rays lie one behind the other, the pixel is the nearest one's blended once over what is
+// behind, exactly as with that ray alone; an opaque ray in front hides them all; the target's
+// depth keeps only the opaque things (the volume is cut there). Drawn into a target that does
+// not allow it (the default framebuffer), every layer is blended, as before.
+TEST_F(TeachingSceneGl, HazeIsDrawnNearFirstOneLayerAPixel) {
+  const int side = 64;
+  const View view = pinholeView(glm::vec3(0.0f, 0.0f, 2.0f), glm::vec3(0.0f), glm::vec3(0, 1, 0), 30.0f, {side, side});
+  const float r = 3.0f / pixelsPerUnit(view, 2.0f);  // a few pixels wide: the thin and the thick program
+  const glm::vec4 red(0.9f, 0.2f, 0.1f, 0.25f), blue(0.1f, 0.3f, 0.9f, 0.25f);
+  const auto ray = [&](float z, float radius, glm::vec4 colour) {
+    return CylinderInstance{{-0.3f, 0.0f, z}, radius, {0.3f, 0.0f, z}, 0.0f, colour};
+  };
+  for (const float radius : {0.4f * r, r}) {
+    SCOPED_TRACE(radius < r ? "thin" : "thick");
+    GeometryList alone, stack;
+    alone.hazeCylinders = {ray(0.2f, radius, red)};
+    // The nearest (z 0.2) neither first nor last in the list.
+    stack.hazeCylinders = {ray(-0.1f, radius, blue), ray(0.0f, radius, blue), ray(0.2f, radius, red),
+                           ray(-0.2f, radius, blue), ray(0.1f, radius, blue), ray(-0.3f, radius, blue)};
+    const Rendered one = render(alone, view), six = render(stack, view);
+    EXPECT_TRUE(pass_->stats().hazeNearFirst);
+    int covered = 0, differ = 0;
+    for (int y = 0; y < side; ++y)
+      for (int x = 0; x < side; ++x) {
+        const glm::vec3 a = one.colourAt(x, y), b = six.colourAt(x, y);
+        if (glm::length(a - kBackground) < 0.02f) continue;  // outside the nearest ray
+        ++covered;
+        differ += glm::length(a - b) > 1.5f / 255.0f;
+      }
+    EXPECT_GT(covered, 40);
+    // Its outline may show a farther ray's edge beside it (the rays' outlines differ a pixel).
+    EXPECT_LE(differ, covered / 10) << "the stack is not the nearest ray's layer alone";
+    const glm::vec3 centre = six.colourAt(side / 2, side / 2);
+    EXPECT_NEAR(centre.x, one.colourAt(side / 2, side / 2).x, 1.5f / 255.0f);
+    EXPECT_LT(centre.z, kBackground.z + 0.25f * 0.9f + 0.02f) << "the blue layers behind show through";
+    for (float d : six.depth) ASSERT_EQ(d, 1.0f) << "the haze wrote the target's depth";
+
+    // An opaque ray in front hides the haze.
+    GeometryList hidden = stack;
+    hidden.cylinders = {ray(0.4f, 2.0f * r, {0.2f, 0.9f, 0.2f, 1.0f})};
+    GeometryList opaqueOnly;
+    opaqueOnly.cylinders = hidden.cylinders;
+    const Rendered covered1 = render(hidden, view), plain = render(opaqueOnly, view);
+    const glm::vec3 c = covered1.colourAt(side / 2, side / 2), p = plain.colourAt(side / 2, side / 2);
+    EXPECT_LT(glm::length(c - p), 1.5f / 255.0f);
+  }
+  // The default framebuffer: every layer blended.
+  GeometryList stack;
+  for (int k = 0; k < 6; ++k) stack.hazeCylinders.push_back(ray(0.05f * float(k), r, red));
+  gl::Framebuffer::bindDefault();
+  glViewport(0, 0, side, side);
+  glClearColor(kBackground.x, kBackground.y, kBackground.z, 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  pass_->draw(stack, view);
+  EXPECT_FALSE(pass_->stats().hazeNearFirst);
+  std::uint8_t pixel[4] = {};
+  glReadPixels(side / 2, side / 2, 1, 1, GL_RGBA, GL_UNSIGNED_BYTE, pixel);
+  GeometryList alone;
+  alone.hazeCylinders = {stack.hazeCylinders.back()};
+  const Rendered one = render(alone, view);
+  EXPECT_GT(float(pixel[0]) / 255.0f, one.colourAt(side / 2, side / 2).x + 0.1f) << "six layers, blended";
+}
+
 // ---- hidden-sphere culling -------------------------------------------------------------------
 
 // A dense screen's samples (10^5, ray behind ray from the side): the pass leaves most of them out
