@@ -77,9 +77,12 @@ void addRay(GeometryList& out, const RayRecord& ray, InstanceTag tag, const Teac
   const bool haze = fade < 1.0f;
   std::vector<CylinderInstance>& to = haze ? out.hazeCylinders : out.cylinders;
   std::vector<InstanceTag>& tags = haze ? out.hazeTags : out.cylinderTags;
-  // Outside the volume a faded ray is lighter still: the part that samples nothing.
-  const glm::vec4 inside(displayColour(ray.pixel), haze ? fade : 1.0f);
-  const glm::vec4 outside(glm::vec3(inside), haze ? 0.5f * fade : 1.0f);
+  // The haze is drawn one layer per pixel (GeometryPass: the nearest haze ray only, not the ~13
+  // a 64×64 bundle stacks), so its opacity is √f, which meets 1 at denseRays as f does. Outside
+  // the volume a faded ray is lighter still: the part that samples nothing.
+  const float hazeOpacity = std::sqrt(fade);
+  const glm::vec4 inside(displayColour(ray.pixel), haze ? hazeOpacity : 1.0f);
+  const glm::vec4 outside(glm::vec3(inside), haze ? 0.5f * hazeOpacity : 1.0f);
   float thin = options.outsideRadius * sizeScale, thick = options.insideRadius * sizeScale;
   if (options.selectedPixel && options.selectedSampleRadius > 0.0f) {
     // The voxel grid is shown around this ray: a line through the cells (its pixel floor keeps

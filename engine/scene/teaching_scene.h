@@ -64,11 +64,11 @@ struct TeachingSceneOptions {
   glm::vec4 emptySampleColour{0.8f, 0.82f, 0.88f, 0.3f};
   float emptySampleScale = 0.7f;
   int maxGhostRays = 256;
-  // Dense screens: beyond denseRays drawn rays, each ray fades to f = √(denseRays / rays) (not
-  // below minDenseFade) of full opacity inside the volume and half that outside it, drawn as haze
-  // under the volume (GeometryList::hazeCylinders: one draw, no sort); its samples shrink by
-  // max(f, minDenseSampleScale). So 64×64 = 4096 rays (f = 0.25) veil the volume no more than
-  // 256 opaque ones would. A selected pixel's rays are drawn in full.
+  // Dense screens: beyond denseRays drawn rays, with f = √(denseRays / rays) (not below
+  // minDenseFade), each ray's opacity is √f inside the volume and half that outside it, drawn as
+  // haze under the volume (GeometryList::hazeCylinders: one draw, near first, mostly one layer a
+  // pixel); its samples shrink by max(f, minDenseSampleScale). So 64×64 = 4096 rays (f = 0.25,
+  // opacity 0.5) are a veil the volume shows through. A selected pixel's rays are drawn in full.
   int denseRays = 256;
   float minDenseFade = 0.1f;
   float minDenseSampleScale = 0.5f;
