@@ -6,7 +6,16 @@
 # images against OUR converged reference (step 1/16 voxel, no early termination).
 #
 #   scripts/vtk_compare.sh [--scene engine|mni] [--out DIR] [--frames N] [--gpu] [--threads N] [--vvrt PATH]
-#                          [--baseline PATH] [--backend cpu|gl] [--gl-filter hardware|exact]
+#                          [--baseline PATH] [--backend cpu|gl] [--gl-filter hardware|exact] [--warmup N]
+#
+# Like for like: VTK renders every timed frame in one process after 2 untimed warm-up frames
+# (vtk_compare.py), so its frames find the volume, its tables and its image buffers in memory and
+# in cache. vvrt runs as one `vvrt render` process per round; with the tracer (--backend cpu) each
+# process renders --warmup N untimed frames first (default 1) and then one timed frame, so the
+# frame timed is a warm one too. --warmup 0 times a fresh process's first frame (what this script
+# did before 2026-12-24), which pays one-time costs VTK's timed frames do not: the image's first
+# page faults and cold caches (docs/performance.md measures the difference). Neither side's timed
+# frame counts building its empty-space structure (vvrt: prepare_ms; VTK: in its warm-up).
 #
 # --baseline PATH: a second vvrt binary (the commit before a change, say) rendered in every round
 # beside --vvrt, the two in alternating order, so before and after are timed interleaved with VTK.
@@ -32,7 +41,8 @@ baseline=""
 reference_step=0.0625
 backend=cpu
 gl_filter=hardware
-usage() { sed -n '2,20p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+warmup=1
+usage() { awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "${BASH_SOURCE[0]}"; }
 while [ $# -gt 0 ]; do
   case "$1" in
     --scene) scene_name="${2:?--scene needs engine or mni}"; shift 2 ;;
@@ -44,6 +54,7 @@ while [ $# -gt 0 ]; do
     --backend) backend="${2:?--backend needs cpu or gl}"; shift 2 ;;
     --gl-filter) gl_filter="${2:?--gl-filter needs hardware or exact}"; shift 2 ;;
     --baseline) baseline="${2:?--baseline needs a path}"; shift 2 ;;
+    --warmup) warmup="${2:?--warmup needs a number}"; shift 2 ;;
     -h|--help) usage; exit 0 ;;
     *) echo "vtk_compare.sh: unknown argument '$1'" >&2; usage >&2; exit 2 ;;
   esac
@@ -55,10 +66,17 @@ esac
 [ -n "$out" ] || out="build/vtk_compare$([ "$scene_name" = engine ] || echo "_$scene_name")"
 [[ "$frames" =~ ^[1-9][0-9]*$ ]] || { echo "vtk_compare.sh: --frames: expected a positive integer, got '$frames'" >&2; exit 2; }
 [[ "$threads" =~ ^[0-9]+$ ]] || { echo "vtk_compare.sh: --threads: expected 0 or more, got '$threads'" >&2; exit 2; }
+[[ "$warmup" =~ ^[0-9]+$ ]] || { echo "vtk_compare.sh: --warmup: expected 0 or more, got '$warmup'" >&2; exit 2; }
 case "$backend" in cpu|gl) ;; *) echo "vtk_compare.sh: --backend: expected cpu or gl, got '$backend'" >&2; exit 2 ;; esac
 case "$gl_filter" in hardware|exact) ;; *) echo "vtk_compare.sh: --gl-filter: expected hardware or exact, got '$gl_filter'" >&2; exit 2 ;; esac
-# The renderer timed: the tracer (--threads), or the GL raycaster (3 frames a round, their median).
-if [ "$backend" = gl ]; then backend_flags="--backend gl --gl-filter $gl_filter --frames 3"; else backend_flags="--threads $threads"; fi
+# The renderer timed: the tracer (--threads; --warmup untimed frames, then one timed), or the GL
+# raycaster (3 frames a round, their median).
+if [ "$backend" = gl ]; then
+  backend_flags="--backend gl --gl-filter $gl_filter --frames 3"
+else
+  backend_flags="--threads $threads"
+  [ "$warmup" -eq 0 ] || backend_flags="$backend_flags --warmup $warmup"
+fi
 
 shared="${VVRT_SHARED:-$repo/../shared}"
 bench="$shared/bench"
@@ -68,6 +86,11 @@ vvrt="$(cd "$(dirname "$vvrt")" && pwd)/$(basename "$vvrt")"
 if [ -n "$baseline" ]; then
   [ -x "$baseline" ] || { echo "vtk_compare.sh: --baseline $baseline is not an executable" >&2; exit 1; }
   baseline="$(cd "$(dirname "$baseline")" && pwd)/$(basename "$baseline")"
+  # Both binaries are timed the same way, or not at all.
+  if [ "$backend" = cpu ] && [ "$warmup" -gt 0 ] && ! "$baseline" render --help 2>/dev/null | grep -q -- --warmup; then
+    echo "vtk_compare.sh: --baseline $baseline has no 'render --warmup' (older than 2026-12-24); pass --warmup 0 to time both binaries' first frames" >&2
+    exit 1
+  fi
 fi
 
 # The bench venv: VTKBENCH_VENV as given, else the checkout's neighbour, created on first use.

@@ -32,6 +32,7 @@ struct RenderFlags {
   std::string saveScene;
   int threads = 0;
   int frames = 1;
+  int warmup = 0;
   std::string view = "volume";
   std::string stereo = "off";
   std::string glFilter = "exact";
@@ -44,6 +45,9 @@ void checkRenderFlags(const RenderFlags& f) {
     throw UsageError("--backend: expected cpu or gl, got '" + f.backend + "'");
   if (f.threads < 0) throw UsageError("--threads: must be 0 (all cores) or more");
   if (f.frames < 1) throw UsageError("--frames: must be at least 1");
+  if (f.warmup < 0) throw UsageError("--warmup: must be 0 or more");
+  if (f.warmup > 0 && (f.backend != "cpu" || f.view != "volume" || f.stereo != "off"))
+    throw UsageError("--warmup: only for the CPU tracer's image (--backend cpu, --view volume)");
   if (f.view != "volume" && f.view != "scene")
     throw UsageError("--view: expected volume or scene, got '" + f.view + "'");
   engine::StereoMode stereo;
@@ -137,6 +141,9 @@ void addRenderCommand(CLI::App& app, Action& action) {
   c->add_option("--threads", flags->threads, "worker threads (0: all cores)");
   c->add_option("--out", flags->out, "output PNG");
   c->add_option("--frames", flags->frames, "render N times and report the median time (benchmarks)");
+  c->add_option("--warmup", flags->warmup,
+                "render N untimed frames first, so the timed ones are warm (caches, the image's pages), as a "
+                "benchmark's frames in one process are (--backend cpu)");
   c->add_option("--view", flags->view,
                 "volume (the camera's image) or scene (an observer's view of the whole teaching scene; cpu: Embree and "
                 "the tracer)");
@@ -242,12 +249,20 @@ void addRenderCommand(CLI::App& app, Action& action) {
       }
       RenderStats stats;
       Image image;
-      std::vector<double> times;
-      for (int i = 0; i < f.frames; ++i) {
+      // Each frame's wall time and the process's CPU time over it (the tracer's clocks; neither
+      // counts the first render's macro-cell grid, prepare_ms).
+      std::vector<double> times, cpuTimes;
+      double prepareMs = 0;
+      for (int i = 0; i < f.warmup + f.frames; ++i) {
         image = tracer.render(scene.camera, scene.imageSize.x, scene.imageSize.y, options, &stats);
+        prepareMs += stats.prepareMs;
+        if (i < f.warmup) continue;
         times.push_back(stats.renderMs);
+        cpuTimes.push_back(stats.renderCpuMs);
       }
+      const std::vector<double> frameMs = times, frameCpuMs = cpuTimes;
       std::sort(times.begin(), times.end());
+      std::sort(cpuTimes.begin(), cpuTimes.end());
       stats.renderMs = times[times.size() / 2];
       writePng(f.out, image);
       if (!f.saveScene.empty()) saveScene(f.saveScene, scene);
@@ -258,6 +273,10 @@ void addRenderCommand(CLI::App& app, Action& action) {
       if (!f.stats.empty()) {
         nlohmann::json j{
             {"render_ms", stats.renderMs},
+            {"render_cpu_ms", cpuTimes[cpuTimes.size() / 2]},
+            {"frames_ms", frameMs},
+            {"frames_cpu_ms", frameCpuMs},
+            {"prepare_ms", prepareMs},
             {"load_ms", loadMs},
             {"rays", stats.rays},
             {"samples", stats.samples},

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <ctime>
 #include <iterator>
 #include <thread>
 #include <type_traits>
@@ -237,6 +238,13 @@ struct MarchOutput {
   int segments, samplesTaken, terminatedAt;
 };
 
+// The process's CPU time so far, ms (every thread's, the joined ones' included).
+inline double processCpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
+}
+
 template <class Real>
 Real finiteDistance(Real t) {
   return std::isfinite(t) ? std::min(t, Real(1e30)) : Real(1e30);
@@ -399,6 +407,7 @@ Image Tracer::renderIn(const Camera& camera, int width, int height, const ImageR
   double prepareMs = 0;
   const bool skipEmpty = prepareSkipping(prepareMs);
   const auto start = std::chrono::steady_clock::now();
+  const double cpuStart = processCpuMs();
   Image image(width, height);
   const int tile = std::max(1, options.tileSize);
   const int tilesX = (width + tile - 1) / tile, tilesY = (height + tile - 1) / tile;
@@ -471,6 +480,7 @@ Image Tracer::renderIn(const Camera& camera, int width, int height, const ImageR
 
   if (stats) {
     stats->renderMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    stats->renderCpuMs = processCpuMs() - cpuStart;
     stats->rays = std::uint64_t(width) * std::uint64_t(height) * std::uint64_t(k * k);
     stats->samples = 0;
     stats->cappedRays = 0;

@@ -82,6 +82,45 @@ TEST(Cli, RenderWritesThePngAndTheStats) {
   }
   EXPECT_GT(sps, 0.0);
 }
+// --warmup N --frames M: N untimed frames, then M timed ones, each with its wall and CPU time;
+// render_ms is their median, and the image is the one a single render gives.
+TEST(Cli, RenderWarmupAndFramesTimeWarmFrames) {
+  test::ScratchDir dir;
+  const std::string cold = dir.file("cold.png"), warm = dir.file("warm.png"), stats = dir.file("warm.json");
+  const std::vector<std::string> scene = {"render", "--volume", "builtin:sphere", "--size", "24x24"};
+  std::vector<std::string> once = scene, timed = scene;
+  once.insert(once.end(), {"--out", cold});
+  timed.insert(timed.end(), {"--out", warm, "--stats", stats, "--warmup", "1", "--frames", "3"});
+  for (const auto& args : {once, timed}) {
+    const CliResult r = runCli(args);
+    ASSERT_EQ(r.code, 0) << describe(args, r);
+  }
+  int w = 0, h = 0, w2 = 0, h2 = 0;
+  EXPECT_EQ(readPngRgb8(cold, w, h), readPngRgb8(warm, w2, h2));
+  const json s = readJson(stats);
+  ASSERT_TRUE(s["frames_ms"].is_array()) << s.dump();
+  ASSERT_TRUE(s["frames_cpu_ms"].is_array()) << s.dump();
+  ASSERT_EQ(s["frames_ms"].size(), 3u) << "the warm-up frame is not timed";
+  ASSERT_EQ(s["frames_cpu_ms"].size(), 3u);
+  std::vector<double> frames = s["frames_ms"].get<std::vector<double>>();
+  std::sort(frames.begin(), frames.end());
+  EXPECT_EQ(s["render_ms"].get<double>(), frames[1]);
+  for (double cpu : s["frames_cpu_ms"].get<std::vector<double>>()) EXPECT_GE(cpu, 0.0);
+  EXPECT_GE(s["render_cpu_ms"].get<double>(), 0.0);
+  EXPECT_GE(s["prepare_ms"].get<double>(), 0.0);
+
+  for (const std::vector<std::string>& extra :
+       {std::vector<std::string>{"--warmup", "-1"}, std::vector<std::string>{"--warmup", "1", "--backend", "gl"}}) {
+    std::vector<std::string> args = scene;
+    args.insert(args.end(), {"--out", dir.file("refused.png")});
+    args.insert(args.end(), extra.begin(), extra.end());
+    const CliResult r = runCli(args);
+    EXPECT_EQ(r.code, 2) << describe(args, r);
+    EXPECT_NE(r.err.find("--warmup"), std::string::npos) << describe(args, r);
+    EXPECT_FALSE(std::filesystem::exists(dir.file("refused.png"))) << describe(args, r);
+  }
+}
+
 // The teaching scene without GL (`--view scene --backend cpu`, cpu_scene_view.h): an observer's
 // view with the box, the virtual camera, its screen and rays drawn (geometry pixels), its stats,
 // more shapes for a larger virtual screen, and stereo refused (one view).

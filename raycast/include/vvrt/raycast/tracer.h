@@ -97,6 +97,9 @@ SimdPath defaultSimdPath();
 
 struct RenderStats {
   double renderMs = 0;
+  // The process's CPU time over the same span as renderMs (every thread's: the workers'), ms.
+  // On a shared machine it moves less with the load than the wall time does.
+  double renderCpuMs = 0;
   std::uint64_t rays = 0;
   std::uint64_t samples = 0;
   std::uint64_t cappedRays = 0;
