@@ -13,9 +13,10 @@
 # in cache. vvrt runs as one `vvrt render` process per round; with the tracer (--backend cpu) each
 # process renders --warmup N untimed frames first (default 1) and then one timed frame, so the
 # frame timed is a warm one too. --warmup 0 times a fresh process's first frame (what this script
-# did before 2026-12-24), which pays one-time costs VTK's timed frames do not: the image's first
-# page faults and cold caches (docs/performance.md measures the difference). Neither side's timed
-# frame counts building its empty-space structure (vvrt: prepare_ms; VTK: in its warm-up).
+# did before 2026-12-24), which could pay what VTK's timed frames do not (cold caches, the image's
+# first page faults); measured on 2026-12-24 it cost the same CPU time as a warm frame
+# (docs/performance.md). Neither side's timed frame counts building its empty-space structure
+# (vvrt: prepare_ms, reported apart; VTK: in its warm-up).
 #
 # --baseline PATH: a second vvrt binary (the commit before a change, say) rendered in every round
 # beside --vvrt, the two in alternating order, so before and after are timed interleaved with VTK.
