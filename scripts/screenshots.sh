@@ -71,7 +71,10 @@ shoot() {  # size state args... ; actions come from the state name
       sleep 2
       DISPLAY="$display" xdotool mousemove $((w / 2)) $((h / 3)) ;;
     camera)
-      clickAt 124 60 ;;
+      # Then the pointer off the tab, whose tooltip would cover the tab bar.
+      clickAt 124 60
+      sleep 2
+      DISPLAY="$display" xdotool mousemove $((w / 2)) $((h / 3)) ;;
     help)
       DISPLAY="$display" xdotool mousemove $((w / 2)) $((h / 3)) key F1 ;;
     gizmo)

@@ -444,11 +444,15 @@ Layout defaultLayout(glm::vec2 display, bool tutorialOpen) {
   l.H = display.y;
   l.top = ImGui::GetFrameHeight();
   // The left column is as wide as the settings' tab names need (else they are cut to
-  // "Perfor..."), within 27–30 % of the display.
+  // "Perfor..."), within 27–30 % of the display: a tab is its name and the frame's padding on
+  // both sides and a pixel of rounding, the tabs ItemInnerSpacing apart (ImGui's TabBarLayout),
+  // the window's padding around them (no scrollbar beside them: settingsWindow). At 1280x800 that
+  // is 383 of the 384 pixels the column may have.
   const ImGuiStyle& style = ImGui::GetStyle();
-  float tabsWidth = 2.0f * style.WindowPadding.x + 6.0f;
+  float tabsWidth = 2.0f * style.WindowPadding.x + 1.0f - style.ItemInnerSpacing.x;
   for (const SettingsTab& t : kSettingsTabs)
-    tabsWidth += ImGui::CalcTextSize(t.name).x + 2.0f * style.FramePadding.x + style.ItemInnerSpacing.x;
+    tabsWidth +=
+        std::ceil(ImGui::CalcTextSize(t.name).x) + 2.0f * style.FramePadding.x + 1.0f + style.ItemInnerSpacing.x;
   // The pixel sizes below are for the default scale; a monitor's content scale (imgui_layer.h)
   // makes the fonts larger, and the columns grow with them.
   const float k = uiScale();
@@ -469,14 +473,25 @@ void TeachingUi::settingsWindow(UiFrame& frame, glm::vec2 pos, glm::vec2 size) {
   ImGui::SetNextWindowPos(ImVec2(pos.x, pos.y), ImGuiCond_FirstUseEver);
   ImGui::SetNextWindowSize(ImVec2(size.x, size.y), ImGuiCond_FirstUseEver);
   bool open = true;
-  if (ImGui::Begin("Settings", &open)) {
+  // The window itself never scrolls: a tab's content scrolls in a child below the tab bar, so
+  // the tabs stay in sight and keep the window's whole width (a scrollbar beside them cut
+  // "Performance" to "Performa..." at 1280x800).
+  if (ImGui::Begin("Settings", &open, ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse)) {
     if (ImGui::BeginTabBar("settings tabs")) {
       for (const SettingsTab& t : kSettingsTabs) {
         const bool shown = ImGui::BeginTabItem(t.name);
         note(std::string("Settings/tab ") + t.name);
         if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s: %s", t.name, t.help);
         if (shown) {
+          ImGui::BeginChild("##settings tab content");
+          // One group around the tab's content: its rect is what the content covers (a "(?)"
+          // included), which the UI tests hold against the room the tab has (the child's rect).
+          ImGui::BeginGroup();
           drawPanelContent(t.panel, frame);
+          ImGui::EndGroup();
+          note("Settings/content");
+          noteWindow("Settings content");
+          ImGui::EndChild();
           ImGui::EndTabItem();
         }
       }
@@ -568,7 +583,9 @@ void TeachingUi::fpsReadout() {
   const double ms = performance_.smoothedFrameMs;
   if (!(ms > 0.0)) return;
   char text[64];
-  std::snprintf(text, sizeof text, "%.0f fps  %.1f ms", 1000.0 / ms, ms);
+  // Below 10 fps (software GL) a tenth: "0 fps" read as a frozen window.
+  const double fps = 1000.0 / ms;
+  std::snprintf(text, sizeof text, fps < 9.95 ? "%.1f fps  %.0f ms" : "%.0f fps  %.1f ms", fps, ms);
   const ImVec2 size = ImGui::CalcTextSize(text);
   const float pad = 6.0f;
   const ImVec2 a(freeRect_.z - size.x - 3.0f * pad, freeRect_.y + pad);

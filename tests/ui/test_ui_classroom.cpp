@@ -1,4 +1,5 @@
 // ctest-labels: ui gl
+// ctest-slow: Classroom.ThePanelsLeaveTheSceneViewFreeAndEverySettingsTabReadsWhole
 // The panels as a class sees them at 1280×800 (headless, the default layout): every glyph the
 // panels can show is in the loaded font (no formula falls back to "?"), the ray table fits every
 // column without wrapping a number and starts at the first sample that matters, and the
@@ -226,23 +227,70 @@ TEST_F(Classroom, EveryTutorialStepShowsWholeInItsPanel) {
   }
 }
 
-TEST_F(Classroom, ThePanelsLeaveTheSceneViewFreeAt1280x800And1920x1080) {
-  for (const glm::ivec2 size : {glm::ivec2(1280, 800), glm::ivec2(1920, 1080)}) {
-    start(size);
+TEST_F(Classroom, ThePanelsLeaveTheSceneViewFreeAndEverySettingsTabReadsWhole) {
+  // The two classroom sizes and a 4K monitor's content scale of 2 on 2560x1600 (the 1280x800
+  // layout at twice the size). No panel covers the 3D view; in the left column each tab's name
+  // reads whole (not "Performa...") and each tab's controls are in sight as the tab opens (no
+  // scrolling), none past the column's right edge.
+  struct Display {
+    glm::ivec2 size;
+    float scale;
+  };
+  for (const Display d : {Display{{1280, 800}, 1.0f}, Display{{1920, 1080}, 1.0f}, Display{{2560, 1600}, 2.0f}}) {
+    start(d.size, fixtures::sphereScene(), d.scale);
     if (IsSkipped()) return;
+    const std::string at =
+        std::to_string(d.size.x) + "x" + std::to_string(d.size.y) + " at scale " + std::to_string(int(d.scale));
     ui_->selectPixel(*frame_, glm::ivec2(1, 1));
     idle(3);
-    headless_->savePng(
-        (test::outputDir("ui") / ("classroom_" + std::to_string(size.x) + "x" + std::to_string(size.y) + ".png"))
-            .string());
+    if (d.scale == 1.0f) {
+      headless_->savePng(
+          (test::outputDir("ui") / ("classroom_" + std::to_string(d.size.x) + "x" + std::to_string(d.size.y) + ".png"))
+              .string());
+    }
     const glm::vec4 free = ui_->freeRect();
     const float w = free.z - free.x, h = free.w - free.y;
-    std::cout << size.x << "x" << size.y << ": the 3D view gets " << w << "x" << h << "\n";
-    EXPECT_GE(w * h, 0.2f * float(size.x * size.y)) << "the 3D view is a small part of the window";
+    std::cout << at << ": the 3D view gets " << w << "x" << h << "\n";
+    EXPECT_GE(w * h, 0.2f * float(d.size.x * d.size.y)) << "the 3D view is a small part of the window at " << at;
     for (const char* name : {"Settings", "Tutorial", "Render preview", "Ray calculation", "Transfer function"}) {
       const ItemRect r = item(std::string("Window/") + name);
-      EXPECT_FALSE(overlaps(r, free)) << name << " covers the 3D view at " << size.x << "x" << size.y;
+      EXPECT_FALSE(overlaps(r, free)) << name << " covers the 3D view at " << at;
     }
+    for (const char* tab : {"Ray caster", "Camera", "Image", "Performance", "Scene"}) {
+      // Its content is drawn in the click's last frame (the press picks the tab for the next).
+      headless_->click(*ui_, *frame_, item(std::string("Settings/tab ") + tab).centre());
+      headless_->layer().makeCurrent();
+      const float padding = ImGui::GetStyle().FramePadding.x;
+      const ItemRect label = item(std::string("Settings/tab ") + tab);
+      EXPECT_GE(label.max.x - label.min.x, ImGui::CalcTextSize(tab).x + 2.0f * padding - 0.5f)
+          << "the tab " << tab << " is too narrow for its name at " << at;
+      const ItemRect room = item("Window/Settings content");
+      const ItemRect content = item("Settings/content");
+      EXPECT_LE(content.max.y, room.max.y + 0.5f) << tab << " needs scrolling at " << at << ": its content ends at "
+                                                  << content.max.y << ", the tab at " << room.max.y;
+      EXPECT_LE(content.max.x, room.max.x + 0.5f) << tab << " runs past the column's right edge at " << at;
+      std::cout << at << " " << tab << ": " << room.max.y - content.max.y << " px to spare below\n";
+      if (std::string(tab) != "Ray caster") continue;
+      // With the clip plane on, its three sliders too.
+      headless_->click(*ui_, *frame_, item("Controls/Clip plane").centre());
+      ASSERT_FALSE(live_->session.scene().render.clipPlanes.empty()) << "the click did not turn the clip plane on";
+      ASSERT_TRUE(ui_->item("Controls/Clip plane offset").has_value());
+      const ItemRect clipped = item("Settings/content");
+      EXPECT_LE(clipped.max.y, room.max.y + 0.5f) << "with the clip plane on, the Ray caster tab needs scrolling at "
+                                                  << at << ": its content ends at " << clipped.max.y;
+      std::cout << at << " " << tab << " with the clip plane: " << room.max.y - clipped.max.y << " px to spare\n";
+      if (d.size.x == 1280) headless_->savePng((test::outputDir("ui") / "classroom_settings_1280x800.png").string());
+      headless_->click(*ui_, *frame_, item("Controls/Clip plane").centre());
+    }
+    // The transfer function's preset box holds its longest name ("Preset: sphe" was cut).
+    float longest = 0.0f;
+    for (const std::string& p : TransferFunction::presetNames())
+      longest = std::max(longest, ImGui::CalcTextSize(("Preset: " + p).c_str()).x);
+    const ItemRect preset = item("TF/preset");
+    EXPECT_GE(preset.max.x - preset.min.x,
+              longest + 2.0f * ImGui::GetStyle().FramePadding.x + ImGui::GetFrameHeight() - 0.5f)
+        << "the preset box cuts a preset's name at " << at;
+    EXPECT_LE(item("TF/Dataset's preset").max.x, item("Window/Transfer function").max.x) << at;
     TearDown();
   }
 }

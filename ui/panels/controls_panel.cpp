@@ -329,7 +329,7 @@ void TeachingUi::controlsPanel(UiFrame& frame) {
   RenderSettings r = live.session.scene().render;
   datasetSection(frame);
   ImGui::Separator();
-  const float labels = labelRoom("Density matching value");
+  const float labels = labelRoom("Sample distance (voxels)");
 
   ImGui::SetNextItemWidth(-labels);
   ImGui::SliderFloat("Sample distance (voxels)", &r.stepVoxels, 0.1f, 64.0f, "%.2f", ImGuiSliderFlags_Logarithmic);
@@ -337,6 +337,9 @@ void TeachingUi::controlsPanel(UiFrame& frame) {
   helpMarker(
       "The distance between two samples along a ray, in voxels (Δ = step·δ). Smaller: more samples, more accurate, "
       "slower. A dataset opens with a step for teaching: its diagonal / 24, a handful of samples per ray.");
+  // Two controls a row where they fit side by side (the second at `column`), so that the tab's
+  // controls are all in sight at 1280x800 without scrolling (tests/ui/test_ui_classroom.cpp).
+  const float column = std::max(10.0f * ImGui::GetFontSize(), 0.5f * ImGui::GetContentRegionAvail().x);
   bool fine = live.pictureStepVoxels > 0.0f;
   if (ImGui::Checkbox("Fine picture", &fine)) live.pictureStepVoxels = fine ? finePictureStep(r.stepVoxels) : 0.0f;
   note("Controls/Fine picture");
@@ -344,6 +347,13 @@ void TeachingUi::controlsPanel(UiFrame& frame) {
       "On: the live view and Render Image sample every 0.5 voxel (or the step above if it is finer), for a clean "
       "picture. The virtual screen's rays, the render preview and the ray table keep the step above. Off: "
       "everything uses the step above, so you see what it does to the picture.");
+  // Beside it: both are about the live picture.
+  engine::TeachingSceneOptions& o = live.sceneOptions;
+  ImGui::SameLine(column);
+  ImGui::Checkbox("Show live preview", &o.showPreview);
+  note("Controls/Show live preview");
+  helpMarker(
+      "The live GPU raycast of the whole volume from your view. Off: the grey box alone, so the rays stand out.");
 
   ImGui::TextUnformatted("Compositing");
   helpMarker("How the samples along a ray become one pixel.");
@@ -356,7 +366,6 @@ void TeachingUi::controlsPanel(UiFrame& frame) {
       "The mean of the samples' densities along the ray (an X-ray-like picture).",
       "The largest density along the ray (maximum intensity projection).",
       "The first sample whose density reaches the density matching value: an iso-surface."};
-  const float column = std::max(150.0f, 0.5f * ImGui::GetContentRegionAvail().x);
   for (int i = 0; i < 4; ++i) {
     if (i % 2) ImGui::SameLine(column);
     if (ImGui::RadioButton(names[i], r.compositing == methods[i])) r.compositing = methods[i];
@@ -368,9 +377,12 @@ void TeachingUi::controlsPanel(UiFrame& frame) {
   ImGui::Checkbox("Early ray termination", &r.earlyTermination);
   note("Controls/Early ray termination");
   helpMarker("Accumulate: stop a ray once its opacity O reaches the cutoff; what lies behind would hardly show.");
+  // The cutoff beside its switch, named inside the slider: a row saved, so that the clip plane's
+  // sliders too fit at 1280x800.
+  ImGui::SameLine();
   ImGui::BeginDisabled(!r.earlyTermination);
-  ImGui::SetNextItemWidth(-labels);
-  ImGui::SliderFloat("Opacity cutoff", &r.opacityCutoff, 0.0f, 1.0f, "%.2f");
+  ImGui::SetNextItemWidth(-1.0f);
+  ImGui::SliderFloat("##Opacity cutoff", &r.opacityCutoff, 0.0f, 1.0f, "cutoff %.2f");
   note("Controls/Opacity cutoff");
   tip("With early ray termination: the opacity O at which a ray stops (0.99: when 1 % of the light is left).");
   ImGui::EndDisabled();
@@ -393,6 +405,7 @@ void TeachingUi::controlsPanel(UiFrame& frame) {
   note("Controls/Lighting");
   helpMarker("Blinn-Phong shading with the density gradient as the normal and a headlight.");
   ImGui::EndDisabled();
+  ImGui::SameLine(column);
   ImGui::Checkbox("Opacity correction", &r.opacityCorrection);
   note("Controls/Opacity correction");
   helpMarker(
@@ -401,22 +414,15 @@ void TeachingUi::controlsPanel(UiFrame& frame) {
   ImGui::ColorEdit3("Background", &r.background.x, ImGuiColorEditFlags_NoInputs);
   note("Controls/Background");
   tip("The colour behind the volume: what a ray that gathers no opacity shows (B in P = C + (1 − O)·B).");
-  // The clip plane's switch beside it: a row saved, so the Settings tab still ends above the fold
-  // at 1280x800 with "Skip empty space" added.
   ImGui::SameLine(column);
   clipPlaneControls(r, labels);
   applySettings(frame, r);
 
   ImGui::Separator();
-  engine::TeachingSceneOptions& o = live.sceneOptions;
-  ImGui::Checkbox("Show live preview", &o.showPreview);
-  note("Controls/Show live preview");
-  helpMarker(
-      "The live GPU raycast of the whole volume from your view. Off: the grey box alone, so the rays stand out.");
   ImGui::Checkbox("Hide rays that miss", &o.hideMissedRays);
   note("Controls/Hide rays that miss");
   tip("Draw only the rays that pass through the volume's box.");
-  ImGui::SameLine(std::max(180.0f, 0.55f * ImGui::GetWindowContentRegionMax().x));
+  ImGui::SameLine(column);
   ImGui::Checkbox("Show samples", &o.showSamples);
   note("Controls/Show samples");
   tip("Draw each sample along the rays as a small sphere in its colour and opacity from the transfer function.");
@@ -440,7 +446,8 @@ void TeachingUi::controlsPanel(UiFrame& frame) {
   a.mode = sequential ? engine::RayAnimationMode::Sequential : engine::RayAnimationMode::AllAtOnce;
   // VVRT's speed is in its 3-unit box's units per second; ours is a third of it.
   float speed = a.speed * 3.0f;
-  ImGui::SetNextItemWidth(-labels);
+  ImGui::SameLine();
+  ImGui::SetNextItemWidth(-labelRoom("Speed", false));
   ImGui::SliderFloat("Speed", &speed, 0.0f, 10.0f, "%.1f");
   note("Controls/Speed");
   tip("How fast the rays grow during the animation.");

@@ -166,7 +166,15 @@ void TeachingUi::tfEditorPanel(UiFrame& frame) {
   // Presets.
   const std::vector<std::string> presets = TransferFunction::presetNames();
   if (tfPanel_.preset.empty()) tfPanel_.preset = TransferFunctionEditor::presetForDataset(s.scene().volume.source);
-  ImGui::SetNextItemWidth(std::min(150.0f, std::max(90.0f, ImGui::GetContentRegionAvail().x - 110.0f)));
+  // As wide as the longest preset's name needs ("Preset: sphe" was cut at 1280x800), while Reset
+  // and the "(?)" still fit beside it (at 1280x800 the row fills the panel to the pixel).
+  const ImGuiStyle& style = ImGui::GetStyle();
+  float longest = 0.0f;
+  for (const std::string& p : presets) longest = std::max(longest, ImGui::CalcTextSize(("Preset: " + p).c_str()).x);
+  const float besides = ImGui::CalcTextSize("Reset").x + ImGui::CalcTextSize("(?)").x + 2.0f * style.FramePadding.x +
+                        style.ItemInnerSpacing.x + style.ItemSpacing.x;
+  ImGui::SetNextItemWidth(std::min(longest + 2.0f * style.FramePadding.x + ImGui::GetFrameHeight() + 2.0f,
+                                   std::max(6.0f * ImGui::GetFontSize(), ImGui::GetContentRegionAvail().x - besides)));
   if (ImGui::BeginCombo("##preset", ("Preset: " + tfPanel_.preset).c_str())) {
     for (const std::string& p : presets) {
       if (ImGui::Selectable(p.c_str(), p == tfPanel_.preset)) {
@@ -180,7 +188,7 @@ void TeachingUi::tfEditorPanel(UiFrame& frame) {
   }
   note("TF/preset");
   tip("Replace the transfer function by a preset.");
-  ImGui::SameLine();
+  ImGui::SameLine(0.0f, style.ItemInnerSpacing.x);  // Reset belongs to the box
   if (ImGui::Button("Reset")) tfPanel_.editor.applyPresetForDataset(s.scene().volume.source);
   note("TF/Dataset's preset");
   tip("Back to the transfer function this dataset comes with (its preset).");
