@@ -121,6 +121,12 @@ TEST_F(HelpAndSupersample, ASuperSampledPixelShowsItsRaysAndTheTableFollowsTheCh
   EXPECT_EQ(calc->segments, sub3.segments);
   EXPECT_EQ(live_->sceneOptions.selectedSubRay, 3);
   headless_->savePng((test::outputDir("ui") / "supersample_ray_table_1280x800.png").string());
+  // At 1280x800 the rays' grid and the pixel's mean leave the table every column and the panel
+  // no need to scroll (the O column was cut by the scrollbar).
+  const ItemRect table = item("Ray/table");
+  EXPECT_LE(item("Ray/column O").max.x, table.max.x + 0.5f) << "the table's last column is cut";
+  EXPECT_LE(item("Ray/pixel mean").max.y, item("Window/Ray calculation").max.y - 0.5f)
+      << "the pixel's mean is below the panel's bottom";
 }
 
 TEST_F(HelpAndSupersample, TheVoxelGridIsDrawnAlongTheSelectedRay) {

@@ -300,8 +300,7 @@ RayCalculation buildRayCalculation(const RayRecord& record, const RenderSettings
       return std::to_string(count) + " " + noun + (count == 1 ? "" : "s");
     };
     rc.skippingText = "skipped: " + counted(rc.skippedSamples, "sample") + " in " +
-                      counted(rc.skippedIntervals, "interval") + " (empty space: their macro cells hold nothing " +
-                      "the transfer function shows, so the image render jumps over them; the table lists them all)";
+                      counted(rc.skippedIntervals, "interval") + " of empty space (green in the table)";
   } else if (!s.skipEmptySpace) {
     rc.skippingText = "skipped: none, empty-space skipping is off";
   } else {

@@ -149,7 +149,7 @@ void TeachingUi::superSampleChooser(engine::TeachingSession& s, glm::ivec2 pixel
   const std::vector<RayRecord>& records = s.records();
   ImGui::TextUnformatted("Its rays:");
   ImGui::SameLine();
-  const float cell = ImGui::GetFrameHeight();
+  const float cell = ImGui::GetTextLineHeight();
   ImGui::BeginGroup();
   for (int j = 0; j < k; ++j) {
     for (int i = 0; i < k; ++i) {
@@ -195,7 +195,16 @@ void TeachingUi::rayCalculationPanel(UiFrame& frame) {
     ImGui::Text("Pixel (%d, %d), ray %d of %d — %s", calc->pixel.x, calc->pixel.y, ray_.calculationSubRay + 1, k * k,
                 f.name.c_str());
   ImGui::PopStyleColor();
-  if (k > 1) superSampleChooser(s, calc->pixel);
+  if (k > 1) {
+    // The pixel's rays beside its title where they fit: at 1280x800 the rows saved keep the
+    // table's last column and the lines below it in sight without scrolling.
+    const ImGuiStyle& style = ImGui::GetStyle();
+    const float chooser = ImGui::CalcTextSize("Its rays:").x + style.ItemSpacing.x +
+                          float(k) * (ImGui::GetTextLineHeight() + 2.0f) + 2.0f * style.ItemSpacing.x;
+    if (ImGui::GetItemRectMax().x + chooser <= ImGui::GetWindowPos().x + ImGui::GetWindowContentRegionMax().x)
+      ImGui::SameLine(0.0f, 2.0f * style.ItemSpacing.x);
+    superSampleChooser(s, calc->pixel);
+  }
   wrappedText(f.summary);
   // The formulas side by side (as many per line as fit), so the table below keeps its room.
   const std::vector<std::string>& lines = options_.unicode ? f.prettyLines : f.plainLines;
