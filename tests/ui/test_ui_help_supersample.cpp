@@ -121,6 +121,12 @@ TEST_F(HelpAndSupersample, ASuperSampledPixelShowsItsRaysAndTheTableFollowsTheCh
   EXPECT_EQ(calc->segments, sub3.segments);
   EXPECT_EQ(live_->sceneOptions.selectedSubRay, 3);
   headless_->savePng((test::outputDir("ui") / "supersample_ray_table_1280x800.png").string());
+  // At 1280x800 the rays' grid and the pixel's mean leave the table every column and the panel
+  // no need to scroll (the O column was cut by the scrollbar).
+  const ItemRect table = item("Ray/table");
+  EXPECT_LE(item("Ray/column O").max.x, table.max.x + 0.5f) << "the table's last column is cut";
+  EXPECT_LE(item("Ray/pixel mean").max.y, item("Window/Ray calculation").max.y - 0.5f)
+      << "the pixel's mean is below the panel's bottom";
 }
 
 TEST_F(HelpAndSupersample, TheVoxelGridIsDrawnAlongTheSelectedRay) {
@@ -365,7 +371,9 @@ TEST_F(HelpAndSupersample, AFourKMonitorsContentScaleMakesThePanelsLarger) {
   EXPECT_FLOAT_EQ(ImGui::GetFontSize(), 2.0f * font1);
   EXPECT_EQ(headless_->layer().contentScale(), 2.0f);
   const ItemRect settings2 = item("Window/Settings");
-  EXPECT_NEAR(settings2.max.x - settings2.min.x, 2.0f * (settings1.max.x - settings1.min.x), 8.0f);
+  // Twice as wide within a few pixels: the column is as wide as the tab names need, and the
+  // font at 30 px is not exactly twice the 15 px one, nor are the pixels of rounding.
+  EXPECT_NEAR(settings2.max.x - settings2.min.x, 2.0f * (settings1.max.x - settings1.min.x), 12.0f);
   const glm::vec4 free = ui_->freeRect();
   EXPECT_GE((free.z - free.x) * (free.w - free.y), 0.2f * 2560.0f * 1600.0f);
   headless_->savePng((test::outputDir("ui") / "content_scale_2_2560x1600.png").string());
