@@ -979,6 +979,8 @@ BatchPoints shiftedPoints(IN_REF(BatchPoints) g, vec3 offset) {
   return s;
 }
 
+#ifndef VVRT_GLSL
+// (The table is the CPU's alone, like differenceCell above: GLSL compiles the batch without it.)
 // The cells of the widened difference grid a batch reads (differenceCell's lo per sample), and
 // their entries: x.c000[j] is D_x at sample j's entry lo, and so on (DifferenceCorners).
 struct DifferenceIndices {
@@ -1036,6 +1038,7 @@ VVRT_INLINE BatchGradients batchGradientsFromDifferences(IN_REF(BatchPoints) g, 
   }
   return G;
 }
+#endif
 
 BatchGradients batchGradients(IN_REF(BatchDensities) b, IN_REF(Segments) S, IN_REF(MarchParams) P) {
   BatchPoints g;  // the voxel coordinates of the sample points, as gradientPerVoxel takes them
@@ -1045,7 +1048,9 @@ BatchGradients batchGradients(IN_REF(BatchDensities) b, IN_REF(Segments) S, IN_R
     g.y[j] = v.y;
     g.z[j] = v.z;
   }
+#ifndef VVRT_GLSL
   if (hasDifferenceTable()) return batchGradientsFromDifferences(g, P);
+#endif
   vec3 ex = vec3(real(1.0f), real(0.0f), real(0.0f));
   vec3 ey = vec3(real(0.0f), real(1.0f), real(0.0f));
   vec3 ez = vec3(real(0.0f), real(0.0f), real(1.0f));
