@@ -805,6 +805,20 @@ struct BatchReads {
   real d[VVRT_BATCH];
 };
 
+// Sample j's 8 corners out of a batch's lanes (batchTrilinear's reads, the gradient table's).
+VVRT_INLINE Corners batchCorners(IN_REF(CornerBatch) b, int j) {
+  Corners c;
+  c.c000 = b.c000[j];
+  c.c100 = b.c100[j];
+  c.c010 = b.c010[j];
+  c.c110 = b.c110[j];
+  c.c001 = b.c001[j];
+  c.c101 = b.c101[j];
+  c.c011 = b.c011[j];
+  c.c111 = b.c111[j];
+  return c;
+}
+
 VVRT_INLINE BatchReads batchTrilinear(IN_REF(BatchPoints) g, ivec3 n) {
   CornerIndices I;
   real wX[VVRT_BATCH], wY[VVRT_BATCH], wZ[VVRT_BATCH];
@@ -822,18 +836,7 @@ VVRT_INLINE BatchReads batchTrilinear(IN_REF(BatchPoints) g, ivec3 n) {
   }
   CornerBatch cb = voxelCornersBatch(I);
   BatchReads r;
-  for (int j = 0; j < VVRT_BATCH; ++j) {
-    Corners c;
-    c.c000 = cb.c000[j];
-    c.c100 = cb.c100[j];
-    c.c010 = cb.c010[j];
-    c.c110 = cb.c110[j];
-    c.c001 = cb.c001[j];
-    c.c101 = cb.c101[j];
-    c.c011 = cb.c011[j];
-    c.c111 = cb.c111[j];
-    r.d[j] = trilinearBlend(c, vec3(wX[j], wY[j], wZ[j]));
-  }
+  for (int j = 0; j < VVRT_BATCH; ++j) r.d[j] = trilinearBlend(batchCorners(cb, j), vec3(wX[j], wY[j], wZ[j]));
   return r;
 }
 
@@ -995,19 +998,6 @@ struct DifferenceBatch {
   CornerBatch z;
   real scale;
 };
-
-Corners batchCorners(IN_REF(CornerBatch) b, int j) {
-  Corners c;
-  c.c000 = b.c000[j];
-  c.c100 = b.c100[j];
-  c.c010 = b.c010[j];
-  c.c110 = b.c110[j];
-  c.c001 = b.c001[j];
-  c.c101 = b.c101[j];
-  c.c011 = b.c011[j];
-  c.c111 = b.c111[j];
-  return c;
-}
 
 // sampleGradient's table path for a batch: one batched fetch of each sample's 8 entries (8 words
 // on the CPU), the blends in lanes; the values sampleGradient gives, sample for sample.

@@ -6,19 +6,10 @@
 #include <limits>
 #include <string>
 
-// stb's declarations only: its implementation is compiled in stb_image_impl.cpp.
-#if defined(__GNUC__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wconversion"
-#pragma GCC diagnostic ignored "-Wsign-conversion"
-#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
-#pragma GCC diagnostic ignored "-Wunused-function"
-#endif
+// stb's declarations only (no warnings of their own): its implementation is compiled in
+// stb_image_impl.cpp.
 #include <stb_image.h>
 #include <stb_image_write.h>
-#if defined(__GNUC__)
-#pragma GCC diagnostic pop
-#endif
 
 #include "vvrt/raycast/error.h"
 #include "vvrt/raycast/output_file.h"

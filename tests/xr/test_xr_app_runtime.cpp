@@ -44,6 +44,17 @@ using test::pose;
 using test::sphereScene;
 using test::sphereVolume;
 
+// One view of a dumped frame (the test runtime's frame_dump): the pose and field of view the app
+// submitted for it.
+XrPosef dumpedPose(const json& v) {
+  XrPosef p{};
+  p.orientation = {v["pose"]["orientation"][0], v["pose"]["orientation"][1], v["pose"]["orientation"][2],
+                   v["pose"]["orientation"][3]};
+  p.position = {v["pose"]["position"][0], v["pose"]["position"][1], v["pose"]["position"][2]};
+  return p;
+}
+XrFovf dumpedFov(const json& v) { return {v["fov"]["left"], v["fov"]["right"], v["fov"]["up"], v["fov"]["down"]}; }
+
 // Runs the window with the headset for `frames` frames (no animation: every frame is the whole
 // picture, so a render of any one frame's pose can be compared).
 struct HeadsetRun {
@@ -148,11 +159,8 @@ TEST_F(XrApp, EachEyesSubmittedImageEqualsTheEnginesRenderOfThatEyesPose) {
   for (const json& f : test::readFrames(dir_ / "dump")) {
     if (f["layers"].empty()) continue;
     for (const json& v : f["layers"][0]["views"]) {
-      XrPosef p{};
-      p.orientation = {v["pose"]["orientation"][0], v["pose"]["orientation"][1], v["pose"]["orientation"][2],
-                       v["pose"]["orientation"][3]};
-      p.position = {v["pose"]["position"][0], v["pose"]["position"][1], v["pose"]["position"][2]};
-      const XrFovf fov{v["fov"]["left"], v["fov"]["right"], v["fov"]["up"], v["fov"]["down"]};
+      const XrPosef p = dumpedPose(v);
+      const XrFovf fov = dumpedFov(v);
       live.prepare(renderer);
       live.draw(renderer, {eyeView(p, fov, {96, 80}, run.status.worldFromSpace)}, {target.id(), {96, 80}},
                 live.frameInput(true));
@@ -207,11 +215,8 @@ TEST_F(XrApp, TheControllerModelIsDrawnInBothEyesWhereItsPoseProjects) {
     // (xrSyncActions: XR_SESSION_NOT_FOCUSED); from the next the hands are there.
     if (++layered == 1) continue;
     for (const json& v : f["layers"][0]["views"]) {
-      XrPosef p{};
-      p.orientation = {v["pose"]["orientation"][0], v["pose"]["orientation"][1], v["pose"]["orientation"][2],
-                       v["pose"]["orientation"][3]};
-      p.position = {v["pose"]["position"][0], v["pose"]["position"][1], v["pose"]["position"][2]};
-      const XrFovf fov{v["fov"]["left"], v["fov"]["right"], v["fov"]["up"], v["fov"]["down"]};
+      const XrPosef p = dumpedPose(v);
+      const XrFovf fov = dumpedFov(v);
       // Stage poses in the eye's own space (the world's placement cancels out).
       const engine::View eye = eyeView(p, fov, {160, 128}, glm::mat4(1.0f));
       int w = 0, h = 0;
@@ -391,11 +396,8 @@ TEST_F(XrApp, AZUpVolumeStandsUprightOnAPlinthAndRecentreBringsItInFrontOfTheTur
   const json& last = log.back();
   ASSERT_FALSE(last["layers"].empty()) << last.dump();
   const json& v = last["layers"][0]["views"][0];
-  XrPosef p{};
-  p.orientation = {v["pose"]["orientation"][0], v["pose"]["orientation"][1], v["pose"]["orientation"][2],
-                   v["pose"]["orientation"][3]};
-  p.position = {v["pose"]["position"][0], v["pose"]["position"][1], v["pose"]["position"][2]};
-  const XrFovf fov{v["fov"]["left"], v["fov"]["right"], v["fov"]["up"], v["fov"]["down"]};
+  const XrPosef p = dumpedPose(v);
+  const XrFovf fov = dumpedFov(v);
   const engine::View eye = eyeView(p, fov, {128, 128}, world);
   const glm::vec4 clip = eye.projection * eye.view * glm::vec4(run.status.model.translation, 1.0f);
   const glm::vec2 ndc = glm::vec2(clip) / clip.w;
