@@ -205,6 +205,12 @@ class TeachingUi {
   void cameraPanel(UiFrame& frame);
   void renderImagePanel(UiFrame& frame);
   void tfEditorPanel(UiFrame& frame);
+  void tfFileRow();
+  void selectedPointLine();
+  void pointDensity(int i);
+  void pointColour(int i);
+  void pointAlpha(int i);
+  bool pointRemove(int i);
   void previewPanel(UiFrame& frame);
   void rayCalculationPanel(UiFrame& frame);
   void superSampleChooser(engine::TeachingSession& s, glm::ivec2 pixel);

@@ -6,6 +6,7 @@
 // tutorial's step reads at a glance with its details a click away.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -26,6 +27,7 @@
 #include "vvrt/ui/headless_ui.h"
 #include "vvrt/ui/model/ray_calculation.h"
 #include "vvrt/ui/model/teaching_defaults.h"
+#include "vvrt/ui/model/tf_editor.h"
 #include "vvrt/ui/model/tutorial.h"
 #include "vvrt/ui/scene_framing.h"
 #include "vvrt/ui/teaching_ui.h"
@@ -375,6 +377,65 @@ TEST(SceneFraming, TheWholeTeachingSceneIsInViewAtAnyFreeArea) {
       EXPECT_LE(std::abs(ndc.x), 0.97f) << "cut at the side in a " << area.x << "x" << area.y << " view";
       EXPECT_LE(std::abs(ndc.y), 0.97f) << "cut at the top or bottom in a " << area.x << "x" << area.y << " view";
     }
+  }
+}
+
+TEST_F(Classroom, AShortTransferFunctionPanelEditsThePointThePlotSelects) {
+  // In the default layout the transfer function's panel is a strip at the bottom (at 1280x800
+  // and at 1920x1080): the table of points had only its header and a row in sight. There the
+  // selected point's controls stand on one line, inside the panel; a taller panel shows the table.
+  start({1280, 800});
+  if (IsSkipped()) return;
+  const ItemRect window = item("Window/Transfer function");
+  const auto inside = [&](const ItemRect& r) {
+    return r.min.x >= window.min.x && r.max.x <= window.max.x + 0.5f && r.min.y >= window.min.y &&
+           r.max.y <= window.max.y + 0.5f;
+  };
+  ASSERT_TRUE(ui_->item("TF/select a point").has_value()) << "no hint to pick a point at 1280x800";
+  EXPECT_TRUE(inside(item("TF/select a point")));
+  EXPECT_TRUE(inside(item("TF/Save"))) << "the file's row left the panel";
+  // Click the point with the highest alpha in the plot.
+  const std::vector<ControlPoint> points = live_->session.scene().transferFunction.points();
+  ASSERT_GT(points.size(), std::size_t(TransferFunctionEditor::kMinPoints));
+  int index = 0;
+  for (int i = 1; i < int(points.size()); ++i)
+    if (points[std::size_t(i)].rgba.w > points[std::size_t(index)].rgba.w) index = i;
+  const ItemRect plot = item("TF/plot");
+  const glm::vec2 size = plot.max - plot.min;
+  const ControlPoint& p = points[std::size_t(index)];
+  const std::uint64_t revision = live_->session.tfRevision();
+  headless_->click(*ui_, *frame_,
+                   glm::clamp(plot.min + glm::vec2(p.density * size.x, (1.0f - p.rgba.w) * size.y), plot.min + 2.0f,
+                              plot.max - 2.0f));
+  idle(2);
+  // The click selected the point without moving it (a press a few pixels off its centre had
+  // dragged it there).
+  EXPECT_EQ(live_->session.tfRevision(), revision) << "the click that selected a point changed the function";
+  EXPECT_EQ(live_->session.scene().transferFunction.points()[std::size_t(index)].rgba.w, p.rgba.w);
+  const std::string key = "TF/point " + std::to_string(index + 1) + "/";
+  for (const char* part : {"density", "colour", "alpha", "remove"}) {
+    ASSERT_TRUE(ui_->item(key + part).has_value()) << "the selected point has no " << part << " control";
+    EXPECT_TRUE(inside(item(key + part))) << key << part << " is outside the panel at 1280x800";
+  }
+  EXPECT_FALSE(ui_->item("TF/point " + std::to_string(index == 0 ? 2 : 1) + "/alpha").has_value())
+      << "an unselected point's row is drawn (the table, cut off) at 1280x800";
+  headless_->savePng((test::outputDir("ui") / "classroom_tf_point_1280x800.png").string());
+  // Its remove button works from there.
+  headless_->click(*ui_, *frame_, item(key + "remove").centre());
+  idle(2);
+  EXPECT_EQ(live_->session.scene().transferFunction.points().size(), points.size() - 1);
+  // The panel dragged taller by 250 pixels: the table of every point comes back, its rows in sight.
+  headless_->layer().makeCurrent();
+  ImGui::SetWindowPos("Transfer function", ImVec2(window.min.x, window.min.y - 250.0f));
+  ImGui::SetWindowSize("Transfer function", ImVec2(window.max.x - window.min.x, window.max.y - window.min.y + 250.0f));
+  idle(2);
+  const ItemRect tall = item("Window/Transfer function");
+  ASSERT_NEAR(tall.max.y - tall.min.y, window.max.y - window.min.y + 250.0f, 1.0f) << "the resize did not take";
+  EXPECT_FALSE(ui_->item("TF/select a point").has_value()) << "a tall panel should show the table";
+  const int left = int(live_->session.scene().transferFunction.points().size());
+  for (int i = 1; i <= std::min(3, left); ++i) {
+    const ItemRect row = item("TF/point " + std::to_string(i) + "/alpha");
+    EXPECT_LE(row.max.y, tall.max.y) << "the table's row " << i << " is cut off in a tall panel";
   }
 }
 

@@ -1,6 +1,7 @@
 // The transfer-function editor panel on ui/model's TransferFunctionEditor: the volume's
 // histogram under the TF's opacity curve, a colour bar, control points to add (double-click),
-// drag and remove (right-click), a labelled row per point (density, colour, alpha), presets and
+// drag and remove (right-click), a labelled row per point (density, colour, alpha; in a short panel
+// the selected point's controls on one line instead), presets and
 // JSON save/load. Edits reach the session at the end of the frame (TeachingUi::endPanels).
 #include <algorithm>
 
@@ -27,7 +28,16 @@ void TeachingUi::tfEditorPanel(UiFrame& frame) {
   const float labelWidth = 34.0f;
   const ImVec2 avail = ImGui::GetContentRegionAvail();
   const float plotW = std::max(120.0f, avail.x - labelWidth - 4.0f);
-  const float plotH = std::clamp(avail.y * 0.38f, 64.0f, 170.0f);
+  // Below the plot: the colour bar, its labels, the buttons, the file's row and the points. Where
+  // the table would show fewer than its header and three rows (a short panel: the default
+  // layout's bottom strip at 1280x800 and 1920x1080), the selected point's controls take one
+  // line instead (selectedPointLine), and the plot the height left, so nothing needs scrolling.
+  const float row = ImGui::GetFrameHeightWithSpacing();
+  const float below = 12.0f + ImGui::GetStyle().ItemSpacing.y + ImGui::GetTextLineHeightWithSpacing() + 2.0f * row;
+  const float tableMinimum = row * float(1 + std::min(3, int(tfPanel_.editor.size())));
+  float plotH = std::clamp(avail.y * 0.38f, 64.0f, 170.0f);
+  const bool pointLine = avail.y - plotH - below < tableMinimum;
+  if (pointLine) plotH = std::clamp(avail.y - below - row, 48.0f, 170.0f);
   ImGui::Dummy(ImVec2(labelWidth, 0));
   ImGui::SameLine(0, 0);
   const ImVec2 origin = ImGui::GetCursorScreenPos();
@@ -76,15 +86,19 @@ void TeachingUi::tfEditorPanel(UiFrame& frame) {
     dl->AddCircleFilled(c, sel ? 7.0f : 6.0f, colourU32(glm::vec3(pts[i].rgba)));
     dl->AddCircle(c, sel ? 8.0f : 6.5f, sel ? IM_COL32(255, 215, 90, 255) : IM_COL32(255, 255, 255, 255), 0,
                   sel ? 2.5f : 1.5f);
+    // The number above and right of its point, or left of it where it would leave the plot (a
+    // point at density 1 sits on the right edge, and the panel clipped its number there).
     const std::string label = std::to_string(i + 1);
-    dl->AddText(ImVec2(c.x + 7, c.y - 18), IM_COL32(230, 230, 230, 255), label.c_str());
+    const float labelW = ImGui::CalcTextSize(label.c_str()).x;
+    const float labelX = c.x + 7.0f + labelW > end.x ? c.x - 7.0f - labelW : c.x + 7.0f;
+    dl->AddText(ImVec2(labelX, c.y - 18), IM_COL32(230, 230, 230, 255), label.c_str());
   }
   dl->AddRect(origin, end, IM_COL32(120, 120, 130, 255));
   // Axis labels.
   dl->AddText(ImVec2(origin.x - labelWidth, origin.y - 2), IM_COL32(200, 200, 200, 255), "α 1");
   dl->AddText(ImVec2(origin.x - labelWidth, end.y - 14), IM_COL32(200, 200, 200, 255), "α 0");
 
-  // Interaction: press on a point drags it; double-click on empty space adds one; right-click
+  // Interaction: press on a point selects it and a drag moves it; double-click on empty space adds one; right-click
   // on a point removes it.
   const ImGuiIO& io = ImGui::GetIO();
   const glm::vec2 cursor(io.MousePos.x - origin.x, io.MousePos.y - origin.y);
@@ -94,10 +108,13 @@ void TeachingUi::tfEditorPanel(UiFrame& frame) {
       tfPanel_.selectedPoint = hit;
       tfPanel_.editor.beginDrag(hit);
       tfPanel_.dragging = true;
+      const ControlPoint& grabbed = pts[std::size_t(hit)];
+      tfPanel_.grabOffset = panel.fromPixels(cursor) - glm::vec2(grabbed.density, grabbed.rgba.w);
     }
   }
-  if (tfPanel_.dragging && ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
-    const glm::vec2 da = panel.fromPixels(cursor);
+  // Only once the mouse has moved since the press: a click selects the point and leaves it where it is.
+  if (tfPanel_.dragging && ImGui::IsMouseDragging(ImGuiMouseButton_Left, 0.5f)) {
+    const glm::vec2 da = panel.fromPixels(cursor) - tfPanel_.grabOffset;
     tfPanel_.editor.dragTo(da.x, da.y);
   }
   if (tfPanel_.dragging && !ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
@@ -196,6 +213,116 @@ void TeachingUi::tfEditorPanel(UiFrame& frame) {
       "Control points: each gives a density its colour and its alpha (the opacity of a slab one voxel thick). "
       "Between points the function is linear; outside them it keeps the first and last values. In the plot: drag "
       "a point, double-click to add one, right-click a point to remove it.");
+
+  // One labelled row per control point where the panel has room (see pointLine above). A short
+  // panel had only the table's header in sight, so a teacher scrolled it to recolour a point.
+  if (pointLine) {
+    selectedPointLine();
+    tfFileRow();
+    return;
+  }
+  tfFileRow();
+  if (ImGui::BeginTable("points", 5, ImGuiTableFlags_SizingFixedFit | ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY,
+                        ImVec2(0, ImGui::GetContentRegionAvail().y))) {
+    ImGui::TableSetupColumn("#");
+    ImGui::TableSetupColumn("density", ImGuiTableColumnFlags_WidthStretch);
+    ImGui::TableSetupColumn("colour");
+    ImGui::TableSetupColumn("alpha", ImGuiTableColumnFlags_WidthStretch);
+    ImGui::TableSetupColumn("");
+    ImGui::TableSetupScrollFreeze(0, 1);
+    ImGui::TableHeadersRow();
+    int remove = -1;
+    for (int i = 0; i < int(tfPanel_.editor.size()); ++i) {
+      ImGui::PushID(i);
+      ImGui::TableNextRow();
+      ImGui::TableNextColumn();
+      if (ImGui::Selectable(std::to_string(i + 1).c_str(), tfPanel_.selectedPoint == i)) tfPanel_.selectedPoint = i;
+      tip("Select this point (its circle in the plot gets a yellow ring).");
+      ImGui::TableNextColumn();
+      ImGui::SetNextItemWidth(-1);
+      pointDensity(i);
+      ImGui::TableNextColumn();
+      pointColour(i);
+      ImGui::TableNextColumn();
+      ImGui::SetNextItemWidth(-1);
+      pointAlpha(i);
+      ImGui::TableNextColumn();
+      if (pointRemove(i)) remove = i;
+      ImGui::PopID();
+    }
+    ImGui::EndTable();
+    if (remove >= 0 && tfPanel_.editor.removePoint(remove)) tfPanel_.selectedPoint = -1;
+  }
+}
+
+// The selected point's controls on one line (a short panel's stand-in for the table), or how to
+// select one.
+void TeachingUi::selectedPointLine() {
+  const int i = tfPanel_.selectedPoint;
+  if (i < 0 || i >= int(tfPanel_.editor.size())) {
+    ImGui::TextDisabled("Click a point in the plot to edit it here.");
+    note("TF/select a point");
+    tip("The table of every point needs a taller panel: drag the panel's top edge up.");
+    return;
+  }
+  const ImGuiStyle& style = ImGui::GetStyle();
+  const std::string label = "Point " + std::to_string(i + 1);
+  ImGui::AlignTextToFramePadding();
+  ImGui::TextUnformatted(label.c_str());
+  ImGui::SameLine();
+  // The two sliders share what the label, the colour swatch and the remove button leave.
+  const float fixed = ImGui::GetFrameHeight() + ImGui::CalcTextSize("remove").x + 2.0f * style.FramePadding.x +
+                      3.0f * style.ItemSpacing.x;
+  const float slider = std::max(3.0f * ImGui::GetFontSize(), (ImGui::GetContentRegionAvail().x - fixed) * 0.5f);
+  ImGui::PushID(i);
+  ImGui::SetNextItemWidth(slider);
+  pointDensity(i);
+  ImGui::SameLine();
+  pointColour(i);
+  ImGui::SameLine();
+  ImGui::SetNextItemWidth(slider);
+  pointAlpha(i);
+  ImGui::SameLine();
+  const bool remove = pointRemove(i);
+  ImGui::PopID();
+  if (remove && tfPanel_.editor.removePoint(i)) tfPanel_.selectedPoint = -1;
+}
+
+// One control of point i each (the table's columns and the one-line editor share them, with
+// the same note keys, so a test or the help finds them in either).
+void TeachingUi::pointDensity(int i) {
+  ControlPoint p = tfPanel_.editor.points()[std::size_t(i)];
+  if (ImGui::SliderFloat("##d", &p.density, 0.0f, 1.0f, "d %.3f")) tfPanel_.editor.setDensity(i, p.density);
+  note("TF/point " + std::to_string(i + 1) + "/density");
+  tip("The density this point sits at (it never passes its neighbours). Ctrl+click to type.");
+}
+
+void TeachingUi::pointColour(int i) {
+  glm::vec3 rgb(tfPanel_.editor.points()[std::size_t(i)].rgba);
+  if (ImGui::ColorEdit3("##c", &rgb.x, ImGuiColorEditFlags_NoInputs | ImGuiColorEditFlags_NoTooltip))
+    tfPanel_.editor.setColor(i, rgb);
+  note("TF/point " + std::to_string(i + 1) + "/colour");
+  tip("The colour c at this density: click to change it.");
+}
+
+void TeachingUi::pointAlpha(int i) {
+  ControlPoint p = tfPanel_.editor.points()[std::size_t(i)];
+  if (ImGui::SliderFloat("##a", &p.rgba.w, 0.0f, 1.0f, "α %.3f")) tfPanel_.editor.setAlpha(i, p.rgba.w);
+  note("TF/point " + std::to_string(i + 1) + "/alpha");
+  tip("The opacity o at this density: of a slab one voxel thick. Ctrl+click to type.");
+}
+
+bool TeachingUi::pointRemove(int i) {
+  ImGui::BeginDisabled(tfPanel_.editor.size() <= TransferFunctionEditor::kMinPoints);
+  const bool pressed = ImGui::SmallButton("remove");
+  note("TF/point " + std::to_string(i + 1) + "/remove");
+  tip("Remove this point (or right-click it in the plot); at least one point stays.");
+  ImGui::EndDisabled();
+  return pressed;
+}
+
+// The JSON file's path with Save and Load, and the panel's own messages.
+void TeachingUi::tfFileRow() {
   ImGui::SetNextItemWidth(std::max(80.0f, ImGui::GetContentRegionAvail().x - 110));
   ImGui::InputText("##tf path", &tfPanel_.path);
   note("TF/path");
@@ -218,50 +345,6 @@ void TeachingUi::tfEditorPanel(UiFrame& frame) {
   tip("Read a transfer function from the file (a bad file keeps the current one and says why).");
   // Only its own messages (a load elsewhere reports in the settings).
   if (messageOwner_ == Panel::TransferFunction) messageLine(message_, messageIsError_);
-
-  // One labelled row per control point.
-  if (ImGui::BeginTable("points", 5, ImGuiTableFlags_SizingFixedFit | ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY,
-                        ImVec2(0, std::max(60.0f, ImGui::GetContentRegionAvail().y)))) {
-    ImGui::TableSetupColumn("#");
-    ImGui::TableSetupColumn("density", ImGuiTableColumnFlags_WidthStretch);
-    ImGui::TableSetupColumn("colour");
-    ImGui::TableSetupColumn("alpha", ImGuiTableColumnFlags_WidthStretch);
-    ImGui::TableSetupColumn("");
-    ImGui::TableSetupScrollFreeze(0, 1);
-    ImGui::TableHeadersRow();
-    int remove = -1;
-    for (int i = 0; i < int(tfPanel_.editor.size()); ++i) {
-      ControlPoint p = tfPanel_.editor.points()[std::size_t(i)];
-      ImGui::PushID(i);
-      ImGui::TableNextRow();
-      ImGui::TableNextColumn();
-      if (ImGui::Selectable(std::to_string(i + 1).c_str(), tfPanel_.selectedPoint == i)) tfPanel_.selectedPoint = i;
-      tip("Select this point (its circle in the plot gets a yellow ring).");
-      ImGui::TableNextColumn();
-      ImGui::SetNextItemWidth(-1);
-      if (ImGui::SliderFloat("##d", &p.density, 0.0f, 1.0f, "d %.3f")) tfPanel_.editor.setDensity(i, p.density);
-      note("TF/point " + std::to_string(i + 1) + "/density");
-      tip("The density this point sits at (it never passes its neighbours). Ctrl+click to type.");
-      ImGui::TableNextColumn();
-      glm::vec3 rgb(p.rgba);
-      if (ImGui::ColorEdit3("##c", &rgb.x, ImGuiColorEditFlags_NoInputs | ImGuiColorEditFlags_NoTooltip))
-        tfPanel_.editor.setColor(i, rgb);
-      tip("The colour c at this density: click to change it.");
-      ImGui::TableNextColumn();
-      ImGui::SetNextItemWidth(-1);
-      if (ImGui::SliderFloat("##a", &p.rgba.w, 0.0f, 1.0f, "α %.3f")) tfPanel_.editor.setAlpha(i, p.rgba.w);
-      note("TF/point " + std::to_string(i + 1) + "/alpha");
-      tip("The opacity o at this density: of a slab one voxel thick. Ctrl+click to type.");
-      ImGui::TableNextColumn();
-      ImGui::BeginDisabled(tfPanel_.editor.size() <= TransferFunctionEditor::kMinPoints);
-      if (ImGui::SmallButton("remove")) remove = i;
-      tip("Remove this point (or right-click it in the plot); at least one point stays.");
-      ImGui::EndDisabled();
-      ImGui::PopID();
-    }
-    ImGui::EndTable();
-    if (remove >= 0 && tfPanel_.editor.removePoint(remove)) tfPanel_.selectedPoint = -1;
-  }
 }
 
 }  // namespace vvrt::ui

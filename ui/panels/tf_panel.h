@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <string>
 
+#include <glm/vec2.hpp>
+
 #include "vvrt/ui/model/tf_editor.h"
 
 namespace vvrt::ui {
@@ -19,6 +21,9 @@ struct TfPanelState {
   std::string path = "transfer_function.json";
   std::string preset;  // empty: the dataset's own, looked up when the panel first draws
   bool dragging = false;
+  // Where the press fell relative to the dragged point (density, alpha): the point keeps that
+  // offset from the cursor, so a click that selects a point does not also move it.
+  glm::vec2 grabOffset{0.0f};
 };
 
 }  // namespace vvrt::ui
