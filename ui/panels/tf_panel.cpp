@@ -1,8 +1,8 @@
 // The transfer-function editor panel on ui/model's TransferFunctionEditor: the volume's
-// histogram under the TF's opacity curve, a colour bar, control points to add (double-click),
-// drag and remove (right-click), a labelled row per point (density, colour, alpha; in a short panel
-// the selected point's controls on one line instead), presets and
-// JSON save/load. Edits reach the session at the end of the frame (TeachingUi::endPanels).
+// histogram under the TF's opacity curve, a colour bar, control points to select (click), add
+// (double-click), drag and remove (right-click), a labelled row per point (density, colour,
+// alpha; in a short panel the selected point's controls on one line instead), presets and JSON
+// save/load. Edits reach the session at the end of the frame (TeachingUi::endPanels).
 #include <algorithm>
 
 #include <imgui.h>
