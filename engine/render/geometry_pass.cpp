@@ -29,6 +29,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <type_traits>
@@ -118,6 +119,15 @@ struct GeometryPass::Impl {
   // The haze's instances in `buffer` drawn with the pass's cylinder program(s), in the GL state set.
   void drawHazeInstances(const View& view, const GeometryShading& shading, GLuint buffer, GeometryPassStats& stats);
   bool drawHazeNearFirst(const View& view, const GeometryShading& shading, GeometryPassStats& stats);
+  // The bound target as drawHazeNearFirst needs it, and its framebuffer of our own beside it.
+  struct HazeTarget {
+    GLuint draw = 0, read = 0;  // the framebuffers bound before
+    GLuint colour = 0;          // the draw framebuffer's colour texture
+    GLenum depthFormat = 0;     // its depth attachment's internal format
+    bool stencil = false, floatDepth = false;
+  };
+  std::optional<HazeTarget> hazeTarget();
+  bool bindHazeFramebuffer(const HazeTarget& target, glm::ivec2 size);
   void drawHazeBlended(const View& view, const GeometryShading& shading, GeometryPassStats& stats);
   // Opaque instances are uploaded; transparent ones stay here for each view's sort.
   std::array<std::size_t, kFamilyCount> opaqueCounts{};
@@ -379,6 +389,13 @@ void GeometryPass::upload(const GeometryList& list) {
 
 namespace {
 
+// A parameter of the bound draw framebuffer's attachment (glGetFramebufferAttachmentParameteriv).
+GLint drawAttachment(GLenum which, GLenum what) {
+  GLint value = 0;
+  glGetFramebufferAttachmentParameteriv(GL_DRAW_FRAMEBUFFER, which, what, &value);
+  return value;
+}
+
 // Per-view uniforms of one program; returns false when the program is unusable. Each program
 // gets only the uniforms it reads (the others are compiled out, and setting them would warn):
 // the pixel size for the cylinders' radius floor, uPerspective for them and the impostors, the
@@ -473,74 +490,11 @@ void GeometryPass::Impl::drawHazeBlended(const View& view, const GeometryShading
 // does not allow this (the default framebuffer, multisampling, a renderbuffer or layered colour,
 // a depth format not listed): nothing was drawn, the caller blends the haze instead.
 bool GeometryPass::Impl::drawHazeNearFirst(const View& view, const GeometryShading& shading, GeometryPassStats& stats) {
-  GLint target = 0, read = 0, samples = 0;
-  glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &target);
-  glGetIntegerv(GL_READ_FRAMEBUFFER_BINDING, &read);
-  if (target == 0) return false;
-  glGetIntegerv(GL_SAMPLES, &samples);
-  if (samples != 0) return false;
-  const auto attachment = [](GLenum which, GLenum what) {
-    GLint value = 0;
-    glGetFramebufferAttachmentParameteriv(GL_DRAW_FRAMEBUFFER, which, what, &value);
-    return value;
-  };
-  if (attachment(GL_COLOR_ATTACHMENT0, GL_FRAMEBUFFER_ATTACHMENT_OBJECT_TYPE) != GL_TEXTURE ||
-      attachment(GL_COLOR_ATTACHMENT0, GL_FRAMEBUFFER_ATTACHMENT_TEXTURE_LEVEL) != 0 ||
-      attachment(GL_COLOR_ATTACHMENT0, GL_FRAMEBUFFER_ATTACHMENT_TEXTURE_CUBE_MAP_FACE) != 0 ||
-      attachment(GL_COLOR_ATTACHMENT0, GL_FRAMEBUFFER_ATTACHMENT_LAYERED) != GL_FALSE ||
-      attachment(GL_COLOR_ATTACHMENT0, GL_FRAMEBUFFER_ATTACHMENT_TEXTURE_LAYER) != 0 ||
-      attachment(GL_DEPTH_ATTACHMENT, GL_FRAMEBUFFER_ATTACHMENT_OBJECT_TYPE) == GL_NONE) {
-    return false;
-  }
-  const auto colour = GLuint(attachment(GL_COLOR_ATTACHMENT0, GL_FRAMEBUFFER_ATTACHMENT_OBJECT_NAME));
-  // The copy of the depth must be in the target's format (glBlitFramebuffer copies depth only
-  // between equal formats).
-  const GLint depthBits = attachment(GL_DEPTH_ATTACHMENT, GL_FRAMEBUFFER_ATTACHMENT_DEPTH_SIZE);
-  const GLint stencilBits = attachment(GL_DEPTH_ATTACHMENT, GL_FRAMEBUFFER_ATTACHMENT_STENCIL_SIZE);
-  const bool floatDepth = attachment(GL_DEPTH_ATTACHMENT, GL_FRAMEBUFFER_ATTACHMENT_COMPONENT_TYPE) == GL_FLOAT;
-  GLenum format = 0;
-  if (stencilBits == 0) {
-    if (floatDepth) format = depthBits == 32 ? GL_DEPTH_COMPONENT32F : 0;
-    else format = depthBits == 16 ? GL_DEPTH_COMPONENT16 : depthBits == 24 ? GL_DEPTH_COMPONENT24 : 0;
-  } else if (stencilBits == 8) {
-    format = floatDepth ? GL_DEPTH32F_STENCIL8 : depthBits == 24 ? GL_DEPTH24_STENCIL8 : 0;
-  }
-  if (format == 0) return false;
-
+  const std::optional<HazeTarget> target = hazeTarget();
+  if (!target) return false;
   const glm::ivec4 vp = view.viewport;
-  const glm::ivec2 size(vp.x + vp.z, vp.y + vp.w);
-  if (!hazeFramebuffer) hazeFramebuffer = gl::makeFramebuffer();
-  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, hazeFramebuffer.get());
-  const GLenum depthAttachment = stencilBits > 0 ? GL_DEPTH_STENCIL_ATTACHMENT : GL_DEPTH_ATTACHMENT;
-  if (!hazeDepth || hazeDepthSize != size || hazeDepthFormat != format) {
-    glFramebufferTexture2D(GL_DRAW_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_TEXTURE_2D, 0, 0);
-    GLint previousTexture = 0;
-    glGetIntegerv(GL_TEXTURE_BINDING_2D, &previousTexture);
-    hazeDepth = gl::makeTexture();
-    glBindTexture(GL_TEXTURE_2D, hazeDepth.get());
-    const GLenum base = stencilBits > 0 ? GL_DEPTH_STENCIL : GL_DEPTH_COMPONENT;
-    const GLenum type = stencilBits > 0 ? (floatDepth ? GL_FLOAT_32_UNSIGNED_INT_24_8_REV : GL_UNSIGNED_INT_24_8)
-                                        : (floatDepth ? GL_FLOAT : GL_UNSIGNED_INT);
-    VVRT_GL_CHECK(glTexImage2D(GL_TEXTURE_2D, 0, GLint(format), size.x, size.y, 0, base, type, nullptr));
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    glBindTexture(GL_TEXTURE_2D, GLuint(previousTexture));
-    glFramebufferTexture2D(GL_DRAW_FRAMEBUFFER, depthAttachment, GL_TEXTURE_2D, hazeDepth.get(), 0);
-    hazeDepthSize = size;
-    hazeDepthFormat = format;
-  }
-  // The target's colour, attached each time (a target resized has a new texture, maybe under
-  // the old name). A colour texture that is not 2D (an array's layer 0) fails to attach: then
-  // the error is taken here and the caller blends the haze.
-  glFramebufferTexture2D(GL_DRAW_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, colour, 0);
-  const bool attached = GLuint(attachment(GL_COLOR_ATTACHMENT0, GL_FRAMEBUFFER_ATTACHMENT_OBJECT_NAME)) == colour &&
-                        attachment(GL_COLOR_ATTACHMENT0, GL_FRAMEBUFFER_ATTACHMENT_OBJECT_TYPE) == GL_TEXTURE;
-  if (!attached || glCheckFramebufferStatus(GL_DRAW_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
-    if (!attached) glGetError();
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, GLuint(target));
-    return false;
-  }
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, GLuint(target));
+  if (!bindHazeFramebuffer(*target, glm::ivec2(vp.x + vp.z, vp.y + vp.w))) return false;
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, target->draw);
   VVRT_GL_CHECK(glBlitFramebuffer(vp.x, vp.y, vp.x + vp.z, vp.y + vp.w, vp.x, vp.y, vp.x + vp.z, vp.y + vp.w,
                                   GL_DEPTH_BUFFER_BIT, GL_NEAREST));
 
@@ -554,8 +508,83 @@ bool GeometryPass::Impl::drawHazeNearFirst(const View& view, const GeometryShadi
   glDepthFunc(GL_LESS);
   drawHazeInstances(view, shading, hazeSortedBuffer.get(), stats);
   glDepthFunc(GL_LESS);
-  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, GLuint(target));
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, GLuint(read));
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target->draw);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, target->read);
+  return true;
+}
+
+// The bound target, where drawHazeNearFirst can draw beside it: a framebuffer object (not the
+// default one), single-sampled, with a level-0 2D colour texture and a depth attachment in a
+// format the copy can be made in (glBlitFramebuffer copies depth only between equal formats).
+std::optional<GeometryPass::Impl::HazeTarget> GeometryPass::Impl::hazeTarget() {
+  GLint draw = 0, read = 0, samples = 0;
+  glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &draw);
+  glGetIntegerv(GL_READ_FRAMEBUFFER_BINDING, &read);
+  if (draw == 0) return std::nullopt;
+  glGetIntegerv(GL_SAMPLES, &samples);
+  if (samples != 0) return std::nullopt;
+  if (drawAttachment(GL_COLOR_ATTACHMENT0, GL_FRAMEBUFFER_ATTACHMENT_OBJECT_TYPE) != GL_TEXTURE ||
+      drawAttachment(GL_COLOR_ATTACHMENT0, GL_FRAMEBUFFER_ATTACHMENT_TEXTURE_LEVEL) != 0 ||
+      drawAttachment(GL_COLOR_ATTACHMENT0, GL_FRAMEBUFFER_ATTACHMENT_TEXTURE_CUBE_MAP_FACE) != 0 ||
+      drawAttachment(GL_COLOR_ATTACHMENT0, GL_FRAMEBUFFER_ATTACHMENT_LAYERED) != GL_FALSE ||
+      drawAttachment(GL_COLOR_ATTACHMENT0, GL_FRAMEBUFFER_ATTACHMENT_TEXTURE_LAYER) != 0 ||
+      drawAttachment(GL_DEPTH_ATTACHMENT, GL_FRAMEBUFFER_ATTACHMENT_OBJECT_TYPE) == GL_NONE) {
+    return std::nullopt;
+  }
+  HazeTarget t;
+  t.draw = GLuint(draw);
+  t.read = GLuint(read);
+  t.colour = GLuint(drawAttachment(GL_COLOR_ATTACHMENT0, GL_FRAMEBUFFER_ATTACHMENT_OBJECT_NAME));
+  const GLint depthBits = drawAttachment(GL_DEPTH_ATTACHMENT, GL_FRAMEBUFFER_ATTACHMENT_DEPTH_SIZE);
+  const GLint stencilBits = drawAttachment(GL_DEPTH_ATTACHMENT, GL_FRAMEBUFFER_ATTACHMENT_STENCIL_SIZE);
+  t.stencil = stencilBits > 0;
+  t.floatDepth = drawAttachment(GL_DEPTH_ATTACHMENT, GL_FRAMEBUFFER_ATTACHMENT_COMPONENT_TYPE) == GL_FLOAT;
+  if (stencilBits == 0) {
+    if (t.floatDepth) t.depthFormat = depthBits == 32 ? GL_DEPTH_COMPONENT32F : 0;
+    else t.depthFormat = depthBits == 16 ? GL_DEPTH_COMPONENT16 : depthBits == 24 ? GL_DEPTH_COMPONENT24 : 0;
+  } else if (stencilBits == 8) {
+    t.depthFormat = t.floatDepth ? GL_DEPTH32F_STENCIL8 : depthBits == 24 ? GL_DEPTH24_STENCIL8 : 0;
+  }
+  if (t.depthFormat == 0) return std::nullopt;
+  return t;
+}
+
+// hazeFramebuffer bound for drawing, with a depth texture of the target's format and size (made
+// again when either changes) and the target's colour texture. False, with the target bound
+// again, where the colour cannot be attached or the framebuffer is not complete.
+bool GeometryPass::Impl::bindHazeFramebuffer(const HazeTarget& t, glm::ivec2 size) {
+  if (!hazeFramebuffer) hazeFramebuffer = gl::makeFramebuffer();
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, hazeFramebuffer.get());
+  if (!hazeDepth || hazeDepthSize != size || hazeDepthFormat != t.depthFormat) {
+    glFramebufferTexture2D(GL_DRAW_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_TEXTURE_2D, 0, 0);
+    GLint previousTexture = 0;
+    glGetIntegerv(GL_TEXTURE_BINDING_2D, &previousTexture);
+    hazeDepth = gl::makeTexture();
+    glBindTexture(GL_TEXTURE_2D, hazeDepth.get());
+    const GLenum base = t.stencil ? GL_DEPTH_STENCIL : GL_DEPTH_COMPONENT;
+    const GLenum type = t.stencil ? (t.floatDepth ? GL_FLOAT_32_UNSIGNED_INT_24_8_REV : GL_UNSIGNED_INT_24_8)
+                                  : (t.floatDepth ? GL_FLOAT : GL_UNSIGNED_INT);
+    VVRT_GL_CHECK(glTexImage2D(GL_TEXTURE_2D, 0, GLint(t.depthFormat), size.x, size.y, 0, base, type, nullptr));
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glBindTexture(GL_TEXTURE_2D, GLuint(previousTexture));
+    glFramebufferTexture2D(GL_DRAW_FRAMEBUFFER, t.stencil ? GL_DEPTH_STENCIL_ATTACHMENT : GL_DEPTH_ATTACHMENT,
+                           GL_TEXTURE_2D, hazeDepth.get(), 0);
+    hazeDepthSize = size;
+    hazeDepthFormat = t.depthFormat;
+  }
+  // The target's colour, attached each time (a target resized has a new texture, maybe under
+  // the old name). A colour texture that is not 2D (an array's layer 0) fails to attach: then
+  // the error is taken here and the caller blends the haze.
+  glFramebufferTexture2D(GL_DRAW_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, t.colour, 0);
+  const bool attached =
+      GLuint(drawAttachment(GL_COLOR_ATTACHMENT0, GL_FRAMEBUFFER_ATTACHMENT_OBJECT_NAME)) == t.colour &&
+      drawAttachment(GL_COLOR_ATTACHMENT0, GL_FRAMEBUFFER_ATTACHMENT_OBJECT_TYPE) == GL_TEXTURE;
+  if (!attached || glCheckFramebufferStatus(GL_DRAW_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+    if (!attached) glGetError();
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, t.draw);
+    return false;
+  }
   return true;
 }
 
