@@ -3,6 +3,7 @@
 #include <glad/gl.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -36,6 +37,7 @@ VolumePass::~VolumePass() {
   if (tfTexture_) glDeleteTextures(1, &tfTexture_);
   if (emptyCellTexture_) glDeleteTextures(1, &emptyCellTexture_);
   if (cornerTexture_) glDeleteTextures(1, &cornerTexture_);
+  if (gradientTexture_) glDeleteTextures(1, &gradientTexture_);
   if (vertexArray_) glDeleteVertexArrays(1, &vertexArray_);
 }
 
@@ -118,6 +120,42 @@ std::vector<T> brickedCorners(const std::vector<T>& quads, const Volume& volume)
   return out;
 }
 
+// The lit hardware path's texture (uint8 volumes; volume_pass.frag's filteredGradientDensity): on
+// the grid widened by one entry per side, entry (i + 1, j + 1, k + 1) for i, j, k ∈ [−1, n] holds
+// 128·D_x, 128·D_y, 128·D_z and 128·c(i, j, k) in RGBA16_SNORM, where D_x = v(c(i + 1), c(j), c(k))
+// − v(c(i − 1), c(j), c(k)) (c the clamp of §1) and D_x = 0 where i is outside the grid (the six
+// clamped reads of §7 give 0 there): the CPU tracer's table of central differences
+// (gradient_table.h), exact integers (|128·D| ≤ 32640). Filtered with GL_LINEAR, its first three
+// channels are §7's gradient per voxel, up to the filter's weights (volume_pass.frag scales them);
+// its fourth the density. Signed, so that D = 0 reads as exactly 0: where the field is flat the
+// gradient must stay under §7's 1e−6 and the sample unshaded, as on the CPU (an unsigned ½ + D/510
+// has no exact ½, and the sphere's flat inside came out shaded). (In RGBA8 the filtered
+// differences lose too much: llvmpipe blends 8-bit texels to 8 bits, and the default lit MRI had
+// 10 % of its pixels more than 1/255 from the CPU's, max 45/255.)
+std::vector<std::int16_t> gradientTexels(const Volume& volume) {
+  const glm::ivec3 n = volume.dims();
+  const std::uint8_t* v = volume.as<std::uint8_t>();
+  const glm::ivec3 w = n + glm::ivec3(2);
+  std::vector<std::int16_t> out(std::size_t(w.x) * std::size_t(w.y) * std::size_t(w.z) * 4);
+  const auto at = [&](int x, int y, int z) {
+    return int(v[volume.index(std::clamp(x, 0, n.x - 1), std::clamp(y, 0, n.y - 1), std::clamp(z, 0, n.z - 1))]);
+  };
+  const auto encode = [](int d) { return std::int16_t(d * 128); };
+  std::size_t o = 0;
+  for (int z = -1; z <= n.z; ++z) {
+    for (int y = -1; y <= n.y; ++y) {
+      for (int x = -1; x <= n.x; ++x, o += 4) {
+        const bool inX = x >= 0 && x < n.x, inY = y >= 0 && y < n.y, inZ = z >= 0 && z < n.z;
+        out[o] = encode(inX ? at(x + 1, y, z) - at(x - 1, y, z) : 0);
+        out[o + 1] = encode(inY ? at(x, y + 1, z) - at(x, y - 1, z) : 0);
+        out[o + 2] = encode(inZ ? at(x, y, z + 1) - at(x, y, z - 1) : 0);
+        out[o + 3] = encode(at(x, y, z));
+      }
+    }
+  }
+  return out;
+}
+
 // The core's MarchParams as the shader's uniforms of the same names (volume_pass.frag), so the
 // live raycaster marches with exactly the tracer's parameters.
 void setMarchUniforms(gl::ShaderProgram& p, const MarchParamsOf<float>& P) {
@@ -164,6 +202,9 @@ std::string VolumePass::programDefines() const {
   if (filter() == VolumeFilter::Hardware) defines += "#define VVRT_FILTERED_VOLUME 1\n";
   if (hasCorners_) defines += "#define VVRT_CORNER_QUADS 1\n";
   if (hasCorners_ && cornerBricksFit(shape_.dims)) defines += "#define VVRT_CORNER_BRICKS 1\n";
+  if (filter() == VolumeFilter::Hardware && settings_.lighting && hasGradients_) {
+    defines += "#define VVRT_FILTERED_GRADIENT 1\n";
+  }
   defines += "#define VVRT_METHOD " + std::to_string(int(settings_.compositing)) + "\n";
   defines += std::string("#define VVRT_LIGHTING ") + (settings_.lighting ? "true" : "false") + "\n";
   return defines;
@@ -264,6 +305,7 @@ void VolumePass::setVolume(const Volume& volume) {
                 : internal == GL_R16I ? GL_RGBA16I
                                       : GL_RGBA32F,
                 format == GL_RED_INTEGER ? GL_RGBA_INTEGER : GL_RGBA, type);
+  uploadGradients(volume);
   shape_ = VolumeShape::of(volume);
   cells_ = std::make_shared<const MacroCellGrid>(volume);
   volumeDefine_ = define;
@@ -322,6 +364,39 @@ void VolumePass::uploadCorners(const Volume& volume, unsigned int internal, unsi
   }
 }
 
+void VolumePass::uploadGradients(const Volume& volume) {
+  hasGradients_ = false;
+  if (gradientTexture_) glDeleteTextures(1, &gradientTexture_);
+  gradientTexture_ = 0;
+  // uint8 volumes only (their differences are integers the texture holds exactly); the others
+  // keep §7's six reads. Not beyond 64 MiB of voxels: the texture is 8 bytes a voxel.
+  if (volume.dtype() != DType::UInt8 || volume.bytes() > (std::size_t(1) << 26)) return;
+  const glm::ivec3 n = volume.dims() + glm::ivec3(2);
+  GLint maxSize = 0;
+  glGetIntegerv(GL_MAX_3D_TEXTURE_SIZE, &maxSize);
+  if (n.x > maxSize || n.y > maxSize || n.z > maxSize) return;
+  glGenTextures(1, &gradientTexture_);
+  glBindTexture(GL_TEXTURE_3D, gradientTexture_);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  {
+    const std::vector<std::int16_t> texels = gradientTexels(volume);
+    glTexImage3D(GL_TEXTURE_3D, 0, GL_RGBA16_SNORM, n.x, n.y, n.z, 0, GL_RGBA, GL_SHORT, texels.data());
+  }
+  // Where the GPU cannot hold it, the lit hardware path keeps the six reads.
+  hasGradients_ = gl::takeGlError() == 0;
+  glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_WRAP_R, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAX_LEVEL, 0);
+  glBindTexture(GL_TEXTURE_3D, 0);
+  if (!hasGradients_) {
+    glDeleteTextures(1, &gradientTexture_);
+    gradientTexture_ = 0;
+  }
+}
+
 void VolumePass::rejectVolume(std::string why) {
   // Not logged here: whoever draws says it once, in its own words (problem()).
   uploadProblem_ = std::move(why);
@@ -330,6 +405,9 @@ void VolumePass::rejectVolume(std::string why) {
   if (cornerTexture_) glDeleteTextures(1, &cornerTexture_);
   cornerTexture_ = 0;
   hasCorners_ = false;
+  if (gradientTexture_) glDeleteTextures(1, &gradientTexture_);
+  gradientTexture_ = 0;
+  hasGradients_ = false;
   cells_.reset();
 }
 
@@ -393,6 +471,8 @@ bool VolumePass::draw(const View& view, const GeometryInput& geometry) {
   glBindTexture(GL_TEXTURE_2D, geometry.depthTexture);
   glActiveTexture(GL_TEXTURE5);
   glBindTexture(GL_TEXTURE_3D, cornerTexture_);
+  glActiveTexture(GL_TEXTURE6);
+  glBindTexture(GL_TEXTURE_3D, gradientTexture_);
   glActiveTexture(GL_TEXTURE0);
   p.setUniform("volumeTexture", 0);
   p.setUniform("tfTexture", 1);
@@ -400,6 +480,7 @@ bool VolumePass::draw(const View& view, const GeometryInput& geometry) {
   p.setUniform("geometryColor", 3);
   p.setUniform("geometryDepth", 4);
   if (hasCorners_) p.setUniform("cornerTexture", 5);
+  if (hasGradients_) p.setUniform("gradientTexture", 6);
   p.setUniform("hasGeometry", geometry.depthTexture != 0 ? 1 : 0);
   p.setUniform("useGeometryDepth", geometry.depthTexture != 0 && geometry.useDepth ? 1 : 0);
   p.setUniform("geometryColourWithoutDepth", geometry.depthTexture != 0 && geometry.colourWithoutDepth ? 1 : 0);

@@ -95,6 +95,9 @@ class VolumePass {
   void uploadTable(const TransferFunction::Table& table);
   // The corner texture (2×2 voxels per texel, volume_pass.cpp's cornerQuads) in the volume's type.
   void uploadCorners(const Volume& volume, unsigned int internal, unsigned int format, unsigned int type);
+  // The lit hardware path's texture of central differences and densities (uint8 volumes,
+  // volume_pass.cpp's gradientTexels): one filtered read per lit sample instead of six exact ones.
+  void uploadGradients(const Volume& volume);
   // Records why the volume could not be uploaded and drops its texture.
   void rejectVolume(std::string why);
 
@@ -106,6 +109,8 @@ class VolumePass {
   unsigned int volumeTexture_ = 0, tfTexture_ = 0, emptyCellTexture_ = 0, vertexArray_ = 0;
   unsigned int cornerTexture_ = 0;
   bool hasCorners_ = false;  // the corner texture is uploaded (the exact reads take 2 fetches, not 8)
+  unsigned int gradientTexture_ = 0;
+  bool hasGradients_ = false;  // the gradient texture is uploaded (uint8 volumes)
   VolumeShape shape_;
   float densityScale_ = 1.0f, densityOffset_ = 0.0f;
   std::shared_ptr<const MacroCellGrid> cells_;

@@ -103,6 +103,26 @@ real filteredDensity(vec3 g) {
 }
 #endif
 
+#ifdef VVRT_FILTERED_GRADIENT
+// The lit hardware path's one read (uint8 volumes): VolumePass's gradient texture (RGBA16_SNORM,
+// GL_LINEAR) on the grid widened by one texel per side (entry i + 1 for i ∈ [−1, n]); texel =
+// 128·D/32767 per axis for the central differences D_i = v(c(i + 1)) − v(c(i − 1)) of the stored
+// voxels (0 along an axis outside the grid, as the six clamped reads give there), and 128·v/32767.
+// The filter's blend of the D is §7's gradient (the difference of two trilinear reads one voxel
+// apart is the blend of the D with the sample's own weights), up to the filter's weights: one read
+// instead of six, and the density with it. A flat field (D = 0) reads as exactly 0.
+uniform sampler3D gradientTexture;
+vec4 filteredGradientDensity(vec3 g) {
+  vec3 u = (g + vec3(1.5f)) / vec3(textureSize(gradientTexture, 0));
+  vec4 t = texture(gradientTexture, u);
+  // D/(2·255) per voxel in density, and v/255.
+  const float gradientScale = 32767.0f / (128.0f * 510.0f);
+  const float densityUnit = 32767.0f / (128.0f * 255.0f);
+  return vec4(t.x * gradientScale, t.y * gradientScale, t.z * gradientScale,
+              clamp(t.w * densityUnit * densityScale + densityOffset, 0.0f, 1.0f));
+}
+#endif
+
 #ifdef VVRT_CORNER_QUADS
 // Densities of a corner texel, component by component as fetchDensity maps one voxel.
 // Where voxel i's texel lies: in bricks of 4×4×2 texels (VolumePass's brickedCorners, volumes up

@@ -23,6 +23,9 @@
 //                                              indices already clamped to the grid (§1)
 //   CornerBatch voxelCornersBatch(CornerIndices I)   voxelCorners for each of a batch of samples
 //   real filteredDensity(vec3 g)   only with VVRT_FILTERED_VOLUME (GPU): hardware trilinear at g
+//   vec4 filteredGradientDensity(vec3 g)   only with VVRT_FILTERED_GRADIENT (GPU, lit hardware
+//                                path): §7's gradient per voxel (xyz) and the density (w) at g,
+//                                one hardware-filtered read of a texture of central differences
 //   TableAlphas tfAlphaBatch(TableIndices T)   tfEntry(j).w at each T.j0[j] and T.j1[j]
 //   vec4 tfEntry(int j)          entry j of the 1024-entry TF table (§5)
 //   void recordSample(int k, SampleRecord s)   per-sample record (no-op unless RECORD_SAMPLES)
@@ -198,6 +201,9 @@ struct TableAlphas {
 #ifdef VVRT_GLSL
 #ifdef VVRT_FILTERED_VOLUME
 real filteredDensity(vec3 g);
+#endif
+#ifdef VVRT_FILTERED_GRADIENT
+vec4 filteredGradientDensity(vec3 g);
 #endif
 Corners voxelCorners(ivec3 lo, ivec3 hi);
 CornerBatch voxelCornersBatch(CornerIndices I);
@@ -577,6 +583,10 @@ VVRT_INLINE vec3 gradientFromCentralDifferences(IN_REF(DifferenceCorners) D, vec
 // else the six reads. The GPU always takes the six reads (a table was slower on llvmpipe,
 // docs/performance.md).
 vec3 sampleGradient(vec3 p, IN_REF(MarchParams) P) {
+#ifdef VVRT_FILTERED_GRADIENT
+  vec4 gd = filteredGradientDensity(voxelCoordinate(p, P));
+  return vec3(gd.x, gd.y, gd.z);
+#else
 #ifndef VVRT_GLSL
   if (hasDifferenceTable()) {
     DifferenceCell c = differenceCell(voxelCoordinate(p, P), P.dims);
@@ -584,6 +594,7 @@ vec3 sampleGradient(vec3 p, IN_REF(MarchParams) P) {
   }
 #endif
   return gradientPerVoxel(p, P);
+#endif
 }
 
 vec3 shade(vec3 c, vec3 p, vec3 viewDir, IN_REF(MarchParams) P) {
@@ -843,6 +854,9 @@ VVRT_INLINE BatchReads batchTrilinear(IN_REF(BatchPoints) g, ivec3 n) {
 struct BatchDensities {
   real mid[VVRT_BATCH];      // the samples' positions (local distance from t0)
   real density[VVRT_BATCH];  // d_k
+#ifdef VVRT_FILTERED_GRADIENT
+  vec3 gradient[VVRT_BATCH];  // §7's gradient per voxel, from the same filtered read as d_k
+#endif
 };
 
 #ifdef VVRT_FILTERED_VOLUME
@@ -853,7 +867,13 @@ BatchDensities batchDensities(int k0, IN_REF(Segments) S, IN_REF(MarchParams) P)
   BatchDensities b;
   for (int j = 0; j < VVRT_BATCH; ++j) {
     b.mid[j] = segmentMid(min(k0 + j, S.N - 1), S);
+#ifdef VVRT_FILTERED_GRADIENT
+    vec4 gd = filteredGradientDensity(sampleVoxelCoordinate(b.mid[j], S));
+    b.density[j] = gd.w;
+    b.gradient[j] = vec3(gd.x, gd.y, gd.z);
+#else
     b.density[j] = filteredDensity(sampleVoxelCoordinate(b.mid[j], S));
+#endif
   }
   return b;
 }
@@ -1219,6 +1239,28 @@ RayResult marchRay(Ray ray, MarchParams P) {
       }
       if (terminatedAt >= 0) break;
       k0 = k0 + VVRT_BATCH;
+      continue;
+    }
+#endif
+#ifdef VVRT_FILTERED_GRADIENT
+    // The lit hardware path (GPU, one sample per batch): accumulateStep with the gradient the
+    // density's read brought (§7's central differences, hardware-filtered), so a lit sample costs
+    // one filtered read, as an unlit one does, plus the shading.
+    if (P.method == VVRT_ACCUMULATE && P.lighting && !RECORD_SAMPLES) {
+      s.alpha = real(0.0f);
+      if (a.alpha[0] > real(0.0f)) s.alpha = correctedAlpha(a.alpha[0], correctionExponent(k0, S, P), P);
+      if (!(s.alpha <= real(0.0f))) {
+        vec4 tf = tableEntry(batchLookup(a, 0));
+        vec3 c = shadeWithGradient(vec3(tf.x, tf.y, tf.z), b.gradient[0], samplePoint(b.mid[0], S), ray.viewDir, P);
+        s = compositeOver(s, c, s.alpha);
+      }
+      taken = taken + 1;
+      lastWasEmpty = s.alpha <= real(0.0f);
+      if (rayStops(s, P)) {
+        terminatedAt = k0;
+        break;
+      }
+      k0 = k0 + 1;
       continue;
     }
 #endif
