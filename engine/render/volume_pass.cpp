@@ -137,19 +137,25 @@ std::vector<std::int16_t> gradientTexels(const Volume& volume) {
   const std::uint8_t* v = volume.as<std::uint8_t>();
   const glm::ivec3 w = n + glm::ivec3(2);
   std::vector<std::int16_t> out(std::size_t(w.x) * std::size_t(w.y) * std::size_t(w.z) * 4);
-  const auto at = [&](int x, int y, int z) {
-    return int(v[volume.index(std::clamp(x, 0, n.x - 1), std::clamp(y, 0, n.y - 1), std::clamp(z, 0, n.z - 1))]);
+  const auto row = [&](int y, int z) {
+    return v + volume.index(0, std::clamp(y, 0, n.y - 1), std::clamp(z, 0, n.z - 1));
   };
   const auto encode = [](int d) { return std::int16_t(d * 128); };
   std::size_t o = 0;
   for (int z = -1; z <= n.z; ++z) {
+    const bool inZ = z >= 0 && z < n.z;
     for (int y = -1; y <= n.y; ++y) {
+      const bool inY = y >= 0 && y < n.y;
+      const std::uint8_t* r = row(y, z);
+      const std::uint8_t *yUp = row(y + 1, z), *yDown = row(y - 1, z);
+      const std::uint8_t *zUp = row(y, z + 1), *zDown = row(y, z - 1);
       for (int x = -1; x <= n.x; ++x, o += 4) {
-        const bool inX = x >= 0 && x < n.x, inY = y >= 0 && y < n.y, inZ = z >= 0 && z < n.z;
-        out[o] = encode(inX ? at(x + 1, y, z) - at(x - 1, y, z) : 0);
-        out[o + 1] = encode(inY ? at(x, y + 1, z) - at(x, y - 1, z) : 0);
-        out[o + 2] = encode(inZ ? at(x, y, z + 1) - at(x, y, z - 1) : 0);
-        out[o + 3] = encode(at(x, y, z));
+        const int cx = std::clamp(x, 0, n.x - 1);
+        const bool inX = x >= 0 && x < n.x;
+        out[o] = encode(inX ? int(r[std::min(x + 1, n.x - 1)]) - int(r[std::max(x - 1, 0)]) : 0);
+        out[o + 1] = encode(inY ? int(yUp[cx]) - int(yDown[cx]) : 0);
+        out[o + 2] = encode(inZ ? int(zUp[cx]) - int(zDown[cx]) : 0);
+        out[o + 3] = encode(int(r[cx]));
       }
     }
   }
@@ -369,7 +375,9 @@ void VolumePass::uploadGradients(const Volume& volume) {
   if (gradientTexture_) glDeleteTextures(1, &gradientTexture_);
   gradientTexture_ = 0;
   // uint8 volumes only (their differences are integers the texture holds exactly); the others
-  // keep §7's six reads. Not beyond 64 MiB of voxels: the texture is 8 bytes a voxel.
+  // keep §7's six reads. Not beyond 64 MiB of voxels: the texture is 8 bytes a voxel. Made for
+  // either filter (the exact path never reads it), so that a filter chosen after the volume (the
+  // golden tests switch per image) finds it.
   if (volume.dtype() != DType::UInt8 || volume.bytes() > (std::size_t(1) << 26)) return;
   const glm::ivec3 n = volume.dims() + glm::ivec3(2);
   GLint maxSize = 0;
