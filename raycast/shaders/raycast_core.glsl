@@ -1242,7 +1242,7 @@ RayResult marchRay(Ray ray, MarchParams P) {
       continue;
     }
 #endif
-#ifdef VVRT_FILTERED_GRADIENT
+#if defined(VVRT_FILTERED_GRADIENT) && VVRT_BATCH == 1
     // The lit hardware path (GPU, one sample per batch): accumulateStep with the gradient the
     // density's read brought (§7's central differences, hardware-filtered), so a lit sample costs
     // one filtered read, as an unlit one does, plus the shading.
