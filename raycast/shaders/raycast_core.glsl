@@ -580,8 +580,9 @@ VVRT_INLINE vec3 gradientFromCentralDifferences(IN_REF(DifferenceCorners) D, vec
 #endif
 
 // The gradient the shading uses: from the table where the tracer has one (hasDifferenceTable),
-// else the six reads. The GPU always takes the six reads (a table was slower on llvmpipe,
-// docs/performance.md).
+// else the six reads. The GPU's exact path takes the six reads (a table read by texelFetch was
+// slower on llvmpipe, docs/performance.md); its lit hardware path (VVRT_FILTERED_GRADIENT) one
+// filtered read of the same table.
 vec3 sampleGradient(vec3 p, IN_REF(MarchParams) P) {
 #ifdef VVRT_FILTERED_GRADIENT
   vec4 gd = filteredGradientDensity(voxelCoordinate(p, P));
