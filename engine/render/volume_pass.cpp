@@ -361,7 +361,11 @@ void VolumePass::uploadTable(const TransferFunction::Table& table) {
     if (!emptyCellTexture_) glGenTextures(1, &emptyCellTexture_);
     glBindTexture(GL_TEXTURE_3D, emptyCellTexture_);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-    glTexImage3D(GL_TEXTURE_3D, 0, GL_R8UI, c.x, c.y, c.z, 0, GL_RED_INTEGER, GL_UNSIGNED_BYTE, radii.data());
+    // As RGBA8 (the radius in red, normalised: r/255, exact in float), not R8UI: llvmpipe inlines
+    // a fetch from an RGBA8 texture and calls a generic function, with per-lane level
+    // arithmetic, for any other format (182 instructions a fetch against ~40; the march looks a
+    // cell up at every sample, docs/performance.md).
+    glTexImage3D(GL_TEXTURE_3D, 0, GL_RGBA8, c.x, c.y, c.z, 0, GL_RED, GL_UNSIGNED_BYTE, radii.data());
     glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
     glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
     glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAX_LEVEL, 0);

@@ -29,7 +29,7 @@ uniform sampler3D cornerTexture;
 uniform float densityScale;
 uniform float densityOffset;
 uniform sampler1D tfTexture;          // 1024 RGBA32F entries (§5), read by texelFetch
-uniform usampler3D emptyCellTexture;  // one empty radius per macro cell (R8UI)
+uniform sampler3D emptyCellTexture;  // one empty radius per macro cell, r/255 in red (RGBA8)
 
 // Depth compositing (§4): the geometry pass's colour and depth for this view, same size as the
 // viewport. geometryDepth = 1 where there is no geometry.
@@ -181,7 +181,7 @@ TableAlphas tfAlphaBatch(TableIndices T) {
   return a;
 }
 // MacroCellGrid::emptyRadii, as the CPU tracer reads them.
-int emptyRadius(ivec3 c) { return int(texelFetch(emptyCellTexture, c, 0).x); }
+int emptyRadius(ivec3 c) { return int(texelFetch(emptyCellTexture, c, 0).x * 255.0f + 0.5f); }
 void recordSample(int k, SampleRecord s) {}
 void recordSkip(int from, int to, ivec3 cellLow, ivec3 cellHigh) {}
 
