@@ -94,7 +94,21 @@ real fetchDensity(ivec3 i) {
 #endif
 }
 
-#ifdef VVRT_FILTERED_VOLUME
+#if defined(VVRT_FILTERED_VOLUME) && defined(VVRT_SLICE_PAIRS)
+// uint8 volumes: slices z and z + 1 in red and green of layer z (VolumePass's slicePairs), read
+// with GL_LINEAR + GL_CLAMP_TO_EDGE at (u, v) = ((g.x, g.y) + 0.5)/n: both slices filtered
+// bilinearly in one fetch of 4 texels, then blended along z with the sample's float weight, as §2
+// clamps: below the first slice's centre (g.z < 0) lo = hi = 0, beyond the last (g.z ≥ n − 1) the
+// layer's two slices are the same voxel. The hardware's weights in x and y, exact ones in z.
+uniform sampler2DArray slicePairs;
+uniform vec2 pairTexelSize;  // 1/n.x, 1/n.y
+real filteredDensity(vec3 g) {
+  real z = max(g.z, 0.0f);
+  real layer = min(floor(z), real(dims.z - 1));
+  vec4 pair = texture(slicePairs, vec3((vec2(g.x, g.y) + vec2(0.5f)) * pairTexelSize, layer));
+  return clamp(lerp(pair.x, pair.y, z - layer) * densityScale + densityOffset, 0.0f, 1.0f);
+}
+#elif defined(VVRT_FILTERED_VOLUME)
 // GL_LINEAR + GL_CLAMP_TO_EDGE at texture coordinate u = (g + 0.5)/n: the same reconstruction
 // as §2, with the hardware's (often 8-bit) interpolation weights.
 real filteredDensity(vec3 g) {

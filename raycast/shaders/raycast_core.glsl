@@ -900,6 +900,7 @@ BatchAlphas batchAlphas(IN_REF(BatchDensities) b) {
     L.w = a.w[j];
     a.alpha[j] = transferAlpha(fetched.a0[j], fetched.a1[j], L);
   }
+#if VVRT_BATCH > 1
   // The largest alpha as a tree of pairwise maxima (the same value in any order; a running max
   // over the batch was a serial chain of scalar maxima).
   real m[VVRT_BATCH];
@@ -908,6 +909,11 @@ BatchAlphas batchAlphas(IN_REF(BatchDensities) b) {
     for (int j = 0; j < width; ++j) m[j] = max(m[j], m[j + width]);
   }
   a.alphaMax = max(m[0], real(0.0f));
+#else
+  // (A batch of one has no tree: the GLSL compiler kept its loop, which never runs, and llvmpipe
+  // paid ~35 instructions a sample for its bookkeeping.)
+  a.alphaMax = max(a.alpha[0], real(0.0f));
+#endif
   return a;
 }
 
