@@ -36,7 +36,7 @@ VolumePass::~VolumePass() {
   if (tfTexture_) glDeleteTextures(1, &tfTexture_);
   if (emptyCellTexture_) glDeleteTextures(1, &emptyCellTexture_);
   if (cornerTexture_) glDeleteTextures(1, &cornerTexture_);
-  if (pairTexture_) glDeleteTextures(1, &pairTexture_);
+  if (slabTexture_) glDeleteTextures(1, &slabTexture_);
   if (vertexArray_) glDeleteVertexArrays(1, &vertexArray_);
 }
 
@@ -119,29 +119,30 @@ std::vector<T> brickedCorners(const std::vector<T>& quads, const Volume& volume)
   return out;
 }
 
-// The slice-pair texture's texels: texel (x, y) of layer z holds the voxels (x, y, z) and
-// (x, y, z + 1) (clamped to the grid, as §1 clamps) in red and green. GL_LINEAR on the 2D array
-// filters both slices bilinearly in one fetch of 4 texels, and the shader blends them along z
-// with the sample's float weight (volume_pass.frag's filteredDensity): the hardware path's
-// reconstruction with 4 texels fetched instead of a 3D read's 8. llvmpipe gathers texels lane by
-// lane and inlines only fetches from RGBA8-like textures (a 3D R8 read is a call to a generic
-// function), so this is ~40 % fewer instructions per filtered read there. Two bytes a voxel on
-// the host, four on the GPU (RGBA8).
-std::vector<std::uint8_t> slicePairs(const Volume& volume) {
+// The slab texture's texels: layer L is a slab of slices, texel (x, y) holding the voxels (x, y,
+// 3L), (x, y, 3L + 1), (x, y, 3L + 2) and (x, y, 3L + 3) (clamped to the grid, as §1 clamps) in
+// red, green, blue and alpha, so any two neighbouring slices z, z + 1 lie side by side in one
+// texel of layer z/3. GL_LINEAR on the 2D array filters both bilinearly in one fetch of 4 texels,
+// and the shader blends them along z with the sample's float weight (volume_pass.frag's
+// filteredDensity): the hardware path's reconstruction with 4 texels fetched instead of a 3D
+// read's 8, and 2 cache lines a read instead of 4, at 4/3 bytes a voxel. llvmpipe gathers texels
+// lane by lane and inlines only fetches from RGBA8-like textures (a 3D R8 read is a call to a
+// generic function).
+int slabLayers(glm::ivec3 n) { return (n.z + 2) / 3; }
+
+std::vector<std::uint8_t> sliceSlabs(const Volume& volume) {
   const glm::ivec3 n = volume.dims();
   const std::uint8_t* v = volume.as<std::uint8_t>();
-  std::vector<std::uint8_t> pairs(std::size_t(n.x) * std::size_t(n.y) * std::size_t(n.z) * 2);
   const std::size_t slice = std::size_t(n.x) * std::size_t(n.y);
-  for (int z = 0; z < n.z; ++z) {
-    const std::uint8_t* here = v + volume.index(0, 0, z);
-    const std::uint8_t* next = v + volume.index(0, 0, std::min(z + 1, n.z - 1));
-    std::uint8_t* out = pairs.data() + std::size_t(z) * slice * 2;
-    for (std::size_t i = 0; i < slice; ++i) {
-      out[2 * i] = here[i];
-      out[2 * i + 1] = next[i];
+  std::vector<std::uint8_t> slabs(slice * std::size_t(slabLayers(n)) * 4);
+  for (int layer = 0; layer < slabLayers(n); ++layer) {
+    std::uint8_t* out = slabs.data() + std::size_t(layer) * slice * 4;
+    for (int c = 0; c < 4; ++c) {
+      const std::uint8_t* from = v + volume.index(0, 0, std::min(3 * layer + c, n.z - 1));
+      for (std::size_t i = 0; i < slice; ++i) out[4 * i + std::size_t(c)] = from[i];
     }
   }
-  return pairs;
+  return slabs;
 }
 
 // The core's MarchParams as the shader's uniforms of the same names (volume_pass.frag), so the
@@ -188,7 +189,7 @@ std::string VolumePass::programDefines() const {
   // llvmpipe) small arrays only cost registers.
   std::string defines = "#define VVRT_BATCH 1\n" + volumeDefine_;
   if (filter() == VolumeFilter::Hardware) defines += "#define VVRT_FILTERED_VOLUME 1\n";
-  if (filter() == VolumeFilter::Hardware && hasPairs_) defines += "#define VVRT_SLICE_PAIRS 1\n";
+  if (filter() == VolumeFilter::Hardware && hasSlabs_) defines += "#define VVRT_SLICE_SLABS 1\n";
   if (hasCorners_) defines += "#define VVRT_CORNER_QUADS 1\n";
   if (hasCorners_ && cornerBricksFit(shape_.dims)) defines += "#define VVRT_CORNER_BRICKS 1\n";
   defines += "#define VVRT_METHOD " + std::to_string(int(settings_.compositing)) + "\n";
@@ -291,7 +292,7 @@ void VolumePass::setVolume(const Volume& volume) {
                 : internal == GL_R16I ? GL_RGBA16I
                                       : GL_RGBA32F,
                 format == GL_RED_INTEGER ? GL_RGBA_INTEGER : GL_RGBA, type);
-  uploadSlicePairs(volume);
+  uploadSliceSlabs(volume);
   shape_ = VolumeShape::of(volume);
   cells_ = std::make_shared<const MacroCellGrid>(volume);
   volumeDefine_ = define;
@@ -350,36 +351,36 @@ void VolumePass::uploadCorners(const Volume& volume, unsigned int internal, unsi
   }
 }
 
-void VolumePass::uploadSlicePairs(const Volume& volume) {
-  hasPairs_ = false;
+void VolumePass::uploadSliceSlabs(const Volume& volume) {
+  hasSlabs_ = false;
   const glm::ivec3 n = volume.dims();
   GLint maxLayers = 0, maxSize = 0;
   glGetIntegerv(GL_MAX_ARRAY_TEXTURE_LAYERS, &maxLayers);
   glGetIntegerv(GL_MAX_TEXTURE_SIZE, &maxSize);
   // uint8 only (other types are not RGBA8, where the fetch would be the generic function anyway),
-  // and, as for the corner texture, not beyond 256 MiB of volume (1 GiB on the GPU): there the
-  // filtered read stays the 3D one (same reconstruction, 8 texels).
-  if (volume.dtype() != DType::UInt8 || volume.bytes() > (std::size_t(1) << 28) || n.z > maxLayers || n.x > maxSize ||
-      n.y > maxSize) {
-    if (pairTexture_) glDeleteTextures(1, &pairTexture_);
-    pairTexture_ = 0;
+  // and, as for the corner texture, not beyond 256 MiB of volume: there the filtered read stays
+  // the 3D one (the same reconstruction from 8 texels).
+  if (volume.dtype() != DType::UInt8 || volume.bytes() > (std::size_t(1) << 28) || slabLayers(n) > maxLayers ||
+      n.x > maxSize || n.y > maxSize) {
+    if (slabTexture_) glDeleteTextures(1, &slabTexture_);
+    slabTexture_ = 0;
     return;
   }
-  const std::vector<std::uint8_t> pairs = slicePairs(volume);
-  if (!pairTexture_) glGenTextures(1, &pairTexture_);
-  glBindTexture(GL_TEXTURE_2D_ARRAY, pairTexture_);
+  const std::vector<std::uint8_t> slabs = sliceSlabs(volume);
+  if (!slabTexture_) glGenTextures(1, &slabTexture_);
+  glBindTexture(GL_TEXTURE_2D_ARRAY, slabTexture_);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  glTexImage3D(GL_TEXTURE_2D_ARRAY, 0, GL_RGBA8, n.x, n.y, n.z, 0, GL_RG, GL_UNSIGNED_BYTE, pairs.data());
-  hasPairs_ = gl::takeGlError() == 0;
+  glTexImage3D(GL_TEXTURE_2D_ARRAY, 0, GL_RGBA8, n.x, n.y, slabLayers(n), 0, GL_RGBA, GL_UNSIGNED_BYTE, slabs.data());
+  hasSlabs_ = gl::takeGlError() == 0;
   glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
   glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
   glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
   glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAX_LEVEL, 0);
   glBindTexture(GL_TEXTURE_2D_ARRAY, 0);
-  if (!hasPairs_) {
-    glDeleteTextures(1, &pairTexture_);
-    pairTexture_ = 0;
+  if (!hasSlabs_) {
+    glDeleteTextures(1, &slabTexture_);
+    slabTexture_ = 0;
   }
 }
 
@@ -391,9 +392,9 @@ void VolumePass::rejectVolume(std::string why) {
   if (cornerTexture_) glDeleteTextures(1, &cornerTexture_);
   cornerTexture_ = 0;
   hasCorners_ = false;
-  if (pairTexture_) glDeleteTextures(1, &pairTexture_);
-  pairTexture_ = 0;
-  hasPairs_ = false;
+  if (slabTexture_) glDeleteTextures(1, &slabTexture_);
+  slabTexture_ = 0;
+  hasSlabs_ = false;
   cells_.reset();
 }
 
@@ -462,7 +463,7 @@ bool VolumePass::draw(const View& view, const GeometryInput& geometry) {
   glActiveTexture(GL_TEXTURE5);
   glBindTexture(GL_TEXTURE_3D, cornerTexture_);
   glActiveTexture(GL_TEXTURE6);
-  glBindTexture(GL_TEXTURE_2D_ARRAY, pairTexture_);
+  glBindTexture(GL_TEXTURE_2D_ARRAY, slabTexture_);
   glActiveTexture(GL_TEXTURE0);
   p.setUniform("volumeTexture", 0);
   p.setUniform("tfTexture", 1);
@@ -470,9 +471,9 @@ bool VolumePass::draw(const View& view, const GeometryInput& geometry) {
   p.setUniform("geometryColor", 3);
   p.setUniform("geometryDepth", 4);
   if (hasCorners_) p.setUniform("cornerTexture", 5);
-  if (hasPairs_ && filter() == VolumeFilter::Hardware) {
-    p.setUniform("slicePairs", 6);
-    p.setUniform("pairTexelSize", glm::vec2(1.0f / float(shape_.dims.x), 1.0f / float(shape_.dims.y)));
+  if (hasSlabs_ && filter() == VolumeFilter::Hardware) {
+    p.setUniform("sliceSlabs", 6);
+    p.setUniform("slabTexelSize", glm::vec2(1.0f / float(shape_.dims.x), 1.0f / float(shape_.dims.y)));
   }
   p.setUniform("hasGeometry", geometry.depthTexture != 0 ? 1 : 0);
   p.setUniform("useGeometryDepth", geometry.depthTexture != 0 && geometry.useDepth ? 1 : 0);

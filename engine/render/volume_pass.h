@@ -95,9 +95,9 @@ class VolumePass {
   void uploadTable(const TransferFunction::Table& table);
   // The corner texture (2×2 voxels per texel, volume_pass.cpp's cornerQuads) in the volume's type.
   void uploadCorners(const Volume& volume, unsigned int internal, unsigned int format, unsigned int type);
-  // The hardware path's filtered texture for uint8 volumes (volume_pass.cpp's slicePairs): slices
-  // z and z + 1 side by side in a 2D array, read with one bilinear fetch instead of a trilinear one.
-  void uploadSlicePairs(const Volume& volume);
+  // The hardware path's filtered texture for uint8 volumes (volume_pass.cpp's sliceSlabs): slabs of
+  // 3 slices and the next in a 2D RGBA8 array, read with one bilinear fetch, not a trilinear one.
+  void uploadSliceSlabs(const Volume& volume);
   // Records why the volume could not be uploaded and drops its texture.
   void rejectVolume(std::string why);
 
@@ -109,8 +109,8 @@ class VolumePass {
   unsigned int volumeTexture_ = 0, tfTexture_ = 0, emptyCellTexture_ = 0, vertexArray_ = 0;
   unsigned int cornerTexture_ = 0;
   bool hasCorners_ = false;  // the corner texture is uploaded (the exact reads take 2 fetches, not 8)
-  unsigned int pairTexture_ = 0;
-  bool hasPairs_ = false;  // the slice-pair texture is uploaded (the filtered read takes 4 texels, not 8)
+  unsigned int slabTexture_ = 0;
+  bool hasSlabs_ = false;  // the slab texture is uploaded (the filtered read takes 4 texels, not 8)
   VolumeShape shape_;
   float densityScale_ = 1.0f, densityOffset_ = 0.0f;
   std::shared_ptr<const MacroCellGrid> cells_;

@@ -94,19 +94,24 @@ real fetchDensity(ivec3 i) {
 #endif
 }
 
-#if defined(VVRT_FILTERED_VOLUME) && defined(VVRT_SLICE_PAIRS)
-// uint8 volumes: slices z and z + 1 in red and green of layer z (VolumePass's slicePairs), read
-// with GL_LINEAR + GL_CLAMP_TO_EDGE at (u, v) = ((g.x, g.y) + 0.5)/n: both slices filtered
-// bilinearly in one fetch of 4 texels, then blended along z with the sample's float weight, as §2
-// clamps: below the first slice's centre (g.z < 0) lo = hi = 0, beyond the last (g.z ≥ n − 1) the
-// layer's two slices are the same voxel. The hardware's weights in x and y, exact ones in z.
-uniform sampler2DArray slicePairs;
-uniform vec2 pairTexelSize;  // 1/n.x, 1/n.y
+#if defined(VVRT_FILTERED_VOLUME) && defined(VVRT_SLICE_SLABS)
+// uint8 volumes: layer L holds slices 3L .. 3L + 3 in red .. alpha (VolumePass's sliceSlabs), read
+// with GL_LINEAR + GL_CLAMP_TO_EDGE at (u, v) = ((g.x, g.y) + 0.5)/n: the two slices around the
+// sample, lo and lo + 1 (channels lo − 3L and the next), filtered bilinearly in one fetch of 4
+// texels, then blended along z with the sample's float weight, clamped as §2 clamps: below the
+// first slice's centre (g.z < 0) lo = hi = 0, beyond the last (lo = n − 1) both are that slice.
+// The hardware's weights in x and y, exact ones in z.
+uniform sampler2DArray sliceSlabs;
+uniform vec2 slabTexelSize;  // 1/n.x, 1/n.y
 real filteredDensity(vec3 g) {
   real z = max(g.z, 0.0f);
-  real layer = min(floor(z), real(dims.z - 1));
-  vec4 pair = texture(slicePairs, vec3((vec2(g.x, g.y) + vec2(0.5f)) * pairTexelSize, layer));
-  return clamp(lerp(pair.x, pair.y, z - layer) * densityScale + densityOffset, 0.0f, 1.0f);
+  int lo = min(int(z), dims.z - 1);
+  int layer = lo / 3;
+  int c = lo - 3 * layer;
+  vec4 t = texture(sliceSlabs, vec3((vec2(g.x, g.y) + vec2(0.5f)) * slabTexelSize, real(layer)));
+  real d0 = c == 0 ? t.x : (c == 1 ? t.y : t.z);
+  real d1 = c == 0 ? t.y : (c == 1 ? t.z : t.w);
+  return clamp(lerp(d0, d1, z - real(lo)) * densityScale + densityOffset, 0.0f, 1.0f);
 }
 #elif defined(VVRT_FILTERED_VOLUME)
 // GL_LINEAR + GL_CLAMP_TO_EDGE at texture coordinate u = (g + 0.5)/n: the same reconstruction
