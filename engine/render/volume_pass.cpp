@@ -462,7 +462,8 @@ bool VolumePass::draw(const View& view, const GeometryInput& geometry) {
   glBindTexture(GL_TEXTURE_2D, geometry.depthTexture);
   glActiveTexture(GL_TEXTURE5);
   glBindTexture(GL_TEXTURE_3D, cornerTexture_);
-  glActiveTexture(GL_TEXTURE6);
+  // Unit 7: main's lit hardware path binds its gradient texture at 6.
+  glActiveTexture(GL_TEXTURE7);
   glBindTexture(GL_TEXTURE_2D_ARRAY, slabTexture_);
   glActiveTexture(GL_TEXTURE0);
   p.setUniform("volumeTexture", 0);
@@ -472,7 +473,7 @@ bool VolumePass::draw(const View& view, const GeometryInput& geometry) {
   p.setUniform("geometryDepth", 4);
   if (hasCorners_) p.setUniform("cornerTexture", 5);
   if (hasSlabs_ && filter() == VolumeFilter::Hardware) {
-    p.setUniform("sliceSlabs", 6);
+    p.setUniform("sliceSlabs", 7);
     p.setUniform("slabTexelSize", glm::vec2(1.0f / float(shape_.dims.x), 1.0f / float(shape_.dims.y)));
   }
   p.setUniform("hasGeometry", geometry.depthTexture != 0 ? 1 : 0);
