@@ -38,6 +38,7 @@ VolumePass::~VolumePass() {
   if (emptyCellTexture_) glDeleteTextures(1, &emptyCellTexture_);
   if (cornerTexture_) glDeleteTextures(1, &cornerTexture_);
   if (gradientTexture_) glDeleteTextures(1, &gradientTexture_);
+  if (slabTexture_) glDeleteTextures(1, &slabTexture_);
   if (vertexArray_) glDeleteVertexArrays(1, &vertexArray_);
 }
 
@@ -162,6 +163,32 @@ std::vector<std::int16_t> gradientTexels(const Volume& volume) {
   return out;
 }
 
+// The slab texture's texels: layer L is a slab of slices, texel (x, y) holding the voxels (x, y,
+// 3L), (x, y, 3L + 1), (x, y, 3L + 2) and (x, y, 3L + 3) (clamped to the grid, as §1 clamps) in
+// red, green, blue and alpha, so any two neighbouring slices z, z + 1 lie side by side in one
+// texel of layer z/3. GL_LINEAR on the 2D array filters both bilinearly in one fetch of 4 texels,
+// and the shader blends them along z with the sample's float weight (volume_pass.frag's
+// filteredDensity): the hardware path's reconstruction with 4 texels fetched instead of a 3D
+// read's 8, and 2 cache lines a read instead of 4, at 4/3 bytes a voxel. llvmpipe gathers texels
+// lane by lane and inlines only fetches from RGBA8-like textures (a 3D R8 read is a call to a
+// generic function).
+int slabLayers(glm::ivec3 n) { return (n.z + 2) / 3; }
+
+std::vector<std::uint8_t> sliceSlabs(const Volume& volume) {
+  const glm::ivec3 n = volume.dims();
+  const std::uint8_t* v = volume.as<std::uint8_t>();
+  const std::size_t slice = std::size_t(n.x) * std::size_t(n.y);
+  std::vector<std::uint8_t> slabs(slice * std::size_t(slabLayers(n)) * 4);
+  for (int layer = 0; layer < slabLayers(n); ++layer) {
+    std::uint8_t* out = slabs.data() + std::size_t(layer) * slice * 4;
+    for (int c = 0; c < 4; ++c) {
+      const std::uint8_t* from = v + volume.index(0, 0, std::min(3 * layer + c, n.z - 1));
+      for (std::size_t i = 0; i < slice; ++i) out[4 * i + std::size_t(c)] = from[i];
+    }
+  }
+  return slabs;
+}
+
 // The core's MarchParams as the shader's uniforms of the same names (volume_pass.frag), so the
 // live raycaster marches with exactly the tracer's parameters.
 void setMarchUniforms(gl::ShaderProgram& p, const MarchParamsOf<float>& P) {
@@ -206,6 +233,7 @@ std::string VolumePass::programDefines() const {
   // llvmpipe) small arrays only cost registers.
   std::string defines = "#define VVRT_BATCH 1\n" + volumeDefine_;
   if (filter() == VolumeFilter::Hardware) defines += "#define VVRT_FILTERED_VOLUME 1\n";
+  if (filter() == VolumeFilter::Hardware && hasSlabs_) defines += "#define VVRT_SLICE_SLABS 1\n";
   if (hasCorners_) defines += "#define VVRT_CORNER_QUADS 1\n";
   if (hasCorners_ && cornerBricksFit(shape_.dims)) defines += "#define VVRT_CORNER_BRICKS 1\n";
   if (filter() == VolumeFilter::Hardware && settings_.lighting && hasGradients_) {
@@ -312,6 +340,7 @@ void VolumePass::setVolume(const Volume& volume) {
                                       : GL_RGBA32F,
                 format == GL_RED_INTEGER ? GL_RGBA_INTEGER : GL_RGBA, type);
   uploadGradients(volume);
+  uploadSliceSlabs(volume);
   shape_ = VolumeShape::of(volume);
   cells_ = std::make_shared<const MacroCellGrid>(volume);
   volumeDefine_ = define;
@@ -405,6 +434,39 @@ void VolumePass::uploadGradients(const Volume& volume) {
   }
 }
 
+void VolumePass::uploadSliceSlabs(const Volume& volume) {
+  hasSlabs_ = false;
+  const glm::ivec3 n = volume.dims();
+  GLint maxLayers = 0, maxSize = 0;
+  glGetIntegerv(GL_MAX_ARRAY_TEXTURE_LAYERS, &maxLayers);
+  glGetIntegerv(GL_MAX_TEXTURE_SIZE, &maxSize);
+  // uint8 only (other types are not RGBA8, where the fetch would be the generic function anyway),
+  // and, as for the corner texture, not beyond 256 MiB of volume: there the filtered read stays
+  // the 3D one (the same reconstruction from 8 texels).
+  if (volume.dtype() != DType::UInt8 || volume.bytes() > (std::size_t(1) << 28) || slabLayers(n) > maxLayers ||
+      n.x > maxSize || n.y > maxSize) {
+    if (slabTexture_) glDeleteTextures(1, &slabTexture_);
+    slabTexture_ = 0;
+    return;
+  }
+  const std::vector<std::uint8_t> slabs = sliceSlabs(volume);
+  if (!slabTexture_) glGenTextures(1, &slabTexture_);
+  glBindTexture(GL_TEXTURE_2D_ARRAY, slabTexture_);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTexImage3D(GL_TEXTURE_2D_ARRAY, 0, GL_RGBA8, n.x, n.y, slabLayers(n), 0, GL_RGBA, GL_UNSIGNED_BYTE, slabs.data());
+  hasSlabs_ = gl::takeGlError() == 0;
+  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAX_LEVEL, 0);
+  glBindTexture(GL_TEXTURE_2D_ARRAY, 0);
+  if (!hasSlabs_) {
+    glDeleteTextures(1, &slabTexture_);
+    slabTexture_ = 0;
+  }
+}
+
 void VolumePass::rejectVolume(std::string why) {
   // Not logged here: whoever draws says it once, in its own words (problem()).
   uploadProblem_ = std::move(why);
@@ -416,6 +478,9 @@ void VolumePass::rejectVolume(std::string why) {
   if (gradientTexture_) glDeleteTextures(1, &gradientTexture_);
   gradientTexture_ = 0;
   hasGradients_ = false;
+  if (slabTexture_) glDeleteTextures(1, &slabTexture_);
+  slabTexture_ = 0;
+  hasSlabs_ = false;
   cells_.reset();
 }
 
@@ -447,7 +512,11 @@ void VolumePass::uploadTable(const TransferFunction::Table& table) {
     if (!emptyCellTexture_) glGenTextures(1, &emptyCellTexture_);
     glBindTexture(GL_TEXTURE_3D, emptyCellTexture_);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-    glTexImage3D(GL_TEXTURE_3D, 0, GL_R8UI, c.x, c.y, c.z, 0, GL_RED_INTEGER, GL_UNSIGNED_BYTE, radii.data());
+    // As RGBA8 (the radius in red, normalised: r/255, exact in float), not R8UI: llvmpipe inlines
+    // a fetch from an RGBA8 texture and calls a generic function, with per-lane level
+    // arithmetic, for any other format (182 instructions a fetch against ~40; the march looks a
+    // cell up at every sample, docs/performance.md).
+    glTexImage3D(GL_TEXTURE_3D, 0, GL_RGBA8, c.x, c.y, c.z, 0, GL_RED, GL_UNSIGNED_BYTE, radii.data());
     glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
     glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
     glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAX_LEVEL, 0);
@@ -481,6 +550,9 @@ bool VolumePass::draw(const View& view, const GeometryInput& geometry) {
   glBindTexture(GL_TEXTURE_3D, cornerTexture_);
   glActiveTexture(GL_TEXTURE6);
   glBindTexture(GL_TEXTURE_3D, gradientTexture_);
+  // Unit 7: main's lit hardware path binds its gradient texture at 6.
+  glActiveTexture(GL_TEXTURE7);
+  glBindTexture(GL_TEXTURE_2D_ARRAY, slabTexture_);
   glActiveTexture(GL_TEXTURE0);
   p.setUniform("volumeTexture", 0);
   p.setUniform("tfTexture", 1);
@@ -489,6 +561,10 @@ bool VolumePass::draw(const View& view, const GeometryInput& geometry) {
   p.setUniform("geometryDepth", 4);
   if (hasCorners_) p.setUniform("cornerTexture", 5);
   if (hasGradients_) p.setUniform("gradientTexture", 6);
+  if (hasSlabs_ && filter() == VolumeFilter::Hardware) {
+    p.setUniform("sliceSlabs", 7);
+    p.setUniform("slabTexelSize", glm::vec2(1.0f / float(shape_.dims.x), 1.0f / float(shape_.dims.y)));
+  }
   p.setUniform("hasGeometry", geometry.depthTexture != 0 ? 1 : 0);
   p.setUniform("useGeometryDepth", geometry.depthTexture != 0 && geometry.useDepth ? 1 : 0);
   p.setUniform("geometryColourWithoutDepth", geometry.depthTexture != 0 && geometry.colourWithoutDepth ? 1 : 0);

@@ -29,7 +29,7 @@ uniform sampler3D cornerTexture;
 uniform float densityScale;
 uniform float densityOffset;
 uniform sampler1D tfTexture;          // 1024 RGBA32F entries (§5), read by texelFetch
-uniform usampler3D emptyCellTexture;  // one empty radius per macro cell (R8UI)
+uniform sampler3D emptyCellTexture;  // one empty radius per macro cell, r/255 in red (RGBA8)
 
 // Depth compositing (§4): the geometry pass's colour and depth for this view, same size as the
 // viewport. geometryDepth = 1 where there is no geometry.
@@ -94,7 +94,26 @@ real fetchDensity(ivec3 i) {
 #endif
 }
 
-#ifdef VVRT_FILTERED_VOLUME
+#if defined(VVRT_FILTERED_VOLUME) && defined(VVRT_SLICE_SLABS)
+// uint8 volumes: layer L holds slices 3L .. 3L + 3 in red .. alpha (VolumePass's sliceSlabs), read
+// with GL_LINEAR + GL_CLAMP_TO_EDGE at (u, v) = ((g.x, g.y) + 0.5)/n: the two slices around the
+// sample, lo and lo + 1 (channels lo − 3L and the next), filtered bilinearly in one fetch of 4
+// texels, then blended along z with the sample's float weight, clamped as §2 clamps: below the
+// first slice's centre (g.z < 0) lo = hi = 0, beyond the last (lo = n − 1) both are that slice.
+// The hardware's weights in x and y, exact ones in z.
+uniform sampler2DArray sliceSlabs;
+uniform vec2 slabTexelSize;  // 1/n.x, 1/n.y
+real filteredDensity(vec3 g) {
+  real z = max(g.z, 0.0f);
+  int lo = min(int(z), dims.z - 1);
+  int layer = lo / 3;
+  int c = lo - 3 * layer;
+  vec4 t = texture(sliceSlabs, vec3((vec2(g.x, g.y) + vec2(0.5f)) * slabTexelSize, real(layer)));
+  real d0 = c == 0 ? t.x : (c == 1 ? t.y : t.z);
+  real d1 = c == 0 ? t.y : (c == 1 ? t.z : t.w);
+  return clamp(lerp(d0, d1, z - real(lo)) * densityScale + densityOffset, 0.0f, 1.0f);
+}
+#elif defined(VVRT_FILTERED_VOLUME)
 // GL_LINEAR + GL_CLAMP_TO_EDGE at texture coordinate u = (g + 0.5)/n: the same reconstruction
 // as §2, with the hardware's (often 8-bit) interpolation weights.
 real filteredDensity(vec3 g) {
@@ -201,7 +220,7 @@ TableAlphas tfAlphaBatch(TableIndices T) {
   return a;
 }
 // MacroCellGrid::emptyRadii, as the CPU tracer reads them.
-int emptyRadius(ivec3 c) { return int(texelFetch(emptyCellTexture, c, 0).x); }
+int emptyRadius(ivec3 c) { return int(texelFetch(emptyCellTexture, c, 0).x * 255.0f + 0.5f); }
 void recordSample(int k, SampleRecord s) {}
 void recordSkip(int from, int to, ivec3 cellLow, ivec3 cellHigh) {}
 
