@@ -7,46 +7,83 @@
 namespace vvrt {
 
 namespace {
-// Per-voxel density as the tracer sees it (RENDERING.md §1), for one stored type.
+// Per-voxel density as the tracer sees it (RENDERING.md §1), for one stored type; per cell its
+// min and max over the cell's voxels and a border: a sample in cell c reads voxels
+// [cB − 1, (c+1)B] along each axis; one more on each side absorbs rounding, so the window is
+// [cB − 2, (c+1)B + 1] clamped to the grid. Separably (x within each row, then y within each
+// slice, then z), each voxel mapped once: min and max are exact in any grouping, and a NaN
+// density is skipped in each pass as the one-window loop skipped it (std::min(lo, NaN) = lo), so
+// the ranges are the same numbers. The window loop per cell read every voxel 8 times (a 256² ×
+// 128 volume took ~100 ms of CPU).
 template <class T>
 void cellRanges(const Volume& v, const T* data, glm::ivec3 cells, std::vector<glm::vec2>& out) {
   const glm::ivec3 n = v.dims();
   const float scale = v.densityScale(), offset = v.densityOffset();
   const int B = MacroCellGrid::kCellSize;
-  // First the range of each cell's own voxels, then widen by the neighbours: a sample in cell c
-  // reads voxels [cB − 1, (c+1)B] along each axis; one more on each side absorbs rounding.
-  std::vector<glm::vec2> own(out.size(), glm::vec2(1.0f, 0.0f));
-  auto cellIndex = [&](int cx, int cy, int cz) {
-    return std::size_t(cx) + std::size_t(cells.x) * (std::size_t(cy) + std::size_t(cells.y) * std::size_t(cz));
+  const auto window = [&](int c, int size, int& from, int& to) {
+    from = std::max(0, c * B - 2);
+    to = std::min(size - 1, (c + 1) * B + 1);
   };
-  auto work = [&](int czBegin, int czEnd) {
-    for (int cz = czBegin; cz < czEnd; ++cz) {
-      for (int cy = 0; cy < cells.y; ++cy) {
-        for (int cx = 0; cx < cells.x; ++cx) {
+  const std::size_t cx = std::size_t(cells.x), cy = std::size_t(cells.y);
+  // Per voxel slice z: the ranges of each cell's (x, y) window, cells.x × cells.y of them.
+  std::vector<glm::vec2> slices(std::size_t(n.z) * cx * cy);
+  auto xy = [&](int zBegin, int zEnd) {
+    std::vector<float> mapped(std::size_t(n.x));
+    std::vector<glm::vec2> rows(std::size_t(n.y) * cx);  // per row y, per cell x
+    for (int z = zBegin; z < zEnd; ++z) {
+      for (int y = 0; y < n.y; ++y) {
+        const T* row = data + v.index(0, y, z);
+        for (int x = 0; x < n.x; ++x) mapped[std::size_t(x)] = std::clamp(float(row[x]) * scale + offset, 0.0f, 1.0f);
+        for (int c = 0; c < cells.x; ++c) {
+          int x0 = 0, x1 = 0;
+          window(c, n.x, x0, x1);
           float lo = 1.0f, hi = 0.0f;
-          const int z0 = std::max(0, cz * B - 2), z1 = std::min(n.z - 1, (cz + 1) * B + 1);
-          const int y0 = std::max(0, cy * B - 2), y1 = std::min(n.y - 1, (cy + 1) * B + 1);
-          const int x0 = std::max(0, cx * B - 2), x1 = std::min(n.x - 1, (cx + 1) * B + 1);
-          for (int z = z0; z <= z1; ++z)
-            for (int y = y0; y <= y1; ++y) {
-              const T* row = data + v.index(0, y, z);
-              for (int x = x0; x <= x1; ++x) {
-                const float d = std::clamp(float(row[x]) * scale + offset, 0.0f, 1.0f);
-                lo = std::min(lo, d);
-                hi = std::max(hi, d);
-              }
-            }
-          out[cellIndex(cx, cy, cz)] = glm::vec2(lo, hi);
+          for (int x = x0; x <= x1; ++x) {
+            lo = std::min(lo, mapped[std::size_t(x)]);
+            hi = std::max(hi, mapped[std::size_t(x)]);
+          }
+          rows[std::size_t(y) * cx + std::size_t(c)] = glm::vec2(lo, hi);
+        }
+      }
+      glm::vec2* slice = slices.data() + std::size_t(z) * cx * cy;
+      for (int c = 0; c < cells.y; ++c) {
+        int y0 = 0, y1 = 0;
+        window(c, n.y, y0, y1);
+        for (std::size_t i = 0; i < cx; ++i) {
+          float lo = 1.0f, hi = 0.0f;
+          for (int y = y0; y <= y1; ++y) {
+            lo = std::min(lo, rows[std::size_t(y) * cx + i].x);
+            hi = std::max(hi, rows[std::size_t(y) * cx + i].y);
+          }
+          slice[std::size_t(c) * cx + i] = glm::vec2(lo, hi);
         }
       }
     }
   };
+  auto zPass = [&](int czBegin, int czEnd) {
+    for (int c = czBegin; c < czEnd; ++c) {
+      int z0 = 0, z1 = 0;
+      window(c, n.z, z0, z1);
+      glm::vec2* dst = out.data() + std::size_t(c) * cx * cy;
+      for (std::size_t i = 0; i < cx * cy; ++i) {
+        float lo = 1.0f, hi = 0.0f;
+        for (int z = z0; z <= z1; ++z) {
+          lo = std::min(lo, slices[std::size_t(z) * cx * cy + i].x);
+          hi = std::max(hi, slices[std::size_t(z) * cx * cy + i].y);
+        }
+        dst[i] = glm::vec2(lo, hi);
+      }
+    }
+  };
   const int threads = std::max(1, std::min<int>(int(std::thread::hardware_concurrency()), cells.z));
-  std::vector<std::thread> pool;
-  for (int t = 0; t < threads; ++t) {
-    pool.emplace_back(work, cells.z * t / threads, cells.z * (t + 1) / threads);
-  }
-  for (auto& th : pool) th.join();
+  const auto inParallel = [&](auto&& f, int count) {
+    std::vector<std::thread> pool;
+    for (int t = 1; t < threads; ++t) pool.emplace_back(f, count * t / threads, count * (t + 1) / threads);
+    f(0, count / threads);
+    for (auto& th : pool) th.join();
+  };
+  inParallel(xy, n.z);
+  inParallel(zPass, cells.z);
 }
 }  // namespace
 

@@ -69,6 +69,10 @@ struct VoxelsU8 {
   // null (unlit, or no table for this volume), and its row and slice strides.
   const std::uint32_t* differences;
   Index mx, mxy;
+  // The bricked copy (voxel_bricks.h) the batched fetch reads where there is one (image renders
+  // on the AVX2 copy), else null, with its bricks per row and per slice of bricks.
+  const std::uint8_t* bricks;
+  std::uint32_t bricksX, bricksXY;
   float at(Index i) const { return lut[data[i]]; }
   template <class C>
   void corners(glm::ivec3 lo, glm::ivec3 hi, C& c) const {
@@ -126,6 +130,10 @@ struct VoxelsU8 {
                   std::is_same_v<std::remove_cvref_t<decltype(out.c000[0])>, float> &&
                   std::extent_v<decltype(I::loX)> == 8) {
       const auto load = [](const int* p) { return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p)); };
+      if (bricks) {
+        bricksBatch(in, out);
+        return true;
+      }
       const __m256i x0 = load(in.loX), x1 = load(in.hiX);
       const __m256i nxv = _mm256_set1_epi32(std::int32_t(nx)), nxyv = _mm256_set1_epi32(std::int32_t(nxy));
       const __m256i y0 = _mm256_mullo_epi32(load(in.loY), nxv), y1 = _mm256_mullo_epi32(load(in.hiY), nxv);
@@ -182,6 +190,70 @@ struct VoxelsU8 {
 #endif
     return false;
   }
+
+#if defined(__AVX2__)
+  // cornersBatch from the bricked copy: the cell q = lo + min(hi, 1) of the padded grid per axis
+  // (voxel_bricks.h: the clamped corners without a test), its brick and place in lanes, then per
+  // sample two 8-byte loads (the cell's z and z + 1 layers: bytes 0, 1 are the x pair of row y,
+  // bytes 5, 6 that of row y + 1) and byte shuffles into the 8 corners' lanes.
+  template <class I, class B>
+  void bricksBatch(const I& in, B& out) const {
+    const auto load = [](const int* p) { return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p)); };
+    const __m256i one = _mm256_set1_epi32(1), low = _mm256_set1_epi32(VoxelBricks::kCells - 1);
+    const auto cell = [&](const int* lo, const int* hi) {
+      return _mm256_add_epi32(load(lo), _mm256_min_epi32(load(hi), one));
+    };
+    const __m256i qx = cell(in.loX, in.hiX), qy = cell(in.loY, in.hiY), qz = cell(in.loZ, in.hiZ);
+    constexpr int shift = 2;  // log2 of VoxelBricks::kCells
+    static_assert(VoxelBricks::kCells == 1 << shift);
+    const __m256i brick = _mm256_add_epi32(
+        _mm256_srli_epi32(qx, shift),
+        _mm256_add_epi32(_mm256_mullo_epi32(_mm256_srli_epi32(qy, shift), _mm256_set1_epi32(std::int32_t(bricksX))),
+                         _mm256_mullo_epi32(_mm256_srli_epi32(qz, shift), _mm256_set1_epi32(std::int32_t(bricksXY)))));
+    const __m256i place = _mm256_add_epi32(
+        _mm256_and_si256(qx, low),
+        _mm256_add_epi32(_mm256_mullo_epi32(_mm256_and_si256(qy, low), _mm256_set1_epi32(VoxelBricks::kRowStride)),
+                         _mm256_mullo_epi32(_mm256_and_si256(qz, low), _mm256_set1_epi32(VoxelBricks::kSliceStride))));
+    alignas(32) std::int32_t offsets[8];
+    _mm256_store_si256(reinterpret_cast<__m256i*>(offsets),
+                       _mm256_add_epi32(_mm256_slli_epi32(brick, VoxelBricks::kBrickShift), place));
+    // The samples' layers in the order the shuffles below put back in sample order: a lane pair
+    // (128 bits) of `a` holds samples 0, 1 | 4, 5, of `b` 2, 3 | 6, 7.
+    const auto layer = [&](int j, int dz) {
+      long long v;
+      std::memcpy(&v, bricks + offsets[j] + dz, 8);
+      return v;
+    };
+    constexpr int dz = VoxelBricks::kSliceStride;
+    const __m256i a0 = _mm256_set_epi64x(layer(5, 0), layer(4, 0), layer(1, 0), layer(0, 0));
+    const __m256i b0 = _mm256_set_epi64x(layer(7, 0), layer(6, 0), layer(3, 0), layer(2, 0));
+    const __m256i a1 = _mm256_set_epi64x(layer(5, dz), layer(4, dz), layer(1, dz), layer(0, dz));
+    const __m256i b1 = _mm256_set_epi64x(layer(7, dz), layer(6, dz), layer(3, dz), layer(2, dz));
+    const __m256 scale = _mm256_set1_ps(255.0f), inverse = _mm256_set1_ps(1.0f / 255.0f);
+    // Byte p of each sample's layer into its lane (the other bytes of the lane 0), then v/255 as
+    // cornersBatch computes it (exact: u8DivideByFmaIsExact).
+    const auto corner = [&](__m256i a, __m256i b, char p, float* dst) {
+      const char z = char(0x80);
+      const __m256i ma = _mm256_setr_epi8(p, z, z, z, char(p + 8), z, z, z, z, z, z, z, z, z, z, z,  //
+                                          p, z, z, z, char(p + 8), z, z, z, z, z, z, z, z, z, z, z);
+      const __m256i mb = _mm256_setr_epi8(z, z, z, z, z, z, z, z, p, z, z, z, char(p + 8), z, z, z,  //
+                                          z, z, z, z, z, z, z, z, p, z, z, z, char(p + 8), z, z, z);
+      const __m256i v = _mm256_or_si256(_mm256_shuffle_epi8(a, ma), _mm256_shuffle_epi8(b, mb));
+      const __m256 x = _mm256_cvtepi32_ps(v);
+      const __m256 q = _mm256_mul_ps(x, inverse);
+      _mm256_storeu_ps(dst, _mm256_fmadd_ps(_mm256_fnmadd_ps(q, scale, x), inverse, q));
+    };
+    constexpr char y1 = char(VoxelBricks::kRowStride);
+    corner(a0, b0, 0, out.c000);
+    corner(a0, b0, 1, out.c100);
+    corner(a0, b0, y1, out.c010);
+    corner(a0, b0, char(y1 + 1), out.c110);
+    corner(a1, b1, 0, out.c001);
+    corner(a1, b1, 1, out.c101);
+    corner(a1, b1, y1, out.c011);
+    corner(a1, b1, char(y1 + 1), out.c111);
+  }
+#endif
 };
 
 template <class Index>
@@ -314,7 +386,7 @@ Real nearCosine(const glm::vec<3, Real>& unitDirection, const NearCut& near) {
 // f(marchOne) with marchOne(origin, direction, tGeometry, behind) → MarchOutput<Real>. An image render
 // calls this once per worker, so the per-ray cost is the march alone.
 template <class Isa, class Real, class Sink, class F>
-decltype(auto) Tracer::withMarcher(Sink* sink, bool skipEmpty, float nearCut, F&& f) const {
+decltype(auto) Tracer::withMarcher(Sink* sink, bool skipEmpty, float nearCut, const VoxelBricks* bricks, F&& f) const {
   using vec3 = glm::vec<3, Real>;
   using mat4 = glm::mat<4, 4, Real>;
   const mat4 inv(inverseModel_);
@@ -354,9 +426,12 @@ decltype(auto) Tracer::withMarcher(Sink* sink, bool skipEmpty, float nearCut, F&
                 ? std::int32_t(count - 2)
                 : -1;
         const GradientTable* g = gradientTable(nullptr);
+        // The copy's offsets are 32-bit lanes too, and it exists only for such volumes.
+        const bool useBricks = bricks && lastPairStart >= 0;
         return run(VoxelsU8<Index>{volume_.as<std::uint8_t>(), nx, nxy, u8Table(), lastPairStart,
                                    g ? g->words() : nullptr, g ? Index(g->rowStride()) : Index(0),
-                                   g ? Index(g->sliceStride()) : Index(0)});
+                                   g ? Index(g->sliceStride()) : Index(0), useBricks ? bricks->data() : nullptr,
+                                   useBricks ? bricks->bricksX() : 0u, useBricks ? bricks->bricksXY() : 0u});
       }
       case DType::UInt16: return run(VoxelsU16<Index>{volume_.as<std::uint16_t>(), nx, nxy});
       case DType::Int16:
@@ -376,7 +451,7 @@ decltype(auto) Tracer::withMarcher(Sink* sink, bool skipEmpty, float nearCut, F&
 template <class Isa, class Real, class Sink>
 auto Tracer::march(const glm::vec<3, Real>& origin, const glm::vec<3, Real>& direction, Real tGeometry,
                    const glm::vec<3, Real>& behind, Sink* sink, const NearCut& near, bool skipEmpty) const {
-  return withMarcher<Isa, Real, Sink>(sink, skipEmpty, near.distance, [&](auto& marchOne) {
+  return withMarcher<Isa, Real, Sink>(sink, skipEmpty, near.distance, nullptr, [&](auto& marchOne) {
     return marchOne(origin, direction, tGeometry, behind, nearCosine(direction, near));
   });
 }
@@ -456,6 +531,13 @@ Image Tracer::renderIn(const Camera& camera, int width, int height, const ImageR
   // Built here, once, rather than by the first worker to need it.
   const GradientTable* gradients = gradientTable(&gradientsMs);
   prepareMs += gradientsMs;
+  // The bricked copy only the AVX2 copy's batched fetch reads (VoxelsU8::cornersBatch).
+  const VoxelBricks* bricks = nullptr;
+#if defined(__AVX2__)
+  double bricksMs = 0;
+  bricks = voxelBricks(&bricksMs);
+  prepareMs += bricksMs;
+#endif
   const auto start = std::chrono::steady_clock::now();
   const double cpuStart = processCpuMs();
   Image image(width, height);
@@ -474,7 +556,7 @@ Image Tracer::renderIn(const Camera& camera, int width, int height, const ImageR
   // threads share a cache line).
   std::vector<std::uint64_t> samples(std::size_t(threads), 0), capped(std::size_t(threads), 0);
   auto worker = [&](int id) {
-    withMarcher<Isa, float, void>(nullptr, skipEmpty, camera.nearCut, [&](auto& marchOne) {
+    withMarcher<Isa, float, void>(nullptr, skipEmpty, camera.nearCut, bricks, [&](auto& marchOne) {
       std::uint64_t samplesHere = 0, cappedHere = 0;
       for (;;) {
         if (options.cancel && options.cancel->load()) break;
@@ -540,7 +622,8 @@ Image Tracer::renderIn(const Camera& camera, int width, int height, const ImageR
     }
     stats->threads = threads;
     stats->bytes = volume_.bytes() + sizeof(TransferFunction::Table) + image.pixels.size() * sizeof(glm::vec3) +
-                   (skipEmpty ? cells_->bytes() + emptyFlags_.size() : 0) + (gradients ? gradients->bytes() : 0);
+                   (skipEmpty ? cells_->bytes() + emptyFlags_.size() : 0) + (gradients ? gradients->bytes() : 0) +
+                   (bricks ? bricks->bytes() : 0);
     stats->prepareMs = prepareMs;
     stats->skippedEmptySpace = skipEmpty;
   }

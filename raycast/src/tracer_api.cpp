@@ -95,6 +95,24 @@ const GradientTable* Tracer::gradientTable(double* buildMs) const {
   return gradients_.get();
 }
 
+void Tracer::setVoxelBricks(std::shared_ptr<const VoxelBricks> bricks) {
+  VVRT_CHECK(!bricks || bricks->dims() == volume_.dims(),
+             "a shared voxel copy must be built from this tracer's volume");
+  std::lock_guard<std::mutex> lock(bricksMutex_);
+  bricks_ = std::move(bricks);
+}
+
+const VoxelBricks* Tracer::voxelBricks(double* buildMs) const {
+  if (buildMs) *buildMs = 0;
+  if (!VoxelBricks::suits(volume_)) return nullptr;
+  std::lock_guard<std::mutex> lock(bricksMutex_);
+  if (!bricks_) {
+    bricks_ = std::make_shared<const VoxelBricks>(volume_);
+    if (buildMs) *buildMs = bricks_->buildMs();
+  }
+  return bricks_.get();
+}
+
 RayRecord Tracer::trace(glm::vec3 origin, glm::vec3 direction, float tGeometry, glm::vec3 behind, NearCut near) const {
   return (this->*path_->trace)(origin, direction, tGeometry, behind, near);
 }

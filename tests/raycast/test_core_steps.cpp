@@ -15,6 +15,7 @@
 #include "vvrt/raycast/march_params.h"
 #include "vvrt/raycast/raycast_kernel.h"
 #include "vvrt/raycast/tracer.h"
+#include "vvrt/raycast/voxel_bricks.h"
 
 namespace vvrt {
 namespace {
@@ -227,6 +228,84 @@ TEST(CoreSteps, TheTableOfCentralDifferencesGivesTheSixReadsGradient) {
   EXPECT_FALSE(GradientTable::suits(Volume(glm::ivec3(4), DType::Float32)));
   EXPECT_TRUE(GradientTable::suits(v));
   EXPECT_GT(GradientTable::bytesFor(glm::ivec3(700)), GradientTable::kMaxBytes);
+}
+
+// The bricked copy the AVX2 fetch reads (voxel_bricks.h): every clamped cell (lo, hi) of
+// trilinearCell, the grid's edges included, finds its 8 corners at cell q = lo + min(hi, 1)'s
+// offset + {0, 1} + {0, kRowStride} + {0, kSliceStride}, with the volume's own bytes; the two
+// 8-byte loads per cell stay inside the copy.
+TEST(VoxelBricks, EveryClampedCellReadsItsEightCornersFromOneBrick) {
+  std::mt19937 random(7);
+  for (const glm::ivec3 dims : {glm::ivec3(1, 1, 1), glm::ivec3(2, 1, 3), glm::ivec3(9, 6, 5), glm::ivec3(4, 8, 3)}) {
+    Volume v(dims, DType::UInt8);
+    std::uint8_t* data = v.as<std::uint8_t>();
+    for (std::size_t i = 0; i < v.voxelCount(); ++i) data[i] = std::uint8_t(random() & 255u);
+    ASSERT_TRUE(VoxelBricks::suits(v));
+    const VoxelBricks bricks(v);
+    EXPECT_EQ(bricks.bytes(), VoxelBricks::bytesFor(dims));
+    EXPECT_EQ(bricks.bytes() % VoxelBricks::kBrickBytes, 0u);
+    int cellsChecked = 0;
+    // floor(g) from −2 to n, as trilinearCell clamps it.
+    for (int z = -2; z <= dims.z; ++z)
+      for (int y = -2; y <= dims.y; ++y)
+        for (int x = -2; x <= dims.x; ++x) {
+          const glm::ivec3 i0(x, y, z);
+          const glm::ivec3 lo = glm::clamp(i0, glm::ivec3(0), dims - 1),
+                           hi = glm::clamp(i0 + 1, glm::ivec3(0), dims - 1);
+          const glm::ivec3 q = lo + glm::min(hi, glm::ivec3(1));
+          const std::size_t o = bricks.offset(q);
+          ASSERT_LE(o + VoxelBricks::kSliceStride + 8, bricks.bytes());
+          for (int c = 0; c < 8; ++c) {
+            const glm::ivec3 bit((c & 1) != 0, (c & 2) != 0, (c & 4) != 0);
+            const glm::ivec3 voxel = lo + bit * (hi - lo);
+            const std::size_t at =
+                o + std::size_t(bit.x + VoxelBricks::kRowStride * bit.y + VoxelBricks::kSliceStride * bit.z);
+            ASSERT_EQ(bricks.data()[at], data[v.index(voxel.x, voxel.y, voxel.z)])
+                << "cell lo " << lo.x << "," << lo.y << "," << lo.z << " corner " << c;
+          }
+          ++cellsChecked;
+        }
+    EXPECT_EQ(cellsChecked, (dims.x + 3) * (dims.y + 3) * (dims.z + 3));
+  }
+  Volume floats(glm::ivec3(2), DType::Float32);
+  EXPECT_FALSE(VoxelBricks::suits(floats));
+  EXPECT_GT(VoxelBricks::bytesFor(glm::ivec3(900)), VoxelBricks::kMaxBytes);
+}
+
+// The macro cells' density ranges (built separably) are those of the window loop over each
+// cell's voxels and border, for every stored type, NaN voxels of a float32 volume skipped.
+TEST(MacroCellGrid, RangesAreTheMinAndMaxOverEachCellsWindow) {
+  std::mt19937 random(11);
+  std::uniform_real_distribution<float> unit(-0.1f, 1.1f);
+  for (const DType type : {DType::UInt8, DType::UInt16, DType::Int16, DType::Float32}) {
+    SCOPED_TRACE(toString(type));
+    const glm::ivec3 dims(13, 6, 9);
+    Volume v(dims, type);
+    if (type == DType::Int16 || type == DType::Float32) v.setValueRange(0.2f, 0.8f);
+    for (int z = 0; z < dims.z; ++z)
+      for (int y = 0; y < dims.y; ++y)
+        for (int x = 0; x < dims.x; ++x) v.setDensity(x, y, z, unit(random));
+    if (type == DType::Float32) v.as<float>()[v.index(3, 2, 4)] = std::nanf("");
+    const MacroCellGrid cells(v);
+    const glm::ivec3 c = cells.cellDims();
+    const int B = MacroCellGrid::kCellSize;
+    ASSERT_EQ(cells.ranges().size(), std::size_t(c.x * c.y * c.z));
+    for (int cz = 0; cz < c.z; ++cz)
+      for (int cy = 0; cy < c.y; ++cy)
+        for (int cx = 0; cx < c.x; ++cx) {
+          float lo = 1.0f, hi = 0.0f;
+          for (int z = std::max(0, cz * B - 2); z <= std::min(dims.z - 1, (cz + 1) * B + 1); ++z)
+            for (int y = std::max(0, cy * B - 2); y <= std::min(dims.y - 1, (cy + 1) * B + 1); ++y)
+              for (int x = std::max(0, cx * B - 2); x <= std::min(dims.x - 1, (cx + 1) * B + 1); ++x) {
+                const float d = std::clamp(v.density(x, y, z), 0.0f, 1.0f);
+                lo = std::min(lo, d);
+                hi = std::max(hi, d);
+              }
+          const glm::vec2 r = cells.ranges()[std::size_t(cx + c.x * (cy + c.y * cz))];
+          ASSERT_EQ(r.x, lo) << cx << "," << cy << "," << cz;
+          ASSERT_EQ(r.y, hi) << cx << "," << cy << "," << cz;
+        }
+  }
 }
 
 }  // namespace

@@ -27,6 +27,8 @@ class MacroCellGrid {
   // sample reads them). Lets the march leave a whole empty cube at one lookup.
   std::vector<std::uint8_t> emptyRadii(const std::vector<std::uint8_t>& flags, int maxRadius = 32) const;
   std::size_t bytes() const { return ranges_.size() * sizeof(glm::vec2); }
+  // Per cell (x fastest): the (min, max) density described below ((1, 0) where none is finite).
+  const std::vector<glm::vec2>& ranges() const { return ranges_; }
 
  private:
   glm::ivec3 cellDims_{0};

@@ -20,6 +20,7 @@
 #include "vvrt/raycast/render_settings.h"
 #include "vvrt/raycast/transfer_function.h"
 #include "vvrt/raycast/volume.h"
+#include "vvrt/raycast/voxel_bricks.h"
 
 namespace vvrt {
 
@@ -202,6 +203,11 @@ class Tracer {
   // Whether this tracer's marches read a gradient table (the settings light, the volume suits).
   bool readsGradientTable() const;
 
+  // Shares a bricked copy of this volume (VoxelBricks; the app keeps one per loaded volume);
+  // otherwise the first image render of a uint8 volume on the AVX2 copy of the march builds its
+  // own. Only that copy's batched corner fetch reads it (the same bytes as the volume's).
+  void setVoxelBricks(std::shared_ptr<const VoxelBricks> bricks);
+
   const RenderSettings& settings() const { return settings_; }
   const TransferFunction::Table& table() const { return table_; }
 
@@ -216,7 +222,7 @@ class Tracer {
   template <class Isa>
   friend const MarchPath& marchPathOf();
   template <class Isa, class Real, class Sink, class F>
-  decltype(auto) withMarcher(Sink* sink, bool skipEmpty, float nearCut, F&& f) const;
+  decltype(auto) withMarcher(Sink* sink, bool skipEmpty, float nearCut, const VoxelBricks* bricks, F&& f) const;
   template <class Isa, class Real, class Sink>
   auto march(const glm::vec<3, Real>& origin, const glm::vec<3, Real>& direction, Real tGeometry,
              const glm::vec<3, Real>& behind, Sink* sink, const NearCut& near, bool skipEmpty = false) const;
@@ -233,6 +239,9 @@ class Tracer {
   // The gradient table when readsGradientTable() (built once, the time it took in *buildMs, 0
   // when it was there), else null.
   const GradientTable* gradientTable(double* buildMs) const;
+  // The bricked copy for image renders (built once, the time it took in *buildMs), or null
+  // where the volume does not suit.
+  const VoxelBricks* voxelBricks(double* buildMs) const;
 
   const Volume& volume_;
   TransferFunction::Table table_;
@@ -249,6 +258,8 @@ class Tracer {
   mutable std::vector<std::uint8_t> emptyFlags_;
   mutable std::mutex gradientsMutex_;
   mutable std::shared_ptr<const GradientTable> gradients_;
+  mutable std::mutex bricksMutex_;
+  mutable std::shared_ptr<const VoxelBricks> bricks_;
 };
 
 }  // namespace vvrt
