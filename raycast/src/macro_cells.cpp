@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <thread>
+#include <type_traits>
 
 namespace vvrt {
 
@@ -20,6 +22,7 @@ void cellRanges(const Volume& v, const T* data, glm::ivec3 cells, std::vector<gl
   const glm::ivec3 n = v.dims();
   const float scale = v.densityScale(), offset = v.densityOffset();
   const int B = MacroCellGrid::kCellSize;
+  const auto map = [&](T stored) { return std::clamp(float(stored) * scale + offset, 0.0f, 1.0f); };
   const auto window = [&](int c, int size, int& from, int& to) {
     from = std::max(0, c * B - 2);
     to = std::min(size - 1, (c + 1) * B + 1);
@@ -29,20 +32,54 @@ void cellRanges(const Volume& v, const T* data, glm::ivec3 cells, std::vector<gl
   std::vector<glm::vec2> slices(std::size_t(n.z) * cx * cy);
   auto xy = [&](int zBegin, int zEnd) {
     std::vector<float> mapped(std::size_t(n.x));
+    // Integer rows: padded by 2 voxels before and enough after for the last cell's second block.
+    std::vector<T> padded(std::size_t(cells.x + 1) * std::size_t(B) + 3), lo2(padded.size()), hi2(padded.size()),
+        lo4(padded.size()), hi4(padded.size());
     std::vector<glm::vec2> rows(std::size_t(n.y) * cx);  // per row y, per cell x
     for (int z = zBegin; z < zEnd; ++z) {
       for (int y = 0; y < n.y; ++y) {
         const T* row = data + v.index(0, y, z);
-        for (int x = 0; x < n.x; ++x) mapped[std::size_t(x)] = std::clamp(float(row[x]) * scale + offset, 0.0f, 1.0f);
-        for (int c = 0; c < cells.x; ++c) {
-          int x0 = 0, x1 = 0;
-          window(c, n.x, x0, x1);
-          float lo = 1.0f, hi = 0.0f;
-          for (int x = x0; x <= x1; ++x) {
-            lo = std::min(lo, mapped[std::size_t(x)]);
-            hi = std::max(hi, mapped[std::size_t(x)]);
+        glm::vec2* rowRanges = rows.data() + std::size_t(y) * cx;
+        if constexpr (std::is_integral_v<T>) {
+          // Stored integers: the window's smallest and largest stored values, mapped after. The
+          // map (an affine function in float, then the clamp) is monotone, so its min and max over
+          // the window are among the two mapped ends, whichever sign the scale has.
+          // The row padded with its end voxels repeated (2 before, up to 4B + 2 after: the
+          // window's clamp, as repeats change no min or max), then the minima and maxima of 2 and
+          // of 4 neighbours: loops over the row the compiler runs in SIMD lanes.
+          T* p = padded.data();
+          p[0] = p[1] = row[0];
+          std::copy(row, row + n.x, p + 2);
+          std::fill(p + 2 + n.x, p + padded.size(), row[n.x - 1]);
+          const std::size_t m = padded.size() - 3;
+          for (std::size_t i = 0; i + 1 < padded.size(); ++i) {
+            lo2[i] = std::min(p[i], p[i + 1]);
+            hi2[i] = std::max(p[i], p[i + 1]);
           }
-          rows[std::size_t(y) * cx + std::size_t(c)] = glm::vec2(lo, hi);
+          for (std::size_t i = 0; i < m; ++i) {
+            lo4[i] = std::min(lo2[i], lo2[i + 2]);
+            hi4[i] = std::max(hi2[i], hi2[i + 2]);
+          }
+          // Block b = padded [4b, 4b + 3] = voxels [4b − 2, 4b + 1] clamped; cell c's window is
+          // blocks c and c + 1.
+          for (int c = 0; c < cells.x; ++c) {
+            const std::size_t b = std::size_t(c) * std::size_t(B);
+            const float a = map(std::min(lo4[b], lo4[b + std::size_t(B)]));
+            const float e = map(std::max(hi4[b], hi4[b + std::size_t(B)]));
+            rowRanges[c] = glm::vec2(std::min(a, e), std::max(a, e));
+          }
+        } else {
+          for (int x = 0; x < n.x; ++x) mapped[std::size_t(x)] = map(row[x]);
+          for (int c = 0; c < cells.x; ++c) {
+            int x0 = 0, x1 = 0;
+            window(c, n.x, x0, x1);
+            float lo = 1.0f, hi = 0.0f;
+            for (int x = x0; x <= x1; ++x) {
+              lo = std::min(lo, mapped[std::size_t(x)]);
+              hi = std::max(hi, mapped[std::size_t(x)]);
+            }
+            rowRanges[c] = glm::vec2(lo, hi);
+          }
         }
       }
       glm::vec2* slice = slices.data() + std::size_t(z) * cx * cy;

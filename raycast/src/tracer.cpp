@@ -401,8 +401,14 @@ decltype(auto) Tracer::withMarcher(Sink* sink, bool skipEmpty, float nearCut, co
                                                               skipping ? cells_.get() : nullptr);
     const auto P = withNearCut(P0, Real(nearCut));
     // cosine: D·F, the ray against the camera's view axis (read only with a near cut, §3).
+    // An image's rays share the eye: its box-space point is computed again only when the
+    // origin's bits change (the same product, so the same bits).
+    vec3 lastOrigin(std::numeric_limits<Real>::quiet_NaN()), boxOrigin(0);
     auto marchOne = [&](const vec3& origin, const vec3& direction, Real tGeometry, const vec3& behind, Real cosine) {
-      const vec3 boxOrigin = vec3(inv * glm::vec<4, Real>(origin, Real(1)));
+      if (std::memcmp(&origin, &lastOrigin, sizeof(vec3)) != 0) {
+        lastOrigin = origin;
+        boxOrigin = vec3(inv * glm::vec<4, Real>(origin, Real(1)));
+      }
       const vec3 boxDir = invLinear * direction;
       const auto R = kernel.marchRay(kernel.boxRay(boxOrigin, boxDir, cosine, finiteDistance(tGeometry)), P);
       return MarchOutput<Real>{R.C,           R.A,        kernel.finalPixel(R, behind),
@@ -531,12 +537,21 @@ Image Tracer::renderIn(const Camera& camera, int width, int height, const ImageR
   // Built here, once, rather than by the first worker to need it.
   const GradientTable* gradients = gradientTable(&gradientsMs);
   prepareMs += gradientsMs;
-  // The bricked copy only the AVX2 copy's batched fetch reads (VoxelsU8::cornersBatch).
+  // The bricked copy only the AVX2 copy's batched fetch reads (VoxelsU8::cornersBatch), for a
+  // render whose rays may take enough samples to repay it: building it costs about 6
+  // instructions a voxel, reading it saves about 20 a sample (docs/performance.md), so an image
+  // whose rays cannot take a third of the voxel count between them (a thumbnail) reads the volume
+  // itself, unless the copy is there already. The images are the same bytes either way.
   const VoxelBricks* bricks = nullptr;
 #if defined(__AVX2__)
-  double bricksMs = 0;
-  bricks = voxelBricks(&bricksMs);
-  prepareMs += bricksMs;
+  const glm::ivec3 dims = volume_.dims();
+  const double samplesBound = double(width) * double(height) * double(k * k) * double(dims.x + dims.y + dims.z) /
+                              double(std::max(settings_.stepVoxels, 1e-3f));
+  if (samplesBound * 3.0 >= double(volume_.voxelCount()) || hasVoxelBricks()) {
+    double bricksMs = 0;
+    bricks = voxelBricks(&bricksMs);
+    prepareMs += bricksMs;
+  }
 #endif
   const auto start = std::chrono::steady_clock::now();
   const double cpuStart = processCpuMs();
@@ -547,8 +562,17 @@ Image Tracer::renderIn(const Camera& camera, int width, int height, const ImageR
   int threads = options.threads > 0 ? options.threads : int(std::max(1u, std::thread::hardware_concurrency()));
   threads = std::min(threads, tiles);
 
-  // The camera's frame once per image (§3); per pixel only the direction.
+  // The camera's frame once per image (§3); per pixel only the direction, the core's
+  // pinholeDirection as CameraFrame::pixelDirection computes it (this file is built without FMA
+  // contraction as camera_frame.cpp is, so the same bits), called here inline rather than
+  // through camera_frame.cpp once per ray.
   const CameraFrame frame(camera);
+  const NoVoxels noVoxels;
+  RaycastKernel<float, NoVoxels, void> cameraCore(noVoxels, nullptr);  // its calls read it only
+  const auto pixelDirection = [&](float px, float py) {
+    return cameraCore.pinholeDirection(px, py, float(width), float(height), frame.tanHalfFov, frame.R, frame.U,
+                                       frame.F);
+  };
   const bool nearCut = camera.nearCut > 0.0f;
 
   std::atomic<int> nextTile{0}, tilesDone{0};
@@ -574,7 +598,7 @@ Image Tracer::renderIn(const Camera& camera, int width, int height, const ImageR
                     ? options.geometry.color[i]
                     : settings_.background;
             if (k == 1) {
-              const glm::vec3 D = frame.pixelDirection(float(px), float(py), width, height);
+              const glm::vec3 D = pixelDirection(float(px), float(py));
               const auto R = marchOne(camera.eye, D, tGeom, B, nearCut ? glm::dot(D, frame.F) : 1.0f);
               image.pixels[i] = R.pixel;
               samplesHere += std::uint64_t(R.samplesTaken);
@@ -586,8 +610,8 @@ Image Tracer::renderIn(const Camera& camera, int width, int height, const ImageR
             glm::vec3 sum(0.0f);
             for (int j = 0; j < k; ++j) {
               for (int si = 0; si < k; ++si) {
-                const glm::vec3 Ds = frame.pixelDirection(float(px) + subPixelOffset(k, si) - 0.5f,
-                                                          float(py) + subPixelOffset(k, j) - 0.5f, width, height);
+                const glm::vec3 Ds =
+                    pixelDirection(float(px) + subPixelOffset(k, si) - 0.5f, float(py) + subPixelOffset(k, j) - 0.5f);
                 const auto R = marchOne(camera.eye, Ds, tGeom, B, nearCut ? glm::dot(Ds, frame.F) : 1.0f);
                 sum += R.pixel;
                 samplesHere += std::uint64_t(R.samplesTaken);

@@ -113,6 +113,11 @@ const VoxelBricks* Tracer::voxelBricks(double* buildMs) const {
   return bricks_.get();
 }
 
+bool Tracer::hasVoxelBricks() const {
+  std::lock_guard<std::mutex> lock(bricksMutex_);
+  return bricks_ != nullptr;
+}
+
 RayRecord Tracer::trace(glm::vec3 origin, glm::vec3 direction, float tGeometry, glm::vec3 behind, NearCut near) const {
   return (this->*path_->trace)(origin, direction, tGeometry, behind, near);
 }

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstring>
 #include <thread>
 
 #include "vvrt/raycast/error.h"
@@ -56,7 +57,11 @@ VoxelBricks::VoxelBricks(const Volume& volume) {
                                      std::size_t(kSliceStride * k);
             for (std::size_t b0 = 0; b0 < bx; ++b0, brickRow += kBrickBytes) {
               const std::size_t* x = xs.data() + b0 * kCells;
-              for (int i = 0; i < kSide; ++i) brickRow[i] = row[x[i]];
+              if (x[kSide - 1] == x[0] + kSide - 1) {
+                std::memcpy(brickRow, row + x[0], kSide);  // no clamp in this brick's row
+              } else {
+                for (int i = 0; i < kSide; ++i) brickRow[i] = row[x[i]];
+              }
             }
           }
         }

@@ -242,6 +242,7 @@ class Tracer {
   // The bricked copy for image renders (built once, the time it took in *buildMs), or null
   // where the volume does not suit.
   const VoxelBricks* voxelBricks(double* buildMs) const;
+  bool hasVoxelBricks() const;  // built or shared already
 
   const Volume& volume_;
   TransferFunction::Table table_;
