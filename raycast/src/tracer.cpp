@@ -538,7 +538,7 @@ Image Tracer::renderIn(const Camera& camera, int width, int height, const ImageR
   const GradientTable* gradients = gradientTable(&gradientsMs);
   prepareMs += gradientsMs;
   // The bricked copy only the AVX2 copy's batched fetch reads (VoxelsU8::cornersBatch), for a
-  // render whose rays may take enough samples to repay it: building it costs about 6
+  // render whose rays may take enough samples to repay it: building it costs about 9
   // instructions a voxel, reading it saves about 20 a sample (docs/performance.md), so an image
   // whose rays cannot take a third of the voxel count between them (a thumbnail) reads the volume
   // itself, unless the copy is there already. The images are the same bytes either way.
