@@ -1058,6 +1058,61 @@ BatchGradients batchGradients(IN_REF(BatchDensities) b, IN_REF(Segments) S, IN_R
   }
   return G;
 }
+
+#ifndef VVRT_GLSL
+// The unlit Accumulate compositing of a batch (marchRay's image renders on the CPU): for each
+// sample in order, its TF colour c_k = tableEntry (the two entries' lerp), then compositeOver
+// with α_k, then rayStops — the values of the scalar loop bit for bit (the same operations in
+// the same order per channel), with the colour's four channels in one SIMD register in the float
+// kernel instead of one at a time (glm's vec4), which halved the loop's instructions. An α_k of 0
+// adds (1 − A)·0 = +0 to A and c·(+0) = +0 to C (the table's colours are finite), which leaves
+// both bit for bit as they are, so every sample takes the step without a branch.
+struct BatchRun {
+  Composite s;
+  int taken;     // samples of the batch stepped through (the last one stopped the ray if stopped)
+  bool stopped;  // rayStops after sample taken − 1
+};
+
+VVRT_INLINE BatchRun compositeUnlitBatch(Composite s, IN_REF(BatchOpacity) o, IN_REF(BatchAlphas) a, int count,
+                                         IN_REF(MarchParams) P) {
+  BatchRun r;
+  r.taken = count;
+  r.stopped = false;
+  if constexpr (std::is_same_v<real, float>) {
+    float4 C = {s.C.x, s.C.y, s.C.z, 0.0f};
+    float A = s.A;
+    for (int j = 0; j < count; ++j) {
+      const float alpha = o.alpha[j];
+      const float4 e0 = tfEntry4(a.T.j0[j]);
+      const float4 e1 = tfEntry4(a.T.j1[j]);
+      const float4 c = e0 + (e1 - e0) * a.w[j];
+      const float f = (1.0f - A) * alpha;
+      C = C + c * f;
+      A = A + f;
+      if (P.earlyTermination && A >= P.cutoff) {
+        r.taken = j + 1;
+        r.stopped = true;
+        break;
+      }
+    }
+    s.C = vec3(C[0], C[1], C[2]);
+    s.A = A;
+  } else {
+    for (int j = 0; j < count; ++j) {
+      vec4 tf = tableEntry(batchLookup(a, j));
+      s = compositeOver(s, vec3(tf.x, tf.y, tf.z), o.alpha[j]);
+      if (rayStops(s, P)) {
+        r.taken = j + 1;
+        r.stopped = true;
+        break;
+      }
+    }
+  }
+  s.alpha = o.alpha[r.taken - 1];
+  r.s = s;
+  return r;
+}
+#endif
 #endif
 
 // Sample k (midpoint mid, density d, TF alpha a_k from the entries L) through its method's
@@ -1201,11 +1256,16 @@ RayResult marchRay(Ray ray, MarchParams P) {
           }
         }
       } else {
+#ifndef VVRT_GLSL
+        // accumulateAlpha unlit (sampleColour is the TF colour), without a branch per sample (one
+        // mispredicted wherever visible and invisible samples mix).
+        BatchRun run = compositeUnlitBatch(s, o, a, count, P);
+        s = run.s;
+        taken = taken + run.taken;
+        lastWasEmpty = s.alpha <= real(0.0f);
+        if (run.stopped) terminatedAt = k0 + run.taken - 1;
+#else
         for (int j = 0; j < count; ++j) {
-          // accumulateAlpha unlit (sampleColour is the TF colour), without a branch: an α_k of 0
-          // adds (1 − A)·0 = +0 to A and c·(+0) = +0 to C (the table's colours are finite, in
-          // [0,1]), which leaves both bit for bit as they are, so every sample can take the step.
-          // A branch per sample mispredicted wherever visible and invisible samples mix.
           s.alpha = o.alpha[j];
           vec4 tf = tableEntry(batchLookup(a, j));
           s = compositeOver(s, vec3(tf.x, tf.y, tf.z), s.alpha);
@@ -1216,6 +1276,7 @@ RayResult marchRay(Ray ray, MarchParams P) {
             break;
           }
         }
+#endif
       }
       if (terminatedAt >= 0) break;
       k0 = k0 + VVRT_BATCH;

@@ -8,6 +8,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <type_traits>
 
 #include <glm/glm.hpp>
@@ -60,6 +61,15 @@ class RaycastKernel {
         cellDims_(cellDims) {}
 
   vec4 tfEntry(int j) const { return vec4(tfTable_[j]); }
+  // Four floats in one SIMD register (GCC's and Clang's vector extension: SSE on the baseline
+  // copy, the same IEEE operation per lane as the scalar code), for the float march's colour
+  // lookups and compositing, where glm's vec4 runs one lane at a time (compositeUnlitBatch).
+  using float4 = float __attribute__((vector_size(16)));
+  float4 tfEntry4(int j) const {
+    float4 v;
+    std::memcpy(&v, &tfTable_[j], sizeof v);
+    return v;
+  }
   int emptyRadius(ivec3 c) const {
     return emptyCells_[std::size_t(c.x) +
                        std::size_t(cellDims_.x) * (std::size_t(c.y) + std::size_t(cellDims_.y) * std::size_t(c.z))];
