@@ -1060,6 +1060,73 @@ BatchGradients batchGradients(IN_REF(BatchDensities) b, IN_REF(Segments) S, IN_R
 }
 
 #ifndef VVRT_GLSL
+// A batch's compositing on the CPU (marchRay's Accumulate image renders): the new state, and
+// where the ray stopped.
+struct BatchRun {
+  Composite s;
+  int taken;     // samples of the batch stepped through (the last one stopped the ray if stopped)
+  bool stopped;  // rayStops after sample taken − 1
+};
+
+// shadeWithGradient's terms for every sample of a batch, in SIMD lanes (the float kernel runs
+// the normalisations' divides and square roots 8 at a time): whether the gradient is too short
+// to shade, the diffuse factor ka + kd·|N·L| and the specular's base |N·H|, each computed with
+// shadeWithGradient's operations in its order. Only pow() stays per visible sample (no SIMD pow
+// gives libm's bits), in compositeLitBatch.
+struct BatchShading {
+  bool flat[VVRT_BATCH];     // length(gv) < 1e−6: the sample keeps its TF colour
+  real diffuse[VVRT_BATCH];  // ka + kd·|N·L|
+  real nh[VVRT_BATCH];       // |N·H|
+};
+
+VVRT_INLINE BatchShading batchShading(IN_REF(BatchGradients) grad, IN_REF(BatchDensities) b, IN_REF(Segments) S,
+                                      vec3 viewDir, IN_REF(MarchParams) P) {
+  BatchShading sh;
+  vec3 voxelExtent = (P.boxMax - P.boxMin) / vec3(P.dims);
+  vec3 V = -viewDir;
+  for (int j = 0; j < VVRT_BATCH; ++j) {
+    vec3 gv = vec3(grad.x[j], grad.y[j], grad.z[j]);
+    sh.flat[j] = length(gv) < real(1e-6f);
+    vec3 N = -normalize(gv / voxelExtent);
+    vec3 L = V;
+    if (P.pointLight) L = normalize(P.lightPosition - samplePoint(b.mid[j], S));
+    vec3 H = normalize(L + V);
+    sh.diffuse[j] = P.ka + P.kd * abs(dot(N, L));
+    sh.nh[j] = abs(dot(N, H));
+  }
+  return sh;
+}
+
+// The lit Accumulate compositing of a batch with at least one TF alpha above 0: the batch's
+// gradients (batchGradients) and shading terms (batchShading) in lanes, then in sample order
+// each visible sample's colour shadeWithGradient gives, compositeOver and rayStops; invisible
+// samples are neither shaded nor composited, as in accumulateAlpha.
+VVRT_INLINE BatchRun compositeLitBatch(Composite s, IN_REF(BatchOpacity) o, IN_REF(BatchAlphas) a,
+                                       IN_REF(BatchDensities) b, IN_REF(Segments) S, vec3 viewDir, int count,
+                                       IN_REF(MarchParams) P) {
+  BatchRun r;
+  r.taken = count;
+  r.stopped = false;
+  BatchShading sh = batchShading(batchGradients(b, S, P), b, S, viewDir, P);
+  for (int j = 0; j < count; ++j) {
+    real alpha = o.alpha[j];
+    if (!(alpha <= real(0.0f))) {
+      vec4 tf = tableEntry(batchLookup(a, j));
+      vec3 c = vec3(tf.x, tf.y, tf.z);
+      if (!sh.flat[j]) c = c * sh.diffuse[j] + vec3(P.ks * pow(sh.nh[j], P.shininess));
+      s = compositeOver(s, c, alpha);
+    }
+    if (rayStops(s, P)) {
+      r.taken = j + 1;
+      r.stopped = true;
+      break;
+    }
+  }
+  s.alpha = o.alpha[r.taken - 1];
+  r.s = s;
+  return r;
+}
+
 // The unlit Accumulate compositing of a batch (marchRay's image renders on the CPU): for each
 // sample in order, its TF colour c_k = tableEntry (the two entries' lerp), then compositeOver
 // with α_k, then rayStops — the values of the scalar loop bit for bit (the same operations in
@@ -1067,12 +1134,6 @@ BatchGradients batchGradients(IN_REF(BatchDensities) b, IN_REF(Segments) S, IN_R
 // kernel instead of one at a time (glm's vec4), which halved the loop's instructions. An α_k of 0
 // adds (1 − A)·0 = +0 to A and c·(+0) = +0 to C (the table's colours are finite), which leaves
 // both bit for bit as they are, so every sample takes the step without a branch.
-struct BatchRun {
-  Composite s;
-  int taken;     // samples of the batch stepped through (the last one stopped the ray if stopped)
-  bool stopped;  // rayStops after sample taken − 1
-};
-
 VVRT_INLINE BatchRun compositeUnlitBatch(Composite s, IN_REF(BatchOpacity) o, IN_REF(BatchAlphas) a, int count,
                                          IN_REF(MarchParams) P) {
   BatchRun r;
@@ -1232,6 +1293,13 @@ RayResult marchRay(Ray ray, MarchParams P) {
       // Two loops rather than a test per sample: the lit one's registers and calls kept the unlit
       // one from staying in registers (8 % more instructions per sample when they shared a loop).
       if (P.lighting) {
+#ifndef VVRT_GLSL
+        BatchRun run = compositeLitBatch(s, o, a, b, S, ray.viewDir, count, P);
+        s = run.s;
+        taken = taken + run.taken;
+        lastWasEmpty = s.alpha <= real(0.0f);
+        if (run.stopped) terminatedAt = k0 + run.taken - 1;
+#else
         // accumulateAlpha with the batch's gradients (computed once the batch has a visible
         // sample; the invisible ones are neither shaded nor composited, as there).
         BatchGradients grad;
@@ -1255,6 +1323,7 @@ RayResult marchRay(Ray ray, MarchParams P) {
             break;
           }
         }
+#endif
       } else {
 #ifndef VVRT_GLSL
         // accumulateAlpha unlit (sampleColour is the TF colour), without a branch per sample (one
