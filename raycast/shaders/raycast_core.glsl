@@ -1074,25 +1074,35 @@ struct BatchRun {
 // shadeWithGradient's operations in its order. Only pow() stays per visible sample (no SIMD pow
 // gives libm's bits), in compositeLitBatch.
 struct BatchShading {
-  bool flat[VVRT_BATCH];     // length(gv) < 1e−6: the sample keeps its TF colour
+  int flat[VVRT_BATCH];      // length(gv) < 1e−6: the sample keeps its TF colour
   real diffuse[VVRT_BATCH];  // ka + kd·|N·L|
   real nh[VVRT_BATCH];       // |N·H|
 };
 
+// One lane of batchShading with the light direction L at the sample (V = L for the headlight).
+VVRT_INLINE void shadingLane(BatchShading& sh, int j, vec3 gv, vec3 voxelExtent, vec3 L, vec3 V,
+                             IN_REF(MarchParams) P) {
+  sh.flat[j] = length(gv) < real(1e-6f) ? 1 : 0;
+  vec3 N = -normalize(gv / voxelExtent);
+  vec3 H = normalize(L + V);
+  sh.diffuse[j] = P.ka + P.kd * abs(dot(N, L));
+  sh.nh[j] = abs(dot(N, H));
+}
+
+// Two loops, one per kind of light, so that each is a straight run of arithmetic the compiler
+// vectorises (a test of pointLight inside kept it scalar).
 VVRT_INLINE BatchShading batchShading(IN_REF(BatchGradients) grad, IN_REF(BatchDensities) b, IN_REF(Segments) S,
                                       vec3 viewDir, IN_REF(MarchParams) P) {
   BatchShading sh;
   vec3 voxelExtent = (P.boxMax - P.boxMin) / vec3(P.dims);
   vec3 V = -viewDir;
-  for (int j = 0; j < VVRT_BATCH; ++j) {
-    vec3 gv = vec3(grad.x[j], grad.y[j], grad.z[j]);
-    sh.flat[j] = length(gv) < real(1e-6f);
-    vec3 N = -normalize(gv / voxelExtent);
-    vec3 L = V;
-    if (P.pointLight) L = normalize(P.lightPosition - samplePoint(b.mid[j], S));
-    vec3 H = normalize(L + V);
-    sh.diffuse[j] = P.ka + P.kd * abs(dot(N, L));
-    sh.nh[j] = abs(dot(N, H));
+  if (P.pointLight) {
+    for (int j = 0; j < VVRT_BATCH; ++j) {
+      vec3 L = normalize(P.lightPosition - samplePoint(b.mid[j], S));
+      shadingLane(sh, j, vec3(grad.x[j], grad.y[j], grad.z[j]), voxelExtent, L, V, P);
+    }
+  } else {
+    for (int j = 0; j < VVRT_BATCH; ++j) shadingLane(sh, j, vec3(grad.x[j], grad.y[j], grad.z[j]), voxelExtent, V, V, P);
   }
   return sh;
 }
@@ -1113,7 +1123,7 @@ VVRT_INLINE BatchRun compositeLitBatch(Composite s, IN_REF(BatchOpacity) o, IN_R
     if (!(alpha <= real(0.0f))) {
       vec4 tf = tableEntry(batchLookup(a, j));
       vec3 c = vec3(tf.x, tf.y, tf.z);
-      if (!sh.flat[j]) c = c * sh.diffuse[j] + vec3(P.ks * pow(sh.nh[j], P.shininess));
+      if (sh.flat[j] == 0) c = c * sh.diffuse[j] + vec3(P.ks * pow(sh.nh[j], P.shininess));
       s = compositeOver(s, c, alpha);
     }
     if (rayStops(s, P)) {
