@@ -97,7 +97,10 @@ CpuSceneView renderSceneViewCpu(const Scene& scene, std::shared_ptr<const Volume
   Image picture(W, H);
   if (options.showPreview) {
     RenderSettings picked = settings;
-    const Tracer tracer(session.volume(), session.scene().transferFunction, picked, session.scene().model);
+    Tracer tracer(session.volume(), session.scene().transferFunction, picked, session.scene().model);
+    // The macro cells and gradient table the session built for the screen's rays (and its
+    // bricked copy), not a second set of its own.
+    session.shareVolumeData(tracer);
     ImageRenderOptions io;
     io.threads = threads;
     io.geometry = GeometryLayer{distance.data(), behind.data()};

@@ -36,6 +36,7 @@ void TeachingSession::setVolume(std::shared_ptr<const Volume> volume, const Volu
   up_ = resolveUpAxis(scene_, *volume_);
   cells_.reset();
   gradients_.reset();
+  bricks_.reset();
   tracerStale_ = recordsStale_ = true;
   ++volumeRevision_;
 }
@@ -97,17 +98,30 @@ void TeachingSession::setImageSize(glm::ivec2 size) { scene_.imageSize = size; }
 const Tracer& TeachingSession::tracer() {
   if (tracerStale_ || !tracer_) {
     tracer_ = std::make_unique<Tracer>(*volume_, scene_.transferFunction, scene_.render, scene_.model);
-    // The macro cells depend on the volume only: keep them across TF and settings changes.
-    if (!cells_) cells_ = std::make_shared<const MacroCellGrid>(*volume_);
-    tracer_->setMacroCells(cells_);
-    // So is the lit march's gradient table (built when a lit tracer first needs it).
-    if (tracer_->readsGradientTable()) {
-      if (!gradients_) gradients_ = std::make_shared<const GradientTable>(*volume_);
-      tracer_->setGradientTable(gradients_);
-    }
+    // The records trace rays one by one (no image render, which alone reads the bricked copy).
+    shareCellsAndGradients(*tracer_);
     tracerStale_ = false;
   }
   return *tracer_;
+}
+
+void TeachingSession::shareVolumeData(Tracer& tracer) {
+  shareCellsAndGradients(tracer);
+  if (VoxelBricks::suits(*volume_)) {
+    if (!bricks_) bricks_ = std::make_shared<const VoxelBricks>(*volume_);
+    tracer.setVoxelBricks(bricks_);
+  }
+}
+
+// The macro cells and the lit march's gradient table depend on the volume only: built when first
+// asked for, kept across TF and settings changes, dropped with the volume.
+void TeachingSession::shareCellsAndGradients(Tracer& tracer) {
+  if (!cells_) cells_ = std::make_shared<const MacroCellGrid>(*volume_);
+  tracer.setMacroCells(cells_);
+  if (tracer.readsGradientTable()) {
+    if (!gradients_) gradients_ = std::make_shared<const GradientTable>(*volume_);
+    tracer.setGradientTable(gradients_);
+  }
 }
 
 void TeachingSession::setMeshes(std::shared_ptr<const std::vector<MeshAsset>> meshes) {

@@ -53,6 +53,14 @@ class TeachingSession {
   // superSampleIndex), re-traced if needed.
   const std::vector<RayRecord>& records();
   const Tracer& tracer();
+  // Hands a tracer of this session's volume what is built once per volume and kept across TF and
+  // settings changes: the macro cells, the gradient table (when its march reads one) and the
+  // bricked copy (a uint8 volume). The CPU scene view's image tracer takes them here instead of
+  // building a second set beside the session's.
+  void shareVolumeData(Tracer& tracer);
+  // The same without the bricked copy, for a tracer that renders no large image (the copy is
+  // 2.1x the volume; a thumbnail's rays read the volume itself).
+  void shareCellsAndGradients(Tracer& tracer);
 
   // Counters for tests and the UI: how often each derived thing was rebuilt.
   std::uint64_t traceCount() const { return traceCount_; }
@@ -67,6 +75,7 @@ class TeachingSession {
   UpAxis up_;
   std::shared_ptr<const MacroCellGrid> cells_;
   std::shared_ptr<const GradientTable> gradients_;  // the volume's, for lit tracers (tracer())
+  std::shared_ptr<const VoxelBricks> bricks_;       // the volume's bricked copy, for image renders
   std::unique_ptr<Tracer> tracer_;
   std::vector<RayRecord> records_;
   std::shared_ptr<const std::vector<MeshAsset>> meshes_;

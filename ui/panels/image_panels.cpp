@@ -156,7 +156,10 @@ void TeachingUi::performancePanel(UiFrame& frame) {
     // (its batches of one sample look a cell up a little more often, so the counts differ by a
     // few samples per ray at most).
     const RenderSettings& r = s.scene().render;
-    const Tracer tracer(s.volume(), s.scene().transferFunction, r, s.scene().model);
+    Tracer tracer(s.volume(), s.scene().transferFunction, r, s.scene().model);
+    // The session's macro cells and gradient table: a fresh tracer built its own, on this thread,
+    // twice a second while the view moved (the MRI's lit table alone is 35 MB).
+    s.shareCellsAndGradients(tracer);
     ImageRenderOptions o;
     o.threads = 1;
     RenderStats st;
