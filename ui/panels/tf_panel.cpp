@@ -327,22 +327,23 @@ void TeachingUi::tfFileRow() {
   ImGui::InputText("##tf path", &tfPanel_.path);
   note("TF/path");
   tip("The JSON file Save writes and Load reads.");
-  ImGui::SameLine();
-  if (ImGui::Button("Save")) {
-    const EditorResult r = tfPanel_.editor.save(tfPanel_.path);
-    setMessage(r.ok ? "Saved " + tfPanel_.path : r.message, !r.ok);
-    messageOwner_ = Panel::TransferFunction;
-  }
-  note("TF/Save");
-  tip("Write the transfer function to the file as JSON.");
-  ImGui::SameLine();
-  if (ImGui::Button("Load")) {
-    const EditorResult r = tfPanel_.editor.load(tfPanel_.path);
-    setMessage(r.ok ? "Loaded " + tfPanel_.path : r.message, !r.ok);
-    messageOwner_ = Panel::TransferFunction;
-  }
-  note("TF/Load");
-  tip("Read a transfer function from the file (a bad file keeps the current one and says why).");
+  // A button that runs the editor's file action and says what came of it in this panel.
+  const auto fileButton = [&](const char* label, const char* done, auto action, const char* what) {
+    ImGui::SameLine();
+    if (ImGui::Button(label)) {
+      const EditorResult r = action(tfPanel_.path);
+      setMessage(r.ok ? done + tfPanel_.path : r.message, !r.ok);
+      messageOwner_ = Panel::TransferFunction;
+    }
+    note(std::string("TF/") + label);
+    tip(what);
+  };
+  fileButton(
+      "Save", "Saved ", [&](const std::string& path) { return tfPanel_.editor.save(path); },
+      "Write the transfer function to the file as JSON.");
+  fileButton(
+      "Load", "Loaded ", [&](const std::string& path) { return tfPanel_.editor.load(path); },
+      "Read a transfer function from the file (a bad file keeps the current one and says why).");
   // Only its own messages (a load elsewhere reports in the settings).
   if (messageOwner_ == Panel::TransferFunction) messageLine(message_, messageIsError_);
 }
