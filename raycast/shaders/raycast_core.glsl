@@ -522,21 +522,39 @@ vec3 gradientPerVoxel(vec3 p, IN_REF(MarchParams) P) {
   return vec3(gx, gy, gz) * real(0.5f);
 }
 
-// Two-sided Blinn–Phong with a white light at box-space point p, given the gradient gv there
-// (gradientPerVoxel); c' is not clamped.
+// Two-sided Blinn–Phong's terms at a sample with gradient gv (gradientPerVoxel), light
+// direction L and view direction V: the diffuse factor ka + kd·|N·L| and the specular's base
+// |N·H|. Per voxel → per world unit: gv is divided by the voxel's size along each axis
+// (voxelExtent, box units; a uniform model scale changes only the length, which normalisation
+// removes).
+struct ShadingTerms {
+  real diffuse;
+  real nh;
+};
+
+VVRT_INLINE ShadingTerms shadingTerms(vec3 gv, vec3 voxelExtent, vec3 L, vec3 V, IN_REF(MarchParams) P) {
+  vec3 N = -normalize(gv / voxelExtent);
+  vec3 H = normalize(L + V);
+  ShadingTerms t;
+  t.diffuse = P.ka + P.kd * abs(dot(N, L));
+  t.nh = abs(dot(N, H));
+  return t;
+}
+
+// The shaded colour c' = c·(ka + kd·|N·L|) + ks·|N·H|^shininess (white light); not clamped.
+vec3 shadedColour(vec3 c, ShadingTerms t, IN_REF(MarchParams) P) {
+  return c * t.diffuse + vec3(P.ks * pow(t.nh, P.shininess));
+}
+
+// Two-sided Blinn–Phong with a white light at box-space point p (the headlight: along the view),
+// given the gradient gv there; a gradient shorter than 1e−6 leaves c unshaded.
 vec3 shadeWithGradient(vec3 c, vec3 gv, vec3 p, vec3 viewDir, IN_REF(MarchParams) P) {
   if (length(gv) < real(1e-6f)) return c;
-  // Per voxel → per world unit: divide by the voxel's size along each axis (box units; a uniform
-  // model scale changes only the length, which normalisation removes).
   vec3 voxelExtent = (P.boxMax - P.boxMin) / vec3(P.dims);
-  vec3 N = -normalize(gv / voxelExtent);
   vec3 V = -viewDir;
   vec3 L = V;
   if (P.pointLight) L = normalize(P.lightPosition - p);
-  vec3 H = normalize(L + V);
-  real diffuse = abs(dot(N, L));
-  real specular = pow(abs(dot(N, H)), P.shininess);
-  return c * (P.ka + P.kd * diffuse) + vec3(P.ks * specular);
+  return shadedColour(c, shadingTerms(gv, voxelExtent, L, V, P), P);
 }
 
 #ifndef VVRT_GLSL
@@ -1097,8 +1115,7 @@ struct BatchRun {
 
 // shadeWithGradient's terms for every sample of a batch, in SIMD lanes (the float kernel runs
 // the normalisations' divides and square roots 8 at a time): whether the gradient is too short
-// to shade, the diffuse factor ka + kd·|N·L| and the specular's base |N·H|, each computed with
-// shadeWithGradient's operations in its order. Only pow() stays per visible sample (no SIMD pow
+// to shade, and shadingTerms. Only shadedColour's pow() stays per visible sample (no SIMD pow
 // gives libm's bits), in compositeLitBatch.
 struct BatchShading {
   int flat[VVRT_BATCH];      // length(gv) < 1e−6: the sample keeps its TF colour
@@ -1110,10 +1127,9 @@ struct BatchShading {
 VVRT_INLINE void shadingLane(BatchShading& sh, int j, vec3 gv, vec3 voxelExtent, vec3 L, vec3 V,
                              IN_REF(MarchParams) P) {
   sh.flat[j] = length(gv) < real(1e-6f) ? 1 : 0;
-  vec3 N = -normalize(gv / voxelExtent);
-  vec3 H = normalize(L + V);
-  sh.diffuse[j] = P.ka + P.kd * abs(dot(N, L));
-  sh.nh[j] = abs(dot(N, H));
+  ShadingTerms t = shadingTerms(gv, voxelExtent, L, V, P);
+  sh.diffuse[j] = t.diffuse;
+  sh.nh[j] = t.nh;
 }
 
 // Two loops, one per kind of light, so that each is a straight run of arithmetic the compiler
@@ -1150,7 +1166,12 @@ VVRT_INLINE BatchRun compositeLitBatch(Composite s, IN_REF(BatchOpacity) o, IN_R
     if (!(alpha <= real(0.0f))) {
       vec4 tf = tableEntry(batchLookup(a, j));
       vec3 c = vec3(tf.x, tf.y, tf.z);
-      if (sh.flat[j] == 0) c = c * sh.diffuse[j] + vec3(P.ks * pow(sh.nh[j], P.shininess));
+      if (sh.flat[j] == 0) {
+        ShadingTerms t;
+        t.diffuse = sh.diffuse[j];
+        t.nh = sh.nh[j];
+        c = shadedColour(c, t, P);
+      }
       s = compositeOver(s, c, alpha);
     }
     if (rayStops(s, P)) {
