@@ -163,6 +163,18 @@ std::vector<std::int16_t> gradientTexels(const Volume& volume) {
   return out;
 }
 
+// The bound texture's sampling for hardware-filtered reads: `filter` both ways (GL_NEAREST for a
+// format that cannot filter), clamped to the edge on every axis (a filtered read at the grid's
+// edge blends with the edge texel, as §1's clamp does), one level.
+void filteredClamped(GLenum target, GLint filter) {
+  glTexParameteri(target, GL_TEXTURE_MIN_FILTER, filter);
+  glTexParameteri(target, GL_TEXTURE_MAG_FILTER, filter);
+  glTexParameteri(target, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(target, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  if (target == GL_TEXTURE_3D) glTexParameteri(target, GL_TEXTURE_WRAP_R, GL_CLAMP_TO_EDGE);
+  glTexParameteri(target, GL_TEXTURE_MAX_LEVEL, 0);
+}
+
 // The slab texture's texels: layer L is a slab of slices, texel (x, y) holding the voxels (x, y,
 // 3L), (x, y, 3L + 1), (x, y, 3L + 2) and (x, y, 3L + 3) (clamped to the grid, as §1 clamps) in
 // red, green, blue and alpha, so any two neighbouring slices z, z + 1 lie side by side in one
@@ -326,12 +338,7 @@ void VolumePass::setVolume(const Volume& volume) {
   // GL_LINEAR + GL_CLAMP_TO_EDGE, the reconstruction of §2. Integer textures cannot filter.
   filterable_ = volume.dtype() != DType::Int16;
   const GLint filter = filterable_ ? GL_LINEAR : GL_NEAREST;
-  glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MIN_FILTER, filter);
-  glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAG_FILTER, filter);
-  glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-  glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-  glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_WRAP_R, GL_CLAMP_TO_EDGE);
-  glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAX_LEVEL, 0);
+  filteredClamped(GL_TEXTURE_3D, filter);
   glBindTexture(GL_TEXTURE_3D, 0);
   uploadCorners(volume,
                 internal == GL_R8     ? GL_RGBA8
@@ -421,12 +428,7 @@ void VolumePass::uploadGradients(const Volume& volume) {
   }
   // Where the GPU cannot hold it, the lit hardware path keeps the six reads.
   hasGradients_ = gl::takeGlError() == 0;
-  glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-  glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-  glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-  glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_WRAP_R, GL_CLAMP_TO_EDGE);
-  glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAX_LEVEL, 0);
+  filteredClamped(GL_TEXTURE_3D, GL_LINEAR);
   glBindTexture(GL_TEXTURE_3D, 0);
   if (!hasGradients_) {
     glDeleteTextures(1, &gradientTexture_);
@@ -455,11 +457,7 @@ void VolumePass::uploadSliceSlabs(const Volume& volume) {
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   glTexImage3D(GL_TEXTURE_2D_ARRAY, 0, GL_RGBA8, n.x, n.y, slabLayers(n), 0, GL_RGBA, GL_UNSIGNED_BYTE, slabs.data());
   hasSlabs_ = gl::takeGlError() == 0;
-  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAX_LEVEL, 0);
+  filteredClamped(GL_TEXTURE_2D_ARRAY, GL_LINEAR);
   glBindTexture(GL_TEXTURE_2D_ARRAY, 0);
   if (!hasSlabs_) {
     glDeleteTextures(1, &slabTexture_);
