@@ -32,6 +32,7 @@
 
 #include <GLFW/glfw3.h>
 #include <nlohmann/json.hpp>
+#include <time.h>
 
 #include "vvrt/app/commands/exhibit_station.h"
 #include "vvrt/engine/desktop/desktop_app.h"
@@ -236,8 +237,17 @@ struct SoakSample {
   std::string glKinds;
 };
 
+// CPU time of every thread of this process (the render thread's and llvmpipe's): what a frame
+// costs, which other processes' load on the machine does not change as it changes wall time.
+double processCpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
+}
+
 // Visitors who come, touch the screen and press its buttons for a while, and go; the exhibit's
-// clock moved by uneven frames of 0.25 to 4 s; the process measured every few frames.
+// clock moved by uneven frames of 0.25 to 4 s; the process measured every few frames, and each
+// frame's CPU time (from one beginFrame to the next) written down.
 class SyntheticVisitors final : public engine::DesktopExtension {
  public:
   SyntheticVisitors(ui::ManualExhibitClock& clock, ui::ExhibitExtension& exhibit, double seconds, std::size_t datasets)
@@ -259,7 +269,9 @@ class SyntheticVisitors final : public engine::DesktopExtension {
 
   void beginFrame(engine::DesktopContext& ctx) override {
     events_.clear();
-    if (ctx.frame > 0) frameMs.push_back(ctx.dt * 1000.0);
+    const double cpuMs = processCpuMs();
+    if (ctx.frame > 0) frameCpuMs.push_back(cpuMs - lastCpuMs_);
+    lastCpuMs_ = cpuMs;
     if (scriptAt_ < script_.size()) {
       clock_.advance(0.1);
       const glm::dvec2 at(100.0, 50.0);
@@ -293,7 +305,7 @@ class SyntheticVisitors final : public engine::DesktopExtension {
 
   std::vector<SoakSample> samples;
   std::size_t scriptEndSample = 0;  // the first sample after every combination was pressed
-  std::vector<double> frameMs;
+  std::vector<double> frameCpuMs;   // the process's CPU time a frame, all threads
 
  private:
   void sample(const engine::DesktopContext& ctx) {
@@ -307,6 +319,7 @@ class SyntheticVisitors final : public engine::DesktopExtension {
   ui::ExhibitExtension& exhibit_;
   double end_;
   std::uint32_t seed_ = 2718;
+  double lastCpuMs_ = 0;
   bool present_ = false;
   double leaves_ = 0;
   std::vector<engine::InputEvent> events_;
@@ -505,14 +518,14 @@ TEST_F(ExhibitWindow, SoakHoursOfVisitorsHoldMemoryGlObjectsFilesAndFrameTime) {
     filesMax = std::max(filesMax, s[i].files);
     glMax = std::max(glMax, s[i].glNames);
   }
-  const std::vector<double>& ms = visitors.frameMs;
+  const std::vector<double>& ms = visitors.frameCpuMs;
   const std::size_t q = ms.size() / 4;
   const double early = medianOf({ms.begin() + std::ptrdiff_t(q), ms.begin() + std::ptrdiff_t(2 * q)});
   const double late = medianOf({ms.end() - std::ptrdiff_t(q), ms.end()});
   std::printf(
       "soak: %.2f h simulated in %d frames, %.1f s wall; %d sessions, %d ended; RSS %ld KiB after warm-up, "
-      "at most %ld after (%+.2f %%); open files %d / %d; GL names %d / %d; frame median %.2f ms early, %.2f ms "
-      "late; the headset put on %d times\n",
+      "at most %ld after (%+.2f %%); open files %d / %d; GL names %d / %d; frame CPU time median %.3f ms "
+      "early, %.3f ms late; the headset put on %d times\n",
       hours, r.framesRendered, wallSeconds, exhibit.counters().sessions, sessionsEnded, rssWarm, rssMax,
       100.0 * double(rssMax - rssWarm) / double(rssWarm), filesWarm, filesMax, glWarm, glMax, early, late,
       exhibit.counters().headsetPutOn);
@@ -535,8 +548,10 @@ TEST_F(ExhibitWindow, SoakHoursOfVisitorsHoldMemoryGlObjectsFilesAndFrameTime) {
   EXPECT_LE(glMax, glWarm) << "GL names grew: after the warm-up " << s[warm].glKinds << "; at the end "
                            << s.back().glKinds;
   EXPECT_GT(glWarm, 0) << "the GL count sees the renderer's objects";
-  // Stable: the late frames no slower than twice the early ones (and 5 ms of other load).
-  EXPECT_LE(late, 2.0 * early + 5.0);
+  // Stable: the late frames cost no more than twice the early ones, in CPU time (a leak that
+  // makes frames slower, a list that grows each session); wall time would fail this whenever
+  // other processes load the machine. The 0.5 ms: frames of ~3 ms CPU time vary that much.
+  EXPECT_LE(late, 2.0 * early + 0.5) << "frame CPU time grew: " << early << " ms early, " << late << " ms late";
 }
 
 // ---- The headset station: its switches and the unplug/replug cycle --------------------------

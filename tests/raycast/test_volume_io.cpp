@@ -260,7 +260,7 @@ TEST_F(VolumeIo, RawWithoutLayoutIsAnError) {
 
 TEST_F(VolumeIo, HugeDimensionsFailFastOnTheFileSize) {
   const std::string path = write("tiny.raw", std::string(64, '\0'));
-  const auto start = std::chrono::steady_clock::now();
+  const auto start = test::ProcessCpuClock::now();
   loadError(path, {"64", "1000000000000000"}, hinted(glm::ivec3(100000), DType::UInt8, false));
   // A product that overflows 64 bits.
   loadError(path, {"overflow"}, hinted(glm::ivec3(std::numeric_limits<int>::max()), DType::Float32, false));
@@ -280,8 +280,9 @@ TEST_F(VolumeIo, HugeDimensionsFailFastOnTheFileSize) {
   const std::string niiGz = write("huge.nii.gz", gzipped(niftiHeader(spec) + std::string(64, '\0')));
   loadError(niiGz, {"gzip"});
   // Nothing was allocated or read: all of this takes far less than a second; a loader that
-  // tried to read the claimed sizes would take minutes (a hang guard, scaled under sanitizers).
-  EXPECT_LT(std::chrono::steady_clock::now() - start, test::scaledTimeLimit(std::chrono::seconds(2)));
+  // tried to read the claimed sizes would take minutes (a hang guard in CPU time, scaled under
+  // sanitizers).
+  EXPECT_LT(test::ProcessCpuClock::now() - start, test::scaledTimeLimit(std::chrono::seconds(2)));
 }
 
 TEST_F(VolumeIo, MissingFileSaysNoSuchFile) {

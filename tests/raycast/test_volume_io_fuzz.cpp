@@ -395,7 +395,7 @@ void expectSane(const Volume& v, const std::string& path) {
 
 // Loads one file; returns false (with a test failure) for anything but success or InputError.
 bool loadsOrThrowsInputError(const std::string& path, bool* loaded = nullptr) {
-  const auto start = std::chrono::steady_clock::now();
+  const auto start = test::ProcessCpuClock::now();  // CPU time: a hang guard other load cannot trip
   try {
     const Volume v = loadVolume(path);
     expectSane(v, path);
@@ -409,7 +409,7 @@ bool loadsOrThrowsInputError(const std::string& path, bool* loaded = nullptr) {
     ADD_FAILURE() << path << ": unexpected non-std exception";
     return false;
   }
-  const auto elapsed = std::chrono::steady_clock::now() - start;
+  const auto elapsed = test::ProcessCpuClock::now() - start;
   EXPECT_LT(elapsed, test::scaledTimeLimit(std::chrono::seconds(3))) << path << " took too long: a near-hang";
   return true;
 }
