@@ -14,6 +14,14 @@ else()
   set(VVRT_TEST_TIME_SCALE 1)
 endif()
 
+# The test programs' own code (the test files, their precompiled header, the OpenXR test runtime)
+# at -O1 in the optimised builds, not the release build's -O3: a test file then compiles in about
+# half the CPU time (GCC spends most of -O3's time optimising gtest's expanded test bodies), ~4
+# minutes of CPU a cold release build, while the code under test (the libraries, vvrt) stays at
+# -O3 and the warnings stay as they are. No result changes with the level (no -ffast-math, no FMA
+# in the baseline ISA, -ffp-contract=off in ISO C++). tests/bench keeps -O3: it measures speed.
+set(VVRT_TEST_OPTIMIZE "$<$<NOT:$<CONFIG:Debug>>:-O1>")
+
 set(VVRT_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
     "The shared data folder (Bucky, MNI); tests that need it skip without it")
 
@@ -38,6 +46,7 @@ function(vvrt_add_test_file src)
   endif()
   add_executable(${target} "${src}")
   vvrt_target_warnings(${target})
+  target_compile_options(${target} PRIVATE ${VVRT_TEST_OPTIMIZE})
   target_precompile_headers(${target} REUSE_FROM vvrt_test_pch)
   # Each executable links the module it tests (its folder) and the test support, nothing above.
   set(module_target "vvrt::${module}")
@@ -96,6 +105,7 @@ vvrt_module_include_root(vvrt_test_support tests "${CMAKE_CURRENT_SOURCE_DIR}")
 add_library(vvrt_test_pch OBJECT pch/pch_owner.cpp)
 target_link_libraries(vvrt_test_pch PRIVATE GTest::gtest nlohmann_json::nlohmann_json)
 vvrt_target_warnings(vvrt_test_pch)
+target_compile_options(vvrt_test_pch PRIVATE ${VVRT_TEST_OPTIMIZE})
 target_precompile_headers(vvrt_test_pch PRIVATE
   <gtest/gtest.h> <nlohmann/json.hpp>
   <algorithm> <array> <cmath> <cstdint> <cstdio> <cstdlib> <cstring> <filesystem> <fstream>

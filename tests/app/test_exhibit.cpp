@@ -93,7 +93,7 @@ fs::path makeExhibit(const nlohmann::json& timeouts = {
   write(dir / "broken.raw", "not a volume");
   write(dir / "broken_volume.json", R"({"version": 1, "volume": {"source": "broken.raw"}})");
   const nlohmann::json config = {
-      {"strings", std::string(VVRT_SOURCE_DIR) + "/assets/exhibit/strings"},
+      {"strings", std::string(VVRT_SOURCE_DIR "/assets/exhibit/strings")},
       {"languages", {"en", "de"}},
       {"timeouts", timeouts},
       {"operator", {{"pin", "2718"}}},
@@ -364,7 +364,7 @@ TEST_F(ExhibitWindow, TheStoryShowsEachStepsTutorialLookAndItsDatasetAndBackShow
     "transfer_function": {"preset": "sphere"}, "camera": {"eye": [1.5, 1, 1.8], "target": [0, 0, 0], "up": [0, 1, 0]}})");
   write(dir / "shells.json", R"({"version": 1, "volume": {"source": "builtin:shells", "dims": [24, 24, 24]},
     "transfer_function": {"preset": "sphere"}, "camera": {"eye": [0, 1, 2.2], "target": [0, 0, 0], "up": [0, 1, 0]}})");
-  const nlohmann::json config = {{"strings", std::string(VVRT_SOURCE_DIR) + "/assets/exhibit/strings"},
+  const nlohmann::json config = {{"strings", std::string(VVRT_SOURCE_DIR "/assets/exhibit/strings")},
                                  {"datasets",
                                   {{{"id", "sphere"}, {"scene", "sphere.json"}, {"title", "bucky.title"}},
                                    {{"id", "shells"}, {"scene", "shells.json"}, {"title", "gm.title"}}}},
@@ -459,7 +459,7 @@ TEST_F(ExhibitWindow, SoakHoursOfVisitorsHoldMemoryGlObjectsFilesAndFrameTime) {
                                 {{"tutorial", "tf.opacity"}, {"dataset", "shells"}, {"cut", "top"}},
                                 {{"scenario", "surface"}, {"dataset", "sphere"}, {"orbit_degrees", 40}}};
   const nlohmann::json config = {
-      {"strings", std::string(VVRT_SOURCE_DIR) + "/assets/exhibit/strings"},
+      {"strings", std::string(VVRT_SOURCE_DIR "/assets/exhibit/strings")},
       {"languages", {"en", "de"}},
       {"timeouts",
        {{"idle_seconds", 20}, {"fade_seconds", 1.5}, {"countdown_seconds", 8}, {"session_limit_seconds", 120}}},
@@ -870,7 +870,7 @@ bool waitFor(const std::function<bool()>& done, double seconds) {
 }
 
 TEST_F(ExhibitWindow, ACrashIsRestartedAsTheUnitSaysAndTheCountersCountTheRestart) {
-  std::ifstream unitFile(std::string(VVRT_SOURCE_DIR) + "/packaging/exhibit/vvrt-exhibit.service");
+  std::ifstream unitFile(std::string(VVRT_SOURCE_DIR "/packaging/exhibit/vvrt-exhibit.service"));
   const std::string unit((std::istreambuf_iterator<char>(unitFile)), std::istreambuf_iterator<char>());
   ASSERT_EQ(unitValue(unit, "Restart"), "always");
   ASSERT_EQ(unitValue(unit, "StartLimitIntervalSec"), "0");
@@ -882,7 +882,7 @@ TEST_F(ExhibitWindow, ACrashIsRestartedAsTheUnitSaysAndTheCountersCountTheRestar
   const fs::path config = makeExhibit();
   std::string exec = unitValue(unit, "ExecStart");
   for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
-           {"@VVRT@", std::string(VVRT_BINARY_DIR) + "/vvrt"}, {"@CONFIG@", config.string()}, {"%h", home.string()}})
+           {"@VVRT@", std::string(VVRT_BINARY_DIR "/vvrt")}, {"@CONFIG@", config.string()}, {"%h", home.string()}})
     for (std::size_t at; (at = exec.find(from)) != std::string::npos;) exec.replace(at, from.size(), to);
   std::vector<std::string> argv = splitWords(exec);
   argv.insert(argv.end(), {"--window", "160x90"});  // the unit's full screen, small for the test

@@ -145,7 +145,7 @@ void checkDataset(const Volume& volume, const Dataset& d) {
   gl.forget(volume);
 }
 
-std::string mniPath() { return std::string(VVRT_SOURCE_DIR) + "/assets/volumes/mni152_t1_197x233x189_uint8.nii.gz"; }
+std::string mniPath() { return std::string(VVRT_SOURCE_DIR "/assets/volumes/mni152_t1_197x233x189_uint8.nii.gz"); }
 
 TEST(GoldenGlCpu, MarschnerLobbAgrees) {
   checkDataset(makeBuiltinVolume("marschner-lobb"), {"marschner-lobb", "ml", 0.5f});
@@ -161,7 +161,7 @@ TEST(GoldenGlCpu, MniBrainAgrees) {
 }
 
 TEST(GoldenGlCpu, SharedBuckyAgrees) {
-  const std::string path = std::string(VVRT_SHARED_DATA) + "/bucky32x32x32.raw";
+  const std::string path = std::string(VVRT_SHARED_DATA "/bucky32x32x32.raw");
   if (!std::filesystem::exists(path)) GTEST_SKIP() << "shared Bucky not found at " << path << " (shared data absent)";
   checkDataset(loadVolume(path), {"bucky32", "bucky", 0.5f});
 }

@@ -38,10 +38,10 @@ int validate(const std::string& source, std::string& log) {
 }
 
 std::string shader(const std::string& coreOverride = "") {
-  const std::string shaders = std::string(VVRT_SOURCE_DIR) + "/raycast/shaders/";
+  const std::string shaders = std::string(VVRT_SOURCE_DIR "/raycast/shaders/");
   return "#version 450 core\n" + readFile(shaders + "raycast_prelude.glsl") +
          (coreOverride.empty() ? readFile(shaders + "raycast_core.glsl") : coreOverride) +
-         readFile(std::string(VVRT_SOURCE_DIR) + "/tests/glsl/core_harness.frag");
+         readFile(std::string(VVRT_SOURCE_DIR "/tests/glsl/core_harness.frag"));
 }
 
 }  // namespace
@@ -54,7 +54,7 @@ TEST(GlslCore, CompilesAsGlsl450) {
 
 TEST(GlslCore, ValidatorRejectsABrokenCore) {
   // Negative control: a C++-only construct in the core must make the check fail.
-  std::string core = readFile(std::string(VVRT_SOURCE_DIR) + "/raycast/shaders/raycast_core.glsl");
+  std::string core = readFile(std::string(VVRT_SOURCE_DIR "/raycast/shaders/raycast_core.glsl"));
   core += "\nreal brokenForGlsl(real x) { return static_cast<real>(x); }\n";
   std::string log;
   EXPECT_NE(validate(shader(core), log), 0) << "glslangValidator accepted a static_cast";

@@ -126,7 +126,7 @@ TEST(UpAxis, ARawSidecarGivesTheGridsUp) {
 }
 
 TEST(UpAxis, TheBundledMriIsZUp) {
-  const std::string assets = std::string(VVRT_SOURCE_DIR) + "/assets";
+  const std::string assets = std::string(VVRT_SOURCE_DIR "/assets");
   const Scene scene = defaultScene(assets);
   if (scene.volume.source.rfind("builtin:", 0) == 0) GTEST_SKIP() << "no bundled MRI under " << assets;
   const Volume v = loadSceneVolume(scene.volume);

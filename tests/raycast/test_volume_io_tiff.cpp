@@ -148,7 +148,7 @@ TEST(VolumeIoTiff, BadStacksAreRefusedByName) {
 
 // A 130-byte file whose header claims 65536x65536 16-bit pixels: refused before 8 GiB is asked for.
 TEST(VolumeIoTiff, AHugeClaimInASmallFileIsRefusedBeforeAllocating) {
-  const std::string path = std::string(VVRT_TEST_DATA) + "/corpus/tiff/claims_65536x65536_uint16.tif";
+  const std::string path = std::string(VVRT_TEST_DATA "/corpus/tiff/claims_65536x65536_uint16.tif");
   loadError(path, {"65536x65536x1 uint16", "cannot come from", "bytes of TIFF"});
 }
 

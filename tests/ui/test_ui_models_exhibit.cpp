@@ -24,7 +24,7 @@ namespace vvrt::ui {
 namespace {
 
 namespace fs = std::filesystem;
-const std::string kExhibitDir = std::string(VVRT_SOURCE_DIR) + "/assets/exhibit";
+const std::string kExhibitDir = std::string(VVRT_SOURCE_DIR "/assets/exhibit");
 
 // A minimal config with `extra` merged in at the top level.
 std::string config(const nlohmann::json& extra = nlohmann::json::object()) {

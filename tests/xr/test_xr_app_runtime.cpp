@@ -89,7 +89,7 @@ TEST_F(XrApp, TheCommandLineSubmitsItsFramesWithNoValidationErrors) {
   const int frames = 12;
   const std::string out = (dir_ / "out.txt").string();
   const std::string shot = (dir_ / "mirror.png").string();
-  const std::string command = std::string(VVRT_BINARY_DIR) + "/vvrt --xr --frames " + std::to_string(frames) +
+  const std::string command = std::string(VVRT_BINARY_DIR "/vvrt --xr --frames ") + std::to_string(frames) +
                               " --window 200x120 --volume builtin:sphere --dims 32,32,32 --screenshot " + shot + " > " +
                               out + " 2>&1";
   const int code = std::system(command.c_str());

@@ -18,6 +18,7 @@ add_library(vvrt_xr_test_runtime SHARED
 target_link_libraries(vvrt_xr_test_runtime PRIVATE
   OpenXR::headers OpenGL::GLX OpenGL::OpenGL X11::X11 nlohmann_json::nlohmann_json vvrt_stb vvrt_test_support)
 vvrt_target_warnings(vvrt_xr_test_runtime)
+target_compile_options(vvrt_xr_test_runtime PRIVATE ${VVRT_TEST_OPTIMIZE})  # -O1: tests/CMakeLists.txt
 # Only xrNegotiateLoaderRuntimeInterface is exported: every other entry point reaches the client
 # through xrGetInstanceProcAddr, and none can collide with the loader's own xr* symbols.
 set_target_properties(vvrt_xr_test_runtime PROPERTIES
