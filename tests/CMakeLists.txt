@@ -16,9 +16,10 @@ endif()
 
 # The test programs' own code (the test files, their precompiled header, the OpenXR test runtime)
 # at -O1 in the optimised builds, not the release build's -O3: a test file then compiles in about
-# half the CPU time (GCC spends most of -O3's time optimising gtest's expanded test bodies), ~4
-# minutes of CPU a cold release build, while the code under test (the libraries, vvrt) stays at
-# -O3 and the warnings stay as they are. No result changes with the level (no -ffast-math, no FMA
+# a third less CPU time (GCC's -O3 passes over gtest's expanded test bodies; 6 files interleaved:
+# 58.1 -> 37.8 s), ~2.7 minutes of CPU a cold release build, while the code under test (the
+# libraries, vvrt) stays at -O3 and the warnings stay as they are. The PCH must be built at the
+# same level as its users (GCC 12 crashes compiling at -O3 with an -O1 PCH). No result changes with the level (no -ffast-math, no FMA
 # in the baseline ISA, -ffp-contract=off in ISO C++). tests/bench keeps -O3: it measures speed.
 set(VVRT_TEST_OPTIMIZE "$<$<NOT:$<CONFIG:Debug>>:-O1>")
 
