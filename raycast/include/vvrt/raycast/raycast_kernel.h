@@ -19,6 +19,28 @@
 
 namespace vvrt {
 namespace kernel_detail {
+
+#if defined(__AVX2__)
+// base[index[j]] for the 8 lanes: _mm256_i32gather_ps's vgatherdps, written out so that its index
+// is always in ymm1. qemu-x86_64 7.2 (Debian 12's, which VvrtWithoutAvx2 runs the x86-64-v3 copy
+// under as a Haswell) decodes a VSIB index of xmm4/ymm4 as "no index" (SIB index 100 means none
+// for general registers, not for VSIB) and loads base[0] into every lane; hardware and valgrind
+// do not. Where GCC happened to give the intrinsic ymm4 (the integer specular power's register
+// allocation did) the emulated run's TF alphas, and so its image, differed from the native run's;
+// pinned, the emulator checks the copy's bytes whatever the allocation. The same instruction, so
+// the same bits; at most one register move more.
+inline __m256 gatherFloats(const float* base, __m256i index) {
+  register __m256i pinned asm("xmm1") = index;
+  __m256 mask = _mm256_castsi256_ps(_mm256_set1_epi32(-1));
+  __m256 r = _mm256_setzero_ps();
+  // The early clobbers keep r and the mask out of ymm1 (the three must differ, or #UD); the
+  // memory operand tells the compiler the table is read (its extent is not known here).
+  asm("vgatherdps %[mask], (%[base],%[index],4), %[r]"
+      : [r] "+&x"(r), [mask] "+&x"(mask)
+      : [base] "r"(base), [index] "x"(pinned), "m"(*reinterpret_cast<const float(*)[]>(base)));
+  return r;
+}
+#endif
 // The core calls GLSL's built-ins unqualified (min, max, mix, floor, pow, ...): bring glm's
 // versions into the namespace the kernel is defined in.
 using namespace glm;
@@ -163,8 +185,8 @@ class RaycastKernel {
       if (tfAlphas_) {
         const __m256i j0 = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(in.j0));
         const __m256i j1 = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(in.j1));
-        _mm256_storeu_ps(a.a0, _mm256_i32gather_ps(tfAlphas_, j0, 4));
-        _mm256_storeu_ps(a.a1, _mm256_i32gather_ps(tfAlphas_, j1, 4));
+        _mm256_storeu_ps(a.a0, gatherFloats(tfAlphas_, j0));
+        _mm256_storeu_ps(a.a1, gatherFloats(tfAlphas_, j1));
         return a;
       }
     }
