@@ -542,8 +542,14 @@ VVRT_INLINE ShadingTerms shadingTerms(vec3 gv, vec3 voxelExtent, vec3 L, vec3 V,
 }
 
 // The shaded colour c' = c·(ka + kd·|N·L|) + ks·|N·H|^shininess (white light); not clamped.
+// shadedColourWith takes the power |N·H|^shininess computed (the CPU's batches compute it for
+// a batch at once, integerPowers).
+vec3 shadedColourWith(vec3 c, real diffuse, real specularPower, IN_REF(MarchParams) P) {
+  return c * diffuse + vec3(P.ks * specularPower);
+}
+
 vec3 shadedColour(vec3 c, ShadingTerms t, IN_REF(MarchParams) P) {
-  return c * t.diffuse + vec3(P.ks * pow(t.nh, P.shininess));
+  return shadedColourWith(c, t.diffuse, pow(t.nh, P.shininess), P);
 }
 
 // Two-sided Blinn–Phong with a white light at box-space point p (the headlight: along the view),
@@ -1115,13 +1121,46 @@ struct BatchRun {
 
 // shadeWithGradient's terms for every sample of a batch, in SIMD lanes (the float kernel runs
 // the normalisations' divides and square roots 8 at a time): whether the gradient is too short
-// to shade, and shadingTerms. Only shadedColour's pow() stays per visible sample (no SIMD pow
-// gives libm's bits), in compositeLitBatch.
+// to shade, the diffuse factor ka + kd·|N·L| and the specular's base |N·H|, each computed with
+// shadeWithGradient's operations in its order; the specular's power too where the shininess is
+// a whole number (integerPowers), else pow() per visible sample in compositeLitBatch.
 struct BatchShading {
-  int flat[VVRT_BATCH];      // length(gv) < 1e−6: the sample keeps its TF colour
-  real diffuse[VVRT_BATCH];  // ka + kd·|N·L|
-  real nh[VVRT_BATCH];       // |N·H|
+  int flat[VVRT_BATCH];       // length(gv) < 1e−6: the sample keeps its TF colour
+  real diffuse[VVRT_BATCH];   // ka + kd·|N·L|
+  real nh[VVRT_BATCH];        // |N·H|
+  bool haveSpecular;          // specular[] holds pow(nh, shininess) (integerPowers)
+  real specular[VVRT_BATCH];
 };
+
+// pow(nh, n) for a whole batch when the shininess is a whole number n (the default 32, and every
+// preset's) in the float kernel: binary powers in double, in lanes, rounded once to float. The
+// products are exact or within a few units of 2^−53, so the result is x^n correctly rounded
+// except within ~2^−50 of a rounding boundary; libm's powf is not correctly rounded everywhere
+// (≤ 0.82 ulp), and the two differ by 1 ulp for 4823 of the 152 M floats in [0, 1] tried at
+// n = 32 (every 7th; 55 198 at n = 2, where x·x in double is exact), never by more
+// (docs/performance.md, fifth pass). Other shininesses, and the double kernel, keep pow().
+VVRT_INLINE void integerPowers(BatchShading& sh, IN_REF(MarchParams) P) {
+  sh.haveSpecular = false;
+  if constexpr (std::is_same_v<real, float>) {
+    const int n = int(P.shininess);
+    if (!(real(n) == P.shininess && n >= 1 && n <= 1024)) return;
+    double power[VVRT_BATCH], result[VVRT_BATCH];
+    for (int j = 0; j < VVRT_BATCH; ++j) {
+      power[j] = double(sh.nh[j]);
+      result[j] = 1.0;
+    }
+    for (int e = n; e > 0; e >>= 1) {
+      if ((e & 1) != 0) {
+        for (int j = 0; j < VVRT_BATCH; ++j) result[j] = result[j] * power[j];
+      }
+      if (e > 1) {
+        for (int j = 0; j < VVRT_BATCH; ++j) power[j] = power[j] * power[j];
+      }
+    }
+    for (int j = 0; j < VVRT_BATCH; ++j) sh.specular[j] = float(result[j]);
+    sh.haveSpecular = true;
+  }
+}
 
 // One lane of batchShading with the light direction L at the sample (V = L for the headlight).
 VVRT_INLINE void shadingLane(BatchShading& sh, int j, vec3 gv, vec3 voxelExtent, vec3 L, vec3 V,
@@ -1147,6 +1186,7 @@ VVRT_INLINE BatchShading batchShading(IN_REF(BatchGradients) grad, IN_REF(BatchD
   } else {
     for (int j = 0; j < VVRT_BATCH; ++j) shadingLane(sh, j, vec3(grad.x[j], grad.y[j], grad.z[j]), voxelExtent, V, V, P);
   }
+  integerPowers(sh, P);
   return sh;
 }
 
@@ -1167,10 +1207,8 @@ VVRT_INLINE BatchRun compositeLitBatch(Composite s, IN_REF(BatchOpacity) o, IN_R
       vec4 tf = tableEntry(batchLookup(a, j));
       vec3 c = vec3(tf.x, tf.y, tf.z);
       if (sh.flat[j] == 0) {
-        ShadingTerms t;
-        t.diffuse = sh.diffuse[j];
-        t.nh = sh.nh[j];
-        c = shadedColour(c, t, P);
+        real specular = sh.haveSpecular ? sh.specular[j] : pow(sh.nh[j], P.shininess);
+        c = shadedColourWith(c, sh.diffuse[j], specular, P);
       }
       s = compositeOver(s, c, alpha);
     }
