@@ -1201,6 +1201,38 @@ VVRT_INLINE BatchRun compositeLitBatch(Composite s, IN_REF(BatchOpacity) o, IN_R
   r.taken = count;
   r.stopped = false;
   BatchShading sh = batchShading(batchGradients(b, S, P), b, S, viewDir, P);
+  if constexpr (std::is_same_v<real, float>) {
+    // The float kernel: the loop below with the colour's channels in one SSE register, as in
+    // compositeUnlitBatch (the same operations in the same order per channel, so the same bits:
+    // tableEntry's lerp, shadedColourWith's c·diffuse + ks·power, compositeOver's two steps).
+    float4 C = {s.C.x, s.C.y, s.C.z, 0.0f};
+    float A = s.A;
+    for (int j = 0; j < count; ++j) {
+      const float alpha = o.alpha[j];
+      if (!(alpha <= 0.0f)) {
+        const float4 e0 = tfEntry4(a.T.j0[j]);
+        const float4 e1 = tfEntry4(a.T.j1[j]);
+        float4 c = e0 + (e1 - e0) * a.w[j];
+        if (sh.flat[j] == 0) {
+          const float specular = sh.haveSpecular ? sh.specular[j] : pow(sh.nh[j], P.shininess);
+          c = c * sh.diffuse[j] + P.ks * specular;
+        }
+        const float f = (1.0f - A) * alpha;
+        C = C + c * f;
+        A = A + f;
+      }
+      if (P.earlyTermination && A >= P.cutoff) {
+        r.taken = j + 1;
+        r.stopped = true;
+        break;
+      }
+    }
+    s.C = vec3(C[0], C[1], C[2]);
+    s.A = A;
+    s.alpha = o.alpha[r.taken - 1];
+    r.s = s;
+    return r;
+  }
   for (int j = 0; j < count; ++j) {
     real alpha = o.alpha[j];
     if (!(alpha <= real(0.0f))) {

@@ -4,6 +4,7 @@
 // are in tracer_api.cpp.
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -81,40 +82,44 @@ struct VoxelsU8 {
 
   bool hasDifferences() const { return differences != nullptr; }
   // A batch's 8 words per sample (the cell lo + {0,1}³ of the widened grid: two adjacent words
-  // in each of 4 rows), then the 9-bit fields as integers in lanes; exact in any precision, and
-  // the same bits on either SIMD path (integer operations and exact conversions only).
+  // in each of 4 rows, read as one 64-bit load a row: half the loads and stores of a word at a
+  // time), then the 9-bit fields as integers in lanes; exact in any precision, and the same bits
+  // on either SIMD path (integer operations and exact conversions only).
   template <class I, class B>
   void differencesBatch(const I& in, B& out) const {
+    static_assert(std::endian::native == std::endian::little, "a row's pair is read as one 64-bit word");
     constexpr int n = int(std::extent_v<decltype(I::x)>);
     using R = std::remove_cvref_t<decltype(out.scale)>;
-    std::uint32_t w[8][n];
+    std::uint64_t w[4][n];
+    const auto pair = [](const std::uint32_t* e) {
+      std::uint64_t v;
+      std::memcpy(&v, e, sizeof v);
+      return v;
+    };
     for (int j = 0; j < n; ++j) {
       const std::uint32_t* e = differences + (Index(in.x[j]) + mx * Index(in.y[j]) + mxy * Index(in.z[j]));
-      w[0][j] = e[0];
-      w[1][j] = e[1];
-      w[2][j] = e[mx];
-      w[3][j] = e[mx + 1];
-      w[4][j] = e[mxy];
-      w[5][j] = e[mxy + 1];
-      w[6][j] = e[mxy + mx];
-      w[7][j] = e[mxy + mx + 1];
+      w[0][j] = pair(e);
+      w[1][j] = pair(e + mx);
+      w[2][j] = pair(e + mxy);
+      w[3][j] = pair(e + mxy + mx);
     }
-    const auto unpack = [&](int q, R* x, R* y, R* z) {
+    // Row q's two words: the low one is the entry at lo.x, the high one at lo.x + 1.
+    const auto unpack = [&](int q, int half, R* x, R* y, R* z) {
       for (int j = 0; j < n; ++j) {
-        const std::uint32_t v = w[q][j];
+        const std::uint32_t v = std::uint32_t(w[q][j] >> (32 * half));
         x[j] = R(std::int32_t(v & 511u) - 256);
         y[j] = R(std::int32_t((v >> 9) & 511u) - 256);
         z[j] = R(std::int32_t((v >> 18) & 511u) - 256);
       }
     };
-    unpack(0, out.x.c000, out.y.c000, out.z.c000);
-    unpack(1, out.x.c100, out.y.c100, out.z.c100);
-    unpack(2, out.x.c010, out.y.c010, out.z.c010);
-    unpack(3, out.x.c110, out.y.c110, out.z.c110);
-    unpack(4, out.x.c001, out.y.c001, out.z.c001);
-    unpack(5, out.x.c101, out.y.c101, out.z.c101);
-    unpack(6, out.x.c011, out.y.c011, out.z.c011);
-    unpack(7, out.x.c111, out.y.c111, out.z.c111);
+    unpack(0, 0, out.x.c000, out.y.c000, out.z.c000);
+    unpack(0, 1, out.x.c100, out.y.c100, out.z.c100);
+    unpack(1, 0, out.x.c010, out.y.c010, out.z.c010);
+    unpack(1, 1, out.x.c110, out.y.c110, out.z.c110);
+    unpack(2, 0, out.x.c001, out.y.c001, out.z.c001);
+    unpack(2, 1, out.x.c101, out.y.c101, out.z.c101);
+    unpack(3, 0, out.x.c011, out.y.c011, out.z.c011);
+    unpack(3, 1, out.x.c111, out.y.c111, out.z.c111);
     out.scale = R(1) / R(255);  // a stored unit in density, in the march's precision
   }
 
