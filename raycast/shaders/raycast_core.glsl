@@ -542,8 +542,14 @@ VVRT_INLINE ShadingTerms shadingTerms(vec3 gv, vec3 voxelExtent, vec3 L, vec3 V,
 }
 
 // The shaded colour c' = c·(ka + kd·|N·L|) + ks·|N·H|^shininess (white light); not clamped.
+// shadedColourWith takes the power |N·H|^shininess computed (the CPU's batches compute it for
+// a batch at once, integerPowers).
+vec3 shadedColourWith(vec3 c, real diffuse, real specularPower, IN_REF(MarchParams) P) {
+  return c * diffuse + vec3(P.ks * specularPower);
+}
+
 vec3 shadedColour(vec3 c, ShadingTerms t, IN_REF(MarchParams) P) {
-  return c * t.diffuse + vec3(P.ks * pow(t.nh, P.shininess));
+  return shadedColourWith(c, t.diffuse, pow(t.nh, P.shininess), P);
 }
 
 // Two-sided Blinn–Phong with a white light at box-space point p (the headlight: along the view),
@@ -1115,13 +1121,46 @@ struct BatchRun {
 
 // shadeWithGradient's terms for every sample of a batch, in SIMD lanes (the float kernel runs
 // the normalisations' divides and square roots 8 at a time): whether the gradient is too short
-// to shade, and shadingTerms. Only shadedColour's pow() stays per visible sample (no SIMD pow
-// gives libm's bits), in compositeLitBatch.
+// to shade, the diffuse factor ka + kd·|N·L| and the specular's base |N·H|, each computed with
+// shadeWithGradient's operations in its order; the specular's power too where the shininess is
+// a whole number (integerPowers), else pow() per visible sample in compositeLitBatch.
 struct BatchShading {
-  int flat[VVRT_BATCH];      // length(gv) < 1e−6: the sample keeps its TF colour
-  real diffuse[VVRT_BATCH];  // ka + kd·|N·L|
-  real nh[VVRT_BATCH];       // |N·H|
+  int flat[VVRT_BATCH];       // length(gv) < 1e−6: the sample keeps its TF colour
+  real diffuse[VVRT_BATCH];   // ka + kd·|N·L|
+  real nh[VVRT_BATCH];        // |N·H|
+  bool haveSpecular;          // specular[] holds pow(nh, shininess) (integerPowers)
+  real specular[VVRT_BATCH];
 };
+
+// pow(nh, n) for a whole batch when the shininess is a whole number n (the default 32, and every
+// preset's) in the float kernel: binary powers in double, in lanes, rounded once to float. The
+// products are exact or within a few units of 2^−53, so the result is x^n correctly rounded
+// except within ~2^−50 of a rounding boundary; libm's powf is not correctly rounded everywhere
+// (≤ 0.82 ulp), and the two differ by 1 ulp for 4823 of the 152 M floats in [0, 1] tried at
+// n = 32 (every 7th; 55 198 at n = 2, where x·x in double is exact), never by more
+// (docs/performance.md, fifth pass). Other shininesses, and the double kernel, keep pow().
+VVRT_INLINE void integerPowers(BatchShading& sh, IN_REF(MarchParams) P) {
+  sh.haveSpecular = false;
+  if constexpr (std::is_same_v<real, float>) {
+    const int n = int(P.shininess);
+    if (!(real(n) == P.shininess && n >= 1 && n <= 1024)) return;
+    double power[VVRT_BATCH], result[VVRT_BATCH];
+    for (int j = 0; j < VVRT_BATCH; ++j) {
+      power[j] = double(sh.nh[j]);
+      result[j] = 1.0;
+    }
+    for (int e = n; e > 0; e >>= 1) {
+      if ((e & 1) != 0) {
+        for (int j = 0; j < VVRT_BATCH; ++j) result[j] = result[j] * power[j];
+      }
+      if (e > 1) {
+        for (int j = 0; j < VVRT_BATCH; ++j) power[j] = power[j] * power[j];
+      }
+    }
+    for (int j = 0; j < VVRT_BATCH; ++j) sh.specular[j] = float(result[j]);
+    sh.haveSpecular = true;
+  }
+}
 
 // One lane of batchShading with the light direction L at the sample (V = L for the headlight).
 VVRT_INLINE void shadingLane(BatchShading& sh, int j, vec3 gv, vec3 voxelExtent, vec3 L, vec3 V,
@@ -1147,6 +1186,7 @@ VVRT_INLINE BatchShading batchShading(IN_REF(BatchGradients) grad, IN_REF(BatchD
   } else {
     for (int j = 0; j < VVRT_BATCH; ++j) shadingLane(sh, j, vec3(grad.x[j], grad.y[j], grad.z[j]), voxelExtent, V, V, P);
   }
+  integerPowers(sh, P);
   return sh;
 }
 
@@ -1161,16 +1201,46 @@ VVRT_INLINE BatchRun compositeLitBatch(Composite s, IN_REF(BatchOpacity) o, IN_R
   r.taken = count;
   r.stopped = false;
   BatchShading sh = batchShading(batchGradients(b, S, P), b, S, viewDir, P);
+  if constexpr (std::is_same_v<real, float>) {
+    // The float kernel: the loop below with the colour's channels in one SSE register, as in
+    // compositeUnlitBatch (the same operations in the same order per channel, so the same bits:
+    // tableEntry's lerp, shadedColourWith's c·diffuse + ks·power, compositeOver's two steps).
+    float4 C = {s.C.x, s.C.y, s.C.z, 0.0f};
+    float A = s.A;
+    for (int j = 0; j < count; ++j) {
+      const float alpha = o.alpha[j];
+      if (!(alpha <= 0.0f)) {
+        const float4 e0 = tfEntry4(a.T.j0[j]);
+        const float4 e1 = tfEntry4(a.T.j1[j]);
+        float4 c = e0 + (e1 - e0) * a.w[j];
+        if (sh.flat[j] == 0) {
+          const float specular = sh.haveSpecular ? sh.specular[j] : pow(sh.nh[j], P.shininess);
+          c = c * sh.diffuse[j] + P.ks * specular;
+        }
+        const float f = (1.0f - A) * alpha;
+        C = C + c * f;
+        A = A + f;
+      }
+      if (P.earlyTermination && A >= P.cutoff) {
+        r.taken = j + 1;
+        r.stopped = true;
+        break;
+      }
+    }
+    s.C = vec3(C[0], C[1], C[2]);
+    s.A = A;
+    s.alpha = o.alpha[r.taken - 1];
+    r.s = s;
+    return r;
+  }
   for (int j = 0; j < count; ++j) {
     real alpha = o.alpha[j];
     if (!(alpha <= real(0.0f))) {
       vec4 tf = tableEntry(batchLookup(a, j));
       vec3 c = vec3(tf.x, tf.y, tf.z);
       if (sh.flat[j] == 0) {
-        ShadingTerms t;
-        t.diffuse = sh.diffuse[j];
-        t.nh = sh.nh[j];
-        c = shadedColour(c, t, P);
+        real specular = sh.haveSpecular ? sh.specular[j] : pow(sh.nh[j], P.shininess);
+        c = shadedColourWith(c, sh.diffuse[j], specular, P);
       }
       s = compositeOver(s, c, alpha);
     }
