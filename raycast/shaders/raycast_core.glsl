@@ -813,6 +813,75 @@ CellStep macroCellStep(int k, IN_REF(Segments) S, IN_REF(SkipGrid) G, IN_REF(Mar
   return cs;
 }
 
+#ifndef VVRT_GLSL
+// macroCellStep for the float march on the CPU, the same CellStep bit for bit: the three axes in
+// one SIMD register (GCC's vector extension: SSE2 in the baseline copy) with what depends only
+// on the ray chosen once per ray (which face each axis leaves by, which axes move), instead of
+// three scalar floors and clamps, a 64-bit index and two branches per axis (~133 instructions a
+// lookup, one dependent chain from sample to sample where the ray crosses empty space). Each
+// value is the scalar one's: the same IEEE operations per lane in the same order; the cell's
+// floor() is a truncation, which differs only below 0, where the clamp to cell 0 makes both 0;
+// an axis that does not move (or a NaN exit, as min() there skips it) leaves the exit at BIG.
+struct SkipLanes {
+  float4 gEntry;  // S.gEntry, S.gPerT, G.gPerTInverse per axis (lane 3 unused)
+  float4 gPerT;
+  float4 gPerTInverse;
+  int4 rising;  // gPerT > 0: the ray leaves a cube by its high face
+  int4 moving;  // gPerT > 0 or < 0 (neither for 0 or NaN): the axis bounds the exit
+  int4 cellMax;  // P.cellDims − 1
+};
+
+SkipLanes skipLanes(IN_REF(Segments) S, IN_REF(SkipGrid) G, IN_REF(MarchParams) P) {
+  SkipLanes W{};
+  if constexpr (std::is_same_v<real, float>) {
+    std::memcpy(&W.gEntry, &S.gEntry, sizeof S.gEntry);
+    std::memcpy(&W.gPerT, &S.gPerT, sizeof S.gPerT);
+    std::memcpy(&W.gPerTInverse, &G.gPerTInverse, sizeof G.gPerTInverse);
+    std::memcpy(&W.cellMax, &P.cellDims, sizeof P.cellDims);
+    W.cellMax = W.cellMax - 1;
+    const float4 zero = {0.0f, 0.0f, 0.0f, 0.0f};
+    W.rising = W.gPerT > zero;
+    W.moving = W.rising | (W.gPerT < zero);
+  }
+  return W;
+}
+
+VVRT_INLINE CellStep macroCellStepLanes(int k, IN_REF(Segments) S, IN_REF(SkipGrid) G, IN_REF(SkipLanes) W,
+                                        IN_REF(MarchParams) P) {
+  if constexpr (!std::is_same_v<real, float>) {
+    return macroCellStep(k, S, G, P);
+  } else {
+    const float mid = segmentMid(k, S);
+    const float4 g = W.gEntry + W.gPerT * mid;
+    int4 cell = __builtin_convertvector((g + 0.5f) * G.cellInverse, int4);
+    const int4 zero = {0, 0, 0, 0};
+    cell = cell < zero ? zero : cell;
+    cell = cell > W.cellMax ? W.cellMax : cell;
+    CellStep cs;
+    // The faces of the cell alone while its radius loads: (c + 1)·B high, c·B − 1 low; the
+    // cube's are those ± reach·B (whole numbers below 2^24 in float, so exact: the same values
+    // as the integer sums converted, with the radius's load two operations from the exit).
+    const float4 cellFace = __builtin_convertvector(cell * P.cellSize, float4);
+    const float4 face = W.rising ? cellFace + float(P.cellSize) : cellFace - 1.0f;
+    const int radius = emptyRadius(ivec3(cell[0], cell[1], cell[2]));
+    cs.empty = radius > 0;
+    const int reach = max(radius - 1, 0);
+    cs.cellLow = ivec3(cell[0], cell[1], cell[2]) - reach;
+    cs.cellHigh = ivec3(cell[0], cell[1], cell[2]) + reach;
+    const float reachFaces = float(reach * P.cellSize);
+    float4 t = ((W.rising ? face + reachFaces : face - reachFaces) - g) * W.gPerTInverse;
+    const float4 big = {VVRT_BIG, VVRT_BIG, VVRT_BIG, VVRT_BIG};
+    t = W.moving ? t : big;
+    float tExit = VVRT_BIG;
+    for (int i = 0; i < 3; ++i) tExit = min(tExit, t[i]);
+    // Sample j ≥ 1 sits at (j + ½)·Δ − shift: as macroCellStep.
+    const float next = ceil((mid + tExit + S.shift) * G.dtInverse - real(0.5f));
+    cs.next = int(clamp(next, real(k + 1), real(S.N)));
+    return cs;
+  }
+}
+#endif
+
 // =============================================================================================
 // A batch of samples: placement (§4), reconstruction (§2) and the TF alpha (§5) of VVRT_BATCH
 // consecutive segments, each step a fixed-count loop with independent iterations (the C++
@@ -1287,6 +1356,139 @@ RayResult rayResult(IN_REF(RaySpan) span, IN_REF(Composite) s) {
   R.tHit = s.hit ? span.t0 + s.tHit : real(0.0f);
   return R;
 }
+
+#if VVRT_BATCH > 1
+#ifndef VVRT_GLSL
+// The unlit Accumulate march of an image render on the CPU as a state and a step (one macro-cell
+// lookup or one batch: marchRay's loop body, the same values in the same order), so that the
+// tracer can march two rays side by side in one thread (marchRayPair). Each ray's march is a
+// chain of dependent latencies (a lookup's position → cell → radius → exit → next sample is
+// ~100 cycles; the compositing's A ← A + (1 − A)·α ~10 a sample) that the core overlaps with
+// the other ray's independent work.
+struct UnlitMarch {
+  RaySpan span;
+  Segments S;
+  SkipGrid G;
+  SkipLanes W;
+  Composite s;
+  bool trySkip;
+  bool lastWasEmpty;
+  bool live;
+  int checkAt;
+  int taken;
+  int terminatedAt;
+  int k0;
+};
+
+VVRT_INLINE void beginUnlit(UnlitMarch& m, IN_REF(Ray) ray, IN_REF(MarchParams) P) {
+  m.span = clipSpan(enterBox(ray, P), ray, P);
+  m.s = startComposite();
+  m.live = m.span.t1 > m.span.t0;
+  m.taken = 0;
+  m.terminatedAt = -1;
+  m.k0 = 0;
+  m.checkAt = 0;
+  m.lastWasEmpty = true;
+  m.trySkip = P.skipEmpty;
+  if (!m.live) return;
+  m.S = placeSegments(ray, m.span, P);
+  m.G = skipGrid(m.S, P);
+  if (m.trySkip) m.W = skipLanes(m.S, m.G, P);
+  m.live = m.k0 < m.S.N;
+}
+
+VVRT_INLINE void stepUnlit(UnlitMarch& m, IN_REF(MarchParams) P) {
+  const int k0 = m.k0;
+  if (m.trySkip && m.lastWasEmpty && k0 >= m.checkAt) {
+    CellStep cs = macroCellStepLanes(k0, m.S, m.G, m.W, P);
+    if (cs.empty) {
+      recordSkip(k0, cs.next, cs.cellLow, cs.cellHigh);
+      m.k0 = cs.next;
+      m.live = m.k0 < m.S.N;
+      return;
+    }
+    m.checkAt = cs.next;
+  }
+  int count = min(VVRT_BATCH, m.S.N - k0);
+  BatchDensities b = batchDensities(k0, m.S, P);
+  BatchAlphas a = batchAlphas(b);
+  if (!(a.alphaMax > real(0.0f))) {
+    m.lastWasEmpty = true;
+    if (rayStops(m.s, P)) {
+      m.taken = m.taken + 1;
+      m.terminatedAt = k0;
+      m.live = false;
+      return;
+    }
+    m.taken = m.taken + count;
+  } else {
+    BatchOpacity o = batchOpacity(k0, a, m.S, P);
+    BatchRun run = compositeUnlitBatch(m.s, o, a, count, P);
+    m.s = run.s;
+    m.taken = m.taken + run.taken;
+    m.lastWasEmpty = m.s.alpha <= real(0.0f);
+    if (run.stopped) {
+      m.terminatedAt = k0 + run.taken - 1;
+      m.live = false;
+      return;
+    }
+  }
+  m.k0 = k0 + VVRT_BATCH;
+  m.live = m.k0 < m.S.N;
+}
+
+RayResult endUnlit(IN_REF(UnlitMarch) m, IN_REF(MarchParams) P) {
+  if (!(m.span.t1 > m.span.t0)) return rayResult(m.span, m.s);
+  RayResult R = rayResult(m.span, finishComposite(m.s, m.S.N, P));
+  R.segments = m.S.N;
+  R.samplesTaken = m.taken;
+  R.terminatedAt = m.terminatedAt;
+  R.capped = m.S.capped;
+  return R;
+}
+
+// Whether marchRays takes the unlit march above (an image render's marchRay would).
+bool unlitMarch(IN_REF(MarchParams) P) { return P.method == VVRT_ACCUMULATE && !P.lighting && !RECORD_SAMPLES; }
+
+// n rays' marches, each exactly marchRay's (out[i] = marchRay(rays[i], P)), L of them at a time
+// in turn: a ray that ends gives its place to the next, so the L chains stay side by side to
+// the last rays.
+template <int L>
+void marchRays(const Ray* rays, int n, IN_REF(MarchParams) P, RayResult* out) {
+  if (!unlitMarch(P)) {
+    for (int i = 0; i < n; ++i) out[i] = marchRay(rays[i], P);
+    return;
+  }
+  UnlitMarch m[L] = {};
+  int ray[L];
+  int next = 0;
+  for (int l = 0; l < L; ++l) {
+    ray[l] = -1;
+    if (next < n) {
+      beginUnlit(m[l], rays[next], P);
+      ray[l] = next++;
+    }
+  }
+  for (bool any = next > 0; any;) {
+    any = false;
+    for (int l = 0; l < L; ++l) {
+      if (ray[l] < 0) continue;
+      any = true;
+      if (m[l].live) {
+        stepUnlit(m[l], P);
+        continue;
+      }
+      out[ray[l]] = endUnlit(m[l], P);
+      ray[l] = -1;
+      if (next < n) {
+        beginUnlit(m[l], rays[next], P);
+        ray[l] = next++;
+      }
+    }
+  }
+}
+#endif
+#endif
 
 // =============================================================================================
 // The march: one ray through the box, the steps above in order (§3 → §4 → §5/§6 per sample →

@@ -417,7 +417,34 @@ decltype(auto) Tracer::withMarcher(Sink* sink, bool skipEmpty, float nearCut, co
                                R.tHit,        R.segments, R.samplesTaken,
                                R.terminatedAt};
     };
-    return f(marchOne);
+    // n rays from one origin at once (RaycastKernel::marchRays: the unlit march of several,
+    // interleaved in this thread; each ray's result is marchOne's).
+    std::vector<typename Kernel::Ray> rays;
+    std::vector<typename Kernel::RayResult> results;
+    auto marchMany = [&](const vec3& origin, int n, const vec3* directions, const Real* tGeometry, const Real* cosines,
+                         const vec3* behind, MarchOutput<Real>* out) {
+      if (std::memcmp(&origin, &lastOrigin, sizeof(vec3)) != 0) {
+        lastOrigin = origin;
+        boxOrigin = vec3(inv * glm::vec<4, Real>(origin, Real(1)));
+      }
+      rays.resize(std::size_t(n));
+      results.resize(std::size_t(n));
+      for (int i = 0; i < n; ++i)
+        rays[std::size_t(i)] =
+            kernel.boxRay(boxOrigin, invLinear * directions[i], cosines[i], finiteDistance(tGeometry[i]));
+      // Four at a time: 2 gave 6-10 % less than 4 (engine and MNI scenes), 8 no more than 4
+      // (docs/performance.md).
+      kernel.template marchRays<4>(rays.data(), n, P, results.data());
+      for (int i = 0; i < n; ++i) {
+        const auto& R = results[std::size_t(i)];
+        out[i] = MarchOutput<Real>{R.C,           R.A,        kernel.finalPixel(R, behind[i]),
+                                   R.hitBox,      R.clipped,  R.capped,
+                                   R.surfaceHit,  R.t0,       R.t1,
+                                   R.tHit,        R.segments, R.samplesTaken,
+                                   R.terminatedAt};
+      }
+    };
+    return f(marchOne, marchMany);
   };
 
   const glm::ivec3 n = volume_.dims();
@@ -457,7 +484,7 @@ decltype(auto) Tracer::withMarcher(Sink* sink, bool skipEmpty, float nearCut, co
 template <class Isa, class Real, class Sink>
 auto Tracer::march(const glm::vec<3, Real>& origin, const glm::vec<3, Real>& direction, Real tGeometry,
                    const glm::vec<3, Real>& behind, Sink* sink, const NearCut& near, bool skipEmpty) const {
-  return withMarcher<Isa, Real, Sink>(sink, skipEmpty, near.distance, nullptr, [&](auto& marchOne) {
+  return withMarcher<Isa, Real, Sink>(sink, skipEmpty, near.distance, nullptr, [&](auto& marchOne, auto&) {
     return marchOne(origin, direction, tGeometry, behind, nearCosine(direction, near));
   });
 }
@@ -580,45 +607,65 @@ Image Tracer::renderIn(const Camera& camera, int width, int height, const ImageR
   // threads share a cache line).
   std::vector<std::uint64_t> samples(std::size_t(threads), 0), capped(std::size_t(threads), 0);
   auto worker = [&](int id) {
-    withMarcher<Isa, float, void>(nullptr, skipEmpty, camera.nearCut, bricks, [&](auto& marchOne) {
+    withMarcher<Isa, float, void>(nullptr, skipEmpty, camera.nearCut, bricks, [&](auto&, auto& marchMany) {
       std::uint64_t samplesHere = 0, cappedHere = 0;
+      std::vector<glm::vec3> dirs, behinds;
+      std::vector<float> tGeoms, cosines;
+      std::vector<MarchOutput<float>> outs;
       for (;;) {
         if (options.cancel && options.cancel->load()) break;
         const int t = nextTile.fetch_add(1);
         if (t >= tiles) break;
         const int x0 = (t % tilesX) * tile, y0 = (t / tilesX) * tile;
         const int x1 = std::min(width, x0 + tile), y1 = std::min(height, y0 + tile);
+        // The tile's rays together (marchMany, each ray's result as one march of it gives): per
+        // pixel its k×k rays (super-sampling, §3), its P their mean, summed in sub-ray order as
+        // superSampledPixel sums a traced screen's records.
+        const int w = x1 - x0, kk = k * k, n = w * (y1 - y0) * kk;
+        dirs.resize(std::size_t(n));
+        tGeoms.resize(std::size_t(n));
+        cosines.resize(std::size_t(n));
+        behinds.resize(std::size_t(n));
+        outs.resize(std::size_t(n));
         for (int py = y0; py < y1; ++py) {
           for (int px = x0; px < x1; ++px) {
             const std::size_t i = std::size_t(py) * std::size_t(width) + std::size_t(px);
+            const std::size_t first = (std::size_t(py - y0) * std::size_t(w) + std::size_t(px - x0)) * std::size_t(kk);
             const float tGeom =
                 options.geometry.distance ? options.geometry.distance[i] : std::numeric_limits<float>::infinity();
             const glm::vec3 B =
                 (options.geometry.color && options.geometry.distance && std::isfinite(options.geometry.distance[i]))
                     ? options.geometry.color[i]
                     : settings_.background;
-            if (k == 1) {
-              const glm::vec3 D = pixelDirection(float(px), float(py));
-              const auto R = marchOne(camera.eye, D, tGeom, B, nearCut ? glm::dot(D, frame.F) : 1.0f);
-              image.pixels[i] = R.pixel;
-              samplesHere += std::uint64_t(R.samplesTaken);
-              cappedHere += R.capped ? 1u : 0u;
-              continue;
-            }
-            // Super-sampling (§3): k×k rays through the pixel, its P their mean, summed in sub-ray
-            // order as superSampledPixel sums a traced screen's records.
-            glm::vec3 sum(0.0f);
             for (int j = 0; j < k; ++j) {
               for (int si = 0; si < k; ++si) {
-                const glm::vec3 Ds =
-                    pixelDirection(float(px) + subPixelOffset(k, si) - 0.5f, float(py) + subPixelOffset(k, j) - 0.5f);
-                const auto R = marchOne(camera.eye, Ds, tGeom, B, nearCut ? glm::dot(Ds, frame.F) : 1.0f);
-                sum += R.pixel;
-                samplesHere += std::uint64_t(R.samplesTaken);
-                cappedHere += R.capped ? 1u : 0u;
+                const std::size_t r = first + std::size_t(j * k + si);
+                dirs[r] = k == 1 ? pixelDirection(float(px), float(py))
+                                 : pixelDirection(float(px) + subPixelOffset(k, si) - 0.5f,
+                                                  float(py) + subPixelOffset(k, j) - 0.5f);
+                tGeoms[r] = tGeom;
+                behinds[r] = B;
+                cosines[r] = nearCut ? glm::dot(dirs[r], frame.F) : 1.0f;
               }
             }
-            image.pixels[i] = sum / float(k * k);
+          }
+        }
+        marchMany(camera.eye, n, dirs.data(), tGeoms.data(), cosines.data(), behinds.data(), outs.data());
+        for (int py = y0; py < y1; ++py) {
+          for (int px = x0; px < x1; ++px) {
+            const std::size_t i = std::size_t(py) * std::size_t(width) + std::size_t(px);
+            const std::size_t first = (std::size_t(py - y0) * std::size_t(w) + std::size_t(px - x0)) * std::size_t(kk);
+            for (int r = 0; r < kk; ++r) {
+              samplesHere += std::uint64_t(outs[first + std::size_t(r)].samplesTaken);
+              cappedHere += outs[first + std::size_t(r)].capped ? 1u : 0u;
+            }
+            if (k == 1) {
+              image.pixels[i] = outs[first].pixel;
+              continue;
+            }
+            glm::vec3 sum(0.0f);
+            for (int r = 0; r < kk; ++r) sum += outs[first + std::size_t(r)].pixel;
+            image.pixels[i] = sum / float(kk);
           }
         }
         const int done = tilesDone.fetch_add(1) + 1;

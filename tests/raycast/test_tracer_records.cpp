@@ -286,6 +286,47 @@ TEST(TracerRecords, RenderIsIndependentOfThreadsAndTiles) {
   }
 }
 
+TEST(TracerRecords, RaysMarchedSideBySideGiveEachRaysOwnPixel) {
+  // render() marches a tile's rays several at a time, interleaved in each thread (the unlit
+  // Accumulate march, RaycastKernel::marchRays): with tiles of one ray each (nothing
+  // interleaved) as the reference, tiles of fewer rays than are marched at once and of more (the
+  // marches that end give their place to the next rays) give every pixel bit for bit, and the
+  // same samples; the pixels are cast()'s for their rays (one ray, no skipping, to the rounding
+  // of cast's own normalisation of the direction: a few ulps, also where lit, which marches one ray
+  // at a time in both).
+  const Volume v = recordVolume();
+  const int W = 19, H = 13;
+  int tested = 0;
+  for (const Variant& variant : variants()) {
+    const Tracer tracer(v, recordTF(), variant.settings);
+    ImageRenderOptions single;
+    single.threads = 1;
+    single.tileSize = 1;
+    RenderStats singleStats;
+    const Image reference = tracer.render(kCamera, W, H, single, &singleStats);
+    for (int py = 0; py < H; ++py) {
+      for (int px = 0; px < W; ++px) {
+        glm::vec3 o, d;
+        Tracer::pixelRay(kCamera, W, H, px, py, o, d);
+        const glm::vec3 cast = tracer.cast(o, d).pixel;
+        EXPECT_LT(test::maxAbs(glm::dvec3(reference.at(px, py)), glm::dvec3(cast)), 1e-5)
+            << variant.name << ", pixel " << px << "," << py;
+      }
+    }
+    for (const int tile : {2, 3, 64}) {
+      ImageRenderOptions options;
+      options.threads = 2;
+      options.tileSize = tile;
+      RenderStats stats;
+      const Image image = tracer.render(kCamera, W, H, options, &stats);
+      EXPECT_EQ(compareImages(image, reference).maxAbs, 0.0) << variant.name << ", tile " << tile;
+      EXPECT_EQ(stats.samples, singleStats.samples) << variant.name << ", tile " << tile;
+      ++tested;
+    }
+  }
+  EXPECT_EQ(tested, int(variants().size()) * 3);
+}
+
 TEST(TracerRecords, GeometryLayerMatchesTheTracedCut) {
   // §4 hybrid scenes: render() with per-pixel geometry equals trace() with the same cut and colour.
   const Volume v = recordVolume();

@@ -65,6 +65,7 @@ class RaycastKernel {
   // copy, the same IEEE operation per lane as the scalar code), for the float march's colour
   // lookups and compositing, where glm's vec4 runs one lane at a time (compositeUnlitBatch).
   using float4 = float __attribute__((vector_size(16)));
+  using int4 = int __attribute__((vector_size(16)));  // macroCellStepLanes' cells and masks
   float4 tfEntry4(int j) const {
     float4 v;
     std::memcpy(&v, &tfTable_[j], sizeof v);
