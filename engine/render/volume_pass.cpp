@@ -39,6 +39,7 @@ VolumePass::~VolumePass() {
   if (cornerTexture_) glDeleteTextures(1, &cornerTexture_);
   if (gradientTexture_) glDeleteTextures(1, &gradientTexture_);
   if (slabTexture_) glDeleteTextures(1, &slabTexture_);
+  if (lineTexture_) glDeleteTextures(1, &lineTexture_);
   if (vertexArray_) glDeleteVertexArrays(1, &vertexArray_);
 }
 
@@ -163,6 +164,30 @@ std::vector<std::int16_t> gradientTexels(const Volume& volume) {
   return out;
 }
 
+// The lit exact path's x-lines (uint8 volumes; volume_pass.frag's voxelLine, the core's
+// gradientDensityFromLines): texel (x + 1, y, z) for x ∈ [−1, n.x − 1] holds the voxels c(x − 1),
+// c(x), c(x + 1), c(x + 2) of row (y, z), c the clamp of §1, in red .. alpha. One fetch gives a
+// trilinear cell's two corners along x at lo.x = c(x), hi.x = c(x + 1) (x = floor(g.x), so the
+// clamp's edge cases need no select) and the voxels one beyond either side, which §7's central
+// differences along x take: a lit sample's 32 voxels are 12 fetches (its four rows, and the rows
+// one further out in y and in z), against 14 from the corner texture, and no per-corner selects.
+std::vector<std::uint8_t> voxelLines(const Volume& volume) {
+  const glm::ivec3 n = volume.dims();
+  const std::uint8_t* v = volume.as<std::uint8_t>();
+  const std::size_t width = std::size_t(n.x) + 1;
+  std::vector<std::uint8_t> lines(width * std::size_t(n.y) * std::size_t(n.z) * 4);
+  std::size_t o = 0;
+  for (int z = 0; z < n.z; ++z) {
+    for (int y = 0; y < n.y; ++y) {
+      const std::uint8_t* row = v + volume.index(0, y, z);
+      for (int x = -1; x < n.x; ++x, o += 4) {
+        for (int c = 0; c < 4; ++c) lines[o + std::size_t(c)] = row[std::clamp(x - 1 + c, 0, n.x - 1)];
+      }
+    }
+  }
+  return lines;
+}
+
 // The bound texture's sampling for hardware-filtered reads: `filter` both ways (GL_NEAREST for a
 // format that cannot filter), clamped to the edge on every axis (a filtered read at the grid's
 // edge blends with the edge texel, as §1's clamp does), one level.
@@ -250,6 +275,12 @@ std::string VolumePass::programDefines() const {
   if (hasCorners_ && cornerBricksFit(shape_.dims)) defines += "#define VVRT_CORNER_BRICKS 1\n";
   if (filter() == VolumeFilter::Hardware && settings_.lighting && hasGradients_) {
     defines += "#define VVRT_FILTERED_GRADIENT 1\n";
+  }
+  // Accumulate only: the other methods shade once per ray at most, and would fetch 12 texels a
+  // sample for a gradient they do not use.
+  if (filter() == VolumeFilter::Exact && settings_.lighting && settings_.compositing == Compositing::Accumulate &&
+      hasLines_) {
+    defines += "#define VVRT_LINE_GRADIENT 1\n";
   }
   defines += "#define VVRT_METHOD " + std::to_string(int(settings_.compositing)) + "\n";
   defines += std::string("#define VVRT_LIGHTING ") + (settings_.lighting ? "true" : "false") + "\n";
@@ -347,6 +378,7 @@ void VolumePass::setVolume(const Volume& volume) {
                                       : GL_RGBA32F,
                 format == GL_RED_INTEGER ? GL_RGBA_INTEGER : GL_RGBA, type);
   uploadGradients(volume);
+  uploadLines(volume);
   uploadSliceSlabs(volume);
   shape_ = VolumeShape::of(volume);
   cells_ = std::make_shared<const MacroCellGrid>(volume);
@@ -436,6 +468,36 @@ void VolumePass::uploadGradients(const Volume& volume) {
   }
 }
 
+void VolumePass::uploadLines(const Volume& volume) {
+  hasLines_ = false;
+  if (lineTexture_) glDeleteTextures(1, &lineTexture_);
+  lineTexture_ = 0;
+  // uint8 only (RGBA8, the format llvmpipe's fetch inlines; the density is v/255 as is), and, as
+  // for the gradient texture, not beyond 64 MiB of voxels (4 bytes a voxel): beyond, the lit
+  // exact path keeps the corner texture's reads (the same voxels).
+  if (volume.dtype() != DType::UInt8 || volume.bytes() > (std::size_t(1) << 26)) return;
+  const glm::ivec3 n = volume.dims();
+  GLint maxSize = 0;
+  glGetIntegerv(GL_MAX_3D_TEXTURE_SIZE, &maxSize);
+  if (n.x + 1 > maxSize) return;
+  glGenTextures(1, &lineTexture_);
+  glBindTexture(GL_TEXTURE_3D, lineTexture_);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  {
+    const std::vector<std::uint8_t> lines = voxelLines(volume);
+    glTexImage3D(GL_TEXTURE_3D, 0, GL_RGBA8, n.x + 1, n.y, n.z, 0, GL_RGBA, GL_UNSIGNED_BYTE, lines.data());
+  }
+  hasLines_ = gl::takeGlError() == 0;
+  glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAX_LEVEL, 0);
+  glBindTexture(GL_TEXTURE_3D, 0);
+  if (!hasLines_) {
+    glDeleteTextures(1, &lineTexture_);
+    lineTexture_ = 0;
+  }
+}
+
 void VolumePass::uploadSliceSlabs(const Volume& volume) {
   hasSlabs_ = false;
   const glm::ivec3 n = volume.dims();
@@ -479,6 +541,9 @@ void VolumePass::rejectVolume(std::string why) {
   if (slabTexture_) glDeleteTextures(1, &slabTexture_);
   slabTexture_ = 0;
   hasSlabs_ = false;
+  if (lineTexture_) glDeleteTextures(1, &lineTexture_);
+  lineTexture_ = 0;
+  hasLines_ = false;
   cells_.reset();
 }
 
@@ -551,6 +616,8 @@ bool VolumePass::draw(const View& view, const GeometryInput& geometry) {
   // Unit 7: main's lit hardware path binds its gradient texture at 6.
   glActiveTexture(GL_TEXTURE7);
   glBindTexture(GL_TEXTURE_2D_ARRAY, slabTexture_);
+  glActiveTexture(GL_TEXTURE8);
+  glBindTexture(GL_TEXTURE_3D, lineTexture_);
   glActiveTexture(GL_TEXTURE0);
   p.setUniform("volumeTexture", 0);
   p.setUniform("tfTexture", 1);
@@ -559,6 +626,7 @@ bool VolumePass::draw(const View& view, const GeometryInput& geometry) {
   p.setUniform("geometryDepth", 4);
   if (hasCorners_) p.setUniform("cornerTexture", 5);
   if (hasGradients_) p.setUniform("gradientTexture", 6);
+  if (hasLines_) p.setUniform("lineTexture", 8);
   if (hasSlabs_ && filter() == VolumeFilter::Hardware) {
     p.setUniform("sliceSlabs", 7);
     p.setUniform("slabTexelSize", glm::vec2(1.0f / float(shape_.dims.x), 1.0f / float(shape_.dims.y)));

@@ -98,6 +98,9 @@ class VolumePass {
   // The lit hardware path's texture of central differences and densities (uint8 volumes,
   // volume_pass.cpp's gradientTexels): one filtered read per lit sample instead of six exact ones.
   void uploadGradients(const Volume& volume);
+  // The lit exact path's x-lines (uint8 volumes, volume_pass.cpp's voxelLines): a sample's density
+  // and §7's gradient in 12 RGBA8 fetches instead of 14 with their selects.
+  void uploadLines(const Volume& volume);
   // The hardware path's filtered texture for uint8 volumes (volume_pass.cpp's sliceSlabs): slabs of
   // 3 slices and the next in a 2D RGBA8 array, read with one bilinear fetch, not a trilinear one.
   void uploadSliceSlabs(const Volume& volume);
@@ -114,6 +117,8 @@ class VolumePass {
   bool hasCorners_ = false;  // the corner texture is uploaded (the exact reads take 2 fetches, not 8)
   unsigned int gradientTexture_ = 0;
   bool hasGradients_ = false;  // the gradient texture is uploaded (uint8 volumes)
+  unsigned int lineTexture_ = 0;
+  bool hasLines_ = false;  // the x-line texture is uploaded (uint8 volumes)
   unsigned int slabTexture_ = 0;
   bool hasSlabs_ = false;  // the slab texture is uploaded (the filtered read takes 4 texels, not 8)
   VolumeShape shape_;

@@ -192,6 +192,15 @@ Corners voxelCorners(ivec3 lo, ivec3 hi) {
 }
 #endif
 
+#ifdef VVRT_LINE_GRADIENT
+// The lit exact path's x-lines (uint8 volumes; VolumePass's voxelLines): texel (i.x + 1, i.y, i.z)
+// holds the voxels c(i.x − 1) .. c(i.x + 2) of row (i.y, i.z), clamped to the grid, i.x ∈ [−1,
+// n.x − 1]. RGBA8 (llvmpipe inlines its fetch), v/255: the density fetchDensity gives a uint8 voxel
+// (its mapping is the identity), so no mapping here.
+uniform sampler3D lineTexture;
+vec4 voxelLine(ivec3 i) { return texelFetch(lineTexture, ivec3(i.x + 1, i.y, i.z), 0); }
+#endif
+
 // The batched hooks of the march: one fetch per corner and sample, as above.
 CornerBatch voxelCornersBatch(CornerIndices I) {
   CornerBatch b;

@@ -26,6 +26,9 @@
 //   vec4 filteredGradientDensity(vec3 g)   only with VVRT_FILTERED_GRADIENT (GPU, lit hardware
 //                                path): §7's gradient per voxel (xyz) and the density (w) at g,
 //                                one hardware-filtered read of a texture of central differences
+//   vec4 voxelLine(ivec3 i)     only with VVRT_LINE_GRADIENT (GPU, lit exact path, uint8): the
+//                                densities of voxels c(i.x − 1), c(i.x), c(i.x + 1), c(i.x + 2) of
+//                                row (i.y, i.z) (c: §1's clamp), for i.x ∈ [−1, n.x − 1]
 //   TableAlphas tfAlphaBatch(TableIndices T)   tfEntry(j).w at each T.j0[j] and T.j1[j]
 //   vec4 tfEntry(int j)          entry j of the 1024-entry TF table (§5)
 //   void recordSample(int k, SampleRecord s)   per-sample record (no-op unless RECORD_SAMPLES)
@@ -204,6 +207,9 @@ real filteredDensity(vec3 g);
 #endif
 #ifdef VVRT_FILTERED_GRADIENT
 vec4 filteredGradientDensity(vec3 g);
+#endif
+#ifdef VVRT_LINE_GRADIENT
+vec4 voxelLine(ivec3 i);
 #endif
 Corners voxelCorners(ivec3 lo, ivec3 hi);
 CornerBatch voxelCornersBatch(CornerIndices I);
@@ -597,6 +603,81 @@ VVRT_INLINE vec3 gradientFromCentralDifferences(IN_REF(DifferenceCorners) D, vec
 }
 #endif
 
+#if defined(VVRT_GLSL) && defined(VVRT_LINE_GRADIENT)
+// The lit exact path's sample (GPU, uint8 volumes): the density at g (trilinear's, the same
+// corners and weights) and §7's gradient per voxel there, from 12 fetches of x-lines (voxelLine)
+// instead of the density's 8 voxels and the six reads' 48. A lit sample needs the voxels of its
+// cell's four x-rows, each widened to c(i − 1) .. c(i + 2) (4 fetches: the 8 corners and the x
+// differences), and the rows one further out in y and in z (4 + 4). The six reads' differences
+// are taken first, voxel by voxel, then blended with the cell's weights: d(g + e_x) − d(g − e_x) is
+// the blend of D_x = d(c(i + 1)) − d(c(i − 1)) at the corners, as in the CPU's table of central
+// differences, the clamp included (at g's edges the clamped reads give exactly these voxels). The
+// same value as gradientPerVoxel up to float rounding (one set of weights for the six reads, and
+// the sample's own g: the density's, which the lit hardware path takes too), within §8; the
+// density is trilinear's, bit for bit. xyz: the gradient; w: the density.
+vec4 gradientDensityFromLines(vec3 g, ivec3 n) {
+  TrilinearCell t = trilinearCell(g, n);
+  ivec3 i0 = ivec3(floor(g));
+  int x = clamp(i0.x, -1, n.x - 1);
+  int yMinus = clamp(i0.y - 1, 0, n.y - 1);
+  int yPlus = clamp(i0.y + 2, 0, n.y - 1);
+  int zMinus = clamp(i0.z - 1, 0, n.z - 1);
+  int zPlus = clamp(i0.z + 2, 0, n.z - 1);
+  // The cell's rows (y lo|hi, z lo|hi): .y and .z are its corners at lo.x and hi.x.
+  vec4 r00 = voxelLine(ivec3(x, t.lo.y, t.lo.z));
+  vec4 r10 = voxelLine(ivec3(x, t.hi.y, t.lo.z));
+  vec4 r01 = voxelLine(ivec3(x, t.lo.y, t.hi.z));
+  vec4 r11 = voxelLine(ivec3(x, t.hi.y, t.hi.z));
+  vec4 yM0 = voxelLine(ivec3(x, yMinus, t.lo.z));
+  vec4 yM1 = voxelLine(ivec3(x, yMinus, t.hi.z));
+  vec4 yP0 = voxelLine(ivec3(x, yPlus, t.lo.z));
+  vec4 yP1 = voxelLine(ivec3(x, yPlus, t.hi.z));
+  vec4 zM0 = voxelLine(ivec3(x, t.lo.y, zMinus));
+  vec4 zM1 = voxelLine(ivec3(x, t.hi.y, zMinus));
+  vec4 zP0 = voxelLine(ivec3(x, t.lo.y, zPlus));
+  vec4 zP1 = voxelLine(ivec3(x, t.hi.y, zPlus));
+  Corners d;
+  d.c000 = r00.y;
+  d.c100 = r00.z;
+  d.c010 = r10.y;
+  d.c110 = r10.z;
+  d.c001 = r01.y;
+  d.c101 = r01.z;
+  d.c011 = r11.y;
+  d.c111 = r11.z;
+  // Per corner (lo|hi per axis), the difference of the voxels one step beyond it either way.
+  Corners dx;
+  dx.c000 = r00.z - r00.x;
+  dx.c100 = r00.w - r00.y;
+  dx.c010 = r10.z - r10.x;
+  dx.c110 = r10.w - r10.y;
+  dx.c001 = r01.z - r01.x;
+  dx.c101 = r01.w - r01.y;
+  dx.c011 = r11.z - r11.x;
+  dx.c111 = r11.w - r11.y;
+  Corners dy;
+  dy.c000 = r10.y - yM0.y;
+  dy.c100 = r10.z - yM0.z;
+  dy.c010 = yP0.y - r00.y;
+  dy.c110 = yP0.z - r00.z;
+  dy.c001 = r11.y - yM1.y;
+  dy.c101 = r11.z - yM1.z;
+  dy.c011 = yP1.y - r01.y;
+  dy.c111 = yP1.z - r01.z;
+  Corners dz;
+  dz.c000 = r01.y - zM0.y;
+  dz.c100 = r01.z - zM0.z;
+  dz.c010 = r11.y - zM1.y;
+  dz.c110 = r11.z - zM1.z;
+  dz.c001 = zP0.y - r00.y;
+  dz.c101 = zP0.z - r00.z;
+  dz.c011 = zP1.y - r10.y;
+  dz.c111 = zP1.z - r10.z;
+  vec3 gradient = vec3(trilinearBlend(dx, t.w), trilinearBlend(dy, t.w), trilinearBlend(dz, t.w)) * real(0.5f);
+  return vec4(gradient.x, gradient.y, gradient.z, trilinearBlend(d, t.w));
+}
+#endif
+
 // The gradient the shading uses: from the table where the tracer has one (hasDifferenceTable),
 // else the six reads. The GPU's exact path takes the six reads (a table read by texelFetch was
 // slower on llvmpipe, docs/performance.md); its lit hardware path (VVRT_FILTERED_GRADIENT) one
@@ -873,8 +954,8 @@ VVRT_INLINE BatchReads batchTrilinear(IN_REF(BatchPoints) g, ivec3 n) {
 struct BatchDensities {
   real mid[VVRT_BATCH];      // the samples' positions (local distance from t0)
   real density[VVRT_BATCH];  // d_k
-#ifdef VVRT_FILTERED_GRADIENT
-  vec3 gradient[VVRT_BATCH];  // §7's gradient per voxel, from the same filtered read as d_k
+#if defined(VVRT_FILTERED_GRADIENT) || defined(VVRT_LINE_GRADIENT)
+  vec3 gradient[VVRT_BATCH];  // §7's gradient per voxel, from the same reads as d_k
 #endif
 };
 
@@ -893,6 +974,18 @@ BatchDensities batchDensities(int k0, IN_REF(Segments) S, IN_REF(MarchParams) P)
 #else
     b.density[j] = filteredDensity(sampleVoxelCoordinate(b.mid[j], S));
 #endif
+  }
+  return b;
+}
+#elif defined(VVRT_LINE_GRADIENT)
+// The lit exact path (GPU, uint8): each sample's density and gradient from its x-lines.
+BatchDensities batchDensities(int k0, IN_REF(Segments) S, IN_REF(MarchParams) P) {
+  BatchDensities b;
+  for (int j = 0; j < VVRT_BATCH; ++j) {
+    b.mid[j] = segmentMid(min(k0 + j, S.N - 1), S);
+    vec4 gd = gradientDensityFromLines(sampleVoxelCoordinate(b.mid[j], S), P.dims);
+    b.density[j] = gd.w;
+    b.gradient[j] = vec3(gd.x, gd.y, gd.z);
   }
   return b;
 }
@@ -1410,10 +1503,11 @@ RayResult marchRay(Ray ray, MarchParams P) {
       continue;
     }
 #endif
-#if defined(VVRT_FILTERED_GRADIENT) && VVRT_BATCH == 1
+#if (defined(VVRT_FILTERED_GRADIENT) || defined(VVRT_LINE_GRADIENT)) && VVRT_BATCH == 1
     // The lit hardware path (GPU, one sample per batch): accumulateStep with the gradient the
     // density's read brought (§7's central differences, hardware-filtered), so a lit sample costs
-    // one filtered read, as an unlit one does, plus the shading.
+    // one filtered read, as an unlit one does, plus the shading. The lit exact path's x-lines
+    // (VVRT_LINE_GRADIENT) bring it the same way.
     if (P.method == VVRT_ACCUMULATE && P.lighting && !RECORD_SAMPLES) {
       s.alpha = real(0.0f);
       if (a.alpha[0] > real(0.0f)) s.alpha = correctedAlpha(a.alpha[0], correctionExponent(k0, S, P), P);
