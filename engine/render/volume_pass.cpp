@@ -40,6 +40,7 @@ VolumePass::~VolumePass() {
   if (gradientTexture_) glDeleteTextures(1, &gradientTexture_);
   if (slabTexture_) glDeleteTextures(1, &slabTexture_);
   if (lineTexture_) glDeleteTextures(1, &lineTexture_);
+  if (lineBuffer_) glDeleteBuffers(1, &lineBuffer_);
   if (vertexArray_) glDeleteVertexArrays(1, &vertexArray_);
 }
 
@@ -104,9 +105,9 @@ std::vector<T> cornerQuads(const Volume& volume) {
 bool cornerBricksFit(glm::ivec3 n) { return n.x <= 256; }
 glm::ivec3 brickedCornerSize(glm::ivec3 n) { return {32 * ((n.x + 3) / 4), (n.y + 3) / 4, (n.z + 1) / 2}; }
 
+// (Also the x-line buffer's layout, for its texel grid n: voxelLines.)
 template <class T>
-std::vector<T> brickedCorners(const std::vector<T>& quads, const Volume& volume) {
-  const glm::ivec3 n = volume.dims();
+std::vector<T> brickedCorners(const std::vector<T>& quads, glm::ivec3 n) {
   const glm::ivec3 b = brickedCornerSize(n);
   std::vector<T> out(std::size_t(b.x) * std::size_t(b.y) * std::size_t(b.z) * 4, T{});
   for (int z = 0; z < n.z; ++z) {
@@ -115,7 +116,9 @@ std::vector<T> brickedCorners(const std::vector<T>& quads, const Volume& volume)
         const int bx = (x & 3) | ((y & 3) << 2) | ((z & 1) << 4) | ((x >> 2) << 5);
         const std::size_t to =
             ((std::size_t(z >> 1) * std::size_t(b.y) + std::size_t(y >> 2)) * std::size_t(b.x) + std::size_t(bx)) * 4;
-        std::copy_n(quads.begin() + std::ptrdiff_t(volume.index(x, y, z) * 4), 4, out.begin() + std::ptrdiff_t(to));
+        const std::size_t from =
+            (std::size_t(z) * std::size_t(n.y) + std::size_t(y)) * std::size_t(n.x) + std::size_t(x);
+        std::copy_n(quads.begin() + std::ptrdiff_t(from * 4), 4, out.begin() + std::ptrdiff_t(to));
       }
     }
   }
@@ -409,7 +412,7 @@ void VolumePass::uploadCorners(const Volume& volume, unsigned int internal, unsi
   };
   const auto take = [&](const auto& plain) {
     if (bricks) {
-      store(brickedCorners(plain, volume));
+      store(brickedCorners(plain, volume.dims()));
     } else {
       store(plain);
     }
@@ -472,29 +475,38 @@ void VolumePass::uploadLines(const Volume& volume) {
   hasLines_ = false;
   if (lineTexture_) glDeleteTextures(1, &lineTexture_);
   lineTexture_ = 0;
+  if (lineBuffer_) glDeleteBuffers(1, &lineBuffer_);
+  lineBuffer_ = 0;
   // uint8 only (RGBA8, the format llvmpipe's fetch inlines; the density is v/255 as is), and, as
   // for the gradient texture, not beyond 64 MiB of voxels (4 bytes a voxel): beyond, the lit
   // exact path keeps the corner texture's reads (the same voxels).
   if (volume.dtype() != DType::UInt8 || volume.bytes() > (std::size_t(1) << 26)) return;
   const glm::ivec3 n = volume.dims();
-  GLint maxSize = 0;
-  glGetIntegerv(GL_MAX_3D_TEXTURE_SIZE, &maxSize);
-  if (n.x + 1 > maxSize) return;
-  glGenTextures(1, &lineTexture_);
-  glBindTexture(GL_TEXTURE_3D, lineTexture_);
-  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  const glm::ivec3 plain(n.x + 1, n.y, n.z);
+  const glm::ivec3 b = brickedCornerSize(plain);
+  const std::size_t texels = std::size_t(b.x) * std::size_t(b.y) * std::size_t(b.z);
+  GLint maxTexels = 0;
+  glGetIntegerv(GL_MAX_TEXTURE_BUFFER_SIZE, &maxTexels);
+  if (texels > std::size_t(std::max(maxTexels, 0))) return;
+  // A buffer texture: one index a fetch (the row's start plus x), where a 3D texture's fetch
+  // computes and bounds-checks three coordinates per lane.
+  glGenBuffers(1, &lineBuffer_);
+  glBindBuffer(GL_TEXTURE_BUFFER, lineBuffer_);
   {
-    const std::vector<std::uint8_t> lines = voxelLines(volume);
-    glTexImage3D(GL_TEXTURE_3D, 0, GL_RGBA8, n.x + 1, n.y, n.z, 0, GL_RGBA, GL_UNSIGNED_BYTE, lines.data());
+    const std::vector<std::uint8_t> lines = brickedCorners(voxelLines(volume), plain);
+    glBufferData(GL_TEXTURE_BUFFER, GLsizeiptr(lines.size()), lines.data(), GL_STATIC_DRAW);
   }
+  glGenTextures(1, &lineTexture_);
+  glBindTexture(GL_TEXTURE_BUFFER, lineTexture_);
+  glTexBuffer(GL_TEXTURE_BUFFER, GL_RGBA8, lineBuffer_);
   hasLines_ = gl::takeGlError() == 0;
-  glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-  glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAX_LEVEL, 0);
-  glBindTexture(GL_TEXTURE_3D, 0);
+  glBindTexture(GL_TEXTURE_BUFFER, 0);
+  glBindBuffer(GL_TEXTURE_BUFFER, 0);
   if (!hasLines_) {
     glDeleteTextures(1, &lineTexture_);
     lineTexture_ = 0;
+    glDeleteBuffers(1, &lineBuffer_);
+    lineBuffer_ = 0;
   }
 }
 
@@ -543,6 +555,8 @@ void VolumePass::rejectVolume(std::string why) {
   hasSlabs_ = false;
   if (lineTexture_) glDeleteTextures(1, &lineTexture_);
   lineTexture_ = 0;
+  if (lineBuffer_) glDeleteBuffers(1, &lineBuffer_);
+  lineBuffer_ = 0;
   hasLines_ = false;
   cells_.reset();
 }
@@ -617,7 +631,7 @@ bool VolumePass::draw(const View& view, const GeometryInput& geometry) {
   glActiveTexture(GL_TEXTURE7);
   glBindTexture(GL_TEXTURE_2D_ARRAY, slabTexture_);
   glActiveTexture(GL_TEXTURE8);
-  glBindTexture(GL_TEXTURE_3D, lineTexture_);
+  glBindTexture(GL_TEXTURE_BUFFER, lineTexture_);
   glActiveTexture(GL_TEXTURE0);
   p.setUniform("volumeTexture", 0);
   p.setUniform("tfTexture", 1);

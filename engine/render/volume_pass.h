@@ -117,7 +117,7 @@ class VolumePass {
   bool hasCorners_ = false;  // the corner texture is uploaded (the exact reads take 2 fetches, not 8)
   unsigned int gradientTexture_ = 0;
   bool hasGradients_ = false;  // the gradient texture is uploaded (uint8 volumes)
-  unsigned int lineTexture_ = 0;
+  unsigned int lineTexture_ = 0, lineBuffer_ = 0;
   bool hasLines_ = false;  // the x-line texture is uploaded (uint8 volumes)
   unsigned int slabTexture_ = 0;
   bool hasSlabs_ = false;  // the slab texture is uploaded (the filtered read takes 4 texels, not 8)

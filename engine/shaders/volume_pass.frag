@@ -197,8 +197,15 @@ Corners voxelCorners(ivec3 lo, ivec3 hi) {
 // holds the voxels c(i.x − 1) .. c(i.x + 2) of row (i.y, i.z), clamped to the grid, i.x ∈ [−1,
 // n.x − 1]. RGBA8 (llvmpipe inlines its fetch), v/255: the density fetchDensity gives a uint8 voxel
 // (its mapping is the identity), so no mapping here.
-uniform sampler3D lineTexture;
-vec4 voxelLine(ivec3 i) { return texelFetch(lineTexture, ivec3(i.x + 1, i.y, i.z), 0); }
+// A buffer texture, rows of n.x + 1 texels.
+uniform samplerBuffer lineTexture;
+vec4 voxelLine(ivec3 i) {
+  int x = i.x + 1;
+  int brickRow = 32 * ((dims.x + 4) >> 2);
+  int brickRows = (dims.y + 3) >> 2;
+  return texelFetch(lineTexture, ((i.z >> 1) * brickRows + (i.y >> 2)) * brickRow +
+                                     ((x & 3) | ((i.y & 3) << 2) | ((i.z & 1) << 4) | ((x >> 2) << 5)));
+}
 #endif
 
 // The batched hooks of the march: one fetch per corner and sample, as above.
