@@ -680,8 +680,9 @@ vec4 gradientDensityFromLines(vec3 g, ivec3 n) {
 
 // The gradient the shading uses: from the table where the tracer has one (hasDifferenceTable),
 // else the six reads. The GPU's exact path takes the six reads (a table read by texelFetch was
-// slower on llvmpipe, docs/performance.md); its lit hardware path (VVRT_FILTERED_GRADIENT) one
-// filtered read of the same table.
+// slower on llvmpipe, docs/performance.md) where it shades once per ray (First); its lit
+// Accumulate samples take theirs with the density (VVRT_LINE_GRADIENT: gradientDensityFromLines).
+// Its lit hardware path (VVRT_FILTERED_GRADIENT) one filtered read of the same table.
 vec3 sampleGradient(vec3 p, IN_REF(MarchParams) P) {
 #ifdef VVRT_FILTERED_GRADIENT
   vec4 gd = filteredGradientDensity(voxelCoordinate(p, P));

@@ -21,6 +21,7 @@
 
 #include "vvrt/tests/support/golden_harness.h"
 #include "vvrt/tests/support/method_cases.h"
+#include "vvrt/tests/support/test_volumes.h"
 
 namespace vvrt::engine {
 namespace {
@@ -220,6 +221,27 @@ TEST(GoldenGlCpu, SteepTfAccumulateAgrees) {
     const std::string name = std::string("steep-tf-accumulate-light") + (lighting ? "On" : "Off");
     SCOPED_TRACE(name);
     const Agreement a = judge(volume, steepTf(), steepTf(), s, name);
+    EXPECT_LE(a.maxDeltaNotExempt, 2) << a.toString();
+    EXPECT_GE(a.fractionWithin1(), 0.999) << a.toString();
+  }
+  GlHarness::get().forget(volume);
+}
+
+// The lit exact path's x-lines (uint8: gradientDensityFromLines) clamp at the grid's edges as §7's
+// six reads do: on noise (no flat border, unlike the bundled volumes' empty surroundings) the
+// samples of the box's outer half voxel, seen through every face at low opacity, take the clamped
+// rows; an odd width puts the last row's line in a partial brick.
+TEST(GoldenGlCpu, LitExactNoiseAgreesAtTheGridsEdges) {
+  ASSERT_TRUE(GlHarness::get().ready()) << GlHarness::get().error();
+  const Volume volume = test::noiseVolume({23, 19, 14});
+  const TransferFunction tf = test::rampTF(glm::vec4(0.9f, 0.8f, 0.7f, 0.0f), glm::vec4(1.0f, 0.6f, 0.3f, 0.08f));
+  for (const bool ert : {false, true}) {
+    RenderSettings s;
+    s.lighting = true;
+    s.earlyTermination = ert;
+    const std::string name = std::string("noise-accumulate-lightOn-ert") + (ert ? "On" : "Off");
+    SCOPED_TRACE(name);
+    const Agreement a = judge(volume, tf, tf, s, name);
     EXPECT_LE(a.maxDeltaNotExempt, 2) << a.toString();
     EXPECT_GE(a.fractionWithin1(), 0.999) << a.toString();
   }
