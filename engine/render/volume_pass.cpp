@@ -184,6 +184,10 @@ std::vector<std::uint8_t> voxelLines(const Volume& volume) {
     for (int y = 0; y < n.y; ++y) {
       const std::uint8_t* row = v + volume.index(0, y, z);
       for (int x = -1; x < n.x; ++x, o += 4) {
+        if (x >= 1 && x + 2 < n.x) {
+          std::memcpy(lines.data() + o, row + (x - 1), 4);  // inside the row: no clamp
+          continue;
+        }
         for (int c = 0; c < 4; ++c) lines[o + std::size_t(c)] = row[std::clamp(x - 1 + c, 0, n.x - 1)];
       }
     }
