@@ -39,6 +39,8 @@ VolumePass::~VolumePass() {
   if (cornerTexture_) glDeleteTextures(1, &cornerTexture_);
   if (gradientTexture_) glDeleteTextures(1, &gradientTexture_);
   if (slabTexture_) glDeleteTextures(1, &slabTexture_);
+  if (lineTexture_) glDeleteTextures(1, &lineTexture_);
+  if (lineBuffer_) glDeleteBuffers(1, &lineBuffer_);
   if (vertexArray_) glDeleteVertexArrays(1, &vertexArray_);
 }
 
@@ -103,9 +105,9 @@ std::vector<T> cornerQuads(const Volume& volume) {
 bool cornerBricksFit(glm::ivec3 n) { return n.x <= 256; }
 glm::ivec3 brickedCornerSize(glm::ivec3 n) { return {32 * ((n.x + 3) / 4), (n.y + 3) / 4, (n.z + 1) / 2}; }
 
+// (Also the x-line buffer's layout, for its texel grid n: voxelLines.)
 template <class T>
-std::vector<T> brickedCorners(const std::vector<T>& quads, const Volume& volume) {
-  const glm::ivec3 n = volume.dims();
+std::vector<T> brickedCorners(const std::vector<T>& quads, glm::ivec3 n) {
   const glm::ivec3 b = brickedCornerSize(n);
   std::vector<T> out(std::size_t(b.x) * std::size_t(b.y) * std::size_t(b.z) * 4, T{});
   for (int z = 0; z < n.z; ++z) {
@@ -114,7 +116,9 @@ std::vector<T> brickedCorners(const std::vector<T>& quads, const Volume& volume)
         const int bx = (x & 3) | ((y & 3) << 2) | ((z & 1) << 4) | ((x >> 2) << 5);
         const std::size_t to =
             ((std::size_t(z >> 1) * std::size_t(b.y) + std::size_t(y >> 2)) * std::size_t(b.x) + std::size_t(bx)) * 4;
-        std::copy_n(quads.begin() + std::ptrdiff_t(volume.index(x, y, z) * 4), 4, out.begin() + std::ptrdiff_t(to));
+        const std::size_t from =
+            (std::size_t(z) * std::size_t(n.y) + std::size_t(y)) * std::size_t(n.x) + std::size_t(x);
+        std::copy_n(quads.begin() + std::ptrdiff_t(from * 4), 4, out.begin() + std::ptrdiff_t(to));
       }
     }
   }
@@ -161,6 +165,34 @@ std::vector<std::int16_t> gradientTexels(const Volume& volume) {
     }
   }
   return out;
+}
+
+// The lit exact path's x-lines (uint8 volumes; volume_pass.frag's voxelLine, the core's
+// gradientDensityFromLines): texel (x + 1, y, z) for x ∈ [−1, n.x − 1] holds the voxels c(x − 1),
+// c(x), c(x + 1), c(x + 2) of row (y, z), c the clamp of §1, in red .. alpha. One fetch gives a
+// trilinear cell's two corners along x at lo.x = c(x), hi.x = c(x + 1) (x = floor(g.x), so the
+// clamp's edge cases need no select) and the voxels one beyond either side, which §7's central
+// differences along x take: a lit sample's 32 voxels are 12 fetches (its four rows, and the rows
+// one further out in y and in z), against 14 from the corner texture, and no per-corner selects.
+std::vector<std::uint8_t> voxelLines(const Volume& volume) {
+  const glm::ivec3 n = volume.dims();
+  const std::uint8_t* v = volume.as<std::uint8_t>();
+  const std::size_t width = std::size_t(n.x) + 1;
+  std::vector<std::uint8_t> lines(width * std::size_t(n.y) * std::size_t(n.z) * 4);
+  std::size_t o = 0;
+  for (int z = 0; z < n.z; ++z) {
+    for (int y = 0; y < n.y; ++y) {
+      const std::uint8_t* row = v + volume.index(0, y, z);
+      for (int x = -1; x < n.x; ++x, o += 4) {
+        if (x >= 1 && x + 2 < n.x) {
+          std::memcpy(lines.data() + o, row + (x - 1), 4);  // inside the row: no clamp
+          continue;
+        }
+        for (int c = 0; c < 4; ++c) lines[o + std::size_t(c)] = row[std::clamp(x - 1 + c, 0, n.x - 1)];
+      }
+    }
+  }
+  return lines;
 }
 
 // The bound texture's sampling for hardware-filtered reads: `filter` both ways (GL_NEAREST for a
@@ -250,6 +282,12 @@ std::string VolumePass::programDefines() const {
   if (hasCorners_ && cornerBricksFit(shape_.dims)) defines += "#define VVRT_CORNER_BRICKS 1\n";
   if (filter() == VolumeFilter::Hardware && settings_.lighting && hasGradients_) {
     defines += "#define VVRT_FILTERED_GRADIENT 1\n";
+  }
+  // Accumulate only: the other methods shade once per ray at most, and would fetch 12 texels a
+  // sample for a gradient they do not use.
+  if (filter() == VolumeFilter::Exact && settings_.lighting && settings_.compositing == Compositing::Accumulate &&
+      hasLines_) {
+    defines += "#define VVRT_LINE_GRADIENT 1\n";
   }
   defines += "#define VVRT_METHOD " + std::to_string(int(settings_.compositing)) + "\n";
   defines += std::string("#define VVRT_LIGHTING ") + (settings_.lighting ? "true" : "false") + "\n";
@@ -347,6 +385,7 @@ void VolumePass::setVolume(const Volume& volume) {
                                       : GL_RGBA32F,
                 format == GL_RED_INTEGER ? GL_RGBA_INTEGER : GL_RGBA, type);
   uploadGradients(volume);
+  uploadLines(volume);
   uploadSliceSlabs(volume);
   shape_ = VolumeShape::of(volume);
   cells_ = std::make_shared<const MacroCellGrid>(volume);
@@ -377,7 +416,7 @@ void VolumePass::uploadCorners(const Volume& volume, unsigned int internal, unsi
   };
   const auto take = [&](const auto& plain) {
     if (bricks) {
-      store(brickedCorners(plain, volume));
+      store(brickedCorners(plain, volume.dims()));
     } else {
       store(plain);
     }
@@ -436,6 +475,45 @@ void VolumePass::uploadGradients(const Volume& volume) {
   }
 }
 
+void VolumePass::uploadLines(const Volume& volume) {
+  hasLines_ = false;
+  if (lineTexture_) glDeleteTextures(1, &lineTexture_);
+  lineTexture_ = 0;
+  if (lineBuffer_) glDeleteBuffers(1, &lineBuffer_);
+  lineBuffer_ = 0;
+  // uint8 only (RGBA8, the format llvmpipe's fetch inlines; the density is v/255 as is), and, as
+  // for the gradient texture, not beyond 64 MiB of voxels (4 bytes a voxel): beyond, the lit
+  // exact path keeps the corner texture's reads (the same voxels).
+  if (volume.dtype() != DType::UInt8 || volume.bytes() > (std::size_t(1) << 26)) return;
+  const glm::ivec3 n = volume.dims();
+  const glm::ivec3 plain(n.x + 1, n.y, n.z);
+  const glm::ivec3 b = brickedCornerSize(plain);
+  const std::size_t texels = std::size_t(b.x) * std::size_t(b.y) * std::size_t(b.z);
+  GLint maxTexels = 0;
+  glGetIntegerv(GL_MAX_TEXTURE_BUFFER_SIZE, &maxTexels);
+  if (texels > std::size_t(std::max(maxTexels, 0))) return;
+  // A buffer texture: one index a fetch (the row's start plus x), where a 3D texture's fetch
+  // computes and bounds-checks three coordinates per lane.
+  glGenBuffers(1, &lineBuffer_);
+  glBindBuffer(GL_TEXTURE_BUFFER, lineBuffer_);
+  {
+    const std::vector<std::uint8_t> lines = brickedCorners(voxelLines(volume), plain);
+    glBufferData(GL_TEXTURE_BUFFER, GLsizeiptr(lines.size()), lines.data(), GL_STATIC_DRAW);
+  }
+  glGenTextures(1, &lineTexture_);
+  glBindTexture(GL_TEXTURE_BUFFER, lineTexture_);
+  glTexBuffer(GL_TEXTURE_BUFFER, GL_RGBA8, lineBuffer_);
+  hasLines_ = gl::takeGlError() == 0;
+  glBindTexture(GL_TEXTURE_BUFFER, 0);
+  glBindBuffer(GL_TEXTURE_BUFFER, 0);
+  if (!hasLines_) {
+    glDeleteTextures(1, &lineTexture_);
+    lineTexture_ = 0;
+    glDeleteBuffers(1, &lineBuffer_);
+    lineBuffer_ = 0;
+  }
+}
+
 void VolumePass::uploadSliceSlabs(const Volume& volume) {
   hasSlabs_ = false;
   const glm::ivec3 n = volume.dims();
@@ -479,6 +557,11 @@ void VolumePass::rejectVolume(std::string why) {
   if (slabTexture_) glDeleteTextures(1, &slabTexture_);
   slabTexture_ = 0;
   hasSlabs_ = false;
+  if (lineTexture_) glDeleteTextures(1, &lineTexture_);
+  lineTexture_ = 0;
+  if (lineBuffer_) glDeleteBuffers(1, &lineBuffer_);
+  lineBuffer_ = 0;
+  hasLines_ = false;
   cells_.reset();
 }
 
@@ -551,6 +634,8 @@ bool VolumePass::draw(const View& view, const GeometryInput& geometry) {
   // Unit 7: main's lit hardware path binds its gradient texture at 6.
   glActiveTexture(GL_TEXTURE7);
   glBindTexture(GL_TEXTURE_2D_ARRAY, slabTexture_);
+  glActiveTexture(GL_TEXTURE8);
+  glBindTexture(GL_TEXTURE_BUFFER, lineTexture_);
   glActiveTexture(GL_TEXTURE0);
   p.setUniform("volumeTexture", 0);
   p.setUniform("tfTexture", 1);
@@ -559,6 +644,7 @@ bool VolumePass::draw(const View& view, const GeometryInput& geometry) {
   p.setUniform("geometryDepth", 4);
   if (hasCorners_) p.setUniform("cornerTexture", 5);
   if (hasGradients_) p.setUniform("gradientTexture", 6);
+  if (hasLines_) p.setUniform("lineTexture", 8);
   if (hasSlabs_ && filter() == VolumeFilter::Hardware) {
     p.setUniform("sliceSlabs", 7);
     p.setUniform("slabTexelSize", glm::vec2(1.0f / float(shape_.dims.x), 1.0f / float(shape_.dims.y)));
