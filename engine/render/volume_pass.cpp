@@ -133,13 +133,13 @@ std::vector<T> brickedCorners(const std::vector<T>& quads, const Volume& volume)
 // has no exact ½, and the sphere's flat inside came out shaded). (In RGBA8 the filtered
 // differences lose too much: llvmpipe blends 8-bit texels to 8 bits, and the default lit MRI had
 // 10 % of its pixels more than 1/255 from the CPU's, max 45/255.)
-std::vector<std::int16_t> gradientTexels(const Volume& volume) {
-  const glm::ivec3 n = volume.dims();
-  const std::uint8_t* v = volume.as<std::uint8_t>();
+// `v`: the n.x × n.y × n.z voxels, x fastest (Volume::index).
+std::vector<std::int16_t> gradientTexels(const std::uint8_t* v, glm::ivec3 n) {
   const glm::ivec3 w = n + glm::ivec3(2);
   std::vector<std::int16_t> out(std::size_t(w.x) * std::size_t(w.y) * std::size_t(w.z) * 4);
   const auto row = [&](int y, int z) {
-    return v + volume.index(0, std::clamp(y, 0, n.y - 1), std::clamp(z, 0, n.z - 1));
+    return v + std::size_t(n.x) *
+                   (std::size_t(std::clamp(y, 0, n.y - 1)) + std::size_t(n.y) * std::size_t(std::clamp(z, 0, n.z - 1)));
   };
   const auto encode = [](int d) { return std::int16_t(d * 128); };
   std::size_t o = 0;
@@ -248,12 +248,54 @@ std::string VolumePass::programDefines() const {
   if (filter() == VolumeFilter::Hardware && hasSlabs_) defines += "#define VVRT_SLICE_SLABS 1\n";
   if (hasCorners_) defines += "#define VVRT_CORNER_QUADS 1\n";
   if (hasCorners_ && cornerBricksFit(shape_.dims)) defines += "#define VVRT_CORNER_BRICKS 1\n";
-  if (filter() == VolumeFilter::Hardware && settings_.lighting && hasGradients_) {
-    defines += "#define VVRT_FILTERED_GRADIENT 1\n";
-  }
+  // The program draw() will run: the gradient texture is built there, on the first frame that
+  // reads it (syncGradients), so the choice is made on whether it can be.
+  if (gradientsWanted() && gradientsPossible_) defines += "#define VVRT_FILTERED_GRADIENT 1\n";
+  if (unitSegments()) defines += "#define VVRT_UNIT_SEGMENTS 1\n";
   defines += "#define VVRT_METHOD " + std::to_string(int(settings_.compositing)) + "\n";
   defines += std::string("#define VVRT_LIGHTING ") + (settings_.lighting ? "true" : "false") + "\n";
   return defines;
+}
+
+bool VolumePass::unitSegments() const {
+  // The loop's segments are all one Δ0 long (raycast_core.glsl's loopExponent) when Δ = Δ0
+  // exactly (a step of 1, so the exponent Δ/Δ0 is 1 in float), no jitter moves the first
+  // segment, and no ray is capped: a chord is at most the box's diagonal, |e|/(δ·step) steps
+  // (the model's scale cancels), and the count is ceil((len + shift)/Δ); 2 spare for rounding.
+  if (settings_.compositing != Compositing::Accumulate || !settings_.opacityCorrection || settings_.jitter)
+    return false;
+  const float step = settings_.stepVoxels * stepFactor_;
+  if (step != 1.0f) return false;
+  const double diagonalSteps = double(glm::length(shape_.extent)) / double(shape_.voxelSize);
+  return diagonalSteps + 2.0 < double(settings_.maxSegments);
+}
+
+void VolumePass::setStepFactor(float factor) {
+  const float f = factor > 0.0f ? factor : 1.0f;
+  if (f == stepFactor_) return;
+  stepFactor_ = f;
+  selectProgram(false);  // a step of one voxel has its own program (unitSegments)
+}
+
+bool VolumePass::gradientsWanted() const { return filter() == VolumeFilter::Hardware && settings_.lighting; }
+
+bool VolumePass::gradientTextureInUse() const {
+  return gradientTexture_ != 0 && program_ != nullptr && gradientsWanted() && gradientsPossible_;
+}
+
+void VolumePass::syncGradients() {
+  const bool want = gradientsWanted() && gradientsPossible_;
+  if (want == (gradientTexture_ != 0)) return;
+  if (want) {
+    uploadGradients();
+    // Where the GPU could not hold it, the lit hardware path keeps the six reads.
+    if (!gradientTexture_) gradientsPossible_ = false;
+  } else {
+    // An unlit or exact frame never reads it: 8 bytes a voxel given back.
+    glDeleteTextures(1, &gradientTexture_);
+    gradientTexture_ = 0;
+  }
+  selectProgram(false);
 }
 
 void VolumePass::selectProgram(bool retryFailed) {
@@ -346,7 +388,11 @@ void VolumePass::setVolume(const Volume& volume) {
                 : internal == GL_R16I ? GL_RGBA16I
                                       : GL_RGBA32F,
                 format == GL_RED_INTEGER ? GL_RGBA_INTEGER : GL_RGBA, type);
-  uploadGradients(volume);
+  // The gradient texture waits for the first lit hardware frame (syncGradients): an unlit or
+  // exact session never builds it (~45 ms and 8 bytes a voxel for the MRI).
+  if (gradientTexture_) glDeleteTextures(1, &gradientTexture_);
+  gradientTexture_ = 0;
+  gradientsPossible_ = gradientTextureFits(volume);
   uploadSliceSlabs(volume);
   shape_ = VolumeShape::of(volume);
   cells_ = std::make_shared<const MacroCellGrid>(volume);
@@ -406,31 +452,38 @@ void VolumePass::uploadCorners(const Volume& volume, unsigned int internal, unsi
   }
 }
 
-void VolumePass::uploadGradients(const Volume& volume) {
-  hasGradients_ = false;
-  if (gradientTexture_) glDeleteTextures(1, &gradientTexture_);
-  gradientTexture_ = 0;
+bool VolumePass::gradientTextureFits(const Volume& volume) const {
   // uint8 volumes only (their differences are integers the texture holds exactly); the others
-  // keep §7's six reads. Not beyond 64 MiB of voxels: the texture is 8 bytes a voxel. Made for
-  // either filter (the exact path never reads it), so that a filter chosen after the volume (the
-  // golden tests switch per image) finds it.
-  if (volume.dtype() != DType::UInt8 || volume.bytes() > (std::size_t(1) << 26)) return;
+  // keep §7's six reads. Not beyond 64 MiB of voxels: the texture is 8 bytes a voxel.
+  if (volume.dtype() != DType::UInt8 || volume.bytes() > (std::size_t(1) << 26)) return false;
   const glm::ivec3 n = volume.dims() + glm::ivec3(2);
   GLint maxSize = 0;
   glGetIntegerv(GL_MAX_3D_TEXTURE_SIZE, &maxSize);
-  if (n.x > maxSize || n.y > maxSize || n.z > maxSize) return;
+  return n.x <= maxSize && n.y <= maxSize && n.z <= maxSize;
+}
+
+void VolumePass::uploadGradients() {
+  // The voxels from the R8 volume texture (exactly the stored bytes), so the pass holds no copy
+  // of the volume for a texture that may never be built.
+  const glm::ivec3 dims = shape_.dims;
+  std::vector<std::uint8_t> voxels(std::size_t(dims.x) * std::size_t(dims.y) * std::size_t(dims.z));
+  gl::discardPendingGlErrors("the gradient texture's upload");
+  glBindTexture(GL_TEXTURE_3D, volumeTexture_);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glGetTexImage(GL_TEXTURE_3D, 0, GL_RED, GL_UNSIGNED_BYTE, voxels.data());
+  const glm::ivec3 n = dims + glm::ivec3(2);
   glGenTextures(1, &gradientTexture_);
   glBindTexture(GL_TEXTURE_3D, gradientTexture_);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   {
-    const std::vector<std::int16_t> texels = gradientTexels(volume);
+    const std::vector<std::int16_t> texels = gradientTexels(voxels.data(), dims);
+    voxels = {};
     glTexImage3D(GL_TEXTURE_3D, 0, GL_RGBA16_SNORM, n.x, n.y, n.z, 0, GL_RGBA, GL_SHORT, texels.data());
   }
-  // Where the GPU cannot hold it, the lit hardware path keeps the six reads.
-  hasGradients_ = gl::takeGlError() == 0;
+  const bool stored = gl::takeGlError() == 0;
   filteredClamped(GL_TEXTURE_3D, GL_LINEAR);
   glBindTexture(GL_TEXTURE_3D, 0);
-  if (!hasGradients_) {
+  if (!stored) {
     glDeleteTextures(1, &gradientTexture_);
     gradientTexture_ = 0;
   }
@@ -475,7 +528,7 @@ void VolumePass::rejectVolume(std::string why) {
   hasCorners_ = false;
   if (gradientTexture_) glDeleteTextures(1, &gradientTexture_);
   gradientTexture_ = 0;
-  hasGradients_ = false;
+  gradientsPossible_ = false;
   if (slabTexture_) glDeleteTextures(1, &slabTexture_);
   slabTexture_ = 0;
   hasSlabs_ = false;
@@ -529,7 +582,9 @@ void VolumePass::setSettings(const RenderSettings& settings, const ModelTransfor
 }
 
 bool VolumePass::draw(const View& view, const GeometryInput& geometry) {
-  if (!program_->usable() || !volumeTexture_ || !tfTexture_ || !emptyCellTexture_) return false;
+  if (!volumeTexture_) return false;
+  syncGradients();
+  if (!program_->usable() || !tfTexture_ || !emptyCellTexture_) return false;
   gl::ShaderProgram& p = *program_;
   p.use();
   const glm::mat4 inverseModel = glm::inverse(model_.matrix());
@@ -558,7 +613,7 @@ bool VolumePass::draw(const View& view, const GeometryInput& geometry) {
   p.setUniform("geometryColor", 3);
   p.setUniform("geometryDepth", 4);
   if (hasCorners_) p.setUniform("cornerTexture", 5);
-  if (hasGradients_) p.setUniform("gradientTexture", 6);
+  if (gradientTexture_) p.setUniform("gradientTexture", 6);
   if (hasSlabs_ && filter() == VolumeFilter::Hardware) {
     p.setUniform("sliceSlabs", 7);
     p.setUniform("slabTexelSize", glm::vec2(1.0f / float(shape_.dims.x), 1.0f / float(shape_.dims.y)));

@@ -63,7 +63,7 @@ class VolumePass {
   void setSettings(const RenderSettings& settings, const ModelTransform& model);
   void setFilter(VolumeFilter filter);
   // Multiplies the settings' step (the frame budget's coarser step while moving; 1: as set).
-  void setStepFactor(float factor) { stepFactor_ = factor > 0.0f ? factor : 1.0f; }
+  void setStepFactor(float factor);
   VolumeFilter filter() const;  // the one in effect (Exact for int16)
   // The near cut of RENDERING.md §3 (rays start at the eye and are cut at n along the view axis):
   // a distance n ≥ 0, as the CPU tracer's Camera::nearCut (headless renders: the camera's, 0
@@ -85,6 +85,13 @@ class VolumePass {
   // The program for the current volume type, filter, method and lighting.
   const gl::ShaderProgram& program() const { return *program_; }
 
+  // The lit hardware path's gradient texture (uint8 volumes, 8 bytes a voxel): built by the
+  // first draw() that reads it (lighting on, hardware filter) and deleted by the first draw()
+  // that does not, so an unlit or exact session never builds it. In use: built, and the current
+  // program reads it.
+  bool gradientTextureBuilt() const { return gradientTexture_ != 0; }
+  bool gradientTextureInUse() const;
+
  private:
   // The defines that pick the program variant for the current state.
   std::string programDefines() const;
@@ -97,7 +104,15 @@ class VolumePass {
   void uploadCorners(const Volume& volume, unsigned int internal, unsigned int format, unsigned int type);
   // The lit hardware path's texture of central differences and densities (uint8 volumes,
   // volume_pass.cpp's gradientTexels): one filtered read per lit sample instead of six exact ones.
-  void uploadGradients(const Volume& volume);
+  // Built from the volume texture's voxels; gradientTexture_ stays 0 where the GPU refused it.
+  void uploadGradients();
+  bool gradientTextureFits(const Volume& volume) const;
+  // Does the current state read the gradient texture (lighting on, hardware filter)?
+  bool gradientsWanted() const;
+  // Builds or frees the gradient texture for the current state, reselecting the program.
+  void syncGradients();
+  // Every segment the march's loop takes is one Δ0 long (the VVRT_UNIT_SEGMENTS program).
+  bool unitSegments() const;
   // The hardware path's filtered texture for uint8 volumes (volume_pass.cpp's sliceSlabs): slabs of
   // 3 slices and the next in a 2D RGBA8 array, read with one bilinear fetch, not a trilinear one.
   void uploadSliceSlabs(const Volume& volume);
@@ -113,7 +128,7 @@ class VolumePass {
   unsigned int cornerTexture_ = 0;
   bool hasCorners_ = false;  // the corner texture is uploaded (the exact reads take 2 fetches, not 8)
   unsigned int gradientTexture_ = 0;
-  bool hasGradients_ = false;  // the gradient texture is uploaded (uint8 volumes)
+  bool gradientsPossible_ = false;  // the volume can have one (uint8, fits), and no upload failed
   unsigned int slabTexture_ = 0;
   bool hasSlabs_ = false;  // the slab texture is uploaded (the filtered read takes 4 texels, not 8)
   VolumeShape shape_;

@@ -505,6 +505,19 @@ real correctionExponent(int k, IN_REF(Segments) S, IN_REF(MarchParams) P) {
   return isPartial(k, S) ? segmentLength(k, S) / P.dt0 : S.fullExponent;
 }
 
+// ℓ_k/Δ0 for a segment marchRay's loop takes. With VVRT_UNIT_SEGMENTS (GPU only; VolumePass
+// defines it where it holds: Accumulate with correction, a step of exactly one voxel, no jitter,
+// no ray long enough to be capped) every segment but the last is one Δ0 long, the loop stops
+// before the last, and the exponent is the constant 1, so correctedAlpha's pow() is compiled out
+// of the loop (llvmpipe runs both sides of a branch: it paid for the pow at every sample).
+real loopExponent(int k, IN_REF(Segments) S, IN_REF(MarchParams) P) {
+#ifdef VVRT_UNIT_SEGMENTS
+  return real(1.0f);
+#else
+  return correctionExponent(k, S, P);
+#endif
+}
+
 // =============================================================================================
 // §7 Lighting
 // =============================================================================================
@@ -1236,16 +1249,37 @@ VVRT_INLINE BatchRun compositeUnlitBatch(Composite s, IN_REF(BatchOpacity) o, IN
 
 // Sample k (midpoint mid, density d, TF alpha a_k from the entries L) through its method's
 // compositing step.
-Composite compositeSample(Composite s, int k, real mid, real d, real tfAlpha, TableLookup L,
-                          IN_REF(Segments) S, vec3 viewDir, IN_REF(MarchParams) P) {
-  if (P.method == VVRT_ACCUMULATE) {
-    return accumulateStep(s, tfAlpha, L, correctionExponent(k, S, P), samplePoint(mid, S), viewDir, P);
-  }
+// compositeSampleWith takes Accumulate's exponent ℓ_k/Δ0 as given (marchRay's loopExponent).
+Composite compositeSampleWith(Composite s, int k, real mid, real d, real tfAlpha, TableLookup L, real exponent,
+                              IN_REF(Segments) S, vec3 viewDir, IN_REF(MarchParams) P) {
+  if (P.method == VVRT_ACCUMULATE) return accumulateStep(s, tfAlpha, L, exponent, samplePoint(mid, S), viewDir, P);
   if (P.method == VVRT_AVERAGE || P.method == VVRT_MAXIMUM) return densityStep(s, k, d, P);
   s = firstHitStep(s, k, d, mid, P.isoValue);
   if (s.hit) s = surfaceColour(s, S, viewDir, P);
   return s;
 }
+
+Composite compositeSample(Composite s, int k, real mid, real d, real tfAlpha, TableLookup L,
+                          IN_REF(Segments) S, vec3 viewDir, IN_REF(MarchParams) P) {
+  return compositeSampleWith(s, k, mid, d, tfAlpha, L, correctionExponent(k, S, P), S, viewDir, P);
+}
+
+#if defined(VVRT_FILTERED_GRADIENT) && VVRT_BATCH == 1
+// The lit hardware path's Accumulate step (GPU, one sample per batch): accumulateStep with the
+// gradient the density's read brought (§7's central differences, hardware-filtered), so a lit
+// sample costs one filtered read, as an unlit one does, plus the shading.
+Composite filteredLitStep(Composite s, IN_REF(BatchDensities) b, IN_REF(BatchAlphas) a, real exponent,
+                          IN_REF(Segments) S, vec3 viewDir, IN_REF(MarchParams) P) {
+  s.alpha = real(0.0f);
+  if (a.alpha[0] > real(0.0f)) s.alpha = correctedAlpha(a.alpha[0], exponent, P);
+  if (!(s.alpha <= real(0.0f))) {
+    vec4 tf = tableEntry(batchLookup(a, 0));
+    vec3 c = shadeWithGradient(vec3(tf.x, tf.y, tf.z), b.gradient[0], samplePoint(b.mid[0], S), viewDir, P);
+    s = compositeOver(s, c, s.alpha);
+  }
+  return s;
+}
+#endif
 
 // The teaching record of sample k after its step: what the sample showed (Accumulate: TF(d_k),
 // c_k and α_k as the step composited them; the other methods: TF(d_k) as it is) and the state.
@@ -1310,7 +1344,29 @@ RayResult marchRay(Ray ray, MarchParams P) {
   int taken = 0;
   int terminatedAt = -1;
   int k0 = 0;
-  while (k0 < S.N) {
+#ifdef VVRT_UNIT_SEGMENTS
+#if VVRT_BATCH != 1
+#error "VVRT_UNIT_SEGMENTS is for the GPU's batches of one"
+#endif
+  int loopEnd = S.N - 1;  // the last segment, the only partial one, after the loop
+#else
+  int loopEnd = S.N;
+#endif
+#ifdef VVRT_GLSL
+  // The GPU's rays start at the first macro cell that may hold a visible sample: a loop of the
+  // skip's steps alone, before the march's, whose every iteration pays for a sample whether it
+  // skips or not (llvmpipe runs both sides of a branch). The same cells, so the same samples.
+  while (trySkip && k0 < loopEnd) {
+    CellStep first = macroCellStep(k0, S, G, P);
+    if (!first.empty) {
+      checkAt = first.next;
+      break;
+    }
+    recordSkip(k0, first.next, first.cellLow, first.cellHigh);
+    k0 = first.next;
+  }
+#endif
+  while (k0 < loopEnd) {
     if (trySkip && lastWasEmpty && k0 >= checkAt) {
       CellStep cs = macroCellStep(k0, S, G, P);
       if (cs.empty) {
@@ -1411,17 +1467,9 @@ RayResult marchRay(Ray ray, MarchParams P) {
     }
 #endif
 #if defined(VVRT_FILTERED_GRADIENT) && VVRT_BATCH == 1
-    // The lit hardware path (GPU, one sample per batch): accumulateStep with the gradient the
-    // density's read brought (§7's central differences, hardware-filtered), so a lit sample costs
-    // one filtered read, as an unlit one does, plus the shading.
+    // The lit hardware path (GPU, one sample per batch).
     if (P.method == VVRT_ACCUMULATE && P.lighting && !RECORD_SAMPLES) {
-      s.alpha = real(0.0f);
-      if (a.alpha[0] > real(0.0f)) s.alpha = correctedAlpha(a.alpha[0], correctionExponent(k0, S, P), P);
-      if (!(s.alpha <= real(0.0f))) {
-        vec4 tf = tableEntry(batchLookup(a, 0));
-        vec3 c = shadeWithGradient(vec3(tf.x, tf.y, tf.z), b.gradient[0], samplePoint(b.mid[0], S), ray.viewDir, P);
-        s = compositeOver(s, c, s.alpha);
-      }
+      s = filteredLitStep(s, b, a, loopExponent(k0, S, P), S, ray.viewDir, P);
       taken = taken + 1;
       lastWasEmpty = s.alpha <= real(0.0f);
       if (rayStops(s, P)) {
@@ -1434,7 +1482,8 @@ RayResult marchRay(Ray ray, MarchParams P) {
 #endif
     for (int j = 0; j < count; ++j) {
       int k = k0 + j;
-      s = compositeSample(s, k, b.mid[j], b.density[j], a.alpha[j], batchLookup(a, j), S, ray.viewDir, P);
+      s = compositeSampleWith(s, k, b.mid[j], b.density[j], a.alpha[j], batchLookup(a, j), loopExponent(k, S, P), S,
+                              ray.viewDir, P);
       taken = taken + 1;
       lastWasEmpty = s.alpha <= real(0.0f);
       if (RECORD_SAMPLES) {
@@ -1448,6 +1497,28 @@ RayResult marchRay(Ray ray, MarchParams P) {
     if (terminatedAt >= 0) break;
     k0 = k0 + VVRT_BATCH;
   }
+#ifdef VVRT_UNIT_SEGMENTS
+  // The last segment (partial, ℓ/Δ0 ≤ 1: the pow), once per ray; the loop's steps for it. Not
+  // looked up in the macro cells: a sample in an empty cell composites nothing either way.
+  if (terminatedAt < 0 && k0 < S.N) {
+    BatchDensities b = batchDensities(k0, S, P);
+    BatchAlphas a = P.method == VVRT_ACCUMULATE ? batchAlphas(b) : noBatchAlphas();
+    real exponent = correctionExponent(k0, S, P);
+#ifdef VVRT_FILTERED_GRADIENT
+    if (P.method == VVRT_ACCUMULATE && P.lighting) {
+      s = filteredLitStep(s, b, a, exponent, S, ray.viewDir, P);
+    } else {
+      s = compositeSampleWith(s, k0, b.mid[0], b.density[0], a.alpha[0], batchLookup(a, 0), exponent, S,
+                              ray.viewDir, P);
+    }
+#else
+    s = compositeSampleWith(s, k0, b.mid[0], b.density[0], a.alpha[0], batchLookup(a, 0), exponent, S,
+                            ray.viewDir, P);
+#endif
+    taken = taken + 1;
+    if (rayStops(s, P)) terminatedAt = k0;
+  }
+#endif
 
   RayResult R = rayResult(span, finishComposite(s, S.N, P));
   R.segments = S.N;

@@ -282,6 +282,56 @@ TEST_F(DepthCompositing, WithoutDepthTheVolumeBehindIsDrawnOverTheGeometry) {
   EXPECT_LE(maxOffOutside, 2) << "away from the geometry the depth makes no difference";
 }
 
+// The lit hardware path's gradient texture (8 bytes a voxel, ~45 ms for the MRI) is built by the
+// first frame that reads it, not by the volume's upload: never in an unlit or exact session, then
+// when lighting turns on (and read: the program is the one that takes it), given back when a frame
+// no longer reads it, and built again, the same, when one does.
+TEST_F(DepthCompositing, TheGradientTextureIsBuiltOnlyForLitHardwareFrames) {
+  const Volume volume = makeBuiltinVolume("sphere");
+  ASSERT_EQ(volume.dtype(), DType::UInt8);
+  const Camera camera = testCamera();
+  const glm::ivec2 size(32);
+  const View view = pinholeView(camera.eye, camera.target, camera.up, camera.fovDegrees, size);
+  gl::Framebuffer target(size, gl::DepthFormat::Depth32F);
+  ASSERT_TRUE(target.ready()) << target.error();
+  VolumePass pass;
+  pass.setVolume(volume);
+  pass.setTransferFunction(fogTf());
+  pass.setFilter(VolumeFilter::Hardware);
+  RenderSettings unlit;
+  unlit.lighting = false;
+  RenderSettings lit = unlit;
+  lit.lighting = true;
+  const auto frame = [&](const RenderSettings& s) {
+    pass.setSettings(s, {});
+    target.bind();
+    EXPECT_TRUE(pass.draw(view, GeometryInput{})) << pass.problem();
+    glFinish();
+    return target.readPixelsRgb8();
+  };
+  EXPECT_FALSE(pass.gradientTextureBuilt()) << "built by the volume's upload";
+  const std::vector<std::uint8_t> unlitImage = frame(unlit);
+  EXPECT_FALSE(pass.gradientTextureBuilt()) << "built for an unlit frame";
+  const std::vector<std::uint8_t> litImage = frame(lit);
+  EXPECT_TRUE(pass.gradientTextureBuilt());
+  EXPECT_TRUE(pass.gradientTextureInUse());
+  EXPECT_NE(litImage, unlitImage) << "lighting changed nothing";
+  frame(unlit);
+  EXPECT_FALSE(pass.gradientTextureBuilt()) << "kept after lighting was turned off";
+  pass.setFilter(VolumeFilter::Exact);
+  frame(lit);
+  EXPECT_FALSE(pass.gradientTextureBuilt()) << "built for the exact path, which never reads it";
+  EXPECT_FALSE(pass.gradientTextureInUse());
+  pass.setFilter(VolumeFilter::Hardware);
+  EXPECT_EQ(frame(lit), litImage) << "the rebuilt texture gave another image";
+  EXPECT_TRUE(pass.gradientTextureInUse());
+  // A new volume drops it until a lit hardware frame asks again.
+  pass.setVolume(volume);
+  EXPECT_FALSE(pass.gradientTextureBuilt());
+  EXPECT_EQ(frame(lit), litImage);
+  EXPECT_TRUE(pass.gradientTextureBuilt());
+}
+
 // ---- the real frame path: GeometryPass depth into VolumePass ----------------------------------
 
 // Pixel (x right, y down from the top) where world point p lands.
