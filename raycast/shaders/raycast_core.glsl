@@ -1249,7 +1249,20 @@ VVRT_INLINE BatchRun compositeUnlitBatch(Composite s, IN_REF(BatchOpacity) o, IN
 
 // Sample k (midpoint mid, density d, TF alpha a_k from the entries L) through its method's
 // compositing step.
-// compositeSampleWith takes Accumulate's exponent ℓ_k/Δ0 as given (marchRay's loopExponent).
+Composite compositeSample(Composite s, int k, real mid, real d, real tfAlpha, TableLookup L,
+                          IN_REF(Segments) S, vec3 viewDir, IN_REF(MarchParams) P) {
+  if (P.method == VVRT_ACCUMULATE) {
+    return accumulateStep(s, tfAlpha, L, correctionExponent(k, S, P), samplePoint(mid, S), viewDir, P);
+  }
+  if (P.method == VVRT_AVERAGE || P.method == VVRT_MAXIMUM) return densityStep(s, k, d, P);
+  s = firstHitStep(s, k, d, mid, P.isoValue);
+  if (s.hit) s = surfaceColour(s, S, viewDir, P);
+  return s;
+}
+
+#ifdef VVRT_GLSL
+// compositeSample with Accumulate's exponent ℓ_k/Δ0 as given (marchRay's loopExponent; GPU only,
+// so the C++ kernels stay as they were).
 Composite compositeSampleWith(Composite s, int k, real mid, real d, real tfAlpha, TableLookup L, real exponent,
                               IN_REF(Segments) S, vec3 viewDir, IN_REF(MarchParams) P) {
   if (P.method == VVRT_ACCUMULATE) return accumulateStep(s, tfAlpha, L, exponent, samplePoint(mid, S), viewDir, P);
@@ -1258,11 +1271,7 @@ Composite compositeSampleWith(Composite s, int k, real mid, real d, real tfAlpha
   if (s.hit) s = surfaceColour(s, S, viewDir, P);
   return s;
 }
-
-Composite compositeSample(Composite s, int k, real mid, real d, real tfAlpha, TableLookup L,
-                          IN_REF(Segments) S, vec3 viewDir, IN_REF(MarchParams) P) {
-  return compositeSampleWith(s, k, mid, d, tfAlpha, L, correctionExponent(k, S, P), S, viewDir, P);
-}
+#endif
 
 #if defined(VVRT_FILTERED_GRADIENT) && VVRT_BATCH == 1
 // The lit hardware path's Accumulate step (GPU, one sample per batch): accumulateStep with the
@@ -1344,19 +1353,20 @@ RayResult marchRay(Ray ray, MarchParams P) {
   int taken = 0;
   int terminatedAt = -1;
   int k0 = 0;
+  // VVRT_LOOP_TAIL: the segments taken after the loop (the last one, with VVRT_UNIT_SEGMENTS).
 #ifdef VVRT_UNIT_SEGMENTS
 #if VVRT_BATCH != 1
 #error "VVRT_UNIT_SEGMENTS is for the GPU's batches of one"
 #endif
-  int loopEnd = S.N - 1;  // the last segment, the only partial one, after the loop
+#define VVRT_LOOP_TAIL 1
 #else
-  int loopEnd = S.N;
+#define VVRT_LOOP_TAIL 0
 #endif
 #ifdef VVRT_GLSL
   // The GPU's rays start at the first macro cell that may hold a visible sample: a loop of the
   // skip's steps alone, before the march's, whose every iteration pays for a sample whether it
   // skips or not (llvmpipe runs both sides of a branch). The same cells, so the same samples.
-  while (trySkip && k0 < loopEnd) {
+  while (trySkip && k0 < S.N - VVRT_LOOP_TAIL) {
     CellStep first = macroCellStep(k0, S, G, P);
     if (!first.empty) {
       checkAt = first.next;
@@ -1366,7 +1376,7 @@ RayResult marchRay(Ray ray, MarchParams P) {
     k0 = first.next;
   }
 #endif
-  while (k0 < loopEnd) {
+  while (k0 < S.N - VVRT_LOOP_TAIL) {
     if (trySkip && lastWasEmpty && k0 >= checkAt) {
       CellStep cs = macroCellStep(k0, S, G, P);
       if (cs.empty) {
@@ -1482,8 +1492,12 @@ RayResult marchRay(Ray ray, MarchParams P) {
 #endif
     for (int j = 0; j < count; ++j) {
       int k = k0 + j;
+#ifdef VVRT_GLSL
       s = compositeSampleWith(s, k, b.mid[j], b.density[j], a.alpha[j], batchLookup(a, j), loopExponent(k, S, P), S,
                               ray.viewDir, P);
+#else
+      s = compositeSample(s, k, b.mid[j], b.density[j], a.alpha[j], batchLookup(a, j), S, ray.viewDir, P);
+#endif
       taken = taken + 1;
       lastWasEmpty = s.alpha <= real(0.0f);
       if (RECORD_SAMPLES) {
