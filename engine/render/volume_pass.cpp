@@ -174,15 +174,13 @@ std::vector<std::int16_t> gradientTexels(const std::uint8_t* v, glm::ivec3 n) {
 // clamp's edge cases need no select) and the voxels one beyond either side, which §7's central
 // differences along x take: a lit sample's 32 voxels are 12 fetches (its four rows, and the rows
 // one further out in y and in z), against 14 from the corner texture, and no per-corner selects.
-std::vector<std::uint8_t> voxelLines(const Volume& volume) {
-  const glm::ivec3 n = volume.dims();
-  const std::uint8_t* v = volume.as<std::uint8_t>();
+std::vector<std::uint8_t> voxelLines(const std::uint8_t* v, glm::ivec3 n) {
   const std::size_t width = std::size_t(n.x) + 1;
   std::vector<std::uint8_t> lines(width * std::size_t(n.y) * std::size_t(n.z) * 4);
   std::size_t o = 0;
   for (int z = 0; z < n.z; ++z) {
     for (int y = 0; y < n.y; ++y) {
-      const std::uint8_t* row = v + volume.index(0, y, z);
+      const std::uint8_t* row = v + std::size_t(n.x) * (std::size_t(y) + std::size_t(n.y) * std::size_t(z));
       for (int x = -1; x < n.x; ++x, o += 4) {
         if (x >= 1 && x + 2 < n.x) {
           std::memcpy(lines.data() + o, row + (x - 1), 4);  // inside the row: no clamp
@@ -285,11 +283,8 @@ std::string VolumePass::programDefines() const {
   if (gradientsWanted() && gradientsPossible_) defines += "#define VVRT_FILTERED_GRADIENT 1\n";
   if (unitSegments()) defines += "#define VVRT_UNIT_SEGMENTS 1\n";
   // Accumulate only: the other methods shade once per ray at most, and would fetch 12 texels a
-  // sample for a gradient they do not use.
-  if (filter() == VolumeFilter::Exact && settings_.lighting && settings_.compositing == Compositing::Accumulate &&
-      hasLines_) {
-    defines += "#define VVRT_LINE_GRADIENT 1\n";
-  }
+  // sample for a gradient they do not use. Built in draw() too (syncLines).
+  if (linesWanted() && linesPossible_) defines += "#define VVRT_LINE_GRADIENT 1\n";
   defines += "#define VVRT_METHOD " + std::to_string(int(settings_.compositing)) + "\n";
   defines += std::string("#define VVRT_LIGHTING ") + (settings_.lighting ? "true" : "false") + "\n";
   return defines;
@@ -334,6 +329,40 @@ void VolumePass::syncGradients() {
     gradientTexture_ = 0;
   }
   selectProgram(false);
+}
+
+bool VolumePass::linesWanted() const {
+  return filter() == VolumeFilter::Exact && settings_.lighting && settings_.compositing == Compositing::Accumulate;
+}
+
+void VolumePass::syncLines() {
+  const bool want = linesWanted() && linesPossible_;
+  if (want == (lineTexture_ != 0)) return;
+  if (want) {
+    uploadLines();
+    // Where the GPU could not hold them, the lit exact path keeps the corner texture's reads.
+    if (!lineTexture_) linesPossible_ = false;
+  } else {
+    dropLines();  // 4 bytes a voxel that no frame of the current state reads
+  }
+  selectProgram(false);
+}
+
+void VolumePass::dropLines() {
+  if (lineTexture_) glDeleteTextures(1, &lineTexture_);
+  lineTexture_ = 0;
+  if (lineBuffer_) glDeleteBuffers(1, &lineBuffer_);
+  lineBuffer_ = 0;
+}
+
+std::vector<std::uint8_t> VolumePass::storedVoxelsU8() const {
+  const glm::ivec3 dims = shape_.dims;
+  std::vector<std::uint8_t> voxels(std::size_t(dims.x) * std::size_t(dims.y) * std::size_t(dims.z));
+  glBindTexture(GL_TEXTURE_3D, volumeTexture_);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glGetTexImage(GL_TEXTURE_3D, 0, GL_RED, GL_UNSIGNED_BYTE, voxels.data());
+  glBindTexture(GL_TEXTURE_3D, 0);
+  return voxels;
 }
 
 void VolumePass::selectProgram(bool retryFailed) {
@@ -431,7 +460,9 @@ void VolumePass::setVolume(const Volume& volume) {
   if (gradientTexture_) glDeleteTextures(1, &gradientTexture_);
   gradientTexture_ = 0;
   gradientsPossible_ = gradientTextureFits(volume);
-  uploadLines(volume);
+  // The lit exact path's x-lines likewise wait for the first lit exact frame (syncLines).
+  dropLines();
+  linesPossible_ = lineBufferFits(volume);
   uploadSliceSlabs(volume);
   shape_ = VolumeShape::of(volume);
   cells_ = std::make_shared<const MacroCellGrid>(volume);
@@ -505,11 +536,8 @@ void VolumePass::uploadGradients() {
   // The voxels from the R8 volume texture (exactly the stored bytes), so the pass holds no copy
   // of the volume for a texture that may never be built.
   const glm::ivec3 dims = shape_.dims;
-  std::vector<std::uint8_t> voxels(std::size_t(dims.x) * std::size_t(dims.y) * std::size_t(dims.z));
   gl::discardPendingGlErrors("the gradient texture's upload");
-  glBindTexture(GL_TEXTURE_3D, volumeTexture_);
-  glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glGetTexImage(GL_TEXTURE_3D, 0, GL_RED, GL_UNSIGNED_BYTE, voxels.data());
+  std::vector<std::uint8_t> voxels = storedVoxelsU8();
   const glm::ivec3 n = dims + glm::ivec3(2);
   glGenTextures(1, &gradientTexture_);
   glBindTexture(GL_TEXTURE_3D, gradientTexture_);
@@ -528,43 +556,40 @@ void VolumePass::uploadGradients() {
   }
 }
 
-void VolumePass::uploadLines(const Volume& volume) {
-  hasLines_ = false;
-  if (lineTexture_) glDeleteTextures(1, &lineTexture_);
-  lineTexture_ = 0;
-  if (lineBuffer_) glDeleteBuffers(1, &lineBuffer_);
-  lineBuffer_ = 0;
+bool VolumePass::lineBufferFits(const Volume& volume) const {
   // uint8 only (RGBA8, the format llvmpipe's fetch inlines; the density is v/255 as is), and, as
   // for the gradient texture, not beyond 64 MiB of voxels (4 bytes a voxel): beyond, the lit
   // exact path keeps the corner texture's reads (the same voxels).
-  if (volume.dtype() != DType::UInt8 || volume.bytes() > (std::size_t(1) << 26)) return;
+  if (volume.dtype() != DType::UInt8 || volume.bytes() > (std::size_t(1) << 26)) return false;
   const glm::ivec3 n = volume.dims();
-  const glm::ivec3 plain(n.x + 1, n.y, n.z);
-  const glm::ivec3 b = brickedCornerSize(plain);
+  const glm::ivec3 b = brickedCornerSize(glm::ivec3(n.x + 1, n.y, n.z));
   const std::size_t texels = std::size_t(b.x) * std::size_t(b.y) * std::size_t(b.z);
   GLint maxTexels = 0;
   glGetIntegerv(GL_MAX_TEXTURE_BUFFER_SIZE, &maxTexels);
-  if (texels > std::size_t(std::max(maxTexels, 0))) return;
+  return texels <= std::size_t(std::max(maxTexels, 0));
+}
+
+void VolumePass::uploadLines() {
+  dropLines();
+  // From the R8 volume texture's bytes, as the gradient texture is: the pass keeps no copy.
+  const glm::ivec3 n = shape_.dims;
+  const glm::ivec3 plain(n.x + 1, n.y, n.z);
+  gl::discardPendingGlErrors("the x-line buffer's upload");
   // A buffer texture: one index a fetch (the row's start plus x), where a 3D texture's fetch
   // computes and bounds-checks three coordinates per lane.
   glGenBuffers(1, &lineBuffer_);
   glBindBuffer(GL_TEXTURE_BUFFER, lineBuffer_);
   {
-    const std::vector<std::uint8_t> lines = brickedCorners(voxelLines(volume), plain);
+    const std::vector<std::uint8_t> lines = brickedCorners(voxelLines(storedVoxelsU8().data(), n), plain);
     glBufferData(GL_TEXTURE_BUFFER, GLsizeiptr(lines.size()), lines.data(), GL_STATIC_DRAW);
   }
   glGenTextures(1, &lineTexture_);
   glBindTexture(GL_TEXTURE_BUFFER, lineTexture_);
   glTexBuffer(GL_TEXTURE_BUFFER, GL_RGBA8, lineBuffer_);
-  hasLines_ = gl::takeGlError() == 0;
+  const bool stored = gl::takeGlError() == 0;
   glBindTexture(GL_TEXTURE_BUFFER, 0);
   glBindBuffer(GL_TEXTURE_BUFFER, 0);
-  if (!hasLines_) {
-    glDeleteTextures(1, &lineTexture_);
-    lineTexture_ = 0;
-    glDeleteBuffers(1, &lineBuffer_);
-    lineBuffer_ = 0;
-  }
+  if (!stored) dropLines();
 }
 
 void VolumePass::uploadSliceSlabs(const Volume& volume) {
@@ -610,11 +635,8 @@ void VolumePass::rejectVolume(std::string why) {
   if (slabTexture_) glDeleteTextures(1, &slabTexture_);
   slabTexture_ = 0;
   hasSlabs_ = false;
-  if (lineTexture_) glDeleteTextures(1, &lineTexture_);
-  lineTexture_ = 0;
-  if (lineBuffer_) glDeleteBuffers(1, &lineBuffer_);
-  lineBuffer_ = 0;
-  hasLines_ = false;
+  dropLines();
+  linesPossible_ = false;
   cells_.reset();
 }
 
@@ -667,6 +689,7 @@ void VolumePass::setSettings(const RenderSettings& settings, const ModelTransfor
 bool VolumePass::draw(const View& view, const GeometryInput& geometry) {
   if (!volumeTexture_) return false;
   syncGradients();
+  syncLines();
   if (!program_->usable() || !tfTexture_ || !emptyCellTexture_) return false;
   gl::ShaderProgram& p = *program_;
   p.use();
@@ -699,7 +722,7 @@ bool VolumePass::draw(const View& view, const GeometryInput& geometry) {
   p.setUniform("geometryDepth", 4);
   if (hasCorners_) p.setUniform("cornerTexture", 5);
   if (gradientTexture_) p.setUniform("gradientTexture", 6);
-  if (hasLines_) p.setUniform("lineTexture", 8);
+  if (lineTexture_) p.setUniform("lineTexture", 8);
   if (hasSlabs_ && filter() == VolumeFilter::Hardware) {
     p.setUniform("sliceSlabs", 7);
     p.setUniform("slabTexelSize", glm::vec2(1.0f / float(shape_.dims.x), 1.0f / float(shape_.dims.y)));

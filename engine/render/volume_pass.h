@@ -9,6 +9,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <glm/glm.hpp>
 
@@ -91,6 +92,7 @@ class VolumePass {
   // program reads it.
   bool gradientTextureBuilt() const { return gradientTexture_ != 0; }
   bool gradientTextureInUse() const;
+  bool lineTextureBuilt() const { return lineTexture_ != 0; }
 
  private:
   // The defines that pick the program variant for the current state.
@@ -115,7 +117,14 @@ class VolumePass {
   bool unitSegments() const;
   // The lit exact path's x-lines (uint8 volumes, volume_pass.cpp's voxelLines): a sample's density
   // and §7's gradient in 12 RGBA8 fetches instead of 14 with their selects.
-  void uploadLines(const Volume& volume);
+  // Built in draw() on the first lit exact Accumulate frame (syncLines), from the volume texture.
+  void uploadLines();
+  bool lineBufferFits(const Volume& volume) const;
+  bool linesWanted() const;
+  void syncLines();
+  void dropLines();
+  // The R8 volume texture's bytes, read back (the derived textures are built from them).
+  std::vector<std::uint8_t> storedVoxelsU8() const;
   // The hardware path's filtered texture for uint8 volumes (volume_pass.cpp's sliceSlabs): slabs of
   // 3 slices and the next in a 2D RGBA8 array, read with one bilinear fetch, not a trilinear one.
   void uploadSliceSlabs(const Volume& volume);
@@ -133,7 +142,7 @@ class VolumePass {
   unsigned int gradientTexture_ = 0;
   bool gradientsPossible_ = false;  // the volume can have one (uint8, fits), and no upload failed
   unsigned int lineTexture_ = 0, lineBuffer_ = 0;
-  bool hasLines_ = false;  // the x-line texture is uploaded (uint8 volumes)
+  bool linesPossible_ = false;  // the volume can have x-lines (uint8, fits), and no upload failed
   unsigned int slabTexture_ = 0;
   bool hasSlabs_ = false;  // the slab texture is uploaded (the filtered read takes 4 texels, not 8)
   VolumeShape shape_;

@@ -332,6 +332,51 @@ TEST_F(DepthCompositing, TheGradientTextureIsBuiltOnlyForLitHardwareFrames) {
   EXPECT_TRUE(pass.gradientTextureBuilt());
 }
 
+// The lit exact path's x-lines (4 bytes a voxel) likewise: built on the first lit exact Accumulate
+// frame, freed when no frame reads them, and rebuilt to the same image.
+TEST_F(DepthCompositing, TheLineBufferIsBuiltOnlyForLitExactFrames) {
+  const Volume volume = makeBuiltinVolume("sphere");
+  ASSERT_EQ(volume.dtype(), DType::UInt8);
+  const Camera camera = testCamera();
+  const glm::ivec2 size(32);
+  const View view = pinholeView(camera.eye, camera.target, camera.up, camera.fovDegrees, size);
+  gl::Framebuffer target(size, gl::DepthFormat::Depth32F);
+  ASSERT_TRUE(target.ready()) << target.error();
+  VolumePass pass;
+  pass.setVolume(volume);
+  pass.setTransferFunction(fogTf());
+  pass.setFilter(VolumeFilter::Exact);
+  RenderSettings unlit;
+  unlit.lighting = false;
+  RenderSettings lit = unlit;
+  lit.lighting = true;
+  RenderSettings litMaximum = lit;
+  litMaximum.compositing = Compositing::Maximum;
+  const auto frame = [&](const RenderSettings& s) {
+    pass.setSettings(s, {});
+    target.bind();
+    EXPECT_TRUE(pass.draw(view, GeometryInput{})) << pass.problem();
+    glFinish();
+    return target.readPixelsRgb8();
+  };
+  EXPECT_FALSE(pass.lineTextureBuilt()) << "built by the volume's upload";
+  frame(unlit);
+  EXPECT_FALSE(pass.lineTextureBuilt()) << "built for an unlit frame";
+  frame(litMaximum);
+  EXPECT_FALSE(pass.lineTextureBuilt()) << "built for a method that shades once a ray at most";
+  const std::vector<std::uint8_t> litImage = frame(lit);
+  EXPECT_TRUE(pass.lineTextureBuilt());
+  pass.setFilter(VolumeFilter::Hardware);
+  frame(lit);
+  EXPECT_FALSE(pass.lineTextureBuilt()) << "kept for the hardware path, which never reads it";
+  pass.setFilter(VolumeFilter::Exact);
+  EXPECT_EQ(frame(lit), litImage) << "the rebuilt lines gave another image";
+  EXPECT_TRUE(pass.lineTextureBuilt());
+  pass.setVolume(volume);
+  EXPECT_FALSE(pass.lineTextureBuilt()) << "kept across a new volume";
+  EXPECT_EQ(frame(lit), litImage);
+}
+
 // ---- the real frame path: GeometryPass depth into VolumePass ----------------------------------
 
 // Pixel (x right, y down from the top) where world point p lands.
