@@ -1506,10 +1506,11 @@ Composite compositeSampleWith(Composite s, int k, real mid, real d, real tfAlpha
 }
 #endif
 
-#if defined(VVRT_FILTERED_GRADIENT) && VVRT_BATCH == 1
+#if (defined(VVRT_FILTERED_GRADIENT) || defined(VVRT_LINE_GRADIENT)) && VVRT_BATCH == 1
 // The lit hardware path's Accumulate step (GPU, one sample per batch): accumulateStep with the
 // gradient the density's read brought (§7's central differences, hardware-filtered), so a lit
-// sample costs one filtered read, as an unlit one does, plus the shading.
+// sample costs one filtered read, as an unlit one does, plus the shading. The lit exact path's
+// x-lines (VVRT_LINE_GRADIENT) bring the exact gradient with the density the same way.
 Composite filteredLitStep(Composite s, IN_REF(BatchDensities) b, IN_REF(BatchAlphas) a, real exponent,
                           IN_REF(Segments) S, vec3 viewDir, IN_REF(MarchParams) P) {
   s.alpha = real(0.0f);
@@ -1885,7 +1886,7 @@ RayResult marchRay(Ray ray, MarchParams P) {
     BatchDensities b = batchDensities(k0, S, P);
     BatchAlphas a = P.method == VVRT_ACCUMULATE ? batchAlphas(b) : noBatchAlphas();
     real exponent = correctionExponent(k0, S, P);
-#ifdef VVRT_FILTERED_GRADIENT
+#if defined(VVRT_FILTERED_GRADIENT) || defined(VVRT_LINE_GRADIENT)
     if (P.method == VVRT_ACCUMULATE && P.lighting) {
       s = filteredLitStep(s, b, a, exponent, S, ray.viewDir, P);
     } else {
