@@ -9,12 +9,17 @@
 
 namespace vvrt {
 
-std::uint32_t packDifferences(glm::ivec3 d) {
-  return std::uint32_t(d.x + 256) | (std::uint32_t(d.y + 256) << 9) | (std::uint32_t(d.z + 256) << 18);
-}
+// Two's-complement 9-bit fields at the top of the word (x in bits 5–13, y in 14–22, z in 23–31),
+// so that a field is one or two shifts out (an arithmetic shift right sign-extends it): no mask,
+// no bias (gradient_table.h).
+namespace {
+std::uint32_t packField(int d, int shift) { return (std::uint32_t(d) & 511u) << shift; }
+}  // namespace
+
+std::uint32_t packDifferences(glm::ivec3 d) { return packField(d.x, 5) | packField(d.y, 14) | packField(d.z, 23); }
 
 glm::ivec3 unpackDifferences(std::uint32_t word) {
-  return glm::ivec3(int(word & 511u) - 256, int((word >> 9) & 511u) - 256, int((word >> 18) & 511u) - 256);
+  return glm::ivec3(std::int32_t(word << 18) >> 23, std::int32_t(word << 9) >> 23, std::int32_t(word) >> 23);
 }
 
 std::size_t GradientTable::bytesFor(glm::ivec3 dims) {
@@ -58,9 +63,9 @@ GradientTable::GradientTable(const Volume& volume) {
       // The interior without clamps, a loop the compiler runs in SIMD lanes (the clamped form
       // took ~35 instructions an entry, a third of a lit engine frame's instructions).
       for (std::size_t i = 1; i + 1 < nx; ++i) {
-        out[i + 1] = std::uint32_t(int(row[i + 1]) - int(row[i - 1]) + 256) |
-                     (std::uint32_t(int(rowYp[i]) - int(rowYm[i]) + 256) << 9) |
-                     (std::uint32_t(int(rowZp[i]) - int(rowZm[i]) + 256) << 18);
+        out[i + 1] = ((std::uint32_t(int(row[i + 1]) - int(row[i - 1])) & 511u) << 5) |
+                     ((std::uint32_t(int(rowYp[i]) - int(rowYm[i])) & 511u) << 14) |
+                     (std::uint32_t(int(rowZp[i]) - int(rowZm[i])) << 23);
       }
       if (n.x > 1) out[nx] = entry(n.x - 1);
       out[nx + 1] = entry(n.x);

@@ -83,7 +83,8 @@ struct VoxelsU8 {
   bool hasDifferences() const { return differences != nullptr; }
   // A batch's 8 words per sample (the cell lo + {0,1}³ of the widened grid: two adjacent words
   // in each of 4 rows, read as one 64-bit load a row: half the loads and stores of a word at a
-  // time), then the 9-bit fields as integers in lanes; exact in any precision, and the same bits
+  // time), then the 9-bit fields as integers in lanes (gradient_table.h: two shifts at most a
+  // field); exact in any precision, and the same bits
   // on either SIMD path (integer operations and exact conversions only).
   template <class I, class B>
   void differencesBatch(const I& in, B& out) const {
@@ -107,9 +108,9 @@ struct VoxelsU8 {
     const auto unpack = [&](int q, int half, R* x, R* y, R* z) {
       for (int j = 0; j < n; ++j) {
         const std::uint32_t v = std::uint32_t(w[q][j] >> (32 * half));
-        x[j] = R(std::int32_t(v & 511u) - 256);
-        y[j] = R(std::int32_t((v >> 9) & 511u) - 256);
-        z[j] = R(std::int32_t((v >> 18) & 511u) - 256);
+        x[j] = R(std::int32_t(v << 18) >> 23);
+        y[j] = R(std::int32_t(v << 9) >> 23);
+        z[j] = R(std::int32_t(v) >> 23);
       }
     };
     unpack(0, 0, out.x.c000, out.y.c000, out.z.c000);

@@ -8,9 +8,11 @@
 //   D_x = v(c(i + 1), c(j), c(k)) − v(c(i − 1), c(j), c(k))   (c: the clamp to [0, n − 1] of §1)
 // and D_y, D_z alike. The widening makes the blend hold in the outer half voxel too, where the
 // six reads clamp: the difference of two trilinear reads one voxel apart is the blend of these D
-// with the sample's own cell and weights. For uint8 each D lies in [−255, 255]: stored + 256 in
-// 9 bits (x in bits 0–8, y in 9–17, z in 18–26), so an entry is one exact 32-bit word, 4 bytes
-// per entry: about 4× the volume's own bytes.
+// with the sample's own cell and weights. For uint8 each D lies in [−255, 255]: 9 bits of two's
+// complement (x in bits 5–13, y in 14–22, z in 23–31: each field out by at most two shifts, the
+// last one arithmetic, which sign-extends; a biased field at the bottom took a shift, a mask and
+// the bias's subtraction), so an entry is one exact 32-bit word, 4 bytes per entry: about 4× the
+// volume's own bytes.
 //
 // Other stored types keep the six reads: uint16 and int16 differences need 17 bits per axis (a
 // 64-bit entry, 8× a uint16 volume), and float32 volumes map through a clamp (VoxelsRanged),
