@@ -1207,15 +1207,26 @@ VVRT_INLINE BatchRun compositeLitBatch(Composite s, IN_REF(BatchOpacity) o, IN_R
     // tableEntry's lerp, shadedColourWith's c·diffuse + ks·power, compositeOver's two steps).
     float4 C = {s.C.x, s.C.y, s.C.z, 0.0f};
     float A = s.A;
+    // With the powers computed (integerPowers), each sample's factor and specular term in lanes
+    // first: a flat sample's c·1 + 0 is c bit for bit (the TF colours are finite and not −0), so
+    // the loop takes every visible sample through the same two operations without a branch.
+    float diffuse[VVRT_BATCH], specular[VVRT_BATCH];
+    if (sh.haveSpecular) {
+      for (int j = 0; j < VVRT_BATCH; ++j) {
+        diffuse[j] = sh.flat[j] != 0 ? 1.0f : sh.diffuse[j];
+        specular[j] = sh.flat[j] != 0 ? 0.0f : P.ks * sh.specular[j];
+      }
+    }
     for (int j = 0; j < count; ++j) {
       const float alpha = o.alpha[j];
       if (!(alpha <= 0.0f)) {
         const float4 e0 = tfEntry4(a.T.j0[j]);
         const float4 e1 = tfEntry4(a.T.j1[j]);
         float4 c = e0 + (e1 - e0) * a.w[j];
-        if (sh.flat[j] == 0) {
-          const float specular = sh.haveSpecular ? sh.specular[j] : pow(sh.nh[j], P.shininess);
-          c = c * sh.diffuse[j] + P.ks * specular;
+        if (sh.haveSpecular) {
+          c = c * diffuse[j] + specular[j];
+        } else if (sh.flat[j] == 0) {
+          c = c * sh.diffuse[j] + P.ks * pow(sh.nh[j], P.shininess);
         }
         const float f = (1.0f - A) * alpha;
         C = C + c * f;
