@@ -282,33 +282,47 @@ TEST_F(DepthCompositing, WithoutDepthTheVolumeBehindIsDrawnOverTheGeometry) {
   EXPECT_LE(maxOffOutside, 2) << "away from the geometry the depth makes no difference";
 }
 
-// The lit hardware path's gradient texture (8 bytes a voxel, ~45 ms for the MRI) is built by the
-// first frame that reads it, not by the volume's upload: never in an unlit or exact session, then
-// when lighting turns on (and read: the program is the one that takes it), given back when a frame
-// no longer reads it, and built again, the same, when one does.
-TEST_F(DepthCompositing, TheGradientTextureIsBuiltOnlyForLitHardwareFrames) {
-  const Volume volume = makeBuiltinVolume("sphere");
-  ASSERT_EQ(volume.dtype(), DType::UInt8);
-  const Camera camera = testCamera();
-  const glm::ivec2 size(32);
-  const View view = pinholeView(camera.eye, camera.target, camera.up, camera.fovDegrees, size);
-  gl::Framebuffer target(size, gl::DepthFormat::Depth32F);
-  ASSERT_TRUE(target.ready()) << target.error();
+// The lazily built textures' tests: the sphere (uint8) in a VolumePass drawing 32² frames of the
+// fog TF into a depth target, frame(settings) giving the pixels.
+struct LazyTextureRig {
+  Volume volume = makeBuiltinVolume("sphere");
+  View view;
+  gl::Framebuffer target{glm::ivec2(32), gl::DepthFormat::Depth32F};
   VolumePass pass;
-  pass.setVolume(volume);
-  pass.setTransferFunction(fogTf());
-  pass.setFilter(VolumeFilter::Hardware);
-  RenderSettings unlit;
-  unlit.lighting = false;
-  RenderSettings lit = unlit;
-  lit.lighting = true;
-  const auto frame = [&](const RenderSettings& s) {
+  RenderSettings unlit, lit;
+
+  explicit LazyTextureRig(VolumeFilter filter) {
+    const Camera camera = testCamera();
+    view = pinholeView(camera.eye, camera.target, camera.up, camera.fovDegrees, glm::ivec2(32));
+    pass.setVolume(volume);
+    pass.setTransferFunction(fogTf());
+    pass.setFilter(filter);
+    unlit.lighting = false;
+    lit = unlit;
+    lit.lighting = true;
+  }
+  std::vector<std::uint8_t> frame(const RenderSettings& s) {
     pass.setSettings(s, {});
     target.bind();
     EXPECT_TRUE(pass.draw(view, GeometryInput{})) << pass.problem();
     glFinish();
     return target.readPixelsRgb8();
-  };
+  }
+};
+
+// The lit hardware path's gradient texture (8 bytes a voxel, ~45 ms for the MRI) is built by the
+// first frame that reads it, not by the volume's upload: never in an unlit or exact session, then
+// when lighting turns on (and read: the program is the one that takes it), given back when a frame
+// no longer reads it, and built again, the same, when one does.
+TEST_F(DepthCompositing, TheGradientTextureIsBuiltOnlyForLitHardwareFrames) {
+  LazyTextureRig rig(VolumeFilter::Hardware);
+  ASSERT_EQ(rig.volume.dtype(), DType::UInt8);
+  ASSERT_TRUE(rig.target.ready()) << rig.target.error();
+  VolumePass& pass = rig.pass;
+  const Volume& volume = rig.volume;
+  const RenderSettings& unlit = rig.unlit;
+  const RenderSettings& lit = rig.lit;
+  const auto frame = [&](const RenderSettings& s) { return rig.frame(s); };
   EXPECT_FALSE(pass.gradientTextureBuilt()) << "built by the volume's upload";
   const std::vector<std::uint8_t> unlitImage = frame(unlit);
   EXPECT_FALSE(pass.gradientTextureBuilt()) << "built for an unlit frame";
@@ -335,30 +349,16 @@ TEST_F(DepthCompositing, TheGradientTextureIsBuiltOnlyForLitHardwareFrames) {
 // The lit exact path's x-lines (4 bytes a voxel) likewise: built on the first lit exact Accumulate
 // frame, freed when no frame reads them, and rebuilt to the same image.
 TEST_F(DepthCompositing, TheLineBufferIsBuiltOnlyForLitExactFrames) {
-  const Volume volume = makeBuiltinVolume("sphere");
-  ASSERT_EQ(volume.dtype(), DType::UInt8);
-  const Camera camera = testCamera();
-  const glm::ivec2 size(32);
-  const View view = pinholeView(camera.eye, camera.target, camera.up, camera.fovDegrees, size);
-  gl::Framebuffer target(size, gl::DepthFormat::Depth32F);
-  ASSERT_TRUE(target.ready()) << target.error();
-  VolumePass pass;
-  pass.setVolume(volume);
-  pass.setTransferFunction(fogTf());
-  pass.setFilter(VolumeFilter::Exact);
-  RenderSettings unlit;
-  unlit.lighting = false;
-  RenderSettings lit = unlit;
-  lit.lighting = true;
+  LazyTextureRig rig(VolumeFilter::Exact);
+  ASSERT_EQ(rig.volume.dtype(), DType::UInt8);
+  ASSERT_TRUE(rig.target.ready()) << rig.target.error();
+  VolumePass& pass = rig.pass;
+  const Volume& volume = rig.volume;
+  const RenderSettings& unlit = rig.unlit;
+  const RenderSettings& lit = rig.lit;
+  const auto frame = [&](const RenderSettings& s) { return rig.frame(s); };
   RenderSettings litMaximum = lit;
   litMaximum.compositing = Compositing::Maximum;
-  const auto frame = [&](const RenderSettings& s) {
-    pass.setSettings(s, {});
-    target.bind();
-    EXPECT_TRUE(pass.draw(view, GeometryInput{})) << pass.problem();
-    glFinish();
-    return target.readPixelsRgb8();
-  };
   EXPECT_FALSE(pass.lineTextureBuilt()) << "built by the volume's upload";
   frame(unlit);
   EXPECT_FALSE(pass.lineTextureBuilt()) << "built for an unlit frame";
