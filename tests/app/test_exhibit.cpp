@@ -31,6 +31,7 @@
 #include <thread>
 
 #include <GLFW/glfw3.h>
+#include <malloc.h>
 #include <nlohmann/json.hpp>
 #include <time.h>
 
@@ -199,6 +200,18 @@ long residentKib() {
   return resident * (sysconf(_SC_PAGESIZE) / 1024);
 }
 
+// The heap in use (glibc's count over all its arenas, mmapped blocks included): what a leak grows.
+// RSS also counts the pages glibc keeps after a free, per arena, which vary with how the threads
+// happened to run.
+long heapInUseKib() {
+#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
+  const struct mallinfo2 m = mallinfo2();
+  return long((m.uordblks + m.hblkhd) / 1024);
+#else
+  return 0;  // the sanitizer's allocator is not glibc's (LeakSanitizer checks that build)
+#endif
+}
+
 int openFiles() {
   int n = 0;
   for ([[maybe_unused]] const auto& e : fs::directory_iterator("/proc/self/fd")) ++n;
@@ -232,7 +245,7 @@ std::string glNamesByKind(int& total) {
 
 struct SoakSample {
   double simulatedSeconds = 0;
-  long rssKib = 0;
+  long rssKib = 0, heapKib = 0;
   int files = 0, glNames = 0;
   std::string glKinds;
 };
@@ -310,7 +323,7 @@ class SyntheticVisitors final : public engine::DesktopExtension {
  private:
   void sample(const engine::DesktopContext& ctx) {
     if (ctx.frame % 20 != 0) return;
-    SoakSample x{clock_.now(), residentKib(), openFiles(), 0, ""};
+    SoakSample x{clock_.now(), residentKib(), heapInUseKib(), openFiles(), 0, ""};
     x.glKinds = glNamesByKind(x.glNames);
     samples.push_back(x);
   }
@@ -504,17 +517,19 @@ TEST_F(ExhibitWindow, SoakHoursOfVisitorsHoldMemoryGlObjectsFilesAndFrameTime) {
   ASSERT_GE(s.size(), 10u);
   // Warm-up: every combination pressed, then a fifth of the rest (every tour step drawn too).
   const std::size_t warm = visitors.scriptEndSample + (s.size() - visitors.scriptEndSample) / 5;
-  long rssWarm = 0;
+  long rssWarm = 0, heapWarm = 0;
   int filesWarm = 0, glWarm = 0;
   for (std::size_t i = 0; i <= warm; ++i) {
     rssWarm = std::max(rssWarm, s[i].rssKib);
+    heapWarm = std::max(heapWarm, s[i].heapKib);
     filesWarm = std::max(filesWarm, s[i].files);
     glWarm = std::max(glWarm, s[i].glNames);
   }
-  long rssMax = 0;
+  long rssMax = 0, heapMax = 0;
   int filesMax = 0, glMax = 0;
   for (std::size_t i = warm + 1; i < s.size(); ++i) {
     rssMax = std::max(rssMax, s[i].rssKib);
+    heapMax = std::max(heapMax, s[i].heapKib);
     filesMax = std::max(filesMax, s[i].files);
     glMax = std::max(glMax, s[i].glNames);
   }
@@ -524,16 +539,17 @@ TEST_F(ExhibitWindow, SoakHoursOfVisitorsHoldMemoryGlObjectsFilesAndFrameTime) {
   const double late = medianOf({ms.end() - std::ptrdiff_t(q), ms.end()});
   std::printf(
       "soak: %.2f h simulated in %d frames, %.1f s wall; %d sessions, %d ended; RSS %ld KiB after warm-up, "
-      "at most %ld after (%+.2f %%); open files %d / %d; GL names %d / %d; frame CPU time median %.3f ms "
+      "at most %ld after (%+.2f %%); heap in use %ld KiB, at most %ld after; open files %d / %d; GL names %d / %d; "
+      "frame CPU time median %.3f ms "
       "early, %.3f ms late; the headset put on %d times\n",
       hours, r.framesRendered, wallSeconds, exhibit.counters().sessions, sessionsEnded, rssWarm, rssMax,
-      100.0 * double(rssMax - rssWarm) / double(rssWarm), filesWarm, filesMax, glWarm, glMax, early, late,
-      exhibit.counters().headsetPutOn);
+      100.0 * double(rssMax - rssWarm) / double(rssWarm), heapWarm, heapMax, filesWarm, filesMax, glWarm, glMax, early,
+      late, exhibit.counters().headsetPutOn);
   {
     std::ofstream csv(outputDir() / "soak.csv");
-    csv << "simulated_s,rss_kib,open_files,gl_names\n";
+    csv << "simulated_s,rss_kib,heap_kib,open_files,gl_names\n";
     for (const SoakSample& x : s)
-      csv << x.simulatedSeconds << "," << x.rssKib << "," << x.files << "," << x.glNames << "\n";
+      csv << x.simulatedSeconds << "," << x.rssKib << "," << x.heapKib << "," << x.files << "," << x.glNames << "\n";
   }
   EXPECT_GE(exhibit.counters().sessions, int(hours * 10)) << "the visitors came";
   EXPECT_GE(sessionsEnded, exhibit.counters().sessions - 1) << "every session ended (the last may still run)";
@@ -543,7 +559,11 @@ TEST_F(ExhibitWindow, SoakHoursOfVisitorsHoldMemoryGlObjectsFilesAndFrameTime) {
     EXPECT_GE(exhibit.counters().headsetPutOn, 3) << "the headset went on and off";
     EXPECT_GE(station.extension()->status().putOn, std::uint64_t(exhibit.counters().headsetPutOn));
   }
-  EXPECT_LE(double(rssMax), 1.05 * double(rssWarm)) << "RSS grew by more than 5 % after the warm-up";
+  // A leak shows in the heap in use, which stays within ~1 % here (53 MiB); RSS also holds pages
+  // glibc keeps per arena after a free and llvmpipe's JIT code, and it grew +1 to +2 % in
+  // three runs and +5.2 % once at load 9, with nothing leaked: so the heap gets the tight bound.
+  EXPECT_LE(double(heapMax), 1.05 * double(heapWarm)) << "the heap in use grew by more than 5 % after the warm-up";
+  EXPECT_LE(double(rssMax), 1.10 * double(rssWarm)) << "RSS grew by more than 10 % after the warm-up";
   EXPECT_LE(filesMax, filesWarm) << "open files grew";
   EXPECT_LE(glMax, glWarm) << "GL names grew: after the warm-up " << s[warm].glKinds << "; at the end "
                            << s.back().glKinds;
