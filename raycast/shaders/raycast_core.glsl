@@ -225,12 +225,24 @@ void recordSkip(int from, int to, ivec3 cellLow, ivec3 cellHigh);
 // =============================================================================================
 
 // The direction of pixel (px, py) of a W×H pinhole image (py = 0 the top row), in the camera
-// basis R, U, F: D = normalize(x·R + y·U + F).
+// basis R, U, F: D = normalize(x·R + y·U + F). In three parts, so that an image's tracer takes
+// each column's x and each row's y once (the same values: x depends on px alone, y on py).
+real pinholeX(real px, real width, real height, real tanHalfFov) {
+  return (real(2.0f) * (px + real(0.5f)) / width - real(1.0f)) * tanHalfFov * width / height;
+}
+
+real pinholeY(real py, real height, real tanHalfFov) {
+  return (real(1.0f) - real(2.0f) * (py + real(0.5f)) / height) * tanHalfFov;
+}
+
+vec3 pinholeDirectionAt(real x, real y, vec3 right, vec3 up, vec3 forward) {
+  return normalize(right * x + up * y + forward);
+}
+
 vec3 pinholeDirection(real px, real py, real width, real height, real tanHalfFov, vec3 right,
                       vec3 up, vec3 forward) {
-  real x = (real(2.0f) * (px + real(0.5f)) / width - real(1.0f)) * tanHalfFov * width / height;
-  real y = (real(1.0f) - real(2.0f) * (py + real(0.5f)) / height) * tanHalfFov;
-  return normalize(right * x + up * y + forward);
+  return pinholeDirectionAt(pinholeX(px, width, height, tanHalfFov), pinholeY(py, height, tanHalfFov), right,
+                            up, forward);
 }
 
 // A box-space ray from origin along dir (M⁻¹·D), D·F = cosine, cut at tGeometry.

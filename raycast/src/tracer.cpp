@@ -450,7 +450,52 @@ decltype(auto) Tracer::withMarcher(Sink* sink, bool skipEmpty, float nearCut, co
                                    R.terminatedAt};
       }
     };
-    return f(marchOne, marchMany);
+    // Whether every ray from origin whose direction lies in the cone of the four corner
+    // directions (in order around a quad) misses the box: the box is beyond one of the cone's
+    // side planes by an angle of 1e-4 rad and by 1e-4 of the scene's size, where the rays'
+    // rounding (their directions and intersectBox's slabs, ~1e-7 relative) is a thousand times
+    // less, so intersectBox reports no hit for each of them. Such a ray's march is
+    // missedRay's, whatever its near cut, geometry and clipping (they only shorten a span).
+    auto missesBox = [&](const vec3& origin, const glm::vec3* corners) {
+      const glm::dvec3 o(inv * glm::vec<4, Real>(origin, Real(1)));
+      const glm::dvec3 lo(P.boxMin), hi(P.boxMax);
+      constexpr double margin = 1e-4;
+      const double room = margin * (glm::length(o) + glm::length(hi - lo));
+      glm::dvec3 d[4], inside(0.0);
+      for (int i = 0; i < 4; ++i) {
+        d[i] = glm::dmat3(invLinear) * glm::dvec3(corners[i]);
+        inside += d[i];
+      }
+      for (int e = 0; e < 4; ++e) {
+        glm::dvec3 n = glm::cross(d[e], d[(e + 1) % 4]);
+        const double length = glm::length(n);
+        if (!(length > 0.0)) return false;
+        n /= length;
+        if (glm::dot(n, inside) < 0.0) n = -n;
+        bool beyond = true;
+        for (int c = 0; c < 8 && beyond; ++c) {
+          const glm::dvec3 v = glm::dvec3(c & 1 ? hi.x : lo.x, c & 2 ? hi.y : lo.y, c & 4 ? hi.z : lo.z) - o;
+          const double out = -glm::dot(n, v);
+          beyond = out > margin * glm::length(v) && out > room;
+        }
+        if (beyond) return true;
+      }
+      return false;
+    };
+    // The output of a ray that misses the box (marchRay's early return: no samples, the
+    // composite's start over `behind`).
+    typename Kernel::RaySpan missSpan{};
+    missSpan.t0 = Real(0);
+    missSpan.t1 = Real(-1);
+    const auto missR = kernel.rayResult(missSpan, kernel.startComposite());
+    auto missedRay = [&](const vec3& behind) {
+      return MarchOutput<Real>{missR.C,           missR.A,        kernel.finalPixel(missR, behind),
+                               missR.hitBox,      missR.clipped,  missR.capped,
+                               missR.surfaceHit,  missR.t0,       missR.t1,
+                               missR.tHit,        missR.segments, missR.samplesTaken,
+                               missR.terminatedAt};
+    };
+    return f(marchOne, marchMany, missesBox, missedRay);
   };
 
   const glm::ivec3 n = volume_.dims();
@@ -490,9 +535,10 @@ decltype(auto) Tracer::withMarcher(Sink* sink, bool skipEmpty, float nearCut, co
 template <class Isa, class Real, class Sink>
 auto Tracer::march(const glm::vec<3, Real>& origin, const glm::vec<3, Real>& direction, Real tGeometry,
                    const glm::vec<3, Real>& behind, Sink* sink, const NearCut& near, bool skipEmpty) const {
-  return withMarcher<Isa, Real, Sink>(sink, skipEmpty, near.distance, nullptr, [&](auto& marchOne, auto&) {
-    return marchOne(origin, direction, tGeometry, behind, nearCosine(direction, near));
-  });
+  return withMarcher<Isa, Real, Sink>(
+      sink, skipEmpty, near.distance, nullptr, [&](auto& marchOne, auto&, auto&, auto&) {
+        return marchOne(origin, direction, tGeometry, behind, nearCosine(direction, near));
+      });
 }
 
 template <class Isa>
@@ -598,7 +644,8 @@ Image Tracer::renderIn(const Camera& camera, int width, int height, const ImageR
   // The camera's frame once per image (§3); per pixel only the direction, the core's
   // pinholeDirection as CameraFrame::pixelDirection computes it (this file is built without FMA
   // contraction as camera_frame.cpp is, so the same bits), called here inline rather than
-  // through camera_frame.cpp once per ray.
+  // through camera_frame.cpp once per ray, and in its parts: x of each column's k sub-rays and y
+  // of each row's, once per image (the same values pinholeDirection takes per ray).
   const CameraFrame frame(camera);
   const NoVoxels noVoxels;
   RaycastKernel<float, NoVoxels, void> cameraCore(noVoxels, nullptr);  // its calls read it only
@@ -606,6 +653,18 @@ Image Tracer::renderIn(const Camera& camera, int width, int height, const ImageR
     return cameraCore.pinholeDirection(px, py, float(width), float(height), frame.tanHalfFov, frame.R, frame.U,
                                        frame.F);
   };
+  // Sub-ray s of pixel p, as an argument of pinholeDirection (the pixel's centre when k = 1).
+  const auto subPixel = [&](int p, int s) { return k == 1 ? float(p) : float(p) + subPixelOffset(k, s) - 0.5f; };
+  std::vector<float> columnX(std::size_t(width) * std::size_t(k)), rowY(std::size_t(height) * std::size_t(k));
+  for (int px = 0; px < width; ++px) {
+    for (int s = 0; s < k; ++s)
+      columnX[std::size_t(px * k + s)] =
+          cameraCore.pinholeX(subPixel(px, s), float(width), float(height), frame.tanHalfFov);
+  }
+  for (int py = 0; py < height; ++py) {
+    for (int s = 0; s < k; ++s)
+      rowY[std::size_t(py * k + s)] = cameraCore.pinholeY(subPixel(py, s), float(height), frame.tanHalfFov);
+  }
   const bool nearCut = camera.nearCut > 0.0f;
 
   std::atomic<int> nextTile{0}, tilesDone{0};
@@ -613,73 +672,87 @@ Image Tracer::renderIn(const Camera& camera, int width, int height, const ImageR
   // threads share a cache line).
   std::vector<std::uint64_t> samples(std::size_t(threads), 0), capped(std::size_t(threads), 0);
   auto worker = [&](int id) {
-    withMarcher<Isa, float, void>(nullptr, skipEmpty, camera.nearCut, bricks, [&](auto&, auto& marchMany) {
-      std::uint64_t samplesHere = 0, cappedHere = 0;
-      std::vector<glm::vec3> dirs, behinds;
-      std::vector<float> tGeoms, cosines;
-      std::vector<MarchOutput<float>> outs;
-      for (;;) {
-        if (options.cancel && options.cancel->load()) break;
-        const int t = nextTile.fetch_add(1);
-        if (t >= tiles) break;
-        const int x0 = (t % tilesX) * tile, y0 = (t / tilesX) * tile;
-        const int x1 = std::min(width, x0 + tile), y1 = std::min(height, y0 + tile);
-        // The tile's rays together (marchMany, each ray's result as one march of it gives): per
-        // pixel its k×k rays (super-sampling, §3), its P their mean, summed in sub-ray order as
-        // superSampledPixel sums a traced screen's records.
-        const int w = x1 - x0, kk = k * k, n = w * (y1 - y0) * kk;
-        dirs.resize(std::size_t(n));
-        tGeoms.resize(std::size_t(n));
-        cosines.resize(std::size_t(n));
-        behinds.resize(std::size_t(n));
-        outs.resize(std::size_t(n));
-        for (int py = y0; py < y1; ++py) {
-          for (int px = x0; px < x1; ++px) {
-            const std::size_t i = std::size_t(py) * std::size_t(width) + std::size_t(px);
-            const std::size_t first = (std::size_t(py - y0) * std::size_t(w) + std::size_t(px - x0)) * std::size_t(kk);
-            const float tGeom =
-                options.geometry.distance ? options.geometry.distance[i] : std::numeric_limits<float>::infinity();
-            const glm::vec3 B =
-                (options.geometry.color && options.geometry.distance && std::isfinite(options.geometry.distance[i]))
-                    ? options.geometry.color[i]
-                    : settings_.background;
-            for (int j = 0; j < k; ++j) {
-              for (int si = 0; si < k; ++si) {
-                const std::size_t r = first + std::size_t(j * k + si);
-                dirs[r] = k == 1 ? pixelDirection(float(px), float(py))
-                                 : pixelDirection(float(px) + subPixelOffset(k, si) - 0.5f,
-                                                  float(py) + subPixelOffset(k, j) - 0.5f);
-                tGeoms[r] = tGeom;
-                behinds[r] = B;
-                cosines[r] = nearCut ? glm::dot(dirs[r], frame.F) : 1.0f;
+    withMarcher<Isa, float, void>(
+        nullptr, skipEmpty, camera.nearCut, bricks, [&](auto&, auto& marchMany, auto& missesBox, auto& missedRay) {
+          std::uint64_t samplesHere = 0, cappedHere = 0;
+          std::vector<glm::vec3> dirs, behinds;
+          std::vector<float> tGeoms, cosines;
+          std::vector<MarchOutput<float>> outs;
+          for (;;) {
+            if (options.cancel && options.cancel->load()) break;
+            const int t = nextTile.fetch_add(1);
+            if (t >= tiles) break;
+            const int x0 = (t % tilesX) * tile, y0 = (t / tilesX) * tile;
+            const int x1 = std::min(width, x0 + tile), y1 = std::min(height, y0 + tile);
+            // The tile's rays together (marchMany, each ray's result as one march of it gives): per
+            // pixel its k×k rays (super-sampling, §3), its P their mean, summed in sub-ray order as
+            // superSampledPixel sums a traced screen's records.
+            const int w = x1 - x0, kk = k * k, n = w * (y1 - y0) * kk;
+            dirs.resize(std::size_t(n));
+            tGeoms.resize(std::size_t(n));
+            cosines.resize(std::size_t(n));
+            behinds.resize(std::size_t(n));
+            outs.resize(std::size_t(n));
+            // A tile whose rays all miss the box (about half of the engine scene's at 512²) is its
+            // pixels' backgrounds without a ray: the cone of its corners (the outer edges of its
+            // pixels, which hold every sub-ray) is tested once.
+            const glm::vec3 corners[4] = {
+                pixelDirection(float(x0) - 0.5f, float(y0) - 0.5f), pixelDirection(float(x1) - 0.5f, float(y0) - 0.5f),
+                pixelDirection(float(x1) - 0.5f, float(y1) - 0.5f), pixelDirection(float(x0) - 0.5f, float(y1) - 0.5f)};
+            const bool missed = missesBox(camera.eye, corners);
+            for (int py = y0; py < y1; ++py) {
+              for (int px = x0; px < x1; ++px) {
+                const std::size_t i = std::size_t(py) * std::size_t(width) + std::size_t(px);
+                const std::size_t first =
+                    (std::size_t(py - y0) * std::size_t(w) + std::size_t(px - x0)) * std::size_t(kk);
+                const glm::vec3 B =
+                    (options.geometry.color && options.geometry.distance && std::isfinite(options.geometry.distance[i]))
+                        ? options.geometry.color[i]
+                        : settings_.background;
+                if (missed) {
+                  for (int r = 0; r < kk; ++r) outs[first + std::size_t(r)] = missedRay(B);
+                  continue;
+                }
+                const float tGeom =
+                    options.geometry.distance ? options.geometry.distance[i] : std::numeric_limits<float>::infinity();
+                for (int j = 0; j < k; ++j) {
+                  for (int si = 0; si < k; ++si) {
+                    const std::size_t r = first + std::size_t(j * k + si);
+                    dirs[r] = cameraCore.pinholeDirectionAt(columnX[std::size_t(px * k + si)],
+                                                            rowY[std::size_t(py * k + j)], frame.R, frame.U, frame.F);
+                    tGeoms[r] = tGeom;
+                    behinds[r] = B;
+                    cosines[r] = nearCut ? glm::dot(dirs[r], frame.F) : 1.0f;
+                  }
+                }
               }
             }
-          }
-        }
-        marchMany(camera.eye, n, dirs.data(), tGeoms.data(), cosines.data(), behinds.data(), outs.data());
-        for (int py = y0; py < y1; ++py) {
-          for (int px = x0; px < x1; ++px) {
-            const std::size_t i = std::size_t(py) * std::size_t(width) + std::size_t(px);
-            const std::size_t first = (std::size_t(py - y0) * std::size_t(w) + std::size_t(px - x0)) * std::size_t(kk);
-            for (int r = 0; r < kk; ++r) {
-              samplesHere += std::uint64_t(outs[first + std::size_t(r)].samplesTaken);
-              cappedHere += outs[first + std::size_t(r)].capped ? 1u : 0u;
+            if (!missed)
+              marchMany(camera.eye, n, dirs.data(), tGeoms.data(), cosines.data(), behinds.data(), outs.data());
+            for (int py = y0; py < y1; ++py) {
+              for (int px = x0; px < x1; ++px) {
+                const std::size_t i = std::size_t(py) * std::size_t(width) + std::size_t(px);
+                const std::size_t first =
+                    (std::size_t(py - y0) * std::size_t(w) + std::size_t(px - x0)) * std::size_t(kk);
+                for (int r = 0; r < kk; ++r) {
+                  samplesHere += std::uint64_t(outs[first + std::size_t(r)].samplesTaken);
+                  cappedHere += outs[first + std::size_t(r)].capped ? 1u : 0u;
+                }
+                if (k == 1) {
+                  image.pixels[i] = outs[first].pixel;
+                  continue;
+                }
+                glm::vec3 sum(0.0f);
+                for (int r = 0; r < kk; ++r) sum += outs[first + std::size_t(r)].pixel;
+                image.pixels[i] = sum / float(kk);
+              }
             }
-            if (k == 1) {
-              image.pixels[i] = outs[first].pixel;
-              continue;
-            }
-            glm::vec3 sum(0.0f);
-            for (int r = 0; r < kk; ++r) sum += outs[first + std::size_t(r)].pixel;
-            image.pixels[i] = sum / float(kk);
+            const int done = tilesDone.fetch_add(1) + 1;
+            if (options.progress) options.progress(float(done) / float(tiles));
           }
-        }
-        const int done = tilesDone.fetch_add(1) + 1;
-        if (options.progress) options.progress(float(done) / float(tiles));
-      }
-      samples[std::size_t(id)] = samplesHere;
-      capped[std::size_t(id)] = cappedHere;
-    });
+          samples[std::size_t(id)] = samplesHere;
+          capped[std::size_t(id)] = cappedHere;
+        });
   };
   std::vector<std::thread> pool;
   for (int i = 1; i < threads; ++i) pool.emplace_back(worker, i);
