@@ -378,6 +378,78 @@ P withNearCut(P params, Real nearCut) {
   return params;
 }
 
+// The outline of a box seen from a pinhole camera (eye; R, U, F its frame): the convex hull of
+// its 8 corners' image-plane points (x, y) = ((p − eye)·R, (p − eye)·U) / (p − eye)·F, the
+// plane pinholeDirection's x and y live in (D ∝ x·R + y·U + F). A ray of direction ∝ x·R + y·U +
+// F meets the box only if (x, y) is inside it, when every corner is in front of the eye (valid;
+// otherwise nothing is ruled out).
+struct BoxOutline {
+  bool valid = false;
+  int n = 0;
+  glm::dvec2 p[8];  // counter-clockwise
+};
+
+BoxOutline boxOutline(const glm::dvec3* corners, glm::dvec3 eye, glm::dvec3 R, glm::dvec3 U, glm::dvec3 F) {
+  BoxOutline o;
+  const double size = glm::length(corners[7] - corners[0]) + glm::length(eye);
+  glm::dvec2 q[8];
+  for (int c = 0; c < 8; ++c) {
+    const glm::dvec3 v = corners[c] - eye;
+    const double depth = glm::dot(v, F);
+    if (!(depth > 1e-4 * size)) return o;
+    q[c] = glm::dvec2(glm::dot(v, R), glm::dot(v, U)) / depth;
+  }
+  // Andrew's monotone chain.
+  std::sort(q, q + 8, [](const glm::dvec2& a, const glm::dvec2& b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
+  const auto turn = [](glm::dvec2 a, glm::dvec2 b, glm::dvec2 c) {
+    return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+  };
+  glm::dvec2 h[16];
+  int k = 0;
+  for (int i = 0; i < 8; ++i) {
+    while (k >= 2 && turn(h[k - 2], h[k - 1], q[i]) <= 0.0) --k;
+    h[k++] = q[i];
+  }
+  for (int i = 6, lower = k + 1; i >= 0; --i) {
+    while (k >= lower && turn(h[k - 2], h[k - 1], q[i]) <= 0.0) --k;
+    h[k++] = q[i];
+  }
+  o.n = k - 1;
+  if (o.n < 3) return o;
+  for (int i = 0; i < o.n; ++i) o.p[i] = h[i];
+  o.valid = true;
+  return o;
+}
+
+// Whether every ray whose image-plane point lies in [xa, xb] × [ya, yb] misses the box: the
+// rectangle is outside the outline by 1e-4 (about 1e-4 rad, a thousand times the rays'
+// rounding: their directions and intersectBox's slabs, ~1e-7 relative), apart along a side of
+// the rectangle or of the outline (two convex polygons apart are apart along one of their
+// edges' normals). Such a ray's march gives no hit whatever its near cut, geometry and clipping
+// (they only shorten its span).
+bool outsideOutline(const BoxOutline& o, double xa, double xb, double ya, double yb) {
+  if (!o.valid) return false;
+  constexpr double margin = 1e-4;
+  double xMin = o.p[0].x, xMax = xMin, yMin = o.p[0].y, yMax = yMin;
+  for (int i = 1; i < o.n; ++i) {
+    xMin = std::min(xMin, o.p[i].x);
+    xMax = std::max(xMax, o.p[i].x);
+    yMin = std::min(yMin, o.p[i].y);
+    yMax = std::max(yMax, o.p[i].y);
+  }
+  if (xMax < xa - margin || xMin > xb + margin || yMax < ya - margin || yMin > yb + margin) return true;
+  const glm::dvec2 rect[4] = {{xa, ya}, {xb, ya}, {xb, yb}, {xa, yb}};
+  for (int i = 0; i < o.n; ++i) {
+    const glm::dvec2 a = o.p[i], b = o.p[(i + 1) % o.n];
+    const glm::dvec2 outward(b.y - a.y, a.x - b.x);  // the hull is counter-clockwise
+    const double room = margin * glm::length(outward);
+    bool apart = true;
+    for (int c = 0; c < 4 && apart; ++c) apart = glm::dot(outward, rect[c] - a) > room;
+    if (apart) return true;
+  }
+  return false;
+}
+
 // D·F for a ray with a near cut; 1 (unread by the core) without one.
 template <class Real>
 Real nearCosine(const glm::vec<3, Real>& unitDirection, const NearCut& near) {
@@ -450,37 +522,15 @@ decltype(auto) Tracer::withMarcher(Sink* sink, bool skipEmpty, float nearCut, co
                                    R.terminatedAt};
       }
     };
-    // Whether every ray from origin whose direction lies in the cone of the four corner
-    // directions (in order around a quad) misses the box: the box is beyond one of the cone's
-    // side planes by an angle of 1e-4 rad and by 1e-4 of the scene's size, where the rays'
-    // rounding (their directions and intersectBox's slabs, ~1e-7 relative) is a thousand times
-    // less, so intersectBox reports no hit for each of them. Such a ray's march is
-    // missedRay's, whatever its near cut, geometry and clipping (they only shorten a span).
-    auto missesBox = [&](const vec3& origin, const glm::vec3* corners) {
-      const glm::dvec3 o(inv * glm::vec<4, Real>(origin, Real(1)));
+    // The box's outline in the image plane of a camera at eye with the frame right, up, forward
+    // (boxOutline).
+    auto outline = [&](const glm::vec3& eye, const glm::vec3& right, const glm::vec3& up, const glm::vec3& forward) {
+      const glm::dmat4 model = glm::inverse(glm::dmat4(inv));
       const glm::dvec3 lo(P.boxMin), hi(P.boxMax);
-      constexpr double margin = 1e-4;
-      const double room = margin * (glm::length(o) + glm::length(hi - lo));
-      glm::dvec3 d[4], inside(0.0);
-      for (int i = 0; i < 4; ++i) {
-        d[i] = glm::dmat3(invLinear) * glm::dvec3(corners[i]);
-        inside += d[i];
-      }
-      for (int e = 0; e < 4; ++e) {
-        glm::dvec3 n = glm::cross(d[e], d[(e + 1) % 4]);
-        const double length = glm::length(n);
-        if (!(length > 0.0)) return false;
-        n /= length;
-        if (glm::dot(n, inside) < 0.0) n = -n;
-        bool beyond = true;
-        for (int c = 0; c < 8 && beyond; ++c) {
-          const glm::dvec3 v = glm::dvec3(c & 1 ? hi.x : lo.x, c & 2 ? hi.y : lo.y, c & 4 ? hi.z : lo.z) - o;
-          const double out = -glm::dot(n, v);
-          beyond = out > margin * glm::length(v) && out > room;
-        }
-        if (beyond) return true;
-      }
-      return false;
+      glm::dvec3 corners[8];
+      for (int c = 0; c < 8; ++c)
+        corners[c] = glm::dvec3(model * glm::dvec4(c & 1 ? hi.x : lo.x, c & 2 ? hi.y : lo.y, c & 4 ? hi.z : lo.z, 1.0));
+      return boxOutline(corners, glm::dvec3(eye), glm::dvec3(right), glm::dvec3(up), glm::dvec3(forward));
     };
     // The output of a ray that misses the box (marchRay's early return: no samples, the
     // composite's start over `behind`).
@@ -495,7 +545,7 @@ decltype(auto) Tracer::withMarcher(Sink* sink, bool skipEmpty, float nearCut, co
                                missR.tHit,        missR.segments, missR.samplesTaken,
                                missR.terminatedAt};
     };
-    return f(marchOne, marchMany, missesBox, missedRay);
+    return f(marchOne, marchMany, outline, missedRay);
   };
 
   const glm::ivec3 n = volume_.dims();
@@ -643,16 +693,12 @@ Image Tracer::renderIn(const Camera& camera, int width, int height, const ImageR
 
   // The camera's frame once per image (§3); per pixel only the direction, the core's
   // pinholeDirection as CameraFrame::pixelDirection computes it (this file is built without FMA
-  // contraction as camera_frame.cpp is, so the same bits), called here inline rather than
-  // through camera_frame.cpp once per ray, and in its parts: x of each column's k sub-rays and y
+  // contraction as camera_frame.cpp is, so the same bits), here inline rather than through
+  // camera_frame.cpp once per ray, and in its parts: x of each column's k sub-rays and y
   // of each row's, once per image (the same values pinholeDirection takes per ray).
   const CameraFrame frame(camera);
   const NoVoxels noVoxels;
   RaycastKernel<float, NoVoxels, void> cameraCore(noVoxels, nullptr);  // its calls read it only
-  const auto pixelDirection = [&](float px, float py) {
-    return cameraCore.pinholeDirection(px, py, float(width), float(height), frame.tanHalfFov, frame.R, frame.U,
-                                       frame.F);
-  };
   // Sub-ray s of pixel p, as an argument of pinholeDirection (the pixel's centre when k = 1).
   const auto subPixel = [&](int p, int s) { return k == 1 ? float(p) : float(p) + subPixelOffset(k, s) - 0.5f; };
   std::vector<float> columnX(std::size_t(width) * std::size_t(k)), rowY(std::size_t(height) * std::size_t(k));
@@ -673,7 +719,8 @@ Image Tracer::renderIn(const Camera& camera, int width, int height, const ImageR
   std::vector<std::uint64_t> samples(std::size_t(threads), 0), capped(std::size_t(threads), 0);
   auto worker = [&](int id) {
     withMarcher<Isa, float, void>(
-        nullptr, skipEmpty, camera.nearCut, bricks, [&](auto&, auto& marchMany, auto& missesBox, auto& missedRay) {
+        nullptr, skipEmpty, camera.nearCut, bricks, [&](auto&, auto& marchMany, auto& outline, auto& missedRay) {
+          const BoxOutline boxSeen = outline(camera.eye, frame.R, frame.U, frame.F);
           std::uint64_t samplesHere = 0, cappedHere = 0;
           std::vector<glm::vec3> dirs, behinds;
           std::vector<float> tGeoms, cosines;
@@ -694,12 +741,13 @@ Image Tracer::renderIn(const Camera& camera, int width, int height, const ImageR
             behinds.resize(std::size_t(n));
             outs.resize(std::size_t(n));
             // A tile whose rays all miss the box (about half of the engine scene's at 512²) is its
-            // pixels' backgrounds without a ray: the cone of its corners (the outer edges of its
-            // pixels, which hold every sub-ray) is tested once.
-            const glm::vec3 corners[4] = {
-                pixelDirection(float(x0) - 0.5f, float(y0) - 0.5f), pixelDirection(float(x1) - 0.5f, float(y0) - 0.5f),
-                pixelDirection(float(x1) - 0.5f, float(y1) - 0.5f), pixelDirection(float(x0) - 0.5f, float(y1) - 0.5f)};
-            const bool missed = missesBox(camera.eye, corners);
+            // pixels' backgrounds without a ray: the rectangle of its pixels' outer edges (which
+            // holds every sub-ray) against the box's outline, once.
+            const bool missed = outsideOutline(
+                boxSeen, cameraCore.pinholeX(float(x0) - 0.5f, float(width), float(height), frame.tanHalfFov),
+                cameraCore.pinholeX(float(x1) - 0.5f, float(width), float(height), frame.tanHalfFov),
+                cameraCore.pinholeY(float(y1) - 0.5f, float(height), frame.tanHalfFov),
+                cameraCore.pinholeY(float(y0) - 0.5f, float(height), frame.tanHalfFov));
             for (int py = y0; py < y1; ++py) {
               for (int px = x0; px < x1; ++px) {
                 const std::size_t i = std::size_t(py) * std::size_t(width) + std::size_t(px);
