@@ -327,6 +327,49 @@ TEST(TracerRecords, RaysMarchedSideBySideGiveEachRaysOwnPixel) {
   EXPECT_EQ(tested, int(variants().size()) * 3);
 }
 
+TEST(TracerRecords, TilesBesideTheBoxAreTheirBackground) {
+  // render() gives a tile whose rays all miss the box (its rectangle outside the box's outline
+  // in the image plane) its pixels' backgrounds without marching them: every pixel is still its
+  // traced ray's, the background exactly where that ray misses the box, for tiles of 1, 4 and 7
+  // pixels beside every side of the outline (the box, seen from a corner, is a hexagon in the
+  // middle of the image, and each of its rays has some alpha: its densities are ≥ 0.1·x). The
+  // records' march rounds a few ulps differently (as in the test above).
+  const Volume v = recordVolume();
+  const Camera camera{glm::vec3(1.35f, 1.1f, 1.55f), glm::vec3(0.05f, -0.02f, 0.03f), glm::vec3(0, 1, 0), 40.0f};
+  const int W = 41, H = 29;
+  for (const Variant& variant : variants()) {
+    const Tracer tracer(v, recordTF(), variant.settings);
+    const std::vector<RayRecord> records = tracer.traceScreen(camera, W, H);
+    int misses = 0, hits = 0;
+    for (const RayRecord& r : records) (r.hitBox ? hits : misses) += 1;
+    EXPECT_GT(misses, W * H / 4) << variant.name;
+    EXPECT_GT(hits, W * H / 4) << variant.name;
+    for (const int tile : {1, 4, 7}) {
+      ImageRenderOptions options;
+      options.threads = 2;
+      options.tileSize = tile;
+      const Image image = tracer.render(camera, W, H, options);
+      for (int py = 0; py < H; ++py) {
+        for (int px = 0; px < W; ++px) {
+          const RayRecord& r = records[std::size_t(py * W + px)];
+          const glm::vec3 P = image.at(px, py);
+          const std::string what = variant.name + ", tile " + std::to_string(tile) + ", pixel " + std::to_string(px) +
+                                   "," + std::to_string(py);
+          if (!r.hitBox) {
+            EXPECT_EQ(P, variant.settings.background) << what;
+            continue;
+          }
+          // (A First ray may hit no iso-surface.)
+          if (variant.settings.compositing != Compositing::First) {
+            EXPECT_NE(r.pixel, variant.settings.background) << what;
+          }
+          for (int c = 0; c < 3; ++c) EXPECT_LT(std::abs(r.pixel[c] - P[c]), 1e-5f) << what << " channel " << c;
+        }
+      }
+    }
+  }
+}
+
 TEST(TracerRecords, GeometryLayerMatchesTheTracedCut) {
   // §4 hybrid scenes: render() with per-pixel geometry equals trace() with the same cut and colour.
   const Volume v = recordVolume();
