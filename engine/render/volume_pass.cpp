@@ -284,7 +284,17 @@ std::string VolumePass::programDefines() const {
   if (unitSegments()) defines += "#define VVRT_UNIT_SEGMENTS 1\n";
   // Accumulate only: the other methods shade once per ray at most, and would fetch 12 texels a
   // sample for a gradient they do not use. Built in draw() too (syncLines).
-  if (linesWanted() && linesPossible_) defines += "#define VVRT_LINE_GRADIENT 1\n";
+  if (linesWanted() && linesPossible_) {
+    defines += "#define VVRT_LINE_GRADIENT 1\n";
+    // Its shading, the same values with less work (raycast_core.glsl's shadeWithGradient and
+    // shadedColour): the headlight compiled in where there is no point light, and a whole
+    // shininess as the CPU's binary power (one program per shininess, which a scene or the
+    // command line sets, not a slider).
+    if (!settings_.pointLight) defines += "#define VVRT_HEADLIGHT 1\n";
+    if (const int n = int(settings_.shininess); float(n) == settings_.shininess && n >= 1 && n <= 1024) {
+      defines += "#define VVRT_SHININESS_WHOLE " + std::to_string(n) + "\n";
+    }
+  }
   defines += "#define VVRT_METHOD " + std::to_string(int(settings_.compositing)) + "\n";
   defines += std::string("#define VVRT_LIGHTING ") + (settings_.lighting ? "true" : "false") + "\n";
   return defines;

@@ -551,13 +551,18 @@ struct ShadingTerms {
   real nh;
 };
 
-VVRT_INLINE ShadingTerms shadingTerms(vec3 gv, vec3 voxelExtent, vec3 L, vec3 V, IN_REF(MarchParams) P) {
+// shadingTerms with the half vector H = normalize(L + V) given (the GPU's headlight takes it once
+// per ray: shadeHeadlight).
+VVRT_INLINE ShadingTerms shadingTermsWith(vec3 gv, vec3 voxelExtent, vec3 L, vec3 H, IN_REF(MarchParams) P) {
   vec3 N = -normalize(gv / voxelExtent);
-  vec3 H = normalize(L + V);
   ShadingTerms t;
   t.diffuse = P.ka + P.kd * abs(dot(N, L));
   t.nh = abs(dot(N, H));
   return t;
+}
+
+VVRT_INLINE ShadingTerms shadingTerms(vec3 gv, vec3 voxelExtent, vec3 L, vec3 V, IN_REF(MarchParams) P) {
+  return shadingTermsWith(gv, voxelExtent, L, normalize(L + V), P);
 }
 
 // The shaded colour c' = c·(ka + kd·|N·L|) + ks·|N·H|^shininess (white light); not clamped.
@@ -567,8 +572,29 @@ vec3 shadedColourWith(vec3 c, real diffuse, real specularPower, IN_REF(MarchPara
   return c * diffuse + vec3(P.ks * specularPower);
 }
 
+#if defined(VVRT_GLSL) && defined(VVRT_SHININESS_WHOLE)
+// |N·H|^n for the whole shininess n the program is built for (GPU only: VolumePass defines
+// VVRT_SHININESS_WHOLE n for a shininess in [1, 1024]): the CPU's binary power (integerPowers), in
+// double, rounded once, so the same bits as the CPU's lit batches for the same base, where pow()
+// is llvmpipe's exp2(n·log2 x) polynomials (about 25 % of the lit exact sample's shading). The
+// loop has a constant count, so it unrolls and its tests fold: n = 32 is five squarings.
+real wholePower(real x) {
+  double power = double(x);
+  double result = 1.0;
+  for (int bit = 0; bit < 11; ++bit) {
+    if (((VVRT_SHININESS_WHOLE >> bit) & 1) != 0) result = result * power;
+    if ((VVRT_SHININESS_WHOLE >> bit) > 1) power = power * power;
+  }
+  return real(result);
+}
+#endif
+
 vec3 shadedColour(vec3 c, ShadingTerms t, IN_REF(MarchParams) P) {
+#if defined(VVRT_GLSL) && defined(VVRT_SHININESS_WHOLE)
+  return shadedColourWith(c, t.diffuse, wholePower(t.nh), P);
+#else
   return shadedColourWith(c, t.diffuse, pow(t.nh, P.shininess), P);
+#endif
 }
 
 // Two-sided Blinn–Phong with a white light at box-space point p (the headlight: along the view),
@@ -578,9 +604,38 @@ vec3 shadeWithGradient(vec3 c, vec3 gv, vec3 p, vec3 viewDir, IN_REF(MarchParams
   vec3 voxelExtent = (P.boxMax - P.boxMin) / vec3(P.dims);
   vec3 V = -viewDir;
   vec3 L = V;
+  // VVRT_HEADLIGHT (GPU only; VolumePass defines it where the light is not a point light): llvmpipe
+  // runs both sides of a branch, so every sample paid for the point light's normalisation too.
+#ifndef VVRT_HEADLIGHT
   if (P.pointLight) L = normalize(P.lightPosition - p);
+#endif
   return shadedColour(c, shadingTerms(gv, voxelExtent, L, V, P), P);
 }
+
+#ifdef VVRT_GLSL
+// What shadeWithGradient computes from the ray alone under the headlight (L = V), taken once per
+// ray (marchRay, before its loop; llvmpipe recomputed it at every sample, ~3 % of a lit exact
+// frame): the same operations, so the same values.
+struct Headlight {
+  vec3 V;
+  vec3 H;
+  vec3 voxelExtent;
+};
+
+Headlight headlightOf(vec3 viewDir, IN_REF(MarchParams) P) {
+  Headlight h;
+  h.voxelExtent = (P.boxMax - P.boxMin) / vec3(P.dims);
+  h.V = -viewDir;
+  h.H = normalize(h.V + h.V);
+  return h;
+}
+
+// shadeWithGradient with the headlight's terms given.
+vec3 shadeHeadlight(vec3 c, vec3 gv, IN_REF(Headlight) h, IN_REF(MarchParams) P) {
+  if (length(gv) < real(1e-6f)) return c;
+  return shadedColour(c, shadingTermsWith(gv, h.voxelExtent, h.V, h.H, P), P);
+}
+#endif
 
 #ifndef VVRT_GLSL
 // The same gradient from a table of central differences (the CPU tracer's uint8 volumes,
@@ -1522,13 +1577,18 @@ Composite compositeSampleWith(Composite s, int k, real mid, real d, real tfAlpha
 // gradient the density's read brought (§7's central differences, hardware-filtered), so a lit
 // sample costs one filtered read, as an unlit one does, plus the shading. The lit exact path's
 // x-lines (VVRT_LINE_GRADIENT) bring the exact gradient with the density the same way.
+// With the headlight the lit exact path shades with the ray's terms (h: headlightOf).
 Composite filteredLitStep(Composite s, IN_REF(BatchDensities) b, IN_REF(BatchAlphas) a, real exponent,
-                          IN_REF(Segments) S, vec3 viewDir, IN_REF(MarchParams) P) {
+                          IN_REF(Segments) S, vec3 viewDir, IN_REF(Headlight) h, IN_REF(MarchParams) P) {
   s.alpha = real(0.0f);
   if (a.alpha[0] > real(0.0f)) s.alpha = correctedAlpha(a.alpha[0], exponent, P);
   if (!(s.alpha <= real(0.0f))) {
     vec4 tf = tableEntry(batchLookup(a, 0));
+#if defined(VVRT_LINE_GRADIENT) && defined(VVRT_HEADLIGHT)
+    vec3 c = shadeHeadlight(vec3(tf.x, tf.y, tf.z), b.gradient[0], h, P);
+#else
     vec3 c = shadeWithGradient(vec3(tf.x, tf.y, tf.z), b.gradient[0], samplePoint(b.mid[0], S), viewDir, P);
+#endif
     s = compositeOver(s, c, s.alpha);
   }
   return s;
@@ -1741,6 +1801,7 @@ RayResult marchRay(Ray ray, MarchParams P) {
 #define VVRT_LOOP_TAIL 0
 #endif
 #ifdef VVRT_GLSL
+  Headlight headlight = headlightOf(ray.viewDir, P);
   // The GPU's rays start at the first macro cell that may hold a visible sample: a loop of the
   // skip's steps alone, before the march's, whose every iteration pays for a sample whether it
   // skips or not (llvmpipe runs both sides of a branch). The same cells, so the same samples.
@@ -1858,7 +1919,7 @@ RayResult marchRay(Ray ray, MarchParams P) {
     // The lit hardware path (GPU, one sample per batch), and the lit exact path from its x-lines
     // (VVRT_LINE_GRADIENT): the gradient comes with the density's read.
     if (P.method == VVRT_ACCUMULATE && P.lighting && !RECORD_SAMPLES) {
-      s = filteredLitStep(s, b, a, loopExponent(k0, S, P), S, ray.viewDir, P);
+      s = filteredLitStep(s, b, a, loopExponent(k0, S, P), S, ray.viewDir, headlight, P);
       taken = taken + 1;
       lastWasEmpty = s.alpha <= real(0.0f);
       if (rayStops(s, P)) {
@@ -1899,7 +1960,7 @@ RayResult marchRay(Ray ray, MarchParams P) {
     real exponent = correctionExponent(k0, S, P);
 #if defined(VVRT_FILTERED_GRADIENT) || defined(VVRT_LINE_GRADIENT)
     if (P.method == VVRT_ACCUMULATE && P.lighting) {
-      s = filteredLitStep(s, b, a, exponent, S, ray.viewDir, P);
+      s = filteredLitStep(s, b, a, exponent, S, ray.viewDir, headlight, P);
     } else {
       s = compositeSampleWith(s, k0, b.mid[0], b.density[0], a.alpha[0], batchLookup(a, 0), exponent, S,
                               ray.viewDir, P);

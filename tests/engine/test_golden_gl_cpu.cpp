@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -240,6 +241,34 @@ TEST(GoldenGlCpu, LitExactNoiseAgreesAtTheGridsEdges) {
     s.lighting = true;
     s.earlyTermination = ert;
     const std::string name = std::string("noise-accumulate-lightOn-ert") + (ert ? "On" : "Off");
+    SCOPED_TRACE(name);
+    const Agreement a = judge(volume, tf, tf, s, name);
+    EXPECT_LE(a.maxDeltaNotExempt, 2) << a.toString();
+    EXPECT_GE(a.fractionWithin1(), 0.999) << a.toString();
+  }
+  GlHarness::get().forget(volume);
+}
+
+// The lit exact path's shading compiles the light and the shininess in (VolumePass: the headlight's
+// terms once per ray, a whole shininess as the CPU's binary power): a point light, an odd whole
+// shininess (every bit of its power) and a fractional one (pow) on the same noise, each against
+// the CPU.
+TEST(GoldenGlCpu, LitExactNoiseAgreesUnderEveryLight) {
+  ASSERT_TRUE(GlHarness::get().ready()) << GlHarness::get().error();
+  const Volume volume = test::noiseVolume({23, 19, 14});
+  const TransferFunction tf = test::rampTF(glm::vec4(0.9f, 0.8f, 0.7f, 0.0f), glm::vec4(1.0f, 0.6f, 0.3f, 0.08f));
+  struct Light {
+    std::string name;
+    std::optional<glm::vec3> position;
+    float shininess;
+  };
+  for (const Light& l : {Light{"point", glm::vec3(20.0f, -30.0f, 25.0f), 32.0f}, Light{"shininess7", {}, 7.0f},
+                         Light{"shininess20.5", {}, 20.5f}}) {
+    RenderSettings s;
+    s.lighting = true;
+    s.pointLight = l.position;
+    s.shininess = l.shininess;
+    const std::string name = "noise-accumulate-lightOn-" + l.name;
     SCOPED_TRACE(name);
     const Agreement a = judge(volume, tf, tf, s, name);
     EXPECT_LE(a.maxDeltaNotExempt, 2) << a.toString();
