@@ -267,6 +267,12 @@ void setMarchUniforms(gl::ShaderProgram& p, const MarchParamsOf<float>& P) {
   p.setUniform("clipBoxHalf", P.clipBoxHalf);
 }
 
+// A shininess raycast_core.glsl's specularPower takes as a binary power of its 8 bits (compiled
+// in: the program is built per shininess, which only a scene or the command line sets).
+bool wholeShininess(float shininess) {
+  return shininess >= 1.0f && shininess <= 255.0f && std::floor(shininess) == shininess;
+}
+
 static_assert(kMaxClipPlanes == VVRT_MAX_CLIP_PLANES, "the settings' plane limit is the core's");
 }  // namespace
 
@@ -280,7 +286,14 @@ std::string VolumePass::programDefines() const {
   if (hasCorners_ && cornerBricksFit(shape_.dims)) defines += "#define VVRT_CORNER_BRICKS 1\n";
   // The program draw() will run: the gradient texture is built there, on the first frame that
   // reads it (syncGradients), so the choice is made on whether it can be.
-  if (gradientsWanted() && gradientsPossible_) defines += "#define VVRT_FILTERED_GRADIENT 1\n";
+  if (gradientsWanted() && gradientsPossible_) {
+    defines += "#define VVRT_FILTERED_GRADIENT 1\n";
+    // The lit hardware sample's shading (raycast_core.glsl's shadeFiltered): the headlight's L
+    // and H once per ray, and a whole shininess as a binary power of multiplications.
+    if (!settings_.pointLight) defines += "#define VVRT_HEADLIGHT 1\n";
+    if (wholeShininess(settings_.shininess))
+      defines += "#define VVRT_SHININESS_WHOLE " + std::to_string(int(settings_.shininess)) + "\n";
+  }
   if (unitSegments()) defines += "#define VVRT_UNIT_SEGMENTS 1\n";
   // Accumulate only: the other methods shade once per ray at most, and would fetch 12 texels a
   // sample for a gradient they do not use. Built in draw() too (syncLines).
@@ -721,7 +734,11 @@ bool VolumePass::draw(const View& view, const GeometryInput& geometry) {
   p.setUniform("geometryColor", 3);
   p.setUniform("geometryDepth", 4);
   if (hasCorners_) p.setUniform("cornerTexture", 5);
-  if (gradientTexture_) p.setUniform("gradientTexture", 6);
+  if (gradientTexture_) {
+    p.setUniform("gradientTexture", 6);
+    // The widened grid: n + 2 texels per axis (volume_pass.frag's filteredGradientDensity).
+    p.setUniform("gradientTexelSize", glm::vec3(1.0f) / glm::vec3(shape_.dims + glm::ivec3(2)));
+  }
   if (lineTexture_) p.setUniform("lineTexture", 8);
   if (hasSlabs_ && filter() == VolumeFilter::Hardware) {
     p.setUniform("sliceSlabs", 7);

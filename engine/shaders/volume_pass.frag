@@ -131,8 +131,9 @@ real filteredDensity(vec3 g) {
 // apart is the blend of the D with the sample's own weights), up to the filter's weights: one read
 // instead of six, and the density with it. A flat field (D = 0) reads as exactly 0.
 uniform sampler3D gradientTexture;
+uniform vec3 gradientTexelSize;  // 1/(n + 2): a product where a division by textureSize() was
 vec4 filteredGradientDensity(vec3 g) {
-  vec3 u = (g + vec3(1.5f)) / vec3(textureSize(gradientTexture, 0));
+  vec3 u = (g + vec3(1.5f)) * gradientTexelSize;
   vec4 t = texture(gradientTexture, u);
   // D/(2·255) per voxel in density, and v/255.
   const float gradientScale = 32767.0f / (128.0f * 510.0f);

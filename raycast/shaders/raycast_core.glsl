@@ -1517,18 +1517,82 @@ Composite compositeSampleWith(Composite s, int k, real mid, real d, real tfAlpha
 }
 #endif
 
+#ifdef VVRT_GLSL
+// The lit hardware path's shading (GPU only): shadeWithGradient's Blinn–Phong with what does not
+// change along a ray taken once per ray (marchRay's `lit`). With the headlight (VVRT_HEADLIGHT:
+// VolumePass defines it where the light is not a point light) L and H are the ray's, computed as
+// shadeWithGradient computes them; llvmpipe runs both sides of `if (P.pointLight)`, so without the
+// define every sample paid for the point light's normalisations as well.
+struct LitRay {
+  vec3 V;
+  vec3 L;
+  vec3 H;
+  vec3 inverseExtent;  // 1/voxelExtent
+};
+
+LitRay litRay(vec3 viewDir, IN_REF(MarchParams) P) {
+  LitRay R;
+  R.inverseExtent = vec3(P.dims) / (P.boxMax - P.boxMin);
+  R.V = -viewDir;
+  R.L = R.V;
+  R.H = normalize(R.L + R.V);
+  return R;
+}
+
+// |N·H|^shininess. With VVRT_SHININESS_WHOLE n (VolumePass: a whole shininess in [1, 255], so one
+// program per shininess) a binary power of multiplications folded at compile time (the CPU tracer
+// takes its power the same way, in double), where pow() is llvmpipe's exp2(y·log2 x) polynomials.
+real specularPower(real nh, IN_REF(MarchParams) P) {
+#ifdef VVRT_SHININESS_WHOLE
+  const int n = VVRT_SHININESS_WHOLE;
+  real x = nh;
+  real r = (n & 1) != 0 ? x : real(1.0f);
+  for (int bit = 1; bit < 8; ++bit) {
+    x = x * x;
+    if (((n >> bit) & 1) != 0) r = r * x;
+  }
+  return r;
+#else
+  return pow(nh, P.shininess);
+#endif
+}
+
+// shadeWithGradient's terms with fewer operations, the same up to float rounding (within §8):
+// |gv| < 1e−6 as |gv|² < 1e−12 (no square root), the per-world-unit gradient v = gv/voxelExtent as
+// a product with the ray's 1/voxelExtent, and N = −v/|v| not formed: |N·L| = |v·L|/|v|.
+vec3 shadeFiltered(vec3 c, vec3 gv, vec3 p, IN_REF(LitRay) R, IN_REF(MarchParams) P) {
+  if (dot(gv, gv) < real(1e-12f)) return c;
+  vec3 L = R.L;
+  vec3 H = R.H;
+#ifndef VVRT_HEADLIGHT
+  if (P.pointLight) {
+    L = normalize(P.lightPosition - p);
+    H = normalize(L + R.V);
+  }
+#endif
+  vec3 v = gv * R.inverseExtent;
+  real inverseLength = inversesqrt(dot(v, v));
+  real diffuse = P.ka + P.kd * (abs(dot(v, L)) * inverseLength);
+  return shadedColourWith(c, diffuse, specularPower(abs(dot(v, H)) * inverseLength, P), P);
+}
+#endif
+
 #if (defined(VVRT_FILTERED_GRADIENT) || defined(VVRT_LINE_GRADIENT)) && VVRT_BATCH == 1
 // The lit hardware path's Accumulate step (GPU, one sample per batch): accumulateStep with the
 // gradient the density's read brought (§7's central differences, hardware-filtered), so a lit
 // sample costs one filtered read, as an unlit one does, plus the shading. The lit exact path's
 // x-lines (VVRT_LINE_GRADIENT) bring the exact gradient with the density the same way.
 Composite filteredLitStep(Composite s, IN_REF(BatchDensities) b, IN_REF(BatchAlphas) a, real exponent,
-                          IN_REF(Segments) S, vec3 viewDir, IN_REF(MarchParams) P) {
+                          IN_REF(Segments) S, IN_REF(LitRay) lit, IN_REF(MarchParams) P) {
   s.alpha = real(0.0f);
   if (a.alpha[0] > real(0.0f)) s.alpha = correctedAlpha(a.alpha[0], exponent, P);
   if (!(s.alpha <= real(0.0f))) {
     vec4 tf = tableEntry(batchLookup(a, 0));
-    vec3 c = shadeWithGradient(vec3(tf.x, tf.y, tf.z), b.gradient[0], samplePoint(b.mid[0], S), viewDir, P);
+#ifdef VVRT_FILTERED_GRADIENT
+    vec3 c = shadeFiltered(vec3(tf.x, tf.y, tf.z), b.gradient[0], samplePoint(b.mid[0], S), lit, P);
+#else
+    vec3 c = shadeWithGradient(vec3(tf.x, tf.y, tf.z), b.gradient[0], samplePoint(b.mid[0], S), -lit.V, P);
+#endif
     s = compositeOver(s, c, s.alpha);
   }
   return s;
@@ -1741,9 +1805,9 @@ RayResult marchRay(Ray ray, MarchParams P) {
 #define VVRT_LOOP_TAIL 0
 #endif
 #ifdef VVRT_GLSL
-  // The GPU's rays start at the first macro cell that may hold a visible sample: a loop of the
-  // skip's steps alone, before the march's, whose every iteration pays for a sample whether it
-  // skips or not (llvmpipe runs both sides of a branch). The same cells, so the same samples.
+  LitRay lit = litRay(ray.viewDir, P);  // the lit steps' per-ray terms (LLVM did not hoist them)
+  // The GPU's rays start at the first occupied macro cell: a loop of the skip's steps alone, where
+  // each march iteration pays for a sample, skipping or not (llvmpipe runs both sides of a branch).
   while (trySkip && k0 < S.N - VVRT_LOOP_TAIL) {
     CellStep first = macroCellStep(k0, S, G, P);
     if (!first.empty) {
@@ -1858,7 +1922,7 @@ RayResult marchRay(Ray ray, MarchParams P) {
     // The lit hardware path (GPU, one sample per batch), and the lit exact path from its x-lines
     // (VVRT_LINE_GRADIENT): the gradient comes with the density's read.
     if (P.method == VVRT_ACCUMULATE && P.lighting && !RECORD_SAMPLES) {
-      s = filteredLitStep(s, b, a, loopExponent(k0, S, P), S, ray.viewDir, P);
+      s = filteredLitStep(s, b, a, loopExponent(k0, S, P), S, lit, P);
       taken = taken + 1;
       lastWasEmpty = s.alpha <= real(0.0f);
       if (rayStops(s, P)) {
@@ -1899,7 +1963,7 @@ RayResult marchRay(Ray ray, MarchParams P) {
     real exponent = correctionExponent(k0, S, P);
 #if defined(VVRT_FILTERED_GRADIENT) || defined(VVRT_LINE_GRADIENT)
     if (P.method == VVRT_ACCUMULATE && P.lighting) {
-      s = filteredLitStep(s, b, a, exponent, S, ray.viewDir, P);
+      s = filteredLitStep(s, b, a, exponent, S, lit, P);
     } else {
       s = compositeSampleWith(s, k0, b.mid[0], b.density[0], a.alpha[0], batchLookup(a, 0), exponent, S,
                               ray.viewDir, P);
