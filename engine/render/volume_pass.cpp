@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -267,6 +268,13 @@ void setMarchUniforms(gl::ShaderProgram& p, const MarchParamsOf<float>& P) {
   p.setUniform("clipBoxHalf", P.clipBoxHalf);
 }
 
+// A float as a GLSL literal that reads back as the same float (9 significant digits).
+std::string floatLiteral(float v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.9gf", double(v));
+  return text;
+}
+
 // A shininess raycast_core.glsl's specularPower takes as a binary power of its 8 bits (compiled
 // in: the program is built per shininess, which only a scene or the command line sets).
 bool wholeShininess(float shininess) {
@@ -293,6 +301,11 @@ std::string VolumePass::programDefines() const {
     if (!settings_.pointLight) defines += "#define VVRT_HEADLIGHT 1\n";
     if (wholeShininess(settings_.shininess))
       defines += "#define VVRT_SHININESS_WHOLE " + std::to_string(int(settings_.shininess)) + "\n";
+    // The texture coordinate's 1/(n + 2) as a constant (a program per volume shape): 17 M of 416 M
+    // JIT instructions fewer per 256² lit MRI frame than the same floats from a uniform.
+    const glm::vec3 t = glm::vec3(1.0f) / glm::vec3(shape_.dims + glm::ivec3(2));
+    defines += "#define VVRT_GRADIENT_TEXEL_SIZE vec3(" + floatLiteral(t.x) + ", " + floatLiteral(t.y) + ", " +
+               floatLiteral(t.z) + ")\n";
   }
   if (unitSegments()) defines += "#define VVRT_UNIT_SEGMENTS 1\n";
   // Accumulate only: the other methods shade once per ray at most, and would fetch 12 texels a
@@ -734,11 +747,7 @@ bool VolumePass::draw(const View& view, const GeometryInput& geometry) {
   p.setUniform("geometryColor", 3);
   p.setUniform("geometryDepth", 4);
   if (hasCorners_) p.setUniform("cornerTexture", 5);
-  if (gradientTexture_) {
-    p.setUniform("gradientTexture", 6);
-    // The widened grid: n + 2 texels per axis (volume_pass.frag's filteredGradientDensity).
-    p.setUniform("gradientTexelSize", glm::vec3(1.0f) / glm::vec3(shape_.dims + glm::ivec3(2)));
-  }
+  if (gradientTexture_) p.setUniform("gradientTexture", 6);
   if (lineTexture_) p.setUniform("lineTexture", 8);
   if (hasSlabs_ && filter() == VolumeFilter::Hardware) {
     p.setUniform("sliceSlabs", 7);

@@ -131,7 +131,8 @@ real filteredDensity(vec3 g) {
 // apart is the blend of the D with the sample's own weights), up to the filter's weights: one read
 // instead of six, and the density with it. A flat field (D = 0) reads as exactly 0.
 uniform sampler3D gradientTexture;
-uniform vec3 gradientTexelSize;  // 1/(n + 2): a product where a division by textureSize() was
+// 1/(n + 2), compiled in (VolumePass): a product where a division by textureSize() was.
+const vec3 gradientTexelSize = VVRT_GRADIENT_TEXEL_SIZE;
 vec4 filteredGradientDensity(vec3 g) {
   vec3 u = (g + vec3(1.5f)) * gradientTexelSize;
   vec4 t = texture(gradientTexture, u);
