@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -267,6 +268,24 @@ void setMarchUniforms(gl::ShaderProgram& p, const MarchParamsOf<float>& P) {
   p.setUniform("clipBoxHalf", P.clipBoxHalf);
 }
 
+// A float as a GLSL literal that reads back as the same float (9 significant digits).
+std::string floatLiteral(float v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.9gf", double(v));
+  return text;
+}
+
+// The lit GL paths' shading defines (raycast_core.glsl's litRay, specularPower): the headlight
+// compiled in where there is no point light, and a whole shininess in [1, 1024] as the CPU's
+// binary power (one program per shininess, which a scene or the command line sets, not a slider).
+std::string shadingDefines(const RenderSettings& settings) {
+  std::string defines;
+  if (!settings.pointLight) defines += "#define VVRT_HEADLIGHT 1\n";
+  if (const int n = int(settings.shininess); float(n) == settings.shininess && n >= 1 && n <= 1024)
+    defines += "#define VVRT_SHININESS_WHOLE " + std::to_string(n) + "\n";
+  return defines;
+}
+
 static_assert(kMaxClipPlanes == VVRT_MAX_CLIP_PLANES, "the settings' plane limit is the core's");
 }  // namespace
 
@@ -280,20 +299,21 @@ std::string VolumePass::programDefines() const {
   if (hasCorners_ && cornerBricksFit(shape_.dims)) defines += "#define VVRT_CORNER_BRICKS 1\n";
   // The program draw() will run: the gradient texture is built there, on the first frame that
   // reads it (syncGradients), so the choice is made on whether it can be.
-  if (gradientsWanted() && gradientsPossible_) defines += "#define VVRT_FILTERED_GRADIENT 1\n";
+  if (gradientsWanted() && gradientsPossible_) {
+    defines += "#define VVRT_FILTERED_GRADIENT 1\n";
+    defines += shadingDefines(settings_);  // the lit hardware sample's (shadeFiltered)
+    // The texture coordinate's 1/(n + 2) as a constant (a program per volume shape): 17 M of 416 M
+    // JIT instructions fewer per 256² lit MRI frame than the same floats from a uniform.
+    const glm::vec3 t = glm::vec3(1.0f) / glm::vec3(shape_.dims + glm::ivec3(2));
+    defines += "#define VVRT_GRADIENT_TEXEL_SIZE vec3(" + floatLiteral(t.x) + ", " + floatLiteral(t.y) + ", " +
+               floatLiteral(t.z) + ")\n";
+  }
   if (unitSegments()) defines += "#define VVRT_UNIT_SEGMENTS 1\n";
   // Accumulate only: the other methods shade once per ray at most, and would fetch 12 texels a
   // sample for a gradient they do not use. Built in draw() too (syncLines).
   if (linesWanted() && linesPossible_) {
     defines += "#define VVRT_LINE_GRADIENT 1\n";
-    // Its shading, the same values with less work (raycast_core.glsl's shadeWithGradient and
-    // shadedColour): the headlight compiled in where there is no point light, and a whole
-    // shininess as the CPU's binary power (one program per shininess, which a scene or the
-    // command line sets, not a slider).
-    if (!settings_.pointLight) defines += "#define VVRT_HEADLIGHT 1\n";
-    if (const int n = int(settings_.shininess); float(n) == settings_.shininess && n >= 1 && n <= 1024) {
-      defines += "#define VVRT_SHININESS_WHOLE " + std::to_string(n) + "\n";
-    }
+    defines += shadingDefines(settings_);  // its shading, the same values with less work (shadeHeadlight)
   }
   defines += "#define VVRT_METHOD " + std::to_string(int(settings_.compositing)) + "\n";
   defines += std::string("#define VVRT_LIGHTING ") + (settings_.lighting ? "true" : "false") + "\n";

@@ -564,7 +564,7 @@ struct ShadingTerms {
 };
 
 // shadingTerms with the half vector H = normalize(L + V) given (the GPU's headlight takes it once
-// per ray: shadeHeadlight).
+// per ray: litRay, shadeHeadlight).
 VVRT_INLINE ShadingTerms shadingTermsWith(vec3 gv, vec3 voxelExtent, vec3 L, vec3 H, IN_REF(MarchParams) P) {
   vec3 N = -normalize(gv / voxelExtent);
   ShadingTerms t;
@@ -584,26 +584,31 @@ vec3 shadedColourWith(vec3 c, real diffuse, real specularPower, IN_REF(MarchPara
   return c * diffuse + vec3(P.ks * specularPower);
 }
 
-#if defined(VVRT_GLSL) && defined(VVRT_SHININESS_WHOLE)
-// |N·H|^n for the whole shininess n the program is built for (GPU only: VolumePass defines
-// VVRT_SHININESS_WHOLE n for a shininess in [1, 1024]): the CPU's binary power (integerPowers), in
-// double, rounded once, so the same bits as the CPU's lit batches for the same base, where pow()
-// is llvmpipe's exp2(n·log2 x) polynomials (about 25 % of the lit exact sample's shading). The
-// loop has a constant count, so it unrolls and its tests fold: n = 32 is five squarings.
-real wholePower(real x) {
-  double power = double(x);
+#ifdef VVRT_GLSL
+// |N·H|^shininess on the GPU. With VVRT_SHININESS_WHOLE n (VolumePass defines it for a whole
+// shininess in [1, 1024], so one program per shininess, which only a scene or the command line
+// sets): the CPU's binary power (integerPowers), in double, rounded once, so the same bits as the
+// CPU's lit batches for the same base, where pow() is llvmpipe's exp2(n·log2 x) polynomials (about
+// a quarter of a lit sample's shading). The loop has a constant count, so it unrolls and its tests
+// fold: n = 32 is five squarings.
+real specularPower(real nh, IN_REF(MarchParams) P) {
+#ifdef VVRT_SHININESS_WHOLE
+  double power = double(nh);
   double result = 1.0;
   for (int bit = 0; bit < 11; ++bit) {
     if (((VVRT_SHININESS_WHOLE >> bit) & 1) != 0) result = result * power;
     if ((VVRT_SHININESS_WHOLE >> bit) > 1) power = power * power;
   }
   return real(result);
+#else
+  return pow(nh, P.shininess);
+#endif
 }
 #endif
 
 vec3 shadedColour(vec3 c, ShadingTerms t, IN_REF(MarchParams) P) {
-#if defined(VVRT_GLSL) && defined(VVRT_SHININESS_WHOLE)
-  return shadedColourWith(c, t.diffuse, wholePower(t.nh), P);
+#ifdef VVRT_GLSL
+  return shadedColourWith(c, t.diffuse, specularPower(t.nh, P), P);
 #else
   return shadedColourWith(c, t.diffuse, pow(t.nh, P.shininess), P);
 #endif
@@ -624,30 +629,6 @@ vec3 shadeWithGradient(vec3 c, vec3 gv, vec3 p, vec3 viewDir, IN_REF(MarchParams
   return shadedColour(c, shadingTerms(gv, voxelExtent, L, V, P), P);
 }
 
-#ifdef VVRT_GLSL
-// What shadeWithGradient computes from the ray alone under the headlight (L = V), taken once per
-// ray (marchRay, before its loop; llvmpipe recomputed it at every sample, ~3 % of a lit exact
-// frame): the same operations, so the same values.
-struct Headlight {
-  vec3 V;
-  vec3 H;
-  vec3 voxelExtent;
-};
-
-Headlight headlightOf(vec3 viewDir, IN_REF(MarchParams) P) {
-  Headlight h;
-  h.voxelExtent = (P.boxMax - P.boxMin) / vec3(P.dims);
-  h.V = -viewDir;
-  h.H = normalize(h.V + h.V);
-  return h;
-}
-
-// shadeWithGradient with the headlight's terms given.
-vec3 shadeHeadlight(vec3 c, vec3 gv, IN_REF(Headlight) h, IN_REF(MarchParams) P) {
-  if (length(gv) < real(1e-6f)) return c;
-  return shadedColour(c, shadingTermsWith(gv, h.voxelExtent, h.V, h.H, P), P);
-}
-#endif
 
 #ifndef VVRT_GLSL
 // The same gradient from a table of central differences (the CPU tracer's uint8 volumes,
@@ -1584,22 +1565,76 @@ Composite compositeSampleWith(Composite s, int k, real mid, real d, real tfAlpha
 }
 #endif
 
+#ifdef VVRT_GLSL
+// The GL paths' lit shading (GPU only): shadeWithGradient's Blinn–Phong with what does not change
+// along a ray taken once per ray (marchRay's `lit`; LLVM did not hoist it). With the headlight
+// (VVRT_HEADLIGHT: VolumePass defines it where the light is not a point light) L and H are the
+// ray's, computed as shadeWithGradient computes them; llvmpipe runs both sides of
+// `if (P.pointLight)`, so without the define every sample paid for the point light's
+// normalisations as well.
+struct LitRay {
+  vec3 V;
+  vec3 L;
+  vec3 H;
+  vec3 voxelExtent;    // the exact path's (shadeHeadlight)
+  vec3 inverseExtent;  // 1/voxelExtent, the hardware path's (shadeFiltered)
+};
+
+LitRay litRay(vec3 viewDir, IN_REF(MarchParams) P) {
+  LitRay R;
+  R.voxelExtent = (P.boxMax - P.boxMin) / vec3(P.dims);
+  R.inverseExtent = vec3(P.dims) / (P.boxMax - P.boxMin);
+  R.V = -viewDir;
+  R.L = R.V;
+  R.H = normalize(R.L + R.V);
+  return R;
+}
+
+// shadeWithGradient under the headlight with the ray's terms: the same operations, so the same
+// values (the lit exact path, which keeps the CPU's bits).
+vec3 shadeHeadlight(vec3 c, vec3 gv, IN_REF(LitRay) R, IN_REF(MarchParams) P) {
+  if (length(gv) < real(1e-6f)) return c;
+  return shadedColour(c, shadingTermsWith(gv, R.voxelExtent, R.V, R.H, P), P);
+}
+
+// shadeWithGradient's terms with fewer operations, the same up to float rounding (within §8):
+// |gv| < 1e−6 as |gv|² < 1e−12 (no square root), the per-world-unit gradient v = gv/voxelExtent as
+// a product with the ray's 1/voxelExtent, and N = −v/|v| not formed: |N·L| = |v·L|/|v|.
+vec3 shadeFiltered(vec3 c, vec3 gv, vec3 p, IN_REF(LitRay) R, IN_REF(MarchParams) P) {
+  if (dot(gv, gv) < real(1e-12f)) return c;
+  vec3 L = R.L;
+  vec3 H = R.H;
+#ifndef VVRT_HEADLIGHT
+  if (P.pointLight) {
+    L = normalize(P.lightPosition - p);
+    H = normalize(L + R.V);
+  }
+#endif
+  vec3 v = gv * R.inverseExtent;
+  real inverseLength = inversesqrt(dot(v, v));
+  real diffuse = P.ka + P.kd * (abs(dot(v, L)) * inverseLength);
+  return shadedColourWith(c, diffuse, specularPower(abs(dot(v, H)) * inverseLength, P), P);
+}
+#endif
+
 #if (defined(VVRT_FILTERED_GRADIENT) || defined(VVRT_LINE_GRADIENT)) && VVRT_BATCH == 1
 // The lit hardware path's Accumulate step (GPU, one sample per batch): accumulateStep with the
 // gradient the density's read brought (§7's central differences, hardware-filtered), so a lit
 // sample costs one filtered read, as an unlit one does, plus the shading. The lit exact path's
 // x-lines (VVRT_LINE_GRADIENT) bring the exact gradient with the density the same way.
-// With the headlight the lit exact path shades with the ray's terms (h: headlightOf).
+// Both shade with the ray's terms (lit: litRay).
 Composite filteredLitStep(Composite s, IN_REF(BatchDensities) b, IN_REF(BatchAlphas) a, real exponent,
-                          IN_REF(Segments) S, vec3 viewDir, IN_REF(Headlight) h, IN_REF(MarchParams) P) {
+                          IN_REF(Segments) S, IN_REF(LitRay) lit, IN_REF(MarchParams) P) {
   s.alpha = real(0.0f);
   if (a.alpha[0] > real(0.0f)) s.alpha = correctedAlpha(a.alpha[0], exponent, P);
   if (!(s.alpha <= real(0.0f))) {
     vec4 tf = tableEntry(batchLookup(a, 0));
-#if defined(VVRT_LINE_GRADIENT) && defined(VVRT_HEADLIGHT)
-    vec3 c = shadeHeadlight(vec3(tf.x, tf.y, tf.z), b.gradient[0], h, P);
+#ifdef VVRT_FILTERED_GRADIENT
+    vec3 c = shadeFiltered(vec3(tf.x, tf.y, tf.z), b.gradient[0], samplePoint(b.mid[0], S), lit, P);
+#elif defined(VVRT_HEADLIGHT)
+    vec3 c = shadeHeadlight(vec3(tf.x, tf.y, tf.z), b.gradient[0], lit, P);
 #else
-    vec3 c = shadeWithGradient(vec3(tf.x, tf.y, tf.z), b.gradient[0], samplePoint(b.mid[0], S), viewDir, P);
+    vec3 c = shadeWithGradient(vec3(tf.x, tf.y, tf.z), b.gradient[0], samplePoint(b.mid[0], S), -lit.V, P);
 #endif
     s = compositeOver(s, c, s.alpha);
   }
@@ -1813,7 +1848,7 @@ RayResult marchRay(Ray ray, MarchParams P) {
 #define VVRT_LOOP_TAIL 0
 #endif
 #ifdef VVRT_GLSL
-  Headlight headlight = headlightOf(ray.viewDir, P);
+  LitRay lit = litRay(ray.viewDir, P);  // the lit steps' per-ray terms (LLVM did not hoist them)
   // The GPU's rays start at the first macro cell that may hold a visible sample: a loop of the
   // skip's steps alone, before the march's, whose every iteration pays for a sample whether it
   // skips or not (llvmpipe runs both sides of a branch). The same cells, so the same samples.
@@ -1931,7 +1966,7 @@ RayResult marchRay(Ray ray, MarchParams P) {
     // The lit hardware path (GPU, one sample per batch), and the lit exact path from its x-lines
     // (VVRT_LINE_GRADIENT): the gradient comes with the density's read.
     if (P.method == VVRT_ACCUMULATE && P.lighting && !RECORD_SAMPLES) {
-      s = filteredLitStep(s, b, a, loopExponent(k0, S, P), S, ray.viewDir, headlight, P);
+      s = filteredLitStep(s, b, a, loopExponent(k0, S, P), S, lit, P);
       taken = taken + 1;
       lastWasEmpty = s.alpha <= real(0.0f);
       if (rayStops(s, P)) {
@@ -1972,7 +2007,7 @@ RayResult marchRay(Ray ray, MarchParams P) {
     real exponent = correctionExponent(k0, S, P);
 #if defined(VVRT_FILTERED_GRADIENT) || defined(VVRT_LINE_GRADIENT)
     if (P.method == VVRT_ACCUMULATE && P.lighting) {
-      s = filteredLitStep(s, b, a, exponent, S, ray.viewDir, headlight, P);
+      s = filteredLitStep(s, b, a, exponent, S, lit, P);
     } else {
       s = compositeSampleWith(s, k0, b.mid[0], b.density[0], a.alpha[0], batchLookup(a, 0), exponent, S,
                               ray.viewDir, P);
