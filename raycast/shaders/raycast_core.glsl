@@ -1366,6 +1366,61 @@ VVRT_INLINE BatchShading batchShading(IN_REF(BatchGradients) grad, IN_REF(BatchD
   return sh;
 }
 
+// compositeLitBatch in the float kernel: its loop with the colour's channels in one SSE register,
+// as in compositeUnlitBatch (the same operations in the same order per channel, so the same
+// bits: tableEntry's lerp, shadedColourWith's c·diffuse + ks·power, compositeOver's two steps).
+VVRT_INLINE BatchRun compositeLitLanes(Composite s, IN_REF(BatchOpacity) o, IN_REF(BatchAlphas) a,
+                                       IN_REF(BatchShading) sh, int count, IN_REF(MarchParams) P) {
+  BatchRun r;
+  r.taken = count;
+  r.stopped = false;
+  float4 C = {s.C.x, s.C.y, s.C.z, 0.0f};
+  float A = s.A;
+  // With the powers computed (integerPowers), each sample's factor and specular term in lanes
+  // first: a flat sample's c·1 + 0 is c bit for bit (the TF colours are finite and not −0), so
+  // the loop takes every visible sample through the same two operations without a branch. (As
+  // a loop over the arrays GCC kept a test and branch per sample.)
+  using floatB = float __attribute__((vector_size(sizeof(float) * VVRT_BATCH)));
+  using intB = int __attribute__((vector_size(sizeof(int) * VVRT_BATCH)));
+  floatB diffuse = {}, specular = {};
+  if (sh.haveSpecular) {
+    floatB d, power;
+    intB flat;
+    std::memcpy(&d, sh.diffuse, sizeof d);
+    std::memcpy(&power, sh.specular, sizeof power);
+    std::memcpy(&flat, sh.flat, sizeof flat);
+    const intB isFlat = flat != 0;
+    diffuse = isFlat ? floatB{} + 1.0f : d;
+    specular = isFlat ? floatB{} : P.ks * power;
+  }
+  for (int j = 0; j < count; ++j) {
+    const float alpha = o.alpha[j];
+    if (!(alpha <= 0.0f)) {
+      const float4 e0 = tfEntry4(a.T.j0[j]);
+      const float4 e1 = tfEntry4(a.T.j1[j]);
+      float4 c = e0 + (e1 - e0) * a.w[j];
+      if (sh.haveSpecular) {
+        c = c * diffuse[j] + specular[j];
+      } else if (sh.flat[j] == 0) {
+        c = c * sh.diffuse[j] + P.ks * pow(sh.nh[j], P.shininess);
+      }
+      const float f = (1.0f - A) * alpha;
+      C = C + c * f;
+      A = A + f;
+    }
+    if (P.earlyTermination && A >= P.cutoff) {
+      r.taken = j + 1;
+      r.stopped = true;
+      break;
+    }
+  }
+  s.C = vec3(C[0], C[1], C[2]);
+  s.A = A;
+  s.alpha = o.alpha[r.taken - 1];
+  r.s = s;
+  return r;
+}
+
 // The lit Accumulate compositing of a batch with at least one TF alpha above 0: the batch's
 // gradients (batchGradients) and shading terms (batchShading) in lanes, then in sample order
 // each visible sample's colour shadeWithGradient gives, compositeOver and rayStops; invisible
@@ -1373,53 +1428,11 @@ VVRT_INLINE BatchShading batchShading(IN_REF(BatchGradients) grad, IN_REF(BatchD
 VVRT_INLINE BatchRun compositeLitBatch(Composite s, IN_REF(BatchOpacity) o, IN_REF(BatchAlphas) a,
                                        IN_REF(BatchDensities) b, IN_REF(Segments) S, vec3 viewDir, int count,
                                        IN_REF(MarchParams) P) {
+  BatchShading sh = batchShading(batchGradients(b, S, P), b, S, viewDir, P);
+  if constexpr (std::is_same_v<real, float>) return compositeLitLanes(s, o, a, sh, count, P);
   BatchRun r;
   r.taken = count;
   r.stopped = false;
-  BatchShading sh = batchShading(batchGradients(b, S, P), b, S, viewDir, P);
-  if constexpr (std::is_same_v<real, float>) {
-    // The float kernel: the loop below with the colour's channels in one SSE register, as in
-    // compositeUnlitBatch (the same operations in the same order per channel, so the same bits:
-    // tableEntry's lerp, shadedColourWith's c·diffuse + ks·power, compositeOver's two steps).
-    float4 C = {s.C.x, s.C.y, s.C.z, 0.0f};
-    float A = s.A;
-    // With the powers computed (integerPowers), each sample's factor and specular term in lanes
-    // first: a flat sample's c·1 + 0 is c bit for bit (the TF colours are finite and not −0), so
-    // the loop takes every visible sample through the same two operations without a branch.
-    float diffuse[VVRT_BATCH], specular[VVRT_BATCH];
-    if (sh.haveSpecular) {
-      for (int j = 0; j < VVRT_BATCH; ++j) {
-        diffuse[j] = sh.flat[j] != 0 ? 1.0f : sh.diffuse[j];
-        specular[j] = sh.flat[j] != 0 ? 0.0f : P.ks * sh.specular[j];
-      }
-    }
-    for (int j = 0; j < count; ++j) {
-      const float alpha = o.alpha[j];
-      if (!(alpha <= 0.0f)) {
-        const float4 e0 = tfEntry4(a.T.j0[j]);
-        const float4 e1 = tfEntry4(a.T.j1[j]);
-        float4 c = e0 + (e1 - e0) * a.w[j];
-        if (sh.haveSpecular) {
-          c = c * diffuse[j] + specular[j];
-        } else if (sh.flat[j] == 0) {
-          c = c * sh.diffuse[j] + P.ks * pow(sh.nh[j], P.shininess);
-        }
-        const float f = (1.0f - A) * alpha;
-        C = C + c * f;
-        A = A + f;
-      }
-      if (P.earlyTermination && A >= P.cutoff) {
-        r.taken = j + 1;
-        r.stopped = true;
-        break;
-      }
-    }
-    s.C = vec3(C[0], C[1], C[2]);
-    s.A = A;
-    s.alpha = o.alpha[r.taken - 1];
-    r.s = s;
-    return r;
-  }
   for (int j = 0; j < count; ++j) {
     real alpha = o.alpha[j];
     if (!(alpha <= real(0.0f))) {
@@ -1578,18 +1591,20 @@ RayResult rayResult(IN_REF(RaySpan) span, IN_REF(Composite) s) {
 
 #if VVRT_BATCH > 1
 #ifndef VVRT_GLSL
-// The unlit Accumulate march of an image render on the CPU as a state and a step (one macro-cell
-// lookup or one batch: marchRay's loop body, the same values in the same order), so that the
-// tracer can march two rays side by side in one thread (marchRayPair). Each ray's march is a
-// chain of dependent latencies (a lookup's position → cell → radius → exit → next sample is
-// ~100 cycles; the compositing's A ← A + (1 − A)·α ~10 a sample) that the core overlaps with
-// the other ray's independent work.
-struct UnlitMarch {
+// The Accumulate march of an image render on the CPU (no records), lit or unlit, as a state and
+// a step (one macro-cell lookup or one batch: the loop body the march had, the same values in the
+// same order), so that the tracer can march several rays side by side in one thread (marchRays).
+// Each ray's march is a chain of dependent latencies (a lookup's position → cell → radius → exit
+// → next sample is ~100 cycles; the compositing's A ← A + (1 − A)·α ~10 a sample; a lit batch's
+// gradient words → shading → colours another) that the core overlaps with the other rays'
+// independent work. marchRay takes the same steps for one ray.
+struct ImageMarch {
   RaySpan span;
   Segments S;
   SkipGrid G;
   SkipLanes W;
   Composite s;
+  vec3 viewDir;  // the ray's, for the lit shading's headlight
   bool trySkip;
   bool lastWasEmpty;
   bool live;
@@ -1599,9 +1614,10 @@ struct UnlitMarch {
   int k0;
 };
 
-VVRT_INLINE void beginUnlit(UnlitMarch& m, IN_REF(Ray) ray, IN_REF(MarchParams) P) {
+VVRT_INLINE void beginImage(ImageMarch& m, IN_REF(Ray) ray, IN_REF(MarchParams) P) {
   m.span = clipSpan(enterBox(ray, P), ray, P);
   m.s = startComposite();
+  m.viewDir = ray.viewDir;
   m.live = m.span.t1 > m.span.t0;
   m.taken = 0;
   m.terminatedAt = -1;
@@ -1616,7 +1632,15 @@ VVRT_INLINE void beginUnlit(UnlitMarch& m, IN_REF(Ray) ray, IN_REF(MarchParams) 
   m.live = m.k0 < m.S.N;
 }
 
-VVRT_INLINE void stepUnlit(UnlitMarch& m, IN_REF(MarchParams) P) {
+// Skipping looks the macro cell up once per cell the ray crosses (checkAt: the first sample that
+// may be in another cell), and only after a sample that contributed nothing (so dense regions
+// pay nothing for it). A batch whose TF alphas are all 0 (so every α_k = 0) leaves C and A
+// exactly as they are. Otherwise the batch's α_k in lanes, then the colours (lit: shaded) and
+// the compositing in sample order, the steps and values of compositeSample. Lit is a template
+// argument, not a test per step: the two steps are separate loops' bodies, so that the lit one's
+// registers do not push the unlit one's out (8 % more instructions a sample when they shared).
+template <bool Lit>
+VVRT_INLINE void stepImage(ImageMarch& m, IN_REF(MarchParams) P) {
   const int k0 = m.k0;
   if (m.trySkip && m.lastWasEmpty && k0 >= m.checkAt) {
     CellStep cs = macroCellStepLanes(k0, m.S, m.G, m.W, P);
@@ -1633,6 +1657,7 @@ VVRT_INLINE void stepUnlit(UnlitMarch& m, IN_REF(MarchParams) P) {
   BatchAlphas a = batchAlphas(b);
   if (!(a.alphaMax > real(0.0f))) {
     m.lastWasEmpty = true;
+    // A cannot have grown: only the batch's first sample can meet a cutoff of 0.
     if (rayStops(m.s, P)) {
       m.taken = m.taken + 1;
       m.terminatedAt = k0;
@@ -1642,7 +1667,8 @@ VVRT_INLINE void stepUnlit(UnlitMarch& m, IN_REF(MarchParams) P) {
     m.taken = m.taken + count;
   } else {
     BatchOpacity o = batchOpacity(k0, a, m.S, P);
-    BatchRun run = compositeUnlitBatch(m.s, o, a, count, P);
+    BatchRun run =
+        Lit ? compositeLitBatch(m.s, o, a, b, m.S, m.viewDir, count, P) : compositeUnlitBatch(m.s, o, a, count, P);
     m.s = run.s;
     m.taken = m.taken + run.taken;
     m.lastWasEmpty = m.s.alpha <= real(0.0f);
@@ -1656,7 +1682,7 @@ VVRT_INLINE void stepUnlit(UnlitMarch& m, IN_REF(MarchParams) P) {
   m.live = m.k0 < m.S.N;
 }
 
-RayResult endUnlit(IN_REF(UnlitMarch) m, IN_REF(MarchParams) P) {
+RayResult endImage(IN_REF(ImageMarch) m, IN_REF(MarchParams) P) {
   if (!(m.span.t1 > m.span.t0)) return rayResult(m.span, m.s);
   RayResult R = rayResult(m.span, finishComposite(m.s, m.S.N, P));
   R.segments = m.S.N;
@@ -1666,25 +1692,30 @@ RayResult endUnlit(IN_REF(UnlitMarch) m, IN_REF(MarchParams) P) {
   return R;
 }
 
-// Whether marchRays takes the unlit march above (an image render's marchRay would).
-bool unlitMarch(IN_REF(MarchParams) P) { return P.method == VVRT_ACCUMULATE && !P.lighting && !RECORD_SAMPLES; }
+// Whether a march is an image render's Accumulate march (the state and step above): no
+// per-sample records (they show every sample, so no skipping either).
+bool imageMarch(IN_REF(MarchParams) P) { return P.method == VVRT_ACCUMULATE && !RECORD_SAMPLES; }
 
-// n rays' marches, each exactly marchRay's (out[i] = marchRay(rays[i], P)), L of them at a time
-// in turn: a ray that ends gives its place to the next, so the L chains stay side by side to
-// the last rays.
-template <int L>
-void marchRays(const Ray* rays, int n, IN_REF(MarchParams) P, RayResult* out) {
-  if (!unlitMarch(P)) {
-    for (int i = 0; i < n; ++i) out[i] = marchRay(rays[i], P);
-    return;
-  }
-  UnlitMarch m[L] = {};
+// One ray's image march, step after step (marchRay's, for the rays the tracer casts one by one).
+template <bool Lit>
+RayResult marchImage(IN_REF(Ray) ray, IN_REF(MarchParams) P) {
+  ImageMarch m;
+  beginImage(m, ray, P);
+  while (m.live) stepImage<Lit>(m, P);
+  return endImage(m, P);
+}
+
+// n rays' image marches, L of them at a time in turn: a ray that ends gives its place to the
+// next, so the L chains stay side by side to the last rays.
+template <int L, bool Lit>
+void marchImages(const Ray* rays, int n, IN_REF(MarchParams) P, RayResult* out) {
+  ImageMarch m[L] = {};
   int ray[L];
   int next = 0;
   for (int l = 0; l < L; ++l) {
     ray[l] = -1;
     if (next < n) {
-      beginUnlit(m[l], rays[next], P);
+      beginImage(m[l], rays[next], P);
       ray[l] = next++;
     }
   }
@@ -1694,16 +1725,29 @@ void marchRays(const Ray* rays, int n, IN_REF(MarchParams) P, RayResult* out) {
       if (ray[l] < 0) continue;
       any = true;
       if (m[l].live) {
-        stepUnlit(m[l], P);
+        stepImage<Lit>(m[l], P);
         continue;
       }
-      out[ray[l]] = endUnlit(m[l], P);
+      out[ray[l]] = endImage(m[l], P);
       ray[l] = -1;
       if (next < n) {
-        beginUnlit(m[l], rays[next], P);
+        beginImage(m[l], rays[next], P);
         ray[l] = next++;
       }
     }
+  }
+}
+
+// n rays' marches, each exactly marchRay's (out[i] = marchRay(rays[i], P)); image marches L at a
+// time (marchImages).
+template <int L>
+void marchRays(const Ray* rays, int n, IN_REF(MarchParams) P, RayResult* out) {
+  if (!imageMarch(P)) {
+    for (int i = 0; i < n; ++i) out[i] = marchRay(rays[i], P);
+  } else if (P.lighting) {
+    marchImages<L, true>(rays, n, P, out);
+  } else {
+    marchImages<L, false>(rays, n, P, out);
   }
 }
 #endif
@@ -1716,6 +1760,12 @@ void marchRays(const Ray* rays, int n, IN_REF(MarchParams) P, RayResult* out) {
 // of the batch is dropped).
 // =============================================================================================
 RayResult marchRay(Ray ray, MarchParams P) {
+#if VVRT_BATCH > 1 && !defined(VVRT_GLSL)
+  // An image render's Accumulate march on the CPU, lit or unlit: the state and step that
+  // marchRays takes several rays through side by side (the loop below, for the GPU, has the
+  // same steps).
+  if (imageMarch(P)) return P.lighting ? marchImage<true>(ray, P) : marchImage<false>(ray, P);
+#endif
   RaySpan span = clipSpan(enterBox(ray, P), ray, P);
   Composite s = startComposite();
   if (!(span.t1 > span.t0)) return rayResult(span, s);
@@ -1787,21 +1837,15 @@ RayResult marchRay(Ray ray, MarchParams P) {
       continue;
     }
 
-#if VVRT_BATCH > 1
-    // Accumulate image renders: the batch's α_k in lanes, then the colours and the compositing
-    // in sample order (the same steps and values as compositeSample).
+#if VVRT_BATCH > 1 && defined(VVRT_GLSL)
+    // Accumulate image renders in GLSL's batches (the CPU's take marchImage above): the batch's
+    // α_k in lanes, then the colours and the compositing in sample order (the same steps and
+    // values as compositeSample).
     if (P.method == VVRT_ACCUMULATE && !RECORD_SAMPLES) {
       BatchOpacity o = batchOpacity(k0, a, S, P);
       // Two loops rather than a test per sample: the lit one's registers and calls kept the unlit
       // one from staying in registers (8 % more instructions per sample when they shared a loop).
       if (P.lighting) {
-#ifndef VVRT_GLSL
-        BatchRun run = compositeLitBatch(s, o, a, b, S, ray.viewDir, count, P);
-        s = run.s;
-        taken = taken + run.taken;
-        lastWasEmpty = s.alpha <= real(0.0f);
-        if (run.stopped) terminatedAt = k0 + run.taken - 1;
-#else
         // accumulateAlpha with the batch's gradients (computed once the batch has a visible
         // sample; the invisible ones are neither shaded nor composited, as there).
         BatchGradients grad;
@@ -1825,17 +1869,7 @@ RayResult marchRay(Ray ray, MarchParams P) {
             break;
           }
         }
-#endif
       } else {
-#ifndef VVRT_GLSL
-        // accumulateAlpha unlit (sampleColour is the TF colour), without a branch per sample (one
-        // mispredicted wherever visible and invisible samples mix).
-        BatchRun run = compositeUnlitBatch(s, o, a, count, P);
-        s = run.s;
-        taken = taken + run.taken;
-        lastWasEmpty = s.alpha <= real(0.0f);
-        if (run.stopped) terminatedAt = k0 + run.taken - 1;
-#else
         for (int j = 0; j < count; ++j) {
           s.alpha = o.alpha[j];
           vec4 tf = tableEntry(batchLookup(a, j));
@@ -1847,7 +1881,6 @@ RayResult marchRay(Ray ray, MarchParams P) {
             break;
           }
         }
-#endif
       }
       if (terminatedAt >= 0) break;
       k0 = k0 + VVRT_BATCH;

@@ -423,8 +423,8 @@ decltype(auto) Tracer::withMarcher(Sink* sink, bool skipEmpty, float nearCut, co
                                R.tHit,        R.segments, R.samplesTaken,
                                R.terminatedAt};
     };
-    // n rays from one origin at once (RaycastKernel::marchRays: the unlit march of several,
-    // interleaved in this thread; each ray's result is marchOne's).
+    // n rays from one origin at once (RaycastKernel::marchRays: the image march of several, lit
+    // or unlit, interleaved in this thread; each ray's result is marchOne's).
     std::vector<typename Kernel::Ray> rays;
     std::vector<typename Kernel::RayResult> results;
     auto marchMany = [&](const vec3& origin, int n, const vec3* directions, const Real* tGeometry, const Real* cosines,
