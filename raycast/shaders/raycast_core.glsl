@@ -1414,6 +1414,21 @@ VVRT_INLINE BatchShading batchShading(IN_REF(BatchGradients) grad, IN_REF(BatchD
   return sh;
 }
 
+// The float kernel's compositing in one SSE register (compositeLitLanes, compositeUnlitBatch):
+// tableEntry's lerp of sample j's two entries, and compositeOver's two steps, the same operations
+// in the same order per channel as the vec3/vec4 functions, so the same bits.
+VVRT_INLINE float4 tableEntry4(IN_REF(BatchAlphas) a, int j) {
+  const float4 e0 = tfEntry4(a.T.j0[j]);
+  const float4 e1 = tfEntry4(a.T.j1[j]);
+  return e0 + (e1 - e0) * a.w[j];
+}
+
+VVRT_INLINE void compositeOver4(float4& C, float& A, float4 c, float alpha) {
+  const float f = (1.0f - A) * alpha;
+  C = C + c * f;
+  A = A + f;
+}
+
 // compositeLitBatch in the float kernel: its loop with the colour's channels in one SSE register,
 // as in compositeUnlitBatch (the same operations in the same order per channel, so the same
 // bits: tableEntry's lerp, shadedColourWith's c·diffuse + ks·power, compositeOver's two steps).
@@ -1444,17 +1459,13 @@ VVRT_INLINE BatchRun compositeLitLanes(Composite s, IN_REF(BatchOpacity) o, IN_R
   for (int j = 0; j < count; ++j) {
     const float alpha = o.alpha[j];
     if (!(alpha <= 0.0f)) {
-      const float4 e0 = tfEntry4(a.T.j0[j]);
-      const float4 e1 = tfEntry4(a.T.j1[j]);
-      float4 c = e0 + (e1 - e0) * a.w[j];
+      float4 c = tableEntry4(a, j);
       if (sh.haveSpecular) {
         c = c * diffuse[j] + specular[j];
       } else if (sh.flat[j] == 0) {
         c = c * sh.diffuse[j] + P.ks * pow(sh.nh[j], P.shininess);
       }
-      const float f = (1.0f - A) * alpha;
-      C = C + c * f;
-      A = A + f;
+      compositeOver4(C, A, c, alpha);
     }
     if (P.earlyTermination && A >= P.cutoff) {
       r.taken = j + 1;
@@ -1519,13 +1530,7 @@ VVRT_INLINE BatchRun compositeUnlitBatch(Composite s, IN_REF(BatchOpacity) o, IN
     float4 C = {s.C.x, s.C.y, s.C.z, 0.0f};
     float A = s.A;
     for (int j = 0; j < count; ++j) {
-      const float alpha = o.alpha[j];
-      const float4 e0 = tfEntry4(a.T.j0[j]);
-      const float4 e1 = tfEntry4(a.T.j1[j]);
-      const float4 c = e0 + (e1 - e0) * a.w[j];
-      const float f = (1.0f - A) * alpha;
-      C = C + c * f;
-      A = A + f;
+      compositeOver4(C, A, tableEntry4(a, j), o.alpha[j]);
       if (P.earlyTermination && A >= P.cutoff) {
         r.taken = j + 1;
         r.stopped = true;
