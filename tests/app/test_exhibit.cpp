@@ -812,6 +812,12 @@ TEST_F(HeadsetStation, AHeadsetUnpluggedAndPluggedBackTwentyTimesIsPickedUpEachT
   StationProbe probe(*station.extension(), exhibit, cycles);
   engine::DesktopOptions options;
   options.windowSize = {160, 90};
+  // The frame budget off: adaptive quality, steered by wall time, makes its reduced target (a
+  // texture, a framebuffer) and a program variant whenever the machine's load first makes a frame
+  // late, which can be after the second start and read as a cycle's leftovers: 360 or 361 names
+  // by that program from run to run, and very likely the one failure in a full run. The soak test
+  // covers adaptive quality's objects after its warm-up.
+  options.adaptiveQuality = false;
   const engine::DesktopResult r =
       engine::runDesktop(shown.scene, shown.volume, options, {&probe, &exhibit, station.extension()});
   ASSERT_TRUE(r.opened) << r.error;
