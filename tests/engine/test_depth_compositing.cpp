@@ -318,32 +318,27 @@ TEST_F(DepthCompositing, TheGradientTextureIsBuiltOnlyForLitHardwareFrames) {
   LazyTextureRig rig(VolumeFilter::Hardware);
   ASSERT_EQ(rig.volume.dtype(), DType::UInt8);
   ASSERT_TRUE(rig.target.ready()) << rig.target.error();
-  VolumePass& pass = rig.pass;
-  const Volume& volume = rig.volume;
-  const RenderSettings& unlit = rig.unlit;
-  const RenderSettings& lit = rig.lit;
-  const auto frame = [&](const RenderSettings& s) { return rig.frame(s); };
-  EXPECT_FALSE(pass.gradientTextureBuilt()) << "built by the volume's upload";
-  const std::vector<std::uint8_t> unlitImage = frame(unlit);
-  EXPECT_FALSE(pass.gradientTextureBuilt()) << "built for an unlit frame";
-  const std::vector<std::uint8_t> litImage = frame(lit);
-  EXPECT_TRUE(pass.gradientTextureBuilt());
-  EXPECT_TRUE(pass.gradientTextureInUse());
+  EXPECT_FALSE(rig.pass.gradientTextureBuilt()) << "built by the volume's upload";
+  const std::vector<std::uint8_t> unlitImage = rig.frame(rig.unlit);
+  EXPECT_FALSE(rig.pass.gradientTextureBuilt()) << "built for an unlit frame";
+  const std::vector<std::uint8_t> litImage = rig.frame(rig.lit);
+  EXPECT_TRUE(rig.pass.gradientTextureBuilt());
+  EXPECT_TRUE(rig.pass.gradientTextureInUse());
   EXPECT_NE(litImage, unlitImage) << "lighting changed nothing";
-  frame(unlit);
-  EXPECT_FALSE(pass.gradientTextureBuilt()) << "kept after lighting was turned off";
-  pass.setFilter(VolumeFilter::Exact);
-  frame(lit);
-  EXPECT_FALSE(pass.gradientTextureBuilt()) << "built for the exact path, which never reads it";
-  EXPECT_FALSE(pass.gradientTextureInUse());
-  pass.setFilter(VolumeFilter::Hardware);
-  EXPECT_EQ(frame(lit), litImage) << "the rebuilt texture gave another image";
-  EXPECT_TRUE(pass.gradientTextureInUse());
+  rig.frame(rig.unlit);
+  EXPECT_FALSE(rig.pass.gradientTextureBuilt()) << "kept after lighting was turned off";
+  rig.pass.setFilter(VolumeFilter::Exact);
+  rig.frame(rig.lit);
+  EXPECT_FALSE(rig.pass.gradientTextureBuilt()) << "built for the exact path, which never reads it";
+  EXPECT_FALSE(rig.pass.gradientTextureInUse());
+  rig.pass.setFilter(VolumeFilter::Hardware);
+  EXPECT_EQ(rig.frame(rig.lit), litImage) << "the rebuilt texture gave another image";
+  EXPECT_TRUE(rig.pass.gradientTextureInUse());
   // A new volume drops it until a lit hardware frame asks again.
-  pass.setVolume(volume);
-  EXPECT_FALSE(pass.gradientTextureBuilt());
-  EXPECT_EQ(frame(lit), litImage);
-  EXPECT_TRUE(pass.gradientTextureBuilt());
+  rig.pass.setVolume(rig.volume);
+  EXPECT_FALSE(rig.pass.gradientTextureBuilt());
+  EXPECT_EQ(rig.frame(rig.lit), litImage);
+  EXPECT_TRUE(rig.pass.gradientTextureBuilt());
 }
 
 // The lit exact path's x-lines (4 bytes a voxel) likewise: built on the first lit exact Accumulate
@@ -352,29 +347,24 @@ TEST_F(DepthCompositing, TheLineBufferIsBuiltOnlyForLitExactFrames) {
   LazyTextureRig rig(VolumeFilter::Exact);
   ASSERT_EQ(rig.volume.dtype(), DType::UInt8);
   ASSERT_TRUE(rig.target.ready()) << rig.target.error();
-  VolumePass& pass = rig.pass;
-  const Volume& volume = rig.volume;
-  const RenderSettings& unlit = rig.unlit;
-  const RenderSettings& lit = rig.lit;
-  const auto frame = [&](const RenderSettings& s) { return rig.frame(s); };
-  RenderSettings litMaximum = lit;
+  RenderSettings litMaximum = rig.lit;
   litMaximum.compositing = Compositing::Maximum;
-  EXPECT_FALSE(pass.lineTextureBuilt()) << "built by the volume's upload";
-  frame(unlit);
-  EXPECT_FALSE(pass.lineTextureBuilt()) << "built for an unlit frame";
-  frame(litMaximum);
-  EXPECT_FALSE(pass.lineTextureBuilt()) << "built for a method that shades once a ray at most";
-  const std::vector<std::uint8_t> litImage = frame(lit);
-  EXPECT_TRUE(pass.lineTextureBuilt());
-  pass.setFilter(VolumeFilter::Hardware);
-  frame(lit);
-  EXPECT_FALSE(pass.lineTextureBuilt()) << "kept for the hardware path, which never reads it";
-  pass.setFilter(VolumeFilter::Exact);
-  EXPECT_EQ(frame(lit), litImage) << "the rebuilt lines gave another image";
-  EXPECT_TRUE(pass.lineTextureBuilt());
-  pass.setVolume(volume);
-  EXPECT_FALSE(pass.lineTextureBuilt()) << "kept across a new volume";
-  EXPECT_EQ(frame(lit), litImage);
+  EXPECT_FALSE(rig.pass.lineTextureBuilt()) << "built by the volume's upload";
+  rig.frame(rig.unlit);
+  EXPECT_FALSE(rig.pass.lineTextureBuilt()) << "built for an unlit frame";
+  rig.frame(litMaximum);
+  EXPECT_FALSE(rig.pass.lineTextureBuilt()) << "built for a method that shades once a ray at most";
+  const std::vector<std::uint8_t> litImage = rig.frame(rig.lit);
+  EXPECT_TRUE(rig.pass.lineTextureBuilt());
+  rig.pass.setFilter(VolumeFilter::Hardware);
+  rig.frame(rig.lit);
+  EXPECT_FALSE(rig.pass.lineTextureBuilt()) << "kept for the hardware path, which never reads it";
+  rig.pass.setFilter(VolumeFilter::Exact);
+  EXPECT_EQ(rig.frame(rig.lit), litImage) << "the rebuilt lines gave another image";
+  EXPECT_TRUE(rig.pass.lineTextureBuilt());
+  rig.pass.setVolume(rig.volume);
+  EXPECT_FALSE(rig.pass.lineTextureBuilt()) << "kept across a new volume";
+  EXPECT_EQ(rig.frame(rig.lit), litImage);
 }
 
 // ---- the real frame path: GeometryPass depth into VolumePass ----------------------------------

@@ -228,19 +228,13 @@ TEST(GoldenGlCpu, SteepTfAccumulateAgrees) {
   GlHarness::get().forget(volume);
 }
 
-// The lit exact path's x-lines (uint8: gradientDensityFromLines) clamp at the grid's edges as §7's
-// six reads do: on noise (no flat border, unlike the bundled volumes' empty surroundings) the
-// samples of the box's outer half voxel, seen through every face at low opacity, take the clamped
-// rows; an odd width puts the last row's line in a partial brick.
-TEST(GoldenGlCpu, LitExactNoiseAgreesAtTheGridsEdges) {
+// The lit exact path against the CPU on noise (no flat border, unlike the bundled volumes' empty
+// surroundings) at low opacity: each case's settings on the same volume and TF.
+void expectLitNoiseAgrees(const std::vector<std::pair<std::string, RenderSettings>>& cases) {
   ASSERT_TRUE(GlHarness::get().ready()) << GlHarness::get().error();
   const Volume volume = test::noiseVolume({23, 19, 14});
   const TransferFunction tf = test::rampTF(glm::vec4(0.9f, 0.8f, 0.7f, 0.0f), glm::vec4(1.0f, 0.6f, 0.3f, 0.08f));
-  for (const bool ert : {false, true}) {
-    RenderSettings s;
-    s.lighting = true;
-    s.earlyTermination = ert;
-    const std::string name = std::string("noise-accumulate-lightOn-ert") + (ert ? "On" : "Off");
+  for (const auto& [name, s] : cases) {
     SCOPED_TRACE(name);
     const Agreement a = judge(volume, tf, tf, s, name);
     EXPECT_LE(a.maxDeltaNotExempt, 2) << a.toString();
@@ -249,32 +243,39 @@ TEST(GoldenGlCpu, LitExactNoiseAgreesAtTheGridsEdges) {
   GlHarness::get().forget(volume);
 }
 
+// The lit exact path's x-lines (uint8: gradientDensityFromLines) clamp at the grid's edges as §7's
+// six reads do: the samples of the box's outer half voxel, seen through every face, take the
+// clamped rows; an odd width puts the last row's line in a partial brick.
+TEST(GoldenGlCpu, LitExactNoiseAgreesAtTheGridsEdges) {
+  std::vector<std::pair<std::string, RenderSettings>> cases;
+  for (const bool ert : {false, true}) {
+    RenderSettings s;
+    s.lighting = true;
+    s.earlyTermination = ert;
+    cases.emplace_back(std::string("noise-accumulate-lightOn-ert") + (ert ? "On" : "Off"), s);
+  }
+  expectLitNoiseAgrees(cases);
+}
+
 // The lit exact path's shading compiles the light and the shininess in (VolumePass: the headlight's
 // terms once per ray, a whole shininess as the CPU's binary power): a point light, an odd whole
-// shininess (every bit of its power) and a fractional one (pow) on the same noise, each against
-// the CPU.
+// shininess (every bit of its power) and a fractional one (pow) on the same noise.
 TEST(GoldenGlCpu, LitExactNoiseAgreesUnderEveryLight) {
-  ASSERT_TRUE(GlHarness::get().ready()) << GlHarness::get().error();
-  const Volume volume = test::noiseVolume({23, 19, 14});
-  const TransferFunction tf = test::rampTF(glm::vec4(0.9f, 0.8f, 0.7f, 0.0f), glm::vec4(1.0f, 0.6f, 0.3f, 0.08f));
   struct Light {
     std::string name;
     std::optional<glm::vec3> position;
     float shininess;
   };
+  std::vector<std::pair<std::string, RenderSettings>> cases;
   for (const Light& l : {Light{"point", glm::vec3(20.0f, -30.0f, 25.0f), 32.0f}, Light{"shininess7", {}, 7.0f},
                          Light{"shininess20.5", {}, 20.5f}}) {
     RenderSettings s;
     s.lighting = true;
     s.pointLight = l.position;
     s.shininess = l.shininess;
-    const std::string name = "noise-accumulate-lightOn-" + l.name;
-    SCOPED_TRACE(name);
-    const Agreement a = judge(volume, tf, tf, s, name);
-    EXPECT_LE(a.maxDeltaNotExempt, 2) << a.toString();
-    EXPECT_GE(a.fractionWithin1(), 0.999) << a.toString();
+    cases.emplace_back("noise-accumulate-lightOn-" + l.name, s);
   }
-  GlHarness::get().forget(volume);
+  expectLitNoiseAgrees(cases);
 }
 
 // Empty-space skipping on the GL path: the live raycaster skips with the CPU's macro cells (the
