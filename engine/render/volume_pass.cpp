@@ -301,7 +301,7 @@ std::string VolumePass::programDefines() const {
   // reads it (syncGradients), so the choice is made on whether it can be.
   if (gradientsWanted() && gradientsPossible_) {
     defines += "#define VVRT_FILTERED_GRADIENT 1\n";
-    defines += shadingDefines(settings_);  // the lit hardware sample's (shadeFiltered)
+    defines += shadingDefines(settings_);  // the lit hardware sample's (shadeHeadlight)
     // The texture coordinate's 1/(n + 2) as a constant (a program per volume shape): 17 M of 416 M
     // JIT instructions fewer per 256² lit MRI frame than the same floats from a uniform.
     const glm::vec3 t = glm::vec3(1.0f) / glm::vec3(shape_.dims + glm::ivec3(2));

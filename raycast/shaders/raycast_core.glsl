@@ -1586,52 +1586,29 @@ Composite compositeSampleWith(Composite s, int k, real mid, real d, real tfAlpha
 #ifdef VVRT_GLSL
 // The GL paths' lit shading (GPU only): shadeWithGradient's Blinn–Phong with what does not change
 // along a ray taken once per ray (marchRay's `lit`; LLVM did not hoist it). With the headlight
-// (VVRT_HEADLIGHT: VolumePass defines it where the light is not a point light) L and H are the
+// (VVRT_HEADLIGHT: VolumePass defines it where the light is not a point light) L = V and H are the
 // ray's, computed as shadeWithGradient computes them; llvmpipe runs both sides of
 // `if (P.pointLight)`, so without the define every sample paid for the point light's
 // normalisations as well.
 struct LitRay {
   vec3 V;
-  vec3 L;
   vec3 H;
-  vec3 voxelExtent;    // the exact path's (shadeHeadlight)
-  vec3 inverseExtent;  // 1/voxelExtent, the hardware path's (shadeFiltered)
+  vec3 voxelExtent;
 };
 
 LitRay litRay(vec3 viewDir, IN_REF(MarchParams) P) {
   LitRay R;
   R.voxelExtent = (P.boxMax - P.boxMin) / vec3(P.dims);
-  R.inverseExtent = vec3(P.dims) / (P.boxMax - P.boxMin);
   R.V = -viewDir;
-  R.L = R.V;
-  R.H = normalize(R.L + R.V);
+  R.H = normalize(R.V + R.V);
   return R;
 }
 
 // shadeWithGradient under the headlight with the ray's terms: the same operations, so the same
-// values (the lit exact path, which keeps the CPU's bits).
+// values.
 vec3 shadeHeadlight(vec3 c, vec3 gv, IN_REF(LitRay) R, IN_REF(MarchParams) P) {
   if (length(gv) < real(1e-6f)) return c;
   return shadedColour(c, shadingTermsWith(gv, R.voxelExtent, R.V, R.H, P), P);
-}
-
-// shadeWithGradient's terms with fewer operations, the same up to float rounding (within §8):
-// |gv| < 1e−6 as |gv|² < 1e−12 (no square root), the per-world-unit gradient v = gv/voxelExtent as
-// a product with the ray's 1/voxelExtent, and N = −v/|v| not formed: |N·L| = |v·L|/|v|.
-vec3 shadeFiltered(vec3 c, vec3 gv, vec3 p, IN_REF(LitRay) R, IN_REF(MarchParams) P) {
-  if (dot(gv, gv) < real(1e-12f)) return c;
-  vec3 L = R.L;
-  vec3 H = R.H;
-#ifndef VVRT_HEADLIGHT
-  if (P.pointLight) {
-    L = normalize(P.lightPosition - p);
-    H = normalize(L + R.V);
-  }
-#endif
-  vec3 v = gv * R.inverseExtent;
-  real inverseLength = inversesqrt(dot(v, v));
-  real diffuse = P.ka + P.kd * (abs(dot(v, L)) * inverseLength);
-  return shadedColourWith(c, diffuse, specularPower(abs(dot(v, H)) * inverseLength, P), P);
 }
 #endif
 
@@ -1647,9 +1624,7 @@ Composite filteredLitStep(Composite s, IN_REF(BatchDensities) b, IN_REF(BatchAlp
   if (a.alpha[0] > real(0.0f)) s.alpha = correctedAlpha(a.alpha[0], exponent, P);
   if (!(s.alpha <= real(0.0f))) {
     vec4 tf = tableEntry(batchLookup(a, 0));
-#ifdef VVRT_FILTERED_GRADIENT
-    vec3 c = shadeFiltered(vec3(tf.x, tf.y, tf.z), b.gradient[0], samplePoint(b.mid[0], S), lit, P);
-#elif defined(VVRT_HEADLIGHT)
+#ifdef VVRT_HEADLIGHT
     vec3 c = shadeHeadlight(vec3(tf.x, tf.y, tf.z), b.gradient[0], lit, P);
 #else
     vec3 c = shadeWithGradient(vec3(tf.x, tf.y, tf.z), b.gradient[0], samplePoint(b.mid[0], S), -lit.V, P);
