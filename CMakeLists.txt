@@ -16,6 +16,16 @@ option(VVRT_BUILD_TESTS "Build the tests" ON)
 option(VVRT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(VVRT_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(VVRT_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+# The project's own libraries are static (one self-contained `vvrt`, the .deb's) unless this is
+# on. The sanitizer preset turns it on: there every test program linked its own copy of the
+# libraries under ASan and UBSan, 130-230 MB a program and 7 GB for the build, more than CI's disk
+# held; shared, each library is on disk once.
+option(VVRT_SHARED_LIBS "Build the project's libraries as shared libraries" OFF)
+if(VVRT_SHARED_LIBS)
+  set(VVRT_LIBRARY_TYPE SHARED)  # position-independent by CMake's default (object libraries: their own)
+else()
+  set(VVRT_LIBRARY_TYPE STATIC)
+endif()
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)

@@ -2,7 +2,7 @@
 # plugin wiring that joins xr/ and ui/ to the desktop window; main.cpp only hands over to it.
 # The commands live in a library so the app's tests can run them in-process.
 file(GLOB VVRT_APP_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/commands/*.cpp")
-add_library(vvrt_app STATIC ${VVRT_APP_SOURCES})
+add_library(vvrt_app ${VVRT_LIBRARY_TYPE} ${VVRT_APP_SOURCES})
 add_library(vvrt::app ALIAS vvrt_app)
 vvrt_module_include_root(vvrt_app app "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(vvrt_app

@@ -34,7 +34,7 @@ vvrt_embed_text("${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp"
   "geometryThinCylinderVertex=${CMAKE_CURRENT_SOURCE_DIR}/shaders/geometry_thin_cylinder.vert"
   "geometryThinCylinderFragment=${CMAKE_CURRENT_SOURCE_DIR}/shaders/geometry_thin_cylinder.frag")
 list(APPEND VVRT_ENGINE_SOURCES "${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp")
-add_library(vvrt_engine STATIC ${VVRT_ENGINE_SOURCES})
+add_library(vvrt_engine ${VVRT_LIBRARY_TYPE} ${VVRT_ENGINE_SOURCES})
 add_library(vvrt::engine ALIAS vvrt_engine)
 vvrt_module_include_root(vvrt_engine engine "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(vvrt_engine

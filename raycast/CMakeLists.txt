@@ -3,7 +3,7 @@
 # C++ and by the engine as GLSL.
 file(GLOB VVRT_RAYCAST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
 list(REMOVE_ITEM VVRT_RAYCAST_SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/src/tracer.cpp")  # built per SIMD path below
-add_library(vvrt_raycast STATIC ${VVRT_RAYCAST_SOURCES})
+add_library(vvrt_raycast ${VVRT_LIBRARY_TYPE} ${VVRT_RAYCAST_SOURCES})
 add_library(vvrt::raycast ALIAS vvrt_raycast)
 target_include_directories(vvrt_raycast PUBLIC
   "${CMAKE_CURRENT_SOURCE_DIR}/include"
@@ -46,6 +46,9 @@ target_compile_definitions(vvrt_raycast PRIVATE ${VVRT_SIMD_DEFINES})
 foreach(path IN LISTS VVRT_SIMD_PATHS)
   set(march vvrt_raycast_march_${path})
   add_library(${march} OBJECT src/tracer.cpp)
+  if(VVRT_SHARED_LIBS)
+    set_target_properties(${march} PROPERTIES POSITION_INDEPENDENT_CODE ON)  # it goes into libvvrt_raycast.so
+  endif()
   target_include_directories(${march} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/include" "${CMAKE_CURRENT_SOURCE_DIR}/shaders")
   target_link_libraries(${march} PRIVATE glm::glm Threads::Threads)
   if(path STREQUAL "baseline")

@@ -125,6 +125,17 @@ foreach(target raycast_test_volume_io_dicom raycast_test_volume_io_tiff app_test
     target_link_libraries(${target} PRIVATE vvrt_gdcm TIFF::TIFF)
   endif()
 endforeach()
+# Tests that call a library of their own: zlib and bzip2 (compressed fixtures) and GLFW (the window's X11 and GLX
+# handles). With static libraries it came with the module's private dependencies; with the
+# sanitizer build's shared ones (VVRT_SHARED_LIBS) a program links what it calls.
+foreach(target raycast_test_volume_io raycast_test_volume_io_formats raycast_test_volume_io_fuzz
+               raycast_test_volume_io_memory)
+  target_link_libraries(${target} PRIVATE ZLIB::ZLIB)
+endforeach()
+target_link_libraries(raycast_test_volume_io_formats PRIVATE BZip2::BZip2)
+foreach(target engine_test_glfw_window xr_test_xr_runtime)
+  target_link_libraries(${target} PRIVATE glfw)
+endforeach()
 # It runs the vvrt program itself (under qemu-x86_64, as a CPU without AVX2).
 add_dependencies(app_test_vvrt_without_avx2 vvrt)
 # The exhibit's crash-restart test runs the unit's ExecStart, the vvrt program.

@@ -1,6 +1,6 @@
 # xr: the headset mode through OpenXR (Debian's loader). Every xr* call of the project lives
 # here; the GL it needs comes from engine/ (engine/gl: external targets, blits, GLX handles).
-add_library(vvrt_xr STATIC
+add_library(vvrt_xr ${VVRT_LIBRARY_TYPE}
   xr_check.cpp
   xr_math.cpp
   room_placement.cpp
