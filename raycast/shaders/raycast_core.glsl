@@ -179,6 +179,16 @@ struct CornerIndices {
   int hiZ[VVRT_BATCH];
 };
 
+#ifndef VVRT_GLSL
+// A batch's cells before the clamp, floor(g) per axis (batchTrilinear, where the source reads
+// its corners by cell: voxelCellBatch gives the corners of trilinearCell(g, n) from them).
+struct CellIndices {
+  int x[VVRT_BATCH];
+  int y[VVRT_BATCH];
+  int z[VVRT_BATCH];
+};
+#endif
+
 struct CornerBatch {
   real c000[VVRT_BATCH];
   real c100[VVRT_BATCH];
@@ -1067,7 +1077,41 @@ VVRT_INLINE Corners batchCorners(IN_REF(CornerBatch) b, int j) {
   return c;
 }
 
+#ifndef VVRT_GLSL
+// batchTrilinear where the source reads a batch's corners from its cells (the bricked copy of
+// the AVX2 float march): each sample's cell as floor(g), which the source clamps as its layout
+// needs, and trilinearCell's weights g − floor(g); the same corners and blend, so the same bits.
+// The clamped lo and hi, their 48 lanes through memory and an out-of-line call are left out,
+// and the densities go straight to d (a copy of them through a BatchReads made GCC store them in
+// halves and reload them whole, which the store buffer cannot forward).
+VVRT_INLINE void cellTrilinear(IN_REF(BatchPoints) g, ivec3 n, real (&d)[VVRT_BATCH]) {
+  CellIndices C;
+  real wX[VVRT_BATCH], wY[VVRT_BATCH], wZ[VVRT_BATCH];
+  for (int j = 0; j < VVRT_BATCH; ++j) {
+    vec3 v = vec3(g.x[j], g.y[j], g.z[j]);
+    vec3 base = floor(v);
+    ivec3 i0 = ivec3(base);
+    C.x[j] = i0.x;
+    C.y[j] = i0.y;
+    C.z[j] = i0.z;
+    wX[j] = v.x - base.x;
+    wY[j] = v.y - base.y;
+    wZ[j] = v.z - base.z;
+  }
+  CornerBatch cb;
+  voxelCellBatch(C, n, cb);
+  for (int j = 0; j < VVRT_BATCH; ++j) d[j] = trilinearBlend(batchCorners(cb, j), vec3(wX[j], wY[j], wZ[j]));
+}
+#endif
+
 VVRT_INLINE BatchReads batchTrilinear(IN_REF(BatchPoints) g, ivec3 n) {
+#ifndef VVRT_GLSL
+  if (hasCellBatch()) {
+    BatchReads r;
+    cellTrilinear(g, n, r.d);
+    return r;
+  }
+#endif
   CornerIndices I;
   real wX[VVRT_BATCH], wY[VVRT_BATCH], wZ[VVRT_BATCH];
   for (int j = 0; j < VVRT_BATCH; ++j) {
@@ -1127,8 +1171,10 @@ BatchDensities batchDensities(int k0, IN_REF(Segments) S, IN_REF(MarchParams) P)
   return b;
 }
 #else
-// The exact path: the samples' voxel coordinates, then batchTrilinear.
-BatchDensities batchDensities(int k0, IN_REF(Segments) S, IN_REF(MarchParams) P) {
+// The exact path: the samples' voxel coordinates, then batchTrilinear (or its fetch by cell,
+// straight into b). Inline in C++: GCC kept it out of line once the fetch by cell was inline in
+// it, and its 64-byte result went through memory.
+VVRT_INLINE BatchDensities batchDensities(int k0, IN_REF(Segments) S, IN_REF(MarchParams) P) {
   BatchDensities b;
   BatchPoints g;
   for (int j = 0; j < VVRT_BATCH; ++j) {
@@ -1138,6 +1184,12 @@ BatchDensities batchDensities(int k0, IN_REF(Segments) S, IN_REF(MarchParams) P)
     g.y[j] = v.y;
     g.z[j] = v.z;
   }
+#ifndef VVRT_GLSL
+  if (hasCellBatch()) {
+    cellTrilinear(g, P.dims, b.density);
+    return b;
+  }
+#endif
   BatchReads r = batchTrilinear(g, P.dims);
   for (int j = 0; j < VVRT_BATCH; ++j) b.density[j] = r.d[j];
   return b;

@@ -205,11 +205,36 @@ struct VoxelsU8 {
   template <class I, class B>
   void bricksBatch(const I& in, B& out) const {
     const auto load = [](const int* p) { return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p)); };
-    const __m256i one = _mm256_set1_epi32(1), low = _mm256_set1_epi32(VoxelBricks::kCells - 1);
+    const __m256i one = _mm256_set1_epi32(1);
     const auto cell = [&](const int* lo, const int* hi) {
       return _mm256_add_epi32(load(lo), _mm256_min_epi32(load(hi), one));
     };
-    const __m256i qx = cell(in.loX, in.hiX), qy = cell(in.loY, in.hiY), qz = cell(in.loZ, in.hiZ);
+    bricksAt(cell(in.loX, in.hiX), cell(in.loY, in.hiY), cell(in.loZ, in.hiZ), out);
+  }
+
+  // The kernel's fetch by cell (raycast_kernel.h, voxelCellBatch), where there is a bricked copy:
+  // from the unclamped cell i = floor(g) per axis, the padded grid's cell q = clamp(i + 1, 0, n).
+  // It reads v(clamp(q − 1)) and v(clamp(q)) (voxel_bricks.h), which are v(lo) and v(hi) of
+  // trilinearCell (lo = clamp(i), hi = clamp(i + 1), both clamps to [0, n − 1]); also for the
+  // INT_MIN a NaN or huge g converts to (q = 0, as lo = hi = 0). So the same bytes as
+  // bricksBatch's q = lo + min(hi, 1), with one clamp an axis instead of two and a min.
+  // (The 32-bit lanes' offsets: as cornersBatch, only where Index is 32-bit.)
+  bool hasCellBatch() const { return std::is_same_v<Index, std::uint32_t> && bricks != nullptr; }
+
+  template <class I, class B>
+  [[gnu::always_inline]] inline void cellBatch(const I& in, glm::ivec3 n, B& out) const {
+    const auto load = [](const int* p) { return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p)); };
+    const __m256i zero = _mm256_setzero_si256(), one = _mm256_set1_epi32(1);
+    const auto cell = [&](const int* i, int size) {
+      return _mm256_min_epi32(_mm256_max_epi32(_mm256_add_epi32(load(i), one), zero), _mm256_set1_epi32(size));
+    };
+    bricksAt(cell(in.x, n.x), cell(in.y, n.y), cell(in.z, n.z), out);
+  }
+
+  // The 8 corners of the padded grid's cells (qx, qy, qz) from the bricked copy.
+  template <class B>
+  [[gnu::always_inline]] inline void bricksAt(__m256i qx, __m256i qy, __m256i qz, B& out) const {
+    const __m256i low = _mm256_set1_epi32(VoxelBricks::kCells - 1);
     constexpr int shift = 2;  // log2 of VoxelBricks::kCells
     static_assert(VoxelBricks::kCells == 1 << shift);
     const __m256i brick = _mm256_add_epi32(
@@ -235,29 +260,33 @@ struct VoxelsU8 {
     const __m256i b0 = _mm256_set_epi64x(layer(7, 0), layer(6, 0), layer(3, 0), layer(2, 0));
     const __m256i a1 = _mm256_set_epi64x(layer(5, dz), layer(4, dz), layer(1, dz), layer(0, dz));
     const __m256i b1 = _mm256_set_epi64x(layer(7, dz), layer(6, dz), layer(3, dz), layer(2, dz));
-    const __m256 scale = _mm256_set1_ps(255.0f), inverse = _mm256_set1_ps(1.0f / 255.0f);
-    // Byte p of each sample's layer into its lane (the other bytes of the lane 0), then v/255 as
-    // cornersBatch computes it (exact: u8DivideByFmaIsExact).
-    const auto corner = [&](__m256i a, __m256i b, char p, float* dst) {
-      const char z = char(0x80);
-      const __m256i ma = _mm256_setr_epi8(p, z, z, z, char(p + 8), z, z, z, z, z, z, z, z, z, z, z,  //
-                                          p, z, z, z, char(p + 8), z, z, z, z, z, z, z, z, z, z, z);
-      const __m256i mb = _mm256_setr_epi8(z, z, z, z, z, z, z, z, p, z, z, z, char(p + 8), z, z, z,  //
-                                          z, z, z, z, z, z, z, z, p, z, z, z, char(p + 8), z, z, z);
-      const __m256i v = _mm256_or_si256(_mm256_shuffle_epi8(a, ma), _mm256_shuffle_epi8(b, mb));
-      const __m256 x = _mm256_cvtepi32_ps(v);
-      const __m256 q = _mm256_mul_ps(x, inverse);
-      _mm256_storeu_ps(dst, _mm256_fmadd_ps(_mm256_fnmadd_ps(q, scale, x), inverse, q));
+    // Each layer's four corners packed: in each 128-bit lane, sample s's bytes 0, 1, y1, y1 + 1
+    // (x, x + 1 of rows y and y + 1) at bytes 4s to 4s + 3, lane 0 holding samples 0 to 3 and
+    // lane 1 samples 4 to 7 (two shuffles and an or a layer, where each corner took as many).
+    constexpr char y1 = char(VoxelBricks::kRowStride), z = char(0x80);
+    const __m256i ma = _mm256_setr_epi8(0, 1, y1, char(y1 + 1), 8, 9, char(y1 + 8), char(y1 + 9), z, z, z, z, z, z, z, z,  //
+                                        0, 1, y1, char(y1 + 1), 8, 9, char(y1 + 8), char(y1 + 9), z, z, z, z, z, z, z, z);
+    const __m256i mb = _mm256_setr_epi8(z, z, z, z, z, z, z, z, 0, 1, y1, char(y1 + 1), 8, 9, char(y1 + 8), char(y1 + 9),  //
+                                        z, z, z, z, z, z, z, z, 0, 1, y1, char(y1 + 1), 8, 9, char(y1 + 8), char(y1 + 9));
+    const __m256i l0 = _mm256_or_si256(_mm256_shuffle_epi8(a0, ma), _mm256_shuffle_epi8(b0, mb));
+    const __m256i l1 = _mm256_or_si256(_mm256_shuffle_epi8(a1, ma), _mm256_shuffle_epi8(b1, mb));
+    // Corner c of every sample into its lane (byte 4s + c of each 128-bit lane to dword s: the
+    // samples in order), then v/255 as one correctly rounded division: u8Table's float(v)/255
+    // bit for bit, in one instruction where the product and its Newton step took three.
+    const __m256 d255 = _mm256_set1_ps(255.0f);
+    const auto corner = [&](__m256i l, char c, float* dst) {
+      const __m256i m = _mm256_setr_epi8(c, z, z, z, char(c + 4), z, z, z, char(c + 8), z, z, z, char(c + 12), z, z, z,  //
+                                         c, z, z, z, char(c + 4), z, z, z, char(c + 8), z, z, z, char(c + 12), z, z, z);
+      _mm256_storeu_ps(dst, _mm256_div_ps(_mm256_cvtepi32_ps(_mm256_shuffle_epi8(l, m)), d255));
     };
-    constexpr char y1 = char(VoxelBricks::kRowStride);
-    corner(a0, b0, 0, out.c000);
-    corner(a0, b0, 1, out.c100);
-    corner(a0, b0, y1, out.c010);
-    corner(a0, b0, char(y1 + 1), out.c110);
-    corner(a1, b1, 0, out.c001);
-    corner(a1, b1, 1, out.c101);
-    corner(a1, b1, y1, out.c011);
-    corner(a1, b1, char(y1 + 1), out.c111);
+    corner(l0, 0, out.c000);
+    corner(l0, 1, out.c100);
+    corner(l0, 2, out.c010);
+    corner(l0, 3, out.c110);
+    corner(l1, 0, out.c001);
+    corner(l1, 1, out.c101);
+    corner(l1, 2, out.c011);
+    corner(l1, 3, out.c111);
   }
 #endif
 };

@@ -143,6 +143,24 @@ class RaycastKernel {
     return b;
   }
 
+  // A batch's corners by cell, where the source has that fetch (`bool hasCellBatch() const` and
+  // `template <class I, class B> void cellBatch(const I& in, ivec3 n, B& out) const`, in.x[j]..
+  // the cells floor(g) before any clamp; out as voxelCornersBatch gives them for the clamped
+  // trilinearCell): forced inline, so that the cells and corners stay in the march's registers.
+  bool hasCellBatch() const {
+    if constexpr (std::is_same_v<Real, float> && requires { source_.hasCellBatch(); }) return source_.hasCellBatch();
+    return false;
+  }
+
+#if defined(__OPTIMIZE__)
+  [[gnu::always_inline]]
+#endif
+  inline void voxelCellBatch(const CellIndices& in, ivec3 n, CornerBatch& out) const {
+    if constexpr (std::is_same_v<Real, float> && requires { source_.cellBatch(in, n, out); }) {
+      source_.cellBatch(in, n, out);
+    }
+  }
+
   // The table of central differences (sampleGradient), where the source has one: `bool
   // hasDifferences() const` and `template <class I, class B> void differencesBatch(const I& in,
   // B& out) const` filling out.x/y/z.c000[j].. with the entries of the cells
