@@ -180,8 +180,8 @@ struct CornerIndices {
 };
 
 #ifndef VVRT_GLSL
-// A batch's cells before the clamp, floor(g) per axis (batchTrilinear, where the source reads
-// its corners by cell: voxelCellBatch gives the corners of trilinearCell(g, n) from them).
+// A batch's cells before the clamp, floor(g) per axis (cellTrilinear, where the source reads its
+// corners by cell: voxelCellBatch gives the corners of trilinearCell(g, n) from them).
 struct CellIndices {
   int x[VVRT_BATCH];
   int y[VVRT_BATCH];
@@ -1078,12 +1078,15 @@ VVRT_INLINE Corners batchCorners(IN_REF(CornerBatch) b, int j) {
 }
 
 #ifndef VVRT_GLSL
-// batchTrilinear where the source reads a batch's corners from its cells (the bricked copy of
-// the AVX2 float march): each sample's cell as floor(g), which the source clamps as its layout
-// needs, and trilinearCell's weights g − floor(g); the same corners and blend, so the same bits.
+// batchTrilinear for the samples' densities (batchDensities) where the source reads a batch's
+// corners from its cells (the bricked copy of the AVX2 float march): each sample's cell as
+// floor(g), which the source clamps as its layout needs, and trilinearCell's weights g − floor(g);
+// the same corners and blend, so the same bits.
 // The clamped lo and hi, their 48 lanes through memory and an out-of-line call are left out,
 // and the densities go straight to d (a copy of them through a BatchReads made GCC store them in
-// halves and reload them whole, which the store buffer cannot forward).
+// halves and reload them whole, which the store buffer cannot forward). Not in batchTrilinear
+// itself: inlined six times into batchGradients (the six reads of types without a table), it
+// made the table's path there take 270 instructions more a lit batch.
 VVRT_INLINE void cellTrilinear(IN_REF(BatchPoints) g, ivec3 n, real (&d)[VVRT_BATCH]) {
   CellIndices C;
   real wX[VVRT_BATCH], wY[VVRT_BATCH], wZ[VVRT_BATCH];
@@ -1105,13 +1108,6 @@ VVRT_INLINE void cellTrilinear(IN_REF(BatchPoints) g, ivec3 n, real (&d)[VVRT_BA
 #endif
 
 VVRT_INLINE BatchReads batchTrilinear(IN_REF(BatchPoints) g, ivec3 n) {
-#ifndef VVRT_GLSL
-  if (hasCellBatch()) {
-    BatchReads r;
-    cellTrilinear(g, n, r.d);
-    return r;
-  }
-#endif
   CornerIndices I;
   real wX[VVRT_BATCH], wY[VVRT_BATCH], wZ[VVRT_BATCH];
   for (int j = 0; j < VVRT_BATCH; ++j) {

@@ -264,10 +264,12 @@ struct VoxelsU8 {
     // (x, x + 1 of rows y and y + 1) at bytes 4s to 4s + 3, lane 0 holding samples 0 to 3 and
     // lane 1 samples 4 to 7 (two shuffles and an or a layer, where each corner took as many).
     constexpr char y1 = char(VoxelBricks::kRowStride), z = char(0x80);
-    const __m256i ma = _mm256_setr_epi8(0, 1, y1, char(y1 + 1), 8, 9, char(y1 + 8), char(y1 + 9), z, z, z, z, z, z, z, z,  //
-                                        0, 1, y1, char(y1 + 1), 8, 9, char(y1 + 8), char(y1 + 9), z, z, z, z, z, z, z, z);
-    const __m256i mb = _mm256_setr_epi8(z, z, z, z, z, z, z, z, 0, 1, y1, char(y1 + 1), 8, 9, char(y1 + 8), char(y1 + 9),  //
-                                        z, z, z, z, z, z, z, z, 0, 1, y1, char(y1 + 1), 8, 9, char(y1 + 8), char(y1 + 9));
+    const __m256i ma =
+        _mm256_setr_epi8(0, 1, y1, char(y1 + 1), 8, 9, char(y1 + 8), char(y1 + 9), z, z, z, z, z, z, z, z,  //
+                         0, 1, y1, char(y1 + 1), 8, 9, char(y1 + 8), char(y1 + 9), z, z, z, z, z, z, z, z);
+    const __m256i mb =
+        _mm256_setr_epi8(z, z, z, z, z, z, z, z, 0, 1, y1, char(y1 + 1), 8, 9, char(y1 + 8), char(y1 + 9),  //
+                         z, z, z, z, z, z, z, z, 0, 1, y1, char(y1 + 1), 8, 9, char(y1 + 8), char(y1 + 9));
     const __m256i l0 = _mm256_or_si256(_mm256_shuffle_epi8(a0, ma), _mm256_shuffle_epi8(b0, mb));
     const __m256i l1 = _mm256_or_si256(_mm256_shuffle_epi8(a1, ma), _mm256_shuffle_epi8(b1, mb));
     // Corner c of every sample into its lane (byte 4s + c of each 128-bit lane to dword s: the
@@ -275,8 +277,9 @@ struct VoxelsU8 {
     // bit for bit, in one instruction where the product and its Newton step took three.
     const __m256 d255 = _mm256_set1_ps(255.0f);
     const auto corner = [&](__m256i l, char c, float* dst) {
-      const __m256i m = _mm256_setr_epi8(c, z, z, z, char(c + 4), z, z, z, char(c + 8), z, z, z, char(c + 12), z, z, z,  //
-                                         c, z, z, z, char(c + 4), z, z, z, char(c + 8), z, z, z, char(c + 12), z, z, z);
+      const __m256i m =
+          _mm256_setr_epi8(c, z, z, z, char(c + 4), z, z, z, char(c + 8), z, z, z, char(c + 12), z, z, z,  //
+                           c, z, z, z, char(c + 4), z, z, z, char(c + 8), z, z, z, char(c + 12), z, z, z);
       _mm256_storeu_ps(dst, _mm256_div_ps(_mm256_cvtepi32_ps(_mm256_shuffle_epi8(l, m)), d255));
     };
     corner(l0, 0, out.c000);

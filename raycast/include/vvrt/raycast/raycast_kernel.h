@@ -152,10 +152,7 @@ class RaycastKernel {
     return false;
   }
 
-#if defined(__OPTIMIZE__)
-  [[gnu::always_inline]]
-#endif
-  inline void voxelCellBatch(const CellIndices& in, ivec3 n, CornerBatch& out) const {
+  [[gnu::always_inline]] inline void voxelCellBatch(const CellIndices& in, ivec3 n, CornerBatch& out) const {
     if constexpr (std::is_same_v<Real, float> && requires { source_.cellBatch(in, n, out); }) {
       source_.cellBatch(in, n, out);
     }
