@@ -38,6 +38,13 @@ using Isa = VVRT_SIMD_NS::Isa;
 
 namespace {
 
+// Forces a lambda inline where the optimiser runs (at -O0, the sanitizer build, it buys nothing).
+#if defined(__OPTIMIZE__)
+#define VVRT_ALWAYS_INLINE __attribute__((always_inline))
+#else
+#define VVRT_ALWAYS_INLINE
+#endif
+
 // The 8 corner fetches of a trilinear sample, with the row and slice offsets computed once.
 // Index is the offset type: 32-bit when the volume has fewer than 2^32 voxels (no sign
 // extensions, narrower multiplies), size_t otherwise.
@@ -67,9 +74,9 @@ struct VoxelsU8 {
   // when the batched path is off (fewer than 2 voxels, or offsets beyond int32).
   std::int32_t lastPairStart;
   // The table of central differences (gradient_table.h) lit marches read gradients from, or
-  // null (unlit, or no table for this volume), and its row and slice strides.
+  // null (unlit, or no table for this volume), and its bricks per row and per slice of bricks.
   const std::uint32_t* differences;
-  Index mx, mxy;
+  std::uint32_t differenceBricksX, differenceBricksXY;
   // The bricked copy (voxel_bricks.h) the batched fetch reads where there is one (image renders
   // on the AVX2 copy), else null, with its bricks per row and per slice of bricks.
   const std::uint8_t* bricks;
@@ -82,15 +89,31 @@ struct VoxelsU8 {
 
   bool hasDifferences() const { return differences != nullptr; }
   // A batch's 8 words per sample (the cell lo + {0,1}³ of the widened grid: two adjacent words
-  // in each of 4 rows, read as one 64-bit load a row: half the loads and stores of a word at a
-  // time), then the 9-bit fields as integers in lanes (gradient_table.h: two shifts at most a
-  // field); exact in any precision, and the same bits
-  // on either SIMD path (integer operations and exact conversions only).
+  // in each of 4 rows of its brick, read as one 64-bit load a row: half the loads and stores of
+  // a word at a time), then the 9-bit fields as integers in lanes (gradient_table.h: two shifts
+  // at most a field); exact in any precision, and the same bits on either SIMD path (integer
+  // operations and exact conversions only).
   template <class I, class B>
-  void differencesBatch(const I& in, B& out) const {
+  VVRT_ALWAYS_INLINE void differencesBatch(const I& in, B& out) const {
     static_assert(std::endian::native == std::endian::little, "a row's pair is read as one 64-bit word");
     constexpr int n = int(std::extent_v<decltype(I::x)>);
     using R = std::remove_cvref_t<decltype(out.scale)>;
+    using T = GradientTable;
+    constexpr std::uint32_t shift = T::kCellShift, low = T::kCells - 1;
+#if defined(__AVX2__)
+    if constexpr (n == 8 && std::is_same_v<R, float>) {
+      differencesBatch8(in, out);
+      return;
+    }
+#endif
+    // The cells' word offsets (GradientTable::offset) in a loop of their own, which runs in lanes.
+    std::uint32_t offsets[n];
+    for (int j = 0; j < n; ++j) {
+      const std::uint32_t x = std::uint32_t(in.x[j]), y = std::uint32_t(in.y[j]), z = std::uint32_t(in.z[j]);
+      offsets[j] = ((x >> shift) + differenceBricksX * (y >> shift) + differenceBricksXY * (z >> shift)) *
+                       std::uint32_t(T::kBrickWords) +
+                   ((x & low) + std::uint32_t(T::kRowStride) * (y & low) + std::uint32_t(T::kSliceStride) * (z & low));
+    }
     std::uint64_t w[4][n];
     const auto pair = [](const std::uint32_t* e) {
       std::uint64_t v;
@@ -98,11 +121,11 @@ struct VoxelsU8 {
       return v;
     };
     for (int j = 0; j < n; ++j) {
-      const std::uint32_t* e = differences + (Index(in.x[j]) + mx * Index(in.y[j]) + mxy * Index(in.z[j]));
+      const std::uint32_t* e = differences + offsets[j];
       w[0][j] = pair(e);
-      w[1][j] = pair(e + mx);
-      w[2][j] = pair(e + mxy);
-      w[3][j] = pair(e + mxy + mx);
+      w[1][j] = pair(e + T::kRowStride);
+      w[2][j] = pair(e + T::kSliceStride);
+      w[3][j] = pair(e + T::kSliceStride + T::kRowStride);
     }
     // Row q's two words: the low one is the entry at lo.x, the high one at lo.x + 1.
     const auto unpack = [&](int q, int half, R* x, R* y, R* z) {
@@ -123,6 +146,57 @@ struct VoxelsU8 {
     unpack(3, 1, out.x.c111, out.y.c111, out.z.c111);
     out.scale = R(1) / R(255);  // a stored unit in density, in the march's precision
   }
+
+#if defined(__AVX2__)
+  // differencesBatch for a batch of 8 in AVX2 lanes: the cells' offsets in lanes, each row's two
+  // words as one 64-bit load straight into a register (samples 0, 1 | 4, 5 in `a`, 2, 3 | 6, 7 in
+  // `b`, so that one shuffle puts the 8 low words, another the 8 high ones, in sample order),
+  // then the fields. (Written out: GCC's code for the loops stored the loads' pairs and read
+  // them back 32 bytes at a time, which the store buffer cannot forward.)
+  template <class I, class B>
+  VVRT_ALWAYS_INLINE void differencesBatch8(const I& in, B& out) const {
+    using T = GradientTable;
+    const auto load = [](const int* p) { return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p)); };
+    const __m256i x = load(in.x), y = load(in.y), z = load(in.z);
+    const __m256i low = _mm256_set1_epi32(T::kCells - 1);
+    constexpr int shift = T::kCellShift;
+    const __m256i brick = _mm256_add_epi32(
+        _mm256_srli_epi32(x, shift),
+        _mm256_add_epi32(
+            _mm256_mullo_epi32(_mm256_srli_epi32(y, shift), _mm256_set1_epi32(std::int32_t(differenceBricksX))),
+            _mm256_mullo_epi32(_mm256_srli_epi32(z, shift), _mm256_set1_epi32(std::int32_t(differenceBricksXY)))));
+    const __m256i place = _mm256_add_epi32(
+        _mm256_and_si256(x, low),
+        _mm256_add_epi32(_mm256_mullo_epi32(_mm256_and_si256(y, low), _mm256_set1_epi32(T::kRowStride)),
+                         _mm256_mullo_epi32(_mm256_and_si256(z, low), _mm256_set1_epi32(T::kSliceStride))));
+    alignas(32) std::int32_t offsets[8];
+    _mm256_store_si256(
+        reinterpret_cast<__m256i*>(offsets),
+        _mm256_add_epi32(_mm256_mullo_epi32(brick, _mm256_set1_epi32(std::int32_t(T::kBrickWords))), place));
+    // (Lambdas forced inline: GCC kept `row` a call of its own, four a batch.)
+    const auto pair = [&](int j, int d) VVRT_ALWAYS_INLINE {
+      long long v;
+      std::memcpy(&v, differences + offsets[j] + d, 8);
+      return v;
+    };
+    const auto fields = [](__m256i v, float* dx, float* dy, float* dz) VVRT_ALWAYS_INLINE {
+      _mm256_storeu_ps(dx, _mm256_cvtepi32_ps(_mm256_srai_epi32(_mm256_slli_epi32(v, 18), 23)));
+      _mm256_storeu_ps(dy, _mm256_cvtepi32_ps(_mm256_srai_epi32(_mm256_slli_epi32(v, 9), 23)));
+      _mm256_storeu_ps(dz, _mm256_cvtepi32_ps(_mm256_srai_epi32(v, 23)));
+    };
+    const auto row = [&](int d, float* x0, float* y0, float* z0, float* x1, float* y1, float* z1) VVRT_ALWAYS_INLINE {
+      const __m256 a = _mm256_castsi256_ps(_mm256_set_epi64x(pair(5, d), pair(4, d), pair(1, d), pair(0, d)));
+      const __m256 b = _mm256_castsi256_ps(_mm256_set_epi64x(pair(7, d), pair(6, d), pair(3, d), pair(2, d)));
+      fields(_mm256_castps_si256(_mm256_shuffle_ps(a, b, 0x88)), x0, y0, z0);
+      fields(_mm256_castps_si256(_mm256_shuffle_ps(a, b, 0xDD)), x1, y1, z1);
+    };
+    row(0, out.x.c000, out.y.c000, out.z.c000, out.x.c100, out.y.c100, out.z.c100);
+    row(T::kRowStride, out.x.c010, out.y.c010, out.z.c010, out.x.c110, out.y.c110, out.z.c110);
+    row(T::kSliceStride, out.x.c001, out.y.c001, out.z.c001, out.x.c101, out.y.c101, out.z.c101);
+    row(T::kSliceStride + T::kRowStride, out.x.c011, out.y.c011, out.z.c011, out.x.c111, out.y.c111, out.z.c111);
+    out.scale = 1.0f / 255.0f;
+  }
+#endif
 
   // A batch of 8 samples' corners. AVX2: offsets in 8 lanes, and one 2-byte load per row of each
   // sample's cell (4 per sample): bytes 0 and 1 at row + lo.x are the voxels at lo.x and lo.x + 1
@@ -563,9 +637,9 @@ decltype(auto) Tracer::withMarcher(Sink* sink, bool skipEmpty, float nearCut, co
         // The copy's offsets are 32-bit lanes too, and it exists only for such volumes.
         const bool useBricks = bricks && lastPairStart >= 0;
         return run(VoxelsU8<Index>{volume_.as<std::uint8_t>(), nx, nxy, u8Table(), lastPairStart,
-                                   g ? g->words() : nullptr, g ? Index(g->rowStride()) : Index(0),
-                                   g ? Index(g->sliceStride()) : Index(0), useBricks ? bricks->data() : nullptr,
-                                   useBricks ? bricks->bricksX() : 0u, useBricks ? bricks->bricksXY() : 0u});
+                                   g ? g->words() : nullptr, g ? g->bricksX() : 0u, g ? g->bricksXY() : 0u,
+                                   useBricks ? bricks->data() : nullptr, useBricks ? bricks->bricksX() : 0u,
+                                   useBricks ? bricks->bricksXY() : 0u});
       }
       case DType::UInt16: return run(VoxelsU16<Index>{volume_.as<std::uint16_t>(), nx, nxy});
       case DType::Int16:

@@ -146,9 +146,7 @@ struct TableVoxels {
   void differencesBatch(const I& in, B& out) const {
     for (int j = 0; j < int(std::extent_v<decltype(I::x)>); ++j) {
       const auto entry = [&](int x, int y, int z) {
-        return glm::vec<3, Real>(
-            unpackDifferences(table->words()[std::size_t(in.x[j] + x) + table->rowStride() * std::size_t(in.y[j] + y) +
-                                             table->sliceStride() * std::size_t(in.z[j] + z)]));
+        return glm::vec<3, Real>(unpackDifferences(table->entry(glm::ivec3(in.x[j] + x, in.y[j] + y, in.z[j] + z))));
       };
       const auto put = [&](auto member, glm::vec<3, Real> d) {
         (out.x.*member)[j] = d.x;
@@ -202,13 +200,14 @@ TEST(CoreSteps, TheTableOfCentralDifferencesGivesTheSixReadsGradient) {
   EXPECT_EQ(unpackDifferences(packDifferences(glm::ivec3(-255, 255, 0))), glm::ivec3(-255, 255, 0));
   const GradientTable table(v);
   EXPECT_EQ(table.bytes(), GradientTable::bytesFor(v.dims()));
-  EXPECT_EQ(table.bytes(), std::size_t(9 * 7 * 8 * 4));
+  // Bricks of 8³ cells (8 × 6 × 7 cells: one brick), 9³ entries in 2944 bytes.
+  EXPECT_EQ(table.bytes(), std::size_t(2944));
   // Voxel (0, 0, 0) is entry (1, 1, 1): the clamp makes its differences one-sided; the widened
   // entries (0, b, c) differ nothing along x.
   const auto u8 = [&](int x, int y, int z) { return int(v.as<std::uint8_t>()[v.index(x, y, z)]); };
-  EXPECT_EQ(unpackDifferences(table.words()[1 + 9 + 63]),
+  EXPECT_EQ(unpackDifferences(table.entry(glm::ivec3(1, 1, 1))),
             glm::ivec3(u8(1, 0, 0) - u8(0, 0, 0), u8(0, 1, 0) - u8(0, 0, 0), u8(0, 0, 1) - u8(0, 0, 0)));
-  EXPECT_EQ(unpackDifferences(table.words()[0 + 9 * 3 + 63 * 2]).x, 0);
+  EXPECT_EQ(unpackDifferences(table.entry(glm::ivec3(0, 3, 2))).x, 0);
   // In double the same numbers up to rounding; in float (the tracer's) within a few ulps of 1.
   EXPECT_LT(worstTableGradient<double>(v, table, 3000, rng), 1e-13);
   EXPECT_LT(worstTableGradient<float>(v, table, 3000, rng), 4e-6);
@@ -270,6 +269,50 @@ TEST(VoxelBricks, EveryClampedCellReadsItsEightCornersFromOneBrick) {
   Volume floats(glm::ivec3(2), DType::Float32);
   EXPECT_FALSE(VoxelBricks::suits(floats));
   EXPECT_GT(VoxelBricks::bytesFor(glm::ivec3(900)), VoxelBricks::kMaxBytes);
+}
+
+// The gradient table's bricks (gradient_table.h): every cell lo ∈ [0, n]³ of the widened grid
+// finds its 8 entries at offset(lo) + {0, 1} + {0, kRowStride} + {0, kSliceStride}, each the
+// central differences of §7 with the clamp of §1 (0 along an axis at its widened ends), and the
+// 64-bit pair loads stay inside the table; the volumes' sizes put cells on every brick boundary.
+TEST(GradientTable, EveryCellReadsItsEightEntriesFromOneBrick) {
+  std::mt19937 random(9);
+  for (const glm::ivec3 dims : {glm::ivec3(1, 1, 1), glm::ivec3(2, 1, 3), glm::ivec3(9, 6, 5), glm::ivec3(8, 9, 15)}) {
+    Volume v(dims, DType::UInt8);
+    std::uint8_t* data = v.as<std::uint8_t>();
+    for (std::size_t i = 0; i < v.voxelCount(); ++i) data[i] = std::uint8_t(random() & 255u);
+    const GradientTable table(v);
+    ASSERT_EQ(table.bytes(), GradientTable::bytesFor(dims));
+    EXPECT_EQ(table.bytes() % (GradientTable::kBrickWords * 4), 0u);
+    EXPECT_EQ(reinterpret_cast<std::uintptr_t>(table.words()) % 64, 0u);
+    const auto u8 = [&](glm::ivec3 i) {
+      const glm::ivec3 c = glm::clamp(i, glm::ivec3(0), dims - 1);
+      return int(data[v.index(c.x, c.y, c.z)]);
+    };
+    const auto expected = [&](glm::ivec3 a) {  // entry a: voxel a − 1
+      const glm::ivec3 i = a - 1;
+      return packDifferences(glm::ivec3(u8(i + glm::ivec3(1, 0, 0)) - u8(i - glm::ivec3(1, 0, 0)),
+                                        u8(i + glm::ivec3(0, 1, 0)) - u8(i - glm::ivec3(0, 1, 0)),
+                                        u8(i + glm::ivec3(0, 0, 1)) - u8(i - glm::ivec3(0, 0, 1))));
+    };
+    int cells = 0;
+    for (int z = 0; z <= dims.z; ++z)
+      for (int y = 0; y <= dims.y; ++y)
+        for (int x = 0; x <= dims.x; ++x) {
+          const glm::ivec3 lo(x, y, z);
+          const std::size_t o = table.offset(lo);
+          ASSERT_LE((o + GradientTable::kSliceStride + GradientTable::kRowStride + 2) * 4, table.bytes());
+          for (int c = 0; c < 8; ++c) {
+            const glm::ivec3 bit((c & 1) != 0, (c & 2) != 0, (c & 4) != 0);
+            const std::size_t at =
+                o + std::size_t(bit.x + GradientTable::kRowStride * bit.y + GradientTable::kSliceStride * bit.z);
+            ASSERT_EQ(table.words()[at], expected(lo + bit)) << "cell " << x << "," << y << "," << z << " corner " << c;
+            EXPECT_EQ(table.entry(lo + bit), expected(lo + bit));
+          }
+          ++cells;
+        }
+    EXPECT_EQ(cells, (dims.x + 1) * (dims.y + 1) * (dims.z + 1));
+  }
 }
 
 // The macro cells' density ranges (built separably) are those of the window loop over each

@@ -152,9 +152,19 @@ class RaycastKernel {
     return false;
   }
 
-  DifferenceBatch voxelDifferencesBatch(const DifferenceIndices& in) const {
-    DifferenceBatch b{};
-    if constexpr (requires { source_.differencesBatch(in, b); }) source_.differencesBatch(in, b);
+#if defined(__OPTIMIZE__)
+  [[gnu::always_inline]]  // into the lit batch's blend (batchGradientsFromDifferences)
+#endif
+  DifferenceBatch
+  voxelDifferencesBatch(const DifferenceIndices& in) const {
+    // Zeroed only where no source fills it: GCC zeroed the 772 bytes with a `rep stos` per lit
+    // batch before differencesBatch wrote every one of them (7 % of a lit frame's time).
+    DifferenceBatch b;
+    if constexpr (requires { source_.differencesBatch(in, b); }) {
+      source_.differencesBatch(in, b);
+    } else {
+      b = DifferenceBatch{};
+    }
     return b;
   }
 
