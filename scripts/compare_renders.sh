@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
-# Whether a change to the tracer kept its images bit for bit: renders 29 CPU scenes (the bundled
-# MRI lit and unlit with each render setting that takes another path through the march, every
-# compositing, the built-in volumes, the grey-matter map and a raw file) with two vvrt binaries,
-# each on its native SIMD copy and on the baseline one (VVRT_SIMD=baseline), and compares the
-# PNGs byte for byte. Prints each differing case and `pairs=N fail=M`; exits 1 when M > 0.
+# Whether a change to the tracer kept its images bit for bit: renders 31 CPU scenes (the bundled
+# MRI lit and unlit, under the headlight and a point light, with each render setting that takes
+# another path through the march, every compositing, the built-in volumes, the grey-matter map
+# and a raw file) with two vvrt binaries, each on its native SIMD copy and on the baseline one
+# (VVRT_SIMD=baseline), and compares the PNGs byte for byte. Prints each differing case and
+# `pairs=N fail=M`; exits 1 when M > 0.
 #
 #   scripts/compare_renders.sh NEW_VVRT OLD_VVRT      (ONLY=REGEX picks cases by name)
 #
@@ -17,6 +18,18 @@ S="$repo/assets/scenes/default.json"
 data="${VVRT_SHARED:-$repo/../shared}/data"
 D=$(mktemp -d /tmp/compare_renders.XXXXXX)
 trap 'rm -rf "$D"' EXIT
+# The default scene with a point light (a scene-file setting only: render.point_light), its paths
+# made absolute so that it can live in $D.
+python3 - "$S" "$D/point_light.json" <<'PY'
+import json, os, sys
+scene = json.load(open(sys.argv[1]))
+here = os.path.dirname(os.path.abspath(sys.argv[1]))
+scene["volume"]["source"] = os.path.join(here, scene["volume"]["source"])
+scene["transfer_function"]["file"] = os.path.join(here, scene["transfer_function"]["file"])
+scene["render"]["point_light"] = [1.2, 1.6, 0.9]
+json.dump(scene, open(sys.argv[2], "w"))
+PY
+PL="$D/point_light.json"
 cases=(
  "mri_lit|--scene $S --size 192x192"
  "mri_unlit|--scene $S --size 192x192 --lighting off"
@@ -34,6 +47,8 @@ cases=(
  "mri_lit_wide_inside|--scene $S --size 128x128 --eye 0.05,0.1,0.02 --fov 100"
  "mri_lit_near|--scene $S --size 128x128 --near 2.2"
  "mri_lit_far|--scene $S --size 128x128 --eye 16,19,11 --fov 4"
+ "mri_point_light|--scene $PL --size 128x128"
+ "mri_point_light_inside|--scene $PL --size 128x128 --eye 0.05,0.1,0.02 --fov 100"
  "mri_avg|--scene $S --size 128x128 --compositing average"
  "mri_max|--scene $S --size 128x128 --compositing maximum"
  "mri_first|--scene $S --size 128x128 --compositing first --iso 0.3"
