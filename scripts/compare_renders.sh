@@ -8,6 +8,9 @@
 #
 #   scripts/compare_renders.sh NEW_VVRT OLD_VVRT      (ONLY=REGEX picks cases by name)
 #
+# GL=exact or GL=hardware renders the same cases on the GL path instead (OSMesa, that filter), once
+# each: a change to the shaders or to the textures they read is checked the same way.
+#
 # OLD_VVRT is usually main's binary copied aside before the change (cp build/release/vvrt ...).
 set -u
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -67,10 +70,12 @@ fail=0; n=0
 for c in "${cases[@]}"; do
   name=${c%%|*}; args=${c#*|}
   [[ -n "${ONLY:-}" && ! "$name" =~ $ONLY ]] && continue
-  for simd in native baseline; do
+  variants=(native baseline); backend=(--backend cpu)
+  [[ -n "${GL:-}" ]] && { variants=(gl); backend=(--backend gl --gl-filter "$GL"); }
+  for simd in "${variants[@]}"; do
     env=(); [[ $simd == baseline ]] && env=(VVRT_SIMD=baseline)
-    env "${env[@]}" "$NEW" render --backend cpu $args --out $D/new_${name}_${simd}.png >$D/log 2>&1 || { echo "NEW FAILED $name $simd"; cat $D/log; fail=$((fail+1)); continue; }
-    env "${env[@]}" "$OLD" render --backend cpu $args --out $D/old_${name}_${simd}.png >$D/log 2>&1 || { echo "OLD FAILED $name $simd"; cat $D/log; fail=$((fail+1)); continue; }
+    env "${env[@]}" "$NEW" render "${backend[@]}" $args --out $D/new_${name}_${simd}.png >$D/log 2>&1 || { echo "NEW FAILED $name $simd"; cat $D/log; fail=$((fail+1)); continue; }
+    env "${env[@]}" "$OLD" render "${backend[@]}" $args --out $D/old_${name}_${simd}.png >$D/log 2>&1 || { echo "OLD FAILED $name $simd"; cat $D/log; fail=$((fail+1)); continue; }
     n=$((n+1))
     if ! cmp -s $D/new_${name}_${simd}.png $D/old_${name}_${simd}.png; then echo "DIFF $name $simd"; fail=$((fail+1)); fi
   done
