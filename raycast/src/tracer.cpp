@@ -38,13 +38,6 @@ using Isa = VVRT_SIMD_NS::Isa;
 
 namespace {
 
-// Forces a lambda inline where the optimiser runs (at -O0, the sanitizer build, it buys nothing).
-#if defined(__OPTIMIZE__)
-#define VVRT_ALWAYS_INLINE __attribute__((always_inline))
-#else
-#define VVRT_ALWAYS_INLINE
-#endif
-
 // The 8 corner fetches of a trilinear sample, with the row and slice offsets computed once.
 // Index is the offset type: 32-bit when the volume has fewer than 2^32 voxels (no sign
 // extensions, narrower multiplies), size_t otherwise.
@@ -296,7 +289,7 @@ struct VoxelsU8 {
   bool hasCellBatch() const { return std::is_same_v<Index, std::uint32_t> && bricks != nullptr; }
 
   template <class I, class B>
-  [[gnu::always_inline]] inline void cellBatch(const I& in, glm::ivec3 n, B& out) const {
+  VVRT_ALWAYS_INLINE void cellBatch(const I& in, glm::ivec3 n, B& out) const {
     const auto load = [](const int* p) { return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p)); };
     const __m256i zero = _mm256_setzero_si256(), one = _mm256_set1_epi32(1);
     const auto cell = [&](const int* i, int size) {
@@ -307,7 +300,7 @@ struct VoxelsU8 {
 
   // The 8 corners of the padded grid's cells (qx, qy, qz) from the bricked copy.
   template <class B>
-  [[gnu::always_inline]] inline void bricksAt(__m256i qx, __m256i qy, __m256i qz, B& out) const {
+  VVRT_ALWAYS_INLINE void bricksAt(__m256i qx, __m256i qy, __m256i qz, B& out) const {
     const __m256i low = _mm256_set1_epi32(VoxelBricks::kCells - 1);
     constexpr int shift = 2;  // log2 of VoxelBricks::kCells
     static_assert(VoxelBricks::kCells == 1 << shift);

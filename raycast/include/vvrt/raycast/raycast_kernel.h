@@ -17,6 +17,17 @@
 #include <immintrin.h>
 #endif
 
+// Forces a function, or a lambda's call, inline where the optimiser runs: the march's helpers and
+// the fetches it calls per batch, whose arguments and results otherwise went through memory (GCC
+// kept them calls: docs/performance.md, issue 15). At -O0 (the sanitizer build) forcing buys
+// nothing and costs compile time. The GNU spelling, because after a lambda's parameter list it
+// applies to the call operator, where [[gnu::always_inline]] would apply to the lambda's type.
+#if defined(__OPTIMIZE__)
+#define VVRT_ALWAYS_INLINE __attribute__((always_inline))
+#else
+#define VVRT_ALWAYS_INLINE
+#endif
+
 namespace vvrt {
 namespace kernel_detail {
 
@@ -105,13 +116,7 @@ class RaycastKernel {
 // call (GCC's choice), its argument and result went through memory in pieces that wider loads
 // read back, and the march took 4–15 % more CPU time than before the helper existed with about
 // as many instructions (docs/performance.md, issue 15's second pass).
-// Only where the optimiser runs: at -O0 (the sanitizer build) forcing it buys nothing and costs
-// compile time.
-#if defined(__OPTIMIZE__)
-#define VVRT_INLINE [[gnu::always_inline]] inline
-#else
-#define VVRT_INLINE inline
-#endif
+#define VVRT_INLINE VVRT_ALWAYS_INLINE inline
 #include "raycast_core.glsl"
 #undef VVRT_INLINE
 #undef IN_REF
@@ -152,7 +157,7 @@ class RaycastKernel {
     return false;
   }
 
-  [[gnu::always_inline]] inline void voxelCellBatch(const CellIndices& in, ivec3 n, CornerBatch& out) const {
+  VVRT_ALWAYS_INLINE void voxelCellBatch(const CellIndices& in, ivec3 n, CornerBatch& out) const {
     if constexpr (std::is_same_v<Real, float> && requires { source_.cellBatch(in, n, out); }) {
       source_.cellBatch(in, n, out);
     }
@@ -167,11 +172,8 @@ class RaycastKernel {
     return false;
   }
 
-#if defined(__OPTIMIZE__)
-  [[gnu::always_inline]]  // into the lit batch's blend (batchGradientsFromDifferences)
-#endif
-  DifferenceBatch
-  voxelDifferencesBatch(const DifferenceIndices& in) const {
+  // Forced inline into the lit batch's blend (batchGradientsFromDifferences).
+  VVRT_ALWAYS_INLINE DifferenceBatch voxelDifferencesBatch(const DifferenceIndices& in) const {
     // Zeroed only where no source fills it: GCC zeroed the 772 bytes with a `rep stos` per lit
     // batch before differencesBatch wrote every one of them (7 % of a lit frame's time).
     DifferenceBatch b;
