@@ -12,8 +12,8 @@
 #   scripts/bench_peers.sh [--vvrt PATH] [--baseline PATH] [--out DIR] [--only 1,2,...]
 #
 # --baseline PATH: a second vvrt binary (the commit before a change) timed in the same rounds.
-# Needs ../shared/bench and its venv (vtk_compare.sh makes it); about 3 minutes on the idle
-# 2-core VM. Prints figures, asserts nothing.
+# Needs ../shared/bench and its venv (vtk_compare.sh makes it); about 2 minutes on the idle
+# 2-core VM (1 min 55 s, 2026-12-24). Prints figures, asserts nothing.
 set -euo pipefail
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$repo"

@@ -72,12 +72,12 @@ for c in "${cases[@]}"; do
   [[ -n "${ONLY:-}" && ! "$name" =~ $ONLY ]] && continue
   variants=(native baseline); backend=(--backend cpu)
   [[ -n "${GL:-}" ]] && { variants=(gl); backend=(--backend gl --gl-filter "$GL"); }
-  for simd in "${variants[@]}"; do
-    env=(); [[ $simd == baseline ]] && env=(VVRT_SIMD=baseline)
-    env "${env[@]}" "$NEW" render "${backend[@]}" $args --out $D/new_${name}_${simd}.png >$D/log 2>&1 || { echo "NEW FAILED $name $simd"; cat $D/log; fail=$((fail+1)); continue; }
-    env "${env[@]}" "$OLD" render "${backend[@]}" $args --out $D/old_${name}_${simd}.png >$D/log 2>&1 || { echo "OLD FAILED $name $simd"; cat $D/log; fail=$((fail+1)); continue; }
+  for variant in "${variants[@]}"; do
+    env=(); [[ $variant == baseline ]] && env=(VVRT_SIMD=baseline)
+    env "${env[@]}" "$NEW" render "${backend[@]}" $args --out $D/new_${name}_${variant}.png >$D/log 2>&1 || { echo "NEW FAILED $name $variant"; cat $D/log; fail=$((fail+1)); continue; }
+    env "${env[@]}" "$OLD" render "${backend[@]}" $args --out $D/old_${name}_${variant}.png >$D/log 2>&1 || { echo "OLD FAILED $name $variant"; cat $D/log; fail=$((fail+1)); continue; }
     n=$((n+1))
-    if ! cmp -s $D/new_${name}_${simd}.png $D/old_${name}_${simd}.png; then echo "DIFF $name $simd"; fail=$((fail+1)); fi
+    if ! cmp -s $D/new_${name}_${variant}.png $D/old_${name}_${variant}.png; then echo "DIFF $name $variant"; fail=$((fail+1)); fi
   done
 done
 echo "pairs=$n fail=$fail"
